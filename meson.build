@@ -1,0 +1,48 @@
+project('flexcms', 'c',
+  version : '0.1.0',
+  license : 'GPL-2.0-or-later',
+  meson_version : '>= 0.63',
+  default_options : ['c_std=c17', 'warning_level=2', 'buildtype=debugoptimized'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE', language : 'c')
+
+m_dep = cc.find_library('m')
+
+# Debian 12's SuiteSparse 5.12 ships no pkg-config file; newer ones do.
+cholmod_dep = dependency('CHOLMOD', required : false)
+if not cholmod_dep.found()
+  cholmod_dep = declare_dependency(
+    dependencies : [cc.find_library('cholmod'), cc.find_library('suitesparseconfig')],
+    include_directories : include_directories('/usr/include/suitesparse', is_system : true))
+endif
+openblas_dep = dependency('openblas')
+lapack_dep = dependency('lapack')
+lapacke_dep = dependency('lapacke')
+threads_dep = dependency('threads')
+
+deps = [cholmod_dep, lapacke_dep, lapack_dep, openblas_dep, m_dep, threads_dep]
+
+conf = configuration_data()
+conf.set_quoted('FX_VERSION', meson.project_version())
+configure_file(output : 'fx_config.h', configuration : conf)
+
+inc = include_directories('include', '.')
+
+lib_sources = []
+subdir('src/base')
+subdir('src/fe')
+subdir('src/eig')
+subdir('src/reduce')
+subdir('src/dyn')
+
+libflexcms = static_library('flexcms', lib_sources,
+  include_directories : inc,
+  dependencies : deps,
+  install : true)
+flexcms_dep = declare_dependency(link_with : libflexcms,
+  include_directories : inc, dependencies : deps)
+
+subdir('tools')
+subdir('tests')
+subdir('bench')

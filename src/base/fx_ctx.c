@@ -1,0 +1,236 @@
+/* The context object: status, CHOLMOD Common, logging, progress, timings. */
+#include "fx_impl.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+/* CHOLMOD's error handler has no user pointer; the message is kept per
+ * thread and picked up by fx_cholmod_fail right after the failing call. */
+static _Thread_local char cholmod_last_msg[256];
+static _Thread_local int cholmod_last_status;
+
+static void cholmod_handler(int status, const char *file, int line,
+                            const char *message)
+{
+    (void)file;
+    (void)line;
+    cholmod_last_status = status;
+    snprintf(cholmod_last_msg, sizeof cholmod_last_msg, "%s", message);
+}
+
+fx_ctx *fx_ctx_create(void)
+{
+    fx_ctx *ctx = calloc(1, sizeof *ctx);
+    if (!ctx) return NULL;
+    if (!cholmod_l_start(&ctx->cc)) {
+        free(ctx);
+        return NULL;
+    }
+    ctx->cc.print = 0;
+    ctx->cc.error_handler = cholmod_handler;
+    ctx->verbosity = FX_LOG_WARN;
+    ctx->progress_tty = isatty(STDERR_FILENO);
+    return ctx;
+}
+
+void fx_ctx_destroy(fx_ctx **pctx)
+{
+    if (!pctx || !*pctx) return;
+    fx_ctx *ctx = *pctx;
+    fx_progress_end(ctx);
+    cholmod_l_finish(&ctx->cc);
+    free(ctx->timings);
+    free(ctx);
+    *pctx = NULL;
+}
+
+const char *fx_code_str(fx_code c)
+{
+    switch (c) {
+#define FX_X_(name, val, text) case name: return text;
+        FX_CODES(FX_X_)
+#undef FX_X_
+    }
+    return "unknown error";
+}
+
+const fx_status *fx_ctx_status(const fx_ctx *ctx) { return &ctx->st; }
+fx_code fx_ctx_code(const fx_ctx *ctx) { return ctx->st.code; }
+
+void fx_ctx_clear(fx_ctx *ctx)
+{
+    memset(&ctx->st, 0, sizeof ctx->st);
+}
+
+const char *fx_status_format(const fx_status *st, char *buf, size_t size)
+{
+    if (st->input[0] && st->input_line > 0)
+        snprintf(buf, size, st->input_is_offset ? "%s: byte %ld: %s: %s"
+                                                : "%s:%ld: %s: %s",
+                 st->input, st->input_line, fx_code_str(st->code), st->msg);
+    else if (st->input[0])
+        snprintf(buf, size, "%s: %s: %s", st->input, fx_code_str(st->code),
+                 st->msg);
+    else
+        snprintf(buf, size, "%s: %s", fx_code_str(st->code), st->msg);
+    return buf;
+}
+
+fx_code fx_fail_at(fx_ctx *ctx, fx_code code, const char *src, int src_line,
+                   const char *input, long input_line, int is_offset,
+                   const char *fmt, ...)
+{
+    if (!ctx || ctx->st.code != FX_OK) return ctx ? ctx->st.code : code;
+    fx_status *st = &ctx->st;
+    st->code = code;
+    st->src = src;
+    st->src_line = src_line;
+    snprintf(st->input, sizeof st->input, "%s", input ? input : "");
+    st->input_line = input_line;
+    st->input_is_offset = is_offset;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(st->msg, sizeof st->msg, fmt, ap);
+    va_end(ap);
+    char line[1200];
+    fx_debug(ctx, "error raised at %s:%d: %s", src, src_line,
+             fx_status_format(st, line, sizeof line));
+    return code;
+}
+
+void *fx_malloc(fx_ctx *ctx, size_t n, size_t size)
+{
+    if (size && n > SIZE_MAX / size) goto fail;
+    void *p = malloc((n && size) ? n * size : 1);
+    if (p) return p;
+fail:
+    FX_FAIL(ctx, FX_ENOMEM, "could not allocate %zu x %zu bytes", n, size);
+    return NULL;
+}
+
+void *fx_calloc(fx_ctx *ctx, size_t n, size_t size)
+{
+    void *p = calloc(n ? n : 1, size ? size : 1);
+    if (!p) FX_FAIL(ctx, FX_ENOMEM, "could not allocate %zu x %zu bytes", n, size);
+    return p;
+}
+
+void *fx_realloc(fx_ctx *ctx, void *p, size_t n, size_t size)
+{
+    void *q = NULL;
+    if (!size || n <= SIZE_MAX / size) q = realloc(p, (n && size) ? n * size : 1);
+    if (!q) FX_FAIL(ctx, FX_ENOMEM, "could not grow a buffer to %zu x %zu bytes",
+                    n, size);
+    return q;
+}
+
+/* ---- logging -------------------------------------------------------- */
+static void stderr_sink(fx_log_level level, const char *msg, void *user)
+{
+    (void)user;
+    static const char *const tag[] = {"error", "warning", "info", "debug"};
+    fprintf(stderr, "flexcms: %s: %s\n", tag[level], msg);
+}
+
+void fx_ctx_set_verbosity(fx_ctx *ctx, fx_log_level level) { ctx->verbosity = level; }
+fx_log_level fx_ctx_verbosity(const fx_ctx *ctx) { return ctx->verbosity; }
+size_t fx_ctx_nwarnings(const fx_ctx *ctx) { return ctx->nwarnings; }
+
+void fx_ctx_set_log_sink(fx_ctx *ctx, fx_log_sink sink, void *user)
+{
+    ctx->sink = sink;
+    ctx->sink_user = user;
+}
+
+void fx_log(fx_ctx *ctx, fx_log_level level, const char *fmt, ...)
+{
+    if (level == FX_LOG_WARN) ctx->nwarnings++;
+    if (level > ctx->verbosity) return;
+    char msg[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    fx_progress_end(ctx);                     /* never draw over a progress line */
+    (ctx->sink ? ctx->sink : stderr_sink)(level, msg, ctx->sink_user);
+}
+
+/* ---- progress ------------------------------------------------------- */
+void fx_ctx_set_quiet(fx_ctx *ctx, int quiet) { ctx->quiet = quiet; }
+
+void fx_progress(fx_ctx *ctx, const char *what, double done, double total)
+{
+    if (ctx->quiet || !ctx->progress_tty) return;
+    double now = fx_wtime();
+    if (ctx->progress_drawn && now - ctx->progress_last < 0.1 && done < total)
+        return;
+    ctx->progress_last = now;
+    ctx->progress_drawn = 1;
+    double pct = total > 0 ? 100.0 * done / total : 0.0;
+    fprintf(stderr, "\r%-40.40s %5.1f%%", what, pct);
+    fflush(stderr);
+}
+
+void fx_progress_end(fx_ctx *ctx)
+{
+    if (!ctx->progress_drawn) return;
+    fprintf(stderr, "\r%60s\r", "");
+    fflush(stderr);
+    ctx->progress_drawn = 0;
+}
+
+/* ---- timings -------------------------------------------------------- */
+double fx_wtime(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void fx_timing_add(fx_ctx *ctx, const char *phase, double seconds)
+{
+    for (size_t i = 0; i < ctx->ntimings; i++)
+        if (strcmp(ctx->timings[i].name, phase) == 0) {
+            ctx->timings[i].seconds += seconds;
+            return;
+        }
+    if (ctx->ntimings == ctx->captimings) {
+        size_t cap = ctx->captimings ? 2 * ctx->captimings : 8;
+        struct fx__timing *t = realloc(ctx->timings, cap * sizeof *t);
+        if (!t) return;                       /* timings are best effort */
+        ctx->timings = t;
+        ctx->captimings = cap;
+    }
+    struct fx__timing *t = &ctx->timings[ctx->ntimings++];
+    snprintf(t->name, sizeof t->name, "%s", phase);
+    t->seconds = seconds;
+}
+
+size_t fx_timing_count(const fx_ctx *ctx) { return ctx->ntimings; }
+const char *fx_timing_name(const fx_ctx *ctx, size_t i) { return ctx->timings[i].name; }
+double fx_timing_seconds(const fx_ctx *ctx, size_t i) { return ctx->timings[i].seconds; }
+
+size_t fx_peak_rss(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0) return 0;
+    return (size_t)ru.ru_maxrss * 1024u;      /* Linux reports KiB */
+}
+
+/* ---- CHOLMOD -------------------------------------------------------- */
+cholmod_common *fx_cholmod(fx_ctx *ctx) { return &ctx->cc; }
+
+fx_code fx_cholmod_fail(fx_ctx *ctx, const char *what)
+{
+    if (ctx->cc.status == CHOLMOD_OUT_OF_MEMORY)
+        return FX_FAIL(ctx, FX_ENOMEM, "%s: CHOLMOD ran out of memory", what);
+    return FX_FAIL(ctx, FX_EEXTERN, "%s: CHOLMOD status %d: %s", what,
+                   cholmod_last_status ? cholmod_last_status : ctx->cc.status,
+                   cholmod_last_msg[0] ? cholmod_last_msg : "no message");
+}

@@ -1,0 +1,192 @@
+/* Atomic output files and the text line reader. */
+#include "fx_impl.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "flexcms/io.h"
+
+/* ---- atomic output -------------------------------------------------- */
+struct fx_ofile {
+    FILE *fp;
+    char *path;
+    char *tmp;
+};
+
+fx_code fx_tmpname_for(const char *path, char *buf, size_t size, fx_ctx *ctx)
+{
+    /* Same folder as the target, so rename() never crosses file systems. */
+    int n = snprintf(buf, size, "%s.tmp.XXXXXX", path);
+    if (n < 0 || (size_t)n >= size)
+        return FX_FAIL_IN(ctx, FX_EINVAL, path, 0, "output path is too long");
+    int fd = mkstemp(buf);
+    if (fd < 0)
+        return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot create a file in its "
+                          "folder: %s", strerror(errno));
+    /* mkstemp makes the file 0600; results should get the usual mode. */
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
+    close(fd);
+    return FX_OK;
+}
+
+fx_code fx_rename_into_place(const char *tmp, const char *path, fx_ctx *ctx)
+{
+    if (rename(tmp, path) != 0) {
+        int e = errno;
+        unlink(tmp);
+        return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot rename the finished "
+                          "file into place: %s", strerror(e));
+    }
+    return FX_OK;
+}
+
+fx_code fx_ofile_open(fx_ofile **out, const char *path, fx_ctx *ctx)
+{
+    fx_ofile *f = fx_calloc(ctx, 1, sizeof *f);
+    if (!f) return fx_ctx_code(ctx);
+    size_t len = strlen(path) + 16;
+    f->path = strdup(path);
+    f->tmp = malloc(len);
+    if (!f->path || !f->tmp) {
+        fx_ofile_abort(&f);
+        return FX_FAIL(ctx, FX_ENOMEM, "output file name");
+    }
+    fx_code rc = fx_tmpname_for(path, f->tmp, len, ctx);
+    if (rc) {
+        free(f->tmp);
+        f->tmp = NULL;
+        fx_ofile_abort(&f);
+        return rc;
+    }
+    f->fp = fopen(f->tmp, "w");
+    if (!f->fp) {
+        rc = FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open for writing: %s",
+                        strerror(errno));
+        fx_ofile_abort(&f);
+        return rc;
+    }
+    *out = f;
+    return FX_OK;
+}
+
+FILE *fx_ofile_stream(fx_ofile *f) { return f->fp; }
+const char *fx_ofile_tmpname(const fx_ofile *f) { return f->tmp; }
+
+fx_code fx_ofile_commit(fx_ofile **pf, fx_ctx *ctx)
+{
+    fx_ofile *f = *pf;
+    int bad = ferror(f->fp);
+    if (fclose(f->fp) != 0) bad = 1;
+    f->fp = NULL;
+    fx_code rc = FX_OK;
+    if (bad)
+        rc = FX_FAIL_IN(ctx, FX_EIO, f->path, 0, "write failed (disk full?)");
+    else
+        rc = fx_rename_into_place(f->tmp, f->path, ctx);
+    if (rc == FX_OK) {
+        free(f->tmp);
+        f->tmp = NULL;
+    }
+    fx_ofile_abort(pf);
+    return rc;
+}
+
+void fx_ofile_abort(fx_ofile **pf)
+{
+    if (!pf || !*pf) return;
+    fx_ofile *f = *pf;
+    if (f->fp) fclose(f->fp);
+    if (f->tmp) unlink(f->tmp);
+    free(f->tmp);
+    free(f->path);
+    free(f);
+    *pf = NULL;
+}
+
+/* ---- line reader ---------------------------------------------------- */
+struct fx_reader {
+    FILE *fp;
+    char *path;
+    char *buf;
+    size_t cap;
+    long lineno;
+};
+
+fx_code fx_reader_open(fx_reader **out, const char *path, fx_ctx *ctx)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open: %s", strerror(errno));
+    fx_reader *r = fx_calloc(ctx, 1, sizeof *r);
+    if (!r || !(r->path = strdup(path))) {
+        fclose(fp);
+        free(r);
+        return FX_FAIL(ctx, FX_ENOMEM, "reader for %s", path);
+    }
+    r->fp = fp;
+    *out = r;
+    return FX_OK;
+}
+
+int fx_reader_next(fx_reader *r, char **line, fx_ctx *ctx)
+{
+    ssize_t n = getline(&r->buf, &r->cap, r->fp);
+    if (n < 0) {
+        if (ferror(r->fp))
+            return FX_FAIL_IN(ctx, FX_EIO, r->path, r->lineno + 1, "read error");
+        return 0;
+    }
+    r->lineno++;
+    if ((size_t)n != strlen(r->buf))
+        return FX_FAIL_IN(ctx, FX_EPARSE, r->path, r->lineno,
+                          "NUL byte in a text file (binary data?)");
+    while (n > 0 && (r->buf[n - 1] == '\n' || r->buf[n - 1] == '\r'))
+        r->buf[--n] = '\0';
+    *line = r->buf;
+    return 1;
+}
+
+long fx_reader_lineno(const fx_reader *r) { return r->lineno; }
+const char *fx_reader_path(const fx_reader *r) { return r->path; }
+
+void fx_reader_close(fx_reader **pr)
+{
+    if (!pr || !*pr) return;
+    fx_reader *r = *pr;
+    if (r->fp) fclose(r->fp);
+    free(r->buf);
+    free(r->path);
+    free(r);
+    *pr = NULL;
+}
+
+int fx_parse_double(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s) return 0;
+    while (*end == ' ' || *end == '\t') end++;
+    if (*end != '\0' || !isfinite(v)) return 0;
+    if (errno == ERANGE && fabs(v) > 1.0) return 0;   /* overflow; underflow is fine */
+    *out = v;
+    return 1;
+}
+
+int fx_parse_long(const char *s, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || errno == ERANGE) return 0;
+    while (*end == ' ' || *end == '\t') end++;
+    if (*end != '\0') return 0;
+    *out = v;
+    return 1;
+}

@@ -1,0 +1,29 @@
+/* Internals of the core layer; never included outside src/base. */
+#ifndef FX_IMPL_H
+#define FX_IMPL_H
+
+#include <cholmod.h>
+
+#include "flexcms/base.h"
+
+struct fx__timing {
+    char name[48];
+    double seconds;
+};
+
+struct fx_ctx {
+    fx_status st;
+    cholmod_common cc;
+    fx_log_level verbosity;
+    fx_log_sink sink;
+    void *sink_user;
+    size_t nwarnings;
+    int quiet;
+    int progress_tty;
+    int progress_drawn;
+    double progress_last;
+    struct fx__timing *timings;
+    size_t ntimings, captimings;
+};
+
+#endif

@@ -1,0 +1,1 @@
+# src/dyn: sources are added to lib_sources here

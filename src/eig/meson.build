@@ -1,0 +1,1 @@
+# src/eig: sources are added to lib_sources here

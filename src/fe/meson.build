@@ -1,0 +1,1 @@
+# src/fe: sources are added to lib_sources here

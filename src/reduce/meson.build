@@ -1,0 +1,1 @@
+# src/reduce: sources are added to lib_sources here

@@ -1,0 +1,62 @@
+/* The flexcms test harness: assertions that report and count, so one run
+ * shows every failing check.  Each test program returns non-zero if any
+ * check failed. */
+#ifndef FX_TEST_H
+#define FX_TEST_H
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "flexcms/base.h"
+
+static int fx_test_fails;
+static int fx_test_checks;
+
+#define EXPECT(cond) do {                                                     \
+    fx_test_checks++;                                                         \
+    if (!(cond)) {                                                            \
+        fprintf(stderr, "%s:%d: expected %s\n", __FILE__, __LINE__, #cond);   \
+        fx_test_fails++; } } while (0)
+
+/* |got - want| <= atol + rtol |want|; NaN fails. */
+#define EXPECT_NEAR(got, want, rtol, atol) do {                               \
+    double g_ = (got), w_ = (want);                                           \
+    fx_test_checks++;                                                         \
+    if (!(fabs(g_ - w_) <= (atol) + (rtol) * fabs(w_))) {                     \
+        fprintf(stderr, "%s:%d: %s = %.17g, want %.17g (rtol %g, atol %g)\n", \
+                __FILE__, __LINE__, #got, g_, w_, (double)(rtol), (double)(atol)); \
+        fx_test_fails++; } } while (0)
+
+#define EXPECT_EQ_INT(got, want) do {                                         \
+    long long g_ = (long long)(got), w_ = (long long)(want);                  \
+    fx_test_checks++;                                                         \
+    if (g_ != w_) {                                                           \
+        fprintf(stderr, "%s:%d: %s = %lld, want %lld\n", __FILE__, __LINE__,  \
+                #got, g_, w_);                                                \
+        fx_test_fails++; } } while (0)
+
+/* A call that must succeed; prints the context's message if it does not. */
+#define EXPECT_OK(ctx, call) do {                                             \
+    fx_test_checks++;                                                         \
+    if ((call) != FX_OK) {                                                    \
+        char b_[1200];                                                        \
+        fprintf(stderr, "%s:%d: %s failed: %s\n", __FILE__, __LINE__, #call,  \
+                fx_status_format(fx_ctx_status(ctx), b_, sizeof b_));         \
+        fx_test_fails++;                                                      \
+        fx_ctx_clear(ctx); } } while (0)
+
+#define EXPECT_STR_CONTAINS(hay, needle) do {                                 \
+    fx_test_checks++;                                                         \
+    if (!strstr((hay), (needle))) {                                           \
+        fprintf(stderr, "%s:%d: \"%s\" does not contain \"%s\"\n", __FILE__,  \
+                __LINE__, (hay), (needle));                                   \
+        fx_test_fails++; } } while (0)
+
+static inline int fx_test_done(const char *name)
+{
+    fprintf(stderr, "%s: %d checks, %d failed\n", name, fx_test_checks, fx_test_fails);
+    return fx_test_fails != 0;
+}
+
+#endif

@@ -1,0 +1,35 @@
+# Unit tests (suite 'unit', also run under the sanitizers), end-to-end tests
+# of the command line ('e2e'), and checks with real clients ('interop').
+unit_tests = {
+  'base_sparse' : files('test_base_sparse.c'),
+  'base_dense' : files('test_base_dense.c'),
+  'base_io' : files('test_base_io.c'),
+}
+foreach name, src : unit_tests
+  exe = executable('test_' + name, src, dependencies : flexcms_dep)
+  test(name, exe, suite : 'unit', timeout : 300)
+endforeach
+
+data_dir = meson.project_source_root() / 'data'
+sh = find_program('sh')
+test('cli_basics', sh, args : [files('e2e/cli_basics.sh'), flexcms_exe, data_dir],
+  suite : 'e2e')
+
+# Debian's python3 (not a pyenv one) has python3-scipy.
+debian_python = find_program('/usr/bin/python3', required : false)
+mm_copy = executable('mm_copy', 'mm_copy.c', dependencies : flexcms_dep)
+if debian_python.found()
+  test('scipy_matrix_market', debian_python,
+    args : [files('py/scipy_mm.py'), mm_copy, meson.current_build_dir() / 'scipy_mm'],
+    suite : 'interop', timeout : 120)
+endif
+
+valgrind = find_program('valgrind', required : false)
+if valgrind.found()
+  test('valgrind_cli_inspect', valgrind,
+    args : ['--leak-check=full', '--errors-for-leak-kinds=definite,indirect',
+            '--error-exitcode=99', '--quiet',
+            flexcms_exe, 'inspect', data_dir / 'examples' / 'bar10_K.mtx'],
+    env : ['OPENBLAS_NUM_THREADS=1'],
+    suite : 'valgrind', timeout : 300)
+endif

@@ -1,0 +1,80 @@
+/* Shared plumbing of the flexcms sub-commands: option conventions, error
+ * reporting with exit codes, and a streaming JSON writer. */
+#ifndef FLEXCMS_CLI_H
+#define FLEXCMS_CLI_H
+
+#include <getopt.h>
+#include <stdio.h>
+
+#include "flexcms/base.h"
+
+/* Exit codes: 0 success, 1 the work failed (bad input file, numerical
+ * trouble), 2 the command line was wrong. */
+enum { CLI_OK = 0, CLI_FAILED = 1, CLI_USAGE = 2 };
+
+typedef struct cli_command {
+    const char *name;
+    const char *summary;
+    int (*run)(int argc, char **argv);
+} cli_command;
+
+/* Options every sub-command takes. */
+typedef struct cli_common {
+    int json;        /* --json: one JSON object on stdout            */
+    int quiet;       /* --quiet: no progress, warnings only as errors */
+    int verbose;     /* -v, repeatable                               */
+} cli_common;
+
+#define CLI_COMMON_OPTIONS                         \
+    {"json", no_argument, NULL, 'J'},              \
+    {"quiet", no_argument, NULL, 'q'},             \
+    {"verbose", no_argument, NULL, 'v'},           \
+    {"help", no_argument, NULL, 'h'}
+#define CLI_COMMON_SHORT "qvh"
+#define CLI_COMMON_HELP                                                      \
+    "      --json       print one JSON object on stdout instead of text\n"  \
+    "  -q, --quiet      no progress output\n"                                \
+    "  -v, --verbose    more log output (repeat for debug)\n"                \
+    "  -h, --help       show this help\n"
+
+/* Handles a common option; returns 1 if c was one (for 'h', prints help
+ * via *help_shown = 1), 0 if not. */
+int cli_common_option(int c, cli_common *co, int *help_shown, const char *help);
+/* Applies the common options to a context. */
+void cli_common_apply(const cli_common *co, fx_ctx *ctx);
+/* Prints "flexcms CMD: message" and the --help hint; returns CLI_USAGE. */
+int cli_usage_error(const char *cmd, const char *fmt, ...) FX_PRINTF(2, 3);
+/* getopt_long's own message is already printed; adds the hint. */
+int cli_bad_option(const char *cmd);
+/* Prints the context's error as one line on stderr; returns CLI_FAILED. */
+int cli_fail(const char *cmd, const fx_ctx *ctx);
+/* Parses a positive integer / non-negative real option argument. */
+int cli_parse_count(const char *cmd, const char *opt, const char *arg, long *out);
+int cli_parse_real(const char *cmd, const char *opt, const char *arg, double *out);
+
+/* ---- JSON ------------------------------------------------------------ */
+typedef struct cli_json {
+    FILE *fp;
+    int depth;
+    int need_comma[32];
+} cli_json;
+
+void cli_json_begin(cli_json *j, FILE *fp);          /* opens the top object */
+void cli_json_end(cli_json *j);                      /* closes it, newline   */
+/* key is NULL inside arrays. */
+void cli_json_object(cli_json *j, const char *key);
+void cli_json_object_end(cli_json *j);
+void cli_json_array(cli_json *j, const char *key);
+void cli_json_array_end(cli_json *j);
+void cli_json_num(cli_json *j, const char *key, double v);   /* NaN, Inf: null */
+void cli_json_int(cli_json *j, const char *key, long long v);
+void cli_json_bool(cli_json *j, const char *key, int v);
+void cli_json_str(cli_json *j, const char *key, const char *s);
+void cli_json_nums(cli_json *j, const char *key, const double *v, size_t n);
+/* "timings_s": {phase: seconds, ...} from the context. */
+void cli_json_timings(cli_json *j, const fx_ctx *ctx);
+
+/* Human-readable table of the context's phase timings. */
+void cli_print_timings(FILE *fp, const fx_ctx *ctx);
+
+#endif

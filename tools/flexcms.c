@@ -1,0 +1,59 @@
+/* flexcms: the command-line front end.  Parses the sub-command name and
+ * hands the rest of the command line to it. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "fx_config.h"
+
+static const cli_command commands[] = {
+    {"inspect", "check a matrix file: size, symmetry, norms, definiteness", cmd_inspect},
+};
+static const size_t ncommands = sizeof commands / sizeof commands[0];
+
+static void usage(FILE *fp)
+{
+    fprintf(fp,
+            "Usage: flexcms COMMAND [OPTIONS] [ARGS]\n"
+            "\n"
+            "Flexible bodies by component mode synthesis: link mass and stiffness\n"
+            "matrices, Craig-Bampton reduction, flexible multibody dynamics.\n"
+            "\n"
+            "Commands:\n");
+    for (size_t i = 0; i < ncommands; i++)
+        fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fprintf(fp,
+            "\n"
+            "Options:\n"
+            "  -h, --help       show this help\n"
+            "      --version    print the version\n"
+            "\n"
+            "Run 'flexcms COMMAND --help' for a command's options.\n"
+            "Exit status: 0 success, 1 the work failed, 2 bad command line.\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    const char *name = argv[1];
+    if (!strcmp(name, "-h") || !strcmp(name, "--help") || !strcmp(name, "help")) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (!strcmp(name, "--version") || !strcmp(name, "-V")) {
+        printf("flexcms %s\n", FX_VERSION);
+        return CLI_OK;
+    }
+    for (size_t i = 0; i < ncommands; i++)
+        if (!strcmp(name, commands[i].name)) return commands[i].run(argc - 1, argv + 1);
+    if (name[0] == '-')
+        fprintf(stderr, "flexcms: unknown option '%s'\n", name);
+    else
+        fprintf(stderr, "flexcms: unknown command '%s'\n", name);
+    fprintf(stderr, "Try 'flexcms --help'.\n");
+    return CLI_USAGE;
+}

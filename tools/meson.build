@@ -1,0 +1,4 @@
+cli_sources = files('cli.c', 'cmd_inspect.c')
+flexcms_exe = executable('flexcms', ['flexcms.c', cli_sources],
+  dependencies : flexcms_dep,
+  install : true)
