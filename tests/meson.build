@@ -33,3 +33,9 @@ if valgrind.found()
     env : ['OPENBLAS_NUM_THREADS=1'],
     suite : 'valgrind', timeout : 300)
 endif
+
+subdir('fe')
+subdir('formats')
+subdir('eig')
+subdir('reduce')
+subdir('dyn')

@@ -1,1 +1,11 @@
-# src/fe: sources are added to lib_sources here
+# Model storage, the assembled system, elements and assembly.
+lib_sources += files(
+  'fe_model.c',
+  'fe_system.c',
+)
+
+
+
+# File formats: mesh and matrix import, export.
+lib_sources += files(
+)

@@ -1,1 +1,1 @@
-# src/reduce: sources are added to lib_sources here
+lib_sources += files('red_body.c')

@@ -1,0 +1,197 @@
+/* src/fe: finite-element models of links and the assembly of their mass and
+ * stiffness matrices.
+ *
+ * A model holds nodes, elements, materials, sections, sets, single-point
+ * constraints, point masses, springs and couplings (RBE2/RBE3), all by the
+ * user's ids.  Assembly turns it into an fe_system: K and M over the
+ * independent DOFs, with the DOF map (node id, component) <-> equation.
+ *
+ * Components are 1..6 = UX UY UZ RX RY RZ in the model's global frame.  A
+ * planar model (dim 2) uses UX UY RZ.  Element node order follows Abaqus /
+ * CalculiX for every element type (corner nodes first, then mid-side nodes). */
+#ifndef FLEXCMS_FE_H
+#define FLEXCMS_FE_H
+
+#include <stddef.h>
+
+#include "flexcms/sparse.h"
+
+typedef struct fe_model fe_model;
+typedef struct fe_system fe_system;
+
+enum { FE_UX = 1, FE_UY, FE_UZ, FE_RX, FE_RY, FE_RZ };
+#define FE_DOF_BIT(c) (1u << ((c) - 1))          /* component c in a DOF mask */
+#define FE_DOFS_ALL 0x3Fu
+#define FE_DOFS_TRANS 0x07u
+const char *fe_dof_name(int comp);                /* "UX" ... "RZ" */
+
+/* Element types.  Plane elements are plane stress or plane strain by their
+ * section; trusses and beams in a dim-2 model are planar. */
+typedef enum fe_elem_type {
+    FE_TRUSS2,       /* 2-node truss, 2D or 3D                                  */
+    FE_BEAM2,        /* 2-node Euler-Bernoulli beam (planar frame in dim 2)     */
+    FE_BEAM2_TIM,    /* 2-node 3D Timoshenko beam                               */
+    FE_T3, FE_Q4, FE_T6, FE_Q8,            /* plane stress / strain           */
+    FE_S3, FE_S4, FE_S8,                   /* shells, 6 DOF per node          */
+    FE_TET4, FE_TET10, FE_HEX8, FE_HEX20,  /* solids, 3 DOF per node          */
+    FE_NTYPES
+} fe_elem_type;
+
+const char *fe_elem_type_name(fe_elem_type t);   /* "S8", "C3D10" style names */
+int fe_elem_type_nnodes(fe_elem_type t);
+
+typedef enum fe_section_kind {
+    FE_SEC_TRUSS, FE_SEC_BEAM, FE_SEC_PLANE_STRESS, FE_SEC_PLANE_STRAIN,
+    FE_SEC_SHELL, FE_SEC_SOLID
+} fe_section_kind;
+
+typedef struct fe_material {
+    char name[64];
+    double E, nu, rho;
+} fe_material;
+
+typedef struct fe_section {
+    char name[64];
+    fe_section_kind kind;
+    int material;            /* index returned by fe_model_add_material      */
+    double area;             /* truss, beam                                   */
+    double Iy, Iz, J;        /* beam: second moments about local y, z; torsion */
+    double ky, kz;           /* beam: shear correction factors (Timoshenko)   */
+    double orient[3];        /* beam: a vector in the local x-y plane (3D)    */
+    double thickness;        /* shell, plane                                  */
+} fe_section;
+
+/* ---- building a model ----------------------------------------------- */
+/* dim is 2 (planar, DOFs UX UY RZ) or 3. */
+FX_NODISCARD fx_code fe_model_create(fe_model **out, int dim, fx_ctx *ctx);
+void fe_model_destroy(fe_model **m);
+
+int fe_model_dim(const fe_model *m);
+/* Where the model came from (a file name), for error messages. */
+void fe_model_set_source(fe_model *m, const char *source);
+const char *fe_model_source(const fe_model *m);
+
+/* Ids are positive; a duplicate id is an error. */
+FX_NODISCARD fx_code fe_model_add_node(fe_model *m, long id, double x, double y,
+                                       double z, fx_ctx *ctx);
+/* Returns the material / section index in *index (may be NULL). */
+FX_NODISCARD fx_code fe_model_add_material(fe_model *m, const fe_material *mat,
+                                           int *index, fx_ctx *ctx);
+FX_NODISCARD fx_code fe_model_add_section(fe_model *m, const fe_section *sec,
+                                          int *index, fx_ctx *ctx);
+/* Nodes are checked to exist at assembly (files may list elements first). */
+FX_NODISCARD fx_code fe_model_add_element(fe_model *m, long id, fe_elem_type type,
+                                          const long *nodes, int section, fx_ctx *ctx);
+/* Sets are created on first use and extended by later calls. */
+FX_NODISCARD fx_code fe_model_add_nset(fe_model *m, const char *name, const long *ids,
+                                       size_t n, fx_ctx *ctx);
+FX_NODISCARD fx_code fe_model_add_elset(fe_model *m, const char *name, const long *ids,
+                                        size_t n, fx_ctx *ctx);
+/* Fixes the components in dof_mask of a node (value 0). */
+FX_NODISCARD fx_code fe_model_add_spc(fe_model *m, long node, unsigned dof_mask,
+                                      fx_ctx *ctx);
+/* Point mass with rotary inertia about the node (global axes). */
+FX_NODISCARD fx_code fe_model_add_point_mass(fe_model *m, long node, double mass,
+                                             const double inertia[6], fx_ctx *ctx);
+/* Spring of stiffness k between component c1 of node n1 and component c2 of
+ * node n2; n2 = 0 grounds it. */
+FX_NODISCARD fx_code fe_model_add_spring(fe_model *m, long n1, int c1, long n2, int c2,
+                                         double k, fx_ctx *ctx);
+/* RBE2: the dependent nodes follow the independent node rigidly in the
+ * components of dof_mask. */
+FX_NODISCARD fx_code fe_model_add_rbe2(fe_model *m, long indep, unsigned dof_mask,
+                                       const long *dep, size_t n, fx_ctx *ctx);
+/* RBE3: the reference node's motion (components ref_mask) is the weighted
+ * least-squares average of the translations of the n independent nodes
+ * (weights w, NULL for equal). */
+FX_NODISCARD fx_code fe_model_add_rbe3(fe_model *m, long ref, unsigned ref_mask,
+                                       const long *indep, const double *w, size_t n,
+                                       fx_ctx *ctx);
+
+/* ---- reading a model -------------------------------------------------- */
+size_t fe_model_nnodes(const fe_model *m);
+size_t fe_model_nelements(const fe_model *m);
+/* Node by index 0..nnodes-1 (insertion order). */
+long fe_model_node_id(const fe_model *m, size_t i);
+const double *fe_model_node_xyz(const fe_model *m, size_t i);
+/* Index of a node id, or -1. */
+long fe_model_node_index(const fe_model *m, long id);
+
+typedef struct fe_element_view {
+    long id;
+    fe_elem_type type;
+    int nnodes;
+    const long *nodes;       /* node ids */
+    int section;
+} fe_element_view;
+void fe_model_element(const fe_model *m, size_t i, fe_element_view *out);
+long fe_model_element_index(const fe_model *m, long id);
+
+size_t fe_model_nmaterials(const fe_model *m);
+const fe_material *fe_model_material(const fe_model *m, int i);
+size_t fe_model_nsections(const fe_model *m);
+const fe_section *fe_model_section(const fe_model *m, int i);
+/* Assigns a section to every element of an element set (gmsh physical
+ * groups, study files). */
+FX_NODISCARD fx_code fe_model_assign_section(fe_model *m, const char *elset,
+                                             int section, fx_ctx *ctx);
+
+/* Set members by name; NULL if there is no such set. */
+const long *fe_model_nset(const fe_model *m, const char *name, size_t *n);
+const long *fe_model_elset(const fe_model *m, const char *name, size_t *n);
+size_t fe_model_nnsets(const fe_model *m);
+const char *fe_model_nset_name(const fe_model *m, size_t i);
+size_t fe_model_nelsets(const fe_model *m);
+const char *fe_model_elset_name(const fe_model *m, size_t i);
+
+/* ---- assembly --------------------------------------------------------- */
+typedef enum fe_mass_kind {
+    FE_MASS_CONSISTENT, FE_MASS_ROWSUM, FE_MASS_HRZ
+} fe_mass_kind;
+
+typedef struct fe_assemble_opts {
+    fe_mass_kind mass;
+    int keep_spc;            /* 1: leave single-point constraints in (for
+                                free-free checks), 0: remove them          */
+    const char *const *fix_nsets;  /* extra node sets to clamp (NULL-ended) */
+} fe_assemble_opts;
+
+/* Checks the model (materials, sections, element geometry, references) and
+ * assembles K and M.  Errors name the element and what is wrong. */
+FX_NODISCARD fx_code fe_assemble(const fe_model *m, const fe_assemble_opts *opts,
+                                 fe_system **out, fx_ctx *ctx);
+
+/* A system straight from matrices (imported from another FE code): K and M
+ * upper-stored symmetric n x n, and for each equation its node id and
+ * component.  Takes ownership of K and M.  geometry (may be NULL) supplies
+ * node coordinates and is kept by reference. */
+FX_NODISCARD fx_code fe_system_from_matrices(cholmod_sparse *K, cholmod_sparse *M,
+                                             const long *node, const int *comp,
+                                             const fe_model *geometry,
+                                             fe_system **out, fx_ctx *ctx);
+
+size_t fe_system_ndof(const fe_system *s);
+const cholmod_sparse *fe_system_K(const fe_system *s);
+const cholmod_sparse *fe_system_M(const fe_system *s);
+long fe_system_dof_node(const fe_system *s, size_t eq);
+int fe_system_dof_comp(const fe_system *s, size_t eq);
+/* Equation of (node id, component), or -1 if inactive, fixed or dependent. */
+fx_idx fe_system_find_dof(const fe_system *s, long node, int comp);
+/* "node 12 RZ" for messages. */
+const char *fe_system_describe_dof(const fe_system *s, size_t eq, char *buf,
+                                   size_t size);
+/* The model it was assembled from (NULL for bare matrices without geometry). */
+const fe_model *fe_system_model(const fe_system *s);
+/* Node coordinates of an equation's node (NULL without geometry). */
+const double *fe_system_dof_xyz(const fe_system *s, size_t eq);
+
+/* All active DOFs before constraints (n_all of them) and the sparse map
+ * u_all = T u from the independent DOFs: NULL when T is the identity. */
+size_t fe_system_nall(const fe_system *s);
+long fe_system_all_node(const fe_system *s, size_t k);
+int fe_system_all_comp(const fe_system *s, size_t k);
+const cholmod_sparse *fe_system_T(const fe_system *s);
+
+void fe_system_destroy(fe_system **s, fx_ctx *ctx);
+
+#endif

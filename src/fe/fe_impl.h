@@ -1,0 +1,64 @@
+/* Internals of src/fe; never included outside it. */
+#ifndef FE_IMPL_H
+#define FE_IMPL_H
+
+#include "flexcms/fe.h"
+#include "flexcms/idmap.h"
+
+typedef struct fe__set {
+    char name[80];
+    long *ids;
+    size_t n, cap;
+} fe__set;
+
+typedef struct fe__spc { long node; unsigned mask; } fe__spc;
+typedef struct fe__pmass { long node; double mass, inertia[6]; } fe__pmass;
+typedef struct fe__spring { long n1, n2; int c1, c2; double k; } fe__spring;
+
+/* RBE2 and RBE3 share one layout: a single node tied to a list of nodes. */
+typedef struct fe__coupling {
+    long node;            /* RBE2: independent node; RBE3: reference node */
+    unsigned mask;        /* RBE2: coupled components; RBE3: ref components */
+    size_t first, n;      /* members in fe_model.cpl_nodes / cpl_weights  */
+} fe__coupling;
+
+struct fe_model {
+    int dim;
+    char source[256];
+
+    size_t nnodes, capnodes;
+    long *node_id;
+    double *xyz;                   /* 3 per node */
+    fx_idmap *node_map;
+
+    size_t nelem, capelem;
+    long *elem_id;
+    unsigned char *elem_type;
+    int *elem_section;
+    size_t *elem_first;            /* into conn */
+    size_t nconn, capconn;
+    long *conn;                    /* node ids */
+    fx_idmap *elem_map;
+
+    fe_material *mat;
+    size_t nmat, capmat;
+    fe_section *sec;
+    size_t nsec, capsec;
+
+    fe__set *nsets, *elsets;
+    size_t nnsets, capnsets, nelsets, capelsets;
+
+    fe__spc *spc;
+    size_t nspc, capspc;
+    fe__pmass *pmass;
+    size_t npmass, cappmass;
+    fe__spring *spring;
+    size_t nspring, capspring;
+    fe__coupling *rbe2, *rbe3;
+    size_t nrbe2, caprbe2, nrbe3, caprbe3;
+    long *cpl_nodes;
+    double *cpl_weights;
+    size_t ncpl, capcpl, capcplw;
+};
+
+#endif

@@ -1,0 +1,334 @@
+/* The model: storage of nodes, elements, properties, sets and constraints,
+ * all addressed by the user's ids. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe_impl.h"
+
+static const struct { const char *name; int nnodes; } elem_info[FE_NTYPES] = {
+    [FE_TRUSS2] = {"T3D2", 2},  [FE_BEAM2] = {"B31", 2},  [FE_BEAM2_TIM] = {"B31T", 2},
+    [FE_T3] = {"CPS3", 3},      [FE_Q4] = {"CPS4", 4},     [FE_T6] = {"CPS6", 6},
+    [FE_Q8] = {"CPS8", 8},      [FE_S3] = {"S3", 3},       [FE_S4] = {"S4", 4},
+    [FE_S8] = {"S8", 8},        [FE_TET4] = {"C3D4", 4},   [FE_TET10] = {"C3D10", 10},
+    [FE_HEX8] = {"C3D8", 8},    [FE_HEX20] = {"C3D20", 20},
+};
+
+const char *fe_elem_type_name(fe_elem_type t)
+{
+    return (unsigned)t < FE_NTYPES ? elem_info[t].name : "?";
+}
+
+int fe_elem_type_nnodes(fe_elem_type t)
+{
+    return (unsigned)t < FE_NTYPES ? elem_info[t].nnodes : 0;
+}
+
+const char *fe_dof_name(int comp)
+{
+    static const char *const names[] = {"?", "UX", "UY", "UZ", "RX", "RY", "RZ"};
+    return comp >= 1 && comp <= 6 ? names[comp] : names[0];
+}
+
+fx_code fe_model_create(fe_model **out, int dim, fx_ctx *ctx)
+{
+    if (dim != 2 && dim != 3)
+        return FX_FAIL(ctx, FX_EINVAL, "a model is planar (2) or spatial (3), not %d", dim);
+    fe_model *m = fx_calloc(ctx, 1, sizeof *m);
+    if (!m) return fx_ctx_code(ctx);
+    m->dim = dim;
+    if (fx_idmap_create(&m->node_map, 1024, ctx) || fx_idmap_create(&m->elem_map, 1024, ctx)) {
+        fe_model_destroy(&m);
+        return fx_ctx_code(ctx);
+    }
+    *out = m;
+    return FX_OK;
+}
+
+static void free_sets(fe__set *s, size_t n)
+{
+    for (size_t i = 0; i < n; i++) free(s[i].ids);
+    free(s);
+}
+
+void fe_model_destroy(fe_model **pm)
+{
+    if (!pm || !*pm) return;
+    fe_model *m = *pm;
+    free(m->node_id);
+    free(m->xyz);
+    fx_idmap_destroy(&m->node_map);
+    free(m->elem_id);
+    free(m->elem_type);
+    free(m->elem_section);
+    free(m->elem_first);
+    free(m->conn);
+    fx_idmap_destroy(&m->elem_map);
+    free(m->mat);
+    free(m->sec);
+    free_sets(m->nsets, m->nnsets);
+    free_sets(m->elsets, m->nelsets);
+    free(m->spc);
+    free(m->pmass);
+    free(m->spring);
+    free(m->rbe2);
+    free(m->rbe3);
+    free(m->cpl_nodes);
+    free(m->cpl_weights);
+    free(m);
+    *pm = NULL;
+}
+
+int fe_model_dim(const fe_model *m) { return m->dim; }
+
+void fe_model_set_source(fe_model *m, const char *source)
+{
+    snprintf(m->source, sizeof m->source, "%s", source ? source : "");
+}
+
+const char *fe_model_source(const fe_model *m) { return m->source; }
+
+#define GROW(ctx, arr, cap, need) \
+    fx_grow((void **)&(arr), &(cap), (need), sizeof *(arr), (ctx))
+
+fx_code fe_model_add_node(fe_model *m, long id, double x, double y, double z, fx_ctx *ctx)
+{
+    if (id <= 0) return FX_FAIL(ctx, FX_EINVAL, "node id %ld: ids must be positive", id);
+    size_t cap = m->capnodes;
+    if (GROW(ctx, m->node_id, cap, m->nnodes + 1)) return fx_ctx_code(ctx);
+    cap = m->capnodes;
+    if (fx_grow((void **)&m->xyz, &cap, m->nnodes + 1, 3 * sizeof *m->xyz, ctx))
+        return fx_ctx_code(ctx);
+    m->capnodes = cap;
+    fx_code rc = fx_idmap_put(m->node_map, id, (long)m->nnodes, ctx);
+    if (rc == FX_EINVAL) return FX_FAIL(ctx, FX_EINVAL, "node %ld is defined twice", id);
+    if (rc) return rc;
+    m->node_id[m->nnodes] = id;
+    double *p = m->xyz + 3 * m->nnodes;
+    p[0] = x;
+    p[1] = y;
+    p[2] = z;
+    m->nnodes++;
+    return FX_OK;
+}
+
+fx_code fe_model_add_material(fe_model *m, const fe_material *mat, int *index, fx_ctx *ctx)
+{
+    if (GROW(ctx, m->mat, m->capmat, m->nmat + 1)) return fx_ctx_code(ctx);
+    m->mat[m->nmat] = *mat;
+    if (index) *index = (int)m->nmat;
+    m->nmat++;
+    return FX_OK;
+}
+
+fx_code fe_model_add_section(fe_model *m, const fe_section *sec, int *index, fx_ctx *ctx)
+{
+    if (GROW(ctx, m->sec, m->capsec, m->nsec + 1)) return fx_ctx_code(ctx);
+    m->sec[m->nsec] = *sec;
+    if (index) *index = (int)m->nsec;
+    m->nsec++;
+    return FX_OK;
+}
+
+fx_code fe_model_add_element(fe_model *m, long id, fe_elem_type type, const long *nodes,
+                             int section, fx_ctx *ctx)
+{
+    if ((unsigned)type >= FE_NTYPES)
+        return FX_FAIL(ctx, FX_EINVAL, "element %ld: unknown type %d", id, (int)type);
+    if (id <= 0) return FX_FAIL(ctx, FX_EINVAL, "element id %ld: ids must be positive", id);
+    const size_t nn = (size_t)elem_info[type].nnodes;
+    size_t cap = m->capelem;
+    if (GROW(ctx, m->elem_id, cap, m->nelem + 1)) return fx_ctx_code(ctx);
+    cap = m->capelem;
+    if (GROW(ctx, m->elem_type, cap, m->nelem + 1)) return fx_ctx_code(ctx);
+    cap = m->capelem;
+    if (GROW(ctx, m->elem_section, cap, m->nelem + 1)) return fx_ctx_code(ctx);
+    cap = m->capelem;
+    if (GROW(ctx, m->elem_first, cap, m->nelem + 1)) return fx_ctx_code(ctx);
+    m->capelem = cap;
+    if (GROW(ctx, m->conn, m->capconn, m->nconn + nn)) return fx_ctx_code(ctx);
+    fx_code rc = fx_idmap_put(m->elem_map, id, (long)m->nelem, ctx);
+    if (rc == FX_EINVAL) return FX_FAIL(ctx, FX_EINVAL, "element %ld is defined twice", id);
+    if (rc) return rc;
+    m->elem_id[m->nelem] = id;
+    m->elem_type[m->nelem] = (unsigned char)type;
+    m->elem_section[m->nelem] = section;
+    m->elem_first[m->nelem] = m->nconn;
+    memcpy(m->conn + m->nconn, nodes, nn * sizeof *nodes);
+    m->nconn += nn;
+    m->nelem++;
+    return FX_OK;
+}
+
+static fx_code add_to_set(fe__set **sets, size_t *nsets, size_t *capsets, const char *name,
+                          const long *ids, size_t n, fx_ctx *ctx)
+{
+    fe__set *s = NULL;
+    for (size_t i = 0; i < *nsets; i++)
+        if (!strcmp((*sets)[i].name, name)) s = &(*sets)[i];
+    if (!s) {
+        if (strlen(name) >= sizeof s->name)
+            return FX_FAIL(ctx, FX_EINVAL, "set name '%.40s...' is longer than %zu characters",
+                           name, sizeof s->name - 1);
+        if (fx_grow((void **)sets, capsets, *nsets + 1, sizeof **sets, ctx))
+            return fx_ctx_code(ctx);
+        s = &(*sets)[(*nsets)++];
+        memset(s, 0, sizeof *s);
+        snprintf(s->name, sizeof s->name, "%s", name);
+    }
+    if (fx_grow((void **)&s->ids, &s->cap, s->n + n, sizeof *s->ids, ctx))
+        return fx_ctx_code(ctx);
+    memcpy(s->ids + s->n, ids, n * sizeof *ids);
+    s->n += n;
+    return FX_OK;
+}
+
+fx_code fe_model_add_nset(fe_model *m, const char *name, const long *ids, size_t n, fx_ctx *ctx)
+{
+    return add_to_set(&m->nsets, &m->nnsets, &m->capnsets, name, ids, n, ctx);
+}
+
+fx_code fe_model_add_elset(fe_model *m, const char *name, const long *ids, size_t n,
+                           fx_ctx *ctx)
+{
+    return add_to_set(&m->elsets, &m->nelsets, &m->capelsets, name, ids, n, ctx);
+}
+
+static fx_code check_comp_mask(unsigned mask, const char *what, long node, fx_ctx *ctx)
+{
+    if (mask == 0 || (mask & ~FE_DOFS_ALL))
+        return FX_FAIL(ctx, FX_EINVAL, "%s at node %ld: components must be 1..6", what, node);
+    return FX_OK;
+}
+
+fx_code fe_model_add_spc(fe_model *m, long node, unsigned dof_mask, fx_ctx *ctx)
+{
+    if (check_comp_mask(dof_mask, "constraint", node, ctx)) return fx_ctx_code(ctx);
+    if (GROW(ctx, m->spc, m->capspc, m->nspc + 1)) return fx_ctx_code(ctx);
+    m->spc[m->nspc++] = (fe__spc){node, dof_mask};
+    return FX_OK;
+}
+
+fx_code fe_model_add_point_mass(fe_model *m, long node, double mass, const double inertia[6],
+                                fx_ctx *ctx)
+{
+    if (!(mass >= 0))
+        return FX_FAIL(ctx, FX_EINVAL, "point mass at node %ld: mass %g is negative", node, mass);
+    if (GROW(ctx, m->pmass, m->cappmass, m->npmass + 1)) return fx_ctx_code(ctx);
+    fe__pmass *p = &m->pmass[m->npmass++];
+    p->node = node;
+    p->mass = mass;
+    for (int k = 0; k < 6; k++) p->inertia[k] = inertia ? inertia[k] : 0.0;
+    return FX_OK;
+}
+
+fx_code fe_model_add_spring(fe_model *m, long n1, int c1, long n2, int c2, double k,
+                            fx_ctx *ctx)
+{
+    if (c1 < 1 || c1 > 6 || (n2 && (c2 < 1 || c2 > 6)))
+        return FX_FAIL(ctx, FX_EINVAL, "spring at node %ld: components must be 1..6", n1);
+    if (GROW(ctx, m->spring, m->capspring, m->nspring + 1)) return fx_ctx_code(ctx);
+    m->spring[m->nspring++] = (fe__spring){n1, n2, c1, c2, k};
+    return FX_OK;
+}
+
+static fx_code add_coupling(fe_model *m, fe__coupling **arr, size_t *na, size_t *cap,
+                            long node, unsigned mask, const long *nodes, const double *w,
+                            size_t n, const char *what, fx_ctx *ctx)
+{
+    if (check_comp_mask(mask, what, node, ctx)) return fx_ctx_code(ctx);
+    if (n == 0) return FX_FAIL(ctx, FX_EINVAL, "%s at node %ld ties no nodes", what, node);
+    if (fx_grow((void **)arr, cap, *na + 1, sizeof **arr, ctx)) return fx_ctx_code(ctx);
+    size_t capn = m->capcpl;
+    if (GROW(ctx, m->cpl_nodes, capn, m->ncpl + n)) return fx_ctx_code(ctx);
+    if (GROW(ctx, m->cpl_weights, m->capcplw, m->ncpl + n)) return fx_ctx_code(ctx);
+    m->capcpl = capn;
+    for (size_t i = 0; i < n; i++) {
+        if (w && !(w[i] >= 0))
+            return FX_FAIL(ctx, FX_EINVAL, "%s at node %ld: weight %g of node %ld is "
+                           "negative", what, node, w[i], nodes[i]);
+        m->cpl_nodes[m->ncpl + i] = nodes[i];
+        m->cpl_weights[m->ncpl + i] = w ? w[i] : 1.0;
+    }
+    (*arr)[(*na)++] = (fe__coupling){node, mask, m->ncpl, n};
+    m->ncpl += n;
+    return FX_OK;
+}
+
+fx_code fe_model_add_rbe2(fe_model *m, long indep, unsigned dof_mask, const long *dep,
+                          size_t n, fx_ctx *ctx)
+{
+    return add_coupling(m, &m->rbe2, &m->nrbe2, &m->caprbe2, indep, dof_mask, dep, NULL, n,
+                        "RBE2", ctx);
+}
+
+fx_code fe_model_add_rbe3(fe_model *m, long ref, unsigned ref_mask, const long *indep,
+                          const double *w, size_t n, fx_ctx *ctx)
+{
+    return add_coupling(m, &m->rbe3, &m->nrbe3, &m->caprbe3, ref, ref_mask, indep, w, n,
+                        "RBE3", ctx);
+}
+
+/* ---- reading ---------------------------------------------------------- */
+size_t fe_model_nnodes(const fe_model *m) { return m->nnodes; }
+size_t fe_model_nelements(const fe_model *m) { return m->nelem; }
+long fe_model_node_id(const fe_model *m, size_t i) { return m->node_id[i]; }
+const double *fe_model_node_xyz(const fe_model *m, size_t i) { return m->xyz + 3 * i; }
+long fe_model_node_index(const fe_model *m, long id) { return fx_idmap_get(m->node_map, id); }
+long fe_model_element_index(const fe_model *m, long id) { return fx_idmap_get(m->elem_map, id); }
+
+void fe_model_element(const fe_model *m, size_t i, fe_element_view *out)
+{
+    out->id = m->elem_id[i];
+    out->type = (fe_elem_type)m->elem_type[i];
+    out->nnodes = elem_info[out->type].nnodes;
+    out->nodes = m->conn + m->elem_first[i];
+    out->section = m->elem_section[i];
+}
+
+size_t fe_model_nmaterials(const fe_model *m) { return m->nmat; }
+const fe_material *fe_model_material(const fe_model *m, int i) { return &m->mat[i]; }
+size_t fe_model_nsections(const fe_model *m) { return m->nsec; }
+const fe_section *fe_model_section(const fe_model *m, int i) { return &m->sec[i]; }
+
+static const fe__set *find_set(const fe__set *s, size_t n, const char *name)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(s[i].name, name)) return &s[i];
+    return NULL;
+}
+
+const long *fe_model_nset(const fe_model *m, const char *name, size_t *n)
+{
+    const fe__set *s = find_set(m->nsets, m->nnsets, name);
+    if (n) *n = s ? s->n : 0;
+    return s ? s->ids : NULL;
+}
+
+const long *fe_model_elset(const fe_model *m, const char *name, size_t *n)
+{
+    const fe__set *s = find_set(m->elsets, m->nelsets, name);
+    if (n) *n = s ? s->n : 0;
+    return s ? s->ids : NULL;
+}
+
+size_t fe_model_nnsets(const fe_model *m) { return m->nnsets; }
+const char *fe_model_nset_name(const fe_model *m, size_t i) { return m->nsets[i].name; }
+size_t fe_model_nelsets(const fe_model *m) { return m->nelsets; }
+const char *fe_model_elset_name(const fe_model *m, size_t i) { return m->elsets[i].name; }
+
+fx_code fe_model_assign_section(fe_model *m, const char *elset, int section, fx_ctx *ctx)
+{
+    if (section < 0 || (size_t)section >= m->nsec)
+        return FX_FAIL(ctx, FX_EINVAL, "section %d does not exist", section);
+    size_t n;
+    const long *ids = fe_model_elset(m, elset, &n);
+    if (!ids) return FX_FAIL(ctx, FX_EINVAL, "element set '%s' does not exist", elset);
+    for (size_t k = 0; k < n; k++) {
+        long e = fe_model_element_index(m, ids[k]);
+        if (e < 0)
+            return FX_FAIL(ctx, FX_EINVAL, "element set '%s' names element %ld, which "
+                           "does not exist", elset, ids[k]);
+        m->elem_section[e] = section;
+    }
+    return FX_OK;
+}

@@ -1,0 +1,126 @@
+/* The assembled system: K and M over the independent DOFs, the DOF map, and
+ * the map from independent DOFs to all active DOFs. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe_impl.h"
+#include "fe_system_impl.h"
+
+fx_code fe__system_alloc(fe_system **out, size_t n, size_t nall, fx_ctx *ctx)
+{
+    fe_system *s = fx_calloc(ctx, 1, sizeof *s);
+    if (!s) return fx_ctx_code(ctx);
+    s->n = n;
+    s->nall = nall;
+    s->node = fx_malloc(ctx, n, sizeof *s->node);
+    s->comp = fx_malloc(ctx, n, sizeof *s->comp);
+    s->all_node = fx_malloc(ctx, nall, sizeof *s->all_node);
+    s->all_comp = fx_malloc(ctx, nall, sizeof *s->all_comp);
+    if (!s->node || !s->comp || !s->all_node || !s->all_comp ||
+        fx_idmap_create(&s->eq_of, n, ctx)) {
+        fe_system_destroy(&s, ctx);
+        return fx_ctx_code(ctx);
+    }
+    *out = s;
+    return FX_OK;
+}
+
+/* Key of (node, component) in the equation map. */
+static long dof_key(long node, int comp) { return node * 8 + comp; }
+
+fx_code fe__system_index(fe_system *s, fx_ctx *ctx)
+{
+    for (size_t k = 0; k < s->n; k++) {
+        fx_code rc = fx_idmap_put(s->eq_of, dof_key(s->node[k], s->comp[k]), (long)k, ctx);
+        if (rc == FX_EINVAL)
+            return FX_FAIL(ctx, FX_EINVAL, "DOF map: node %ld %s appears twice", s->node[k],
+                           fe_dof_name(s->comp[k]));
+        if (rc) return rc;
+    }
+    return FX_OK;
+}
+
+fx_code fe_system_from_matrices(cholmod_sparse *K, cholmod_sparse *M, const long *node,
+                                const int *comp, const fe_model *geometry, fe_system **out,
+                                fx_ctx *ctx)
+{
+    const size_t n = K->nrow;
+    if (K->ncol != n || M->nrow != n || M->ncol != n || K->stype <= 0 || M->stype <= 0)
+        return FX_FAIL(ctx, FX_EINVAL, "K (%zu x %zu) and M (%zu x %zu) must be square, "
+                       "of one size and stored as symmetric upper triangles",
+                       K->nrow, K->ncol, M->nrow, M->ncol);
+    for (size_t k = 0; k < n; k++)
+        if (node[k] <= 0 || comp[k] < 1 || comp[k] > 6)
+            return FX_FAIL(ctx, FX_EINVAL, "DOF map entry %zu: node %ld component %d (want "
+                           "a positive node id and a component 1..6)", k + 1, node[k],
+                           comp[k]);
+    fe_system *s = NULL;
+    fx_code rc = fe__system_alloc(&s, n, n, ctx);
+    if (rc) return rc;
+    memcpy(s->node, node, n * sizeof *node);
+    memcpy(s->comp, comp, n * sizeof *comp);
+    memcpy(s->all_node, node, n * sizeof *node);
+    memcpy(s->all_comp, comp, n * sizeof *comp);
+    if ((rc = fe__system_index(s, ctx))) {
+        fe_system_destroy(&s, ctx);
+        return rc;
+    }
+    if (geometry)
+        for (size_t k = 0; k < n; k++)
+            if (fe_model_node_index(geometry, node[k]) < 0) {
+                fe_system_destroy(&s, ctx);
+                return FX_FAIL(ctx, FX_EINVAL, "DOF map names node %ld, which the "
+                               "geometry does not have", node[k]);
+            }
+    s->K = K;
+    s->M = M;
+    s->model = geometry;
+    *out = s;
+    return FX_OK;
+}
+
+size_t fe_system_ndof(const fe_system *s) { return s->n; }
+const cholmod_sparse *fe_system_K(const fe_system *s) { return s->K; }
+const cholmod_sparse *fe_system_M(const fe_system *s) { return s->M; }
+long fe_system_dof_node(const fe_system *s, size_t eq) { return s->node[eq]; }
+int fe_system_dof_comp(const fe_system *s, size_t eq) { return s->comp[eq]; }
+const fe_model *fe_system_model(const fe_system *s) { return s->model; }
+size_t fe_system_nall(const fe_system *s) { return s->nall; }
+long fe_system_all_node(const fe_system *s, size_t k) { return s->all_node[k]; }
+int fe_system_all_comp(const fe_system *s, size_t k) { return s->all_comp[k]; }
+const cholmod_sparse *fe_system_T(const fe_system *s) { return s->T; }
+
+fx_idx fe_system_find_dof(const fe_system *s, long node, int comp)
+{
+    return fx_idmap_get(s->eq_of, dof_key(node, comp));
+}
+
+const char *fe_system_describe_dof(const fe_system *s, size_t eq, char *buf, size_t size)
+{
+    if (eq >= s->n) snprintf(buf, size, "equation %zu (out of range)", eq);
+    else snprintf(buf, size, "node %ld %s", s->node[eq], fe_dof_name(s->comp[eq]));
+    return buf;
+}
+
+const double *fe_system_dof_xyz(const fe_system *s, size_t eq)
+{
+    if (!s->model || eq >= s->n) return NULL;
+    long i = fe_model_node_index(s->model, s->node[eq]);
+    return i < 0 ? NULL : fe_model_node_xyz(s->model, (size_t)i);
+}
+
+void fe_system_destroy(fe_system **ps, fx_ctx *ctx)
+{
+    if (!ps || !*ps) return;
+    fe_system *s = *ps;
+    fx_sparse_free(&s->K, ctx);
+    fx_sparse_free(&s->M, ctx);
+    fx_sparse_free(&s->T, ctx);
+    free(s->node);
+    free(s->comp);
+    free(s->all_node);
+    free(s->all_comp);
+    fx_idmap_destroy(&s->eq_of);
+    free(s);
+    *ps = NULL;
+}

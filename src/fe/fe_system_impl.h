@@ -1,0 +1,26 @@
+/* Layout of fe_system, shared by assembly and the matrix importers. */
+#ifndef FE_SYSTEM_IMPL_H
+#define FE_SYSTEM_IMPL_H
+
+#include "flexcms/fe.h"
+#include "flexcms/idmap.h"
+
+struct fe_system {
+    size_t n;                    /* independent DOFs (equations)            */
+    cholmod_sparse *K, *M;       /* n x n, upper-stored symmetric           */
+    long *node;                  /* per equation                            */
+    int *comp;
+    fx_idmap *eq_of;             /* node * 8 + comp -> equation             */
+    size_t nall;                 /* active DOFs before constraints          */
+    long *all_node;
+    int *all_comp;
+    cholmod_sparse *T;           /* nall x n, NULL when the identity        */
+    const fe_model *model;       /* geometry, by reference; may be NULL     */
+};
+
+/* Allocates the arrays (not K, M, T) for n equations and nall DOFs. */
+FX_NODISCARD fx_code fe__system_alloc(fe_system **out, size_t n, size_t nall, fx_ctx *ctx);
+/* Builds eq_of from node/comp; a repeated DOF is an error. */
+FX_NODISCARD fx_code fe__system_index(fe_system *s, fx_ctx *ctx);
+
+#endif

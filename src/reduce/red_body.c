@@ -1,0 +1,64 @@
+/* The reduced body: allocation and release. */
+#include <stdlib.h>
+
+#include "flexcms/reduce.h"
+
+fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t nm, size_t ninode,
+                       size_t nrec, fx_ctx *ctx)
+{
+    if (dim != 2 && dim != 3)
+        return FX_FAIL(ctx, FX_EINVAL, "a body is planar (2) or spatial (3), not %d", dim);
+    red_body *b = fx_calloc(ctx, 1, sizeof *b);
+    if (!b) return fx_ctx_code(ctx);
+    const size_t n = nb + nm;
+    b->dim = dim;
+    b->n = n;
+    b->nb = nb;
+    b->nm = nm;
+    b->ninode = ninode;
+    b->nrec = nrec;
+    b->K = fx_calloc(ctx, n * n, sizeof *b->K);
+    b->M = fx_calloc(ctx, n * n, sizeof *b->M);
+    b->bnode = fx_calloc(ctx, nb, sizeof *b->bnode);
+    b->bcomp = fx_calloc(ctx, nb, sizeof *b->bcomp);
+    b->inode = fx_calloc(ctx, ninode, sizeof *b->inode);
+    b->ixyz = fx_calloc(ctx, 3 * ninode, sizeof *b->ixyz);
+    b->freq_hz = fx_calloc(ctx, nm, sizeof *b->freq_hz);
+    b->Ct = fx_calloc(ctx, 3 * n, sizeof *b->Ct);
+    b->Cr = fx_calloc(ctx, 3 * n, sizeof *b->Cr);
+    b->S = fx_calloc(ctx, 9 * n * n, sizeof *b->S);
+    b->sx = fx_calloc(ctx, 9 * n, sizeof *b->sx);
+    if (nrec) {
+        b->rnode = fx_calloc(ctx, nrec, sizeof *b->rnode);
+        b->rcomp = fx_calloc(ctx, nrec, sizeof *b->rcomp);
+        b->Trec = fx_calloc(ctx, nrec * n, sizeof *b->Trec);
+    }
+    if (fx_ctx_code(ctx)) {
+        red_body_destroy(&b);
+        return fx_ctx_code(ctx);
+    }
+    *out = b;
+    return FX_OK;
+}
+
+void red_body_destroy(red_body **pb)
+{
+    if (!pb || !*pb) return;
+    red_body *b = *pb;
+    free(b->K);
+    free(b->M);
+    free(b->bnode);
+    free(b->bcomp);
+    free(b->inode);
+    free(b->ixyz);
+    free(b->freq_hz);
+    free(b->Ct);
+    free(b->Cr);
+    free(b->S);
+    free(b->sx);
+    free(b->rnode);
+    free(b->rcomp);
+    free(b->Trec);
+    free(b);
+    *pb = NULL;
+}

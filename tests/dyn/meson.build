@@ -1,0 +1,1 @@
+# tests of dyn: executables registered with suite 'unit' (fast, also run under sanitizers) or 'dyn' (slower, end-to-end)

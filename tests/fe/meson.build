@@ -1,0 +1,1 @@
+# tests of fe: executables registered with suite 'unit' (fast, also run under sanitizers) or 'fe' (slower, end-to-end)
