@@ -28,6 +28,7 @@
 #include <stddef.h>
 
 #include "flexcms/base.h"
+#include "flexcms/fe.h"
 
 typedef struct red_body {
     int dim;                 /* 2 (planar) or 3                                */
@@ -54,12 +55,19 @@ typedef struct red_body {
     int *rcomp;              /* nrec components                               */
     double *Trec;            /* nrec x n, column-major                        */
 
-    /* Checks computed at reduction time. */
+    /* Checks computed at reduction time.  The rigid-body and mass-property
+     * checks need node coordinates and a free-free model (K times every
+     * rigid-body field ~ 0); otherwise they are NaN (not applicable). */
     double check_rigid_residual;   /* ||K_cb R_b|| / (||K_cb|| ||R_b||)        */
     double check_mass_rel;         /* |m_cb - m| / m                          */
     double check_com_rel;          /* centre of mass error / body size        */
     double check_inertia_rel;      /* ||J_cb - J|| / ||J||                     */
     double check_ortho;            /* max |Phi' M_ii Phi - I|                  */
+    double check_rigid_repro;      /* max ||R_i - Psi R_b|| / ||R_i|| over the
+                                      rigid fields: T reproduces rigid motion */
+    int have_field_mass;     /* 1: S and sx are filled; 0: the field mass
+                                matrices G_ab were not available (zeros)   */
+    size_t ndof_full;        /* equations of the full model                   */
 
     char source[256];        /* provenance: model file                         */
     char options[256];       /* provenance: reduction options                  */
@@ -70,5 +78,65 @@ typedef struct red_body {
 FX_NODISCARD fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t nm,
                                     size_t ninode, size_t nrec, fx_ctx *ctx);
 void red_body_destroy(red_body **b);
+
+/* ---- DOF selections ---------------------------------------------------
+ * A selection is a comma-separated list of items, each a node set name of
+ * the model or a node id, optionally followed by ':' and components: digits
+ * 1..6 (":126") or names (":UX"), continued by the following single-digit
+ * or named items (so "JOINT_A:1,2,6,JOINT_B" is UX UY RZ of JOINT_A's nodes
+ * and every active DOF of JOINT_B's).  Without components an item selects
+ * every active DOF of its nodes.  A selected DOF that is not an equation of
+ * the system (unused, fixed, or dependent on a coupling) is an error naming
+ * the node and component.  The equations of all nspec strings are returned
+ * sorted and distinct (*eqs malloc'd; the caller frees).  `what` names the
+ * selection in messages ("interface"). */
+FX_NODISCARD fx_code red_select_dofs(const fe_system *sys, const char *const *spec,
+                                     size_t nspec, const char *what, fx_idx **eqs,
+                                     size_t *neq, fx_ctx *ctx);
+
+/* The same over all active DOFs of the system (fe_system_nall numbering,
+ * dependent DOFs included), for recovery; "all" selects every one. */
+FX_NODISCARD fx_code red_select_all_dofs(const fe_system *sys, const char *const *spec,
+                                         size_t nspec, const char *what, fx_idx **idx,
+                                         size_t *nidx, fx_ctx *ctx);
+
+/* A joint centre node for a bearing ring: a new node (id one above the
+ * largest) at the centroid of node set `ring`, tied to it by an RBE2 (all
+ * DOFs of the model's dimension; rbe3 = 0) or an RBE3 (rbe3 = 1), and a
+ * node set `name` holding it, so "--interface NAME" selects it. */
+FX_NODISCARD fx_code red_add_joint_node(fe_model *m, const char *name, const char *ring,
+                                        int rbe3, long *node, fx_ctx *ctx);
+
+/* ---- Craig-Bampton reduction -------------------------------------------- */
+typedef struct red_opts {
+    size_t nmodes;           /* fixed-interface modes; 0 (and fmax_hz 0): Guyan */
+    double fmax_hz;          /* or every fixed-interface mode below this       */
+    const fx_idx *rec;       /* recovery rows: all-DOF indices (NULL: none)    */
+    size_t nrec;
+    const char *source;      /* provenance copied into the body (may be NULL)  */
+    const char *options;
+    const char *units;
+} red_opts;
+
+typedef struct red_cb red_cb;
+
+/* Reduces the system with the interface equations beq (nb of them, sorted,
+ * distinct): factors K_ii once, constraint modes by blocked solves with the
+ * factor, fixed-interface modes with the same factor, K_cb and M_cb by the
+ * block formulas (T is never formed), the checks and inertia invariants.
+ * An interface that leaves rigid-body motion of the interior free is refused
+ * (FX_ENOTSPD, naming the node and component where K_ii is singular, or
+ * FX_ESINGULAR when the constraint modes do not reproduce rigid motion). */
+FX_NODISCARD fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq,
+                                   size_t nb, const red_opts *opts, fx_ctx *ctx);
+/* The reduced body, owned by cb. */
+const red_body *red_cb_body(const red_cb *cb);
+/* Hands the body over to the caller (cb keeps its matrices for expansion). */
+red_body *red_cb_take_body(red_cb *cb);
+/* Expands ncol reduced vectors q (n = nb + nm rows, leading dimension ldq)
+ * to the system's equations: u = T q (ndof rows, leading dimension ldu). */
+FX_NODISCARD fx_code red_cb_expand(const red_cb *cb, const double *q, size_t ldq,
+                                   size_t ncol, double *u, size_t ldu, fx_ctx *ctx);
+void red_cb_destroy(red_cb **cb, fx_ctx *ctx);
 
 #endif

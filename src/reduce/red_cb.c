@@ -1,0 +1,587 @@
+/* Craig-Bampton reduction by the block formulas of DESIGN.md section 5.
+ *
+ * T = [I 0; Psi Phi] is never formed: Psi (ni x nb) and Phi (ni x nm) are
+ * kept dense, and every product with T is done block by block. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexcms/dense.h"
+#include "red_impl.h"
+
+struct red_cb {
+    const fe_system *sys;
+    size_t n, nb, ni, nm;
+    fx_idx *beq, *ieq;     /* interface and interior equations             */
+    fx_idx *pos;           /* per equation: b position, or -1 - i position */
+    double *Psi, *Phi;     /* ni x nb, ni x nm                             */
+    red_body *body;
+};
+
+/* Constraint-mode solves go in column blocks of this width, which bounds
+ * CHOLMOD's solve workspace while keeping the supernodal solve blocked. */
+enum { SOLVE_BLOCK = 32 };
+
+/* A rigid field is reproduced when K times it is this small (relative). */
+static const double FREE_TOL = 1e-8;
+/* Constraint modes must reproduce rigid motion to this (relative). */
+static const double REPRO_TOL = 1e-6;
+
+void red_cb_destroy(red_cb **pcb, fx_ctx *ctx)
+{
+    (void)ctx;
+    if (!pcb || !*pcb) return;
+    red_cb *cb = *pcb;
+    free(cb->beq);
+    free(cb->ieq);
+    free(cb->pos);
+    free(cb->Psi);
+    free(cb->Phi);
+    red_body_destroy(&cb->body);
+    free(cb);
+    *pcb = NULL;
+}
+
+const red_body *red_cb_body(const red_cb *cb) { return cb->body; }
+
+red_body *red_cb_take_body(red_cb *cb)
+{
+    red_body *b = cb->body;
+    cb->body = NULL;
+    return b;
+}
+
+static fx_code partition(red_cb *cb, const fx_idx *beq, size_t nb, fx_ctx *ctx)
+{
+    const size_t n = cb->n;
+    if (nb == 0 || nb >= n)
+        return FX_FAIL(ctx, FX_EINVAL, "the interface has %zu of the model's %zu DOFs; "
+                       "it needs at least one and must leave interior DOFs", nb, n);
+    cb->nb = nb;
+    cb->ni = n - nb;
+    cb->beq = fx_malloc(ctx, nb, sizeof *cb->beq);
+    cb->ieq = fx_malloc(ctx, cb->ni, sizeof *cb->ieq);
+    cb->pos = fx_malloc(ctx, n, sizeof *cb->pos);
+    if (!cb->beq || !cb->ieq || !cb->pos) return fx_ctx_code(ctx);
+    for (size_t k = 0; k < n; k++) cb->pos[k] = 0;
+    for (size_t k = 0; k < nb; k++) {
+        if (beq[k] < 0 || (size_t)beq[k] >= n || (k && beq[k] <= beq[k - 1]))
+            return FX_FAIL(ctx, FX_EINVAL, "interface equation %lld (entry %zu) is out of "
+                           "range 0..%zu or not sorted and distinct", (long long)beq[k], k,
+                           n - 1);
+        cb->beq[k] = beq[k];
+        cb->pos[beq[k]] = 1;
+    }
+    size_t nb_ = 0, ni_ = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (cb->pos[k]) {
+            cb->pos[k] = (fx_idx)nb_++;
+        } else {
+            cb->ieq[ni_] = (fx_idx)k;
+            cb->pos[k] = -1 - (fx_idx)ni_++;
+        }
+    }
+    return FX_OK;
+}
+
+/* A failed K_ii factorization, said in the user's terms. */
+static fx_code refuse_singular(const red_cb *cb, fx_idx bad, fx_ctx *ctx)
+{
+    char where[96] = "an unknown DOF";
+    if (bad >= 0 && (size_t)bad < cb->ni)
+        fe_system_describe_dof(cb->sys, (size_t)cb->ieq[bad], where, sizeof where);
+    fx_ctx_clear(ctx);
+    return FX_FAIL(ctx, FX_ENOTSPD, "the interior stiffness K_ii is singular at %s: the "
+                   "interface (%zu DOFs) does not restrain all rigid-body motion of the "
+                   "body, or the model has a mechanism or a DOF without stiffness there. "
+                   "Craig-Bampton needs an interface that fixes the body (for example all "
+                   "DOFs of a joint node, or translations of three non-collinear nodes); "
+                   "this reduction does not shift free interiors", where, cb->nb);
+}
+
+static void symmetrize(double *A, size_t n)
+{
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < j; i++) {
+            const double v = 0.5 * (A[i + j * n] + A[j + i * n]);
+            A[i + j * n] = A[j + i * n] = v;
+        }
+}
+
+static double dot(const double *x, const double *y, size_t n)
+{
+    double s = 0;
+    for (size_t k = 0; k < n; k++) s += x[k] * y[k];
+    return s;
+}
+
+static double norm2(const double *x, size_t n) { return sqrt(dot(x, x, n)); }
+
+/* out (n) = T' y for a field y over the equations. */
+static void apply_Tt(const red_cb *cb, const double *y, double *out)
+{
+    const size_t nb = cb->nb, ni = cb->ni;
+    for (size_t k = 0; k < nb; k++) {
+        double s = y[cb->beq[k]];
+        const double *psi = cb->Psi + k * ni;
+        for (size_t q = 0; q < ni; q++) s += psi[q] * y[cb->ieq[q]];
+        out[k] = s;
+    }
+    for (size_t k = 0; k < cb->nm; k++) {
+        double s = 0;
+        const double *phi = cb->Phi + k * ni;
+        for (size_t q = 0; q < ni; q++) s += phi[q] * y[cb->ieq[q]];
+        out[nb + k] = s;
+    }
+}
+
+fx_code red_cb_expand(const red_cb *cb, const double *q, size_t ldq, size_t ncol,
+                      double *u, size_t ldu, fx_ctx *ctx)
+{
+    const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm;
+    if (ldq < nb + nm || ldu < cb->n)
+        return FX_FAIL(ctx, FX_EINVAL, "red_cb_expand: leading dimensions %zu, %zu too "
+                       "small for %zu reduced and %zu full rows", ldq, ldu, nb + nm, cb->n);
+    double *ui = fx_malloc(ctx, ni * (ncol ? ncol : 1), sizeof *ui);
+    if (!ui) return fx_ctx_code(ctx);
+    fx_dense_gemm(0, 0, ni, ncol, nb, 1.0, cb->Psi, ni, q, ldq, 0.0, ui, ni);
+    if (nm) fx_dense_gemm(0, 0, ni, ncol, nm, 1.0, cb->Phi, ni, q + nb, ldq, 1.0, ui, ni);
+    for (size_t c = 0; c < ncol; c++) {
+        for (size_t k = 0; k < nb; k++) u[cb->beq[k] + c * ldu] = q[k + c * ldq];
+        for (size_t k = 0; k < ni; k++) u[cb->ieq[k] + c * ldu] = ui[k + c * ni];
+    }
+    free(ui);
+    return FX_OK;
+}
+
+/* Psi = -K_ii^{-1} K_ib, by multi-column solves with the factor. */
+static fx_code constraint_modes(red_cb *cb, const cholmod_sparse *Kib, fx_chol *F,
+                                fx_ctx *ctx)
+{
+    const size_t ni = cb->ni, nb = cb->nb;
+    double t0 = fx_wtime();
+    cb->Psi = fx_calloc(ctx, ni * nb, sizeof *cb->Psi);
+    if (!cb->Psi) return fx_ctx_code(ctx);
+    const fx_idx *Ap = Kib->p, *Ai = Kib->i;
+    const double *Ax = Kib->x;
+    for (size_t j = 0; j < nb; j++)
+        for (fx_idx p = Ap[j]; p < Ap[j + 1]; p++) cb->Psi[Ai[p] + j * ni] -= Ax[p];
+    for (size_t j = 0; j < nb; j += SOLVE_BLOCK) {
+        const size_t w = nb - j < SOLVE_BLOCK ? nb - j : SOLVE_BLOCK;
+        fx_code rc = fx_chol_solve(F, cb->Psi + j * ni, ni, w, ctx);
+        if (rc) return rc;
+        fx_progress(ctx, "constraint modes", (double)(j + w), (double)nb);
+    }
+    fx_progress_end(ctx);
+    fx_timing_add(ctx, "constraint modes", fx_wtime() - t0);
+    return FX_OK;
+}
+
+/* K_cb and M_cb by the block formulas. */
+static fx_code project(red_cb *cb, const cholmod_sparse *K, const cholmod_sparse *M,
+                       const cholmod_sparse *Kib, const cholmod_sparse *Mii,
+                       const cholmod_sparse *Mib, const double *lambda, fx_ctx *ctx)
+{
+    const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm, n = nb + nm;
+    red_body *b = cb->body;
+    double t0 = fx_wtime();
+    cholmod_sparse *Kbb_s = NULL, *Mbb_s = NULL;
+    double *Kbb = NULL, *Mbb = NULL, *W = NULL, *G = NULL, *Mbe = NULL;
+    fx_code rc;
+    if ((rc = fx_sparse_submatrix(K, cb->beq, (fx_idx)nb, cb->beq, (fx_idx)nb, &Kbb_s, ctx)) ||
+        (rc = fx_sparse_submatrix(M, cb->beq, (fx_idx)nb, cb->beq, (fx_idx)nb, &Mbb_s, ctx)) ||
+        (rc = fx_sparse_to_dense(Kbb_s, &Kbb, ctx)) ||
+        (rc = fx_sparse_to_dense(Mbb_s, &Mbb, ctx)))
+        goto done;
+    W = fx_malloc(ctx, ni * nb, sizeof *W);
+    G = fx_malloc(ctx, nb * nb, sizeof *G);
+    Mbe = fx_calloc(ctx, nb * (nm ? nm : 1), sizeof *Mbe);
+    if (!W || !G || !Mbe) {
+        rc = fx_ctx_code(ctx);
+        goto done;
+    }
+    /* Kbb_hat = K_bb + K_bi Psi */
+    if ((rc = fx_sparse_mult(Kib, 1, 1.0, cb->Psi, ni, 1.0, Kbb, nb, nb, ctx))) goto done;
+    symmetrize(Kbb, nb);
+    /* W = M_ii Psi; Mbb_hat = M_bb + M_bi Psi + Psi' M_ib + Psi' W */
+    if ((rc = fx_sparse_mult(Mii, 0, 1.0, cb->Psi, ni, 0.0, W, ni, nb, ctx)) ||
+        (rc = fx_sparse_mult(Mib, 1, 1.0, cb->Psi, ni, 0.0, G, nb, nb, ctx)))
+        goto done;
+    for (size_t j = 0; j < nb; j++)
+        for (size_t i = 0; i < nb; i++) Mbb[i + j * nb] += G[i + j * nb] + G[j + i * nb];
+    fx_dense_gemm(1, 0, nb, nb, ni, 1.0, cb->Psi, ni, W, ni, 1.0, Mbb, nb);
+    symmetrize(Mbb, nb);
+    /* Mbe = (M_bi + Psi' M_ii) Phi = M_ib' Phi + W' Phi */
+    if (nm) {
+        if ((rc = fx_sparse_mult(Mib, 1, 1.0, cb->Phi, ni, 0.0, Mbe, nb, nm, ctx))) goto done;
+        fx_dense_gemm(1, 0, nb, nm, ni, 1.0, W, ni, cb->Phi, ni, 1.0, Mbe, nb);
+    }
+    for (size_t j = 0; j < nb; j++)
+        for (size_t i = 0; i < nb; i++) {
+            b->K[i + j * n] = Kbb[i + j * nb];
+            b->M[i + j * n] = Mbb[i + j * nb];
+        }
+    for (size_t k = 0; k < nm; k++) {
+        for (size_t i = 0; i < nb; i++) {
+            b->M[i + (nb + k) * n] = Mbe[i + k * nb];
+            b->M[nb + k + i * n] = Mbe[i + k * nb];
+        }
+        b->K[nb + k + (nb + k) * n] = lambda[k];
+        b->M[nb + k + (nb + k) * n] = 1.0;
+    }
+    /* Phi' M_ii Phi = I, as the mode-mode block of M_cb assumes. */
+    if (nm) {
+        double *MP = fx_malloc(ctx, ni * nm, sizeof *MP);
+        double *PMP = fx_malloc(ctx, nm * nm, sizeof *PMP);
+        if (!MP || !PMP ||
+            (rc = fx_sparse_mult(Mii, 0, 1.0, cb->Phi, ni, 0.0, MP, ni, nm, ctx))) {
+            free(MP);
+            free(PMP);
+            rc = fx_ctx_code(ctx);
+            goto done;
+        }
+        fx_dense_gemm(1, 0, nm, nm, ni, 1.0, cb->Phi, ni, MP, ni, 0.0, PMP, nm);
+        double e = 0;
+        for (size_t j = 0; j < nm; j++)
+            for (size_t i = 0; i < nm; i++)
+                e = fmax(e, fabs(PMP[i + j * nm] - (i == j ? 1.0 : 0.0)));
+        b->check_ortho = e;
+        free(MP);
+        free(PMP);
+    }
+    fx_timing_add(ctx, "projection", fx_wtime() - t0);
+done:
+    fx_sparse_free(&Kbb_s, ctx);
+    fx_sparse_free(&Mbb_s, ctx);
+    free(Kbb);
+    free(Mbb);
+    free(W);
+    free(G);
+    free(Mbe);
+    return rc;
+}
+
+/* e_a x x (a = 0, 1, 2), component c (0, 1, 2). */
+static double cross_e(int a, const double *x, int c)
+{
+    static const int next[3] = {1, 2, 0};
+    const int a1 = next[a], a2 = next[a1];
+    if (c == a2) return x[a1];
+    if (c == a1) return -x[a2];
+    return 0;
+}
+
+/* Rigid fields R (n x 7): t_x t_y t_z r_x r_y r_z and the position field
+ * X0; returns 0 without node coordinates. */
+static int rigid_fields(const fe_system *sys, double *R, double *size)
+{
+    const size_t n = fe_system_ndof(sys);
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t j = 0; j < n; j++) {
+        const double *x = fe_system_dof_xyz(sys, j);
+        if (!x) return 0;
+        const int c = fe_system_dof_comp(sys, j) - 1;
+        for (int a = 0; a < 3; a++) {
+            lo[a] = fmin(lo[a], x[a]);
+            hi[a] = fmax(hi[a], x[a]);
+            R[j + (size_t)a * n] = c == a;
+            R[j + (size_t)(3 + a) * n] = c < 3 ? cross_e(a, x, c) : (c - 3 == a);
+        }
+        R[j + 6 * n] = c < 3 ? x[c] : 0;
+    }
+    *size = 0;
+    for (int a = 0; a < 3; a++) *size += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+    *size = sqrt(*size);
+    return 1;
+}
+
+/* Mass, first moment and inertia of the full model; Ct and Cr; the
+ * rigid-body and mass-property checks of the reduced model. */
+static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_sparse *M,
+                          fx_ctx *ctx)
+{
+    const size_t n = cb->n, nb = cb->nb, ni = cb->ni, nr = nb + cb->nm;
+    red_body *b = cb->body;
+    double t0 = fx_wtime();
+    double *R = fx_malloc(ctx, n * 7, sizeof *R);
+    double *MR = fx_malloc(ctx, n * 7, sizeof *MR);
+    double *KR = fx_malloc(ctx, n * 6, sizeof *KR);
+    double *row = fx_malloc(ctx, nr, sizeof *row);
+    double *Rb = fx_malloc(ctx, nb * 6, sizeof *Rb);
+    double *KRb = fx_malloc(ctx, nb * 6, sizeof *KRb);
+    double *MRb = fx_malloc(ctx, nb * 6, sizeof *MRb);
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto done;
+    double size = 0;
+    const int geo = rigid_fields(cb->sys, R, &size);
+    b->check_rigid_residual = b->check_mass_rel = b->check_com_rel = NAN;
+    b->check_inertia_rel = b->check_rigid_repro = NAN;
+    if (!geo) {
+        /* Translations need no coordinates: mass and Ct are still exact. */
+        for (size_t j = 0; j < n; j++) {
+            const int c = fe_system_dof_comp(cb->sys, j) - 1;
+            for (int a = 0; a < 3; a++) R[j + (size_t)a * n] = c == a;
+            for (int a = 3; a < 7; a++) R[j + (size_t)a * n] = 0;
+        }
+        fx_warn(ctx, "the model has no node coordinates: the body's first moment, "
+                "inertia tensor and Cr, and the rigid-body checks, are not available "
+                "(NaN)");
+    }
+    if ((rc = fx_sparse_mult(M, 0, 1.0, R, n, 0.0, MR, n, 7, ctx)) ||
+        (rc = fx_sparse_mult(K, 0, 1.0, R, n, 0.0, KR, n, 6, ctx)))
+        goto done;
+    b->mass = 0;
+    for (int a = 0; a < 3 && b->mass == 0; a++)
+        b->mass = dot(R + (size_t)a * n, MR + (size_t)a * n, n);
+    for (int a = 0; a < 3; a++) {
+        b->first_moment[a] = geo ? dot(R + (size_t)a * n, MR + 6 * n, n) : NAN;
+        for (int c = 0; c < 3; c++)
+            b->inertia[a + 3 * c] = geo ? dot(R + (size_t)(3 + a) * n,
+                                              MR + (size_t)(3 + c) * n, n) : NAN;
+        apply_Tt(cb, MR + (size_t)a * n, row);
+        for (size_t j = 0; j < nr; j++) b->Ct[a + 3 * j] = row[j];
+        apply_Tt(cb, MR + (size_t)(3 + a) * n, row);
+        for (size_t j = 0; j < nr; j++) b->Cr[a + 3 * j] = geo ? row[j] : NAN;
+    }
+    if (!geo) goto timed;
+
+    /* Is the model free-free (K annihilates every non-zero rigid field)? */
+    const double knorm = fx_sparse_norm1(K, ctx);
+    int is_free = 1, used[6];
+    for (int a = 0; a < 6; a++) {
+        const double rn = norm2(R + (size_t)a * n, n);
+        used[a] = rn > 0;
+        if (used[a] && norm2(KR + (size_t)a * n, n) > FREE_TOL * knorm * rn) is_free = 0;
+    }
+    if (!is_free) {
+        fx_info(ctx, "the model is not free-free (constraints or grounded springs): the "
+                "rigid-body and mass-property checks do not apply");
+        goto timed;
+    }
+    /* The constraint modes reproduce rigid motion: R_i = Psi R_b. */
+    double repro = 0;
+    for (int a = 0; a < 6; a++) {
+        if (!used[a]) continue;
+        const double *r = R + (size_t)a * n;
+        double e2 = 0;
+        for (size_t q = 0; q < ni; q++) {
+            double s = r[cb->ieq[q]];
+            for (size_t k = 0; k < nb; k++) s -= cb->Psi[q + k * ni] * r[cb->beq[k]];
+            e2 += s * s;
+        }
+        repro = fmax(repro, sqrt(e2) / norm2(r, n));
+    }
+    b->check_rigid_repro = repro;
+    if (repro > REPRO_TOL) {
+        rc = FX_FAIL(ctx, FX_ESINGULAR, "the constraint modes do not reproduce rigid-body "
+                     "motion (relative error %.2g > %.0e): the interface hardly restrains "
+                     "the body, so K_ii is nearly singular; add interface DOFs that fix "
+                     "the body", repro, REPRO_TOL);
+        goto done;
+    }
+    /* Interface rigid vectors, unit length, and K_cb, M_cb applied to them. */
+    for (int a = 0; a < 6; a++) {
+        double *rb = Rb + (size_t)a * nb;
+        for (size_t k = 0; k < nb; k++) rb[k] = R[cb->beq[k] + (size_t)a * n];
+    }
+    for (int a = 0; a < 6; a++)
+        for (size_t i = 0; i < nb; i++) {
+            double ks = 0, ms = 0;
+            for (size_t k = 0; k < nb; k++) {
+                ks += b->K[i + k * nr] * Rb[k + (size_t)a * nb];
+                ms += b->M[i + k * nr] * Rb[k + (size_t)a * nb];
+            }
+            KRb[i + (size_t)a * nb] = ks;
+            MRb[i + (size_t)a * nb] = ms;
+        }
+    double kf = 0;
+    for (size_t j = 0; j < nb; j++)
+        for (size_t i = 0; i < nb; i++) kf += b->K[i + j * nr] * b->K[i + j * nr];
+    kf = sqrt(kf);
+    double res = 0;
+    for (int a = 0; a < 6; a++) {
+        const double rn = norm2(Rb + (size_t)a * nb, nb);
+        if (used[a] && rn > 0)
+            res = fmax(res, norm2(KRb + (size_t)a * nb, nb) / (kf * rn));
+    }
+    b->check_rigid_residual = res;
+    /* Mass properties of M_cb: m = t' M t, first moments from t_b' M r_c
+     * (t_x' M r_y = s_z and so on), J_ab = r_a' M r_b. */
+    double mcb = 0, C[9], Jcb[9];
+    for (int a = 0; a < 3 && mcb == 0; a++)
+        mcb = dot(Rb + (size_t)a * nb, MRb + (size_t)a * nb, nb);
+    for (int a = 0; a < 3; a++)
+        for (int c = 0; c < 3; c++) {
+            C[a + 3 * c] = dot(Rb + (size_t)a * nb, MRb + (size_t)(3 + c) * nb, nb);
+            Jcb[a + 3 * c] = dot(Rb + (size_t)(3 + a) * nb, MRb + (size_t)(3 + c) * nb, nb);
+        }
+    /* s_d = t_e' M r_f = -t_f' M r_e; a planar model has only one of the
+     * two, and a model without the fields (a 1-D chain) neither. */
+    double scb[3];
+    int seen[3];
+    for (int d = 0; d < 3; d++) {
+        const int e = (d + 1) % 3, f = (d + 2) % 3;
+        const int hp = used[e] && used[3 + f], hq = used[f] && used[3 + e];
+        const double p = C[e + 3 * f], q = -C[f + 3 * e];
+        seen[d] = hp || hq;
+        scb[d] = hp && hq ? 0.5 * (p + q) : hp ? p : q;
+    }
+    b->check_mass_rel = fabs(mcb - b->mass) / b->mass;
+    double dc = 0, dj = 0, jn = 0;
+    int nseen = 0;
+    for (int a = 0; a < 3; a++) {
+        if (!seen[a]) continue;
+        const double d = scb[a] / mcb - b->first_moment[a] / b->mass;
+        dc += d * d;
+        nseen++;
+    }
+    for (int k = 0; k < 9; k++) {
+        dj += (Jcb[k] - b->inertia[k]) * (Jcb[k] - b->inertia[k]);
+        jn += b->inertia[k] * b->inertia[k];
+    }
+    b->check_com_rel = !nseen ? NAN : size > 0 ? sqrt(dc) / size : sqrt(dc);
+    b->check_inertia_rel = jn > 0 ? sqrt(dj / jn) : sqrt(dj);
+timed:
+    fx_timing_add(ctx, "checks", fx_wtime() - t0);
+done:
+    free(R);
+    free(MR);
+    free(KR);
+    free(row);
+    free(Rb);
+    free(KRb);
+    free(MRb);
+    return rc;
+}
+
+/* Rows of T_fe T_cb at the requested all-DOF indices. */
+static fx_code recovery(red_cb *cb, const red_opts *o, fx_ctx *ctx)
+{
+    red_body *b = cb->body;
+    const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm, nr = nb + nm, nrec = o->nrec;
+    const size_t nall = fe_system_nall(cb->sys);
+    const cholmod_sparse *Tfe = fe_system_T(cb->sys);
+    cholmod_sparse *Tt = NULL;
+    if (Tfe && !(Tt = cholmod_l_transpose((cholmod_sparse *)Tfe, 1, fx_cholmod(ctx))))
+        return fx_cholmod_fail(ctx, "transpose of the constraint map T");
+    for (size_t r = 0; r < nrec; r++) {
+        const fx_idx k = o->rec[r];
+        if (k < 0 || (size_t)k >= nall) {
+            fx_sparse_free(&Tt, ctx);
+            return FX_FAIL(ctx, FX_EINVAL, "recovery DOF %lld outside 0..%zu",
+                           (long long)k, nall - 1);
+        }
+        b->rnode[r] = fe_system_all_node(cb->sys, (size_t)k);
+        b->rcomp[r] = fe_system_all_comp(cb->sys, (size_t)k);
+        fx_idx p0 = 0, p1 = 1;
+        const fx_idx *Ti = &k;
+        const double one = 1.0, *Tx = &one;
+        if (Tt) {
+            const fx_idx *Tp = Tt->p;
+            p0 = Tp[k];
+            p1 = Tp[k + 1];
+            Ti = (const fx_idx *)Tt->i;
+            Tx = Tt->x;
+        }
+        for (fx_idx p = p0; p < p1; p++) {
+            const fx_idx j = Ti[Tt ? p : 0];
+            const double w = Tx[Tt ? p : 0];
+            const fx_idx pj = cb->pos[j];
+            if (pj >= 0) {
+                b->Trec[r + (size_t)pj * nrec] += w;
+                continue;
+            }
+            const size_t q = (size_t)(-1 - pj);
+            for (size_t c = 0; c < nb; c++) b->Trec[r + c * nrec] += w * cb->Psi[q + c * ni];
+            for (size_t c = 0; c < nm; c++)
+                b->Trec[r + (nb + c) * nrec] += w * cb->Phi[q + c * ni];
+        }
+    }
+    (void)nr;
+    fx_sparse_free(&Tt, ctx);
+    return FX_OK;
+}
+
+fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, size_t nb,
+                      const red_opts *o, fx_ctx *ctx)
+{
+    red_cb *cb = fx_calloc(ctx, 1, sizeof *cb);
+    if (!cb) return fx_ctx_code(ctx);
+    cb->sys = sys;
+    cb->n = fe_system_ndof(sys);
+    const cholmod_sparse *K = fe_system_K(sys), *M = fe_system_M(sys);
+    cholmod_sparse *Kii = NULL, *Mii = NULL, *Kib = NULL, *Mib = NULL;
+    fx_chol *F = NULL;
+    double *lambda = NULL;
+    fx_code rc;
+    if ((rc = partition(cb, beq, nb, ctx))) goto fail;
+    const size_t ni = cb->ni;
+    if ((rc = fx_sparse_submatrix(K, cb->ieq, (fx_idx)ni, cb->ieq, (fx_idx)ni, &Kii, ctx)) ||
+        (rc = fx_sparse_submatrix(M, cb->ieq, (fx_idx)ni, cb->ieq, (fx_idx)ni, &Mii, ctx)) ||
+        (rc = fx_sparse_submatrix(K, cb->ieq, (fx_idx)ni, cb->beq, (fx_idx)nb, &Kib, ctx)) ||
+        (rc = fx_sparse_submatrix(M, cb->ieq, (fx_idx)ni, cb->beq, (fx_idx)nb, &Mib, ctx)))
+        goto fail;
+    fx_idx bad = -1;
+    if ((rc = fx_chol_create(&F, Kii, "K_ii", &bad, ctx))) {
+        if (rc == FX_ENOTSPD) rc = refuse_singular(cb, bad, ctx);
+        goto fail;
+    }
+    if ((rc = constraint_modes(cb, Kib, F, ctx))) goto fail;
+    if (o->nmodes || o->fmax_hz > 0) {
+        double t0 = fx_wtime();
+        if ((rc = red__interior_modes(Kii, Mii, F, o, &cb->nm, &lambda, &cb->Phi, ctx)))
+            goto fail;
+        fx_timing_add(ctx, "eigensolve", fx_wtime() - t0);
+    }
+    const int dim = fe_system_model(sys) ? fe_model_dim(fe_system_model(sys)) : 3;
+    /* Distinct interface nodes, in order of first appearance. */
+    size_t ninode = 0;
+    for (size_t k = 0; k < nb; k++) {
+        const long id = fe_system_dof_node(sys, (size_t)cb->beq[k]);
+        size_t j = 0;
+        while (j < k && fe_system_dof_node(sys, (size_t)cb->beq[j]) != id) j++;
+        ninode += j == k;
+    }
+    if ((rc = red_body_alloc(&cb->body, dim, nb, cb->nm, ninode, o->nrec, ctx))) goto fail;
+    red_body *b = cb->body;
+    b->ndof_full = cb->n;
+    b->ninode = 0;
+    for (size_t k = 0; k < nb; k++) {
+        const size_t e = (size_t)cb->beq[k];
+        b->bnode[k] = fe_system_dof_node(sys, e);
+        b->bcomp[k] = fe_system_dof_comp(sys, e);
+        size_t j = 0;
+        while (j < b->ninode && b->inode[j] != b->bnode[k]) j++;
+        if (j < b->ninode) continue;
+        const double *x = fe_system_dof_xyz(sys, e);
+        b->inode[b->ninode] = b->bnode[k];
+        for (int a = 0; a < 3; a++) b->ixyz[3 * b->ninode + a] = x ? x[a] : NAN;
+        b->ninode++;
+    }
+    for (size_t k = 0; k < cb->nm; k++)
+        b->freq_hz[k] = sqrt(fmax(lambda[k], 0.0)) / (2 * M_PI);
+    b->have_field_mass = 0;
+    snprintf(b->source, sizeof b->source, "%s", o->source ? o->source : "");
+    snprintf(b->options, sizeof b->options, "%s", o->options ? o->options : "");
+    snprintf(b->units, sizeof b->units, "%s", o->units ? o->units : "");
+    if ((rc = project(cb, K, M, Kib, Mii, Mib, lambda, ctx))) goto fail;
+    if ((rc = invariants(cb, K, M, ctx))) goto fail;
+    if (o->nrec && (rc = recovery(cb, o, ctx))) goto fail;
+    fx_chol_destroy(&F, ctx);
+    fx_sparse_free(&Kii, ctx);
+    fx_sparse_free(&Mii, ctx);
+    fx_sparse_free(&Kib, ctx);
+    fx_sparse_free(&Mib, ctx);
+    free(lambda);
+    *out = cb;
+    return FX_OK;
+fail:
+    fx_chol_destroy(&F, ctx);
+    fx_sparse_free(&Kii, ctx);
+    fx_sparse_free(&Mii, ctx);
+    fx_sparse_free(&Kib, ctx);
+    fx_sparse_free(&Mib, ctx);
+    free(lambda);
+    red_cb_destroy(&cb, ctx);
+    return rc;
+}

@@ -1,0 +1,16 @@
+/* Internals of src/reduce; never included outside it. */
+#ifndef RED_IMPL_H
+#define RED_IMPL_H
+
+#include "flexcms/reduce.h"
+#include "flexcms/sparse.h"
+
+/* Fixed-interface modes of (K_ii, M_ii) with the caller's factor of K_ii:
+ * by count or cut-off from opts.  On success *nm modes, *lambda (nm) and
+ * *Phi (ni x nm, M_ii-orthonormal) are malloc'd. */
+FX_NODISCARD fx_code red__interior_modes(const cholmod_sparse *Kii,
+                                         const cholmod_sparse *Mii, fx_chol *F,
+                                         const red_opts *opts, size_t *nm,
+                                         double **lambda, double **Phi, fx_ctx *ctx);
+
+#endif

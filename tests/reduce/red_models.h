@@ -1,0 +1,207 @@
+/* Small systems built in code for the reduction tests (until the element
+ * library is on main): a spring-mass chain and a planar Euler-Bernoulli
+ * frame, with textbook element matrices (Cook et al., ch. 2 and 11) and an
+ * independent dense static condensation to compare the reduction with. */
+#ifndef RED_MODELS_H
+#define RED_MODELS_H
+
+#include <stdlib.h>
+
+#include "flexcms/dense.h"
+#include "flexcms/fe.h"
+#include "flexcms/sparse.h"
+#include "fx_test.h"
+
+/* A chain of nel bars along x (UX only): node k+1 at x = k h; element e
+ * has stiffness k0 (1 + 0.1 e) and mass m0 (1 + 0.05 e), consistent. */
+static fe_system *chain_system(fe_model **geo, int nel, double h, double k0, double m0,
+                               fx_ctx *ctx)
+{
+    const int n = nel + 1;
+    fe_model *m = NULL;
+    fx_coo *tk = NULL, *tm = NULL;
+    if (fe_model_create(&m, 3, ctx) || fx_coo_create(&tk, n, n, 1, 0, ctx) ||
+        fx_coo_create(&tm, n, n, 1, 0, ctx))
+        return NULL;
+    long *node = malloc((size_t)n * sizeof *node);
+    int *comp = malloc((size_t)n * sizeof *comp);
+    for (int k = 0; k < n; k++) {
+        if (fe_model_add_node(m, k + 1, k * h, 0, 0, ctx)) return NULL;
+        node[k] = k + 1;
+        comp[k] = FE_UX;
+    }
+    for (int e = 0; e < nel; e++) {
+        const double ke = k0 * (1 + 0.1 * e), me = m0 * (1 + 0.05 * e);
+        const double Ke[4] = {ke, -ke, -ke, ke};
+        const double Me[4] = {me / 3, me / 6, me / 6, me / 3};
+        const fx_idx idx[2] = {e, e + 1};
+        if (fx_coo_add_block(tk, 2, idx, Ke, ctx) || fx_coo_add_block(tm, 2, idx, Me, ctx))
+            return NULL;
+    }
+    cholmod_sparse *K = NULL, *M = NULL;
+    fe_system *s = NULL;
+    if (fx_coo_to_sparse(tk, &K, ctx) || fx_coo_to_sparse(tm, &M, ctx) ||
+        fe_system_from_matrices(K, M, node, comp, m, &s, ctx))
+        return NULL;
+    fx_coo_destroy(&tk);
+    fx_coo_destroy(&tm);
+    free(node);
+    free(comp);
+    *geo = m;
+    return s;
+}
+
+typedef struct beam_props {
+    double E, A, I, rho;
+} beam_props;
+
+/* A planar frame of nel Euler-Bernoulli elements (DOFs UX UY RZ, node-major)
+ * from x0 along the unit direction (c, s), length L; node ids 1..nel+1.
+ * Node set "ENDS" = {1, nel+1}; "TIP" = {nel+1}; "ROOT" = {1}. */
+static fe_system *beam_system(fe_model **geo, int nel, double L, const double x0[2],
+                              double c, double s, const beam_props *p, fx_ctx *ctx)
+{
+    const int nn = nel + 1, n = 3 * nn;
+    const double l = L / nel, EA = p->E * p->A / l, EI = p->E * p->I;
+    const double ma = p->rho * p->A * l;
+    fe_model *m = NULL;
+    fx_coo *tk = NULL, *tm = NULL;
+    if (fe_model_create(&m, 2, ctx) || fx_coo_create(&tk, n, n, 1, 0, ctx) ||
+        fx_coo_create(&tm, n, n, 1, 0, ctx))
+        return NULL;
+    long *node = malloc((size_t)n * sizeof *node);
+    int *comp = malloc((size_t)n * sizeof *comp);
+    for (int k = 0; k < nn; k++) {
+        if (fe_model_add_node(m, k + 1, x0[0] + k * l * c, x0[1] + k * l * s, 0, ctx))
+            return NULL;
+        for (int d = 0; d < 3; d++) {
+            node[3 * k + d] = k + 1;
+            comp[3 * k + d] = d < 2 ? FE_UX + d : FE_RZ;
+        }
+    }
+    const long ends[2] = {1, nn}, tip = nn, root = 1;
+    if (fe_model_add_nset(m, "ENDS", ends, 2, ctx) || fe_model_add_nset(m, "TIP", &tip, 1, ctx) ||
+        fe_model_add_nset(m, "ROOT", &root, 1, ctx))
+        return NULL;
+    /* Local element matrices, order (u1 v1 th1 u2 v2 th2). */
+    double Kl[36] = {0}, Ml[36] = {0};
+    const double kb[4][4] = {{12, 6 * l, -12, 6 * l},
+                             {6 * l, 4 * l * l, -6 * l, 2 * l * l},
+                             {-12, -6 * l, 12, -6 * l},
+                             {6 * l, 2 * l * l, -6 * l, 4 * l * l}};
+    const double mb[4][4] = {{156, 22 * l, 54, -13 * l},
+                             {22 * l, 4 * l * l, 13 * l, -3 * l * l},
+                             {54, 13 * l, 156, -22 * l},
+                             {-13 * l, -3 * l * l, -22 * l, 4 * l * l}};
+    const int bi[4] = {1, 2, 4, 5}, ai[2] = {0, 3};
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++) {
+            Kl[ai[a] + 6 * ai[b]] = a == b ? EA : -EA;
+            Ml[ai[a] + 6 * ai[b]] = ma * (a == b ? 2.0 : 1.0) / 6;
+        }
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 4; b++) {
+            Kl[bi[a] + 6 * bi[b]] = EI / (l * l * l) * kb[a][b];
+            Ml[bi[a] + 6 * bi[b]] = ma / 420 * mb[a][b];
+        }
+    /* Global = R' local R, R = diag(r, r), r = [c s 0; -s c 0; 0 0 1]. */
+    double R[36] = {0}, tmp[36], Kg[36], Mg[36];
+    for (int b = 0; b < 2; b++) {
+        const int o = 3 * b;
+        R[o + 0 + 6 * (o + 0)] = c;
+        R[o + 0 + 6 * (o + 1)] = s;
+        R[o + 1 + 6 * (o + 0)] = -s;
+        R[o + 1 + 6 * (o + 1)] = c;
+        R[o + 2 + 6 * (o + 2)] = 1;
+    }
+    fx_dense_gemm(0, 0, 6, 6, 6, 1.0, Kl, 6, R, 6, 0.0, tmp, 6);
+    fx_dense_gemm(1, 0, 6, 6, 6, 1.0, R, 6, tmp, 6, 0.0, Kg, 6);
+    fx_dense_gemm(0, 0, 6, 6, 6, 1.0, Ml, 6, R, 6, 0.0, tmp, 6);
+    fx_dense_gemm(1, 0, 6, 6, 6, 1.0, R, 6, tmp, 6, 0.0, Mg, 6);
+    for (int e = 0; e < nel; e++) {
+        fx_idx idx[6];
+        for (int d = 0; d < 6; d++) idx[d] = 3 * e + d;
+        if (fx_coo_add_block(tk, 6, idx, Kg, ctx) || fx_coo_add_block(tm, 6, idx, Mg, ctx))
+            return NULL;
+    }
+    cholmod_sparse *K = NULL, *M = NULL;
+    fe_system *sys = NULL;
+    if (fx_coo_to_sparse(tk, &K, ctx) || fx_coo_to_sparse(tm, &M, ctx) ||
+        fe_system_from_matrices(K, M, node, comp, m, &sys, ctx))
+        return NULL;
+    fx_coo_destroy(&tk);
+    fx_coo_destroy(&tm);
+    free(node);
+    free(comp);
+    *geo = m;
+    return sys;
+}
+
+/* Dense reference: T = [I; -K_ii^{-1} K_ib] (rows in system order, nb
+ * columns) by LAPACK dposv, Guyan K_red = T' K T and M_red = T' M T. */
+static void dense_guyan(const fe_system *sys, const fx_idx *beq, size_t nb, double *T,
+                        double *Kred, double *Mred, fx_ctx *ctx)
+{
+    const size_t n = fe_system_ndof(sys), ni = n - nb;
+    double *K = NULL, *M = NULL;
+    EXPECT_OK(ctx, fx_sparse_to_dense(fe_system_K(sys), &K, ctx));
+    EXPECT_OK(ctx, fx_sparse_to_dense(fe_system_M(sys), &M, ctx));
+    int *isb = calloc(n, sizeof *isb);
+    size_t *ii = malloc(ni * sizeof *ii);
+    for (size_t k = 0; k < nb; k++) isb[beq[k]] = 1;
+    size_t q = 0;
+    for (size_t k = 0; k < n; k++)
+        if (!isb[k]) ii[q++] = k;
+    double *Kii = malloc(ni * ni * sizeof *Kii), *X = malloc(ni * nb * sizeof *X);
+    for (size_t j = 0; j < ni; j++)
+        for (size_t i = 0; i < ni; i++) Kii[i + j * ni] = K[ii[i] + ii[j] * n];
+    for (size_t j = 0; j < nb; j++)
+        for (size_t i = 0; i < ni; i++) X[i + j * ni] = K[ii[i] + beq[j] * n];
+    EXPECT_OK(ctx, fx_dense_posv(ni, nb, Kii, ni, X, ni, ctx));
+    for (size_t j = 0; j < nb; j++) {
+        for (size_t k = 0; k < n; k++) T[k + j * n] = 0;
+        for (size_t k = 0; k < nb; k++) T[beq[k] + j * n] = k == j;
+        for (size_t i = 0; i < ni; i++) T[ii[i] + j * n] = -X[i + j * ni];
+    }
+    double *W = malloc(n * nb * sizeof *W);
+    fx_dense_gemm(0, 0, n, nb, n, 1.0, K, n, T, n, 0.0, W, n);
+    fx_dense_gemm(1, 0, nb, nb, n, 1.0, T, n, W, n, 0.0, Kred, nb);
+    fx_dense_gemm(0, 0, n, nb, n, 1.0, M, n, T, n, 0.0, W, n);
+    fx_dense_gemm(1, 0, nb, nb, n, 1.0, T, n, W, n, 0.0, Mred, nb);
+    free(K);
+    free(M);
+    free(isb);
+    free(ii);
+    free(Kii);
+    free(X);
+    free(W);
+}
+
+/* max |A - B| / max |B| over the leading nb x nb block (lda, ldb). */
+static double rel_diff(const double *A, size_t lda, const double *B, size_t ldb, size_t nb)
+{
+    double d = 0, s = 0;
+    for (size_t j = 0; j < nb; j++)
+        for (size_t i = 0; i < nb; i++) {
+            d = fmax(d, fabs(A[i + j * lda] - B[i + j * ldb]));
+            s = fmax(s, fabs(B[i + j * ldb]));
+        }
+    return d / s;
+}
+
+/* Eigenvalues of the dense pencil (A, B), n x n (copies). */
+static void dense_eigs(size_t n, const double *A, size_t lda, const double *B, size_t ldb,
+                       double *w, fx_ctx *ctx)
+{
+    double *a = malloc(n * n * sizeof *a), *b = malloc(n * n * sizeof *b);
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) {
+            a[i + j * n] = A[i + j * lda];
+            b[i + j * n] = B[i + j * ldb];
+        }
+    EXPECT_OK(ctx, fx_dense_sygv(n, a, n, b, n, w, ctx));
+    free(a);
+    free(b);
+}
+
+#endif
