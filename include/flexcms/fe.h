@@ -90,7 +90,11 @@ FX_NODISCARD fx_code fe_model_add_elset(fe_model *m, const char *name, const lon
 /* Fixes the components in dof_mask of a node (value 0). */
 FX_NODISCARD fx_code fe_model_add_spc(fe_model *m, long node, unsigned dof_mask,
                                       fx_ctx *ctx);
-/* Point mass with rotary inertia about the node (global axes). */
+/* Point mass with rotary inertia about the node (global axes): inertia is
+ * the tensor's J11 J22 J33 J12 J13 J23 (Abaqus *ROTARY INERTIA order; the
+ * off-diagonal entries are tensor components, -integral(x y dm)); NULL for
+ * none.  A point mass activates the node's translations, and a rotation
+ * when its inertia about that axis is non-zero. */
 FX_NODISCARD fx_code fe_model_add_point_mass(fe_model *m, long node, double mass,
                                              const double inertia[6], fx_ctx *ctx);
 /* Spring of stiffness k between component c1 of node n1 and component c2 of
@@ -191,6 +195,14 @@ size_t fe_system_nall(const fe_system *s);
 long fe_system_all_node(const fe_system *s, size_t k);
 int fe_system_all_comp(const fe_system *s, size_t k);
 const cholmod_sparse *fe_system_T(const fe_system *s);
+
+/* Factors K (sparse Cholesky).  If K is singular, fails with FX_ENOTSPD and
+ * a message naming the node and component of a DOF without stiffness (an
+ * unconstrained rigid-body motion, a mechanism, a shell's drilling or a
+ * truss node's rotation); *bad_eq (may be NULL) receives the equation, -1
+ * when K is positive definite. */
+FX_NODISCARD fx_code fe_system_check_stiffness(const fe_system *s, fx_idx *bad_eq,
+                                               fx_ctx *ctx);
 
 void fe_system_destroy(fe_system **s, fx_ctx *ctx);
 

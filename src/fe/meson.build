@@ -2,6 +2,10 @@
 lib_sources += files(
   'fe_model.c',
   'fe_system.c',
+  'fe_assemble.c',
+  'fe_elem.c',
+  'fe_elem_truss.c',
+  'fe_elem_beam.c',
 )
 
 

@@ -1,1 +1,12 @@
-# tests of fe: executables registered with suite 'unit' (fast, also run under sanitizers) or 'fe' (slower, end-to-end)
+# tests of fe: executables registered with suite 'unit' (fast, also run under
+# sanitizers) or 'fe' (slower, end-to-end)
+fe_unit_tests = {
+  'fe_line' : files('test_fe_line.c'),
+  'fe_input' : files('test_fe_input.c'),
+}
+foreach name, src : fe_unit_tests
+  exe = executable('test_' + name, src, dependencies : flexcms_dep,
+    include_directories : include_directories('..'))
+  test(name, exe, suite : ['unit', 'fe'], timeout : 120,
+    env : ['OPENBLAS_NUM_THREADS=1'])
+endforeach

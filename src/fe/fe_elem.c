@@ -1,0 +1,104 @@
+/* Element dispatch, DOF masks, mass lumping and line-element frames. */
+#include <math.h>
+#include <string.h>
+
+#include "fe_elem_impl.h"
+
+unsigned fe__elem_dofs(fe_elem_type t, int dim)
+{
+    const unsigned planar = FE_DOF_BIT(FE_UX) | FE_DOF_BIT(FE_UY);
+    switch (t) {
+    case FE_TRUSS2:
+        return dim == 2 ? planar : FE_DOFS_TRANS;
+    case FE_BEAM2:
+        return dim == 2 ? planar | FE_DOF_BIT(FE_RZ) : FE_DOFS_ALL;
+    case FE_BEAM2_TIM:
+        return dim == 3 ? FE_DOFS_ALL : 0;
+    default:
+        return 0;
+    }
+}
+
+int fe__mask_count(unsigned mask)
+{
+    int n = 0;
+    for (; mask; mask &= mask - 1) n++;
+    return n;
+}
+
+fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
+                          fx_ctx *ctx)
+{
+    switch (e->type) {
+    case FE_TRUSS2:
+        return fe__truss_matrices(e, ke, me, ctx);
+    case FE_BEAM2:
+    case FE_BEAM2_TIM:
+        return fe__beam_matrices(e, ke, me, ws->buf, ctx);
+    default:
+        return FX_FAIL(ctx, FX_EUNSUP, "element %ld: type %s is not implemented", e->id,
+                       fe_elem_type_name(e->type));
+    }
+}
+
+/* HRZ (Hinton, Rock and Zienkiewicz 1976): the diagonal of the consistent
+ * mass scaled so each component keeps its block total, sum_ij M_ij over
+ * the element's DOFs of that component (the element mass for a
+ * translation; for a rotation the twist inertia of a beam, the rotary
+ * inertia of a shell).  Row-sum: entry i of component c is sum_j M_ij over
+ * the DOFs j of component c (M t_c for a translation).  A rotational block
+ * without a positive total (an Euler-Bernoulli beam's bending rotations
+ * can sum to little) falls back to the diagonal scaled by the overall
+ * translational ratio, so M stays definite. */
+void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *me)
+{
+    const int nd = nn * nc;
+    double block[7] = {0}, diag[7] = {0}, lump[FE__MAXDOF];
+    for (int c = 0; c < nd; c++) {
+        const int kc = comps[c % nc];
+        diag[kc] += me[c + c * nd];
+        double row = 0;
+        for (int r = 0; r < nd; r++)
+            if (comps[r % nc] == kc) row += me[r + c * nd];
+        block[kc] += row;
+        lump[c] = row;
+    }
+    const double trans = (block[1] + block[2] + block[3]) / (diag[1] + diag[2] + diag[3]);
+    for (int c = 0; c < nd; c++) {
+        const int kc = comps[c % nc];
+        const double d = me[c + c * nd];
+        if (!(block[kc] > 0) || !(lump[c] > 0 || kind == FE_MASS_HRZ)) lump[c] = trans * d;
+        else if (kind == FE_MASS_HRZ) lump[c] = d * block[kc] / diag[kc];
+    }
+    memset(me, 0, sizeof *me * (size_t)nd * (size_t)nd);
+    for (int c = 0; c < nd; c++) me[c + c * nd] = lump[c];
+}
+
+double fe__line_frame(const double *x1, const double *x2, const double *orient,
+                      double R[9])
+{
+    double *e1 = R, *e2 = R + 3, *e3 = R + 6;
+    double L = 0;
+    for (int k = 0; k < 3; k++) {
+        e1[k] = x2[k] - x1[k];
+        L += e1[k] * e1[k];
+    }
+    L = sqrt(L);
+    if (!(L > 0)) return 0;
+    for (int k = 0; k < 3; k++) e1[k] /= L;
+    double vn = sqrt(orient[0] * orient[0] + orient[1] * orient[1] + orient[2] * orient[2]);
+    if (!(vn > 0)) return -1;
+    double d = (orient[0] * e1[0] + orient[1] * e1[1] + orient[2] * e1[2]) / vn;
+    double nrm = 0;
+    for (int k = 0; k < 3; k++) {
+        e2[k] = orient[k] / vn - d * e1[k];
+        nrm += e2[k] * e2[k];
+    }
+    nrm = sqrt(nrm);
+    if (nrm < 1e-6) return -1;            /* orientation along the axis */
+    for (int k = 0; k < 3; k++) e2[k] /= nrm;
+    e3[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    e3[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    e3[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    return L;
+}

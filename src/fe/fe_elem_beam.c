@@ -1,0 +1,164 @@
+/* 2-node beams: planar Euler-Bernoulli frame (UX UY RZ), 3D Euler-Bernoulli
+ * and 3D Timoshenko (6 DOF per node).
+ *
+ * Local axes: x along the element, y in the plane of x and the section's
+ * orientation vector, z = x cross y (planar: y is the in-plane normal).
+ * Bending with deflection v (local y) uses Iz, with w (local z) Iy.
+ * Euler-Bernoulli matrices: cubic Hermite deflection, linear axial and twist
+ * (Przemieniecki, Theory of Matrix Structural Analysis, ch. 5; the planar
+ * ones are seed 001's).  The Euler-Bernoulli mass has translational inertia
+ * only (no rotary inertia of the section); the twist mass uses the polar
+ * moment Iy + Iz.  Timoshenko: the same element with the shear parameter
+ * Phi = 12 E I / (k G A L^2) (interdependent interpolation, exact for a
+ * uniform beam in statics) and a consistent mass with rotary inertia
+ * (Przemieniecki 1968; Friedman and Kosmatka 1993). */
+#include <math.h>
+#include <string.h>
+
+#include "fe_elem_impl.h"
+
+/* Adds the 4 x 4 bending block B (order v1, th1, v2, th2) at the local DOFs
+ * idx of the 12 x 12 matrix A; sign -1 flips the translation-rotation
+ * coupling (the x-z plane, where th_y = -dw/dx). */
+static void put_bending(double *A, const double B[16], const int idx[4], double sign)
+{
+    for (int q = 0; q < 4; q++)
+        for (int p = 0; p < 4; p++) {
+            const double s = ((p & 1) != (q & 1)) ? sign : 1.0;
+            A[idx[p] + 12 * idx[q]] += s * B[p + 4 * q];
+        }
+}
+
+static void sym4(double B[16], const double u[10])
+{
+    /* upper triangle by columns: 11 12 22 13 23 33 14 24 34 44 */
+    int k = 0;
+    for (int q = 0; q < 4; q++)
+        for (int p = 0; p <= q; p++, k++) B[p + 4 * q] = B[q + 4 * p] = u[k];
+}
+
+static void bending_stiffness(double EI, double L, double phi, double B[16])
+{
+    const double c = EI / ((1 + phi) * L * L * L), L2 = L * L;
+    const double u[10] = {12 * c,         6 * L * c,       (4 + phi) * L2 * c,
+                          -12 * c,        -6 * L * c,      12 * c,
+                          6 * L * c,      (2 - phi) * L2 * c, -6 * L * c,
+                          (4 + phi) * L2 * c};
+    sym4(B, u);
+}
+
+/* Translational inertia (rho A) plus, when rI > 0, rotary inertia rho I. */
+static void bending_mass(double rA, double rI, double L, double phi, double B[16])
+{
+    const double f = rA * L / ((1 + phi) * (1 + phi)), p2 = phi * phi, L2 = L * L;
+    const double m11 = 13. / 35 + 7 * phi / 10 + p2 / 3;
+    const double m12 = (11. / 210 + 11 * phi / 120 + p2 / 24) * L;
+    const double m13 = 9. / 70 + 3 * phi / 10 + p2 / 6;
+    const double m14 = -(13. / 420 + 3 * phi / 40 + p2 / 24) * L;
+    const double m22 = (1. / 105 + phi / 60 + p2 / 120) * L2;
+    const double m24 = -(1. / 140 + phi / 60 + p2 / 120) * L2;
+    double u[10] = {f * m11,  f * m12,  f * m22, f * m13, -f * m14,
+                    f * m11,  f * m14,  f * m24, -f * m12, f * m22};
+    if (rI > 0) {
+        const double g = rI / ((1 + phi) * (1 + phi) * L);
+        const double r12 = (0.1 - phi / 2) * L;
+        const double r22 = (2. / 15 + phi / 6 + p2 / 3) * L2;
+        const double r24 = (-1. / 30 - phi / 6 + p2 / 6) * L2;
+        const double r[10] = {1.2 * g, r12 * g, r22 * g, -1.2 * g, -r12 * g,
+                              1.2 * g, r12 * g, r24 * g, -r12 * g, r22 * g};
+        for (int k = 0; k < 10; k++) u[k] += r[k];
+    }
+    sym4(B, u);
+}
+
+/* Two-node bar block c [1 -1; -1 1] (stiffness) or c [2 1; 1 2] (mass). */
+static void put_bar(double *A, int i, int j, double c, int mass)
+{
+    A[i + 12 * i] += mass ? 2 * c : c;
+    A[j + 12 * j] += mass ? 2 * c : c;
+    A[i + 12 * j] += mass ? c : -c;
+    A[j + 12 * i] += mass ? c : -c;
+}
+
+/* A_g = T' A_l T with T = diag(R, R, R, R), R's rows the local axes. */
+static void to_global(const double *Al, const double R[9], double *Ag, double *tmp)
+{
+    /* tmp = A_l T */
+    for (int c = 0; c < 12; c++) {
+        const int cb = c / 3, ck = c % 3;
+        for (int r = 0; r < 12; r++) {
+            double s = 0;
+            for (int i = 0; i < 3; i++) s += Al[r + 12 * (3 * cb + i)] * R[3 * i + ck];
+            tmp[r + 12 * c] = s;
+        }
+    }
+    for (int c = 0; c < 12; c++)
+        for (int r = 0; r < 12; r++) {
+            const int rb = r / 3, rk = r % 3;
+            double s = 0;
+            for (int i = 0; i < 3; i++) s += R[3 * i + rk] * tmp[(3 * rb + i) + 12 * c];
+            Ag[r + 12 * c] = s;
+        }
+}
+
+/* Keeps the planar DOFs UX UY RZ of each node of a 12 x 12 matrix. */
+static void to_planar(const double *A12, double *A6)
+{
+    static const int keep[6] = {0, 1, 5, 6, 7, 11};
+    for (int c = 0; c < 6; c++)
+        for (int r = 0; r < 6; r++) A6[r + 6 * c] = A12[keep[r] + 12 * keep[c]];
+}
+
+fx_code fe__beam_matrices(const fe__elem *e, double *ke, double *me, double *work,
+                          fx_ctx *ctx)
+{
+    const fe_section *s = e->sec;
+    const double E = e->mat->E, G = E / (2 * (1 + e->mat->nu)), rho = e->mat->rho;
+    const int tim = e->type == FE_BEAM2_TIM, planar = e->dim == 2;
+    double R[9];
+    double L;
+    if (planar) {
+        const double d[3] = {e->x[3] - e->x[0], e->x[4] - e->x[1], 0};
+        const double nrm[3] = {-d[1], d[0], 0};
+        L = fe__line_frame(e->x, (const double[3]){e->x[3], e->x[4], e->x[2]}, nrm, R);
+    } else {
+        L = fe__line_frame(e->x, e->x + 3, s->orient, R);
+    }
+    if (L == 0) return FX_FAIL(ctx, FX_EINVAL, "element %ld (beam): zero length", e->id);
+    if (L < 0)
+        return FX_FAIL(ctx, FX_EINVAL, "element %ld (beam): orientation vector (%g, %g, "
+                       "%g) is parallel to the beam axis", e->id, s->orient[0],
+                       s->orient[1], s->orient[2]);
+    /* Planar frames bend in the model plane only: Iz; the out-of-plane
+     * terms are discarded, any positive placeholder will do. */
+    const double Iz = s->Iz, Iy = planar ? Iz : s->Iy, J = planar ? Iz : s->J;
+    const double phiy = tim ? 12 * E * Iz / (s->ky * G * s->area * L * L) : 0;
+    const double phiz = tim ? 12 * E * Iy / (s->kz * G * s->area * L * L) : 0;
+    static const int ixy[4] = {1, 5, 7, 11}, ixz[4] = {2, 4, 8, 10};
+    double *kl = work, *ml = work + 144, *kg = work + 288, *tmp = work + 432;
+    double B[16];
+
+    memset(kl, 0, 144 * sizeof *kl);
+    put_bar(kl, 0, 6, E * s->area / L, 0);
+    put_bar(kl, 3, 9, G * J / L, 0);
+    bending_stiffness(E * Iz, L, phiy, B);
+    put_bending(kl, B, ixy, 1);
+    bending_stiffness(E * Iy, L, phiz, B);
+    put_bending(kl, B, ixz, -1);
+    to_global(kl, R, kg, tmp);
+    if (planar) to_planar(kg, ke);
+    else memcpy(ke, kg, 144 * sizeof *ke);
+
+    if (!me) return FX_OK;
+    memset(ml, 0, 144 * sizeof *ml);
+    put_bar(ml, 0, 6, rho * s->area * L / 6, 1);
+    put_bar(ml, 3, 9, rho * (Iy + Iz) * L / 6, 1);
+    bending_mass(rho * s->area, tim ? rho * Iz : 0, L, phiy, B);
+    put_bending(ml, B, ixy, 1);
+    bending_mass(rho * s->area, tim ? rho * Iy : 0, L, phiz, B);
+    put_bending(ml, B, ixz, -1);
+    to_global(ml, R, kg, tmp);
+    if (planar) to_planar(kg, me);
+    else memcpy(me, kg, 144 * sizeof *me);
+    return FX_OK;
+}

@@ -1,0 +1,61 @@
+/* Element library internals: what every element routine receives and
+ * returns.  Never included outside src/fe. */
+#ifndef FE_ELEM_IMPL_H
+#define FE_ELEM_IMPL_H
+
+#include "flexcms/fe.h"
+
+enum {
+    FE__MAXNODE = 20,                    /* hex20                           */
+    FE__MAXDOF = 60,                     /* 20 nodes x 3, 8 nodes x 6       */
+    FE__WS_DOUBLES = 8 * FE__MAXDOF * FE__MAXDOF  /* element scratch        */
+};
+
+/* One element as the element routines see it: geometry and properties
+ * resolved, already checked for sign and range by the assembly. */
+typedef struct fe__elem {
+    long id;
+    fe_elem_type type;
+    int dim;                             /* model dimension, 2 or 3         */
+    int nn;                              /* nodes                           */
+    double x[3 * FE__MAXNODE];           /* node coordinates, node-major    */
+    const fe_material *mat;
+    const fe_section *sec;
+} fe__elem;
+
+/* Scratch memory for one element, allocated once per assembly. */
+typedef struct fe__ws {
+    double *buf;                         /* FE__WS_DOUBLES                  */
+} fe__ws;
+
+/* The components each node of an element of type t activates (a DOF mask)
+ * in a model of dimension dim; 0 if the type is not allowed there. */
+unsigned fe__elem_dofs(fe_elem_type t, int dim);
+
+/* Number of set bits (components per node). */
+int fe__mask_count(unsigned mask);
+
+/* Element stiffness ke and consistent mass me (nd x nd, column-major, both
+ * triangles) in global axes, nd = nn * (components in fe__elem_dofs), the
+ * DOFs ordered node by node, components ascending.  me may be NULL.
+ * Fails (naming the element) on degenerate geometry. */
+FX_NODISCARD fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me,
+                                       fe__ws *ws, fx_ctx *ctx);
+
+/* Family routines behind fe__elem_matrices. */
+FX_NODISCARD fx_code fe__truss_matrices(const fe__elem *e, double *ke, double *me,
+                                        fx_ctx *ctx);
+FX_NODISCARD fx_code fe__beam_matrices(const fe__elem *e, double *ke, double *me,
+                                       double *work, fx_ctx *ctx);
+
+/* Replaces a consistent element mass me (nd x nd; nn nodes with the
+ * components comps[0..nc) each) by its lumped diagonal (row-sum or HRZ). */
+void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *me);
+
+/* Local frame of a 2-node line element: e1 along the axis, e2 in the plane
+ * of e1 and the orientation vector, e3 = e1 x e2.  Returns the length, or
+ * a negative value when orient is (nearly) parallel to the axis. */
+double fe__line_frame(const double *x1, const double *x2, const double *orient,
+                      double R[9]);
+
+#endif

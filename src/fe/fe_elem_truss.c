@@ -1,0 +1,39 @@
+/* 2-node truss, planar (UX UY) or spatial (UX UY UZ).
+ *
+ * Stiffness: axial only, EA/L along the axis.  Mass: seed 000 (Ham 1991):
+ * every component of the displacement varies linearly along the element, in
+ * the axial and the transverse directions alike, so the consistent mass is
+ * rho A L / 6 [2 1; 1 2] in each translational direction. */
+#include <math.h>
+#include <string.h>
+
+#include "fe_elem_impl.h"
+
+fx_code fe__truss_matrices(const fe__elem *e, double *ke, double *me, fx_ctx *ctx)
+{
+    const int nc = e->dim, nd = 2 * nc;
+    double d[3] = {0}, L = 0;
+    for (int k = 0; k < nc; k++) {
+        d[k] = e->x[3 + k] - e->x[k];
+        L += d[k] * d[k];
+    }
+    L = sqrt(L);
+    if (!(L > 0))
+        return FX_FAIL(ctx, FX_EINVAL, "element %ld (truss): zero length", e->id);
+    for (int k = 0; k < nc; k++) d[k] /= L;
+    const double ka = e->mat->E * e->sec->area / L;
+    const double m6 = e->mat->rho * e->sec->area * L / 6;
+    memset(ke, 0, sizeof *ke * (size_t)(nd * nd));
+    if (me) memset(me, 0, sizeof *me * (size_t)(nd * nd));
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++) {
+            const double s = a == b ? 1 : -1;
+            for (int i = 0; i < nc; i++)
+                for (int j = 0; j < nc; j++)
+                    ke[(a * nc + i) + (b * nc + j) * nd] = s * ka * d[i] * d[j];
+            if (me)
+                for (int i = 0; i < nc; i++)
+                    me[(a * nc + i) + (b * nc + i) * nd] = (a == b ? 2 : 1) * m6;
+        }
+    return FX_OK;
+}
