@@ -21,7 +21,9 @@ lapack_dep = dependency('lapack')
 lapacke_dep = dependency('lapacke')
 threads_dep = dependency('threads')
 
-deps = [cholmod_dep, lapacke_dep, lapack_dep, openblas_dep, m_dep, threads_dep]
+hdf5_dep = dependency('hdf5', language : 'c')
+
+deps = [cholmod_dep, lapacke_dep, lapack_dep, openblas_dep, hdf5_dep, m_dep, threads_dep]
 
 conf = configuration_data()
 conf.set_quoted('FX_VERSION', meson.project_version())

@@ -79,6 +79,13 @@ FX_NODISCARD fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t n
                                     size_t ninode, size_t nrec, fx_ctx *ctx);
 void red_body_destroy(red_body **b);
 
+/* ---- the reduced-body file (HDF5; schema in docs/body-file.md) --------
+ * Written to a temporary name and renamed into place.  The reader checks
+ * the format name, its version and every dataset's shape, and names what is
+ * wrong (FX_EPARSE; FX_EUNSUP for another format version). */
+FX_NODISCARD fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx);
+FX_NODISCARD fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx);
+
 /* ---- DOF selections ---------------------------------------------------
  * A selection is a comma-separated list of items, each a node set name of
  * the model or a node id, optionally followed by ':' and components: digits

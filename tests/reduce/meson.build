@@ -1,9 +1,18 @@
 # tests of reduce: executables registered with suite 'unit' (fast, also run under sanitizers) or 'reduce' (slower, end-to-end)
 red_unit_tests = {
   'red_guyan' : files('test_red_guyan.c'),
+  'red_file' : files('test_red_file.c'),
 }
 foreach name, src : red_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
     include_directories : include_directories('..'))
   test(name, exe, suite : 'unit', timeout : 120)
 endforeach
+
+body_dump = executable('body_dump', 'body_dump.c', dependencies : flexcms_dep,
+  include_directories : include_directories('..'))
+if debian_python.found()
+  test('h5py_body_file', debian_python,
+    args : [files('../py/h5_body.py'), body_dump, meson.current_build_dir() / 'h5_body'],
+    suite : 'interop', timeout : 120)
+endif

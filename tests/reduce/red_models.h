@@ -14,7 +14,7 @@
 
 /* A chain of nel bars along x (UX only): node k+1 at x = k h; element e
  * has stiffness k0 (1 + 0.1 e) and mass m0 (1 + 0.05 e), consistent. */
-static fe_system *chain_system(fe_model **geo, int nel, double h, double k0, double m0,
+static inline fe_system *chain_system(fe_model **geo, int nel, double h, double k0, double m0,
                                fx_ctx *ctx)
 {
     const int n = nel + 1;
@@ -58,7 +58,7 @@ typedef struct beam_props {
 /* A planar frame of nel Euler-Bernoulli elements (DOFs UX UY RZ, node-major)
  * from x0 along the unit direction (c, s), length L; node ids 1..nel+1.
  * Node set "ENDS" = {1, nel+1}; "TIP" = {nel+1}; "ROOT" = {1}. */
-static fe_system *beam_system(fe_model **geo, int nel, double L, const double x0[2],
+static inline fe_system *beam_system(fe_model **geo, int nel, double L, const double x0[2],
                               double c, double s, const beam_props *p, fx_ctx *ctx)
 {
     const int nn = nel + 1, n = 3 * nn;
@@ -139,7 +139,7 @@ static fe_system *beam_system(fe_model **geo, int nel, double L, const double x0
 
 /* Dense reference: T = [I; -K_ii^{-1} K_ib] (rows in system order, nb
  * columns) by LAPACK dposv, Guyan K_red = T' K T and M_red = T' M T. */
-static void dense_guyan(const fe_system *sys, const fx_idx *beq, size_t nb, double *T,
+static inline void dense_guyan(const fe_system *sys, const fx_idx *beq, size_t nb, double *T,
                         double *Kred, double *Mred, fx_ctx *ctx)
 {
     const size_t n = fe_system_ndof(sys), ni = n - nb;
@@ -178,7 +178,7 @@ static void dense_guyan(const fe_system *sys, const fx_idx *beq, size_t nb, doub
 }
 
 /* max |A - B| / max |B| over the leading nb x nb block (lda, ldb). */
-static double rel_diff(const double *A, size_t lda, const double *B, size_t ldb, size_t nb)
+static inline double rel_diff(const double *A, size_t lda, const double *B, size_t ldb, size_t nb)
 {
     double d = 0, s = 0;
     for (size_t j = 0; j < nb; j++)
@@ -190,7 +190,7 @@ static double rel_diff(const double *A, size_t lda, const double *B, size_t ldb,
 }
 
 /* Eigenvalues of the dense pencil (A, B), n x n (copies). */
-static void dense_eigs(size_t n, const double *A, size_t lda, const double *B, size_t ldb,
+static inline void dense_eigs(size_t n, const double *A, size_t lda, const double *B, size_t ldb,
                        double *w, fx_ctx *ctx)
 {
     double *a = malloc(n * n * sizeof *a), *b = malloc(n * n * sizeof *b);

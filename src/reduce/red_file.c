@@ -1,0 +1,439 @@
+/* The reduced-body file: HDF5, schema in docs/body-file.md.
+ *
+ * Matrices are stored with their natural shape as HDF5 (row-major) sees
+ * it, so h5py's f["K"][i, j] is K(i, j); our column-major arrays are
+ * transposed on the way in and out. */
+#include <hdf5.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "flexcms/io.h"
+#include "flexcms/reduce.h"
+#include "fx_config.h"
+
+#define RED_FORMAT "flexcms reduced body"
+enum { RED_FORMAT_VERSION = 1 };
+
+/* ---- writing ---------------------------------------------------------- */
+typedef struct wr {
+    hid_t f;
+    fx_ctx *ctx;
+    const char *path;
+    int failed;
+} wr;
+
+static void wfail(wr *w, const char *what)
+{
+    if (!w->failed)
+        FX_FAIL_IN(w->ctx, FX_EIO, w->path, 0, "HDF5 could not write %s", what);
+    w->failed = 1;
+}
+
+static void w_attr_str(wr *w, hid_t loc, const char *name, const char *v)
+{
+    if (w->failed) return;
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(v) + 1);
+    H5Tset_strpad(t, H5T_STR_NULLTERM);
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(loc, name, t, s, H5P_DEFAULT, H5P_DEFAULT);
+    if (a < 0 || H5Awrite(a, t, v) < 0) wfail(w, name);
+    if (a >= 0) H5Aclose(a);
+    H5Sclose(s);
+    H5Tclose(t);
+}
+
+static void w_attr_long(wr *w, hid_t loc, const char *name, long long v)
+{
+    if (w->failed) return;
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(loc, name, H5T_STD_I64LE, s, H5P_DEFAULT, H5P_DEFAULT);
+    if (a < 0 || H5Awrite(a, H5T_NATIVE_LLONG, &v) < 0) wfail(w, name);
+    if (a >= 0) H5Aclose(a);
+    H5Sclose(s);
+}
+
+/* A dataset of rank 0..4 (rank 0: scalar). */
+static void w_ds(wr *w, const char *name, int rank, const hsize_t *dims, hid_t ftype,
+                 hid_t mtype, const void *data)
+{
+    if (w->failed) return;
+    hid_t s = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR);
+    hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    hid_t d = H5Dcreate2(w->f, name, ftype, s, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    hsize_t count = 1;
+    for (int k = 0; k < rank; k++) count *= dims[k];
+    if (d < 0 || (count && H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+        wfail(w, name);
+    if (d >= 0) H5Dclose(d);
+    H5Pclose(lcpl);
+    H5Sclose(s);
+}
+
+static void w_scalar(wr *w, const char *name, double v)
+{
+    w_ds(w, name, 0, NULL, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v);
+}
+
+static void w_vec(wr *w, const char *name, size_t n, const double *v)
+{
+    const hsize_t d[1] = {n};
+    w_ds(w, name, 1, d, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v);
+}
+
+static void w_longs(wr *w, const char *name, size_t n, const long *v)
+{
+    const hsize_t d[1] = {n};
+    w_ds(w, name, 1, d, H5T_STD_I64LE, H5T_NATIVE_LONG, v);
+}
+
+static void w_ints(wr *w, const char *name, size_t n, const int *v)
+{
+    const hsize_t d[1] = {n};
+    w_ds(w, name, 1, d, H5T_STD_I32LE, H5T_NATIVE_INT, v);
+}
+
+/* A column-major r x c matrix, stored with shape (r, c). */
+static void w_mat(wr *w, const char *name, size_t r, size_t c, const double *A)
+{
+    if (w->failed) return;
+    double *t = fx_malloc(w->ctx, (r && c) ? r * c : 1, sizeof *t);
+    if (!t) {
+        w->failed = 1;
+        return;
+    }
+    for (size_t j = 0; j < c; j++)
+        for (size_t i = 0; i < r; i++) t[i * c + j] = A[i + j * r];
+    const hsize_t d[2] = {r, c};
+    w_ds(w, name, 2, d, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, t);
+    free(t);
+}
+
+/* S (9 blocks n x n) as (3, 3, n, n) and sx (9 rows of n) as (3, 3, n). */
+static void w_field(wr *w, const red_body *b)
+{
+    const size_t n = b->n;
+    double *t = fx_malloc(w->ctx, n ? 9 * n * n : 1, sizeof *t);
+    if (!t) {
+        w->failed = 1;
+        return;
+    }
+    for (size_t a = 0; a < 3; a++)
+        for (size_t c = 0; c < 3; c++)
+            for (size_t i = 0; i < n; i++)
+                for (size_t j = 0; j < n; j++)
+                    t[((a * 3 + c) * n + i) * n + j] = b->S[(a + 3 * c) * n * n + i + j * n];
+    const hsize_t ds[4] = {3, 3, n, n};
+    w_ds(w, "inertia/S", 4, ds, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, t);
+    for (size_t a = 0; a < 3; a++)
+        for (size_t c = 0; c < 3; c++)
+            for (size_t j = 0; j < n; j++)
+                t[(a * 3 + c) * n + j] = b->sx[(a + 3 * c) * n + j];
+    const hsize_t dx[3] = {3, 3, n};
+    w_ds(w, "inertia/sx", 3, dx, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, t);
+    free(t);
+}
+
+fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx)
+{
+    char tmp[4096];
+    fx_code rc = fx_tmpname_for(path, tmp, sizeof tmp, ctx);
+    if (rc) return rc;
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    wr w = {.ctx = ctx, .path = path};
+    w.f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (w.f < 0) {
+        unlink(tmp);
+        return FX_FAIL_IN(ctx, FX_EIO, path, 0, "HDF5 cannot create the file");
+    }
+    const size_t n = b->n;
+    w_attr_str(&w, w.f, "format", RED_FORMAT);
+    w_attr_long(&w, w.f, "format_version", RED_FORMAT_VERSION);
+    w_attr_str(&w, w.f, "flexcms_version", FX_VERSION);
+    w_attr_str(&w, w.f, "source", b->source);
+    w_attr_str(&w, w.f, "options", b->options);
+    w_attr_str(&w, w.f, "units", b->units);
+    w_attr_long(&w, w.f, "dim", b->dim);
+    w_attr_long(&w, w.f, "n", (long long)n);
+    w_attr_long(&w, w.f, "nb", (long long)b->nb);
+    w_attr_long(&w, w.f, "nm", (long long)b->nm);
+    w_attr_long(&w, w.f, "ninode", (long long)b->ninode);
+    w_attr_long(&w, w.f, "nrec", (long long)b->nrec);
+    w_attr_long(&w, w.f, "ndof_full", (long long)b->ndof_full);
+    w_mat(&w, "K", n, n, b->K);
+    w_mat(&w, "M", n, n, b->M);
+    w_longs(&w, "interface/dof_node", b->nb, b->bnode);
+    w_ints(&w, "interface/dof_comp", b->nb, b->bcomp);
+    w_longs(&w, "interface/node", b->ninode, b->inode);
+    /* ixyz is 3 per node, already row-major (ninode, 3). */
+    const hsize_t dxyz[2] = {b->ninode, 3};
+    w_ds(&w, "interface/xyz", 2, dxyz, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, b->ixyz);
+    w_vec(&w, "modes/freq_hz", b->nm, b->freq_hz);
+    w_scalar(&w, "inertia/mass", b->mass);
+    w_vec(&w, "inertia/first_moment", 3, b->first_moment);
+    w_mat(&w, "inertia/J", 3, 3, b->inertia);
+    w_mat(&w, "inertia/Ct", 3, n, b->Ct);
+    w_mat(&w, "inertia/Cr", 3, n, b->Cr);
+    w_field(&w, b);
+    if (!w.failed) {
+        hid_t g = H5Gopen2(w.f, "inertia", H5P_DEFAULT);
+        w_attr_long(&w, g, "have_field_mass", b->have_field_mass);
+        H5Gclose(g);
+    }
+    w_scalar(&w, "checks/rigid_residual", b->check_rigid_residual);
+    w_scalar(&w, "checks/rigid_repro", b->check_rigid_repro);
+    w_scalar(&w, "checks/mass_rel", b->check_mass_rel);
+    w_scalar(&w, "checks/com_rel", b->check_com_rel);
+    w_scalar(&w, "checks/inertia_rel", b->check_inertia_rel);
+    w_scalar(&w, "checks/ortho", b->check_ortho);
+    if (b->nrec) {
+        w_longs(&w, "recovery/node", b->nrec, b->rnode);
+        w_ints(&w, "recovery/comp", b->nrec, b->rcomp);
+        w_mat(&w, "recovery/T", b->nrec, n, b->Trec);
+    }
+    if (H5Fclose(w.f) < 0) wfail(&w, "the file (closing)");
+    if (w.failed) {
+        unlink(tmp);
+        return fx_ctx_code(ctx);
+    }
+    return fx_rename_into_place(tmp, path, ctx);
+}
+
+/* ---- reading ---------------------------------------------------------- */
+typedef struct rd {
+    hid_t f;
+    fx_ctx *ctx;
+    const char *path;
+    int failed;
+} rd;
+
+static void rfail(rd *r, const char *fmt, const char *a, const char *b)
+{
+    if (!r->failed) {
+        char msg[512];
+        snprintf(msg, sizeof msg, fmt, a, b);
+        FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, 0, "not a valid reduced-body file: %s", msg);
+    }
+    r->failed = 1;
+}
+
+static long long r_attr_long(rd *r, const char *name)
+{
+    long long v = 0;
+    if (r->failed) return 0;
+    hid_t a = H5Aexists(r->f, name) > 0 ? H5Aopen(r->f, name, H5P_DEFAULT) : -1;
+    if (a < 0 || H5Aread(a, H5T_NATIVE_LLONG, &v) < 0)
+        rfail(r, "attribute '%s' is missing or not an integer%s", name, "");
+    if (a >= 0) H5Aclose(a);
+    return v;
+}
+
+static void r_attr_str(rd *r, hid_t loc, const char *name, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    if (r->failed) return;
+    hid_t a = H5Aexists(loc, name) > 0 ? H5Aopen(loc, name, H5P_DEFAULT) : -1;
+    hid_t t = a >= 0 ? H5Aget_type(a) : -1;
+    if (t < 0 || H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t) > 0) {
+        rfail(r, "attribute '%s' is missing or not a fixed-length string%s", name, "");
+    } else {
+        size_t len = H5Tget_size(t);
+        char *tmp = calloc(len + 1, 1);
+        hid_t mt = H5Tcopy(t);
+        if (!tmp || H5Aread(a, mt, tmp) < 0) rfail(r, "attribute '%s' cannot be read%s", name, "");
+        else snprintf(buf, size, "%s", tmp);
+        H5Tclose(mt);
+        free(tmp);
+    }
+    if (t >= 0) H5Tclose(t);
+    if (a >= 0) H5Aclose(a);
+}
+
+/* Does every link of the path "a/b/c" exist? */
+static int path_exists(hid_t f, const char *name)
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", name);
+    for (char *p = buf;; p++) {
+        if (*p != '/' && *p != '\0') continue;
+        const char c = *p;
+        *p = '\0';
+        if (H5Lexists(f, buf, H5P_DEFAULT) <= 0) return 0;
+        if (!c) return 1;
+        *p = c;
+    }
+}
+
+/* Reads dataset `name`, which must have exactly the given shape. */
+static void r_ds(rd *r, const char *name, int rank, const hsize_t *dims, hid_t mtype,
+                 void *buf)
+{
+    if (r->failed) return;
+    if (!path_exists(r->f, name)) {
+        rfail(r, "dataset '%s' is missing%s", name, "");
+        return;
+    }
+    hid_t d = H5Dopen2(r->f, name, H5P_DEFAULT);
+    hid_t s = d >= 0 ? H5Dget_space(d) : -1;
+    if (s < 0) {
+        rfail(r, "dataset '%s' cannot be opened%s", name, "");
+        if (d >= 0) H5Dclose(d);
+        return;
+    }
+    hsize_t got[8] = {0};
+    int grank = H5Sget_simple_extent_ndims(s);
+    if (grank >= 0 && grank <= 8) H5Sget_simple_extent_dims(s, got, NULL);
+    int ok = grank == rank;
+    for (int k = 0; ok && k < rank; k++) ok = got[k] == dims[k];
+    if (!ok) {
+        char want[96] = "", have[96] = "";
+        for (int k = 0; k < rank; k++)
+            snprintf(want + strlen(want), sizeof want - strlen(want), "%s%llu", k ? " x " : "",
+                     (unsigned long long)dims[k]);
+        for (int k = 0; k < grank && k < 8; k++)
+            snprintf(have + strlen(have), sizeof have - strlen(have), "%s%llu", k ? " x " : "",
+                     (unsigned long long)got[k]);
+        char both[200];
+        snprintf(both, sizeof both, "%s, expected %s", grank ? have : "scalar",
+                 rank ? want : "scalar");
+        rfail(r, "dataset '%s' has shape %s", name, both);
+    } else {
+        hsize_t count = 1;
+        for (int k = 0; k < rank; k++) count *= dims[k];
+        if (count && H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+            rfail(r, "dataset '%s' cannot be read (damaged file?)%s", name, "");
+    }
+    H5Sclose(s);
+    H5Dclose(d);
+}
+
+static double r_scalar(rd *r, const char *name)
+{
+    double v = NAN;
+    r_ds(r, name, 0, NULL, H5T_NATIVE_DOUBLE, &v);
+    return v;
+}
+
+static void r_mat(rd *r, const char *name, size_t rows, size_t cols, double *A)
+{
+    if (r->failed) return;
+    double *t = fx_malloc(r->ctx, (rows && cols) ? rows * cols : 1, sizeof *t);
+    if (!t) {
+        r->failed = 1;
+        return;
+    }
+    const hsize_t d[2] = {rows, cols};
+    r_ds(r, name, 2, d, H5T_NATIVE_DOUBLE, t);
+    for (size_t j = 0; j < cols; j++)
+        for (size_t i = 0; i < rows; i++) A[i + j * rows] = t[i * cols + j];
+    free(t);
+}
+
+fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
+{
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    if (access(path, R_OK) != 0)
+        return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot read the file");
+    if (H5Fis_hdf5(path) <= 0)
+        return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "not a reduced-body file: not an HDF5 "
+                          "file (or its header is damaged)");
+    rd r = {.ctx = ctx, .path = path};
+    r.f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (r.f < 0)
+        return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "HDF5 cannot open the file (damaged or "
+                          "truncated?)");
+    red_body *b = NULL;
+    char fmt[64];
+    r_attr_str(&r, r.f, "format", fmt, sizeof fmt);
+    if (!r.failed && strcmp(fmt, RED_FORMAT)) rfail(&r, "format is \"%s\", expected \"%s\"", fmt, RED_FORMAT);
+    const long long ver = r_attr_long(&r, "format_version");
+    if (!r.failed && ver != RED_FORMAT_VERSION) {
+        FX_FAIL_IN(ctx, FX_EUNSUP, path, 0, "reduced-body format version %lld; this flexcms "
+                   "(%s) reads version %d: %s", ver, FX_VERSION, RED_FORMAT_VERSION,
+                   ver > RED_FORMAT_VERSION ? "written by a newer flexcms" :
+                                              "an older file, reduce the model again");
+        r.failed = 1;
+    }
+    const long long dim = r_attr_long(&r, "dim"), n = r_attr_long(&r, "n");
+    const long long nb = r_attr_long(&r, "nb"), nm = r_attr_long(&r, "nm");
+    const long long ninode = r_attr_long(&r, "ninode"), nrec = r_attr_long(&r, "nrec");
+    const long long nfull = r_attr_long(&r, "ndof_full");
+    if (!r.failed && (nb < 1 || nm < 0 || n != nb + nm || ninode < 1 || ninode > nb ||
+                      nrec < 0 || n > 1000000 || nrec > 1000000000LL))
+        rfail(&r, "sizes n, nb, nm, ninode, nrec are inconsistent%s%s", "", "");
+    if (!r.failed &&
+        red_body_alloc(&b, (int)dim, (size_t)nb, (size_t)nm, (size_t)ninode, (size_t)nrec, ctx))
+        r.failed = 1;
+    if (!r.failed) {
+        const size_t N = (size_t)n;
+        b->ndof_full = (size_t)nfull;
+        r_attr_str(&r, r.f, "source", b->source, sizeof b->source);
+        r_attr_str(&r, r.f, "options", b->options, sizeof b->options);
+        r_attr_str(&r, r.f, "units", b->units, sizeof b->units);
+        r_mat(&r, "K", N, N, b->K);
+        r_mat(&r, "M", N, N, b->M);
+        hsize_t d1[1] = {(hsize_t)nb};
+        r_ds(&r, "interface/dof_node", 1, d1, H5T_NATIVE_LONG, b->bnode);
+        r_ds(&r, "interface/dof_comp", 1, d1, H5T_NATIVE_INT, b->bcomp);
+        d1[0] = (hsize_t)ninode;
+        r_ds(&r, "interface/node", 1, d1, H5T_NATIVE_LONG, b->inode);
+        const hsize_t dxyz[2] = {(hsize_t)ninode, 3};
+        r_ds(&r, "interface/xyz", 2, dxyz, H5T_NATIVE_DOUBLE, b->ixyz);
+        d1[0] = (hsize_t)nm;
+        r_ds(&r, "modes/freq_hz", 1, d1, H5T_NATIVE_DOUBLE, b->freq_hz);
+        b->mass = r_scalar(&r, "inertia/mass");
+        d1[0] = 3;
+        r_ds(&r, "inertia/first_moment", 1, d1, H5T_NATIVE_DOUBLE, b->first_moment);
+        r_mat(&r, "inertia/J", 3, 3, b->inertia);
+        r_mat(&r, "inertia/Ct", 3, N, b->Ct);
+        r_mat(&r, "inertia/Cr", 3, N, b->Cr);
+        double *t = r.failed ? NULL : fx_malloc(ctx, 9 * N * N, sizeof *t);
+        if (!r.failed && !t) r.failed = 1;
+        const hsize_t ds[4] = {3, 3, N, N}, dx[3] = {3, 3, N};
+        r_ds(&r, "inertia/S", 4, ds, H5T_NATIVE_DOUBLE, t);
+        for (size_t a = 0; !r.failed && a < 3; a++)
+            for (size_t c = 0; c < 3; c++)
+                for (size_t i = 0; i < N; i++)
+                    for (size_t j = 0; j < N; j++)
+                        b->S[(a + 3 * c) * N * N + i + j * N] = t[((a * 3 + c) * N + i) * N + j];
+        r_ds(&r, "inertia/sx", 3, dx, H5T_NATIVE_DOUBLE, t);
+        for (size_t a = 0; !r.failed && a < 3; a++)
+            for (size_t c = 0; c < 3; c++)
+                for (size_t j = 0; j < N; j++)
+                    b->sx[(a + 3 * c) * N + j] = t[(a * 3 + c) * N + j];
+        free(t);
+        if (!r.failed) {
+            hid_t g = H5Gopen2(r.f, "inertia", H5P_DEFAULT);
+            long long v = 0;
+            hid_t a = g >= 0 && H5Aexists(g, "have_field_mass") > 0
+                          ? H5Aopen(g, "have_field_mass", H5P_DEFAULT) : -1;
+            if (a < 0 || H5Aread(a, H5T_NATIVE_LLONG, &v) < 0)
+                rfail(&r, "attribute 'inertia/have_field_mass' is missing%s%s", "", "");
+            b->have_field_mass = (int)v;
+            if (a >= 0) H5Aclose(a);
+            if (g >= 0) H5Gclose(g);
+        }
+        b->check_rigid_residual = r_scalar(&r, "checks/rigid_residual");
+        b->check_rigid_repro = r_scalar(&r, "checks/rigid_repro");
+        b->check_mass_rel = r_scalar(&r, "checks/mass_rel");
+        b->check_com_rel = r_scalar(&r, "checks/com_rel");
+        b->check_inertia_rel = r_scalar(&r, "checks/inertia_rel");
+        b->check_ortho = r_scalar(&r, "checks/ortho");
+        if (nrec) {
+            d1[0] = (hsize_t)nrec;
+            r_ds(&r, "recovery/node", 1, d1, H5T_NATIVE_LONG, b->rnode);
+            r_ds(&r, "recovery/comp", 1, d1, H5T_NATIVE_INT, b->rcomp);
+            r_mat(&r, "recovery/T", (size_t)nrec, N, b->Trec);
+        }
+    }
+    H5Fclose(r.f);
+    if (r.failed) {
+        red_body_destroy(&b);
+        return fx_ctx_code(ctx) ? fx_ctx_code(ctx) : FX_EPARSE;
+    }
+    *out = b;
+    return FX_OK;
+}

@@ -1,0 +1,166 @@
+/* The reduced-body file: a written body reads back bit for bit, and wrong,
+ * old, newer, damaged or incomplete files are refused with a message that
+ * names the file and what is wrong. */
+#include <hdf5.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "flexcms/reduce.h"
+#include "red_models.h"
+
+static const beam_props steel = {2.1e11, 1e-4, 1e-8, 7850};
+
+static int same(const double *a, const double *b, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        if (!(a[k] == b[k] || (isnan(a[k]) && isnan(b[k])))) return 0;
+    return 1;
+}
+
+static void check_equal(const red_body *a, const red_body *b)
+{
+    EXPECT_EQ_INT(b->dim, a->dim);
+    EXPECT_EQ_INT(b->n, a->n);
+    EXPECT_EQ_INT(b->nb, a->nb);
+    EXPECT_EQ_INT(b->nm, a->nm);
+    EXPECT_EQ_INT(b->ninode, a->ninode);
+    EXPECT_EQ_INT(b->nrec, a->nrec);
+    EXPECT_EQ_INT(b->ndof_full, a->ndof_full);
+    if (b->n != a->n || b->nb != a->nb || b->nrec != a->nrec || b->ninode != a->ninode) return;
+    const size_t n = a->n;
+    EXPECT(same(a->K, b->K, n * n));
+    EXPECT(same(a->M, b->M, n * n));
+    EXPECT(!memcmp(a->bnode, b->bnode, a->nb * sizeof *a->bnode));
+    EXPECT(!memcmp(a->bcomp, b->bcomp, a->nb * sizeof *a->bcomp));
+    EXPECT(!memcmp(a->inode, b->inode, a->ninode * sizeof *a->inode));
+    EXPECT(same(a->ixyz, b->ixyz, 3 * a->ninode));
+    EXPECT(same(a->freq_hz, b->freq_hz, a->nm));
+    EXPECT(a->mass == b->mass);
+    EXPECT(same(a->first_moment, b->first_moment, 3));
+    EXPECT(same(a->inertia, b->inertia, 9));
+    EXPECT(same(a->Ct, b->Ct, 3 * n));
+    EXPECT(same(a->Cr, b->Cr, 3 * n));
+    EXPECT(same(a->S, b->S, 9 * n * n));
+    EXPECT(same(a->sx, b->sx, 9 * n));
+    EXPECT(same(a->Trec, b->Trec, a->nrec * n));
+    EXPECT(!memcmp(a->rnode, b->rnode, a->nrec * sizeof *a->rnode));
+    EXPECT(!memcmp(a->rcomp, b->rcomp, a->nrec * sizeof *a->rcomp));
+    EXPECT(same(&a->check_rigid_residual, &b->check_rigid_residual, 1));
+    EXPECT(same(&a->check_mass_rel, &b->check_mass_rel, 1));
+    EXPECT(same(&a->check_com_rel, &b->check_com_rel, 1));
+    EXPECT(same(&a->check_inertia_rel, &b->check_inertia_rel, 1));
+    EXPECT(same(&a->check_ortho, &b->check_ortho, 1));
+    EXPECT(same(&a->check_rigid_repro, &b->check_rigid_repro, 1));
+    EXPECT_EQ_INT(b->have_field_mass, a->have_field_mass);
+    EXPECT(!strcmp(a->source, b->source));
+    EXPECT(!strcmp(a->options, b->options));
+    EXPECT(!strcmp(a->units, b->units));
+}
+
+static void expect_refused(const char *path, fx_code code, const char *text, fx_ctx *ctx)
+{
+    red_body *b = NULL;
+    EXPECT(red_body_read(path, &b, ctx) == code);
+    EXPECT(b == NULL);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->input, path);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, text);
+    fx_ctx_clear(ctx);
+}
+
+/* Rewrites an integer attribute of the root group. */
+static void set_attr(const char *path, const char *name, long long v)
+{
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t a = H5Aopen(f, name, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_LLONG, &v);
+    H5Aclose(a);
+    H5Fclose(f);
+}
+
+int main(void)
+{
+    fx_ctx *ctx = fx_ctx_create();
+    fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
+    char dir[] = "/tmp/red_file_XXXXXX";
+    EXPECT(mkdtemp(dir) != NULL);
+    char path[256], bad[256], cmd[600];
+    snprintf(path, sizeof path, "%s/beam.h5", dir);
+    snprintf(bad, sizeof bad, "%s/bad.h5", dir);
+
+    fe_model *geo = NULL;
+    const double x0[2] = {0.1, 0.2};
+    fe_system *sys = beam_system(&geo, 6, 1.5, x0, 0.6, 0.8, &steel, ctx);
+    const char *spec[] = {"ENDS"}, *all[] = {"all"};
+    fx_idx *beq = NULL, *rec = NULL;
+    size_t nb = 0, nrec = 0;
+    EXPECT_OK(ctx, red_select_dofs(sys, spec, 1, "interface", &beq, &nb, ctx));
+    EXPECT_OK(ctx, red_select_all_dofs(sys, all, 1, "recovery", &rec, &nrec, ctx));
+    red_opts o = {.rec = rec, .nrec = nrec, .source = "beam.inp", .options = "-n 0",
+                  .units = "m kg s N"};
+    red_cb *cb = NULL;
+    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    if (!cb) return fx_test_done("red_file");
+    red_body *a = red_cb_take_body(cb);
+    /* Field data a later fe provides; any values must round-trip. */
+    for (size_t k = 0; k < 9 * a->n * a->n; k++) a->S[k] = (double)k / 7;
+    for (size_t k = 0; k < 9 * a->n; k++) a->sx[k] = -(double)k / 3;
+    EXPECT_OK(ctx, red_body_write(a, path, ctx));
+    red_body *b = NULL;
+    EXPECT_OK(ctx, red_body_read(path, &b, ctx));
+    if (b) check_equal(a, b);
+    red_body_destroy(&b);
+
+    /* Output into a folder that does not exist: an error, nothing left. */
+    char nowhere[300];
+    snprintf(nowhere, sizeof nowhere, "%s/no/such/dir/x.h5", dir);
+    EXPECT(red_body_write(a, nowhere, ctx) == FX_EIO);
+    fx_ctx_clear(ctx);
+
+    /* Not HDF5; missing; truncated; another format; other versions. */
+    FILE *fp = fopen(bad, "w");
+    fputs("%%MatrixMarket matrix coordinate real general\n", fp);
+    fclose(fp);
+    expect_refused(bad, FX_EPARSE, "not an HDF5 file", ctx);
+    snprintf(cmd, sizeof cmd, "%s/missing.h5", dir);
+    expect_refused(cmd, FX_EIO, "cannot read", ctx);
+    snprintf(cmd, sizeof cmd, "head -c 3000 %s > %s", path, bad);
+    EXPECT(system(cmd) == 0);
+    {
+        red_body *t = NULL;
+        EXPECT(red_body_read(bad, &t, ctx) != FX_OK);
+        EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->input, bad);
+        fx_ctx_clear(ctx);
+    }
+    hid_t f = H5Fcreate(bad, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(f);
+    expect_refused(bad, FX_EPARSE, "attribute 'format' is missing", ctx);
+    snprintf(cmd, sizeof cmd, "cp %s %s", path, bad);
+    EXPECT(system(cmd) == 0);
+    set_attr(bad, "format_version", 2);
+    expect_refused(bad, FX_EUNSUP, "written by a newer flexcms", ctx);
+    set_attr(bad, "format_version", 0);
+    expect_refused(bad, FX_EUNSUP, "an older file", ctx);
+    set_attr(bad, "format_version", 1);
+    set_attr(bad, "nm", 3);
+    expect_refused(bad, FX_EPARSE, "inconsistent", ctx);
+    EXPECT(system(cmd) == 0);
+    set_attr(bad, "n", 7);
+    set_attr(bad, "nm", 1);
+    expect_refused(bad, FX_EPARSE, "dataset 'K' has shape 6 x 6, expected 7 x 7", ctx);
+    EXPECT(system(cmd) == 0);
+    f = H5Fopen(bad, H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(f, "inertia/Ct", H5P_DEFAULT);
+    H5Fclose(f);
+    expect_refused(bad, FX_EPARSE, "dataset 'inertia/Ct' is missing", ctx);
+
+    red_body_destroy(&a);
+    free(beq);
+    free(rec);
+    red_cb_destroy(&cb, ctx);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&geo);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    EXPECT(system(cmd) == 0);
+    fx_ctx_destroy(&ctx);
+    return fx_test_done("red_file");
+}
