@@ -9,6 +9,8 @@
 
 static const cli_command commands[] = {
     {"inspect", "check a matrix file: size, symmetry, norms, definiteness", cmd_inspect},
+    {"info", "what a reduced-body file holds: DOFs, interface, frequencies, mass", cmd_info},
+    {"export", "write a reduced body's matrices as Matrix Market", cmd_export},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];
 

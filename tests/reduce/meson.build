@@ -17,3 +17,4 @@ if debian_python.found()
     args : [files('../py/h5_body.py'), body_dump, meson.current_build_dir() / 'h5_body'],
     suite : 'interop', timeout : 120)
 endif
+test('e2e_body', sh, args : [files('e2e_body.sh'), flexcms_exe, body_dump], suite : 'e2e')
