@@ -206,4 +206,61 @@ FX_NODISCARD fx_code fe_system_check_stiffness(const fe_system *s, fx_idx *bad_e
 
 void fe_system_destroy(fe_system **s, fx_ctx *ctx);
 
+/* ---- file formats: import and export ---------------------------------
+ * Readers check what they read: every error names the file and the line
+ * (or the byte offset in binary files) and what was expected.  See
+ * docs/formats.md for the supported subset of each format. */
+
+/* A material and section given to an element set from outside the file
+ * (gmsh physical groups, study files, the command line). */
+typedef struct fe_group_assign {
+    const char *elset;       /* element set name (gmsh: physical name or number) */
+    fe_material material;
+    fe_section section;      /* section.material is ignored: it gets `material` */
+} fe_group_assign;
+
+typedef struct fe_read_opts {
+    int dim;                 /* 0: from the file; 2 or 3 for formats that cannot
+                                tell (gmsh, unv: planar meshes have z = 0)       */
+    const fe_group_assign *assign;   /* applied after reading, in order         */
+    size_t nassign;
+    int mesh_only;           /* 1: elements without a section are allowed
+                                (conversion, viewing); 0: an error           */
+} fe_read_opts;
+
+/* Reads a model, choosing the reader by extension (.inp, .msh, .unv) or, for
+ * other names, by content.  opts may be NULL.  Unsupported keywords and
+ * entities are listed in one warning, never silently dropped. */
+FX_NODISCARD fx_code fe_model_read(const char *path, const fe_read_opts *opts,
+                                   fe_model **out, fx_ctx *ctx);
+/* The individual readers (same contract). */
+FX_NODISCARD fx_code fe_model_read_inp(const char *path, const fe_read_opts *opts,
+                                       fe_model **out, fx_ctx *ctx);
+
+/* Imports K and M written by another program.  The format is chosen by the
+ * files:
+ *  - Matrix Market (K and M files starting '%%MatrixMarket'): `dofs` is a DOF
+ *    map, a text file with one "node component" pair per line, the k-th pair
+ *    naming equation k (1-based order); component 1..6 or UX UY UZ RX RY RZ;
+ *    lines starting '#' or '%' are comments.
+ *  - CalculiX *MATRIX STORAGE (K = jobname.sti, M = jobname.mas, dofs =
+ *    jobname.dof; M and dofs may be NULL to derive them from K).
+ *  - Abaqus *MATRIX GENERATE text ("node, dof, node, dof, value" lines;
+ *    dofs must be NULL: the map is the sorted set of (node, dof) seen).
+ *  - Rutherford-Boeing (.rb .rsa .psa; dofs as for Matrix Market).
+ * geometry (may be NULL) is kept by reference for coordinates. */
+FX_NODISCARD fx_code fe_system_read_matrices(const char *K, const char *M,
+                                             const char *dofs,
+                                             const fe_model *geometry,
+                                             fe_system **out, fx_ctx *ctx);
+
+/* Writes DIR/K.mtx, DIR/M.mtx (Matrix Market, symmetric) and DIR/dofs.txt
+ * (the DOF map above) atomically, creating DIR if needed.  comment (may be
+ * NULL) goes into the headers. */
+FX_NODISCARD fx_code fe_system_write_mtx(const fe_system *s, const char *dir,
+                                         const char *comment, fx_ctx *ctx);
+/* Writes the DOF map of s to path. */
+FX_NODISCARD fx_code fe_system_write_dofs(const fe_system *s, const char *path,
+                                          fx_ctx *ctx);
+
 #endif

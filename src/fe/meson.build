@@ -12,4 +12,8 @@ lib_sources += files(
 
 # File formats: mesh and matrix import, export.
 lib_sources += files(
+  'fe_read.c',
+  'fe_read_inp.c',
+  'fe_read_mtx.c',
+  'fe_write_mtx.c',
 )

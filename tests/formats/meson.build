@@ -1,1 +1,14 @@
-# tests of formats: executables registered with suite 'unit' (fast, also run under sanitizers) or 'formats' (slower, end-to-end)
+# tests of formats: executables registered with suite 'unit' (fast, also run
+# under sanitizers) or 'formats' (slower, end-to-end)
+formats_inc = include_directories('../../src/fe', '..')
+formats_data = meson.current_source_dir() / 'data'
+formats_tests = {
+  'formats_inp' : files('test_formats_inp.c'),
+  'formats_mtx' : files('test_formats_mtx.c'),
+}
+foreach name, src : formats_tests
+  exe = executable('test_' + name, src, dependencies : flexcms_dep,
+    include_directories : formats_inc,
+    c_args : ['-DDATA_DIR="' + formats_data + '"'])
+  test(name, exe, suite : 'unit', timeout : 60)
+endforeach

@@ -1,0 +1,37 @@
+/* Internals shared by the file readers and writers of src/fe. */
+#ifndef FE_READ_IMPL_H
+#define FE_READ_IMPL_H
+
+#include "fe_impl.h"
+
+/* Applies opts->assign (materials and sections by element set) and, unless
+ * opts->mesh_only, checks that every element has a section.  describe(e)
+ * may add where element index e came from ("line 12", "physical group 3"). */
+FX_NODISCARD fx_code fe__read_finish(fe_model *m, const fe_read_opts *opts,
+                                     void (*describe)(const void *user, size_t e,
+                                                      char *buf, size_t size),
+                                     const void *user, fx_ctx *ctx);
+
+/* Sets the dimension of a model that was built as 3D before the file said
+ * it is planar; nodes must have z = 0. */
+FX_NODISCARD fx_code fe__model_set_planar(fe_model *m, fx_ctx *ctx);
+
+/* Removes trailing blanks in place and returns s after leading blanks. */
+char *fe__trim(char *s);
+
+/* Component names or numbers: "1".."6", "UX".."RZ"; 0 if neither. */
+int fe__parse_comp(const char *s);
+
+/* A growing list of distinct short texts with a count and the first place
+ * each was seen: the one warning about what a reader ignored. */
+typedef struct fe__ignored {
+    struct { char what[96]; long count; long first_line; int file; } *item;
+    size_t n, cap;
+} fe__ignored;
+FX_NODISCARD fx_code fe__ignored_add(fe__ignored *ig, const char *what, int file,
+                                     long line, fx_ctx *ctx);
+/* "ignored (not supported): *STEP (line 40), *FREQUENCY (line 41, 2x)". */
+void fe__ignored_warn(const fe__ignored *ig, const char *const *files, fx_ctx *ctx);
+void fe__ignored_free(fe__ignored *ig);
+
+#endif

@@ -1,0 +1,1607 @@
+/* Abaqus / CalculiX input decks (.inp): the model-data subset that link
+ * models use.  Keywords and names are case-insensitive (names are stored in
+ * upper case, as CalculiX does); "**" starts a comment; a keyword line
+ * ending in ',' continues on the next line; element records continue over
+ * as many lines as their node count needs.
+ *
+ * The deck is read in one pass into the model; what may legally refer
+ * forward (element nodes, section materials) is resolved at the end, with
+ * the line of the reference in every error. */
+#include <ctype.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "fe_read_impl.h"
+#include "flexcms/io.h"
+
+enum { INP_MAXDEPTH = 16, INP_MAXPARAM = 24, INP_NAMELEN = 80, INP_MAXREC = 21 };
+
+/* Element families: what a section must be, and the point elements that
+ * *MASS, *ROTARY INERTIA, *SPRING and *DISTRIBUTING COUPLING refer to. */
+enum {
+    FAM_TRUSS, FAM_BEAM, FAM_PSTRESS, FAM_PSTRAIN, FAM_SHELL, FAM_SOLID,
+    FAM_MASS, FAM_ROTI, FAM_SPRING1, FAM_SPRING2, FAM_DCOUP
+};
+#define FAM_IS_POINT(f) ((f) >= FAM_MASS)
+
+typedef struct inp_etype {
+    const char *name;
+    int type;          /* fe_elem_type, or -1 for point elements */
+    int fam;
+    int nn;
+    int planar;        /* 1 planar only, 0 spatial only, -1 either */
+    const char *note;  /* set when flexcms's formulation differs */
+} inp_etype;
+
+static const inp_etype etypes[] = {
+    {"T2D2", FE_TRUSS2, FAM_TRUSS, 2, 1, NULL},
+    {"T3D2", FE_TRUSS2, FAM_TRUSS, 2, 0, NULL},
+    {"B21", FE_BEAM2, FAM_BEAM, 2, 1, "B21 -> Euler-Bernoulli frame (no shear)"},
+    {"B23", FE_BEAM2, FAM_BEAM, 2, 1, NULL},
+    {"B31", FE_BEAM2_TIM, FAM_BEAM, 2, 0, NULL},
+    {"B33", FE_BEAM2, FAM_BEAM, 2, 0, NULL},
+    {"CPS3", FE_T3, FAM_PSTRESS, 3, 1, NULL},
+    {"CPS4", FE_Q4, FAM_PSTRESS, 4, 1, "CPS4 -> incompatible-mode Q4"},
+    {"CPS4R", FE_Q4, FAM_PSTRESS, 4, 1, "CPS4R -> incompatible-mode Q4"},
+    {"CPS4I", FE_Q4, FAM_PSTRESS, 4, 1, NULL},
+    {"CPS6", FE_T6, FAM_PSTRESS, 6, 1, NULL},
+    {"CPS8", FE_Q8, FAM_PSTRESS, 8, 1, NULL},
+    {"CPS8R", FE_Q8, FAM_PSTRESS, 8, 1, "CPS8R -> CPS8 (full integration)"},
+    {"CPE3", FE_T3, FAM_PSTRAIN, 3, 1, NULL},
+    {"CPE4", FE_Q4, FAM_PSTRAIN, 4, 1, "CPE4 -> incompatible-mode Q4"},
+    {"CPE4R", FE_Q4, FAM_PSTRAIN, 4, 1, "CPE4R -> incompatible-mode Q4"},
+    {"CPE4I", FE_Q4, FAM_PSTRAIN, 4, 1, NULL},
+    {"CPE6", FE_T6, FAM_PSTRAIN, 6, 1, NULL},
+    {"CPE8", FE_Q8, FAM_PSTRAIN, 8, 1, NULL},
+    {"CPE8R", FE_Q8, FAM_PSTRAIN, 8, 1, "CPE8R -> CPE8 (full integration)"},
+    {"S3", FE_S3, FAM_SHELL, 3, 0, NULL},
+    {"S3R", FE_S3, FAM_SHELL, 3, 0, NULL},
+    {"S4", FE_S4, FAM_SHELL, 4, 0, NULL},
+    {"S4R", FE_S4, FAM_SHELL, 4, 0, "S4R -> S4 (full integration)"},
+    {"S8", FE_S8, FAM_SHELL, 8, 0, NULL},
+    {"S8R", FE_S8, FAM_SHELL, 8, 0, "S8R -> S8 (full integration)"},
+    {"C3D4", FE_TET4, FAM_SOLID, 4, 0, NULL},
+    {"C3D10", FE_TET10, FAM_SOLID, 10, 0, NULL},
+    {"C3D8", FE_HEX8, FAM_SOLID, 8, 0, NULL},
+    {"C3D8R", FE_HEX8, FAM_SOLID, 8, 0, "C3D8R -> C3D8 (full integration)"},
+    {"C3D8I", FE_HEX8, FAM_SOLID, 8, 0, "C3D8I -> C3D8"},
+    {"C3D20", FE_HEX20, FAM_SOLID, 20, 0, NULL},
+    {"C3D20R", FE_HEX20, FAM_SOLID, 20, 0, "C3D20R -> C3D20 (full integration)"},
+    {"MASS", -1, FAM_MASS, 1, -1, NULL},
+    {"ROTARYI", -1, FAM_ROTI, 1, -1, NULL},
+    {"SPRING1", -1, FAM_SPRING1, 1, -1, NULL},
+    {"SPRING2", -1, FAM_SPRING2, 2, -1, NULL},
+    {"DCOUP3D", -1, FAM_DCOUP, 1, 0, NULL},
+};
+#define NETYPES (sizeof etypes / sizeof etypes[0])
+
+/* Types that users will try, with the reason they are refused. */
+static const struct { const char *name, *why; } refused[] = {
+    {"B32", "3-node quadratic beams are not in the element library (use B31 or B33)"},
+    {"B22", "3-node quadratic beams are not in the element library (use B21 or B23)"},
+    {"S6", "6-node shells are not in the element library (use S3, S4 or S8)"},
+    {"C3D6", "wedge elements are not in the element library"},
+    {"C3D15", "wedge elements are not in the element library"},
+    {"SPRINGA", "axial springs are not supported (use SPRING1 / SPRING2)"},
+};
+
+enum { SEC_SOLID, SEC_SHELL, SEC_BEAM, SEC_BEAMGEN };
+enum { SH_RECT, SH_CIRC, SH_PIPE, SH_BOX, SH_GENERAL };
+
+typedef struct inp_sec {
+    int kw, shape;
+    char elset[INP_NAMELEN], mat[64];
+    double d[8];
+    int nd;
+    double n1[3];
+    double E, G, rho;          /* *BEAM GENERAL SECTION without a material */
+    int has_EG;
+    int file;
+    long line;
+} inp_sec;
+
+typedef struct inp_mat { int has_elastic, has_density, file; long line; } inp_mat;
+
+typedef struct inp_elset {
+    char name[INP_NAMELEN];
+    long *ids;
+    size_t n, cap;
+} inp_elset;
+
+typedef struct inp_point { long id, n1, n2; int fam; } inp_point;
+
+typedef struct inp_param { char name[40]; char *value; int used; } inp_param;
+
+typedef struct inp {
+    fe_model *m;
+    fx_ctx *ctx;
+    char **files;
+    size_t nfiles, capfiles;
+    struct { fx_reader *r; int file; } stk[INP_MAXDEPTH];
+    int depth;
+    char *line;                  /* current line (in the reader's buffer)   */
+    int pending;                 /* line read but not consumed (a keyword)   */
+    int file;                    /* where the current line is               */
+    long lineno;
+
+    char *kwbuf;                 /* keyword line with its continuations      */
+    size_t kwcap;
+    char kw[64];                 /* keyword name, upper case, no '*'         */
+    inp_param par[INP_MAXPARAM];
+    int npar;
+    int kwfile;
+    long kwline;
+
+    char **tok;                  /* fields of the current data line          */
+    size_t ntok, captok;
+    long *ids;                   /* scratch list of ids                      */
+    size_t nids, capids;
+    double *wts;
+    size_t capwts;
+
+    unsigned char *etab;         /* per model element: index into etypes     */
+    int *efile;
+    long *eline;
+    size_t capel;
+    inp_point *pt;               /* point elements                           */
+    size_t npt, cappt;
+    fx_idmap *ptmap;
+    inp_elset *sets;
+    size_t nsets, capsets;
+    inp_sec *secs;
+    size_t nsecs, capsecs;
+    inp_mat *mats;
+    size_t capmats;
+    int cur_mat;                 /* material whose options follow, or -1     */
+    int planar_file, spatial_file;
+    long planar_line, spatial_line;
+    const char *planar_type, *spatial_type;
+    fe__ignored ignored, notes;
+} inp;
+
+#define FAIL(p, code, ...) \
+    FX_FAIL_IN((p)->ctx, (code), (p)->files[(p)->file], (p)->lineno, __VA_ARGS__)
+#define FAIL_AT(p, f, l, code, ...) \
+    FX_FAIL_IN((p)->ctx, (code), (p)->files[f], (l), __VA_ARGS__)
+#define FAIL_KW(p, code, ...) \
+    FX_FAIL_IN((p)->ctx, (code), (p)->files[(p)->kwfile], (p)->kwline, __VA_ARGS__)
+#define GROW(p, arr, cap, need) \
+    fx_grow((void **)&(arr), &(cap), (need), sizeof *(arr), (p)->ctx)
+
+static void upcase(char *s)
+{
+    for (; *s; s++) *s = (char)toupper((unsigned char)*s);
+}
+
+/* ---- lines -------------------------------------------------------------- */
+static fx_code push_file(inp *p, const char *path)
+{
+    if (p->depth == INP_MAXDEPTH)
+        return FAIL(p, FX_EPARSE, "*INCLUDE nested deeper than %d files (does a file "
+                    "include itself?)", INP_MAXDEPTH);
+    if (GROW(p, p->files, p->capfiles, p->nfiles + 1)) return fx_ctx_code(p->ctx);
+    char *copy = strdup(path);
+    if (!copy) return FX_FAIL(p->ctx, FX_ENOMEM, "file name");
+    p->files[p->nfiles++] = copy;
+    fx_reader *r = NULL;
+    fx_code rc = fx_reader_open(&r, path, p->ctx);
+    if (rc) return rc;
+    p->stk[p->depth].r = r;
+    p->stk[p->depth].file = (int)p->nfiles - 1;
+    p->depth++;
+    return FX_OK;
+}
+
+/* Next line that is not a comment or blank; 1, 0 at the end of the deck. */
+static int next_line(inp *p)
+{
+    if (p->pending) {
+        p->pending = 0;
+        return 1;
+    }
+    while (p->depth > 0) {
+        fx_reader *r = p->stk[p->depth - 1].r;
+        char *line;
+        int got = fx_reader_next(r, &line, p->ctx);
+        if (got < 0) return got;
+        if (got == 0) {
+            fx_reader_close(&p->stk[--p->depth].r);
+            continue;
+        }
+        p->file = p->stk[p->depth - 1].file;
+        p->lineno = fx_reader_lineno(r);
+        char *s = fe__trim(line);
+        if (!*s || (s[0] == '*' && s[1] == '*')) continue;
+        p->line = s;
+        return 1;
+    }
+    return 0;
+}
+
+/* Splits the current data line at commas into p->tok; a trailing comma
+ * (continuation mark) adds no field. */
+static fx_code split_fields(inp *p)
+{
+    p->ntok = 0;
+    char *s = p->line;
+    for (;;) {
+        char *c = strchr(s, ',');
+        if (c) *c = '\0';
+        if (GROW(p, p->tok, p->captok, p->ntok + 1)) return fx_ctx_code(p->ctx);
+        p->tok[p->ntok++] = fe__trim(s);
+        if (!c) break;
+        s = c + 1;
+        if (!*fe__trim(s)) break;
+    }
+    return FX_OK;
+}
+
+/* The next data line of the current keyword: 1 with its fields in p->tok,
+ * 0 when a keyword line or the end follows. */
+static int data_line(inp *p)
+{
+    int got = next_line(p);
+    if (got <= 0) return got;
+    if (p->line[0] == '*') {
+        p->pending = 1;
+        return 0;
+    }
+    fx_code rc = split_fields(p);
+    return rc ? rc : 1;
+}
+
+/* ---- keyword lines ------------------------------------------------------ */
+static fx_code parse_keyword(inp *p)
+{
+    p->kwfile = p->file;
+    p->kwline = p->lineno;
+    size_t len = strlen(p->line);
+    if (GROW(p, p->kwbuf, p->kwcap, len + 1)) return fx_ctx_code(p->ctx);
+    memcpy(p->kwbuf, p->line, len + 1);
+    /* A trailing comma continues the parameters on the next line. */
+    while (len > 0 && p->kwbuf[len - 1] == ',') {
+        int got = next_line(p);
+        if (got < 0) return (fx_code)got;
+        if (got == 0 || p->line[0] == '*') {
+            if (got) p->pending = 1;
+            break;
+        }
+        size_t add = strlen(p->line);
+        if (GROW(p, p->kwbuf, p->kwcap, len + add + 1)) return fx_ctx_code(p->ctx);
+        memcpy(p->kwbuf + len, p->line, add + 1);
+        len += add;
+    }
+    char *s = p->kwbuf + 1, *c = strchr(s, ',');
+    if (c) *c = '\0';
+    /* The name, with runs of blanks made one ("*SOLID  SECTION"). */
+    size_t k = 0;
+    for (char *q = fe__trim(s); *q && k < sizeof p->kw - 1; q++)
+        if (!(*q == ' ' && (k == 0 || p->kw[k - 1] == ' ')))
+            p->kw[k++] = (char)toupper((unsigned char)*q);
+    p->kw[k] = '\0';
+    if (!k) return FAIL_KW(p, FX_EPARSE, "expected a keyword name after '*'");
+    p->npar = 0;
+    while (c) {
+        s = c + 1;
+        c = strchr(s, ',');
+        if (c) *c = '\0';
+        char *name = fe__trim(s);
+        if (!*name) continue;
+        if (p->npar == INP_MAXPARAM)
+            return FAIL_KW(p, FX_EPARSE, "*%s: more than %d parameters", p->kw,
+                           INP_MAXPARAM);
+        inp_param *pa = &p->par[p->npar++];
+        char *eq = strchr(name, '=');
+        pa->value = NULL;
+        pa->used = 0;
+        if (eq) {
+            *eq = '\0';
+            char *v = fe__trim(eq + 1);
+            size_t vl = strlen(v);
+            if (vl >= 2 && v[0] == '"' && v[vl - 1] == '"') {
+                v[vl - 1] = '\0';
+                v++;
+            }
+            pa->value = v;
+            name = fe__trim(name);
+        }
+        k = 0;
+        for (char *q = name; *q && k < sizeof pa->name - 1; q++)
+            if (!(*q == ' ' && (k == 0 || pa->name[k - 1] == ' ')))
+                pa->name[k++] = (char)toupper((unsigned char)*q);
+        pa->name[k] = '\0';
+    }
+    return FX_OK;
+}
+
+static inp_param *find_param(inp *p, const char *name)
+{
+    for (int i = 0; i < p->npar; i++)
+        if (!strcmp(p->par[i].name, name)) {
+            p->par[i].used = 1;
+            return &p->par[i];
+        }
+    return NULL;
+}
+
+/* A parameter's value; NULL when absent (an error if required). */
+static fx_code get_param(inp *p, const char *name, int required, const char **out)
+{
+    inp_param *pa = find_param(p, name);
+    *out = NULL;
+    if (!pa) {
+        if (required)
+            return FAIL_KW(p, FX_EPARSE, "*%s: expected the parameter %s=", p->kw, name);
+        return FX_OK;
+    }
+    if (!pa->value || !*pa->value)
+        return FAIL_KW(p, FX_EPARSE, "*%s: parameter %s needs a value (%s=...)", p->kw,
+                       name, name);
+    *out = pa->value;
+    return FX_OK;
+}
+
+/* A name parameter, upper-cased into buf. */
+static fx_code get_name(inp *p, const char *param, int required, char *buf, size_t size)
+{
+    const char *v;
+    fx_code rc = get_param(p, param, required, &v);
+    buf[0] = '\0';
+    if (rc || !v) return rc;
+    if (strlen(v) >= size)
+        return FAIL_KW(p, FX_EPARSE, "*%s: %s '%.40s...' is longer than %zu characters",
+                       p->kw, param, v, size - 1);
+    snprintf(buf, size, "%s", v);
+    upcase(buf);
+    return FX_OK;
+}
+
+/* Parameters this reader does not know go into the one warning. */
+static fx_code note_unused_params(inp *p)
+{
+    for (int i = 0; i < p->npar; i++)
+        if (!p->par[i].used) {
+            char what[96];
+            snprintf(what, sizeof what, "parameter %s of *%s", p->par[i].name, p->kw);
+            if (fe__ignored_add(&p->ignored, what, p->kwfile, p->kwline, p->ctx))
+                return fx_ctx_code(p->ctx);
+        }
+    return FX_OK;
+}
+
+/* ---- fields --------------------------------------------------------------- */
+static int nonempty(const inp *p, size_t k) { return k < p->ntok && p->tok[k][0]; }
+
+static fx_code field_long(inp *p, size_t k, const char *what, long *out)
+{
+    if (!nonempty(p, k))
+        return FAIL(p, FX_EPARSE, "*%s: field %zu (%s) is missing", p->kw, k + 1, what);
+    if (!fx_parse_long(p->tok[k], out))
+        return FAIL(p, FX_EPARSE, "*%s: field %zu (%s): expected an integer, got '%.40s'",
+                    p->kw, k + 1, what, p->tok[k]);
+    return FX_OK;
+}
+
+static fx_code field_double(inp *p, size_t k, const char *what, double *out)
+{
+    if (!nonempty(p, k))
+        return FAIL(p, FX_EPARSE, "*%s: field %zu (%s) is missing", p->kw, k + 1, what);
+    if (!fx_parse_double(p->tok[k], out))
+        return FAIL(p, FX_EPARSE, "*%s: field %zu (%s): expected a finite number, got "
+                    "'%.40s'", p->kw, k + 1, what, p->tok[k]);
+    return FX_OK;
+}
+
+/* An optional number with a default for an empty or missing field. */
+static fx_code field_double_or(inp *p, size_t k, const char *what, double dflt,
+                               double *out)
+{
+    if (!nonempty(p, k)) {
+        *out = dflt;
+        return FX_OK;
+    }
+    return field_double(p, k, what, out);
+}
+
+static fx_code no_more_fields(inp *p, size_t n, const char *expected)
+{
+    for (size_t k = n; k < p->ntok; k++)
+        if (p->tok[k][0])
+            return FAIL(p, FX_EPARSE, "*%s: expected %s, got %zu fields", p->kw, expected,
+                        p->ntok);
+    return FX_OK;
+}
+
+static fx_code push_id(inp *p, long id)
+{
+    if (GROW(p, p->ids, p->capids, p->nids + 1)) return fx_ctx_code(p->ctx);
+    p->ids[p->nids++] = id;
+    return FX_OK;
+}
+
+/* ---- sets ------------------------------------------------------------------ */
+static inp_elset *find_elset(inp *p, const char *name)
+{
+    for (size_t i = 0; i < p->nsets; i++)
+        if (!strcmp(p->sets[i].name, name)) return &p->sets[i];
+    return NULL;
+}
+
+static fx_code elset_add(inp *p, const char *name, const long *ids, size_t n)
+{
+    inp_elset *s = find_elset(p, name);
+    if (!s) {
+        if (GROW(p, p->sets, p->capsets, p->nsets + 1)) return fx_ctx_code(p->ctx);
+        s = &p->sets[p->nsets++];
+        memset(s, 0, sizeof *s);
+        snprintf(s->name, sizeof s->name, "%s", name);
+    }
+    if (GROW(p, s->ids, s->cap, s->n + n)) return fx_ctx_code(p->ctx);
+    memcpy(s->ids + s->n, ids, n * sizeof *ids);
+    s->n += n;
+    return FX_OK;
+}
+
+static int element_exists(const inp *p, long id)
+{
+    return fe_model_element_index(p->m, id) >= 0 || fx_idmap_get(p->ptmap, id) >= 0;
+}
+
+/* Appends to p->ids the nodes a field names: a node number or a node set. */
+static fx_code field_nodes(inp *p, size_t k, const char *what)
+{
+    const char *t = p->tok[k];
+    long id;
+    if (fx_parse_long(t, &id)) {
+        if (fe_model_node_index(p->m, id) < 0)
+            return FAIL(p, FX_EPARSE, "*%s: %s %ld is not defined (nodes must be "
+                        "defined before they are referred to)", p->kw, what, id);
+        return push_id(p, id);
+    }
+    char name[INP_NAMELEN];
+    if (!*t || strlen(t) >= sizeof name || isdigit((unsigned char)t[0]) || t[0] == '-')
+        return FAIL(p, FX_EPARSE, "*%s: field %zu (%s): expected a node number or a "
+                    "node set name, got '%.40s'", p->kw, k + 1, what, t);
+    snprintf(name, sizeof name, "%s", t);
+    upcase(name);
+    size_t n;
+    const long *ids = fe_model_nset(p->m, name, &n);
+    if (!ids)
+        return FAIL(p, FX_EPARSE, "*%s: node set '%s' is not defined", p->kw, name);
+    for (size_t i = 0; i < n; i++)
+        if (push_id(p, ids[i])) return fx_ctx_code(p->ctx);
+    return FX_OK;
+}
+
+/* The single node of a REF NODE= style parameter value. */
+static fx_code ref_node(inp *p, const char *v, const char *param, long *out)
+{
+    if (fx_parse_long(v, out)) {
+        if (fe_model_node_index(p->m, *out) < 0)
+            return FAIL_KW(p, FX_EPARSE, "*%s: %s=%ld: node %ld is not defined", p->kw,
+                           param, *out, *out);
+        return FX_OK;
+    }
+    char name[INP_NAMELEN];
+    snprintf(name, sizeof name, "%s", v);
+    upcase(name);
+    size_t n;
+    const long *ids = fe_model_nset(p->m, name, &n);
+    if (!ids || n != 1)
+        return FAIL_KW(p, FX_EPARSE, "*%s: %s=%s: expected a node number or a node set "
+                       "of one node", p->kw, param, v);
+    *out = ids[0];
+    return FX_OK;
+}
+
+/* GENERATE lines "first, last[, step]" (ids that do not exist are skipped,
+ * as CalculiX does) or lists of ids and set names. */
+static fx_code set_members(inp *p, int is_elset, int generate)
+{
+    const char *what = is_elset ? "element" : "node";
+    int got;
+    while ((got = data_line(p)) == 1) {
+        if (generate) {
+            long a, b, step = 1;
+            fx_code rc;
+            if ((rc = field_long(p, 0, "first", &a)) || (rc = field_long(p, 1, "last", &b)))
+                return rc;
+            if (nonempty(p, 2) && (rc = field_long(p, 2, "increment", &step))) return rc;
+            if ((rc = no_more_fields(p, 3, "'first, last[, increment]'"))) return rc;
+            if (a <= 0 || b < a || step <= 0)
+                return FAIL(p, FX_EPARSE, "*%s, GENERATE: expected 0 < first <= last and "
+                            "increment > 0, got %ld, %ld, %ld", p->kw, a, b, step);
+            if ((b - a) / step > 100000000L)
+                return FAIL(p, FX_EPARSE, "*%s, GENERATE: %ld..%ld spans more than 1e8 "
+                            "ids", p->kw, a, b);
+            for (long id = a; id <= b; id += step) {
+                int ok = is_elset ? element_exists(p, id)
+                                  : fe_model_node_index(p->m, id) >= 0;
+                if (ok && push_id(p, id)) return fx_ctx_code(p->ctx);
+                if (id > b - step) break;     /* no overflow past LONG_MAX */
+            }
+            continue;
+        }
+        for (size_t k = 0; k < p->ntok; k++) {
+            const char *t = p->tok[k];
+            if (!*t) continue;
+            long id;
+            if (fx_parse_long(t, &id)) {
+                if (is_elset ? !element_exists(p, id) : fe_model_node_index(p->m, id) < 0)
+                    return FAIL(p, FX_EPARSE, "*%s: %s %ld is not defined (define %ss "
+                                "before the sets that list them)", p->kw, what, id, what);
+                if (push_id(p, id)) return fx_ctx_code(p->ctx);
+            } else if (!is_elset) {
+                if (field_nodes(p, k, "node")) return fx_ctx_code(p->ctx);
+            } else {
+                char name[INP_NAMELEN];
+                snprintf(name, sizeof name, "%s", t);
+                upcase(name);
+                const inp_elset *s = find_elset(p, name);
+                if (!s)
+                    return FAIL(p, FX_EPARSE, "*ELSET: field %zu: '%.40s' is neither an "
+                                "element number nor a defined element set", k + 1, t);
+                for (size_t i = 0; i < s->n; i++)
+                    if (push_id(p, s->ids[i])) return fx_ctx_code(p->ctx);
+            }
+        }
+    }
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+/* ---- keyword handlers -------------------------------------------------- */
+static fx_code kw_node(inp *p)
+{
+    char nset[INP_NAMELEN];
+    const char *sys;
+    fx_code rc;
+    if ((rc = get_name(p, "NSET", 0, nset, sizeof nset)) ||
+        (rc = get_param(p, "SYSTEM", 0, &sys)))
+        return rc;
+    if (sys && strcasecmp(sys, "R"))
+        return FAIL_KW(p, FX_EUNSUP, "*NODE, SYSTEM=%s: only rectangular coordinates "
+                       "(SYSTEM=R) are supported", sys);
+    p->nids = 0;
+    int got;
+    while ((got = data_line(p)) == 1) {
+        long id;
+        double x[3];
+        if ((rc = field_long(p, 0, "node number", &id))) return rc;
+        for (int c = 0; c < 3; c++)
+            if ((rc = field_double_or(p, (size_t)c + 1, "coordinate", 0.0, &x[c])))
+                return rc;
+        if ((rc = no_more_fields(p, 4, "'node, x, y, z'"))) return rc;
+        if (id <= 0) return FAIL(p, FX_EPARSE, "*NODE: node number %ld is not positive", id);
+        if (fe_model_node_index(p->m, id) >= 0)
+            return FAIL(p, FX_EPARSE, "*NODE: node %ld is defined twice", id);
+        if (fe_model_add_node(p->m, id, x[0], x[1], x[2], p->ctx)) return fx_ctx_code(p->ctx);
+        if (*nset && push_id(p, id)) return fx_ctx_code(p->ctx);
+    }
+    if (got < 0) return (fx_code)got;
+    if (*nset && fe_model_add_nset(p->m, nset, p->ids, p->nids, p->ctx))
+        return fx_ctx_code(p->ctx);
+    return FX_OK;
+}
+
+static fx_code element_type(inp *p, const char *name, const inp_etype **out)
+{
+    for (size_t k = 0; k < NETYPES; k++)
+        if (!strcasecmp(name, etypes[k].name)) {
+            *out = &etypes[k];
+            return FX_OK;
+        }
+    for (size_t k = 0; k < sizeof refused / sizeof refused[0]; k++)
+        if (!strcasecmp(name, refused[k].name))
+            return FAIL_KW(p, FX_EUNSUP, "*ELEMENT, TYPE=%s: %s", name, refused[k].why);
+    return FAIL_KW(p, FX_EUNSUP, "*ELEMENT, TYPE=%s: unknown or unsupported element type "
+                   "(supported: T2D2 T3D2 B21 B23 B31 B33 CPS3 CPS4(R/I) CPS6 CPS8(R) "
+                   "CPE3 CPE4(R/I) CPE6 CPE8(R) S3 S4(R) S8(R) C3D4 C3D10 C3D8(R/I) "
+                   "C3D20(R) MASS ROTARYI SPRING1 SPRING2 DCOUP3D)", name);
+}
+
+static fx_code note_dimension(inp *p, const inp_etype *t)
+{
+    if (t->planar == 1 && !p->planar_type) {
+        p->planar_type = t->name;
+        p->planar_file = p->kwfile;
+        p->planar_line = p->kwline;
+    } else if (t->planar == 0 && !p->spatial_type) {
+        p->spatial_type = t->name;
+        p->spatial_file = p->kwfile;
+        p->spatial_line = p->kwline;
+    }
+    if (p->planar_type && p->spatial_type)
+        return FAIL_KW(p, FX_EPARSE, "planar element type %s (%s:%ld) and spatial type %s "
+                       "(%s:%ld) in one model", p->planar_type, p->files[p->planar_file],
+                       p->planar_line, p->spatial_type, p->files[p->spatial_file],
+                       p->spatial_line);
+    if (t->note && fe__ignored_add(&p->notes, t->note, p->kwfile, p->kwline, p->ctx))
+        return fx_ctx_code(p->ctx);
+    return FX_OK;
+}
+
+static fx_code kw_element(inp *p)
+{
+    char elset[INP_NAMELEN];
+    const char *tname;
+    const inp_etype *t = NULL;
+    fx_code rc;
+    if ((rc = get_param(p, "TYPE", 1, &tname)) || (rc = element_type(p, tname, &t)) ||
+        (rc = get_name(p, "ELSET", 0, elset, sizeof elset)) || (rc = note_dimension(p, t)))
+        return rc;
+    long rec[INP_MAXREC];
+    size_t nset = 0;
+    p->nids = 0;
+    int got;
+    while ((got = data_line(p)) == 1) {
+        const int file = p->file;
+        const long line = p->lineno;
+        size_t nv = 0;
+        const size_t want = (size_t)t->nn + 1;
+        for (;;) {
+            for (size_t k = 0; k < p->ntok; k++) {
+                if (nv == want)
+                    return FAIL(p, FX_EPARSE, "*ELEMENT, TYPE=%s: element %ld: expected "
+                                "%d node numbers, got more", t->name, rec[0], t->nn);
+                if ((rc = field_long(p, k, nv ? "node number" : "element number",
+                                     &rec[nv])))
+                    return rc;
+                if (rec[nv] <= 0)
+                    return FAIL(p, FX_EPARSE, "*ELEMENT: %s %ld is not positive",
+                                nv ? "node number" : "element number", rec[nv]);
+                nv++;
+            }
+            if (nv == want) break;
+            if ((got = data_line(p)) != 1) {
+                if (got < 0) return (fx_code)got;
+                return FAIL_AT(p, file, line, FX_EPARSE, "*ELEMENT, TYPE=%s: element %ld: "
+                               "expected %d node numbers, got %zu (record ends here)",
+                               t->name, rec[0], t->nn, nv ? nv - 1 : 0);
+            }
+        }
+        const long id = rec[0];
+        if (element_exists(p, id))
+            return FAIL_AT(p, file, line, FX_EPARSE, "*ELEMENT: element %ld is defined "
+                           "twice", id);
+        for (int a = 1; a <= t->nn; a++)
+            for (int b = a + 1; b <= t->nn; b++)
+                if (rec[a] == rec[b] && t->fam != FAM_SPRING2)
+                    return FAIL_AT(p, file, line, FX_EPARSE, "*ELEMENT: element %ld "
+                                   "lists node %ld twice", id, rec[a]);
+        if (t->type >= 0) {
+            const size_t e = fe_model_nelements(p->m);
+            size_t cap = p->capel;
+            if (GROW(p, p->etab, cap, e + 1)) return fx_ctx_code(p->ctx);
+            cap = p->capel;
+            if (GROW(p, p->efile, cap, e + 1)) return fx_ctx_code(p->ctx);
+            cap = p->capel;
+            if (GROW(p, p->eline, cap, e + 1)) return fx_ctx_code(p->ctx);
+            p->capel = cap;
+            if (fe_model_add_element(p->m, id, (fe_elem_type)t->type, rec + 1, -1, p->ctx))
+                return fx_ctx_code(p->ctx);
+            p->etab[e] = (unsigned char)(t - etypes);
+            p->efile[e] = file;
+            p->eline[e] = line;
+        } else {
+            if (GROW(p, p->pt, p->cappt, p->npt + 1) ||
+                fx_idmap_put(p->ptmap, id, (long)p->npt, p->ctx))
+                return fx_ctx_code(p->ctx);
+            for (int a = 1; a <= t->nn; a++)
+                if (fe_model_node_index(p->m, rec[a]) < 0)
+                    return FAIL_AT(p, file, line, FX_EPARSE, "*ELEMENT, TYPE=%s: element "
+                                   "%ld: node %ld is not defined", t->name, id, rec[a]);
+            p->pt[p->npt++] = (inp_point){id, rec[1], t->nn > 1 ? rec[2] : 0, t->fam};
+        }
+        if (*elset) {
+            if (push_id(p, id)) return fx_ctx_code(p->ctx);
+            nset++;
+        }
+    }
+    if (got < 0) return (fx_code)got;
+    if (*elset && elset_add(p, elset, p->ids, nset)) return fx_ctx_code(p->ctx);
+    return FX_OK;
+}
+
+static fx_code kw_set(inp *p, int is_elset)
+{
+    char name[INP_NAMELEN], from[INP_NAMELEN] = "";
+    fx_code rc = get_name(p, is_elset ? "ELSET" : "NSET", 1, name, sizeof name);
+    if (rc) return rc;
+    const int generate = find_param(p, "GENERATE") != NULL;
+    find_param(p, "UNSORTED");      /* order has no meaning here */
+    find_param(p, "INTERNAL");
+    if (!is_elset && (rc = get_name(p, "ELSET", 0, from, sizeof from))) return rc;
+    p->nids = 0;
+    if (*from) {   /* *NSET, NSET=A, ELSET=B: the nodes of B's elements */
+        const inp_elset *s = find_elset(p, from);
+        if (!s) return FAIL_KW(p, FX_EPARSE, "*NSET: element set '%s' is not defined", from);
+        for (size_t i = 0; i < s->n; i++) {
+            long e = fe_model_element_index(p->m, s->ids[i]);
+            if (e >= 0) {
+                fe_element_view v;
+                fe_model_element(p->m, (size_t)e, &v);
+                for (int a = 0; a < v.nnodes; a++)
+                    if (push_id(p, v.nodes[a])) return fx_ctx_code(p->ctx);
+            } else {
+                const inp_point *pt = &p->pt[fx_idmap_get(p->ptmap, s->ids[i])];
+                if (push_id(p, pt->n1) || (pt->n2 && push_id(p, pt->n2)))
+                    return fx_ctx_code(p->ctx);
+            }
+        }
+    }
+    if ((rc = set_members(p, is_elset, generate))) return rc;
+    if (is_elset) return elset_add(p, name, p->ids, p->nids);
+    return fe_model_add_nset(p->m, name, p->ids, p->nids, p->ctx);
+}
+
+static fx_code kw_material(inp *p)
+{
+    fe_material mat = {0};
+    fx_code rc = get_name(p, "NAME", 1, mat.name, sizeof mat.name);
+    if (rc) return rc;
+    for (size_t i = 0; i < fe_model_nmaterials(p->m); i++)
+        if (!strcmp(fe_model_material(p->m, (int)i)->name, mat.name))
+            return FAIL_KW(p, FX_EPARSE, "*MATERIAL: '%s' is defined twice (first at "
+                           "%s:%ld)", mat.name, p->files[p->mats[i].file], p->mats[i].line);
+    int idx;
+    size_t cap = p->capmats;
+    if (fe_model_add_material(p->m, &mat, &idx, p->ctx) ||
+        GROW(p, p->mats, cap, (size_t)idx + 1))
+        return fx_ctx_code(p->ctx);
+    p->capmats = cap;
+    p->mats[idx] = (inp_mat){0, 0, p->kwfile, p->kwline};
+    p->cur_mat = idx;
+    int got = data_line(p);
+    if (got == 1) return FAIL(p, FX_EPARSE, "*MATERIAL takes no data lines");
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+/* One data line of n numbers for a material option (temperature tables are
+ * not supported). */
+static fx_code material_line(inp *p, const char *what, size_t n, double *v)
+{
+    if (p->cur_mat < 0) return FAIL_KW(p, FX_EPARSE, "*%s outside a *MATERIAL", p->kw);
+    int got = data_line(p);
+    if (got < 0) return (fx_code)got;
+    if (got == 0) return FAIL_KW(p, FX_EPARSE, "*%s: expected a data line '%s'", p->kw, what);
+    for (size_t k = 0; k < n; k++) {
+        fx_code rc = field_double(p, k, k ? "second value" : "first value", &v[k]);
+        if (rc) return rc;
+    }
+    if ((got = data_line(p)) == 1)
+        return FAIL(p, FX_EUNSUP, "*%s: temperature-dependent data (more than one line) "
+                    "is not supported", p->kw);
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+static fx_code kw_elastic(inp *p)
+{
+    const char *type;
+    fx_code rc = get_param(p, "TYPE", 0, &type);
+    if (rc) return rc;
+    if (type && strcasecmp(type, "ISOTROPIC"))
+        return FAIL_KW(p, FX_EUNSUP, "*ELASTIC, TYPE=%s: only isotropic elasticity is "
+                       "supported", type);
+    double v[2];
+    if ((rc = material_line(p, "E, nu", 2, v))) return rc;
+    if (!(v[0] > 0) || !(v[1] > -1.0 && v[1] < 0.5))
+        return FAIL_KW(p, FX_EPARSE, "*ELASTIC: expected E > 0 and -1 < nu < 0.5, got "
+                       "E = %g, nu = %g", v[0], v[1]);
+    fe_material *mat = &p->m->mat[p->cur_mat];
+    mat->E = v[0];
+    mat->nu = v[1];
+    p->mats[p->cur_mat].has_elastic = 1;
+    return FX_OK;
+}
+
+static fx_code kw_density(inp *p)
+{
+    double rho;
+    fx_code rc = material_line(p, "density", 1, &rho);
+    if (rc) return rc;
+    if (!(rho >= 0)) return FAIL_KW(p, FX_EPARSE, "*DENSITY: %g is negative", rho);
+    p->m->mat[p->cur_mat].rho = rho;
+    p->mats[p->cur_mat].has_density = 1;
+    return FX_OK;
+}
+
+/* Reads up to max numbers of the current data line into v. */
+static fx_code line_numbers(inp *p, double *v, size_t max, int *n, const char *what)
+{
+    if (p->ntok > max && nonempty(p, max))
+        return FAIL(p, FX_EPARSE, "*%s: expected at most %zu values (%s), got %zu", p->kw,
+                    max, what, p->ntok);
+    *n = 0;
+    for (size_t k = 0; k < p->ntok && k < max; k++) {
+        if (!p->tok[k][0]) {
+            v[k] = 0.0;
+            continue;
+        }
+        fx_code rc = field_double(p, k, what, &v[k]);
+        if (rc) return rc;
+        *n = (int)k + 1;
+    }
+    return FX_OK;
+}
+
+static fx_code kw_section(inp *p, int kw)
+{
+    inp_sec s = {.kw = kw, .file = p->kwfile, .line = p->kwline, .n1 = {0, 0, -1}};
+    fx_code rc;
+    if ((rc = get_name(p, "ELSET", 1, s.elset, sizeof s.elset)) ||
+        (rc = get_name(p, "MATERIAL", kw != SEC_BEAMGEN, s.mat, sizeof s.mat)))
+        return rc;
+    const char *v;
+    if (kw == SEC_SHELL) {
+        if ((rc = get_param(p, "OFFSET", 0, &v))) return rc;
+        double off;
+        if (v && !(fx_parse_double(v, &off) && off == 0.0))
+            return FAIL_KW(p, FX_EUNSUP, "*SHELL SECTION, OFFSET=%s: only mid-surface "
+                           "shells (OFFSET=0) are supported", v);
+        if (find_param(p, "COMPOSITE") || find_param(p, "NODAL THICKNESS"))
+            return FAIL_KW(p, FX_EUNSUP, "*SHELL SECTION: composite and nodal-thickness "
+                           "shells are not supported");
+    }
+    if (kw == SEC_BEAM || kw == SEC_BEAMGEN) {
+        static const char *const shapes[] = {"RECT", "CIRC", "PIPE", "BOX", "GENERAL"};
+        if ((rc = get_param(p, "SECTION", kw == SEC_BEAM, &v))) return rc;
+        s.shape = -1;
+        if (!v) s.shape = SH_GENERAL;
+        for (int k = 0; v && k < 5; k++)
+            if (!strcasecmp(v, shapes[k])) s.shape = k;
+        if (s.shape < 0 || (kw == SEC_BEAMGEN && s.shape != SH_GENERAL))
+            return FAIL_KW(p, FX_EUNSUP, "*%s, SECTION=%s: supported shapes are RECT, "
+                           "CIRC, PIPE, BOX and GENERAL", p->kw, v);
+        for (int k = 1; k <= 2; k++) {
+            char name[16];
+            snprintf(name, sizeof name, "OFFSET%d", k);
+            double off;
+            if ((rc = get_param(p, name, 0, &v))) return rc;
+            if (v && !(fx_parse_double(v, &off) && off == 0.0))
+                return FAIL_KW(p, FX_EUNSUP, "*%s, %s=%s: beam offsets are not supported",
+                               p->kw, name, v);
+        }
+        if ((rc = get_param(p, "DENSITY", 0, &v))) return rc;
+        if (v && !(fx_parse_double(v, &s.rho) && s.rho >= 0))
+            return FAIL_KW(p, FX_EPARSE, "*%s, DENSITY=%s: expected a non-negative number",
+                           p->kw, v);
+    }
+    /* Data: dimensions / thickness / area; beams: the 1-direction; general
+     * beams without a material: E and G. */
+    int line = 0, got;
+    while ((got = data_line(p)) == 1) {
+        int n;
+        if (line == 0) {
+            if ((rc = line_numbers(p, s.d, 8, &s.nd, "section data"))) return rc;
+        } else if (line == 1 && (kw == SEC_BEAM || kw == SEC_BEAMGEN)) {
+            if ((rc = line_numbers(p, s.n1, 3, &n, "beam 1-direction"))) return rc;
+            if (n == 0) s.n1[2] = -1.0;
+        } else if (line == 2 && kw == SEC_BEAMGEN) {
+            double eg[2];
+            if ((rc = field_double(p, 0, "E", &eg[0])) || (rc = field_double(p, 1, "G", &eg[1])))
+                return rc;
+            s.E = eg[0];
+            s.G = eg[1];
+            s.has_EG = 1;
+        } else {
+            return FAIL(p, FX_EPARSE, "*%s: unexpected data line %d", p->kw, line + 1);
+        }
+        line++;
+    }
+    if (got < 0) return (fx_code)got;
+    if (kw == SEC_BEAMGEN && !*s.mat && !s.has_EG)
+        return FAIL_KW(p, FX_EPARSE, "*BEAM GENERAL SECTION: expected MATERIAL= or a third "
+                       "data line 'E, G'");
+    if (GROW(p, p->secs, p->capsecs, p->nsecs + 1)) return fx_ctx_code(p->ctx);
+    p->secs[p->nsecs++] = s;
+    return FX_OK;
+}
+
+/* Adds one single-point constraint of components first..last to the nodes
+ * in p->ids. */
+static fx_code kw_boundary(inp *p)
+{
+    static const struct { const char *name; unsigned mask; } types[] = {
+        {"ENCASTRE", 0x3F}, {"PINNED", 0x07}, {"XSYMM", 0x31}, {"YSYMM", 0x2A},
+        {"ZSYMM", 0x1C},    {"XASYMM", 0x0E}, {"YASYMM", 0x15}, {"ZASYMM", 0x23},
+    };
+    const char *v;
+    fx_code rc = get_param(p, "OP", 0, &v);
+    if (rc) return rc;
+    if (v && strcasecmp(v, "MOD"))
+        if (fe__ignored_add(&p->ignored, "OP=NEW of *BOUNDARY (constraints accumulate)",
+                            p->kwfile, p->kwline, p->ctx))
+            return fx_ctx_code(p->ctx);
+    int got;
+    while ((got = data_line(p)) == 1) {
+        p->nids = 0;
+        if (!nonempty(p, 0))
+            return FAIL(p, FX_EPARSE, "*BOUNDARY: expected 'node or set, first dof[, last "
+                        "dof[, value]]'");
+        if ((rc = field_nodes(p, 0, "node"))) return rc;
+        unsigned mask = 0;
+        long a, b;
+        if (nonempty(p, 1) && !fx_parse_long(p->tok[1], &a)) {
+            for (size_t k = 0; k < sizeof types / sizeof types[0]; k++)
+                if (!strcasecmp(p->tok[1], types[k].name)) mask = types[k].mask;
+            if (!mask)
+                return FAIL(p, FX_EPARSE, "*BOUNDARY: '%.40s' is neither a DOF number nor "
+                            "ENCASTRE, PINNED, XSYMM, YSYMM, ZSYMM, XASYMM, YASYMM, ZASYMM",
+                            p->tok[1]);
+            if ((rc = no_more_fields(p, 2, "'node, TYPE'"))) return rc;
+        } else {
+            if ((rc = field_long(p, 1, "first dof", &a))) return rc;
+            b = a;
+            if (nonempty(p, 2) && (rc = field_long(p, 2, "last dof", &b))) return rc;
+            double val = 0.0;
+            if ((rc = field_double_or(p, 3, "value", 0.0, &val))) return rc;
+            if ((rc = no_more_fields(p, 4, "'node, first dof, last dof, value'"))) return rc;
+            if (a < 1 || b < a || b > 6)
+                return FAIL(p, FX_EPARSE, "*BOUNDARY: expected 1 <= first dof <= last dof "
+                            "<= 6, got %ld, %ld", a, b);
+            if (val != 0.0)
+                return FAIL(p, FX_EUNSUP, "*BOUNDARY: prescribed non-zero displacement %g "
+                            "is not supported (only fixed DOFs)", val);
+            for (long c = a; c <= b; c++) mask |= FE_DOF_BIT(c);
+        }
+        for (size_t i = 0; i < p->nids; i++)
+            if (fe_model_add_spc(p->m, p->ids[i], mask, p->ctx)) return fx_ctx_code(p->ctx);
+    }
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+/* The point elements of an ELSET= parameter, all of family fam. */
+static fx_code point_set(inp *p, int fam, const char *famname, const inp_elset **out)
+{
+    char name[INP_NAMELEN];
+    fx_code rc = get_name(p, "ELSET", 1, name, sizeof name);
+    if (rc) return rc;
+    const inp_elset *s = find_elset(p, name);
+    if (!s) return FAIL_KW(p, FX_EPARSE, "*%s: element set '%s' is not defined", p->kw, name);
+    for (size_t i = 0; i < s->n; i++) {
+        long k = fx_idmap_get(p->ptmap, s->ids[i]);
+        if (k < 0 || p->pt[k].fam != fam)
+            return FAIL_KW(p, FX_EPARSE, "*%s: element %ld of set '%s' is not of type %s",
+                           p->kw, s->ids[i], name, famname);
+    }
+    *out = s;
+    return FX_OK;
+}
+
+static fx_code kw_mass(inp *p, int rotary)
+{
+    const inp_elset *s;
+    fx_code rc = point_set(p, rotary ? FAM_ROTI : FAM_MASS, rotary ? "ROTARYI" : "MASS", &s);
+    if (rc) return rc;
+    int got = data_line(p), n;
+    if (got < 0) return (fx_code)got;
+    if (got == 0)
+        return FAIL_KW(p, FX_EPARSE, "*%s: expected a data line (%s)", p->kw,
+                       rotary ? "I11, I22, I33, I12, I13, I23" : "mass");
+    double v[6] = {0};
+    if ((rc = line_numbers(p, v, rotary ? 6 : 1, &n, rotary ? "inertia" : "mass"))) return rc;
+    if (n == 0) return FAIL(p, FX_EPARSE, "*%s: the data line is empty", p->kw);
+    if (!(v[0] >= 0) || (rotary && !(v[1] >= 0 && v[2] >= 0)))
+        return FAIL(p, FX_EPARSE, "*%s: negative %s", p->kw, rotary ? "moment of inertia"
+                                                                   : "mass");
+    for (size_t i = 0; i < s->n; i++) {
+        const inp_point *pt = &p->pt[fx_idmap_get(p->ptmap, s->ids[i])];
+        if (fe_model_add_point_mass(p->m, pt->n1, rotary ? 0.0 : v[0], rotary ? v : NULL,
+                                    p->ctx))
+            return fx_ctx_code(p->ctx);
+    }
+    if ((got = data_line(p)) == 1) return FAIL(p, FX_EPARSE, "*%s: one data line expected",
+                                               p->kw);
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+static fx_code kw_spring(inp *p)
+{
+    char name[INP_NAMELEN];
+    fx_code rc = get_name(p, "ELSET", 1, name, sizeof name);
+    if (rc) return rc;
+    if (find_param(p, "NONLINEAR") || find_param(p, "ORIENTATION"))
+        return FAIL_KW(p, FX_EUNSUP, "*SPRING: NONLINEAR and ORIENTATION are not supported");
+    const inp_elset *s = find_elset(p, name);
+    if (!s || s->n == 0)
+        return FAIL_KW(p, FX_EPARSE, "*SPRING: element set '%s' is not defined", name);
+    const long k0 = fx_idmap_get(p->ptmap, s->ids[0]);
+    const int fam = k0 >= 0 ? p->pt[k0].fam : -1;
+    if (fam != FAM_SPRING1 && fam != FAM_SPRING2)
+        return FAIL_KW(p, FX_EPARSE, "*SPRING: element %ld of set '%s' is not of type "
+                       "SPRING1 or SPRING2", s->ids[0], name);
+    for (size_t i = 1; i < s->n; i++) {
+        long k = fx_idmap_get(p->ptmap, s->ids[i]);
+        if (k < 0 || p->pt[k].fam != fam)
+            return FAIL_KW(p, FX_EPARSE, "*SPRING: set '%s' mixes element types (element "
+                           "%ld)", name, s->ids[i]);
+    }
+    long c[2] = {0, 0};
+    double k = 0;
+    int got;
+    for (int line = 0; line < 2; line++) {
+        if ((got = data_line(p)) != 1) {
+            if (got < 0) return (fx_code)got;
+            return FAIL_KW(p, FX_EPARSE, "*SPRING: expected two data lines: the DOF%s, "
+                           "then the stiffness", fam == FAM_SPRING2 ? "s" : "");
+        }
+        if (line == 0) {
+            for (int j = 0; j < (fam == FAM_SPRING2 ? 2 : 1); j++) {
+                if ((rc = field_long(p, (size_t)j, "dof", &c[j]))) return rc;
+                if (c[j] < 1 || c[j] > 6)
+                    return FAIL(p, FX_EPARSE, "*SPRING: dof %ld is not 1..6", c[j]);
+            }
+            if ((rc = no_more_fields(p, fam == FAM_SPRING2 ? 2 : 1, "the DOF number(s)")))
+                return rc;
+        } else {
+            if ((rc = field_double(p, 0, "stiffness", &k))) return rc;
+            if ((rc = no_more_fields(p, 1, "one stiffness (linear springs only)"))) return rc;
+        }
+    }
+    for (size_t i = 0; i < s->n; i++) {
+        const inp_point *pt = &p->pt[fx_idmap_get(p->ptmap, s->ids[i])];
+        if (fe_model_add_spring(p->m, pt->n1, (int)c[0], pt->n2, (int)c[1], k, p->ctx))
+            return fx_ctx_code(p->ctx);
+    }
+    if ((got = data_line(p)) == 1) return FAIL(p, FX_EPARSE, "*SPRING: two data lines expected");
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+static fx_code kw_rigid_body(inp *p)
+{
+    const char *v;
+    char nset[INP_NAMELEN], elset[INP_NAMELEN];
+    long ref;
+    fx_code rc;
+    if ((rc = get_param(p, "REF NODE", 1, &v)) || (rc = ref_node(p, v, "REF NODE", &ref)) ||
+        (rc = get_name(p, "NSET", 0, nset, sizeof nset)) ||
+        (rc = get_name(p, "ELSET", 0, elset, sizeof elset)))
+        return rc;
+    if (!*nset == !*elset)
+        return FAIL_KW(p, FX_EPARSE, "*RIGID BODY: expected one of NSET= or ELSET=");
+    p->nids = 0;
+    if (*nset) {
+        size_t n;
+        const long *ids = fe_model_nset(p->m, nset, &n);
+        if (!ids) return FAIL_KW(p, FX_EPARSE, "*RIGID BODY: node set '%s' is not defined", nset);
+        for (size_t i = 0; i < n; i++)
+            if (ids[i] != ref && push_id(p, ids[i])) return fx_ctx_code(p->ctx);
+    } else {
+        const inp_elset *s = find_elset(p, elset);
+        if (!s) return FAIL_KW(p, FX_EPARSE, "*RIGID BODY: element set '%s' is not defined",
+                               elset);
+        for (size_t i = 0; i < s->n; i++) {
+            long e = fe_model_element_index(p->m, s->ids[i]);
+            if (e < 0) continue;
+            fe_element_view ev;
+            fe_model_element(p->m, (size_t)e, &ev);
+            for (int a = 0; a < ev.nnodes; a++)
+                if (ev.nodes[a] != ref && push_id(p, ev.nodes[a])) return fx_ctx_code(p->ctx);
+        }
+    }
+    if (fe_model_add_rbe2(p->m, ref, FE_DOFS_ALL, p->ids, p->nids, p->ctx))
+        return fx_ctx_code(p->ctx);
+    int got = data_line(p);
+    if (got == 1) return FAIL(p, FX_EPARSE, "*RIGID BODY takes no data lines");
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+static fx_code kw_kinematic(inp *p)
+{
+    const char *v;
+    long ref;
+    fx_code rc;
+    if ((rc = get_param(p, "REF NODE", 1, &v)) || (rc = ref_node(p, v, "REF NODE", &ref)))
+        return rc;
+    /* Lines with the same DOF range become one RBE2. */
+    unsigned masks[64];
+    size_t nmask = 0;
+    p->nids = 0;
+    int got;
+    size_t start = 0;
+    while ((got = data_line(p)) == 1) {
+        long a, b;
+        start = p->nids;
+        if ((rc = field_nodes(p, 0, "node")) || (rc = field_long(p, 1, "first dof", &a)))
+            return rc;
+        b = a;
+        if (nonempty(p, 2) && (rc = field_long(p, 2, "last dof", &b))) return rc;
+        if ((rc = no_more_fields(p, 3, "'node or set, first dof[, last dof]'"))) return rc;
+        if (a < 1 || b < a || b > 6)
+            return FAIL(p, FX_EPARSE, "*KINEMATIC COUPLING: expected 1 <= first dof <= "
+                        "last dof <= 6, got %ld, %ld", a, b);
+        unsigned mask = 0;
+        for (long c = a; c <= b; c++) mask |= FE_DOF_BIT(c);
+        size_t mi = 0;
+        while (mi < nmask && masks[mi] != mask) mi++;
+        if (mi == nmask) {
+            if (nmask == 64)
+                return FAIL(p, FX_EPARSE, "*KINEMATIC COUPLING: too many DOF ranges");
+            masks[nmask++] = mask;
+        }
+        /* p->wts[i] holds the DOF range of collected node i. */
+        if (GROW(p, p->wts, p->capwts, p->nids)) return fx_ctx_code(p->ctx);
+        for (size_t i = start; i < p->nids; i++) p->wts[i] = (double)mi;
+    }
+    if (got < 0) return (fx_code)got;
+    if (p->nids == 0)
+        return FAIL_KW(p, FX_EPARSE, "*KINEMATIC COUPLING: expected data lines 'node or "
+                       "set, first dof[, last dof]'");
+    /* Group in place: one pass per mask over the collected nodes. */
+    long *grp = NULL;
+    size_t capgrp = 0;
+    for (size_t mi = 0; mi < nmask; mi++) {
+        size_t n = 0;
+        for (size_t i = 0; i < p->nids; i++)
+            if (p->wts[i] == (double)mi && p->ids[i] != ref) {
+                if (GROW(p, grp, capgrp, n + 1)) {
+                    free(grp);
+                    return fx_ctx_code(p->ctx);
+                }
+                grp[n++] = p->ids[i];
+            }
+        if (n && fe_model_add_rbe2(p->m, ref, masks[mi], grp, n, p->ctx)) {
+            free(grp);
+            return fx_ctx_code(p->ctx);
+        }
+    }
+    free(grp);
+    return FX_OK;
+}
+
+static fx_code kw_distributing(inp *p)
+{
+    const char *v;
+    long ref = 0;
+    fx_code rc;
+    char elset[INP_NAMELEN];
+    if ((rc = get_name(p, "ELSET", 0, elset, sizeof elset)) ||
+        (rc = get_param(p, "REF NODE", 0, &v)))
+        return rc;
+    if (*elset) {   /* CalculiX: the set holds one DCOUP3D element at the reference */
+        const inp_elset *s;
+        if ((rc = point_set(p, FAM_DCOUP, "DCOUP3D", &s))) return rc;
+        if (s->n != 1)
+            return FAIL_KW(p, FX_EPARSE, "*DISTRIBUTING COUPLING: set '%s' must hold one "
+                           "DCOUP3D element, it holds %zu", elset, s->n);
+        ref = p->pt[fx_idmap_get(p->ptmap, s->ids[0])].n1;
+    } else if (v) {
+        if ((rc = ref_node(p, v, "REF NODE", &ref))) return rc;
+    } else {
+        return FAIL_KW(p, FX_EPARSE, "*DISTRIBUTING COUPLING: expected ELSET= (a DCOUP3D "
+                       "element) or REF NODE=");
+    }
+    p->nids = 0;
+    int got;
+    while ((got = data_line(p)) == 1) {
+        size_t start = p->nids;
+        double w;
+        if ((rc = field_nodes(p, 0, "node")) || (rc = field_double_or(p, 1, "weight", 1.0, &w)))
+            return rc;
+        if ((rc = no_more_fields(p, 2, "'node or set, weight'"))) return rc;
+        if (!(w > 0))
+            return FAIL(p, FX_EPARSE, "*DISTRIBUTING COUPLING: weight %g is not positive", w);
+        if (GROW(p, p->wts, p->capwts, p->nids)) return fx_ctx_code(p->ctx);
+        for (size_t i = start; i < p->nids; i++) p->wts[i] = w;
+    }
+    if (got < 0) return (fx_code)got;
+    if (p->nids == 0)
+        return FAIL_KW(p, FX_EPARSE, "*DISTRIBUTING COUPLING: expected data lines 'node or "
+                       "set, weight'");
+    for (size_t i = 0; i < p->nids; i++)
+        if (p->ids[i] == ref)
+            return FAIL_KW(p, FX_EPARSE, "*DISTRIBUTING COUPLING: the reference node %ld is "
+                           "also a coupling node", ref);
+    if (fe_model_add_rbe3(p->m, ref, FE_DOFS_ALL, p->ids, p->wts, p->nids, p->ctx))
+        return fx_ctx_code(p->ctx);
+    return FX_OK;
+}
+
+static fx_code kw_include(inp *p)
+{
+    const char *v;
+    fx_code rc = get_param(p, "INPUT", 1, &v);
+    if (rc) return rc;
+    if (p->pending)
+        return FAIL_KW(p, FX_EPARSE, "*INCLUDE: the keyword line ends with ','");
+    /* Relative to the including file's folder; the included lines are read
+     * next, then the rest of the including file. */
+    char path[4096];
+    const char *inc = p->files[p->kwfile];
+    const char *slash = strrchr(inc, '/');
+    int n;
+    if (v[0] == '/' || !slash)
+        n = snprintf(path, sizeof path, "%s", v);
+    else
+        n = snprintf(path, sizeof path, "%.*s/%s", (int)(slash - inc), inc, v);
+    if (n < 0 || (size_t)n >= sizeof path)
+        return FAIL_KW(p, FX_EPARSE, "*INCLUDE: the file name is too long");
+    return push_file(p, path);
+}
+
+static fx_code skip_data(inp *p)
+{
+    int got;
+    while ((got = data_line(p)) == 1) {}
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+static fx_code keyword(inp *p)
+{
+    const char *k = p->kw;
+    if (strcmp(k, "ELASTIC") && strcmp(k, "DENSITY")) p->cur_mat = -1;
+    if (!strcmp(k, "NODE")) return kw_node(p);
+    if (!strcmp(k, "ELEMENT")) return kw_element(p);
+    if (!strcmp(k, "NSET")) return kw_set(p, 0);
+    if (!strcmp(k, "ELSET")) return kw_set(p, 1);
+    if (!strcmp(k, "MATERIAL")) return kw_material(p);
+    if (!strcmp(k, "ELASTIC")) return kw_elastic(p);
+    if (!strcmp(k, "DENSITY")) return kw_density(p);
+    if (!strcmp(k, "SOLID SECTION")) return kw_section(p, SEC_SOLID);
+    if (!strcmp(k, "SHELL SECTION")) return kw_section(p, SEC_SHELL);
+    if (!strcmp(k, "BEAM SECTION")) return kw_section(p, SEC_BEAM);
+    if (!strcmp(k, "BEAM GENERAL SECTION")) return kw_section(p, SEC_BEAMGEN);
+    if (!strcmp(k, "BOUNDARY")) return kw_boundary(p);
+    if (!strcmp(k, "MASS")) return kw_mass(p, 0);
+    if (!strcmp(k, "ROTARY INERTIA")) return kw_mass(p, 1);
+    if (!strcmp(k, "SPRING")) return kw_spring(p);
+    if (!strcmp(k, "RIGID BODY")) return kw_rigid_body(p);
+    if (!strcmp(k, "KINEMATIC COUPLING")) return kw_kinematic(p);
+    if (!strcmp(k, "DISTRIBUTING COUPLING")) return kw_distributing(p);
+    if (!strcmp(k, "INCLUDE")) return kw_include(p);
+    if (!strcmp(k, "HEADING")) {
+        for (int i = 0; i < p->npar; i++) p->par[i].used = 1;
+        return skip_data(p);
+    }
+    /* Everything else is listed in the warning, with its data skipped. */
+    for (int i = 0; i < p->npar; i++) p->par[i].used = 1;
+    char what[96];
+    snprintf(what, sizeof what, "*%s", k);
+    if (fe__ignored_add(&p->ignored, what, p->kwfile, p->kwline, p->ctx))
+        return fx_ctx_code(p->ctx);
+    return skip_data(p);
+}
+
+/* ---- resolution at the end of the deck ---------------------------------- */
+
+/* Properties of the beam shapes in the 1-2 axes of the cross-section:
+ * out = A, I11, I22, J, k1, k2 (shear factors for shear along 1 and 2).
+ * Returns NULL, or what is wrong with the dimensions. */
+static const char *beam_props(int shape, const double *d, int nd, double nu, double out[6])
+{
+    const double pi = 3.14159265358979323846;
+    switch (shape) {
+    case SH_RECT: {
+        if (nd != 2 || !(d[0] > 0 && d[1] > 0)) return "RECT: expected 'a, b' > 0";
+        const double a = d[0], b = d[1], w = fmax(a, b), h = fmin(a, b);
+        /* Saint-Venant torsion of a rectangle, series form (Timoshenko &
+         * Goodier): exact to round-off after these terms. */
+        double sum = 0;
+        for (int n = 1; n < 200; n += 2)
+            sum += tanh(n * pi * w / (2 * h)) / pow(n, 5);
+        out[0] = a * b;
+        out[1] = a * b * b * b / 12;
+        out[2] = b * a * a * a / 12;
+        out[3] = w * h * h * h / 3 * (1 - 192 * h / (pow(pi, 5) * w) * sum);
+        out[4] = out[5] = 10 * (1 + nu) / (12 + 11 * nu);          /* Cowper */
+        return NULL;
+    }
+    case SH_CIRC: {
+        if (nd != 1 || !(d[0] > 0)) return "CIRC: expected the radius r > 0";
+        const double r = d[0];
+        out[0] = pi * r * r;
+        out[1] = out[2] = pi * pow(r, 4) / 4;
+        out[3] = pi * pow(r, 4) / 2;
+        out[4] = out[5] = 6 * (1 + nu) / (7 + 6 * nu);
+        return NULL;
+    }
+    case SH_PIPE: {
+        if (nd != 2 || !(d[0] > 0 && d[1] > 0 && d[1] <= d[0]))
+            return "PIPE: expected 'r, t' (outer radius, wall thickness), 0 < t <= r";
+        const double r = d[0], ri = d[0] - d[1], m2 = (ri / r) * (ri / r);
+        out[0] = pi * (r * r - ri * ri);
+        out[1] = out[2] = pi * (pow(r, 4) - pow(ri, 4)) / 4;
+        out[3] = 2 * out[1];
+        out[4] = out[5] = 6 * (1 + nu) * (1 + m2) * (1 + m2) /
+                          ((7 + 6 * nu) * (1 + m2) * (1 + m2) + (20 + 12 * nu) * m2);
+        return NULL;
+    }
+    case SH_BOX: {
+        if (nd != 6) return "BOX: expected 'a, b, t1, t2, t3, t4'";
+        const double a = d[0], b = d[1], t1 = d[2], t2 = d[3], t3 = d[4], t4 = d[5];
+        if (!(a > 0 && b > 0 && t1 > 0 && t2 > 0 && t3 > 0 && t4 > 0 && t1 + t3 < a &&
+              t2 + t4 < b))
+            return "BOX: expected a, b > 0 and walls t1 + t3 < a, t2 + t4 < b";
+        /* Outer rectangle minus the hole; walls t1 at +1, t2 at +2, t3 at -1,
+         * t4 at -2 (Abaqus); the centroid moves when the walls differ. */
+        const double ai = a - t1 - t3, bi = b - t2 - t4, Ao = a * b, Ai = ai * bi;
+        const double h1 = (t3 - t1) / 2, h2 = (t4 - t2) / 2;     /* hole centre */
+        const double A = Ao - Ai, c1 = -Ai * h1 / A, c2 = -Ai * h2 / A;
+        out[0] = A;
+        out[1] = a * b * b * b / 12 + Ao * c2 * c2 - (ai * bi * bi * bi / 12 +
+                                                      Ai * (h2 - c2) * (h2 - c2));
+        out[2] = b * a * a * a / 12 + Ao * c1 * c1 - (bi * ai * ai * ai / 12 +
+                                                      Ai * (h1 - c1) * (h1 - c1));
+        /* Bredt: J = 4 Am^2 / (integral of ds / t) along the mid-line. */
+        const double wm = a - (t1 + t3) / 2, hm = b - (t2 + t4) / 2;
+        out[3] = 4 * wm * wm * hm * hm / (hm / t1 + wm / t2 + hm / t3 + wm / t4);
+        out[4] = a * (t2 + t4) / A;      /* walls along 1 carry shear along 1 */
+        out[5] = b * (t1 + t3) / A;
+        return NULL;
+    }
+    default: {
+        if (nd != 5) return "GENERAL: expected 'A, I11, I12, I22, J'";
+        if (d[2] != 0.0) return "GENERAL: I12 must be 0 (give the section in principal axes)";
+        if (!(d[0] > 0 && d[1] > 0 && d[3] > 0 && d[4] > 0))
+            return "GENERAL: expected A, I11, I22, J > 0";
+        out[0] = d[0];
+        out[1] = d[1];
+        out[2] = d[3];
+        out[3] = d[4];
+        out[4] = out[5] = 1.0;           /* shear area = A */
+        return NULL;
+    }
+    }
+}
+
+static int find_material(const inp *p, const char *name)
+{
+    for (size_t i = 0; i < fe_model_nmaterials(p->m); i++)
+        if (!strcmp(fe_model_material(p->m, (int)i)->name, name)) return (int)i;
+    return -1;
+}
+
+static fx_code resolve_section(inp *p, size_t k, int planar)
+{
+    const inp_sec *s = &p->secs[k];
+    static const char *const kwname[] = {"*SOLID SECTION", "*SHELL SECTION", "*BEAM SECTION",
+                                         "*BEAM GENERAL SECTION"};
+    const char *kw = kwname[s->kw];
+    int imat;
+    if (*s->mat) {
+        if ((imat = find_material(p, s->mat)) < 0)
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: material '%s' is not "
+                           "defined", kw, s->mat);
+    } else {   /* *BEAM GENERAL SECTION with E and G on its data lines */
+        const double nu = s->E / (2 * s->G) - 1;
+        if (!(s->E > 0 && s->G > 0 && nu > -1 && nu < 0.5))
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: E = %g, G = %g give "
+                           "nu = %g, expected E, G > 0 and -1 < nu < 0.5", kw, s->E, s->G, nu);
+        fe_material mat = {.E = s->E, .nu = nu, .rho = s->rho};
+        snprintf(mat.name, sizeof mat.name, "%.50s_BEAM", s->elset);
+        size_t cap = p->capmats;
+        if (fe_model_add_material(p->m, &mat, &imat, p->ctx) ||
+            GROW(p, p->mats, cap, (size_t)imat + 1))
+            return fx_ctx_code(p->ctx);
+        p->capmats = cap;
+        p->mats[imat] = (inp_mat){1, 1, s->file, s->line};
+    }
+    const fe_material *mat = fe_model_material(p->m, imat);
+    if (!p->mats[imat].has_elastic)
+        return FAIL_AT(p, p->mats[imat].file, p->mats[imat].line, FX_EPARSE, "material '%s' "
+                       "(used by the %s of %s:%ld) has no *ELASTIC", mat->name, kw,
+                       p->files[s->file], s->line);
+    const inp_elset *set = find_elset(p, s->elset);
+    if (!set)
+        return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: element set '%s' is not defined",
+                       kw, s->elset);
+    int fam = -1;
+    for (size_t i = 0; i < set->n; i++) {
+        long e = fe_model_element_index(p->m, set->ids[i]);
+        if (e < 0)
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: element %ld of set '%s' is "
+                           "a point element (MASS, SPRING...), not a structural one", kw,
+                           set->ids[i], s->elset);
+        const inp_etype *t = &etypes[p->etab[e]];
+        if (fam < 0) fam = t->fam;
+        if (t->fam != fam)
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: set '%s' mixes element "
+                           "families (element %ld is %s)", kw, s->elset, set->ids[i], t->name);
+        const int ok = s->kw == SEC_SOLID ? (fam == FAM_TRUSS || fam == FAM_PSTRESS ||
+                                             fam == FAM_PSTRAIN || fam == FAM_SOLID)
+                     : s->kw == SEC_SHELL ? fam == FAM_SHELL : fam == FAM_BEAM;
+        if (!ok)
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s cannot be given to element "
+                           "%ld of type %s (%s)", kw, set->ids[i], t->name,
+                           fam == FAM_SHELL ? "shells take *SHELL SECTION"
+                           : fam == FAM_BEAM ? "beams take *BEAM SECTION"
+                                             : "solids, plane elements and trusses take "
+                                               "*SOLID SECTION");
+    }
+    fe_section sec = {.material = imat};
+    snprintf(sec.name, sizeof sec.name, "%.63s", s->elset);
+    if (fam == FAM_TRUSS) {
+        sec.kind = FE_SEC_TRUSS;
+        if (s->nd < 1 || !(s->d[0] > 0))
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s of trusses: expected the "
+                           "cross-section area > 0 on the data line", kw);
+        sec.area = s->d[0];
+    } else if (fam == FAM_PSTRESS || fam == FAM_PSTRAIN) {
+        sec.kind = fam == FAM_PSTRESS ? FE_SEC_PLANE_STRESS : FE_SEC_PLANE_STRAIN;
+        sec.thickness = s->nd >= 1 && s->d[0] != 0.0 ? s->d[0] : 1.0;
+        if (!(sec.thickness > 0))
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: thickness %g is not "
+                           "positive", kw, sec.thickness);
+    } else if (fam == FAM_SHELL) {
+        sec.kind = FE_SEC_SHELL;
+        if (s->nd < 1 || !(s->d[0] > 0))
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: expected the thickness > 0 "
+                           "on the data line", kw);
+        sec.thickness = s->d[0];
+    } else if (fam == FAM_BEAM) {
+        double pr[6];
+        const char *bad = beam_props(s->shape, s->d, s->nd, mat->nu, pr);
+        if (bad) return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s, SECTION=%s", kw, bad);
+        sec.kind = FE_SEC_BEAM;
+        sec.area = pr[0];
+        /* Local y of flexcms is the section's 1-axis (orient = n1).  In a
+         * planar model the 1-axis is -z, so in-plane bending uses I11. */
+        sec.Iy = planar ? pr[2] : pr[1];
+        sec.Iz = planar ? pr[1] : pr[2];
+        sec.J = pr[3];
+        sec.ky = planar ? pr[5] : pr[4];
+        sec.kz = planar ? pr[4] : pr[5];
+        const double len = sqrt(s->n1[0] * s->n1[0] + s->n1[1] * s->n1[1] +
+                                s->n1[2] * s->n1[2]);
+        if (!(len > 0))
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: the 1-direction (second "
+                           "data line) is the zero vector", kw);
+        for (int c = 0; c < 3; c++) sec.orient[c] = s->n1[c] / len;
+    } else {
+        sec.kind = FE_SEC_SOLID;
+    }
+    int isec;
+    if (fe_model_add_section(p->m, &sec, &isec, p->ctx)) return fx_ctx_code(p->ctx);
+    for (size_t i = 0; i < set->n; i++) {
+        long e = fe_model_element_index(p->m, set->ids[i]);
+        int old = p->m->elem_section[e];
+        if (old >= 0 && old != isec)
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "element %ld already has the "
+                           "section of %s:%ld", set->ids[i], p->files[p->secs[old].file],
+                           p->secs[old].line);
+        p->m->elem_section[e] = isec;
+    }
+    return FX_OK;
+}
+
+/* Only UX UY RZ exist in a planar model. */
+static fx_code restrict_planar(inp *p)
+{
+    fe_model *m = p->m;
+    const unsigned planar = FE_DOF_BIT(FE_UX) | FE_DOF_BIT(FE_UY) | FE_DOF_BIT(FE_RZ);
+    size_t n = 0;
+    for (size_t i = 0; i < m->nspc; i++)
+        if (m->spc[i].mask & planar) {
+            m->spc[n] = m->spc[i];
+            m->spc[n++].mask &= planar;
+        }
+    m->nspc = n;
+    for (size_t i = 0; i < m->nrbe2 + m->nrbe3; i++) {
+        fe__coupling *c = i < m->nrbe2 ? &m->rbe2[i] : &m->rbe3[i - m->nrbe2];
+        c->mask &= planar;
+        if (!c->mask)
+            return FX_FAIL_IN(p->ctx, FX_EPARSE, p->files[0], 0, "planar model: the "
+                              "coupling at node %ld ties only out-of-plane components",
+                              c->node);
+    }
+    return FX_OK;
+}
+
+static fx_code finish(inp *p, const fe_read_opts *opts)
+{
+    fe_model *m = p->m;
+    fx_code rc;
+    if (fe_model_nnodes(m) == 0)
+        return FX_FAIL_IN(p->ctx, FX_EPARSE, p->files[0], 0, "the deck defines no nodes "
+                          "(expected *NODE)");
+    for (size_t e = 0; e < fe_model_nelements(m); e++) {
+        fe_element_view v;
+        fe_model_element(m, e, &v);
+        for (int a = 0; a < v.nnodes; a++)
+            if (fe_model_node_index(m, v.nodes[a]) < 0)
+                return FAIL_AT(p, p->efile[e], p->eline[e], FX_EPARSE, "element %ld: node "
+                               "%ld is not defined", v.id, v.nodes[a]);
+    }
+    int dim = 3;
+    if (p->planar_type) dim = 2;
+    if (!p->planar_type && !p->spatial_type && opts && opts->dim) dim = opts->dim;
+    if (opts && opts->dim && opts->dim != dim)
+        return FX_FAIL_IN(p->ctx, FX_EINVAL, p->files[0], 0, "the deck's elements make it "
+                          "a %s model, not %dD as requested", dim == 2 ? "planar" : "3D",
+                          opts->dim);
+    for (size_t k = 0; k < p->nsecs; k++)
+        if ((rc = resolve_section(p, k, dim == 2))) return rc;
+    for (size_t i = 0; i < p->nsets; i++) {   /* structural elements only */
+        const inp_elset *s = &p->sets[i];
+        size_t n = 0;
+        for (size_t j = 0; j < s->n; j++)
+            if (fe_model_element_index(m, s->ids[j]) >= 0) s->ids[n++] = s->ids[j];
+        if (fe_model_add_elset(m, s->name, s->ids, n, p->ctx)) return fx_ctx_code(p->ctx);
+    }
+    if (dim == 2 && ((rc = fe__model_set_planar(m, p->ctx)) || (rc = restrict_planar(p))))
+        return rc;
+    char nodens[512] = "";
+    size_t len = 0;
+    for (size_t i = 0; i < fe_model_nmaterials(m); i++)
+        if (!p->mats[i].has_density && len < sizeof nodens - 80)
+            len += (size_t)snprintf(nodens + len, sizeof nodens - len, "%s%s", len ? ", " : "",
+                                    fe_model_material(m, (int)i)->name);
+    if (len) fx_warn(p->ctx, "%s: materials without *DENSITY (no mass): %s", p->files[0],
+                     nodens);
+    return FX_OK;
+}
+
+static void describe_element(const void *user, size_t e, char *buf, size_t size)
+{
+    const inp *p = user;
+    snprintf(buf, size, "(%s:%ld)", p->files[p->efile[e]], p->eline[e]);
+}
+
+fx_code fe_model_read_inp(const char *path, const fe_read_opts *opts, fe_model **out,
+                          fx_ctx *ctx)
+{
+    inp p = {.ctx = ctx, .cur_mat = -1};
+    fx_code rc;
+    if ((rc = fe_model_create(&p.m, 3, ctx)) || (rc = fx_idmap_create(&p.ptmap, 64, ctx)) ||
+        (rc = push_file(&p, path)))
+        goto done;
+    fe_model_set_source(p.m, path);
+    int got, nkw = 0;
+    while ((got = next_line(&p)) == 1) {
+        if (p.line[0] != '*') {
+            rc = FAIL(&p, FX_EPARSE, "expected a keyword line (starting with '*'), got "
+                      "\"%.60s\"", p.line);
+            goto done;
+        }
+        nkw++;
+        if ((rc = parse_keyword(&p)) || (rc = keyword(&p)) || (rc = note_unused_params(&p)))
+            goto done;
+    }
+    if (got < 0) {
+        rc = (fx_code)got;
+        goto done;
+    }
+    if (nkw == 0) {
+        rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "empty deck: expected keyword lines "
+                        "(*NODE, *ELEMENT, ...)");
+        goto done;
+    }
+    if ((rc = finish(&p, opts))) goto done;
+    fe__ignored_warn(&p.ignored, (const char *const *)p.files, ctx);
+    if (p.notes.n) {
+        /* Formulation differences matter when comparing with another code. */
+        fe__ignored tmp = p.notes;
+        char buf[1024];
+        size_t len = 0;
+        for (size_t i = 0; i < tmp.n && len < sizeof buf - 100; i++)
+            len += (size_t)snprintf(buf + len, sizeof buf - len, "%s%s", i ? "; " : "",
+                                    tmp.item[i].what);
+        fx_warn(ctx, "%s: element types read with flexcms's formulation: %s", path, buf);
+    }
+    if ((rc = fe__read_finish(p.m, opts, describe_element, &p, ctx))) goto done;
+    *out = p.m;
+    p.m = NULL;
+done:
+    while (p.depth > 0) fx_reader_close(&p.stk[--p.depth].r);
+    fe_model_destroy(&p.m);
+    for (size_t i = 0; i < p.nfiles; i++) free(p.files[i]);
+    free(p.files);
+    free(p.kwbuf);
+    free(p.tok);
+    free(p.ids);
+    free(p.wts);
+    free(p.etab);
+    free(p.efile);
+    free(p.eline);
+    free(p.pt);
+    fx_idmap_destroy(&p.ptmap);
+    for (size_t i = 0; i < p.nsets; i++) free(p.sets[i].ids);
+    free(p.sets);
+    free(p.secs);
+    free(p.mats);
+    fe__ignored_free(&p.ignored);
+    fe__ignored_free(&p.notes);
+    return rc;
+}

@@ -1,0 +1,43 @@
+/* Export of an assembled system: K and M as Matrix Market, the DOF map. */
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "fe_read_impl.h"
+#include "flexcms/io.h"
+
+fx_code fe_system_write_dofs(const fe_system *s, const char *path, fx_ctx *ctx)
+{
+    fx_ofile *of = NULL;
+    fx_code rc = fx_ofile_open(&of, path, ctx);
+    if (rc) return rc;
+    FILE *fp = fx_ofile_stream(of);
+    fprintf(fp, "# flexcms DOF map: the k-th data line names equation k (1-based) of K "
+                "and M\n# node component (1..6 = UX UY UZ RX RY RZ)\n");
+    for (size_t k = 0; k < fe_system_ndof(s); k++)
+        fprintf(fp, "%ld %d\n", fe_system_dof_node(s, k), fe_system_dof_comp(s, k));
+    return fx_ofile_commit(&of, ctx);
+}
+
+fx_code fe_system_write_mtx(const fe_system *s, const char *dir, const char *comment,
+                            fx_ctx *ctx)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return FX_FAIL_IN(ctx, FX_EIO, dir, 0, "cannot create the folder: %s",
+                          strerror(errno));
+    char path[4096], text[1024];
+    const char *names[2] = {"K", "M"};
+    const cholmod_sparse *A[2] = {fe_system_K(s), fe_system_M(s)};
+    for (int k = 0; k < 2; k++) {
+        int n = snprintf(path, sizeof path, "%s/%s.mtx", dir, names[k]);
+        if (n < 0 || (size_t)n >= sizeof path)
+            return FX_FAIL_IN(ctx, FX_EINVAL, dir, 0, "folder name too long");
+        snprintf(text, sizeof text, "flexcms %s matrix, %zu equations; DOF map in "
+                 "dofs.txt%s%s", k ? "mass" : "stiffness", fe_system_ndof(s),
+                 comment ? "\n" : "", comment ? comment : "");
+        fx_code rc = fx_mm_write_sparse(path, A[k], text, ctx);
+        if (rc) return rc;
+    }
+    snprintf(path, sizeof path, "%s/dofs.txt", dir);
+    return fe_system_write_dofs(s, path, ctx);
+}

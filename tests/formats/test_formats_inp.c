@@ -1,0 +1,398 @@
+/* The .inp reader: hand-written decks with counts, coordinates and section
+ * properties checked against hand computation, and a table of bad decks
+ * each checked for its error code, line and message. */
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "fe_impl.h"
+#include "flexcms/fe.h"
+#include "fx_test.h"
+
+static char tmpdir[256];
+static char warnings[8][2048];
+static int nwarn;
+
+static void sink(fx_log_level level, const char *msg, void *user)
+{
+    (void)user;
+    if (level == FX_LOG_WARN && nwarn < 8) snprintf(warnings[nwarn++], 2048, "%s", msg);
+}
+
+static const fe_section *section_of(const fe_model *m, long id)
+{
+    fe_element_view v;
+    long e = fe_model_element_index(m, id);
+    if (e < 0) return NULL;
+    fe_model_element(m, (size_t)e, &v);
+    return v.section >= 0 ? fe_model_section(m, v.section) : NULL;
+}
+
+static int set_is(const long *ids, size_t n, const long *want, size_t nw)
+{
+    if (!ids || n != nw) return 0;
+    for (size_t i = 0; i < n; i++)
+        if (ids[i] != want[i]) return 0;
+    return 1;
+}
+
+static void test_mixed3d(fx_ctx *ctx)
+{
+    fe_model *m = NULL;
+    nwarn = 0;
+    EXPECT_OK(ctx, fe_model_read(DATA_DIR "/mixed3d.inp", NULL, &m, ctx));
+    if (!m) return;
+    EXPECT_EQ_INT(fe_model_dim(m), 3);
+    EXPECT_EQ_INT(fe_model_nnodes(m), 30);
+    EXPECT_EQ_INT(fe_model_nelements(m), 8);      /* point elements are not elements */
+    const double *x = fe_model_node_xyz(m, (size_t)fe_model_node_index(m, 14));
+    EXPECT(x[0] == 1.0 && x[1] == 0.5 && x[2] == 1.0);
+    x = fe_model_node_xyz(m, (size_t)fe_model_node_index(m, 105));
+    EXPECT(x[0] == 4.0 && x[1] == 0.0 && x[2] == 2.0);
+
+    /* The 20-node record continued over two lines, in deck order. */
+    fe_element_view v;
+    fe_model_element(m, (size_t)fe_model_element_index(m, 1), &v);
+    EXPECT(v.type == FE_HEX20 && v.nnodes == 20);
+    for (int a = 0; a < 20; a++) EXPECT_EQ_INT(v.nodes[a], a + 1);
+    fe_model_element(m, (size_t)fe_model_element_index(m, 11), &v);
+    EXPECT(v.type == FE_BEAM2_TIM);               /* B31: shear-flexible */
+    fe_model_element(m, (size_t)fe_model_element_index(m, 13), &v);
+    EXPECT(v.type == FE_BEAM2);                   /* b33, lower case: Euler-Bernoulli */
+    fe_model_element(m, (size_t)fe_model_element_index(m, 21), &v);
+    EXPECT(v.type == FE_S4);
+    fe_model_element(m, (size_t)fe_model_element_index(m, 22), &v);
+    EXPECT(v.type == FE_TRUSS2);
+
+    /* Sets: GENERATE, names inside sets, upper-cased names. */
+    size_t n;
+    const long *ids = fe_model_nset(m, "BOTTOM", &n);
+    EXPECT(set_is(ids, n, (const long[]){1, 2, 3, 4}, 4));
+    ids = fe_model_nset(m, "CUBE", &n);
+    EXPECT_EQ_INT(n, 20);
+    ids = fe_model_elset(m, "ODD", &n);
+    EXPECT(set_is(ids, n, (const long[]){11, 13, 15}, 3));
+    ids = fe_model_elset(m, "BEAMS", &n);
+    EXPECT(set_is(ids, n, (const long[]){11, 12, 13, 14, 15}, 5));
+    EXPECT(fe_model_elset(m, "B_PIPE", NULL) != NULL);
+
+    /* Materials, including one defined after the section that uses it. */
+    const fe_section *s = section_of(m, 22);
+    EXPECT(s && s->kind == FE_SEC_TRUSS);
+    if (s) {
+        EXPECT_NEAR(s->area, 1.5e-4, 0, 0);
+        const fe_material *mat = fe_model_material(m, s->material);
+        EXPECT(!strcmp(mat->name, "ALU") && mat->E == 70e9 && mat->nu == 0.33 &&
+               mat->rho == 2700);
+    }
+    s = section_of(m, 1);
+    EXPECT(s && s->kind == FE_SEC_SOLID);
+    if (s) {
+        const fe_material *mat = fe_model_material(m, s->material);
+        EXPECT(!strcmp(mat->name, "STEEL") && mat->E == 210e9 && mat->nu == 0.3 &&
+               mat->rho == 7850);
+    }
+    s = section_of(m, 21);
+    EXPECT(s && s->kind == FE_SEC_SHELL && s->thickness == 0.005);
+
+    /* Beam sections by hand.  3D: flexcms y = section 1-axis (Iy = I11). */
+    const double pi = 3.14159265358979323846;
+    s = section_of(m, 11);                           /* RECT a = 0.02, b = 0.04 */
+    EXPECT(s && s->kind == FE_SEC_BEAM);
+    if (s) {
+        EXPECT_NEAR(s->area, 0.02 * 0.04, 1e-14, 0);
+        EXPECT_NEAR(s->Iy, 0.02 * 0.04 * 0.04 * 0.04 / 12, 1e-14, 0);
+        EXPECT_NEAR(s->Iz, 0.04 * 0.02 * 0.02 * 0.02 / 12, 1e-14, 0);
+        /* Timoshenko & Goodier's table: J = beta w h^3, beta = 0.2287 at w/h = 2. */
+        EXPECT_NEAR(s->J, 0.2287 * 0.04 * 0.02 * 0.02 * 0.02, 5e-4, 0);
+        EXPECT(s->orient[0] == 0 && s->orient[1] == 0 && s->orient[2] == -1);
+    }
+    s = section_of(m, 12);                           /* CIRC r = 0.01 */
+    if (s) {
+        EXPECT_NEAR(s->area, pi * 1e-4, 1e-14, 0);
+        EXPECT_NEAR(s->Iy, pi * 1e-8 / 4, 1e-14, 0);
+        EXPECT_NEAR(s->Iz, pi * 1e-8 / 4, 1e-14, 0);
+        EXPECT_NEAR(s->J, pi * 1e-8 / 2, 1e-14, 0);
+        EXPECT(s->orient[2] == -1);                  /* the default 1-direction */
+    }
+    s = section_of(m, 13);                           /* PIPE r = 0.05, t = 0.005 */
+    if (s) {
+        EXPECT_NEAR(s->area, pi * (0.05 * 0.05 - 0.045 * 0.045), 1e-13, 0);
+        EXPECT_NEAR(s->Iy, pi / 4 * (6.25e-6 - 4.100625e-6), 1e-12, 0);
+        EXPECT_NEAR(s->J, pi / 2 * (6.25e-6 - 4.100625e-6), 1e-12, 0);
+        EXPECT(s->orient[1] == 1);
+    }
+    s = section_of(m, 14);    /* BOX 0.1 x 0.14, walls t1..t4 = 4, 6, 8, 10 mm */
+    if (s) {
+        /* Four wall rectangles (right, top, left, bottom), by hand. */
+        const double a = 0.1, b = 0.14, t1 = 0.004, t2 = 0.006, t3 = 0.008, t4 = 0.010;
+        const double hw = b - t2 - t4;                     /* side wall height */
+        const double r[4][4] = {                           /* width, height, c1, c2 */
+            {t1, hw, a / 2 - t1 / 2, (t4 - t2) / 2},
+            {a, t2, 0, b / 2 - t2 / 2},
+            {t3, hw, -a / 2 + t3 / 2, (t4 - t2) / 2},
+            {a, t4, 0, -b / 2 + t4 / 2}};
+        double A = 0, S1 = 0, S2 = 0;
+        for (int k = 0; k < 4; k++) {
+            A += r[k][0] * r[k][1];
+            S1 += r[k][0] * r[k][1] * r[k][2];
+            S2 += r[k][0] * r[k][1] * r[k][3];
+        }
+        const double c1 = S1 / A, c2 = S2 / A;
+        double I11 = 0, I22 = 0;
+        for (int k = 0; k < 4; k++) {
+            const double ar = r[k][0] * r[k][1];
+            I11 += r[k][0] * r[k][1] * r[k][1] * r[k][1] / 12 + ar * (r[k][3] - c2) * (r[k][3] - c2);
+            I22 += r[k][1] * r[k][0] * r[k][0] * r[k][0] / 12 + ar * (r[k][2] - c1) * (r[k][2] - c1);
+        }
+        EXPECT_NEAR(s->area, A, 1e-13, 0);
+        EXPECT_NEAR(s->Iy, I11, 1e-12, 0);
+        EXPECT_NEAR(s->Iz, I22, 1e-12, 0);
+        /* Bredt: 4 Am^2 / sum(l/t) on the mid-line 0.094 x 0.132. */
+        const double wm = 0.094, hm = 0.132;
+        EXPECT_NEAR(s->J, 4 * wm * wm * hm * hm / (hm / t1 + wm / t2 + hm / t3 + wm / t4),
+                    1e-12, 0);
+        EXPECT(s->orient[1] == 1);                   /* normalized (0, 2, 0) */
+    }
+    s = section_of(m, 15);                           /* GENERAL, E and G given */
+    if (s) {
+        EXPECT(s->area == 1e-3 && s->Iy == 2e-7 && s->Iz == 3e-7 && s->J == 4e-7);
+        const fe_material *mat = fe_model_material(m, s->material);
+        EXPECT_NEAR(mat->E, 70e9, 0, 0);
+        EXPECT_NEAR(mat->nu, 0.3, 1e-12, 0);
+        EXPECT(mat->rho == 2700);
+    }
+
+    /* Constraints, point masses, springs and couplings (internal layout). */
+    EXPECT_EQ_INT(m->nspc, 6);      /* BOTTOM (4), 105, and 104 from the step */
+    EXPECT_EQ_INT(m->npmass, 2);
+    EXPECT(m->pmass[0].node == 200 && m->pmass[0].mass == 2.5);
+    EXPECT(m->pmass[1].inertia[0] == 0.1 && m->pmass[1].inertia[2] == 0.3);
+    EXPECT_EQ_INT(m->nspring, 2);
+    EXPECT(m->spring[0].n1 == 201 && m->spring[0].c1 == 2 && m->spring[0].n2 == 0 &&
+           m->spring[0].k == 1000);
+    EXPECT(m->spring[1].n1 == 200 && m->spring[1].n2 == 201 && m->spring[1].k == 500);
+    EXPECT_EQ_INT(m->nrbe2, 3);     /* rigid body + kinematic coupling in 2 DOF ranges */
+    EXPECT(m->rbe2[0].node == 301 && m->rbe2[0].mask == FE_DOFS_ALL && m->rbe2[0].n == 4);
+    EXPECT(m->rbe2[1].node == 302 && m->rbe2[1].mask == 0x07 && m->rbe2[1].n == 2);
+    EXPECT(m->rbe2[2].mask == 0x38 && m->rbe2[2].n == 1 &&
+           m->cpl_nodes[m->rbe2[2].first] == 11);
+    EXPECT_EQ_INT(m->nrbe3, 1);
+    EXPECT(m->rbe3[0].node == 300 && m->rbe3[0].n == 4);
+    EXPECT(m->cpl_weights[m->rbe3[0].first + 1] == 2.0 &&
+           m->cpl_weights[m->rbe3[0].first + 2] == 1.0);
+
+    /* One warning lists what was ignored; one names formulation changes. */
+    int ign = 0, form = 0;
+    for (int i = 0; i < nwarn; i++) {
+        if (strstr(warnings[i], "ignored (not supported)")) {
+            ign++;
+            EXPECT_STR_CONTAINS(warnings[i], "*STEP (line 106)");
+            EXPECT_STR_CONTAINS(warnings[i], "*FREQUENCY (line 107)");
+            EXPECT_STR_CONTAINS(warnings[i], "*END STEP");
+            EXPECT_STR_CONTAINS(warnings[i], "parameter CONTROLS of *SOLID SECTION");
+        }
+        if (strstr(warnings[i], "formulation")) {
+            form++;
+            EXPECT_STR_CONTAINS(warnings[i], "C3D20R -> C3D20");
+            EXPECT_STR_CONTAINS(warnings[i], "S4R -> S4");
+        }
+    }
+    EXPECT_EQ_INT(ign, 1);
+    EXPECT_EQ_INT(form, 1);
+    fe_model_destroy(&m);
+}
+
+static void test_planar(fx_ctx *ctx)
+{
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_read_inp(DATA_DIR "/planar.inp", NULL, &m, ctx));
+    if (!m) return;
+    EXPECT_EQ_INT(fe_model_dim(m), 2);
+    EXPECT_EQ_INT(fe_model_nnodes(m), 7);
+    EXPECT_EQ_INT(fe_model_nelements(m), 4);
+    const fe_section *s = section_of(m, 1);
+    EXPECT(s && s->kind == FE_SEC_PLANE_STRESS && s->thickness == 1.0);
+    s = section_of(m, 4);
+    EXPECT(s && s->kind == FE_SEC_TRUSS && s->area == 2e-4);
+    s = section_of(m, 3);        /* in-plane bending of a 0.03 deep section: Iz */
+    EXPECT(s && s->kind == FE_SEC_BEAM);
+    if (s) {
+        EXPECT_NEAR(s->Iz, 0.01 * 0.03 * 0.03 * 0.03 / 12, 1e-14, 0);
+        EXPECT_NEAR(s->area, 3e-4, 1e-14, 0);
+    }
+    /* ENCASTRE keeps only the planar components UX UY RZ. */
+    EXPECT_EQ_INT(m->nspc, 2);
+    EXPECT_EQ_INT(m->spc[0].mask, 0x23);
+    EXPECT_EQ_INT(m->spc[1].mask, 0x03);
+    fe_model_destroy(&m);
+
+    /* The dimension requested must match the deck's. */
+    fe_read_opts o = {.dim = 3};
+    EXPECT(fe_model_read_inp(DATA_DIR "/planar.inp", &o, &m, ctx) == FX_EINVAL);
+    EXPECT(m == NULL);
+    fx_ctx_clear(ctx);
+}
+
+/* ---- bad decks ---------------------------------------------------------- */
+#define NODES2 "*NODE\n1, 0, 0, 0\n2, 1, 0, 0\n"
+#define MAT "*MATERIAL, NAME=S\n*ELASTIC\n2e11, 0.3\n*DENSITY\n7800\n"
+#define TRUSS NODES2 "*ELEMENT, TYPE=T3D2, ELSET=E\n1, 1, 2\n"
+
+static const struct bad {
+    const char *name, *text;
+    fx_code code;
+    long line;             /* -1: do not check */
+    const char *msg;
+} bad[] = {
+    {"empty", "", FX_EPARSE, 1, "empty deck"},
+    {"only comments", "** nothing\n\n", FX_EPARSE, 1, "empty deck"},
+    {"data first", "1, 2, 3\n", FX_EPARSE, 1, "expected a keyword line"},
+    {"star alone", "*\n", FX_EPARSE, 1, "expected a keyword name"},
+    {"duplicate node", "*NODE\n1, 0, 0, 0\n** c\n1, 1, 0, 0\n", FX_EPARSE, 4,
+     "node 1 is defined twice"},
+    {"nan", "*NODE\n1, nan, 0, 0\n", FX_EPARSE, 2, "expected a finite number, got 'nan'"},
+    {"inf", "*NODE\n1, 0, 1e999, 0\n", FX_EPARSE, 2, "field 3 (coordinate)"},
+    {"node word", "*NODE\n1, 0, zero, 0\n", FX_EPARSE, 2, "got 'zero'"},
+    {"node fields", "*NODE\n1, 0, 0, 0, 5\n", FX_EPARSE, 2, "expected 'node, x, y, z'"},
+    {"node id", "*NODE\n0, 0, 0, 0\n", FX_EPARSE, 2, "is not positive"},
+    {"no nodes", "*HEADING\nx\n", FX_EPARSE, 0, "defines no nodes"},
+    {"node system", "*NODE, SYSTEM=C\n1, 0, 0, 0\n", FX_EUNSUP, 1, "SYSTEM=C"},
+    {"unknown type", NODES2 "*ELEMENT, TYPE=XYZ9\n1, 1, 2\n", FX_EUNSUP, 4,
+     "unknown or unsupported element type"},
+    {"B32", NODES2 "*ELEMENT, TYPE=B32\n1, 1, 2, 3\n", FX_EUNSUP, 4,
+     "3-node quadratic beams"},
+    {"no type", NODES2 "*ELEMENT, ELSET=E\n1, 1, 2\n", FX_EPARSE, 4,
+     "expected the parameter TYPE="},
+    {"missing node", NODES2 "*ELEMENT, TYPE=T3D2\n1, 1, 2\n7, 1, 99\n", FX_EPARSE, 6,
+     "node 99 is not defined"},
+    {"short element", NODES2 "*NODE\n3,0,1,0\n*ELEMENT, TYPE=C3D4\n1, 1, 2, 3\n",
+     FX_EPARSE, 7, "expected 4 node numbers, got 3"},
+    {"short element before keyword",
+     NODES2 "*ELEMENT, TYPE=C3D4\n1, 1, 2\n*NODE\n3, 0, 1, 0\n", FX_EPARSE, 5,
+     "expected 4 node numbers, got 2"},
+    {"long element", NODES2 "*ELEMENT, TYPE=T3D2\n1, 1, 2, 3\n", FX_EPARSE, 5, "got more"},
+    {"repeated node", NODES2 "*ELEMENT, TYPE=T3D2\n1, 1, 1\n", FX_EPARSE, 5,
+     "lists node 1 twice"},
+    {"negative element", NODES2 "*ELEMENT, TYPE=T3D2\n-1, 1, 2\n", FX_EPARSE, 5,
+     "is not positive"},
+    {"duplicate element", TRUSS "2, 1, 2\n1, 2, 1\n", FX_EPARSE, 7,
+     "element 1 is defined twice"},
+    {"no section", TRUSS MAT, FX_EINVAL, 0, "element 1 (" },
+    {"missing material", TRUSS "*SOLID SECTION, ELSET=E, MATERIAL=FOO\n1e-4\n", FX_EPARSE,
+     6, "material 'FOO' is not defined"},
+    {"missing elset", TRUSS MAT "*SOLID SECTION, ELSET=NOPE, MATERIAL=S\n1e-4\n",
+     FX_EPARSE, 11, "element set 'NOPE' is not defined"},
+    {"truss no area", TRUSS MAT "*SOLID SECTION, ELSET=E, MATERIAL=S\n", FX_EPARSE, 11,
+     "cross-section area"},
+    {"no elastic", TRUSS "*MATERIAL, NAME=S\n*DENSITY\n1\n*SOLID SECTION, ELSET=E, "
+     "MATERIAL=S\n1e-4\n", FX_EPARSE, 6, "has no *ELASTIC"},
+    {"shell on truss", TRUSS MAT "*SHELL SECTION, ELSET=E, MATERIAL=S\n0.01\n", FX_EPARSE,
+     11, "trusses take *SOLID SECTION"},
+    {"elastic outside", "*ELASTIC\n1, 0.3\n", FX_EPARSE, 1, "outside a *MATERIAL"},
+    {"bad nu", "*MATERIAL, NAME=A\n*ELASTIC\n2e11, 0.6\n", FX_EPARSE, 2, "-1 < nu < 0.5"},
+    {"temperature table", "*MATERIAL, NAME=A\n*ELASTIC\n2e11, 0.3, 20\n2e11, 0.3, 100\n",
+     FX_EUNSUP, 4, "temperature-dependent"},
+    {"orthotropic", "*MATERIAL, NAME=A\n*ELASTIC, TYPE=ENGINEERING CONSTANTS\n1\n",
+     FX_EUNSUP, 2, "only isotropic"},
+    {"duplicate material", MAT MAT, FX_EPARSE, 6, "'S' is defined twice (first at"},
+    {"boundary node", NODES2 "*BOUNDARY\n77, 1, 3\n", FX_EPARSE, 5,
+     "node 77 is not defined"},
+    {"boundary set", NODES2 "*BOUNDARY\nFIXED, 1, 3\n", FX_EPARSE, 5,
+     "node set 'FIXED' is not defined"},
+    {"boundary dofs", NODES2 "*BOUNDARY\n1, 3, 7\n", FX_EPARSE, 5, "last dof <= 6"},
+    {"boundary value", NODES2 "*BOUNDARY\n1, 1, 1, 0.1\n", FX_EUNSUP, 5,
+     "non-zero displacement"},
+    {"boundary type", NODES2 "*BOUNDARY\n1, CLAMPED\n", FX_EPARSE, 5, "ENCASTRE, PINNED"},
+    {"generate huge", NODES2 "*NSET, NSET=A, GENERATE\n1, 1000000000000, 1\n", FX_EPARSE,
+     5, "spans more than 1e8"},
+    {"generate order", NODES2 "*NSET, NSET=A, GENERATE\n5, 1\n", FX_EPARSE, 5,
+     "first <= last"},
+    {"nset undefined node", NODES2 "*NSET, NSET=A\n1, 2, 3\n", FX_EPARSE, 5,
+     "node 3 is not defined"},
+    {"elset name", TRUSS "*ELSET, ELSET=B\nE, F\n", FX_EPARSE, 7,
+     "'F' is neither an element number nor a defined element set"},
+    {"include missing", "*INCLUDE, INPUT=does_not_exist.inp\n", FX_EIO, 0, "cannot open"},
+    {"include self", "*INCLUDE, INPUT=include_self.inp\n", FX_EPARSE, 1,
+     "nested deeper than 16"},
+    {"planar and spatial", NODES2 "*NODE\n3, 0, 1, 0\n4, 0, 0, 1\n"
+     "*ELEMENT, TYPE=CPS3\n1, 1, 2, 3\n*ELEMENT, TYPE=C3D4\n2, 1, 2, 3, 4\n", FX_EPARSE, 9,
+     "planar element type CPS3"},
+    {"planar z", "*NODE\n1, 0, 0, 0\n2, 1, 0, 0.5\n3, 0, 1, 0\n*ELEMENT, TYPE=CPS3, "
+     "ELSET=E\n1, 1, 2, 3\n" MAT "*SOLID SECTION, ELSET=E, MATERIAL=S\n", FX_EPARSE, 0,
+     "planar model: node 2 has z = 0.5"},
+    {"rect dims", NODES2 "*ELEMENT, TYPE=B31, ELSET=E\n1, 1, 2\n" MAT
+     "*BEAM SECTION, ELSET=E, MATERIAL=S, SECTION=RECT\n0.01\n", FX_EPARSE, 11,
+     "RECT: expected 'a, b' > 0"},
+    {"box walls", NODES2 "*ELEMENT, TYPE=B31, ELSET=E\n1, 1, 2\n" MAT
+     "*BEAM SECTION, ELSET=E, MATERIAL=S, SECTION=BOX\n0.1, 0.1, 0.06, 0.01, 0.06, 0.01\n",
+     FX_EPARSE, 11, "t1 + t3 < a"},
+    {"beam shape", NODES2 "*ELEMENT, TYPE=B31, ELSET=E\n1, 1, 2\n" MAT
+     "*BEAM SECTION, ELSET=E, MATERIAL=S, SECTION=HEX\n0.1\n", FX_EUNSUP, 11,
+     "SECTION=HEX"},
+    {"beam zero n1", NODES2 "*ELEMENT, TYPE=B31, ELSET=E\n1, 1, 2\n" MAT
+     "*BEAM SECTION, ELSET=E, MATERIAL=S, SECTION=CIRC\n0.1\n0, 0, 0\n", FX_EPARSE, 11,
+     "zero vector"},
+    {"shell offset", NODES2 "*SHELL SECTION, ELSET=E, MATERIAL=S, OFFSET=0.5\n0.01\n",
+     FX_EUNSUP, 4, "OFFSET=0.5"},
+    {"mass type", TRUSS "*MASS, ELSET=E\n1.0\n", FX_EPARSE, 6, "is not of type MASS"},
+    {"spring lines", NODES2 "*ELEMENT, TYPE=SPRING1, ELSET=K\n5, 1\n*SPRING, ELSET=K\n1\n",
+     FX_EPARSE, 6, "expected two data lines"},
+    {"binary", "*NODE\n1, 0\0\x7f\xff, 0\n", FX_EPARSE, 2, "NUL byte"},
+    {"ref node", NODES2 "*RIGID BODY, REF NODE=9, NSET=X\n", FX_EPARSE, 4,
+     "REF NODE=9: node 9 is not defined"},
+    {"dcoup weight", NODES2 "*ELEMENT, TYPE=DCOUP3D, ELSET=D\n9, 1\n"
+     "*DISTRIBUTING COUPLING, ELSET=D\n2, -1\n", FX_EPARSE, 7, "weight -1 is not positive"},
+};
+
+static void test_bad(fx_ctx *ctx)
+{
+    char path[400], self[400];
+    snprintf(self, sizeof self, "%s/include_self.inp", tmpdir);
+    FILE *fp = fopen(self, "wb");
+    fputs("*INCLUDE, INPUT=include_self.inp\n", fp);
+    fclose(fp);
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        const struct bad *b = &bad[k];
+        snprintf(path, sizeof path, "%s/bad%02zu.inp", tmpdir, k);
+        fp = fopen(path, "wb");
+        /* "binary" holds NUL bytes: write its full literal length. */
+        size_t len = strlen(b->text);
+        if (!strcmp(b->name, "binary")) len = sizeof "*NODE\n1, 0\0\x7f\xff, 0\n" - 1;
+        fwrite(b->text, 1, len, fp);
+        fclose(fp);
+        fe_model *m = NULL;
+        fx_code rc = fe_model_read(path, NULL, &m, ctx);
+        const fx_status *st = fx_ctx_status(ctx);
+        char buf[1200];
+        fx_status_format(st, buf, sizeof buf);
+        if (rc != b->code || (b->line >= 0 && st->input_line != b->line) ||
+            !strstr(st->msg, b->msg) || m != NULL) {
+            fprintf(stderr, "bad deck '%s': got code %d line %ld: %s\n  want code %d line "
+                    "%ld containing \"%s\"\n", b->name, rc, st->input_line, buf, b->code,
+                    b->line, b->msg);
+            fx_test_fails++;
+        }
+        fx_test_checks++;
+        /* The message names the file the error is in. */
+        if (b->code != FX_EIO) EXPECT(strstr(st->input, "bad") || strstr(st->input, "self"));
+        fe_model_destroy(&m);
+        fx_ctx_clear(ctx);
+    }
+}
+
+int main(void)
+{
+    fx_ctx *ctx = fx_ctx_create();
+    fx_ctx_set_log_sink(ctx, sink, NULL);
+    snprintf(tmpdir, sizeof tmpdir, "%s", "/tmp/fx_inp_XXXXXX");
+    if (!mkdtemp(tmpdir)) return 1;
+    test_mixed3d(ctx);
+    test_planar(ctx);
+    test_bad(ctx);
+    fx_ctx_destroy(&ctx);
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    if (system(cmd) != 0) return 1;
+    return fx_test_done("formats_inp");
+}

@@ -1,0 +1,147 @@
+/* Matrix Market K, M and DOF map: export, import, and bad files. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexcms/fe.h"
+#include "flexcms/io.h"
+#include "fx_test.h"
+
+static char dir[256];
+
+static void put(const char *name, const char *text)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *fp = fopen(path, "wb");
+    fputs(text, fp);
+    fclose(fp);
+}
+
+static const char *at(const char *name)
+{
+    static char path[4][400];
+    static int k;
+    k = (k + 1) % 4;
+    snprintf(path[k], sizeof path[k], "%s/%s", dir, name);
+    return path[k];
+}
+
+static cholmod_sparse *tridiag(int n, double d, double off, fx_ctx *ctx)
+{
+    fx_coo *t = NULL;
+    cholmod_sparse *A = NULL;
+    if (fx_coo_create(&t, n, n, 1, 0, ctx)) return NULL;
+    for (int j = 0; j < n; j++) {
+        if (fx_coo_add(t, j, j, d * (1 + j / 3.0), ctx)) break;
+        if (j && fx_coo_add(t, j - 1, j, off / (j + 7.0), ctx)) break;
+    }
+    if (fx_coo_to_sparse(t, &A, ctx)) A = NULL;
+    fx_coo_destroy(&t);
+    return A;
+}
+
+static void test_roundtrip(fx_ctx *ctx)
+{
+    const long node[5] = {10, 10, 11, 11, 12};
+    const int comp[5] = {1, 6, 2, 6, 1};
+    cholmod_sparse *K = tridiag(5, 3.0, -1.0, ctx), *M = tridiag(5, 1.0 / 3, 0.1, ctx);
+    fe_system *s = NULL, *r = NULL;
+    EXPECT_OK(ctx, fe_system_from_matrices(K, M, node, comp, NULL, &s, ctx));
+    char out[400];
+    snprintf(out, sizeof out, "%s/export", dir);
+    EXPECT_OK(ctx, fe_system_write_mtx(s, out, "round trip", ctx));
+    EXPECT_OK(ctx, fe_system_read_matrices(at("export/K.mtx"), at("export/M.mtx"),
+                                           at("export/dofs.txt"), NULL, &r, ctx));
+    if (s && r) {
+        EXPECT_EQ_INT(fe_system_ndof(r), 5);
+        for (size_t k = 0; k < 5; k++) {
+            EXPECT_EQ_INT(fe_system_dof_node(r, k), node[k]);
+            EXPECT_EQ_INT(fe_system_dof_comp(r, k), comp[k]);
+        }
+        for (int i = 0; i < 5; i++)
+            for (int j = 0; j < 5; j++) {   /* %.17g: exact */
+                EXPECT(fx_sparse_get(fe_system_K(s), i, j) == fx_sparse_get(fe_system_K(r), i, j));
+                EXPECT(fx_sparse_get(fe_system_M(s), i, j) == fx_sparse_get(fe_system_M(r), i, j));
+            }
+        EXPECT(fe_system_find_dof(r, 11, FE_RZ) == 3);
+    }
+    fe_system_destroy(&s, ctx);
+    fe_system_destroy(&r, ctx);
+}
+
+/* A 'general' file holding a symmetric matrix, names for components. */
+static void test_general(fx_ctx *ctx)
+{
+    put("Kg.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 4\n"
+                  "1 1 4\n1 2 -1\n2 1 -1\n2 2 5\n");
+    put("Mg.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n1 1 2\n2 2 2\n");
+    put("dg.txt", "# map\n7 UX\n\n% other comment\n7 rz\n");
+    fe_system *s = NULL;
+    EXPECT_OK(ctx, fe_system_read_matrices(at("Kg.mtx"), at("Mg.mtx"), at("dg.txt"), NULL,
+                                           &s, ctx));
+    if (s) {
+        EXPECT(fe_system_K(s)->stype > 0);
+        EXPECT(fx_sparse_get(fe_system_K(s), 0, 1) == -1 &&
+               fx_sparse_get(fe_system_K(s), 1, 1) == 5);
+        EXPECT(fe_system_dof_comp(s, 1) == FE_RZ && fe_system_dof_node(s, 1) == 7);
+    }
+    fe_system_destroy(&s, ctx);
+}
+
+static void test_bad(fx_ctx *ctx)
+{
+    put("K2.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n1 1 1\n2 2 1\n");
+    put("K3.mtx", "%%MatrixMarket matrix coordinate real symmetric\n3 3 1\n1 1 1\n");
+    put("Kns.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 2\n1 2 1\n2 1 2\n");
+    put("d_short.txt", "1 1\n");
+    put("d_long.txt", "1 1\n1 2\n1 3\n");
+    put("d_dup.txt", "1 1\n# c\n1 UX\n");
+    put("d_comp.txt", "1 1\n1 7\n");
+    put("d_word.txt", "1 1\nfoo 2\n");
+    put("garbage.bin", "\x01\x02\x03 not a matrix");
+    const struct {
+        const char *K, *M, *d;
+        fx_code code;
+        long line;
+        const char *msg;
+    } t[] = {
+        {"K2.mtx", "K2.mtx", "d_short.txt", FX_EPARSE, 1, "1 entries, but the matrices have 2"},
+        {"K2.mtx", "K2.mtx", "d_long.txt", FX_EPARSE, 3, "more entries than the 2 rows"},
+        {"K2.mtx", "K2.mtx", "d_dup.txt", FX_EPARSE, 3, "node 1 UX is listed twice"},
+        {"K2.mtx", "K2.mtx", "d_comp.txt", FX_EPARSE, 2, "expected 'node component'"},
+        {"K2.mtx", "K2.mtx", "d_word.txt", FX_EPARSE, 2, "expected 'node component'"},
+        {"K2.mtx", "K3.mtx", "d_short.txt", FX_EPARSE, 0, "M is 3 x 3 but K"},
+        {"Kns.mtx", "K2.mtx", "d_long.txt", FX_EPARSE, 0, "not symmetric"},
+        {"garbage.bin", "K2.mtx", "d_long.txt", FX_EUNSUP, 1, "unknown matrix format"},
+        {"K2.mtx", "missing.mtx", "d_long.txt", FX_EIO, 0, "cannot open"},
+    };
+    for (size_t k = 0; k < sizeof t / sizeof t[0]; k++) {
+        fe_system *s = NULL;
+        fx_code rc = fe_system_read_matrices(at(t[k].K), at(t[k].M), at(t[k].d), NULL, &s, ctx);
+        const fx_status *st = fx_ctx_status(ctx);
+        if (rc != t[k].code || st->input_line != t[k].line || !strstr(st->msg, t[k].msg) || s) {
+            char buf[1200];
+            fprintf(stderr, "case %zu: %s\n  want code %d line %ld \"%s\"\n", k,
+                    fx_status_format(st, buf, sizeof buf), t[k].code, t[k].line, t[k].msg);
+            fx_test_fails++;
+        }
+        fx_test_checks++;
+        fe_system_destroy(&s, ctx);
+        fx_ctx_clear(ctx);
+    }
+}
+
+int main(void)
+{
+    fx_ctx *ctx = fx_ctx_create();
+    snprintf(dir, sizeof dir, "%s", "/tmp/fx_mtx_XXXXXX");
+    if (!mkdtemp(dir)) return 1;
+    test_roundtrip(ctx);
+    test_general(ctx);
+    test_bad(ctx);
+    fx_ctx_destroy(&ctx);
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) return 1;
+    return fx_test_done("formats_mtx");
+}
