@@ -27,9 +27,11 @@ typedef struct asm_state {
     size_t nn, ne;
     long *conn;                  /* node indices, parallel to m->conn        */
     unsigned *active, *fixed;    /* component masks per node                 */
-    fx_idx *first;               /* first equation of each node              */
-    int *nfree;                  /* free DOFs of each node                   */
-    size_t n, nall;
+    unsigned *dep;               /* components dependent in an RBE2/RBE3     */
+    fx_idx *first;               /* first intermediate equation of each node */
+    int *nfree;                  /* its intermediate (not fixed) DOFs        */
+    fx_idx *first_ind, *first_all;   /* first independent DOF, first DOF     */
+    size_t n, nall, nind;        /* intermediate, all active, independent    */
     size_t *gp;                  /* node graph: neighbours a <= b of node b  */
     long *gi;
     size_t *goff;                /* offset of neighbour gi[k] in b's columns */
@@ -44,6 +46,9 @@ static void state_free(asm_state *s, fx_ctx *ctx)
     free(s->fixed);
     free(s->first);
     free(s->nfree);
+    free(s->dep);
+    free(s->first_ind);
+    free(s->first_all);
     free(s->gp);
     free(s->gi);
     free(s->goff);
@@ -247,7 +252,7 @@ static fx_code check_and_activate(asm_state *s, fx_ctx *ctx)
         s->active[i1] |= FE_DOF_BIT(p->c1);
         if (p->n2) s->active[i2] |= FE_DOF_BIT(p->c2);
     }
-    return FX_OK;
+    return fe__mpc_activate(m, s->active, s->dep, ctx);
 }
 
 static fx_code apply_constraints(asm_state *s, const fe_assemble_opts *o, fx_ctx *ctx)
@@ -270,22 +275,33 @@ static fx_code apply_constraints(asm_state *s, const fe_assemble_opts *o, fx_ctx
             s->fixed[i] = s->active[i];
         }
     }
+    for (size_t i = 0; i < s->nn; i++)
+        if (s->fixed[i] & s->dep[i]) {
+            int c = 1;
+            while (!(s->fixed[i] & s->dep[i] & FE_DOF_BIT(c))) c++;
+            return FX_FAIL(ctx, FX_EINVAL, "node %ld %s is both fixed and dependent in an "
+                           "RBE2/RBE3 coupling; fix the coupling's independent node "
+                           "instead", m->node_id[i], fe_dof_name(c));
+        }
     return FX_OK;
 }
 
 static void number_dofs(asm_state *s)
 {
-    size_t eq = 0, all = 0;
+    size_t eq = 0, all = 0, ind = 0;
     for (size_t i = 0; i < s->nn; i++) {
         s->first[i] = (fx_idx)eq;
-        const int na = fe__mask_count(s->active[i]);
+        s->first_all[i] = (fx_idx)all;
+        s->first_ind[i] = (fx_idx)ind;
         const int nf = fe__mask_count(s->active[i] & ~s->fixed[i]);
         s->nfree[i] = nf;
         eq += (size_t)nf;
-        all += (size_t)na;
+        all += (size_t)fe__mask_count(s->active[i]);
+        ind += (size_t)fe__mask_count(s->active[i] & ~s->fixed[i] & ~s->dep[i]);
     }
     s->n = eq;
     s->nall = all;
+    s->nind = ind;
 }
 
 /* Equation of component c (1..6) of node i, -1 if inactive or fixed. */
@@ -565,13 +581,47 @@ static void add_springs(asm_state *s)
 }
 
 /* ---- the system --------------------------------------------------------- */
+/* C = T' A T, upper-stored symmetric, for an upper-stored symmetric A. */
+static fx_code congruence(const cholmod_sparse *A, const cholmod_sparse *T,
+                          const cholmod_sparse *Tt, cholmod_sparse **C, fx_ctx *ctx)
+{
+    cholmod_common *cc = fx_cholmod(ctx);
+    cholmod_sparse *AT = cholmod_l_ssmult((cholmod_sparse *)A, (cholmod_sparse *)T, 0, 1, 1, cc);
+    if (!AT) return fx_cholmod_fail(ctx, "T' A T");
+    *C = cholmod_l_ssmult((cholmod_sparse *)Tt, AT, 1, 1, 1, cc);
+    cholmod_l_free_sparse(&AT, cc);
+    return *C ? FX_OK : fx_cholmod_fail(ctx, "T' A T");
+}
+
+/* Couplings: K = Tint' K_int Tint and M likewise; T = Tall. */
+static fx_code eliminate_couplings(asm_state *s, fe_system *sys, fx_ctx *ctx)
+{
+    const fe__dofmap map = {s->nn, s->dim, s->active, s->fixed, s->dep, s->first_all,
+                            s->first, s->first_ind, s->nall, s->n, s->nind};
+    cholmod_sparse *Ti = NULL, *Tt = NULL;
+    fx_code rc = fe__mpc_transform(s->m, &map, &Ti, &sys->T, ctx);
+    if (rc) return rc;
+    if (!(Tt = cholmod_l_transpose(Ti, 1, fx_cholmod(ctx)))) {
+        rc = fx_cholmod_fail(ctx, "transposing T");
+        goto done;
+    }
+    if ((rc = congruence(s->K, Ti, Tt, &sys->K, ctx)) ||
+        (rc = congruence(s->M, Ti, Tt, &sys->M, ctx)))
+        goto done;
+done:
+    fx_sparse_free(&Ti, ctx);
+    fx_sparse_free(&Tt, ctx);
+    return rc;
+}
+
 static fx_code make_system(asm_state *s, fe_system **out, fx_ctx *ctx)
 {
     fe_system *sys = NULL;
-    fx_code rc = fe__system_alloc(&sys, s->n, s->nall, ctx);
+    fx_code rc = fe__system_alloc(&sys, s->nind, s->nall, ctx);
     if (rc) return rc;
+    const int mpc = s->m->nrbe2 + s->m->nrbe3 > 0;
     cholmod_sparse *T = NULL;
-    if (s->nall != s->n) {
+    if (!mpc && s->nall != s->n) {
         /* u_all = T u: a selection, the fixed rows are zero. */
         T = cholmod_l_allocate_sparse(s->nall, s->n, s->n, 1, 1, 0, CHOLMOD_REAL,
                                       fx_cholmod(ctx));
@@ -580,37 +630,40 @@ static fx_code make_system(asm_state *s, fe_system **out, fx_ctx *ctx)
             return fx_cholmod_fail(ctx, "allocating T");
         }
     }
-    size_t all = 0;
-    for (size_t i = 0; i < s->nn; i++)
+    for (size_t i = 0; i < s->nn; i++) {
+        const unsigned ind = s->active[i] & ~s->fixed[i] & ~s->dep[i];
         for (int c = 1; c <= 6; c++) {
             if (!(s->active[i] & FE_DOF_BIT(c))) continue;
-            const fx_idx eq = eq_of(s, (long)i, c);
+            const fx_idx all = s->first_all[i] + fe__rank(s->active[i], c);
             sys->all_node[all] = s->m->node_id[i];
             sys->all_comp[all] = c;
-            if (eq >= 0) {
-                sys->node[eq] = s->m->node_id[i];
-                sys->comp[eq] = c;
-                if (T) {
-                    ((fx_idx *)T->p)[eq] = eq;
-                    ((fx_idx *)T->i)[eq] = (fx_idx)all;
-                    ((double *)T->x)[eq] = 1.0;
-                }
+            if (!(ind & FE_DOF_BIT(c))) continue;
+            const fx_idx eq = s->first_ind[i] + fe__rank(ind, c);
+            sys->node[eq] = s->m->node_id[i];
+            sys->comp[eq] = c;
+            if (T) {
+                ((fx_idx *)T->p)[eq] = eq;
+                ((fx_idx *)T->i)[eq] = all;
+                ((double *)T->x)[eq] = 1.0;
             }
-            all++;
         }
-    if (T) ((fx_idx *)T->p)[s->n] = (fx_idx)s->n;
-    if ((rc = fe__system_index(sys, ctx))) {
-        fx_sparse_free(&T, ctx);
-        fe_system_destroy(&sys, ctx);
-        return rc;
     }
+    if (T) ((fx_idx *)T->p)[s->n] = (fx_idx)s->n;
     sys->T = T;
-    sys->K = s->K;
-    sys->M = s->M;
-    s->K = s->M = NULL;
+    if ((rc = fe__system_index(sys, ctx))) goto fail;
+    if (mpc) {
+        if ((rc = eliminate_couplings(s, sys, ctx))) goto fail;
+    } else {
+        sys->K = s->K;
+        sys->M = s->M;
+        s->K = s->M = NULL;
+    }
     sys->model = s->m;
     *out = sys;
     return FX_OK;
+fail:
+    fe_system_destroy(&sys, ctx);
+    return rc;
 }
 
 fx_code fe_assemble(const fe_model *m, const fe_assemble_opts *opts, fe_system **out,
@@ -629,11 +682,16 @@ fx_code fe_assemble(const fe_model *m, const fe_assemble_opts *opts, fe_system *
     s.fixed = fx_calloc(ctx, s.nn + 1, sizeof *s.fixed);
     s.first = fx_malloc(ctx, s.nn + 1, sizeof *s.first);
     s.nfree = fx_malloc(ctx, s.nn + 1, sizeof *s.nfree);
-    if (!s.conn || !s.active || !s.fixed || !s.first || !s.nfree) goto fail;
+    s.dep = fx_calloc(ctx, s.nn + 1, sizeof *s.dep);
+    s.first_ind = fx_malloc(ctx, s.nn + 1, sizeof *s.first_ind);
+    s.first_all = fx_malloc(ctx, s.nn + 1, sizeof *s.first_all);
+    if (!s.conn || !s.active || !s.fixed || !s.first || !s.nfree || !s.dep ||
+        !s.first_ind || !s.first_all)
+        goto fail;
     if ((rc = check_and_activate(&s, ctx)) || (rc = apply_constraints(&s, o, ctx)))
         goto fail;
     number_dofs(&s);
-    if (s.n == 0) {
+    if (s.nind == 0) {
         rc = FX_FAIL(ctx, FX_EINVAL, "model%s%s has no free degrees of freedom "
                      "(no elements, or everything is fixed)", *m->source ? " " : "",
                      m->source);

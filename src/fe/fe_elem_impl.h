@@ -58,4 +58,34 @@ void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *
 double fe__line_frame(const double *x1, const double *x2, const double *orient,
                       double R[9]);
 
+/* ---- multi-point constraints (fe_mpc.c) -------------------------------- */
+struct fe_model;
+
+/* Per-node DOF masks and the three numberings: all active DOFs, the
+ * intermediate equations (active, not fixed: what elements assemble into)
+ * and the independent equations (also not dependent in an RBE). */
+typedef struct fe__dofmap {
+    size_t nn;
+    int dim;
+    const unsigned *active, *fixed, *dep;
+    const fx_idx *first_all, *first_int, *first_ind;
+    size_t nall, nint, n;
+} fe__dofmap;
+
+/* Rank of component c among the set bits of mask. */
+static inline int fe__rank(unsigned mask, int c)
+{
+    return fe__mask_count(mask & (FE_DOF_BIT(c) - 1));
+}
+
+/* Checks the RBE2/RBE3 couplings, activates the DOFs they need (after the
+ * elements have activated theirs) and marks the dependent DOFs in dep. */
+FX_NODISCARD fx_code fe__mpc_activate(const struct fe_model *m, unsigned *active,
+                                      unsigned *dep, fx_ctx *ctx);
+
+/* The maps u_int = Tint u and u_all = Tall u from the independent DOFs. */
+FX_NODISCARD fx_code fe__mpc_transform(const struct fe_model *m, const fe__dofmap *map,
+                                       cholmod_sparse **Tint, cholmod_sparse **Tall,
+                                       fx_ctx *ctx);
+
 #endif

@@ -6,6 +6,7 @@ lib_sources += files(
   'fe_elem.c',
   'fe_elem_truss.c',
   'fe_elem_beam.c',
+  'fe_mpc.c',
 )
 
 

@@ -3,6 +3,7 @@
 fe_unit_tests = {
   'fe_line' : files('test_fe_line.c'),
   'fe_input' : files('test_fe_input.c'),
+  'fe_mpc' : files('test_fe_mpc.c'),
 }
 foreach name, src : fe_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
