@@ -1,1 +1,2 @@
-# src/dyn: sources are added to lib_sources here
+# src/dyn: mechanism model, floating-frame equations, generalized-alpha.
+lib_sources += files('dyn_model.c', 'dyn_eq.c', 'dyn_integ.c')

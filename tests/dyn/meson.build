@@ -1,1 +1,9 @@
 # tests of dyn: executables registered with suite 'unit' (fast, also run under sanitizers) or 'dyn' (slower, end-to-end)
+dyn_tests = {
+  'dyn_rigid' : files('test_dyn_rigid.c'),
+}
+foreach name, src : dyn_tests
+  exe = executable('test_' + name, src, dependencies : flexcms_dep,
+    include_directories : include_directories('..'))
+  test(name, exe, suite : 'unit', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
+endforeach

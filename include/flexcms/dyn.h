@@ -1,0 +1,205 @@
+/* src/dyn: flexible multibody dynamics in the floating frame of reference.
+ *
+ * A dyn_model holds bodies (ground, rigid, flexible from a red_body),
+ * points on them, joints, drivers, gravity, point forces and springs.  A
+ * dyn_sim integrates it with index-3 generalized-alpha (Arnold & Bruels
+ * 2007) and answers output queries (angles, positions, reactions, strains,
+ * energies).
+ *
+ * Layout shared by the planar and the spatial case: every moving body owns
+ * a block of generalized coordinates, its frame coordinates first (planar:
+ * x, y, theta) then its elastic coordinates q_f.  Joints and forces act on
+ * points, and a point's position, orientation, Jacobian and acceleration
+ * bias are the only kinematics they see (src/dyn/dyn_kin.c), so a spatial
+ * kinematics (frame orientation by Euler parameters) slots in behind the
+ * same joints, drivers, integrator and outputs.  Only dim = 2 is
+ * implemented; dim = 3 is refused with FX_EUNSUP.
+ *
+ * Units are the user's, consistent (SI recommended).  Angles in radians. */
+#ifndef FLEXCMS_DYN_H
+#define FLEXCMS_DYN_H
+
+#include <stddef.h>
+
+#include "flexcms/reduce.h"
+
+typedef struct dyn_model dyn_model;
+typedef struct dyn_sim dyn_sim;
+
+/* ---- model ------------------------------------------------------------ */
+FX_NODISCARD fx_code dyn_model_create(dyn_model **out, int dim, fx_ctx *ctx);
+void dyn_model_destroy(dyn_model **m);
+
+/* Body 0 is the ground ("ground"); names are unique among bodies. */
+typedef struct dyn_pose {
+    double pos[3];           /* frame origin in the global frame               */
+    double angle;            /* planar frame rotation about z                  */
+} dyn_pose;
+
+typedef struct dyn_rigid {
+    double mass;
+    double com[3];           /* centre of mass in the body frame               */
+    double inertia;          /* planar: about z through the centre of mass     */
+} dyn_rigid;
+
+typedef enum dyn_refcond {
+    DYN_REF_PINNED,          /* UX, UY at node A and the displacement at B
+                                normal to AB: the frame follows the chord AB  */
+    DYN_REF_CLAMPED          /* all DOFs of node A                             */
+} dyn_refcond;
+
+typedef enum dyn_damping_kind {
+    DYN_DAMP_NONE,
+    DYN_DAMP_RAYLEIGH,       /* alpha, beta                                    */
+    DYN_DAMP_TWO_RATIOS,     /* zeta[0] at freq_hz[0], zeta[1] at freq_hz[1]   */
+    DYN_DAMP_MODAL           /* zeta[i] for elastic mode i (last one repeats)  */
+} dyn_damping_kind;
+
+typedef struct dyn_flex_opts {
+    dyn_refcond ref;
+    long node_a, node_b;     /* interface node ids (node_b unused if clamped) */
+    int rediag;              /* replace q_f by modal coordinates               */
+    size_t nmodes;           /* with rediag: keep the lowest nmodes (0: all)   */
+    dyn_damping_kind damping;
+    double alpha, beta;
+    double zeta[16];
+    double freq_hz[2];
+    size_t nzeta;
+} dyn_flex_opts;
+
+FX_NODISCARD fx_code dyn_add_rigid(dyn_model *m, const char *name, const dyn_rigid *r,
+                                   const dyn_pose *pose, size_t *id, fx_ctx *ctx);
+/* The model takes ownership of *body (set to NULL), also on failure. */
+FX_NODISCARD fx_code dyn_add_flexible(dyn_model *m, const char *name, red_body **body,
+                                      const dyn_flex_opts *o, const dyn_pose *pose,
+                                      size_t *id, fx_ctx *ctx);
+size_t dyn_model_nbodies(const dyn_model *m);
+const char *dyn_body_name(const dyn_model *m, size_t body);
+int dyn_body_find(const dyn_model *m, const char *name, size_t *body);
+/* A flexible body's elastic coordinate count and, with rediag, the
+ * frequency of elastic coordinate i in Hz (0 otherwise). */
+size_t dyn_body_nelastic(const dyn_model *m, size_t body);
+double dyn_body_freq_hz(const dyn_model *m, size_t body, size_t i);
+/* The damping actually applied (after conversion of ratios). */
+void dyn_body_rayleigh(const dyn_model *m, size_t body, double *alpha, double *beta);
+
+/* Points: on a rigid body (or ground) at body-frame coordinates; on a
+ * flexible body at an interface node (it moves with the node). */
+FX_NODISCARD fx_code dyn_add_point(dyn_model *m, size_t body, const char *name,
+                                   const double xyz[3], size_t *id, fx_ctx *ctx);
+FX_NODISCARD fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *name,
+                                        long node, size_t *id, fx_ctx *ctx);
+int dyn_point_find(const dyn_model *m, const char *name, size_t *point);
+
+typedef enum dyn_joint_type { DYN_REVOLUTE, DYN_PRISMATIC, DYN_FIXED } dyn_joint_type;
+
+/* A joint ties point pa (on body a) to point pb (on body b).  The joint
+ * coordinate is the angle of b relative to a (revolute) or the travel of
+ * pb from pa along axis (prismatic; axis in body a's frame). */
+FX_NODISCARD fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name,
+                                   size_t pa, size_t pb, const double axis[3],
+                                   size_t *id, fx_ctx *ctx);
+int dyn_joint_find(const dyn_model *m, const char *name, size_t *joint);
+size_t dyn_model_njoints(const dyn_model *m);
+const char *dyn_joint_name(const dyn_model *m, size_t joint);
+
+/* Drivers.  Expressions are libmatheval syntax.  Prescribed motion is a
+ * function of t (its derivatives are taken symbolically).  A torque (or
+ * force, prismatic) may use t, q (joint coordinate), qd (its rate) and the
+ * joint's own name as q.  `where` names the input (file:line) for errors. */
+FX_NODISCARD fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *expr_t,
+                                      const char *where, fx_ctx *ctx);
+FX_NODISCARD fx_code dyn_drive_force(dyn_model *m, size_t joint, const char *expr,
+                                     const char *where, fx_ctx *ctx);
+/* Initial joint coordinate and/or rate imposed when assembling (NAN: free). */
+FX_NODISCARD fx_code dyn_joint_initial(dyn_model *m, size_t joint, double q0, double qd0,
+                                       fx_ctx *ctx);
+
+void dyn_set_gravity(dyn_model *m, const double g[3]);
+/* A force at a point, components in the global frame, expressions of t. */
+FX_NODISCARD fx_code dyn_add_point_force(dyn_model *m, size_t point, const char *fx,
+                                         const char *fy, const char *where, fx_ctx *ctx);
+/* A spring-damper between two points: f = k (L - L0) + c dL/dt along the
+ * line; L0 < 0 takes the assembled initial length. */
+FX_NODISCARD fx_code dyn_add_spring(dyn_model *m, const char *name, size_t pa, size_t pb,
+                                    double k, double c, double L0, fx_ctx *ctx);
+
+/* Strain gauge on a flexible body modelled with planar beams: between
+ * recovered nodes n1 and n2 (body coordinates x1, x2 of the undeformed
+ * element), at xi in [0, 1] from n1, fibre offset y from the beam axis.
+ * strain = du/ds - y d2v/ds2 (Euler-Bernoulli, Hermite interpolation of the
+ * recovered UY, RZ in the element frame).  Needs recovery rows for UX, UY,
+ * RZ of both nodes.  E converts to stress. */
+FX_NODISCARD fx_code dyn_add_gauge(dyn_model *m, size_t body, const char *name, long n1,
+                                   const double x1[3], long n2, const double x2[3],
+                                   double xi, double y, double E, size_t *id, fx_ctx *ctx);
+int dyn_gauge_find(const dyn_model *m, const char *name, size_t *gauge);
+
+/* ---- simulation ------------------------------------------------------- */
+typedef enum dyn_mode {
+    DYN_COUPLED,             /* full floating-frame dynamics                   */
+    DYN_KED                  /* kineto-elastodynamic: joints act on the
+                                undeformed points, so a kinematically driven
+                                mechanism's frames follow the rigid motion and
+                                only the elastic response is computed        */
+} dyn_mode;
+
+typedef struct dyn_opts {
+    double h;                /* (initial) step                                 */
+    int adaptive;            /* error-controlled step                          */
+    double rtol, atol;       /* local error tolerances (adaptive)              */
+    double hmin, hmax;       /* adaptive step limits (0: h/1e6, 10 h)          */
+    double rho_inf;          /* spectral radius at infinity, 0..1              */
+    int max_newton;          /* Newton iterations per step (0: 12)             */
+    double newton_tol;       /* on the scaled Newton increment (0: 1e-10)      */
+    dyn_mode mode;
+    int project;             /* project velocities on Phiq v + Phi_t = 0       */
+} dyn_opts;
+
+void dyn_opts_default(dyn_opts *o);
+
+/* Assembles the mechanism (consistent initial positions, velocities and
+ * accelerations).  The model must outlive the simulation. */
+FX_NODISCARD fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o,
+                                    fx_ctx *ctx);
+void dyn_sim_destroy(dyn_sim **s);
+
+/* Advances one step (fixed) or one accepted step not past t_stop
+ * (adaptive; the last step lands on t_stop).  On failure the state is
+ * unchanged and the message names the time, the residual and the joint or
+ * body that did not converge. */
+FX_NODISCARD fx_code dyn_sim_step(dyn_sim *s, double t_stop, fx_ctx *ctx);
+double dyn_sim_time(const dyn_sim *s);
+double dyn_sim_last_step(const dyn_sim *s);
+size_t dyn_sim_nq(const dyn_sim *s);
+const double *dyn_sim_q(const dyn_sim *s);
+const double *dyn_sim_qd(const dyn_sim *s);
+/* Offset of a body's coordinates in q (frame first, then elastic). */
+size_t dyn_body_offset(const dyn_model *m, size_t body);
+
+typedef struct dyn_stats {
+    size_t steps, rejected, newton_iters, factorizations;
+} dyn_stats;
+void dyn_sim_stats(const dyn_sim *s, dyn_stats *st);
+
+/* ---- outputs ---------------------------------------------------------- */
+double dyn_joint_coord(const dyn_sim *s, size_t joint);
+double dyn_joint_rate(const dyn_sim *s, size_t joint);
+/* Force (and planar moment in f[2]) the joint exerts on body b, global. */
+void dyn_joint_reaction(const dyn_sim *s, size_t joint, double f[3]);
+void dyn_point_position(const dyn_sim *s, size_t point, double xyz[3]);
+double dyn_gauge_strain(const dyn_sim *s, size_t gauge);
+double dyn_gauge_stress(const dyn_sim *s, size_t gauge);
+
+typedef struct dyn_energy {
+    double kinetic, strain, gravity, spring, total;
+} dyn_energy;
+void dyn_sim_energy(const dyn_sim *s, dyn_energy *e);
+
+/* Global displacement of a recovered node of a flexible body and its
+ * deformed global position (for animation); returns 0 when the node has no
+ * recovery rows. */
+int dyn_recovered_position(const dyn_sim *s, size_t body, long node, const double x0[3],
+                           double xyz[3]);
+
+#endif

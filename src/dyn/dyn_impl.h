@@ -1,0 +1,128 @@
+/* src/dyn internals: model storage, point kinematics, equation assembly. */
+#ifndef DYN_IMPL_H
+#define DYN_IMPL_H
+
+#include "flexcms/dyn.h"
+
+typedef enum { DYN__GROUND, DYN__RIGID, DYN__FLEX } dyn__body_kind;
+
+/* A body's inertia data in its frame, over its elastic coordinates q_f
+ * (nf of them), all from the reduced body after the reference conditions
+ * (planar, see dyn_body.c for the equations):
+ *   c(q)  = s + C q          first moment,            C  2 x nf
+ *   Jt(q) = J0 + 2 g'q + q'Ss q  polar moment about the origin
+ *   h(q)  = crz + Gt' q      theta-q_f coupling,      Gt = S_xy - S_yx
+ *   Mf, Kf, Df               elastic mass, stiffness, damping (nf x nf) */
+typedef struct dyn__body {
+    char name[64];
+    dyn__body_kind kind;
+    size_t off, nf;          /* coordinate offset, elastic coordinate count   */
+    dyn_pose pose0;
+    double m, s[2], J0;
+    double *C, *g, *Ss, *Gt, *crz, *Mf, *Kf, *Df;
+    double *B;               /* n x nf: [u_b; eta] = B q_f                     */
+    double *freq_hz;         /* nf, with rediag                                */
+    double alpha, beta;      /* applied Rayleigh (NAN for modal damping)       */
+    red_body *rb;
+} dyn__body;
+
+typedef struct dyn__point {
+    char name[64];
+    size_t body;
+    double x[2];             /* undeformed position in the body frame          */
+    double *E;               /* 2 x nf: elastic displacement = E q_f           */
+    double *e;               /* nf: elastic rotation = e' q_f                  */
+    long node;               /* interface node id (flexible), 0 otherwise      */
+} dyn__point;
+
+/* An expression and the derivatives the integrator needs. */
+typedef struct dyn__expr {
+    void *f, *dq, *dqd, *dt, *dtt;
+    char *text;
+} dyn__expr;
+
+typedef struct dyn__joint {
+    char name[64];
+    dyn_joint_type type;
+    size_t pa, pb;
+    double axis[2];          /* prismatic: unit axis in body a's frame          */
+    double phi0;             /* prismatic/fixed: initial relative angle         */
+    size_t row, nrow;        /* constraint rows (without the driver)            */
+    int motion;              /* prescribed motion: one more row                 */
+    size_t mrow;
+    dyn__expr mexpr;
+    int force;
+    dyn__expr fexpr;
+    double q0, qd0;          /* initial values imposed at assembly (NAN free)   */
+} dyn__joint;
+
+typedef struct dyn__pforce {
+    size_t point;
+    dyn__expr fx, fy;
+} dyn__pforce;
+
+typedef struct dyn__spring {
+    char name[64];
+    size_t pa, pb;
+    double k, c, L0;
+} dyn__spring;
+
+typedef struct dyn__gauge {
+    char name[64];
+    size_t body;
+    double *w;               /* nf: strain = w' q_f                             */
+    double E;
+} dyn__gauge;
+
+struct dyn_model {
+    int dim;
+    dyn__body *bodies;   size_t nbodies, cap_bodies;
+    dyn__point *points;  size_t npoints, cap_points;
+    dyn__joint *joints;  size_t njoints, cap_joints;
+    dyn__pforce *pforces; size_t npforces, cap_pforces;
+    dyn__spring *springs; size_t nsprings, cap_springs;
+    dyn__gauge *gauges;  size_t ngauges, cap_gauges;
+    double gravity[3];
+    int frozen;              /* a simulation exists: no more edits            */
+};
+
+/* Point kinematics at (q, v): position r, Jacobian columns over the body's
+ * block (2 x (3 + nf), column-major, NULL for ground), angle and its
+ * Jacobian row (3 + nf), acceleration bias zeta = d2r/dt2 - J qdd, velocity.
+ * `rigid` evaluates the undeformed point (KED joints). */
+typedef struct dyn__pk {
+    double r[2], rd[2], zeta[2], phi, phid;
+    double *J, *Jphi;        /* caller's storage, 2 (3 + nfmax) and 3 + nfmax */
+} dyn__pk;
+
+void dyn__point_kin(const dyn_model *m, size_t p, const double *q, const double *v,
+                    int rigid, dyn__pk *k);
+
+/* Expressions. */
+FX_NODISCARD fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,
+                                     const char *joint_name, const char *where,
+                                     fx_ctx *ctx);
+void dyn__expr_free(dyn__expr *e);
+double dyn__expr_eval(void *f, double t, double q, double qd);
+
+/* Mass matrix (nq x nq, leading dim ld) and the force vector Q(q, v, t)
+ * with its tangents -dQ/dq (Kt) and -dQ/dv (Ct) (NULL: not wanted). */
+void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double *v,
+                   double t, double *M, size_t ld, double *Q, double *Kt, double *Ct,
+                   double *ws);
+size_t dyn__nq(const dyn_model *m);
+size_t dyn__nfmax(const dyn_model *m);
+
+/* Constraints Phi (nc), Jacobian Phiq (nc x nq, ld), Phi_t (nc) and the
+ * acceleration right-hand side g = -(bias + Phi_tt) with Phiq qdd = g. */
+size_t dyn__nc(const dyn_model *m);
+void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const double *v,
+                      double t, int ked, double *Phi, double *Phiq, size_t ld,
+                      double *Phit, double *gacc, double *ws);
+/* Which joint or body a constraint row / coordinate belongs to. */
+void dyn__describe_row(const dyn_model *m, size_t row, char *buf, size_t size);
+void dyn__describe_coord(const dyn_model *m, size_t i, char *buf, size_t size);
+double dyn__joint_coord(const dyn_model *m, size_t j, const double *q, const double *v,
+                        double *rate, double *ws);
+
+#endif

@@ -1,0 +1,758 @@
+/* Index-3 generalized-alpha (Arnold & Bruels 2007) with Chung-Hulbert
+ * parameters from rho_inf, Newton iterations on the scaled iteration
+ * matrix, consistent initial conditions, fixed or adaptive step.
+ *
+ *   q+ = q + h v + h^2 (1/2 - beta) a + h^2 beta a+
+ *   v+ = v + h (1 - gamma) a + h gamma a+
+ *   (1 - am) a+ + am a = (1 - af) qdd+ + af qdd
+ *   M(q+) qdd+ + Phiq' lambda+ = Q(q+, v+, t+),   Phi(q+, t+) = 0
+ *
+ * Newton corrects q+ with dv = gamma' dq, dqdd = beta' dq; the iteration
+ * matrix is scaled (rows by beta h^2, multipliers by 1/(beta h^2)) so its
+ * condition does not grow like 1/h^2:
+ *   [ (1-am)/(1-af) M + gamma h Ct + beta h^2 Kt   Phiq' ] [dq ]   [ beta h^2 r ]
+ *   [ Phiq                                         0     ] [dmu] = -[ Phi       ]
+ * with lambda += dmu / (beta h^2).  The factorization is kept across
+ * iterations and steps while Newton contracts fast (modified Newton) and
+ * refreshed when it does not.  Kt, Ct omit the derivatives of M(q) qdd,
+ * of the quadratic velocity terms (except the elastic ones) and of the
+ * constraint forces: they change the convergence rate, not the solution. */
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dyn_impl.h"
+
+struct dyn_sim {
+    dyn_model *m;
+    dyn_opts o;
+    size_t nq, nc, n;
+    double t, h, hlast;
+    double am, af, gam, bet;
+    /* committed state and the trial of the current step */
+    double *q, *v, *a, *qdd, *lam;
+    double *qt, *vt, *at, *qddt, *lamt;
+    /* equations and the iteration matrix */
+    double *M, *Kt, *Ct, *Q, *Phi, *Phiq, *Phit, *gacc, *S, *rhs, *ws;
+    lapack_int *ipiv;
+    double *P, *prhs;        /* velocity projection                           */
+    lapack_int *pipiv;
+    double hfact;            /* step of the current factorization, 0: none   */
+    double *qref;            /* per-coordinate scale for Newton and error     */
+    double *qddref;          /* per-coordinate acceleration scale             */
+    double Lc;               /* characteristic length of the mechanism        */
+    dyn_stats st;
+    char fail_where[160];
+    double fail_res;
+};
+
+static void update_scales(dyn_sim *s);
+
+void dyn_opts_default(dyn_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->h = 1e-3;
+    o->rtol = 1e-6;
+    o->atol = 1e-8;
+    o->rho_inf = 0.8;
+    o->max_newton = 12;
+    o->newton_tol = 1e-10;
+    o->mode = DYN_COUPLED;
+    o->project = 1;
+}
+
+void dyn_sim_destroy(dyn_sim **ps)
+{
+    if (!ps || !*ps) return;
+    dyn_sim *s = *ps;
+    double *arr[] = {s->q, s->v, s->a, s->qdd, s->lam, s->qt, s->vt, s->at, s->qddt,
+                     s->lamt, s->M, s->Kt, s->Ct, s->Q, s->Phi, s->Phiq, s->Phit,
+                     s->gacc, s->S, s->rhs, s->ws, s->qref, s->qddref};
+    for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(arr[i]);
+    free(s->ipiv);
+    free(s->P);
+    free(s->prhs);
+    free(s->pipiv);
+    if (s->m) s->m->frozen = 0;
+    free(s);
+    *ps = NULL;
+}
+
+double dyn_sim_time(const dyn_sim *s) { return s->t; }
+double dyn_sim_last_step(const dyn_sim *s) { return s->hlast; }
+size_t dyn_sim_nq(const dyn_sim *s) { return s->nq; }
+const double *dyn_sim_q(const dyn_sim *s) { return s->q; }
+const double *dyn_sim_qd(const dyn_sim *s) { return s->v; }
+void dyn_sim_stats(const dyn_sim *s, dyn_stats *st) { *st = s->st; }
+
+/* Minimum-norm solution of the underdetermined (or rank-deficient) system
+ * A x = b, A (m x n, column-major, destroyed); x (n) out.  Only used while
+ * assembling, so it may allocate. */
+static fx_code lsq_minnorm(size_t m, size_t n, double *A, const double *b, double *x,
+                           fx_ctx *ctx)
+{
+    const size_t ldb = m > n ? m : n;
+    double *B = fx_calloc(ctx, ldb, sizeof *B), *sv = fx_malloc(ctx, m + n, sizeof *sv);
+    if (!B || !sv) {
+        free(B);
+        free(sv);
+        return fx_ctx_code(ctx);
+    }
+    memcpy(B, b, m * sizeof *B);
+    lapack_int rank;
+    lapack_int info = LAPACKE_dgelsd(LAPACK_COL_MAJOR, (lapack_int)m, (lapack_int)n, 1, A,
+                                     (lapack_int)(m ? m : 1), B, (lapack_int)ldb, sv, 1e-12,
+                                     &rank);
+    if (info == 0) memcpy(x, B, n * sizeof *x);
+    free(B);
+    free(sv);
+    if (info != 0) return FX_FAIL(ctx, FX_EEXTERN, "dgelsd failed (info %d)", (int)info);
+    return FX_OK;
+}
+
+/* Extra assembly rows: joints with an imposed initial coordinate (pos) or
+ * rate (vel).  Returns the row count; fills rows from `at`. */
+static size_t initial_rows(const dyn_sim *s, int vel, const double *q, double *Phi,
+                           double *A, size_t ld, size_t at, double *G)
+{
+    const dyn_model *m = s->m;
+    size_t r = at;
+    double *ws = s->ws + 3 * s->nq;
+    for (size_t ji = 0; ji < m->njoints; ji++) {
+        const dyn__joint *j = &m->joints[ji];
+        const double want = vel ? j->qd0 : j->q0;
+        if (isnan(want)) continue;
+        if (Phi) Phi[r] = vel ? want : dyn__joint_coord(m, ji, q, NULL, NULL, ws) - want;
+        if (A) {
+            /* the joint coordinate's gradient: its rate for unit velocities */
+            for (size_t i = 0; i < s->nq; i++) {
+                memset(G, 0, s->nq * sizeof *G);
+                G[i] = 1.0;
+                double rate;
+                (void)dyn__joint_coord(m, ji, q, G, &rate, ws);
+                A[r + ld * i] = rate;
+            }
+        }
+        r++;
+    }
+    return r - at;
+}
+
+static size_t n_initial_rows(const dyn_model *m, int vel)
+{
+    size_t n = 0;
+    for (size_t ji = 0; ji < m->njoints; ji++)
+        n += !isnan(vel ? m->joints[ji].qd0 : m->joints[ji].q0);
+    return n;
+}
+
+/* Accelerations and multipliers at (q, v, t) into x (n) from the
+ * saddle-point system [M Phiq'; Phiq 0] [qdd; lambda] = [Q; gacc]. */
+static lapack_int accelerations(dyn_sim *s, const double *q, const double *v, double t,
+                                double *x)
+{
+    const size_t nq = s->nq, nc = s->nc, n = s->n;
+    const int ked = s->o.mode == DYN_KED;
+    dyn__assemble(s->m, nq, q, v, t, s->M, nq, s->Q, NULL, NULL, s->ws);
+    dyn__constraints(s->m, nq, q, v, t, ked, NULL, s->Phiq, nc, NULL, s->gacc, s->ws);
+    memset(s->P, 0, n * n * sizeof *s->P);
+    for (size_t j = 0; j < nq; j++) {
+        for (size_t i = 0; i < nq; i++) s->P[i + n * j] = s->M[i + nq * j];
+        for (size_t i = 0; i < nc; i++) {
+            s->P[nq + i + n * j] = s->Phiq[i + nc * j];
+            s->P[j + n * (nq + i)] = s->Phiq[i + nc * j];
+        }
+    }
+    memcpy(x, s->Q, nq * sizeof *x);
+    memcpy(x + nq, s->gacc, nc * sizeof *x);
+    return LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, s->P, (lapack_int)n,
+                              s->pipiv, x, (lapack_int)n);
+}
+
+/* Consistent initial positions, velocities, accelerations and multipliers. */
+static fx_code assemble_initial(dyn_sim *s, fx_ctx *ctx)
+{
+    dyn_model *m = s->m;
+    const size_t nq = s->nq, nc = s->nc, np = n_initial_rows(m, 0), nv = n_initial_rows(m, 1);
+    const size_t rows = nc + (np > nv ? np : nv);
+    const int ked = s->o.mode == DYN_KED;
+    double *A = fx_malloc(ctx, (rows ? rows : 1) * nq, sizeof *A);
+    double *r = fx_malloc(ctx, rows + 1, sizeof *r);
+    double *dx = fx_malloc(ctx, nq, sizeof *dx);
+    double *G = fx_malloc(ctx, nq, sizeof *G);
+    fx_code rc = FX_OK;
+    if (!A || !r || !dx || !G) goto done;
+    memset(s->v, 0, nq * sizeof *s->v);
+    /* Positions: Gauss-Newton with minimum-norm corrections. */
+    const size_t nr = nc + np;
+    int it;
+    double res = 0.0;
+    for (it = 0; it < 60; it++) {
+        dyn__constraints(m, nq, s->q, s->v, 0.0, ked, r, A, nr, NULL, NULL, s->ws);
+        initial_rows(s, 0, s->q, r, A, nr, nc, G);
+        res = 0.0;
+        size_t worst = 0;
+        for (size_t i = 0; i < nr; i++)
+            if (fabs(r[i]) > res) {
+                res = fabs(r[i]);
+                worst = i;
+            }
+        if (res <= 1e-13 * s->Lc) break;
+        if (it == 59) {
+            char w[160];
+            if (worst < nc) dyn__describe_row(m, worst, w, sizeof w);
+            else snprintf(w, sizeof w, "an imposed initial joint coordinate");
+            rc = FX_FAIL(ctx, FX_ENOCONV, "cannot assemble the mechanism: residual %.3g at %s "
+                         "(are the joints compatible with the lengths?)", res, w);
+            goto done;
+        }
+        for (size_t i = 0; i < nr; i++) r[i] = -r[i];
+        if (lsq_minnorm(nr, nq, A, r, dx, ctx)) goto done;
+        for (size_t i = 0; i < nq; i++) s->q[i] += dx[i];
+    }
+    /* Velocities: Phiq v = -Phit, imposed joint rates. */
+    const size_t nr2 = nc + nv;
+    dyn__constraints(m, nq, s->q, s->v, 0.0, ked, NULL, A, nr2, s->Phit, NULL, s->ws);
+    for (size_t i = 0; i < nc; i++) r[i] = -s->Phit[i];
+    initial_rows(s, 1, s->q, r, A, nr2, nc, G);
+    if (lsq_minnorm(nr2, nq, A, r, s->v, ctx)) goto done;
+    /* Accelerations and multipliers from the saddle-point system. */
+    lapack_int info = accelerations(s, s->q, s->v, 0.0, s->rhs);
+    if (info == 0) {
+        memcpy(s->qdd, s->rhs, nq * sizeof *s->qdd);
+        memcpy(s->lam, s->rhs + nq, nc * sizeof *s->lam);
+        /* Arnold & Bruels' perturbed start a0 = qdd0 + (am - af) h qddd0
+         * keeps second order in v and lambda for rho_inf < 1; qddd0 from
+         * the accelerations after a Taylor step of size h. */
+        const double h = s->o.h;
+        for (size_t i = 0; i < nq; i++) {
+            s->qt[i] = s->q[i] + h * s->v[i] + 0.5 * h * h * s->qdd[i];
+            s->vt[i] = s->v[i] + h * s->qdd[i];
+        }
+        info = accelerations(s, s->qt, s->vt, h, s->rhs);
+        for (size_t i = 0; i < nq && info == 0; i++)
+            s->a[i] = s->qdd[i] + (s->am - s->af) * (s->rhs[i] - s->qdd[i]);
+    }
+    if (info != 0) {
+        char w[160];
+        size_t k = (size_t)(info - 1);
+        if (k < nq) dyn__describe_coord(m, k, w, sizeof w);
+        else dyn__describe_row(m, k - nq, w, sizeof w);
+        rc = FX_FAIL(ctx, FX_ESINGULAR, "initial accelerations: the mass-constraint matrix "
+                     "is singular near %s (redundant joints, or a body without mass?)", w);
+        goto done;
+    }
+done:
+    free(A);
+    free(r);
+    free(dx);
+    free(G);
+    return rc ? rc : fx_ctx_code(ctx);
+}
+
+fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *ctx)
+{
+    if (m->frozen) return FX_FAIL(ctx, FX_EINVAL, "the model already has a simulation");
+    if (!(o->h > 0) || !(o->rho_inf >= 0 && o->rho_inf <= 1))
+        return FX_FAIL(ctx, FX_EINVAL, "step must be > 0 and 0 <= rho_inf <= 1 (got %g, %g)",
+                       o->h, o->rho_inf);
+    if (o->adaptive && !(o->rtol > 0 && o->atol > 0))
+        return FX_FAIL(ctx, FX_EINVAL, "an adaptive step needs rtol > 0 and atol > 0");
+    dyn_sim *s = fx_calloc(ctx, 1, sizeof *s);
+    if (!s) return fx_ctx_code(ctx);
+    s->m = m;
+    s->o = *o;
+    if (s->o.max_newton <= 0) s->o.max_newton = 12;
+    if (!(s->o.newton_tol > 0)) s->o.newton_tol = 1e-10;
+    if (!(s->o.hmax > 0)) s->o.hmax = 10 * o->h;
+    if (!(s->o.hmin > 0)) s->o.hmin = o->h * 1e-6;
+    /* Rows of the constraints: joints, then the prescribed motions. */
+    size_t row = 0;
+    for (size_t j = 0; j < m->njoints; j++) {
+        m->joints[j].row = row;
+        row += m->joints[j].nrow;
+    }
+    for (size_t j = 0; j < m->njoints; j++)
+        if (m->joints[j].motion) m->joints[j].mrow = row++;
+    const size_t nq = dyn__nq(m), nc = row, n = nq + nc;
+    s->nq = nq;
+    s->nc = nc;
+    s->n = n;
+    if (nq == 0) {
+        dyn_sim_destroy(&s);
+        return FX_FAIL(ctx, FX_EINVAL, "the mechanism has no moving body");
+    }
+    const size_t nws = 6 * (3 + dyn__nfmax(m)) + 4 * nq + dyn__nfmax(m) + 16;
+    double **vecs[] = {&s->q, &s->v, &s->a, &s->qdd, &s->qt, &s->vt, &s->at, &s->qddt,
+                       &s->Q, &s->qref, &s->qddref};
+    for (size_t i = 0; i < sizeof vecs / sizeof vecs[0]; i++)
+        *vecs[i] = fx_calloc(ctx, nq, sizeof(double));
+    s->lam = fx_calloc(ctx, nc + 1, sizeof *s->lam);
+    s->lamt = fx_calloc(ctx, nc + 1, sizeof *s->lamt);
+    s->Phi = fx_calloc(ctx, nc + 1, sizeof *s->Phi);
+    s->Phit = fx_calloc(ctx, nc + 1, sizeof *s->Phit);
+    s->gacc = fx_calloc(ctx, nc + 1, sizeof *s->gacc);
+    s->M = fx_calloc(ctx, nq * nq, sizeof *s->M);
+    s->Kt = fx_calloc(ctx, nq * nq, sizeof *s->Kt);
+    s->Ct = fx_calloc(ctx, nq * nq, sizeof *s->Ct);
+    s->Phiq = fx_calloc(ctx, nc * nq + 1, sizeof *s->Phiq);
+    s->S = fx_calloc(ctx, n * n, sizeof *s->S);
+    s->rhs = fx_calloc(ctx, n, sizeof *s->rhs);
+    s->ws = fx_calloc(ctx, nws, sizeof *s->ws);
+    s->ipiv = fx_calloc(ctx, n, sizeof *s->ipiv);
+    s->P = fx_calloc(ctx, n * n, sizeof *s->P);
+    s->prhs = fx_calloc(ctx, n, sizeof *s->prhs);
+    s->pipiv = fx_calloc(ctx, n, sizeof *s->pipiv);
+    if (fx_ctx_code(ctx)) {
+        dyn_sim_destroy(&s);
+        return fx_ctx_code(ctx);
+    }
+    /* Generalized-alpha parameters (Chung & Hulbert 1993). */
+    const double rho = o->rho_inf;
+    s->am = (2 * rho - 1) / (rho + 1);
+    s->af = rho / (rho + 1);
+    s->gam = 0.5 + s->af - s->am;
+    s->bet = 0.25 * (s->gam + 0.5) * (s->gam + 0.5);
+    s->h = o->h;
+
+    /* Initial coordinates from the poses; characteristic length. */
+    s->Lc = 0.0;
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        s->q[b->off] = b->pose0.pos[0];
+        s->q[b->off + 1] = b->pose0.pos[1];
+        s->q[b->off + 2] = b->pose0.angle;
+    }
+    for (size_t p = 0; p < m->npoints; p++) {
+        double r = hypot(m->points[p].x[0], m->points[p].x[1]);
+        if (r > s->Lc) s->Lc = r;
+    }
+    if (!(s->Lc > 0)) s->Lc = 1.0;
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        s->qref[b->off] = s->qref[b->off + 1] = s->Lc;
+        s->qref[b->off + 2] = 1.0;
+        for (size_t j = 0; j < b->nf; j++) s->qref[b->off + 3 + j] = 1e-12 * s->Lc;
+    }
+    /* Relative angles held by prismatic and fixed joints, as posed. */
+    for (size_t ji = 0; ji < m->njoints; ji++) {
+        dyn__joint *j = &m->joints[ji];
+        if (j->type == DYN_REVOLUTE) continue;
+        const dyn__body *ba = &m->bodies[m->points[j->pa].body];
+        const dyn__body *bb = &m->bodies[m->points[j->pb].body];
+        j->phi0 = bb->pose0.angle - ba->pose0.angle;
+    }
+    m->frozen = 1;
+    if (assemble_initial(s, ctx)) {
+        dyn_sim_destroy(&s);
+        return fx_ctx_code(ctx);
+    }
+    update_scales(s);
+    /* Springs with L0 < 0 take their assembled length. */
+    for (size_t si = 0; si < m->nsprings; si++) {
+        dyn__spring *sp = &m->springs[si];
+        if (sp->L0 >= 0) continue;
+        double pa[3], pb[3];
+        dyn_point_position(s, sp->pa, pa);
+        dyn_point_position(s, sp->pb, pb);
+        sp->L0 = hypot(pb[0] - pa[0], pb[1] - pa[1]);
+    }
+    *out = s;
+    return FX_OK;
+}
+
+/* Updates the elastic scales from the accepted state (running maximum). */
+static void update_scales(dyn_sim *s)
+{
+    const dyn_model *m = s->m;
+    double amax = 0.0;
+    for (size_t i = 0; i < s->nq; i++) amax = fmax(amax, fabs(s->qdd[i]));
+    for (size_t i = 0; i < s->nq; i++)
+        s->qddref[i] = fmax(fmax(s->qddref[i], fabs(s->qdd[i])), fmax(1e-6 * amax, 1e-300));
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        double mx = 0.0;
+        for (size_t j = 0; j < b->nf; j++) mx = fmax(mx, fabs(s->q[b->off + 3 + j]));
+        for (size_t j = 0; j < b->nf; j++)
+            s->qref[b->off + 3 + j] = fmax(s->qref[b->off + 3 + j], mx);
+    }
+}
+
+static void factorize(dyn_sim *s, double h)
+{
+    const size_t nq = s->nq, nc = s->nc, n = s->n;
+    const double cm = (1 - s->am) / (1 - s->af), cc = s->gam * h, ck = s->bet * h * h;
+    double *S = s->S;
+    for (size_t j = 0; j < nq; j++) {
+        for (size_t i = 0; i < nq; i++)
+            S[i + n * j] = cm * s->M[i + nq * j] + cc * s->Ct[i + nq * j] +
+                           ck * s->Kt[i + nq * j];
+        for (size_t i = 0; i < nc; i++) {
+            S[nq + i + n * j] = s->Phiq[i + nc * j];
+            S[j + n * (nq + i)] = s->Phiq[i + nc * j];
+        }
+    }
+    for (size_t j = nq; j < n; j++)
+        for (size_t i = nq; i < n; i++) S[i + n * j] = 0.0;
+    s->st.factorizations++;
+}
+
+/* Index-3 generalized-alpha satisfies Phi = 0 but only approximately the
+ * hidden constraint Phiq v + Phi_t = 0; with rho_inf near 1 the violation
+ * is undamped and spoils the energy.  Project v+ onto it in the mass
+ * metric: [M Phiq'; Phiq 0] [dv; mu] = [0; -(Phiq v + Phi_t)]. */
+static int project_velocity(dyn_sim *s, double t1)
+{
+    const size_t nq = s->nq, nc = s->nc, n = s->n;
+    if (nc == 0) return 0;
+    const int ked = s->o.mode == DYN_KED;
+    dyn__constraints(s->m, nq, s->qt, s->vt, t1, ked, NULL, s->Phiq, nc, s->Phit, NULL,
+                     s->ws);
+    double *P = s->P, *r = s->prhs;
+    for (size_t j = 0; j < nq; j++) {
+        for (size_t i = 0; i < nq; i++) P[i + n * j] = s->M[i + nq * j];
+        for (size_t i = 0; i < nc; i++) {
+            P[nq + i + n * j] = s->Phiq[i + nc * j];
+            P[j + n * (nq + i)] = s->Phiq[i + nc * j];
+        }
+    }
+    for (size_t j = nq; j < n; j++)
+        for (size_t i = nq; i < n; i++) P[i + n * j] = 0.0;
+    for (size_t i = 0; i < nq; i++) r[i] = 0.0;
+    for (size_t k = 0; k < nc; k++) {
+        double c = s->Phit[k];
+        for (size_t i = 0; i < nq; i++) c += s->Phiq[k + nc * i] * s->vt[i];
+        r[nq + k] = -c;
+    }
+    lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, P,
+                                         (lapack_int)n, s->pipiv, r, (lapack_int)n);
+    if (info != 0) return 1;
+    for (size_t i = 0; i < nq; i++) s->vt[i] += r[i];
+    return 0;
+}
+
+/* One trial step of size h from the committed state.  Returns FX_OK with
+ * the trial state filled, or FX_RETRY with fail_where/fail_res set. */
+static fx_code try_step(dyn_sim *s, double h)
+{
+    dyn_model *m = s->m;
+    const size_t nq = s->nq, nc = s->nc, n = s->n;
+    const double am = s->am, af = s->af, gam = s->gam, bet = s->bet;
+    const double bp = (1 - am) / ((1 - af) * bet * h * h), gp = gam / (bet * h);
+    const double sc = bet * h * h, t1 = s->t + h;
+    const int ked = s->o.mode == DYN_KED;
+    for (size_t i = 0; i < nq; i++) {
+        s->qddt[i] = s->qdd[i];
+        s->at[i] = (af * s->qdd[i] + (1 - af) * s->qddt[i] - am * s->a[i]) / (1 - am);
+        s->qt[i] = s->q[i] + h * s->v[i] + h * h * ((0.5 - bet) * s->a[i] + bet * s->at[i]);
+        s->vt[i] = s->v[i] + h * ((1 - gam) * s->a[i] + gam * s->at[i]);
+    }
+    memcpy(s->lamt, s->lam, nc * sizeof *s->lam);
+    double prev = INFINITY;
+    int fresh = 0;
+    for (int it = 0; it < s->o.max_newton; it++) {
+        const int refactor = s->hfact != h;
+        dyn__assemble(m, nq, s->qt, s->vt, t1, s->M, nq, s->Q, refactor ? s->Kt : NULL,
+                      s->Ct, s->ws);
+        dyn__constraints(m, nq, s->qt, s->vt, t1, ked, s->Phi, s->Phiq, nc, NULL, NULL,
+                         s->ws);
+        /* residual, scaled */
+        for (size_t i = 0; i < nq; i++) {
+            double r = -s->Q[i];
+            for (size_t k = 0; k < nq; k++) r += s->M[i + nq * k] * s->qddt[k];
+            for (size_t k = 0; k < nc; k++) r += s->Phiq[k + nc * i] * s->lamt[k];
+            s->rhs[i] = -sc * r;
+        }
+        for (size_t k = 0; k < nc; k++) s->rhs[nq + k] = -s->Phi[k];
+        if (refactor) {
+            factorize(s, h);
+            lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, (lapack_int)n,
+                                                  (lapack_int)n, s->S, (lapack_int)n,
+                                                  s->ipiv);
+            if (info != 0) {
+                s->hfact = 0.0;
+                size_t k = (size_t)(info - 1);
+                if (k < nq) dyn__describe_coord(m, k, s->fail_where, sizeof s->fail_where);
+                else dyn__describe_row(m, k - nq, s->fail_where, sizeof s->fail_where);
+                s->fail_res = INFINITY;
+                return FX_ESINGULAR;
+            }
+            s->hfact = h;
+            fresh = 1;
+        }
+        LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, 1, s->S, (lapack_int)n,
+                            s->ipiv, s->rhs, (lapack_int)n);
+        for (size_t i = 0; i < nq; i++) {
+            const double d = s->rhs[i];
+            s->qt[i] += d;
+            s->vt[i] += gp * d;
+            s->qddt[i] += bp * d;
+        }
+        for (size_t k = 0; k < nc; k++) s->lamt[k] += s->rhs[nq + k] / sc;
+        s->st.newton_iters++;
+        /* Converged when the position increment is small and so is the
+         * acceleration increment beta' dq it implies (a position test alone
+         * lets O(tol / h^2) acceleration errors into a+ and on). */
+        double scale_ok = 0.0, acc_ok = 0.0;
+        for (size_t i = 0; i < nq; i++) {
+            double e = fabs(s->rhs[i]) / fmax(fabs(s->qt[i]), s->qref[i]);
+            if (!(e <= scale_ok)) scale_ok = e;
+            e = fabs(bp * s->rhs[i]) / fmax(fabs(s->qddt[i]), s->qddref[i]);
+            if (!(e <= acc_ok)) acc_ok = e;
+        }
+        if (scale_ok <= s->o.newton_tol && acc_ok <= 1e3 * s->o.newton_tol) {
+            for (size_t i = 0; i < nq; i++)
+                s->at[i] = (af * s->qdd[i] + (1 - af) * s->qddt[i] - am * s->a[i]) / (1 - am);
+            if (s->o.project && project_velocity(s, t1)) {
+                s->fail_res = INFINITY;
+                snprintf(s->fail_where, sizeof s->fail_where, "the velocity projection");
+                return FX_ESINGULAR;
+            }
+            /* A slow contraction with an old factor: refresh it next step. */
+            if (!fresh && it > 2) s->hfact = 0.0;
+            return FX_OK;
+        }
+        /* Slow or diverging with an old factorization: refactor. */
+        if (!fresh && (scale_ok > 0.5 * prev || it >= 2)) s->hfact = 0.0;
+        prev = scale_ok;
+    }
+    /* Locate the worst residual for the message. */
+    double worst = 0.0;
+    size_t wi = 0;
+    for (size_t i = 0; i < nq; i++) {
+        double r = -s->Q[i];
+        for (size_t k = 0; k < nq; k++) r += s->M[i + nq * k] * s->qddt[k];
+        for (size_t k = 0; k < nc; k++) r += s->Phiq[k + nc * i] * s->lamt[k];
+        r = fabs(sc * r) / s->qref[i];
+        if (!(r <= worst)) {
+            worst = r;
+            wi = i;
+        }
+    }
+    for (size_t k = 0; k < nc; k++) {
+        double r = fabs(s->Phi[k]) / s->Lc;
+        if (!(r <= worst)) {
+            worst = r;
+            wi = nq + k;
+        }
+    }
+    if (wi < nq) dyn__describe_coord(m, wi, s->fail_where, sizeof s->fail_where);
+    else dyn__describe_row(m, wi - nq, s->fail_where, sizeof s->fail_where);
+    s->fail_res = worst;
+    s->hfact = 0.0;
+    return FX_RETRY;
+}
+
+static void commit(dyn_sim *s, double h)
+{
+    const size_t nq = s->nq;
+    memcpy(s->q, s->qt, nq * sizeof *s->q);
+    memcpy(s->v, s->vt, nq * sizeof *s->v);
+    memcpy(s->a, s->at, nq * sizeof *s->a);
+    memcpy(s->qdd, s->qddt, nq * sizeof *s->qdd);
+    memcpy(s->lam, s->lamt, s->nc * sizeof *s->lam);
+    s->t += h;
+    s->hlast = h;
+    s->st.steps++;
+    update_scales(s);
+}
+
+/* Local error of the positions, weighted: h^2 |beta - 1/6| |qdd+ - qdd|. */
+static double local_error(const dyn_sim *s, double h)
+{
+    const double c = h * h * fabs(s->bet - 1.0 / 6.0);
+    double e2 = 0.0;
+    for (size_t i = 0; i < s->nq; i++) {
+        const double tol = s->o.rtol * fmax(fabs(s->qt[i]), s->qref[i]) +
+                           s->o.atol * (s->qref[i] < s->Lc * 1e-3 ? s->qref[i] / s->Lc : 1.0);
+        const double e = c * (s->qddt[i] - s->qdd[i]) / tol;
+        e2 += e * e;
+    }
+    return sqrt(e2 / (double)s->nq);
+}
+
+fx_code dyn_sim_step(dyn_sim *s, double t_stop, fx_ctx *ctx)
+{
+    double h = s->h;
+    const double eps_t = 1e-12 * fmax(1.0, fabs(t_stop));
+    if (s->o.adaptive && s->t + h > t_stop - eps_t) h = t_stop - s->t;
+    if (!s->o.adaptive && s->t + h > t_stop + eps_t) h = t_stop - s->t;
+    if (!(h > 0))
+        return FX_FAIL(ctx, FX_EINVAL, "t = %.9g s: nothing to do before t_stop = %.9g s",
+                       s->t, t_stop);
+    for (;;) {
+        fx_code rc = try_step(s, h);
+        if (rc == FX_OK && s->o.adaptive) {
+            double err = local_error(s, h);
+            double fac = err > 0 ? 0.9 * pow(err, -1.0 / 3.0) : 2.0;
+            fac = fmin(2.0, fmax(0.2, fac));
+            if (err <= 1.0) {
+                commit(s, h);
+                if (h == s->h || fac < 1.0) s->h = fmin(s->o.hmax, fmax(s->o.hmin, h * fac));
+                return FX_OK;
+            }
+            s->st.rejected++;
+            h *= fac;
+        } else if (rc == FX_OK) {
+            commit(s, h);
+            return FX_OK;
+        } else if (s->o.adaptive) {
+            s->st.rejected++;
+            h *= 0.25;
+        } else {
+            return FX_FAIL(ctx, FX_ENOCONV, "t = %.9g s, step %.3g s: Newton did not converge "
+                           "in %d iterations; largest scaled residual %.3g at %s "
+                           "(state left at t = %.9g s)", s->t + h, h, s->o.max_newton,
+                           s->fail_res, s->fail_where, s->t);
+        }
+        if (h < s->o.hmin)
+            return FX_FAIL(ctx, FX_ENOCONV, "t = %.9g s: the step fell below %.3g s; last "
+                           "largest scaled residual %.3g at %s (state left at t = %.9g s)",
+                           s->t, s->o.hmin, s->fail_res,
+                           s->fail_where[0] ? s->fail_where : "(error control)", s->t);
+        s->h = h;
+    }
+}
+
+/* ---- outputs ---------------------------------------------------------- */
+double dyn_joint_coord(const dyn_sim *s, size_t j)
+{
+    return dyn__joint_coord(s->m, j, s->q, s->v, NULL, s->ws);
+}
+
+double dyn_joint_rate(const dyn_sim *s, size_t j)
+{
+    double rate;
+    (void)dyn__joint_coord(s->m, j, s->q, s->v, &rate, s->ws);
+    return rate;
+}
+
+void dyn_joint_reaction(const dyn_sim *s, size_t ji, double f[3])
+{
+    const dyn__joint *j = &s->m->joints[ji];
+    const double *l = s->lam + j->row;
+    f[0] = f[1] = f[2] = 0.0;
+    if (j->type == DYN_REVOLUTE || j->type == DYN_FIXED) {
+        f[0] = l[0];
+        f[1] = l[1];
+        if (j->type == DYN_FIXED) f[2] = -l[2];
+    } else {
+        /* angle row, then d . n: force on b is -lambda n */
+        const dyn__body *ba = &s->m->bodies[s->m->points[j->pa].body];
+        double th = ba->kind == DYN__GROUND ? 0.0 : s->q[ba->off + 2];
+        const double c = cos(th), sn = sin(th);
+        const double u[2] = {c * j->axis[0] - sn * j->axis[1], sn * j->axis[0] + c * j->axis[1]};
+        f[0] = l[1] * u[1];
+        f[1] = -l[1] * u[0];
+        f[2] = -l[0];
+    }
+    if (j->motion) {
+        /* the driving torque (force) the prescribed motion needs */
+        if (j->type == DYN_REVOLUTE) f[2] += -s->lam[j->mrow];
+        else f[2] += 0.0;
+    }
+}
+
+void dyn_point_position(const dyn_sim *s, size_t p, double xyz[3])
+{
+    dyn__pk k = {0};
+    dyn__point_kin(s->m, p, s->q, NULL, 0, &k);
+    xyz[0] = k.r[0];
+    xyz[1] = k.r[1];
+    xyz[2] = 0.0;
+}
+
+double dyn_gauge_strain(const dyn_sim *s, size_t gi)
+{
+    const dyn__gauge *g = &s->m->gauges[gi];
+    const dyn__body *b = &s->m->bodies[g->body];
+    double e = 0.0;
+    for (size_t j = 0; j < b->nf; j++) e += g->w[j] * s->q[b->off + 3 + j];
+    return e;
+}
+
+double dyn_gauge_stress(const dyn_sim *s, size_t gi)
+{
+    return s->m->gauges[gi].E * dyn_gauge_strain(s, gi);
+}
+
+void dyn_sim_energy(const dyn_sim *s, dyn_energy *e)
+{
+    const dyn_model *m = s->m;
+    memset(e, 0, sizeof *e);
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        const size_t o = b->off, nf = b->nf;
+        const double *q = s->q + o, *v = s->v + o;
+        const double th = q[2], c0 = cos(th), s0 = sin(th);
+        double c[2] = {b->s[0], b->s[1]}, Jt = b->J0;
+        for (size_t j = 0; j < nf; j++) {
+            c[0] += b->C[2 * j] * q[3 + j];
+            c[1] += b->C[2 * j + 1] * q[3 + j];
+            double y = b->g[j];
+            for (size_t i = 0; i < nf; i++) y += b->Ss[j + nf * i] * q[3 + i];
+            Jt += (b->g[j] + y) * q[3 + j];
+        }
+        const double Ac[2] = {c0 * c[0] - s0 * c[1], s0 * c[0] + c0 * c[1]};
+        const double AOc[2] = {-Ac[1], Ac[0]};
+        double T = b->m * (v[0] * v[0] + v[1] * v[1]) + Jt * v[2] * v[2] +
+                   2 * v[2] * (AOc[0] * v[0] + AOc[1] * v[1]);
+        for (size_t j = 0; j < nf; j++) {
+            double a0 = c0 * b->C[2 * j] - s0 * b->C[2 * j + 1];
+            double a1 = s0 * b->C[2 * j] + c0 * b->C[2 * j + 1];
+            double h = b->crz[j];
+            for (size_t i = 0; i < nf; i++) h += q[3 + i] * b->Gt[i + nf * j];
+            T += 2 * v[3 + j] * (a0 * v[0] + a1 * v[1] + h * v[2]);
+            double mv = 0.0, kq = 0.0;
+            for (size_t i = 0; i < nf; i++) {
+                mv += b->Mf[j + nf * i] * v[3 + i];
+                kq += b->Kf[j + nf * i] * q[3 + i];
+            }
+            T += v[3 + j] * mv;
+            e->strain += 0.5 * q[3 + j] * kq;
+        }
+        e->kinetic += 0.5 * T;
+        e->gravity -= m->gravity[0] * (b->m * q[0] + Ac[0]) + m->gravity[1] * (b->m * q[1] + Ac[1]);
+    }
+    for (size_t si = 0; si < m->nsprings; si++) {
+        const dyn__spring *sp = &m->springs[si];
+        double pa[3], pb[3];
+        dyn_point_position(s, sp->pa, pa);
+        dyn_point_position(s, sp->pb, pb);
+        const double dL = hypot(pb[0] - pa[0], pb[1] - pa[1]) - sp->L0;
+        e->spring += 0.5 * sp->k * dL * dL;
+    }
+    e->total = e->kinetic + e->strain + e->gravity + e->spring;
+}
+
+int dyn_recovered_position(const dyn_sim *s, size_t body, long node, const double x0[3],
+                           double xyz[3])
+{
+    const dyn__body *b = &s->m->bodies[body];
+    double u[2] = {0, 0};
+    int found = 0;
+    if (b->kind == DYN__FLEX) {
+        const red_body *rb = b->rb;
+        for (size_t r = 0; r < rb->nrec; r++) {
+            if (rb->rnode[r] != node || (rb->rcomp[r] != 1 && rb->rcomp[r] != 2)) continue;
+            double val = 0.0;
+            for (size_t j = 0; j < b->nf; j++) {
+                double bj = 0.0;
+                for (size_t i = 0; i < rb->n; i++)
+                    bj += rb->Trec[r + rb->nrec * i] * b->B[i + rb->n * j];
+                val += bj * s->q[b->off + 3 + j];
+            }
+            u[rb->rcomp[r] - 1] = val;
+            found = 1;
+        }
+    }
+    const double th = b->kind == DYN__GROUND ? 0.0 : s->q[b->off + 2];
+    const double R[2] = {b->kind == DYN__GROUND ? 0.0 : s->q[b->off],
+                         b->kind == DYN__GROUND ? 0.0 : s->q[b->off + 1]};
+    const double p[2] = {x0[0] + u[0], x0[1] + u[1]};
+    xyz[0] = R[0] + cos(th) * p[0] - sin(th) * p[1];
+    xyz[1] = R[1] + sin(th) * p[0] + cos(th) * p[1];
+    xyz[2] = 0.0;
+    return found;
+}

@@ -1,0 +1,836 @@
+/* The mechanism model: bodies, points, joints, drivers, forces, gauges. */
+#include <math.h>
+#include <matheval.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dyn_impl.h"
+#include "flexcms/dense.h"
+#include "flexcms/idmap.h"
+
+/* Appends one zeroed element to a growing array. */
+static void *push(void **arr, size_t *n, size_t *cap, size_t size, fx_ctx *ctx)
+{
+    if (*n == *cap) {
+        size_t nc = *cap ? 2 * *cap : 8;
+        void *p = fx_realloc(ctx, *arr, nc, size);
+        if (!p) return NULL;
+        *arr = p;
+        *cap = nc;
+    }
+    void *e = (char *)*arr + *n * size;
+    memset(e, 0, size);
+    (*n)++;
+    return e;
+}
+#define PUSH(m, what, ctx) \
+    push((void **)&(m)->what, &(m)->n##what, &(m)->cap_##what, sizeof *(m)->what, ctx)
+
+static fx_code check_name(const char *kind, const char *name, fx_ctx *ctx)
+{
+    if (!name || !*name || strlen(name) >= 64)
+        return FX_FAIL(ctx, FX_EINVAL, "%s name must have 1 to 63 characters", kind);
+    return FX_OK;
+}
+
+static fx_code check_editable(const dyn_model *m, fx_ctx *ctx)
+{
+    if (m->frozen)
+        return FX_FAIL(ctx, FX_EINVAL, "the model has a simulation: it can no longer change");
+    return FX_OK;
+}
+
+fx_code dyn_model_create(dyn_model **out, int dim, fx_ctx *ctx)
+{
+    if (dim == 3)
+        return FX_FAIL(ctx, FX_EUNSUP, "spatial mechanisms (dim 3) are not implemented yet");
+    if (dim != 2) return FX_FAIL(ctx, FX_EINVAL, "a mechanism is planar (2), not dim %d", dim);
+    dyn_model *m = fx_calloc(ctx, 1, sizeof *m);
+    if (!m) return fx_ctx_code(ctx);
+    m->dim = dim;
+    dyn__body *g = PUSH(m, bodies, ctx);
+    if (!g) {
+        dyn_model_destroy(&m);
+        return fx_ctx_code(ctx);
+    }
+    strcpy(g->name, "ground");
+    g->kind = DYN__GROUND;
+    *out = m;
+    return FX_OK;
+}
+
+void dyn__expr_free(dyn__expr *e)
+{
+    void **fs[] = {&e->f, &e->dq, &e->dqd, &e->dt, &e->dtt};
+    for (size_t i = 0; i < 5; i++)
+        if (*fs[i]) {
+            evaluator_destroy(*fs[i]);
+            *fs[i] = NULL;
+        }
+    free(e->text);
+    e->text = NULL;
+}
+
+void dyn_model_destroy(dyn_model **pm)
+{
+    if (!pm || !*pm) return;
+    dyn_model *m = *pm;
+    for (size_t i = 0; i < m->nbodies; i++) {
+        dyn__body *b = &m->bodies[i];
+        double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
+                         b->freq_hz};
+        for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
+        red_body_destroy(&b->rb);
+    }
+    for (size_t i = 0; i < m->npoints; i++) {
+        free(m->points[i].E);
+        free(m->points[i].e);
+    }
+    for (size_t i = 0; i < m->njoints; i++) {
+        dyn__expr_free(&m->joints[i].mexpr);
+        dyn__expr_free(&m->joints[i].fexpr);
+    }
+    for (size_t i = 0; i < m->npforces; i++) {
+        dyn__expr_free(&m->pforces[i].fx);
+        dyn__expr_free(&m->pforces[i].fy);
+    }
+    for (size_t i = 0; i < m->ngauges; i++) free(m->gauges[i].w);
+    free(m->bodies);
+    free(m->points);
+    free(m->joints);
+    free(m->pforces);
+    free(m->springs);
+    free(m->gauges);
+    free(m);
+    *pm = NULL;
+}
+
+int dyn_body_find(const dyn_model *m, const char *name, size_t *body)
+{
+    for (size_t i = 0; i < m->nbodies; i++)
+        if (!strcmp(m->bodies[i].name, name)) {
+            *body = i;
+            return 1;
+        }
+    return 0;
+}
+
+int dyn_point_find(const dyn_model *m, const char *name, size_t *point)
+{
+    for (size_t i = 0; i < m->npoints; i++)
+        if (!strcmp(m->points[i].name, name)) {
+            *point = i;
+            return 1;
+        }
+    return 0;
+}
+
+int dyn_joint_find(const dyn_model *m, const char *name, size_t *joint)
+{
+    for (size_t i = 0; i < m->njoints; i++)
+        if (!strcmp(m->joints[i].name, name)) {
+            *joint = i;
+            return 1;
+        }
+    return 0;
+}
+
+int dyn_gauge_find(const dyn_model *m, const char *name, size_t *gauge)
+{
+    for (size_t i = 0; i < m->ngauges; i++)
+        if (!strcmp(m->gauges[i].name, name)) {
+            *gauge = i;
+            return 1;
+        }
+    return 0;
+}
+
+size_t dyn_model_nbodies(const dyn_model *m) { return m->nbodies; }
+const char *dyn_body_name(const dyn_model *m, size_t b) { return m->bodies[b].name; }
+size_t dyn_model_njoints(const dyn_model *m) { return m->njoints; }
+const char *dyn_joint_name(const dyn_model *m, size_t j) { return m->joints[j].name; }
+size_t dyn_body_nelastic(const dyn_model *m, size_t b) { return m->bodies[b].nf; }
+size_t dyn_body_offset(const dyn_model *m, size_t b) { return m->bodies[b].off; }
+
+double dyn_body_freq_hz(const dyn_model *m, size_t b, size_t i)
+{
+    const dyn__body *bd = &m->bodies[b];
+    return bd->freq_hz && i < bd->nf ? bd->freq_hz[i] : 0.0;
+}
+
+void dyn_body_rayleigh(const dyn_model *m, size_t b, double *alpha, double *beta)
+{
+    *alpha = m->bodies[b].alpha;
+    *beta = m->bodies[b].beta;
+}
+
+size_t dyn__nq(const dyn_model *m)
+{
+    size_t n = 0;
+    for (size_t i = 1; i < m->nbodies; i++) n += 3 + m->bodies[i].nf;
+    return n;
+}
+
+size_t dyn__nfmax(const dyn_model *m)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < m->nbodies; i++)
+        if (m->bodies[i].nf > n) n = m->bodies[i].nf;
+    return n;
+}
+
+static fx_code new_body(dyn_model *m, const char *name, const dyn_pose *pose,
+                        dyn__body **out, size_t *id, fx_ctx *ctx)
+{
+    size_t dup;
+    if (check_editable(m, ctx) || check_name("body", name, ctx)) return fx_ctx_code(ctx);
+    if (dyn_body_find(m, name, &dup))
+        return FX_FAIL(ctx, FX_EINVAL, "body '%s' is defined twice", name);
+    dyn__body *b = PUSH(m, bodies, ctx);
+    if (!b) return fx_ctx_code(ctx);
+    strcpy(b->name, name);
+    if (pose) b->pose0 = *pose;
+    b->alpha = b->beta = 0.0;
+    const dyn__body *prev = &m->bodies[m->nbodies - 2];
+    b->off = prev->kind == DYN__GROUND ? 0 : prev->off + 3 + prev->nf;
+    if (id) *id = m->nbodies - 1;
+    *out = b;
+    return FX_OK;
+}
+
+fx_code dyn_add_rigid(dyn_model *m, const char *name, const dyn_rigid *r,
+                      const dyn_pose *pose, size_t *id, fx_ctx *ctx)
+{
+    if (!(r->mass > 0) || !(r->inertia >= 0))
+        return FX_FAIL(ctx, FX_EINVAL, "body '%s': mass must be > 0 and inertia >= 0 "
+                       "(got %g, %g)", name, r->mass, r->inertia);
+    dyn__body *b;
+    if (new_body(m, name, pose, &b, id, ctx)) return fx_ctx_code(ctx);
+    b->kind = DYN__RIGID;
+    b->m = r->mass;
+    b->s[0] = r->mass * r->com[0];
+    b->s[1] = r->mass * r->com[1];
+    b->J0 = r->inertia + r->mass * (r->com[0] * r->com[0] + r->com[1] * r->com[1]);
+    return FX_OK;
+}
+
+/* Index of (node, comp) among the reduced body's interface DOFs, or -1. */
+static long bdof(const red_body *rb, long node, int comp)
+{
+    for (size_t i = 0; i < rb->nb; i++)
+        if (rb->bnode[i] == node && rb->bcomp[i] == comp) return (long)i;
+    return -1;
+}
+
+static const double *inode_xyz(const red_body *rb, long node)
+{
+    for (size_t i = 0; i < rb->ninode; i++)
+        if (rb->inode[i] == node) return rb->ixyz + 3 * i;
+    return NULL;
+}
+
+/* out (nf x nf) = B' A B for A (n x n); tmp n x nf. */
+static void congruence(size_t n, size_t nf, const double *A, const double *B, double *tmp,
+                       double *out)
+{
+    fx_dense_gemm(0, 0, n, nf, n, 1.0, A, n, B, n, 0.0, tmp, n);
+    fx_dense_gemm(1, 0, nf, nf, n, 1.0, B, n, tmp, n, 0.0, out, nf);
+}
+
+/* The basis B of the elastic coordinates after the reference conditions:
+ * identity columns for the kept DOFs, and for a pinned frame the normal
+ * displacement at B expressed by the other component. */
+static fx_code reference_basis(const red_body *rb, const dyn_flex_opts *o, const char *name,
+                               double **Bout, size_t *nfout, fx_ctx *ctx)
+{
+    const size_t n = rb->n;
+    int *role = fx_calloc(ctx, n, sizeof *role);   /* 0 kept, 1 removed, 2 dependent */
+    if (!role) return fx_ctx_code(ctx);
+    long dep = -1, indep = -1;
+    double ratio = 0.0;
+    fx_code rc = FX_OK;
+    const double *xa = inode_xyz(rb, o->node_a);
+    if (!xa) {
+        rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': reference node %ld is not an interface "
+                     "node of the reduced body", name, o->node_a);
+        goto done;
+    }
+    if (o->ref == DYN_REF_CLAMPED) {
+        int any = 0;
+        for (size_t i = 0; i < rb->nb; i++)
+            if (rb->bnode[i] == o->node_a) role[i] = any = 1;
+        (void)any;
+    } else {
+        long ax = bdof(rb, o->node_a, 1), ay = bdof(rb, o->node_a, 2);
+        long bx = bdof(rb, o->node_b, 1), by = bdof(rb, o->node_b, 2);
+        const double *xb = inode_xyz(rb, o->node_b);
+        if (ax < 0 || ay < 0 || bx < 0 || by < 0 || !xb) {
+            rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': a pinned frame needs UX and UY of "
+                         "interface nodes %ld and %ld", name, o->node_a, o->node_b);
+            goto done;
+        }
+        double d[2] = {xb[0] - xa[0], xb[1] - xa[1]}, L = hypot(d[0], d[1]);
+        if (!(L > 0)) {
+            rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': reference nodes %ld and %ld coincide",
+                         name, o->node_a, o->node_b);
+            goto done;
+        }
+        double nx = -d[1] / L, ny = d[0] / L;   /* n . u_B = 0 */
+        role[ax] = role[ay] = 1;
+        if (fabs(ny) >= fabs(nx)) {
+            dep = by; indep = bx; ratio = -nx / ny;
+        } else {
+            dep = bx; indep = by; ratio = -ny / nx;
+        }
+        role[dep] = 2;
+    }
+    size_t nf = 0;
+    for (size_t i = 0; i < n; i++) nf += role[i] == 0;
+    double *B = fx_calloc(ctx, n * (nf ? nf : 1), sizeof *B);
+    if (!B) {
+        rc = fx_ctx_code(ctx);
+        goto done;
+    }
+    for (size_t i = 0, k = 0; i < n; i++)
+        if (role[i] == 0) {
+            B[i + n * k] = 1.0;
+            if ((long)i == indep) B[dep + n * k] = ratio;
+            k++;
+        }
+    *Bout = B;
+    *nfout = nf;
+done:
+    free(role);
+    return rc;
+}
+
+/* Rayleigh coefficients from two ratios at two frequencies (DESIGN.md 6). */
+static void two_ratio_rayleigh(const double z[2], const double f[2], double *a, double *b)
+{
+    const double w1 = 2 * M_PI * f[0], w2 = 2 * M_PI * f[1], d = w2 * w2 - w1 * w1;
+    *a = 2 * w1 * w2 * (z[0] * w2 - z[1] * w1) / d;
+    *b = 2 * (z[1] * w2 - z[0] * w1) / d;
+}
+
+static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
+{
+    red_body *rb = b->rb;
+    const size_t n = rb->n;
+    size_t nf0 = 0;
+    double *B0 = NULL, *tmp = NULL, *Kr = NULL, *Mr = NULL, *w = NULL, *S1 = NULL;
+    if (reference_basis(rb, o, b->name, &B0, &nf0, ctx)) return fx_ctx_code(ctx);
+    fx_code rc = FX_OK;
+    tmp = fx_malloc(ctx, n * (nf0 + 1), sizeof *tmp);
+    Kr = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Kr);
+    Mr = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Mr);
+    w = fx_malloc(ctx, nf0 + 1, sizeof *w);
+    S1 = fx_malloc(ctx, n * n, sizeof *S1);
+    if (fx_ctx_code(ctx)) goto fail;
+    congruence(n, nf0, rb->K, B0, tmp, Kr);
+    congruence(n, nf0, rb->M, B0, tmp, Mr);
+    /* Modes of the body with its reference conditions: for rediag, for
+     * modal damping, and for reporting frequencies. */
+    double *Phi = Kr, *Mfac = Mr;
+    double *Kc = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Kc);
+    double *Mc = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Mc);
+    if (!Kc || !Mc) {
+        free(Kc);
+        free(Mc);
+        goto fail;
+    }
+    memcpy(Kc, Kr, nf0 * nf0 * sizeof *Kc);
+    memcpy(Mc, Mr, nf0 * nf0 * sizeof *Mc);
+    if (fx_dense_sygv(nf0, Phi, nf0, Mfac, nf0, w, ctx)) {
+        free(Kc);
+        free(Mc);
+        fx_ctx_clear(ctx);
+        rc = FX_FAIL(ctx, FX_ENOTSPD, "body '%s': the reduced mass matrix with the "
+                     "reference conditions is not positive definite", b->name);
+        goto fail;
+    }
+    for (size_t i = 0; i < nf0; i++)
+        if (!(w[i] > 0)) {
+            free(Kc);
+            free(Mc);
+            rc = FX_FAIL(ctx, FX_ESINGULAR, "body '%s': elastic mode %zu has eigenvalue "
+                         "%g: the reference conditions leave a rigid-body motion",
+                         b->name, i + 1, w[i]);
+            goto fail;
+        }
+    size_t nf = nf0;
+    if (o->rediag && o->nmodes && o->nmodes < nf0) nf = o->nmodes;
+    b->nf = nf;
+    b->B = fx_calloc(ctx, n * nf + 1, sizeof *b->B);
+    b->C = fx_calloc(ctx, 2 * nf + 1, sizeof *b->C);
+    b->g = fx_calloc(ctx, nf + 1, sizeof *b->g);
+    b->crz = fx_calloc(ctx, nf + 1, sizeof *b->crz);
+    b->Ss = fx_calloc(ctx, nf * nf + 1, sizeof *b->Ss);
+    b->Gt = fx_calloc(ctx, nf * nf + 1, sizeof *b->Gt);
+    b->Mf = fx_calloc(ctx, nf * nf + 1, sizeof *b->Mf);
+    b->Kf = fx_calloc(ctx, nf * nf + 1, sizeof *b->Kf);
+    b->Df = fx_calloc(ctx, nf * nf + 1, sizeof *b->Df);
+    b->freq_hz = fx_calloc(ctx, nf + 1, sizeof *b->freq_hz);
+    if (fx_ctx_code(ctx)) {
+        free(Kc);
+        free(Mc);
+        goto fail;
+    }
+    if (o->rediag) {
+        fx_dense_gemm(0, 0, n, nf, nf0, 1.0, B0, n, Phi, nf0, 0.0, b->B, n);
+        for (size_t i = 0; i < nf; i++) {
+            b->Mf[i + nf * i] = 1.0;
+            b->Kf[i + nf * i] = w[i];
+        }
+    } else {
+        memcpy(b->B, B0, n * nf * sizeof *b->B);
+        memcpy(b->Mf, Mc, nf * nf * sizeof *b->Mf);
+        memcpy(b->Kf, Kc, nf * nf * sizeof *b->Kf);
+    }
+    for (size_t i = 0; i < nf; i++) b->freq_hz[i] = sqrt(w[i]) / (2 * M_PI);
+
+    /* Damping on the elastic coordinates only. */
+    b->alpha = b->beta = 0.0;
+    if (o->damping == DYN_DAMP_RAYLEIGH) {
+        b->alpha = o->alpha;
+        b->beta = o->beta;
+    } else if (o->damping == DYN_DAMP_TWO_RATIOS) {
+        two_ratio_rayleigh(o->zeta, o->freq_hz, &b->alpha, &b->beta);
+    }
+    if (o->damping == DYN_DAMP_MODAL) {
+        /* D = M Phi diag(2 zeta w) Phi' M in the kept coordinates. */
+        b->alpha = b->beta = NAN;
+        double *MP = tmp;   /* nf x nf: Mf Phi_kept (Phi_kept = I with rediag) */
+        for (size_t j = 0; j < nf; j++)
+            for (size_t i = 0; i < nf; i++) {
+                double sum = 0.0;
+                if (o->rediag) sum = i == j;
+                else
+                    for (size_t k = 0; k < nf; k++) sum += Mc[i + nf * k] * Phi[k + nf0 * j];
+                MP[i + nf * j] = sum;
+            }
+        for (size_t k = 0; k < nf; k++) {
+            size_t iz = k < o->nzeta ? k : o->nzeta - 1;
+            double dk = 2 * o->zeta[iz] * sqrt(w[k]);
+            for (size_t j = 0; j < nf; j++)
+                for (size_t i = 0; i < nf; i++)
+                    b->Df[i + nf * j] += dk * MP[i + nf * k] * MP[j + nf * k];
+        }
+    } else {
+        for (size_t i = 0; i < nf * nf; i++)
+            b->Df[i] = b->alpha * b->Mf[i] + b->beta * b->Kf[i];
+    }
+    free(Kc);
+    free(Mc);
+
+    /* Inertia invariants over q_f. */
+    b->m = rb->mass;
+    b->s[0] = rb->first_moment[0];
+    b->s[1] = rb->first_moment[1];
+    b->J0 = rb->inertia[8];
+    for (int a = 0; a < 2; a++)
+        for (size_t j = 0; j < nf; j++) {
+            double sum = 0.0;
+            for (size_t i = 0; i < n; i++) sum += rb->Ct[a + 3 * i] * b->B[i + n * j];
+            b->C[a + 2 * j] = sum;
+        }
+    for (size_t j = 0; j < nf; j++) {
+        double sg = 0.0, sr = 0.0;
+        for (size_t i = 0; i < n; i++) {
+            sg += (rb->sx[(0 + 3 * 0) * n + i] + rb->sx[(1 + 3 * 1) * n + i]) * b->B[i + n * j];
+            sr += rb->Cr[2 + 3 * i] * b->B[i + n * j];
+        }
+        b->g[j] = sg;
+        b->crz[j] = sr;
+    }
+    const double *Sxx = rb->S, *Syy = rb->S + 4 * n * n;
+    const double *Sxy = rb->S + 3 * n * n, *Syx = rb->S + 1 * n * n;
+    for (size_t i = 0; i < n * n; i++) S1[i] = Sxx[i] + Syy[i];
+    double *tmp2 = fx_malloc(ctx, n * nf + 1, sizeof *tmp2);
+    if (!tmp2) goto fail;
+    congruence(n, nf, S1, b->B, tmp2, b->Ss);
+    for (size_t i = 0; i < n * n; i++) S1[i] = Sxy[i] - Syx[i];
+    congruence(n, nf, S1, b->B, tmp2, b->Gt);
+    free(tmp2);
+    free(B0);
+    free(tmp);
+    free(Kr);
+    free(Mr);
+    free(w);
+    free(S1);
+    return FX_OK;
+fail:
+    free(B0);
+    free(tmp);
+    free(Kr);
+    free(Mr);
+    free(w);
+    free(S1);
+    return rc ? rc : fx_ctx_code(ctx);
+}
+
+fx_code dyn_add_flexible(dyn_model *m, const char *name, red_body **body,
+                         const dyn_flex_opts *o, const dyn_pose *pose, size_t *id,
+                         fx_ctx *ctx)
+{
+    red_body *rb = *body;
+    *body = NULL;
+    if (rb->dim != 2) {
+        red_body_destroy(&rb);
+        return FX_FAIL(ctx, FX_EUNSUP, "body '%s': the reduced body is spatial (dim %d); "
+                       "the mechanism is planar", name, rb ? rb->dim : 0);
+    }
+    if (!(rb->mass > 0)) {
+        red_body_destroy(&rb);
+        return FX_FAIL(ctx, FX_EINVAL, "body '%s': the reduced body has no mass", name);
+    }
+    if ((o->damping == DYN_DAMP_MODAL && (o->nzeta == 0 || o->nzeta > 16)) ||
+        (o->damping == DYN_DAMP_TWO_RATIOS &&
+         !(o->freq_hz[0] > 0 && o->freq_hz[1] > 0 && o->freq_hz[0] != o->freq_hz[1]))) {
+        red_body_destroy(&rb);
+        return FX_FAIL(ctx, FX_EINVAL, "body '%s': damping needs 1..16 modal ratios, or "
+                       "two ratios at two distinct positive frequencies", name);
+    }
+    dyn__body *b;
+    size_t bid;
+    if (new_body(m, name, pose, &b, &bid, ctx)) {
+        red_body_destroy(&rb);
+        return fx_ctx_code(ctx);
+    }
+    b->kind = DYN__FLEX;
+    b->rb = rb;
+    if (flex_setup(b, o, ctx)) {
+        m->nbodies--;   /* the body is not added; release what setup allocated */
+        double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
+                         b->freq_hz};
+        for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
+        red_body_destroy(&b->rb);
+        return fx_ctx_code(ctx);
+    }
+    if (id) *id = bid;
+    return FX_OK;
+}
+
+static fx_code new_point(dyn_model *m, size_t body, const char *name, dyn__point **out,
+                         size_t *id, fx_ctx *ctx)
+{
+    size_t dup;
+    if (check_editable(m, ctx) || check_name("point", name, ctx)) return fx_ctx_code(ctx);
+    if (body >= m->nbodies)
+        return FX_FAIL(ctx, FX_EINVAL, "point '%s': no body %zu", name, body);
+    if (dyn_point_find(m, name, &dup))
+        return FX_FAIL(ctx, FX_EINVAL, "point '%s' is defined twice", name);
+    dyn__point *p = PUSH(m, points, ctx);
+    if (!p) return fx_ctx_code(ctx);
+    strcpy(p->name, name);
+    p->body = body;
+    if (id) *id = m->npoints - 1;
+    *out = p;
+    return FX_OK;
+}
+
+fx_code dyn_add_point(dyn_model *m, size_t body, const char *name, const double xyz[3],
+                      size_t *id, fx_ctx *ctx)
+{
+    if (body < m->nbodies && m->bodies[body].kind == DYN__FLEX)
+        return FX_FAIL(ctx, FX_EINVAL, "point '%s' on flexible body '%s': give an "
+                       "interface node", name, m->bodies[body].name);
+    dyn__point *p;
+    if (new_point(m, body, name, &p, id, ctx)) return fx_ctx_code(ctx);
+    p->x[0] = xyz[0];
+    p->x[1] = xyz[1];
+    return FX_OK;
+}
+
+fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *name, long node,
+                           size_t *id, fx_ctx *ctx)
+{
+    if (body >= m->nbodies || m->bodies[body].kind != DYN__FLEX)
+        return FX_FAIL(ctx, FX_EINVAL, "point '%s': node %ld needs a flexible body", name,
+                       node);
+    const dyn__body *b = &m->bodies[body];
+    const red_body *rb = b->rb;
+    const double *x = inode_xyz(rb, node);
+    long ix = bdof(rb, node, 1), iy = bdof(rb, node, 2), iz = bdof(rb, node, 6);
+    if (!x || ix < 0 || iy < 0)
+        return FX_FAIL(ctx, FX_EINVAL, "point '%s': node %ld is not an interface node "
+                       "(with UX, UY) of body '%s'", name, node, b->name);
+    const size_t nf = b->nf, n = rb->n;
+    double *E = fx_calloc(ctx, 2 * nf + 1, sizeof *E);
+    double *e = fx_calloc(ctx, nf + 1, sizeof *e);
+    dyn__point *p;
+    if (!E || !e || new_point(m, body, name, &p, id, ctx)) {
+        free(E);
+        free(e);
+        return fx_ctx_code(ctx);
+    }
+    for (size_t j = 0; j < nf; j++) {
+        E[0 + 2 * j] = b->B[ix + n * j];
+        E[1 + 2 * j] = b->B[iy + n * j];
+        if (iz >= 0) e[j] = b->B[iz + n * j];
+    }
+    p->x[0] = x[0];
+    p->x[1] = x[1];
+    p->E = E;
+    p->e = e;
+    p->node = node;
+    return FX_OK;
+}
+
+fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name, size_t pa,
+                      size_t pb, const double axis[3], size_t *id, fx_ctx *ctx)
+{
+    size_t dup;
+    if (check_editable(m, ctx) || check_name("joint", name, ctx)) return fx_ctx_code(ctx);
+    if (dyn_joint_find(m, name, &dup))
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s' is defined twice", name);
+    if (pa >= m->npoints || pb >= m->npoints)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': unknown point", name);
+    if (m->points[pa].body == m->points[pb].body)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': both points are on body '%s'", name,
+                       m->bodies[m->points[pa].body].name);
+    double ax[2] = {1, 0};
+    if (type == DYN_PRISMATIC) {
+        double L = axis ? hypot(axis[0], axis[1]) : 0.0;
+        if (!(L > 0))
+            return FX_FAIL(ctx, FX_EINVAL, "prismatic joint '%s' needs an axis", name);
+        ax[0] = axis[0] / L;
+        ax[1] = axis[1] / L;
+    }
+    dyn__joint *j = PUSH(m, joints, ctx);
+    if (!j) return fx_ctx_code(ctx);
+    strcpy(j->name, name);
+    j->type = type;
+    j->pa = pa;
+    j->pb = pb;
+    j->axis[0] = ax[0];
+    j->axis[1] = ax[1];
+    j->nrow = type == DYN_FIXED ? 3 : 2;
+    j->q0 = j->qd0 = NAN;
+    if (id) *id = m->njoints - 1;
+    return FX_OK;
+}
+
+double dyn__expr_eval(void *f, double t, double q, double qd)
+{
+    char *names[] = {"t", "q", "qd"};
+    double vals[] = {t, q, qd};
+    return evaluator_evaluate(f, 3, names, vals);
+}
+
+/* Parses text; a joint's name used as a variable is its coordinate q. */
+fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,
+                        const char *joint_name, const char *where, fx_ctx *ctx)
+{
+    memset(e, 0, sizeof *e);
+    const char *w = where ? where : "expression";
+    size_t len = strlen(text);
+    /* Substitute the joint name by q (whole identifiers only). */
+    char *buf = fx_malloc(ctx, 2 * len + 8, 1);
+    if (!buf) return fx_ctx_code(ctx);
+    size_t jl = joint_name ? strlen(joint_name) : 0, o = 0;
+    for (size_t i = 0; i < len;) {
+        int idstart = i == 0 || !(text[i - 1] == '_' || (text[i - 1] >= '0' && text[i - 1] <= '9') ||
+                                  ((text[i - 1] | 32) >= 'a' && (text[i - 1] | 32) <= 'z'));
+        if (of_joint && jl && idstart && !strncmp(text + i, joint_name, jl)) {
+            char c = text[i + jl];
+            int idend = !(c == '_' || (c >= '0' && c <= '9') || ((c | 32) >= 'a' && (c | 32) <= 'z'));
+            if (idend) {
+                buf[o++] = 'q';
+                i += jl;
+                continue;
+            }
+        }
+        buf[o++] = text[i++];
+    }
+    buf[o] = 0;
+    e->f = evaluator_create(buf);
+    free(buf);
+    if (!e->f)
+        return FX_FAIL(ctx, FX_EPARSE, "%s: cannot parse expression \"%s\"", w, text);
+    char **names;
+    int count;
+    evaluator_get_variables(e->f, &names, &count);
+    for (int i = 0; i < count; i++) {
+        int ok = !strcmp(names[i], "t") ||
+                 (of_joint && (!strcmp(names[i], "q") || !strcmp(names[i], "qd")));
+        if (!ok) {
+            fx_code rc = FX_FAIL(ctx, FX_EPARSE, "%s: unknown variable '%s' in \"%s\" "
+                                 "(expected t%s)", w, names[i], text,
+                                 of_joint ? ", q, qd or the joint's name" : "");
+            dyn__expr_free(e);
+            return rc;
+        }
+    }
+    e->dt = evaluator_derivative(e->f, "t");
+    e->dtt = e->dt ? evaluator_derivative(e->dt, "t") : NULL;
+    if (of_joint) {
+        e->dq = evaluator_derivative(e->f, "q");
+        e->dqd = evaluator_derivative(e->f, "qd");
+    }
+    if (!e->dt || !e->dtt || (of_joint && (!e->dq || !e->dqd))) {
+        dyn__expr_free(e);
+        return FX_FAIL(ctx, FX_ENOMEM, "%s: cannot differentiate \"%s\"", w, text);
+    }
+    e->text = strdup(text);
+    if (!e->text) {
+        dyn__expr_free(e);
+        return FX_FAIL(ctx, FX_ENOMEM, "expression text");
+    }
+    /* A constant or a function that cannot be evaluated at 0 is suspicious. */
+    double v = dyn__expr_eval(e->f, 0.0, 0.0, 0.0);
+    if (!isfinite(v)) fx_warn(ctx, "%s: \"%s\" is not finite at t = q = qd = 0", w, text);
+    return FX_OK;
+}
+
+fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *expr_t, const char *where,
+                         fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    dyn__joint *j = &m->joints[joint];
+    if (j->type == DYN_FIXED || j->motion)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': %s", j->name,
+                       j->motion ? "already has a prescribed motion"
+                                 : "a fixed joint cannot be driven");
+    if (dyn__expr_parse(&j->mexpr, expr_t, 0, NULL, where, ctx)) return fx_ctx_code(ctx);
+    j->motion = 1;
+    return FX_OK;
+}
+
+fx_code dyn_drive_force(dyn_model *m, size_t joint, const char *expr, const char *where,
+                        fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    dyn__joint *j = &m->joints[joint];
+    if (j->type == DYN_FIXED || j->force)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': %s", j->name,
+                       j->force ? "already has a torque/force driver"
+                                : "a fixed joint cannot be driven");
+    if (dyn__expr_parse(&j->fexpr, expr, 1, j->name, where, ctx)) return fx_ctx_code(ctx);
+    j->force = 1;
+    return FX_OK;
+}
+
+fx_code dyn_joint_initial(dyn_model *m, size_t joint, double q0, double qd0, fx_ctx *ctx)
+{
+    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    m->joints[joint].q0 = q0;
+    m->joints[joint].qd0 = qd0;
+    return FX_OK;
+}
+
+void dyn_set_gravity(dyn_model *m, const double g[3])
+{
+    memcpy(m->gravity, g, sizeof m->gravity);
+}
+
+fx_code dyn_add_point_force(dyn_model *m, size_t point, const char *fx, const char *fy,
+                            const char *where, fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (point >= m->npoints) return FX_FAIL(ctx, FX_EINVAL, "no point %zu", point);
+    dyn__pforce *f = PUSH(m, pforces, ctx);
+    if (!f) return fx_ctx_code(ctx);
+    f->point = point;
+    if (dyn__expr_parse(&f->fx, fx, 0, NULL, where, ctx) ||
+        dyn__expr_parse(&f->fy, fy, 0, NULL, where, ctx)) {
+        dyn__expr_free(&f->fx);
+        dyn__expr_free(&f->fy);
+        m->npforces--;
+        return fx_ctx_code(ctx);
+    }
+    return FX_OK;
+}
+
+fx_code dyn_add_spring(dyn_model *m, const char *name, size_t pa, size_t pb, double k,
+                       double c, double L0, fx_ctx *ctx)
+{
+    if (check_editable(m, ctx) || check_name("spring", name, ctx)) return fx_ctx_code(ctx);
+    if (pa >= m->npoints || pb >= m->npoints || pa == pb)
+        return FX_FAIL(ctx, FX_EINVAL, "spring '%s': needs two distinct points", name);
+    if (!(k >= 0 && c >= 0))
+        return FX_FAIL(ctx, FX_EINVAL, "spring '%s': stiffness and damping must be >= 0",
+                       name);
+    dyn__spring *s = PUSH(m, springs, ctx);
+    if (!s) return fx_ctx_code(ctx);
+    strcpy(s->name, name);
+    s->pa = pa;
+    s->pb = pb;
+    s->k = k;
+    s->c = c;
+    s->L0 = L0;
+    return FX_OK;
+}
+
+/* Recovery row of (node, comp) in the body's coordinates: Trec row times B. */
+static int recovery_row(const dyn__body *b, long node, int comp, double *row)
+{
+    const red_body *rb = b->rb;
+    for (size_t r = 0; r < rb->nrec; r++)
+        if (rb->rnode[r] == node && rb->rcomp[r] == comp) {
+            for (size_t j = 0; j < b->nf; j++) {
+                double s = 0.0;
+                for (size_t i = 0; i < rb->n; i++)
+                    s += rb->Trec[r + rb->nrec * i] * b->B[i + rb->n * j];
+                row[j] = s;
+            }
+            return 1;
+        }
+    return 0;
+}
+
+fx_code dyn_add_gauge(dyn_model *m, size_t body, const char *name, long n1,
+                      const double x1[3], long n2, const double x2[3], double xi, double y,
+                      double E, size_t *id, fx_ctx *ctx)
+{
+    size_t dup;
+    if (check_editable(m, ctx) || check_name("gauge", name, ctx)) return fx_ctx_code(ctx);
+    if (body >= m->nbodies || m->bodies[body].kind != DYN__FLEX)
+        return FX_FAIL(ctx, FX_EINVAL, "gauge '%s' needs a flexible body", name);
+    if (dyn_gauge_find(m, name, &dup))
+        return FX_FAIL(ctx, FX_EINVAL, "gauge '%s' is defined twice", name);
+    const dyn__body *b = &m->bodies[body];
+    const size_t nf = b->nf;
+    const double d[2] = {x2[0] - x1[0], x2[1] - x1[1]}, L = hypot(d[0], d[1]);
+    if (!(L > 0) || !(xi >= 0 && xi <= 1))
+        return FX_FAIL(ctx, FX_EINVAL, "gauge '%s': nodes %ld and %ld must be distinct and "
+                       "0 <= xi <= 1", name, n1, n2);
+    double *rows = fx_calloc(ctx, 6 * nf + 1, sizeof *rows);
+    double *w = fx_calloc(ctx, nf + 1, sizeof *w);
+    if (!rows || !w) goto fail;
+    const int comps[3] = {1, 2, 6};
+    const long nodes[2] = {n1, n2};
+    for (int a = 0; a < 2; a++)
+        for (int c = 0; c < 3; c++)
+            if (!recovery_row(b, nodes[a], comps[c], rows + (3 * a + c) * nf)) {
+                FX_FAIL(ctx, FX_EINVAL, "gauge '%s': body '%s' has no recovery row for "
+                        "node %ld %s", name, b->name, nodes[a], c == 0 ? "UX" : c == 1 ? "UY" : "RZ");
+                goto fail;
+            }
+    /* Element frame: axial (cx, cy), transverse (-cy, cx). */
+    const double cx = d[0] / L, cy = d[1] / L;
+    const double h1 = -6 + 12 * xi, h2 = (-4 + 6 * xi) * L, h3 = 6 - 12 * xi,
+                 h4 = (-2 + 6 * xi) * L;
+    for (size_t j = 0; j < nf; j++) {
+        const double *r1 = rows, *r2 = rows + 3 * nf;
+        double u1 = cx * r1[j] + cy * r1[nf + j], u2 = cx * r2[j] + cy * r2[nf + j];
+        double v1 = -cy * r1[j] + cx * r1[nf + j], v2 = -cy * r2[j] + cx * r2[nf + j];
+        double t1 = r1[2 * nf + j], t2 = r2[2 * nf + j];
+        double curv = (h1 * v1 + h2 * t1 + h3 * v2 + h4 * t2) / (L * L);
+        w[j] = (u2 - u1) / L - y * curv;
+    }
+    dyn__gauge *g = PUSH(m, gauges, ctx);
+    if (!g) goto fail;
+    strcpy(g->name, name);
+    g->body = body;
+    g->w = w;
+    g->E = E;
+    free(rows);
+    if (id) *id = m->ngauges - 1;
+    return FX_OK;
+fail:
+    free(rows);
+    free(w);
+    return fx_ctx_code(ctx);
+}

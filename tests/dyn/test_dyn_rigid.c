@@ -1,0 +1,384 @@
+/* Rigid mechanisms against independent references:
+ * - a four-bar under a crank torque and gravity against a one-DOF Lagrange
+ *   equation integrated by RK4 (fourbar_ref.h), 1e-4 relative;
+ * - Ham's four-bar (seed 000): time of one crank revolution (about 1.8 s);
+ * - a pendulum's small-amplitude period 2 pi sqrt(l/g) (1 + th0^2/16);
+ * - energy of an undamped four-bar swinging under gravity, rho_inf = 1;
+ * - a prescribed crank speed (rpm expression) gives the closed-form rocker
+ *   angle; a slider-crank through a prismatic joint;
+ * - a failed step leaves the state unchanged and names time and joint. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "flexcms/dyn.h"
+#include "fourbar_ref.h"
+#include "fx_test.h"
+
+static fx_ctx *ctx;
+
+/* Builds a rigid four-bar matching fb_ref (frames at the proximal joints,
+ * x-axis along each link), crank joint named "A1". */
+static dyn_model *fourbar(const fb_ref *f, double a2, const char *torque)
+{
+    dyn_model *m = NULL;
+    if (dyn_model_create(&m, 2, ctx)) return NULL;
+    double a3, a4;
+    fb_pos(f, a2, &a3, &a4);
+    const double l[3] = {f->l2, f->l3, f->l4}, ms[3] = {f->m2, f->m3, f->m4};
+    const char *names[3] = {"crank", "coupler", "rocker"};
+    /* rough poses (rounded angles): the assembly must find the exact ones */
+    const double ang[3] = {round(a2 * 10) / 10, round(a3 * 10) / 10, round(a4 * 10) / 10};
+    const double org[3][2] = {{0, 0},
+                              {f->l2 * cos(a2) + 0.01, f->l2 * sin(a2) - 0.01},
+                              {f->l1, 0}};
+    size_t b[3], p[8];
+    int ok = 1;
+    for (int i = 0; i < 3; i++) {
+        dyn_rigid r = {ms[i], {l[i] / 2, 0, 0}, ms[i] * l[i] * l[i] / 12};
+        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i]};
+        ok &= dyn_add_rigid(m, names[i], &r, &pose, &b[i], ctx) == FX_OK;
+    }
+    const double z[3] = {0, 0, 0}, o4[3] = {f->l1, 0, 0};
+    ok &= dyn_add_point(m, 0, "O2", z, &p[0], ctx) == FX_OK;
+    ok &= dyn_add_point(m, 0, "O4", o4, &p[1], ctx) == FX_OK;
+    for (int i = 0; i < 3; i++) {
+        char n0[16], n1[16];
+        snprintf(n0, sizeof n0, "%s.0", names[i]);
+        snprintf(n1, sizeof n1, "%s.1", names[i]);
+        const double e[3] = {l[i], 0, 0};
+        ok &= dyn_add_point(m, b[i], n0, z, &p[2 + 2 * i], ctx) == FX_OK;
+        ok &= dyn_add_point(m, b[i], n1, e, &p[3 + 2 * i], ctx) == FX_OK;
+    }
+    size_t j;
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "A1", p[0], p[2], NULL, &j, ctx) == FX_OK;
+    ok &= dyn_joint_initial(m, j, a2, 0.0, ctx) == FX_OK;
+    if (torque) ok &= dyn_drive_force(m, j, torque, "test", ctx) == FX_OK;
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "B", p[3], p[4], NULL, NULL, ctx) == FX_OK;
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "C", p[5], p[7], NULL, NULL, ctx) == FX_OK;
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "D", p[1], p[6], NULL, NULL, ctx) == FX_OK;
+    const double g[3] = {0, f->gy, 0};
+    dyn_set_gravity(m, g);
+    if (!ok) {
+        char buf[1200];
+        fprintf(stderr, "fourbar: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+        dyn_model_destroy(&m);
+    }
+    return m;
+}
+
+static void test_fourbar_vs_lagrange(void)
+{
+    fb_ref f = {0.3, 0.1, 0.35, 0.25, 0.5, 1.2, 0.9, -9.81, 0.15, 0.07, 1.0};
+    const double a20 = 0.6;
+    dyn_model *m = fourbar(&f, a20, "0.15 + 0.07*sin(A1)");
+    EXPECT(m != NULL);
+    if (!m) return;
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1e-4;
+    o.rho_inf = 0.9;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        size_t crank, rocker;
+        dyn_joint_find(m, "A1", &crank);
+        dyn_joint_find(m, "D", &rocker);
+        EXPECT_NEAR(dyn_joint_coord(s, crank), a20, 1e-12, 1e-12);
+        double a2 = a20, w = 0.0, t = 0.0;
+        double maxrel = 0.0;
+        for (int k = 1; k <= 5; k++) {
+            const double tk = 0.2 * k;
+            while (dyn_sim_time(s) < tk - 1e-9)
+                if (dyn_sim_step(s, tk, ctx)) break;
+            fb_rk4(&f, &a2, &w, tk - t, 4000);
+            t = tk;
+            const double got = dyn_joint_coord(s, crank);
+            EXPECT_NEAR(got, a2, 1e-4, 0.0);
+            EXPECT_NEAR(dyn_joint_rate(s, crank), w, 1e-4, 1e-4 * fabs(w));
+            double a3, a4;
+            fb_pos(&f, a2, &a3, &a4);
+            /* rocker joint angle = rocker angle - ground (0) */
+            EXPECT_NEAR(dyn_joint_coord(s, rocker), a4, 1e-4, 1e-6);
+            maxrel = fmax(maxrel, fabs(got - a2) / fabs(a2));
+        }
+        fprintf(stderr, "four-bar vs Lagrange/RK4: crank angle max rel error %.3g\n", maxrel);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+/* Time for the crank to advance by 2 pi from its start, by interpolation. */
+static double revolution_time(dyn_sim *s, size_t crank, double a0, double t_end)
+{
+    double tp = dyn_sim_time(s), ap = dyn_joint_coord(s, crank);
+    /* the joint coordinate is continuous (not wrapped): angle of the frame */
+    while (dyn_sim_time(s) < t_end - 1e-9) {
+        if (dyn_sim_step(s, t_end, ctx)) return NAN;
+        const double t = dyn_sim_time(s), a = dyn_joint_coord(s, crank);
+        if (a >= a0 + 2 * M_PI) return tp + (a0 + 2 * M_PI - ap) / (a - ap) * (t - tp);
+        tp = t;
+        ap = a;
+    }
+    return NAN;
+}
+
+static double rk4_revolution_time(const fb_ref *f, double a0)
+{
+    double a = a0, w = 0.0, t = 0.0;
+    const double h = 1e-4;
+    while (t < 10) {
+        double ap = a;
+        fb_rk4(f, &a, &w, h, 1);
+        t += h;
+        if (a >= a0 + 2 * M_PI) return t - h + (a0 + 2 * M_PI - ap) / (a - ap) * h;
+    }
+    return NAN;
+}
+
+static void test_ham_rigid(void)
+{
+    /* seed 000: steel, A = 1e-4 m^2 -> m = 0.78 kg/m */
+    const double mu = 7800 * 1e-4;
+    fb_ref f = {3.0, 1.0, 2.0, 2.5, mu * 1.0, mu * 2.0, mu * 2.5, 0.0, 5.0, 2.0, 1.0};
+    dyn_model *m = fourbar(&f, 1.1, "5 + 2*sin(A1)");
+    EXPECT(m != NULL);
+    if (!m) return;
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1e-3;
+    o.adaptive = 1;
+    o.rtol = 1e-7;
+    o.atol = 1e-9;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        size_t crank;
+        dyn_joint_find(m, "A1", &crank);
+        const double T = revolution_time(s, crank, 1.1, 5.0);
+        const double Tref = rk4_revolution_time(&f, 1.1);
+        dyn_stats st;
+        dyn_sim_stats(s, &st);
+        fprintf(stderr, "Ham rigid four-bar: crank revolution %.6f s (RK4 reference %.6f s; "
+                "seed: about 1.8 s); %zu adaptive steps, %zu rejected\n", T, Tref, st.steps,
+                st.rejected);
+        EXPECT_NEAR(T, Tref, 1e-4, 0.0);
+        EXPECT_NEAR(T, 1.8, 0.05, 0.0);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+static void test_pendulum(void)
+{
+    const double L = 0.8, g = 9.81, th0 = 0.01;
+    dyn_model *m = NULL;
+    EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
+    if (!m) return;
+    /* a point mass at the end of a massless rod, hung from the origin;
+     * body frame at the pivot, x-axis along the rod */
+    dyn_rigid r = {2.0, {L, 0, 0}, 0.0};
+    dyn_pose pose = {{0, 0, 0}, -M_PI / 2 + th0};
+    size_t b, p0, p1, j;
+    const double z[3] = {0, 0, 0};
+    EXPECT_OK(ctx, dyn_add_rigid(m, "bob", &r, &pose, &b, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "pivot", z, &p0, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, b, "hinge", z, &p1, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "hinge", p0, p1, NULL, &j, ctx));
+    const double gv[3] = {0, -g, 0};
+    dyn_set_gravity(m, gv);
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1e-3;
+    o.rho_inf = 1.0;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        /* upward zero crossings of the swing angle */
+        double tp = 0, xp = dyn_joint_coord(s, j) + M_PI / 2, first = NAN, last = NAN;
+        int n = 0;
+        while (dyn_sim_time(s) < 9.0 - 1e-9) {
+            if (dyn_sim_step(s, 9.0, ctx)) break;
+            const double t = dyn_sim_time(s), x = dyn_joint_coord(s, j) + M_PI / 2;
+            if (xp < 0 && x >= 0) {
+                const double tc = tp + (-xp) / (x - xp) * (t - tp);
+                if (n == 0) first = tc;
+                last = tc;
+                n++;
+            }
+            tp = t;
+            xp = x;
+        }
+        const double T = (last - first) / (n - 1);
+        const double Tref = 2 * M_PI * sqrt(L / g) * (1 + th0 * th0 / 16);
+        fprintf(stderr, "pendulum: period %.8f s over %d periods, reference %.8f s\n", T,
+                n - 1, Tref);
+        EXPECT(n >= 4);
+        EXPECT_NEAR(T, Tref, 1e-5, 0.0);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+static void test_energy_rigid(void)
+{
+    /* links of 1 to 3.5 m: swings of a few rad/s */
+    fb_ref f = {3.0, 1.0, 3.5, 2.5, 5.0, 12.0, 9.0, -9.81, 0.0, 0.0, 1.0};
+    dyn_model *m = fourbar(&f, 2.5, NULL);
+    EXPECT(m != NULL);
+    if (!m) return;
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1e-4;
+    o.rho_inf = 1.0;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        dyn_energy e0, e;
+        dyn_sim_energy(s, &e0);
+        double dmax = 0.0, kmax = 0.0;
+        size_t crank;
+        dyn_joint_find(m, "A1", &crank);
+        int swings = 0;
+        double rp = 0.0;
+        while (dyn_sim_time(s) < 8.0 - 1e-9) {
+            if (dyn_sim_step(s, 8.0, ctx)) break;
+            dyn_sim_energy(s, &e);
+            dmax = fmax(dmax, fabs(e.total - e0.total));
+            kmax = fmax(kmax, e.kinetic);
+            const double r = dyn_joint_rate(s, crank);
+            swings += (rp > 0) != (r > 0);
+            rp = r;
+        }
+        fprintf(stderr, "rigid four-bar under gravity, rho_inf = 1: %d swings, max |dE| / "
+                "max T = %.3g\n", swings, dmax / kmax);
+        EXPECT(swings >= 6);
+        EXPECT_NEAR(dmax / kmax, 0.0, 0.0, 1e-6);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+static void test_prescribed_and_slider(void)
+{
+    /* slider-crank: crank r driven at 120 rpm, connecting rod l, slider on
+     * the ground x-axis; closed form x = r cos a + sqrt(l^2 - r^2 sin^2 a) */
+    const double r = 0.1, l = 0.35;
+    dyn_model *m = NULL;
+    EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
+    if (!m) return;
+    size_t bc, bl, bs, p[7], jc, js;
+    dyn_rigid rc = {0.4, {r / 2, 0, 0}, 0.4 * r * r / 12};
+    dyn_rigid rl = {0.8, {l / 2, 0, 0}, 0.8 * l * l / 12};
+    dyn_rigid rs = {1.5, {0, 0, 0}, 1e-3};
+    dyn_pose pc = {{0, 0, 0}, 0.0}, pl = {{r, 0, 0}, 0.0}, ps = {{r + l, 0, 0}, 0.0};
+    EXPECT_OK(ctx, dyn_add_rigid(m, "crank", &rc, &pc, &bc, ctx));
+    EXPECT_OK(ctx, dyn_add_rigid(m, "rod", &rl, &pl, &bl, ctx));
+    EXPECT_OK(ctx, dyn_add_rigid(m, "slider", &rs, &ps, &bs, ctx));
+    const double z[3] = {0, 0, 0}, er[3] = {r, 0, 0}, el[3] = {l, 0, 0}, ax[3] = {1, 0, 0};
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "O", z, &p[0], ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, bc, "c0", z, &p[1], ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, bc, "c1", er, &p[2], ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, bl, "l0", z, &p[3], ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, bl, "l1", el, &p[4], ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, bs, "s0", z, &p[5], ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "crank", p[0], p[1], NULL, &jc, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "pin", p[2], p[3], NULL, NULL, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "wrist", p[4], p[5], NULL, NULL, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_PRISMATIC, "slide", p[0], p[5], ax, &js, ctx));
+    EXPECT_OK(ctx, dyn_drive_motion(m, jc, "0.3 + 120*2*pi/60*t", "test", ctx));
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 5e-4;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        double emax = 0.0, vmax = 0.0;
+        while (dyn_sim_time(s) < 0.6 - 1e-9) {
+            if (dyn_sim_step(s, 0.6, ctx)) break;
+            const double t = dyn_sim_time(s), a = 0.3 + 4 * M_PI * t, w = 4 * M_PI;
+            const double sq = sqrt(l * l - r * r * sin(a) * sin(a));
+            const double x = r * cos(a) + sq;
+            const double xd = -r * sin(a) * w - r * r * sin(a) * cos(a) * w / sq;
+            emax = fmax(emax, fabs(dyn_joint_coord(s, js) - x));
+            vmax = fmax(vmax, fabs(dyn_joint_rate(s, js) - xd));
+        }
+        fprintf(stderr, "slider-crank at 120 rpm: max slider position error %.3g m, "
+                "velocity error %.3g m/s\n", emax, vmax);
+        EXPECT_NEAR(emax, 0.0, 0.0, 1e-10);
+        EXPECT_NEAR(vmax, 0.0, 0.0, 1e-4);
+        EXPECT_NEAR(dyn_joint_rate(s, jc), 4 * M_PI, 1e-8, 0.0);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+static void test_failed_step(void)
+{
+    fb_ref f = {0.3, 0.1, 0.35, 0.25, 0.5, 1.2, 0.9, -9.81, 1.5, 0.7, 1.0};
+    dyn_model *m = fourbar(&f, 0.6, "1.5");
+    if (!m) return;
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 0.05;
+    o.max_newton = 1;
+    o.newton_tol = 1e-14;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        const size_t nq = dyn_sim_nq(s);
+        double *q0 = malloc(nq * sizeof *q0);
+        for (size_t i = 0; i < nq; i++) q0[i] = dyn_sim_q(s)[i];
+        fx_code rc = dyn_sim_step(s, 1.0, ctx);
+        EXPECT(rc == FX_ENOCONV);
+        EXPECT_NEAR(dyn_sim_time(s), 0.0, 0.0, 0.0);
+        int same = 1;
+        for (size_t i = 0; i < nq; i++) same &= dyn_sim_q(s)[i] == q0[i];
+        EXPECT(same);
+        const char *msg = fx_ctx_status(ctx)->msg;
+        EXPECT_STR_CONTAINS(msg, "t = 0.05 s");
+        EXPECT(strstr(msg, "joint '") || strstr(msg, "body '"));
+        fprintf(stderr, "failed step message: %s\n", msg);
+        fx_ctx_clear(ctx);
+        free(q0);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+static void test_bad_input(void)
+{
+    dyn_model *m = NULL;
+    EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
+    const double z[3] = {0, 0, 0};
+    size_t p0, p1, j;
+    dyn_rigid r = {1.0, {0, 0, 0}, 1.0};
+    size_t b;
+    EXPECT_OK(ctx, dyn_add_rigid(m, "a", &r, NULL, &b, ctx));
+    EXPECT(dyn_add_rigid(m, "a", &r, NULL, NULL, ctx) == FX_EINVAL);
+    fx_ctx_clear(ctx);
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "g", z, &p0, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, b, "p", z, &p1, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "J1", p0, p1, NULL, &j, ctx));
+    EXPECT(dyn_drive_force(m, j, "2*sin(x)", "study.yaml:12", ctx) == FX_EPARSE);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "study.yaml:12: unknown variable 'x'");
+    fx_ctx_clear(ctx);
+    EXPECT(dyn_drive_force(m, j, "2*sin(", "study.yaml:13", ctx) == FX_EPARSE);
+    fx_ctx_clear(ctx);
+    EXPECT(dyn_model_create(&m, 3, ctx) == FX_EUNSUP);
+    fx_ctx_clear(ctx);
+    dyn_model_destroy(&m);
+}
+
+int main(void)
+{
+    ctx = fx_ctx_create();
+    test_fourbar_vs_lagrange();
+    test_ham_rigid();
+    test_pendulum();
+    test_energy_rigid();
+    test_prescribed_and_slider();
+    test_failed_step();
+    test_bad_input();
+    fx_ctx_destroy(&ctx);
+    return fx_test_done("dyn_rigid");
+}
