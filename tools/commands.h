@@ -3,6 +3,7 @@
 #define FLEXCMS_COMMANDS_H
 
 int cmd_inspect(int argc, char **argv);
+int cmd_assemble(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_export(int argc, char **argv);
 

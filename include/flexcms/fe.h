@@ -263,4 +263,29 @@ FX_NODISCARD fx_code fe_system_write_mtx(const fe_system *s, const char *dir,
 FX_NODISCARD fx_code fe_system_write_dofs(const fe_system *s, const char *path,
                                           fx_ctx *ctx);
 
+/* Point data for VTK output: ncomp (1 or 3) values per model node, in node
+ * index order (fe_model_node_id). */
+typedef struct fe_point_field {
+    const char *name;
+    int ncomp;
+    const double *values;
+} fe_point_field;
+
+/* The nodal field of a DOF-space vector u (fe_system_ndof entries, through
+ * fe_system_T when there is one): out[3 k + c] = component first + c of node
+ * index k (first = FE_UX for displacements, FE_RX for rotations); 0 where a
+ * node has no such DOF.  out holds 3 fe_model_nnodes values. */
+FX_NODISCARD fx_code fe_system_nodal_field(const fe_system *s, const double *u,
+                                           int first, double *out, fx_ctx *ctx);
+
+/* VTK XML unstructured grid of the mesh with point data (ParaView, meshio).
+ * Cell data "element_id" and "section"; point data "node_id". */
+FX_NODISCARD fx_code fe_model_write_vtu(const fe_model *m, const char *path,
+                                        const fe_point_field *fields, size_t nfields,
+                                        fx_ctx *ctx);
+/* A ParaView collection (.pvd) of n datasets (paths as written into the
+ * file, usually relative to it) at the given times. */
+FX_NODISCARD fx_code fe_write_pvd(const char *path, const char *const *files,
+                                  const double *times, size_t n, fx_ctx *ctx);
+
 #endif

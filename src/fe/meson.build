@@ -17,4 +17,5 @@ lib_sources += files(
   'fe_read_inp.c',
   'fe_read_mtx.c',
   'fe_write_mtx.c',
+  'fe_write_vtu.c',
 )

@@ -12,3 +12,13 @@ foreach name, src : formats_tests
     c_args : ['-DDATA_DIR="' + formats_data + '"'])
   test(name, exe, suite : 'unit', timeout : 60)
 endforeach
+
+vtu_field = executable('vtu_field', 'vtu_field.c', dependencies : flexcms_dep)
+if debian_python.found()
+  test('assemble_scipy_meshio', debian_python,
+    args : [files('py/assemble_check.py'), flexcms_exe, vtu_field, formats_data,
+            meson.current_build_dir() / 'assemble_check'],
+    suite : 'interop', timeout : 120)
+endif
+test('e2e_assemble', sh, args : [files('e2e_assemble.sh'), flexcms_exe, formats_data],
+  suite : 'e2e')
