@@ -6,5 +6,6 @@ int cmd_inspect(int argc, char **argv);
 int cmd_assemble(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_export(int argc, char **argv);
+int cmd_reduce(int argc, char **argv);
 
 #endif

@@ -10,6 +10,7 @@
 static const cli_command commands[] = {
     {"inspect", "check a matrix file: size, symmetry, norms, definiteness", cmd_inspect},
     {"assemble", "read a model (.inp), assemble K and M, write them and the mesh", cmd_assemble},
+    {"reduce", "Craig-Bampton reduction of a link to a reduced-body file", cmd_reduce},
     {"info", "what a reduced-body file holds: DOFs, interface, frequencies, mass", cmd_info},
     {"export", "write a reduced body's matrices as Matrix Market", cmd_export},
 };

@@ -58,7 +58,9 @@ typedef struct red_body {
     /* Checks computed at reduction time.  The rigid-body and mass-property
      * checks need node coordinates and a free-free model (K times every
      * rigid-body field ~ 0); otherwise they are NaN (not applicable). */
-    double check_rigid_residual;   /* ||K_cb R_b|| / (||K_cb|| ||R_b||)        */
+    double check_rigid_residual;   /* ||K_cb R_b|| / (||K_bb|| ||R_b||), K_bb
+                                      the unreduced interface block (K_cb's own
+                                      is ~0 for a determinate interface)       */
     double check_mass_rel;         /* |m_cb - m| / m                          */
     double check_com_rel;          /* centre of mass error / body size        */
     double check_inertia_rel;      /* ||J_cb - J|| / ||J||                     */

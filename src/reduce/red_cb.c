@@ -360,6 +360,7 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
     }
     /* The constraint modes reproduce rigid motion: R_i = Psi R_b. */
     double repro = 0;
+    int worst = 0;
     for (int a = 0; a < 6; a++) {
         if (!used[a]) continue;
         const double *r = R + (size_t)a * n;
@@ -369,14 +370,22 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
             for (size_t k = 0; k < nb; k++) s -= cb->Psi[q + k * ni] * r[cb->beq[k]];
             e2 += s * s;
         }
-        repro = fmax(repro, sqrt(e2) / norm2(r, n));
+        if (sqrt(e2) / norm2(r, n) > repro) {
+            repro = sqrt(e2) / norm2(r, n);
+            worst = a;
+        }
     }
     b->check_rigid_repro = repro;
     if (repro > REPRO_TOL) {
-        rc = FX_FAIL(ctx, FX_ESINGULAR, "the constraint modes do not reproduce rigid-body "
-                     "motion (relative error %.2g > %.0e): the interface hardly restrains "
-                     "the body, so K_ii is nearly singular; add interface DOFs that fix "
-                     "the body", repro, REPRO_TOL);
+        static const char *const motion[6] = {
+            "translation in x", "translation in y", "translation in z",
+            "rotation about x", "rotation about y", "rotation about z"};
+        rc = FX_FAIL(ctx, FX_ESINGULAR, "the interface (%zu DOFs) does not restrain all "
+                     "rigid-body motion of the body: its constraint modes do not reproduce "
+                     "the rigid %s (relative error %.2g > %.0e), so K_ii is singular to "
+                     "round-off. Add interface DOFs that fix the body (for example all DOFs "
+                     "of a joint node); this reduction does not shift free interiors", nb,
+                     motion[worst], repro, REPRO_TOL);
         goto done;
     }
     /* Interface rigid vectors, unit length, and K_cb, M_cb applied to them. */
@@ -394,9 +403,14 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
             KRb[i + (size_t)a * nb] = ks;
             MRb[i + (size_t)a * nb] = ms;
         }
+    /* Scaled by the unreduced interface block: K_cb's own is ~0 for a
+     * statically determinate interface. */
     double kf = 0;
     for (size_t j = 0; j < nb; j++)
-        for (size_t i = 0; i < nb; i++) kf += b->K[i + j * nr] * b->K[i + j * nr];
+        for (size_t i = 0; i < nb; i++) {
+            const double v = fx_sparse_get(K, cb->beq[i], cb->beq[j]);
+            kf += v * v;
+        }
     kf = sqrt(kf);
     double res = 0;
     for (int a = 0; a < 6; a++) {

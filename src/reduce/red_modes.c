@@ -11,7 +11,7 @@ fx_code red__interior_modes(const cholmod_sparse *Kii, const cholmod_sparse *Mii
                             double **Phi, fx_ctx *ctx)
 {
     const size_t ni = Kii->nrow;
-    if (opts->nmodes >= ni)
+    if (opts->nmodes > ni)
         return FX_FAIL(ctx, FX_EINVAL, "%zu fixed-interface modes asked for, but the "
                        "interior has only %zu DOFs", opts->nmodes, ni);
     eig_opts eo;

@@ -1,0 +1,64 @@
+#!/bin/sh
+# flexcms reduce on a deck: the body file, the interface, recovery rows,
+# bad interfaces (exit 1, one line, no output file), bad command lines
+# (exit 2), and a reduction from a folder of matrices.
+# Usage: e2e_reduce.sh FLEXCMS DATA_DIR SYS_DUMP
+FX=$1
+DATA=$2
+SYSDUMP=$3
+fails=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+expect_in() { grep -q -- "$2" "$1" || { fail "$3: '$2' not in:"; cat "$1"; }; }
+status() { want=$1; shift; "$@" >"$tmp/out" 2>"$tmp/err"; got=$?
+    [ "$got" = "$want" ] || { fail "exit $got, want $want: $*"; cat "$tmp/err"; }; }
+deck=$DATA/beam_free.inp
+
+status 0 "$FX" reduce -q "$deck" -i CLAMP,TIP -n 0 --recover MID -o "$tmp/b.h5" --units "m kg s N"
+status 0 "$FX" info --json "$tmp/b.h5"
+expect_in "$tmp/out" '"nb":6' "two nodes of 3 DOFs"
+expect_in "$tmp/out" '"recovery_rows":3' "recovery at MID"
+expect_in "$tmp/out" '"units":"m kg s N"' "units recorded"
+expect_in "$tmp/out" '"options":"reduce -q' "options recorded"
+# rho A L = 7850 * 0.02 * 0.01 * 1 = 1.57
+/usr/bin/python3 - "$tmp/out" <<'PY' || fail "mass or checks in the JSON"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert abs(d["mass"] - 1.57) < 1e-12 * 1.57, d["mass"]
+assert abs(d["center_of_mass"][0] - 0.5) < 1e-12
+assert d["checks"]["rigid_residual"] < 1e-12 and d["checks"]["mass_rel"] < 1e-12
+PY
+status 0 "$FX" reduce "$deck" --interface CLAMP:1,2,6 --interface 21 -n 0 -o "$tmp/c.h5" --json
+expect_in "$tmp/out" '"ndof_full":63' "json of reduce"
+
+# An interface that leaves the beam free to rotate: refused, no file.
+status 1 "$FX" reduce "$deck" -i CLAMP:1,2 -n 0 -o "$tmp/loose.h5"
+expect_in "$tmp/err" "does not restrain all rigid-body motion" "free interface refused"
+expect_in "$tmp/err" "do not reproduce the rigid" "the error names a free motion"
+[ "$(grep -c . "$tmp/err")" -eq 2 ] || fail "free interface: one error line (plus the B21 note)"
+[ ! -e "$tmp/loose.h5" ] || fail "a refused reduction wrote its output"
+ls "$tmp" | grep -q tmp && fail "temporary file left behind"
+status 1 "$FX" reduce "$deck" -i NOPE -n 0 -o "$tmp/x.h5"
+expect_in "$tmp/err" "'NOPE' is neither a node set" "unknown set"
+expect_in "$tmp/err" "CLAMP" "lists the node sets"
+status 1 "$FX" reduce "$DATA/no_such.inp" -i CLAMP -n 0 -o "$tmp/x.h5"
+
+# Command-line mistakes: exit 2.
+status 2 "$FX" reduce "$deck" -i CLAMP -o "$tmp/x.h5"
+status 2 "$FX" reduce "$deck" -i CLAMP -n 2 --fmax 100 -o "$tmp/x.h5"
+status 2 "$FX" reduce "$deck" -n 0 -o "$tmp/x.h5"
+status 2 "$FX" reduce "$deck" -i CLAMP -n 0
+status 2 "$FX" reduce "$deck" -i CLAMP -n -1 -o "$tmp/x.h5"
+
+# A folder of matrices (K.mtx, M.mtx, dofs.txt) with the deck as geometry.
+"$SYSDUMP" "$deck" "$tmp/mtx" || fail "sys_dump"
+status 0 "$FX" reduce "$tmp/mtx" --geometry "$deck" -i CLAMP,TIP -n 0 -o "$tmp/m.h5" -q
+status 0 "$FX" info --json "$tmp/m.h5"
+/usr/bin/python3 - "$tmp/out" <<'PY' || fail "matrix-folder body differs"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert abs(d["mass"] - 1.57) < 1e-9 * 1.57, d["mass"]
+PY
+echo "e2e_reduce: $fails failed"
+[ "$fails" -eq 0 ]

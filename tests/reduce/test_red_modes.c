@@ -1,0 +1,193 @@
+/* Craig-Bampton with fixed-interface modes (the eigensolver over the same
+ * K_ii factor as the constraint modes):
+ *  - with every interior mode kept the reduction is exact: its eigenvalues
+ *    are the full model's (dense LAPACK) to round-off;
+ *  - Rayleigh-Ritz: with the same DOFs fixed, every reduced eigenvalue is
+ *    an upper bound of the full one and the error falls as modes are added;
+ *  - a cantilever reduced with its clamp as interface reproduces the
+ *    Euler-Bernoulli frequencies (beta_k L = 1.87510, 4.69409, 7.85476,
+ *    10.99554, 14.13717; f = (beta L)^2 / (2 pi L^2) sqrt(E I / (rho A))). */
+#include <stdlib.h>
+
+#include "flexcms/reduce.h"
+#include "red_models.h"
+
+static const beam_props steel = {2.1e11, 1e-4, 1e-8, 7850};
+
+/* Eigenvalues of (K, M) with the listed equations removed (dense). */
+static void fixed_eigs(size_t n, const double *K, size_t ldk, const double *M, size_t ldm,
+                       const int *fixed, double *w, size_t *nfree, fx_ctx *ctx)
+{
+    size_t *keep = malloc(n * sizeof *keep), m = 0;
+    for (size_t k = 0; k < n; k++)
+        if (!fixed[k]) keep[m++] = k;
+    double *a = malloc(m * m * sizeof *a), *b = malloc(m * m * sizeof *b);
+    for (size_t j = 0; j < m; j++)
+        for (size_t i = 0; i < m; i++) {
+            a[i + j * m] = K[keep[i] + keep[j] * ldk];
+            b[i + j * m] = M[keep[i] + keep[j] * ldm];
+        }
+    EXPECT_OK(ctx, fx_dense_sygv(m, a, m, b, m, w, ctx));
+    *nfree = m;
+    free(keep);
+    free(a);
+    free(b);
+}
+
+static void test_exact_and_bounds(fx_ctx *ctx)
+{
+    fe_model *geo = NULL;
+    const double x0[2] = {0, 0};
+    fe_system *sys = beam_system(&geo, 8, 2.0, x0, 1, 0, &steel, ctx);
+    if (!sys) return;
+    const size_t n = fe_system_ndof(sys);
+    const char *spec[] = {"ENDS"};
+    fx_idx *beq = NULL;
+    size_t nb = 0;
+    EXPECT_OK(ctx, red_select_dofs(sys, spec, 1, "interface", &beq, &nb, ctx));
+    double *Kd = NULL, *Md = NULL;
+    EXPECT_OK(ctx, fx_sparse_to_dense(fe_system_K(sys), &Kd, ctx));
+    EXPECT_OK(ctx, fx_sparse_to_dense(fe_system_M(sys), &Md, ctx));
+    /* The root node's three DOFs fixed in both models. */
+    int *fixf = calloc(n, sizeof *fixf), fixr[64] = {0};
+    for (size_t k = 0; k < 3; k++) fixf[k] = 1;
+    double *wf = malloc(n * sizeof *wf), wr[64];
+    size_t nff = 0, nfr = 0;
+    fixed_eigs(n, Kd, n, Md, n, fixf, wf, &nff, ctx);
+
+    /* Every interior mode: exact.  Free-free here (3 rigid modes). */
+    red_opts o = {.nmodes = n - nb};
+    red_cb *cb = NULL;
+    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    if (cb) {
+        const red_body *b = red_cb_body(cb);
+        EXPECT_EQ_INT(b->n, n);
+        EXPECT(b->check_ortho < 1e-10);
+        double *we = malloc(n * sizeof *we);
+        int none[64] = {0};
+        size_t m1 = 0, m2 = 0;
+        fixed_eigs(n, Kd, n, Md, n, none, we, &m1, ctx);
+        fixed_eigs(b->n, b->K, b->n, b->M, b->n, none, wr, &m2, ctx);
+        for (size_t k = 0; k < 3; k++) EXPECT_NEAR(wr[k], 0, 0, 1e-10 * we[3]);
+        for (size_t k = 3; k < n; k++) EXPECT_NEAR(wr[k], we[k], 1e-9, 0);
+        free(we);
+    }
+    red_cb_destroy(&cb, ctx);
+
+    /* Rayleigh-Ritz with the root fixed, as modes are added. */
+    double prev[64];
+    const size_t counts[4] = {1, 2, 4, 8};
+    for (int c = 0; c < 4; c++) {
+        o.nmodes = counts[c];
+        EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+        if (!cb) continue;
+        const red_body *b = red_cb_body(cb);
+        for (size_t k = 0; k < b->nb; k++) fixr[k] = b->bnode[k] == 1;
+        fixed_eigs(b->n, b->K, b->n, b->M, b->n, fixr, wr, &nfr, ctx);
+        EXPECT_EQ_INT(nfr, 3 + counts[c]);
+        for (size_t k = 0; k < nfr; k++) {
+            EXPECT(wr[k] >= wf[k] * (1 - 1e-10));
+            const double err = (wr[k] - wf[k]) / wf[k];
+            if (c > 0 && k < 3 + counts[c - 1]) EXPECT(err <= prev[k] * (1 + 1e-6) + 1e-12);
+            prev[k] = err;
+        }
+        /* The lowest bending mode converges fast: 8 modes, well under 1e-6. */
+        if (c == 3) EXPECT(prev[0] < 1e-6);
+        red_cb_destroy(&cb, ctx);
+    }
+    free(fixf);
+    free(wf);
+    free(Kd);
+    free(Md);
+    free(beq);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&geo);
+}
+
+static void test_cantilever(fx_ctx *ctx)
+{
+    const int nel = 60;
+    const double L = 1.5, E = 2.1e11, rho = 7850, A = 4e-4, I = 3e-9;
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_create(&m, 2, ctx));
+    fe_material mat = {.name = "steel", .E = E, .nu = 0.3, .rho = rho};
+    int imat = -1, isec = -1;
+    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
+    fe_section sec = {.name = "bar", .kind = FE_SEC_BEAM, .material = imat, .area = A,
+                      .Iy = I, .Iz = I, .J = 2 * I};
+    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &isec, ctx));
+    for (int k = 0; k <= nel; k++) EXPECT_OK(ctx, fe_model_add_node(m, k + 1, L * k / nel, 0, 0, ctx));
+    for (int k = 0; k < nel; k++) {
+        const long nodes[2] = {k + 1, k + 2};
+        EXPECT_OK(ctx, fe_model_add_element(m, k + 1, FE_BEAM2, nodes, isec, ctx));
+    }
+    const long root = 1, tip = nel + 1;
+    EXPECT_OK(ctx, fe_model_add_nset(m, "CLAMP", &root, 1, ctx));
+    EXPECT_OK(ctx, fe_model_add_nset(m, "TIP", &tip, 1, ctx));
+    fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
+    fe_system *sys = NULL;
+    EXPECT_OK(ctx, fe_assemble(m, &ao, &sys, ctx));
+    if (!sys) return;
+    static const double bl[5] = {1.875104069, 4.694091133, 7.854757438, 10.99554073,
+                                 14.13716839};
+    double fa[5];
+    for (int k = 0; k < 5; k++)
+        fa[k] = bl[k] * bl[k] / (2 * M_PI * L * L) * sqrt(E * I / (rho * A));
+
+    /* Clamp as interface: the fixed-interface modes are the cantilever's
+     * bending modes (and axial ones, far above). */
+    const char *clamp[] = {"CLAMP"}, *both[] = {"CLAMP", "TIP"};
+    fx_idx *beq = NULL;
+    size_t nb = 0;
+    EXPECT_OK(ctx, red_select_dofs(sys, clamp, 1, "interface", &beq, &nb, ctx));
+    red_opts o = {.nmodes = 5};
+    red_cb *cb = NULL;
+    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    if (cb) {
+        const red_body *b = red_cb_body(cb);
+        /* Hermite elements: discretization error ~ (beta h)^4, < 1e-6 here. */
+        for (int k = 0; k < 5; k++) EXPECT_NEAR(b->freq_hz[k], fa[k], 1e-6, 0);
+    }
+    red_cb_destroy(&cb, ctx);
+    free(beq);
+
+    /* Clamp and tip as interface, clamp fixed in the reduced model: the
+     * reduced model's own eigenvalues give the same frequencies. */
+    EXPECT_OK(ctx, red_select_dofs(sys, both, 2, "interface", &beq, &nb, ctx));
+    o.nmodes = 10;
+    o.fmax_hz = 0;
+    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    if (cb) {
+        const red_body *b = red_cb_body(cb);
+        int fix[64] = {0};
+        for (size_t k = 0; k < b->nb; k++) fix[k] = b->bnode[k] == root;
+        double w[64];
+        size_t nf = 0;
+        fixed_eigs(b->n, b->K, b->n, b->M, b->n, fix, w, &nf, ctx);
+        /* Bending modes only: the axial ones (far higher) are skipped. */
+        for (int k = 0; k < 4; k++) EXPECT_NEAR(sqrt(w[k]) / (2 * M_PI), fa[k], 1e-5, 0);
+    }
+    red_cb_destroy(&cb, ctx);
+    free(beq);
+
+    /* By cut-off frequency: every fixed-interface mode below 1.5 f3. */
+    EXPECT_OK(ctx, red_select_dofs(sys, clamp, 1, "interface", &beq, &nb, ctx));
+    o.nmodes = 0;
+    o.fmax_hz = 1.5 * fa[2];
+    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    if (cb) EXPECT_EQ_INT(red_cb_body(cb)->nm, 3);
+    red_cb_destroy(&cb, ctx);
+    free(beq);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&m);
+}
+
+int main(void)
+{
+    fx_ctx *ctx = fx_ctx_create();
+    fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
+    test_exact_and_bounds(ctx);
+    test_cantilever(ctx);
+    fx_ctx_destroy(&ctx);
+    return fx_test_done("red_modes");
+}

@@ -1,0 +1,27 @@
+/* What flexcms reduce and flexcms compare share: loading MODEL (a mesh or
+ * deck, or a folder of matrices) with the joint centre nodes asked for, and
+ * the interface / reduction options. */
+#ifndef FLEXCMS_RED_CLI_H
+#define FLEXCMS_RED_CLI_H
+
+#include "flexcms/fe.h"
+#include "flexcms/reduce.h"
+
+typedef struct red_cli_model {
+    fe_model *model;         /* the mesh, or the geometry of a matrix set (may be NULL) */
+    fe_system *sys;
+} red_cli_model;
+
+/* MODEL is a file fe_model_read accepts (assembled here, after adding the
+ * joints "NAME=RING[:rbe2|rbe3]") or a folder holding K.mtx, M.mtx and
+ * dofs.txt (fe_system_write_mtx's layout; node coordinates from the mesh
+ * `geometry`, which may be NULL). */
+FX_NODISCARD fx_code red_cli_load(const char *path, const char *geometry,
+                                  const char *const *joints, size_t njoints,
+                                  red_cli_model *out, fx_ctx *ctx);
+void red_cli_model_free(red_cli_model *m, fx_ctx *ctx);
+
+/* The command line joined by spaces, for provenance. */
+void red_cli_join(int argc, char **argv, char *buf, size_t size);
+
+#endif
