@@ -14,6 +14,10 @@ unsigned fe__elem_dofs(fe_elem_type t, int dim)
         return dim == 2 ? planar | FE_DOF_BIT(FE_RZ) : FE_DOFS_ALL;
     case FE_BEAM2_TIM:
         return dim == 3 ? FE_DOFS_ALL : 0;
+    case FE_T3: case FE_Q4: case FE_T6: case FE_Q8:
+        return dim == 2 ? planar : 0;
+    case FE_TET4: case FE_TET10: case FE_HEX8: case FE_HEX20:
+        return dim == 3 ? FE_DOFS_TRANS : 0;
     default:
         return 0;
     }
@@ -35,6 +39,9 @@ fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
     case FE_BEAM2:
     case FE_BEAM2_TIM:
         return fe__beam_matrices(e, ke, me, ws->buf, ctx);
+    case FE_T3: case FE_Q4: case FE_T6: case FE_Q8:
+    case FE_TET4: case FE_TET10: case FE_HEX8: case FE_HEX20:
+        return fe__continuum_matrices(e, ke, me, ws->buf, ctx);
     default:
         return FX_FAIL(ctx, FX_EUNSUP, "element %ld: type %s is not implemented", e->id,
                        fe_elem_type_name(e->type));
@@ -49,7 +56,9 @@ fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
  * the DOFs j of component c (M t_c for a translation).  A rotational block
  * without a positive total (an Euler-Bernoulli beam's bending rotations
  * can sum to little) falls back to the diagonal scaled by the overall
- * translational ratio, so M stays definite. */
+ * translational ratio, so M stays definite.  Quadratic elements (T6, Q8,
+ * tet10, hex20, S8) have zero or negative row sums at their corners:
+ * row-sum falls back to HRZ for such an element. */
 void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *me)
 {
     const int nd = nn * nc;
@@ -64,6 +73,8 @@ void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *
         lump[c] = row;
     }
     const double trans = (block[1] + block[2] + block[3]) / (diag[1] + diag[2] + diag[3]);
+    for (int c = 0; c < nd && kind == FE_MASS_ROWSUM; c++)
+        if (comps[c % nc] <= 3 && !(lump[c] > 0)) kind = FE_MASS_HRZ;
     for (int c = 0; c < nd; c++) {
         const int kc = comps[c % nc];
         const double d = me[c + c * nd];

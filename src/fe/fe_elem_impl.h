@@ -48,6 +48,23 @@ FX_NODISCARD fx_code fe__truss_matrices(const fe__elem *e, double *ke, double *m
 FX_NODISCARD fx_code fe__beam_matrices(const fe__elem *e, double *ke, double *me,
                                        double *work, fx_ctx *ctx);
 
+/* Continuum (plane and solid) elements, fe_elem_iso.c. */
+int fe__continuum_nsd(fe_elem_type t);          /* 2 plane, 3 solid          */
+FX_NODISCARD fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me,
+                                            double *work, fx_ctx *ctx);
+/* Shape functions N and their natural derivatives dN (3 per node) of any
+ * element type with an isoparametric interpolation (plane, solid, shell). */
+void fe__shape(fe_elem_type t, const double *xi, double *N, double *dN);
+/* Gauss-Legendre product rule (n per direction) on [-1,1]^nsd and the
+ * conical product rule exact for degree p on the unit simplex. */
+int fe__rule_box(int nsd, int n, double (*xi)[3], double *w);
+int fe__rule_simplex(int nsd, int p, double (*xi)[3], double *w);
+/* det J, J^-1 (3 x 3, column-major) and dN/dx (3 per node). */
+double fe__jacobian(int nsd, int nn, const double *x, const double *dN, double *Jinv,
+                    double *dNx);
+void fe__elasticity(const fe__elem *e, double *D);
+void fe__strain_rows(int nsd, int nn, const double *dNx, double *B);
+
 /* Replaces a consistent element mass me (nd x nd; nn nodes with the
  * components comps[0..nc) each) by its lumped diagonal (row-sum or HRZ). */
 void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *me);

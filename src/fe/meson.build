@@ -7,6 +7,7 @@ lib_sources += files(
   'fe_elem_truss.c',
   'fe_elem_beam.c',
   'fe_mpc.c',
+  'fe_elem_iso.c',
 )
 
 

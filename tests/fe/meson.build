@@ -4,6 +4,7 @@ fe_unit_tests = {
   'fe_line' : files('test_fe_line.c'),
   'fe_input' : files('test_fe_input.c'),
   'fe_mpc' : files('test_fe_mpc.c'),
+  'fe_continuum' : files('test_fe_continuum.c'),
 }
 foreach name, src : fe_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,

@@ -371,6 +371,50 @@ static void test_springs_and_masses(fx_ctx *ctx)
     fe_model_destroy(&m);
 }
 
+/* Timoshenko beam: the shear-flexible element is exact in statics for a
+ * tip load, PL^3/(3EI) + PL/(k G A), on a thick skew cantilever; it has 6
+ * rigid modes free-free and the right mass. */
+static void test_timoshenko(fx_ctx *ctx)
+{
+    const double L = 0.5, A = 4e-3, Iy = 2e-6, Iz = 1e-6, J = 2e-6, P = 1e4, k = 5. / 6;
+    const double G = E / (2 * (1 + NU));
+    double d[3] = {2, -1, 2};
+    for (int c = 0; c < 3; c++) d[c] /= 3;
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
+    fe_section sec = {.name = "t", .kind = FE_SEC_BEAM, .area = A, .Iy = Iy, .Iz = Iz, .J = J,
+                      .ky = k, .kz = k, .orient = {0, 0, 1}};
+    line_model(m, FE_BEAM2_TIM, &sec, 4, (double[3]){0, 0, 0}, d, L, ctx);
+    free_checks(m, 6, RHO * A * L, ctx);
+    EXPECT_OK(ctx, fe_model_add_spc(m, 1, FE_DOFS_ALL, ctx));
+    fe_system *sys = NULL;
+    EXPECT_OK(ctx, fe_assemble(m, NULL, &sys, ctx));
+    if (sys) {
+        /* local z = x cross y with y the orientation (0,0,1) made normal */
+        double y[3] = {-d[2] * d[0], -d[2] * d[1], 1 - d[2] * d[2]}, ny = 0, z[3];
+        for (int c = 0; c < 3; c++) ny += y[c] * y[c];
+        for (int c = 0; c < 3; c++) y[c] /= sqrt(ny);
+        z[0] = d[1] * y[2] - d[2] * y[1];
+        z[1] = d[2] * y[0] - d[0] * y[2];
+        z[2] = d[0] * y[1] - d[1] * y[0];
+        const size_t n = fe_system_ndof(sys);
+        double *f = calloc(n, sizeof *f);
+        for (int c = 0; c < 3; c++)
+            f[fe_system_find_dof(sys, 5, FE_UX + c)] = P * y[c] + 2 * P * z[c];
+        EXPECT_OK(ctx, fet_solve(sys, f, ctx));
+        double uy = 0, uz = 0;
+        for (int c = 0; c < 3; c++) {
+            uy += f[fe_system_find_dof(sys, 5, FE_UX + c)] * y[c];
+            uz += f[fe_system_find_dof(sys, 5, FE_UX + c)] * z[c];
+        }
+        EXPECT_NEAR(uy, P * L * L * L / (3 * E * Iz) + P * L / (k * G * A), 1e-10, 0);
+        EXPECT_NEAR(uz, 2 * (P * L * L * L / (3 * E * Iy) + P * L / (k * G * A)), 1e-10, 0);
+        free(f);
+    }
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&m);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
@@ -380,6 +424,7 @@ int main(void)
     test_free_structures(ctx);
     test_element_masses(ctx);
     test_springs_and_masses(ctx);
+    test_timoshenko(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_fe_line");
 }

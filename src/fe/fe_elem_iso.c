@@ -1,0 +1,444 @@
+/* Isoparametric continuum elements: plane stress / plane strain T3 Q4 T6 Q8
+ * (UX UY, with thickness) and solids tet4 tet10 hex8 hex20 (UX UY UZ).
+ *
+ * Shape functions and node order are Abaqus / CalculiX (CPS3 ... C3D20).
+ * Quadrature: Gauss-Legendre products on quads and hexes (2x2(x2) for the
+ * linear ones, 3x3(x3) for the quadratic ones); on triangles and tetrahedra
+ * Stroud's conical product (collapsed Gauss-Legendre, positive weights),
+ * exact for the polynomial degree each matrix needs on straight-sided
+ * elements.  Q4 and hex8 carry the incompatible modes 1 - xi_k^2 of Wilson
+ * with Taylor's correction (derivatives through the centre Jacobian,
+ * weighted by det J0 / det J), condensed out statically: they bend without
+ * shear locking and pass the patch test for any convex shape. */
+#include <math.h>
+#include <string.h>
+
+#include "fe_elem_impl.h"
+
+/* Natural coordinates of the Lagrange-family nodes (quads and hexes). */
+static const signed char q8_nodes[8][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1},
+                                           {0, -1},  {1, 0},  {0, 1}, {-1, 0}};
+static const signed char h20_nodes[20][3] = {
+    {-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1},
+    {-1, 1, 1},   {0, -1, -1}, {1, 0, -1}, {0, 1, -1},  {-1, 0, -1}, {0, -1, 1}, {1, 0, 1},
+    {0, 1, 1},    {-1, 0, 1},  {-1, -1, 0}, {1, -1, 0}, {1, 1, 0},   {-1, 1, 0}};
+
+/* Serendipity shape functions in nsd dimensions from node coordinates a:
+ * linear (quadratic = 0) or the 8/20-node quadratic family. */
+static void shape_box(int nsd, int nn, const signed char *a, int quadratic, const double *xi,
+                      double *N, double *dN)
+{
+    const double c = nsd == 2 ? 0.25 : 0.125;
+    for (int i = 0; i < nn; i++) {
+        const signed char *ai = a + i * nsd;
+        int zero = -1;
+        for (int k = 0; k < nsd; k++)
+            if (ai[k] == 0) zero = k;
+        double f[3], df[3];
+        for (int k = 0; k < nsd; k++) {
+            if (k == zero) {
+                f[k] = 1 - xi[k] * xi[k];
+                df[k] = -2 * xi[k];
+            } else {
+                f[k] = 1 + ai[k] * xi[k];
+                df[k] = ai[k];
+            }
+        }
+        if (!quadratic) {
+            N[i] = c;
+            for (int k = 0; k < nsd; k++) N[i] *= f[k];
+            for (int d = 0; d < nsd; d++) {
+                double g = c;
+                for (int k = 0; k < nsd; k++) g *= k == d ? df[k] : f[k];
+                dN[i * 3 + d] = g;
+            }
+        } else if (zero < 0) {
+            /* corner: c prod(1 + a_k xi_k) (sum a_k xi_k - (nsd - 1)) */
+            double s = 1 - nsd, p = c;
+            for (int k = 0; k < nsd; k++) {
+                s += ai[k] * xi[k];
+                p *= f[k];
+            }
+            N[i] = p * s;
+            for (int d = 0; d < nsd; d++) {
+                double g = c;
+                for (int k = 0; k < nsd; k++)
+                    if (k != d) g *= f[k];
+                dN[i * 3 + d] = g * ai[d] * (s + f[d]);
+            }
+        } else {
+            const double cm = 2 * c;            /* mid-side: 1/2 (2D), 1/4 (3D) */
+            double p = cm;
+            for (int k = 0; k < nsd; k++) p *= f[k];
+            N[i] = p;
+            for (int d = 0; d < nsd; d++) {
+                double g = cm;
+                for (int k = 0; k < nsd; k++) g *= k == d ? df[k] : f[k];
+                dN[i * 3 + d] = g;
+            }
+        }
+    }
+}
+
+/* Simplex shape functions (linear or quadratic) from volume coordinates:
+ * L0 = 1 - sum xi, L_k = xi_k; quadratic mid-side nodes on edges e. */
+static void shape_simplex(int nsd, int quadratic, const double *xi, double *N, double *dN)
+{
+    static const int edges2[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+    static const int edges3[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+    double L[4], dL[4][3] = {{0}};
+    L[0] = 1;
+    for (int k = 0; k < nsd; k++) {
+        L[0] -= xi[k];
+        L[k + 1] = xi[k];
+        dL[0][k] = -1;
+        dL[k + 1][k] = 1;
+    }
+    const int nc = nsd + 1;
+    for (int i = 0; i < nc; i++)
+        for (int d = 0; d < nsd; d++) {
+            N[i] = quadratic ? L[i] * (2 * L[i] - 1) : L[i];
+            dN[i * 3 + d] = quadratic ? (4 * L[i] - 1) * dL[i][d] : dL[i][d];
+        }
+    if (!quadratic) return;
+    const int ne = nsd == 2 ? 3 : 6;
+    for (int e = 0; e < ne; e++) {
+        const int a = nsd == 2 ? edges2[e][0] : edges3[e][0];
+        const int b = nsd == 2 ? edges2[e][1] : edges3[e][1];
+        N[nc + e] = 4 * L[a] * L[b];
+        for (int d = 0; d < nsd; d++)
+            dN[(nc + e) * 3 + d] = 4 * (L[a] * dL[b][d] + L[b] * dL[a][d]);
+    }
+}
+
+void fe__shape(fe_elem_type t, const double *xi, double *N, double *dN)
+{
+    switch (t) {
+    case FE_T3: case FE_S3: shape_simplex(2, 0, xi, N, dN); break;
+    case FE_T6: shape_simplex(2, 1, xi, N, dN); break;
+    case FE_Q4: case FE_S4: shape_box(2, 4, &q8_nodes[0][0], 0, xi, N, dN); break;
+    case FE_Q8: case FE_S8: shape_box(2, 8, &q8_nodes[0][0], 1, xi, N, dN); break;
+    case FE_TET4: shape_simplex(3, 0, xi, N, dN); break;
+    case FE_TET10: shape_simplex(3, 1, xi, N, dN); break;
+    case FE_HEX8: shape_box(3, 8, &h20_nodes[0][0], 0, xi, N, dN); break;
+    case FE_HEX20: shape_box(3, 20, &h20_nodes[0][0], 1, xi, N, dN); break;
+    default: break;
+    }
+}
+
+/* Gauss-Legendre points and weights on [-1, 1], n = 1..4. */
+static void gauss(int n, double *x, double *w)
+{
+    static const double x2 = 0.57735026918962576, x3 = 0.77459666924148338;
+    static const double x4a = 0.33998104358485626, x4b = 0.86113631159405258;
+    static const double w4a = 0.65214515486254614, w4b = 0.34785484513745386;
+    switch (n) {
+    case 1: x[0] = 0; w[0] = 2; break;
+    case 2: x[0] = -x2; x[1] = x2; w[0] = w[1] = 1; break;
+    case 3: x[0] = -x3; x[1] = 0; x[2] = x3; w[0] = w[2] = 5. / 9; w[1] = 8. / 9; break;
+    default:
+        x[0] = -x4b; x[1] = -x4a; x[2] = x4a; x[3] = x4b;
+        w[0] = w[3] = w4b; w[1] = w[2] = w4a;
+        break;
+    }
+}
+
+int fe__rule_box(int nsd, int n, double (*xi)[3], double *w)
+{
+    double g[4], gw[4];
+    gauss(n, g, gw);
+    int q = 0;
+    for (int k = 0; k < (nsd == 3 ? n : 1); k++)
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++, q++) {
+                xi[q][0] = g[i];
+                xi[q][1] = g[j];
+                xi[q][2] = nsd == 3 ? g[k] : 0;
+                w[q] = gw[i] * gw[j] * (nsd == 3 ? gw[k] : 1);
+            }
+    return q;
+}
+
+/* Conical product rule exact for degree p on the unit triangle / tet. */
+int fe__rule_simplex(int nsd, int p, double (*xi)[3], double *w)
+{
+    const int nu = (p + nsd + 2) / 2, nv = (p + nsd + 1) / 2, nw = (p + 2) / 2;
+    double gu[4], wu[4], gv[4], wv[4], gz[4], wz[4];
+    gauss(nu, gu, wu);
+    gauss(nv, gv, wv);
+    gauss(nw, gz, wz);
+    int q = 0;
+    for (int i = 0; i < nu; i++)
+        for (int j = 0; j < nv; j++)
+            for (int k = 0; k < (nsd == 3 ? nw : 1); k++, q++) {
+                const double u = (1 + gu[i]) / 2, v = (1 + gv[j]) / 2, s = (1 + gz[k]) / 2;
+                xi[q][0] = u;
+                xi[q][1] = v * (1 - u);
+                if (nsd == 3) {
+                    xi[q][2] = s * (1 - u) * (1 - v);
+                    w[q] = wu[i] * wv[j] * wz[k] / 8 * (1 - u) * (1 - u) * (1 - v);
+                } else {
+                    xi[q][2] = 0;
+                    w[q] = wu[i] * wv[j] / 4 * (1 - u);
+                }
+            }
+    return q;
+}
+
+/* Quadrature for the stiffness (mass = 0) or the mass of a continuum
+ * element; returns the number of points. */
+static int rule(fe_elem_type t, int mass, double (*xi)[3], double *w)
+{
+    switch (t) {
+    case FE_T3: return fe__rule_simplex(2, mass ? 2 : 0, xi, w);
+    case FE_T6: return fe__rule_simplex(2, mass ? 4 : 2, xi, w);
+    case FE_TET4: return fe__rule_simplex(3, mass ? 2 : 0, xi, w);
+    case FE_TET10: return fe__rule_simplex(3, mass ? 4 : 2, xi, w);
+    case FE_Q4: return fe__rule_box(2, 2, xi, w);
+    case FE_HEX8: return fe__rule_box(3, 2, xi, w);
+    case FE_Q8: return fe__rule_box(2, 3, xi, w);
+    default: return fe__rule_box(3, 3, xi, w);   /* hex20 */
+    }
+}
+
+/* Elasticity matrix: plane stress / strain (3 x 3: xx yy xy) or 3D (6 x 6:
+ * xx yy zz xy xz yz, engineering shear strains). */
+void fe__elasticity(const fe__elem *e, double *D)
+{
+    const double E = e->mat->E, nu = e->mat->nu;
+    if (e->dim == 2) {
+        memset(D, 0, 9 * sizeof *D);
+        if (e->sec->kind == FE_SEC_PLANE_STRAIN) {
+            const double c = E / ((1 + nu) * (1 - 2 * nu));
+            D[0] = D[4] = c * (1 - nu);
+            D[1] = D[3] = c * nu;
+            D[8] = c * (1 - 2 * nu) / 2;
+        } else {
+            const double c = E / (1 - nu * nu);
+            D[0] = D[4] = c;
+            D[1] = D[3] = c * nu;
+            D[8] = c * (1 - nu) / 2;
+        }
+        return;
+    }
+    memset(D, 0, 36 * sizeof *D);
+    const double lam = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) D[i + 6 * j] = lam;
+        D[i + 6 * i] = lam + 2 * mu;
+        D[(i + 3) + 6 * (i + 3)] = mu;
+    }
+}
+
+/* Strain-displacement rows for a displacement gradient dN/dx (node-major,
+ * 3 per node): B is nstr x (nsd nn), column-major with leading dim nstr. */
+void fe__strain_rows(int nsd, int nn, const double *dNx, double *B)
+{
+    const int nstr = nsd == 2 ? 3 : 6, nd = nsd * nn;
+    memset(B, 0, sizeof *B * (size_t)(nstr * nd));
+    for (int a = 0; a < nn; a++) {
+        const double *g = dNx + 3 * a;
+        double *c0 = B + nstr * (nsd * a), *c1 = c0 + nstr, *c2 = c1 + nstr;
+        if (nsd == 2) {
+            c0[0] = g[0], c0[2] = g[1];
+            c1[1] = g[1], c1[2] = g[0];
+        } else {       /* xx yy zz xy xz yz */
+            c0[0] = g[0], c0[3] = g[1], c0[4] = g[2];
+            c1[1] = g[1], c1[3] = g[0], c1[5] = g[2];
+            c2[2] = g[2], c2[4] = g[0], c2[5] = g[1];
+        }
+    }
+}
+
+/* Jacobian J_ik = dx_i / dxi_k at a point; returns det J, writes J^-1 and
+ * dN/dx (3 per node). */
+double fe__jacobian(int nsd, int nn, const double *x, const double *dN, double *Jinv,
+                    double *dNx)
+{
+    double J[9] = {0};
+    for (int a = 0; a < nn; a++)
+        for (int i = 0; i < nsd; i++)
+            for (int k = 0; k < nsd; k++) J[i + 3 * k] += x[3 * a + i] * dN[3 * a + k];
+    double det;
+    if (nsd == 2) {
+        det = J[0] * J[4] - J[3] * J[1];
+        memset(Jinv, 0, 9 * sizeof *Jinv);
+        Jinv[0] = J[4] / det;
+        Jinv[4] = J[0] / det;
+        Jinv[3] = -J[3] / det;
+        Jinv[1] = -J[1] / det;
+    } else {
+        Jinv[0] = J[4] * J[8] - J[7] * J[5];
+        Jinv[1] = J[7] * J[2] - J[1] * J[8];
+        Jinv[2] = J[1] * J[5] - J[4] * J[2];
+        Jinv[3] = J[6] * J[5] - J[3] * J[8];
+        Jinv[4] = J[0] * J[8] - J[6] * J[2];
+        Jinv[5] = J[3] * J[2] - J[0] * J[5];
+        Jinv[6] = J[3] * J[7] - J[6] * J[4];
+        Jinv[7] = J[6] * J[1] - J[0] * J[7];
+        Jinv[8] = J[0] * J[4] - J[3] * J[1];
+        det = J[0] * Jinv[0] + J[3] * Jinv[1] + J[6] * Jinv[2];
+        for (int k = 0; k < 9; k++) Jinv[k] /= det;
+    }
+    /* dN/dx_i = sum_k dN/dxi_k (J^-1)_ki */
+    for (int a = 0; a < nn; a++)
+        for (int i = 0; i < 3; i++) {
+            double s = 0;
+            for (int k = 0; k < nsd; k++) s += dN[3 * a + k] * Jinv[k + 3 * i];
+            dNx[3 * a + i] = i < nsd ? s : 0;
+        }
+    return det;
+}
+
+static fx_code bad_jacobian(const fe__elem *e, int q, double det, fx_ctx *ctx)
+{
+    return FX_FAIL(ctx, FX_EINVAL, "element %ld (%s): non-positive Jacobian (det J = %g) "
+                   "at integration point %d: the element is inverted or degenerate "
+                   "(check the node order)", e->id, fe_elem_type_name(e->type), det, q + 1);
+}
+
+/* Solves A X = B in place for a small SPD A (n x n) and m right-hand
+ * sides (Cholesky); returns 0 if A is not positive definite. */
+static int small_posv(int n, double *A, int m, double *B)
+{
+    for (int j = 0; j < n; j++) {
+        double d = A[j + n * j];
+        for (int k = 0; k < j; k++) d -= A[j + n * k] * A[j + n * k];
+        if (!(d > 0)) return 0;
+        d = sqrt(d);
+        A[j + n * j] = d;
+        for (int i = j + 1; i < n; i++) {
+            double s = A[i + n * j];
+            for (int k = 0; k < j; k++) s -= A[i + n * k] * A[j + n * k];
+            A[i + n * j] = s / d;
+        }
+    }
+    for (int c = 0; c < m; c++) {
+        double *b = B + n * c;
+        for (int i = 0; i < n; i++) {
+            for (int k = 0; k < i; k++) b[i] -= A[i + n * k] * b[k];
+            b[i] /= A[i + n * i];
+        }
+        for (int i = n - 1; i >= 0; i--) {
+            for (int k = i + 1; k < n; k++) b[i] -= A[k + n * i] * b[k];
+            b[i] /= A[i + n * i];
+        }
+    }
+    return 1;
+}
+
+int fe__continuum_nsd(fe_elem_type t)
+{
+    return t == FE_T3 || t == FE_Q4 || t == FE_T6 || t == FE_Q8 ? 2 : 3;
+}
+
+fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double *work,
+                               fx_ctx *ctx)
+{
+    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nstr = nsd == 2 ? 3 : 6;
+    const int incomp = e->type == FE_Q4 || e->type == FE_HEX8;
+    const int ni = incomp ? nsd * nsd : 0;
+    const double t = nsd == 2 ? e->sec->thickness : 1.0, rho = e->mat->rho;
+    double D[36], xi[64][3], w[64], N[FE__MAXNODE], dN[3 * FE__MAXNODE],
+        dNx[3 * FE__MAXNODE], Jinv[9];
+    /* work: B (6 x 60), DB (6 x 60), Bi and DBi (6 x 9 each), Kci (60 x 9),
+     * Kii (9 x 9) */
+    double *B = work, *DB = B + 6 * FE__MAXDOF, *Bi = DB + 6 * FE__MAXDOF, *DBi = Bi + 54;
+    double *Kci = DBi + 54, *Kii = Kci + FE__MAXDOF * 9;
+    fe__elasticity(e, D);
+    memset(ke, 0, sizeof *ke * (size_t)(nd * nd));
+    if (ni) {
+        memset(Kci, 0, sizeof *Kci * (size_t)(nd * ni));
+        memset(Kii, 0, sizeof *Kii * (size_t)(ni * ni));
+    }
+    double J0inv[9], det0 = 0;
+    if (incomp) {
+        const double c0[3] = {0, 0, 0};
+        fe__shape(e->type, c0, N, dN);
+        det0 = fe__jacobian(nsd, nn, e->x, dN, J0inv, dNx);
+        if (!(det0 > 0)) return bad_jacobian(e, 0, det0, ctx);
+    }
+    const int nq = rule(e->type, 0, xi, w);
+    for (int q = 0; q < nq; q++) {
+        fe__shape(e->type, xi[q], N, dN);
+        const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+        if (!(det > 0)) return bad_jacobian(e, q, det, ctx);
+        fe__strain_rows(nsd, nn, dNx, B);
+        const double f = w[q] * det * t;
+        /* DB = D B; ke += B' DB f */
+        for (int c = 0; c < nd; c++)
+            for (int r = 0; r < nstr; r++) {
+                double s = 0;
+                for (int k = 0; k < nstr; k++) s += D[r + nstr * k] * B[k + nstr * c];
+                DB[r + nstr * c] = s;
+            }
+        for (int c = 0; c < nd; c++)
+            for (int r = 0; r <= c; r++) {
+                double s = 0;
+                for (int k = 0; k < nstr; k++) s += B[k + nstr * r] * DB[k + nstr * c];
+                ke[r + nd * c] += f * s;
+            }
+        if (!ni) continue;
+        /* incompatible modes: gradient of 1 - xi_k^2 through J0, scaled by
+         * det J0 / det J (Taylor), one mode per direction and component */
+        double dP[3 * 3];
+        for (int k = 0; k < nsd; k++)
+            for (int i = 0; i < 3; i++) {
+                const double g = i < nsd ? -2 * xi[q][k] * J0inv[k + 3 * i] : 0;
+                dP[3 * k + i] = g * det0 / det;
+            }
+        fe__strain_rows(nsd, nsd, dP, Bi);
+        for (int c = 0; c < ni; c++)
+            for (int r = 0; r < nstr; r++) {
+                double s = 0;
+                for (int k = 0; k < nstr; k++) s += D[r + nstr * k] * Bi[k + nstr * c];
+                DBi[r + nstr * c] = s;
+            }
+        for (int c = 0; c < ni; c++) {
+            for (int r = 0; r < nd; r++) {
+                double s = 0;
+                for (int k = 0; k < nstr; k++) s += B[k + nstr * r] * DBi[k + nstr * c];
+                Kci[r + nd * c] += f * s;
+            }
+            for (int r = 0; r < ni; r++) {
+                double s = 0;
+                for (int k = 0; k < nstr; k++) s += Bi[k + nstr * r] * DBi[k + nstr * c];
+                Kii[r + ni * c] += f * s;
+            }
+        }
+    }
+    if (ni) {
+        /* ke -= Kci Kii^-1 Kic */
+        double X[9 * FE__MAXDOF];
+        for (int c = 0; c < nd; c++)
+            for (int r = 0; r < ni; r++) X[r + ni * c] = Kci[c + nd * r];
+        if (!small_posv(ni, Kii, nd, X))
+            return FX_FAIL(ctx, FX_EINVAL, "element %ld (%s): the incompatible modes have "
+                           "no stiffness (degenerate element)", e->id,
+                           fe_elem_type_name(e->type));
+        for (int c = 0; c < nd; c++)
+            for (int r = 0; r <= c; r++) {
+                double s = 0;
+                for (int k = 0; k < ni; k++) s += Kci[r + nd * k] * X[k + ni * c];
+                ke[r + nd * c] -= s;
+            }
+    }
+    for (int c = 0; c < nd; c++)
+        for (int r = 0; r < c; r++) ke[c + nd * r] = ke[r + nd * c];
+    if (!me) return FX_OK;
+    memset(me, 0, sizeof *me * (size_t)(nd * nd));
+    const int nm = rule(e->type, 1, xi, w);
+    for (int q = 0; q < nm; q++) {
+        fe__shape(e->type, xi[q], N, dN);
+        const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+        if (!(det > 0)) return bad_jacobian(e, q, det, ctx);
+        const double f = w[q] * det * t * rho;
+        for (int b = 0; b < nn; b++)
+            for (int a = 0; a < nn; a++) {
+                const double v = f * N[a] * N[b];
+                for (int k = 0; k < nsd; k++) me[(nsd * a + k) + nd * (nsd * b + k)] += v;
+            }
+    }
+    return FX_OK;
+}
