@@ -81,6 +81,15 @@ FX_NODISCARD fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t n
                                     size_t ninode, size_t nrec, fx_ctx *ctx);
 void red_body_destroy(red_body **b);
 
+/* Eigenpairs of a reduced body using its nb interface coordinates and the
+ * first nm_use (<= nm) modal ones, with the interface DOFs k where fixed[k]
+ * != 0 removed (fixed may be NULL), by dense LAPACK: *nfree eigenvalues
+ * ascending in *lambda and M-orthonormal vectors in *Q ((nb + nm_use) x
+ * nfree, zero in fixed rows); both malloc'd. */
+FX_NODISCARD fx_code red_body_modes(const red_body *b, size_t nm_use,
+                                    const unsigned char *fixed, size_t *nfree,
+                                    double **lambda, double **Q, fx_ctx *ctx);
+
 /* ---- the reduced-body file (HDF5; schema in docs/body-file.md) --------
  * Written to a temporary name and renamed into place.  The reader checks
  * the format name, its version and every dataset's shape, and names what is

@@ -1,6 +1,7 @@
 /* The reduced body: allocation and release. */
 #include <stdlib.h>
 
+#include "flexcms/dense.h"
 #include "flexcms/reduce.h"
 
 fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t nm, size_t ninode,
@@ -61,4 +62,44 @@ void red_body_destroy(red_body **pb)
     free(b->Trec);
     free(b);
     *pb = NULL;
+}
+
+fx_code red_body_modes(const red_body *b, size_t nm_use, const unsigned char *fixed,
+                       size_t *nfree, double **lambda, double **Q, fx_ctx *ctx)
+{
+    if (nm_use > b->nm)
+        return FX_FAIL(ctx, FX_EINVAL, "%zu modal coordinates asked for; the body has %zu",
+                       nm_use, b->nm);
+    const size_t nu = b->nb + nm_use, n = b->n;
+    size_t *keep = fx_malloc(ctx, nu, sizeof *keep), m = 0;
+    if (!keep) return fx_ctx_code(ctx);
+    for (size_t k = 0; k < nu; k++)
+        if (k >= b->nb || !fixed || !fixed[k]) keep[m++] = k;
+    double *A = fx_malloc(ctx, m ? m * m : 1, sizeof *A);
+    double *B = fx_malloc(ctx, m ? m * m : 1, sizeof *B);
+    double *w = fx_malloc(ctx, m ? m : 1, sizeof *w);
+    double *X = fx_calloc(ctx, nu * (m ? m : 1), sizeof *X);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!rc) {
+        for (size_t j = 0; j < m; j++)
+            for (size_t i = 0; i < m; i++) {
+                A[i + j * m] = b->K[keep[i] + keep[j] * n];
+                B[i + j * m] = b->M[keep[i] + keep[j] * n];
+            }
+        rc = fx_dense_sygv(m, A, m, B, m, w, ctx);
+    }
+    if (!rc) {
+        for (size_t j = 0; j < m; j++)
+            for (size_t i = 0; i < m; i++) X[keep[i] + j * nu] = A[i + j * m];
+        *nfree = m;
+        *lambda = w;
+        *Q = X;
+        w = X = NULL;
+    }
+    free(keep);
+    free(A);
+    free(B);
+    free(w);
+    free(X);
+    return rc;
 }
