@@ -57,6 +57,31 @@ static void test_chain(fx_ctx *ctx)
     EXPECT_NEAR(wr[0], 0, 0, 1e-9 * wf[1]);     /* the rigid mode survives */
     for (size_t k = 1; k < nb; k++) EXPECT(wr[k] >= wf[k] * (1 - 1e-12));
 
+    /* red_body_modes with interface DOF 0 (node 1) fixed: the pencil with
+     * that row and column removed; vectors M_cb-orthonormal, zero there. */
+    const unsigned char fixed[3] = {1, 0, 0};
+    size_t nfree = 0;
+    double *lw = NULL, *Q = NULL, w2[2];
+    EXPECT_OK(ctx, red_body_modes(b, 0, fixed, &nfree, &lw, &Q, ctx));
+    EXPECT_EQ_INT(nfree, 2);
+    const double K2[4] = {b->K[4], b->K[5], b->K[7], b->K[8]};
+    const double M2[4] = {b->M[4], b->M[5], b->M[7], b->M[8]};
+    dense_eigs(2, K2, 2, M2, 2, w2, ctx);
+    if (lw && Q) {
+        for (int k = 0; k < 2; k++) {
+            EXPECT_NEAR(lw[k], w2[k], 1e-12, 0);
+            EXPECT_NEAR(Q[0 + 3 * k], 0, 0, 0);
+            double qmq = 0;
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++) qmq += Q[i + 3 * k] * b->M[i + 3 * j] * Q[j + 3 * k];
+            EXPECT_NEAR(qmq, 1, 1e-12, 0);
+        }
+    }
+    free(lw);
+    free(Q);
+    EXPECT(red_body_modes(b, 1, NULL, &nfree, &lw, &Q, ctx) == FX_EINVAL);
+    fx_ctx_clear(ctx);
+
     /* Expansion of reduced vectors is T q. */
     const double q[3] = {0.3, -1.2, 0.7};
     double *u = malloc(n * sizeof *u);
