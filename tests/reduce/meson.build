@@ -4,6 +4,7 @@ red_unit_tests = {
   'red_file' : files('test_red_file.c'),
   'red_beam3d' : files('test_red_beam3d.c'),
   'red_joint' : files('test_red_joint.c'),
+  'red_solid' : files('test_red_solid.c'),
 }
 foreach name, src : red_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,

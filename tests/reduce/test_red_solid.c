@@ -1,0 +1,92 @@
+/* A solid link (hex8 box) whose end faces are tied by RBE2 to joint centre
+ * nodes, reduced on those two nodes (12 DOFs).  The element mass integrates
+ * quadratic fields exactly, so the mass properties of the box
+ * [0,a] x [0,b] x [0,c] (density rho, m = rho a b c) hold to round-off:
+ * centre (a, b, c) / 2; about the corner J_xx = m (b^2 + c^2) / 3 (and
+ * cyclic), J_xy = -m a b / 4 (and the other products). */
+#include <stdlib.h>
+
+#include "flexcms/reduce.h"
+#include "fx_test.h"
+
+enum { NX = 8, NY = 2, NZ = 2 };
+
+static long nid(int i, int j, int k) { return 1 + i + (NX + 1) * (j + (NY + 1) * k); }
+
+int main(void)
+{
+    fx_ctx *ctx = fx_ctx_create();
+    fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
+    const double a = 0.4, bw = 0.06, c = 0.04, rho = 7800;
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
+    fe_material mat = {.name = "steel", .E = 2.1e11, .nu = 0.3, .rho = rho};
+    int imat = -1, isec = -1;
+    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
+    fe_section sec = {.name = "solid", .kind = FE_SEC_SOLID, .material = imat};
+    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &isec, ctx));
+    for (int k = 0; k <= NZ; k++)
+        for (int j = 0; j <= NY; j++)
+            for (int i = 0; i <= NX; i++)
+                EXPECT_OK(ctx, fe_model_add_node(m, nid(i, j, k), a * i / NX, bw * j / NY,
+                                                 c * k / NZ, ctx));
+    long eid = 1;
+    for (int k = 0; k < NZ; k++)
+        for (int j = 0; j < NY; j++)
+            for (int i = 0; i < NX; i++) {
+                const long n[8] = {nid(i, j, k),         nid(i + 1, j, k),
+                                   nid(i + 1, j + 1, k), nid(i, j + 1, k),
+                                   nid(i, j, k + 1),     nid(i + 1, j, k + 1),
+                                   nid(i + 1, j + 1, k + 1), nid(i, j + 1, k + 1)};
+                EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_HEX8, n, isec, ctx));
+            }
+    long fa[(NY + 1) * (NZ + 1)], fb[(NY + 1) * (NZ + 1)];
+    size_t nf = 0;
+    for (int k = 0; k <= NZ; k++)
+        for (int j = 0; j <= NY; j++) {
+            fa[nf] = nid(0, j, k);
+            fb[nf++] = nid(NX, j, k);
+        }
+    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_A", fa, nf, ctx));
+    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_B", fb, nf, ctx));
+    long ja = 0, jb = 0;
+    EXPECT_OK(ctx, red_add_joint_node(m, "JA", "FACE_A", 0, &ja, ctx));
+    EXPECT_OK(ctx, red_add_joint_node(m, "JB", "FACE_B", 0, &jb, ctx));
+    fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
+    fe_system *sys = NULL;
+    EXPECT_OK(ctx, fe_assemble(m, &ao, &sys, ctx));
+    if (!sys) return fx_test_done("red_solid");
+    const char *spec[] = {"JA", "JB"};
+    fx_idx *beq = NULL;
+    size_t nb = 0;
+    EXPECT_OK(ctx, red_select_dofs(sys, spec, 2, "interface", &beq, &nb, ctx));
+    EXPECT_EQ_INT(nb, 12);
+    red_opts o = {0};
+    red_cb *cb = NULL;
+    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    if (!cb) return fx_test_done("red_solid");
+    const red_body *b = red_cb_body(cb);
+    const double mass = rho * a * bw * c, L[3] = {a, bw, c};
+    EXPECT_NEAR(b->mass, mass, 1e-12, 0);
+    for (int d = 0; d < 3; d++) EXPECT_NEAR(b->first_moment[d] / mass, L[d] / 2, 1e-12, 0);
+    for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++) {
+            const double want = p == q ? mass * (L[(p + 1) % 3] * L[(p + 1) % 3] +
+                                                 L[(p + 2) % 3] * L[(p + 2) % 3]) / 3
+                                       : -mass * L[p] * L[q] / 4;
+            EXPECT_NEAR(b->inertia[p + 3 * q], want, 1e-11, 0);
+        }
+    EXPECT_NEAR(b->ixyz[0], 0, 0, 1e-15);
+    EXPECT_NEAR(b->ixyz[4], bw / 2, 1e-14, 0);
+    EXPECT(b->check_rigid_residual < 1e-10);
+    EXPECT(b->check_rigid_repro < 1e-9);
+    EXPECT(b->check_mass_rel < 1e-12);
+    EXPECT(b->check_com_rel < 1e-12);
+    EXPECT(b->check_inertia_rel < 1e-12);
+    free(beq);
+    red_cb_destroy(&cb, ctx);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&m);
+    fx_ctx_destroy(&ctx);
+    return fx_test_done("red_solid");
+}
