@@ -80,6 +80,13 @@ int dyn_body_find(const dyn_model *m, const char *name, size_t *body);
  * frequency of elastic coordinate i in Hz (0 otherwise). */
 size_t dyn_body_nelastic(const dyn_model *m, size_t body);
 double dyn_body_freq_hz(const dyn_model *m, size_t body, size_t i);
+/* Initial elastic coordinates (nf values) of a flexible body. */
+FX_NODISCARD fx_code dyn_body_initial_elastic(dyn_model *m, size_t body, const double *q0,
+                                              fx_ctx *ctx);
+/* A flexible body's elastic stiffness Kf (nf x nf) and the basis B
+ * (n x nf, [u_b; eta] = B q_f) of its elastic coordinates. */
+const double *dyn_body_elastic_stiffness(const dyn_model *m, size_t body);
+const double *dyn_body_basis(const dyn_model *m, size_t body);
 /* The damping actually applied (after conversion of ratios). */
 void dyn_body_rayleigh(const dyn_model *m, size_t body, double *alpha, double *beta);
 

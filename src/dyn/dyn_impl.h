@@ -22,6 +22,7 @@ typedef struct dyn__body {
     double *C, *g, *Ss, *Gt, *crz, *Mf, *Kf, *Df;
     double *B;               /* n x nf: [u_b; eta] = B q_f                     */
     double *freq_hz;         /* nf, with rediag                                */
+    double *q0;              /* initial elastic coordinates (NULL: zero)      */
     double alpha, beta;      /* applied Rayleigh (NAN for modal damping)       */
     red_body *rb;
 } dyn__body;

@@ -18,6 +18,7 @@
  * of the quadratic velocity terms (except the elastic ones) and of the
  * constraint forces: they change the convergence rate, not the solution. */
 #include <lapacke.h>
+#include <stdio.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,7 +29,7 @@ struct dyn_sim {
     dyn_model *m;
     dyn_opts o;
     size_t nq, nc, n;
-    double t, h, hlast;
+    double t, h, hlast, hcur;
     double am, af, gam, bet;
     /* committed state and the trial of the current step */
     double *q, *v, *a, *qdd, *lam;
@@ -323,6 +324,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         s->q[b->off] = b->pose0.pos[0];
         s->q[b->off + 1] = b->pose0.pos[1];
         s->q[b->off + 2] = b->pose0.angle;
+        for (size_t j = 0; b->q0 && j < b->nf; j++) s->q[b->off + 3 + j] = b->q0[j];
     }
     for (size_t p = 0; p < m->npoints; p++) {
         double r = hypot(m->points[p].x[0], m->points[p].x[1]);
@@ -432,6 +434,20 @@ static int project_velocity(dyn_sim *s, double t1)
     return 0;
 }
 
+/* The converged trial: a+ and the projected velocities. */
+static int finish_step(dyn_sim *s)
+{
+    for (size_t i = 0; i < s->nq; i++)
+        s->at[i] = (s->af * s->qdd[i] + (1 - s->af) * s->qddt[i] - s->am * s->a[i]) /
+                   (1 - s->am);
+    if (s->o.project && project_velocity(s, s->t + s->hcur)) {
+        s->fail_res = INFINITY;
+        snprintf(s->fail_where, sizeof s->fail_where, "the velocity projection");
+        return 1;
+    }
+    return 0;
+}
+
 /* One trial step of size h from the committed state.  Returns FX_OK with
  * the trial state filled, or FX_RETRY with fail_where/fail_res set. */
 static fx_code try_step(dyn_sim *s, double h)
@@ -442,6 +458,7 @@ static fx_code try_step(dyn_sim *s, double h)
     const double bp = (1 - am) / ((1 - af) * bet * h * h), gp = gam / (bet * h);
     const double sc = bet * h * h, t1 = s->t + h;
     const int ked = s->o.mode == DYN_KED;
+    s->hcur = h;
     for (size_t i = 0; i < nq; i++) {
         s->qddt[i] = s->qdd[i];
         s->at[i] = (af * s->qdd[i] + (1 - af) * s->qddt[i] - am * s->a[i]) / (1 - am);
@@ -457,14 +474,31 @@ static fx_code try_step(dyn_sim *s, double h)
                       s->Ct, s->ws);
         dyn__constraints(m, nq, s->qt, s->vt, t1, ked, s->Phi, s->Phiq, nc, NULL, NULL,
                          s->ws);
-        /* residual, scaled */
+        /* residual, scaled; its size relative to the terms that make it */
+        double rrel = 0.0, crel = 0.0;
         for (size_t i = 0; i < nq; i++) {
-            double r = -s->Q[i];
-            for (size_t k = 0; k < nq; k++) r += s->M[i + nq * k] * s->qddt[k];
-            for (size_t k = 0; k < nc; k++) r += s->Phiq[k + nc * i] * s->lamt[k];
+            double r = -s->Q[i], mag = fabs(s->Q[i]);
+            for (size_t k = 0; k < nq; k++) {
+                const double t = s->M[i + nq * k] * s->qddt[k];
+                r += t;
+                mag += fabs(t);
+            }
+            for (size_t k = 0; k < nc; k++) {
+                const double t = s->Phiq[k + nc * i] * s->lamt[k];
+                r += t;
+                mag += fabs(t);
+            }
             s->rhs[i] = -sc * r;
+            if (mag > 0) rrel = fmax(rrel, fabs(r) / mag);
         }
-        for (size_t k = 0; k < nc; k++) s->rhs[nq + k] = -s->Phi[k];
+        for (size_t k = 0; k < nc; k++) {
+            s->rhs[nq + k] = -s->Phi[k];
+            crel = fmax(crel, fabs(s->Phi[k]) / s->Lc);
+        }
+        /* Elastic coordinates far below the frame coordinates stagnate at
+         * round-off in the increment test: accept a residual at round-off. */
+        if (it > 0 && rrel <= 1e-11 && crel <= 1e-14)
+            return finish_step(s) ? FX_ESINGULAR : FX_OK;
         if (refactor) {
             factorize(s, h);
             lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, (lapack_int)n,
@@ -502,13 +536,7 @@ static fx_code try_step(dyn_sim *s, double h)
             if (!(e <= acc_ok)) acc_ok = e;
         }
         if (scale_ok <= s->o.newton_tol && acc_ok <= 1e3 * s->o.newton_tol) {
-            for (size_t i = 0; i < nq; i++)
-                s->at[i] = (af * s->qdd[i] + (1 - af) * s->qddt[i] - am * s->a[i]) / (1 - am);
-            if (s->o.project && project_velocity(s, t1)) {
-                s->fail_res = INFINITY;
-                snprintf(s->fail_where, sizeof s->fail_where, "the velocity projection");
-                return FX_ESINGULAR;
-            }
+            if (finish_step(s)) return FX_ESINGULAR;
             /* A slow contraction with an old factor: refresh it next step. */
             if (!fresh && it > 2) s->hfact = 0.0;
             return FX_OK;

@@ -78,7 +78,7 @@ void dyn_model_destroy(dyn_model **pm)
     for (size_t i = 0; i < m->nbodies; i++) {
         dyn__body *b = &m->bodies[i];
         double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
-                         b->freq_hz};
+                         b->freq_hz, b->q0};
         for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
         red_body_destroy(&b->rb);
     }
@@ -433,24 +433,39 @@ static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
             for (size_t i = 0; i < n; i++) sum += rb->Ct[a + 3 * i] * b->B[i + n * j];
             b->C[a + 2 * j] = sum;
         }
-    for (size_t j = 0; j < nf; j++) {
-        double sg = 0.0, sr = 0.0;
-        for (size_t i = 0; i < n; i++) {
+    for (size_t j = 0; j < nf && rb->have_field_mass; j++) {
+        double sg = 0.0;
+        for (size_t i = 0; i < n; i++)
             sg += (rb->sx[(0 + 3 * 0) * n + i] + rb->sx[(1 + 3 * 1) * n + i]) * b->B[i + n * j];
-            sr += rb->Cr[2 + 3 * i] * b->B[i + n * j];
-        }
         b->g[j] = sg;
+    }
+    for (size_t j = 0; j < nf; j++) {
+        double sr = 0.0;
+        for (size_t i = 0; i < n; i++) sr += rb->Cr[2 + 3 * i] * b->B[i + n * j];
         b->crz[j] = sr;
     }
-    const double *Sxx = rb->S, *Syy = rb->S + 4 * n * n;
-    const double *Sxy = rb->S + 3 * n * n, *Syx = rb->S + 1 * n * n;
-    for (size_t i = 0; i < n * n; i++) S1[i] = Sxx[i] + Syy[i];
-    double *tmp2 = fx_malloc(ctx, n * nf + 1, sizeof *tmp2);
-    if (!tmp2) goto fail;
-    congruence(n, nf, S1, b->B, tmp2, b->Ss);
-    for (size_t i = 0; i < n * n; i++) S1[i] = Sxy[i] - Syx[i];
-    congruence(n, nf, S1, b->B, tmp2, b->Gt);
-    free(tmp2);
+    if (rb->have_field_mass) {
+        const double *Sxx = rb->S, *Syy = rb->S + 4 * n * n;
+        const double *Sxy = rb->S + 3 * n * n, *Syx = rb->S + 1 * n * n;
+        for (size_t i = 0; i < n * n; i++) S1[i] = Sxx[i] + Syy[i];
+        double *tmp2 = fx_malloc(ctx, n * nf + 1, sizeof *tmp2);
+        if (!tmp2) goto fail;
+        congruence(n, nf, S1, b->B, tmp2, b->Ss);
+        for (size_t i = 0; i < n * n; i++) S1[i] = Sxy[i] - Syx[i];
+        congruence(n, nf, S1, b->B, tmp2, b->Gt);
+        free(tmp2);
+    } else {
+        /* Without the field mass matrices: Ss = Mf (exact for planar
+         * elements whose mass is the translational field mass, as
+         * Euler-Bernoulli beams without rotary inertia and plane
+         * elements), and the gyroscopic Gt and the centrifugal load g
+         * are left out. */
+        memcpy(b->Ss, b->Mf, nf * nf * sizeof *b->Ss);
+        memset(b->g, 0, nf * sizeof *b->g);
+        fx_warn(ctx, "body '%s': the reduced body has no field mass matrices: the "
+                "gyroscopic coupling and the centrifugal load on the elastic coordinates "
+                "are neglected (the elastic mass stands for q' S q)", b->name);
+    }
     free(B0);
     free(tmp);
     free(Kr);
@@ -833,4 +848,25 @@ fail:
     free(rows);
     free(w);
     return fx_ctx_code(ctx);
+}
+
+fx_code dyn_body_initial_elastic(dyn_model *m, size_t body, const double *q0, fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (body >= m->nbodies || m->bodies[body].kind != DYN__FLEX)
+        return FX_FAIL(ctx, FX_EINVAL, "initial elastic coordinates need a flexible body");
+    dyn__body *b = &m->bodies[body];
+    if (!b->q0 && !(b->q0 = fx_calloc(ctx, b->nf + 1, sizeof *b->q0))) return fx_ctx_code(ctx);
+    memcpy(b->q0, q0, b->nf * sizeof *b->q0);
+    return FX_OK;
+}
+
+const double *dyn_body_elastic_stiffness(const dyn_model *m, size_t body)
+{
+    return m->bodies[body].Kf;
+}
+
+const double *dyn_body_basis(const dyn_model *m, size_t body)
+{
+    return m->bodies[body].B;
 }

@@ -7,3 +7,6 @@ foreach name, src : dyn_tests
     include_directories : include_directories('..'))
   test(name, exe, suite : 'unit', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
 endforeach
+exe = executable('test_dyn_flex', files('test_dyn_flex.c'), dependencies : flexcms_dep,
+  include_directories : include_directories('..'))
+test('dyn_flex', exe, suite : 'unit', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
