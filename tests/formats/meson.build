@@ -5,6 +5,7 @@ formats_data = meson.current_source_dir() / 'data'
 formats_tests = {
   'formats_inp' : files('test_formats_inp.c'),
   'formats_mtx' : files('test_formats_mtx.c'),
+  'formats_msh' : files('test_formats_msh.c'),
 }
 foreach name, src : formats_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
@@ -22,3 +23,11 @@ if debian_python.found()
 endif
 test('e2e_assemble', sh, args : [files('e2e_assemble.sh'), flexcms_exe, formats_data],
   suite : 'e2e')
+
+model_compare = executable('model_compare', 'model_compare.c', dependencies : flexcms_dep)
+gmsh = find_program('gmsh', required : false)
+if gmsh.found()
+  test('gmsh_inp_vs_msh', sh, args : [files('gmsh_check.sh'), gmsh.full_path(), model_compare,
+                                      meson.current_build_dir() / 'gmsh_check'],
+    suite : 'formats', timeout : 120)
+endif
