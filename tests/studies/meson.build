@@ -1,0 +1,8 @@
+# The bundled studies (data/studies): their geometry and pipelines.
+studies_dir = meson.project_source_root() / 'data' / 'studies'
+gmsh = find_program('gmsh', required : false)
+if gmsh.found() and debian_python.found()
+  test('studies_meshes', debian_python,
+    args : [files('mesh_check.py'), gmsh.full_path(), studies_dir, meson.current_build_dir() / 'meshes'],
+    suite : 'studies', timeout : 120)
+endif
