@@ -2,6 +2,7 @@
  *
  * T = [I 0; Psi Phi] is never formed: Psi (ni x nb) and Phi (ni x nm) are
  * kept dense, and every product with T is done block by block. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +25,8 @@ enum { SOLVE_BLOCK = 32 };
 
 /* A rigid field is reproduced when K times it is this small (relative). */
 static const double FREE_TOL = 1e-8;
+/* Fixed-interface modes must diagonalize M_ii and K_ii to this. */
+static const double MODE_TOL = 1e-8;
 /* Constraint modes must reproduce rigid motion to this (relative). */
 static const double REPRO_TOL = 1e-6;
 
@@ -179,7 +182,8 @@ static fx_code constraint_modes(red_cb *cb, const cholmod_sparse *Kib, fx_chol *
 
 /* K_cb and M_cb by the block formulas. */
 static fx_code project(red_cb *cb, const cholmod_sparse *K, const cholmod_sparse *M,
-                       const cholmod_sparse *Kib, const cholmod_sparse *Mii,
+                       const cholmod_sparse *Kii, const cholmod_sparse *Kib,
+                       const cholmod_sparse *Mii,
                        const cholmod_sparse *Mib, const double *lambda, fx_ctx *ctx)
 {
     const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm, n = nb + nm;
@@ -229,7 +233,9 @@ static fx_code project(red_cb *cb, const cholmod_sparse *K, const cholmod_sparse
         b->K[nb + k + (nb + k) * n] = lambda[k];
         b->M[nb + k + (nb + k) * n] = 1.0;
     }
-    /* Phi' M_ii Phi = I, as the mode-mode block of M_cb assumes. */
+    /* Phi' M_ii Phi = I and Phi' K_ii Phi = Omega^2, as the modal blocks of
+     * M_cb and K_cb assume: only then are they T' M T and T' K T (and the
+     * Rayleigh-Ritz bounds hold).  An inaccurate eigenpair is refused. */
     if (nm) {
         double *MP = fx_malloc(ctx, ni * nm, sizeof *MP);
         double *PMP = fx_malloc(ctx, nm * nm, sizeof *PMP);
@@ -246,8 +252,33 @@ static fx_code project(red_cb *cb, const cholmod_sparse *K, const cholmod_sparse
             for (size_t i = 0; i < nm; i++)
                 e = fmax(e, fabs(PMP[i + j * nm] - (i == j ? 1.0 : 0.0)));
         b->check_ortho = e;
+        if ((rc = fx_sparse_mult(Kii, 0, 1.0, cb->Phi, ni, 0.0, MP, ni, nm, ctx))) {
+            free(MP);
+            free(PMP);
+            goto done;
+        }
+        fx_dense_gemm(1, 0, nm, nm, ni, 1.0, cb->Phi, ni, MP, ni, 0.0, PMP, nm);
+        double ek = 0;
+        size_t worst = 0;
+        for (size_t j = 0; j < nm; j++)
+            for (size_t i = 0; i < nm; i++) {
+                const double d = fabs(PMP[i + j * nm] - (i == j ? lambda[j] : 0.0)) /
+                                 fmax(lambda[nm - 1], DBL_MIN);
+                if (d > ek) {
+                    ek = d;
+                    worst = j;
+                }
+            }
         free(MP);
         free(PMP);
+        if (e > MODE_TOL || ek > MODE_TOL) {
+            rc = FX_FAIL(ctx, FX_ENOCONV, "fixed-interface mode %zu (%.6g Hz) is not an "
+                         "accurate eigenpair of the interior (Phi' M_ii Phi - I: %.2g, "
+                         "Phi' K_ii Phi - Omega^2: %.2g relative, above %.0e), so K_cb and "
+                         "M_cb would not be a projection of the model", worst + 1,
+                         sqrt(fmax(lambda[worst], 0.0)) / (2 * M_PI), e, ek, MODE_TOL);
+            goto done;
+        }
     }
     fx_timing_add(ctx, "projection", fx_wtime() - t0);
 done:
@@ -578,7 +609,7 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
     snprintf(b->source, sizeof b->source, "%s", o->source ? o->source : "");
     snprintf(b->options, sizeof b->options, "%s", o->options ? o->options : "");
     snprintf(b->units, sizeof b->units, "%s", o->units ? o->units : "");
-    if ((rc = project(cb, K, M, Kib, Mii, Mib, lambda, ctx))) goto fail;
+    if ((rc = project(cb, K, M, Kii, Kib, Mii, Mib, lambda, ctx))) goto fail;
     if ((rc = invariants(cb, K, M, ctx))) goto fail;
     if (o->nrec && (rc = recovery(cb, o, ctx))) goto fail;
     fx_chol_destroy(&F, ctx);

@@ -1,10 +1,15 @@
-/* Fixed-interface modes: the eigensolver over the factor of K_ii that the
- * constraint modes used (sigma = 0). */
+/* Fixed-interface modes through src/eig: the shift-invert Lanczos over the
+ * factor of K_ii that the constraint modes used (sigma = 0) or, for small
+ * interiors, eig's dense LAPACK path.  The caller checks that the modes
+ * diagonalize K_ii and M_ii. */
 #include <stdlib.h>
 #include <string.h>
 
 #include "flexcms/eig.h"
 #include "red_impl.h"
+
+/* Interiors up to this size are solved densely (dsygvd: well under 1 s). */
+enum { RED_DENSE_MAX = 600 };
 
 fx_code red__interior_modes(const cholmod_sparse *Kii, const cholmod_sparse *Mii,
                             fx_chol *F, const red_opts *opts, size_t *nm, double **lambda,
@@ -19,7 +24,13 @@ fx_code red__interior_modes(const cholmod_sparse *Kii, const cholmod_sparse *Mii
     eo.nev = opts->nmodes;
     eo.fmax_hz = opts->nmodes ? 0 : opts->fmax_hz;
     eig_result *r = NULL;
-    fx_code rc = eig_solve_factored(Kii, Mii, F, &eo, &r, ctx);
+    fx_code rc;
+    if (ni <= RED_DENSE_MAX) {
+        eo.dense_below = RED_DENSE_MAX + 1;
+        rc = eig_solve(Kii, Mii, &eo, &r, NULL, ctx);
+    } else {
+        rc = eig_solve_factored(Kii, Mii, F, &eo, &r, ctx);
+    }
     if (rc) return rc;
     double *lam = fx_malloc(ctx, r->nev ? r->nev : 1, sizeof *lam);
     double *X = fx_malloc(ctx, ni * (r->nev ? r->nev : 1), sizeof *X);
