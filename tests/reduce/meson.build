@@ -23,3 +23,12 @@ test('e2e_body', sh, args : [files('e2e_body.sh'), flexcms_exe, body_dump], suit
 sys_dump = executable('sys_dump', 'sys_dump.c', dependencies : flexcms_dep)
 test('e2e_reduce', sh, args : [files('e2e_reduce.sh'), flexcms_exe,
   meson.current_source_dir() / 'data', sys_dump], suite : 'e2e')
+if valgrind.found()
+  test('valgrind_cli_reduce', valgrind,
+    args : ['--leak-check=full', '--errors-for-leak-kinds=definite,indirect',
+            '--error-exitcode=99', '--quiet', flexcms_exe, 'reduce', '-q',
+            meson.current_source_dir() / 'data' / 'beam_free.inp', '-i', 'CLAMP,TIP',
+            '-n', '0', '--recover', 'all', '-o', meson.current_build_dir() / 'valgrind_body.h5'],
+    env : ['OPENBLAS_NUM_THREADS=1'],
+    suite : 'valgrind', timeout : 300)
+endif
