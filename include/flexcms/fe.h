@@ -238,6 +238,8 @@ FX_NODISCARD fx_code fe_model_read_inp(const char *path, const fe_read_opts *opt
                                        fe_model **out, fx_ctx *ctx);
 FX_NODISCARD fx_code fe_model_read_msh(const char *path, const fe_read_opts *opts,
                                        fe_model **out, fx_ctx *ctx);
+FX_NODISCARD fx_code fe_model_read_unv(const char *path, const fe_read_opts *opts,
+                                       fe_model **out, fx_ctx *ctx);
 
 /* Imports K and M written by another program.  The format is chosen by the
  * files:

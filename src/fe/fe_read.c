@@ -154,8 +154,6 @@ fx_code fe_model_read(const char *path, const fe_read_opts *opts, fe_model **out
     switch (kind) {
     case 'i': return fe_model_read_inp(path, opts, out, ctx);
     case 'm': return fe_model_read_msh(path, opts, out, ctx);
-    default:
-        return FX_FAIL_IN(ctx, FX_EUNSUP, path, 0, "I-DEAS universal files cannot be read "
-                          "yet (only .inp decks and gmsh .msh)");
+    default: return fe_model_read_unv(path, opts, out, ctx);
     }
 }

@@ -17,6 +17,7 @@ lib_sources += files(
   'fe_read.c',
   'fe_read_inp.c',
   'fe_read_msh.c',
+  'fe_read_unv.c',
   'fe_read_mtx.c',
   'fe_write_mtx.c',
   'fe_write_vtu.c',

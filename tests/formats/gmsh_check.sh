@@ -1,6 +1,7 @@
 #!/bin/sh
 # The same gmsh mesh as .inp (gmsh's own Abaqus writer) and as .msh 2.2 and
-# 4.1, ASCII and binary, must give the same flexcms model and, where the
+# 4.1, ASCII and binary, and as I-DEAS .unv (gmsh's writer), must give the
+# same flexcms model and, where the
 # element library has the type, the same K and M.
 # Usage: gmsh_check.sh GMSH MODEL_COMPARE OUTDIR
 GMSH=$1
@@ -47,6 +48,8 @@ run() {   # run NAME GEO DIM ORDER KIND SET_IN_INP SET_IN_MSH
                 fails=$((fails + 1))
         done
     done
+    "$GMSH" "$name.msh" -0 -format unv -o "$name.unv" >gmsh.log 2>&1
+    "$CMP" "$name.msh" "$setm" "$name.unv" "$setm" "$kind" 1e-15 1e-14 || fails=$((fails + 1))
 }
 # inp sets are upper-cased; gmsh physical names are kept as written.
 run tet4 tet.geo 3 1 solid SOLID solid

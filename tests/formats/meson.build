@@ -6,6 +6,7 @@ formats_tests = {
   'formats_inp' : files('test_formats_inp.c'),
   'formats_mtx' : files('test_formats_mtx.c'),
   'formats_msh' : files('test_formats_msh.c'),
+  'formats_unv' : files('test_formats_unv.c'),
 }
 foreach name, src : formats_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
