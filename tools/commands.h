@@ -7,5 +7,6 @@ int cmd_assemble(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_export(int argc, char **argv);
 int cmd_reduce(int argc, char **argv);
+int cmd_simulate(int argc, char **argv);
 
 #endif

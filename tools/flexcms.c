@@ -12,6 +12,7 @@ static const cli_command commands[] = {
     {"assemble", "read a model (.inp), assemble K and M, write them and the mesh", cmd_assemble},
     {"reduce", "Craig-Bampton reduction of a link to a reduced-body file", cmd_reduce},
     {"info", "what a reduced-body file holds: DOFs, interface, frequencies, mass", cmd_info},
+    {"simulate", "integrate a mechanism study (rigid and flexible links), write histories", cmd_simulate},
     {"export", "write a reduced body's matrices as Matrix Market", cmd_export},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];

@@ -209,4 +209,40 @@ void dyn_sim_energy(const dyn_sim *s, dyn_energy *e);
 int dyn_recovered_position(const dyn_sim *s, size_t body, long node, const double x0[3],
                            double xyz[3]);
 
+/* ---- studies (docs/study-file.md) ------------------------------------- */
+typedef struct dyn_study dyn_study;
+
+/* Reads a YAML study: errors name the file, line and column. */
+FX_NODISCARD fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx);
+void dyn_study_destroy(dyn_study **st);
+dyn_model *dyn_study_model(dyn_study *st);
+dyn_opts *dyn_study_opts(dyn_study *st);
+double dyn_study_t_end(const dyn_study *st);
+/* A new end time; the summary window is clipped to it. */
+void dyn_study_set_t_end(dyn_study *st, double t_end);
+const char *dyn_study_title(const dyn_study *st);
+
+/* Peak (largest |x|), RMS, mean, min and max of a channel over the window. */
+typedef struct dyn_summary {
+    const char *name, *unit;
+    double peak, rms, mean, min, max;
+} dyn_summary;
+
+typedef struct dyn_run_info {
+    size_t nchannels;
+    const dyn_summary *ch;   /* owned by the study                            */
+    double win0, win1;       /* the summary window                            */
+    size_t nsamples, nframes;
+    dyn_stats stats;
+    double wall_s;           /* integration only                              */
+    char csv[1100], svg[1100], pvd[1100];
+} dyn_run_info;
+
+/* Runs the study and writes into outdir (created if needed): history.csv
+ * (time and every channel, a header with names and units), plot.svg (the
+ * chosen channels) and, when asked, animation.pvd with frames/ *.vtu.
+ * Every file is written atomically. */
+FX_NODISCARD fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info,
+                                   fx_ctx *ctx);
+
 #endif

@@ -1,2 +1,2 @@
 # src/dyn: mechanism model, floating-frame equations, generalized-alpha.
-lib_sources += files('dyn_model.c', 'dyn_eq.c', 'dyn_integ.c')
+lib_sources += files('dyn_model.c', 'dyn_eq.c', 'dyn_integ.c', 'dyn_study.c', 'dyn_run.c')

@@ -1,0 +1,262 @@
+/* Running a study: integration, channel sampling, the summary over a
+ * window, and the output files (CSV history, SVG plot, ParaView animation
+ * through fe's VTU and PVD writers). */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "dyn_impl.h"
+#include "dyn_study_impl.h"
+#include "flexcms/fe.h"
+#include "flexcms/io.h"
+
+static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__chan *c)
+{
+    double v[3];
+    dyn_energy e;
+    switch (c->kind) {
+    case DYN__CH_ANGLE: return dyn_joint_coord(s, c->idx);
+    case DYN__CH_RATE: return dyn_joint_rate(s, c->idx);
+    case DYN__CH_REACTION: dyn_joint_reaction(s, c->idx, v); return v[c->comp];
+    case DYN__CH_POSITION: dyn_point_position(s, c->idx, v); return v[c->comp];
+    case DYN__CH_MODAL: return dyn_sim_q(s)[dyn_body_offset(m, c->idx) + 3 + (size_t)c->comp];
+    case DYN__CH_STRAIN: return dyn_gauge_strain(s, c->idx);
+    case DYN__CH_STRESS: return dyn_gauge_stress(s, c->idx);
+    case DYN__CH_ENERGY:
+        dyn_sim_energy(s, &e);
+        return c->comp == 0 ? e.kinetic : c->comp == 1 ? e.strain : c->comp == 2 ? e.gravity
+               : c->comp == 3 ? e.spring : e.total;
+    }
+    return NAN;
+}
+
+static fx_code make_dir(const char *dir, fx_ctx *ctx)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return FX_FAIL_IN(ctx, FX_EIO, dir, 0, "cannot create the output folder: %s",
+                          strerror(errno));
+    return FX_OK;
+}
+
+/* A frame: every body as a polyline through its points, deformed. */
+static fx_code write_frame(const dyn_sim *s, const dyn_model *m, const char *path, fx_ctx *ctx)
+{
+    fe_model *fm = NULL;
+    if (fe_model_create(&fm, 2, ctx)) return fx_ctx_code(ctx);
+    fx_code rc = FX_OK;
+    long eid = 1;
+    for (size_t p = 0; p < m->npoints && !rc; p++) {
+        double x[3];
+        dyn_point_position(s, p, x);
+        rc = fe_model_add_node(fm, (long)p + 1, x[0], x[1], 0.0, ctx);
+    }
+    for (size_t b = 0; b < m->nbodies && !rc; b++) {
+        long prev = 0;
+        for (size_t p = 0; p < m->npoints && !rc; p++) {
+            if (m->points[p].body != b) continue;
+            if (prev) {
+                const long nodes[2] = {prev, (long)p + 1};
+                rc = fe_model_add_element(fm, eid++, FE_TRUSS2, nodes, (int)b, ctx);
+            }
+            prev = (long)p + 1;
+        }
+    }
+    if (!rc) rc = fe_model_write_vtu(fm, path, NULL, 0, ctx);
+    fe_model_destroy(&fm);
+    return rc;
+}
+
+/* SVG line plot of the chosen channels against time. */
+static fx_code write_svg(const dyn_study *st, const double *data, size_t ns, size_t stride,
+                         const char *path, fx_ctx *ctx)
+{
+    fx_ofile *f = NULL;
+    if (fx_ofile_open(&f, path, ctx)) return fx_ctx_code(ctx);
+    FILE *fp = fx_ofile_stream(f);
+    const double W = 900, H = 500, x0 = 80, y0 = 30, pw = 780, ph = 400;
+    static const char *colors[6] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                                    "#17becf"};
+    double tmin = data[0], tmax = data[(ns - 1) * stride], vmin = INFINITY, vmax = -INFINITY;
+    for (size_t c = 0; c < st->nch; c++)
+        if (st->ch[c].plot)
+            for (size_t k = 0; k < ns; k++) {
+                vmin = fmin(vmin, data[k * stride + 1 + c]);
+                vmax = fmax(vmax, data[k * stride + 1 + c]);
+            }
+    if (!(vmax > vmin)) {
+        vmax = vmin + 1;
+        vmin -= 1;
+    }
+    if (!(tmax > tmin)) tmax = tmin + 1;
+    fprintf(fp, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" "
+            "font-family=\"sans-serif\" font-size=\"12\">\n", W, H);
+    fprintf(fp, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" "
+            "stroke=\"black\"/>\n", x0, y0, pw, ph);
+    for (int k = 0; k <= 4; k++) {
+        const double tx = tmin + (tmax - tmin) * k / 4, vy = vmin + (vmax - vmin) * k / 4;
+        fprintf(fp, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%.4g</text>\n",
+                x0 + pw * k / 4, y0 + ph + 18, tx);
+        fprintf(fp, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.4g</text>\n", x0 - 6,
+                y0 + ph - ph * k / 4 + 4, vy);
+    }
+    fprintf(fp, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">t (s)</text>\n", x0 + pw / 2,
+            H - 20);
+    int ic = 0;
+    for (size_t c = 0; c < st->nch; c++) {
+        if (!st->ch[c].plot) continue;
+        const char *col = colors[ic % 6];
+        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"1\" points=\"", col);
+        /* at most ~4000 vertices: keep every k-th sample */
+        const size_t step = ns > 4000 ? ns / 4000 : 1;
+        for (size_t k = 0; k < ns; k += step) {
+            const double t = data[k * stride], v = data[k * stride + 1 + c];
+            fprintf(fp, "%.2f,%.2f ", x0 + pw * (t - tmin) / (tmax - tmin),
+                    y0 + ph - ph * (v - vmin) / (vmax - vmin));
+        }
+        fprintf(fp, "\"/>\n<text x=\"%g\" y=\"%g\" fill=\"%s\">%s (%s)</text>\n", x0 + 10 + 200 * (ic % 4),
+                y0 - 10 + 0 * ic, col, st->ch[c].name, st->ch[c].unit);
+        ic++;
+    }
+    fprintf(fp, "</svg>\n");
+    return fx_ofile_commit(&f, ctx);
+}
+
+fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_ctx *ctx)
+{
+    memset(info, 0, sizeof *info);
+    dyn_sim *s = NULL;
+    double *data = NULL, *ftimes = NULL;
+    char **fnames = NULL;
+    size_t nf = 0, capf = 0;
+    fx_ofile *csv = NULL;
+    fx_code rc = FX_OK;
+    const size_t nch = st->nch, stride = nch + 1;
+    if (outdir && make_dir(outdir, ctx)) return fx_ctx_code(ctx);
+    if (dyn_sim_create(&s, st->m, &st->opts, ctx)) return fx_ctx_code(ctx);
+    /* samples: the initial state, then every `every` steps */
+    size_t cap = 1024, ns = 0;
+    data = fx_malloc(ctx, cap * stride, sizeof *data);
+    free(st->sum);
+    st->sum = fx_calloc(ctx, nch + 1, sizeof *st->sum);
+    if (!data || !st->sum) goto fail;
+    const int anim = outdir && st->anim_every > 0;
+    char path[1100];
+    if (anim) {
+        snprintf(path, sizeof path, "%s/frames", outdir);
+        if (make_dir(path, ctx)) goto fail;
+    }
+    double wall = 0.0;
+    size_t step = 0;
+    for (;;) {
+        const int sample = step % st->every == 0;
+        if (sample) {
+            if (ns == cap) {
+                double *p = fx_realloc(ctx, data, 2 * cap * stride, sizeof *data);
+                if (!p) goto fail;
+                data = p;
+                cap *= 2;
+            }
+            double *row = data + ns * stride;
+            row[0] = dyn_sim_time(s);
+            for (size_t c = 0; c < nch; c++) row[1 + c] = channel_value(s, st->m, &st->ch[c]);
+            ns++;
+        }
+        if (anim && step % st->anim_every == 0) {
+            if (nf == capf) {
+                size_t nc = capf ? 2 * capf : 64;
+                char **pn = fx_realloc(ctx, fnames, nc, sizeof *pn);
+                double *pt = pn ? fx_realloc(ctx, ftimes, nc, sizeof *pt) : NULL;
+                if (pn) fnames = pn;
+                if (pt) ftimes = pt;
+                if (!pn || !pt) goto fail;
+                capf = nc;
+            }
+            char rel[64];
+            snprintf(rel, sizeof rel, "frames/frame_%05zu.vtu", nf);
+            snprintf(path, sizeof path, "%s/%s", outdir, rel);
+            if (write_frame(s, st->m, path, ctx)) goto fail;
+            fnames[nf] = strdup(rel);
+            ftimes[nf] = dyn_sim_time(s);
+            if (!fnames[nf]) {
+                FX_FAIL(ctx, FX_ENOMEM, "frame names");
+                goto fail;
+            }
+            nf++;
+        }
+        if (dyn_sim_time(s) >= st->t_end - 1e-9 * st->opts.h) break;
+        const double t0 = fx_wtime();
+        if (dyn_sim_step(s, st->t_end, ctx)) goto fail;
+        wall += fx_wtime() - t0;
+        fx_progress(ctx, "simulate", dyn_sim_time(s), st->t_end);
+        step++;
+    }
+    fx_progress_end(ctx);
+    fx_timing_add(ctx, "integrate", wall);
+    /* summary over the window */
+    for (size_t c = 0; c < nch; c++) {
+        dyn_summary *sm = &st->sum[c];
+        sm->name = st->ch[c].name;
+        sm->unit = st->ch[c].unit;
+        double s1 = 0, s2 = 0, mn = INFINITY, mx = -INFINITY;
+        size_t cnt = 0;
+        for (size_t k = 0; k < ns; k++) {
+            const double t = data[k * stride], v = data[k * stride + 1 + c];
+            if (t < st->win0 - 1e-12 || t > st->win1 + 1e-12) continue;
+            s1 += v;
+            s2 += v * v;
+            mn = fmin(mn, v);
+            mx = fmax(mx, v);
+            cnt++;
+        }
+        sm->mean = cnt ? s1 / (double)cnt : NAN;
+        sm->rms = cnt ? sqrt(s2 / (double)cnt) : NAN;
+        sm->min = cnt ? mn : NAN;
+        sm->max = cnt ? mx : NAN;
+        sm->peak = cnt ? fmax(fabs(mn), fabs(mx)) : NAN;
+    }
+    info->nchannels = nch;
+    info->ch = st->sum;
+    info->win0 = st->win0;
+    info->win1 = st->win1;
+    info->nsamples = ns;
+    info->nframes = nf;
+    info->wall_s = wall;
+    dyn_sim_stats(s, &info->stats);
+    if (outdir) {
+        const double t0 = fx_wtime();
+        snprintf(info->csv, sizeof info->csv, "%s/history.csv", outdir);
+        if (fx_ofile_open(&csv, info->csv, ctx)) goto fail;
+        FILE *fp = fx_ofile_stream(csv);
+        fprintf(fp, "# flexcms simulate: %s\n", st->path);
+        fprintf(fp, "t (s)");
+        for (size_t c = 0; c < nch; c++) fprintf(fp, ",%s (%s)", st->ch[c].name, st->ch[c].unit);
+        fprintf(fp, "\n");
+        for (size_t k = 0; k < ns; k++) {
+            fprintf(fp, "%.9g", data[k * stride]);
+            for (size_t c = 0; c < nch; c++) fprintf(fp, ",%.9g", data[k * stride + 1 + c]);
+            fprintf(fp, "\n");
+        }
+        if (fx_ofile_commit(&csv, ctx)) goto fail;
+        snprintf(info->svg, sizeof info->svg, "%s/plot.svg", outdir);
+        if (ns > 0 && write_svg(st, data, ns, stride, info->svg, ctx)) goto fail;
+        if (anim) {
+            snprintf(info->pvd, sizeof info->pvd, "%s/animation.pvd", outdir);
+            if (fe_write_pvd(info->pvd, (const char *const *)fnames, ftimes, nf, ctx)) goto fail;
+        }
+        fx_timing_add(ctx, "write", fx_wtime() - t0);
+    }
+    goto done;
+fail:
+    rc = fx_ctx_code(ctx);
+    fx_progress_end(ctx);
+done:
+    fx_ofile_abort(&csv);
+    for (size_t i = 0; i < nf; i++) free(fnames[i]);
+    free(fnames);
+    free(ftimes);
+    free(data);
+    dyn_sim_destroy(&s);
+    return rc;
+}

@@ -1,0 +1,763 @@
+/* The study file (YAML, docs/study-file.md): a mechanism, its analysis and
+ * its outputs, read with libfyaml.  Every error names the file, the line and
+ * the column of the offending node and what was expected. */
+#include <libfyaml.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dyn_impl.h"
+#include "dyn_study_impl.h"
+#include "flexcms/io.h"
+
+typedef struct rd {
+    const char *path;
+    dyn_study *st;
+    fx_ctx *ctx;
+} rd;
+
+/* Position of a node: its scalar token, or its first key / item. */
+static void node_mark(struct fy_node *n, int *line, int *col)
+{
+    *line = 0;
+    *col = 0;
+    for (int depth = 0; n && depth < 16; depth++) {
+        if (fy_node_get_type(n) == FYNT_SCALAR) {
+            struct fy_token *t = fy_node_get_scalar_token(n);
+            const struct fy_mark *mk = t ? fy_token_start_mark(t) : NULL;
+            if (mk) {
+                *line = mk->line + 1;
+                *col = mk->column + 1;
+            }
+            return;
+        }
+        if (fy_node_get_type(n) == FYNT_MAPPING) {
+            struct fy_node_pair *p = fy_node_mapping_get_by_index(n, 0);
+            n = p ? fy_node_pair_key(p) : NULL;
+        } else {
+            n = fy_node_sequence_get_by_index(n, 0);
+        }
+    }
+}
+
+static fx_code fail_at(rd *r, struct fy_node *n, const char *fmt, ...) FX_PRINTF(3, 4);
+static fx_code fail_at(rd *r, struct fy_node *n, const char *fmt, ...)
+{
+    char msg[600];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    int line, col;
+    node_mark(n, &line, &col);
+    if (col > 0) return FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, line, "column %d: %s", col, msg);
+    return FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, line, "%s", msg);
+}
+
+static void where(rd *r, struct fy_node *n, char *buf, size_t size)
+{
+    int line, col;
+    node_mark(n, &line, &col);
+    snprintf(buf, size, "%s:%d:%d", r->path, line, col);
+}
+
+static struct fy_node *get(struct fy_node *map, const char *key)
+{
+    if (!map || fy_node_get_type(map) != FYNT_MAPPING) return NULL;
+    return fy_node_mapping_lookup_by_string(map, key, FY_NT);
+}
+
+static const char *scalar(struct fy_node *n)
+{
+    return n && fy_node_get_type(n) == FYNT_SCALAR ? fy_node_get_scalar0(n) : NULL;
+}
+
+/* Only the listed keys may appear: a typo is an error, not silence. */
+static fx_code check_keys(rd *r, struct fy_node *map, const char *what,
+                          const char *const *keys)
+{
+    if (!map || fy_node_get_type(map) != FYNT_MAPPING)
+        return fail_at(r, map, "%s: expected a mapping", what);
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(map, &it))) {
+        const char *k = scalar(fy_node_pair_key(p));
+        int ok = 0;
+        for (size_t i = 0; k && keys[i]; i++) ok |= !strcmp(k, keys[i]);
+        if (!ok) {
+            char list[300] = "";
+            for (size_t i = 0; keys[i]; i++) {
+                strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+                strncat(list, keys[i], sizeof list - strlen(list) - 1);
+            }
+            return fail_at(r, fy_node_pair_key(p), "%s: unknown key '%s' (expected one of: %s)",
+                           what, k ? k : "?", list);
+        }
+    }
+    return FX_OK;
+}
+
+static fx_code num(rd *r, struct fy_node *n, const char *what, double *out)
+{
+    const char *s = scalar(n);
+    if (!s || !fx_parse_double(s, out))
+        return fail_at(r, n, "%s: expected a number, got '%s'", what,
+                       s ? s : n ? "a mapping or list" : "nothing");
+    return FX_OK;
+}
+
+/* Optional number under key: *out unchanged when absent. */
+static fx_code opt_num(rd *r, struct fy_node *map, const char *key, const char *what,
+                       double *out)
+{
+    struct fy_node *n = get(map, key);
+    if (!n) return FX_OK;
+    char w[160];
+    snprintf(w, sizeof w, "%s: '%s'", what, key);
+    return num(r, n, w, out);
+}
+
+static fx_code req_num(rd *r, struct fy_node *map, const char *key, const char *what,
+                       double *out)
+{
+    if (!get(map, key)) return fail_at(r, map, "%s: '%s' is required", what, key);
+    return opt_num(r, map, key, what, out);
+}
+
+/* A list of nmin..nmax numbers. */
+static fx_code vec(rd *r, struct fy_node *n, const char *what, double *v, int nmin, int nmax,
+                   int *count)
+{
+    if (!n || fy_node_get_type(n) != FYNT_SEQUENCE)
+        return fail_at(r, n, "%s: expected a list of %d numbers", what, nmin);
+    int c = fy_node_sequence_item_count(n);
+    if (c < nmin || c > nmax)
+        return fail_at(r, n, "%s: expected %d%s numbers, got %d", what, nmin,
+                       nmax > nmin ? " or more" : "", c);
+    for (int i = 0; i < c; i++)
+        if (num(r, fy_node_sequence_get_by_index(n, i), what, &v[i])) return fx_ctx_code(r->ctx);
+    if (count) *count = c;
+    return FX_OK;
+}
+
+static fx_code str(rd *r, struct fy_node *map, const char *key, const char *what,
+                   const char **out, int required)
+{
+    struct fy_node *n = get(map, key);
+    if (!n) {
+        if (required) return fail_at(r, map, "%s: '%s' is required", what, key);
+        return FX_OK;
+    }
+    const char *s = scalar(n);
+    if (!s) return fail_at(r, n, "%s: '%s' must be a text value", what, key);
+    *out = s;
+    return FX_OK;
+}
+
+static fx_code find_point(rd *r, struct fy_node *n, const char *what, size_t *p)
+{
+    const char *s = scalar(n);
+    if (!s) return fail_at(r, n, "%s: expected a point name 'body.point'", what);
+    if (!dyn_point_find(r->st->m, s, p))
+        return fail_at(r, n, "%s: no point '%s' (points are named 'body.point', e.g. "
+                       "'ground.O2')", what, s);
+    return FX_OK;
+}
+
+static fx_code read_points(rd *r, struct fy_node *pts, size_t body, const char *bname, int flex)
+{
+    if (!pts) return FX_OK;
+    if (fy_node_get_type(pts) != FYNT_MAPPING)
+        return fail_at(r, pts, "body '%s': points: expected a mapping name: %s", bname,
+                       flex ? "node id" : "[x, y]");
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(pts, &it))) {
+        const char *k = scalar(fy_node_pair_key(p));
+        struct fy_node *v = fy_node_pair_value(p);
+        char name[160];
+        snprintf(name, sizeof name, "%s.%s", bname, k ? k : "?");
+        if (strlen(name) >= 64) return fail_at(r, v, "point name '%s' is too long", name);
+        fx_code rc;
+        if (flex) {
+            double id;
+            if (num(r, v, "point: interface node id", &id)) return fx_ctx_code(r->ctx);
+            rc = dyn_add_node_point(r->st->m, body, name, (long)id, NULL, r->ctx);
+        } else {
+            double x[3] = {0, 0, 0};
+            if (vec(r, v, "point: coordinates", x, 2, 3, NULL)) return fx_ctx_code(r->ctx);
+            rc = dyn_add_point(r->st->m, body, name, x, NULL, r->ctx);
+        }
+        if (rc) {
+            char msg[768];
+            snprintf(msg, sizeof msg, "%s", fx_ctx_status(r->ctx)->msg);
+            fx_ctx_clear(r->ctx);
+            return fail_at(r, v, "%s", msg);
+        }
+    }
+    return FX_OK;
+}
+
+/* Rethrows a library error at a node of the file. */
+static fx_code relocate(rd *r, struct fy_node *n)
+{
+    char msg[768];
+    snprintf(msg, sizeof msg, "%s", fx_ctx_status(r->ctx)->msg);
+    fx_ctx_clear(r->ctx);
+    return fail_at(r, n, "%s", msg);
+}
+
+static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_pose *pose,
+                         size_t *id)
+{
+    static const char *const keys[] = {"name", "type", "file", "reference", "nodes", "modes",
+                                       "damping", "position", "angle", "points", "gauges",
+                                       NULL};
+    if (check_keys(r, b, "flexible body", keys)) return fx_ctx_code(r->ctx);
+    const char *file = NULL, *ref = "pinned";
+    if (str(r, b, "file", "flexible body", &file, 1) ||
+        str(r, b, "reference", "flexible body", &ref, 0))
+        return fx_ctx_code(r->ctx);
+    dyn_flex_opts fo = {0};
+    if (!strcmp(ref, "pinned")) fo.ref = DYN_REF_PINNED;
+    else if (!strcmp(ref, "clamped")) fo.ref = DYN_REF_CLAMPED;
+    else return fail_at(r, get(b, "reference"), "reference: expected 'pinned' or 'clamped', "
+                        "got '%s'", ref);
+    double nodes[2] = {0, 0};
+    int nn = 0;
+    if (vec(r, get(b, "nodes"), "nodes: the reference nodes [A, B] (clamped: [A])", nodes,
+            fo.ref == DYN_REF_PINNED ? 2 : 1, 2, &nn))
+        return fx_ctx_code(r->ctx);
+    fo.node_a = (long)nodes[0];
+    fo.node_b = (long)nodes[1];
+    fo.rediag = 1;
+    struct fy_node *mn = get(b, "modes");
+    if (mn) {
+        const char *s = scalar(mn);
+        double v;
+        if (s && !strcmp(s, "physical")) fo.rediag = 0;
+        else if (s && !strcmp(s, "all")) fo.nmodes = 0;
+        else if (num(r, mn, "modes: a count, 'all' or 'physical'", &v)) return fx_ctx_code(r->ctx);
+        else fo.nmodes = (size_t)v;
+    }
+    struct fy_node *dn = get(b, "damping");
+    if (dn) {
+        static const char *const dk[] = {"alpha", "beta", "ratios", "at_hz", "modal", NULL};
+        if (check_keys(r, dn, "damping", dk)) return fx_ctx_code(r->ctx);
+        if (get(dn, "modal")) {
+            int c;
+            fo.damping = DYN_DAMP_MODAL;
+            if (vec(r, get(dn, "modal"), "damping: modal ratios", fo.zeta, 1, 16, &c))
+                return fx_ctx_code(r->ctx);
+            fo.nzeta = (size_t)c;
+        } else if (get(dn, "ratios")) {
+            fo.damping = DYN_DAMP_TWO_RATIOS;
+            if (vec(r, get(dn, "ratios"), "damping: two ratios", fo.zeta, 2, 2, NULL) ||
+                vec(r, get(dn, "at_hz"), "damping: at_hz, the two frequencies", fo.freq_hz,
+                    2, 2, NULL))
+                return fx_ctx_code(r->ctx);
+        } else {
+            fo.damping = DYN_DAMP_RAYLEIGH;
+            if (opt_num(r, dn, "alpha", "damping", &fo.alpha) ||
+                opt_num(r, dn, "beta", "damping", &fo.beta))
+                return fx_ctx_code(r->ctx);
+        }
+    }
+    /* the body file, relative to the study's folder */
+    char full[1024];
+    const char *slash = strrchr(r->path, '/');
+    if (file[0] != '/' && slash)
+        snprintf(full, sizeof full, "%.*s/%s", (int)(slash - r->path), r->path, file);
+    else
+        snprintf(full, sizeof full, "%s", file);
+    red_body *rb = NULL;
+    if (red_body_read(full, &rb, r->ctx)) return fx_ctx_code(r->ctx);
+    if (dyn_add_flexible(r->st->m, name, &rb, &fo, pose, id, r->ctx)) return relocate(r, b);
+    return FX_OK;
+}
+
+static fx_code read_gauges(rd *r, struct fy_node *gs, size_t body, const char *bname)
+{
+    if (!gs) return FX_OK;
+    if (fy_node_get_type(gs) != FYNT_SEQUENCE)
+        return fail_at(r, gs, "gauges: expected a list");
+    static const char *const keys[] = {"name", "nodes", "x1", "x2", "xi", "y", "E", NULL};
+    for (int i = 0; i < fy_node_sequence_item_count(gs); i++) {
+        struct fy_node *g = fy_node_sequence_get_by_index(gs, i);
+        if (check_keys(r, g, "gauge", keys)) return fx_ctx_code(r->ctx);
+        const char *gname = NULL;
+        double nodes[2], x1[3] = {0}, x2[3] = {0}, xi = 0.5, y = 0.0, E = 0.0;
+        if (str(r, g, "name", "gauge", &gname, 1) ||
+            vec(r, get(g, "nodes"), "gauge: nodes [n1, n2] of a beam element", nodes, 2, 2,
+                NULL) ||
+            vec(r, get(g, "x1"), "gauge: x1, coordinates of n1 in the body", x1, 2, 3, NULL) ||
+            vec(r, get(g, "x2"), "gauge: x2, coordinates of n2 in the body", x2, 2, 3, NULL) ||
+            opt_num(r, g, "xi", "gauge", &xi) || opt_num(r, g, "y", "gauge", &y) ||
+            opt_num(r, g, "E", "gauge", &E))
+            return fx_ctx_code(r->ctx);
+        char name[160];
+        snprintf(name, sizeof name, "%s.%s", bname, gname);
+        if (strlen(name) >= 64) return fail_at(r, g, "gauge name '%s' is too long", name);
+        if (dyn_add_gauge(r->st->m, body, name, (long)nodes[0], x1, (long)nodes[1], x2, xi, y,
+                          E, NULL, r->ctx))
+            return relocate(r, g);
+    }
+    return FX_OK;
+}
+
+static fx_code read_bodies(rd *r, struct fy_node *root)
+{
+    struct fy_node *gr = get(root, "ground");
+    if (gr) {
+        static const char *const gk[] = {"points", NULL};
+        if (check_keys(r, gr, "ground", gk) || read_points(r, get(gr, "points"), 0, "ground", 0))
+            return fx_ctx_code(r->ctx);
+    }
+    struct fy_node *bs = get(root, "bodies");
+    if (!bs || fy_node_get_type(bs) != FYNT_SEQUENCE)
+        return fail_at(r, bs ? bs : root, "bodies: expected a list of bodies");
+    for (int i = 0; i < fy_node_sequence_item_count(bs); i++) {
+        struct fy_node *b = fy_node_sequence_get_by_index(bs, i);
+        const char *name = NULL, *type = "rigid";
+        if (str(r, b, "name", "body", &name, 1) || str(r, b, "type", "body", &type, 0))
+            return fx_ctx_code(r->ctx);
+        dyn_pose pose = {{0, 0, 0}, 0};
+        if (get(b, "position") &&
+            vec(r, get(b, "position"), "body: position", pose.pos, 2, 3, NULL))
+            return fx_ctx_code(r->ctx);
+        if (opt_num(r, b, "angle", "body", &pose.angle)) return fx_ctx_code(r->ctx);
+        size_t id = 0;
+        int flex = 0;
+        if (!strcmp(type, "rigid")) {
+            static const char *const keys[] = {"name", "type", "mass", "com", "inertia",
+                                               "position", "angle", "points", NULL};
+            if (check_keys(r, b, "rigid body", keys)) return fx_ctx_code(r->ctx);
+            dyn_rigid rg = {0, {0, 0, 0}, 0};
+            if (req_num(r, b, "mass", "rigid body", &rg.mass) ||
+                opt_num(r, b, "inertia", "rigid body", &rg.inertia) ||
+                (get(b, "com") && vec(r, get(b, "com"), "body: com", rg.com, 2, 3, NULL)))
+                return fx_ctx_code(r->ctx);
+            if (dyn_add_rigid(r->st->m, name, &rg, &pose, &id, r->ctx)) return relocate(r, b);
+        } else if (!strcmp(type, "flexible")) {
+            flex = 1;
+            if (read_flex(r, b, name, &pose, &id)) return fx_ctx_code(r->ctx);
+        } else {
+            return fail_at(r, get(b, "type"), "body type: expected 'rigid' or 'flexible', got "
+                           "'%s'", type);
+        }
+        if (read_points(r, get(b, "points"), id, name, flex) ||
+            (flex && read_gauges(r, get(b, "gauges"), id, name)))
+            return fx_ctx_code(r->ctx);
+    }
+    return FX_OK;
+}
+
+static fx_code read_joints(rd *r, struct fy_node *root)
+{
+    struct fy_node *js = get(root, "joints");
+    if (!js) return FX_OK;
+    if (fy_node_get_type(js) != FYNT_SEQUENCE) return fail_at(r, js, "joints: expected a list");
+    static const char *const keys[] = {"name", "type", "points", "axis", "angle", "rate",
+                                       NULL};
+    for (int i = 0; i < fy_node_sequence_item_count(js); i++) {
+        struct fy_node *j = fy_node_sequence_get_by_index(js, i);
+        if (check_keys(r, j, "joint", keys)) return fx_ctx_code(r->ctx);
+        const char *name = NULL, *type = "revolute";
+        if (str(r, j, "name", "joint", &name, 1) || str(r, j, "type", "joint", &type, 0))
+            return fx_ctx_code(r->ctx);
+        dyn_joint_type t;
+        if (!strcmp(type, "revolute")) t = DYN_REVOLUTE;
+        else if (!strcmp(type, "prismatic")) t = DYN_PRISMATIC;
+        else if (!strcmp(type, "fixed")) t = DYN_FIXED;
+        else return fail_at(r, get(j, "type"), "joint type: expected revolute, prismatic or "
+                            "fixed, got '%s'", type);
+        struct fy_node *pn = get(j, "points");
+        if (!pn || fy_node_get_type(pn) != FYNT_SEQUENCE || fy_node_sequence_item_count(pn) != 2)
+            return fail_at(r, pn ? pn : j, "joint '%s': points: expected [body_a.point, "
+                           "body_b.point]", name);
+        size_t pa, pb, id;
+        double axis[3] = {1, 0, 0}, q0 = NAN, qd0 = NAN;
+        if (find_point(r, fy_node_sequence_get_by_index(pn, 0), "joint", &pa) ||
+            find_point(r, fy_node_sequence_get_by_index(pn, 1), "joint", &pb) ||
+            (get(j, "axis") && vec(r, get(j, "axis"), "joint: axis", axis, 2, 3, NULL)) ||
+            opt_num(r, j, "angle", "joint: initial coordinate", &q0) ||
+            opt_num(r, j, "rate", "joint: initial rate", &qd0))
+            return fx_ctx_code(r->ctx);
+        if (dyn_add_joint(r->st->m, t, name, pa, pb, axis, &id, r->ctx) ||
+            dyn_joint_initial(r->st->m, id, q0, qd0, r->ctx))
+            return relocate(r, j);
+    }
+    return FX_OK;
+}
+
+static fx_code read_drivers(rd *r, struct fy_node *root)
+{
+    struct fy_node *ds = get(root, "drivers");
+    if (!ds) return FX_OK;
+    if (fy_node_get_type(ds) != FYNT_SEQUENCE) return fail_at(r, ds, "drivers: expected a list");
+    static const char *const keys[] = {"joint", "rpm", "motion", "torque", "force", NULL};
+    for (int i = 0; i < fy_node_sequence_item_count(ds); i++) {
+        struct fy_node *d = fy_node_sequence_get_by_index(ds, i);
+        if (check_keys(r, d, "driver", keys)) return fx_ctx_code(r->ctx);
+        const char *jn = NULL, *ex = NULL;
+        size_t j;
+        if (str(r, d, "joint", "driver", &jn, 1)) return fx_ctx_code(r->ctx);
+        if (!dyn_joint_find(r->st->m, jn, &j))
+            return fail_at(r, get(d, "joint"), "driver: no joint '%s'", jn);
+        char w[300];
+        if (get(d, "rpm")) {
+            double rpm, a0 = 0.0;
+            if (num(r, get(d, "rpm"), "driver: rpm", &rpm)) return fx_ctx_code(r->ctx);
+            const dyn__joint *jj = &r->st->m->joints[j];
+            if (!isnan(jj->q0)) a0 = jj->q0;
+            char e[128];
+            snprintf(e, sizeof e, "%.17g + %.17g*t", a0, rpm * 2 * M_PI / 60);
+            where(r, get(d, "rpm"), w, sizeof w);
+            if (dyn_drive_motion(r->st->m, j, e, w, r->ctx)) return fx_ctx_code(r->ctx);
+        } else if (get(d, "motion")) {
+            if (str(r, d, "motion", "driver", &ex, 1)) return fx_ctx_code(r->ctx);
+            where(r, get(d, "motion"), w, sizeof w);
+            if (dyn_drive_motion(r->st->m, j, ex, w, r->ctx)) return fx_ctx_code(r->ctx);
+        } else if (get(d, "torque") || get(d, "force")) {
+            const char *k = get(d, "torque") ? "torque" : "force";
+            if (str(r, d, k, "driver", &ex, 1)) return fx_ctx_code(r->ctx);
+            where(r, get(d, k), w, sizeof w);
+            if (dyn_drive_force(r->st->m, j, ex, w, r->ctx)) return fx_ctx_code(r->ctx);
+        } else {
+            return fail_at(r, d, "driver: give rpm, motion (of t), torque or force");
+        }
+    }
+    return FX_OK;
+}
+
+static fx_code read_loads(rd *r, struct fy_node *root)
+{
+    struct fy_node *g = get(root, "gravity");
+    if (g) {
+        double gv[3] = {0, 0, 0};
+        if (vec(r, g, "gravity", gv, 2, 3, NULL)) return fx_ctx_code(r->ctx);
+        dyn_set_gravity(r->st->m, gv);
+    }
+    struct fy_node *fs = get(root, "forces");
+    for (int i = 0; fs && i < fy_node_sequence_item_count(fs); i++) {
+        struct fy_node *f = fy_node_sequence_get_by_index(fs, i);
+        static const char *const keys[] = {"point", "fx", "fy", NULL};
+        if (check_keys(r, f, "force", keys)) return fx_ctx_code(r->ctx);
+        size_t p;
+        const char *fx = "0", *fy = "0";
+        char w[300];
+        where(r, f, w, sizeof w);
+        if (find_point(r, get(f, "point"), "force", &p) || str(r, f, "fx", "force", &fx, 0) ||
+            str(r, f, "fy", "force", &fy, 0) ||
+            dyn_add_point_force(r->st->m, p, fx, fy, w, r->ctx))
+            return fx_ctx_code(r->ctx);
+    }
+    struct fy_node *ss = get(root, "springs");
+    for (int i = 0; ss && i < fy_node_sequence_item_count(ss); i++) {
+        struct fy_node *s = fy_node_sequence_get_by_index(ss, i);
+        static const char *const keys[] = {"name", "points", "k", "c", "length", NULL};
+        if (check_keys(r, s, "spring", keys)) return fx_ctx_code(r->ctx);
+        const char *name = NULL;
+        double k = 0, c = 0, L0 = -1;
+        struct fy_node *pn = get(s, "points");
+        size_t pa, pb;
+        if (str(r, s, "name", "spring", &name, 1)) return fx_ctx_code(r->ctx);
+        if (!pn || fy_node_get_type(pn) != FYNT_SEQUENCE || fy_node_sequence_item_count(pn) != 2)
+            return fail_at(r, pn ? pn : s, "spring: points: expected [a, b]");
+        if (find_point(r, fy_node_sequence_get_by_index(pn, 0), "spring", &pa) ||
+            find_point(r, fy_node_sequence_get_by_index(pn, 1), "spring", &pb) ||
+            opt_num(r, s, "k", "spring", &k) || opt_num(r, s, "c", "spring", &c) ||
+            opt_num(r, s, "length", "spring", &L0))
+            return fx_ctx_code(r->ctx);
+        if (dyn_add_spring(r->st->m, name, pa, pb, k, c, L0, r->ctx)) return relocate(r, s);
+    }
+    return FX_OK;
+}
+
+static fx_code read_analysis(rd *r, struct fy_node *root)
+{
+    struct fy_node *a = get(root, "analysis");
+    if (!a) return fail_at(r, root, "analysis: required (type, t_end, step)");
+    static const char *const keys[] = {"type", "t_end", "step", "adaptive", "rtol", "atol",
+                                       "rho_inf", "max_newton", NULL};
+    if (check_keys(r, a, "analysis", keys)) return fx_ctx_code(r->ctx);
+    dyn_opts *o = &r->st->opts;
+    dyn_opts_default(o);
+    const char *type = "transient", *ad = "false";
+    double mn = 0;
+    if (str(r, a, "type", "analysis", &type, 0) || req_num(r, a, "t_end", "analysis", &r->st->t_end) ||
+        req_num(r, a, "step", "analysis", &o->h) || str(r, a, "adaptive", "analysis", &ad, 0) ||
+        opt_num(r, a, "rtol", "analysis", &o->rtol) || opt_num(r, a, "atol", "analysis", &o->atol) ||
+        opt_num(r, a, "rho_inf", "analysis", &o->rho_inf) ||
+        opt_num(r, a, "max_newton", "analysis", &mn))
+        return fx_ctx_code(r->ctx);
+    o->max_newton = (int)mn;
+    if (!strcmp(type, "transient")) o->mode = DYN_COUPLED;
+    else if (!strcmp(type, "ked") || !strcmp(type, "kineto-elastodynamic")) o->mode = DYN_KED;
+    else return fail_at(r, get(a, "type"), "analysis type: expected 'transient' or 'ked', got "
+                        "'%s'", type);
+    if (!strcmp(ad, "true")) o->adaptive = 1;
+    else if (strcmp(ad, "false"))
+        return fail_at(r, get(a, "adaptive"), "adaptive: expected true or false");
+    if (!(r->st->t_end > 0) || !(o->h > 0) || !(o->rho_inf >= 0 && o->rho_inf <= 1))
+        return fail_at(r, a, "analysis: t_end and step must be > 0 and 0 <= rho_inf <= 1");
+    return FX_OK;
+}
+
+static fx_code add_channel(rd *r, struct fy_node *at, dyn__chan_kind k, size_t idx, int comp,
+                           const char *name, const char *unit)
+{
+    dyn_study *st = r->st;
+    if (st->nch == st->capch) {
+        size_t nc = st->capch ? 2 * st->capch : 16;
+        dyn__chan *p = fx_realloc(r->ctx, st->ch, nc, sizeof *p);
+        if (!p) return fx_ctx_code(r->ctx);
+        st->ch = p;
+        st->capch = nc;
+    }
+    dyn__chan *c = &st->ch[st->nch++];
+    memset(c, 0, sizeof *c);
+    c->kind = k;
+    c->idx = idx;
+    c->comp = comp;
+    snprintf(c->name, sizeof c->name, "%s", name);
+    snprintf(c->unit, sizeof c->unit, "%s", unit);
+    (void)at;
+    return FX_OK;
+}
+
+/* "angle A1", "rate A1", "reaction B", "position crank.A", "modal coupler",
+ * "strain coupler.mid", "stress coupler.mid", "energy". */
+static fx_code read_channel(rd *r, struct fy_node *n)
+{
+    const char *s = scalar(n);
+    if (!s) return fail_at(r, n, "channel: expected text such as 'angle A1'");
+    char kind[32] = "", arg[96] = "";
+    if (sscanf(s, "%31s %95s", kind, arg) < 1) return fail_at(r, n, "channel: empty");
+    const dyn_model *m = r->st->m;
+    size_t i;
+    char nm[160];
+    const int rot_unit = 1;
+    (void)rot_unit;
+    if (!strcmp(kind, "energy")) {
+        static const char *parts[5] = {"kinetic", "strain", "gravity", "spring", "total"};
+        for (int c = 0; c < 5; c++) {
+            snprintf(nm, sizeof nm, "energy.%s", parts[c]);
+            if (add_channel(r, n, DYN__CH_ENERGY, 0, c, nm, "J")) return fx_ctx_code(r->ctx);
+        }
+        return FX_OK;
+    }
+    if (!strcmp(kind, "angle") || !strcmp(kind, "rate") || !strcmp(kind, "reaction")) {
+        if (!dyn_joint_find(m, arg, &i)) return fail_at(r, n, "channel: no joint '%s'", arg);
+        const int pris = m->joints[i].type == DYN_PRISMATIC;
+        if (!strcmp(kind, "reaction")) {
+            static const char *cn[3] = {"fx", "fy", "m"};
+            for (int c = 0; c < 3; c++) {
+                snprintf(nm, sizeof nm, "%s.%s", arg, cn[c]);
+                if (add_channel(r, n, DYN__CH_REACTION, i, c, nm, c < 2 ? "N" : "N m"))
+                    return fx_ctx_code(r->ctx);
+            }
+            return FX_OK;
+        }
+        const int rate = !strcmp(kind, "rate");
+        snprintf(nm, sizeof nm, "%s.%s", arg, rate ? "rate" : pris ? "travel" : "angle");
+        return add_channel(r, n, rate ? DYN__CH_RATE : DYN__CH_ANGLE, i, 0, nm,
+                           pris ? (rate ? "m/s" : "m") : (rate ? "rad/s" : "rad"));
+    }
+    if (!strcmp(kind, "position")) {
+        if (!dyn_point_find(m, arg, &i)) return fail_at(r, n, "channel: no point '%s'", arg);
+        for (int c = 0; c < 2; c++) {
+            snprintf(nm, sizeof nm, "%s.%c", arg, "xy"[c]);
+            if (add_channel(r, n, DYN__CH_POSITION, i, c, nm, "m")) return fx_ctx_code(r->ctx);
+        }
+        return FX_OK;
+    }
+    if (!strcmp(kind, "modal")) {
+        if (!dyn_body_find(m, arg, &i) || m->bodies[i].kind != DYN__FLEX)
+            return fail_at(r, n, "channel: no flexible body '%s'", arg);
+        for (size_t c = 0; c < m->bodies[i].nf; c++) {
+            snprintf(nm, sizeof nm, "%s.q%zu", arg, c + 1);
+            if (add_channel(r, n, DYN__CH_MODAL, i, (int)c, nm, "-")) return fx_ctx_code(r->ctx);
+        }
+        return FX_OK;
+    }
+    if (!strcmp(kind, "strain") || !strcmp(kind, "stress")) {
+        if (!dyn_gauge_find(m, arg, &i)) return fail_at(r, n, "channel: no gauge '%s'", arg);
+        const int stress = !strcmp(kind, "stress");
+        snprintf(nm, sizeof nm, "%s.%s", arg, kind);
+        return add_channel(r, n, stress ? DYN__CH_STRESS : DYN__CH_STRAIN, i, 0, nm,
+                           stress ? "Pa" : "-");
+    }
+    return fail_at(r, n, "channel '%s': expected angle, rate, reaction JOINT; position POINT; "
+                   "modal BODY; strain, stress GAUGE; or energy", s);
+}
+
+static fx_code read_outputs(rd *r, struct fy_node *root)
+{
+    dyn_study *st = r->st;
+    st->every = 1;
+    st->win0 = 0.5 * st->t_end;
+    st->win1 = st->t_end;
+    st->anim_every = 0;
+    struct fy_node *o = get(root, "outputs");
+    struct fy_node *chs = o ? get(o, "channels") : NULL;
+    if (o) {
+        static const char *const keys[] = {"every", "channels", "window", "plot", "animation",
+                                           NULL};
+        double ev = 1, w[2];
+        if (check_keys(r, o, "outputs", keys) || opt_num(r, o, "every", "outputs", &ev))
+            return fx_ctx_code(r->ctx);
+        if (!(ev >= 1)) return fail_at(r, get(o, "every"), "outputs: every must be >= 1");
+        st->every = (size_t)ev;
+        if (get(o, "window")) {
+            if (vec(r, get(o, "window"), "outputs: window [t0, t1]", w, 2, 2, NULL))
+                return fx_ctx_code(r->ctx);
+            st->win0 = w[0];
+            st->win1 = w[1];
+        }
+        struct fy_node *an = get(o, "animation");
+        if (an) {
+            static const char *const ak[] = {"every", NULL};
+            double ae = 0;
+            if (check_keys(r, an, "animation", ak) || req_num(r, an, "every", "animation", &ae))
+                return fx_ctx_code(r->ctx);
+            st->anim_every = (size_t)(ae >= 1 ? ae : 1);
+        }
+    }
+    if (chs) {
+        if (fy_node_get_type(chs) != FYNT_SEQUENCE)
+            return fail_at(r, chs, "outputs: channels: expected a list");
+        for (int i = 0; i < fy_node_sequence_item_count(chs); i++)
+            if (read_channel(r, fy_node_sequence_get_by_index(chs, i))) return fx_ctx_code(r->ctx);
+    } else {
+        /* default: every joint coordinate and rate, every gauge, energy */
+        const dyn_model *m = st->m;
+        char nm[160];
+        for (size_t j = 0; j < m->njoints; j++) {
+            const int pris = m->joints[j].type == DYN_PRISMATIC;
+            snprintf(nm, sizeof nm, "%s.%s", m->joints[j].name, pris ? "travel" : "angle");
+            if (add_channel(r, NULL, DYN__CH_ANGLE, j, 0, nm, pris ? "m" : "rad"))
+                return fx_ctx_code(r->ctx);
+            snprintf(nm, sizeof nm, "%s.rate", m->joints[j].name);
+            if (add_channel(r, NULL, DYN__CH_RATE, j, 0, nm, pris ? "m/s" : "rad/s"))
+                return fx_ctx_code(r->ctx);
+        }
+        for (size_t g = 0; g < m->ngauges; g++) {
+            snprintf(nm, sizeof nm, "%s.strain", m->gauges[g].name);
+            if (add_channel(r, NULL, DYN__CH_STRAIN, g, 0, nm, "-")) return fx_ctx_code(r->ctx);
+        }
+        static const char *parts[5] = {"kinetic", "strain", "gravity", "spring", "total"};
+        for (int c = 0; c < 5; c++) {
+            snprintf(nm, sizeof nm, "energy.%s", parts[c]);
+            if (add_channel(r, NULL, DYN__CH_ENERGY, 0, c, nm, "J")) return fx_ctx_code(r->ctx);
+        }
+    }
+    /* plot: channel names (default: the first channel) */
+    struct fy_node *pl = o ? get(o, "plot") : NULL;
+    if (pl) {
+        if (fy_node_get_type(pl) != FYNT_SEQUENCE)
+            return fail_at(r, pl, "outputs: plot: expected a list of channel names");
+        for (int i = 0; i < fy_node_sequence_item_count(pl); i++) {
+            struct fy_node *pn = fy_node_sequence_get_by_index(pl, i);
+            const char *s = scalar(pn);
+            size_t c = 0;
+            while (s && c < st->nch && strcmp(st->ch[c].name, s)) c++;
+            if (!s || c == st->nch)
+                return fail_at(r, pn, "plot: '%s' is not an output channel", s ? s : "?");
+            st->ch[c].plot = 1;
+        }
+    } else if (st->nch) {
+        st->ch[0].plot = 1;
+    }
+    return FX_OK;
+}
+
+fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
+{
+    dyn_study *st = fx_calloc(ctx, 1, sizeof *st);
+    if (!st) return fx_ctx_code(ctx);
+    snprintf(st->path, sizeof st->path, "%s", path);
+    rd r = {st->path, st, ctx};
+    struct fy_diag_cfg dcfg;
+    fy_diag_cfg_default(&dcfg);
+    dcfg.fp = NULL;
+    dcfg.colorize = false;
+    struct fy_diag *diag = fy_diag_create(&dcfg);
+    struct fy_document *doc = NULL;
+    fx_code rc = FX_OK;
+    if (!diag) {
+        rc = FX_FAIL(ctx, FX_ENOMEM, "libfyaml diagnostics");
+        goto done;
+    }
+    fy_diag_set_collect_errors(diag, true);
+    struct fy_parse_cfg cfg = {0};
+    cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
+    cfg.diag = diag;
+    FILE *probe = fopen(path, "r");
+    if (!probe) {
+        rc = FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open the study file");
+        goto done;
+    }
+    fclose(probe);
+    doc = fy_document_build_from_file(&cfg, path);
+    if (!doc || fy_diag_got_error(diag)) {
+        void *it = NULL;
+        struct fy_diag_error *e = fy_diag_errors_iterate(diag, &it);
+        if (e)
+            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, e->line, "column %d: YAML: %s", e->column,
+                            e->msg);   /* libfyaml's diagnostics count from 1 */
+        else
+            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "not a YAML document");
+        goto done;
+    }
+    struct fy_node *root = fy_document_root(doc);
+    static const char *const keys[] = {"title", "ground", "bodies", "joints", "drivers",
+                                       "gravity", "forces", "springs", "analysis", "outputs",
+                                       NULL};
+    if (!root) {
+        rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "the study file is empty");
+        goto done;
+    }
+    const char *title = NULL;
+    if (check_keys(&r, root, "study", keys) || str(&r, root, "title", "study", &title, 0) ||
+        dyn_model_create(&st->m, 2, ctx) || read_bodies(&r, root) || read_joints(&r, root) ||
+        read_drivers(&r, root) || read_loads(&r, root) || read_analysis(&r, root) ||
+        read_outputs(&r, root)) {
+        rc = fx_ctx_code(ctx);
+        goto done;
+    }
+    snprintf(st->title, sizeof st->title, "%s", title ? title : "");
+done:
+    if (doc) fy_document_destroy(doc);
+    if (diag) fy_diag_destroy(diag);
+    if (rc) {
+        dyn_study_destroy(&st);
+        return rc;
+    }
+    *out = st;
+    return FX_OK;
+}
+
+void dyn_study_destroy(dyn_study **ps)
+{
+    if (!ps || !*ps) return;
+    dyn_study *st = *ps;
+    dyn_model_destroy(&st->m);
+    free(st->ch);
+    free(st);
+    *ps = NULL;
+}
+
+dyn_model *dyn_study_model(dyn_study *st) { return st->m; }
+dyn_opts *dyn_study_opts(dyn_study *st) { return &st->opts; }
+double dyn_study_t_end(const dyn_study *st) { return st->t_end; }
+const char *dyn_study_title(const dyn_study *st) { return st->title; }
+
+void dyn_study_set_t_end(dyn_study *st, double t_end)
+{
+    const double frac = st->t_end > 0 ? st->win0 / st->t_end : 0.5;
+    if (st->win1 >= st->t_end) st->win1 = t_end;
+    if (st->win0 >= t_end) st->win0 = frac * t_end;
+    st->t_end = t_end;
+}

@@ -1,0 +1,55 @@
+#!/bin/sh
+# flexcms simulate end to end: the bundled seed 001 four-bar (its coupler
+# reduced afresh from coupler.inp), outputs and their headers, --json, and
+# bad study files (exit 1, one line naming file, line and column).
+# Usage: simulate_e2e.sh FLEXCMS DATA_DIR
+FX=$1
+DATA=$2
+fails=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+cp "$DATA/studies/seed001/fourbar.yaml" "$DATA/studies/seed001/coupler.inp" "$tmp/"
+"$FX" reduce -q "$tmp/coupler.inp" -i A,B,INNER -n 0 --recover all -o "$tmp/coupler.h5" \
+    >/dev/null 2>"$tmp/err" || { fail "reduce"; cat "$tmp/err"; }
+"$FX" simulate -q --json --t-end 0.05 "$tmp/fourbar.yaml" -o "$tmp/out" >"$tmp/json" \
+    2>"$tmp/err" || { fail "simulate exit $?"; cat "$tmp/err"; }
+for f in history.csv plot.svg animation.pvd; do
+    [ -s "$tmp/out/$f" ] || fail "no $f"
+done
+head -2 "$tmp/out/history.csv" | grep -q '^t (s),A1.angle (rad),D.angle (rad),coupler.mid.strain (-)' ||
+    fail "CSV header: $(head -2 "$tmp/out/history.csv" | tail -1 | cut -c1-80)"
+/usr/bin/python3 - "$tmp/json" "$tmp/out/history.csv" <<'PY' || fails=$((fails + 1))
+import json, sys, csv, math
+j = json.load(open(sys.argv[1]))
+names = [c["name"] for c in j["channels"]]
+assert "coupler.mid.strain" in names, names
+assert j["steps"] == 500, j["steps"]
+rows = [r for r in csv.reader(l for l in open(sys.argv[2]) if not l.startswith("#"))]
+t = [float(r[0]) for r in rows[1:]]
+assert abs(t[-1] - 0.05) < 1e-9, t[-1]
+# the crank follows 308.44 rpm exactly (prescribed motion)
+a = [float(r[1]) for r in rows[1:]]
+w = 308.44 * 2 * math.pi / 60
+err = max(abs(x - w * tt) for x, tt in zip(a, t))
+assert err < 1e-7, err   # the CSV has 9 digits
+PY
+
+# bad studies: one line with file, line and column
+printf 'bodies:\n  - name: crank\n    type: rigid\n    mass: abc\n' > "$tmp/b1.yaml"
+printf 'bodies: [\n' > "$tmp/b2.yaml"
+printf 'bodies:\n  - {name: c, type: rigid, mass: 1, masss: 2}\n' > "$tmp/b3.yaml"
+for b in b1:4:11 b2:2 b3:2:37; do
+    f=${b%%:*}
+    "$FX" simulate "$tmp/$f.yaml" -o "$tmp/o_$f" >/dev/null 2>"$tmp/err"
+    st=$?
+    [ $st -eq 1 ] || fail "$f: exit $st"
+    loc=${b#*:}
+    grep -q "$f.yaml:${loc%%:*}: malformed input" "$tmp/err" || fail "$f: $(cat "$tmp/err")"
+    case $loc in *:*) grep -q "column ${loc#*:}" "$tmp/err" || fail "$f column: $(cat "$tmp/err")";; esac
+    [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$f: error is not one line"
+    [ ! -e "$tmp/o_$f" ] || fail "$f: output folder created for a bad study"
+done
+[ $fails -eq 0 ] && echo "simulate e2e: all passed"
+exit $fails

@@ -1,0 +1,130 @@
+/* flexcms simulate: run a mechanism study (docs/study-file.md) and write its
+ * time histories, summary, plot and animation. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "flexcms/dyn.h"
+
+static const char help[] =
+    "Usage: flexcms simulate [OPTIONS] STUDY.yaml\n"
+    "\n"
+    "Integrates the planar mechanism of a study file (rigid and flexible bodies,\n"
+    "joints, drivers, gravity, forces, springs; docs/study-file.md) and writes to\n"
+    "the output folder: history.csv (time histories, a header with channel names\n"
+    "and units), plot.svg (the study's plot channels) and, if the study asks for\n"
+    "it, animation.pvd with frames/*.vtu for ParaView.  Prints the peak and RMS\n"
+    "of every channel over the study's summary window.\n"
+    "\n"
+    "Options:\n"
+    "  -o, --output DIR   output folder (default: STUDY without .yaml, + '.out')\n"
+    "      --t-end T      override the analysis end time (s)\n"
+    "      --step H       override the (initial) time step (s)\n" CLI_COMMON_HELP;
+
+int cmd_simulate(int argc, char **argv)
+{
+    static const struct option opts[] = {{"output", required_argument, NULL, 'o'},
+                                         {"t-end", required_argument, NULL, 'T'},
+                                         {"step", required_argument, NULL, 'H'},
+                                         CLI_COMMON_OPTIONS,
+                                         {NULL, 0, NULL, 0}};
+    cli_common co = {0};
+    int help_shown = 0, c;
+    const char *outdir = NULL;
+    double t_end = 0, step = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
+        if (c == 'o') outdir = optarg;
+        else if (c == 'T') {
+            if (cli_parse_real("simulate", "--t-end", optarg, &t_end)) return CLI_USAGE;
+        } else if (c == 'H') {
+            if (cli_parse_real("simulate", "--step", optarg, &step)) return CLI_USAGE;
+        } else if (!cli_common_option(c, &co, &help_shown, help))
+            return cli_bad_option("simulate");
+    }
+    if (help_shown) return CLI_OK;
+    if (argc - optind != 1)
+        return cli_usage_error("simulate", "expected one STUDY.yaml, got %d arguments",
+                               argc - optind);
+    const char *path = argv[optind];
+    char defdir[1100];
+    if (!outdir) {
+        size_t len = strlen(path);
+        if (len > 5 && !strcmp(path + len - 5, ".yaml")) len -= 5;
+        snprintf(defdir, sizeof defdir, "%.*s.out", (int)len, path);
+        outdir = defdir;
+    }
+    fx_ctx *ctx = fx_ctx_create();
+    if (!ctx) {
+        fprintf(stderr, "flexcms simulate: out of memory\n");
+        return CLI_FAILED;
+    }
+    cli_common_apply(&co, ctx);
+    int status = CLI_FAILED;
+    dyn_study *st = NULL;
+    dyn_run_info info;
+    double t0 = fx_wtime();
+    if (dyn_study_read(path, &st, ctx)) goto done;
+    fx_timing_add(ctx, "read", fx_wtime() - t0);
+    if (t_end > 0) dyn_study_set_t_end(st, t_end);
+    dyn_opts *o = dyn_study_opts(st);
+    if (step > 0) o->h = step;
+    if (dyn_study_run(st, outdir, &info, ctx)) goto done;
+    const double sps = info.wall_s > 0 ? (double)info.stats.steps / info.wall_s : 0.0;
+    if (co.json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_str(&j, "study", path);
+        cli_json_str(&j, "title", dyn_study_title(st));
+        cli_json_num(&j, "t_end", dyn_study_t_end(st));
+        cli_json_int(&j, "steps", (long long)info.stats.steps);
+        cli_json_int(&j, "rejected_steps", (long long)info.stats.rejected);
+        cli_json_int(&j, "newton_iterations", (long long)info.stats.newton_iters);
+        cli_json_int(&j, "factorizations", (long long)info.stats.factorizations);
+        cli_json_num(&j, "integration_wall_s", info.wall_s);
+        cli_json_num(&j, "steps_per_s", sps);
+        const double w[2] = {info.win0, info.win1};
+        cli_json_nums(&j, "window", w, 2);
+        cli_json_array(&j, "channels");
+        for (size_t i = 0; i < info.nchannels; i++) {
+            cli_json_object(&j, NULL);
+            cli_json_str(&j, "name", info.ch[i].name);
+            cli_json_str(&j, "unit", info.ch[i].unit);
+            cli_json_num(&j, "peak", info.ch[i].peak);
+            cli_json_num(&j, "rms", info.ch[i].rms);
+            cli_json_num(&j, "mean", info.ch[i].mean);
+            cli_json_num(&j, "min", info.ch[i].min);
+            cli_json_num(&j, "max", info.ch[i].max);
+            cli_json_object_end(&j);
+        }
+        cli_json_array_end(&j);
+        cli_json_object(&j, "files");
+        cli_json_str(&j, "history", info.csv);
+        cli_json_str(&j, "plot", info.svg);
+        if (info.pvd[0]) cli_json_str(&j, "animation", info.pvd);
+        cli_json_object_end(&j);
+        cli_json_timings(&j, ctx);
+        cli_json_end(&j);
+    } else {
+        printf("%s: %s\n", path, dyn_study_title(st));
+        printf("  %zu steps (%zu rejected), %zu Newton iterations, %.3f s wall "
+               "(%.0f steps/s)\n", info.stats.steps, info.stats.rejected,
+               info.stats.newton_iters, info.wall_s, sps);
+        printf("  summary over t = %g .. %g s:\n", info.win0, info.win1);
+        printf("    %-28s %-6s %12s %12s %12s\n", "channel", "unit", "peak", "rms", "mean");
+        for (size_t i = 0; i < info.nchannels; i++)
+            printf("    %-28s %-6s %12.5g %12.5g %12.5g\n", info.ch[i].name, info.ch[i].unit,
+                   info.ch[i].peak, info.ch[i].rms, info.ch[i].mean);
+        printf("  wrote %s, %s", info.csv, info.svg);
+        if (info.pvd[0]) printf(", %s (%zu frames)", info.pvd, info.nframes);
+        printf("\n");
+        cli_print_timings(stdout, ctx);
+    }
+    status = CLI_OK;
+done:
+    if (status != CLI_OK) status = cli_fail("simulate", ctx);
+    dyn_study_destroy(&st);
+    fx_ctx_destroy(&ctx);
+    return status;
+}
