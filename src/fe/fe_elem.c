@@ -18,6 +18,8 @@ unsigned fe__elem_dofs(fe_elem_type t, int dim)
         return dim == 2 ? planar : 0;
     case FE_TET4: case FE_TET10: case FE_HEX8: case FE_HEX20:
         return dim == 3 ? FE_DOFS_TRANS : 0;
+    case FE_S3: case FE_S4: case FE_S8:
+        return dim == 3 ? FE_DOFS_ALL : 0;
     default:
         return 0;
     }
@@ -42,6 +44,8 @@ fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
     case FE_T3: case FE_Q4: case FE_T6: case FE_Q8:
     case FE_TET4: case FE_TET10: case FE_HEX8: case FE_HEX20:
         return fe__continuum_matrices(e, ke, me, ws->buf, ctx);
+    case FE_S3: case FE_S4: case FE_S8:
+        return fe__shell_matrices(e, ke, me, ws->buf, ctx);
     default:
         return FX_FAIL(ctx, FX_EUNSUP, "element %ld: type %s is not implemented", e->id,
                        fe_elem_type_name(e->type));

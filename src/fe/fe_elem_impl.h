@@ -65,6 +65,10 @@ double fe__jacobian(int nsd, int nn, const double *x, const double *dN, double *
 void fe__elasticity(const fe__elem *e, double *D);
 void fe__strain_rows(int nsd, int nn, const double *dNx, double *B);
 
+/* Shells S3 S4 S8, fe_elem_shell.c. */
+FX_NODISCARD fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me,
+                                        double *work, fx_ctx *ctx);
+
 /* Replaces a consistent element mass me (nd x nd; nn nodes with the
  * components comps[0..nc) each) by its lumped diagonal (row-sum or HRZ). */
 void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *me);

@@ -8,6 +8,7 @@ lib_sources += files(
   'fe_elem_beam.c',
   'fe_mpc.c',
   'fe_elem_iso.c',
+  'fe_elem_shell.c',
 )
 
 

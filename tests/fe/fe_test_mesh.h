@@ -73,9 +73,10 @@ static const int fet_h20e[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 
                                     {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
 
 /* Meshes the grid with elements of type t and section sec; returns the
- * number of elements, -1 on failure. */
-static inline long fet_mesh(fe_model *m, const fet_grid *g, fe_elem_type t, int sec,
-                            fx_ctx *ctx)
+ * number of elements, -1 on failure.  as: the type the elements get (a
+ * shell with the topology of t), or t itself. */
+static inline long fet_mesh_as(fe_model *m, const fet_grid *g, fe_elem_type t,
+                               fe_elem_type as, int sec, fx_ctx *ctx)
 {
     const int solid = t == FE_TET4 || t == FE_TET10 || t == FE_HEX8 || t == FE_HEX20;
     const int dim = solid ? 3 : 2;
@@ -116,10 +117,113 @@ static inline long fet_mesh(fe_model *m, const fet_grid *g, fe_elem_type t, int 
                                              corner[cv[edges[e][1]]], ctx);
                         if (nodes[nn++] < 0) return -1;
                     }
-                    if (fe_model_add_element(m, ++eid, t, nodes, sec, ctx)) return -1;
+                    if (fe_model_add_element(m, ++eid, as, nodes, sec, ctx)) return -1;
                 }
             }
     return eid;
+}
+
+static inline long fet_mesh(fe_model *m, const fet_grid *g, fe_elem_type t, int sec,
+                            fx_ctx *ctx)
+{
+    return fet_mesh_as(m, g, t, t, sec, ctx);
+}
+
+/* A shell mesh: the plane topology of t (T3, Q4, Q8) as shell type as, on
+ * the grid mapped by map(x_plane) -> x (NULL: the plane z = 0). */
+typedef void (*fet_map)(const double *in, double *out);
+static inline fe_model *fet_shell_model(const fet_grid *g, fe_elem_type t, fe_elem_type as,
+                                        const fe_material *mat, double thickness,
+                                        fet_map map, fx_ctx *ctx)
+{
+    fe_model *flat = NULL, *m = NULL;
+    int im, is;
+    fe_section sec = {.name = "shell", .kind = FE_SEC_SHELL, .thickness = thickness};
+    if (fe_model_create(&flat, 3, ctx) || fe_model_create(&m, 3, ctx) ||
+        fe_model_add_material(m, mat, &im, ctx))
+        goto fail;
+    sec.material = im;
+    if (fe_model_add_section(m, &sec, &is, ctx) || fet_mesh_as(flat, g, t, as, is, ctx) < 0)
+        goto fail;
+    for (size_t i = 0; i < fe_model_nnodes(flat); i++) {
+        const double *x = fe_model_node_xyz(flat, i);
+        double y[3] = {x[0], x[1], x[2]};
+        if (map) map(x, y);
+        if (fe_model_add_node(m, fe_model_node_id(flat, i), y[0], y[1], y[2], ctx)) goto fail;
+    }
+    for (size_t e = 0; e < fe_model_nelements(flat); e++) {
+        fe_element_view v;
+        fe_model_element(flat, e, &v);
+        if (fe_model_add_element(m, v.id, v.type, v.nodes, is, ctx)) goto fail;
+    }
+    fe_model_destroy(&flat);
+    return m;
+fail:
+    fe_model_destroy(&flat);
+    fe_model_destroy(&m);
+    return NULL;
+}
+
+/* A thin-walled rectangular box tube of shells along x from 0 to L, section
+ * by x hz (mid-line), nx elements along and ny, nz across the sides of
+ * length by, bz; quadratic = S8, else S4.  Node ids 1 + i + (2nx+1) k, the
+ * perimeter index k periodic. */
+static inline void fet_box_point(double by, double bz, double s, double *y, double *z)
+{
+    const double P[4] = {by, bz, by, bz};
+    int side = 0;
+    while (side < 3 && s > P[side]) s -= P[side++];
+    switch (side) {
+    case 0: *y = -by / 2 + s; *z = -bz / 2; break;
+    case 1: *y = by / 2; *z = -bz / 2 + s; break;
+    case 2: *y = by / 2 - s; *z = bz / 2; break;
+    default: *y = -by / 2; *z = bz / 2 - s; break;
+    }
+}
+
+static inline fe_model *fet_box_model(double L, double by, double bz, double t, int nx,
+                                      int ny, int nz, int quadratic, const fe_material *mat,
+                                      fx_ctx *ctx)
+{
+    fe_model *m = NULL;
+    int im, is;
+    fe_section sec = {.name = "wall", .kind = FE_SEC_SHELL, .thickness = t};
+    if (fe_model_create(&m, 3, ctx) || fe_model_add_material(m, mat, &im, ctx)) goto fail;
+    sec.material = im;
+    if (fe_model_add_section(m, &sec, &is, ctx)) goto fail;
+    const int np = 2 * (ny + nz), nr = 2 * np, nxr = 2 * nx + 1;
+    /* perimeter coordinate of refined index k */
+    for (int k = 0; k < nr; k++) {
+        const int side = (k / 2) < ny ? 0 : (k / 2) < ny + nz ? 1 : (k / 2) < 2 * ny + nz ? 2 : 3;
+        const int before = side == 0 ? 0 : side == 1 ? ny : side == 2 ? ny + nz : 2 * ny + nz;
+        const double h = side % 2 == 0 ? by / ny : bz / nz;
+        const double start = side == 0 ? 0 : side == 1 ? by : side == 2 ? by + bz : 2 * by + bz;
+        const double sk = start + h * (k - 2 * before) / 2.0;
+        double y, z;
+        fet_box_point(by, bz, sk, &y, &z);
+        for (int i = 0; i < nxr; i++) {
+            if (!quadratic && (i % 2 || k % 2)) continue;
+            if (quadratic && i % 2 && k % 2) continue;
+            if (fe_model_add_node(m, 1 + i + (long)nxr * k, L * i / (2.0 * nx), y, z, ctx))
+                goto fail;
+        }
+    }
+    long eid = 0;
+    for (int c = 0; c < np; c++)
+        for (int i = 0; i < nx; i++) {
+            const int k0 = 2 * c, k1 = (2 * c + 1) % nr, k2 = (2 * c + 2) % nr;
+            const int i0 = 2 * i, i1 = 2 * i + 1, i2 = 2 * i + 2;
+#define ID(ii, kk) (1 + (ii) + (long)nxr * (kk))
+            const long nodes[8] = {ID(i0, k0), ID(i2, k0), ID(i2, k2), ID(i0, k2),
+                                   ID(i1, k0), ID(i2, k1), ID(i1, k2), ID(i0, k1)};
+#undef ID
+            if (fe_model_add_element(m, ++eid, quadratic ? FE_S8 : FE_S4, nodes, is, ctx))
+                goto fail;
+        }
+    return m;
+fail:
+    fe_model_destroy(&m);
+    return NULL;
 }
 
 #endif
