@@ -9,4 +9,6 @@ int cmd_export(int argc, char **argv);
 int cmd_reduce(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 
+int cmd_run(int argc, char **argv);
+
 #endif

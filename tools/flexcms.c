@@ -14,6 +14,7 @@ static const cli_command commands[] = {
     {"info", "what a reduced-body file holds: DOFs, interface, frequencies, mass", cmd_info},
     {"simulate", "integrate a mechanism study (rigid and flexible links), write histories", cmd_simulate},
     {"export", "write a reduced body's matrices as Matrix Market", cmd_export},
+    {"run", "run a pipeline file: mesh, assemble, reduce, compare, simulate, report", cmd_run},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];
 

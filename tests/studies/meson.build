@@ -6,3 +6,7 @@ if gmsh.found() and debian_python.found()
     args : [files('mesh_check.py'), gmsh.full_path(), studies_dir, meson.current_build_dir() / 'meshes'],
     suite : 'studies', timeout : 120)
 endif
+if debian_python.found()
+  test('studies_run_pipeline', sh, args : [files('run_pipeline.sh'), flexcms_exe, studies_dir],
+    suite : 'studies', timeout : 180)
+endif

@@ -1,0 +1,122 @@
+/* flexcms run: the pipeline file (docs/run.md), its stages and its report.
+ * Internal to tools/ (cmd_run.c, run_plan.c, run_report.c). */
+#ifndef FLEXCMS_RUN_H
+#define FLEXCMS_RUN_H
+
+#include <libfyaml.h>
+#include <limits.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "flexcms/base.h"
+
+enum { RUN_MAXLIST = 32, RUN_MAXVARS = 16, RUN_MAXSWEEP = 64, RUN_MAXREF = 16 };
+
+typedef struct run_list {
+    char *v[RUN_MAXLIST];
+    size_t n;
+} run_list;
+
+typedef struct run_var {
+    char name[64];
+    char value[128];
+} run_var;
+
+typedef struct run_ref {         /* a reference frequency for the report */
+    long mode;                   /* 1-based, counting the compare table  */
+    double hz;
+    char what[160];
+} run_ref;
+
+/* One case of a pipeline: every ${name} already substituted. */
+typedef struct run_plan {
+    char path[PATH_MAX];         /* the pipeline file                      */
+    char dir[PATH_MAX];          /* its folder: relative paths start there */
+    char title[256];
+    run_var var[RUN_MAXVARS];    /* parameters (with the sweep's value)    */
+    size_t nvar;
+    /* model */
+    char geometry[PATH_MAX];     /* a .geo for gmsh, or ""                 */
+    int gmsh_dim;                /* gmsh -2 or -3                          */
+    run_list gmsh_set;           /* "name=value" for gmsh -setnumber       */
+    char mesh[PATH_MAX];         /* an existing mesh or deck, or ""        */
+    long dim;                    /* --dim for the flexcms stages, 0: none  */
+    run_list sections;           /* --section GROUP:KIND:...               */
+    /* stages (present = run) */
+    int assemble, reduce, compare, simulate;
+    run_list assemble_args;
+    run_list interface, joints, reduce_args;
+    long modes;                  /* -n, -1: use fmax                       */
+    double fmax;
+    char recover[256];
+    run_list fix, compare_args;
+    char sweep_modes[256];       /* compare --sweep N1,N2,...              */
+    long compare_k;
+    char study[PATH_MAX];        /* simulate: the mechanism study file     */
+    run_list simulate_args;
+    /* the parameter sweep */
+    char sweep_name[64];
+    run_list sweep_values;
+    run_list sweep_plot;         /* channel names to plot against it       */
+    /* checks for the report */
+    double mass_ref, mass_rtol;
+    char mass_what[160];
+    run_ref ref[RUN_MAXREF];
+    size_t nref;
+} run_plan;
+
+/* Reads a pipeline file.  vars (n of them) override its parameters (the
+ * sweep's value).  Errors name the file, line and column. */
+FX_NODISCARD fx_code run_plan_read(const char *path, const run_var *vars, size_t nvars,
+                                   run_plan *out, fx_ctx *ctx);
+void run_plan_free(run_plan *p);
+
+/* Substitutes ${name} (a parameter) and ${= expression} (evaluated by
+ * libmatheval over the parameters) in text.  Returns a malloc'ed string,
+ * or NULL with the error in ctx (where: the file, line for messages). */
+char *run_subst(const char *text, const run_var *var, size_t nvar, const char *where,
+                long line, fx_ctx *ctx);
+
+/* FNV-1a 64-bit hash (Fowler, Noll, Vo) over bytes, chained through h. */
+#define RUN_FNV_INIT 0xcbf29ce484222325ULL
+uint64_t run_fnv(uint64_t h, const void *data, size_t n);
+/* Hashes a file's contents; returns 0 if it cannot be read (h unchanged). */
+int run_fnv_file(uint64_t *h, const char *path);
+
+/* A finished stage, for the report. */
+typedef struct run_stage {
+    char name[32];
+    int ran;                     /* 1 ran, 0 skipped (up to date)         */
+    double wall_s;
+    struct fy_document *json;    /* its --json output, or NULL             */
+    char command[1024];          /* for the report                         */
+} run_stage;
+
+/* Writes report.md, results.json and the CSV tables and SVG plots of one
+ * case into dir. */
+FX_NODISCARD fx_code run_report(const run_plan *p, const char *dir, const run_stage *st,
+                                size_t nst, fx_ctx *ctx);
+/* The report of a sweep: one row per case (folders case_dir[i]). */
+FX_NODISCARD fx_code run_sweep_report(const run_plan *p, const char *dir,
+                                      char *const *case_dir, const int *case_ok,
+                                      size_t ncase, fx_ctx *ctx);
+
+/* JSON / YAML access helpers over libfyaml documents. */
+struct fy_node *run_json_get(struct fy_document *d, const char *path);
+int run_json_num(struct fy_document *d, const char *path, double *v);
+const char *run_json_str(struct fy_document *d, const char *path);
+/* Numbers of a sequence, up to max; returns the count. */
+size_t run_json_nums(struct fy_document *d, const char *path, double *v, size_t max);
+/* Parses a JSON file (NULL if missing or not JSON). */
+struct fy_document *run_json_load(const char *path);
+
+/* A line plot in SVG: nser series of n points each (x shared), optional log y. */
+typedef struct run_series {
+    const char *label;
+    const double *y;
+} run_series;
+FX_NODISCARD fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
+                                  const char *ylabel, const double *x, size_t n,
+                                  const run_series *s, size_t nser, int logy, fx_ctx *ctx);
+
+#endif

@@ -1,0 +1,610 @@
+/* flexcms run: the results of a pipeline as report.md, results.json, CSV
+ * tables and SVG plots, from the stages' --json outputs. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "flexcms/io.h"
+#include "fx_config.h"
+#include "run.h"
+
+/* ---- JSON access ------------------------------------------------------ */
+struct fy_document *run_json_load(const char *path)
+{
+    struct fy_parse_cfg cfg = {0};
+    cfg.flags = FYPCF_QUIET | FYPCF_JSON_FORCE;
+    FILE *fp = fopen(path, "r");
+    if (!fp) return NULL;
+    fclose(fp);
+    return fy_document_build_from_file(&cfg, path);
+}
+
+struct fy_node *run_json_get(struct fy_document *d, const char *path)
+{
+    struct fy_node *root = d ? fy_document_root(d) : NULL;
+    return root ? fy_node_by_path(root, path, FY_NT, FYNWF_DONT_FOLLOW) : NULL;
+}
+
+static int node_num(struct fy_node *n, double *v)
+{
+    const char *s = n && fy_node_is_scalar(n) ? fy_node_get_scalar0(n) : NULL;
+    if (!s || !strcmp(s, "null")) return 0;
+    return fx_parse_double(s, v);
+}
+
+int run_json_num(struct fy_document *d, const char *path, double *v)
+{
+    return node_num(run_json_get(d, path), v);
+}
+
+const char *run_json_str(struct fy_document *d, const char *path)
+{
+    struct fy_node *n = run_json_get(d, path);
+    return n && fy_node_is_scalar(n) ? fy_node_get_scalar0(n) : NULL;
+}
+
+static size_t node_nums(struct fy_node *n, double *v, size_t max)
+{
+    if (!n || !fy_node_is_sequence(n)) return 0;
+    size_t k = 0;
+    void *it = NULL;
+    struct fy_node *item;
+    while (k < max && (item = fy_node_sequence_iterate(n, &it)))
+        if (!node_num(item, &v[k++])) v[k - 1] = NAN;
+    return k;
+}
+
+size_t run_json_nums(struct fy_document *d, const char *path, double *v, size_t max)
+{
+    return node_nums(run_json_get(d, path), v, max);
+}
+
+/* ---- SVG line plots ------------------------------------------------------ */
+static double nice_step(double range, int target)
+{
+    double raw = range / target, p = pow(10, floor(log10(raw))), f = raw / p;
+    return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * p;
+}
+
+static void svg_text(FILE *fp, double x, double y, const char *anchor, const char *extra,
+                     const char *s)
+{
+    fprintf(fp, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\" %s>", x, y, anchor, extra);
+    for (; *s; s++) {
+        if (*s == '<') fputs("&lt;", fp);
+        else if (*s == '>') fputs("&gt;", fp);
+        else if (*s == '&') fputs("&amp;", fp);
+        else fputc(*s, fp);
+    }
+    fputs("</text>\n", fp);
+}
+
+fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
+                     const char *ylabel, const double *x, size_t n, const run_series *s,
+                     size_t nser, int logy, fx_ctx *ctx)
+{
+    static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                         "#9467bd", "#8c564b"};
+    const double W = 640, H = 400, L = 80, R = 20, T = 40, B = 55;
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(x[i])) continue;
+        x0 = fmin(x0, x[i]);
+        x1 = fmax(x1, x[i]);
+        for (size_t k = 0; k < nser; k++) {
+            double v = s[k].y[i];
+            if (!isfinite(v) || (logy && !(v > 0))) continue;
+            v = logy ? log10(v) : v;
+            y0 = fmin(y0, v);
+            y1 = fmax(y1, v);
+        }
+    }
+    if (!(x1 >= x0) || !(y1 >= y0)) return FX_OK;     /* nothing to plot */
+    if (x1 == x0) x0 -= 0.5, x1 += 0.5;
+    if (logy) {
+        y0 = floor(y0);
+        y1 = fmax(ceil(y1), y0 + 1);
+    } else {
+        double pad = y1 > y0 ? 0.05 * (y1 - y0) : fmax(fabs(y0) * 0.1, 1e-30);
+        y0 -= pad;
+        y1 += pad;
+    }
+    fx_ofile *of = NULL;
+    fx_code rc = fx_ofile_open(&of, path, ctx);
+    if (rc) return rc;
+    FILE *fp = fx_ofile_stream(of);
+#define PX(v) (L + ((v) - x0) / (x1 - x0) * (W - L - R))
+#define PY(v) (H - B - ((v) - y0) / (y1 - y0) * (H - T - B))
+    fprintf(fp, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+            "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" "
+            "height=\"100%%\" fill=\"white\"/>\n", W, H);
+    svg_text(fp, W / 2, 22, "middle", "font-size=\"14\"", title);
+    svg_text(fp, (L + W - R) / 2, H - 12, "middle", "", xlabel);
+    char lab[64];
+    fprintf(fp, "<g transform=\"translate(16,%.1f) rotate(-90)\">", (T + H - B) / 2);
+    svg_text(fp, 0, 0, "middle", "", ylabel);
+    fputs("</g>\n", fp);
+    fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+            "stroke=\"black\"/>\n", L, T, W - L - R, H - T - B);
+    double dx = nice_step(x1 - x0, 6);
+    for (double v = ceil(x0 / dx) * dx; v <= x1 + 1e-9 * dx; v += dx) {
+        fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
+                PX(v), PX(v), T, H - B);
+        snprintf(lab, sizeof lab, "%g", fabs(v) < 1e-12 * dx ? 0.0 : v);
+        svg_text(fp, PX(v), H - B + 16, "middle", "", lab);
+    }
+    double dy = logy ? 1 : nice_step(y1 - y0, 6);
+    for (double v = ceil(y0 / dy) * dy; v <= y1 + 1e-9 * dy; v += dy) {
+        fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
+                L, W - R, PY(v), PY(v));
+        if (logy) snprintf(lab, sizeof lab, "1e%+.0f", v);
+        else snprintf(lab, sizeof lab, "%g", fabs(v) < 1e-12 * dy ? 0.0 : v);
+        svg_text(fp, L - 6, PY(v) + 4, "end", "", lab);
+    }
+    for (size_t k = 0; k < nser; k++) {
+        const char *c = colour[k % 6];
+        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"1.5\" points=\"", c);
+        for (size_t i = 0; i < n; i++) {
+            double v = s[k].y[i];
+            if (!isfinite(v) || !isfinite(x[i]) || (logy && !(v > 0))) continue;
+            fprintf(fp, "%.1f,%.1f ", PX(x[i]), PY(logy ? log10(v) : v));
+        }
+        fputs("\"/>\n", fp);
+        for (size_t i = 0; i < n; i++) {
+            double v = s[k].y[i];
+            if (!isfinite(v) || !isfinite(x[i]) || (logy && !(v > 0))) continue;
+            fprintf(fp, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", PX(x[i]),
+                    PY(logy ? log10(v) : v), c);
+        }
+        fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                "stroke-width=\"2\"/>\n", W - R - 150, W - R - 130, T + 16 + 16.0 * k,
+                T + 16 + 16.0 * k, c);
+        svg_text(fp, W - R - 125, T + 20 + 16.0 * k, "start", "", s[k].label);
+    }
+#undef PX
+#undef PY
+    fputs("</svg>\n", fp);
+    return fx_ofile_commit(&of, ctx);
+}
+
+/* ---- the report ------------------------------------------------------------ */
+static struct fy_document *doc_of(const run_stage *st, size_t nst, const char *name)
+{
+    for (size_t i = 0; i < nst; i++)
+        if (!strcmp(st[i].name, name)) return st[i].json;
+    return NULL;
+}
+
+static void md_num(FILE *fp, double v)
+{
+    if (isfinite(v)) fprintf(fp, "%.6g", v);
+    else fputs("-", fp);
+}
+
+/* Copies a file's text (one JSON value) into fp. */
+static void copy_json(FILE *fp, const char *path)
+{
+    FILE *in = fopen(path, "r");
+    if (!in) {
+        fputs("null", fp);
+        return;
+    }
+    int c, last = 0, any = 0;
+    while ((c = fgetc(in)) != EOF) {
+        if (c == '\n') continue;
+        fputc(c, fp);
+        last = c;
+        any = 1;
+    }
+    fclose(in);
+    if (!any) fputs("null", fp);
+    (void)last;
+}
+
+enum { MAXF = 64 };
+
+static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_document *cmp,
+                                 FILE *md, fx_ctx *ctx)
+{
+    double full[MAXF], red[MAXF], err[MAXF], mac[MAXF], mode[MAXF];
+    size_t n = run_json_nums(cmp, "/full_hz", full, MAXF);
+    size_t nr = run_json_nums(cmp, "/reduced_hz", red, MAXF);
+    size_t ne = run_json_nums(cmp, "/rel_error", err, MAXF);
+    size_t nm = run_json_nums(cmp, "/mac", mac, MAXF);
+    if (nr < n) n = nr;
+    for (size_t i = ne; i < n; i++) err[i] = NAN;
+    for (size_t i = nm; i < n; i++) mac[i] = NAN;
+    double fixed = 0, nmodes = 0;
+    run_json_num(cmp, "/fixed", &fixed);
+    run_json_num(cmp, "/nm", &nmodes);
+    fprintf(md, "\n## Frequencies: reduced against full\n\n"
+            "Same boundary conditions in both models (%.0f interface DOFs fixed; the reduced "
+            "model keeps %.0f fixed-interface modes).  By Rayleigh-Ritz every reduced "
+            "frequency is at or above the full one.  Table: `frequencies.csv`.\n\n"
+            "| mode | full Hz | reduced Hz | rel. error | MAC |\n| ---: | ---: | ---: | ---: | "
+            "---: |\n", fixed, nmodes);
+    char path[PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/frequencies.csv", dir);
+    fx_ofile *of = NULL;
+    fx_code rc = fx_ofile_open(&of, path, ctx);
+    if (rc) return rc;
+    FILE *csv = fx_ofile_stream(of);
+    fprintf(csv, "mode,full_hz,reduced_hz,rel_error,mac\n");
+    for (size_t i = 0; i < n; i++) {
+        mode[i] = (double)(i + 1);
+        fprintf(md, "| %zu | ", i + 1);
+        md_num(md, full[i]);
+        fputs(" | ", md);
+        md_num(md, red[i]);
+        fputs(" | ", md);
+        if (isfinite(err[i])) fprintf(md, "%.2e", err[i]);
+        else fputs("rigid", md);
+        fputs(" | ", md);
+        md_num(md, mac[i]);
+        fputs(" |\n", md);
+        fprintf(csv, "%zu,%.10g,%.10g,%.6g,%.6g\n", i + 1, full[i], red[i], err[i], mac[i]);
+    }
+    if ((rc = fx_ofile_commit(&of, ctx))) return rc;
+    if (p->nref) {
+        fputs("\nReference values (independent of the model):\n\n| mode | reference Hz | "
+              "full Hz | difference | reference |\n| ---: | ---: | ---: | ---: | --- |\n", md);
+        for (size_t k = 0; k < p->nref; k++) {
+            size_t i = (size_t)p->ref[k].mode - 1;
+            double f = i < n ? full[i] : NAN;
+            fprintf(md, "| %ld | %.4g | ", p->ref[k].mode, p->ref[k].hz);
+            md_num(md, f);
+            fprintf(md, " | %+.1f %% | %s |\n", 100 * (f - p->ref[k].hz) / p->ref[k].hz,
+                    p->ref[k].what);
+        }
+    }
+    if (n) {
+        run_series s[2] = {{"full model", full}, {"reduced model", red}};
+        snprintf(path, sizeof path, "%s/frequencies.svg", dir);
+        if ((rc = run_svg_plot(path, "natural frequencies", "mode", "frequency (Hz)", mode, n,
+                               s, 2, 0, ctx)))
+            return rc;
+        fputs("\n![frequencies](frequencies.svg)\n", md);
+    }
+    /* convergence with the number of fixed-interface modes */
+    struct fy_node *sw = run_json_get(cmp, "/sweep");
+    if (sw && fy_node_is_sequence(sw) && fy_node_sequence_item_count(sw) > 0) {
+        fputs("\n### Convergence with the number of fixed-interface modes\n\n"
+              "Relative error of each frequency against the full model "
+              "(`convergence.svg`, from `flexcms compare --sweep`).\n\n| modes kept |", md);
+        for (size_t i = 0; i < n && i < 8; i++) fprintf(md, " mode %zu |", i + 1);
+        fputs("\n| ---: |", md);
+        for (size_t i = 0; i < n && i < 8; i++) fputs(" ---: |", md);
+        fputs("\n", md);
+        void *it = NULL;
+        struct fy_node *item;
+        while ((item = fy_node_sequence_iterate(sw, &it))) {
+            double nmk = NAN, e[MAXF];
+            node_num(fy_node_by_path(item, "/n_modes", FY_NT, FYNWF_DONT_FOLLOW), &nmk);
+            size_t k = node_nums(fy_node_by_path(item, "/rel_error", FY_NT, FYNWF_DONT_FOLLOW),
+                                 e, MAXF);
+            fprintf(md, "| %.0f |", nmk);
+            for (size_t i = 0; i < n && i < 8; i++) {
+                if (i < k && isfinite(e[i])) fprintf(md, " %.2e |", e[i]);
+                else fputs(" - |", md);
+            }
+            fputs("\n", md);
+        }
+        snprintf(path, sizeof path, "%s/convergence.svg", dir);
+        FILE *t = fopen(path, "r");
+        if (t) {
+            fclose(t);
+            fputs("\n![convergence](convergence.svg)\n", md);
+        }
+    }
+    return FX_OK;
+}
+
+static fx_code write_channels(const char *dir, struct fy_document *sim, FILE *md, fx_ctx *ctx)
+{
+    struct fy_node *ch = run_json_get(sim, "/channels");
+    double w[2] = {NAN, NAN}, steps = NAN, sps = NAN;
+    run_json_nums(sim, "/window", w, 2);
+    run_json_num(sim, "/steps", &steps);
+    run_json_num(sim, "/steps_per_s", &sps);
+    const char *title = run_json_str(sim, "/title");
+    fprintf(md, "\n## Time histories\n\n%s%s%.0f time steps (%.0f steps/s).  Peak and RMS "
+            "over t = %g .. %g s (the study's summary window); table `channels.csv`, "
+            "histories `simulate/history.csv`.\n\n| channel | unit | peak | RMS | mean |\n"
+            "| --- | --- | ---: | ---: | ---: |\n", title ? title : "", title ? ": " : "",
+            steps, sps, w[0], w[1]);
+    char path[PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/channels.csv", dir);
+    fx_ofile *of = NULL;
+    fx_code rc = fx_ofile_open(&of, path, ctx);
+    if (rc) return rc;
+    FILE *csv = fx_ofile_stream(of);
+    fputs("channel,unit,peak,rms,mean,min,max\n", csv);
+    void *it = NULL;
+    struct fy_node *item;
+    while (ch && fy_node_is_sequence(ch) && (item = fy_node_sequence_iterate(ch, &it))) {
+        const char *name = NULL, *unit = NULL;
+        struct fy_node *nn = fy_node_by_path(item, "/name", FY_NT, FYNWF_DONT_FOLLOW);
+        struct fy_node *un = fy_node_by_path(item, "/unit", FY_NT, FYNWF_DONT_FOLLOW);
+        name = nn ? fy_node_get_scalar0(nn) : "?";
+        unit = un ? fy_node_get_scalar0(un) : "";
+        double v[5] = {NAN, NAN, NAN, NAN, NAN};
+        static const char *const key[] = {"/peak", "/rms", "/mean", "/min", "/max"};
+        for (int k = 0; k < 5; k++)
+            node_num(fy_node_by_path(item, key[k], FY_NT, FYNWF_DONT_FOLLOW), &v[k]);
+        fprintf(md, "| %s | %s | %.5g | %.5g | %.5g |\n", name, unit, v[0], v[1], v[2]);
+        fprintf(csv, "%s,%s,%.10g,%.10g,%.10g,%.10g,%.10g\n", name, unit, v[0], v[1], v[2],
+                v[3], v[4]);
+    }
+    if ((rc = fx_ofile_commit(&of, ctx))) return rc;
+    snprintf(path, sizeof path, "%s/simulate/plot.svg", dir);
+    FILE *t = fopen(path, "r");
+    if (t) {
+        fclose(t);
+        fputs("\n![time histories](simulate/plot.svg)\n", md);
+    }
+    const char *anim = run_json_str(sim, "/files/animation");
+    if (anim) fputs("\nParaView animation of the mechanism: `simulate/animation.pvd`.\n", md);
+    return FX_OK;
+}
+
+static void write_timings(FILE *md, const run_stage *st, size_t nst)
+{
+    fputs("\n## Timings\n\n| stage | wall s | phases (s) |\n| --- | ---: | --- |\n", md);
+    double total = 0;
+    for (size_t i = 0; i < nst; i++) {
+        total += st[i].ran ? st[i].wall_s : 0;
+        fprintf(md, "| %s%s | %.3f | ", st[i].name, st[i].ran ? "" : " (skipped)",
+                st[i].wall_s);
+        struct fy_node *t = run_json_get(st[i].json, "/timings_s");
+        void *it = NULL;
+        struct fy_node_pair *pr;
+        int first = 1;
+        while (t && fy_node_is_mapping(t) && (pr = fy_node_mapping_iterate(t, &it))) {
+            double v;
+            if (!node_num(fy_node_pair_value(pr), &v)) continue;
+            fprintf(md, "%s%s %.3f", first ? "" : ", ", fy_node_get_scalar0(fy_node_pair_key(pr)),
+                    v);
+            first = 0;
+        }
+        fputs(" |\n", md);
+    }
+    fprintf(md, "\nThis run: %.3f s in the stages that ran.  Stage times of skipped stages are "
+            "those of their last run.\n", total);
+}
+
+fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size_t nst,
+                   fx_ctx *ctx)
+{
+    char path[PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    fx_ofile *of = NULL;
+    fx_code rc = fx_ofile_open(&of, path, ctx);
+    if (rc) return rc;
+    FILE *md = fx_ofile_stream(of);
+    struct fy_document *as = doc_of(st, nst, "assemble"), *re = doc_of(st, nst, "reduce");
+    struct fy_document *in = doc_of(st, nst, "info"), *cm = doc_of(st, nst, "compare");
+    struct fy_document *sm = doc_of(st, nst, "simulate");
+    fprintf(md, "# %s\n\nPipeline `%s`, flexcms %s.", p->title[0] ? p->title : "flexcms run",
+            p->path, FX_VERSION);
+    if (p->nvar) {
+        fputs("  Parameters:", md);
+        for (size_t i = 0; i < p->nvar; i++)
+            fprintf(md, "%s %s = %s", i ? "," : "", p->var[i].name, p->var[i].value);
+        fputs(".", md);
+    }
+    fputs("\n\n## Stages\n\n| stage | status | command |\n| --- | --- | --- |\n", md);
+    for (size_t i = 0; i < nst; i++)
+        fprintf(md, "| %s | %s | `%s` |\n", st[i].name, st[i].ran ? "ran" : "up to date",
+                st[i].command);
+    if (as) {
+        double v, mass[3] = {NAN, NAN, NAN};
+        run_json_nums(as, "/mass", mass, 3);
+        fputs("\n## Model\n\n| | |\n| --- | --- |\n", md);
+        fprintf(md, "| model | `%s` |\n", run_json_str(as, "/model") ? run_json_str(as, "/model")
+                                                                   : "?");
+        if (run_json_num(as, "/nodes", &v)) fprintf(md, "| nodes | %.0f |\n", v);
+        struct fy_node *el = run_json_get(as, "/elements");
+        if (el && fy_node_is_mapping(el)) {
+            fputs("| elements |", md);
+            void *it = NULL;
+            struct fy_node_pair *pr;
+            while ((pr = fy_node_mapping_iterate(el, &it)))
+                fprintf(md, " %s %s", fy_node_get_scalar0(fy_node_pair_value(pr)),
+                        fy_node_get_scalar0(fy_node_pair_key(pr)));
+            fputs(" |\n", md);
+        }
+        if (run_json_num(as, "/dofs", &v)) fprintf(md, "| DOFs (free) | %.0f |\n", v);
+        if (run_json_num(as, "/K_stored", &v)) fprintf(md, "| K stored entries | %.0f |\n", v);
+        fprintf(md, "| mass | %.6g |\n\nParaView: `mesh.vtu`.\n", mass[0]);
+        fputs("\n## Mass properties\n\n| quantity | value | reference | rel. difference |\n"
+              "| --- | ---: | ---: | ---: |\n", md);
+        fprintf(md, "| assembled mass (t' M t) | %.6g | ", mass[0]);
+        if (p->mass_ref > 0)
+            fprintf(md, "%.6g (%s) | %+.2e |\n", p->mass_ref, p->mass_what,
+                    (mass[0] - p->mass_ref) / p->mass_ref);
+        else
+            fputs("- | - |\n", md);
+        double bm;
+        if (run_json_num(in, "/mass", &bm))
+            fprintf(md, "| reduced body mass | %.6g | %.6g (assembled) | %+.2e |\n", bm,
+                    mass[0], (bm - mass[0]) / mass[0]);
+        double c[3], I[9];
+        if (run_json_nums(in, "/center_of_mass", c, 3) == 3)
+            fprintf(md, "| reduced body centre of mass | (%.5g, %.5g, %.5g) | | |\n", c[0], c[1],
+                    c[2]);
+        if (run_json_nums(in, "/inertia", I, 9) == 9)
+            fprintf(md, "| reduced body inertia Ixx Iyy Izz | %.5g, %.5g, %.5g | | |\n", I[0],
+                    I[4], I[8]);
+    }
+    if (re) {
+        double v[6];
+        static const char *const key[] = {"/checks/mass_rel", "/checks/com_rel",
+                                          "/checks/inertia_rel", "/checks/rigid_residual",
+                                          "/checks/ortho"};
+        static const char *const what[] = {"mass of M_cb against the full model",
+                                           "centre of mass", "inertia tensor",
+                                           "K_cb times interface rigid-body motions",
+                                           "orthogonality of the fixed-interface modes"};
+        double nf = NAN, nb = NAN, nm = NAN, f[MAXF];
+        run_json_num(re, "/ndof_full", &nf);
+        run_json_num(re, "/nb", &nb);
+        run_json_num(re, "/nm", &nm);
+        fprintf(md, "\n## Reduced body\n\n`body.h5` (docs/body-file.md): %.0f DOFs reduced to "
+                "%.0f (%.0f interface DOFs + %.0f fixed-interface modes).\n\n| check | "
+                "residual |\n| --- | ---: |\n", nf, nb + nm, nb, nm);
+        for (int k = 0; k < 5; k++)
+            if (run_json_num(re, key[k], &v[k])) fprintf(md, "| %s | %.2e |\n", what[k], v[k]);
+        size_t n = run_json_nums(re, "/freq_hz", f, MAXF);
+        if (n) {
+            fputs("\nFixed-interface frequencies (Hz):", md);
+            for (size_t i = 0; i < n; i++) fprintf(md, " %.5g", f[i]);
+            fputs("\n", md);
+        }
+    }
+    if (cm && (rc = write_frequencies(p, dir, cm, md, ctx))) goto fail;
+    if (sm && (rc = write_channels(dir, sm, md, ctx))) goto fail;
+    write_timings(md, st, nst);
+    fprintf(md, "\nFiles: `results.json` (every stage's JSON), `stages.csv`%s%s, `logs/` (each "
+            "stage's messages).\n", cm ? ", `frequencies.csv`" : "", sm ? ", `channels.csv`" : "");
+    if ((rc = fx_ofile_commit(&of, ctx))) return rc;
+
+    /* results.json: every stage's own JSON, and the stage table */
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    if ((rc = fx_ofile_open(&of, path, ctx))) return rc;
+    FILE *js = fx_ofile_stream(of);
+    fprintf(js, "{\"pipeline\":\"%s\",\"flexcms\":\"%s\",\"parameters\":{", p->path, FX_VERSION);
+    for (size_t i = 0; i < p->nvar; i++)
+        fprintf(js, "%s\"%s\":\"%s\"", i ? "," : "", p->var[i].name, p->var[i].value);
+    fputs("},\"stages\":{", js);
+    for (size_t i = 0; i < nst; i++) {
+        fprintf(js, "%s\"%s\":{\"ran\":%s,\"wall_s\":%.6f,\"output\":", i ? "," : "",
+                st[i].name, st[i].ran ? "true" : "false", st[i].wall_s);
+        char jp[PATH_MAX + 64];
+        snprintf(jp, sizeof jp, "%s/.run/%s.json", dir, st[i].name);
+        if (st[i].json) copy_json(js, jp);
+        else fputs("null", js);
+        fputs("}", js);
+    }
+    fputs("}}\n", js);
+    if ((rc = fx_ofile_commit(&of, ctx))) return rc;
+    snprintf(path, sizeof path, "%s/stages.csv", dir);
+    if ((rc = fx_ofile_open(&of, path, ctx))) return rc;
+    FILE *sc = fx_ofile_stream(of);
+    fputs("stage,ran,wall_s\n", sc);
+    for (size_t i = 0; i < nst; i++)
+        fprintf(sc, "%s,%d,%.6f\n", st[i].name, st[i].ran, st[i].wall_s);
+    return fx_ofile_commit(&of, ctx);
+fail:
+    fx_ofile_abort(&of);
+    return rc;
+}
+
+/* ---- sweeps ------------------------------------------------------------------ */
+fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_dir,
+                         const int *case_ok, size_t nc, fx_ctx *ctx)
+{
+    char path[PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    fx_ofile *of = NULL, *cf = NULL;
+    fx_code rc = fx_ofile_open(&of, path, ctx);
+    if (rc) return rc;
+    snprintf(path, sizeof path, "%s/sweep.csv", dir);
+    if ((rc = fx_ofile_open(&cf, path, ctx))) {
+        fx_ofile_abort(&of);
+        return rc;
+    }
+    FILE *md = fx_ofile_stream(of), *csv = fx_ofile_stream(cf);
+    fprintf(md, "# %s: sweep over %s\n\nPipeline `%s`, flexcms %s.  One case per value, each "
+            "with its own report.\n\n", p->title[0] ? p->title : "flexcms run", p->sweep_name,
+            p->path, FX_VERSION);
+    const size_t np = p->sweep_plot.n;
+    fprintf(md, "| %s | status | DOFs | mass | f1 full Hz | f1 reduced Hz |", p->sweep_name);
+    fprintf(csv, "%s,ok,dofs,mass,f1_full_hz,f1_reduced_hz", p->sweep_name);
+    for (size_t k = 0; k < np; k++) {
+        fprintf(md, " %s RMS | %s peak |", p->sweep_plot.v[k], p->sweep_plot.v[k]);
+        fprintf(csv, ",%s rms,%s peak", p->sweep_plot.v[k], p->sweep_plot.v[k]);
+    }
+    fputs("\n| ---: | --- | ---: | ---: | ---: | ---: |", md);
+    for (size_t k = 0; k < np; k++) fputs(" ---: | ---: |", md);
+    fputs("\n", md);
+    fputs("\n", csv);
+    double *x = calloc(nc * (1 + 2 * np) + 1, sizeof *x);
+    if (!x) {
+        fx_ofile_abort(&of);
+        fx_ofile_abort(&cf);
+        return FX_FAIL(ctx, FX_ENOMEM, "sweep table");
+    }
+    double *rms = x + nc, *peak = rms + nc * np;
+    for (size_t i = 0; i < nc; i++) {
+        const char *val = p->sweep_values.v[i];
+        x[i] = NAN;
+        fx_parse_double(val, &x[i]);
+        char jp[PATH_MAX + 64];
+        snprintf(jp, sizeof jp, "%s/.run/assemble.json", case_dir[i]);
+        struct fy_document *as = case_ok[i] ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/compare.json", case_dir[i]);
+        struct fy_document *cm = case_ok[i] ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/simulate.json", case_dir[i]);
+        struct fy_document *sm = case_ok[i] ? run_json_load(jp) : NULL;
+        double dofs = NAN, mass[3] = {NAN, NAN, NAN}, ff[MAXF], fr[MAXF];
+        run_json_num(as, "/dofs", &dofs);
+        run_json_nums(as, "/mass", mass, 3);
+        size_t nf = run_json_nums(cm, "/full_hz", ff, MAXF);
+        size_t nr = run_json_nums(cm, "/reduced_hz", fr, MAXF);
+        double rigid = 0;
+        run_json_num(cm, "/rigid_modes", &rigid);
+        size_t f1 = (size_t)rigid;
+        const char *base = strrchr(case_dir[i], '/');
+        fprintf(md, "| [%s](%s/report.md) | %s | ", val, base ? base + 1 : case_dir[i],
+                case_ok[i] ? "ok" : "**failed**");
+        md_num(md, dofs);
+        fputs(" | ", md);
+        md_num(md, mass[0]);
+        fputs(" | ", md);
+        md_num(md, f1 < nf ? ff[f1] : NAN);
+        fputs(" | ", md);
+        md_num(md, f1 < nr ? fr[f1] : NAN);
+        fputs(" |", md);
+        fprintf(csv, "%s,%d,%.10g,%.10g,%.10g,%.10g", val, case_ok[i], dofs, mass[0],
+                f1 < nf ? ff[f1] : NAN, f1 < nr ? fr[f1] : NAN);
+        for (size_t k = 0; k < np; k++) {
+            rms[k * nc + i] = peak[k * nc + i] = NAN;
+            struct fy_node *ch = run_json_get(sm, "/channels");
+            void *it = NULL;
+            struct fy_node *item;
+            while (ch && fy_node_is_sequence(ch) && (item = fy_node_sequence_iterate(ch, &it))) {
+                struct fy_node *nn = fy_node_by_path(item, "/name", FY_NT, FYNWF_DONT_FOLLOW);
+                const char *nm = nn ? fy_node_get_scalar0(nn) : NULL;
+                if (!nm || strcmp(nm, p->sweep_plot.v[k])) continue;
+                node_num(fy_node_by_path(item, "/rms", FY_NT, FYNWF_DONT_FOLLOW),
+                         &rms[k * nc + i]);
+                node_num(fy_node_by_path(item, "/peak", FY_NT, FYNWF_DONT_FOLLOW),
+                         &peak[k * nc + i]);
+            }
+            fprintf(md, " %.5g | %.5g |", rms[k * nc + i], peak[k * nc + i]);
+            fprintf(csv, ",%.10g,%.10g", rms[k * nc + i], peak[k * nc + i]);
+        }
+        fputs("\n", md);
+        fputs("\n", csv);
+        if (as) fy_document_destroy(as);
+        if (cm) fy_document_destroy(cm);
+        if (sm) fy_document_destroy(sm);
+    }
+    for (size_t k = 0; k < np && !rc; k++) {
+        run_series s[2] = {{"RMS", rms + k * nc}, {"peak", peak + k * nc}};
+        char title[200];
+        snprintf(title, sizeof title, "%s against %s", p->sweep_plot.v[k], p->sweep_name);
+        snprintf(path, sizeof path, "%s/sweep_%zu.svg", dir, k + 1);
+        rc = run_svg_plot(path, title, p->sweep_name, p->sweep_plot.v[k], x, nc, s, 2, 0, ctx);
+        if (!rc) fprintf(md, "\n![%s](sweep_%zu.svg)\n", title, k + 1);
+    }
+    free(x);
+    fputs("\nTable: `sweep.csv`.\n", md);
+    if (rc || (rc = fx_ofile_commit(&cf, ctx))) {
+        fx_ofile_abort(&of);
+        fx_ofile_abort(&cf);
+        return rc;
+    }
+    return fx_ofile_commit(&of, ctx);
+}
