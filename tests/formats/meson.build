@@ -32,3 +32,12 @@ if gmsh.found()
                                       meson.current_build_dir() / 'gmsh_check'],
     suite : 'formats', timeout : 120)
 endif
+
+ccx_compare = executable('ccx_compare', 'ccx_compare.c', dependencies : flexcms_dep)
+ccx = find_program('ccx', required : false)
+if ccx.found() and gmsh.found() and debian_python.found()
+  test('ccx_matrices_and_frequencies', debian_python,
+    args : [files('py/ccx_check.py'), gmsh.full_path(), ccx.full_path(), ccx_compare,
+            meson.current_build_dir() / 'ccx_check'],
+    suite : 'formats', timeout : 300)
+endif

@@ -88,6 +88,43 @@ static void test_general(fx_ctx *ctx)
     fe_system_destroy(&s, ctx);
 }
 
+/* CalculiX *MATRIX STORAGE files and Abaqus coordinate text, by hand. */
+static void test_ccx_abaqus(fx_ctx *ctx)
+{
+    put("job.dof", "3.1\n3.2\n4.1\n");
+    put("job.sti", "1 1  2.0000000000000e+00\n1 2 -1.0000000000000e+00\n"
+                   "2 2  3.0000000000000e+00\n3 3  4.0000000000000e+00\n");
+    put("job.mas", "1 1 1.0\n2 2 1.0\n3 3 0.5\n1 3 0.25\n");
+    fe_system *s = NULL;
+    EXPECT_OK(ctx, fe_system_read_matrices(at("job.sti"), NULL, NULL, NULL, &s, ctx));
+    if (s) {
+        EXPECT_EQ_INT(fe_system_ndof(s), 3);
+        EXPECT(fe_system_dof_node(s, 1) == 3 && fe_system_dof_comp(s, 1) == 2);
+        EXPECT(fe_system_dof_node(s, 2) == 4 && fe_system_dof_comp(s, 2) == 1);
+        EXPECT(fx_sparse_get(fe_system_K(s), 1, 0) == -1 && fx_sparse_get(fe_system_K(s), 1, 1) == 3);
+        EXPECT(fx_sparse_get(fe_system_M(s), 2, 0) == 0.25 && fe_system_M(s)->stype > 0);
+    }
+    fe_system_destroy(&s, ctx);
+
+    /* Lower triangle (K) and both triangles (M); DOFs sorted by node, dof. */
+    put("k_STIF1.mtx", "** Abaqus matrix output\n20,1,20,1, 4.0\n10,2,10,2, 2.0\n"
+                       "20,1,10,2, -1.5\n10,1,10,1, 1.0\n");
+    put("k_MASS1.mtx", "10,1,10,1, 0.5\n10,2,10,2, 0.5\n20,1,20,1, 0.5\n"
+                       "10,2,20,1, 0.125\n20,1,10,2, 0.125\n");
+    EXPECT_OK(ctx, fe_system_read_matrices(at("k_STIF1.mtx"), at("k_MASS1.mtx"), NULL, NULL,
+                                           &s, ctx));
+    if (s) {
+        EXPECT_EQ_INT(fe_system_ndof(s), 3);
+        EXPECT(fe_system_dof_node(s, 0) == 10 && fe_system_dof_comp(s, 0) == 1);
+        EXPECT(fe_system_dof_node(s, 1) == 10 && fe_system_dof_comp(s, 1) == 2);
+        EXPECT(fe_system_dof_node(s, 2) == 20 && fe_system_dof_comp(s, 2) == 1);
+        EXPECT(fx_sparse_get(fe_system_K(s), 1, 2) == -1.5 && fx_sparse_get(fe_system_K(s), 2, 2) == 4);
+        EXPECT(fx_sparse_get(fe_system_M(s), 1, 2) == 0.125);
+        EXPECT(fe_system_K(s)->stype > 0);
+    }
+    fe_system_destroy(&s, ctx);
+}
+
 static void test_bad(fx_ctx *ctx)
 {
     put("K2.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n1 1 1\n2 2 1\n");
@@ -99,6 +136,20 @@ static void test_bad(fx_ctx *ctx)
     put("d_comp.txt", "1 1\n1 7\n");
     put("d_word.txt", "1 1\nfoo 2\n");
     put("garbage.bin", "\x01\x02\x03 not a matrix");
+    put("c.dof", "1.1\n1.2\n");
+    put("c_dot.dof", "1.1\n12\n");
+    put("c_comp.dof", "1.1\n1.7\n");
+    put("c_dup.dof", "1.1\n1.1\n");
+    put("c_out.sti", "1 1 1\n3 3 1\n");
+    put("c_rep.sti", "1 1 1\n2 2 1\n1 1 2\n");
+    put("c_bad.sti", "1 1 1\n2 x 1\n");
+    put("c_nan.sti", "1 1 nan\n");
+    put("c_ok.sti", "1 1 1\n2 2 1\n");
+    put("c_asym.sti", "1 1 1\n1 2 1\n2 1 3\n2 2 1\n");
+    put("a_ok.mtx", "1,1,1,1, 1.0\n");
+    put("a_fields.mtx", "1,1,1,1, 1.0\n1,1,1, 2.0, 7\n2,1,1,1\n");
+    put("a_dof.mtx", "1,1,1,1, 1.0\n1,7,1,7, 1.0\n");
+    put("a_rep.mtx", "1,1,1,1, 1.0\n1,1,1,1, 2.0\n");
     const struct {
         const char *K, *M, *d;
         fx_code code;
@@ -114,10 +165,23 @@ static void test_bad(fx_ctx *ctx)
         {"Kns.mtx", "K2.mtx", "d_long.txt", FX_EPARSE, 0, "not symmetric"},
         {"garbage.bin", "K2.mtx", "d_long.txt", FX_EUNSUP, 1, "unknown matrix format"},
         {"K2.mtx", "missing.mtx", "d_long.txt", FX_EIO, 0, "cannot open"},
+        {"c_ok.sti", "c_ok.sti", "c_dot.dof", FX_EPARSE, 2, "expected 'node.component'"},
+        {"c_ok.sti", "c_ok.sti", "c_comp.dof", FX_EPARSE, 2, "a component 1..6"},
+        {"c_ok.sti", "c_ok.sti", "c_dup.dof", FX_EPARSE, 2, "node 1 UX is listed twice"},
+        {"c_out.sti", "c_ok.sti", "c.dof", FX_EPARSE, 2, "entry (3, 3) outside the 2"},
+        {"c_rep.sti", "c_ok.sti", "c.dof", FX_EPARSE, 0, "1 entries repeat a row and column"},
+        {"c_bad.sti", "c_ok.sti", "c.dof", FX_EPARSE, 2, "expected 'row column value'"},
+        {"c_nan.sti", "c_ok.sti", "c.dof", FX_EPARSE, 1, "expected 'row column value'"},
+        {"c_asym.sti", "c_ok.sti", "c.dof", FX_EPARSE, 0, "both triangles are given and differ"},
+        {"a_fields.mtx", "a_ok.mtx", NULL, FX_EPARSE, 2, "expected 'node, dof, node, dof, value'"},
+        {"a_dof.mtx", "a_ok.mtx", NULL, FX_EPARSE, 2, "dofs 1..6"},
+        {"a_rep.mtx", "a_ok.mtx", NULL, FX_EPARSE, 0, "1 entries repeat a (node, dof) pair"},
+        {"a_ok.mtx", "a_ok.mtx", "c.dof", FX_EINVAL, 0, "no DOF map file is read"},
     };
     for (size_t k = 0; k < sizeof t / sizeof t[0]; k++) {
         fe_system *s = NULL;
-        fx_code rc = fe_system_read_matrices(at(t[k].K), at(t[k].M), at(t[k].d), NULL, &s, ctx);
+        fx_code rc = fe_system_read_matrices(at(t[k].K), at(t[k].M), t[k].d ? at(t[k].d) : NULL,
+                                             NULL, &s, ctx);
         const fx_status *st = fx_ctx_status(ctx);
         if (rc != t[k].code || st->input_line != t[k].line || !strstr(st->msg, t[k].msg) || s) {
             char buf[1200];
@@ -138,6 +202,7 @@ int main(void)
     if (!mkdtemp(dir)) return 1;
     test_roundtrip(ctx);
     test_general(ctx);
+    test_ccx_abaqus(ctx);
     test_bad(ctx);
     fx_ctx_destroy(&ctx);
     char cmd[300];
