@@ -5,6 +5,7 @@ red_unit_tests = {
   'red_beam3d' : files('test_red_beam3d.c'),
   'red_joint' : files('test_red_joint.c'),
   'red_solid' : files('test_red_solid.c'),
+  'red_shell' : files('test_red_shell.c'),
 }
 foreach name, src : red_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
