@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "flexcms/base.h"
+#include "flexcms/fe.h"
 
 /* Exit codes: 0 success, 1 the work failed (bad input file, numerical
  * trouble), 2 the command line was wrong. */
@@ -51,6 +52,18 @@ int cli_fail(const char *cmd, const fx_ctx *ctx);
 /* Parses a positive integer / non-negative real option argument. */
 int cli_parse_count(const char *cmd, const char *opt, const char *arg, long *out);
 int cli_parse_real(const char *cmd, const char *opt, const char *arg, double *out);
+
+/* --section GROUP:KIND:KEY=VALUE,... (meshes without properties) into an
+ * assignment; group (gsize bytes) holds the group name a->elset points to.
+ * Returns CLI_OK or CLI_USAGE (message printed). */
+int cli_parse_section(const char *cmd, const char *arg, fe_group_assign *a, char *group,
+                      size_t gsize);
+#define CLI_SECTION_HELP                                                          \
+    "      --section GROUP:KIND:KEY=VALUE,...\n"                                  \
+    "                         material and section of an element set (a gmsh\n"   \
+    "                         physical group) of a mesh without them; as in\n"     \
+    "                         flexcms assemble (repeatable)\n"                     \
+    "      --dim 2|3          model dimension for meshes that cannot tell\n"
 
 /* ---- JSON ------------------------------------------------------------ */
 typedef struct cli_json {

@@ -33,59 +33,6 @@ static const char help[] =
 
 enum { MAX_ASSIGN = 64 };
 
-/* "GROUP:KIND:E=..,nu=..,..." into a section assignment. */
-static int parse_section(const char *arg, fe_group_assign *a, char *group, size_t gsize)
-{
-    static const struct { const char *name; fe_section_kind kind; } kinds[] = {
-        {"solid", FE_SEC_SOLID}, {"shell", FE_SEC_SHELL},
-        {"plane-stress", FE_SEC_PLANE_STRESS}, {"plane-strain", FE_SEC_PLANE_STRAIN},
-        {"truss", FE_SEC_TRUSS}, {"beam", FE_SEC_BEAM}};
-    const char *c1 = strchr(arg, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
-    if (!c1 || !c2 || c1 == arg || (size_t)(c1 - arg) >= gsize)
-        return cli_usage_error("assemble", "--section '%s': expected GROUP:KIND:KEY=VALUE,...",
-                               arg);
-    memset(a, 0, sizeof *a);
-    snprintf(group, gsize, "%.*s", (int)(c1 - arg), arg);
-    a->elset = group;
-    snprintf(a->material.name, sizeof a->material.name, "%.60s", group);
-    snprintf(a->section.name, sizeof a->section.name, "%.60s", group);
-    size_t k = 0;
-    while (k < 6 && (strncmp(kinds[k].name, c1 + 1, (size_t)(c2 - c1 - 1)) ||
-                     kinds[k].name[c2 - c1 - 1]))
-        k++;
-    if (k == 6)
-        return cli_usage_error("assemble", "--section '%s': KIND must be solid, shell, "
-                               "plane-stress, plane-strain, truss or beam", arg);
-    a->section.kind = kinds[k].kind;
-    a->section.thickness = 1.0;
-    a->section.ky = a->section.kz = 5.0 / 6.0;
-    a->section.orient[2] = -1.0;
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", c2 + 1);
-    int have_E = 0, have_nu = 0;
-    for (char *save = NULL, *kv = strtok_r(buf, ",", &save); kv; kv = strtok_r(NULL, ",", &save)) {
-        char *eq = strchr(kv, '=');
-        double v;
-        if (!eq || !fx_parse_double(eq + 1, &v))
-            return cli_usage_error("assemble", "--section: '%s' is not KEY=NUMBER", kv);
-        *eq = '\0';
-        fe_material *m = &a->material;
-        fe_section *s = &a->section;
-        double *dst = !strcmp(kv, "E") ? (have_E = 1, &m->E) : !strcmp(kv, "nu") ? (have_nu = 1, &m->nu)
-                    : !strcmp(kv, "rho") ? &m->rho : !strcmp(kv, "t") ? &s->thickness
-                    : !strcmp(kv, "A") ? &s->area : !strcmp(kv, "Iy") ? &s->Iy
-                    : !strcmp(kv, "Iz") ? &s->Iz : !strcmp(kv, "J") ? &s->J
-                    : !strcmp(kv, "ky") ? &s->ky : !strcmp(kv, "kz") ? &s->kz
-                    : !strcmp(kv, "n1x") ? &s->orient[0] : !strcmp(kv, "n1y") ? &s->orient[1]
-                    : !strcmp(kv, "n1z") ? &s->orient[2] : NULL;
-        if (!dst) return cli_usage_error("assemble", "--section: unknown key '%s'", kv);
-        *dst = v;
-    }
-    if (!have_E || !have_nu)
-        return cli_usage_error("assemble", "--section '%s': E= and nu= are required", arg);
-    return CLI_OK;
-}
-
 /* Total mass along each axis: t' M t for the rigid translation t. */
 static fx_code rigid_mass(const fe_system *s, double mass[3], fx_ctx *ctx)
 {
@@ -147,7 +94,7 @@ int cmd_assemble(int argc, char **argv)
         case OPT_SECTION:
             if (ro.nassign == MAX_ASSIGN)
                 return cli_usage_error("assemble", "more than %d --section options", MAX_ASSIGN);
-            if (parse_section(optarg, &assign[ro.nassign], groups[ro.nassign],
+            if (cli_parse_section("assemble", optarg, &assign[ro.nassign], groups[ro.nassign],
                               sizeof groups[0]))
                 return CLI_USAGE;
             ro.nassign++;

@@ -36,6 +36,7 @@ static const char help[] =
     "                         modes (the reduction is done once, with the most)\n"
     "      --plot FILE.svg    with --sweep: relative error against modes, SVG\n"
     "      --joint NAME=RING[:rbe2|rbe3], --geometry MESH   as in flexcms reduce\n"
+    CLI_SECTION_HELP
     CLI_COMMON_HELP;
 
 enum { MAXSPEC = 64, MAXSWEEP = 32, KMAX_DEFAULT = 20 };
@@ -149,9 +150,11 @@ int cmd_compare(int argc, char **argv)
         {"fmax", required_argument, NULL, 'f'},      {"fix", required_argument, NULL, 'x'},
         {"compare", required_argument, NULL, 'k'},   {"sweep", required_argument, NULL, 's'},
         {"plot", required_argument, NULL, 'p'},      {"joint", required_argument, NULL, 'j'},
+        RED_CLI_READ_OPTIONS,
         {"geometry", required_argument, NULL, 'g'},  CLI_COMMON_OPTIONS,
         {NULL, 0, NULL, 0}};
     cli_common co = {0};
+    red_cli_read rd = {0};
     int help_shown = 0, c;
     const char *spec[MAXSPEC], *fix[MAXSPEC], *joints[MAXSPEC], *plot = NULL, *geometry = NULL;
     size_t nspec = 0, nfix = 0, njoints = 0, sweep[MAXSWEEP], nsweep = 0;
@@ -192,8 +195,12 @@ int cmd_compare(int argc, char **argv)
             joints[njoints++] = optarg;
             break;
         case 'g': geometry = optarg; break;
-        default:
-            if (!cli_common_option(c, &co, &help_shown, help)) return cli_bad_option("compare");
+        default: {
+            int h = red_cli_read_option("compare", c, optarg, &rd);
+            if (h > 1) return CLI_USAGE;
+            if (!h && !cli_common_option(c, &co, &help_shown, help))
+                return cli_bad_option("compare");
+        }
         }
     }
     if (help_shown) return CLI_OK;
@@ -222,7 +229,7 @@ int cmd_compare(int argc, char **argv)
     double *lam_r = NULL, *Q = NULL, *U = NULL, *MU = NULL, *Xf = NULL, *err = NULL;
     double *sweep_hz = NULL, *mac = NULL;
     cmp_state s = {0};
-    if (red_cli_load(path, geometry, joints, njoints, &m, ctx)) goto done;
+    if (red_cli_load(path, &rd.ro, geometry, joints, njoints, &m, ctx)) goto done;
     if (red_select_dofs(m.sys, spec, nspec, "interface", &beq, &nb, ctx)) goto done;
     size_t nmax = nmodes > 0 ? (size_t)nmodes : 0;
     for (size_t i = 0; i < nsweep; i++) nmax = sweep[i] > nmax ? sweep[i] : nmax;

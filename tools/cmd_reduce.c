@@ -40,7 +40,7 @@ static const char help[] =
     "                         add a joint centre node at the centre of node set\n"
     "                         RING, tied to it by an RBE2 (default) or RBE3, as\n"
     "                         node set NAME (repeatable; meshes only)\n"
-    "      --geometry MESH    node coordinates for a folder of matrices\n"
+    "      --geometry MESH    node coordinates for a folder of matrices\n" CLI_SECTION_HELP
     "      --units TEXT       unit system to record, e.g. \"m kg s N\"\n" CLI_COMMON_HELP;
 
 enum { MAXSPEC = 64 };
@@ -51,9 +51,11 @@ int cmd_reduce(int argc, char **argv)
         {"interface", required_argument, NULL, 'i'}, {"modes", required_argument, NULL, 'n'},
         {"fmax", required_argument, NULL, 'f'},      {"output", required_argument, NULL, 'o'},
         {"recover", required_argument, NULL, 'r'},   {"joint", required_argument, NULL, 'j'},
+        RED_CLI_READ_OPTIONS,
         {"geometry", required_argument, NULL, 'g'},  {"units", required_argument, NULL, 'u'},
         CLI_COMMON_OPTIONS,                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
+    red_cli_read rd = {0};
     int help_shown = 0, c;
     const char *spec[MAXSPEC], *joints[MAXSPEC], *out = NULL, *recover = NULL;
     const char *geometry = NULL, *units = "";
@@ -83,8 +85,12 @@ int cmd_reduce(int argc, char **argv)
             break;
         case 'g': geometry = optarg; break;
         case 'u': units = optarg; break;
-        default:
-            if (!cli_common_option(c, &co, &help_shown, help)) return cli_bad_option("reduce");
+        default: {
+            int h = red_cli_read_option("reduce", c, optarg, &rd);
+            if (h > 1) return CLI_USAGE;
+            if (!h && !cli_common_option(c, &co, &help_shown, help))
+                return cli_bad_option("reduce");
+        }
         }
     }
     if (help_shown) return CLI_OK;
@@ -110,7 +116,7 @@ int cmd_reduce(int argc, char **argv)
     char options[256];
     red_cli_join(argc, argv, options, sizeof options);
     double t0 = fx_wtime();
-    if (red_cli_load(path, geometry, joints, njoints, &m, ctx)) goto done;
+    if (red_cli_load(path, &rd.ro, geometry, joints, njoints, &m, ctx)) goto done;
     fx_timing_add(ctx, "model", fx_wtime() - t0);
     if (red_select_dofs(m.sys, spec, nspec, "interface", &beq, &nb, ctx)) goto done;
     if (recover && red_select_all_dofs(m.sys, &recover, 1, "--recover", &rec, &nrec, ctx))

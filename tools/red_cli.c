@@ -4,6 +4,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "cli.h"
+#include "flexcms/io.h"
+
 static fx_code add_joint(fe_model *m, const char *spec, fx_ctx *ctx)
 {
     char buf[256];
@@ -29,8 +32,33 @@ static fx_code add_joint(fe_model *m, const char *spec, fx_ctx *ctx)
     return rc;
 }
 
-fx_code red_cli_load(const char *path, const char *geometry, const char *const *joints,
-                     size_t njoints, red_cli_model *out, fx_ctx *ctx)
+int red_cli_read_option(const char *cmd, int c, const char *arg, red_cli_read *rd)
+{
+    long dim;
+    if (c == 'D') {
+        if (!fx_parse_long(arg, &dim) || (dim != 2 && dim != 3)) {
+            cli_usage_error(cmd, "--dim: expected 2 or 3, got '%s'", arg);
+            return CLI_USAGE + 10;
+        }
+        rd->ro.dim = (int)dim;
+        return 1;
+    }
+    if (c != 'S') return 0;
+    if (rd->ro.nassign == RED_CLI_MAX_ASSIGN) {
+        cli_usage_error(cmd, "more than %d --section options", RED_CLI_MAX_ASSIGN);
+        return CLI_USAGE + 10;
+    }
+    if (cli_parse_section(cmd, arg, &rd->assign[rd->ro.nassign], rd->groups[rd->ro.nassign],
+                          sizeof rd->groups[0]))
+        return CLI_USAGE + 10;
+    rd->ro.nassign++;
+    rd->ro.assign = rd->assign;
+    return 1;
+}
+
+fx_code red_cli_load(const char *path, const fe_read_opts *ro, const char *geometry,
+                     const char *const *joints, size_t njoints, red_cli_model *out,
+                     fx_ctx *ctx)
 {
     struct stat st;
     memset(out, 0, sizeof *out);
@@ -52,7 +80,7 @@ fx_code red_cli_load(const char *path, const char *geometry, const char *const *
         if (geometry)
             return FX_FAIL_IN(ctx, FX_EINVAL, geometry, 0, "--geometry is for a folder of "
                               "matrices; %s is a model with its own nodes", path);
-        if ((rc = fe_model_read(path, NULL, &out->model, ctx))) return rc;
+        if ((rc = fe_model_read(path, ro, &out->model, ctx))) return rc;
         for (size_t j = 0; j < njoints && !rc; j++) rc = add_joint(out->model, joints[j], ctx);
         const fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
         if (!rc) rc = fe_assemble(out->model, &ao, &out->sys, ctx);
