@@ -34,4 +34,11 @@ FX_NODISCARD fx_code fe__ignored_add(fe__ignored *ig, const char *what, int file
 void fe__ignored_warn(const fe__ignored *ig, const char *const *files, fx_ctx *ctx);
 void fe__ignored_free(fe__ignored *ig);
 
+/* Upper-stored symmetric matrix from *pA (unsymmetric storage, consumed)
+ * that holds one triangle, or both agreeing to 1e-12 of its largest entry. */
+FX_NODISCARD fx_code fe__symmetrize(cholmod_sparse **pA, const char *path,
+                                    cholmod_sparse **out, fx_ctx *ctx);
+/* A Rutherford-Boeing file as an upper-stored symmetric matrix. */
+FX_NODISCARD fx_code fe__read_rb(const char *path, cholmod_sparse **out, fx_ctx *ctx);
+
 #endif

@@ -164,10 +164,8 @@ done:
 
 /* ---- triplet files (CalculiX, Abaqus) ---------------------------------- */
 
-/* Upper-stored symmetric matrix from A (unsymmetric storage, consumed)
- * that holds one triangle, or both (then they must agree). */
-static fx_code symmetrize(cholmod_sparse **pA, const char *path, cholmod_sparse **out,
-                          fx_ctx *ctx)
+fx_code fe__symmetrize(cholmod_sparse **pA, const char *path, cholmod_sparse **out,
+                       fx_ctx *ctx)
 {
     cholmod_common *cc = (cholmod_common *)fx_cholmod(ctx);
     cholmod_sparse *A = *pA, *T = NULL, *D = NULL, *U = NULL;
@@ -249,7 +247,7 @@ static fx_code read_ccx_matrix(const char *path, size_t n, cholmod_sparse **out,
                         "before", nread - (size_t)((const fx_idx *)A->p)[n]);
         goto done;
     }
-    rc = symmetrize(&A, path, out, ctx);
+    rc = fe__symmetrize(&A, path, out, ctx);
 done:
     fx_sparse_free(&A, ctx);
     fx_coo_destroy(&t);
@@ -467,7 +465,7 @@ static fx_code read_abaqus_system(const char *Kp, const char *Mp, const fe_model
                             "pair given before", ne[w] - (size_t)((const fx_idx *)A->p)[n]);
             goto done;
         }
-        if ((rc = symmetrize(&A, paths[w], &S[w], ctx))) goto done;
+        if ((rc = fe__symmetrize(&A, paths[w], &S[w], ctx))) goto done;
     }
     if ((rc = fe_system_from_matrices(S[0], S[1], node, comp, geometry, out, ctx))) goto done;
     S[0] = S[1] = NULL;
@@ -485,6 +483,34 @@ done:
     return rc;
 }
 
+static fx_code read_rb_system(const char *Kp, const char *Mp, const char *dofs,
+                              const fe_model *geometry, fe_system **out, fx_ctx *ctx)
+{
+    cholmod_sparse *K = NULL, *M = NULL;
+    long *node = NULL;
+    int *comp = NULL;
+    fx_code rc;
+    if (!Mp || !dofs)
+        return FX_FAIL_IN(ctx, FX_EINVAL, Kp, 0, "Rutherford-Boeing import needs the K file, "
+                          "the M file and the DOF map file");
+    if ((rc = fe__read_rb(Kp, &K, ctx)) || (rc = fe__read_rb(Mp, &M, ctx))) goto done;
+    if (M->nrow != K->nrow) {
+        rc = FX_FAIL_IN(ctx, FX_EPARSE, Mp, 0, "M is %zu x %zu but K (%s) is %zu x %zu",
+                        M->nrow, M->ncol, Kp, K->nrow, K->ncol);
+        goto done;
+    }
+    if ((rc = read_dof_map(dofs, K->nrow, &node, &comp, ctx)) ||
+        (rc = fe_system_from_matrices(K, M, node, comp, geometry, out, ctx)))
+        goto done;
+    K = M = NULL;
+done:
+    fx_sparse_free(&K, ctx);
+    fx_sparse_free(&M, ctx);
+    free(node);
+    free(comp);
+    return rc;
+}
+
 static int has_ext(const char *path, const char *ext)
 {
     const char *dot = strrchr(path, '.');
@@ -495,6 +521,9 @@ fx_code fe_system_read_matrices(const char *K, const char *M, const char *dofs,
                                 const fe_model *geometry, fe_system **out, fx_ctx *ctx)
 {
     if (has_ext(K, ".sti")) return read_ccx_system(K, M, dofs, geometry, out, ctx);
+    if (has_ext(K, ".rb") || has_ext(K, ".rsa") || has_ext(K, ".rua") || has_ext(K, ".psa") ||
+        has_ext(K, ".hb"))
+        return read_rb_system(K, M, dofs, geometry, out, ctx);
     if (starts_with_banner(K)) return read_mm_system(K, M, dofs, geometry, out, ctx);
     FILE *fp = fopen(K, "rb");
     if (!fp) return FX_FAIL_IN(ctx, FX_EIO, K, 0, "cannot open");

@@ -19,7 +19,15 @@ lib_sources += files(
   'fe_read_inp.c',
   'fe_read_msh.c',
   'fe_read_unv.c',
+  'fe_read_rb.c',
   'fe_read_mtx.c',
   'fe_write_mtx.c',
   'fe_write_vtu.c',
 )
+
+# SuiteSparse's RBio reads Rutherford-Boeing files where it is installed.
+rbio_dep = cc.find_library('rbio', required : false)
+if rbio_dep.found() and cc.has_header('RBio.h', args : '-I/usr/include/suitesparse')
+  deps += rbio_dep
+  add_project_arguments('-DFX_HAVE_RBIO=1', language : 'c')
+endif

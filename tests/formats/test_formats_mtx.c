@@ -125,6 +125,70 @@ static void test_ccx_abaqus(fx_ctx *ctx)
     fe_system_destroy(&s, ctx);
 }
 
+#ifdef FX_HAVE_RBIO
+#include <RBio.h>
+
+/* Rutherford-Boeing files written by SuiteSparse's RBwrite, read back. */
+static void test_rb(fx_ctx *ctx)
+{
+    const long node[4] = {1, 1, 2, 2};
+    const int comp[4] = {1, 2, 1, 2};
+    cholmod_sparse *K = tridiag(4, 5.0, -2.0, ctx), *M = tridiag(4, 0.25, 0.05, ctx);
+    cholmod_common *cc = fx_cholmod(ctx);
+    const char *names[2] = {"K.rsa", "M.rsa"};
+    cholmod_sparse *S[2] = {K, M};
+    for (int w = 0; w < 2; w++) {
+        cholmod_sparse *F = cholmod_l_copy(S[w], 0, 1, cc);   /* both triangles */
+        char mtype[4], path[400], title[] = "flexcms test", key[] = "fxtest";
+        snprintf(path, sizeof path, "%s", at(names[w]));
+        EXPECT(F && RBwrite(path, title, key, (SuiteSparse_long)F->nrow,
+                            (SuiteSparse_long)F->ncol, F->p, F->i, F->x, NULL, NULL, NULL, 0,
+                            mtype) == RBIO_OK);
+        EXPECT(!strcmp(mtype, "rsa"));
+        fx_sparse_free(&F, ctx);
+    }
+    put("rb_dofs.txt", "1 1\n1 2\n2 1\n2 2\n");
+    fe_system *s = NULL;
+    EXPECT_OK(ctx, fe_system_read_matrices(at("K.rsa"), at("M.rsa"), at("rb_dofs.txt"), NULL,
+                                           &s, ctx));
+    if (s)
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                /* RBwrite keeps 17 digits: values round-trip exactly. */
+                EXPECT(fx_sparse_get(fe_system_K(s), i, j) == fx_sparse_get(K, i, j));
+                EXPECT(fx_sparse_get(fe_system_M(s), i, j) == fx_sparse_get(M, i, j));
+            }
+    if (s) EXPECT(fe_system_dof_node(s, 3) == node[3] && fe_system_dof_comp(s, 3) == comp[3]);
+    fe_system_destroy(&s, ctx);
+    fx_sparse_free(&K, ctx);
+    fx_sparse_free(&M, ctx);
+
+    /* A header that promises more than the file holds; a complex type. */
+    put("huge.rsa", "title                                                                   key\n"
+                    "             3             1             1             1\n"
+                    "rsa                   4             4    9999999999             0\n"
+                    "(16I5)          (16I5)          (3E26.18)\n1\n");
+    put("cplx.rsa", "title                                                                   key\n"
+                    "             3             1             1             1\n"
+                    "csa                   4             4             4             0\n"
+                    "(16I5)          (16I5)          (3E26.18)\n1\n");
+    put("short.rsa", "title\n");
+    const struct { const char *f; fx_code code; long line; const char *msg; } t[] = {
+        {"huge.rsa", FX_EPARSE, 3, "more than the"},
+        {"cplx.rsa", FX_EUNSUP, 3, "matrix type 'csa'"},
+        {"short.rsa", FX_EPARSE, 1, "truncated Rutherford-Boeing header"},
+    };
+    for (size_t k = 0; k < sizeof t / sizeof t[0]; k++) {
+        fx_code rc = fe_system_read_matrices(at(t[k].f), at("M.rsa"), at("rb_dofs.txt"), NULL,
+                                             &s, ctx);
+        const fx_status *st = fx_ctx_status(ctx);
+        EXPECT(rc == t[k].code && st->input_line == t[k].line && s == NULL);
+        EXPECT_STR_CONTAINS(st->msg, t[k].msg);
+        fx_ctx_clear(ctx);
+    }
+}
+#endif
+
 static void test_bad(fx_ctx *ctx)
 {
     put("K2.mtx", "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n1 1 1\n2 2 1\n");
@@ -203,6 +267,9 @@ int main(void)
     test_roundtrip(ctx);
     test_general(ctx);
     test_ccx_abaqus(ctx);
+#ifdef FX_HAVE_RBIO
+    test_rb(ctx);
+#endif
     test_bad(ctx);
     fx_ctx_destroy(&ctx);
     char cmd[300];
