@@ -1,5 +1,6 @@
 /* flexcms simulate: run a mechanism study (docs/study-file.md) and write its
  * time histories, summary, plot and animation. */
+#include <cblas.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -61,6 +62,10 @@ int cmd_simulate(int argc, char **argv)
         return CLI_FAILED;
     }
     cli_common_apply(&co, ctx);
+    /* The systems are small and dense: OpenBLAS threads only cost (a 47 x 47
+     * four-bar ran 10x slower with two threads on a loaded machine).  An
+     * explicit OPENBLAS_NUM_THREADS is respected. */
+    if (!getenv("OPENBLAS_NUM_THREADS")) openblas_set_num_threads(1);
     int status = CLI_FAILED;
     dyn_study *st = NULL;
     dyn_run_info info;

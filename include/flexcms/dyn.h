@@ -157,10 +157,14 @@ typedef struct dyn_opts {
     double rtol, atol;       /* local error tolerances (adaptive)              */
     double hmin, hmax;       /* adaptive step limits (0: h/1e6, 10 h)          */
     double rho_inf;          /* spectral radius at infinity, 0..1              */
-    int max_newton;          /* Newton iterations per step (0: 12)             */
+    int max_newton;          /* Newton iterations per step (0: 25)             */
     double newton_tol;       /* on the scaled Newton increment (0: 1e-10)      */
     dyn_mode mode;
-    int project;             /* project velocities on Phiq v + Phi_t = 0       */
+    int project;             /* project velocities on Phiq v + Phi_t = 0: 0 no,
+                                1 in the metric of the Newton matrix (cheap:
+                                back-substitutions), 2 in the mass metric
+                                (default: one more factorization per step,
+                                the smallest change of kinetic energy)      */
 } dyn_opts;
 
 void dyn_opts_default(dyn_opts *o);

@@ -57,10 +57,10 @@ void dyn_opts_default(dyn_opts *o)
     o->rtol = 1e-6;
     o->atol = 1e-8;
     o->rho_inf = 0.8;
-    o->max_newton = 12;
+    o->max_newton = 25;
     o->newton_tol = 1e-10;
     o->mode = DYN_COUPLED;
-    o->project = 1;
+    o->project = 2;
 }
 
 void dyn_sim_destroy(dyn_sim **ps)
@@ -264,7 +264,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
     if (!s) return fx_ctx_code(ctx);
     s->m = m;
     s->o = *o;
-    if (s->o.max_newton <= 0) s->o.max_newton = 12;
+    if (s->o.max_newton <= 0) s->o.max_newton = 25;
     if (!(s->o.newton_tol > 0)) s->o.newton_tol = 1e-10;
     if (!(s->o.hmax > 0)) s->o.hmax = 10 * o->h;
     if (!(s->o.hmin > 0)) s->o.hmin = o->h * 1e-6;
@@ -412,6 +412,23 @@ static int project_velocity(dyn_sim *s, double t1)
     dyn__constraints(s->m, nq, s->qt, s->vt, t1, ked, NULL, s->Phiq, nc, s->Phit, NULL,
                      s->ws);
     double *P = s->P, *r = s->prhs;
+    const int cheap = s->o.project == 1 && s->hfact == s->hcur;
+    /* Cheap path: the metric of the Newton factorization, whose M, Ct, Kt
+     * and Phiq are those of a nearby state; each pass leaves a residual of
+     * the order of the state change since that factorization. */
+    for (int pass = 0; pass < (cheap ? 3 : 1); pass++) {
+        for (size_t i = 0; i < nq; i++) r[i] = 0.0;
+        for (size_t k = 0; k < nc; k++) {
+            double c = s->Phit[k];
+            for (size_t i = 0; i < nq; i++) c += s->Phiq[k + nc * i] * s->vt[i];
+            r[nq + k] = -c;
+        }
+        if (!cheap) break;
+        LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, 1, s->S, (lapack_int)n,
+                            s->ipiv, r, (lapack_int)n);
+        for (size_t i = 0; i < nq; i++) s->vt[i] += r[i];
+    }
+    if (cheap) return 0;
     for (size_t j = 0; j < nq; j++) {
         for (size_t i = 0; i < nq; i++) P[i + n * j] = s->M[i + nq * j];
         for (size_t i = 0; i < nc; i++) {
@@ -421,12 +438,6 @@ static int project_velocity(dyn_sim *s, double t1)
     }
     for (size_t j = nq; j < n; j++)
         for (size_t i = nq; i < n; i++) P[i + n * j] = 0.0;
-    for (size_t i = 0; i < nq; i++) r[i] = 0.0;
-    for (size_t k = 0; k < nc; k++) {
-        double c = s->Phit[k];
-        for (size_t i = 0; i < nq; i++) c += s->Phiq[k + nc * i] * s->vt[i];
-        r[nq + k] = -c;
-    }
     lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, P,
                                          (lapack_int)n, s->pipiv, r, (lapack_int)n);
     if (info != 0) return 1;

@@ -480,18 +480,24 @@ static fx_code read_analysis(rd *r, struct fy_node *root)
     struct fy_node *a = get(root, "analysis");
     if (!a) return fail_at(r, root, "analysis: required (type, t_end, step)");
     static const char *const keys[] = {"type", "t_end", "step", "adaptive", "rtol", "atol",
-                                       "rho_inf", "max_newton", NULL};
+                                       "rho_inf", "max_newton", "projection", NULL};
     if (check_keys(r, a, "analysis", keys)) return fx_ctx_code(r->ctx);
     dyn_opts *o = &r->st->opts;
     dyn_opts_default(o);
-    const char *type = "transient", *ad = "false";
+    const char *type = "transient", *ad = "false", *pj = "mass";
     double mn = 0;
     if (str(r, a, "type", "analysis", &type, 0) || req_num(r, a, "t_end", "analysis", &r->st->t_end) ||
         req_num(r, a, "step", "analysis", &o->h) || str(r, a, "adaptive", "analysis", &ad, 0) ||
         opt_num(r, a, "rtol", "analysis", &o->rtol) || opt_num(r, a, "atol", "analysis", &o->atol) ||
         opt_num(r, a, "rho_inf", "analysis", &o->rho_inf) ||
-        opt_num(r, a, "max_newton", "analysis", &mn))
+        opt_num(r, a, "max_newton", "analysis", &mn) ||
+        str(r, a, "projection", "analysis", &pj, 0))
         return fx_ctx_code(r->ctx);
+    if (!strcmp(pj, "mass")) o->project = 2;
+    else if (!strcmp(pj, "newton")) o->project = 1;
+    else if (!strcmp(pj, "none")) o->project = 0;
+    else return fail_at(r, get(a, "projection"), "projection: expected mass, newton or none, "
+                        "got '%s'", pj);
     o->max_newton = (int)mn;
     if (!strcmp(type, "transient")) o->mode = DYN_COUPLED;
     else if (!strcmp(type, "ked") || !strcmp(type, "kineto-elastodynamic")) o->mode = DYN_KED;
