@@ -34,6 +34,8 @@ static const char help[] =
     "Options:\n"
     "  -o, --output DIR   results folder (default: PIPELINE without .yaml + '.out')\n"
     "  -j, --jobs N       sweep cases run at the same time (default 1)\n"
+    "      --set NAME=VALUE  override a parameter of the pipeline (repeatable); setting\n"
+    "                     the swept parameter runs that one case\n"
     "      --force        run every stage, even if up to date\n"
     "      --gmsh PROG    the gmsh program (default: gmsh on PATH)\n" CLI_COMMON_HELP;
 
@@ -459,12 +461,15 @@ int cmd_run(int argc, char **argv)
                                          {"jobs", required_argument, NULL, 'j'},
                                          {"force", no_argument, NULL, 'F'},
                                          {"gmsh", required_argument, NULL, 'G'},
+                                         {"set", required_argument, NULL, 'S'},
                                          CLI_COMMON_OPTIONS,
                                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
     int help_shown = 0, c, force = 0;
     long jobs = 1;
     const char *outdir = NULL, *gmsh = "gmsh";
+    run_var set[RUN_MAXVARS + 1];
+    size_t nset = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:j:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
         switch (c) {
@@ -474,6 +479,16 @@ int cmd_run(int argc, char **argv)
             break;
         case 'F': force = 1; break;
         case 'G': gmsh = optarg; break;
+        case 'S': {
+            const char *eq = strchr(optarg, '=');
+            if (!eq || eq == optarg || (size_t)(eq - optarg) >= sizeof set[0].name ||
+                strlen(eq + 1) >= sizeof set[0].value)
+                return cli_usage_error("run", "--set: expected NAME=VALUE, got '%s'", optarg);
+            if (nset == RUN_MAXVARS) return cli_usage_error("run", "too many --set");
+            snprintf(set[nset].name, sizeof set[0].name, "%.*s", (int)(eq - optarg), optarg);
+            snprintf(set[nset++].value, sizeof set[0].value, "%s", eq + 1);
+            break;
+        }
         default:
             if (!cli_common_option(c, &co, &help_shown, help)) return cli_bad_option("run");
         }
@@ -503,7 +518,9 @@ int cmd_run(int argc, char **argv)
     cli_common_apply(&co, ctx);
     run_plan p;
     int status = CLI_FAILED, have_plan = 0;
-    if (run_plan_read(path, NULL, 0, &p, ctx) || mkdirs(outdir, ctx)) goto done;
+    if (run_plan_read(path, set, nset, &p, ctx) || mkdirs(outdir, ctx)) goto done;
+    for (size_t i = 0; i < nset; i++)
+        if (!strcmp(set[i].name, p.sweep_name)) p.sweep_values.n = 0;   /* one case */
     have_plan = 1;
     if (!realpath(outdir, dir)) {
         FX_FAIL_IN(ctx, FX_EIO, outdir, 0, "cannot resolve the folder: %s", strerror(errno));
@@ -511,7 +528,7 @@ int cmd_run(int argc, char **argv)
     }
     fflush(stdout);
     if (!p.sweep_values.n) {
-        status = one_case(path, NULL, 0, dir, "", self, gmsh, force, &co);
+        status = one_case(path, set, nset, dir, "", self, gmsh, force, &co);
     } else {
         const size_t nc = p.sweep_values.n;
         char *cdir[RUN_MAXLIST];
@@ -531,17 +548,18 @@ int cmd_run(int argc, char **argv)
         }
         while (next < nc || running) {
             if (next < nc && running < (size_t)jobs) {
-                run_var v;
-                snprintf(v.name, sizeof v.name, "%s", p.sweep_name);
-                snprintf(v.value, sizeof v.value, "%s", p.sweep_values.v[next]);
+                run_var *v = &set[nset];
+                snprintf(v->name, sizeof v->name, "%s", p.sweep_name);
+                snprintf(v->value, sizeof v->value, "%s", p.sweep_values.v[next]);
                 char label[256];
-                snprintf(label, sizeof label, "[%s=%s] ", v.name, v.value);
+                snprintf(label, sizeof label, "[%s=%s] ", v->name, v->value);
                 fflush(stdout);
                 fflush(stderr);
                 pid_t k = fork();
                 if (k == 0) {
                     fx_ctx_destroy(&ctx);
-                    _exit(one_case(path, &v, 1, cdir[next], label, self, gmsh, force, &co));
+                    _exit(one_case(path, set, nset + 1, cdir[next], label, self, gmsh, force,
+                                   &co));
                 }
                 if (k < 0) {
                     fprintf(stderr, "flexcms run: cannot fork: %s\n", strerror(errno));

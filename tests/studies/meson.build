@@ -10,3 +10,9 @@ if debian_python.found()
   test('studies_run_pipeline', sh, args : [files('run_pipeline.sh'), flexcms_exe, studies_dir],
     suite : 'studies', timeout : 180)
 endif
+if gmsh.found() and debian_python.found()
+  test('studies_bundled', debian_python,
+    args : [files('bundled.py'), flexcms_exe, gmsh.full_path(), studies_dir,
+            meson.current_build_dir() / 'bundled'],
+    suite : 'studies', timeout : 300)
+endif

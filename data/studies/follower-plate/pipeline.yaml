@@ -1,0 +1,23 @@
+# Seed 004: the follower link of a high-speed punching four-bar, a steel
+# plate with holes meshed with linear plane-stress quadrilaterals, reduced to
+# a planar flexible body with its bores tied to joint centre nodes.
+title: "seed 004 follower plate: plane-stress quadrilaterals"
+parameters:
+  h: 0.004                 # mesh size (m)
+model:
+  geometry: follower.geo
+  gmsh_dim: 2
+  set: {h: "${h}"}
+  dim: 2                   # planar: UX UY (RZ at the joint nodes)
+  sections: ["PLATE:plane-stress:E=210e9,nu=0.3,rho=7850,t=0.01"]
+assemble: {}
+reduce:
+  joints: ["A=BORE_A:rbe2", "B=BORE_B:rbe2"]
+  interface: [A, B]
+  modes: 0
+  args: [--units, "m kg s N"]
+checks:
+  mass:
+    value: 1.018944        # 7850 * 0.01 * (2 R L + pi R^2 - 2 pi RB^2 - 3 pi RH^2)
+    rtol: 5.0e-3           # linear quads cut the circles by chords (O(h^2))
+    what: "rho t (stadium - bores - holes)"

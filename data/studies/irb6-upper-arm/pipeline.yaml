@@ -1,0 +1,28 @@
+# ASEA IRb6 upper arm (seed 002, sections 5.3.1 and 6.1): the thin-walled
+# aluminium box meshed by gmsh with 8-node shells, its two joint bearing rings
+# tied to joint centre nodes, reduced to a flexible body.
+title: "ASEA IRb6 upper arm (seed 002): aluminium box, 8-node shells, bearing rings"
+parameters:
+  h: 0.02                  # mesh size (m): 0.04 coarse, 0.01 fine
+model:
+  geometry: arm.geo
+  gmsh_dim: 2              # a surface mesh
+  set: {h: "${h}"}
+  dim: 3                   # shells in space
+  sections: ["ARM:shell:E=70e9,nu=0.33,rho=2700,t=0.005"]
+assemble: {}
+reduce:
+  # joint centre nodes on the bore axes, tied to the ring nodes of both side
+  # walls (RBE2: an RBE3 reference node cannot be an interface yet)
+  joints: ["A=RING_A:rbe2", "B=RING_B:rbe2"]
+  interface: [A, B]
+  modes: 0                 # Guyan until the sparse eigensolver lands
+  args: [--units, "m kg s N"]
+checks:
+  mass:
+    value: 3.658142        # 2700 * 0.005 * (0.6 * 2 * (0.095 + 0.135) - 4 pi 0.02^2)
+    rtol: 1.0e-4
+    what: "rho t (mid-surface area - 4 bores)"
+sweep:
+  parameter: h
+  values: [0.04, 0.02, 0.01]

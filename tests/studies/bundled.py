@@ -1,0 +1,95 @@
+"""The bundled studies of data/studies run end to end through `flexcms run`
+on coarse meshes; their reports have the expected sections, and the numbers
+match independent references: the mass of each link from its drawing (hand
+formulas below), the reduced body's mass equal to the assembled one, and the
+reduction's own invariants.
+
+Usage: bundled.py FLEXCMS GMSH STUDIES_DIR OUTDIR"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+fx, gmsh, studies, out = sys.argv[1:5]
+fails = 0
+
+
+def check(cond, what):
+    global fails
+    print(("ok   " if cond else "FAIL ") + what)
+    fails += not cond
+
+
+def run(study, *extra):
+    d = os.path.join(out, study)
+    r = subprocess.run([fx, "run", os.path.join(studies, study, "pipeline.yaml"), "-o", d,
+                        "--gmsh", gmsh, *extra], capture_output=True, text=True)
+    check(r.returncode == 0, "%s: flexcms run exits 0 (%s)" % (study, r.stderr.strip()))
+    check("report: %s/report.md" % d in r.stdout, "%s: prints where the report is" % study)
+    return d
+
+
+def results(d):
+    with open(os.path.join(d, "results.json")) as f:
+        return json.load(f)["stages"]
+
+
+def sections(d, names):
+    text = open(os.path.join(d, "report.md")).read()
+    for s in names:
+        check(s in text, "%s: report has '%s'" % (os.path.basename(d), s))
+
+
+def near(got, want, rtol, what):
+    err = abs(got - want) / abs(want)
+    check(err <= rtol, "%s: %.9g, reference %.9g, rel %.1e <= %.0e" % (what, got, want, err, rtol))
+
+
+def body_checks(st, mass, study):
+    red = st["reduce"]["output"]["checks"]
+    near(st["info"]["output"]["mass"], mass, 1e-10, study + " reduced body mass = assembled")
+    check(red["mass_rel"] < 1e-10, "%s: reduce mass check %.1e" % (study, red["mass_rel"]))
+    check(red["rigid_residual"] < 1e-10,
+          "%s: K_cb x rigid-body residual %.1e" % (study, red["rigid_residual"]))
+
+
+common = ["## Stages", "## Model", "## Mass properties", "## Reduced body", "## Timings",
+          "mesh.vtu"]
+
+# IRb6 upper arm (seed 002): shell mid-surface 95 x 135 mm, 600 mm, 5 mm
+# wall, 2700 kg/m^3, four bores of radius 20 mm.
+d = run("irb6-upper-arm", "--set", "h=0.04")
+st = results(d)
+sections(d, common)
+m = st["assemble"]["output"]["mass"][0]
+near(m, 2700 * 0.005 * (0.6 * 2 * (0.095 + 0.135) - 4 * math.pi * 0.02**2), 1e-4,
+     "IRb6 box mass rho t A")
+check(st["assemble"]["output"]["elements"] == {"S8": st["assemble"]["output"]["elements"]
+                                                .get("S8", -1)}, "IRb6: only S8 shells")
+body_checks(st, m, "IRb6")
+check(st["reduce"]["output"]["nb"] == 12, "IRb6: 2 joint nodes x 6 DOFs at the interface")
+
+# Solid link: steel bar 300 x 40 x 20 mm with two bores of radius 10 mm.
+d = run("tet10-link", "--set", "h=0.01")
+st = results(d)
+sections(d, common)
+m = st["assemble"]["output"]["mass"][0]
+near(m, 7850 * (0.3 * 0.04 * 0.02 - 2 * math.pi * 0.01**2 * 0.02), 1e-4, "link mass rho V")
+check(list(st["assemble"]["output"]["elements"]) == ["C3D10"], "link: only tet10")
+body_checks(st, m, "link")
+
+# Follower plate (seed 004): steel stadium plate, 10 mm, bores and holes;
+# linear quads cut the circles by chords, hence the looser tolerance.
+d = run("follower-plate", "--set", "h=0.004")
+st = results(d)
+sections(d, common)
+m = st["assemble"]["output"]["mass"][0]
+near(m, 7850 * 0.01 * (2 * 0.03 * 0.2 + math.pi * 0.03**2 - 2 * math.pi * 0.012**2
+                       - 3 * math.pi * 0.01**2), 5e-3, "follower mass rho t A")
+check(st["assemble"]["output"]["dim"] == 2, "follower: planar model")
+body_checks(st, m, "follower")
+check(st["reduce"]["output"]["nb"] == 6, "follower: 2 joint nodes x (UX UY RZ)")
+
+print("bundled: %d failed" % fails)
+sys.exit(fails != 0)
