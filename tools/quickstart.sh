@@ -14,7 +14,7 @@ mode=${1:-demo}
 packages="build-essential meson ninja-build pkg-config
   libsuitesparse-dev libopenblas-dev liblapacke-dev libhdf5-dev libfyaml-dev
   libmatheval-dev libarpack2-dev
-  python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind"
+  python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind gmsh"
 
 missing=""
 for p in $packages; do
@@ -38,7 +38,11 @@ setup() {   # setup DIR [meson options]: configure once, then build
 case "$mode" in
 demo)
     setup build
-    exec build/tools/flexcms inspect data/examples/bar10_K.mtx
+    # The main study (data/studies/fourbar-coupler, docs/run.md): seed 001's
+    # four-bar, coupler mesh -> reduced body -> mechanism at 308.44 rpm, for
+    # five rocker lengths in parallel; the last line says where the report is.
+    exec build/tools/flexcms run data/studies/fourbar-coupler/pipeline.yaml \
+        -o results/fourbar-coupler --jobs 2
     ;;
 test)
     setup build

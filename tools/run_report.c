@@ -592,11 +592,12 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         if (sm) fy_document_destroy(sm);
     }
     for (size_t k = 0; k < np && !rc; k++) {
-        run_series s[2] = {{"RMS", rms + k * nc}, {"peak", peak + k * nc}};
+        run_series s[1] = {{"RMS", rms + k * nc}};
         char title[200];
-        snprintf(title, sizeof title, "%s against %s", p->sweep_plot.v[k], p->sweep_name);
+        snprintf(title, sizeof title, "RMS of %s against %s", p->sweep_plot.v[k],
+                 p->sweep_name);
         snprintf(path, sizeof path, "%s/sweep_%zu.svg", dir, k + 1);
-        rc = run_svg_plot(path, title, p->sweep_name, p->sweep_plot.v[k], x, nc, s, 2, 0, ctx);
+        rc = run_svg_plot(path, title, p->sweep_name, p->sweep_plot.v[k], x, nc, s, 1, 0, ctx);
         if (!rc) fprintf(md, "\n![%s](sweep_%zu.svg)\n", title, k + 1);
     }
     free(x);
