@@ -196,6 +196,20 @@ long fe_system_all_node(const fe_system *s, size_t k);
 int fe_system_all_comp(const fe_system *s, size_t k);
 const cholmod_sparse *fe_system_T(const fe_system *s);
 
+/* Field mass matrix G_ab (n x n over the independent DOFs, unsymmetric
+ * storage, G_ba = G_ab'): entry (i, j) is the integral of phi_i^a phi_j^b
+ * rho dV, phi_i^a the component a (0 = x, 1 = y, 2 = z) of the displacement
+ * field of unit DOF i, so u' G_ab v is the mass integral of u^a v^b.  The
+ * fields are the elements' own interpolations: beams their axial and
+ * transverse shape functions, shells the mid-surface translation; point
+ * masses add m at (a-translation, b-translation) of their node (their
+ * rotary inertia has no field).  Computed over all DOFs and reduced with T.
+ * Sum_a G_aa equals M without rotary inertia.  A planar model's z blocks
+ * are zero.  Needs the model (not for fe_system_from_matrices without
+ * one). */
+FX_NODISCARD fx_code fe_assemble_field_mass(const fe_system *s, int a, int b,
+                                            cholmod_sparse **G, fx_ctx *ctx);
+
 /* Factors K (sparse Cholesky).  If K is singular, fails with FX_ENOTSPD and
  * a message naming the node and component of a DOF without stiffness (an
  * unconstrained rigid-body motion, a mechanism, a shell's drilling or a

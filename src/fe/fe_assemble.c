@@ -477,12 +477,9 @@ static fx_code add_elements(asm_state *s, fx_ctx *ctx)
     for (size_t e = 0; e < s->ne && !rc; e++) {
         fe_element_view v;
         fe_model_element(m, e, &v);
-        fe__elem el = {.id = v.id, .type = v.type, .dim = s->dim, .nn = v.nnodes};
-        el.sec = fe_model_section(m, v.section);
-        el.mat = fe_model_material(m, el.sec->material);
         const long *idx = s->conn + m->elem_first[e];
-        for (int k = 0; k < v.nnodes; k++)
-            memcpy(el.x + 3 * k, m->xyz + 3 * idx[k], 3 * sizeof(double));
+        fe__elem el;
+        fe__elem_load(m, e, idx, &el);
         if ((rc = fe__elem_matrices(&el, ke, me, &ws, ctx))) break;
 
         const unsigned mask = fe__elem_dofs(v.type, s->dim);

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "fe_elem_impl.h"
+#include "fe_impl.h"
 
 unsigned fe__elem_dofs(fe_elem_type t, int dim)
 {
@@ -49,6 +50,22 @@ fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
     default:
         return FX_FAIL(ctx, FX_EUNSUP, "element %ld: type %s is not implemented", e->id,
                        fe_elem_type_name(e->type));
+    }
+}
+
+int fe__elem_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc)
+{
+    *rc = FX_OK;
+    switch (e->type) {
+    case FE_TRUSS2:
+        return fe__truss_field(e, wq, Phi);
+    case FE_BEAM2:
+    case FE_BEAM2_TIM:
+        return fe__beam_field(e, wq, Phi, ctx, rc);
+    case FE_S3: case FE_S4: case FE_S8:
+        return fe__shell_field(e, wq, Phi, ctx, rc);
+    default:
+        return fe__continuum_field(e, wq, Phi, ctx, rc);
     }
 }
 
@@ -116,4 +133,18 @@ double fe__line_frame(const double *x1, const double *x2, const double *orient,
     e3[1] = e1[2] * e2[0] - e1[0] * e2[2];
     e3[2] = e1[0] * e2[1] - e1[1] * e2[0];
     return L;
+}
+
+void fe__elem_load(const fe_model *m, size_t e, const long *idx, fe__elem *el)
+{
+    fe_element_view v;
+    fe_model_element(m, e, &v);
+    el->id = v.id;
+    el->type = v.type;
+    el->dim = m->dim;
+    el->nn = v.nnodes;
+    el->sec = fe_model_section(m, v.section);
+    el->mat = fe_model_material(m, el->sec->material);
+    for (int k = 0; k < v.nnodes; k++)
+        memcpy(el->x + 3 * k, m->xyz + 3 * idx[k], 3 * sizeof(double));
 }

@@ -109,31 +109,50 @@ static void to_planar(const double *A12, double *A6)
         for (int r = 0; r < 6; r++) A6[r + 6 * c] = A12[keep[r] + 12 * keep[c]];
 }
 
+/* Local frame, length and shear parameters of a beam element. */
+typedef struct beam_geo {
+    double R[9], L, Iy, Iz, J, phiy, phiz;
+} beam_geo;
+
+static fx_code beam_setup(const fe__elem *e, beam_geo *b, fx_ctx *ctx)
+{
+    const fe_section *s = e->sec;
+    const double E = e->mat->E, G = E / (2 * (1 + e->mat->nu));
+    const int tim = e->type == FE_BEAM2_TIM, planar = e->dim == 2;
+    if (planar) {
+        const double d[3] = {e->x[3] - e->x[0], e->x[4] - e->x[1], 0};
+        const double nrm[3] = {-d[1], d[0], 0};
+        b->L = fe__line_frame(e->x, (const double[3]){e->x[3], e->x[4], e->x[2]}, nrm, b->R);
+    } else {
+        b->L = fe__line_frame(e->x, e->x + 3, s->orient, b->R);
+    }
+    if (b->L == 0) return FX_FAIL(ctx, FX_EINVAL, "element %ld (beam): zero length", e->id);
+    if (b->L < 0)
+        return FX_FAIL(ctx, FX_EINVAL, "element %ld (beam): orientation vector (%g, %g, "
+                       "%g) is parallel to the beam axis", e->id, s->orient[0],
+                       s->orient[1], s->orient[2]);
+    /* Planar frames bend in the model plane only: Iz; the out-of-plane
+     * terms are discarded, any positive placeholder will do. */
+    const double L = b->L;
+    b->Iz = s->Iz;
+    b->Iy = planar ? s->Iz : s->Iy;
+    b->J = planar ? s->Iz : s->J;
+    b->phiy = tim ? 12 * E * b->Iz / (s->ky * G * s->area * L * L) : 0;
+    b->phiz = tim ? 12 * E * b->Iy / (s->kz * G * s->area * L * L) : 0;
+    return FX_OK;
+}
+
 fx_code fe__beam_matrices(const fe__elem *e, double *ke, double *me, double *work,
                           fx_ctx *ctx)
 {
     const fe_section *s = e->sec;
     const double E = e->mat->E, G = E / (2 * (1 + e->mat->nu)), rho = e->mat->rho;
     const int tim = e->type == FE_BEAM2_TIM, planar = e->dim == 2;
-    double R[9];
-    double L;
-    if (planar) {
-        const double d[3] = {e->x[3] - e->x[0], e->x[4] - e->x[1], 0};
-        const double nrm[3] = {-d[1], d[0], 0};
-        L = fe__line_frame(e->x, (const double[3]){e->x[3], e->x[4], e->x[2]}, nrm, R);
-    } else {
-        L = fe__line_frame(e->x, e->x + 3, s->orient, R);
-    }
-    if (L == 0) return FX_FAIL(ctx, FX_EINVAL, "element %ld (beam): zero length", e->id);
-    if (L < 0)
-        return FX_FAIL(ctx, FX_EINVAL, "element %ld (beam): orientation vector (%g, %g, "
-                       "%g) is parallel to the beam axis", e->id, s->orient[0],
-                       s->orient[1], s->orient[2]);
-    /* Planar frames bend in the model plane only: Iz; the out-of-plane
-     * terms are discarded, any positive placeholder will do. */
-    const double Iz = s->Iz, Iy = planar ? Iz : s->Iy, J = planar ? Iz : s->J;
-    const double phiy = tim ? 12 * E * Iz / (s->ky * G * s->area * L * L) : 0;
-    const double phiz = tim ? 12 * E * Iy / (s->kz * G * s->area * L * L) : 0;
+    beam_geo bg;
+    fx_code rc = beam_setup(e, &bg, ctx);
+    if (rc) return rc;
+    const double *R = bg.R, L = bg.L, Iz = bg.Iz, Iy = bg.Iy, J = bg.J;
+    const double phiy = bg.phiy, phiz = bg.phiz;
     static const int ixy[4] = {1, 5, 7, 11}, ixz[4] = {2, 4, 8, 10};
     double *kl = work, *ml = work + 144, *kg = work + 288, *tmp = work + 432;
     double B[16];
@@ -161,4 +180,57 @@ fx_code fe__beam_matrices(const fe__elem *e, double *ke, double *me, double *wor
     if (planar) to_planar(kg, me);
     else memcpy(me, kg, 144 * sizeof *me);
     return FX_OK;
+}
+
+/* Transverse shape functions of the (shear-flexible) beam at xi in [0, 1]:
+ * deflection = H0 v1 + H1 th1 + H2 v2 + H3 th2 (Euler-Bernoulli at phi = 0). */
+static void hermite(double xi, double L, double phi, double H[4])
+{
+    const double x2 = xi * xi, x3 = x2 * xi, f = 1 / (1 + phi);
+    H[0] = f * (2 * x3 - 3 * x2 - phi * xi + 1 + phi);
+    H[1] = f * L * (x3 - (2 + phi / 2) * x2 + (1 + phi / 2) * xi);
+    H[2] = f * (-2 * x3 + 3 * x2 + phi * xi);
+    H[3] = f * L * (x3 - (1 - phi / 2) * x2 - phi / 2 * xi);
+}
+
+int fe__beam_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc)
+{
+    beam_geo bg;
+    if ((*rc = beam_setup(e, &bg, ctx))) return -1;
+    static const double gx[4] = {0.069431844202973712, 0.33000947820757187,
+                                 0.66999052179242813, 0.93056815579702629};
+    static const double gw[4] = {0.17392742256872693, 0.32607257743127307,
+                                 0.32607257743127307, 0.17392742256872693};
+    const int planar = e->dim == 2, nd = planar ? 6 : 12;
+    static const int keep[6] = {0, 1, 5, 6, 7, 11};
+    const double *R = bg.R;
+    for (int q = 0; q < 4; q++) {
+        double Hv[4], Hw[4], Pl[36] = {0}, Pg[36];
+        hermite(gx[q], bg.L, bg.phiy, Hv);
+        hermite(gx[q], bg.L, bg.phiz, Hw);
+        /* local field (rows u v w) over the local DOFs */
+        Pl[0 + 3 * 0] = 1 - gx[q];
+        Pl[0 + 3 * 6] = gx[q];
+        const int iv[4] = {1, 5, 7, 11}, iw[4] = {2, 4, 8, 10};
+        for (int k = 0; k < 4; k++) {
+            Pl[1 + 3 * iv[k]] = Hv[k];
+            Pl[2 + 3 * iw[k]] = (k & 1) ? -Hw[k] : Hw[k];
+        }
+        /* global: R' Pl T, T = diag(R, R, R, R) */
+        for (int c = 0; c < 12; c++) {
+            const int cb = c / 3, ck = c % 3;
+            for (int r = 0; r < 3; r++) {
+                double v = 0;
+                for (int i = 0; i < 3; i++)
+                    for (int j = 0; j < 3; j++)
+                        v += R[3 * i + r] * Pl[i + 3 * (3 * cb + j)] * R[3 * j + ck];
+                Pg[r + 3 * c] = v;
+            }
+        }
+        double *P = Phi + (size_t)q * 3 * (size_t)nd;
+        for (int c = 0; c < nd; c++)
+            for (int r = 0; r < 3; r++) P[r + 3 * c] = Pg[r + 3 * (planar ? keep[c] : c)];
+        wq[q] = gw[q] * bg.L * e->mat->rho * e->sec->area;
+    }
+    return 4;
 }

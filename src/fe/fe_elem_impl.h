@@ -69,6 +69,23 @@ void fe__strain_rows(int nsd, int nn, const double *dNx, double *B);
 FX_NODISCARD fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me,
                                         double *work, fx_ctx *ctx);
 
+/* Translational displacement field of an element at nq quadrature points
+ * (the field mass): weight wq[q] (rho dV included) and Phi_q, 3 x nd
+ * column-major at Phi + 3 nd q, row a the component a of the displacement
+ * of unit DOF j (shells: the mid-surface; beams: the axial and transverse
+ * shape functions).  nq <= FE__MAXQ.  Returns nq, or -1 with *rc set. */
+enum { FE__MAXQ = 64 };
+int fe__elem_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc);
+int fe__truss_field(const fe__elem *e, double *wq, double *Phi);
+int fe__beam_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc);
+int fe__continuum_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx,
+                        fx_code *rc);
+int fe__shell_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc);
+
+/* Fills el from element e of the model, its node indices idx resolved. */
+struct fe_model;
+void fe__elem_load(const struct fe_model *m, size_t e, const long *idx, fe__elem *el);
+
 /* Replaces a consistent element mass me (nd x nd; nn nodes with the
  * components comps[0..nc) each) by its lumped diagonal (row-sum or HRZ). */
 void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *me);

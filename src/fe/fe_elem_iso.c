@@ -442,3 +442,27 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
     }
     return FX_OK;
 }
+
+int fe__continuum_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc)
+{
+    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const double t = nsd == 2 ? e->sec->thickness : 1.0;
+    double xi[64][3], w[64], N[FE__MAXNODE], dN[3 * FE__MAXNODE], dNx[3 * FE__MAXNODE],
+        Jinv[9];
+    const int nq = rule(e->type, 1, xi, w);
+    for (int q = 0; q < nq; q++) {
+        fe__shape(e->type, xi[q], N, dN);
+        const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+        if (!(det > 0)) {
+            *rc = bad_jacobian(e, q, det, ctx);
+            return -1;
+        }
+        double *P = Phi + (size_t)q * 3 * (size_t)nd;
+        memset(P, 0, sizeof *P * 3 * (size_t)nd);
+        for (int a = 0; a < nn; a++)
+            for (int k = 0; k < nsd; k++) P[k + 3 * (nsd * a + k)] = N[a];
+        wq[q] = w[q] * det * t * e->mat->rho;
+    }
+    *rc = FX_OK;
+    return nq;
+}

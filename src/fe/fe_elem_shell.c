@@ -414,3 +414,24 @@ fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me, double *wo
     }
     return FX_OK;
 }
+
+int fe__shell_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc)
+{
+    shell_geo s;
+    if ((*rc = shell_geometry(e, &s, ctx))) return -1;
+    const int nd = s.nd, nn = s.nn;
+    double xi[64][3], w[64];
+    const int nq = e->type == FE_S3 ? fe__rule_simplex(2, 2, xi, w)
+                 : fe__rule_box(2, e->type == FE_S8 ? 3 : 2, xi, w);
+    for (int q = 0; q < nq; q++) {
+        double N[MAXN], dN[3 * MAXN], t1[3], t2[3], nrm[3];
+        tangents(&s, xi[q], t1, t2, N, dN);
+        cross(t1, t2, nrm);
+        double *P = Phi + (size_t)q * 3 * (size_t)nd;
+        memset(P, 0, sizeof *P * 3 * (size_t)nd);
+        for (int a = 0; a < nn; a++)
+            for (int k = 0; k < 3; k++) P[k + 3 * (6 * a + k)] = N[a];
+        wq[q] = sqrt(dot(nrm, nrm)) * w[q] * e->mat->rho * e->sec->thickness;
+    }
+    return nq;
+}

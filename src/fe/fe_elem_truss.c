@@ -37,3 +37,22 @@ fx_code fe__truss_matrices(const fe__elem *e, double *ke, double *me, fx_ctx *ct
         }
     return FX_OK;
 }
+
+int fe__truss_field(const fe__elem *e, double *wq, double *Phi)
+{
+    const int nc = e->dim, nd = 2 * nc;
+    double L = 0;
+    for (int k = 0; k < nc; k++) L += (e->x[3 + k] - e->x[k]) * (e->x[3 + k] - e->x[k]);
+    L = sqrt(L);
+    static const double gx[2] = {0.21132486540518712, 0.78867513459481288};
+    for (int q = 0; q < 2; q++) {
+        double *P = Phi + (size_t)q * 3 * (size_t)nd;
+        memset(P, 0, sizeof *P * 3 * (size_t)nd);
+        for (int k = 0; k < nc; k++) {
+            P[k + 3 * k] = 1 - gx[q];
+            P[k + 3 * (nc + k)] = gx[q];
+        }
+        wq[q] = 0.5 * L * e->mat->rho * e->sec->area;
+    }
+    return 2;
+}

@@ -9,6 +9,7 @@ lib_sources += files(
   'fe_mpc.c',
   'fe_elem_iso.c',
   'fe_elem_shell.c',
+  'fe_field.c',
 )
 
 

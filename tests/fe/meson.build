@@ -6,6 +6,7 @@ fe_unit_tests = {
   'fe_mpc' : files('test_fe_mpc.c'),
   'fe_continuum' : files('test_fe_continuum.c'),
   'fe_shell' : files('test_fe_shell.c'),
+  'fe_field' : files('test_fe_field.c'),
 }
 foreach name, src : fe_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,

@@ -1,0 +1,107 @@
+/* Field mass matrices G_ab for the inertia invariants of a flexible body
+ * (include/flexcms/reduce.h): integrals of products of displacement
+ * components of the element interpolations, over all active DOFs, then
+ * reduced to the independent DOFs with T. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe_elem_impl.h"
+#include "fe_impl.h"
+#include "fe_system_impl.h"
+
+fx_code fe_assemble_field_mass(const fe_system *s, int a, int b, cholmod_sparse **G,
+                               fx_ctx *ctx)
+{
+    const fe_model *m = s->model;
+    if (a < 0 || a > 2 || b < 0 || b > 2)
+        return FX_FAIL(ctx, FX_EINVAL, "field mass: components %d, %d must be 0..2", a, b);
+    if (!m || m->nelem + m->npmass == 0 || s->nall == 0)
+        return FX_FAIL(ctx, FX_EINVAL, "field mass: the system has no elements to "
+                       "integrate (matrices imported without a model?)");
+    cholmod_common *cc = fx_cholmod(ctx);
+    if (m->dim == 2 && (a == 2 || b == 2)) {
+        *G = cholmod_l_spzeros(s->n, s->n, 0, CHOLMOD_REAL, cc);
+        return *G ? FX_OK : fx_cholmod_fail(ctx, "field mass");
+    }
+    fx_code rc = FX_OK;
+    fx_coo *t = NULL;
+    cholmod_sparse *Ga = NULL, *GT = NULL, *Tt = NULL;
+    /* first DOF (all numbering) and active mask of each node */
+    fx_idx *first = fx_malloc(ctx, m->nnodes + 1, sizeof *first);
+    unsigned *active = fx_calloc(ctx, m->nnodes + 1, sizeof *active);
+    double *wq = fx_malloc(ctx, FE__MAXQ, sizeof *wq);
+    double *Phi = fx_malloc(ctx, (size_t)FE__MAXQ * 3 * FE__MAXDOF, sizeof *Phi);
+    if (!first || !active || !wq || !Phi) goto fail;
+    for (size_t k = s->nall; k > 0; k--) {
+        const long i = fe_model_node_index(m, s->all_node[k - 1]);
+        if (i < 0) {
+            rc = FX_FAIL(ctx, FX_EINVAL, "field mass: node %ld is not in the model",
+                         s->all_node[k - 1]);
+            goto done;
+        }
+        first[i] = (fx_idx)(k - 1);
+        active[i] |= FE_DOF_BIT(s->all_comp[k - 1]);
+    }
+    if ((rc = fx_coo_create(&t, (fx_idx)s->nall, (fx_idx)s->nall, 0, 0, ctx))) goto done;
+    for (size_t e = 0; e < m->nelem; e++) {
+        fe_element_view v;
+        fe_model_element(m, e, &v);
+        long idx[FE__MAXNODE];
+        for (int k = 0; k < v.nnodes; k++) idx[k] = fe_model_node_index(m, v.nodes[k]);
+        fe__elem el;
+        fe__elem_load(m, e, idx, &el);
+        const int nq = fe__elem_field(&el, wq, Phi, ctx, &rc);
+        if (nq < 0) goto done;
+        const unsigned mask = fe__elem_dofs(v.type, m->dim);
+        int comps[6], nc = 0;
+        for (int c = 1; c <= 6; c++)
+            if (mask & FE_DOF_BIT(c)) comps[nc++] = c;
+        const int nd = nc * v.nnodes;
+        fx_idx g[FE__MAXDOF];
+        for (int p = 0; p < nd; p++)
+            g[p] = first[idx[p / nc]] + fe__rank(active[idx[p / nc]], comps[p % nc]);
+        for (int q = 0; q < nd; q++)
+            for (int p = 0; p < nd; p++) {
+                double v2 = 0;
+                for (int k = 0; k < nq; k++) {
+                    const double *P = Phi + (size_t)k * 3 * (size_t)nd;
+                    v2 += wq[k] * P[a + 3 * p] * P[b + 3 * q];
+                }
+                if (v2 != 0 && (rc = fx_coo_add(t, g[p], g[q], v2, ctx))) goto done;
+            }
+    }
+    for (size_t k = 0; k < m->npmass; k++) {
+        const long i = fe_model_node_index(m, m->pmass[k].node);
+        if (!(active[i] & FE_DOF_BIT(a + 1)) || !(active[i] & FE_DOF_BIT(b + 1))) continue;
+        if ((rc = fx_coo_add(t, first[i] + fe__rank(active[i], a + 1),
+                             first[i] + fe__rank(active[i], b + 1), m->pmass[k].mass, ctx)))
+            goto done;
+    }
+    if ((rc = fx_coo_to_sparse(t, &Ga, ctx))) goto done;
+    if (!s->T) {
+        *G = Ga;
+        Ga = NULL;
+        goto done;
+    }
+    /* G = T' G_all T */
+    if (!(GT = cholmod_l_ssmult(Ga, s->T, 0, 1, 1, cc)) ||
+        !(Tt = cholmod_l_transpose(s->T, 1, cc)) ||
+        !(*G = cholmod_l_ssmult(Tt, GT, 0, 1, 1, cc))) {
+        rc = fx_cholmod_fail(ctx, "field mass T' G T");
+        goto done;
+    }
+    goto done;
+fail:
+    rc = fx_ctx_code(ctx);
+done:
+    fx_coo_destroy(&t);
+    fx_sparse_free(&Ga, ctx);
+    fx_sparse_free(&GT, ctx);
+    fx_sparse_free(&Tt, ctx);
+    free(first);
+    free(active);
+    free(wq);
+    free(Phi);
+    return rc;
+}
