@@ -14,6 +14,12 @@ typedef struct eig_opts {
                              free-free models so K - sigma M is definite)     */
     size_t dense_below;   /* use dense LAPACK when n < this (0: default)       */
     double tol;           /* relative residual target (0: default 1e-10)       */
+    size_t block;         /* Lanczos block size (0: default 8)                 */
+    int certify;          /* Sturm count: 1 always, 0 never, -1 (default) when
+                             its estimated cost is affordable (see
+                             docs/eigensolver.md)                              */
+    double rigid_tol;     /* rigid if |lambda| <= rigid_tol max_i K_ii/M_ii
+                             (0: default 1e-10)                                */
 } eig_opts;
 
 typedef struct eig_result {
@@ -27,6 +33,17 @@ typedef struct eig_result {
                              certified                                         */
     int certified;        /* 1: Sturm count confirms none below the highest
                              reported was missed                               */
+    /* How it was solved, for reports and benchmarks. */
+    int dense;            /* 1: dense LAPACK path                              */
+    double sigma;         /* shift of the factorization                        */
+    double sturm_shift;   /* shift of the Sturm count (NAN: none)              */
+    long sturm_expected;  /* eigenvalues below sturm_shift that were found     */
+    size_t block;         /* Lanczos block size                                */
+    size_t nsolve;        /* right-hand sides solved with the factor           */
+    size_t nrestart;      /* thick restarts                                    */
+    size_t basis_max;     /* largest Lanczos basis (columns)                   */
+    double factor_flops;  /* flops of the numeric factorization (CHOLMOD fl)   */
+    double factor_nnz;    /* nonzeros in the factor                            */
 } eig_result;
 
 void eig_opts_default(eig_opts *o);
@@ -46,5 +63,11 @@ FX_NODISCARD fx_code eig_solve_factored(const cholmod_sparse *K, const cholmod_s
                                         eig_result **out, fx_ctx *ctx);
 
 void eig_result_destroy(eig_result **r);
+
+/* Number of eigenvalues of K x = lambda M x below s: the negative pivots of
+ * a simplicial LDL' factorization of K - s M (Sylvester's law of inertia).
+ * An exactly singular K - s M (a zero pivot) is FX_ESINGULAR. */
+FX_NODISCARD fx_code eig_sturm_count(const cholmod_sparse *K, const cholmod_sparse *M,
+                                     double s, long *count, fx_ctx *ctx);
 
 #endif

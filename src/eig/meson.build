@@ -1,1 +1,3 @@
-# src/eig: sources are added to lib_sources here
+# src/eig: sparse generalized eigensolver (block shift-invert Lanczos), Sturm
+# count, dense LAPACK path.
+lib_sources += files('eig_lanczos.c', 'eig_solve.c', 'eig_sturm.c')

@@ -1,0 +1,356 @@
+/* The generalized symmetric eigensolver: input checks, the choice of shift
+ * and path (dense LAPACK or sparse shift-invert Lanczos), residuals,
+ * rigid-body modes and the Sturm-count certification. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "eig_impl.h"
+#include "flexcms/dense.h"
+
+/* Below this size the dense path is cheaper than any factorization. */
+enum { EIG_DENSE_BELOW = 300, EIG_RES_COLS = 16 };
+/* Automatic certification while the simplicial LDL' costs at most this many
+ * flops (about 10 s at the measured 1-2 Gflop/s, docs/eigensolver.md). */
+#define EIG_CERTIFY_AUTO_FLOPS 1e10
+
+void eig_opts_default(eig_opts *o)
+{
+    *o = (eig_opts){.nev = 0, .fmax_hz = 0, .sigma = NAN, .dense_below = 0,
+                    .tol = 0, .block = 0, .certify = -1, .rigid_tol = 0};
+}
+
+void eig_result_destroy(eig_result **pr)
+{
+    if (!pr || !*pr) return;
+    free((*pr)->lambda);
+    free((*pr)->X);
+    free((*pr)->residual);
+    free(*pr);
+    *pr = NULL;
+}
+
+static fx_code check_input(const cholmod_sparse *K, const cholmod_sparse *M,
+                           const eig_opts *o, fx_ctx *ctx)
+{
+    if (!K || !M || !o) return FX_FAIL(ctx, FX_EINVAL, "eig_solve: NULL argument");
+    if (K->nrow != K->ncol || M->nrow != M->ncol || K->nrow != M->nrow)
+        return FX_FAIL(ctx, FX_EINVAL, "eig_solve: K is %zu x %zu and M %zu x %zu; "
+                       "both must be square of the same size", K->nrow, K->ncol,
+                       M->nrow, M->ncol);
+    if (K->stype <= 0 || M->stype <= 0)
+        return FX_FAIL(ctx, FX_EINVAL, "eig_solve: K and M must be upper-stored "
+                       "symmetric (stype %d and %d)", K->stype, M->stype);
+    if (K->nrow == 0) return FX_FAIL(ctx, FX_EINVAL, "eig_solve: the model has no DOFs");
+    if (o->nev && o->fmax_hz != 0)
+        return FX_FAIL(ctx, FX_EINVAL, "eig_solve: give either a number of modes "
+                       "(%zu) or a cut-off frequency (%g Hz), not both", o->nev,
+                       o->fmax_hz);
+    if (!o->nev && !(o->fmax_hz > 0 && isfinite(o->fmax_hz)))
+        return FX_FAIL(ctx, FX_EINVAL, "eig_solve: expected a number of modes > 0 or "
+                       "a positive finite cut-off frequency, got %zu modes and %g Hz",
+                       o->nev, o->fmax_hz);
+    if (o->nev > K->nrow)
+        return FX_FAIL(ctx, FX_EINVAL, "eig_solve: %zu modes asked for, but the model "
+                       "has only %zu DOFs", o->nev, K->nrow);
+    if (o->tol < 0 || o->rigid_tol < 0)
+        return FX_FAIL(ctx, FX_EINVAL, "eig_solve: negative tolerance");
+    return FX_OK;
+}
+
+/* max_i K_ii / M_ii over M_ii > 0: a lower bound of the largest eigenvalue
+ * (a Rayleigh quotient), the scale for "zero" eigenvalues and shifts. */
+static double diag_ratio_max(const cholmod_sparse *K, const cholmod_sparse *M)
+{
+    double s = 0;
+    for (size_t j = 0; j < K->nrow; j++) {
+        const double m = fx_sparse_get(M, (fx_idx)j, (fx_idx)j);
+        const double k = fx_sparse_get(K, (fx_idx)j, (fx_idx)j);
+        if (m > 0 && k / m > s) s = k / m;
+    }
+    return s;
+}
+
+static fx_code result_alloc(size_t n, size_t nev, eig_result **out, fx_ctx *ctx)
+{
+    eig_result *r = fx_calloc(ctx, 1, sizeof *r);
+    if (!r) return fx_ctx_code(ctx);
+    r->n = n;
+    r->nev = nev;
+    r->lambda = fx_malloc(ctx, nev ? nev : 1, sizeof *r->lambda);
+    r->X = fx_malloc(ctx, n * (nev ? nev : 1), sizeof *r->X);
+    r->residual = fx_malloc(ctx, nev ? nev : 1, sizeof *r->residual);
+    r->sturm_count = -1;
+    r->sturm_shift = NAN;
+    r->sturm_expected = -1;
+    r->sigma = NAN;
+    if (!r->lambda || !r->X || !r->residual) {
+        eig_result_destroy(&r);
+        return fx_ctx_code(ctx);
+    }
+    *out = r;
+    return FX_OK;
+}
+
+/* Signs (largest entry positive, for reproducible output), residuals and
+ * the rigid-body count.  Rigid modes have K x = 0, so ||K x|| is round-off:
+ * their residual is scaled by ||K||_1 ||x|| instead (a backward error). */
+static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_result *r,
+                      double rigid_thr, fx_ctx *ctx)
+{
+    const size_t n = r->n;
+    const double t0 = fx_wtime();
+    for (size_t j = 0; j < r->nev; j++) {
+        double *x = r->X + j * n, big = 0;
+        for (size_t i = 0; i < n; i++)
+            if (fabs(x[i]) > fabs(big)) big = x[i];
+        if (big < 0)
+            for (size_t i = 0; i < n; i++) x[i] = -x[i];
+    }
+    r->nrigid = 0;
+    for (size_t j = 0; j < r->nev; j++)
+        if (fabs(r->lambda[j]) <= rigid_thr) r->nrigid++;
+    const double k1 = fx_sparse_norm1(K, ctx);
+    double *KX = fx_malloc(ctx, n * EIG_RES_COLS, sizeof *KX);
+    double *MX = fx_malloc(ctx, n * EIG_RES_COLS, sizeof *MX);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!KX || !MX) goto done;
+    for (size_t j0 = 0; j0 < r->nev; j0 += EIG_RES_COLS) {
+        const size_t nc = r->nev - j0 < EIG_RES_COLS ? r->nev - j0 : EIG_RES_COLS;
+        const double *X = r->X + j0 * n;
+        if ((rc = fx_sparse_mult(K, 0, 1.0, X, n, 0.0, KX, n, nc, ctx))) goto done;
+        if ((rc = fx_sparse_mult(M, 0, 1.0, X, n, 0.0, MX, n, nc, ctx))) goto done;
+        for (size_t c = 0; c < nc; c++) {
+            const double lam = r->lambda[j0 + c];
+            double rr = 0, kk = 0, xx = 0;
+            for (size_t i = 0; i < n; i++) {
+                const double kx = KX[i + c * n], d = kx - lam * MX[i + c * n];
+                rr += d * d;
+                kk += kx * kx;
+                xx += X[i + c * n] * X[i + c * n];
+            }
+            const int rigid = fabs(lam) <= rigid_thr;
+            r->residual[j0 + c] = rigid ? sqrt(rr) / (k1 * sqrt(xx)) : sqrt(rr / kk);
+        }
+    }
+done:
+    free(KX);
+    free(MX);
+    fx_timing_add(ctx, "residuals", fx_wtime() - t0);
+    return rc;
+}
+
+/* Proves (or disproves) that no eigenvalue below the highest reported one
+ * was missed: count the eigenvalues below a shift just above it.  The
+ * shift keeps clear of round-off (relative 1e-4, absolute 1e-11 of the
+ * diagonal scale) and of the next converged eigenvalue, if known. */
+static fx_code certify(const cholmod_sparse *K, const cholmod_sparse *M, eig_result *r,
+                       double lambda_next, double scale, fx_ctx *ctx)
+{
+    if (r->nev == 0) return FX_OK;
+    const double top = r->lambda[r->nev - 1];
+    double delta = fmax(1e-4 * fabs(top), 1e-11 * scale);
+    long expected = (long)r->nev;
+    if (isfinite(lambda_next) && lambda_next > top) {
+        if (lambda_next - top <= 1e-8 * fabs(top)) {
+            expected++;                  /* a repeated eigenvalue straddles nev */
+            fx_warn(ctx, "eigenvalue %zu (%.10g) is repeated: one more mode has "
+                    "the same frequency; ask for %zu modes to get all of them",
+                    r->nev, top, r->nev + 1);
+        } else if (top + delta >= lambda_next) {
+            delta = 0.5 * (lambda_next - top);
+        }
+    }
+    const double s = top + delta;
+    long count = -1;
+    fx_code rc = eig_sturm_count(K, M, s, &count, ctx);
+    if (rc) return rc;
+    r->sturm_shift = s;
+    r->sturm_count = count;
+    r->sturm_expected = expected;
+    r->certified = count == expected;
+    if (!r->certified)
+        fx_warn(ctx, "NOT certified: the Sturm count at lambda = %.10g (%.6g Hz) finds "
+                "%ld eigenvalues below it, but %ld were found: %s", s,
+                sqrt(fmax(s, 0)) / (2 * M_PI), count, expected,
+                count > expected ? "modes were missed; rerun with a larger block "
+                "(--block) or a tighter tolerance"
+                : "fewer eigenvalues than modes reported (wrong shift or round-off "
+                  "at rigid-body level)");
+    return FX_OK;
+}
+
+static int want_certify(const eig_opts *o, double flops)
+{
+    if (o->certify >= 0) return o->certify;
+    return flops <= EIG_CERTIFY_AUTO_FLOPS;
+}
+
+/* All eigenpairs by LAPACK dsygvd; M must be positive definite. */
+static fx_code solve_dense(const cholmod_sparse *K, const cholmod_sparse *M,
+                           const eig_opts *o, double scale, eig_result **out,
+                           fx_ctx *ctx)
+{
+    const size_t n = K->nrow;
+    double *A = NULL, *B = NULL, *w = fx_malloc(ctx, n, sizeof *w);
+    fx_code rc = fx_ctx_code(ctx);
+    const double t0 = fx_wtime();
+    if (!w) goto done;
+    if ((rc = fx_sparse_to_dense(K, &A, ctx)) || (rc = fx_sparse_to_dense(M, &B, ctx)))
+        goto done;
+    if ((rc = fx_dense_sygv(n, A, n, B, n, w, ctx))) goto done;
+    size_t nev = o->nev;
+    if (!nev) {
+        const double cut = pow(2 * M_PI * o->fmax_hz, 2);
+        while (nev < n && w[nev] < cut) nev++;
+    }
+    eig_result *r = NULL;
+    if ((rc = result_alloc(n, nev, &r, ctx))) goto done;
+    memcpy(r->lambda, w, nev * sizeof *w);
+    memcpy(r->X, A, n * nev * sizeof *A);
+    r->dense = 1;
+    r->certified = 1;      /* the complete spectrum: nothing can be missed */
+    fx_timing_add(ctx, "dense eigensolve", fx_wtime() - t0);
+    if ((rc = finish(K, M, r, o->rigid_tol * scale, ctx))) {
+        eig_result_destroy(&r);
+        goto done;
+    }
+    *out = r;
+done:
+    free(A);
+    free(B);
+    free(w);
+    return rc;
+}
+
+/* Shift-invert Lanczos on the factor F of K - sigma M, then residuals and
+ * certification. */
+static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
+                            fx_chol *F, double sigma, const eig_opts *o, double scale,
+                            eig_result **out, fx_ctx *ctx)
+{
+    eig__lanczos_opts lo = {
+        .nev = o->nev,
+        .lambda_cut = o->nev ? 0 : pow(2 * M_PI * o->fmax_hz, 2),
+        .block = o->block ? o->block : 8,
+        .tol = 0.1 * o->tol,   /* the K-M residual runs ~5x the Lanczos one */
+        .max_restart = 200,
+    };
+    eig__lanczos_out lz;
+    const double t0 = fx_wtime();
+    fx_code rc = eig__lanczos(M, F, sigma, &lo, &lz, ctx);
+    fx_timing_add(ctx, "lanczos", fx_wtime() - t0);
+    if (rc) return rc;
+    if (o->nev && lz.nconv < o->nev) {
+        rc = FX_FAIL(ctx, FX_ENOCONV, "Lanczos: the Krylov space is exhausted after "
+                     "%zu of %zu modes (the mass matrix has rank %zu or less?)",
+                     lz.nconv, o->nev, lz.nconv);
+        eig__lanczos_out_free(&lz);
+        return rc;
+    }
+    eig_result *r = calloc(1, sizeof *r);
+    if (!r) {
+        eig__lanczos_out_free(&lz);
+        return FX_FAIL(ctx, FX_ENOMEM, "eig_result");
+    }
+    r->n = K->nrow;
+    r->nev = lz.nconv;
+    r->lambda = lz.lambda;
+    r->X = lz.X;
+    r->residual = fx_malloc(ctx, r->nev ? r->nev : 1, sizeof *r->residual);
+    r->sigma = sigma;
+    r->sturm_count = -1;
+    r->sturm_shift = NAN;
+    r->sturm_expected = -1;
+    r->block = lo.block;
+    r->nsolve = lz.nsolve;
+    r->nrestart = lz.nrestart;
+    r->basis_max = lz.basis_max;
+    r->factor_flops = fx_chol_flops(F);
+    r->factor_nnz = fx_chol_nnz(F);
+    if (!r->residual) rc = fx_ctx_code(ctx);
+    if (!rc) rc = finish(K, M, r, o->rigid_tol * scale, ctx);
+    if (!rc && want_certify(o, r->factor_flops))
+        rc = certify(K, M, r, lz.lambda_next, scale, ctx);
+    if (rc) {
+        eig_result_destroy(&r);
+        return rc;
+    }
+    *out = r;
+    return FX_OK;
+}
+
+static void fill_defaults(const eig_opts *in, eig_opts *o)
+{
+    *o = *in;
+    if (o->tol == 0) o->tol = 1e-10;
+    if (o->rigid_tol == 0) o->rigid_tol = 1e-10;
+    if (o->dense_below == 0) o->dense_below = EIG_DENSE_BELOW;
+}
+
+fx_code eig_solve(const cholmod_sparse *K, const cholmod_sparse *M, const eig_opts *opts,
+                  eig_result **out, fx_idx *bad_eq, fx_ctx *ctx)
+{
+    if (bad_eq) *bad_eq = -1;
+    fx_code rc = check_input(K, M, opts, ctx);
+    if (rc) return rc;
+    eig_opts o;
+    fill_defaults(opts, &o);
+    const double scale = diag_ratio_max(K, M);
+    if (!(scale > 0))
+        return FX_FAIL(ctx, FX_EINVAL, "eig_solve: the mass matrix has no positive "
+                       "diagonal entry matched by a positive stiffness");
+    if (K->nrow < o.dense_below) {
+        rc = solve_dense(K, M, &o, scale, out, ctx);
+        if (rc != FX_ENOTSPD) return rc;
+        fx_ctx_clear(ctx);                /* singular M: the sparse path copes */
+    }
+    /* A slightly negative automatic shift makes K - sigma M definite for a
+     * free-free model yet leaves the low spectrum well separated.  If
+     * round-off still defeats it, one retry with a larger shift. */
+    const int automatic = !isfinite(o.sigma);
+    double sigma = automatic ? -1e-9 * scale : o.sigma;
+    cholmod_sparse *A = NULL;
+    fx_chol *F = NULL;
+    fx_idx col = -1;
+    for (int attempt = 0;; attempt++) {
+        const double t0 = fx_wtime();
+        if ((rc = fx_sparse_add(K, 1.0, M, -sigma, &A, ctx))) goto done;
+        fx_timing_add(ctx, "shift", fx_wtime() - t0);
+        rc = fx_chol_create(&F, A, "K - sigma M", &col, ctx);
+        fx_sparse_free(&A, ctx);
+        if (rc != FX_ENOTSPD) break;
+        fx_ctx_clear(ctx);
+        if (!automatic || attempt == 1) {
+            if (bad_eq) *bad_eq = col;
+            rc = FX_FAIL(ctx, FX_ESINGULAR, "K - sigma M (sigma = %.6g) is singular or "
+                         "indefinite at equation %lld: %s", sigma, (long long)col,
+                         automatic ? "a DOF with neither stiffness nor mass, or a "
+                         "mechanism without mass"
+                         : "the shift must lie below the lowest eigenvalue");
+            goto done;
+        }
+        sigma *= 1e3;
+    }
+    if (rc) goto done;
+    rc = solve_sparse(K, M, F, sigma, &o, scale, out, ctx);
+done:
+    fx_chol_destroy(&F, ctx);
+    return rc;
+}
+
+fx_code eig_solve_factored(const cholmod_sparse *K, const cholmod_sparse *M,
+                           fx_chol *Kfactor, const eig_opts *opts, eig_result **out,
+                           fx_ctx *ctx)
+{
+    fx_code rc = check_input(K, M, opts, ctx);
+    if (rc) return rc;
+    if (!Kfactor || (size_t)fx_chol_n(Kfactor) != K->nrow)
+        return FX_FAIL(ctx, FX_EINVAL, "eig_solve_factored: the factor does not match "
+                       "K (%zu equations)", K->nrow);
+    eig_opts o;
+    fill_defaults(opts, &o);
+    const double scale = diag_ratio_max(K, M);
+    return solve_sparse(K, M, Kfactor, 0.0, &o, scale, out, ctx);
+}
