@@ -8,6 +8,7 @@ int cmd_info(int argc, char **argv);
 int cmd_export(int argc, char **argv);
 int cmd_reduce(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
+int cmd_modes(int argc, char **argv);
 
 int cmd_run(int argc, char **argv);
 

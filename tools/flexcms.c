@@ -15,6 +15,7 @@ static const cli_command commands[] = {
     {"simulate", "integrate a mechanism study (rigid and flexible links), write histories", cmd_simulate},
     {"export", "write a reduced body's matrices as Matrix Market", cmd_export},
     {"run", "run a pipeline file: mesh, assemble, reduce, compare, simulate, report", cmd_run},
+    {"modes", "natural frequencies and mode shapes, certified by a Sturm count", cmd_modes},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];
 

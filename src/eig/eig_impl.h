@@ -18,6 +18,8 @@ typedef struct eig__lanczos_out {
     double *X;             /* n x nconv, M-orthonormal                        */
     double lambda_next;    /* smallest converged eigenvalue above the ones
                               returned (NAN: none converged)                  */
+    int exhausted;         /* the Krylov space became invariant: X is an
+                              M-orthonormal basis of it (lambda unset)      */
     size_t nsolve, nrestart, basis_max;
     size_t nwanted_conv;   /* on FX_ENOCONV: wanted pairs that had converged  */
     size_t nwanted;        /* on FX_ENOCONV: pairs wanted                     */

@@ -37,6 +37,7 @@ typedef struct lz {
     size_t nsolve;
     int exhausted;               /* the Krylov space is invariant            */
     size_t nlock;                /* Q(:, 0:nlock) are locked Ritz vectors    */
+    size_t nvalid;               /* exhausted: W(:, 0:nvalid) are new        */
 } lz;
 
 static void lz_free(lz *z)
@@ -206,7 +207,8 @@ static fx_code lz_orth_block(lz *z, size_t m, fx_ctx *ctx)
             }
             if (nrm == 0) {                  /* no new direction: invariant */
                 z->exhausted = 1;
-                nrm = 1;
+                z->nvalid = c;
+                break;
             }
         }
         cblas_dscal((int)n, 1.0 / nrm, w, 1);
@@ -424,8 +426,28 @@ fx_code eig__lanczos(const cholmod_sparse *M, fx_chol *F, double sigma,
      * those below the cut; the fence is not). */
     size_t nsel = nact;
     const size_t l = z.nlock, ma = m - l;
-    if (!nev)
+    if (z.exhausted) {
+        /* An invariant space, span(Q, W(:, 0:nvalid)): return a basis of it
+         * (the caller's Rayleigh-Ritz with K and M is then exact). */
+        const size_t nb = m + z.nvalid;
+        out->lambda = fx_calloc(ctx, nb, sizeof *out->lambda);
+        out->X = fx_malloc(ctx, n * nb, sizeof *out->X);
+        if (!out->lambda || !out->X) {
+            rc = fx_ctx_code(ctx);
+            goto fail;
+        }
+        memcpy(out->X, z.Q, n * m * sizeof *out->X);
+        memcpy(out->X + m * n, z.W, n * z.nvalid * sizeof *out->X);
+        out->exhausted = 1;
+        out->nconv = nb;
+        out->nsolve = z.nsolve;
+        out->nrestart = nrestart;
+        out->basis_max = nb;
+        lz_free(&z);
+        return FX_OK;
+    } else if (!nev) {
         while (nsel > 0 && !(z.theta[nsel - 1] >= theta_cut)) nsel--;
+    }
     for (size_t j = nsel; j < ma; j++)
         if (lz_conv(&z, j, o->tol) && z.theta[j] > 0) {
             out->lambda_next = sigma + 1.0 / z.theta[j];

@@ -10,7 +10,7 @@
 #include "flexcms/dense.h"
 
 /* Below this size the dense path is cheaper than any factorization. */
-enum { EIG_DENSE_BELOW = 300, EIG_RES_COLS = 16 };
+enum { EIG_DENSE_BELOW = 300, EIG_RES_COLS = 16, EIG_ROW_CHUNK = 512 };
 /* Automatic certification while the simplicial LDL' costs at most this many
  * flops (about 10 s at the measured 1-2 Gflop/s, docs/eigensolver.md). */
 #define EIG_CERTIFY_AUTO_FLOPS 1e10
@@ -141,6 +141,47 @@ done:
     return rc;
 }
 
+/* Rayleigh-Ritz with K and M themselves on span(X): X' K X z = mu X' M X z,
+ * X <- X Z.  The Lanczos values come from the projected shift-inverted
+ * operator, whose eigenvalues dsyevd resolves to eps times the largest
+ * (1 / |sigma| for rigid-body modes); here each eigenvalue is as accurate
+ * as its vector allows. */
+static fx_code refine(const cholmod_sparse *K, const cholmod_sparse *M, eig_result *r,
+                      fx_ctx *ctx)
+{
+    const size_t n = r->n, k = r->nev;
+    if (k == 0) return FX_OK;
+    const double t0 = fx_wtime();
+    double *A = fx_malloc(ctx, k * k, sizeof *A), *B = fx_malloc(ctx, k * k, sizeof *B);
+    double *Y = fx_malloc(ctx, n * EIG_RES_COLS, sizeof *Y);
+    double *T = fx_malloc(ctx, (size_t)EIG_ROW_CHUNK * k, sizeof *T);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!A || !B || !Y || !T) goto done;
+    for (int which = 0; which < 2; which++)
+        for (size_t j0 = 0; j0 < k; j0 += EIG_RES_COLS) {
+            const size_t nc = k - j0 < EIG_RES_COLS ? k - j0 : EIG_RES_COLS;
+            if ((rc = fx_sparse_mult(which ? M : K, 0, 1.0, r->X + j0 * n, n, 0.0, Y, n,
+                                     nc, ctx)))
+                goto done;
+            fx_dense_gemm(1, 0, k, nc, n, 1.0, r->X, n, Y, n, 0.0,
+                          (which ? B : A) + j0 * k, k);
+        }
+    if ((rc = fx_dense_sygv(k, A, k, B, k, r->lambda, ctx))) goto done;
+    for (size_t r0 = 0; r0 < n; r0 += EIG_ROW_CHUNK) {
+        const size_t nr = n - r0 < EIG_ROW_CHUNK ? n - r0 : EIG_ROW_CHUNK;
+        fx_dense_gemm(0, 0, nr, k, k, 1.0, r->X + r0, n, A, k, 0.0, T, EIG_ROW_CHUNK);
+        for (size_t j = 0; j < k; j++)
+            memcpy(r->X + r0 + j * n, T + j * EIG_ROW_CHUNK, nr * sizeof *T);
+    }
+done:
+    free(A);
+    free(B);
+    free(Y);
+    free(T);
+    fx_timing_add(ctx, "rayleigh-ritz (K, M)", fx_wtime() - t0);
+    return rc;
+}
+
 /* Proves (or disproves) that no eigenvalue below the highest reported one
  * was missed: count the eigenvalues below a shift just above it.  The
  * shift keeps clear of round-off (relative 1e-4, absolute 1e-11 of the
@@ -242,7 +283,7 @@ static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
     fx_code rc = eig__lanczos(M, F, sigma, &lo, &lz, ctx);
     fx_timing_add(ctx, "lanczos", fx_wtime() - t0);
     if (rc) return rc;
-    if (o->nev && lz.nconv < o->nev) {
+    if (o->nev && lz.nconv < o->nev) {   /* exhausted below nev */
         rc = FX_FAIL(ctx, FX_ENOCONV, "Lanczos: the Krylov space is exhausted after "
                      "%zu of %zu modes (the mass matrix has rank %zu or less?)",
                      lz.nconv, o->nev, lz.nconv);
@@ -263,13 +304,25 @@ static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
     r->sturm_count = -1;
     r->sturm_shift = NAN;
     r->sturm_expected = -1;
-    r->block = lo.block;
+    r->block = lo.block < K->nrow ? lo.block : K->nrow;
     r->nsolve = lz.nsolve;
     r->nrestart = lz.nrestart;
     r->basis_max = lz.basis_max;
     r->factor_flops = fx_chol_flops(F);
     r->factor_nnz = fx_chol_nnz(F);
     if (!r->residual) rc = fx_ctx_code(ctx);
+    if (!rc) rc = refine(K, M, r, ctx);
+    if (!rc && lz.exhausted) {          /* keep the wanted ones of the space */
+        size_t keep = r->nev;
+        if (o->nev) {
+            keep = o->nev < r->nev ? o->nev : r->nev;
+        } else {
+            keep = 0;
+            while (keep < r->nev && r->lambda[keep] < lo.lambda_cut) keep++;
+        }
+        lz.lambda_next = keep < r->nev ? r->lambda[keep] : NAN;
+        r->nev = keep;
+    }
     if (!rc) rc = finish(K, M, r, o->rigid_tol * scale, ctx);
     if (!rc && want_certify(o, r->factor_flops))
         rc = certify(K, M, r, lz.lambda_next, scale, ctx);
@@ -325,7 +378,7 @@ fx_code eig_solve(const cholmod_sparse *K, const cholmod_sparse *M, const eig_op
         if (!automatic || attempt == 1) {
             if (bad_eq) *bad_eq = col;
             rc = FX_FAIL(ctx, FX_ESINGULAR, "K - sigma M (sigma = %.6g) is singular or "
-                         "indefinite at equation %lld: %s", sigma, (long long)col,
+                         "indefinite at (0-based) equation %lld: %s", sigma, (long long)col,
                          automatic ? "a DOF with neither stiffness nor mass, or a "
                          "mechanism without mass"
                          : "the shift must lie below the lowest eigenvalue");

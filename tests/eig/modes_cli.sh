@@ -1,0 +1,76 @@
+#!/bin/sh
+# flexcms modes end to end: the bundled bar against its discrete closed
+# form, a free-free chain's rigid mode, output files, and bad input.
+# Usage: modes_cli.sh FLEXCMS DATA_DIR
+FX=$1
+DATA=$2
+fails=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+expect_status() {   # expect_status WANT DESCRIPTION CMD...
+    want=$1; what=$2; shift 2
+    "$@" >"$tmp/out" 2>"$tmp/err"
+    got=$?
+    [ "$got" = "$want" ] || { fail "$what: exit $got, want $want"; cat "$tmp/err"; }
+}
+expect_in() {       # expect_in FILE TEXT DESCRIPTION
+    grep -q -- "$2" "$1" || { fail "$3: '$2' not in:"; cat "$1"; }
+}
+
+# Fixed-free bar, 10 consistent-mass elements: f_k = sqrt(lambda_k) / 2 pi
+# with lambda_k = 6E/(rho h^2) (1 - cos t)/(2 + cos t), t = (2k-1) pi / 20.
+ref=$(awk 'BEGIN { pi = atan2(0, -1); E = 210e9; rho = 7850; h = 0.1;
+  for (k = 1; k <= 4; k++) { t = (2*k - 1) * pi / 20;
+    l = 6*E/(rho*h*h) * (1 - cos(t)) / (2 + cos(t)); printf "%.6f ", sqrt(l)/(2*pi) } }')
+for path in "" "--dense-below 1"; do
+    # shellcheck disable=SC2086
+    expect_status 0 "bar modes $path" "$FX" modes -n 4 $path --csv "$tmp/bar.csv" \
+        "$DATA/examples/bar10"
+    k=0
+    for f in $ref; do
+        k=$((k + 1))
+        got=$(awk -F, -v k="$k" 'NR == k + 1 { print $2 }' "$tmp/bar.csv")
+        awk -v a="$got" -v b="$f" 'BEGIN { d = a - b; if (d < 0) d = -d;
+            exit !(d <= 1e-9 * b) }' || fail "bar mode $k ($path): $got Hz, want $f"
+    done
+    expect_in "$tmp/out" "certified\|complete spectrum" "bar certified ($path)"
+done
+expect_status 0 "bar --json" "$FX" modes --json -n 3 --K "$DATA/examples/bar10_K.mtx" \
+    --M "$DATA/examples/bar10_M.mtx"
+for key in '"dofs":10' '"frequencies_hz":\[' '"residuals":\[' '"rigid_body_modes":0' \
+           '"timings_s":{' '"certified":true'; do
+    expect_in "$tmp/out" "$key" "json $key"
+done
+
+# A free-free chain of three unit masses: eigenvalues 0, 1, 3.
+printf '%%%%MatrixMarket matrix coordinate real symmetric\n3 3 5\n1 1 1\n2 1 -1\n2 2 2\n3 2 -1\n3 3 1\n' > "$tmp/ff_K.mtx"
+printf '%%%%MatrixMarket matrix coordinate real symmetric\n3 3 3\n1 1 1\n2 2 1\n3 3 1\n' > "$tmp/ff_M.mtx"
+for path in "" "--dense-below 1"; do
+    # shellcheck disable=SC2086
+    expect_status 0 "free-free $path" "$FX" modes --json -n 2 $path "$tmp/ff"
+    expect_in "$tmp/out" '"rigid_body_modes":1' "one rigid mode ($path)"
+    expect_in "$tmp/out" '"frequencies_hz":\[[-0-9.e]*,0.159154943' "f2 = 1/(2 pi) ($path)"
+done
+# A zero shift on a free-free model: singular, the row is named.
+expect_status 1 "free-free at shift 0" "$FX" modes -n 2 --dense-below 1 --shift 0 "$tmp/ff"
+expect_in "$tmp/err" "singular matrix" "singular message"
+expect_in "$tmp/err" "row [0-9]* of" "singular row named"
+
+# Bad input.
+expect_status 1 "more modes than DOFs" "$FX" modes -n 11 "$DATA/examples/bar10"
+expect_in "$tmp/err" "only 10 DOFs" "too many modes message"
+expect_status 2 "-n 0" "$FX" modes -n 0 "$DATA/examples/bar10"
+expect_status 2 "negative --fmax" "$FX" modes --fmax -3 "$DATA/examples/bar10"
+expect_status 2 "-n and --fmax" "$FX" modes -n 3 --fmax 100 "$DATA/examples/bar10"
+expect_status 1 "missing model" "$FX" modes "$tmp/nothing"
+expect_in "$tmp/err" "no such matrix set" "missing model message"
+expect_status 2 "no model" "$FX" modes
+printf '%%%%MatrixMarket matrix coordinate real symmetric\n3 3 2\n1 1 1\n2 x 1\n' > "$tmp/bad_K.mtx"
+cp "$tmp/ff_M.mtx" "$tmp/bad_M.mtx"
+expect_status 1 "malformed K" "$FX" modes "$tmp/bad"
+expect_in "$tmp/err" "bad_K.mtx:4" "malformed file and line"
+[ ! -e "$tmp/none.csv" ] || fail "csv written on failure"
+
+echo "modes_cli: $fails failed"
+[ "$fails" -eq 0 ]
