@@ -48,6 +48,7 @@ typedef struct runner {
     run_stage st[8];
     size_t nst;
     char model[PATH_MAX + 32];   /* the mesh the flexcms stages read     */
+    char failed[1400];           /* a stage's own error, printed as is   */
     fx_ctx *ctx;
 } runner;
 
@@ -205,7 +206,8 @@ static fx_code stage(runner *r, const char *name, argvec *a, const char *const *
             last_line(log_path, line, sizeof line);
             unlink(tmp_path);
             if (!line[0]) snprintf(line, sizeof line, "exit status %d (see logs/%s.log)", code, name);
-            return FX_FAIL(r->ctx, FX_EEXTERN, "%sstage %s failed: %s", r->label, name, line);
+            snprintf(r->failed, sizeof r->failed, "%sstage %s failed: %s", r->label, name, line);
+            return FX_FAIL(r->ctx, FX_EEXTERN, "%s", r->failed);
         }
         if (json && rename(tmp_path, json_path))
             return FX_FAIL_IN(r->ctx, FX_EIO, json_path, 0, "cannot rename: %s", strerror(errno));
@@ -449,7 +451,8 @@ static int one_case(const char *path, const run_var *over, size_t nover, const c
     run_plan_free(&p);
     if (!rc) status = CLI_OK;
 done:
-    if (status != CLI_OK) cli_fail("run", ctx);
+    if (status != CLI_OK && r.failed[0]) fprintf(stderr, "flexcms run: %s\n", r.failed);
+    else if (status != CLI_OK) cli_fail("run", ctx);
     runner_free(&r);
     fx_ctx_destroy(&ctx);
     return status;

@@ -16,3 +16,9 @@ if gmsh.found() and debian_python.found()
             meson.current_build_dir() / 'bundled'],
     suite : 'studies', timeout : 300)
 endif
+if debian_python.found()
+  test('docs_examples', debian_python,
+    args : [files('doc_examples.py'), flexcms_exe, meson.project_source_root(),
+            meson.current_build_dir() / 'doc_examples'],
+    suite : 'studies', timeout : 300)
+endif
