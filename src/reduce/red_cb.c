@@ -499,6 +499,137 @@ done:
     return rc;
 }
 
+/* S_ab = T' G_ab T by the block formulas (T not formed):
+ *   [G_bb + G_bi Psi + Psi' G_ib + Psi' G_ii Psi,  G_bi Phi + Psi' G_ii Phi;
+ *    Phi' G_ib + Phi' G_ii Psi,                    Phi' G_ii Phi]
+ * and sx_ab = T' G_ab' X0 (X0 the position field: its a-component is x_a,
+ * exactly, for every element family).  Into S_ab (n x n, leading n). */
+static fx_code field_block(red_cb *cb, const cholmod_sparse *G, const double *X0, double *S,
+                           double *sx, fx_ctx *ctx)
+{
+    const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm, n = nb + nm, N = cb->n;
+    cholmod_sparse *Gii = NULL, *Gib = NULL, *Gbi = NULL, *Gbb = NULL;
+    double *W = fx_malloc(ctx, ni * n, sizeof *W);       /* G_ii [Psi Phi] */
+    double *P = fx_malloc(ctx, ni * n, sizeof *P);       /* [Psi Phi]      */
+    double *B = fx_malloc(ctx, nb * n, sizeof *B);       /* G_bi [Psi Phi] */
+    double *C = fx_malloc(ctx, nb * n, sizeof *C);       /* G_ib' [Psi Phi] */
+    double *Gd = NULL, *y = fx_malloc(ctx, N, sizeof *y);
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc ||
+        (rc = fx_sparse_submatrix(G, cb->ieq, (fx_idx)ni, cb->ieq, (fx_idx)ni, &Gii, ctx)) ||
+        (rc = fx_sparse_submatrix(G, cb->ieq, (fx_idx)ni, cb->beq, (fx_idx)nb, &Gib, ctx)) ||
+        (rc = fx_sparse_submatrix(G, cb->beq, (fx_idx)nb, cb->ieq, (fx_idx)ni, &Gbi, ctx)) ||
+        (rc = fx_sparse_submatrix(G, cb->beq, (fx_idx)nb, cb->beq, (fx_idx)nb, &Gbb, ctx)) ||
+        (rc = fx_sparse_to_dense(Gbb, &Gd, ctx)))
+        goto done;
+    memcpy(P, cb->Psi, ni * nb * sizeof *P);
+    if (nm) memcpy(P + ni * nb, cb->Phi, ni * nm * sizeof *P);
+    if ((rc = fx_sparse_mult(Gii, 0, 1.0, P, ni, 0.0, W, ni, n, ctx)) ||
+        (rc = fx_sparse_mult(Gbi, 0, 1.0, P, ni, 0.0, B, nb, n, ctx)) ||
+        (rc = fx_sparse_mult(Gib, 1, 1.0, P, ni, 0.0, C, nb, n, ctx)))
+        goto done;
+    /* S = P' W (all blocks' G_ii terms), then the b rows and columns. */
+    fx_dense_gemm(1, 0, n, n, ni, 1.0, P, ni, W, ni, 0.0, S, n);
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < nb; i++) {
+            S[i + j * n] += B[i + j * nb];              /* G_bi [Psi Phi]  */
+            S[j + i * n] += C[i + j * nb];              /* [Psi Phi]' G_ib */
+        }
+    for (size_t j = 0; j < nb; j++)
+        for (size_t i = 0; i < nb; i++) S[i + j * n] += Gd[i + j * nb];
+    if ((rc = fx_sparse_mult(G, 1, 1.0, X0, N, 0.0, y, N, 1, ctx))) goto done;
+    apply_Tt(cb, y, sx);
+done:
+    fx_sparse_free(&Gii, ctx);
+    fx_sparse_free(&Gib, ctx);
+    fx_sparse_free(&Gbi, ctx);
+    fx_sparse_free(&Gbb, ctx);
+    free(W);
+    free(P);
+    free(B);
+    free(C);
+    free(Gd);
+    free(y);
+    return rc;
+}
+
+/* S and sx from src/fe's field mass matrices, when the system was assembled
+ * from a model with elements; checked by t_a' G_aa t_a = m. */
+static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
+{
+    red_body *b = cb->body;
+    const fe_model *m = fe_system_model(cb->sys);
+    const size_t N = cb->n, n = b->n;
+    if (!m || fe_model_nelements(m) == 0) {
+        fx_info(ctx, "no element model: the field-mass data S and sx are not available");
+        return FX_OK;
+    }
+    const double t0 = fx_wtime();
+    const int na = b->dim == 2 ? 2 : 3;
+    double *X0 = fx_malloc(ctx, N, sizeof *X0), *t = fx_malloc(ctx, N, sizeof *t);
+    double *Gt = fx_malloc(ctx, N, sizeof *Gt);
+    double *S = fx_malloc(ctx, n * n, sizeof *S), *sx = fx_malloc(ctx, n, sizeof *sx);
+    fx_code rc = fx_ctx_code(ctx);
+    cholmod_sparse *G = NULL;
+    if (rc) goto done;
+    for (size_t j = 0; j < N; j++) {
+        const double *x = fe_system_dof_xyz(cb->sys, j);
+        const int c = fe_system_dof_comp(cb->sys, j);
+        X0[j] = x && c <= 3 ? x[c - 1] : 0;
+    }
+    for (int a = 0; a < na && !rc; a++)
+        for (int c = a; c < na && !rc; c++) {
+            if ((rc = fe_assemble_field_mass(cb->sys, a, c, &G, ctx))) {
+                if (rc == FX_ENOMEM) goto done;
+                fx_warn(ctx, "field mass matrices unavailable (%s): S and sx are not stored",
+                        fx_ctx_status(ctx)->msg);
+                fx_ctx_clear(ctx);
+                rc = FX_OK;
+                goto done;
+            }
+            if (a == c) {
+                /* A rigid translation in a carries the whole mass. */
+                for (size_t j = 0; j < N; j++) t[j] = fe_system_dof_comp(cb->sys, j) == a + 1;
+                if ((rc = fx_sparse_mult(G, 0, 1.0, t, N, 0.0, Gt, N, 1, ctx))) goto done;
+                double mt = 0;
+                for (size_t j = 0; j < N; j++) mt += t[j] * Gt[j];
+                if (!(fabs(mt - b->mass) <= 1e-8 * fabs(b->mass))) {
+                    fx_warn(ctx, "field mass G_%c%c carries mass %.10g, not the model's %.10g: "
+                            "S and sx are not stored", "xyz"[a], "xyz"[a], mt, b->mass);
+                    goto done;
+                }
+            }
+            if ((rc = field_block(cb, G, X0, S, sx, ctx))) goto done;
+            double *Sab = b->S + (size_t)(a + 3 * c) * n * n, *Sba = b->S + (size_t)(c + 3 * a) * n * n;
+            for (size_t j = 0; j < n; j++)
+                for (size_t i = 0; i < n; i++) {
+                    Sab[i + j * n] = S[i + j * n];
+                    Sba[j + i * n] = S[i + j * n];
+                }
+            memcpy(b->sx + (size_t)(a + 3 * c) * n, sx, n * sizeof *sx);
+            if (a != c) {
+                /* sx_ba = T' G_ba' X0 = T' G_ab X0. */
+                if ((rc = fx_sparse_mult(G, 0, 1.0, X0, N, 0.0, Gt, N, 1, ctx))) goto done;
+                apply_Tt(cb, Gt, b->sx + (size_t)(c + 3 * a) * n);
+            }
+            fx_sparse_free(&G, ctx);
+        }
+    b->have_field_mass = 1;
+done:
+    if (!b->have_field_mass) {
+        memset(b->S, 0, 9 * n * n * sizeof *b->S);
+        memset(b->sx, 0, 9 * n * sizeof *b->sx);
+    }
+    fx_sparse_free(&G, ctx);
+    free(X0);
+    free(t);
+    free(Gt);
+    free(S);
+    free(sx);
+    fx_timing_add(ctx, "field mass", fx_wtime() - t0);
+    return rc;
+}
+
 /* Rows of T_fe T_cb at the requested all-DOF indices. */
 static fx_code recovery(red_cb *cb, const red_opts *o, fx_ctx *ctx)
 {
@@ -611,6 +742,7 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
     snprintf(b->units, sizeof b->units, "%s", o->units ? o->units : "");
     if ((rc = project(cb, K, M, Kii, Kib, Mii, Mib, lambda, ctx))) goto fail;
     if ((rc = invariants(cb, K, M, ctx))) goto fail;
+    if ((rc = field_mass(cb, ctx))) goto fail;
     if (o->nrec && (rc = recovery(cb, o, ctx))) goto fail;
     fx_chol_destroy(&F, ctx);
     fx_sparse_free(&Kii, ctx);

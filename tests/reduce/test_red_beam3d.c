@@ -10,6 +10,7 @@
 
 #include "flexcms/reduce.h"
 #include "fx_test.h"
+#include "red_checks.h"
 
 int main(void)
 {
@@ -88,6 +89,7 @@ int main(void)
     EXPECT(b->check_mass_rel < 1e-12);
     EXPECT(b->check_com_rel < 1e-12);
     EXPECT(b->check_inertia_rel < 1e-12);
+    check_field_rigid(b, 3);
 
     /* With one end clamped (an SPC) the model is not free: the rigid-body
      * checks do not apply and are NaN. */

@@ -135,6 +135,7 @@ static void test_beam(fx_ctx *ctx)
     EXPECT_NEAR(b->ixyz[3], x0[0] + L * c, 1e-14, 0);
     EXPECT_NEAR(b->ixyz[4], x0[1] + L * s, 1e-14, 0);
     EXPECT_EQ_INT(b->bcomp[2], FE_RZ);
+    EXPECT_EQ_INT(b->have_field_mass, 0);   /* bare matrices: no element fields */
 
     double *T = malloc(n * nb * sizeof *T), Kr[36], Mr[36];
     dense_guyan(sys, beq, nb, T, Kr, Mr, ctx);

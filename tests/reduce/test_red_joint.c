@@ -9,6 +9,7 @@
 
 #include "flexcms/reduce.h"
 #include "fx_test.h"
+#include "red_checks.h"
 
 enum { NSEG = 12 };
 
@@ -89,6 +90,7 @@ int main(void)
     EXPECT(b->check_mass_rel < 1e-12);
     EXPECT(b->check_com_rel < 1e-12);
     EXPECT(b->check_inertia_rel < 1e-12);
+    check_field_rigid(b, 2);
 
     /* A rigid rotation theta about the origin, in interface coordinates:
      * u = (-theta y, theta x), RZ = theta at both joint nodes. */

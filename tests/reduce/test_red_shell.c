@@ -11,6 +11,7 @@
 
 #include "flexcms/reduce.h"
 #include "fx_test.h"
+#include "red_checks.h"
 
 enum { NX = 24, NY = 4 };
 
@@ -75,6 +76,7 @@ int main(void)
     EXPECT(b->check_mass_rel < 1e-12);
     EXPECT(b->check_com_rel < 1e-12);
     EXPECT(b->check_inertia_rel < 1e-11);
+    check_field_rigid(b, 3);
     free(beq);
     red_cb_destroy(&cb, ctx);
     fe_system_destroy(&sys, ctx);

@@ -8,6 +8,7 @@
 
 #include "flexcms/reduce.h"
 #include "fx_test.h"
+#include "red_checks.h"
 
 enum { NX = 8, NY = 2, NZ = 2 };
 
@@ -83,6 +84,21 @@ int main(void)
     EXPECT(b->check_mass_rel < 1e-12);
     EXPECT(b->check_com_rel < 1e-12);
     EXPECT(b->check_inertia_rel < 1e-12);
+
+    /* Field mass data: solids have no rotary inertia, so S_xx + S_yy + S_zz
+     * is M_cb. */
+    EXPECT_EQ_INT(b->have_field_mass, 1);
+    const size_t n = b->n;
+    double dm = 0, mn = 0;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) {
+            double s = 0;
+            for (int a = 0; a < 3; a++) s += b->S[(size_t)(a + 3 * a) * n * n + i + j * n];
+            dm = fmax(dm, fabs(s - b->M[i + j * n]));
+            mn = fmax(mn, fabs(b->M[i + j * n]));
+        }
+    EXPECT_NEAR(dm / mn, 0, 0, 1e-12);
+    check_field_rigid(b, 3);
     free(beq);
     red_cb_destroy(&cb, ctx);
     fe_system_destroy(&sys, ctx);

@@ -1,0 +1,44 @@
+/* Checks of a reduced body's field-mass data against its own mass and
+ * first moment: rigid translations t_c of the interface give
+ * t_c' S_ab t_d = m delta_ac delta_bd and sx_ab . t_c = s_a delta_bc, for
+ * a, b, c, d < na (2 planar, 3 spatial), to 1e-10 relative: the interface
+ * rigid vectors reproduce rigid motion only to check_rigid_repro (1e-11 for
+ * a shell strip). */
+#ifndef RED_CHECKS_H
+#define RED_CHECKS_H
+
+#include <stdlib.h>
+
+#include "flexcms/reduce.h"
+#include "fx_test.h"
+
+static inline void check_field_rigid(const red_body *b, int na)
+{
+    const size_t n = b->n, nb = b->nb;
+    double *tb = calloc(3 * n, sizeof *tb);
+    for (size_t k = 0; k < nb; k++)
+        if (b->bcomp[k] <= 3) tb[(size_t)(b->bcomp[k] - 1) * n + k] = 1;
+    EXPECT_EQ_INT(b->have_field_mass, 1);
+    for (int a = 0; a < na; a++)
+        for (int bb = 0; bb < na; bb++) {
+            const double *Sab = b->S + (size_t)(a + 3 * bb) * n * n;
+            const double *sxab = b->sx + (size_t)(a + 3 * bb) * n;
+            for (int c = 0; c < na; c++) {
+                const double *tc = tb + (size_t)c * n;
+                double sxt = 0;
+                for (size_t i = 0; i < n; i++) sxt += sxab[i] * tc[i];
+                EXPECT_NEAR(sxt, bb == c ? b->first_moment[a] : 0, 0,
+                            1e-10 * (fabs(b->first_moment[0]) + b->mass));
+                for (int d = 0; d < na; d++) {
+                    const double *td = tb + (size_t)d * n;
+                    double q = 0;
+                    for (size_t j = 0; j < n; j++)
+                        for (size_t i = 0; i < n; i++) q += tc[i] * Sab[i + j * n] * td[j];
+                    EXPECT_NEAR(q, a == c && bb == d ? b->mass : 0, 0, 1e-10 * b->mass);
+                }
+            }
+        }
+    free(tb);
+}
+
+#endif
