@@ -210,6 +210,33 @@ const cholmod_sparse *fe_system_T(const fe_system *s);
 FX_NODISCARD fx_code fe_assemble_field_mass(const fe_system *s, int a, int b,
                                             cholmod_sparse **G, fx_ctx *ctx);
 
+/* Strain and stress recovery at a point of element elem_id: strain = E u,
+ * stress = S u over the independent DOFs (E, S: 6 x n sparse, either may be
+ * NULL), so a gauge can be precomputed once and applied to every
+ * displacement (also reduced ones, through T_cb).
+ * - solids, plane elements, shells: global axes, components xx yy zz xy
+ *   xz yz (engineering shear strains); xi are the element's natural
+ *   coordinates (triangles and tetrahedra: area/volume coordinates 0..1);
+ *   shells: xi[2] in [-1, 1] through the thickness (+1: the side the
+ *   normal n = x,xi x x,eta points to), so +-1 are the surface strains.
+ *   Plane stress: zz is the Poisson contraction; plane strain: zz = 0.
+ * - beams and trusses: local axes (x along the element, y, z the section
+ *   axes): xi[0] in [-1, 1] from node 1 to node 2, xi[1], xi[2] the fibre
+ *   offsets y, z; component xx is the axial strain of that fibre (tension,
+ *   bending), xy and xz the torsion shear strains of a circular section
+ *   (-z, y) theta_x'; the others are zero.  Planar beams: y in the plane.
+ * Incompatible modes (Q4, hex8, S4) and MITC shear are recovered as in the
+ * stiffness.  Stress = D strain with the 3D isotropic D (continuum and
+ * shells; plane stress and shells have zero normal stress zz) or E, G
+ * (beams, trusses). */
+FX_NODISCARD fx_code fe_strain_operator(const fe_system *s, long elem_id,
+                                        const double xi[3], cholmod_sparse **E,
+                                        cholmod_sparse **S, fx_ctx *ctx);
+/* strain[6], stress[6] (either may be NULL) from u (n independent DOFs). */
+FX_NODISCARD fx_code fe_recover_strain(const fe_system *s, const double *u, long elem_id,
+                                       const double xi[3], double strain[6],
+                                       double stress[6], fx_ctx *ctx);
+
 /* Factors K (sparse Cholesky).  If K is singular, fails with FX_ENOTSPD and
  * a message naming the node and component of a DOF without stiffness (an
  * unconstrained rigid-body motion, a mechanism, a shell's drilling or a

@@ -44,9 +44,9 @@ fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
         return fe__beam_matrices(e, ke, me, ws->buf, ctx);
     case FE_T3: case FE_Q4: case FE_T6: case FE_Q8:
     case FE_TET4: case FE_TET10: case FE_HEX8: case FE_HEX20:
-        return fe__continuum_matrices(e, ke, me, ws->buf, ctx);
+        return fe__continuum_matrices(e, ke, me, NULL, ws->buf, ctx);
     case FE_S3: case FE_S4: case FE_S8:
-        return fe__shell_matrices(e, ke, me, ws->buf, ctx);
+        return fe__shell_matrices(e, ke, me, NULL, ws->buf, ctx);
     default:
         return FX_FAIL(ctx, FX_EUNSUP, "element %ld: type %s is not implemented", e->id,
                        fe_elem_type_name(e->type));

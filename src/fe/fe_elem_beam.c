@@ -234,3 +234,46 @@ int fe__beam_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_c
     }
     return 4;
 }
+
+fx_code fe__beam_strain(const fe__elem *e, const double *xi, double *Br, fx_ctx *ctx)
+{
+    beam_geo bg;
+    fx_code rc = beam_setup(e, &bg, ctx);
+    if (rc) return rc;
+    const double L = bg.L, r = (xi[0] + 1) / 2, y = xi[1], z = e->dim == 2 ? 0 : xi[2];
+    /* derivatives along x of the rotation shape functions (interdependent
+     * interpolation; Euler-Bernoulli at phi = 0): theta' = sum dG_k q_k */
+    double dGv[4], dGw[4];
+    for (int pl = 0; pl < 2; pl++) {
+        const double phi = pl ? bg.phiz : bg.phiy, f = 1 / (1 + phi);
+        double *d = pl ? dGw : dGv;
+        d[0] = 6 * f / (L * L) * (2 * r - 1);
+        d[1] = f / L * (6 * r - (4 + phi));
+        d[2] = -d[0];
+        d[3] = f / L * (6 * r - (2 - phi));
+    }
+    /* local rows: axial strain at the fibre, torsion shear (circular-section
+     * formula) */
+    double Bl[6 * 12] = {0};
+    Bl[0 + 6 * 0] = -1 / L;
+    Bl[0 + 6 * 6] = 1 / L;
+    static const int iv[4] = {1, 5, 7, 11}, iw[4] = {2, 4, 8, 10};
+    for (int k = 0; k < 4; k++) {
+        Bl[0 + 6 * iv[k]] += -y * dGv[k];
+        Bl[0 + 6 * iw[k]] += -z * ((k & 1) ? -dGw[k] : dGw[k]);
+    }
+    Bl[3 + 6 * 3] = z / L, Bl[3 + 6 * 9] = -z / L;     /* gamma_xy = -z th_x' */
+    Bl[4 + 6 * 3] = -y / L, Bl[4 + 6 * 9] = y / L;     /* gamma_xz = y th_x' */
+    /* to global DOFs: Br = Bl T, T = diag(R, R, R, R) */
+    static const int keep[6] = {0, 1, 5, 6, 7, 11};
+    const int planar = e->dim == 2, nd = planar ? 6 : 12;
+    for (int c = 0; c < nd; c++) {
+        const int g = planar ? keep[c] : c, gb = g / 3, gk = g % 3;
+        for (int row = 0; row < 6; row++) {
+            double v = 0;
+            for (int i = 0; i < 3; i++) v += Bl[row + 6 * (3 * gb + i)] * bg.R[3 * i + gk];
+            Br[row + 6 * c] = v;
+        }
+    }
+    return FX_OK;
+}

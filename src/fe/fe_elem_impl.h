@@ -50,8 +50,10 @@ FX_NODISCARD fx_code fe__beam_matrices(const fe__elem *e, double *ke, double *me
 
 /* Continuum (plane and solid) elements, fe_elem_iso.c. */
 int fe__continuum_nsd(fe_elem_type t);          /* 2 plane, 3 solid          */
+/* xout (may be NULL): the condensation X = Kii^-1 Kic of the incompatible
+ * modes (ni x nd), so their amplitudes are -X u. */
 FX_NODISCARD fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me,
-                                            double *work, fx_ctx *ctx);
+                                            double *xout, double *work, fx_ctx *ctx);
 /* Shape functions N and their natural derivatives dN (3 per node) of any
  * element type with an isoparametric interpolation (plane, solid, shell). */
 void fe__shape(fe_elem_type t, const double *xi, double *N, double *dN);
@@ -67,7 +69,21 @@ void fe__strain_rows(int nsd, int nn, const double *dNx, double *B);
 
 /* Shells S3 S4 S8, fe_elem_shell.c. */
 FX_NODISCARD fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me,
-                                        double *work, fx_ctx *ctx);
+                                        double *xout, double *work, fx_ctx *ctx);
+
+/* Strain recovery: Br (6 x nd, column-major) maps the element DOFs to the
+ * strain at natural point xi.  Continuum and shells: global axes, xx yy zz
+ * xy xz yz with engineering shear (shells: xi[2] is the thickness
+ * coordinate in [-1, 1]); beams and trusses: local axes, x along the
+ * element, xi[0] in [-1, 1] along it, xi[1], xi[2] the fibre offsets y, z
+ * in the section axes. */
+FX_NODISCARD fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br,
+                                          double *work, fx_ctx *ctx);
+FX_NODISCARD fx_code fe__shell_strain(const fe__elem *e, const double *xi, double *Br,
+                                      double *work, fx_ctx *ctx);
+FX_NODISCARD fx_code fe__beam_strain(const fe__elem *e, const double *xi, double *Br,
+                                     fx_ctx *ctx);
+void fe__truss_strain(const fe__elem *e, double *Br);
 
 /* Translational displacement field of an element at nq quadrature points
  * (the field mass): weight wq[q] (rho dV included) and Phi_q, 3 x nd

@@ -332,8 +332,8 @@ int fe__continuum_nsd(fe_elem_type t)
     return t == FE_T3 || t == FE_Q4 || t == FE_T6 || t == FE_Q8 ? 2 : 3;
 }
 
-fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double *work,
-                               fx_ctx *ctx)
+fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double *xout,
+                               double *work, fx_ctx *ctx)
 {
     const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
     const int nstr = nsd == 2 ? 3 : 6;
@@ -423,6 +423,7 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
                 for (int k = 0; k < ni; k++) s += Kci[r + nd * k] * X[k + ni * c];
                 ke[r + nd * c] -= s;
             }
+        if (xout) memcpy(xout, X, sizeof *X * (size_t)(ni * nd));
     }
     for (int c = 0; c < nd; c++)
         for (int r = 0; r < c; r++) ke[c + nd * r] = ke[r + nd * c];
@@ -465,4 +466,52 @@ int fe__continuum_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx,
     }
     *rc = FX_OK;
     return nq;
+}
+
+fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br, double *work,
+                             fx_ctx *ctx)
+{
+    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nstr = nsd == 2 ? 3 : 6;
+    const int ni = e->type == FE_Q4 || e->type == FE_HEX8 ? nsd * nsd : 0;
+    double *ke = work + 4000, *X = ke + FE__MAXDOF * FE__MAXDOF, *B = X + 9 * FE__MAXDOF;
+    double *Bi = B + 6 * FE__MAXDOF;
+    double N[FE__MAXNODE], dN[3 * FE__MAXNODE], dNx[3 * FE__MAXNODE], Jinv[9];
+    fx_code rc;
+    /* the condensed incompatible modes follow the nodes: alpha = -X u */
+    if (ni && (rc = fe__continuum_matrices(e, ke, NULL, X, work, ctx))) return rc;
+    fe__shape(e->type, xi, N, dN);
+    const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+    if (!(det > 0)) return bad_jacobian(e, 0, det, ctx);
+    fe__strain_rows(nsd, nn, dNx, B);
+    if (ni) {
+        const double c0[3] = {0, 0, 0};
+        double J0inv[9];
+        fe__shape(e->type, c0, N, dN);
+        const double det0 = fe__jacobian(nsd, nn, e->x, dN, J0inv, dNx);
+        double dP[9];
+        for (int k = 0; k < nsd; k++)
+            for (int i = 0; i < 3; i++)
+                dP[3 * k + i] = i < nsd ? -2 * xi[k] * J0inv[k + 3 * i] * det0 / det : 0;
+        fe__strain_rows(nsd, nsd, dP, Bi);
+        for (int c = 0; c < nd; c++)
+            for (int r = 0; r < nstr; r++) {
+                double v = 0;
+                for (int k = 0; k < ni; k++) v += Bi[r + nstr * k] * X[k + ni * c];
+                B[r + nstr * c] -= v;
+            }
+    }
+    const double nu = e->mat->nu;
+    const int strain2 = e->sec->kind == FE_SEC_PLANE_STRAIN;
+    for (int c = 0; c < nd; c++) {
+        double *o = Br + 6 * c;
+        const double *b = B + nstr * c;
+        if (nsd == 3) {
+            memcpy(o, b, 6 * sizeof *o);
+        } else {
+            o[0] = b[0], o[1] = b[1], o[3] = b[2], o[4] = o[5] = 0;
+            o[2] = strain2 ? 0 : -nu / (1 - nu) * (b[0] + b[1]);   /* plane stress */
+        }
+    }
+    return FX_OK;
 }

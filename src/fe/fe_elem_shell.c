@@ -262,8 +262,8 @@ static void apply_d(const double *b, double *db, double c, double nu, double ks_
     db[4] = sh ? ks_g * b[4] : 0;
 }
 
-fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me, double *work,
-                           fx_ctx *ctx)
+fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me, double *xout,
+                           double *work, fx_ctx *ctx)
 {
     shell_geo s;
     fx_code rc = shell_geometry(e, &s, ctx);
@@ -389,6 +389,7 @@ fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me, double *wo
                 for (int m = 0; m < 4; m++) v += Kci[i + nd * m] * X[m + 4 * j];
                 ke[i + nd * j] -= v;
             }
+        if (xout) memcpy(xout, X, sizeof *X * (size_t)(4 * nd));
     }
     for (int j = 0; j < nd; j++)
         for (int i = 0; i < j; i++) ke[j + nd * i] = ke[i + nd * j];
@@ -434,4 +435,77 @@ int fe__shell_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_
         wq[q] = sqrt(dot(nrm, nrm)) * w[q] * e->mat->rho * e->sec->thickness;
     }
     return nq;
+}
+
+fx_code fe__shell_strain(const fe__elem *e, const double *xi, double *Br, double *work,
+                         fx_ctx *ctx)
+{
+    shell_geo s;
+    fx_code rc = shell_geometry(e, &s, ctx);
+    if (rc) return rc;
+    const int nd = s.nd, nim = e->type == FE_S4 ? 4 : 0;
+    double *ke = work + 8000, *X = ke + MAXD * MAXD;
+    if (nim && (rc = fe__shell_matrices(e, ke, NULL, X, work, ctx))) return rc;
+    shell_pt *p = (shell_pt *)work, *tp = p + 1;
+    double *B = (double *)(tp + 4);
+    const double centre[2] = {e->type == FE_S3 ? 1.0 / 3 : 0, e->type == FE_S3 ? 1.0 / 3 : 0};
+    shell_point(&s, centre, 0, p);
+    double ref[3], ef[3][3], C[3][3], J0inv[4] = {0}, det0 = 0;
+    memcpy(ref, p->g[0], sizeof ref);
+    if (nim) {
+        lamina(p, ref, ef, C);
+        const double J[4] = {dot(ef[0], p->g[0]), dot(ef[1], p->g[0]), dot(ef[0], p->g[1]),
+                             dot(ef[1], p->g[1])};
+        det0 = J[0] * J[3] - J[1] * J[2];
+        J0inv[0] = J[3] / det0, J0inv[3] = J[0] / det0;
+        J0inv[1] = -J[1] / det0, J0inv[2] = -J[2] / det0;
+    }
+    static const double tie4[4][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}};
+    static const double tie3[3][2] = {{0.5, 0}, {0, 0.5}, {0.5, 0.5}};
+    const int ntie = e->type == FE_S4 ? 4 : e->type == FE_S3 ? 3 : 0;
+    for (int k = 0; k < ntie; k++)
+        shell_point(&s, e->type == FE_S4 ? tie4[k] : tie3[k], xi[2], &tp[k]);
+    shell_point(&s, xi, xi[2], p);
+    if (!(p->det > 0))
+        return FX_FAIL(ctx, FX_EINVAL, "element %ld (%s): non-positive Jacobian at the "
+                       "recovery point", e->id, fe_elem_type_name(e->type));
+    lamina(p, ref, ef, C);
+    if (ntie) tie_shear(e->type, xi, tp, p, nd);
+    lamina_strains(p, C, nd, B);
+    if (nim) {
+        const double sdet = det0 / (p->det / s.h);
+        double bi[4][3];
+        for (int k = 0; k < 2; k++) {
+            const double dx1 = -2 * xi[k] * J0inv[k] * sdet;
+            const double dx2 = -2 * xi[k] * J0inv[k + 2] * sdet;
+            bi[2 * k][0] = dx1, bi[2 * k][1] = 0, bi[2 * k][2] = dx2;
+            bi[2 * k + 1][0] = 0, bi[2 * k + 1][1] = dx2, bi[2 * k + 1][2] = dx1;
+        }
+        for (int j = 0; j < nd; j++)
+            for (int r = 0; r < 3; r++) {
+                double v = 0;
+                for (int m = 0; m < 4; m++) v += bi[m][r] * X[m + 4 * j];
+                B[r + 5 * j] -= v;
+            }
+    }
+    /* lamina tensor (plane stress e33) to global axes, engineering shear */
+    const double nu = e->mat->nu;
+    for (int j = 0; j < nd; j++) {
+        const double *b = B + 5 * j;
+        const double L[3][3] = {{b[0], b[2] / 2, b[3] / 2},
+                                {b[2] / 2, b[1], b[4] / 2},
+                                {b[3] / 2, b[4] / 2, -nu / (1 - nu) * (b[0] + b[1])}};
+        double Gt[3][3];
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < 3; k++) {
+                double v = 0;
+                for (int a = 0; a < 3; a++)
+                    for (int c = 0; c < 3; c++) v += ef[a][i] * L[a][c] * ef[c][k];
+                Gt[i][k] = v;
+            }
+        double *o = Br + 6 * j;
+        o[0] = Gt[0][0], o[1] = Gt[1][1], o[2] = Gt[2][2];
+        o[3] = 2 * Gt[0][1], o[4] = 2 * Gt[0][2], o[5] = 2 * Gt[1][2];
+    }
+    return FX_OK;
 }

@@ -56,3 +56,19 @@ int fe__truss_field(const fe__elem *e, double *wq, double *Phi)
     }
     return 2;
 }
+
+void fe__truss_strain(const fe__elem *e, double *Br)
+{
+    const int nc = e->dim, nd = 2 * nc;
+    double d[3] = {0}, L = 0;
+    for (int k = 0; k < nc; k++) {
+        d[k] = e->x[3 + k] - e->x[k];
+        L += d[k] * d[k];
+    }
+    L = sqrt(L);
+    memset(Br, 0, sizeof *Br * 6 * (size_t)nd);
+    for (int k = 0; k < nc; k++) {
+        Br[6 * k] = -d[k] / (L * L);
+        Br[6 * (nc + k)] = d[k] / (L * L);
+    }
+}

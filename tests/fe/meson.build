@@ -7,6 +7,7 @@ fe_unit_tests = {
   'fe_continuum' : files('test_fe_continuum.c'),
   'fe_shell' : files('test_fe_shell.c'),
   'fe_field' : files('test_fe_field.c'),
+  'fe_recover' : files('test_fe_recover.c'),
 }
 foreach name, src : fe_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
