@@ -11,5 +11,6 @@ int cmd_simulate(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 
 int cmd_run(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
 
 #endif

@@ -6,6 +6,7 @@ red_unit_tests = {
   'red_joint' : files('test_red_joint.c'),
   'red_solid' : files('test_red_solid.c'),
   'red_shell' : files('test_red_shell.c'),
+  'red_modes' : files('test_red_modes.c'),
 }
 foreach name, src : red_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
@@ -33,3 +34,5 @@ if valgrind.found()
     env : ['OPENBLAS_NUM_THREADS=1'],
     suite : 'valgrind', timeout : 300)
 endif
+test('e2e_compare', sh, args : [files('e2e_compare.sh'), flexcms_exe,
+  meson.current_source_dir() / 'data'], suite : 'e2e')

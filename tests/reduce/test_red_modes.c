@@ -104,12 +104,13 @@ static void test_exact_and_bounds(fx_ctx *ctx)
     fe_model_destroy(&geo);
 }
 
-static void test_cantilever(fx_ctx *ctx)
+/* A planar cantilever of nel Euler-Bernoulli elements from src/fe (free in
+ * the model: the clamp is the interface); node sets CLAMP and TIP. */
+static fe_system *cantilever(fe_model **pm, int nel, double L, double E, double rho, double A,
+                             double I, fx_ctx *ctx)
 {
-    const int nel = 60;
-    const double L = 1.5, E = 2.1e11, rho = 7850, A = 4e-4, I = 3e-9;
     fe_model *m = NULL;
-    EXPECT_OK(ctx, fe_model_create(&m, 2, ctx));
+    if (fe_model_create(&m, 2, ctx)) return NULL;
     fe_material mat = {.name = "steel", .E = E, .nu = 0.3, .rho = rho};
     int imat = -1, isec = -1;
     EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
@@ -127,45 +128,71 @@ static void test_cantilever(fx_ctx *ctx)
     fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
     fe_system *sys = NULL;
     EXPECT_OK(ctx, fe_assemble(m, &ao, &sys, ctx));
-    if (!sys) return;
+    *pm = m;
+    return sys;
+}
+
+static void test_cantilever(fx_ctx *ctx)
+{
+    const double L = 1.5, E = 2.1e11, rho = 7850, A = 4e-4, I = 3e-9;
     static const double bl[5] = {1.875104069, 4.694091133, 7.854757438, 10.99554073,
                                  14.13716839};
     double fa[5];
     for (int k = 0; k < 5; k++)
         fa[k] = bl[k] * bl[k] / (2 * M_PI * L * L) * sqrt(E * I / (rho * A));
-
-    /* Clamp as interface: the fixed-interface modes are the cantilever's
-     * bending modes (and axial ones, far above). */
     const char *clamp[] = {"CLAMP"}, *both[] = {"CLAMP", "TIP"};
     fx_idx *beq = NULL;
     size_t nb = 0;
-    EXPECT_OK(ctx, red_select_dofs(sys, clamp, 1, "interface", &beq, &nb, ctx));
-    red_opts o = {.nmodes = 5};
     red_cb *cb = NULL;
-    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
-    if (cb) {
-        const red_body *b = red_cb_body(cb);
-        /* Hermite elements: discretization error ~ (beta h)^4, < 1e-6 here. */
-        for (int k = 0; k < 5; k++) EXPECT_NEAR(b->freq_hz[k], fa[k], 1e-6, 0);
-    }
-    red_cb_destroy(&cb, ctx);
-    free(beq);
 
-    /* Clamp and tip as interface, clamp fixed in the reduced model: the
-     * reduced model's own eigenvalues give the same frequencies. */
+    /* Clamp as interface: the fixed-interface modes are the cantilever's
+     * bending modes (the first axial one is near 860 Hz, above these).  On
+     * 30 and 60 elements: within 1e-5 of Euler-Bernoulli on the fine mesh,
+     * and the error falls as h^4 (Hermite cubics, consistent mass). */
+    double err[2][5];
+    fe_model *m = NULL;
+    fe_system *sys = NULL;
+    for (int g = 0; g < 2; g++) {
+        sys = cantilever(&m, g ? 60 : 30, L, E, rho, A, I, ctx);
+        if (!sys) return;
+        EXPECT_OK(ctx, red_select_dofs(sys, clamp, 1, "interface", &beq, &nb, ctx));
+        red_opts o = {.nmodes = 5};
+        EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+        for (int k = 0; k < 5; k++)
+            err[g][k] = cb ? (red_cb_body(cb)->freq_hz[k] - fa[k]) / fa[k] : NAN;
+        red_cb_destroy(&cb, ctx);
+        free(beq);
+        if (g == 0) {
+            fe_system_destroy(&sys, ctx);
+            fe_model_destroy(&m);
+        }
+    }
+    for (int k = 0; k < 5; k++) {
+        EXPECT(err[1][k] >= 0 && err[1][k] < 1e-5);
+        if (k > 0) EXPECT(err[0][k] / err[1][k] > 14 && err[0][k] / err[1][k] < 18);
+    }
+
+    /* Clamp and tip as interface, the clamp fixed in the reduced model: the
+     * reduced model's own eigenvalues give the cantilever's frequencies,
+     * within 1e-4 with 20 fixed-interface modes. */
     EXPECT_OK(ctx, red_select_dofs(sys, both, 2, "interface", &beq, &nb, ctx));
-    o.nmodes = 10;
-    o.fmax_hz = 0;
+    red_opts o = {.nmodes = 20};
     EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
     if (cb) {
         const red_body *b = red_cb_body(cb);
         int fix[64] = {0};
-        for (size_t k = 0; k < b->nb; k++) fix[k] = b->bnode[k] == root;
+        for (size_t k = 0; k < b->nb; k++) fix[k] = b->bnode[k] == 1;
         double w[64];
         size_t nf = 0;
         fixed_eigs(b->n, b->K, b->n, b->M, b->n, fix, w, &nf, ctx);
-        /* Bending modes only: the axial ones (far higher) are skipped. */
-        for (int k = 0; k < 4; k++) EXPECT_NEAR(sqrt(w[k]) / (2 * M_PI), fa[k], 1e-5, 0);
+        for (int k = 0; k < 5; k++) {
+            const double f = sqrt(w[k]) / (2 * M_PI);
+            /* Rayleigh-Ritz against the full FE cantilever (the fixed-interface
+             * frequencies above); 1e-7 allows the dense eigensolver's round-off
+             * for the lowest mode, lambda_max / lambda_1 ~ 1e9 here. */
+            EXPECT(f >= fa[k] * (1 + err[1][k]) * (1 - 1e-7));
+            EXPECT_NEAR(f, fa[k], 1e-4, 0);
+        }
     }
     red_cb_destroy(&cb, ctx);
     free(beq);

@@ -1,0 +1,47 @@
+#!/bin/sh
+# flexcms compare on a free beam deck: Rayleigh-Ritz bounds, MAC, the sweep
+# converging, the SVG plot, and command-line errors.
+# Usage: e2e_compare.sh FLEXCMS DATA_DIR
+FX=$1
+DATA=$2
+fails=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+status() { want=$1; shift; "$@" >"$tmp/out" 2>"$tmp/err"; got=$?
+    [ "$got" = "$want" ] || { fail "exit $got, want $want: $*"; cat "$tmp/err"; }; }
+deck=$DATA/beam_free.inp
+
+status 0 "$FX" compare "$deck" -i CLAMP,TIP -n 6 --fix CLAMP --sweep 0,2,4,8,16 \
+    --plot "$tmp/conv.svg" --json
+/usr/bin/python3 - "$tmp/out" "$tmp/conv.svg" <<'PY' || fail "compare --json checks"
+import json, sys, xml.etree.ElementTree as ET
+d = json.load(open(sys.argv[1]))
+for key in ("full_hz", "reduced_hz", "rel_error", "mac", "sweep"):
+    assert key in d, key
+full, red, err, mac = d["full_hz"], d["reduced_hz"], d["rel_error"], d["mac"]
+assert d["rigid_modes"] == 0 and d["fixed"] == 3
+# Rayleigh-Ritz: reduced at or above full; good modes well captured.
+for f, r in zip(full, red):
+    assert r >= f * (1 - 1e-9), (f, r)
+assert err[0] < 1e-4 and all(m > 0.999 for m in mac[:5]), (err, mac)
+# The error of each frequency falls as modes are added.
+sw = d["sweep"]
+assert [s["n_modes"] for s in sw] == [0, 2, 4, 8, 16]
+for k in range(3):
+    e = [s["rel_error"][k] for s in sw]
+    assert all(b <= a * (1 + 1e-9) for a, b in zip(e, e[1:])), e
+svg = ET.parse(sys.argv[2]).getroot()
+assert svg.tag.endswith("svg") and len(svg.findall("{http://www.w3.org/2000/svg}polyline")) >= 3
+PY
+status 0 "$FX" compare "$deck" -i CLAMP,TIP -n 4
+grep -q "(rigid)" "$tmp/out" || fail "free model: rigid modes labelled"
+grep -q "mode        full Hz     reduced Hz" "$tmp/out" || fail "table header"
+
+status 1 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --fix MID
+grep -q "is not an interface DOF" "$tmp/err" || fail "--fix off the interface: message"
+status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --plot "$tmp/x.svg"
+status 2 "$FX" compare "$deck" -i CLAMP,TIP
+status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --sweep 1,x
+echo "e2e_compare: $fails failed"
+[ "$fails" -eq 0 ]
