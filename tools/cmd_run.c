@@ -22,7 +22,7 @@ static const char help[] =
     "Usage: flexcms run [OPTIONS] PIPELINE.yaml\n"
     "\n"
     "Runs the stages a pipeline file names (docs/run.md): mesh (gmsh from a\n"
-    ".geo), assemble, reduce, compare (reduced against full), simulate (a\n"
+    ".geo), assemble, modes, reduce, compare (reduced against full), simulate (a\n"
     "mechanism study), each as the flexcms sub-command it is.  Writes to the\n"
     "results folder the meshes, the reduced body, tables (CSV, JSON), plots\n"
     "(SVG), ParaView files and report.md.  A stage whose inputs (file contents\n"
@@ -312,6 +312,7 @@ static fx_code run_case(runner *r)
     const run_plan *p = r->p;
     char logs[PATH_MAX + 8], mesh[PATH_MAX + 16], vtu[PATH_MAX + 16], body[PATH_MAX + 16];
     char plot[PATH_MAX + 32], study[PATH_MAX + 32], simdir[PATH_MAX + 16];
+    char mtx[PATH_MAX + 16], mtxK[PATH_MAX + 32];
     fx_code rc;
     snprintf(logs, sizeof logs, "%s/logs", r->dir);
     snprintf(mesh, sizeof mesh, "%s/.run", r->dir);
@@ -321,6 +322,8 @@ static fx_code run_case(runner *r)
     snprintf(body, sizeof body, "%s/body.h5", r->dir);
     snprintf(plot, sizeof plot, "%s/convergence.svg", r->dir);
     snprintf(simdir, sizeof simdir, "%s/simulate", r->dir);
+    snprintf(mtx, sizeof mtx, "%s/matrices", r->dir);
+    snprintf(mtxK, sizeof mtxK, "%s/K.mtx", mtx);
     argvec a;
     if (p->geometry[0]) {
         /* gmsh writes to a temporary name: a failed mesh leaves nothing */
@@ -355,11 +358,34 @@ static fx_code run_case(runner *r)
         arg(&a, "assemble");
         model_args(r, &a);
         arg2(&a, "--vtu", vtu);
+        if (p->eig) arg2(&a, "--mtx", mtx);
         args(&a, NULL, &p->assemble_args);
         arg(&a, "--json");
         arg(&a, "-q");
-        const char *out[] = {vtu, NULL};
+        const char *out[] = {vtu, p->eig ? mtxK : NULL, NULL};
         if ((rc = stage(r, "assemble", &a, model_in, out, 1))) return rc;
+    }
+    if (p->eig) {
+        char v[64], csv[PATH_MAX + 32], mtxM[PATH_MAX + 32];
+        snprintf(csv, sizeof csv, "%s/modes.csv", r->dir);
+        snprintf(mtxM, sizeof mtxM, "%s/M.mtx", mtx);
+        a.n = a.used = 0;
+        arg(&a, r->self);
+        arg(&a, "modes");
+        arg(&a, mtx);
+        if (p->eig_fmax > 0) {
+            snprintf(v, sizeof v, "%.17g", p->eig_fmax);
+            arg2(&a, "--fmax", v);
+        } else {
+            snprintf(v, sizeof v, "%ld", p->eig_n > 0 ? p->eig_n : 10);
+            arg2(&a, "-n", v);
+        }
+        arg2(&a, "--csv", csv);
+        args(&a, NULL, &p->eig_args);
+        arg(&a, "--json");
+        arg(&a, "-q");
+        const char *in[] = {mtxK, mtxM, NULL}, *out[] = {csv, NULL};
+        if ((rc = stage(r, "modes", &a, in, out, 1))) return rc;
     }
     if (p->reduce) {
         a.n = a.used = 0;

@@ -43,7 +43,10 @@ typedef struct run_plan {
     long dim;                    /* --dim for the flexcms stages, 0: none  */
     run_list sections;           /* --section GROUP:KIND:...               */
     /* stages (present = run) */
-    int assemble, reduce, compare, simulate;
+    int assemble, eig, reduce, compare, simulate;
+    long eig_n;                  /* modes stage: -n N, or                  */
+    double eig_fmax;             /* --fmax HZ                              */
+    run_list eig_args;
     run_list assemble_args;
     run_list interface, joints, reduce_args;
     long modes;                  /* -n, -1: use fmax                       */

@@ -238,6 +238,7 @@ static fx_code read_model(rd *r, struct fy_node *root)
 static fx_code read_stages(rd *r, struct fy_node *root)
 {
     static const char *const akeys[] = {"args", NULL};
+    static const char *const mkeys[] = {"count", "fmax", "args", NULL};
     static const char *const rkeys[] = {"interface", "joints", "modes", "fmax", "recover",
                                         "args", NULL};
     static const char *const ckeys[] = {"fix", "sweep", "compare", "args", NULL};
@@ -251,6 +252,15 @@ static fx_code read_stages(rd *r, struct fy_node *root)
             ((rc = check_keys(r, n, "assemble", akeys)) ||
              (rc = list(r, n, "args", &p->assemble_args))))
             return rc;
+    }
+    if ((n = fy_node_mapping_lookup_by_string(root, "modes", FY_NT))) {
+        p->assemble = p->eig = 1;           /* the matrices come from assemble */
+        p->eig_n = -1;
+        if ((rc = check_keys(r, n, "modes", mkeys)) || (rc = count(r, n, "count", &p->eig_n)) ||
+            (rc = num(r, n, "fmax", &p->eig_fmax)) || (rc = list(r, n, "args", &p->eig_args)))
+            return rc;
+        if (p->eig_n == 0 || (p->eig_n > 0 && p->eig_fmax > 0))
+            return fail(r, n, "modes: give one of 'count' (>= 1) and 'fmax'", NULL, NULL);
     }
     if ((n = fy_node_mapping_lookup_by_string(root, "reduce", FY_NT))) {
         p->reduce = 1;
@@ -380,7 +390,7 @@ fx_code run_plan_read(const char *path, const run_var *vars, size_t nvars, run_p
         goto done;
     }
     struct fy_node *root = fy_document_root(doc);
-    static const char *const keys[] = {"title", "parameters", "model", "assemble", "reduce",
+    static const char *const keys[] = {"title", "parameters", "model", "assemble", "modes", "reduce",
                                        "compare", "simulate", "sweep", "checks", NULL};
     if (!root) {
         rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "the pipeline file is empty");
@@ -407,7 +417,7 @@ static void list_free(run_list *l)
 
 void run_plan_free(run_plan *p)
 {
-    run_list *ls[] = {&p->gmsh_set, &p->sections, &p->assemble_args, &p->interface,
+    run_list *ls[] = {&p->gmsh_set, &p->sections, &p->assemble_args, &p->eig_args, &p->interface,
                       &p->joints, &p->reduce_args, &p->fix, &p->compare_args,
                       &p->simulate_args, &p->sweep_values, &p->sweep_plot};
     for (size_t i = 0; i < sizeof ls / sizeof ls[0]; i++) list_free(ls[i]);

@@ -204,6 +204,20 @@ static void copy_json(FILE *fp, const char *path)
 
 enum { MAXF = 64 };
 
+static void write_refs(const run_plan *p, const double *full, size_t n, FILE *md)
+{
+    fputs("\nReference values (independent of the model):\n\n| mode | reference Hz | "
+          "flexcms Hz | difference | reference |\n| ---: | ---: | ---: | ---: | --- |\n", md);
+    for (size_t k = 0; k < p->nref; k++) {
+        size_t i = (size_t)p->ref[k].mode - 1;
+        double f = i < n ? full[i] : NAN;
+        fprintf(md, "| %ld | %.4g | ", p->ref[k].mode, p->ref[k].hz);
+        md_num(md, f);
+        fprintf(md, " | %+.1f %% | %s |\n", 100 * (f - p->ref[k].hz) / p->ref[k].hz,
+                p->ref[k].what);
+    }
+}
+
 static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_document *cmp,
                                  FILE *md, fx_ctx *ctx)
 {
@@ -246,18 +260,7 @@ static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_d
         fprintf(csv, "%zu,%.10g,%.10g,%.6g,%.6g\n", i + 1, full[i], red[i], err[i], mac[i]);
     }
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
-    if (p->nref) {
-        fputs("\nReference values (independent of the model):\n\n| mode | reference Hz | "
-              "full Hz | difference | reference |\n| ---: | ---: | ---: | ---: | --- |\n", md);
-        for (size_t k = 0; k < p->nref; k++) {
-            size_t i = (size_t)p->ref[k].mode - 1;
-            double f = i < n ? full[i] : NAN;
-            fprintf(md, "| %ld | %.4g | ", p->ref[k].mode, p->ref[k].hz);
-            md_num(md, f);
-            fprintf(md, " | %+.1f %% | %s |\n", 100 * (f - p->ref[k].hz) / p->ref[k].hz,
-                    p->ref[k].what);
-        }
-    }
+    if (p->nref) write_refs(p, full, n, md);
     if (n) {
         run_series s[2] = {{"full model", full}, {"reduced model", red}};
         snprintf(path, sizeof path, "%s/frequencies.svg", dir);
@@ -296,6 +299,46 @@ static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_d
             fclose(t);
             fputs("\n![convergence](convergence.svg)\n", md);
         }
+    }
+    return FX_OK;
+}
+
+static fx_code write_modes(const run_plan *p, const char *dir, struct fy_document *md_doc,
+                           int refs, FILE *md, fx_ctx *ctx)
+{
+    double f[MAXF], res[MAXF], mode[MAXF], rigid = 0, cnt = NAN, want = NAN;
+    size_t n = run_json_nums(md_doc, "/frequencies_hz", f, MAXF);
+    size_t nr = run_json_nums(md_doc, "/residuals", res, MAXF);
+    run_json_num(md_doc, "/rigid_body_modes", &rigid);
+    run_json_num(md_doc, "/sturm_count", &cnt);
+    run_json_num(md_doc, "/sturm_expected", &want);
+    const char *method = run_json_str(md_doc, "/method");
+    const char *cert = run_json_str(md_doc, "/certified");
+    fprintf(md, "\n## Natural frequencies of the full model\n\n`flexcms modes` (%s) on the "
+            "assembled K and M (`matrices/`), free as the model file has it: %.0f rigid-body "
+            "modes.  ", method ? method : "?", rigid);
+    if (cert && !strcmp(cert, "true"))
+        fprintf(md, "Certified: the Sturm count (%.0f eigenvalues below the shift) equals the "
+                "modes reported.", cnt);
+    else if (cert)
+        fprintf(md, "**Not certified**: Sturm count %.0f, expected %.0f.", cnt, want);
+    fputs("  Table: `modes.csv`.\n\n| mode | Hz | residual | |\n| ---: | ---: | ---: | --- |\n",
+          md);
+    for (size_t i = 0; i < n; i++) {
+        mode[i] = (double)(i + 1);
+        fprintf(md, "| %zu | %.6g | %.1e | %s |\n", i + 1, f[i], i < nr ? res[i] : NAN,
+                (double)i < rigid ? "rigid" : "");
+    }
+    if (refs && p->nref) write_refs(p, f, n, md);
+    size_t k = (size_t)(rigid > 0 ? rigid : 0);
+    if (n > k) {
+        run_series s[1] = {{"full model", f + k}};
+        char path[PATH_MAX + 32];
+        snprintf(path, sizeof path, "%s/modes.svg", dir);
+        fx_code rc = run_svg_plot(path, "elastic natural frequencies", "mode", "frequency (Hz)",
+                                  mode + k, n - k, s, 1, 0, ctx);
+        if (rc) return rc;
+        fputs("\n![modes](modes.svg)\n", md);
     }
     return FX_OK;
 }
@@ -384,7 +427,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     FILE *md = fx_ofile_stream(of);
     struct fy_document *as = doc_of(st, nst, "assemble"), *re = doc_of(st, nst, "reduce");
     struct fy_document *in = doc_of(st, nst, "info"), *cm = doc_of(st, nst, "compare");
-    struct fy_document *sm = doc_of(st, nst, "simulate");
+    struct fy_document *sm = doc_of(st, nst, "simulate"), *eg = doc_of(st, nst, "modes");
     fprintf(md, "# %s\n\nPipeline `%s`, flexcms %s.", p->title[0] ? p->title : "flexcms run",
             p->path, FX_VERSION);
     if (p->nvar) {
@@ -437,6 +480,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
             fprintf(md, "| reduced body inertia Ixx Iyy Izz | %.5g, %.5g, %.5g | | |\n", I[0],
                     I[4], I[8]);
     }
+    if (eg && (rc = write_modes(p, dir, eg, !cm, md, ctx))) goto fail;
     if (re) {
         double v[6];
         static const char *const key[] = {"/checks/mass_rel", "/checks/com_rel",
@@ -465,8 +509,9 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     if (cm && (rc = write_frequencies(p, dir, cm, md, ctx))) goto fail;
     if (sm && (rc = write_channels(dir, sm, md, ctx))) goto fail;
     write_timings(md, st, nst);
-    fprintf(md, "\nFiles: `results.json` (every stage's JSON), `stages.csv`%s%s, `logs/` (each "
-            "stage's messages).\n", cm ? ", `frequencies.csv`" : "", sm ? ", `channels.csv`" : "");
+    fprintf(md, "\nFiles: `results.json` (every stage's JSON), `stages.csv`%s%s%s, `logs/` (each "
+            "stage's messages).\n", eg ? ", `modes.csv`, `matrices/`" : "",
+            cm ? ", `frequencies.csv`" : "", sm ? ", `channels.csv`" : "");
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
 
     /* results.json: every stage's own JSON, and the stage table */
@@ -545,6 +590,8 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         struct fy_document *as = case_ok[i] ? run_json_load(jp) : NULL;
         snprintf(jp, sizeof jp, "%s/.run/compare.json", case_dir[i]);
         struct fy_document *cm = case_ok[i] ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/modes.json", case_dir[i]);
+        struct fy_document *eg = case_ok[i] ? run_json_load(jp) : NULL;
         snprintf(jp, sizeof jp, "%s/.run/simulate.json", case_dir[i]);
         struct fy_document *sm = case_ok[i] ? run_json_load(jp) : NULL;
         double dofs = NAN, mass[3] = {NAN, NAN, NAN}, ff[MAXF], fr[MAXF];
@@ -554,6 +601,10 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         size_t nr = run_json_nums(cm, "/reduced_hz", fr, MAXF);
         double rigid = 0;
         run_json_num(cm, "/rigid_modes", &rigid);
+        if (!cm && eg) {
+            nf = run_json_nums(eg, "/frequencies_hz", ff, MAXF);
+            run_json_num(eg, "/rigid_body_modes", &rigid);
+        }
         size_t f1 = (size_t)rigid;
         const char *base = strrchr(case_dir[i], '/');
         fprintf(md, "| [%s](%s/report.md) | %s | ", val, base ? base + 1 : case_dir[i],
@@ -590,6 +641,7 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         if (as) fy_document_destroy(as);
         if (cm) fy_document_destroy(cm);
         if (sm) fy_document_destroy(sm);
+        if (eg) fy_document_destroy(eg);
     }
     for (size_t k = 0; k < np && !rc; k++) {
         run_series s[1] = {{"RMS", rms + k * nc}};

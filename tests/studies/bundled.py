@@ -54,7 +54,17 @@ def body_checks(st, mass, study):
           "%s: K_cb x rigid-body residual %.1e" % (study, red["rigid_residual"]))
 
 
-common = ["## Stages", "## Model", "## Mass properties", "## Reduced body", "## Timings",
+def modes(st, rigid, study):
+    md = st["modes"]["output"]
+    check(md["rigid_body_modes"] == rigid, "%s: %d rigid-body modes (got %d)"
+          % (study, rigid, md["rigid_body_modes"]))
+    check(md["certified"] is True, "%s: modes certified by the Sturm count" % study)
+    f = md["frequencies_hz"]
+    check(all(x > 1.0 for x in f[rigid:]), "%s: elastic frequencies positive" % study)
+    return f
+
+
+common = ["## Stages", "## Natural frequencies of the full model", "## Model", "## Mass properties", "## Reduced body", "## Timings",
           "mesh.vtu"]
 
 # IRb6 upper arm (seed 002): shell mid-surface 95 x 135 mm, 600 mm, 5 mm
@@ -69,6 +79,7 @@ check(st["assemble"]["output"]["elements"] == {"S8": st["assemble"]["output"]["e
                                                 .get("S8", -1)}, "IRb6: only S8 shells")
 body_checks(st, m, "IRb6")
 check(st["reduce"]["output"]["nb"] == 12, "IRb6: 2 joint nodes x 6 DOFs at the interface")
+modes(st, 6, "IRb6")
 
 # Solid link: steel bar 300 x 40 x 20 mm with two bores of radius 10 mm.
 d = run("tet10-link", "--set", "h=0.01")
@@ -78,6 +89,14 @@ m = st["assemble"]["output"]["mass"][0]
 near(m, 7850 * (0.3 * 0.04 * 0.02 - 2 * math.pi * 0.01**2 * 0.02), 1e-4, "link mass rho V")
 check(list(st["assemble"]["output"]["elements"]) == ["C3D10"], "link: only tet10")
 body_checks(st, m, "link")
+# Free-free Euler-Bernoulli bar of the solid section, (4.73004^2 / 2 pi L^2)
+# sqrt(E I / rho A): the bores (near the ends, where the mode moves most)
+# shift it by a few per cent, shear lowers the in-plane one more (L/B = 7.5).
+f = modes(st, 6, "link")
+E, rho, L, B, T = 210e9, 7850.0, 0.3, 0.04, 0.02
+eb = lambda I: 4.73004**2 / (2 * math.pi * L * L) * math.sqrt(E * I / (rho * B * T))
+near(f[6], eb(B * T**3 / 12), 0.03, "link first bending (across T) vs Euler-Bernoulli")
+near(f[7], eb(T * B**3 / 12), 0.06, "link first bending (across B) vs Euler-Bernoulli")
 
 # Follower plate (seed 004): steel stadium plate, 10 mm, bores and holes;
 # linear quads cut the circles by chords, hence the looser tolerance.
@@ -90,6 +109,7 @@ near(m, 7850 * 0.01 * (2 * 0.03 * 0.2 + math.pi * 0.03**2 - 2 * math.pi * 0.012*
 check(st["assemble"]["output"]["dim"] == 2, "follower: planar model")
 body_checks(st, m, "follower")
 check(st["reduce"]["output"]["nb"] == 6, "follower: 2 joint nodes x (UX UY RZ)")
+modes(st, 3, "follower")
 
 print("bundled: %d failed" % fails)
 sys.exit(fails != 0)

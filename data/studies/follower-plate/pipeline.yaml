@@ -11,6 +11,8 @@ model:
   dim: 2                   # planar: UX UY (RZ at the joint nodes)
   sections: ["PLATE:plane-stress:E=210e9,nu=0.3,rho=7850,t=0.01"]
 assemble: {}
+modes:                     # free-free natural frequencies of the full model
+  count: 16
 reduce:
   joints: ["A=BORE_A:rbe2", "B=BORE_B:rbe2"]
   interface: [A, B]

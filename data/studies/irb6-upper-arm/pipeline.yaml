@@ -11,6 +11,8 @@ model:
   dim: 3                   # shells in space
   sections: ["ARM:shell:E=70e9,nu=0.33,rho=2700,t=0.005"]
 assemble: {}
+modes:                     # free-free natural frequencies of the full model
+  count: 16
 reduce:
   # joint centre nodes on the bore axes, tied to the ring nodes of both side
   # walls (RBE2: an RBE3 reference node cannot be an interface yet)
