@@ -3,8 +3,10 @@
 # with a 10-mode coupler, 1 s of simulated time at 1e-4 s steps (target:
 # under 0.5 s wall), and how the cost grows with the coupler's modes and with
 # the number of flexible links.  Medians over RUNS runs of the integration
-# time the command reports (integration_wall_s), next to the rigid-link
-# four-bar as the baseline peer, and total process times from /usr/bin/time.
+# wall time the command reports (integration_wall_s) and of the process's
+# user CPU time (/usr/bin/time; the better figure on a loaded machine: it
+# includes reading and writing), next to the rigid-link four-bar as the
+# baseline peer.
 # Other jobs share the machine: every figure is printed with `uptime` and is
 # provisional.
 #
@@ -77,25 +79,26 @@ open(out, "w").write(y)
 PY
 }
 
-median_run() {   # median_run STUDY -> "median_integration_s steps newton"
+median_run() {   # median_run STUDY -> "integration_wall_s steps newton process_user_s"
     i=0
     : > "$tmp/times"
+    : > "$tmp/users"
     while [ $i -lt "$runs" ]; do
-        "$fx" simulate -q --json "$1" -o "$tmp/out" > "$tmp/json" 2> "$tmp/err" ||
-            { cat "$tmp/err"; exit 1; }
+        /usr/bin/time -f "%U" -o "$tmp/time" "$fx" simulate -q --json "$1" -o "$tmp/out" \
+            > "$tmp/json" 2> "$tmp/err" || { cat "$tmp/err"; exit 1; }
         $py -c "import json; j=json.load(open('$tmp/json')); print(j['integration_wall_s'], j['steps'], j['newton_iterations'])" >> "$tmp/times"
+        cat "$tmp/time" >> "$tmp/users"
         i=$((i + 1))
     done
-    sort -n "$tmp/times" | awk '{a[NR]=$0} END {print a[int((NR+1)/2)]}'
+    echo "$(sort -n "$tmp/times" | awk '{a[NR]=$0} END {print a[int((NR+1)/2)]}')" \
+         "$(sort -n "$tmp/users" | awk '{a[NR]=$0} END {print a[int((NR+1)/2)]}')"
 }
 
 report() {   # report LABEL STUDY
     set -- "$1" "$2" $(median_run "$2")
-    /usr/bin/time -f "%e %U" -o "$tmp/time" "$fx" simulate -q --json "$2" -o "$tmp/out" \
-        > /dev/null 2>&1
-    printf "  %-34s %8.3f s %9.0f steps/s %6.2f Newton/step   process %s s wall, %s s user\n" \
-        "$1" "$3" "$(echo "$4 / $3" | bc -l)" "$(echo "$5 / $4" | bc -l)" \
-        "$(cut -d' ' -f1 "$tmp/time")" "$(cut -d' ' -f2 "$tmp/time")"
+    printf "  %-36s %7.3f s wall %8.0f steps/s | %5.2f s user %8.0f steps/s | %4.2f Newton/step\n" \
+        "$1" "$3" "$(echo "$4 / $3" | bc -l)" "$6" "$(echo "$4 / $6" | bc -l)" \
+        "$(echo "$5 / $4" | bc -l)"
 }
 
 for threads in 1 2; do

@@ -123,6 +123,9 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
 /* Which joint or body a constraint row / coordinate belongs to. */
 void dyn__describe_row(const dyn_model *m, size_t row, char *buf, size_t size);
 void dyn__describe_coord(const dyn_model *m, size_t i, char *buf, size_t size);
+/* Recovery row of (node, comp) over the body's elastic coordinates (nf),
+ * Trec row times B; 0 when the body has no such row. */
+int dyn__recovery_row(const dyn__body *b, long node, int comp, double *row);
 double dyn__joint_coord(const dyn_model *m, size_t j, const double *q, const double *v,
                         double *rate, double *ws);
 

@@ -779,7 +779,7 @@ fx_code dyn_add_spring(dyn_model *m, const char *name, size_t pa, size_t pb, dou
 }
 
 /* Recovery row of (node, comp) in the body's coordinates: Trec row times B. */
-static int recovery_row(const dyn__body *b, long node, int comp, double *row)
+int dyn__recovery_row(const dyn__body *b, long node, int comp, double *row)
 {
     const red_body *rb = b->rb;
     for (size_t r = 0; r < rb->nrec; r++)
@@ -818,7 +818,7 @@ fx_code dyn_add_gauge(dyn_model *m, size_t body, const char *name, long n1,
     const long nodes[2] = {n1, n2};
     for (int a = 0; a < 2; a++)
         for (int c = 0; c < 3; c++)
-            if (!recovery_row(b, nodes[a], comps[c], rows + (3 * a + c) * nf)) {
+            if (!dyn__recovery_row(b, nodes[a], comps[c], rows + (3 * a + c) * nf)) {
                 FX_FAIL(ctx, FX_EINVAL, "gauge '%s': body '%s' has no recovery row for "
                         "node %ld %s", name, b->name, nodes[a], c == 0 ? "UX" : c == 1 ? "UY" : "RZ");
                 goto fail;

@@ -40,9 +40,20 @@ static fx_code make_dir(const char *dir, fx_ctx *ctx)
     return FX_OK;
 }
 
-/* A frame: every body as a polyline through its points, deformed. */
-static fx_code write_frame(const dyn_sim *s, const dyn_model *m, const char *path, fx_ctx *ctx)
+/* A frame: flexible bodies with a mesh as their deformed mesh (recovered
+ * displacements in the moving frame), the others as the polyline through
+ * their points. */
+static int has_mesh(const dyn_study *st, size_t body)
 {
+    for (size_t i = 0; i < st->nmesh; i++)
+        if (st->mesh[i].body == body) return 1;
+    return 0;
+}
+
+static fx_code write_frame(const dyn_sim *s, const dyn_study *st, const char *path,
+                           fx_ctx *ctx)
+{
+    const dyn_model *m = st->m;
     fe_model *fm = NULL;
     if (fe_model_create(&fm, 2, ctx)) return fx_ctx_code(ctx);
     fx_code rc = FX_OK;
@@ -53,6 +64,7 @@ static fx_code write_frame(const dyn_sim *s, const dyn_model *m, const char *pat
         rc = fe_model_add_node(fm, (long)p + 1, x[0], x[1], 0.0, ctx);
     }
     for (size_t b = 0; b < m->nbodies && !rc; b++) {
+        if (has_mesh(st, b)) continue;
         long prev = 0;
         for (size_t p = 0; p < m->npoints && !rc; p++) {
             if (m->points[p].body != b) continue;
@@ -62,6 +74,33 @@ static fx_code write_frame(const dyn_sim *s, const dyn_model *m, const char *pat
             }
             prev = (long)p + 1;
         }
+    }
+    long base = (long)m->npoints;
+    const double *q = dyn_sim_q(s);
+    for (size_t i = 0; i < st->nmesh && !rc; i++) {
+        const dyn__mesh *ms = &st->mesh[i];
+        const dyn__body *b = &m->bodies[ms->body];
+        const size_t nn = fe_model_nnodes(ms->fm), nf = b->nf;
+        const double *qb = q + b->off, c = cos(qb[2]), sn = sin(qb[2]);
+        for (size_t k = 0; k < nn && !rc; k++) {
+            const double *x0 = fe_model_node_xyz(ms->fm, k), *w = ms->W + 2 * nf * k;
+            double p[2] = {x0[0], x0[1]};
+            for (size_t j = 0; j < nf; j++) {
+                p[0] += w[j] * qb[3 + j];
+                p[1] += w[nf + j] * qb[3 + j];
+            }
+            rc = fe_model_add_node(fm, base + (long)k + 1, qb[0] + c * p[0] - sn * p[1],
+                                   qb[1] + sn * p[0] + c * p[1], 0.0, ctx);
+        }
+        for (size_t e = 0; e < fe_model_nelements(ms->fm) && !rc; e++) {
+            fe_element_view v;
+            fe_model_element(ms->fm, e, &v);
+            long nodes[32];
+            for (int a = 0; a < v.nnodes && a < 32; a++)
+                nodes[a] = base + fe_model_node_index(ms->fm, v.nodes[a]) + 1;
+            rc = fe_model_add_element(fm, eid++, v.type, nodes, (int)ms->body, ctx);
+        }
+        base += (long)nn;
     }
     if (!rc) rc = fe_model_write_vtu(fm, path, NULL, 0, ctx);
     fe_model_destroy(&fm);
@@ -176,7 +215,7 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
             char rel[64];
             snprintf(rel, sizeof rel, "frames/frame_%05zu.vtu", nf);
             snprintf(path, sizeof path, "%s/%s", outdir, rel);
-            if (write_frame(s, st->m, path, ctx)) goto fail;
+            if (write_frame(s, st, path, ctx)) goto fail;
             fnames[nf] = strdup(rel);
             ftimes[nf] = dyn_sim_time(s);
             if (!fnames[nf]) {

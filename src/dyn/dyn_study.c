@@ -208,12 +208,50 @@ static fx_code relocate(rd *r, struct fy_node *n)
     return fail_at(r, n, "%s", msg);
 }
 
+/* The mesh a flexible body was reduced from, for the animation. */
+static fx_code read_mesh(rd *r, struct fy_node *at, const char *path, size_t body)
+{
+    dyn_study *st = r->st;
+    fe_model *fm = NULL;
+    fe_read_opts ro = {0};
+    ro.dim = 2;
+    ro.mesh_only = 1;
+    if (fe_model_read(path, &ro, &fm, r->ctx)) return fx_ctx_code(r->ctx);
+    const dyn__body *b = &st->m->bodies[body];
+    const size_t nn = fe_model_nnodes(fm), nf = b->nf;
+    double *W = fx_calloc(r->ctx, 2 * nf * nn + 1, sizeof *W);
+    dyn__mesh *ms = fx_realloc(r->ctx, st->mesh, st->nmesh + 1, sizeof *ms);
+    if (!W || !ms) {
+        free(W);
+        fe_model_destroy(&fm);
+        return fx_ctx_code(r->ctx);
+    }
+    st->mesh = ms;
+    size_t found = 0;
+    for (size_t k = 0; k < nn; k++) {
+        const long id = fe_model_node_id(fm, k);
+        found += dyn__recovery_row(b, id, 1, W + 2 * nf * k) &
+                 dyn__recovery_row(b, id, 2, W + 2 * nf * k + nf);
+    }
+    if (!found) {
+        free(W);
+        fe_model_destroy(&fm);
+        return fail_at(r, at, "mesh '%s': none of its nodes has recovery rows in the body "
+                       "file (reduce with --recover)", path);
+    }
+    st->mesh[st->nmesh].body = body;
+    st->mesh[st->nmesh].fm = fm;
+    st->mesh[st->nmesh].W = W;
+    st->nmesh++;
+    return FX_OK;
+}
+
 static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_pose *pose,
                          size_t *id)
 {
     static const char *const keys[] = {"name", "type", "file", "reference", "nodes", "modes",
                                        "damping", "position", "angle", "points", "gauges",
-                                       NULL};
+                                       "mesh", NULL};
     if (check_keys(r, b, "flexible body", keys)) return fx_ctx_code(r->ctx);
     const char *file = NULL, *ref = "pinned";
     if (str(r, b, "file", "flexible body", &file, 1) ||
@@ -274,6 +312,15 @@ static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_p
     red_body *rb = NULL;
     if (red_body_read(full, &rb, r->ctx)) return fx_ctx_code(r->ctx);
     if (dyn_add_flexible(r->st->m, name, &rb, &fo, pose, id, r->ctx)) return relocate(r, b);
+    const char *mesh = NULL;
+    if (str(r, b, "mesh", "flexible body", &mesh, 0)) return fx_ctx_code(r->ctx);
+    if (mesh) {
+        if (mesh[0] != '/' && slash)
+            snprintf(full, sizeof full, "%.*s/%s", (int)(slash - r->path), r->path, mesh);
+        else
+            snprintf(full, sizeof full, "%s", mesh);
+        if (read_mesh(r, get(b, "mesh"), full, *id)) return fx_ctx_code(r->ctx);
+    }
     return FX_OK;
 }
 
@@ -750,6 +797,12 @@ void dyn_study_destroy(dyn_study **ps)
     if (!ps || !*ps) return;
     dyn_study *st = *ps;
     dyn_model_destroy(&st->m);
+    for (size_t i = 0; i < st->nmesh; i++) {
+        fe_model_destroy(&st->mesh[i].fm);
+        free(st->mesh[i].W);
+    }
+    free(st->mesh);
+    free(st->sum);
     free(st->ch);
     free(st);
     *ps = NULL;

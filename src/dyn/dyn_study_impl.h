@@ -3,6 +3,7 @@
 #define DYN_STUDY_IMPL_H
 
 #include "flexcms/dyn.h"
+#include "flexcms/fe.h"
 
 typedef enum {
     DYN__CH_ANGLE, DYN__CH_RATE, DYN__CH_REACTION, DYN__CH_POSITION, DYN__CH_MODAL,
@@ -17,6 +18,15 @@ typedef struct dyn__chan {
     int plot;
 } dyn__chan;
 
+/* A flexible body's mesh for the animation: the fe model it was reduced
+ * from and, per mesh node, its recovered displacement rows (2 x nf; zero
+ * when the node has no recovery rows). */
+typedef struct dyn__mesh {
+    size_t body;
+    fe_model *fm;
+    double *W;               /* 2 nf per node, node index order               */
+} dyn__mesh;
+
 struct dyn_study {
     char path[1024], title[256];
     dyn_model *m;
@@ -27,6 +37,8 @@ struct dyn_study {
     size_t every, anim_every;
     double win0, win1;
     dyn_summary *sum;        /* nch, after a run                              */
+    dyn__mesh *mesh;
+    size_t nmesh;
 };
 
 #endif

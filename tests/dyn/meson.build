@@ -15,3 +15,11 @@ test('simulate_e2e', sh, args : [files('simulate_e2e.sh'), flexcms_exe, data_dir
 exe = executable('test_dyn_seeds', files('test_dyn_seeds.c'), dependencies : flexcms_dep,
   include_directories : include_directories('..'))
 test('dyn_seeds', exe, suite : 'dyn', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
+if valgrind.found()
+  test('valgrind_simulate', valgrind,
+    args : ['--leak-check=full', '--errors-for-leak-kinds=definite,indirect',
+            '--error-exitcode=99', '--quiet', flexcms_exe, 'simulate', '-q', '--t-end', '0.005',
+            data_dir / 'studies' / 'seed001' / 'fourbar.yaml',
+            '-o', meson.current_build_dir() / 'valgrind_simulate.out'],
+    env : ['OPENBLAS_NUM_THREADS=1'], suite : 'valgrind', timeout : 300)
+endif

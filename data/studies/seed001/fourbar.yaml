@@ -19,6 +19,7 @@ bodies:
   - name: coupler
     type: flexible
     file: coupler.h5
+    mesh: coupler.inp        # drawn deformed in the animation (recovered nodes)
     reference: pinned        # frame on the chord of the two joint nodes
     nodes: [1, 21]
     modes: 8                 # lowest 8 modes of the pinned-pinned coupler
