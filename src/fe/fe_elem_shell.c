@@ -181,25 +181,24 @@ static void lamina(const shell_pt *p, const double *ref, double e[3][3], double 
  * the covariant rows (e13, e23 possibly replaced by tied values). */
 static void lamina_strains(const shell_pt *p, double C[3][3], int nd, double *B)
 {
-    /* C[2][0] = C[2][1] = 0 (g^3 is normal to the surface): the in-plane
-     * components take i, j < 2 only; e33 is not used. */
     for (int q = 0; q < nd; q++) {
         const double e11 = p->e[0][q], e22 = p->e[1][q], e12 = p->e[2][q];
         const double e13 = p->e[3][q], e23 = p->e[4][q];
-        double t[2][2];          /* t[i][a] = sum_j<2 e_ij C_ja */
-        for (int a = 0; a < 2; a++) {
-            t[0][a] = e11 * C[0][a] + e12 * C[1][a];
-            t[1][a] = e12 * C[0][a] + e22 * C[1][a];
-        }
-        B[0 + 5 * q] = C[0][0] * t[0][0] + C[1][0] * t[1][0];
-        B[1 + 5 * q] = C[0][1] * t[0][1] + C[1][1] * t[1][1];
-        B[2 + 5 * q] = 2 * (C[0][0] * t[0][1] + C[1][0] * t[1][1]);
-        /* 2 L_a3 = 2 sum_i<2 C_ia (sum_j<3 e_ij C_j3) */
-        const double s0 = e11 * C[0][2] + e12 * C[1][2] + e13 * C[2][2];
-        const double s1 = e12 * C[0][2] + e22 * C[1][2] + e23 * C[2][2];
-        const double s2 = e13 * C[0][2] + e23 * C[1][2];
-        B[3 + 5 * q] = 2 * (C[0][0] * s0 + C[1][0] * s1 + C[2][0] * s2);
-        B[4 + 5 * q] = 2 * (C[0][1] * s0 + C[1][1] * s1 + C[2][1] * s2);
+        /* tensor components in the covariant base; e33 is not used */
+        const double E[3][3] = {{e11, e12, e13}, {e12, e22, e23}, {e13, e23, 0}};
+        double L[3][3];
+        for (int a = 0; a < 3; a++)
+            for (int b = a; b < 3; b++) {
+                double s = 0;
+                for (int i = 0; i < 3; i++)
+                    for (int j = 0; j < 3; j++) s += E[i][j] * C[i][a] * C[j][b];
+                L[a][b] = s;
+            }
+        B[0 + 5 * q] = L[0][0];
+        B[1 + 5 * q] = L[1][1];
+        B[2 + 5 * q] = 2 * L[0][1];
+        B[3 + 5 * q] = 2 * L[0][2];
+        B[4 + 5 * q] = 2 * L[1][2];
     }
 }
 
