@@ -25,9 +25,9 @@ echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), 
 echo "flexcms: $($fx --version), OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-unset}"
 echo "uptime: $(uptime)"
 
-# Bodies: the bundled coupler inp, and crank/rocker beams made like it, each
-# reduced statically with interface nodes at the joints and at 1/4, 1/2,
-# 3/4 (15 DOFs, 12 elastic coordinates with a pinned frame).
+# Bodies: the bundled coupler (Craig-Bampton, joints + 10 fixed-interface
+# modes: 13 elastic coordinates with a pinned frame), and crank and rocker
+# beams reduced the same way.
 mkbeam() {   # mkbeam NAME LENGTH AREA INERTIA
     $py - "$tmp/$1.inp" "$2" "$3" "$4" <<'PY'
 import sys
@@ -41,7 +41,7 @@ out += ["*NSET, NSET=A", "1", "*NSET, NSET=B", "%d" % (n + 1), "*NSET, NSET=INNE
         "%s, %s, 0.0, %s, 1e-11" % (A, I, I), "0.0, 0.0, -1.0"]
 open(path, "w").write("\n".join(out) + "\n")
 PY
-    "$fx" reduce -q "$tmp/$1.inp" -i A,B,INNER -n 0 --recover all -o "$tmp/$1.h5" 2>/dev/null
+    "$fx" reduce -q "$tmp/$1.inp" -i A,B -n 10 --recover all -o "$tmp/$1.h5" 2>/dev/null
 }
 cp "$here/data/studies/seed001/coupler.h5" "$tmp/coupler.h5"
 mkbeam crank 0.110 108e-6 160e-12

@@ -11,7 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 cp "$DATA/studies/seed001/fourbar.yaml" "$DATA/studies/seed001/coupler.inp" "$tmp/"
-"$FX" reduce -q "$tmp/coupler.inp" -i A,B,INNER -n 0 --recover all -o "$tmp/coupler.h5" \
+"$FX" reduce -q "$tmp/coupler.inp" -i A,B -n 10 --recover all -o "$tmp/coupler.h5" \
     >/dev/null 2>"$tmp/err" || { fail "reduce"; cat "$tmp/err"; }
 "$FX" simulate -q --json --t-end 0.05 "$tmp/fourbar.yaml" -o "$tmp/out" >"$tmp/json" \
     2>"$tmp/err" || { fail "simulate exit $?"; cat "$tmp/err"; }

@@ -9,7 +9,8 @@
  * - an undamped four-bar with a flexible coupler swinging under gravity
  *   keeps its energy within 1e-6 of the largest kinetic energy with
  *   rho_inf = 1; with Rayleigh damping the energy decays monotonically.
- * The links are reduced by src/reduce from fe beams (beam_link.h). */
+ * The links are fe beams reduced by src/reduce (beam_link.h, which also
+ * checks the reducer's field mass data against quadrature). */
 #include <math.h>
 #include <stdlib.h>
 
@@ -33,6 +34,9 @@ static void test_clamped_release(void)
         return;
     }
     EXPECT_NEAR(beam_link_mass_check, 0.0, 0.0, 1e-10);
+    EXPECT_NEAR(beam_link_S_check, 0.0, 0.0, 1e-10);
+    fprintf(stderr, "beam link: fe mass vs quadrature G_xx + G_yy %.2g, reducer's S, sx vs "
+            "quadrature %.2g\n", beam_link_mass_check, beam_link_S_check);
     EXPECT_NEAR(rb->mass, lp.rho * lp.A * lp.L, 1e-12, 0.0);
     dyn_model *m = NULL;
     EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));

@@ -2,7 +2,7 @@
 # 308.44 rpm.  Tables 1-2: ground 250, crank 110, coupler 280, rocker 260 mm;
 # crank A = 108 mm^2, coupler and rocker A = 40 mm^2, I = 9 mm^4; aluminium
 # E = 71 GPa, rho = 2770 kg/m^3.  Crank and rocker are rigid, the coupler is
-# the reduced body coupler.h5 (made from coupler.inp, see README.md).
+# the reduced body coupler.h5 (Craig-Bampton of coupler.inp, data/README.md).
 # Measured RMS midspan strain of the coupler: 1.34e-4 (Table 3).
 title: "seed 001 four-bar, flexible coupler, 308.44 rpm"
 ground:
@@ -22,7 +22,7 @@ bodies:
     mesh: coupler.inp        # drawn deformed in the animation (recovered nodes)
     reference: pinned        # frame on the chord of the two joint nodes
     nodes: [1, 21]
-    modes: 8                 # lowest 8 modes of the pinned-pinned coupler
+    modes: 8                 # the lowest 8 modes of the coupler in its pinned frame
     damping: {modal: [0.02]} # 2 % in every mode: see README.md
     position: [0.110, 0]
     angle: 1.173

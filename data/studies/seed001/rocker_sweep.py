@@ -36,6 +36,7 @@ for mm in (240, 250, 260, 270, 280):
     y = re.sub(r"angle: 1.173", "angle: %.6f" % a3, y)
     y = re.sub(r"angle: 1.692", "angle: %.6f" % a4, y)
     y = y.replace("file: coupler.h5", "file: " + os.path.join(here, "coupler.h5"))
+    y = y.replace("mesh: coupler.inp", "mesh: " + os.path.join(here, "coupler.inp"))
     y = y.replace("  animation: {every: 100}\n", "")
     path = os.path.join(out, "rocker_%d.yaml" % mm)
     open(path, "w").write(y)
