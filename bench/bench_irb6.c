@@ -5,16 +5,18 @@
  * next to a 3D Timoshenko beam model of the same section (FE_BEAM2_TIM, 40
  * elements, shear areas of the webs) and the Euler-Bernoulli values of the
  * seed (1.875^2 / (2 pi) sqrt(E I / (rho A L^4)) with its I = 3.77e6 and
- * 6.39e6 mm^4, rho A = 6.21 kg/m).  Dense LAPACK (the sparse eigensolver
- * is another module's); the shell mesh is therefore coarse.
+ * 6.39e6 mm^4, rho A = 6.21 kg/m).  Dense LAPACK below 3000 DOF, the
+ * sparse eigensolver (eig_solve, certified by its Sturm count) above.
  *
  * Usage: bench_irb6 NX NY NZ   (elements along, across the 100 and the 140
  * sides; default 12 2 3) */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "fe_test_mesh.h"
 #include "fe_test_util.h"
+#include "flexcms/eig.h"
 
 static const fe_material ALU = {"alu", 7e10, 0.33, 2700};
 
@@ -27,8 +29,22 @@ static double *clamped_freqs(fe_model *m, size_t *n, fx_ctx *ctx)
     fe_system *s = NULL;
     if (fe_assemble(m, NULL, &s, ctx)) return NULL;
     *n = fe_system_ndof(s);
-    double *w = fet_eigenvalues(s, ctx);
-    for (size_t k = 0; w && k < *n; k++) w[k] = sqrt(fmax(w[k], 0)) / (2 * M_PI);
+    double *w = NULL;
+    if (*n < 3000) {
+        w = fet_eigenvalues(s, ctx);
+    } else {
+        eig_opts o;
+        eig_opts_default(&o);
+        o.nev = 6;
+        eig_result *r = NULL;
+        if (!eig_solve(fe_system_K(s), fe_system_M(s), &o, &r, NULL, ctx) &&
+            (w = malloc(r->nev * sizeof *w))) {
+            memcpy(w, r->lambda, r->nev * sizeof *w);
+            printf("eig_solve: %zu modes, certified %d\n", r->nev, r->certified);
+        }
+        eig_result_destroy(&r);
+    }
+    for (size_t k = 0; w && k < 6; k++) w[k] = sqrt(fmax(w[k], 0)) / (2 * M_PI);
     fe_system_destroy(&s, ctx);
     return w;
 }
@@ -72,7 +88,7 @@ int main(int argc, char **argv)
     const double c = 1.87510407 * 1.87510407 / (2 * M_PI);
     const double eb1 = c * sqrt(7e10 * 3.77e-6 / (6.21 * L * L * L * L));
     const double eb2 = c * sqrt(7e10 * 6.39e-6 / (6.21 * L * L * L * L));
-    printf("S8 mesh %d x (%d + %d) x 2: %zu DOF, assembly + dense eigenvalues %.1f s\n", nx,
+    printf("S8 mesh %d x (%d + %d) x 2: %zu DOF, assembly + eigenvalues %.1f s\n", nx,
            ny, nz, ns, ts);
     printf("%-28s %10s %10s\n", "first bending (Hz)", "weak (y)", "strong (z)");
     printf("%-28s %10.1f %10.1f\n", "seed 002, Euler-Bernoulli", 321.0, 417.0);

@@ -15,3 +15,8 @@ foreach name, src : fe_unit_tests
   test(name, exe, suite : ['unit', 'fe'], timeout : 120,
     env : ['OPENBLAS_NUM_THREADS=1'])
 endforeach
+
+# slower: the seed 002 box with the sparse eigensolver (about 5 s)
+exe = executable('test_fe_irb6', files('test_fe_irb6.c'), dependencies : flexcms_dep,
+  include_directories : include_directories('..'))
+test('fe_irb6', exe, suite : 'fe-slow', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
