@@ -187,12 +187,78 @@ static void test_reduced(fx_ctx *ctx)
     fe_model_destroy(&m);
 }
 
+/* Timoshenko beam: M - sum_a G_aa is exactly the rotary inertia rho I of
+ * the rotation field (the interdependent shape functions G_k) plus the twist
+ * inertia, integrated here independently (3-point Gauss, exact for the
+ * quartic integrand) - a check of the consistent mass coefficients. */
+static void test_timoshenko_mass(fx_ctx *ctx)
+{
+    const double L = 0.3, A = 4e-3, Iy = 2e-6, Iz = 1e-6, J = 1.5e-6, k = 5. / 6;
+    const double E = STEEL.E, G = E / (2 * (1 + STEEL.nu)), rho = STEEL.rho;
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
+    int im, is;
+    EXPECT_OK(ctx, fe_model_add_material(m, &STEEL, &im, ctx));
+    fe_section sec = {.name = "t", .kind = FE_SEC_BEAM, .material = im, .area = A, .Iy = Iy,
+                      .Iz = Iz, .J = J, .ky = k, .kz = k, .orient = {0, 1, 0}};
+    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &is, ctx));
+    EXPECT_OK(ctx, fe_model_add_node(m, 1, 0, 0, 0, ctx));
+    EXPECT_OK(ctx, fe_model_add_node(m, 2, L, 0, 0, ctx));
+    EXPECT_OK(ctx, fe_model_add_element(m, 1, FE_BEAM2_TIM, (const long[2]){1, 2}, is, ctx));
+    fe_system *s = NULL;
+    EXPECT_OK(ctx, fe_assemble(m, NULL, &s, ctx));
+    if (!s) goto done;
+    double *M = NULL, S[144] = {0};
+    EXPECT_OK(ctx, fx_sparse_to_dense(fe_system_M(s), &M, ctx));
+    for (int a = 0; a < 3; a++) {
+        cholmod_sparse *Ga = field(s, a, a, ctx);
+        double *D = NULL;
+        if (Ga && !fx_sparse_to_dense(Ga, &D, ctx))
+            for (int q = 0; q < 144; q++) S[q] += D[q];
+        free(D);
+        fx_sparse_free(&Ga, ctx);
+    }
+    /* expected M - sum G: rotary blocks of both planes and twist */
+    double W[144] = {0};
+    static const double gx[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+    static const double gw[3] = {5. / 18, 8. / 18, 5. / 18};
+    for (int pl = 0; pl < 2; pl++) {
+        const double I = pl ? Iy : Iz, phi = 12 * E * I / (k * G * A * L * L), f = 1 / (1 + phi);
+        const int idx[4] = {pl ? 2 : 1, pl ? 4 : 5, pl ? 8 : 7, pl ? 10 : 11};
+        const double sg[4] = {1, pl ? -1 : 1, 1, pl ? -1 : 1};   /* psi = -theta_y */
+        for (int q = 0; q < 3; q++) {
+            const double x = gx[q];
+            const double Gk[4] = {6 * f / L * (x * x - x), f * (3 * x * x - (4 + phi) * x + 1 + phi),
+                                  -6 * f / L * (x * x - x), f * (3 * x * x - (2 - phi) * x)};
+            for (int i = 0; i < 4; i++)
+                for (int j = 0; j < 4; j++)
+                    W[idx[i] + 12 * idx[j]] += gw[q] * L * rho * I * sg[i] * Gk[i] * sg[j] * Gk[j];
+        }
+    }
+    const double tw = rho * (Iy + Iz) * L / 6;
+    W[3 + 12 * 3] = W[9 + 12 * 9] = 2 * tw;
+    W[3 + 12 * 9] = W[9 + 12 * 3] = tw;
+    double err = 0, scale = 0;
+    for (int q = 0; M && q < 144; q++) {
+        err = fmax(err, fabs(M[q] - S[q] - W[q]));
+        scale = fmax(scale, fabs(M[q]));
+    }
+    EXPECT_NEAR(err / scale, 0, 0, 1e-14);
+    fprintf(stderr, "Timoshenko mass: |M - sum G - rotary - twist| / max M = %.1e\n",
+            err / scale);
+    free(M);
+done:
+    fe_system_destroy(&s, ctx);
+    fe_model_destroy(&m);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
     test_truss_gyroscopic(ctx);
     test_families(ctx);
     test_reduced(ctx);
+    test_timoshenko_mass(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_fe_field");
 }

@@ -150,12 +150,43 @@ static void test_check_stiffness(fx_ctx *ctx)
     fe_model_destroy(&m);
 }
 
+/* A shell of zero thickness and a Timoshenko beam without shear factors. */
+static void test_bad_shell_and_timoshenko(fx_ctx *ctx)
+{
+    for (int what = 0; what < 2; what++) {
+        fe_model *m = NULL;
+        EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
+        fe_material mat = {"alu", 7e10, 0.33, 2700};
+        int im, is;
+        EXPECT_OK(ctx, fe_model_add_material(m, &mat, &im, ctx));
+        fe_section shell = {.name = "skin", .kind = FE_SEC_SHELL, .material = im};
+        fe_section tim = {.name = "thick", .kind = FE_SEC_BEAM, .material = im, .area = 1e-4,
+                          .Iy = 1e-9, .Iz = 1e-9, .J = 1e-9, .orient = {0, 0, 1}};
+        EXPECT_OK(ctx, fe_model_add_section(m, what ? &tim : &shell, &is, ctx));
+        const double xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        for (int k = 0; k < 4; k++)
+            EXPECT_OK(ctx, fe_model_add_node(m, k + 1, xy[k][0], xy[k][1], 0, ctx));
+        if (what)
+            EXPECT_OK(ctx, fe_model_add_element(m, 3, FE_BEAM2_TIM, (const long[2]){1, 2}, is, ctx));
+        else
+            EXPECT_OK(ctx, fe_model_add_element(m, 3, FE_S4, (const long[4]){1, 2, 3, 4}, is, ctx));
+        fe_system *s = NULL;
+        EXPECT(fe_assemble(m, NULL, &s, ctx) == FX_EINVAL);
+        EXPECT(s == NULL);
+        EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, what ? "element 3 (B31T)" : "element 3 (S4)");
+        EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, what ? "shear factors" : "thickness 0");
+        fx_ctx_clear(ctx);
+        fe_model_destroy(&m);
+    }
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
     test_bad_elements(ctx);
     test_check_stiffness(ctx);
+    test_bad_shell_and_timoshenko(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_fe_input");
 }
