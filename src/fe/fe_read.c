@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "fe_read_impl.h"
 #include "flexcms/io.h"
@@ -15,6 +16,15 @@ char *fe__trim(char *s)
     size_t n = strlen(s);
     while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r')) s[--n] = '\0';
     return s;
+}
+
+fx_code fe__check_regular(const char *path, fx_ctx *ctx)
+{
+    struct stat sb;
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode))
+        return FX_FAIL_IN(ctx, FX_EINVAL, path, 0, "not a regular file (a device, pipe or "
+                          "folder cannot be read as a model)");
+    return FX_OK;
 }
 
 int fe__parse_comp(const char *s)

@@ -16,6 +16,10 @@ FX_NODISCARD fx_code fe__read_finish(fe_model *m, const fe_read_opts *opts,
  * it is planar; nodes must have z = 0. */
 FX_NODISCARD fx_code fe__model_set_planar(fe_model *m, fx_ctx *ctx);
 
+/* FX_EINVAL unless path names a regular file: a device or a pipe
+ * (/dev/zero) would be read for ever. */
+FX_NODISCARD fx_code fe__check_regular(const char *path, fx_ctx *ctx);
+
 /* Removes trailing blanks in place and returns s after leading blanks. */
 char *fe__trim(char *s);
 

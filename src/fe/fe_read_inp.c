@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "fe_read_impl.h"
 #include "flexcms/io.h"
@@ -186,7 +187,12 @@ static fx_code push_file(inp *p, const char *path)
     if (!copy) return FX_FAIL(p->ctx, FX_ENOMEM, "file name");
     p->files[p->nfiles++] = copy;
     fx_reader *r = NULL;
-    fx_code rc = fx_reader_open(&r, path, p->ctx);
+    fx_code rc = p->nfiles == 1 ? fe__check_regular(path, p->ctx) : FX_OK;
+    if (rc) return rc;
+    struct stat sb;   /* an *INCLUDE of a device (/dev/zero) would never end */
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode))
+        return FAIL(p, FX_EINVAL, "*INCLUDE, INPUT=%s: not a regular file", path);
+    rc = fx_reader_open(&r, path, p->ctx);
     if (rc) return rc;
     p->stk[p->depth].r = r;
     p->stk[p->depth].file = (int)p->nfiles - 1;
@@ -438,6 +444,7 @@ static fx_code elset_add(inp *p, const char *name, const long *ids, size_t n)
         memset(s, 0, sizeof *s);
         snprintf(s->name, sizeof s->name, "%s", name);
     }
+    if (n == 0) return FX_OK;      /* an empty set (no pointer arithmetic on NULL) */
     if (GROW(p, s->ids, s->cap, s->n + n)) return fx_ctx_code(p->ctx);
     memcpy(s->ids + s->n, ids, n * sizeof *ids);
     s->n += n;
@@ -580,7 +587,7 @@ static fx_code kw_node(inp *p)
         if (*nset && push_id(p, id)) return fx_ctx_code(p->ctx);
     }
     if (got < 0) return (fx_code)got;
-    if (*nset && fe_model_add_nset(p->m, nset, p->ids, p->nids, p->ctx))
+    if (*nset && p->nids && fe_model_add_nset(p->m, nset, p->ids, p->nids, p->ctx))
         return fx_ctx_code(p->ctx);
     return FX_OK;
 }
@@ -733,7 +740,8 @@ static fx_code kw_set(inp *p, int is_elset)
     }
     if ((rc = set_members(p, is_elset, generate))) return rc;
     if (is_elset) return elset_add(p, name, p->ids, p->nids);
-    return fe_model_add_nset(p->m, name, p->ids, p->nids, p->ctx);
+    /* The model keeps no empty node sets; a later use says it is undefined. */
+    return p->nids ? fe_model_add_nset(p->m, name, p->ids, p->nids, p->ctx) : FX_OK;
 }
 
 static fx_code kw_material(inp *p)
@@ -1518,7 +1526,7 @@ static fx_code finish(inp *p, const fe_read_opts *opts)
         size_t n = 0;
         for (size_t j = 0; j < s->n; j++)
             if (fe_model_element_index(m, s->ids[j]) >= 0) s->ids[n++] = s->ids[j];
-        if (fe_model_add_elset(m, s->name, s->ids, n, p->ctx)) return fx_ctx_code(p->ctx);
+        if (n && fe_model_add_elset(m, s->name, s->ids, n, p->ctx)) return fx_ctx_code(p->ctx);
     }
     if (dim == 2 && ((rc = fe__model_set_planar(m, p->ctx)) || (rc = restrict_planar(p))))
         return rc;

@@ -488,7 +488,7 @@ static fx_code stage_element(msh *g, size_t at, long id, int type, int edim, int
     g->el[g->nel++] = (msh_elem){id, type, edim, etag, g->nconn, g->ntags, nptags, at, -1};
     memcpy(g->conn + g->nconn, nodes, (size_t)nn * sizeof *nodes);
     g->nconn += (size_t)nn;
-    memcpy(g->tags + g->ntags, ptags, nptags * sizeof *ptags);
+    if (nptags) memcpy(g->tags + g->ntags, ptags, nptags * sizeof *ptags);
     g->ntags += nptags;
     return FX_OK;
 }
@@ -587,7 +587,7 @@ static fx_code read_elements(msh *g)
         for (size_t i = 0; i < g->nent; i++)
             if (g->ent[i].dim == edim && g->ent[i].tag == etag) ent = &g->ent[i];
         size_t np = ent ? ent->nphys : 0;
-        if (ent) memcpy(ptags, g->tags + ent->phys, np * sizeof *ptags);
+        if (np) memcpy(ptags, g->tags + ent->phys, np * sizeof *ptags);
         for (size_t k = 0; k < n; k++) {
             long id;
             at = mark(g);
@@ -778,9 +778,10 @@ static fx_code build(msh *g, const fe_read_opts *opts)
 
 static fx_code load_file(msh *g)
 {
+    fx_code rc = fe__check_regular(g->path, g->ctx);
+    if (rc) return rc;
     FILE *fp = fopen(g->path, "rb");
     if (!fp) return FX_FAIL_IN(g->ctx, FX_EIO, g->path, 0, "cannot open");
-    fx_code rc = FX_OK;
     size_t cap = 0;
     for (;;) {
         if (GROW(g, g->buf, cap, g->len + 65536 + 1)) {

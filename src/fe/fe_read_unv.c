@@ -383,7 +383,8 @@ fx_code fe_model_read_unv(const char *path, const fe_read_opts *opts, fe_model *
 {
     unv u = {.path = path, .ctx = ctx};
     fx_code rc;
-    if ((rc = fx_reader_open(&u.r, path, ctx)) || (rc = fe_model_create(&u.m, 3, ctx)) ||
+    if ((rc = fe__check_regular(path, ctx)) || (rc = fx_reader_open(&u.r, path, ctx)) ||
+        (rc = fe_model_create(&u.m, 3, ctx)) ||
         (rc = fx_idmap_create(&u.emap, 1024, ctx)))
         goto done;
     fe_model_set_source(u.m, path);

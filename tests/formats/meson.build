@@ -41,3 +41,13 @@ if ccx.found() and gmsh.found() and debian_python.found()
             meson.current_build_dir() / 'ccx_check'],
     suite : 'formats', timeout : 300)
 endif
+
+# The fuzz targets (tests/fuzz) replayed on the seed corpus and on the
+# inputs of crashes found and fixed; tests/fuzz/run.sh does the fuzzing.
+fuzz_dir = meson.current_source_dir() / '..' / 'fuzz'
+foreach t : ['inp', 'msh', 'unv', 'mtx']
+  exe = executable('fuzz_replay_' + t, ['../fuzz/fuzz_' + t + '.c', '../fuzz/replay.c'],
+    dependencies : flexcms_dep)
+  test('fuzz_replay_' + t, exe, args : [fuzz_dir / 'corpus' / t], suite : 'unit',
+    timeout : 120)
+endforeach

@@ -313,6 +313,7 @@ static const struct bad {
     {"elset name", TRUSS "*ELSET, ELSET=B\nE, F\n", FX_EPARSE, 7,
      "'F' is neither an element number nor a defined element set"},
     {"include missing", "*INCLUDE, INPUT=does_not_exist.inp\n", FX_EIO, 0, "cannot open"},
+    {"include device", "*INCLUDE, INPUT=/dev/zero\n", FX_EINVAL, 1, "not a regular file"},
     {"include self", "*INCLUDE, INPUT=include_self.inp\n", FX_EPARSE, 1,
      "nested deeper than 16"},
     {"planar and spatial", NODES2 "*NODE\n3, 0, 1, 0\n4, 0, 0, 1\n"

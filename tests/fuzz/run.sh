@@ -1,0 +1,44 @@
+#!/bin/sh
+# Builds the libFuzzer targets with clang (address and undefined-behaviour
+# sanitizers, coverage for libFuzzer) and runs each for SECONDS (default 10)
+# from the seed corpus:
+#   tests/fuzz/run.sh [SECONDS [BUILD_DIR]]
+# The library is built once with meson in BUILD_DIR (default build-fuzz),
+# so later runs only relink.  New inputs go to BUILD_DIR/corpus (the
+# checked-in seed corpus is not modified), crashes to BUILD_DIR/crash_*.
+# Exit status 0 when no target crashed.
+set -eu
+src=$(cd "$(dirname "$0")/../.." && pwd)
+secs=${1:-10}
+out=${2:-$src/build-fuzz}
+case $out in /*) ;; *) out=$(pwd)/$out ;; esac
+san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+if [ ! -f "$out/build.ninja" ]; then
+    CC=clang meson setup "$out" "$src" -Dbuildtype=debugoptimized \
+        -Dc_args="-fsanitize=fuzzer-no-link $san" -Dc_link_args="$san" \
+        -Db_lundef=false >/dev/null
+fi
+ninja -C "$out" libflexcms.a >/dev/null
+rbio=""
+grep -q FX_HAVE_RBIO "$out/build.ninja" && rbio="-lrbio"
+status=0
+for t in inp msh unv mtx; do
+    exe=$out/fuzz_$t
+    # shellcheck disable=SC2086
+    clang -g -O1 -fsanitize=fuzzer $san -std=c17 -D_POSIX_C_SOURCE=200809L \
+        -D_DEFAULT_SOURCE -I"$src/include" -o "$exe" "$src/tests/fuzz/fuzz_$t.c" \
+        "$out/libflexcms.a" $rbio -lcholmod -lsuitesparseconfig -llapacke -llapack \
+        -lopenblas -lhdf5_serial -lfyaml -lmatheval -lm -lpthread
+    mkdir -p "$out/corpus/$t"
+    log=$out/fuzz_$t.log
+    if ASAN_OPTIONS=detect_leaks=1 OPENBLAS_NUM_THREADS=1 \
+        "$exe" -max_total_time="$secs" -malloc_limit_mb=1024 -rss_limit_mb=2048 \
+        -timeout=10 -max_len=65536 -artifact_prefix="$out/crash_${t}_" \
+        "$out/corpus/$t" "$src/tests/fuzz/corpus/$t" >"$log" 2>&1; then
+        runs=$(grep -o 'Done [0-9]* runs' "$log" | tail -1)
+        echo "fuzz_$t: ok ($runs in ${secs} s)"
+    else
+        echo "fuzz_$t: FAILED, see $log"; tail -30 "$log"; status=1
+    fi
+done
+exit $status
