@@ -26,7 +26,7 @@ for t in inp msh unv mtx; do
     exe=$out/fuzz_$t
     # shellcheck disable=SC2086
     clang -g -O1 -fsanitize=fuzzer $san -std=c17 -D_POSIX_C_SOURCE=200809L \
-        -D_DEFAULT_SOURCE -I"$src/include" -o "$exe" "$src/tests/fuzz/fuzz_$t.c" \
+        -D_DEFAULT_SOURCE -I"$src/include" -isystem /usr/include/suitesparse -o "$exe" "$src/tests/fuzz/fuzz_$t.c" \
         "$out/libflexcms.a" $rbio -lcholmod -lsuitesparseconfig -llapacke -llapack \
         -lopenblas -lhdf5_serial -lfyaml -lmatheval -lm -lpthread
     mkdir -p "$out/corpus/$t"
