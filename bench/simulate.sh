@@ -43,7 +43,7 @@ open(path, "w").write("\n".join(out) + "\n")
 PY
     "$fx" reduce -q "$tmp/$1.inp" -i A,B -n 10 --recover all -o "$tmp/$1.h5" 2>/dev/null
 }
-cp "$here/data/studies/seed001/coupler.h5" "$tmp/coupler.h5"
+cp "$here/data/studies/seed001/coupler.h5" "$here/data/studies/seed001/coupler.inp" "$tmp/"
 mkbeam crank 0.110 108e-6 160e-12
 mkbeam rocker 0.260 40e-6 9e-12
 
@@ -95,7 +95,11 @@ median_run() {   # median_run STUDY -> "integration_wall_s steps newton process_
 }
 
 report() {   # report LABEL STUDY
-    set -- "$1" "$2" $(median_run "$2")
+    set -- "$1" "$2" $(median_run "$2" 2>/dev/null)
+    if [ $# -lt 6 ]; then
+        echo "  $1: FAILED: $("$fx" simulate -q "$2" -o "$tmp/out" 2>&1 | tail -1)"
+        return
+    fi
     printf "  %-36s %7.3f s wall %8.0f steps/s | %5.2f s user %8.0f steps/s | %4.2f Newton/step\n" \
         "$1" "$3" "$(echo "$4 / $3" | bc -l)" "$6" "$(echo "$4 / $6" | bc -l)" \
         "$(echo "$5 / $4" | bc -l)"

@@ -224,16 +224,17 @@ static fx_code assemble_initial(dyn_sim *s, fx_ctx *ctx)
         memcpy(s->qdd, s->rhs, nq * sizeof *s->qdd);
         memcpy(s->lam, s->rhs + nq, nc * sizeof *s->lam);
         /* Arnold & Bruels' perturbed start a0 = qdd0 + (am - af) h qddd0
-         * keeps second order in v and lambda for rho_inf < 1; qddd0 from
-         * the accelerations after a Taylor step of size h. */
-        const double h = s->o.h;
+         * keeps second order in v and lambda for rho_inf < 1.  qddd0 by a
+         * difference over a Taylor step of h/1000: over a whole step, stiff
+         * elastic coordinates would answer with K h^2 qdd0 and spoil a0. */
+        const double h = s->o.h, d = 1e-3 * h;
         for (size_t i = 0; i < nq; i++) {
-            s->qt[i] = s->q[i] + h * s->v[i] + 0.5 * h * h * s->qdd[i];
-            s->vt[i] = s->v[i] + h * s->qdd[i];
+            s->qt[i] = s->q[i] + d * s->v[i] + 0.5 * d * d * s->qdd[i];
+            s->vt[i] = s->v[i] + d * s->qdd[i];
         }
-        info = accelerations(s, s->qt, s->vt, h, s->rhs);
+        info = accelerations(s, s->qt, s->vt, d, s->rhs);
         for (size_t i = 0; i < nq && info == 0; i++)
-            s->a[i] = s->qdd[i] + (s->am - s->af) * (s->rhs[i] - s->qdd[i]);
+            s->a[i] = s->qdd[i] + (s->am - s->af) * h / d * (s->rhs[i] - s->qdd[i]);
     }
     if (info != 0) {
         char w[160];
