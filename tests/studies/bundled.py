@@ -8,10 +8,12 @@ Usage: bundled.py FLEXCMS GMSH STUDIES_DIR OUTDIR"""
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 
 fx, gmsh, studies, out = sys.argv[1:5]
+shutil.rmtree(out, ignore_errors=True)   # every stage runs afresh
 fails = 0
 
 
@@ -110,6 +112,38 @@ check(st["assemble"]["output"]["dim"] == 2, "follower: planar model")
 body_checks(st, m, "follower")
 check(st["reduce"]["output"]["nb"] == 6, "follower: 2 joint nodes x (UX UY RZ)")
 modes(st, 3, "follower")
+
+# Ham's four-bar (seed 000), flexible coupler against a 1000x stiffer one.
+d = run("ham-fourbar", "--jobs", "2")
+sections(d, ["sweep over scale", "A1.angle RMS", "sweep_1.svg"])
+E, rho, L, A = 2.1e11, 7800.0, 2.0, 1e-4
+I = A * A / (4 * math.pi)
+st = results(os.path.join(d, "scale=1"))
+near(st["assemble"]["output"]["mass"][0], rho * A * L, 1e-12, "Ham coupler mass rho A L")
+f = modes(st, 3, "Ham coupler")
+near(f[3], 4.73004**2 / (2 * math.pi * L * L) * math.sqrt(E * I / (rho * A)), 1e-3,
+     "Ham coupler free-free bending vs Euler-Bernoulli")
+
+
+def revolution(case):
+    """Time at which the crank has turned once from A1 = 1.1 rad."""
+    path = os.path.join(d, case, "simulate", "history.csv")
+    rows = [l.rstrip("\n").split(",") for l in open(path) if not l.startswith("#")]
+    k = rows[0].index("A1.angle (rad)")
+    t = [float(r[0]) for r in rows[1:]]
+    a = [float(r[k]) for r in rows[1:]]
+    goal = 1.1 + 2 * math.pi
+    for i in range(1, len(t)):
+        if a[i] >= goal:
+            return t[i - 1] + (goal - a[i - 1]) / (a[i] - a[i - 1]) * (t[i] - t[i - 1])
+    return math.inf
+
+
+t_flex, t_stiff = revolution("scale=1"), revolution("scale=1000")
+print("Ham: crank revolution %.4f s flexible, %.4f s stiff coupler" % (t_flex, t_stiff))
+check(1.75 < t_stiff < 1.85, "Ham: the (nearly) rigid four-bar turns once in about 1.8 s (seed "
+      "000: within its 1.85 s run)")
+check(t_stiff < t_flex < 1.05 * t_stiff, "Ham: the flexible one slightly slower (seed 000)")
 
 print("bundled: %d failed" % fails)
 sys.exit(fails != 0)
