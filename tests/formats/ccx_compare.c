@@ -2,7 +2,9 @@
  * it (*FREQUENCY, SOLVER=MATRIXSTORAGE: JOB.sti, JOB.mas, JOB.dof):
  * entries through the DOF maps, total mass, and the lowest eigenvalues of
  * both pairs by a dense LAPACK solve (dsygvd).
- * Usage: ccx_compare DECK.inp JOB.sti NEV
+ * With OUTDIR, the imported system is also written there as Matrix Market
+ * (for flexcms modes).
+ * Usage: ccx_compare DECK.inp JOB.sti NEV [OUTDIR]
  * Prints "key value..." lines for tests/formats/py/ccx_check.py. */
 #include <lapacke.h>
 #include <math.h>
@@ -40,7 +42,7 @@ static double total_mass(const fe_system *s, fx_ctx *ctx)
 
 int main(int argc, char **argv)
 {
-    if (argc != 4) return 2;
+    if (argc != 4 && argc != 5) return 2;
     const int nev = atoi(argv[3]);
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
@@ -52,6 +54,7 @@ int main(int argc, char **argv)
     if (fe_model_read(argv[1], NULL, &m, ctx) || fe_assemble(m, &ao, &a, ctx) ||
         fe_system_read_matrices(argv[2], NULL, NULL, NULL, &b, ctx))
         goto done;
+    if (argc == 5 && fe_system_write_mtx(b, argv[4], "CalculiX matrices", ctx)) goto done;
     const size_t n = fe_system_ndof(a);
     printf("dofs %zu %zu\n", n, fe_system_ndof(b));
     /* Entry by entry where the DOF maps agree (C3D8I adds internal DOFs). */

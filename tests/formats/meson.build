@@ -38,7 +38,7 @@ ccx = find_program('ccx', required : false)
 if ccx.found() and gmsh.found() and debian_python.found()
   test('ccx_matrices_and_frequencies', debian_python,
     args : [files('py/ccx_check.py'), gmsh.full_path(), ccx.full_path(), ccx_compare,
-            meson.current_build_dir() / 'ccx_check'],
+            flexcms_exe, meson.current_build_dir() / 'ccx_check'],
     suite : 'formats', timeout : 300)
 endif
 

@@ -14,16 +14,20 @@ deck with flexcms and imports ccx's matrices; then
   - hex8: flexcms's incompatible-mode hex8 and ccx's C3D8I (which adds
     internal DOFs to the system) are different formulations: the
     frequencies are printed, not compared.
-Usage: ccx_check.py GMSH CCX CCX_COMPARE OUTDIR
+The same is then done the way a user would: `flexcms assemble --mtx` and
+`flexcms modes` (sparse shift-invert Lanczos) on flexcms's matrices and on
+ccx's imported ones.
+Usage: ccx_check.py GMSH CCX CCX_COMPARE FLEXCMS OUTDIR
 """
+import json
 import os
 import re
 import shutil
 import subprocess
 import sys
 
-gmsh, ccx, compare, out = sys.argv[1:5]
-compare = os.path.abspath(compare)
+gmsh, ccx, compare, flexcms, out = sys.argv[1:6]
+compare, flexcms = os.path.abspath(compare), os.path.abspath(flexcms)
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
 os.chdir(out)
@@ -88,7 +92,8 @@ for name, order, extra, etype, tol_flex in (
         ("hex20", 2, HEX, None, 1e-6),
         ("hex8", 1, HEX, "C3D8I", None)):
     inp, sti, lam_ccx = deck(name, order, extra, etype)
-    r = subprocess.run([compare, inp, sti, str(NEV)], capture_output=True, text=True)
+    r = subprocess.run([compare, inp, sti, str(NEV), name + "_ccx_mtx"], capture_output=True,
+                       text=True)
     check(r.returncode == 0, "%s: ccx_compare %s" % (name, r.stderr.strip()))
     if r.returncode:
         continue
@@ -117,5 +122,29 @@ for name, order, extra, etype, tol_flex in (
         check(abs(mass[0] - mass[1]) < 1e-12 * mass[0], "hex20: the same mass")
     if name == "tet10":
         check(dk is not None and float(dk) < 1e-12, "tet10: K equals ccx's entry by entry")
+    if name == "hex8":
+        continue
+    # The user's path: flexcms assemble --mtx, then flexcms modes.
+    lam = {}
+    a = subprocess.run([flexcms, "assemble", "-q", inp, "--mtx", name + "_flex_mtx"],
+                       capture_output=True, text=True)
+    check(a.returncode == 0, "%s: flexcms assemble --mtx" % name)
+    for which in ("flex", "ccx"):
+        r = subprocess.run([flexcms, "modes", "-n", str(NEV), "--json", name + "_%s_mtx" % which],
+                           capture_output=True, text=True, env=env)
+        check(r.returncode == 0, "%s: flexcms modes on the %s matrices %s" % (name, which, r.stderr))
+        if r.returncode == 0:
+            j = json.loads(r.stdout)
+            lam[which] = j["eigenvalues"]
+            check(j["certified"], "%s: %s modes certified by the Sturm count" % (name, which))
+    if len(lam) == 2:
+        dc = max(abs(x / y - 1) for x, y in zip(lam["ccx"], lam_ccx))
+        df = max(abs(x / y - 1) for x, y in zip(lam["flex"], lam_ccx))
+        dd = max(abs(x / y - 1) for x, y in zip(lam["flex"], lam_f))
+        print("  flexcms modes: ccx's matrices vs ccx %.2e, flexcms's vs ccx %.2e, "
+              "sparse vs dense solve %.2e" % (dc, df, dd))
+        check(dc < 1e-6, "%s: flexcms modes of ccx's K, M give ccx's frequencies" % name)
+        check(df < tol_flex, "%s: flexcms assemble + modes agree with ccx to %g" % (name, tol_flex))
+        check(dd < 1e-8, "%s: the sparse eigensolver agrees with dense LAPACK" % name)
 print("ccx_check: %d failed" % fails)
 sys.exit(1 if fails else 0)
