@@ -7,6 +7,7 @@ formats_tests = {
   'formats_mtx' : files('test_formats_mtx.c'),
   'formats_msh' : files('test_formats_msh.c'),
   'formats_unv' : files('test_formats_unv.c'),
+  'formats_vtu' : files('test_formats_vtu.c'),
 }
 foreach name, src : formats_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
