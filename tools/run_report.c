@@ -219,7 +219,7 @@ static void write_refs(const run_plan *p, const double *full, size_t n, FILE *md
 }
 
 static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_document *cmp,
-                                 FILE *md, fx_ctx *ctx)
+                                 int refs, FILE *md, fx_ctx *ctx)
 {
     double full[MAXF], red[MAXF], err[MAXF], mac[MAXF], mode[MAXF];
     size_t n = run_json_nums(cmp, "/full_hz", full, MAXF);
@@ -260,7 +260,7 @@ static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_d
         fprintf(csv, "%zu,%.10g,%.10g,%.6g,%.6g\n", i + 1, full[i], red[i], err[i], mac[i]);
     }
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
-    if (p->nref) write_refs(p, full, n, md);
+    if (refs && p->nref) write_refs(p, full, n, md);
     if (n) {
         run_series s[2] = {{"full model", full}, {"reduced model", red}};
         snprintf(path, sizeof path, "%s/frequencies.svg", dir);
@@ -480,7 +480,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
             fprintf(md, "| reduced body inertia Ixx Iyy Izz | %.5g, %.5g, %.5g | | |\n", I[0],
                     I[4], I[8]);
     }
-    if (eg && (rc = write_modes(p, dir, eg, !cm, md, ctx))) goto fail;
+    if (eg && (rc = write_modes(p, dir, eg, 1, md, ctx))) goto fail;
     if (re) {
         double v[6];
         static const char *const key[] = {"/checks/mass_rel", "/checks/com_rel",
@@ -506,7 +506,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
             fputs("\n", md);
         }
     }
-    if (cm && (rc = write_frequencies(p, dir, cm, md, ctx))) goto fail;
+    if (cm && (rc = write_frequencies(p, dir, cm, !eg, md, ctx))) goto fail;
     if (sm && (rc = write_channels(dir, sm, md, ctx))) goto fail;
     write_timings(md, st, nst);
     fprintf(md, "\nFiles: `results.json` (every stage's JSON), `stages.csv`%s%s%s, `logs/` (each "

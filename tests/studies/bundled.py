@@ -56,6 +56,21 @@ def body_checks(st, mass, study):
           "%s: K_cb x rigid-body residual %.1e" % (study, red["rigid_residual"]))
 
 
+def compare(st, study):
+    """Rayleigh-Ritz: reduced frequencies at or above the full ones (the same
+    DOFs fixed), the error falling as fixed-interface modes are added."""
+    c = st["compare"]["output"]
+    k = c["rigid_modes"]
+    full, red = c["full_hz"][k:], c["reduced_hz"][k:]
+    check(all(r >= f * (1 - 1e-9) for f, r in zip(full, red)),
+          "%s: every reduced frequency >= full (%d modes)" % (study, len(full)))
+    e = [s["rel_error"][k] for s in c["sweep"]]
+    check(all(b <= a * (1 + 1e-9) for a, b in zip(e, e[1:])),
+          "%s: first-mode error falls with modes: %s" % (study, " ".join("%.1e" % x for x in e)))
+    # modes well below the truncation (the first three) match in shape
+    check(min(c["mac"][k:k + 3]) > 0.999, "%s: MAC of the first 3 modes > 0.999" % study)
+
+
 def modes(st, rigid, study):
     md = st["modes"]["output"]
     check(md["rigid_body_modes"] == rigid, "%s: %d rigid-body modes (got %d)"
@@ -71,7 +86,7 @@ common = ["## Stages", "## Natural frequencies of the full model", "## Model", "
 
 # IRb6 upper arm (seed 002): shell mid-surface 95 x 135 mm, 600 mm, 5 mm
 # wall, 2700 kg/m^3, four bores of radius 20 mm.
-d = run("irb6-upper-arm", "--set", "h=0.04")
+d = run("irb6-upper-arm", "--set", "h=0.06")
 st = results(d)
 sections(d, common)
 m = st["assemble"]["output"]["mass"][0]
@@ -82,9 +97,10 @@ check(st["assemble"]["output"]["elements"] == {"S8": st["assemble"]["output"]["e
 body_checks(st, m, "IRb6")
 check(st["reduce"]["output"]["nb"] == 12, "IRb6: 2 joint nodes x 6 DOFs at the interface")
 modes(st, 6, "IRb6")
+compare(st, "IRb6")
 
 # Solid link: steel bar 300 x 40 x 20 mm with two bores of radius 10 mm.
-d = run("tet10-link", "--set", "h=0.01")
+d = run("tet10-link", "--set", "h=0.016")
 st = results(d)
 sections(d, common)
 m = st["assemble"]["output"]["mass"][0]
@@ -99,6 +115,7 @@ E, rho, L, B, T = 210e9, 7850.0, 0.3, 0.04, 0.02
 eb = lambda I: 4.73004**2 / (2 * math.pi * L * L) * math.sqrt(E * I / (rho * B * T))
 near(f[6], eb(B * T**3 / 12), 0.03, "link first bending (across T) vs Euler-Bernoulli")
 near(f[7], eb(T * B**3 / 12), 0.06, "link first bending (across B) vs Euler-Bernoulli")
+compare(st, "link")
 
 # Follower plate (seed 004): steel stadium plate, 10 mm, bores and holes;
 # linear quads cut the circles by chords, hence the looser tolerance.
@@ -112,6 +129,7 @@ check(st["assemble"]["output"]["dim"] == 2, "follower: planar model")
 body_checks(st, m, "follower")
 check(st["reduce"]["output"]["nb"] == 6, "follower: 2 joint nodes x (UX UY RZ)")
 modes(st, 3, "follower")
+compare(st, "follower")
 
 # Ham's four-bar (seed 000), flexible coupler against a 1000x stiffer one.
 d = run("ham-fourbar", "--jobs", "2")

@@ -18,11 +18,12 @@ expect_in() {   # expect_in FILE TEXT WHAT
 src=$STUDIES/fourbar-coupler
 sed -e '/^sweep:/,$d' -e "s|\.\./seed001/coupler.inp|$STUDIES/seed001/coupler.inp|" \
     "$src/pipeline.yaml" > "$tmp/p.yaml"
-cp "$src/fourbar.yaml" "$tmp/"
+sed "s|\${dir}/\.\./seed001/coupler.inp|$STUDIES/seed001/coupler.inp|" "$src/fourbar.yaml" > "$tmp/fourbar.yaml"
 "$FX" run "$tmp/p.yaml" -o "$tmp/out" > "$tmp/log1" 2>&1 || { fail "first run"; cat "$tmp/log1"; }
 expect_in "$tmp/log1" "report: $tmp/out/report.md" "run prints where the report is"
 for s in "## Stages" "## Model" "## Mass properties" "## Reduced body" "## Time histories" \
-         "## Timings" "coupler.mid.strain" "simulate/plot.svg"; do
+         "## Timings" "coupler.mid.strain" "simulate/plot.svg" "## Frequencies: reduced against full" \
+         "convergence.svg" "Euler-Bernoulli"; do
     expect_in "$tmp/out/report.md" "$s" "report section"
 done
 for f in results.json stages.csv channels.csv mesh.vtu body.h5 simulate/history.csv; do
@@ -39,6 +40,18 @@ ok = abs(m - want) <= 1e-12 * want
 print("coupler mass %.15g, rho A L %.15g" % (m, want))
 mb = st["info"]["output"]["mass"]
 ok &= abs(mb - want) <= 1e-12 * want
+# free-free coupler: full model against Euler-Bernoulli, reduced against full
+cmp = st["compare"]["output"]
+E, I, A, L = 71e9, 9e-12, 40e-6, 0.28
+eb = 4.73004**2 / (2 * math.pi * L * L) * math.sqrt(E * I / (2770 * A))
+f = cmp["full_hz"][cmp["rigid_modes"]]
+print("first free-free bending %.4f Hz, Euler-Bernoulli %.4f Hz" % (f, eb))
+ok &= abs(f - eb) <= 1e-3 * eb
+k = cmp["rigid_modes"]
+ok &= all(r >= f0 * (1 - 1e-9) for f0, r in zip(cmp["full_hz"][k:], cmp["reduced_hz"][k:]))
+errs = [s_["rel_error"][k] for s_ in cmp["sweep"]]
+print("first elastic mode, error with 2..10 modes:", " ".join("%.1e" % e for e in errs))
+ok &= all(b <= a for a, b in zip(errs, errs[1:])) and errs[-1] < 1e-4
 rms = [c["rms"] for c in st["simulate"]["output"]["channels"] if c["name"] == "coupler.mid.strain"]
 print("RMS midspan strain %.4g (seed 001 Table 3: measured 1.34e-4)" % rms[0])
 ok &= len(rms) == 1 and 0 < rms[0] < 1e-2
@@ -47,11 +60,11 @@ PY
 
 # Nothing changed: every stage is skipped.
 "$FX" run "$tmp/p.yaml" -o "$tmp/out" > "$tmp/log2" 2>&1 || fail "second run"
-[ "$(grep -c 'up to date' "$tmp/log2")" -eq 4 ] || { fail "re-run did not skip all 4 stages"; cat "$tmp/log2"; }
+[ "$(grep -c 'up to date' "$tmp/log2")" -eq 5 ] || { fail "re-run did not skip all 5 stages"; cat "$tmp/log2"; }
 # A changed simulate option re-runs the simulation only.
 sed -i 's|^  study: fourbar.yaml.*|  study: fourbar.yaml\n  args: [--step, 2.0e-4]|' "$tmp/p.yaml"
 "$FX" run "$tmp/p.yaml" -o "$tmp/out" > "$tmp/log3" 2>&1 || fail "third run"
-[ "$(grep -c 'up to date' "$tmp/log3")" -eq 3 ] || { fail "edit re-ran more than simulate"; cat "$tmp/log3"; }
+[ "$(grep -c 'up to date' "$tmp/log3")" -eq 4 ] || { fail "edit re-ran more than simulate"; cat "$tmp/log3"; }
 expect_in "$tmp/log3" "simulate  flexcms simulate" "simulate re-ran"
 # A changed input file (the mesh) re-runs everything that reads it.
 sed "s|$STUDIES/seed001/coupler.inp|$tmp/c.inp|" "$tmp/p.yaml" > "$tmp/q.yaml"
@@ -69,7 +82,7 @@ printf 'model: [a\n' > "$tmp/bad2.yaml"
 "$FX" run "$tmp/bad2.yaml" 2> "$tmp/err6"; [ $? -eq 1 ] || fail "YAML syntax: exit status"
 expect_in "$tmp/err6" "bad2.yaml:[0-9]*: malformed input: column" "YAML syntax error position"
 # A failing stage stops the pipeline with its own error; earlier results stay.
-sed 's/interface: \[A, B, INNER\]/interface: [A, NOSUCH]/' "$tmp/p.yaml" > "$tmp/f.yaml"
+sed 's/interface: \[A, B\] .*/interface: [A, NOSUCH]/' "$tmp/p.yaml" > "$tmp/f.yaml"
 "$FX" run "$tmp/f.yaml" -o "$tmp/out" > "$tmp/out7" 2> "$tmp/err7"
 [ $? -eq 1 ] || fail "failing stage: exit status"
 expect_in "$tmp/err7" "stage reduce failed: flexcms reduce: .*NOSUCH" "failing stage names the stage and the error"

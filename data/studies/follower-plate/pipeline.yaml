@@ -16,8 +16,12 @@ modes:                     # free-free natural frequencies of the full model
 reduce:
   joints: ["A=BORE_A:rbe2", "B=BORE_B:rbe2"]
   interface: [A, B]
-  modes: 0
+  modes: 8
   args: [--units, "m kg s N"]
+compare:                   # joint A clamped in both models
+  fix: [A]
+  sweep: [2, 4, 8]
+  compare: 6
 checks:
   mass:
     value: 1.018944        # 7850 * 0.01 * (2 R L + pi R^2 - 2 pi RB^2 - 3 pi RH^2)

@@ -2,7 +2,9 @@
 # 308.44 rpm.  Tables 1-2: ground 250, crank 110, coupler 280, rocker 260 mm;
 # crank A = 108 mm^2, coupler and rocker A = 40 mm^2, I = 9 mm^4; aluminium
 # E = 71 GPa, rho = 2770 kg/m^3.  Crank and rocker are rigid, the coupler is
-# the reduced body coupler.h5 (made from coupler.inp, see README.md).
+# the reduced body of the pipeline (pipeline.yaml: Craig-Bampton of coupler.inp).
+# The rocker length is the pipeline parameter ${rocker} (a template of
+# ../seed001/fourbar.yaml for flexcms run, docs/run.md).
 # Measured RMS midspan strain of the coupler: 1.34e-4 (Table 3).
 title: "seed 001 four-bar, flexible coupler, 308.44 rpm"
 ground:
@@ -18,10 +20,11 @@ bodies:
     points: {O: [0, 0], A: [0.110, 0]}
   - name: coupler
     type: flexible
-    file: ${body}          # the reduced body of this pipeline
+    file: ${body}            # the reduced body of this pipeline
+    mesh: ${dir}/../seed001/coupler.inp   # drawn deformed in the animation
     reference: pinned        # frame on the chord of the two joint nodes
     nodes: [1, 21]
-    modes: 8                 # lowest 8 modes of the pinned-pinned coupler
+    modes: 8                 # the lowest 8 modes of the coupler in its pinned frame
     damping: {modal: [0.02]} # 2 % in every mode: see README.md
     position: [0.110, 0]
     angle: 1.173
@@ -31,7 +34,7 @@ bodies:
       - {name: mid, nodes: [11, 12], x1: [0.140, 0], x2: [0.154, 0], xi: 0, y: 0.0008216, E: 71.0e9}
   - name: rocker
     type: rigid
-    mass: ${= 2770 * 40e-6 * rocker}
+    mass: ${= 2770 * 40e-6 * rocker}   # rho A l
     com: [${= rocker / 2}, 0]
     inertia: ${= 2770 * 40e-6 * rocker^3 / 12}
     position: [0.250, 0]

@@ -9,12 +9,19 @@ model:
   mesh: ../seed001/coupler.inp     # 20 B21 beams, 280 mm, A 40 mm^2, I 9 mm^4
 assemble: {}
 reduce:
-  interface: [A, B, INNER]
-  modes: 0
-  recover: all
+  interface: [A, B]        # the two joints
+  modes: 10                # fixed-interface modes (Craig-Bampton)
+  recover: all             # rows of T for the strain gauge
   args: [--units, "m kg s N"]
+compare:                   # free-free coupler: full against reduced
+  sweep: [2, 4, 6, 8, 10]
+  compare: 8
 simulate:
   study: fourbar.yaml      # the mechanism; ${body} is this pipeline's body
+checks:
+  mass: {value: 0.031024, rtol: 1.0e-12, what: "rho A L = 2770 * 40e-6 * 0.28"}
+  frequencies:
+    - {mode: 4, hz: 109.08, what: "free-free Euler-Bernoulli beam, (4.730^2 / 2 pi L^2) sqrt(E I / rho A)"}
 sweep:
   parameter: rocker
   values: [0.240, 0.250, 0.260, 0.270, 0.280]

@@ -18,8 +18,12 @@ reduce:
   # walls (RBE2: an RBE3 reference node cannot be an interface yet)
   joints: ["A=RING_A:rbe2", "B=RING_B:rbe2"]
   interface: [A, B]
-  modes: 0                 # Guyan until the sparse eigensolver lands
+  modes: 12                # fixed-interface modes
   args: [--units, "m kg s N"]
+compare:                   # joint A clamped in both models (the arm on its elbow)
+  fix: [A]
+  sweep: [2, 4, 8, 12]
+  compare: 8
 checks:
   mass:
     value: 3.658142        # 2700 * 0.005 * (0.6 * 2 * (0.095 + 0.135) - 4 pi 0.02^2)
