@@ -2,7 +2,7 @@
 # 308.44 rpm, from the coupler's beam mesh to its reduced body to the
 # mechanism: RMS midspan strain of the coupler against the measured 1.34e-4
 # (Table 3), and the rocker-length sweep 240-280 mm of the seed's Fig. 6.
-title: "seed 001 four-bar: flexible coupler, rocker-length sweep"
+title: "seed 001 four-bar, flexible coupler at 308.44 rpm (measured RMS midspan strain 1.34e-4 at rocker 260 mm, Table 3): rocker-length sweep"
 parameters:
   rocker: 0.260            # m (Table 1)
 model:
