@@ -549,7 +549,10 @@ int cmd_run(int argc, char **argv)
     int status = CLI_FAILED, have_plan = 0;
     if (run_plan_read(path, set, nset, &p, ctx) || mkdirs(outdir, ctx)) goto done;
     for (size_t i = 0; i < nset; i++)
-        if (!strcmp(set[i].name, p.sweep_name)) p.sweep_values.n = 0;   /* one case */
+        if (!strcmp(set[i].name, p.sweep_name)) {            /* one case */
+            for (size_t k = 0; k < p.sweep_values.n; k++) free(p.sweep_values.v[k]);
+            p.sweep_values.n = 0;
+        }
     have_plan = 1;
     if (!realpath(outdir, dir)) {
         FX_FAIL_IN(ctx, FX_EIO, outdir, 0, "cannot resolve the folder: %s", strerror(errno));

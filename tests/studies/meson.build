@@ -22,3 +22,14 @@ if debian_python.found()
             meson.current_build_dir() / 'doc_examples'],
     suite : 'studies', timeout : 300)
 endif
+valgrind = find_program('valgrind', required : false)
+if valgrind.found() and gmsh.found()
+  # the pipeline runner itself (the stages are their own processes)
+  test('valgrind_cli_run', valgrind,
+    args : ['--leak-check=full', '--errors-for-leak-kinds=definite,indirect',
+            '--error-exitcode=99', '--quiet',
+            flexcms_exe, 'run', studies_dir / 'ham-fourbar' / 'pipeline.yaml', '-q', '--force',
+            '--set', 'scale=1', '-o', meson.current_build_dir() / 'valgrind_run'],
+    env : ['OPENBLAS_NUM_THREADS=1'],
+    suite : 'valgrind', timeout : 300)
+endif
