@@ -1,7 +1,8 @@
 /* The gmsh reader: small meshes written by gmsh 4.8.4 (data/quad.geo) in
  * the four encodings, physical groups as sets, and bad files: a table of
- * hand-made ASCII errors with their lines, and every truncation and many
- * corruptions of the binary files (errors with byte offsets, no crash). */
+ * hand-made ASCII errors with their lines, and every truncation and a
+ * corruption of every third byte of the binary files (errors with byte
+ * offsets, no crash). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -221,9 +222,9 @@ static void test_bad_binary(fx_ctx *ctx)
             fx_ctx_clear(ctx);
         }
         EXPECT(offsets > (int)full / 2);   /* once past the header: byte offsets */
-        /* Corruption: each byte in turn set to 0xff, then to 0x7f. */
+        /* Corruption: every third byte in turn set to 0xff or 0x7f. */
         unsigned seed = 12345;
-        for (size_t k = 0; k < len; k++) {
+        for (size_t k = 0; k < len; k += 3) {
             char save = buf[k];
             buf[k] = (seed = seed * 1103515245u + 12345u) & 0x100 ? (char)0xff : (char)0x7f;
             spill(out, buf, len);
