@@ -19,6 +19,7 @@ static const char help[] =
     "interface_xyz.mtx (ninode x 3), and the text maps interface_dofs.txt\n"
     "(one 'node component' line per interface DOF, in reduced order); with\n"
     "recovery data T_recovery.mtx (nrec x n) and recovery_dofs.txt; with\n"
+    "gauges strain.mtx, stress.mtx (6 ngauge x n) and gauges.txt; with\n"
     "field mass data S_ab.mtx (n x n, a, b in x y z) and sx.mtx (9 x n, row\n"
     "a + 3 b).  Each file is written atomically.\n"
     "\n"
@@ -71,6 +72,22 @@ static fx_code export_all(const red_body *b, const char *src, const char *dir, s
          (rc = write_dofs(OUT("recovery_dofs.txt"), b->rnode, b->rcomp, b->nrec,
                           "rows of T_recovery.mtx", ctx))))
         return rc;
+    if (b->ngauge) {
+        if ((rc = fx_mm_write_dense(OUT("strain.mtx"), b->Erec, 6 * b->ngauge, n,
+                                    6 * b->ngauge, note, ctx)) ||
+            (rc = fx_mm_write_dense(OUT("stress.mtx"), b->Srec, 6 * b->ngauge, n,
+                                    6 * b->ngauge, note, ctx)))
+            return rc;
+        fx_ofile *of = NULL;
+        if ((rc = fx_ofile_open(&of, OUT("gauges.txt"), ctx))) return rc;
+        FILE *fp = fx_ofile_stream(of);
+        fprintf(fp, "# gauge: element xi1 xi2 xi3; rows 6 g .. 6 g + 5 of strain.mtx and "
+                "stress.mtx (xx yy zz xy xz yz)\n");
+        for (size_t g = 0; g < b->ngauge; g++)
+            fprintf(fp, "%ld %.17g %.17g %.17g\n", b->gelem[g], b->gxi[3 * g],
+                    b->gxi[3 * g + 1], b->gxi[3 * g + 2]);
+        if ((rc = fx_ofile_commit(&of, ctx))) return rc;
+    }
     if (b->have_field_mass) {
         static const char ax[3] = {'x', 'y', 'z'};
         for (int a = 0; a < 3; a++)

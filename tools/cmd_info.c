@@ -62,6 +62,7 @@ static void print_json(const char *path, const red_body *b)
     cli_json_nums(&j, "inertia", b->inertia, 9);
     cli_json_bool(&j, "have_field_mass", b->have_field_mass);
     cli_json_int(&j, "recovery_rows", (long long)b->nrec);
+    cli_json_int(&j, "gauges", (long long)b->ngauge);
     cli_json_object(&j, "checks");
     cli_json_num(&j, "rigid_residual", b->check_rigid_residual);
     cli_json_num(&j, "rigid_repro", b->check_rigid_repro);
@@ -110,7 +111,7 @@ static void print_text(const char *path, const red_body *b)
         printf("    (nan: not applicable - the model was not free-free or had no "
                "coordinates)\n");
     printf("  field mass data (S, sx): %s\n", b->have_field_mass ? "yes" : "not available");
-    printf("  recovery rows: %zu\n", b->nrec);
+    printf("  recovery rows: %zu, strain gauges: %zu\n", b->nrec, b->ngauge);
 }
 
 int cmd_info(int argc, char **argv)

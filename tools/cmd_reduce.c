@@ -36,6 +36,11 @@ static const char help[] =
     "  -o, --output BODY      the reduced-body file to write\n"
     "      --recover all|SET  store the rows of T at every DOF, or at the nodes\n"
     "                         of SET (same syntax as SPEC), for recovery\n"
+    "      --gauge ELEM[:XI1,XI2,XI3]\n"
+    "                         store strain and stress rows at a point of an\n"
+    "                         element (natural coordinates, default 0,0,0;\n"
+    "                         beams: XI1 along, XI2 XI3 the fibre offsets y z;\n"
+    "                         shells: XI3 = +-1 the surfaces) (repeatable)\n"
     "      --joint NAME=RING[:rbe2|rbe3]\n"
     "                         add a joint centre node at the centre of node set\n"
     "                         RING, tied to it by an RBE2 (default) or RBE3, as\n"
@@ -43,7 +48,27 @@ static const char help[] =
     "      --geometry MESH    node coordinates for a folder of matrices\n" CLI_SECTION_HELP
     "      --units TEXT       unit system to record, e.g. \"m kg s N\"\n" CLI_COMMON_HELP;
 
-enum { MAXSPEC = 64 };
+enum { MAXSPEC = 64, MAXGAUGE = 1024 };
+
+/* "ELEM[:XI1,XI2,XI3]" */
+static int parse_gauge(const char *arg, long *elem, double xi[3])
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", arg);
+    char *colon = strchr(buf, ':');
+    xi[0] = xi[1] = xi[2] = 0;
+    if (colon) {
+        *colon = '\0';
+        char *save = NULL;
+        int k = 0;
+        for (char *t = strtok_r(colon + 1, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+            if (k == 3 || !fx_parse_double(t, &xi[k])) return 0;
+            k++;
+        }
+        if (k != 3) return 0;
+    }
+    return fx_parse_long(buf, elem) && *elem > 0;
+}
 
 int cmd_reduce(int argc, char **argv)
 {
@@ -51,6 +76,7 @@ int cmd_reduce(int argc, char **argv)
         {"interface", required_argument, NULL, 'i'}, {"modes", required_argument, NULL, 'n'},
         {"fmax", required_argument, NULL, 'f'},      {"output", required_argument, NULL, 'o'},
         {"recover", required_argument, NULL, 'r'},   {"joint", required_argument, NULL, 'j'},
+        {"gauge", required_argument, NULL, 'G'},
         RED_CLI_READ_OPTIONS,
         {"geometry", required_argument, NULL, 'g'},  {"units", required_argument, NULL, 'u'},
         CLI_COMMON_OPTIONS,                          {NULL, 0, NULL, 0}};
@@ -58,6 +84,9 @@ int cmd_reduce(int argc, char **argv)
     red_cli_read rd = {0};
     int help_shown = 0, c;
     const char *spec[MAXSPEC], *joints[MAXSPEC], *out = NULL, *recover = NULL;
+    static long gelem[MAXGAUGE];
+    static double gxi[3 * MAXGAUGE];
+    size_t ngauge = 0;
     const char *geometry = NULL, *units = "";
     size_t nspec = 0, njoints = 0;
     long nmodes = -1;
@@ -79,6 +108,13 @@ int cmd_reduce(int argc, char **argv)
             break;
         case 'o': out = optarg; break;
         case 'r': recover = optarg; break;
+        case 'G':
+            if (ngauge == MAXGAUGE) return cli_usage_error("reduce", "too many --gauge");
+            if (!parse_gauge(optarg, &gelem[ngauge], gxi + 3 * ngauge))
+                return cli_usage_error("reduce", "--gauge: expected ELEM or ELEM:XI1,XI2,XI3, "
+                                       "got '%s'", optarg);
+            ngauge++;
+            break;
         case 'j':
             if (njoints == MAXSPEC) return cli_usage_error("reduce", "too many --joint");
             joints[njoints++] = optarg;
@@ -122,7 +158,8 @@ int cmd_reduce(int argc, char **argv)
     if (recover && red_select_all_dofs(m.sys, &recover, 1, "--recover", &rec, &nrec, ctx))
         goto done;
     const red_opts ro = {.nmodes = nmodes > 0 ? (size_t)nmodes : 0, .fmax_hz = fmax_hz,
-                         .rec = rec, .nrec = nrec, .source = path, .options = options,
+                         .rec = rec, .nrec = nrec, .gauge_elem = gelem, .gauge_xi = gxi,
+                         .ngauge = ngauge, .source = path, .options = options,
                          .units = units};
     if (red_cb_create(&cb, m.sys, beq, nb, &ro, ctx)) goto done;
     const red_body *b = red_cb_body(cb);
@@ -146,6 +183,7 @@ int cmd_reduce(int argc, char **argv)
         cli_json_nums(&j, "freq_hz", b->freq_hz, b->nm);
         cli_json_num(&j, "mass", b->mass);
         cli_json_int(&j, "recovery_rows", (long long)b->nrec);
+        cli_json_int(&j, "gauges", (long long)b->ngauge);
         cli_json_object(&j, "checks");
         cli_json_num(&j, "rigid_residual", b->check_rigid_residual);
         cli_json_num(&j, "rigid_repro", b->check_rigid_repro);

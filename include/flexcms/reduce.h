@@ -55,6 +55,15 @@ typedef struct red_body {
     int *rcomp;              /* nrec components                               */
     double *Trec;            /* nrec x n, column-major                        */
 
+    /* Strain recovery (optional, ngauge = 0 when absent): at gauge g
+     * (element gelem[g], natural coordinates gxi[3 g..]) strain = rows
+     * 6 g..6 g+5 of Erec times q, stress the same of Srec; components and
+     * axes as fe_strain_operator defines them. */
+    size_t ngauge;
+    long *gelem;
+    double *gxi;
+    double *Erec, *Srec;     /* 6 ngauge x n, column-major                    */
+
     /* Checks computed at reduction time.  The rigid-body and mass-property
      * checks need node coordinates and a free-free model (K times every
      * rigid-body field ~ 0); otherwise they are NaN (not applicable). */
@@ -80,6 +89,8 @@ typedef struct red_body {
 FX_NODISCARD fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t nm,
                                     size_t ninode, size_t nrec, fx_ctx *ctx);
 void red_body_destroy(red_body **b);
+/* Allocates the strain-recovery arrays of b for ngauge gauges (zeroed). */
+FX_NODISCARD fx_code red_body_alloc_gauges(red_body *b, size_t ngauge, fx_ctx *ctx);
 
 /* Eigenpairs of a reduced body using its nb interface coordinates and the
  * first nm_use (<= nm) modal ones, with the interface DOFs k where fixed[k]
@@ -131,6 +142,9 @@ typedef struct red_opts {
     double fmax_hz;          /* or every fixed-interface mode below this       */
     const fx_idx *rec;       /* recovery rows: all-DOF indices (NULL: none)    */
     size_t nrec;
+    const long *gauge_elem;  /* strain gauges: element ids (NULL: none)        */
+    const double *gauge_xi;  /* 3 natural coordinates per gauge                */
+    size_t ngauge;
     const char *source;      /* provenance copied into the body (may be NULL)  */
     const char *options;
     const char *units;

@@ -42,6 +42,27 @@ fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t nm, size_t nin
     return FX_OK;
 }
 
+fx_code red_body_alloc_gauges(red_body *b, size_t ngauge, fx_ctx *ctx)
+{
+    if (b->ngauge || !ngauge)
+        return ngauge ? FX_FAIL(ctx, FX_EINVAL, "the body already has gauges") : FX_OK;
+    b->gelem = fx_calloc(ctx, ngauge, sizeof *b->gelem);
+    b->gxi = fx_calloc(ctx, 3 * ngauge, sizeof *b->gxi);
+    b->Erec = fx_calloc(ctx, 6 * ngauge * b->n, sizeof *b->Erec);
+    b->Srec = fx_calloc(ctx, 6 * ngauge * b->n, sizeof *b->Srec);
+    if (!b->gelem || !b->gxi || !b->Erec || !b->Srec) {
+        free(b->gelem);
+        free(b->gxi);
+        free(b->Erec);
+        free(b->Srec);
+        b->gelem = NULL;
+        b->gxi = b->Erec = b->Srec = NULL;
+        return fx_ctx_code(ctx);
+    }
+    b->ngauge = ngauge;
+    return FX_OK;
+}
+
 void red_body_destroy(red_body **pb)
 {
     if (!pb || !*pb) return;
@@ -60,6 +81,10 @@ void red_body_destroy(red_body **pb)
     free(b->rnode);
     free(b->rcomp);
     free(b->Trec);
+    free(b->gelem);
+    free(b->gxi);
+    free(b->Erec);
+    free(b->Srec);
     free(b);
     *pb = NULL;
 }

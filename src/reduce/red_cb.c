@@ -630,6 +630,47 @@ done:
     return rc;
 }
 
+/* Strain and stress rows at the gauges: E T_cb and S T_cb, row by row
+ * (T' e for each row e of fe's 6 x n operators). */
+static fx_code gauges(red_cb *cb, const red_opts *o, fx_ctx *ctx)
+{
+    red_body *b = cb->body;
+    const size_t N = cb->n, n = b->n, ng = o->ngauge;
+    fx_code rc = red_body_alloc_gauges(b, ng, ctx);
+    if (rc) return rc;
+    double *e = fx_malloc(ctx, N, sizeof *e), *row = fx_malloc(ctx, n, sizeof *row);
+    cholmod_sparse *E = NULL, *S = NULL;
+    if (!e || !row) rc = fx_ctx_code(ctx);
+    for (size_t g = 0; g < ng && !rc; g++) {
+        b->gelem[g] = o->gauge_elem[g];
+        memcpy(b->gxi + 3 * g, o->gauge_xi + 3 * g, 3 * sizeof *b->gxi);
+        if ((rc = fe_strain_operator(cb->sys, o->gauge_elem[g], o->gauge_xi + 3 * g, &E, &S,
+                                     ctx)))
+            break;
+        for (int w = 0; w < 2; w++) {
+            const cholmod_sparse *A = w ? S : E;
+            double *out = w ? b->Srec : b->Erec;
+            const fx_idx *Ap = A->p, *Ai = A->i;
+            const double *Ax = A->x;
+            for (int c = 0; c < 6; c++) {
+                memset(e, 0, N * sizeof *e);
+                for (size_t j = 0; j < N; j++)
+                    for (fx_idx p = Ap[j]; p < Ap[j + 1]; p++)
+                        if (Ai[p] == c) e[j] += Ax[p];
+                apply_Tt(cb, e, row);
+                for (size_t k = 0; k < n; k++) out[6 * g + (size_t)c + k * 6 * ng] = row[k];
+            }
+        }
+        fx_sparse_free(&E, ctx);
+        fx_sparse_free(&S, ctx);
+    }
+    fx_sparse_free(&E, ctx);
+    fx_sparse_free(&S, ctx);
+    free(e);
+    free(row);
+    return rc;
+}
+
 /* Rows of T_fe T_cb at the requested all-DOF indices. */
 static fx_code recovery(red_cb *cb, const red_opts *o, fx_ctx *ctx)
 {
@@ -744,6 +785,7 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
     if ((rc = invariants(cb, K, M, ctx))) goto fail;
     if ((rc = field_mass(cb, ctx))) goto fail;
     if (o->nrec && (rc = recovery(cb, o, ctx))) goto fail;
+    if (o->ngauge && (rc = gauges(cb, o, ctx))) goto fail;
     fx_chol_destroy(&F, ctx);
     fx_sparse_free(&Kii, ctx);
     fx_sparse_free(&Mii, ctx);

@@ -163,6 +163,7 @@ fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx)
     w_attr_long(&w, w.f, "ninode", (long long)b->ninode);
     w_attr_long(&w, w.f, "nrec", (long long)b->nrec);
     w_attr_long(&w, w.f, "ndof_full", (long long)b->ndof_full);
+    w_attr_long(&w, w.f, "ngauge", (long long)b->ngauge);
     w_mat(&w, "K", n, n, b->K);
     w_mat(&w, "M", n, n, b->M);
     w_longs(&w, "interface/dof_node", b->nb, b->bnode);
@@ -193,6 +194,13 @@ fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx)
         w_longs(&w, "recovery/node", b->nrec, b->rnode);
         w_ints(&w, "recovery/comp", b->nrec, b->rcomp);
         w_mat(&w, "recovery/T", b->nrec, n, b->Trec);
+    }
+    if (b->ngauge) {
+        w_longs(&w, "recovery/gauge_elem", b->ngauge, b->gelem);
+        const hsize_t dg[2] = {b->ngauge, 3};
+        w_ds(&w, "recovery/gauge_xi", 2, dg, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, b->gxi);
+        w_mat(&w, "recovery/strain", 6 * b->ngauge, n, b->Erec);
+        w_mat(&w, "recovery/stress", 6 * b->ngauge, n, b->Srec);
     }
     if (H5Fclose(w.f) < 0) wfail(&w, "the file (closing)");
     if (w.failed) {
@@ -422,6 +430,20 @@ fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
         b->check_com_rel = r_scalar(&r, "checks/com_rel");
         b->check_inertia_rel = r_scalar(&r, "checks/inertia_rel");
         b->check_ortho = r_scalar(&r, "checks/ortho");
+        /* Gauges came later in format 1: a file without them has none. */
+        long long ngauge = 0;
+        if (!r.failed && H5Aexists(r.f, "ngauge") > 0) ngauge = r_attr_long(&r, "ngauge");
+        if (!r.failed && (ngauge < 0 || ngauge > 10000000))
+            rfail(&r, "attribute 'ngauge' is out of range%s%s", "", "");
+        if (!r.failed && ngauge && red_body_alloc_gauges(b, (size_t)ngauge, ctx)) r.failed = 1;
+        if (!r.failed && ngauge) {
+            d1[0] = (hsize_t)ngauge;
+            r_ds(&r, "recovery/gauge_elem", 1, d1, H5T_NATIVE_LONG, b->gelem);
+            const hsize_t dg[2] = {(hsize_t)ngauge, 3};
+            r_ds(&r, "recovery/gauge_xi", 2, dg, H5T_NATIVE_DOUBLE, b->gxi);
+            r_mat(&r, "recovery/strain", 6 * (size_t)ngauge, N, b->Erec);
+            r_mat(&r, "recovery/stress", 6 * (size_t)ngauge, N, b->Srec);
+        }
         if (nrec) {
             d1[0] = (hsize_t)nrec;
             r_ds(&r, "recovery/node", 1, d1, H5T_NATIVE_LONG, b->rnode);

@@ -15,10 +15,14 @@ status() { want=$1; shift; "$@" >"$tmp/out" 2>"$tmp/err"; got=$?
     [ "$got" = "$want" ] || { fail "exit $got, want $want: $*"; cat "$tmp/err"; }; }
 deck=$DATA/beam_free.inp
 
-status 0 "$FX" reduce -q "$deck" -i CLAMP,TIP -n 0 --recover MID -o "$tmp/b.h5" --units "m kg s N"
+status 0 "$FX" reduce -q "$deck" -i CLAMP,TIP -n 0 --recover MID -o "$tmp/b.h5" --units "m kg s N" \
+    --gauge 1:-1,0.005,0 --gauge 10
+status 2 "$FX" reduce "$deck" -i CLAMP -n 0 -o "$tmp/x.h5" --gauge 1:0,0
+status 1 "$FX" reduce "$deck" -i CLAMP -n 0 -o "$tmp/x.h5" --gauge 999
 status 0 "$FX" info --json "$tmp/b.h5"
 expect_in "$tmp/out" '"nb":6' "two nodes of 3 DOFs"
 expect_in "$tmp/out" '"recovery_rows":3' "recovery at MID"
+expect_in "$tmp/out" '"gauges":2' "two gauges"
 expect_in "$tmp/out" '"units":"m kg s N"' "units recorded"
 expect_in "$tmp/out" '"options":"reduce -q' "options recorded"
 # rho A L = 7850 * 0.02 * 0.01 * 1 = 1.57

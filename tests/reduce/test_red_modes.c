@@ -8,6 +8,7 @@
  *    Euler-Bernoulli frequencies (beta_k L = 1.87510, 4.69409, 7.85476,
  *    10.99554, 14.13717; f = (beta L)^2 / (2 pi L^2) sqrt(E I / (rho A))). */
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "flexcms/reduce.h"
 #include "red_models.h"
@@ -209,12 +210,87 @@ static void test_cantilever(fx_ctx *ctx)
     fe_model_destroy(&m);
 }
 
+/* Strain gauges: a cantilever (clamp and tip as interface, Guyan, exact for
+ * tip loads) with a tip force P; at the root, fibre offset y, the bending
+ * strain is -y P L / (E I) and the stress E times it (Hermite elements are
+ * exact for a tip load).  The stored rows agree with fe_recover_strain of
+ * the expanded displacement, and survive the body file. */
+static void test_gauges(fx_ctx *ctx)
+{
+    const double L = 1.2, E = 2.1e11, rho = 7850, A = 4e-4, I = 3e-9, P = 50, y = 0.01;
+    fe_model *m = NULL;
+    fe_system *sys = cantilever(&m, 30, L, E, rho, A, I, ctx);
+    if (!sys) return;
+    const char *both[] = {"CLAMP", "TIP"};
+    fx_idx *beq = NULL;
+    size_t nb = 0;
+    EXPECT_OK(ctx, red_select_dofs(sys, both, 2, "interface", &beq, &nb, ctx));
+    const long gelem[2] = {1, 17};
+    const double gxi[6] = {-1, y, 0, 0.3, -y, 0};
+    red_opts o = {.gauge_elem = gelem, .gauge_xi = gxi, .ngauge = 2};
+    red_cb *cb = NULL;
+    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    if (!cb) return;
+    const red_body *b = red_cb_body(cb);
+    EXPECT_EQ_INT(b->ngauge, 2);
+    /* Tip DOFs are b coordinates 3..5 (UX UY RZ): solve K_tt q_t = (0, P, 0). */
+    double Kt[9], q[6] = {0, 0, 0, 0, P, 0};
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 3; i++) Kt[i + 3 * j] = b->K[3 + i + (3 + j) * b->n];
+    EXPECT_OK(ctx, fx_dense_posv(3, 1, Kt, 3, q + 3, 3, ctx));
+    const size_t n = b->n, ng = b->ngauge;
+    double eps = 0, sig = 0;
+    for (size_t k = 0; k < n; k++) {
+        eps += b->Erec[0 + k * 6 * ng] * q[k];
+        sig += b->Srec[0 + k * 6 * ng] * q[k];
+    }
+    EXPECT_NEAR(eps, -y * P * L / (E * I), 1e-8, 0);
+    EXPECT_NEAR(sig, -y * P * L / I, 1e-8, 0);
+    /* The second gauge against fe's recovery of u = T q. */
+    const size_t N = fe_system_ndof(sys);
+    double *u = malloc(N * sizeof *u), st[6], ss[6];
+    EXPECT_OK(ctx, red_cb_expand(cb, q, n, 1, u, N, ctx));
+    EXPECT_OK(ctx, fe_recover_strain(sys, u, gelem[1], gxi + 3, st, ss, ctx));
+    for (int c = 0; c < 6; c++) {
+        double e2 = 0, s2 = 0;
+        for (size_t k = 0; k < n; k++) {
+            e2 += b->Erec[6 + c + k * 6 * ng] * q[k];
+            s2 += b->Srec[6 + c + k * 6 * ng] * q[k];
+        }
+        EXPECT_NEAR(e2, st[c], 1e-10, 1e-12 * fabs(eps));
+        EXPECT_NEAR(s2, ss[c], 1e-10, 1e-12 * fabs(sig));
+    }
+    /* Through the file. */
+    char path[] = "/tmp/red_gauge_XXXXXX";
+    int fd = mkstemp(path);
+    EXPECT(fd >= 0);
+    if (fd >= 0) close(fd);
+    EXPECT_OK(ctx, red_body_write(b, path, ctx));
+    red_body *r = NULL;
+    EXPECT_OK(ctx, red_body_read(path, &r, ctx));
+    if (r) {
+        EXPECT_EQ_INT(r->ngauge, 2);
+        EXPECT_EQ_INT(r->gelem[1], 17);
+        EXPECT(r->gxi[4] == -y);
+        EXPECT(!memcmp(r->Erec, b->Erec, 6 * ng * n * sizeof *r->Erec));
+        EXPECT(!memcmp(r->Srec, b->Srec, 6 * ng * n * sizeof *r->Srec));
+    }
+    red_body_destroy(&r);
+    unlink(path);
+    free(u);
+    free(beq);
+    red_cb_destroy(&cb, ctx);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&m);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
     test_exact_and_bounds(ctx);
     test_cantilever(ctx);
+    test_gauges(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("red_modes");
 }
