@@ -74,8 +74,11 @@ int main(void)
     EXPECT(b->check_rigid_residual < 1e-10);
     EXPECT(b->check_rigid_repro < 1e-8);
     EXPECT(b->check_mass_rel < 1e-12);
-    EXPECT(b->check_com_rel < 1e-12);
-    EXPECT(b->check_inertia_rel < 1e-11);
+    /* The centre and inertia of M_cb rest on the interface rigid vectors,
+     * which reproduce rigid motion to check_rigid_repro (3e-11 here, from
+     * the drilling-penalized shell's conditioning): 1e-10. */
+    EXPECT(b->check_com_rel < 1e-10);
+    EXPECT(b->check_inertia_rel < 1e-10);
     check_field_rigid(b, 3);
     free(beq);
     red_cb_destroy(&cb, ctx);
