@@ -8,11 +8,13 @@
 #include "cli.h"
 #include "commands.h"
 #include "flexcms/eig.h"
+#include "flexcms/fe.h"
 #include "flexcms/io.h"
+#include "red_cli.h"
 
 static const char help[] =
     "Usage: flexcms modes [OPTIONS] MODEL\n"
-    "       flexcms modes [OPTIONS] --K K.mtx --M M.mtx\n"
+    "       flexcms modes [OPTIONS] --K K --M M [--dofs DOFS]\n"
     "\n"
     "Solves K x = lambda M x for the lowest modes of a model: shift-invert\n"
     "block Lanczos over one sparse Cholesky factorization (dense LAPACK for\n"
@@ -21,14 +23,22 @@ static const char help[] =
     "and a Sturm count (inertia of K - s M just above the highest mode)\n"
     "proving that no mode below it was missed.\n"
     "\n"
-    "MODEL is a matrix set: a folder holding K.mtx and M.mtx, or a prefix P\n"
-    "with files P_K.mtx and P_M.mtx (Matrix Market, symmetric).\n"
+    "MODEL is a mesh or deck (.inp, .msh, .unv: assembled here), a folder\n"
+    "holding K.mtx and M.mtx (and dofs.txt, the DOF map), or a prefix P with\n"
+    "files P_K.mtx and P_M.mtx.  --K/--M also take CalculiX .sti/.mas (with\n"
+    "the .dof map), Abaqus and Rutherford-Boeing files.\n"
     "\n"
     "Options:\n"
     "  -n, --nev N        the lowest N modes (default 10)\n"
     "      --fmax HZ      every mode below HZ instead\n"
     "      --K FILE       stiffness matrix (with --M, instead of MODEL)\n"
     "      --M FILE       mass matrix\n"
+    "      --dofs FILE    DOF map of --K/--M (names nodes in messages)\n"
+    "      --fix SET      clamp the nodes of node set SET (repeatable; meshes)\n"
+    "      --lumped[=hrz|rowsum]  lumped mass (meshes; default consistent)\n"
+    "      --section GROUP:KIND:...  properties for meshes without them, as\n"
+    "                     in flexcms assemble\n"
+    "      --dim 2|3      dimension of a gmsh/unv mesh\n"
     "      --shift S      shift sigma in rad^2/s^2 (default: automatic, slightly\n"
     "                     negative so free-free models work)\n"
     "      --block B      Lanczos block size (default 8)\n"
@@ -37,6 +47,7 @@ static const char help[] =
     "      --no-certify   skip it\n"
     "      --dense-below N  dense LAPACK below N DOFs (default 300)\n"
     "      --csv FILE     write mode, frequency, eigenvalue, residual, rigid\n"
+    "      --vtu FILE     write the mode shapes on the mesh for ParaView\n"
     "      --modes-out FILE  write the mode shapes (n x N Matrix Market array)\n" CLI_COMMON_HELP
     "\n"
     "A failed Sturm check is reported on stderr and as \"certified\": false,\n"
@@ -77,15 +88,47 @@ static fx_code write_csv(const char *path, const eig_result *r, fx_ctx *ctx)
     return fx_ofile_commit(&f, ctx);
 }
 
+/* Mode shapes on the mesh: one 3-component point field per mode. */
+static fx_code write_vtu(const char *path, const fe_system *sys, const eig_result *r,
+                         fx_ctx *ctx)
+{
+    const fe_model *m = fe_system_model(sys);
+    if (!m)
+        return FX_FAIL(ctx, FX_EINVAL, "--vtu needs node coordinates: MODEL is a matrix "
+                       "set without a mesh");
+    const size_t nn = fe_model_nnodes(m), nf = r->nev;
+    fe_point_field *fields = fx_calloc(ctx, nf ? nf : 1, sizeof *fields);
+    double *vals = fx_malloc(ctx, 3 * nn * (nf ? nf : 1), sizeof *vals);
+    char (*names)[32] = fx_malloc(ctx, nf ? nf : 1, sizeof *names);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!fields || !vals || !names) goto done;
+    for (size_t k = 0; k < nf; k++) {
+        if ((rc = fe_system_nodal_field(sys, r->X + k * r->n, FE_UX, vals + 3 * nn * k, ctx)))
+            goto done;
+        snprintf(names[k], sizeof names[k], "mode_%zu", k + 1);
+        fields[k] = (fe_point_field){.name = names[k], .ncomp = 3, .values = vals + 3 * nn * k};
+    }
+    rc = fe_model_write_vtu(m, path, fields, nf, ctx);
+done:
+    free(fields);
+    free(vals);
+    free(names);
+    return rc;
+}
+
 int cmd_modes(int argc, char **argv)
 {
-    enum { O_FMAX = 256, O_K, O_M, O_SHIFT, O_BLOCK, O_TOL, O_CERT, O_NOCERT,
-           O_DENSE, O_CSV, O_MODES_OUT };
+    enum { O_FMAX = 256, O_K, O_M, O_DOFS, O_FIX, O_LUMPED, O_SHIFT, O_BLOCK, O_TOL,
+           O_CERT, O_NOCERT, O_DENSE, O_CSV, O_VTU, O_MODES_OUT, MAX_FIX = 64 };
     static const struct option opts[] = {
         {"nev", required_argument, NULL, 'n'},
         {"fmax", required_argument, NULL, O_FMAX},
         {"K", required_argument, NULL, O_K},
         {"M", required_argument, NULL, O_M},
+        {"dofs", required_argument, NULL, O_DOFS},
+        {"fix", required_argument, NULL, O_FIX},
+        {"lumped", optional_argument, NULL, O_LUMPED},
+        RED_CLI_READ_OPTIONS,
         {"shift", required_argument, NULL, O_SHIFT},
         {"block", required_argument, NULL, O_BLOCK},
         {"tol", required_argument, NULL, O_TOL},
@@ -93,18 +136,31 @@ int cmd_modes(int argc, char **argv)
         {"no-certify", no_argument, NULL, O_NOCERT},
         {"dense-below", required_argument, NULL, O_DENSE},
         {"csv", required_argument, NULL, O_CSV},
+        {"vtu", required_argument, NULL, O_VTU},
         {"modes-out", required_argument, NULL, O_MODES_OUT},
         CLI_COMMON_OPTIONS,
         {NULL, 0, NULL, 0}};
     cli_common co = {0};
     eig_opts eo;
     eig_opts_default(&eo);
-    const char *kpath = NULL, *mpath = NULL, *csv = NULL, *modes_out = NULL;
+    static red_cli_read rd;
+    memset(&rd, 0, sizeof rd);
+    fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
+    const char *fix[MAX_FIX + 1] = {NULL};
+    size_t nfix = 0;
+    int mesh_opts = 0;
+    const char *kpath = NULL, *mpath = NULL, *dpath = NULL, *csv = NULL, *vtu = NULL,
+               *modes_out = NULL;
     long nev = 0, lv = 0;
     double fmax = 0, v = 0;
     int help_shown = 0, c, rc;
     optind = 1;
     while ((c = getopt_long(argc, argv, "n:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
+        if ((rc = red_cli_read_option("modes", c, optarg, &rd))) {
+            if (rc != 1) return CLI_USAGE;
+            mesh_opts = 1;
+            continue;
+        }
         switch (c) {
         case 'n':
             if ((rc = cli_parse_count("modes", "--nev", optarg, &nev))) return rc;
@@ -115,6 +171,19 @@ int cmd_modes(int argc, char **argv)
             break;
         case O_K: kpath = optarg; break;
         case O_M: mpath = optarg; break;
+        case O_DOFS: dpath = optarg; break;
+        case O_FIX:
+            if (nfix == MAX_FIX) return cli_usage_error("modes", "more than %d --fix", MAX_FIX);
+            fix[nfix++] = optarg;
+            mesh_opts = 1;
+            break;
+        case O_LUMPED:
+            if (!optarg || !strcmp(optarg, "hrz")) ao.mass = FE_MASS_HRZ;
+            else if (!strcmp(optarg, "rowsum")) ao.mass = FE_MASS_ROWSUM;
+            else return cli_usage_error("modes", "--lumped: expected hrz or rowsum, got "
+                                        "'%s'", optarg);
+            mesh_opts = 1;
+            break;
         case O_SHIFT:
             if (!fx_parse_double(optarg, &v))
                 return cli_usage_error("modes", "--shift: expected a number, got '%s'",
@@ -137,6 +206,7 @@ int cmd_modes(int argc, char **argv)
             eo.dense_below = (size_t)lv;
             break;
         case O_CSV: csv = optarg; break;
+        case O_VTU: vtu = optarg; break;
         case O_MODES_OUT: modes_out = optarg; break;
         default:
             if (!cli_common_option(c, &co, &help_shown, help)) return cli_bad_option("modes");
@@ -148,9 +218,11 @@ int cmd_modes(int argc, char **argv)
     if (!nev && !(fmax > 0)) nev = 10;
     eo.nev = (size_t)nev;
     eo.fmax_hz = fmax;
-    char kbuf[4096], mbuf[4096];
+    ao.fix_nsets = nfix ? fix : NULL;
+    char kbuf[4096], mbuf[4096], dbuf[4096];
+    const char *mesh = NULL;
     const int nargs = argc - optind;
-    if (kpath || mpath) {
+    if (kpath || mpath || dpath) {
         if (!kpath || !mpath)
             return cli_usage_error("modes", "--K and --M go together");
         if (nargs)
@@ -159,17 +231,31 @@ int cmd_modes(int argc, char **argv)
         if (nargs != 1)
             return cli_usage_error("modes", "expected one MODEL, got %d arguments", nargs);
         const char *model = argv[optind];
-        const char *fmt = is_dir(model) ? "%s/%s.mtx" : "%s_%s.mtx";
-        snprintf(kbuf, sizeof kbuf, fmt, model, "K");
-        snprintf(mbuf, sizeof mbuf, fmt, model, "M");
-        if (!exists(kbuf) || !exists(mbuf)) {
-            fprintf(stderr, "flexcms modes: %s: no such matrix set (looked for %s and "
-                    "%s)\n", model, kbuf, mbuf);
+        const char *fmt = is_dir(model) ? "%s/%s.%s" : "%s_%s.%s";
+        snprintf(kbuf, sizeof kbuf, fmt, model, "K", "mtx");
+        snprintf(mbuf, sizeof mbuf, fmt, model, "M", "mtx");
+        snprintf(dbuf, sizeof dbuf, is_dir(model) ? "%s/%s.%s" : "%s_%s.%s", model,
+                 "dofs", "txt");
+        if (is_dir(model) || (exists(kbuf) && exists(mbuf))) {
+            if (!exists(kbuf) || !exists(mbuf)) {
+                fprintf(stderr, "flexcms modes: %s: no matrix set here (looked for %s "
+                        "and %s)\n", model, kbuf, mbuf);
+                return CLI_FAILED;
+            }
+            kpath = kbuf;
+            mpath = mbuf;
+            if (exists(dbuf)) dpath = dbuf;
+        } else if (exists(model)) {
+            mesh = model;
+        } else {
+            fprintf(stderr, "flexcms modes: %s: no such model file or matrix set\n", model);
             return CLI_FAILED;
         }
-        kpath = kbuf;
-        mpath = mbuf;
     }
+    if (!mesh && mesh_opts)
+        return cli_usage_error("modes", "--fix, --lumped, --section and --dim apply to "
+                               "meshes; MODEL is a matrix set");
+    const int is_sti = kpath && strlen(kpath) > 4 && !strcmp(kpath + strlen(kpath) - 4, ".sti");
 
     fx_ctx *ctx = fx_ctx_create();
     if (!ctx) {
@@ -178,38 +264,67 @@ int cmd_modes(int argc, char **argv)
     }
     cli_common_apply(&co, ctx);
     int status = CLI_FAILED;
-    cholmod_sparse *K = NULL, *M = NULL;
+    cholmod_sparse *Kb = NULL, *Mb = NULL;      /* bare matrices, no DOF map */
+    fe_model *model = NULL;
+    fe_system *sys = NULL;
+    const cholmod_sparse *K, *M;
     eig_result *r = NULL;
+    double *f = NULL;
     double t0 = fx_wtime();
-    if (fx_mm_read_sparse(kpath, &K, NULL, ctx) || fx_mm_read_sparse(mpath, &M, NULL, ctx))
-        goto done;
-    fx_timing_add(ctx, "read", fx_wtime() - t0);
-    if (K->stype <= 0 || M->stype <= 0) {
-        FX_FAIL_IN(ctx, FX_EINVAL, K->stype <= 0 ? kpath : mpath, 1,
-                   "expected a 'symmetric' Matrix Market matrix");
-        goto done;
+    if (mesh) {
+        if (fe_model_read(mesh, &rd.ro, &model, ctx)) goto done;
+        fx_timing_add(ctx, "read", fx_wtime() - t0);
+        t0 = fx_wtime();
+        if (fe_assemble(model, &ao, &sys, ctx)) goto done;
+        fx_timing_add(ctx, "assembly", fx_wtime() - t0);
+    } else if (dpath || is_sti) {
+        if (fe_system_read_matrices(kpath, mpath, dpath, NULL, &sys, ctx)) goto done;
+        fx_timing_add(ctx, "read", fx_wtime() - t0);
+    } else {
+        if (fx_mm_read_sparse(kpath, &Kb, NULL, ctx) || fx_mm_read_sparse(mpath, &Mb, NULL, ctx))
+            goto done;
+        fx_timing_add(ctx, "read", fx_wtime() - t0);
+        if (Kb->stype <= 0 || Mb->stype <= 0) {
+            FX_FAIL_IN(ctx, FX_EINVAL, Kb->stype <= 0 ? kpath : mpath, 1,
+                       "expected a 'symmetric' Matrix Market matrix");
+            goto done;
+        }
+        if (Kb->nrow != Mb->nrow || Kb->ncol != Mb->ncol) {
+            FX_FAIL_IN(ctx, FX_EINVAL, mpath, 0, "M is %zu x %zu but K (%s) is %zu x %zu",
+                       Mb->nrow, Mb->ncol, kpath, Kb->nrow, Kb->ncol);
+            goto done;
+        }
     }
-    if (K->nrow != M->nrow || K->ncol != M->ncol) {
-        FX_FAIL_IN(ctx, FX_EINVAL, mpath, 0, "M is %zu x %zu but K (%s) is %zu x %zu",
-                   M->nrow, M->ncol, kpath, K->nrow, K->ncol);
-        goto done;
-    }
+    K = sys ? fe_system_K(sys) : Kb;
+    M = sys ? fe_system_M(sys) : Mb;
+    const char *src = mesh ? mesh : kpath;
     fx_idx bad = -1;
     if (eig_solve(K, M, &eo, &r, &bad, ctx)) {
-        if (bad >= 0) {  /* bare matrices: no DOF map, name the 1-based row */
-            char msg[sizeof fx_ctx_status(ctx)->msg];
+        if (bad >= 0) {  /* name the DOF: node and component, or the matrix row */
+            char msg[sizeof fx_ctx_status(ctx)->msg], dof[128];
             snprintf(msg, sizeof msg, "%s", fx_ctx_status(ctx)->msg);
             fx_ctx_clear(ctx);
-            FX_FAIL(ctx, FX_ESINGULAR, "%s (row %lld of %s)", msg, (long long)bad + 1,
-                    kpath);
+            if (sys)
+                FX_FAIL_IN(ctx, FX_ESINGULAR, src, 0, "%s: %s", msg,
+                           fe_system_describe_dof(sys, (size_t)bad, dof, sizeof dof));
+            else
+                FX_FAIL(ctx, FX_ESINGULAR, "%s (row %lld of %s)", msg, (long long)bad + 1,
+                        kpath);
         }
         goto done;
     }
     if (csv && write_csv(csv, r, ctx)) goto done;
+    if (vtu) {
+        if (!sys) {
+            FX_FAIL(ctx, FX_EINVAL, "--vtu needs a mesh or a matrix set with geometry");
+            goto done;
+        }
+        if (write_vtu(vtu, sys, r, ctx)) goto done;
+    }
     if (modes_out && fx_mm_write_dense(modes_out, r->X, r->n, r->nev, r->n,
                                        "mass-normalized mode shapes, one per column", ctx))
         goto done;
-    double *f = malloc((r->nev ? r->nev : 1) * sizeof *f);
+    f = malloc((r->nev ? r->nev : 1) * sizeof *f);
     if (!f) {
         FX_FAIL(ctx, FX_ENOMEM, "frequencies");
         goto done;
@@ -218,8 +333,7 @@ int cmd_modes(int argc, char **argv)
     if (co.json) {
         cli_json j;
         cli_json_begin(&j, stdout);
-        cli_json_str(&j, "stiffness", kpath);
-        cli_json_str(&j, "mass", mpath);
+        cli_json_str(&j, "model", src);
         cli_json_int(&j, "dofs", (long long)r->n);
         cli_json_int(&j, "modes", (long long)r->nev);
         cli_json_nums(&j, "frequencies_hz", f, r->nev);
@@ -246,7 +360,7 @@ int cmd_modes(int argc, char **argv)
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
     } else {
-        printf("%s, %s: %zu DOFs, %zu modes (%s)\n", kpath, mpath, r->n, r->nev,
+        printf("%s: %zu DOFs, %zu modes (%s)\n", src, r->n, r->nev,
                r->dense ? "dense LAPACK" : "block shift-invert Lanczos");
         printf("  mode  frequency [Hz]      residual\n");
         for (size_t k = 0; k < r->nev; k++)
@@ -271,13 +385,15 @@ int cmd_modes(int argc, char **argv)
         printf("peak memory %.1f MiB\n", (double)fx_peak_rss() / 1048576.0);
         cli_print_timings(stdout, ctx);
     }
-    free(f);
     status = CLI_OK;
 done:
     if (status != CLI_OK) status = cli_fail("modes", ctx);
+    free(f);
     eig_result_destroy(&r);
-    fx_sparse_free(&K, ctx);
-    fx_sparse_free(&M, ctx);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&model);
+    fx_sparse_free(&Kb, ctx);
+    fx_sparse_free(&Mb, ctx);
     fx_ctx_destroy(&ctx);
     return status;
 }

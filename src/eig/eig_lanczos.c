@@ -35,6 +35,7 @@ typedef struct lz {
     const cholmod_sparse *M;
     fx_chol *F;
     size_t nsolve;
+    double tmass;                /* seconds in mass products so far          */
     int exhausted;               /* the Krylov space is invariant            */
     size_t nlock;                /* Q(:, 0:nlock) are locked Ritz vectors    */
     size_t nvalid;               /* exhausted: W(:, 0:nvalid) are new        */
@@ -117,32 +118,30 @@ static fx_code lz_mass(lz *z, const double *X, double *MX, size_t k, fx_ctx *ctx
 {
     double t0 = fx_wtime();
     fx_code rc = fx_sparse_mult(z->M, 0, 1.0, X, z->n, 0.0, MX, z->n, k, ctx);
-    fx_timing_add(ctx, "mass products", fx_wtime() - t0);
+    t0 = fx_wtime() - t0;
+    z->tmass += t0;
+    fx_timing_add(ctx, "mass products", t0);
     return rc;
 }
 
 /* Block CGS2 of W (k columns) against Q(:, 0:m); coefficients into C (ld
- * cap).  The mass product is recomputed between the passes rather than
- * updated with M Q C: the update cancels (||M W|| >> ||M W_orth|| once Ritz
- * vectors converge) and its error, fed back through the solve, grows by
- * orders of magnitude per step. */
-static fx_code lz_cgs2(lz *z, size_t m, double *W, double *MW, size_t k, fx_ctx *ctx)
+ * cap).  M W is updated with M Q C here; the caller recomputes it at the
+ * end (see lz_orth_block). */
+static void lz_cgs2(lz *z, size_t m, double *W, double *MW, size_t k)
 {
     const size_t n = z->n, ld = z->cap;
     if (m == 0) {
         memset(z->C, 0, ld * k * sizeof *z->C);
-        return FX_OK;
+        return;
     }
     fx_dense_gemm(1, 0, m, k, n, 1.0, z->Q, n, MW, n, 0.0, z->C, ld);
     fx_dense_gemm(0, 0, n, k, m, -1.0, z->Q, n, z->C, ld, 1.0, W, n);
-    fx_code rc = lz_mass(z, W, MW, k, ctx);
-    if (rc) return rc;
+    fx_dense_gemm(0, 0, n, k, m, -1.0, z->MQ, n, z->C, ld, 1.0, MW, n);
     fx_dense_gemm(1, 0, m, k, n, 1.0, z->Q, n, MW, n, 0.0, z->C2, ld);
     fx_dense_gemm(0, 0, n, k, m, -1.0, z->Q, n, z->C2, ld, 1.0, W, n);
     fx_dense_gemm(0, 0, n, k, m, -1.0, z->MQ, n, z->C2, ld, 1.0, MW, n);
     for (size_t c = 0; c < k; c++)
         for (size_t i = 0; i < m; i++) z->C[i + c * ld] += z->C2[i + c * ld];
-    return FX_OK;
 }
 
 /* Orthogonalizes column c of W against columns 0..c-1 (twice), adding the
@@ -182,11 +181,11 @@ static fx_code lz_orth_against_q(lz *z, size_t m, double *w, double *mw, fx_ctx 
 static fx_code lz_orth_block(lz *z, size_t m, fx_ctx *ctx)
 {
     const size_t n = z->n, b = z->b;
-    double t0 = fx_wtime();
+    const double t0 = fx_wtime(), tm0 = z->tmass;
     for (size_t c = 0; c < b; c++)
         z->nrm0[c] = sqrt(fmax(dot(n, z->W + c * n, z->MW + c * n), 0.0));
-    fx_code rc = lz_cgs2(z, m, z->W, z->MW, b, ctx);
-    if (rc) goto done;
+    fx_code rc = FX_OK;
+    lz_cgs2(z, m, z->W, z->MW, b);
     memset(z->R, 0, b * b * sizeof *z->R);
     for (size_t c = 0; c < b; c++) {
         double *w = z->W + c * n, *mw = z->MW + c * n;
@@ -214,9 +213,12 @@ static fx_code lz_orth_block(lz *z, size_t m, fx_ctx *ctx)
         cblas_dscal((int)n, 1.0 / nrm, w, 1);
         cblas_dscal((int)n, 1.0 / nrm, mw, 1);
     }
-    rc = lz_mass(z, z->W, z->MW, b, ctx);     /* exact M Q for the next steps */
+    /* M W afresh, not updated: updates cancel (||M W|| >> ||M W_orth|| once
+     * Ritz vectors converge), and their error, fed back through the solve,
+     * grows by orders of magnitude per step. */
+    rc = lz_mass(z, z->W, z->MW, b, ctx);
 done:
-    fx_timing_add(ctx, "orthogonalization", fx_wtime() - t0);
+    fx_timing_add(ctx, "orthogonalization", fx_wtime() - t0 - (z->tmass - tm0));
     return rc;
 }
 

@@ -64,7 +64,7 @@ expect_status 2 "-n 0" "$FX" modes -n 0 "$DATA/examples/bar10"
 expect_status 2 "negative --fmax" "$FX" modes --fmax -3 "$DATA/examples/bar10"
 expect_status 2 "-n and --fmax" "$FX" modes -n 3 --fmax 100 "$DATA/examples/bar10"
 expect_status 1 "missing model" "$FX" modes "$tmp/nothing"
-expect_in "$tmp/err" "no such matrix set" "missing model message"
+expect_in "$tmp/err" "no such model" "missing model message"
 expect_status 2 "no model" "$FX" modes
 printf '%%%%MatrixMarket matrix coordinate real symmetric\n3 3 2\n1 1 1\n2 x 1\n' > "$tmp/bad_K.mtx"
 cp "$tmp/ff_M.mtx" "$tmp/bad_M.mtx"
