@@ -6,14 +6,17 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cblas.h>
+#include <lapacke.h>
+
 #include "eig_impl.h"
 #include "flexcms/dense.h"
 
 /* Below this size the dense path is cheaper than any factorization. */
 enum { EIG_DENSE_BELOW = 300, EIG_RES_COLS = 16, EIG_ROW_CHUNK = 512 };
 /* Automatic certification while the simplicial LDL' costs at most this many
- * flops (about 10 s at the measured 1-2 Gflop/s, docs/eigensolver.md). */
-#define EIG_CERTIFY_AUTO_FLOPS 1e10
+ * flops (3-10 s at the measured 0.3-1 Gflop/s, docs/eigensolver.md). */
+#define EIG_CERTIFY_AUTO_FLOPS 3e9
 
 void eig_opts_default(eig_opts *o)
 {
@@ -145,7 +148,9 @@ done:
  * X <- X Z.  The Lanczos values come from the projected shift-inverted
  * operator, whose eigenvalues dsyevd resolves to eps times the largest
  * (1 / |sigma| for rigid-body modes); here each eigenvalue is as accurate
- * as its vector allows. */
+ * as its vector allows.  X' M X is diagonalized first and directions below
+ * round-off dropped, so a numerically dependent X (an exhausted Krylov
+ * space) is fine: r->nev may shrink. */
 static fx_code refine(const cholmod_sparse *K, const cholmod_sparse *M, eig_result *r,
                       fx_ctx *ctx)
 {
@@ -153,10 +158,11 @@ static fx_code refine(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
     if (k == 0) return FX_OK;
     const double t0 = fx_wtime();
     double *A = fx_malloc(ctx, k * k, sizeof *A), *B = fx_malloc(ctx, k * k, sizeof *B);
+    double *C = fx_malloc(ctx, k * k, sizeof *C), *d = fx_malloc(ctx, k, sizeof *d);
     double *Y = fx_malloc(ctx, n * EIG_RES_COLS, sizeof *Y);
     double *T = fx_malloc(ctx, (size_t)EIG_ROW_CHUNK * k, sizeof *T);
     fx_code rc = fx_ctx_code(ctx);
-    if (!A || !B || !Y || !T) goto done;
+    if (!A || !B || !C || !d || !Y || !T) goto done;
     for (int which = 0; which < 2; which++)
         for (size_t j0 = 0; j0 < k; j0 += EIG_RES_COLS) {
             const size_t nc = k - j0 < EIG_RES_COLS ? k - j0 : EIG_RES_COLS;
@@ -166,16 +172,39 @@ static fx_code refine(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
             fx_dense_gemm(1, 0, k, nc, n, 1.0, r->X, n, Y, n, 0.0,
                           (which ? B : A) + j0 * k, k);
         }
-    if ((rc = fx_dense_sygv(k, A, k, B, k, r->lambda, ctx))) goto done;
+    /* B = U diag(d) U'; keep d_i > k eps max(d): S = U_keep diag(d)^-1/2. */
+    lapack_int info = LAPACKE_dsyevd(LAPACK_COL_MAJOR, 'V', 'U', (lapack_int)k, B,
+                                     (lapack_int)k, d);
+    if (info) {
+        rc = FX_FAIL(ctx, FX_ENOCONV, "Rayleigh-Ritz: dsyevd of X'MX failed (%d)", (int)info);
+        goto done;
+    }
+    size_t first = 0;
+    while (first < k && !(d[first] > (double)k * DBL_EPSILON * d[k - 1])) first++;
+    const size_t kk = k - first;
+    double *S = B + first * k;                     /* k x kk */
+    for (size_t j = 0; j < kk; j++) cblas_dscal((int)k, 1.0 / sqrt(d[first + j]), S + j * k, 1);
+    fx_dense_gemm(0, 0, k, kk, k, 1.0, A, k, S, k, 0.0, C, k);      /* A S */
+    fx_dense_gemm(1, 0, kk, kk, k, 1.0, S, k, C, k, 0.0, A, kk);    /* S' A S */
+    info = LAPACKE_dsyevd(LAPACK_COL_MAJOR, 'V', 'U', (lapack_int)kk, A, (lapack_int)kk,
+                          r->lambda);
+    if (info) {
+        rc = FX_FAIL(ctx, FX_ENOCONV, "Rayleigh-Ritz: dsyevd failed (%d)", (int)info);
+        goto done;
+    }
+    fx_dense_gemm(0, 0, k, kk, kk, 1.0, S, k, A, kk, 0.0, C, k);    /* Z = S V */
     for (size_t r0 = 0; r0 < n; r0 += EIG_ROW_CHUNK) {
         const size_t nr = n - r0 < EIG_ROW_CHUNK ? n - r0 : EIG_ROW_CHUNK;
-        fx_dense_gemm(0, 0, nr, k, k, 1.0, r->X + r0, n, A, k, 0.0, T, EIG_ROW_CHUNK);
-        for (size_t j = 0; j < k; j++)
+        fx_dense_gemm(0, 0, nr, kk, k, 1.0, r->X + r0, n, C, k, 0.0, T, EIG_ROW_CHUNK);
+        for (size_t j = 0; j < kk; j++)
             memcpy(r->X + r0 + j * n, T + j * EIG_ROW_CHUNK, nr * sizeof *T);
     }
+    r->nev = kk;
 done:
     free(A);
     free(B);
+    free(C);
+    free(d);
     free(Y);
     free(T);
     fx_timing_add(ctx, "rayleigh-ritz (K, M)", fx_wtime() - t0);
@@ -312,6 +341,9 @@ static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
     r->factor_nnz = fx_chol_nnz(F);
     if (!r->residual) rc = fx_ctx_code(ctx);
     if (!rc) rc = refine(K, M, r, ctx);
+    if (!rc && o->nev && r->nev < o->nev)
+        rc = FX_FAIL(ctx, FX_ENOCONV, "Lanczos: only %zu independent modes of %zu found "
+                     "(the mass matrix has rank %zu or less?)", r->nev, o->nev, r->nev);
     if (!rc && lz.exhausted) {          /* keep the wanted ones of the space */
         size_t keep = r->nev;
         if (o->nev) {

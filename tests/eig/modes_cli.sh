@@ -57,6 +57,52 @@ expect_status 1 "free-free at shift 0" "$FX" modes -n 2 --dense-below 1 --shift 
 expect_in "$tmp/err" "singular matrix" "singular message"
 expect_in "$tmp/err" "row [0-9]* of" "singular row named"
 
+# Real elements (fe): the seed 002 box in S8 shells, clamped by its deck or
+# by --fix on the same node set; free-free it has exactly 6 rigid-body
+# modes; a free plane-stress plate has 3.
+/usr/bin/python3 "$(dirname "$0")/../../bench/box_deck.py" 60 "$tmp/box.inp" > /dev/null
+grep -v -e '^\*BOUNDARY' -e '^CLAMP, 1, 6' "$tmp/box.inp" > "$tmp/boxfree.inp"
+expect_status 0 "box clamped" "$FX" modes -q --json -n 4 --csv "$tmp/c1.csv" "$tmp/box.inp"
+expect_status 0 "box --fix" "$FX" modes -q --json -n 4 --fix CLAMP --csv "$tmp/c2.csv" \
+    --vtu "$tmp/modes.vtu" "$tmp/boxfree.inp"
+cmp -s "$tmp/c1.csv" "$tmp/c2.csv" || fail "--fix CLAMP differs from the deck's *BOUNDARY"
+f1=$(awk -F, 'NR == 2 { print $2 }' "$tmp/c1.csv")
+# coarse mesh (h = 60 mm): first bending mode near CalculiX's 290 Hz (fine mesh)
+awk -v f="$f1" 'BEGIN { exit !(f > 270 && f < 330) }' || fail "box f1 = $f1 Hz"
+expect_in "$tmp/modes.vtu" "<VTKFile" "vtu written"
+expect_in "$tmp/modes.vtu" 'Name="mode_4"' "vtu has the 4 modes"
+for path in "" "--dense-below 1"; do
+    # shellcheck disable=SC2086
+    expect_status 0 "box free-free $path" "$FX" modes -q --json -n 8 $path "$tmp/boxfree.inp"
+    expect_in "$tmp/out" '"rigid_body_modes":6' "box: 6 rigid modes ($path)"
+    expect_in "$tmp/out" '"certified":true' "box free-free certified ($path)"
+done
+cat > "$tmp/plate.inp" <<'PLATE'
+*NODE
+1, 0, 0
+2, 1, 0
+3, 2, 0
+4, 0, 1
+5, 1, 1
+6, 2, 1
+*ELEMENT, TYPE=CPS4, ELSET=P
+1, 1, 2, 5, 4
+2, 2, 3, 6, 5
+*MATERIAL, NAME=S
+*ELASTIC
+210000., 0.3
+*DENSITY
+7.85e-9
+*SOLID SECTION, ELSET=P, MATERIAL=S
+1.
+PLATE
+for path in "" "--dense-below 1"; do
+    # shellcheck disable=SC2086
+    expect_status 0 "plate free-free $path" "$FX" modes -q --json -n 5 $path "$tmp/plate.inp"
+    expect_in "$tmp/out" '"rigid_body_modes":3' "plate: 3 rigid modes ($path)"
+done
+expect_status 2 "--fix on a matrix set" "$FX" modes --fix CLAMP "$DATA/examples/bar10"
+
 # Bad input.
 expect_status 1 "more modes than DOFs" "$FX" modes -n 11 "$DATA/examples/bar10"
 expect_in "$tmp/err" "only 10 DOFs" "too many modes message"
