@@ -10,7 +10,8 @@
 # Env: BENCH_1M=1 adds the 1M-DOF model (h = 2.23 mm; one run of each),
 #      BENCH_SIZES="10 5" overrides the element sizes (mm),
 #      BENCH_THREADS="1 2" the OpenBLAS/OpenMP thread counts tried,
-#      BENCH_1M_PEERS=1 runs SciPy and CalculiX at 1M DOFs too (slow).
+#      BENCH_1M_PEERS=1 runs SciPy and CalculiX at 1M DOFs too (slow),
+#      BENCH_PEER_THREADS="1" runs the peers only at these thread counts.
 set -eu
 BUILD=${1:?usage: modes.sh BUILD_DIR [RUNS]}
 RUNS=${2:-3}
@@ -44,10 +45,12 @@ for h in $SIZES; do
     $PY "$HERE/box_deck.py" "$h" "$OUT/$tag.inp" > "$OUT/$tag.deck.txt"
     "$FX" assemble -q "$OUT/$tag.inp" --mtx "$OUT/$tag" > /dev/null 2>&1
     n=$(grep -v -m1 '^%' "$OUT/$tag/K.mtx" | awk '{print $1}')
-    runs=$RUNS peers=1
-    [ "$h" = 2.23 ] && runs=1 && peers=${BENCH_1M_PEERS:-0}
+    runs=$RUNS peers0=1
+    [ "$h" = 2.23 ] && runs=1 && peers0=${BENCH_1M_PEERS:-0}
     for t in $THREADS; do
         export OPENBLAS_NUM_THREADS=$t OMP_NUM_THREADS=$t
+        peers=$peers0
+        case " ${BENCH_PEER_THREADS:-$THREADS} " in *" $t "*) ;; *) peers=0 ;; esac
         i=0
         while [ $i -lt "$runs" ]; do
             i=$((i + 1))
