@@ -357,20 +357,27 @@ fx_code eig__lanczos(const cholmod_sparse *M, fx_chol *F, double sigma,
         const size_t ma = m - l;
 
         /* Which active Ritz pairs are wanted, and have they converged? */
+        /* One pair beyond the wanted ones must converge too (a fence): the
+         * Sturm shift goes between them, and a repeated eigenvalue that
+         * straddles nev is seen. */
+        size_t need;
         if (nev) {
             nact = nev - l < ma ? nev - l : ma;
+            need = nact + 1 < ma ? nact + 1 : ma;
         } else {
             size_t above = 0;
             while (above < ma && z.theta[above] >= theta_cut) above++;
-            nact = above + 1 < ma ? above + 1 : ma;   /* one more: a fence */
+            nact = above + 1 < ma ? above + 1 : ma;
+            need = nact;
         }
-        nwant = l + nact;
+        nwant = l + need;
         nok = 0;
-        while (nok < nact && lz_conv(&z, nok, o->tol)) nok++;
-        size_t nlk = 0;
+        while (nok < need && lz_conv(&z, nok, o->tol)) nok++;
+        size_t nlk = 0;          /* locked for good: converged 1000x tighter */
         if (nact > 0)
             while (nlk < nok && nlk + 1 < nact &&
-                   z.theta[nlk] >= LZ_LOCK_RATIO * z.theta[nact - 1])
+                   z.theta[nlk] >= LZ_LOCK_RATIO * z.theta[nact - 1] &&
+                   lz_conv(&z, nlk, 1e-3 * o->tol))
                 nlk++;
         if (nlk > 0 && !z.exhausted) {
             /* Lock them and start the active part afresh from W: the
@@ -391,8 +398,8 @@ fx_code eig__lanczos(const cholmod_sparse *M, fx_chol *F, double sigma,
             m += b;
             continue;
         }
-        const int enough = nev ? ma >= nact : (nact < ma || z.exhausted);
-        if ((nok == nact && enough) || z.exhausted) break;
+        const int enough = nev ? ma > nact : (nact < ma || z.exhausted);
+        if ((nok == need && enough) || z.exhausted) break;
 
         /* Full basis: grow it when the wanted set outgrew it, else restart. */
         if (m + b > z.cap && nwant + 2 * b + 16 > z.cap && z.cap < n) {

@@ -248,8 +248,10 @@ static void test_grid(fx_ctx *ctx)
     cholmod_sparse *K = NULL, *M = NULL;
     grid_model(N, &K, &M, ctx);
     double *w = grid_lambdas(N);
-    const size_t nevs[2] = {30, 250};
+    size_t nevs[2] = {30, 250};
     for (int t = 0; t < 2; t++) {
+        /* Whole clusters: a repeated pair is not split at nev. */
+        while (w[nevs[t]] - w[nevs[t] - 1] < 1e-9 * w[nevs[t]]) nevs[t]++;
         eig_opts o;
         eig_opts_default(&o);
         o.nev = nevs[t];
@@ -295,22 +297,25 @@ static void test_grid(fx_ctx *ctx)
         EXPECT_OK(ctx, eig_sturm_count(K, M, cut, &cnt, ctx));
         EXPECT_EQ_INT(cnt, want);
     }
-    /* Block size 1: single-vector Lanczos sees one vector of each repeated
-     * pair only, so it misses modes; the Sturm count must say so. */
+    /* A deliberately bad solve: single vectors and a loose tolerance stop
+     * the Lanczos before the sixth mode is right (or found).  The Sturm
+     * count must then disagree with what was reported, and agree with the
+     * closed-form count below its shift. */
     {
         eig_opts o;
         eig_opts_default(&o);
         o.nev = 6;
         o.block = 1;
+        o.tol = 0.3;
         o.certify = 1;
         eig_result *r = NULL;
         EXPECT_OK(ctx, eig_solve(K, M, &o, &r, NULL, ctx));
         if (r) {
-            size_t ntrue = 0;               /* true eigenvalues <= the top found */
-            while (w[ntrue] <= r->lambda[r->nev - 1] * (1 + 1e-9)) ntrue++;
-            EXPECT(ntrue > r->nev);          /* modes were indeed missed */
-            EXPECT(!r->certified);
+            long ntrue = 0;                  /* true eigenvalues below the shift */
+            while (w[ntrue] < r->sturm_shift) ntrue++;
             EXPECT_EQ_INT(r->sturm_count, ntrue);
+            EXPECT(ntrue > (long)r->nev);
+            EXPECT(!r->certified);
         }
         eig_result_destroy(&r);
         fx_ctx_clear(ctx);
@@ -396,7 +401,7 @@ static void test_free_free(fx_ctx *ctx)
             for (size_t k = nr; k < nev; k++) EXPECT_NEAR(r->lambda[k], w[k], 1e-10, 0);
             double rres = 0;
             for (size_t k = 0; k < nr; k++) rres = fmax(rres, r->residual[k]);
-            EXPECT(rres < 1e-10);
+            EXPECT_NEAR(rres, 0, 0, 1e-9);   /* ~ the Lanczos tolerance */
             /* Rigid fields (translations; rotations about z, and x, y in 3D)
              * lie in the span of the rigid modes: R = X X' M R. */
             const size_t nnode = n / (size_t)dim;
