@@ -12,8 +12,10 @@
  * points, and a point's position, orientation, Jacobian and acceleration
  * bias are the only kinematics they see (src/dyn/dyn_kin.c), so a spatial
  * kinematics (frame orientation by Euler parameters) slots in behind the
- * same joints, drivers, integrator and outputs.  Only dim = 2 is
- * implemented; dim = 3 is refused with FX_EUNSUP.
+ * same joints, drivers, integrator and outputs.  dim = 3 takes rigid
+ * bodies (frame orientation by Euler parameters, docs/dyn-spatial.md) with
+ * revolute, spherical and fixed joints and joint torques; flexible bodies,
+ * prismatic joints and prescribed motions are planar only for now.
  *
  * Units are the user's, consistent (SI recommended).  Angles in radians. */
 #ifndef FLEXCMS_DYN_H
@@ -34,12 +36,17 @@ void dyn_model_destroy(dyn_model **m);
 typedef struct dyn_pose {
     double pos[3];           /* frame origin in the global frame               */
     double angle;            /* planar frame rotation about z                  */
+    double quat[4];          /* spatial: Euler parameters e0, e1, e2, e3 of the
+                                frame (normalised; all zero: identity)        */
 } dyn_pose;
 
 typedef struct dyn_rigid {
     double mass;
     double com[3];           /* centre of mass in the body frame               */
     double inertia;          /* planar: about z through the centre of mass     */
+    double inertia3[6];      /* spatial: Ixx, Iyy, Izz, Ixy, Iyz, Izx about the
+                                centre of mass, body axes (products of inertia
+                                as tensor entries, Ixy = -int x y dm)         */
 } dyn_rigid;
 
 typedef enum dyn_refcond {
@@ -98,11 +105,14 @@ FX_NODISCARD fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *n
                                         long node, size_t *id, fx_ctx *ctx);
 int dyn_point_find(const dyn_model *m, const char *name, size_t *point);
 
-typedef enum dyn_joint_type { DYN_REVOLUTE, DYN_PRISMATIC, DYN_FIXED } dyn_joint_type;
+typedef enum dyn_joint_type { DYN_REVOLUTE, DYN_PRISMATIC, DYN_FIXED, DYN_SPHERICAL } dyn_joint_type;
 
 /* A joint ties point pa (on body a) to point pb (on body b).  The joint
  * coordinate is the angle of b relative to a (revolute) or the travel of
- * pb from pa along axis (prismatic; axis in body a's frame). */
+ * pb from pa along axis (prismatic; axis in body a's frame).  Spatial: a
+ * revolute joint turns about axis (body a's frame, required; its image on
+ * b is taken from the initial poses), its angle is zero as posed; a
+ * spherical joint (spatial only) holds the points together. */
 FX_NODISCARD fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name,
                                    size_t pa, size_t pb, const double axis[3],
                                    size_t *id, fx_ctx *ctx);
@@ -121,6 +131,12 @@ FX_NODISCARD fx_code dyn_drive_force(dyn_model *m, size_t joint, const char *exp
 /* Initial joint coordinate and/or rate imposed when assembling (NAN: free). */
 FX_NODISCARD fx_code dyn_joint_initial(dyn_model *m, size_t joint, double q0, double qd0,
                                        fx_ctx *ctx);
+
+/* Initial velocity of a body's frame origin and its angular velocity
+ * (global; planar: w[2] only).  Assembly takes the consistent velocity
+ * nearest to the given ones (minimum-norm correction). */
+FX_NODISCARD fx_code dyn_body_initial_velocity(dyn_model *m, size_t body, const double v[3],
+                                               const double w[3], fx_ctx *ctx);
 
 void dyn_set_gravity(dyn_model *m, const double g[3]);
 /* A force at a point, components in the global frame, expressions of t. */
@@ -196,7 +212,8 @@ void dyn_sim_stats(const dyn_sim *s, dyn_stats *st);
 /* ---- outputs ---------------------------------------------------------- */
 double dyn_joint_coord(const dyn_sim *s, size_t joint);
 double dyn_joint_rate(const dyn_sim *s, size_t joint);
-/* Force (and planar moment in f[2]) the joint exerts on body b, global. */
+/* Force (and planar moment in f[2]) the joint exerts on body b, global;
+ * spatial: the force only. */
 void dyn_joint_reaction(const dyn_sim *s, size_t joint, double f[3]);
 void dyn_point_position(const dyn_sim *s, size_t point, double xyz[3]);
 double dyn_gauge_strain(const dyn_sim *s, size_t gauge);

@@ -24,11 +24,121 @@ static void rot(double th, double A[4])
     A[0] = c; A[1] = s; A[2] = -s; A[3] = c;   /* column-major */
 }
 
+/* ---- spatial: Euler parameters (docs/dyn-spatial.md) ------------------ */
+void dyn__ep_G(const double p[4], double G[12])
+{
+    const double e0 = p[0], e1 = p[1], e2 = p[2], e3 = p[3];
+    const double g[12] = {-e1, -e2, -e3, e0, e3, -e2, -e3, e0, e1, e2, -e1, e0};
+    memcpy(G, g, sizeof g);
+}
+
+void dyn__ep_L(const double p[4], double L[12])
+{
+    const double e0 = p[0], e1 = p[1], e2 = p[2], e3 = p[3];
+    const double l[12] = {-e1, -e2, -e3, e0, -e3, e2, e3, e0, -e1, -e2, e1, e0};
+    memcpy(L, l, sizeof l);
+}
+
+void dyn__ep_rot(const double p[4], double A[9])
+{
+    double G[12], L[12];
+    dyn__ep_G(p, G);
+    dyn__ep_L(p, L);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double sum = 0.0;
+            for (int k = 0; k < 4; k++) sum += G[i + 3 * k] * L[j + 3 * k];
+            A[i + 3 * j] = sum;
+        }
+}
+
+static void mat3v(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; i++) y[i] = A[i] * x[0] + A[i + 3] * x[1] + A[i + 6] * x[2];
+}
+
+static void mat3tv(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; i++)
+        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+}
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Spatial rigid point: r = R + A x, w = 2 G p', J = [I, -2 (A x)~ G],
+ * Jphi = [0, 2 G], zeta = w x (w x A x) (G' p' = 0 makes dw/dt = 2 G p''). */
+static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
+                       const double *v, dyn__pk *k)
+{
+    static const double I9[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    if (b->kind == DYN__GROUND) {
+        memcpy(k->r, p->x, sizeof k->r);
+        memcpy(k->A, I9, sizeof k->A);
+        memset(k->rd, 0, sizeof k->rd);
+        memset(k->zeta, 0, sizeof k->zeta);
+        memset(k->w, 0, sizeof k->w);
+        k->phi = k->phid = 0.0;
+        return;
+    }
+    const double *qb = q + b->off, *vb = v ? v + b->off : NULL;
+    double G[12], a[3];
+    dyn__ep_rot(qb + 3, k->A);
+    dyn__ep_G(qb + 3, G);
+    mat3v(k->A, p->x, a);
+    for (int i = 0; i < 3; i++) k->r[i] = qb[i] + a[i];
+    k->phi = k->phid = 0.0;
+    if (vb) {
+        double wa[3];
+        for (int i = 0; i < 3; i++)
+            k->w[i] = 2 * (G[i] * vb[3] + G[i + 3] * vb[4] + G[i + 6] * vb[5] + G[i + 9] * vb[6]);
+        cross(k->w, a, wa);
+        cross(k->w, wa, k->zeta);
+        for (int i = 0; i < 3; i++) k->rd[i] = vb[i] + wa[i];
+    } else {
+        memset(k->rd, 0, sizeof k->rd);
+        memset(k->zeta, 0, sizeof k->zeta);
+        memset(k->w, 0, sizeof k->w);
+    }
+    if (k->J) {
+        memset(k->J, 0, 21 * sizeof *k->J);
+        for (int i = 0; i < 3; i++) k->J[i + 3 * i] = 1.0;
+        for (int c = 0; c < 4; c++) {
+            const double *g = G + 3 * c;
+            double ag[3];
+            cross(a, g, ag);   /* a~ g */
+            for (int i = 0; i < 3; i++) k->J[i + 3 * (3 + c)] = -2 * ag[i];
+        }
+    }
+    if (k->Jphi) {
+        memset(k->Jphi, 0, 21 * sizeof *k->Jphi);
+        for (int i = 0; i < 12; i++) k->Jphi[9 + i] = 2 * G[i];
+    }
+}
+
+size_t dyn__pk_ws(const dyn_model *m)
+{
+    return 12 * (dyn__nframe(m) + dyn__nfmax(m));
+}
+
 void dyn__point_kin(const dyn_model *m, size_t pi, const double *q, const double *v,
                     int rigid, dyn__pk *k)
 {
     const dyn__point *p = &m->points[pi];
     const dyn__body *b = &m->bodies[p->body];
+    if (m->dim == 3) {
+        point_kin3(p, b, q, v, k);
+        return;
+    }
     if (b->kind == DYN__GROUND) {
         k->r[0] = p->x[0];
         k->r[1] = p->x[1];
@@ -90,6 +200,7 @@ size_t dyn__nc(const dyn_model *m)
 {
     size_t n = 0;
     for (size_t i = 0; i < m->njoints; i++) n += m->joints[i].nrow + (m->joints[i].motion != 0);
+    if (m->dim == 3) n += m->nbodies - 1;   /* Euler-parameter normalisation */
     return n;
 }
 
@@ -99,7 +210,8 @@ static void add_block(const dyn_model *m, size_t body, const double *blk, size_t
 {
     const dyn__body *b = &m->bodies[body];
     if (b->kind == DYN__GROUND) return;
-    for (size_t j = 0; j < 3 + b->nf; j++) row[(b->off + j) * rstride] += s * blk[j * stride];
+    for (size_t j = 0; j < dyn__nframe(m) + b->nf; j++)
+        row[(b->off + j) * rstride] += s * blk[j * stride];
 }
 
 /* The joint coordinate's gradient over q into G (nq, zeroed here) and its
@@ -110,6 +222,31 @@ static double joint_coord_grad(const dyn_model *m, const dyn__joint *j, const dy
 {
     const size_t ba = m->points[j->pa].body, bb = m->points[j->pb].body;
     if (G) memset(G, 0, nq * sizeof *G);
+    if (m->dim == 3) {
+        /* angle about the axis: atan2(n2 . m, n1 . m), m = b's image of n1;
+         * its variation is kv . (dpi_b - dpi_a), kv = m x (x n2 - y n1) / (x^2 + y^2) */
+        if (j->type == DYN_SPHERICAL) {
+            if (rate) *rate = 0.0;
+            if (bias) *bias = 0.0;
+            return 0.0;
+        }
+        double n1[3], n2[3], mv[3], kv[3], t[3];
+        mat3v(ka->A, j->n1, n1);
+        mat3v(ka->A, j->n2, n2);
+        mat3v(kb->A, j->mb, mv);
+        const double x = dot3(n1, mv), y = dot3(n2, mv), r2 = x * x + y * y;
+        for (int i = 0; i < 3; i++) t[i] = (x * n2[i] - y * n1[i]) / r2;
+        cross(mv, t, kv);
+        if (G)
+            for (int i = 0; i < 3; i++) {
+                add_block(m, bb, kb->Jphi + i, 3, kv[i], G, 1);
+                add_block(m, ba, ka->Jphi + i, 3, -kv[i], G, 1);
+            }
+        if (rate) *rate = kv[0] * (kb->w[0] - ka->w[0]) + kv[1] * (kb->w[1] - ka->w[1]) +
+                          kv[2] * (kb->w[2] - ka->w[2]);
+        if (bias) *bias = 0.0;   /* prescribed motions are planar only */
+        return atan2(y, x);
+    }
     if (j->type == DYN_REVOLUTE || j->type == DYN_FIXED) {
         if (G) {
             add_block(m, bb, kb->Jphi, 1, 1.0, G, 1);
@@ -141,16 +278,46 @@ static double joint_coord_grad(const dyn_model *m, const dyn__joint *j, const dy
     return d[0] * u[0] + d[1] * u[1];
 }
 
-/* Workspace layout for point kinematics: two J blocks and two Jphi rows. */
+/* Workspace layout for point kinematics: two J and two Jphi blocks of
+ * 3 nbmax each. */
 static void pk_init(const dyn_model *m, double *ws, dyn__pk *ka, dyn__pk *kb)
 {
-    const size_t nb = 3 + dyn__nfmax(m);
+    const size_t nb = dyn__nframe(m) + dyn__nfmax(m);
     ka->J = ws;
-    kb->J = ws + 2 * nb;
-    ka->Jphi = ws + 4 * nb;
-    kb->Jphi = ws + 5 * nb;
+    kb->J = ws + 3 * nb;
+    ka->Jphi = ws + 6 * nb;
+    kb->Jphi = ws + 9 * nb;
 }
-#define PK_WS(m) (6 * (3 + dyn__nfmax(m)))
+#define PK_WS(m) dyn__pk_ws(m)
+
+/* Spatial orientation row: the body-fixed vectors a (on a's body) and b (on
+ * b's) stay orthogonal, Phi = A_a a . A_b b; its variation is
+ * (a x b) . (dpi_a - dpi_b) and its second derivative, less the part in
+ * qdd, (wa x (wa x a)) . b + 2 (wa x a) . (wb x b) + a . (wb x (wb x b)). */
+static void dot_row(const dyn_model *m, size_t ba, size_t bb, const dyn__pk *ka,
+                    const dyn__pk *kb, const double al[3], const double bl[3], size_t r,
+                    double *Phi, double *Phiq, size_t ld, double *Phit, double *gacc)
+{
+    double a[3], b[3], axb[3];
+    mat3v(ka->A, al, a);
+    mat3v(kb->A, bl, b);
+    cross(a, b, axb);
+    if (Phi) Phi[r] = dot3(a, b);
+    if (Phit) Phit[r] = 0.0;
+    if (gacc) {
+        double wa[3], wwa[3], wb[3], wwb[3];
+        cross(ka->w, a, wa);
+        cross(ka->w, wa, wwa);
+        cross(kb->w, b, wb);
+        cross(kb->w, wb, wwb);
+        gacc[r] = -(dot3(wwa, b) + 2 * dot3(wa, wb) + dot3(a, wwb));
+    }
+    if (Phiq)
+        for (int i = 0; i < 3; i++) {
+            add_block(m, ba, ka->Jphi + i, 3, axb[i], Phiq + r, ld);
+            add_block(m, bb, kb->Jphi + i, 3, -axb[i], Phiq + r, ld);
+        }
+}
 
 double dyn__joint_coord(const dyn_model *m, size_t ji, const double *q, const double *v,
                         double *rate, double *ws)
@@ -179,16 +346,27 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
         dyn__point_kin(m, j->pa, q, v, ked, &ka);
         dyn__point_kin(m, j->pb, q, v, ked, &kb);
         size_t r = j->row;
-        if (j->type == DYN_REVOLUTE || j->type == DYN_FIXED) {
-            for (int a = 0; a < 2; a++, r++) {
+        const int dim = m->dim;
+        if (j->type != DYN_PRISMATIC) {
+            for (int a = 0; a < dim; a++, r++) {
                 if (Phi) Phi[r] = ka.r[a] - kb.r[a];
                 if (Phit) Phit[r] = 0.0;
                 if (gacc) gacc[r] = -(ka.zeta[a] - kb.zeta[a]);
                 if (Phiq) {
-                    add_block(m, ba, ka.J + a, 2, 1.0, Phiq + r, ld);
-                    add_block(m, bb, kb.J + a, 2, -1.0, Phiq + r, ld);
+                    add_block(m, ba, ka.J + a, (size_t)dim, 1.0, Phiq + r, ld);
+                    add_block(m, bb, kb.J + a, (size_t)dim, -1.0, Phiq + r, ld);
                 }
             }
+        }
+        if (dim == 3) {
+            /* revolute: b's axis normal to n1, n2; fixed: also b's n1 normal to n2 */
+            if (j->type != DYN_SPHERICAL) {
+                dot_row(m, ba, bb, &ka, &kb, j->n1, j->ub, r++, Phi, Phiq, ld, Phit, gacc);
+                dot_row(m, ba, bb, &ka, &kb, j->n2, j->ub, r++, Phi, Phiq, ld, Phit, gacc);
+            }
+            if (j->type == DYN_FIXED)
+                dot_row(m, ba, bb, &ka, &kb, j->n2, j->mb, r++, Phi, Phiq, ld, Phit, gacc);
+            continue;
         }
         if (j->type == DYN_FIXED || j->type == DYN_PRISMATIC) {
             /* relative angle */
@@ -239,6 +417,67 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
                 for (size_t c = 0; c < nq; c++) Phiq[j->mrow + c * ld] = G[c];
         }
     }
+    if (m->dim == 3) {
+        /* (p'p - 1) / 2 = 0 per body, after the joints and the motions */
+        size_t r = nc - (m->nbodies - 1);
+        for (size_t bi = 1; bi < m->nbodies; bi++, r++) {
+            const size_t o = m->bodies[bi].off + 3;
+            const double *p = q + o, *pd = v ? v + o : NULL;
+            if (Phi) Phi[r] = 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3] - 1);
+            if (Phit) Phit[r] = 0.0;
+            if (gacc)
+                gacc[r] = pd ? -(pd[0] * pd[0] + pd[1] * pd[1] + pd[2] * pd[2] + pd[3] * pd[3])
+                             : 0.0;
+            if (Phiq)
+                for (int i = 0; i < 4; i++) Phiq[r + (o + (size_t)i) * ld] = p[i];
+        }
+    }
+}
+
+/* Spatial rigid body, coordinates R, p (Euler parameters), body angular
+ * velocity w = 2 L p', first moment s and inertia Jo about the frame origin
+ * (body axes).  Virtual work of the inertia forces, with
+ * dw/dt = 2 L p'' (L' p' = 0), gives
+ *   M_RR = m I, M_Rp = -2 A s~ L, M_pp = 4 L' Jo L,
+ *   Q_R = m g - A (w x (w x s)),  Q_p = 2 L' (s x A'g - w x Jo w);
+ * M_pp is singular along p, which the normalisation row takes up. */
+static void rigid3(const dyn__body *b, const double *q, const double *v, const double *g,
+                   double *Mb, size_t ld, double *Qb)
+{
+    double A[9], L[12], w[3] = {0, 0, 0};
+    dyn__ep_rot(q + 3, A);
+    dyn__ep_L(q + 3, L);
+    for (int i = 0; i < 3; i++)
+        for (int c = 0; c < 4; c++) w[i] += 2 * L[i + 3 * c] * v[3 + c];
+    if (Mb) {
+#define MB(i, j) Mb[(i) + ld * (j)]
+        for (int i = 0; i < 3; i++) MB(i, i) = b->m;
+        double JL[12];
+        for (int c = 0; c < 4; c++) {
+            const double *l = L + 3 * c;
+            double sl[3], Asl[3];
+            cross(b->s, l, sl);
+            mat3v(A, sl, Asl);
+            for (int i = 0; i < 3; i++) MB(i, 3 + c) = MB(3 + c, i) = -2 * Asl[i];
+            mat3v(b->Jo, l, JL + 3 * c);
+        }
+        for (int c = 0; c < 4; c++)
+            for (int r = 0; r < 4; r++) MB(3 + r, 3 + c) = 4 * dot3(L + 3 * r, JL + 3 * c);
+#undef MB
+    }
+    double ws[3], wws[3], Aw[3], Jw[3], wJw[3], Atg[3], sg[3], mom[3];
+    cross(w, b->s, ws);
+    cross(w, ws, wws);
+    mat3v(A, wws, Aw);
+    mat3v(b->Jo, w, Jw);
+    cross(w, Jw, wJw);
+    mat3tv(A, g, Atg);
+    cross(b->s, Atg, sg);
+    for (int i = 0; i < 3; i++) {
+        Qb[i] = b->m * g[i] - Aw[i];
+        mom[i] = sg[i] - wJw[i];
+    }
+    for (int c = 0; c < 4; c++) Qb[3 + c] = 2 * dot3(L + 3 * c, mom);
 }
 
 void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double *v,
@@ -253,6 +492,11 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
     const double *g = m->gravity;
     for (size_t bi = 1; bi < m->nbodies; bi++) {
         const dyn__body *b = &m->bodies[bi];
+        if (m->dim == 3) {
+            rigid3(b, q + b->off, v + b->off, g, M ? M + b->off + ld * b->off : NULL, ld,
+                   Q + b->off);
+            continue;
+        }
         const size_t o = b->off, nf = b->nf;
         const double *qf = q + o + 3, *vf = v + o + 3;
         const double th = q[o + 2], td = v[o + 2];
@@ -350,8 +594,8 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
         if (m->bodies[body].kind == DYN__GROUND) continue;
         dyn__point_kin(m, f->point, q, v, 0, &ka);
         const double F[2] = {dyn__expr_eval(f->fx.f, t, 0, 0), dyn__expr_eval(f->fy.f, t, 0, 0)};
-        add_block(m, body, ka.J, 2, F[0], Q, 1);
-        add_block(m, body, ka.J + 1, 2, F[1], Q, 1);
+        add_block(m, body, ka.J, (size_t)m->dim, F[0], Q, 1);
+        add_block(m, body, ka.J + 1, (size_t)m->dim, F[1], Q, 1);
     }
     /* Springs and dampers: tension f = k (L - L0) + c L'. */
     for (size_t si = 0; si < m->nsprings; si++) {
@@ -359,17 +603,21 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
         const size_t ba = m->points[sp->pa].body, bb = m->points[sp->pb].body;
         dyn__point_kin(m, sp->pa, q, v, 0, &ka);
         dyn__point_kin(m, sp->pb, q, v, 0, &kb);
-        const double d[2] = {kb.r[0] - ka.r[0], kb.r[1] - ka.r[1]};
-        const double L = hypot(d[0], d[1]);
+        const size_t dim = (size_t)m->dim;
+        double d[3] = {0, 0, 0}, L = 0.0, Ld = 0.0;
+        for (size_t a = 0; a < dim; a++) {
+            d[a] = kb.r[a] - ka.r[a];
+            L += d[a] * d[a];
+        }
+        L = sqrt(L);
         if (!(L > 0)) continue;
-        const double n[2] = {d[0] / L, d[1] / L};
-        const double Ld = n[0] * (kb.rd[0] - ka.rd[0]) + n[1] * (kb.rd[1] - ka.rd[1]);
+        for (size_t a = 0; a < dim; a++) Ld += d[a] / L * (kb.rd[a] - ka.rd[a]);
         const double f = sp->k * (L - sp->L0) + sp->c * Ld;
         memset(G, 0, nq * sizeof *G);
-        add_block(m, bb, kb.J, 2, n[0], G, 1);
-        add_block(m, bb, kb.J + 1, 2, n[1], G, 1);
-        add_block(m, ba, ka.J, 2, -n[0], G, 1);
-        add_block(m, ba, ka.J + 1, 2, -n[1], G, 1);
+        for (size_t a = 0; a < dim; a++) {
+            add_block(m, bb, kb.J + a, dim, d[a] / L, G, 1);
+            add_block(m, ba, ka.J + a, dim, -d[a] / L, G, 1);
+        }
         for (size_t i = 0; i < nq; i++) Q[i] -= f * G[i];
         if (Kt)
             for (size_t c2 = 0; c2 < nq; c2++)
@@ -382,6 +630,12 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
 
 void dyn__describe_row(const dyn_model *m, size_t row, char *buf, size_t size)
 {
+    const size_t nc = dyn__nc(m), nb = m->nbodies - 1;
+    if (m->dim == 3 && row >= nc - nb && row < nc) {
+        snprintf(buf, size, "the Euler-parameter normalisation of body '%s'",
+                 m->bodies[row - (nc - nb) + 1].name);
+        return;
+    }
     for (size_t ji = 0; ji < m->njoints; ji++) {
         const dyn__joint *j = &m->joints[ji];
         if (row >= j->row && row < j->row + j->nrow) {
@@ -399,13 +653,16 @@ void dyn__describe_row(const dyn_model *m, size_t row, char *buf, size_t size)
 
 void dyn__describe_coord(const dyn_model *m, size_t i, char *buf, size_t size)
 {
-    static const char *frame[3] = {"x", "y", "angle"};
+    static const char *frame2[3] = {"x", "y", "angle"};
+    static const char *frame3[7] = {"x", "y", "z", "e0", "e1", "e2", "e3"};
+    const size_t nfr = dyn__nframe(m);
     for (size_t bi = 1; bi < m->nbodies; bi++) {
         const dyn__body *b = &m->bodies[bi];
-        if (i >= b->off && i < b->off + 3 + b->nf) {
+        if (i >= b->off && i < b->off + nfr + b->nf) {
             size_t k = i - b->off;
-            if (k < 3)
-                snprintf(buf, size, "body '%s' (frame %s)", b->name, frame[k]);
+            if (k < nfr)
+                snprintf(buf, size, "body '%s' (frame %s)", b->name,
+                         m->dim == 3 ? frame3[k] : frame2[k]);
             else
                 snprintf(buf, size, "body '%s' (elastic coordinate %zu)", b->name, k - 2);
             return;

@@ -18,19 +18,22 @@ typedef struct dyn__body {
     dyn__body_kind kind;
     size_t off, nf;          /* coordinate offset, elastic coordinate count   */
     dyn_pose pose0;
-    double m, s[2], J0;
+    double m, s[3], J0;
+    double Jo[9];            /* spatial rigid: inertia about the frame origin,
+                                body axes                                      */
     double *C, *g, *Ss, *Gt, *crz, *Mf, *Kf, *Df;
     double *B;               /* n x nf: [u_b; eta] = B q_f                     */
     double *freq_hz;         /* nf, with rediag                                */
     double *q0;              /* initial elastic coordinates (NULL: zero)      */
     double alpha, beta;      /* applied Rayleigh (NAN for modal damping)       */
+    double v0[3], w0[3];     /* initial frame velocity, angular velocity       */
     red_body *rb;
 } dyn__body;
 
 typedef struct dyn__point {
     char name[64];
     size_t body;
-    double x[2];             /* undeformed position in the body frame          */
+    double x[3];             /* undeformed position in the body frame          */
     double *E;               /* 2 x nf: elastic displacement = E q_f           */
     double *e;               /* nf: elastic rotation = e' q_f                  */
     long node;               /* interface node id (flexible), 0 otherwise      */
@@ -46,7 +49,10 @@ typedef struct dyn__joint {
     char name[64];
     dyn_joint_type type;
     size_t pa, pb;
-    double axis[2];          /* prismatic: unit axis in body a's frame          */
+    double axis[3];          /* prismatic: unit axis in body a's frame          */
+    double n1[3], n2[3];     /* spatial: normals completing axis (n1 x n2 =
+                                axis) on body a                               */
+    double ub[3], mb[3];     /* spatial: axis and n1 on body b, as posed       */
     double phi0;             /* prismatic/fixed: initial relative angle         */
     size_t row, nrow;        /* constraint rows (without the driver)            */
     int motion;              /* prescribed motion: one more row                 */
@@ -88,13 +94,28 @@ struct dyn_model {
 };
 
 /* Point kinematics at (q, v): position r, Jacobian columns over the body's
- * block (2 x (3 + nf), column-major, NULL for ground), angle and its
- * Jacobian row (3 + nf), acceleration bias zeta = d2r/dt2 - J qdd, velocity.
+ * block (dim x (nframe + nf), column-major, NULL for ground), acceleration
+ * bias zeta = d2r/dt2 - J qdd, velocity.  Orientation: planar, the angle
+ * phi and its Jacobian row Jphi (nframe + nf); spatial, the rotation A
+ * (column-major), the global angular velocity w and its Jacobian Jphi
+ * (3 x (nframe + nf)); for Euler parameters dw/dt = Jphi qdd exactly.
  * `rigid` evaluates the undeformed point (KED joints). */
 typedef struct dyn__pk {
-    double r[2], rd[2], zeta[2], phi, phid;
-    double *J, *Jphi;        /* caller's storage, 2 (3 + nfmax) and 3 + nfmax */
+    double r[3], rd[3], zeta[3], phi, phid;
+    double A[9], w[3];
+    double *J, *Jphi;        /* caller's storage, 3 nbmax each                 */
 } dyn__pk;
+
+/* Frame coordinates per body: planar x, y, theta; spatial R (3) and the
+ * Euler parameters (4). */
+static inline size_t dyn__nframe(const dyn_model *m) { return m->dim == 3 ? 7 : 3; }
+/* Point-kinematics workspace (two points) in doubles. */
+size_t dyn__pk_ws(const dyn_model *m);
+/* Euler parameters p: rotation A (column-major), and G, L (3 x 4,
+ * column-major) with global w = 2 G p', body w = 2 L p', A = G L'. */
+void dyn__ep_rot(const double p[4], double A[9]);
+void dyn__ep_G(const double p[4], double G[12]);
+void dyn__ep_L(const double p[4], double L[12]);
 
 void dyn__point_kin(const dyn_model *m, size_t p, const double *q, const double *v,
                     int rigid, dyn__pk *k);

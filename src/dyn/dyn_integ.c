@@ -212,12 +212,34 @@ static fx_code assemble_initial(dyn_sim *s, fx_ctx *ctx)
         if (lsq_minnorm(nr, nq, A, r, dx, ctx)) goto done;
         for (size_t i = 0; i < nq; i++) s->q[i] += dx[i];
     }
-    /* Velocities: Phiq v = -Phit, imposed joint rates. */
+    /* Velocities: Phiq v = -Phit, imposed joint rates, by the minimum-norm
+     * correction of the given body velocities v0 (spatial: p' = G'w / 2). */
+    double *v0 = s->qt;
+    memset(v0, 0, nq * sizeof *v0);
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        double *vb = v0 + b->off;
+        vb[0] = b->v0[0];
+        vb[1] = b->v0[1];
+        if (m->dim == 2) {
+            vb[2] = b->w0[2];
+            continue;
+        }
+        double Gm[12];
+        dyn__ep_G(s->q + b->off + 3, Gm);
+        vb[2] = b->v0[2];
+        for (int c = 0; c < 4; c++)
+            vb[3 + c] = 0.5 * (Gm[3 * c] * b->w0[0] + Gm[3 * c + 1] * b->w0[1] +
+                               Gm[3 * c + 2] * b->w0[2]);
+    }
     const size_t nr2 = nc + nv;
     dyn__constraints(m, nq, s->q, s->v, 0.0, ked, NULL, A, nr2, s->Phit, NULL, s->ws);
     for (size_t i = 0; i < nc; i++) r[i] = -s->Phit[i];
     initial_rows(s, 1, s->q, r, A, nr2, nc, G);
+    for (size_t i = 0; i < nr2; i++)
+        for (size_t k = 0; k < nq; k++) r[i] -= A[i + nr2 * k] * v0[k];
     if (lsq_minnorm(nr2, nq, A, r, s->v, ctx)) goto done;
+    for (size_t i = 0; i < nq; i++) s->v[i] += v0[i];
     /* Accelerations and multipliers from the saddle-point system. */
     lapack_int info = accelerations(s, s->q, s->v, 0.0, s->rhs);
     if (info == 0) {
@@ -253,6 +275,16 @@ done:
     return rc ? rc : fx_ctx_code(ctx);
 }
 
+/* Spatial frame coordinates from a pose: R, then the normalised Euler
+ * parameters (all zero: identity). */
+static void pose_quat(const dyn__body *b, double *q)
+{
+    const double *e = b->pose0.quat;
+    const double n = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3]);
+    q[2] = b->pose0.pos[2];
+    for (int i = 0; i < 4; i++) q[3 + i] = n > 0 ? e[i] / n : (i == 0);
+}
+
 fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *ctx)
 {
     if (m->frozen) return FX_FAIL(ctx, FX_EINVAL, "the model already has a simulation");
@@ -277,7 +309,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
     }
     for (size_t j = 0; j < m->njoints; j++)
         if (m->joints[j].motion) m->joints[j].mrow = row++;
-    const size_t nq = dyn__nq(m), nc = row, n = nq + nc;
+    const size_t nq = dyn__nq(m), nc = dyn__nc(m), n = nq + nc;
     s->nq = nq;
     s->nc = nc;
     s->n = n;
@@ -285,7 +317,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         dyn_sim_destroy(&s);
         return FX_FAIL(ctx, FX_EINVAL, "the mechanism has no moving body");
     }
-    const size_t nws = 6 * (3 + dyn__nfmax(m)) + 4 * nq + dyn__nfmax(m) + 16;
+    const size_t nws = dyn__pk_ws(m) + 4 * nq + dyn__nfmax(m) + 16;
     double **vecs[] = {&s->q, &s->v, &s->a, &s->qdd, &s->qt, &s->vt, &s->at, &s->qddt,
                        &s->Q, &s->qref, &s->qddref};
     for (size_t i = 0; i < sizeof vecs / sizeof vecs[0]; i++)
@@ -325,21 +357,45 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         s->q[b->off] = b->pose0.pos[0];
         s->q[b->off + 1] = b->pose0.pos[1];
         s->q[b->off + 2] = b->pose0.angle;
+        if (m->dim == 3) pose_quat(b, s->q + b->off);
         for (size_t j = 0; b->q0 && j < b->nf; j++) s->q[b->off + 3 + j] = b->q0[j];
     }
     for (size_t p = 0; p < m->npoints; p++) {
-        double r = hypot(m->points[p].x[0], m->points[p].x[1]);
+        const double *x = m->points[p].x;
+        double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
         if (r > s->Lc) s->Lc = r;
     }
     if (!(s->Lc > 0)) s->Lc = 1.0;
     for (size_t bi = 1; bi < m->nbodies; bi++) {
         const dyn__body *b = &m->bodies[bi];
         s->qref[b->off] = s->qref[b->off + 1] = s->Lc;
-        s->qref[b->off + 2] = 1.0;
+        s->qref[b->off + 2] = m->dim == 3 ? s->Lc : 1.0;
+        for (size_t k = 3; k < dyn__nframe(m); k++) s->qref[b->off + k] = 1.0;
         for (size_t j = 0; j < b->nf; j++) s->qref[b->off + 3 + j] = 1e-12 * s->Lc;
     }
     /* Relative angles held by prismatic and fixed joints, as posed. */
-    for (size_t ji = 0; ji < m->njoints; ji++) {
+    for (size_t ji = 0; ji < m->njoints && m->dim == 3; ji++) {
+        /* spatial: b's images of the axis and of n1, as posed */
+        dyn__joint *j = &m->joints[ji];
+        const dyn__body *ba = &m->bodies[m->points[j->pa].body];
+        const dyn__body *bb = &m->bodies[m->points[j->pb].body];
+        double pa[7] = {0, 0, 0, 1, 0, 0, 0}, pb[7] = {0, 0, 0, 1, 0, 0, 0}, Aa[9], Ab[9];
+        if (ba->kind != DYN__GROUND) pose_quat(ba, pa);
+        if (bb->kind != DYN__GROUND) pose_quat(bb, pb);
+        dyn__ep_rot(pa + 3, Aa);
+        dyn__ep_rot(pb + 3, Ab);
+        for (int i = 0; i < 3; i++) {
+            double u = 0.0, n = 0.0;
+            for (int k = 0; k < 3; k++)
+                for (int l = 0; l < 3; l++) {
+                    u += Ab[k + 3 * i] * Aa[k + 3 * l] * j->axis[l];
+                    n += Ab[k + 3 * i] * Aa[k + 3 * l] * j->n1[l];
+                }
+            j->ub[i] = u;
+            j->mb[i] = n;
+        }
+    }
+    for (size_t ji = 0; ji < m->njoints && m->dim == 2; ji++) {
         dyn__joint *j = &m->joints[ji];
         if (j->type == DYN_REVOLUTE) continue;
         const dyn__body *ba = &m->bodies[m->points[j->pa].body];
@@ -359,7 +415,8 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         double pa[3], pb[3];
         dyn_point_position(s, sp->pa, pa);
         dyn_point_position(s, sp->pb, pb);
-        sp->L0 = hypot(pb[0] - pa[0], pb[1] - pa[1]);
+        sp->L0 = sqrt((pb[0] - pa[0]) * (pb[0] - pa[0]) + (pb[1] - pa[1]) * (pb[1] - pa[1]) +
+                      (pb[2] - pa[2]) * (pb[2] - pa[2]));
     }
     *out = s;
     return FX_OK;
@@ -673,6 +730,10 @@ void dyn_joint_reaction(const dyn_sim *s, size_t ji, double f[3])
     const dyn__joint *j = &s->m->joints[ji];
     const double *l = s->lam + j->row;
     f[0] = f[1] = f[2] = 0.0;
+    if (s->m->dim == 3) {
+        memcpy(f, l, 3 * sizeof *f);
+        return;
+    }
     if (j->type == DYN_REVOLUTE || j->type == DYN_FIXED) {
         f[0] = l[0];
         f[1] = l[1];
@@ -700,7 +761,7 @@ void dyn_point_position(const dyn_sim *s, size_t p, double xyz[3])
     dyn__point_kin(s->m, p, s->q, NULL, 0, &k);
     xyz[0] = k.r[0];
     xyz[1] = k.r[1];
-    xyz[2] = 0.0;
+    xyz[2] = s->m->dim == 3 ? k.r[2] : 0.0;
 }
 
 double dyn_gauge_strain(const dyn_sim *s, size_t gi)
@@ -725,6 +786,31 @@ void dyn_sim_energy(const dyn_sim *s, dyn_energy *e)
         const dyn__body *b = &m->bodies[bi];
         const size_t o = b->off, nf = b->nf;
         const double *q = s->q + o, *v = s->v + o;
+        if (m->dim == 3) {
+            /* T = 1/2 (m R'.R' + 2 R'. A (w x s) + w' Jo w), w = 2 L p' */
+            double A[9], L[12], w[3] = {0, 0, 0}, ws[3], As[3], Jw = 0.0;
+            dyn__ep_rot(q + 3, A);
+            dyn__ep_L(q + 3, L);
+            for (int i = 0; i < 3; i++)
+                for (int c = 0; c < 4; c++) w[i] += 2 * L[i + 3 * c] * v[3 + c];
+            ws[0] = w[1] * b->s[2] - w[2] * b->s[1];
+            ws[1] = w[2] * b->s[0] - w[0] * b->s[2];
+            ws[2] = w[0] * b->s[1] - w[1] * b->s[0];
+            double T = 0.0;
+            for (int i = 0; i < 3; i++) {
+                double Aws = 0.0;
+                As[i] = 0.0;
+                for (int k = 0; k < 3; k++) {
+                    Aws += A[i + 3 * k] * ws[k];
+                    As[i] += A[i + 3 * k] * b->s[k];
+                    Jw += w[i] * b->Jo[i + 3 * k] * w[k];
+                }
+                T += b->m * v[i] * v[i] + 2 * v[i] * Aws;
+                e->gravity -= m->gravity[i] * (b->m * q[i] + As[i]);
+            }
+            e->kinetic += 0.5 * (T + Jw);
+            continue;
+        }
         const double th = q[2], c0 = cos(th), s0 = sin(th);
         double c[2] = {b->s[0], b->s[1]}, Jt = b->J0;
         for (size_t j = 0; j < nf; j++) {
@@ -760,7 +846,9 @@ void dyn_sim_energy(const dyn_sim *s, dyn_energy *e)
         double pa[3], pb[3];
         dyn_point_position(s, sp->pa, pa);
         dyn_point_position(s, sp->pb, pb);
-        const double dL = hypot(pb[0] - pa[0], pb[1] - pa[1]) - sp->L0;
+        const double dL = sqrt((pb[0] - pa[0]) * (pb[0] - pa[0]) +
+                               (pb[1] - pa[1]) * (pb[1] - pa[1]) +
+                               (pb[2] - pa[2]) * (pb[2] - pa[2])) - sp->L0;
         e->spring += 0.5 * sp->k * dL * dL;
     }
     e->total = e->kinetic + e->strain + e->gravity + e->spring;

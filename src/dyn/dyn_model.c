@@ -42,9 +42,9 @@ static fx_code check_editable(const dyn_model *m, fx_ctx *ctx)
 
 fx_code dyn_model_create(dyn_model **out, int dim, fx_ctx *ctx)
 {
-    if (dim == 3)
-        return FX_FAIL(ctx, FX_EUNSUP, "spatial mechanisms (dim 3) are not implemented yet");
-    if (dim != 2) return FX_FAIL(ctx, FX_EINVAL, "a mechanism is planar (2), not dim %d", dim);
+    if (dim != 2 && dim != 3)
+        return FX_FAIL(ctx, FX_EINVAL, "a mechanism is planar (2) or spatial (3), not dim %d",
+                       dim);
     dyn_model *m = fx_calloc(ctx, 1, sizeof *m);
     if (!m) return fx_ctx_code(ctx);
     m->dim = dim;
@@ -167,7 +167,7 @@ void dyn_body_rayleigh(const dyn_model *m, size_t b, double *alpha, double *beta
 size_t dyn__nq(const dyn_model *m)
 {
     size_t n = 0;
-    for (size_t i = 1; i < m->nbodies; i++) n += 3 + m->bodies[i].nf;
+    for (size_t i = 1; i < m->nbodies; i++) n += dyn__nframe(m) + m->bodies[i].nf;
     return n;
 }
 
@@ -192,15 +192,46 @@ static fx_code new_body(dyn_model *m, const char *name, const dyn_pose *pose,
     if (pose) b->pose0 = *pose;
     b->alpha = b->beta = 0.0;
     const dyn__body *prev = &m->bodies[m->nbodies - 2];
-    b->off = prev->kind == DYN__GROUND ? 0 : prev->off + 3 + prev->nf;
+    b->off = prev->kind == DYN__GROUND ? 0 : prev->off + dyn__nframe(m) + prev->nf;
     if (id) *id = m->nbodies - 1;
     *out = b;
+    return FX_OK;
+}
+
+/* Spatial rigid body: the inertia tensor about the frame origin (parallel
+ * axes), after checking that the one about the centre of mass is positive
+ * semi-definite by its principal minors. */
+static fx_code add_rigid3(dyn_model *m, const char *name, const dyn_rigid *r,
+                          const dyn_pose *pose, size_t *id, fx_ctx *ctx)
+{
+    const double *I = r->inertia3;
+    const double Ic[9] = {I[0], I[3], I[5], I[3], I[1], I[4], I[5], I[4], I[2]};
+    const double d2 = I[0] * I[1] - I[3] * I[3];
+    const double d3 = I[0] * (I[1] * I[2] - I[4] * I[4]) - I[3] * (I[3] * I[2] - I[4] * I[5]) +
+                      I[5] * (I[3] * I[4] - I[1] * I[5]);
+    const double sc = fmax(fmax(fabs(I[0]), fabs(I[1])), fabs(I[2]));
+    if (!(r->mass > 0) || !(I[0] >= 0 && I[1] >= 0 && I[2] >= 0) || d2 < -1e-12 * sc * sc ||
+        d3 < -1e-12 * sc * sc * sc)
+        return FX_FAIL(ctx, FX_EINVAL, "body '%s': mass (%g) must be > 0 and the inertia tensor "
+                       "(%g %g %g %g %g %g) positive semi-definite", name, r->mass, I[0],
+                       I[1], I[2], I[3], I[4], I[5]);
+    dyn__body *b;
+    if (new_body(m, name, pose, &b, id, ctx)) return fx_ctx_code(ctx);
+    b->kind = DYN__RIGID;
+    b->m = r->mass;
+    const double *c = r->com, cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    for (int i = 0; i < 3; i++) {
+        b->s[i] = r->mass * c[i];
+        for (int k = 0; k < 3; k++)
+            b->Jo[i + 3 * k] = Ic[i + 3 * k] + r->mass * ((i == k) * cc - c[i] * c[k]);
+    }
     return FX_OK;
 }
 
 fx_code dyn_add_rigid(dyn_model *m, const char *name, const dyn_rigid *r,
                       const dyn_pose *pose, size_t *id, fx_ctx *ctx)
 {
+    if (m->dim == 3) return add_rigid3(m, name, r, pose, id, ctx);
     if (!(r->mass > 0) || !(r->inertia >= 0))
         return FX_FAIL(ctx, FX_EINVAL, "body '%s': mass must be > 0 and inertia >= 0 "
                        "(got %g, %g)", name, r->mass, r->inertia);
@@ -489,6 +520,11 @@ fx_code dyn_add_flexible(dyn_model *m, const char *name, red_body **body,
 {
     red_body *rb = *body;
     *body = NULL;
+    if (m->dim == 3) {
+        red_body_destroy(&rb);
+        return FX_FAIL(ctx, FX_EUNSUP, "body '%s': flexible bodies in spatial mechanisms are "
+                       "not implemented yet", name);
+    }
     if (rb->dim != 2) {
         red_body_destroy(&rb);
         return FX_FAIL(ctx, FX_EUNSUP, "body '%s': the reduced body is spatial (dim %d); "
@@ -553,6 +589,7 @@ fx_code dyn_add_point(dyn_model *m, size_t body, const char *name, const double 
     if (new_point(m, body, name, &p, id, ctx)) return fx_ctx_code(ctx);
     p->x[0] = xyz[0];
     p->x[1] = xyz[1];
+    p->x[2] = m->dim == 3 ? xyz[2] : 0.0;
     return FX_OK;
 }
 
@@ -591,6 +628,54 @@ fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *name, long nod
     return FX_OK;
 }
 
+/* Spatial joint: the unit axis (revolute) or e_x (fixed) and two normals
+ * on body a; the rows are 3 for the points plus 2 (revolute) or 3 (fixed)
+ * for the orientation (dyn_eq.c). */
+static fx_code add_joint3(dyn_model *m, dyn_joint_type type, const char *name, size_t pa,
+                          size_t pb, const double axis[3], size_t *id, fx_ctx *ctx)
+{
+    if (type == DYN_PRISMATIC)
+        return FX_FAIL(ctx, FX_EUNSUP, "joint '%s': prismatic joints in spatial mechanisms "
+                       "are not implemented yet", name);
+    double u[3] = {1, 0, 0};
+    if (type == DYN_REVOLUTE) {
+        const double L = axis ? sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2])
+                              : 0.0;
+        if (!(L > 0))
+            return FX_FAIL(ctx, FX_EINVAL, "revolute joint '%s' in a spatial mechanism needs "
+                           "an axis", name);
+        for (int i = 0; i < 3; i++) u[i] = axis[i] / L;
+    }
+    dyn__joint *j = PUSH(m, joints, ctx);
+    if (!j) return fx_ctx_code(ctx);
+    strcpy(j->name, name);
+    j->type = type;
+    j->pa = pa;
+    j->pb = pb;
+    memcpy(j->axis, u, sizeof u);
+    /* n1: the unit vector of the coordinate axis least aligned with u,
+     * made orthogonal to it; n2 = u x n1 */
+    int k = 0;
+    for (int i = 1; i < 3; i++)
+        if (fabs(u[i]) < fabs(u[k])) k = i;
+    double n1[3] = {0, 0, 0};
+    n1[k] = 1.0;
+    double d = n1[0] * u[0] + n1[1] * u[1] + n1[2] * u[2], L = 0.0;
+    for (int i = 0; i < 3; i++) {
+        n1[i] -= d * u[i];
+        L += n1[i] * n1[i];
+    }
+    L = sqrt(L);
+    for (int i = 0; i < 3; i++) j->n1[i] = n1[i] / L;
+    j->n2[0] = u[1] * j->n1[2] - u[2] * j->n1[1];
+    j->n2[1] = u[2] * j->n1[0] - u[0] * j->n1[2];
+    j->n2[2] = u[0] * j->n1[1] - u[1] * j->n1[0];
+    j->nrow = type == DYN_SPHERICAL ? 3 : type == DYN_REVOLUTE ? 5 : 6;
+    j->q0 = j->qd0 = NAN;
+    if (id) *id = m->njoints - 1;
+    return FX_OK;
+}
+
 fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name, size_t pa,
                       size_t pb, const double axis[3], size_t *id, fx_ctx *ctx)
 {
@@ -603,6 +688,10 @@ fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name, size_
     if (m->points[pa].body == m->points[pb].body)
         return FX_FAIL(ctx, FX_EINVAL, "joint '%s': both points are on body '%s'", name,
                        m->bodies[m->points[pa].body].name);
+    if (m->dim == 3) return add_joint3(m, type, name, pa, pb, axis, id, ctx);
+    if (type == DYN_SPHERICAL)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': a spherical joint needs a spatial "
+                       "mechanism", name);
     double ax[2] = {1, 0};
     if (type == DYN_PRISMATIC) {
         double L = axis ? hypot(axis[0], axis[1]) : 0.0;
@@ -703,6 +792,9 @@ fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *expr_t, const c
     if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
     dyn__joint *j = &m->joints[joint];
+    if (m->dim == 3)
+        return FX_FAIL(ctx, FX_EUNSUP, "joint '%s': prescribed motions in spatial mechanisms "
+                       "are not implemented yet (drive it by a torque)", j->name);
     if (j->type == DYN_FIXED || j->motion)
         return FX_FAIL(ctx, FX_EINVAL, "joint '%s': %s", j->name,
                        j->motion ? "already has a prescribed motion"
@@ -718,10 +810,10 @@ fx_code dyn_drive_force(dyn_model *m, size_t joint, const char *expr, const char
     if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
     dyn__joint *j = &m->joints[joint];
-    if (j->type == DYN_FIXED || j->force)
+    if (j->type == DYN_FIXED || j->type == DYN_SPHERICAL || j->force)
         return FX_FAIL(ctx, FX_EINVAL, "joint '%s': %s", j->name,
                        j->force ? "already has a torque/force driver"
-                                : "a fixed joint cannot be driven");
+                                : "a fixed or spherical joint cannot be driven");
     if (dyn__expr_parse(&j->fexpr, expr, 1, j->name, where, ctx)) return fx_ctx_code(ctx);
     j->force = 1;
     return FX_OK;
@@ -732,6 +824,17 @@ fx_code dyn_joint_initial(dyn_model *m, size_t joint, double q0, double qd0, fx_
     if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
     m->joints[joint].q0 = q0;
     m->joints[joint].qd0 = qd0;
+    return FX_OK;
+}
+
+fx_code dyn_body_initial_velocity(dyn_model *m, size_t body, const double v[3],
+                                  const double w[3], fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (body == 0 || body >= m->nbodies)
+        return FX_FAIL(ctx, FX_EINVAL, "initial velocity: no moving body %zu", body);
+    memcpy(m->bodies[body].v0, v, sizeof m->bodies[body].v0);
+    memcpy(m->bodies[body].w0, w, sizeof m->bodies[body].w0);
     return FX_OK;
 }
 

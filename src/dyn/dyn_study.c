@@ -369,7 +369,7 @@ static fx_code read_bodies(rd *r, struct fy_node *root)
         const char *name = NULL, *type = "rigid";
         if (str(r, b, "name", "body", &name, 1) || str(r, b, "type", "body", &type, 0))
             return fx_ctx_code(r->ctx);
-        dyn_pose pose = {{0, 0, 0}, 0};
+        dyn_pose pose = {{0, 0, 0}, 0, {0}};
         if (get(b, "position") &&
             vec(r, get(b, "position"), "body: position", pose.pos, 2, 3, NULL))
             return fx_ctx_code(r->ctx);
@@ -380,7 +380,7 @@ static fx_code read_bodies(rd *r, struct fy_node *root)
             static const char *const keys[] = {"name", "type", "mass", "com", "inertia",
                                                "position", "angle", "points", NULL};
             if (check_keys(r, b, "rigid body", keys)) return fx_ctx_code(r->ctx);
-            dyn_rigid rg = {0, {0, 0, 0}, 0};
+            dyn_rigid rg = {0, {0, 0, 0}, 0, {0}};
             if (req_num(r, b, "mass", "rigid body", &rg.mass) ||
                 opt_num(r, b, "inertia", "rigid body", &rg.inertia) ||
                 (get(b, "com") && vec(r, get(b, "com"), "body: com", rg.com, 2, 3, NULL)))

@@ -1,6 +1,7 @@
 # tests of dyn: executables registered with suite 'unit' (fast, also run under sanitizers) or 'dyn' (slower, end-to-end)
 dyn_tests = {
   'dyn_rigid' : files('test_dyn_rigid.c'),
+  'dyn_spatial' : files('test_dyn_spatial.c'),
 }
 foreach name, src : dyn_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,

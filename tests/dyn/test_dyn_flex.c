@@ -46,7 +46,7 @@ static void test_clamped_release(void)
     fo.rediag = 1;
     fo.damping = DYN_DAMP_TWO_RATIOS;
     size_t b, pg, pb, tipn = (size_t)lp.nel + 1;
-    dyn_pose pose = {{0, 0, 0}, 0.0};
+    dyn_pose pose = {{0, 0, 0}, 0.0, {0}};
     /* the ratios are placed at the first two frequencies below */
     fo.zeta[0] = fo.zeta[1] = 0.02;
     fo.freq_hz[0] = 1.0;
@@ -158,10 +158,10 @@ static dyn_model *fourbar_flex(const fb_ref *f, double a2, const char *torque,
     fb_pos(f, a2, &a3, &a4);
     size_t bc, bcp, br, p[8], j;
     int ok = 1;
-    dyn_rigid rc = {f->m2, {f->l2 / 2, 0, 0}, f->m2 * f->l2 * f->l2 / 12};
-    dyn_rigid rr = {f->m4, {f->l4 / 2, 0, 0}, f->m4 * f->l4 * f->l4 / 12};
-    dyn_pose pc = {{0, 0, 0}, a2}, pr = {{f->l1, 0, 0}, a4};
-    dyn_pose pcp = {{f->l2 * cos(a2), f->l2 * sin(a2), 0}, a3};
+    dyn_rigid rc = {f->m2, {f->l2 / 2, 0, 0}, f->m2 * f->l2 * f->l2 / 12, {0}};
+    dyn_rigid rr = {f->m4, {f->l4 / 2, 0, 0}, f->m4 * f->l4 * f->l4 / 12, {0}};
+    dyn_pose pc = {{0, 0, 0}, a2, {0}}, pr = {{f->l1, 0, 0}, a4, {0}};
+    dyn_pose pcp = {{f->l2 * cos(a2), f->l2 * sin(a2), 0}, a3, {0}};
     red_body *rb = beam_link(lp, ctx);
     ok &= rb != NULL;
     ok &= dyn_add_rigid(m, "crank", &rc, &pc, &bc, ctx) == FX_OK;

@@ -34,8 +34,8 @@ static dyn_model *fourbar(const fb_ref *f, double a2, const char *torque)
     size_t b[3], p[8];
     int ok = 1;
     for (int i = 0; i < 3; i++) {
-        dyn_rigid r = {ms[i], {l[i] / 2, 0, 0}, ms[i] * l[i] * l[i] / 12};
-        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i]};
+        dyn_rigid r = {ms[i], {l[i] / 2, 0, 0}, ms[i] * l[i] * l[i] / 12, {0}};
+        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i], {0}};
         ok &= dyn_add_rigid(m, names[i], &r, &pose, &b[i], ctx) == FX_OK;
     }
     const double z[3] = {0, 0, 0}, o4[3] = {f->l1, 0, 0};
@@ -176,8 +176,8 @@ static void test_pendulum(void)
     if (!m) return;
     /* a point mass at the end of a massless rod, hung from the origin;
      * body frame at the pivot, x-axis along the rod */
-    dyn_rigid r = {2.0, {L, 0, 0}, 0.0};
-    dyn_pose pose = {{0, 0, 0}, -M_PI / 2 + th0};
+    dyn_rigid r = {2.0, {L, 0, 0}, 0.0, {0}};
+    dyn_pose pose = {{0, 0, 0}, -M_PI / 2 + th0, {0}};
     size_t b, p0, p1, j;
     const double z[3] = {0, 0, 0};
     EXPECT_OK(ctx, dyn_add_rigid(m, "bob", &r, &pose, &b, ctx));
@@ -267,10 +267,10 @@ static void test_prescribed_and_slider(void)
     EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
     if (!m) return;
     size_t bc, bl, bs, p[7], jc, js;
-    dyn_rigid rc = {0.4, {r / 2, 0, 0}, 0.4 * r * r / 12};
-    dyn_rigid rl = {0.8, {l / 2, 0, 0}, 0.8 * l * l / 12};
-    dyn_rigid rs = {1.5, {0, 0, 0}, 1e-3};
-    dyn_pose pc = {{0, 0, 0}, 0.0}, pl = {{r, 0, 0}, 0.0}, ps = {{r + l, 0, 0}, 0.0};
+    dyn_rigid rc = {0.4, {r / 2, 0, 0}, 0.4 * r * r / 12, {0}};
+    dyn_rigid rl = {0.8, {l / 2, 0, 0}, 0.8 * l * l / 12, {0}};
+    dyn_rigid rs = {1.5, {0, 0, 0}, 1e-3, {0}};
+    dyn_pose pc = {{0, 0, 0}, 0.0, {0}}, pl = {{r, 0, 0}, 0.0, {0}}, ps = {{r + l, 0, 0}, 0.0, {0}};
     EXPECT_OK(ctx, dyn_add_rigid(m, "crank", &rc, &pc, &bc, ctx));
     EXPECT_OK(ctx, dyn_add_rigid(m, "rod", &rl, &pl, &bl, ctx));
     EXPECT_OK(ctx, dyn_add_rigid(m, "slider", &rs, &ps, &bs, ctx));
@@ -351,7 +351,7 @@ static void test_bad_input(void)
     EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
     const double z[3] = {0, 0, 0};
     size_t p0, p1, j;
-    dyn_rigid r = {1.0, {0, 0, 0}, 1.0};
+    dyn_rigid r = {1.0, {0, 0, 0}, 1.0, {0}};
     size_t b;
     EXPECT_OK(ctx, dyn_add_rigid(m, "a", &r, NULL, &b, ctx));
     EXPECT(dyn_add_rigid(m, "a", &r, NULL, NULL, ctx) == FX_EINVAL);
@@ -364,7 +364,9 @@ static void test_bad_input(void)
     fx_ctx_clear(ctx);
     EXPECT(dyn_drive_force(m, j, "2*sin(", "study.yaml:13", ctx) == FX_EPARSE);
     fx_ctx_clear(ctx);
-    EXPECT(dyn_model_create(&m, 3, ctx) == FX_EUNSUP);
+    dyn_model *m4 = NULL;
+    EXPECT(dyn_model_create(&m4, 4, ctx) == FX_EINVAL);
+    EXPECT(m4 == NULL);
     fx_ctx_clear(ctx);
     dyn_model_destroy(&m);
 }

@@ -39,7 +39,7 @@ static double revolution(double I, int *ok)
         fo.node_b = lp.nel + 1;
         fo.rediag = 1;
         fo.nmodes = 3;
-        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i]};
+        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i], {0}};
         char n0[32], n1[32];
         snprintf(n0, sizeof n0, "%s.0", names[i]);
         snprintf(n1, sizeof n1, "%s.1", names[i]);
