@@ -205,6 +205,188 @@ static void test_double_pendulum_vs_planar(void)
     EXPECT(fmax(z1, z2) < 1e-12);
 }
 
+/* Yaw-pitch arm: link 1 turns about the vertical z at the origin, link 2
+ * pitches about link 1's y axis at P = (a, 0, 0) of link 1.  With rho the
+ * horizontal distance of link 2's centre, T and V give (derived by hand):
+ *   M11 = I1 + m2 rho^2 + Ixx s^2 + Izz c^2,  rho = a + c2 cos th2,
+ *   M22 = m2 c2^2 + Iyy,  V = -m2 g c2 sin th2,
+ *   M11 th1'' + M11' th1' th2' = tau1,
+ *   M22 th2'' - M11' th1'^2 / 2 - m2 g c2 cos th2 = tau2,
+ * M11' = -2 m2 rho c2 sin th2 + 2 (Ixx - Izz) s c (s, c of th2). */
+typedef struct arm_ref {
+    double I1, m2, a, c2, Ixx, Iyy, Izz, g;
+} arm_ref;
+
+static void arm_rhs(const arm_ref *r, double t, const double y[4], double dy[4])
+{
+    const double s = sin(y[1]), c = cos(y[1]), rho = r->a + r->c2 * c;
+    const double M11 = r->I1 + r->m2 * rho * rho + r->Ixx * s * s + r->Izz * c * c;
+    const double M22 = r->m2 * r->c2 * r->c2 + r->Iyy;
+    const double dM = -2 * r->m2 * rho * r->c2 * s + 2 * (r->Ixx - r->Izz) * s * c;
+    const double tau1 = 0.5 * sin(2 * t), tau2 = -0.2 * y[3];
+    dy[0] = y[2];
+    dy[1] = y[3];
+    dy[2] = (tau1 - dM * y[2] * y[3]) / M11;
+    dy[3] = (tau2 + 0.5 * dM * y[2] * y[2] + r->m2 * r->g * r->c2 * c) / M22;
+}
+
+static void arm_rk4(const arm_ref *r, double *t, double y[4], double T, int n)
+{
+    const double h = T / n;
+    for (int k = 0; k < n; k++, *t += h) {
+        double k1[4], k2[4], k3[4], k4[4], u[4];
+        arm_rhs(r, *t, y, k1);
+        for (int i = 0; i < 4; i++) u[i] = y[i] + 0.5 * h * k1[i];
+        arm_rhs(r, *t + 0.5 * h, u, k2);
+        for (int i = 0; i < 4; i++) u[i] = y[i] + 0.5 * h * k2[i];
+        arm_rhs(r, *t + 0.5 * h, u, k3);
+        for (int i = 0; i < 4; i++) u[i] = y[i] + h * k3[i];
+        arm_rhs(r, *t + h, u, k4);
+        for (int i = 0; i < 4; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
+}
+
+static void test_arm_vs_lagrange(void)
+{
+    const double a = 0.4, l2 = 0.6, m1 = 2.0, m2 = 1.5, g = 9.81, th20 = 0.3;
+    const double I1c = m1 * a * a / 12, I2c = m2 * l2 * l2 / 12, eps = 2e-3;
+    const arm_ref ref = {0.01 + I1c + m1 * a * a / 4, m2, a, l2 / 2, eps, I2c, I2c, g};
+    dyn_model *m = NULL;
+    EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
+    if (!m) return;
+    /* link 1 about its joint axis z: I1; its other inertias are carried by
+     * the joint (any positive values) */
+    dyn_rigid r1 = {m1, {a / 2, 0, 0}, 0.0, {0.02, I1c + 0.01, I1c + 0.01, 0, 0, 0}};
+    dyn_rigid r2 = {m2, {l2 / 2, 0, 0}, 0.0, {eps, I2c, I2c, 0, 0, 0}};
+    dyn_pose p1 = {{0, 0, 0}, 0.0, {1, 0, 0, 0}};
+    dyn_pose p2 = {{a, 0, 0}, 0.0, {cos(th20 / 2), 0, sin(th20 / 2), 0}};
+    size_t b1, b2, o, q1, q2, q3, j1, j2;
+    const double z[3] = {0, 0, 0}, P[3] = {a, 0, 0}, ez[3] = {0, 0, 1}, ey[3] = {0, 1, 0};
+    EXPECT_OK(ctx, dyn_add_rigid(m, "link1", &r1, &p1, &b1, ctx));
+    EXPECT_OK(ctx, dyn_add_rigid(m, "link2", &r2, &p2, &b2, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "O", z, &o, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, b1, "l1.0", z, &q1, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, b1, "l1.P", P, &q2, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, b2, "l2.0", z, &q3, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "yaw", o, q1, ez, &j1, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "pitch", q2, q3, ey, &j2, ctx));
+    EXPECT_OK(ctx, dyn_drive_force(m, j1, "0.5*sin(2*t)", "test", ctx));
+    EXPECT_OK(ctx, dyn_drive_force(m, j2, "-0.2*qd", "test", ctx));
+    EXPECT_OK(ctx, dyn_joint_initial(m, j1, NAN, 1.5, ctx));
+    const double gv[3] = {0, 0, -g};
+    dyn_set_gravity(m, gv);
+    dyn_opts op;
+    dyn_opts_default(&op);
+    op.h = 2e-4;
+    op.rho_inf = 0.9;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &op, ctx));
+    if (s) {
+        double y[4] = {dyn_joint_coord(s, j1), dyn_joint_coord(s, j2) + th20,
+                       dyn_joint_rate(s, j1), dyn_joint_rate(s, j2)}, t = 0.0, err = 0.0;
+        EXPECT_NEAR(y[2], 1.5, 1e-12, 0.0);
+        for (int k = 1; k <= 10; k++) {
+            const double tk = 0.1 * k;
+            while (dyn_sim_time(s) < tk - 1e-9)
+                if (dyn_sim_step(s, tk, ctx)) break;
+            arm_rk4(&ref, &t, y, tk - t, 2000);
+            err = fmax(err, fabs(dyn_joint_coord(s, j1) - y[0]));
+            err = fmax(err, fabs(dyn_joint_coord(s, j2) + th20 - y[1]));
+            err = fmax(err, 0.1 * fabs(dyn_joint_rate(s, j2) - y[3]));
+        }
+        fprintf(stderr, "yaw-pitch arm vs 2-DOF Lagrange/RK4, 1 s, h 2e-4: max angle error "
+                "%.3g rad (th2 moved to %.3f rad)\n", err, y[1]);
+        EXPECT(err < 1e-6);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+/* Conical pendulum: a rod (length l, axial inertia Ia, transverse It about
+ * the pivot) on a spherical joint at the origin turning steadily about the
+ * vertical at angle alpha needs (It - Ia) W^2 cos(alpha) = m g l / 2.
+ * With halves, the rod is two bodies of half the length held by a fixed
+ * joint (posed with a relative turn about the rod, which the joint keeps). */
+static void conical_pendulum(int halves)
+{
+    const double l = 0.7, ms = 1.1, g = 9.81, al = 0.6, Ia = 1e-3;
+    const double It = ms * l * l / 3, W = sqrt(ms * g * l / 2 / ((It - Ia) * cos(al)));
+    dyn_model *m = NULL;
+    EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
+    if (!m) return;
+    /* body x axis along the rod, hanging at alpha from -z in the x-z plane:
+     * x_body = (-sin al, 0, -cos al) is e_x turned about y by pi/2 + al,
+     * so the tip starts at azimuth pi */
+    const double ang = M_PI / 2 + al;
+    const double lh = halves ? l / 2 : l, mh = halves ? ms / 2 : ms;
+    dyn_rigid r = {mh, {lh / 2, 0, 0}, 0.0,
+                   {halves ? Ia / 2 : Ia, mh * lh * lh / 12, mh * lh * lh / 12, 0, 0, 0}};
+    dyn_pose pose = {{0, 0, 0}, 0.0, {cos(ang / 2), 0, sin(ang / 2), 0}};
+    size_t b, b2, p0, p1, pm, p2, tip;
+    const double z[3] = {0, 0, 0}, e[3] = {lh, 0, 0};
+    const double w0[3] = {0, 0, W}, gv[3] = {0, 0, -g};
+    EXPECT_OK(ctx, dyn_add_rigid(m, "rod", &r, &pose, &b, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "O", z, &p0, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, b, "pivot", z, &p1, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_SPHERICAL, "S", p0, p1, NULL, NULL, ctx));
+    EXPECT_OK(ctx, dyn_body_initial_velocity(m, b, z, w0, ctx));
+    if (halves) {
+        /* the second half turned by 1 rad about the rod: its x axis is the same */
+        const double c = cos(ang / 2), sn = sin(ang / 2), c1 = cos(0.5), s1 = sin(0.5);
+        /* p = p_first * p_x(1 rad) */
+        dyn_pose pose2 = {{-lh * sin(al), 0, -lh * cos(al)}, 0.0,
+                          {c * c1, c * s1, sn * c1, -sn * s1}};
+        const double v2[3] = {0, -W * lh * sin(al), 0};
+        EXPECT_OK(ctx, dyn_add_rigid(m, "rod2", &r, &pose2, &b2, ctx));
+        EXPECT_OK(ctx, dyn_add_point(m, b, "mid", e, &pm, ctx));
+        EXPECT_OK(ctx, dyn_add_point(m, b2, "mid2", z, &p2, ctx));
+        EXPECT_OK(ctx, dyn_add_joint(m, DYN_FIXED, "F", pm, p2, NULL, NULL, ctx));
+        EXPECT_OK(ctx, dyn_body_initial_velocity(m, b2, v2, w0, ctx));
+        EXPECT_OK(ctx, dyn_add_point(m, b2, "tip", e, &tip, ctx));
+    } else {
+        EXPECT_OK(ctx, dyn_add_point(m, b, "tip", e, &tip, ctx));
+    }
+    dyn_set_gravity(m, gv);
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1e-3;
+    o.rho_inf = 1.0;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        const double T = 2 * M_PI / W;
+        double hz = 0.0, az = 0.0, x[3];
+        for (int k = 1; k <= 40; k++) {
+            const double tk = 3 * T * k / 40;
+            while (dyn_sim_time(s) < tk - 1e-9)
+                if (dyn_sim_step(s, tk, ctx)) break;
+            dyn_point_position(s, tip, x);
+            hz = fmax(hz, fabs(x[2] + l * cos(al)));
+            double d = fmod(atan2(x[1], x[0]) - M_PI - W * tk, 2 * M_PI);
+            if (d > M_PI) d -= 2 * M_PI;
+            if (d < -M_PI) d += 2 * M_PI;
+            az = fmax(az, fabs(d));
+        }
+        fprintf(stderr, "conical pendulum%s (alpha 0.6, 3 turns of %.4f s, h 1e-3): tip "
+                "height error %.3g m, azimuth error %.3g rad (%.2g of the 6 pi turned)\n",
+                halves ? " of two halves and a fixed joint" : "", T, hz, az, az / (6 * M_PI));
+        /* one body keeps the discrete steady cone to round-off; two bodies
+         * through the fixed joint's rows oscillate about it at the level
+         * of the time discretisation (4.6e-8 m at h = 1e-3) */
+        EXPECT(hz < (halves ? 1e-6 : 1e-8));
+        /* the phase error of a second-order scheme, about (W h)^2 / 12 relative */
+        EXPECT(az < 2e-6 * 6 * M_PI);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+static void test_conical_pendulum(void)
+{
+    conical_pendulum(0);
+    conical_pendulum(1);
+}
+
 static void test_refusals(void)
 {
     dyn_model *m = NULL;
@@ -238,6 +420,8 @@ int main(void)
     ctx = fx_ctx_create();
     test_torque_free();
     test_double_pendulum_vs_planar();
+    test_arm_vs_lagrange();
+    test_conical_pendulum();
     test_refusals();
     fx_ctx_destroy(&ctx);
     return fx_test_done("dyn_spatial");
