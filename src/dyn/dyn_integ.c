@@ -601,6 +601,9 @@ static fx_code try_step(dyn_sim *s, double h)
         for (size_t i = 0; i < nq; i++) {
             double e = fabs(s->rhs[i]) / fmax(fabs(s->qt[i]), s->qref[i]);
             if (!(e <= scale_ok)) scale_ok = e;
+            /* a position increment at round-off cannot shrink further: its
+             * beta' amplification (large at small h) is noise */
+            if (e <= 1e-15) continue;
             e = fabs(bp * s->rhs[i]) / fmax(fabs(s->qddt[i]), s->qddref[i]);
             if (!(e <= acc_ok)) acc_ok = e;
         }

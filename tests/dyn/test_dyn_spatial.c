@@ -14,6 +14,15 @@
 
 static fx_ctx *ctx;
 
+/* A failed step is a failed check (with its message), never silent. */
+static void step_failed(void)
+{
+    char b[1200];
+    fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), b, sizeof b));
+    fx_test_fails++;
+    fx_ctx_clear(ctx);
+}
+
 /* Euler's equations J w' = -w x J w (principal axes) and p' = L' w / 2. */
 static void euler_rhs(const double J[3], const double y[7], double dy[7])
 {
@@ -94,7 +103,10 @@ static void test_torque_free(void)
         for (int k = 1; k <= 20; k++) {
             const double tk = T * k / 20;
             while (dyn_sim_time(s) < tk - 1e-9)
-                if (dyn_sim_step(s, tk, ctx)) break;
+                if (dyn_sim_step(s, tk, ctx)) {
+                    step_failed();
+                    break;
+                }
             euler_rk4(J, y, tk - t, 20000);
             t = tk;
             const double *q = dyn_sim_q(s);
@@ -173,7 +185,10 @@ static double pendulum_pair(double h, double *zmax)
             const double tk = 0.1 * k;
             for (int d = 0; d < 2; d++)
                 while (dyn_sim_time(s[d]) < tk - 1e-9)
-                    if (dyn_sim_step(s[d], tk, ctx)) break;
+                    if (dyn_sim_step(s[d], tk, ctx)) {
+                        step_failed();
+                        break;
+                    }
             double x[2][3];
             for (int d = 0; d < 2; d++) dyn_point_position(s[d], tip[d], x[d]);
             derr = fmax(derr, hypot(x[0][0] - x[1][0], x[0][1] - x[1][1]));
@@ -288,7 +303,10 @@ static void test_arm_vs_lagrange(void)
         for (int k = 1; k <= 10; k++) {
             const double tk = 0.1 * k;
             while (dyn_sim_time(s) < tk - 1e-9)
-                if (dyn_sim_step(s, tk, ctx)) break;
+                if (dyn_sim_step(s, tk, ctx)) {
+                    step_failed();
+                    break;
+                }
             arm_rk4(&ref, &t, y, tk - t, 2000);
             err = fmax(err, fabs(dyn_joint_coord(s, j1) - y[0]));
             err = fmax(err, fabs(dyn_joint_coord(s, j2) + th20 - y[1]));
@@ -359,7 +377,10 @@ static void conical_pendulum(int halves)
         for (int k = 1; k <= 40; k++) {
             const double tk = 3 * T * k / 40;
             while (dyn_sim_time(s) < tk - 1e-9)
-                if (dyn_sim_step(s, tk, ctx)) break;
+                if (dyn_sim_step(s, tk, ctx)) {
+                    step_failed();
+                    break;
+                }
             dyn_point_position(s, tip, x);
             hz = fmax(hz, fabs(x[2] + l * cos(al)));
             double d = fmod(atan2(x[1], x[0]) - M_PI - W * tk, 2 * M_PI);
