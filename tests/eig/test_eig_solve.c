@@ -232,7 +232,7 @@ static void test_bar10(fx_ctx *ctx)
         double xmx = 0;
         for (int i = 0; i < 10; i++) xmx += r->X[i] * Mx[i];
         EXPECT_NEAR(xmx, 1, 1e-12, 0);
-        /* continuum limit: 2587 Hz first mode, discretization error ~ h^2 */
+        /* continuum limit (1/4L) sqrt(E/rho) = 1293 Hz; the discrete 1294.4 Hz is h^2 above it */
         EXPECT_NEAR(sqrt(r->lambda[0]) / (2 * M_PI), sqrt(E / rho) / 4, 2e-3, 0);
         eig_result_destroy(&r);
     }
