@@ -48,6 +48,11 @@ libflexcms = static_library('flexcms', lib_sources,
 flexcms_dep = declare_dependency(link_with : libflexcms,
   include_directories : inc, dependencies : deps)
 
+# Every test run (also under the sanitizers): leaks inside third-party
+# libraries are suppressed, ours are not.
+add_test_setup('default', is_default : true,
+  env : ['LSAN_OPTIONS=suppressions=' + meson.project_source_root() / 'tests' / 'lsan.supp'])
+
 subdir('tools')
 subdir('tests')
 subdir('bench')

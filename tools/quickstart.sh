@@ -10,11 +10,13 @@ set -eu
 cd "$(dirname "$0")/.."
 mode=${1:-demo}
 
-# Build tools, libraries, and the peers and readers that tests use.
+# Build tools, libraries, and the peers and readers that tests use
+# (gmsh and CalculiX as real peers, clang's libFuzzer for the fuzz smoke run).
 packages="build-essential meson ninja-build pkg-config
   libsuitesparse-dev libopenblas-dev liblapacke-dev libhdf5-dev libfyaml-dev
   libmatheval-dev libarpack2-dev
-  python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind gmsh"
+  python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind gmsh
+  calculix-ccx clang libclang-rt-14-dev"
 
 missing=""
 for p in $packages; do
