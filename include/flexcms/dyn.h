@@ -14,8 +14,9 @@
  * kinematics (frame orientation by Euler parameters) slots in behind the
  * same joints, drivers, integrator and outputs.  dim = 3 takes rigid
  * bodies (frame orientation by Euler parameters, docs/dyn-spatial.md) with
- * revolute, spherical and fixed joints and joint torques; flexible bodies,
- * prismatic joints and prescribed motions are planar only for now.
+ * revolute, spherical and fixed joints, joint torques and prescribed
+ * revolute motions; flexible bodies and prismatic joints are planar only
+ * for now.  A spatial revolute angle is in (-pi, pi].
  *
  * Units are the user's, consistent (SI recommended).  Angles in radians. */
 #ifndef FLEXCMS_DYN_H

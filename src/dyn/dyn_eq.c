@@ -244,7 +244,14 @@ static double joint_coord_grad(const dyn_model *m, const dyn__joint *j, const dy
             }
         if (rate) *rate = kv[0] * (kb->w[0] - ka->w[0]) + kv[1] * (kb->w[1] - ka->w[1]) +
                           kv[2] * (kb->w[2] - ka->w[2]);
-        if (bias) *bias = 0.0;   /* prescribed motions are planar only */
+        if (bias) {
+            /* on the constraint kv is a's axis u, so d kv/dt = w_a x u */
+            double u[3], wu[3];
+            mat3v(ka->A, j->axis, u);
+            cross(ka->w, u, wu);
+            *bias = wu[0] * (kb->w[0] - ka->w[0]) + wu[1] * (kb->w[1] - ka->w[1]) +
+                    wu[2] * (kb->w[2] - ka->w[2]);
+        }
         return atan2(y, x);
     }
     if (j->type == DYN_REVOLUTE || j->type == DYN_FIXED) {
@@ -366,9 +373,8 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
             }
             if (j->type == DYN_FIXED)
                 dot_row(m, ba, bb, &ka, &kb, j->n2, j->mb, r++, Phi, Phiq, ld, Phit, gacc);
-            continue;
         }
-        if (j->type == DYN_FIXED || j->type == DYN_PRISMATIC) {
+        if (dim == 2 && (j->type == DYN_FIXED || j->type == DYN_PRISMATIC)) {
             /* relative angle */
             if (Phi) Phi[r] = kb.phi - ka.phi - j->phi0;
             if (Phit) Phit[r] = 0.0;
@@ -379,7 +385,7 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
             }
             r++;
         }
-        if (j->type == DYN_PRISMATIC) {
+        if (dim == 2 && j->type == DYN_PRISMATIC) {
             /* d . n = 0, n = Om u */
             const double c = cos(ka.phi), sn = sin(ka.phi);
             const double u[2] = {c * j->axis[0] - sn * j->axis[1],

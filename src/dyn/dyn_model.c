@@ -792,9 +792,9 @@ fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *expr_t, const c
     if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
     dyn__joint *j = &m->joints[joint];
-    if (m->dim == 3)
-        return FX_FAIL(ctx, FX_EUNSUP, "joint '%s': prescribed motions in spatial mechanisms "
-                       "are not implemented yet (drive it by a torque)", j->name);
+    if (j->type == DYN_SPHERICAL)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': a spherical joint cannot be driven",
+                       j->name);
     if (j->type == DYN_FIXED || j->motion)
         return FX_FAIL(ctx, FX_EINVAL, "joint '%s': %s", j->name,
                        j->motion ? "already has a prescribed motion"

@@ -261,7 +261,34 @@ static void arm_rk4(const arm_ref *r, double *t, double y[4], double T, int n)
     }
 }
 
-static void test_arm_vs_lagrange(void)
+/* The pitch equation alone when the yaw is prescribed, th1 = 0.8 sin 2t. */
+static void pitch_rhs(const arm_ref *r, double t, const double y[2], double dy[2])
+{
+    const double s = sin(y[0]), c = cos(y[0]), rho = r->a + r->c2 * c, w1 = 1.6 * cos(2 * t);
+    const double M22 = r->m2 * r->c2 * r->c2 + r->Iyy;
+    const double dM = -2 * r->m2 * rho * r->c2 * s + 2 * (r->Ixx - r->Izz) * s * c;
+    dy[0] = y[1];
+    dy[1] = (-0.2 * y[1] + 0.5 * dM * w1 * w1 + r->m2 * r->g * r->c2 * c) / M22;
+}
+
+static void pitch_rk4(const arm_ref *r, double *t, double y[2], double T, int n)
+{
+    const double h = T / n;
+    for (int k = 0; k < n; k++, *t += h) {
+        double k1[2], k2[2], k3[2], k4[2], u[2];
+        pitch_rhs(r, *t, y, k1);
+        for (int i = 0; i < 2; i++) u[i] = y[i] + 0.5 * h * k1[i];
+        pitch_rhs(r, *t + 0.5 * h, u, k2);
+        for (int i = 0; i < 2; i++) u[i] = y[i] + 0.5 * h * k2[i];
+        pitch_rhs(r, *t + 0.5 * h, u, k3);
+        for (int i = 0; i < 2; i++) u[i] = y[i] + h * k3[i];
+        pitch_rhs(r, *t + h, u, k4);
+        for (int i = 0; i < 2; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
+}
+
+/* prescribed: 0 torque-driven yaw from rate 1.5; 1 yaw = 0.8 sin 2t */
+static void arm_case(int prescribed)
 {
     const double a = 0.4, l2 = 0.6, m1 = 2.0, m2 = 1.5, g = 9.81, th20 = 0.3;
     const double I1c = m1 * a * a / 12, I2c = m2 * l2 * l2 / 12, eps = 2e-3;
@@ -285,9 +312,12 @@ static void test_arm_vs_lagrange(void)
     EXPECT_OK(ctx, dyn_add_point(m, b2, "l2.0", z, &q3, ctx));
     EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "yaw", o, q1, ez, &j1, ctx));
     EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "pitch", q2, q3, ey, &j2, ctx));
-    EXPECT_OK(ctx, dyn_drive_force(m, j1, "0.5*sin(2*t)", "test", ctx));
+    if (prescribed)
+        EXPECT_OK(ctx, dyn_drive_motion(m, j1, "0.8*sin(2*t)", "test", ctx));
+    else
+        EXPECT_OK(ctx, dyn_drive_force(m, j1, "0.5*sin(2*t)", "test", ctx));
     EXPECT_OK(ctx, dyn_drive_force(m, j2, "-0.2*qd", "test", ctx));
-    EXPECT_OK(ctx, dyn_joint_initial(m, j1, NAN, 1.5, ctx));
+    if (!prescribed) EXPECT_OK(ctx, dyn_joint_initial(m, j1, NAN, 1.5, ctx));
     const double gv[3] = {0, 0, -g};
     dyn_set_gravity(m, gv);
     dyn_opts op;
@@ -299,7 +329,8 @@ static void test_arm_vs_lagrange(void)
     if (s) {
         double y[4] = {dyn_joint_coord(s, j1), dyn_joint_coord(s, j2) + th20,
                        dyn_joint_rate(s, j1), dyn_joint_rate(s, j2)}, t = 0.0, err = 0.0;
-        EXPECT_NEAR(y[2], 1.5, 1e-12, 0.0);
+        EXPECT_NEAR(y[2], prescribed ? 1.6 : 1.5, 1e-12, 0.0);
+        double yp[2] = {y[1], y[3]}, tp = 0.0;
         for (int k = 1; k <= 10; k++) {
             const double tk = 0.1 * k;
             while (dyn_sim_time(s) < tk - 1e-9)
@@ -307,13 +338,21 @@ static void test_arm_vs_lagrange(void)
                     step_failed();
                     break;
                 }
-            arm_rk4(&ref, &t, y, tk - t, 2000);
+            if (prescribed) {
+                pitch_rk4(&ref, &tp, yp, tk - tp, 2000);
+                y[0] = 0.8 * sin(2 * tk);
+                y[1] = yp[0];
+                y[3] = yp[1];
+            } else {
+                arm_rk4(&ref, &t, y, tk - t, 2000);
+            }
             err = fmax(err, fabs(dyn_joint_coord(s, j1) - y[0]));
             err = fmax(err, fabs(dyn_joint_coord(s, j2) + th20 - y[1]));
             err = fmax(err, 0.1 * fabs(dyn_joint_rate(s, j2) - y[3]));
         }
-        fprintf(stderr, "yaw-pitch arm vs 2-DOF Lagrange/RK4, 1 s, h 2e-4: max angle error "
-                "%.3g rad (th2 moved to %.3f rad)\n", err, y[1]);
+        fprintf(stderr, "yaw-pitch arm (%s) vs Lagrange/RK4, 1 s, h 2e-4: max angle error "
+                "%.3g rad (th2 moved to %.3f rad)\n",
+                prescribed ? "yaw prescribed 0.8 sin 2t" : "yaw torque", err, y[1]);
         EXPECT(err < 1e-6);
     }
     dyn_sim_destroy(&s);
@@ -402,6 +441,12 @@ static void conical_pendulum(int halves)
     dyn_model_destroy(&m);
 }
 
+static void test_arm_vs_lagrange(void)
+{
+    arm_case(0);
+    arm_case(1);
+}
+
 static void test_conical_pendulum(void)
 {
     conical_pendulum(0);
@@ -429,7 +474,7 @@ static void test_refusals(void)
     EXPECT(dyn_add_joint(m, DYN_PRISMATIC, "pr", p0, p1, z, NULL, ctx) == FX_EUNSUP);
     fx_ctx_clear(ctx);
     EXPECT_OK(ctx, dyn_add_joint(m, DYN_SPHERICAL, "s", p0, p1, NULL, &j, ctx));
-    EXPECT(dyn_drive_motion(m, j, "t", "test", ctx) == FX_EUNSUP);
+    EXPECT(dyn_drive_motion(m, j, "t", "test", ctx) == FX_EINVAL);
     fx_ctx_clear(ctx);
     EXPECT(dyn_drive_force(m, j, "1", "test", ctx) == FX_EINVAL);
     fx_ctx_clear(ctx);
