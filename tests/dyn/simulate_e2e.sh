@@ -5,10 +5,7 @@
 # Usage: simulate_e2e.sh FLEXCMS DATA_DIR
 FX=$1
 DATA=$2
-fails=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+. "$(dirname "$0")/../e2e/lib.sh"
 
 cp "$DATA/studies/seed001/fourbar.yaml" "$DATA/studies/seed001/coupler.inp" "$tmp/"
 "$FX" reduce -q "$tmp/coupler.inp" -i A,B -n 10 --recover all -o "$tmp/coupler.h5" \
@@ -51,5 +48,4 @@ for b in b1:4:11 b2:2 b3:2:37; do
     [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$f: error is not one line"
     [ ! -e "$tmp/o_$f" ] || fail "$f: output folder created for a bad study"
 done
-[ $fails -eq 0 ] && echo "simulate e2e: all passed"
-exit $fails
+finish simulate_e2e

@@ -3,23 +3,8 @@
 # Usage: cli_basics.sh FLEXCMS DATA_DIR
 FX=$1
 DATA=$2
-fails=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/lib.sh"
 
-expect_status() {   # expect_status WANT DESCRIPTION CMD...
-    want=$1; what=$2; shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    got=$?
-    if [ "$got" != "$want" ]; then
-        echo "FAIL: $what: exit $got, want $want"; cat "$tmp/err"; fails=$((fails + 1))
-    fi
-}
-expect_in() {       # expect_in FILE TEXT DESCRIPTION
-    if ! grep -q -- "$2" "$1"; then
-        echo "FAIL: $3: '$2' not in output:"; cat "$1"; fails=$((fails + 1))
-    fi
-}
 
 expect_status 0 "--help" "$FX" --help
 expect_in "$tmp/out" "Usage: flexcms COMMAND" "--help"
@@ -51,5 +36,4 @@ expect_in "$tmp/out" "positive definite" "bar is SPD"
 expect_status 0 "inspect --json" "$FX" inspect --json "$DATA/examples/bar10_K.mtx"
 expect_in "$tmp/out" '"positive_definite":true' "json output"
 
-echo "cli_basics: $fails failed"
-[ "$fails" -eq 0 ]
+finish cli_basics

@@ -4,19 +4,7 @@
 # Usage: modes_cli.sh FLEXCMS DATA_DIR
 FX=$1
 DATA=$2
-fails=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-expect_status() {   # expect_status WANT DESCRIPTION CMD...
-    want=$1; what=$2; shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    got=$?
-    [ "$got" = "$want" ] || { fail "$what: exit $got, want $want"; cat "$tmp/err"; }
-}
-expect_in() {       # expect_in FILE TEXT DESCRIPTION
-    grep -q -- "$2" "$1" || { fail "$3: '$2' not in:"; cat "$1"; }
-}
+. "$(dirname "$0")/../e2e/lib.sh"
 
 # Fixed-free bar, 10 consistent-mass elements: f_k = sqrt(lambda_k) / 2 pi
 # with lambda_k = 6E/(rho h^2) (1 - cos t)/(2 + cos t), t = (2k-1) pi / 20.
@@ -118,5 +106,4 @@ expect_status 1 "malformed K" "$FX" modes "$tmp/bad"
 expect_in "$tmp/err" "bad_K.mtx:4" "malformed file and line"
 [ ! -e "$tmp/none.csv" ] || fail "csv written on failure"
 
-echo "modes_cli: $fails failed"
-[ "$fails" -eq 0 ]
+finish modes_cli

@@ -4,10 +4,7 @@
 # Usage: e2e_assemble.sh FLEXCMS DATA_DIR
 FX=$1
 DATA=$2
-fails=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+. "$(dirname "$0")/../e2e/lib.sh"
 
 "$FX" assemble --mtx "$tmp/ok" --vtu "$tmp/ok.vtu" "$DATA/truss2d.inp" >"$tmp/out" 2>&1 ||
     fail "assemble of truss2d.inp"
@@ -29,5 +26,4 @@ ls "$tmp" | grep -q tmp && fail "temporary files left: $(ls "$tmp")"
 [ $? -eq 2 ] || fail "--lumped=diagonal is not a usage error"
 "$FX" assemble --lumped --json "$DATA/truss2d.inp" >"$tmp/out" || fail "--lumped"
 grep -q '"mass_matrix":"HRZ lumped"' "$tmp/out" || fail "--lumped json: $(cat "$tmp/out")"
-echo "e2e_assemble: $fails failed"
-[ "$fails" -eq 0 ]
+finish e2e_assemble

@@ -4,11 +4,7 @@
 # Usage: e2e_body.sh FLEXCMS BODY_DUMP
 FX=$1
 DUMP=$2
-fails=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-expect_in() { grep -q -- "$2" "$1" || { fail "$3: '$2' not in:"; cat "$1"; }; }
+. "$(dirname "$0")/../e2e/lib.sh"
 
 "$DUMP" "$tmp/b.h5" "$tmp/values.txt" || fail "body_dump"
 "$FX" info "$tmp/b.h5" > "$tmp/out" 2>"$tmp/err" || fail "info exit $?"
@@ -36,5 +32,4 @@ expect_in "$tmp/err" "bad.h5" "error names the file"
 [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "error is not one line"
 "$FX" export "$tmp/bad.h5" --mtx "$tmp/x" > /dev/null 2>&1; [ $? -eq 1 ] || fail "export of a bad file: exit 1"
 [ ! -e "$tmp/x" ] || fail "export of a bad file created its folder"
-echo "e2e_body: $fails failed"
-[ "$fails" -eq 0 ]
+finish e2e_body

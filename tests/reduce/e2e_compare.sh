@@ -4,12 +4,7 @@
 # Usage: e2e_compare.sh FLEXCMS DATA_DIR
 FX=$1
 DATA=$2
-fails=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-status() { want=$1; shift; "$@" >"$tmp/out" 2>"$tmp/err"; got=$?
-    [ "$got" = "$want" ] || { fail "exit $got, want $want: $*"; cat "$tmp/err"; }; }
+. "$(dirname "$0")/../e2e/lib.sh"
 deck=$DATA/beam_free.inp
 
 status 0 "$FX" compare "$deck" -i CLAMP,TIP -n 6 --fix CLAMP --sweep 0,2,4,8,16 \
@@ -43,5 +38,4 @@ grep -q "is not an interface DOF" "$tmp/err" || fail "--fix off the interface: m
 status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --plot "$tmp/x.svg"
 status 2 "$FX" compare "$deck" -i CLAMP,TIP
 status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --sweep 1,x
-echo "e2e_compare: $fails failed"
-[ "$fails" -eq 0 ]
+finish e2e_compare

@@ -6,13 +6,7 @@
 FX=$1
 DATA=$2
 SYSDUMP=$3
-fails=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-expect_in() { grep -q -- "$2" "$1" || { fail "$3: '$2' not in:"; cat "$1"; }; }
-status() { want=$1; shift; "$@" >"$tmp/out" 2>"$tmp/err"; got=$?
-    [ "$got" = "$want" ] || { fail "exit $got, want $want: $*"; cat "$tmp/err"; }; }
+. "$(dirname "$0")/../e2e/lib.sh"
 deck=$DATA/beam_free.inp
 
 status 0 "$FX" reduce -q "$deck" -i CLAMP,TIP -n 0 --recover MID -o "$tmp/b.h5" --units "m kg s N" \
@@ -64,5 +58,4 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 assert abs(d["mass"] - 1.57) < 1e-9 * 1.57, d["mass"]
 PY
-echo "e2e_reduce: $fails failed"
-[ "$fails" -eq 0 ]
+finish e2e_reduce

@@ -6,13 +6,7 @@
 # Usage: run_pipeline.sh FLEXCMS STUDIES_DIR
 FX=$1
 STUDIES=$2
-fails=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-expect_in() {   # expect_in FILE TEXT WHAT
-    grep -q -- "$2" "$1" || { fail "$3: '$2' not in $1"; sed -n 1,40p "$1"; }
-}
+. "$(dirname "$0")/../e2e/lib.sh"
 
 # One case of the sweep's pipeline (no sweep), shortened in time.
 src=$STUDIES/fourbar-coupler
@@ -89,5 +83,4 @@ expect_in "$tmp/err7" "stage reduce failed: flexcms reduce: .*NOSUCH" "failing s
 [ -s "$tmp/out/.run/assemble.json" ] || fail "earlier results were removed"
 grep -q simulate "$tmp/out7" && fail "stages after the failing one ran"
 
-echo "run_pipeline: $fails failed"
-[ "$fails" -eq 0 ]
+finish run_pipeline
