@@ -104,6 +104,10 @@ void fe__elem_load(const struct fe_model *m, size_t e, const long *idx, fe__elem
 
 /* Replaces a consistent element mass me (nd x nd; nn nodes with the
  * components comps[0..nc) each) by its lumped diagonal (row-sum or HRZ). */
+/* Solves A X = B in place for a small SPD A (n x n, column-major) and m
+ * right-hand sides by Cholesky, without BLAS (element-sized, hot loops);
+ * returns 0 if A is not positive definite. */
+int fe__small_posv(int n, double *A, int m, double *B);
 void fe__lump_mass(fe_mass_kind kind, int nn, int nc, const int *comps, double *me);
 
 /* Local frame of a 2-node line element: e1 along the axis, e2 in the plane

@@ -297,9 +297,7 @@ static fx_code bad_jacobian(const fe__elem *e, int q, double det, fx_ctx *ctx)
                    "(check the node order)", e->id, fe_elem_type_name(e->type), det, q + 1);
 }
 
-/* Solves A X = B in place for a small SPD A (n x n) and m right-hand
- * sides (Cholesky); returns 0 if A is not positive definite. */
-static int small_posv(int n, double *A, int m, double *B)
+int fe__small_posv(int n, double *A, int m, double *B)
 {
     for (int j = 0; j < n; j++) {
         double d = A[j + n * j];
@@ -413,7 +411,7 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
         double X[9 * FE__MAXDOF];
         for (int c = 0; c < nd; c++)
             for (int r = 0; r < ni; r++) X[r + ni * c] = Kci[c + nd * r];
-        if (!small_posv(ni, Kii, nd, X))
+        if (!fe__small_posv(ni, Kii, nd, X))
             return FX_FAIL(ctx, FX_EINVAL, "element %ld (%s): the incompatible modes have "
                            "no stiffness (degenerate element)", e->id,
                            fe_elem_type_name(e->type));

@@ -221,35 +221,6 @@ static void tie_shear(fe_elem_type t, const double *xi, const shell_pt *tp, shel
     }
 }
 
-/* Solves A X = B in place for a small SPD A (n x n), m right-hand sides. */
-static int small_posv(int n, double *A, int m, double *B)
-{
-    for (int j = 0; j < n; j++) {
-        double d = A[j + n * j];
-        for (int k = 0; k < j; k++) d -= A[j + n * k] * A[j + n * k];
-        if (!(d > 0)) return 0;
-        d = sqrt(d);
-        A[j + n * j] = d;
-        for (int i = j + 1; i < n; i++) {
-            double v = A[i + n * j];
-            for (int k = 0; k < j; k++) v -= A[i + n * k] * A[j + n * k];
-            A[i + n * j] = v / d;
-        }
-    }
-    for (int c = 0; c < m; c++) {
-        double *x = B + n * c;
-        for (int i = 0; i < n; i++) {
-            for (int k = 0; k < i; k++) x[i] -= A[i + n * k] * x[k];
-            x[i] /= A[i + n * i];
-        }
-        for (int i = n - 1; i >= 0; i--) {
-            for (int k = i + 1; k < n; k++) x[i] -= A[k + n * i] * x[k];
-            x[i] /= A[i + n * i];
-        }
-    }
-    return 1;
-}
-
 /* D B for the lamina strains, with the membrane-bending (mb) and the
  * transverse shear (sh) parts switched on or off. */
 static void apply_d(const double *b, double *db, double c, double nu, double ks_g, int mb,
@@ -380,7 +351,7 @@ fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me, double *xo
     if (nim) {
         for (int j = 0; j < nd; j++)
             for (int m = 0; m < 4; m++) X[m + 4 * j] = Kci[j + nd * m];
-        if (!small_posv(4, Kii, nd, X))
+        if (!fe__small_posv(4, Kii, nd, X))
             return FX_FAIL(ctx, FX_EINVAL, "element %ld (%s): degenerate membrane", e->id,
                            fe_elem_type_name(e->type));
         for (int j = 0; j < nd; j++)

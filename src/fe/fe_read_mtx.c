@@ -134,25 +134,29 @@ static int starts_with_banner(const char *path)
     return !strncasecmp(buf, "%%MatrixMarket", 14);
 }
 
-static fx_code read_mm_system(const char *Kp, const char *Mp, const char *dofs,
-                              const fe_model *geometry, fe_system **out, fx_ctx *ctx)
+/* K and M in two files of one format, and the DOF map. */
+typedef fx_code (*matrix_reader)(const char *path, cholmod_sparse **out, fx_ctx *ctx);
+
+static fx_code read_pair_system(const char *format, matrix_reader read, const char *Kp,
+                                const char *Mp, const char *dofs, const fe_model *geometry,
+                                fe_system **out, fx_ctx *ctx)
 {
     cholmod_sparse *K = NULL, *M = NULL;
     long *node = NULL;
     int *comp = NULL;
     fx_code rc;
     if (!Mp || !dofs)
-        return FX_FAIL_IN(ctx, FX_EINVAL, Kp, 0, "Matrix Market import needs the K file, "
-                          "the M file and the DOF map file");
-    if ((rc = read_symmetric_mm(Kp, &K, ctx)) || (rc = read_symmetric_mm(Mp, &M, ctx)))
-        goto done;
+        return FX_FAIL_IN(ctx, FX_EINVAL, Kp, 0, "%s import needs the K file, the M file "
+                          "and the DOF map file", format);
+    if ((rc = read(Kp, &K, ctx)) || (rc = read(Mp, &M, ctx))) goto done;
     if (M->nrow != K->nrow) {
         rc = FX_FAIL_IN(ctx, FX_EPARSE, Mp, 0, "M is %zu x %zu but K (%s) is %zu x %zu",
                         M->nrow, M->ncol, Kp, K->nrow, K->ncol);
         goto done;
     }
-    if ((rc = read_dof_map(dofs, K->nrow, &node, &comp, ctx))) goto done;
-    if ((rc = fe_system_from_matrices(K, M, node, comp, geometry, out, ctx))) goto done;
+    if ((rc = read_dof_map(dofs, K->nrow, &node, &comp, ctx)) ||
+        (rc = fe_system_from_matrices(K, M, node, comp, geometry, out, ctx)))
+        goto done;
     K = M = NULL;
 done:
     fx_sparse_free(&K, ctx);
@@ -483,34 +487,6 @@ done:
     return rc;
 }
 
-static fx_code read_rb_system(const char *Kp, const char *Mp, const char *dofs,
-                              const fe_model *geometry, fe_system **out, fx_ctx *ctx)
-{
-    cholmod_sparse *K = NULL, *M = NULL;
-    long *node = NULL;
-    int *comp = NULL;
-    fx_code rc;
-    if (!Mp || !dofs)
-        return FX_FAIL_IN(ctx, FX_EINVAL, Kp, 0, "Rutherford-Boeing import needs the K file, "
-                          "the M file and the DOF map file");
-    if ((rc = fe__read_rb(Kp, &K, ctx)) || (rc = fe__read_rb(Mp, &M, ctx))) goto done;
-    if (M->nrow != K->nrow) {
-        rc = FX_FAIL_IN(ctx, FX_EPARSE, Mp, 0, "M is %zu x %zu but K (%s) is %zu x %zu",
-                        M->nrow, M->ncol, Kp, K->nrow, K->ncol);
-        goto done;
-    }
-    if ((rc = read_dof_map(dofs, K->nrow, &node, &comp, ctx)) ||
-        (rc = fe_system_from_matrices(K, M, node, comp, geometry, out, ctx)))
-        goto done;
-    K = M = NULL;
-done:
-    fx_sparse_free(&K, ctx);
-    fx_sparse_free(&M, ctx);
-    free(node);
-    free(comp);
-    return rc;
-}
-
 static int has_ext(const char *path, const char *ext)
 {
     const char *dot = strrchr(path, '.');
@@ -523,8 +499,10 @@ fx_code fe_system_read_matrices(const char *K, const char *M, const char *dofs,
     if (has_ext(K, ".sti")) return read_ccx_system(K, M, dofs, geometry, out, ctx);
     if (has_ext(K, ".rb") || has_ext(K, ".rsa") || has_ext(K, ".rua") || has_ext(K, ".psa") ||
         has_ext(K, ".hb"))
-        return read_rb_system(K, M, dofs, geometry, out, ctx);
-    if (starts_with_banner(K)) return read_mm_system(K, M, dofs, geometry, out, ctx);
+        return read_pair_system("Rutherford-Boeing", fe__read_rb, K, M, dofs, geometry, out, ctx);
+    if (starts_with_banner(K))
+        return read_pair_system("Matrix Market", read_symmetric_mm, K, M, dofs, geometry, out,
+                                ctx);
     FILE *fp = fopen(K, "rb");
     if (!fp) return FX_FAIL_IN(ctx, FX_EIO, K, 0, "cannot open");
     /* Abaqus coordinate text: the first data line has five fields. */
