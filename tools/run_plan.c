@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "flexcms/io.h"
+#include "flexcms/yaml.h"
 #include "run.h"
 
 typedef struct rd {
@@ -362,33 +363,9 @@ fx_code run_plan_read(const char *path, const run_var *vars, size_t nvars, run_p
     snprintf(tmp, sizeof tmp, "%s", path);
     snprintf(p->dir, sizeof p->dir, "%s", dirname(tmp));
     rd r = {p->path, p, ctx};
-    struct fy_diag_cfg dcfg;
-    fy_diag_cfg_default(&dcfg);
-    dcfg.fp = NULL;
-    dcfg.colorize = false;
-    struct fy_diag *diag = fy_diag_create(&dcfg);
     struct fy_document *doc = NULL;
-    fx_code rc = FX_OK;
-    if (!diag) return FX_FAIL(ctx, FX_ENOMEM, "libfyaml diagnostics");
-    fy_diag_set_collect_errors(diag, true);
-    struct fy_parse_cfg cfg = {0};
-    cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
-    cfg.diag = diag;
-    FILE *probe = fopen(path, "r");
-    if (!probe) {
-        rc = FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open the pipeline file");
-        goto done;
-    }
-    fclose(probe);
-    doc = fy_document_build_from_file(&cfg, path);
-    if (!doc || fy_diag_got_error(diag)) {
-        void *it = NULL;
-        struct fy_diag_error *e = fy_diag_errors_iterate(diag, &it);
-        rc = e ? FX_FAIL_IN(ctx, FX_EPARSE, path, e->line, "column %d: YAML: %s", e->column,
-                            e->msg)
-               : FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "not a YAML document");
-        goto done;
-    }
+    fx_code rc = fx_yaml_load(path, "pipeline file", &doc, ctx);
+    if (rc) goto done;
     struct fy_node *root = fy_document_root(doc);
     static const char *const keys[] = {"title", "parameters", "model", "assemble", "modes", "reduce",
                                        "compare", "simulate", "sweep", "checks", NULL};
@@ -404,7 +381,6 @@ fx_code run_plan_read(const char *path, const run_var *vars, size_t nvars, run_p
         goto done;
 done:
     if (doc) fy_document_destroy(doc);
-    fy_diag_destroy(diag);
     if (rc) run_plan_free(p);
     return rc;
 }

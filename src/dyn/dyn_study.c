@@ -10,6 +10,7 @@
 #include "dyn_impl.h"
 #include "dyn_study_impl.h"
 #include "flexcms/io.h"
+#include "flexcms/yaml.h"
 
 typedef struct rd {
     const char *path;
@@ -59,7 +60,9 @@ static void where(rd *r, struct fy_node *n, char *buf, size_t size)
 {
     int line, col;
     node_mark(n, &line, &col);
-    snprintf(buf, size, "%s:%d:%d", r->path, line, col);
+    /* A long path is cut, visibly. */
+    if (snprintf(buf, size, "%s:%d:%d", r->path, line, col) >= (int)size && size > 4)
+        memcpy(buf + size - 4, "...", 4);
 }
 
 static struct fy_node *get(struct fy_node *map, const char *key)
@@ -732,38 +735,9 @@ fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
     if (!st) return fx_ctx_code(ctx);
     snprintf(st->path, sizeof st->path, "%s", path);
     rd r = {st->path, st, ctx};
-    struct fy_diag_cfg dcfg;
-    fy_diag_cfg_default(&dcfg);
-    dcfg.fp = NULL;
-    dcfg.colorize = false;
-    struct fy_diag *diag = fy_diag_create(&dcfg);
     struct fy_document *doc = NULL;
-    fx_code rc = FX_OK;
-    if (!diag) {
-        rc = FX_FAIL(ctx, FX_ENOMEM, "libfyaml diagnostics");
-        goto done;
-    }
-    fy_diag_set_collect_errors(diag, true);
-    struct fy_parse_cfg cfg = {0};
-    cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
-    cfg.diag = diag;
-    FILE *probe = fopen(path, "r");
-    if (!probe) {
-        rc = FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open the study file");
-        goto done;
-    }
-    fclose(probe);
-    doc = fy_document_build_from_file(&cfg, path);
-    if (!doc || fy_diag_got_error(diag)) {
-        void *it = NULL;
-        struct fy_diag_error *e = fy_diag_errors_iterate(diag, &it);
-        if (e)
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, e->line, "column %d: YAML: %s", e->column,
-                            e->msg);   /* libfyaml's diagnostics count from 1 */
-        else
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "not a YAML document");
-        goto done;
-    }
+    fx_code rc = fx_yaml_load(path, "study file", &doc, ctx);
+    if (rc) goto done;
     struct fy_node *root = fy_document_root(doc);
     static const char *const keys[] = {"title", "ground", "bodies", "joints", "drivers",
                                        "gravity", "forces", "springs", "analysis", "outputs",
@@ -783,7 +757,6 @@ fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
     snprintf(st->title, sizeof st->title, "%s", title ? title : "");
 done:
     if (doc) fy_document_destroy(doc);
-    if (diag) fy_diag_destroy(diag);
     if (rc) {
         dyn_study_destroy(&st);
         return rc;
