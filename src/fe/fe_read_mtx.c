@@ -6,11 +6,16 @@
 #include "fe_read_impl.h"
 #include "flexcms/io.h"
 
-/* Reads a DOF map: "node component" per line, k-th data line = equation k.
- * n is the matrix order the map must match. */
-static fx_code read_dof_map(const char *path, size_t n, long **pnode, int **pcomp,
-                            fx_ctx *ctx)
+/* A DOF list, one DOF per line in equation order: "node component" (a DOF
+ * map: component 1..6 or UX..RZ, '#'/'%' comments) or CalculiX's
+ * "node.component".  n is the matrix order the list must match, or 0 when
+ * the list itself sets it (CalculiX writes the .dof first). */
+typedef enum { DOF_LIST_MAP, DOF_LIST_CCX } dof_list_style;
+
+static fx_code read_dof_list(const char *path, dof_list_style style, size_t n, long **pnode,
+                             int **pcomp, size_t *pcnt, fx_ctx *ctx)
 {
+    const char *what = style == DOF_LIST_MAP ? "DOF map: " : "";
     fx_reader *r = NULL;
     fx_idmap *seen = NULL;
     long *node = NULL;
@@ -18,34 +23,47 @@ static fx_code read_dof_map(const char *path, size_t n, long **pnode, int **pcom
     size_t cnt = 0, capn = 0, capc = 0;
     fx_code rc = fx_reader_open(&r, path, ctx);
     if (rc) return rc;
-    if ((rc = fx_idmap_create(&seen, n < 1u << 20 ? n : 1u << 20, ctx))) goto done;
+    if ((rc = fx_idmap_create(&seen, n && n < 1u << 20 ? n : 1u << 20, ctx))) goto done;
     char *line;
     int got;
     while ((got = fx_reader_next(r, &line, ctx)) == 1) {
         char *s = fe__trim(line);
-        if (!*s || *s == '#' || *s == '%') continue;
+        if (!*s || (style == DOF_LIST_MAP && (*s == '#' || *s == '%'))) continue;
         const long ln = fx_reader_lineno(r);
-        char *a = strtok(s, " \t,"), *b = strtok(NULL, " \t,"), *c = strtok(NULL, " \t,");
         long id;
         int k;
-        if (!a || !b || c || !fx_parse_long(a, &id) || id <= 0 || !(k = fe__parse_comp(b))) {
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "DOF map: expected 'node component' "
-                            "(a positive node id, then 1..6 or UX UY UZ RX RY RZ)");
-            goto done;
+        if (style == DOF_LIST_MAP) {
+            char *a = strtok(s, " \t,"), *b = strtok(NULL, " \t,"), *c = strtok(NULL, " \t,");
+            if (!a || !b || c || !fx_parse_long(a, &id) || id <= 0 || !(k = fe__parse_comp(b))) {
+                rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "DOF map: expected 'node component' "
+                                "(a positive node id, then 1..6 or UX UY UZ RX RY RZ)");
+                goto done;
+            }
+        } else {
+            char *dot = strchr(s, '.');
+            long c;
+            if (dot) *dot = '\0';
+            if (!dot || !fx_parse_long(s, &id) || !fx_parse_long(dot + 1, &c) || id <= 0 ||
+                c < 1 || c > 6) {
+                rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "expected 'node.component' (such as "
+                                "12.3) with a positive node and a component 1..6");
+                goto done;
+            }
+            k = (int)c;
         }
-        if (cnt == n) {
+        if (n && cnt == n) {
             rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "DOF map: more entries than the %zu "
                             "rows of the matrices", n);
             goto done;
         }
         if (id > (1L << 58)) {
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "DOF map: node id %ld is too large", id);
+            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "%snode id %ld is too large", what, id);
             goto done;
         }
         rc = fx_idmap_put(seen, id * 8 + k, (long)cnt, ctx);
         if (rc == FX_EINVAL) {
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "DOF map: node %ld %s is listed twice "
-                            "(equations %ld and %zu)", id, fe_dof_name(k),
+            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "%snode %ld %s is listed twice "
+                            "(equations %ld and %zu)", what, id, fe_dof_name(k),
                             fx_idmap_get(seen, id * 8 + k) + 1, cnt + 1);
             goto done;
         }
@@ -57,17 +75,15 @@ static fx_code read_dof_map(const char *path, size_t n, long **pnode, int **pcom
         node[cnt] = id;
         comp[cnt++] = k;
     }
-    if (got < 0) {
-        rc = (fx_code)got;
-        goto done;
-    }
-    if (cnt != n) {
+    if (got < 0) rc = (fx_code)got;
+    else if (cnt == 0 && !n) rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "empty DOF file");
+    else if (n && cnt != n)
         rc = FX_FAIL_IN(ctx, FX_EPARSE, path, fx_reader_lineno(r), "DOF map: %zu entries, "
                         "but the matrices have %zu rows", cnt, n);
-        goto done;
-    }
+    if (rc) goto done;
     *pnode = node;
     *pcomp = comp;
+    *pcnt = cnt;
     node = NULL;
     comp = NULL;
 done:
@@ -144,6 +160,7 @@ static fx_code read_pair_system(const char *format, matrix_reader read, const ch
     cholmod_sparse *K = NULL, *M = NULL;
     long *node = NULL;
     int *comp = NULL;
+    size_t cnt = 0;
     fx_code rc;
     if (!Mp || !dofs)
         return FX_FAIL_IN(ctx, FX_EINVAL, Kp, 0, "%s import needs the K file, the M file "
@@ -154,7 +171,7 @@ static fx_code read_pair_system(const char *format, matrix_reader read, const ch
                         M->nrow, M->ncol, Kp, K->nrow, K->ncol);
         goto done;
     }
-    if ((rc = read_dof_map(dofs, K->nrow, &node, &comp, ctx)) ||
+    if ((rc = read_dof_list(dofs, DOF_LIST_MAP, K->nrow, &node, &comp, &cnt, ctx)) ||
         (rc = fe_system_from_matrices(K, M, node, comp, geometry, out, ctx)))
         goto done;
     K = M = NULL;
@@ -259,66 +276,6 @@ done:
     return rc;
 }
 
-/* CalculiX .dof: "node.component" per line, equation order. */
-static fx_code read_ccx_dofs(const char *path, long **pnode, int **pcomp, size_t *pn,
-                             fx_ctx *ctx)
-{
-    fx_reader *r = NULL;
-    fx_idmap *seen = NULL;
-    long *node = NULL;
-    int *comp = NULL;
-    size_t n = 0, capn = 0, capc = 0;
-    fx_code rc = fx_reader_open(&r, path, ctx);
-    if (rc) return rc;
-    if ((rc = fx_idmap_create(&seen, 1024, ctx))) goto done;
-    char *line;
-    int got;
-    while ((got = fx_reader_next(r, &line, ctx)) == 1) {
-        char *s = fe__trim(line), *dot = strchr(s, '.');
-        if (!*s) continue;
-        const long ln = fx_reader_lineno(r);
-        long id, c;
-        if (!dot) {
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "expected 'node.component' (such as "
-                            "12.3), got \"%.40s\"", s);
-            goto done;
-        }
-        *dot = '\0';
-        if (!fx_parse_long(s, &id) || !fx_parse_long(dot + 1, &c) || id <= 0 ||
-            id > (1L << 58) || c < 1 || c > 6) {
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "expected 'node.component' with a "
-                            "positive node and a component 1..6");
-            goto done;
-        }
-        rc = fx_idmap_put(seen, id * 8 + c, (long)n, ctx);
-        if (rc == FX_EINVAL) {
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "node %ld %s is listed twice", id,
-                            fe_dof_name((int)c));
-            goto done;
-        }
-        if (rc || fx_grow((void **)&node, &capn, n + 1, sizeof *node, ctx) ||
-            fx_grow((void **)&comp, &capc, n + 1, sizeof *comp, ctx)) {
-            rc = fx_ctx_code(ctx);
-            goto done;
-        }
-        node[n] = id;
-        comp[n++] = (int)c;
-    }
-    if (got < 0) rc = (fx_code)got;
-    else if (n == 0) rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "empty DOF file");
-    if (rc) goto done;
-    *pnode = node;
-    *pcomp = comp;
-    *pn = n;
-    node = NULL;
-    comp = NULL;
-done:
-    free(node);
-    free(comp);
-    fx_idmap_destroy(&seen);
-    fx_reader_close(&r);
-    return rc;
-}
 
 /* path with its extension replaced by ext (".mas"). */
 static fx_code sibling(const char *path, const char *ext, char *buf, size_t size, fx_ctx *ctx)
@@ -344,7 +301,7 @@ static fx_code read_ccx_system(const char *Kp, const char *Mp, const char *dofs,
         return rc;
     if (!Mp) Mp = mbuf;
     if (!dofs) dofs = dbuf;
-    if ((rc = read_ccx_dofs(dofs, &node, &comp, &n, ctx)) ||
+    if ((rc = read_dof_list(dofs, DOF_LIST_CCX, 0, &node, &comp, &n, ctx)) ||
         (rc = read_ccx_matrix(Kp, n, &K, ctx)) || (rc = read_ccx_matrix(Mp, n, &M, ctx)))
         goto done;
     if ((rc = fe_system_from_matrices(K, M, node, comp, geometry, out, ctx))) goto done;
