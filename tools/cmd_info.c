@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "flexcms/fe.h"
 #include "flexcms/reduce.h"
+#include "red_cli.h"
 
 static const char help[] =
     "Usage: flexcms info [OPTIONS] BODY.h5\n"
@@ -63,14 +64,7 @@ static void print_json(const char *path, const red_body *b)
     cli_json_bool(&j, "have_field_mass", b->have_field_mass);
     cli_json_int(&j, "recovery_rows", (long long)b->nrec);
     cli_json_int(&j, "gauges", (long long)b->ngauge);
-    cli_json_object(&j, "checks");
-    cli_json_num(&j, "rigid_residual", b->check_rigid_residual);
-    cli_json_num(&j, "rigid_repro", b->check_rigid_repro);
-    cli_json_num(&j, "mass_rel", b->check_mass_rel);
-    cli_json_num(&j, "com_rel", b->check_com_rel);
-    cli_json_num(&j, "inertia_rel", b->check_inertia_rel);
-    cli_json_num(&j, "ortho", b->check_ortho);
-    cli_json_object_end(&j);
+    red_cli_json_checks(&j, b);
     cli_json_end(&j);
 }
 

@@ -184,14 +184,7 @@ int cmd_reduce(int argc, char **argv)
         cli_json_num(&j, "mass", b->mass);
         cli_json_int(&j, "recovery_rows", (long long)b->nrec);
         cli_json_int(&j, "gauges", (long long)b->ngauge);
-        cli_json_object(&j, "checks");
-        cli_json_num(&j, "rigid_residual", b->check_rigid_residual);
-        cli_json_num(&j, "rigid_repro", b->check_rigid_repro);
-        cli_json_num(&j, "mass_rel", b->check_mass_rel);
-        cli_json_num(&j, "com_rel", b->check_com_rel);
-        cli_json_num(&j, "inertia_rel", b->check_inertia_rel);
-        cli_json_num(&j, "ortho", b->check_ortho);
-        cli_json_object_end(&j);
+        red_cli_json_checks(&j, b);
         cli_json_timings(&j, ctx);
         cli_json_int(&j, "peak_rss_bytes", (long long)fx_peak_rss());
         cli_json_end(&j);

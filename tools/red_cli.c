@@ -105,3 +105,15 @@ void red_cli_join(int argc, char **argv, char *buf, size_t size)
         used += (size_t)w;
     }
 }
+
+void red_cli_json_checks(cli_json *j, const red_body *b)
+{
+    cli_json_object(j, "checks");
+    cli_json_num(j, "rigid_residual", b->check_rigid_residual);
+    cli_json_num(j, "rigid_repro", b->check_rigid_repro);
+    cli_json_num(j, "mass_rel", b->check_mass_rel);
+    cli_json_num(j, "com_rel", b->check_com_rel);
+    cli_json_num(j, "inertia_rel", b->check_inertia_rel);
+    cli_json_num(j, "ortho", b->check_ortho);
+    cli_json_object_end(j);
+}

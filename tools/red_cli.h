@@ -37,6 +37,10 @@ FX_NODISCARD fx_code red_cli_load(const char *path, const fe_read_opts *ro,
                                   red_cli_model *out, fx_ctx *ctx);
 void red_cli_model_free(red_cli_model *m, fx_ctx *ctx);
 
+/* The body's checks as the JSON object "checks" (flexcms reduce and info). */
+struct cli_json;
+void red_cli_json_checks(struct cli_json *j, const red_body *b);
+
 /* The command line joined by spaces, for provenance. */
 void red_cli_join(int argc, char **argv, char *buf, size_t size);
 
