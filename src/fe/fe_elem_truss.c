@@ -9,15 +9,22 @@
 
 #include "fe_elem_impl.h"
 
-fx_code fe__truss_matrices(const fe__elem *e, double *ke, double *me, fx_ctx *ctx)
+/* The axis x2 - x1 into d (nc components) and its length. */
+static double truss_axis(const fe__elem *e, double *d)
 {
-    const int nc = e->dim, nd = 2 * nc;
-    double d[3] = {0}, L = 0;
-    for (int k = 0; k < nc; k++) {
+    double L = 0;
+    for (int k = 0; k < e->dim; k++) {
         d[k] = e->x[3 + k] - e->x[k];
         L += d[k] * d[k];
     }
-    L = sqrt(L);
+    return sqrt(L);
+}
+
+fx_code fe__truss_matrices(const fe__elem *e, double *ke, double *me, fx_ctx *ctx)
+{
+    const int nc = e->dim, nd = 2 * nc;
+    double d[3] = {0};
+    const double L = truss_axis(e, d);
     if (!(L > 0))
         return FX_FAIL(ctx, FX_EINVAL, "element %ld (truss): zero length", e->id);
     for (int k = 0; k < nc; k++) d[k] /= L;
@@ -41,9 +48,8 @@ fx_code fe__truss_matrices(const fe__elem *e, double *ke, double *me, fx_ctx *ct
 int fe__truss_field(const fe__elem *e, double *wq, double *Phi)
 {
     const int nc = e->dim, nd = 2 * nc;
-    double L = 0;
-    for (int k = 0; k < nc; k++) L += (e->x[3 + k] - e->x[k]) * (e->x[3 + k] - e->x[k]);
-    L = sqrt(L);
+    double d[3];
+    const double L = truss_axis(e, d);
     static const double gx[2] = {0.21132486540518712, 0.78867513459481288};
     for (int q = 0; q < 2; q++) {
         double *P = Phi + (size_t)q * 3 * (size_t)nd;
@@ -60,12 +66,8 @@ int fe__truss_field(const fe__elem *e, double *wq, double *Phi)
 void fe__truss_strain(const fe__elem *e, double *Br)
 {
     const int nc = e->dim, nd = 2 * nc;
-    double d[3] = {0}, L = 0;
-    for (int k = 0; k < nc; k++) {
-        d[k] = e->x[3 + k] - e->x[k];
-        L += d[k] * d[k];
-    }
-    L = sqrt(L);
+    double d[3] = {0};
+    const double L = truss_axis(e, d);
     memset(Br, 0, sizeof *Br * 6 * (size_t)nd);
     for (int k = 0; k < nc; k++) {
         Br[6 * k] = -d[k] / (L * L);

@@ -85,6 +85,25 @@ void fe__ignored_free(fe__ignored *ig)
     memset(ig, 0, sizeof *ig);
 }
 
+static int cmp_long(const void *a, const void *b)
+{
+    long x = *(const long *)a, y = *(const long *)b;
+    return (x > y) - (x < y);
+}
+
+void fe__model_unique_nsets(fe_model *m)
+{
+    for (size_t s = 0; s < m->nnsets; s++) {
+        fe__set *set = &m->nsets[s];
+        if (!set->n) continue;
+        qsort(set->ids, set->n, sizeof *set->ids, cmp_long);
+        size_t n = 0;
+        for (size_t i = 0; i < set->n; i++)
+            if (!n || set->ids[i] != set->ids[n - 1]) set->ids[n++] = set->ids[i];
+        set->n = n;
+    }
+}
+
 fx_code fe__model_set_planar(fe_model *m, fx_ctx *ctx)
 {
     for (size_t i = 0; i < m->nnodes; i++)

@@ -12,6 +12,10 @@ FX_NODISCARD fx_code fe__read_finish(fe_model *m, const fe_read_opts *opts,
                                                       char *buf, size_t size),
                                      const void *user, fx_ctx *ctx);
 
+/* Sorts every node set and keeps each node once (readers whose format may
+ * list a node twice in a group). */
+void fe__model_unique_nsets(fe_model *m);
+
 /* Sets the dimension of a model that was built as 3D before the file said
  * it is planar; nodes must have z = 0. */
 FX_NODISCARD fx_code fe__model_set_planar(fe_model *m, fx_ctx *ctx);

@@ -660,12 +660,6 @@ static int flex_type(const msh *g, const msh_elem *e, int dim, const fe_read_opt
     }
 }
 
-static int cmp_long(const void *a, const void *b)
-{
-    long x = *(const long *)a, y = *(const long *)b;
-    return (x > y) - (x < y);
-}
-
 /* Orders elements by type, then node list; ties by position. */
 static const msh *sort_ctx;
 static int cmp_elem(const void *a, const void *b)
@@ -762,16 +756,8 @@ static fx_code build(msh *g, const fe_read_opts *opts)
             if (fe_model_add_elset(g->m, name, &e->id, 1, g->ctx)) return fx_ctx_code(g->ctx);
         }
     }
-    /* Node sets: sorted, each node once. */
     fe_model *m = g->m;
-    for (size_t s = 0; s < m->nnsets; s++) {
-        fe__set *set = &m->nsets[s];
-        qsort(set->ids, set->n, sizeof *set->ids, cmp_long);
-        size_t n = 0;
-        for (size_t i = 0; i < set->n; i++)
-            if (!n || set->ids[i] != set->ids[n - 1]) set->ids[n++] = set->ids[i];
-        set->n = n;
-    }
+    fe__model_unique_nsets(m);
     if (dim == 2) return fe__model_set_planar(m, g->ctx);
     return FX_OK;
 }

@@ -286,12 +286,6 @@ static fx_code skip_dataset(unv *u, long dataset)
     }
 }
 
-static int cmp_long(const void *a, const void *b)
-{
-    long x = *(const long *)a, y = *(const long *)b;
-    return (x > y) - (x < y);
-}
-
 static fx_code build(unv *u, const fe_read_opts *opts)
 {
     fe_model *m = u->m;
@@ -367,14 +361,7 @@ static fx_code build(unv *u, const fe_read_opts *opts)
             if (rc) return rc;
         }
     }
-    for (size_t s = 0; s < m->nnsets; s++) {   /* sorted, each node once */
-        fe__set *set = &m->nsets[s];
-        qsort(set->ids, set->n, sizeof *set->ids, cmp_long);
-        size_t n = 0;
-        for (size_t i = 0; i < set->n; i++)
-            if (!n || set->ids[i] != set->ids[n - 1]) set->ids[n++] = set->ids[i];
-        set->n = n;
-    }
+    fe__model_unique_nsets(m);
     return dim == 2 ? fe__model_set_planar(m, u->ctx) : FX_OK;
 }
 
