@@ -175,6 +175,7 @@ static fx_code add_to_set(fe__set **sets, size_t *nsets, size_t *capsets, const 
         memset(s, 0, sizeof *s);
         snprintf(s->name, sizeof s->name, "%s", name);
     }
+    if (n == 0) return FX_OK;   /* an empty set is created; memcpy needs non-NULL */
     if (fx_grow((void **)&s->ids, &s->cap, s->n + n, sizeof *s->ids, ctx))
         return fx_ctx_code(ctx);
     memcpy(s->ids + s->n, ids, n * sizeof *ids);

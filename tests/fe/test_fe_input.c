@@ -180,6 +180,24 @@ static void test_bad_shell_and_timoshenko(fx_ctx *ctx)
     }
 }
 
+/* An empty node set (a group with no nodes yet) is a set of 0 nodes, and
+ * nodes added later land in it; UBSan runs this (memcpy with NULL). */
+static void test_empty_set(fx_ctx *ctx)
+{
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
+    EXPECT_OK(ctx, fe_model_add_nset(m, "RING", NULL, 0, ctx));
+    size_t n = 99;
+    fe_model_nset(m, "RING", &n);
+    EXPECT(n == 0);
+    EXPECT(fe_model_nnsets(m) == 1);
+    const long ids[2] = {4, 7};
+    EXPECT_OK(ctx, fe_model_add_nset(m, "RING", ids, 2, ctx));
+    const long *got = fe_model_nset(m, "RING", &n);
+    EXPECT(n == 2 && got && got[0] == 4 && got[1] == 7);
+    fe_model_destroy(&m);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
@@ -187,6 +205,7 @@ int main(void)
     test_bad_elements(ctx);
     test_check_stiffness(ctx);
     test_bad_shell_and_timoshenko(ctx);
+    test_empty_set(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_fe_input");
 }
