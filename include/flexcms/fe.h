@@ -209,6 +209,14 @@ const cholmod_sparse *fe_system_T(const fe_system *s);
  * one). */
 FX_NODISCARD fx_code fe_assemble_field_mass(const fe_system *s, int a, int b,
                                             cholmod_sparse **G, fx_ctx *ctx);
+/* The same, and (xg not NULL) the position moments xg[0..n) = T' G_all' X0
+ * and xg[n..2n) = T' G_all X0 (2 n values), X0 the position field over all
+ * DOFs (x_c in component c, zero rotations) and G_all the field mass matrix
+ * before the couplings are eliminated: so X0' G_ab v is the mass integral
+ * of x_a v^b for u = T v, also at coupling-dependent nodes, whose position
+ * the independent DOFs cannot represent. */
+FX_NODISCARD fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b,
+                                              cholmod_sparse **G, double *xg, fx_ctx *ctx);
 
 /* Strain and stress recovery at a point of element elem_id: strain = E u,
  * stress = S u over the independent DOFs (E, S: 6 x n sparse, either may be

@@ -13,6 +13,41 @@
 fx_code fe_assemble_field_mass(const fe_system *s, int a, int b, cholmod_sparse **G,
                                fx_ctx *ctx)
 {
+    return fe_assemble_field_mass_x(s, a, b, G, NULL, ctx);
+}
+
+/* xg = [T' G_all' X0, T' G_all X0] with X0 the all-DOF position field. */
+static fx_code position_moments(const fe_system *s, const cholmod_sparse *Ga, double *xg,
+                                fx_ctx *ctx)
+{
+    const fe_model *m = s->model;
+    const size_t na = s->nall, n = s->n;
+    double *X0 = fx_malloc(ctx, na, sizeof *X0), *y = fx_malloc(ctx, 2 * na, sizeof *y);
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto done;
+    for (size_t k = 0; k < na; k++) {
+        const int c = s->all_comp[k];
+        X0[k] = c <= 3 ? m->xyz[3 * fe_model_node_index(m, s->all_node[k]) + c - 1] : 0;
+    }
+    if ((rc = fx_sparse_mult(Ga, 1, 1.0, X0, na, 0.0, y, na, 1, ctx)) ||
+        (rc = fx_sparse_mult(Ga, 0, 1.0, X0, na, 0.0, y + na, na, 1, ctx)))
+        goto done;
+    if (!s->T) {
+        memcpy(xg, y, 2 * n * sizeof *xg);
+        goto done;
+    }
+    for (int w = 0; w < 2; w++)
+        if ((rc = fx_sparse_mult(s->T, 1, 1.0, y + w * na, na, 0.0, xg + w * n, n, 1, ctx)))
+            break;
+done:
+    free(X0);
+    free(y);
+    return rc;
+}
+
+fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b, cholmod_sparse **G,
+                                 double *xg, fx_ctx *ctx)
+{
     const fe_model *m = s->model;
     if (a < 0 || a > 2 || b < 0 || b > 2)
         return FX_FAIL(ctx, FX_EINVAL, "field mass: components %d, %d must be 0..2", a, b);
@@ -22,6 +57,7 @@ fx_code fe_assemble_field_mass(const fe_system *s, int a, int b, cholmod_sparse 
     cholmod_common *cc = fx_cholmod(ctx);
     if (m->dim == 2 && (a == 2 || b == 2)) {
         *G = cholmod_l_spzeros(s->n, s->n, 0, CHOLMOD_REAL, cc);
+        if (xg) memset(xg, 0, 2 * s->n * sizeof *xg);
         return *G ? FX_OK : fx_cholmod_fail(ctx, "field mass");
     }
     fx_code rc = FX_OK;
@@ -79,6 +115,7 @@ fx_code fe_assemble_field_mass(const fe_system *s, int a, int b, cholmod_sparse 
             goto done;
     }
     if ((rc = fx_coo_to_sparse(t, &Ga, ctx))) goto done;
+    if (xg && (rc = position_moments(s, Ga, xg, ctx))) goto done;
     if (!s->T) {
         *G = Ga;
         Ga = NULL;

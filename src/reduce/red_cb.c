@@ -326,6 +326,24 @@ static int rigid_fields(const fe_system *sys, double *R, double *size)
     return 1;
 }
 
+/* First moments s_d from C[a + 3 c] = t_a' M r_c: s_d = t_e' M r_f =
+ * -t_f' M r_e for (d, e, f) cyclic.  Rigid fields are exact in the
+ * independent DOFs also when couplings made nodes dependent (whose position
+ * field X0 is not), so these are the model's moments; seen[d] = 0 where
+ * neither pair of fields exists (a planar model's s_z, a 1-D chain), and
+ * s_d is then left as it is. */
+static void moments_from_rotations(const double C[9], const int used[6], double s[3],
+                                   int seen[3])
+{
+    for (int d = 0; d < 3; d++) {
+        const int e = (d + 1) % 3, f = (d + 2) % 3;
+        const int hp = used[e] && used[3 + f], hq = used[f] && used[3 + e];
+        const double p = C[e + 3 * f], q = -C[f + 3 * e];
+        seen[d] = hp || hq;
+        if (seen[d]) s[d] = hp && hq ? 0.5 * (p + q) : hp ? p : q;
+    }
+}
+
 /* Mass, first moment and inertia of the full model; Ct and Cr; the
  * rigid-body and mass-property checks of the reduced model. */
 static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_sparse *M,
@@ -364,8 +382,23 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
     b->mass = 0;
     for (int a = 0; a < 3 && b->mass == 0; a++)
         b->mass = dot(R + (size_t)a * n, MR + (size_t)a * n, n);
+    int used[6];
+    for (int a = 0; a < 6; a++) used[a] = norm2(R + (size_t)a * n, n) > 0;
+    if (geo) {
+        /* t_a' M X0 is the first moment only without couplings: X0 in the
+         * independent DOFs puts a dependent node at its master's position.
+         * The rigid rotations give it exactly; X0 where they cannot. */
+        double C[9];
+        int seen[3];
+        for (int a = 0; a < 3; a++) {
+            b->first_moment[a] = dot(R + (size_t)a * n, MR + 6 * n, n);
+            for (int c = 0; c < 3; c++)
+                C[a + 3 * c] = dot(R + (size_t)a * n, MR + (size_t)(3 + c) * n, n);
+        }
+        moments_from_rotations(C, used, b->first_moment, seen);
+    }
     for (int a = 0; a < 3; a++) {
-        b->first_moment[a] = geo ? dot(R + (size_t)a * n, MR + 6 * n, n) : NAN;
+        if (!geo) b->first_moment[a] = NAN;
         for (int c = 0; c < 3; c++)
             b->inertia[a + 3 * c] = geo ? dot(R + (size_t)(3 + a) * n,
                                               MR + (size_t)(3 + c) * n, n) : NAN;
@@ -378,10 +411,9 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
 
     /* Is the model free-free (K annihilates every non-zero rigid field)? */
     const double knorm = fx_sparse_norm1(K, ctx);
-    int is_free = 1, used[6];
+    int is_free = 1;
     for (int a = 0; a < 6; a++) {
         const double rn = norm2(R + (size_t)a * n, n);
-        used[a] = rn > 0;
         if (used[a] && norm2(KR + (size_t)a * n, n) > FREE_TOL * knorm * rn) is_free = 0;
     }
     if (!is_free) {
@@ -462,15 +494,9 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
         }
     /* s_d = t_e' M r_f = -t_f' M r_e; a planar model has only one of the
      * two, and a model without the fields (a 1-D chain) neither. */
-    double scb[3];
+    double scb[3] = {0};
     int seen[3];
-    for (int d = 0; d < 3; d++) {
-        const int e = (d + 1) % 3, f = (d + 2) % 3;
-        const int hp = used[e] && used[3 + f], hq = used[f] && used[3 + e];
-        const double p = C[e + 3 * f], q = -C[f + 3 * e];
-        seen[d] = hp || hq;
-        scb[d] = hp && hq ? 0.5 * (p + q) : hp ? p : q;
-    }
+    moments_from_rotations(C, used, scb, seen);
     b->check_mass_rel = fabs(mcb - b->mass) / b->mass;
     double dc = 0, dj = 0, jn = 0;
     int nseen = 0;
@@ -502,18 +528,19 @@ done:
 /* S_ab = T' G_ab T by the block formulas (T not formed):
  *   [G_bb + G_bi Psi + Psi' G_ib + Psi' G_ii Psi,  G_bi Phi + Psi' G_ii Phi;
  *    Phi' G_ib + Phi' G_ii Psi,                    Phi' G_ii Phi]
- * and sx_ab = T' G_ab' X0 (X0 the position field: its a-component is x_a,
+ * and sx_ab = T' xg, xg = T_fe' G_all' X0 from src/fe (X0 the position
+ * field over all DOFs, dependent nodes included: its a-component is x_a,
  * exactly, for every element family).  Into S_ab (n x n, leading n). */
-static fx_code field_block(red_cb *cb, const cholmod_sparse *G, const double *X0, double *S,
+static fx_code field_block(red_cb *cb, const cholmod_sparse *G, const double *xg, double *S,
                            double *sx, fx_ctx *ctx)
 {
-    const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm, n = nb + nm, N = cb->n;
+    const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm, n = nb + nm;
     cholmod_sparse *Gii = NULL, *Gib = NULL, *Gbi = NULL, *Gbb = NULL;
     double *W = fx_malloc(ctx, ni * n, sizeof *W);       /* G_ii [Psi Phi] */
     double *P = fx_malloc(ctx, ni * n, sizeof *P);       /* [Psi Phi]      */
     double *B = fx_malloc(ctx, nb * n, sizeof *B);       /* G_bi [Psi Phi] */
     double *C = fx_malloc(ctx, nb * n, sizeof *C);       /* G_ib' [Psi Phi] */
-    double *Gd = NULL, *y = fx_malloc(ctx, N, sizeof *y);
+    double *Gd = NULL;
     fx_code rc = fx_ctx_code(ctx);
     if (rc ||
         (rc = fx_sparse_submatrix(G, cb->ieq, (fx_idx)ni, cb->ieq, (fx_idx)ni, &Gii, ctx)) ||
@@ -537,8 +564,7 @@ static fx_code field_block(red_cb *cb, const cholmod_sparse *G, const double *X0
         }
     for (size_t j = 0; j < nb; j++)
         for (size_t i = 0; i < nb; i++) S[i + j * n] += Gd[i + j * nb];
-    if ((rc = fx_sparse_mult(G, 1, 1.0, X0, N, 0.0, y, N, 1, ctx))) goto done;
-    apply_Tt(cb, y, sx);
+    apply_Tt(cb, xg, sx);
 done:
     fx_sparse_free(&Gii, ctx);
     fx_sparse_free(&Gib, ctx);
@@ -549,7 +575,6 @@ done:
     free(B);
     free(C);
     free(Gd);
-    free(y);
     return rc;
 }
 
@@ -566,20 +591,15 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
     }
     const double t0 = fx_wtime();
     const int na = b->dim == 2 ? 2 : 3;
-    double *X0 = fx_malloc(ctx, N, sizeof *X0), *t = fx_malloc(ctx, N, sizeof *t);
+    double *xg = fx_malloc(ctx, 2 * N, sizeof *xg), *t = fx_malloc(ctx, N, sizeof *t);
     double *Gt = fx_malloc(ctx, N, sizeof *Gt);
     double *S = fx_malloc(ctx, n * n, sizeof *S), *sx = fx_malloc(ctx, n, sizeof *sx);
     fx_code rc = fx_ctx_code(ctx);
     cholmod_sparse *G = NULL;
     if (rc) goto done;
-    for (size_t j = 0; j < N; j++) {
-        const double *x = fe_system_dof_xyz(cb->sys, j);
-        const int c = fe_system_dof_comp(cb->sys, j);
-        X0[j] = x && c <= 3 ? x[c - 1] : 0;
-    }
     for (int a = 0; a < na && !rc; a++)
         for (int c = a; c < na && !rc; c++) {
-            if ((rc = fe_assemble_field_mass(cb->sys, a, c, &G, ctx))) {
+            if ((rc = fe_assemble_field_mass_x(cb->sys, a, c, &G, xg, ctx))) {
                 if (rc == FX_ENOMEM) goto done;
                 fx_warn(ctx, "field mass matrices unavailable (%s): S and sx are not stored",
                         fx_ctx_status(ctx)->msg);
@@ -599,7 +619,7 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
                     goto done;
                 }
             }
-            if ((rc = field_block(cb, G, X0, S, sx, ctx))) goto done;
+            if ((rc = field_block(cb, G, xg, S, sx, ctx))) goto done;
             double *Sab = b->S + (size_t)(a + 3 * c) * n * n, *Sba = b->S + (size_t)(c + 3 * a) * n * n;
             for (size_t j = 0; j < n; j++)
                 for (size_t i = 0; i < n; i++) {
@@ -607,11 +627,8 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
                     Sba[j + i * n] = S[i + j * n];
                 }
             memcpy(b->sx + (size_t)(a + 3 * c) * n, sx, n * sizeof *sx);
-            if (a != c) {
-                /* sx_ba = T' G_ba' X0 = T' G_ab X0. */
-                if ((rc = fx_sparse_mult(G, 0, 1.0, X0, N, 0.0, Gt, N, 1, ctx))) goto done;
-                apply_Tt(cb, Gt, b->sx + (size_t)(c + 3 * a) * n);
-            }
+            /* sx_ba = T' G_ba' X0 = T' G_ab X0. */
+            if (a != c) apply_Tt(cb, xg + N, b->sx + (size_t)(c + 3 * a) * n);
             fx_sparse_free(&G, ctx);
         }
     b->have_field_mass = 1;
@@ -621,7 +638,7 @@ done:
         memset(b->sx, 0, 9 * n * sizeof *b->sx);
     }
     fx_sparse_free(&G, ctx);
-    free(X0);
+    free(xg);
     free(t);
     free(Gt);
     free(S);

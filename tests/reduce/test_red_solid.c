@@ -3,7 +3,11 @@
  * quadratic fields exactly, so the mass properties of the box
  * [0,a] x [0,b] x [0,c] (density rho, m = rho a b c) hold to round-off:
  * centre (a, b, c) / 2; about the corner J_xx = m (b^2 + c^2) / 3 (and
- * cyclic), J_xy = -m a b / 4 (and the other products). */
+ * cyclic), J_xy = -m a b / 4 (and the other products).  The second run
+ * ties an uneven ring (face A without one corner) whose joint node is its
+ * node centroid, away from the ring's mass centroid: the dependent nodes'
+ * position is not representable by the independent DOFs, and the first
+ * moment and sx must still be the box's (they once were 5e-5 off). */
 #include <stdlib.h>
 
 #include "flexcms/reduce.h"
@@ -14,10 +18,8 @@ enum { NX = 8, NY = 2, NZ = 2 };
 
 static long nid(int i, int j, int k) { return 1 + i + (NX + 1) * (j + (NY + 1) * k); }
 
-int main(void)
+static void run(fx_ctx *ctx, int uneven)
 {
-    fx_ctx *ctx = fx_ctx_create();
-    fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
     const double a = 0.4, bw = 0.06, c = 0.04, rho = 7800;
     fe_model *m = NULL;
     EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
@@ -48,7 +50,8 @@ int main(void)
             fa[nf] = nid(0, j, k);
             fb[nf++] = nid(NX, j, k);
         }
-    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_A", fa, nf, ctx));
+    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_A", fa + (uneven ? 1 : 0),
+                                     nf - (uneven ? 1 : 0), ctx));
     EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_B", fb, nf, ctx));
     long ja = 0, jb = 0;
     EXPECT_OK(ctx, red_add_joint_node(m, "JA", "FACE_A", 0, &ja, ctx));
@@ -56,7 +59,7 @@ int main(void)
     fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
     fe_system *sys = NULL;
     EXPECT_OK(ctx, fe_assemble(m, &ao, &sys, ctx));
-    if (!sys) return fx_test_done("red_solid");
+    if (!sys) return;
     const char *spec[] = {"JA", "JB"};
     fx_idx *beq = NULL;
     size_t nb = 0;
@@ -65,7 +68,7 @@ int main(void)
     red_opts o = {0};
     red_cb *cb = NULL;
     EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
-    if (!cb) return fx_test_done("red_solid");
+    if (!cb) return;
     const red_body *b = red_cb_body(cb);
     const double mass = rho * a * bw * c, L[3] = {a, bw, c};
     EXPECT_NEAR(b->mass, mass, 1e-12, 0);
@@ -78,7 +81,8 @@ int main(void)
             EXPECT_NEAR(b->inertia[p + 3 * q], want, 1e-11, 0);
         }
     EXPECT_NEAR(b->ixyz[0], 0, 0, 1e-15);
-    EXPECT_NEAR(b->ixyz[4], bw / 2, 1e-14, 0);
+    if (!uneven) EXPECT_NEAR(b->ixyz[4], bw / 2, 1e-14, 0);
+    if (uneven) EXPECT(b->ixyz[1] > bw / 2 + 1e-3);
     EXPECT(b->check_rigid_residual < 1e-10);
     EXPECT(b->check_rigid_repro < 1e-9);
     EXPECT(b->check_mass_rel < 1e-12);
@@ -103,6 +107,14 @@ int main(void)
     red_cb_destroy(&cb, ctx);
     fe_system_destroy(&sys, ctx);
     fe_model_destroy(&m);
+}
+
+int main(void)
+{
+    fx_ctx *ctx = fx_ctx_create();
+    fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
+    run(ctx, 0);
+    run(ctx, 1);
     fx_ctx_destroy(&ctx);
     return fx_test_done("red_solid");
 }
