@@ -231,6 +231,61 @@ void dyn_sim_energy(const dyn_sim *s, dyn_energy *e);
 int dyn_recovered_position(const dyn_sim *s, size_t body, long node, const double x0[3],
                            double xyz[3]);
 
+/* ---- linearisation (src/dyn/dyn_linear.c) ------------------------------
+ * Small oscillations about the simulation's current configuration q (at its
+ * time t, velocities taken as zero): with the constraint multipliers lambda
+ * of the static balance Phiq' lambda = Q,
+ *   M dq'' + C dq' + K dq + Phiq' dlambda = 0,   Phiq dq = 0,
+ *   K = Kf - d/dq (Q - Phiq' lambda),  C = -dQ/dv,
+ * projected on the null space N of Phiq (dense SVD; the Euler-parameter
+ * normalisation rows and prescribed motions, i.e. locked joints, are
+ * constraints like the others).  Kf (the bodies' elastic stiffness) is
+ * exact; the rest of K (gravity, the constraints' curvature times lambda,
+ * springs, torque drivers) is a central difference of the force and
+ * constraint callbacks, step fd_step times the coordinate's scale (the
+ * mechanism's size for translations, 1 for angles and Euler parameters,
+ * the size times sqrt(body mass / Mf_jj) for elastic coordinates); C is
+ * the exact tangent of the callbacks at v = 0.  Undamped frequencies from
+ * N'KN x = w^2 N'MN x (dsygvd); with damping, the state-space pencil
+ * (dggev) gives each mode's damping ratio (paired with the undamped mode
+ * by the mass-weighted correlation of the shapes). */
+typedef struct dyn_lin_opts {
+    int equilibrium;         /* first find the static equilibrium near q
+                                (Newton on Q - Phiq' lambda = 0, Phi = 0)    */
+    double fd_step;          /* relative central-difference step (0: 1e-5)    */
+    double rank_tol;         /* Phiq singular values below rank_tol times the
+                                largest are dropped (0: 1e-10)               */
+} dyn_lin_opts;
+
+typedef struct dyn_linear {
+    size_t nq, nc;           /* coordinates, constraint rows                   */
+    size_t rank;             /* independent constraints                        */
+    size_t nmodes;           /* nq - rank: degrees of freedom                   */
+    double t;
+    double *q;               /* nq: the configuration (after the equilibrium)  */
+    double *lambda;          /* nc: multipliers of the static balance           */
+    double residual;         /* |N'(Q - Phiq' lambda)| over |Q| (0 if Q = 0):
+                                0 at a static equilibrium                     */
+    int eq_iters;            /* Newton iterations of the equilibrium           */
+    double asym;             /* |N'KN - (N'KN)'| / |N'KN| before symmetrising  */
+    int damped;              /* C != 0 on the null space                        */
+    double *freq_hz;         /* nmodes ascending: sqrt(w^2) / 2 pi, negative
+                                (-sqrt(-w^2) / 2 pi) for an unstable direction */
+    double *zeta;            /* nmodes damping ratios (0 undamped; NaN:
+                                overdamped or no underdamped partner)          */
+    double *damped_hz;       /* nmodes damped frequencies Im(s) / 2 pi         */
+    double *shape;           /* nq x nmodes: undamped mode shapes in the
+                                coordinates, N'MN-orthonormal                  */
+    double *joint_shape;     /* njoints x nmodes: the joint coordinates' part  */
+    size_t njoints;
+} dyn_linear;
+
+void dyn_lin_opts_default(dyn_lin_opts *o);
+/* Linearises the simulation's model at its current state (see above). */
+FX_NODISCARD fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *o, dyn_linear **out,
+                                   fx_ctx *ctx);
+void dyn_linear_destroy(dyn_linear **l);
+
 /* ---- studies (docs/study-file.md) ------------------------------------- */
 typedef struct dyn_study dyn_study;
 

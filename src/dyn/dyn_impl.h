@@ -147,6 +147,8 @@ void dyn__describe_coord(const dyn_model *m, size_t i, char *buf, size_t size);
 /* Recovery row of (node, comp) over the body's elastic coordinates (nf),
  * Trec row times B; 0 when the body has no such row. */
 int dyn__recovery_row(const dyn__body *b, long node, int comp, double *row);
+/* The model a simulation integrates (for dyn_linear.c). */
+const dyn_model *dyn__sim_model(const dyn_sim *s);
 double dyn__joint_coord(const dyn_model *m, size_t j, const double *q, const double *v,
                         double *rate, double *ws);
 

@@ -81,6 +81,7 @@ void dyn_sim_destroy(dyn_sim **ps)
 }
 
 double dyn_sim_time(const dyn_sim *s) { return s->t; }
+const dyn_model *dyn__sim_model(const dyn_sim *s) { return s->m; }
 double dyn_sim_last_step(const dyn_sim *s) { return s->hlast; }
 size_t dyn_sim_nq(const dyn_sim *s) { return s->nq; }
 const double *dyn_sim_q(const dyn_sim *s) { return s->q; }

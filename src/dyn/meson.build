@@ -1,2 +1,3 @@
 # src/dyn: mechanism model, floating-frame equations, generalized-alpha.
-lib_sources += files('dyn_model.c', 'dyn_eq.c', 'dyn_integ.c', 'dyn_study.c', 'dyn_run.c')
+lib_sources += files('dyn_model.c', 'dyn_eq.c', 'dyn_integ.c', 'dyn_study.c', 'dyn_run.c',
+  'dyn_linear.c')

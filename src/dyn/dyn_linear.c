@@ -1,0 +1,488 @@
+/* Linearisation of a mechanism about a configuration (include/flexcms/dyn.h).
+ *
+ * At a configuration q with v = 0 the equations
+ *   M(q) q'' + Phiq(q)' lambda = Q(q, v, t),   Phi(q, t) = 0
+ * perturbed by dq, dlambda about a static balance (q'' = 0, Phiq' lambda =
+ * Q) give, to first order,
+ *   M dq'' + C dq' + K dq + Phiq' dlambda = 0,   Phiq dq = 0
+ * with K = -d/dq (Q - Phiq' lambda) at fixed lambda and C = -dQ/dv (the
+ * velocity terms of Q are quadratic, so they do not enter at v = 0).  The
+ * lambda term is the constraints' curvature: the whole stiffness of a
+ * pendulum.  With N an orthonormal basis of the null space of Phiq, dq = N z
+ * and N'MN z'' + N'CN z' + N'KN z = 0.
+ *
+ * K is split into the bodies' elastic stiffness Kf, exact, and the rest
+ * (gravity through the frame rotation, lambda' Phi_qq, springs, drivers) by
+ * central differences of F(q) = Q(q, 0, t) - Phiq(q)' lambda + Kf q_f. */
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexcms/dense.h"
+#include "dyn_impl.h"
+
+void dyn_lin_opts_default(dyn_lin_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->fd_step = 1e-5;
+    o->rank_tol = 1e-10;
+}
+
+void dyn_linear_destroy(dyn_linear **pl)
+{
+    if (!pl || !*pl) return;
+    dyn_linear *l = *pl;
+    free(l->q);
+    free(l->lambda);
+    free(l->freq_hz);
+    free(l->zeta);
+    free(l->damped_hz);
+    free(l->shape);
+    free(l->joint_shape);
+    free(l);
+    *pl = NULL;
+}
+
+/* Work arrays of one linearisation. */
+typedef struct lin {
+    const dyn_model *m;
+    size_t nq, nc;
+    double t;
+    double *M, *Q, *Kt, *Ct, *Phi, *Phiq, *ws, *v0, *qp, *Fp, *Fm, *K, *scale;
+} lin;
+
+/* F(q) = Q(q, 0, t) - Phiq(q)' lambda + Kf q_f. */
+static void force(lin *L, const double *q, const double *lam, double *F)
+{
+    const dyn_model *m = L->m;
+    const size_t nq = L->nq, nc = L->nc;
+    dyn__assemble(m, nq, q, L->v0, L->t, NULL, nq, F, NULL, NULL, L->ws);
+    if (nc) {
+        dyn__constraints(m, nq, q, L->v0, L->t, 0, NULL, L->Phiq, nc, NULL, NULL, L->ws);
+        for (size_t j = 0; j < nq; j++) {
+            double s = 0.0;
+            for (size_t i = 0; i < nc; i++) s += L->Phiq[i + nc * j] * lam[i];
+            F[j] -= s;
+        }
+    }
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        const size_t o = b->off + dyn__nframe(m);
+        for (size_t i = 0; i < b->nf; i++) {
+            double s = 0.0;
+            for (size_t j = 0; j < b->nf; j++) s += b->Kf[i + b->nf * j] * q[o + j];
+            F[o + i] += s;
+        }
+    }
+}
+
+/* K (nq x nq) at (q, lambda): Kf exactly plus -dF/dq by central
+ * differences with steps fd * scale_j. */
+static void stiffness(lin *L, const double *q, const double *lam, double fd)
+{
+    const dyn_model *m = L->m;
+    const size_t nq = L->nq;
+    memcpy(L->qp, q, nq * sizeof *q);
+    for (size_t j = 0; j < nq; j++) {
+        const double h = fd * fmax(fabs(q[j]), L->scale[j]);
+        L->qp[j] = q[j] + h;
+        force(L, L->qp, lam, L->Fp);
+        L->qp[j] = q[j] - h;
+        force(L, L->qp, lam, L->Fm);
+        L->qp[j] = q[j];
+        for (size_t i = 0; i < nq; i++) L->K[i + nq * j] = -(L->Fp[i] - L->Fm[i]) / (2 * h);
+    }
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        const size_t o = b->off + dyn__nframe(m);
+        for (size_t j = 0; j < b->nf; j++)
+            for (size_t i = 0; i < b->nf; i++)
+                L->K[(o + i) + nq * (o + j)] += b->Kf[i + b->nf * j];
+    }
+}
+
+/* Minimum-norm least-squares solution of A x = b (A m x n, destroyed),
+ * x into b (length max(m, n)). */
+static fx_code minnorm(size_t mr, size_t n, double *A, double *b, fx_ctx *ctx)
+{
+    double *sv = fx_malloc(ctx, mr + n + 1, sizeof *sv);
+    if (!sv) return fx_ctx_code(ctx);
+    lapack_int rank;
+    const size_t ldb = mr > n ? mr : n;
+    lapack_int info = LAPACKE_dgelsd(LAPACK_COL_MAJOR, (lapack_int)mr, (lapack_int)n, 1, A,
+                                     (lapack_int)(mr ? mr : 1), b, (lapack_int)ldb, sv, 1e-13,
+                                     &rank);
+    free(sv);
+    if (info != 0) return FX_FAIL(ctx, FX_EEXTERN, "dgelsd failed (info %d)", (int)info);
+    return FX_OK;
+}
+
+/* Multipliers of the static balance Phiq' lambda = Q (least squares). */
+static fx_code multipliers(lin *L, const double *q, double *lam, fx_ctx *ctx)
+{
+    const size_t nq = L->nq, nc = L->nc;
+    if (!nc) return FX_OK;
+    dyn__assemble(L->m, nq, q, L->v0, L->t, NULL, nq, L->Q, NULL, NULL, L->ws);
+    dyn__constraints(L->m, nq, q, L->v0, L->t, 0, NULL, L->Phiq, nc, NULL, NULL, L->ws);
+    const size_t nb = nq > nc ? nq : nc;
+    double *A = fx_malloc(ctx, nq * nc, sizeof *A), *b = fx_calloc(ctx, nb, sizeof *b);
+    fx_code rc = fx_ctx_code(ctx);
+    if (A && b) {
+        for (size_t i = 0; i < nc; i++)
+            for (size_t j = 0; j < nq; j++) A[j + nq * i] = L->Phiq[i + nc * j];
+        memcpy(b, L->Q, nq * sizeof *b);
+        rc = minnorm(nq, nc, A, b, ctx);
+        if (!rc) memcpy(lam, b, nc * sizeof *lam);
+    }
+    free(A);
+    free(b);
+    return rc;
+}
+
+/* Newton for the static equilibrium: [K Phiq'; Phiq 0] [dq; lambda+] =
+ * [Q; -Phi] (K at the previous lambda), minimum-norm solves. */
+static fx_code equilibrium(lin *L, double *q, double *lam, double fd, double Lc, int *iters,
+                           fx_ctx *ctx)
+{
+    const size_t nq = L->nq, nc = L->nc, n = nq + nc;
+    double *A = fx_malloc(ctx, n * n, sizeof *A), *b = fx_malloc(ctx, n, sizeof *b);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!A || !b) goto done;
+    if ((rc = multipliers(L, q, lam, ctx))) goto done;
+    for (int it = 1; it <= 50; it++) {
+        stiffness(L, q, lam, fd);
+        dyn__assemble(L->m, nq, q, L->v0, L->t, NULL, nq, L->Q, NULL, NULL, L->ws);
+        dyn__constraints(L->m, nq, q, L->v0, L->t, 0, L->Phi, L->Phiq, nc ? nc : 1, NULL,
+                         NULL, L->ws);
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = 0; i < n; i++) {
+                double a = 0.0;
+                if (i < nq && j < nq) a = L->K[i + nq * j];
+                else if (i < nq && j >= nq) a = L->Phiq[(j - nq) + nc * i];
+                else if (i >= nq && j < nq) a = L->Phiq[(i - nq) + nc * j];
+                A[i + n * j] = a;
+            }
+        memcpy(b, L->Q, nq * sizeof *b);
+        for (size_t i = 0; i < nc; i++) b[nq + i] = -L->Phi[i];
+        if ((rc = minnorm(n, n, A, b, ctx))) goto done;
+        double dmax = 0.0;
+        for (size_t j = 0; j < nq; j++) {
+            q[j] += b[j];
+            dmax = fmax(dmax, fabs(b[j]) / L->scale[j]);
+        }
+        memcpy(lam, b + nq, nc * sizeof *lam);
+        *iters = it;
+        fx_debug(ctx, "equilibrium: iteration %d, largest scaled increment %.3g", it, dmax);
+        if (dmax < 1e-12) goto done;
+        if (!isfinite(dmax)) break;
+    }
+    rc = FX_FAIL(ctx, FX_ENOCONV,
+                 "static equilibrium: Newton did not converge in 50 iterations (mechanism "
+                 "size %g); is there a stable equilibrium near the initial pose?", Lc);
+done:
+    free(A);
+    free(b);
+    return rc;
+}
+
+static double fnorm(size_t n, const double *a)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++) s += a[i] * a[i];
+    return sqrt(s);
+}
+
+/* Damping ratios from the state-space pencil [0 I; -K -C] - s [I 0; 0 M]
+ * (nd x nd reduced matrices), each paired with the undamped mode (Z,
+ * M-orthonormal) it correlates best with in the mass metric. */
+static fx_code damping_ratios(size_t nd, const double *Mr, const double *Kr, const double *Cr,
+                              const double *Z, double *zeta, double *dhz, fx_ctx *ctx)
+{
+    const size_t n2 = 2 * nd;
+    double *A = fx_calloc(ctx, n2 * n2, sizeof *A), *B = fx_calloc(ctx, n2 * n2, sizeof *B);
+    double *ar = fx_malloc(ctx, n2, sizeof *ar), *ai = fx_malloc(ctx, n2, sizeof *ai);
+    double *be = fx_malloc(ctx, n2, sizeof *be), *VR = fx_malloc(ctx, n2 * n2, sizeof *VR);
+    double *best = fx_malloc(ctx, nd, sizeof *best), *MZ = fx_malloc(ctx, nd * nd, sizeof *MZ);
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto done;
+    for (size_t i = 0; i < nd; i++) {
+        A[i + n2 * (nd + i)] = 1.0;
+        B[i + n2 * i] = 1.0;
+        for (size_t j = 0; j < nd; j++) {
+            A[(nd + i) + n2 * j] = -Kr[i + nd * j];
+            A[(nd + i) + n2 * (nd + j)] = -Cr[i + nd * j];
+            B[(nd + i) + n2 * (nd + j)] = Mr[i + nd * j];
+        }
+    }
+    lapack_int info = LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)n2, A,
+                                    (lapack_int)n2, B, (lapack_int)n2, ar, ai, be, NULL, 1, VR,
+                                    (lapack_int)n2);
+    if (info != 0) {
+        rc = FX_FAIL(ctx, FX_EEXTERN, "dggev failed (info %d)", (int)info);
+        goto done;
+    }
+    /* MZ = Mr Z: the correlation of x with mode i is |Z_i' Mr x|^2 / x^H Mr x */
+    fx_dense_gemm(0, 0, nd, nd, nd, 1.0, Mr, nd, Z, nd, 0.0, MZ, nd);
+    for (size_t i = 0; i < nd; i++) {
+        zeta[i] = NAN;
+        dhz[i] = NAN;
+        best[i] = 0.0;
+    }
+    for (size_t k = 0; k < n2; k++) {
+        if (!(fabs(be[k]) > 0) || ai[k] < 0) continue;
+        const double sr = ar[k] / be[k], si = ai[k] / be[k];
+        const double *xr = VR + n2 * k, *xi = ai[k] > 0 ? VR + n2 * (k + 1) : NULL;
+        /* x^H Mr x */
+        double xmx = 0.0;
+        for (size_t j = 0; j < nd; j++) {
+            double mr = 0.0, mi = 0.0;
+            for (size_t l = 0; l < nd; l++) {
+                mr += Mr[j + nd * l] * xr[l];
+                if (xi) mi += Mr[j + nd * l] * xi[l];
+            }
+            xmx += xr[j] * mr + (xi ? xi[j] * mi : 0.0);
+        }
+        for (size_t i = 0; i < nd; i++) {
+            double cr = 0.0, ci = 0.0;
+            for (size_t l = 0; l < nd; l++) {
+                cr += MZ[l + nd * i] * xr[l];
+                if (xi) ci += MZ[l + nd * i] * xi[l];
+            }
+            const double c = xmx > 0 ? (cr * cr + ci * ci) / xmx : 0.0;
+            if (c > best[i]) {
+                best[i] = c;
+                const double mag = hypot(sr, si);
+                zeta[i] = si > 0 && mag > 0 ? -sr / mag : NAN;
+                dhz[i] = si / (2 * M_PI);
+            }
+        }
+        if (xi) k++;
+    }
+done:
+    free(A);
+    free(B);
+    free(ar);
+    free(ai);
+    free(be);
+    free(VR);
+    free(best);
+    free(MZ);
+    return rc;
+}
+
+fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **out,
+                      fx_ctx *ctx)
+{
+    dyn_lin_opts o;
+    dyn_lin_opts_default(&o);
+    if (opts) {
+        o.equilibrium = opts->equilibrium;
+        if (opts->fd_step > 0) o.fd_step = opts->fd_step;
+        if (opts->rank_tol > 0) o.rank_tol = opts->rank_tol;
+    }
+    const dyn_model *m = dyn__sim_model(s);
+    const size_t nq = dyn_sim_nq(s), nc = dyn__nc(m), nj = m->njoints;
+    lin L = {m, nq, nc, dyn_sim_time(s), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
+             NULL, NULL, NULL, NULL, NULL};
+    dyn_linear *l = fx_calloc(ctx, 1, sizeof *l);
+    double *VT = NULL, *sv = NULL, *U1 = NULL, *N = NULL, *T = NULL, *Mr = NULL, *Kr = NULL;
+    double *Cr = NULL, *w = NULL, *Z = NULL, *Fz = NULL;
+    size_t nd = 0;
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto fail;
+    const size_t nws = dyn__pk_ws(m) + 4 * nq + dyn__nfmax(m) + 16;
+    double **arr[] = {&L.M, &L.Kt, &L.Ct, &L.K};
+    for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++)
+        *arr[i] = fx_calloc(ctx, nq * nq, sizeof(double));
+    double **vec[] = {&L.Q, &L.v0, &L.qp, &L.Fp, &L.Fm, &L.scale};
+    for (size_t i = 0; i < sizeof vec / sizeof vec[0]; i++)
+        *vec[i] = fx_calloc(ctx, nq, sizeof(double));
+    L.Phi = fx_calloc(ctx, nc + 1, sizeof *L.Phi);
+    L.Phiq = fx_calloc(ctx, nc * nq + 1, sizeof *L.Phiq);
+    L.ws = fx_calloc(ctx, nws, sizeof *L.ws);
+    l->q = fx_malloc(ctx, nq, sizeof *l->q);
+    l->lambda = fx_calloc(ctx, nc + 1, sizeof *l->lambda);
+    if ((rc = fx_ctx_code(ctx))) goto fail;
+    l->nq = nq;
+    l->nc = nc;
+    l->t = L.t;
+    l->njoints = nj;
+    memcpy(l->q, dyn_sim_q(s), nq * sizeof *l->q);
+
+    /* coordinate scales: the mechanism's size for translations */
+    double Lc = 0.0;
+    for (size_t p = 0; p < m->npoints; p++) Lc = fmax(Lc, fnorm(3, m->points[p].x));
+    if (!(Lc > 0)) Lc = 1.0;
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        const size_t nfr = dyn__nframe(m);
+        for (size_t k = 0; k < nfr; k++)
+            L.scale[b->off + k] = (m->dim == 3 ? k < 3 : k < 2) ? Lc : 1.0;
+        for (size_t j = 0; j < b->nf; j++) {
+            const double mjj = b->Mf[j + b->nf * j];
+            L.scale[b->off + nfr + j] = mjj > 0 && b->m > 0 ? Lc * sqrt(b->m / mjj) : Lc;
+        }
+    }
+
+    if (o.equilibrium) {
+        if ((rc = equilibrium(&L, l->q, l->lambda, o.fd_step, Lc, &l->eq_iters, ctx)))
+            goto fail;
+    } else if ((rc = multipliers(&L, l->q, l->lambda, ctx)))
+        goto fail;
+    stiffness(&L, l->q, l->lambda, o.fd_step);
+    dyn__assemble(m, nq, l->q, L.v0, L.t, L.M, nq, L.Q, L.Kt, L.Ct, L.ws);
+    dyn__constraints(m, nq, l->q, L.v0, L.t, 0, L.Phi, L.Phiq, nc ? nc : 1, NULL, NULL, L.ws);
+
+    /* null space of Phiq: the right singular vectors beyond the rank */
+    N = fx_malloc(ctx, nq * nq, sizeof *N);
+    if ((rc = fx_ctx_code(ctx))) goto fail;
+    size_t rank = 0;
+    if (nc) {
+        VT = fx_malloc(ctx, nq * nq, sizeof *VT);
+        sv = fx_malloc(ctx, nc + nq, sizeof *sv);
+        U1 = fx_malloc(ctx, nc * nq, sizeof *U1);
+        if ((rc = fx_ctx_code(ctx))) goto fail;
+        memcpy(U1, L.Phiq, nc * nq * sizeof *U1);
+        double *superb = sv + (nc < nq ? nc : nq);
+        lapack_int info = LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'N', 'A', (lapack_int)nc,
+                                         (lapack_int)nq, U1, (lapack_int)nc, sv, NULL, 1, VT,
+                                         (lapack_int)nq, superb);
+        if (info != 0) {
+            rc = FX_FAIL(ctx, FX_EEXTERN, "dgesvd of the constraint Jacobian failed (info %d)",
+                         (int)info);
+            goto fail;
+        }
+        const size_t ns = nc < nq ? nc : nq;
+        for (size_t i = 0; i < ns; i++)
+            if (sv[i] > o.rank_tol * sv[0]) rank++;
+        nd = nq - rank;
+        for (size_t k = 0; k < nd; k++)
+            for (size_t i = 0; i < nq; i++) N[i + nq * k] = VT[(rank + k) + nq * i];
+    } else {
+        nd = nq;
+        memset(N, 0, nq * nq * sizeof *N);
+        for (size_t i = 0; i < nq; i++) N[i + nq * i] = 1.0;
+    }
+    l->rank = rank;
+    l->nmodes = nd;
+    if (nd == 0) {
+        rc = FX_FAIL(ctx, FX_EINVAL,
+                     "the mechanism has no degree of freedom at t = %g (%zu coordinates, "
+                     "%zu independent constraints): nothing to linearise", L.t, nq, rank);
+        goto fail;
+    }
+
+    /* reduced matrices N'MN, N'KN, N'CN */
+    T = fx_malloc(ctx, nq * nd, sizeof *T);
+    Mr = fx_malloc(ctx, nd * nd, sizeof *Mr);
+    Kr = fx_malloc(ctx, nd * nd, sizeof *Kr);
+    Cr = fx_malloc(ctx, nd * nd, sizeof *Cr);
+    w = fx_malloc(ctx, nd, sizeof *w);
+    Z = fx_malloc(ctx, nd * nd, sizeof *Z);
+    Fz = fx_malloc(ctx, nd * nd, sizeof *Fz);
+    l->freq_hz = fx_malloc(ctx, nd, sizeof *l->freq_hz);
+    l->zeta = fx_calloc(ctx, nd, sizeof *l->zeta);
+    l->damped_hz = fx_malloc(ctx, nd, sizeof *l->damped_hz);
+    l->shape = fx_malloc(ctx, nq * nd, sizeof *l->shape);
+    l->joint_shape = fx_calloc(ctx, nj * nd + 1, sizeof *l->joint_shape);
+    if ((rc = fx_ctx_code(ctx))) goto fail;
+    const double *mats[3] = {L.M, L.K, L.Ct};
+    double *red[3] = {Mr, Kr, Cr};
+    for (int k = 0; k < 3; k++) {
+        fx_dense_gemm(0, 0, nq, nd, nq, 1.0, mats[k], nq, N, nq, 0.0, T, nq);
+        fx_dense_gemm(1, 0, nd, nd, nq, 1.0, N, nq, T, nq, 0.0, red[k], nd);
+    }
+    /* residual of the static balance on the null space */
+    {
+        double qn = fnorm(nq, L.Q), r = 0.0;
+        for (size_t i = 0; i < nq; i++) L.Fp[i] = L.Q[i];
+        for (size_t j = 0; j < nq && nc; j++)
+            for (size_t i = 0; i < nc; i++) L.Fp[j] -= L.Phiq[i + nc * j] * l->lambda[i];
+        for (size_t k = 0; k < nd; k++) {
+            double d = 0.0;
+            for (size_t i = 0; i < nq; i++) d += N[i + nq * k] * L.Fp[i];
+            r += d * d;
+        }
+        l->residual = qn > 0 ? sqrt(r) / qn : 0.0;
+        if (l->residual > 1e-6)
+            fx_warn(ctx, "the configuration at t = %g is not a static equilibrium (residual "
+                    "%.3g of the applied forces): the frequencies are those of the frozen "
+                    "pose; ask for the equilibrium to linearise about a balanced one",
+                    L.t, l->residual);
+    }
+    double kn = 0.0, ka = 0.0, cn = 0.0, mn = 0.0;
+    for (size_t j = 0; j < nd; j++)
+        for (size_t i = 0; i < nd; i++) {
+            kn = fmax(kn, fabs(Kr[i + nd * j]));
+            ka = fmax(ka, fabs(Kr[i + nd * j] - Kr[j + nd * i]));
+            cn = fmax(cn, fabs(Cr[i + nd * j]));
+            mn = fmax(mn, fabs(Mr[i + nd * j]));
+        }
+    l->asym = kn > 0 ? ka / kn : 0.0;
+    if (l->asym > 1e-6)
+        fx_warn(ctx, "the tangent stiffness is not symmetric on the constraint null space "
+                "(%.3g relative; non-conservative loads?): its symmetric part is used",
+                l->asym);
+    for (size_t j = 0; j < nd; j++)
+        for (size_t i = 0; i < j; i++)
+            Kr[i + nd * j] = Kr[j + nd * i] = 0.5 * (Kr[i + nd * j] + Kr[j + nd * i]);
+    l->damped = cn > 0;
+    /* undamped: N'KN z = w^2 N'MN z */
+    memcpy(Z, Kr, nd * nd * sizeof *Z);
+    memcpy(Fz, Mr, nd * nd * sizeof *Fz);
+    if (LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', (lapack_int)nd, Fz, (lapack_int)nd) != 0) {
+        rc = FX_FAIL(ctx, FX_ENOTSPD,
+                     "the mass matrix on the constraint null space is not positive definite "
+                     "(largest entry %g): a coordinate without inertia that no constraint "
+                     "holds?", mn);
+        goto fail;
+    }
+    memcpy(Fz, Mr, nd * nd * sizeof *Fz);
+    if ((rc = fx_dense_sygv(nd, Z, nd, Fz, nd, w, ctx))) goto fail;
+    for (size_t k = 0; k < nd; k++) {
+        const double f = sqrt(fabs(w[k])) / (2 * M_PI);
+        l->freq_hz[k] = w[k] < 0 ? -f : f;
+        l->damped_hz[k] = l->freq_hz[k];
+    }
+    fx_dense_gemm(0, 0, nq, nd, nd, 1.0, N, nq, Z, nd, 0.0, l->shape, nq);
+    if (l->damped &&
+        (rc = damping_ratios(nd, Mr, Kr, Cr, Z, l->zeta, l->damped_hz, ctx)))
+        goto fail;
+    for (size_t k = 0; k < nd; k++)
+        for (size_t j = 0; j < nj; j++) {
+            double rate = 0.0;
+            (void)dyn__joint_coord(m, j, l->q, l->shape + nq * k, &rate, L.ws);
+            l->joint_shape[j + nj * k] = rate;
+        }
+    goto done;
+fail:
+    dyn_linear_destroy(&l);
+done:
+    free(L.M);
+    free(L.Kt);
+    free(L.Ct);
+    free(L.K);
+    free(L.Q);
+    free(L.v0);
+    free(L.qp);
+    free(L.Fp);
+    free(L.Fm);
+    free(L.scale);
+    free(L.Phi);
+    free(L.Phiq);
+    free(L.ws);
+    free(VT);
+    free(sv);
+    free(U1);
+    free(N);
+    free(T);
+    free(Mr);
+    free(Kr);
+    free(Cr);
+    free(w);
+    free(Z);
+    free(Fz);
+    if (!rc) *out = l;
+    return rc;
+}

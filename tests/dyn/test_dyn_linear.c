@@ -1,0 +1,576 @@
+/* Linearisation about a configuration (dyn_linearize) against independent
+ * closed forms and a full FE model:
+ * - pendulums: a point mass sqrt(g/l), a uniform rod sqrt(3g/2l); planar,
+ *   spatial on a revolute (Euler-parameter normalisation rows in the null
+ *   space) and on a spherical joint (two swings and a free spin);
+ *   from a displaced pose with the equilibrium search, and the warning
+ *   without it;
+ * - a rigid link on a torsion spring-damper: sqrt(k/J), zeta = c/2sqrt(kJ);
+ *   with gravity and a preload, the equilibrium k (q - q0) = -m g a cos q
+ *   and w^2 = (k - m g a sin q)/J;
+ * - a rigid four-bar hanging under gravity: w^2 = -Qg'(a2*) / I(a2*) of the
+ *   one-DOF Lagrange model (fourbar_ref.h) at the equilibrium Qg(a2*) = 0;
+ *   a locked crank (prescribed constant motion) leaves no freedom;
+ * - a flexible cantilever (fe beams reduced by Craig-Bampton, clamped to
+ *   ground through a fixed joint): the body's own fixed-interface
+ *   eigenvalues, the Euler-Bernoulli ones within the mesh error, and with
+ *   Rayleigh damping zeta = alpha/2w + beta w/2;
+ * - an L-shaped frame of two such links joined by a locked (fixed) joint at
+ *   right angles: the full FE model of the same frame (one beam mesh,
+ *   dense eigenproblem), exactly with every fixed-interface mode kept and
+ *   within the truncation error with a few. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "beam_link.h"
+#include "flexcms/dense.h"
+#include "flexcms/dyn.h"
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"   /* fb_rk4: only the statics here */
+#include "fourbar_ref.h"
+#pragma GCC diagnostic pop
+#include "fx_test.h"
+
+static fx_ctx *ctx;
+static const double gacc = 9.81;
+
+static void report(void)
+{
+    char buf[1200];
+    fprintf(stderr, "  error: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+    fx_ctx_clear(ctx);
+}
+
+/* Simulation of m (assembled, not stepped) and its linearisation. */
+static dyn_linear *linearize(dyn_model *m, int equilibrium, dyn_sim **ps)
+{
+    dyn_opts o;
+    dyn_opts_default(&o);
+    dyn_sim *s = NULL;
+    dyn_linear *l = NULL;
+    dyn_lin_opts lo;
+    dyn_lin_opts_default(&lo);
+    lo.equilibrium = equilibrium;
+    if (dyn_sim_create(&s, m, &o, ctx) || dyn_linearize(s, &lo, &l, ctx)) report();
+    if (ps) *ps = s;
+    else dyn_sim_destroy(&s);
+    return l;
+}
+
+/* A planar or spatial pendulum: body frame at the pivot, centre of mass at
+ * distance l along the body's -y (hanging), inertia about the centre of
+ * mass Jc (rod about a transverse axis, Ja about its own axis), pivot
+ * revolute (z) or spherical. */
+static dyn_model *pendulum(int dim, double mass, double l, double Jc, double Ja,
+                           dyn_joint_type jt, double angle)
+{
+    dyn_model *m = NULL;
+    if (dyn_model_create(&m, dim, ctx)) return NULL;
+    dyn_rigid r = {mass, {0, -l, 0}, Jc, {Jc, Ja, Jc, 0, 0, 0}};
+    dyn_pose pose = {{0, 0, 0}, angle, {cos(angle / 2), 0, 0, sin(angle / 2)}};
+    size_t b, p0, p1;
+    const double z[3] = {0, 0, 0}, ax[3] = {0, 0, 1};
+    const double g[3] = {0, -gacc, 0};
+    int ok = dyn_add_rigid(m, "bob", &r, &pose, &b, ctx) == FX_OK;
+    ok &= dyn_add_point(m, 0, "O", z, &p0, ctx) == FX_OK;
+    ok &= dyn_add_point(m, b, "bob.O", z, &p1, ctx) == FX_OK;
+    ok &= dyn_add_joint(m, jt, "pivot", p0, p1, jt == DYN_REVOLUTE && dim == 3 ? ax : NULL,
+                        NULL, ctx) == FX_OK;
+    dyn_set_gravity(m, g);
+    if (!ok) {
+        report();
+        dyn_model_destroy(&m);
+    }
+    return m;
+}
+
+static void test_pendulums(void)
+{
+    const double l = 0.7, mass = 2.0, f_point = sqrt(gacc / l) / (2 * M_PI);
+    const double f_rod = sqrt(3 * gacc / (2 * 2 * l)) / (2 * M_PI);  /* rod of length 2l */
+    const double Jrod = mass * (2 * l) * (2 * l) / 12;
+    for (int dim = 2; dim <= 3; dim++) {
+        dyn_model *m = pendulum(dim, mass, l, 0.0, 0.0, DYN_REVOLUTE, 0.0);
+        dyn_linear *lin = m ? linearize(m, 0, NULL) : NULL;
+        EXPECT(lin != NULL);
+        if (lin) {
+            EXPECT_EQ_INT(lin->nmodes, 1);
+            EXPECT_NEAR(lin->freq_hz[0], f_point, 1e-8, 0.0);
+            EXPECT_NEAR(lin->residual, 0.0, 0.0, 1e-12);
+            EXPECT_EQ_INT(lin->damped, 0);
+            EXPECT_NEAR(fabs(lin->joint_shape[0]), 1 / sqrt(mass * l * l), 1e-8, 0.0);
+            fprintf(stderr, "point pendulum dim %d: %.10f Hz vs sqrt(g/l)/2pi %.10f Hz "
+                    "(%zu coordinates, %zu constraints)\n", dim, lin->freq_hz[0], f_point,
+                    lin->nq, lin->nc);
+        }
+        dyn_linear_destroy(&lin);
+        dyn_model_destroy(&m);
+        /* compound: uniform rod 2l, centre of mass at l */
+        m = pendulum(dim, mass, l, Jrod, 1e-3, DYN_REVOLUTE, 0.0);
+        lin = m ? linearize(m, 0, NULL) : NULL;
+        EXPECT(lin != NULL);
+        if (lin) EXPECT_NEAR(lin->freq_hz[0], f_rod, 1e-8, 0.0);
+        if (lin) fprintf(stderr, "rod pendulum dim %d: %.10f Hz vs sqrt(3g/2L)/2pi %.10f Hz\n",
+                         dim, lin->freq_hz[0], f_rod);
+        dyn_linear_destroy(&lin);
+        dyn_model_destroy(&m);
+        /* displaced by 0.4 rad: the equilibrium search brings it back */
+        m = pendulum(dim, mass, l, Jrod, 1e-3, DYN_REVOLUTE, 0.4);
+        lin = m ? linearize(m, 1, NULL) : NULL;
+        EXPECT(lin != NULL);
+        if (lin) {
+            EXPECT_NEAR(lin->freq_hz[0], f_rod, 1e-8, 0.0);
+            EXPECT(lin->eq_iters >= 2);
+            fprintf(stderr, "rod pendulum dim %d from 0.4 rad: equilibrium in %d Newton "
+                    "iterations, %.10f Hz\n", dim, lin->eq_iters, lin->freq_hz[0]);
+        }
+        dyn_linear_destroy(&lin);
+        /* without it: the frozen pose, flagged by the residual */
+        const size_t nw = fx_ctx_nwarnings(ctx);
+        lin = m ? linearize(m, 0, NULL) : NULL;
+        EXPECT(lin != NULL);
+        if (lin) {
+            EXPECT(lin->residual > 0.1);
+            EXPECT(fx_ctx_nwarnings(ctx) == nw + 1);
+        }
+        dyn_linear_destroy(&lin);
+        dyn_model_destroy(&m);
+    }
+    /* spherical joint: two swings at the compound frequency, a free spin */
+    dyn_model *m = pendulum(3, mass, l, Jrod, 1e-3, DYN_SPHERICAL, 0.0);
+    dyn_linear *lin = m ? linearize(m, 0, NULL) : NULL;
+    EXPECT(lin != NULL);
+    if (lin) {
+        EXPECT_EQ_INT(lin->nmodes, 3);
+        EXPECT_NEAR(lin->freq_hz[0], 0.0, 0.0, 1e-5);
+        EXPECT_NEAR(lin->freq_hz[1], f_rod, 1e-8, 0.0);
+        EXPECT_NEAR(lin->freq_hz[2], f_rod, 1e-8, 0.0);
+        fprintf(stderr, "spherical rod pendulum: %.3g, %.10f, %.10f Hz (nq %zu, nc %zu, "
+                "rank %zu)\n", lin->freq_hz[0], lin->freq_hz[1], lin->freq_hz[2], lin->nq,
+                lin->nc, lin->rank);
+    }
+    dyn_linear_destroy(&lin);
+    dyn_model_destroy(&m);
+}
+
+/* A rigid link (uniform, length a2 = 2a, frame at the pivot, along x) on a
+ * torsion spring-damper torque -k (q - q0) - c qd. */
+static dyn_model *spring_link(double mass, double len, double k, double c, double q0,
+                              double pose, double gy)
+{
+    dyn_model *m = NULL;
+    if (dyn_model_create(&m, 2, ctx)) return NULL;
+    dyn_rigid r = {mass, {len / 2, 0, 0}, mass * len * len / 12, {0}};
+    dyn_pose p = {{0, 0, 0}, pose, {0}};
+    size_t b, p0, p1, j;
+    const double z[3] = {0, 0, 0}, g[3] = {0, gy, 0};
+    char torque[128];
+    snprintf(torque, sizeof torque, "-%.17g*(q - %.17g) - %.17g*qd", k, q0, c);
+    int ok = dyn_add_rigid(m, "link", &r, &p, &b, ctx) == FX_OK;
+    ok &= dyn_add_point(m, 0, "O", z, &p0, ctx) == FX_OK;
+    ok &= dyn_add_point(m, b, "link.O", z, &p1, ctx) == FX_OK;
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "J", p0, p1, NULL, &j, ctx) == FX_OK;
+    ok &= dyn_drive_force(m, j, torque, "test", ctx) == FX_OK;
+    dyn_set_gravity(m, g);
+    if (!ok) {
+        report();
+        dyn_model_destroy(&m);
+    }
+    return m;
+}
+
+static void test_torsion_spring(void)
+{
+    const double mass = 1.5, len = 0.8, k = 40.0, c = 0.3, J = mass * len * len / 3;
+    dyn_model *m = spring_link(mass, len, k, c, 0.0, 0.0, 0.0);
+    dyn_linear *lin = m ? linearize(m, 0, NULL) : NULL;
+    EXPECT(lin != NULL);
+    const double w = sqrt(k / J), zeta = c / (2 * sqrt(k * J));
+    if (lin) {
+        EXPECT_NEAR(lin->freq_hz[0], w / (2 * M_PI), 1e-8, 0.0);
+        EXPECT_EQ_INT(lin->damped, 1);
+        EXPECT_NEAR(lin->zeta[0], zeta, 1e-8, 0.0);
+        EXPECT_NEAR(lin->damped_hz[0], w * sqrt(1 - zeta * zeta) / (2 * M_PI), 1e-8, 0.0);
+        fprintf(stderr, "torsion spring: %.10f Hz (sqrt(k/J) %.10f), zeta %.10f (c/2sqrt(kJ) "
+                "%.10f)\n", lin->freq_hz[0], w / (2 * M_PI), lin->zeta[0], zeta);
+    }
+    dyn_linear_destroy(&lin);
+    dyn_model_destroy(&m);
+    /* with gravity and a preload q0 = 0.5: equilibrium by Newton here */
+    const double q0 = 0.5, a = len / 2, mga = mass * gacc * a;
+    double qs = q0;
+    for (int it = 0; it < 50; it++)
+        qs -= (-k * (qs - q0) - mga * cos(qs)) / (-k + mga * sin(qs));
+    const double w2 = (k - mga * sin(qs)) / J;
+    m = spring_link(mass, len, k, 0.0, q0, 0.1, -gacc);
+    dyn_sim *s = NULL;
+    lin = m ? linearize(m, 1, &s) : NULL;
+    EXPECT(lin != NULL);
+    if (lin) {
+        EXPECT_NEAR(lin->q[2], qs, 1e-10, 0.0);
+        EXPECT_NEAR(lin->freq_hz[0], sqrt(w2) / (2 * M_PI), 1e-8, 0.0);
+        EXPECT_EQ_INT(lin->damped, 0);
+        fprintf(stderr, "torsion spring under gravity: equilibrium %.12f rad (closed form "
+                "%.12f), %.10f Hz vs %.10f Hz\n", lin->q[2], qs, lin->freq_hz[0],
+                sqrt(w2) / (2 * M_PI));
+    }
+    dyn_linear_destroy(&lin);
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+/* Rigid four-bar matching fb_ref; the crank joint "A1" optionally locked. */
+static dyn_model *fourbar(const fb_ref *f, double a2, int lock)
+{
+    dyn_model *m = NULL;
+    if (dyn_model_create(&m, 2, ctx)) return NULL;
+    double a3, a4;
+    fb_pos(f, a2, &a3, &a4);
+    const double len[3] = {f->l2, f->l3, f->l4}, ms[3] = {f->m2, f->m3, f->m4};
+    const double ang[3] = {a2, a3, a4};
+    const double org[3][2] = {{0, 0}, {f->l2 * cos(a2), f->l2 * sin(a2)}, {f->l1, 0}};
+    size_t b[3], p[8], j;
+    int ok = 1;
+    const double z[3] = {0, 0, 0}, o4[3] = {f->l1, 0, 0}, g[3] = {0, f->gy, 0};
+    ok &= dyn_add_point(m, 0, "O2", z, &p[0], ctx) == FX_OK;
+    ok &= dyn_add_point(m, 0, "O4", o4, &p[1], ctx) == FX_OK;
+    for (int i = 0; i < 3; i++) {
+        char name[8], n0[16], n1[16];
+        snprintf(name, sizeof name, "L%d", i + 2);
+        snprintf(n0, sizeof n0, "L%d.0", i + 2);
+        snprintf(n1, sizeof n1, "L%d.1", i + 2);
+        dyn_rigid r = {ms[i], {len[i] / 2, 0, 0}, ms[i] * len[i] * len[i] / 12, {0}};
+        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i], {0}};
+        const double e[3] = {len[i], 0, 0};
+        ok &= dyn_add_rigid(m, name, &r, &pose, &b[i], ctx) == FX_OK;
+        ok &= dyn_add_point(m, b[i], n0, z, &p[2 + 2 * i], ctx) == FX_OK;
+        ok &= dyn_add_point(m, b[i], n1, e, &p[3 + 2 * i], ctx) == FX_OK;
+    }
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "A1", p[0], p[2], NULL, &j, ctx) == FX_OK;
+    if (lock) {
+        char expr[64];
+        snprintf(expr, sizeof expr, "%.17g", a2);
+        ok &= dyn_drive_motion(m, j, expr, "test", ctx) == FX_OK;
+    }
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "B", p[3], p[4], NULL, NULL, ctx) == FX_OK;
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "C", p[5], p[7], NULL, NULL, ctx) == FX_OK;
+    ok &= dyn_add_joint(m, DYN_REVOLUTE, "D", p[1], p[6], NULL, NULL, ctx) == FX_OK;
+    dyn_set_gravity(m, g);
+    if (!ok) {
+        report();
+        dyn_model_destroy(&m);
+    }
+    return m;
+}
+
+static void test_fourbar(void)
+{
+    fb_ref f = {0.3, 0.1, 0.35, 0.25, 0.5, 1.2, 0.9, -gacc, 0.0, 0.0, 1.0};
+    /* the stable equilibrium: Qg = -dV/da2 changes sign from + to - */
+    double a2s = NAN, prev = 0.0;
+    const int nscan = 720;
+    for (int i = 0; i <= nscan; i++) {
+        const double a = 2 * M_PI * i / nscan;
+        double I, Qg;
+        fb_inertia(&f, a, &I, &Qg);
+        if (i > 0 && prev > 0 && Qg <= 0) {
+            double lo = a - 2 * M_PI / nscan, hi = a;
+            for (int k = 0; k < 100; k++) {
+                const double mid = 0.5 * (lo + hi);
+                fb_inertia(&f, mid, &I, &Qg);
+                if (Qg > 0) lo = mid;
+                else hi = mid;
+            }
+            a2s = 0.5 * (lo + hi);
+            break;
+        }
+        prev = Qg;
+    }
+    EXPECT(isfinite(a2s));
+    double I, Qg, Qp, Qm;
+    const double e = 1e-5;
+    fb_inertia(&f, a2s, &I, &Qg);
+    fb_inertia(&f, a2s + e, &I, &Qp);
+    fb_inertia(&f, a2s - e, &I, &Qm);
+    fb_inertia(&f, a2s, &I, &Qg);
+    const double w2 = -(Qp - Qm) / (2 * e) / I, fref = sqrt(w2) / (2 * M_PI);
+    dyn_model *m = fourbar(&f, a2s + 0.15, 0);
+    dyn_sim *s = NULL;
+    dyn_linear *lin = m ? linearize(m, 1, &s) : NULL;
+    EXPECT(lin != NULL);
+    if (lin) {
+        size_t jA;
+        EXPECT(dyn_joint_find(m, "A1", &jA));
+        EXPECT_EQ_INT(lin->nmodes, 1);
+        EXPECT_NEAR(lin->q[2], a2s, 1e-8, 0.0);
+        EXPECT_NEAR(lin->freq_hz[0], fref, 1e-6, 0.0);
+        /* the crank's share of the mode: unit modal mass I(a2) sA^2 = 1 */
+        EXPECT_NEAR(fabs(lin->joint_shape[jA]), 1 / sqrt(I), 1e-6, 0.0);
+        fprintf(stderr, "hanging four-bar: equilibrium a2 = %.10f (Lagrange %.10f) in %d "
+                "iterations; %.10f Hz vs sqrt(-Qg'/I)/2pi %.10f Hz (rel. %.2g); %zu coordinates, "
+                "%zu constraints\n", lin->q[2], a2s, lin->eq_iters, lin->freq_hz[0], fref,
+                fabs(lin->freq_hz[0] / fref - 1), lin->nq, lin->nc);
+    }
+    dyn_linear_destroy(&lin);
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+    /* the crank locked: no freedom left */
+    m = fourbar(&f, a2s, 1);
+    dyn_opts o;
+    dyn_opts_default(&o);
+    if (m) EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        EXPECT(dyn_linearize(s, NULL, &lin, ctx) == FX_EINVAL);
+        char buf[1200];
+        fprintf(stderr, "locked four-bar: %s\n",
+                fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+        EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "no degree of freedom");
+        fx_ctx_clear(ctx);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
+/* ---- flexible ---------------------------------------------------------- */
+
+/* Adds a beam link clamped at its node 1 (frame there) posed at (x, y,
+ * angle); points "NAME.a" (node 1) and "NAME.b" (tip). */
+static int add_link(dyn_model *m, const char *name, const link_props *lp, double x, double y,
+                    double angle, const dyn_flex_opts *fo, size_t *body, size_t *pa, size_t *pb)
+{
+    red_body *rb = beam_link(lp, ctx);
+    if (!rb) return 0;
+    dyn_pose pose = {{x, y, 0}, angle, {0}};
+    char na[80], nb[80];
+    snprintf(na, sizeof na, "%s.a", name);
+    snprintf(nb, sizeof nb, "%s.b", name);
+    int ok = dyn_add_flexible(m, name, &rb, fo, &pose, body, ctx) == FX_OK;
+    ok = ok && dyn_add_node_point(m, *body, na, 1, pa, ctx) == FX_OK;
+    ok = ok && dyn_add_node_point(m, *body, nb, lp->nel + 1, pb, ctx) == FX_OK;
+    return ok;
+}
+
+static void test_cantilever(void)
+{
+    link_props lp = {0.5, 7.1e10, 40e-6, 9e-9, 2770, 12, 8};
+    /* the body's own clamped frequencies: its CB model with node 1 fixed */
+    red_body *rb = beam_link(&lp, ctx);
+    EXPECT(rb != NULL);
+    if (!rb) {
+        report();
+        return;
+    }
+    unsigned char *fixed = calloc(rb->n, 1);
+    for (size_t k = 0; k < rb->nb; k++) fixed[k] = rb->bnode[k] == 1;
+    size_t nfree = 0;
+    double *lam = NULL, *Q = NULL;
+    EXPECT_OK(ctx, red_body_modes(rb, rb->nm, fixed, &nfree, &lam, &Q, ctx));
+    red_body_destroy(&rb);
+    free(fixed);
+    free(Q);
+    const double EI = lp.E * lp.I, rA = lp.rho * lp.A;
+    const double beta[3] = {1.87510406871196, 4.69409113297418, 7.85475743823761};
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_CLAMPED;
+    fo.node_a = 1;
+    for (int damped = 0; damped <= 1; damped++) {
+        if (damped) {
+            fo.damping = DYN_DAMP_RAYLEIGH;
+            fo.alpha = 3.0;
+            fo.beta = 2e-5;
+        }
+        dyn_model *m = NULL;
+        EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
+        size_t b, pa, pb, pg;
+        const double z[3] = {0.2, -0.1, 0};
+        int ok = add_link(m, "beam", &lp, z[0], z[1], 0.7, &fo, &b, &pa, &pb);
+        ok = ok && dyn_add_point(m, 0, "wall", z, &pg, ctx) == FX_OK;
+        ok = ok && dyn_add_joint(m, DYN_FIXED, "clamp", pg, pa, NULL, NULL, ctx) == FX_OK;
+        EXPECT(ok);
+        dyn_linear *lin = ok ? linearize(m, 0, NULL) : NULL;
+        EXPECT(lin != NULL);
+        if (lin && lam) {
+            EXPECT_EQ_INT(lin->nmodes, nfree);
+            double worst = 0.0;
+            for (size_t k = 0; k < nfree && k < lin->nmodes; k++) {
+                const double fr = sqrt(lam[k]) / (2 * M_PI);
+                worst = fmax(worst, fabs(lin->freq_hz[k] / fr - 1));
+            }
+            EXPECT_NEAR(worst, 0.0, 0.0, 1e-9);
+            for (int k = 0; k < 3; k++) {
+                /* the nearest linearised frequency: axial modes lie between */
+                const double feb = beta[k] * beta[k] * sqrt(EI / (rA * pow(lp.L, 4))) / (2 * M_PI);
+                size_t near = 0;
+                for (size_t i = 1; i < lin->nmodes; i++)
+                    if (fabs(lin->freq_hz[i] - feb) < fabs(lin->freq_hz[near] - feb)) near = i;
+                EXPECT_NEAR(lin->freq_hz[near], feb, 1e-3, 0.0);
+                if (!damped)
+                    fprintf(stderr, "cantilever bending mode %d (linearised mode %zu): %.6f Hz, "
+                            "reduced body %.6f Hz, Euler-Bernoulli %.6f Hz\n", k + 1, near + 1,
+                            lin->freq_hz[near], sqrt(lam[near]) / (2 * M_PI), feb);
+            }
+            for (size_t k = 0; damped && k < lin->nmodes; k++) {
+                const double w = 2 * M_PI * lin->freq_hz[k];
+                const double zr = fo.alpha / (2 * w) + fo.beta * w / 2;
+                if (zr < 0.3) EXPECT_NEAR(lin->zeta[k], zr, 1e-8, 0.0);
+                else if (zr > 1) EXPECT(isnan(lin->zeta[k]));   /* overdamped */
+                if (k < 3)
+                    fprintf(stderr, "cantilever mode %zu, Rayleigh (%g, %g): zeta %.8f vs "
+                            "alpha/2w + beta w/2 %.8f\n", k + 1, fo.alpha, fo.beta,
+                            lin->zeta[k], fo.alpha / (2 * w) + fo.beta * w / 2);
+            }
+            if (!damped)
+                fprintf(stderr, "cantilever: %zu modes, largest deviation from the body's own "
+                        "clamped frequencies %.2g\n", lin->nmodes, worst);
+        }
+        dyn_linear_destroy(&lin);
+        dyn_model_destroy(&m);
+    }
+    free(lam);
+}
+
+/* Full FE model of the L frame: nel beams along x from (0, 0) to (L1, 0),
+ * nel beams along y from there to (L1, L2), clamped at node 1; its lowest
+ * frequencies by a dense generalized eigenproblem. */
+static double *frame_fe(const link_props *a, const link_props *b, size_t *nfreq)
+{
+    fe_model *m = NULL;
+    fe_system *sys = NULL;
+    double *K = NULL, *M = NULL, *w = NULL;
+    if (fe_model_create(&m, 2, ctx)) goto done;
+    int ok = 1;
+    for (int k = 0; k <= a->nel; k++)
+        ok &= fe_model_add_node(m, k + 1, a->L * k / a->nel, 0, 0, ctx) == FX_OK;
+    for (int k = 1; k <= b->nel; k++)
+        ok &= fe_model_add_node(m, a->nel + 1 + k, a->L, b->L * k / b->nel, 0, ctx) == FX_OK;
+    const link_props *lp[2] = {a, b};
+    for (int s = 0; s < 2; s++) {
+        fe_material mat = {"", lp[s]->E, 0.3, lp[s]->rho};
+        snprintf(mat.name, sizeof mat.name, "m%d", s);
+        fe_section sec = {0};
+        snprintf(sec.name, sizeof sec.name, "s%d", s);
+        int im, is;
+        ok &= fe_model_add_material(m, &mat, &im, ctx) == FX_OK;
+        sec.kind = FE_SEC_BEAM;
+        sec.material = im;
+        sec.area = lp[s]->A;
+        sec.Iz = sec.Iy = lp[s]->I;
+        sec.J = 2 * lp[s]->I;
+        ok &= fe_model_add_section(m, &sec, &is, ctx) == FX_OK;
+        for (int e = 0; e < lp[s]->nel; e++) {
+            const long n0 = s == 0 ? e + 1 : a->nel + 1 + e;
+            const long nodes[2] = {n0, n0 + 1};
+            ok &= fe_model_add_element(m, 100 * s + e + 1, FE_BEAM2, nodes, is, ctx) == FX_OK;
+        }
+    }
+    ok &= fe_model_add_spc(m, 1, FE_DOFS_ALL, ctx) == FX_OK;
+    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
+    if (!ok || fe_assemble(m, &ao, &sys, ctx)) goto done;
+    const size_t n = fe_system_ndof(sys);
+    K = calloc(n * n, sizeof *K);
+    M = calloc(n * n, sizeof *M);
+    w = calloc(n, sizeof *w);
+    const cholmod_sparse *S[2] = {fe_system_K(sys), fe_system_M(sys)};
+    double *D[2] = {K, M};
+    for (int k = 0; k < 2; k++) {
+        const fx_idx *p = S[k]->p, *i = S[k]->i;
+        const double *x = S[k]->x;
+        for (size_t j = 0; j < n; j++)
+            for (fx_idx q = p[j]; q < p[j + 1]; q++) {
+                D[k][i[q] + n * j] = x[q];
+                D[k][j + n * i[q]] = x[q];
+            }
+    }
+    if (fx_dense_sygv(n, K, n, M, n, w, ctx)) {
+        free(w);
+        w = NULL;
+        goto done;
+    }
+    for (size_t k = 0; k < n; k++) w[k] = sqrt(w[k]) / (2 * M_PI);
+    *nfreq = n;
+done:
+    if (fx_ctx_code(ctx)) report();
+    free(K);
+    free(M);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&m);
+    return w;
+}
+
+/* Two reduced links joined at a locked joint (fixed) at right angles,
+ * clamped to ground at the first link's root. */
+static dyn_linear *frame_dyn(const link_props *a, const link_props *b)
+{
+    dyn_model *m = NULL;
+    if (dyn_model_create(&m, 2, ctx)) return NULL;
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_CLAMPED;
+    fo.node_a = 1;
+    size_t b1, b2, p1a, p1b, p2a, p2b, pg;
+    const double z[3] = {0, 0, 0};
+    int ok = add_link(m, "lower", a, 0, 0, 0, &fo, &b1, &p1a, &p1b);
+    ok = ok && add_link(m, "upper", b, a->L, 0, M_PI / 2, &fo, &b2, &p2a, &p2b);
+    ok = ok && dyn_add_point(m, 0, "base", z, &pg, ctx) == FX_OK;
+    ok = ok && dyn_add_joint(m, DYN_FIXED, "shoulder", pg, p1a, NULL, NULL, ctx) == FX_OK;
+    ok = ok && dyn_add_joint(m, DYN_FIXED, "elbow", p1b, p2a, NULL, NULL, ctx) == FX_OK;
+    dyn_linear *lin = NULL;
+    if (ok) lin = linearize(m, 0, NULL);
+    else report();
+    dyn_model_destroy(&m);
+    return lin;
+}
+
+static void test_frame(void)
+{
+    link_props a = {0.6, 7.0e10, 2.3e-3, 6.39e-6, 2700, 8, 21};
+    link_props b = {0.5, 7.0e10, 1.6e-3, 3.0e-6, 2700, 8, 21};
+    size_t nfe = 0;
+    double *ffe = frame_fe(&a, &b, &nfe);
+    EXPECT(ffe != NULL);
+    if (!ffe) return;
+    /* every fixed-interface mode kept (3 (nel - 1) = 21): exact */
+    dyn_linear *lin = frame_dyn(&a, &b);
+    EXPECT(lin != NULL);
+    if (lin) {
+        EXPECT_EQ_INT(lin->nmodes, nfe);
+        double worst = 0.0;
+        for (size_t k = 0; k < 8 && k < lin->nmodes; k++)
+            worst = fmax(worst, fabs(lin->freq_hz[k] / ffe[k] - 1));
+        EXPECT_NEAR(worst, 0.0, 0.0, 1e-8);
+        fprintf(stderr, "L frame, all fixed-interface modes: %zu DOFs (full FE %zu), lowest "
+                "frequencies %.4f %.4f %.4f %.4f Hz, largest deviation from the full FE over 8 "
+                "modes %.2g\n", lin->nmodes, nfe, lin->freq_hz[0], lin->freq_hz[1],
+                lin->freq_hz[2], lin->freq_hz[3], worst);
+    }
+    dyn_linear_destroy(&lin);
+    /* four fixed-interface modes per link: the truncation error */
+    a.nmodes = b.nmodes = 4;
+    lin = frame_dyn(&a, &b);
+    EXPECT(lin != NULL);
+    if (lin) {
+        double dev[4];
+        for (int k = 0; k < 4; k++) {
+            dev[k] = lin->freq_hz[k] / ffe[k] - 1;
+            EXPECT(dev[k] > -1e-10);   /* the reduced model is stiffer (Rayleigh-Ritz) */
+            EXPECT_NEAR(dev[k], 0.0, 0.0, 1e-3);
+        }
+        fprintf(stderr, "L frame, 4 modes per link: %zu DOFs; deviations %.2g %.2g %.2g %.2g "
+                "(full FE %.4f %.4f %.4f %.4f Hz)\n", lin->nmodes, dev[0], dev[1], dev[2],
+                dev[3], ffe[0], ffe[1], ffe[2], ffe[3]);
+    }
+    dyn_linear_destroy(&lin);
+    free(ffe);
+}
+
+int main(void)
+{
+    ctx = fx_ctx_create();
+    fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
+    test_pendulums();
+    test_torsion_spring();
+    test_fourbar();
+    test_cantilever();
+    test_frame();
+    fx_ctx_destroy(&ctx);
+    return fx_test_done("test_dyn_linear");
+}
