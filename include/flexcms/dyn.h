@@ -14,9 +14,9 @@
  * kinematics (frame orientation by Euler parameters) slots in behind the
  * same joints, drivers, integrator and outputs.  dim = 3 takes rigid
  * bodies (frame orientation by Euler parameters, docs/dyn-spatial.md) with
- * revolute, spherical and fixed joints, joint torques and prescribed
- * revolute motions; flexible bodies and prismatic joints are planar only
- * for now.  A spatial revolute angle is in (-pi, pi].
+ * revolute, prismatic, cylindrical, universal, spherical and fixed joints,
+ * joint torques, prescribed motions (expressions or spline tables) and
+ * flexible joints; flexible bodies are planar only for now.
  *
  * Units are the user's, consistent (SI recommended).  Angles in radians. */
 #ifndef FLEXCMS_DYN_H
@@ -106,18 +106,35 @@ FX_NODISCARD fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *n
                                         long node, size_t *id, fx_ctx *ctx);
 int dyn_point_find(const dyn_model *m, const char *name, size_t *point);
 
-typedef enum dyn_joint_type { DYN_REVOLUTE, DYN_PRISMATIC, DYN_FIXED, DYN_SPHERICAL } dyn_joint_type;
+typedef enum dyn_joint_type {
+    DYN_REVOLUTE, DYN_PRISMATIC, DYN_FIXED, DYN_SPHERICAL,
+    DYN_UNIVERSAL,           /* spatial: a's axis stays normal to b's axis     */
+    DYN_CYLINDRICAL          /* spatial: turns about and slides along the axis;
+                                its coordinate is the angle                   */
+} dyn_joint_type;
 
 /* A joint ties point pa (on body a) to point pb (on body b).  The joint
  * coordinate is the angle of b relative to a (revolute) or the travel of
- * pb from pa along axis (prismatic; axis in body a's frame).  Spatial: a
- * revolute joint turns about axis (body a's frame, required; its image on
- * b is taken from the initial poses), its angle is zero as posed; a
- * spherical joint (spatial only) holds the points together. */
+ * pb from pa along axis (prismatic; axis in body a's frame).  Spatial
+ * (docs/dyn-spatial.md): a revolute or cylindrical joint turns about axis
+ * (body a's frame, required; its image on b is taken from the initial
+ * poses), its angle is zero as posed (see dyn_joint_posed) and counted
+ * over whole turns; a prismatic joint slides along axis, keeping the
+ * orientation as posed; a spherical joint holds the points together; a
+ * universal joint also keeps a's axis normal to b's second axis
+ * (dyn_joint_axis2; default: b's image of a direction normal to axis, as
+ * posed). */
 FX_NODISCARD fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name,
                                    size_t pa, size_t pb, const double axis[3],
                                    size_t *id, fx_ctx *ctx);
 int dyn_joint_find(const dyn_model *m, const char *name, size_t *joint);
+/* Universal joint: b's axis, in body b's frame. */
+FX_NODISCARD fx_code dyn_joint_axis2(dyn_model *m, size_t joint, const double axis_b[3],
+                                     fx_ctx *ctx);
+/* Spatial revolute/cylindrical: the joint angle of the posed configuration
+ * (default 0), e.g. a DH theta0. */
+FX_NODISCARD fx_code dyn_joint_posed(dyn_model *m, size_t joint, double q_posed,
+                                     fx_ctx *ctx);
 size_t dyn_model_njoints(const dyn_model *m);
 const char *dyn_joint_name(const dyn_model *m, size_t joint);
 
@@ -129,6 +146,19 @@ FX_NODISCARD fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *ex
                                       const char *where, fx_ctx *ctx);
 FX_NODISCARD fx_code dyn_drive_force(dyn_model *m, size_t joint, const char *expr,
                                      const char *where, fx_ctx *ctx);
+/* Prescribed motion from a table of n >= 2 times (increasing) and joint
+ * coordinates, interpolated by a cubic spline (continuous velocity and
+ * acceleration) with end slopes v0, v1 (NAN: natural ends, zero second
+ * derivative), extended by straight lines (the end slopes) beyond the
+ * table. */
+FX_NODISCARD fx_code dyn_drive_table(dyn_model *m, size_t joint, size_t n, const double *t,
+                                     const double *q, double v0, double v1, const char *where,
+                                     fx_ctx *ctx);
+/* Joint flexibility: the joint's prescribed motion (set first) becomes the
+ * motor side of a torsional spring k and damper c in series with the
+ * joint; the link side is free and feels k (f(t) - q) + c (f'(t) - qd). */
+FX_NODISCARD fx_code dyn_joint_flexibility(dyn_model *m, size_t joint, double k, double c,
+                                           fx_ctx *ctx);
 /* Initial joint coordinate and/or rate imposed when assembling (NAN: free). */
 FX_NODISCARD fx_code dyn_joint_initial(dyn_model *m, size_t joint, double q0, double qd0,
                                        fx_ctx *ctx);
@@ -138,6 +168,9 @@ FX_NODISCARD fx_code dyn_joint_initial(dyn_model *m, size_t joint, double q0, do
  * nearest to the given ones (minimum-norm correction). */
 FX_NODISCARD fx_code dyn_body_initial_velocity(dyn_model *m, size_t body, const double v[3],
                                                const double w[3], fx_ctx *ctx);
+
+/* A point mass (payload) added to the rigid body of a point, at the point. */
+FX_NODISCARD fx_code dyn_add_point_mass(dyn_model *m, size_t point, double mass, fx_ctx *ctx);
 
 void dyn_set_gravity(dyn_model *m, const double g[3]);
 /* A force at a point, components in the global frame, expressions of t. */
@@ -214,8 +247,16 @@ void dyn_sim_stats(const dyn_sim *s, dyn_stats *st);
 double dyn_joint_coord(const dyn_sim *s, size_t joint);
 double dyn_joint_rate(const dyn_sim *s, size_t joint);
 /* Force (and planar moment in f[2]) the joint exerts on body b, global;
- * spatial: the force only. */
+ * spatial: the force (dyn_joint_moment gives the moment). */
 void dyn_joint_reaction(const dyn_sim *s, size_t joint, double f[3]);
+/* Spatial: the moment the joint exerts on body b about b's point, global
+ * (with a prescribed motion, its driving torque included). */
+void dyn_joint_moment(const dyn_sim *s, size_t joint, double mom[3]);
+/* The drive torque (force) on the joint coordinate: the torque driver, the
+ * spring-damper of a flexible joint, or what a prescribed motion takes. */
+double dyn_joint_torque(const dyn_sim *s, size_t joint);
+/* The prescribed (motor side) coordinate now; NAN without a motion. */
+double dyn_joint_motor(const dyn_sim *s, size_t joint);
 void dyn_point_position(const dyn_sim *s, size_t point, double xyz[3]);
 double dyn_gauge_strain(const dyn_sim *s, size_t gauge);
 double dyn_gauge_stress(const dyn_sim *s, size_t gauge);

@@ -52,29 +52,6 @@ void dyn__ep_rot(const double p[4], double A[9])
         }
 }
 
-static void mat3v(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++) y[i] = A[i] * x[0] + A[i + 3] * x[1] + A[i + 6] * x[2];
-}
-
-static void mat3tv(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++)
-        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
-}
-
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 /* Spatial rigid point: r = R + A x, w = 2 G p', J = [I, -2 (A x)~ G],
  * Jphi = [0, 2 G], zeta = w x (w x A x) (G' p' = 0 makes dw/dt = 2 G p''). */
 static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
@@ -94,15 +71,15 @@ static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
     double G[12], a[3];
     dyn__ep_rot(qb + 3, k->A);
     dyn__ep_G(qb + 3, G);
-    mat3v(k->A, p->x, a);
+    dyn__mat3v(k->A, p->x, a);
     for (int i = 0; i < 3; i++) k->r[i] = qb[i] + a[i];
     k->phi = k->phid = 0.0;
     if (vb) {
         double wa[3];
         for (int i = 0; i < 3; i++)
             k->w[i] = 2 * (G[i] * vb[3] + G[i + 3] * vb[4] + G[i + 6] * vb[5] + G[i + 9] * vb[6]);
-        cross(k->w, a, wa);
-        cross(k->w, wa, k->zeta);
+        dyn__cross(k->w, a, wa);
+        dyn__cross(k->w, wa, k->zeta);
         for (int i = 0; i < 3; i++) k->rd[i] = vb[i] + wa[i];
     } else {
         memset(k->rd, 0, sizeof k->rd);
@@ -115,7 +92,7 @@ static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
         for (int c = 0; c < 4; c++) {
             const double *g = G + 3 * c;
             double ag[3];
-            cross(a, g, ag);   /* a~ g */
+            dyn__cross(a, g, ag);   /* a~ g */
             for (int i = 0; i < 3; i++) k->J[i + 3 * (3 + c)] = -2 * ag[i];
         }
     }
@@ -199,14 +176,14 @@ void dyn__point_kin(const dyn_model *m, size_t pi, const double *q, const double
 size_t dyn__nc(const dyn_model *m)
 {
     size_t n = 0;
-    for (size_t i = 0; i < m->njoints; i++) n += m->joints[i].nrow + (m->joints[i].motion != 0);
+    for (size_t i = 0; i < m->njoints; i++) n += m->joints[i].nrow + (size_t)dyn__has_mrow(&m->joints[i]);
     if (m->dim == 3) n += m->nbodies - 1;   /* Euler-parameter normalisation */
     return n;
 }
 
 /* Scatter helpers: add s * (row over a body block) into a global row. */
-static void add_block(const dyn_model *m, size_t body, const double *blk, size_t stride,
-                      double s, double *row, size_t rstride)
+void dyn__add_block(const dyn_model *m, size_t body, const double *blk, size_t stride,
+                    double s, double *row, size_t rstride)
 {
     const dyn__body *b = &m->bodies[body];
     if (b->kind == DYN__GROUND) return;
@@ -220,44 +197,13 @@ static double joint_coord_grad(const dyn_model *m, const dyn__joint *j, const dy
                                const dyn__pk *kb, size_t nq, double *G, double *rate,
                                double *bias)
 {
+    if (m->dim == 3) return dyn__joint3_coord(m, j, ka, kb, nq, G, rate, bias);
     const size_t ba = m->points[j->pa].body, bb = m->points[j->pb].body;
     if (G) memset(G, 0, nq * sizeof *G);
-    if (m->dim == 3) {
-        /* angle about the axis: atan2(n2 . m, n1 . m), m = b's image of n1;
-         * its variation is kv . (dpi_b - dpi_a), kv = m x (x n2 - y n1) / (x^2 + y^2) */
-        if (j->type == DYN_SPHERICAL) {
-            if (rate) *rate = 0.0;
-            if (bias) *bias = 0.0;
-            return 0.0;
-        }
-        double n1[3], n2[3], mv[3], kv[3], t[3];
-        mat3v(ka->A, j->n1, n1);
-        mat3v(ka->A, j->n2, n2);
-        mat3v(kb->A, j->mb, mv);
-        const double x = dot3(n1, mv), y = dot3(n2, mv), r2 = x * x + y * y;
-        for (int i = 0; i < 3; i++) t[i] = (x * n2[i] - y * n1[i]) / r2;
-        cross(mv, t, kv);
-        if (G)
-            for (int i = 0; i < 3; i++) {
-                add_block(m, bb, kb->Jphi + i, 3, kv[i], G, 1);
-                add_block(m, ba, ka->Jphi + i, 3, -kv[i], G, 1);
-            }
-        if (rate) *rate = kv[0] * (kb->w[0] - ka->w[0]) + kv[1] * (kb->w[1] - ka->w[1]) +
-                          kv[2] * (kb->w[2] - ka->w[2]);
-        if (bias) {
-            /* on the constraint kv is a's axis u, so d kv/dt = w_a x u */
-            double u[3], wu[3];
-            mat3v(ka->A, j->axis, u);
-            cross(ka->w, u, wu);
-            *bias = wu[0] * (kb->w[0] - ka->w[0]) + wu[1] * (kb->w[1] - ka->w[1]) +
-                    wu[2] * (kb->w[2] - ka->w[2]);
-        }
-        return atan2(y, x);
-    }
     if (j->type == DYN_REVOLUTE || j->type == DYN_FIXED) {
         if (G) {
-            add_block(m, bb, kb->Jphi, 1, 1.0, G, 1);
-            add_block(m, ba, ka->Jphi, 1, -1.0, G, 1);
+            dyn__add_block(m, bb, kb->Jphi, 1, 1.0, G, 1);
+            dyn__add_block(m, ba, ka->Jphi, 1, -1.0, G, 1);
         }
         if (rate) *rate = kb->phid - ka->phid;
         if (bias) *bias = 0.0;
@@ -271,11 +217,11 @@ static double joint_coord_grad(const dyn_model *m, const dyn__joint *j, const dy
     const double dd[2] = {kb->rd[0] - ka->rd[0], kb->rd[1] - ka->rd[1]};
     const double dOu = d[0] * Ou[0] + d[1] * Ou[1];
     if (G) {
-        add_block(m, bb, kb->J, 2, u[0], G, 1);
-        add_block(m, bb, kb->J + 1, 2, u[1], G, 1);
-        add_block(m, ba, ka->J, 2, -u[0], G, 1);
-        add_block(m, ba, ka->J + 1, 2, -u[1], G, 1);
-        add_block(m, ba, ka->Jphi, 1, dOu, G, 1);
+        dyn__add_block(m, bb, kb->J, 2, u[0], G, 1);
+        dyn__add_block(m, bb, kb->J + 1, 2, u[1], G, 1);
+        dyn__add_block(m, ba, ka->J, 2, -u[0], G, 1);
+        dyn__add_block(m, ba, ka->J + 1, 2, -u[1], G, 1);
+        dyn__add_block(m, ba, ka->Jphi, 1, dOu, G, 1);
     }
     const double w = ka->phid;
     if (rate) *rate = dd[0] * u[0] + dd[1] * u[1] + w * dOu;
@@ -296,35 +242,6 @@ static void pk_init(const dyn_model *m, double *ws, dyn__pk *ka, dyn__pk *kb)
     kb->Jphi = ws + 9 * nb;
 }
 #define PK_WS(m) dyn__pk_ws(m)
-
-/* Spatial orientation row: the body-fixed vectors a (on a's body) and b (on
- * b's) stay orthogonal, Phi = A_a a . A_b b; its variation is
- * (a x b) . (dpi_a - dpi_b) and its second derivative, less the part in
- * qdd, (wa x (wa x a)) . b + 2 (wa x a) . (wb x b) + a . (wb x (wb x b)). */
-static void dot_row(const dyn_model *m, size_t ba, size_t bb, const dyn__pk *ka,
-                    const dyn__pk *kb, const double al[3], const double bl[3], size_t r,
-                    double *Phi, double *Phiq, size_t ld, double *Phit, double *gacc)
-{
-    double a[3], b[3], axb[3];
-    mat3v(ka->A, al, a);
-    mat3v(kb->A, bl, b);
-    cross(a, b, axb);
-    if (Phi) Phi[r] = dot3(a, b);
-    if (Phit) Phit[r] = 0.0;
-    if (gacc) {
-        double wa[3], wwa[3], wb[3], wwb[3];
-        cross(ka->w, a, wa);
-        cross(ka->w, wa, wwa);
-        cross(kb->w, b, wb);
-        cross(kb->w, wb, wwb);
-        gacc[r] = -(dot3(wwa, b) + 2 * dot3(wa, wb) + dot3(a, wwb));
-    }
-    if (Phiq)
-        for (int i = 0; i < 3; i++) {
-            add_block(m, ba, ka->Jphi + i, 3, axb[i], Phiq + r, ld);
-            add_block(m, bb, kb->Jphi + i, 3, -axb[i], Phiq + r, ld);
-        }
-}
 
 double dyn__joint_coord(const dyn_model *m, size_t ji, const double *q, const double *v,
                         double *rate, double *ws)
@@ -354,25 +271,17 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
         dyn__point_kin(m, j->pb, q, v, ked, &kb);
         size_t r = j->row;
         const int dim = m->dim;
-        if (j->type != DYN_PRISMATIC) {
+        if (dim == 3) dyn__joint3_rows(m, j, &ka, &kb, Phi, Phiq, ld, Phit, gacc);
+        if (dim == 2 && j->type != DYN_PRISMATIC) {
             for (int a = 0; a < dim; a++, r++) {
                 if (Phi) Phi[r] = ka.r[a] - kb.r[a];
                 if (Phit) Phit[r] = 0.0;
                 if (gacc) gacc[r] = -(ka.zeta[a] - kb.zeta[a]);
                 if (Phiq) {
-                    add_block(m, ba, ka.J + a, (size_t)dim, 1.0, Phiq + r, ld);
-                    add_block(m, bb, kb.J + a, (size_t)dim, -1.0, Phiq + r, ld);
+                    dyn__add_block(m, ba, ka.J + a, (size_t)dim, 1.0, Phiq + r, ld);
+                    dyn__add_block(m, bb, kb.J + a, (size_t)dim, -1.0, Phiq + r, ld);
                 }
             }
-        }
-        if (dim == 3) {
-            /* revolute: b's axis normal to n1, n2; fixed: also b's n1 normal to n2 */
-            if (j->type != DYN_SPHERICAL) {
-                dot_row(m, ba, bb, &ka, &kb, j->n1, j->ub, r++, Phi, Phiq, ld, Phit, gacc);
-                dot_row(m, ba, bb, &ka, &kb, j->n2, j->ub, r++, Phi, Phiq, ld, Phit, gacc);
-            }
-            if (j->type == DYN_FIXED)
-                dot_row(m, ba, bb, &ka, &kb, j->n2, j->mb, r++, Phi, Phiq, ld, Phit, gacc);
         }
         if (dim == 2 && (j->type == DYN_FIXED || j->type == DYN_PRISMATIC)) {
             /* relative angle */
@@ -380,8 +289,8 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
             if (Phit) Phit[r] = 0.0;
             if (gacc) gacc[r] = 0.0;
             if (Phiq) {
-                add_block(m, bb, kb.Jphi, 1, 1.0, Phiq + r, ld);
-                add_block(m, ba, ka.Jphi, 1, -1.0, Phiq + r, ld);
+                dyn__add_block(m, bb, kb.Jphi, 1, 1.0, Phiq + r, ld);
+                dyn__add_block(m, ba, ka.Jphi, 1, -1.0, Phiq + r, ld);
             }
             r++;
         }
@@ -401,24 +310,22 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
                             2 * w * (dd[0] * On[0] + dd[1] * On[1]) -
                             w * w * (d[0] * n[0] + d[1] * n[1]));
             if (Phiq) {
-                add_block(m, bb, kb.J, 2, n[0], Phiq + r, ld);
-                add_block(m, bb, kb.J + 1, 2, n[1], Phiq + r, ld);
-                add_block(m, ba, ka.J, 2, -n[0], Phiq + r, ld);
-                add_block(m, ba, ka.J + 1, 2, -n[1], Phiq + r, ld);
-                add_block(m, ba, ka.Jphi, 1, d[0] * On[0] + d[1] * On[1], Phiq + r, ld);
+                dyn__add_block(m, bb, kb.J, 2, n[0], Phiq + r, ld);
+                dyn__add_block(m, bb, kb.J + 1, 2, n[1], Phiq + r, ld);
+                dyn__add_block(m, ba, ka.J, 2, -n[0], Phiq + r, ld);
+                dyn__add_block(m, ba, ka.J + 1, 2, -n[1], Phiq + r, ld);
+                dyn__add_block(m, ba, ka.Jphi, 1, d[0] * On[0] + d[1] * On[1], Phiq + r, ld);
             }
             r++;
         }
-        if (j->motion) {
+        if (dyn__has_mrow(j)) {
             /* joint coordinate = f(t), on the same (KED: undeformed) points */
-            double rate, bias;
+            double rate, bias, f[3];
             double s = joint_coord_grad(m, j, &ka, &kb, nq, G, &rate, &bias);
-            const double f = dyn__expr_eval(j->mexpr.f, t, 0, 0);
-            const double ft = dyn__expr_eval(j->mexpr.dt, t, 0, 0);
-            const double ftt = dyn__expr_eval(j->mexpr.dtt, t, 0, 0);
-            if (Phi) Phi[j->mrow] = s - f;
-            if (Phit) Phit[j->mrow] = -ft;
-            if (gacc) gacc[j->mrow] = -bias + ftt;
+            dyn__motion_eval(j, t, f);
+            if (Phi) Phi[j->mrow] = s - f[0];
+            if (Phit) Phit[j->mrow] = -f[1];
+            if (gacc) gacc[j->mrow] = -bias + f[2];
             if (Phiq)
                 for (size_t c = 0; c < nq; c++) Phiq[j->mrow + c * ld] = G[c];
         }
@@ -462,28 +369,28 @@ static void rigid3(const dyn__body *b, const double *q, const double *v, const d
         for (int c = 0; c < 4; c++) {
             const double *l = L + 3 * c;
             double sl[3], Asl[3];
-            cross(b->s, l, sl);
-            mat3v(A, sl, Asl);
+            dyn__cross(b->s, l, sl);
+            dyn__mat3v(A, sl, Asl);
             for (int i = 0; i < 3; i++) MB(i, 3 + c) = MB(3 + c, i) = -2 * Asl[i];
-            mat3v(b->Jo, l, JL + 3 * c);
+            dyn__mat3v(b->Jo, l, JL + 3 * c);
         }
         for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++) MB(3 + r, 3 + c) = 4 * dot3(L + 3 * r, JL + 3 * c);
+            for (int r = 0; r < 4; r++) MB(3 + r, 3 + c) = 4 * dyn__dot3(L + 3 * r, JL + 3 * c);
 #undef MB
     }
     double ws[3], wws[3], Aw[3], Jw[3], wJw[3], Atg[3], sg[3], mom[3];
-    cross(w, b->s, ws);
-    cross(w, ws, wws);
-    mat3v(A, wws, Aw);
-    mat3v(b->Jo, w, Jw);
-    cross(w, Jw, wJw);
-    mat3tv(A, g, Atg);
-    cross(b->s, Atg, sg);
+    dyn__cross(w, b->s, ws);
+    dyn__cross(w, ws, wws);
+    dyn__mat3v(A, wws, Aw);
+    dyn__mat3v(b->Jo, w, Jw);
+    dyn__cross(w, Jw, wJw);
+    dyn__mat3tv(A, g, Atg);
+    dyn__cross(b->s, Atg, sg);
     for (int i = 0; i < 3; i++) {
         Qb[i] = b->m * g[i] - Aw[i];
         mom[i] = sg[i] - wJw[i];
     }
-    for (int c = 0; c < 4; c++) Qb[3 + c] = 2 * dot3(L + 3 * c, mom);
+    for (int c = 0; c < 4; c++) Qb[3 + c] = 2 * dyn__dot3(L + 3 * c, mom);
 }
 
 void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double *v,
@@ -576,16 +483,14 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
     double *G = ws + PK_WS(m);
     for (size_t ji = 0; ji < m->njoints; ji++) {
         const dyn__joint *j = &m->joints[ji];
-        if (!j->force) continue;
+        if (!j->force && !j->flex) continue;
         dyn__point_kin(m, j->pa, q, v, 0, &ka);
         dyn__point_kin(m, j->pb, q, v, 0, &kb);
-        double rate;
+        double rate, tq, tv;
         double s = joint_coord_grad(m, j, &ka, &kb, nq, G, &rate, NULL);
-        const double tau = dyn__expr_eval(j->fexpr.f, t, s, rate);
+        const double tau = dyn__joint_drive(j, t, s, rate, &tq, &tv);
         for (size_t i = 0; i < nq; i++) Q[i] += tau * G[i];
         if (Kt) {
-            const double tq = dyn__expr_eval(j->fexpr.dq, t, s, rate);
-            const double tv = dyn__expr_eval(j->fexpr.dqd, t, s, rate);
             for (size_t c2 = 0; c2 < nq; c2++)
                 for (size_t r = 0; r < nq; r++) {
                     Kt[r + nq * c2] -= tq * G[r] * G[c2];
@@ -600,8 +505,8 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
         if (m->bodies[body].kind == DYN__GROUND) continue;
         dyn__point_kin(m, f->point, q, v, 0, &ka);
         const double F[2] = {dyn__expr_eval(f->fx.f, t, 0, 0), dyn__expr_eval(f->fy.f, t, 0, 0)};
-        add_block(m, body, ka.J, (size_t)m->dim, F[0], Q, 1);
-        add_block(m, body, ka.J + 1, (size_t)m->dim, F[1], Q, 1);
+        dyn__add_block(m, body, ka.J, (size_t)m->dim, F[0], Q, 1);
+        dyn__add_block(m, body, ka.J + 1, (size_t)m->dim, F[1], Q, 1);
     }
     /* Springs and dampers: tension f = k (L - L0) + c L'. */
     for (size_t si = 0; si < m->nsprings; si++) {
@@ -621,8 +526,8 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
         const double f = sp->k * (L - sp->L0) + sp->c * Ld;
         memset(G, 0, nq * sizeof *G);
         for (size_t a = 0; a < dim; a++) {
-            add_block(m, bb, kb.J + a, dim, d[a] / L, G, 1);
-            add_block(m, ba, ka.J + a, dim, -d[a] / L, G, 1);
+            dyn__add_block(m, bb, kb.J + a, dim, d[a] / L, G, 1);
+            dyn__add_block(m, ba, ka.J + a, dim, -d[a] / L, G, 1);
         }
         for (size_t i = 0; i < nq; i++) Q[i] -= f * G[i];
         if (Kt)
@@ -649,7 +554,7 @@ void dyn__describe_row(const dyn_model *m, size_t row, char *buf, size_t size)
                      row - j->row + 1, j->nrow);
             return;
         }
-        if (j->motion && row == j->mrow) {
+        if (dyn__has_mrow(j) && row == j->mrow) {
             snprintf(buf, size, "the prescribed motion of joint '%s'", j->name);
             return;
         }

@@ -45,6 +45,13 @@ typedef struct dyn__expr {
     char *text;
 } dyn__expr;
 
+/* A table of (t, y) interpolated by a cubic spline (continuous first and
+ * second derivatives), extended linearly beyond its ends. */
+typedef struct dyn__spline {
+    size_t n;
+    double *t, *y, *y2;      /* knots, values, second derivatives             */
+} dyn__spline;
+
 typedef struct dyn__joint {
     char name[64];
     dyn_joint_type type;
@@ -53,15 +60,35 @@ typedef struct dyn__joint {
     double n1[3], n2[3];     /* spatial: normals completing axis (n1 x n2 =
                                 axis) on body a                               */
     double ub[3], mb[3];     /* spatial: axis and n1 on body b, as posed       */
+    double axis2[3];         /* universal: b's axis in b's frame (0: b's image
+                                of n1 as posed)                               */
+    double vb[3];            /* universal: b's axis used (b's frame)           */
     double phi0;             /* prismatic/fixed: initial relative angle         */
+    double qoff;             /* spatial angle: the coordinate as posed         */
+    double qprev;            /* spatial angle: the last accepted value (whole
+                                turns are counted from it)                    */
     size_t row, nrow;        /* constraint rows (without the driver)            */
-    int motion;              /* prescribed motion: one more row                 */
+    int motion;              /* prescribed motion: one more row (none with a
+                                flexible joint: it is the motor side)         */
     size_t mrow;
     dyn__expr mexpr;
+    dyn__spline *table;      /* prescribed motion from a table (else mexpr)    */
     int force;
     dyn__expr fexpr;
+    int flex;                /* spring k, damper c between motor and link      */
+    double kflex, cflex;
     double q0, qd0;          /* initial values imposed at assembly (NAN free)   */
 } dyn__joint;
+
+/* Whether the joint's prescribed motion is a constraint row. */
+static inline int dyn__has_mrow(const dyn__joint *j) { return j->motion && !j->flex; }
+/* The prescribed (motor) coordinate f and its first two derivatives. */
+void dyn__motion_eval(const dyn__joint *j, double t, double f[3]);
+/* The generalized force the joint's drivers apply on its coordinate at
+ * (t, s, rate), with its derivatives over s and rate (NULL: not wanted):
+ * the torque driver plus, for a flexible joint, k (f - s) + c (f' - rate). */
+double dyn__joint_drive(const dyn__joint *j, double t, double s, double rate, double *ds,
+                        double *drate);
 
 typedef struct dyn__pforce {
     size_t point;
@@ -109,6 +136,27 @@ typedef struct dyn__pk {
 /* Frame coordinates per body: planar x, y, theta; spatial R (3) and the
  * Euler parameters (4). */
 static inline size_t dyn__nframe(const dyn_model *m) { return m->dim == 3 ? 7 : 3; }
+
+/* Small 3-vector algebra (A column-major 3 x 3). */
+static inline void dyn__cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+static inline double dyn__dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static inline void dyn__mat3v(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; i++) y[i] = A[i] * x[0] + A[i + 3] * x[1] + A[i + 6] * x[2];
+}
+static inline void dyn__mat3tv(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; i++)
+        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+}
 /* Point-kinematics workspace (two points) in doubles. */
 size_t dyn__pk_ws(const dyn_model *m);
 /* Euler parameters p: rotation A (column-major), and G, L (3 x 4,
@@ -119,6 +167,38 @@ void dyn__ep_L(const double p[4], double L[12]);
 
 void dyn__point_kin(const dyn_model *m, size_t p, const double *q, const double *v,
                     int rigid, dyn__pk *k);
+/* Spatial frame coordinates of a body as posed: R, then the normalised
+ * Euler parameters (all zero: identity) into q[0..6]. */
+void dyn__pose_coords(const dyn__body *b, double q[7]);
+/* Adds s * (a row over a body's block, stride `stride`) into a global row
+ * (stride rstride); nothing for the ground. */
+void dyn__add_block(const dyn_model *m, size_t body, const double *blk, size_t stride,
+                    double s, double *row, size_t rstride);
+
+/* ---- spatial joints (dyn_joint3.c) ---- */
+/* Checks the type and axis and fills the joint's frame (axis, n1, n2) and
+ * row count; name for the messages. */
+FX_NODISCARD fx_code dyn__joint3_init(dyn__joint *j, const char *name, dyn_joint_type type,
+                                      const double axis[3], fx_ctx *ctx);
+/* At simulation start: b's images of a's vectors as posed, the coordinate
+ * history (qprev) reset. */
+void dyn__joint3_pose(dyn_model *m);
+/* The joint's rows from j->row (not the motion's). */
+void dyn__joint3_rows(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
+                      const dyn__pk *kb, double *Phi, double *Phiq, size_t ld, double *Phit,
+                      double *gacc);
+/* The joint coordinate (angle counted over whole turns from qprev, or
+ * travel), its gradient over q into G (nq, zeroed; NULL: not wanted), its
+ * rate and its acceleration bias (the part of its second derivative not in
+ * G qdd). */
+double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
+                         const dyn__pk *kb, size_t nq, double *G, double *rate, double *bias);
+/* Force on body b and moment on b about its point, global, from the
+ * multipliers lam (all rows). */
+void dyn__joint3_reaction(const dyn_model *m, const dyn__joint *j, const double *q,
+                          const double *lam, double f[3], double mom[3], double *ws);
+/* The accepted state q: angles remember their turns. */
+void dyn__joints_accept(dyn_model *m, const double *q, double *ws);
 
 /* Expressions. */
 FX_NODISCARD fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,

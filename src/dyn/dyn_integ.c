@@ -44,6 +44,9 @@ struct dyn_sim {
     double *qddref;          /* per-coordinate acceleration scale             */
     double Lc;               /* characteristic length of the mechanism        */
     dyn_stats st;
+    double *xout;            /* outputs: accelerations and multipliers of the
+                                accepted state (n), valid for step xout_at-1 */
+    size_t xout_at;
     char fail_where[160];
     double fail_res;
 };
@@ -75,6 +78,7 @@ void dyn_sim_destroy(dyn_sim **ps)
     free(s->P);
     free(s->prhs);
     free(s->pipiv);
+    free(s->xout);
     if (s->m) s->m->frozen = 0;
     free(s);
     *ps = NULL;
@@ -276,13 +280,12 @@ done:
     return rc ? rc : fx_ctx_code(ctx);
 }
 
-/* Spatial frame coordinates from a pose: R, then the normalised Euler
- * parameters (all zero: identity). */
-static void pose_quat(const dyn__body *b, double *q)
+/* Spatial frame coordinates from a pose (dyn_impl.h). */
+void dyn__pose_coords(const dyn__body *b, double q[7])
 {
     const double *e = b->pose0.quat;
     const double n = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3]);
-    q[2] = b->pose0.pos[2];
+    for (int i = 0; i < 3; i++) q[i] = b->pose0.pos[i];
     for (int i = 0; i < 4; i++) q[3 + i] = n > 0 ? e[i] / n : (i == 0);
 }
 
@@ -309,7 +312,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         row += m->joints[j].nrow;
     }
     for (size_t j = 0; j < m->njoints; j++)
-        if (m->joints[j].motion) m->joints[j].mrow = row++;
+        if (dyn__has_mrow(&m->joints[j])) m->joints[j].mrow = row++;
     const size_t nq = dyn__nq(m), nc = dyn__nc(m), n = nq + nc;
     s->nq = nq;
     s->nc = nc;
@@ -339,6 +342,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
     s->P = fx_calloc(ctx, n * n, sizeof *s->P);
     s->prhs = fx_calloc(ctx, n, sizeof *s->prhs);
     s->pipiv = fx_calloc(ctx, n, sizeof *s->pipiv);
+    s->xout = fx_calloc(ctx, n, sizeof *s->xout);
     if (fx_ctx_code(ctx)) {
         dyn_sim_destroy(&s);
         return fx_ctx_code(ctx);
@@ -358,7 +362,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         s->q[b->off] = b->pose0.pos[0];
         s->q[b->off + 1] = b->pose0.pos[1];
         s->q[b->off + 2] = b->pose0.angle;
-        if (m->dim == 3) pose_quat(b, s->q + b->off);
+        if (m->dim == 3) dyn__pose_coords(b, s->q + b->off);
         for (size_t j = 0; b->q0 && j < b->nf; j++) s->q[b->off + 3 + j] = b->q0[j];
     }
     for (size_t p = 0; p < m->npoints; p++) {
@@ -375,27 +379,8 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         for (size_t j = 0; j < b->nf; j++) s->qref[b->off + 3 + j] = 1e-12 * s->Lc;
     }
     /* Relative angles held by prismatic and fixed joints, as posed. */
-    for (size_t ji = 0; ji < m->njoints && m->dim == 3; ji++) {
-        /* spatial: b's images of the axis and of n1, as posed */
-        dyn__joint *j = &m->joints[ji];
-        const dyn__body *ba = &m->bodies[m->points[j->pa].body];
-        const dyn__body *bb = &m->bodies[m->points[j->pb].body];
-        double pa[7] = {0, 0, 0, 1, 0, 0, 0}, pb[7] = {0, 0, 0, 1, 0, 0, 0}, Aa[9], Ab[9];
-        if (ba->kind != DYN__GROUND) pose_quat(ba, pa);
-        if (bb->kind != DYN__GROUND) pose_quat(bb, pb);
-        dyn__ep_rot(pa + 3, Aa);
-        dyn__ep_rot(pb + 3, Ab);
-        for (int i = 0; i < 3; i++) {
-            double u = 0.0, n = 0.0;
-            for (int k = 0; k < 3; k++)
-                for (int l = 0; l < 3; l++) {
-                    u += Ab[k + 3 * i] * Aa[k + 3 * l] * j->axis[l];
-                    n += Ab[k + 3 * i] * Aa[k + 3 * l] * j->n1[l];
-                }
-            j->ub[i] = u;
-            j->mb[i] = n;
-        }
-    }
+    /* spatial: b's images of the joint frames as posed */
+    if (m->dim == 3) dyn__joint3_pose(m);
     for (size_t ji = 0; ji < m->njoints && m->dim == 2; ji++) {
         dyn__joint *j = &m->joints[ji];
         if (j->type == DYN_REVOLUTE) continue;
@@ -409,6 +394,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         return fx_ctx_code(ctx);
     }
     update_scales(s);
+    dyn__joints_accept(m, s->q, s->ws);
     /* Springs with L0 < 0 take their assembled length. */
     for (size_t si = 0; si < m->nsprings; si++) {
         dyn__spring *sp = &m->springs[si];
@@ -657,6 +643,7 @@ static void commit(dyn_sim *s, double h)
     s->hlast = h;
     s->st.steps++;
     update_scales(s);
+    dyn__joints_accept(s->m, s->q, s->ws);
 }
 
 /* Local error of the positions, weighted: h^2 |beta - 1/6| |qdd+ - qdd|. */
@@ -729,13 +716,32 @@ double dyn_joint_rate(const dyn_sim *s, size_t j)
     return rate;
 }
 
+/* The multipliers for the outputs (reactions, drive torques): solved again
+ * from the saddle-point system at the accepted state (q, v, t), once per
+ * state.  The step's own multipliers carry an O(h) error when velocities
+ * are projected (the projection removes what the accelerations put in the
+ * hidden constraints: a steady spin at 5 rad/s showed 0.02 N m of driving
+ * torque at h = 1e-2); these are exact for the state. */
+static const double *out_lambda(const dyn_sim *cs)
+{
+    dyn_sim *s = (dyn_sim *)cs;   /* a cache of the accepted state only */
+    if (s->xout_at != s->st.steps + 1) {
+        if (accelerations(s, s->q, s->v, s->t, s->xout) != 0)
+            memcpy(s->xout + s->nq, s->lam, s->nc * sizeof *s->lam);
+        s->xout_at = s->st.steps + 1;
+    }
+    return s->xout + s->nq;
+}
+
 void dyn_joint_reaction(const dyn_sim *s, size_t ji, double f[3])
 {
     const dyn__joint *j = &s->m->joints[ji];
-    const double *l = s->lam + j->row;
+    const double *lam = out_lambda(s);
+    const double *l = lam + j->row;
     f[0] = f[1] = f[2] = 0.0;
     if (s->m->dim == 3) {
-        memcpy(f, l, 3 * sizeof *f);
+        double mom[3];
+        dyn__joint3_reaction(s->m, j, s->q, lam, f, mom, s->ws);
         return;
     }
     if (j->type == DYN_REVOLUTE || j->type == DYN_FIXED) {
@@ -752,11 +758,38 @@ void dyn_joint_reaction(const dyn_sim *s, size_t ji, double f[3])
         f[1] = -l[1] * u[0];
         f[2] = -l[0];
     }
-    if (j->motion) {
+    if (dyn__has_mrow(j)) {
         /* the driving torque (force) the prescribed motion needs */
-        if (j->type == DYN_REVOLUTE) f[2] += -s->lam[j->mrow];
+        if (j->type == DYN_REVOLUTE) f[2] += -lam[j->mrow];
         else f[2] += 0.0;
     }
+}
+
+void dyn_joint_moment(const dyn_sim *s, size_t ji, double mom[3])
+{
+    double f[3];
+    mom[0] = mom[1] = mom[2] = 0.0;
+    if (s->m->dim == 3)
+        dyn__joint3_reaction(s->m, &s->m->joints[ji], s->q, out_lambda(s), f, mom, s->ws);
+}
+
+double dyn_joint_torque(const dyn_sim *s, size_t ji)
+{
+    const dyn__joint *j = &s->m->joints[ji];
+    double rate;
+    const double q = dyn__joint_coord(s->m, ji, s->q, s->v, &rate, s->ws);
+    /* Phi = q - f(t): its multiplier acts on the coordinate as -lambda */
+    return dyn__joint_drive(j, s->t, q, rate, NULL, NULL) -
+           (dyn__has_mrow(j) ? out_lambda(s)[j->mrow] : 0.0);
+}
+
+double dyn_joint_motor(const dyn_sim *s, size_t ji)
+{
+    const dyn__joint *j = &s->m->joints[ji];
+    if (!j->motion) return NAN;
+    double f[3];
+    dyn__motion_eval(j, s->t, f);
+    return f[0];
 }
 
 void dyn_point_position(const dyn_sim *s, size_t p, double xyz[3])

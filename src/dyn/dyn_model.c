@@ -71,6 +71,8 @@ void dyn__expr_free(dyn__expr *e)
     e->text = NULL;
 }
 
+static void spline_free(dyn__spline **sp);
+
 void dyn_model_destroy(dyn_model **pm)
 {
     if (!pm || !*pm) return;
@@ -89,6 +91,7 @@ void dyn_model_destroy(dyn_model **pm)
     for (size_t i = 0; i < m->njoints; i++) {
         dyn__expr_free(&m->joints[i].mexpr);
         dyn__expr_free(&m->joints[i].fexpr);
+        spline_free(&m->joints[i].table);
     }
     for (size_t i = 0; i < m->npforces; i++) {
         dyn__expr_free(&m->pforces[i].fx);
@@ -628,49 +631,20 @@ fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *name, long nod
     return FX_OK;
 }
 
-/* Spatial joint: the unit axis (revolute) or e_x (fixed) and two normals
- * on body a; the rows are 3 for the points plus 2 (revolute) or 3 (fixed)
- * for the orientation (dyn_eq.c). */
+/* Spatial joint: type, axis and frame checked and set in dyn_joint3.c. */
 static fx_code add_joint3(dyn_model *m, dyn_joint_type type, const char *name, size_t pa,
                           size_t pb, const double axis[3], size_t *id, fx_ctx *ctx)
 {
-    if (type == DYN_PRISMATIC)
-        return FX_FAIL(ctx, FX_EUNSUP, "joint '%s': prismatic joints in spatial mechanisms "
-                       "are not implemented yet", name);
-    double u[3] = {1, 0, 0};
-    if (type == DYN_REVOLUTE) {
-        const double L = axis ? sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2])
-                              : 0.0;
-        if (!(L > 0))
-            return FX_FAIL(ctx, FX_EINVAL, "revolute joint '%s' in a spatial mechanism needs "
-                           "an axis", name);
-        for (int i = 0; i < 3; i++) u[i] = axis[i] / L;
-    }
+    dyn__joint tmp;
+    memset(&tmp, 0, sizeof tmp);
+    if (dyn__joint3_init(&tmp, name, type, axis, ctx)) return fx_ctx_code(ctx);
     dyn__joint *j = PUSH(m, joints, ctx);
     if (!j) return fx_ctx_code(ctx);
+    *j = tmp;
     strcpy(j->name, name);
     j->type = type;
     j->pa = pa;
     j->pb = pb;
-    memcpy(j->axis, u, sizeof u);
-    /* n1: the unit vector of the coordinate axis least aligned with u,
-     * made orthogonal to it; n2 = u x n1 */
-    int k = 0;
-    for (int i = 1; i < 3; i++)
-        if (fabs(u[i]) < fabs(u[k])) k = i;
-    double n1[3] = {0, 0, 0};
-    n1[k] = 1.0;
-    double d = n1[0] * u[0] + n1[1] * u[1] + n1[2] * u[2], L = 0.0;
-    for (int i = 0; i < 3; i++) {
-        n1[i] -= d * u[i];
-        L += n1[i] * n1[i];
-    }
-    L = sqrt(L);
-    for (int i = 0; i < 3; i++) j->n1[i] = n1[i] / L;
-    j->n2[0] = u[1] * j->n1[2] - u[2] * j->n1[1];
-    j->n2[1] = u[2] * j->n1[0] - u[0] * j->n1[2];
-    j->n2[2] = u[0] * j->n1[1] - u[1] * j->n1[0];
-    j->nrow = type == DYN_SPHERICAL ? 3 : type == DYN_REVOLUTE ? 5 : 6;
     j->q0 = j->qd0 = NAN;
     if (id) *id = m->njoints - 1;
     return FX_OK;
@@ -689,9 +663,9 @@ fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name, size_
         return FX_FAIL(ctx, FX_EINVAL, "joint '%s': both points are on body '%s'", name,
                        m->bodies[m->points[pa].body].name);
     if (m->dim == 3) return add_joint3(m, type, name, pa, pb, axis, id, ctx);
-    if (type == DYN_SPHERICAL)
-        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': a spherical joint needs a spatial "
-                       "mechanism", name);
+    if (type == DYN_SPHERICAL || type == DYN_UNIVERSAL || type == DYN_CYLINDRICAL)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': spherical, universal and cylindrical "
+                       "joints need a spatial mechanism", name);
     double ax[2] = {1, 0};
     if (type == DYN_PRISMATIC) {
         double L = axis ? hypot(axis[0], axis[1]) : 0.0;
@@ -786,21 +760,221 @@ fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,
     return FX_OK;
 }
 
+/* Only joints with a coordinate take drivers, one of each kind. */
+static fx_code check_drivable(const dyn__joint *j, const char *what, int have, fx_ctx *ctx)
+{
+    if (j->type == DYN_FIXED || j->type == DYN_SPHERICAL || j->type == DYN_UNIVERSAL)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': a fixed, spherical or universal joint "
+                       "cannot be driven", j->name);
+    if (have) return FX_FAIL(ctx, FX_EINVAL, "joint '%s': already has a %s", j->name, what);
+    return FX_OK;
+}
+
 fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *expr_t, const char *where,
                          fx_ctx *ctx)
 {
     if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
     dyn__joint *j = &m->joints[joint];
-    if (j->type == DYN_SPHERICAL)
-        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': a spherical joint cannot be driven",
-                       j->name);
-    if (j->type == DYN_FIXED || j->motion)
-        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': %s", j->name,
-                       j->motion ? "already has a prescribed motion"
-                                 : "a fixed joint cannot be driven");
+    if (check_drivable(j, "prescribed motion", j->motion, ctx)) return fx_ctx_code(ctx);
     if (dyn__expr_parse(&j->mexpr, expr_t, 0, NULL, where, ctx)) return fx_ctx_code(ctx);
     j->motion = 1;
+    return FX_OK;
+}
+
+/* Natural or clamped cubic spline through (t, y): second derivatives y2
+ * from the tridiagonal system (Thomas algorithm; u is n scratch). */
+static void spline_setup(size_t n, const double *t, const double *y, double v0, double v1,
+                         double *y2, double *u)
+{
+    if (isnan(v0)) {
+        y2[0] = u[0] = 0.0;
+    } else {
+        y2[0] = -0.5;
+        u[0] = 3.0 / (t[1] - t[0]) * ((y[1] - y[0]) / (t[1] - t[0]) - v0);
+    }
+    for (size_t i = 1; i + 1 < n; i++) {
+        const double sig = (t[i] - t[i - 1]) / (t[i + 1] - t[i - 1]);
+        const double p = sig * y2[i - 1] + 2.0;
+        y2[i] = (sig - 1.0) / p;
+        const double d = (y[i + 1] - y[i]) / (t[i + 1] - t[i]) -
+                         (y[i] - y[i - 1]) / (t[i] - t[i - 1]);
+        u[i] = (6.0 * d / (t[i + 1] - t[i - 1]) - sig * u[i - 1]) / p;
+    }
+    double qn = 0.0, un = 0.0;
+    if (!isnan(v1)) {
+        const double h = t[n - 1] - t[n - 2];
+        qn = 0.5;
+        un = 3.0 / h * (v1 - (y[n - 1] - y[n - 2]) / h);
+    }
+    y2[n - 1] = (un - qn * u[n - 2]) / (qn * y2[n - 2] + 1.0);
+    for (size_t k = n - 1; k-- > 0;) y2[k] = y2[k] * y2[k + 1] + u[k];
+}
+
+/* Value and first two derivatives of the spline at t; straight lines
+ * with the end slopes outside [t0, tn]. */
+static void spline_eval(const dyn__spline *sp, double t, double f[3])
+{
+    const size_t n = sp->n;
+    const double *x = sp->t, *y = sp->y, *y2 = sp->y2;
+    size_t lo = 0, hi = n - 1;
+    if (t < x[0] || t > x[n - 1]) {
+        const int end = t > x[n - 1];
+        const size_t i = end ? n - 2 : 0;
+        const double h = x[i + 1] - x[i];
+        const double slope = (y[i + 1] - y[i]) / h +
+                             (end ? h * (y2[i] + 2 * y2[i + 1]) / 6 : -h * (2 * y2[i] + y2[i + 1]) / 6);
+        const double te = end ? x[n - 1] : x[0], ye = end ? y[n - 1] : y[0];
+        f[0] = ye + slope * (t - te);
+        f[1] = slope;
+        f[2] = 0.0;
+        return;
+    }
+    while (hi - lo > 1) {
+        const size_t mid = (lo + hi) / 2;
+        if (x[mid] > t) hi = mid;
+        else lo = mid;
+    }
+    const double h = x[hi] - x[lo], a = (x[hi] - t) / h, b = (t - x[lo]) / h;
+    f[0] = a * y[lo] + b * y[hi] + ((a * a * a - a) * y2[lo] + (b * b * b - b) * y2[hi]) * h * h / 6;
+    f[1] = (y[hi] - y[lo]) / h + (-(3 * a * a - 1) * y2[lo] + (3 * b * b - 1) * y2[hi]) * h / 6;
+    f[2] = a * y2[lo] + b * y2[hi];
+}
+
+static void spline_free(dyn__spline **sp)
+{
+    if (!*sp) return;
+    free((*sp)->t);
+    free((*sp)->y);
+    free((*sp)->y2);
+    free(*sp);
+    *sp = NULL;
+}
+
+fx_code dyn_drive_table(dyn_model *m, size_t joint, size_t n, const double *t,
+                        const double *q, double v0, double v1, const char *where,
+                        fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    dyn__joint *j = &m->joints[joint];
+    const char *w = where ? where : "motion table";
+    if (check_drivable(j, "prescribed motion", j->motion, ctx)) return fx_ctx_code(ctx);
+    if (n < 2) return FX_FAIL(ctx, FX_EINVAL, "%s: a motion table needs at least 2 rows", w);
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(t[i]) || !isfinite(q[i]) || (i > 0 && !(t[i] > t[i - 1])))
+            return FX_FAIL(ctx, FX_EINVAL, "%s: row %zu: times must increase and values be "
+                           "finite (t %g, q %g)", w, i + 1, t[i], q[i]);
+    dyn__spline *sp = fx_calloc(ctx, 1, sizeof *sp);
+    double *u = fx_malloc(ctx, n, sizeof *u);
+    if (sp) {
+        sp->t = fx_malloc(ctx, n, sizeof *sp->t);
+        sp->y = fx_malloc(ctx, n, sizeof *sp->y);
+        sp->y2 = fx_malloc(ctx, n, sizeof *sp->y2);
+    }
+    if (fx_ctx_code(ctx)) {
+        spline_free(&sp);
+        free(u);
+        return fx_ctx_code(ctx);
+    }
+    sp->n = n;
+    memcpy(sp->t, t, n * sizeof *t);
+    memcpy(sp->y, q, n * sizeof *q);
+    spline_setup(n, t, q, v0, v1, sp->y2, u);
+    free(u);
+    j->table = sp;
+    j->motion = 1;
+    return FX_OK;
+}
+
+void dyn__motion_eval(const dyn__joint *j, double t, double f[3])
+{
+    if (j->table) {
+        spline_eval(j->table, t, f);
+        return;
+    }
+    f[0] = dyn__expr_eval(j->mexpr.f, t, 0, 0);
+    f[1] = dyn__expr_eval(j->mexpr.dt, t, 0, 0);
+    f[2] = dyn__expr_eval(j->mexpr.dtt, t, 0, 0);
+}
+
+double dyn__joint_drive(const dyn__joint *j, double t, double s, double rate, double *ds,
+                        double *drate)
+{
+    double tau = 0.0, tq = 0.0, tv = 0.0;
+    if (j->force) {
+        tau = dyn__expr_eval(j->fexpr.f, t, s, rate);
+        if (ds) tq = dyn__expr_eval(j->fexpr.dq, t, s, rate);
+        if (drate) tv = dyn__expr_eval(j->fexpr.dqd, t, s, rate);
+    }
+    if (j->flex) {
+        double f[3];
+        dyn__motion_eval(j, t, f);
+        tau += j->kflex * (f[0] - s) + j->cflex * (f[1] - rate);
+        tq -= j->kflex;
+        tv -= j->cflex;
+    }
+    if (ds) *ds = tq;
+    if (drate) *drate = tv;
+    return tau;
+}
+
+fx_code dyn_joint_flexibility(dyn_model *m, size_t joint, double k, double c, fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    dyn__joint *j = &m->joints[joint];
+    if (!j->motion || j->flex || !(k > 0) || !(c >= 0))
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': a flexible joint needs a prescribed "
+                       "(motor) motion first, once, and stiffness > 0, damping >= 0 (got "
+                       "%g, %g)", j->name, k, c);
+    j->flex = 1;
+    j->kflex = k;
+    j->cflex = c;
+    return FX_OK;
+}
+
+fx_code dyn_joint_axis2(dyn_model *m, size_t joint, const double axis_b[3], fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (joint >= m->njoints || m->joints[joint].type != DYN_UNIVERSAL)
+        return FX_FAIL(ctx, FX_EINVAL, "a second axis needs a universal joint");
+    dyn__joint *j = &m->joints[joint];
+    if (!(dyn__dot3(axis_b, axis_b) > 0))
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': the second axis is zero", j->name);
+    memcpy(j->axis2, axis_b, sizeof j->axis2);
+    return FX_OK;
+}
+
+fx_code dyn_joint_posed(dyn_model *m, size_t joint, double q_posed, fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (joint >= m->njoints || m->dim != 3 ||
+        (m->joints[joint].type != DYN_REVOLUTE && m->joints[joint].type != DYN_CYLINDRICAL))
+        return FX_FAIL(ctx, FX_EINVAL, "the posed angle is for spatial revolute and "
+                       "cylindrical joints");
+    m->joints[joint].qoff = q_posed;
+    return FX_OK;
+}
+
+fx_code dyn_add_point_mass(dyn_model *m, size_t point, double mass, fx_ctx *ctx)
+{
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (point >= m->npoints || !(mass > 0))
+        return FX_FAIL(ctx, FX_EINVAL, "point mass: needs a point and a mass > 0 (got %g)",
+                       mass);
+    const dyn__point *p = &m->points[point];
+    dyn__body *b = &m->bodies[p->body];
+    if (b->kind != DYN__RIGID)
+        return FX_FAIL(ctx, FX_EUNSUP, "point mass at '%s': only on a rigid body (body '%s'); "
+                       "attach a small rigid body by a fixed joint instead", p->name, b->name);
+    const double *x = p->x, xx = dyn__dot3(x, x);
+    b->m += mass;
+    for (int i = 0; i < 3; i++) {
+        b->s[i] += mass * x[i];
+        for (int k = 0; k < 3; k++) b->Jo[i + 3 * k] += mass * ((i == k) * xx - x[i] * x[k]);
+    }
+    b->J0 += mass * (x[0] * x[0] + x[1] * x[1]);
     return FX_OK;
 }
 
@@ -810,10 +984,7 @@ fx_code dyn_drive_force(dyn_model *m, size_t joint, const char *expr, const char
     if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
     dyn__joint *j = &m->joints[joint];
-    if (j->type == DYN_FIXED || j->type == DYN_SPHERICAL || j->force)
-        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': %s", j->name,
-                       j->force ? "already has a torque/force driver"
-                                : "a fixed or spherical joint cannot be driven");
+    if (check_drivable(j, "torque/force driver", j->force, ctx)) return fx_ctx_code(ctx);
     if (dyn__expr_parse(&j->fexpr, expr, 1, j->name, where, ctx)) return fx_ctx_code(ctx);
     j->force = 1;
     return FX_OK;

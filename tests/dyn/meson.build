@@ -3,6 +3,7 @@ dyn_tests = {
   'dyn_rigid' : files('test_dyn_rigid.c'),
   'dyn_spatial' : files('test_dyn_spatial.c'),
   'dyn_linear' : files('test_dyn_linear.c'),
+  'dyn_joints3' : files('test_dyn_joints3.c'),
 }
 foreach name, src : dyn_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,

@@ -5,7 +5,7 @@
  * - a spatial double pendulum with parallel revolute axes, moving in its
  *   plane under gravity and a joint torque, against the planar core;
  * - a spherical pendulum started in a plane against the planar core;
- * - refusals (flexible bodies, prescribed motions, prismatic). */
+ * - refusals (inertia, axis-less joints, drivers on spherical joints). */
 #include <math.h>
 #include <string.h>
 
@@ -471,7 +471,7 @@ static void test_refusals(void)
     EXPECT_OK(ctx, dyn_add_point(m, b, "c", z, &p1, ctx));
     EXPECT(dyn_add_joint(m, DYN_REVOLUTE, "r", p0, p1, NULL, NULL, ctx) == FX_EINVAL);
     fx_ctx_clear(ctx);
-    EXPECT(dyn_add_joint(m, DYN_PRISMATIC, "pr", p0, p1, z, NULL, ctx) == FX_EUNSUP);
+    EXPECT(dyn_add_joint(m, DYN_PRISMATIC, "pr", p0, p1, z, NULL, ctx) == FX_EINVAL);
     fx_ctx_clear(ctx);
     EXPECT_OK(ctx, dyn_add_joint(m, DYN_SPHERICAL, "s", p0, p1, NULL, &j, ctx));
     EXPECT(dyn_drive_motion(m, j, "t", "test", ctx) == FX_EINVAL);
