@@ -52,8 +52,12 @@ typedef struct dyn_rigid {
 
 typedef enum dyn_refcond {
     DYN_REF_PINNED,          /* UX, UY at node A and the displacement at B
-                                normal to AB: the frame follows the chord AB  */
-    DYN_REF_CLAMPED          /* all DOFs of node A                             */
+                                normal to AB: the frame follows the chord AB.
+                                Spatial: UX, UY, UZ at A, the two components
+                                at B normal to AB, and the component at C
+                                normal to the plane ABC (node_c), or without
+                                node_c the rotation of A about AB            */
+    DYN_REF_CLAMPED          /* all DOFs of node A (spatial: its 6 DOFs)       */
 } dyn_refcond;
 
 typedef enum dyn_damping_kind {
@@ -73,6 +77,7 @@ typedef struct dyn_flex_opts {
     double zeta[16];
     double freq_hz[2];
     size_t nzeta;
+    long node_c;             /* spatial pinned frame: third node (0: none)     */
 } dyn_flex_opts;
 
 FX_NODISCARD fx_code dyn_add_rigid(dyn_model *m, const char *name, const dyn_rigid *r,

@@ -55,7 +55,7 @@ void dyn__ep_rot(const double p[4], double A[9])
 /* Spatial rigid point: r = R + A x, w = 2 G p', J = [I, -2 (A x)~ G],
  * Jphi = [0, 2 G], zeta = w x (w x A x) (G' p' = 0 makes dw/dt = 2 G p''). */
 static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
-                       const double *v, dyn__pk *k)
+                       const double *v, int rigid, dyn__pk *k)
 {
     static const double I9[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     if (b->kind == DYN__GROUND) {
@@ -65,6 +65,10 @@ static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
         memset(k->zeta, 0, sizeof k->zeta);
         memset(k->w, 0, sizeof k->w);
         k->phi = k->phid = 0.0;
+        return;
+    }
+    if (b->kind == DYN__FLEX) {
+        dyn__flex3_point_kin(p, b, q, v, rigid, k);
         return;
     }
     const double *qb = q + b->off, *vb = v ? v + b->off : NULL;
@@ -104,7 +108,8 @@ static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
 
 size_t dyn__pk_ws(const dyn_model *m)
 {
-    return 12 * (dyn__nframe(m) + dyn__nfmax(m));
+    /* spatial flexible bodies use 21 nf of it in dyn__assemble */
+    return 12 * (dyn__nframe(m) + dyn__nfmax(m)) + (m->dim == 3 ? 9 * dyn__nfmax(m) : 0);
 }
 
 void dyn__point_kin(const dyn_model *m, size_t pi, const double *q, const double *v,
@@ -113,7 +118,7 @@ void dyn__point_kin(const dyn_model *m, size_t pi, const double *q, const double
     const dyn__point *p = &m->points[pi];
     const dyn__body *b = &m->bodies[p->body];
     if (m->dim == 3) {
-        point_kin3(p, b, q, v, k);
+        point_kin3(p, b, q, v, rigid, k);
         return;
     }
     if (b->kind == DYN__GROUND) {
@@ -405,6 +410,12 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
     const double *g = m->gravity;
     for (size_t bi = 1; bi < m->nbodies; bi++) {
         const dyn__body *b = &m->bodies[bi];
+        if (m->dim == 3 && b->kind == DYN__FLEX) {
+            const size_t o = b->off;
+            dyn__flex3_eq(b, q + o, v + o, g, M ? M + o + ld * o : NULL, ld, Q + o,
+                          Kt ? Kt + o + nq * o : NULL, Kt ? Ct + o + nq * o : NULL, nq, ws);
+            continue;
+        }
         if (m->dim == 3) {
             rigid3(b, q + b->off, v + b->off, g, M ? M + b->off + ld * b->off : NULL, ld,
                    Q + b->off);
@@ -575,7 +586,8 @@ void dyn__describe_coord(const dyn_model *m, size_t i, char *buf, size_t size)
                 snprintf(buf, size, "body '%s' (frame %s)", b->name,
                          m->dim == 3 ? frame3[k] : frame2[k]);
             else
-                snprintf(buf, size, "body '%s' (elastic coordinate %zu)", b->name, k - 2);
+                snprintf(buf, size, "body '%s' (elastic coordinate %zu)", b->name,
+                         k - nfr + 1);
             return;
         }
     }

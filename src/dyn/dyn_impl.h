@@ -22,6 +22,11 @@ typedef struct dyn__body {
     double Jo[9];            /* spatial rigid: inertia about the frame origin,
                                 body axes                                      */
     double *C, *g, *Ss, *Gt, *crz, *Mf, *Kf, *Df;
+    /* spatial flexible (dyn_flex3.c), over q_f: C3 (3 x nf) first moment,
+     * Cr3 (3 x nf) rotation-elastic coupling, D3 (9 x nf, D_ab at
+     * D3 + (a + 3 b) nf: entry j = int x_a phi_j^b dm), S3 (9 blocks
+     * nf x nf, S_ab at S3 + (a + 3 b) nf nf: int phi_i^a phi_j^b dm) */
+    double *C3, *Cr3, *D3, *S3;
     double *B;               /* n x nf: [u_b; eta] = B q_f                     */
     double *freq_hz;         /* nf, with rediag                                */
     double *q0;              /* initial elastic coordinates (NULL: zero)      */
@@ -34,8 +39,9 @@ typedef struct dyn__point {
     char name[64];
     size_t body;
     double x[3];             /* undeformed position in the body frame          */
-    double *E;               /* 2 x nf: elastic displacement = E q_f           */
-    double *e;               /* nf: elastic rotation = e' q_f                  */
+    double *E;               /* dim x nf: elastic displacement = E q_f         */
+    double *e;               /* planar nf: elastic rotation = e' q_f; spatial
+                                3 x nf: small elastic rotation vector e q_f   */
     long node;               /* interface node id (flexible), 0 otherwise      */
 } dyn__point;
 
@@ -231,5 +237,25 @@ int dyn__recovery_row(const dyn__body *b, long node, int comp, double *row);
 const dyn_model *dyn__sim_model(const dyn_sim *s);
 double dyn__joint_coord(const dyn_model *m, size_t j, const double *q, const double *v,
                         double *rate, double *ws);
+
+/* ---- spatial flexible bodies (dyn_flex3.c, docs/dyn-spatial.md) ------
+ * Setup of the inertia data over q_f (after b->B, Mf, Kf are known). */
+FX_NODISCARD fx_code dyn__flex3_setup(dyn__body *b, fx_ctx *ctx);
+/* Mass block (7 + nf square at Mb, leading ld), the force vector Qb
+ * (gravity g, quadratic velocity, elastic and damping forces) and the
+ * elastic tangents -dQ_f/dq_f, -dQ_f/dv_f into Kt, Ct (leading ldk, at the
+ * body's elastic block; NULL: not wanted); ws holds 18 nf doubles. */
+void dyn__flex3_eq(const dyn__body *b, const double *q, const double *v, const double g[3],
+                   double *Mb, size_t ld, double *Qb, double *Kt, double *Ct, size_t ldk,
+                   double *ws);
+/* Kinematics of a point at an interface node (E, e of the point). */
+void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double *q,
+                          const double *v, int rigid, dyn__pk *k);
+/* Kinetic, strain and gravity potential energy of the body at (q, v). */
+void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
+                       const double g[3], double *kin, double *strain, double *grav);
+/* Linear momentum and angular momentum about the global origin. */
+void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
+                         double H[3]);
 
 #endif

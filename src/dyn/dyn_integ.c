@@ -363,7 +363,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         s->q[b->off + 1] = b->pose0.pos[1];
         s->q[b->off + 2] = b->pose0.angle;
         if (m->dim == 3) dyn__pose_coords(b, s->q + b->off);
-        for (size_t j = 0; b->q0 && j < b->nf; j++) s->q[b->off + 3 + j] = b->q0[j];
+        for (size_t j = 0; b->q0 && j < b->nf; j++) s->q[b->off + dyn__nframe(m) + j] = b->q0[j];
     }
     for (size_t p = 0; p < m->npoints; p++) {
         const double *x = m->points[p].x;
@@ -376,7 +376,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         s->qref[b->off] = s->qref[b->off + 1] = s->Lc;
         s->qref[b->off + 2] = m->dim == 3 ? s->Lc : 1.0;
         for (size_t k = 3; k < dyn__nframe(m); k++) s->qref[b->off + k] = 1.0;
-        for (size_t j = 0; j < b->nf; j++) s->qref[b->off + 3 + j] = 1e-12 * s->Lc;
+        for (size_t j = 0; j < b->nf; j++) s->qref[b->off + dyn__nframe(m) + j] = 1e-12 * s->Lc;
     }
     /* Relative angles held by prismatic and fixed joints, as posed. */
     /* spatial: b's images of the joint frames as posed */
@@ -419,10 +419,10 @@ static void update_scales(dyn_sim *s)
         s->qddref[i] = fmax(fmax(s->qddref[i], fabs(s->qdd[i])), fmax(1e-6 * amax, 1e-300));
     for (size_t bi = 1; bi < m->nbodies; bi++) {
         const dyn__body *b = &m->bodies[bi];
+        const size_t o = b->off + dyn__nframe(m);
         double mx = 0.0;
-        for (size_t j = 0; j < b->nf; j++) mx = fmax(mx, fabs(s->q[b->off + 3 + j]));
-        for (size_t j = 0; j < b->nf; j++)
-            s->qref[b->off + 3 + j] = fmax(s->qref[b->off + 3 + j], mx);
+        for (size_t j = 0; j < b->nf; j++) mx = fmax(mx, fabs(s->q[o + j]));
+        for (size_t j = 0; j < b->nf; j++) s->qref[o + j] = fmax(s->qref[o + j], mx);
     }
 }
 
@@ -823,6 +823,14 @@ void dyn_sim_energy(const dyn_sim *s, dyn_energy *e)
         const dyn__body *b = &m->bodies[bi];
         const size_t o = b->off, nf = b->nf;
         const double *q = s->q + o, *v = s->v + o;
+        if (m->dim == 3 && b->kind == DYN__FLEX) {
+            double k, u, gp;
+            dyn__flex3_energy(b, q, v, m->gravity, &k, &u, &gp);
+            e->kinetic += k;
+            e->strain += u;
+            e->gravity += gp;
+            continue;
+        }
         if (m->dim == 3) {
             /* T = 1/2 (m R'.R' + 2 R'. A (w x s) + w' Jo w), w = 2 L p' */
             double A[9], L[12], w[3] = {0, 0, 0}, ws[3], As[3], Jw = 0.0;

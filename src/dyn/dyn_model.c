@@ -80,7 +80,7 @@ void dyn_model_destroy(dyn_model **pm)
     for (size_t i = 0; i < m->nbodies; i++) {
         dyn__body *b = &m->bodies[i];
         double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
-                         b->freq_hz, b->q0};
+                         b->freq_hz, b->q0, b->C3, b->Cr3, b->D3, b->S3};
         for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
         red_body_destroy(&b->rb);
     }
@@ -271,71 +271,178 @@ static void congruence(size_t n, size_t nf, const double *A, const double *B, do
     fx_dense_gemm(1, 0, nf, nf, n, 1.0, B, n, tmp, n, 0.0, out, nf);
 }
 
-/* The basis B of the elastic coordinates after the reference conditions:
- * identity columns for the kept DOFs, and for a pinned frame the normal
- * displacement at B expressed by the other component. */
+/* Adds one reference condition row (n values) to R (capacity 6 rows). */
+static void ref_row(double *R, size_t n, size_t *k, const long *idx, const double *c, int nc)
+{
+    double *r = R + *k * n;
+    memset(r, 0, n * sizeof *r);
+    for (int i = 0; i < nc; i++) r[idx[i]] += c[i];
+    (*k)++;
+}
+
+/* Unit vectors n1, n2 completing the unit vector d (n1 x n2 = d). */
+static void normals(const double d[3], double n1[3], double n2[3])
+{
+    int k = 0;
+    for (int i = 1; i < 3; i++)
+        if (fabs(d[i]) < fabs(d[k])) k = i;
+    double t[3] = {0, 0, 0}, L = 0.0;
+    t[k] = 1.0;
+    const double dd = t[0] * d[0] + t[1] * d[1] + t[2] * d[2];
+    for (int i = 0; i < 3; i++) {
+        t[i] -= dd * d[i];
+        L += t[i] * t[i];
+    }
+    for (int i = 0; i < 3; i++) n1[i] = t[i] / sqrt(L);
+    n2[0] = d[1] * n1[2] - d[2] * n1[1];
+    n2[1] = d[2] * n1[0] - d[0] * n1[2];
+    n2[2] = d[0] * n1[1] - d[1] * n1[0];
+}
+
+/* The basis B of the elastic coordinates after the reference conditions,
+ * each a linear condition r' x = 0 on the reduced coordinates x = [u_b;
+ * eta]: by Gauss-Jordan elimination, each condition's pivot (its largest
+ * coefficient, the last of equal ones) is a dependent coordinate and the
+ * others are kept, in order, with B the null space of the conditions.
+ * Clamped: every DOF of node A.  Pinned, planar: UX, UY at A and the
+ * displacement at B normal to AB; spatial: UX, UY, UZ at A, the two
+ * components at B normal to AB, and the component at C normal to ABC (or
+ * without C the rotation at A about AB). */
 static fx_code reference_basis(const red_body *rb, const dyn_flex_opts *o, const char *name,
                                double **Bout, size_t *nfout, fx_ctx *ctx)
 {
     const size_t n = rb->n;
-    int *role = fx_calloc(ctx, n, sizeof *role);   /* 0 kept, 1 removed, 2 dependent */
-    if (!role) return fx_ctx_code(ctx);
-    long dep = -1, indep = -1;
-    double ratio = 0.0;
+    const int d3 = rb->dim == 3;
+    size_t k = 0, cap = 6 + rb->nb;
+    double *R = fx_calloc(ctx, cap * n, sizeof *R);
+    size_t *piv = fx_calloc(ctx, cap, sizeof *piv);
+    int *role = fx_calloc(ctx, n, sizeof *role);   /* 0 kept, 1 dependent */
     fx_code rc = FX_OK;
+    if (!R || !piv || !role) goto done;
     const double *xa = inode_xyz(rb, o->node_a);
     if (!xa) {
         rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': reference node %ld is not an interface "
                      "node of the reduced body", name, o->node_a);
         goto done;
     }
+    const double one = 1.0;
     if (o->ref == DYN_REF_CLAMPED) {
-        int any = 0;
         for (size_t i = 0; i < rb->nb; i++)
-            if (rb->bnode[i] == o->node_a) role[i] = any = 1;
-        (void)any;
+            if (rb->bnode[i] == o->node_a) {
+                const long ii = (long)i;
+                ref_row(R, n, &k, &ii, &one, 1);
+            }
     } else {
-        long ax = bdof(rb, o->node_a, 1), ay = bdof(rb, o->node_a, 2);
-        long bx = bdof(rb, o->node_b, 1), by = bdof(rb, o->node_b, 2);
+        const int nd = d3 ? 3 : 2;
+        long ia[3], ib[3];
         const double *xb = inode_xyz(rb, o->node_b);
-        if (ax < 0 || ay < 0 || bx < 0 || by < 0 || !xb) {
-            rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': a pinned frame needs UX and UY of "
-                         "interface nodes %ld and %ld", name, o->node_a, o->node_b);
+        int ok = xb != NULL;
+        for (int c = 0; c < nd; c++) {
+            ia[c] = bdof(rb, o->node_a, c + 1);
+            ib[c] = bdof(rb, o->node_b, c + 1);
+            ok = ok && ia[c] >= 0 && ib[c] >= 0;
+        }
+        if (!ok) {
+            rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': a pinned frame needs the translations "
+                         "of interface nodes %ld and %ld", name, o->node_a, o->node_b);
             goto done;
         }
-        double d[2] = {xb[0] - xa[0], xb[1] - xa[1]}, L = hypot(d[0], d[1]);
+        double dv[3] = {0, 0, 0}, L = 0.0;
+        for (int c = 0; c < nd; c++) {
+            dv[c] = xb[c] - xa[c];
+            L += dv[c] * dv[c];
+        }
+        L = sqrt(L);
         if (!(L > 0)) {
             rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': reference nodes %ld and %ld coincide",
                          name, o->node_a, o->node_b);
             goto done;
         }
-        double nx = -d[1] / L, ny = d[0] / L;   /* n . u_B = 0 */
-        role[ax] = role[ay] = 1;
-        if (fabs(ny) >= fabs(nx)) {
-            dep = by; indep = bx; ratio = -nx / ny;
+        for (int c = 0; c < 3; c++) dv[c] /= L;
+        for (int c = 0; c < nd; c++) ref_row(R, n, &k, ia + c, &one, 1);
+        if (!d3) {
+            const double nn[2] = {-dv[1], dv[0]};   /* n . u_B = 0 */
+            ref_row(R, n, &k, ib, nn, 2);
         } else {
-            dep = bx; indep = by; ratio = -ny / nx;
+            double n1[3], n2[3];
+            normals(dv, n1, n2);
+            ref_row(R, n, &k, ib, n1, 3);
+            ref_row(R, n, &k, ib, n2, 3);
+            const double *xc = o->node_c ? inode_xyz(rb, o->node_c) : NULL;
+            long ic[3];
+            if (o->node_c) {
+                int okc = xc != NULL;
+                for (int c = 0; c < 3; c++) okc = okc && (ic[c] = bdof(rb, o->node_c, c + 1)) >= 0;
+                double e[3] = {xc ? xc[0] - xa[0] : 0, xc ? xc[1] - xa[1] : 0,
+                               xc ? xc[2] - xa[2] : 0}, nc[3];
+                nc[0] = dv[1] * e[2] - dv[2] * e[1];
+                nc[1] = dv[2] * e[0] - dv[0] * e[2];
+                nc[2] = dv[0] * e[1] - dv[1] * e[0];
+                const double Ln = sqrt(nc[0] * nc[0] + nc[1] * nc[1] + nc[2] * nc[2]);
+                if (!okc || !(Ln > 1e-9 * L)) {
+                    rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': the third reference node %ld "
+                                 "must be an interface node with translations, off the line "
+                                 "of nodes %ld and %ld", name, o->node_c, o->node_a, o->node_b);
+                    goto done;
+                }
+                for (int c = 0; c < 3; c++) nc[c] /= Ln;
+                ref_row(R, n, &k, ic, nc, 3);
+            } else {
+                long ir[3];
+                int okr = 1;
+                for (int c = 0; c < 3; c++) okr = okr && (ir[c] = bdof(rb, o->node_a, c + 4)) >= 0;
+                if (!okr) {
+                    rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': a spatial pinned frame needs a "
+                                 "third node (node_c) or the rotations of node %ld", name,
+                                 o->node_a);
+                    goto done;
+                }
+                ref_row(R, n, &k, ir, dv, 3);
+            }
         }
-        role[dep] = 2;
+    }
+    /* Gauss-Jordan on the k conditions. */
+    for (size_t r = 0; r < k; r++) {
+        double *row = R + r * n, big = 0.0;
+        size_t p = 0;
+        for (size_t j = 0; j < n; j++)
+            if (fabs(row[j]) >= big && fabs(row[j]) > 0) {
+                big = fabs(row[j]);
+                p = j;
+            }
+        if (!(big > 1e-12)) {
+            rc = FX_FAIL(ctx, FX_EINVAL, "body '%s': reference condition %zu repeats the "
+                         "others", name, r + 1);
+            goto done;
+        }
+        const double pv = row[p];
+        for (size_t j = 0; j < n; j++) row[j] /= pv;
+        for (size_t r2 = 0; r2 < k; r2++) {
+            if (r2 == r) continue;
+            double *o2 = R + r2 * n, f = o2[p];
+            if (f != 0.0)
+                for (size_t j = 0; j < n; j++) o2[j] -= f * row[j];
+        }
+        piv[r] = p;
+        role[p] = 1;
     }
     size_t nf = 0;
     for (size_t i = 0; i < n; i++) nf += role[i] == 0;
     double *B = fx_calloc(ctx, n * (nf ? nf : 1), sizeof *B);
-    if (!B) {
-        rc = fx_ctx_code(ctx);
-        goto done;
-    }
-    for (size_t i = 0, k = 0; i < n; i++)
+    if (!B) goto done;
+    for (size_t i = 0, c = 0; i < n; i++)
         if (role[i] == 0) {
-            B[i + n * k] = 1.0;
-            if ((long)i == indep) B[dep + n * k] = ratio;
-            k++;
+            B[i + n * c] = 1.0;
+            for (size_t r = 0; r < k; r++) B[piv[r] + n * c] = -R[r * n + i];
+            c++;
         }
     *Bout = B;
     *nfout = nf;
 done:
+    free(R);
+    free(piv);
     free(role);
-    return rc;
+    return rc ? rc : fx_ctx_code(ctx);
 }
 
 /* Rayleigh coefficients from two ratios at two frequencies (DESIGN.md 6). */
@@ -455,6 +562,10 @@ static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
     }
     free(Kc);
     free(Mc);
+    if (rb->dim == 3) {
+        if (dyn__flex3_setup(b, ctx)) goto fail;
+        goto done;
+    }
 
     /* Inertia invariants over q_f. */
     b->m = rb->mass;
@@ -500,6 +611,7 @@ static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
                 "gyroscopic coupling and the centrifugal load on the elastic coordinates "
                 "are neglected (the elastic mass stands for q' S q)", b->name);
     }
+done:
     free(B0);
     free(tmp);
     free(Kr);
@@ -523,15 +635,11 @@ fx_code dyn_add_flexible(dyn_model *m, const char *name, red_body **body,
 {
     red_body *rb = *body;
     *body = NULL;
-    if (m->dim == 3) {
+    if (rb->dim != m->dim) {
         red_body_destroy(&rb);
-        return FX_FAIL(ctx, FX_EUNSUP, "body '%s': flexible bodies in spatial mechanisms are "
-                       "not implemented yet", name);
-    }
-    if (rb->dim != 2) {
-        red_body_destroy(&rb);
-        return FX_FAIL(ctx, FX_EUNSUP, "body '%s': the reduced body is spatial (dim %d); "
-                       "the mechanism is planar", name, rb ? rb->dim : 0);
+        return FX_FAIL(ctx, FX_EUNSUP, "body '%s': the reduced body is %s (dim %d); "
+                       "the mechanism is %s", name, rb->dim == 3 ? "spatial" : "planar",
+                       rb->dim, m->dim == 3 ? "spatial" : "planar");
     }
     if (!(rb->mass > 0)) {
         red_body_destroy(&rb);
@@ -555,7 +663,7 @@ fx_code dyn_add_flexible(dyn_model *m, const char *name, red_body **body,
     if (flex_setup(b, o, ctx)) {
         m->nbodies--;   /* the body is not added; release what setup allocated */
         double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
-                         b->freq_hz};
+                         b->freq_hz, b->C3, b->Cr3, b->D3, b->S3};
         for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
         red_body_destroy(&b->rb);
         return fx_ctx_code(ctx);
@@ -596,6 +704,40 @@ fx_code dyn_add_point(dyn_model *m, size_t body, const char *name, const double 
     return FX_OK;
 }
 
+/* Spatial node point: translations UX, UY, UZ (required) and the small
+ * rotations RX, RY, RZ where the node has them (otherwise the point turns
+ * with the frame). */
+static fx_code node_point3(dyn_model *m, size_t body, const char *name, long node,
+                           const double *x, size_t *id, fx_ctx *ctx)
+{
+    const dyn__body *b = &m->bodies[body];
+    const red_body *rb = b->rb;
+    long ic[6];
+    for (int c = 0; c < 6; c++) ic[c] = bdof(rb, node, c + 1);
+    if (!x || ic[0] < 0 || ic[1] < 0 || ic[2] < 0)
+        return FX_FAIL(ctx, FX_EINVAL, "point '%s': node %ld is not an interface node "
+                       "(with UX, UY, UZ) of body '%s'", name, node, b->name);
+    const size_t nf = b->nf, n = rb->n;
+    double *E = fx_calloc(ctx, 3 * nf + 1, sizeof *E);
+    double *e = fx_calloc(ctx, 3 * nf + 1, sizeof *e);
+    dyn__point *p;
+    if (!E || !e || new_point(m, body, name, &p, id, ctx)) {
+        free(E);
+        free(e);
+        return fx_ctx_code(ctx);
+    }
+    for (size_t j = 0; j < nf; j++)
+        for (int c = 0; c < 3; c++) {
+            E[c + 3 * j] = b->B[ic[c] + n * j];
+            if (ic[3 + c] >= 0) e[c + 3 * j] = b->B[ic[3 + c] + n * j];
+        }
+    memcpy(p->x, x, 3 * sizeof *x);
+    p->E = E;
+    p->e = e;
+    p->node = node;
+    return FX_OK;
+}
+
 fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *name, long node,
                            size_t *id, fx_ctx *ctx)
 {
@@ -605,6 +747,7 @@ fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *name, long nod
     const dyn__body *b = &m->bodies[body];
     const red_body *rb = b->rb;
     const double *x = inode_xyz(rb, node);
+    if (m->dim == 3) return node_point3(m, body, name, node, x, id, ctx);
     long ix = bdof(rb, node, 1), iy = bdof(rb, node, 2), iz = bdof(rb, node, 6);
     if (!x || ix < 0 || iy < 0)
         return FX_FAIL(ctx, FX_EINVAL, "point '%s': node %ld is not an interface node "

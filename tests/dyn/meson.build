@@ -4,6 +4,7 @@ dyn_tests = {
   'dyn_spatial' : files('test_dyn_spatial.c'),
   'dyn_linear' : files('test_dyn_linear.c'),
   'dyn_joints3' : files('test_dyn_joints3.c'),
+  'dyn_spatial_flex' : files('test_dyn_spatial_flex.c'),
 }
 foreach name, src : dyn_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,

@@ -1,0 +1,403 @@
+/* Spatial flexible bodies in the floating frame of reference (Shabana,
+ * Dynamics of Multibody Systems, ch. 5), derivation in docs/dyn-spatial.md.
+ *
+ * Coordinates R (3), Euler parameters p (4), elastic q_f (nf).  A material
+ * point at x (undeformed, body frame) is at r = R + A u, u = x + Phi q_f,
+ * with body angular velocity w = 2 L p' (L' p' = 0, so w' = 2 L p'').
+ * From the reduced body (include/flexcms/reduce.h) after the reference
+ * basis B: C = Ct B, Cr3 = Cr B, D_ab = B' sx_ab (entry j: int x_a
+ * phi_j^b dm), S_ab = B' S_ab B (entry ij: int phi_i^a phi_j^b dm) and
+ *   W_ab = D_ba + S_ab q          (entry j: int phi_j^a u_b dm)
+ *   c(q) = s + C q                 first moment
+ *   dP_ab = q . (D_ab + W_ab)      (int u_a u_b - x_a x_b) dm
+ *   J(q) = J0 + tr(dP) I - dP      inertia about the origin
+ *   Ib_a = Cr3_a + sum_bc eps_abc (S_cb q)   int u x phi dm   (3 x nf)
+ * Kinetic energy
+ *   T = m/2 R'.R' + R'. A (w x c + C q') + w' J w / 2 + w' Ib q' + q'' Mf q' / 2
+ * Mass matrix (over R, p, q_f)
+ *   m I,  -2 A c~ L,  A C;   4 L' J L,  2 L' Ib;   Mf
+ * Force vector (gravity g, quadratic velocity terms moved to the right)
+ *   Q_R = m g - A (w x (w x c) + 2 w x C q')
+ *   Q_p = 2 L' (c x A'g - w x J w - J' w - w x Ib q')
+ *   Q_f = C' A'g + sum_ab (d_ab |w|^2 - w_a w_b) W_ab - G(w) q' - Kf q - Df q'
+ * with J' = tr(P') I - P', P'_ab = q' . (W_ab + W_ba), and the
+ * antisymmetric gyroscopic matrix G(w) = 2 sum_abc eps_abc w_a S_cb. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dyn_impl.h"
+#include "flexcms/dense.h"
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void mat3v(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; i++) y[i] = A[i] * x[0] + A[i + 3] * x[1] + A[i + 6] * x[2];
+}
+
+static void mat3tv(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; i++)
+        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+}
+
+/* The cyclic triples (a, b, c) with eps_abc = 1. */
+static const int CYC[3][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}};
+
+fx_code dyn__flex3_setup(dyn__body *b, fx_ctx *ctx)
+{
+    const red_body *rb = b->rb;
+    const size_t n = rb->n, nf = b->nf;
+    b->C3 = fx_calloc(ctx, 3 * nf + 1, sizeof *b->C3);
+    b->Cr3 = fx_calloc(ctx, 3 * nf + 1, sizeof *b->Cr3);
+    b->D3 = fx_calloc(ctx, 9 * nf + 1, sizeof *b->D3);
+    b->S3 = fx_calloc(ctx, 9 * nf * nf + 1, sizeof *b->S3);
+    double *tmp = fx_malloc(ctx, n * nf + 1, sizeof *tmp);
+    if (fx_ctx_code(ctx)) {
+        free(tmp);
+        return fx_ctx_code(ctx);
+    }
+    b->m = rb->mass;
+    memcpy(b->s, rb->first_moment, sizeof b->s);
+    memcpy(b->Jo, rb->inertia, sizeof b->Jo);
+    /* C = Ct B, Cr3 = Cr B (3 x n times n x nf) */
+    fx_dense_gemm(0, 0, 3, nf, n, 1.0, rb->Ct, 3, b->B, n, 0.0, b->C3, 3);
+    fx_dense_gemm(0, 0, 3, nf, n, 1.0, rb->Cr, 3, b->B, n, 0.0, b->Cr3, 3);
+    if (rb->have_field_mass) {
+        /* D_ab = B' sx_ab: rows of the 9 x n matrix sx (one per ab) times B */
+        fx_dense_gemm(1, 0, nf, 9, n, 1.0, b->B, n, rb->sx, n, 0.0, b->D3, nf);
+        for (int ab = 0; ab < 9; ab++) {
+            fx_dense_gemm(0, 0, n, nf, n, 1.0, rb->S + (size_t)ab * n * n, n, b->B, n, 0.0,
+                          tmp, n);
+            fx_dense_gemm(1, 0, nf, nf, n, 1.0, b->B, n, tmp, n, 0.0,
+                          b->S3 + (size_t)ab * nf * nf, nf);
+        }
+    } else {
+        fx_warn(ctx, "body '%s': the reduced body has no field mass matrices: the inertia "
+                "tensor, the rotation-elastic coupling and the centrifugal and gyroscopic "
+                "terms are taken at the undeformed shape (constant J0, Cr)", b->name);
+    }
+    free(tmp);
+    return FX_OK;
+}
+
+/* W_ab = D_ba + S_ab q (9 nf), and optionally V_ab = S_ab v (9 nf). */
+static void field_products(const dyn__body *b, const double *qf, const double *vf, double *W,
+                           double *V)
+{
+    const size_t nf = b->nf;
+    for (int a = 0; a < 3; a++)
+        for (int c = 0; c < 3; c++) {
+            const double *S = b->S3 + (size_t)(a + 3 * c) * nf * nf;
+            double *w = W + (size_t)(a + 3 * c) * nf, *u = V ? V + (size_t)(a + 3 * c) * nf : NULL;
+            memcpy(w, b->D3 + (size_t)(c + 3 * a) * nf, nf * sizeof *w);
+            if (u) memset(u, 0, nf * sizeof *u);
+            for (size_t i = 0; i < nf; i++) {
+                const double qi = qf[i], vi = vf ? vf[i] : 0.0;
+                const double *col = S + nf * i;
+                for (size_t j = 0; j < nf; j++) {
+                    w[j] += col[j] * qi;
+                    if (u) u[j] += col[j] * vi;
+                }
+            }
+        }
+}
+
+/* c, J (column-major) and the coupling Ib (3 x nf) at q from W. */
+static void inertia_at(const dyn__body *b, const double *qf, const double *W, double c[3],
+                       double J[9], double *Ib)
+{
+    const size_t nf = b->nf;
+    double dP[9];
+    for (int a = 0; a < 3; a++) {
+        c[a] = b->s[a];
+        for (size_t j = 0; j < nf; j++) c[a] += b->C3[a + 3 * j] * qf[j];
+    }
+    for (int ab = 0; ab < 9; ab++) {
+        const double *d = b->D3 + (size_t)ab * nf, *w = W + (size_t)ab * nf;
+        double sum = 0.0;
+        for (size_t j = 0; j < nf; j++) sum += qf[j] * (d[j] + w[j]);
+        dP[ab] = sum;
+    }
+    const double tr = dP[0] + dP[4] + dP[8];
+    for (int a = 0; a < 3; a++)
+        for (int k = 0; k < 3; k++) {
+            /* dP is symmetric up to round-off: use its symmetric part */
+            const double p = 0.5 * (dP[a + 3 * k] + dP[k + 3 * a]);
+            J[a + 3 * k] = b->Jo[a + 3 * k] + (a == k) * tr - p;
+        }
+    for (int t = 0; t < 3; t++) {
+        const int a = CYC[t][0], bb = CYC[t][1], cc = CYC[t][2];
+        /* sum_bc eps_abc (S_cb q) = (W_cb - D_bc) - (W_bc - D_cb) */
+        const double *Wcb = W + (size_t)(cc + 3 * bb) * nf, *Dbc = b->D3 + (size_t)(bb + 3 * cc) * nf;
+        const double *Wbc = W + (size_t)(bb + 3 * cc) * nf, *Dcb = b->D3 + (size_t)(cc + 3 * bb) * nf;
+        for (size_t j = 0; j < nf; j++)
+            Ib[a + 3 * j] = b->Cr3[a + 3 * j] + (Wcb[j] - Dbc[j]) - (Wbc[j] - Dcb[j]);
+    }
+}
+
+void dyn__flex3_eq(const dyn__body *b, const double *q, const double *v, const double g[3],
+                   double *Mb, size_t ld, double *Qb, double *Kt, double *Ct, size_t ldk,
+                   double *ws)
+{
+    const size_t nf = b->nf;
+    const double *qf = q + 7, *vf = v + 7;
+    double *W = ws, *V = ws + 9 * nf, *Ib = ws + 18 * nf;   /* Ib: 3 nf more */
+    double A[9], L[12], w[3] = {0, 0, 0}, c[3], J[9];
+    dyn__ep_rot(q + 3, A);
+    dyn__ep_L(q + 3, L);
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 4; k++) w[i] += 2 * L[i + 3 * k] * v[3 + k];
+    field_products(b, qf, vf, W, V);
+    inertia_at(b, qf, W, c, J, Ib);
+    double Cv[3] = {0, 0, 0}, Ibv[3] = {0, 0, 0}, Pd[9];
+    for (size_t j = 0; j < nf; j++)
+        for (int a = 0; a < 3; a++) {
+            Cv[a] += b->C3[a + 3 * j] * vf[j];
+            Ibv[a] += Ib[a + 3 * j] * vf[j];
+        }
+    for (int a = 0; a < 3; a++)
+        for (int k = 0; k < 3; k++) {
+            const double *w1 = W + (size_t)(a + 3 * k) * nf, *w2 = W + (size_t)(k + 3 * a) * nf;
+            double sum = 0.0;
+            for (size_t j = 0; j < nf; j++) sum += vf[j] * (w1[j] + w2[j]);
+            Pd[a + 3 * k] = sum;
+        }
+    const double trd = Pd[0] + Pd[4] + Pd[8];
+    double Jd[9];
+    for (int i = 0; i < 9; i++) Jd[i] = -Pd[i];
+    for (int a = 0; a < 3; a++) Jd[a + 3 * a] += trd;
+
+    if (Mb) {
+#define MB(i, j) Mb[(i) + ld * (j)]
+        for (int i = 0; i < 3; i++) MB(i, i) = b->m;
+        double JL[12];
+        for (int k = 0; k < 4; k++) {
+            const double *l = L + 3 * k;
+            double cl[3], Acl[3];
+            cross(c, l, cl);
+            mat3v(A, cl, Acl);
+            for (int i = 0; i < 3; i++) MB(i, 3 + k) = MB(3 + k, i) = -2 * Acl[i];
+            mat3v(J, l, JL + 3 * k);
+        }
+        for (int k = 0; k < 4; k++)
+            for (int r = 0; r < 4; r++) MB(3 + r, 3 + k) = 4 * dot3(L + 3 * r, JL + 3 * k);
+        for (size_t j = 0; j < nf; j++) {
+            double AC[3];
+            mat3v(A, b->C3 + 3 * j, AC);
+            for (int i = 0; i < 3; i++) MB(i, 7 + j) = MB(7 + j, i) = AC[i];
+            for (int k = 0; k < 4; k++)
+                MB(3 + k, 7 + j) = MB(7 + j, 3 + k) = 2 * dot3(L + 3 * k, Ib + 3 * j);
+            for (size_t i = 0; i < nf; i++) MB(7 + i, 7 + j) = b->Mf[i + nf * j];
+        }
+#undef MB
+    }
+    /* Q_R */
+    double wc[3], wwc[3], wCv[3], t3[3], Atg[3];
+    cross(w, c, wc);
+    cross(w, wc, wwc);
+    cross(w, Cv, wCv);
+    for (int i = 0; i < 3; i++) t3[i] = wwc[i] + 2 * wCv[i];
+    double At3[3];
+    mat3v(A, t3, At3);
+    for (int i = 0; i < 3; i++) Qb[i] = b->m * g[i] - At3[i];
+    /* Q_p */
+    mat3tv(A, g, Atg);
+    double cg[3], Jw[3], wJw[3], Jdw[3], wIb[3], mom[3];
+    cross(c, Atg, cg);
+    mat3v(J, w, Jw);
+    cross(w, Jw, wJw);
+    mat3v(Jd, w, Jdw);
+    cross(w, Ibv, wIb);
+    for (int i = 0; i < 3; i++) mom[i] = cg[i] - wJw[i] - Jdw[i] - wIb[i];
+    for (int k = 0; k < 4; k++) Qb[3 + k] = 2 * dot3(L + 3 * k, mom);
+    /* Q_f */
+    const double w2 = dot3(w, w);
+    double cf[9];   /* d_ab |w|^2 - w_a w_b */
+    for (int a = 0; a < 3; a++)
+        for (int k = 0; k < 3; k++) cf[a + 3 * k] = (a == k) * w2 - w[a] * w[k];
+    for (size_t j = 0; j < nf; j++) {
+        double f = dot3(b->C3 + 3 * j, Atg);
+        for (int ab = 0; ab < 9; ab++) f += cf[ab] * W[(size_t)ab * nf + j];
+        for (int t = 0; t < 3; t++) {
+            const int a = CYC[t][0], bb = CYC[t][1], cc = CYC[t][2];
+            f -= 2 * w[a] * (V[(size_t)(cc + 3 * bb) * nf + j] - V[(size_t)(bb + 3 * cc) * nf + j]);
+        }
+        for (size_t i = 0; i < nf; i++)
+            f -= b->Kf[j + nf * i] * qf[i] + b->Df[j + nf * i] * vf[i];
+        Qb[7 + j] = f;
+    }
+    if (Kt) {
+        for (size_t jc = 0; jc < nf; jc++)
+            for (size_t i = 0; i < nf; i++) {
+                double kt = b->Kf[i + nf * jc], ct = b->Df[i + nf * jc];
+                for (int ab = 0; ab < 9; ab++) kt -= cf[ab] * b->S3[(size_t)ab * nf * nf + i + nf * jc];
+                for (int t = 0; t < 3; t++) {
+                    const int a = CYC[t][0], bb = CYC[t][1], cc = CYC[t][2];
+                    ct += 2 * w[a] * (b->S3[(size_t)(cc + 3 * bb) * nf * nf + i + nf * jc] -
+                                      b->S3[(size_t)(bb + 3 * cc) * nf * nf + i + nf * jc]);
+                }
+                Kt[(7 + i) + ldk * (7 + jc)] = kt;
+                Ct[(7 + i) + ldk * (7 + jc)] = ct;
+            }
+    }
+}
+
+void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double *q,
+                          const double *v, int rigid, dyn__pk *k)
+{
+    const size_t nf = b->nf, ne = rigid ? 0 : nf;
+    const double *qb = q + b->off, *vb = v ? v + b->off : NULL;
+    double A[9], G[12], u[3], a[3], th[3] = {0, 0, 0}, Eq[3] = {0, 0, 0}, thd[3] = {0, 0, 0};
+    dyn__ep_rot(qb + 3, A);
+    dyn__ep_G(qb + 3, G);
+    memcpy(u, p->x, sizeof u);
+    for (size_t j = 0; j < ne; j++)
+        for (int i = 0; i < 3; i++) {
+            u[i] += p->E[i + 3 * j] * qb[7 + j];
+            th[i] += p->e[i + 3 * j] * qb[7 + j];
+            if (vb) {
+                Eq[i] += p->E[i + 3 * j] * vb[7 + j];
+                thd[i] += p->e[i + 3 * j] * vb[7 + j];
+            }
+        }
+    mat3v(A, u, a);
+    for (int i = 0; i < 3; i++) k->r[i] = qb[i] + a[i];
+    /* the node's frame A (I + th~) and angular velocity w + A th' */
+    for (int col = 0; col < 3; col++) {
+        double ec[3] = {0, 0, 0}, tc[3];
+        ec[col] = 1.0;
+        cross(th, ec, tc);
+        for (int i = 0; i < 3; i++) tc[i] += ec[i];
+        mat3v(A, tc, k->A + 3 * col);
+    }
+    k->phi = k->phid = 0.0;
+    if (vb) {
+        double wg[3], wa[3], AEq[3], wAEq[3], Athd[3];
+        for (int i = 0; i < 3; i++)
+            wg[i] = 2 * (G[i] * vb[3] + G[i + 3] * vb[4] + G[i + 6] * vb[5] + G[i + 9] * vb[6]);
+        mat3v(A, Eq, AEq);
+        mat3v(A, thd, Athd);
+        cross(wg, a, wa);
+        cross(wg, wa, k->zeta);
+        cross(wg, AEq, wAEq);
+        for (int i = 0; i < 3; i++) {
+            k->rd[i] = vb[i] + wa[i] + AEq[i];
+            k->zeta[i] += 2 * wAEq[i];
+            k->w[i] = wg[i] + Athd[i];
+        }
+    } else {
+        memset(k->rd, 0, sizeof k->rd);
+        memset(k->zeta, 0, sizeof k->zeta);
+        memset(k->w, 0, sizeof k->w);
+    }
+    const size_t nb = 7 + nf;
+    if (k->J) {
+        memset(k->J, 0, 3 * nb * sizeof *k->J);
+        for (int i = 0; i < 3; i++) k->J[i + 3 * i] = 1.0;
+        for (int c = 0; c < 4; c++) {
+            double ag[3];
+            cross(a, G + 3 * c, ag);
+            for (int i = 0; i < 3; i++) k->J[i + 3 * (3 + c)] = -2 * ag[i];
+        }
+        for (size_t j = 0; j < ne; j++) mat3v(A, p->E + 3 * j, k->J + 3 * (7 + j));
+    }
+    if (k->Jphi) {
+        memset(k->Jphi, 0, 3 * nb * sizeof *k->Jphi);
+        for (int i = 0; i < 12; i++) k->Jphi[9 + i] = 2 * G[i];
+        for (size_t j = 0; j < ne; j++) mat3v(A, p->e + 3 * j, k->Jphi + 3 * (7 + j));
+    }
+}
+
+/* Outputs (not on the hot path: their workspace is allocated here). */
+void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
+                       const double g[3], double *kin, double *strain, double *grav)
+{
+    const size_t nf = b->nf;
+    double *W = malloc((12 * nf + 1) * sizeof *W);
+    if (!W) {
+        *kin = *strain = *grav = NAN;
+        return;
+    }
+    double *Ib = W + 9 * nf;
+    const double *qf = q + 7, *vf = v + 7;
+    double A[9], L[12], w[3] = {0, 0, 0}, c[3], J[9];
+    dyn__ep_rot(q + 3, A);
+    dyn__ep_L(q + 3, L);
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 4; k++) w[i] += 2 * L[i + 3 * k] * v[3 + k];
+    field_products(b, qf, NULL, W, NULL);
+    inertia_at(b, qf, W, c, J, Ib);
+    double wc[3], t[3] = {0, 0, 0}, At[3], Jw[3], Ac[3];
+    cross(w, c, wc);
+    for (size_t j = 0; j < nf; j++)
+        for (int a = 0; a < 3; a++) t[a] += b->C3[a + 3 * j] * vf[j];
+    for (int a = 0; a < 3; a++) t[a] += wc[a];
+    mat3v(A, t, At);
+    mat3v(J, w, Jw);
+    double T = b->m * dot3(v, v) + 2 * dot3(v, At) + dot3(w, Jw), U = 0.0;
+    for (size_t j = 0; j < nf; j++) {
+        double mv = 0.0, kq = 0.0;
+        for (size_t i = 0; i < nf; i++) {
+            mv += b->Mf[j + nf * i] * vf[i];
+            kq += b->Kf[j + nf * i] * qf[i];
+        }
+        T += vf[j] * (mv + 2 * dot3(w, Ib + 3 * j));
+        U += 0.5 * qf[j] * kq;
+    }
+    mat3v(A, c, Ac);
+    *kin = 0.5 * T;
+    *strain = U;
+    *grav = -(b->m * dot3(g, q) + dot3(g, Ac));
+    free(W);
+}
+
+void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
+                         double H[3])
+{
+    /* P = m R' + A (w x c + C q'); H about the origin = R x P + A c x R'
+     * + A (J w + Ib q') */
+    const size_t nf = b->nf;
+    double *W = malloc((12 * nf + 1) * sizeof *W);
+    if (!W) {
+        for (int i = 0; i < 3; i++) P[i] = H[i] = NAN;
+        return;
+    }
+    double *Ib = W + 9 * nf;
+    const double *qf = q + 7, *vf = v + 7;
+    double A[9], L[12], w[3] = {0, 0, 0}, c[3], J[9];
+    dyn__ep_rot(q + 3, A);
+    dyn__ep_L(q + 3, L);
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 4; k++) w[i] += 2 * L[i + 3 * k] * v[3 + k];
+    field_products(b, qf, NULL, W, NULL);
+    inertia_at(b, qf, W, c, J, Ib);
+    double t[3] = {0, 0, 0}, h[3], wc[3], At[3], Ah[3], Ac[3], RP[3], cR[3];
+    cross(w, c, wc);
+    mat3v(J, w, h);
+    for (size_t j = 0; j < nf; j++)
+        for (int a = 0; a < 3; a++) {
+            t[a] += b->C3[a + 3 * j] * vf[j];
+            h[a] += Ib[a + 3 * j] * vf[j];
+        }
+    for (int a = 0; a < 3; a++) t[a] += wc[a];
+    mat3v(A, t, At);
+    mat3v(A, h, Ah);
+    mat3v(A, c, Ac);
+    for (int i = 0; i < 3; i++) P[i] = b->m * v[i] + At[i];
+    cross(q, P, RP);
+    cross(Ac, v, cR);
+    for (int i = 0; i < 3; i++) H[i] = RP[i] + cR[i] + Ah[i];
+    free(W);
+}

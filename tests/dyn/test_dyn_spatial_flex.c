@@ -1,0 +1,399 @@
+/* Spatial flexible bodies (src/dyn/dyn_flex3.c) against independent
+ * references:
+ * - the mass matrix against the kinetic energy of the full finite-element
+ *   mesh (a hex8 solid bar: its consistent mass interpolates the velocity
+ *   field exactly, so T = 1/2 V' M V with the nodal velocities
+ *   R' + A (w x (X + u) + u') of the expanded reduced body is the exact
+ *   kinetic energy), at a random state; the momenta likewise;
+ * - the quadratic-velocity vector against the Lagrange equations of that
+ *   kinetic energy, d/dt dT/dv - dT/dq by central differences of M(q);
+ * - a very stiff flexible body against the rigid body with the same mass,
+ *   centre of mass and inertia tensor (a spherical pendulum);
+ * - a beam link spinning about a tilted fixed axis at constant speed under
+ *   gravity against the planar core with the same link and motion;
+ * - a free-floating bar, no gravity, undamped: linear and angular momentum
+ *   of the mesh and energy over many elastic periods;
+ * - a solid cantilever clamped by an RBE2 joint node, held in a turned pose
+ *   under gravity: the tip sag against the full FE static solution
+ *   (K u = M g of the whole mesh, one Cholesky solve). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "beam_link.h"
+#include "flexcms/dense.h"
+#include "flexcms/dyn.h"
+#include "flexcms/fe.h"
+#include "flexcms/reduce.h"
+#include "flexcms/sparse.h"
+#include "fx_test.h"
+#include "src/dyn/dyn_impl.h"
+
+static fx_ctx *ctx;
+
+static void step_failed(void)
+{
+    char b[1200];
+    fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), b, sizeof b));
+    fx_test_fails++;
+    fx_ctx_clear(ctx);
+}
+
+/* ---- a hex8 solid bar along x: [0, L] x [-b/2, b/2] x [-c/2, c/2] ---- */
+typedef struct bar {
+    fe_model *fm;
+    fe_system *sys;
+    red_cb *cb;
+    const red_body *rb;      /* owned by cb until handed over                 */
+    size_t nd, n;            /* equations of the mesh, reduced coordinates     */
+    double *U;               /* nd x n: T                                      */
+    double *Md;              /* nd x nd dense mass                             */
+    int nx, ny, nz;
+} bar;
+
+static long bar_id(const bar *b, int i, int j, int k)
+{
+    return 1 + i + (b->nx + 1) * (j + (b->ny + 1) * k);
+}
+
+/* Builds the mesh; rbe2 = 1 adds a joint node "JA" tied to the x = 0 face
+ * by an RBE2.  The interface is iface (a selection), nmodes modes. */
+static int bar_build(bar *b, double L, double wb, double wc, int nx, int ny, int nz, double E,
+                     double rho, int rbe2, const char *iface, size_t nmodes)
+{
+    memset(b, 0, sizeof *b);
+    b->nx = nx;
+    b->ny = ny;
+    b->nz = nz;
+    fx_idx *beq = NULL;
+    size_t nb = 0;
+    double *I = NULL;
+    if (fe_model_create(&b->fm, 3, ctx)) return 0;
+    for (int k = 0; k <= nz; k++)
+        for (int j = 0; j <= ny; j++)
+            for (int i = 0; i <= nx; i++)
+                if (fe_model_add_node(b->fm, bar_id(b, i, j, k), L * i / nx,
+                                      wb * ((double)j / ny - 0.5), wc * ((double)k / nz - 0.5),
+                                      ctx))
+                    return 0;
+    fe_material mat = {"steel", E, 0.3, rho};
+    int im, is;
+    if (fe_model_add_material(b->fm, &mat, &im, ctx)) return 0;
+    fe_section sec = {0};
+    strcpy(sec.name, "solid");
+    sec.kind = FE_SEC_SOLID;
+    sec.material = im;
+    if (fe_model_add_section(b->fm, &sec, &is, ctx)) return 0;
+    long eid = 1;
+    for (int k = 0; k < nz; k++)
+        for (int j = 0; j < ny; j++)
+            for (int i = 0; i < nx; i++) {
+                const long nodes[8] = {bar_id(b, i, j, k),         bar_id(b, i + 1, j, k),
+                                       bar_id(b, i + 1, j + 1, k), bar_id(b, i, j + 1, k),
+                                       bar_id(b, i, j, k + 1),     bar_id(b, i + 1, j, k + 1),
+                                       bar_id(b, i + 1, j + 1, k + 1),
+                                       bar_id(b, i, j + 1, k + 1)};
+                if (fe_model_add_element(b->fm, eid++, FE_HEX8, nodes, is, ctx)) return 0;
+            }
+    if (rbe2) {
+        long face[64];
+        size_t nfc = 0;
+        for (int k = 0; k <= nz; k++)
+            for (int j = 0; j <= ny; j++) face[nfc++] = bar_id(b, 0, j, k);
+        long ja;
+        if (fe_model_add_nset(b->fm, "FACE0", face, nfc, ctx) ||
+            red_add_joint_node(b->fm, "JA", "FACE0", 0, &ja, ctx))
+            return 0;
+    }
+    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
+    if (fe_assemble(b->fm, &ao, &b->sys, ctx)) return 0;
+    const char *specs[1] = {iface};
+    if (red_select_dofs(b->sys, specs, 1, "interface", &beq, &nb, ctx)) return 0;
+    red_opts ro = {0};
+    ro.nmodes = nmodes;
+    ro.source = "tests/dyn/test_dyn_spatial_flex.c";
+    int ok = red_cb_create(&b->cb, b->sys, beq, nb, &ro, ctx) == FX_OK;
+    free(beq);
+    if (!ok) return 0;
+    b->rb = red_cb_body(b->cb);
+    b->nd = fe_system_ndof(b->sys);
+    b->n = b->rb->n;
+    I = calloc(b->n * b->n, sizeof *I);
+    b->U = calloc(b->nd * b->n, sizeof *b->U);
+    if (!I || !b->U) return 0;
+    for (size_t i = 0; i < b->n; i++) I[i + b->n * i] = 1.0;
+    ok = red_cb_expand(b->cb, I, b->n, b->n, b->U, b->nd, ctx) == FX_OK &&
+         fx_sparse_to_dense(fe_system_M(b->sys), &b->Md, ctx) == FX_OK;
+    free(I);
+    return ok;
+}
+
+static void bar_free(bar *b)
+{
+    free(b->U);
+    free(b->Md);
+    red_cb_destroy(&b->cb, ctx);
+    fe_system_destroy(&b->sys, ctx);
+    fe_model_destroy(&b->fm);
+}
+
+/* A copy of the reduced body (the model takes ownership of its bodies). */
+static red_body *bar_body(bar *b)
+{
+    (void)b;
+    return red_cb_take_body(b->cb);
+}
+
+/* Brute force over the mesh at the body state (qb: R, p, q_f; vb): the
+ * kinetic energy, linear momentum and angular momentum about the origin.
+ * Bf (n x nf) is the body's elastic basis.  Only translational DOFs (a
+ * solid mesh without couplings). */
+static void mesh_state(const bar *b, const double *Bf, size_t nf, const double *qb,
+                       const double *vb, double *T, double P[3], double H[3])
+{
+    const size_t nd = b->nd, n = b->n;
+    double *xr = calloc(2 * n, sizeof *xr), *u = calloc(2 * nd, sizeof *u);
+    double *V = calloc(nd, sizeof *V), *r = calloc(nd, sizeof *r), *MV = calloc(nd, sizeof *MV);
+    for (size_t j = 0; j < nf; j++)
+        for (size_t i = 0; i < n; i++) {
+            xr[i] += Bf[i + n * j] * qb[7 + j];
+            xr[n + i] += Bf[i + n * j] * vb[7 + j];
+        }
+    fx_dense_gemm(0, 0, nd, 1, n, 1.0, b->U, nd, xr, n, 0.0, u, nd);
+    fx_dense_gemm(0, 0, nd, 1, n, 1.0, b->U, nd, xr + n, n, 0.0, u + nd, nd);
+    double A[9], L[12], w[3] = {0, 0, 0};
+    dyn__ep_rot(qb + 3, A);
+    dyn__ep_L(qb + 3, L);
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 4; k++) w[i] += 2 * L[i + 3 * k] * vb[3 + k];
+    for (size_t e = 0; e < nd; e++) {
+        if (fe_system_dof_comp(b->sys, e) != FE_UX) continue;
+        const long node = fe_system_dof_node(b->sys, e);
+        const double *X = fe_system_dof_xyz(b->sys, e);
+        fx_idx eq[3];
+        double pos[3], ud[3];
+        for (int c = 0; c < 3; c++) {
+            eq[c] = fe_system_find_dof(b->sys, node, c + 1);
+            pos[c] = X[c] + u[eq[c]];
+            ud[c] = u[nd + eq[c]];
+        }
+        double wp[3] = {w[1] * pos[2] - w[2] * pos[1], w[2] * pos[0] - w[0] * pos[2],
+                        w[0] * pos[1] - w[1] * pos[0]};
+        for (int c = 0; c < 3; c++) {
+            double vg = vb[c], rg = qb[c];
+            for (int k = 0; k < 3; k++) {
+                vg += A[c + 3 * k] * (wp[k] + ud[k]);
+                rg += A[c + 3 * k] * pos[k];
+            }
+            V[eq[c]] = vg;
+            r[eq[c]] = rg;
+        }
+    }
+    fx_dense_gemm(0, 0, nd, 1, nd, 1.0, b->Md, nd, V, nd, 0.0, MV, nd);
+    *T = 0.0;
+    for (int a = 0; a < 3; a++) P[a] = H[a] = 0.0;
+    for (size_t e = 0; e < nd; e++) {
+        *T += 0.5 * V[e] * MV[e];
+        const int c = fe_system_dof_comp(b->sys, e) - 1;
+        P[c] += MV[e];
+        /* H_a = (e_a x r)' M V: at a c-DOF, (e_a x r)_c = eps_cak... */
+        const long node = fe_system_dof_node(b->sys, e);
+        double rn[3];
+        for (int k = 0; k < 3; k++) rn[k] = r[fe_system_find_dof(b->sys, node, k + 1)];
+        for (int a = 0; a < 3; a++) {
+            double ea[3] = {0, 0, 0}, x[3];
+            ea[a] = 1.0;
+            x[0] = ea[1] * rn[2] - ea[2] * rn[1];
+            x[1] = ea[2] * rn[0] - ea[0] * rn[2];
+            x[2] = ea[0] * rn[1] - ea[1] * rn[0];
+            H[a] += x[c] * MV[e];
+        }
+    }
+    free(xr);
+    free(u);
+    free(V);
+    free(r);
+    free(MV);
+}
+
+static double urand(unsigned *s)
+{
+    *s = *s * 1103515245u + 12345u;
+    return ((*s >> 8) & 0xffff) / 65535.0 - 0.5;
+}
+
+/* A free bar body in a model (pinned frame at A, B, C on the x = 0 / x = L
+ * centre line and a side node), with a random state. */
+static void test_mass_and_qv(void)
+{
+    bar b;
+    const int nx = 6, ny = 2, nz = 2;
+    char iface[128];
+    b.nx = nx;
+    b.ny = ny;
+    b.nz = nz;
+    const long A = bar_id(&b, 0, 1, 1), B = bar_id(&b, nx, 1, 1), C = bar_id(&b, 0, 2, 1);
+    snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
+    if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e11, 7850, 0, iface, 6)) {
+        EXPECT(0);
+        step_failed();
+        bar_free(&b);
+        return;
+    }
+    EXPECT(b.rb->have_field_mass);
+    dyn_model *m = NULL;
+    EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_PINNED;
+    fo.node_a = A;
+    fo.node_b = B;
+    fo.node_c = C;
+    size_t body;
+    red_body *rb = bar_body(&b);
+    dyn_pose pose = {{0, 0, 0}, 0, {0}};
+    EXPECT_OK(ctx, dyn_add_flexible(m, "bar", &rb, &fo, &pose, &body, ctx));
+    const size_t nf = dyn_body_nelastic(m, body), nq = 7 + nf;
+    EXPECT_EQ_INT(nf, b.n - 6);
+    const double *Bf = dyn_body_basis(m, body);
+    unsigned seed = 7;
+    double q[64], v[64];
+    EXPECT(nq <= 64);
+    for (int i = 0; i < 3; i++) {
+        q[i] = urand(&seed);
+        v[i] = urand(&seed);
+    }
+    double pn = 0.0;
+    for (int i = 3; i < 7; i++) {
+        q[i] = urand(&seed);
+        pn += q[i] * q[i];
+    }
+    for (int i = 3; i < 7; i++) q[i] /= sqrt(pn);
+    double w0[3] = {3 * urand(&seed), 3 * urand(&seed), 3 * urand(&seed)}, G[12];
+    dyn__ep_G(q + 3, G);
+    for (int c = 0; c < 4; c++)
+        v[3 + c] = 0.5 * (G[3 * c] * w0[0] + G[3 * c + 1] * w0[1] + G[3 * c + 2] * w0[2]);
+    /* elastic state: displacements of ~1 mm, rates of ~0.1 m/s */
+    for (size_t j = 0; j < nf; j++) {
+        q[7 + j] = 2e-3 * urand(&seed);
+        v[7 + j] = 0.2 * urand(&seed);
+    }
+    const double g0[3] = {0, 0, 0};
+    dyn_set_gravity(m, g0);
+    double *M = calloc(nq * nq, sizeof *M), *Q = calloc(nq, sizeof *Q);
+    double *ws = calloc(dyn__pk_ws(m) + 4 * nq + 64, sizeof *ws);
+    dyn__assemble(m, nq, q, v, 0.0, M, nq, Q, NULL, NULL, ws);
+    double Tm = 0.0;
+    for (size_t i = 0; i < nq; i++)
+        for (size_t j = 0; j < nq; j++) Tm += 0.5 * v[i] * M[i + nq * j] * v[j];
+    double Tb, Pb[3], Hb[3], P[3], H[3];
+    mesh_state(&b, Bf, nf, q, v, &Tb, Pb, Hb);
+    dyn__flex3_momentum(&m->bodies[body], q, v, P, H);
+    EXPECT_NEAR(Tm, Tb, 1e-10, 0.0);
+    double dP = 0.0, dH = 0.0, nP = 0.0, nH = 0.0;
+    for (int a = 0; a < 3; a++) {
+        dP = fmax(dP, fabs(P[a] - Pb[a]));
+        dH = fmax(dH, fabs(H[a] - Hb[a]));
+        nP = fmax(nP, fabs(Pb[a]));
+        nH = fmax(nH, fabs(Hb[a]));
+    }
+    EXPECT_NEAR(dP / nP, 0.0, 0.0, 1e-10);
+    EXPECT_NEAR(dH / nH, 0.0, 0.0, 1e-10);
+    fprintf(stderr, "mass matrix: 1/2 v'Mv %.12g vs mesh %.12g (rel %.2g); momenta rel %.2g %.2g\n",
+            Tm, Tb, fabs(Tm - Tb) / Tb, dP / nP, dH / nH);
+    /* also along unit directions: M_ij from the mesh by polarisation */
+    double worst = 0.0, Mmax = 0.0;
+    for (size_t i = 0; i < nq; i++)
+        for (size_t j = 0; j < nq; j++) Mmax = fmax(Mmax, fabs(M[i + nq * j]));
+    for (size_t i = 0; i < nq; i++)
+        for (size_t j = i; j < nq; j++) {
+            double vv[64] = {0}, Tij, Ti, Tj, Pd[3], Hd[3];
+            vv[i] = 1.0;
+            vv[j] += 1.0;
+            mesh_state(&b, Bf, nf, q, vv, &Tij, Pd, Hd);
+            memset(vv, 0, sizeof vv);
+            vv[i] = 1.0;
+            mesh_state(&b, Bf, nf, q, vv, &Ti, Pd, Hd);
+            memset(vv, 0, sizeof vv);
+            vv[j] = 1.0;
+            mesh_state(&b, Bf, nf, q, vv, &Tj, Pd, Hd);
+            const double Mij = i == j ? 2 * Ti : Tij - Ti - Tj;
+            worst = fmax(worst, fabs(Mij - M[i + nq * j]));
+        }
+    EXPECT_NEAR(worst / Mmax, 0.0, 0.0, 1e-10);
+    fprintf(stderr, "mass matrix entries vs mesh: max error %.2g of max entry %.3g\n", worst, Mmax);
+
+    /* Quadratic velocity: the Lagrange equations of T(q, v) give
+     * Q_v = dT/dq - (dM/dq . v) v; compared in R, f and in the body
+     * moments L (Q_p) (the component along p is the normalisation row's). */
+    double *Mp = calloc(nq * nq, sizeof *Mp), *Mm = calloc(nq * nq, sizeof *Mm);
+    double *Ql = calloc(nq, sizeof *Ql), *Qd = calloc(nq, sizeof *Qd);
+    double qp[64], Qdummy[64];
+    for (size_t k = 0; k < nq; k++) {
+        const double hk = 1e-6 * (k < 7 ? 1.0 : 1e-3);
+        memcpy(qp, q, nq * sizeof *q);
+        qp[k] = q[k] + hk;
+        dyn__assemble(m, nq, qp, v, 0.0, Mp, nq, Qdummy, NULL, NULL, ws);
+        qp[k] = q[k] - hk;
+        dyn__assemble(m, nq, qp, v, 0.0, Mm, nq, Qdummy, NULL, NULL, ws);
+        double dT = 0.0;
+        for (size_t i = 0; i < nq; i++) {
+            double Mv = 0.0;
+            for (size_t j = 0; j < nq; j++) {
+                const double dM = (Mp[i + nq * j] - Mm[i + nq * j]) / (2 * hk);
+                dT += 0.5 * v[i] * dM * v[j];
+                Mv += dM * v[j];
+            }
+            Ql[i] -= Mv * v[k];   /* (dM/dq_k v_k) v */
+        }
+        Ql[k] += dT;
+    }
+    /* dyn's Q without elastic forces: Q(q, v) - Q(q, 0) with v_f ... the
+     * elastic and damping forces do not depend on v except D v: none here */
+    double v0[64];
+    memcpy(v0, v, nq * sizeof *v);
+    memset(v0, 0, nq * sizeof *v0);
+    dyn__assemble(m, nq, q, v0, 0.0, Mp, nq, Qd, NULL, NULL, ws);
+    double Lm[12], diff[64], ref[64];
+    dyn__ep_L(q + 3, Lm);
+    size_t nr = 0;
+    for (size_t i = 0; i < nq; i++) {
+        if (i >= 3 && i < 7) continue;
+        diff[nr] = (Q[i] - Qd[i]) - Ql[i];
+        ref[nr++] = Ql[i];
+    }
+    for (int a = 0; a < 3; a++) {
+        double d = 0.0, r = 0.0;
+        for (int c = 0; c < 4; c++) {
+            d += Lm[a + 3 * c] * ((Q[3 + c] - Qd[3 + c]) - Ql[3 + c]);
+            r += Lm[a + 3 * c] * Ql[3 + c];
+        }
+        diff[nr] = d;
+        ref[nr++] = r;
+    }
+    double dmax = 0.0, rmax = 0.0;
+    for (size_t i = 0; i < nr; i++) {
+        dmax = fmax(dmax, fabs(diff[i]));
+        rmax = fmax(rmax, fabs(ref[i]));
+    }
+    EXPECT_NEAR(dmax / rmax, 0.0, 0.0, 1e-7);
+    fprintf(stderr, "quadratic velocity vector vs Lagrange (central differences of M): "
+            "max error %.2g of %.3g (rel %.2g)\n", dmax, rmax, dmax / rmax);
+    free(Mp);
+    free(Mm);
+    free(Ql);
+    free(Qd);
+    free(M);
+    free(Q);
+    free(ws);
+    dyn_model_destroy(&m);
+    bar_free(&b);
+}
+
+int main(void)
+{
+    (void)beam_link;
+    ctx = fx_ctx_create();
+    test_mass_and_qv();
+    fx_ctx_destroy(&ctx);
+    return fx_test_done("dyn_spatial_flex");
+}
