@@ -45,8 +45,11 @@ typedef struct runner {
     char label[256];             /* "[h=0.02] " in a sweep, or ""        */
     const char *self, *gmsh;
     int force, quiet;
-    run_stage st[8];
+    run_stage st[10];
     size_t nst;
+    long gauge_elem[RUN_MAXGAUGE];          /* stress gauges: elements     */
+    double gauge_xyz[RUN_MAXGAUGE][3], gauge_xi[RUN_MAXGAUGE][3];
+    long max_node;                          /* joint nodes follow it       */
     char model[PATH_MAX + 32];   /* the mesh the flexcms stages read     */
     char failed[1400];           /* a stage's own error, printed as is   */
     fx_ctx *ctx;
@@ -257,7 +260,8 @@ static void interface_args(const runner *r, argvec *a)
 /* A mechanism study with ${...}: written, substituted, into the results
  * folder, with ${body} the reduced body of this pipeline and ${dir} the
  * study's own folder. */
-static fx_code study_file(runner *r, char *out, size_t size)
+static fx_code study_file(runner *r, const run_var *over, const char *name, char *out,
+                          size_t size)
 {
     const run_plan *p = r->p;
     FILE *fp = fopen(p->study, "rb");
@@ -280,12 +284,24 @@ static fx_code study_file(runner *r, char *out, size_t size)
     text[n] = 0;
     if (!strstr(text, "${")) {
         free(text);
+        if (over)
+            return FX_FAIL_IN(r->ctx, FX_EINVAL, p->study, 0, "stress.quasi_static: the study "
+                              "does not use ${%s}", over->name);
         snprintf(out, size, "%s", p->study);
         return FX_OK;
     }
-    run_var var[RUN_MAXVARS + 2];
+    run_var var[RUN_MAXVARS + 2 + RUN_MAXLIST];
     size_t nv = 0;
-    for (size_t i = 0; i < p->nvar; i++) var[nv++] = p->var[i];
+    for (size_t i = 0; i < p->nvar; i++)
+        var[nv++] = over && !strcmp(p->var[i].name, over->name) ? *over : p->var[i];
+    /* ${node.NAME}: the id of the joint centre node NAME of reduce --joint */
+    for (size_t k = 0; r->max_node > 0 && k < p->joints.n; k++) {
+        const char *eq = strchr(p->joints.v[k], '=');
+        if (!eq) continue;
+        snprintf(var[nv].name, sizeof var[nv].name, "node.%.*s", (int)(eq - p->joints.v[k]),
+                 p->joints.v[k]);
+        snprintf(var[nv++].value, sizeof var[0].value, "%ld", r->max_node + 1 + (long)k);
+    }
     char tmp[PATH_MAX], abs_dir[PATH_MAX];
     snprintf(tmp, sizeof tmp, "%s", p->study);
     if (!realpath(dirname(tmp), abs_dir)) snprintf(abs_dir, sizeof abs_dir, "%s", ".");
@@ -296,7 +312,7 @@ static fx_code study_file(runner *r, char *out, size_t size)
     char *s = run_subst(text, var, nv, p->study, 1, r->ctx);
     free(text);
     if (!s) return fx_ctx_code(r->ctx);
-    snprintf(out, size, "%s/simulate.yaml", r->dir);
+    snprintf(out, size, "%s/%s.yaml", r->dir, name);
     fx_ofile *of = NULL;
     fx_code rc = fx_ofile_open(&of, out, r->ctx);
     if (!rc) {
@@ -387,6 +403,10 @@ static fx_code run_case(runner *r)
         const char *in[] = {mtxK, mtxM, NULL}, *out[] = {csv, NULL};
         if ((rc = stage(r, "modes", &a, in, out, 1))) return rc;
     }
+    if (p->reduce && (p->stress || p->joints.n) &&
+        (rc = run_gauge_elements(p, r->model, r->gauge_elem, r->gauge_xyz, r->gauge_xi,
+                                 &r->max_node, r->ctx)))
+        return rc;
     if (p->reduce) {
         a.n = a.used = 0;
         arg(&a, r->self);
@@ -394,6 +414,12 @@ static fx_code run_case(runner *r)
         model_args(r, &a);
         interface_args(r, &a);
         if (p->recover[0]) arg2(&a, "--recover", p->recover);
+        for (size_t g = 0; g < p->ngauge; g++) {
+            char gs[128];
+            snprintf(gs, sizeof gs, "%ld:%.10g,%.10g,%.10g", r->gauge_elem[g], r->gauge_xi[g][0],
+                     r->gauge_xi[g][1], r->gauge_xi[g][2]);
+            arg2(&a, "--gauge", gs);
+        }
         args(&a, NULL, &p->reduce_args);
         arg2(&a, "-o", body);
         arg(&a, "--json");
@@ -432,7 +458,7 @@ static fx_code run_case(runner *r)
         if ((rc = stage(r, "compare", &a, model_in, out, 1))) return rc;
     }
     if (p->simulate) {
-        if ((rc = study_file(r, study, sizeof study))) return rc;
+        if ((rc = study_file(r, NULL, "simulate", study, sizeof study))) return rc;
         a.n = a.used = 0;
         arg(&a, r->self);
         arg(&a, "simulate");
@@ -447,6 +473,95 @@ static fx_code run_case(runner *r)
         snprintf(hist, sizeof hist, "%s/history.csv", simdir);
         const char *out[] = {hist, NULL};
         if ((rc = stage(r, "simulate", &a, in, out, 1))) return rc;
+    }
+    char qstudy[PATH_MAX + 32] = "", qdir[PATH_MAX + 16] = "";
+    if (p->stress && p->qs_param[0]) {
+        /* the quasi-static reference: the same study at a low speed */
+        run_var over;
+        snprintf(over.name, sizeof over.name, "%s", p->qs_param);
+        snprintf(over.value, sizeof over.value, "%s", p->qs_value);
+        if ((rc = study_file(r, &over, "simulate-qs", qstudy, sizeof qstudy))) return rc;
+        snprintf(qdir, sizeof qdir, "%s/simulate-qs", r->dir);
+        a.n = a.used = 0;
+        arg(&a, r->self);
+        arg(&a, "simulate");
+        arg(&a, qstudy);
+        arg2(&a, "-o", qdir);
+        args(&a, NULL, &p->simulate_args);
+        arg(&a, "--json");
+        arg(&a, "-q");
+        const char *in[] = {qstudy, body, NULL};
+        char hist[PATH_MAX + 32];
+        snprintf(hist, sizeof hist, "%s/history.csv", qdir);
+        const char *out[] = {hist, NULL};
+        if ((rc = stage(r, "simulate-qs", &a, in, out, 1))) return rc;
+    }
+    if (p->stress) {
+        /* in this process: cheap, and always redone from the files above */
+        run_stage *s = &r->st[r->nst++];
+        memset(s, 0, sizeof *s);
+        snprintf(s->name, sizeof s->name, "stress");
+        snprintf(s->command, sizeof s->command, "(flexcms run) gauges of body.h5 from "
+                 "simulate/history.csv%s", p->quasi_static ? ", dynamic and quasi-static" : "");
+        /* the key: the gauges and every file the recovery reads */
+        char kp[PATH_MAX + 32], jp[PATH_MAX + 32], hist[PATH_MAX + 32], sj[PATH_MAX + 32];
+        snprintf(kp, sizeof kp, "%s/.run/stress.key", r->dir);
+        snprintf(jp, sizeof jp, "%s/.run/stress.json", r->dir);
+        snprintf(sj, sizeof sj, "%s/.run/simulate.json", r->dir);
+        snprintf(hist, sizeof hist, "%s/history.csv", simdir);
+        uint64_t h = run_fnv(RUN_FNV_INIT, FX_VERSION, strlen(FX_VERSION));
+        h = run_fnv(h, p->stress_body, strlen(p->stress_body) + 1);
+        h = run_fnv(h, p->stress_against, strlen(p->stress_against) + 1);
+        h = run_fnv(h, &p->quasi_static, sizeof p->quasi_static);
+        for (size_t g = 0; g < p->ngauge; g++) {
+            h = run_fnv(h, p->gauge_name[g], strlen(p->gauge_name[g]) + 1);
+            h = run_fnv(h, &r->gauge_elem[g], sizeof r->gauge_elem[g]);
+        }
+        char qhist[PATH_MAX + 32] = "";
+        if (qdir[0]) snprintf(qhist, sizeof qhist, "%s/history.csv", qdir);
+        const char *const files[] = {body, hist, study, sj, qhist};
+        for (size_t i = 0; i < 5; i++) run_fnv_file(&h, files[i]);
+        h = run_fnv(h, p->qs_value, strlen(p->qs_value) + 1);
+        h = run_fnv(h, &p->qs_power, sizeof p->qs_power);
+        char key[32], old[32] = "";
+        snprintf(key, sizeof key, "%016llx", (unsigned long long)h);
+        FILE *fp = fopen(kp, "r");
+        if (fp) {
+            if (!fgets(old, sizeof old, fp)) old[0] = 0;
+            fclose(fp);
+            old[strcspn(old, "\n")] = 0;
+        }
+        char csv[PATH_MAX + 32];
+        snprintf(csv, sizeof csv, "%s/stress.csv", r->dir);
+        char tp[PATH_MAX + 32];
+        snprintf(tp, sizeof tp, "%s/.run/stress.time", r->dir);
+        if (!r->force && !strcmp(key, old) && exists(csv) && (s->json = run_json_load(jp))) {
+            if (!r->quiet) printf("%s%-9s up to date (skipped)\n", r->label, "stress");
+            if ((fp = fopen(tp, "r"))) {
+                if (fscanf(fp, "%lf", &s->wall_s) != 1) s->wall_s = 0;
+                fclose(fp);
+            }
+        } else {
+            if (!r->quiet) {
+                printf("%s%-9s %s\n", r->label, "stress", s->command);
+                fflush(stdout);
+            }
+            unlink(kp);
+            double t0 = fx_wtime();
+            if ((rc = run_stress(p, r->dir, study, qdir[0] ? qstudy : NULL, r->gauge_elem,
+                                 (const double(*)[3])r->gauge_xyz, &s->json, r->ctx)))
+                return rc;
+            s->ran = 1;
+            s->wall_s = fx_wtime() - t0;
+            if ((fp = fopen(tp, "w"))) {
+                fprintf(fp, "%.6f\n", s->wall_s);
+                fclose(fp);
+            }
+            if ((fp = fopen(kp, "w"))) {
+                fprintf(fp, "%s\n", key);
+                fclose(fp);
+            }
+        }
     }
     return run_report(p, r->dir, r->st, r->nst, r->ctx);
 }

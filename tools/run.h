@@ -10,7 +10,7 @@
 
 #include "flexcms/base.h"
 
-enum { RUN_MAXLIST = 32, RUN_MAXVARS = 16, RUN_MAXSWEEP = 64, RUN_MAXREF = 16 };
+enum { RUN_MAXLIST = 32, RUN_MAXVARS = 16, RUN_MAXSWEEP = 64, RUN_MAXREF = 16, RUN_MAXGAUGE = 8 };
 
 typedef struct run_list {
     char *v[RUN_MAXLIST];
@@ -57,6 +57,18 @@ typedef struct run_plan {
     long compare_k;
     char study[PATH_MAX];        /* simulate: the mechanism study file     */
     run_list simulate_args;
+    /* stress: gauges of the reduced body recovered from the simulation */
+    int stress;
+    char stress_body[64];        /* the study's body that is body.h5       */
+    char stress_against[96];     /* history.csv channel for the x axis     */
+    int quasi_static;            /* also the quasi-static response         */
+    char qs_param[64];           /* by a slow run: this parameter ...      */
+    char qs_value[128];          /* ... set to this value                  */
+    double qs_power;             /* loads scale as (value/slow)^power      */
+    size_t ngauge;
+    char gauge_name[RUN_MAXGAUGE][32];
+    double gauge_at[RUN_MAXGAUGE][3];   /* a point of the mesh             */
+    double gauge_xi[RUN_MAXGAUGE][3];   /* natural coordinates, or NAN     */
     /* the parameter sweep */
     char sweep_name[64];
     run_list sweep_values;
@@ -103,6 +115,24 @@ FX_NODISCARD fx_code run_report(const run_plan *p, const char *dir, const run_st
 FX_NODISCARD fx_code run_sweep_report(const run_plan *p, const char *dir,
                                       char *const *case_dir, const int *case_ok,
                                       size_t ncase, fx_ctx *ctx);
+
+/* The stress post-processing (cmd_run_stress.c).  run_gauge_elements reads
+ * the model: for each gauge of p the element whose centroid is nearest its
+ * point (elem[g], the centroid in xyz[g], the natural coordinates of the
+ * element's centre or the given xi in xi[g]), and the largest node id (the
+ * joint centre nodes of reduce --joint are numbered from it + 1). */
+FX_NODISCARD fx_code run_gauge_elements(const run_plan *p, const char *model, long *elem,
+                                        double (*xyz)[3], double (*xi)[3], long *max_node,
+                                        fx_ctx *ctx);
+/* From the body file, the study and simulate/history.csv of the case in
+ * dir: strain and stress at every gauge over time, dynamic and (with
+ * quasi_static) quasi-static, by dropping the elastic inertia and, given
+ * qs_study (simulate-qs/: the study at a low speed), by scaling the slow
+ * run's stress; writes stress.csv, stress_G.svg and .run/stress.json (read
+ * into *json). */
+FX_NODISCARD fx_code run_stress(const run_plan *p, const char *dir, const char *study,
+                                const char *qs_study, const long *elem, const double (*xyz)[3],
+                                struct fy_document **json, fx_ctx *ctx);
 
 /* JSON / YAML access helpers over libfyaml documents. */
 struct fy_node *run_json_get(struct fy_document *d, const char *path);

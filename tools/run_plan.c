@@ -306,6 +306,103 @@ static fx_code read_stages(rd *r, struct fy_node *root)
     return FX_OK;
 }
 
+/* A list of up to max numbers; returns the count or -1 (error set). */
+static long nums(rd *r, struct fy_node *n, const char *what, double *v, size_t max)
+{
+    if (!n || !fy_node_is_sequence(n))
+        return fail(r, n, "%s: expected a list of numbers [x, y]", what, NULL), -1;
+    void *it = NULL;
+    struct fy_node *item;
+    size_t k = 0;
+    while ((item = fy_node_sequence_iterate(n, &it))) {
+        if (k == max) return fail(r, item, "%s: too many numbers", what, NULL), -1;
+        char *s = scalar(r, item, what);
+        if (!s) return -1;
+        int ok = fx_parse_double(s, &v[k]);
+        if (!ok) fail(r, item, "%s: expected a number, got '%s'", what, s);
+        free(s);
+        if (!ok) return -1;
+        k++;
+    }
+    return (long)k;
+}
+
+static fx_code read_stress(rd *r, struct fy_node *root)
+{
+    static const char *const keys[] = {"body", "gauges", "against", "quasi_static", NULL};
+    static const char *const gkeys[] = {"name", "at", "xi", NULL};
+    run_plan *p = r->p;
+    struct fy_node *n = fy_node_mapping_lookup_by_string(root, "stress", FY_NT);
+    if (!n) return FX_OK;
+    fx_code rc;
+    static const char *const qkeys[] = {"parameter", "value", "power", NULL};
+    char qs[16] = "false";
+    if ((rc = check_keys(r, n, "stress", keys)) ||
+        (rc = str(r, n, "body", p->stress_body, sizeof p->stress_body)) ||
+        (rc = str(r, n, "against", p->stress_against, sizeof p->stress_against)))
+        return rc;
+    struct fy_node *qn = fy_node_mapping_lookup_by_string(n, "quasi_static", FY_NT);
+    p->qs_power = 2;
+    if (qn && fy_node_is_mapping(qn)) {
+        /* the same mechanism at a low speed, its stress scaled */
+        if ((rc = check_keys(r, qn, "stress.quasi_static", qkeys)) ||
+            (rc = str(r, qn, "parameter", p->qs_param, sizeof p->qs_param)) ||
+            (rc = str(r, qn, "value", p->qs_value, sizeof p->qs_value)) ||
+            (rc = num(r, qn, "power", &p->qs_power)))
+            return rc;
+        double v;
+        size_t k = 0;
+        while (k < p->nvar && strcmp(p->var[k].name, p->qs_param)) k++;
+        if (!p->qs_param[0] || k == p->nvar)
+            return fail(r, qn, "stress.quasi_static: 'parameter' must be one of the pipeline's "
+                        "parameters", NULL, NULL);
+        if (!fx_parse_double(p->qs_value, &v) || !(v > 0))
+            return fail(r, qn, "stress.quasi_static: 'value' must be a number > 0, got '%s'",
+                        p->qs_value, NULL);
+        snprintf(qs, sizeof qs, "true");
+    } else if ((rc = str(r, n, "quasi_static", qs, sizeof qs))) {
+        return rc;
+    }
+    if (!p->reduce || !p->simulate)
+        return fail(r, n, "stress needs the 'reduce' and 'simulate' stages", NULL, NULL);
+    if (!p->stress_body[0])
+        return fail(r, n, "stress: 'body' (the study's body made by this pipeline) is required",
+                    NULL, NULL);
+    if (!strcmp(qs, "true")) p->quasi_static = 1;
+    else if (strcmp(qs, "false"))
+        return fail(r, n, "stress: quasi_static: expected true or false, got '%s'", qs, NULL);
+    struct fy_node *g = fy_node_mapping_lookup_by_string(n, "gauges", FY_NT);
+    if (!g || !fy_node_is_sequence(g) || !fy_node_sequence_item_count(g))
+        return fail(r, g ? g : n, "stress: 'gauges' is required, a list of {name, at: [x, y]}",
+                    NULL, NULL);
+    void *it = NULL;
+    struct fy_node *item;
+    while ((item = fy_node_sequence_iterate(g, &it))) {
+        if (p->ngauge == RUN_MAXGAUGE) return fail(r, item, "stress: more than %s gauges", "8",
+                                                   NULL);
+        size_t k = p->ngauge++;
+        p->gauge_at[k][0] = p->gauge_at[k][1] = p->gauge_at[k][2] = 0;
+        p->gauge_xi[k][0] = p->gauge_xi[k][1] = p->gauge_xi[k][2] = NAN;
+        if ((rc = check_keys(r, item, "stress gauge", gkeys)) ||
+            (rc = str(r, item, "name", p->gauge_name[k], sizeof p->gauge_name[k])))
+            return rc;
+        if (!p->gauge_name[k][0]) return fail(r, item, "stress gauge: 'name' is required", NULL,
+                                              NULL);
+        long c = nums(r, fy_node_mapping_lookup_by_string(item, "at", FY_NT), "stress gauge: at",
+                      p->gauge_at[k], 3);
+        if (c < 0) return fx_ctx_code(r->ctx);
+        if (c < 2) return fail(r, item, "stress gauge: at: expected [x, y] or [x, y, z]", NULL,
+                               NULL);
+        struct fy_node *xn = fy_node_mapping_lookup_by_string(item, "xi", FY_NT);
+        if (xn && nums(r, xn, "stress gauge: xi", p->gauge_xi[k], 3) != 3)
+            return fx_ctx_code(r->ctx) ? fx_ctx_code(r->ctx)
+                                       : fail(r, xn, "stress gauge: xi: expected 3 numbers",
+                                              NULL, NULL);
+    }
+    p->stress = 1;
+    return FX_OK;
+}
+
 static fx_code read_sweep_checks(rd *r, struct fy_node *root)
 {
     static const char *const wkeys[] = {"parameter", "values", "plot", NULL};
@@ -324,6 +421,7 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
         if (!p->sweep_name[0] || !p->sweep_values.n)
             return fail(r, n, "sweep: needs 'parameter' and 'values'", NULL, NULL);
     }
+    if ((rc = read_stress(r, root))) return rc;
     if (!(n = fy_node_mapping_lookup_by_string(root, "checks", FY_NT))) return FX_OK;
     if ((rc = check_keys(r, n, "checks", ckeys))) return rc;
     struct fy_node *m = fy_node_mapping_lookup_by_string(n, "mass", FY_NT);
@@ -368,7 +466,8 @@ fx_code run_plan_read(const char *path, const run_var *vars, size_t nvars, run_p
     if (rc) goto done;
     struct fy_node *root = fy_document_root(doc);
     static const char *const keys[] = {"title", "parameters", "model", "assemble", "modes", "reduce",
-                                       "compare", "simulate", "sweep", "checks", NULL};
+                                       "compare", "simulate", "stress", "sweep", "checks",
+                                       NULL};
     if (!root) {
         rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "the pipeline file is empty");
         goto done;

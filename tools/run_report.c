@@ -86,7 +86,7 @@ fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
 {
     static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                          "#9467bd", "#8c564b"};
-    const double W = 640, H = 400, L = 80, R = 20, T = 40, B = 55;
+    const double W = 640, H = 400, L = 80, R = 20, T = 56, B = 55;
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(x[i])) continue;
@@ -142,25 +142,31 @@ fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
         else snprintf(lab, sizeof lab, "%g", fabs(v) < 1e-12 * dy ? 0.0 : v);
         svg_text(fp, L - 6, PY(v) + 4, "end", "", lab);
     }
+    double lx = L + 4;
     for (size_t k = 0; k < nser; k++) {
         const char *c = colour[k % 6];
-        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"1.5\" points=\"", c);
+        /* the second series dashed: curves that coincide stay visible */
+        const char *dash = k % 2 ? " stroke-dasharray=\"7,5\"" : "";
+        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%s\"%s points=\"", c,
+                k % 2 ? "2" : "1.5", dash);
         for (size_t i = 0; i < n; i++) {
             double v = s[k].y[i];
             if (!isfinite(v) || !isfinite(x[i]) || (logy && !(v > 0))) continue;
             fprintf(fp, "%.1f,%.1f ", PX(x[i]), PY(logy ? log10(v) : v));
         }
         fputs("\"/>\n", fp);
-        for (size_t i = 0; i < n; i++) {
+        for (size_t i = 0; i < n && n <= 60; i++) {   /* markers on short series only */
             double v = s[k].y[i];
             if (!isfinite(v) || !isfinite(x[i]) || (logy && !(v > 0))) continue;
             fprintf(fp, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", PX(x[i]),
                     PY(logy ? log10(v) : v), c);
         }
+        /* the legend: one row above the frame, never over the curves */
+        const double ly = T - 10;
         fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
-                "stroke-width=\"2\"/>\n", W - R - 150, W - R - 130, T + 16 + 16.0 * k,
-                T + 16 + 16.0 * k, c);
-        svg_text(fp, W - R - 125, T + 20 + 16.0 * k, "start", "", s[k].label);
+                "stroke-width=\"2\"%s/>\n", lx, lx + 22, ly, ly, c, dash);
+        svg_text(fp, lx + 27, ly + 4, "start", "", s[k].label);
+        lx += 27 + 6.4 * (double)strlen(s[k].label) + 16;   /* ~6.4 px per character at 12 px */
     }
 #undef PX
 #undef PY
@@ -365,6 +371,7 @@ static fx_code write_channels(const char *dir, struct fy_document *sim, FILE *md
     fputs("channel,unit,peak,rms,mean,min,max\n", csv);
     void *it = NULL;
     struct fy_node *item;
+    char qmore[160] = "";
     while (ch && fy_node_is_sequence(ch) && (item = fy_node_sequence_iterate(ch, &it))) {
         const char *name = NULL, *unit = NULL;
         struct fy_node *nn = fy_node_by_path(item, "/name", FY_NT, FYNWF_DONT_FOLLOW);
@@ -375,10 +382,20 @@ static fx_code write_channels(const char *dir, struct fy_document *sim, FILE *md
         static const char *const key[] = {"/peak", "/rms", "/mean", "/min", "/max"};
         for (int k = 0; k < 5; k++)
             node_num(fy_node_by_path(item, key[k], FY_NT, FYNWF_DONT_FOLLOW), &v[k]);
-        fprintf(md, "| %s | %s | %.5g | %.5g | %.5g |\n", name, unit, v[0], v[1], v[2]);
+        /* elastic coordinates: the first three in the report, all in the CSV */
+        const char *dq = strrchr(name, '.');
+        long qn = 0;
+        if (dq && dq[1] == 'q' && fx_parse_long(dq + 2, &qn) && qn > 3) {
+            snprintf(qmore, sizeof qmore, "%.*s.q4 .. q%ld", (int)(dq - name), name, qn);
+        } else {
+            if (qmore[0]) fprintf(md, "| %s | | (in `channels.csv`) | | |\n", qmore);
+            qmore[0] = 0;
+            fprintf(md, "| %s | %s | %.5g | %.5g | %.5g |\n", name, unit, v[0], v[1], v[2]);
+        }
         fprintf(csv, "%s,%s,%.10g,%.10g,%.10g,%.10g,%.10g\n", name, unit, v[0], v[1], v[2],
                 v[3], v[4]);
     }
+    if (qmore[0]) fprintf(md, "| %s | | (in `channels.csv`) | | |\n", qmore);
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
     snprintf(path, sizeof path, "%s/simulate/plot.svg", dir);
     FILE *t = fopen(path, "r");
@@ -389,6 +406,104 @@ static fx_code write_channels(const char *dir, struct fy_document *sim, FILE *md
     const char *anim = run_json_str(sim, "/files/animation");
     if (anim) fputs("\nParaView animation of the mechanism: `simulate/animation.pvd`.\n", md);
     return FX_OK;
+}
+
+/* A channel's summary value ("/peak", "/rms") from a stage's /channels. */
+static double channel_value(struct fy_document *d, const char *name, const char *key)
+{
+    struct fy_node *ch = run_json_get(d, "/channels");
+    void *it = NULL;
+    struct fy_node *item;
+    double v = NAN;
+    while (ch && fy_node_is_sequence(ch) && (item = fy_node_sequence_iterate(ch, &it))) {
+        struct fy_node *nn = fy_node_by_path(item, "/name", FY_NT, FYNWF_DONT_FOLLOW);
+        const char *nm = nn ? fy_node_get_scalar0(nn) : NULL;
+        if (nm && !strcmp(nm, name)) {
+            node_num(fy_node_by_path(item, key, FY_NT, FYNWF_DONT_FOLLOW), &v);
+            break;
+        }
+    }
+    return v;
+}
+
+static void write_stress(const run_plan *p, const char *dir, struct fy_document *sd, FILE *md)
+{
+    double w[2] = {NAN, NAN}, fac = NAN, slow = NAN, fast = NAN, pw = NAN;
+    run_json_nums(sd, "/window", w, 2);
+    const char *qs = run_json_str(sd, "/quasi_static");
+    const char *dq = run_json_str(sd, "/damping_in_ni");
+    const int by_slow = qs && !strcmp(qs, "slow run"), ni = qs && strcmp(qs, "none");
+    run_json_num(sd, "/slow/factor", &fac);
+    run_json_num(sd, "/slow/value", &slow);
+    run_json_num(sd, "/slow/case", &fast);
+    run_json_num(sd, "/slow/power", &pw);
+    fprintf(md, "\n## Stress at the gauges\n\nStrain and stress of the reduced body `%s` at "
+            "its gauges (`reduce --gauge`: the element nearest each point, at its centre), "
+            "from the simulation's elastic coordinates; sigma_xx along the mesh's x axis.  "
+            "Peak (largest magnitude) and RMS over t = %g .. %g s.", p->stress_body, w[0], w[1]);
+    if (by_slow)
+        fprintf(md, "\n\n- *vibration analysis*: the response of this simulation;\n"
+                "- *quasi-static*: the same mechanism run at %s = %g (`simulate-qs/`), where "
+                "the elastic coordinates' velocity and acceleration are negligible, its "
+                "stress scaled by (%g / %g)^%g = %.6g to this speed (the rigid-body loads of a "
+                "crank turning at constant speed grow with its square), at the same crank "
+                "angle;\n- *inertia dropped*: a second, independent quasi-static solution from "
+                "this simulation, K q = Q(t) with the elastic inertia%s left out (q + K^-1 (M "
+                "q'' + D q')); it agrees with the first while the rigid-body loads are those "
+                "of the slow run.\n\n", p->qs_param, slow, fast, slow, pw, fac,
+                dq && !strcmp(dq, "true") ? " and damping" : "");
+    else if (ni)
+        fprintf(md, "  *Quasi-static*: the same loads with the elastic coordinates' inertia%s "
+                "dropped, K q = Q(t); *vibration*: the full response.\n\n",
+                dq && !strcmp(dq, "true") ? " and damping" : "");
+    else
+        fputs("\n\n", md);
+    fputs("| gauge | element (centre) | peak sigma_xx MPa | RMS MPa | peak von Mises MPa | "
+          "peak strain_xx |", md);
+    if (ni) fputs(" quasi-static peak MPa | vibration / quasi-static, peak | RMS |", md);
+    if (by_slow) fputs(" inertia dropped, peak MPa |", md);
+    fputs("\n| --- | --- | ---: | ---: | ---: | ---: |", md);
+    if (ni) fputs(" ---: | ---: | ---: |", md);
+    if (by_slow) fputs(" ---: |", md);
+    fputs("\n", md);
+    struct fy_node *gs = run_json_get(sd, "/gauges");
+    void *it = NULL;
+    struct fy_node *g;
+    while (gs && fy_node_is_sequence(gs) && (g = fy_node_sequence_iterate(gs, &it))) {
+        struct fy_node *nn = fy_node_by_path(g, "/name", FY_NT, FYNWF_DONT_FOLLOW);
+        const char *name = nn ? fy_node_get_scalar0(nn) : "?";
+        double el = NAN, c[3] = {NAN, NAN, NAN};
+        node_num(fy_node_by_path(g, "/element", FY_NT, FYNWF_DONT_FOLLOW), &el);
+        node_nums(fy_node_by_path(g, "/centre", FY_NT, FYNWF_DONT_FOLLOW), c, 3);
+        char ch[160];
+#define CV(what, key) (snprintf(ch, sizeof ch, "%s.%s", name, what), channel_value(sd, ch, key))
+        double pk = CV("stress_xx", "/peak"), rms = CV("stress_xx", "/rms");
+        double vm = CV("von_mises", "/peak"), ep = CV("strain_xx", "/peak");
+        fprintf(md, "| %s | %.0f (%.4g, %.4g) | %.4g | %.4g | %.4g | %.4g |", name, el, c[0], c[1],
+                pk / 1e6, rms / 1e6, vm / 1e6, ep);
+        const char *q = by_slow ? "qs" : "ni";
+        if (ni) {
+            char a[32], b[32];
+            snprintf(a, sizeof a, "%s.stress_xx", q);
+            snprintf(b, sizeof b, "%s.stress_xx", q);
+            double qp = CV(a, "/peak"), qr = CV(b, "/rms");
+            fprintf(md, " %.4g | %.4f | %.4f |", qp / 1e6, pk / qp, rms / qr);
+        }
+        if (by_slow) fprintf(md, " %.4g |", CV("ni.stress_xx", "/peak") / 1e6);
+#undef CV
+        fputs("\n", md);
+    }
+    it = NULL;
+    while (gs && fy_node_is_sequence(gs) && (g = fy_node_sequence_iterate(gs, &it))) {
+        struct fy_node *nn = fy_node_by_path(g, "/name", FY_NT, FYNWF_DONT_FOLLOW);
+        const char *name = nn ? fy_node_get_scalar0(nn) : "?";
+        char path[PATH_MAX + 64];
+        snprintf(path, sizeof path, "%s/stress_%s.svg", dir, name);
+        FILE *t = fopen(path, "r");
+        if (!t) continue;
+        fclose(t);
+        fprintf(md, "\n![stress at gauge %s](stress_%s.svg)\n", name, name);
+    }
 }
 
 static void write_timings(FILE *md, const run_stage *st, size_t nst)
@@ -508,10 +623,13 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     }
     if (cm && (rc = write_frequencies(p, dir, cm, !eg, md, ctx))) goto fail;
     if (sm && (rc = write_channels(dir, sm, md, ctx))) goto fail;
+    struct fy_document *sd = doc_of(st, nst, "stress");
+    if (sd) write_stress(p, dir, sd, md);
     write_timings(md, st, nst);
     fprintf(md, "\nFiles: `results.json` (every stage's JSON), `stages.csv`%s%s%s, `logs/` (each "
             "stage's messages).\n", eg ? ", `modes.csv`, `matrices/`" : "",
             cm ? ", `frequencies.csv`" : "", sm ? ", `channels.csv`" : "");
+    if (sd) fputs("Stress at the gauges: `stress.csv`.\n", md);
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
 
     /* results.json: every stage's own JSON, and the stage table */
@@ -581,6 +699,9 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         return FX_FAIL(ctx, FX_ENOMEM, "sweep table");
     }
     double *rms = x + nc, *peak = rms + nc * np;
+    double *ratio = p->ngauge ? calloc(3 * nc * p->ngauge, sizeof *ratio) : NULL;
+    double *rpeak = ratio ? ratio + nc * p->ngauge : NULL;
+    for (size_t i = 0; ratio && i < 3 * nc * p->ngauge; i++) ratio[i] = NAN;
     for (size_t i = 0; i < nc; i++) {
         const char *val = p->sweep_values.v[i];
         x[i] = NAN;
@@ -594,6 +715,22 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         struct fy_document *eg = case_ok[i] ? run_json_load(jp) : NULL;
         snprintf(jp, sizeof jp, "%s/.run/simulate.json", case_dir[i]);
         struct fy_document *sm = case_ok[i] ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/stress.json", case_dir[i]);
+        struct fy_document *sd = case_ok[i] ? run_json_load(jp) : NULL;
+        if (sd && ratio) {
+            /* vibration against quasi-static: peak sigma_xx per gauge */
+            const char *q = run_json_str(sd, "/quasi_static");
+            const char *qn = q && !strcmp(q, "slow run") ? "qs" : "ni";
+            for (size_t g = 0; g < p->ngauge; g++) {
+                char a[160], b[160];
+                snprintf(a, sizeof a, "%s.stress_xx", p->gauge_name[g]);
+                snprintf(b, sizeof b, "%s.%s.stress_xx", p->gauge_name[g], qn);
+                double va = channel_value(sd, a, "/peak"), vb = channel_value(sd, b, "/peak");
+                ratio[g * nc + i] = va / vb;
+                rpeak[2 * (g * nc + i)] = va;
+                rpeak[2 * (g * nc + i) + 1] = vb;
+            }
+        }
         double dofs = NAN, mass[3] = {NAN, NAN, NAN}, ff[MAXF], fr[MAXF];
         run_json_num(as, "/dofs", &dofs);
         run_json_nums(as, "/mass", mass, 3);
@@ -621,17 +758,12 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
                 f1 < nf ? ff[f1] : NAN, f1 < nr ? fr[f1] : NAN);
         for (size_t k = 0; k < np; k++) {
             rms[k * nc + i] = peak[k * nc + i] = NAN;
-            struct fy_node *ch = run_json_get(sm, "/channels");
-            void *it = NULL;
-            struct fy_node *item;
-            while (ch && fy_node_is_sequence(ch) && (item = fy_node_sequence_iterate(ch, &it))) {
-                struct fy_node *nn = fy_node_by_path(item, "/name", FY_NT, FYNWF_DONT_FOLLOW);
-                const char *nm = nn ? fy_node_get_scalar0(nn) : NULL;
-                if (!nm || strcmp(nm, p->sweep_plot.v[k])) continue;
-                node_num(fy_node_by_path(item, "/rms", FY_NT, FYNWF_DONT_FOLLOW),
-                         &rms[k * nc + i]);
-                node_num(fy_node_by_path(item, "/peak", FY_NT, FYNWF_DONT_FOLLOW),
-                         &peak[k * nc + i]);
+            /* a channel of the simulation, or of the stress at the gauges */
+            rms[k * nc + i] = channel_value(sm, p->sweep_plot.v[k], "/rms");
+            peak[k * nc + i] = channel_value(sm, p->sweep_plot.v[k], "/peak");
+            if (isnan(rms[k * nc + i])) {
+                rms[k * nc + i] = channel_value(sd, p->sweep_plot.v[k], "/rms");
+                peak[k * nc + i] = channel_value(sd, p->sweep_plot.v[k], "/peak");
             }
             fprintf(md, " %.5g | %.5g |", rms[k * nc + i], peak[k * nc + i]);
             fprintf(csv, ",%.10g,%.10g", rms[k * nc + i], peak[k * nc + i]);
@@ -642,17 +774,53 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         if (cm) fy_document_destroy(cm);
         if (sm) fy_document_destroy(sm);
         if (eg) fy_document_destroy(eg);
+        if (sd) fy_document_destroy(sd);
+    }
+    if (ratio) {
+        size_t have = 0;
+        for (size_t i = 0; i < nc * p->ngauge; i++) have += isfinite(ratio[i]);
+        if (have) {
+            fprintf(md, "\n## Vibration against quasi-static stress\n\nPeak sigma_xx at each "
+                    "gauge (MPa) over the summary window, vibration analysis / quasi-static "
+                    "(each case's report says how its quasi-static stress was found).\n\n| %s |",
+                    p->sweep_name);
+            for (size_t g = 0; g < p->ngauge; g++)
+                fprintf(md, " %s vibration | quasi-static | ratio |", p->gauge_name[g]);
+            fputs("\n| ---: |", md);
+            for (size_t g = 0; g < p->ngauge; g++) fputs(" ---: | ---: | ---: |", md);
+            fputs("\n", md);
+            for (size_t i = 0; i < nc; i++) {
+                fprintf(md, "| %s |", p->sweep_values.v[i]);
+                for (size_t g = 0; g < p->ngauge; g++)
+                    fprintf(md, " %.4g | %.4g | %.4f |", rpeak[2 * (g * nc + i)] / 1e6,
+                            rpeak[2 * (g * nc + i) + 1] / 1e6, ratio[g * nc + i]);
+                fputs("\n", md);
+            }
+            run_series s[RUN_MAXGAUGE];
+            for (size_t g = 0; g < p->ngauge; g++) {
+                s[g].label = p->gauge_name[g];
+                s[g].y = ratio + g * nc;
+            }
+            char title[200];
+            snprintf(title, sizeof title, "peak stress, vibration / quasi-static, against %s",
+                     p->sweep_name);
+            snprintf(path, sizeof path, "%s/sweep_stress.svg", dir);
+            rc = run_svg_plot(path, title, p->sweep_name, "vibration / quasi-static", x, nc, s,
+                              p->ngauge, 0, ctx);
+            if (!rc) fputs("\n![vibration against quasi-static](sweep_stress.svg)\n", md);
+        }
     }
     for (size_t k = 0; k < np && !rc; k++) {
-        run_series s[1] = {{"RMS", rms + k * nc}};
+        run_series s[2] = {{"RMS", rms + k * nc}, {"peak", peak + k * nc}};
         char title[200];
-        snprintf(title, sizeof title, "RMS of %s against %s", p->sweep_plot.v[k],
+        snprintf(title, sizeof title, "RMS and peak of %s against %s", p->sweep_plot.v[k],
                  p->sweep_name);
         snprintf(path, sizeof path, "%s/sweep_%zu.svg", dir, k + 1);
-        rc = run_svg_plot(path, title, p->sweep_name, p->sweep_plot.v[k], x, nc, s, 1, 0, ctx);
+        rc = run_svg_plot(path, title, p->sweep_name, p->sweep_plot.v[k], x, nc, s, 2, 0, ctx);
         if (!rc) fprintf(md, "\n![%s](sweep_%zu.svg)\n", title, k + 1);
     }
     free(x);
+    free(ratio);
     fputs("\nTable: `sweep.csv`.\n", md);
     if (rc || (rc = fx_ofile_commit(&cf, ctx))) {
         fx_ofile_abort(&of);

@@ -119,7 +119,7 @@ compare(st, "link")
 
 # Follower plate (seed 004): steel stadium plate, 10 mm, bores and holes;
 # linear quads cut the circles by chords, hence the looser tolerance.
-d = run("follower-plate", "--set", "h=0.004")
+d = run("follower-plate", "--set", "h=0.004", "--set", "rpm=5000")   # one case of the speed sweep
 st = results(d)
 sections(d, common)
 m = st["assemble"]["output"]["mass"][0]

@@ -16,6 +16,12 @@ if gmsh.found() and debian_python.found()
             meson.current_build_dir() / 'bundled'],
     suite : 'studies', timeout : 300)
 endif
+if gmsh.found() and debian_python.found()
+  test('studies_seed004', debian_python,
+    args : [files('seed004.py'), flexcms_exe, gmsh.full_path(), studies_dir,
+            meson.current_build_dir() / 'seed004'],
+    suite : 'studies', timeout : 120)
+endif
 if debian_python.found()
   test('docs_examples', debian_python,
     args : [files('doc_examples.py'), flexcms_exe, meson.project_source_root(),

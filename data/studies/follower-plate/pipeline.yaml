@@ -4,6 +4,7 @@
 title: "seed 004 follower plate: plane-stress quadrilaterals"
 parameters:
   h: 0.004                 # mesh size (m)
+  rpm: 5000                # crank speed (the seed's)
 model:
   geometry: follower.geo
   gmsh_dim: 2
@@ -27,3 +28,18 @@ checks:
     value: 1.018944        # 7850 * 0.01 * (2 R L + pi R^2 - 2 pi RB^2 - 3 pi RH^2)
     rtol: 5.0e-3           # linear quads cut the circles by chords (O(h^2))
     what: "rho t (stadium - bores - holes)"
+simulate:
+  study: fourbar.yaml
+stress:
+  body: follower
+  gauges:
+    - {name: edge, at: [0.1, 0.028]}
+    - {name: hole, at: [0.1, 0.0115]}
+    - {name: hole70, at: [0.14, 0.0115]}
+    - {name: root, at: [0.03, 0.027]}
+  against: A1.angle
+  quasi_static: {parameter: rpm, value: 100}   # the same mechanism at 100 rpm, scaled by (rpm / 100)^2
+sweep:                     # the crank speed: where does the vibration matter?
+  parameter: rpm
+  values: [2500, 5000, 10000, 15000, 20000]
+  plot: [edge.stress_xx, hole70.stress_xx]
