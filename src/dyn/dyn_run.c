@@ -28,6 +28,22 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
         dyn_sim_energy(s, &e);
         return c->comp == 0 ? e.kinetic : c->comp == 1 ? e.strain : c->comp == 2 ? e.gravity
                : c->comp == 3 ? e.spring : e.total;
+    case DYN__CH_MOMENT: dyn_joint_moment(s, c->idx, v); return v[c->comp];
+    case DYN__CH_TORQUE: return dyn_joint_torque(s, c->idx);
+    case DYN__CH_MOTOR: return dyn_joint_motor(s, c->idx);
+    case DYN__CH_DEVIATION: {
+        /* the rigid arm at the commanded (motor) angles, else the actual */
+        const dyn__arm *a = c->arm;
+        double th[DYN__ARM_MAX], r[3];
+        for (size_t i = 0; i <= c->link; i++) {
+            th[i] = dyn_joint_motor(s, a->joint[i]);
+            if (isnan(th[i])) th[i] = dyn_joint_coord(s, a->joint[i]);
+        }
+        dyn__arm_point(a, c->link, th, m->points[c->idx].x, r);
+        dyn_point_position(s, c->idx, v);
+        for (int i = 0; i < 3; i++) v[i] -= r[i];
+        return c->comp < 3 ? v[c->comp] : sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    }
     }
     return NAN;
 }

@@ -253,8 +253,8 @@ static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_p
                          size_t *id)
 {
     static const char *const keys[] = {"name", "type", "file", "reference", "nodes", "modes",
-                                       "damping", "position", "angle", "points", "gauges",
-                                       "mesh", NULL};
+                                       "damping", "position", "angle", "quat", "rotation",
+                                       "points", "gauges", "mesh", NULL};
     if (check_keys(r, b, "flexible body", keys)) return fx_ctx_code(r->ctx);
     const char *file = NULL, *ref = "pinned";
     if (str(r, b, "file", "flexible body", &file, 1) ||
@@ -356,6 +356,89 @@ static fx_code read_gauges(rd *r, struct fy_node *gs, size_t body, const char *b
     return FX_OK;
 }
 
+/* A body's pose: position, and the planar angle or the spatial
+ * orientation (quat: Euler parameters, or rotation: {axis, angle}). */
+static fx_code read_pose(rd *r, struct fy_node *b, dyn_pose *pose)
+{
+    const int d3 = r->st->m->dim == 3;
+    if (get(b, "position") &&
+        vec(r, get(b, "position"), "body: position", pose->pos, d3 ? 3 : 2, 3, NULL))
+        return fx_ctx_code(r->ctx);
+    if (!d3) {
+        if (get(b, "quat") || get(b, "rotation"))
+            return fail_at(r, get(b, "quat") ? get(b, "quat") : get(b, "rotation"),
+                           "body: quat and rotation are for spatial studies (dim: 3); a "
+                           "planar body has angle");
+        return opt_num(r, b, "angle", "body", &pose->angle);
+    }
+    if (get(b, "angle"))
+        return fail_at(r, get(b, "angle"), "body: a spatial body's orientation is quat: [e0, "
+                       "e1, e2, e3] or rotation: {axis: [x, y, z], angle: A}");
+    struct fy_node *qn = get(b, "quat"), *rn = get(b, "rotation");
+    if (qn && rn) return fail_at(r, rn, "body: give quat or rotation, not both");
+    if (qn) {
+        if (vec(r, qn, "body: quat (Euler parameters e0, e1, e2, e3)", pose->quat, 4, 4, NULL))
+            return fx_ctx_code(r->ctx);
+        const double *e = pose->quat;
+        if (!(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3] > 0))
+            return fail_at(r, qn, "body: quat must not be zero");
+    }
+    if (rn) {
+        static const char *const keys[] = {"axis", "angle", NULL};
+        double ax[3], a = 0.0;
+        if (check_keys(r, rn, "rotation", keys) ||
+            vec(r, get(rn, "axis"), "rotation: axis", ax, 3, 3, NULL) ||
+            req_num(r, rn, "angle", "rotation", &a))
+            return fx_ctx_code(r->ctx);
+        const double L = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+        if (!(L > 0)) return fail_at(r, get(rn, "axis"), "rotation: the axis is zero");
+        pose->quat[0] = cos(a / 2);
+        for (int i = 0; i < 3; i++) pose->quat[1 + i] = sin(a / 2) * ax[i] / L;
+    }
+    return FX_OK;
+}
+
+/* One body of the list (or an arm link, pose given, *id out). */
+static fx_code read_body(rd *r, struct fy_node *b, const char *name, const char *type,
+                         const dyn_pose *pose, size_t *idout)
+{
+    const int d3 = r->st->m->dim == 3;
+    size_t id = 0;
+    int flex = 0;
+    if (!strcmp(type, "rigid")) {
+        static const char *const keys[] = {"name", "type", "mass", "com", "inertia",
+                                           "position", "angle", "quat", "rotation", "points",
+                                           NULL};
+        if (check_keys(r, b, "rigid body", keys)) return fx_ctx_code(r->ctx);
+        dyn_rigid rg = {0, {0, 0, 0}, 0, {0}};
+        int ni = 0;
+        if (req_num(r, b, "mass", "rigid body", &rg.mass) ||
+            (get(b, "com") && vec(r, get(b, "com"), "body: com", rg.com, 2, 3, NULL)))
+            return fx_ctx_code(r->ctx);
+        if (!d3 && opt_num(r, b, "inertia", "rigid body", &rg.inertia)) return fx_ctx_code(r->ctx);
+        if (d3 && get(b, "inertia")) {
+            if (vec(r, get(b, "inertia"), "rigid body: inertia [Ixx, Iyy, Izz] or [Ixx, Iyy, "
+                    "Izz, Ixy, Iyz, Izx] about the centre of mass", rg.inertia3, 3, 6, &ni))
+                return fx_ctx_code(r->ctx);
+            if (ni != 3 && ni != 6)
+                return fail_at(r, get(b, "inertia"), "rigid body: inertia: expected 3 or 6 "
+                               "numbers, got %d", ni);
+        }
+        if (dyn_add_rigid(r->st->m, name, &rg, pose, &id, r->ctx)) return relocate(r, b);
+    } else if (!strcmp(type, "flexible")) {
+        flex = 1;
+        if (read_flex(r, b, name, pose, &id)) return fx_ctx_code(r->ctx);
+    } else {
+        return fail_at(r, get(b, "type"), "body type: expected 'rigid' or 'flexible', got "
+                       "'%s'", type);
+    }
+    if (read_points(r, get(b, "points"), id, name, flex) ||
+        (flex && read_gauges(r, get(b, "gauges"), id, name)))
+        return fx_ctx_code(r->ctx);
+    if (idout) *idout = id;
+    return FX_OK;
+}
+
 static fx_code read_bodies(rd *r, struct fy_node *root)
 {
     struct fy_node *gr = get(root, "ground");
@@ -365,6 +448,7 @@ static fx_code read_bodies(rd *r, struct fy_node *root)
             return fx_ctx_code(r->ctx);
     }
     struct fy_node *bs = get(root, "bodies");
+    if (!bs && get(root, "arm")) return FX_OK;
     if (!bs || fy_node_get_type(bs) != FYNT_SEQUENCE)
         return fail_at(r, bs ? bs : root, "bodies: expected a list of bodies");
     for (int i = 0; i < fy_node_sequence_item_count(bs); i++) {
@@ -373,32 +457,188 @@ static fx_code read_bodies(rd *r, struct fy_node *root)
         if (str(r, b, "name", "body", &name, 1) || str(r, b, "type", "body", &type, 0))
             return fx_ctx_code(r->ctx);
         dyn_pose pose = {{0, 0, 0}, 0, {0}};
-        if (get(b, "position") &&
-            vec(r, get(b, "position"), "body: position", pose.pos, 2, 3, NULL))
-            return fx_ctx_code(r->ctx);
-        if (opt_num(r, b, "angle", "body", &pose.angle)) return fx_ctx_code(r->ctx);
-        size_t id = 0;
-        int flex = 0;
-        if (!strcmp(type, "rigid")) {
-            static const char *const keys[] = {"name", "type", "mass", "com", "inertia",
-                                               "position", "angle", "points", NULL};
-            if (check_keys(r, b, "rigid body", keys)) return fx_ctx_code(r->ctx);
-            dyn_rigid rg = {0, {0, 0, 0}, 0, {0}};
-            if (req_num(r, b, "mass", "rigid body", &rg.mass) ||
-                opt_num(r, b, "inertia", "rigid body", &rg.inertia) ||
-                (get(b, "com") && vec(r, get(b, "com"), "body: com", rg.com, 2, 3, NULL)))
-                return fx_ctx_code(r->ctx);
-            if (dyn_add_rigid(r->st->m, name, &rg, &pose, &id, r->ctx)) return relocate(r, b);
-        } else if (!strcmp(type, "flexible")) {
-            flex = 1;
-            if (read_flex(r, b, name, &pose, &id)) return fx_ctx_code(r->ctx);
-        } else {
-            return fail_at(r, get(b, "type"), "body type: expected 'rigid' or 'flexible', got "
-                           "'%s'", type);
+        if (read_pose(r, b, &pose)) return fx_ctx_code(r->ctx);
+        if (read_body(r, b, name, type, &pose, NULL)) return fx_ctx_code(r->ctx);
+    }
+    return FX_OK;
+}
+
+void dyn__dh_transform(const double row[4], double theta, double T[16])
+{
+    const double a = row[0], al = row[1], d = row[2];
+    const double ct = cos(theta), st = sin(theta), ca = cos(al), sa = sin(al);
+    /* columns: x_i, y_i, z_i, origin (seed 002, (3-3)) */
+    const double t[16] = {ct, st, 0, 0, -st * ca, ct * ca, sa, 0,
+                          st * sa, -ct * sa, ca, 0, a * ct, a * st, d, 1};
+    memcpy(T, t, sizeof t);
+}
+
+static void mat4_mul(const double A[16], const double B[16], double C[16])
+{
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double sum = 0.0;
+            for (int k = 0; k < 4; k++) sum += A[i + 4 * k] * B[k + 4 * j];
+            C[i + 4 * j] = sum;
         }
-        if (read_points(r, get(b, "points"), id, name, flex) ||
-            (flex && read_gauges(r, get(b, "gauges"), id, name)))
+}
+
+/* T_0k = A_1 ... A_{k+1} at the angles th. */
+static void arm_frame(const dyn__arm *a, size_t k, const double *th, double T[16])
+{
+    double Ti[16], P[16];
+    static const double I4[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    memcpy(T, I4, sizeof I4);
+    for (size_t i = 0; i <= k; i++) {
+        dyn__dh_transform(a->dh[i], th[i], Ti);
+        mat4_mul(T, Ti, P);
+        memcpy(T, P, sizeof P);
+    }
+}
+
+void dyn__arm_point(const dyn__arm *a, size_t k, const double *th, const double x[3],
+                    double out[3])
+{
+    double T[16];
+    arm_frame(a, k, th, T);
+    for (int i = 0; i < 3; i++)
+        out[i] = T[i] * x[0] + T[i + 4] * x[1] + T[i + 8] * x[2] + T[i + 12];
+}
+
+/* Euler parameters of a rotation matrix (column-major 4 x 4's upper 3 x 3),
+ * by the largest of the four squares (Shepperd). */
+static void rot_quat(const double T[16], double e[4])
+{
+    const double r00 = T[0], r11 = T[5], r22 = T[10], tr = r00 + r11 + r22;
+    const double r10 = T[1], r01 = T[4], r20 = T[2], r02 = T[8], r21 = T[6], r12 = T[9];
+    const double c[4] = {1 + tr, 1 + 2 * r00 - tr, 1 + 2 * r11 - tr, 1 + 2 * r22 - tr};
+    int k = 0;
+    for (int i = 1; i < 4; i++)
+        if (c[i] > c[k]) k = i;
+    const double s = 0.5 * sqrt(c[k]), f = 0.25 / s;
+    if (k == 0) {
+        e[0] = s; e[1] = (r21 - r12) * f; e[2] = (r02 - r20) * f; e[3] = (r10 - r01) * f;
+    } else if (k == 1) {
+        e[1] = s; e[0] = (r21 - r12) * f; e[2] = (r01 + r10) * f; e[3] = (r02 + r20) * f;
+    } else if (k == 2) {
+        e[2] = s; e[0] = (r02 - r20) * f; e[1] = (r01 + r10) * f; e[3] = (r12 + r21) * f;
+    } else {
+        e[3] = s; e[0] = (r10 - r01) * f; e[1] = (r02 + r20) * f; e[2] = (r12 + r21) * f;
+    }
+}
+
+/* arm: {dh: [[a, alpha, d, theta0], ...], links: [body, ...], joints: [names],
+ * tool: [x, y, z]}: link i is a body (rigid or flexible, as in bodies:,
+ * without a pose) whose frame is DH frame i as posed at theta0; joint i is
+ * a revolute joint about z_{i-1} between link i-1 (the ground for i = 1)
+ * and link i, at the origin of frame i-1, named joints[i] (default J1..). */
+static fx_code read_arm(rd *r, struct fy_node *root)
+{
+    struct fy_node *an = get(root, "arm");
+    if (!an) return FX_OK;
+    dyn_model *m = r->st->m;
+    if (m->dim != 3) return fail_at(r, an, "arm: a DH arm needs a spatial study (dim: 3)");
+    static const char *const keys[] = {"dh", "links", "joints", "tool", NULL};
+    if (check_keys(r, an, "arm", keys)) return fx_ctx_code(r->ctx);
+    struct fy_node *dh = get(an, "dh"), *ls = get(an, "links"), *js = get(an, "joints");
+    if (!dh || fy_node_get_type(dh) != FYNT_SEQUENCE || fy_node_sequence_item_count(dh) < 1 ||
+        fy_node_sequence_item_count(dh) > DYN__ARM_MAX)
+        return fail_at(r, dh ? dh : an, "arm: dh: expected a list of 1 to %d rows [a, alpha, d, "
+                       "theta0]", DYN__ARM_MAX);
+    const size_t n = (size_t)fy_node_sequence_item_count(dh);
+    if (!ls || fy_node_get_type(ls) != FYNT_SEQUENCE ||
+        (size_t)fy_node_sequence_item_count(ls) != n)
+        return fail_at(r, ls ? ls : an, "arm: links: expected a list of %zu bodies, one per dh "
+                       "row", n);
+    if (js && (fy_node_get_type(js) != FYNT_SEQUENCE ||
+               (size_t)fy_node_sequence_item_count(js) != n))
+        return fail_at(r, js, "arm: joints: expected a list of %zu joint names", n);
+    dyn__arm *a = fx_calloc(r->ctx, 1, sizeof *a);
+    if (!a) return fx_ctx_code(r->ctx);
+    r->st->arm = a;
+    a->n = n;
+    double th[DYN__ARM_MAX];
+    for (size_t i = 0; i < n; i++) {
+        if (vec(r, fy_node_sequence_get_by_index(dh, (int)i), "arm: dh row [a, alpha, d, theta0]",
+                a->dh[i], 4, 4, NULL))
             return fx_ctx_code(r->ctx);
+        th[i] = a->dh[i][3];
+    }
+    size_t prev_body = 0, prev_pt = 0;
+    char pn[160];
+    const double z3[3] = {0, 0, 0}, ez[3] = {0, 0, 1};
+    if (!dyn_point_find(m, "ground.j1", &prev_pt) &&
+        dyn_add_point(m, 0, "ground.j1", z3, &prev_pt, r->ctx))
+        return relocate(r, an);
+    for (size_t i = 0; i < n; i++) {
+        struct fy_node *b = fy_node_sequence_get_by_index(ls, (int)i);
+        const char *name = NULL, *type = "rigid";
+        if (str(r, b, "name", "arm link", &name, 1) || str(r, b, "type", "arm link", &type, 0))
+            return fx_ctx_code(r->ctx);
+        if (get(b, "position") || get(b, "quat") || get(b, "rotation") || get(b, "angle"))
+            return fail_at(r, b, "arm link '%s': its pose comes from the dh rows", name);
+        double T[16];
+        arm_frame(a, i, th, T);
+        dyn_pose pose = {{T[12], T[13], T[14]}, 0.0, {1, 0, 0, 0}};
+        rot_quat(T, pose.quat);
+        size_t id;
+        if (read_body(r, b, name, type, &pose, &id)) return fx_ctx_code(r->ctx);
+        /* the joint point on link i: the origin of frame i-1 in frame i */
+        double o[3] = {0, 0, 0};
+        if (i > 0) {
+            double Tp[16];
+            arm_frame(a, i - 1, th, Tp);
+            for (int k = 0; k < 3; k++)
+                o[k] = T[4 * k] * (Tp[12] - T[12]) + T[4 * k + 1] * (Tp[13] - T[13]) +
+                       T[4 * k + 2] * (Tp[14] - T[14]);
+        } else {
+            for (int k = 0; k < 3; k++)
+                o[k] = -(T[4 * k] * T[12] + T[4 * k + 1] * T[13] + T[4 * k + 2] * T[14]);
+        }
+        size_t pb, pnext, jid;
+        snprintf(pn, sizeof pn, "%s.j%zu", name, i + 1);
+        if (m->bodies[id].kind == DYN__FLEX) {
+            if (!dyn_point_find(m, pn, &pb))
+                return fail_at(r, b, "arm link '%s' is flexible: give its joint points as "
+                               "interface nodes (points: {j%zu: NODE, j%zu: NODE})", name, i + 1,
+                               i + 2);
+        } else if (dyn_add_point(m, id, pn, o, &pb, r->ctx)) {
+            return relocate(r, b);
+        }
+        const char *jn = NULL;
+        char jdef[32];
+        snprintf(jdef, sizeof jdef, "J%zu", i + 1);
+        jn = jdef;
+        if (js && !(jn = scalar(fy_node_sequence_get_by_index(js, (int)i))))
+            return fail_at(r, fy_node_sequence_get_by_index(js, (int)i), "arm: joints: expected "
+                           "a name");
+        /* axis z_{i-1} in link i-1's frame (the ground's for the first) */
+        if (dyn_add_joint(m, DYN_REVOLUTE, jn, prev_pt, pb, ez, &jid, r->ctx) ||
+            dyn_joint_posed(m, jid, th[i], r->ctx))
+            return relocate(r, b);
+        a->joint[i] = jid;
+        a->body[i] = id;
+        /* the next joint's point on this link: its frame origin */
+        snprintf(pn, sizeof pn, "%s.j%zu", name, i + 2);
+        if (i + 1 < n) {
+            if (m->bodies[id].kind == DYN__FLEX) {
+                if (!dyn_point_find(m, pn, &pnext))
+                    return fail_at(r, b, "arm link '%s' is flexible: give point j%zu as an "
+                                   "interface node", name, i + 2);
+            } else if (dyn_add_point(m, id, pn, z3, &pnext, r->ctx)) {
+                return relocate(r, b);
+            }
+            prev_pt = pnext;
+        }
+        prev_body = id;
+    }
+    struct fy_node *tn = get(an, "tool");
+    if (tn) {
+        double x[3];
+        if (vec(r, tn, "arm: tool [x, y, z] in the last link's frame", x, 3, 3, NULL))
+            return fx_ctx_code(r->ctx);
+        snprintf(pn, sizeof pn, "%s.tool", m->bodies[prev_body].name);
+        if (dyn_add_point(m, prev_body, pn, x, NULL, r->ctx)) return relocate(r, tn);
     }
     return FX_OK;
 }
@@ -408,8 +648,8 @@ static fx_code read_joints(rd *r, struct fy_node *root)
     struct fy_node *js = get(root, "joints");
     if (!js) return FX_OK;
     if (fy_node_get_type(js) != FYNT_SEQUENCE) return fail_at(r, js, "joints: expected a list");
-    static const char *const keys[] = {"name", "type", "points", "axis", "angle", "rate",
-                                       NULL};
+    static const char *const keys[] = {"name", "type", "points", "axis", "axis2", "posed",
+                                       "angle", "rate", NULL};
     for (int i = 0; i < fy_node_sequence_item_count(js); i++) {
         struct fy_node *j = fy_node_sequence_get_by_index(js, i);
         if (check_keys(r, j, "joint", keys)) return fx_ctx_code(r->ctx);
@@ -420,8 +660,13 @@ static fx_code read_joints(rd *r, struct fy_node *root)
         if (!strcmp(type, "revolute")) t = DYN_REVOLUTE;
         else if (!strcmp(type, "prismatic")) t = DYN_PRISMATIC;
         else if (!strcmp(type, "fixed")) t = DYN_FIXED;
-        else return fail_at(r, get(j, "type"), "joint type: expected revolute, prismatic or "
-                            "fixed, got '%s'", type);
+        else if (!strcmp(type, "spherical")) t = DYN_SPHERICAL;
+        else if (!strcmp(type, "universal")) t = DYN_UNIVERSAL;
+        else if (!strcmp(type, "cylindrical")) t = DYN_CYLINDRICAL;
+        else return fail_at(r, get(j, "type"), "joint type: expected revolute, prismatic, "
+                            "fixed%s, got '%s'", r->st->m->dim == 3 ? ", spherical, universal "
+                            "or cylindrical" : " (spatial studies also spherical, universal, "
+                            "cylindrical)", type);
         struct fy_node *pn = get(j, "points");
         if (!pn || fy_node_get_type(pn) != FYNT_SEQUENCE || fy_node_sequence_item_count(pn) != 2)
             return fail_at(r, pn ? pn : j, "joint '%s': points: expected [body_a.point, "
@@ -434,11 +679,58 @@ static fx_code read_joints(rd *r, struct fy_node *root)
             opt_num(r, j, "angle", "joint: initial coordinate", &q0) ||
             opt_num(r, j, "rate", "joint: initial rate", &qd0))
             return fx_ctx_code(r->ctx);
-        if (dyn_add_joint(r->st->m, t, name, pa, pb, axis, &id, r->ctx) ||
+        const int d3 = r->st->m->dim == 3;
+        if (d3 && get(j, "axis") && vec(r, get(j, "axis"), "joint: axis", axis, 3, 3, NULL))
+            return fx_ctx_code(r->ctx);
+        if (dyn_add_joint(r->st->m, t, name, pa, pb, get(j, "axis") || !d3 ? axis : NULL, &id,
+                          r->ctx) ||
             dyn_joint_initial(r->st->m, id, q0, qd0, r->ctx))
             return relocate(r, j);
+        if (get(j, "axis2")) {
+            double a2[3];
+            if (vec(r, get(j, "axis2"), "joint: axis2 (universal: body B's axis)", a2, 3, 3, NULL))
+                return fx_ctx_code(r->ctx);
+            if (dyn_joint_axis2(r->st->m, id, a2, r->ctx)) return relocate(r, get(j, "axis2"));
+        }
+        if (get(j, "posed")) {
+            double qp;
+            if (opt_num(r, j, "posed", "joint: the angle as posed", &qp)) return fx_ctx_code(r->ctx);
+            if (dyn_joint_posed(r->st->m, id, qp, r->ctx)) return relocate(r, get(j, "posed"));
+        }
     }
     return FX_OK;
+}
+
+/* table: [[t, q], ...] with ends: rest (zero end slopes, default) or
+ * natural (zero second derivatives). */
+static fx_code read_table(rd *r, struct fy_node *d, size_t j)
+{
+    struct fy_node *tn = get(d, "table");
+    const char *ends = "rest";
+    if (str(r, d, "ends", "driver", &ends, 0)) return fx_ctx_code(r->ctx);
+    double v = 0.0;
+    if (!strcmp(ends, "natural")) v = NAN;
+    else if (strcmp(ends, "rest"))
+        return fail_at(r, get(d, "ends"), "driver: ends: expected rest or natural, got '%s'",
+                       ends);
+    if (fy_node_get_type(tn) != FYNT_SEQUENCE || fy_node_sequence_item_count(tn) < 2)
+        return fail_at(r, tn, "driver: table: expected a list of at least 2 rows [t, q]");
+    const size_t n = (size_t)fy_node_sequence_item_count(tn);
+    double *t = fx_malloc(r->ctx, 2 * n, sizeof *t);
+    if (!t) return fx_ctx_code(r->ctx);
+    fx_code rc = FX_OK;
+    for (size_t i = 0; i < n && !rc; i++) {
+        double row[2];
+        rc = vec(r, fy_node_sequence_get_by_index(tn, (int)i), "driver: table row [t, q]", row,
+                 2, 2, NULL);
+        t[i] = row[0];
+        t[n + i] = row[1];
+    }
+    char w[300];
+    where(r, tn, w, sizeof w);
+    if (!rc && dyn_drive_table(r->st->m, j, n, t, t + n, v, v, w, r->ctx)) rc = relocate(r, tn);
+    free(t);
+    return rc;
 }
 
 static fx_code read_drivers(rd *r, struct fy_node *root)
@@ -446,7 +738,8 @@ static fx_code read_drivers(rd *r, struct fy_node *root)
     struct fy_node *ds = get(root, "drivers");
     if (!ds) return FX_OK;
     if (fy_node_get_type(ds) != FYNT_SEQUENCE) return fail_at(r, ds, "drivers: expected a list");
-    static const char *const keys[] = {"joint", "rpm", "motion", "torque", "force", NULL};
+    static const char *const keys[] = {"joint", "rpm", "motion", "table", "ends", "torque",
+                                       "force", "stiffness", "damping", NULL};
     for (int i = 0; i < fy_node_sequence_item_count(ds); i++) {
         struct fy_node *d = fy_node_sequence_get_by_index(ds, i);
         if (check_keys(r, d, "driver", keys)) return fx_ctx_code(r->ctx);
@@ -469,13 +762,25 @@ static fx_code read_drivers(rd *r, struct fy_node *root)
             if (str(r, d, "motion", "driver", &ex, 1)) return fx_ctx_code(r->ctx);
             where(r, get(d, "motion"), w, sizeof w);
             if (dyn_drive_motion(r->st->m, j, ex, w, r->ctx)) return fx_ctx_code(r->ctx);
+        } else if (get(d, "table")) {
+            if (read_table(r, d, j)) return fx_ctx_code(r->ctx);
         } else if (get(d, "torque") || get(d, "force")) {
             const char *k = get(d, "torque") ? "torque" : "force";
             if (str(r, d, k, "driver", &ex, 1)) return fx_ctx_code(r->ctx);
             where(r, get(d, k), w, sizeof w);
             if (dyn_drive_force(r->st->m, j, ex, w, r->ctx)) return fx_ctx_code(r->ctx);
         } else {
-            return fail_at(r, d, "driver: give rpm, motion (of t), torque or force");
+            return fail_at(r, d, "driver: give rpm, motion (of t), table, torque or force");
+        }
+        if (get(d, "stiffness") || get(d, "damping")) {
+            double k = 0.0, c = 0.0;
+            if (!get(d, "rpm") && !get(d, "motion") && !get(d, "table"))
+                return fail_at(r, d, "driver: a flexible joint (stiffness, damping) needs the "
+                               "motor's rpm, motion or table");
+            if (req_num(r, d, "stiffness", "flexible joint", &k) ||
+                opt_num(r, d, "damping", "flexible joint", &c))
+                return fx_ctx_code(r->ctx);
+            if (dyn_joint_flexibility(r->st->m, j, k, c, r->ctx)) return relocate(r, d);
         }
     }
     return FX_OK;
@@ -490,6 +795,8 @@ static fx_code read_loads(rd *r, struct fy_node *root)
         dyn_set_gravity(r->st->m, gv);
     }
     struct fy_node *fs = get(root, "forces");
+    if (fs && r->st->m->dim == 3)
+        return fail_at(r, fs, "forces: point forces are planar only for now");
     for (int i = 0; fs && i < fy_node_sequence_item_count(fs); i++) {
         struct fy_node *f = fy_node_sequence_get_by_index(fs, i);
         static const char *const keys[] = {"point", "fx", "fy", NULL};
@@ -503,6 +810,19 @@ static fx_code read_loads(rd *r, struct fy_node *root)
             dyn_add_point_force(r->st->m, p, fx, fy, w, r->ctx))
             return fx_ctx_code(r->ctx);
     }
+    struct fy_node *pl = get(root, "payload");
+    for (int i = 0; pl && i < fy_node_sequence_item_count(pl); i++) {
+        struct fy_node *p = fy_node_sequence_get_by_index(pl, i);
+        static const char *const keys[] = {"point", "mass", NULL};
+        size_t pt;
+        double mass = 0.0;
+        if (check_keys(r, p, "payload", keys) || find_point(r, get(p, "point"), "payload", &pt) ||
+            req_num(r, p, "mass", "payload", &mass))
+            return fx_ctx_code(r->ctx);
+        if (dyn_add_point_mass(r->st->m, pt, mass, r->ctx)) return relocate(r, p);
+    }
+    if (pl && fy_node_get_type(pl) != FYNT_SEQUENCE)
+        return fail_at(r, pl, "payload: expected a list of {point, mass}");
     struct fy_node *ss = get(root, "springs");
     for (int i = 0; ss && i < fy_node_sequence_item_count(ss); i++) {
         struct fy_node *s = fy_node_sequence_get_by_index(ss, i);
@@ -604,9 +924,44 @@ static fx_code read_channel(rd *r, struct fy_node *n)
         }
         return FX_OK;
     }
+    if (!strcmp(kind, "torque") || !strcmp(kind, "motor")) {
+        if (!dyn_joint_find(m, arg, &i)) return fail_at(r, n, "channel: no joint '%s'", arg);
+        const int pris = m->joints[i].type == DYN_PRISMATIC, tq = !strcmp(kind, "torque");
+        if (!tq && !m->joints[i].motion)
+            return fail_at(r, n, "channel: joint '%s' has no prescribed (motor) motion", arg);
+        snprintf(nm, sizeof nm, "%s.%s", arg, tq ? (pris ? "force" : "torque") : "motor");
+        return add_channel(r, n, tq ? DYN__CH_TORQUE : DYN__CH_MOTOR, i, 0, nm,
+                           tq ? (pris ? "N" : "N m") : (pris ? "m" : "rad"));
+    }
+    if (!strcmp(kind, "deviation")) {
+        const dyn__arm *a = r->st->arm;
+        if (!dyn_point_find(m, arg, &i)) return fail_at(r, n, "channel: no point '%s'", arg);
+        size_t k = 0;
+        while (a && k < a->n && a->body[k] != m->points[i].body) k++;
+        if (!a || k == a->n)
+            return fail_at(r, n, "channel: deviation needs a point on a link of the arm");
+        static const char *cn[4] = {"dx", "dy", "dz", "dev"};
+        for (int c = 0; c < 4; c++) {
+            snprintf(nm, sizeof nm, "%s.%s", arg, cn[c]);
+            if (add_channel(r, n, DYN__CH_DEVIATION, i, c, nm, "m")) return fx_ctx_code(r->ctx);
+            r->st->ch[r->st->nch - 1].arm = a;
+            r->st->ch[r->st->nch - 1].link = k;
+        }
+        return FX_OK;
+    }
     if (!strcmp(kind, "angle") || !strcmp(kind, "rate") || !strcmp(kind, "reaction")) {
         if (!dyn_joint_find(m, arg, &i)) return fail_at(r, n, "channel: no joint '%s'", arg);
         const int pris = m->joints[i].type == DYN_PRISMATIC;
+        if (!strcmp(kind, "reaction") && m->dim == 3) {
+            static const char *cn[6] = {"fx", "fy", "fz", "mx", "my", "mz"};
+            for (int c = 0; c < 6; c++) {
+                snprintf(nm, sizeof nm, "%s.%s", arg, cn[c]);
+                if (add_channel(r, n, c < 3 ? DYN__CH_REACTION : DYN__CH_MOMENT, i, c % 3, nm,
+                                c < 3 ? "N" : "N m"))
+                    return fx_ctx_code(r->ctx);
+            }
+            return FX_OK;
+        }
         if (!strcmp(kind, "reaction")) {
             static const char *cn[3] = {"fx", "fy", "m"};
             for (int c = 0; c < 3; c++) {
@@ -623,8 +978,8 @@ static fx_code read_channel(rd *r, struct fy_node *n)
     }
     if (!strcmp(kind, "position")) {
         if (!dyn_point_find(m, arg, &i)) return fail_at(r, n, "channel: no point '%s'", arg);
-        for (int c = 0; c < 2; c++) {
-            snprintf(nm, sizeof nm, "%s.%c", arg, "xy"[c]);
+        for (int c = 0; c < m->dim; c++) {
+            snprintf(nm, sizeof nm, "%s.%c", arg, "xyz"[c]);
             if (add_channel(r, n, DYN__CH_POSITION, i, c, nm, "m")) return fx_ctx_code(r->ctx);
         }
         return FX_OK;
@@ -645,8 +1000,8 @@ static fx_code read_channel(rd *r, struct fy_node *n)
         return add_channel(r, n, stress ? DYN__CH_STRESS : DYN__CH_STRAIN, i, 0, nm,
                            stress ? "Pa" : "-");
     }
-    return fail_at(r, n, "channel '%s': expected angle, rate, reaction JOINT; position POINT; "
-                   "modal BODY; strain, stress GAUGE; or energy", s);
+    return fail_at(r, n, "channel '%s': expected angle, rate, reaction, torque, motor JOINT; "
+                   "position, deviation POINT; modal BODY; strain, stress GAUGE; or energy", s);
 }
 
 static fx_code read_outputs(rd *r, struct fy_node *root)
@@ -679,6 +1034,8 @@ static fx_code read_outputs(rd *r, struct fy_node *root)
             if (check_keys(r, an, "animation", ak) || req_num(r, an, "every", "animation", &ae))
                 return fx_ctx_code(r->ctx);
             st->anim_every = (size_t)(ae >= 1 ? ae : 1);
+            if (st->m->dim == 3)
+                return fail_at(r, an, "outputs: animation is planar only for now");
         }
     }
     if (chs) {
@@ -691,7 +1048,10 @@ static fx_code read_outputs(rd *r, struct fy_node *root)
         const dyn_model *m = st->m;
         char nm[160];
         for (size_t j = 0; j < m->njoints; j++) {
-            const int pris = m->joints[j].type == DYN_PRISMATIC;
+            const dyn_joint_type jt = m->joints[j].type;
+            const int pris = jt == DYN_PRISMATIC;
+            if (jt == DYN_SPHERICAL || jt == DYN_UNIVERSAL || (m->dim == 3 && jt == DYN_FIXED))
+                continue;   /* no joint coordinate */
             snprintf(nm, sizeof nm, "%s.%s", m->joints[j].name, pris ? "travel" : "angle");
             if (add_channel(r, NULL, DYN__CH_ANGLE, j, 0, nm, pris ? "m" : "rad"))
                 return fx_ctx_code(r->ctx);
@@ -739,16 +1099,26 @@ fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
     fx_code rc = fx_yaml_load(path, "study file", &doc, ctx);
     if (rc) goto done;
     struct fy_node *root = fy_document_root(doc);
-    static const char *const keys[] = {"title", "ground", "bodies", "joints", "drivers",
-                                       "gravity", "forces", "springs", "analysis", "outputs",
-                                       NULL};
+    static const char *const keys[] = {"title", "dim", "ground", "bodies", "arm", "joints",
+                                       "drivers", "gravity", "forces", "payload", "springs",
+                                       "analysis", "outputs", NULL};
     if (!root) {
         rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "the study file is empty");
         goto done;
     }
     const char *title = NULL;
+    double dim = 2;
     if (check_keys(&r, root, "study", keys) || str(&r, root, "title", "study", &title, 0) ||
-        dyn_model_create(&st->m, 2, ctx) || read_bodies(&r, root) || read_joints(&r, root) ||
+        opt_num(&r, root, "dim", "study", &dim)) {
+        rc = fx_ctx_code(ctx);
+        goto done;
+    }
+    if (dim != 2 && dim != 3) {
+        rc = fail_at(&r, get(root, "dim"), "dim: expected 2 (planar) or 3 (spatial)");
+        goto done;
+    }
+    if (dyn_model_create(&st->m, (int)dim, ctx) || read_bodies(&r, root) ||
+        read_arm(&r, root) || read_joints(&r, root) ||
         read_drivers(&r, root) || read_loads(&r, root) || read_analysis(&r, root) ||
         read_outputs(&r, root)) {
         rc = fx_ctx_code(ctx);
@@ -775,6 +1145,7 @@ void dyn_study_destroy(dyn_study **ps)
         free(st->mesh[i].W);
     }
     free(st->mesh);
+    free(st->arm);
     free(st->sum);
     free(st->ch);
     free(st);

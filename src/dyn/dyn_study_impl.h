@@ -7,13 +7,38 @@
 
 typedef enum {
     DYN__CH_ANGLE, DYN__CH_RATE, DYN__CH_REACTION, DYN__CH_POSITION, DYN__CH_MODAL,
-    DYN__CH_STRAIN, DYN__CH_STRESS, DYN__CH_ENERGY
+    DYN__CH_STRAIN, DYN__CH_STRESS, DYN__CH_ENERGY,
+    DYN__CH_MOMENT,          /* spatial joint moment, comp 0..2               */
+    DYN__CH_TORQUE,          /* drive torque (force) of a joint               */
+    DYN__CH_MOTOR,           /* prescribed (motor side) joint coordinate      */
+    DYN__CH_DEVIATION        /* point minus its rigid-arm position, comp 0..2,
+                                3 the distance                                */
 } dyn__chan_kind;
+
+/* A serial arm from Denavit-Hartenberg rows (standard convention, seed 002
+ * (3-3)): joint i turns link i about z_{i-1}; frame i of link i is
+ * frame i-1 moved by Rot_z(theta_i) Trans_z(d_i) Trans_x(a_i) Rot_x(alpha_i).
+ * The base frame 0 is the ground's. */
+#define DYN__ARM_MAX 16
+typedef struct dyn__arm {
+    size_t n;
+    double dh[DYN__ARM_MAX][4];   /* a, alpha, d, theta0                     */
+    size_t joint[DYN__ARM_MAX], body[DYN__ARM_MAX];
+} dyn__arm;
+
+/* The homogeneous transform (4 x 4, column-major) of one DH row at angle
+ * theta, and the position of the body-frame point x of link k (0-based)
+ * in the rigid arm at the joint angles th[0..k]. */
+void dyn__dh_transform(const double row[4], double theta, double T[16]);
+void dyn__arm_point(const dyn__arm *a, size_t k, const double *th, const double x[3],
+                    double out[3]);
 
 typedef struct dyn__chan {
     dyn__chan_kind kind;
     size_t idx;              /* joint, point, body or gauge                   */
     int comp;                /* component (reaction, position, modal, energy) */
+    const dyn__arm *arm;     /* deviation: the arm and the point's link        */
+    size_t link;
     char name[96], unit[16];
     int plot;
 } dyn__chan;
@@ -39,6 +64,7 @@ struct dyn_study {
     dyn_summary *sum;        /* nch, after a run                              */
     dyn__mesh *mesh;
     size_t nmesh;
+    dyn__arm *arm;           /* the study's arm (NULL: none)                  */
 };
 
 #endif

@@ -5,6 +5,7 @@ dyn_tests = {
   'dyn_linear' : files('test_dyn_linear.c'),
   'dyn_joints3' : files('test_dyn_joints3.c'),
   'dyn_spatial_flex' : files('test_dyn_spatial_flex.c'),
+  'dyn_arm' : files('test_dyn_arm.c'),
 }
 foreach name, src : dyn_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
