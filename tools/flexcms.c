@@ -17,6 +17,7 @@ static const cli_command commands[] = {
     {"export", "write a reduced body's matrices as Matrix Market", cmd_export},
     {"run", "run a pipeline file: mesh, assemble, reduce, compare, simulate, report", cmd_run},
     {"modes", "natural frequencies and mode shapes, certified by a Sturm count", cmd_modes},
+    {"linearize", "frequencies and damping of a mechanism study linearised about a pose", cmd_linearize},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];
 

@@ -310,8 +310,13 @@ typedef struct dyn_linear {
     double t;
     double *q;               /* nq: the configuration (after the equilibrium)  */
     double *lambda;          /* nc: multipliers of the static balance           */
-    double residual;         /* |N'(Q - Phiq' lambda)| over |Q| (0 if Q = 0):
-                                0 at a static equilibrium                     */
+    double residual;         /* distance to the static balance: the largest
+                                coordinate of the linear static displacement
+                                the out-of-balance force N'(Q - Phiq' lambda)
+                                would cause, over its scale (translations over
+                                the mechanism's size, angles in rad; infinite
+                                for a force along a free direction); ~0 at an
+                                equilibrium                                   */
     int eq_iters;            /* Newton iterations of the equilibrium           */
     double asym;             /* |N'KN - (N'KN)'| / |N'KN| before symmetrising  */
     int damped;              /* C != 0 on the null space                        */
@@ -331,6 +336,10 @@ void dyn_lin_opts_default(dyn_lin_opts *o);
 FX_NODISCARD fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *o, dyn_linear **out,
                                    fx_ctx *ctx);
 void dyn_linear_destroy(dyn_linear **l);
+/* A flexible body's elastic coordinates (dyn_body_nelastic of them) in
+ * mode k of l (linearised from a simulation of m). */
+const double *dyn_linear_elastic(const dyn_linear *l, const dyn_model *m, size_t body,
+                                 size_t k);
 
 /* ---- studies (docs/study-file.md) ------------------------------------- */
 typedef struct dyn_study dyn_study;

@@ -44,6 +44,12 @@ void dyn_linear_destroy(dyn_linear **pl)
     *pl = NULL;
 }
 
+const double *dyn_linear_elastic(const dyn_linear *l, const dyn_model *m, size_t body,
+                                 size_t k)
+{
+    return l->shape + l->nq * k + m->bodies[body].off + dyn__nframe(m);
+}
+
 /* Work arrays of one linearisation. */
 typedef struct lin {
     const dyn_model *m;
@@ -287,7 +293,7 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
              NULL, NULL, NULL, NULL, NULL};
     dyn_linear *l = fx_calloc(ctx, 1, sizeof *l);
     double *VT = NULL, *sv = NULL, *U1 = NULL, *N = NULL, *T = NULL, *Mr = NULL, *Kr = NULL;
-    double *Cr = NULL, *w = NULL, *Z = NULL, *Fz = NULL;
+    double *Cr = NULL, *w = NULL, *Z = NULL, *Fz = NULL, *Fr = NULL;
     size_t nd = 0;
     fx_code rc = fx_ctx_code(ctx);
     if (rc) goto fail;
@@ -393,23 +399,16 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
         fx_dense_gemm(0, 0, nq, nd, nq, 1.0, mats[k], nq, N, nq, 0.0, T, nq);
         fx_dense_gemm(1, 0, nd, nd, nq, 1.0, N, nq, T, nq, 0.0, red[k], nd);
     }
-    /* residual of the static balance on the null space */
-    {
-        double qn = fnorm(nq, L.Q), r = 0.0;
-        for (size_t i = 0; i < nq; i++) L.Fp[i] = L.Q[i];
-        for (size_t j = 0; j < nq && nc; j++)
-            for (size_t i = 0; i < nc; i++) L.Fp[j] -= L.Phiq[i + nc * j] * l->lambda[i];
-        for (size_t k = 0; k < nd; k++) {
-            double d = 0.0;
-            for (size_t i = 0; i < nq; i++) d += N[i + nq * k] * L.Fp[i];
-            r += d * d;
-        }
-        l->residual = qn > 0 ? sqrt(r) / qn : 0.0;
-        if (l->residual > 1e-6)
-            fx_warn(ctx, "the configuration at t = %g is not a static equilibrium (residual "
-                    "%.3g of the applied forces): the frequencies are those of the frozen "
-                    "pose; ask for the equilibrium to linearise about a balanced one",
-                    L.t, l->residual);
+    /* out-of-balance force on the null space, F_r = N'(Q - Phiq' lambda) */
+    Fr = fx_malloc(ctx, nd, sizeof *Fr);
+    if ((rc = fx_ctx_code(ctx))) goto fail;
+    for (size_t i = 0; i < nq; i++) L.Fp[i] = L.Q[i];
+    for (size_t j = 0; j < nq && nc; j++)
+        for (size_t i = 0; i < nc; i++) L.Fp[j] -= L.Phiq[i + nc * j] * l->lambda[i];
+    for (size_t k = 0; k < nd; k++) {
+        double d = 0.0;
+        for (size_t i = 0; i < nq; i++) d += N[i + nq * k] * L.Fp[i];
+        Fr[k] = d;
     }
     double kn = 0.0, ka = 0.0, cn = 0.0, mn = 0.0;
     for (size_t j = 0; j < nd; j++)
@@ -446,6 +445,32 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
         l->damped_hz[k] = l->freq_hz[k];
     }
     fx_dense_gemm(0, 0, nq, nd, nd, 1.0, N, nq, Z, nd, 0.0, l->shape, nq);
+    /* distance to the balance: the static displacement dq = sum_k x_k x_k'F / w_k^2
+     * the out-of-balance force would cause, largest scaled coordinate */
+    {
+        double wmax = 0.0, fmx = 0.0, *dq = L.Fm;
+        for (size_t k = 0; k < nd; k++) wmax = fmax(wmax, fabs(w[k]));
+        for (size_t k = 0; k < nd; k++) fmx = fmax(fmx, fabs(Fr[k]));
+        memset(dq, 0, nq * sizeof *dq);
+        l->residual = 0.0;
+        for (size_t k = 0; k < nd && fmx > 0; k++) {
+            double fk = 0.0;
+            for (size_t i = 0; i < nd; i++) fk += Z[i + nd * k] * Fr[i];
+            if (fabs(w[k]) <= 1e-12 * wmax) {
+                /* a free direction: any force there is out of balance */
+                if (fabs(fk) > 1e-10 * fmx) l->residual = INFINITY;
+                continue;
+            }
+            for (size_t i = 0; i < nq; i++) dq[i] += l->shape[i + nq * k] * fk / w[k];
+        }
+        for (size_t i = 0; i < nq; i++)
+            l->residual = fmax(l->residual, fabs(dq[i]) / L.scale[i]);
+        if (l->residual > 1e-6)
+            fx_warn(ctx, "the configuration at t = %g is not a static equilibrium (the "
+                    "out-of-balance forces would move it by %.3g of its size or in rad): the "
+                    "frequencies are those of the frozen pose; ask for the equilibrium to "
+                    "linearise about a balanced one", L.t, l->residual);
+    }
     if (l->damped &&
         (rc = damping_ratios(nd, Mr, Kr, Cr, Z, l->zeta, l->damped_hz, ctx)))
         goto fail;
@@ -483,6 +508,7 @@ done:
     free(w);
     free(Z);
     free(Fz);
+    free(Fr);
     if (!rc) *out = l;
     return rc;
 }
