@@ -18,9 +18,13 @@
  * - an L-shaped frame of two such links joined by a locked (fixed) joint at
  *   right angles: the full FE model of the same frame (one beam mesh,
  *   dense eigenproblem), exactly with every fixed-interface mode kept and
- *   within the truncation error with a few. */
+ *   within the truncation error with a few;
+ * - the same L frame in space with 3D beams (bending in and out of the
+ *   plane, torsion), the elbow a fixed joint or a revolute held by a
+ *   constant prescribed motion: the full 3D FE model of the frame. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "beam_link.h"
 #include "flexcms/dense.h"
@@ -562,6 +566,206 @@ static void test_frame(void)
     free(ffe);
 }
 
+/* ---- spatial: a 3D beam L frame ------------------------------------------ */
+typedef struct beam3 {
+    double L, E, rho, A, Iy, Iz, J;
+    int nel;
+} beam3;
+
+/* Adds beam3 b's nodes (ids from id0, along `dir` from x0) and elements
+ * (local y along `yv`) to a 3D model. */
+static int beam3_mesh(fe_model *m, const beam3 *b, long id0, const double x0[3],
+                      const double dir[3], const double yv[3], int first_node)
+{
+    int ok = 1;
+    for (int k = first_node ? 0 : 1; k <= b->nel; k++) {
+        const double s = b->L * k / b->nel;
+        ok &= fe_model_add_node(m, id0 + k, x0[0] + s * dir[0], x0[1] + s * dir[1],
+                                x0[2] + s * dir[2], ctx) == FX_OK;
+    }
+    fe_material mat = {"", b->E, 0.3, b->rho};
+    snprintf(mat.name, sizeof mat.name, "m%ld", id0);
+    fe_section sec = {0};
+    snprintf(sec.name, sizeof sec.name, "s%ld", id0);
+    int im, is;
+    ok &= fe_model_add_material(m, &mat, &im, ctx) == FX_OK;
+    sec.kind = FE_SEC_BEAM;
+    sec.material = im;
+    sec.area = b->A;
+    sec.Iy = b->Iy;
+    sec.Iz = b->Iz;
+    sec.J = b->J;
+    memcpy(sec.orient, yv, sizeof sec.orient);
+    ok &= fe_model_add_section(m, &sec, &is, ctx) == FX_OK;
+    for (int e = 0; e < b->nel; e++) {
+        const long nodes[2] = {id0 + e, id0 + e + 1};
+        ok &= fe_model_add_element(m, id0 + e, FE_BEAM2, nodes, is, ctx) == FX_OK;
+    }
+    return ok;
+}
+
+/* A 3D beam link along x, reduced with both end nodes (all six DOFs) as
+ * the interface and nmodes fixed-interface modes. */
+static red_body *beam3_link(const beam3 *b, size_t nmodes)
+{
+    fe_model *m = NULL;
+    fe_system *sys = NULL;
+    red_cb *cb = NULL;
+    red_body *body = NULL;
+    fx_idx *beq = NULL;
+    size_t nb = 0;
+    const double o[3] = {0, 0, 0}, ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0};
+    if (fe_model_create(&m, 3, ctx) || !beam3_mesh(m, b, 1, o, ex, ey, 1)) goto done;
+    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
+    if (fe_assemble(m, &ao, &sys, ctx)) goto done;
+    char spec[64];
+    snprintf(spec, sizeof spec, "1,%d", b->nel + 1);
+    const char *specs[1] = {spec};
+    if (red_select_dofs(sys, specs, 1, "interface", &beq, &nb, ctx)) goto done;
+    red_opts ro = {0};
+    ro.nmodes = nmodes;
+    if (red_cb_create(&cb, sys, beq, nb, &ro, ctx)) goto done;
+    body = red_cb_take_body(cb);
+done:
+    if (fx_ctx_code(ctx)) report();
+    free(beq);
+    red_cb_destroy(&cb, ctx);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&m);
+    return body;
+}
+
+/* Full FE model of the spatial L frame (a along x from the origin, b along
+ * y from its tip, b's local y along -x: a's turned by 90 degrees about z),
+ * clamped at node 1: the lowest frequencies (dense). */
+static double *frame3_fe(const beam3 *a, const beam3 *b, size_t *nfreq)
+{
+    fe_model *m = NULL;
+    fe_system *sys = NULL;
+    double *K = NULL, *M = NULL, *w = NULL;
+    const double o[3] = {0, 0, 0}, ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0}, mx[3] = {-1, 0, 0};
+    const double tip[3] = {a->L, 0, 0};
+    if (fe_model_create(&m, 3, ctx)) goto done;
+    int ok = beam3_mesh(m, a, 1, o, ex, ey, 1);
+    ok = ok && beam3_mesh(m, b, 1 + a->nel, tip, ey, mx, 0);
+    ok = ok && fe_model_add_spc(m, 1, FE_DOFS_ALL, ctx) == FX_OK;
+    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
+    if (!ok || fe_assemble(m, &ao, &sys, ctx)) goto done;
+    const size_t n = fe_system_ndof(sys);
+    K = calloc(n * n, sizeof *K);
+    M = calloc(n * n, sizeof *M);
+    w = calloc(n, sizeof *w);
+    const cholmod_sparse *S[2] = {fe_system_K(sys), fe_system_M(sys)};
+    double *D[2] = {K, M};
+    for (int k = 0; k < 2; k++) {
+        const fx_idx *p = S[k]->p, *i = S[k]->i;
+        const double *x = S[k]->x;
+        for (size_t j = 0; j < n; j++)
+            for (fx_idx q = p[j]; q < p[j + 1]; q++) {
+                D[k][i[q] + n * j] = x[q];
+                D[k][j + n * i[q]] = x[q];
+            }
+    }
+    if (fx_dense_sygv(n, K, n, M, n, w, ctx)) {
+        free(w);
+        w = NULL;
+        goto done;
+    }
+    for (size_t k = 0; k < n; k++) w[k] = sqrt(w[k]) / (2 * M_PI);
+    *nfreq = n;
+done:
+    if (fx_ctx_code(ctx)) report();
+    free(K);
+    free(M);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&m);
+    return w;
+}
+
+/* The same frame as two reduced links in space: clamped frames, a fixed
+ * joint to ground and a locked elbow (a revolute about z held by a constant
+ * prescribed motion, or a fixed joint). */
+static dyn_linear *frame3_dyn(const beam3 *a, const beam3 *b, size_t nmodes, int revolute)
+{
+    dyn_model *m = NULL;
+    if (dyn_model_create(&m, 3, ctx)) return NULL;
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_CLAMPED;
+    fo.node_a = 1;
+    red_body *ra = beam3_link(a, nmodes), *rb = beam3_link(b, nmodes);
+    size_t b1 = 0, b2 = 0, p1a, p1b, p2a, pg, jel;
+    const double z[3] = {0, 0, 0}, ax[3] = {0, 0, 1};
+    dyn_pose pa = {{0, 0, 0}, 0, {1, 0, 0, 0}};
+    dyn_pose pb = {{a->L, 0, 0}, 0, {cos(M_PI / 4), 0, 0, sin(M_PI / 4)}};
+    int ok = ra && rb;
+    if (ok) ok = dyn_add_flexible(m, "lower", &ra, &fo, &pa, &b1, ctx) == FX_OK;
+    if (ok) ok = dyn_add_flexible(m, "upper", &rb, &fo, &pb, &b2, ctx) == FX_OK;
+    red_body_destroy(&ra);
+    red_body_destroy(&rb);
+    ok = ok && dyn_add_node_point(m, b1, "lower.a", 1, &p1a, ctx) == FX_OK;
+    ok = ok && dyn_add_node_point(m, b1, "lower.b", a->nel + 1, &p1b, ctx) == FX_OK;
+    ok = ok && dyn_add_node_point(m, b2, "upper.a", 1, &p2a, ctx) == FX_OK;
+    ok = ok && dyn_add_point(m, 0, "base", z, &pg, ctx) == FX_OK;
+    ok = ok && dyn_add_joint(m, DYN_FIXED, "shoulder", pg, p1a, NULL, NULL, ctx) == FX_OK;
+    if (revolute) {
+        ok = ok && dyn_add_joint(m, DYN_REVOLUTE, "elbow", p1b, p2a, ax, &jel, ctx) == FX_OK;
+        ok = ok && dyn_drive_motion(m, jel, "0", "test", ctx) == FX_OK;
+    } else {
+        ok = ok && dyn_add_joint(m, DYN_FIXED, "elbow", p1b, p2a, NULL, NULL, ctx) == FX_OK;
+    }
+    dyn_linear *lin = NULL;
+    if (ok) lin = linearize(m, 0, NULL);
+    else report();
+    dyn_model_destroy(&m);
+    return lin;
+}
+
+static void test_frame3(void)
+{
+    /* seed 002's upper-arm box section (0.1 x 0.14 m, 5 mm wall) and a
+     * stockier lower arm */
+    const beam3 a = {0.45, 7.0e10, 2700, 2.9e-3, 6.0e-6, 1.05e-5, 1.1e-5, 6};
+    const beam3 b = {0.5, 7.0e10, 2700, 2.3e-3, 3.77e-6, 6.39e-6, 7.15e-6, 6};
+    size_t nfe = 0;
+    double *ffe = frame3_fe(&a, &b, &nfe);
+    EXPECT(ffe != NULL);
+    if (!ffe) return;
+    const size_t all = 6 * (size_t)(a.nel - 1);
+    for (int rev = 0; rev <= 1; rev++) {
+        dyn_linear *lin = frame3_dyn(&a, &b, all, rev);
+        EXPECT(lin != NULL);
+        if (lin) {
+            EXPECT_EQ_INT(lin->nmodes, nfe);
+            double worst = 0.0;
+            for (size_t k = 0; k < 10 && k < lin->nmodes; k++)
+                worst = fmax(worst, fabs(lin->freq_hz[k] / ffe[k] - 1));
+            EXPECT_NEAR(worst, 0.0, 0.0, 1e-8);
+            fprintf(stderr, "spatial L frame (elbow %s), all fixed-interface modes: %zu DOFs "
+                    "(full FE %zu; %zu coordinates, %zu constraints), %.4f %.4f %.4f %.4f Hz, "
+                    "largest deviation over 10 modes %.2g\n",
+                    rev ? "a revolute locked by a motion" : "a fixed joint", lin->nmodes, nfe, lin->nq,
+                    lin->nc, lin->freq_hz[0], lin->freq_hz[1], lin->freq_hz[2],
+                    lin->freq_hz[3], worst);
+        }
+        dyn_linear_destroy(&lin);
+    }
+    dyn_linear *lin = frame3_dyn(&a, &b, 4, 0);
+    EXPECT(lin != NULL);
+    if (lin) {
+        double worst = 0.0;
+        for (size_t k = 0; k < 6; k++) {
+            const double d = lin->freq_hz[k] / ffe[k] - 1;
+            EXPECT(d > -1e-10);
+            worst = fmax(worst, d);
+        }
+        EXPECT_NEAR(worst, 0.0, 0.0, 1e-2);
+        fprintf(stderr, "spatial L frame, 4 modes per link: %zu DOFs, largest deviation over 6 "
+                "modes %.2g\n", lin->nmodes, worst);
+    }
+    dyn_linear_destroy(&lin);
+    free(ffe);
+}
+
 int main(void)
 {
     ctx = fx_ctx_create();
@@ -571,6 +775,7 @@ int main(void)
     test_fourbar();
     test_cantilever();
     test_frame();
+    test_frame3();
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_dyn_linear");
 }
