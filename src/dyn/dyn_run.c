@@ -21,7 +21,8 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
     case DYN__CH_RATE: return dyn_joint_rate(s, c->idx);
     case DYN__CH_REACTION: dyn_joint_reaction(s, c->idx, v); return v[c->comp];
     case DYN__CH_POSITION: dyn_point_position(s, c->idx, v); return v[c->comp];
-    case DYN__CH_MODAL: return dyn_sim_q(s)[dyn_body_offset(m, c->idx) + 3 + (size_t)c->comp];
+    case DYN__CH_MODAL:
+        return dyn_sim_q(s)[dyn_body_offset(m, c->idx) + (m->dim == 3 ? 7 : 3) + (size_t)c->comp];
     case DYN__CH_STRAIN: return dyn_gauge_strain(s, c->idx);
     case DYN__CH_STRESS: return dyn_gauge_stress(s, c->idx);
     case DYN__CH_ENERGY:
@@ -31,6 +32,14 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
     case DYN__CH_MOMENT: dyn_joint_moment(s, c->idx, v); return v[c->comp];
     case DYN__CH_TORQUE: return dyn_joint_torque(s, c->idx);
     case DYN__CH_MOTOR: return dyn_joint_motor(s, c->idx);
+    case DYN__CH_ELASTIC: {
+        dyn__pk k;
+        memset(&k, 0, sizeof k);
+        dyn__point_kin(m, c->idx, dyn_sim_q(s), NULL, 1, &k);
+        dyn_point_position(s, c->idx, v);
+        for (int i = 0; i < 3; i++) v[i] -= k.r[i];
+        return c->comp < 3 ? v[c->comp] : sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    }
     case DYN__CH_DEVIATION: {
         /* the rigid arm at the commanded (motor) angles, else the actual */
         const dyn__arm *a = c->arm;

@@ -254,7 +254,7 @@ static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_p
 {
     static const char *const keys[] = {"name", "type", "file", "reference", "nodes", "modes",
                                        "damping", "position", "angle", "quat", "rotation",
-                                       "points", "gauges", "mesh", NULL};
+                                       "points", "gauges", "mesh", "dh_origin", NULL};
     if (check_keys(r, b, "flexible body", keys)) return fx_ctx_code(r->ctx);
     const char *file = NULL, *ref = "pinned";
     if (str(r, b, "file", "flexible body", &file, 1) ||
@@ -265,13 +265,19 @@ static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_p
     else if (!strcmp(ref, "clamped")) fo.ref = DYN_REF_CLAMPED;
     else return fail_at(r, get(b, "reference"), "reference: expected 'pinned' or 'clamped', "
                         "got '%s'", ref);
-    double nodes[2] = {0, 0};
+    double nodes[3] = {0, 0, 0};
     int nn = 0;
-    if (vec(r, get(b, "nodes"), "nodes: the reference nodes [A, B] (clamped: [A])", nodes,
-            fo.ref == DYN_REF_PINNED ? 2 : 1, 2, &nn))
+    const int d3 = r->st->m->dim == 3;
+    if (vec(r, get(b, "nodes"), d3 ? "nodes: the reference nodes [A, B] or [A, B, C] (clamped: "
+            "[A])" : "nodes: the reference nodes [A, B] (clamped: [A])", nodes,
+            fo.ref == DYN_REF_PINNED ? 2 : 1, d3 ? 3 : 2, &nn))
         return fx_ctx_code(r->ctx);
     fo.node_a = (long)nodes[0];
     fo.node_b = (long)nodes[1];
+    fo.node_c = (long)nodes[2];
+    if (d3 && (get(b, "mesh") || get(b, "gauges")))
+        return fail_at(r, get(b, "mesh") ? get(b, "mesh") : get(b, "gauges"), "flexible body: "
+                       "mesh (animation) and beam gauges are planar only for now");
     fo.rediag = 1;
     struct fy_node *mn = get(b, "modes");
     if (mn) {
@@ -408,7 +414,7 @@ static fx_code read_body(rd *r, struct fy_node *b, const char *name, const char 
     if (!strcmp(type, "rigid")) {
         static const char *const keys[] = {"name", "type", "mass", "com", "inertia",
                                            "position", "angle", "quat", "rotation", "points",
-                                           NULL};
+                                           "dh_origin", NULL};
         if (check_keys(r, b, "rigid body", keys)) return fx_ctx_code(r->ctx);
         dyn_rigid rg = {0, {0, 0, 0}, 0, {0}};
         int ni = 0;
@@ -457,6 +463,8 @@ static fx_code read_bodies(rd *r, struct fy_node *root)
         if (str(r, b, "name", "body", &name, 1) || str(r, b, "type", "body", &type, 0))
             return fx_ctx_code(r->ctx);
         dyn_pose pose = {{0, 0, 0}, 0, {0}};
+        if (get(b, "dh_origin"))
+            return fail_at(r, get(b, "dh_origin"), "body '%s': dh_origin is for arm links", name);
         if (read_pose(r, b, &pose)) return fx_ctx_code(r->ctx);
         if (read_body(r, b, name, type, &pose, NULL)) return fx_ctx_code(r->ctx);
     }
@@ -501,8 +509,9 @@ void dyn__arm_point(const dyn__arm *a, size_t k, const double *th, const double 
 {
     double T[16];
     arm_frame(a, k, th, T);
+    const double y[3] = {x[0] - a->off[k][0], x[1] - a->off[k][1], x[2] - a->off[k][2]};
     for (int i = 0; i < 3; i++)
-        out[i] = T[i] * x[0] + T[i + 4] * x[1] + T[i + 8] * x[2] + T[i + 12];
+        out[i] = T[i] * y[0] + T[i + 4] * y[1] + T[i + 8] * y[2] + T[i + 12];
 }
 
 /* Euler parameters of a rotation matrix (column-major 4 x 4's upper 3 x 3),
@@ -577,9 +586,17 @@ static fx_code read_arm(rd *r, struct fy_node *root)
             return fx_ctx_code(r->ctx);
         if (get(b, "position") || get(b, "quat") || get(b, "rotation") || get(b, "angle"))
             return fail_at(r, b, "arm link '%s': its pose comes from the dh rows", name);
+        /* dh_origin: where DH frame i's origin is in the body's coordinates
+         * (a flexible link keeps its mesh coordinates) */
+        double *off = a->off[i];
+        if (get(b, "dh_origin") &&
+            vec(r, get(b, "dh_origin"), "arm link: dh_origin [x, y, z]", off, 3, 3, NULL))
+            return fx_ctx_code(r->ctx);
         double T[16];
         arm_frame(a, i, th, T);
         dyn_pose pose = {{T[12], T[13], T[14]}, 0.0, {1, 0, 0, 0}};
+        for (int k = 0; k < 3; k++)
+            pose.pos[k] -= T[k] * off[0] + T[k + 4] * off[1] + T[k + 8] * off[2];
         rot_quat(T, pose.quat);
         size_t id;
         if (read_body(r, b, name, type, &pose, &id)) return fx_ctx_code(r->ctx);
@@ -595,6 +612,7 @@ static fx_code read_arm(rd *r, struct fy_node *root)
             for (int k = 0; k < 3; k++)
                 o[k] = -(T[4 * k] * T[12] + T[4 * k + 1] * T[13] + T[4 * k + 2] * T[14]);
         }
+        for (int k = 0; k < 3; k++) o[k] += off[k];
         size_t pb, pnext, jid;
         snprintf(pn, sizeof pn, "%s.j%zu", name, i + 1);
         if (m->bodies[id].kind == DYN__FLEX) {
@@ -625,7 +643,7 @@ static fx_code read_arm(rd *r, struct fy_node *root)
                 if (!dyn_point_find(m, pn, &pnext))
                     return fail_at(r, b, "arm link '%s' is flexible: give point j%zu as an "
                                    "interface node", name, i + 2);
-            } else if (dyn_add_point(m, id, pn, z3, &pnext, r->ctx)) {
+            } else if (dyn_add_point(m, id, pn, off, &pnext, r->ctx)) {
                 return relocate(r, b);
             }
             prev_pt = pnext;
@@ -638,6 +656,7 @@ static fx_code read_arm(rd *r, struct fy_node *root)
         if (vec(r, tn, "arm: tool [x, y, z] in the last link's frame", x, 3, 3, NULL))
             return fx_ctx_code(r->ctx);
         snprintf(pn, sizeof pn, "%s.tool", m->bodies[prev_body].name);
+        for (int k = 0; k < 3; k++) x[k] += a->off[n - 1][k];
         if (dyn_add_point(m, prev_body, pn, x, NULL, r->ctx)) return relocate(r, tn);
     }
     return FX_OK;
@@ -933,6 +952,17 @@ static fx_code read_channel(rd *r, struct fy_node *n)
         return add_channel(r, n, tq ? DYN__CH_TORQUE : DYN__CH_MOTOR, i, 0, nm,
                            tq ? (pris ? "N" : "N m") : (pris ? "m" : "rad"));
     }
+    if (!strcmp(kind, "elastic")) {
+        if (!dyn_point_find(m, arg, &i) || m->bodies[m->points[i].body].kind != DYN__FLEX)
+            return fail_at(r, n, "channel: elastic needs a point of a flexible body, not '%s'",
+                           arg);
+        static const char *cn[4] = {"ux", "uy", "uz", "u"};
+        for (int c = 0; c < (m->dim == 3 ? 4 : 2); c++) {
+            snprintf(nm, sizeof nm, "%s.%s", arg, cn[c]);
+            if (add_channel(r, n, DYN__CH_ELASTIC, i, c, nm, "m")) return fx_ctx_code(r->ctx);
+        }
+        return FX_OK;
+    }
     if (!strcmp(kind, "deviation")) {
         const dyn__arm *a = r->st->arm;
         if (!dyn_point_find(m, arg, &i)) return fail_at(r, n, "channel: no point '%s'", arg);
@@ -1001,7 +1031,8 @@ static fx_code read_channel(rd *r, struct fy_node *n)
                            stress ? "Pa" : "-");
     }
     return fail_at(r, n, "channel '%s': expected angle, rate, reaction, torque, motor JOINT; "
-                   "position, deviation POINT; modal BODY; strain, stress GAUGE; or energy", s);
+                   "position, deviation, elastic POINT; modal BODY; strain, stress GAUGE; or "
+                   "energy", s);
 }
 
 static fx_code read_outputs(rd *r, struct fy_node *root)

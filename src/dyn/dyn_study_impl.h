@@ -11,8 +11,10 @@ typedef enum {
     DYN__CH_MOMENT,          /* spatial joint moment, comp 0..2               */
     DYN__CH_TORQUE,          /* drive torque (force) of a joint               */
     DYN__CH_MOTOR,           /* prescribed (motor side) joint coordinate      */
-    DYN__CH_DEVIATION        /* point minus its rigid-arm position, comp 0..2,
+    DYN__CH_DEVIATION,       /* point minus its rigid-arm position, comp 0..2,
                                 3 the distance                                */
+    DYN__CH_ELASTIC          /* a flexible body's point minus its undeformed
+                                position in the moving frame, comp 0..3       */
 } dyn__chan_kind;
 
 /* A serial arm from Denavit-Hartenberg rows (standard convention, seed 002
@@ -23,12 +25,14 @@ typedef enum {
 typedef struct dyn__arm {
     size_t n;
     double dh[DYN__ARM_MAX][4];   /* a, alpha, d, theta0                     */
+    double off[DYN__ARM_MAX][3];  /* DH frame i's origin in link i's body
+                                     coordinates (axes parallel)             */
     size_t joint[DYN__ARM_MAX], body[DYN__ARM_MAX];
 } dyn__arm;
 
 /* The homogeneous transform (4 x 4, column-major) of one DH row at angle
- * theta, and the position of the body-frame point x of link k (0-based)
- * in the rigid arm at the joint angles th[0..k]. */
+ * theta, and the position of the point x (link k's body coordinates,
+ * k 0-based) in the rigid arm at the joint angles th[0..k]. */
 void dyn__dh_transform(const double row[4], double theta, double T[16]);
 void dyn__arm_point(const dyn__arm *a, size_t k, const double *th, const double x[3],
                     double out[3]);

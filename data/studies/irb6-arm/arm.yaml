@@ -1,0 +1,44 @@
+# The IRb6-like arm of arm-rigid.yaml with a flexible upper arm: the seed
+# 002 aluminium box (data/studies/irb6-upper-arm: 8-node shells, bearing
+# rings tied to joint nodes A and B, Craig-Bampton) clamped at its elbow
+# node A, with the rigid wrist and holder (3.12 kg, seed 002 section 5.3)
+# held at node B by wrist joint J4 (prescribed at rest) and a 6 kg payload at
+# the tool.  flexcms run data/studies/irb6-arm/pipeline.yaml makes the body
+# and runs this study with ${body}; with another mesh size the joint node
+# ids change (flexcms info BODY.h5 lists them: A at x = 0.05, B at 0.55).
+title: "IRb6-like arm, flexible upper arm, 14 Hz joints, point-to-point move"
+dim: 3
+arm:
+  #    a     alpha               d    theta0
+  dh: [[0,    1.5707963267948966, 0.7, 0],
+       [0.45, 0,                  0,   1.4],
+       [0.5,  0,                  0,   -1.6],
+       [0.1,  0,                  0,   0]]
+  joints: [base, shoulder, elbow, wrist]
+  tool: [0, 0, 0]
+  links:
+    - {name: column, mass: 40, com: [0, -0.3, 0], inertia: [1.2, 0.4, 1.2]}
+    - {name: lower, mass: 7.26, com: [-0.245, 0.01, 0.005], inertia: [0.0598, 0.306, 0.306]}
+    # the box in its mesh coordinates: x along the arm, the bores along z;
+    # DH frame 3 is at node B (x = 0.55)
+    - {name: upper, type: flexible, file: "${body}", reference: clamped, nodes: [2869],
+       modes: ${modes}, damping: {modal: [0.02]}, dh_origin: [0.55, 0, 0],
+       points: {j3: 2869, j4: 2870}}
+    - {name: wrist, mass: 3.12, com: [-0.1043, 0, 0], inertia: [0.0036, 0.0056, 0.0059]}
+payload: [{point: wrist.tool, mass: 6.0}]
+gravity: [0, 0, -9.81]
+drivers:
+  - {joint: base, table: [[0, 0], [0.2, 0], [1.0, 0.8], [1.5, 0.8]],
+     stiffness: 2.0e5, damping: 200}
+  - {joint: shoulder, table: [[0, 1.4], [0.2, 1.4], [1.0, 1.0], [1.5, 1.0]],
+     stiffness: 6.3e4, damping: 72}
+  - {joint: elbow, table: [[0, -1.6], [0.2, -1.6], [1.0, -1.0], [1.5, -1.0]],
+     stiffness: 3.25e4, damping: 37}
+  - {joint: wrist, motion: "0"}
+analysis: {t_end: 1.5, step: 5.0e-4, rho_inf: 0.8}
+outputs:
+  window: [0.2, 1.5]
+  channels: [deviation wrist.tool, elastic upper.j4, position wrist.tool, modal upper, torque base,
+             torque shoulder, torque elbow, torque wrist, angle shoulder, motor shoulder,
+             reaction elbow]
+  plot: [wrist.tool.dev]
