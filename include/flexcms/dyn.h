@@ -220,6 +220,14 @@ typedef struct dyn_opts {
                                 back-substitutions), 2 in the mass metric
                                 (default: one more factorization per step,
                                 the smallest change of kinetic energy)      */
+    int conserve;            /* free spatial mechanisms (no gravity, ground
+                                joints, drivers or point forces): after each
+                                step project the velocities, in the mass
+                                metric, on the initial linear and angular
+                                momentum (1), and scale the part of the
+                                velocity M-orthogonal to the momentum
+                                directions to the initial energy (2: also
+                                needs no damping)                             */
 } dyn_opts;
 
 void dyn_opts_default(dyn_opts *o);

@@ -49,9 +49,14 @@ struct dyn_sim {
     size_t xout_at;
     char fail_where[160];
     double fail_res;
+    /* conservation projection (dyn_opts.conserve) */
+    double *cK, *crhs, *cC, mom0[6], E0;
+    lapack_int *cpiv;
 };
 
 static void update_scales(dyn_sim *s);
+static int conserve_project(dyn_sim *s, int init);
+static fx_code conserve_check(const dyn_sim *s, fx_ctx *ctx);
 
 void dyn_opts_default(dyn_opts *o)
 {
@@ -79,6 +84,10 @@ void dyn_sim_destroy(dyn_sim **ps)
     free(s->prhs);
     free(s->pipiv);
     free(s->xout);
+    free(s->cK);
+    free(s->crhs);
+    free(s->cC);
+    free(s->cpiv);
     if (s->m) s->m->frozen = 0;
     free(s);
     *ps = NULL;
@@ -405,6 +414,18 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         sp->L0 = sqrt((pb[0] - pa[0]) * (pb[0] - pa[0]) + (pb[1] - pa[1]) * (pb[1] - pa[1]) +
                       (pb[2] - pa[2]) * (pb[2] - pa[2]));
     }
+    if (s->o.conserve) {
+        const size_t n2 = s->n + 6;
+        if (conserve_check(s, ctx) ||
+            !(s->cK = fx_calloc(ctx, n2 * n2, sizeof *s->cK)) ||
+            !(s->crhs = fx_calloc(ctx, 2 * n2 + 6 * s->nq, sizeof *s->crhs)) ||
+            !(s->cC = fx_calloc(ctx, 6 * s->nq, sizeof *s->cC)) ||
+            !(s->cpiv = fx_calloc(ctx, n2, sizeof *s->cpiv))) {
+            dyn_sim_destroy(&s);
+            return fx_ctx_code(ctx);
+        }
+        (void)conserve_project(s, 1);
+    }
     *out = s;
     return FX_OK;
 }
@@ -631,7 +652,139 @@ static fx_code try_step(dyn_sim *s, double h)
     return FX_RETRY;
 }
 
-static void commit(dyn_sim *s, double h)
+/* Momentum rows of a spatial mechanism at q: with X (nq x 6) the
+ * generators of a global translation along e_a (R += e_a) and of a global
+ * rotation about e_a through the origin (R += e_a x R, p += G'e_a / 2, q_f
+ * unchanged), the linear and angular momentum about the origin are
+ * X' M v (T is invariant under both, Noether); into C (6 x nq, leading 6).
+ * M must hold M(q). */
+static void momentum_rows(const dyn_sim *s, const double *q, double *C)
+{
+    const dyn_model *m = s->m;
+    const size_t nq = s->nq;
+    double *X = s->crhs + 2 * (s->n + 6);   /* nq x 6 scratch */
+    memset(X, 0, 6 * nq * sizeof *X);
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const size_t o = m->bodies[bi].off;
+        const double *R = q + o;
+        double G[12];
+        dyn__ep_G(q + o + 3, G);
+        for (int a = 0; a < 3; a++) {
+            double e[3] = {0, 0, 0};
+            e[a] = 1.0;
+            X[o + a + nq * a] = 1.0;
+            X[o + 0 + nq * (3 + a)] = e[1] * R[2] - e[2] * R[1];
+            X[o + 1 + nq * (3 + a)] = e[2] * R[0] - e[0] * R[2];
+            X[o + 2 + nq * (3 + a)] = e[0] * R[1] - e[1] * R[0];
+            for (int c = 0; c < 4; c++) X[o + 3 + c + nq * (3 + a)] = 0.5 * G[a + 3 * c];
+        }
+    }
+    for (size_t j = 0; j < nq; j++)
+        for (int a = 0; a < 6; a++) {
+            double sum = 0.0;
+            for (size_t i = 0; i < nq; i++) sum += X[i + nq * a] * s->M[i + nq * j];
+            C[a + 6 * j] = sum;
+        }
+}
+
+/* The conservation projection at the committed state: v is replaced by the
+ * nearest velocity (mass metric) with Phiq v + Phi_t = 0 and the initial
+ * momenta; with conserve = 2, v = v_c + f v_n where v_c is the smallest
+ * velocity with those constraints and v_n the rest (M-orthogonal to v_c),
+ * f such that the energy is the initial one.  Standard orthogonal
+ * projection on the invariants (Hairer, Lubich & Wanner, Geometric
+ * Numerical Integration, IV.4), velocities only. */
+static int conserve_project(dyn_sim *s, int init)
+{
+    dyn_model *m = s->m;
+    const size_t nq = s->nq, nc = s->nc, n2 = nq + nc + 6;
+    dyn__assemble(m, nq, s->q, s->v, s->t, s->M, nq, s->Q, NULL, NULL, s->ws);
+    momentum_rows(s, s->q, s->cC);
+    if (init) {
+        for (int a = 0; a < 6; a++) {
+            double sum = 0.0;
+            for (size_t i = 0; i < nq; i++) sum += s->cC[a + 6 * i] * s->v[i];
+            s->mom0[a] = sum;
+        }
+        dyn_energy e;
+        dyn_sim_energy(s, &e);
+        s->E0 = e.total;
+        return 0;
+    }
+    dyn__constraints(m, nq, s->q, s->v, s->t, s->o.mode == DYN_KED, NULL, s->Phiq, nc, s->Phit,
+                     NULL, s->ws);
+    double *K = s->cK, *r = s->crhs;
+    memset(K, 0, n2 * n2 * sizeof *K);
+    memset(r, 0, 2 * n2 * sizeof *r);
+    for (size_t j = 0; j < nq; j++) {
+        for (size_t i = 0; i < nq; i++) K[i + n2 * j] = s->M[i + nq * j];
+        for (size_t i = 0; i < nc + 6; i++) {
+            const double c = i < nc ? s->Phiq[i + nc * j] : s->cC[(i - nc) + 6 * j];
+            K[nq + i + n2 * j] = c;
+            K[j + n2 * (nq + i)] = c;
+        }
+    }
+    for (size_t i = 0; i < nc + 6; i++) {
+        double d = i < nc ? -s->Phit[i] : s->mom0[i - nc], cv = 0.0;
+        for (size_t j = 0; j < nq; j++) cv += K[nq + i + n2 * j] * s->v[j];
+        r[nq + i] = d - cv;        /* the correction of v */
+        r[n2 + nq + i] = d;        /* the smallest admissible velocity v_c */
+    }
+    if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)n2, 2, K, (lapack_int)n2, s->cpiv, r,
+                           (lapack_int)n2))
+        return 1;
+    for (size_t i = 0; i < nq; i++) s->v[i] += r[i];
+    if (s->o.conserve < 2) return 0;
+    const double *vc = r + n2;
+    double Tc = 0.0, Tn = 0.0;
+    for (size_t j = 0; j < nq; j++)
+        for (size_t i = 0; i < nq; i++) {
+            const double Mij = s->M[i + nq * j];
+            Tc += 0.5 * vc[i] * Mij * vc[j];
+            Tn += 0.5 * (s->v[i] - vc[i]) * Mij * (s->v[j] - vc[j]);
+        }
+    dyn_energy e;
+    dyn_sim_energy(s, &e);
+    const double Tstar = s->E0 - (e.total - e.kinetic);
+    if (!(Tn > 0) || !(Tstar - Tc >= 0)) return 1;
+    const double f = sqrt((Tstar - Tc) / Tn);
+    for (size_t i = 0; i < nq; i++) s->v[i] = vc[i] + f * (s->v[i] - vc[i]);
+    return 0;
+}
+
+/* Whether the mechanism is free (dyn_opts.conserve). */
+static fx_code conserve_check(const dyn_sim *s, fx_ctx *ctx)
+{
+    const dyn_model *m = s->m;
+    if (m->dim != 3)
+        return FX_FAIL(ctx, FX_EUNSUP, "momentum conservation: spatial mechanisms only");
+    if (m->gravity[0] != 0 || m->gravity[1] != 0 || m->gravity[2] != 0 || m->npforces)
+        return FX_FAIL(ctx, FX_EINVAL, "momentum conservation needs a free mechanism: no "
+                       "gravity and no point forces");
+    for (size_t ji = 0; ji < m->njoints; ji++) {
+        const dyn__joint *j = &m->joints[ji];
+        if (m->points[j->pa].body == 0 || m->points[j->pb].body == 0 || j->motion || j->force ||
+            j->table || j->flex)
+            return FX_FAIL(ctx, FX_EINVAL, "momentum conservation needs a free mechanism: "
+                           "joint '%s' is on the ground or driven", j->name);
+    }
+    for (size_t si = 0; si < m->nsprings; si++)
+        if (m->points[m->springs[si].pa].body == 0 || m->points[m->springs[si].pb].body == 0 ||
+            (s->o.conserve > 1 && m->springs[si].c > 0))
+            return FX_FAIL(ctx, FX_EINVAL, "conservation: spring '%s' is on the ground or "
+                           "damped", m->springs[si].name);
+    for (size_t bi = 1; bi < m->nbodies && s->o.conserve > 1; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        for (size_t k = 0; b->Df && k < b->nf * b->nf; k++)
+            if (b->Df[k] != 0)
+                return FX_FAIL(ctx, FX_EINVAL, "energy conservation: body '%s' is damped",
+                               b->name);
+    }
+    return FX_OK;
+}
+
+/* Commits the trial state; 1 when the conservation projection failed. */
+static int commit(dyn_sim *s, double h)
 {
     const size_t nq = s->nq;
     memcpy(s->q, s->qt, nq * sizeof *s->q);
@@ -642,8 +795,10 @@ static void commit(dyn_sim *s, double h)
     s->t += h;
     s->hlast = h;
     s->st.steps++;
+    const int bad = s->o.conserve && conserve_project(s, 0);
     update_scales(s);
     dyn__joints_accept(s->m, s->q, s->ws);
+    return bad;
 }
 
 /* Local error of the positions, weighted: h^2 |beta - 1/6| |qdd+ - qdd|. */
@@ -676,14 +831,18 @@ fx_code dyn_sim_step(dyn_sim *s, double t_stop, fx_ctx *ctx)
             double fac = err > 0 ? 0.9 * pow(err, -1.0 / 3.0) : 2.0;
             fac = fmin(2.0, fmax(0.2, fac));
             if (err <= 1.0) {
-                commit(s, h);
+                if (commit(s, h))
+                    return FX_FAIL(ctx, FX_ENOCONV, "t = %.9g s: the conservation "
+                                   "projection failed", s->t);
                 if (h == s->h || fac < 1.0) s->h = fmin(s->o.hmax, fmax(s->o.hmin, h * fac));
                 return FX_OK;
             }
             s->st.rejected++;
             h *= fac;
         } else if (rc == FX_OK) {
-            commit(s, h);
+            if (commit(s, h))
+                return FX_FAIL(ctx, FX_ENOCONV, "t = %.9g s: the conservation projection "
+                               "failed", s->t);
             return FX_OK;
         } else if (s->o.adaptive) {
             s->st.rejected++;

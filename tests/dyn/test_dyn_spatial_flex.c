@@ -389,11 +389,235 @@ static void test_mass_and_qv(void)
     bar_free(&b);
 }
 
+/* The rigid body with the invariants of a reduced body. */
+static void rigid_of(const red_body *rb, dyn_rigid *r)
+{
+    memset(r, 0, sizeof *r);
+    r->mass = rb->mass;
+    double c[3], cc = 0.0;
+    for (int i = 0; i < 3; i++) {
+        c[i] = rb->first_moment[i] / rb->mass;
+        r->com[i] = c[i];
+        cc += c[i] * c[i];
+    }
+    double Ic[9];
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++)
+            Ic[i + 3 * k] = rb->inertia[i + 3 * k] - rb->mass * ((i == k) * cc - c[i] * c[k]);
+    r->inertia3[0] = Ic[0];
+    r->inertia3[1] = Ic[4];
+    r->inertia3[2] = Ic[8];
+    r->inertia3[3] = Ic[1];
+    r->inertia3[4] = Ic[5];
+    r->inertia3[5] = Ic[2];
+}
+
+/* Rigid limit: the bar 100 times stiffer than steel on a spherical joint
+ * at A, gravity, spun about the vertical and rolled, against the rigid
+ * body with the same mass, centre of mass and inertia tensor. */
+static void test_rigid_limit(void)
+{
+    bar b;
+    const int nx = 4, ny = 2, nz = 2;
+    b.nx = nx;
+    b.ny = ny;
+    b.nz = nz;
+    const long A = bar_id(&b, 0, 1, 1), B = bar_id(&b, nx, 1, 1), C = bar_id(&b, 0, 2, 1);
+    char iface[128];
+    snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
+    if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e13, 7850, 0, iface, 4)) {
+        step_failed();
+        bar_free(&b);
+        return;
+    }
+    double xB[3] = {0.4, 0, 0};
+    dyn_rigid rr;
+    rigid_of(b.rb, &rr);
+    const double g[3] = {0, 0, -9.81}, v0[3] = {0, 0, 0}, w0[3] = {1.0, 0.0, 3.0};
+    double tipf[3], tipr[3], dmax = 0.0;
+    dyn_model *mf = NULL, *mr = NULL;
+    dyn_sim *sf = NULL, *sr = NULL;
+    size_t bf, br, p0, p1, q0, q1;
+    EXPECT_OK(ctx, dyn_model_create(&mf, 3, ctx));
+    EXPECT_OK(ctx, dyn_model_create(&mr, 3, ctx));
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_PINNED;
+    fo.node_a = A;
+    fo.node_b = B;
+    fo.node_c = C;
+    red_body *rb = bar_body(&b);
+    dyn_pose pose = {{0, 0, 0}, 0, {0}};
+    const double z[3] = {0, 0, 0};
+    EXPECT_OK(ctx, dyn_add_flexible(mf, "bar", &rb, &fo, &pose, &bf, ctx));
+    EXPECT_OK(ctx, dyn_add_point(mf, 0, "o", z, &p0, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(mf, bf, "a", A, &p1, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(mf, bf, "tip", B, &q1, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(mf, DYN_SPHERICAL, "s", p0, p1, NULL, NULL, ctx));
+    EXPECT_OK(ctx, dyn_add_rigid(mr, "bar", &rr, &pose, &br, ctx));
+    EXPECT_OK(ctx, dyn_add_point(mr, 0, "o", z, &p0, ctx));
+    EXPECT_OK(ctx, dyn_add_point(mr, br, "a", z, &p1, ctx));
+    EXPECT_OK(ctx, dyn_add_point(mr, br, "tip", xB, &q0, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(mr, DYN_SPHERICAL, "s", p0, p1, NULL, NULL, ctx));
+    EXPECT_OK(ctx, dyn_body_initial_velocity(mf, bf, v0, w0, ctx));
+    EXPECT_OK(ctx, dyn_body_initial_velocity(mr, br, v0, w0, ctx));
+    dyn_set_gravity(mf, g);
+    dyn_set_gravity(mr, g);
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 2.5e-4;
+    EXPECT_OK(ctx, dyn_sim_create(&sf, mf, &o, ctx));
+    EXPECT_OK(ctx, dyn_sim_create(&sr, mr, &o, ctx));
+    if (!sf || !sr) goto done;
+    double zmin = 0.0;
+    for (long k = 0; k < lround(0.6 / o.h); k++) {
+        if (dyn_sim_step(sf, 1e9, ctx) || dyn_sim_step(sr, 1e9, ctx)) {
+            step_failed();
+            break;
+        }
+        dyn_point_position(sf, q1, tipf);
+        dyn_point_position(sr, q0, tipr);
+        for (int i = 0; i < 3; i++) dmax = fmax(dmax, fabs(tipf[i] - tipr[i]));
+        zmin = fmin(zmin, tipr[2]);
+    }
+    EXPECT(zmin < -0.1);   /* it swings down */
+    EXPECT_NEAR(dmax / 0.4, 0.0, 0.0, 1e-6);
+    fprintf(stderr, "rigid limit (E x 100, h = 2.5e-4, spherical pendulum, 0.6 s, tip falls to z = %.3f m): "
+            "max tip difference %.2g m (%.2g of the length)\n", zmin, dmax, dmax / 0.4);
+done:
+    dyn_sim_destroy(&sf);
+    dyn_sim_destroy(&sr);
+    dyn_model_destroy(&mf);
+    dyn_model_destroy(&mr);
+    bar_free(&b);
+}
+
+/* Free-floating bar, no gravity, undamped (rho_inf = 1), spun about a
+ * non-principal axis with an initial elastic deformation: the linear and
+ * angular momentum of the mesh (brute force from the nodal velocities)
+ * and the energy over many periods of the first elastic mode. */
+static void free_float_run(double h, double t_end, int conserve, double *dPr, double *dHr, double *dEr,
+                           double *f1, double *qmax)
+{
+    bar b;
+    const int nx = 6, ny = 2, nz = 2;
+    b.nx = nx;
+    b.ny = ny;
+    b.nz = nz;
+    const long A = bar_id(&b, 0, 1, 1), B = bar_id(&b, nx, 1, 1), C = bar_id(&b, 0, 2, 1);
+    char iface[128];
+    snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
+    *dPr = *dHr = *dEr = INFINITY;
+    if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e9, 7850, 0, iface, 6)) {
+        step_failed();
+        bar_free(&b);
+        return;
+    }
+    dyn_model *m = NULL;
+    dyn_sim *s = NULL;
+    size_t body;
+    EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_PINNED;
+    fo.node_a = A;
+    fo.node_b = B;
+    fo.node_c = C;
+    fo.rediag = 1;
+    red_body *rb = bar_body(&b);
+    dyn_pose pose = {{0.1, 0.2, 0.3}, 0, {0.9, 0.1, 0.3, -0.2}};
+    EXPECT_OK(ctx, dyn_add_flexible(m, "bar", &rb, &fo, &pose, &body, ctx));
+    const size_t nf = dyn_body_nelastic(m, body);
+    *f1 = dyn_body_freq_hz(m, body, 0);
+    double q0[64] = {0};
+    q0[0] = 2e-3;   /* first elastic mode (mass-normalised), a few mm at the tip */
+    q0[1] = -1e-3;
+    EXPECT_OK(ctx, dyn_body_initial_elastic(m, body, q0, ctx));
+    const double v0[3] = {0.1, -0.2, 0.05}, w0[3] = {0.5, 4.0, 1.0};
+    EXPECT_OK(ctx, dyn_body_initial_velocity(m, body, v0, w0, ctx));
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = h;
+    o.rho_inf = 1.0;
+    o.conserve = conserve;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (!s) goto done;
+    const double *Bf = dyn_body_basis(m, body);
+    const size_t off = dyn_body_offset(m, body);
+    double T0, P0[3], H0[3], T, P[3], H[3];
+    dyn_energy e0, e;
+    mesh_state(&b, Bf, nf, dyn_sim_q(s) + off, dyn_sim_qd(s) + off, &T0, P0, H0);
+    dyn_sim_energy(s, &e0);
+    const double nP = sqrt(P0[0] * P0[0] + P0[1] * P0[1] + P0[2] * P0[2]);
+    const double nH = sqrt(H0[0] * H0[0] + H0[1] * H0[1] + H0[2] * H0[2]);
+    double dP = 0.0, dH = 0.0, dE = 0.0;
+    *qmax = 0.0;
+    const long nstep = lround(t_end / h);
+    for (long k = 0; k < nstep; k++) {
+        if (dyn_sim_step(s, 1e9, ctx)) {
+            step_failed();
+            break;
+        }
+        if (k % 50 != 49 && k != nstep - 1) continue;
+        mesh_state(&b, Bf, nf, dyn_sim_q(s) + off, dyn_sim_qd(s) + off, &T, P, H);
+        dyn_sim_energy(s, &e);
+        for (int a = 0; a < 3; a++) {
+            dP = fmax(dP, fabs(P[a] - P0[a]) / nP);
+            dH = fmax(dH, fabs(H[a] - H0[a]) / nH);
+        }
+        dE = fmax(dE, fabs(e.total - e0.total) / e0.total);
+        EXPECT_NEAR(e.kinetic, T, 1e-12, 0.0);   /* dyn's kinetic energy is the mesh's */
+        *qmax = fmax(*qmax, fabs(dyn_sim_q(s)[off + 7]));
+    }
+    dyn_stats st;
+    dyn_sim_stats(s, &st);
+    fprintf(stderr, "  %zu steps, %zu Newton iterations, %zu factorizations, nq %zu\n", st.steps,
+            st.newton_iters, st.factorizations, dyn_sim_nq(s));
+    *dPr = dP;
+    *dHr = dH;
+    *dEr = dE;
+done:
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+    bar_free(&b);
+}
+
+static void test_free_floating(void)
+{
+    double dP, dH, dE, f1, qm;
+    const double t_end = 1.0, h = 1e-4;
+    /* plain generalized-alpha: O(h^2) drift */
+    free_float_run(2 * h, 0.2, 0, &dP, &dH, &dE, &f1, &qm);
+    fprintf(stderr, "free-floating bar, plain generalized-alpha (f1 = %.1f Hz, 0.2 s, h = %g, "
+            "rho_inf = 1): momentum drift %.2g, angular momentum %.2g, energy %.2g\n", f1,
+            2 * h, dP, dH, dE);
+    EXPECT(dP < 1e-3 && dH < 1e-3 && dE < 1e-3);
+    free_float_run(h, 0.2, 0, &dP, &dH, &dE, &f1, &qm);
+    fprintf(stderr, "  h = %g: momentum drift %.2g, angular momentum %.2g, energy %.2g\n", h,
+            dP, dH, dE);
+    /* momentum projection */
+    free_float_run(h, t_end, 1, &dP, &dH, &dE, &f1, &qm);
+    fprintf(stderr, "free-floating bar, momentum projection (%.0f periods, h = %g): momentum "
+            "drift %.2g, angular momentum %.2g, energy %.2g; max |q1| %.3g\n", f1 * t_end, h,
+            dP, dH, dE, qm);
+    EXPECT_NEAR(dP, 0.0, 0.0, 1e-9);
+    EXPECT_NEAR(dH, 0.0, 0.0, 1e-9);
+    EXPECT_NEAR(dE, 0.0, 0.0, 1e-5);
+    /* momentum and energy projection */
+    free_float_run(h, t_end, 2, &dP, &dH, &dE, &f1, &qm);
+    fprintf(stderr, "free-floating bar, momentum and energy projection (%.0f periods, h = %g): "
+            "momentum drift %.2g, angular momentum %.2g, energy %.2g\n", f1 * t_end, h, dP, dH,
+            dE);
+    EXPECT_NEAR(dP, 0.0, 0.0, 1e-9);
+    EXPECT_NEAR(dH, 0.0, 0.0, 1e-9);
+    EXPECT_NEAR(dE, 0.0, 0.0, 1e-6);
+}
+
 int main(void)
 {
     (void)beam_link;
     ctx = fx_ctx_create();
     test_mass_and_qv();
+    test_rigid_limit();
+    test_free_floating();
     fx_ctx_destroy(&ctx);
     return fx_test_done("dyn_spatial_flex");
 }
