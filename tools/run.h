@@ -78,6 +78,12 @@ typedef struct run_plan {
     char mass_what[160];
     run_ref ref[RUN_MAXREF];
     size_t nref;
+    struct {                     /* checks.channels: RMS references         */
+        char name[96];
+        double rms;
+        char what[160];
+    } cref[RUN_MAXREF];
+    size_t ncref;
 } run_plan;
 
 /* Reads a pipeline file.  vars (n of them) override its parameters (the

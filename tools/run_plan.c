@@ -406,7 +406,8 @@ static fx_code read_stress(rd *r, struct fy_node *root)
 static fx_code read_sweep_checks(rd *r, struct fy_node *root)
 {
     static const char *const wkeys[] = {"parameter", "values", "plot", NULL};
-    static const char *const ckeys[] = {"mass", "frequencies", NULL};
+    static const char *const ckeys[] = {"mass", "frequencies", "channels", NULL};
+    static const char *const hkeys[] = {"name", "rms", "what", NULL};
     static const char *const mkeys[] = {"value", "rtol", "what", NULL};
     static const char *const fkeys[] = {"mode", "hz", "what", NULL};
     run_plan *p = r->p;
@@ -431,6 +432,27 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
               (rc = num(r, m, "rtol", &p->mass_rtol)) ||
               (rc = str(r, m, "what", p->mass_what, sizeof p->mass_what))))
         return rc;
+    struct fy_node *hs = fy_node_mapping_lookup_by_string(n, "channels", FY_NT);
+    if (hs) {
+        if (!fy_node_is_sequence(hs))
+            return fail(r, hs, "checks.channels: expected a list of {name, rms, what}", NULL,
+                        NULL);
+        void *hi = NULL;
+        struct fy_node *item;
+        while ((item = fy_node_sequence_iterate(hs, &hi))) {
+            if (p->ncref == RUN_MAXREF) return fail(r, item, "checks.channels: more than %s",
+                                                    "16", NULL);
+            size_t k = p->ncref++;
+            p->cref[k].rms = NAN;
+            if ((rc = check_keys(r, item, "checks.channels", hkeys)) ||
+                (rc = str(r, item, "name", p->cref[k].name, sizeof p->cref[k].name)) ||
+                (rc = num(r, item, "rms", &p->cref[k].rms)) ||
+                (rc = str(r, item, "what", p->cref[k].what, sizeof p->cref[k].what)))
+                return rc;
+            if (!p->cref[k].name[0] || !isfinite(p->cref[k].rms))
+                return fail(r, item, "checks.channels: needs a name and an rms", NULL, NULL);
+        }
+    }
     struct fy_node *f = fy_node_mapping_lookup_by_string(n, "frequencies", FY_NT);
     if (!f) return FX_OK;
     if (!fy_node_is_sequence(f))

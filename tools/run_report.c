@@ -459,10 +459,10 @@ static void write_stress(const run_plan *p, const char *dir, struct fy_document 
     else
         fputs("\n\n", md);
     fputs("| gauge | element (centre) | peak sigma_xx MPa | RMS MPa | peak von Mises MPa | "
-          "peak strain_xx |", md);
+          "peak strain_xx | RMS strain_xx |", md);
     if (ni) fputs(" quasi-static peak MPa | vibration / quasi-static, peak | RMS |", md);
     if (by_slow) fputs(" inertia dropped, peak MPa |", md);
-    fputs("\n| --- | --- | ---: | ---: | ---: | ---: |", md);
+    fputs("\n| --- | --- | ---: | ---: | ---: | ---: | ---: |", md);
     if (ni) fputs(" ---: | ---: | ---: |", md);
     if (by_slow) fputs(" ---: |", md);
     fputs("\n", md);
@@ -479,8 +479,9 @@ static void write_stress(const run_plan *p, const char *dir, struct fy_document 
 #define CV(what, key) (snprintf(ch, sizeof ch, "%s.%s", name, what), channel_value(sd, ch, key))
         double pk = CV("stress_xx", "/peak"), rms = CV("stress_xx", "/rms");
         double vm = CV("von_mises", "/peak"), ep = CV("strain_xx", "/peak");
-        fprintf(md, "| %s | %.0f (%.4g, %.4g) | %.4g | %.4g | %.4g | %.4g |", name, el, c[0], c[1],
-                pk / 1e6, rms / 1e6, vm / 1e6, ep);
+        double er = CV("strain_xx", "/rms");
+        fprintf(md, "| %s | %.0f (%.4g, %.4g) | %.4g | %.4g | %.4g | %.4g | %.4g |", name, el, c[0],
+                c[1], pk / 1e6, rms / 1e6, vm / 1e6, ep, er);
         const char *q = by_slow ? "qs" : "ni";
         if (ni) {
             char a[32], b[32];
@@ -625,6 +626,18 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     if (sm && (rc = write_channels(dir, sm, md, ctx))) goto fail;
     struct fy_document *sd = doc_of(st, nst, "stress");
     if (sd) write_stress(p, dir, sd, md);
+    if (p->ncref && (sm || sd)) {
+        fputs("\n## Against references\n\nRMS over the summary window against the pipeline's "
+              "`checks: channels:` (measurements, other codes).\n\n| channel | flexcms RMS | "
+              "reference RMS | difference | reference |\n| --- | ---: | ---: | ---: | --- |\n",
+              md);
+        for (size_t k = 0; k < p->ncref; k++) {
+            double v = channel_value(sm, p->cref[k].name, "/rms");
+            if (isnan(v)) v = channel_value(sd, p->cref[k].name, "/rms");
+            fprintf(md, "| %s | %.4g | %.4g | %+.1f %% | %s |\n", p->cref[k].name, v,
+                    p->cref[k].rms, 100 * (v - p->cref[k].rms) / p->cref[k].rms, p->cref[k].what);
+        }
+    }
     write_timings(md, st, nst);
     fprintf(md, "\nFiles: `results.json` (every stage's JSON), `stages.csv`%s%s%s, `logs/` (each "
             "stage's messages).\n", eg ? ", `modes.csv`, `matrices/`" : "",
@@ -811,12 +824,12 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         }
     }
     for (size_t k = 0; k < np && !rc; k++) {
-        run_series s[2] = {{"RMS", rms + k * nc}, {"peak", peak + k * nc}};
+        run_series s[1] = {{"RMS", rms + k * nc}};
         char title[200];
-        snprintf(title, sizeof title, "RMS and peak of %s against %s", p->sweep_plot.v[k],
+        snprintf(title, sizeof title, "RMS of %s against %s", p->sweep_plot.v[k],
                  p->sweep_name);
         snprintf(path, sizeof path, "%s/sweep_%zu.svg", dir, k + 1);
-        rc = run_svg_plot(path, title, p->sweep_name, p->sweep_plot.v[k], x, nc, s, 2, 0, ctx);
+        rc = run_svg_plot(path, title, p->sweep_name, p->sweep_plot.v[k], x, nc, s, 1, 0, ctx);
         if (!rc) fprintf(md, "\n![%s](sweep_%zu.svg)\n", title, k + 1);
     }
     free(x);

@@ -23,6 +23,9 @@ if gmsh.found() and debian_python.found()
     suite : 'studies', timeout : 120)
 endif
 if debian_python.found()
+  test('studies_seed001', debian_python,
+    args : [files('seed001.py'), flexcms_exe, studies_dir, meson.current_build_dir() / 'seed001'],
+    suite : 'studies', timeout : 120)
   test('docs_examples', debian_python,
     args : [files('doc_examples.py'), flexcms_exe, meson.project_source_root(),
             meson.current_build_dir() / 'doc_examples'],

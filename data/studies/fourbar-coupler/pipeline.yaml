@@ -22,6 +22,9 @@ checks:
   mass: {value: 0.031024, rtol: 1.0e-12, what: "rho A L = 2770 * 40e-6 * 0.28"}
   frequencies:
     - {mode: 4, hz: 109.08, what: "free-free Euler-Bernoulli beam, (4.730^2 / 2 pi L^2) sqrt(E I / rho A)"}
+  channels:                # RMS midspan strain at rocker 260 mm (seed 001, Table 3)
+    - {name: coupler.mid.strain, rms: 1.34e-4, what: "measured (seed 001, Table 3, rocker 260 mm)"}
+    - {name: coupler.mid.strain, rms: 1.38e-4, what: "ANSYS, 2D quads, large deflection (seed 001, Table 3)"}
 sweep:
   parameter: rocker
   values: [0.240, 0.250, 0.260, 0.270, 0.280]
