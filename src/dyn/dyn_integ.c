@@ -965,7 +965,7 @@ double dyn_gauge_strain(const dyn_sim *s, size_t gi)
     const dyn__gauge *g = &s->m->gauges[gi];
     const dyn__body *b = &s->m->bodies[g->body];
     double e = 0.0;
-    for (size_t j = 0; j < b->nf; j++) e += g->w[j] * s->q[b->off + 3 + j];
+    for (size_t j = 0; j < b->nf; j++) e += g->w[j] * s->q[b->off + dyn__nframe(s->m) + j];
     return e;
 }
 

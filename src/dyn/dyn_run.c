@@ -32,6 +32,18 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
     case DYN__CH_MOMENT: dyn_joint_moment(s, c->idx, v); return v[c->comp];
     case DYN__CH_TORQUE: return dyn_joint_torque(s, c->idx);
     case DYN__CH_MOTOR: return dyn_joint_motor(s, c->idx);
+    case DYN__CH_BGAUGE: {
+        const size_t nf = dyn_body_nelastic(m, c->idx);
+        const double *qf = dyn_sim_q(s) + dyn_body_offset(m, c->idx) + (m->dim == 3 ? 7 : 3);
+        double sg[6] = {0, 0, 0, 0, 0, 0};
+        for (int k = 0; k < (c->comp < 6 ? 1 : 6); k++)
+            for (size_t j = 0; j < nf; j++) sg[k] += c->w[k * nf + j] * qf[j];
+        if (c->comp < 6) return sg[0];
+        /* von Mises from xx yy zz xy xz yz */
+        const double d1 = sg[0] - sg[1], d2 = sg[1] - sg[2], d3 = sg[2] - sg[0];
+        return sqrt(0.5 * (d1 * d1 + d2 * d2 + d3 * d3) +
+                    3 * (sg[3] * sg[3] + sg[4] * sg[4] + sg[5] * sg[5]));
+    }
     case DYN__CH_ELASTIC: {
         dyn__pk k;
         memset(&k, 0, sizeof k);

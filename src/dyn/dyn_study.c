@@ -952,6 +952,45 @@ static fx_code read_channel(rd *r, struct fy_node *n)
         return add_channel(r, n, tq ? DYN__CH_TORQUE : DYN__CH_MOTOR, i, 0, nm,
                            tq ? (pris ? "N" : "N m") : (pris ? "m" : "rad"));
     }
+    if (!strcmp(kind, "gauge")) {
+        /* BODY.K: gauge K (1-based) of the reduced body (reduce --gauge) */
+        char bn[96];
+        long kg = 0;
+        const char *dot = strrchr(arg, '.');
+        if (dot && dot - arg < (long)sizeof bn) {
+            snprintf(bn, sizeof bn, "%.*s", (int)(dot - arg), arg);
+            kg = strtol(dot + 1, NULL, 10);
+        }
+        if (!dot || !dyn_body_find(m, bn, &i) || m->bodies[i].kind != DYN__FLEX)
+            return fail_at(r, n, "channel: gauge needs BODY.K, K a strain gauge of the flexible "
+                           "body's reduced-body file, got '%s'", arg);
+        const dyn__body *b = &m->bodies[i];
+        const red_body *rb = b->rb;
+        if (kg < 1 || (size_t)kg > rb->ngauge)
+            return fail_at(r, n, "channel: body '%s' has %zu strain gauges (reduce --gauge), "
+                           "not %ld", bn, rb->ngauge, kg);
+        static const char *cn[7] = {"exx", "eyy", "ezz", "gxy", "gxz", "gyz", "mises"};
+        const size_t nf = b->nf, nr = rb->n, ld = 6 * rb->ngauge, g0 = 6 * (size_t)(kg - 1);
+        for (int c = 0; c < 7; c++) {
+            snprintf(nm, sizeof nm, "%s.g%ld.%s", bn, kg, cn[c]);
+            if (add_channel(r, n, DYN__CH_BGAUGE, i, c, nm, c < 6 ? "-" : "Pa"))
+                return fx_ctx_code(r->ctx);
+            const int nrows = c < 6 ? 1 : 6;
+            double *w = fx_calloc(r->ctx, (size_t)nrows * nf + 1, sizeof *w);
+            if (!w) return fx_ctx_code(r->ctx);
+            r->st->ch[r->st->nch - 1].w = w;
+            const double *X = c < 6 ? rb->Erec : rb->Srec;
+            for (int k = 0; k < nrows; k++) {
+                const size_t row = g0 + (size_t)(c < 6 ? c : k);
+                for (size_t j = 0; j < nf; j++) {
+                    double sum = 0.0;
+                    for (size_t q = 0; q < nr; q++) sum += X[row + ld * q] * b->B[q + nr * j];
+                    w[(size_t)k * nf + j] = sum;
+                }
+            }
+        }
+        return FX_OK;
+    }
     if (!strcmp(kind, "elastic")) {
         if (!dyn_point_find(m, arg, &i) || m->bodies[m->points[i].body].kind != DYN__FLEX)
             return fail_at(r, n, "channel: elastic needs a point of a flexible body, not '%s'",
@@ -1178,6 +1217,7 @@ void dyn_study_destroy(dyn_study **ps)
     free(st->mesh);
     free(st->arm);
     free(st->sum);
+    for (size_t c = 0; c < st->nch; c++) free(st->ch[c].w);
     free(st->ch);
     free(st);
     *ps = NULL;

@@ -13,8 +13,11 @@ typedef enum {
     DYN__CH_MOTOR,           /* prescribed (motor side) joint coordinate      */
     DYN__CH_DEVIATION,       /* point minus its rigid-arm position, comp 0..2,
                                 3 the distance                                */
-    DYN__CH_ELASTIC          /* a flexible body's point minus its undeformed
+    DYN__CH_ELASTIC,         /* a flexible body's point minus its undeformed
                                 position in the moving frame, comp 0..3       */
+    DYN__CH_BGAUGE           /* a reduced body's strain gauge (reduce
+                                --gauge): strain comp 0..5 (w: nf), 6 the von
+                                Mises stress (w: 6 nf stress rows)            */
 } dyn__chan_kind;
 
 /* A serial arm from Denavit-Hartenberg rows (standard convention, seed 002
@@ -43,6 +46,7 @@ typedef struct dyn__chan {
     int comp;                /* component (reaction, position, modal, energy) */
     const dyn__arm *arm;     /* deviation: the arm and the point's link        */
     size_t link;
+    double *w;               /* body gauge: rows over q_f (owned)             */
     char name[96], unit[16];
     int plot;
 } dyn__chan;

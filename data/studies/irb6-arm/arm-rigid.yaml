@@ -26,14 +26,15 @@ arm:
 payload: [{point: upper.tool, mass: 6.0}]
 gravity: [0, 0, -9.81]
 drivers:
-  # motor angles (rad) at rest, moving between 0.2 s and 1.0 s; stiffness
-  # and damping give about 14 Hz and 5 % with the arm's inertia
+  # motor angles (rad) at rest, moving between 0.2 s and 1.0 s; the joint
+  # springs give the arm locked at its motors 13.5, 14.1 and 32.5 Hz with
+  # 4-9 % damping in the start pose (flexcms linearize)
   - {joint: base, table: [[0, 0], [0.2, 0], [1.0, 0.8], [1.5, 0.8]],
-     stiffness: 2.0e5, damping: 200}
+     stiffness: 4.4e4, damping: 50}
   - {joint: shoulder, table: [[0, 1.4], [0.2, 1.4], [1.0, 1.0], [1.5, 1.0]],
-     stiffness: 6.3e4, damping: 72}
+     stiffness: 1.0e5, damping: 90}
   - {joint: elbow, table: [[0, -1.6], [0.2, -1.6], [1.0, -1.0], [1.5, -1.0]],
-     stiffness: 3.25e4, damping: 37}
+     stiffness: 5.0e4, damping: 45}
 analysis: {t_end: 1.5, step: 1.0e-3, rho_inf: 0.8}
 outputs:
   window: [0.2, 1.5]

@@ -4,8 +4,9 @@
 # node A, with the rigid wrist and holder (3.12 kg, seed 002 section 5.3)
 # held at node B by wrist joint J4 (prescribed at rest) and a 6 kg payload at
 # the tool.  flexcms run data/studies/irb6-arm/pipeline.yaml makes the body
-# and runs this study with ${body}; with another mesh size the joint node
-# ids change (flexcms info BODY.h5 lists them: A at x = 0.05, B at 0.55).
+# (with a strain gauge near the elbow, gauge upper.1) and runs this study
+# with ${body}; with another mesh size the joint node ids change (flexcms
+# info BODY.h5 lists them: A at x = 0.05, B at 0.55).
 title: "IRb6-like arm, flexible upper arm, 14 Hz joints, point-to-point move"
 dim: 3
 arm:
@@ -28,17 +29,21 @@ arm:
 payload: [{point: wrist.tool, mass: 6.0}]
 gravity: [0, 0, -9.81]
 drivers:
+  # arm-rigid.yaml's motors and joint springs: here (a lighter upper arm)
+  # 15.0, 15.3 and 35.9 Hz, the box's first mode in the arm 252 Hz
+  # (flexcms linearize, start pose, 8 modes)
   - {joint: base, table: [[0, 0], [0.2, 0], [1.0, 0.8], [1.5, 0.8]],
-     stiffness: 2.0e5, damping: 200}
+     stiffness: 4.4e4, damping: 50}
   - {joint: shoulder, table: [[0, 1.4], [0.2, 1.4], [1.0, 1.0], [1.5, 1.0]],
-     stiffness: 6.3e4, damping: 72}
+     stiffness: 1.0e5, damping: 90}
   - {joint: elbow, table: [[0, -1.6], [0.2, -1.6], [1.0, -1.0], [1.5, -1.0]],
-     stiffness: 3.25e4, damping: 37}
+     stiffness: 5.0e4, damping: 45}
   - {joint: wrist, motion: "0"}
 analysis: {t_end: 1.5, step: 5.0e-4, rho_inf: 0.8}
 outputs:
   window: [0.2, 1.5]
-  channels: [deviation wrist.tool, elastic upper.j4, position wrist.tool, modal upper, torque base,
+  channels: [deviation wrist.tool, elastic upper.j4, gauge upper.1, position wrist.tool,
+             modal upper, torque base,
              torque shoulder, torque elbow, torque wrist, angle shoulder, motor shoulder,
              reaction elbow]
   plot: [wrist.tool.dev]

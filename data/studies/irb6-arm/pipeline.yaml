@@ -19,7 +19,9 @@ reduce:
   joints: ["A=RING_A:rbe2", "B=RING_B:rbe2"]
   interface: [A, B]
   modes: 12
-  args: [--units, "m kg s N"]
+  # a strain gauge on the box's top wall near the elbow (element 116 of the
+  # h = 0.02 mesh, centre x = 0.124 m, mid-surface): the bending strain
+  args: [--units, "m kg s N", --gauge, "116:0,0,0"]
 simulate:
   study: arm.yaml
 checks:
