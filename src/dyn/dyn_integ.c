@@ -610,8 +610,10 @@ static fx_code try_step(dyn_sim *s, double h)
             double e = fabs(s->rhs[i]) / fmax(fabs(s->qt[i]), s->qref[i]);
             if (!(e <= scale_ok)) scale_ok = e;
             /* a position increment at round-off cannot shrink further: its
-             * beta' amplification (large at small h) is noise */
-            if (e <= 1e-15) continue;
+             * beta' amplification (large at small h) is noise.  Round-off
+             * here is a few tens of ulps: the elastic forces K q of stiff
+             * modes (axial, torsion) cancel to far below their terms */
+            if (e <= 1e-13) continue;
             e = fabs(bp * s->rhs[i]) / fmax(fabs(s->qddt[i]), s->qddref[i]);
             if (!(e <= acc_ok)) acc_ok = e;
         }

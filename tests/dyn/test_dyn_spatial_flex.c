@@ -611,13 +611,172 @@ static void test_free_floating(void)
     EXPECT_NEAR(dE, 0.0, 0.0, 1e-6);
 }
 
+/* The link of beam_link.h as 3D beams along x (local y = global y): Iz the
+ * in-plane I, Iy = 5 I (no degenerate pairs), interface all DOFs of both
+ * ends, every fixed-interface mode below fmax_hz. */
+static red_body *beam_link3(const link_props *p, double fmax_hz)
+{
+    fe_model *m = NULL;
+    fe_system *sys = NULL;
+    red_cb *cb = NULL;
+    red_body *body = NULL;
+    fx_idx *beq = NULL;
+    size_t nb = 0;
+    const int nn = p->nel + 1;
+    if (fe_model_create(&m, 3, ctx)) goto done;
+    for (int k = 0; k < nn; k++)
+        if (fe_model_add_node(m, k + 1, k * p->L / p->nel, 0, 0, ctx)) goto done;
+    fe_material mat = {"link", p->E, 0.3, p->rho};
+    int im, is;
+    if (fe_model_add_material(m, &mat, &im, ctx)) goto done;
+    fe_section sec = {0};
+    strcpy(sec.name, "link");
+    sec.kind = FE_SEC_BEAM;
+    sec.material = im;
+    sec.area = p->A;
+    sec.Iz = p->I;
+    sec.Iy = 5 * p->I;
+    sec.J = 2 * p->I;
+    sec.orient[1] = 1.0;
+    if (fe_model_add_section(m, &sec, &is, ctx)) goto done;
+    for (int e = 0; e < p->nel; e++) {
+        const long nodes[2] = {e + 1, e + 2};
+        if (fe_model_add_element(m, e + 1, FE_BEAM2, nodes, is, ctx)) goto done;
+    }
+    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
+    if (fe_assemble(m, &ao, &sys, ctx)) goto done;
+    char spec[64];
+    snprintf(spec, sizeof spec, "1,%d", nn);
+    const char *specs[1] = {spec};
+    if (red_select_dofs(sys, specs, 1, "interface", &beq, &nb, ctx)) goto done;
+    red_opts ro = {0};
+    ro.fmax_hz = fmax_hz;
+    if (red_cb_create(&cb, sys, beq, nb, &ro, ctx)) goto done;
+    body = red_cb_take_body(cb);
+done:
+    free(beq);
+    red_cb_destroy(&cb, ctx);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&m);
+    return body;
+}
+
+/* Rotation of a unit quaternion (column-major). */
+static void quat_rot(const double e[4], double A[9])
+{
+    dyn__ep_rot(e, A);
+}
+
+/* A link clamped (frame at node 1) to a revolute joint at the ground,
+ * turned at constant speed 6 rad/s about a tilted axis through 1 rad, under
+ * gravity in the plane of motion, against the planar core with the same
+ * link (its in-plane modes are those of the 3D reduction) and motion. */
+static double spinning_run(double h)
+{
+    link_props lp = {0.5, 7.1e10, 40e-6, 9e-11, 2770, 10, 4};
+    red_body *rb2 = beam_link(&lp, ctx);
+    if (!rb2) {
+        step_failed();
+        return INFINITY;
+    }
+    red_body *rb3 = beam_link3(&lp, 1.001 * rb2->freq_hz[lp.nmodes - 1]);
+    if (!rb3) {
+        red_body_destroy(&rb2);
+        step_failed();
+        return INFINITY;
+    }
+    const size_t nm3 = rb3->nm;
+    const double Omega = 6.0, t_end = 1.0;
+    /* the plane of motion: body z along n = (1, 2, 2) / 3 */
+    const double th = acos(2.0 / 3.0) / 2, nrm = sqrt(8.0);   /* e_z -> n: axis e_z x n */
+    const double quat[4] = {cos(th), sin(th) * -2 / nrm, sin(th) * 2 / nrm, 0.0};
+    double Ap[9];
+    quat_rot(quat, Ap);
+    const double g2[3] = {0, -9.81, 0};
+    double g3[3], axis[3] = {Ap[6], Ap[7], Ap[8]};
+    for (int i = 0; i < 3; i++) g3[i] = Ap[i] * g2[0] + Ap[i + 3] * g2[1] + Ap[i + 6] * g2[2];
+    dyn_model *m2 = NULL, *m3 = NULL;
+    dyn_sim *s2 = NULL, *s3 = NULL;
+    size_t b2, b3, pg, pb, tip2, tip3, j2, j3;
+    const double z[3] = {0, 0, 0};
+    const long tipn = lp.nel + 1;
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_CLAMPED;
+    fo.node_a = 1;
+    EXPECT_OK(ctx, dyn_model_create(&m2, 2, ctx));
+    EXPECT_OK(ctx, dyn_model_create(&m3, 3, ctx));
+    dyn_pose p2 = {{0, 0, 0}, 0, {0}}, p3 = {{0, 0, 0}, 0, {quat[0], quat[1], quat[2], quat[3]}};
+    EXPECT_OK(ctx, dyn_add_flexible(m2, "link", &rb2, &fo, &p2, &b2, ctx));
+    EXPECT_OK(ctx, dyn_add_flexible(m3, "link", &rb3, &fo, &p3, &b3, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m2, 0, "o", z, &pg, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m2, b2, "root", 1, &pb, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m2, b2, "tip", tipn, &tip2, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m2, DYN_REVOLUTE, "spin", pg, pb, NULL, &j2, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m3, 0, "o", z, &pg, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m3, b3, "root", 1, &pb, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m3, b3, "tip", tipn, &tip3, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m3, DYN_REVOLUTE, "spin", pg, pb, axis, &j3, ctx));
+    EXPECT_OK(ctx, dyn_drive_motion(m2, j2, "6*t", "test", ctx));
+    EXPECT_OK(ctx, dyn_drive_motion(m3, j3, "6*t", "test", ctx));
+    dyn_set_gravity(m2, g2);
+    dyn_set_gravity(m3, g3);
+    const size_t nf2 = dyn_body_nelastic(m2, b2), nf3 = dyn_body_nelastic(m3, b3);
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = h;
+    EXPECT_OK(ctx, dyn_sim_create(&s2, m2, &o, ctx));
+    EXPECT_OK(ctx, dyn_sim_create(&s3, m3, &o, ctx));
+    double dmax = 0.0, emax = 0.0, zmax = 0.0, angle = 0.0;
+    if (!s2 || !s3) goto done;
+    for (long k = 0; k < lround(t_end / h); k++) {
+        if (dyn_sim_step(s2, 1e9, ctx) || dyn_sim_step(s3, 1e9, ctx)) {
+            step_failed();
+            break;
+        }
+        const double t = dyn_sim_time(s2);
+        double x2[3], x3[3], xl[3];
+        dyn_point_position(s2, tip2, x2);
+        dyn_point_position(s3, tip3, x3);
+        for (int i = 0; i < 3; i++) xl[i] = Ap[3 * i] * x3[0] + Ap[3 * i + 1] * x3[1] + Ap[3 * i + 2] * x3[2];
+        const double rig[2] = {lp.L * cos(Omega * t), lp.L * sin(Omega * t)};
+        emax = fmax(emax, hypot(x2[0] - rig[0], x2[1] - rig[1]));
+        dmax = fmax(dmax, hypot(xl[0] - x2[0], xl[1] - x2[1]));
+        zmax = fmax(zmax, fabs(xl[2]));
+        angle = dyn_joint_coord(s3, j3);
+    }
+    EXPECT_NEAR(angle, Omega * t_end, 1e-9, 0.0);
+    EXPECT(emax > 1e-3);
+    EXPECT_NEAR(zmax, 0.0, 0.0, 1e-12);
+    fprintf(stderr, "spinning link (planar %zu elastic coordinates, spatial %zu with %zu modes; "
+            "6 rad/s, %.0f rad, h = %g): largest elastic tip deflection %.3g m, spatial - "
+            "planar %.2g m (%.2g relative), out of plane %.2g m\n", nf2, nf3, nm3,
+            Omega * t_end, h, emax, dmax, dmax / emax, zmax);
+done:
+    dyn_sim_destroy(&s2);
+    dyn_sim_destroy(&s3);
+    dyn_model_destroy(&m2);
+    dyn_model_destroy(&m3);
+    return dmax / emax;
+}
+
+/* The difference is the discretisation error of the two coordinate sets
+ * (angle against Euler parameters): second order in h, so it vanishes with
+ * h; at h = 2.5e-4 it is below 1e-6 of the elastic deflection. */
+static void test_spinning_vs_planar(void)
+{
+    const double d1 = spinning_run(5e-4), d2 = spinning_run(2.5e-4);
+    EXPECT_NEAR(d2, 0.0, 0.0, 1e-6);
+    EXPECT_NEAR(d1 / d2, 4.0, 0.1, 0.0);
+    fprintf(stderr, "  ratio for h halved %.3f (second order)\n", d1 / d2);
+}
+
 int main(void)
 {
-    (void)beam_link;
     ctx = fx_ctx_create();
     test_mass_and_qv();
     test_rigid_limit();
     test_free_floating();
+    test_spinning_vs_planar();
     fx_ctx_destroy(&ctx);
     return fx_test_done("dyn_spatial_flex");
 }
