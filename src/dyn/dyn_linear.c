@@ -146,49 +146,122 @@ static fx_code multipliers(lin *L, const double *q, double *lam, fx_ctx *ctx)
     return rc;
 }
 
-/* Newton for the static equilibrium: [K Phiq'; Phiq 0] [dq; lambda+] =
- * [Q; -Phi] (K at the previous lambda), minimum-norm solves. */
-static fx_code equilibrium(lin *L, double *q, double *lam, double fd, double Lc, int *iters,
-                           fx_ctx *ctx)
+/* Null space of Phiq (nc x nq, leading dimension nc) by a full SVD: N (nq x
+ * nq storage) gets the nq - rank right singular vectors beyond the rank
+ * (singular values above tol times the largest); with Phi given, dqp (nq)
+ * the minimum-norm solution of Phiq dqp = -Phi. */
+static fx_code nullspace(size_t nc, size_t nq, const double *Phiq, const double *Phi,
+                         double tol, double *N, size_t *rank_out, double *dqp, fx_ctx *ctx)
 {
-    const size_t nq = L->nq, nc = L->nc, n = nq + nc;
-    double *A = fx_malloc(ctx, n * n, sizeof *A), *b = fx_malloc(ctx, n, sizeof *b);
+    size_t rank = 0;
+    if (dqp) memset(dqp, 0, nq * sizeof *dqp);
+    if (!nc) {
+        memset(N, 0, nq * nq * sizeof *N);
+        for (size_t i = 0; i < nq; i++) N[i + nq * i] = 1.0;
+        *rank_out = 0;
+        return FX_OK;
+    }
+    const size_t ns = nc < nq ? nc : nq;
+    double *VT = fx_malloc(ctx, nq * nq, sizeof *VT), *sv = fx_malloc(ctx, nc + nq, sizeof *sv);
+    double *A = fx_malloc(ctx, nc * nq, sizeof *A), *U = fx_malloc(ctx, nc * ns, sizeof *U);
     fx_code rc = fx_ctx_code(ctx);
-    if (!A || !b) goto done;
-    if ((rc = multipliers(L, q, lam, ctx))) goto done;
+    if (rc) goto done;
+    memcpy(A, Phiq, nc * nq * sizeof *A);
+    lapack_int info = LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'S', 'A', (lapack_int)nc, (lapack_int)nq,
+                                     A, (lapack_int)nc, sv, U, (lapack_int)nc, VT,
+                                     (lapack_int)nq, sv + ns);
+    if (info != 0) {
+        rc = FX_FAIL(ctx, FX_EEXTERN, "dgesvd of the constraint Jacobian failed (info %d)",
+                     (int)info);
+        goto done;
+    }
+    for (size_t i = 0; i < ns; i++)
+        if (sv[i] > tol * sv[0]) rank++;
+    for (size_t k = 0; k < nq - rank; k++)
+        for (size_t i = 0; i < nq; i++) N[i + nq * k] = VT[(rank + k) + nq * i];
+    for (size_t r = 0; dqp && Phi && r < rank; r++) {
+        double c = 0.0;
+        for (size_t i = 0; i < nc; i++) c -= U[i + nc * r] * Phi[i];
+        c /= sv[r];
+        for (size_t i = 0; i < nq; i++) dqp[i] += VT[r + nq * i] * c;
+    }
+    *rank_out = rank;
+done:
+    free(VT);
+    free(sv);
+    free(A);
+    free(U);
+    return rc;
+}
+
+/* Newton for the static equilibrium on the constraint manifold: dq = dqp + N z
+ * with Phiq dqp = -Phi (minimum norm) and N'KN z = N'(Q - Phiq' lambda - K dqp),
+ * lambda from the balance by least squares at each iterate. */
+static fx_code equilibrium(lin *L, double *q, double *lam, double fd, double tol, double Lc,
+                           int *iters, fx_ctx *ctx)
+{
+    const size_t nq = L->nq, nc = L->nc;
+    double *N = fx_malloc(ctx, nq * nq, sizeof *N), *dqp = fx_malloc(ctx, nq, sizeof *dqp);
+    double *A = fx_malloc(ctx, nq * nq, sizeof *A), *T = fx_malloc(ctx, nq * nq, sizeof *T);
+    double *b = fx_malloc(ctx, nq, sizeof *b), *r = fx_malloc(ctx, nq, sizeof *r);
+    lapack_int *ipiv = fx_malloc(ctx, nq, sizeof *ipiv);
+    fx_code rc = fx_ctx_code(ctx);
+    double dmax = NAN;
+    if (rc) goto done;
     for (int it = 1; it <= 50; it++) {
+        if ((rc = multipliers(L, q, lam, ctx))) goto done;
         stiffness(L, q, lam, fd);
         dyn__assemble(L->m, nq, q, L->v0, L->t, NULL, nq, L->Q, NULL, NULL, L->ws);
         dyn__constraints(L->m, nq, q, L->v0, L->t, 0, L->Phi, L->Phiq, nc ? nc : 1, NULL,
                          NULL, L->ws);
-        for (size_t j = 0; j < n; j++)
-            for (size_t i = 0; i < n; i++) {
-                double a = 0.0;
-                if (i < nq && j < nq) a = L->K[i + nq * j];
-                else if (i < nq && j >= nq) a = L->Phiq[(j - nq) + nc * i];
-                else if (i >= nq && j < nq) a = L->Phiq[(i - nq) + nc * j];
-                A[i + n * j] = a;
-            }
-        memcpy(b, L->Q, nq * sizeof *b);
-        for (size_t i = 0; i < nc; i++) b[nq + i] = -L->Phi[i];
-        if ((rc = minnorm(n, n, A, b, ctx))) goto done;
-        double dmax = 0.0;
-        for (size_t j = 0; j < nq; j++) {
-            q[j] += b[j];
-            dmax = fmax(dmax, fabs(b[j]) / L->scale[j]);
+        size_t rank;
+        if ((rc = nullspace(nc, nq, L->Phiq, L->Phi, tol, N, &rank, dqp, ctx))) goto done;
+        const size_t nd = nq - rank;
+        /* r = Q - Phiq' lambda - K dqp */
+        for (size_t i = 0; i < nq; i++) {
+            double s = L->Q[i];
+            for (size_t k = 0; k < nc; k++) s -= L->Phiq[k + nc * i] * lam[k];
+            for (size_t j = 0; j < nq; j++) s -= L->K[i + nq * j] * dqp[j];
+            r[i] = s;
         }
-        memcpy(lam, b + nq, nc * sizeof *lam);
+        fx_dense_gemm(0, 0, nq, nd, nq, 1.0, L->K, nq, N, nq, 0.0, T, nq);
+        fx_dense_gemm(1, 0, nd, nd, nq, 1.0, N, nq, T, nq, 0.0, A, nd);
+        fx_dense_gemm(1, 0, nd, 1, nq, 1.0, N, nq, r, nq, 0.0, b, nd);
+        if (nd && LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)nd, 1, A, (lapack_int)nd, ipiv, b,
+                                (lapack_int)nd) != 0) {
+            rc = FX_FAIL(ctx, FX_ESINGULAR,
+                         "static equilibrium: the stiffness on the constraint null space is "
+                         "singular at iteration %d (a free direction without stiffness: no "
+                         "equilibrium to find)", it);
+            goto done;
+        }
+        dmax = 0.0;
+        for (size_t i = 0; i < nq; i++) {
+            double d = dqp[i];
+            for (size_t k = 0; k < nd; k++) d += N[i + nq * k] * b[k];
+            q[i] += d;
+            dmax = fmax(dmax, fabs(d) / L->scale[i]);
+        }
         *iters = it;
         fx_debug(ctx, "equilibrium: iteration %d, largest scaled increment %.3g", it, dmax);
-        if (dmax < 1e-12) goto done;
+        if (dmax < 1e-12) {
+            rc = multipliers(L, q, lam, ctx);
+            goto done;
+        }
         if (!isfinite(dmax)) break;
     }
     rc = FX_FAIL(ctx, FX_ENOCONV,
-                 "static equilibrium: Newton did not converge in 50 iterations (mechanism "
-                 "size %g); is there a stable equilibrium near the initial pose?", Lc);
+                 "static equilibrium: Newton did not converge in 50 iterations (last scaled "
+                 "increment %.3g, mechanism size %g); is there a stable equilibrium near the "
+                 "initial pose?", dmax, Lc);
 done:
+    free(N);
+    free(dqp);
     free(A);
+    free(T);
     free(b);
+    free(r);
+    free(ipiv);
     return rc;
 }
 
@@ -292,7 +365,7 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
     lin L = {m, nq, nc, dyn_sim_time(s), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
              NULL, NULL, NULL, NULL, NULL};
     dyn_linear *l = fx_calloc(ctx, 1, sizeof *l);
-    double *VT = NULL, *sv = NULL, *U1 = NULL, *N = NULL, *T = NULL, *Mr = NULL, *Kr = NULL;
+    double *N = NULL, *T = NULL, *Mr = NULL, *Kr = NULL;
     double *Cr = NULL, *w = NULL, *Z = NULL, *Fz = NULL, *Fr = NULL;
     size_t nd = 0;
     fx_code rc = fx_ctx_code(ctx);
@@ -332,7 +405,8 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
     }
 
     if (o.equilibrium) {
-        if ((rc = equilibrium(&L, l->q, l->lambda, o.fd_step, Lc, &l->eq_iters, ctx)))
+        if ((rc = equilibrium(&L, l->q, l->lambda, o.fd_step, o.rank_tol, Lc, &l->eq_iters,
+                              ctx)))
             goto fail;
     } else if ((rc = multipliers(&L, l->q, l->lambda, ctx)))
         goto fail;
@@ -344,32 +418,8 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
     N = fx_malloc(ctx, nq * nq, sizeof *N);
     if ((rc = fx_ctx_code(ctx))) goto fail;
     size_t rank = 0;
-    if (nc) {
-        VT = fx_malloc(ctx, nq * nq, sizeof *VT);
-        sv = fx_malloc(ctx, nc + nq, sizeof *sv);
-        U1 = fx_malloc(ctx, nc * nq, sizeof *U1);
-        if ((rc = fx_ctx_code(ctx))) goto fail;
-        memcpy(U1, L.Phiq, nc * nq * sizeof *U1);
-        double *superb = sv + (nc < nq ? nc : nq);
-        lapack_int info = LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'N', 'A', (lapack_int)nc,
-                                         (lapack_int)nq, U1, (lapack_int)nc, sv, NULL, 1, VT,
-                                         (lapack_int)nq, superb);
-        if (info != 0) {
-            rc = FX_FAIL(ctx, FX_EEXTERN, "dgesvd of the constraint Jacobian failed (info %d)",
-                         (int)info);
-            goto fail;
-        }
-        const size_t ns = nc < nq ? nc : nq;
-        for (size_t i = 0; i < ns; i++)
-            if (sv[i] > o.rank_tol * sv[0]) rank++;
-        nd = nq - rank;
-        for (size_t k = 0; k < nd; k++)
-            for (size_t i = 0; i < nq; i++) N[i + nq * k] = VT[(rank + k) + nq * i];
-    } else {
-        nd = nq;
-        memset(N, 0, nq * nq * sizeof *N);
-        for (size_t i = 0; i < nq; i++) N[i + nq * i] = 1.0;
-    }
+    if ((rc = nullspace(nc, nq, L.Phiq, NULL, o.rank_tol, N, &rank, NULL, ctx))) goto fail;
+    nd = nq - rank;
     l->rank = rank;
     l->nmodes = nd;
     if (nd == 0) {
@@ -497,9 +547,6 @@ done:
     free(L.Phi);
     free(L.Phiq);
     free(L.ws);
-    free(VT);
-    free(sv);
-    free(U1);
     free(N);
     free(T);
     free(Mr);

@@ -19,6 +19,13 @@ test('simulate_e2e', sh, args : [files('simulate_e2e.sh'), flexcms_exe, data_dir
   suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 120)
 test('linearize_e2e', sh, args : [files('linearize_e2e.sh'), flexcms_exe, data_dir],
   suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 120)
+gmsh_dyn = find_program('gmsh', required : false)
+if gmsh_dyn.found() and debian_python.found()
+  test('irb6_linear', debian_python,
+    args : [files('irb6_linear.py'), flexcms_exe, gmsh_dyn.full_path(), files('arm_box.geo'),
+            meson.current_build_dir() / 'irb6_linear'],
+    suite : 'dyn', timeout : 300)
+endif
 exe = executable('test_dyn_seeds', files('test_dyn_seeds.c'), dependencies : flexcms_dep,
   include_directories : include_directories('..'))
 test('dyn_seeds', exe, suite : 'dyn', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
