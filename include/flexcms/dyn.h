@@ -238,6 +238,11 @@ FX_NODISCARD fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts 
                                     fx_ctx *ctx);
 void dyn_sim_destroy(dyn_sim **s);
 
+/* Before the first step: assembles again from the positions q (nq), e.g.
+ * the static equilibrium of dyn_linearize; velocities and accelerations
+ * are recomputed as at creation.  On failure destroy the simulation. */
+FX_NODISCARD fx_code dyn_sim_restart(dyn_sim *s, const double *q, fx_ctx *ctx);
+
 /* Advances one step (fixed) or one accepted step not past t_stop
  * (adaptive; the last step lands on t_stop).  On failure the state is
  * unchanged and the message names the time, the residual and the joint or

@@ -430,6 +430,21 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
     return FX_OK;
 }
 
+fx_code dyn_sim_restart(dyn_sim *s, const double *q, fx_ctx *ctx)
+{
+    if (s->st.steps || s->t != 0.0)
+        return FX_FAIL(ctx, FX_EINVAL, "a simulation restarts from new positions only before "
+                       "its first step");
+    memcpy(s->q, q, s->nq * sizeof *s->q);
+    dyn__joints_accept(s->m, s->q, s->ws);
+    if (assemble_initial(s, ctx)) return fx_ctx_code(ctx);
+    update_scales(s);
+    dyn__joints_accept(s->m, s->q, s->ws);
+    s->xout_at = 0;
+    s->hfact = 0.0;
+    return FX_OK;
+}
+
 /* Updates the elastic scales from the accepted state (running maximum). */
 static void update_scales(dyn_sim *s)
 {

@@ -211,6 +211,21 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
     const size_t nch = st->nch, stride = nch + 1;
     if (outdir && make_dir(outdir, ctx)) return fx_ctx_code(ctx);
     if (dyn_sim_create(&s, st->m, &st->opts, ctx)) return fx_ctx_code(ctx);
+    if (st->static_start) {
+        /* the static equilibrium at t = 0 near the assembled pose */
+        dyn_lin_opts lo;
+        dyn_lin_opts_default(&lo);
+        lo.equilibrium = 1;
+        dyn_linear *l = NULL;
+        if (dyn_linearize(s, &lo, &l, ctx) || dyn_sim_restart(s, l->q, ctx)) {
+            dyn_linear_destroy(&l);
+            dyn_sim_destroy(&s);
+            return fx_ctx_code(ctx);
+        }
+        fx_info(ctx, "static start: equilibrium in %d Newton iterations, residual %.3g",
+                l->eq_iters, l->residual);
+        dyn_linear_destroy(&l);
+    }
     /* samples: the initial state, then every `every` steps */
     size_t cap = 1024, ns = 0;
     data = fx_malloc(ctx, cap * stride, sizeof *data);

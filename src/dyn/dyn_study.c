@@ -864,12 +864,37 @@ static fx_code read_loads(rd *r, struct fy_node *root)
     return FX_OK;
 }
 
+/* initial: [{joint: J, angle: A, rate: R}]: imposed at assembly, for any
+ * joint (also an arm's). */
+static fx_code read_initial(rd *r, struct fy_node *root)
+{
+    struct fy_node *in = get(root, "initial");
+    if (!in) return FX_OK;
+    if (fy_node_get_type(in) != FYNT_SEQUENCE)
+        return fail_at(r, in, "initial: expected a list of {joint, angle, rate}");
+    static const char *const keys[] = {"joint", "angle", "rate", NULL};
+    for (int i = 0; i < fy_node_sequence_item_count(in); i++) {
+        struct fy_node *e = fy_node_sequence_get_by_index(in, i);
+        const char *jn = NULL;
+        size_t j;
+        if (check_keys(r, e, "initial", keys) || str(r, e, "joint", "initial", &jn, 1))
+            return fx_ctx_code(r->ctx);
+        if (!dyn_joint_find(r->st->m, jn, &j))
+            return fail_at(r, get(e, "joint"), "initial: no joint '%s'", jn);
+        double q0 = r->st->m->joints[j].q0, qd0 = r->st->m->joints[j].qd0;
+        if (opt_num(r, e, "angle", "initial", &q0) || opt_num(r, e, "rate", "initial", &qd0))
+            return fx_ctx_code(r->ctx);
+        if (dyn_joint_initial(r->st->m, j, q0, qd0, r->ctx)) return relocate(r, e);
+    }
+    return FX_OK;
+}
+
 static fx_code read_analysis(rd *r, struct fy_node *root)
 {
     struct fy_node *a = get(root, "analysis");
     if (!a) return fail_at(r, root, "analysis: required (type, t_end, step)");
     static const char *const keys[] = {"type", "t_end", "step", "adaptive", "rtol", "atol",
-                                       "rho_inf", "max_newton", "projection", NULL};
+                                       "rho_inf", "max_newton", "projection", "start", NULL};
     if (check_keys(r, a, "analysis", keys)) return fx_ctx_code(r->ctx);
     dyn_opts *o = &r->st->opts;
     dyn_opts_default(o);
@@ -882,6 +907,12 @@ static fx_code read_analysis(rd *r, struct fy_node *root)
         opt_num(r, a, "max_newton", "analysis", &mn) ||
         str(r, a, "projection", "analysis", &pj, 0))
         return fx_ctx_code(r->ctx);
+    const char *start = "assembled";
+    if (str(r, a, "start", "analysis", &start, 0)) return fx_ctx_code(r->ctx);
+    if (!strcmp(start, "static")) r->st->static_start = 1;
+    else if (strcmp(start, "assembled"))
+        return fail_at(r, get(a, "start"), "analysis: start: expected assembled or static, got "
+                       "'%s'", start);
     if (!strcmp(pj, "mass")) o->project = 2;
     else if (!strcmp(pj, "newton")) o->project = 1;
     else if (!strcmp(pj, "none")) o->project = 0;
@@ -1170,8 +1201,8 @@ fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
     if (rc) goto done;
     struct fy_node *root = fy_document_root(doc);
     static const char *const keys[] = {"title", "dim", "ground", "bodies", "arm", "joints",
-                                       "drivers", "gravity", "forces", "payload", "springs",
-                                       "analysis", "outputs", NULL};
+                                       "drivers", "initial", "gravity", "forces", "payload",
+                                       "springs", "analysis", "outputs", NULL};
     if (!root) {
         rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "the study file is empty");
         goto done;
@@ -1188,7 +1219,7 @@ fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
         goto done;
     }
     if (dyn_model_create(&st->m, (int)dim, ctx) || read_bodies(&r, root) ||
-        read_arm(&r, root) || read_joints(&r, root) ||
+        read_arm(&r, root) || read_joints(&r, root) || read_initial(&r, root) ||
         read_drivers(&r, root) || read_loads(&r, root) || read_analysis(&r, root) ||
         read_outputs(&r, root)) {
         rc = fx_ctx_code(ctx);

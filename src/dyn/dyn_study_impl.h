@@ -73,6 +73,7 @@ struct dyn_study {
     dyn__mesh *mesh;
     size_t nmesh;
     dyn__arm *arm;           /* the study's arm (NULL: none)                  */
+    int static_start;        /* start from the static equilibrium            */
 };
 
 #endif

@@ -206,6 +206,7 @@ static void test_two_link_lagrange(void)
         "  links:\n"
         "    - {name: l1, mass: 2.0, com: [-0.2, 0, 0], inertia: [0.02, 0.0366666666666667, 0.0366666666666667]}\n"
         "    - {name: l2, mass: 1.5, com: [-0.3, 0, 0], inertia: [0.002, 0.045, 0.045]}\n"
+        "initial: [{joint: yaw, rate: 1.5}]\n"
         "gravity: [0, 0, -9.81]\n"
         "drivers:\n"
         "  - {joint: yaw, torque: \"0.5*sin(2*t)\"}\n"
@@ -218,7 +219,6 @@ static void test_two_link_lagrange(void)
     dyn_model *m = dyn_study_model(st);
     size_t j1, j2;
     EXPECT(dyn_joint_find(m, "yaw", &j1) && dyn_joint_find(m, "pitch", &j2));
-    EXPECT_OK(ctx, dyn_joint_initial(m, j1, NAN, 1.5, ctx));
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, dyn_study_opts(st), ctx));
     double err = 0.0, y[4] = {0, -0.3, 1.5, 0}, t = 0.0;
@@ -281,6 +281,35 @@ static void test_flexible_joints_deviation(void)
     dyn_study_destroy(&st);
 }
 
+/* start: static.  One link (mass 2, centre 0.3 m out) on a flexible joint
+ * about z (k = 500, motor held at 0), gravity -y: k (0 - th) = m g c cos th
+ * at rest, the link then stays there. */
+static void test_static_start(void)
+{
+    dyn_study *st = read_study("arm_static.yaml",
+        "dim: 3\n"
+        "arm:\n"
+        "  dh: [[0.6, 0, 0, 0]]\n"
+        "  links: [{name: bar, mass: 2.0, com: [-0.3, 0, 0], inertia: [0.001, 0.06, 0.06]}]\n"
+        "gravity: [0, -9.81, 0]\n"
+        "drivers: [{joint: J1, motion: \"0\", stiffness: 500, damping: 1}]\n"
+        "analysis: {t_end: 0.5, step: 1.0e-3, start: static}\n"
+        "outputs: {window: [0, 0.5], channels: [angle J1, torque J1]}\n");
+    if (!st) return;
+    double th = 0.0;
+    for (int i = 0; i < 100; i++) th = -2.0 * 9.81 * 0.3 * cos(th) / 500;
+    dyn_run_info info;
+    EXPECT_OK(ctx, dyn_study_run(st, "arm_static.out", &info, ctx));
+    for (size_t c = 0; c < info.nchannels; c++)
+        if (!strcmp(info.ch[c].name, "J1.angle")) {
+            fprintf(stderr, "static start of a link on a flexible joint: angle %.12f .. %.12f "
+                    "rad, closed form %.12f\n", info.ch[c].min, info.ch[c].max, th);
+            EXPECT_NEAR(info.ch[c].min, th, 1e-9, 0.0);
+            EXPECT_NEAR(info.ch[c].max, th, 1e-9, 0.0);
+        }
+    dyn_study_destroy(&st);
+}
+
 static void test_errors(void)
 {
     static const struct {
@@ -321,6 +350,7 @@ int main(void)
     test_dh_forward_kinematics();
     test_two_link_lagrange();
     test_flexible_joints_deviation();
+    test_static_start();
     test_errors();
     fx_ctx_destroy(&ctx);
     return fx_test_done("dyn_arm");

@@ -35,7 +35,9 @@ drivers:
      stiffness: 1.0e5, damping: 90}
   - {joint: elbow, table: [[0, -1.6], [0.2, -1.6], [1.0, -1.0], [1.5, -1.0]],
      stiffness: 5.0e4, damping: 45}
-analysis: {t_end: 1.5, step: 1.0e-3, rho_inf: 0.8}
+# start: static: from the static equilibrium (the joints deflected by
+# gravity: the tool 1.29 mm below the rigid arm), not the undeflected pose
+analysis: {t_end: 1.5, step: 1.0e-3, rho_inf: 0.8, start: static}
 outputs:
   window: [0.2, 1.5]
   channels: [deviation upper.tool, position upper.tool, torque base, torque shoulder,
