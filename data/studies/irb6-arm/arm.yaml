@@ -39,9 +39,8 @@ drivers:
   - {joint: elbow, table: [[0, -1.6], [0.2, -1.6], [1.0, -1.0], [1.5, -1.0]],
      stiffness: 5.0e4, damping: 45}
   - {joint: wrist, motion: "0"}
-# starts as assembled (the joints undeflected): with 8 modes the static
-# equilibrium of dyn_linearize does not converge yet (it does with 2)
-analysis: {t_end: 1.5, step: 5.0e-4, rho_inf: 0.8}
+# from the static equilibrium: joints and box deflected by gravity
+analysis: {t_end: 1.5, step: 5.0e-4, rho_inf: 0.8, start: static}
 outputs:
   window: [0.2, 1.5]
   channels: [deviation wrist.tool, elastic upper.j4, gauge upper.1, position wrist.tool,
