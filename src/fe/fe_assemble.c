@@ -685,7 +685,8 @@ fx_code fe_assemble(const fe_model *m, const fe_assemble_opts *opts, fe_system *
     if (!s.conn || !s.active || !s.fixed || !s.first || !s.nfree || !s.dep ||
         !s.first_ind || !s.first_all)
         goto fail;
-    if ((rc = check_and_activate(&s, ctx)) || (rc = apply_constraints(&s, o, ctx)))
+    if ((rc = check_and_activate(&s, ctx)) || (rc = apply_constraints(&s, o, ctx)) ||
+        (rc = fe__mpc_rbe3_dependent(m, s.fixed, s.dep, ctx)))
         goto fail;
     number_dofs(&s);
     if (s.nind == 0) {

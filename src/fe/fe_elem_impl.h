@@ -141,6 +141,11 @@ static inline int fe__rank(unsigned mask, int c)
 FX_NODISCARD fx_code fe__mpc_activate(const struct fe_model *m, unsigned *active,
                                       unsigned *dep, fx_ctx *ctx);
 
+/* After the fixed masks are known: marks the ring translations each RBE3
+ * group makes dependent (its reference node's DOFs stay independent). */
+FX_NODISCARD fx_code fe__mpc_rbe3_dependent(const struct fe_model *m, const unsigned *fixed,
+                                            unsigned *dep, fx_ctx *ctx);
+
 /* The maps u_int = Tint u and u_all = Tall u from the independent DOFs. */
 FX_NODISCARD fx_code fe__mpc_transform(const struct fe_model *m, const fe__dofmap *map,
                                        cholmod_sparse **Tint, cholmod_sparse **Tall,

@@ -6,14 +6,25 @@
  * spatial), whatever its mesh has.
  *
  * RBE3: the reference node R moves with the weighted least-squares rigid
- * fit of the independent nodes' translations: with weights w_i, centroid
+ * fit of the ring nodes' translations: with weights w_i, centroid
  * x_c = sum w_i x_i / W, r_i = x_i - x_c and A = sum w_i (|r_i|^2 I - r_i
  * r_i'), the fit is a = sum w_i u_i / W, theta = A^-1 sum w_i r_i x u_i, and
- * u_R = a + theta x (x_R - x_c), theta_R = theta.  Rigid motions of the
- * independent nodes are reproduced exactly; R's components in ref_mask are
- * dependent.  A coupling may not depend on another coupling's dependent
- * DOFs (no chains). */
+ * u_R = a + theta x (x_R - x_c), theta_R = theta: a linear constraint
+ * u_R = A_R u_ring on R's components in ref_mask.  Rigid motions of the
+ * ring are reproduced exactly.  R's DOFs stay independent (equations: an
+ * RBE3 joint node can be loaded, fixed or be a Craig-Bampton interface) and
+ * as many ring translations as R has constrained components become
+ * dependent (Nastran's UM set on the ring): the constraints C u = 0 of a
+ * group of RBE3s that share nodes are stacked, their dependent DOFs m are
+ * chosen by QR with column pivoting of C over the ring translations (not
+ * fixed, not a reference or RBE2 independent node), and u_m = -C_m^-1 C_o
+ * u_o.  The rows of T for m are dense over the ring, so K = T' K T couples
+ * the ring's DOFs with each other; every other row is the identity.  A
+ * coupling may not depend on another coupling's dependent DOFs (no chains). */
+#include <lapacke.h>
+#undef I   /* complex.h, from lapacke.h: this file names nodes I */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "fe_elem_impl.h"
@@ -99,11 +110,6 @@ fx_code fe__mpc_activate(const fe_model *m, unsigned *active, unsigned *dep, fx_
             if ((rc = mark_dep(dep, d, c->mask & active[d] & all, m, "RBE2", c->node, ctx)))
                 return rc;
         }
-    }
-    for (size_t k = 0; k < m->nrbe3; k++) {
-        const fe__coupling *c = &m->rbe3[k];
-        const long R = fe_model_node_index(m, c->node);
-        if ((rc = mark_dep(dep, R, c->mask & all, m, "RBE3", c->node, ctx))) return rc;
     }
     return FX_OK;
 }
@@ -191,15 +197,17 @@ static int inv3(const double A[9], double B[9])
     return 1;
 }
 
-static fx_code rbe3_rows(mpc_build *b, const fe__coupling *cp, fx_ctx *ctx)
+/* The fit of one RBE3: coef[(cR - 1) + 6 (cj - 1) + 18 q] = du_R(cR) /
+ * du_q(cj) for its ring node q and translation cj = 1..dim, cR = 1..6;
+ * *size is the ring's radius about its weighted centroid. */
+static fx_code rbe3_fit(const fe_model *m, const fe__coupling *cp, double *coef, double *size,
+                        fx_ctx *ctx)
 {
-    const fe_model *m = b->m;
-    const fe__dofmap *map = b->map;
     const int dim = m->dim;
-    const long R = fe_model_node_index(m, cp->node);
     const double *w = m->cpl_weights + cp->first;
     const long *ids = m->cpl_nodes + cp->first;
-    double W = 0, xc[3] = {0}, size = 0;
+    double W = 0, xc[3] = {0};
+    *size = 0;
     for (size_t q = 0; q < cp->n; q++) {
         const double *x = m->xyz + 3 * fe_model_node_index(m, ids[q]);
         W += w[q];
@@ -214,18 +222,18 @@ static fx_code rbe3_rows(mpc_build *b, const fe__coupling *cp, fx_ctx *ctx)
             r[k] = x[k] - xc[k];
             rr += r[k] * r[k];
         }
-        size = fmax(size, sqrt(rr));
+        *size = fmax(*size, sqrt(rr));
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++) A[i + 3 * j] += w[q] * ((i == j) * rr - r[i] * r[j]);
     }
-    const double *xR = m->xyz + 3 * R;
+    const double *xR = m->xyz + 3 * fe_model_node_index(m, cp->node);
     double d[3] = {0}, dn = 0;
     for (int k = 0; k < dim; k++) {
         d[k] = xR[k] - xc[k];
         dn += d[k] * d[k];
     }
-    const unsigned mask = cp->mask & dim_mask(dim) & ~map->fixed[R];
-    const int need_rot = (mask & ~FE_DOFS_TRANS) || sqrt(dn) > 1e-12 * size;
+    const unsigned mask = cp->mask & dim_mask(dim);
+    const int need_rot = (mask & ~FE_DOFS_TRANS) || sqrt(dn) > 1e-12 * *size;
     double Ai[9] = {0};
     if (need_rot) {
         if (dim == 3 && !inv3(A, Ai))
@@ -238,10 +246,8 @@ static fx_code rbe3_rows(mpc_build *b, const fe__coupling *cp, fx_ctx *ctx)
             Ai[8] = 1 / A[8];
         }
     }
-    fx_code rc = FX_OK;
-    for (size_t q = 0; q < cp->n && !rc; q++) {
-        const long j = fe_model_node_index(m, ids[q]);
-        const double *x = m->xyz + 3 * j;
+    for (size_t q = 0; q < cp->n; q++) {
+        const double *x = m->xyz + 3 * fe_model_node_index(m, ids[q]);
         double r[3] = {0};
         for (int k = 0; k < dim; k++) r[k] = x[k] - xc[k];
         /* dtheta/du_j = w_j Ai [r]x ; du_R/du_j = w_j / W I - [d]x dtheta/du_j */
@@ -257,18 +263,309 @@ static fx_code rbe3_rows(mpc_build *b, const fe__coupling *cp, fx_ctx *ctx)
                 for (int k = 0; k < 3; k++) s -= dx[i + 3 * k] * Th[k + 3 * c];
                 U[i + 3 * c] = s;
             }
-        for (int cR = 1; cR <= 6 && !rc; cR++) {
-            if (!(mask & FE_DOF_BIT(cR))) continue;
-            fx_idx ri, ra;
-            dof_rows(map, R, cR, &ri, &ra);
-            for (int cj = 1; cj <= dim && !rc; cj++) {
-                const double coef = cR <= 3 ? U[(cR - 1) + 3 * (cj - 1)]
-                                            : Th[(cR - 4) + 3 * (cj - 1)];
-                rc = add_term(b, ri, ra, j, cj, coef, "RBE3", cp->node, ctx);
+        for (int cj = 1; cj <= 3; cj++)
+            for (int cR = 1; cR <= 6; cR++)
+                coef[(cR - 1) + 6 * (cj - 1) + 18 * q] =
+                    cR <= 3 ? U[(cR - 1) + 3 * (cj - 1)] : Th[(cR - 4) + 3 * (cj - 1)];
+    }
+    return FX_OK;
+}
+
+/* ---- RBE3 groups ---------------------------------------------------------
+ * RBE3s that share a node (reference or ring) are solved together.  The
+ * group's constraints C u = 0, one row per constrained reference component
+ * (the fit minus u_R), over columns that are the free (not fixed) reference
+ * components and ring translations. */
+enum { ROLE_REF = 1, ROLE_RBE2 = 2 };
+
+typedef struct rbe3_group {
+    size_t nrow, ncol;
+    long *cnode;             /* column: node index                          */
+    int *ccomp;              /* and component                               */
+    unsigned char *cand;     /* may become dependent                        */
+    double *C;               /* nrow x ncol, column-major                   */
+    double *scale;           /* per row: the pivot choice's row scaling     */
+    long first;              /* reference node id of the group's first RBE3 */
+} rbe3_group;
+
+static void group_free(rbe3_group *g)
+{
+    free(g->cnode);
+    free(g->ccomp);
+    free(g->cand);
+    free(g->C);
+    free(g->scale);
+    memset(g, 0, sizeof *g);
+}
+
+/* Column of (node i, component c), created on first use; -1 when fixed. */
+static long group_col(rbe3_group *g, long *colmap, const unsigned *fixed,
+                      const unsigned char *role, long i, int c)
+{
+    if (fixed[i] & FE_DOF_BIT(c)) return -1;
+    long *slot = colmap + 6 * i + (c - 1);
+    if (*slot < 0) {
+        *slot = (long)g->ncol;
+        g->cnode[g->ncol] = i;
+        g->ccomp[g->ncol] = c;
+        g->cand[g->ncol] = role[i] & ROLE_RBE2 ? 0 : role[i] & ROLE_REF ? 2 : c <= 3;
+        g->ncol++;
+    }
+    return *slot;
+}
+
+static fx_code group_build(const fe_model *m, const unsigned *fixed, const unsigned char *role,
+                           const size_t *mem, size_t nmem, long *colmap, rbe3_group *g,
+                           fx_ctx *ctx)
+{
+    const unsigned all = dim_mask(m->dim);
+    size_t nrow = 0, cmax = 0, nring = 0;
+    for (size_t k = 0; k < nmem; k++) {
+        const fe__coupling *cp = &m->rbe3[mem[k]];
+        nrow += (size_t)fe__mask_count(cp->mask & all);
+        cmax += 6 + 3 * cp->n;
+        if (cp->n > nring) nring = cp->n;
+    }
+    g->first = m->rbe3[mem[0]].node;
+    g->nrow = nrow;
+    g->cnode = fx_malloc(ctx, cmax, sizeof *g->cnode);
+    g->ccomp = fx_malloc(ctx, cmax, sizeof *g->ccomp);
+    g->cand = fx_malloc(ctx, cmax, sizeof *g->cand);
+    g->C = fx_calloc(ctx, nrow * cmax, sizeof *g->C);
+    g->scale = fx_malloc(ctx, nrow, sizeof *g->scale);
+    double *coef = fx_malloc(ctx, 18 * nring, sizeof *coef);
+    fx_code rc = fx_ctx_code(ctx);
+    size_t r0 = 0;
+    for (size_t k = 0; k < nmem && !rc; k++) {
+        const fe__coupling *cp = &m->rbe3[mem[k]];
+        const long R = fe_model_node_index(m, cp->node);
+        double size = 0;
+        if ((rc = rbe3_fit(m, cp, coef, &size, ctx))) break;
+        size_t r = r0;
+        for (int cR = 1; cR <= 6; cR++) {
+            if (!(cp->mask & all & FE_DOF_BIT(cR))) continue;
+            g->scale[r] = cR <= 3 || size == 0 ? 1 : size;
+            const long cr = group_col(g, colmap, fixed, role, R, cR);
+            if (cr >= 0) g->C[r + nrow * (size_t)cr] -= 1;
+            for (size_t q = 0; q < cp->n; q++) {
+                const long j = fe_model_node_index(m, m->cpl_nodes[cp->first + q]);
+                for (int cj = 1; cj <= m->dim; cj++) {
+                    const long col = group_col(g, colmap, fixed, role, j, cj);
+                    if (col >= 0) g->C[r + nrow * (size_t)col] += coef[(cR - 1) + 6 * (cj - 1) + 18 * q];
+                }
             }
+            r++;
+        }
+        r0 = r;
+    }
+    for (size_t c = 0; c < g->ncol; c++) colmap[6 * g->cnode[c] + g->ccomp[c] - 1] = -1;
+    free(coef);
+    return rc;
+}
+
+/* QR with column pivoting of the nrow x nc matrix A (overwritten): the
+ * numerical rank (pivots above 1e-8 of the largest, or of ref when ref > 0)
+ * and the pivot order in jpvt (0-based); Q's first rank columns in Q when
+ * Q is not NULL (nrow x nrow workspace). */
+static fx_code qrcp(size_t nrow, size_t nc, double *A, double ref, lapack_int *jpvt,
+                    double *tau, double *Q, size_t *rank, fx_ctx *ctx)
+{
+    *rank = 0;
+    if (nc == 0) return FX_OK;
+    for (size_t c = 0; c < nc; c++) jpvt[c] = 0;
+    lapack_int info = LAPACKE_dgeqp3(LAPACK_COL_MAJOR, (lapack_int)nrow, (lapack_int)nc, A,
+                                     (lapack_int)nrow, jpvt, tau);
+    if (info != 0) return FX_FAIL(ctx, FX_EEXTERN, "RBE3: dgeqp3 failed (%d)", (int)info);
+    const size_t kmax = nrow < nc ? nrow : nc;
+    const double tol = 1e-8 * (ref > 0 ? ref : fabs(A[0]));
+    while (*rank < kmax && fabs(A[*rank + nrow * *rank]) > tol) (*rank)++;
+    for (size_t c = 0; c < nc; c++) jpvt[c]--;
+    if (Q && *rank) {
+        for (size_t k = 0; k < *rank; k++)
+            memcpy(Q + nrow * k, A + nrow * k, nrow * sizeof *Q);
+        info = LAPACKE_dorgqr(LAPACK_COL_MAJOR, (lapack_int)nrow, (lapack_int)*rank,
+                              (lapack_int)*rank, Q, (lapack_int)nrow, tau);
+        if (info != 0) return FX_FAIL(ctx, FX_EEXTERN, "RBE3: dorgqr failed (%d)", (int)info);
+    }
+    return FX_OK;
+}
+
+/* Chooses the group's dependent DOFs and marks them: ring translations
+ * first (QR with column pivoting, rows scaled to lengths), and reference
+ * components only for the constraints the ring cannot take (two RBE3s fit
+ * to the same ring: one reference then follows the other). */
+static fx_code group_choose(const fe_model *m, const rbe3_group *g, unsigned *dep, fx_ctx *ctx)
+{
+    const size_t nrow = g->nrow, ncol = g->ncol;
+    for (size_t c = 0; c < ncol; c++)
+        if (dep[g->cnode[c]] & FE_DOF_BIT(g->ccomp[c]))
+            return FX_FAIL(ctx, FX_EINVAL, "RBE3 at node %ld depends on node %ld %s, which is "
+                           "itself dependent in another coupling (chained couplings are not "
+                           "supported)", g->first, m->node_id[g->cnode[c]],
+                           fe_dof_name(g->ccomp[c]));
+    double *A = fx_malloc(ctx, nrow * ncol, sizeof *A), *tau = fx_malloc(ctx, nrow, sizeof *tau);
+    double *Q = fx_malloc(ctx, nrow * nrow, sizeof *Q);
+    size_t *idx = fx_malloc(ctx, ncol, sizeof *idx);
+    lapack_int *jpvt = fx_malloc(ctx, ncol, sizeof *jpvt);
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto done;
+    double amax = 0;
+    for (size_t k = 0; k < nrow * ncol; k++) amax = fmax(amax, fabs(g->C[k]));
+    size_t nsel = 0;
+    for (int stage = 1; stage <= 2 && nsel < nrow; stage++) {
+        size_t q = 0;
+        for (size_t c = 0; c < ncol; c++) {
+            if (g->cand[c] != stage) continue;
+            idx[q] = c;
+            for (size_t r = 0; r < nrow; r++)
+                A[r + nrow * q] = g->scale[r] * g->C[r + nrow * c];
+            q++;
+        }
+        if (stage == 2 && q) {
+            /* the reference columns less their part in the chosen span */
+            for (size_t c = 0; c < q; c++)
+                for (size_t k = 0; k < nsel; k++) {
+                    double d = 0;
+                    for (size_t r = 0; r < nrow; r++) d += Q[r + nrow * k] * A[r + nrow * c];
+                    for (size_t r = 0; r < nrow; r++) A[r + nrow * c] -= d * Q[r + nrow * k];
+                }
+        }
+        size_t rank = 0;
+        if ((rc = qrcp(nrow, q, A, stage == 2 ? amax : 0, jpvt, tau, stage == 1 ? Q : NULL,
+                       &rank, ctx)))
+            goto done;
+        if (nsel + rank > nrow) rank = nrow - nsel;
+        for (size_t k = 0; k < rank; k++) {
+            const size_t c = idx[jpvt[k]];
+            dep[g->cnode[c]] |= FE_DOF_BIT(g->ccomp[c]);
+        }
+        nsel += rank;
+    }
+    if (nsel < nrow)
+        rc = FX_FAIL(ctx, FX_EINVAL, "RBE3 at node %ld: its weighted-average constraints "
+                     "have rank %zu of %zu over the free ring translations and reference "
+                     "DOFs, so the reference motion is not determined by the ring (too few, "
+                     "fixed or collinear ring nodes)", g->first, nsel, nrow);
+done:
+    free(A);
+    free(tau);
+    free(Q);
+    free(idx);
+    free(jpvt);
+    return rc;
+}
+
+/* Rows of T for the group's dependent DOFs: u_m = -C_m^-1 C_o u_o. */
+static fx_code group_rows(mpc_build *b, const fe__dofmap *map, const rbe3_group *g,
+                          fx_ctx *ctx)
+{
+    const size_t nrow = g->nrow, ncol = g->ncol;
+    size_t *mcol = fx_malloc(ctx, nrow, sizeof *mcol);
+    double *Cm = fx_malloc(ctx, nrow * nrow, sizeof *Cm);
+    double *X = fx_malloc(ctx, nrow * ncol, sizeof *X);
+    unsigned char *ism = fx_calloc(ctx, ncol, 1);
+    lapack_int *piv = fx_malloc(ctx, nrow, sizeof *piv);
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto done;
+    size_t nm = 0;
+    for (size_t c = 0; c < ncol; c++)
+        if (g->cand[c] && (map->dep[g->cnode[c]] & FE_DOF_BIT(g->ccomp[c]))) {
+            if (nm < nrow) mcol[nm] = c;
+            nm++;
+            ism[c] = 1;
+        }
+    if (nm != nrow) {
+        rc = FX_FAIL(ctx, FX_EINVAL, "RBE3 at node %ld: %zu dependent ring DOFs for %zu "
+                     "constraints", g->first, nm, nrow);
+        goto done;
+    }
+    for (size_t k = 0; k < nrow; k++)
+        memcpy(Cm + nrow * k, g->C + nrow * mcol[k], nrow * sizeof *Cm);
+    memcpy(X, g->C, nrow * ncol * sizeof *X);
+    lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)nrow, (lapack_int)ncol, Cm,
+                                    (lapack_int)nrow, piv, X, (lapack_int)nrow);
+    if (info != 0) {
+        rc = FX_FAIL(ctx, FX_ESINGULAR, "RBE3 at node %ld: singular dependent block (%d)",
+                     g->first, (int)info);
+        goto done;
+    }
+    for (size_t k = 0; k < nrow && !rc; k++) {
+        fx_idx ri, ra;
+        dof_rows(map, g->cnode[mcol[k]], g->ccomp[mcol[k]], &ri, &ra);
+        for (size_t c = 0; c < ncol && !rc; c++)
+            if (!ism[c])
+                rc = add_term(b, ri, ra, g->cnode[c], g->ccomp[c], -X[k + nrow * c], "RBE3",
+                              g->first, ctx);
+    }
+done:
+    free(mcol);
+    free(Cm);
+    free(X);
+    free(ism);
+    free(piv);
+    return rc;
+}
+
+static size_t uf_find(size_t *p, size_t k)
+{
+    while (p[k] != k) k = p[k] = p[p[k]];
+    return k;
+}
+
+/* Every RBE3 group: chooses its dependent DOFs into dep (b NULL), or adds
+ * its rows to T (b given; map's dep holds the choice). */
+static fx_code rbe3_groups(const fe_model *m, const unsigned *fixed, unsigned *dep,
+                           mpc_build *b, const fe__dofmap *map, fx_ctx *ctx)
+{
+    const size_t nn = m->nnodes, n3 = m->nrbe3;
+    long *owner = fx_malloc(ctx, nn + 1, sizeof *owner);
+    long *colmap = fx_malloc(ctx, 6 * nn + 1, sizeof *colmap);
+    unsigned char *role = fx_calloc(ctx, nn + 1, 1);
+    size_t *par = fx_malloc(ctx, n3, sizeof *par), *mem = fx_malloc(ctx, n3, sizeof *mem);
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto done;
+    for (size_t i = 0; i < nn; i++) owner[i] = -1;
+    for (size_t i = 0; i < 6 * nn; i++) colmap[i] = -1;
+    for (size_t k = 0; k < m->nrbe2; k++) role[fe_model_node_index(m, m->rbe2[k].node)] |= ROLE_RBE2;
+    for (size_t k = 0; k < n3; k++) {
+        par[k] = k;
+        role[fe_model_node_index(m, m->rbe3[k].node)] |= ROLE_REF;
+    }
+    for (size_t k = 0; k < n3; k++) {
+        const fe__coupling *cp = &m->rbe3[k];
+        for (size_t q = 0; q <= cp->n; q++) {
+            const long i = fe_model_node_index(m, q ? m->cpl_nodes[cp->first + q - 1] : cp->node);
+            if (owner[i] < 0) {
+                owner[i] = (long)k;
+                continue;
+            }
+            const size_t a = uf_find(par, k), c = uf_find(par, (size_t)owner[i]);
+            if (a != c) par[a < c ? c : a] = a < c ? a : c;
         }
     }
+    for (size_t root = 0; root < n3 && !rc; root++) {
+        if (uf_find(par, root) != root) continue;
+        size_t nmem = 0;
+        for (size_t k = root; k < n3; k++)
+            if (uf_find(par, k) == root) mem[nmem++] = k;
+        rbe3_group g = {0};
+        if (!(rc = group_build(m, fixed, role, mem, nmem, colmap, &g, ctx)))
+            rc = b ? group_rows(b, map, &g, ctx) : group_choose(m, &g, dep, ctx);
+        group_free(&g);
+    }
+done:
+    free(owner);
+    free(colmap);
+    free(role);
+    free(par);
+    free(mem);
     return rc;
+}
+
+fx_code fe__mpc_rbe3_dependent(const fe_model *m, const unsigned *fixed, unsigned *dep,
+                               fx_ctx *ctx)
+{
+    return m->nrbe3 ? rbe3_groups(m, fixed, dep, NULL, NULL, ctx) : FX_OK;
 }
 
 fx_code fe__mpc_transform(const fe_model *m, const fe__dofmap *map, cholmod_sparse **Tint,
@@ -291,7 +588,7 @@ fx_code fe__mpc_transform(const fe_model *m, const fe__dofmap *map, cholmod_spar
         }
     }
     for (size_t k = 0; k < m->nrbe2 && !rc; k++) rc = rbe2_rows(&b, &m->rbe2[k], ctx);
-    for (size_t k = 0; k < m->nrbe3 && !rc; k++) rc = rbe3_rows(&b, &m->rbe3[k], ctx);
+    if (!rc && m->nrbe3) rc = rbe3_groups(m, map->fixed, NULL, &b, map, ctx);
     if (!rc && !(rc = fx_coo_to_sparse(b.ti, Tint, ctx)) &&
         (rc = fx_coo_to_sparse(b.ta, Tall, ctx)))
         fx_sparse_free(Tint, ctx);

@@ -138,8 +138,10 @@ static void test_rbe3(fx_ctx *ctx)
     fe_system *s = NULL;
     EXPECT_OK(ctx, fe_assemble(m, NULL, &s, ctx));
     if (!s) goto done;
-    EXPECT(fe_system_find_dof(s, 200, FE_UX) < 0);
+    /* Both fit the same ring (six parameters): six ring translations and
+     * three reference translations become dependent. */
     const size_t n = fe_system_ndof(s), nall = fe_system_nall(s);
+    EXPECT_EQ_INT(nall - n, 9);
     double *u = malloc(n * sizeof *u), *ua = malloc(nall * sizeof *ua);
     unsigned long long seed = 3;
     for (size_t k = 0; k < n; k++) {

@@ -7,6 +7,7 @@ red_unit_tests = {
   'red_solid' : files('test_red_solid.c'),
   'red_shell' : files('test_red_shell.c'),
   'red_modes' : files('test_red_modes.c'),
+  'red_rbe3' : files('test_red_rbe3.c'),
 }
 foreach name, src : red_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
