@@ -42,6 +42,7 @@ struct dyn_sim {
     double hfact;            /* step of the current factorization, 0: none   */
     double *qref;            /* per-coordinate scale for Newton and error     */
     double *qddref;          /* per-coordinate acceleration scale             */
+    double *qsc;             /* Newton: scale of each coordinate's increment  */
     double Lc;               /* characteristic length of the mechanism        */
     dyn_stats st;
     double *xout;            /* outputs: accelerations and multipliers of the
@@ -77,7 +78,7 @@ void dyn_sim_destroy(dyn_sim **ps)
     dyn_sim *s = *ps;
     double *arr[] = {s->q, s->v, s->a, s->qdd, s->lam, s->qt, s->vt, s->at, s->qddt,
                      s->lamt, s->M, s->Kt, s->Ct, s->Q, s->Phi, s->Phiq, s->Phit,
-                     s->gacc, s->S, s->rhs, s->ws, s->qref, s->qddref};
+                     s->gacc, s->S, s->rhs, s->ws, s->qref, s->qddref, s->qsc};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(arr[i]);
     free(s->ipiv);
     free(s->P);
@@ -332,7 +333,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
     }
     const size_t nws = dyn__pk_ws(m) + 4 * nq + dyn__nfmax(m) + 16;
     double **vecs[] = {&s->q, &s->v, &s->a, &s->qdd, &s->qt, &s->vt, &s->at, &s->qddt,
-                       &s->Q, &s->qref, &s->qddref};
+                       &s->Q, &s->qref, &s->qddref, &s->qsc};
     for (size_t i = 0; i < sizeof vecs / sizeof vecs[0]; i++)
         *vecs[i] = fx_calloc(ctx, nq, sizeof(double));
     s->lam = fx_calloc(ctx, nc + 1, sizeof *s->lam);
@@ -526,6 +527,25 @@ static int project_velocity(dyn_sim *s, double t1)
     return 0;
 }
 
+/* Scales of the Newton increments at the trial state: |q_i| or its
+ * reference, and for elastic coordinates at least the largest elastic
+ * coordinate of the body in the trial (as update_scales does for the
+ * accepted state): a body starting at rest under a load has only the
+ * 1e-12 Lc floor in its first step, far below the round-off of its
+ * unloaded coordinates coupled to the loaded ones. */
+static void newton_scales(dyn_sim *s)
+{
+    const dyn_model *m = s->m;
+    for (size_t i = 0; i < s->nq; i++) s->qsc[i] = fmax(fabs(s->qt[i]), s->qref[i]);
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        const size_t o = b->off + dyn__nframe(m);
+        double mx = 0.0;
+        for (size_t j = 0; j < b->nf; j++) mx = fmax(mx, fabs(s->qt[o + j]));
+        for (size_t j = 0; j < b->nf; j++) s->qsc[o + j] = fmax(s->qsc[o + j], mx);
+    }
+}
+
 /* The converged trial: a+ and the projected velocities. */
 static int finish_step(dyn_sim *s)
 {
@@ -621,8 +641,9 @@ static fx_code try_step(dyn_sim *s, double h)
          * acceleration increment beta' dq it implies (a position test alone
          * lets O(tol / h^2) acceleration errors into a+ and on). */
         double scale_ok = 0.0, acc_ok = 0.0;
+        newton_scales(s);
         for (size_t i = 0; i < nq; i++) {
-            double e = fabs(s->rhs[i]) / fmax(fabs(s->qt[i]), s->qref[i]);
+            double e = fabs(s->rhs[i]) / s->qsc[i];
             if (!(e <= scale_ok)) scale_ok = e;
             /* a position increment at round-off cannot shrink further: its
              * beta' amplification (large at small h) is noise.  Round-off

@@ -58,8 +58,20 @@ static long bar_id(const bar *b, int i, int j, int k)
 
 /* Builds the mesh; rbe2 = 1 adds a joint node "JA" tied to the x = 0 face
  * by an RBE2.  The interface is iface (a selection), nmodes modes. */
+static int bar_build_rec(bar *b, double L, double wb, double wc, int nx, int ny, int nz,
+                         double E, double rho, int rbe2, const char *iface, size_t nmodes,
+                         const char *rec);
+
 static int bar_build(bar *b, double L, double wb, double wc, int nx, int ny, int nz, double E,
                      double rho, int rbe2, const char *iface, size_t nmodes)
+{
+    return bar_build_rec(b, L, wb, wc, nx, ny, nz, E, rho, rbe2, iface, nmodes, NULL);
+}
+
+/* The same with recovery rows of the selection rec (NULL: none). */
+static int bar_build_rec(bar *b, double L, double wb, double wc, int nx, int ny, int nz,
+                         double E, double rho, int rbe2, const char *iface, size_t nmodes,
+                         const char *rec)
 {
     memset(b, 0, sizeof *b);
     b->nx = nx;
@@ -112,8 +124,20 @@ static int bar_build(bar *b, double L, double wb, double wc, int nx, int ny, int
     red_opts ro = {0};
     ro.nmodes = nmodes;
     ro.source = "tests/dyn/test_dyn_spatial_flex.c";
+    fx_idx *ridx = NULL;
+    size_t nrec = 0;
+    if (rec) {
+        const char *rs[1] = {rec};
+        if (red_select_all_dofs(b->sys, rs, 1, "recovery", &ridx, &nrec, ctx)) {
+            free(beq);
+            return 0;
+        }
+        ro.rec = ridx;
+        ro.nrec = nrec;
+    }
     int ok = red_cb_create(&b->cb, b->sys, beq, nb, &ro, ctx) == FX_OK;
     free(beq);
+    free(ridx);
     if (!ok) return 0;
     b->rb = red_cb_body(b->cb);
     b->nd = fe_system_ndof(b->sys);
@@ -378,6 +402,44 @@ static void test_mass_and_qv(void)
     EXPECT_NEAR(dmax / rmax, 0.0, 0.0, 1e-7);
     fprintf(stderr, "quadratic velocity vector vs Lagrange (central differences of M): "
             "max error %.2g of %.3g (rel %.2g)\n", dmax, rmax, dmax / rmax);
+    /* the elastic tangents -dQ_f/dq_f, -dQ_f/dv_f against central differences */
+    {
+        double *Kt = calloc(nq * nq, sizeof *Kt), *Ct = calloc(nq * nq, sizeof *Ct);
+        double *Qp = calloc(nq, sizeof *Qp), *Qm = calloc(nq, sizeof *Qm), vp[64];
+        dyn__assemble(m, nq, q, v, 0.0, Mp, nq, Qd, Kt, Ct, ws);
+        double ek = 0.0, ec = 0.0, kmax = 0.0, cmax = 0.0;
+        for (size_t k = 7; k < nq; k++) {
+            const double hk = 1e-7;
+            memcpy(qp, q, nq * sizeof *q);
+            qp[k] += hk;
+            dyn__assemble(m, nq, qp, v, 0.0, Mp, nq, Qp, NULL, NULL, ws);
+            qp[k] -= 2 * hk;
+            dyn__assemble(m, nq, qp, v, 0.0, Mp, nq, Qm, NULL, NULL, ws);
+            for (size_t i = 7; i < nq; i++) {
+                const double fd = -(Qp[i] - Qm[i]) / (2 * hk);
+                ek = fmax(ek, fabs(fd - Kt[i + nq * k]));
+                kmax = fmax(kmax, fabs(fd));
+            }
+            memcpy(vp, v, nq * sizeof *v);
+            vp[k] += 1e-4;
+            dyn__assemble(m, nq, q, vp, 0.0, Mp, nq, Qp, NULL, NULL, ws);
+            vp[k] -= 2e-4;
+            dyn__assemble(m, nq, q, vp, 0.0, Mp, nq, Qm, NULL, NULL, ws);
+            for (size_t i = 7; i < nq; i++) {
+                const double fd = -(Qp[i] - Qm[i]) / 2e-4;
+                ec = fmax(ec, fabs(fd - Ct[i + nq * k]));
+                cmax = fmax(cmax, fabs(fd));
+            }
+        }
+        fprintf(stderr, "elastic tangents vs central differences: K %.2g of %.3g, C %.2g of %.3g\n",
+                ek, kmax, ec, cmax);
+        EXPECT_NEAR(ek / kmax, 0.0, 0.0, 1e-6);
+        EXPECT_NEAR(ec / fmax(cmax, 1e-300), 0.0, 0.0, 1e-6);
+        free(Kt);
+        free(Ct);
+        free(Qp);
+        free(Qm);
+    }
     free(Mp);
     free(Mm);
     free(Ql);
@@ -770,6 +832,146 @@ static void test_spinning_vs_planar(void)
     fprintf(stderr, "  ratio for h halved %.3f (second order)\n", d1 / d2);
 }
 
+/* A solid cantilever (hex8 bar, x = 0 face tied by an RBE2 to joint node
+ * JA) clamped to the ground at JA in a turned pose under gravity: the
+ * static tip sag of the flexible body (reached through critically damped
+ * motion) against the full FE static solution of the same mesh and clamp,
+ * K_ii u_i = (M g)_i over every equation but JA's, one Cholesky solve. */
+static void test_static_sag(void)
+{
+    bar b;
+    const int nx = 10, ny = 2, nz = 2;
+    b.nx = nx;
+    b.ny = ny;
+    b.nz = nz;
+    const long tip = bar_id(&b, nx, 1, 1), mid = bar_id(&b, nx / 2, 1, 1);
+    char iface[64], rec[32];
+    snprintf(iface, sizeof iface, "JA,%ld", tip);
+    snprintf(rec, sizeof rec, "%ld", mid);
+    if (!bar_build_rec(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e11, 7850, 1, iface, 8, rec)) {
+        step_failed();
+        bar_free(&b);
+        return;
+    }
+    size_t nja = 0;
+    const long ja = fe_model_nset(b.fm, "JA", &nja)[0];
+    const double quat[4] = {0.8, 0.3, -0.4, 0.33};
+    double qn = 0.0, e4[4], A[9];
+    for (int i = 0; i < 4; i++) qn += quat[i] * quat[i];
+    for (int i = 0; i < 4; i++) e4[i] = quat[i] / sqrt(qn);
+    dyn__ep_rot(e4, A);
+    const double g[3] = {0, 0, -9.81};
+    double gb[3];
+    for (int i = 0; i < 3; i++) gb[i] = A[3 * i] * g[0] + A[3 * i + 1] * g[1] + A[3 * i + 2] * g[2];
+    /* the full FE static solution in the body frame */
+    const size_t nd = b.nd;
+    double *gf = calloc(nd, sizeof *gf), *f = calloc(nd, sizeof *f), *fi = calloc(nd, sizeof *fi);
+    fx_idx *keep = calloc(nd, sizeof *keep);
+    size_t ni = 0;
+    for (size_t e = 0; e < nd; e++) {
+        const int c = fe_system_dof_comp(b.sys, e);
+        if (c <= 3) gf[e] = gb[c - 1];
+        if (fe_system_dof_node(b.sys, e) != ja) keep[ni++] = (fx_idx)e;
+    }
+    cholmod_sparse *Kii = NULL;
+    fx_chol *F = NULL;
+    double ufe[3] = {0, 0, 0}, umid[3] = {0, 0, 0};
+    EXPECT_OK(ctx, fx_sparse_mult(fe_system_M(b.sys), 0, 1.0, gf, nd, 0.0, f, nd, 1, ctx));
+    for (size_t k = 0; k < ni; k++) fi[k] = f[keep[k]];
+    EXPECT_OK(ctx, fx_sparse_submatrix(fe_system_K(b.sys), keep, (fx_idx)ni, keep, (fx_idx)ni,
+                                       &Kii, ctx));
+    if (Kii) EXPECT_OK(ctx, fx_chol_create(&F, Kii, "K_ii", NULL, ctx));
+    if (F) EXPECT_OK(ctx, fx_chol_solve(F, fi, ni, 1, ctx));
+    for (size_t k = 0; k < ni; k++) {
+        const long nd_ = fe_system_dof_node(b.sys, (size_t)keep[k]);
+        const int c = fe_system_dof_comp(b.sys, (size_t)keep[k]);
+        if (nd_ == tip) ufe[c - 1] = fi[k];
+        if (nd_ == mid) umid[c - 1] = fi[k];
+    }
+    double sag_fe[3];
+    for (int i = 0; i < 3; i++) sag_fe[i] = A[i] * ufe[0] + A[i + 3] * ufe[1] + A[i + 6] * ufe[2];
+    fx_chol_destroy(&F, ctx);
+    fx_sparse_free(&Kii, ctx);
+    free(gf);
+    free(f);
+    free(fi);
+    free(keep);
+
+    /* the flexible body, clamped at JA, critically damped in every mode */
+    dyn_model *m = NULL;
+    dyn_sim *s = NULL;
+    size_t body, pg, pj, pt;
+    EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_CLAMPED;
+    fo.node_a = ja;
+    fo.rediag = 1;
+    fo.damping = DYN_DAMP_MODAL;
+    fo.zeta[0] = 1.0;
+    fo.nzeta = 1;
+    red_body *rb = bar_body(&b);
+    const double xj[3] = {0, 0, 0};
+    dyn_pose pose = {{0, 0, 0}, 0, {e4[0], e4[1], e4[2], e4[3]}};
+    EXPECT_OK(ctx, dyn_add_flexible(m, "arm", &rb, &fo, &pose, &body, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "base", xj, &pg, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m, body, "ja", ja, &pj, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m, body, "tool", tip, &pt, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_FIXED, "clamp", pg, pj, NULL, NULL, ctx));
+    dyn_set_gravity(m, g);
+    const double f1 = dyn_body_freq_hz(m, body, 0);
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1.0 / (40 * f1);
+    o.newton_tol = 1e-9;   /* 1e-10 stalls at 1.3e-10: round-off of a stiff arm at rest */
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    double x0[3], x[3];
+    if (!s) goto done;
+    dyn_point_position(s, pt, x0);
+    const double t_end = 8.0 / f1;   /* e^-50 of the first mode's start */
+    while (dyn_sim_time(s) < t_end - 1e-12)
+        if (dyn_sim_step(s, t_end, ctx)) {
+            step_failed();
+            break;
+        }
+    dyn_point_position(s, pt, x);
+    double err = 0.0, nfe = 0.0;
+    for (int i = 0; i < 3; i++) {
+        err += (x[i] - x0[i] - sag_fe[i]) * (x[i] - x0[i] - sag_fe[i]);
+        nfe += sag_fe[i] * sag_fe[i];
+    }
+    err = sqrt(err / nfe);
+    EXPECT_NEAR(err, 0.0, 0.0, 0.01);
+    /* mid-span (interior) node through the recovery rows: the modal part */
+    double emid = 0.0, nmid = 0.0, um[3] = {0, 0, 0};
+    {
+        const dyn__body *bd = &m->bodies[body];
+        const double *qf = dyn_sim_q(s) + dyn_body_offset(m, body) + 7;
+        double row[64];
+        for (int c = 0; c < 3; c++) {
+            EXPECT(dyn__recovery_row(bd, mid, c + 1, row));
+            for (size_t j = 0; j < bd->nf; j++) um[c] += row[j] * qf[j];
+        }
+        for (int c = 0; c < 3; c++) {
+            emid += (um[c] - umid[c]) * (um[c] - umid[c]);
+            nmid += umid[c] * umid[c];
+        }
+        emid = sqrt(emid / nmid);
+    }
+    EXPECT_NEAR(emid, 0.0, 0.0, 0.01);
+    fprintf(stderr, "static sag of the RBE2-clamped solid cantilever in a turned pose (f1 = %.1f Hz, "
+            "%zu modes): tip displacement (%.4g %.4g %.4g) um, full FE (%.4g %.4g %.4g) um, "
+            "error %.2g relative (a boundary node: static condensation is exact there); "
+            "mid-span node (%.4g %.4g %.4g) um body frame, full FE (%.4g %.4g %.4g), error %.2g\n",
+            f1, dyn_body_nelastic(m, body), 1e6 * (x[0] - x0[0]), 1e6 * (x[1] - x0[1]),
+            1e6 * (x[2] - x0[2]), 1e6 * sag_fe[0], 1e6 * sag_fe[1], 1e6 * sag_fe[2], err,
+            1e6 * um[0], 1e6 * um[1], 1e6 * um[2], 1e6 * umid[0], 1e6 * umid[1], 1e6 * umid[2],
+            emid);
+done:
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+    bar_free(&b);
+}
+
 int main(void)
 {
     ctx = fx_ctx_create();
@@ -777,6 +979,7 @@ int main(void)
     test_rigid_limit();
     test_free_floating();
     test_spinning_vs_planar();
+    test_static_sag();
     fx_ctx_destroy(&ctx);
     return fx_test_done("dyn_spatial_flex");
 }
