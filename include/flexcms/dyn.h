@@ -186,6 +186,15 @@ FX_NODISCARD fx_code dyn_add_point_force(dyn_model *m, size_t point, const char 
 FX_NODISCARD fx_code dyn_add_spring(dyn_model *m, const char *name, size_t pa, size_t pb,
                                     double k, double c, double L0, fx_ctx *ctx);
 
+/* A torsional spring-damper between the coordinates of joints ja (the
+ * motor side) and jb (the link side) through a gear ratio r: torque
+ * k (r q_a - q_b) + c (r qd_a - qd_b) on jb and -r times it on ja (a motor
+ * rotor with its own inertia behind a flexible gearbox).  Both joints need
+ * a coordinate (revolute, prismatic, cylindrical). */
+FX_NODISCARD fx_code dyn_add_joint_coupling(dyn_model *m, const char *name, size_t ja,
+                                            size_t jb, double ratio, double k, double c,
+                                            fx_ctx *ctx);
+
 /* Strain gauge on a flexible body modelled with planar beams: between
  * recovered nodes n1 and n2 (body coordinates x1, x2 of the undeformed
  * element), at xi in [0, 1] from n1, fibre offset y from the beam axis.

@@ -509,6 +509,28 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
                 }
         }
     }
+    /* Joint couplings: V = k e^2 / 2, e = r q_a - q_b, Q = -k e grad e. */
+    double *G2 = G + nq;
+    for (size_t ci = 0; ci < m->ncouplings; ci++) {
+        const dyn__coupling *cp = &m->couplings[ci];
+        double ra, rb;
+        const dyn__joint *ja = &m->joints[cp->ja], *jb = &m->joints[cp->jb];
+        dyn__point_kin(m, ja->pa, q, v, 0, &ka);
+        dyn__point_kin(m, ja->pb, q, v, 0, &kb);
+        const double sa = joint_coord_grad(m, ja, &ka, &kb, nq, G2, &ra, NULL);
+        dyn__point_kin(m, jb->pa, q, v, 0, &ka);
+        dyn__point_kin(m, jb->pb, q, v, 0, &kb);
+        const double sb = joint_coord_grad(m, jb, &ka, &kb, nq, G, &rb, NULL);
+        for (size_t i = 0; i < nq; i++) G[i] = cp->ratio * G2[i] - G[i];   /* grad e */
+        const double f = cp->k * (cp->ratio * sa - sb) + cp->c * (cp->ratio * ra - rb);
+        for (size_t i = 0; i < nq; i++) Q[i] -= f * G[i];
+        if (Kt)
+            for (size_t c2 = 0; c2 < nq; c2++)
+                for (size_t r = 0; r < nq; r++) {
+                    Kt[r + nq * c2] += cp->k * G[r] * G[c2];
+                    Ct[r + nq * c2] += cp->c * G[r] * G[c2];
+                }
+    }
     /* Point forces: Q += J' F. */
     for (size_t fi = 0; fi < m->npforces; fi++) {
         const dyn__pforce *f = &m->pforces[fi];

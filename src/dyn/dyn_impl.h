@@ -107,6 +107,15 @@ typedef struct dyn__spring {
     double k, c, L0;
 } dyn__spring;
 
+/* A torsional spring-damper between two joint coordinates through a gear
+ * ratio: torque k (r q_a - q_b) + c (r qd_a - qd_b) on joint b, -r times
+ * it on joint a. */
+typedef struct dyn__coupling {
+    char name[64];
+    size_t ja, jb;
+    double ratio, k, c;
+} dyn__coupling;
+
 typedef struct dyn__gauge {
     char name[64];
     size_t body;
@@ -121,6 +130,7 @@ struct dyn_model {
     dyn__joint *joints;  size_t njoints, cap_joints;
     dyn__pforce *pforces; size_t npforces, cap_pforces;
     dyn__spring *springs; size_t nsprings, cap_springs;
+    dyn__coupling *couplings; size_t ncouplings, cap_couplings;
     dyn__gauge *gauges;  size_t ngauges, cap_gauges;
     double gravity[3];
     int frozen;              /* a simulation exists: no more edits            */

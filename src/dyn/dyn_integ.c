@@ -1093,6 +1093,12 @@ void dyn_sim_energy(const dyn_sim *s, dyn_energy *e)
                                (pb[2] - pa[2]) * (pb[2] - pa[2])) - sp->L0;
         e->spring += 0.5 * sp->k * dL * dL;
     }
+    for (size_t ci = 0; ci < m->ncouplings; ci++) {
+        const dyn__coupling *cp = &m->couplings[ci];
+        const double d = cp->ratio * dyn__joint_coord(m, cp->ja, s->q, NULL, NULL, s->ws) -
+                         dyn__joint_coord(m, cp->jb, s->q, NULL, NULL, s->ws);
+        e->spring += 0.5 * cp->k * d * d;
+    }
     e->total = e->kinetic + e->strain + e->gravity + e->spring;
 }
 

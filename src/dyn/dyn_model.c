@@ -103,6 +103,7 @@ void dyn_model_destroy(dyn_model **pm)
     free(m->joints);
     free(m->pforces);
     free(m->springs);
+    free(m->couplings);
     free(m->gauges);
     free(m);
     *pm = NULL;
@@ -1192,6 +1193,33 @@ fx_code dyn_add_spring(dyn_model *m, const char *name, size_t pa, size_t pb, dou
     s->k = k;
     s->c = c;
     s->L0 = L0;
+    return FX_OK;
+}
+
+fx_code dyn_add_joint_coupling(dyn_model *m, const char *name, size_t ja, size_t jb,
+                               double ratio, double k, double c, fx_ctx *ctx)
+{
+    if (check_editable(m, ctx) || check_name("joint coupling", name, ctx))
+        return fx_ctx_code(ctx);
+    if (ja >= m->njoints || jb >= m->njoints || ja == jb)
+        return FX_FAIL(ctx, FX_EINVAL, "joint coupling '%s': needs two distinct joints", name);
+    for (int i = 0; i < 2; i++) {
+        const dyn__joint *j = &m->joints[i ? jb : ja];
+        if (j->type == DYN_FIXED || j->type == DYN_SPHERICAL || j->type == DYN_UNIVERSAL)
+            return FX_FAIL(ctx, FX_EINVAL, "joint coupling '%s': joint '%s' has no coordinate",
+                           name, j->name);
+    }
+    if (!(k >= 0 && c >= 0 && isfinite(ratio) && ratio != 0))
+        return FX_FAIL(ctx, FX_EINVAL, "joint coupling '%s': stiffness and damping must be >= 0 "
+                       "and the ratio finite and not 0", name);
+    dyn__coupling *cp = PUSH(m, couplings, ctx);
+    if (!cp) return fx_ctx_code(ctx);
+    strcpy(cp->name, name);
+    cp->ja = ja;
+    cp->jb = jb;
+    cp->ratio = ratio;
+    cp->k = k;
+    cp->c = c;
     return FX_OK;
 }
 

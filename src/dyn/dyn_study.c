@@ -829,6 +829,34 @@ static fx_code read_loads(rd *r, struct fy_node *root)
             dyn_add_point_force(r->st->m, p, fx, fy, w, r->ctx))
             return fx_ctx_code(r->ctx);
     }
+    struct fy_node *cs = get(root, "couplings");
+    if (cs && fy_node_get_type(cs) != FYNT_SEQUENCE)
+        return fail_at(r, cs, "couplings: expected a list of {name, joints, ratio, stiffness, "
+                       "damping}");
+    for (int i = 0; cs && i < fy_node_sequence_item_count(cs); i++) {
+        struct fy_node *c = fy_node_sequence_get_by_index(cs, i);
+        static const char *const keys[] = {"name", "joints", "ratio", "stiffness", "damping",
+                                           NULL};
+        const char *name = NULL;
+        double ratio = 1.0, k = 0.0, d = 0.0;
+        size_t jj[2];
+        struct fy_node *jn = get(c, "joints");
+        if (check_keys(r, c, "coupling", keys) || str(r, c, "name", "coupling", &name, 1))
+            return fx_ctx_code(r->ctx);
+        if (!jn || fy_node_get_type(jn) != FYNT_SEQUENCE || fy_node_sequence_item_count(jn) != 2)
+            return fail_at(r, jn ? jn : c, "coupling: joints: expected [motor, link]");
+        for (int k2 = 0; k2 < 2; k2++) {
+            const char *s2 = scalar(fy_node_sequence_get_by_index(jn, k2));
+            if (!s2 || !dyn_joint_find(r->st->m, s2, &jj[k2]))
+                return fail_at(r, fy_node_sequence_get_by_index(jn, k2), "coupling: no joint "
+                               "'%s'", s2 ? s2 : "?");
+        }
+        if (opt_num(r, c, "ratio", "coupling", &ratio) ||
+            req_num(r, c, "stiffness", "coupling", &k) || opt_num(r, c, "damping", "coupling", &d))
+            return fx_ctx_code(r->ctx);
+        if (dyn_add_joint_coupling(r->st->m, name, jj[0], jj[1], ratio, k, d, r->ctx))
+            return relocate(r, c);
+    }
     struct fy_node *pl = get(root, "payload");
     for (int i = 0; pl && i < fy_node_sequence_item_count(pl); i++) {
         struct fy_node *p = fy_node_sequence_get_by_index(pl, i);
@@ -1202,7 +1230,7 @@ fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
     struct fy_node *root = fy_document_root(doc);
     static const char *const keys[] = {"title", "dim", "ground", "bodies", "arm", "joints",
                                        "drivers", "initial", "gravity", "forces", "payload",
-                                       "springs", "analysis", "outputs", NULL};
+                                       "springs", "couplings", "analysis", "outputs", NULL};
     if (!root) {
         rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "the study file is empty");
         goto done;

@@ -303,6 +303,65 @@ static void test_flexible_joint(void)
     dyn_model_destroy(&m);
 }
 
+/* A motor rotor (Jm) and a link (JL) on their own revolute joints, coupled
+ * by a gearbox of ratio N and stiffness k: e = N qm - qL obeys
+ * e'' = -k (N^2 / Jm + 1 / JL) e, and Jm qm + N JL qL is constant. */
+static void test_coupling(void)
+{
+    const double Jm = 0.05, JL = 0.5, N = 10.0, k = 100.0, qL0 = 0.1;
+    const double w = sqrt(k * (N * N / Jm + 1 / JL)), P = N * JL * qL0;
+    dyn_model *m = NULL;
+    EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
+    if (!m) return;
+    dyn_rigid rm = {0.5, {0, 0, 0}, 0.0, {Jm, Jm, Jm, 0, 0, 0}};
+    dyn_rigid rl = {3.0, {0, 0, 0}, 0.0, {0.3, 0.4, JL, 0, 0, 0}};
+    dyn_pose p1 = {{0, 0, 0}, 0.0, {1, 0, 0, 0}}, p2 = {{1, 0, 0}, 0.0, {1, 0, 0, 0}};
+    const double x1[3] = {1, 0, 0};
+    size_t bm, bl, g1, g2, c1, c2, jm, jl;
+    EXPECT_OK(ctx, dyn_add_rigid(m, "rotor", &rm, &p1, &bm, ctx));
+    EXPECT_OK(ctx, dyn_add_rigid(m, "link", &rl, &p2, &bl, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "g1", Z3, &g1, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "g2", x1, &g2, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, bm, "rotor.c", Z3, &c1, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, bl, "link.c", Z3, &c2, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "motor", g1, c1, EZ, &jm, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "axis", g2, c2, EZ, &jl, ctx));
+    EXPECT_OK(ctx, dyn_add_joint_coupling(m, "gear", jm, jl, N, k, 0.0, ctx));
+    EXPECT(dyn_add_joint_coupling(m, "bad", jm, jm, N, k, 0.0, ctx) != FX_OK);
+    fx_ctx_clear(ctx);
+    EXPECT_OK(ctx, dyn_joint_initial(m, jm, 0.0, 0.0, ctx));
+    EXPECT_OK(ctx, dyn_joint_initial(m, jl, qL0, 0.0, ctx));
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 5e-5;
+    o.rho_inf = 1.0;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    double err = 0.0, E0 = 0.0, eerr = 0.0;
+    dyn_energy e;
+    if (s) {
+        dyn_sim_energy(s, &e);
+        E0 = e.total;
+        EXPECT_NEAR(E0, 0.5 * k * qL0 * qL0, 1e-12, 0.0);
+    }
+    for (int i = 1; s && i <= 10 && advance(s, 0.005 * i); i++) {
+        const double t = 0.005 * i, ee = -qL0 * cos(w * t);
+        const double qL = (N * P / Jm - ee) / (1 + N * N * JL / Jm), qm = (P - N * JL * qL) / Jm;
+        err = fmax(err, fabs(dyn_joint_coord(s, jl) - qL) + fabs(dyn_joint_coord(s, jm) - qm) / N);
+        dyn_sim_energy(s, &e);
+        eerr = fmax(eerr, fabs(e.total - E0) / E0);
+    }
+    fprintf(stderr, "motor rotor and link through a gearbox (N 10, %.1f Hz), 0.05 s, h 5e-5, "
+            "rho_inf 1: max angle error %.3g rad (link amplitude %.3g), energy drift %.3g\n",
+            w / (2 * M_PI), err, qL0 / (1 + N * N * JL / Jm), eerr);
+    /* the trapezoidal rule's phase error, (w h)^2 / 12 per radian: 1e-5 of
+     * the 0.1 rad deflection after 22 rad */
+    EXPECT(err < 1e-4 * qL0);
+    EXPECT(eerr < 1e-6);
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
 /* A table from q = 0.2 + 0.5 t - 0.8 t^2 + 0.9 t^3 at uneven times, with its
  * exact end slopes: the clamped spline is that cubic. */
 static void test_table(void)
@@ -433,6 +492,7 @@ int main(void)
     test_bead();
     test_universal();
     test_flexible_joint();
+    test_coupling();
     test_table();
     test_point_mass();
     test_fixed_reaction();
