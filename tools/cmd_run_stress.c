@@ -76,98 +76,7 @@ fx_code run_gauge_elements(const run_plan *p, const char *model, long *elem, dou
     return FX_OK;
 }
 
-/* ---- history.csv ------------------------------------------------------ */
-typedef struct hist {
-    size_t ncol, nrow;
-    char **name;                 /* ncol names without the unit        */
-    double *v;                   /* nrow x ncol, row-major             */
-} hist;
-
-static void hist_free(hist *h)
-{
-    for (size_t i = 0; i < h->ncol; i++) free(h->name[i]);
-    free(h->name);
-    free(h->v);
-    memset(h, 0, sizeof *h);
-}
-
-static long hist_col(const hist *h, const char *name)
-{
-    for (size_t i = 0; i < h->ncol; i++)
-        if (!strcmp(h->name[i], name)) return (long)i;
-    return -1;
-}
-
-static fx_code hist_read(const char *path, hist *h, fx_ctx *ctx)
-{
-    memset(h, 0, sizeof *h);
-    FILE *fp = fopen(path, "r");
-    if (!fp) return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open: %s", strerror(errno));
-    size_t cap = 1 << 16, len;
-    char *line = malloc(cap);
-    size_t rcap = 0;
-    long ln = 0;
-    fx_code rc = FX_OK;
-    if (!line) {
-        fclose(fp);
-        return FX_FAIL(ctx, FX_ENOMEM, "%s", path);
-    }
-    while (fgets(line, (int)cap, fp)) {
-        ln++;
-        len = strlen(line);
-        if (len + 1 == cap && line[len - 1] != '\n') {
-            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "line longer than %zu characters", cap);
-            break;
-        }
-        while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = 0;
-        if (line[0] == '#' || !len) continue;
-        if (!h->name) {               /* the header: NAME (UNIT),... */
-            size_t nc = 1;
-            for (char *s = line; *s; s++) nc += *s == ',';
-            h->name = calloc(nc, sizeof *h->name);
-            if (!h->name) {
-                rc = FX_FAIL(ctx, FX_ENOMEM, "%s", path);
-                break;
-            }
-            char *save = NULL;
-            for (char *t = strtok_r(line, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-                char *paren = strstr(t, " (");
-                if (paren) *paren = 0;
-                h->name[h->ncol++] = strdup(t);
-            }
-            continue;
-        }
-        if (h->nrow == rcap) {
-            rcap = rcap ? 2 * rcap : 1024;
-            double *v = realloc(h->v, rcap * h->ncol * sizeof *v);
-            if (!v) {
-                rc = FX_FAIL(ctx, FX_ENOMEM, "%s", path);
-                break;
-            }
-            h->v = v;
-        }
-        char *s = line, *end;
-        for (size_t c = 0; c < h->ncol; c++) {
-            errno = 0;
-            double x = strtod(s, &end);
-            if (end == s) {
-                rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "column %zu: expected a number", c + 1);
-                break;
-            }
-            h->v[h->nrow * h->ncol + c] = x;
-            s = *end == ',' ? end + 1 : end;
-        }
-        if (rc) break;
-        h->nrow++;
-    }
-    free(line);
-    fclose(fp);
-    if (!rc && (!h->name || h->nrow < 3))
-        rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "expected a header and at least 3 samples");
-    if (rc) hist_free(h);
-    return rc;
-}
-
+/* ---- history.csv: run_hist_read in run.h -------------------------------- */
 /* ---- the gauges ------------------------------------------------------- */
 static double von_mises(const double s[6])
 {
@@ -238,7 +147,7 @@ static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
                        const char *hist_path, int ni, recov *out, fx_ctx *ctx)
 {
     dyn_study *st = NULL;
-    hist h = {0};
+    run_hist h = {0};
     double *buf = NULL;
     memset(out, 0, sizeof *out);
     fx_log_level lv = fx_ctx_verbosity(ctx);
@@ -246,7 +155,7 @@ static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
     fx_code rc = dyn_study_read(study, &st, ctx);
     fx_ctx_set_verbosity(ctx, lv);
     if (rc) return rc;
-    if ((rc = hist_read(hist_path, &h, ctx))) goto done;
+    if ((rc = run_hist_read(hist_path, &h, ctx))) goto done;
     dyn_model *m = dyn_study_model(st);
     size_t b;
     if (!dyn_body_find(m, p->stress_body, &b) || !dyn_body_basis(m, b)) {
@@ -265,13 +174,13 @@ static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
     for (size_t j = 0; j < nf; j++) {
         char nm[128];
         snprintf(nm, sizeof nm, "%s.q%zu", p->stress_body, j + 1);
-        if ((qcol[j] = hist_col(&h, nm)) < 0) {
+        if ((qcol[j] = run_hist_col(&h, nm)) < 0) {
             rc = FX_FAIL_IN(ctx, FX_EINVAL, hist_path, 0, "stress: no channel %s: the study "
                             "needs 'modal %s' in outputs.channels", nm, p->stress_body);
             goto done;
         }
     }
-    if (p->stress_against[0] && (xcol = hist_col(&h, p->stress_against)) < 0) {
+    if (p->stress_against[0] && (xcol = run_hist_col(&h, p->stress_against)) < 0) {
         rc = FX_FAIL_IN(ctx, FX_EINVAL, hist_path, 0, "stress: against: no channel '%s'",
                         p->stress_against);
         goto done;
@@ -346,7 +255,7 @@ static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
 done:
     if (rc) recov_free(out);
     free(buf);
-    hist_free(&h);
+    run_hist_free(&h);
     dyn_study_destroy(&st);
     return rc;
 }

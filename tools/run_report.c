@@ -1,5 +1,6 @@
 /* flexcms run: the results of a pipeline as report.md, results.json, CSV
  * tables and SVG plots, from the stages' --json outputs. */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,6 +9,105 @@
 #include "flexcms/io.h"
 #include "fx_config.h"
 #include "run.h"
+
+/* ---- history.csv (flexcms simulate) ------------------------------------- */
+void run_hist_free(run_hist *h)
+{
+    for (size_t i = 0; i < h->ncol; i++) {
+        free(h->name[i]);
+        if (h->unit) free(h->unit[i]);
+    }
+    free(h->name);
+    free(h->unit);
+    free(h->v);
+    memset(h, 0, sizeof *h);
+}
+
+long run_hist_col(const run_hist *h, const char *name)
+{
+    for (size_t i = 0; i < h->ncol; i++)
+        if (!strcmp(h->name[i], name)) return (long)i;
+    return -1;
+}
+
+fx_code run_hist_read(const char *path, run_hist *h, fx_ctx *ctx)
+{
+    memset(h, 0, sizeof *h);
+    FILE *fp = fopen(path, "r");
+    if (!fp) return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open: %s", strerror(errno));
+    size_t cap = 1 << 16, len;
+    char *line = malloc(cap);
+    size_t rcap = 0;
+    long ln = 0;
+    fx_code rc = FX_OK;
+    if (!line) {
+        fclose(fp);
+        return FX_FAIL(ctx, FX_ENOMEM, "%s", path);
+    }
+    while (fgets(line, (int)cap, fp)) {
+        ln++;
+        len = strlen(line);
+        if (len + 1 == cap && line[len - 1] != '\n') {
+            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "line longer than %zu characters", cap);
+            break;
+        }
+        while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = 0;
+        if (line[0] == '#' || !len) continue;
+        if (!h->name) {               /* the header: NAME (UNIT),... */
+            size_t nc = 1;
+            for (char *s = line; *s; s++) nc += *s == ',';
+            h->name = calloc(nc, sizeof *h->name);
+            h->unit = calloc(nc, sizeof *h->unit);
+            if (!h->name || !h->unit) {
+                rc = FX_FAIL(ctx, FX_ENOMEM, "%s", path);
+                break;
+            }
+            char *save = NULL;
+            for (char *t = strtok_r(line, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+                char *paren = strstr(t, " (");
+                const char *u = "";
+                if (paren) {
+                    *paren = 0;
+                    u = paren + 2;
+                    char *close = strrchr(paren + 2, ')');
+                    if (close) *close = 0;
+                }
+                h->unit[h->ncol] = strdup(u);
+                h->name[h->ncol++] = strdup(t);
+            }
+            continue;
+        }
+        if (h->nrow == rcap) {
+            rcap = rcap ? 2 * rcap : 1024;
+            double *v = realloc(h->v, rcap * h->ncol * sizeof *v);
+            if (!v) {
+                rc = FX_FAIL(ctx, FX_ENOMEM, "%s", path);
+                break;
+            }
+            h->v = v;
+        }
+        char *s = line, *end;
+        for (size_t c = 0; c < h->ncol; c++) {
+            errno = 0;
+            double x = strtod(s, &end);
+            if (end == s) {
+                rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "column %zu: expected a number", c + 1);
+                break;
+            }
+            h->v[h->nrow * h->ncol + c] = x;
+            s = *end == ',' ? end + 1 : end;
+        }
+        if (rc) break;
+        h->nrow++;
+    }
+    free(line);
+    fclose(fp);
+    if (!rc && (!h->name || h->nrow < 3))
+        rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "expected a header and at least 3 samples");
+    if (rc) run_hist_free(h);
+    return rc;
+}
+
 
 /* ---- JSON access ------------------------------------------------------ */
 struct fy_document *run_json_load(const char *path)
@@ -349,7 +449,78 @@ static fx_code write_modes(const run_plan *p, const char *dir, struct fy_documen
     return FX_OK;
 }
 
-static fx_code write_channels(const char *dir, struct fy_document *sim, FILE *md, fx_ctx *ctx)
+/* The plot channels of a study file (outputs.plot), up to max; the
+ * document is returned for the strings' lifetime. */
+static size_t study_plot(const char *study, const char **want, size_t max,
+                         struct fy_document **doc)
+{
+    struct fy_parse_cfg cfg = {0};
+    cfg.flags = FYPCF_QUIET;
+    size_t nw = 0;
+    *doc = study && study[0] ? fy_document_build_from_file(&cfg, study) : NULL;
+    struct fy_node *pl = *doc ? run_json_get(*doc, "/outputs/plot") : NULL;
+    void *it = NULL;
+    struct fy_node *item;
+    if (pl && fy_node_is_scalar(pl)) want[nw++] = fy_node_get_scalar0(pl);
+    while (pl && fy_node_is_sequence(pl) && nw < max && (item = fy_node_sequence_iterate(pl, &it)))
+        if (fy_node_is_scalar(item)) want[nw++] = fy_node_get_scalar0(item);
+    return nw;
+}
+
+/* history.svg: the study's plot channels (outputs.plot, else its first
+ * channel) over the whole run, from simulate/history.csv. */
+static fx_code history_plot(const char *dir, const char *study, FILE *md, fx_ctx *ctx)
+{
+    char path[PATH_MAX + 32];
+    const char *want[8];
+    struct fy_document *sd = NULL;
+    size_t nw = study_plot(study, want, 8, &sd);
+    run_hist h;
+    snprintf(path, sizeof path, "%s/simulate/history.csv", dir);
+    fx_code rc = run_hist_read(path, &h, ctx);
+    if (rc) {
+        if (sd) fy_document_destroy(sd);
+        return rc;
+    }
+    if (!nw && h.ncol > 1) want[nw++] = h.name[1];
+    double *y = malloc((nw + 1) * h.nrow * sizeof *y);
+    run_series s[8];
+    size_t ns = 0;
+    const char *unit = "";
+    for (size_t k = 0; y && k < nw; k++) {
+        long c = run_hist_col(&h, want[k]);
+        if (c < 0) continue;
+        for (size_t i = 0; i < h.nrow; i++) y[ns * h.nrow + i] = h.v[i * h.ncol + (size_t)c];
+        s[ns].label = h.name[c];
+        s[ns].y = y + ns * h.nrow;
+        if (!ns) unit = h.unit[c];
+        ns++;
+    }
+    double *t = y ? y + nw * h.nrow : NULL;
+    for (size_t i = 0; t && i < h.nrow; i++) t[i] = h.v[i * h.ncol];
+    /* at most about 4000 points a curve: every stride-th sample */
+    size_t stride = (h.nrow + 3999) / 4000, np = 0;
+    for (size_t i = 0; t && stride > 1 && i < h.nrow; i += stride, np++) {
+        t[np] = t[i];
+        for (size_t k = 0; k < ns; k++) y[k * h.nrow + np] = y[k * h.nrow + i];
+    }
+    if (stride <= 1) np = h.nrow;
+    if (!y) rc = FX_FAIL(ctx, FX_ENOMEM, "history plot");
+    else if (ns) {
+        char yl[96];
+        snprintf(yl, sizeof yl, "%s", unit[0] && strcmp(unit, "-") ? unit : s[0].label);
+        snprintf(path, sizeof path, "%s/history.svg", dir);
+        rc = run_svg_plot(path, "time histories", "t (s)", yl, t, np, s, ns, 0, ctx);
+        if (!rc) fputs("\n![time histories](history.svg)\n", md);
+    }
+    free(y);
+    run_hist_free(&h);
+    if (sd) fy_document_destroy(sd);
+    return rc;
+}
+
+static fx_code write_channels(const char *dir, const char *study, struct fy_document *sim,
+                              FILE *md, fx_ctx *ctx)
 {
     struct fy_node *ch = run_json_get(sim, "/channels");
     double w[2] = {NAN, NAN}, steps = NAN, sps = NAN;
@@ -397,11 +568,14 @@ static fx_code write_channels(const char *dir, struct fy_document *sim, FILE *md
     }
     if (qmore[0]) fprintf(md, "| %s | | (in `channels.csv`) | | |\n", qmore);
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
-    snprintf(path, sizeof path, "%s/simulate/plot.svg", dir);
-    FILE *t = fopen(path, "r");
-    if (t) {
-        fclose(t);
-        fputs("\n![time histories](simulate/plot.svg)\n", md);
+    if (history_plot(dir, study, md, ctx)) {
+        fx_ctx_clear(ctx);      /* the plot is a convenience: the table stands */
+        snprintf(path, sizeof path, "%s/simulate/plot.svg", dir);
+        FILE *t = fopen(path, "r");
+        if (t) {
+            fclose(t);
+            fputs("\n![time histories](simulate/plot.svg)\n", md);
+        }
     }
     const char *anim = run_json_str(sim, "/files/animation");
     if (anim) fputs("\nParaView animation of the mechanism: `simulate/animation.pvd`.\n", md);
@@ -532,6 +706,107 @@ static void write_timings(FILE *md, const run_stage *st, size_t nst)
             "those of their last run.\n", total);
 }
 
+/* "At a glance": the headline numbers of every stage, before the details. */
+static void write_glance(const run_plan *p, const run_stage *st, size_t nst, const char *study,
+                         FILE *md)
+{
+    struct fy_document *as = doc_of(st, nst, "assemble"), *re = doc_of(st, nst, "reduce");
+    struct fy_document *cm = doc_of(st, nst, "compare"), *sm = doc_of(st, nst, "simulate");
+    struct fy_document *sd = doc_of(st, nst, "stress"), *eg = doc_of(st, nst, "modes");
+    fputs("\n\n## At a glance\n\n", md);
+    double v, dofs = NAN, mass[3] = {NAN, NAN, NAN};
+    if (as) {
+        run_json_num(as, "/dofs", &dofs);
+        run_json_nums(as, "/mass", mass, 3);
+        fprintf(md, "- **Model**: %.0f DOFs, mass %.6g", dofs, mass[0]);
+        if (p->mass_ref > 0)
+            fprintf(md, " (%+.1e against %s)", (mass[0] - p->mass_ref) / p->mass_ref,
+                    p->mass_what[0] ? p->mass_what : "the reference");
+        fputs(".\n", md);
+    }
+    if (eg) {
+        double f[MAXF], rigid = 0;
+        size_t n = run_json_nums(eg, "/frequencies_hz", f, MAXF);
+        run_json_num(eg, "/rigid_body_modes", &rigid);
+        const char *cert = run_json_str(eg, "/certified");
+        if ((size_t)rigid < n)
+            fprintf(md, "- **Full model**: first elastic mode %.5g Hz%s.\n", f[(size_t)rigid],
+                    cert && !strcmp(cert, "true") ? " (certified by a Sturm count)" : "");
+    }
+    if (re) {
+        double nb = NAN, nm = NAN;
+        run_json_num(re, "/nb", &nb);
+        run_json_num(re, "/nm", &nm);
+        fprintf(md, "- **Reduced body**: %.0f coordinates (%.0f interface DOFs + %.0f modes)",
+                nb + nm, nb, nm);
+        if (cm) {
+            double e[MAXF], full[MAXF], red[MAXF], rigid = 0, worst = 0;
+            size_t n = run_json_nums(cm, "/rel_error", e, MAXF);
+            size_t nf = run_json_nums(cm, "/full_hz", full, MAXF);
+            size_t nr = run_json_nums(cm, "/reduced_hz", red, MAXF);
+            run_json_num(cm, "/rigid_modes", &rigid);
+            for (size_t i = (size_t)rigid; i < n; i++)
+                if (isfinite(e[i])) worst = fmax(worst, fabs(e[i]));
+            size_t k = (size_t)rigid;
+            double fixed = 0;
+            run_json_num(cm, "/fixed", &fixed);
+            if (k < nf && k < nr)
+                fprintf(md, "; against the full model%s: first elastic mode %.5g Hz (full "
+                        "%.5g Hz), largest frequency error %.1e over %zu modes",
+                        fixed > 0 ? " with the same DOFs fixed" : " (free-free)", red[k],
+                        full[k], worst, n - k);
+        }
+        fputs(".\n", md);
+    }
+    if (sm) {
+        double steps = NAN, wall = NAN, w[2] = {NAN, NAN};
+        run_json_num(sm, "/steps", &steps);
+        run_json_num(sm, "/integration_wall_s", &wall);
+        run_json_nums(sm, "/window", w, 2);
+        fprintf(md, "- **Simulation**: %.0f steps in %.3g s", steps, wall);
+        const char *want[8];
+        struct fy_document *doc = NULL;
+        size_t nw = study_plot(study, want, 8, &doc);
+        int any = 0;
+        for (size_t k = 0; k < nw; k++) {
+            double pk = channel_value(sm, want[k], "/peak"), rms = channel_value(sm, want[k],
+                                                                             "/rms");
+            if (isnan(pk)) continue;
+            fprintf(md, "; %s peak %.4g, RMS %.4g", want[k], pk, rms);
+            any = 1;
+        }
+        if (any) fprintf(md, " (t = %g .. %g s)", w[0], w[1]);
+        if (doc) fy_document_destroy(doc);
+        fputs(".\n", md);
+    }
+    struct fy_node *gs = run_json_get(sd, "/gauges");
+    void *it = NULL;
+    struct fy_node *g;
+    const char *qs = run_json_str(sd, "/quasi_static");
+    const char *qn = qs && !strcmp(qs, "slow run") ? "qs" : "ni";
+    while (gs && fy_node_is_sequence(gs) && (g = fy_node_sequence_iterate(gs, &it))) {
+        struct fy_node *nn = fy_node_by_path(g, "/name", FY_NT, FYNWF_DONT_FOLLOW);
+        const char *name = nn ? fy_node_get_scalar0(nn) : "?";
+        char a[160], b[160];
+        snprintf(a, sizeof a, "%s.stress_xx", name);
+        snprintf(b, sizeof b, "%s.%s.stress_xx", name, qn);
+        double pk = channel_value(sd, a, "/peak"), q = channel_value(sd, b, "/peak");
+        snprintf(a, sizeof a, "%s.strain_xx", name);
+        fprintf(md, "- **Gauge %s**: peak sigma_xx %.4g MPa, RMS strain %.4g", name, pk / 1e6,
+                channel_value(sd, a, "/rms"));
+        if (qs && strcmp(qs, "none"))
+            fprintf(md, "; quasi-static peak %.4g MPa, vibration / quasi-static %.3f", q / 1e6,
+                    pk / q);
+        fputs(".\n", md);
+    }
+    for (size_t k = 0; k < p->ncref && (sm || sd); k++) {
+        v = channel_value(sm, p->cref[k].name, "/rms");
+        if (isnan(v)) v = channel_value(sd, p->cref[k].name, "/rms");
+        fprintf(md, "- **%s RMS** %.4g against %.4g, %s: %+.1f %%.\n", p->cref[k].name, v,
+                p->cref[k].rms, p->cref[k].what, 100 * (v - p->cref[k].rms) / p->cref[k].rms);
+    }
+}
+
 fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size_t nst,
                    fx_ctx *ctx)
 {
@@ -552,7 +827,13 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
             fprintf(md, "%s %s = %s", i ? "," : "", p->var[i].name, p->var[i].value);
         fputs(".", md);
     }
-    fputs("\n\n## Stages\n\n| stage | status | command |\n| --- | --- | --- |\n", md);
+    char study[PATH_MAX + 32];
+    snprintf(study, sizeof study, "%s/simulate.yaml", dir);
+    FILE *sf = fopen(study, "r");
+    if (sf) fclose(sf);
+    else snprintf(study, sizeof study, "%s", p->study);
+    write_glance(p, st, nst, study, md);
+    fputs("\n## Stages\n\n| stage | status | command |\n| --- | --- | --- |\n", md);
     for (size_t i = 0; i < nst; i++)
         fprintf(md, "| %s | %s | `%s` |\n", st[i].name, st[i].ran ? "ran" : "up to date",
                 st[i].command);
@@ -623,7 +904,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
         }
     }
     if (cm && (rc = write_frequencies(p, dir, cm, !eg, md, ctx))) goto fail;
-    if (sm && (rc = write_channels(dir, sm, md, ctx))) goto fail;
+    if (sm && (rc = write_channels(dir, study, sm, md, ctx))) goto fail;
     struct fy_document *sd = doc_of(st, nst, "stress");
     if (sd) write_stress(p, dir, sd, md);
     if (p->ncref && (sm || sd)) {

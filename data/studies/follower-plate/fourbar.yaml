@@ -52,4 +52,4 @@ outputs:
   every: 1                     # every step: the quasi-static response differentiates q
   window: [${= 120 / rpm}, ${= 180 / rpm}]
   channels: [angle A1, angle D, modal follower, reaction C, reaction D, energy]
-  plot: [C.fx, C.fy]
+  plot: [D.angle]              # the follower swinging 107 .. 138 degrees

@@ -5,8 +5,9 @@
 # held at node B by wrist joint J4 (prescribed at rest) and a 6 kg payload at
 # the tool.  flexcms run data/studies/irb6-arm/pipeline.yaml makes the body
 # (with a strain gauge near the elbow, gauge upper.1) and runs this study
-# with ${body}; with another mesh size the joint node ids change (flexcms
-# info BODY.h5 lists them: A at x = 0.05, B at 0.55).
+# with ${body} and ${node.A}, ${node.B}, the ids of the joint centre nodes it
+# made (they change with the mesh size; flexcms info BODY.h5 lists them: A
+# at x = 0.05, B at 0.55).
 title: "IRb6-like arm, flexible upper arm, 14 Hz joints, point-to-point move"
 dim: 3
 arm:
@@ -22,9 +23,9 @@ arm:
     - {name: lower, mass: 7.26, com: [-0.245, 0.01, 0.005], inertia: [0.0598, 0.306, 0.306]}
     # the box in its mesh coordinates: x along the arm, the bores along z;
     # DH frame 3 is at node B (x = 0.55)
-    - {name: upper, type: flexible, file: "${body}", reference: clamped, nodes: [2869],
+    - {name: upper, type: flexible, file: "${body}", reference: clamped, nodes: [${node.A}],
        modes: ${modes}, damping: {modal: [0.02]}, dh_origin: [0.55, 0, 0],
-       points: {j3: 2869, j4: 2870}}
+       points: {j3: ${node.A}, j4: ${node.B}}}
     - {name: wrist, mass: 3.12, com: [-0.1043, 0, 0], inertia: [0.0036, 0.0056, 0.0059]}
 payload: [{point: wrist.tool, mass: 6.0}]
 gravity: [0, 0, -9.81]

@@ -7,7 +7,7 @@
 # torques.  The rigid-link arm is arm-rigid.yaml (flexcms simulate).
 title: "IRb6-like arm (seed 002): flexible upper arm box in a three-link arm"
 parameters:
-  h: 0.02                  # mesh size (m); the study names node ids of h = 0.02
+  h: 0.02                  # mesh size (m)
   modes: 8                 # elastic modes of the upper arm kept in the arm
 model:
   geometry: ../irb6-upper-arm/arm.geo
