@@ -403,7 +403,7 @@ static fx_code run_case(runner *r)
         const char *in[] = {mtxK, mtxM, NULL}, *out[] = {csv, NULL};
         if ((rc = stage(r, "modes", &a, in, out, 1))) return rc;
     }
-    if (p->reduce && (p->stress || p->joints.n) &&
+    if (p->reduce && (p->ngauge || p->joints.n) &&
         (rc = run_gauge_elements(p, r->model, r->gauge_elem, r->gauge_xyz, r->gauge_xi,
                                  &r->max_node, r->ctx)))
         return rc;

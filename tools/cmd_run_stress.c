@@ -343,12 +343,13 @@ fx_code run_stress(const run_plan *p, const char *dir, const char *study, const 
     *json = NULL;
     snprintf(path, sizeof path, "%s/body.h5", dir);
     if ((rc = red_body_read(path, &rb, ctx))) return rc;
-    if (rb->ngauge != p->ngauge) {
+    if (rb->ngauge < p->ngauge) {
         rc = FX_FAIL_IN(ctx, FX_EINVAL, path, 0, "stress: body.h5 has %zu gauges, the pipeline "
                         "%zu", rb->ngauge, p->ngauge);
         goto done;
     }
-    const size_t ng = rb->ngauge;
+    /* the pipeline's gauges come first (reduce: args may add more) */
+    const size_t ng = p->ngauge;
     snprintf(path, sizeof path, "%s/simulate/history.csv", dir);
     if ((rc = recover(p, rb, study, path, p->quasi_static, &fast, ctx))) goto done;
     const size_t nt = fast.nt;

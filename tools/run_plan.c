@@ -236,12 +236,66 @@ static fx_code read_model(rd *r, struct fy_node *root)
     return FX_OK;
 }
 
+/* A list of up to max numbers; returns the count or -1 (error set). */
+static long nums(rd *r, struct fy_node *n, const char *what, double *v, size_t max)
+{
+    if (!n || !fy_node_is_sequence(n))
+        return fail(r, n, "%s: expected a list of numbers [x, y]", what, NULL), -1;
+    void *it = NULL;
+    struct fy_node *item;
+    size_t k = 0;
+    while ((item = fy_node_sequence_iterate(n, &it))) {
+        if (k == max) return fail(r, item, "%s: too many numbers", what, NULL), -1;
+        char *s = scalar(r, item, what);
+        if (!s) return -1;
+        int ok = fx_parse_double(s, &v[k]);
+        if (!ok) fail(r, item, "%s: expected a number, got '%s'", what, s);
+        free(s);
+        if (!ok) return -1;
+        k++;
+    }
+    return (long)k;
+}
+
+/* reduce.gauges: [{name, at: [x, y(, z)], xi: [..]}] */
+static fx_code read_gauges(rd *r, struct fy_node *g)
+{
+    static const char *const gkeys[] = {"name", "at", "xi", NULL};
+    run_plan *p = r->p;
+    fx_code rc;
+    if (!fy_node_is_sequence(g) || !fy_node_sequence_item_count(g))
+        return fail(r, g, "reduce: gauges: expected a list of {name, at: [x, y]}", NULL, NULL);
+    void *it = NULL;
+    struct fy_node *item;
+    while ((item = fy_node_sequence_iterate(g, &it))) {
+        if (p->ngauge == RUN_MAXGAUGE) return fail(r, item, "reduce: more than %s gauges", "8",
+                                                   NULL);
+        size_t k = p->ngauge++;
+        p->gauge_at[k][0] = p->gauge_at[k][1] = p->gauge_at[k][2] = 0;
+        p->gauge_xi[k][0] = p->gauge_xi[k][1] = p->gauge_xi[k][2] = NAN;
+        if ((rc = check_keys(r, item, "gauge", gkeys)) ||
+            (rc = str(r, item, "name", p->gauge_name[k], sizeof p->gauge_name[k])))
+            return rc;
+        if (!p->gauge_name[k][0]) return fail(r, item, "gauge: 'name' is required", NULL, NULL);
+        long c = nums(r, fy_node_mapping_lookup_by_string(item, "at", FY_NT), "gauge: at",
+                      p->gauge_at[k], 3);
+        if (c < 0) return fx_ctx_code(r->ctx);
+        if (c < 2) return fail(r, item, "gauge: at: expected [x, y] or [x, y, z]", NULL, NULL);
+        struct fy_node *xn = fy_node_mapping_lookup_by_string(item, "xi", FY_NT);
+        if (xn && nums(r, xn, "gauge: xi", p->gauge_xi[k], 3) != 3)
+            return fx_ctx_code(r->ctx) ? fx_ctx_code(r->ctx)
+                                       : fail(r, xn, "gauge: xi: expected 3 numbers", NULL,
+                                              NULL);
+    }
+    return FX_OK;
+}
+
 static fx_code read_stages(rd *r, struct fy_node *root)
 {
     static const char *const akeys[] = {"args", NULL};
     static const char *const mkeys[] = {"count", "fmax", "args", NULL};
     static const char *const rkeys[] = {"interface", "joints", "modes", "fmax", "recover",
-                                        "args", NULL};
+                                        "gauges", "args", NULL};
     static const char *const ckeys[] = {"fix", "sweep", "compare", "args", NULL};
     static const char *const skeys[] = {"study", "args", NULL};
     run_plan *p = r->p;
@@ -273,6 +327,8 @@ static fx_code read_stages(rd *r, struct fy_node *root)
             (rc = list(r, n, "args", &p->reduce_args)))
             return rc;
         if (!p->interface.n) return fail(r, n, "reduce: 'interface' is required", NULL, NULL);
+        struct fy_node *g = fy_node_mapping_lookup_by_string(n, "gauges", FY_NT);
+        if (g && (rc = read_gauges(r, g))) return rc;
         if ((p->modes >= 0) == (p->fmax > 0))
             return fail(r, n, "reduce: give exactly one of 'modes' and 'fmax'", NULL, NULL);
     }
@@ -306,31 +362,9 @@ static fx_code read_stages(rd *r, struct fy_node *root)
     return FX_OK;
 }
 
-/* A list of up to max numbers; returns the count or -1 (error set). */
-static long nums(rd *r, struct fy_node *n, const char *what, double *v, size_t max)
-{
-    if (!n || !fy_node_is_sequence(n))
-        return fail(r, n, "%s: expected a list of numbers [x, y]", what, NULL), -1;
-    void *it = NULL;
-    struct fy_node *item;
-    size_t k = 0;
-    while ((item = fy_node_sequence_iterate(n, &it))) {
-        if (k == max) return fail(r, item, "%s: too many numbers", what, NULL), -1;
-        char *s = scalar(r, item, what);
-        if (!s) return -1;
-        int ok = fx_parse_double(s, &v[k]);
-        if (!ok) fail(r, item, "%s: expected a number, got '%s'", what, s);
-        free(s);
-        if (!ok) return -1;
-        k++;
-    }
-    return (long)k;
-}
-
 static fx_code read_stress(rd *r, struct fy_node *root)
 {
-    static const char *const keys[] = {"body", "gauges", "against", "quasi_static", NULL};
-    static const char *const gkeys[] = {"name", "at", "xi", NULL};
+    static const char *const keys[] = {"body", "against", "quasi_static", NULL};
     run_plan *p = r->p;
     struct fy_node *n = fy_node_mapping_lookup_by_string(root, "stress", FY_NT);
     if (!n) return FX_OK;
@@ -371,34 +405,9 @@ static fx_code read_stress(rd *r, struct fy_node *root)
     if (!strcmp(qs, "true")) p->quasi_static = 1;
     else if (strcmp(qs, "false"))
         return fail(r, n, "stress: quasi_static: expected true or false, got '%s'", qs, NULL);
-    struct fy_node *g = fy_node_mapping_lookup_by_string(n, "gauges", FY_NT);
-    if (!g || !fy_node_is_sequence(g) || !fy_node_sequence_item_count(g))
-        return fail(r, g ? g : n, "stress: 'gauges' is required, a list of {name, at: [x, y]}",
-                    NULL, NULL);
-    void *it = NULL;
-    struct fy_node *item;
-    while ((item = fy_node_sequence_iterate(g, &it))) {
-        if (p->ngauge == RUN_MAXGAUGE) return fail(r, item, "stress: more than %s gauges", "8",
-                                                   NULL);
-        size_t k = p->ngauge++;
-        p->gauge_at[k][0] = p->gauge_at[k][1] = p->gauge_at[k][2] = 0;
-        p->gauge_xi[k][0] = p->gauge_xi[k][1] = p->gauge_xi[k][2] = NAN;
-        if ((rc = check_keys(r, item, "stress gauge", gkeys)) ||
-            (rc = str(r, item, "name", p->gauge_name[k], sizeof p->gauge_name[k])))
-            return rc;
-        if (!p->gauge_name[k][0]) return fail(r, item, "stress gauge: 'name' is required", NULL,
-                                              NULL);
-        long c = nums(r, fy_node_mapping_lookup_by_string(item, "at", FY_NT), "stress gauge: at",
-                      p->gauge_at[k], 3);
-        if (c < 0) return fx_ctx_code(r->ctx);
-        if (c < 2) return fail(r, item, "stress gauge: at: expected [x, y] or [x, y, z]", NULL,
-                               NULL);
-        struct fy_node *xn = fy_node_mapping_lookup_by_string(item, "xi", FY_NT);
-        if (xn && nums(r, xn, "stress gauge: xi", p->gauge_xi[k], 3) != 3)
-            return fx_ctx_code(r->ctx) ? fx_ctx_code(r->ctx)
-                                       : fail(r, xn, "stress gauge: xi: expected 3 numbers",
-                                              NULL, NULL);
-    }
+    if (!p->ngauge)
+        return fail(r, n, "stress needs gauges: reduce: gauges: [{name, at: [x, y]}]", NULL,
+                    NULL);
     p->stress = 1;
     return FX_OK;
 }

@@ -131,6 +131,21 @@ check(st["reduce"]["output"]["nb"] == 6, "follower: 2 joint nodes x (UX UY RZ)")
 modes(st, 3, "follower")
 compare(st, "follower")
 
+# The IRb6-like arm (seed 002) with the flexible upper-arm box: the 3D
+# outputs of the study (tool deviation, joint torques, the box's gauge) reach
+# the report; the joint nodes and the gauge element follow the coarse mesh.
+d = run("irb6-arm", "--set", "h=0.06")
+st = results(d)
+sections(d, ["## At a glance", "## Time histories", "history.svg", "wrist.tool.dev",
+             "shoulder.torque", "upper.g1.exx"])
+ch = {c["name"]: c for c in st["simulate"]["output"]["channels"]}
+check(1e-4 < ch["wrist.tool.dev"]["peak"] < 1e-2, "IRb6 arm: tool deviation peak %.3g m (0.1 .. "
+      "10 mm)" % ch["wrist.tool.dev"]["peak"])
+check(50 < ch["shoulder.torque"]["rms"] < 200, "IRb6 arm: shoulder torque RMS %.1f N m"
+      % ch["shoulder.torque"]["rms"])
+check(2e-6 < ch["upper.g1.exx"]["rms"] < 2e-5, "IRb6 arm: elbow gauge RMS strain %.3g (the "
+      "element nearest the point at any mesh size; 5.9e-6 at h = 0.02)" % ch["upper.g1.exx"]["rms"])
+
 # Ham's four-bar (seed 000), flexible coupler against a 1000x stiffer one.
 d = run("ham-fourbar", "--jobs", "2")
 sections(d, ["sweep over scale", "A1.angle RMS", "sweep_1.svg"])

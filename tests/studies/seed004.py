@@ -61,6 +61,14 @@ for g in s["gauges"]:
     check(dist < 0.003, "gauge %s: element %d centre %.1f mm from the point asked"
           % (g["name"], g["element"], 1e3 * dist))
 names = [g["name"] for g in s["gauges"]]
+# run's recovery against flexcms simulate's own gauge channel (gauge follower.1:
+# the body's first gauge, the same strain rows through dyn's basis)
+with open(os.path.join(d, ".run", "simulate.json")) as f:
+    sim = {c["name"]: c for c in json.load(f)["channels"]}
+for key, mine in (("peak", "peak"), ("rms", "rms")):
+    a, b = ch["edge.strain_xx"][mine], sim["follower.g1.exx"][key]
+    check(abs(a - b) <= 1e-6 * abs(b), "edge strain_xx %s: run's recovery %.9g, simulate's gauge "
+          "channel %.9g (1e-6)" % (key, a, b))
 for n in names:
     vib, qs, ni = (ch[n + k]["peak"] for k in (".stress_xx", ".qs.stress_xx", ".ni.stress_xx"))
     check(abs(qs - ni) <= 5e-3 * qs, "%s: the two quasi-static solutions agree: slow run %.4g "

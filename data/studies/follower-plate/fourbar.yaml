@@ -51,5 +51,5 @@ analysis:
 outputs:
   every: 1                     # every step: the quasi-static response differentiates q
   window: [${= 120 / rpm}, ${= 180 / rpm}]
-  channels: [angle A1, angle D, modal follower, reaction C, reaction D, energy]
+  channels: [angle A1, angle D, modal follower, gauge follower.1, reaction C, reaction D, energy]
   plot: [D.angle]              # the follower swinging 107 .. 138 degrees

@@ -18,6 +18,11 @@ reduce:
   joints: ["A=BORE_A:rbe2", "B=BORE_B:rbe2"]
   interface: [A, B]
   modes: 8
+  gauges:                  # strain and stress rows in the body (the element nearest each point)
+    - {name: edge, at: [0.1, 0.028]}       # top edge over the middle hole
+    - {name: hole, at: [0.1, 0.0115]}      # top of the middle hole
+    - {name: hole70, at: [0.14, 0.0115]}   # top of the hole at 0.7 L
+    - {name: root, at: [0.03, 0.027]}      # top edge by bore A
   args: [--units, "m kg s N"]
 compare:                   # joint A clamped in both models
   fix: [A]
@@ -30,13 +35,8 @@ checks:
     what: "rho t (stadium - bores - holes)"
 simulate:
   study: fourbar.yaml
-stress:
+stress:                    # stress at the gauges over the simulation
   body: follower
-  gauges:
-    - {name: edge, at: [0.1, 0.028]}
-    - {name: hole, at: [0.1, 0.0115]}
-    - {name: hole70, at: [0.14, 0.0115]}
-    - {name: root, at: [0.03, 0.027]}
   against: A1.angle
   quasi_static: {parameter: rpm, value: 100}   # the same mechanism at 100 rpm, scaled by (rpm / 100)^2
 sweep:                     # the crank speed: where does the vibration matter?

@@ -16,15 +16,17 @@ reduce:
   interface: [A, B]        # the two joints
   modes: 10                # fixed-interface modes (Craig-Bampton)
   recover: all             # rows of T for the animation's deformed mesh
+  # the midspan gauge: the upper edge (outer fibre) of the element of the top
+  # row whose centre is at midspan
+  gauges: [{name: mid, at: [0.140, 0.0004], xi: [0, 1, 0]}]
   args: [--units, "m kg s N"]
 compare:                   # free-free coupler: full against reduced
   sweep: [2, 4, 6, 8, 10]
   compare: 8
 simulate:
   study: fourbar-strip.yaml   # the mechanism; ${body} is this pipeline's body
-stress:                    # the midspan gauge: the upper edge (outer fibre) of the
-  body: coupler            # element whose centre is at midspan, top row
-  gauges: [{name: mid, at: [0.140, 0.0004], xi: [0, 1, 0]}]
+stress:                    # strain at the gauge over the simulation
+  body: coupler
   against: A1.angle
 checks:
   mass: {value: 0.031024, rtol: 1.0e-9, what: "rho A L = 2770 * 40e-6 * 0.28"}

@@ -19,9 +19,11 @@ reduce:
   joints: ["A=RING_A:rbe2", "B=RING_B:rbe2"]
   interface: [A, B]
   modes: 12
-  # a strain gauge on the box's top wall near the elbow (element 116 of the
-  # h = 0.02 mesh, centre x = 0.124 m, mid-surface): the bending strain
-  args: [--units, "m kg s N", --gauge, "116:0,0,0"]
+  # a strain gauge on the box's top wall near the elbow, mid-surface (the
+  # element nearest the point; element 116 of the h = 0.02 mesh): the
+  # bending strain, channel 'gauge upper.1' of the study
+  gauges: [{name: elbow, at: [0.124, 0.0675, 0]}]
+  args: [--units, "m kg s N"]
 simulate:
   study: arm.yaml
 checks:
