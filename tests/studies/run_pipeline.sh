@@ -16,7 +16,7 @@ sed "s|\${dir}/\.\./seed001/coupler.inp|$STUDIES/seed001/coupler.inp|" "$src/fou
 "$FX" run "$tmp/p.yaml" -o "$tmp/out" > "$tmp/log1" 2>&1 || { fail "first run"; cat "$tmp/log1"; }
 expect_in "$tmp/log1" "report: $tmp/out/report.md" "run prints where the report is"
 for s in "## Stages" "## Model" "## Mass properties" "## Reduced body" "## Time histories" \
-         "## Timings" "coupler.mid.strain" "simulate/plot.svg" "## Frequencies: reduced against full" \
+         "## Timings" "coupler.mid.strain" "history.svg" "## At a glance" "## Frequencies: reduced against full" \
          "convergence.svg" "Euler-Bernoulli"; do
     expect_in "$tmp/out/report.md" "$s" "report section"
 done
