@@ -181,6 +181,10 @@ void dyn_set_gravity(dyn_model *m, const double g[3]);
 /* A force at a point, components in the global frame, expressions of t. */
 FX_NODISCARD fx_code dyn_add_point_force(dyn_model *m, size_t point, const char *fx,
                                          const char *fy, const char *where, fx_ctx *ctx);
+/* Spatial: with a z component too (fz NULL: none). */
+FX_NODISCARD fx_code dyn_add_point_force3(dyn_model *m, size_t point, const char *fx,
+                                          const char *fy, const char *fz, const char *where,
+                                          fx_ctx *ctx);
 /* A spring-damper between two points: f = k (L - L0) + c dL/dt along the
  * line; L0 < 0 takes the assembled initial length. */
 FX_NODISCARD fx_code dyn_add_spring(dyn_model *m, const char *name, size_t pa, size_t pb,

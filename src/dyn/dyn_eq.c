@@ -540,6 +540,8 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
         const double F[2] = {dyn__expr_eval(f->fx.f, t, 0, 0), dyn__expr_eval(f->fy.f, t, 0, 0)};
         dyn__add_block(m, body, ka.J, (size_t)m->dim, F[0], Q, 1);
         dyn__add_block(m, body, ka.J + 1, (size_t)m->dim, F[1], Q, 1);
+        if (f->fz.f)
+            dyn__add_block(m, body, ka.J + 2, 3, dyn__expr_eval(f->fz.f, t, 0, 0), Q, 1);
     }
     /* Springs and dampers: tension f = k (L - L0) + c L'. */
     for (size_t si = 0; si < m->nsprings; si++) {

@@ -98,7 +98,7 @@ double dyn__joint_drive(const dyn__joint *j, double t, double s, double rate, do
 
 typedef struct dyn__pforce {
     size_t point;
-    dyn__expr fx, fy;
+    dyn__expr fx, fy, fz;    /* fz: spatial only (f.f NULL: none)            */
 } dyn__pforce;
 
 typedef struct dyn__spring {

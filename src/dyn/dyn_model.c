@@ -96,6 +96,7 @@ void dyn_model_destroy(dyn_model **pm)
     for (size_t i = 0; i < m->npforces; i++) {
         dyn__expr_free(&m->pforces[i].fx);
         dyn__expr_free(&m->pforces[i].fy);
+        dyn__expr_free(&m->pforces[i].fz);
     }
     for (size_t i = 0; i < m->ngauges; i++) free(m->gauges[i].w);
     free(m->bodies);
@@ -1161,15 +1162,26 @@ void dyn_set_gravity(dyn_model *m, const double g[3])
 fx_code dyn_add_point_force(dyn_model *m, size_t point, const char *fx, const char *fy,
                             const char *where, fx_ctx *ctx)
 {
+    return dyn_add_point_force3(m, point, fx, fy, NULL, where, ctx);
+}
+
+fx_code dyn_add_point_force3(dyn_model *m, size_t point, const char *fx, const char *fy,
+                             const char *fz, const char *where, fx_ctx *ctx)
+{
     if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (point >= m->npoints) return FX_FAIL(ctx, FX_EINVAL, "no point %zu", point);
+    if (fz && m->dim != 3)
+        return FX_FAIL(ctx, FX_EINVAL, "%s: a z force needs a spatial mechanism",
+                       where ? where : "point force");
     dyn__pforce *f = PUSH(m, pforces, ctx);
     if (!f) return fx_ctx_code(ctx);
     f->point = point;
     if (dyn__expr_parse(&f->fx, fx, 0, NULL, where, ctx) ||
-        dyn__expr_parse(&f->fy, fy, 0, NULL, where, ctx)) {
+        dyn__expr_parse(&f->fy, fy, 0, NULL, where, ctx) ||
+        (fz && dyn__expr_parse(&f->fz, fz, 0, NULL, where, ctx))) {
         dyn__expr_free(&f->fx);
         dyn__expr_free(&f->fy);
+        dyn__expr_free(&f->fz);
         m->npforces--;
         return fx_ctx_code(ctx);
     }

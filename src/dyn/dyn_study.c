@@ -814,20 +814,19 @@ static fx_code read_loads(rd *r, struct fy_node *root)
         dyn_set_gravity(r->st->m, gv);
     }
     struct fy_node *fs = get(root, "forces");
-    if (fs && r->st->m->dim == 3)
-        return fail_at(r, fs, "forces: point forces are planar only for now");
     for (int i = 0; fs && i < fy_node_sequence_item_count(fs); i++) {
         struct fy_node *f = fy_node_sequence_get_by_index(fs, i);
-        static const char *const keys[] = {"point", "fx", "fy", NULL};
+        static const char *const keys[] = {"point", "fx", "fy", "fz", NULL};
         if (check_keys(r, f, "force", keys)) return fx_ctx_code(r->ctx);
         size_t p;
-        const char *fx = "0", *fy = "0";
+        const char *fx = "0", *fy = "0", *fz = NULL;
         char w[300];
         where(r, f, w, sizeof w);
         if (find_point(r, get(f, "point"), "force", &p) || str(r, f, "fx", "force", &fx, 0) ||
-            str(r, f, "fy", "force", &fy, 0) ||
-            dyn_add_point_force(r->st->m, p, fx, fy, w, r->ctx))
+            str(r, f, "fy", "force", &fy, 0) || str(r, f, "fz", "force", &fz, 0))
             return fx_ctx_code(r->ctx);
+        if (fz && r->st->m->dim != 3) return fail_at(r, get(f, "fz"), "force: fz needs dim: 3");
+        if (dyn_add_point_force3(r->st->m, p, fx, fy, fz, w, r->ctx)) return fx_ctx_code(r->ctx);
     }
     struct fy_node *cs = get(root, "couplings");
     if (cs && fy_node_get_type(cs) != FYNT_SEQUENCE)

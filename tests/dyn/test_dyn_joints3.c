@@ -16,7 +16,7 @@
  * - a compound pendulum with a point mass at its tip: the small-amplitude
  *   frequency;
  * - the reaction force and moment of a fixed joint holding a cantilever
- *   under gravity. */
+ *   under gravity and a tip force. */
 #include <math.h>
 #include <string.h>
 
@@ -451,7 +451,8 @@ static void test_point_mass(void)
 }
 
 /* A cantilever (com at (L/2, 0, 0)) held by a fixed joint at the origin
- * under gravity -z: force (0, 0, m g), moment (0, -m g L / 2, 0). */
+ * under gravity -z and a tip force -5 N along z: force (0, 0, m g + 5),
+ * moment (0, -m g L / 2 - 5 L, 0). */
 static void test_fixed_reaction(void)
 {
     const double L = 0.9, ms = 2.5, g = 9.81;
@@ -465,6 +466,10 @@ static void test_fixed_reaction(void)
     EXPECT_OK(ctx, dyn_add_point(m, 0, "O", Z3, &p0, ctx));
     EXPECT_OK(ctx, dyn_add_point(m, b, "root", Z3, &p1, ctx));
     EXPECT_OK(ctx, dyn_add_joint(m, DYN_FIXED, "F", p0, p1, NULL, &j, ctx));
+    const double tipx[3] = {L, 0, 0};
+    size_t tip;
+    EXPECT_OK(ctx, dyn_add_point(m, b, "tip", tipx, &tip, ctx));
+    EXPECT_OK(ctx, dyn_add_point_force3(m, tip, "0", "0", "-5", "test", ctx));
     const double gv[3] = {0, 0, -g};
     dyn_set_gravity(m, gv);
     dyn_opts o;
@@ -477,8 +482,8 @@ static void test_fixed_reaction(void)
         dyn_joint_moment(s, j, mo);
         fprintf(stderr, "fixed joint under a cantilever: force (%.6g %.6g %.6g) N, moment "
                 "(%.6g %.6g %.6g) N m\n", f[0], f[1], f[2], mo[0], mo[1], mo[2]);
-        EXPECT_NEAR(f[2], ms * g, 1e-9, 0.0);
-        EXPECT_NEAR(mo[1], -ms * g * L / 2, 1e-9, 0.0);
+        EXPECT_NEAR(f[2], ms * g + 5, 1e-9, 0.0);
+        EXPECT_NEAR(mo[1], -ms * g * L / 2 - 5 * L, 1e-9, 0.0);
         EXPECT(fabs(f[0]) + fabs(f[1]) + fabs(mo[0]) + fabs(mo[2]) < 1e-9);
     }
     dyn_sim_destroy(&s);
