@@ -26,6 +26,15 @@ if gmsh_dyn.found() and debian_python.found()
             meson.current_build_dir() / 'irb6_linear'],
     suite : 'dyn', timeout : 300)
 endif
+if gmsh_dyn.found()
+  exe = executable('test_dyn_box_sag', files('test_dyn_box_sag.c'), dependencies : flexcms_dep,
+    include_directories : include_directories('..'))
+  test('dyn_box_sag', exe,
+    args : [gmsh_dyn.full_path(),
+            meson.project_source_root() / 'data' / 'studies' / 'irb6-upper-arm' / 'arm.geo',
+            meson.current_build_dir() / 'dyn_box_sag'],
+    suite : 'dyn', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
+endif
 exe = executable('test_dyn_seeds', files('test_dyn_seeds.c'), dependencies : flexcms_dep,
   include_directories : include_directories('..'))
 test('dyn_seeds', exe, suite : 'dyn', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])

@@ -56,8 +56,9 @@ static long bar_id(const bar *b, int i, int j, int k)
     return 1 + i + (b->nx + 1) * (j + (b->ny + 1) * k);
 }
 
-/* Builds the mesh; rbe2 = 1 adds a joint node "JA" tied to the x = 0 face
- * by an RBE2.  The interface is iface (a selection), nmodes modes. */
+/* Builds the mesh; rbe2 = 1 (2) adds a joint node "JA" tied to the x = 0
+ * face by an RBE2 (RBE3).  The interface is iface (a selection), nmodes
+ * modes. */
 static int bar_build_rec(bar *b, double L, double wb, double wc, int nx, int ny, int nz,
                          double E, double rho, int rbe2, const char *iface, size_t nmodes,
                          const char *rec);
@@ -114,7 +115,7 @@ static int bar_build_rec(bar *b, double L, double wb, double wc, int nx, int ny,
             for (int j = 0; j <= ny; j++) face[nfc++] = bar_id(b, 0, j, k);
         long ja;
         if (fe_model_add_nset(b->fm, "FACE0", face, nfc, ctx) ||
-            red_add_joint_node(b->fm, "JA", "FACE0", 0, &ja, ctx))
+            red_add_joint_node(b->fm, "JA", "FACE0", rbe2 == 2, &ja, ctx))
             return 0;
     }
     fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
@@ -837,7 +838,7 @@ static void test_spinning_vs_planar(void)
  * static tip sag of the flexible body (reached through critically damped
  * motion) against the full FE static solution of the same mesh and clamp,
  * K_ii u_i = (M g)_i over every equation but JA's, one Cholesky solve. */
-static void test_static_sag(void)
+static void test_static_sag(int rbe3)
 {
     bar b;
     const int nx = 10, ny = 2, nz = 2;
@@ -848,7 +849,8 @@ static void test_static_sag(void)
     char iface[64], rec[32];
     snprintf(iface, sizeof iface, "JA,%ld", tip);
     snprintf(rec, sizeof rec, "%ld", mid);
-    if (!bar_build_rec(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e11, 7850, 1, iface, 8, rec)) {
+    if (!bar_build_rec(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e11, 7850, rbe3 ? 2 : 1, iface, 8,
+                       rec)) {
         step_failed();
         bar_free(&b);
         return;
@@ -958,11 +960,12 @@ static void test_static_sag(void)
         emid = sqrt(emid / nmid);
     }
     EXPECT_NEAR(emid, 0.0, 0.0, 0.01);
-    fprintf(stderr, "static sag of the RBE2-clamped solid cantilever in a turned pose (f1 = %.1f Hz, "
+    fprintf(stderr, "static sag of the %s-clamped solid cantilever in a turned pose (f1 = %.1f Hz, "
             "%zu modes): tip displacement (%.4g %.4g %.4g) um, full FE (%.4g %.4g %.4g) um, "
             "error %.2g relative (a boundary node: static condensation is exact there); "
             "mid-span node (%.4g %.4g %.4g) um body frame, full FE (%.4g %.4g %.4g), error %.2g\n",
-            f1, dyn_body_nelastic(m, body), 1e6 * (x[0] - x0[0]), 1e6 * (x[1] - x0[1]),
+            rbe3 ? "RBE3" : "RBE2", f1, dyn_body_nelastic(m, body), 1e6 * (x[0] - x0[0]),
+            1e6 * (x[1] - x0[1]),
             1e6 * (x[2] - x0[2]), 1e6 * sag_fe[0], 1e6 * sag_fe[1], 1e6 * sag_fe[2], err,
             1e6 * um[0], 1e6 * um[1], 1e6 * um[2], 1e6 * umid[0], 1e6 * umid[1], 1e6 * umid[2],
             emid);
@@ -979,7 +982,8 @@ int main(void)
     test_rigid_limit();
     test_free_floating();
     test_spinning_vs_planar();
-    test_static_sag();
+    test_static_sag(0);
+    test_static_sag(1);
     fx_ctx_destroy(&ctx);
     return fx_test_done("dyn_spatial_flex");
 }
