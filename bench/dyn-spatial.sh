@@ -24,28 +24,30 @@ echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), 
 echo "uptime before: $(uptime)"
 # the reduced upper arm (mesh h = 0.02, whose node ids the study names)
 "$fx" run "$here/data/studies/irb6-arm/pipeline.yaml" -o "$work/run" -q > /dev/null
-body=$work/run/body.h5
-best() {   # study file -> "steps nq wall rtf"
+best() {   # study file -> "steps newton/step factorizations/step wall rtf"
     b=""
     i=0
     while [ "$i" -lt "$runs" ]; do
-        "$fx" simulate "$1" -o "$work/out" --json -q > "$work/j.json"
-        w=$(python3 -c "import json; d=json.load(open('$work/j.json')); print(d['integration_wall_s'], d['steps'], d['t_end'])")
+        "$fx" simulate "$1" -o "$work/out" --json -q > "$work/j.json" 2> /dev/null
+        w=$(python3 -c "import json; d=json.load(open('$work/j.json')); print(d['integration_wall_s'], d['steps'], d['t_end'], d['newton_iterations'], d['factorizations'])")
         set -- "$1" $w
         if [ -z "$b" ] || python3 -c "import sys; sys.exit(0 if $2 < $b else 1)"; then b=$2; fi
         steps=$3
         tend=$4
+        nit=$5
+        nfa=$6
         set -- "$1"
         i=$((i + 1))
     done
-    python3 -c "print('%6d %9.3f %8.2f' % ($steps, $b, $tend / $b))"
+    python3 -c "print('%6d %7.2f %7.2f %9.3f %8.2f' % ($steps, $nit / $steps, $nfa / $steps, $b, $tend / $b))"
 }
-printf "%6s %6s %9s %8s\n" modes steps wall_s RTF
+printf "%6s %6s %7s %7s %9s %8s\n" modes steps newton fact wall_s RTF
 sed "s/step: 1.0e-3/step: $step/" "$here/data/studies/irb6-arm/arm-rigid.yaml" > "$work/rigid.yaml"
 printf "%6s %s\n" 0 "$(best "$work/rigid.yaml")"
+# the study as the pipeline substituted it (body, node ids, modes: 8)
 for n in 1 2 4 8 12; do
-    sed -e "s#\${body}#$body#" -e "s/\${modes}/$n/" -e "s/step: 5.0e-4/step: $step/" \
-        "$here/data/studies/irb6-arm/arm.yaml" > "$work/arm$n.yaml"
-    printf "%6s %s\n" "$n" "$(best "$work/arm$n.yaml")"
+    sed -e "s/modes: 8,/modes: $n,/" -e "s/step: 5.0e-4/step: $step/" \
+        "$work/run/simulate.yaml" > "$work/run/arm$n.yaml"
+    printf "%6s %s\n" "$n" "$(best "$work/run/arm$n.yaml")"
 done
 echo "uptime after: $(uptime)"
