@@ -35,6 +35,25 @@ grep -q "mode        full Hz     reduced Hz" "$tmp/out" || fail "table header"
 
 status 1 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --fix MID
 grep -q "is not an interface DOF" "$tmp/err" || fail "--fix off the interface: message"
+# RBE3 joint nodes (*DISTRIBUTING COUPLING) as interface and as --fix: the
+# same constraint in both models, so the bounds hold; DOF-level selections.
+rbe3=$DATA/bar_rbe3.inp
+status 0 "$FX" compare "$rbe3" -i JA,JB -n 8 --fix JA --json
+/usr/bin/python3 - "$tmp/out" <<'PY' || fail "compare RBE3 joints: bounds"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["rigid_modes"] == 0 and d["fixed"] == 6, d
+full, red, mac = d["full_hz"], d["reduced_hz"], d["mac"]
+for f, r in zip(full, red):
+    assert r >= f * (1 - 1e-9), (f, r)
+assert d["rel_error"][0] < 1e-4 and all(m > 0.999 for m in mac[:6]), d
+PY
+status 0 "$FX" reduce "$rbe3" -i JA:1,2,3,JB -n 4 -o "$tmp/rbe3.h5"
+grep -q "9 interface DOFs on 2 nodes" "$tmp/out" || fail "RBE3 joint DOF-level interface"
+# A ring as interface: every equation of its nodes, which leaves out the
+# six translations the RBE3 made dependent (9 nodes x 3 - 6, and JA's 6).
+status 0 "$FX" reduce "$rbe3" -i JA,FACE_B -n 4 -o "$tmp/rbe3.h5"
+grep -q "27 interface DOFs on 10 nodes" "$tmp/out" || fail "RBE3 ring as interface"
 status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --plot "$tmp/x.svg"
 status 2 "$FX" compare "$deck" -i CLAMP,TIP
 status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --sweep 1,x
