@@ -17,7 +17,7 @@ here = os.path.dirname(os.path.abspath(__file__))
 py = "/usr/bin/python3"
 os.makedirs(work, exist_ok=True)
 PHASES = ["ordering", "factorization", "constraint modes", "eigensolve", "projection",
-          "checks"]
+          "checks", "field mass"]
 # (nx, ny, nz) giving about 50k, 200k and 1M DOFs.
 SIZES = {"S4": [(416, 20, 0), (833, 40, 0), (1666, 100, 0)],
          "C3D8": [(400, 13, 2), (800, 27, 2), (1000, 82, 3)]}[kind]

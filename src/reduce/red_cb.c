@@ -599,7 +599,10 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
     if (rc) goto done;
     for (int a = 0; a < na && !rc; a++)
         for (int c = a; c < na && !rc; c++) {
-            if ((rc = fe_assemble_field_mass_x(cb->sys, a, c, &G, xg, ctx))) {
+            const double ta = fx_wtime();
+            rc = fe_assemble_field_mass_x(cb->sys, a, c, &G, xg, ctx);
+            fx_timing_add(ctx, "field mass assembly", fx_wtime() - ta);
+            if (rc) {
                 if (rc == FX_ENOMEM) goto done;
                 fx_warn(ctx, "field mass matrices unavailable (%s): S and sx are not stored",
                         fx_ctx_status(ctx)->msg);
