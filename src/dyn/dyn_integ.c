@@ -1106,6 +1106,35 @@ int dyn_recovered_position(const dyn_sim *s, size_t body, long node, const doubl
                            double xyz[3])
 {
     const dyn__body *b = &s->m->bodies[body];
+    if (s->m->dim == 3) {
+        /* R + A (x0 + u), u from the UX UY UZ recovery rows */
+        double u[3] = {0, 0, 0}, A[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        int found = 0;
+        if (b->kind == DYN__FLEX) {
+            const red_body *rb = b->rb;
+            const double *qf = s->q + b->off + 7;
+            for (size_t r = 0; r < rb->nrec; r++) {
+                const int c = rb->rcomp[r];
+                if (rb->rnode[r] != node || c < 1 || c > 3) continue;
+                double val = 0.0;
+                for (size_t j = 0; j < b->nf; j++) {
+                    double bj = 0.0;
+                    for (size_t i = 0; i < rb->n; i++)
+                        bj += rb->Trec[r + rb->nrec * i] * b->B[i + rb->n * j];
+                    val += bj * qf[j];
+                }
+                u[c - 1] = val;
+                found = 1;
+            }
+        }
+        const double *R = b->kind == DYN__GROUND ? NULL : s->q + b->off;
+        if (R) dyn__ep_rot(R + 3, A);
+        for (int i = 0; i < 3; i++) {
+            xyz[i] = R ? R[i] : 0.0;
+            for (int k = 0; k < 3; k++) xyz[i] += A[i + 3 * k] * (x0[k] + u[k]);
+        }
+        return found;
+    }
     double u[2] = {0, 0};
     int found = 0;
     if (b->kind == DYN__FLEX) {

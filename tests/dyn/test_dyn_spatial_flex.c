@@ -958,6 +958,17 @@ static void test_static_sag(int rbe3)
             nmid += umid[c] * umid[c];
         }
         emid = sqrt(emid / nmid);
+        /* the same node's global position: R + A (x0 + u) */
+        const double xm0[3] = {0.2, 0, 0};
+        double xm[3], dg = 0.0, ng = 0.0;
+        EXPECT(dyn_recovered_position(s, body, mid, xm0, xm));
+        for (int i = 0; i < 3; i++) {
+            const double want = A[i] * (xm0[0] + umid[0]) + A[i + 3] * (xm0[1] + umid[1]) +
+                                A[i + 6] * (xm0[2] + umid[2]);
+            dg += (xm[i] - want) * (xm[i] - want);
+            ng += umid[i] * umid[i];
+        }
+        EXPECT_NEAR(sqrt(dg / ng), 0.0, 0.0, 0.01);
     }
     EXPECT_NEAR(emid, 0.0, 0.0, 0.01);
     fprintf(stderr, "static sag of the %s-clamped solid cantilever in a turned pose (f1 = %.1f Hz, "
