@@ -25,7 +25,8 @@ int cli_common_option(int c, cli_common *co, int *help_shown, const char *help)
 void cli_common_apply(const cli_common *co, fx_ctx *ctx)
 {
     fx_ctx_set_quiet(ctx, co->quiet);
-    fx_log_level lv = FX_LOG_WARN + co->verbose;
+    /* --quiet: errors only (no progress, no warnings); -v adds levels back */
+    fx_log_level lv = (co->quiet ? FX_LOG_ERROR : FX_LOG_WARN) + co->verbose;
     fx_ctx_set_verbosity(ctx, lv > FX_LOG_DEBUG ? FX_LOG_DEBUG : lv);
 }
 

@@ -22,7 +22,7 @@ typedef struct cli_command {
 /* Options every sub-command takes. */
 typedef struct cli_common {
     int json;        /* --json: one JSON object on stdout            */
-    int quiet;       /* --quiet: no progress, warnings only as errors */
+    int quiet;       /* --quiet: no progress, no warnings (errors only) */
     int verbose;     /* -v, repeatable                               */
 } cli_common;
 
@@ -34,7 +34,7 @@ typedef struct cli_common {
 #define CLI_COMMON_SHORT "qvh"
 #define CLI_COMMON_HELP                                                      \
     "      --json       print one JSON object on stdout instead of text\n"  \
-    "  -q, --quiet      no progress output\n"                                \
+    "  -q, --quiet      no progress output and no warnings (errors only)\n"  \
     "  -v, --verbose    more log output (repeat for debug)\n"                \
     "  -h, --help       show this help\n"
 

@@ -376,8 +376,7 @@ static fx_code run_case(runner *r)
         arg2(&a, "--vtu", vtu);
         if (p->eig) arg2(&a, "--mtx", mtx);
         args(&a, NULL, &p->assemble_args);
-        arg(&a, "--json");
-        arg(&a, "-q");
+        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *out[] = {vtu, p->eig ? mtxK : NULL, NULL};
         if ((rc = stage(r, "assemble", &a, model_in, out, 1))) return rc;
     }
@@ -398,8 +397,7 @@ static fx_code run_case(runner *r)
         }
         arg2(&a, "--csv", csv);
         args(&a, NULL, &p->eig_args);
-        arg(&a, "--json");
-        arg(&a, "-q");
+        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *in[] = {mtxK, mtxM, NULL}, *out[] = {csv, NULL};
         if ((rc = stage(r, "modes", &a, in, out, 1))) return rc;
     }
@@ -422,16 +420,14 @@ static fx_code run_case(runner *r)
         }
         args(&a, NULL, &p->reduce_args);
         arg2(&a, "-o", body);
-        arg(&a, "--json");
-        arg(&a, "-q");
+        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *out[] = {body, NULL};
         if ((rc = stage(r, "reduce", &a, model_in, out, 1))) return rc;
         a.n = a.used = 0;
         arg(&a, r->self);
         arg(&a, "info");
         arg(&a, body);
-        arg(&a, "--json");
-        arg(&a, "-q");
+        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *in[] = {body, NULL};
         if ((rc = stage(r, "info", &a, in, NULL, 1))) return rc;
     }
@@ -452,8 +448,7 @@ static fx_code run_case(runner *r)
             arg2(&a, "--plot", plot);
         }
         args(&a, NULL, &p->compare_args);
-        arg(&a, "--json");
-        arg(&a, "-q");
+        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *out[] = {p->sweep_modes[0] ? plot : NULL, NULL};
         if ((rc = stage(r, "compare", &a, model_in, out, 1))) return rc;
     }
@@ -465,8 +460,7 @@ static fx_code run_case(runner *r)
         arg(&a, study);
         arg2(&a, "-o", simdir);
         args(&a, NULL, &p->simulate_args);
-        arg(&a, "--json");
-        arg(&a, "-q");
+        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
         /* the study's body files: the reduced body of this pipeline */
         const char *in[] = {study, p->reduce ? body : NULL, NULL};
         char hist[PATH_MAX + 32];
@@ -488,8 +482,7 @@ static fx_code run_case(runner *r)
         arg(&a, qstudy);
         arg2(&a, "-o", qdir);
         args(&a, NULL, &p->simulate_args);
-        arg(&a, "--json");
-        arg(&a, "-q");
+        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *in[] = {qstudy, body, NULL};
         char hist[PATH_MAX + 32];
         snprintf(hist, sizeof hist, "%s/history.csv", qdir);
@@ -705,8 +698,11 @@ int cmd_run(int argc, char **argv)
                 pid_t k = fork();
                 if (k == 0) {
                     fx_ctx_destroy(&ctx);
-                    _exit(one_case(path, set, nset + 1, cdir[next], label, self, gmsh, force,
-                                   &co));
+                    int code = one_case(path, set, nset + 1, cdir[next], label, self, gmsh,
+                                        force, &co);
+                    fflush(stdout);      /* _exit does not flush: piped output was lost */
+                    fflush(stderr);
+                    _exit(code);
                 }
                 if (k < 0) {
                     fprintf(stderr, "flexcms run: cannot fork: %s\n", strerror(errno));

@@ -274,6 +274,247 @@ fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
     return fx_ofile_commit(&of, ctx);
 }
 
+/* ---- report.html: the report's Markdown as one self-contained page ------
+ * The subset run writes: headings, paragraphs, "- " lists, pipe tables,
+ * `code`, **bold**, *emphasis*, [links](x) (.md links become .html) and
+ * ![images](x.svg), whose SVG is copied into the page so it needs no other
+ * file. */
+static void html_text(FILE *fp, const char *s, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (s[i] == '<') fputs("&lt;", fp);
+        else if (s[i] == '>') fputs("&gt;", fp);
+        else if (s[i] == '&') fputs("&amp;", fp);
+        else if (s[i] == '"') fputs("&quot;", fp);
+        else fputc(s[i], fp);
+    }
+}
+
+/* Copies an SVG file's <svg ...> element into fp; 0 if it cannot be read. */
+static int html_svg(FILE *fp, const char *dir, const char *src, size_t n)
+{
+    char path[PATH_MAX + 300];
+    snprintf(path, sizeof path, "%s/%.*s", dir, (int)(n < 250 ? n : 250), src);
+    FILE *in = fopen(path, "r");
+    if (!in) return 0;
+    fputs("<div class=\"plot\">", fp);
+    char buf[8192];
+    size_t got;
+    int start = 0;
+    while ((got = fread(buf, 1, sizeof buf - 1, in)) > 0) {
+        buf[got] = 0;
+        const char *b = buf;
+        if (!start) {                        /* drop anything before <svg */
+            const char *t = strstr(buf, "<svg");
+            if (!t) continue;
+            b = t;
+            start = 1;
+        }
+        fputs(b, fp);
+    }
+    fclose(in);
+    fputs("</div>\n", fp);
+    return 1;
+}
+
+static void html_inline(FILE *fp, const char *dir, const char *s, size_t n)
+{
+    size_t i = 0;
+    while (i < n) {
+        const char *c = s + i;
+        size_t rest = n - i;
+        if (*c == '`') {
+            const char *e = memchr(c + 1, '`', rest - 1);
+            if (e) {
+                fputs("<code>", fp);
+                html_text(fp, c + 1, (size_t)(e - c - 1));
+                fputs("</code>", fp);
+                i += (size_t)(e - c) + 1;
+                continue;
+            }
+        }
+        if (rest > 3 && c[0] == '*' && c[1] == '*') {
+            const char *e = NULL;
+            for (size_t k = 2; k + 1 < rest; k++)
+                if (c[k] == '*' && c[k + 1] == '*') {
+                    e = c + k;
+                    break;
+                }
+            if (e) {
+                fputs("<b>", fp);
+                html_inline(fp, dir, c + 2, (size_t)(e - c - 2));
+                fputs("</b>", fp);
+                i += (size_t)(e - c) + 2;
+                continue;
+            }
+        }
+        if (rest > 2 && c[0] == '*' && c[1] != ' ') {
+            const char *e = memchr(c + 1, '*', rest - 1);
+            if (e && e > c + 1) {
+                fputs("<i>", fp);
+                html_inline(fp, dir, c + 1, (size_t)(e - c - 1));
+                fputs("</i>", fp);
+                i += (size_t)(e - c) + 1;
+                continue;
+            }
+        }
+        int img = *c == '!' && rest > 1 && c[1] == '[';
+        if (*c == '[' || img) {
+            const char *lb = c + img, *rb = memchr(lb, ']', (size_t)(s + n - lb));
+            if (rb && rb + 1 < s + n && rb[1] == '(') {
+                const char *rp = memchr(rb + 2, ')', (size_t)(s + n - rb - 2));
+                if (rp) {
+                    const char *href = rb + 2;
+                    size_t hl = (size_t)(rp - href);
+                    if (img) {
+                        if (!(hl > 4 && !memcmp(href + hl - 4, ".svg", 4) &&
+                              html_svg(fp, dir, href, hl))) {
+                            fputs("<img src=\"", fp);
+                            html_text(fp, href, hl);
+                            fputs("\" alt=\"", fp);
+                            html_text(fp, lb + 1, (size_t)(rb - lb - 1));
+                            fputs("\">", fp);
+                        }
+                    } else {
+                        fputs("<a href=\"", fp);
+                        if (hl > 3 && !memcmp(href + hl - 3, ".md", 3)) {
+                            html_text(fp, href, hl - 3);
+                            fputs(".html", fp);
+                        } else {
+                            html_text(fp, href, hl);
+                        }
+                        fputs("\">", fp);
+                        html_inline(fp, dir, lb + 1, (size_t)(rb - lb - 1));
+                        fputs("</a>", fp);
+                    }
+                    i += (size_t)(rp - c) + 1;
+                    continue;
+                }
+            }
+        }
+        html_text(fp, c, 1);
+        i++;
+    }
+}
+
+/* Cells of a table row "| a | b |" (up to max): start and length each. */
+static size_t html_cells(const char *line, const char **cell, size_t *len, size_t max)
+{
+    size_t n = 0;
+    const char *p = line + 1;
+    while (*p && n < max) {
+        const char *e = strchr(p, '|');
+        if (!e) break;
+        const char *a = p, *b = e;
+        while (a < b && *a == ' ') a++;
+        while (b > a && b[-1] == ' ') b--;
+        cell[n] = a;
+        len[n++] = (size_t)(b - a);
+        p = e + 1;
+    }
+    return n;
+}
+
+static fx_code write_html(const char *dir, const char *title, fx_ctx *ctx)
+{
+    char path[PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    FILE *in = fopen(path, "r");
+    if (!in) return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot read the report");
+    snprintf(path, sizeof path, "%s/report.html", dir);
+    fx_ofile *of = NULL;
+    fx_code rc = fx_ofile_open(&of, path, ctx);
+    if (rc) {
+        fclose(in);
+        return rc;
+    }
+    FILE *fp = fx_ofile_stream(of);
+    fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>", fp);
+    html_text(fp, title, strlen(title));
+    fputs("</title>\n<style>\nbody{font-family:sans-serif;max-width:70em;margin:2em auto;"
+          "padding:0 1em;line-height:1.45;color:#222}\nh1{font-size:1.5em}h2{border-bottom:"
+          "1px solid #ccc;margin-top:2em}\ntable{border-collapse:collapse;margin:1em 0;"
+          "font-size:.92em}\nth,td{border:1px solid #ccc;padding:.25em .6em;vertical-align:top}"
+          "\nth{background:#f3f3f3}td.r{text-align:right;font-variant-numeric:tabular-nums}\n"
+          "tr:nth-child(even) td{background:#fafafa}\ncode{background:#f3f3f3;padding:0 .2em;"
+          "font-size:.9em;word-break:break-all}\n.plot{margin:1em 0}.plot svg{max-width:100%;"
+          "height:auto}\n</style></head><body>\n", fp);
+    char line[16384];
+    enum { NONE, PARA, LIST, TABLE } state = NONE;
+    int right[64] = {0}, row = 0;
+    const char *cell[64];
+    size_t clen[64];
+    while (fgets(line, sizeof line, in)) {
+        size_t n = strlen(line);
+        while (n && (line[n - 1] == '\n' || line[n - 1] == '\r')) line[--n] = 0;
+        int is_table = line[0] == '|', is_item = !strncmp(line, "- ", 2);
+        int is_head = line[0] == '#', blank = n == 0;
+        int is_img = !strncmp(line, "![", 2);
+        /* close what the line ends */
+        if (state == PARA && (blank || is_table || is_item || is_head || is_img)) fputs("</p>\n", fp);
+        if (state == LIST && !is_item) fputs("</ul>\n", fp);
+        if (state == TABLE && !is_table) fputs("</tbody></table>\n", fp);
+        if ((state == PARA && (blank || is_table || is_item || is_head || is_img)) ||
+            (state == LIST && !is_item) || (state == TABLE && !is_table))
+            state = NONE;
+        if (blank) continue;
+        if (is_head) {
+            int lv = 0;
+            while (line[lv] == '#' && lv < 6) lv++;
+            fprintf(fp, "<h%d>", lv);
+            html_inline(fp, dir, line + lv + 1, n > (size_t)lv ? n - (size_t)lv - 1 : 0);
+            fprintf(fp, "</h%d>\n", lv);
+        } else if (is_img) {
+            html_inline(fp, dir, line, n);
+            fputs("\n", fp);
+        } else if (is_item) {
+            if (state != LIST) fputs("<ul>\n", fp);
+            state = LIST;
+            fputs("<li>", fp);
+            html_inline(fp, dir, line + 2, n - 2);
+            fputs("</li>\n", fp);
+        } else if (is_table) {
+            size_t nc = html_cells(line, cell, clen, 64);
+            if (state != TABLE) {
+                fputs("<table><thead><tr>", fp);
+                for (size_t k = 0; k < nc; k++) {
+                    fputs("<th>", fp);
+                    html_inline(fp, dir, cell[k], clen[k]);
+                    fputs("</th>", fp);
+                }
+                fputs("</tr></thead><tbody>\n", fp);
+                state = TABLE;
+                row = 0;
+                continue;
+            }
+            if (row++ == 0 && nc && clen[0] && cell[0][0] != ' ' &&
+                (cell[0][0] == '-' || cell[0][0] == ':')) {   /* the alignment row */
+                for (size_t k = 0; k < nc && k < 64; k++)
+                    right[k] = clen[k] && cell[k][clen[k] - 1] == ':';
+                continue;
+            }
+            fputs("<tr>", fp);
+            for (size_t k = 0; k < nc; k++) {
+                fputs(k < 64 && right[k] ? "<td class=\"r\">" : "<td>", fp);
+                html_inline(fp, dir, cell[k], clen[k]);
+                fputs("</td>", fp);
+            }
+            fputs("</tr>\n", fp);
+        } else {
+            if (state != PARA) fputs("<p>", fp);
+            else fputs("\n", fp);
+            state = PARA;
+            html_inline(fp, dir, line, n);
+        }
+    }
+    if (state == PARA) fputs("</p>\n", fp);
+    if (state == LIST) fputs("</ul>\n", fp);
+    if (state == TABLE) fputs("</tbody></table>\n", fp);
+    fputs("</body></html>\n", fp);
+    fclose(in);
+    return fx_ofile_commit(&of, ctx);
+}
+
 /* ---- the report ------------------------------------------------------------ */
 static struct fy_document *doc_of(const run_stage *st, size_t nst, const char *name)
 {
@@ -924,7 +1165,9 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
             "stage's messages).\n", eg ? ", `modes.csv`, `matrices/`" : "",
             cm ? ", `frequencies.csv`" : "", sm ? ", `channels.csv`" : "");
     if (sd) fputs("Stress at the gauges: `stress.csv`.\n", md);
-    if ((rc = fx_ofile_commit(&of, ctx))) return rc;
+    if ((rc = fx_ofile_commit(&of, ctx)) ||
+        (rc = write_html(dir, p->title[0] ? p->title : "flexcms run", ctx)))
+        return rc;
 
     /* results.json: every stage's own JSON, and the stage table */
     snprintf(path, sizeof path, "%s/results.json", dir);
@@ -1121,5 +1364,6 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         fx_ofile_abort(&cf);
         return rc;
     }
-    return fx_ofile_commit(&of, ctx);
+    if ((rc = fx_ofile_commit(&of, ctx))) return rc;
+    return write_html(dir, p->title[0] ? p->title : "flexcms run", ctx);
 }

@@ -15,8 +15,10 @@ modes:                     # free-free natural frequencies of the full model
   count: 16
 reduce:
   # joint centre nodes on the bore axes, tied to the ring nodes of both side
-  # walls (RBE2: an RBE3 reference node cannot be an interface yet)
-  joints: ["A=RING_A:rbe2", "B=RING_B:rbe2"]
+  # walls by RBE3 (the bearing's load spread over the ring without stiffening
+  # it; RBE2 would make each ring rigid: first mode with A clamped 244 Hz
+  # instead of 173 Hz at h = 0.02)
+  joints: ["A=RING_A:rbe3", "B=RING_B:rbe3"]
   interface: [A, B]
   modes: 12                # fixed-interface modes
   args: [--units, "m kg s N"]
