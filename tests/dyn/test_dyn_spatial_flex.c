@@ -833,6 +833,126 @@ static void test_spinning_vs_planar(void)
     fprintf(stderr, "  ratio for h halved %.3f (second order)\n", d1 / d2);
 }
 
+/* A flexible link on a revolute joint at the ground (frame clamped at
+ * node 1) carrying a rigid link welded (fixed joint) to its far node, so
+ * the rigid link turns with that node's elastic rotation: swinging down
+ * under gravity from horizontal in a tilted plane, against the planar core
+ * with the same link and joints.  Returns the largest tip difference over
+ * the rigid tip's travel and sets the largest elastic rotation at the
+ * weld. */
+static double welded_run(double h, double *rot)
+{
+    link_props lp = {0.5, 7.1e10, 40e-6, 9e-11, 2770, 10, 4};
+    red_body *rb2 = beam_link(&lp, ctx);
+    if (!rb2) {
+        step_failed();
+        return INFINITY;
+    }
+    red_body *rb3 = beam_link3(&lp, 1.001 * rb2->freq_hz[lp.nmodes - 1]);
+    if (!rb3) {
+        red_body_destroy(&rb2);
+        step_failed();
+        return INFINITY;
+    }
+    const double th = acos(2.0 / 3.0) / 2, nrm = sqrt(8.0);
+    const double quat[4] = {cos(th), sin(th) * -2 / nrm, sin(th) * 2 / nrm, 0.0};
+    double Ap[9];
+    quat_rot(quat, Ap);
+    const double g2[3] = {0, -9.81, 0};
+    double g3[3], axis[3] = {Ap[6], Ap[7], Ap[8]}, RB[3];
+    for (int i = 0; i < 3; i++) {
+        g3[i] = Ap[i] * g2[0] + Ap[i + 3] * g2[1] + Ap[i + 6] * g2[2];
+        RB[i] = Ap[i] * lp.L;
+    }
+    const long tipn = lp.nel + 1;
+    dyn_model *m2 = NULL, *m3 = NULL;
+    dyn_sim *s2 = NULL, *s3 = NULL;
+    size_t b2, b3, r2, r3, pg, pa, pb, pc, t2, t3;
+    const double z[3] = {0, 0, 0}, tipx[3] = {0.3, 0, 0};
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_CLAMPED;
+    fo.node_a = 1;
+    dyn_rigid rr = {0};
+    rr.mass = 0.15;
+    rr.com[0] = 0.15;
+    rr.inertia = rr.mass * 0.3 * 0.3 / 12;
+    rr.inertia3[0] = 1e-5;
+    rr.inertia3[1] = rr.inertia3[2] = rr.inertia;
+    EXPECT_OK(ctx, dyn_model_create(&m2, 2, ctx));
+    EXPECT_OK(ctx, dyn_model_create(&m3, 3, ctx));
+    dyn_pose p2 = {{0, 0, 0}, 0, {0}}, p3 = {{0, 0, 0}, 0, {quat[0], quat[1], quat[2], quat[3]}};
+    dyn_pose q2 = {{lp.L, 0, 0}, 0, {0}}, q3 = {{RB[0], RB[1], RB[2]}, 0,
+                                              {quat[0], quat[1], quat[2], quat[3]}};
+    EXPECT_OK(ctx, dyn_add_flexible(m2, "link", &rb2, &fo, &p2, &b2, ctx));
+    EXPECT_OK(ctx, dyn_add_flexible(m3, "link", &rb3, &fo, &p3, &b3, ctx));
+    EXPECT_OK(ctx, dyn_add_rigid(m2, "arm", &rr, &q2, &r2, ctx));
+    EXPECT_OK(ctx, dyn_add_rigid(m3, "arm", &rr, &q3, &r3, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m2, 0, "o", z, &pg, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m2, b2, "a", 1, &pa, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m2, b2, "b", tipn, &pb, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m2, r2, "c", z, &pc, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m2, r2, "tip", tipx, &t2, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m2, DYN_REVOLUTE, "hinge", pg, pa, NULL, NULL, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m2, DYN_FIXED, "weld", pb, pc, NULL, NULL, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m3, 0, "o", z, &pg, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m3, b3, "a", 1, &pa, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m3, b3, "b", tipn, &pb, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m3, r3, "c", z, &pc, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m3, r3, "tip", tipx, &t3, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m3, DYN_REVOLUTE, "hinge", pg, pa, axis, NULL, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m3, DYN_FIXED, "weld", pb, pc, NULL, NULL, ctx));
+    dyn_set_gravity(m2, g2);
+    dyn_set_gravity(m3, g3);
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = h;
+    EXPECT_OK(ctx, dyn_sim_create(&s2, m2, &o, ctx));
+    EXPECT_OK(ctx, dyn_sim_create(&s3, m3, &o, ctx));
+    double dmax = 0.0, ymin = 0.0;
+    *rot = 0.0;
+    if (!s2 || !s3) goto done;
+    for (long k = 0; k < lround(0.5 / h); k++) {
+        if (dyn_sim_step(s2, 1e9, ctx) || dyn_sim_step(s3, 1e9, ctx)) {
+            step_failed();
+            break;
+        }
+        double x2[3], x3[3], xl[3];
+        dyn_point_position(s2, t2, x2);
+        dyn_point_position(s3, t3, x3);
+        for (int i = 0; i < 3; i++)
+            xl[i] = Ap[3 * i] * x3[0] + Ap[3 * i + 1] * x3[1] + Ap[3 * i + 2] * x3[2];
+        dmax = fmax(dmax, fmax(hypot(xl[0] - x2[0], xl[1] - x2[1]), fabs(xl[2])));
+        ymin = fmin(ymin, x2[1]);
+        /* the weld's elastic rotation: the arm's angle less the link's frame */
+        const double *q2v = dyn_sim_q(s2);
+        *rot = fmax(*rot, fabs(q2v[dyn_body_offset(m2, r2) + 2] - q2v[dyn_body_offset(m2, b2) + 2]));
+    }
+    EXPECT(ymin < -0.5);
+    fprintf(stderr, "welded arm on a flexible link (h = %g, 0.5 s, the tip falls to y = %.3f m; "
+            "elastic rotation at the weld up to %.2g rad): spatial - planar %.2g m\n", h, ymin,
+            *rot, dmax);
+done:
+    dyn_sim_destroy(&s2);
+    dyn_sim_destroy(&s3);
+    dyn_model_destroy(&m2);
+    dyn_model_destroy(&m3);
+    return dmax;
+}
+
+static void test_welded_vs_planar(void)
+{
+    double rot;
+    const double d1 = welded_run(5e-4, &rot), d2 = welded_run(2.5e-4, &rot);
+    EXPECT(rot > 1e-3);
+    EXPECT_NEAR(d2 / 0.8, 0.0, 0.0, 1e-6);
+    /* second order in h down to a floor near 2.5e-8 m (1.8e-7, 6.2e-8,
+     * 3.6e-8 m at h = 5e-4, 2.5e-4, 1.25e-4): the node's frame A (I + th~)
+     * against the planar core's exact angle th_frame + th */
+    EXPECT(d2 < 0.5 * d1);
+    fprintf(stderr, "  %.2g of the arm's reach at h = 2.5e-4; ratio for h halved %.3f\n", d2 / 0.8,
+            d1 / d2);
+}
+
 /* A solid cantilever (hex8 bar, x = 0 face tied by an RBE2 to joint node
  * JA) clamped to the ground at JA in a turned pose under gravity: the
  * static tip sag of the flexible body (reached through critically damped
@@ -993,6 +1113,7 @@ int main(void)
     test_rigid_limit();
     test_free_floating();
     test_spinning_vs_planar();
+    test_welded_vs_planar();
     test_static_sag(0);
     test_static_sag(1);
     fx_ctx_destroy(&ctx);
