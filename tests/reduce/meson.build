@@ -37,3 +37,10 @@ if valgrind.found()
 endif
 test('e2e_compare', sh, args : [files('e2e_compare.sh'), flexcms_exe,
   meson.current_source_dir() / 'data'], suite : 'e2e')
+ccx_rbe3 = find_program('ccx', required : false)
+if ccx_rbe3.found() and debian_python.found()
+  test('ccx_rbe3', debian_python,
+    args : [files('ccx_rbe3.py'), ccx_rbe3.full_path(), flexcms_exe,
+            meson.current_build_dir() / 'ccx_rbe3'],
+    suite : 'interop', timeout : 120)
+endif
