@@ -21,7 +21,10 @@
  *   within the truncation error with a few;
  * - the same L frame in space with 3D beams (bending in and out of the
  *   plane, torsion), the elbow a fixed joint or a revolute held by a
- *   constant prescribed motion: the full 3D FE model of the frame. */
+ *   constant prescribed motion: the full 3D FE model of the frame;
+ * - the rigid IRb6-like DH arm on flexible shoulder and elbow joints (motors
+ *   locked) under gravity from a study file: its 2-DOF Lagrange model in
+ *   joint coordinates derived here (equilibrium, frequencies, damping). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,6 +37,8 @@
 #include "fourbar_ref.h"
 #pragma GCC diagnostic pop
 #include "fx_test.h"
+#include <lapacke.h>
+#undef I   /* complex.h's, from lapacke.h: I is a variable name here */
 
 static fx_ctx *ctx;
 static const double gacc = 9.81;
@@ -766,6 +771,231 @@ static void test_frame3(void)
     free(ffe);
 }
 
+/* ---- a rigid DH arm on flexible joints ----------------------------------
+ * The IRb6-like arm of tests/dyn/test_dyn_arm.c from a study file: base
+ * locked, shoulder and elbow flexible joints (motors locked, springs k and
+ * dampers c in series), gravity -z.  Reference, derived here in joint
+ * coordinates: DH forward kinematics T_0i(th) (standard DH, 4 x 4 products),
+ * M_jk = sum_i m_i dc_i/dth_j . dc_i/dth_k + w_ij' R_0i I_i R_0i' w_ik (w_ij
+ * the axis z_(j-1) of joint j for j <= i), V = sum_i m_i g z_ci, the
+ * equilibrium k (th_m - th) = dV/dth by Newton, K = diag(k) + Hess V, and the
+ * frequencies and damping ratios of the 2-DOF system by LAPACK dgeev on
+ * [0 I; -M^-1 K -M^-1 C] (derivatives by central differences). */
+static const double arm_dh[3][4] = {{0, M_PI / 2, 0.7, 0.2}, {0.45, 0, 0, 1.2},
+                                    {0.6, 0, 0, -1.9}};
+static const double arm_m[3] = {20, 7.26, 10.79};
+static const double arm_com[3][3] = {{0, -0.2, 0}, {-0.245, 0.01, 0.005}, {-0.312, 0, 0}};
+static const double arm_I[3][3] = {{0.5, 0.3, 0.5}, {0.0598, 0.306, 0.306},
+                                   {0.0313, 1.12, 1.12}};
+static const double arm_k[2] = {5.4e4, 2.8e4}, arm_c[2] = {61, 32};
+
+/* Frames 0..3 of the arm at joint angles th (base, shoulder, elbow). */
+static void arm_fk(const double th[3], double T[4][4][4])
+{
+    memset(T[0], 0, sizeof T[0]);
+    for (int i = 0; i < 4; i++) T[0][i][i] = 1.0;
+    for (int l = 0; l < 3; l++) {
+        const double a = arm_dh[l][0], al = arm_dh[l][1], d = arm_dh[l][2];
+        const double ct = cos(th[l]), st = sin(th[l]), ca = cos(al), sa = sin(al);
+        const double A[4][4] = {{ct, -st * ca, st * sa, a * ct},
+                                {st, ct * ca, -ct * sa, a * st},
+                                {0, sa, ca, d},
+                                {0, 0, 0, 1}};
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                double v = 0.0;
+                for (int k = 0; k < 4; k++) v += T[l][i][k] * A[k][j];
+                T[l + 1][i][j] = v;
+            }
+    }
+}
+
+static void arm_com_world(const double th[3], int link, double c[3])
+{
+    double T[4][4][4];
+    arm_fk(th, T);
+    for (int i = 0; i < 3; i++) {
+        c[i] = T[link + 1][i][3];
+        for (int j = 0; j < 3; j++) c[i] += T[link + 1][i][j] * arm_com[link][j];
+    }
+}
+
+static double arm_V(const double th[3])
+{
+    double V = 0.0, c[3];
+    for (int l = 0; l < 3; l++) {
+        arm_com_world(th, l, c);
+        V += arm_m[l] * gacc * c[2];
+    }
+    return V;
+}
+
+/* M (2 x 2 over shoulder, elbow), dV and Hess V at th. */
+static void arm_mats(const double th[3], double M[4], double dV[2], double H[4])
+{
+    const double e = 1e-6, eh = 1e-4;
+    double T[4][4][4];
+    arm_fk(th, T);
+    memset(M, 0, 4 * sizeof *M);
+    for (int l = 1; l < 3; l++) {
+        double dc[2][3];
+        for (int j = 0; j < 2; j++) {
+            double tp[3] = {th[0], th[1], th[2]}, tm[3] = {th[0], th[1], th[2]}, cp[3], cm[3];
+            tp[1 + j] += e;
+            tm[1 + j] -= e;
+            arm_com_world(tp, l, cp);
+            arm_com_world(tm, l, cm);
+            for (int i = 0; i < 3; i++) dc[j][i] = (cp[i] - cm[i]) / (2 * e);
+        }
+        /* world inertia R I R' and the joint axes z_(j) of joints 2, 3 */
+        double Iw[3][3];
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < 3; k++) {
+                Iw[i][k] = 0.0;
+                for (int q = 0; q < 3; q++)
+                    Iw[i][k] += T[l + 1][i][q] * arm_I[l][q] * T[l + 1][k][q];
+            }
+        for (int j = 0; j < 2; j++)
+            for (int k = 0; k < 2; k++) {
+                double v = arm_m[l] * (dc[j][0] * dc[k][0] + dc[j][1] * dc[k][1] +
+                                       dc[j][2] * dc[k][2]);
+                if (j + 1 <= l && k + 1 <= l) {
+                    const double zj[3] = {T[j + 1][0][2], T[j + 1][1][2], T[j + 1][2][2]};
+                    const double zk[3] = {T[k + 1][0][2], T[k + 1][1][2], T[k + 1][2][2]};
+                    for (int i = 0; i < 3; i++)
+                        for (int q = 0; q < 3; q++) v += zj[i] * Iw[i][q] * zk[q];
+                }
+                M[j + 2 * k] += v;
+            }
+    }
+    for (int j = 0; j < 2; j++) {
+        double tp[3] = {th[0], th[1], th[2]}, tm[3] = {th[0], th[1], th[2]};
+        tp[1 + j] += e;
+        tm[1 + j] -= e;
+        dV[j] = (arm_V(tp) - arm_V(tm)) / (2 * e);
+    }
+    for (int j = 0; j < 2; j++)
+        for (int k = 0; k < 2; k++) {
+            double t[4][3];
+            for (int q = 0; q < 4; q++) {
+                t[q][0] = th[0];
+                t[q][1] = th[1];
+                t[q][2] = th[2];
+            }
+            t[0][1 + j] += eh; t[0][1 + k] += eh;
+            t[1][1 + j] += eh; t[1][1 + k] -= eh;
+            t[2][1 + j] -= eh; t[2][1 + k] += eh;
+            t[3][1 + j] -= eh; t[3][1 + k] -= eh;
+            H[j + 2 * k] = (arm_V(t[0]) - arm_V(t[1]) - arm_V(t[2]) + arm_V(t[3])) /
+                           (4 * eh * eh);
+        }
+}
+
+static void test_dh_arm_flexible_joints(void)
+{
+    char text[4096];
+    snprintf(text, sizeof text,
+             "title: IRb6-like arm on flexible joints\n"
+             "dim: 3\n"
+             "arm:\n"
+             "  dh: [[0, 1.5707963267948966, 0.7, 0.2], [0.45, 0, 0, 1.2], [0.6, 0, 0, -1.9]]\n"
+             "  joints: [base, shoulder, elbow]\n"
+             "  links:\n"
+             "    - {name: column, mass: 20, com: [0, -0.2, 0], inertia: [0.5, 0.3, 0.5]}\n"
+             "    - {name: lower, mass: 7.26, com: [-0.245, 0.01, 0.005], inertia: [0.0598, "
+             "0.306, 0.306]}\n"
+             "    - {name: upper, mass: 10.79, com: [-0.312, 0, 0], inertia: [0.0313, 1.12, "
+             "1.12]}\n"
+             "gravity: [0, 0, -9.81]\n"
+             "drivers:\n"
+             "  - {joint: base, motion: \"0.2\"}\n"
+             "  - {joint: shoulder, motion: \"1.2\", stiffness: %.17g, damping: %.17g}\n"
+             "  - {joint: elbow, motion: \"-1.9\", stiffness: %.17g, damping: %.17g}\n"
+             "analysis: {t_end: 0.1, step: 0.001}\n",
+             arm_k[0], arm_c[0], arm_k[1], arm_c[1]);
+    const char *path = "dyn_linear_arm.yaml";
+    FILE *f = fopen(path, "w");
+    EXPECT(f != NULL);
+    if (!f) return;
+    fputs(text, f);
+    fclose(f);
+    dyn_study *st = NULL;
+    EXPECT_OK(ctx, dyn_study_read(path, &st, ctx));
+    if (!st) return;
+    /* reference: equilibrium, M, K, C in (shoulder, elbow) */
+    double th[3] = {0.2, 1.2, -1.9}, M[4], dV[2], H[4];
+    for (int it = 0; it < 30; it++) {
+        arm_mats(th, M, dV, H);
+        /* r = k (thm - th) - dV, dr/dth = -(diag k + H) */
+        const double r[2] = {arm_k[0] * (1.2 - th[1]) - dV[0], arm_k[1] * (-1.9 - th[2]) - dV[1]};
+        const double A[4] = {arm_k[0] + H[0], H[1], H[2], arm_k[1] + H[3]};
+        const double det = A[0] * A[3] - A[1] * A[2];
+        th[1] += (A[3] * r[0] - A[2] * r[1]) / det;
+        th[2] += (-A[1] * r[0] + A[0] * r[1]) / det;
+    }
+    arm_mats(th, M, dV, H);
+    const double K[4] = {arm_k[0] + H[0], H[1], H[2], arm_k[1] + H[3]};
+    const double detM = M[0] * M[3] - M[1] * M[2];
+    const double Mi[4] = {M[3] / detM, -M[1] / detM, -M[2] / detM, M[0] / detM};
+    double S[16] = {0}, wr[4], wi[4];
+    S[0 + 4 * 2] = S[1 + 4 * 3] = 1.0;
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            double mk = 0.0, mc = 0.0;
+            for (int q = 0; q < 2; q++) {
+                mk += Mi[i + 2 * q] * K[q + 2 * j];
+                mc += Mi[i + 2 * q] * (q == j ? arm_c[j] : 0.0);
+            }
+            S[(2 + i) + 4 * j] = -mk;
+            S[(2 + i) + 4 * (2 + j)] = -mc;
+        }
+    EXPECT(LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', 4, S, 4, wr, wi, NULL, 1, NULL, 1) == 0);
+    double fref[2], zref[2];
+    int nr = 0;
+    for (int k = 0; k < 4 && nr < 2; k++)
+        if (wi[k] > 0) {
+            fref[nr] = hypot(wr[k], wi[k]) / (2 * M_PI);
+            zref[nr] = -wr[k] / hypot(wr[k], wi[k]);
+            nr++;
+        }
+    EXPECT_EQ_INT(nr, 2);
+    if (nr == 2 && fref[0] > fref[1]) {
+        double t = fref[0]; fref[0] = fref[1]; fref[1] = t;
+        t = zref[0]; zref[0] = zref[1]; zref[1] = t;
+    }
+    /* undamped reference: det(K - w^2 M) = 0 */
+    const double qa = detM, qb = -(K[0] * M[3] + K[3] * M[0] - K[1] * M[2] - K[2] * M[1]);
+    const double qc = K[0] * K[3] - K[1] * K[2], disc = sqrt(qb * qb - 4 * qa * qc);
+    const double fu[2] = {sqrt((-qb - disc) / (2 * qa)) / (2 * M_PI),
+                          sqrt((-qb + disc) / (2 * qa)) / (2 * M_PI)};
+    dyn_model *m = dyn_study_model(st);
+    dyn_sim *s = NULL;
+    dyn_linear *lin = NULL;
+    dyn_lin_opts lo;
+    dyn_lin_opts_default(&lo);
+    lo.equilibrium = 1;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, dyn_study_opts(st), ctx));
+    if (s) EXPECT_OK(ctx, dyn_linearize(s, &lo, &lin, ctx));
+    if (lin && nr == 2) {
+        EXPECT_EQ_INT(lin->nmodes, 2);
+        for (int k = 0; k < 2; k++) {
+            EXPECT_NEAR(lin->freq_hz[k], fu[k], 1e-6, 0.0);
+            EXPECT_NEAR(lin->zeta[k], zref[k], 1e-5, 0.0);
+            const double fd = fref[k] * sqrt(1 - zref[k] * zref[k]);
+            EXPECT_NEAR(lin->damped_hz[k], fd, 1e-6, 0.0);
+        }
+        fprintf(stderr, "DH arm on flexible joints (k %.3g, %.3g N m/rad; c %g, %g), gravity: "
+                "equilibrium sag %.3g, %.3g rad; %.6f %.6f Hz vs 2-DOF Lagrange %.6f %.6f Hz; "
+                "zeta %.6f %.6f vs %.6f %.6f\n", arm_k[0], arm_k[1], arm_c[0], arm_c[1],
+                th[1] - 1.2, th[2] + 1.9, lin->freq_hz[0], lin->freq_hz[1], fu[0], fu[1],
+                lin->zeta[0], lin->zeta[1], zref[0], zref[1]);
+    }
+    dyn_linear_destroy(&lin);
+    dyn_sim_destroy(&s);
+    dyn_study_destroy(&st);
+    remove(path);
+}
+
 int main(void)
 {
     ctx = fx_ctx_create();
@@ -776,6 +1006,7 @@ int main(void)
     test_cantilever();
     test_frame();
     test_frame3();
+    test_dh_arm_flexible_joints();
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_dyn_linear");
 }
