@@ -64,6 +64,7 @@ static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
         memset(k->rd, 0, sizeof k->rd);
         memset(k->zeta, 0, sizeof k->zeta);
         memset(k->w, 0, sizeof k->w);
+        memset(k->wb, 0, sizeof k->wb);
         k->phi = k->phid = 0.0;
         return;
     }
@@ -78,6 +79,7 @@ static void point_kin3(const dyn__point *p, const dyn__body *b, const double *q,
     dyn__mat3v(k->A, p->x, a);
     for (int i = 0; i < 3; i++) k->r[i] = qb[i] + a[i];
     k->phi = k->phid = 0.0;
+    memset(k->wb, 0, sizeof k->wb);
     if (vb) {
         double wa[3];
         for (int i = 0; i < 3; i++)

@@ -274,28 +274,48 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
         }
     mat3v(A, u, a);
     for (int i = 0; i < 3; i++) k->r[i] = qb[i] + a[i];
-    /* the node's frame A (I + th~) and angular velocity w + A th' */
+    /* The node's frame A Rot(th) (Rot = exp th~, Rodrigues), its angular
+     * velocity w + A Jl th' (Jl = I + c1 th~ + c2 th~^2, the left Jacobian
+     * of exp: d/dt exp th~ = (Jl th')~ exp th~), so that its variation is
+     * exactly Jphi dq; the rate of Jl th' less Jl th'' is w x A Jl th' +
+     * A (th' x (th x th')) / 6 (to second order in th). */
+    const double t2 = dot3(th, th), t = sqrt(t2);
+    const double s1 = t > 1e-4 ? sin(t) / t : 1 - t2 / 6;
+    const double c0 = t > 1e-4 ? (1 - cos(t)) / t2 : 0.5 - t2 / 24;
+    const double c2 = t > 1e-4 ? (t - sin(t)) / (t2 * t) : 1.0 / 6 - t2 / 120;
+    double Jl[9], Rt[9];
     for (int col = 0; col < 3; col++) {
-        double ec[3] = {0, 0, 0}, tc[3];
+        double ec[3] = {0, 0, 0}, tc[3], ttc[3];
         ec[col] = 1.0;
         cross(th, ec, tc);
-        for (int i = 0; i < 3; i++) tc[i] += ec[i];
-        mat3v(A, tc, k->A + 3 * col);
+        cross(th, tc, ttc);
+        for (int i = 0; i < 3; i++) {
+            Rt[i + 3 * col] = ec[i] + s1 * tc[i] + c0 * ttc[i];
+            Jl[i + 3 * col] = ec[i] + c0 * tc[i] + c2 * ttc[i];
+        }
     }
+    for (int col = 0; col < 3; col++) mat3v(A, Rt + 3 * col, k->A + 3 * col);
     k->phi = k->phid = 0.0;
+    memset(k->wb, 0, sizeof k->wb);
     if (vb) {
-        double wg[3], wa[3], AEq[3], wAEq[3], Athd[3];
+        double wg[3], wa[3], AEq[3], wAEq[3], Jt[3], AJt[3], tt[3], ttt[3], Attt[3], wAJ[3];
         for (int i = 0; i < 3; i++)
             wg[i] = 2 * (G[i] * vb[3] + G[i + 3] * vb[4] + G[i + 6] * vb[5] + G[i + 9] * vb[6]);
         mat3v(A, Eq, AEq);
-        mat3v(A, thd, Athd);
+        mat3v(Jl, thd, Jt);
+        mat3v(A, Jt, AJt);
         cross(wg, a, wa);
         cross(wg, wa, k->zeta);
         cross(wg, AEq, wAEq);
+        cross(th, thd, tt);
+        cross(thd, tt, ttt);
+        mat3v(A, ttt, Attt);
+        cross(wg, AJt, wAJ);
         for (int i = 0; i < 3; i++) {
             k->rd[i] = vb[i] + wa[i] + AEq[i];
             k->zeta[i] += 2 * wAEq[i];
-            k->w[i] = wg[i] + Athd[i];
+            k->w[i] = wg[i] + AJt[i];
+            if (!rigid) k->wb[i] = wAJ[i] + Attt[i] / 6;
         }
     } else {
         memset(k->rd, 0, sizeof k->rd);
@@ -316,7 +336,11 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
     if (k->Jphi) {
         memset(k->Jphi, 0, 3 * nb * sizeof *k->Jphi);
         for (int i = 0; i < 12; i++) k->Jphi[9 + i] = 2 * G[i];
-        for (size_t j = 0; j < ne; j++) mat3v(A, p->e + 3 * j, k->Jphi + 3 * (7 + j));
+        for (size_t j = 0; j < ne; j++) {
+            double Je[3];
+            mat3v(Jl, p->e + 3 * j, Je);
+            mat3v(A, Je, k->Jphi + 3 * (7 + j));
+        }
     }
 }
 

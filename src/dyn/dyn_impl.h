@@ -146,6 +146,9 @@ struct dyn_model {
 typedef struct dyn__pk {
     double r[3], rd[3], zeta[3], phi, phid;
     double A[9], w[3];
+    double wb[3];            /* spatial: dw/dt - Jphi qdd (0 on rigid bodies;
+                                a flexible node's elastic rotation rate
+                                turning with the frame)                      */
     double *J, *Jphi;        /* caller's storage, 3 nbmax each                 */
 } dyn__pk;
 

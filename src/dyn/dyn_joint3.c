@@ -110,7 +110,11 @@ static void dot_row(const dyn_model *m, size_t ba, size_t bb, const dyn__pk *ka,
         dyn__cross(ka->w, wa, wwa);
         dyn__cross(kb->w, b, wb);
         dyn__cross(kb->w, wb, wwb);
-        gacc[r] = -(dyn__dot3(wwa, b) + 2 * dyn__dot3(wa, wb) + dyn__dot3(a, wwb));
+        double ba_[3], bb_[3];   /* the angular velocities' biases (flexible nodes) */
+        dyn__cross(ka->wb, a, ba_);
+        dyn__cross(kb->wb, b, bb_);
+        gacc[r] = -(dyn__dot3(wwa, b) + 2 * dyn__dot3(wa, wb) + dyn__dot3(a, wwb) +
+                    dyn__dot3(ba_, b) + dyn__dot3(a, bb_));
     }
     if (Phiq)
         for (int i = 0; i < 3; i++) {
@@ -145,7 +149,9 @@ static double along(const dyn_model *m, size_t ba, size_t bb, const dyn__pk *ka,
         dyn__cross(ka->w, wn, wwn);
         double dz[3] = {kb->zeta[0] - ka->zeta[0], kb->zeta[1] - ka->zeta[1],
                         kb->zeta[2] - ka->zeta[2]};
-        *bias = dyn__dot3(n, dz) + 2 * dyn__dot3(wn, dd) + dyn__dot3(d, wwn);
+        double bn[3];
+        dyn__cross(ka->wb, n, bn);
+        *bias = dyn__dot3(n, dz) + 2 * dyn__dot3(wn, dd) + dyn__dot3(d, wwn) + dyn__dot3(d, bn);
     }
     return dyn__dot3(d, n);
 }
@@ -227,7 +233,7 @@ double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk 
         double u[3], wu[3];
         dyn__mat3v(ka->A, j->axis, u);
         dyn__cross(ka->w, u, wu);
-        *bias = dyn__dot3(wu, dw);
+        *bias = dyn__dot3(wu, dw) + dyn__dot3(kv, kb->wb) - dyn__dot3(kv, ka->wb);
     }
     const double c = atan2(y, x) + j->qoff;
     return c + 2 * M_PI * round((j->qprev - c) / (2 * M_PI));

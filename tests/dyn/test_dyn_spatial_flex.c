@@ -945,10 +945,10 @@ static void test_welded_vs_planar(void)
     const double d1 = welded_run(5e-4, &rot), d2 = welded_run(2.5e-4, &rot);
     EXPECT(rot > 1e-3);
     EXPECT_NEAR(d2 / 0.8, 0.0, 0.0, 1e-6);
-    /* second order in h down to a floor near 2.5e-8 m (1.8e-7, 6.2e-8,
-     * 3.6e-8 m at h = 5e-4, 2.5e-4, 1.25e-4): the node's frame A (I + th~)
-     * against the planar core's exact angle th_frame + th */
-    EXPECT(d2 < 0.5 * d1);
+    /* the discretisation difference of angle and Euler parameters: second
+     * order (with the node frame linear in th, A (I + th~), it stopped at
+     * a floor near 2.5e-8 m) */
+    EXPECT_NEAR(d1 / d2, 4.0, 0.1, 0.0);
     fprintf(stderr, "  %.2g of the arm's reach at h = 2.5e-4; ratio for h halved %.3f\n", d2 / 0.8,
             d1 / d2);
 }
