@@ -164,7 +164,7 @@ int cmd_linearize(int argc, char **argv)
         for (size_t k = 0; k < l->nmodes && (long)k < nshow; k++) {
             const long jd = dominant_joint(l, k);
             char zeta[32], dhz[32];
-            if (isnan(l->zeta[k])) snprintf(zeta, sizeof zeta, "%s", "overdamped");
+            if (isnan(l->zeta[k])) snprintf(zeta, sizeof zeta, "%s", "-");
             else snprintf(zeta, sizeof zeta, "%.4g", l->zeta[k]);
             if (isnan(l->damped_hz[k])) snprintf(dhz, sizeof dhz, "%s", "-");
             else snprintf(dhz, sizeof dhz, "%.6g", l->damped_hz[k]);

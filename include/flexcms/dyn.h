@@ -348,9 +348,11 @@ typedef struct dyn_linear {
     int damped;              /* C != 0 on the null space                        */
     double *freq_hz;         /* nmodes ascending: sqrt(w^2) / 2 pi, negative
                                 (-sqrt(-w^2) / 2 pi) for an unstable direction */
-    double *zeta;            /* nmodes damping ratios (0 undamped; NaN:
-                                overdamped or no underdamped partner)          */
-    double *damped_hz;       /* nmodes damped frequencies Im(s) / 2 pi         */
+    double *zeta;            /* nmodes damping ratios (0 undamped; > 1 for an
+                                overdamped mode, from its two real roots; NaN:
+                                no partner root found)                        */
+    double *damped_hz;       /* nmodes damped frequencies Im(s) / 2 pi (0:
+                                overdamped)                                   */
     double *shape;           /* nq x nmodes: undamped mode shapes in the
                                 coordinates, N'MN-orthonormal                  */
     double *joint_shape;     /* njoints x nmodes: the joint coordinates' part  */

@@ -283,6 +283,9 @@ static fx_code damping_ratios(size_t nd, const double *Mr, const double *Kr, con
     double *ar = fx_malloc(ctx, n2, sizeof *ar), *ai = fx_malloc(ctx, n2, sizeof *ai);
     double *be = fx_malloc(ctx, n2, sizeof *be), *VR = fx_malloc(ctx, n2 * n2, sizeof *VR);
     double *best = fx_malloc(ctx, nd, sizeof *best), *MZ = fx_malloc(ctx, nd * nd, sizeof *MZ);
+    /* the two real roots correlating best with each mode: an overdamped pair */
+    double *rc1 = fx_calloc(ctx, 4 * nd, sizeof *rc1), *rc2 = rc1 + nd, *rs1 = rc1 + 2 * nd;
+    double *rs2 = rc1 + 3 * nd;
     fx_code rc = fx_ctx_code(ctx);
     if (rc) goto done;
     for (size_t i = 0; i < nd; i++) {
@@ -329,6 +332,17 @@ static fx_code damping_ratios(size_t nd, const double *Mr, const double *Kr, con
                 if (xi) ci += MZ[l + nd * i] * xi[l];
             }
             const double c = xmx > 0 ? (cr * cr + ci * ci) / xmx : 0.0;
+            if (!xi && c > rc2[i]) {
+                if (c > rc1[i]) {
+                    rc2[i] = rc1[i];
+                    rs2[i] = rs1[i];
+                    rc1[i] = c;
+                    rs1[i] = sr;
+                } else {
+                    rc2[i] = c;
+                    rs2[i] = sr;
+                }
+            }
             if (c > best[i]) {
                 best[i] = c;
                 const double mag = hypot(sr, si);
@@ -338,7 +352,15 @@ static fx_code damping_ratios(size_t nd, const double *Mr, const double *Kr, con
         }
         if (xi) k++;
     }
+    /* overdamped: roots s1, s2 < 0 with s1 s2 = w^2, s1 + s2 = -2 zeta w */
+    for (size_t i = 0; i < nd; i++)
+        if (isnan(zeta[i]) && rc1[i] > 0.5 && rc2[i] > 0.5 && rs1[i] * rs2[i] > 0 &&
+            rs1[i] + rs2[i] < 0) {
+            zeta[i] = -(rs1[i] + rs2[i]) / (2 * sqrt(rs1[i] * rs2[i]));
+            dhz[i] = 0.0;
+        }
 done:
+    free(rc1);
     free(A);
     free(B);
     free(ar);

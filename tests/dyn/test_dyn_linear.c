@@ -421,9 +421,10 @@ static void test_cantilever(void)
             for (size_t k = 0; damped && k < lin->nmodes; k++) {
                 const double w = 2 * M_PI * lin->freq_hz[k];
                 const double zr = fo.alpha / (2 * w) + fo.beta * w / 2;
-                if (zr < 0.3) EXPECT_NEAR(lin->zeta[k], zr, 1e-8, 0.0);
-                else if (zr > 1) EXPECT(isnan(lin->zeta[k]));   /* overdamped */
-                if (k < 3)
+                /* overdamped modes (zeta > 1) from their pair of real roots */
+                if (zr < 0.3 || zr > 1.05) EXPECT_NEAR(lin->zeta[k], zr, 1e-7, 0.0);
+                if (zr > 1.05) EXPECT_NEAR(lin->damped_hz[k], 0.0, 0.0, 0.0);
+                if (k < 3 || k == lin->nmodes - 1)
                     fprintf(stderr, "cantilever mode %zu, Rayleigh (%g, %g): zeta %.8f vs "
                             "alpha/2w + beta w/2 %.8f\n", k + 1, fo.alpha, fo.beta,
                             lin->zeta[k], fo.alpha / (2 * w) + fo.beta * w / 2);
