@@ -12,11 +12,13 @@
  * points, and a point's position, orientation, Jacobian and acceleration
  * bias are the only kinematics they see (src/dyn/dyn_kin.c), so a spatial
  * kinematics (frame orientation by Euler parameters) slots in behind the
- * same joints, drivers, integrator and outputs.  dim = 3 takes rigid
- * bodies (frame orientation by Euler parameters, docs/dyn-spatial.md) with
- * revolute, prismatic, cylindrical, universal, spherical and fixed joints,
- * joint torques, prescribed motions (expressions or spline tables) and
- * flexible joints; flexible bodies are planar only for now.
+ * same joints, drivers, integrator and outputs.  dim = 3 takes rigid and
+ * flexible bodies (frame orientation by Euler parameters, the elastic
+ * coordinates after the 7 frame coordinates, full inertia coupling from
+ * the reduced body: docs/dyn-spatial.md) with revolute, prismatic,
+ * cylindrical, universal, spherical and fixed joints (also at any
+ * interface node of a flexible body), joint torques, prescribed motions
+ * (expressions or spline tables) and flexible joints.
  *
  * Units are the user's, consistent (SI recommended).  Angles in radians. */
 #ifndef FLEXCMS_DYN_H
