@@ -217,6 +217,11 @@ FX_NODISCARD fx_code fe_assemble_field_mass(const fe_system *s, int a, int b,
  * the independent DOFs cannot represent. */
 FX_NODISCARD fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b,
                                               cholmod_sparse **G, double *xg, fx_ctx *ctx);
+/* The same for npair (1..9) pairs ab[2 k], ab[2 k + 1] in one pass over the
+ * elements (G[k], and xg + 2 n k when xg is not NULL). */
+FX_NODISCARD fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair,
+                                                  const int *ab, cholmod_sparse **G,
+                                                  double *xg, fx_ctx *ctx);
 
 /* Strain and stress recovery at a point of element elem_id: strain = E u,
  * stress = S u over the independent DOFs (E, S: 6 x n sparse, either may be

@@ -10,12 +10,6 @@
 #include "fe_impl.h"
 #include "fe_system_impl.h"
 
-fx_code fe_assemble_field_mass(const fe_system *s, int a, int b, cholmod_sparse **G,
-                               fx_ctx *ctx)
-{
-    return fe_assemble_field_mass_x(s, a, b, G, NULL, ctx);
-}
-
 /* xg = [T' G_all' X0, T' G_all X0] with X0 the all-DOF position field. */
 static fx_code position_moments(const fe_system *s, const cholmod_sparse *Ga, double *xg,
                                 fx_ctx *ctx)
@@ -45,23 +39,26 @@ done:
     return rc;
 }
 
-fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b, cholmod_sparse **G,
-                                 double *xg, fx_ctx *ctx)
+/* G_all of every pair, reduced with T, in one pass over the elements. */
+fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair, const int *ab,
+                                     cholmod_sparse **G, double *xg, fx_ctx *ctx)
 {
     const fe_model *m = s->model;
-    if (a < 0 || a > 2 || b < 0 || b > 2)
-        return FX_FAIL(ctx, FX_EINVAL, "field mass: components %d, %d must be 0..2", a, b);
+    for (int k = 0; k < npair; k++) {
+        G[k] = NULL;
+        if (ab[2 * k] < 0 || ab[2 * k] > 2 || ab[2 * k + 1] < 0 || ab[2 * k + 1] > 2)
+            return FX_FAIL(ctx, FX_EINVAL, "field mass: components %d, %d must be 0..2",
+                           ab[2 * k], ab[2 * k + 1]);
+    }
     if (!m || m->nelem + m->npmass == 0 || s->nall == 0)
         return FX_FAIL(ctx, FX_EINVAL, "field mass: the system has no elements to "
                        "integrate (matrices imported without a model?)");
+    if (npair < 1 || npair > 9)
+        return FX_FAIL(ctx, FX_EINVAL, "field mass: %d pairs (1..9)", npair);
     cholmod_common *cc = fx_cholmod(ctx);
-    if (m->dim == 2 && (a == 2 || b == 2)) {
-        *G = cholmod_l_spzeros(s->n, s->n, 0, CHOLMOD_REAL, cc);
-        if (xg) memset(xg, 0, 2 * s->n * sizeof *xg);
-        return *G ? FX_OK : fx_cholmod_fail(ctx, "field mass");
-    }
     fx_code rc = FX_OK;
-    fx_coo *t = NULL;
+    fx_coo *t[9] = {NULL};
+    int live[9];
     cholmod_sparse *Ga = NULL, *GT = NULL, *Tt = NULL;
     /* first DOF (all numbering) and active mask of each node */
     fx_idx *first = fx_malloc(ctx, m->nnodes + 1, sizeof *first);
@@ -79,7 +76,12 @@ fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b, cholmod_spars
         first[i] = (fx_idx)(k - 1);
         active[i] |= FE_DOF_BIT(s->all_comp[k - 1]);
     }
-    if ((rc = fx_coo_create(&t, (fx_idx)s->nall, (fx_idx)s->nall, 0, 0, ctx))) goto done;
+    for (int k = 0; k < npair; k++) {
+        /* a planar model's z blocks are zero */
+        live[k] = !(m->dim == 2 && (ab[2 * k] == 2 || ab[2 * k + 1] == 2));
+        if (live[k] && (rc = fx_coo_create(&t[k], (fx_idx)s->nall, (fx_idx)s->nall, 0, 0, ctx)))
+            goto done;
+    }
     for (size_t e = 0; e < m->nelem; e++) {
         fe_element_view v;
         fe_model_element(m, e, &v);
@@ -97,42 +99,69 @@ fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b, cholmod_spars
         fx_idx g[FE__MAXDOF];
         for (int p = 0; p < nd; p++)
             g[p] = first[idx[p / nc]] + fe__rank(active[idx[p / nc]], comps[p % nc]);
-        for (int q = 0; q < nd; q++)
-            for (int p = 0; p < nd; p++) {
-                double v2 = 0;
-                for (int k = 0; k < nq; k++) {
-                    const double *P = Phi + (size_t)k * 3 * (size_t)nd;
-                    v2 += wq[k] * P[a + 3 * p] * P[b + 3 * q];
+        for (int k = 0; k < npair; k++) {
+            if (!live[k]) continue;
+            const int a = ab[2 * k], b = ab[2 * k + 1];
+            for (int q = 0; q < nd; q++)
+                for (int p = 0; p < nd; p++) {
+                    double v2 = 0;
+                    for (int r = 0; r < nq; r++) {
+                        const double *P = Phi + (size_t)r * 3 * (size_t)nd;
+                        v2 += wq[r] * P[a + 3 * p] * P[b + 3 * q];
+                    }
+                    if (v2 != 0 && (rc = fx_coo_add(t[k], g[p], g[q], v2, ctx))) goto done;
                 }
-                if (v2 != 0 && (rc = fx_coo_add(t, g[p], g[q], v2, ctx))) goto done;
+        }
+    }
+    for (size_t q = 0; q < m->npmass; q++) {
+        const long i = fe_model_node_index(m, m->pmass[q].node);
+        for (int k = 0; k < npair; k++) {
+            const int a = ab[2 * k], b = ab[2 * k + 1];
+            if (!live[k] || !(active[i] & FE_DOF_BIT(a + 1)) || !(active[i] & FE_DOF_BIT(b + 1)))
+                continue;
+            if ((rc = fx_coo_add(t[k], first[i] + fe__rank(active[i], a + 1),
+                                 first[i] + fe__rank(active[i], b + 1), m->pmass[q].mass, ctx)))
+                goto done;
+        }
+    }
+    if (s->T && !(Tt = cholmod_l_transpose(s->T, 1, cc))) {
+        rc = fx_cholmod_fail(ctx, "field mass T'");
+        goto done;
+    }
+    for (int k = 0; k < npair; k++) {
+        double *xk = xg ? xg + (size_t)k * 2 * s->n : NULL;
+        if (!live[k]) {
+            if (xk) memset(xk, 0, 2 * s->n * sizeof *xk);
+            if (!(G[k] = cholmod_l_spzeros(s->n, s->n, 0, CHOLMOD_REAL, cc))) {
+                rc = fx_cholmod_fail(ctx, "field mass");
+                goto done;
             }
-    }
-    for (size_t k = 0; k < m->npmass; k++) {
-        const long i = fe_model_node_index(m, m->pmass[k].node);
-        if (!(active[i] & FE_DOF_BIT(a + 1)) || !(active[i] & FE_DOF_BIT(b + 1))) continue;
-        if ((rc = fx_coo_add(t, first[i] + fe__rank(active[i], a + 1),
-                             first[i] + fe__rank(active[i], b + 1), m->pmass[k].mass, ctx)))
+            continue;
+        }
+        rc = fx_coo_to_sparse(t[k], &Ga, ctx);
+        fx_coo_destroy(&t[k]);
+        if (rc || (xk && (rc = position_moments(s, Ga, xk, ctx)))) goto done;
+        if (!s->T) {
+            G[k] = Ga;
+            Ga = NULL;
+            continue;
+        }
+        /* G = T' G_all T */
+        if (!(GT = cholmod_l_ssmult(Ga, s->T, 0, 1, 1, cc)) ||
+            !(G[k] = cholmod_l_ssmult(Tt, GT, 0, 1, 1, cc))) {
+            rc = fx_cholmod_fail(ctx, "field mass T' G T");
             goto done;
-    }
-    if ((rc = fx_coo_to_sparse(t, &Ga, ctx))) goto done;
-    if (xg && (rc = position_moments(s, Ga, xg, ctx))) goto done;
-    if (!s->T) {
-        *G = Ga;
-        Ga = NULL;
-        goto done;
-    }
-    /* G = T' G_all T */
-    if (!(GT = cholmod_l_ssmult(Ga, s->T, 0, 1, 1, cc)) ||
-        !(Tt = cholmod_l_transpose(s->T, 1, cc)) ||
-        !(*G = cholmod_l_ssmult(Tt, GT, 0, 1, 1, cc))) {
-        rc = fx_cholmod_fail(ctx, "field mass T' G T");
-        goto done;
+        }
+        fx_sparse_free(&Ga, ctx);
+        fx_sparse_free(&GT, ctx);
     }
     goto done;
 fail:
     rc = fx_ctx_code(ctx);
 done:
-    fx_coo_destroy(&t);
+    if (rc)
+        for (int k = 0; k < npair; k++) fx_sparse_free(&G[k], ctx);
+    for (int k = 0; k < npair; k++) fx_coo_destroy(&t[k]);
     fx_sparse_free(&Ga, ctx);
     fx_sparse_free(&GT, ctx);
     fx_sparse_free(&Tt, ctx);
@@ -141,4 +170,17 @@ done:
     free(wq);
     free(Phi);
     return rc;
+}
+
+fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b, cholmod_sparse **G,
+                                 double *xg, fx_ctx *ctx)
+{
+    const int ab[2] = {a, b};
+    return fe_assemble_field_mass_pairs(s, 1, ab, G, xg, ctx);
+}
+
+fx_code fe_assemble_field_mass(const fe_system *s, int a, int b, cholmod_sparse **G,
+                               fx_ctx *ctx)
+{
+    return fe_assemble_field_mass_x(s, a, b, G, NULL, ctx);
 }

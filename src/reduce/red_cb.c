@@ -591,25 +591,33 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
     }
     const double t0 = fx_wtime();
     const int na = b->dim == 2 ? 2 : 3;
-    double *xg = fx_malloc(ctx, 2 * N, sizeof *xg), *t = fx_malloc(ctx, N, sizeof *t);
+    double *xg = fx_malloc(ctx, 2 * N * (size_t)na, sizeof *xg), *t = fx_malloc(ctx, N, sizeof *t);
     double *Gt = fx_malloc(ctx, N, sizeof *Gt);
     double *S = fx_malloc(ctx, n * n, sizeof *S), *sx = fx_malloc(ctx, n, sizeof *sx);
     fx_code rc = fx_ctx_code(ctx);
-    cholmod_sparse *G = NULL;
+    cholmod_sparse *Gs[3] = {NULL, NULL, NULL};
     if (rc) goto done;
-    for (int a = 0; a < na && !rc; a++)
+    for (int a = 0; a < na && !rc; a++) {
+        /* G_aa .. G_a,na-1 in one pass over the elements */
+        int ab[6];
+        for (int c = a; c < na; c++) {
+            ab[2 * (c - a)] = a;
+            ab[2 * (c - a) + 1] = c;
+        }
+        const double ta = fx_wtime();
+        rc = fe_assemble_field_mass_pairs(cb->sys, na - a, ab, Gs, xg, ctx);
+        fx_timing_add(ctx, "field mass assembly", fx_wtime() - ta);
+        if (rc) {
+            if (rc == FX_ENOMEM) goto done;
+            fx_warn(ctx, "field mass matrices unavailable (%s): S and sx are not stored",
+                    fx_ctx_status(ctx)->msg);
+            fx_ctx_clear(ctx);
+            rc = FX_OK;
+            goto done;
+        }
         for (int c = a; c < na && !rc; c++) {
-            const double ta = fx_wtime();
-            rc = fe_assemble_field_mass_x(cb->sys, a, c, &G, xg, ctx);
-            fx_timing_add(ctx, "field mass assembly", fx_wtime() - ta);
-            if (rc) {
-                if (rc == FX_ENOMEM) goto done;
-                fx_warn(ctx, "field mass matrices unavailable (%s): S and sx are not stored",
-                        fx_ctx_status(ctx)->msg);
-                fx_ctx_clear(ctx);
-                rc = FX_OK;
-                goto done;
-            }
+            const cholmod_sparse *G = Gs[c - a];
+            const double *xgc = xg + 2 * N * (size_t)(c - a);
             if (a == c) {
                 /* A rigid translation in a carries the whole mass. */
                 for (size_t j = 0; j < N; j++) t[j] = fe_system_dof_comp(cb->sys, j) == a + 1;
@@ -622,7 +630,7 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
                     goto done;
                 }
             }
-            if ((rc = field_block(cb, G, xg, S, sx, ctx))) goto done;
+            if ((rc = field_block(cb, G, xgc, S, sx, ctx))) goto done;
             double *Sab = b->S + (size_t)(a + 3 * c) * n * n, *Sba = b->S + (size_t)(c + 3 * a) * n * n;
             for (size_t j = 0; j < n; j++)
                 for (size_t i = 0; i < n; i++) {
@@ -631,16 +639,17 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
                 }
             memcpy(b->sx + (size_t)(a + 3 * c) * n, sx, n * sizeof *sx);
             /* sx_ba = T' G_ba' X0 = T' G_ab X0. */
-            if (a != c) apply_Tt(cb, xg + N, b->sx + (size_t)(c + 3 * a) * n);
-            fx_sparse_free(&G, ctx);
+            if (a != c) apply_Tt(cb, xgc + N, b->sx + (size_t)(c + 3 * a) * n);
         }
+        for (int k = 0; k < 3; k++) fx_sparse_free(&Gs[k], ctx);
+    }
     b->have_field_mass = 1;
 done:
     if (!b->have_field_mass) {
         memset(b->S, 0, 9 * n * n * sizeof *b->S);
         memset(b->sx, 0, 9 * n * sizeof *b->sx);
     }
-    fx_sparse_free(&G, ctx);
+    for (int k = 0; k < 3; k++) fx_sparse_free(&Gs[k], ctx);
     free(xg);
     free(t);
     free(Gt);
@@ -770,6 +779,7 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
             goto fail;
         fx_timing_add(ctx, "eigensolve", fx_wtime() - t0);
     }
+    fx_chol_destroy(&F, ctx);   /* not needed any more: its memory goes back now */
     const int dim = fe_system_model(sys) ? fe_model_dim(fe_system_model(sys)) : 3;
     /* Distinct interface nodes, in order of first appearance. */
     size_t ninode = 0;
