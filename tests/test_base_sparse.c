@@ -1,4 +1,5 @@
 /* Sparse helpers against dense references computed independently here. */
+#include <math.h>
 #include <stdlib.h>
 
 #include "flexcms/dense.h"
@@ -162,11 +163,62 @@ static void test_singular_column(fx_ctx *ctx)
     fx_coo_destroy(&t);
 }
 
+/* Products and solves with many columns are split over threads (here 2,
+ * FX_THREADS); each column must be what a one-column call gives, and the
+ * solve must satisfy A x = b.  A 2D Laplacian plus identity, big enough to
+ * cross the thresholds for splitting. */
+static void test_threads(fx_ctx *ctx)
+{
+    EXPECT_EQ_INT(fx_threads(), 2);
+    const int g = 150, n = g * g, nc = 64;
+    fx_coo *t = NULL;
+    EXPECT_OK(ctx, fx_coo_create(&t, n, n, 1, (size_t)3 * n, ctx));
+    for (int y = 0; y < g; y++)
+        for (int x = 0; x < g; x++) {
+            const int i = x + g * y;
+            EXPECT_OK(ctx, fx_coo_add(t, i, i, 5.0, ctx));
+            if (x + 1 < g) EXPECT_OK(ctx, fx_coo_add(t, i, i + 1, -1.0, ctx));
+            if (y + 1 < g) EXPECT_OK(ctx, fx_coo_add(t, i, i + g, -1.0, ctx));
+        }
+    cholmod_sparse *A = NULL;
+    EXPECT_OK(ctx, fx_coo_to_sparse(t, &A, ctx));
+    double *X = malloc(sizeof(double) * n * nc), *Y = malloc(sizeof(double) * n * nc);
+    double *Y1 = malloc(sizeof(double) * n), *B = malloc(sizeof(double) * n * nc);
+    unsigned long long seed = 3;
+    for (size_t k = 0; k < (size_t)n * nc; k++) X[k] = lcg(&seed);
+    EXPECT_OK(ctx, fx_sparse_mult(A, 0, 1.0, X, n, 0.0, Y, n, nc, ctx));
+    int same = 1;
+    for (int c = 0; c < nc; c++) {
+        EXPECT_OK(ctx, fx_sparse_mult(A, 0, 1.0, X + (size_t)c * n, n, 0.0, Y1, n, 1, ctx));
+        same &= !memcmp(Y1, Y + (size_t)c * n, sizeof(double) * n);
+    }
+    EXPECT(same);
+    /* Solve 32 columns at once, then check the residual against the product. */
+    fx_chol *F = NULL;
+    EXPECT_OK(ctx, fx_chol_create(&F, A, "Laplacian", NULL, ctx));
+    memcpy(B, X, sizeof(double) * n * 32);
+    if (F) EXPECT_OK(ctx, fx_chol_solve(F, B, n, 32, ctx));
+    EXPECT_OK(ctx, fx_sparse_mult(A, 0, 1.0, B, n, 0.0, Y, n, 32, ctx));
+    double err = 0;
+    for (size_t k = 0; k < (size_t)n * 32; k++) err = fmax(err, fabs(Y[k] - X[k]));
+    EXPECT_NEAR(err, 0, 0, 1e-12);
+    if (F) EXPECT_OK(ctx, fx_chol_solve(F, B, n, 32, ctx));   /* reused workspace */
+    fx_chol_destroy(&F, ctx);
+    free(X);
+    free(Y);
+    free(Y1);
+    free(B);
+    fx_sparse_free(&A, ctx);
+    fx_coo_destroy(&t);
+}
+
 int main(void)
 {
+    setenv("FX_THREADS", "2", 1);
     fx_ctx *ctx = fx_ctx_create();
     test_assembly(ctx);
     test_singular_column(ctx);
+    test_threads(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_base_sparse");
 }

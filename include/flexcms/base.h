@@ -107,6 +107,14 @@ double fx_timing_seconds(const fx_ctx *ctx, size_t i);
 /* Peak resident memory of this process in bytes (getrusage). */
 size_t fx_peak_rss(void);
 
+/* ---- threads -------------------------------------------------------- */
+/* Threads for flexcms's own parallel loops (multi-column solves and sparse
+ * products are split over their columns): FX_THREADS, else
+ * OMP_NUM_THREADS, else OPENBLAS_NUM_THREADS, else the online cores; at
+ * most FX_THREADS_MAX.  Read once. */
+enum { FX_THREADS_MAX = 16 };
+int fx_threads(void);
+
 /* ---- CHOLMOD ---------------------------------------------------------- */
 /* The context's Common, started with the 64-bit (cholmod_l_*) interface.
  * Every cholmod object a flexcms call returns was made with it. */

@@ -89,6 +89,9 @@ FX_NODISCARD fx_code fx_chol_solve(fx_chol *F, double *B, size_t ld, size_t ncol
 /* Nonzeros in the factor and flop count of the numeric factorization. */
 double fx_chol_nnz(const fx_chol *F);
 double fx_chol_flops(const fx_chol *F);
+/* The fill-reducing order: perm[k] is the equation of the k-th pivot
+ * (NULL: natural order).  Owned by F. */
+const fx_idx *fx_chol_perm(const fx_chol *F);
 void fx_chol_destroy(fx_chol **F, fx_ctx *ctx);
 
 #endif

@@ -234,3 +234,19 @@ fx_code fx_cholmod_fail(fx_ctx *ctx, const char *what)
                    cholmod_last_status ? cholmod_last_status : ctx->cc.status,
                    cholmod_last_msg[0] ? cholmod_last_msg : "no message");
 }
+
+/* ---- threads -------------------------------------------------------- */
+int fx_threads(void)
+{
+    static int cached;
+    if (cached > 0) return cached;
+    const char *names[] = {"FX_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"};
+    long t = 0;
+    for (size_t k = 0; k < sizeof names / sizeof *names && t <= 0; k++) {
+        const char *v = getenv(names[k]);
+        if (v && *v) t = strtol(v, NULL, 10);
+    }
+    if (t <= 0) t = sysconf(_SC_NPROCESSORS_ONLN);
+    cached = t < 1 ? 1 : t > FX_THREADS_MAX ? FX_THREADS_MAX : (int)t;
+    return cached;
+}

@@ -1,11 +1,63 @@
 /* Sparse helpers over CHOLMOD's 64-bit interface. */
 #include "fx_impl.h"
 
+#include <cblas.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "flexcms/sparse.h"
+
+enum { FX_MAX_THREADS = FX_THREADS_MAX };
+
+/* ---- threads over right-hand sides ----------------------------------- */
+/* Column c0 and count of part k of ncol columns split into np parts. */
+static void col_part(size_t ncol, int np, int k, size_t *c0, size_t *nc)
+{
+    const size_t q = ncol / (size_t)np, r = ncol % (size_t)np, kk = (size_t)k;
+    *c0 = kk * q + (kk < r ? kk : r);
+    *nc = q + (kk < r);
+}
+
+typedef struct fx_part {
+    int (*work)(void *arg, int k);
+    void *arg;
+    int k, rc;
+} fx_part;
+
+static void *part_main(void *p)
+{
+    fx_part *pt = p;
+    pt->rc = pt->work(pt->arg, pt->k);
+    return NULL;
+}
+
+/* Runs work(arg, k) for k = 0..np-1, k > 0 on new threads, with OpenBLAS
+ * at one thread meanwhile (the parts call BLAS themselves).  Returns 0 when
+ * every part returned 0. */
+static int run_parts(int np, int (*work)(void *arg, int k), void *arg)
+{
+    pthread_t th[FX_MAX_THREADS];
+    fx_part pt[FX_MAX_THREADS];
+    const int blas = openblas_get_num_threads();
+    if (blas > 1) openblas_set_num_threads(1);
+    int started = 1;
+    for (int k = 1; k < np; k++) {
+        pt[k] = (fx_part){work, arg, k, 0};
+        if (pthread_create(&th[k], NULL, part_main, &pt[k])) break;
+        started++;
+    }
+    int rc = work(arg, 0);
+    for (int k = started; k < np; k++) rc |= work(arg, k);     /* not started */
+    for (int k = 1; k < started; k++) {
+        pthread_join(th[k], NULL);
+        rc |= pt[k].rc;
+    }
+    if (blas > 1) openblas_set_num_threads(blas);
+    return rc;
+}
 
 struct fx_coo {
     fx_idx nrow, ncol;
@@ -194,6 +246,44 @@ done:
     return rc;
 }
 
+typedef struct mult_job {
+    const cholmod_sparse *A;
+    int trans, np;
+    double alpha, beta;
+    const double *X;
+    double *Y;
+    size_t ldx, ldy, ncol, nx, ny;
+} mult_job;
+
+/* Part k of a threaded sparse times dense: its own Common (sdmult keeps
+ * workspace there). */
+static int mult_part(void *arg, int k)
+{
+    const mult_job *j = arg;
+    size_t c0, nc;
+    col_part(j->ncol, j->np, k, &c0, &nc);
+    if (nc == 0) return 0;
+    cholmod_common cc;
+    if (!cholmod_l_start(&cc)) return 1;
+    cc.print = 0;
+    cholmod_dense Xv = {.nrow = j->nx, .ncol = nc, .nzmax = j->ldx * nc, .d = j->ldx,
+                        .x = (double *)j->X + c0 * j->ldx, .xtype = CHOLMOD_REAL,
+                        .dtype = CHOLMOD_DOUBLE};
+    cholmod_dense Yv = {.nrow = j->ny, .ncol = nc, .nzmax = j->ldy * nc, .d = j->ldy,
+                        .x = j->Y + c0 * j->ldy, .xtype = CHOLMOD_REAL,
+                        .dtype = CHOLMOD_DOUBLE};
+    double a[2] = {j->alpha, 0}, b[2] = {j->beta, 0};
+    const int ok = cholmod_l_sdmult((cholmod_sparse *)j->A, j->trans != 0, a, b, &Xv, &Yv, &cc);
+    cholmod_l_finish(&cc);
+    return !ok;
+}
+
+/* Split over right-hand sides from this much work (nonzeros x columns). */
+#define FX_PAR_MULT_WORK 4e6
+#define FX_PAR_SOLVE_WORK 1e7
+/* Equations from which the Cholesky ordering is METIS only. */
+#define FX_METIS_FROM 100000
+
 fx_code fx_sparse_mult(const cholmod_sparse *A, int trans, double alpha,
                        const double *X, size_t ldx, double beta, double *Y,
                        size_t ldy, size_t ncol, fx_ctx *ctx)
@@ -208,6 +298,18 @@ fx_code fx_sparse_mult(const cholmod_sparse *A, int trans, double alpha,
                         .x = (double *)X, .xtype = CHOLMOD_REAL, .dtype = CHOLMOD_DOUBLE};
     cholmod_dense Yv = {.nrow = ny, .ncol = ncol, .nzmax = ldy * ncol, .d = ldy,
                         .x = Y, .xtype = CHOLMOD_REAL, .dtype = CHOLMOD_DOUBLE};
+    const double work = (double)((const fx_idx *)A->p)[A->ncol] * (double)ncol;
+    const int np = ncol < (size_t)fx_threads() ? (int)ncol : fx_threads();
+    if (np > 1 && work >= FX_PAR_MULT_WORK) {
+        /* Columns are independent: each part is what one call would give. */
+        mult_job j = {.A = A, .trans = trans, .np = np, .alpha = alpha, .beta = beta,
+                      .X = X, .Y = Y, .ldx = ldx, .ldy = ldy, .ncol = ncol, .nx = nx,
+                      .ny = ny};
+        if (run_parts(np, mult_part, &j))
+            return FX_FAIL(ctx, FX_EEXTERN, "sparse times dense: CHOLMOD failed in a "
+                           "worker thread (out of memory?)");
+        return FX_OK;
+    }
     double a[2] = {alpha, 0}, b[2] = {beta, 0};
     if (!cholmod_l_sdmult((cholmod_sparse *)A, trans != 0, a, b, &Xv, &Yv,
                           fx_cholmod(ctx)))
@@ -282,10 +384,17 @@ void fx_sparse_free(cholmod_sparse **A, fx_ctx *ctx)
 }
 
 /* ---- Cholesky ------------------------------------------------------- */
+typedef struct fx_chol_ws {      /* a worker thread's solve workspace    */
+    cholmod_common cc;
+    int started;
+    cholmod_dense *X, *Y, *E;
+} fx_chol_ws;
+
 struct fx_chol {
     cholmod_factor *L;
     cholmod_dense *X, *Y, *E;     /* cholmod_l_solve2 workspace, reused */
-    double flops;
+    double flops, nnz;
+    fx_chol_ws *ws;               /* FX_MAX_THREADS, [0] unused; lazily   */
 };
 
 fx_code fx_chol_create(fx_chol **out, const cholmod_sparse *A, const char *what,
@@ -298,7 +407,18 @@ fx_code fx_chol_create(fx_chol **out, const cholmod_sparse *A, const char *what,
     if (!F) return fx_ctx_code(ctx);
     cholmod_common *cc = fx_cholmod(ctx);
     double t0 = fx_wtime();
+    /* Large models: METIS alone.  CHOLMOD's default tries AMD first and
+     * keeps the smaller factor; on the 1M-DOF shell box METIS gives 4.2x
+     * fewer flops (6.3e11 against 2.7e12), at 200k 13% fewer, so the AMD
+     * pass is wasted time there (docs/eigensolver.md). */
+    const int nmethods = cc->nmethods, ord0 = cc->method[0].ordering;
+    if (A->nrow >= FX_METIS_FROM) {
+        cc->nmethods = 1;
+        cc->method[0].ordering = CHOLMOD_METIS;
+    }
     F->L = cholmod_l_analyze((cholmod_sparse *)A, cc);
+    cc->nmethods = nmethods;
+    cc->method[0].ordering = ord0;
     fx_timing_add(ctx, "ordering", fx_wtime() - t0);
     if (!F->L) {
         free(F);
@@ -321,6 +441,7 @@ fx_code fx_chol_refactor(fx_chol *F, const cholmod_sparse *A, const char *what,
     int ok = cholmod_l_factorize((cholmod_sparse *)A, F->L, cc);
     fx_timing_add(ctx, "factorization", fx_wtime() - t0);
     F->flops = cc->fl;
+    F->nnz = ok ? fx_chol_nnz(F) : 0;
     if (!ok || cc->status < CHOLMOD_OK) return fx_cholmod_fail(ctx, what);
     fx_idx minor = cc->status == CHOLMOD_NOT_POSDEF ? (fx_idx)F->L->minor : -1;
     if (minor < 0 && !F->L->is_super && !F->L->is_ll) {
@@ -347,6 +468,7 @@ fx_code fx_chol_refactor(fx_chol *F, const cholmod_sparse *A, const char *what,
 
 fx_idx fx_chol_n(const fx_chol *F) { return (fx_idx)F->L->n; }
 double fx_chol_flops(const fx_chol *F) { return F->flops; }
+const fx_idx *fx_chol_perm(const fx_chol *F) { return F->L->Perm; }
 
 double fx_chol_nnz(const fx_chol *F)
 {
@@ -368,6 +490,41 @@ double fx_chol_nnz(const fx_chol *F)
     return nz;
 }
 
+typedef struct solve_job {
+    fx_chol *F;
+    cholmod_common *cc0;
+    double *B;
+    size_t ld, ncol;
+    int np;
+} solve_job;
+
+/* Part k of a solve with several right-hand sides: part 0 on the caller's
+ * Common and workspace, the others on their own. */
+static int solve_part(void *arg, int k)
+{
+    const solve_job *j = arg;
+    fx_chol *F = j->F;
+    size_t c0, nc;
+    col_part(j->ncol, j->np, k, &c0, &nc);
+    if (nc == 0) return 0;
+    fx_chol_ws *w = k ? &F->ws[k] : NULL;
+    if (w && !w->started) {
+        if (!cholmod_l_start(&w->cc)) return 1;
+        w->cc.print = 0;
+        w->started = 1;
+    }
+    cholmod_common *cc = w ? &w->cc : j->cc0;
+    cholmod_dense **X = w ? &w->X : &F->X, **Y = w ? &w->Y : &F->Y, **E = w ? &w->E : &F->E;
+    const size_t n = F->L->n, ld = j->ld;
+    double *B = j->B + c0 * ld;
+    cholmod_dense Bv = {.nrow = n, .ncol = nc, .nzmax = ld * nc, .d = ld, .x = B,
+                        .xtype = CHOLMOD_REAL, .dtype = CHOLMOD_DOUBLE};
+    if (!cholmod_l_solve2(CHOLMOD_A, F->L, &Bv, NULL, X, NULL, Y, E, cc)) return 1;
+    const double *x = (*X)->x;
+    for (size_t c = 0; c < nc; c++) memcpy(B + c * ld, x + c * (*X)->d, n * sizeof *B);
+    return 0;
+}
+
 fx_code fx_chol_solve(fx_chol *F, double *B, size_t ld, size_t ncol, fx_ctx *ctx)
 {
     const size_t n = F->L->n;
@@ -375,16 +532,18 @@ fx_code fx_chol_solve(fx_chol *F, double *B, size_t ld, size_t ncol, fx_ctx *ctx
     if (ld < n)
         return FX_FAIL(ctx, FX_EINVAL, "fx_chol_solve: leading dimension %zu < %zu",
                        ld, n);
-    cholmod_dense Bv = {.nrow = n, .ncol = ncol, .nzmax = ld * ncol, .d = ld,
-                        .x = B, .xtype = CHOLMOD_REAL, .dtype = CHOLMOD_DOUBLE};
-    cholmod_common *cc = fx_cholmod(ctx);
     double t0 = fx_wtime();
-    int ok = cholmod_l_solve2(CHOLMOD_A, F->L, &Bv, NULL, &F->X, NULL, &F->Y,
-                              &F->E, cc);
-    if (!ok) return fx_cholmod_fail(ctx, "triangular solve");
-    const double *X = F->X->x;
-    for (size_t c = 0; c < ncol; c++)
-        memcpy(B + c * ld, X + c * F->X->d, n * sizeof *B);
+    int np = ncol < (size_t)fx_threads() ? (int)ncol : fx_threads();
+    if (np > 1 && F->nnz * (double)ncol < FX_PAR_SOLVE_WORK) np = 1;
+    if (np > 1 && !F->ws) {
+        F->ws = fx_calloc(ctx, FX_MAX_THREADS, sizeof *F->ws);
+        if (!F->ws) return fx_ctx_code(ctx);
+    }
+    /* Columns are independent: the factor is read by every part at once. */
+    solve_job j = {.F = F, .cc0 = fx_cholmod(ctx), .B = B, .ld = ld, .ncol = ncol,
+                   .np = np};
+    const int bad = np > 1 ? run_parts(np, solve_part, &j) : solve_part(&j, 0);
+    if (bad) return fx_cholmod_fail(ctx, "triangular solve");
     fx_timing_add(ctx, "solve", fx_wtime() - t0);
     return FX_OK;
 }
@@ -397,6 +556,15 @@ void fx_chol_destroy(fx_chol **pF, fx_ctx *ctx)
     cholmod_l_free_dense(&F->X, cc);
     cholmod_l_free_dense(&F->Y, cc);
     cholmod_l_free_dense(&F->E, cc);
+    for (int k = 1; F->ws && k < FX_MAX_THREADS; k++) {
+        fx_chol_ws *w = &F->ws[k];
+        if (!w->started) continue;
+        cholmod_l_free_dense(&w->X, &w->cc);
+        cholmod_l_free_dense(&w->Y, &w->cc);
+        cholmod_l_free_dense(&w->E, &w->cc);
+        cholmod_l_finish(&w->cc);
+    }
+    free(F->ws);
     cholmod_l_free_factor(&F->L, cc);
     free(F);
     *pF = NULL;
