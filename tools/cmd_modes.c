@@ -351,6 +351,7 @@ int cmd_modes(int argc, char **argv)
             cli_json_num(&j, "factor_flops", r->factor_flops);
         }
         cli_json_bool(&j, "certified", r->certified);
+        cli_json_str(&j, "certification", r->certification ? r->certification : "none");
         if (r->sturm_count >= 0) {
             cli_json_num(&j, "sturm_shift", r->sturm_shift);
             cli_json_int(&j, "sturm_count", r->sturm_count);
@@ -373,11 +374,12 @@ int cmd_modes(int argc, char **argv)
         if (r->dense)
             printf("complete spectrum (dense): nothing missed\n");
         else if (r->sturm_count < 0)
-            printf("NOT certified: the Sturm count was skipped (use --certify)\n");
+            printf("NOT certified: the Sturm count was %s\n",
+                   r->certification ? r->certification : "skipped");
         else
-            printf("%s: Sturm count at %.6f Hz: %ld eigenvalues below, %ld found\n",
-                   r->certified ? "certified" : "NOT CERTIFIED", freq_hz(r->sturm_shift),
-                   r->sturm_count, r->sturm_expected);
+            printf("%s: %s at %.6f Hz: %ld eigenvalues below, %ld found\n",
+                   r->certified ? "certified" : "NOT CERTIFIED", r->certification,
+                   freq_hz(r->sturm_shift), r->sturm_count, r->sturm_expected);
         if (!r->dense)
             printf("shift %.6g, block %zu, %zu solves, %zu restarts, factor %.3g "
                    "nonzeros, %.3g flops\n", r->sigma, r->block, r->nsolve, r->nrestart,

@@ -14,7 +14,7 @@ mode=${1:-demo}
 # (gmsh and CalculiX as real peers, clang's libFuzzer for the fuzz smoke run).
 packages="build-essential meson ninja-build pkg-config
   libsuitesparse-dev libopenblas-dev liblapacke-dev libhdf5-dev libfyaml-dev
-  libmatheval-dev libarpack2-dev
+  libmatheval-dev libarpack2-dev libmumps-seq-dev
   python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind gmsh
   calculix-ccx clang libclang-rt-14-dev"
 

@@ -16,7 +16,8 @@ typedef struct eig_opts {
     double tol;           /* relative residual target (0: default 1e-10)       */
     size_t block;         /* Lanczos block size (0: default 8)                 */
     int certify;          /* Sturm count: 1 always, 0 never, -1 (default) when
-                             its estimated cost is affordable (see
+                             its estimated cost is affordable: always with
+                             MUMPS, else up to 3e9 factor flops (see
                              docs/eigensolver.md)                              */
     double rigid_tol;     /* rigid if |lambda| <= rigid_tol max_i K_ii/M_ii
                              (0: default 1e-10)                                */
@@ -33,6 +34,9 @@ typedef struct eig_result {
                              certified                                         */
     int certified;        /* 1: Sturm count confirms none below the highest
                              reported was missed                               */
+    const char *certification; /* how (static text): "Sturm count (MUMPS
+                             LDL')", "complete spectrum (dense)", or why not:
+                             "skipped (...)"                                   */
     /* How it was solved, for reports and benchmarks. */
     int dense;            /* 1: dense LAPACK path                              */
     double sigma;         /* shift of the factorization                        */
@@ -65,7 +69,8 @@ FX_NODISCARD fx_code eig_solve_factored(const cholmod_sparse *K, const cholmod_s
 void eig_result_destroy(eig_result **r);
 
 /* Number of eigenvalues of K x = lambda M x below s: the negative pivots of
- * a simplicial LDL' factorization of K - s M (Sylvester's law of inertia).
+ * an LDL' factorization of K - s M (Sylvester's law of inertia), by MUMPS
+ * where the build has it, else CHOLMOD's simplicial LDL'.
  * An exactly singular K - s M (a zero pivot) is FX_ESINGULAR. */
 FX_NODISCARD fx_code eig_sturm_count(const cholmod_sparse *K, const cholmod_sparse *M,
                                      double s, long *count, fx_ctx *ctx);

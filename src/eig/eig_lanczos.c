@@ -13,6 +13,7 @@
 #include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -30,7 +31,7 @@ typedef struct lz {
     double *R;                   /* b x b                                    */
     double *S, *theta, *res;     /* Ritz vectors of H (cap x cap), values    */
     double *Ssel, *tmp;          /* cap x cap; CHUNK x cap                   */
-    double *nrm0;                /* b                                        */
+    double *nrm0;                /* 2 b                                      */
     unsigned long long seed;
     const cholmod_sparse *M;
     fx_chol *F;
@@ -124,22 +125,20 @@ static fx_code lz_mass(lz *z, const double *X, double *MX, size_t k, fx_ctx *ctx
     return rc;
 }
 
-/* Block CGS2 of W (k columns) against Q(:, 0:m); coefficients into C (ld
- * cap).  M W is updated with M Q C here; the caller recomputes it at the
- * end (see lz_orth_block). */
-static void lz_cgs2(lz *z, size_t m, double *W, double *MW, size_t k)
+/* Block CGS2 of W (k columns) against Q(:, 0:m) in the M inner product,
+ * coefficients into C (ld cap).  Q' M W = (M Q)' W, so no product with M
+ * is needed here: M W is computed once, afterwards (lz_orth_block). */
+static void lz_cgs2(lz *z, size_t m, double *W, size_t k)
 {
     const size_t n = z->n, ld = z->cap;
     if (m == 0) {
         memset(z->C, 0, ld * k * sizeof *z->C);
         return;
     }
-    fx_dense_gemm(1, 0, m, k, n, 1.0, z->Q, n, MW, n, 0.0, z->C, ld);
+    fx_dense_gemm(1, 0, m, k, n, 1.0, z->MQ, n, W, n, 0.0, z->C, ld);
     fx_dense_gemm(0, 0, n, k, m, -1.0, z->Q, n, z->C, ld, 1.0, W, n);
-    fx_dense_gemm(0, 0, n, k, m, -1.0, z->MQ, n, z->C, ld, 1.0, MW, n);
-    fx_dense_gemm(1, 0, m, k, n, 1.0, z->Q, n, MW, n, 0.0, z->C2, ld);
+    fx_dense_gemm(1, 0, m, k, n, 1.0, z->MQ, n, W, n, 0.0, z->C2, ld);
     fx_dense_gemm(0, 0, n, k, m, -1.0, z->Q, n, z->C2, ld, 1.0, W, n);
-    fx_dense_gemm(0, 0, n, k, m, -1.0, z->MQ, n, z->C2, ld, 1.0, MW, n);
     for (size_t c = 0; c < k; c++)
         for (size_t i = 0; i < m; i++) z->C[i + c * ld] += z->C2[i + c * ld];
 }
@@ -160,63 +159,94 @@ static double lz_mgs_col(lz *z, double *W, double *MW, size_t c, double *R)
     return sqrt(fmax(dot(n, w, mw), 0.0));
 }
 
-/* Orthogonalizes one column against Q(:, 0:m) twice (no coefficients kept). */
+/* Orthogonalizes one column against Q(:, 0:m) twice (no coefficients
+ * kept), then M w afresh. */
 static fx_code lz_orth_against_q(lz *z, size_t m, double *w, double *mw, fx_ctx *ctx)
 {
     const size_t n = z->n;
     double *c = z->C2;
     for (int pass = 0; pass < 2 && m > 0; pass++) {
-        fx_dense_gemm(1, 0, m, 1, n, 1.0, z->Q, n, mw, n, 0.0, c, z->cap);
+        fx_dense_gemm(1, 0, m, 1, n, 1.0, z->MQ, n, w, n, 0.0, c, z->cap);
         fx_dense_gemm(0, 0, n, 1, m, -1.0, z->Q, n, c, z->cap, 1.0, w, n);
-        fx_code rc = lz_mass(z, w, mw, 1, ctx);
-        if (rc) return rc;
     }
-    return FX_OK;
+    return lz_mass(z, w, mw, 1, ctx);
 }
 
 /* M-orthonormalizes the block W against Q(:, 0:m) and within itself:
- * W_in = Q C + W_out R.  A column that is numerically dependent (the Krylov
+ * W_in = Q C + W_out R, and sets M W.  One product with M per block: after
+ * the Gram-Schmidt against Q (which needs only M Q); within the block M W
+ * is updated with the same coefficients, and recomputed when a column lost
+ * so much of its norm there that the update cancelled (an updated M W,
+ * fed back through the solve, grows the loss of orthogonality by orders of
+ * magnitude per step).  A column that is numerically dependent (the Krylov
  * space is nearly invariant) is replaced by Op applied to a random vector,
  * with R(c, c) = 0; when that is dependent too, the space is exhausted. */
 static fx_code lz_orth_block(lz *z, size_t m, fx_ctx *ctx)
 {
     const size_t n = z->n, b = z->b;
     const double t0 = fx_wtime(), tm0 = z->tmass;
-    for (size_t c = 0; c < b; c++)
-        z->nrm0[c] = sqrt(fmax(dot(n, z->W + c * n, z->MW + c * n), 0.0));
     fx_code rc = FX_OK;
-    lz_cgs2(z, m, z->W, z->MW, b);
-    memset(z->R, 0, b * b * sizeof *z->R);
-    for (size_t c = 0; c < b; c++) {
-        double *w = z->W + c * n, *mw = z->MW + c * n;
-        double nrm = lz_mgs_col(z, z->W, z->MW, c, z->R);
-        if (nrm > 1e-11 * z->nrm0[c] && nrm > 0) {
-            z->R[c + c * b] = nrm;
-        } else {
-            z->R[c + c * b] = 0.0;
-            for (int attempt = 0; attempt < 3; attempt++) {
-                for (size_t i = 0; i < n; i++) mw[i] = lz_rand(z);
-                if ((rc = lz_op(z, mw, w, 1, ctx))) goto done;
-                if ((rc = lz_mass(z, w, mw, 1, ctx))) goto done;
-                const double nr0 = sqrt(fmax(dot(n, w, mw), 0.0));
-                if ((rc = lz_orth_against_q(z, m, w, mw, ctx))) goto done;
-                nrm = lz_mgs_col(z, z->W, z->MW, c, NULL);
-                if (nrm > 1e-8 * nr0 && nrm > 0) break;
-                nrm = 0;
-            }
-            if (nrm == 0) {                  /* no new direction: invariant */
-                z->exhausted = 1;
-                z->nvalid = c;
-                break;
-            }
+    lz_cgs2(z, m, z->W, b);
+    if ((rc = lz_mass(z, z->W, z->MW, b, ctx))) goto done;
+    for (int again = 0; again < 2; again++) {
+        int cancelled = 0;
+        memset(z->R, 0, b * b * sizeof *z->R);
+        /* Norms after the Gram-Schmidt against Q, and before it (W_in = Q C
+         * + W with Q M-orthonormal, so ||W_in||^2 = ||C||^2 + ||W||^2). */
+        double *nrm1 = z->nrm0 + b;
+        for (size_t c = 0; c < b; c++) {
+            const double w2 = fmax(dot(n, z->W + c * n, z->MW + c * n), 0.0);
+            double c2 = 0;
+            for (size_t i = 0; i < m; i++) c2 += z->C[i + c * z->cap] * z->C[i + c * z->cap];
+            nrm1[c] = sqrt(w2);
+            z->nrm0[c] = sqrt(w2 + c2);
         }
-        cblas_dscal((int)n, 1.0 / nrm, w, 1);
-        cblas_dscal((int)n, 1.0 / nrm, mw, 1);
+        for (size_t c = 0; c < b; c++) {
+            double *w = z->W + c * n, *mw = z->MW + c * n;
+            double nrm = lz_mgs_col(z, z->W, z->MW, c, z->R);
+            if (nrm > 1e-11 * z->nrm0[c] && nrm > 0) {
+                z->R[c + c * b] = nrm;
+                if (nrm < 1e-3 * nrm1[c]) cancelled = 1;
+            } else {
+                z->R[c + c * b] = 0.0;
+                for (int attempt = 0; attempt < 3; attempt++) {
+                    for (size_t i = 0; i < n; i++) mw[i] = lz_rand(z);
+                    if ((rc = lz_op(z, mw, w, 1, ctx))) goto done;
+                    if ((rc = lz_mass(z, w, mw, 1, ctx))) goto done;
+                    const double nr0 = sqrt(fmax(dot(n, w, mw), 0.0));
+                    if ((rc = lz_orth_against_q(z, m, w, mw, ctx))) goto done;
+                    nrm = lz_mgs_col(z, z->W, z->MW, c, NULL);
+                    if (nrm > 1e-8 * nr0 && nrm > 0) break;
+                    nrm = 0;
+                }
+                if (nrm == 0) {                  /* no new direction: invariant */
+                    z->exhausted = 1;
+                    z->nvalid = c;
+                    break;
+                }
+                cancelled = 1;
+            }
+            cblas_dscal((int)n, 1.0 / nrm, w, 1);
+            cblas_dscal((int)n, 1.0 / nrm, mw, 1);
+        }
+        if (!cancelled || z->exhausted || again) break;
+        /* Recompute M W and orthonormalize the block once more; W_in = Q C
+         * + W R R2 then, so R becomes R2 R. */
+        double *R1 = z->Ssel;
+        memcpy(R1, z->R, b * b * sizeof *R1);
+        if ((rc = lz_mass(z, z->W, z->MW, b, ctx))) goto done;
+        double *R2 = z->tmp;
+        memset(z->R, 0, b * b * sizeof *z->R);
+        for (size_t c = 0; c < b; c++) {
+            double nrm = lz_mgs_col(z, z->W, z->MW, c, z->R);
+            z->R[c + c * b] = nrm;
+            cblas_dscal((int)n, 1.0 / nrm, z->W + c * n, 1);
+            cblas_dscal((int)n, 1.0 / nrm, z->MW + c * n, 1);
+        }
+        memcpy(R2, z->R, b * b * sizeof *R2);
+        fx_dense_gemm(0, 0, b, b, b, 1.0, R2, b, R1, b, 0.0, z->R, b);
+        break;
     }
-    /* M W afresh, not updated: updates cancel (||M W|| >> ||M W_orth|| once
-     * Ritz vectors converge), and their error, fed back through the solve,
-     * grows by orders of magnitude per step. */
-    rc = lz_mass(z, z->W, z->MW, b, ctx);
 done:
     fx_timing_add(ctx, "orthogonalization", fx_wtime() - t0 - (z->tmass - tm0));
     return rc;
@@ -327,7 +357,7 @@ fx_code eig__lanczos(const cholmod_sparse *M, fx_chol *F, double sigma,
     z.W = fx_malloc(ctx, n * b, sizeof *z.W);
     z.MW = fx_malloc(ctx, n * b, sizeof *z.MW);
     z.R = fx_malloc(ctx, b * b, sizeof *z.R);
-    z.nrm0 = fx_malloc(ctx, b, sizeof *z.nrm0);
+    z.nrm0 = fx_malloc(ctx, 2 * b, sizeof *z.nrm0);
     z.H = fx_calloc(ctx, 1, sizeof *z.H);
     if (!z.W || !z.MW || !z.R || !z.nrm0 || !z.H) {
         rc = fx_ctx_code(ctx);
@@ -339,7 +369,6 @@ fx_code eig__lanczos(const cholmod_sparse *M, fx_chol *F, double sigma,
      * Op (no components along an infinite eigenvalue of a singular M). */
     for (size_t i = 0; i < n * b; i++) z.MW[i] = lz_rand(&z);
     if ((rc = lz_op(&z, z.MW, z.W, b, ctx))) goto fail;
-    if ((rc = lz_mass(&z, z.W, z.MW, b, ctx))) goto fail;
     if ((rc = lz_orth_block(&z, 0, ctx))) goto fail;
     memcpy(z.Q, z.W, n * b * sizeof *z.Q);
     memcpy(z.MQ, z.MW, n * b * sizeof *z.MQ);
@@ -348,7 +377,6 @@ fx_code eig__lanczos(const cholmod_sparse *M, fx_chol *F, double sigma,
     for (;;) {
         const size_t last = m - b, l = z.nlock;
         if ((rc = lz_op(&z, z.MQ + last * n, z.W, b, ctx))) goto fail;
-        if ((rc = lz_mass(&z, z.W, z.MW, b, ctx))) goto fail;
         if ((rc = lz_orth_block(&z, m, ctx))) goto fail;
         for (size_t c = 0; c < b; c++)        /* coefficients on locked: dropped */
             memcpy(z.H + l + (last + c) * z.cap, z.C + l + c * z.cap,
@@ -373,6 +401,13 @@ fx_code eig__lanczos(const cholmod_sparse *M, fx_chol *F, double sigma,
         nwant = l + need;
         nok = 0;
         while (nok < need && lz_conv(&z, nok, o->tol)) nok++;
+        {
+            char what[64];       /* lowest-N mode: the N wanted and the fence */
+            const size_t tot = nev ? (nev + 1 < n ? nev + 1 : n) : nwant;
+            snprintf(what, sizeof what, "Lanczos: %zu of %zu converged, %zu solves",
+                     l + nok, tot, z.nsolve);
+            fx_progress(ctx, what, (double)(l + nok), (double)tot);
+        }
         size_t nlk = 0;          /* locked for good: converged 1000x tighter */
         if (nact > 0)
             while (nlk < nok && nlk + 1 < nact &&

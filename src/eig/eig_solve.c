@@ -216,9 +216,12 @@ done:
  * shift keeps clear of round-off (relative 1e-4, absolute 1e-11 of the
  * diagonal scale) and of the next converged eigenvalue, if known. */
 static fx_code certify(const cholmod_sparse *K, const cholmod_sparse *M, eig_result *r,
-                       double lambda_next, double scale, fx_ctx *ctx)
+                       double lambda_next, double scale, const fx_idx *perm, fx_ctx *ctx)
 {
-    if (r->nev == 0) return FX_OK;
+    if (r->nev == 0) {
+        r->certification = "nothing to certify (no modes)";
+        return FX_OK;
+    }
     const double top = r->lambda[r->nev - 1];
     double delta = fmax(1e-4 * fabs(top), 1e-11 * scale);
     long expected = (long)r->nev;
@@ -234,8 +237,11 @@ static fx_code certify(const cholmod_sparse *K, const cholmod_sparse *M, eig_res
     }
     const double s = top + delta;
     long count = -1;
-    fx_code rc = eig_sturm_count(K, M, s, &count, ctx);
+    const int method = eig__sturm_have_mumps() ? EIG_STURM_MUMPS : EIG_STURM_CHOLMOD;
+    fx_code rc = eig__sturm_count(K, M, s, perm, method, &count, ctx);
     if (rc) return rc;
+    r->certification = method == EIG_STURM_MUMPS ? "Sturm count (MUMPS LDL')"
+                                                 : "Sturm count (CHOLMOD simplicial LDL')";
     r->sturm_shift = s;
     r->sturm_count = count;
     r->sturm_expected = expected;
@@ -251,10 +257,18 @@ static fx_code certify(const cholmod_sparse *K, const cholmod_sparse *M, eig_res
     return FX_OK;
 }
 
-static int want_certify(const eig_opts *o, double flops)
+/* Whether to run the Sturm count; when not, r->certification says why. */
+static int want_certify(const eig_opts *o, double flops, eig_result *r)
 {
-    if (o->certify >= 0) return o->certify;
-    return flops <= EIG_CERTIFY_AUTO_FLOPS;
+    if (o->certify == 0) {
+        r->certification = "skipped (--no-certify)";
+        return 0;
+    }
+    if (o->certify > 0 || eig__sturm_have_mumps() || flops <= EIG_CERTIFY_AUTO_FLOPS)
+        return 1;
+    r->certification = "skipped (no MUMPS in this build and the simplicial LDL' "
+                       "would cost more than 3e9 flops; --certify forces it)";
+    return 0;
 }
 
 /* All eigenpairs by LAPACK dsygvd; M must be positive definite. */
@@ -281,6 +295,7 @@ static fx_code solve_dense(const cholmod_sparse *K, const cholmod_sparse *M,
     memcpy(r->X, A, n * nev * sizeof *A);
     r->dense = 1;
     r->certified = 1;      /* the complete spectrum: nothing can be missed */
+    r->certification = "complete spectrum (dense)";
     fx_timing_add(ctx, "dense eigensolve", fx_wtime() - t0);
     if ((rc = finish(K, M, r, o->rigid_tol * scale, ctx))) {
         eig_result_destroy(&r);
@@ -295,10 +310,11 @@ done:
 }
 
 /* Shift-invert Lanczos on the factor F of K - sigma M, then residuals and
- * certification. */
+ * certification.  An owned factor (*owned == F) is freed before the Sturm
+ * count, which needs as much memory again. */
 static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
-                            fx_chol *F, double sigma, const eig_opts *o, double scale,
-                            eig_result **out, fx_ctx *ctx)
+                            fx_chol *F, fx_chol **owned, double sigma, const eig_opts *o,
+                            double scale, eig_result **out, fx_ctx *ctx)
 {
     eig__lanczos_opts lo = {
         .nev = o->nev,
@@ -310,6 +326,7 @@ static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
     eig__lanczos_out lz;
     const double t0 = fx_wtime();
     fx_code rc = eig__lanczos(M, F, sigma, &lo, &lz, ctx);
+    fx_progress_end(ctx);
     fx_timing_add(ctx, "lanczos", fx_wtime() - t0);
     if (rc) return rc;
     if (o->nev && lz.nconv < o->nev) {   /* exhausted below nev */
@@ -356,8 +373,17 @@ static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
         r->nev = keep;
     }
     if (!rc) rc = finish(K, M, r, o->rigid_tol * scale, ctx);
-    if (!rc && want_certify(o, r->factor_flops))
-        rc = certify(K, M, r, lz.lambda_next, scale, ctx);
+    fx_idx *perm = NULL;
+    if (!rc && want_certify(o, r->factor_flops, r)) {
+        /* MUMPS takes the factor's (METIS or AMD) order: no second ordering. */
+        const fx_idx *p = fx_chol_perm(F);
+        if (p && (perm = fx_malloc(ctx, r->n, sizeof *perm)))
+            memcpy(perm, p, r->n * sizeof *perm);
+        if (p && !perm) rc = fx_ctx_code(ctx);
+        if (owned) fx_chol_destroy(owned, ctx);
+        if (!rc) rc = certify(K, M, r, lz.lambda_next, scale, perm, ctx);
+    }
+    free(perm);
     if (rc) {
         eig_result_destroy(&r);
         return rc;
@@ -419,7 +445,7 @@ fx_code eig_solve(const cholmod_sparse *K, const cholmod_sparse *M, const eig_op
         sigma *= 1e3;
     }
     if (rc) goto done;
-    rc = solve_sparse(K, M, F, sigma, &o, scale, out, ctx);
+    rc = solve_sparse(K, M, F, &F, sigma, &o, scale, out, ctx);
 done:
     fx_chol_destroy(&F, ctx);
     return rc;
@@ -437,5 +463,5 @@ fx_code eig_solve_factored(const cholmod_sparse *K, const cholmod_sparse *M,
     eig_opts o;
     fill_defaults(opts, &o);
     const double scale = diag_ratio_max(K, M);
-    return solve_sparse(K, M, Kfactor, 0.0, &o, scale, out, ctx);
+    return solve_sparse(K, M, Kfactor, NULL, 0.0, &o, scale, out, ctx);
 }

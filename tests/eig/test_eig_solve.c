@@ -10,6 +10,7 @@
 #include "flexcms/eig.h"
 #include "flexcms/io.h"
 #include "fx_test.h"
+#include "src/eig/eig_impl.h"
 
 #ifndef DATA_DIR
 #define DATA_DIR "data"
@@ -296,6 +297,32 @@ static void test_grid(fx_ctx *ctx)
         long cnt = -1;
         EXPECT_OK(ctx, eig_sturm_count(K, M, cut, &cnt, ctx));
         EXPECT_EQ_INT(cnt, want);
+    }
+    /* Both factorizations (CHOLMOD's simplicial LDL', MUMPS in its own and
+     * in a given order) against the closed-form count, at shifts between
+     * distinct eigenvalues from the first to past the 400th. */
+    {
+        const size_t n = K->nrow;
+        fx_idx *rev = malloc(n * sizeof *rev);
+        for (size_t k = 0; k < n; k++) rev[k] = (fx_idx)(n - 1 - k);
+        int nchecked = 0;
+        for (size_t k0 = 1; k0 < 420; k0 += 41) {
+            size_t k = k0;
+            while (w[k] - w[k - 1] < 1e-6 * w[k]) k++;
+            const double s = 0.5 * (w[k - 1] + w[k]);
+            for (int m = 0; m < 3; m++) {
+                if (m > 0 && !eig__sturm_have_mumps()) continue;
+                long cnt = -1;
+                EXPECT_OK(ctx, eig__sturm_count(K, M, s, m == 2 ? rev : NULL,
+                                                m ? EIG_STURM_MUMPS : EIG_STURM_CHOLMOD,
+                                                &cnt, ctx));
+                EXPECT_EQ_INT(cnt, k);
+                nchecked++;
+            }
+        }
+        fprintf(stderr, "Sturm counts checked: %d (MUMPS %s)\n", nchecked,
+                eig__sturm_have_mumps() ? "in the build" : "not in the build");
+        free(rev);
     }
     /* A deliberately bad solve: single vectors and a loose tolerance stop
      * the Lanczos before the sixth mode is right (or found).  The Sturm
