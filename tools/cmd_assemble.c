@@ -22,6 +22,7 @@ static const char help[] =
     "      --mtx DIR        write DIR/K.mtx, DIR/M.mtx and DIR/dofs.txt (one\n"
     "                       'node component' line per equation)\n"
     "      --vtu FILE       write the mesh as a VTK unstructured grid\n"
+    "      --vtu-binary     ... with raw binary arrays (appended; for large meshes)\n"
     "      --dim 2|3        model dimension for formats that cannot tell\n"
     "      --section GROUP:KIND:KEY=VALUE,...\n"
     "                       material and section of an element set (a gmsh\n"
@@ -55,12 +56,13 @@ static long stored(const cholmod_sparse *A) { return (long)((const fx_idx *)A->p
 
 int cmd_assemble(int argc, char **argv)
 {
-    enum { OPT_LUMPED = 1000, OPT_KEEP, OPT_MTX, OPT_VTU, OPT_DIM, OPT_SECTION };
+    enum { OPT_LUMPED = 1000, OPT_KEEP, OPT_MTX, OPT_VTU, OPT_DIM, OPT_SECTION, OPT_VTUBIN };
     static const struct option opts[] = {
         {"lumped", optional_argument, NULL, OPT_LUMPED},
         {"keep-spc", no_argument, NULL, OPT_KEEP},
         {"mtx", required_argument, NULL, OPT_MTX},
         {"vtu", required_argument, NULL, OPT_VTU},
+        {"vtu-binary", no_argument, NULL, OPT_VTUBIN},
         {"dim", required_argument, NULL, OPT_DIM},
         {"section", required_argument, NULL, OPT_SECTION},
         CLI_COMMON_OPTIONS,
@@ -69,6 +71,7 @@ int cmd_assemble(int argc, char **argv)
     fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
     fe_read_opts ro = {0};
     const char *mtx = NULL, *vtu = NULL;
+    int vtu_binary = 0;
     fe_group_assign assign[MAX_ASSIGN];
     char groups[MAX_ASSIGN][128];
     int help_shown = 0, c;
@@ -85,6 +88,7 @@ int cmd_assemble(int argc, char **argv)
         case OPT_KEEP: ao.keep_spc = 1; break;
         case OPT_MTX: mtx = optarg; break;
         case OPT_VTU: vtu = optarg; break;
+        case OPT_VTUBIN: vtu_binary = 1; break;
         case OPT_DIM:
             if (cli_parse_count("assemble", "--dim", optarg, &dim)) return CLI_USAGE;
             if (dim != 2 && dim != 3)
@@ -143,7 +147,7 @@ int cmd_assemble(int argc, char **argv)
         snprintf(note, sizeof note, "from %s", path);
         if (fe_system_write_mtx(s, mtx, note, ctx)) goto done;
     }
-    if (vtu && fe_model_write_vtu(m, vtu, NULL, 0, ctx)) goto done;
+    if (vtu && fe_model_write_vtu_fmt(m, vtu, NULL, 0, vtu_binary, ctx)) goto done;
     if (mtx || vtu) fx_timing_add(ctx, "write", fx_wtime() - t0);
 
     /* Elements by type, in type order. */

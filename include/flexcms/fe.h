@@ -341,6 +341,12 @@ FX_NODISCARD fx_code fe_system_nodal_field(const fe_system *s, const double *u,
 FX_NODISCARD fx_code fe_model_write_vtu(const fe_model *m, const char *path,
                                         const fe_point_field *fields, size_t nfields,
                                         fx_ctx *ctx);
+/* The same, binary = 1: raw little-endian arrays in an appended section
+ * (VTK file version 1.0, UInt64 headers), several times smaller and faster
+ * to write and read for large meshes; binary = 0 is fe_model_write_vtu. */
+FX_NODISCARD fx_code fe_model_write_vtu_fmt(const fe_model *m, const char *path,
+                                            const fe_point_field *fields, size_t nfields,
+                                            int binary, fx_ctx *ctx);
 /* A ParaView collection (.pvd) of n datasets (paths as written into the
  * file, usually relative to it) at the given times. */
 FX_NODISCARD fx_code fe_write_pvd(const char *path, const char *const *files,

@@ -1,6 +1,9 @@
 /* VTK XML output: the mesh as an unstructured grid with point data, and
  * ParaView collections (.pvd) for time series.  ASCII with %.17g, so what
- * a reader gets back is bit-identical. */
+ * a reader gets back is bit-identical, or (for large meshes) raw binary in
+ * an appended section, little-endian with UInt64 block headers: 8 bytes a
+ * coordinate instead of about 24 characters, and no number formatting. */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -67,89 +70,168 @@ fx_code fe_system_nodal_field(const fe_system *s, const double *u, int first, do
     return FX_OK;
 }
 
-fx_code fe_model_write_vtu(const fe_model *m, const char *path, const fe_point_field *fields,
-                           size_t nfields, fx_ctx *ctx)
+/* One data array of the grid: its values materialized, written either as
+ * ASCII or as raw little-endian bytes in the appended section. */
+typedef struct vtu_array {
+    const char *type;        /* "Float64", "Int64", "Int32", "UInt8"        */
+    const char *name;        /* NULL: Points                                */
+    int ncomp;
+    size_t n;                /* values (not tuples)                         */
+    size_t size;             /* bytes per value                              */
+    void *v;
+} vtu_array;
+
+static void vtu_value(FILE *fp, const vtu_array *a, size_t i)
+{
+    if (!strcmp(a->type, "Float64")) fprintf(fp, "%.17g", ((const double *)a->v)[i]);
+    else if (!strcmp(a->type, "Int64")) fprintf(fp, "%lld", (long long)((const int64_t *)a->v)[i]);
+    else if (!strcmp(a->type, "Int32")) fprintf(fp, "%d", (int)((const int32_t *)a->v)[i]);
+    else fprintf(fp, "%u", (unsigned)((const uint8_t *)a->v)[i]);
+}
+
+static void vtu_header(FILE *fp, const vtu_array *a, int binary, uint64_t *offset)
+{
+    fprintf(fp, "<DataArray type=\"%s\"", a->type);
+    if (a->name) {
+        fputs(" Name=\"", fp);
+        xml_text(fp, a->name);
+        fputs("\"", fp);
+    }
+    if (a->ncomp > 1 || !a->name) fprintf(fp, " NumberOfComponents=\"%d\"", a->ncomp);
+    if (binary) {
+        fprintf(fp, " format=\"appended\" offset=\"%llu\"/>\n", (unsigned long long)*offset);
+        *offset += 8 + (uint64_t)(a->n * a->size);
+        return;
+    }
+    fputs(" format=\"ascii\">\n", fp);
+    const size_t per = (size_t)(a->ncomp > 1 ? a->ncomp : 1);
+    for (size_t i = 0; i < a->n; i++) {
+        vtu_value(fp, a, i);
+        fputc((i + 1) % per ? ' ' : '\n', fp);
+    }
+    fputs("</DataArray>\n", fp);
+}
+
+static int host_little_endian(void)
+{
+    const uint16_t one = 1;
+    unsigned char c;
+    memcpy(&c, &one, 1);
+    return c == 1;
+}
+
+/* Raw bytes, little-endian whatever the host: VTK reads byte_order. */
+static void vtu_raw(FILE *fp, const void *v, size_t n, size_t size)
+{
+    if (host_little_endian() || size == 1) {
+        fwrite(v, size, n, fp);
+        return;
+    }
+    const unsigned char *b = v;
+    for (size_t i = 0; i < n; i++)
+        for (size_t k = size; k-- > 0;) fputc(b[i * size + k], fp);
+}
+
+fx_code fe_model_write_vtu_fmt(const fe_model *m, const char *path,
+                               const fe_point_field *fields, size_t nfields, int binary,
+                               fx_ctx *ctx)
 {
     const size_t nn = fe_model_nnodes(m), ne = fe_model_nelements(m);
     for (size_t f = 0; f < nfields; f++)
         if (fields[f].ncomp != 1 && fields[f].ncomp != 3)
             return FX_FAIL(ctx, FX_EINVAL, "VTU field '%s': %d components (want 1 or 3)",
                            fields[f].name, fields[f].ncomp);
+    size_t nconn = 0;
     for (size_t e = 0; e < ne; e++) {
         fe_element_view v;
         fe_model_element(m, e, &v);
+        nconn += (size_t)v.nnodes;
         for (int a = 0; a < v.nnodes; a++)
             if (fe_model_node_index(m, v.nodes[a]) < 0)
                 return FX_FAIL_IN(ctx, FX_EINVAL, path, 0, "element %ld names node %ld, "
                                   "which does not exist", v.id, v.nodes[a]);
     }
+    /* points, connectivity, offsets, types | node_id, fields | element_id, section */
+    enum { A_PTS, A_CONN, A_OFF, A_TYPE, A_NID, A_EID, A_SEC, A_FIELDS };
+    const size_t na = A_FIELDS + nfields;
+    vtu_array *arr = fx_calloc(ctx, na, sizeof *arr);
+    if (!arr) return fx_ctx_code(ctx);
+    fx_code rc = FX_OK;
+    arr[A_PTS] = (vtu_array){"Float64", NULL, 3, 3 * nn, 8, fx_malloc(ctx, 3 * nn + 1, 8)};
+    arr[A_CONN] = (vtu_array){"Int64", "connectivity", 1, nconn, 8, fx_malloc(ctx, nconn + 1, 8)};
+    arr[A_OFF] = (vtu_array){"Int64", "offsets", 1, ne, 8, fx_malloc(ctx, ne + 1, 8)};
+    arr[A_TYPE] = (vtu_array){"UInt8", "types", 1, ne, 1, fx_malloc(ctx, ne + 1, 1)};
+    arr[A_NID] = (vtu_array){"Int64", "node_id", 1, nn, 8, fx_malloc(ctx, nn + 1, 8)};
+    arr[A_EID] = (vtu_array){"Int64", "element_id", 1, ne, 8, fx_malloc(ctx, ne + 1, 8)};
+    arr[A_SEC] = (vtu_array){"Int32", "section", 1, ne, 4, fx_malloc(ctx, ne + 1, 4)};
+    for (size_t f = 0; f < nfields; f++)
+        arr[A_FIELDS + f] = (vtu_array){"Float64", fields[f].name, fields[f].ncomp,
+                                        (size_t)fields[f].ncomp * nn, 8,
+                                        (void *)(uintptr_t)fields[f].values};
+    for (size_t k = 0; k < A_FIELDS; k++)
+        if (!arr[k].v) rc = fx_ctx_code(ctx);
     fx_ofile *of = NULL;
-    fx_code rc = fx_ofile_open(&of, path, ctx);
-    if (rc) return rc;
-    FILE *fp = fx_ofile_stream(of);
-    fprintf(fp, "<?xml version=\"1.0\"?>\n"
-                "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-                "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
-                "<Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n", nn, ne);
-    fprintf(fp, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
-                "format=\"ascii\">\n");
+    if (rc || (rc = fx_ofile_open(&of, path, ctx))) goto done;
+    double *pts = arr[A_PTS].v;
+    int64_t *conn = arr[A_CONN].v, *off = arr[A_OFF].v, *nid = arr[A_NID].v, *eid = arr[A_EID].v;
+    uint8_t *type = arr[A_TYPE].v;
+    int32_t *sec = arr[A_SEC].v;
     for (size_t i = 0; i < nn; i++) {
-        const double *x = fe_model_node_xyz(m, i);
-        fprintf(fp, "%.17g %.17g %.17g\n", x[0], x[1], x[2]);
+        memcpy(pts + 3 * i, fe_model_node_xyz(m, i), 3 * sizeof *pts);
+        nid[i] = fe_model_node_id(m, i);
     }
-    fprintf(fp, "</DataArray>\n</Points>\n<Cells>\n"
-                "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
-    size_t off = 0;
+    size_t c = 0;
     for (size_t e = 0; e < ne; e++) {
         fe_element_view v;
         fe_model_element(m, e, &v);
-        for (int a = 0; a < v.nnodes; a++)
-            fprintf(fp, "%ld%c", fe_model_node_index(m, v.nodes[a]),
-                    a + 1 < v.nnodes ? ' ' : '\n');
+        for (int a = 0; a < v.nnodes; a++) conn[c++] = fe_model_node_index(m, v.nodes[a]);
+        off[e] = (int64_t)c;
+        type[e] = (uint8_t)vtk_cell_type(v.type);
+        eid[e] = v.id;
+        sec[e] = v.section;
     }
-    fprintf(fp, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-    for (size_t e = 0; e < ne; e++) {
-        fe_element_view v;
-        fe_model_element(m, e, &v);
-        off += (size_t)v.nnodes;
-        fprintf(fp, "%zu\n", off);
+    FILE *fp = fx_ofile_stream(of);
+    uint64_t pos = 0;
+    fprintf(fp, "<?xml version=\"1.0\"?>\n"
+                "<VTKFile type=\"UnstructuredGrid\" version=\"%s\" "
+                "byte_order=\"LittleEndian\"%s>\n<UnstructuredGrid>\n"
+                "<Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n<Points>\n",
+            binary ? "1.0" : "0.1", binary ? " header_type=\"UInt64\"" : "", nn, ne);
+    vtu_header(fp, &arr[A_PTS], binary, &pos);
+    fputs("</Points>\n<Cells>\n", fp);
+    for (size_t k = A_CONN; k <= A_TYPE; k++) vtu_header(fp, &arr[k], binary, &pos);
+    fputs("</Cells>\n<PointData>\n", fp);
+    vtu_header(fp, &arr[A_NID], binary, &pos);
+    for (size_t f = 0; f < nfields; f++) vtu_header(fp, &arr[A_FIELDS + f], binary, &pos);
+    fputs("</PointData>\n<CellData>\n", fp);
+    vtu_header(fp, &arr[A_EID], binary, &pos);
+    vtu_header(fp, &arr[A_SEC], binary, &pos);
+    fputs("</CellData>\n</Piece>\n</UnstructuredGrid>\n", fp);
+    if (binary) {
+        /* the same order as the offsets above */
+        static const int order[] = {A_PTS, A_CONN, A_OFF, A_TYPE, A_NID};
+        fputs("<AppendedData encoding=\"raw\">\n_", fp);
+        for (size_t k = 0; k < sizeof order / sizeof order[0] + nfields + 2; k++) {
+            size_t i = k < 5 ? (size_t)order[k] : k < 5 + nfields ? A_FIELDS + (k - 5)
+                                                 : k == 5 + nfields ? A_EID : A_SEC;
+            uint64_t nb = (uint64_t)(arr[i].n * arr[i].size);
+            vtu_raw(fp, &nb, 1, 8);
+            vtu_raw(fp, arr[i].v, arr[i].n, arr[i].size);
+        }
+        fputs("\n</AppendedData>\n", fp);
     }
-    fprintf(fp, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
-    for (size_t e = 0; e < ne; e++) {
-        fe_element_view v;
-        fe_model_element(m, e, &v);
-        fprintf(fp, "%d\n", vtk_cell_type(v.type));
-    }
-    fprintf(fp, "</DataArray>\n</Cells>\n<PointData>\n"
-                "<DataArray type=\"Int64\" Name=\"node_id\" format=\"ascii\">\n");
-    for (size_t i = 0; i < nn; i++) fprintf(fp, "%ld\n", fe_model_node_id(m, i));
-    fprintf(fp, "</DataArray>\n");
-    for (size_t f = 0; f < nfields; f++) {
-        const int nc = fields[f].ncomp;
-        fprintf(fp, "<DataArray type=\"Float64\" Name=\"");
-        xml_text(fp, fields[f].name);
-        fprintf(fp, "\" NumberOfComponents=\"%d\" format=\"ascii\">\n", nc);
-        for (size_t i = 0; i < nn; i++)
-            for (int c = 0; c < nc; c++)
-                fprintf(fp, "%.17g%c", fields[f].values[(size_t)nc * i + (size_t)c],
-                        c + 1 < nc ? ' ' : '\n');
-        fprintf(fp, "</DataArray>\n");
-    }
-    fprintf(fp, "</PointData>\n<CellData>\n"
-                "<DataArray type=\"Int64\" Name=\"element_id\" format=\"ascii\">\n");
-    for (size_t e = 0; e < ne; e++) {
-        fe_element_view v;
-        fe_model_element(m, e, &v);
-        fprintf(fp, "%ld\n", v.id);
-    }
-    fprintf(fp, "</DataArray>\n<DataArray type=\"Int32\" Name=\"section\" format=\"ascii\">\n");
-    for (size_t e = 0; e < ne; e++) {
-        fe_element_view v;
-        fe_model_element(m, e, &v);
-        fprintf(fp, "%d\n", v.section);
-    }
-    fprintf(fp, "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
-    return fx_ofile_commit(&of, ctx);
+    fputs("</VTKFile>\n", fp);
+    rc = fx_ofile_commit(&of, ctx);
+done:
+    for (size_t k = 0; k < A_FIELDS; k++) free(arr[k].v);
+    free(arr);
+    return rc;
+}
+
+fx_code fe_model_write_vtu(const fe_model *m, const char *path, const fe_point_field *fields,
+                           size_t nfields, fx_ctx *ctx)
+{
+    return fe_model_write_vtu_fmt(m, path, fields, nfields, 0, ctx);
 }
 
 fx_code fe_write_pvd(const char *path, const char *const *files, const double *times,

@@ -1,6 +1,6 @@
 /* Writes a model's mesh as VTU with point fields that are simple
  * polynomials of the coordinates (exact in binary), and a .pvd collection
- * of two such files, for the meshio read-back test.
+ * of two such files (ASCII, then binary), for the meshio read-back test.
  * Usage: vtu_field MODEL OUTDIR */
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,7 +32,8 @@ int main(int argc, char **argv)
         }
         const fe_point_field f[2] = {{"displacement", 3, vec}, {"scalar <&>", 1, sca}};
         snprintf(path[s], sizeof path[s], "%s/%s", argv[2], names[s]);
-        if (fe_model_write_vtu(m, path[s], f, 2, ctx)) goto done;
+        /* step 0 ASCII, step 1 raw binary (appended): meshio reads both */
+        if (fe_model_write_vtu_fmt(m, path[s], f, 2, s == 1, ctx)) goto done;
     }
     const double times[2] = {0.0, 0.125};
     char pvd[4096];

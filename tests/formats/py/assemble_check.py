@@ -117,7 +117,20 @@ eid = g.cell_data_dict["element_id"]["line"]
 for k, e in enumerate(eid):
     check([int(nid[j]) for j in lines[k]] == elems[int(e)][0], "vtu cell %d" % e)
 
-# Point data, and a .pvd series, with a 20-node brick mesh (VTK order).
+# The same mesh written with raw binary arrays reads back identically.
+vtub = os.path.join(out, "truss_bin.vtu")
+r = subprocess.run([flexcms, "assemble", "--vtu", vtub, "--vtu-binary", deck],
+                   capture_output=True, text=True)
+check(r.returncode == 0, "assemble --vtu-binary: %s" % r.stderr)
+b = meshio.read(vtub)
+check(np.array_equal(b.points, g.points) and np.array_equal(b.cells_dict["line"], lines)
+      and np.array_equal(b.point_data["node_id"], nid)
+      and np.array_equal(b.cell_data_dict["element_id"]["line"], eid),
+      "binary VTU reads back as the ASCII one")
+check(b'format="appended"' in open(vtub, "rb").read(), "binary VTU is appended raw data")
+
+# Point data, and a .pvd series, with a 20-node brick mesh (VTK order);
+# the second file of the series is binary.
 r = subprocess.run([vtu_field, os.path.join(data, "mixed3d.inp"), out],
                    capture_output=True, text=True)
 check(r.returncode == 0, "vtu_field: %s" % r.stderr)
