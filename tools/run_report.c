@@ -223,7 +223,14 @@ fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
     svg_text(fp, (L + W - R) / 2, H - 12, "middle", "", xlabel);
     char lab[64];
     fprintf(fp, "<g transform=\"translate(16,%.1f) rotate(-90)\">", (T + H - B) / 2);
-    svg_text(fp, 0, 0, "middle", "", ylabel);
+    /* very small or large values: ticks in units of 10^ypow, said in the label */
+    int ypow = 0;
+    const double ymag = fmax(fabs(y0), fabs(y1));
+    if (!logy && ymag > 0 && (ymag < 1e-2 || ymag >= 1e5)) ypow = (int)floor(log10(ymag));
+    char ylab[256];
+    if (ypow) snprintf(ylab, sizeof ylab, "%s (x 1e%d)", ylabel, ypow);
+    else snprintf(ylab, sizeof ylab, "%s", ylabel);
+    svg_text(fp, 0, 0, "middle", "", ylab);
     fputs("</g>\n", fp);
     fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
             "stroke=\"black\"/>\n", L, T, W - L - R, H - T - B);
@@ -239,7 +246,7 @@ fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
         fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
                 L, W - R, PY(v), PY(v));
         if (logy) snprintf(lab, sizeof lab, "1e%+.0f", v);
-        else snprintf(lab, sizeof lab, "%g", fabs(v) < 1e-12 * dy ? 0.0 : v);
+        else snprintf(lab, sizeof lab, "%g", fabs(v) < 1e-12 * dy ? 0.0 : v / pow(10, ypow));
         svg_text(fp, L - 6, PY(v) + 4, "end", "", lab);
     }
     double lx = L + 4;
