@@ -61,7 +61,7 @@ for h in $SIZES; do
             cp "$OUT/py.$tag.t$t.out" "$OUT/py.$tag.t$t.$i.json"
             (cd "$OUT" && timed "ccx.$tag.t$t" ccx -i "$tag")
         done
-        # The certified run (Sturm count by simplicial LDL'), once.
+        # The certified run (Sturm count: MUMPS LDL' where built with it), once.
         timed "fxc.$tag.t$t" "$FX" modes -q --json -n $NEV --certify "$OUT/$tag.inp"
         fx=$(col "fx.$tag.t$t" 1)
         if [ "$peers" = 1 ]; then
@@ -85,7 +85,7 @@ print("assembly %.2f ordering %.2f factor %.2f solves %.2f (%d) other-iter %.2f 
          runs[0]["frequencies_hz"][-1], runs[0]["factor_flops"]))
 PYEOF
 )
-        cert=$($PY -c 'import json,sys; r=json.load(open(sys.argv[1])); print("certified=%s sturm=%s/%s sturm_s=%.2f" % (r["certified"], r.get("sturm_count"), r.get("sturm_expected"), r["timings_s"].get("sturm count", 0)))' "$OUT/fxc.$tag.t$t.out")
+        cert=$($PY -c 'import json,sys; r=json.load(open(sys.argv[1])); print("certified=%s (%s) sturm=%s/%s sturm_s=%.2f factor_s=%.2f" % (r["certified"], r.get("certification"), r.get("sturm_count"), r.get("sturm_expected"), r["timings_s"].get("sturm count", 0), r["timings_s"].get("factorization", 0)))' "$OUT/fxc.$tag.t$t.out")
         echo "h=$h mm n=$n threads=$t runs=$runs: flexcms $fx s ($(col "fx.$tag.t$t" 2) KiB), scipy $py s (eigsh $pysolve s; $(col "py.$tag.t$t" 2) KiB), ccx $cx s ($(col "ccx.$tag.t$t" 2) KiB)"
         echo "   ratios: scipy/flexcms $(echo "$py $fx" | awk '{printf "%.2f", $1 / $2}'), eigsh-only/flexcms $(echo "$pysolve $fx" | awk '{printf "%.2f", $1 / $2}'), ccx/flexcms $(echo "$cx $fx" | awk '{printf "%.2f", $1 / $2}')"
         echo "   flexcms split: $split"
