@@ -33,6 +33,11 @@ FX_NODISCARD fx_code eig__lanczos(const cholmod_sparse *M, fx_chol *F, double si
                                   fx_ctx *ctx);
 void eig__lanczos_out_free(eig__lanczos_out *out);
 
+/* K - s M (upper-stored); one pass over the values when K and M have the
+ * same pattern. */
+FX_NODISCARD fx_code eig__shifted(const cholmod_sparse *K, const cholmod_sparse *M,
+                                  double s, cholmod_sparse **out, fx_ctx *ctx);
+
 /* Sturm count with a choice of factorization; perm (may be NULL) is a
  * fill-reducing order for MUMPS (perm[k]: the k-th pivot's equation). */
 enum { EIG_STURM_AUTO = 0, EIG_STURM_CHOLMOD = 1, EIG_STURM_MUMPS = 2 };

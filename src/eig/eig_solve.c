@@ -427,7 +427,7 @@ fx_code eig_solve(const cholmod_sparse *K, const cholmod_sparse *M, const eig_op
     fx_idx col = -1;
     for (int attempt = 0;; attempt++) {
         const double t0 = fx_wtime();
-        if ((rc = fx_sparse_add(K, 1.0, M, -sigma, &A, ctx))) goto done;
+        if ((rc = eig__shifted(K, M, sigma, &A, ctx))) goto done;
         fx_timing_add(ctx, "shift", fx_wtime() - t0);
         rc = fx_chol_create(&F, A, "K - sigma M", &col, ctx);
         fx_sparse_free(&A, ctx);

@@ -8,6 +8,7 @@
  * see docs/eigensolver.md for the costs). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "eig_impl.h"
 
@@ -146,6 +147,28 @@ done:
     return rc;
 }
 
+fx_code eig__shifted(const cholmod_sparse *K, const cholmod_sparse *M, double s,
+                     cholmod_sparse **out, fx_ctx *ctx)
+{
+    const size_t n = K->ncol;
+    const fx_idx *Kp = K->p, *Mp = M->p;
+    /* Same pattern (consistent mass of the same elements): one pass over
+     * the values, what cholmod_l_add computes (1 k + (-s) m), without its
+     * merge and the two transposes that sort its result. */
+    if (K->packed && M->packed && K->stype == M->stype && K->nrow == M->nrow &&
+        n == M->ncol && !memcmp(Kp, Mp, (n + 1) * sizeof *Kp) &&
+        !memcmp(K->i, M->i, (size_t)Kp[n] * sizeof *Kp) && K->sorted) {
+        cholmod_sparse *A = cholmod_l_copy_sparse((cholmod_sparse *)K, fx_cholmod(ctx));
+        if (!A) return fx_cholmod_fail(ctx, "copy of K");
+        double *Ax = A->x;
+        const double *Mx = M->x, ms = -s;
+        for (fx_idx p = 0; p < Kp[n]; p++) Ax[p] = 1.0 * Ax[p] + ms * Mx[p];
+        *out = A;
+        return FX_OK;
+    }
+    return fx_sparse_add(K, 1.0, M, -s, out, ctx);
+}
+
 int eig__sturm_have_mumps(void)
 {
 #ifdef FX_HAVE_MUMPS
@@ -165,7 +188,7 @@ fx_code eig__sturm_count(const cholmod_sparse *K, const cholmod_sparse *M, doubl
     if (method == EIG_STURM_MUMPS && !eig__sturm_have_mumps())
         return FX_FAIL(ctx, FX_EINVAL, "Sturm count: this build has no MUMPS");
     cholmod_sparse *A = NULL;
-    fx_code rc = fx_sparse_add(K, 1.0, M, -s, &A, ctx);
+    fx_code rc = eig__shifted(K, M, s, &A, ctx);
     if (rc) return rc;
     const double t0 = fx_wtime();
 #ifdef FX_HAVE_MUMPS
