@@ -114,6 +114,11 @@ size_t fx_peak_rss(void);
  * most FX_THREADS_MAX.  Read once. */
 enum { FX_THREADS_MAX = 16 };
 int fx_threads(void);
+/* Runs work(arg, k) for k = 0..np-1 (np <= FX_THREADS_MAX), k > 0 on new
+ * threads, with OpenBLAS at one thread meanwhile (the parts may call BLAS
+ * themselves).  Returns 0 when every part returned 0.  The parts must not
+ * use a shared fx_ctx. */
+int fx_run_parts(int np, int (*work)(void *arg, int k), void *arg);
 
 /* ---- CHOLMOD ---------------------------------------------------------- */
 /* The context's Common, started with the 64-bit (cholmod_l_*) interface.

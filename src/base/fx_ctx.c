@@ -1,7 +1,9 @@
 /* The context object: status, CHOLMOD Common, logging, progress, timings. */
 #include "fx_impl.h"
 
+#include <cblas.h>
 #include <errno.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -249,4 +251,39 @@ int fx_threads(void)
     if (t <= 0) t = sysconf(_SC_NPROCESSORS_ONLN);
     cached = t < 1 ? 1 : t > FX_THREADS_MAX ? FX_THREADS_MAX : (int)t;
     return cached;
+}
+
+typedef struct fx_part {
+    int (*work)(void *arg, int k);
+    void *arg;
+    int k, rc;
+} fx_part;
+
+static void *part_main(void *p)
+{
+    fx_part *pt = p;
+    pt->rc = pt->work(pt->arg, pt->k);
+    return NULL;
+}
+
+int fx_run_parts(int np, int (*work)(void *arg, int k), void *arg)
+{
+    pthread_t th[FX_THREADS_MAX];
+    fx_part pt[FX_THREADS_MAX];
+    const int blas = openblas_get_num_threads();
+    if (blas > 1) openblas_set_num_threads(1);
+    int started = 1;
+    for (int k = 1; k < np; k++) {
+        pt[k] = (fx_part){work, arg, k, 0};
+        if (pthread_create(&th[k], NULL, part_main, &pt[k])) break;
+        started++;
+    }
+    int rc = work(arg, 0);
+    for (int k = started; k < np; k++) rc |= work(arg, k);     /* not started */
+    for (int k = 1; k < started; k++) {
+        pthread_join(th[k], NULL);
+        rc |= pt[k].rc;
+    }
+    if (blas > 1) openblas_set_num_threads(blas);
+    return rc;
 }

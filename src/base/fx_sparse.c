@@ -21,43 +21,6 @@ static void col_part(size_t ncol, int np, int k, size_t *c0, size_t *nc)
     *nc = q + (kk < r);
 }
 
-typedef struct fx_part {
-    int (*work)(void *arg, int k);
-    void *arg;
-    int k, rc;
-} fx_part;
-
-static void *part_main(void *p)
-{
-    fx_part *pt = p;
-    pt->rc = pt->work(pt->arg, pt->k);
-    return NULL;
-}
-
-/* Runs work(arg, k) for k = 0..np-1, k > 0 on new threads, with OpenBLAS
- * at one thread meanwhile (the parts call BLAS themselves).  Returns 0 when
- * every part returned 0. */
-static int run_parts(int np, int (*work)(void *arg, int k), void *arg)
-{
-    pthread_t th[FX_MAX_THREADS];
-    fx_part pt[FX_MAX_THREADS];
-    const int blas = openblas_get_num_threads();
-    if (blas > 1) openblas_set_num_threads(1);
-    int started = 1;
-    for (int k = 1; k < np; k++) {
-        pt[k] = (fx_part){work, arg, k, 0};
-        if (pthread_create(&th[k], NULL, part_main, &pt[k])) break;
-        started++;
-    }
-    int rc = work(arg, 0);
-    for (int k = started; k < np; k++) rc |= work(arg, k);     /* not started */
-    for (int k = 1; k < started; k++) {
-        pthread_join(th[k], NULL);
-        rc |= pt[k].rc;
-    }
-    if (blas > 1) openblas_set_num_threads(blas);
-    return rc;
-}
 
 struct fx_coo {
     fx_idx nrow, ncol;
@@ -305,7 +268,7 @@ fx_code fx_sparse_mult(const cholmod_sparse *A, int trans, double alpha,
         mult_job j = {.A = A, .trans = trans, .np = np, .alpha = alpha, .beta = beta,
                       .X = X, .Y = Y, .ldx = ldx, .ldy = ldy, .ncol = ncol, .nx = nx,
                       .ny = ny};
-        if (run_parts(np, mult_part, &j))
+        if (fx_run_parts(np, mult_part, &j))
             return FX_FAIL(ctx, FX_EEXTERN, "sparse times dense: CHOLMOD failed in a "
                            "worker thread (out of memory?)");
         return FX_OK;
@@ -542,7 +505,7 @@ fx_code fx_chol_solve(fx_chol *F, double *B, size_t ld, size_t ncol, fx_ctx *ctx
     /* Columns are independent: the factor is read by every part at once. */
     solve_job j = {.F = F, .cc0 = fx_cholmod(ctx), .B = B, .ld = ld, .ncol = ncol,
                    .np = np};
-    const int bad = np > 1 ? run_parts(np, solve_part, &j) : solve_part(&j, 0);
+    const int bad = np > 1 ? fx_run_parts(np, solve_part, &j) : solve_part(&j, 0);
     if (bad) return fx_cholmod_fail(ctx, "triangular solve");
     fx_timing_add(ctx, "solve", fx_wtime() - t0);
     return FX_OK;

@@ -17,6 +17,8 @@
 #include <string.h>
 
 #include "fe_elem_impl.h"
+#include <stdint.h>
+
 #include "fe_impl.h"
 #include "fe_system_impl.h"
 
@@ -459,62 +461,131 @@ static fx_code build_pattern(const asm_state *s, int self_only, cholmod_sparse *
 }
 
 /* ---- element loop ----------------------------------------------------- */
-static fx_code add_elements(asm_state *s, fx_ctx *ctx)
+/* Element matrices are integrated on fx_threads() threads, a chunk of
+ * elements at a time, into a buffer; they are added to K and M by one
+ * thread in element order, so the sums are bit-identical to a serial
+ * loop.  A worker has its own scratch and context: an element that fails
+ * is integrated again on the caller's context for the error message. */
+enum { ASM_CHUNK = 256, ASM_STRIDE = 2 * FE__MAXDOF * FE__MAXDOF };
+
+typedef struct asm_job {
+    const asm_state *s;
+    size_t e0, ne;               /* elements e0 .. e0 + ne - 1 of the chunk */
+    int np, lumped;
+    double *buf;                 /* ne x ASM_STRIDE: ke, then me            */
+    fe__ws ws[FX_THREADS_MAX];
+    fx_ctx *tctx[FX_THREADS_MAX];
+    size_t bad[FX_THREADS_MAX];  /* first element that failed, or SIZE_MAX  */
+} asm_job;
+
+static int asm_part(void *arg, int k)
 {
+    asm_job *j = arg;
+    const asm_state *s = j->s;
     const fe_model *m = s->m;
-    fe__ws ws = {fx_malloc(ctx, FE__WS_DOUBLES, sizeof(double))};
-    double *ke = fx_malloc(ctx, 2 * FE__MAXDOF * FE__MAXDOF, sizeof *ke);
-    if (!ws.buf || !ke) {
-        free(ws.buf);
-        free(ke);
-        return fx_ctx_code(ctx);
-    }
-    double *me = ke + FE__MAXDOF * FE__MAXDOF;
-    fx_idx *Kp = s->K->p, *Mp = s->M->p;
-    double *Kx = s->K->x, *Mx = s->M->x;
-    const int lumped = s->mass != FE_MASS_CONSISTENT;
-    fx_code rc = FX_OK;
-    for (size_t e = 0; e < s->ne && !rc; e++) {
-        fe_element_view v;
-        fe_model_element(m, e, &v);
+    j->bad[k] = SIZE_MAX;
+    for (size_t q = (size_t)k; q < j->ne; q += (size_t)j->np) {
+        const size_t e = j->e0 + q;
+        double *ke = j->buf + q * ASM_STRIDE, *me = ke + FE__MAXDOF * FE__MAXDOF;
         const long *idx = s->conn + m->elem_first[e];
         fe__elem el;
         fe__elem_load(m, e, idx, &el);
-        if ((rc = fe__elem_matrices(&el, ke, me, &ws, ctx))) break;
-
-        const unsigned mask = fe__elem_dofs(v.type, s->dim);
-        int comps[6], nc = 0;
-        for (int c = 1; c <= 6; c++)
-            if (mask & FE_DOF_BIT(c)) comps[nc++] = c;
-        const int nd = nc * v.nnodes;
-        if (lumped) fe__lump_mass(s->mass, v.nnodes, nc, comps, me);
-        fx_idx g[FE__MAXDOF];
-        for (int q = 0; q < nd; q++) g[q] = eq_of(s, idx[q / nc], comps[q % nc]);
-        /* Slot base of each node pair: Ap[j] + base + i. */
-        fx_idx base[FE__MAXNODE][FE__MAXNODE];
-        for (int lb = 0; lb < v.nnodes; lb++)
-            for (int la = 0; la < v.nnodes; la++)
-                if (idx[la] <= idx[lb] && s->nfree[idx[la]] && s->nfree[idx[lb]])
-                    base[la][lb] = (fx_idx)graph_off(s, idx[la], idx[lb]) - s->first[idx[la]];
-        for (int q = 0; q < nd; q++) {
-            const fx_idx j = g[q];
-            if (j < 0) continue;
-            const int lb = q / nc;
-            for (int p = 0; p < nd; p++) {
-                const fx_idx i = g[p];
-                if (i < 0 || i > j) continue;
-                const int la = p / nc;
-                const fx_idx slot = Kp[j] + base[la][lb] + i;
-                Kx[slot] += ke[p + q * nd];
-                if (!lumped) Mx[slot] += me[p + q * nd];
-            }
-            if (lumped) Mx[Mp[j] + j - s->first[idx[lb]]] += me[q + q * nd];
+        if (fe__elem_matrices(&el, ke, me, &j->ws[k], j->tctx[k])) {
+            j->bad[k] = e;
+            return 1;
         }
-        if ((e & 4095) == 0) fx_progress(ctx, "assembling", (double)e, (double)s->ne);
+        if (j->lumped) {
+            fe_element_view v;
+            fe_model_element(m, e, &v);
+            const unsigned mask = fe__elem_dofs(v.type, s->dim);
+            int comps[6], nc = 0;
+            for (int c = 1; c <= 6; c++)
+                if (mask & FE_DOF_BIT(c)) comps[nc++] = c;
+            fe__lump_mass(s->mass, v.nnodes, nc, comps, me);
+        }
+    }
+    return 0;
+}
+
+static fx_code add_elements(asm_state *s, fx_ctx *ctx)
+{
+    const fe_model *m = s->m;
+    const int lumped = s->mass != FE_MASS_CONSISTENT;
+    int np = fx_threads();
+    if ((size_t)np > s->ne / 64 + 1) np = (int)(s->ne / 64 + 1);   /* small models */
+    asm_job *j = fx_calloc(ctx, 1, sizeof *j);
+    if (!j) return fx_ctx_code(ctx);
+    *j = (asm_job){.s = s, .np = np, .lumped = lumped};
+    j->buf = fx_malloc(ctx, (size_t)ASM_CHUNK * ASM_STRIDE, sizeof *j->buf);
+    fx_code rc = fx_ctx_code(ctx);
+    for (int k = 0; k < np && !rc; k++) {
+        j->ws[k].buf = fx_malloc(ctx, FE__WS_DOUBLES, sizeof(double));
+        j->tctx[k] = k ? fx_ctx_create() : ctx;
+        if (!j->ws[k].buf) rc = fx_ctx_code(ctx);
+        else if (!j->tctx[k]) rc = FX_FAIL(ctx, FX_ENOMEM, "assembly: worker context");
+    }
+    if (!j->buf && !rc) rc = fx_ctx_code(ctx);
+    fx_idx *Kp = s->K->p, *Mp = s->M->p;
+    double *Kx = s->K->x, *Mx = s->M->x;
+    for (size_t e0 = 0; e0 < s->ne && !rc; e0 += ASM_CHUNK) {
+        j->e0 = e0;
+        j->ne = s->ne - e0 < ASM_CHUNK ? s->ne - e0 : ASM_CHUNK;
+        if (np > 1 ? fx_run_parts(np, asm_part, j) : asm_part(j, 0)) {
+            size_t bad = SIZE_MAX;
+            for (int k = 0; k < np; k++)
+                if (j->bad[k] < bad) bad = j->bad[k];
+            fe__elem el;
+            fe__elem_load(m, bad, s->conn + m->elem_first[bad], &el);
+            rc = fe__elem_matrices(&el, j->buf, j->buf + FE__MAXDOF * FE__MAXDOF,
+                                   &j->ws[0], ctx);
+            if (!rc) rc = FX_FAIL(ctx, FX_EEXTERN, "assembly: element %zu failed "
+                                  "on a worker thread only", bad);
+            break;
+        }
+        for (size_t q = 0; q < j->ne; q++) {
+            const size_t e = e0 + q;
+            const double *ke = j->buf + q * ASM_STRIDE, *me = ke + FE__MAXDOF * FE__MAXDOF;
+            fe_element_view v;
+            fe_model_element(m, e, &v);
+            const long *idx = s->conn + m->elem_first[e];
+            const unsigned mask = fe__elem_dofs(v.type, s->dim);
+            int comps[6], nc = 0;
+            for (int c = 1; c <= 6; c++)
+                if (mask & FE_DOF_BIT(c)) comps[nc++] = c;
+            const int nd = nc * v.nnodes;
+            fx_idx g[FE__MAXDOF];
+            for (int r = 0; r < nd; r++) g[r] = eq_of(s, idx[r / nc], comps[r % nc]);
+            /* Slot base of each node pair: Ap[j] + base + i. */
+            fx_idx base[FE__MAXNODE][FE__MAXNODE];
+            for (int lb = 0; lb < v.nnodes; lb++)
+                for (int la = 0; la < v.nnodes; la++)
+                    if (idx[la] <= idx[lb] && s->nfree[idx[la]] && s->nfree[idx[lb]])
+                        base[la][lb] = (fx_idx)graph_off(s, idx[la], idx[lb]) -
+                                       s->first[idx[la]];
+            for (int qq = 0; qq < nd; qq++) {
+                const fx_idx jj = g[qq];
+                if (jj < 0) continue;
+                const int lb = qq / nc;
+                for (int p = 0; p < nd; p++) {
+                    const fx_idx i = g[p];
+                    if (i < 0 || i > jj) continue;
+                    const int la = p / nc;
+                    const fx_idx slot = Kp[jj] + base[la][lb] + i;
+                    Kx[slot] += ke[p + qq * nd];
+                    if (!lumped) Mx[slot] += me[p + qq * nd];
+                }
+                if (lumped) Mx[Mp[jj] + jj - s->first[idx[lb]]] += me[qq + qq * nd];
+            }
+        }
+        fx_progress(ctx, "assembling", (double)(e0 + j->ne), (double)s->ne);
     }
     fx_progress_end(ctx);
-    free(ws.buf);
-    free(ke);
+    for (int k = 0; k < np; k++) {
+        free(j->ws[k].buf);
+        if (k) fx_ctx_destroy(&j->tctx[k]);
+    }
+    free(j->buf);
+    free(j);
     return rc;
 }
 

@@ -58,6 +58,15 @@ f1=$(awk -F, 'NR == 2 { print $2 }' "$tmp/c1.csv")
 # coarse mesh (h = 60 mm): first bending mode near CalculiX's 290 Hz (fine mesh)
 awk -v f="$f1" 'BEGIN { exit !(f > 270 && f < 330) }' || fail "box f1 = $f1 Hz"
 expect_in "$tmp/modes.vtu" "<VTKFile" "vtu written"
+# The element loop runs on worker threads and adds in element order: K and
+# M are bit-identical for 1 and 2 threads (box at h = 20 mm, 720 elements).
+/usr/bin/python3 "$(dirname "$0")/../../bench/box_deck.py" 20 "$tmp/box20.inp" > /dev/null
+for t in 1 2; do
+    expect_status 0 "assemble, $t threads" env FX_THREADS=$t "$FX" assemble -q "$tmp/box20.inp" \
+        --mtx "$tmp/asm$t"
+done
+cmp -s "$tmp/asm1/K.mtx" "$tmp/asm2/K.mtx" || fail "K differs between 1 and 2 threads"
+cmp -s "$tmp/asm1/M.mtx" "$tmp/asm2/M.mtx" || fail "M differs between 1 and 2 threads"
 expect_in "$tmp/modes.vtu" 'Name="mode_4"' "vtu has the 4 modes"
 for path in "" "--dense-below 1"; do
     # shellcheck disable=SC2086
