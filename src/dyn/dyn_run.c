@@ -92,13 +92,15 @@ static fx_code write_frame(const dyn_sim *s, const dyn_study *st, const char *pa
 {
     const dyn_model *m = st->m;
     fe_model *fm = NULL;
-    if (fe_model_create(&fm, 2, ctx)) return fx_ctx_code(ctx);
+    /* the points of each body joined in order (a stick figure), then the
+     * meshes of planar flexible bodies */
+    if (fe_model_create(&fm, m->dim == 3 ? 3 : 2, ctx)) return fx_ctx_code(ctx);
     fx_code rc = FX_OK;
     long eid = 1;
     for (size_t p = 0; p < m->npoints && !rc; p++) {
         double x[3];
         dyn_point_position(s, p, x);
-        rc = fe_model_add_node(fm, (long)p + 1, x[0], x[1], 0.0, ctx);
+        rc = fe_model_add_node(fm, (long)p + 1, x[0], x[1], m->dim == 3 ? x[2] : 0.0, ctx);
     }
     for (size_t b = 0; b < m->nbodies && !rc; b++) {
         if (has_mesh(st, b)) continue;

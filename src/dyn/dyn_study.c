@@ -1162,8 +1162,6 @@ static fx_code read_outputs(rd *r, struct fy_node *root)
             if (check_keys(r, an, "animation", ak) || req_num(r, an, "every", "animation", &ae))
                 return fx_ctx_code(r->ctx);
             st->anim_every = (size_t)(ae >= 1 ? ae : 1);
-            if (st->m->dim == 3)
-                return fail_at(r, an, "outputs: animation is planar only for now");
         }
     }
     if (chs) {

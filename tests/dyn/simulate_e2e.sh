@@ -48,4 +48,28 @@ for b in b1:4:11 b2:2 b3:2:37; do
     [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$f: error is not one line"
     [ ! -e "$tmp/o_$f" ] || fail "$f: output folder created for a bad study"
 done
+# a spatial arm's animation: each frame holds the arm's points where the
+# time history puts them (the tool point at the frame's time)
+sed 's/^outputs:/outputs:\n  animation: {every: 50}/' "$DATA/studies/irb6-arm/arm-rigid.yaml" \
+    > "$tmp/arm.yaml"
+"$FX" simulate -q --t-end 0.1 "$tmp/arm.yaml" -o "$tmp/arm" >/dev/null 2>"$tmp/err" ||
+    { fail "spatial arm with animation"; cat "$tmp/err"; }
+/usr/bin/python3 - "$tmp/arm" <<'PY' || fails=$((fails + 1))
+import csv, sys, meshio, xml.etree.ElementTree as ET
+d = sys.argv[1]
+rows = [r for r in csv.reader(l for l in open(d + "/history.csv") if not l.startswith("#"))]
+col = {h.split(" (")[0]: i for i, h in enumerate(rows[0])}
+hist = {round(float(r[0]), 9): r for r in rows[1:]}
+frames = ET.parse(d + "/animation.pvd").getroot().iter("DataSet")
+n = 0
+for f in frames:
+    t = round(float(f.get("timestep")), 9)
+    pts = meshio.read(d + "/" + f.get("file")).points
+    tool = [float(hist[t][col["upper.tool." + a]]) for a in "xyz"]
+    err = min(sum((p[k] - tool[k]) ** 2 for k in range(3)) ** 0.5 for p in pts)
+    assert err < 1e-6, (t, err)          # the CSV has 9 digits
+    assert max(abs(p[2]) for p in pts) > 0.5, "frame is flat"
+    n += 1
+assert n == 3, n
+PY
 finish simulate_e2e
