@@ -144,7 +144,7 @@ check(1e-4 < ch["wrist.tool.dev"]["peak"] < 1e-2, "IRb6 arm: tool deviation peak
 check(50 < ch["shoulder.torque"]["rms"] < 200, "IRb6 arm: shoulder torque RMS %.1f N m"
       % ch["shoulder.torque"]["rms"])
 check(2e-6 < ch["upper.g1.exx"]["rms"] < 2e-5, "IRb6 arm: elbow gauge RMS strain %.3g (the "
-      "element nearest the point at any mesh size; 5.9e-6 at h = 0.02)" % ch["upper.g1.exx"]["rms"])
+      "element nearest the point at any mesh size; 6.0e-6 at h = 0.02, RBE3 rings)" % ch["upper.g1.exx"]["rms"])
 
 # Ham's four-bar (seed 000), flexible coupler against a 1000x stiffer one.
 d = run("ham-fourbar", "--jobs", "2")

@@ -1,6 +1,6 @@
 # The IRb6-like arm with the seed 002 upper arm flexible: the aluminium box
 # of data/studies/irb6-upper-arm (gmsh, 8-node shells, bearing rings tied
-# to joint nodes A and B by RBE2), reduced by Craig-Bampton, then driven in
+# to joint nodes A and B by RBE3, as in seed 002), reduced by Craig-Bampton, then driven in
 # the three-link arm of arm.yaml (DH rows, 14 Hz joints, point-to-point
 # motors, 6 kg payload): tool deviation from the rigid arm, the box's
 # elastic deflection at the wrist joint, its modal coordinates, joint
@@ -16,7 +16,7 @@ model:
   dim: 3
   sections: ["ARM:shell:E=70e9,nu=0.33,rho=2700,t=0.005"]
 reduce:
-  joints: ["A=RING_A:rbe2", "B=RING_B:rbe2"]
+  joints: ["A=RING_A:rbe3", "B=RING_B:rbe3"]
   interface: [A, B]
   modes: 12
   # a strain gauge on the box's top wall near the elbow, mid-surface (the
