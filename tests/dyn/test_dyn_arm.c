@@ -16,27 +16,10 @@
 #include <string.h>
 
 #include "flexcms/dyn.h"
+#include "dyn_test_util.h"
 #include "fx_test.h"
 
 static fx_ctx *ctx;
-
-static void step_failed(void)
-{
-    char b[1200];
-    fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), b, sizeof b));
-    fx_test_fails++;
-    fx_ctx_clear(ctx);
-}
-
-static int advance(dyn_sim *s, double t)
-{
-    while (dyn_sim_time(s) < t - 1e-10)
-        if (dyn_sim_step(s, t, ctx)) {
-            step_failed();
-            return 0;
-        }
-    return 1;
-}
 
 static int write_file(const char *path, const char *text)
 {
@@ -110,7 +93,7 @@ static void test_dh_forward_kinematics(void)
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, dyn_study_opts(st), ctx));
     double err = 0.0, aerr = 0.0, x[3] = {0, 0, 0};
-    for (int k = 0; s && k <= 20 && advance(s, 0.05 * k); k++) {
+    for (int k = 0; s && k <= 20 && dyn_test_advance(s, 0.05 * k, ctx); k++) {
         const double t = 0.05 * k;
         const double th[3] = {0.2 + 0.8 * sin(1.3 * t), 1.2 - 0.5 * sin(2 * t), -1.9 + 0.7 * t};
         const double row[3][3] = {{0, M_PI / 2, 0.7}, {0.45, 0, 0}, {0.6, 0, 0}};
@@ -227,7 +210,7 @@ static void test_two_link_lagrange(void)
         EXPECT_NEAR(dyn_joint_rate(s, j1), 1.5, 1e-12, 0.0);
         y[3] = dyn_joint_rate(s, j2);   /* the minimum-norm start */
     }
-    for (int k = 1; s && k <= 10 && advance(s, 0.1 * k); k++) {
+    for (int k = 1; s && k <= 10 && dyn_test_advance(s, 0.1 * k, ctx); k++) {
         rk4_2(&ref, &t, y, 0.1 * k - t, 2000);
         err = fmax(err, fabs(dyn_joint_coord(s, j1) - y[0]));
         err = fmax(err, fabs(dyn_joint_coord(s, j2) - y[1]));

@@ -21,27 +21,10 @@
 #include <string.h>
 
 #include "flexcms/dyn.h"
+#include "dyn_test_util.h"
 #include "fx_test.h"
 
 static fx_ctx *ctx;
-
-static void step_failed(void)
-{
-    char b[1200];
-    fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), b, sizeof b));
-    fx_test_fails++;
-    fx_ctx_clear(ctx);
-}
-
-static int advance(dyn_sim *s, double t)
-{
-    while (dyn_sim_time(s) < t - 1e-10)
-        if (dyn_sim_step(s, t, ctx)) {
-            step_failed();
-            return 0;
-        }
-    return 1;
-}
 
 static const double Z3[3] = {0, 0, 0}, EX[3] = {1, 0, 0}, EY[3] = {0, 1, 0},
                     EZ[3] = {0, 0, 1};
@@ -76,7 +59,7 @@ static void test_whole_turns(void)
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
     double err = 0.0;
-    for (int k = 1; s && k <= 20 && advance(s, 0.1 * k); k++)
+    for (int k = 1; s && k <= 20 && dyn_test_advance(s, 0.1 * k, ctx); k++)
         err = fmax(err, fabs(dyn_joint_coord(s, j) - 0.5 * k) +
                             fabs(dyn_joint_rate(s, j) - 5.0) + fabs(dyn_joint_torque(s, j)));
     if (s) fprintf(stderr, "wheel at 5 rad/s to %.3f rad: max |q - 5t| + |qd - 5| + |torque| %.3g\n",
@@ -94,7 +77,7 @@ static void test_whole_turns(void)
     o.h = 1e-3;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
     err = 0.0;
-    for (int k = 1; s && k <= 20 && advance(s, 0.1 * k); k++) {
+    for (int k = 1; s && k <= 20 && dyn_test_advance(s, 0.1 * k, ctx); k++) {
         const double t = 0.1 * k;
         err = fmax(err, fabs(dyn_joint_coord(s, j) - T * t * t / (2 * J)));
         err = fmax(err, fabs(dyn_joint_rate(s, j) - T * t / J));
@@ -142,7 +125,7 @@ static void bead_case(int cyl)
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &op, ctx));
     double es = 0.0, ef = 0.0, et = 0.0, ea = 0.0, x[3] = {0, 0, 0};
-    for (int k = 1; s && k <= 10 && advance(s, 0.1 * k); k++) {
+    for (int k = 1; s && k <= 10 && dyn_test_advance(s, 0.1 * k, ctx); k++) {
         const double t = 0.1 * k, sv = s0 * cosh(w * t), sd = s0 * w * sinh(w * t);
         dyn_point_position(s, c, x);
         es = fmax(es, fabs(hypot(x[0], x[1]) - sv) / sv);
@@ -246,7 +229,7 @@ static void test_universal(void)
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
     double y[4] = {t10, t20, w10, 0}, err = 0.0, t = 0.0;
-    for (int k = 1; s && k <= 10 && advance(s, 0.2 * k); k++) {
+    for (int k = 1; s && k <= 10 && dyn_test_advance(s, 0.2 * k, ctx); k++) {
         uj_rk4(&ref, y, 0.2 * k - t, 4000);
         t = 0.2 * k;
         /* the rod's axis -z_body = R (0, 0, -1) = -(cos t1 sin t2 ... ) */
@@ -284,7 +267,7 @@ static void test_flexible_joint(void)
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
     double err = 0.0, terr = 0.0, emax = 0.0;
-    for (int i = 1; s && i <= 100 && advance(s, 0.02 * i); i++) {
+    for (int i = 1; s && i <= 100 && dyn_test_advance(s, 0.02 * i, ctx); i++) {
         const double t = 0.02 * i, ex = exp(-zeta * wn * t);
         const double e = -w / wd * ex * sin(wd * t);
         const double ed = -w * ex * (cos(wd * t) - zeta * wn / wd * sin(wd * t));
@@ -344,7 +327,7 @@ static void test_coupling(void)
         E0 = e.total;
         EXPECT_NEAR(E0, 0.5 * k * qL0 * qL0, 1e-12, 0.0);
     }
-    for (int i = 1; s && i <= 10 && advance(s, 0.005 * i); i++) {
+    for (int i = 1; s && i <= 10 && dyn_test_advance(s, 0.005 * i, ctx); i++) {
         const double t = 0.005 * i, ee = -qL0 * cos(w * t);
         const double qL = (N * P / Jm - ee) / (1 + N * N * JL / Jm), qm = (P - N * JL * qL) / Jm;
         err = fmax(err, fabs(dyn_joint_coord(s, jl) - qL) + fabs(dyn_joint_coord(s, jm) - qm) / N);
@@ -384,7 +367,7 @@ static void test_table(void)
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
     double err = 0.0, terr = 0.0;
-    for (int i = 1; s && i <= 25 && advance(s, 0.1 * i); i++) {
+    for (int i = 1; s && i <= 25 && dyn_test_advance(s, 0.1 * i, ctx); i++) {
         const double t = 0.1 * i;
         if (t <= 2.0) {
             err = fmax(err, fabs(dyn_joint_coord(s, j) - CUB(t)) +
@@ -439,7 +422,7 @@ static void test_point_mass(void)
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
     double err = 0.0;
-    for (int i = 1; s && i <= 20 && advance(s, 0.1 * i); i++)
+    for (int i = 1; s && i <= 20 && dyn_test_advance(s, 0.1 * i, ctx); i++)
         err = fmax(err, fabs(dyn_joint_coord(s, j) - a0 * cos(w * 0.1 * i)) / a0);
     fprintf(stderr, "compound pendulum with a point mass at the tip, amplitude 1e-3 rad, 2 s: "
             "max relative angle error %.3g (w %.4f rad/s)\n", err, w);
@@ -476,7 +459,7 @@ static void test_fixed_reaction(void)
     dyn_opts_default(&o);
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
-    if (s && advance(s, 0.01)) {
+    if (s && dyn_test_advance(s, 0.01, ctx)) {
         double f[3], mo[3];
         dyn_joint_reaction(s, j, f);
         dyn_joint_moment(s, j, mo);

@@ -10,18 +10,10 @@
 #include <string.h>
 
 #include "flexcms/dyn.h"
+#include "dyn_test_util.h"
 #include "fx_test.h"
 
 static fx_ctx *ctx;
-
-/* A failed step is a failed check (with its message), never silent. */
-static void step_failed(void)
-{
-    char b[1200];
-    fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), b, sizeof b));
-    fx_test_fails++;
-    fx_ctx_clear(ctx);
-}
 
 /* Euler's equations J w' = -w x J w (principal axes) and p' = L' w / 2. */
 static void euler_rhs(const double J[3], const double y[7], double dy[7])
@@ -104,7 +96,7 @@ static void test_torque_free(void)
             const double tk = T * k / 20;
             while (dyn_sim_time(s) < tk - 1e-9)
                 if (dyn_sim_step(s, tk, ctx)) {
-                    step_failed();
+                    dyn_test_step_failed(ctx);
                     break;
                 }
             euler_rk4(J, y, tk - t, 20000);
@@ -186,7 +178,7 @@ static double pendulum_pair(double h, double *zmax)
             for (int d = 0; d < 2; d++)
                 while (dyn_sim_time(s[d]) < tk - 1e-9)
                     if (dyn_sim_step(s[d], tk, ctx)) {
-                        step_failed();
+                        dyn_test_step_failed(ctx);
                         break;
                     }
             double x[2][3];
@@ -335,7 +327,7 @@ static void arm_case(int prescribed)
             const double tk = 0.1 * k;
             while (dyn_sim_time(s) < tk - 1e-9)
                 if (dyn_sim_step(s, tk, ctx)) {
-                    step_failed();
+                    dyn_test_step_failed(ctx);
                     break;
                 }
             if (prescribed) {
@@ -417,7 +409,7 @@ static void conical_pendulum(int halves)
             const double tk = 3 * T * k / 40;
             while (dyn_sim_time(s) < tk - 1e-9)
                 if (dyn_sim_step(s, tk, ctx)) {
-                    step_failed();
+                    dyn_test_step_failed(ctx);
                     break;
                 }
             dyn_point_position(s, tip, x);

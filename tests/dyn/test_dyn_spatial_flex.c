@@ -26,18 +26,11 @@
 #include "flexcms/fe.h"
 #include "flexcms/reduce.h"
 #include "flexcms/sparse.h"
+#include "dyn_test_util.h"
 #include "fx_test.h"
 #include "src/dyn/dyn_impl.h"
 
 static fx_ctx *ctx;
-
-static void step_failed(void)
-{
-    char b[1200];
-    fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), b, sizeof b));
-    fx_test_fails++;
-    fx_ctx_clear(ctx);
-}
 
 /* ---- a hex8 solid bar along x: [0, L] x [-b/2, b/2] x [-c/2, c/2] ---- */
 typedef struct bar {
@@ -261,7 +254,7 @@ static void test_mass_and_qv(void)
     snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
     if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e11, 7850, 0, iface, 6)) {
         EXPECT(0);
-        step_failed();
+        dyn_test_step_failed(ctx);
         bar_free(&b);
         return;
     }
@@ -489,7 +482,7 @@ static void test_rigid_limit(void)
     char iface[128];
     snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
     if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e13, 7850, 0, iface, 4)) {
-        step_failed();
+        dyn_test_step_failed(ctx);
         bar_free(&b);
         return;
     }
@@ -534,7 +527,7 @@ static void test_rigid_limit(void)
     double zmin = 0.0;
     for (long k = 0; k < lround(0.6 / o.h); k++) {
         if (dyn_sim_step(sf, 1e9, ctx) || dyn_sim_step(sr, 1e9, ctx)) {
-            step_failed();
+            dyn_test_step_failed(ctx);
             break;
         }
         dyn_point_position(sf, q1, tipf);
@@ -571,7 +564,7 @@ static void free_float_run(double h, double t_end, int conserve, double *dPr, do
     snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
     *dPr = *dHr = *dEr = INFINITY;
     if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e9, 7850, 0, iface, 6)) {
-        step_failed();
+        dyn_test_step_failed(ctx);
         bar_free(&b);
         return;
     }
@@ -616,7 +609,7 @@ static void free_float_run(double h, double t_end, int conserve, double *dPr, do
     const long nstep = lround(t_end / h);
     for (long k = 0; k < nstep; k++) {
         if (dyn_sim_step(s, 1e9, ctx)) {
-            step_failed();
+            dyn_test_step_failed(ctx);
             break;
         }
         if (k % 50 != 49 && k != nstep - 1) continue;
@@ -739,13 +732,13 @@ static double spinning_run(double h)
     link_props lp = {0.5, 7.1e10, 40e-6, 9e-11, 2770, 10, 4};
     red_body *rb2 = beam_link(&lp, ctx);
     if (!rb2) {
-        step_failed();
+        dyn_test_step_failed(ctx);
         return INFINITY;
     }
     red_body *rb3 = beam_link3(&lp, 1.001 * rb2->freq_hz[lp.nmodes - 1]);
     if (!rb3) {
         red_body_destroy(&rb2);
-        step_failed();
+        dyn_test_step_failed(ctx);
         return INFINITY;
     }
     const size_t nm3 = rb3->nm;
@@ -793,7 +786,7 @@ static double spinning_run(double h)
     if (!s2 || !s3) goto done;
     for (long k = 0; k < lround(t_end / h); k++) {
         if (dyn_sim_step(s2, 1e9, ctx) || dyn_sim_step(s3, 1e9, ctx)) {
-            step_failed();
+            dyn_test_step_failed(ctx);
             break;
         }
         const double t = dyn_sim_time(s2);
@@ -845,13 +838,13 @@ static double welded_run(double h, double *rot)
     link_props lp = {0.5, 7.1e10, 40e-6, 9e-11, 2770, 10, 4};
     red_body *rb2 = beam_link(&lp, ctx);
     if (!rb2) {
-        step_failed();
+        dyn_test_step_failed(ctx);
         return INFINITY;
     }
     red_body *rb3 = beam_link3(&lp, 1.001 * rb2->freq_hz[lp.nmodes - 1]);
     if (!rb3) {
         red_body_destroy(&rb2);
-        step_failed();
+        dyn_test_step_failed(ctx);
         return INFINITY;
     }
     const double th = acos(2.0 / 3.0) / 2, nrm = sqrt(8.0);
@@ -913,7 +906,7 @@ static double welded_run(double h, double *rot)
     if (!s2 || !s3) goto done;
     for (long k = 0; k < lround(0.5 / h); k++) {
         if (dyn_sim_step(s2, 1e9, ctx) || dyn_sim_step(s3, 1e9, ctx)) {
-            step_failed();
+            dyn_test_step_failed(ctx);
             break;
         }
         double x2[3], x3[3], xl[3];
@@ -971,7 +964,7 @@ static void test_static_sag(int rbe3)
     snprintf(rec, sizeof rec, "%ld", mid);
     if (!bar_build_rec(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e11, 7850, rbe3 ? 2 : 1, iface, 8,
                        rec)) {
-        step_failed();
+        dyn_test_step_failed(ctx);
         bar_free(&b);
         return;
     }
@@ -1052,7 +1045,7 @@ static void test_static_sag(int rbe3)
     const double t_end = 8.0 / f1;   /* e^-50 of the first mode's start */
     while (dyn_sim_time(s) < t_end - 1e-12)
         if (dyn_sim_step(s, t_end, ctx)) {
-            step_failed();
+            dyn_test_step_failed(ctx);
             break;
         }
     dyn_point_position(s, pt, x);
