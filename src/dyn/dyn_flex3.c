@@ -344,6 +344,25 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
     }
 }
 
+
+/* The frame's rotation A, angular velocity w (global), and, over the
+ * elastic coordinates, the first moment c and the inertia tensor J about the
+ * origin, with the products of field_products in W (12 nf) and the
+ * rotation-elastic coupling Ib at W + 9 nf: what the energy and the momenta
+ * both need. */
+static void frame_state(const dyn__body *b, const double *q, const double *v, double *W,
+                        double A[9], double w[3], double c[3], double J[9])
+{
+    double L[12];
+    dyn__ep_rot(q + 3, A);
+    dyn__ep_L(q + 3, L);
+    for (int i = 0; i < 3; i++) {
+        w[i] = 0.0;
+        for (int k = 0; k < 4; k++) w[i] += 2 * L[i + 3 * k] * v[3 + k];
+    }
+    field_products(b, q + 7, NULL, W, NULL);
+    inertia_at(b, q + 7, W, c, J, W + 9 * b->nf);
+}
 /* Outputs (not on the hot path: their workspace is allocated here). */
 void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
                        const double g[3], double *kin, double *strain, double *grav)
@@ -356,13 +375,8 @@ void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
     }
     double *Ib = W + 9 * nf;
     const double *qf = q + 7, *vf = v + 7;
-    double A[9], L[12], w[3] = {0, 0, 0}, c[3], J[9];
-    dyn__ep_rot(q + 3, A);
-    dyn__ep_L(q + 3, L);
-    for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 4; k++) w[i] += 2 * L[i + 3 * k] * v[3 + k];
-    field_products(b, qf, NULL, W, NULL);
-    inertia_at(b, qf, W, c, J, Ib);
+    double A[9], w[3], c[3], J[9];
+    frame_state(b, q, v, W, A, w, c, J);
     double wc[3], t[3] = {0, 0, 0}, At[3], Jw[3], Ac[3];
     cross(w, c, wc);
     for (size_t j = 0; j < nf; j++)
@@ -399,14 +413,9 @@ void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, d
         return;
     }
     double *Ib = W + 9 * nf;
-    const double *qf = q + 7, *vf = v + 7;
-    double A[9], L[12], w[3] = {0, 0, 0}, c[3], J[9];
-    dyn__ep_rot(q + 3, A);
-    dyn__ep_L(q + 3, L);
-    for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 4; k++) w[i] += 2 * L[i + 3 * k] * v[3 + k];
-    field_products(b, qf, NULL, W, NULL);
-    inertia_at(b, qf, W, c, J, Ib);
+    const double *vf = v + 7;
+    double A[9], w[3], c[3], J[9];
+    frame_state(b, q, v, W, A, w, c, J);
     double t[3] = {0, 0, 0}, h[3], wc[3], At[3], Ah[3], Ac[3], RP[3], cR[3];
     cross(w, c, wc);
     mat3v(J, w, h);
