@@ -96,11 +96,23 @@ static fx_code result_alloc(size_t n, size_t nev, eig_result **out, fx_ctx *ctx)
     return FX_OK;
 }
 
+/* K X and M X of the modes from the Rayleigh-Ritz step (n x nev each,
+ * rotated with X), so that the residuals need no more sparse products. */
+typedef struct eig_products {
+    double *KX, *MX;
+} eig_products;
+
+static void flip(double *x, size_t n)
+{
+    for (size_t i = 0; i < n; i++) x[i] = -x[i];
+}
+
 /* Signs (largest entry positive, for reproducible output), residuals and
  * the rigid-body count.  Rigid modes have K x = 0, so ||K x|| is round-off:
- * their residual is scaled by ||K||_1 ||x|| instead (a backward error). */
+ * their residual is scaled by ||K||_1 ||x|| instead (a backward error).
+ * pr (may be NULL) holds K X and M X already. */
 static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_result *r,
-                      double rigid_thr, fx_ctx *ctx)
+                      double rigid_thr, const eig_products *pr, fx_ctx *ctx)
 {
     const size_t n = r->n;
     const double t0 = fx_wtime();
@@ -108,22 +120,32 @@ static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
         double *x = r->X + j * n, big = 0;
         for (size_t i = 0; i < n; i++)
             if (fabs(x[i]) > fabs(big)) big = x[i];
-        if (big < 0)
-            for (size_t i = 0; i < n; i++) x[i] = -x[i];
+        if (big < 0) {
+            flip(x, n);
+            if (pr) {
+                flip(pr->KX + j * n, n);
+                flip(pr->MX + j * n, n);
+            }
+        }
     }
     r->nrigid = 0;
     for (size_t j = 0; j < r->nev; j++)
         if (fabs(r->lambda[j]) <= rigid_thr) r->nrigid++;
     const double k1 = fx_sparse_norm1(K, ctx);
-    double *KX = fx_malloc(ctx, n * EIG_RES_COLS, sizeof *KX);
-    double *MX = fx_malloc(ctx, n * EIG_RES_COLS, sizeof *MX);
+    double *KX = pr ? NULL : fx_malloc(ctx, n * EIG_RES_COLS, sizeof *KX);
+    double *MX = pr ? NULL : fx_malloc(ctx, n * EIG_RES_COLS, sizeof *MX);
     fx_code rc = fx_ctx_code(ctx);
-    if (!KX || !MX) goto done;
+    if (!pr && (!KX || !MX)) goto done;
     for (size_t j0 = 0; j0 < r->nev; j0 += EIG_RES_COLS) {
         const size_t nc = r->nev - j0 < EIG_RES_COLS ? r->nev - j0 : EIG_RES_COLS;
         const double *X = r->X + j0 * n;
-        if ((rc = fx_sparse_mult(K, 0, 1.0, X, n, 0.0, KX, n, nc, ctx))) goto done;
-        if ((rc = fx_sparse_mult(M, 0, 1.0, X, n, 0.0, MX, n, nc, ctx))) goto done;
+        if (pr) {
+            KX = pr->KX + j0 * n;
+            MX = pr->MX + j0 * n;
+        } else if ((rc = fx_sparse_mult(K, 0, 1.0, X, n, 0.0, KX, n, nc, ctx)) ||
+                   (rc = fx_sparse_mult(M, 0, 1.0, X, n, 0.0, MX, n, nc, ctx))) {
+            goto done;
+        }
         for (size_t c = 0; c < nc; c++) {
             const double lam = r->lambda[j0 + c];
             double rr = 0, kk = 0, xx = 0;
@@ -138,8 +160,10 @@ static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
         }
     }
 done:
-    free(KX);
-    free(MX);
+    if (!pr) {
+        free(KX);
+        free(MX);
+    }
     fx_timing_add(ctx, "residuals", fx_wtime() - t0);
     return rc;
 }
@@ -150,28 +174,25 @@ done:
  * (1 / |sigma| for rigid-body modes); here each eigenvalue is as accurate
  * as its vector allows.  X' M X is diagonalized first and directions below
  * round-off dropped, so a numerically dependent X (an exhausted Krylov
- * space) is fine: r->nev may shrink. */
+ * space) is fine: r->nev may shrink.  K X and M X, rotated with X, are
+ * returned in pr for the residuals. */
 static fx_code refine(const cholmod_sparse *K, const cholmod_sparse *M, eig_result *r,
-                      fx_ctx *ctx)
+                      eig_products *pr, fx_ctx *ctx)
 {
     const size_t n = r->n, k = r->nev;
     if (k == 0) return FX_OK;
     const double t0 = fx_wtime();
     double *A = fx_malloc(ctx, k * k, sizeof *A), *B = fx_malloc(ctx, k * k, sizeof *B);
     double *C = fx_malloc(ctx, k * k, sizeof *C), *d = fx_malloc(ctx, k, sizeof *d);
-    double *Y = fx_malloc(ctx, n * EIG_RES_COLS, sizeof *Y);
+    double *KX = fx_malloc(ctx, n * k, sizeof *KX), *MX = fx_malloc(ctx, n * k, sizeof *MX);
     double *T = fx_malloc(ctx, (size_t)EIG_ROW_CHUNK * k, sizeof *T);
     fx_code rc = fx_ctx_code(ctx);
-    if (!A || !B || !C || !d || !Y || !T) goto done;
-    for (int which = 0; which < 2; which++)
-        for (size_t j0 = 0; j0 < k; j0 += EIG_RES_COLS) {
-            const size_t nc = k - j0 < EIG_RES_COLS ? k - j0 : EIG_RES_COLS;
-            if ((rc = fx_sparse_mult(which ? M : K, 0, 1.0, r->X + j0 * n, n, 0.0, Y, n,
-                                     nc, ctx)))
-                goto done;
-            fx_dense_gemm(1, 0, k, nc, n, 1.0, r->X, n, Y, n, 0.0,
-                          (which ? B : A) + j0 * k, k);
-        }
+    if (!A || !B || !C || !d || !KX || !MX || !T) goto done;
+    if ((rc = fx_sparse_mult(K, 0, 1.0, r->X, n, 0.0, KX, n, k, ctx)) ||
+        (rc = fx_sparse_mult(M, 0, 1.0, r->X, n, 0.0, MX, n, k, ctx)))
+        goto done;
+    fx_dense_gemm(1, 0, k, k, n, 1.0, r->X, n, KX, n, 0.0, A, k);
+    fx_dense_gemm(1, 0, k, k, n, 1.0, r->X, n, MX, n, 0.0, B, k);
     /* B = U diag(d) U'; keep d_i > k eps max(d): S = U_keep diag(d)^-1/2. */
     lapack_int info = LAPACKE_dsyevd(LAPACK_COL_MAJOR, 'V', 'U', (lapack_int)k, B,
                                      (lapack_int)k, d);
@@ -193,19 +214,25 @@ static fx_code refine(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
         goto done;
     }
     fx_dense_gemm(0, 0, k, kk, kk, 1.0, S, k, A, kk, 0.0, C, k);    /* Z = S V */
-    for (size_t r0 = 0; r0 < n; r0 += EIG_ROW_CHUNK) {
-        const size_t nr = n - r0 < EIG_ROW_CHUNK ? n - r0 : EIG_ROW_CHUNK;
-        fx_dense_gemm(0, 0, nr, kk, k, 1.0, r->X + r0, n, C, k, 0.0, T, EIG_ROW_CHUNK);
-        for (size_t j = 0; j < kk; j++)
-            memcpy(r->X + r0 + j * n, T + j * EIG_ROW_CHUNK, nr * sizeof *T);
-    }
+    double *const rot[3] = {r->X, KX, MX};      /* X Z, (K X) Z, (M X) Z */
+    for (int m = 0; m < 3; m++)
+        for (size_t r0 = 0; r0 < n; r0 += EIG_ROW_CHUNK) {
+            const size_t nr = n - r0 < EIG_ROW_CHUNK ? n - r0 : EIG_ROW_CHUNK;
+            fx_dense_gemm(0, 0, nr, kk, k, 1.0, rot[m] + r0, n, C, k, 0.0, T, EIG_ROW_CHUNK);
+            for (size_t j = 0; j < kk; j++)
+                memcpy(rot[m] + r0 + j * n, T + j * EIG_ROW_CHUNK, nr * sizeof *T);
+        }
     r->nev = kk;
+    pr->KX = KX;
+    pr->MX = MX;
+    KX = MX = NULL;
 done:
     free(A);
     free(B);
     free(C);
     free(d);
-    free(Y);
+    free(KX);
+    free(MX);
     free(T);
     fx_timing_add(ctx, "rayleigh-ritz (K, M)", fx_wtime() - t0);
     return rc;
@@ -297,7 +324,7 @@ static fx_code solve_dense(const cholmod_sparse *K, const cholmod_sparse *M,
     r->certified = 1;      /* the complete spectrum: nothing can be missed */
     r->certification = "complete spectrum (dense)";
     fx_timing_add(ctx, "dense eigensolve", fx_wtime() - t0);
-    if ((rc = finish(K, M, r, o->rigid_tol * scale, ctx))) {
+    if ((rc = finish(K, M, r, o->rigid_tol * scale, NULL, ctx))) {
         eig_result_destroy(&r);
         goto done;
     }
@@ -357,7 +384,8 @@ static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
     r->factor_flops = fx_chol_flops(F);
     r->factor_nnz = fx_chol_nnz(F);
     if (!r->residual) rc = fx_ctx_code(ctx);
-    if (!rc) rc = refine(K, M, r, ctx);
+    eig_products pr = {NULL, NULL};
+    if (!rc) rc = refine(K, M, r, &pr, ctx);
     if (!rc && o->nev && r->nev < o->nev)
         rc = FX_FAIL(ctx, FX_ENOCONV, "Lanczos: only %zu independent modes of %zu found "
                      "(the mass matrix has rank %zu or less?)", r->nev, o->nev, r->nev);
@@ -372,7 +400,9 @@ static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
         lz.lambda_next = keep < r->nev ? r->lambda[keep] : NAN;
         r->nev = keep;
     }
-    if (!rc) rc = finish(K, M, r, o->rigid_tol * scale, ctx);
+    if (!rc) rc = finish(K, M, r, o->rigid_tol * scale, pr.KX ? &pr : NULL, ctx);
+    free(pr.KX);
+    free(pr.MX);
     fx_idx *perm = NULL;
     if (!rc && want_certify(o, r->factor_flops, r)) {
         /* MUMPS takes the factor's (METIS or AMD) order: no second ordering. */
