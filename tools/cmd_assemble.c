@@ -166,7 +166,8 @@ int cmd_assemble(int argc, char **argv)
         cli_json_int(&j, "nodes", (long long)fe_model_nnodes(m));
         cli_json_object(&j, "elements");
         for (int t = 0; t < FE_NTYPES; t++)
-            if (count[t]) cli_json_int(&j, fe_elem_type_name((fe_elem_type)t), (long long)count[t]);
+            if (count[t]) cli_json_int(&j, fe_elem_type_label((fe_elem_type)t, fe_model_dim(m)),
+                                        (long long)count[t]);
         cli_json_object_end(&j);
         cli_json_int(&j, "dofs", (long long)fe_system_ndof(s));
         cli_json_int(&j, "K_stored", stored(fe_system_K(s)));
@@ -185,7 +186,7 @@ int cmd_assemble(int argc, char **argv)
         for (int t = 0; t < FE_NTYPES; t++)
             if (count[t]) {
                 printf("%s%zu %s", first ? "" : ", ", count[t],
-                       fe_elem_type_name((fe_elem_type)t));
+                       fe_elem_type_label((fe_elem_type)t, fe_model_dim(m)));
                 first = 0;
             }
         printf(")\n  %zu DOFs%s; K %ld, M %ld stored entries (one triangle); %s mass\n",

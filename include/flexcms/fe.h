@@ -38,6 +38,9 @@ typedef enum fe_elem_type {
 } fe_elem_type;
 
 const char *fe_elem_type_name(fe_elem_type t);   /* "S8", "C3D10" style names */
+/* The name in a model of dimension dim (planar trusses and Euler-Bernoulli
+ * beams: T2D2, B23). */
+const char *fe_elem_type_label(fe_elem_type t, int dim);
 int fe_elem_type_nnodes(fe_elem_type t);
 
 typedef enum fe_section_kind {

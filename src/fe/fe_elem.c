@@ -49,7 +49,7 @@ fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
         return fe__shell_matrices(e, ke, me, NULL, ws->buf, ctx);
     default:
         return FX_FAIL(ctx, FX_EUNSUP, "element %ld: type %s is not implemented", e->id,
-                       fe_elem_type_name(e->type));
+                       fe_elem_type_label(e->type, e->dim));
     }
 }
 

@@ -6,7 +6,7 @@
 #include "fe_impl.h"
 
 static const struct { const char *name; int nnodes; } elem_info[FE_NTYPES] = {
-    [FE_TRUSS2] = {"T3D2", 2},  [FE_BEAM2] = {"B31", 2},  [FE_BEAM2_TIM] = {"B31T", 2},
+    [FE_TRUSS2] = {"T3D2", 2},  [FE_BEAM2] = {"B33", 2},  [FE_BEAM2_TIM] = {"B31T", 2},
     [FE_T3] = {"CPS3", 3},      [FE_Q4] = {"CPS4", 4},     [FE_T6] = {"CPS6", 6},
     [FE_Q8] = {"CPS8", 8},      [FE_S3] = {"S3", 3},       [FE_S4] = {"S4", 4},
     [FE_S8] = {"S8", 8},        [FE_TET4] = {"C3D4", 4},   [FE_TET10] = {"C3D10", 10},
@@ -16,6 +16,13 @@ static const struct { const char *name; int nnodes; } elem_info[FE_NTYPES] = {
 const char *fe_elem_type_name(fe_elem_type t)
 {
     return (unsigned)t < FE_NTYPES ? elem_info[t].name : "?";
+}
+
+const char *fe_elem_type_label(fe_elem_type t, int dim)
+{
+    if (dim == 2 && t == FE_TRUSS2) return "T2D2";
+    if (dim == 2 && t == FE_BEAM2) return "B23";
+    return fe_elem_type_name(t);
 }
 
 int fe_elem_type_nnodes(fe_elem_type t)
