@@ -442,11 +442,36 @@ static void test_cantilever(void)
 /* Full FE model of the L frame: nel beams along x from (0, 0) to (L1, 0),
  * nel beams along y from there to (L1, L2), clamped at node 1; its lowest
  * frequencies by a dense generalized eigenproblem. */
+/* Every natural frequency (Hz) of a full FE model, by a dense LAPACK
+ * solve of its K and M; NULL on failure. */
+static double *fe_frequencies(const fe_model *m, size_t *nfreq)
+{
+    fe_system *sys = NULL;
+    double *K = NULL, *M = NULL, *w = NULL;
+    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
+    if (fe_assemble(m, &ao, &sys, ctx) || fx_sparse_to_dense(fe_system_K(sys), &K, ctx) ||
+        fx_sparse_to_dense(fe_system_M(sys), &M, ctx))
+        goto done;
+    const size_t n = fe_system_ndof(sys);
+    w = calloc(n, sizeof *w);
+    if (!w || fx_dense_sygv(n, K, n, M, n, w, ctx)) {
+        free(w);
+        w = NULL;
+        goto done;
+    }
+    for (size_t k = 0; k < n; k++) w[k] = sqrt(w[k]) / (2 * M_PI);
+    *nfreq = n;
+done:
+    free(K);
+    free(M);
+    fe_system_destroy(&sys, ctx);
+    return w;
+}
+
 static double *frame_fe(const link_props *a, const link_props *b, size_t *nfreq)
 {
     fe_model *m = NULL;
-    fe_system *sys = NULL;
-    double *K = NULL, *M = NULL, *w = NULL;
+    double *w = NULL;
     if (fe_model_create(&m, 2, ctx)) goto done;
     int ok = 1;
     for (int k = 0; k <= a->nel; k++)
@@ -474,35 +499,9 @@ static double *frame_fe(const link_props *a, const link_props *b, size_t *nfreq)
         }
     }
     ok &= fe_model_add_spc(m, 1, FE_DOFS_ALL, ctx) == FX_OK;
-    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
-    if (!ok || fe_assemble(m, &ao, &sys, ctx)) goto done;
-    const size_t n = fe_system_ndof(sys);
-    K = calloc(n * n, sizeof *K);
-    M = calloc(n * n, sizeof *M);
-    w = calloc(n, sizeof *w);
-    const cholmod_sparse *S[2] = {fe_system_K(sys), fe_system_M(sys)};
-    double *D[2] = {K, M};
-    for (int k = 0; k < 2; k++) {
-        const fx_idx *p = S[k]->p, *i = S[k]->i;
-        const double *x = S[k]->x;
-        for (size_t j = 0; j < n; j++)
-            for (fx_idx q = p[j]; q < p[j + 1]; q++) {
-                D[k][i[q] + n * j] = x[q];
-                D[k][j + n * i[q]] = x[q];
-            }
-    }
-    if (fx_dense_sygv(n, K, n, M, n, w, ctx)) {
-        free(w);
-        w = NULL;
-        goto done;
-    }
-    for (size_t k = 0; k < n; k++) w[k] = sqrt(w[k]) / (2 * M_PI);
-    *nfreq = n;
+    if (ok) w = fe_frequencies(m, nfreq);
 done:
     if (fx_ctx_code(ctx)) report();
-    free(K);
-    free(M);
-    fe_system_destroy(&sys, ctx);
     fe_model_destroy(&m);
     return w;
 }
@@ -647,43 +646,16 @@ done:
 static double *frame3_fe(const beam3 *a, const beam3 *b, size_t *nfreq)
 {
     fe_model *m = NULL;
-    fe_system *sys = NULL;
-    double *K = NULL, *M = NULL, *w = NULL;
+    double *w = NULL;
     const double o[3] = {0, 0, 0}, ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0}, mx[3] = {-1, 0, 0};
     const double tip[3] = {a->L, 0, 0};
     if (fe_model_create(&m, 3, ctx)) goto done;
     int ok = beam3_mesh(m, a, 1, o, ex, ey, 1);
     ok = ok && beam3_mesh(m, b, 1 + a->nel, tip, ey, mx, 0);
     ok = ok && fe_model_add_spc(m, 1, FE_DOFS_ALL, ctx) == FX_OK;
-    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
-    if (!ok || fe_assemble(m, &ao, &sys, ctx)) goto done;
-    const size_t n = fe_system_ndof(sys);
-    K = calloc(n * n, sizeof *K);
-    M = calloc(n * n, sizeof *M);
-    w = calloc(n, sizeof *w);
-    const cholmod_sparse *S[2] = {fe_system_K(sys), fe_system_M(sys)};
-    double *D[2] = {K, M};
-    for (int k = 0; k < 2; k++) {
-        const fx_idx *p = S[k]->p, *i = S[k]->i;
-        const double *x = S[k]->x;
-        for (size_t j = 0; j < n; j++)
-            for (fx_idx q = p[j]; q < p[j + 1]; q++) {
-                D[k][i[q] + n * j] = x[q];
-                D[k][j + n * i[q]] = x[q];
-            }
-    }
-    if (fx_dense_sygv(n, K, n, M, n, w, ctx)) {
-        free(w);
-        w = NULL;
-        goto done;
-    }
-    for (size_t k = 0; k < n; k++) w[k] = sqrt(w[k]) / (2 * M_PI);
-    *nfreq = n;
+    if (ok) w = fe_frequencies(m, nfreq);
 done:
     if (fx_ctx_code(ctx)) report();
-    free(K);
-    free(M);
-    fe_system_destroy(&sys, ctx);
     fe_model_destroy(&m);
     return w;
 }
