@@ -12,6 +12,57 @@
 #include "flexcms/sparse.h"
 #include "fx_test.h"
 
+/* Node id of grid point (i, j, k) of a hex bar with nx x ny elements in
+ * x and y. */
+static inline long hex_bar_id(int nx, int ny, int i, int j, int k)
+{
+    return 1 + i + (nx + 1) * (j + (ny + 1) * k);
+}
+
+/* The steel hex8 bar [0,a] x [0,b] x [0,c], nx x ny x nz elements, density
+ * rho, with node sets FACE_A (x = 0; without its first node if uneven) and
+ * FACE_B (x = a). */
+static inline fe_model *hex_bar(int nx, int ny, int nz, double a, double b, double c,
+                                double rho, int uneven, fx_ctx *ctx)
+{
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
+    fe_material mat = {.name = "steel", .E = 2.1e11, .nu = 0.3, .rho = rho};
+    int imat = -1, isec = -1;
+    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
+    fe_section sec = {.name = "solid", .kind = FE_SEC_SOLID, .material = imat};
+    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &isec, ctx));
+    for (int k = 0; k <= nz; k++)
+        for (int j = 0; j <= ny; j++)
+            for (int i = 0; i <= nx; i++)
+                EXPECT_OK(ctx, fe_model_add_node(m, hex_bar_id(nx, ny, i, j, k), a * i / nx,
+                                                 b * j / ny, c * k / nz, ctx));
+    long eid = 1;
+    for (int k = 0; k < nz; k++)
+        for (int j = 0; j < ny; j++)
+            for (int i = 0; i < nx; i++) {
+                static const int di[8] = {0, 1, 1, 0, 0, 1, 1, 0};   /* C3D8 order */
+                static const int dj[8] = {0, 0, 1, 1, 0, 0, 1, 1};
+                long n[8];
+                for (int v = 0; v < 8; v++)
+                    n[v] = hex_bar_id(nx, ny, i + di[v], j + dj[v], k + v / 4);
+                EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_HEX8, n, isec, ctx));
+            }
+    const size_t nface = (size_t)(ny + 1) * (size_t)(nz + 1);
+    long *fa = malloc(2 * nface * sizeof *fa), *fb = fa + nface;
+    size_t nf = 0;
+    for (int k = 0; k <= nz; k++)
+        for (int j = 0; j <= ny; j++) {
+            fa[nf] = hex_bar_id(nx, ny, 0, j, k);
+            fb[nf++] = hex_bar_id(nx, ny, nx, j, k);
+        }
+    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_A", fa + (uneven ? 1 : 0),
+                                     nf - (uneven ? 1 : 0), ctx));
+    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_B", fb, nf, ctx));
+    free(fa);
+    return m;
+}
+
 /* A chain of nel bars along x (UX only): node k+1 at x = k h; element e
  * has stiffness k0 (1 + 0.1 e) and mass m0 (1 + 0.05 e), consistent. */
 static inline fe_system *chain_system(fe_model **geo, int nel, double h, double k0, double m0,

@@ -23,10 +23,9 @@
 #include "flexcms/reduce.h"
 #include "fx_test.h"
 #include "red_checks.h"
+#include "red_models.h"
 
 enum { BX = 6, BY = 2, BZ = 2 };
-
-static long bid(int i, int j, int k) { return 1 + i + (BX + 1) * (j + (BY + 1) * k); }
 
 static const double A_ = 0.3, B_ = 0.05, C_ = 0.04, RHO = 7800;
 
@@ -34,38 +33,7 @@ static const double A_ = 0.3, B_ = 0.05, C_ = 0.04, RHO = 7800;
  * FACE_B (x = A). */
 static fe_model *box(fx_ctx *ctx)
 {
-    fe_model *m = NULL;
-    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
-    fe_material mat = {.name = "steel", .E = 2.1e11, .nu = 0.3, .rho = RHO};
-    int imat = -1, isec = -1;
-    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
-    fe_section sec = {.name = "solid", .kind = FE_SEC_SOLID, .material = imat};
-    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &isec, ctx));
-    for (int k = 0; k <= BZ; k++)
-        for (int j = 0; j <= BY; j++)
-            for (int i = 0; i <= BX; i++)
-                EXPECT_OK(ctx, fe_model_add_node(m, bid(i, j, k), A_ * i / BX, B_ * j / BY,
-                                                 C_ * k / BZ, ctx));
-    long eid = 1;
-    for (int k = 0; k < BZ; k++)
-        for (int j = 0; j < BY; j++)
-            for (int i = 0; i < BX; i++) {
-                const long n[8] = {bid(i, j, k),         bid(i + 1, j, k),
-                                   bid(i + 1, j + 1, k), bid(i, j + 1, k),
-                                   bid(i, j, k + 1),     bid(i + 1, j, k + 1),
-                                   bid(i + 1, j + 1, k + 1), bid(i, j + 1, k + 1)};
-                EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_HEX8, n, isec, ctx));
-            }
-    long fa[(BY + 1) * (BZ + 1)], fb[(BY + 1) * (BZ + 1)];
-    size_t nf = 0;
-    for (int k = 0; k <= BZ; k++)
-        for (int j = 0; j <= BY; j++) {
-            fa[nf] = bid(0, j, k);
-            fb[nf++] = bid(BX, j, k);
-        }
-    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_A", fa, nf, ctx));
-    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_B", fb, nf, ctx));
-    return m;
+    return hex_bar(BX, BY, BZ, A_, B_, C_, RHO, 0, ctx);
 }
 
 static void clamp_face_a(fe_model *m, fx_ctx *ctx)

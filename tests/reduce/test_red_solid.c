@@ -13,46 +13,14 @@
 #include "flexcms/reduce.h"
 #include "fx_test.h"
 #include "red_checks.h"
+#include "red_models.h"
 
 enum { NX = 8, NY = 2, NZ = 2 };
-
-static long nid(int i, int j, int k) { return 1 + i + (NX + 1) * (j + (NY + 1) * k); }
 
 static void run(fx_ctx *ctx, int uneven)
 {
     const double a = 0.4, bw = 0.06, c = 0.04, rho = 7800;
-    fe_model *m = NULL;
-    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
-    fe_material mat = {.name = "steel", .E = 2.1e11, .nu = 0.3, .rho = rho};
-    int imat = -1, isec = -1;
-    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
-    fe_section sec = {.name = "solid", .kind = FE_SEC_SOLID, .material = imat};
-    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &isec, ctx));
-    for (int k = 0; k <= NZ; k++)
-        for (int j = 0; j <= NY; j++)
-            for (int i = 0; i <= NX; i++)
-                EXPECT_OK(ctx, fe_model_add_node(m, nid(i, j, k), a * i / NX, bw * j / NY,
-                                                 c * k / NZ, ctx));
-    long eid = 1;
-    for (int k = 0; k < NZ; k++)
-        for (int j = 0; j < NY; j++)
-            for (int i = 0; i < NX; i++) {
-                const long n[8] = {nid(i, j, k),         nid(i + 1, j, k),
-                                   nid(i + 1, j + 1, k), nid(i, j + 1, k),
-                                   nid(i, j, k + 1),     nid(i + 1, j, k + 1),
-                                   nid(i + 1, j + 1, k + 1), nid(i, j + 1, k + 1)};
-                EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_HEX8, n, isec, ctx));
-            }
-    long fa[(NY + 1) * (NZ + 1)], fb[(NY + 1) * (NZ + 1)];
-    size_t nf = 0;
-    for (int k = 0; k <= NZ; k++)
-        for (int j = 0; j <= NY; j++) {
-            fa[nf] = nid(0, j, k);
-            fb[nf++] = nid(NX, j, k);
-        }
-    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_A", fa + (uneven ? 1 : 0),
-                                     nf - (uneven ? 1 : 0), ctx));
-    EXPECT_OK(ctx, fe_model_add_nset(m, "FACE_B", fb, nf, ctx));
+    fe_model *m = hex_bar(NX, NY, NZ, a, bw, c, rho, uneven, ctx);
     long ja = 0, jb = 0;
     EXPECT_OK(ctx, red_add_joint_node(m, "JA", "FACE_A", 0, &ja, ctx));
     EXPECT_OK(ctx, red_add_joint_node(m, "JB", "FACE_B", 0, &jb, ctx));
