@@ -1,11 +1,14 @@
-/* What the spatial dynamics tests share: a failed step is a failed check
- * (with its message), never silent. */
+/* What the dynamics tests share: a failed step is a failed check (with
+ * its message), never silent; the four-bar of fourbar_ref.h as a model. */
 #ifndef FLEXCMS_DYN_TEST_UTIL_H
 #define FLEXCMS_DYN_TEST_UTIL_H
 
+#include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "flexcms/dyn.h"
+#include "fourbar_ref.h"
 #include "fx_test.h"
 
 static inline void dyn_test_step_failed(fx_ctx *ctx)
@@ -25,6 +28,126 @@ static inline int dyn_test_advance(dyn_sim *s, double t, fx_ctx *ctx)
             return 0;
         }
     return 1;
+}
+
+/* How dyn_test_fourbar builds the links and drives the crank. */
+typedef struct dyn_test_fb {
+    const char *torque, *motion;   /* on the crank joint A1, or NULL             */
+    int rough;                     /* poses at rounded angles, the coupler off its
+                                      joint: the assembly must find the exact ones */
+    red_body *flex[3];             /* crank, coupler, rocker: a flexible body
+                                      (taken), NULL for a uniform rigid rod      */
+    dyn_flex_opts fo[3];           /* of the flexible ones; joined at node_a, node_b */
+} dyn_test_fb;
+
+/* The four-bar of f at crank angle a2: links "crank", "coupler", "rocker"
+ * with frames at their proximal joints and x along them, revolute joints
+ * A1 (O2 to crank, at a2 and at rest unless driven by motion), B, C and D
+ * (rocker to O4), gravity f->gy.  b (may be NULL): the bodies.  NULL, the
+ * status printed, on failure. */
+static inline dyn_model *dyn_test_fourbar(const fb_ref *f, double a2, dyn_test_fb *o,
+                                          size_t b[3], fx_ctx *ctx)
+{
+    double a3, a4;
+    fb_pos(f, a2, &a3, &a4);
+    const double l[3] = {f->l2, f->l3, f->l4}, ms[3] = {f->m2, f->m3, f->m4};
+    const char *names[3] = {"crank", "coupler", "rocker"};
+    double ang[3] = {a2, a3, a4};
+    double org[3][2] = {{0, 0}, {f->l2 * cos(a2), f->l2 * sin(a2)}, {f->l1, 0}};
+    if (o->rough) {
+        for (int i = 0; i < 3; i++) ang[i] = round(ang[i] * 10) / 10;
+        org[1][0] += 0.01;
+        org[1][1] -= 0.01;
+    }
+    const int flex[3] = {o->flex[0] != NULL, o->flex[1] != NULL, o->flex[2] != NULL};
+    dyn_model *m = NULL;
+    size_t bb[3], p[8], j;
+    int ok = dyn_model_create(&m, 2, ctx) == FX_OK;
+    for (int i = 0; i < 3 && ok; i++) {
+        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i], {0}};
+        const dyn_rigid r = {ms[i], {l[i] / 2, 0, 0}, ms[i] * l[i] * l[i] / 12, {0}};
+        ok = (flex[i] ? dyn_add_flexible(m, names[i], &o->flex[i], &o->fo[i], &pose, &bb[i], ctx)
+                      : dyn_add_rigid(m, names[i], &r, &pose, &bb[i], ctx)) == FX_OK;
+    }
+    const double z[3] = {0, 0, 0}, o4[3] = {f->l1, 0, 0}, g[3] = {0, f->gy, 0};
+    ok = ok && dyn_add_point(m, 0, "O2", z, &p[0], ctx) == FX_OK &&
+         dyn_add_point(m, 0, "O4", o4, &p[1], ctx) == FX_OK;
+    for (int i = 0; i < 3 && ok; i++) {
+        char n0[16], n1[16];
+        snprintf(n0, sizeof n0, "%s.0", names[i]);
+        snprintf(n1, sizeof n1, "%s.1", names[i]);
+        const double e[3] = {l[i], 0, 0};
+        if (flex[i])
+            ok = dyn_add_node_point(m, bb[i], n0, o->fo[i].node_a, &p[2 + 2 * i], ctx) == FX_OK &&
+                 dyn_add_node_point(m, bb[i], n1, o->fo[i].node_b, &p[3 + 2 * i], ctx) == FX_OK;
+        else
+            ok = dyn_add_point(m, bb[i], n0, z, &p[2 + 2 * i], ctx) == FX_OK &&
+                 dyn_add_point(m, bb[i], n1, e, &p[3 + 2 * i], ctx) == FX_OK;
+    }
+    ok = ok && dyn_add_joint(m, DYN_REVOLUTE, "A1", p[0], p[2], NULL, &j, ctx) == FX_OK &&
+         (o->motion ? dyn_drive_motion(m, j, o->motion, "test", ctx)
+                    : dyn_joint_initial(m, j, a2, 0.0, ctx)) == FX_OK &&
+         (!o->torque || dyn_drive_force(m, j, o->torque, "test", ctx) == FX_OK) &&
+         dyn_add_joint(m, DYN_REVOLUTE, "B", p[3], p[4], NULL, NULL, ctx) == FX_OK &&
+         dyn_add_joint(m, DYN_REVOLUTE, "C", p[5], p[7], NULL, NULL, ctx) == FX_OK &&
+         dyn_add_joint(m, DYN_REVOLUTE, "D", p[1], p[6], NULL, NULL, ctx) == FX_OK;
+    for (int i = 0; i < 3; i++) red_body_destroy(&o->flex[i]);
+    if (!ok) {
+        char buf[1200];
+        fprintf(stderr, "fourbar: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+        fx_ctx_clear(ctx);
+        dyn_model_destroy(&m);
+        return NULL;
+    }
+    dyn_set_gravity(m, g);
+    if (b) memcpy(b, bb, sizeof bb);
+    return m;
+}
+
+/* The crank and rocker angles and the crank rate of s (the four-bar of f
+ * started at a20, at rest) against the Lagrange/RK4 reference every 0.2 s
+ * to 1 s; returns the largest relative crank-angle error. */
+static inline double dyn_test_fourbar_vs_rk4(dyn_sim *s, const dyn_model *m, const fb_ref *f,
+                                             double a20, fx_ctx *ctx)
+{
+    size_t crank, rocker;
+    EXPECT(dyn_joint_find(m, "A1", &crank) && dyn_joint_find(m, "D", &rocker));
+    EXPECT_NEAR(dyn_joint_coord(s, crank), a20, 1e-12, 1e-12);
+    double a2 = a20, w = 0.0, t = 0.0, maxrel = 0.0;
+    for (int k = 1; k <= 5 && dyn_test_advance(s, 0.2 * k, ctx); k++) {
+        const double tk = 0.2 * k;
+        fb_rk4(f, &a2, &w, tk - t, 4000);
+        t = tk;
+        const double got = dyn_joint_coord(s, crank);
+        EXPECT_NEAR(got, a2, 1e-4, 0.0);
+        EXPECT_NEAR(dyn_joint_rate(s, crank), w, 1e-4, 1e-4 * fabs(w));
+        double a3, a4;
+        fb_pos(f, a2, &a3, &a4);
+        /* rocker joint angle = rocker angle - ground (0) */
+        EXPECT_NEAR(dyn_joint_coord(s, rocker), a4, 1e-4, 1e-6);
+        maxrel = fmax(maxrel, fabs(got - a2) / fabs(a2));
+    }
+    return maxrel;
+}
+
+/* Time for joint j of s to advance by 2 pi from a0 (interpolated), NAN if
+ * not by t_end or if a step fails (a failed check). */
+static inline double dyn_test_revolution_time(dyn_sim *s, size_t j, double a0, double t_end,
+                                              fx_ctx *ctx)
+{
+    /* the joint coordinate is continuous (not wrapped): angle of the frame */
+    double tp = dyn_sim_time(s), ap = dyn_joint_coord(s, j);
+    while (dyn_sim_time(s) < t_end - 1e-9) {
+        if (dyn_sim_step(s, t_end, ctx)) {
+            dyn_test_step_failed(ctx);
+            return NAN;
+        }
+        const double t = dyn_sim_time(s), a = dyn_joint_coord(s, j);
+        if (a >= a0 + 2 * M_PI) return tp + (a0 + 2 * M_PI - ap) / (a - ap) * (t - tp);
+        tp = t;
+        ap = a;
+    }
+    return NAN;
 }
 
 #endif

@@ -20,7 +20,7 @@ typedef struct fb_ref {
 } fb_ref;
 
 /* Coupler and rocker angles for crank angle a2. */
-static void fb_pos(const fb_ref *f, double a2, double *a3, double *a4)
+static inline void fb_pos(const fb_ref *f, double a2, double *a3, double *a4)
 {
     const double bx = f->l2 * cos(a2), by = f->l2 * sin(a2);
     const double dx = f->l1 - bx, dy = -by, d = hypot(dx, dy);
@@ -34,7 +34,8 @@ static void fb_pos(const fb_ref *f, double a2, double *a3, double *a4)
 }
 
 /* Velocity ratios k3 = a3'/a2', k4 = a4'/a2'. */
-static void fb_ratio(const fb_ref *f, double a2, double a3, double a4, double *k3, double *k4)
+static inline void fb_ratio(const fb_ref *f, double a2, double a3, double a4, double *k3,
+                            double *k4)
 {
     /* l2 e'(a2) + l3 k3 e'(a3) = l4 k4 e'(a4), e' = (-sin, cos) */
     const double r0 = -f->l2 * -sin(a2), r1 = -f->l2 * cos(a2);
@@ -46,7 +47,7 @@ static void fb_ratio(const fb_ref *f, double a2, double a3, double a4, double *k
 }
 
 /* Generalized inertia I(a2) and gravity force Qg(a2). */
-static void fb_inertia(const fb_ref *f, double a2, double *I, double *Qg)
+static inline void fb_inertia(const fb_ref *f, double a2, double *I, double *Qg)
 {
     double a3, a4, k3, k4;
     fb_pos(f, a2, &a3, &a4);
@@ -65,7 +66,7 @@ static void fb_inertia(const fb_ref *f, double a2, double *I, double *Qg)
     *Qg = f->gy * (f->m2 * dy2 + f->m3 * vy + f->m4 * dy4);
 }
 
-static double fb_accel(const fb_ref *f, double a2, double w)
+static inline double fb_accel(const fb_ref *f, double a2, double w)
 {
     const double e = 1e-5;
     double I, Qg, Ip, Im, d;
@@ -77,7 +78,7 @@ static double fb_accel(const fb_ref *f, double a2, double w)
 }
 
 /* RK4 from (a2, w) over time t with n steps. */
-static void fb_rk4(const fb_ref *f, double *a2, double *w, double t, long n)
+static inline void fb_rk4(const fb_ref *f, double *a2, double *w, double t, long n)
 {
     const double h = t / (double)n;
     for (long i = 0; i < n; i++) {
@@ -89,6 +90,21 @@ static void fb_rk4(const fb_ref *f, double *a2, double *w, double t, long n)
         *a2 = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
         *w = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
     }
+}
+
+/* Time for the crank to advance by 2 pi from a0 at rest (RK4 steps of
+ * 1e-4 s, interpolated), NAN if not within 10 s. */
+static inline double fb_revolution_time(const fb_ref *f, double a0)
+{
+    double a = a0, w = 0.0, t = 0.0;
+    const double h = 1e-4;
+    while (t < 10) {
+        const double ap = a;
+        fb_rk4(f, &a, &w, h, 1);
+        t += h;
+        if (a >= a0 + 2 * M_PI) return t - h + (a0 + 2 * M_PI - ap) / (a - ap) * h;
+    }
+    return NAN;
 }
 
 #endif

@@ -15,9 +15,9 @@
 #include <stdlib.h>
 
 #include "beam_link.h"
+#include "dyn_test_util.h"
 #include "flexcms/dense.h"
 #include "flexcms/dyn.h"
-#include "fourbar_ref.h"
 #include "fx_test.h"
 
 static fx_ctx *ctx;
@@ -147,54 +147,17 @@ static void test_clamped_release(void)
     dyn_model_destroy(&m);
 }
 
-/* A four-bar as in test_dyn_rigid.c, the coupler a flexible beam link with
- * a pinned frame (node 1 to node nel+1). */
+/* The four-bar of fb_ref (dyn_test_util.h), the coupler a flexible beam
+ * link with a pinned frame (fo: node 1 to node nel+1). */
 static dyn_model *fourbar_flex(const fb_ref *f, double a2, const char *torque,
                                const link_props *lp, const dyn_flex_opts *fo, size_t *bcoupler)
 {
-    dyn_model *m = NULL;
-    if (dyn_model_create(&m, 2, ctx)) return NULL;
-    double a3, a4;
-    fb_pos(f, a2, &a3, &a4);
-    size_t bc, bcp, br, p[8], j;
-    int ok = 1;
-    dyn_rigid rc = {f->m2, {f->l2 / 2, 0, 0}, f->m2 * f->l2 * f->l2 / 12, {0}};
-    dyn_rigid rr = {f->m4, {f->l4 / 2, 0, 0}, f->m4 * f->l4 * f->l4 / 12, {0}};
-    dyn_pose pc = {{0, 0, 0}, a2, {0}}, pr = {{f->l1, 0, 0}, a4, {0}};
-    dyn_pose pcp = {{f->l2 * cos(a2), f->l2 * sin(a2), 0}, a3, {0}};
-    red_body *rb = beam_link(lp, ctx);
-    ok &= rb != NULL;
-    ok &= dyn_add_rigid(m, "crank", &rc, &pc, &bc, ctx) == FX_OK;
-    if (rb) ok &= dyn_add_flexible(m, "coupler", &rb, fo, &pcp, &bcp, ctx) == FX_OK;
-    ok &= dyn_add_rigid(m, "rocker", &rr, &pr, &br, ctx) == FX_OK;
-    if (!ok) {
-        dyn_model_destroy(&m);
-        return NULL;
-    }
-    const double z[3] = {0, 0, 0}, o4[3] = {f->l1, 0, 0};
-    const double e2[3] = {f->l2, 0, 0}, e4[3] = {f->l4, 0, 0};
-    ok &= dyn_add_point(m, 0, "O2", z, &p[0], ctx) == FX_OK;
-    ok &= dyn_add_point(m, 0, "O4", o4, &p[1], ctx) == FX_OK;
-    ok &= dyn_add_point(m, bc, "crank.0", z, &p[2], ctx) == FX_OK;
-    ok &= dyn_add_point(m, bc, "crank.1", e2, &p[3], ctx) == FX_OK;
-    ok &= dyn_add_node_point(m, bcp, "coupler.0", 1, &p[4], ctx) == FX_OK;
-    ok &= dyn_add_node_point(m, bcp, "coupler.1", lp->nel + 1, &p[5], ctx) == FX_OK;
-    ok &= dyn_add_point(m, br, "rocker.0", z, &p[6], ctx) == FX_OK;
-    ok &= dyn_add_point(m, br, "rocker.1", e4, &p[7], ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "A1", p[0], p[2], NULL, &j, ctx) == FX_OK;
-    ok &= dyn_joint_initial(m, j, a2, 0.0, ctx) == FX_OK;
-    if (torque) ok &= dyn_drive_force(m, j, torque, "test", ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "B", p[3], p[4], NULL, NULL, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "C", p[5], p[7], NULL, NULL, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "D", p[1], p[6], NULL, NULL, ctx) == FX_OK;
-    const double g[3] = {0, f->gy, 0};
-    dyn_set_gravity(m, g);
-    if (!ok) {
-        char buf[1200];
-        fprintf(stderr, "fourbar_flex: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
-        dyn_model_destroy(&m);
-    }
-    *bcoupler = bcp;
+    dyn_test_fb o = {.torque = torque};
+    o.flex[1] = beam_link(lp, ctx);
+    o.fo[1] = *fo;
+    size_t b[3];
+    dyn_model *m = o.flex[1] ? dyn_test_fourbar(f, a2, &o, b, ctx) : NULL;
+    if (m) *bcoupler = b[1];
     return m;
 }
 
@@ -231,32 +194,9 @@ static void test_stiff_coupler(void)
     o.rho_inf = 0.8;
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
-    if (s) {
-        size_t crank, rocker;
-        dyn_joint_find(m, "A1", &crank);
-        dyn_joint_find(m, "D", &rocker);
-        double a2 = 0.6, w = 0.0, t = 0.0, maxrel = 0.0;
-        for (int k = 1; k <= 5; k++) {
-            const double tk = 0.2 * k;
-            while (dyn_sim_time(s) < tk - 1e-9)
-                if (dyn_sim_step(s, tk, ctx)) {
-                    fprintf(stderr, "step: %s\n", fx_ctx_status(ctx)->msg);
-                    fx_ctx_clear(ctx);
-                    break;
-                }
-            fb_rk4(&f, &a2, &w, tk - t, 4000);
-            t = tk;
-            const double got = dyn_joint_coord(s, crank);
-            EXPECT_NEAR(got, a2, 1e-4, 0.0);
-            EXPECT_NEAR(dyn_joint_rate(s, crank), w, 1e-4, 1e-4 * fabs(w));
-            double a3, a4;
-            fb_pos(&f, a2, &a3, &a4);
-            EXPECT_NEAR(dyn_joint_coord(s, rocker), a4, 1e-4, 1e-6);
-            maxrel = fmax(maxrel, fabs(got - a2) / fabs(a2));
-        }
+    if (s)
         fprintf(stderr, "stiff flexible coupler vs rigid Lagrange/RK4: crank angle max rel "
-                "error %.3g\n", maxrel);
-    }
+                "error %.3g\n", dyn_test_fourbar_vs_rk4(s, m, &f, 0.6, ctx));
     dyn_sim_destroy(&s);
     dyn_model_destroy(&m);
 }

@@ -30,12 +30,9 @@
 #include <string.h>
 
 #include "beam_link.h"
+#include "dyn_test_util.h"
 #include "flexcms/dense.h"
 #include "flexcms/dyn.h"
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"   /* fb_rk4: only the statics here */
-#include "fourbar_ref.h"
-#pragma GCC diagnostic pop
 #include "fx_test.h"
 #include <lapacke.h>
 #undef I   /* complex.h's, from lapacke.h: I is a variable name here */
@@ -228,48 +225,14 @@ static void test_torsion_spring(void)
     dyn_model_destroy(&m);
 }
 
-/* Rigid four-bar matching fb_ref; the crank joint "A1" optionally locked. */
+/* The rigid four-bar of fb_ref (dyn_test_util.h); the crank joint "A1"
+ * optionally locked. */
 static dyn_model *fourbar(const fb_ref *f, double a2, int lock)
 {
-    dyn_model *m = NULL;
-    if (dyn_model_create(&m, 2, ctx)) return NULL;
-    double a3, a4;
-    fb_pos(f, a2, &a3, &a4);
-    const double len[3] = {f->l2, f->l3, f->l4}, ms[3] = {f->m2, f->m3, f->m4};
-    const double ang[3] = {a2, a3, a4};
-    const double org[3][2] = {{0, 0}, {f->l2 * cos(a2), f->l2 * sin(a2)}, {f->l1, 0}};
-    size_t b[3], p[8], j;
-    int ok = 1;
-    const double z[3] = {0, 0, 0}, o4[3] = {f->l1, 0, 0}, g[3] = {0, f->gy, 0};
-    ok &= dyn_add_point(m, 0, "O2", z, &p[0], ctx) == FX_OK;
-    ok &= dyn_add_point(m, 0, "O4", o4, &p[1], ctx) == FX_OK;
-    for (int i = 0; i < 3; i++) {
-        char name[8], n0[16], n1[16];
-        snprintf(name, sizeof name, "L%d", i + 2);
-        snprintf(n0, sizeof n0, "L%d.0", i + 2);
-        snprintf(n1, sizeof n1, "L%d.1", i + 2);
-        dyn_rigid r = {ms[i], {len[i] / 2, 0, 0}, ms[i] * len[i] * len[i] / 12, {0}};
-        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i], {0}};
-        const double e[3] = {len[i], 0, 0};
-        ok &= dyn_add_rigid(m, name, &r, &pose, &b[i], ctx) == FX_OK;
-        ok &= dyn_add_point(m, b[i], n0, z, &p[2 + 2 * i], ctx) == FX_OK;
-        ok &= dyn_add_point(m, b[i], n1, e, &p[3 + 2 * i], ctx) == FX_OK;
-    }
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "A1", p[0], p[2], NULL, &j, ctx) == FX_OK;
-    if (lock) {
-        char expr[64];
-        snprintf(expr, sizeof expr, "%.17g", a2);
-        ok &= dyn_drive_motion(m, j, expr, "test", ctx) == FX_OK;
-    }
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "B", p[3], p[4], NULL, NULL, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "C", p[5], p[7], NULL, NULL, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "D", p[1], p[6], NULL, NULL, ctx) == FX_OK;
-    dyn_set_gravity(m, g);
-    if (!ok) {
-        report();
-        dyn_model_destroy(&m);
-    }
-    return m;
+    char expr[64];
+    snprintf(expr, sizeof expr, "%.17g", a2);
+    dyn_test_fb o = {.motion = lock ? expr : NULL};
+    return dyn_test_fourbar(f, a2, &o, NULL, ctx);
 }
 
 static void test_fourbar(void)

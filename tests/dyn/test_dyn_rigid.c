@@ -10,60 +10,17 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "dyn_test_util.h"
 #include "flexcms/dyn.h"
-#include "fourbar_ref.h"
 #include "fx_test.h"
 
 static fx_ctx *ctx;
 
-/* Builds a rigid four-bar matching fb_ref (frames at the proximal joints,
- * x-axis along each link), crank joint named "A1". */
+/* The rigid four-bar of fb_ref (dyn_test_util.h), crank joint "A1". */
 static dyn_model *fourbar(const fb_ref *f, double a2, const char *torque)
 {
-    dyn_model *m = NULL;
-    if (dyn_model_create(&m, 2, ctx)) return NULL;
-    double a3, a4;
-    fb_pos(f, a2, &a3, &a4);
-    const double l[3] = {f->l2, f->l3, f->l4}, ms[3] = {f->m2, f->m3, f->m4};
-    const char *names[3] = {"crank", "coupler", "rocker"};
-    /* rough poses (rounded angles): the assembly must find the exact ones */
-    const double ang[3] = {round(a2 * 10) / 10, round(a3 * 10) / 10, round(a4 * 10) / 10};
-    const double org[3][2] = {{0, 0},
-                              {f->l2 * cos(a2) + 0.01, f->l2 * sin(a2) - 0.01},
-                              {f->l1, 0}};
-    size_t b[3], p[8];
-    int ok = 1;
-    for (int i = 0; i < 3; i++) {
-        dyn_rigid r = {ms[i], {l[i] / 2, 0, 0}, ms[i] * l[i] * l[i] / 12, {0}};
-        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i], {0}};
-        ok &= dyn_add_rigid(m, names[i], &r, &pose, &b[i], ctx) == FX_OK;
-    }
-    const double z[3] = {0, 0, 0}, o4[3] = {f->l1, 0, 0};
-    ok &= dyn_add_point(m, 0, "O2", z, &p[0], ctx) == FX_OK;
-    ok &= dyn_add_point(m, 0, "O4", o4, &p[1], ctx) == FX_OK;
-    for (int i = 0; i < 3; i++) {
-        char n0[16], n1[16];
-        snprintf(n0, sizeof n0, "%s.0", names[i]);
-        snprintf(n1, sizeof n1, "%s.1", names[i]);
-        const double e[3] = {l[i], 0, 0};
-        ok &= dyn_add_point(m, b[i], n0, z, &p[2 + 2 * i], ctx) == FX_OK;
-        ok &= dyn_add_point(m, b[i], n1, e, &p[3 + 2 * i], ctx) == FX_OK;
-    }
-    size_t j;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "A1", p[0], p[2], NULL, &j, ctx) == FX_OK;
-    ok &= dyn_joint_initial(m, j, a2, 0.0, ctx) == FX_OK;
-    if (torque) ok &= dyn_drive_force(m, j, torque, "test", ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "B", p[3], p[4], NULL, NULL, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "C", p[5], p[7], NULL, NULL, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "D", p[1], p[6], NULL, NULL, ctx) == FX_OK;
-    const double g[3] = {0, f->gy, 0};
-    dyn_set_gravity(m, g);
-    if (!ok) {
-        char buf[1200];
-        fprintf(stderr, "fourbar: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
-        dyn_model_destroy(&m);
-    }
-    return m;
+    dyn_test_fb o = {.torque = torque, .rough = 1};
+    return dyn_test_fourbar(f, a2, &o, NULL, ctx);
 }
 
 static void test_fourbar_vs_lagrange(void)
@@ -79,60 +36,11 @@ static void test_fourbar_vs_lagrange(void)
     o.rho_inf = 0.9;
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
-    if (s) {
-        size_t crank, rocker;
-        dyn_joint_find(m, "A1", &crank);
-        dyn_joint_find(m, "D", &rocker);
-        EXPECT_NEAR(dyn_joint_coord(s, crank), a20, 1e-12, 1e-12);
-        double a2 = a20, w = 0.0, t = 0.0;
-        double maxrel = 0.0;
-        for (int k = 1; k <= 5; k++) {
-            const double tk = 0.2 * k;
-            while (dyn_sim_time(s) < tk - 1e-9)
-                if (dyn_sim_step(s, tk, ctx)) break;
-            fb_rk4(&f, &a2, &w, tk - t, 4000);
-            t = tk;
-            const double got = dyn_joint_coord(s, crank);
-            EXPECT_NEAR(got, a2, 1e-4, 0.0);
-            EXPECT_NEAR(dyn_joint_rate(s, crank), w, 1e-4, 1e-4 * fabs(w));
-            double a3, a4;
-            fb_pos(&f, a2, &a3, &a4);
-            /* rocker joint angle = rocker angle - ground (0) */
-            EXPECT_NEAR(dyn_joint_coord(s, rocker), a4, 1e-4, 1e-6);
-            maxrel = fmax(maxrel, fabs(got - a2) / fabs(a2));
-        }
-        fprintf(stderr, "four-bar vs Lagrange/RK4: crank angle max rel error %.3g\n", maxrel);
-    }
+    if (s)
+        fprintf(stderr, "four-bar vs Lagrange/RK4: crank angle max rel error %.3g\n",
+                dyn_test_fourbar_vs_rk4(s, m, &f, a20, ctx));
     dyn_sim_destroy(&s);
     dyn_model_destroy(&m);
-}
-
-/* Time for the crank to advance by 2 pi from its start, by interpolation. */
-static double revolution_time(dyn_sim *s, size_t crank, double a0, double t_end)
-{
-    double tp = dyn_sim_time(s), ap = dyn_joint_coord(s, crank);
-    /* the joint coordinate is continuous (not wrapped): angle of the frame */
-    while (dyn_sim_time(s) < t_end - 1e-9) {
-        if (dyn_sim_step(s, t_end, ctx)) return NAN;
-        const double t = dyn_sim_time(s), a = dyn_joint_coord(s, crank);
-        if (a >= a0 + 2 * M_PI) return tp + (a0 + 2 * M_PI - ap) / (a - ap) * (t - tp);
-        tp = t;
-        ap = a;
-    }
-    return NAN;
-}
-
-static double rk4_revolution_time(const fb_ref *f, double a0)
-{
-    double a = a0, w = 0.0, t = 0.0;
-    const double h = 1e-4;
-    while (t < 10) {
-        double ap = a;
-        fb_rk4(f, &a, &w, h, 1);
-        t += h;
-        if (a >= a0 + 2 * M_PI) return t - h + (a0 + 2 * M_PI - ap) / (a - ap) * h;
-    }
-    return NAN;
 }
 
 static void test_ham_rigid(void)
@@ -154,8 +62,8 @@ static void test_ham_rigid(void)
     if (s) {
         size_t crank;
         dyn_joint_find(m, "A1", &crank);
-        const double T = revolution_time(s, crank, 1.1, 5.0);
-        const double Tref = rk4_revolution_time(&f, 1.1);
+        const double T = dyn_test_revolution_time(s, crank, 1.1, 5.0, ctx);
+        const double Tref = fb_revolution_time(&f, 1.1);
         dyn_stats st;
         dyn_sim_stats(s, &st);
         fprintf(stderr, "Ham rigid four-bar: crank revolution %.6f s (RK4 reference %.6f s; "

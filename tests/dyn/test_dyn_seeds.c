@@ -11,8 +11,8 @@
 #include <stdlib.h>
 
 #include "beam_link.h"
+#include "dyn_test_util.h"
 #include "flexcms/dyn.h"
-#include "fourbar_ref.h"
 #include "fx_test.h"
 
 static fx_ctx *ctx;
@@ -22,40 +22,22 @@ static double revolution(double I, int *ok)
     const double rho = 7800, E = 2.1e11, A = 1e-4;
     const double l[3] = {1.0, 2.0, 2.5}, l1 = 3.0, a2 = 1.1;
     fb_ref f = {l1, l[0], l[1], l[2], rho * A * l[0], rho * A * l[1], rho * A * l[2], 0, 5, 2, 1};
-    double a3, a4;
-    fb_pos(&f, a2, &a3, &a4);
-    const double ang[3] = {a2, a3, a4};
-    const double org[3][2] = {{0, 0}, {l[0] * cos(a2), l[0] * sin(a2)}, {l1, 0}};
-    const char *names[3] = {"crank", "coupler", "rocker"};
-    dyn_model *m = NULL;
-    *ok = dyn_model_create(&m, 2, ctx) == FX_OK;
-    size_t b[3], p[8], j;
-    for (int i = 0; i < 3 && *ok; i++) {
+    dyn_test_fb fb = {.torque = "5 + 2*sin(A1)"};
+    *ok = 1;
+    for (int i = 0; i < 3; i++) {
         link_props lp = {l[i], E, A, I, rho, 6, 3};
-        red_body *rb = beam_link(&lp, ctx);
-        dyn_flex_opts fo = {0};
-        fo.ref = DYN_REF_PINNED;
-        fo.node_a = 1;
-        fo.node_b = lp.nel + 1;
-        fo.rediag = 1;
-        fo.nmodes = 3;
-        dyn_pose pose = {{org[i][0], org[i][1], 0}, ang[i], {0}};
-        char n0[32], n1[32];
-        snprintf(n0, sizeof n0, "%s.0", names[i]);
-        snprintf(n1, sizeof n1, "%s.1", names[i]);
-        *ok = rb && dyn_add_flexible(m, names[i], &rb, &fo, &pose, &b[i], ctx) == FX_OK &&
-              dyn_add_node_point(m, b[i], n0, 1, &p[2 + 2 * i], ctx) == FX_OK &&
-              dyn_add_node_point(m, b[i], n1, lp.nel + 1, &p[3 + 2 * i], ctx) == FX_OK;
+        fb.flex[i] = beam_link(&lp, ctx);
+        *ok &= fb.flex[i] != NULL;
+        fb.fo[i].ref = DYN_REF_PINNED;
+        fb.fo[i].node_a = 1;
+        fb.fo[i].node_b = lp.nel + 1;
+        fb.fo[i].rediag = 1;
+        fb.fo[i].nmodes = 3;
     }
-    const double z[3] = {0, 0, 0}, o4[3] = {l1, 0, 0};
-    *ok = *ok && dyn_add_point(m, 0, "O2", z, &p[0], ctx) == FX_OK &&
-          dyn_add_point(m, 0, "O4", o4, &p[1], ctx) == FX_OK &&
-          dyn_add_joint(m, DYN_REVOLUTE, "A1", p[0], p[2], NULL, &j, ctx) == FX_OK &&
-          dyn_joint_initial(m, j, a2, 0.0, ctx) == FX_OK &&
-          dyn_drive_force(m, j, "5 + 2*sin(A1)", "seed 000", ctx) == FX_OK &&
-          dyn_add_joint(m, DYN_REVOLUTE, "B", p[3], p[4], NULL, NULL, ctx) == FX_OK &&
-          dyn_add_joint(m, DYN_REVOLUTE, "C", p[5], p[7], NULL, NULL, ctx) == FX_OK &&
-          dyn_add_joint(m, DYN_REVOLUTE, "D", p[1], p[6], NULL, NULL, ctx) == FX_OK;
+    size_t b[3] = {0, 0, 0}, j = 0;
+    dyn_model *m = *ok ? dyn_test_fourbar(&f, a2, &fb, b, ctx) : NULL;
+    for (int i = 0; i < 3; i++) red_body_destroy(&fb.flex[i]);   /* if not taken */
+    *ok = m && dyn_joint_find(m, "A1", &j);
     double T = NAN;
     dyn_sim *s = NULL;
     dyn_opts o;
@@ -63,17 +45,7 @@ static double revolution(double I, int *ok)
     o.h = 2e-4;
     o.rho_inf = 0.8;
     if (*ok && dyn_sim_create(&s, m, &o, ctx) == FX_OK) {
-        double tp = 0, ap = dyn_joint_coord(s, j);
-        while (dyn_sim_time(s) < 3.0 - 1e-9) {
-            if (dyn_sim_step(s, 3.0, ctx)) break;
-            const double t = dyn_sim_time(s), a = dyn_joint_coord(s, j);
-            if (a >= a2 + 2 * M_PI) {
-                T = tp + (a2 + 2 * M_PI - ap) / (a - ap) * (t - tp);
-                break;
-            }
-            tp = t;
-            ap = a;
-        }
+        T = dyn_test_revolution_time(s, j, a2, 3.0, ctx);
         fprintf(stderr, "  I = %.3g m^4: first frequencies crank %.3g, coupler %.3g, rocker "
                 "%.3g Hz\n", I, dyn_body_freq_hz(m, b[0], 0), dyn_body_freq_hz(m, b[1], 0),
                 dyn_body_freq_hz(m, b[2], 0));
@@ -88,26 +60,13 @@ static double revolution(double I, int *ok)
     return T;
 }
 
-static double rigid_revolution(void)
-{
-    const double mu = 7800 * 1e-4;
-    fb_ref f = {3.0, 1.0, 2.0, 2.5, mu, 2 * mu, 2.5 * mu, 0.0, 5.0, 2.0, 1.0};
-    double a = 1.1, w = 0.0, t = 0.0;
-    const double h = 1e-4;
-    while (t < 10) {
-        const double ap = a;
-        fb_rk4(&f, &a, &w, h, 1);
-        t += h;
-        if (a >= 1.1 + 2 * M_PI) return t - h + (1.1 + 2 * M_PI - ap) / (a - ap) * h;
-    }
-    return NAN;
-}
-
 int main(void)
 {
     ctx = fx_ctx_create();
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
-    const double Tr = rigid_revolution();
+    const double mu = 7800 * 1e-4;
+    const fb_ref fr = {3.0, 1.0, 2.0, 2.5, mu, 2 * mu, 2.5 * mu, 0.0, 5.0, 2.0, 1.0};
+    const double Tr = fb_revolution_time(&fr, 1.1);
     int ok1, ok2;
     fprintf(stderr, "Ham's four-bar (seed 000), crank revolution from A1 = 1.1 rad at rest:\n");
     const double Tt = revolution(0.1 * 0.1 * 0.1 * 0.1 / 12, &ok1);
