@@ -19,6 +19,19 @@ static inline void dyn_test_step_failed(fx_ctx *ctx)
     fx_ctx_clear(ctx);
 }
 
+/* A simulation of m with step h and rho_inf, the other options default;
+ * NULL (a failed check) if m does not assemble. */
+static inline dyn_sim *dyn_test_sim(dyn_model *m, double h, double rho_inf, fx_ctx *ctx)
+{
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = h;
+    o.rho_inf = rho_inf;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    return s;
+}
+
 /* Steps s to time t; 0 (a failed check) if a step fails. */
 static inline int dyn_test_advance(dyn_sim *s, double t, fx_ctx *ctx)
 {

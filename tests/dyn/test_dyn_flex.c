@@ -96,12 +96,7 @@ static void test_clamped_release(void)
     dyn_body_rayleigh(m, b, &alpha, &beta);
     const double zeta1 = alpha / (2 * w1) + beta * w1 / 2;
     EXPECT_NEAR(zeta1, 0.02, 1e-12, 0.0);
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1.0 / (f1 * 400);
-    o.rho_inf = 1.0;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1.0 / (f1 * 400), 1.0, ctx);
     if (s) {
         const size_t off = dyn_body_offset(m, b);
         double tprev = 0, xprev = dyn_sim_q(s)[off + 3], first = NAN, last = NAN;
@@ -188,12 +183,7 @@ static void test_stiff_coupler(void)
     if (!m) return;
     fprintf(stderr, "stiff coupler: %zu elastic coordinates, first frequency %.1f Hz\n",
             dyn_body_nelastic(m, bcp), dyn_body_freq_hz(m, bcp, 0));
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-4;
-    o.rho_inf = 0.8;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1e-4, 0.8, ctx);
     if (s)
         fprintf(stderr, "stiff flexible coupler vs rigid Lagrange/RK4: crank angle max rel "
                 "error %.3g\n", dyn_test_fourbar_vs_rk4(s, m, &f, 0.6, ctx));
@@ -224,12 +214,7 @@ static void energy_run(double alpha, double beta, double *drel, int *monotone, i
         fx_ctx_clear(ctx);
         return;
     }
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-4;
-    o.rho_inf = 1.0;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1e-4, 1.0, ctx);
     *monotone = 1;
     *swings = 0;
     if (s) {

@@ -118,12 +118,7 @@ static void bead_case(int cyl)
                                  &jb, ctx));
     EXPECT_OK(ctx, dyn_drive_motion(m, jr, "2*t", "test", ctx));
     if (cyl) EXPECT_OK(ctx, dyn_joint_initial(m, jb, NAN, spin0, ctx));
-    dyn_opts op;
-    dyn_opts_default(&op);
-    op.h = 5e-4;
-    op.rho_inf = 0.9;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &op, ctx));
+    dyn_sim *s = dyn_test_sim(m, 5e-4, 0.9, ctx);
     double es = 0.0, ef = 0.0, et = 0.0, ea = 0.0, x[3] = {0, 0, 0};
     for (int k = 1; s && k <= 10 && dyn_test_advance(s, 0.1 * k, ctx); k++) {
         const double t = 0.1 * k, sv = s0 * cosh(w * t), sd = s0 * w * sinh(w * t);
@@ -222,12 +217,7 @@ static void test_universal(void)
     EXPECT_OK(ctx, dyn_body_initial_velocity(m, b, Z3, w0, ctx));
     const double gv[3] = {0, 0, -g};
     dyn_set_gravity(m, gv);
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 2e-4;
-    o.rho_inf = 0.9;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 2e-4, 0.9, ctx);
     double y[4] = {t10, t20, w10, 0}, err = 0.0, t = 0.0;
     for (int k = 1; s && k <= 10 && dyn_test_advance(s, 0.2 * k, ctx); k++) {
         uj_rk4(&ref, y, 0.2 * k - t, 4000);
@@ -260,12 +250,7 @@ static void test_flexible_joint(void)
     EXPECT_OK(ctx, dyn_drive_motion(m, j, "3*t", "test", ctx));
     EXPECT_OK(ctx, dyn_joint_flexibility(m, j, k, c, ctx));
     EXPECT_OK(ctx, dyn_joint_initial(m, j, 0.0, 0.0, ctx));
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-4;
-    o.rho_inf = 0.9;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1e-4, 0.9, ctx);
     double err = 0.0, terr = 0.0, emax = 0.0;
     for (int i = 1; s && i <= 100 && dyn_test_advance(s, 0.02 * i, ctx); i++) {
         const double t = 0.02 * i, ex = exp(-zeta * wn * t);
@@ -314,12 +299,7 @@ static void test_coupling(void)
     fx_ctx_clear(ctx);
     EXPECT_OK(ctx, dyn_joint_initial(m, jm, 0.0, 0.0, ctx));
     EXPECT_OK(ctx, dyn_joint_initial(m, jl, qL0, 0.0, ctx));
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 5e-5;
-    o.rho_inf = 1.0;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 5e-5, 1.0, ctx);
     double err = 0.0, E0 = 0.0, eerr = 0.0;
     dyn_energy e;
     if (s) {
@@ -415,12 +395,7 @@ static void test_point_mass(void)
     EXPECT_OK(ctx, dyn_joint_posed(m, j, a0, ctx));
     const double gv[3] = {0, -g, 0};
     dyn_set_gravity(m, gv);
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-3;
-    o.rho_inf = 1.0;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1e-3, 1.0, ctx);
     double err = 0.0;
     for (int i = 1; s && i <= 20 && dyn_test_advance(s, 0.1 * i, ctx); i++)
         err = fmax(err, fabs(dyn_joint_coord(s, j) - a0 * cos(w * 0.1 * i)) / a0);

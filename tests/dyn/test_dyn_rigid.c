@@ -30,12 +30,7 @@ static void test_fourbar_vs_lagrange(void)
     dyn_model *m = fourbar(&f, a20, "0.15 + 0.07*sin(A1)");
     EXPECT(m != NULL);
     if (!m) return;
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-4;
-    o.rho_inf = 0.9;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1e-4, 0.9, ctx);
     if (s)
         fprintf(stderr, "four-bar vs Lagrange/RK4: crank angle max rel error %.3g\n",
                 dyn_test_fourbar_vs_rk4(s, m, &f, a20, ctx));
@@ -94,12 +89,7 @@ static void test_pendulum(void)
     EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "hinge", p0, p1, NULL, &j, ctx));
     const double gv[3] = {0, -g, 0};
     dyn_set_gravity(m, gv);
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-3;
-    o.rho_inf = 1.0;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1e-3, 1.0, ctx);
     if (s) {
         /* upward zero crossings of the swing angle */
         double tp = 0, xp = dyn_joint_coord(s, j) + M_PI / 2, first = NAN, last = NAN;
@@ -134,12 +124,7 @@ static void test_energy_rigid(void)
     dyn_model *m = fourbar(&f, 2.5, NULL);
     EXPECT(m != NULL);
     if (!m) return;
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-4;
-    o.rho_inf = 1.0;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1e-4, 1.0, ctx);
     if (s) {
         dyn_energy e0, e;
         dyn_sim_energy(s, &e0);

@@ -76,12 +76,7 @@ static void test_torque_free(void)
     EXPECT_OK(ctx, dyn_add_rigid(m, "top", &r, &pose, &b, ctx));
     const double v0[3] = {0, 0, 0};
     EXPECT_OK(ctx, dyn_body_initial_velocity(m, b, v0, w0, ctx));
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = h;
-    o.rho_inf = 1.0;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, h, 1.0, ctx);
     if (s) {
         double H0[3], E0, werr = 0.0, herr = 0.0, eerr = 0.0;
         momentum(dyn_sim_q(s), dyn_sim_qd(s), J, H0);
@@ -312,12 +307,7 @@ static void arm_case(int prescribed)
     if (!prescribed) EXPECT_OK(ctx, dyn_joint_initial(m, j1, NAN, 1.5, ctx));
     const double gv[3] = {0, 0, -g};
     dyn_set_gravity(m, gv);
-    dyn_opts op;
-    dyn_opts_default(&op);
-    op.h = 2e-4;
-    op.rho_inf = 0.9;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &op, ctx));
+    dyn_sim *s = dyn_test_sim(m, 2e-4, 0.9, ctx);
     if (s) {
         double y[4] = {dyn_joint_coord(s, j1), dyn_joint_coord(s, j2) + th20,
                        dyn_joint_rate(s, j1), dyn_joint_rate(s, j2)}, t = 0.0, err = 0.0;
@@ -396,12 +386,7 @@ static void conical_pendulum(int halves)
         EXPECT_OK(ctx, dyn_add_point(m, b, "tip", e, &tip, ctx));
     }
     dyn_set_gravity(m, gv);
-    dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-3;
-    o.rho_inf = 1.0;
-    dyn_sim *s = NULL;
-    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    dyn_sim *s = dyn_test_sim(m, 1e-3, 1.0, ctx);
     if (s) {
         const double T = 2 * M_PI / W;
         double hz = 0.0, az = 0.0, x[3];
