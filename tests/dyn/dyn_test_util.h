@@ -53,6 +53,19 @@ typedef struct dyn_test_fb {
     dyn_flex_opts fo[3];           /* of the flexible ones; joined at node_a, node_b */
 } dyn_test_fb;
 
+/* Options of a flexible link with a pinned frame from node 1 to node_b,
+ * rediagonalised, nmodes elastic modes (0: all). */
+static inline dyn_flex_opts dyn_test_pinned(long node_b, size_t nmodes)
+{
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_PINNED;
+    fo.node_a = 1;
+    fo.node_b = node_b;
+    fo.rediag = 1;
+    fo.nmodes = nmodes;
+    return fo;
+}
+
 /* The four-bar of f at crank angle a2: links "crank", "coupler", "rocker"
  * with frames at their proximal joints and x along them, revolute joints
  * A1 (O2 to crank, at a2 and at rest unless driven by motion), B, C and D
@@ -141,6 +154,48 @@ static inline double dyn_test_fourbar_vs_rk4(dyn_sim *s, const dyn_model *m, con
         maxrel = fmax(maxrel, fabs(got - a2) / fabs(a2));
     }
     return maxrel;
+}
+
+/* The energy of a four-bar run to t_end: the largest |E - E0| over the
+ * largest kinetic energy, the largest strain energy, E - E0 at the end,
+ * the crank's (A1) changes of direction, and whether E sampled every 50
+ * ms never rose by more than 1e-6 of the largest kinetic energy (between
+ * samples the trapezoidal energy error, ~1e-7 of T, may wiggle). */
+typedef struct dyn_test_energy {
+    double drel, smax, dend;
+    int swings, monotone;
+} dyn_test_energy;
+
+static inline dyn_test_energy dyn_test_fourbar_energy(dyn_sim *s, const dyn_model *m,
+                                                      double t_end, fx_ctx *ctx)
+{
+    dyn_test_energy r = {NAN, 0.0, NAN, 0, 1};
+    dyn_energy e0, e;
+    dyn_sim_energy(s, &e0);
+    e = e0;
+    double dmax = 0.0, kmax = 0.0, eprev = e0.total, rp = 0.0;
+    size_t crank;
+    EXPECT(dyn_joint_find(m, "A1", &crank));
+    while (dyn_sim_time(s) < t_end - 1e-9) {
+        if (dyn_sim_step(s, t_end, ctx)) {
+            dyn_test_step_failed(ctx);
+            break;
+        }
+        dyn_sim_energy(s, &e);
+        dmax = fmax(dmax, fabs(e.total - e0.total));
+        kmax = fmax(kmax, e.kinetic);
+        r.smax = fmax(r.smax, e.strain);
+        if (fmod(dyn_sim_time(s) + 1e-9, 0.05) < 1e-4) {
+            if (e.total > eprev + 1e-6 * kmax) r.monotone = 0;
+            eprev = e.total;
+        }
+        const double w = dyn_joint_rate(s, crank);
+        r.swings += (rp > 0) != (w > 0);
+        rp = w;
+    }
+    r.drel = dmax / kmax;
+    r.dend = e.total - e0.total;
+    return r;
 }
 
 /* Time for joint j of s to advance by 2 pi from a0 (interpolated), NAN if

@@ -172,11 +172,7 @@ static void test_stiff_coupler(void)
     link_props lp = link_for(f.l3, f.m3, 4000.0, 8, 4);
     lp.E *= 400;   /* axial frequency near 20 kHz, same bending stiffness */
     lp.I /= 400;
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_PINNED;
-    fo.node_a = 1;
-    fo.node_b = lp.nel + 1;
-    fo.rediag = 1;
+    const dyn_flex_opts fo = dyn_test_pinned(lp.nel + 1, 0);
     size_t bcp;
     dyn_model *m = fourbar_flex(&f, 0.6, "0.15 + 0.07*sin(A1)", &lp, &fo, &bcp);
     EXPECT(m != NULL);
@@ -195,12 +191,7 @@ static void energy_run(double alpha, double beta, double *drel, int *monotone, i
 {
     fb_ref f = {3.0, 1.0, 3.5, 2.5, 5.0, 12.0, 9.0, -9.81, 0.0, 0.0, 1.0};
     link_props lp = link_for(f.l3, f.m3, 8.0, 8, 3);
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_PINNED;
-    fo.node_a = 1;
-    fo.node_b = lp.nel + 1;
-    fo.rediag = 1;
-    fo.nmodes = 3;
+    dyn_flex_opts fo = dyn_test_pinned(lp.nel + 1, 3);
     if (alpha > 0 || beta > 0) {
         fo.damping = DYN_DAMP_RAYLEIGH;
         fo.alpha = alpha;
@@ -218,32 +209,13 @@ static void energy_run(double alpha, double beta, double *drel, int *monotone, i
     *monotone = 1;
     *swings = 0;
     if (s) {
-        dyn_energy e0, e;
-        dyn_sim_energy(s, &e0);
-        double dmax = 0.0, kmax = 0.0, eprev = e0.total, rp = 0.0, smax = 0.0;
-        size_t crank;
-        dyn_joint_find(m, "A1", &crank);
-        while (dyn_sim_time(s) < 6.0 - 1e-9) {
-            if (dyn_sim_step(s, 6.0, ctx)) break;
-            dyn_sim_energy(s, &e);
-            dmax = fmax(dmax, fabs(e.total - e0.total));
-            kmax = fmax(kmax, e.kinetic);
-            smax = fmax(smax, e.strain);
-            /* sampled every 50 ms: between samples the trapezoidal energy
-             * error (~1e-7 of T) may wiggle */
-            const double t = dyn_sim_time(s);
-            if (fmod(t + 1e-9, 0.05) < 1e-4) {
-                if (e.total > eprev + 1e-6 * kmax) *monotone = 0;
-                eprev = e.total;
-            }
-            const double r = dyn_joint_rate(s, crank);
-            *swings += (rp > 0) != (r > 0);
-            rp = r;
-        }
-        *drel = dmax / kmax;
+        const dyn_test_energy e = dyn_test_fourbar_energy(s, m, 6.0, ctx);
+        *drel = e.drel;
+        *monotone = e.monotone;
+        *swings = e.swings;
         fprintf(stderr, "flexible four-bar, alpha %g beta %g: %d swings, max strain energy "
                 "%.3g J, max |dE| / max T = %.3g, final E - E0 = %.3g J\n", alpha, beta,
-                *swings, smax, *drel, e.total - e0.total);
+                e.swings, e.smax, e.drel, e.dend);
     }
     dyn_sim_destroy(&s);
     dyn_model_destroy(&m);

@@ -126,26 +126,11 @@ static void test_energy_rigid(void)
     if (!m) return;
     dyn_sim *s = dyn_test_sim(m, 1e-4, 1.0, ctx);
     if (s) {
-        dyn_energy e0, e;
-        dyn_sim_energy(s, &e0);
-        double dmax = 0.0, kmax = 0.0;
-        size_t crank;
-        dyn_joint_find(m, "A1", &crank);
-        int swings = 0;
-        double rp = 0.0;
-        while (dyn_sim_time(s) < 8.0 - 1e-9) {
-            if (dyn_sim_step(s, 8.0, ctx)) break;
-            dyn_sim_energy(s, &e);
-            dmax = fmax(dmax, fabs(e.total - e0.total));
-            kmax = fmax(kmax, e.kinetic);
-            const double r = dyn_joint_rate(s, crank);
-            swings += (rp > 0) != (r > 0);
-            rp = r;
-        }
+        const dyn_test_energy e = dyn_test_fourbar_energy(s, m, 8.0, ctx);
         fprintf(stderr, "rigid four-bar under gravity, rho_inf = 1: %d swings, max |dE| / "
-                "max T = %.3g\n", swings, dmax / kmax);
-        EXPECT(swings >= 6);
-        EXPECT_NEAR(dmax / kmax, 0.0, 0.0, 1e-6);
+                "max T = %.3g\n", e.swings, e.drel);
+        EXPECT(e.swings >= 6);
+        EXPECT_NEAR(e.drel, 0.0, 0.0, 1e-6);
     }
     dyn_sim_destroy(&s);
     dyn_model_destroy(&m);

@@ -28,11 +28,7 @@ static double revolution(double I, int *ok)
         link_props lp = {l[i], E, A, I, rho, 6, 3};
         fb.flex[i] = beam_link(&lp, ctx);
         *ok &= fb.flex[i] != NULL;
-        fb.fo[i].ref = DYN_REF_PINNED;
-        fb.fo[i].node_a = 1;
-        fb.fo[i].node_b = lp.nel + 1;
-        fb.fo[i].rediag = 1;
-        fb.fo[i].nmodes = 3;
+        fb.fo[i] = dyn_test_pinned(lp.nel + 1, 3);
     }
     size_t b[3] = {0, 0, 0}, j = 0;
     dyn_model *m = *ok ? dyn_test_fourbar(&f, a2, &fb, b, ctx) : NULL;
