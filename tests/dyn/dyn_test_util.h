@@ -1,5 +1,7 @@
 /* What the dynamics tests share: a failed step is a failed check (with
- * its message), never silent; the four-bar of fourbar_ref.h as a model. */
+ * its message), never silent; classical RK4 and the yaw-pitch arm's
+ * Lagrange equations as references; the four-bar of fourbar_ref.h as a
+ * model. */
 #ifndef FLEXCMS_DYN_TEST_UTIL_H
 #define FLEXCMS_DYN_TEST_UTIL_H
 
@@ -17,6 +19,58 @@ static inline void dyn_test_step_failed(fx_ctx *ctx)
     fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), b, sizeof b));
     fx_test_fails++;
     fx_ctx_clear(ctx);
+}
+
+/* Classical RK4 for y' = f(p, t, y) (n <= 8) from t over T in steps. */
+typedef void dyn_test_rhs(const void *p, double t, const double *y, double *dy);
+
+static inline void dyn_test_rk4(dyn_test_rhs *f, const void *p, int n, double t, double *y,
+                                double T, int steps)
+{
+    const double h = T / steps;
+    for (int k = 0; k < steps; k++, t += h) {
+        double k1[8], k2[8], k3[8], k4[8], u[8];
+        f(p, t, y, k1);
+        for (int i = 0; i < n; i++) u[i] = y[i] + 0.5 * h * k1[i];
+        f(p, t + 0.5 * h, u, k2);
+        for (int i = 0; i < n; i++) u[i] = y[i] + 0.5 * h * k2[i];
+        f(p, t + 0.5 * h, u, k3);
+        for (int i = 0; i < n; i++) u[i] = y[i] + h * k3[i];
+        f(p, t + h, u, k4);
+        for (int i = 0; i < n; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
+}
+
+/* Yaw-pitch arm: link 1 turns about the vertical z0 (th1), link 2 (mass
+ * m2, centre c2 along it) pitches about a horizontal axis at a1 from z0
+ * (th2 up from the horizontal).  With rho = a1 + c2 cos th2 the
+ * horizontal distance of link 2's centre, link 2's body angular velocity
+ * (th1' sin th2, th1' cos th2, th2') along its axis, the transverse axis
+ * and the pitch axis, and I1 link 1's inertia about z0, T and V give
+ *   M11 = I1 + m2 rho^2 + Ia sin^2 th2 + It cos^2 th2,  M22 = m2 c2^2 + Ip,
+ *   V = m2 g c2 sin th2,
+ *   M11 th1'' + dM th1' th2' = tau1,
+ *   M22 th2'' - dM th1'^2 / 2 + m2 g c2 cos th2 = tau2,
+ *   dM = dM11/dth2 = -2 m2 rho c2 sin th2 + 2 (Ia - It) sin th2 cos th2,
+ * with tau1 = 0.5 sin 2t, tau2 = -0.2 th2' (a damper), or th1 = 0.8 sin 2t
+ * prescribed.  y = (th1, th2, th1', th2'). */
+typedef struct dyn_test_arm {
+    double I1, m2, a1, c2, Ia, It, Ip, g;
+    int prescribed;
+} dyn_test_arm;
+
+static inline void dyn_test_arm_rhs(const void *p, double t, const double *y, double *dy)
+{
+    const dyn_test_arm *r = p;
+    const double s = sin(y[1]), c = cos(y[1]), rho = r->a1 + r->c2 * c;
+    const double M11 = r->I1 + r->m2 * rho * rho + r->Ia * s * s + r->It * c * c;
+    const double M22 = r->m2 * r->c2 * r->c2 + r->Ip;
+    const double dM = -2 * r->m2 * rho * r->c2 * s + 2 * (r->Ia - r->It) * s * c;
+    const double tau1 = 0.5 * sin(2 * t), tau2 = -0.2 * y[3];
+    dy[0] = y[2];
+    dy[1] = y[3];
+    dy[2] = r->prescribed ? -3.2 * sin(2 * t) : (tau1 - dM * y[2] * y[3]) / M11;
+    dy[3] = (tau2 + 0.5 * dM * y[2] * y[2] - r->m2 * r->g * r->c2 * c) / M22;
 }
 
 /* A simulation of m with step h and rho_inf, the other options default;

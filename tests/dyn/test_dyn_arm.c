@@ -132,49 +132,9 @@ static void test_dh_forward_kinematics(void)
 
 /* Two-link arm: link 1 turns about the vertical z0 (DH row [a1, pi/2, 0,
  * 0]), so joint 2's axis z1 is horizontal; link 2 (DH row [l2, 0, 0, th20])
- * pitches about it, th2 up from the horizontal.  With link 2's centre at
- * c2 along x2, rho = a1 + c2 cos th2 its horizontal distance from z0, and
- * link 2's body angular velocity (th1' sin th2, th1' cos th2, th2')
- * (frame 2), T and V give
- *   M11 = I1 + m2 rho^2 + Ixx sin^2 th2 + Iyy cos^2 th2,  M22 = m2 c2^2 + Izz,
- *   V = m2 g c2 sin th2,
- *   M11 th1'' + dM th1' th2' = tau1,
- *   M22 th2'' - dM th1'^2 / 2 + m2 g c2 cos th2 = tau2,
- *   dM = dM11/dth2 = -2 m2 rho c2 sin th2 + 2 (Ixx - Iyy) sin th2 cos th2,
- * I1 link 1's inertia about z0. */
-typedef struct ref2 {
-    double I1, m2, a1, c2, Ixx, Iyy, Izz, g;
-} ref2;
-
-static void rhs2(const ref2 *r, double t, const double y[4], double dy[4])
-{
-    const double s = sin(y[1]), c = cos(y[1]), rho = r->a1 + r->c2 * c;
-    const double M11 = r->I1 + r->m2 * rho * rho + r->Ixx * s * s + r->Iyy * c * c;
-    const double M22 = r->m2 * r->c2 * r->c2 + r->Izz;
-    const double dM = -2 * r->m2 * rho * r->c2 * s + 2 * (r->Ixx - r->Iyy) * s * c;
-    const double tau1 = 0.5 * sin(2 * t), tau2 = -0.2 * y[3];
-    dy[0] = y[2];
-    dy[1] = y[3];
-    dy[2] = (tau1 - dM * y[2] * y[3]) / M11;
-    dy[3] = (tau2 + 0.5 * dM * y[2] * y[2] - r->m2 * r->g * r->c2 * c) / M22;
-}
-
-static void rk4_2(const ref2 *r, double *t, double y[4], double T, int n)
-{
-    const double h = T / n;
-    for (int k = 0; k < n; k++, *t += h) {
-        double k1[4], k2[4], k3[4], k4[4], u[4];
-        rhs2(r, *t, y, k1);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + 0.5 * h * k1[i];
-        rhs2(r, *t + 0.5 * h, u, k2);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + 0.5 * h * k2[i];
-        rhs2(r, *t + 0.5 * h, u, k3);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + h * k3[i];
-        rhs2(r, *t + h, u, k4);
-        for (int i = 0; i < 4; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    }
-}
-
+ * pitches about it, th2 up from the horizontal: the yaw-pitch arm of
+ * dyn_test_util.h, link 2's axes x2 (along it), y2 and z2 (the pitch
+ * axis) those of Ia, It and Ip. */
 static void test_two_link_lagrange(void)
 {
     /* link 1: a1 = 0.4, mass 2, centre halfway (-0.2, 0, 0) in frame 1;
@@ -198,7 +158,8 @@ static void test_two_link_lagrange(void)
     if (!st) return;
     /* link 1 about z0: its Iyy (frame 1's y is z0) about the centre plus
      * m (a1/2)^2; the yaw joint's initial rate */
-    const ref2 ref = {0.0366666666666667 + 2.0 * 0.04, 1.5, 0.4, 0.3, 0.002, 0.045, 0.045, 9.81};
+    const dyn_test_arm ref = {0.0366666666666667 + 2.0 * 0.04, 1.5, 0.4, 0.3, 0.002, 0.045,
+                              0.045, 9.81, 0};
     dyn_model *m = dyn_study_model(st);
     size_t j1, j2;
     EXPECT(dyn_joint_find(m, "yaw", &j1) && dyn_joint_find(m, "pitch", &j2));
@@ -211,7 +172,8 @@ static void test_two_link_lagrange(void)
         y[3] = dyn_joint_rate(s, j2);   /* the minimum-norm start */
     }
     for (int k = 1; s && k <= 10 && dyn_test_advance(s, 0.1 * k, ctx); k++) {
-        rk4_2(&ref, &t, y, 0.1 * k - t, 2000);
+        dyn_test_rk4(dyn_test_arm_rhs, &ref, 4, t, y, 0.1 * k - t, 2000);
+        t = 0.1 * k;
         err = fmax(err, fabs(dyn_joint_coord(s, j1) - y[0]));
         err = fmax(err, fabs(dyn_joint_coord(s, j2) - y[1]));
         err = fmax(err, 0.1 * fabs(dyn_joint_rate(s, j2) - y[3]));

@@ -168,30 +168,16 @@ typedef struct ujref {
     double It, Ia, mgc;
 } ujref;
 
-static void uj_rhs(const ujref *r, const double y[4], double dy[4])
+static void uj_rhs(const void *p, double t, const double *y, double *dy)
 {
+    (void)t;
+    const ujref *r = p;
     const double s2 = sin(y[1]), c2 = cos(y[1]);
     const double M11 = r->It * c2 * c2 + r->Ia * s2 * s2, dM = 2 * (r->Ia - r->It) * s2 * c2;
     dy[0] = y[2];
     dy[1] = y[3];
     dy[2] = -(dM * y[2] * y[3] + r->mgc * sin(y[0]) * c2) / M11;
     dy[3] = (0.5 * dM * y[2] * y[2] - r->mgc * cos(y[0]) * s2) / r->It;
-}
-
-static void uj_rk4(const ujref *r, double y[4], double T, int n)
-{
-    const double h = T / n;
-    for (int k = 0; k < n; k++) {
-        double k1[4], k2[4], k3[4], k4[4], u[4];
-        uj_rhs(r, y, k1);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + 0.5 * h * k1[i];
-        uj_rhs(r, u, k2);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + 0.5 * h * k2[i];
-        uj_rhs(r, u, k3);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + h * k3[i];
-        uj_rhs(r, u, k4);
-        for (int i = 0; i < 4; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    }
 }
 
 static void test_universal(void)
@@ -220,7 +206,7 @@ static void test_universal(void)
     dyn_sim *s = dyn_test_sim(m, 2e-4, 0.9, ctx);
     double y[4] = {t10, t20, w10, 0}, err = 0.0, t = 0.0;
     for (int k = 1; s && k <= 10 && dyn_test_advance(s, 0.2 * k, ctx); k++) {
-        uj_rk4(&ref, y, 0.2 * k - t, 4000);
+        dyn_test_rk4(uj_rhs, &ref, 4, t, y, 0.2 * k - t, 4000);
         t = 0.2 * k;
         /* the rod's axis -z_body = R (0, 0, -1) = -(cos t1 sin t2 ... ) */
         const double *q = dyn_sim_q(s), e0 = q[3], e1 = q[4], e2 = q[5], e3 = q[6];

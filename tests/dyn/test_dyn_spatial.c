@@ -16,9 +16,10 @@
 static fx_ctx *ctx;
 
 /* Euler's equations J w' = -w x J w (principal axes) and p' = L' w / 2. */
-static void euler_rhs(const double J[3], const double y[7], double dy[7])
+static void euler_rhs(const void *Jp, double t, const double *y, double *dy)
 {
-    const double *w = y, *p = y + 3;
+    (void)t;
+    const double *J = Jp, *w = y, *p = y + 3;
     dy[0] = (J[1] - J[2]) * w[1] * w[2] / J[0];
     dy[1] = (J[2] - J[0]) * w[2] * w[0] / J[1];
     dy[2] = (J[0] - J[1]) * w[0] * w[1] / J[2];
@@ -27,23 +28,6 @@ static void euler_rhs(const double J[3], const double y[7], double dy[7])
     dy[4] = 0.5 * (p[0] * w[0] + p[2] * w[2] - p[3] * w[1]);
     dy[5] = 0.5 * (p[0] * w[1] + p[3] * w[0] - p[1] * w[2]);
     dy[6] = 0.5 * (p[0] * w[2] + p[1] * w[1] - p[2] * w[0]);
-}
-
-static void euler_rk4(const double J[3], double y[7], double T, int n)
-{
-    const double h = T / n;
-    for (int s = 0; s < n; s++) {
-        double k[4][7], t[7];
-        euler_rhs(J, y, k[0]);
-        for (int i = 0; i < 7; i++) t[i] = y[i] + 0.5 * h * k[0][i];
-        euler_rhs(J, t, k[1]);
-        for (int i = 0; i < 7; i++) t[i] = y[i] + 0.5 * h * k[1][i];
-        euler_rhs(J, t, k[2]);
-        for (int i = 0; i < 7; i++) t[i] = y[i] + h * k[2][i];
-        euler_rhs(J, t, k[3]);
-        for (int i = 0; i < 7; i++)
-            y[i] += h / 6 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] + k[3][i]);
-    }
 }
 
 /* Global angular momentum A J w of the free body (frame at the centre). */
@@ -94,7 +78,7 @@ static void test_torque_free(void)
                     dyn_test_step_failed(ctx);
                     break;
                 }
-            euler_rk4(J, y, tk - t, 20000);
+            dyn_test_rk4(euler_rhs, J, 7, t, y, tk - t, 20000);
             t = tk;
             const double *q = dyn_sim_q(s);
             double H[3];
@@ -207,79 +191,17 @@ static void test_double_pendulum_vs_planar(void)
     EXPECT(fmax(z1, z2) < 1e-12);
 }
 
-/* Yaw-pitch arm: link 1 turns about the vertical z at the origin, link 2
- * pitches about link 1's y axis at P = (a, 0, 0) of link 1.  With rho the
- * horizontal distance of link 2's centre, T and V give (derived by hand):
- *   M11 = I1 + m2 rho^2 + Ixx s^2 + Izz c^2,  rho = a + c2 cos th2,
- *   M22 = m2 c2^2 + Iyy,  V = -m2 g c2 sin th2,
- *   M11 th1'' + M11' th1' th2' = tau1,
- *   M22 th2'' - M11' th1'^2 / 2 - m2 g c2 cos th2 = tau2,
- * M11' = -2 m2 rho c2 sin th2 + 2 (Ixx - Izz) s c (s, c of th2). */
-typedef struct arm_ref {
-    double I1, m2, a, c2, Ixx, Iyy, Izz, g;
-} arm_ref;
-
-static void arm_rhs(const arm_ref *r, double t, const double y[4], double dy[4])
-{
-    const double s = sin(y[1]), c = cos(y[1]), rho = r->a + r->c2 * c;
-    const double M11 = r->I1 + r->m2 * rho * rho + r->Ixx * s * s + r->Izz * c * c;
-    const double M22 = r->m2 * r->c2 * r->c2 + r->Iyy;
-    const double dM = -2 * r->m2 * rho * r->c2 * s + 2 * (r->Ixx - r->Izz) * s * c;
-    const double tau1 = 0.5 * sin(2 * t), tau2 = -0.2 * y[3];
-    dy[0] = y[2];
-    dy[1] = y[3];
-    dy[2] = (tau1 - dM * y[2] * y[3]) / M11;
-    dy[3] = (tau2 + 0.5 * dM * y[2] * y[2] + r->m2 * r->g * r->c2 * c) / M22;
-}
-
-static void arm_rk4(const arm_ref *r, double *t, double y[4], double T, int n)
-{
-    const double h = T / n;
-    for (int k = 0; k < n; k++, *t += h) {
-        double k1[4], k2[4], k3[4], k4[4], u[4];
-        arm_rhs(r, *t, y, k1);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + 0.5 * h * k1[i];
-        arm_rhs(r, *t + 0.5 * h, u, k2);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + 0.5 * h * k2[i];
-        arm_rhs(r, *t + 0.5 * h, u, k3);
-        for (int i = 0; i < 4; i++) u[i] = y[i] + h * k3[i];
-        arm_rhs(r, *t + h, u, k4);
-        for (int i = 0; i < 4; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    }
-}
-
-/* The pitch equation alone when the yaw is prescribed, th1 = 0.8 sin 2t. */
-static void pitch_rhs(const arm_ref *r, double t, const double y[2], double dy[2])
-{
-    const double s = sin(y[0]), c = cos(y[0]), rho = r->a + r->c2 * c, w1 = 1.6 * cos(2 * t);
-    const double M22 = r->m2 * r->c2 * r->c2 + r->Iyy;
-    const double dM = -2 * r->m2 * rho * r->c2 * s + 2 * (r->Ixx - r->Izz) * s * c;
-    dy[0] = y[1];
-    dy[1] = (-0.2 * y[1] + 0.5 * dM * w1 * w1 + r->m2 * r->g * r->c2 * c) / M22;
-}
-
-static void pitch_rk4(const arm_ref *r, double *t, double y[2], double T, int n)
-{
-    const double h = T / n;
-    for (int k = 0; k < n; k++, *t += h) {
-        double k1[2], k2[2], k3[2], k4[2], u[2];
-        pitch_rhs(r, *t, y, k1);
-        for (int i = 0; i < 2; i++) u[i] = y[i] + 0.5 * h * k1[i];
-        pitch_rhs(r, *t + 0.5 * h, u, k2);
-        for (int i = 0; i < 2; i++) u[i] = y[i] + 0.5 * h * k2[i];
-        pitch_rhs(r, *t + 0.5 * h, u, k3);
-        for (int i = 0; i < 2; i++) u[i] = y[i] + h * k3[i];
-        pitch_rhs(r, *t + h, u, k4);
-        for (int i = 0; i < 2; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    }
-}
-
+/* The yaw-pitch arm of dyn_test_util.h built here: link 1 turns about
+ * the vertical z at the origin, link 2 pitches about link 1's y axis at
+ * P = (a, 0, 0) of link 1, which turns it down: its pitch is minus the
+ * reference's th2 (link 2's axes x, z and y those of Ia, It and Ip). */
 /* prescribed: 0 torque-driven yaw from rate 1.5; 1 yaw = 0.8 sin 2t */
 static void arm_case(int prescribed)
 {
     const double a = 0.4, l2 = 0.6, m1 = 2.0, m2 = 1.5, g = 9.81, th20 = 0.3;
     const double I1c = m1 * a * a / 12, I2c = m2 * l2 * l2 / 12, eps = 2e-3;
-    const arm_ref ref = {0.01 + I1c + m1 * a * a / 4, m2, a, l2 / 2, eps, I2c, I2c, g};
+    const dyn_test_arm ref = {0.01 + I1c + m1 * a * a / 4, m2, a, l2 / 2, eps, I2c, I2c, g,
+                              prescribed};
     dyn_model *m = NULL;
     EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
     if (!m) return;
@@ -309,10 +231,9 @@ static void arm_case(int prescribed)
     dyn_set_gravity(m, gv);
     dyn_sim *s = dyn_test_sim(m, 2e-4, 0.9, ctx);
     if (s) {
-        double y[4] = {dyn_joint_coord(s, j1), dyn_joint_coord(s, j2) + th20,
-                       dyn_joint_rate(s, j1), dyn_joint_rate(s, j2)}, t = 0.0, err = 0.0;
+        double y[4] = {dyn_joint_coord(s, j1), -(dyn_joint_coord(s, j2) + th20),
+                       dyn_joint_rate(s, j1), -dyn_joint_rate(s, j2)}, t = 0.0, err = 0.0;
         EXPECT_NEAR(y[2], prescribed ? 1.6 : 1.5, 1e-12, 0.0);
-        double yp[2] = {y[1], y[3]}, tp = 0.0;
         for (int k = 1; k <= 10; k++) {
             const double tk = 0.1 * k;
             while (dyn_sim_time(s) < tk - 1e-9)
@@ -320,21 +241,15 @@ static void arm_case(int prescribed)
                     dyn_test_step_failed(ctx);
                     break;
                 }
-            if (prescribed) {
-                pitch_rk4(&ref, &tp, yp, tk - tp, 2000);
-                y[0] = 0.8 * sin(2 * tk);
-                y[1] = yp[0];
-                y[3] = yp[1];
-            } else {
-                arm_rk4(&ref, &t, y, tk - t, 2000);
-            }
+            dyn_test_rk4(dyn_test_arm_rhs, &ref, 4, t, y, tk - t, 2000);
+            t = tk;
             err = fmax(err, fabs(dyn_joint_coord(s, j1) - y[0]));
-            err = fmax(err, fabs(dyn_joint_coord(s, j2) + th20 - y[1]));
-            err = fmax(err, 0.1 * fabs(dyn_joint_rate(s, j2) - y[3]));
+            err = fmax(err, fabs(dyn_joint_coord(s, j2) + th20 + y[1]));
+            err = fmax(err, 0.1 * fabs(dyn_joint_rate(s, j2) + y[3]));
         }
         fprintf(stderr, "yaw-pitch arm (%s) vs Lagrange/RK4, 1 s, h 2e-4: max angle error "
                 "%.3g rad (th2 moved to %.3f rad)\n",
-                prescribed ? "yaw prescribed 0.8 sin 2t" : "yaw torque", err, y[1]);
+                prescribed ? "yaw prescribed 0.8 sin 2t" : "yaw torque", err, -y[1]);
         EXPECT(err < 1e-6);
     }
     dyn_sim_destroy(&s);
