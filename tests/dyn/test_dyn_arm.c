@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "flexcms/dyn.h"
 #include "dyn_test_util.h"
@@ -291,6 +292,10 @@ static void test_errors(void)
 
 int main(void)
 {
+    /* the study files and outputs (relative names) go to a directory of
+     * their own, removed at the end */
+    char dir[] = "/tmp/fx_dyn_arm.XXXXXX";
+    if (!mkdtemp(dir) || chdir(dir) != 0) return 1;
     ctx = fx_ctx_create();
     test_dh_forward_kinematics();
     test_two_link_lagrange();
@@ -298,5 +303,8 @@ int main(void)
     test_static_start();
     test_errors();
     fx_ctx_destroy(&ctx);
+    char cmd[64];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (chdir("/") != 0 || system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
     return fx_test_done("dyn_arm");
 }
