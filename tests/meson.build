@@ -14,6 +14,8 @@ data_dir = meson.project_source_root() / 'data'
 sh = find_program('sh')
 test('cli_basics', sh, args : [files('e2e/cli_basics.sh'), flexcms_exe, data_dir],
   suite : 'e2e')
+test('compare_pairing', sh, args : [files('e2e/compare_pairing.sh'), flexcms_exe],
+  suite : 'e2e')
 
 # Debian's python3 (not a pyenv one) has python3-scipy.
 debian_python = find_program('/usr/bin/python3', required : false)

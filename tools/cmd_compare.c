@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "flexcms/dense.h"
 #include "flexcms/eig.h"
 #include "flexcms/io.h"
 #include "red_cli.h"
@@ -18,11 +19,14 @@ static const char help[] =
     "of the full model (sparse eigensolver) with those of the reduced model\n"
     "(dense), under the same boundary conditions: free, or with the DOFs of\n"
     "--fix removed from both (the model file's own constraints apply to both).\n"
-    "Prints mode, full Hz, reduced Hz, relative error and the MAC of the full\n"
-    "mode with the reduced mode expanded to the full mesh (u = T q; for\n"
-    "repeated frequencies, rigid-body modes included, the MAC is taken\n"
-    "against the full modes of the group).  By Rayleigh-Ritz every reduced\n"
-    "frequency is at or above the full one.\n"
+    "Each full mode is paired by shape with a reduced mode expanded to the full\n"
+    "mesh (u = T q): the pairs of highest MAC first, so that modes of close\n"
+    "frequencies that cross, or a reduced mode that is missing, do not compare\n"
+    "different shapes (for repeated frequencies, rigid-body modes included,\n"
+    "the MAC is taken against the full modes of the group).  Prints mode, full\n"
+    "Hz, reduced Hz, relative error, MAC and the reduced mode paired, marked *\n"
+    "when its number differs and ! when the MAC is below 0.9.  By Rayleigh-Ritz\n"
+    "the k-th reduced frequency is at or above the k-th full one.\n"
     "\n"
     "Options:\n"
     "  -i, --interface SPEC   interface DOFs (repeatable; see flexcms reduce)\n"
@@ -43,11 +47,23 @@ enum { MAXSPEC = 64, MAXSWEEP = 32, KMAX_DEFAULT = 20 };
 
 typedef struct cmp_state {
     const red_body *b;
+    const red_cb *cb;
+    const cholmod_sparse *M;  /* the full model's M (n equations)    */
+    size_t n;
     size_t nfull;            /* full modes computed                  */
     const double *lam_full;  /* nfull                                */
     size_t nrigid;
     unsigned char *bfixed;   /* nb: interface DOF fixed              */
+    const double *Xf;        /* n x K full modes, zero in fixed rows */
+    size_t *group;           /* K: first full mode of k's group of
+                                equal frequencies                    */
 } cmp_state;
+
+/* Below this MAC a full mode has no counterpart among the reduced ones. */
+#define MAC_LOW 0.9
+/* Reduced modes searched for each pairing, as a multiple of K: a crossed
+ * or missing mode is found among the next ones. */
+enum { PAIR_SPAN = 2, UNPAIRED = -1 };
 
 static double hz(double lambda) { return sqrt(fmax(lambda, 0.0)) / (2 * M_PI); }
 
@@ -56,6 +72,18 @@ static double rel_err(const cmp_state *s, size_t k, double lam_red)
 {
     if (k < s->nrigid) return NAN;
     return (hz(lam_red) - hz(s->lam_full[k])) / hz(s->lam_full[k]);
+}
+
+/* "reduced_index": the reduced mode (1 = lowest) paired with each full
+ * mode, null when there is none. */
+static void json_index(cli_json *j, const long *red, size_t K)
+{
+    cli_json_array(j, "reduced_index");
+    for (size_t k = 0; k < K; k++) {
+        if (red[k] == UNPAIRED) cli_json_num(j, NULL, NAN);
+        else cli_json_int(j, NULL, red[k] + 1);
+    }
+    cli_json_array_end(j);
 }
 
 /* Parses "N1,N2,..." into counts. */
@@ -71,6 +99,81 @@ static int parse_sweep(const char *arg, size_t *v, size_t *n)
         v[(*n)++] = (size_t)x;
     }
     return *n > 0;
+}
+
+/* Pairs the K full modes with the nred reduced modes Q ((nu rows, leading
+ * dimension nu) by mode shape: the reduced modes are expanded to the full
+ * mesh (u = T q) and the score of (full k, reduced j) is the MAC of u_j
+ * with k's group of equal frequencies (a repeated frequency's modes are
+ * any basis of its space, so only the group's span is comparable).  Pairs
+ * are taken greedily, the highest score first, so that crossed modes are
+ * matched by shape; within a group the chosen reduced modes keep their
+ * order.  red[k] is the reduced mode (UNPAIRED when there are fewer than
+ * K) and mac[k] its score. */
+static fx_code pair_modes(const cmp_state *s, const double *Q, size_t nu, size_t nred,
+                          size_t K, long *red, double *mac, fx_ctx *ctx)
+{
+    const size_t n = s->n, nall = s->b->n, R = nred < PAIR_SPAN * K ? nred : PAIR_SPAN * K;
+    for (size_t k = 0; k < K; k++) {
+        red[k] = UNPAIRED;
+        mac[k] = NAN;
+    }
+    if (R == 0) return FX_OK;
+    double *q = fx_calloc(ctx, nall * R, sizeof *q), *U = fx_malloc(ctx, n * R, sizeof *U);
+    double *MU = fx_malloc(ctx, n * R, sizeof *MU), *P = fx_malloc(ctx, K * R, sizeof *P);
+    double *score = fx_malloc(ctx, K * R, sizeof *score);
+    unsigned char *taken = fx_calloc(ctx, R, 1);
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto done;
+    for (size_t j = 0; j < R; j++) memcpy(q + j * nall, Q + j * nu, nu * sizeof *q);
+    if ((rc = red_cb_expand(s->cb, q, nall, R, U, n, ctx)) ||
+        (rc = fx_sparse_mult(s->M, 0, 1.0, U, n, 0.0, MU, n, R, ctx)))
+        goto done;
+    fx_dense_gemm(1, 0, K, R, n, 1.0, s->Xf, n, MU, n, 0.0, P, K);
+    for (size_t j = 0; j < R; j++) {
+        double den = 0;
+        for (size_t i = 0; i < n; i++) den += U[i + j * n] * MU[i + j * n];
+        for (size_t k = 0; k < K; k++) {
+            double num = 0;
+            for (size_t i = s->group[k]; i < K && s->group[i] == s->group[k]; i++)
+                num += P[i + j * K] * P[i + j * K];
+            score[k + j * K] = den > 0 ? num / den : 0;
+        }
+    }
+    const size_t npair = R < K ? R : K;
+    for (size_t p = 0; p < npair; p++) {
+        size_t bk = 0, bj = 0;
+        double best = -1;
+        for (size_t k = 0; k < K; k++) {
+            if (red[k] != UNPAIRED) continue;
+            for (size_t j = 0; j < R; j++)
+                if (!taken[j] && score[k + j * K] > best) {
+                    best = score[k + j * K];
+                    bk = k;
+                    bj = j;
+                }
+        }
+        red[bk] = (long)bj;
+        taken[bj] = 1;
+    }
+    /* Within a group the pairing is arbitrary: keep the reduced order. */
+    for (size_t k = 0; k < K; k++)
+        for (size_t i = k + 1; i < K && s->group[i] == s->group[k]; i++)
+            if (red[i] != UNPAIRED && (red[k] == UNPAIRED || red[i] < red[k])) {
+                const long t = red[k];
+                red[k] = red[i];
+                red[i] = t;
+            }
+    for (size_t k = 0; k < K; k++)
+        if (red[k] != UNPAIRED) mac[k] = score[k + (size_t)red[k] * K];
+done:
+    free(q);
+    free(U);
+    free(MU);
+    free(P);
+    free(score);
+    free(taken);
+    return rc;
 }
 
 static void svg_plot(const char *path, const cmp_state *s, const size_t *sweep, size_t nsweep,
@@ -226,8 +329,8 @@ int cmd_compare(int argc, char **argv)
     red_cb *cb = NULL;
     cholmod_sparse *Kf = NULL, *Mf = NULL;
     eig_result *full = NULL;
-    double *lam_r = NULL, *Q = NULL, *U = NULL, *MU = NULL, *Xf = NULL, *err = NULL;
-    double *sweep_hz = NULL, *mac = NULL;
+    double *lam_r = NULL, *Q = NULL, *Xf = NULL, *err = NULL, *sweep_hz = NULL, *mac = NULL;
+    long *red_idx = NULL;
     cmp_state s = {0};
     if (red_cli_load(path, &rd.ro, geometry, joints, njoints, &m, ctx)) goto done;
     if (red_select_dofs(m.sys, spec, nspec, "interface", &beq, &nb, ctx)) goto done;
@@ -311,53 +414,46 @@ int cmd_compare(int argc, char **argv)
     s.lam_full = full->lambda;
     s.nrigid = full->nrigid;
 
-    /* MAC: reduced modes expanded to the full mesh against the full modes,
-     * by groups of equal frequency (the rigid-body modes are one group). */
-    const size_t nu = nb + nmain, nall = b->n;
-    double *q = fx_calloc(ctx, nall * K, sizeof *q);
-    U = fx_malloc(ctx, n * K, sizeof *U);
-    MU = fx_malloc(ctx, n * K, sizeof *MU);
+    /* Full modes on the full mesh and their groups of equal frequency (the
+     * rigid-body modes are one group). */
     Xf = fx_calloc(ctx, n * K, sizeof *Xf);
-    mac = fx_malloc(ctx, K, sizeof *mac);
+    s.group = fx_malloc(ctx, K, sizeof *s.group);
+    red_idx = fx_malloc(ctx, K * (nsweep + 1), sizeof *red_idx);
+    mac = fx_malloc(ctx, K * (nsweep + 1), sizeof *mac);
     err = fx_malloc(ctx, K * (nsweep ? nsweep : 1), sizeof *err);
     sweep_hz = fx_malloc(ctx, K * (nsweep ? nsweep : 1), sizeof *sweep_hz);
-    if (!q || !U || !MU || !Xf || !mac || !err || !sweep_hz) {
-        free(q);
-        goto done;
-    }
-    for (size_t k = 0; k < K; k++)
-        for (size_t i = 0; i < nu; i++) q[i + k * nall] = Q[i + k * nu];
-    fx_code rc = red_cb_expand(cb, q, nall, K, U, n, ctx);
-    free(q);
-    if (rc || fx_sparse_mult(M0, 0, 1.0, U, n, 0.0, MU, n, K, ctx)) goto done;
+    if (!Xf || !s.group || !red_idx || !mac || !err || !sweep_hz) goto done;
     for (size_t k = 0; k < K; k++)
         for (size_t i = 0; i < nfree; i++) Xf[freeq[i] + k * n] = full->X[i + k * nfree];
     const double lam1 = s.nrigid < s.nfull ? s.lam_full[s.nrigid] : 1.0;
     for (size_t k = 0; k < K; k++) {
-        double num = 0, den = 0;
-        for (size_t i = 0; i < n; i++) den += U[i + k * n] * MU[i + k * n];
-        for (size_t j = 0; j < K; j++) {
-            const int same = (k < s.nrigid && j < s.nrigid) ||
-                             (k >= s.nrigid && j >= s.nrigid &&
-                              fabs(s.lam_full[j] - s.lam_full[k]) <=
-                                  1e-6 * fmax(s.lam_full[k], lam1));
-            if (!same) continue;
-            double p = 0;
-            for (size_t i = 0; i < n; i++) p += Xf[i + j * n] * MU[i + k * n];
-            num += p * p;
-        }
-        mac[k] = den > 0 ? num / den : NAN;
+        const int same = k > 0 && ((k < s.nrigid) ||
+                                   (k > s.nrigid && fabs(s.lam_full[k] - s.lam_full[k - 1]) <=
+                                                        1e-6 * fmax(s.lam_full[k], lam1)));
+        s.group[k] = same ? s.group[k - 1] : k;
     }
+    s.cb = cb;
+    s.M = M0;
+    s.n = n;
+    s.Xf = Xf;
+    if (pair_modes(&s, Q, nb + nmain, nred, K, red_idx, mac, ctx)) goto done;
 
     /* The sweep: the same reduction truncated to N modes (the nested bases
-     * of Rayleigh-Ritz). */
+     * of Rayleigh-Ritz), paired by shape in the same way. */
     for (size_t i = 0; i < nsweep; i++) {
         double *lw = NULL, *Qw = NULL;
         size_t nw = 0;
-        if (red_body_modes(b, sweep[i], s.bfixed, &nw, &lw, &Qw, ctx)) goto done;
+        long *ri = red_idx + (i + 1) * K;
+        if (red_body_modes(b, sweep[i], s.bfixed, &nw, &lw, &Qw, ctx) ||
+            pair_modes(&s, Qw, nb + sweep[i], nw, K, ri, mac + (i + 1) * K, ctx)) {
+            free(lw);
+            free(Qw);
+            goto done;
+        }
         for (size_t k = 0; k < K; k++) {
-            sweep_hz[k + i * K] = k < nw ? hz(lw[k]) : NAN;
-            err[k + i * K] = k < nw ? rel_err(&s, k, lw[k]) : NAN;
+            const int ok = ri[k] != UNPAIRED;
+            sweep_hz[k + i * K] = ok ? hz(lw[ri[k]]) : NAN;
+            err[k + i * K] = ok ? rel_err(&s, k, lw[ri[k]]) : NAN;
         }
         free(lw);
         free(Qw);
@@ -367,6 +463,20 @@ int cmd_compare(int argc, char **argv)
         if (failed) goto done;
     }
 
+    /* The main reduction's pairing: the reduced frequency of each full mode. */
+    size_t nreord = 0, nlow = 0;
+    double *rh = fx_malloc(ctx, K, sizeof *rh), *e0 = fx_malloc(ctx, K, sizeof *e0);
+    if (!rh || !e0) {
+        free(rh);
+        free(e0);
+        goto done;
+    }
+    for (size_t k = 0; k < K; k++) {
+        rh[k] = hz(lam_r[red_idx[k]]);
+        e0[k] = rel_err(&s, k, lam_r[red_idx[k]]);
+        nreord += red_idx[k] != (long)k;
+        nlow += !(mac[k] >= MAC_LOW);
+    }
     if (co.json) {
         cli_json j;
         cli_json_begin(&j, stdout);
@@ -375,25 +485,21 @@ int cmd_compare(int argc, char **argv)
         cli_json_int(&j, "nb", (long long)nb);
         cli_json_int(&j, "fixed", (long long)nfixed);
         cli_json_int(&j, "nm", (long long)nmain);
-        double *fh = fx_malloc(ctx, K, sizeof *fh), *rh = fx_malloc(ctx, K, sizeof *rh);
-        if (!fh || !rh) {
-            free(fh);
+        double *fh = fx_malloc(ctx, K, sizeof *fh);
+        if (!fh) {
             free(rh);
+            free(e0);
             goto done;
         }
-        for (size_t k = 0; k < K; k++) {
-            fh[k] = hz(s.lam_full[k]);
-            rh[k] = hz(lam_r[k]);
-        }
+        for (size_t k = 0; k < K; k++) fh[k] = hz(s.lam_full[k]);
         cli_json_nums(&j, "full_hz", fh, K);
         cli_json_nums(&j, "reduced_hz", rh, K);
-        double *e0 = fx_malloc(ctx, K, sizeof *e0);
-        if (e0) {
-            for (size_t k = 0; k < K; k++) e0[k] = rel_err(&s, k, lam_r[k]);
-            cli_json_nums(&j, "rel_error", e0, K);
-        }
-        free(e0);
+        cli_json_nums(&j, "rel_error", e0, K);
         cli_json_nums(&j, "mac", mac, K);
+        json_index(&j, red_idx, K);
+        cli_json_int(&j, "reordered", (long long)nreord);
+        cli_json_num(&j, "mac_low_below", MAC_LOW);
+        cli_json_int(&j, "mac_low", (long long)nlow);
         cli_json_int(&j, "rigid_modes", (long long)s.nrigid);
         if (nsweep) {
             cli_json_array(&j, "sweep");
@@ -402,6 +508,8 @@ int cmd_compare(int argc, char **argv)
                 cli_json_int(&j, "n_modes", (long long)sweep[i]);
                 cli_json_nums(&j, "reduced_hz", sweep_hz + i * K, K);
                 cli_json_nums(&j, "rel_error", err + i * K, K);
+                cli_json_nums(&j, "mac", mac + (i + 1) * K, K);
+                json_index(&j, red_idx + (i + 1) * K, K);
                 cli_json_object_end(&j);
             }
             cli_json_array_end(&j);
@@ -409,30 +517,40 @@ int cmd_compare(int argc, char **argv)
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
         free(fh);
-        free(rh);
     } else if (!co.quiet) {
         printf("%s: %zu DOFs (%zu fixed), interface %zu DOFs, %zu fixed-interface modes\n",
                path, n, nfixed, nb, nmain);
-        printf("  mode        full Hz     reduced Hz   rel. error     MAC\n");
+        printf("  mode        full Hz     reduced Hz   rel. error     MAC  reduced mode\n");
         for (size_t k = 0; k < K; k++) {
-            const double e = rel_err(&s, k, lam_r[k]);
-            printf("  %4zu  %13.6g  %13.6g  ", k + 1, hz(s.lam_full[k]), hz(lam_r[k]));
-            if (isnan(e)) printf("   (rigid)  ");
-            else printf("%11.3e  ", e);
-            printf("%7.5f\n", mac[k]);
+            printf("  %4zu  %13.6g  %13.6g  ", k + 1, hz(s.lam_full[k]), rh[k]);
+            if (isnan(e0[k])) printf("   (rigid)  ");
+            else printf("%11.3e  ", e0[k]);
+            printf("%7.5f  %5ld%s%s\n", mac[k], red_idx[k] + 1,
+                   red_idx[k] != (long)k ? " *" : "", mac[k] >= MAC_LOW ? "" : " !");
         }
+        if (nreord)
+            printf("  * paired by mode shape (MAC) with a reduced mode of another number: "
+                   "the modes cross, or one is missing\n");
+        if (nlow)
+            printf("  ! MAC below %g: no reduced mode has this shape (add fixed-interface "
+                   "modes or interface DOFs)\n", MAC_LOW);
         if (nsweep) {
-            printf("  relative error by fixed-interface modes:\n  mode ");
-            for (size_t i = 0; i < nsweep; i++) printf(" %10zu", sweep[i]);
+            printf("  relative error by fixed-interface modes (! MAC below %g):\n  mode ",
+                   MAC_LOW);
+            for (size_t i = 0; i < nsweep; i++) printf(" %10zu ", sweep[i]);
             printf("\n");
             for (size_t k = s.nrigid; k < K; k++) {
                 printf("  %4zu ", k + 1);
-                for (size_t i = 0; i < nsweep; i++) printf(" %10.3e", err[k + i * K]);
+                for (size_t i = 0; i < nsweep; i++)
+                    printf(" %10.3e%c", err[k + i * K],
+                           mac[k + (i + 1) * K] >= MAC_LOW || isnan(err[k + i * K]) ? ' ' : '!');
                 printf("\n");
             }
         }
         if (plot) printf("  plot written to %s\n", plot);
     }
+    free(rh);
+    free(e0);
     status = CLI_OK;
 done:
     if (status != CLI_OK) status = cli_fail("compare", ctx);
@@ -446,9 +564,9 @@ done:
     free(freeq);
     free(lam_r);
     free(Q);
-    free(U);
-    free(MU);
     free(Xf);
+    free(s.group);
+    free(red_idx);
     free(err);
     free(sweep_hz);
     free(mac);

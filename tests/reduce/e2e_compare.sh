@@ -24,7 +24,8 @@ assert err[0] < 1e-4 and all(m > 0.999 for m in mac[:5]), (err, mac)
 sw = d["sweep"]
 assert [s["n_modes"] for s in sw] == [0, 2, 4, 8, 16]
 for k in range(3):
-    e = [s["rel_error"][k] for s in sw]
+    # null: no reduced mode of that shape yet (paired by MAC)
+    e = [s["rel_error"][k] for s in sw if s["rel_error"][k] is not None]
     assert all(b <= a * (1 + 1e-9) for a, b in zip(e, e[1:])), e
 svg = ET.parse(sys.argv[2]).getroot()
 assert svg.tag.endswith("svg") and len(svg.findall("{http://www.w3.org/2000/svg}polyline")) >= 3
