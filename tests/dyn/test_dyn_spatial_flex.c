@@ -162,6 +162,30 @@ static red_body *bar_body(bar *b)
     return red_cb_take_body(b->cb);
 }
 
+/* The 0.4 x 0.02 x 0.03 m bar of nx x 2 x 2 elements (density 7850) with
+ * the interface A, B (x = 0, x = L on the centre line) and C (a side node
+ * at x = 0) and nmodes modes, and a pinned frame on A, B, C in fo; 0 (a
+ * failed check, b freed) on failure. */
+static int bar_abc(bar *b, int nx, double E, size_t nmodes, dyn_flex_opts *fo)
+{
+    b->nx = nx;
+    b->ny = b->nz = 2;
+    const long A = bar_id(b, 0, 1, 1), B = bar_id(b, nx, 1, 1), C = bar_id(b, 0, 2, 1);
+    char iface[128];
+    snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
+    if (!bar_build(b, 0.4, 0.02, 0.03, nx, 2, 2, E, 7850, 0, iface, nmodes)) {
+        dyn_test_step_failed(ctx);
+        bar_free(b);
+        return 0;
+    }
+    memset(fo, 0, sizeof *fo);
+    fo->ref = DYN_REF_PINNED;
+    fo->node_a = A;
+    fo->node_b = B;
+    fo->node_c = C;
+    return 1;
+}
+
 /* Brute force over the mesh at the body state (qb: R, p, q_f; vb): the
  * kinetic energy, linear momentum and angular momentum about the origin.
  * Bf (n x nf) is the body's elastic basis.  Only translational DOFs (a
@@ -245,27 +269,11 @@ static double urand(unsigned *s)
 static void test_mass_and_qv(void)
 {
     bar b;
-    const int nx = 6, ny = 2, nz = 2;
-    char iface[128];
-    b.nx = nx;
-    b.ny = ny;
-    b.nz = nz;
-    const long A = bar_id(&b, 0, 1, 1), B = bar_id(&b, nx, 1, 1), C = bar_id(&b, 0, 2, 1);
-    snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
-    if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e11, 7850, 0, iface, 6)) {
-        EXPECT(0);
-        dyn_test_step_failed(ctx);
-        bar_free(&b);
-        return;
-    }
+    dyn_flex_opts fo;
+    if (!bar_abc(&b, 6, 2.1e11, 6, &fo)) return;
     EXPECT(b.rb->have_field_mass);
     dyn_model *m = NULL;
     EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_PINNED;
-    fo.node_a = A;
-    fo.node_b = B;
-    fo.node_c = C;
     size_t body;
     red_body *rb = bar_body(&b);
     dyn_pose pose = {{0, 0, 0}, 0, {0}};
@@ -474,18 +482,9 @@ static void rigid_of(const red_body *rb, dyn_rigid *r)
 static void test_rigid_limit(void)
 {
     bar b;
-    const int nx = 4, ny = 2, nz = 2;
-    b.nx = nx;
-    b.ny = ny;
-    b.nz = nz;
-    const long A = bar_id(&b, 0, 1, 1), B = bar_id(&b, nx, 1, 1), C = bar_id(&b, 0, 2, 1);
-    char iface[128];
-    snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
-    if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e13, 7850, 0, iface, 4)) {
-        dyn_test_step_failed(ctx);
-        bar_free(&b);
-        return;
-    }
+    dyn_flex_opts fo;
+    if (!bar_abc(&b, 4, 2.1e13, 4, &fo)) return;
+    const long A = fo.node_a, B = fo.node_b;
     double xB[3] = {0.4, 0, 0};
     dyn_rigid rr;
     rigid_of(b.rb, &rr);
@@ -496,11 +495,6 @@ static void test_rigid_limit(void)
     size_t bf, br, p0, p1, q0, q1;
     EXPECT_OK(ctx, dyn_model_create(&mf, 3, ctx));
     EXPECT_OK(ctx, dyn_model_create(&mr, 3, ctx));
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_PINNED;
-    fo.node_a = A;
-    fo.node_b = B;
-    fo.node_c = C;
     red_body *rb = bar_body(&b);
     dyn_pose pose = {{0, 0, 0}, 0, {0}};
     const double z[3] = {0, 0, 0};
@@ -555,29 +549,14 @@ static void free_float_run(double h, double t_end, int conserve, double *dPr, do
                            double *f1, double *qmax)
 {
     bar b;
-    const int nx = 6, ny = 2, nz = 2;
-    b.nx = nx;
-    b.ny = ny;
-    b.nz = nz;
-    const long A = bar_id(&b, 0, 1, 1), B = bar_id(&b, nx, 1, 1), C = bar_id(&b, 0, 2, 1);
-    char iface[128];
-    snprintf(iface, sizeof iface, "%ld,%ld,%ld", A, B, C);
+    dyn_flex_opts fo;
     *dPr = *dHr = *dEr = INFINITY;
-    if (!bar_build(&b, 0.4, 0.02, 0.03, nx, ny, nz, 2.1e9, 7850, 0, iface, 6)) {
-        dyn_test_step_failed(ctx);
-        bar_free(&b);
-        return;
-    }
+    if (!bar_abc(&b, 6, 2.1e9, 6, &fo)) return;
+    fo.rediag = 1;
     dyn_model *m = NULL;
     dyn_sim *s = NULL;
     size_t body;
     EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_PINNED;
-    fo.node_a = A;
-    fo.node_b = B;
-    fo.node_c = C;
-    fo.rediag = 1;
     red_body *rb = bar_body(&b);
     dyn_pose pose = {{0.1, 0.2, 0.3}, 0, {0.9, 0.1, 0.3, -0.2}};
     EXPECT_OK(ctx, dyn_add_flexible(m, "bar", &rb, &fo, &pose, &body, ctx));
