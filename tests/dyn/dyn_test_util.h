@@ -1,15 +1,18 @@
 /* What the dynamics tests share: a failed step is a failed check (with
- * its message), never silent; classical RK4 and the yaw-pitch arm's
- * Lagrange equations as references; the four-bar of fourbar_ref.h as a
- * model. */
+ * its message), never silent; classical RK4, the yaw-pitch arm's Lagrange
+ * equations and the full FE static sag as references; the four-bar of
+ * fourbar_ref.h as a model. */
 #ifndef FLEXCMS_DYN_TEST_UTIL_H
 #define FLEXCMS_DYN_TEST_UTIL_H
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "flexcms/dyn.h"
+#include "flexcms/fe.h"
+#include "flexcms/sparse.h"
 #include "fourbar_ref.h"
 #include "fx_test.h"
 
@@ -106,6 +109,66 @@ typedef struct dyn_test_fb {
                                       (taken), NULL for a uniform rigid rod      */
     dyn_flex_opts fo[3];           /* of the flexible ones; joined at node_a, node_b */
 } dyn_test_fb;
+
+/* The full FE static displacement of sys under the gravity gb (body
+ * frame) with node clamp held: K_ii u_i = (M g)_i over every equation i but
+ * the clamp's, one Cholesky solve.  nd values (0 at the clamp); NULL, a
+ * failed check, on failure. */
+static inline double *dyn_test_static_sag(const fe_system *sys, long clamp, const double gb[3],
+                                          fx_ctx *ctx)
+{
+    const size_t nd = fe_system_ndof(sys);
+    double *gf = calloc(nd, sizeof *gf), *f = calloc(nd, sizeof *f), *fi = calloc(nd, sizeof *fi);
+    double *u = calloc(nd, sizeof *u);
+    fx_idx *keep = calloc(nd, sizeof *keep);
+    cholmod_sparse *Kii = NULL;
+    fx_chol *F = NULL;
+    size_t ni = 0;
+    int ok = gf && f && fi && u && keep;
+    for (size_t e = 0; ok && e < nd; e++) {
+        const int c = fe_system_dof_comp(sys, e);
+        if (c <= 3) gf[e] = gb[c - 1];
+        if (fe_system_dof_node(sys, e) != clamp) keep[ni++] = (fx_idx)e;
+    }
+    ok = ok && fx_sparse_mult(fe_system_M(sys), 0, 1.0, gf, nd, 0.0, f, nd, 1, ctx) == FX_OK;
+    for (size_t k = 0; ok && k < ni; k++) fi[k] = f[keep[k]];
+    ok = ok &&
+         fx_sparse_submatrix(fe_system_K(sys), keep, (fx_idx)ni, keep, (fx_idx)ni, &Kii, ctx) ==
+             FX_OK &&
+         fx_chol_create(&F, Kii, "K_ii", NULL, ctx) == FX_OK &&
+         fx_chol_solve(F, fi, ni, 1, ctx) == FX_OK;
+    for (size_t k = 0; ok && k < ni; k++) u[keep[k]] = fi[k];
+    fx_chol_destroy(&F, ctx);
+    fx_sparse_free(&Kii, ctx);
+    free(gf);
+    free(f);
+    free(fi);
+    free(keep);
+    if (!ok) {
+        char b[1200];
+        fprintf(stderr, "static FE solution: %s\n",
+                fx_status_format(fx_ctx_status(ctx), b, sizeof b));
+        fx_test_fails++;
+        fx_ctx_clear(ctx);
+        free(u);
+        return NULL;
+    }
+    return u;
+}
+
+/* Options of a flexible body clamped at node, critically damped in every
+ * mode (it comes to rest in its static deflection). */
+static inline dyn_flex_opts dyn_test_clamped_critical(long node)
+{
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_CLAMPED;
+    fo.node_a = node;
+    fo.rediag = 1;
+    fo.damping = DYN_DAMP_MODAL;
+    fo.zeta[0] = 1.0;
+    fo.nzeta = 1;
+    return fo;
+}
 
 /* Options of a flexible link with a pinned frame from node 1 to node_b,
  * rediagonalised, nmodes elastic modes (0: all). */

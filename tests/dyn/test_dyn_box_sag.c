@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "dyn_test_util.h"
 #include "flexcms/dyn.h"
 #include "flexcms/fe.h"
 #include "flexcms/reduce.h"
@@ -44,12 +45,10 @@ int main(int argc, char **argv)
     fe_model *fm = NULL;
     fe_system *sys = NULL;
     red_cb *cb = NULL;
-    fx_idx *beq = NULL, *ridx = NULL, *keep = NULL;
+    fx_idx *beq = NULL, *ridx = NULL;
     size_t nb = 0, nrec = 0;
     long ja = 0, jb = 0, wall = 0;
-    double *gf = NULL, *f = NULL, *fi = NULL;
-    cholmod_sparse *Kii = NULL;
-    fx_chol *F = NULL;
+    double *ufe = NULL;
     dyn_model *m = NULL;
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, fe_model_read(msh, &ro, &fm, ctx));
@@ -93,29 +92,14 @@ int main(int argc, char **argv)
 
     /* the full FE static solution, body frame */
     const size_t nd = fe_system_ndof(sys);
-    gf = calloc(nd, sizeof *gf);
-    f = calloc(nd, sizeof *f);
-    fi = calloc(nd, sizeof *fi);
-    keep = calloc(nd, sizeof *keep);
-    size_t ni = 0;
-    for (size_t e = 0; e < nd; e++) {
-        const int c = fe_system_dof_comp(sys, e);
-        if (c <= 3) gf[e] = gb[c - 1];
-        if (fe_system_dof_node(sys, e) != ja) keep[ni++] = (fx_idx)e;
-    }
-    EXPECT_OK(ctx, fx_sparse_mult(fe_system_M(sys), 0, 1.0, gf, nd, 0.0, f, nd, 1, ctx));
-    for (size_t k = 0; k < ni; k++) fi[k] = f[keep[k]];
-    EXPECT_OK(ctx, fx_sparse_submatrix(fe_system_K(sys), keep, (fx_idx)ni, keep, (fx_idx)ni,
-                                       &Kii, ctx));
-    if (Kii) EXPECT_OK(ctx, fx_chol_create(&F, Kii, "K_ii", NULL, ctx));
-    if (F) EXPECT_OK(ctx, fx_chol_solve(F, fi, ni, 1, ctx));
+    ufe = dyn_test_static_sag(sys, ja, gb, ctx);
     double uB[3] = {0, 0, 0}, uW[3] = {0, 0, 0};
-    for (size_t k = 0; k < ni; k++) {
-        const long node = fe_system_dof_node(sys, (size_t)keep[k]);
-        const int c = fe_system_dof_comp(sys, (size_t)keep[k]);
+    for (size_t e = 0; ufe && e < nd; e++) {
+        const long node = fe_system_dof_node(sys, e);
+        const int c = fe_system_dof_comp(sys, e);
         if (c > 3) continue;
-        if (node == jb) uB[c - 1] = fi[k];
-        if (node == wall) uW[c - 1] = fi[k];
+        if (node == jb) uB[c - 1] = ufe[e];
+        if (node == wall) uW[c - 1] = ufe[e];
     }
     const double *xa = NULL;
     for (size_t i = 0; i < fe_model_nnodes(fm); i++)
@@ -125,13 +109,7 @@ int main(int argc, char **argv)
     red_body *rb = red_cb_take_body(cb);
     size_t body, pg, pa, pb;
     EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_CLAMPED;
-    fo.node_a = ja;
-    fo.rediag = 1;
-    fo.damping = DYN_DAMP_MODAL;
-    fo.zeta[0] = 1.0;
-    fo.nzeta = 1;
+    const dyn_flex_opts fo = dyn_test_clamped_critical(ja);
     dyn_pose pose = {{0.2, 0.1, 0.5}, 0, {e4[0], e4[1], e4[2], e4[3]}};
     double xg[3];
     for (int i = 0; i < 3; i++)
@@ -155,13 +133,7 @@ int main(int argc, char **argv)
     double x0[3], x[3];
     dyn_point_position(s, pb, x0);
     const double t_end = 8.0 / f1;
-    while (dyn_sim_time(s) < t_end - 1e-12)
-        if (dyn_sim_step(s, t_end, ctx)) {
-            char buf[1200];
-            fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
-            fx_test_fails++;
-            break;
-        }
+    dyn_test_advance(s, t_end, ctx);
     dyn_point_position(s, pb, x);
     double eB = 0.0, nB = 0.0, eW = 0.0, nW = 0.0, uw[3] = {0, 0, 0}, sagB[3];
     for (int i = 0; i < 3; i++) sagB[i] = A[i] * uB[0] + A[i + 3] * uB[1] + A[i + 6] * uB[2];
@@ -195,12 +167,7 @@ int main(int argc, char **argv)
 done:
     dyn_sim_destroy(&s);
     dyn_model_destroy(&m);
-    fx_chol_destroy(&F, ctx);
-    fx_sparse_free(&Kii, ctx);
-    free(gf);
-    free(f);
-    free(fi);
-    free(keep);
+    free(ufe);
     free(beq);
     free(ridx);
     red_cb_destroy(&cb, ctx);

@@ -958,51 +958,24 @@ static void test_static_sag(int rbe3)
     double gb[3];
     for (int i = 0; i < 3; i++) gb[i] = A[3 * i] * g[0] + A[3 * i + 1] * g[1] + A[3 * i + 2] * g[2];
     /* the full FE static solution in the body frame */
-    const size_t nd = b.nd;
-    double *gf = calloc(nd, sizeof *gf), *f = calloc(nd, sizeof *f), *fi = calloc(nd, sizeof *fi);
-    fx_idx *keep = calloc(nd, sizeof *keep);
-    size_t ni = 0;
-    for (size_t e = 0; e < nd; e++) {
-        const int c = fe_system_dof_comp(b.sys, e);
-        if (c <= 3) gf[e] = gb[c - 1];
-        if (fe_system_dof_node(b.sys, e) != ja) keep[ni++] = (fx_idx)e;
-    }
-    cholmod_sparse *Kii = NULL;
-    fx_chol *F = NULL;
     double ufe[3] = {0, 0, 0}, umid[3] = {0, 0, 0};
-    EXPECT_OK(ctx, fx_sparse_mult(fe_system_M(b.sys), 0, 1.0, gf, nd, 0.0, f, nd, 1, ctx));
-    for (size_t k = 0; k < ni; k++) fi[k] = f[keep[k]];
-    EXPECT_OK(ctx, fx_sparse_submatrix(fe_system_K(b.sys), keep, (fx_idx)ni, keep, (fx_idx)ni,
-                                       &Kii, ctx));
-    if (Kii) EXPECT_OK(ctx, fx_chol_create(&F, Kii, "K_ii", NULL, ctx));
-    if (F) EXPECT_OK(ctx, fx_chol_solve(F, fi, ni, 1, ctx));
-    for (size_t k = 0; k < ni; k++) {
-        const long nd_ = fe_system_dof_node(b.sys, (size_t)keep[k]);
-        const int c = fe_system_dof_comp(b.sys, (size_t)keep[k]);
-        if (nd_ == tip) ufe[c - 1] = fi[k];
-        if (nd_ == mid) umid[c - 1] = fi[k];
+    double *u = dyn_test_static_sag(b.sys, ja, gb, ctx);
+    for (size_t e = 0; u && e < b.nd; e++) {
+        const long nd_ = fe_system_dof_node(b.sys, e);
+        const int c = fe_system_dof_comp(b.sys, e);
+        if (nd_ == tip) ufe[c - 1] = u[e];
+        if (nd_ == mid) umid[c - 1] = u[e];
     }
+    free(u);
     double sag_fe[3];
     for (int i = 0; i < 3; i++) sag_fe[i] = A[i] * ufe[0] + A[i + 3] * ufe[1] + A[i + 6] * ufe[2];
-    fx_chol_destroy(&F, ctx);
-    fx_sparse_free(&Kii, ctx);
-    free(gf);
-    free(f);
-    free(fi);
-    free(keep);
 
     /* the flexible body, clamped at JA, critically damped in every mode */
     dyn_model *m = NULL;
     dyn_sim *s = NULL;
     size_t body, pg, pj, pt;
     EXPECT_OK(ctx, dyn_model_create(&m, 3, ctx));
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_CLAMPED;
-    fo.node_a = ja;
-    fo.rediag = 1;
-    fo.damping = DYN_DAMP_MODAL;
-    fo.zeta[0] = 1.0;
-    fo.nzeta = 1;
+    const dyn_flex_opts fo = dyn_test_clamped_critical(ja);
     red_body *rb = bar_body(&b);
     const double xj[3] = {0, 0, 0};
     dyn_pose pose = {{0, 0, 0}, 0, {e4[0], e4[1], e4[2], e4[3]}};
@@ -1021,12 +994,7 @@ static void test_static_sag(int rbe3)
     double x0[3], x[3];
     if (!s) goto done;
     dyn_point_position(s, pt, x0);
-    const double t_end = 8.0 / f1;   /* e^-50 of the first mode's start */
-    while (dyn_sim_time(s) < t_end - 1e-12)
-        if (dyn_sim_step(s, t_end, ctx)) {
-            dyn_test_step_failed(ctx);
-            break;
-        }
+    dyn_test_advance(s, 8.0 / f1, ctx);   /* e^-50 of the first mode's start */
     dyn_point_position(s, pt, x);
     double err = 0.0, nfe = 0.0;
     for (int i = 0; i < 3; i++) {
