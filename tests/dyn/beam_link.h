@@ -13,6 +13,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "flexcms/dense.h"
@@ -29,6 +30,61 @@ typedef struct link_props {
  * largest entry), of the last link built. */
 static double beam_link_mass_check, beam_link_S_check;
 
+/* The link's mesh: nel Euler-Bernoulli elements along x from 0 to L (node
+ * ids 1..nel+1), planar (dim 2) or in space (dim 3: Iy = 5 I, so no
+ * degenerate bending pairs, local y = global y); NULL on failure. */
+static inline fe_model *beam_link_mesh(const link_props *p, int dim, fx_ctx *ctx)
+{
+    fe_model *m = NULL;
+    const double l = p->L / p->nel;
+    int im, is, ok = fe_model_create(&m, dim, ctx) == FX_OK;
+    for (int k = 0; ok && k <= p->nel; k++)
+        ok = fe_model_add_node(m, k + 1, k * l, 0, 0, ctx) == FX_OK;
+    fe_material mat = {"link", p->E, 0.3, p->rho};
+    ok = ok && fe_model_add_material(m, &mat, &im, ctx) == FX_OK;
+    fe_section sec = {0};
+    strcpy(sec.name, "link");
+    sec.kind = FE_SEC_BEAM;
+    sec.material = im;
+    sec.area = p->A;
+    sec.Iz = p->I;
+    sec.Iy = dim == 3 ? 5 * p->I : p->I;
+    sec.J = 2 * p->I;
+    sec.orient[1] = dim == 3;
+    ok = ok && fe_model_add_section(m, &sec, &is, ctx) == FX_OK;
+    for (int e = 0; ok && e < p->nel; e++) {
+        const long nodes[2] = {e + 1, e + 2};
+        ok = fe_model_add_element(m, e + 1, FE_BEAM2, nodes, is, ctx) == FX_OK;
+    }
+    if (!ok) fe_model_destroy(&m);
+    return m;
+}
+
+/* The body of the beam mesh m (nodes 1..nn along it) reduced with all
+ * DOFs of both end nodes as the interface and the options ro; NULL on
+ * failure. */
+static inline red_body *beam_ends_body(const fe_model *m, int nn, const red_opts *ro,
+                                       fx_ctx *ctx)
+{
+    fe_system *sys = NULL;
+    red_cb *cb = NULL;
+    red_body *body = NULL;
+    fx_idx *beq = NULL;
+    size_t nb = 0;
+    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
+    char spec[64];
+    snprintf(spec, sizeof spec, "1,%d", nn);
+    const char *specs[1] = {spec};
+    if (!fe_assemble(m, &ao, &sys, ctx) &&
+        !red_select_dofs(sys, specs, 1, "interface", &beq, &nb, ctx) &&
+        !red_cb_create(&cb, sys, beq, nb, ro, ctx))
+        body = red_cb_take_body(cb);
+    free(beq);
+    red_cb_destroy(&cb, ctx);
+    fe_system_destroy(&sys, ctx);
+    return body;
+}
+
 static red_body *beam_link(const link_props *p, fx_ctx *ctx)
 {
     fe_model *m = NULL;
@@ -40,24 +96,7 @@ static red_body *beam_link(const link_props *p, fx_ctx *ctx)
     double *I = NULL, *U = NULL, *G = NULL, *tmp = NULL, *Sq = NULL, *Md = NULL;
     const int nn = p->nel + 1;
     const double l = p->L / p->nel;
-    if (fe_model_create(&m, 2, ctx)) goto done;
-    for (int k = 0; k < nn; k++)
-        if (fe_model_add_node(m, k + 1, k * l, 0, 0, ctx)) goto done;
-    fe_material mat = {"link", p->E, 0.3, p->rho};
-    int im, is;
-    if (fe_model_add_material(m, &mat, &im, ctx)) goto done;
-    fe_section sec = {0};
-    strcpy(sec.name, "link");
-    sec.kind = FE_SEC_BEAM;
-    sec.material = im;
-    sec.area = p->A;
-    sec.Iz = sec.Iy = p->I;
-    sec.J = 2 * p->I;
-    if (fe_model_add_section(m, &sec, &is, ctx)) goto done;
-    for (int e = 0; e < p->nel; e++) {
-        const long nodes[2] = {e + 1, e + 2};
-        if (fe_model_add_element(m, e + 1, FE_BEAM2, nodes, is, ctx)) goto done;
-    }
+    if (!(m = beam_link_mesh(p, 2, ctx))) goto done;
     fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
     if (fe_assemble(m, &ao, &sys, ctx)) goto done;
     char spec[64];

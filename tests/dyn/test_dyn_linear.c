@@ -577,28 +577,13 @@ static int beam3_mesh(fe_model *m, const beam3 *b, long id0, const double x0[3],
 static red_body *beam3_link(const beam3 *b, size_t nmodes)
 {
     fe_model *m = NULL;
-    fe_system *sys = NULL;
-    red_cb *cb = NULL;
     red_body *body = NULL;
-    fx_idx *beq = NULL;
-    size_t nb = 0;
     const double o[3] = {0, 0, 0}, ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0};
-    if (fe_model_create(&m, 3, ctx) || !beam3_mesh(m, b, 1, o, ex, ey, 1)) goto done;
-    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
-    if (fe_assemble(m, &ao, &sys, ctx)) goto done;
-    char spec[64];
-    snprintf(spec, sizeof spec, "1,%d", b->nel + 1);
-    const char *specs[1] = {spec};
-    if (red_select_dofs(sys, specs, 1, "interface", &beq, &nb, ctx)) goto done;
     red_opts ro = {0};
     ro.nmodes = nmodes;
-    if (red_cb_create(&cb, sys, beq, nb, &ro, ctx)) goto done;
-    body = red_cb_take_body(cb);
-done:
+    if (!fe_model_create(&m, 3, ctx) && beam3_mesh(m, b, 1, o, ex, ey, 1))
+        body = beam_ends_body(m, b->nel + 1, &ro, ctx);
     if (fx_ctx_code(ctx)) report();
-    free(beq);
-    red_cb_destroy(&cb, ctx);
-    fe_system_destroy(&sys, ctx);
     fe_model_destroy(&m);
     return body;
 }

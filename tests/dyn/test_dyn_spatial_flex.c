@@ -651,47 +651,10 @@ static void test_free_floating(void)
  * ends, every fixed-interface mode below fmax_hz. */
 static red_body *beam_link3(const link_props *p, double fmax_hz)
 {
-    fe_model *m = NULL;
-    fe_system *sys = NULL;
-    red_cb *cb = NULL;
-    red_body *body = NULL;
-    fx_idx *beq = NULL;
-    size_t nb = 0;
-    const int nn = p->nel + 1;
-    if (fe_model_create(&m, 3, ctx)) goto done;
-    for (int k = 0; k < nn; k++)
-        if (fe_model_add_node(m, k + 1, k * p->L / p->nel, 0, 0, ctx)) goto done;
-    fe_material mat = {"link", p->E, 0.3, p->rho};
-    int im, is;
-    if (fe_model_add_material(m, &mat, &im, ctx)) goto done;
-    fe_section sec = {0};
-    strcpy(sec.name, "link");
-    sec.kind = FE_SEC_BEAM;
-    sec.material = im;
-    sec.area = p->A;
-    sec.Iz = p->I;
-    sec.Iy = 5 * p->I;
-    sec.J = 2 * p->I;
-    sec.orient[1] = 1.0;
-    if (fe_model_add_section(m, &sec, &is, ctx)) goto done;
-    for (int e = 0; e < p->nel; e++) {
-        const long nodes[2] = {e + 1, e + 2};
-        if (fe_model_add_element(m, e + 1, FE_BEAM2, nodes, is, ctx)) goto done;
-    }
-    fe_assemble_opts ao = {FE_MASS_CONSISTENT, 0, NULL};
-    if (fe_assemble(m, &ao, &sys, ctx)) goto done;
-    char spec[64];
-    snprintf(spec, sizeof spec, "1,%d", nn);
-    const char *specs[1] = {spec};
-    if (red_select_dofs(sys, specs, 1, "interface", &beq, &nb, ctx)) goto done;
+    fe_model *m = beam_link_mesh(p, 3, ctx);
     red_opts ro = {0};
     ro.fmax_hz = fmax_hz;
-    if (red_cb_create(&cb, sys, beq, nb, &ro, ctx)) goto done;
-    body = red_cb_take_body(cb);
-done:
-    free(beq);
-    red_cb_destroy(&cb, ctx);
-    fe_system_destroy(&sys, ctx);
+    red_body *body = m ? beam_ends_body(m, p->nel + 1, &ro, ctx) : NULL;
     fe_model_destroy(&m);
     return body;
 }
