@@ -26,6 +26,13 @@ if debian_python.found()
     suite : 'interop', timeout : 120)
 endif
 
+rsvg_convert = find_program('rsvg-convert', required : false)
+if debian_python.found() and rsvg_convert.found()
+  test('compare_plot', sh, args : [files('e2e/compare_plot.sh'), flexcms_exe,
+    debian_python.full_path(), rsvg_convert.full_path(),
+    meson.current_source_dir() / 'reduce' / 'data' / 'beam_free.inp'], suite : 'interop')
+endif
+
 valgrind = find_program('valgrind', required : false)
 if valgrind.found()
   test('valgrind_cli_inspect', valgrind,

@@ -11,6 +11,7 @@
 #include "flexcms/eig.h"
 #include "flexcms/io.h"
 #include "red_cli.h"
+#include "run.h"
 
 static const char help[] =
     "Usage: flexcms compare [OPTIONS] MODEL --interface SPEC (-n N | --fmax HZ)\n"
@@ -176,74 +177,34 @@ done:
     return rc;
 }
 
-static void svg_plot(const char *path, const cmp_state *s, const size_t *sweep, size_t nsweep,
-                     const double *err, size_t K, fx_ctx *ctx, int *failed)
+/* The sweep's |relative error| of each elastic mode against the mode count,
+ * log scale (a mode without a counterpart at a count has no point there). */
+static fx_code sweep_plot(const char *path, const cmp_state *s, const size_t *sweep,
+                          size_t nsweep, const double *err, size_t K, fx_ctx *ctx)
 {
-    fx_ofile *of = NULL;
-    if (fx_ofile_open(&of, path, ctx)) {
-        *failed = 1;
-        return;
-    }
-    FILE *fp = fx_ofile_stream(of);
-    const double W = 640, H = 420, x0 = 70, y0 = 30, pw = 430, ph = 330;
-    double lo = INFINITY, hi = -INFINITY;
-    size_t nmin = sweep[0], nmax = sweep[0];
-    for (size_t i = 0; i < nsweep; i++) {
-        nmin = sweep[i] < nmin ? sweep[i] : nmin;
-        nmax = sweep[i] > nmax ? sweep[i] : nmax;
-        for (size_t k = s->nrigid; k < K; k++) {
-            const double e = fabs(err[k + i * K]);
-            if (e > 0 && isfinite(e)) {
-                lo = fmin(lo, log10(e));
-                hi = fmax(hi, log10(e));
-            }
+    const size_t ns = K - s->nrigid;
+    double *x = fx_malloc(ctx, nsweep, sizeof *x), *y = fx_malloc(ctx, ns * nsweep, sizeof *y);
+    char(*label)[48] = fx_malloc(ctx, ns, sizeof *label);
+    run_series *ser = fx_malloc(ctx, ns, sizeof *ser);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!rc) {
+        for (size_t i = 0; i < nsweep; i++) x[i] = (double)sweep[i];
+        for (size_t m = 0; m < ns; m++) {
+            const size_t k = s->nrigid + m;
+            for (size_t i = 0; i < nsweep; i++) y[i + m * nsweep] = fabs(err[k + i * K]);
+            snprintf(label[m], sizeof label[m], "mode %zu (%.4g Hz)", k + 1,
+                     hz(s->lam_full[k]));
+            ser[m] = (run_series){label[m], y + m * nsweep};
         }
+        rc = run_svg_plot(path, "frequency error against fixed-interface modes",
+                          "fixed-interface modes", "|relative frequency error|", x, nsweep,
+                          ser, ns, 1, ctx);
     }
-    if (!isfinite(lo)) lo = -16, hi = 0;
-    lo = floor(lo);
-    hi = ceil(hi);
-    if (hi <= lo) hi = lo + 1;
-    const double span = nmax > nmin ? (double)(nmax - nmin) : 1;
-#define PX(n) (x0 + pw * ((double)(n) - (double)nmin) / span)
-#define PY(l) (y0 + ph * (hi - (l)) / (hi - lo))
-    fprintf(fp, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" "
-            "font-family=\"sans-serif\" font-size=\"12\">\n", W, H);
-    fprintf(fp, "<title>flexcms compare: frequency error against fixed-interface modes</title>\n");
-    fprintf(fp, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" "
-            "stroke=\"black\"/>\n", x0, y0, pw, ph);
-    for (double l = lo; l <= hi + 1e-9; l += 1) {
-        fprintf(fp, "<line x1=\"%g\" y1=\"%.1f\" x2=\"%g\" y2=\"%.1f\" stroke=\"#ddd\"/>\n", x0,
-                PY(l), x0 + pw, PY(l));
-        fprintf(fp, "<text x=\"%g\" y=\"%.1f\" text-anchor=\"end\">1e%g</text>\n", x0 - 5,
-                PY(l) + 4, l);
-    }
-    for (size_t i = 0; i < nsweep; i++)
-        fprintf(fp, "<text x=\"%.1f\" y=\"%g\" text-anchor=\"middle\">%zu</text>\n",
-                PX(sweep[i]), y0 + ph + 16, sweep[i]);
-    fprintf(fp, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">fixed-interface modes</text>\n",
-            x0 + pw / 2, y0 + ph + 34);
-    fprintf(fp, "<text transform=\"translate(16 %g) rotate(-90)\" text-anchor=\"middle\">"
-            "|relative frequency error|</text>\n", y0 + ph / 2);
-    static const char *const colour[8] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
-                                          "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-    for (size_t k = s->nrigid; k < K; k++) {
-        const char *c = colour[(k - s->nrigid) % 8];
-        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"1.5\" points=\"", c);
-        for (size_t i = 0; i < nsweep; i++) {
-            const double e = fabs(err[k + i * K]);
-            fprintf(fp, "%.1f,%.1f ", PX(sweep[i]), PY(e > 0 ? fmax(log10(e), lo) : lo));
-        }
-        fprintf(fp, "\"/>\n");
-        const double ly = y0 + 14 * (double)(k - s->nrigid) + 8;
-        fprintf(fp, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"%s\" "
-                "stroke-width=\"2\"/>\n", x0 + pw + 15, ly, x0 + pw + 35, ly, c);
-        fprintf(fp, "<text x=\"%g\" y=\"%g\">mode %zu (%.4g Hz)</text>\n", x0 + pw + 40,
-                ly + 4, k + 1, hz(s->lam_full[k]));
-    }
-#undef PX
-#undef PY
-    fprintf(fp, "</svg>\n");
-    if (fx_ofile_commit(&of, ctx)) *failed = 1;
+    free(x);
+    free(y);
+    free(label);
+    free(ser);
+    return rc;
 }
 
 int cmd_compare(int argc, char **argv)
@@ -322,7 +283,7 @@ int cmd_compare(int argc, char **argv)
         return CLI_FAILED;
     }
     cli_common_apply(&co, ctx);
-    int status = CLI_FAILED, failed = 0;
+    int status = CLI_FAILED;
     red_cli_model m = {0};
     fx_idx *beq = NULL, *feq = NULL, *freeq = NULL;
     size_t nb = 0, nf = 0;
@@ -458,10 +419,7 @@ int cmd_compare(int argc, char **argv)
         free(lw);
         free(Qw);
     }
-    if (plot) {
-        svg_plot(plot, &s, sweep, nsweep, err, K, ctx, &failed);
-        if (failed) goto done;
-    }
+    if (plot && sweep_plot(plot, &s, sweep, nsweep, err, K, ctx)) goto done;
 
     /* The main reduction's pairing: the reduced frequency of each full mode. */
     size_t nreord = 0, nlow = 0;

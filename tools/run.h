@@ -1,5 +1,6 @@
 /* flexcms run: the pipeline file (docs/run.md), its stages and its report.
- * Internal to tools/ (cmd_run.c, run_plan.c, run_report.c). */
+ * Internal to tools/ (cmd_run.c, run_plan.c, run_report.c; cmd_compare.c
+ * plots with run_svg_plot). */
 #ifndef FLEXCMS_RUN_H
 #define FLEXCMS_RUN_H
 

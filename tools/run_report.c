@@ -1,5 +1,6 @@
 /* flexcms run: the results of a pipeline as report.md, results.json, CSV
  * tables and SVG plots, from the stages' --json outputs. */
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -180,13 +181,65 @@ static void svg_text(FILE *fp, double x, double y, const char *anchor, const cha
     fputs("</text>\n", fp);
 }
 
+static const char *const plot_colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                          "#9467bd", "#8c564b"};
+/* every second series dashed, so that curves that coincide stay visible,
+ * and the next six the other way round: twelve series look different */
+static const char *plot_dash(size_t k)
+{
+    return (k + k / 6) % 2 ? " stroke-dasharray=\"7,5\"" : "";
+}
+
+/* Width of s at 12 px sans-serif, from above: em widths of DejaVu Sans (the
+ * widest common face; browsers' Helvetica and Arial are narrower) by class
+ * of character. */
+static double text_px(const char *s)
+{
+    double em = 0;
+    for (; *s; s++)
+        em += strchr("mwMW", *s)                 ? 1.0
+              : isupper((unsigned char)*s)       ? 0.8
+              : strchr(" .,:;'|!()[]ijlft-", *s) ? 0.42
+                                                 : 0.64;
+    return 12 * em;
+}
+
+enum { LEGEND_ROW = 18 };   /* px between legend rows */
+
+/* The legend in rows between x0 and x1, wrapped where a label would pass x1;
+ * drawn with its first row at y (fp not NULL).  Returns the row count. */
+static size_t svg_legend(FILE *fp, const run_series *s, size_t nser, double x0, double x1,
+                         double y)
+{
+    size_t rows = 1;
+    double lx = x0;
+    for (size_t k = 0; k < nser; k++) {
+        const double w = 27 + text_px(s[k].label);
+        if (lx > x0 && lx + w > x1) {
+            rows++;
+            lx = x0;
+        }
+        if (fp) {
+            const double ly = y + LEGEND_ROW * (double)(rows - 1);
+            fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" "
+                    "stroke=\"%s\" stroke-width=\"2\"%s/>\n", lx, lx + 22, ly, ly,
+                    plot_colour[k % 6], plot_dash(k));
+            svg_text(fp, lx + 27, ly + 4, "start", "", s[k].label);
+        }
+        lx += w + 16;
+    }
+    return rows;
+}
+
 fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
                      const char *ylabel, const double *x, size_t n, const run_series *s,
                      size_t nser, int logy, fx_ctx *ctx)
 {
-    static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                         "#9467bd", "#8c564b"};
-    const double W = 640, H = 400, L = 80, R = 20, T = 56, B = 55;
+    const double W = 640, L = 80, R = 20, B = 55;
+    /* the legend above the frame, never over the curves: the frame moves
+     * down by the legend's extra rows and keeps its height */
+    const double extra = LEGEND_ROW * (double)(svg_legend(NULL, s, nser, L + 4, W - R, 0) - 1);
+    const double T = 56 + extra, H = 400 + extra;
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(x[i])) continue;
@@ -249,11 +302,8 @@ fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
         else snprintf(lab, sizeof lab, "%g", fabs(v) < 1e-12 * dy ? 0.0 : v / pow(10, ypow));
         svg_text(fp, L - 6, PY(v) + 4, "end", "", lab);
     }
-    double lx = L + 4;
     for (size_t k = 0; k < nser; k++) {
-        const char *c = colour[k % 6];
-        /* the second series dashed: curves that coincide stay visible */
-        const char *dash = k % 2 ? " stroke-dasharray=\"7,5\"" : "";
+        const char *c = plot_colour[k % 6], *dash = plot_dash(k);
         fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%s\"%s points=\"", c,
                 k % 2 ? "2" : "1.5", dash);
         for (size_t i = 0; i < n; i++) {
@@ -268,13 +318,8 @@ fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
             fprintf(fp, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", PX(x[i]),
                     PY(logy ? log10(v) : v), c);
         }
-        /* the legend: one row above the frame, never over the curves */
-        const double ly = T - 10;
-        fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
-                "stroke-width=\"2\"%s/>\n", lx, lx + 22, ly, ly, c, dash);
-        svg_text(fp, lx + 27, ly + 4, "start", "", s[k].label);
-        lx += 27 + 6.4 * (double)strlen(s[k].label) + 16;   /* ~6.4 px per character at 12 px */
     }
+    svg_legend(fp, s, nser, L + 4, W - R, 46);
 #undef PX
 #undef PY
     fputs("</svg>\n", fp);
