@@ -76,6 +76,28 @@ static inline void dyn_test_arm_rhs(const void *p, double t, const double *y, do
     dy[3] = (tau2 + 0.5 * dM * y[2] * y[2] - r->m2 * r->g * r->c2 * c) / M22;
 }
 
+/* Joins body b of m to the ground by a joint "name" of type jt (axis: its
+ * direction or NULL) between the ground point "name.0" at the origin and
+ * b's point "name.1" at its frame origin; *j (may be NULL) the joint.  0,
+ * the status printed, on failure. */
+static inline int dyn_test_pin(dyn_model *m, size_t b, dyn_joint_type jt, const char *name,
+                               const double *axis, size_t *j, fx_ctx *ctx)
+{
+    const double z[3] = {0, 0, 0};
+    char n0[64], n1[64];
+    snprintf(n0, sizeof n0, "%s.0", name);
+    snprintf(n1, sizeof n1, "%s.1", name);
+    size_t p0, p1;
+    if (dyn_add_point(m, 0, n0, z, &p0, ctx) || dyn_add_point(m, b, n1, z, &p1, ctx) ||
+        dyn_add_joint(m, jt, name, p0, p1, axis, j, ctx)) {
+        char buf[1200];
+        fprintf(stderr, "pin %s: %s\n", name, fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+        fx_ctx_clear(ctx);
+        return 0;
+    }
+    return 1;
+}
+
 /* A simulation of m with step h and rho_inf, the other options default;
  * NULL (a failed check) if m does not assemble. */
 static inline dyn_sim *dyn_test_sim(dyn_model *m, double h, double rho_inf, fx_ctx *ctx)

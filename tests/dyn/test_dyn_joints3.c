@@ -36,11 +36,9 @@ static dyn_model *wheel(double J, size_t *jt)
     if (dyn_model_create(&m, 3, ctx)) return NULL;
     dyn_rigid r = {2.0, {0, 0, 0}, 0.0, {0.7 * J, 0.6 * J, J, 0, 0, 0}};
     dyn_pose pose = {{0, 0, 0}, 0.0, {1, 0, 0, 0}};
-    size_t b, p0, p1;
-    int ok = dyn_add_rigid(m, "wheel", &r, &pose, &b, ctx) == FX_OK;
-    ok &= dyn_add_point(m, 0, "O", Z3, &p0, ctx) == FX_OK;
-    ok &= dyn_add_point(m, b, "hub", Z3, &p1, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "hinge", p0, p1, EZ, jt, ctx) == FX_OK;
+    size_t b;
+    int ok = dyn_add_rigid(m, "wheel", &r, &pose, &b, ctx) == FX_OK &&
+             dyn_test_pin(m, b, DYN_REVOLUTE, "hinge", EZ, jt, ctx);
     if (!ok) dyn_model_destroy(&m);
     return m;
 }
@@ -193,11 +191,9 @@ static void test_universal(void)
     const double qa[4] = {cos(t10 / 2), sin(t10 / 2), 0, 0}, qb[4] = {cos(t20 / 2), 0, sin(t20 / 2), 0};
     dyn_pose pose = {{0, 0, 0}, 0.0,
                      {qa[0] * qb[0], qa[1] * qb[0], qa[0] * qb[2], qa[1] * qb[2]}};
-    size_t b, p0, p1, j;
+    size_t b, j;
     EXPECT_OK(ctx, dyn_add_rigid(m, "rod", &r, &pose, &b, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, 0, "O", Z3, &p0, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, b, "pivot", Z3, &p1, ctx));
-    EXPECT_OK(ctx, dyn_add_joint(m, DYN_UNIVERSAL, "U", p0, p1, EX, &j, ctx));
+    EXPECT(dyn_test_pin(m, b, DYN_UNIVERSAL, "U", EX, &j, ctx));
     EXPECT_OK(ctx, dyn_joint_axis2(m, j, EY, ctx));
     const double w0[3] = {w10, 0, 0};
     EXPECT_OK(ctx, dyn_body_initial_velocity(m, b, Z3, w0, ctx));
@@ -370,14 +366,13 @@ static void test_point_mass(void)
     dyn_rigid r = {ms, {l / 2, 0, 0}, 0.0, {1e-4, Ic, Ic, 0, 0, 0}};
     const double an = -M_PI / 2 + a0;
     dyn_pose pose = {{0, 0, 0}, 0.0, {cos(an / 2), 0, 0, sin(an / 2)}};
-    size_t b, p0, p1, tip, j;
+    size_t b, p0 = 0, tip, j;
     const double e[3] = {l, 0, 0};
     EXPECT_OK(ctx, dyn_add_rigid(m, "rod", &r, &pose, &b, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, 0, "O", Z3, &p0, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, b, "pivot", Z3, &p1, ctx));
+    EXPECT(dyn_test_pin(m, b, DYN_REVOLUTE, "R", EZ, &j, ctx));
+    EXPECT(dyn_point_find(m, "R.0", &p0));
     EXPECT_OK(ctx, dyn_add_point(m, b, "tip", e, &tip, ctx));
     EXPECT_OK(ctx, dyn_add_point_mass(m, tip, M, ctx));
-    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "R", p0, p1, EZ, &j, ctx));
     EXPECT_OK(ctx, dyn_joint_posed(m, j, a0, ctx));
     const double gv[3] = {0, -g, 0};
     dyn_set_gravity(m, gv);
@@ -405,11 +400,9 @@ static void test_fixed_reaction(void)
     if (!m) return;
     dyn_rigid r = {ms, {L / 2, 0, 0}, 0.0, {1e-3, 0.2, 0.2, 0, 0, 0}};
     dyn_pose pose = {{0, 0, 0}, 0.0, {1, 0, 0, 0}};
-    size_t b, p0, p1, j;
+    size_t b, j;
     EXPECT_OK(ctx, dyn_add_rigid(m, "arm", &r, &pose, &b, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, 0, "O", Z3, &p0, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, b, "root", Z3, &p1, ctx));
-    EXPECT_OK(ctx, dyn_add_joint(m, DYN_FIXED, "F", p0, p1, NULL, &j, ctx));
+    EXPECT(dyn_test_pin(m, b, DYN_FIXED, "F", NULL, &j, ctx));
     const double tipx[3] = {L, 0, 0};
     size_t tip;
     EXPECT_OK(ctx, dyn_add_point(m, b, "tip", tipx, &tip, ctx));

@@ -74,14 +74,11 @@ static dyn_model *pendulum(int dim, double mass, double l, double Jc, double Ja,
     if (dyn_model_create(&m, dim, ctx)) return NULL;
     dyn_rigid r = {mass, {0, -l, 0}, Jc, {Jc, Ja, Jc, 0, 0, 0}};
     dyn_pose pose = {{0, 0, 0}, angle, {cos(angle / 2), 0, 0, sin(angle / 2)}};
-    size_t b, p0, p1;
-    const double z[3] = {0, 0, 0}, ax[3] = {0, 0, 1};
-    const double g[3] = {0, -gacc, 0};
-    int ok = dyn_add_rigid(m, "bob", &r, &pose, &b, ctx) == FX_OK;
-    ok &= dyn_add_point(m, 0, "O", z, &p0, ctx) == FX_OK;
-    ok &= dyn_add_point(m, b, "bob.O", z, &p1, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, jt, "pivot", p0, p1, jt == DYN_REVOLUTE && dim == 3 ? ax : NULL,
-                        NULL, ctx) == FX_OK;
+    size_t b;
+    const double ax[3] = {0, 0, 1}, g[3] = {0, -gacc, 0};
+    int ok = dyn_add_rigid(m, "bob", &r, &pose, &b, ctx) == FX_OK &&
+             dyn_test_pin(m, b, jt, "pivot", jt == DYN_REVOLUTE && dim == 3 ? ax : NULL, NULL,
+                          ctx);
     dyn_set_gravity(m, g);
     if (!ok) {
         report();
@@ -168,15 +165,13 @@ static dyn_model *spring_link(double mass, double len, double k, double c, doubl
     if (dyn_model_create(&m, 2, ctx)) return NULL;
     dyn_rigid r = {mass, {len / 2, 0, 0}, mass * len * len / 12, {0}};
     dyn_pose p = {{0, 0, 0}, pose, {0}};
-    size_t b, p0, p1, j;
-    const double z[3] = {0, 0, 0}, g[3] = {0, gy, 0};
+    size_t b, j;
+    const double g[3] = {0, gy, 0};
     char torque[128];
     snprintf(torque, sizeof torque, "-%.17g*(q - %.17g) - %.17g*qd", k, q0, c);
-    int ok = dyn_add_rigid(m, "link", &r, &p, &b, ctx) == FX_OK;
-    ok &= dyn_add_point(m, 0, "O", z, &p0, ctx) == FX_OK;
-    ok &= dyn_add_point(m, b, "link.O", z, &p1, ctx) == FX_OK;
-    ok &= dyn_add_joint(m, DYN_REVOLUTE, "J", p0, p1, NULL, &j, ctx) == FX_OK;
-    ok &= dyn_drive_force(m, j, torque, "test", ctx) == FX_OK;
+    int ok = dyn_add_rigid(m, "link", &r, &p, &b, ctx) == FX_OK &&
+             dyn_test_pin(m, b, DYN_REVOLUTE, "J", NULL, &j, ctx) &&
+             dyn_drive_force(m, j, torque, "test", ctx) == FX_OK;
     dyn_set_gravity(m, g);
     if (!ok) {
         report();

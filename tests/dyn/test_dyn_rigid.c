@@ -81,12 +81,9 @@ static void test_pendulum(void)
      * body frame at the pivot, x-axis along the rod */
     dyn_rigid r = {2.0, {L, 0, 0}, 0.0, {0}};
     dyn_pose pose = {{0, 0, 0}, -M_PI / 2 + th0, {0}};
-    size_t b, p0, p1, j;
-    const double z[3] = {0, 0, 0};
+    size_t b, j;
     EXPECT_OK(ctx, dyn_add_rigid(m, "bob", &r, &pose, &b, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, 0, "pivot", z, &p0, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, b, "hinge", z, &p1, ctx));
-    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "hinge", p0, p1, NULL, &j, ctx));
+    EXPECT(dyn_test_pin(m, b, DYN_REVOLUTE, "hinge", NULL, &j, ctx));
     const double gv[3] = {0, -g, 0};
     dyn_set_gravity(m, gv);
     dyn_sim *s = dyn_test_sim(m, 1e-3, 1.0, ctx);

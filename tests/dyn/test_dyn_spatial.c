@@ -276,13 +276,11 @@ static void conical_pendulum(int halves)
     dyn_rigid r = {mh, {lh / 2, 0, 0}, 0.0,
                    {halves ? Ia / 2 : Ia, mh * lh * lh / 12, mh * lh * lh / 12, 0, 0, 0}};
     dyn_pose pose = {{0, 0, 0}, 0.0, {cos(ang / 2), 0, sin(ang / 2), 0}};
-    size_t b, b2, p0, p1, pm, p2, tip;
+    size_t b, b2, pm, p2, tip;
     const double z[3] = {0, 0, 0}, e[3] = {lh, 0, 0};
     const double w0[3] = {0, 0, W}, gv[3] = {0, 0, -g};
     EXPECT_OK(ctx, dyn_add_rigid(m, "rod", &r, &pose, &b, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, 0, "O", z, &p0, ctx));
-    EXPECT_OK(ctx, dyn_add_point(m, b, "pivot", z, &p1, ctx));
-    EXPECT_OK(ctx, dyn_add_joint(m, DYN_SPHERICAL, "S", p0, p1, NULL, NULL, ctx));
+    EXPECT(dyn_test_pin(m, b, DYN_SPHERICAL, "S", NULL, NULL, ctx));
     EXPECT_OK(ctx, dyn_body_initial_velocity(m, b, z, w0, ctx));
     if (halves) {
         /* the second half turned by 1 rad about the rod: its x axis is the same */
