@@ -47,9 +47,13 @@ static void report(void)
     fx_ctx_clear(ctx);
 }
 
-/* Simulation of m (assembled, not stepped) and its linearisation. */
+/* Simulation of m (assembled, not stepped) and its linearisation; NULL, a
+ * failed check, if m is NULL (not built) or either fails. */
 static dyn_linear *linearize(dyn_model *m, int equilibrium, dyn_sim **ps)
 {
+    if (ps) *ps = NULL;
+    EXPECT(m != NULL);
+    if (!m) return NULL;
     dyn_opts o;
     dyn_opts_default(&o);
     dyn_sim *s = NULL;
@@ -60,6 +64,7 @@ static dyn_linear *linearize(dyn_model *m, int equilibrium, dyn_sim **ps)
     if (dyn_sim_create(&s, m, &o, ctx) || dyn_linearize(s, &lo, &l, ctx)) report();
     if (ps) *ps = s;
     else dyn_sim_destroy(&s);
+    EXPECT(l != NULL);
     return l;
 }
 
@@ -94,8 +99,7 @@ static void test_pendulums(void)
     const double Jrod = mass * (2 * l) * (2 * l) / 12;
     for (int dim = 2; dim <= 3; dim++) {
         dyn_model *m = pendulum(dim, mass, l, 0.0, 0.0, DYN_REVOLUTE, 0.0);
-        dyn_linear *lin = m ? linearize(m, 0, NULL) : NULL;
-        EXPECT(lin != NULL);
+        dyn_linear *lin = linearize(m, 0, NULL);
         if (lin) {
             EXPECT_EQ_INT(lin->nmodes, 1);
             EXPECT_NEAR(lin->freq_hz[0], f_point, 1e-8, 0.0);
@@ -110,8 +114,7 @@ static void test_pendulums(void)
         dyn_model_destroy(&m);
         /* compound: uniform rod 2l, centre of mass at l */
         m = pendulum(dim, mass, l, Jrod, 1e-3, DYN_REVOLUTE, 0.0);
-        lin = m ? linearize(m, 0, NULL) : NULL;
-        EXPECT(lin != NULL);
+        lin = linearize(m, 0, NULL);
         if (lin) EXPECT_NEAR(lin->freq_hz[0], f_rod, 1e-8, 0.0);
         if (lin) fprintf(stderr, "rod pendulum dim %d: %.10f Hz vs sqrt(3g/2L)/2pi %.10f Hz\n",
                          dim, lin->freq_hz[0], f_rod);
@@ -119,8 +122,7 @@ static void test_pendulums(void)
         dyn_model_destroy(&m);
         /* displaced by 0.4 rad: the equilibrium search brings it back */
         m = pendulum(dim, mass, l, Jrod, 1e-3, DYN_REVOLUTE, 0.4);
-        lin = m ? linearize(m, 1, NULL) : NULL;
-        EXPECT(lin != NULL);
+        lin = linearize(m, 1, NULL);
         if (lin) {
             EXPECT_NEAR(lin->freq_hz[0], f_rod, 1e-8, 0.0);
             EXPECT(lin->eq_iters >= 2);
@@ -130,8 +132,7 @@ static void test_pendulums(void)
         dyn_linear_destroy(&lin);
         /* without it: the frozen pose, flagged by the residual */
         const size_t nw = fx_ctx_nwarnings(ctx);
-        lin = m ? linearize(m, 0, NULL) : NULL;
-        EXPECT(lin != NULL);
+        lin = linearize(m, 0, NULL);
         if (lin) {
             EXPECT(lin->residual > 0.1);
             EXPECT(fx_ctx_nwarnings(ctx) == nw + 1);
@@ -141,8 +142,7 @@ static void test_pendulums(void)
     }
     /* spherical joint: two swings at the compound frequency, a free spin */
     dyn_model *m = pendulum(3, mass, l, Jrod, 1e-3, DYN_SPHERICAL, 0.0);
-    dyn_linear *lin = m ? linearize(m, 0, NULL) : NULL;
-    EXPECT(lin != NULL);
+    dyn_linear *lin = linearize(m, 0, NULL);
     if (lin) {
         EXPECT_EQ_INT(lin->nmodes, 3);
         EXPECT_NEAR(lin->freq_hz[0], 0.0, 0.0, 1e-5);
@@ -184,8 +184,7 @@ static void test_torsion_spring(void)
 {
     const double mass = 1.5, len = 0.8, k = 40.0, c = 0.3, J = mass * len * len / 3;
     dyn_model *m = spring_link(mass, len, k, c, 0.0, 0.0, 0.0);
-    dyn_linear *lin = m ? linearize(m, 0, NULL) : NULL;
-    EXPECT(lin != NULL);
+    dyn_linear *lin = linearize(m, 0, NULL);
     const double w = sqrt(k / J), zeta = c / (2 * sqrt(k * J));
     if (lin) {
         EXPECT_NEAR(lin->freq_hz[0], w / (2 * M_PI), 1e-8, 0.0);
@@ -205,8 +204,7 @@ static void test_torsion_spring(void)
     const double w2 = (k - mga * sin(qs)) / J;
     m = spring_link(mass, len, k, 0.0, q0, 0.1, -gacc);
     dyn_sim *s = NULL;
-    lin = m ? linearize(m, 1, &s) : NULL;
-    EXPECT(lin != NULL);
+    lin = linearize(m, 1, &s);
     if (lin) {
         EXPECT_NEAR(lin->q[2], qs, 1e-10, 0.0);
         EXPECT_NEAR(lin->freq_hz[0], sqrt(w2) / (2 * M_PI), 1e-8, 0.0);
@@ -263,8 +261,7 @@ static void test_fourbar(void)
     const double w2 = -(Qp - Qm) / (2 * e) / I, fref = sqrt(w2) / (2 * M_PI);
     dyn_model *m = fourbar(&f, a2s + 0.15, 0);
     dyn_sim *s = NULL;
-    dyn_linear *lin = m ? linearize(m, 1, &s) : NULL;
-    EXPECT(lin != NULL);
+    dyn_linear *lin = linearize(m, 1, &s);
     if (lin) {
         size_t jA;
         EXPECT(dyn_joint_find(m, "A1", &jA));
