@@ -1,6 +1,7 @@
 /* The mechanism model: bodies, points, joints, drivers, forces, gauges. */
 #include <math.h>
 #include <matheval.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -110,44 +111,41 @@ void dyn_model_destroy(dyn_model **pm)
     *pm = NULL;
 }
 
-int dyn_body_find(const dyn_model *m, const char *name, size_t *body)
+/* The index of the record called name among n records of size sz whose
+ * name (a char array) is at offset off: bodies, points, joints, gauges. */
+static int find_named(const void *recs, size_t n, size_t sz, size_t off, const char *name,
+                      size_t *index)
 {
-    for (size_t i = 0; i < m->nbodies; i++)
-        if (!strcmp(m->bodies[i].name, name)) {
-            *body = i;
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp((const char *)recs + i * sz + off, name)) {
+            *index = i;
             return 1;
         }
     return 0;
+}
+
+int dyn_body_find(const dyn_model *m, const char *name, size_t *body)
+{
+    return find_named(m->bodies, m->nbodies, sizeof *m->bodies, offsetof(dyn__body, name), name,
+                      body);
 }
 
 int dyn_point_find(const dyn_model *m, const char *name, size_t *point)
 {
-    for (size_t i = 0; i < m->npoints; i++)
-        if (!strcmp(m->points[i].name, name)) {
-            *point = i;
-            return 1;
-        }
-    return 0;
+    return find_named(m->points, m->npoints, sizeof *m->points, offsetof(dyn__point, name),
+                      name, point);
 }
 
 int dyn_joint_find(const dyn_model *m, const char *name, size_t *joint)
 {
-    for (size_t i = 0; i < m->njoints; i++)
-        if (!strcmp(m->joints[i].name, name)) {
-            *joint = i;
-            return 1;
-        }
-    return 0;
+    return find_named(m->joints, m->njoints, sizeof *m->joints, offsetof(dyn__joint, name),
+                      name, joint);
 }
 
 int dyn_gauge_find(const dyn_model *m, const char *name, size_t *gauge)
 {
-    for (size_t i = 0; i < m->ngauges; i++)
-        if (!strcmp(m->gauges[i].name, name)) {
-            *gauge = i;
-            return 1;
-        }
-    return 0;
+    return find_named(m->gauges, m->ngauges, sizeof *m->gauges, offsetof(dyn__gauge, name),
+                      name, gauge);
 }
 
 size_t dyn_model_nbodies(const dyn_model *m) { return m->nbodies; }
