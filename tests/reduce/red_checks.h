@@ -41,4 +41,22 @@ static inline void check_field_rigid(const red_body *b, int na)
     free(tb);
 }
 
+/* The mass, centre and inertia about the corner of b against those of
+ * the plate [0,L] x [0,W] at z = 0 of mass m and thickness t: J_xx = m
+ * (W^2/3 + t^2/12), J_yy = m (L^2/3 + t^2/12) (the t^2 terms the shell's
+ * rotary inertia), J_zz = m (L^2 + W^2) / 3 + m t^2 / 12 (the drilling
+ * rotation gets the same), J_xy = -m L W / 4. */
+static inline void check_plate_inertia(const red_body *b, double mass, double L, double W,
+                                       double t)
+{
+    EXPECT_NEAR(b->mass, mass, 1e-12, 0);
+    EXPECT_NEAR(b->first_moment[0] / mass, L / 2, 1e-12, 0);
+    EXPECT_NEAR(b->first_moment[1] / mass, W / 2, 1e-12, 0);
+    EXPECT_NEAR(b->first_moment[2], 0, 0, 1e-15);
+    EXPECT_NEAR(b->inertia[0], mass * (W * W / 3 + t * t / 12), 1e-11, 0);
+    EXPECT_NEAR(b->inertia[4], mass * (L * L / 3 + t * t / 12), 1e-11, 0);
+    EXPECT_NEAR(b->inertia[8], mass * (L * L + W * W) / 3 + mass * t * t / 12, 1e-11, 0);
+    EXPECT_NEAR(b->inertia[3], -mass * L * W / 4, 1e-11, 0);
+}
+
 #endif

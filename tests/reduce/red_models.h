@@ -63,6 +63,38 @@ static inline fe_model *hex_bar(int nx, int ny, int nz, double a, double b, doub
     return m;
 }
 
+/* Node id of grid point (i, j) of a plate strip with nx elements along x. */
+static inline long strip_id(int nx, int i, int j)
+{
+    return 1 + i + (nx + 1) * j;
+}
+
+/* The aluminium S4 plate strip [0,L] x [0,W] at z = 0, nx x ny elements,
+ * thickness t, density rho. */
+static inline fe_model *s4_strip(int nx, int ny, double L, double W, double t, double rho,
+                                 fx_ctx *ctx)
+{
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
+    fe_material mat = {.name = "al", .E = 7e10, .nu = 0.33, .rho = rho};
+    int imat = -1, isec = -1;
+    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
+    fe_section sec = {.name = "plate", .kind = FE_SEC_SHELL, .material = imat, .thickness = t};
+    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &isec, ctx));
+    for (int j = 0; j <= ny; j++)
+        for (int i = 0; i <= nx; i++)
+            EXPECT_OK(ctx, fe_model_add_node(m, strip_id(nx, i, j), L * i / nx, W * j / ny, 0,
+                                             ctx));
+    long eid = 1;
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++) {
+            const long n[4] = {strip_id(nx, i, j), strip_id(nx, i + 1, j),
+                               strip_id(nx, i + 1, j + 1), strip_id(nx, i, j + 1)};
+            EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_S4, n, isec, ctx));
+        }
+    return m;
+}
+
 /* A chain of nel bars along x (UX only): node k+1 at x = k h; element e
  * has stiffness k0 (1 + 0.1 e) and mass m0 (1 + 0.05 e), consistent. */
 static inline fe_system *chain_system(fe_model **geo, int nel, double h, double k0, double m0,

@@ -276,29 +276,14 @@ done:
 }
 
 enum { SX = 12, SY = 3 };
-static long sid(int i, int j) { return 1 + i + (SX + 1) * j; }
+static long sid(int i, int j) { return strip_id(SX, i, j); }
 
 static void test_shell(fx_ctx *ctx)
 {
     const double L = 0.6, W = 0.1, t = 0.004, rho = 2700;
-    fe_model *m = NULL;
+    fe_model *m = s4_strip(SX, SY, L, W, t, rho, ctx);
     red_cb *cb = NULL;
     fe_system *sys = NULL;
-    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
-    fe_material mat = {.name = "al", .E = 7e10, .nu = 0.33, .rho = rho};
-    int imat = -1, isec = -1;
-    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
-    fe_section sec = {.name = "plate", .kind = FE_SEC_SHELL, .material = imat, .thickness = t};
-    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &isec, ctx));
-    for (int j = 0; j <= SY; j++)
-        for (int i = 0; i <= SX; i++)
-            EXPECT_OK(ctx, fe_model_add_node(m, sid(i, j), L * i / SX, W * j / SY, 0, ctx));
-    long eid = 1;
-    for (int j = 0; j < SY; j++)
-        for (int i = 0; i < SX; i++) {
-            const long n[4] = {sid(i, j), sid(i + 1, j), sid(i + 1, j + 1), sid(i, j + 1)};
-            EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_S4, n, isec, ctx));
-        }
     /* Each end's ring: its first two columns of nodes (an edge alone is
      * collinear: the RBE3 fit could not take a rotation about it). */
     long ea[2 * (SY + 1)], eb[2 * (SY + 1)];
@@ -316,15 +301,7 @@ static void test_shell(fx_ctx *ctx)
     if (!sys) goto done;
     const red_body *b = reduce_and_bound(sys, ja, &cb, ctx);
     if (!b) goto done;
-    const double mass = rho * t * L * W;
-    EXPECT_NEAR(b->mass, mass, 1e-12, 0);
-    EXPECT_NEAR(b->first_moment[0] / mass, L / 2, 1e-12, 0);
-    EXPECT_NEAR(b->first_moment[1] / mass, W / 2, 1e-12, 0);
-    EXPECT_NEAR(b->first_moment[2], 0, 0, 1e-15);
-    EXPECT_NEAR(b->inertia[0], mass * (W * W / 3 + t * t / 12), 1e-11, 0);
-    EXPECT_NEAR(b->inertia[4], mass * (L * L / 3 + t * t / 12), 1e-11, 0);
-    EXPECT_NEAR(b->inertia[8], mass * (L * L + W * W) / 3 + mass * t * t / 12, 1e-11, 0);
-    EXPECT_NEAR(b->inertia[3], -mass * L * W / 4, 1e-11, 0);
+    check_plate_inertia(b, rho * t * L * W, L, W, t);
     EXPECT(b->check_rigid_residual < 1e-10);
     EXPECT(b->check_mass_rel < 1e-12);
     EXPECT(b->check_com_rel < 1e-10);

@@ -12,32 +12,18 @@
 #include "flexcms/reduce.h"
 #include "fx_test.h"
 #include "red_checks.h"
+#include "red_models.h"
 
 enum { NX = 24, NY = 4 };
 
-static long nid(int i, int j) { return 1 + i + (NX + 1) * j; }
+static long nid(int i, int j) { return strip_id(NX, i, j); }
 
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
     const double L = 0.6, W = 0.1, t = 0.004, rho = 2700;
-    fe_model *m = NULL;
-    EXPECT_OK(ctx, fe_model_create(&m, 3, ctx));
-    fe_material mat = {.name = "al", .E = 7e10, .nu = 0.33, .rho = rho};
-    int imat = -1, isec = -1;
-    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &imat, ctx));
-    fe_section sec = {.name = "plate", .kind = FE_SEC_SHELL, .material = imat, .thickness = t};
-    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &isec, ctx));
-    for (int j = 0; j <= NY; j++)
-        for (int i = 0; i <= NX; i++)
-            EXPECT_OK(ctx, fe_model_add_node(m, nid(i, j), L * i / NX, W * j / NY, 0, ctx));
-    long eid = 1;
-    for (int j = 0; j < NY; j++)
-        for (int i = 0; i < NX; i++) {
-            const long n[4] = {nid(i, j), nid(i + 1, j), nid(i + 1, j + 1), nid(i, j + 1)};
-            EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_S4, n, isec, ctx));
-        }
+    fe_model *m = s4_strip(NX, NY, L, W, t, rho, ctx);
     long ea[NY + 1], eb[NY + 1];
     for (int j = 0; j <= NY; j++) {
         ea[j] = nid(0, j);
@@ -62,15 +48,7 @@ int main(void)
     EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
     if (!cb) return fx_test_done("red_shell");
     const red_body *b = red_cb_body(cb);
-    const double mass = rho * t * L * W;
-    EXPECT_NEAR(b->mass, mass, 1e-12, 0);
-    EXPECT_NEAR(b->first_moment[0] / mass, L / 2, 1e-12, 0);
-    EXPECT_NEAR(b->first_moment[1] / mass, W / 2, 1e-12, 0);
-    EXPECT_NEAR(b->first_moment[2], 0, 0, 1e-15);
-    EXPECT_NEAR(b->inertia[0], mass * (W * W / 3 + t * t / 12), 1e-11, 0);
-    EXPECT_NEAR(b->inertia[4], mass * (L * L / 3 + t * t / 12), 1e-11, 0);
-    EXPECT_NEAR(b->inertia[8], mass * (L * L + W * W) / 3 + mass * t * t / 12, 1e-11, 0);
-    EXPECT_NEAR(b->inertia[3], -mass * L * W / 4, 1e-11, 0);
+    check_plate_inertia(b, rho * t * L * W, L, W, t);
     EXPECT(b->check_rigid_residual < 1e-10);
     EXPECT(b->check_rigid_repro < 1e-8);
     EXPECT(b->check_mass_rel < 1e-12);
