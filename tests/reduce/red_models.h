@@ -272,6 +272,27 @@ static inline double rel_diff(const double *A, size_t lda, const double *B, size
     return d / s;
 }
 
+/* Eigenvalues of (K, M), n x n dense (leading dimensions), with the
+ * flagged rows and columns removed; returns the size left. */
+static inline size_t fixed_eigs(size_t n, const double *K, size_t ldk, const double *M,
+                                size_t ldm, const int *fixed, double *w, fx_ctx *ctx)
+{
+    size_t *keep = malloc(n * sizeof *keep), m = 0;
+    for (size_t k = 0; k < n; k++)
+        if (!fixed[k]) keep[m++] = k;
+    double *a = malloc(m * m * sizeof *a), *b = malloc(m * m * sizeof *b);
+    for (size_t j = 0; j < m; j++)
+        for (size_t i = 0; i < m; i++) {
+            a[i + j * m] = K[keep[i] + keep[j] * ldk];
+            b[i + j * m] = M[keep[i] + keep[j] * ldm];
+        }
+    EXPECT_OK(ctx, fx_dense_sygv(m, a, m, b, m, w, ctx));
+    free(keep);
+    free(a);
+    free(b);
+    return m;
+}
+
 /* Eigenvalues of the dense pencil (A, B), n x n (copies). */
 static inline void dense_eigs(size_t n, const double *A, size_t lda, const double *B, size_t ldb,
                        double *w, fx_ctx *ctx)

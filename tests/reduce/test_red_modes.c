@@ -15,26 +15,6 @@
 
 static const beam_props steel = {2.1e11, 1e-4, 1e-8, 7850};
 
-/* Eigenvalues of (K, M) with the listed equations removed (dense). */
-static void fixed_eigs(size_t n, const double *K, size_t ldk, const double *M, size_t ldm,
-                       const int *fixed, double *w, size_t *nfree, fx_ctx *ctx)
-{
-    size_t *keep = malloc(n * sizeof *keep), m = 0;
-    for (size_t k = 0; k < n; k++)
-        if (!fixed[k]) keep[m++] = k;
-    double *a = malloc(m * m * sizeof *a), *b = malloc(m * m * sizeof *b);
-    for (size_t j = 0; j < m; j++)
-        for (size_t i = 0; i < m; i++) {
-            a[i + j * m] = K[keep[i] + keep[j] * ldk];
-            b[i + j * m] = M[keep[i] + keep[j] * ldm];
-        }
-    EXPECT_OK(ctx, fx_dense_sygv(m, a, m, b, m, w, ctx));
-    *nfree = m;
-    free(keep);
-    free(a);
-    free(b);
-}
-
 static void test_exact_and_bounds(fx_ctx *ctx)
 {
     fe_model *geo = NULL;
@@ -53,8 +33,7 @@ static void test_exact_and_bounds(fx_ctx *ctx)
     int *fixf = calloc(n, sizeof *fixf), fixr[64] = {0};
     for (size_t k = 0; k < 3; k++) fixf[k] = 1;
     double *wf = malloc(n * sizeof *wf), wr[64];
-    size_t nff = 0, nfr = 0;
-    fixed_eigs(n, Kd, n, Md, n, fixf, wf, &nff, ctx);
+    fixed_eigs(n, Kd, n, Md, n, fixf, wf, ctx);
 
     /* Every interior mode: exact.  Free-free here (3 rigid modes). */
     red_opts o = {.nmodes = n - nb};
@@ -66,9 +45,8 @@ static void test_exact_and_bounds(fx_ctx *ctx)
         EXPECT(b->check_ortho < 1e-10);
         double *we = malloc(n * sizeof *we);
         int none[64] = {0};
-        size_t m1 = 0, m2 = 0;
-        fixed_eigs(n, Kd, n, Md, n, none, we, &m1, ctx);
-        fixed_eigs(b->n, b->K, b->n, b->M, b->n, none, wr, &m2, ctx);
+        fixed_eigs(n, Kd, n, Md, n, none, we, ctx);
+        fixed_eigs(b->n, b->K, b->n, b->M, b->n, none, wr, ctx);
         for (size_t k = 0; k < 3; k++) EXPECT_NEAR(wr[k], 0, 0, 1e-10 * we[3]);
         for (size_t k = 3; k < n; k++) EXPECT_NEAR(wr[k], we[k], 1e-9, 0);
         free(we);
@@ -84,7 +62,7 @@ static void test_exact_and_bounds(fx_ctx *ctx)
         if (!cb) continue;
         const red_body *b = red_cb_body(cb);
         for (size_t k = 0; k < b->nb; k++) fixr[k] = b->bnode[k] == 1;
-        fixed_eigs(b->n, b->K, b->n, b->M, b->n, fixr, wr, &nfr, ctx);
+        const size_t nfr = fixed_eigs(b->n, b->K, b->n, b->M, b->n, fixr, wr, ctx);
         EXPECT_EQ_INT(nfr, 3 + counts[c]);
         for (size_t k = 0; k < nfr; k++) {
             EXPECT(wr[k] >= wf[k] * (1 - 1e-10));
@@ -184,8 +162,7 @@ static void test_cantilever(fx_ctx *ctx)
         int fix[64] = {0};
         for (size_t k = 0; k < b->nb; k++) fix[k] = b->bnode[k] == 1;
         double w[64];
-        size_t nf = 0;
-        fixed_eigs(b->n, b->K, b->n, b->M, b->n, fix, w, &nf, ctx);
+        fixed_eigs(b->n, b->K, b->n, b->M, b->n, fix, w, ctx);
         for (int k = 0; k < 5; k++) {
             const double f = sqrt(w[k]) / (2 * M_PI);
             /* Rayleigh-Ritz against the full FE cantilever (the fixed-interface
