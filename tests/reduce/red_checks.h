@@ -42,6 +42,22 @@ static inline void check_field_rigid(const red_body *b, int na)
 }
 
 /* The mass, centre and inertia about the corner of b against those of
+ * the uniform box [0,L0] x [0,L1] x [0,L2] of mass m: J_xx = m (L1^2 +
+ * L2^2) / 3 (and cyclic), J_xy = -m L0 L1 / 4 (and the other products). */
+static inline void check_box_inertia(const red_body *b, double mass, const double L[3])
+{
+    EXPECT_NEAR(b->mass, mass, 1e-12, 0);
+    for (int d = 0; d < 3; d++) EXPECT_NEAR(b->first_moment[d] / mass, L[d] / 2, 1e-12, 0);
+    for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++) {
+            const double want = p == q ? mass * (L[(p + 1) % 3] * L[(p + 1) % 3] +
+                                                 L[(p + 2) % 3] * L[(p + 2) % 3]) / 3
+                                       : -mass * L[p] * L[q] / 4;
+            EXPECT_NEAR(b->inertia[p + 3 * q], want, 1e-11, 0);
+        }
+}
+
+/* The mass, centre and inertia about the corner of b against those of
  * the plate [0,L] x [0,W] at z = 0 of mass m and thickness t: J_xx = m
  * (W^2/3 + t^2/12), J_yy = m (L^2/3 + t^2/12) (the t^2 terms the shell's
  * rotary inertia), J_zz = m (L^2 + W^2) / 3 + m t^2 / 12 (the drilling

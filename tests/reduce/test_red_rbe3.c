@@ -232,16 +232,8 @@ static void test_solid(fx_ctx *ctx)
     EXPECT_EQ_INT(fe_system_nall(sys) - fe_system_ndof(sys), 12);
     const red_body *b = reduce_and_bound(sys, ja, &cb, ctx);
     if (!b) goto done;
-    const double mass = RHO * A_ * B_ * C_, L[3] = {A_, B_, C_};
-    EXPECT_NEAR(b->mass, mass, 1e-12, 0);
-    for (int d = 0; d < 3; d++) EXPECT_NEAR(b->first_moment[d] / mass, L[d] / 2, 1e-12, 0);
-    for (int p = 0; p < 3; p++)
-        for (int q = 0; q < 3; q++) {
-            const double want = p == q ? mass * (L[(p + 1) % 3] * L[(p + 1) % 3] +
-                                                 L[(p + 2) % 3] * L[(p + 2) % 3]) / 3
-                                       : -mass * L[p] * L[q] / 4;
-            EXPECT_NEAR(b->inertia[p + 3 * q], want, 1e-11, 0);
-        }
+    const double L[3] = {A_, B_, C_};
+    check_box_inertia(b, RHO * A_ * B_ * C_, L);
     EXPECT(b->check_rigid_residual < 1e-12);
     EXPECT(b->check_rigid_repro < 1e-10);
     EXPECT(b->check_mass_rel < 1e-12);

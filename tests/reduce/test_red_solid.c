@@ -38,16 +38,8 @@ static void run(fx_ctx *ctx, int uneven)
     EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
     if (!cb) return;
     const red_body *b = red_cb_body(cb);
-    const double mass = rho * a * bw * c, L[3] = {a, bw, c};
-    EXPECT_NEAR(b->mass, mass, 1e-12, 0);
-    for (int d = 0; d < 3; d++) EXPECT_NEAR(b->first_moment[d] / mass, L[d] / 2, 1e-12, 0);
-    for (int p = 0; p < 3; p++)
-        for (int q = 0; q < 3; q++) {
-            const double want = p == q ? mass * (L[(p + 1) % 3] * L[(p + 1) % 3] +
-                                                 L[(p + 2) % 3] * L[(p + 2) % 3]) / 3
-                                       : -mass * L[p] * L[q] / 4;
-            EXPECT_NEAR(b->inertia[p + 3 * q], want, 1e-11, 0);
-        }
+    const double L[3] = {a, bw, c};
+    check_box_inertia(b, rho * a * bw * c, L);
     EXPECT_NEAR(b->ixyz[0], 0, 0, 1e-15);
     if (!uneven) EXPECT_NEAR(b->ixyz[4], bw / 2, 1e-14, 0);
     if (uneven) EXPECT(b->ixyz[1] > bw / 2 + 1e-3);
