@@ -9,6 +9,7 @@
 
 #include "flexcms/dense.h"
 #include "flexcms/fe.h"
+#include "flexcms/reduce.h"
 #include "flexcms/sparse.h"
 #include "fx_test.h"
 
@@ -93,6 +94,23 @@ static inline fe_model *s4_strip(int nx, int ny, double L, double W, double t, d
             EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_S4, n, isec, ctx));
         }
     return m;
+}
+
+/* Craig-Bampton of sys, default options, on the interface that the nspec
+ * selections specs give; checks that it has nb DOFs.  NULL on failure (a
+ * failed check). */
+static inline red_cb *cb_on(const fe_system *sys, const char *const *specs, size_t nspec,
+                            size_t nb, fx_ctx *ctx)
+{
+    fx_idx *beq = NULL;
+    size_t n = 0;
+    red_cb *cb = NULL;
+    red_opts o = {0};
+    EXPECT_OK(ctx, red_select_dofs(sys, specs, nspec, "interface", &beq, &n, ctx));
+    EXPECT_EQ_INT(n, nb);
+    if (beq) EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, n, &o, ctx));
+    free(beq);
+    return cb;
 }
 
 /* A chain of nel bars along x (UX only): node k+1 at x = k h; element e

@@ -11,6 +11,7 @@
 #include "flexcms/reduce.h"
 #include "fx_test.h"
 #include "red_checks.h"
+#include "red_models.h"
 
 int main(void)
 {
@@ -47,13 +48,7 @@ int main(void)
     if (!sys) return fx_test_done("red_beam3d");
 
     const char *spec[] = {"JOINTS"};
-    fx_idx *beq = NULL;
-    size_t nb = 0;
-    EXPECT_OK(ctx, red_select_dofs(sys, spec, 1, "interface", &beq, &nb, ctx));
-    EXPECT_EQ_INT(nb, 12);
-    red_opts o = {0};
-    red_cb *cb = NULL;
-    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    red_cb *cb = cb_on(sys, spec, 1, 12, ctx);
     if (!cb) return fx_test_done("red_beam3d");
     const red_body *b = red_cb_body(cb);
 
@@ -97,15 +92,12 @@ int main(void)
     fe_system_destroy(&sys, ctx);
     EXPECT_OK(ctx, fe_model_add_spc(m, 10, FE_DOFS_ALL, ctx));
     EXPECT_OK(ctx, fe_assemble(m, &ao, &sys, ctx));
-    free(beq);
     const char *tip[] = {"16"};
-    EXPECT_OK(ctx, red_select_dofs(sys, tip, 1, "interface", &beq, &nb, ctx));
-    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    cb = cb_on(sys, tip, 1, 6, ctx);
     if (cb) {
         b = red_cb_body(cb);
         EXPECT(isnan(b->check_rigid_residual) && isnan(b->check_mass_rel));
     }
-    free(beq);
     red_cb_destroy(&cb, ctx);
     fe_system_destroy(&sys, ctx);
     fe_model_destroy(&m);

@@ -39,13 +39,7 @@ int main(void)
     EXPECT_OK(ctx, fe_assemble(m, &ao, &sys, ctx));
     if (!sys) return fx_test_done("red_shell");
     const char *spec[] = {"JA,JB"};
-    fx_idx *beq = NULL;
-    size_t nb = 0;
-    EXPECT_OK(ctx, red_select_dofs(sys, spec, 1, "interface", &beq, &nb, ctx));
-    EXPECT_EQ_INT(nb, 12);
-    red_opts o = {0};
-    red_cb *cb = NULL;
-    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    red_cb *cb = cb_on(sys, spec, 1, 12, ctx);
     if (!cb) return fx_test_done("red_shell");
     const red_body *b = red_cb_body(cb);
     check_plate_inertia(b, rho * t * L * W, L, W, t);
@@ -58,7 +52,6 @@ int main(void)
     EXPECT(b->check_com_rel < 1e-10);
     EXPECT(b->check_inertia_rel < 1e-10);
     check_field_rigid(b, 3);
-    free(beq);
     red_cb_destroy(&cb, ctx);
     fe_system_destroy(&sys, ctx);
     fe_model_destroy(&m);

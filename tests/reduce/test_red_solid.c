@@ -29,13 +29,7 @@ static void run(fx_ctx *ctx, int uneven)
     EXPECT_OK(ctx, fe_assemble(m, &ao, &sys, ctx));
     if (!sys) return;
     const char *spec[] = {"JA", "JB"};
-    fx_idx *beq = NULL;
-    size_t nb = 0;
-    EXPECT_OK(ctx, red_select_dofs(sys, spec, 2, "interface", &beq, &nb, ctx));
-    EXPECT_EQ_INT(nb, 12);
-    red_opts o = {0};
-    red_cb *cb = NULL;
-    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    red_cb *cb = cb_on(sys, spec, 2, 12, ctx);
     if (!cb) return;
     const red_body *b = red_cb_body(cb);
     const double L[3] = {a, bw, c};
@@ -63,7 +57,6 @@ static void run(fx_ctx *ctx, int uneven)
         }
     EXPECT_NEAR(dm / mn, 0, 0, 1e-12);
     check_field_rigid(b, 3);
-    free(beq);
     red_cb_destroy(&cb, ctx);
     fe_system_destroy(&sys, ctx);
     fe_model_destroy(&m);
