@@ -903,23 +903,27 @@ fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,
     return FX_OK;
 }
 
-/* Only joints with a coordinate take drivers, one of each kind. */
-static fx_code check_drivable(const dyn__joint *j, const char *what, int have, fx_ctx *ctx)
+/* Only joints with a coordinate take drivers, one of each kind (force: a
+ * torque/force driver, else a prescribed motion), while m is editable. */
+static fx_code check_drivable(const dyn_model *m, size_t joint, int force, fx_ctx *ctx)
 {
+    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
+    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    const dyn__joint *j = &m->joints[joint];
     if (j->type == DYN_FIXED || j->type == DYN_SPHERICAL || j->type == DYN_UNIVERSAL)
         return FX_FAIL(ctx, FX_EINVAL, "joint '%s': a fixed, spherical or universal joint "
                        "cannot be driven", j->name);
-    if (have) return FX_FAIL(ctx, FX_EINVAL, "joint '%s': already has a %s", j->name, what);
+    if (force ? j->force : j->motion)
+        return FX_FAIL(ctx, FX_EINVAL, "joint '%s': already has a %s", j->name,
+                       force ? "torque/force driver" : "prescribed motion");
     return FX_OK;
 }
 
 fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *expr_t, const char *where,
                          fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
-    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    if (check_drivable(m, joint, 0, ctx)) return fx_ctx_code(ctx);
     dyn__joint *j = &m->joints[joint];
-    if (check_drivable(j, "prescribed motion", j->motion, ctx)) return fx_ctx_code(ctx);
     if (dyn__expr_parse(&j->mexpr, expr_t, 0, NULL, where, ctx)) return fx_ctx_code(ctx);
     j->motion = 1;
     return FX_OK;
@@ -998,11 +1002,9 @@ fx_code dyn_drive_table(dyn_model *m, size_t joint, size_t n, const double *t,
                         const double *q, double v0, double v1, const char *where,
                         fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
-    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    if (check_drivable(m, joint, 0, ctx)) return fx_ctx_code(ctx);
     dyn__joint *j = &m->joints[joint];
     const char *w = where ? where : "motion table";
-    if (check_drivable(j, "prescribed motion", j->motion, ctx)) return fx_ctx_code(ctx);
     if (n < 2) return FX_FAIL(ctx, FX_EINVAL, "%s: a motion table needs at least 2 rows", w);
     for (size_t i = 0; i < n; i++)
         if (!isfinite(t[i]) || !isfinite(q[i]) || (i > 0 && !(t[i] > t[i - 1])))
@@ -1124,10 +1126,8 @@ fx_code dyn_add_point_mass(dyn_model *m, size_t point, double mass, fx_ctx *ctx)
 fx_code dyn_drive_force(dyn_model *m, size_t joint, const char *expr, const char *where,
                         fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
-    if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
+    if (check_drivable(m, joint, 1, ctx)) return fx_ctx_code(ctx);
     dyn__joint *j = &m->joints[joint];
-    if (check_drivable(j, "torque/force driver", j->force, ctx)) return fx_ctx_code(ctx);
     if (dyn__expr_parse(&j->fexpr, expr, 1, j->name, where, ctx)) return fx_ctx_code(ctx);
     j->force = 1;
     return FX_OK;
