@@ -7,6 +7,7 @@
 
 #include "fe_impl.h"
 #include "flexcms/fe.h"
+#include "bad_files.h"
 #include "fx_test.h"
 
 static char tmpdir[256];
@@ -239,12 +240,7 @@ static void test_planar(fx_ctx *ctx)
 #define MAT "*MATERIAL, NAME=S\n*ELASTIC\n2e11, 0.3\n*DENSITY\n7800\n"
 #define TRUSS NODES2 "*ELEMENT, TYPE=T3D2, ELSET=E\n1, 1, 2\n"
 
-static const struct bad {
-    const char *name, *text;
-    fx_code code;
-    long line;             /* -1: do not check */
-    const char *msg;
-} bad[] = {
+static const bad_file bad[] = {
     {"empty", "", FX_EPARSE, 1, "empty deck"},
     {"only comments", "** nothing\n\n", FX_EPARSE, 1, "empty deck"},
     {"data first", "1, 2, 3\n", FX_EPARSE, 1, "expected a keyword line"},
@@ -348,37 +344,19 @@ static const struct bad {
 
 static void test_bad(fx_ctx *ctx)
 {
-    char path[400], self[400];
+    char self[400];
     snprintf(self, sizeof self, "%s/include_self.inp", tmpdir);
     FILE *fp = fopen(self, "wb");
     fputs("*INCLUDE, INPUT=include_self.inp\n", fp);
     fclose(fp);
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
-        const struct bad *b = &bad[k];
+        char path[400];
         snprintf(path, sizeof path, "%s/bad%02zu.inp", tmpdir, k);
-        fp = fopen(path, "wb");
-        /* "binary" holds NUL bytes: write its full literal length. */
-        size_t len = strlen(b->text);
-        if (!strcmp(b->name, "binary")) len = sizeof "*NODE\n1, 0\0\x7f\xff, 0\n" - 1;
-        fwrite(b->text, 1, len, fp);
-        fclose(fp);
-        fe_model *m = NULL;
-        fx_code rc = fe_model_read(path, NULL, &m, ctx);
-        const fx_status *st = fx_ctx_status(ctx);
-        char buf[1200];
-        fx_status_format(st, buf, sizeof buf);
-        if (rc != b->code || (b->line >= 0 && st->input_line != b->line) ||
-            !strstr(st->msg, b->msg) || m != NULL) {
-            fprintf(stderr, "bad deck '%s': got code %d line %ld: %s\n  want code %d line "
-                    "%ld containing \"%s\"\n", b->name, rc, st->input_line, buf, b->code,
-                    b->line, b->msg);
-            fx_test_fails++;
-        }
-        fx_test_checks++;
-        /* The message names the file the error is in. */
-        if (b->code != FX_EIO) EXPECT(strstr(st->input, "bad") || strstr(st->input, "self"));
-        fe_model_destroy(&m);
-        fx_ctx_clear(ctx);
+        /* "binary" holds NUL bytes: its full literal length */
+        const size_t len = strcmp(bad[k].name, "binary")
+                               ? strlen(bad[k].text)
+                               : sizeof "*NODE\n1, 0\0\x7f\xff, 0\n" - 1;
+        check_bad_file(&bad[k], path, len, NULL, "deck", ctx);
     }
 }
 

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "flexcms/fe.h"
+#include "bad_files.h"
 #include "fx_test.h"
 
 static char tmpdir[256];
@@ -116,12 +117,7 @@ static void test_quad(fx_ctx *ctx)
 #define NODES "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n"
 #define HEAD4 "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
 
-static const struct bad {
-    const char *name, *text;
-    fx_code code;
-    long line;
-    const char *msg;
-} bad[] = {
+static const bad_file bad[] = {
     {"empty", "", FX_EPARSE, 1, "expected '$MeshFormat'"},
     {"not gmsh", "$Nodes\n", FX_EPARSE, 1, "expected '$MeshFormat' first"},
     {"version", "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n", FX_EUNSUP, 2, "version '3.0'"},
@@ -163,26 +159,8 @@ static const struct bad {
 
 static void test_bad_ascii(fx_ctx *ctx)
 {
-    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
-        char path[400];
-        snprintf(path, sizeof path, "%s/bad%02zu.msh", tmpdir, k);
-        spill(path, bad[k].text, strlen(bad[k].text));
-        fe_read_opts o = {.dim = 3, .mesh_only = 1};
-        fe_model *m = NULL;
-        fx_code rc = fe_model_read(path, &o, &m, ctx);
-        const fx_status *st = fx_ctx_status(ctx);
-        fx_test_checks++;
-        if (rc != bad[k].code || st->input_line != bad[k].line || st->input_is_offset ||
-            !strstr(st->msg, bad[k].msg) || m) {
-            char buf[1200];
-            fprintf(stderr, "bad msh '%s': %s (code %d)\n  want code %d line %ld \"%s\"\n",
-                    bad[k].name, fx_status_format(st, buf, sizeof buf), rc, bad[k].code,
-                    bad[k].line, bad[k].msg);
-            fx_test_fails++;
-        }
-        fe_model_destroy(&m);
-        fx_ctx_clear(ctx);
-    }
+    const fe_read_opts o = {.dim = 3, .mesh_only = 1};
+    check_bad_files(bad, sizeof bad / sizeof bad[0], tmpdir, "msh", &o, ctx);
 }
 
 /* Every truncation of the binary files fails with a byte offset inside

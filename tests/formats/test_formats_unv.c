@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "flexcms/fe.h"
+#include "bad_files.h"
 #include "fx_test.h"
 
 static char tmpdir[256];
@@ -66,12 +67,7 @@ static void test_plate(fx_ctx *ctx)
     fe_model_destroy(&m);
 }
 
-static const struct bad {
-    const char *name, *text;
-    fx_code code;
-    long line;
-    const char *msg;
-} bad[] = {
+static const bad_file bad[] = {
     {"empty", "", FX_EPARSE, 1, "empty file"},
     {"garbage", "hello\n", FX_EPARSE, 1, "expected '-1' opening a dataset"},
     {"no number", "    -1\n", FX_EPARSE, 1, "a '-1' without a dataset number"},
@@ -107,28 +103,8 @@ static const struct bad {
 
 static void test_bad(fx_ctx *ctx)
 {
-    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
-        char path[400];
-        snprintf(path, sizeof path, "%s/bad%02zu.unv", tmpdir, k);
-        FILE *fp = fopen(path, "wb");
-        fputs(bad[k].text, fp);
-        fclose(fp);
-        fe_read_opts o = {.dim = 3, .mesh_only = 1};
-        fe_model *m = NULL;
-        fx_code rc = fe_model_read(path, &o, &m, ctx);
-        const fx_status *st = fx_ctx_status(ctx);
-        fx_test_checks++;
-        if (rc != bad[k].code || st->input_line != bad[k].line || !strstr(st->msg, bad[k].msg) ||
-            m) {
-            char buf[1200];
-            fprintf(stderr, "bad unv '%s': %s (code %d)\n  want code %d line %ld \"%s\"\n",
-                    bad[k].name, fx_status_format(st, buf, sizeof buf), rc, bad[k].code,
-                    bad[k].line, bad[k].msg);
-            fx_test_fails++;
-        }
-        fe_model_destroy(&m);
-        fx_ctx_clear(ctx);
-    }
+    const fe_read_opts o = {.dim = 3, .mesh_only = 1};
+    check_bad_files(bad, sizeof bad / sizeof bad[0], tmpdir, "unv", &o, ctx);
 }
 
 int main(void)
