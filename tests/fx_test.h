@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "flexcms/base.h"
@@ -52,6 +53,22 @@ static int fx_test_checks;
         fprintf(stderr, "%s:%d: \"%s\" does not contain \"%s\"\n", __FILE__,  \
                 __LINE__, (hay), (needle));                                   \
         fx_test_fails++; } } while (0)
+
+/* A new directory /tmp/<prefix>.XXXXXX for a test's files, named in dir
+ * (n bytes); 0 if it could not be made. */
+static inline int fx_test_mkdtemp(char *dir, size_t n, const char *prefix)
+{
+    snprintf(dir, n, "/tmp/%s.XXXXXX", prefix);
+    return mkdtemp(dir) != NULL;
+}
+
+/* Removes the directory dir and what it holds; 0 on failure. */
+static inline int fx_test_rmtree(const char *dir)
+{
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0;
+}
 
 static inline int fx_test_done(const char *name)
 {

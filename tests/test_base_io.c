@@ -197,16 +197,13 @@ static void test_status(fx_ctx *ctx)
 
 int main(void)
 {
-    snprintf(dir, sizeof dir, "/tmp/fx_test_io.XXXXXX");
-    if (!mkdtemp(dir)) return 1;
+    if (!fx_test_mkdtemp(dir, sizeof dir, "fx_test_io")) return 1;
     fx_ctx *ctx = fx_ctx_create();
     test_roundtrip(ctx);
     test_bad_files(ctx);
     test_atomic(ctx);
     test_status(ctx);
     fx_ctx_destroy(&ctx);
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+    if (!fx_test_rmtree(dir)) fprintf(stderr, "could not remove %s\n", dir);
     return fx_test_done("test_base_io");
 }

@@ -294,8 +294,8 @@ int main(void)
 {
     /* the study files and outputs (relative names) go to a directory of
      * their own, removed at the end */
-    char dir[] = "/tmp/fx_dyn_arm.XXXXXX";
-    if (!mkdtemp(dir) || chdir(dir) != 0) return 1;
+    char dir[64];
+    if (!fx_test_mkdtemp(dir, sizeof dir, "fx_dyn_arm") || chdir(dir) != 0) return 1;
     ctx = fx_ctx_create();
     test_dh_forward_kinematics();
     test_two_link_lagrange();
@@ -303,8 +303,6 @@ int main(void)
     test_static_start();
     test_errors();
     fx_ctx_destroy(&ctx);
-    char cmd[64];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (chdir("/") != 0 || system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+    if (chdir("/") != 0 || !fx_test_rmtree(dir)) fprintf(stderr, "could not remove %s\n", dir);
     return fx_test_done("dyn_arm");
 }

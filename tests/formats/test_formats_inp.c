@@ -364,14 +364,11 @@ int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_log_sink(ctx, sink, NULL);
-    snprintf(tmpdir, sizeof tmpdir, "%s", "/tmp/fx_inp_XXXXXX");
-    if (!mkdtemp(tmpdir)) return 1;
+    if (!fx_test_mkdtemp(tmpdir, sizeof tmpdir, "fx_inp")) return 1;
     test_mixed3d(ctx);
     test_planar(ctx);
     test_bad(ctx);
     fx_ctx_destroy(&ctx);
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0) return 1;
+    if (!fx_test_rmtree(tmpdir)) return 1;
     return fx_test_done("formats_inp");
 }

@@ -221,14 +221,11 @@ int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
-    snprintf(tmpdir, sizeof tmpdir, "%s", "/tmp/fx_msh_XXXXXX");
-    if (!mkdtemp(tmpdir)) return 1;
+    if (!fx_test_mkdtemp(tmpdir, sizeof tmpdir, "fx_msh")) return 1;
     test_quad(ctx);
     test_bad_ascii(ctx);
     test_bad_binary(ctx);
     fx_ctx_destroy(&ctx);
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0) return 1;
+    if (!fx_test_rmtree(tmpdir)) return 1;
     return fx_test_done("formats_msh");
 }

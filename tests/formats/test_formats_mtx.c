@@ -262,8 +262,7 @@ static void test_bad(fx_ctx *ctx)
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
-    snprintf(dir, sizeof dir, "%s", "/tmp/fx_mtx_XXXXXX");
-    if (!mkdtemp(dir)) return 1;
+    if (!fx_test_mkdtemp(dir, sizeof dir, "fx_mtx")) return 1;
     test_roundtrip(ctx);
     test_general(ctx);
     test_ccx_abaqus(ctx);
@@ -272,8 +271,6 @@ int main(void)
 #endif
     test_bad(ctx);
     fx_ctx_destroy(&ctx);
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0) return 1;
+    if (!fx_test_rmtree(dir)) return 1;
     return fx_test_done("formats_mtx");
 }

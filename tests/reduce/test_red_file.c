@@ -81,9 +81,8 @@ int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
-    char dir[] = "/tmp/red_file_XXXXXX";
-    EXPECT(mkdtemp(dir) != NULL);
-    char path[256], bad[256], cmd[600];
+    char dir[64], path[256], bad[256], cmd[600];
+    EXPECT(fx_test_mkdtemp(dir, sizeof dir, "red_file"));
     snprintf(path, sizeof path, "%s/beam.h5", dir);
     snprintf(bad, sizeof bad, "%s/bad.h5", dir);
 
@@ -159,8 +158,7 @@ int main(void)
     red_cb_destroy(&cb, ctx);
     fe_system_destroy(&sys, ctx);
     fe_model_destroy(&geo);
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    EXPECT(system(cmd) == 0);
+    EXPECT(fx_test_rmtree(dir));
     fx_ctx_destroy(&ctx);
     return fx_test_done("red_file");
 }
