@@ -3,6 +3,7 @@
 #ifndef FE_TEST_UTIL_H
 #define FE_TEST_UTIL_H
 
+#include <math.h>
 #include <stdlib.h>
 
 #include "flexcms/dense.h"
@@ -97,6 +98,31 @@ static inline double fet_resid(const cholmod_sparse *A, const double *r, fx_ctx 
         for (size_t i = 0; i < n; i++) s = fmax(s, fabs(y[i]));
     free(y);
     return s;
+}
+
+/* Clamps every DOF of the nodes of m at x = 0. */
+static inline void fet_clamp_x0(fe_model *m, fx_ctx *ctx)
+{
+    for (size_t i = 0; i < fe_model_nnodes(m); i++)
+        if (fe_model_node_xyz(m, i)[0] == 0)
+            EXPECT_OK(ctx, fe_model_add_spc(m, fe_model_node_id(m, i), FE_DOFS_ALL, ctx));
+}
+
+/* The first bending pair of the cantilever system s (length L, bending
+ * stiffness EI, mass per length rhoA) against Euler-Bernoulli's
+ * 1.8751^2 sqrt(EI / (rho A L^4)), to 2 %: the first's relative error, NAN
+ * (a failed check) if s is NULL or the eigensolve fails. */
+static inline double fet_bending_pair(const fe_system *s, double L, double EI, double rhoA,
+                                      fx_ctx *ctx)
+{
+    double *w = s ? fet_eigenvalues(s, ctx) : NULL;
+    EXPECT(w != NULL);
+    if (!w) return NAN;
+    const double want = 1.87510407 * 1.87510407 * sqrt(EI / (rhoA * L * L * L * L));
+    for (int k = 0; k < 2; k++) EXPECT_NEAR(sqrt(w[k]), want, 0.02, 0);
+    const double err = (sqrt(w[0]) - want) / want;
+    free(w);
+    return err;
 }
 
 #endif

@@ -141,9 +141,7 @@ static void test_plane_cantilever(fe_elem_type t, int nx, int ny, fx_ctx *ctx)
     const fet_grid g = {{nx, ny, 0}, {L, h, 0}, 0};
     fe_model *m = grid_model(t, &g, 0, ctx);
     if (!m) return;
-    for (size_t i = 0; i < fe_model_nnodes(m); i++)
-        if (fe_model_node_xyz(m, i)[0] == 0)
-            EXPECT_OK(ctx, fe_model_add_spc(m, fe_model_node_id(m, i), FE_DOFS_ALL, ctx));
+    fet_clamp_x0(m, ctx);
     fe_system *s = NULL;
     EXPECT_OK(ctx, fe_assemble(m, NULL, &s, ctx));
     if (!s) goto done;
@@ -191,22 +189,14 @@ static void test_solid_bar(fe_elem_type t, int nx, int nyz, fx_ctx *ctx)
     const fet_grid g = {{nx, nyz, nyz}, {L, a, a}, 0};
     fe_model *m = grid_model(t, &g, 0, ctx);
     if (!m) return;
-    for (size_t i = 0; i < fe_model_nnodes(m); i++)
-        if (fe_model_node_xyz(m, i)[0] == 0)
-            EXPECT_OK(ctx, fe_model_add_spc(m, fe_model_node_id(m, i), FE_DOFS_ALL, ctx));
+    fet_clamp_x0(m, ctx);
     fe_system *s = NULL;
     EXPECT_OK(ctx, fe_assemble(m, NULL, &s, ctx));
-    double *w = s ? fet_eigenvalues(s, ctx) : NULL;
-    EXPECT(w != NULL);
-    if (w) {
-        const double I = a * a * a * a / 12, A = a * a;
-        const double want = 1.87510407 * 1.87510407 * sqrt(E * I / (RHO * A * L * L * L * L));
-        for (int k = 0; k < 2; k++) EXPECT_NEAR(sqrt(w[k]), want, 0.02, 0);
+    const double err = fet_bending_pair(s, L, E * a * a * a * a / 12, RHO * a * a, ctx);
+    if (s)
         fprintf(stderr, "%s bar %d x %d x %d (%zu DOF): first bending %.2f%% from "
                 "Euler-Bernoulli\n", fe_elem_type_name(t), nx, nyz, nyz, fe_system_ndof(s),
-                100 * (sqrt(w[0]) - want) / want);
-    }
-    free(w);
+                100 * err);
     fe_system_destroy(&s, ctx);
     fe_model_destroy(&m);
 }

@@ -15,9 +15,7 @@ int main(void)
     EXPECT(m != NULL);
     fe_system *s = NULL;
     eig_result *r = NULL;
-    for (size_t i = 0; m && i < fe_model_nnodes(m); i++)
-        if (fe_model_node_xyz(m, i)[0] == 0)
-            EXPECT_OK(ctx, fe_model_add_spc(m, fe_model_node_id(m, i), FE_DOFS_ALL, ctx));
+    if (m) fet_clamp_x0(m, ctx);
     if (m) EXPECT_OK(ctx, fe_assemble(m, NULL, &s, ctx));
     if (s) {
         eig_opts o;

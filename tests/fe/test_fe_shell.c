@@ -175,22 +175,15 @@ static void test_box_bar(int quadratic, int nx, int nside, fx_ctx *ctx)
     const double L = 1, b = 0.05, t = 0.0025;
     fe_model *m = fet_box_model(L, b, b, t, nx, nside, nside, quadratic, &ALU, ctx);
     if (!m) return;
-    for (size_t i = 0; i < fe_model_nnodes(m); i++)
-        if (fe_model_node_xyz(m, i)[0] == 0)
-            EXPECT_OK(ctx, fe_model_add_spc(m, fe_model_node_id(m, i), FE_DOFS_ALL, ctx));
+    fet_clamp_x0(m, ctx);
     fe_system *s = NULL;
     EXPECT_OK(ctx, fe_assemble(m, NULL, &s, ctx));
-    double *w = s ? fet_eigenvalues(s, ctx) : NULL;
-    EXPECT(w != NULL);
-    if (w) {
-        const double I = 2.0 / 3 * b * b * b * t + b * t * t * t / 6, A = 4 * b * t;
-        const double want = 1.87510407 * 1.87510407 * sqrt(ALU.E * I / (ALU.rho * A * L * L * L * L));
-        for (int q = 0; q < 2; q++) EXPECT_NEAR(sqrt(w[q]), want, 0.02, 0);
+    const double I = 2.0 / 3 * b * b * b * t + b * t * t * t / 6, A = 4 * b * t;
+    const double err = fet_bending_pair(s, L, ALU.E * I, ALU.rho * A, ctx);
+    if (s)
         fprintf(stderr, "%s box bar %d x %d per side (%zu DOF): first bending %.2f%% from "
                 "Euler-Bernoulli\n", quadratic ? "S8" : "S4", nx, nside, fe_system_ndof(s),
-                100 * (sqrt(w[0]) - want) / want);
-    }
-    free(w);
+                100 * err);
     fe_system_destroy(&s, ctx);
     fe_model_destroy(&m);
 }
