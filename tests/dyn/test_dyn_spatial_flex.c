@@ -665,6 +665,32 @@ static void quat_rot(const double e[4], double A[9])
     dyn__ep_rot(e, A);
 }
 
+/* The planar link lp and its spatial twin with the same in-plane modes;
+ * 0 (a failed check) if either fails. */
+static int link_pair(const link_props *lp, red_body **rb2, red_body **rb3)
+{
+    *rb2 = beam_link(lp, ctx);
+    *rb3 = *rb2 ? beam_link3(lp, 1.001 * (*rb2)->freq_hz[lp->nmodes - 1]) : NULL;
+    if (*rb3) return 1;
+    red_body_destroy(rb2);
+    dyn_test_step_failed(ctx);
+    return 0;
+}
+
+/* The tilted plane of motion: body z along n = (1, 2, 2) / 3 (quat turns
+ * e_z to n about e_z x n, Ap its rotation), the planar gravity (0, -9.81)
+ * in it g3. */
+static void tilted_plane(double quat[4], double Ap[9], double g3[3])
+{
+    const double th = acos(2.0 / 3.0) / 2, nrm = sqrt(8.0), g2[3] = {0, -9.81, 0};
+    quat[0] = cos(th);
+    quat[1] = sin(th) * -2 / nrm;
+    quat[2] = sin(th) * 2 / nrm;
+    quat[3] = 0.0;
+    quat_rot(quat, Ap);
+    for (int i = 0; i < 3; i++) g3[i] = Ap[i] * g2[0] + Ap[i + 3] * g2[1] + Ap[i + 6] * g2[2];
+}
+
 /* A link clamped (frame at node 1) to a revolute joint at the ground,
  * turned at constant speed 6 rad/s about a tilted axis through 1 rad, under
  * gravity in the plane of motion, against the planar core with the same
@@ -672,27 +698,13 @@ static void quat_rot(const double e[4], double A[9])
 static double spinning_run(double h)
 {
     link_props lp = {0.5, 7.1e10, 40e-6, 9e-11, 2770, 10, 4};
-    red_body *rb2 = beam_link(&lp, ctx);
-    if (!rb2) {
-        dyn_test_step_failed(ctx);
-        return INFINITY;
-    }
-    red_body *rb3 = beam_link3(&lp, 1.001 * rb2->freq_hz[lp.nmodes - 1]);
-    if (!rb3) {
-        red_body_destroy(&rb2);
-        dyn_test_step_failed(ctx);
-        return INFINITY;
-    }
+    red_body *rb2, *rb3;
+    if (!link_pair(&lp, &rb2, &rb3)) return INFINITY;
     const size_t nm3 = rb3->nm;
     const double Omega = 6.0, t_end = 1.0;
-    /* the plane of motion: body z along n = (1, 2, 2) / 3 */
-    const double th = acos(2.0 / 3.0) / 2, nrm = sqrt(8.0);   /* e_z -> n: axis e_z x n */
-    const double quat[4] = {cos(th), sin(th) * -2 / nrm, sin(th) * 2 / nrm, 0.0};
-    double Ap[9];
-    quat_rot(quat, Ap);
-    const double g2[3] = {0, -9.81, 0};
-    double g3[3], axis[3] = {Ap[6], Ap[7], Ap[8]};
-    for (int i = 0; i < 3; i++) g3[i] = Ap[i] * g2[0] + Ap[i + 3] * g2[1] + Ap[i + 6] * g2[2];
+    double quat[4], Ap[9], g3[3];
+    tilted_plane(quat, Ap, g3);
+    const double g2[3] = {0, -9.81, 0}, axis[3] = {Ap[6], Ap[7], Ap[8]};
     dyn_model *m2 = NULL, *m3 = NULL;
     dyn_sim *s2 = NULL, *s3 = NULL;
     size_t b2, b3, pg, pb, tip2, tip3, j2, j3;
@@ -778,27 +790,13 @@ static void test_spinning_vs_planar(void)
 static double welded_run(double h, double *rot)
 {
     link_props lp = {0.5, 7.1e10, 40e-6, 9e-11, 2770, 10, 4};
-    red_body *rb2 = beam_link(&lp, ctx);
-    if (!rb2) {
-        dyn_test_step_failed(ctx);
-        return INFINITY;
-    }
-    red_body *rb3 = beam_link3(&lp, 1.001 * rb2->freq_hz[lp.nmodes - 1]);
-    if (!rb3) {
-        red_body_destroy(&rb2);
-        dyn_test_step_failed(ctx);
-        return INFINITY;
-    }
-    const double th = acos(2.0 / 3.0) / 2, nrm = sqrt(8.0);
-    const double quat[4] = {cos(th), sin(th) * -2 / nrm, sin(th) * 2 / nrm, 0.0};
-    double Ap[9];
-    quat_rot(quat, Ap);
-    const double g2[3] = {0, -9.81, 0};
-    double g3[3], axis[3] = {Ap[6], Ap[7], Ap[8]}, RB[3];
-    for (int i = 0; i < 3; i++) {
-        g3[i] = Ap[i] * g2[0] + Ap[i + 3] * g2[1] + Ap[i + 6] * g2[2];
-        RB[i] = Ap[i] * lp.L;
-    }
+    red_body *rb2, *rb3;
+    if (!link_pair(&lp, &rb2, &rb3)) return INFINITY;
+    double quat[4], Ap[9], g3[3];
+    tilted_plane(quat, Ap, g3);
+    const double g2[3] = {0, -9.81, 0}, axis[3] = {Ap[6], Ap[7], Ap[8]};
+    double RB[3];
+    for (int i = 0; i < 3; i++) RB[i] = Ap[i] * lp.L;
     const long tipn = lp.nel + 1;
     dyn_model *m2 = NULL, *m3 = NULL;
     dyn_sim *s2 = NULL, *s3 = NULL;
