@@ -94,11 +94,25 @@ done:
     return rc;
 }
 
+/* max |A - A'| of the square A (both triangles stored) into *asym. */
+static fx_code asymmetry(cholmod_sparse *A, double *asym, fx_ctx *ctx)
+{
+    cholmod_common *cc = (cholmod_common *)fx_cholmod(ctx);
+    double one[2] = {1, 0}, mone[2] = {-1, 0};
+    cholmod_sparse *T = cholmod_l_transpose(A, 1, cc);
+    cholmod_sparse *D = T ? cholmod_l_add(A, T, one, mone, 1, 1, cc) : NULL;
+    const fx_code rc = D ? FX_OK : fx_cholmod_fail(ctx, "symmetry check");
+    if (D) *asym = fx_sparse_maxabs(D);
+    fx_sparse_free(&T, ctx);
+    fx_sparse_free(&D, ctx);
+    return rc;
+}
+
 /* A Matrix Market file as an upper-stored symmetric matrix; a 'general'
  * file must hold a symmetric matrix. */
 static fx_code read_symmetric_mm(const char *path, cholmod_sparse **out, fx_ctx *ctx)
 {
-    cholmod_sparse *A = NULL, *At = NULL, *D = NULL;
+    cholmod_sparse *A = NULL;
     fx_mm_info info;
     fx_code rc = fx_mm_read_sparse(path, &A, &info, ctx);
     if (rc) return rc;
@@ -109,14 +123,9 @@ static fx_code read_symmetric_mm(const char *path, cholmod_sparse **out, fx_ctx 
     }
     if (A->stype == 0) {
         cholmod_common *cc = (cholmod_common *)fx_cholmod(ctx);
-        At = cholmod_l_transpose(A, 1, cc);
-        double one[2] = {1, 0}, mone[2] = {-1, 0};
-        if (At) D = cholmod_l_add(A, At, one, mone, 1, 1, cc);
-        if (!D) {
-            rc = fx_cholmod_fail(ctx, "symmetry check");
-            goto done;
-        }
-        const double asym = fx_sparse_maxabs(D), amax = fx_sparse_maxabs(A);
+        double asym = 0;
+        if ((rc = asymmetry(A, &asym, ctx))) goto done;
+        const double amax = fx_sparse_maxabs(A);
         if (asym > 1e-12 * amax) {
             rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "a 'general' matrix that is not "
                             "symmetric: max |A - A'| = %g, max |A| = %g", asym, amax);
@@ -134,8 +143,6 @@ static fx_code read_symmetric_mm(const char *path, cholmod_sparse **out, fx_ctx 
     A = NULL;
 done:
     fx_sparse_free(&A, ctx);
-    fx_sparse_free(&At, ctx);
-    fx_sparse_free(&D, ctx);
     return rc;
 }
 
@@ -189,7 +196,7 @@ fx_code fe__symmetrize(cholmod_sparse **pA, const char *path, cholmod_sparse **o
                        fx_ctx *ctx)
 {
     cholmod_common *cc = (cholmod_common *)fx_cholmod(ctx);
-    cholmod_sparse *A = *pA, *T = NULL, *D = NULL, *U = NULL;
+    cholmod_sparse *A = *pA, *T = NULL, *U = NULL;
     const fx_idx *Ap = A->p, *Ai = A->i;
     size_t nu = 0, nl = 0;
     for (size_t j = 0; j < A->ncol; j++)
@@ -199,12 +206,9 @@ fx_code fe__symmetrize(cholmod_sparse **pA, const char *path, cholmod_sparse **o
         }
     fx_code rc = FX_OK;
     if (nu && nl) {
-        double one[2] = {1, 0}, mone[2] = {-1, 0};
-        if (!(T = cholmod_l_transpose(A, 1, cc)) || !(D = cholmod_l_add(A, T, one, mone, 1, 1, cc))) {
-            rc = fx_cholmod_fail(ctx, "symmetry check");
-            goto done;
-        }
-        const double asym = fx_sparse_maxabs(D), amax = fx_sparse_maxabs(A);
+        double asym = 0;
+        if ((rc = asymmetry(A, &asym, ctx))) goto done;
+        const double amax = fx_sparse_maxabs(A);
         if (asym > 1e-12 * amax) {
             rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "both triangles are given and differ: "
                             "max |A - A'| = %g, max |A| = %g", asym, amax);
@@ -221,7 +225,6 @@ fx_code fe__symmetrize(cholmod_sparse **pA, const char *path, cholmod_sparse **o
 done:
     fx_sparse_free(pA, ctx);
     fx_sparse_free(&T, ctx);
-    fx_sparse_free(&D, ctx);
     return rc;
 }
 
