@@ -33,6 +33,20 @@ int fe__mask_count(unsigned mask)
     return n;
 }
 
+double fe__adj3(const double A[9], double B[9])
+{
+    B[0] = A[4] * A[8] - A[7] * A[5];
+    B[1] = A[7] * A[2] - A[1] * A[8];
+    B[2] = A[1] * A[5] - A[4] * A[2];
+    B[3] = A[6] * A[5] - A[3] * A[8];
+    B[4] = A[0] * A[8] - A[6] * A[2];
+    B[5] = A[3] * A[2] - A[0] * A[5];
+    B[6] = A[3] * A[7] - A[6] * A[4];
+    B[7] = A[6] * A[1] - A[0] * A[7];
+    B[8] = A[0] * A[4] - A[3] * A[1];
+    return A[0] * B[0] + A[3] * B[1] + A[6] * B[2];
+}
+
 fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
                           fx_ctx *ctx)
 {

@@ -35,6 +35,9 @@ unsigned fe__elem_dofs(fe_elem_type t, int dim);
 /* Number of set bits (components per node). */
 int fe__mask_count(unsigned mask);
 
+/* The adjugate B of the 3 x 3 matrix A (column-major); returns det A. */
+double fe__adj3(const double A[9], double B[9]);
+
 /* Element stiffness ke and consistent mass me (nd x nd, column-major, both
  * triangles) in global axes, nd = nn * (components in fe__elem_dofs), the
  * DOFs ordered node by node, components ascending.  me may be NULL.

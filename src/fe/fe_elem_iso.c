@@ -268,16 +268,7 @@ double fe__jacobian(int nsd, int nn, const double *x, const double *dN, double *
         Jinv[3] = -J[3] / det;
         Jinv[1] = -J[1] / det;
     } else {
-        Jinv[0] = J[4] * J[8] - J[7] * J[5];
-        Jinv[1] = J[7] * J[2] - J[1] * J[8];
-        Jinv[2] = J[1] * J[5] - J[4] * J[2];
-        Jinv[3] = J[6] * J[5] - J[3] * J[8];
-        Jinv[4] = J[0] * J[8] - J[6] * J[2];
-        Jinv[5] = J[3] * J[2] - J[0] * J[5];
-        Jinv[6] = J[3] * J[7] - J[6] * J[4];
-        Jinv[7] = J[6] * J[1] - J[0] * J[7];
-        Jinv[8] = J[0] * J[4] - J[3] * J[1];
-        det = J[0] * Jinv[0] + J[3] * Jinv[1] + J[6] * Jinv[2];
+        det = fe__adj3(J, Jinv);
         for (int k = 0; k < 9; k++) Jinv[k] /= det;
     }
     /* dN/dx_i = sum_k dN/dxi_k (J^-1)_ki */

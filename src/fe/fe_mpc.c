@@ -181,16 +181,7 @@ static fx_code rbe2_rows(mpc_build *b, const fe__coupling *cp, fx_ctx *ctx)
 /* Inverse of a symmetric 3 x 3 matrix; returns 0 if (nearly) singular. */
 static int inv3(const double A[9], double B[9])
 {
-    B[0] = A[4] * A[8] - A[5] * A[7];
-    B[1] = A[2] * A[7] - A[1] * A[8];
-    B[2] = A[1] * A[5] - A[2] * A[4];
-    B[3] = A[5] * A[6] - A[3] * A[8];
-    B[4] = A[0] * A[8] - A[2] * A[6];
-    B[5] = A[2] * A[3] - A[0] * A[5];
-    B[6] = A[3] * A[7] - A[4] * A[6];
-    B[7] = A[1] * A[6] - A[0] * A[7];
-    B[8] = A[0] * A[4] - A[1] * A[3];
-    const double det = A[0] * B[0] + A[1] * B[3] + A[2] * B[6];
+    const double det = fe__adj3(A, B);
     const double tr = A[0] + A[4] + A[8];
     if (!(fabs(det) > 1e-12 * tr * tr * tr)) return 0;
     for (int k = 0; k < 9; k++) B[k] /= det;
