@@ -132,6 +132,30 @@ typedef struct dyn_test_fb {
     dyn_flex_opts fo[3];           /* of the flexible ones; joined at node_a, node_b */
 } dyn_test_fb;
 
+/* The rotation matrix (column-major) of the unit quaternion e. */
+static inline void dyn_test_rot(const double e[4], double A[9])
+{
+    const double e0 = e[0], e1 = e[1], e2 = e[2], e3 = e[3];
+    const double R[9] = {e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 + e0 * e3),
+                         2 * (e1 * e3 - e0 * e2), 2 * (e1 * e2 - e0 * e3),
+                         e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 + e0 * e1),
+                         2 * (e1 * e3 + e0 * e2), 2 * (e2 * e3 - e0 * e1),
+                         e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3};
+    memcpy(A, R, sizeof R);
+}
+
+/* A body turned by the quaternion quat: quat normalised into e, its
+ * rotation A, and the gravity g (global) in the body frame, gb = A' g. */
+static inline void dyn_test_turned(const double quat[4], const double g[3], double e[4],
+                                   double A[9], double gb[3])
+{
+    double qn = 0.0;
+    for (int i = 0; i < 4; i++) qn += quat[i] * quat[i];
+    for (int i = 0; i < 4; i++) e[i] = quat[i] / sqrt(qn);
+    dyn_test_rot(e, A);
+    for (int i = 0; i < 3; i++) gb[i] = A[3 * i] * g[0] + A[3 * i + 1] * g[1] + A[3 * i + 2] * g[2];
+}
+
 /* The full FE static displacement of sys under the gravity gb (body
  * frame) with node clamp held: K_ii u_i = (M g)_i over every equation i but
  * the clamp's, one Cholesky solve.  nd values (0 at the clamp); NULL, a

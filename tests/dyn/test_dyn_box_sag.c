@@ -82,13 +82,9 @@ int main(int argc, char **argv)
     if (!cb) goto done;
 
     /* pose and gravity */
-    const double quat[4] = {0.9, 0.2, -0.3, 0.25};
-    double qn = 0.0, e4[4], A[9], gb[3];
-    for (int i = 0; i < 4; i++) qn += quat[i] * quat[i];
-    for (int i = 0; i < 4; i++) e4[i] = quat[i] / sqrt(qn);
-    dyn__ep_rot(e4, A);
-    const double g[3] = {0, 0, -9.81};
-    for (int i = 0; i < 3; i++) gb[i] = A[3 * i] * g[0] + A[3 * i + 1] * g[1] + A[3 * i + 2] * g[2];
+    const double quat[4] = {0.9, 0.2, -0.3, 0.25}, g[3] = {0, 0, -9.81};
+    double e4[4], A[9], gb[3];
+    dyn_test_turned(quat, g, e4, A, gb);
 
     /* the full FE static solution, body frame */
     const size_t nd = fe_system_ndof(sys);

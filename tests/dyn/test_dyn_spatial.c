@@ -40,11 +40,8 @@ static void momentum(const double *q, const double *v, const double J[3], double
                          2 * (-e2 * pd[0] - e3 * pd[1] + e0 * pd[2] + e1 * pd[3]),
                          2 * (-e3 * pd[0] + e2 * pd[1] - e1 * pd[2] + e0 * pd[3])};
     const double Jw[3] = {J[0] * w[0], J[1] * w[1], J[2] * w[2]};
-    const double A[9] = {e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 + e0 * e3),
-                         2 * (e1 * e3 - e0 * e2), 2 * (e1 * e2 - e0 * e3),
-                         e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 + e0 * e1),
-                         2 * (e1 * e3 + e0 * e2), 2 * (e2 * e3 - e0 * e1),
-                         e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3};
+    double A[9];
+    dyn_test_rot(q + 3, A);
     for (int i = 0; i < 3; i++) H[i] = A[i] * Jw[0] + A[i + 3] * Jw[1] + A[i + 6] * Jw[2];
 }
 

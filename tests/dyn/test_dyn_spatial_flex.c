@@ -659,12 +659,6 @@ static red_body *beam_link3(const link_props *p, double fmax_hz)
     return body;
 }
 
-/* Rotation of a unit quaternion (column-major). */
-static void quat_rot(const double e[4], double A[9])
-{
-    dyn__ep_rot(e, A);
-}
-
 /* The planar link lp and its spatial twin with the same in-plane modes;
  * 0 (a failed check) if either fails. */
 static int link_pair(const link_props *lp, red_body **rb2, red_body **rb3)
@@ -687,7 +681,7 @@ static void tilted_plane(double quat[4], double Ap[9], double g3[3])
     quat[1] = sin(th) * -2 / nrm;
     quat[2] = sin(th) * 2 / nrm;
     quat[3] = 0.0;
-    quat_rot(quat, Ap);
+    dyn_test_rot(quat, Ap);
     for (int i = 0; i < 3; i++) g3[i] = Ap[i] * g2[0] + Ap[i + 3] * g2[1] + Ap[i + 6] * g2[2];
 }
 
@@ -910,14 +904,9 @@ static void test_static_sag(int rbe3)
     }
     size_t nja = 0;
     const long ja = fe_model_nset(b.fm, "JA", &nja)[0];
-    const double quat[4] = {0.8, 0.3, -0.4, 0.33};
-    double qn = 0.0, e4[4], A[9];
-    for (int i = 0; i < 4; i++) qn += quat[i] * quat[i];
-    for (int i = 0; i < 4; i++) e4[i] = quat[i] / sqrt(qn);
-    dyn__ep_rot(e4, A);
-    const double g[3] = {0, 0, -9.81};
-    double gb[3];
-    for (int i = 0; i < 3; i++) gb[i] = A[3 * i] * g[0] + A[3 * i + 1] * g[1] + A[3 * i + 2] * g[2];
+    const double quat[4] = {0.8, 0.3, -0.4, 0.33}, g[3] = {0, 0, -9.81};
+    double e4[4], A[9], gb[3];
+    dyn_test_turned(quat, g, e4, A, gb);
     /* the full FE static solution in the body frame */
     double ufe[3] = {0, 0, 0}, umid[3] = {0, 0, 0};
     double *u = dyn_test_static_sag(b.sys, ja, gb, ctx);
