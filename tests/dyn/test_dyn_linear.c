@@ -68,6 +68,18 @@ static dyn_linear *linearize(dyn_model *m, int equilibrium, dyn_sim **ps)
     return l;
 }
 
+/* m with gravity g if all of its building went ok (ok), else NULL, the
+ * status reported. */
+static dyn_model *built(dyn_model *m, int ok, const double g[3])
+{
+    dyn_set_gravity(m, g);
+    if (!ok) {
+        report();
+        dyn_model_destroy(&m);
+    }
+    return m;
+}
+
 /* A planar or spatial pendulum: body frame at the pivot, centre of mass at
  * distance l along the body's -y (hanging), inertia about the centre of
  * mass Jc (rod about a transverse axis, Ja about its own axis), pivot
@@ -84,12 +96,7 @@ static dyn_model *pendulum(int dim, double mass, double l, double Jc, double Ja,
     int ok = dyn_add_rigid(m, "bob", &r, &pose, &b, ctx) == FX_OK &&
              dyn_test_pin(m, b, jt, "pivot", jt == DYN_REVOLUTE && dim == 3 ? ax : NULL, NULL,
                           ctx);
-    dyn_set_gravity(m, g);
-    if (!ok) {
-        report();
-        dyn_model_destroy(&m);
-    }
-    return m;
+    return built(m, ok, g);
 }
 
 static void test_pendulums(void)
@@ -172,12 +179,7 @@ static dyn_model *spring_link(double mass, double len, double k, double c, doubl
     int ok = dyn_add_rigid(m, "link", &r, &p, &b, ctx) == FX_OK &&
              dyn_test_pin(m, b, DYN_REVOLUTE, "J", NULL, &j, ctx) &&
              dyn_drive_force(m, j, torque, "test", ctx) == FX_OK;
-    dyn_set_gravity(m, g);
-    if (!ok) {
-        report();
-        dyn_model_destroy(&m);
-    }
-    return m;
+    return built(m, ok, g);
 }
 
 static void test_torsion_spring(void)
