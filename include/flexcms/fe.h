@@ -184,6 +184,11 @@ long fe_system_dof_node(const fe_system *s, size_t eq);
 int fe_system_dof_comp(const fe_system *s, size_t eq);
 /* Equation of (node id, component), or -1 if inactive, fixed or dependent. */
 fx_idx fe_system_find_dof(const fe_system *s, long node, int comp);
+/* The coupling that made (node id, component) a dependent DOF, for
+ * messages: the id of its RBE2 independent node (*kind 2) or RBE3 reference
+ * node (*kind 3, the first RBE3 whose ring holds the node); 0 (*kind 0) when
+ * the DOF is an equation, inactive, fixed or not coupled. */
+long fe_system_dof_coupling(const fe_system *s, long node, int comp, int *kind);
 /* "node 12 RZ" for messages. */
 const char *fe_system_describe_dof(const fe_system *s, size_t eq, char *buf,
                                    size_t size);

@@ -95,6 +95,42 @@ fx_idx fe_system_find_dof(const fe_system *s, long node, int comp)
     return fx_idmap_get(s->eq_of, dof_key(node, comp));
 }
 
+/* Does coupling c name node id among its dependent (RBE2) or ring (RBE3) nodes? */
+static int coupled(const fe_model *m, const fe__coupling *c, long id)
+{
+    for (size_t q = 0; q < c->n; q++)
+        if (m->cpl_nodes[c->first + q] == id) return 1;
+    return 0;
+}
+
+long fe_system_dof_coupling(const fe_system *s, long node, int comp, int *kind)
+{
+    const fe_model *m = s->model;
+    *kind = 0;
+    if (!m || !s->T || comp < 1 || comp > 6 || fe_system_find_dof(s, node, comp) >= 0) return 0;
+    long ref = 0;
+    int k = 0;
+    for (size_t c = 0; c < m->nrbe2 && !ref; c++)
+        if ((m->rbe2[c].mask & FE_DOF_BIT(comp)) && coupled(m, &m->rbe2[c], node))
+            ref = m->rbe2[c].node, k = 2;
+    /* an RBE3 makes ring translations dependent (UX UY in a planar model) */
+    for (size_t c = 0; c < m->nrbe3 && !ref && comp <= m->dim; c++)
+        if (coupled(m, &m->rbe3[c], node)) ref = m->rbe3[c].node, k = 3;
+    if (!ref) return 0;
+    /* not an equation yet coupled: dependent if its row of T is not empty
+     * (a fixed or inactive DOF has none) */
+    size_t a = 0;
+    while (a < s->nall && !(s->all_node[a] == node && s->all_comp[a] == comp)) a++;
+    if (a == s->nall) return 0;
+    const fx_idx *Tp = s->T->p, *Ti = s->T->i;
+    for (fx_idx p = 0; p < Tp[s->T->ncol]; p++)
+        if ((size_t)Ti[p] == a) {
+            *kind = k;
+            return ref;
+        }
+    return 0;
+}
+
 const char *fe_system_describe_dof(const fe_system *s, size_t eq, char *buf, size_t size)
 {
     if (eq >= s->n) snprintf(buf, size, "equation %zu (out of range)", eq);

@@ -82,6 +82,37 @@ static int node_exists(const lookup *lk, long id)
     return 0;
 }
 
+/* A DOF that a coupling made dependent is no equation, yet belongs to the
+ * nodes a user sees on the joint: say which coupling, and to select its
+ * joint centre node (by the node set that holds only it, if there is one). */
+static fx_code dependent_dof(const lookup *lk, const char *what, const char *item, long id,
+                             int c, fx_ctx *ctx)
+{
+    int kind = 0;
+    const long ref = lk->all ? 0 : fe_system_dof_coupling(lk->sys, id, c, &kind);
+    if (!ref) return FX_OK;
+    const fe_model *m = fe_system_model(lk->sys);
+    char set[120];
+    snprintf(set, sizeof set, "node %ld", ref);
+    for (size_t k = 0; k < fe_model_nnsets(m); k++) {
+        size_t n = 0;
+        const long *ids = fe_model_nset(m, fe_model_nset_name(m, k), &n);
+        if (n == 1 && ids[0] == ref) {
+            snprintf(set, sizeof set, "node set '%s'", fe_model_nset_name(m, k));
+            break;
+        }
+    }
+    return FX_FAIL(ctx, FX_EINVAL, "%s '%s': node %ld %s is dependent on a coupling: the "
+                   "%s at node %ld %s, so they cannot be selected; select the joint centre "
+                   "node instead: %s", what, item, id, fe_dof_name(c),
+                   kind == 3 ? "RBE3" : "RBE2", ref,
+                   kind == 3 ? "makes as many of its ring's translations dependent as its "
+                               "joint node has components (they follow the joint node and "
+                               "the rest of the ring)"
+                             : "moves its dependent nodes rigidly with that independent node",
+                   set);
+}
+
 static fx_code add_node(const lookup *lk, const char *what, const char *item, long id,
                         unsigned mask, idx_list *out, fx_ctx *ctx)
 {
@@ -92,6 +123,7 @@ static fx_code add_node(const lookup *lk, const char *what, const char *item, lo
         size_t before = out->n;
         for (int c = 1; c <= 6; c++) {
             fx_idx e = find(lk, id, c);
+            if (e < 0 && dependent_dof(lk, what, item, id, c, ctx)) return fx_ctx_code(ctx);
             if (e >= 0 && push(out, e, ctx)) return fx_ctx_code(ctx);
         }
         if (out->n == before)
@@ -102,6 +134,7 @@ static fx_code add_node(const lookup *lk, const char *what, const char *item, lo
     for (int c = 1; c <= 6; c++) {
         if (!(mask & FE_DOF_BIT(c))) continue;
         fx_idx e = find(lk, id, c);
+        if (e < 0 && dependent_dof(lk, what, item, id, c, ctx)) return fx_ctx_code(ctx);
         if (e < 0)
             return FX_FAIL(ctx, FX_EINVAL, "%s '%s': node %ld %s is not %s", what, item, id,
                            fe_dof_name(c), kind);

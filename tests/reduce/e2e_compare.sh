@@ -51,10 +51,6 @@ assert d["rel_error"][0] < 1e-4 and all(m > 0.999 for m in mac[:6]), d
 PY
 status 0 "$FX" reduce "$rbe3" -i JA:1,2,3,JB -n 4 -o "$tmp/rbe3.h5"
 grep -q "9 interface DOFs on 2 nodes" "$tmp/out" || fail "RBE3 joint DOF-level interface"
-# A ring as interface: every equation of its nodes, which leaves out the
-# six translations the RBE3 made dependent (9 nodes x 3 - 6, and JA's 6).
-status 0 "$FX" reduce "$rbe3" -i JA,FACE_B -n 4 -o "$tmp/rbe3.h5"
-grep -q "27 interface DOFs on 10 nodes" "$tmp/out" || fail "RBE3 ring as interface"
 status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --plot "$tmp/x.svg"
 status 2 "$FX" compare "$deck" -i CLAMP,TIP
 status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --sweep 1,x
