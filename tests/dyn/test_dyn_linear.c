@@ -68,6 +68,17 @@ static dyn_linear *linearize(dyn_model *m, int equilibrium, dyn_sim **ps)
     return l;
 }
 
+/* The linearisation of m (dropped) if all of its building went ok (ok),
+ * else NULL, the status reported. */
+static dyn_linear *linearized(dyn_model *m, int ok)
+{
+    dyn_linear *lin = NULL;
+    if (ok) lin = linearize(m, 0, NULL);
+    else report();
+    dyn_model_destroy(&m);
+    return lin;
+}
+
 /* m with gravity g if all of its building went ok (ok), else NULL, the
  * status reported. */
 static dyn_model *built(dyn_model *m, int ok, const double g[3])
@@ -479,11 +490,7 @@ static dyn_linear *frame_dyn(const link_props *a, const link_props *b)
     ok = ok && dyn_add_point(m, 0, "base", z, &pg, ctx) == FX_OK;
     ok = ok && dyn_add_joint(m, DYN_FIXED, "shoulder", pg, p1a, NULL, NULL, ctx) == FX_OK;
     ok = ok && dyn_add_joint(m, DYN_FIXED, "elbow", p1b, p2a, NULL, NULL, ctx) == FX_OK;
-    dyn_linear *lin = NULL;
-    if (ok) lin = linearize(m, 0, NULL);
-    else report();
-    dyn_model_destroy(&m);
-    return lin;
+    return linearized(m, ok);
 }
 
 static void test_frame(void)
@@ -633,11 +640,7 @@ static dyn_linear *frame3_dyn(const beam3 *a, const beam3 *b, size_t nmodes, int
     } else {
         ok = ok && dyn_add_joint(m, DYN_FIXED, "elbow", p1b, p2a, NULL, NULL, ctx) == FX_OK;
     }
-    dyn_linear *lin = NULL;
-    if (ok) lin = linearize(m, 0, NULL);
-    else report();
-    dyn_model_destroy(&m);
-    return lin;
+    return linearized(m, ok);
 }
 
 static void test_frame3(void)
