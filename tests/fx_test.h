@@ -54,6 +54,13 @@ static int fx_test_checks;
                 __LINE__, (hay), (needle));                                   \
         fx_test_fails++; } } while (0)
 
+/* Prints what failed and the context's status (message, input, source). */
+static inline void fx_test_report(fx_ctx *ctx, const char *what)
+{
+    char b[1200];
+    fprintf(stderr, "%s: %s\n", what, fx_status_format(fx_ctx_status(ctx), b, sizeof b));
+}
+
 /* A new directory /tmp/<prefix>.XXXXXX for a test's files, named in dir
  * (n bytes); 0 if it could not be made. */
 static inline int fx_test_mkdtemp(char *dir, size_t n, const char *prefix)

@@ -3,6 +3,7 @@
 #include <stdio.h>
 
 #include "flexcms/io.h"
+#include "fx_test.h"
 
 int main(int argc, char **argv)
 {
@@ -14,10 +15,7 @@ int main(int argc, char **argv)
     cholmod_sparse *A = NULL;
     int rc = fx_mm_read_sparse(argv[1], &A, NULL, ctx) ||
              fx_mm_write_sparse(argv[2], A, "written by flexcms mm_copy", ctx);
-    if (rc) {
-        char buf[1200];
-        fprintf(stderr, "mm_copy: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
-    }
+    if (rc) fx_test_report(ctx, "mm_copy");
     fx_sparse_free(&A, ctx);
     fx_ctx_destroy(&ctx);
     return rc;

@@ -18,8 +18,7 @@
 
 static inline void dyn_test_step_failed(fx_ctx *ctx)
 {
-    char b[1200];
-    fprintf(stderr, "step failed: %s\n", fx_status_format(fx_ctx_status(ctx), b, sizeof b));
+    fx_test_report(ctx, "step failed");
     fx_test_fails++;
     fx_ctx_clear(ctx);
 }
@@ -90,8 +89,7 @@ static inline int dyn_test_pin(dyn_model *m, size_t b, dyn_joint_type jt, const 
     size_t p0, p1;
     if (dyn_add_point(m, 0, n0, z, &p0, ctx) || dyn_add_point(m, b, n1, z, &p1, ctx) ||
         dyn_add_joint(m, jt, name, p0, p1, axis, j, ctx)) {
-        char buf[1200];
-        fprintf(stderr, "pin %s: %s\n", name, fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+        fx_test_report(ctx, name);
         fx_ctx_clear(ctx);
         return 0;
     }
@@ -191,9 +189,7 @@ static inline double *dyn_test_static_sag(const fe_system *sys, long clamp, cons
     free(fi);
     free(keep);
     if (!ok) {
-        char b[1200];
-        fprintf(stderr, "static FE solution: %s\n",
-                fx_status_format(fx_ctx_status(ctx), b, sizeof b));
+        fx_test_report(ctx, "static FE solution");
         fx_test_fails++;
         fx_ctx_clear(ctx);
         free(u);
@@ -282,8 +278,7 @@ static inline dyn_model *dyn_test_fourbar(const fb_ref *f, double a2, dyn_test_f
          dyn_add_joint(m, DYN_REVOLUTE, "D", p[1], p[6], NULL, NULL, ctx) == FX_OK;
     for (int i = 0; i < 3; i++) red_body_destroy(&o->flex[i]);
     if (!ok) {
-        char buf[1200];
-        fprintf(stderr, "fourbar: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+        fx_test_report(ctx, "fourbar");
         fx_ctx_clear(ctx);
         dyn_model_destroy(&m);
         return NULL;

@@ -28,8 +28,7 @@ static void test_clamped_release(void)
     red_body *rb = beam_link(&lp, ctx);
     EXPECT(rb != NULL);
     if (!rb) {
-        char buf[1200];
-        fprintf(stderr, "beam_link: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+        fx_test_report(ctx, "beam_link");
         fx_ctx_clear(ctx);
         return;
     }

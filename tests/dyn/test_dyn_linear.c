@@ -42,8 +42,7 @@ static const double gacc = 9.81;
 
 static void report(void)
 {
-    char buf[1200];
-    fprintf(stderr, "  error: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+    fx_test_report(ctx, "  error");
     fx_ctx_clear(ctx);
 }
 

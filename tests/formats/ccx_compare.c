@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "flexcms/fe.h"
+#include "fx_test.h"
 
 static double *eigenvalues(const fe_system *s, fx_ctx *ctx)
 {
@@ -101,10 +102,7 @@ int main(int argc, char **argv)
     }
     status = 0;
 done:
-    if (status) {
-        char buf[1200];
-        fprintf(stderr, "ccx_compare: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
-    }
+    if (status) fx_test_report(ctx, "ccx_compare");
     free(wa);
     free(wb);
     fe_system_destroy(&a, ctx);

@@ -16,7 +16,8 @@ foreach name, src : formats_tests
   test(name, exe, suite : 'unit', timeout : 60)
 endforeach
 
-vtu_field = executable('vtu_field', 'vtu_field.c', dependencies : flexcms_dep)
+vtu_field = executable('vtu_field', 'vtu_field.c', dependencies : flexcms_dep,
+  include_directories : include_directories('..'))
 if debian_python.found()
   test('assemble_scipy_meshio', debian_python,
     args : [files('py/assemble_check.py'), flexcms_exe, vtu_field, formats_data,
@@ -34,7 +35,8 @@ if gmsh.found()
     suite : 'formats', timeout : 120)
 endif
 
-ccx_compare = executable('ccx_compare', 'ccx_compare.c', dependencies : flexcms_dep)
+ccx_compare = executable('ccx_compare', 'ccx_compare.c', dependencies : flexcms_dep,
+  include_directories : include_directories('..'))
 ccx = find_program('ccx', required : false)
 if ccx.found() and gmsh.found() and debian_python.found()
   test('ccx_matrices_and_frequencies', debian_python,

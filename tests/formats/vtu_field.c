@@ -6,6 +6,7 @@
 #include <stdlib.h>
 
 #include "flexcms/fe.h"
+#include "fx_test.h"
 
 int main(int argc, char **argv)
 {
@@ -41,10 +42,7 @@ int main(int argc, char **argv)
     if (fe_write_pvd(pvd, names, times, 2, ctx)) goto done;
     status = 0;
 done:
-    if (status) {
-        char buf[1200];
-        fprintf(stderr, "vtu_field: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
-    }
+    if (status) fx_test_report(ctx, "vtu_field");
     free(vec);
     free(sca);
     fe_model_destroy(&m);

@@ -3,6 +3,7 @@
  * the C side sees them, to VALUES (one "name index value" per line), for
  * h5_body.py to compare with what h5py reads.  Usage: body_dump BODY VALUES */
 #include "flexcms/reduce.h"
+#include "fx_test.h"
 #include "red_models.h"
 
 int main(int argc, char **argv)
@@ -37,10 +38,7 @@ int main(int argc, char **argv)
     fprintf(fp, "rho_A_L 0 %.17g\n", steel.rho * steel.A * 1.2);
     rc = fclose(fp) != 0;
 done:
-    if (rc) {
-        char buf[1200];
-        fprintf(stderr, "body_dump: %s\n", fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
-    }
+    if (rc) fx_test_report(ctx, "body_dump");
     free(beq);
     free(rec);
     red_cb_destroy(&cb, ctx);

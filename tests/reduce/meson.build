@@ -23,7 +23,8 @@ if debian_python.found()
     suite : 'interop', timeout : 120)
 endif
 test('e2e_body', sh, args : [files('e2e_body.sh'), flexcms_exe, body_dump], suite : 'e2e')
-sys_dump = executable('sys_dump', 'sys_dump.c', dependencies : flexcms_dep)
+sys_dump = executable('sys_dump', 'sys_dump.c', dependencies : flexcms_dep,
+  include_directories : include_directories('..'))
 test('e2e_reduce', sh, args : [files('e2e_reduce.sh'), flexcms_exe,
   meson.current_source_dir() / 'data', sys_dump], suite : 'e2e')
 if valgrind.found()
