@@ -120,16 +120,6 @@ static inline int dyn_test_advance(dyn_sim *s, double t, fx_ctx *ctx)
     return 1;
 }
 
-/* How dyn_test_fourbar builds the links and drives the crank. */
-typedef struct dyn_test_fb {
-    const char *torque, *motion;   /* on the crank joint A1, or NULL             */
-    int rough;                     /* poses at rounded angles, the coupler off its
-                                      joint: the assembly must find the exact ones */
-    red_body *flex[3];             /* crank, coupler, rocker: a flexible body
-                                      (taken), NULL for a uniform rigid rod      */
-    dyn_flex_opts fo[3];           /* of the flexible ones; joined at node_a, node_b */
-} dyn_test_fb;
-
 /* The rotation matrix (column-major) of the unit quaternion e. */
 static inline void dyn_test_rot(const double e[4], double A[9])
 {
@@ -224,6 +214,16 @@ static inline dyn_flex_opts dyn_test_pinned(long node_b, size_t nmodes)
     fo.nmodes = nmodes;
     return fo;
 }
+
+/* How dyn_test_fourbar builds the links and drives the crank. */
+typedef struct dyn_test_fb {
+    const char *torque, *motion;   /* on the crank joint A1, or NULL             */
+    int rough;                     /* poses at rounded angles, the coupler off its
+                                      joint: the assembly must find the exact ones */
+    red_body *flex[3];             /* crank, coupler, rocker: a flexible body
+                                      (taken), NULL for a uniform rigid rod      */
+    dyn_flex_opts fo[3];           /* of the flexible ones; joined at node_a, node_b */
+} dyn_test_fb;
 
 /* The four-bar of f at crank angle a2: links "crank", "coupler", "rocker"
  * with frames at their proximal joints and x along them, revolute joints
