@@ -154,6 +154,43 @@ fx_code fx_sparse_add(const cholmod_sparse *A, double alpha,
     return FX_OK;
 }
 
+/* The sub-matrix straight into compressed columns, for increasing rows:
+ * each column's mapped rows stay sorted, so no triplets are needed (the
+ * triplet path sorts every entry: seconds at 1M equations).  A is
+ * unsymmetric, or upper-stored with rows == cols. */
+static fx_code submatrix_direct(const cholmod_sparse *A, const fx_idx *rmap,
+                                const fx_idx *cols, fx_idx ncols, fx_idx nrows,
+                                cholmod_sparse **out, fx_ctx *ctx)
+{
+    const fx_idx *Ap = A->p, *Ai = A->i;
+    const double *Ax = A->x;
+    size_t nz = 0;
+    for (fx_idx k = 0; k < ncols; k++)
+        for (fx_idx p = Ap[cols[k]]; p < Ap[cols[k] + 1]; p++)
+            nz += rmap[Ai[p]] >= 0 && (A->stype == 0 || Ai[p] <= cols[k]);
+    cholmod_sparse *S = cholmod_l_allocate_sparse((size_t)nrows, (size_t)ncols, nz, 1, 1,
+                                                  A->stype > 0, CHOLMOD_REAL,
+                                                  fx_cholmod(ctx));
+    if (!S) return fx_cholmod_fail(ctx, "sub-matrix");
+    fx_idx *Sp = S->p, *Si = S->i;
+    double *Sx = S->x;
+    fx_idx q = 0;
+    for (fx_idx k = 0; k < ncols; k++) {
+        Sp[k] = q;
+        const fx_idx j = cols[k];
+        for (fx_idx p = Ap[j]; p < Ap[j + 1]; p++) {
+            const fx_idx i = Ai[p];
+            if (rmap[i] < 0 || (A->stype > 0 && i > j)) continue;
+            Si[q] = rmap[i];
+            Sx[q++] = Ax[p];
+        }
+    }
+    Sp[ncols] = q;
+    S->sorted = A->sorted;
+    *out = S;
+    return FX_OK;
+}
+
 fx_code fx_sparse_submatrix(const cholmod_sparse *A, const fx_idx *rows,
                             fx_idx nrows, const fx_idx *cols, fx_idx ncols,
                             cholmod_sparse **out, fx_ctx *ctx)
@@ -184,9 +221,15 @@ fx_code fx_sparse_submatrix(const cholmod_sparse *A, const fx_idx *rows,
         }
         cmap[cols[k]] = k;
     }
-    if ((rc = fx_coo_create(&t, nrows, ncols, same ? 1 : 0, 0, ctx))) goto done;
     const fx_idx *Ap = A->p, *Ai = A->i;
     const double *Ax = A->x;
+    int increasing = 1;
+    for (fx_idx k = 1; k < nrows && increasing; k++) increasing = rows[k] > rows[k - 1];
+    if (increasing && A->packed && (A->stype == 0 || (same && A->stype > 0))) {
+        rc = submatrix_direct(A, rmap, cols, ncols, nrows, out, ctx);
+        goto done;
+    }
+    if ((rc = fx_coo_create(&t, nrows, ncols, same ? 1 : 0, 0, ctx))) goto done;
     for (fx_idx j = 0; j < n_c; j++) {
         for (fx_idx p = Ap[j]; p < Ap[j + 1]; p++) {
             const fx_idx i = Ai[p];
