@@ -46,7 +46,15 @@ static const char help[] =
     "                         RING, tied to it by an RBE2 (default) or RBE3, as\n"
     "                         node set NAME (repeatable; meshes only)\n"
     "      --geometry MESH    node coordinates for a folder of matrices\n" CLI_SECTION_HELP
-    "      --units TEXT       unit system to record, e.g. \"m kg s N\"\n" CLI_COMMON_HELP;
+    "      --units TEXT       unit system to record, e.g. \"m kg s N\"\n"
+    "      --certify          prove by a Sturm count (an LDL' factorization of\n"
+    "                         K_ii - s M_ii) that no fixed-interface mode below\n"
+    "                         the highest kept was missed (default: only when\n"
+    "                         that factorization is cheap, up to about 100k\n"
+    "                         DOFs; at 1M DOFs it costs half the reduction)\n"
+    "      --no-certify       never count\n" CLI_COMMON_HELP;
+
+enum { O_CERT = 1000, O_NOCERT };
 
 enum { MAXSPEC = 64, MAXGAUGE = 1024 };
 
@@ -79,6 +87,7 @@ int cmd_reduce(int argc, char **argv)
         {"gauge", required_argument, NULL, 'G'},
         RED_CLI_READ_OPTIONS,
         {"geometry", required_argument, NULL, 'g'},  {"units", required_argument, NULL, 'u'},
+        {"certify", no_argument, NULL, O_CERT},      {"no-certify", no_argument, NULL, O_NOCERT},
         CLI_COMMON_OPTIONS,                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
     red_cli_read rd = {0};
@@ -91,6 +100,7 @@ int cmd_reduce(int argc, char **argv)
     size_t nspec = 0, njoints = 0;
     long nmodes = -1;
     double fmax_hz = 0;
+    int certify = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, "i:n:o:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
         switch (c) {
@@ -121,6 +131,8 @@ int cmd_reduce(int argc, char **argv)
             break;
         case 'g': geometry = optarg; break;
         case 'u': units = optarg; break;
+        case O_CERT: certify = 1; break;
+        case O_NOCERT: certify = -1; break;
         default: {
             int h = red_cli_read_option("reduce", c, optarg, &rd);
             if (h > 1) return CLI_USAGE;
@@ -160,7 +172,7 @@ int cmd_reduce(int argc, char **argv)
     const red_opts ro = {.nmodes = nmodes > 0 ? (size_t)nmodes : 0, .fmax_hz = fmax_hz,
                          .rec = rec, .nrec = nrec, .gauge_elem = gelem, .gauge_xi = gxi,
                          .ngauge = ngauge, .source = path, .options = options,
-                         .units = units};
+                         .units = units, .certify = certify};
     if (red_cb_create(&cb, m.sys, beq, nb, &ro, ctx)) goto done;
     const red_body *b = red_cb_body(cb);
     t0 = fx_wtime();
@@ -171,6 +183,10 @@ int cmd_reduce(int argc, char **argv)
     if (worst > 1e-8)
         fx_warn(ctx, "a reduction check is above 1e-8 (%.2g): see 'flexcms info %s'", worst,
                 out);
+    if (b->check_sturm_missed != 0 && !isnan(b->check_sturm_missed))
+        fx_warn(ctx, "the Sturm count finds %+.0f fixed-interface modes below the highest "
+                "kept beyond those found: the reduced body is not the one asked for",
+                b->check_sturm_missed);
     if (co.json) {
         cli_json j;
         cli_json_begin(&j, stdout);
@@ -197,6 +213,7 @@ int cmd_reduce(int argc, char **argv)
         printf("  checks: rigid-body %.2g, mass %.2g, centre %.2g, inertia %.2g, "
                "orthogonality %.2g\n", b->check_rigid_residual, b->check_mass_rel,
                b->check_com_rel, b->check_inertia_rel, b->check_ortho);
+        red_cli_print_sturm(b);
         cli_print_timings(stdout, ctx);
         printf("  peak memory %.1f MiB\n", (double)fx_peak_rss() / 1048576.0);
     }

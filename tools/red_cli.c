@@ -1,6 +1,8 @@
 /* Loading the model for flexcms reduce and flexcms compare. */
 #include "red_cli.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -106,6 +108,19 @@ void red_cli_join(int argc, char **argv, char *buf, size_t size)
     }
 }
 
+void red_cli_print_sturm(const red_body *b)
+{
+    const double m = b->check_sturm_missed;
+    if (b->nm == 0) return;
+    if (isnan(m))
+        printf("  fixed-interface modes not certified (no Sturm count; --certify)\n");
+    else if (m == 0)
+        printf("  fixed-interface modes certified: the Sturm count finds none missed\n");
+    else
+        printf("  fixed-interface modes NOT certified: the Sturm count finds %+.0f beyond "
+               "those found\n", m);
+}
+
 void red_cli_json_checks(cli_json *j, const red_body *b)
 {
     cli_json_object(j, "checks");
@@ -115,5 +130,6 @@ void red_cli_json_checks(cli_json *j, const red_body *b)
     cli_json_num(j, "com_rel", b->check_com_rel);
     cli_json_num(j, "inertia_rel", b->check_inertia_rel);
     cli_json_num(j, "ortho", b->check_ortho);
+    cli_json_num(j, "sturm_missed", b->check_sturm_missed);
     cli_json_object_end(j);
 }

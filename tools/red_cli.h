@@ -40,6 +40,8 @@ void red_cli_model_free(red_cli_model *m, fx_ctx *ctx);
 /* The body's checks as the JSON object "checks" (flexcms reduce and info). */
 struct cli_json;
 void red_cli_json_checks(struct cli_json *j, const red_body *b);
+/* One line on the Sturm certification of the fixed-interface modes. */
+void red_cli_print_sturm(const red_body *b);
 
 /* The command line joined by spaces, for provenance. */
 void red_cli_join(int argc, char **argv, char *buf, size_t size);

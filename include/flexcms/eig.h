@@ -18,7 +18,8 @@ typedef struct eig_opts {
     int certify;          /* Sturm count: 1 always, 0 never, -1 (default) when
                              its estimated cost is affordable: always with
                              MUMPS, else up to 3e9 factor flops (see
-                             docs/eigensolver.md)                              */
+                             docs/eigensolver.md); -2 only up to 3e9 flops,
+                             even with MUMPS                                   */
     double rigid_tol;     /* rigid if |lambda| <= rigid_tol max_i K_ii/M_ii
                              (0: default 1e-10)                                */
 } eig_opts;

@@ -76,6 +76,10 @@ typedef struct red_body {
     double check_ortho;            /* max |Phi' M_ii Phi - I|                  */
     double check_rigid_repro;      /* max ||R_i - Psi R_b|| / ||R_i|| over the
                                       rigid fields: T reproduces rigid motion */
+    double check_sturm_missed;     /* eigenvalues of K_ii, M_ii below the highest
+                                      kept mode that the eigensolver missed, by
+                                      a Sturm count: 0 proves the modes are the
+                                      lowest; NaN: not counted                 */
     int have_field_mass;     /* 1: S and sx are filled; 0: the field mass
                                 matrices G_ab were not available (zeros)   */
     size_t ndof_full;        /* equations of the full model                   */
@@ -148,6 +152,10 @@ typedef struct red_opts {
     const char *source;      /* provenance copied into the body (may be NULL)  */
     const char *options;
     const char *units;
+    int certify;             /* Sturm count of the fixed-interface modes: 0
+                                (default) when its factorization is cheap (at
+                                most 3e9 flops: it costs about half of a
+                                reduction at 1M DOFs), 1 always, -1 never     */
 } red_opts;
 
 typedef struct red_cb red_cb;

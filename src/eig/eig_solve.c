@@ -291,8 +291,14 @@ static int want_certify(const eig_opts *o, double flops, eig_result *r)
         r->certification = "skipped (--no-certify)";
         return 0;
     }
-    if (o->certify > 0 || eig__sturm_have_mumps() || flops <= EIG_CERTIFY_AUTO_FLOPS)
+    if (o->certify > 0 || flops <= EIG_CERTIFY_AUTO_FLOPS ||
+        (o->certify == -1 && eig__sturm_have_mumps()))
         return 1;
+    if (o->certify == -2) {
+        r->certification = "skipped (the factor costs more than 3e9 flops; --certify "
+                           "forces it)";
+        return 0;
+    }
     r->certification = "skipped (no MUMPS in this build and the simplicial LDL' "
                        "would cost more than 3e9 flops; --certify forces it)";
     return 0;

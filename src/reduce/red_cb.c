@@ -758,7 +758,7 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
     const cholmod_sparse *K = fe_system_K(sys), *M = fe_system_M(sys);
     cholmod_sparse *Kii = NULL, *Mii = NULL, *Kib = NULL, *Mib = NULL;
     fx_chol *F = NULL;
-    double *lambda = NULL;
+    double *lambda = NULL, missed = NAN;
     fx_code rc;
     if ((rc = partition(cb, beq, nb, ctx))) goto fail;
     const size_t ni = cb->ni;
@@ -775,7 +775,8 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
     if ((rc = constraint_modes(cb, Kib, F, ctx))) goto fail;
     if (o->nmodes || o->fmax_hz > 0) {
         double t0 = fx_wtime();
-        if ((rc = red__interior_modes(Kii, Mii, F, o, &cb->nm, &lambda, &cb->Phi, ctx)))
+        if ((rc = red__interior_modes(Kii, Mii, F, o, &cb->nm, &lambda, &cb->Phi, &missed,
+                                      ctx)))
             goto fail;
         fx_timing_add(ctx, "eigensolve", fx_wtime() - t0);
     }
@@ -808,6 +809,7 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
     for (size_t k = 0; k < cb->nm; k++)
         b->freq_hz[k] = sqrt(fmax(lambda[k], 0.0)) / (2 * M_PI);
     b->have_field_mass = 0;
+    b->check_sturm_missed = missed;
     snprintf(b->source, sizeof b->source, "%s", o->source ? o->source : "");
     snprintf(b->options, sizeof b->options, "%s", o->options ? o->options : "");
     snprintf(b->units, sizeof b->units, "%s", o->units ? o->units : "");

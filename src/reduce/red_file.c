@@ -190,6 +190,7 @@ fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx)
     w_scalar(&w, "checks/com_rel", b->check_com_rel);
     w_scalar(&w, "checks/inertia_rel", b->check_inertia_rel);
     w_scalar(&w, "checks/ortho", b->check_ortho);
+    w_scalar(&w, "checks/sturm_missed", b->check_sturm_missed);
     if (b->nrec) {
         w_longs(&w, "recovery/node", b->nrec, b->rnode);
         w_ints(&w, "recovery/comp", b->nrec, b->rcomp);
@@ -430,6 +431,9 @@ fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
         b->check_com_rel = r_scalar(&r, "checks/com_rel");
         b->check_inertia_rel = r_scalar(&r, "checks/inertia_rel");
         b->check_ortho = r_scalar(&r, "checks/ortho");
+        /* The Sturm check came later in format 1: absent means not counted. */
+        b->check_sturm_missed = path_exists(r.f, "checks/sturm_missed")
+                                    ? r_scalar(&r, "checks/sturm_missed") : NAN;
         /* Gauges came later in format 1: a file without them has none. */
         long long ngauge = 0;
         if (!r.failed && H5Aexists(r.f, "ngauge") > 0) ngauge = r_attr_long(&r, "ngauge");

@@ -2,6 +2,7 @@
  * factor of K_ii that the constraint modes used (sigma = 0) or, for small
  * interiors, eig's dense LAPACK path.  The caller checks that the modes
  * diagonalize K_ii and M_ii. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,7 +14,7 @@ enum { RED_DENSE_MAX = 600 };
 
 fx_code red__interior_modes(const cholmod_sparse *Kii, const cholmod_sparse *Mii,
                             fx_chol *F, const red_opts *opts, size_t *nm, double **lambda,
-                            double **Phi, fx_ctx *ctx)
+                            double **Phi, double *missed, fx_ctx *ctx)
 {
     const size_t ni = Kii->nrow;
     if (opts->nmodes > ni)
@@ -23,6 +24,7 @@ fx_code red__interior_modes(const cholmod_sparse *Kii, const cholmod_sparse *Mii
     eig_opts_default(&eo);
     eo.nev = opts->nmodes;
     eo.fmax_hz = opts->nmodes ? 0 : opts->fmax_hz;
+    eo.certify = opts->certify > 0 ? 1 : opts->certify < 0 ? 0 : -2;
     eig_result *r = NULL;
     fx_code rc;
     if (ni <= RED_DENSE_MAX) {
@@ -42,6 +44,8 @@ fx_code red__interior_modes(const cholmod_sparse *Kii, const cholmod_sparse *Mii
     }
     memcpy(lam, r->lambda, r->nev * sizeof *lam);
     memcpy(X, r->X, ni * r->nev * sizeof *X);
+    *missed = r->dense ? 0.0
+            : r->sturm_count >= 0 ? (double)(r->sturm_count - r->sturm_expected) : NAN;
     *nm = r->nev;
     *lambda = lam;
     *Phi = X;

@@ -42,6 +42,30 @@ expect_in "$tmp/err" "'NOPE' is neither a node set" "unknown set"
 expect_in "$tmp/err" "CLAMP" "lists the node sets"
 status 1 "$FX" reduce "$DATA/no_such.inp" -i CLAMP -n 0 -o "$tmp/x.h5"
 
+# The Sturm certification of the fixed-interface modes (Lanczos path: an
+# S4 strip of 2490 DOFs): counted by default on a model this small, not with
+# --no-certify (null in the JSON, NaN in the file), counted with --certify.
+/usr/bin/python3 "$(dirname "$0")/../../bench/reduce_gen.py" S4 60 6 "$tmp/strip.inp" ||
+    fail "reduce_gen.py"
+for how in default --no-certify --certify; do
+    flag=$how; [ "$how" = default ] && flag=
+    status 0 "$FX" reduce --json $flag "$tmp/strip.inp" -i JA,JB -n 6 -o "$tmp/s.h5"
+    cp "$tmp/out" "$tmp/s_$how.json"
+    status 0 "$FX" info "$tmp/s.h5"
+    cp "$tmp/out" "$tmp/s_$how.txt"
+done
+/usr/bin/python3 - "$tmp" <<'PY' || fail "Sturm certification of the fixed-interface modes"
+import json, sys
+t = sys.argv[1]
+for how, want in (("default", 0), ("--no-certify", None), ("--certify", 0)):
+    d = json.load(open(f"{t}/s_{how}.json"))
+    assert d["ndof_full"] == 2490 and d["nm"] == 6, d
+    assert d["checks"]["sturm_missed"] == want, (how, d["checks"])
+    txt = open(f"{t}/s_{how}.txt").read()
+    assert ("certified: the Sturm count finds none missed" in txt) == (want == 0), txt
+    assert ("not certified (no Sturm count" in txt) == (want is None), txt
+PY
+
 # Command-line mistakes: exit 2.
 status 2 "$FX" reduce "$deck" -i CLAMP -o "$tmp/x.h5"
 status 2 "$FX" reduce "$deck" -i CLAMP -n 2 --fmax 100 -o "$tmp/x.h5"
