@@ -649,130 +649,26 @@ static void add_springs(asm_state *s)
 }
 
 /* ---- the system --------------------------------------------------------- */
-/* The intermediate equations split by the couplings: I, the independent
- * ones (T has a single 1 in their rows, in increasing columns: both
- * numberings go node by node), and d, the dependent ones. */
-typedef struct split {
-    fx_idx *I, *d, *dpos;        /* dpos: position in d of an equation, or -1 */
-    fx_idx nI, nd;
-    cholmod_sparse *Dd, *Ddt;    /* T(d, :) and its transpose                 */
-} split;
-
-static void split_free(split *p, fx_ctx *ctx)
-{
-    free(p->I);
-    free(p->d);
-    free(p->dpos);
-    fx_sparse_free(&p->Dd, ctx);
-    fx_sparse_free(&p->Ddt, ctx);
-}
-
-static fx_code split_make(const asm_state *s, const cholmod_sparse *Ti, split *p, fx_ctx *ctx)
-{
-    p->I = fx_malloc(ctx, s->nind + 1, sizeof *p->I);
-    p->d = fx_malloc(ctx, s->n - s->nind + 1, sizeof *p->d);
-    p->dpos = fx_malloc(ctx, s->n + 1, sizeof *p->dpos);
-    if (!p->I || !p->d || !p->dpos) return fx_ctx_code(ctx);
-    for (size_t i = 0; i < s->nn; i++) {
-        const unsigned free_dofs = s->active[i] & ~s->fixed[i];
-        for (int c = 1; c <= 6; c++) {
-            if (!(free_dofs & FE_DOF_BIT(c))) continue;
-            const fx_idx r = s->first[i] + fe__rank(free_dofs, c);
-            p->dpos[r] = -1;
-            if (s->dep[i] & FE_DOF_BIT(c)) {
-                p->dpos[r] = p->nd;
-                p->d[p->nd++] = r;
-            } else {
-                p->I[p->nI++] = r;
-            }
-        }
-    }
-    if ((size_t)p->nI != s->nind)
-        return FX_FAIL(ctx, FX_EINVAL, "couplings: %lld independent equations, "
-                       "expected %zu", (long long)p->nI, s->nind);
-    fx_coo *t = NULL;
-    fx_code rc = fx_coo_create(&t, p->nd, (fx_idx)s->nind, 0, 0, ctx);
-    const fx_idx *Tp = Ti->p, *Tix = Ti->i;
-    const double *Tx = Ti->x;
-    for (size_t c = 0; c < s->nind && !rc; c++)
-        for (fx_idx q = Tp[c]; q < Tp[c + 1] && !rc; q++)
-            if (p->dpos[Tix[q]] >= 0) rc = fx_coo_add(t, p->dpos[Tix[q]], (fx_idx)c, Tx[q], ctx);
-    if (!rc && !(rc = fx_coo_to_sparse(t, &p->Dd, ctx)) &&
-        !(p->Ddt = cholmod_l_transpose(p->Dd, 1, fx_cholmod(ctx))))
-        rc = fx_cholmod_fail(ctx, "transposing T(d, :)");
-    fx_coo_destroy(&t);
-    return rc;
-}
-
-/* C = T' A T, upper-stored symmetric, for an upper-stored symmetric A, by
- * blocks: with T = P + D (P the identity rows I, D the dependent rows d),
- *   C = A_II + X + X' + D_d' A_dd D_d,   X = A_Id D_d,
- * where only A_II is large, and it is a plain extraction.  (Two general
- * sparse products over the whole matrix cost seconds at 1M equations.) */
-static fx_code congruence(const cholmod_sparse *A, const split *p, cholmod_sparse **C,
-                          fx_ctx *ctx)
-{
-    cholmod_common *cc = fx_cholmod(ctx);
-    cholmod_sparse *AII = NULL, *AId = NULL, *Add = NULL, *X = NULL, *G = NULL, *H = NULL,
-                   *Y = NULL;
-    fx_coo *t = NULL;
-    fx_code rc;
-    if ((rc = fx_sparse_submatrix(A, p->I, p->nI, p->I, p->nI, &AII, ctx))) goto done;
-    if (p->nd == 0) {
-        *C = AII;
-        return FX_OK;
-    }
-    if ((rc = fx_sparse_submatrix(A, p->I, p->nI, p->d, p->nd, &AId, ctx)) ||
-        (rc = fx_sparse_submatrix(A, p->d, p->nd, p->d, p->nd, &Add, ctx)))
-        goto done;
-    if (!(X = cholmod_l_ssmult(AId, p->Dd, 0, 1, 1, cc)) ||
-        !(G = cholmod_l_ssmult(Add, p->Dd, 0, 1, 1, cc)) ||
-        !(H = cholmod_l_ssmult(p->Ddt, G, 0, 1, 1, cc))) {
-        rc = fx_cholmod_fail(ctx, "T' A T");
-        goto done;
-    }
-    /* X + X' + H into the upper triangle: the triplets fold X(i, c) onto
-     * (min, max), which sums X(i, c) + X(c, i) there (the diagonal is
-     * added twice); H is symmetric, so its upper half is taken. */
-    if ((rc = fx_coo_create(&t, p->nI, p->nI, 1, X->nzmax * 2 + H->nzmax, ctx))) goto done;
-    const fx_idx *Xp = X->p, *Xi = X->i, *Hp = H->p, *Hi = H->i;
-    const double *Xx = X->x, *Hx = H->x;
-    for (size_t c = 0; c < X->ncol && !rc; c++)
-        for (fx_idx q = Xp[c]; q < Xp[c + 1] && !rc; q++)
-            if (!(rc = fx_coo_add(t, Xi[q], (fx_idx)c, Xx[q], ctx)) && Xi[q] == (fx_idx)c)
-                rc = fx_coo_add(t, Xi[q], (fx_idx)c, Xx[q], ctx);
-    for (size_t c = 0; c < H->ncol && !rc; c++)
-        for (fx_idx q = Hp[c]; q < Hp[c + 1] && !rc; q++)
-            if (Hi[q] <= (fx_idx)c) rc = fx_coo_add(t, Hi[q], (fx_idx)c, Hx[q], ctx);
-    if (rc || (rc = fx_coo_to_sparse(t, &Y, ctx)) ||
-        (rc = fx_sparse_add(AII, 1.0, Y, 1.0, C, ctx)))
-        goto done;
-done:
-    fx_coo_destroy(&t);
-    fx_sparse_free(&AII, ctx);
-    fx_sparse_free(&AId, ctx);
-    fx_sparse_free(&Add, ctx);
-    cholmod_l_free_sparse(&X, cc);
-    cholmod_l_free_sparse(&G, cc);
-    cholmod_l_free_sparse(&H, cc);
-    fx_sparse_free(&Y, ctx);
-    return rc;
-}
-
 /* Couplings: K = Tint' K_int Tint and M likewise; T = Tall. */
 static fx_code eliminate_couplings(asm_state *s, fe_system *sys, fx_ctx *ctx)
 {
     const fe__dofmap map = {s->nn, s->dim, s->active, s->fixed, s->dep, s->first_all,
                             s->first, s->first_ind, s->nall, s->n, s->nind};
     cholmod_sparse *Ti = NULL;
-    split p = {0};
+    fx_idx *col = fx_malloc(ctx, s->n + 1, sizeof *col);   /* of each int row */
+    if (!col) return fx_ctx_code(ctx);
+    for (size_t i = 0; i < s->nn; i++) {
+        const unsigned free_dofs = s->active[i] & ~s->fixed[i];
+        const unsigned ind = free_dofs & ~s->dep[i];
+        for (int c = 1; c <= 6; c++)
+            if (free_dofs & FE_DOF_BIT(c))
+                col[s->first[i] + fe__rank(free_dofs, c)] =
+                    ind & FE_DOF_BIT(c) ? s->first_ind[i] + fe__rank(ind, c) : -1;
+    }
     fx_code rc = fe__mpc_transform(s->m, &map, &Ti, &sys->T, ctx);
-    if (rc) return rc;
-    if ((rc = split_make(s, Ti, &p, ctx)) || (rc = congruence(s->K, &p, &sys->K, ctx)) ||
-        (rc = congruence(s->M, &p, &sys->M, ctx)))
-        goto done;
-done:
-    split_free(&p, ctx);
+    if (!rc && !(rc = fe__congruence(s->K, Ti, col, &sys->K, ctx)))
+        rc = fe__congruence(s->M, Ti, col, &sys->M, ctx);
+    free(col);
     fx_sparse_free(&Ti, ctx);
     return rc;
 }

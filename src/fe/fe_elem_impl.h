@@ -154,4 +154,12 @@ FX_NODISCARD fx_code fe__mpc_transform(const struct fe_model *m, const fe__dofma
                                        cholmod_sparse **Tint, cholmod_sparse **Tall,
                                        fx_ctx *ctx);
 
+/* C = T' A T for such a T (rows: DOFs of A; columns: independent DOFs),
+ * A upper-stored symmetric (C too) or unsymmetric.  col_of_row[r] is the
+ * column whose DOF row r is (T has a single 1 there, and these columns
+ * increase with r), or -1 for a dependent or fixed row. */
+FX_NODISCARD fx_code fe__congruence(const cholmod_sparse *A, const cholmod_sparse *T,
+                                    const fx_idx *col_of_row, cholmod_sparse **C,
+                                    fx_ctx *ctx);
+
 #endif

@@ -59,7 +59,8 @@ fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair, const int *a
     fx_code rc = FX_OK;
     fx_coo *t[9] = {NULL};
     int live[9];
-    cholmod_sparse *Ga = NULL, *GT = NULL, *Tt = NULL;
+    cholmod_sparse *Ga = NULL;
+    fx_idx *col = NULL;                  /* equation of each DOF, -1: none */
     /* first DOF (all numbering) and active mask of each node */
     fx_idx *first = fx_malloc(ctx, m->nnodes + 1, sizeof *first);
     unsigned *active = fx_calloc(ctx, m->nnodes + 1, sizeof *active);
@@ -124,9 +125,15 @@ fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair, const int *a
                 goto done;
         }
     }
-    if (s->T && !(Tt = cholmod_l_transpose(s->T, 1, cc))) {
-        rc = fx_cholmod_fail(ctx, "field mass T'");
-        goto done;
+    if (s->T) {
+        /* Both numberings go node by node, so the equations are met in order. */
+        if (!(col = fx_malloc(ctx, s->nall, sizeof *col))) goto fail;
+        size_t eq = 0;
+        for (size_t k = 0; k < s->nall; k++) {
+            const int match = eq < s->n && s->all_node[k] == s->node[eq] &&
+                              s->all_comp[k] == s->comp[eq];
+            col[k] = match ? (fx_idx)eq++ : -1;
+        }
     }
     for (int k = 0; k < npair; k++) {
         double *xk = xg ? xg + (size_t)k * 2 * s->n : NULL;
@@ -146,14 +153,8 @@ fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair, const int *a
             Ga = NULL;
             continue;
         }
-        /* G = T' G_all T */
-        if (!(GT = cholmod_l_ssmult(Ga, s->T, 0, 1, 1, cc)) ||
-            !(G[k] = cholmod_l_ssmult(Tt, GT, 0, 1, 1, cc))) {
-            rc = fx_cholmod_fail(ctx, "field mass T' G T");
-            goto done;
-        }
+        if ((rc = fe__congruence(Ga, s->T, col, &G[k], ctx))) goto done;
         fx_sparse_free(&Ga, ctx);
-        fx_sparse_free(&GT, ctx);
     }
     goto done;
 fail:
@@ -163,8 +164,7 @@ done:
         for (int k = 0; k < npair; k++) fx_sparse_free(&G[k], ctx);
     for (int k = 0; k < npair; k++) fx_coo_destroy(&t[k]);
     fx_sparse_free(&Ga, ctx);
-    fx_sparse_free(&GT, ctx);
-    fx_sparse_free(&Tt, ctx);
+    free(col);
     free(first);
     free(active);
     free(wq);

@@ -588,3 +588,90 @@ done:
     fx_coo_destroy(&b.ta);
     return rc;
 }
+
+/* With T = P + D (P the identity rows I, D the other rows d),
+ *   T' A T = A_II + A_Id D_d + D_d' A_dI + D_d' A_dd D_d,
+ * where only A_II is large, and it is a plain extraction: two general sparse
+ * products over the whole matrix cost seconds at 1M DOFs, this a fraction. */
+fx_code fe__congruence(const cholmod_sparse *A, const cholmod_sparse *T,
+                       const fx_idx *col_of_row, cholmod_sparse **C, fx_ctx *ctx)
+{
+    cholmod_common *cc = fx_cholmod(ctx);
+    const size_t nr = T->nrow, nc = T->ncol;
+    const int sym = A->stype > 0;
+    fx_idx *I = fx_malloc(ctx, nc + 1, sizeof *I), *d = fx_malloc(ctx, nr + 1, sizeof *d);
+    fx_idx *dpos = fx_malloc(ctx, nr + 1, sizeof *dpos);
+    cholmod_sparse *AII = NULL, *AId = NULL, *AdI = NULL, *Add = NULL, *Dd = NULL,
+                   *Ddt = NULL, *X = NULL, *X2 = NULL, *G = NULL, *H = NULL, *Y1 = NULL,
+                   *Y = NULL, *Yu = NULL;
+    fx_coo *t = NULL;
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto done;
+    /* d: the rows that carry something besides an identity (fixed rows are
+     * empty and drop out). */
+    const fx_idx *Tp = T->p, *Ti = T->i;
+    const double *Tx = T->x;
+    for (size_t r = 0; r < nr; r++) dpos[r] = 0;
+    for (size_t q = 0; q < (size_t)Tp[nc]; q++) dpos[Ti[q]] = 1;
+    fx_idx nI = 0, nd = 0;
+    for (size_t r = 0; r < nr; r++) {
+        if (col_of_row[r] >= 0) {
+            if (col_of_row[r] != nI) {
+                rc = FX_FAIL(ctx, FX_EINVAL, "T' A T: identity row %zu is column %lld, "
+                             "expected %lld", r, (long long)col_of_row[r], (long long)nI);
+                goto done;
+            }
+            I[nI++] = (fx_idx)r;
+            dpos[r] = -1;
+        } else if (dpos[r]) {
+            dpos[r] = nd;
+            d[nd++] = (fx_idx)r;
+        } else {
+            dpos[r] = -1;
+        }
+    }
+    if ((size_t)nI != nc) {
+        rc = FX_FAIL(ctx, FX_EINVAL, "T' A T: %lld identity rows for %zu columns",
+                     (long long)nI, nc);
+        goto done;
+    }
+    if ((rc = fx_sparse_submatrix(A, I, nI, I, nI, &AII, ctx))) goto done;
+    if (nd == 0) {
+        *C = AII;
+        AII = NULL;
+        goto done;
+    }
+    if ((rc = fx_coo_create(&t, nd, (fx_idx)nc, 0, 0, ctx))) goto done;
+    for (size_t c = 0; c < nc && !rc; c++)
+        for (fx_idx q = Tp[c]; q < Tp[c + 1] && !rc; q++)
+            if (dpos[Ti[q]] >= 0) rc = fx_coo_add(t, dpos[Ti[q]], (fx_idx)c, Tx[q], ctx);
+    if (rc || (rc = fx_coo_to_sparse(t, &Dd, ctx))) goto done;
+    if (!(Ddt = cholmod_l_transpose(Dd, 1, cc))) {
+        rc = fx_cholmod_fail(ctx, "T' A T");
+        goto done;
+    }
+    if ((rc = fx_sparse_submatrix(A, I, nI, d, nd, &AId, ctx)) ||
+        (rc = fx_sparse_submatrix(A, d, nd, d, nd, &Add, ctx)) ||
+        (!sym && (rc = fx_sparse_submatrix(A, d, nd, I, nI, &AdI, ctx))))
+        goto done;
+    const double one[2] = {1, 0};
+    if (!(X = cholmod_l_ssmult(AId, Dd, 0, 1, 1, cc)) ||
+        !(X2 = sym ? cholmod_l_transpose(X, 1, cc) : cholmod_l_ssmult(Ddt, AdI, 0, 1, 1, cc)) ||
+        !(G = cholmod_l_ssmult(Add, Dd, 0, 1, 1, cc)) ||
+        !(H = cholmod_l_ssmult(Ddt, G, 0, 1, 1, cc)) ||
+        !(Y1 = cholmod_l_add(X, X2, (double *)one, (double *)one, 1, 1, cc)) ||
+        !(Y = cholmod_l_add(Y1, H, (double *)one, (double *)one, 1, 1, cc)) ||
+        (sym && !(Yu = cholmod_l_copy(Y, 1, 1, cc)))) {
+        rc = fx_cholmod_fail(ctx, "T' A T");
+        goto done;
+    }
+    rc = fx_sparse_add(AII, 1.0, sym ? Yu : Y, 1.0, C, ctx);
+done:
+    fx_coo_destroy(&t);
+    free(I);
+    free(d);
+    free(dpos);
+    cholmod_sparse **all[] = {&AII, &AId, &AdI, &Add, &Dd, &Ddt, &X, &X2, &G, &H, &Y1, &Y, &Yu};
+    for (size_t k = 0; k < sizeof all / sizeof *all; k++) cholmod_l_free_sparse(all[k], cc);
+    return rc;
+}
