@@ -120,22 +120,22 @@ static double dot(const double *x, const double *y, size_t n)
 
 static double norm2(const double *x, size_t n) { return sqrt(dot(x, x, n)); }
 
-/* out (n) = T' y for a field y over the equations. */
-static void apply_Tt(const red_cb *cb, const double *y, double *out)
+/* out = T' Y (n x ncol, leading dimension ldo) for ncol fields Y over the
+ * equations (leading dimension ldy). */
+static fx_code apply_Tt(const red_cb *cb, const double *Y, size_t ldy, size_t ncol,
+                        double *out, size_t ldo, fx_ctx *ctx)
 {
-    const size_t nb = cb->nb, ni = cb->ni;
-    for (size_t k = 0; k < nb; k++) {
-        double s = y[cb->beq[k]];
-        const double *psi = cb->Psi + k * ni;
-        for (size_t q = 0; q < ni; q++) s += psi[q] * y[cb->ieq[q]];
-        out[k] = s;
+    const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm;
+    double *yi = fx_malloc(ctx, ni * (ncol ? ncol : 1), sizeof *yi);
+    if (!yi) return fx_ctx_code(ctx);
+    for (size_t c = 0; c < ncol; c++) {
+        for (size_t q = 0; q < ni; q++) yi[q + c * ni] = Y[cb->ieq[q] + c * ldy];
+        for (size_t k = 0; k < nb; k++) out[k + c * ldo] = Y[cb->beq[k] + c * ldy];
     }
-    for (size_t k = 0; k < cb->nm; k++) {
-        double s = 0;
-        const double *phi = cb->Phi + k * ni;
-        for (size_t q = 0; q < ni; q++) s += phi[q] * y[cb->ieq[q]];
-        out[nb + k] = s;
-    }
+    fx_dense_gemm(1, 0, nb, ncol, ni, 1.0, cb->Psi, ni, yi, ni, 1.0, out, ldo);
+    if (nm) fx_dense_gemm(1, 0, nm, ncol, ni, 1.0, cb->Phi, ni, yi, ni, 0.0, out + nb, ldo);
+    free(yi);
+    return FX_OK;
 }
 
 fx_code red_cb_expand(const red_cb *cb, const double *q, size_t ldq, size_t ncol,
@@ -355,7 +355,7 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
     double *R = fx_malloc(ctx, n * 7, sizeof *R);
     double *MR = fx_malloc(ctx, n * 7, sizeof *MR);
     double *KR = fx_malloc(ctx, n * 6, sizeof *KR);
-    double *row = fx_malloc(ctx, nr, sizeof *row);
+    double *row = fx_malloc(ctx, nr * 6, sizeof *row);     /* T' M R, 6 fields */
     double *Rb = fx_malloc(ctx, nb * 6, sizeof *Rb);
     double *KRb = fx_malloc(ctx, nb * 6, sizeof *KRb);
     double *MRb = fx_malloc(ctx, nb * 6, sizeof *MRb);
@@ -397,15 +397,16 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
         }
         moments_from_rotations(C, used, b->first_moment, seen);
     }
+    if ((rc = apply_Tt(cb, MR, n, 6, row, nr, ctx))) goto done;
     for (int a = 0; a < 3; a++) {
         if (!geo) b->first_moment[a] = NAN;
         for (int c = 0; c < 3; c++)
             b->inertia[a + 3 * c] = geo ? dot(R + (size_t)(3 + a) * n,
                                               MR + (size_t)(3 + c) * n, n) : NAN;
-        apply_Tt(cb, MR + (size_t)a * n, row);
-        for (size_t j = 0; j < nr; j++) b->Ct[a + 3 * j] = row[j];
-        apply_Tt(cb, MR + (size_t)(3 + a) * n, row);
-        for (size_t j = 0; j < nr; j++) b->Cr[a + 3 * j] = geo ? row[j] : NAN;
+        for (size_t j = 0; j < nr; j++) {
+            b->Ct[a + 3 * j] = row[j + (size_t)a * nr];
+            b->Cr[a + 3 * j] = geo ? row[j + (size_t)(3 + a) * nr] : NAN;
+        }
     }
     if (!geo) goto timed;
 
@@ -525,59 +526,6 @@ done:
     return rc;
 }
 
-/* S_ab = T' G_ab T by the block formulas (T not formed):
- *   [G_bb + G_bi Psi + Psi' G_ib + Psi' G_ii Psi,  G_bi Phi + Psi' G_ii Phi;
- *    Phi' G_ib + Phi' G_ii Psi,                    Phi' G_ii Phi]
- * and sx_ab = T' xg, xg = T_fe' G_all' X0 from src/fe (X0 the position
- * field over all DOFs, dependent nodes included: its a-component is x_a,
- * exactly, for every element family).  Into S_ab (n x n, leading n). */
-static fx_code field_block(red_cb *cb, const cholmod_sparse *G, const double *xg, double *S,
-                           double *sx, fx_ctx *ctx)
-{
-    const size_t nb = cb->nb, ni = cb->ni, nm = cb->nm, n = nb + nm;
-    cholmod_sparse *Gii = NULL, *Gib = NULL, *Gbi = NULL, *Gbb = NULL;
-    double *W = fx_malloc(ctx, ni * n, sizeof *W);       /* G_ii [Psi Phi] */
-    double *P = fx_malloc(ctx, ni * n, sizeof *P);       /* [Psi Phi]      */
-    double *B = fx_malloc(ctx, nb * n, sizeof *B);       /* G_bi [Psi Phi] */
-    double *C = fx_malloc(ctx, nb * n, sizeof *C);       /* G_ib' [Psi Phi] */
-    double *Gd = NULL;
-    fx_code rc = fx_ctx_code(ctx);
-    if (rc ||
-        (rc = fx_sparse_submatrix(G, cb->ieq, (fx_idx)ni, cb->ieq, (fx_idx)ni, &Gii, ctx)) ||
-        (rc = fx_sparse_submatrix(G, cb->ieq, (fx_idx)ni, cb->beq, (fx_idx)nb, &Gib, ctx)) ||
-        (rc = fx_sparse_submatrix(G, cb->beq, (fx_idx)nb, cb->ieq, (fx_idx)ni, &Gbi, ctx)) ||
-        (rc = fx_sparse_submatrix(G, cb->beq, (fx_idx)nb, cb->beq, (fx_idx)nb, &Gbb, ctx)) ||
-        (rc = fx_sparse_to_dense(Gbb, &Gd, ctx)))
-        goto done;
-    memcpy(P, cb->Psi, ni * nb * sizeof *P);
-    if (nm) memcpy(P + ni * nb, cb->Phi, ni * nm * sizeof *P);
-    if ((rc = fx_sparse_mult(Gii, 0, 1.0, P, ni, 0.0, W, ni, n, ctx)) ||
-        (rc = fx_sparse_mult(Gbi, 0, 1.0, P, ni, 0.0, B, nb, n, ctx)) ||
-        (rc = fx_sparse_mult(Gib, 1, 1.0, P, ni, 0.0, C, nb, n, ctx)))
-        goto done;
-    /* S = P' W (all blocks' G_ii terms), then the b rows and columns. */
-    fx_dense_gemm(1, 0, n, n, ni, 1.0, P, ni, W, ni, 0.0, S, n);
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = 0; i < nb; i++) {
-            S[i + j * n] += B[i + j * nb];              /* G_bi [Psi Phi]  */
-            S[j + i * n] += C[i + j * nb];              /* [Psi Phi]' G_ib */
-        }
-    for (size_t j = 0; j < nb; j++)
-        for (size_t i = 0; i < nb; i++) S[i + j * n] += Gd[i + j * nb];
-    apply_Tt(cb, xg, sx);
-done:
-    fx_sparse_free(&Gii, ctx);
-    fx_sparse_free(&Gib, ctx);
-    fx_sparse_free(&Gbi, ctx);
-    fx_sparse_free(&Gbb, ctx);
-    free(W);
-    free(P);
-    free(B);
-    free(C);
-    free(Gd);
-    return rc;
-}
-
 /* S and sx from src/fe's field mass matrices, when the system was assembled
  * from a model with elements; checked by t_a' G_aa t_a = m. */
 static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
@@ -591,12 +539,17 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
     }
     const double t0 = fx_wtime();
     const int na = b->dim == 2 ? 2 : 3;
+    /* S_ab = T' (G_ab T) with T formed densely (N x n: as large as [Psi Phi],
+     * and one sparse product per pair instead of four blocks of G). */
     double *xg = fx_malloc(ctx, 2 * N * (size_t)na, sizeof *xg), *t = fx_malloc(ctx, N, sizeof *t);
-    double *Gt = fx_malloc(ctx, N, sizeof *Gt);
-    double *S = fx_malloc(ctx, n * n, sizeof *S), *sx = fx_malloc(ctx, n, sizeof *sx);
+    double *Gt = fx_malloc(ctx, N, sizeof *Gt), *I = fx_calloc(ctx, n * n, sizeof *I);
+    double *T = fx_malloc(ctx, N * n, sizeof *T), *W = fx_malloc(ctx, N * n, sizeof *W);
+    double *S = fx_malloc(ctx, n * n, sizeof *S), *sx = fx_malloc(ctx, 2 * n, sizeof *sx);
     fx_code rc = fx_ctx_code(ctx);
     cholmod_sparse *Gs[3] = {NULL, NULL, NULL};
     if (rc) goto done;
+    for (size_t k = 0; k < n; k++) I[k + k * n] = 1;
+    if ((rc = red_cb_expand(cb, I, n, n, T, N, ctx))) goto done;
     for (int a = 0; a < na && !rc; a++) {
         /* G_aa .. G_a,na-1 in one pass over the elements */
         int ab[6];
@@ -630,16 +583,18 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
                     goto done;
                 }
             }
-            if ((rc = field_block(cb, G, xgc, S, sx, ctx))) goto done;
+            if ((rc = fx_sparse_mult(G, 0, 1.0, T, N, 0.0, W, N, n, ctx))) goto done;
+            fx_dense_gemm(1, 0, n, n, N, 1.0, T, N, W, N, 0.0, S, n);
             double *Sab = b->S + (size_t)(a + 3 * c) * n * n, *Sba = b->S + (size_t)(c + 3 * a) * n * n;
             for (size_t j = 0; j < n; j++)
                 for (size_t i = 0; i < n; i++) {
                     Sab[i + j * n] = S[i + j * n];
                     Sba[j + i * n] = S[i + j * n];
                 }
+            /* sx_ab = T' G_ab' X0 and sx_ba = T' G_ba' X0 = T' G_ab X0. */
+            if ((rc = apply_Tt(cb, xgc, N, a != c ? 2 : 1, sx, n, ctx))) goto done;
             memcpy(b->sx + (size_t)(a + 3 * c) * n, sx, n * sizeof *sx);
-            /* sx_ba = T' G_ba' X0 = T' G_ab X0. */
-            if (a != c) apply_Tt(cb, xgc + N, b->sx + (size_t)(c + 3 * a) * n);
+            if (a != c) memcpy(b->sx + (size_t)(c + 3 * a) * n, sx + n, n * sizeof *sx);
         }
         for (int k = 0; k < 3; k++) fx_sparse_free(&Gs[k], ctx);
     }
@@ -653,6 +608,9 @@ done:
     free(xg);
     free(t);
     free(Gt);
+    free(I);
+    free(T);
+    free(W);
     free(S);
     free(sx);
     fx_timing_add(ctx, "field mass", fx_wtime() - t0);
@@ -667,7 +625,7 @@ static fx_code gauges(red_cb *cb, const red_opts *o, fx_ctx *ctx)
     const size_t N = cb->n, n = b->n, ng = o->ngauge;
     fx_code rc = red_body_alloc_gauges(b, ng, ctx);
     if (rc) return rc;
-    double *e = fx_malloc(ctx, N, sizeof *e), *row = fx_malloc(ctx, n, sizeof *row);
+    double *e = fx_malloc(ctx, 6 * N, sizeof *e), *row = fx_malloc(ctx, 6 * n, sizeof *row);
     cholmod_sparse *E = NULL, *S = NULL;
     if (!e || !row) rc = fx_ctx_code(ctx);
     for (size_t g = 0; g < ng && !rc; g++) {
@@ -681,14 +639,12 @@ static fx_code gauges(red_cb *cb, const red_opts *o, fx_ctx *ctx)
             double *out = w ? b->Srec : b->Erec;
             const fx_idx *Ap = A->p, *Ai = A->i;
             const double *Ax = A->x;
-            for (int c = 0; c < 6; c++) {
-                memset(e, 0, N * sizeof *e);
-                for (size_t j = 0; j < N; j++)
-                    for (fx_idx p = Ap[j]; p < Ap[j + 1]; p++)
-                        if (Ai[p] == c) e[j] += Ax[p];
-                apply_Tt(cb, e, row);
-                for (size_t k = 0; k < n; k++) out[6 * g + (size_t)c + k * 6 * ng] = row[k];
-            }
+            memset(e, 0, 6 * N * sizeof *e);          /* the 6 rows, as columns */
+            for (size_t j = 0; j < N; j++)
+                for (fx_idx p = Ap[j]; p < Ap[j + 1]; p++) e[j + (size_t)Ai[p] * N] += Ax[p];
+            if ((rc = apply_Tt(cb, e, N, 6, row, n, ctx))) break;
+            for (size_t c = 0; c < 6; c++)
+                for (size_t k = 0; k < n; k++) out[6 * g + c + k * 6 * ng] = row[k + c * n];
         }
         fx_sparse_free(&E, ctx);
         fx_sparse_free(&S, ctx);
