@@ -66,7 +66,13 @@ fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair, const int *a
     unsigned *active = fx_calloc(ctx, m->nnodes + 1, sizeof *active);
     double *wq = fx_malloc(ctx, FE__MAXQ, sizeof *wq);
     double *Phi = fx_malloc(ctx, (size_t)FE__MAXQ * 3 * FE__MAXDOF, sizeof *Phi);
-    if (!first || !active || !wq || !Phi) goto fail;
+    /* Per component: the element's DOFs that move it (most do not: a shell
+     * node's x motion comes from UX and two rotations at most), and their
+     * values at the points (times the weight for the row side). */
+    double *wA = fx_malloc(ctx, (size_t)3 * FE__MAXQ * FE__MAXDOF, sizeof *wA);
+    double *A = fx_malloc(ctx, (size_t)3 * FE__MAXQ * FE__MAXDOF, sizeof *A);
+    int live_dofs[3][FE__MAXDOF], nlive[3];
+    if (!first || !active || !wq || !Phi || !wA || !A) goto fail;
     for (size_t k = s->nall; k > 0; k--) {
         const long i = fe_model_node_index(m, s->all_node[k - 1]);
         if (i < 0) {
@@ -100,18 +106,34 @@ fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair, const int *a
         fx_idx g[FE__MAXDOF];
         for (int p = 0; p < nd; p++)
             g[p] = first[idx[p / nc]] + fe__rank(active[idx[p / nc]], comps[p % nc]);
+        for (int a = 0; a < 3; a++) {
+            nlive[a] = 0;
+            for (int p = 0; p < nd; p++) {
+                double *wa = wA + ((size_t)a * FE__MAXDOF + (size_t)nlive[a]) * FE__MAXQ;
+                double *va = A + ((size_t)a * FE__MAXDOF + (size_t)nlive[a]) * FE__MAXQ;
+                int moves = 0;
+                for (int r = 0; r < nq; r++) {
+                    va[r] = Phi[(size_t)r * 3 * (size_t)nd + a + 3 * (size_t)p];
+                    wa[r] = wq[r] * va[r];
+                    moves |= va[r] != 0;
+                }
+                if (moves) live_dofs[a][nlive[a]++] = p;
+            }
+        }
         for (int k = 0; k < npair; k++) {
             if (!live[k]) continue;
             const int a = ab[2 * k], b = ab[2 * k + 1];
-            for (int q = 0; q < nd; q++)
-                for (int p = 0; p < nd; p++) {
+            for (int jq = 0; jq < nlive[b]; jq++) {
+                const double *vb = A + ((size_t)b * FE__MAXDOF + (size_t)jq) * FE__MAXQ;
+                const fx_idx col = g[live_dofs[b][jq]];
+                for (int jp = 0; jp < nlive[a]; jp++) {
+                    const double *wa = wA + ((size_t)a * FE__MAXDOF + (size_t)jp) * FE__MAXQ;
                     double v2 = 0;
-                    for (int r = 0; r < nq; r++) {
-                        const double *P = Phi + (size_t)r * 3 * (size_t)nd;
-                        v2 += wq[r] * P[a + 3 * p] * P[b + 3 * q];
-                    }
-                    if (v2 != 0 && (rc = fx_coo_add(t[k], g[p], g[q], v2, ctx))) goto done;
+                    for (int r = 0; r < nq; r++) v2 += wa[r] * vb[r];
+                    if (v2 != 0 && (rc = fx_coo_add(t[k], g[live_dofs[a][jp]], col, v2, ctx)))
+                        goto done;
                 }
+            }
         }
     }
     for (size_t q = 0; q < m->npmass; q++) {
@@ -169,6 +191,8 @@ done:
     free(active);
     free(wq);
     free(Phi);
+    free(wA);
+    free(A);
     return rc;
 }
 
