@@ -178,27 +178,28 @@ static void lamina(const shell_pt *p, const double *ref, double e[3][3], double 
 }
 
 /* Engineering lamina strains [e11 e22 g12 g13 g23] (rows of B, 5 x nd) from
- * the covariant rows (e13, e23 possibly replaced by tied values). */
+ * the covariant rows (e13, e23 possibly replaced by tied values):
+ * L_ab = sum_ij E_ij C_ia C_jb (e33 unused) is linear in the five covariant
+ * components, so its weights are formed once per point, not per DOF. */
 static void lamina_strains(const shell_pt *p, double C[3][3], int nd, double *B)
 {
+    static const int out[5][2] = {{0, 0}, {1, 1}, {0, 1}, {0, 2}, {1, 2}};
+    static const int in[5][2] = {{0, 0}, {1, 1}, {0, 1}, {0, 2}, {1, 2}};
+    double w[5][5];                     /* w[o][r]: weight of input r in output o */
+    for (int o = 0; o < 5; o++) {
+        const int a = out[o][0], b = out[o][1];
+        const double f = o < 2 ? 1.0 : 2.0;            /* engineering shear */
+        for (int r = 0; r < 5; r++) {
+            const int i = in[r][0], j = in[r][1];
+            const double v = C[i][a] * C[j][b] + (i != j ? C[j][a] * C[i][b] : 0.0);
+            w[o][r] = f * v;
+        }
+    }
     for (int q = 0; q < nd; q++) {
-        const double e11 = p->e[0][q], e22 = p->e[1][q], e12 = p->e[2][q];
-        const double e13 = p->e[3][q], e23 = p->e[4][q];
-        /* tensor components in the covariant base; e33 is not used */
-        const double E[3][3] = {{e11, e12, e13}, {e12, e22, e23}, {e13, e23, 0}};
-        double L[3][3];
-        for (int a = 0; a < 3; a++)
-            for (int b = a; b < 3; b++) {
-                double s = 0;
-                for (int i = 0; i < 3; i++)
-                    for (int j = 0; j < 3; j++) s += E[i][j] * C[i][a] * C[j][b];
-                L[a][b] = s;
-            }
-        B[0 + 5 * q] = L[0][0];
-        B[1 + 5 * q] = L[1][1];
-        B[2 + 5 * q] = 2 * L[0][1];
-        B[3 + 5 * q] = 2 * L[0][2];
-        B[4 + 5 * q] = 2 * L[1][2];
+        const double e[5] = {p->e[0][q], p->e[1][q], p->e[2][q], p->e[3][q], p->e[4][q]};
+        for (int o = 0; o < 5; o++)
+            B[o + 5 * q] = w[o][0] * e[0] + w[o][1] * e[1] + w[o][2] * e[2] +
+                           w[o][3] * e[3] + w[o][4] * e[4];
     }
 }
 
