@@ -7,14 +7,88 @@
 
 #include "flexcms/dense.h"
 
+/* Tall and skinny products (a long dimension of a million rows against
+ * blocks of tens of columns: Lanczos's Gram-Schmidt and basis updates, the
+ * projections of a reduction) are memory-bound, and OpenBLAS runs them on
+ * one thread (its small-matrix kernels); split over the long dimension they
+ * use the bandwidth of every core.  Below these sizes one call is better. */
+enum { GEMM_SPLIT_ROWS = 65536, GEMM_SPLIT_SMALL = 512 };
+
+typedef struct gemm_job {
+    int transa, transb, np;
+    size_t m, n, k;
+    double alpha, beta;
+    const double *A, *B;
+    size_t lda, ldb, ldc;
+    double *C, *part;            /* part: np - 1 partial m x n blocks (k split) */
+} gemm_job;
+
+static void gemm_call(int ta, int tb, size_t m, size_t n, size_t k, double alpha,
+                      const double *A, size_t lda, const double *B, size_t ldb, double beta,
+                      double *C, size_t ldc)
+{
+    cblas_dgemm(CblasColMajor, ta ? CblasTrans : CblasNoTrans, tb ? CblasTrans : CblasNoTrans,
+                (int)m, (int)n, (int)k, alpha, A, (int)lda, B, (int)ldb, beta, C, (int)ldc);
+}
+
+static void range(size_t len, int np, int q, size_t *r0, size_t *nr)
+{
+    const size_t step = (len + (size_t)np - 1) / (size_t)np;
+    *r0 = step * (size_t)q < len ? step * (size_t)q : len;
+    *nr = *r0 + step < len ? step : len - *r0;
+}
+
+/* Part q: rows of A and C (op(A) = A), or a slice of the inner dimension
+ * (A' B) into its own partial block (part 0 into C). */
+static int gemm_part(void *arg, int q)
+{
+    const gemm_job *j = arg;
+    size_t r0, nr;
+    if (!j->transa) {
+        range(j->m, j->np, q, &r0, &nr);
+        if (nr) gemm_call(0, j->transb, nr, j->n, j->k, j->alpha, j->A + r0, j->lda, j->B,
+                          j->ldb, j->beta, j->C + r0, j->ldc);
+        return 0;
+    }
+    range(j->k, j->np, q, &r0, &nr);
+    double *C = q ? j->part + (size_t)(q - 1) * j->m * j->n : j->C;
+    const size_t ldc = q ? j->m : j->ldc;
+    const double beta = q ? 0.0 : j->beta;
+    if (nr) gemm_call(1, 0, j->m, j->n, nr, j->alpha, j->A + r0, j->lda, j->B + r0, j->ldb,
+                      beta, C, ldc);
+    else if (q)
+        for (size_t c = 0; c < j->n; c++)
+            for (size_t i = 0; i < j->m; i++) C[i + c * ldc] = 0;
+    return 0;
+}
+
 void fx_dense_gemm(int transa, int transb, size_t m, size_t n, size_t k,
                    double alpha, const double *A, size_t lda, const double *B,
                    size_t ldb, double beta, double *C, size_t ldc)
 {
     if (m == 0 || n == 0) return;
-    cblas_dgemm(CblasColMajor, transa ? CblasTrans : CblasNoTrans,
-                transb ? CblasTrans : CblasNoTrans, (int)m, (int)n, (int)k, alpha,
-                A, (int)lda, B, (int)ldb, beta, C, (int)ldc);
+    const int np = fx_threads();
+    /* A (m x k, m long) times a small B; or A' B with k long (B not transposed). */
+    const int rows = !transa && m >= GEMM_SPLIT_ROWS && n <= GEMM_SPLIT_SMALL &&
+                     k <= GEMM_SPLIT_SMALL;
+    const int inner = transa && !transb && k >= GEMM_SPLIT_ROWS && m <= GEMM_SPLIT_SMALL &&
+                      n <= GEMM_SPLIT_SMALL;
+    gemm_job j = {transa, transb, np, m, n, k, alpha, beta, A, B, lda, ldb, ldc, C, NULL};
+    if (np > 1 && inner && !(j.part = malloc((size_t)(np - 1) * m * n * sizeof *j.part)))
+        j.np = 1;
+    if (np < 2 || !(rows || inner) || j.np < 2) {
+        free(j.part);
+        gemm_call(transa, transb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
+        return;
+    }
+    fx_run_parts(np, gemm_part, &j);
+    if (inner)
+        for (int q = 1; q < np; q++) {
+            const double *P = j.part + (size_t)(q - 1) * m * n;
+            for (size_t c = 0; c < n; c++)
+                for (size_t i = 0; i < m; i++) C[i + c * ldc] += P[i + c * m];
+        }
+    free(j.part);
 }
 
 /* LAPACK's info for the generalized symmetric drivers. */
