@@ -589,6 +589,50 @@ done:
     return rc;
 }
 
+/* C = A(I, I) + Y in one pass, both sorted (Y: few entries, may be NULL);
+ * cholmod_l_add would sort its result by two transposes of the whole
+ * matrix.  A(I, I) keeps A's storage (stype); col_of_row maps A's rows. */
+static fx_code add_identity_block(const cholmod_sparse *A, const fx_idx *I, fx_idx nI,
+                                  const fx_idx *col_of_row, const cholmod_sparse *Y,
+                                  cholmod_sparse **C, fx_ctx *ctx)
+{
+    const fx_idx *Ap = A->p, *Ai = A->i, *Yp = Y ? Y->p : NULL, *Yi = Y ? Y->i : NULL;
+    const double *Ax = A->x, *Yx = Y ? Y->x : NULL;
+    const int sym = A->stype > 0;
+    if (!A->sorted || (Y && !Y->sorted) || !A->packed)
+        return FX_FAIL(ctx, FX_EINVAL, "T' A T: the matrices must be sorted and packed");
+    for (int pass = 0; pass < 2; pass++) {
+        fx_idx *Cp = pass ? (*C)->p : NULL, *Ci = pass ? (*C)->i : NULL;
+        double *Cx = pass ? (*C)->x : NULL;
+        size_t q = 0;
+        for (fx_idx k = 0; k < nI; k++) {
+            const fx_idx j = I[k];
+            if (pass) Cp[k] = (fx_idx)q;
+            fx_idx p = Ap[j], y = Y ? Yp[k] : 0;
+            const fx_idx pe = Ap[j + 1], ye = Y ? Yp[k + 1] : 0;
+            for (;;) {
+                while (p < pe && (col_of_row[Ai[p]] < 0 || (sym && Ai[p] > j))) p++;
+                const fx_idx ra = p < pe ? col_of_row[Ai[p]] : -1;
+                const fx_idx ry = y < ye ? Yi[y] : -1;
+                if (ra < 0 && ry < 0) break;
+                const fx_idx r = ra < 0 ? ry : ry < 0 ? ra : ra < ry ? ra : ry;
+                double v = 0;
+                if (r == ra) v += Ax[p++];
+                if (r == ry) v += Yx[y++];
+                if (pass) Ci[q] = r, Cx[q] = v;
+                q++;
+            }
+        }
+        if (pass) {
+            Cp[nI] = (fx_idx)q;
+        } else if (!(*C = cholmod_l_allocate_sparse((size_t)nI, (size_t)nI, q, 1, 1, A->stype,
+                                                     CHOLMOD_REAL, fx_cholmod(ctx)))) {
+            return fx_cholmod_fail(ctx, "T' A T");
+        }
+    }
+    return FX_OK;
+}
+
 /* With T = P + D (P the identity rows I, D the other rows d),
  *   T' A T = A_II + A_Id D_d + D_d' A_dI + D_d' A_dd D_d,
  * where only A_II is large, and it is a plain extraction: two general sparse
@@ -601,7 +645,7 @@ fx_code fe__congruence(const cholmod_sparse *A, const cholmod_sparse *T,
     const int sym = A->stype > 0;
     fx_idx *I = fx_malloc(ctx, nc + 1, sizeof *I), *d = fx_malloc(ctx, nr + 1, sizeof *d);
     fx_idx *dpos = fx_malloc(ctx, nr + 1, sizeof *dpos);
-    cholmod_sparse *AII = NULL, *AId = NULL, *AdI = NULL, *Add = NULL, *Dd = NULL,
+    cholmod_sparse *AId = NULL, *AdI = NULL, *Add = NULL, *Dd = NULL,
                    *Ddt = NULL, *X = NULL, *X2 = NULL, *G = NULL, *H = NULL, *Y1 = NULL,
                    *Y = NULL, *Yu = NULL;
     fx_coo *t = NULL;
@@ -635,10 +679,8 @@ fx_code fe__congruence(const cholmod_sparse *A, const cholmod_sparse *T,
                      (long long)nI, nc);
         goto done;
     }
-    if ((rc = fx_sparse_submatrix(A, I, nI, I, nI, &AII, ctx))) goto done;
     if (nd == 0) {
-        *C = AII;
-        AII = NULL;
+        rc = add_identity_block(A, I, nI, col_of_row, NULL, C, ctx);
         goto done;
     }
     if ((rc = fx_coo_create(&t, nd, (fx_idx)nc, 0, 0, ctx))) goto done;
@@ -665,13 +707,13 @@ fx_code fe__congruence(const cholmod_sparse *A, const cholmod_sparse *T,
         rc = fx_cholmod_fail(ctx, "T' A T");
         goto done;
     }
-    rc = fx_sparse_add(AII, 1.0, sym ? Yu : Y, 1.0, C, ctx);
+    rc = add_identity_block(A, I, nI, col_of_row, sym ? Yu : Y, C, ctx);
 done:
     fx_coo_destroy(&t);
     free(I);
     free(d);
     free(dpos);
-    cholmod_sparse **all[] = {&AII, &AId, &AdI, &Add, &Dd, &Ddt, &X, &X2, &G, &H, &Y1, &Y, &Yu};
+    cholmod_sparse **all[] = {&AId, &AdI, &Add, &Dd, &Ddt, &X, &X2, &G, &H, &Y1, &Y, &Yu};
     for (size_t k = 0; k < sizeof all / sizeof *all; k++) cholmod_l_free_sparse(all[k], cc);
     return rc;
 }
