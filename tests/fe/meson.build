@@ -9,9 +9,10 @@ fe_unit_tests = {
   'fe_field' : files('test_fe_field.c'),
   'fe_recover' : files('test_fe_recover.c'),
 }
+# fe_mpc also tests src/fe's internal T' A T (fe_elem_impl.h)
 foreach name, src : fe_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
-    include_directories : include_directories('..'))
+    include_directories : include_directories('../../src/fe', '..'))
   test(name, exe, suite : ['unit', 'fe'], timeout : 120,
     env : ['OPENBLAS_NUM_THREADS=1'])
 endforeach

@@ -1,7 +1,9 @@
 /* RBE2 and RBE3 couplings eliminated by u_all = T u: a tied ring moves
  * rigidly and matches a model with very stiff spokes; the RBE3 reference
  * node gets the weighted average and reproduces rigid motions; rigid-mode
- * counts and masses survive the elimination. */
+ * counts and masses survive the elimination; T' A T by blocks equals the
+ * dense product. */
+#include "fe_elem_impl.h"
 #include "fe_test_util.h"
 
 static const double E = 7e10, NU = 0.33, RHO = 2700;
@@ -231,6 +233,80 @@ static void test_bad_couplings(fx_ctx *ctx)
     fe_model_destroy(&m);
 }
 
+/* fe__congruence against the dense T' A T: 12 rows of which 7 are identity
+ * rows (columns 0..6, in order), 4 dependent rows on several columns and one
+ * fixed (empty) row, for an upper-stored symmetric and an unsymmetric A. */
+static void test_congruence(fx_ctx *ctx)
+{
+    enum { NR = 12, NC = 7 };
+    const fx_idx col[NR] = {0, 1, -1, 2, 3, -1, -1, 4, -1, 5, 6, -1};
+    unsigned long long seed = 12345;
+    double Td[NR * NC] = {0};
+    fx_coo *tt = NULL, *ts = NULL, *tu = NULL;
+    cholmod_sparse *T = NULL, *As = NULL, *Au = NULL, *C = NULL;
+    EXPECT_OK(ctx, fx_coo_create(&tt, NR, NC, 0, 0, ctx));
+    EXPECT_OK(ctx, fx_coo_create(&ts, NR, NR, 1, 0, ctx));
+    EXPECT_OK(ctx, fx_coo_create(&tu, NR, NR, 0, 0, ctx));
+    for (int r = 0; r < NR; r++) {
+        if (col[r] >= 0) Td[r + NR * col[r]] = 1;
+        else if (r != 6)                               /* row 6: fixed */
+            for (int c = r % 3; c < NC; c += 2) {
+                seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+                Td[r + NR * c] = (double)(seed >> 40) / (1 << 24) - 0.5;
+            }
+        for (int c = 0; c < NC; c++)
+            if (Td[r + NR * c] != 0) EXPECT_OK(ctx, fx_coo_add(tt, r, c, Td[r + NR * c], ctx));
+    }
+    for (int j = 0; j < NR; j++)
+        for (int i = 0; i < NR; i++) {
+            seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+            const double v = (double)(seed >> 40) / (1 << 24) - 0.5;
+            if ((i * 7 + j * 3) % 5 == 0) continue;                 /* some zeros */
+            EXPECT_OK(ctx, fx_coo_add(tu, i, j, v, ctx));
+            if (i <= j) EXPECT_OK(ctx, fx_coo_add(ts, i, j, v, ctx));
+        }
+    EXPECT_OK(ctx, fx_coo_to_sparse(tt, &T, ctx));
+    EXPECT_OK(ctx, fx_coo_to_sparse(ts, &As, ctx));
+    EXPECT_OK(ctx, fx_coo_to_sparse(tu, &Au, ctx));
+    for (int w = 0; w < 2 && T && As && Au; w++) {
+        const cholmod_sparse *A = w ? Au : As;
+        double *Ad = NULL, *Cd = NULL;
+        EXPECT_OK(ctx, fe__congruence(A, T, col, &C, ctx));
+        EXPECT_OK(ctx, fx_sparse_to_dense(A, &Ad, ctx));
+        if (C) {
+            EXPECT_EQ_INT(C->stype, A->stype);
+            EXPECT_OK(ctx, fx_sparse_to_dense(C, &Cd, ctx));
+        }
+        double err = 0, big = 0;
+        for (int b = 0; b < NC && Ad && Cd; b++)
+            for (int a = 0; a < NC; a++) {
+                double v = 0;                          /* (T' A T)_ab */
+                for (int i = 0; i < NR; i++)
+                    for (int j = 0; j < NR; j++) v += Td[i + NR * a] * Ad[i + NR * j] * Td[j + NR * b];
+                err = fmax(err, fabs(v - Cd[a + NC * b]));
+                big = fmax(big, fabs(v));
+            }
+        EXPECT(big > 0.1);
+        EXPECT_NEAR(err / big, 0, 0, 1e-14);
+        free(Ad);
+        free(Cd);
+        fx_sparse_free(&C, ctx);
+    }
+    /* Identity rows whose columns do not increase: refused. */
+    const fx_idx swapped[NR] = {1, 0, -1, 2, 3, -1, -1, 4, -1, 5, 6, -1};
+    if (T && As) {
+        EXPECT(fe__congruence(As, T, swapped, &C, ctx) == FX_EINVAL);
+        EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "identity row 0 is column 1");
+        fx_ctx_clear(ctx);
+    }
+    fx_coo_destroy(&tt);
+    fx_coo_destroy(&ts);
+    fx_coo_destroy(&tu);
+    fx_sparse_free(&T, ctx);
+    fx_sparse_free(&As, ctx);
+    fx_sparse_free(&Au, ctx);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
@@ -238,6 +314,7 @@ int main(void)
     test_rbe3(ctx);
     test_free_free(ctx);
     test_bad_couplings(ctx);
+    test_congruence(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_fe_mpc");
 }
