@@ -1,4 +1,6 @@
-/* Dense eigensolver wrappers against closed forms. */
+/* Dense eigensolver wrappers against closed forms; the tall and skinny
+ * products split over threads against plain loops. */
+#include <math.h>
 #include <stdlib.h>
 
 #include "flexcms/dense.h"
@@ -50,11 +52,59 @@ static void test_not_posdef(fx_ctx *ctx)
     EXPECT_NEAR(X[1], 0.0, 0, 1e-15);
 }
 
+/* fx_dense_gemm splits A B (A 70001 rows) over its rows and A' B over the
+ * inner dimension on FX_THREADS = 3 threads (uneven parts): both must equal
+ * the plain sums, with beta C kept. */
+static void test_tall_gemm(void)
+{
+    enum { N = 70001, P = 5, Q = 3 };
+    double *A = malloc((size_t)N * P * sizeof *A), *B = malloc((size_t)N * Q * sizeof *B);
+    double *W = malloc((size_t)P * Q * sizeof *W), *C = malloc((size_t)N * Q * sizeof *C);
+    double *D = malloc((size_t)P * Q * sizeof *D);
+    EXPECT(A && B && W && C && D);
+    if (!A || !B || !W || !C || !D) goto done;
+    for (size_t i = 0; i < (size_t)N * P; i++) A[i] = sin(0.37 * (double)i);
+    for (size_t i = 0; i < (size_t)N * Q; i++) B[i] = C[i] = cos(0.11 * (double)i);
+    for (size_t i = 0; i < (size_t)P * Q; i++) W[i] = D[i] = 0.5 - 0.1 * (double)i;
+    /* C = 2 A W + 3 C (A: N x P, W: P x Q) */
+    fx_dense_gemm(0, 0, N, Q, P, 2.0, A, N, W, P, 3.0, C, N);
+    double err = 0;
+    for (size_t c = 0; c < Q; c++)
+        for (size_t r = 0; r < N; r++) {
+            double v = 3.0 * B[r + c * N];
+            for (size_t k = 0; k < P; k++) v += 2.0 * A[r + k * N] * W[k + c * P];
+            err = fmax(err, fabs(C[r + c * N] - v));
+        }
+    EXPECT_NEAR(err, 0, 0, 1e-13);
+    /* D = 2 A' B + 3 D (inner dimension N) */
+    fx_dense_gemm(1, 0, P, Q, N, 2.0, A, N, B, N, 3.0, D, P);
+    err = 0;
+    double big = 0;
+    for (size_t c = 0; c < Q; c++)
+        for (size_t k = 0; k < P; k++) {
+            double v = 0;
+            for (size_t r = 0; r < N; r++) v += A[r + k * N] * B[r + c * N];
+            v = 2.0 * v + 3.0 * W[k + c * P];
+            err = fmax(err, fabs(D[k + c * P] - v));
+            big = fmax(big, fabs(v));
+        }
+    EXPECT(big > 1);
+    EXPECT_NEAR(err / big, 0, 0, 1e-12);
+done:
+    free(A);
+    free(B);
+    free(W);
+    free(C);
+    free(D);
+}
+
 int main(void)
 {
+    setenv("FX_THREADS", "3", 1);          /* read once, at the first product */
     fx_ctx *ctx = fx_ctx_create();
     test_tridiagonal(ctx);
     test_not_posdef(ctx);
+    test_tall_gemm();
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_base_dense");
 }

@@ -31,13 +31,6 @@ static void gemm_call(int ta, int tb, size_t m, size_t n, size_t k, double alpha
                 (int)m, (int)n, (int)k, alpha, A, (int)lda, B, (int)ldb, beta, C, (int)ldc);
 }
 
-static void range(size_t len, int np, int q, size_t *r0, size_t *nr)
-{
-    const size_t step = (len + (size_t)np - 1) / (size_t)np;
-    *r0 = step * (size_t)q < len ? step * (size_t)q : len;
-    *nr = *r0 + step < len ? step : len - *r0;
-}
-
 /* Part q: rows of A and C (op(A) = A), or a slice of the inner dimension
  * (A' B) into its own partial block (part 0 into C). */
 static int gemm_part(void *arg, int q)
@@ -45,20 +38,18 @@ static int gemm_part(void *arg, int q)
     const gemm_job *j = arg;
     size_t r0, nr;
     if (!j->transa) {
-        range(j->m, j->np, q, &r0, &nr);
-        if (nr) gemm_call(0, j->transb, nr, j->n, j->k, j->alpha, j->A + r0, j->lda, j->B,
-                          j->ldb, j->beta, j->C + r0, j->ldc);
+        fx__part(j->m, j->np, q, &r0, &nr);
+        gemm_call(0, j->transb, nr, j->n, j->k, j->alpha, j->A + r0, j->lda, j->B, j->ldb,
+                  j->beta, j->C + r0, j->ldc);
         return 0;
     }
-    range(j->k, j->np, q, &r0, &nr);
-    double *C = q ? j->part + (size_t)(q - 1) * j->m * j->n : j->C;
-    const size_t ldc = q ? j->m : j->ldc;
-    const double beta = q ? 0.0 : j->beta;
-    if (nr) gemm_call(1, 0, j->m, j->n, nr, j->alpha, j->A + r0, j->lda, j->B + r0, j->ldb,
-                      beta, C, ldc);
-    else if (q)
-        for (size_t c = 0; c < j->n; c++)
-            for (size_t i = 0; i < j->m; i++) C[i + c * ldc] = 0;
+    fx__part(j->k, j->np, q, &r0, &nr);
+    if (q)
+        gemm_call(1, 0, j->m, j->n, nr, j->alpha, j->A + r0, j->lda, j->B + r0, j->ldb, 0.0,
+                  j->part + (size_t)(q - 1) * j->m * j->n, j->m);
+    else
+        gemm_call(1, 0, j->m, j->n, nr, j->alpha, j->A, j->lda, j->B, j->ldb, j->beta, j->C,
+                  j->ldc);
     return 0;
 }
 
@@ -74,10 +65,9 @@ void fx_dense_gemm(int transa, int transb, size_t m, size_t n, size_t k,
     const int inner = transa && !transb && k >= GEMM_SPLIT_ROWS && m <= GEMM_SPLIT_SMALL &&
                       n <= GEMM_SPLIT_SMALL;
     gemm_job j = {transa, transb, np, m, n, k, alpha, beta, A, B, lda, ldb, ldc, C, NULL};
-    if (np > 1 && inner && !(j.part = malloc((size_t)(np - 1) * m * n * sizeof *j.part)))
-        j.np = 1;
-    if (np < 2 || !(rows || inner) || j.np < 2) {
-        free(j.part);
+    /* (Without memory for the partial blocks: one call, as for small sizes.) */
+    if (np < 2 || !(rows || inner) ||
+        (inner && !(j.part = malloc((size_t)(np - 1) * m * n * sizeof *j.part)))) {
         gemm_call(transa, transb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
         return;
     }

@@ -26,4 +26,13 @@ struct fx_ctx {
     size_t ntimings, captimings;
 };
 
+/* First index and count of part k of len items split into np parts (the
+ * first len % np parts one longer). */
+static inline void fx__part(size_t len, int np, int k, size_t *first, size_t *count)
+{
+    const size_t q = len / (size_t)np, r = len % (size_t)np, kk = (size_t)k;
+    *first = kk * q + (kk < r ? kk : r);
+    *count = q + (kk < r);
+}
+
 #endif

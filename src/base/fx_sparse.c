@@ -12,16 +12,6 @@
 
 enum { FX_MAX_THREADS = FX_THREADS_MAX };
 
-/* ---- threads over right-hand sides ----------------------------------- */
-/* Column c0 and count of part k of ncol columns split into np parts. */
-static void col_part(size_t ncol, int np, int k, size_t *c0, size_t *nc)
-{
-    const size_t q = ncol / (size_t)np, r = ncol % (size_t)np, kk = (size_t)k;
-    *c0 = kk * q + (kk < r ? kk : r);
-    *nc = q + (kk < r);
-}
-
-
 struct fx_coo {
     fx_idx nrow, ncol;
     int stype;
@@ -267,7 +257,7 @@ static int mult_part(void *arg, int k)
 {
     const mult_job *j = arg;
     size_t c0, nc;
-    col_part(j->ncol, j->np, k, &c0, &nc);
+    fx__part(j->ncol, j->np, k, &c0, &nc);
     if (nc == 0) return 0;
     cholmod_common cc;
     if (!cholmod_l_start(&cc)) return 1;
@@ -511,7 +501,7 @@ static int solve_part(void *arg, int k)
     const solve_job *j = arg;
     fx_chol *F = j->F;
     size_t c0, nc;
-    col_part(j->ncol, j->np, k, &c0, &nc);
+    fx__part(j->ncol, j->np, k, &c0, &nc);
     if (nc == 0) return 0;
     fx_chol_ws *w = k ? &F->ws[k] : NULL;
     if (w && !w->started) {
