@@ -22,11 +22,12 @@ lapacke_dep = dependency('lapacke')
 threads_dep = dependency('threads')
 fyaml_dep = dependency('libfyaml')
 matheval_dep = declare_dependency(dependencies : cc.find_library('matheval'))
+xml2_dep = dependency('libxml-2.0')
 
 hdf5_dep = dependency('hdf5', language : 'c')
 
 deps = [cholmod_dep, lapacke_dep, lapack_dep, openblas_dep, hdf5_dep, m_dep, threads_dep,
-        fyaml_dep, matheval_dep]
+        fyaml_dep, matheval_dep, xml2_dep]
 
 conf = configuration_data()
 conf.set_quoted('FX_VERSION', meson.project_version())

@@ -11,12 +11,13 @@ cd "$(dirname "$0")/.."
 mode=${1:-demo}
 
 # Build tools, libraries, and the peers and readers that tests use
-# (gmsh and CalculiX as real peers, clang's libFuzzer for the fuzz smoke run).
+# (gmsh, CalculiX and MuJoCo as real peers, clang's libFuzzer for the fuzz
+# smoke run, dart-doc for its URDF of the KUKA KR5).
 packages="build-essential meson ninja-build pkg-config
   libsuitesparse-dev libopenblas-dev liblapacke-dev libhdf5-dev libfyaml-dev
-  libmatheval-dev libarpack2-dev libmumps-seq-dev
+  libmatheval-dev libarpack2-dev libmumps-seq-dev libxml2-dev
   python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind gmsh
-  calculix-ccx clang libclang-rt-14-dev"
+  calculix-ccx clang libclang-rt-14-dev libmujoco-dev dart-doc"
 
 missing=""
 for p in $packages; do

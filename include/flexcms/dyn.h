@@ -371,6 +371,92 @@ void dyn_linear_destroy(dyn_linear **l);
 const double *dyn_linear_elastic(const dyn_linear *l, const dyn_model *m, size_t body,
                                  size_t k);
 
+/* ---- robots from URDF (src/dyn/dyn_urdf.c, docs/urdf.md) -------------
+ * A URDF file read with libxml2: links with their <inertial> (mass, centre,
+ * full tensor), the first <collision> (else <visual>) mesh, and joints
+ * (revolute, continuous, prismatic, fixed) with origin, axis, <limit> and
+ * <dynamics>.  Links are in tree order (parents first, link 0 the root);
+ * joint k is the parent joint of link k + 1.  A link on a fixed joint is
+ * merged into its parent's body (`body`, `in_body`); the root and what is
+ * fixed to it is the ground.  Frames: a point x of the frame is
+ * pos + A(quat) x in the parent (quat: Euler parameters). */
+typedef struct dyn_urdf dyn_urdf;
+
+typedef enum dyn_urdf_jtype {
+    DYN_URDF_REVOLUTE, DYN_URDF_CONTINUOUS, DYN_URDF_PRISMATIC, DYN_URDF_FIXED
+} dyn_urdf_jtype;
+
+typedef struct dyn_urdf_frame {
+    double pos[3], quat[4];
+} dyn_urdf_frame;
+
+typedef struct dyn_urdf_link {
+    const char *name;
+    long line;               /* of its <link> element                          */
+    int has_inertial;
+    double mass, com[3];     /* centre of mass in the link frame               */
+    double inertia[6];       /* about the centre, link axes: Ixx Iyy Izz Ixy Iyz
+                                Izx (URDF's tensor entries, dyn_rigid's order) */
+    const char *mesh;        /* resolved mesh path, NULL: none                 */
+    double mesh_scale[3];
+    dyn_urdf_frame mesh_frame;   /* the mesh's coordinates in the link frame  */
+    size_t body;             /* the link whose body this link is part of       */
+    dyn_urdf_frame in_body;  /* this link's frame in that body link's frame    */
+    size_t parent_joint;     /* SIZE_MAX for the root                          */
+} dyn_urdf_link;
+
+typedef struct dyn_urdf_joint {
+    const char *name;
+    long line;
+    dyn_urdf_jtype type;
+    size_t parent, child;    /* links                                          */
+    dyn_urdf_frame origin;   /* joint frame in the parent link's frame; the
+                                child's frame is the joint frame moved by q   */
+    double axis[3];          /* unit, joint frame                              */
+    int has_limit;           /* lower, upper (revolute, prismatic)             */
+    double lower, upper, effort, velocity;
+    double damping, friction;
+} dyn_urdf_joint;
+
+/* pkg: npkg strings NAME=DIR for package://NAME/ mesh paths; relative mesh
+ * paths are taken from the URDF's folder. */
+FX_NODISCARD fx_code dyn_urdf_read(const char *path, size_t npkg, const char *const *pkg,
+                                   dyn_urdf **out, fx_ctx *ctx);
+void dyn_urdf_destroy(dyn_urdf **u);
+const char *dyn_urdf_name(const dyn_urdf *u);
+size_t dyn_urdf_nlinks(const dyn_urdf *u);
+size_t dyn_urdf_njoints(const dyn_urdf *u);
+const dyn_urdf_link *dyn_urdf_link_at(const dyn_urdf *u, size_t i);
+const dyn_urdf_joint *dyn_urdf_joint_at(const dyn_urdf *u, size_t i);
+int dyn_urdf_link_find(const dyn_urdf *u, const char *name, size_t *link);
+int dyn_urdf_joint_find(const dyn_urdf *u, const char *name, size_t *joint);
+/* Mass, centre and tensor of body link b with every link merged into it,
+ * in b's frame. */
+void dyn_urdf_body_mass(const dyn_urdf *u, size_t b, dyn_rigid *r);
+/* y = pos + A(quat) x. */
+void dyn_urdf_frame_point(const dyn_urdf_frame *f, const double x[3], double y[3]);
+/* The global frame of a link at the joint coordinates q0 (NULL: zero). */
+int dyn_urdf_link_frame(const dyn_urdf *u, const double *q0, size_t link, dyn_urdf_frame *f,
+                        fx_ctx *ctx);
+
+typedef struct dyn_urdf_opts {
+    const double *q0;        /* njoints posed coordinates (NULL: all zero)      */
+    int damping;             /* <dynamics damping> as torques -d qd (default 1) */
+    const char *const *driven;   /* NULL-terminated joint names the caller
+                                    drives: their damping is left out (warned) */
+} dyn_urdf_opts;
+
+void dyn_urdf_opts_default(dyn_urdf_opts *o);
+/* Adds the robot to the spatial model m: one rigid body per moving body
+ * link, named after it, posed at q0 with its frame at the link frame; for
+ * each moving joint the points BODY.JOINT (the joint frame's origin on the
+ * parent's body, "ground" for the root) and CHILD.JOINT (the child's
+ * origin) and a revolute (continuous too) or prismatic joint named like
+ * the URDF's, its coordinate the URDF joint coordinate.  body_of (nlinks,
+ * may be NULL) receives each link's body. */
+FX_NODISCARD fx_code dyn_urdf_add(const dyn_urdf *u, dyn_model *m, const dyn_urdf_opts *o,
+                                  size_t *body_of, fx_ctx *ctx);
+
 /* ---- studies (docs/study-file.md) ------------------------------------- */
 typedef struct dyn_study dyn_study;
 

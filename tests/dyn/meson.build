@@ -6,6 +6,7 @@ dyn_tests = {
   'dyn_joints3' : files('test_dyn_joints3.c'),
   'dyn_spatial_flex' : files('test_dyn_spatial_flex.c'),
   'dyn_arm' : files('test_dyn_arm.c'),
+  'dyn_urdf' : files('test_dyn_urdf.c'),
 }
 foreach name, src : dyn_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
