@@ -47,3 +47,15 @@ if valgrind.found()
             '-o', meson.current_build_dir() / 'valgrind_simulate.out'],
     env : ['OPENBLAS_NUM_THREADS=1'], suite : 'valgrind', timeout : 300)
 endif
+# The KUKA KR5 of Debian's dart-doc against MuJoCo (libmujoco-dev): both
+# installed by tools/quickstart.sh; skipped when either is missing.
+fs = import('fs')
+mujoco_dep = cc.find_library('mujoco', required : false,
+  has_headers : ['mujoco/mujoco.h'])
+kr5_urdf = '/usr/share/doc/dart/data/urdf/KR5/KR5 sixx R650.urdf'
+if mujoco_dep.found() and fs.exists(kr5_urdf)
+  exe = executable('test_dyn_urdf_mujoco', files('test_dyn_urdf_mujoco.c'),
+    dependencies : [flexcms_dep, mujoco_dep], include_directories : include_directories('..'))
+  test('dyn_urdf_mujoco', exe, args : [kr5_urdf, meson.current_build_dir() / 'urdf_mujoco'],
+    suite : 'unit', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
+endif
