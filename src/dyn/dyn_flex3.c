@@ -29,29 +29,6 @@
 #include "dyn_impl.h"
 #include "flexcms/dense.h"
 
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void mat3v(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++) y[i] = A[i] * x[0] + A[i + 3] * x[1] + A[i + 6] * x[2];
-}
-
-static void mat3tv(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; i++)
-        y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
-}
-
 /* The cyclic triples (a, b, c) with eps_abc = 1. */
 static const int CYC[3][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}};
 
@@ -186,49 +163,49 @@ void dyn__flex3_eq(const dyn__body *b, const double *q, const double *v, const d
         for (int k = 0; k < 4; k++) {
             const double *l = L + 3 * k;
             double cl[3], Acl[3];
-            cross(c, l, cl);
-            mat3v(A, cl, Acl);
+            dyn__cross(c, l, cl);
+            dyn__mat3v(A, cl, Acl);
             for (int i = 0; i < 3; i++) MB(i, 3 + k) = MB(3 + k, i) = -2 * Acl[i];
-            mat3v(J, l, JL + 3 * k);
+            dyn__mat3v(J, l, JL + 3 * k);
         }
         for (int k = 0; k < 4; k++)
-            for (int r = 0; r < 4; r++) MB(3 + r, 3 + k) = 4 * dot3(L + 3 * r, JL + 3 * k);
+            for (int r = 0; r < 4; r++) MB(3 + r, 3 + k) = 4 * dyn__dot3(L + 3 * r, JL + 3 * k);
         for (size_t j = 0; j < nf; j++) {
             double AC[3];
-            mat3v(A, b->C3 + 3 * j, AC);
+            dyn__mat3v(A, b->C3 + 3 * j, AC);
             for (int i = 0; i < 3; i++) MB(i, 7 + j) = MB(7 + j, i) = AC[i];
             for (int k = 0; k < 4; k++)
-                MB(3 + k, 7 + j) = MB(7 + j, 3 + k) = 2 * dot3(L + 3 * k, Ib + 3 * j);
+                MB(3 + k, 7 + j) = MB(7 + j, 3 + k) = 2 * dyn__dot3(L + 3 * k, Ib + 3 * j);
             for (size_t i = 0; i < nf; i++) MB(7 + i, 7 + j) = b->Mf[i + nf * j];
         }
 #undef MB
     }
     /* Q_R */
     double wc[3], wwc[3], wCv[3], t3[3], Atg[3];
-    cross(w, c, wc);
-    cross(w, wc, wwc);
-    cross(w, Cv, wCv);
+    dyn__cross(w, c, wc);
+    dyn__cross(w, wc, wwc);
+    dyn__cross(w, Cv, wCv);
     for (int i = 0; i < 3; i++) t3[i] = wwc[i] + 2 * wCv[i];
     double At3[3];
-    mat3v(A, t3, At3);
+    dyn__mat3v(A, t3, At3);
     for (int i = 0; i < 3; i++) Qb[i] = b->m * g[i] - At3[i];
     /* Q_p */
-    mat3tv(A, g, Atg);
+    dyn__mat3tv(A, g, Atg);
     double cg[3], Jw[3], wJw[3], Jdw[3], wIb[3], mom[3];
-    cross(c, Atg, cg);
-    mat3v(J, w, Jw);
-    cross(w, Jw, wJw);
-    mat3v(Jd, w, Jdw);
-    cross(w, Ibv, wIb);
+    dyn__cross(c, Atg, cg);
+    dyn__mat3v(J, w, Jw);
+    dyn__cross(w, Jw, wJw);
+    dyn__mat3v(Jd, w, Jdw);
+    dyn__cross(w, Ibv, wIb);
     for (int i = 0; i < 3; i++) mom[i] = cg[i] - wJw[i] - Jdw[i] - wIb[i];
-    for (int k = 0; k < 4; k++) Qb[3 + k] = 2 * dot3(L + 3 * k, mom);
+    for (int k = 0; k < 4; k++) Qb[3 + k] = 2 * dyn__dot3(L + 3 * k, mom);
     /* Q_f */
-    const double w2 = dot3(w, w);
+    const double w2 = dyn__dot3(w, w);
     double cf[9];   /* d_ab |w|^2 - w_a w_b */
     for (int a = 0; a < 3; a++)
         for (int k = 0; k < 3; k++) cf[a + 3 * k] = (a == k) * w2 - w[a] * w[k];
     for (size_t j = 0; j < nf; j++) {
-        double f = dot3(b->C3 + 3 * j, Atg);
+        double f = dyn__dot3(b->C3 + 3 * j, Atg);
         for (int ab = 0; ab < 9; ab++) f += cf[ab] * W[(size_t)ab * nf + j];
         for (int t = 0; t < 3; t++) {
             const int a = CYC[t][0], bb = CYC[t][1], cc = CYC[t][2];
@@ -272,14 +249,14 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
                 thd[i] += p->e[i + 3 * j] * vb[7 + j];
             }
         }
-    mat3v(A, u, a);
+    dyn__mat3v(A, u, a);
     for (int i = 0; i < 3; i++) k->r[i] = qb[i] + a[i];
     /* The node's frame A Rot(th) (Rot = exp th~, Rodrigues), its angular
      * velocity w + A Jl th' (Jl = I + c1 th~ + c2 th~^2, the left Jacobian
      * of exp: d/dt exp th~ = (Jl th')~ exp th~), so that its variation is
      * exactly Jphi dq; the rate of Jl th' less Jl th'' is w x A Jl th' +
      * A (th' x (th x th')) / 6 (to second order in th). */
-    const double t2 = dot3(th, th), t = sqrt(t2);
+    const double t2 = dyn__dot3(th, th), t = sqrt(t2);
     const double s1 = t > 1e-4 ? sin(t) / t : 1 - t2 / 6;
     const double c0 = t > 1e-4 ? (1 - cos(t)) / t2 : 0.5 - t2 / 24;
     const double c2 = t > 1e-4 ? (t - sin(t)) / (t2 * t) : 1.0 / 6 - t2 / 120;
@@ -287,30 +264,30 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
     for (int col = 0; col < 3; col++) {
         double ec[3] = {0, 0, 0}, tc[3], ttc[3];
         ec[col] = 1.0;
-        cross(th, ec, tc);
-        cross(th, tc, ttc);
+        dyn__cross(th, ec, tc);
+        dyn__cross(th, tc, ttc);
         for (int i = 0; i < 3; i++) {
             Rt[i + 3 * col] = ec[i] + s1 * tc[i] + c0 * ttc[i];
             Jl[i + 3 * col] = ec[i] + c0 * tc[i] + c2 * ttc[i];
         }
     }
-    for (int col = 0; col < 3; col++) mat3v(A, Rt + 3 * col, k->A + 3 * col);
+    for (int col = 0; col < 3; col++) dyn__mat3v(A, Rt + 3 * col, k->A + 3 * col);
     k->phi = k->phid = 0.0;
     memset(k->wb, 0, sizeof k->wb);
     if (vb) {
         double wg[3], wa[3], AEq[3], wAEq[3], Jt[3], AJt[3], tt[3], ttt[3], Attt[3], wAJ[3];
         for (int i = 0; i < 3; i++)
             wg[i] = 2 * (G[i] * vb[3] + G[i + 3] * vb[4] + G[i + 6] * vb[5] + G[i + 9] * vb[6]);
-        mat3v(A, Eq, AEq);
-        mat3v(Jl, thd, Jt);
-        mat3v(A, Jt, AJt);
-        cross(wg, a, wa);
-        cross(wg, wa, k->zeta);
-        cross(wg, AEq, wAEq);
-        cross(th, thd, tt);
-        cross(thd, tt, ttt);
-        mat3v(A, ttt, Attt);
-        cross(wg, AJt, wAJ);
+        dyn__mat3v(A, Eq, AEq);
+        dyn__mat3v(Jl, thd, Jt);
+        dyn__mat3v(A, Jt, AJt);
+        dyn__cross(wg, a, wa);
+        dyn__cross(wg, wa, k->zeta);
+        dyn__cross(wg, AEq, wAEq);
+        dyn__cross(th, thd, tt);
+        dyn__cross(thd, tt, ttt);
+        dyn__mat3v(A, ttt, Attt);
+        dyn__cross(wg, AJt, wAJ);
         for (int i = 0; i < 3; i++) {
             k->rd[i] = vb[i] + wa[i] + AEq[i];
             k->zeta[i] += 2 * wAEq[i];
@@ -328,18 +305,18 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
         for (int i = 0; i < 3; i++) k->J[i + 3 * i] = 1.0;
         for (int c = 0; c < 4; c++) {
             double ag[3];
-            cross(a, G + 3 * c, ag);
+            dyn__cross(a, G + 3 * c, ag);
             for (int i = 0; i < 3; i++) k->J[i + 3 * (3 + c)] = -2 * ag[i];
         }
-        for (size_t j = 0; j < ne; j++) mat3v(A, p->E + 3 * j, k->J + 3 * (7 + j));
+        for (size_t j = 0; j < ne; j++) dyn__mat3v(A, p->E + 3 * j, k->J + 3 * (7 + j));
     }
     if (k->Jphi) {
         memset(k->Jphi, 0, 3 * nb * sizeof *k->Jphi);
         for (int i = 0; i < 12; i++) k->Jphi[9 + i] = 2 * G[i];
         for (size_t j = 0; j < ne; j++) {
             double Je[3];
-            mat3v(Jl, p->e + 3 * j, Je);
-            mat3v(A, Je, k->Jphi + 3 * (7 + j));
+            dyn__mat3v(Jl, p->e + 3 * j, Je);
+            dyn__mat3v(A, Je, k->Jphi + 3 * (7 + j));
         }
     }
 }
@@ -378,26 +355,26 @@ void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
     double A[9], w[3], c[3], J[9];
     frame_state(b, q, v, W, A, w, c, J);
     double wc[3], t[3] = {0, 0, 0}, At[3], Jw[3], Ac[3];
-    cross(w, c, wc);
+    dyn__cross(w, c, wc);
     for (size_t j = 0; j < nf; j++)
         for (int a = 0; a < 3; a++) t[a] += b->C3[a + 3 * j] * vf[j];
     for (int a = 0; a < 3; a++) t[a] += wc[a];
-    mat3v(A, t, At);
-    mat3v(J, w, Jw);
-    double T = b->m * dot3(v, v) + 2 * dot3(v, At) + dot3(w, Jw), U = 0.0;
+    dyn__mat3v(A, t, At);
+    dyn__mat3v(J, w, Jw);
+    double T = b->m * dyn__dot3(v, v) + 2 * dyn__dot3(v, At) + dyn__dot3(w, Jw), U = 0.0;
     for (size_t j = 0; j < nf; j++) {
         double mv = 0.0, kq = 0.0;
         for (size_t i = 0; i < nf; i++) {
             mv += b->Mf[j + nf * i] * vf[i];
             kq += b->Kf[j + nf * i] * qf[i];
         }
-        T += vf[j] * (mv + 2 * dot3(w, Ib + 3 * j));
+        T += vf[j] * (mv + 2 * dyn__dot3(w, Ib + 3 * j));
         U += 0.5 * qf[j] * kq;
     }
-    mat3v(A, c, Ac);
+    dyn__mat3v(A, c, Ac);
     *kin = 0.5 * T;
     *strain = U;
-    *grav = -(b->m * dot3(g, q) + dot3(g, Ac));
+    *grav = -(b->m * dyn__dot3(g, q) + dyn__dot3(g, Ac));
     free(W);
 }
 
@@ -417,20 +394,20 @@ void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, d
     double A[9], w[3], c[3], J[9];
     frame_state(b, q, v, W, A, w, c, J);
     double t[3] = {0, 0, 0}, h[3], wc[3], At[3], Ah[3], Ac[3], RP[3], cR[3];
-    cross(w, c, wc);
-    mat3v(J, w, h);
+    dyn__cross(w, c, wc);
+    dyn__mat3v(J, w, h);
     for (size_t j = 0; j < nf; j++)
         for (int a = 0; a < 3; a++) {
             t[a] += b->C3[a + 3 * j] * vf[j];
             h[a] += Ib[a + 3 * j] * vf[j];
         }
     for (int a = 0; a < 3; a++) t[a] += wc[a];
-    mat3v(A, t, At);
-    mat3v(A, h, Ah);
-    mat3v(A, c, Ac);
+    dyn__mat3v(A, t, At);
+    dyn__mat3v(A, h, Ah);
+    dyn__mat3v(A, c, Ac);
     for (int i = 0; i < 3; i++) P[i] = b->m * v[i] + At[i];
-    cross(q, P, RP);
-    cross(Ac, v, cR);
+    dyn__cross(q, P, RP);
+    dyn__cross(Ac, v, cR);
     for (int i = 0; i < 3; i++) H[i] = RP[i] + cR[i] + Ah[i];
     free(W);
 }

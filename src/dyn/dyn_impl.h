@@ -1,4 +1,17 @@
-/* src/dyn internals: model storage, point kinematics, equation assembly. */
+/* src/dyn internals: the model's storage and the functions the files of
+ * src/dyn give each other, in the order they are layered (a file uses only
+ * the ones declared above its own section; docs/architecture.md draws it,
+ * tests/dyn/dyn_layers.py checks it):
+ *
+ *   dyn_frame.c                  frame kinematics (the leaf)
+ *   dyn_body2.c dyn_rigid3.c dyn_flex3.c     one file per body kind
+ *   dyn_point.c                  point kinematics over the body kinds
+ *   dyn_drive.c                  expressions, motion tables, drivers
+ *   dyn_joint2.c dyn_joint3.c    planar and spatial joints
+ *   dyn_eq.c                     the equations: dispatcher over the above
+ *   dyn_model.c                  building the model (the public dyn_add_*)
+ *   dyn_integ.c                  the simulation: generalized-alpha, outputs
+ *   dyn_linear.c dyn_study.c dyn_run.c     linearisation, study files, runs */
 #ifndef DYN_IMPL_H
 #define DYN_IMPL_H
 
@@ -8,7 +21,7 @@ typedef enum { DYN__GROUND, DYN__RIGID, DYN__FLEX } dyn__body_kind;
 
 /* A body's inertia data in its frame, over its elastic coordinates q_f
  * (nf of them), all from the reduced body after the reference conditions
- * (planar, see dyn_body.c for the equations):
+ * (planar, dyn_body2.c):
  *   c(q)  = s + C q          first moment,            C  2 x nf
  *   Jt(q) = J0 + 2 g'q + q'Ss q  polar moment about the origin
  *   h(q)  = crz + Gt' q      theta-q_f coupling,      Gt = S_xy - S_yx
@@ -88,13 +101,11 @@ typedef struct dyn__joint {
 
 /* Whether the joint's prescribed motion is a constraint row. */
 static inline int dyn__has_mrow(const dyn__joint *j) { return j->motion && !j->flex; }
-/* The prescribed (motor) coordinate f and its first two derivatives. */
-void dyn__motion_eval(const dyn__joint *j, double t, double f[3]);
-/* The generalized force the joint's drivers apply on its coordinate at
- * (t, s, rate), with its derivatives over s and rate (NULL: not wanted):
- * the torque driver plus, for a flexible joint, k (f - s) + c (f' - rate). */
-double dyn__joint_drive(const dyn__joint *j, double t, double s, double rate, double *ds,
-                        double *drate);
+/* Whether the joint's coordinate is an angle counted over turns (spatial). */
+static inline int dyn__has_angle(const dyn__joint *j)
+{
+    return j->type == DYN_REVOLUTE || j->type == DYN_CYLINDRICAL;
+}
 
 typedef struct dyn__pforce {
     size_t point;
@@ -176,25 +187,111 @@ static inline void dyn__mat3tv(const double A[9], const double x[3], double y[3]
     for (int i = 0; i < 3; i++)
         y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
 }
-/* Point-kinematics workspace (two points) in doubles. */
-size_t dyn__pk_ws(const dyn_model *m);
+/* ---- frame kinematics (dyn_frame.c) ----------------------------------- */
 /* Euler parameters p: rotation A (column-major), and G, L (3 x 4,
  * column-major) with global w = 2 G p', body w = 2 L p', A = G L'. */
 void dyn__ep_rot(const double p[4], double A[9]);
 void dyn__ep_G(const double p[4], double G[12]);
 void dyn__ep_L(const double p[4], double L[12]);
-
-void dyn__point_kin(const dyn_model *m, size_t p, const double *q, const double *v,
-                    int rigid, dyn__pk *k);
 /* Spatial frame coordinates of a body as posed: R, then the normalised
  * Euler parameters (all zero: identity) into q[0..6]. */
 void dyn__pose_coords(const dyn__body *b, double q[7]);
+/* Coordinates, and the largest elastic coordinate count of a body. */
+size_t dyn__nq(const dyn_model *m);
+size_t dyn__nfmax(const dyn_model *m);
+/* Point-kinematics workspace (two points) in doubles, and its split into
+ * the two points' J and Jphi (3 nbmax each). */
+size_t dyn__pk_ws(const dyn_model *m);
+void dyn__pk_init(const dyn_model *m, double *ws, dyn__pk *ka, dyn__pk *kb);
 /* Adds s * (a row over a body's block, stride `stride`) into a global row
  * (stride rstride); nothing for the ground. */
 void dyn__add_block(const dyn_model *m, size_t body, const double *blk, size_t stride,
                     double s, double *row, size_t rstride);
+/* out (nf x nf) = B' A B for A (n x n); tmp n x nf. */
+void dyn__congruence(size_t n, size_t nf, const double *A, const double *B, double *tmp,
+                     double *out);
 
-/* ---- spatial joints (dyn_joint3.c) ---- */
+/* ---- planar bodies, rigid and flexible (dyn_body2.c) ------------------ */
+/* Inertia invariants C, g, crz, Ss, Gt over q_f (after B, Mf are known). */
+FX_NODISCARD fx_code dyn__body2_setup(dyn__body *b, fx_ctx *ctx);
+void dyn__body2_point_kin(const dyn__point *p, const dyn__body *b, const double *q,
+                          const double *v, int rigid, dyn__pk *k);
+/* Mass block (3 + nf square at Mb, leading ld; NULL: not wanted), force
+ * vector Qb and the elastic tangents into Kt, Ct (leading ldk, at the
+ * body's block; NULL: not wanted) at the body's q, v; ws holds nf. */
+void dyn__body2_eq(const dyn__body *b, const double *q, const double *v, const double g[3],
+                   double *Mb, size_t ld, double *Qb, double *Kt, double *Ct, size_t ldk,
+                   double *ws);
+/* Adds the body's kinetic, strain and gravity energy into e. */
+void dyn__body2_energy(const dyn__body *b, const double *q, const double *v,
+                       const double g[3], dyn_energy *e);
+
+/* ---- spatial rigid bodies (dyn_rigid3.c) ------------------------------ */
+void dyn__rigid3_point_kin(const dyn__point *p, const dyn__body *b, const double *q,
+                           const double *v, dyn__pk *k);
+/* Mass block (7 square at Mb, leading ld; NULL: not wanted) and forces. */
+void dyn__rigid3_eq(const dyn__body *b, const double *q, const double *v, const double g[3],
+                    double *Mb, size_t ld, double *Qb);
+void dyn__rigid3_energy(const dyn__body *b, const double *q, const double *v,
+                        const double g[3], dyn_energy *e);
+
+/* ---- spatial flexible bodies (dyn_flex3.c, docs/dyn-spatial.md) ------
+ * Setup of the inertia data over q_f (after b->B, Mf, Kf are known). */
+FX_NODISCARD fx_code dyn__flex3_setup(dyn__body *b, fx_ctx *ctx);
+/* Mass block (7 + nf square at Mb, leading ld), the force vector Qb
+ * (gravity g, quadratic velocity, elastic and damping forces) and the
+ * elastic tangents -dQ_f/dq_f, -dQ_f/dv_f into Kt, Ct (leading ldk, at the
+ * body's elastic block; NULL: not wanted); ws holds 18 nf doubles. */
+void dyn__flex3_eq(const dyn__body *b, const double *q, const double *v, const double g[3],
+                   double *Mb, size_t ld, double *Qb, double *Kt, double *Ct, size_t ldk,
+                   double *ws);
+/* Kinematics of a point at an interface node (E, e of the point). */
+void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double *q,
+                          const double *v, int rigid, dyn__pk *k);
+/* Kinetic, strain and gravity potential energy of the body at (q, v). */
+void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
+                       const double g[3], double *kin, double *strain, double *grav);
+/* Linear momentum and angular momentum about the global origin. */
+void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
+                         double H[3]);
+
+/* ---- point kinematics over the body kinds (dyn_point.c) --------------- */
+void dyn__point_kin(const dyn_model *m, size_t p, const double *q, const double *v,
+                    int rigid, dyn__pk *k);
+
+/* ---- expressions, motion tables, drivers (dyn_drive.c) ---------------- */
+FX_NODISCARD fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,
+                                     const char *joint_name, const char *where,
+                                     fx_ctx *ctx);
+void dyn__expr_free(dyn__expr *e);
+double dyn__expr_eval(void *f, double t, double q, double qd);
+/* The cubic spline through (t, q), n >= 2 rows checked by the caller; v0,
+ * v1 the end slopes (NAN: natural). */
+FX_NODISCARD fx_code dyn__spline_create(dyn__spline **out, size_t n, const double *t,
+                                        const double *q, double v0, double v1, fx_ctx *ctx);
+void dyn__spline_free(dyn__spline **sp);
+/* The prescribed (motor) coordinate f and its first two derivatives. */
+void dyn__motion_eval(const dyn__joint *j, double t, double f[3]);
+/* The generalized force the joint's drivers apply on its coordinate at
+ * (t, s, rate), with its derivatives over s and rate (NULL: not wanted):
+ * the torque driver plus, for a flexible joint, k (f - s) + c (f' - rate). */
+double dyn__joint_drive(const dyn__joint *j, double t, double s, double rate, double *ds,
+                        double *drate);
+
+/* ---- planar joints (dyn_joint2.c) ------------------------------------- */
+/* The joint's rows from j->row (not the motion's). */
+void dyn__joint2_rows(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
+                      const dyn__pk *kb, double *Phi, double *Phiq, size_t ld, double *Phit,
+                      double *gacc);
+/* The joint coordinate (angle or travel), its gradient over q into G (nq,
+ * zeroed; NULL: not wanted), its rate and its acceleration bias. */
+double dyn__joint2_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
+                         const dyn__pk *kb, size_t nq, double *G, double *rate, double *bias);
+/* Force on body b (x, y) and moment (z) from the multipliers lam. */
+void dyn__joint2_reaction(const dyn_model *m, const dyn__joint *j, const double *q,
+                          const double *lam, double f[3]);
+
+/* ---- spatial joints (dyn_joint3.c) ------------------------------------ */
 /* Checks the type and axis and fills the joint's frame (axis, n1, n2) and
  * row count; name for the messages. */
 FX_NODISCARD fx_code dyn__joint3_init(dyn__joint *j, const char *name, dyn_joint_type type,
@@ -216,59 +313,37 @@ double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk 
  * multipliers lam (all rows). */
 void dyn__joint3_reaction(const dyn_model *m, const dyn__joint *j, const double *q,
                           const double *lam, double f[3], double mom[3], double *ws);
-/* The accepted state q: angles remember their turns. */
-void dyn__joints_accept(dyn_model *m, const double *q, double *ws);
 
-/* Expressions. */
-FX_NODISCARD fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,
-                                     const char *joint_name, const char *where,
-                                     fx_ctx *ctx);
-void dyn__expr_free(dyn__expr *e);
-double dyn__expr_eval(void *f, double t, double q, double qd);
-
+/* ---- the equations (dyn_eq.c) ----------------------------------------- */
 /* Mass matrix (nq x nq, leading dim ld) and the force vector Q(q, v, t)
  * with its tangents -dQ/dq (Kt) and -dQ/dv (Ct) (NULL: not wanted). */
 void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double *v,
                    double t, double *M, size_t ld, double *Q, double *Kt, double *Ct,
                    double *ws);
-size_t dyn__nq(const dyn_model *m);
-size_t dyn__nfmax(const dyn_model *m);
-
 /* Constraints Phi (nc), Jacobian Phiq (nc x nq, ld), Phi_t (nc) and the
  * acceleration right-hand side g = -(bias + Phi_tt) with Phiq qdd = g. */
 size_t dyn__nc(const dyn_model *m);
 void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const double *v,
                       double t, int ked, double *Phi, double *Phiq, size_t ld,
                       double *Phit, double *gacc, double *ws);
+double dyn__joint_coord(const dyn_model *m, size_t j, const double *q, const double *v,
+                        double *rate, double *ws);
+/* The distance between two points at q. */
+double dyn__point_distance(const dyn_model *m, size_t pa, size_t pb, const double *q);
+/* The energies at (q, v). */
+void dyn__energy(const dyn_model *m, const double *q, const double *v, double *ws,
+                 dyn_energy *e);
 /* Which joint or body a constraint row / coordinate belongs to. */
 void dyn__describe_row(const dyn_model *m, size_t row, char *buf, size_t size);
 void dyn__describe_coord(const dyn_model *m, size_t i, char *buf, size_t size);
+
+/* ---- the model (dyn_model.c) ------------------------------------------ */
 /* Recovery row of (node, comp) over the body's elastic coordinates (nf),
  * Trec row times B; 0 when the body has no such row. */
 int dyn__recovery_row(const dyn__body *b, long node, int comp, double *row);
+
+/* ---- the simulation (dyn_integ.c) ------------------------------------- */
 /* The model a simulation integrates (for dyn_linear.c). */
 const dyn_model *dyn__sim_model(const dyn_sim *s);
-double dyn__joint_coord(const dyn_model *m, size_t j, const double *q, const double *v,
-                        double *rate, double *ws);
-
-/* ---- spatial flexible bodies (dyn_flex3.c, docs/dyn-spatial.md) ------
- * Setup of the inertia data over q_f (after b->B, Mf, Kf are known). */
-FX_NODISCARD fx_code dyn__flex3_setup(dyn__body *b, fx_ctx *ctx);
-/* Mass block (7 + nf square at Mb, leading ld), the force vector Qb
- * (gravity g, quadratic velocity, elastic and damping forces) and the
- * elastic tangents -dQ_f/dq_f, -dQ_f/dv_f into Kt, Ct (leading ldk, at the
- * body's elastic block; NULL: not wanted); ws holds 18 nf doubles. */
-void dyn__flex3_eq(const dyn__body *b, const double *q, const double *v, const double g[3],
-                   double *Mb, size_t ld, double *Qb, double *Kt, double *Ct, size_t ldk,
-                   double *ws);
-/* Kinematics of a point at an interface node (E, e of the point). */
-void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double *q,
-                          const double *v, int rigid, dyn__pk *k);
-/* Kinetic, strain and gravity potential energy of the body at (q, v). */
-void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
-                       const double g[3], double *kin, double *strain, double *grav);
-/* Linear momentum and angular momentum about the global origin. */
-void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
-                         double H[3]);
 
 #endif

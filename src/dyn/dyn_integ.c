@@ -56,6 +56,15 @@ struct dyn_sim {
 };
 
 static void update_scales(dyn_sim *s);
+
+/* The accepted state q: spatial angles remember their turns. */
+static void joints_accept(dyn_model *m, const double *q, double *ws)
+{
+    if (m->dim != 3) return;
+    for (size_t ji = 0; ji < m->njoints; ji++)
+        if (dyn__has_angle(&m->joints[ji]))
+            m->joints[ji].qprev = dyn__joint_coord(m, ji, q, NULL, NULL, ws);
+}
 static int conserve_project(dyn_sim *s, int init);
 static fx_code conserve_check(const dyn_sim *s, fx_ctx *ctx);
 
@@ -290,15 +299,6 @@ done:
     return rc ? rc : fx_ctx_code(ctx);
 }
 
-/* Spatial frame coordinates from a pose (dyn_impl.h). */
-void dyn__pose_coords(const dyn__body *b, double q[7])
-{
-    const double *e = b->pose0.quat;
-    const double n = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3]);
-    for (int i = 0; i < 3; i++) q[i] = b->pose0.pos[i];
-    for (int i = 0; i < 4; i++) q[3 + i] = n > 0 ? e[i] / n : (i == 0);
-}
-
 fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *ctx)
 {
     if (m->frozen) return FX_FAIL(ctx, FX_EINVAL, "the model already has a simulation");
@@ -404,16 +404,12 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         return fx_ctx_code(ctx);
     }
     update_scales(s);
-    dyn__joints_accept(m, s->q, s->ws);
+    joints_accept(m, s->q, s->ws);
     /* Springs with L0 < 0 take their assembled length. */
     for (size_t si = 0; si < m->nsprings; si++) {
         dyn__spring *sp = &m->springs[si];
         if (sp->L0 >= 0) continue;
-        double pa[3], pb[3];
-        dyn_point_position(s, sp->pa, pa);
-        dyn_point_position(s, sp->pb, pb);
-        sp->L0 = sqrt((pb[0] - pa[0]) * (pb[0] - pa[0]) + (pb[1] - pa[1]) * (pb[1] - pa[1]) +
-                      (pb[2] - pa[2]) * (pb[2] - pa[2]));
+        sp->L0 = dyn__point_distance(m, sp->pa, sp->pb, s->q);
     }
     if (s->o.conserve) {
         const size_t n2 = s->n + 6;
@@ -437,10 +433,10 @@ fx_code dyn_sim_restart(dyn_sim *s, const double *q, fx_ctx *ctx)
         return FX_FAIL(ctx, FX_EINVAL, "a simulation restarts from new positions only before "
                        "its first step");
     memcpy(s->q, q, s->nq * sizeof *s->q);
-    dyn__joints_accept(s->m, s->q, s->ws);
+    joints_accept(s->m, s->q, s->ws);
     if (assemble_initial(s, ctx)) return fx_ctx_code(ctx);
     update_scales(s);
-    dyn__joints_accept(s->m, s->q, s->ws);
+    joints_accept(s->m, s->q, s->ws);
     s->xout_at = 0;
     s->hfact = 0.0;
     return FX_OK;
@@ -835,7 +831,7 @@ static int commit(dyn_sim *s, double h)
     s->st.steps++;
     const int bad = s->o.conserve && conserve_project(s, 0);
     update_scales(s);
-    dyn__joints_accept(s->m, s->q, s->ws);
+    joints_accept(s->m, s->q, s->ws);
     return bad;
 }
 
@@ -934,32 +930,13 @@ void dyn_joint_reaction(const dyn_sim *s, size_t ji, double f[3])
 {
     const dyn__joint *j = &s->m->joints[ji];
     const double *lam = out_lambda(s);
-    const double *l = lam + j->row;
-    f[0] = f[1] = f[2] = 0.0;
     if (s->m->dim == 3) {
         double mom[3];
+        f[0] = f[1] = f[2] = 0.0;
         dyn__joint3_reaction(s->m, j, s->q, lam, f, mom, s->ws);
         return;
     }
-    if (j->type == DYN_REVOLUTE || j->type == DYN_FIXED) {
-        f[0] = l[0];
-        f[1] = l[1];
-        if (j->type == DYN_FIXED) f[2] = -l[2];
-    } else {
-        /* angle row, then d . n: force on b is -lambda n */
-        const dyn__body *ba = &s->m->bodies[s->m->points[j->pa].body];
-        double th = ba->kind == DYN__GROUND ? 0.0 : s->q[ba->off + 2];
-        const double c = cos(th), sn = sin(th);
-        const double u[2] = {c * j->axis[0] - sn * j->axis[1], sn * j->axis[0] + c * j->axis[1]};
-        f[0] = l[1] * u[1];
-        f[1] = -l[1] * u[0];
-        f[2] = -l[0];
-    }
-    if (dyn__has_mrow(j)) {
-        /* the driving torque (force) the prescribed motion needs */
-        if (j->type == DYN_REVOLUTE) f[2] += -lam[j->mrow];
-        else f[2] += 0.0;
-    }
+    dyn__joint2_reaction(s->m, j, s->q, lam, f);
 }
 
 void dyn_joint_moment(const dyn_sim *s, size_t ji, double mom[3])
@@ -1014,92 +991,7 @@ double dyn_gauge_stress(const dyn_sim *s, size_t gi)
 
 void dyn_sim_energy(const dyn_sim *s, dyn_energy *e)
 {
-    const dyn_model *m = s->m;
-    memset(e, 0, sizeof *e);
-    for (size_t bi = 1; bi < m->nbodies; bi++) {
-        const dyn__body *b = &m->bodies[bi];
-        const size_t o = b->off, nf = b->nf;
-        const double *q = s->q + o, *v = s->v + o;
-        if (m->dim == 3 && b->kind == DYN__FLEX) {
-            double k, u, gp;
-            dyn__flex3_energy(b, q, v, m->gravity, &k, &u, &gp);
-            e->kinetic += k;
-            e->strain += u;
-            e->gravity += gp;
-            continue;
-        }
-        if (m->dim == 3) {
-            /* T = 1/2 (m R'.R' + 2 R'. A (w x s) + w' Jo w), w = 2 L p' */
-            double A[9], L[12], w[3] = {0, 0, 0}, ws[3], As[3], Jw = 0.0;
-            dyn__ep_rot(q + 3, A);
-            dyn__ep_L(q + 3, L);
-            for (int i = 0; i < 3; i++)
-                for (int c = 0; c < 4; c++) w[i] += 2 * L[i + 3 * c] * v[3 + c];
-            ws[0] = w[1] * b->s[2] - w[2] * b->s[1];
-            ws[1] = w[2] * b->s[0] - w[0] * b->s[2];
-            ws[2] = w[0] * b->s[1] - w[1] * b->s[0];
-            double T = 0.0;
-            for (int i = 0; i < 3; i++) {
-                double Aws = 0.0;
-                As[i] = 0.0;
-                for (int k = 0; k < 3; k++) {
-                    Aws += A[i + 3 * k] * ws[k];
-                    As[i] += A[i + 3 * k] * b->s[k];
-                    Jw += w[i] * b->Jo[i + 3 * k] * w[k];
-                }
-                T += b->m * v[i] * v[i] + 2 * v[i] * Aws;
-                e->gravity -= m->gravity[i] * (b->m * q[i] + As[i]);
-            }
-            e->kinetic += 0.5 * (T + Jw);
-            continue;
-        }
-        const double th = q[2], c0 = cos(th), s0 = sin(th);
-        double c[2] = {b->s[0], b->s[1]}, Jt = b->J0;
-        for (size_t j = 0; j < nf; j++) {
-            c[0] += b->C[2 * j] * q[3 + j];
-            c[1] += b->C[2 * j + 1] * q[3 + j];
-            double y = b->g[j];
-            for (size_t i = 0; i < nf; i++) y += b->Ss[j + nf * i] * q[3 + i];
-            Jt += (b->g[j] + y) * q[3 + j];
-        }
-        const double Ac[2] = {c0 * c[0] - s0 * c[1], s0 * c[0] + c0 * c[1]};
-        const double AOc[2] = {-Ac[1], Ac[0]};
-        double T = b->m * (v[0] * v[0] + v[1] * v[1]) + Jt * v[2] * v[2] +
-                   2 * v[2] * (AOc[0] * v[0] + AOc[1] * v[1]);
-        for (size_t j = 0; j < nf; j++) {
-            double a0 = c0 * b->C[2 * j] - s0 * b->C[2 * j + 1];
-            double a1 = s0 * b->C[2 * j] + c0 * b->C[2 * j + 1];
-            double h = b->crz[j];
-            for (size_t i = 0; i < nf; i++) h += q[3 + i] * b->Gt[i + nf * j];
-            T += 2 * v[3 + j] * (a0 * v[0] + a1 * v[1] + h * v[2]);
-            double mv = 0.0, kq = 0.0;
-            for (size_t i = 0; i < nf; i++) {
-                mv += b->Mf[j + nf * i] * v[3 + i];
-                kq += b->Kf[j + nf * i] * q[3 + i];
-            }
-            T += v[3 + j] * mv;
-            e->strain += 0.5 * q[3 + j] * kq;
-        }
-        e->kinetic += 0.5 * T;
-        e->gravity -= m->gravity[0] * (b->m * q[0] + Ac[0]) + m->gravity[1] * (b->m * q[1] + Ac[1]);
-    }
-    for (size_t si = 0; si < m->nsprings; si++) {
-        const dyn__spring *sp = &m->springs[si];
-        double pa[3], pb[3];
-        dyn_point_position(s, sp->pa, pa);
-        dyn_point_position(s, sp->pb, pb);
-        const double dL = sqrt((pb[0] - pa[0]) * (pb[0] - pa[0]) +
-                               (pb[1] - pa[1]) * (pb[1] - pa[1]) +
-                               (pb[2] - pa[2]) * (pb[2] - pa[2])) - sp->L0;
-        e->spring += 0.5 * sp->k * dL * dL;
-    }
-    for (size_t ci = 0; ci < m->ncouplings; ci++) {
-        const dyn__coupling *cp = &m->couplings[ci];
-        const double d = cp->ratio * dyn__joint_coord(m, cp->ja, s->q, NULL, NULL, s->ws) -
-                         dyn__joint_coord(m, cp->jb, s->q, NULL, NULL, s->ws);
-        e->spring += 0.5 * cp->k * d * d;
-    }
-    e->total = e->kinetic + e->strain + e->gravity + e->spring;
+    dyn__energy(s->m, s->q, s->v, s->ws, e);
 }
 
 int dyn_recovered_position(const dyn_sim *s, size_t body, long node, const double x0[3],

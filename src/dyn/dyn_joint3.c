@@ -1,5 +1,5 @@
 /* Spatial joints (dim 3): their constraint rows, joint coordinates and
- * reactions, all from the point kinematics of dyn_eq.c (dyn__pk: position,
+ * reactions, all from the point kinematics of dyn_point.c (dyn__pk: position,
  * rotation A, angular velocity w, Jacobians J and Jphi with dw/dt = Jphi
  * qdd exactly, acceleration bias zeta).  docs/dyn-spatial.md.
  *
@@ -27,8 +27,6 @@
 #include <string.h>
 
 #include "dyn_impl.h"
-
-static int has_angle(dyn_joint_type t) { return t == DYN_REVOLUTE || t == DYN_CYLINDRICAL; }
 
 fx_code dyn__joint3_init(dyn__joint *j, const char *name, dyn_joint_type type,
                          const double axis[3], fx_ctx *ctx)
@@ -207,7 +205,7 @@ double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk 
     if (G) memset(G, 0, nq * sizeof *G);
     if (j->type == DYN_PRISMATIC)
         return along(m, ba, bb, ka, kb, j->axis, G, 1, rate, bias);
-    if (!has_angle(j->type)) {
+    if (!dyn__has_angle(j)) {
         if (rate) *rate = 0.0;
         if (bias) *bias = 0.0;
         return 0.0;
@@ -242,12 +240,8 @@ double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk 
 void dyn__joint3_reaction(const dyn_model *m, const dyn__joint *j, const double *q,
                           const double *lam, double f[3], double mom[3], double *ws)
 {
-    const size_t nb = dyn__nframe(m) + dyn__nfmax(m);
     dyn__pk ka = {0}, kb = {0};
-    ka.J = ws;
-    kb.J = ws + 3 * nb;
-    ka.Jphi = ws + 6 * nb;
-    kb.Jphi = ws + 9 * nb;
+    dyn__pk_init(m, ws, &ka, &kb);
     dyn__point_kin(m, j->pa, q, NULL, 0, &ka);
     dyn__point_kin(m, j->pb, q, NULL, 0, &kb);
     const double *l = lam + j->row;
@@ -292,12 +286,4 @@ void dyn__joint3_reaction(const dyn_model *m, const dyn__joint *j, const double 
             else mom[i] -= lm * v[i];
         }
     }
-}
-
-void dyn__joints_accept(dyn_model *m, const double *q, double *ws)
-{
-    if (m->dim != 3) return;
-    for (size_t ji = 0; ji < m->njoints; ji++)
-        if (has_angle(m->joints[ji].type))
-            m->joints[ji].qprev = dyn__joint_coord(m, ji, q, NULL, NULL, ws);
 }

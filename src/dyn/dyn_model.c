@@ -60,31 +60,20 @@ fx_code dyn_model_create(dyn_model **out, int dim, fx_ctx *ctx)
     return FX_OK;
 }
 
-void dyn__expr_free(dyn__expr *e)
+/* Releases what a body owns (also a half-built one). */
+static void body_free(dyn__body *b)
 {
-    void **fs[] = {&e->f, &e->dq, &e->dqd, &e->dt, &e->dtt};
-    for (size_t i = 0; i < 5; i++)
-        if (*fs[i]) {
-            evaluator_destroy(*fs[i]);
-            *fs[i] = NULL;
-        }
-    free(e->text);
-    e->text = NULL;
+    double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
+                     b->freq_hz, b->q0, b->C3, b->Cr3, b->D3, b->S3};
+    for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
+    red_body_destroy(&b->rb);
 }
-
-static void spline_free(dyn__spline **sp);
 
 void dyn_model_destroy(dyn_model **pm)
 {
     if (!pm || !*pm) return;
     dyn_model *m = *pm;
-    for (size_t i = 0; i < m->nbodies; i++) {
-        dyn__body *b = &m->bodies[i];
-        double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
-                         b->freq_hz, b->q0, b->C3, b->Cr3, b->D3, b->S3};
-        for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
-        red_body_destroy(&b->rb);
-    }
+    for (size_t i = 0; i < m->nbodies; i++) body_free(&m->bodies[i]);
     for (size_t i = 0; i < m->npoints; i++) {
         free(m->points[i].E);
         free(m->points[i].e);
@@ -92,7 +81,7 @@ void dyn_model_destroy(dyn_model **pm)
     for (size_t i = 0; i < m->njoints; i++) {
         dyn__expr_free(&m->joints[i].mexpr);
         dyn__expr_free(&m->joints[i].fexpr);
-        spline_free(&m->joints[i].table);
+        dyn__spline_free(&m->joints[i].table);
     }
     for (size_t i = 0; i < m->npforces; i++) {
         dyn__expr_free(&m->pforces[i].fx);
@@ -165,21 +154,6 @@ void dyn_body_rayleigh(const dyn_model *m, size_t b, double *alpha, double *beta
 {
     *alpha = m->bodies[b].alpha;
     *beta = m->bodies[b].beta;
-}
-
-size_t dyn__nq(const dyn_model *m)
-{
-    size_t n = 0;
-    for (size_t i = 1; i < m->nbodies; i++) n += dyn__nframe(m) + m->bodies[i].nf;
-    return n;
-}
-
-size_t dyn__nfmax(const dyn_model *m)
-{
-    size_t n = 0;
-    for (size_t i = 0; i < m->nbodies; i++)
-        if (m->bodies[i].nf > n) n = m->bodies[i].nf;
-    return n;
 }
 
 static fx_code new_body(dyn_model *m, const char *name, const dyn_pose *pose,
@@ -261,14 +235,6 @@ static const double *inode_xyz(const red_body *rb, long node)
     for (size_t i = 0; i < rb->ninode; i++)
         if (rb->inode[i] == node) return rb->ixyz + 3 * i;
     return NULL;
-}
-
-/* out (nf x nf) = B' A B for A (n x n); tmp n x nf. */
-static void congruence(size_t n, size_t nf, const double *A, const double *B, double *tmp,
-                       double *out)
-{
-    fx_dense_gemm(0, 0, n, nf, n, 1.0, A, n, B, n, 0.0, tmp, n);
-    fx_dense_gemm(1, 0, nf, nf, n, 1.0, B, n, tmp, n, 0.0, out, nf);
 }
 
 /* Adds one reference condition row (n values) to R (capacity 6 rows). */
@@ -453,69 +419,50 @@ static void two_ratio_rayleigh(const double z[2], const double f[2], double *a, 
     *b = 2 * (z[1] * w2 - z[0] * w1) / d;
 }
 
-static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
+/* The body's modes with its reference conditions (basis B0, nf0 columns):
+ * Kc, Mc = B0' K B0, B0' M B0, eigenvalues w and the Mc-orthonormal modes
+ * Phi (nf0 x nf0; Mfac the factor's scratch), for the rediagonalised
+ * coordinates, the modal damping and the frequencies reported. */
+static fx_code reference_modes(const dyn__body *b, const double *B0, size_t nf0, double *Kc,
+                               double *Mc, double *Phi, double *Mfac, double *w,
+                               double *tmp, fx_ctx *ctx)
 {
-    red_body *rb = b->rb;
+    const red_body *rb = b->rb;
     const size_t n = rb->n;
-    size_t nf0 = 0;
-    double *B0 = NULL, *tmp = NULL, *Kr = NULL, *Mr = NULL, *w = NULL, *S1 = NULL;
-    if (reference_basis(rb, o, b->name, &B0, &nf0, ctx)) return fx_ctx_code(ctx);
-    fx_code rc = FX_OK;
-    tmp = fx_malloc(ctx, n * (nf0 + 1), sizeof *tmp);
-    Kr = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Kr);
-    Mr = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Mr);
-    w = fx_malloc(ctx, nf0 + 1, sizeof *w);
-    S1 = fx_malloc(ctx, n * n, sizeof *S1);
-    if (fx_ctx_code(ctx)) goto fail;
-    congruence(n, nf0, rb->K, B0, tmp, Kr);
-    congruence(n, nf0, rb->M, B0, tmp, Mr);
-    /* Modes of the body with its reference conditions: for rediag, for
-     * modal damping, and for reporting frequencies. */
-    double *Phi = Kr, *Mfac = Mr;
-    double *Kc = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Kc);
-    double *Mc = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Mc);
-    if (!Kc || !Mc) {
-        free(Kc);
-        free(Mc);
-        goto fail;
-    }
-    memcpy(Kc, Kr, nf0 * nf0 * sizeof *Kc);
-    memcpy(Mc, Mr, nf0 * nf0 * sizeof *Mc);
+    dyn__congruence(n, nf0, rb->K, B0, tmp, Kc);
+    dyn__congruence(n, nf0, rb->M, B0, tmp, Mc);
+    memcpy(Phi, Kc, nf0 * nf0 * sizeof *Phi);
+    memcpy(Mfac, Mc, nf0 * nf0 * sizeof *Mfac);
     if (fx_dense_sygv(nf0, Phi, nf0, Mfac, nf0, w, ctx)) {
-        free(Kc);
-        free(Mc);
         fx_ctx_clear(ctx);
-        rc = FX_FAIL(ctx, FX_ENOTSPD, "body '%s': the reduced mass matrix with the "
-                     "reference conditions is not positive definite", b->name);
-        goto fail;
+        return FX_FAIL(ctx, FX_ENOTSPD, "body '%s': the reduced mass matrix with the "
+                       "reference conditions is not positive definite", b->name);
     }
     for (size_t i = 0; i < nf0; i++)
-        if (!(w[i] > 0)) {
-            free(Kc);
-            free(Mc);
-            rc = FX_FAIL(ctx, FX_ESINGULAR, "body '%s': elastic mode %zu has eigenvalue "
-                         "%g: the reference conditions leave a rigid-body motion",
-                         b->name, i + 1, w[i]);
-            goto fail;
-        }
+        if (!(w[i] > 0))
+            return FX_FAIL(ctx, FX_ESINGULAR, "body '%s': elastic mode %zu has eigenvalue "
+                           "%g: the reference conditions leave a rigid-body motion",
+                           b->name, i + 1, w[i]);
+    return FX_OK;
+}
+
+/* The elastic coordinates: B, Mf, Kf and the frequencies, either the
+ * first o->nmodes reference modes (rediag) or the reduced coordinates
+ * in the basis B0 as they are. */
+static fx_code elastic_coords(dyn__body *b, const dyn_flex_opts *o, const double *B0,
+                              size_t nf0, const double *Kc, const double *Mc,
+                              const double *Phi, const double *w, fx_ctx *ctx)
+{
+    const size_t n = b->rb->n;
     size_t nf = nf0;
     if (o->rediag && o->nmodes && o->nmodes < nf0) nf = o->nmodes;
     b->nf = nf;
     b->B = fx_calloc(ctx, n * nf + 1, sizeof *b->B);
-    b->C = fx_calloc(ctx, 2 * nf + 1, sizeof *b->C);
-    b->g = fx_calloc(ctx, nf + 1, sizeof *b->g);
-    b->crz = fx_calloc(ctx, nf + 1, sizeof *b->crz);
-    b->Ss = fx_calloc(ctx, nf * nf + 1, sizeof *b->Ss);
-    b->Gt = fx_calloc(ctx, nf * nf + 1, sizeof *b->Gt);
     b->Mf = fx_calloc(ctx, nf * nf + 1, sizeof *b->Mf);
     b->Kf = fx_calloc(ctx, nf * nf + 1, sizeof *b->Kf);
     b->Df = fx_calloc(ctx, nf * nf + 1, sizeof *b->Df);
     b->freq_hz = fx_calloc(ctx, nf + 1, sizeof *b->freq_hz);
-    if (fx_ctx_code(ctx)) {
-        free(Kc);
-        free(Mc);
-        goto fail;
-    }
+    if (fx_ctx_code(ctx)) return fx_ctx_code(ctx);
     if (o->rediag) {
         fx_dense_gemm(0, 0, n, nf, nf0, 1.0, B0, n, Phi, nf0, 0.0, b->B, n);
         for (size_t i = 0; i < nf; i++) {
@@ -528,8 +475,16 @@ static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
         memcpy(b->Kf, Kc, nf * nf * sizeof *b->Kf);
     }
     for (size_t i = 0; i < nf; i++) b->freq_hz[i] = sqrt(w[i]) / (2 * M_PI);
+    return FX_OK;
+}
 
-    /* Damping on the elastic coordinates only. */
+/* Damping on the elastic coordinates only: Rayleigh (given, or from two
+ * ratios) or modal, D = M Phi diag(2 zeta w) Phi' M in the kept
+ * coordinates (MP: nf x nf scratch). */
+static void elastic_damping(dyn__body *b, const dyn_flex_opts *o, size_t nf0, const double *Mc,
+                            const double *Phi, const double *w, double *MP)
+{
+    const size_t nf = b->nf;
     b->alpha = b->beta = 0.0;
     if (o->damping == DYN_DAMP_RAYLEIGH) {
         b->alpha = o->alpha;
@@ -537,96 +492,64 @@ static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
     } else if (o->damping == DYN_DAMP_TWO_RATIOS) {
         two_ratio_rayleigh(o->zeta, o->freq_hz, &b->alpha, &b->beta);
     }
-    if (o->damping == DYN_DAMP_MODAL) {
-        /* D = M Phi diag(2 zeta w) Phi' M in the kept coordinates. */
-        b->alpha = b->beta = NAN;
-        double *MP = tmp;   /* nf x nf: Mf Phi_kept (Phi_kept = I with rediag) */
-        for (size_t j = 0; j < nf; j++)
-            for (size_t i = 0; i < nf; i++) {
-                double sum = 0.0;
-                if (o->rediag) sum = i == j;
-                else
-                    for (size_t k = 0; k < nf; k++) sum += Mc[i + nf * k] * Phi[k + nf0 * j];
-                MP[i + nf * j] = sum;
-            }
-        for (size_t k = 0; k < nf; k++) {
-            size_t iz = k < o->nzeta ? k : o->nzeta - 1;
-            double dk = 2 * o->zeta[iz] * sqrt(w[k]);
-            for (size_t j = 0; j < nf; j++)
-                for (size_t i = 0; i < nf; i++)
-                    b->Df[i + nf * j] += dk * MP[i + nf * k] * MP[j + nf * k];
-        }
-    } else {
+    if (o->damping != DYN_DAMP_MODAL) {
         for (size_t i = 0; i < nf * nf; i++)
             b->Df[i] = b->alpha * b->Mf[i] + b->beta * b->Kf[i];
+        return;
     }
-    free(Kc);
-    free(Mc);
-    if (rb->dim == 3) {
-        if (dyn__flex3_setup(b, ctx)) goto fail;
-        goto done;
-    }
-
-    /* Inertia invariants over q_f. */
-    b->m = rb->mass;
-    b->s[0] = rb->first_moment[0];
-    b->s[1] = rb->first_moment[1];
-    b->J0 = rb->inertia[8];
-    for (int a = 0; a < 2; a++)
-        for (size_t j = 0; j < nf; j++) {
+    b->alpha = b->beta = NAN;
+    /* MP = Mf Phi_kept (Phi_kept = I with rediag) */
+    for (size_t j = 0; j < nf; j++)
+        for (size_t i = 0; i < nf; i++) {
             double sum = 0.0;
-            for (size_t i = 0; i < n; i++) sum += rb->Ct[a + 3 * i] * b->B[i + n * j];
-            b->C[a + 2 * j] = sum;
+            if (o->rediag) sum = i == j;
+            else
+                for (size_t k = 0; k < nf; k++) sum += Mc[i + nf * k] * Phi[k + nf0 * j];
+            MP[i + nf * j] = sum;
         }
-    for (size_t j = 0; j < nf && rb->have_field_mass; j++) {
-        double sg = 0.0;
-        for (size_t i = 0; i < n; i++)
-            sg += (rb->sx[(0 + 3 * 0) * n + i] + rb->sx[(1 + 3 * 1) * n + i]) * b->B[i + n * j];
-        b->g[j] = sg;
+    for (size_t k = 0; k < nf; k++) {
+        size_t iz = k < o->nzeta ? k : o->nzeta - 1;
+        double dk = 2 * o->zeta[iz] * sqrt(w[k]);
+        for (size_t j = 0; j < nf; j++)
+            for (size_t i = 0; i < nf; i++)
+                b->Df[i + nf * j] += dk * MP[i + nf * k] * MP[j + nf * k];
     }
-    for (size_t j = 0; j < nf; j++) {
-        double sr = 0.0;
-        for (size_t i = 0; i < n; i++) sr += rb->Cr[2 + 3 * i] * b->B[i + n * j];
-        b->crz[j] = sr;
-    }
-    if (rb->have_field_mass) {
-        const double *Sxx = rb->S, *Syy = rb->S + 4 * n * n;
-        const double *Sxy = rb->S + 3 * n * n, *Syx = rb->S + 1 * n * n;
-        for (size_t i = 0; i < n * n; i++) S1[i] = Sxx[i] + Syy[i];
-        double *tmp2 = fx_malloc(ctx, n * nf + 1, sizeof *tmp2);
-        if (!tmp2) goto fail;
-        congruence(n, nf, S1, b->B, tmp2, b->Ss);
-        for (size_t i = 0; i < n * n; i++) S1[i] = Sxy[i] - Syx[i];
-        congruence(n, nf, S1, b->B, tmp2, b->Gt);
-        free(tmp2);
-    } else {
-        /* Without the field mass matrices: Ss = Mf (exact for planar
-         * elements whose mass is the translational field mass, as
-         * Euler-Bernoulli beams without rotary inertia and plane
-         * elements), and the gyroscopic Gt and the centrifugal load g
-         * are left out. */
-        memcpy(b->Ss, b->Mf, nf * nf * sizeof *b->Ss);
-        memset(b->g, 0, nf * sizeof *b->g);
-        fx_warn(ctx, "body '%s': the reduced body has no field mass matrices: the "
-                "gyroscopic coupling and the centrifugal load on the elastic coordinates "
-                "are neglected (the elastic mass stands for q' S q)", b->name);
-    }
+}
+
+/* A flexible body from its reduced body: the reference basis, the modes
+ * with the reference conditions, the elastic coordinates and their
+ * damping, then the inertia invariants of its kind (planar or spatial).
+ * On failure the body's arrays are left for body_free. */
+static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
+{
+    const red_body *rb = b->rb;
+    const size_t n = rb->n;
+    size_t nf0 = 0;
+    double *B0 = NULL, *Kc = NULL, *Mc = NULL, *Phi = NULL, *Mfac = NULL, *w = NULL;
+    double *tmp = NULL;
+    fx_code rc = reference_basis(rb, o, b->name, &B0, &nf0, ctx);
+    if (rc) return rc;
+    Kc = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Kc);
+    Mc = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Mc);
+    Phi = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Phi);
+    Mfac = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Mfac);
+    w = fx_malloc(ctx, nf0 + 1, sizeof *w);
+    tmp = fx_malloc(ctx, n * (nf0 + 1), sizeof *tmp);
+    if ((rc = fx_ctx_code(ctx)) ||
+        (rc = reference_modes(b, B0, nf0, Kc, Mc, Phi, Mfac, w, tmp, ctx)) ||
+        (rc = elastic_coords(b, o, B0, nf0, Kc, Mc, Phi, w, ctx)))
+        goto done;
+    elastic_damping(b, o, nf0, Mc, Phi, w, tmp);
+    rc = rb->dim == 3 ? dyn__flex3_setup(b, ctx) : dyn__body2_setup(b, ctx);
 done:
     free(B0);
-    free(tmp);
-    free(Kr);
-    free(Mr);
+    free(Kc);
+    free(Mc);
+    free(Phi);
+    free(Mfac);
     free(w);
-    free(S1);
-    return FX_OK;
-fail:
-    free(B0);
     free(tmp);
-    free(Kr);
-    free(Mr);
-    free(w);
-    free(S1);
-    return rc ? rc : fx_ctx_code(ctx);
+    return rc;
 }
 
 fx_code dyn_add_flexible(dyn_model *m, const char *name, red_body **body,
@@ -662,10 +585,7 @@ fx_code dyn_add_flexible(dyn_model *m, const char *name, red_body **body,
     b->rb = rb;
     if (flex_setup(b, o, ctx)) {
         m->nbodies--;   /* the body is not added; release what setup allocated */
-        double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
-                         b->freq_hz, b->C3, b->Cr3, b->D3, b->S3};
-        for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
-        red_body_destroy(&b->rb);
+        body_free(b);
         return fx_ctx_code(ctx);
     }
     if (id) *id = bid;
@@ -831,78 +751,6 @@ fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name, size_
     return FX_OK;
 }
 
-double dyn__expr_eval(void *f, double t, double q, double qd)
-{
-    char *names[] = {"t", "q", "qd"};
-    double vals[] = {t, q, qd};
-    return evaluator_evaluate(f, 3, names, vals);
-}
-
-/* Parses text; a joint's name used as a variable is its coordinate q. */
-fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,
-                        const char *joint_name, const char *where, fx_ctx *ctx)
-{
-    memset(e, 0, sizeof *e);
-    const char *w = where ? where : "expression";
-    size_t len = strlen(text);
-    /* Substitute the joint name by q (whole identifiers only). */
-    char *buf = fx_malloc(ctx, 2 * len + 8, 1);
-    if (!buf) return fx_ctx_code(ctx);
-    size_t jl = joint_name ? strlen(joint_name) : 0, o = 0;
-    for (size_t i = 0; i < len;) {
-        int idstart = i == 0 || !(text[i - 1] == '_' || (text[i - 1] >= '0' && text[i - 1] <= '9') ||
-                                  ((text[i - 1] | 32) >= 'a' && (text[i - 1] | 32) <= 'z'));
-        if (of_joint && jl && idstart && !strncmp(text + i, joint_name, jl)) {
-            char c = text[i + jl];
-            int idend = !(c == '_' || (c >= '0' && c <= '9') || ((c | 32) >= 'a' && (c | 32) <= 'z'));
-            if (idend) {
-                buf[o++] = 'q';
-                i += jl;
-                continue;
-            }
-        }
-        buf[o++] = text[i++];
-    }
-    buf[o] = 0;
-    e->f = evaluator_create(buf);
-    free(buf);
-    if (!e->f)
-        return FX_FAIL(ctx, FX_EPARSE, "%s: cannot parse expression \"%s\"", w, text);
-    char **names;
-    int count;
-    evaluator_get_variables(e->f, &names, &count);
-    for (int i = 0; i < count; i++) {
-        int ok = !strcmp(names[i], "t") ||
-                 (of_joint && (!strcmp(names[i], "q") || !strcmp(names[i], "qd")));
-        if (!ok) {
-            fx_code rc = FX_FAIL(ctx, FX_EPARSE, "%s: unknown variable '%s' in \"%s\" "
-                                 "(expected t%s)", w, names[i], text,
-                                 of_joint ? ", q, qd or the joint's name" : "");
-            dyn__expr_free(e);
-            return rc;
-        }
-    }
-    e->dt = evaluator_derivative(e->f, "t");
-    e->dtt = e->dt ? evaluator_derivative(e->dt, "t") : NULL;
-    if (of_joint) {
-        e->dq = evaluator_derivative(e->f, "q");
-        e->dqd = evaluator_derivative(e->f, "qd");
-    }
-    if (!e->dt || !e->dtt || (of_joint && (!e->dq || !e->dqd))) {
-        dyn__expr_free(e);
-        return FX_FAIL(ctx, FX_ENOMEM, "%s: cannot differentiate \"%s\"", w, text);
-    }
-    e->text = strdup(text);
-    if (!e->text) {
-        dyn__expr_free(e);
-        return FX_FAIL(ctx, FX_ENOMEM, "expression text");
-    }
-    /* A constant or a function that cannot be evaluated at 0 is suspicious. */
-    double v = dyn__expr_eval(e->f, 0.0, 0.0, 0.0);
-    if (!isfinite(v)) fx_warn(ctx, "%s: \"%s\" is not finite at t = q = qd = 0", w, text);
-    return FX_OK;
-}
-
 /* Only joints with a coordinate take drivers, one of each kind (force: a
  * torque/force driver, else a prescribed motion), while m is editable. */
 static fx_code check_drivable(const dyn_model *m, size_t joint, int force, fx_ctx *ctx)
@@ -929,75 +777,6 @@ fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *expr_t, const c
     return FX_OK;
 }
 
-/* Natural or clamped cubic spline through (t, y): second derivatives y2
- * from the tridiagonal system (Thomas algorithm; u is n scratch). */
-static void spline_setup(size_t n, const double *t, const double *y, double v0, double v1,
-                         double *y2, double *u)
-{
-    if (isnan(v0)) {
-        y2[0] = u[0] = 0.0;
-    } else {
-        y2[0] = -0.5;
-        u[0] = 3.0 / (t[1] - t[0]) * ((y[1] - y[0]) / (t[1] - t[0]) - v0);
-    }
-    for (size_t i = 1; i + 1 < n; i++) {
-        const double sig = (t[i] - t[i - 1]) / (t[i + 1] - t[i - 1]);
-        const double p = sig * y2[i - 1] + 2.0;
-        y2[i] = (sig - 1.0) / p;
-        const double d = (y[i + 1] - y[i]) / (t[i + 1] - t[i]) -
-                         (y[i] - y[i - 1]) / (t[i] - t[i - 1]);
-        u[i] = (6.0 * d / (t[i + 1] - t[i - 1]) - sig * u[i - 1]) / p;
-    }
-    double qn = 0.0, un = 0.0;
-    if (!isnan(v1)) {
-        const double h = t[n - 1] - t[n - 2];
-        qn = 0.5;
-        un = 3.0 / h * (v1 - (y[n - 1] - y[n - 2]) / h);
-    }
-    y2[n - 1] = (un - qn * u[n - 2]) / (qn * y2[n - 2] + 1.0);
-    for (size_t k = n - 1; k-- > 0;) y2[k] = y2[k] * y2[k + 1] + u[k];
-}
-
-/* Value and first two derivatives of the spline at t; straight lines
- * with the end slopes outside [t0, tn]. */
-static void spline_eval(const dyn__spline *sp, double t, double f[3])
-{
-    const size_t n = sp->n;
-    const double *x = sp->t, *y = sp->y, *y2 = sp->y2;
-    size_t lo = 0, hi = n - 1;
-    if (t < x[0] || t > x[n - 1]) {
-        const int end = t > x[n - 1];
-        const size_t i = end ? n - 2 : 0;
-        const double h = x[i + 1] - x[i];
-        const double slope = (y[i + 1] - y[i]) / h +
-                             (end ? h * (y2[i] + 2 * y2[i + 1]) / 6 : -h * (2 * y2[i] + y2[i + 1]) / 6);
-        const double te = end ? x[n - 1] : x[0], ye = end ? y[n - 1] : y[0];
-        f[0] = ye + slope * (t - te);
-        f[1] = slope;
-        f[2] = 0.0;
-        return;
-    }
-    while (hi - lo > 1) {
-        const size_t mid = (lo + hi) / 2;
-        if (x[mid] > t) hi = mid;
-        else lo = mid;
-    }
-    const double h = x[hi] - x[lo], a = (x[hi] - t) / h, b = (t - x[lo]) / h;
-    f[0] = a * y[lo] + b * y[hi] + ((a * a * a - a) * y2[lo] + (b * b * b - b) * y2[hi]) * h * h / 6;
-    f[1] = (y[hi] - y[lo]) / h + (-(3 * a * a - 1) * y2[lo] + (3 * b * b - 1) * y2[hi]) * h / 6;
-    f[2] = a * y2[lo] + b * y2[hi];
-}
-
-static void spline_free(dyn__spline **sp)
-{
-    if (!*sp) return;
-    free((*sp)->t);
-    free((*sp)->y);
-    free((*sp)->y2);
-    free(*sp);
-    *sp = NULL;
-}
-
 fx_code dyn_drive_table(dyn_model *m, size_t joint, size_t n, const double *t,
                         const double *q, double v0, double v1, const char *where,
                         fx_ctx *ctx)
@@ -1010,58 +789,11 @@ fx_code dyn_drive_table(dyn_model *m, size_t joint, size_t n, const double *t,
         if (!isfinite(t[i]) || !isfinite(q[i]) || (i > 0 && !(t[i] > t[i - 1])))
             return FX_FAIL(ctx, FX_EINVAL, "%s: row %zu: times must increase and values be "
                            "finite (t %g, q %g)", w, i + 1, t[i], q[i]);
-    dyn__spline *sp = fx_calloc(ctx, 1, sizeof *sp);
-    double *u = fx_malloc(ctx, n, sizeof *u);
-    if (sp) {
-        sp->t = fx_malloc(ctx, n, sizeof *sp->t);
-        sp->y = fx_malloc(ctx, n, sizeof *sp->y);
-        sp->y2 = fx_malloc(ctx, n, sizeof *sp->y2);
-    }
-    if (fx_ctx_code(ctx)) {
-        spline_free(&sp);
-        free(u);
-        return fx_ctx_code(ctx);
-    }
-    sp->n = n;
-    memcpy(sp->t, t, n * sizeof *t);
-    memcpy(sp->y, q, n * sizeof *q);
-    spline_setup(n, t, q, v0, v1, sp->y2, u);
-    free(u);
+    dyn__spline *sp;
+    if (dyn__spline_create(&sp, n, t, q, v0, v1, ctx)) return fx_ctx_code(ctx);
     j->table = sp;
     j->motion = 1;
     return FX_OK;
-}
-
-void dyn__motion_eval(const dyn__joint *j, double t, double f[3])
-{
-    if (j->table) {
-        spline_eval(j->table, t, f);
-        return;
-    }
-    f[0] = dyn__expr_eval(j->mexpr.f, t, 0, 0);
-    f[1] = dyn__expr_eval(j->mexpr.dt, t, 0, 0);
-    f[2] = dyn__expr_eval(j->mexpr.dtt, t, 0, 0);
-}
-
-double dyn__joint_drive(const dyn__joint *j, double t, double s, double rate, double *ds,
-                        double *drate)
-{
-    double tau = 0.0, tq = 0.0, tv = 0.0;
-    if (j->force) {
-        tau = dyn__expr_eval(j->fexpr.f, t, s, rate);
-        if (ds) tq = dyn__expr_eval(j->fexpr.dq, t, s, rate);
-        if (drate) tv = dyn__expr_eval(j->fexpr.dqd, t, s, rate);
-    }
-    if (j->flex) {
-        double f[3];
-        dyn__motion_eval(j, t, f);
-        tau += j->kflex * (f[0] - s) + j->cflex * (f[1] - rate);
-        tq -= j->kflex;
-        tv -= j->cflex;
-    }
-    if (ds) *ds = tq;
-    if (drate) *drate = tv;
-    return tau;
 }
 
 fx_code dyn_joint_flexibility(dyn_model *m, size_t joint, double k, double c, fx_ctx *ctx)

@@ -59,3 +59,12 @@ if mujoco_dep.found() and fs.exists(kr5_urdf)
   test('dyn_urdf_mujoco', exe, args : [kr5_urdf, meson.current_build_dir() / 'urdf_mujoco'],
     suite : 'unit', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
 endif
+# The files of src/dyn call each other one way (nm of the library's objects),
+# and the check finds a planted cycle.
+nm_prog = find_program('nm', required : false)
+if nm_prog.found() and debian_python.found()
+  test('dyn_layers', debian_python, args : [files('dyn_layers.py'), nm_prog.full_path(), libflexcms],
+    suite : 'unit')
+  test('dyn_layers_planted', debian_python,
+    args : [files('dyn_layers.py'), '--planted', files('data/planted_cycle.nm')], suite : 'unit')
+endif

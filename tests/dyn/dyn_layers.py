@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+"""The files of src/dyn call each other one way: no cycle in their graph.
+
+Usage: dyn_layers.py NM LIBRARY.a     (the graph of the library's src/dyn objects)
+       dyn_layers.py --listing FILE   (the graph of a saved `nm` listing)
+       dyn_layers.py --planted FILE   (the check itself: FILE is a listing with
+                                       one planted cycle, a.c -> b.c -> c.c -> a.c;
+                                       exits 0 when exactly that cycle is found)
+
+The graph is read from the symbol tables the linker sees (`nm` of each
+object file in the static library): file A depends on file B when A
+has an undefined symbol (U) that B defines (T, D, B, R, ...).  This
+catches every call and every use of a global between files, whichever
+header declared it (a prototype added by hand, a call through a macro),
+and nothing that is only mentioned in a comment; calls inside one file
+and static inline functions of dyn_impl.h are not edges.  A cycle means
+some file cannot be read (or tested) before the ones it calls: the
+script prints each cycle and exits 1; otherwise it prints the files in
+an order where each one uses only files above it, and exits 0.
+"""
+import re
+import subprocess
+import sys
+
+PREFIX = "src_dyn_"
+
+
+def parse(listing):
+    """{file: (defined, undefined)} of the src/dyn objects in an nm listing."""
+    files, cur = {}, None
+    for line in listing.splitlines():
+        m = re.match(r"^(\S+)\.o:$", line.strip())
+        if m:
+            name = m.group(1)
+            cur = None
+            if name.startswith(PREFIX):
+                cur = name[len(PREFIX):]
+                files[cur] = (set(), set())
+            continue
+        if cur is None or not line.strip():
+            continue
+        parts = line.split()
+        kind, sym = parts[-2], parts[-1]
+        if kind == "U":
+            files[cur][1].add(sym)
+        elif kind.isupper() and kind not in "UNW":
+            files[cur][0].add(sym)
+        elif kind in "W":
+            files[cur][0].add(sym)
+    return files
+
+
+def graph(files):
+    owner = {}
+    for f, (defined, _) in files.items():
+        for s in defined:
+            owner[s] = f
+    edges = {f: {} for f in files}
+    for f, (_, undef) in files.items():
+        for s in undef:
+            g = owner.get(s)
+            if g and g != f:
+                edges[f].setdefault(g, []).append(s)
+    return edges
+
+
+def cycles(edges):
+    """The strongly connected components with more than one file (Tarjan)."""
+    index, low, stack, on, out, n = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = n[0]
+        n[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in sorted(edges[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(edges):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def layers(edges):
+    """Files by level: level 0 uses no other file, level k only lower ones."""
+    level = {}
+
+    def lv(v):
+        if v not in level:
+            level[v] = 1 + max((lv(w) for w in edges[v]), default=-1)
+        return level[v]
+
+    for v in edges:
+        lv(v)
+    return level
+
+
+def main(argv):
+    if len(argv) == 3 and argv[1] == "--planted":
+        with open(argv[2]) as f:
+            bad = cycles(graph(parse(f.read())))
+        want = [["dyn_a.c", "dyn_b.c", "dyn_c.c"]]
+        print("found %s, planted %s" % (bad, want))
+        return 0 if bad == want else 1
+    if len(argv) == 3 and argv[1] == "--listing":
+        with open(argv[2]) as f:
+            listing = f.read()
+    elif len(argv) == 3:
+        listing = subprocess.run([argv[1], argv[2]], check=True, capture_output=True,
+                                 text=True).stdout
+    else:
+        print(__doc__, file=sys.stderr)
+        return 2
+    files = parse(listing)
+    if len(files) < 2:
+        print("dyn_layers: fewer than two src/dyn objects in the listing", file=sys.stderr)
+        return 2
+    edges = graph(files)
+    bad = cycles(edges)
+    if bad:
+        for comp in bad:
+            print("cycle among %s:" % ", ".join(comp))
+            for f in comp:
+                for g in sorted(edges[f]):
+                    if g in comp:
+                        print("  %s -> %s (%s)" % (f, g, ", ".join(sorted(edges[f][g])[:4])))
+        return 1
+    level = layers(edges)
+    for f in sorted(files, key=lambda v: (level[v], v)):
+        print("%d %-16s uses %s" % (level[f], f, ", ".join(sorted(edges[f])) or "-"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
