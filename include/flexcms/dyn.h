@@ -248,8 +248,10 @@ typedef struct dyn_opts {
 void dyn_opts_default(dyn_opts *o);
 
 /* Assembles the mechanism (consistent initial positions, velocities and
- * accelerations).  The model must outlive the simulation. */
-FX_NODISCARD fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o,
+ * accelerations).  The simulation reads the model and never writes it
+ * (several may share one); the model must outlive it and not change while
+ * it exists. */
+FX_NODISCARD fx_code dyn_sim_create(dyn_sim **out, const dyn_model *m, const dyn_opts *o,
                                     fx_ctx *ctx);
 void dyn_sim_destroy(dyn_sim **s);
 

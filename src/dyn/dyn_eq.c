@@ -20,36 +20,43 @@ size_t dyn__nc(const dyn_model *m)
     return n;
 }
 
-/* The joint coordinate's value, its gradient over q into G (nq, zeroed
- * there; NULL: not wanted), rate and acceleration bias from the point
- * kinematics ka, kb. */
-static double joint_coord_grad(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
-                               const dyn__pk *kb, size_t nq, double *G, double *rate,
-                               double *bias)
+size_t dyn__eq_ws(const dyn_model *m)
 {
-    if (m->dim == 3) return dyn__joint3_coord(m, j, ka, kb, nq, G, rate, bias);
+    return dyn__pk_ws(m) + 4 * dyn__nq(m) + dyn__nfmax(m) + 16;
+}
+
+/* Joint ji's coordinate, its gradient over q into G (nq, zeroed there;
+ * NULL: not wanted), rate and acceleration bias from the point kinematics
+ * ka, kb. */
+static double joint_coord_grad(const dyn_model *m, const dyn__aux *x, size_t ji,
+                               const dyn__pk *ka, const dyn__pk *kb, size_t nq, double *G,
+                               double *rate, double *bias)
+{
+    const dyn__joint *j = &m->joints[ji];
+    if (m->dim == 3) return dyn__joint3_coord(m, j, x->qprev[ji], ka, kb, nq, G, rate, bias);
     return dyn__joint2_coord(m, j, ka, kb, nq, G, rate, bias);
 }
 
-double dyn__joint_coord(const dyn_model *m, size_t ji, const double *q, const double *v,
-                        double *rate, double *ws)
+double dyn__joint_coord(const dyn_model *m, const dyn__aux *x, size_t ji, const double *q,
+                        const double *v, double *rate, double *ws)
 {
     const dyn__joint *j = &m->joints[ji];
     dyn__pk ka, kb;
     dyn__pk_init(m, ws, &ka, &kb);
     dyn__point_kin(m, j->pa, q, v, 0, &ka);
     dyn__point_kin(m, j->pb, q, v, 0, &kb);
-    return joint_coord_grad(m, j, &ka, &kb, 0, NULL, rate, NULL);
+    return joint_coord_grad(m, x, ji, &ka, &kb, 0, NULL, rate, NULL);
 }
 
 /* The prescribed motion's row: joint coordinate = f(t), on the joint's
  * point kinematics (KED: the undeformed points); G is nq scratch. */
-static void motion_row(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
+static void motion_row(const dyn_model *m, const dyn__aux *x, size_t ji, const dyn__pk *ka,
                        const dyn__pk *kb, size_t nq, double t, double *Phi, double *Phiq,
                        size_t ld, double *Phit, double *gacc, double *G)
 {
+    const dyn__joint *j = &m->joints[ji];
     double rate, bias, f[3];
-    double s = joint_coord_grad(m, j, ka, kb, nq, G, &rate, &bias);
+    double s = joint_coord_grad(m, x, ji, ka, kb, nq, G, &rate, &bias);
     dyn__motion_eval(j, t, f);
     if (Phi) Phi[j->mrow] = s - f[0];
     if (Phit) Phit[j->mrow] = -f[1];
@@ -77,9 +84,9 @@ static void normalisation_rows(const dyn_model *m, const double *q, const double
     }
 }
 
-void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const double *v,
-                      double t, int ked, double *Phi, double *Phiq, size_t ld, double *Phit,
-                      double *gacc, double *ws)
+void dyn__constraints(const dyn_model *m, const dyn__aux *x, size_t nq, const double *q,
+                      const double *v, double t, int ked, double *Phi, double *Phiq,
+                      size_t ld, double *Phit, double *gacc, double *ws)
 {
     dyn__pk ka, kb;
     dyn__pk_init(m, ws, &ka, &kb);
@@ -93,7 +100,8 @@ void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const doub
         dyn__point_kin(m, j->pb, q, v, ked, &kb);
         if (m->dim == 3) dyn__joint3_rows(m, j, &ka, &kb, Phi, Phiq, ld, Phit, gacc);
         else dyn__joint2_rows(m, j, &ka, &kb, Phi, Phiq, ld, Phit, gacc);
-        if (dyn__has_mrow(j)) motion_row(m, j, &ka, &kb, nq, t, Phi, Phiq, ld, Phit, gacc, G);
+        if (dyn__has_mrow(j))
+            motion_row(m, x, ji, &ka, &kb, nq, t, Phi, Phiq, ld, Phit, gacc, G);
     }
     if (m->dim == 3) normalisation_rows(m, q, v, Phi, Phiq, ld, Phit, gacc);
 }
@@ -117,9 +125,9 @@ static void add_bodies(const dyn_model *m, size_t nq, const double *q, const dou
 }
 
 /* Joint drivers: Q += tau G, tangent from the symbolic derivatives. */
-static void add_drivers(const dyn_model *m, size_t nq, const double *q, const double *v,
-                        double t, double *Q, double *Kt, double *Ct, dyn__pk *ka,
-                        dyn__pk *kb, double *G)
+static void add_drivers(const dyn_model *m, const dyn__aux *x, size_t nq, const double *q,
+                        const double *v, double t, double *Q, double *Kt, double *Ct,
+                        dyn__pk *ka, dyn__pk *kb, double *G)
 {
     for (size_t ji = 0; ji < m->njoints; ji++) {
         const dyn__joint *j = &m->joints[ji];
@@ -127,7 +135,7 @@ static void add_drivers(const dyn_model *m, size_t nq, const double *q, const do
         dyn__point_kin(m, j->pa, q, v, 0, ka);
         dyn__point_kin(m, j->pb, q, v, 0, kb);
         double rate, tq, tv;
-        double s = joint_coord_grad(m, j, ka, kb, nq, G, &rate, NULL);
+        double s = joint_coord_grad(m, x, ji, ka, kb, nq, G, &rate, NULL);
         const double tau = dyn__joint_drive(j, t, s, rate, &tq, &tv);
         for (size_t i = 0; i < nq; i++) Q[i] += tau * G[i];
         if (Kt) {
@@ -142,9 +150,9 @@ static void add_drivers(const dyn_model *m, size_t nq, const double *q, const do
 
 /* Joint couplings: V = k e^2 / 2, e = r q_a - q_b, Q = -k e grad e; G, G2
  * nq scratch each. */
-static void add_couplings(const dyn_model *m, size_t nq, const double *q, const double *v,
-                          double *Q, double *Kt, double *Ct, dyn__pk *ka, dyn__pk *kb,
-                          double *G, double *G2)
+static void add_couplings(const dyn_model *m, const dyn__aux *x, size_t nq,
+                          const double *q, const double *v, double *Q, double *Kt,
+                          double *Ct, dyn__pk *ka, dyn__pk *kb, double *G, double *G2)
 {
     for (size_t ci = 0; ci < m->ncouplings; ci++) {
         const dyn__coupling *cp = &m->couplings[ci];
@@ -152,10 +160,10 @@ static void add_couplings(const dyn_model *m, size_t nq, const double *q, const 
         const dyn__joint *ja = &m->joints[cp->ja], *jb = &m->joints[cp->jb];
         dyn__point_kin(m, ja->pa, q, v, 0, ka);
         dyn__point_kin(m, ja->pb, q, v, 0, kb);
-        const double sa = joint_coord_grad(m, ja, ka, kb, nq, G2, &ra, NULL);
+        const double sa = joint_coord_grad(m, x, cp->ja, ka, kb, nq, G2, &ra, NULL);
         dyn__point_kin(m, jb->pa, q, v, 0, ka);
         dyn__point_kin(m, jb->pb, q, v, 0, kb);
-        const double sb = joint_coord_grad(m, jb, ka, kb, nq, G, &rb, NULL);
+        const double sb = joint_coord_grad(m, x, cp->jb, ka, kb, nq, G, &rb, NULL);
         for (size_t i = 0; i < nq; i++) G[i] = cp->ratio * G2[i] - G[i];   /* grad e */
         const double f = cp->k * (cp->ratio * sa - sb) + cp->c * (cp->ratio * ra - rb);
         for (size_t i = 0; i < nq; i++) Q[i] -= f * G[i];
@@ -186,9 +194,9 @@ static void add_point_forces(const dyn_model *m, const double *q, const double *
 }
 
 /* Springs and dampers: tension f = k (L - L0) + c L'. */
-static void add_springs(const dyn_model *m, size_t nq, const double *q, const double *v,
-                        double *Q, double *Kt, double *Ct, dyn__pk *ka, dyn__pk *kb,
-                        double *G)
+static void add_springs(const dyn_model *m, const dyn__aux *x, size_t nq, const double *q,
+                        const double *v, double *Q, double *Kt, double *Ct, dyn__pk *ka,
+                        dyn__pk *kb, double *G)
 {
     for (size_t si = 0; si < m->nsprings; si++) {
         const dyn__spring *sp = &m->springs[si];
@@ -204,7 +212,7 @@ static void add_springs(const dyn_model *m, size_t nq, const double *q, const do
         L = sqrt(L);
         if (!(L > 0)) continue;
         for (size_t a = 0; a < dim; a++) Ld += d[a] / L * (kb->rd[a] - ka->rd[a]);
-        const double f = sp->k * (L - sp->L0) + sp->c * Ld;
+        const double f = sp->k * (L - x->L0[si]) + sp->c * Ld;
         memset(G, 0, nq * sizeof *G);
         for (size_t a = 0; a < dim; a++) {
             dyn__add_block(m, bb, kb->J + a, dim, d[a] / L, G, 1);
@@ -220,9 +228,9 @@ static void add_springs(const dyn_model *m, size_t nq, const double *q, const do
     }
 }
 
-void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double *v,
-                   double t, double *M, size_t ld, double *Q, double *Kt, double *Ct,
-                   double *ws)
+void dyn__assemble(const dyn_model *m, const dyn__aux *x, size_t nq, const double *q,
+                   const double *v, double t, double *M, size_t ld, double *Q, double *Kt,
+                   double *Ct, double *ws)
 {
     if (M)
         for (size_t c = 0; c < nq; c++) memset(M + c * ld, 0, nq * sizeof *M);
@@ -233,10 +241,10 @@ void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double 
     dyn__pk ka, kb;
     dyn__pk_init(m, ws, &ka, &kb);
     double *G = ws + dyn__pk_ws(m), *G2 = G + nq;
-    add_drivers(m, nq, q, v, t, Q, Kt, Ct, &ka, &kb, G);
-    add_couplings(m, nq, q, v, Q, Kt, Ct, &ka, &kb, G, G2);
+    add_drivers(m, x, nq, q, v, t, Q, Kt, Ct, &ka, &kb, G);
+    add_couplings(m, x, nq, q, v, Q, Kt, Ct, &ka, &kb, G, G2);
     add_point_forces(m, q, v, t, Q, &ka);
-    add_springs(m, nq, q, v, Q, Kt, Ct, &ka, &kb, G);
+    add_springs(m, x, nq, q, v, Q, Kt, Ct, &ka, &kb, G);
 }
 
 double dyn__point_distance(const dyn_model *m, size_t pa, size_t pb, const double *q)
@@ -250,8 +258,8 @@ double dyn__point_distance(const dyn_model *m, size_t pa, size_t pb, const doubl
                 (kb.r[2] - ka.r[2]) * (kb.r[2] - ka.r[2]));
 }
 
-void dyn__energy(const dyn_model *m, const double *q, const double *v, double *ws,
-                 dyn_energy *e)
+void dyn__energy(const dyn_model *m, const dyn__aux *x, const double *q, const double *v,
+                 double *ws, dyn_energy *e)
 {
     memset(e, 0, sizeof *e);
     for (size_t bi = 1; bi < m->nbodies; bi++) {
@@ -259,7 +267,7 @@ void dyn__energy(const dyn_model *m, const double *q, const double *v, double *w
         const size_t o = b->off;
         if (m->dim == 3 && b->kind == DYN__FLEX) {
             double k, u, gp;
-            dyn__flex3_energy(b, q + o, v + o, m->gravity, &k, &u, &gp);
+            dyn__flex3_energy(b, q + o, v + o, m->gravity, ws, &k, &u, &gp);
             e->kinetic += k;
             e->strain += u;
             e->gravity += gp;
@@ -271,13 +279,13 @@ void dyn__energy(const dyn_model *m, const double *q, const double *v, double *w
     }
     for (size_t si = 0; si < m->nsprings; si++) {
         const dyn__spring *sp = &m->springs[si];
-        const double dL = dyn__point_distance(m, sp->pa, sp->pb, q) - sp->L0;
+        const double dL = dyn__point_distance(m, sp->pa, sp->pb, q) - x->L0[si];
         e->spring += 0.5 * sp->k * dL * dL;
     }
     for (size_t ci = 0; ci < m->ncouplings; ci++) {
         const dyn__coupling *cp = &m->couplings[ci];
-        const double d = cp->ratio * dyn__joint_coord(m, cp->ja, q, NULL, NULL, ws) -
-                         dyn__joint_coord(m, cp->jb, q, NULL, NULL, ws);
+        const double d = cp->ratio * dyn__joint_coord(m, x, cp->ja, q, NULL, NULL, ws) -
+                         dyn__joint_coord(m, x, cp->jb, q, NULL, NULL, ws);
         e->spring += 0.5 * cp->k * d * d;
     }
     e->total = e->kinetic + e->strain + e->gravity + e->spring;

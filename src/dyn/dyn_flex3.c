@@ -340,16 +340,11 @@ static void frame_state(const dyn__body *b, const double *q, const double *v, do
     field_products(b, q + 7, NULL, W, NULL);
     inertia_at(b, q + 7, W, c, J, W + 9 * b->nf);
 }
-/* Outputs (not on the hot path: their workspace is allocated here). */
 void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
-                       const double g[3], double *kin, double *strain, double *grav)
+                       const double g[3], double *W, double *kin, double *strain,
+                       double *grav)
 {
     const size_t nf = b->nf;
-    double *W = malloc((12 * nf + 1) * sizeof *W);
-    if (!W) {
-        *kin = *strain = *grav = NAN;
-        return;
-    }
     double *Ib = W + 9 * nf;
     const double *qf = q + 7, *vf = v + 7;
     double A[9], w[3], c[3], J[9];
@@ -375,20 +370,14 @@ void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
     *kin = 0.5 * T;
     *strain = U;
     *grav = -(b->m * dyn__dot3(g, q) + dyn__dot3(g, Ac));
-    free(W);
 }
 
-void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
-                         double H[3])
+void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, double *W,
+                         double P[3], double H[3])
 {
     /* P = m R' + A (w x c + C q'); H about the origin = R x P + A c x R'
      * + A (J w + Ib q') */
     const size_t nf = b->nf;
-    double *W = malloc((12 * nf + 1) * sizeof *W);
-    if (!W) {
-        for (int i = 0; i < 3; i++) P[i] = H[i] = NAN;
-        return;
-    }
     double *Ib = W + 9 * nf;
     const double *vf = v + 7;
     double A[9], w[3], c[3], J[9];
@@ -409,5 +398,4 @@ void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, d
     dyn__cross(q, P, RP);
     dyn__cross(Ac, v, cR);
     for (int i = 0; i < 3; i++) H[i] = RP[i] + cR[i] + Ah[i];
-    free(W);
 }

@@ -84,9 +84,8 @@ typedef struct dyn__joint {
     double vb[3];            /* universal: b's axis used (b's frame)           */
     double phi0;             /* prismatic/fixed: initial relative angle         */
     double qoff;             /* spatial angle: the coordinate as posed         */
-    double qprev;            /* spatial angle: the last accepted value (whole
-                                turns are counted from it)                    */
-    size_t row, nrow;        /* constraint rows (without the driver)            */
+    size_t row, nrow;        /* constraint rows (without the driver), numbered
+                                as the model is built                         */
     int motion;              /* prescribed motion: one more row (none with a
                                 flexible joint: it is the motor side)         */
     size_t mrow;
@@ -144,8 +143,17 @@ struct dyn_model {
     dyn__coupling *couplings; size_t ncouplings, cap_couplings;
     dyn__gauge *gauges;  size_t ngauges, cap_gauges;
     double gravity[3];
-    int frozen;              /* a simulation exists: no more edits            */
 };
+
+/* What the equations take from a simulation besides (q, v, t): each joint's
+ * last accepted coordinate (njoints: spatial angles are counted over whole
+ * turns from it) and each spring's free length (nsprings: a negative L0 in
+ * the model is the length as assembled).  The model itself is never
+ * written by a simulation. */
+typedef struct dyn__aux {
+    const double *qprev;
+    const double *L0;
+} dyn__aux;
 
 /* Point kinematics at (q, v): position r, Jacobian columns over the body's
  * block (dim x (nframe + nf), column-major, NULL for ground), acceleration
@@ -248,12 +256,15 @@ void dyn__flex3_eq(const dyn__body *b, const double *q, const double *v, const d
 /* Kinematics of a point at an interface node (E, e of the point). */
 void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double *q,
                           const double *v, int rigid, dyn__pk *k);
-/* Kinetic, strain and gravity potential energy of the body at (q, v). */
+/* Kinetic, strain and gravity potential energy of the body at (q, v); ws
+ * holds 12 nf doubles. */
 void dyn__flex3_energy(const dyn__body *b, const double *q, const double *v,
-                       const double g[3], double *kin, double *strain, double *grav);
-/* Linear momentum and angular momentum about the global origin. */
-void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
-                         double H[3]);
+                       const double g[3], double *ws, double *kin, double *strain,
+                       double *grav);
+/* Linear momentum and angular momentum about the global origin; ws as for
+ * the energy. */
+void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, double *ws,
+                         double P[3], double H[3]);
 
 /* ---- point kinematics over the body kinds (dyn_point.c) --------------- */
 void dyn__point_kin(const dyn_model *m, size_t p, const double *q, const double *v,
@@ -296,19 +307,20 @@ void dyn__joint2_reaction(const dyn_model *m, const dyn__joint *j, const double 
  * row count; name for the messages. */
 FX_NODISCARD fx_code dyn__joint3_init(dyn__joint *j, const char *name, dyn_joint_type type,
                                       const double axis[3], fx_ctx *ctx);
-/* At simulation start: b's images of a's vectors as posed, the coordinate
- * history (qprev) reset. */
-void dyn__joint3_pose(dyn_model *m);
+/* b's images of a's vectors as posed (ub, mb, vb), from the bodies' poses:
+ * when the joint is added and when its second axis is set. */
+void dyn__joint3_pose(const dyn_model *m, dyn__joint *j);
 /* The joint's rows from j->row (not the motion's). */
 void dyn__joint3_rows(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
                       const dyn__pk *kb, double *Phi, double *Phiq, size_t ld, double *Phit,
                       double *gacc);
-/* The joint coordinate (angle counted over whole turns from qprev, or
- * travel), its gradient over q into G (nq, zeroed; NULL: not wanted), its
- * rate and its acceleration bias (the part of its second derivative not in
- * G qdd). */
-double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
-                         const dyn__pk *kb, size_t nq, double *G, double *rate, double *bias);
+/* The joint coordinate (angle counted over whole turns from qprev, the
+ * last accepted one, or travel), its gradient over q into G (nq, zeroed;
+ * NULL: not wanted), its rate and its acceleration bias (the part of its
+ * second derivative not in G qdd). */
+double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, double qprev,
+                         const dyn__pk *ka, const dyn__pk *kb, size_t nq, double *G,
+                         double *rate, double *bias);
 /* Force on body b and moment on b about its point, global, from the
  * multipliers lam (all rows). */
 void dyn__joint3_reaction(const dyn_model *m, const dyn__joint *j, const double *q,
@@ -317,22 +329,24 @@ void dyn__joint3_reaction(const dyn_model *m, const dyn__joint *j, const double 
 /* ---- the equations (dyn_eq.c) ----------------------------------------- */
 /* Mass matrix (nq x nq, leading dim ld) and the force vector Q(q, v, t)
  * with its tangents -dQ/dq (Kt) and -dQ/dv (Ct) (NULL: not wanted). */
-void dyn__assemble(const dyn_model *m, size_t nq, const double *q, const double *v,
+void dyn__assemble(const dyn_model *m, const dyn__aux *x, size_t nq, const double *q, const double *v,
                    double t, double *M, size_t ld, double *Q, double *Kt, double *Ct,
                    double *ws);
 /* Constraints Phi (nc), Jacobian Phiq (nc x nq, ld), Phi_t (nc) and the
  * acceleration right-hand side g = -(bias + Phi_tt) with Phiq qdd = g. */
 size_t dyn__nc(const dyn_model *m);
-void dyn__constraints(const dyn_model *m, size_t nq, const double *q, const double *v,
+void dyn__constraints(const dyn_model *m, const dyn__aux *x, size_t nq, const double *q, const double *v,
                       double t, int ked, double *Phi, double *Phiq, size_t ld,
                       double *Phit, double *gacc, double *ws);
-double dyn__joint_coord(const dyn_model *m, size_t j, const double *q, const double *v,
-                        double *rate, double *ws);
+double dyn__joint_coord(const dyn_model *m, const dyn__aux *x, size_t j, const double *q,
+                        const double *v, double *rate, double *ws);
 /* The distance between two points at q. */
 double dyn__point_distance(const dyn_model *m, size_t pa, size_t pb, const double *q);
 /* The energies at (q, v). */
-void dyn__energy(const dyn_model *m, const double *q, const double *v, double *ws,
-                 dyn_energy *e);
+void dyn__energy(const dyn_model *m, const dyn__aux *x, const double *q, const double *v,
+                 double *ws, dyn_energy *e);
+/* The workspace (doubles) the functions of this section take. */
+size_t dyn__eq_ws(const dyn_model *m);
 /* Which joint or body a constraint row / coordinate belongs to. */
 void dyn__describe_row(const dyn_model *m, size_t row, char *buf, size_t size);
 void dyn__describe_coord(const dyn_model *m, size_t i, char *buf, size_t size);
@@ -343,7 +357,9 @@ void dyn__describe_coord(const dyn_model *m, size_t i, char *buf, size_t size);
 int dyn__recovery_row(const dyn__body *b, long node, int comp, double *row);
 
 /* ---- the simulation (dyn_integ.c) ------------------------------------- */
-/* The model a simulation integrates (for dyn_linear.c). */
+/* The model a simulation integrates and what its equations take from the
+ * simulation (for dyn_linear.c). */
 const dyn_model *dyn__sim_model(const dyn_sim *s);
+const dyn__aux *dyn__sim_aux(const dyn_sim *s);
 
 #endif

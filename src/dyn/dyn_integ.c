@@ -26,7 +26,11 @@
 #include "dyn_impl.h"
 
 struct dyn_sim {
-    dyn_model *m;
+    const dyn_model *m;
+    /* what the equations take from the simulation (dyn__aux): each joint's
+     * last accepted coordinate and each spring's free length */
+    double *qprev, *L0;
+    dyn__aux x;
     dyn_opts o;
     size_t nq, nc, n;
     double t, h, hlast, hcur;
@@ -58,12 +62,13 @@ struct dyn_sim {
 static void update_scales(dyn_sim *s);
 
 /* The accepted state q: spatial angles remember their turns. */
-static void joints_accept(dyn_model *m, const double *q, double *ws)
+static void joints_accept(dyn_sim *s)
 {
+    const dyn_model *m = s->m;
     if (m->dim != 3) return;
     for (size_t ji = 0; ji < m->njoints; ji++)
         if (dyn__has_angle(&m->joints[ji]))
-            m->joints[ji].qprev = dyn__joint_coord(m, ji, q, NULL, NULL, ws);
+            s->qprev[ji] = dyn__joint_coord(m, &s->x, ji, s->q, NULL, NULL, s->ws);
 }
 static int conserve_project(dyn_sim *s, int init);
 static fx_code conserve_check(const dyn_sim *s, fx_ctx *ctx);
@@ -98,13 +103,15 @@ void dyn_sim_destroy(dyn_sim **ps)
     free(s->crhs);
     free(s->cC);
     free(s->cpiv);
-    if (s->m) s->m->frozen = 0;
+    free(s->qprev);
+    free(s->L0);
     free(s);
     *ps = NULL;
 }
 
 double dyn_sim_time(const dyn_sim *s) { return s->t; }
 const dyn_model *dyn__sim_model(const dyn_sim *s) { return s->m; }
+const dyn__aux *dyn__sim_aux(const dyn_sim *s) { return &s->x; }
 double dyn_sim_last_step(const dyn_sim *s) { return s->hlast; }
 size_t dyn_sim_nq(const dyn_sim *s) { return s->nq; }
 const double *dyn_sim_q(const dyn_sim *s) { return s->q; }
@@ -148,14 +155,14 @@ static size_t initial_rows(const dyn_sim *s, int vel, const double *q, double *P
         const dyn__joint *j = &m->joints[ji];
         const double want = vel ? j->qd0 : j->q0;
         if (isnan(want)) continue;
-        if (Phi) Phi[r] = vel ? want : dyn__joint_coord(m, ji, q, NULL, NULL, ws) - want;
+        if (Phi) Phi[r] = vel ? want : dyn__joint_coord(m, &s->x, ji, q, NULL, NULL, ws) - want;
         if (A) {
             /* the joint coordinate's gradient: its rate for unit velocities */
             for (size_t i = 0; i < s->nq; i++) {
                 memset(G, 0, s->nq * sizeof *G);
                 G[i] = 1.0;
                 double rate;
-                (void)dyn__joint_coord(m, ji, q, G, &rate, ws);
+                (void)dyn__joint_coord(m, &s->x, ji, q, G, &rate, ws);
                 A[r + ld * i] = rate;
             }
         }
@@ -179,8 +186,8 @@ static lapack_int accelerations(dyn_sim *s, const double *q, const double *v, do
 {
     const size_t nq = s->nq, nc = s->nc, n = s->n;
     const int ked = s->o.mode == DYN_KED;
-    dyn__assemble(s->m, nq, q, v, t, s->M, nq, s->Q, NULL, NULL, s->ws);
-    dyn__constraints(s->m, nq, q, v, t, ked, NULL, s->Phiq, nc, NULL, s->gacc, s->ws);
+    dyn__assemble(s->m, &s->x, nq, q, v, t, s->M, nq, s->Q, NULL, NULL, s->ws);
+    dyn__constraints(s->m, &s->x, nq, q, v, t, ked, NULL, s->Phiq, nc, NULL, s->gacc, s->ws);
     memset(s->P, 0, n * n * sizeof *s->P);
     for (size_t j = 0; j < nq; j++) {
         for (size_t i = 0; i < nq; i++) s->P[i + n * j] = s->M[i + nq * j];
@@ -198,7 +205,7 @@ static lapack_int accelerations(dyn_sim *s, const double *q, const double *v, do
 /* Consistent initial positions, velocities, accelerations and multipliers. */
 static fx_code assemble_initial(dyn_sim *s, fx_ctx *ctx)
 {
-    dyn_model *m = s->m;
+    const dyn_model *m = s->m;
     const size_t nq = s->nq, nc = s->nc, np = n_initial_rows(m, 0), nv = n_initial_rows(m, 1);
     const size_t rows = nc + (np > nv ? np : nv);
     const int ked = s->o.mode == DYN_KED;
@@ -214,7 +221,7 @@ static fx_code assemble_initial(dyn_sim *s, fx_ctx *ctx)
     int it;
     double res = 0.0;
     for (it = 0; it < 60; it++) {
-        dyn__constraints(m, nq, s->q, s->v, 0.0, ked, r, A, nr, NULL, NULL, s->ws);
+        dyn__constraints(m, &s->x, nq, s->q, s->v, 0.0, ked, r, A, nr, NULL, NULL, s->ws);
         initial_rows(s, 0, s->q, r, A, nr, nc, G);
         res = 0.0;
         size_t worst = 0;
@@ -257,7 +264,7 @@ static fx_code assemble_initial(dyn_sim *s, fx_ctx *ctx)
                                Gm[3 * c + 2] * b->w0[2]);
     }
     const size_t nr2 = nc + nv;
-    dyn__constraints(m, nq, s->q, s->v, 0.0, ked, NULL, A, nr2, s->Phit, NULL, s->ws);
+    dyn__constraints(m, &s->x, nq, s->q, s->v, 0.0, ked, NULL, A, nr2, s->Phit, NULL, s->ws);
     for (size_t i = 0; i < nc; i++) r[i] = -s->Phit[i];
     initial_rows(s, 1, s->q, r, A, nr2, nc, G);
     for (size_t i = 0; i < nr2; i++)
@@ -299,9 +306,8 @@ done:
     return rc ? rc : fx_ctx_code(ctx);
 }
 
-fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *ctx)
+fx_code dyn_sim_create(dyn_sim **out, const dyn_model *m, const dyn_opts *o, fx_ctx *ctx)
 {
-    if (m->frozen) return FX_FAIL(ctx, FX_EINVAL, "the model already has a simulation");
     if (!(o->h > 0) || !(o->rho_inf >= 0 && o->rho_inf <= 1))
         return FX_FAIL(ctx, FX_EINVAL, "step must be > 0 and 0 <= rho_inf <= 1 (got %g, %g)",
                        o->h, o->rho_inf);
@@ -315,14 +321,6 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
     if (!(s->o.newton_tol > 0)) s->o.newton_tol = 1e-10;
     if (!(s->o.hmax > 0)) s->o.hmax = 10 * o->h;
     if (!(s->o.hmin > 0)) s->o.hmin = o->h * 1e-6;
-    /* Rows of the constraints: joints, then the prescribed motions. */
-    size_t row = 0;
-    for (size_t j = 0; j < m->njoints; j++) {
-        m->joints[j].row = row;
-        row += m->joints[j].nrow;
-    }
-    for (size_t j = 0; j < m->njoints; j++)
-        if (dyn__has_mrow(&m->joints[j])) m->joints[j].mrow = row++;
     const size_t nq = dyn__nq(m), nc = dyn__nc(m), n = nq + nc;
     s->nq = nq;
     s->nc = nc;
@@ -331,7 +329,7 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         dyn_sim_destroy(&s);
         return FX_FAIL(ctx, FX_EINVAL, "the mechanism has no moving body");
     }
-    const size_t nws = dyn__pk_ws(m) + 4 * nq + dyn__nfmax(m) + 16;
+    const size_t nws = dyn__eq_ws(m);
     double **vecs[] = {&s->q, &s->v, &s->a, &s->qdd, &s->qt, &s->vt, &s->at, &s->qddt,
                        &s->Q, &s->qref, &s->qddref, &s->qsc};
     for (size_t i = 0; i < sizeof vecs / sizeof vecs[0]; i++)
@@ -353,6 +351,10 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
     s->prhs = fx_calloc(ctx, n, sizeof *s->prhs);
     s->pipiv = fx_calloc(ctx, n, sizeof *s->pipiv);
     s->xout = fx_calloc(ctx, n, sizeof *s->xout);
+    s->qprev = fx_calloc(ctx, m->njoints + 1, sizeof *s->qprev);
+    s->L0 = fx_calloc(ctx, m->nsprings + 1, sizeof *s->L0);
+    s->x.qprev = s->qprev;
+    s->x.L0 = s->L0;
     if (fx_ctx_code(ctx)) {
         dyn_sim_destroy(&s);
         return fx_ctx_code(ctx);
@@ -388,28 +390,22 @@ fx_code dyn_sim_create(dyn_sim **out, dyn_model *m, const dyn_opts *o, fx_ctx *c
         for (size_t k = 3; k < dyn__nframe(m); k++) s->qref[b->off + k] = 1.0;
         for (size_t j = 0; j < b->nf; j++) s->qref[b->off + dyn__nframe(m) + j] = 1e-12 * s->Lc;
     }
-    /* Relative angles held by prismatic and fixed joints, as posed. */
-    /* spatial: b's images of the joint frames as posed */
-    if (m->dim == 3) dyn__joint3_pose(m);
-    for (size_t ji = 0; ji < m->njoints && m->dim == 2; ji++) {
-        dyn__joint *j = &m->joints[ji];
-        if (j->type == DYN_REVOLUTE) continue;
-        const dyn__body *ba = &m->bodies[m->points[j->pa].body];
-        const dyn__body *bb = &m->bodies[m->points[j->pb].body];
-        j->phi0 = bb->pose0.angle - ba->pose0.angle;
+    /* Spatial angles count their turns from the one imposed, or as posed. */
+    for (size_t ji = 0; ji < m->njoints; ji++) {
+        const dyn__joint *j = &m->joints[ji];
+        s->qprev[ji] = isnan(j->q0) ? j->qoff : j->q0;
     }
-    m->frozen = 1;
+    for (size_t si = 0; si < m->nsprings; si++) s->L0[si] = m->springs[si].L0;
     if (assemble_initial(s, ctx)) {
         dyn_sim_destroy(&s);
         return fx_ctx_code(ctx);
     }
     update_scales(s);
-    joints_accept(m, s->q, s->ws);
+    joints_accept(s);
     /* Springs with L0 < 0 take their assembled length. */
     for (size_t si = 0; si < m->nsprings; si++) {
-        dyn__spring *sp = &m->springs[si];
-        if (sp->L0 >= 0) continue;
-        sp->L0 = dyn__point_distance(m, sp->pa, sp->pb, s->q);
+        const dyn__spring *sp = &m->springs[si];
+        if (sp->L0 < 0) s->L0[si] = dyn__point_distance(m, sp->pa, sp->pb, s->q);
     }
     if (s->o.conserve) {
         const size_t n2 = s->n + 6;
@@ -433,10 +429,10 @@ fx_code dyn_sim_restart(dyn_sim *s, const double *q, fx_ctx *ctx)
         return FX_FAIL(ctx, FX_EINVAL, "a simulation restarts from new positions only before "
                        "its first step");
     memcpy(s->q, q, s->nq * sizeof *s->q);
-    joints_accept(s->m, s->q, s->ws);
+    joints_accept(s);
     if (assemble_initial(s, ctx)) return fx_ctx_code(ctx);
     update_scales(s);
-    joints_accept(s->m, s->q, s->ws);
+    joints_accept(s);
     s->xout_at = 0;
     s->hfact = 0.0;
     return FX_OK;
@@ -487,7 +483,7 @@ static int project_velocity(dyn_sim *s, double t1)
     const size_t nq = s->nq, nc = s->nc, n = s->n;
     if (nc == 0) return 0;
     const int ked = s->o.mode == DYN_KED;
-    dyn__constraints(s->m, nq, s->qt, s->vt, t1, ked, NULL, s->Phiq, nc, s->Phit, NULL,
+    dyn__constraints(s->m, &s->x, nq, s->qt, s->vt, t1, ked, NULL, s->Phiq, nc, s->Phit, NULL,
                      s->ws);
     double *P = s->P, *r = s->prhs;
     const int cheap = s->o.project == 1 && s->hfact == s->hcur;
@@ -560,7 +556,7 @@ static int finish_step(dyn_sim *s)
  * the trial state filled, or FX_RETRY with fail_where/fail_res set. */
 static fx_code try_step(dyn_sim *s, double h)
 {
-    dyn_model *m = s->m;
+    const dyn_model *m = s->m;
     const size_t nq = s->nq, nc = s->nc, n = s->n;
     const double am = s->am, af = s->af, gam = s->gam, bet = s->bet;
     const double bp = (1 - am) / ((1 - af) * bet * h * h), gp = gam / (bet * h);
@@ -578,9 +574,9 @@ static fx_code try_step(dyn_sim *s, double h)
     int fresh = 0;
     for (int it = 0; it < s->o.max_newton; it++) {
         const int refactor = s->hfact != h;
-        dyn__assemble(m, nq, s->qt, s->vt, t1, s->M, nq, s->Q, refactor ? s->Kt : NULL,
+        dyn__assemble(m, &s->x, nq, s->qt, s->vt, t1, s->M, nq, s->Q, refactor ? s->Kt : NULL,
                       s->Ct, s->ws);
-        dyn__constraints(m, nq, s->qt, s->vt, t1, ked, s->Phi, s->Phiq, nc, NULL, NULL,
+        dyn__constraints(m, &s->x, nq, s->qt, s->vt, t1, ked, s->Phi, s->Phiq, nc, NULL, NULL,
                          s->ws);
         /* residual, scaled; its size relative to the terms that make it */
         double rrel = 0.0, crel = 0.0;
@@ -730,9 +726,9 @@ static void momentum_rows(const dyn_sim *s, const double *q, double *C)
  * Numerical Integration, IV.4), velocities only. */
 static int conserve_project(dyn_sim *s, int init)
 {
-    dyn_model *m = s->m;
+    const dyn_model *m = s->m;
     const size_t nq = s->nq, nc = s->nc, n2 = nq + nc + 6;
-    dyn__assemble(m, nq, s->q, s->v, s->t, s->M, nq, s->Q, NULL, NULL, s->ws);
+    dyn__assemble(m, &s->x, nq, s->q, s->v, s->t, s->M, nq, s->Q, NULL, NULL, s->ws);
     momentum_rows(s, s->q, s->cC);
     if (init) {
         for (int a = 0; a < 6; a++) {
@@ -745,7 +741,7 @@ static int conserve_project(dyn_sim *s, int init)
         s->E0 = e.total;
         return 0;
     }
-    dyn__constraints(m, nq, s->q, s->v, s->t, s->o.mode == DYN_KED, NULL, s->Phiq, nc, s->Phit,
+    dyn__constraints(m, &s->x, nq, s->q, s->v, s->t, s->o.mode == DYN_KED, NULL, s->Phiq, nc, s->Phit,
                      NULL, s->ws);
     double *K = s->cK, *r = s->crhs;
     memset(K, 0, n2 * n2 * sizeof *K);
@@ -831,7 +827,7 @@ static int commit(dyn_sim *s, double h)
     s->st.steps++;
     const int bad = s->o.conserve && conserve_project(s, 0);
     update_scales(s);
-    joints_accept(s->m, s->q, s->ws);
+    joints_accept(s);
     return bad;
 }
 
@@ -899,13 +895,13 @@ fx_code dyn_sim_step(dyn_sim *s, double t_stop, fx_ctx *ctx)
 /* ---- outputs ---------------------------------------------------------- */
 double dyn_joint_coord(const dyn_sim *s, size_t j)
 {
-    return dyn__joint_coord(s->m, j, s->q, s->v, NULL, s->ws);
+    return dyn__joint_coord(s->m, &s->x, j, s->q, s->v, NULL, s->ws);
 }
 
 double dyn_joint_rate(const dyn_sim *s, size_t j)
 {
     double rate;
-    (void)dyn__joint_coord(s->m, j, s->q, s->v, &rate, s->ws);
+    (void)dyn__joint_coord(s->m, &s->x, j, s->q, s->v, &rate, s->ws);
     return rate;
 }
 
@@ -951,7 +947,7 @@ double dyn_joint_torque(const dyn_sim *s, size_t ji)
 {
     const dyn__joint *j = &s->m->joints[ji];
     double rate;
-    const double q = dyn__joint_coord(s->m, ji, s->q, s->v, &rate, s->ws);
+    const double q = dyn__joint_coord(s->m, &s->x, ji, s->q, s->v, &rate, s->ws);
     /* Phi = q - f(t): its multiplier acts on the coordinate as -lambda */
     return dyn__joint_drive(j, s->t, q, rate, NULL, NULL) -
            (dyn__has_mrow(j) ? out_lambda(s)[j->mrow] : 0.0);
@@ -991,7 +987,7 @@ double dyn_gauge_stress(const dyn_sim *s, size_t gi)
 
 void dyn_sim_energy(const dyn_sim *s, dyn_energy *e)
 {
-    dyn__energy(s->m, s->q, s->v, s->ws, e);
+    dyn__energy(s->m, &s->x, s->q, s->v, s->ws, e);
 }
 
 int dyn_recovered_position(const dyn_sim *s, size_t body, long node, const double x0[3],

@@ -22,7 +22,8 @@
  *
  * The angle is atan2(n2 . m, n1 . m), m = b's image of n1, plus the
  * coordinate as posed (qoff), counted over whole turns from the last
- * accepted state (qprev), so omega t and torques work past pi. */
+ * accepted state (qprev, the simulation's), so omega t and torques work
+ * past pi. */
 #include <math.h>
 #include <string.h>
 
@@ -64,29 +65,25 @@ fx_code dyn__joint3_init(dyn__joint *j, const char *name, dyn_joint_type type,
     return FX_OK;
 }
 
-void dyn__joint3_pose(dyn_model *m)
+void dyn__joint3_pose(const dyn_model *m, dyn__joint *j)
 {
-    for (size_t ji = 0; ji < m->njoints; ji++) {
-        dyn__joint *j = &m->joints[ji];
-        const dyn__body *ba = &m->bodies[m->points[j->pa].body];
-        const dyn__body *bb = &m->bodies[m->points[j->pb].body];
-        double pa[7] = {0, 0, 0, 1, 0, 0, 0}, pb[7] = {0, 0, 0, 1, 0, 0, 0}, Aa[9], Ab[9];
-        if (ba->kind != DYN__GROUND) dyn__pose_coords(ba, pa);
-        if (bb->kind != DYN__GROUND) dyn__pose_coords(bb, pb);
-        dyn__ep_rot(pa + 3, Aa);
-        dyn__ep_rot(pb + 3, Ab);
-        double g[3];
-        dyn__mat3v(Aa, j->axis, g);
-        dyn__mat3tv(Ab, g, j->ub);
-        dyn__mat3v(Aa, j->n1, g);
-        dyn__mat3tv(Ab, g, j->mb);
-        const double L2 = dyn__dot3(j->axis2, j->axis2);
-        if (j->type == DYN_UNIVERSAL && L2 > 0)
-            for (int i = 0; i < 3; i++) j->vb[i] = j->axis2[i] / sqrt(L2);
-        else
-            memcpy(j->vb, j->mb, sizeof j->vb);
-        j->qprev = isnan(j->q0) ? j->qoff : j->q0;
-    }
+    const dyn__body *ba = &m->bodies[m->points[j->pa].body];
+    const dyn__body *bb = &m->bodies[m->points[j->pb].body];
+    double pa[7] = {0, 0, 0, 1, 0, 0, 0}, pb[7] = {0, 0, 0, 1, 0, 0, 0}, Aa[9], Ab[9];
+    if (ba->kind != DYN__GROUND) dyn__pose_coords(ba, pa);
+    if (bb->kind != DYN__GROUND) dyn__pose_coords(bb, pb);
+    dyn__ep_rot(pa + 3, Aa);
+    dyn__ep_rot(pb + 3, Ab);
+    double g[3];
+    dyn__mat3v(Aa, j->axis, g);
+    dyn__mat3tv(Ab, g, j->ub);
+    dyn__mat3v(Aa, j->n1, g);
+    dyn__mat3tv(Ab, g, j->mb);
+    const double L2 = dyn__dot3(j->axis2, j->axis2);
+    if (j->type == DYN_UNIVERSAL && L2 > 0)
+        for (int i = 0; i < 3; i++) j->vb[i] = j->axis2[i] / sqrt(L2);
+    else
+        memcpy(j->vb, j->mb, sizeof j->vb);
 }
 
 /* Spatial orientation row: A_a al . A_b bl = 0 with its Jacobian and the
@@ -198,8 +195,9 @@ void dyn__joint3_rows(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka
         dot_row(m, ba, bb, ka, kb, j->n2, j->mb, r, Phi, Phiq, ld, Phit, gacc);
 }
 
-double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
-                         const dyn__pk *kb, size_t nq, double *G, double *rate, double *bias)
+double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, double qprev,
+                         const dyn__pk *ka, const dyn__pk *kb, size_t nq, double *G,
+                         double *rate, double *bias)
 {
     const size_t ba = m->points[j->pa].body, bb = m->points[j->pb].body;
     if (G) memset(G, 0, nq * sizeof *G);
@@ -234,7 +232,7 @@ double dyn__joint3_coord(const dyn_model *m, const dyn__joint *j, const dyn__pk 
         *bias = dyn__dot3(wu, dw) + dyn__dot3(kv, kb->wb) - dyn__dot3(kv, ka->wb);
     }
     const double c = atan2(y, x) + j->qoff;
-    return c + 2 * M_PI * round((j->qprev - c) / (2 * M_PI));
+    return c + 2 * M_PI * round((qprev - c) / (2 * M_PI));
 }
 
 void dyn__joint3_reaction(const dyn_model *m, const dyn__joint *j, const double *q,

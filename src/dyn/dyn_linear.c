@@ -53,6 +53,7 @@ const double *dyn_linear_elastic(const dyn_linear *l, const dyn_model *m, size_t
 /* Work arrays of one linearisation. */
 typedef struct lin {
     const dyn_model *m;
+    const dyn__aux *x;       /* the simulation's joint turns, spring lengths */
     size_t nq, nc;
     double t;
     double *M, *Q, *Kt, *Ct, *Phi, *Phiq, *ws, *v0, *qp, *Fp, *Fm, *K, *scale;
@@ -63,9 +64,9 @@ static void force(lin *L, const double *q, const double *lam, double *F)
 {
     const dyn_model *m = L->m;
     const size_t nq = L->nq, nc = L->nc;
-    dyn__assemble(m, nq, q, L->v0, L->t, NULL, nq, F, NULL, NULL, L->ws);
+    dyn__assemble(m, L->x, nq, q, L->v0, L->t, NULL, nq, F, NULL, NULL, L->ws);
     if (nc) {
-        dyn__constraints(m, nq, q, L->v0, L->t, 0, NULL, L->Phiq, nc, NULL, NULL, L->ws);
+        dyn__constraints(m, L->x, nq, q, L->v0, L->t, 0, NULL, L->Phiq, nc, NULL, NULL, L->ws);
         for (size_t j = 0; j < nq; j++) {
             double s = 0.0;
             for (size_t i = 0; i < nc; i++) s += L->Phiq[i + nc * j] * lam[i];
@@ -129,8 +130,8 @@ static fx_code multipliers(lin *L, const double *q, double *lam, fx_ctx *ctx)
 {
     const size_t nq = L->nq, nc = L->nc;
     if (!nc) return FX_OK;
-    dyn__assemble(L->m, nq, q, L->v0, L->t, NULL, nq, L->Q, NULL, NULL, L->ws);
-    dyn__constraints(L->m, nq, q, L->v0, L->t, 0, NULL, L->Phiq, nc, NULL, NULL, L->ws);
+    dyn__assemble(L->m, L->x, nq, q, L->v0, L->t, NULL, nq, L->Q, NULL, NULL, L->ws);
+    dyn__constraints(L->m, L->x, nq, q, L->v0, L->t, 0, NULL, L->Phiq, nc, NULL, NULL, L->ws);
     const size_t nb = nq > nc ? nq : nc;
     double *A = fx_malloc(ctx, nq * nc, sizeof *A), *b = fx_calloc(ctx, nb, sizeof *b);
     fx_code rc = fx_ctx_code(ctx);
@@ -211,8 +212,8 @@ static fx_code equilibrium(lin *L, double *q, double *lam, double fd, double tol
     for (int it = 1; it <= 50; it++) {
         if ((rc = multipliers(L, q, lam, ctx))) goto done;
         stiffness(L, q, lam, fd);
-        dyn__assemble(L->m, nq, q, L->v0, L->t, NULL, nq, L->Q, NULL, NULL, L->ws);
-        dyn__constraints(L->m, nq, q, L->v0, L->t, 0, L->Phi, L->Phiq, nc ? nc : 1, NULL,
+        dyn__assemble(L->m, L->x, nq, q, L->v0, L->t, NULL, nq, L->Q, NULL, NULL, L->ws);
+        dyn__constraints(L->m, L->x, nq, q, L->v0, L->t, 0, L->Phi, L->Phiq, nc ? nc : 1, NULL,
                          NULL, L->ws);
         size_t rank;
         if ((rc = nullspace(nc, nq, L->Phiq, L->Phi, tol, N, &rank, dqp, ctx))) goto done;
@@ -384,7 +385,7 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
     }
     const dyn_model *m = dyn__sim_model(s);
     const size_t nq = dyn_sim_nq(s), nc = dyn__nc(m), nj = m->njoints;
-    lin L = {m, nq, nc, dyn_sim_time(s), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
+    lin L = {m, dyn__sim_aux(s), nq, nc, dyn_sim_time(s), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
              NULL, NULL, NULL, NULL, NULL};
     dyn_linear *l = fx_calloc(ctx, 1, sizeof *l);
     double *N = NULL, *T = NULL, *Mr = NULL, *Kr = NULL;
@@ -392,7 +393,7 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
     size_t nd = 0;
     fx_code rc = fx_ctx_code(ctx);
     if (rc) goto fail;
-    const size_t nws = dyn__pk_ws(m) + 4 * nq + dyn__nfmax(m) + 16;
+    const size_t nws = dyn__eq_ws(m);
     double **arr[] = {&L.M, &L.Kt, &L.Ct, &L.K};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++)
         *arr[i] = fx_calloc(ctx, nq * nq, sizeof(double));
@@ -433,8 +434,8 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
     } else if ((rc = multipliers(&L, l->q, l->lambda, ctx)))
         goto fail;
     stiffness(&L, l->q, l->lambda, o.fd_step);
-    dyn__assemble(m, nq, l->q, L.v0, L.t, L.M, nq, L.Q, L.Kt, L.Ct, L.ws);
-    dyn__constraints(m, nq, l->q, L.v0, L.t, 0, L.Phi, L.Phiq, nc ? nc : 1, NULL, NULL, L.ws);
+    dyn__assemble(m, L.x, nq, l->q, L.v0, L.t, L.M, nq, L.Q, L.Kt, L.Ct, L.ws);
+    dyn__constraints(m, L.x, nq, l->q, L.v0, L.t, 0, L.Phi, L.Phiq, nc ? nc : 1, NULL, NULL, L.ws);
 
     /* null space of Phiq: the right singular vectors beyond the rank */
     N = fx_malloc(ctx, nq * nq, sizeof *N);
@@ -549,7 +550,7 @@ fx_code dyn_linearize(const dyn_sim *s, const dyn_lin_opts *opts, dyn_linear **o
     for (size_t k = 0; k < nd; k++)
         for (size_t j = 0; j < nj; j++) {
             double rate = 0.0;
-            (void)dyn__joint_coord(m, j, l->q, l->shape + nq * k, &rate, L.ws);
+            (void)dyn__joint_coord(m, L.x, j, l->q, l->shape + nq * k, &rate, L.ws);
             l->joint_shape[j + nj * k] = rate;
         }
     goto done;

@@ -34,11 +34,17 @@ static fx_code check_name(const char *kind, const char *name, fx_ctx *ctx)
     return FX_OK;
 }
 
-static fx_code check_editable(const dyn_model *m, fx_ctx *ctx)
+/* Constraint rows: the joints' in their order, then the prescribed
+ * motions'; renumbered whenever a joint or a motion is added. */
+static void number_rows(dyn_model *m)
 {
-    if (m->frozen)
-        return FX_FAIL(ctx, FX_EINVAL, "the model has a simulation: it can no longer change");
-    return FX_OK;
+    size_t row = 0;
+    for (size_t j = 0; j < m->njoints; j++) {
+        m->joints[j].row = row;
+        row += m->joints[j].nrow;
+    }
+    for (size_t j = 0; j < m->njoints; j++)
+        if (dyn__has_mrow(&m->joints[j])) m->joints[j].mrow = row++;
 }
 
 fx_code dyn_model_create(dyn_model **out, int dim, fx_ctx *ctx)
@@ -160,7 +166,7 @@ static fx_code new_body(dyn_model *m, const char *name, const dyn_pose *pose,
                         dyn__body **out, size_t *id, fx_ctx *ctx)
 {
     size_t dup;
-    if (check_editable(m, ctx) || check_name("body", name, ctx)) return fx_ctx_code(ctx);
+    if (check_name("body", name, ctx)) return fx_ctx_code(ctx);
     if (dyn_body_find(m, name, &dup))
         return FX_FAIL(ctx, FX_EINVAL, "body '%s' is defined twice", name);
     dyn__body *b = PUSH(m, bodies, ctx);
@@ -596,7 +602,7 @@ static fx_code new_point(dyn_model *m, size_t body, const char *name, dyn__point
                          size_t *id, fx_ctx *ctx)
 {
     size_t dup;
-    if (check_editable(m, ctx) || check_name("point", name, ctx)) return fx_ctx_code(ctx);
+    if (check_name("point", name, ctx)) return fx_ctx_code(ctx);
     if (body >= m->nbodies)
         return FX_FAIL(ctx, FX_EINVAL, "point '%s': no body %zu", name, body);
     if (dyn_point_find(m, name, &dup))
@@ -709,6 +715,8 @@ static fx_code add_joint3(dyn_model *m, dyn_joint_type type, const char *name, s
     j->pa = pa;
     j->pb = pb;
     j->q0 = j->qd0 = NAN;
+    dyn__joint3_pose(m, j);
+    number_rows(m);
     if (id) *id = m->njoints - 1;
     return FX_OK;
 }
@@ -717,7 +725,7 @@ fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name, size_
                       size_t pb, const double axis[3], size_t *id, fx_ctx *ctx)
 {
     size_t dup;
-    if (check_editable(m, ctx) || check_name("joint", name, ctx)) return fx_ctx_code(ctx);
+    if (check_name("joint", name, ctx)) return fx_ctx_code(ctx);
     if (dyn_joint_find(m, name, &dup))
         return FX_FAIL(ctx, FX_EINVAL, "joint '%s' is defined twice", name);
     if (pa >= m->npoints || pb >= m->npoints)
@@ -747,15 +755,19 @@ fx_code dyn_add_joint(dyn_model *m, dyn_joint_type type, const char *name, size_
     j->axis[1] = ax[1];
     j->nrow = type == DYN_FIXED ? 3 : 2;
     j->q0 = j->qd0 = NAN;
+    /* the relative angle a prismatic or fixed joint holds, as posed */
+    if (type != DYN_REVOLUTE)
+        j->phi0 = m->bodies[m->points[pb].body].pose0.angle -
+                  m->bodies[m->points[pa].body].pose0.angle;
+    number_rows(m);
     if (id) *id = m->njoints - 1;
     return FX_OK;
 }
 
 /* Only joints with a coordinate take drivers, one of each kind (force: a
- * torque/force driver, else a prescribed motion), while m is editable. */
+ * torque/force driver, else a prescribed motion). */
 static fx_code check_drivable(const dyn_model *m, size_t joint, int force, fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
     const dyn__joint *j = &m->joints[joint];
     if (j->type == DYN_FIXED || j->type == DYN_SPHERICAL || j->type == DYN_UNIVERSAL)
@@ -774,6 +786,7 @@ fx_code dyn_drive_motion(dyn_model *m, size_t joint, const char *expr_t, const c
     dyn__joint *j = &m->joints[joint];
     if (dyn__expr_parse(&j->mexpr, expr_t, 0, NULL, where, ctx)) return fx_ctx_code(ctx);
     j->motion = 1;
+    number_rows(m);
     return FX_OK;
 }
 
@@ -793,12 +806,12 @@ fx_code dyn_drive_table(dyn_model *m, size_t joint, size_t n, const double *t,
     if (dyn__spline_create(&sp, n, t, q, v0, v1, ctx)) return fx_ctx_code(ctx);
     j->table = sp;
     j->motion = 1;
+    number_rows(m);
     return FX_OK;
 }
 
 fx_code dyn_joint_flexibility(dyn_model *m, size_t joint, double k, double c, fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints) return FX_FAIL(ctx, FX_EINVAL, "no joint %zu", joint);
     dyn__joint *j = &m->joints[joint];
     if (!j->motion || j->flex || !(k > 0) || !(c >= 0))
@@ -808,24 +821,24 @@ fx_code dyn_joint_flexibility(dyn_model *m, size_t joint, double k, double c, fx
     j->flex = 1;
     j->kflex = k;
     j->cflex = c;
+    number_rows(m);
     return FX_OK;
 }
 
 fx_code dyn_joint_axis2(dyn_model *m, size_t joint, const double axis_b[3], fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints || m->joints[joint].type != DYN_UNIVERSAL)
         return FX_FAIL(ctx, FX_EINVAL, "a second axis needs a universal joint");
     dyn__joint *j = &m->joints[joint];
     if (!(dyn__dot3(axis_b, axis_b) > 0))
         return FX_FAIL(ctx, FX_EINVAL, "joint '%s': the second axis is zero", j->name);
     memcpy(j->axis2, axis_b, sizeof j->axis2);
+    dyn__joint3_pose(m, j);
     return FX_OK;
 }
 
 fx_code dyn_joint_posed(dyn_model *m, size_t joint, double q_posed, fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (joint >= m->njoints || m->dim != 3 ||
         (m->joints[joint].type != DYN_REVOLUTE && m->joints[joint].type != DYN_CYLINDRICAL))
         return FX_FAIL(ctx, FX_EINVAL, "the posed angle is for spatial revolute and "
@@ -836,7 +849,6 @@ fx_code dyn_joint_posed(dyn_model *m, size_t joint, double q_posed, fx_ctx *ctx)
 
 fx_code dyn_add_point_mass(dyn_model *m, size_t point, double mass, fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (point >= m->npoints || !(mass > 0))
         return FX_FAIL(ctx, FX_EINVAL, "point mass: needs a point and a mass > 0 (got %g)",
                        mass);
@@ -876,7 +888,6 @@ fx_code dyn_joint_initial(dyn_model *m, size_t joint, double q0, double qd0, fx_
 fx_code dyn_body_initial_velocity(dyn_model *m, size_t body, const double v[3],
                                   const double w[3], fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (body == 0 || body >= m->nbodies)
         return FX_FAIL(ctx, FX_EINVAL, "initial velocity: no moving body %zu", body);
     memcpy(m->bodies[body].v0, v, sizeof m->bodies[body].v0);
@@ -898,7 +909,6 @@ fx_code dyn_add_point_force(dyn_model *m, size_t point, const char *fx, const ch
 fx_code dyn_add_point_force3(dyn_model *m, size_t point, const char *fx, const char *fy,
                              const char *fz, const char *where, fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (point >= m->npoints) return FX_FAIL(ctx, FX_EINVAL, "no point %zu", point);
     if (fz && m->dim != 3)
         return FX_FAIL(ctx, FX_EINVAL, "%s: a z force needs a spatial mechanism",
@@ -921,7 +931,7 @@ fx_code dyn_add_point_force3(dyn_model *m, size_t point, const char *fx, const c
 fx_code dyn_add_spring(dyn_model *m, const char *name, size_t pa, size_t pb, double k,
                        double c, double L0, fx_ctx *ctx)
 {
-    if (check_editable(m, ctx) || check_name("spring", name, ctx)) return fx_ctx_code(ctx);
+    if (check_name("spring", name, ctx)) return fx_ctx_code(ctx);
     if (pa >= m->npoints || pb >= m->npoints || pa == pb)
         return FX_FAIL(ctx, FX_EINVAL, "spring '%s': needs two distinct points", name);
     if (!(k >= 0 && c >= 0))
@@ -941,7 +951,7 @@ fx_code dyn_add_spring(dyn_model *m, const char *name, size_t pa, size_t pb, dou
 fx_code dyn_add_joint_coupling(dyn_model *m, const char *name, size_t ja, size_t jb,
                                double ratio, double k, double c, fx_ctx *ctx)
 {
-    if (check_editable(m, ctx) || check_name("joint coupling", name, ctx))
+    if (check_name("joint coupling", name, ctx))
         return fx_ctx_code(ctx);
     if (ja >= m->njoints || jb >= m->njoints || ja == jb)
         return FX_FAIL(ctx, FX_EINVAL, "joint coupling '%s': needs two distinct joints", name);
@@ -987,7 +997,7 @@ fx_code dyn_add_gauge(dyn_model *m, size_t body, const char *name, long n1,
                       double E, size_t *id, fx_ctx *ctx)
 {
     size_t dup;
-    if (check_editable(m, ctx) || check_name("gauge", name, ctx)) return fx_ctx_code(ctx);
+    if (check_name("gauge", name, ctx)) return fx_ctx_code(ctx);
     if (body >= m->nbodies || m->bodies[body].kind != DYN__FLEX)
         return FX_FAIL(ctx, FX_EINVAL, "gauge '%s' needs a flexible body", name);
     if (dyn_gauge_find(m, name, &dup))
@@ -1039,7 +1049,6 @@ fail:
 
 fx_code dyn_body_initial_elastic(dyn_model *m, size_t body, const double *q0, fx_ctx *ctx)
 {
-    if (check_editable(m, ctx)) return fx_ctx_code(ctx);
     if (body >= m->nbodies || m->bodies[body].kind != DYN__FLEX)
         return FX_FAIL(ctx, FX_EINVAL, "initial elastic coordinates need a flexible body");
     dyn__body *b = &m->bodies[body];

@@ -2,6 +2,7 @@
  * integrations (docs/dyn-spatial.md):
  * - whole turns: a wheel driven at 5 rad/s for 10 rad, and spun up by a
  *   constant torque (q = T t^2 / 2J) past several turns;
+ * - one wheel model in two simulations at once, each counting its turns;
  * - a bead on a prismatic joint along a rod turned at constant omega:
  *   s = s0 cosh(omega t), the Coriolis reaction 2 m omega s' and the
  *   driving torque 2 m omega s s'; the same on a cylindrical joint with a
@@ -427,10 +428,46 @@ static void test_fixed_reaction(void)
     dyn_model_destroy(&m);
 }
 
+/* One model, two simulations at once (the model is const to them): the
+ * wheel prescribed at 5 t, the second started when the first is 1 s
+ * (5 rad) ahead and both stepped in turn to 2 s and 1 s.  Each counts
+ * its own whole turns: q = 5 t exactly for both, the second's never
+ * shifted by the first's turns. */
+static void test_shared_model(void)
+{
+    size_t j;
+    dyn_model *m = wheel(0.3, &j);
+    EXPECT(m != NULL);
+    if (!m) return;
+    EXPECT_OK(ctx, dyn_drive_motion(m, j, "5*t", "test", ctx));
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1e-2;
+    dyn_sim *a = NULL, *b = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&a, m, &o, ctx));
+    EXPECT(a && dyn_test_advance(a, 1.0, ctx));
+    EXPECT_OK(ctx, dyn_sim_create(&b, m, &o, ctx));
+    double err = 0.0;
+    if (b) err = fabs(dyn_joint_coord(b, j));
+    for (int k = 1; a && b && k <= 10; k++) {
+        if (!dyn_test_advance(a, 1.0 + 0.1 * k, ctx) || !dyn_test_advance(b, 0.1 * k, ctx))
+            break;
+        err = fmax(err, fabs(dyn_joint_coord(a, j) - 5 * (1.0 + 0.1 * k)));
+        err = fmax(err, fabs(dyn_joint_coord(b, j) - 5 * (0.1 * k)));
+    }
+    fprintf(stderr, "two simulations of one wheel model, 1 s apart: max |q - 5 t| %.3g\n", err);
+    EXPECT(a && b && dyn_sim_time(a) > 1.99 && dyn_sim_time(b) > 0.99);
+    EXPECT(err < 1e-9);
+    dyn_sim_destroy(&a);
+    dyn_sim_destroy(&b);
+    dyn_model_destroy(&m);
+}
+
 int main(void)
 {
     ctx = fx_ctx_create();
     test_whole_turns();
+    test_shared_model();
     test_bead();
     test_universal();
     test_flexible_joint();

@@ -306,14 +306,15 @@ static void test_mass_and_qv(void)
     const double g0[3] = {0, 0, 0};
     dyn_set_gravity(m, g0);
     double *M = calloc(nq * nq, sizeof *M), *Q = calloc(nq, sizeof *Q);
-    double *ws = calloc(dyn__pk_ws(m) + 4 * nq + 64, sizeof *ws);
-    dyn__assemble(m, nq, q, v, 0.0, M, nq, Q, NULL, NULL, ws);
+    double *ws = calloc(dyn__eq_ws(m), sizeof *ws);
+    const dyn__aux none = {NULL, NULL};   /* a free body: no joints, no springs */
+    dyn__assemble(m, &none, nq, q, v, 0.0, M, nq, Q, NULL, NULL, ws);
     double Tm = 0.0;
     for (size_t i = 0; i < nq; i++)
         for (size_t j = 0; j < nq; j++) Tm += 0.5 * v[i] * M[i + nq * j] * v[j];
     double Tb, Pb[3], Hb[3], P[3], H[3];
     mesh_state(&b, Bf, nf, q, v, &Tb, Pb, Hb);
-    dyn__flex3_momentum(&m->bodies[body], q, v, P, H);
+    dyn__flex3_momentum(&m->bodies[body], q, v, ws, P, H);
     EXPECT_NEAR(Tm, Tb, 1e-10, 0.0);
     double dP = 0.0, dH = 0.0, nP = 0.0, nH = 0.0;
     for (int a = 0; a < 3; a++) {
@@ -358,9 +359,9 @@ static void test_mass_and_qv(void)
         const double hk = 1e-6 * (k < 7 ? 1.0 : 1e-3);
         memcpy(qp, q, nq * sizeof *q);
         qp[k] = q[k] + hk;
-        dyn__assemble(m, nq, qp, v, 0.0, Mp, nq, Qdummy, NULL, NULL, ws);
+        dyn__assemble(m, &none, nq, qp, v, 0.0, Mp, nq, Qdummy, NULL, NULL, ws);
         qp[k] = q[k] - hk;
-        dyn__assemble(m, nq, qp, v, 0.0, Mm, nq, Qdummy, NULL, NULL, ws);
+        dyn__assemble(m, &none, nq, qp, v, 0.0, Mm, nq, Qdummy, NULL, NULL, ws);
         double dT = 0.0;
         for (size_t i = 0; i < nq; i++) {
             double Mv = 0.0;
@@ -378,7 +379,7 @@ static void test_mass_and_qv(void)
     double v0[64];
     memcpy(v0, v, nq * sizeof *v);
     memset(v0, 0, nq * sizeof *v0);
-    dyn__assemble(m, nq, q, v0, 0.0, Mp, nq, Qd, NULL, NULL, ws);
+    dyn__assemble(m, &none, nq, q, v0, 0.0, Mp, nq, Qd, NULL, NULL, ws);
     double Lm[12], diff[64], ref[64];
     dyn__ep_L(q + 3, Lm);
     size_t nr = 0;
@@ -408,15 +409,15 @@ static void test_mass_and_qv(void)
     {
         double *Kt = calloc(nq * nq, sizeof *Kt), *Ct = calloc(nq * nq, sizeof *Ct);
         double *Qp = calloc(nq, sizeof *Qp), *Qm = calloc(nq, sizeof *Qm), vp[64];
-        dyn__assemble(m, nq, q, v, 0.0, Mp, nq, Qd, Kt, Ct, ws);
+        dyn__assemble(m, &none, nq, q, v, 0.0, Mp, nq, Qd, Kt, Ct, ws);
         double ek = 0.0, ec = 0.0, kmax = 0.0, cmax = 0.0;
         for (size_t k = 7; k < nq; k++) {
             const double hk = 1e-7;
             memcpy(qp, q, nq * sizeof *q);
             qp[k] += hk;
-            dyn__assemble(m, nq, qp, v, 0.0, Mp, nq, Qp, NULL, NULL, ws);
+            dyn__assemble(m, &none, nq, qp, v, 0.0, Mp, nq, Qp, NULL, NULL, ws);
             qp[k] -= 2 * hk;
-            dyn__assemble(m, nq, qp, v, 0.0, Mp, nq, Qm, NULL, NULL, ws);
+            dyn__assemble(m, &none, nq, qp, v, 0.0, Mp, nq, Qm, NULL, NULL, ws);
             for (size_t i = 7; i < nq; i++) {
                 const double fd = -(Qp[i] - Qm[i]) / (2 * hk);
                 ek = fmax(ek, fabs(fd - Kt[i + nq * k]));
@@ -424,9 +425,9 @@ static void test_mass_and_qv(void)
             }
             memcpy(vp, v, nq * sizeof *v);
             vp[k] += 1e-4;
-            dyn__assemble(m, nq, q, vp, 0.0, Mp, nq, Qp, NULL, NULL, ws);
+            dyn__assemble(m, &none, nq, q, vp, 0.0, Mp, nq, Qp, NULL, NULL, ws);
             vp[k] -= 2e-4;
-            dyn__assemble(m, nq, q, vp, 0.0, Mp, nq, Qm, NULL, NULL, ws);
+            dyn__assemble(m, &none, nq, q, vp, 0.0, Mp, nq, Qm, NULL, NULL, ws);
             for (size_t i = 7; i < nq; i++) {
                 const double fd = -(Qp[i] - Qm[i]) / 2e-4;
                 ec = fmax(ec, fabs(fd - Ct[i + nq * k]));
