@@ -44,17 +44,24 @@ static dyn_model *wheel(double J, size_t *jt)
     return m;
 }
 
+/* The wheel prescribed at 5 t (options: h = 1e-2). */
+static dyn_model *spun_wheel(size_t *j, dyn_opts *o)
+{
+    dyn_model *m = wheel(0.3, j);
+    EXPECT(m != NULL);
+    if (m) EXPECT_OK(ctx, dyn_drive_motion(m, *j, "5*t", "test", ctx));
+    dyn_opts_default(o);
+    o->h = 1e-2;
+    return m;
+}
+
 static void test_whole_turns(void)
 {
     /* prescribed 5 t over 2 s: 10 rad, past pi three times */
     size_t j;
-    dyn_model *m = wheel(0.3, &j);
-    EXPECT(m != NULL);
-    if (!m) return;
-    EXPECT_OK(ctx, dyn_drive_motion(m, j, "5*t", "test", ctx));
     dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-2;
+    dyn_model *m = spun_wheel(&j, &o);
+    if (!m) return;
     dyn_sim *s = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
     double err = 0.0;
@@ -436,13 +443,9 @@ static void test_fixed_reaction(void)
 static void test_shared_model(void)
 {
     size_t j;
-    dyn_model *m = wheel(0.3, &j);
-    EXPECT(m != NULL);
-    if (!m) return;
-    EXPECT_OK(ctx, dyn_drive_motion(m, j, "5*t", "test", ctx));
     dyn_opts o;
-    dyn_opts_default(&o);
-    o.h = 1e-2;
+    dyn_model *m = spun_wheel(&j, &o);
+    if (!m) return;
     dyn_sim *a = NULL, *b = NULL;
     EXPECT_OK(ctx, dyn_sim_create(&a, m, &o, ctx));
     EXPECT(a && dyn_test_advance(a, 1.0, ctx));
