@@ -4,6 +4,7 @@ unit_tests = {
   'base_sparse' : files('test_base_sparse.c'),
   'base_dense' : files('test_base_dense.c'),
   'base_io' : files('test_base_io.c'),
+  'base_yaml' : files('test_base_yaml.c'),
 }
 foreach name, src : unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep)

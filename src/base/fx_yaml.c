@@ -1,28 +1,123 @@
 /* YAML input files through libfyaml, with file:line:column errors. */
 #include <libfyaml.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "flexcms/yaml.h"
+
+/* Input files are small; this bounds libfyaml's work on a hostile one. */
+#define YAML_MAX_BYTES (4L << 20)
+/* libfyaml 0.7 scans the blanks after a flow collection's end once per
+ * blank (quadratic: 50k blanks took 4 s), and loops forever on some bytes
+ * that are not UTF-8 ("%" then 0xFD): both are refused before it runs. */
+#define YAML_MAX_BLANKS 256
+
+/* Length of the UTF-8 sequence at s (n bytes left), 0 if it is not one. */
+static int utf8_len(const unsigned char *s, size_t n)
+{
+    int len = s[0] < 0x80 ? 1 : s[0] < 0xC2 ? 0 : s[0] < 0xE0 ? 2 : s[0] < 0xF0 ? 3
+            : s[0] < 0xF5 ? 4 : 0;
+    if (!len || (size_t)len > n) return 0;
+    for (int k = 1; k < len; k++)
+        if ((s[k] & 0xC0) != 0x80) return 0;
+    if (len == 3 && ((s[0] == 0xE0 && s[1] < 0xA0) || (s[0] == 0xED && s[1] >= 0xA0))) return 0;
+    if (len == 4 && ((s[0] == 0xF0 && s[1] < 0x90) || (s[0] == 0xF4 && s[1] >= 0x90))) return 0;
+    return len;
+}
+
+/* Refuses what YAML does not allow (bytes that are not UTF-8, control
+ * characters) and long runs of blanks, naming the line and column. */
+static fx_code check_text(const char *path, const char *what, const unsigned char *s,
+                          size_t n, fx_ctx *ctx)
+{
+    long line = 1, col = 1, blanks = 0;
+    for (size_t i = 0; i < n;) {
+        const int len = utf8_len(s + i, n - i);
+        if (!len)
+            return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "column %ld: the %s is not UTF-8 "
+                              "text (byte 0x%02X)", col, what, s[i]);
+        if (len == 1 && s[i] < 0x20 && s[i] != '\t' && s[i] != '\n' && s[i] != '\r')
+            return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "column %ld: control character "
+                              "0x%02X in the %s", col, s[i], what);
+        blanks = s[i] == ' ' || s[i] == '\t' ? blanks + 1 : 0;
+        if (blanks > YAML_MAX_BLANKS)
+            return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "column %ld: more than %d blanks "
+                              "in a row in the %s", col, YAML_MAX_BLANKS, what);
+        if (s[i] == '\n') line++, col = 1;
+        else col++;
+        i += (size_t)len;
+    }
+    return FX_OK;
+}
+
+/* Reads the whole file (at most YAML_MAX_BYTES) into a malloc'ed buffer. */
+static fx_code slurp(const char *path, const char *what, char **out, size_t *len, fx_ctx *ctx)
+{
+    /* libfyaml would print a bare "cannot open" of its own: check first. */
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open the %s", what);
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap);
+    fx_code rc = buf ? FX_OK : FX_FAIL(ctx, FX_ENOMEM, "reading the %s", what);
+    while (!rc) {
+        if (n == cap) {
+            char *nb = cap > (size_t)YAML_MAX_BYTES ? NULL : realloc(buf, 2 * cap);
+            if (!nb) {
+                rc = cap > (size_t)YAML_MAX_BYTES
+                         ? FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "the %s is larger than %ld "
+                                      "bytes", what, YAML_MAX_BYTES)
+                         : FX_FAIL(ctx, FX_ENOMEM, "reading the %s", what);
+                break;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        const size_t got = fread(buf + n, 1, cap - n, fp);
+        n += got;
+        if (got == 0) {
+            if (ferror(fp)) rc = FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot read the %s", what);
+            break;
+        }
+    }
+    fclose(fp);
+    if (!rc && n > (size_t)YAML_MAX_BYTES)
+        rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "the %s is larger than %ld bytes", what,
+                        YAML_MAX_BYTES);
+    if (rc) {
+        free(buf);
+        return rc;
+    }
+    *out = buf;
+    *len = n;
+    return FX_OK;
+}
 
 fx_code fx_yaml_load(const char *path, const char *what, struct fy_document **out,
                      fx_ctx *ctx)
 {
-    /* libfyaml would print a bare "cannot open" of its own: check first. */
-    FILE *probe = fopen(path, "r");
-    if (!probe) return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open the %s", what);
-    fclose(probe);
+    char *text = NULL;
+    size_t len = 0;
+    fx_code rc = slurp(path, what, &text, &len, ctx);
+    if (!rc) rc = check_text(path, what, (const unsigned char *)text, len, ctx);
+    if (rc) {
+        free(text);
+        return rc;
+    }
     struct fy_diag_cfg dcfg;
     fy_diag_cfg_default(&dcfg);
     dcfg.fp = NULL;
     dcfg.colorize = false;
     struct fy_diag *diag = fy_diag_create(&dcfg);
-    if (!diag) return FX_FAIL(ctx, FX_ENOMEM, "libfyaml diagnostics");
+    if (!diag) {
+        free(text);
+        return FX_FAIL(ctx, FX_ENOMEM, "libfyaml diagnostics");
+    }
     fy_diag_set_collect_errors(diag, true);
     struct fy_parse_cfg cfg = {0};
     cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
     cfg.diag = diag;
-    struct fy_document *doc = fy_document_build_from_file(&cfg, path);
-    fx_code rc = FX_OK;
+    /* The document owns text from here on, also when it is not built. */
+    struct fy_document *doc = fy_document_build_from_malloc_string(&cfg, text, len);
     if (!doc || fy_diag_got_error(diag)) {
         void *it = NULL;
         struct fy_diag_error *e = fy_diag_errors_iterate(diag, &it);
