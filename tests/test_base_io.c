@@ -139,6 +139,51 @@ static void test_bad_files(fx_ctx *ctx)
     }
 }
 
+/* The header's dimension is a claim: memory follows the entries held.
+ * Before, a 77-byte file declaring 200000000 x 200000000 took 4.9 GB and
+ * was read; one declaring 2e9 ended in an out-of-memory naming no file. */
+static void test_claimed_size(fx_ctx *ctx)
+{
+    static const char *const huge[] = {
+        "%%MatrixMarket matrix coordinate real symmetric\n200000000 200000000 1\n1 1 1.0\n",
+        "%%MatrixMarket matrix coordinate real general\n2000000000 2000000000 1\n5 7 1.0\n",
+        "%%MatrixMarket matrix coordinate real general\n3 2000000000 1\n1 1 1.0\n",
+    };
+    char path[300];
+    snprintf(path, sizeof path, "%s/claim.mtx", dir);
+    for (size_t k = 0; k < sizeof huge / sizeof huge[0]; k++) {
+        write_text(path, huge[k]);
+        cholmod_sparse *A = NULL;
+        EXPECT_EQ_INT(fx_mm_read_sparse(path, &A, NULL, ctx), FX_EPARSE);
+        EXPECT(A == NULL);
+        EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->input, "claim.mtx");
+        EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "but the file holds 1 nonzero entries");
+        fx_ctx_clear(ctx);
+        double *X = NULL;
+        size_t m, n;
+        EXPECT_EQ_INT(fx_mm_read_dense(path, &X, &m, &n, ctx), FX_EUNSUP);
+        fx_ctx_clear(ctx);
+    }
+    /* A dense array that its file cannot hold is refused before allocating. */
+    write_text(path, "%%MatrixMarket matrix array real general\n40000 40000\n1\n2\n");
+    double *X = NULL;
+    size_t m, n;
+    EXPECT_EQ_INT(fx_mm_read_dense(path, &X, &m, &n, ctx), FX_EPARSE);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "more than the file's");
+    fx_ctx_clear(ctx);
+    /* Empty rows and columns within the slack are still a matrix: 1000 x 1000
+     * with 3 entries: 1000 <= 1024 + 4 x 3. */
+    write_text(path, "%%MatrixMarket matrix coordinate real general\n1000 1000 3\n"
+                     "1 1 1.0\n500 2 -2.5\n1000 1000 3.0\n");
+    cholmod_sparse *A = NULL;
+    EXPECT_OK(ctx, fx_mm_read_sparse(path, &A, NULL, ctx));
+    if (A) {
+        EXPECT(A->nrow == 1000 && A->ncol == 1000);
+        EXPECT(fx_sparse_get(A, 499, 1) == -2.5 && fx_sparse_get(A, 999, 999) == 3.0);
+        fx_sparse_free(&A, ctx);
+    }
+}
+
 static void test_atomic(fx_ctx *ctx)
 {
     char path[300];
@@ -201,6 +246,7 @@ int main(void)
     fx_ctx *ctx = fx_ctx_create();
     test_roundtrip(ctx);
     test_bad_files(ctx);
+    test_claimed_size(ctx);
     test_atomic(ctx);
     test_status(ctx);
     fx_ctx_destroy(&ctx);

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "flexcms/io.h"
 
@@ -176,6 +177,26 @@ static fx_code read_entry(fx_reader *r, const fx_mm_info *info, long long *i,
     return FX_OK;
 }
 
+/* Rows or columns a coordinate file may leave empty beyond 4 per entry:
+ * the reader's memory then follows what the file holds, not its header. */
+#define MM_EMPTY_SLACK 1024
+
+/* A dense matrix from a file that cannot hold it is refused before it is
+ * allocated: an array file takes at least 2 bytes a value, and a
+ * coordinate file gets at most 16 values a byte (plus 1M). */
+static fx_code check_held(const char *path, const fx_mm_info *info, fx_ctx *ctx)
+{
+    struct stat sb;
+    if (stat(path, &sb) != 0) return FX_OK;   /* the reader reports what fails */
+    const long long bytes = (long long)sb.st_size;
+    const long long values = info->nrow * info->ncol;
+    if (info->is_array ? 2 * info->nnz > bytes : values > (1LL << 20) + 16 * bytes)
+        return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "the header declares a %lld x %lld "
+                          "matrix, more than the file's %lld bytes can hold",
+                          info->nrow, info->ncol, bytes);
+    return FX_OK;
+}
+
 /* Confirms nothing but comments and blanks follow the declared entries. */
 static fx_code read_trailer(fx_reader *r, const fx_mm_info *info, fx_ctx *ctx)
 {
@@ -224,7 +245,25 @@ fx_code fx_mm_read_sparse(const char *path, cholmod_sparse **out,
         if ((rc = fx_coo_add(t, (fx_idx)i, (fx_idx)j, v, ctx))) goto done;
     }
     if ((rc = read_trailer(r, &info, ctx))) goto done;
-    if ((rc = fx_coo_to_sparse(t, out, ctx))) goto done;
+    /* Compressed columns take memory by the dimension: trust the header's
+     * dimension only as far as the entries the file holds support it. */
+    const long long held = (long long)fx_coo_nnz(t);
+    const long long dim = info.nrow > info.ncol ? info.nrow : info.ncol;
+    if (dim > MM_EMPTY_SLACK + 4 * held) {
+        rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "the header declares %lld x %lld but the "
+                        "file holds %lld nonzero entries (at most 4 rows or columns per "
+                        "entry beyond the first %d may be empty)", info.nrow, info.ncol, held,
+                        MM_EMPTY_SLACK);
+        goto done;
+    }
+    if ((rc = fx_coo_to_sparse(t, out, ctx))) {
+        if (rc == FX_ENOMEM) {   /* name the file the memory was for */
+            fx_ctx_clear(ctx);
+            rc = FX_FAIL_IN(ctx, FX_ENOMEM, path, 0, "out of memory for its %lld x %lld "
+                            "matrix of %lld entries", info.nrow, info.ncol, held);
+        }
+        goto done;
+    }
     if (pinfo) *pinfo = info;
 done:
     fx_coo_destroy(&t);
@@ -248,9 +287,15 @@ fx_code fx_mm_read_dense(const char *path, double **out, size_t *pnrow,
     }
     const size_t m = (size_t)info.nrow;
     const int sym = info.symmetry == FX_MM_SYMMETRIC;
+    /* Coordinate entries are few: check the file holds them before the
+     * dense matrix is allocated (an array file holds every value, so
+     * its size bounds the header's claim). */
+    if ((rc = check_held(path, &info, ctx))) goto done;
     X = fx_calloc(ctx, m * (size_t)info.ncol, sizeof *X);
     if (!X) {
-        rc = fx_ctx_code(ctx);
+        fx_ctx_clear(ctx);
+        rc = FX_FAIL_IN(ctx, FX_ENOMEM, path, 0, "out of memory for its dense %lld x %lld "
+                        "matrix", info.nrow, info.ncol);
         goto done;
     }
     long long row = 0, col = 0;
