@@ -194,6 +194,10 @@ const char *fe_system_describe_dof(const fe_system *s, size_t eq, char *buf,
                                    size_t size);
 /* The model it was assembled from (NULL for bare matrices without geometry). */
 const fe_model *fe_system_model(const fe_system *s);
+/* 1 when K and M were assembled from the model's elements; 0 when they were
+ * read from files (the model, if any, gives node coordinates and sets only:
+ * its elements carry no section, so nothing is integrated over them). */
+int fe_system_assembled(const fe_system *s);
 /* Node coordinates of an equation's node (NULL without geometry). */
 const double *fe_system_dof_xyz(const fe_system *s, size_t eq);
 

@@ -718,6 +718,7 @@ static fx_code make_system(asm_state *s, fe_system **out, fx_ctx *ctx)
         s->K = s->M = NULL;
     }
     sys->model = s->m;
+    sys->assembled = 1;
     *out = sys;
     return FX_OK;
 fail:

@@ -53,6 +53,9 @@ fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair, const int *a
     if (!m || m->nelem + m->npmass == 0 || s->nall == 0)
         return FX_FAIL(ctx, FX_EINVAL, "field mass: the system has no elements to "
                        "integrate (matrices imported without a model?)");
+    if (!s->assembled)
+        return FX_FAIL(ctx, FX_EINVAL, "field mass: K and M were read from files; their "
+                       "geometry gives node coordinates only, not element integrals");
     if (npair < 1 || npair > 9)
         return FX_FAIL(ctx, FX_EINVAL, "field mass: %d pairs (1..9)", npair);
     cholmod_common *cc = fx_cholmod(ctx);

@@ -16,6 +16,7 @@ struct fe_system {
     int *all_comp;
     cholmod_sparse *T;           /* nall x n, NULL when the identity        */
     const fe_model *model;       /* geometry, by reference; may be NULL     */
+    int assembled;               /* K, M from model's elements (not read)   */
 };
 
 /* Allocates the arrays (not K, M, T) for n equations and nall DOFs. */

@@ -533,7 +533,7 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
     red_body *b = cb->body;
     const fe_model *m = fe_system_model(cb->sys);
     const size_t N = cb->n, n = b->n;
-    if (!m || fe_model_nelements(m) == 0) {
+    if (!m || fe_model_nelements(m) == 0 || !fe_system_assembled(cb->sys)) {
         fx_info(ctx, "no element model: the field-mass data S and sx are not available");
         return FX_OK;
     }

@@ -82,4 +82,35 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 assert abs(d["mass"] - 1.57) < 1e-9 * 1.57, d["mass"]
 PY
+
+# The same with a gmsh mesh as geometry (issue 16: SIGSEGV in the field mass
+# integration over the mesh's elements, which carry no section). A body from
+# matrices has no field mass data, whichever geometry gave the coordinates.
+/usr/bin/python3 - "$tmp/bar.msh" <<'PY' || fail "bar.msh"
+import sys
+n = 11          # 10 hex8 along x, 0.1 x 0.02 x 0.02 each; end faces as sets
+xyz = [(0.1 * i, y, z) for i in range(n) for (y, z) in ((0, 0), (0.02, 0), (0.02, 0.02), (0, 0.02))]
+node = lambda i, k: 4 * i + k + 1
+els = ["1 3 2 2 1 " + " ".join(str(node(0, k)) for k in range(4)),
+       "2 3 2 3 2 " + " ".join(str(node(n - 1, k)) for k in range(4))]
+for e in range(n - 1):
+    els.append("%d 5 2 1 1 " % (e + 3) + " ".join(str(node(e + d, k)) for d in (0, 1) for k in range(4)))
+out = ["$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$PhysicalNames", "3", '2 2 "BORE_A"',
+       '2 3 "BORE_B"', '3 1 "LINK"', "$EndPhysicalNames", "$Nodes", str(len(xyz))]
+out += ["%d %r %r %r" % (k + 1, *p) for k, p in enumerate(xyz)]
+out += ["$EndNodes", "$Elements", str(len(els))] + els + ["$EndElements"]
+open(sys.argv[1], "w").write("\n".join(out) + "\n")
+PY
+status 0 "$FX" assemble "$tmp/bar.msh" --section LINK:solid:E=210e9,nu=0.3,rho=7850 --mtx "$tmp/bmtx" -q
+status 0 "$FX" reduce "$tmp/bmtx" --geometry "$tmp/bar.msh" -i BORE_A,BORE_B -n 4 -o "$tmp/bm.h5" -q
+status 0 "$FX" info --json "$tmp/bm.h5"
+/usr/bin/python3 - "$tmp/out" <<'PY' || fail "body from matrices and a mesh"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert abs(d["mass"] - 7850 * 1.0 * 0.02 * 0.02) < 1e-9 * d["mass"], d["mass"]
+assert d["have_field_mass"] is False and d["nm"] == 4, d
+PY
+# The deck itself as geometry: still no field mass (its K and M were read).
+status 0 "$FX" info --json "$tmp/m.h5"
+expect_in "$tmp/out" '"have_field_mass":false' "matrix folder with a deck as geometry"
 finish e2e_reduce
