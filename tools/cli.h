@@ -63,7 +63,14 @@ int cli_parse_section(const char *cmd, const char *arg, fe_group_assign *a, char
     "                         material and section of an element set (a gmsh\n"   \
     "                         physical group) of a mesh without them; as in\n"     \
     "                         flexcms assemble (repeatable)\n"                     \
-    "      --dim 2|3          model dimension for meshes that cannot tell\n"
+    "      --dim 2|3          model dimension for meshes that cannot tell\n"     \
+    CLI_DECK_HELP
+/* --step and --strict: how a CalculiX/Abaqus deck is read. */
+#define CLI_DECK_HELP                                                             \
+    "      --step N           .inp decks: the boundary conditions of step N\n"     \
+    "                         (default: the first *FREQUENCY step)\n"              \
+    "      --strict           .inp decks: refuse element types read with another\n" \
+    "                         formulation than the deck names (default: warn)\n"
 
 /* ---- JSON ------------------------------------------------------------ */
 typedef struct cli_json {

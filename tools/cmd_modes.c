@@ -39,6 +39,10 @@ static const char help[] =
     "      --section GROUP:KIND:...  properties for meshes without them, as\n"
     "                     in flexcms assemble\n"
     "      --dim 2|3      dimension of a gmsh/unv mesh\n"
+    "      --step N       .inp decks: the boundary conditions of step N\n"
+    "                     (default: the first *FREQUENCY step)\n"
+    "      --strict       .inp decks: refuse element types read with another\n"
+    "                     formulation than the deck names (default: warn)\n"
     "      --shift S      shift sigma in rad^2/s^2 (default: automatic, slightly\n"
     "                     negative so free-free models work)\n"
     "      --block B      Lanczos block size (default 8)\n"
@@ -253,7 +257,8 @@ int cmd_modes(int argc, char **argv)
         }
     }
     if (!mesh && mesh_opts)
-        return cli_usage_error("modes", "--fix, --lumped, --section and --dim apply to "
+        return cli_usage_error("modes", "--fix, --lumped, --section, --dim, --step and "
+                               "--strict apply to "
                                "meshes; MODEL is a matrix set");
     const int is_sti = kpath && strlen(kpath) > 4 && !strcmp(kpath + strlen(kpath) - 4, ".sti");
 

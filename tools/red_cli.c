@@ -45,6 +45,19 @@ int red_cli_read_option(const char *cmd, int c, const char *arg, red_cli_read *r
         rd->ro.dim = (int)dim;
         return 1;
     }
+    if (c == 'T') {
+        long step;
+        if (!fx_parse_long(arg, &step) || step < 1 || step > 1000000) {
+            cli_usage_error(cmd, "--step: expected a step number >= 1, got '%s'", arg);
+            return CLI_USAGE + 10;
+        }
+        rd->ro.step = (int)step;
+        return 1;
+    }
+    if (c == 'X') {
+        rd->ro.strict = 1;
+        return 1;
+    }
     if (c != 'S') return 0;
     if (rd->ro.nassign == RED_CLI_MAX_ASSIGN) {
         cli_usage_error(cmd, "more than %d --section options", RED_CLI_MAX_ASSIGN);

@@ -21,8 +21,9 @@ typedef struct red_cli_read {
     char groups[RED_CLI_MAX_ASSIGN][128];
 } red_cli_read;
 #define RED_CLI_READ_OPTIONS \
-    {"section", required_argument, NULL, 'S'}, {"dim", required_argument, NULL, 'D'}
-/* Handles option c ('S' or 'D'); returns 1 if handled, 0 if c is another
+    {"section", required_argument, NULL, 'S'}, {"dim", required_argument, NULL, 'D'}, \
+    {"step", required_argument, NULL, 'T'}, {"strict", no_argument, NULL, 'X'}
+/* Handles option c ('S', 'D', 'T' or 'X'); returns 1 if handled, 0 if c is another
  * option, CLI_USAGE + 10 (the message printed) if its argument is wrong. */
 int red_cli_read_option(const char *cmd, int c, const char *arg, red_cli_read *rd);
 

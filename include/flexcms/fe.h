@@ -292,6 +292,11 @@ typedef struct fe_read_opts {
     size_t nassign;
     int mesh_only;           /* 1: elements without a section are allowed
                                 (conversion, viewing); 0: an error           */
+    int step;                /* .inp: the step (1-based) whose boundary
+                                conditions apply; 0: the first *FREQUENCY step
+                                (the first step if none is)                   */
+    int strict;              /* .inp: refuse element types read with another
+                                formulation than the deck names (0: warn)     */
 } fe_read_opts;
 
 /* Reads a model, choosing the reader by extension (.inp, .msh, .unv) or, for

@@ -56,6 +56,12 @@ fx_code fe__ignored_add(fe__ignored *ig, const char *what, int file, long line, 
 
 void fe__ignored_warn(const fe__ignored *ig, const char *const *files, fx_ctx *ctx)
 {
+    fe__ignored_warn_as(ig, files, "ignored (not supported)", ctx);
+}
+
+void fe__ignored_warn_as(const fe__ignored *ig, const char *const *files, const char *label,
+                         fx_ctx *ctx)
+{
     if (ig->n == 0) return;
     char buf[2048];
     size_t len = 0;
@@ -76,7 +82,7 @@ void fe__ignored_warn(const fe__ignored *ig, const char *const *files, fx_ctx *c
         if (i + 1 < ig->n && len >= sizeof buf - 200)
             snprintf(buf + len, sizeof buf - len, " and %zu more", ig->n - i - 1);
     }
-    fx_warn(ctx, "%s: ignored (not supported): %s", files[0], buf);
+    fx_warn(ctx, "%s: %s: %s", files[0], label, buf);
 }
 
 void fe__ignored_free(fe__ignored *ig)

@@ -40,6 +40,9 @@ FX_NODISCARD fx_code fe__ignored_add(fe__ignored *ig, const char *what, int file
                                      long line, fx_ctx *ctx);
 /* "ignored (not supported): *STEP (line 40), *FREQUENCY (line 41, 2x)". */
 void fe__ignored_warn(const fe__ignored *ig, const char *const *files, fx_ctx *ctx);
+/* The same warning under another label ("label: what (line 4), ..."). */
+void fe__ignored_warn_as(const fe__ignored *ig, const char *const *files, const char *label,
+                         fx_ctx *ctx);
 void fe__ignored_free(fe__ignored *ig);
 
 /* Upper-stored symmetric matrix from *pA (unsymmetric storage, consumed)

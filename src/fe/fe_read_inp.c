@@ -65,7 +65,7 @@ static const inp_etype etypes[] = {
     {"S8R", FE_S8, FAM_SHELL, 8, 0, "S8R -> S8 (full integration)"},
     {"C3D4", FE_TET4, FAM_SOLID, 4, 0, NULL},
     {"C3D10", FE_TET10, FAM_SOLID, 10, 0, NULL},
-    {"C3D8", FE_HEX8, FAM_SOLID, 8, 0, NULL},
+    {"C3D8", FE_HEX8, FAM_SOLID, 8, 0, "C3D8 -> incompatible-mode hex8 (as C3D8I)"},
     {"C3D8R", FE_HEX8, FAM_SOLID, 8, 0, "C3D8R -> C3D8 (full integration)"},
     {"C3D8I", FE_HEX8, FAM_SOLID, 8, 0, "C3D8I -> C3D8"},
     {"C3D20", FE_HEX20, FAM_SOLID, 20, 0, NULL},
@@ -115,6 +115,22 @@ typedef struct inp_point { long id, n1, n2; int fam; } inp_point;
 
 typedef struct inp_param { char name[40]; char *value; int used; } inp_param;
 
+/* A step: its analysis procedure and what makes it a preload. */
+typedef struct inp_step {
+    int file, proc_file, load_file;
+    long line, proc_line, load_line;  /* load_line 0: no load, no prescribed value */
+    char proc[64], load[72];          /* procedure keyword; the first load's     */
+    int perturbation, nlgeom;
+    int change_file;                  /* a model change in the step (refused if */
+    long change_line;                 /* the step applies), 0: none             */
+    char change[72];
+} inp_step;
+
+/* A single-point constraint of the model data (step 0) or of a step;
+ * *BOUNDARY, OP=NEW drops every earlier one (reset: the first index kept). */
+typedef struct inp_bc { long node; unsigned mask; int step; } inp_bc;
+typedef struct inp_reset { int step; size_t first; } inp_reset;
+
 typedef struct inp {
     fe_model *m;
     fx_ctx *ctx;
@@ -159,7 +175,18 @@ typedef struct inp {
     int planar_file, spatial_file;
     long planar_line, spatial_line;
     const char *planar_type, *spatial_type;
-    fe__ignored ignored, notes;
+    fe__ignored ignored, notes, nonelastic;
+    const fe_read_opts *opts;
+    inp_step *steps;
+    size_t nsteps, capsteps;
+    int in_step;                 /* inside steps[nsteps - 1]                 */
+    inp_bc *bcs;
+    size_t nbcs, capbcs;
+    inp_reset *resets;
+    size_t nresets, capresets;
+    int md_value_file, contact_file;
+    long md_value_line, contact_line;   /* non-zero model-data *BOUNDARY value;
+                                           the first *CONTACT PAIR (0: none)  */
 } inp;
 
 #define FAIL(p, code, ...) \
@@ -313,19 +340,32 @@ static fx_code parse_keyword(inp *p)
             pa->value = v;
             name = fe__trim(name);
         }
-        k = 0;
+        k = 0;   /* without blanks, as CalculiX reads it: REF NODE = REFNODE */
         for (char *q = name; *q && k < sizeof pa->name - 1; q++)
-            if (!(*q == ' ' && (k == 0 || pa->name[k - 1] == ' ')))
-                pa->name[k++] = (char)toupper((unsigned char)*q);
+            if (*q != ' ' && *q != '\t') pa->name[k++] = (char)toupper((unsigned char)*q);
         pa->name[k] = '\0';
     }
     return FX_OK;
 }
 
+/* Whether a and b are the same name once blanks are dropped ("SOLID
+ * SECTION", "SOLIDSECTION"); a and b are upper case. */
+static int same_name(const char *a, const char *b)
+{
+    for (;;) {
+        while (*a == ' ') a++;
+        while (*b == ' ') b++;
+        if (*a != *b) return 0;
+        if (!*a) return 1;
+        a++;
+        b++;
+    }
+}
+
 static inp_param *find_param(inp *p, const char *name)
 {
     for (int i = 0; i < p->npar; i++)
-        if (!strcmp(p->par[i].name, name)) {
+        if (same_name(p->par[i].name, name)) {
             p->par[i].used = 1;
             return &p->par[i];
         }
@@ -378,6 +418,18 @@ static fx_code note_unused_params(inp *p)
 }
 
 /* ---- fields --------------------------------------------------------------- */
+/* A number, also with a Fortran exponent (1.d0, 1D-3) as CalculiX reads it. */
+static int parse_real(const char *s, double *out)
+{
+    if (fx_parse_double(s, out)) return 1;
+    const char *d = strpbrk(s, "dD");
+    char buf[64];                 /* longer is not a number in any notation */
+    if (!d || d == s || strpbrk(d + 1, "dDeE") || strlen(s) >= sizeof buf) return 0;
+    memcpy(buf, s, strlen(s) + 1);
+    buf[d - s] = 'e';
+    return fx_parse_double(buf, out);
+}
+
 static int nonempty(const inp *p, size_t k) { return k < p->ntok && p->tok[k][0]; }
 
 static fx_code field_long(inp *p, size_t k, const char *what, long *out)
@@ -394,7 +446,7 @@ static fx_code field_double(inp *p, size_t k, const char *what, double *out)
 {
     if (!nonempty(p, k))
         return FAIL(p, FX_EPARSE, "*%s: field %zu (%s) is missing", p->kw, k + 1, what);
-    if (!fx_parse_double(p->tok[k], out))
+    if (!parse_real(p->tok[k], out))
         return FAIL(p, FX_EPARSE, "*%s: field %zu (%s): expected a finite number, got "
                     "'%.40s'", p->kw, k + 1, what, p->tok[k]);
     return FX_OK;
@@ -579,7 +631,10 @@ static fx_code kw_node(inp *p)
         for (int c = 0; c < 3; c++)
             if ((rc = field_double_or(p, (size_t)c + 1, "coordinate", 0.0, &x[c])))
                 return rc;
-        if ((rc = no_more_fields(p, 4, "'node, x, y, z'"))) return rc;
+        if (p->ntok > 4 && nonempty(p, 4) &&   /* CalculiX reads 3 coordinates */
+            fe__ignored_add(&p->ignored, "fields after z on *NODE lines", p->file, p->lineno,
+                            p->ctx))
+            return fx_ctx_code(p->ctx);
         if (id <= 0) return FAIL(p, FX_EPARSE, "*NODE: node number %ld is not positive", id);
         if (fe_model_node_index(p->m, id) >= 0)
             return FAIL(p, FX_EPARSE, "*NODE: node %ld is defined twice", id);
@@ -624,6 +679,9 @@ static fx_code note_dimension(inp *p, const inp_etype *t)
                        "(%s:%ld) in one model", p->planar_type, p->files[p->planar_file],
                        p->planar_line, p->spatial_type, p->files[p->spatial_file],
                        p->spatial_line);
+    if (t->note && p->opts && p->opts->strict)
+        return FAIL_KW(p, FX_EUNSUP, "*ELEMENT, TYPE=%s: read with another formulation here "
+                       "(%s); refused by strict reading", t->name, t->note);
     if (t->note && fe__ignored_add(&p->notes, t->note, p->kwfile, p->kwline, p->ctx))
         return fx_ctx_code(p->ctx);
     return FX_OK;
@@ -649,9 +707,12 @@ static fx_code kw_element(inp *p)
         const size_t want = (size_t)t->nn + 1;
         for (;;) {
             for (size_t k = 0; k < p->ntok; k++) {
-                if (nv == want)
-                    return FAIL(p, FX_EPARSE, "*ELEMENT, TYPE=%s: element %ld: expected "
-                                "%d node numbers, got more", t->name, rec[0], t->nn);
+                if (nv == want) {   /* CalculiX reads the nodes it needs, no more */
+                    if (fe__ignored_add(&p->ignored, "node fields after an element's "
+                                        "nodes", p->file, p->lineno, p->ctx))
+                        return fx_ctx_code(p->ctx);
+                    break;
+                }
                 if ((rc = field_long(p, k, nv ? "node number" : "element number",
                                      &rec[nv])))
                     return rc;
@@ -789,7 +850,7 @@ static fx_code kw_elastic(inp *p)
     const char *type;
     fx_code rc = get_param(p, "TYPE", 0, &type);
     if (rc) return rc;
-    if (type && strcasecmp(type, "ISOTROPIC"))
+    if (type && strcasecmp(type, "ISOTROPIC") && strcasecmp(type, "ISO"))
         return FAIL_KW(p, FX_EUNSUP, "*ELASTIC, TYPE=%s: only isotropic elasticity is "
                        "supported", type);
     double v[2];
@@ -845,7 +906,7 @@ static fx_code kw_section(inp *p, int kw)
     if (kw == SEC_SHELL) {
         if ((rc = get_param(p, "OFFSET", 0, &v))) return rc;
         double off;
-        if (v && !(fx_parse_double(v, &off) && off == 0.0))
+        if (v && !(parse_real(v, &off) && off == 0.0))
             return FAIL_KW(p, FX_EUNSUP, "*SHELL SECTION, OFFSET=%s: only mid-surface "
                            "shells (OFFSET=0) are supported", v);
         if (find_param(p, "COMPOSITE") || find_param(p, "NODAL THICKNESS"))
@@ -867,12 +928,12 @@ static fx_code kw_section(inp *p, int kw)
             snprintf(name, sizeof name, "OFFSET%d", k);
             double off;
             if ((rc = get_param(p, name, 0, &v))) return rc;
-            if (v && !(fx_parse_double(v, &off) && off == 0.0))
+            if (v && !(parse_real(v, &off) && off == 0.0))
                 return FAIL_KW(p, FX_EUNSUP, "*%s, %s=%s: beam offsets are not supported",
                                p->kw, name, v);
         }
         if ((rc = get_param(p, "DENSITY", 0, &v))) return rc;
-        if (v && !(fx_parse_double(v, &s.rho) && s.rho >= 0))
+        if (v && !(parse_real(v, &s.rho) && s.rho >= 0))
             return FAIL_KW(p, FX_EPARSE, "*%s, DENSITY=%s: expected a non-negative number",
                            p->kw, v);
     }
@@ -918,10 +979,14 @@ static fx_code kw_boundary(inp *p)
     const char *v;
     fx_code rc = get_param(p, "OP", 0, &v);
     if (rc) return rc;
-    if (v && strcasecmp(v, "MOD"))
-        if (fe__ignored_add(&p->ignored, "OP=NEW of *BOUNDARY (constraints accumulate)",
-                            p->kwfile, p->kwline, p->ctx))
-            return fx_ctx_code(p->ctx);
+    const int step = p->in_step ? (int)p->nsteps : 0;
+    if (v && strcasecmp(v, "MOD")) {
+        if (strcasecmp(v, "NEW"))
+            return FAIL_KW(p, FX_EPARSE, "*BOUNDARY, OP=%s: expected OP=MOD or OP=NEW", v);
+        if (GROW(p, p->resets, p->capresets, p->nresets + 1)) return fx_ctx_code(p->ctx);
+        p->resets[p->nresets++] = (inp_reset){step, p->nbcs};
+    }
+    find_param(p, "AMPLITUDE");    /* a fixed DOF has no time history here */
     int got;
     while ((got = data_line(p)) == 1) {
         p->nids = 0;
@@ -949,13 +1014,22 @@ static fx_code kw_boundary(inp *p)
             if (a < 1 || b < a || b > 6)
                 return FAIL(p, FX_EPARSE, "*BOUNDARY: expected 1 <= first dof <= last dof "
                             "<= 6, got %ld, %ld", a, b);
-            if (val != 0.0)
-                return FAIL(p, FX_EUNSUP, "*BOUNDARY: prescribed non-zero displacement %g "
-                            "is not supported (only fixed DOFs)", val);
+            /* A prescribed value fixes the DOF: modes do not depend on it;
+             * it is a preload for a perturbation step (apply_step). */
+            if (val != 0.0 && step && !p->steps[step - 1].load_line) {
+                inp_step *st = &p->steps[step - 1];
+                st->load_file = p->file;
+                st->load_line = p->lineno;
+                snprintf(st->load, sizeof st->load, "*BOUNDARY value %g", val);
+            } else if (val != 0.0 && !step && !p->md_value_line) {
+                p->md_value_file = p->file;
+                p->md_value_line = p->lineno;
+            }
             for (long c = a; c <= b; c++) mask |= FE_DOF_BIT(c);
         }
+        if (GROW(p, p->bcs, p->capbcs, p->nbcs + p->nids)) return fx_ctx_code(p->ctx);
         for (size_t i = 0; i < p->nids; i++)
-            if (fe_model_add_spc(p->m, p->ids[i], mask, p->ctx)) return fx_ctx_code(p->ctx);
+            p->bcs[p->nbcs++] = (inp_bc){p->ids[i], mask, step};
     }
     return got < 0 ? (fx_code)got : FX_OK;
 }
@@ -1236,9 +1310,250 @@ static fx_code skip_data(inp *p)
     return got < 0 ? (fx_code)got : FX_OK;
 }
 
+/* ---- steps ----------------------------------------------------------------- */
+static const char *const procedures[] = {
+    "STATIC", "FREQUENCY", "BUCKLE", "DYNAMIC", "MODAL DYNAMIC", "STEADY STATE DYNAMICS",
+    "COMPLEX FREQUENCY", "HEAT TRANSFER", "COUPLED TEMPERATURE-DISPLACEMENT",
+    "UNCOUPLED TEMPERATURE-DISPLACEMENT", "VISCO", "GREEN", "SENSITIVITY",
+    "ELECTROMAGNETICS", "CFD", "SUBSTRUCTURE GENERATE", "NO ANALYSIS",
+};
+
+/* Loads: they do not enter K and M, but make a static step a preload. */
+static const char *const loads[] = {
+    "CLOAD", "DLOAD", "DSLOAD", "TEMPERATURE", "CFLUX", "DFLUX", "FILM", "RADIATE",
+};
+
+/* Keywords that would change the model if they were skipped, with why. */
+static const struct { const char *name, *why; int step_data; } refused_kw[] = {
+    {"CYCLIC SYMMETRY MODEL", "cyclic symmetry is not supported (the modes would be "
+     "those of the free sector)", 0},
+    {"SELECT CYCLIC SYMMETRY MODES", "cyclic symmetry is not supported", 0},
+    {"TIE", "tied surfaces are not supported (the parts would be read unconnected)", 0},
+    {"MPC", "nonlinear multi-point constraints are not supported (use *EQUATION, "
+     "*RIGID BODY or couplings)", 0},
+    {"COUPLING", "surface-based couplings are not supported (use *KINEMATIC COUPLING, "
+     "*DISTRIBUTING COUPLING or *RIGID BODY with node sets)", 0},
+    {"GAP", "gap elements are not supported", 0},
+    {"USER ELEMENT", "user elements are not supported", 0},
+    {"USER MATERIAL", "only linear elastic materials are supported", 0},
+    {"HYPERELASTIC", "only linear elastic materials are supported", 0},
+    {"HYPERFOAM", "only linear elastic materials are supported", 0},
+    {"DEFORMATION PLASTICITY", "only linear elastic materials are supported (*ELASTIC)", 0},
+    {"MODEL CHANGE", "removing or adding elements in a step is not supported", 1},
+    {"CHANGE MATERIAL", "changing the model in a step is not supported", 1},
+    {"CHANGE SOLID SECTION", "changing the model in a step is not supported", 1},
+    {"CHANGE PLASTIC", "changing the model in a step is not supported", 1},
+    {"PRE-TENSION SECTION", "pre-tension (a preload) is not supported", 0},
+    {"SUBMODEL", "submodels are not supported", 0},
+    {"EQUATION", "linear equations between DOFs are not supported yet", 0},
+    {"TRANSFORM", "local nodal axes are not supported yet", 0},
+    {"NODAL THICKNESS", "nodal shell thicknesses are not supported yet", 0},
+    {"NORMAL", "given shell normals are not supported", 0},
+    {"FLUID SECTION", "fluid elements are not supported", 0},
+};
+
+/* Keywords that cannot change K and M: output requests, amplitudes,
+ * damping of the dynamics steps, surfaces (used only by refused or inactive
+ * keywords), orientations (used only by materials that are refused). */
+static const char *const harmless[] = {
+    "NODE PRINT", "EL PRINT", "NODE FILE", "EL FILE", "CONTACT PRINT", "CONTACT FILE",
+    "SECTION PRINT", "ENERGY PRINT", "FACE PRINT", "NODE OUTPUT", "ELEMENT OUTPUT", "OUTPUT",
+    "CONTACT OUTPUT", "FILE FORMAT", "AMPLITUDE", "TIME POINTS", "MODAL DAMPING",
+    "SURFACE", "SURFACE INTERACTION", "SURFACE BEHAVIOR", "FRICTION", "ORIENTATION",
+    "DISTRIBUTION", "PHYSICAL CONSTANTS", "VALUES AT INFINITY", "RESTART", "PREPRINT",
+    "SOLVER CONTROL", "CONTROLS", "BASE MOTION", "SELECT EIGENMODES", "DESIGN VARIABLES",
+    "OBJECTIVE", "CONSTRAINT", "DASHPOT", "INITIAL CONDITIONS",
+};
+
+/* Material data that a linear analysis does not use: one warning. */
+static const char *const nonelastic[] = {
+    "PLASTIC", "EXPANSION", "CONDUCTIVITY", "SPECIFIC HEAT", "CREEP", "CYCLIC HARDENING",
+    "DAMPING", "ELECTRICAL CONDUCTIVITY", "MAGNETIC PERMEABILITY", "FLUID CONSTANTS",
+    "DEPVAR",
+};
+
+static int kw_in(const char *kw, const char *const *list, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (same_name(kw, list[i])) return 1;
+    return 0;
+}
+#define KW_IN(kw, list) kw_in((kw), (list), sizeof (list) / sizeof (list)[0])
+
+static void mark_all_used(inp *p)
+{
+    for (int i = 0; i < p->npar; i++) p->par[i].used = 1;
+}
+
+static fx_code kw_step(inp *p)
+{
+    if (p->in_step)
+        return FAIL_KW(p, FX_EPARSE, "*STEP: the step of %s:%ld has no *END STEP",
+                       p->files[p->steps[p->nsteps - 1].file], p->steps[p->nsteps - 1].line);
+    if (GROW(p, p->steps, p->capsteps, p->nsteps + 1)) return fx_ctx_code(p->ctx);
+    inp_step *st = &p->steps[p->nsteps++];
+    memset(st, 0, sizeof *st);
+    st->file = p->kwfile;
+    st->line = p->kwline;
+    const inp_param *nl = find_param(p, "NLGEOM");
+    st->nlgeom = nl && !(nl->value && !strcasecmp(nl->value, "NO"));
+    st->perturbation = find_param(p, "PERTURBATION") != NULL;
+    mark_all_used(p);   /* INC=, AMPLITUDE=...: increments, not the model */
+    p->in_step = 1;
+    return skip_data(p);
+}
+
+static fx_code kw_end_step(inp *p)
+{
+    if (!p->in_step) return FAIL_KW(p, FX_EPARSE, "*END STEP without a *STEP");
+    p->in_step = 0;
+    return skip_data(p);
+}
+
+static fx_code kw_procedure(inp *p)
+{
+    if (!p->in_step) return FAIL_KW(p, FX_EPARSE, "*%s outside a *STEP", p->kw);
+    inp_step *st = &p->steps[p->nsteps - 1];
+    if (st->proc[0])
+        return FAIL_KW(p, FX_EPARSE, "*%s: the step of line %ld already is a *%s", p->kw,
+                       st->line, st->proc);
+    for (size_t i = 0; i < sizeof procedures / sizeof procedures[0]; i++)
+        if (same_name(p->kw, procedures[i])) snprintf(st->proc, sizeof st->proc, "%s",
+                                                      procedures[i]);
+    st->proc_file = p->kwfile;
+    st->proc_line = p->kwline;
+    mark_all_used(p);   /* solver and output choices */
+    return skip_data(p);
+}
+
+static fx_code kw_load(inp *p)
+{
+    if (p->in_step && !p->steps[p->nsteps - 1].load_line) {
+        inp_step *st = &p->steps[p->nsteps - 1];
+        st->load_file = p->kwfile;
+        st->load_line = p->kwline;
+        snprintf(st->load, sizeof st->load, "*%s", p->kw);
+    }
+    mark_all_used(p);
+    return skip_data(p);
+}
+
+/* The step whose boundary conditions apply, refused when its frequencies
+ * would be those of a preloaded state; adds its constraints to the model. */
+static fx_code apply_step(inp *p, const fe_read_opts *opts)
+{
+    const int want = opts ? opts->step : 0;
+    size_t t = 0;   /* 1-based; 0: model data only */
+    if (want < 0 || (size_t)want > p->nsteps)
+        return FX_FAIL_IN(p->ctx, FX_EINVAL, p->files[0], 0, "step %d: the deck has %zu "
+                          "step%s", want, p->nsteps, p->nsteps == 1 ? "" : "s");
+    if (want) t = (size_t)want;
+    for (size_t k = 0; !t && k < p->nsteps; k++)
+        if (!strcmp(p->steps[k].proc, "FREQUENCY")) t = k + 1;
+    if (!t && p->nsteps) t = 1;
+    if (t) {
+        const inp_step *st = &p->steps[t - 1];
+        for (size_t k = 0; k < t; k++)
+            if (p->steps[k].change_line)
+                return FAIL_AT(p, p->steps[k].change_file, p->steps[k].change_line,
+                               FX_EUNSUP, "%s: changing the model in a step is not "
+                               "supported (the step of line %ld applies)", p->steps[k].change,
+                               st->line);
+        for (size_t k = 0; k + 1 < t; k++) {
+            const inp_step *pre = &p->steps[k];
+            if (pre->nlgeom)
+                return FAIL_AT(p, pre->file, pre->line, FX_EUNSUP, "*STEP, NLGEOM: the "
+                               "geometrically nonlinear step before the step of line %ld "
+                               "preloads it; prestressed modes are not supported", st->line);
+            if (st->perturbation && strcmp(pre->proc, "FREQUENCY") &&
+                (pre->load_line || p->md_value_line))
+                return FAIL_AT(p, st->file, st->line, FX_EUNSUP, "*STEP, PERTURBATION: "
+                               "modes about the state loaded by %s (%s:%ld) are not "
+                               "supported (prestress, K + K_sigma)",
+                               pre->load_line ? pre->load : "a *BOUNDARY value",
+                               p->files[pre->load_line ? pre->load_file : p->md_value_file],
+                               pre->load_line ? pre->load_line : p->md_value_line);
+        }
+        if (p->contact_line) {
+            if (strcmp(st->proc, "FREQUENCY") || t > 1)
+                return FAIL_AT(p, p->contact_file, p->contact_line, FX_EUNSUP, "*CONTACT "
+                               "PAIR: contact is not supported (only in a first *FREQUENCY "
+                               "step, where it is inactive)");
+            fx_warn(p->ctx, "%s:%ld: *CONTACT PAIR: inactive in a *FREQUENCY step that no "
+                    "static step precedes (as in CalculiX): the surfaces are not connected",
+                    p->files[p->contact_file], p->contact_line);
+        }
+        fx_info(p->ctx, "%s: boundary conditions of the model data and step %zu (*%s, "
+                "%s:%ld)", p->files[0], t, st->proc[0] ? st->proc : "STEP",
+                p->files[st->file], st->line);
+    } else if (p->contact_line) {
+        return FAIL_AT(p, p->contact_file, p->contact_line, FX_EUNSUP, "*CONTACT PAIR: "
+                       "contact is not supported");
+    }
+    size_t first = 0;
+    for (size_t r = 0; r < p->nresets; r++)
+        if ((size_t)p->resets[r].step <= t) first = p->resets[r].first;
+    for (size_t i = first; i < p->nbcs; i++)
+        if ((size_t)p->bcs[i].step <= t &&
+            fe_model_add_spc(p->m, p->bcs[i].node, p->bcs[i].mask, p->ctx))
+            return fx_ctx_code(p->ctx);
+    return FX_OK;
+}
+
+/* Names of more than one word as the dispatch below spells them, whatever
+ * blanks the deck put in ("*SOLIDSECTION" as CalculiX reads it). */
+static void canonical_keyword(inp *p)
+{
+    static const char *const names[] = {
+        "SOLID SECTION", "SHELL SECTION", "BEAM SECTION", "BEAM GENERAL SECTION",
+        "ROTARY INERTIA", "RIGID BODY", "KINEMATIC COUPLING", "DISTRIBUTING COUPLING",
+        "END STEP", "CONTACT PAIR",
+    };
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (same_name(p->kw, names[i])) snprintf(p->kw, sizeof p->kw, "%s", names[i]);
+}
+
 static fx_code keyword(inp *p)
 {
+    canonical_keyword(p);
     const char *k = p->kw;
+    if (KW_IN(k, nonelastic)) {
+        if (p->cur_mat < 0) return FAIL_KW(p, FX_EPARSE, "*%s outside a *MATERIAL", k);
+        char what[96];
+        snprintf(what, sizeof what, "*%s", k);
+        mark_all_used(p);
+        if (fe__ignored_add(&p->nonelastic, what, p->kwfile, p->kwline, p->ctx))
+            return fx_ctx_code(p->ctx);
+        return skip_data(p);
+    }
+    if (!strcmp(k, "TIE") && find_param(p, "CYCLIC SYMMETRY"))
+        return FAIL_KW(p, FX_EUNSUP, "*TIE, CYCLIC SYMMETRY: cyclic symmetry is not "
+                       "supported (the modes would be those of the free sector)");
+    for (size_t i = 0; i < sizeof refused_kw / sizeof refused_kw[0]; i++) {
+        if (!same_name(k, refused_kw[i].name)) continue;
+        inp_step *st = p->in_step ? &p->steps[p->nsteps - 1] : NULL;
+        if (!refused_kw[i].step_data || !st)
+            return FAIL_KW(p, FX_EUNSUP, "*%s: %s", k, refused_kw[i].why);
+        if (!st->change_line) {   /* refused only if this step applies */
+            st->change_file = p->kwfile;
+            st->change_line = p->kwline;
+            snprintf(st->change, sizeof st->change, "*%s", k);
+        }
+        mark_all_used(p);
+        return skip_data(p);
+    }
+    if (!strcmp(k, "STEP")) return kw_step(p);
+    if (!strcmp(k, "END STEP")) return kw_end_step(p);
+    if (KW_IN(k, procedures)) return kw_procedure(p);
+    if (KW_IN(k, loads)) return kw_load(p);
+    if (!strcmp(k, "CONTACT PAIR")) {   /* active or refused: apply_step */
+        if (!p->contact_line) {
+            p->contact_file = p->kwfile;
+            p->contact_line = p->kwline;
+        }
+        mark_all_used(p);
+        return skip_data(p);
+    }
     if (strcmp(k, "ELASTIC") && strcmp(k, "DENSITY")) p->cur_mat = -1;
     if (!strcmp(k, "NODE")) return kw_node(p);
     if (!strcmp(k, "ELEMENT")) return kw_element(p);
@@ -1263,8 +1578,20 @@ static fx_code keyword(inp *p)
         for (int i = 0; i < p->npar; i++) p->par[i].used = 1;
         return skip_data(p);
     }
-    /* Everything else is listed in the warning, with its data skipped. */
-    for (int i = 0; i < p->npar; i++) p->par[i].used = 1;
+    /* What cannot change K and M is listed in the warning, with its data
+     * skipped; anything else is refused: skipping it might change the model. */
+    if (!KW_IN(k, harmless))
+        return FAIL_KW(p, FX_EUNSUP, "*%s: keyword not read by flexcms (refused: skipping "
+                       "it might change the model)", k);
+    if (!strcmp(k, "INITIAL CONDITIONS")) {
+        const char *type;
+        fx_code rc = get_param(p, "TYPE", 0, &type);
+        if (rc) return rc;
+        if (type && !strcasecmp(type, "STRESS"))
+            return FAIL_KW(p, FX_EUNSUP, "*INITIAL CONDITIONS, TYPE=STRESS: initial stress "
+                           "(prestress, K + K_sigma) is not supported");
+    }
+    mark_all_used(p);
     char what[96];
     snprintf(what, sizeof what, "*%s", k);
     if (fe__ignored_add(&p->ignored, what, p->kwfile, p->kwline, p->ctx))
@@ -1521,6 +1848,7 @@ static fx_code finish(inp *p, const fe_read_opts *opts)
                           opts->dim);
     for (size_t k = 0; k < p->nsecs; k++)
         if ((rc = resolve_section(p, k, dim == 2))) return rc;
+    if ((rc = apply_step(p, opts))) return rc;
     for (size_t i = 0; i < p->nsets; i++) {   /* structural elements only */
         const inp_elset *s = &p->sets[i];
         size_t n = 0;
@@ -1550,7 +1878,7 @@ static void describe_element(const void *user, size_t e, char *buf, size_t size)
 fx_code fe_model_read_inp(const char *path, const fe_read_opts *opts, fe_model **out,
                           fx_ctx *ctx)
 {
-    inp p = {.ctx = ctx, .cur_mat = -1};
+    inp p = {.ctx = ctx, .cur_mat = -1, .opts = opts};
     fx_code rc;
     if ((rc = fe_model_create(&p.m, 3, ctx)) || (rc = fx_idmap_create(&p.ptmap, 64, ctx)) ||
         (rc = push_file(&p, path)))
@@ -1558,6 +1886,13 @@ fx_code fe_model_read_inp(const char *path, const fe_read_opts *opts, fe_model *
     fe_model_set_source(p.m, path);
     int got, nkw = 0;
     while ((got = next_line(&p)) == 1) {
+        if (p.line[0] != '*' && nkw == 0 && !strchr("0123456789+-.", p.line[0])) {
+            /* CalculiX skips text before the first keyword; data there is an error */
+            if ((rc = fe__ignored_add(&p.ignored, "text before the first keyword", p.file,
+                                      p.lineno, ctx)))
+                goto done;
+            continue;
+        }
         if (p.line[0] != '*') {
             rc = FAIL(&p, FX_EPARSE, "expected a keyword line (starting with '*'), got "
                       "\"%.60s\"", p.line);
@@ -1578,6 +1913,8 @@ fx_code fe_model_read_inp(const char *path, const fe_read_opts *opts, fe_model *
     }
     if ((rc = finish(&p, opts))) goto done;
     fe__ignored_warn(&p.ignored, (const char *const *)p.files, ctx);
+    fe__ignored_warn_as(&p.nonelastic, (const char *const *)p.files, "non-elastic material "
+                        "data ignored (linear analysis)", ctx);
     if (p.notes.n) {
         /* Formulation differences matter when comparing with another code. */
         fe__ignored tmp = p.notes;
@@ -1611,5 +1948,9 @@ done:
     free(p.mats);
     fe__ignored_free(&p.ignored);
     fe__ignored_free(&p.notes);
+    fe__ignored_free(&p.nonelastic);
+    free(p.steps);
+    free(p.bcs);
+    free(p.resets);
     return rc;
 }

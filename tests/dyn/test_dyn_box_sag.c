@@ -41,7 +41,7 @@ int main(int argc, char **argv)
     ga.section.kind = FE_SEC_SHELL;
     strcpy(ga.section.name, "wall");
     ga.section.thickness = 0.005;
-    fe_read_opts ro = {3, &ga, 1, 0};
+    fe_read_opts ro = {.dim = 3, .assign = &ga, .nassign = 1};
     fe_model *fm = NULL;
     fe_system *sys = NULL;
     red_cb *cb = NULL;

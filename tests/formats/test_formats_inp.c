@@ -188,9 +188,7 @@ static void test_mixed3d(fx_ctx *ctx)
     for (int i = 0; i < nwarn; i++) {
         if (strstr(warnings[i], "ignored (not supported)")) {
             ign++;
-            EXPECT_STR_CONTAINS(warnings[i], "*STEP (line 106)");
-            EXPECT_STR_CONTAINS(warnings[i], "*FREQUENCY (line 107)");
-            EXPECT_STR_CONTAINS(warnings[i], "*END STEP");
+            EXPECT(!strstr(warnings[i], "*STEP") && !strstr(warnings[i], "*FREQUENCY"));
             EXPECT_STR_CONTAINS(warnings[i], "parameter CONTROLS of *SOLID SECTION");
         }
         if (strstr(warnings[i], "formulation")) {
@@ -235,10 +233,126 @@ static void test_planar(fx_ctx *ctx)
     fx_ctx_clear(ctx);
 }
 
+/* ---- deck semantics ------------------------------------------------------
+ * Steps scope their boundary conditions (CalculiX: they carry over to later
+ * steps until *BOUNDARY, OP=NEW); what CalculiX accepts is read as it reads
+ * it; non-elastic material data is named in one warning. */
+static const char steps_deck[] =
+    "Deck title written before the first keyword\n"          /* 1 */
+    "** comment\n"
+    "*HEADING\n"
+    "title\n"
+    "*NODE, NSET=ALL\n"                                        /* 5 */
+    "1, 0, 0, 0\n"
+    "2, 1.d0, 0, 0,\n"
+    "3, 2D0, 0, , 9\n"                                         /* z empty, 9 ignored */
+    "4, 3., 0, 0\n"
+    "9, 4., 0, 0\n"                                            /* 10 */
+    "*ELEMENT, TYPE=T3D2, ELSET=E\n"
+    "1, 1, 2\n"
+    "2, 2, 3\n"
+    "3, 3, 4\n"
+    "*MATERIAL, NAME=S\n"                                      /* 15 */
+    "*ELASTIC, TYPE=ISO\n"
+    "2.1D11, 0.3\n"
+    "*PLASTIC\n"
+    "200e6, 0\n"
+    "*EXPANSION\n"                                             /* 20 */
+    "1.2e-5\n"
+    "*DENSITY\n"
+    "7800\n"
+    "*SOLIDSECTION, ELSET=E, MATERIAL=S\n"
+    "1e-4\n"                                                   /* 25 */
+    "*NSET, NSET=TIP\n"
+    "4\n"
+    "*RIGID BODY, NSET=TIP, REFNODE=9\n"
+    "*BOUNDARY\n"
+    "1, 1, 3\n"                                                /* 30 */
+    "*STEP\n"
+    "*STATIC\n"
+    "*BOUNDARY\n"
+    "3, 1, 1, 0.01\n"
+    "*CLOAD\n"                                                 /* 35 */
+    "2, 1, 5.\n"
+    "*END STEP\n"
+    "*STEP\n"
+    "*FREQUENCY\n"
+    "4\n"                                                      /* 40 */
+    "*BOUNDARY\n"
+    "2, 2, 3\n"
+    "*END STEP\n"
+    "*STEP\n"
+    "*STATIC\n"                                                /* 45 */
+    "*BOUNDARY, OP=NEW\n"
+    "3, 1, 3\n"
+    "*END STEP\n";
+
+static unsigned spc_of(const fe_model *m, long node)
+{
+    unsigned mask = 0;
+    for (size_t i = 0; i < m->nspc; i++)
+        if (m->spc[i].node == node) mask |= m->spc[i].mask;
+    return mask;
+}
+
+static void test_steps(fx_ctx *ctx)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/steps.inp", tmpdir);
+    FILE *fp = fopen(path, "wb");
+    EXPECT(fp != NULL);
+    if (!fp) return;
+    fputs(steps_deck, fp);
+    fclose(fp);
+    /* step: 0 = the first *FREQUENCY (2); want[] = masks of nodes 1, 2, 3 */
+    static const struct { int step; unsigned want[3]; } cases[] = {
+        {0, {0x07, 0x06, 0x01}},    /* model data + steps 1 and 2 */
+        {1, {0x07, 0x00, 0x01}},    /* model data + step 1 (a prescribed value fixes) */
+        {2, {0x07, 0x06, 0x01}},
+        {3, {0x00, 0x00, 0x07}},    /* OP=NEW drops every earlier one */
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        const fe_read_opts o = {.step = cases[c].step};
+        fe_model *m = NULL;
+        nwarn = 0;
+        EXPECT_OK(ctx, fe_model_read_inp(path, &o, &m, ctx));
+        if (!m) continue;
+        for (long n = 1; n <= 3; n++) EXPECT_EQ_INT(spc_of(m, n), cases[c].want[n - 1]);
+        if (c == 0) {
+            const double *x = fe_model_node_xyz(m, (size_t)fe_model_node_index(m, 3));
+            EXPECT(x && x[0] == 2.0 && x[2] == 0.0);
+            x = fe_model_node_xyz(m, (size_t)fe_model_node_index(m, 2));
+            EXPECT(x && x[0] == 1.0);
+            EXPECT(fe_model_material(m, 0)->E == 2.1e11);
+            EXPECT(section_of(m, 1) && section_of(m, 1)->area == 1e-4);
+            EXPECT(m->nrbe2 == 1 && m->rbe2[0].node == 9);
+            int nonel = 0, ign = 0;
+            for (int i = 0; i < nwarn; i++) {
+                if (strstr(warnings[i], "non-elastic material data ignored")) {
+                    nonel++;
+                    EXPECT_STR_CONTAINS(warnings[i], "*PLASTIC (line 18)");
+                    EXPECT_STR_CONTAINS(warnings[i], "*EXPANSION (line 20)");
+                }
+                if (strstr(warnings[i], "ignored (not supported)")) {
+                    ign++;
+                    EXPECT_STR_CONTAINS(warnings[i], "text before the first keyword (line 1)");
+                    EXPECT_STR_CONTAINS(warnings[i], "fields after z on *NODE lines (line 8)");
+                    EXPECT(!strstr(warnings[i], "CLOAD") && !strstr(warnings[i], "STEP") &&
+                           !strstr(warnings[i], "PLASTIC"));
+                }
+            }
+            EXPECT_EQ_INT(nonel, 1);
+            EXPECT_EQ_INT(ign, 1);
+        }
+        fe_model_destroy(&m);
+    }
+}
+
 /* ---- bad decks ---------------------------------------------------------- */
 #define NODES2 "*NODE\n1, 0, 0, 0\n2, 1, 0, 0\n"
 #define MAT "*MATERIAL, NAME=S\n*ELASTIC\n2e11, 0.3\n*DENSITY\n7800\n"
 #define TRUSS NODES2 "*ELEMENT, TYPE=T3D2, ELSET=E\n1, 1, 2\n"
+#define MODEL TRUSS MAT "*SOLID SECTION, ELSET=E, MATERIAL=S\n1e-4\n"   /* 12 lines */
 
 static const bad_file bad[] = {
     {"empty", "", FX_EPARSE, 1, "empty deck"},
@@ -250,7 +364,6 @@ static const bad_file bad[] = {
     {"nan", "*NODE\n1, nan, 0, 0\n", FX_EPARSE, 2, "expected a finite number, got 'nan'"},
     {"inf", "*NODE\n1, 0, 1e999, 0\n", FX_EPARSE, 2, "field 3 (coordinate)"},
     {"node word", "*NODE\n1, 0, zero, 0\n", FX_EPARSE, 2, "got 'zero'"},
-    {"node fields", "*NODE\n1, 0, 0, 0, 5\n", FX_EPARSE, 2, "expected 'node, x, y, z'"},
     {"node id", "*NODE\n0, 0, 0, 0\n", FX_EPARSE, 2, "is not positive"},
     {"no nodes", "*HEADING\nx\n", FX_EPARSE, 0, "defines no nodes"},
     {"node system", "*NODE, SYSTEM=C\n1, 0, 0, 0\n", FX_EUNSUP, 1, "SYSTEM=C"},
@@ -267,7 +380,6 @@ static const bad_file bad[] = {
     {"short element before keyword",
      NODES2 "*ELEMENT, TYPE=C3D4\n1, 1, 2\n*NODE\n3, 0, 1, 0\n", FX_EPARSE, 5,
      "expected 4 node numbers, got 2"},
-    {"long element", NODES2 "*ELEMENT, TYPE=T3D2\n1, 1, 2, 3\n", FX_EPARSE, 5, "got more"},
     {"repeated node", NODES2 "*ELEMENT, TYPE=T3D2\n1, 1, 1\n", FX_EPARSE, 5,
      "lists node 1 twice"},
     {"negative element", NODES2 "*ELEMENT, TYPE=T3D2\n-1, 1, 2\n", FX_EPARSE, 5,
@@ -297,8 +409,49 @@ static const bad_file bad[] = {
     {"boundary set", NODES2 "*BOUNDARY\nFIXED, 1, 3\n", FX_EPARSE, 5,
      "node set 'FIXED' is not defined"},
     {"boundary dofs", NODES2 "*BOUNDARY\n1, 3, 7\n", FX_EPARSE, 5, "last dof <= 6"},
-    {"boundary value", NODES2 "*BOUNDARY\n1, 1, 1, 0.1\n", FX_EUNSUP, 5,
-     "non-zero displacement"},
+    {"boundary op", NODES2 "*BOUNDARY, OP=ADD\n1, 1\n", FX_EPARSE, 4,
+     "expected OP=MOD or OP=NEW"},
+    {"fortran exponent", "*NODE\n1, 1.d0d, 0, 0\n", FX_EPARSE, 2,
+     "expected a finite number, got '1.d0d'"},
+    {"step unclosed", NODES2 "*STEP\n*STATIC\n*STEP\n", FX_EPARSE, 6,
+     "has no *END STEP"},
+    {"end step alone", NODES2 "*END STEP\n", FX_EPARSE, 4, "*END STEP without a *STEP"},
+    {"procedure outside", NODES2 "*FREQUENCY\n5\n", FX_EPARSE, 4,
+     "*FREQUENCY outside a *STEP"},
+    {"two procedures", NODES2 "*STEP\n*STATIC\n*FREQUENCY\n", FX_EPARSE, 6,
+     "the step of line 4 already is a *STATIC"},
+    {"unknown keyword", NODES2 "*FOO BAR, X=1\n1, 2\n", FX_EUNSUP, 4,
+     "*FOO BAR: keyword not read by flexcms (refused: skipping it might change"},
+    {"tie", NODES2 "*TIE, NAME=T\nA, B\n", FX_EUNSUP, 4, "*TIE: tied surfaces"},
+    {"cyclic tie", NODES2 "*TIE, NAME=T, CYCLIC SYMMETRY\nA, B\n", FX_EUNSUP, 4,
+     "cyclic symmetry is not supported (the modes would be those of the free sector)"},
+    {"cyclic model", NODES2 "*CYCLIC SYMMETRY MODEL, N=12, TIE=T\n0,0,0,0,0,1\n",
+     FX_EUNSUP, 4, "*CYCLIC SYMMETRY MODEL: cyclic symmetry"},
+    {"equation", NODES2 "*EQUATION\n2\n1, 1, 1., 2, 1, -1.\n", FX_EUNSUP, 4, "*EQUATION"},
+    {"transform", NODES2 "*TRANSFORM, NSET=A\n1, 0, 0, 0, 1, 0\n", FX_EUNSUP, 4,
+     "*TRANSFORM"},
+    {"mpc", NODES2 "*MPC\nPLANE, 1, 2\n", FX_EUNSUP, 4, "nonlinear multi-point"},
+    {"surface coupling", NODES2 "*COUPLING, REF NODE=1, SURFACE=S, CONSTRAINT NAME=C\n"
+     "*KINEMATIC\n1, 3\n", FX_EUNSUP, 4, "surface-based couplings"},
+    {"initial stress", NODES2 "*INITIAL CONDITIONS, TYPE=STRESS\n1, 1e6\n", FX_EUNSUP, 4,
+     "TYPE=STRESS: initial stress"},
+    {"plastic outside", NODES2 "*PLASTIC\n200e6, 0\n", FX_EPARSE, 4,
+     "*PLASTIC outside a *MATERIAL"},
+    {"hyperelastic", "*MATERIAL, NAME=R\n*HYPERELASTIC, NEO HOOKE\n1, 2\n", FX_EUNSUP, 2,
+     "only linear elastic materials"},
+    {"model change", MODEL "*STEP\n*FREQUENCY\n*MODEL CHANGE, TYPE=ELEMENT, REMOVE\nE\n"
+     "*END STEP\n", FX_EUNSUP, 15, "*MODEL CHANGE: changing the model in a step"},
+    {"perturbation preload", MODEL "*STEP\n*STATIC\n*CLOAD\n2, 1, 10.\n*END STEP\n"
+     "*STEP, PERTURBATION\n*FREQUENCY\n5\n*END STEP\n", FX_EUNSUP, 18,
+     "modes about the state loaded by *CLOAD ("},
+    {"perturbation displacement", MODEL "*STEP\n*STATIC\n*BOUNDARY\n2, 1, 1, 0.01\n"
+     "*END STEP\n*STEP, PERTURBATION\n*FREQUENCY\n5\n*END STEP\n", FX_EUNSUP, 18,
+     "*BOUNDARY value 0.01"},
+    {"nlgeom preload", MODEL "*STEP, NLGEOM\n*STATIC\n*END STEP\n*STEP\n*FREQUENCY\n"
+     "*END STEP\n", FX_EUNSUP, 13, "*STEP, NLGEOM: the geometrically nonlinear step"},
+    {"contact after static", MODEL "*CONTACT PAIR, INTERACTION=I\nA, B\n*STEP\n*STATIC\n"
+     "*END STEP\n*STEP\n*FREQUENCY\n*END STEP\n", FX_EUNSUP, 13,
+     "*CONTACT PAIR: contact is not supported"},
     {"boundary type", NODES2 "*BOUNDARY\n1, CLAMPED\n", FX_EPARSE, 5, "ENCASTRE, PINNED"},
     {"generate huge", NODES2 "*NSET, NSET=A, GENERATE\n1, 1000000000000, 1\n", FX_EPARSE,
      5, "spans more than 1e8"},
@@ -342,6 +495,24 @@ static const bad_file bad[] = {
      "*DISTRIBUTING COUPLING, ELSET=D\n2, -1\n", FX_EPARSE, 7, "weight -1 is not positive"},
 };
 
+/* Read options that refuse: a step the deck does not have; strict reading
+ * of an element type read with another formulation. */
+static void test_bad_opts(fx_ctx *ctx)
+{
+    static const bad_file step = {"step range", MODEL "*STEP\n*FREQUENCY\n*END STEP\n",
+                                  FX_EINVAL, 0, "step 2: the deck has 1 step"};
+    static const bad_file strict = {"strict", NODES2 "*NODE\n3,0,1,0\n4,0,0,1\n5,1,1,0\n"
+                                    "6,1,0,1\n7,0,1,1\n8,1,1,1\n*ELEMENT, TYPE=C3D8R\n"
+                                    "1, 1, 2, 5, 3, 4, 6, 8, 7\n", FX_EUNSUP, 11,
+                                    "TYPE=C3D8R: read with another formulation here"};
+    char path[400];
+    const fe_read_opts o1 = {.step = 2}, o2 = {.strict = 1};
+    snprintf(path, sizeof path, "%s/bad_step.inp", tmpdir);
+    check_bad_file(&step, path, strlen(step.text), &o1, "deck", ctx);
+    snprintf(path, sizeof path, "%s/bad_strict.inp", tmpdir);
+    check_bad_file(&strict, path, strlen(strict.text), &o2, "deck", ctx);
+}
+
 static void test_bad(fx_ctx *ctx)
 {
     char self[400];
@@ -367,7 +538,9 @@ int main(void)
     if (!fx_test_mkdtemp(tmpdir, sizeof tmpdir, "fx_inp")) return 1;
     test_mixed3d(ctx);
     test_planar(ctx);
+    test_steps(ctx);
     test_bad(ctx);
+    test_bad_opts(ctx);
     fx_ctx_destroy(&ctx);
     if (!fx_test_rmtree(tmpdir)) return 1;
     return fx_test_done("formats_inp");
