@@ -45,6 +45,16 @@ if ccx.found() and gmsh.found() and debian_python.found()
     suite : 'formats', timeout : 300)
 endif
 
+# CalculiX's own test decks (Debian calculix-ccx-test) whose first step is a
+# *FREQUENCY: each matches ccx's frequencies or is refused, none differs.
+if debian_python.found()
+  test('ccx_corpus', debian_python,
+    args : [files('py/ccx_corpus.py'), flexcms_exe,
+            '/usr/share/doc/calculix-ccx-test/examples/test',
+            meson.current_build_dir() / 'ccx_corpus', '--min-match', '3'],
+    suite : 'formats', timeout : 300)
+endif
+
 # The fuzz targets (tests/fuzz) replayed on the seed corpus and on the
 # inputs of crashes found and fixed; tests/fuzz/run.sh does the fuzzing.
 fuzz_dir = meson.current_source_dir() / '..' / 'fuzz'
