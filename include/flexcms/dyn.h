@@ -142,7 +142,6 @@ FX_NODISCARD fx_code dyn_joint_axis2(dyn_model *m, size_t joint, const double ax
  * (default 0), e.g. a DH theta0. */
 FX_NODISCARD fx_code dyn_joint_posed(dyn_model *m, size_t joint, double q_posed,
                                      fx_ctx *ctx);
-size_t dyn_model_njoints(const dyn_model *m);
 const char *dyn_joint_name(const dyn_model *m, size_t joint);
 
 /* Drivers.  Expressions are libmatheval syntax.  Prescribed motion is a
@@ -180,10 +179,8 @@ FX_NODISCARD fx_code dyn_body_initial_velocity(dyn_model *m, size_t body, const 
 FX_NODISCARD fx_code dyn_add_point_mass(dyn_model *m, size_t point, double mass, fx_ctx *ctx);
 
 void dyn_set_gravity(dyn_model *m, const double g[3]);
-/* A force at a point, components in the global frame, expressions of t. */
-FX_NODISCARD fx_code dyn_add_point_force(dyn_model *m, size_t point, const char *fx,
-                                         const char *fy, const char *where, fx_ctx *ctx);
-/* Spatial: with a z component too (fz NULL: none). */
+/* A force at a point, components in the global frame, expressions of t
+ * (fz: spatial only; NULL: none). */
 FX_NODISCARD fx_code dyn_add_point_force3(dyn_model *m, size_t point, const char *fx,
                                           const char *fy, const char *fz, const char *where,
                                           fx_ctx *ctx);
@@ -266,7 +263,6 @@ FX_NODISCARD fx_code dyn_sim_restart(dyn_sim *s, const double *q, fx_ctx *ctx);
  * body that did not converge. */
 FX_NODISCARD fx_code dyn_sim_step(dyn_sim *s, double t_stop, fx_ctx *ctx);
 double dyn_sim_time(const dyn_sim *s);
-double dyn_sim_last_step(const dyn_sim *s);
 size_t dyn_sim_nq(const dyn_sim *s);
 const double *dyn_sim_q(const dyn_sim *s);
 const double *dyn_sim_qd(const dyn_sim *s);

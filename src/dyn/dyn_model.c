@@ -145,7 +145,6 @@ int dyn_gauge_find(const dyn_model *m, const char *name, size_t *gauge)
 
 size_t dyn_model_nbodies(const dyn_model *m) { return m->nbodies; }
 const char *dyn_body_name(const dyn_model *m, size_t b) { return m->bodies[b].name; }
-size_t dyn_model_njoints(const dyn_model *m) { return m->njoints; }
 const char *dyn_joint_name(const dyn_model *m, size_t j) { return m->joints[j].name; }
 size_t dyn_body_nelastic(const dyn_model *m, size_t b) { return m->bodies[b].nf; }
 size_t dyn_body_offset(const dyn_model *m, size_t b) { return m->bodies[b].off; }
@@ -417,7 +416,7 @@ done:
     return rc ? rc : fx_ctx_code(ctx);
 }
 
-/* Rayleigh coefficients from two ratios at two frequencies (DESIGN.md 6). */
+/* Rayleigh coefficients from two ratios at two frequencies (docs/theory.md 5). */
 static void two_ratio_rayleigh(const double z[2], const double f[2], double *a, double *b)
 {
     const double w1 = 2 * M_PI * f[0], w2 = 2 * M_PI * f[1], d = w2 * w2 - w1 * w1;
@@ -898,12 +897,6 @@ fx_code dyn_body_initial_velocity(dyn_model *m, size_t body, const double v[3],
 void dyn_set_gravity(dyn_model *m, const double g[3])
 {
     memcpy(m->gravity, g, sizeof m->gravity);
-}
-
-fx_code dyn_add_point_force(dyn_model *m, size_t point, const char *fx, const char *fy,
-                            const char *where, fx_ctx *ctx)
-{
-    return dyn_add_point_force3(m, point, fx, fy, NULL, where, ctx);
 }
 
 fx_code dyn_add_point_force3(dyn_model *m, size_t point, const char *fx, const char *fy,

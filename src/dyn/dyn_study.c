@@ -471,7 +471,9 @@ static fx_code read_bodies(rd *r, struct fy_node *root)
     return FX_OK;
 }
 
-void dyn__dh_transform(const double row[4], double theta, double T[16])
+/* The homogeneous transform (4 x 4, column-major) of one DH row at angle
+ * theta. */
+static void dh_transform(const double row[4], double theta, double T[16])
 {
     const double a = row[0], al = row[1], d = row[2];
     const double ct = cos(theta), st = sin(theta), ca = cos(al), sa = sin(al);
@@ -498,7 +500,7 @@ static void arm_frame(const dyn__arm *a, size_t k, const double *th, double T[16
     static const double I4[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     memcpy(T, I4, sizeof I4);
     for (size_t i = 0; i <= k; i++) {
-        dyn__dh_transform(a->dh[i], th[i], Ti);
+        dh_transform(a->dh[i], th[i], Ti);
         mat4_mul(T, Ti, P);
         memcpy(T, P, sizeof P);
     }

@@ -33,10 +33,8 @@ typedef struct dyn__arm {
     size_t joint[DYN__ARM_MAX], body[DYN__ARM_MAX];
 } dyn__arm;
 
-/* The homogeneous transform (4 x 4, column-major) of one DH row at angle
- * theta, and the position of the point x (link k's body coordinates,
- * k 0-based) in the rigid arm at the joint angles th[0..k]. */
-void dyn__dh_transform(const double row[4], double theta, double T[16]);
+/* The position of the point x (link k's body coordinates, k 0-based) in the
+ * rigid arm at the joint angles th[0..k]. */
 void dyn__arm_point(const dyn__arm *a, size_t k, const double *th, const double x[3],
                     double out[3]);
 
