@@ -33,7 +33,7 @@ struct dyn_sim {
     dyn__aux x;
     dyn_opts o;
     size_t nq, nc, n;
-    double t, h, hlast, hcur;
+    double t, h, hcur;
     double am, af, gam, bet;
     /* committed state and the trial of the current step */
     double *q, *v, *a, *qdd, *lam;
@@ -112,7 +112,6 @@ void dyn_sim_destroy(dyn_sim **ps)
 double dyn_sim_time(const dyn_sim *s) { return s->t; }
 const dyn_model *dyn__sim_model(const dyn_sim *s) { return s->m; }
 const dyn__aux *dyn__sim_aux(const dyn_sim *s) { return &s->x; }
-double dyn_sim_last_step(const dyn_sim *s) { return s->hlast; }
 size_t dyn_sim_nq(const dyn_sim *s) { return s->nq; }
 const double *dyn_sim_q(const dyn_sim *s) { return s->q; }
 const double *dyn_sim_qd(const dyn_sim *s) { return s->v; }
@@ -243,6 +242,11 @@ static fx_code assemble_initial(dyn_sim *s, fx_ctx *ctx)
         if (lsq_minnorm(nr, nq, A, r, dx, ctx)) goto done;
         for (size_t i = 0; i < nq; i++) s->q[i] += dx[i];
     }
+    /* Springs whose free length is the assembled one take it now, before
+     * the accelerations (once: a restart keeps the first assembly's). */
+    for (size_t si = 0; si < m->nsprings; si++)
+        if (s->L0[si] < 0) s->L0[si] = dyn__point_distance(m, m->springs[si].pa,
+                                                           m->springs[si].pb, s->q);
     /* Velocities: Phiq v = -Phit, imposed joint rates, by the minimum-norm
      * correction of the given body velocities v0 (spatial: p' = G'w / 2). */
     double *v0 = s->qt;
@@ -402,11 +406,6 @@ fx_code dyn_sim_create(dyn_sim **out, const dyn_model *m, const dyn_opts *o, fx_
     }
     update_scales(s);
     joints_accept(s);
-    /* Springs with L0 < 0 take their assembled length. */
-    for (size_t si = 0; si < m->nsprings; si++) {
-        const dyn__spring *sp = &m->springs[si];
-        if (sp->L0 < 0) s->L0[si] = dyn__point_distance(m, sp->pa, sp->pb, s->q);
-    }
     if (s->o.conserve) {
         const size_t n2 = s->n + 6;
         if (conserve_check(s, ctx) ||
@@ -823,7 +822,6 @@ static int commit(dyn_sim *s, double h)
     memcpy(s->qdd, s->qddt, nq * sizeof *s->qdd);
     memcpy(s->lam, s->lamt, s->nc * sizeof *s->lam);
     s->t += h;
-    s->hlast = h;
     s->st.steps++;
     const int bad = s->o.conserve && conserve_project(s, 0);
     update_scales(s);

@@ -6,6 +6,7 @@
  * - energy of an undamped four-bar swinging under gravity, rho_inf = 1;
  * - a prescribed crank speed (rpm expression) gives the closed-form rocker
  *   angle; a slider-crank through a prismatic joint;
+ * - a mass on a spring of assembled free length: x0 + (v0 / w) sin(w t);
  * - a failed step leaves the state unchanged and names time and joint. */
 #include <math.h>
 #include <stdlib.h>
@@ -246,6 +247,50 @@ static void test_bad_input(void)
     dyn_model_destroy(&m);
 }
 
+/* A free planar mass (m, J) on a spring to the ground, its free length
+ * omitted (the assembled one), pushed along it at v0: x = x0 + (v0 / w)
+ * sin(w t), w = sqrt(k / m), from the very first step (the initial
+ * accelerations are those at the free length: zero). */
+static void test_spring_assembled_length(void)
+{
+    const double mass = 2.0, k = 100.0, x0 = 1.0, v0 = 0.05, w = sqrt(k / mass);
+    dyn_model *m = NULL;
+    size_t b, pg, pb;
+    EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
+    if (!m) return;
+    const dyn_rigid r = {mass, {0, 0, 0}, 0.1, {0}};
+    const dyn_pose pose = {{x0, 0, 0}, 0, {0}};
+    const double z[3] = {0, 0, 0}, vel[3] = {v0, 0, 0};
+    EXPECT_OK(ctx, dyn_add_rigid(m, "mass", &r, &pose, &b, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "anchor", z, &pg, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, b, "hook", z, &pb, ctx));
+    EXPECT_OK(ctx, dyn_add_spring(m, "spring", pg, pb, k, 0.0, -1.0, ctx));
+    EXPECT_OK(ctx, dyn_body_initial_velocity(m, b, vel, z, ctx));
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1e-3;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    double err = 0.0, derr = 0.0;
+    dyn_energy e0, e;
+    if (s) dyn_sim_energy(s, &e0);
+    for (int i = 1; s && i <= 100 && dyn_test_advance(s, 0.01 * i, ctx); i++) {
+        const double t = dyn_sim_time(s), *q = dyn_sim_q(s);
+        err = fmax(err, fabs(q[0] - (x0 + v0 / w * sin(w * t))) + fabs(q[1]) + fabs(q[2]));
+        dyn_sim_energy(s, &e);
+        derr = fmax(derr, fabs(e.total - e0.total));
+    }
+    fprintf(stderr, "mass on a spring of assembled length, 1 s at h = 1e-3: max |x - x0 - "
+            "(v0/w) sin wt| %.3g m (amplitude %.3g), energy drift %.3g of %.3g J\n", err,
+            v0 / w, derr, e0.total);
+    /* generalized-alpha's phase error (w h)^2 / 12 per radian: 2e-7 m */
+    EXPECT(s && err < 1e-6);
+    EXPECT_NEAR(e0.total, 0.5 * mass * v0 * v0, 1e-15, 1e-12);
+    EXPECT(derr < 1e-4 * e0.total);
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
 int main(void)
 {
     ctx = fx_ctx_create();
@@ -254,6 +299,7 @@ int main(void)
     test_pendulum();
     test_energy_rigid();
     test_prescribed_and_slider();
+    test_spring_assembled_length();
     test_failed_step();
     test_bad_input();
     fx_ctx_destroy(&ctx);
