@@ -120,6 +120,34 @@ static double dot(const double *x, const double *y, size_t n)
 
 static double norm2(const double *x, size_t n) { return sqrt(dot(x, x, n)); }
 
+/* Symmetric products A' B (n x n, inner dimension k) by column blocks of
+ * this width: only the blocks on and above the diagonal are multiplied
+ * (about half the flops of one gemm), then mirrored. */
+enum { SYM_BLOCK = 256 };
+
+/* C(0:j0+w, j0:j0+w) = A(:, 0:j0+w)' Bj, Bj the columns j0.. of B. */
+static void sym_block(size_t k, const double *A, size_t lda, const double *Bj, size_t ldb,
+                      size_t j0, size_t w, double *C, size_t ldc)
+{
+    fx_dense_gemm(1, 0, j0 + w, w, k, 1.0, A, lda, Bj, ldb, 0.0, C + j0 * ldc, ldc);
+}
+
+static void mirror_upper(double *C, size_t n, size_t ldc)
+{
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = j + 1; i < n; i++) C[i + j * ldc] = C[j + i * ldc];
+}
+
+/* C = A' B when the result is symmetric. */
+static void gemm_symmetric(size_t n, size_t k, const double *A, size_t lda, const double *B,
+                           size_t ldb, double *C, size_t ldc)
+{
+    for (size_t j0 = 0; j0 < n; j0 += SYM_BLOCK)
+        sym_block(k, A, lda, B + j0 * ldb, ldb, j0, n - j0 < SYM_BLOCK ? n - j0 : SYM_BLOCK,
+                  C, ldc);
+    mirror_upper(C, n, ldc);
+}
+
 /* out = T' Y (n x ncol, leading dimension ldo) for ncol fields Y over the
  * equations (leading dimension ldy). */
 static fx_code apply_Tt(const red_cb *cb, const double *Y, size_t ldy, size_t ncol,
@@ -197,7 +225,8 @@ static fx_code project(red_cb *cb, const cholmod_sparse *K, const cholmod_sparse
         (rc = fx_sparse_to_dense(Kbb_s, &Kbb, ctx)) ||
         (rc = fx_sparse_to_dense(Mbb_s, &Mbb, ctx)))
         goto done;
-    W = fx_malloc(ctx, ni * nb, sizeof *W);
+    const size_t wmax = nb < SYM_BLOCK ? nb : SYM_BLOCK;
+    W = fx_malloc(ctx, ni * wmax, sizeof *W);
     G = fx_malloc(ctx, nb * nb, sizeof *G);
     Mbe = fx_calloc(ctx, nb * (nm ? nm : 1), sizeof *Mbe);
     if (!W || !G || !Mbe) {
@@ -207,19 +236,24 @@ static fx_code project(red_cb *cb, const cholmod_sparse *K, const cholmod_sparse
     /* Kbb_hat = K_bb + K_bi Psi */
     if ((rc = fx_sparse_mult(Kib, 1, 1.0, cb->Psi, ni, 1.0, Kbb, nb, nb, ctx))) goto done;
     symmetrize(Kbb, nb);
-    /* W = M_ii Psi; Mbb_hat = M_bb + M_bi Psi + Psi' M_ib + Psi' W */
-    if ((rc = fx_sparse_mult(Mii, 0, 1.0, cb->Psi, ni, 0.0, W, ni, nb, ctx)) ||
-        (rc = fx_sparse_mult(Mib, 1, 1.0, cb->Psi, ni, 0.0, G, nb, nb, ctx)))
-        goto done;
+    /* Mbb_hat = M_bb + M_bi Psi + Psi' M_ib + Psi' M_ii Psi and
+     * Mbe = (M_bi + Psi' M_ii) Phi = M_ib' Phi + W' Phi, W = M_ii Psi taken
+     * by column blocks (ni x SYM_BLOCK, not ni x nb). */
+    if ((rc = fx_sparse_mult(Mib, 1, 1.0, cb->Psi, ni, 0.0, G, nb, nb, ctx))) goto done;
     for (size_t j = 0; j < nb; j++)
         for (size_t i = 0; i < nb; i++) Mbb[i + j * nb] += G[i + j * nb] + G[j + i * nb];
-    fx_dense_gemm(1, 0, nb, nb, ni, 1.0, cb->Psi, ni, W, ni, 1.0, Mbb, nb);
     symmetrize(Mbb, nb);
-    /* Mbe = (M_bi + Psi' M_ii) Phi = M_ib' Phi + W' Phi */
-    if (nm) {
-        if ((rc = fx_sparse_mult(Mib, 1, 1.0, cb->Phi, ni, 0.0, Mbe, nb, nm, ctx))) goto done;
-        fx_dense_gemm(1, 0, nb, nm, ni, 1.0, W, ni, cb->Phi, ni, 1.0, Mbe, nb);
+    if (nm && (rc = fx_sparse_mult(Mib, 1, 1.0, cb->Phi, ni, 0.0, Mbe, nb, nm, ctx)))
+        goto done;
+    for (size_t j0 = 0; j0 < nb; j0 += SYM_BLOCK) {
+        const size_t w = nb - j0 < SYM_BLOCK ? nb - j0 : SYM_BLOCK;
+        if ((rc = fx_sparse_mult(Mii, 0, 1.0, cb->Psi + j0 * ni, ni, 0.0, W, ni, w, ctx)))
+            goto done;
+        sym_block(ni, cb->Psi, ni, W, ni, j0, w, G, nb);       /* Psi' M_ii Psi */
+        if (nm) fx_dense_gemm(1, 0, w, nm, ni, 1.0, W, ni, cb->Phi, ni, 1.0, Mbe + j0, nb);
     }
+    mirror_upper(G, nb, nb);
+    for (size_t k = 0; k < nb * nb; k++) Mbb[k] += G[k];
     for (size_t j = 0; j < nb; j++)
         for (size_t i = 0; i < nb; i++) {
             b->K[i + j * n] = Kbb[i + j * nb];
@@ -359,6 +393,7 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
     double *Rb = fx_malloc(ctx, nb * 6, sizeof *Rb);
     double *KRb = fx_malloc(ctx, nb * 6, sizeof *KRb);
     double *MRb = fx_malloc(ctx, nb * 6, sizeof *MRb);
+    double *Ei = NULL;                                     /* R_i - Psi R_b */
     fx_code rc = fx_ctx_code(ctx);
     if (rc) goto done;
     double size = 0;
@@ -423,19 +458,25 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
         goto timed;
     }
     /* The constraint modes reproduce rigid motion: R_i = Psi R_b. */
+    for (int a = 0; a < 6; a++) {
+        double *rb = Rb + (size_t)a * nb;
+        for (size_t k = 0; k < nb; k++) rb[k] = R[cb->beq[k] + (size_t)a * n];
+    }
+    Ei = fx_malloc(ctx, ni * 6, sizeof *Ei);
+    if (!Ei) {
+        rc = fx_ctx_code(ctx);
+        goto done;
+    }
+    for (int a = 0; a < 6; a++)
+        for (size_t q = 0; q < ni; q++) Ei[q + (size_t)a * ni] = R[cb->ieq[q] + (size_t)a * n];
+    fx_dense_gemm(0, 0, ni, 6, nb, -1.0, cb->Psi, ni, Rb, nb, 1.0, Ei, ni);
     double repro = 0;
     int worst = 0;
     for (int a = 0; a < 6; a++) {
         if (!used[a]) continue;
-        const double *r = R + (size_t)a * n;
-        double e2 = 0;
-        for (size_t q = 0; q < ni; q++) {
-            double s = r[cb->ieq[q]];
-            for (size_t k = 0; k < nb; k++) s -= cb->Psi[q + k * ni] * r[cb->beq[k]];
-            e2 += s * s;
-        }
-        if (sqrt(e2) / norm2(r, n) > repro) {
-            repro = sqrt(e2) / norm2(r, n);
+        const double e = norm2(Ei + (size_t)a * ni, ni) / norm2(R + (size_t)a * n, n);
+        if (e > repro) {
+            repro = e;
             worst = a;
         }
     }
@@ -452,29 +493,23 @@ static fx_code invariants(red_cb *cb, const cholmod_sparse *K, const cholmod_spa
                      motion[worst], repro, REPRO_TOL);
         goto done;
     }
-    /* Interface rigid vectors, unit length, and K_cb, M_cb applied to them. */
-    for (int a = 0; a < 6; a++) {
-        double *rb = Rb + (size_t)a * nb;
-        for (size_t k = 0; k < nb; k++) rb[k] = R[cb->beq[k] + (size_t)a * n];
-    }
-    for (int a = 0; a < 6; a++)
-        for (size_t i = 0; i < nb; i++) {
-            double ks = 0, ms = 0;
-            for (size_t k = 0; k < nb; k++) {
-                ks += b->K[i + k * nr] * Rb[k + (size_t)a * nb];
-                ms += b->M[i + k * nr] * Rb[k + (size_t)a * nb];
-            }
-            KRb[i + (size_t)a * nb] = ks;
-            MRb[i + (size_t)a * nb] = ms;
-        }
+    /* K_cb and M_cb applied to the interface rigid vectors. */
+    fx_dense_gemm(0, 0, nb, 6, nb, 1.0, b->K, nr, Rb, nb, 0.0, KRb, nb);
+    fx_dense_gemm(0, 0, nb, 6, nb, 1.0, b->M, nr, Rb, nb, 0.0, MRb, nb);
     /* Scaled by the unreduced interface block: K_cb's own is ~0 for a
      * statically determinate interface. */
+    cholmod_sparse *Kbb = NULL;
+    if ((rc = fx_sparse_submatrix(K, cb->beq, (fx_idx)nb, cb->beq, (fx_idx)nb, &Kbb, ctx)))
+        goto done;
     double kf = 0;
-    for (size_t j = 0; j < nb; j++)
-        for (size_t i = 0; i < nb; i++) {
-            const double v = fx_sparse_get(K, cb->beq[i], cb->beq[j]);
-            kf += v * v;
-        }
+    {
+        const fx_idx *Kp = Kbb->p, *Ki = Kbb->i;
+        const double *Kx = Kbb->x;
+        for (size_t j = 0; j < nb; j++)
+            for (fx_idx p = Kp[j]; p < Kp[j + 1]; p++)
+                kf += (Kbb->stype && (size_t)Ki[p] != j ? 2 : 1) * Kx[p] * Kx[p];
+    }
+    fx_sparse_free(&Kbb, ctx);
     kf = sqrt(kf);
     double res = 0;
     for (int a = 0; a < 6; a++) {
@@ -523,6 +558,90 @@ done:
     free(Rb);
     free(KRb);
     free(MRb);
+    free(Ei);
+    return rc;
+}
+
+/* Rows of T (the identity on the interface, [Psi Phi] inside) at the
+ * equations eq[0..ne), into Tr (ne x n, leading dimension ne). */
+static void gather_T(const red_cb *cb, const fx_idx *eq, size_t ne, double *Tr)
+{
+    const size_t nb = cb->nb, ni = cb->ni, n = nb + cb->nm;
+    for (size_t c = 0; c < n; c++) {
+        const double *col = c < nb ? cb->Psi + c * ni : cb->Phi + (c - nb) * ni;
+        double *out = Tr + c * ne;
+        for (size_t r = 0; r < ne; r++) {
+            const fx_idx p = cb->pos[eq[r]];
+            out[r] = p >= 0 ? (double)((size_t)p == c) : col[-1 - p];
+        }
+    }
+}
+
+/* The equations where G has a row (rows) and a column (cols) entry. */
+static fx_code support(const cholmod_sparse *G, fx_idx **rows, size_t *nr, fx_idx **cols,
+                       size_t *nc, fx_ctx *ctx)
+{
+    const size_t N = G->nrow;
+    const fx_idx *Gp = G->p, *Gi = G->i;
+    char *mark = fx_calloc(ctx, N, 1);
+    *rows = fx_malloc(ctx, N, sizeof **rows);
+    *cols = fx_malloc(ctx, N, sizeof **cols);
+    if (!mark || !*rows || !*cols) {
+        free(mark);
+        return fx_ctx_code(ctx);
+    }
+    *nc = 0;
+    for (size_t j = 0; j < N; j++) {
+        if (Gp[j + 1] > Gp[j]) (*cols)[(*nc)++] = (fx_idx)j;
+        for (fx_idx p = Gp[j]; p < Gp[j + 1]; p++) mark[Gi[p]] = 1;
+    }
+    *nr = 0;
+    for (size_t k = 0; k < N; k++)
+        if (mark[k]) (*rows)[(*nr)++] = (fx_idx)k;
+    free(mark);
+    return FX_OK;
+}
+
+/* S_ac = T' G T over the support of G only: a shell's or solid's G_ac has
+ * rows at the DOFs that move component a (a third or a sixth of them), so
+ * the gathered rows of T make the products that much smaller than with T
+ * over all equations, and a symmetric S_aa needs only its triangle. */
+static fx_code field_pair(const red_cb *cb, const cholmod_sparse *G, int symmetric,
+                          double *S, fx_ctx *ctx)
+{
+    const size_t n = cb->nb + cb->nm;
+    fx_idx *rows = NULL, *cols = NULL;
+    size_t nr = 0, nc = 0;
+    double *Tr = NULL, *Tc = NULL, *W = NULL;
+    cholmod_sparse *Gs = NULL;
+    fx_code rc = support(G, &rows, &nr, &cols, &nc, ctx);
+    if (rc) goto done;
+    if (nr == 0 || nc == 0) {
+        memset(S, 0, n * n * sizeof *S);
+        goto done;
+    }
+    symmetric = symmetric && nr == nc && !memcmp(rows, cols, nr * sizeof *rows);
+    Tr = fx_malloc(ctx, nr * n, sizeof *Tr);
+    Tc = symmetric ? Tr : fx_malloc(ctx, nc * n, sizeof *Tc);
+    W = fx_malloc(ctx, nr * n, sizeof *W);
+    if (!Tr || !Tc || !W) {
+        rc = fx_ctx_code(ctx);
+        goto done;
+    }
+    gather_T(cb, rows, nr, Tr);
+    if (!symmetric) gather_T(cb, cols, nc, Tc);
+    if ((rc = fx_sparse_submatrix(G, rows, (fx_idx)nr, cols, (fx_idx)nc, &Gs, ctx)) ||
+        (rc = fx_sparse_mult(Gs, 0, 1.0, Tc, nc, 0.0, W, nr, n, ctx)))
+        goto done;
+    if (symmetric) gemm_symmetric(n, nr, Tr, nr, W, nr, S, n);
+    else fx_dense_gemm(1, 0, n, n, nr, 1.0, Tr, nr, W, nr, 0.0, S, n);
+done:
+    fx_sparse_free(&Gs, ctx);
+    if (Tc != Tr) free(Tc);
+    free(Tr);
+    free(W);
+    free(rows);
+    free(cols);
     return rc;
 }
 
@@ -539,17 +658,12 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
     }
     const double t0 = fx_wtime();
     const int na = b->dim == 2 ? 2 : 3;
-    /* S_ab = T' (G_ab T) with T formed densely (N x n: as large as [Psi Phi],
-     * and one sparse product per pair instead of four blocks of G). */
     double *xg = fx_malloc(ctx, 2 * N * (size_t)na, sizeof *xg), *t = fx_malloc(ctx, N, sizeof *t);
-    double *Gt = fx_malloc(ctx, N, sizeof *Gt), *I = fx_calloc(ctx, n * n, sizeof *I);
-    double *T = fx_malloc(ctx, N * n, sizeof *T), *W = fx_malloc(ctx, N * n, sizeof *W);
+    double *Gt = fx_malloc(ctx, N, sizeof *Gt);
     double *S = fx_malloc(ctx, n * n, sizeof *S), *sx = fx_malloc(ctx, 2 * n, sizeof *sx);
     fx_code rc = fx_ctx_code(ctx);
     cholmod_sparse *Gs[3] = {NULL, NULL, NULL};
     if (rc) goto done;
-    for (size_t k = 0; k < n; k++) I[k + k * n] = 1;
-    if ((rc = red_cb_expand(cb, I, n, n, T, N, ctx))) goto done;
     for (int a = 0; a < na && !rc; a++) {
         /* G_aa .. G_a,na-1 in one pass over the elements */
         int ab[6];
@@ -583,8 +697,7 @@ static fx_code field_mass(red_cb *cb, fx_ctx *ctx)
                     goto done;
                 }
             }
-            if ((rc = fx_sparse_mult(G, 0, 1.0, T, N, 0.0, W, N, n, ctx))) goto done;
-            fx_dense_gemm(1, 0, n, n, N, 1.0, T, N, W, N, 0.0, S, n);
+            if ((rc = field_pair(cb, G, a == c, S, ctx))) goto done;
             double *Sab = b->S + (size_t)(a + 3 * c) * n * n, *Sba = b->S + (size_t)(c + 3 * a) * n * n;
             for (size_t j = 0; j < n; j++)
                 for (size_t i = 0; i < n; i++) {
@@ -608,9 +721,6 @@ done:
     free(xg);
     free(t);
     free(Gt);
-    free(I);
-    free(T);
-    free(W);
     free(S);
     free(sx);
     fx_timing_add(ctx, "field mass", fx_wtime() - t0);

@@ -8,6 +8,7 @@ red_unit_tests = {
   'red_shell' : files('test_red_shell.c'),
   'red_modes' : files('test_red_modes.c'),
   'red_rbe3' : files('test_red_rbe3.c'),
+  'red_field' : files('test_red_field.c'),
 }
 foreach name, src : red_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
