@@ -17,6 +17,8 @@ test('cli_basics', sh, args : [files('e2e/cli_basics.sh'), flexcms_exe, data_dir
   suite : 'e2e')
 test('compare_pairing', sh, args : [files('e2e/compare_pairing.sh'), flexcms_exe],
   suite : 'e2e')
+test('model_sources', sh, args : [files('e2e/model_sources.sh'), flexcms_exe,
+  meson.current_source_dir() / 'reduce' / 'data' / 'beam_free.inp'], suite : 'e2e')
 test('reduce_ring', sh, args : [files('e2e/reduce_ring.sh'), flexcms_exe,
   meson.current_source_dir() / 'reduce' / 'data' / 'bar_rbe3.inp'], suite : 'e2e')
 

@@ -10,7 +10,8 @@
 #include "flexcms/dense.h"
 #include "flexcms/eig.h"
 #include "flexcms/io.h"
-#include "red_cli.h"
+#include "cli_model.h"
+#include "flexcms/reduce.h"
 #include "run.h"
 
 static const char help[] =
@@ -28,6 +29,8 @@ static const char help[] =
     "Hz, reduced Hz, relative error, MAC and the reduced mode paired, marked *\n"
     "when its number differs and ! when the MAC is below 0.9.  By Rayleigh-Ritz\n"
     "the k-th reduced frequency is at or above the k-th full one.\n"
+    "\n"
+    CLI_MODEL_HELP
     "\n"
     "Options:\n"
     "  -i, --interface SPEC   interface DOFs (repeatable; see flexcms reduce)\n"
@@ -210,81 +213,70 @@ static fx_code sweep_plot(const char *path, const cmp_state *s, const size_t *sw
 int cmd_compare(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"interface", required_argument, NULL, 'i'}, {"modes", required_argument, NULL, 'n'},
-        {"fmax", required_argument, NULL, 'f'},      {"fix", required_argument, NULL, 'x'},
-        {"compare", required_argument, NULL, 'k'},   {"sweep", required_argument, NULL, 's'},
-        {"plot", required_argument, NULL, 'p'},      {"joint", required_argument, NULL, 'j'},
-        RED_CLI_READ_OPTIONS,
-        {"geometry", required_argument, NULL, 'g'},  CLI_COMMON_OPTIONS,
-        {NULL, 0, NULL, 0}};
+        CLI_OPT_INTERFACE, CLI_OPT_COUNT("modes"), CLI_OPT_JOINT, CLI_OPT_READ,
+        {"fix", required_argument, NULL, 'x'},       {"compare", required_argument, NULL, 'k'},
+        {"sweep", required_argument, NULL, 's'},     {"plot", required_argument, NULL, 'p'},
+        CLI_COMMON_OPTIONS,                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
-    red_cli_read rd = {0};
-    int help_shown = 0, c;
-    const char *spec[MAXSPEC], *fix[MAXSPEC], *joints[MAXSPEC], *plot = NULL, *geometry = NULL;
-    size_t nspec = 0, nfix = 0, njoints = 0, sweep[MAXSWEEP], nsweep = 0;
-    long nmodes = -1, kcmp = 0;
-    double fmax_hz = 0;
+    cli_model mo;
+    cli_model_init(&mo);
+    int help_shown = 0, c, h, usage = CLI_OK;
+    const char *fix[MAXSPEC], *plot = NULL;
+    size_t nfix = 0, sweep[MAXSWEEP], nsweep = 0;
+    long kcmp = 0;
     int fix_interface = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "i:n:k:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
+    while (!usage && (c = getopt_long(argc, argv, "i:n:k:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
+        if ((h = cli_model_option("compare", c, optarg, &mo))) {
+            if (h < 0) usage = CLI_USAGE;
+            continue;
+        }
         switch (c) {
-        case 'i':
-            if (nspec == MAXSPEC) return cli_usage_error("compare", "too many --interface");
-            spec[nspec++] = optarg;
-            break;
-        case 'n':
-            if (!fx_parse_long(optarg, &nmodes) || nmodes < 0)
-                return cli_usage_error("compare", "-n: expected a count >= 0, got '%s'", optarg);
-            break;
-        case 'f':
-            if (cli_parse_real("compare", "--fmax", optarg, &fmax_hz)) return CLI_USAGE;
-            if (!(fmax_hz > 0)) return cli_usage_error("compare", "--fmax must be positive");
-            break;
         case 'x':
             if (!strcmp(optarg, "interface")) fix_interface = 1;
-            else if (nfix == MAXSPEC) return cli_usage_error("compare", "too many --fix");
+            else if (nfix == MAXSPEC) usage = cli_usage_error("compare", "too many --fix");
             else fix[nfix++] = optarg;
             break;
         case 'k':
-            if (cli_parse_count("compare", "--compare", optarg, &kcmp)) return CLI_USAGE;
+            if (cli_parse_count("compare", "--compare", optarg, &kcmp)) usage = CLI_USAGE;
             break;
         case 's':
             if (!parse_sweep(optarg, sweep, &nsweep))
-                return cli_usage_error("compare", "--sweep: expected counts N1,N2,... (at most "
-                                       "%d), got '%s'", MAXSWEEP, optarg);
+                usage = cli_usage_error("compare", "--sweep: expected counts N1,N2,... (at "
+                                        "most %d), got '%s'", MAXSWEEP, optarg);
             break;
         case 'p': plot = optarg; break;
-        case 'j':
-            if (njoints == MAXSPEC) return cli_usage_error("compare", "too many --joint");
-            joints[njoints++] = optarg;
-            break;
-        case 'g': geometry = optarg; break;
-        default: {
-            int h = red_cli_read_option("compare", c, optarg, &rd);
-            if (h > 1) return CLI_USAGE;
-            if (!h && !cli_common_option(c, &co, &help_shown, help))
-                return cli_bad_option("compare");
-        }
+        default:
+            if (!cli_common_option(c, &co, &help_shown, help)) usage = cli_bad_option("compare");
         }
     }
-    if (help_shown) return CLI_OK;
-    if (argc - optind != 1)
-        return cli_usage_error("compare", "expected one MODEL, got %d arguments", argc - optind);
-    if (!nspec) return cli_usage_error("compare", "--interface is required");
-    if ((nmodes < 0) == (fmax_hz == 0))
-        return cli_usage_error("compare", "give exactly one of -n N and --fmax HZ");
-    if (plot && !nsweep) return cli_usage_error("compare", "--plot needs --sweep");
-    if (nsweep && fmax_hz > 0) return cli_usage_error("compare", "--sweep needs -n, not --fmax");
-    const char *path = argv[optind];
+    if (!usage && !help_shown && !(usage = cli_model_arg("compare", &mo, argc, argv))) {
+        if ((usage = cli_model_mesh_only("compare", &mo, mo.path, 0,
+                                         "--joint, --section, --dim, --step and --strict"))) {
+        } else if (!mo.niface) usage = cli_usage_error("compare", "--interface is required");
+        else if ((usage = cli_model_need_count("compare", &mo))) {
+        } else if (plot && !nsweep) usage = cli_usage_error("compare", "--plot needs --sweep");
+        else if (nsweep && mo.fmax_hz > 0)
+            usage = cli_usage_error("compare", "--sweep needs -n, not --fmax");
+    }
+    if (usage || help_shown) {
+        cli_model_free(&mo);
+        return usage;
+    }
+    const char *path = mo.path;
+    const long nmodes = mo.nmodes;
+    const double fmax_hz = mo.fmax_hz;
 
     fx_ctx *ctx = fx_ctx_create();
     if (!ctx) {
         fprintf(stderr, "flexcms compare: out of memory\n");
+        cli_model_free(&mo);
         return CLI_FAILED;
     }
     cli_common_apply(&co, ctx);
     int status = CLI_FAILED;
-    red_cli_model m = {0};
+    fe_model *model = NULL;
+    fe_system *sys = NULL;
     fx_idx *beq = NULL, *feq = NULL, *freeq = NULL;
     size_t nb = 0, nf = 0;
     red_cb *cb = NULL;
@@ -293,12 +285,12 @@ int cmd_compare(int argc, char **argv)
     double *lam_r = NULL, *Q = NULL, *Xf = NULL, *err = NULL, *sweep_hz = NULL, *mac = NULL;
     long *red_idx = NULL;
     cmp_state s = {0};
-    if (red_cli_load(path, &rd.ro, geometry, joints, njoints, &m, ctx)) goto done;
-    if (red_select_dofs(m.sys, spec, nspec, "interface", &beq, &nb, ctx)) goto done;
+    if (cli_model_load(&mo, path, NULL, NULL, NULL, 1, &model, &sys, ctx)) goto done;
+    if (red_select_dofs(sys, mo.iface, mo.niface, "interface", &beq, &nb, ctx)) goto done;
     size_t nmax = nmodes > 0 ? (size_t)nmodes : 0;
     for (size_t i = 0; i < nsweep; i++) nmax = sweep[i] > nmax ? sweep[i] : nmax;
     const red_opts ro = {.nmodes = nmax, .fmax_hz = fmax_hz, .source = path};
-    if (red_cb_create(&cb, m.sys, beq, nb, &ro, ctx)) goto done;
+    if (red_cb_create(&cb, sys, beq, nb, &ro, ctx)) goto done;
     const red_body *b = red_cb_body(cb);
     s.b = b;
     const size_t nmain = fmax_hz > 0 ? b->nm : (size_t)nmodes;
@@ -308,13 +300,13 @@ int cmd_compare(int argc, char **argv)
     if (!s.bfixed) goto done;
     if (fix_interface) memset(s.bfixed, 1, nb);
     if (nfix) {
-        if (red_select_dofs(m.sys, fix, nfix, "--fix", &feq, &nf, ctx)) goto done;
+        if (red_select_dofs(sys, fix, nfix, "--fix", &feq, &nf, ctx)) goto done;
         for (size_t k = 0; k < nf; k++) {
             size_t p = 0;
             while (p < nb && beq[p] != feq[k]) p++;
             if (p == nb) {
                 char dof[96];
-                fe_system_describe_dof(m.sys, (size_t)feq[k], dof, sizeof dof);
+                fe_system_describe_dof(sys, (size_t)feq[k], dof, sizeof dof);
                 FX_FAIL(ctx, FX_EINVAL, "--fix: %s is not an interface DOF; compare fixes "
                         "the same DOFs in the full and the reduced model, so fixed DOFs "
                         "must be on the interface", dof);
@@ -323,7 +315,7 @@ int cmd_compare(int argc, char **argv)
             s.bfixed[p] = 1;
         }
     }
-    const size_t n = fe_system_ndof(m.sys);
+    const size_t n = fe_system_ndof(sys);
     size_t nfixed = 0;
     for (size_t k = 0; k < nb; k++) nfixed += s.bfixed[k];
     freeq = fx_malloc(ctx, n - nfixed, sizeof *freeq);
@@ -349,7 +341,7 @@ int cmd_compare(int argc, char **argv)
     }
 
     /* Full model with the same DOFs fixed. */
-    const cholmod_sparse *K0 = fe_system_K(m.sys), *M0 = fe_system_M(m.sys);
+    const cholmod_sparse *K0 = fe_system_K(sys), *M0 = fe_system_M(sys);
     if (fx_sparse_submatrix(K0, freeq, (fx_idx)nfree, freeq, (fx_idx)nfree, &Kf, ctx) ||
         fx_sparse_submatrix(M0, freeq, (fx_idx)nfree, freeq, (fx_idx)nfree, &Mf, ctx))
         goto done;
@@ -361,7 +353,7 @@ int cmd_compare(int argc, char **argv)
     if (eig_solve(Kf, Mf, &eo, &full, &bad, ctx)) {
         if (bad >= 0 && (size_t)bad < nfree) {
             char dof[96], msg[900];
-            fe_system_describe_dof(m.sys, (size_t)freeq[bad], dof, sizeof dof);
+            fe_system_describe_dof(sys, (size_t)freeq[bad], dof, sizeof dof);
             snprintf(msg, sizeof msg, "%s", fx_ctx_status(ctx)->msg);
             fx_ctx_clear(ctx);
             FX_FAIL(ctx, FX_ESINGULAR, "full model: %s (equation %lld is %s)", msg,
@@ -528,7 +520,9 @@ done:
     free(err);
     free(sweep_hz);
     free(mac);
-    red_cli_model_free(&m, ctx);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&model);
     fx_ctx_destroy(&ctx);
+    cli_model_free(&mo);
     return status;
 }

@@ -3,14 +3,13 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli.h"
 #include "commands.h"
 #include "flexcms/eig.h"
 #include "flexcms/fe.h"
 #include "flexcms/io.h"
-#include "red_cli.h"
+#include "cli_model.h"
 
 static const char help[] =
     "Usage: flexcms modes [OPTIONS] MODEL\n"
@@ -23,17 +22,17 @@ static const char help[] =
     "and a Sturm count (inertia of K - s M just above the highest mode)\n"
     "proving that no mode below it was missed.\n"
     "\n"
-    "MODEL is a mesh or deck (.inp, .msh, .unv: assembled here), a folder\n"
-    "holding K.mtx and M.mtx (and dofs.txt, the DOF map), or a prefix P with\n"
-    "files P_K.mtx and P_M.mtx.  --K/--M also take CalculiX .sti/.mas (with\n"
-    "the .dof map), Abaqus and Rutherford-Boeing files.\n"
-    "\n"
-    "Options:\n"
+    CLI_MODEL_HELP
+    "--K FILE names the stiffness file instead, with --M and --dofs defaulting\n"
+    "to its siblings as for MODEL (Rutherford-Boeing K needs --M and --dofs).\n"
+    "\n"    "Options:\n"
     "  -n, --nev N        the lowest N modes (default 10)\n"
     "      --fmax HZ      every mode below HZ instead\n"
-    "      --K FILE       stiffness matrix (with --M, instead of MODEL)\n"
-    "      --M FILE       mass matrix\n"
-    "      --dofs FILE    DOF map of --K/--M (names nodes in messages)\n"
+    "      --K FILE       stiffness matrix file, instead of MODEL\n"
+    "      --M FILE       its mass matrix (default: the sibling of --K)\n"
+    "      --dofs FILE    its DOF map (names nodes in messages; default: the\n"
+    "                     sibling of --K if there is one)\n"
+    "      --geometry MESH  node coordinates for a set of matrices (--vtu)\n"
     "      --fix SET      clamp the nodes of node set SET (repeatable; meshes)\n"
     "      --lumped[=hrz|rowsum]  lumped mass (meshes; default consistent)\n"
     "      --section GROUP:KIND:...  properties for meshes without them, as\n"
@@ -56,18 +55,6 @@ static const char help[] =
     "\n"
     "A failed Sturm check is reported on stderr and as \"certified\": false,\n"
     "with the count; the modes found are still printed.\n";
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-static int is_dir(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
-}
 
 static double freq_hz(double lambda)
 {
@@ -122,17 +109,16 @@ done:
 
 int cmd_modes(int argc, char **argv)
 {
-    enum { O_FMAX = 256, O_K, O_M, O_DOFS, O_FIX, O_LUMPED, O_SHIFT, O_BLOCK, O_TOL,
-           O_CERT, O_NOCERT, O_DENSE, O_CSV, O_VTU, O_MODES_OUT, MAX_FIX = 64 };
+    enum { O_K = 256, O_M, O_DOFS, O_FIX, O_LUMPED, O_SHIFT, O_BLOCK, O_TOL, O_CERT, O_NOCERT,
+           O_DENSE, O_CSV, O_VTU, O_MODES_OUT, MAX_FIX = 64 };
     static const struct option opts[] = {
-        {"nev", required_argument, NULL, 'n'},
-        {"fmax", required_argument, NULL, O_FMAX},
+        CLI_OPT_COUNT("nev"),
         {"K", required_argument, NULL, O_K},
         {"M", required_argument, NULL, O_M},
         {"dofs", required_argument, NULL, O_DOFS},
         {"fix", required_argument, NULL, O_FIX},
         {"lumped", optional_argument, NULL, O_LUMPED},
-        RED_CLI_READ_OPTIONS,
+        CLI_OPT_READ,
         {"shift", required_argument, NULL, O_SHIFT},
         {"block", required_argument, NULL, O_BLOCK},
         {"tol", required_argument, NULL, O_TOL},
@@ -147,185 +133,119 @@ int cmd_modes(int argc, char **argv)
     cli_common co = {0};
     eig_opts eo;
     eig_opts_default(&eo);
-    static red_cli_read rd;
-    memset(&rd, 0, sizeof rd);
+    cli_model mo;
+    cli_model_init(&mo);
     fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
     const char *fix[MAX_FIX + 1] = {NULL};
     size_t nfix = 0;
-    int mesh_opts = 0;
     const char *kpath = NULL, *mpath = NULL, *dpath = NULL, *csv = NULL, *vtu = NULL,
                *modes_out = NULL;
-    long nev = 0, lv = 0;
-    double fmax = 0, v = 0;
-    int help_shown = 0, c, rc;
+    long lv = 0;
+    double v = 0;
+    int help_shown = 0, c, h, usage = CLI_OK;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "n:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
-        if ((rc = red_cli_read_option("modes", c, optarg, &rd))) {
-            if (rc != 1) return CLI_USAGE;
-            mesh_opts = 1;
+    while (!usage && (c = getopt_long(argc, argv, "n:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
+        if ((h = cli_model_option("modes", c, optarg, &mo))) {
+            if (h < 0) usage = CLI_USAGE;
+            else if (c == CLI_O_MODES && mo.nmodes == 0)
+                usage = cli_usage_error("modes", "--nev: expected a positive integer, got "
+                                        "'%s'", optarg);
             continue;
         }
         switch (c) {
-        case 'n':
-            if ((rc = cli_parse_count("modes", "--nev", optarg, &nev))) return rc;
-            break;
-        case O_FMAX:
-            if ((rc = cli_parse_real("modes", "--fmax", optarg, &fmax))) return rc;
-            if (fmax == 0) return cli_usage_error("modes", "--fmax: must be positive");
-            break;
         case O_K: kpath = optarg; break;
         case O_M: mpath = optarg; break;
         case O_DOFS: dpath = optarg; break;
         case O_FIX:
-            if (nfix == MAX_FIX) return cli_usage_error("modes", "more than %d --fix", MAX_FIX);
-            fix[nfix++] = optarg;
-            mesh_opts = 1;
+            if (nfix == MAX_FIX) usage = cli_usage_error("modes", "more than %d --fix", MAX_FIX);
+            else fix[nfix++] = optarg;
             break;
         case O_LUMPED:
             if (!optarg || !strcmp(optarg, "hrz")) ao.mass = FE_MASS_HRZ;
             else if (!strcmp(optarg, "rowsum")) ao.mass = FE_MASS_ROWSUM;
-            else return cli_usage_error("modes", "--lumped: expected hrz or rowsum, got "
-                                        "'%s'", optarg);
-            mesh_opts = 1;
+            else usage = cli_usage_error("modes", "--lumped: expected hrz or rowsum, got "
+                                         "'%s'", optarg);
             break;
         case O_SHIFT:
             if (!fx_parse_double(optarg, &v))
-                return cli_usage_error("modes", "--shift: expected a number, got '%s'",
-                                       optarg);
+                usage = cli_usage_error("modes", "--shift: expected a number, got '%s'", optarg);
             eo.sigma = v;
             break;
         case O_BLOCK:
-            if ((rc = cli_parse_count("modes", "--block", optarg, &lv))) return rc;
+            if ((usage = cli_parse_count("modes", "--block", optarg, &lv))) break;
             eo.block = (size_t)lv;
             break;
         case O_TOL:
-            if ((rc = cli_parse_real("modes", "--tol", optarg, &v))) return rc;
-            if (v == 0 || v >= 1) return cli_usage_error("modes", "--tol: expected 0 < T < 1");
+            if ((usage = cli_parse_real("modes", "--tol", optarg, &v))) break;
+            if (v == 0 || v >= 1) usage = cli_usage_error("modes", "--tol: expected 0 < T < 1");
             eo.tol = v;
             break;
         case O_CERT: eo.certify = 1; break;
         case O_NOCERT: eo.certify = 0; break;
         case O_DENSE:
-            if ((rc = cli_parse_count("modes", "--dense-below", optarg, &lv))) return rc;
+            if ((usage = cli_parse_count("modes", "--dense-below", optarg, &lv))) break;
             eo.dense_below = (size_t)lv;
             break;
         case O_CSV: csv = optarg; break;
         case O_VTU: vtu = optarg; break;
         case O_MODES_OUT: modes_out = optarg; break;
         default:
-            if (!cli_common_option(c, &co, &help_shown, help)) return cli_bad_option("modes");
+            if (!cli_common_option(c, &co, &help_shown, help)) usage = cli_bad_option("modes");
         }
     }
-    if (help_shown) return CLI_OK;
-    if (nev && fmax > 0)
-        return cli_usage_error("modes", "give either -n or --fmax, not both");
-    if (!nev && !(fmax > 0)) nev = 10;
-    eo.nev = (size_t)nev;
-    eo.fmax_hz = fmax;
+    if (!usage && !help_shown) {
+        if (mo.nmodes > 0 && mo.fmax_hz > 0)
+            usage = cli_usage_error("modes", "give either -n or --fmax, not both");
+        else if ((mpath || dpath) && !kpath)
+            usage = cli_usage_error("modes", "--M and --dofs go with --K");
+        else if (kpath && argc - optind)
+            usage = cli_usage_error("modes", "give MODEL or --K, not both");
+        else if (!kpath)
+            usage = cli_model_arg("modes", &mo, argc, argv);
+        if (!usage)
+            usage = cli_model_mesh_only("modes", &mo, kpath ? kpath : mo.path,
+                                        nfix || ao.mass != FE_MASS_CONSISTENT,
+                                        "--fix, --lumped, --section, --dim, --step and --strict");
+    }
+    if (usage || help_shown) {
+        cli_model_free(&mo);
+        return usage;
+    }
+    eo.nev = mo.nmodes > 0 ? (size_t)mo.nmodes : mo.fmax_hz > 0 ? 0 : 10;
+    eo.fmax_hz = mo.fmax_hz;
     ao.fix_nsets = nfix ? fix : NULL;
-    char kbuf[4096], mbuf[4096], dbuf[4096];
-    const char *mesh = NULL;
-    const int nargs = argc - optind;
-    if (kpath || mpath || dpath) {
-        if (!kpath || !mpath)
-            return cli_usage_error("modes", "--K and --M go together");
-        if (nargs)
-            return cli_usage_error("modes", "give MODEL or --K/--M, not both");
-    } else {
-        if (nargs != 1)
-            return cli_usage_error("modes", "expected one MODEL, got %d arguments", nargs);
-        const char *model = argv[optind];
-        const char *fmt = is_dir(model) ? "%s/%s.%s" : "%s_%s.%s";
-        snprintf(kbuf, sizeof kbuf, fmt, model, "K", "mtx");
-        snprintf(mbuf, sizeof mbuf, fmt, model, "M", "mtx");
-        snprintf(dbuf, sizeof dbuf, is_dir(model) ? "%s/%s.%s" : "%s_%s.%s", model,
-                 "dofs", "txt");
-        if (is_dir(model) || (exists(kbuf) && exists(mbuf))) {
-            if (!exists(kbuf) || !exists(mbuf)) {
-                fprintf(stderr, "flexcms modes: %s: no matrix set here (looked for %s "
-                        "and %s)\n", model, kbuf, mbuf);
-                return CLI_FAILED;
-            }
-            kpath = kbuf;
-            mpath = mbuf;
-            if (exists(dbuf)) dpath = dbuf;
-        } else if (exists(model)) {
-            mesh = model;
-        } else {
-            fprintf(stderr, "flexcms modes: %s: no such model file or matrix set\n", model);
-            return CLI_FAILED;
-        }
-    }
-    if (!mesh && mesh_opts)
-        return cli_usage_error("modes", "--fix, --lumped, --section, --dim, --step and "
-                               "--strict apply to "
-                               "meshes; MODEL is a matrix set");
-    const int is_sti = kpath && strlen(kpath) > 4 && !strcmp(kpath + strlen(kpath) - 4, ".sti");
+    const char *src = kpath ? kpath : mo.path;
 
     fx_ctx *ctx = fx_ctx_create();
     if (!ctx) {
         fprintf(stderr, "flexcms modes: out of memory\n");
+        cli_model_free(&mo);
         return CLI_FAILED;
     }
     cli_common_apply(&co, ctx);
     int status = CLI_FAILED;
-    cholmod_sparse *Kb = NULL, *Mb = NULL;      /* bare matrices, no DOF map */
     fe_model *model = NULL;
     fe_system *sys = NULL;
-    const cholmod_sparse *K, *M;
     eig_result *r = NULL;
     double *f = NULL;
-    double t0 = fx_wtime();
-    if (mesh) {
-        if (fe_model_read(mesh, &rd.ro, &model, ctx)) goto done;
-        fx_timing_add(ctx, "read", fx_wtime() - t0);
-        t0 = fx_wtime();
-        if (fe_assemble(model, &ao, &sys, ctx)) goto done;
-        fx_timing_add(ctx, "assembly", fx_wtime() - t0);
-    } else if (dpath || is_sti) {
-        if (fe_system_read_matrices(kpath, mpath, dpath, NULL, &sys, ctx)) goto done;
-        fx_timing_add(ctx, "read", fx_wtime() - t0);
-    } else {
-        if (fx_mm_read_sparse(kpath, &Kb, NULL, ctx) || fx_mm_read_sparse(mpath, &Mb, NULL, ctx))
-            goto done;
-        fx_timing_add(ctx, "read", fx_wtime() - t0);
-        if (Kb->stype <= 0 || Mb->stype <= 0) {
-            FX_FAIL_IN(ctx, FX_EINVAL, Kb->stype <= 0 ? kpath : mpath, 1,
-                       "expected a 'symmetric' Matrix Market matrix");
-            goto done;
-        }
-        if (Kb->nrow != Mb->nrow || Kb->ncol != Mb->ncol) {
-            FX_FAIL_IN(ctx, FX_EINVAL, mpath, 0, "M is %zu x %zu but K (%s) is %zu x %zu",
-                       Mb->nrow, Mb->ncol, kpath, Kb->nrow, Kb->ncol);
-            goto done;
-        }
-    }
-    K = sys ? fe_system_K(sys) : Kb;
-    M = sys ? fe_system_M(sys) : Mb;
-    const char *src = mesh ? mesh : kpath;
+    if (cli_model_load(&mo, src, &ao, mpath, dpath, 0, &model, &sys, ctx)) goto done;
     fx_idx bad = -1;
-    if (eig_solve(K, M, &eo, &r, &bad, ctx)) {
+    if (eig_solve(fe_system_K(sys), fe_system_M(sys), &eo, &r, &bad, ctx)) {
         if (bad >= 0) {  /* name the DOF: node and component, or the matrix row */
             char msg[sizeof fx_ctx_status(ctx)->msg], dof[128];
             snprintf(msg, sizeof msg, "%s", fx_ctx_status(ctx)->msg);
             fx_ctx_clear(ctx);
-            if (sys)
+            if (fe_system_has_dof_map(sys))
                 FX_FAIL_IN(ctx, FX_ESINGULAR, src, 0, "%s: %s", msg,
                            fe_system_describe_dof(sys, (size_t)bad, dof, sizeof dof));
             else
                 FX_FAIL(ctx, FX_ESINGULAR, "%s (row %lld of %s)", msg, (long long)bad + 1,
-                        kpath);
+                        src);
         }
         goto done;
     }
     if (csv && write_csv(csv, r, ctx)) goto done;
-    if (vtu) {
-        if (!sys) {
-            FX_FAIL(ctx, FX_EINVAL, "--vtu needs a mesh or a matrix set with geometry");
-            goto done;
-        }
-        if (write_vtu(vtu, sys, r, ctx)) goto done;
-    }
+    if (vtu && write_vtu(vtu, sys, r, ctx)) goto done;
     if (modes_out && fx_mm_write_dense(modes_out, r->X, r->n, r->nev, r->n,
                                        "mass-normalized mode shapes, one per column", ctx))
         goto done;
@@ -399,8 +319,7 @@ done:
     eig_result_destroy(&r);
     fe_system_destroy(&sys, ctx);
     fe_model_destroy(&model);
-    fx_sparse_free(&Kb, ctx);
-    fx_sparse_free(&Mb, ctx);
     fx_ctx_destroy(&ctx);
+    cli_model_free(&mo);
     return status;
 }

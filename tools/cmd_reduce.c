@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "flexcms/io.h"
+#include "cli_model.h"
 #include "red_cli.h"
 
 static const char help[] =
@@ -17,8 +18,7 @@ static const char help[] =
     "inertia against the full model, mode orthogonality), written to one HDF5\n"
     "file (docs/body-file.md).\n"
     "\n"
-    "MODEL is a mesh or deck (.inp, .msh, .unv) or a folder with K.mtx, M.mtx\n"
-    "and dofs.txt (Matrix Market K and M; one 'node component' line per equation).\n"
+    CLI_MODEL_HELP
     "\n"
     "SPEC is a comma-separated list of node sets and node ids, each optionally\n"
     "with components: JOINT_A (every active DOF of its nodes), JOINT_A:1,2,6 or\n"
@@ -45,7 +45,7 @@ static const char help[] =
     "                         add a joint centre node at the centre of node set\n"
     "                         RING, tied to it by an RBE2 (default) or RBE3, as\n"
     "                         node set NAME (repeatable; meshes only)\n"
-    "      --geometry MESH    node coordinates for a folder of matrices\n" CLI_SECTION_HELP
+    "      --geometry MESH    node coordinates for a set of matrices\n" CLI_SECTION_HELP
     "      --units TEXT       unit system to record, e.g. \"m kg s N\"\n"
     "      --certify          prove by a Sturm count (an LDL' factorization of\n"
     "                         K_ii - s M_ii) that no fixed-interface mode below\n"
@@ -56,7 +56,7 @@ static const char help[] =
 
 enum { O_CERT = 1000, O_NOCERT };
 
-enum { MAXSPEC = 64, MAXGAUGE = 1024 };
+enum { MAXGAUGE = 1024 };
 
 /* "ELEM[:XI1,XI2,XI3]" */
 static int parse_gauge(const char *arg, long *elem, double xi[3])
@@ -81,101 +81,83 @@ static int parse_gauge(const char *arg, long *elem, double xi[3])
 int cmd_reduce(int argc, char **argv)
 {
     static const struct option opts[] = {
-        {"interface", required_argument, NULL, 'i'}, {"modes", required_argument, NULL, 'n'},
-        {"fmax", required_argument, NULL, 'f'},      {"output", required_argument, NULL, 'o'},
-        {"recover", required_argument, NULL, 'r'},   {"joint", required_argument, NULL, 'j'},
-        {"gauge", required_argument, NULL, 'G'},
-        RED_CLI_READ_OPTIONS,
-        {"geometry", required_argument, NULL, 'g'},  {"units", required_argument, NULL, 'u'},
-        {"certify", no_argument, NULL, O_CERT},      {"no-certify", no_argument, NULL, O_NOCERT},
-        CLI_COMMON_OPTIONS,                          {NULL, 0, NULL, 0}};
+        CLI_OPT_INTERFACE, CLI_OPT_COUNT("modes"), CLI_OPT_JOINT, CLI_OPT_READ,
+        {"output", required_argument, NULL, 'o'},  {"recover", required_argument, NULL, 'r'},
+        {"gauge", required_argument, NULL, 'G'},   {"units", required_argument, NULL, 'u'},
+        {"certify", no_argument, NULL, O_CERT},    {"no-certify", no_argument, NULL, O_NOCERT},
+        CLI_COMMON_OPTIONS,                        {NULL, 0, NULL, 0}};
     cli_common co = {0};
-    red_cli_read rd = {0};
-    int help_shown = 0, c;
-    const char *spec[MAXSPEC], *joints[MAXSPEC], *out = NULL, *recover = NULL;
+    cli_model mo;
+    cli_model_init(&mo);
+    int help_shown = 0, c, h, usage = CLI_OK;
+    const char *out = NULL, *recover = NULL;
     static long gelem[MAXGAUGE];
     static double gxi[3 * MAXGAUGE];
     size_t ngauge = 0;
-    const char *geometry = NULL, *units = "";
-    size_t nspec = 0, njoints = 0;
-    long nmodes = -1;
-    double fmax_hz = 0;
+    const char *units = "";
     int certify = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "i:n:o:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
+    while (!usage && (c = getopt_long(argc, argv, "i:n:o:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
+        if ((h = cli_model_option("reduce", c, optarg, &mo))) {
+            if (h < 0) usage = CLI_USAGE;
+            continue;
+        }
         switch (c) {
-        case 'i':
-            if (nspec == MAXSPEC) return cli_usage_error("reduce", "too many --interface");
-            spec[nspec++] = optarg;
-            break;
-        case 'n':
-            if (!fx_parse_long(optarg, &nmodes) || nmodes < 0)
-                return cli_usage_error("reduce", "-n: expected a count >= 0, got '%s'", optarg);
-            break;
-        case 'f':
-            if (cli_parse_real("reduce", "--fmax", optarg, &fmax_hz)) return CLI_USAGE;
-            if (!(fmax_hz > 0)) return cli_usage_error("reduce", "--fmax must be positive");
-            break;
         case 'o': out = optarg; break;
         case 'r': recover = optarg; break;
         case 'G':
-            if (ngauge == MAXGAUGE) return cli_usage_error("reduce", "too many --gauge");
-            if (!parse_gauge(optarg, &gelem[ngauge], gxi + 3 * ngauge))
-                return cli_usage_error("reduce", "--gauge: expected ELEM or ELEM:XI1,XI2,XI3, "
-                                       "got '%s'", optarg);
-            ngauge++;
+            if (ngauge == MAXGAUGE) usage = cli_usage_error("reduce", "too many --gauge");
+            else if (!parse_gauge(optarg, &gelem[ngauge], gxi + 3 * ngauge))
+                usage = cli_usage_error("reduce", "--gauge: expected ELEM or ELEM:XI1,XI2,XI3, "
+                                        "got '%s'", optarg);
+            else ngauge++;
             break;
-        case 'j':
-            if (njoints == MAXSPEC) return cli_usage_error("reduce", "too many --joint");
-            joints[njoints++] = optarg;
-            break;
-        case 'g': geometry = optarg; break;
         case 'u': units = optarg; break;
         case O_CERT: certify = 1; break;
         case O_NOCERT: certify = -1; break;
-        default: {
-            int h = red_cli_read_option("reduce", c, optarg, &rd);
-            if (h > 1) return CLI_USAGE;
-            if (!h && !cli_common_option(c, &co, &help_shown, help))
-                return cli_bad_option("reduce");
-        }
+        default:
+            if (!cli_common_option(c, &co, &help_shown, help)) usage = cli_bad_option("reduce");
         }
     }
-    if (help_shown) return CLI_OK;
-    if (argc - optind != 1)
-        return cli_usage_error("reduce", "expected one MODEL, got %d arguments", argc - optind);
-    if (!nspec) return cli_usage_error("reduce", "--interface is required");
-    if ((nmodes < 0) == (fmax_hz == 0))
-        return cli_usage_error("reduce", "give exactly one of -n N and --fmax HZ");
-    if (!out) return cli_usage_error("reduce", "-o BODY is required");
-    const char *path = argv[optind];
+    if (!usage && !help_shown && !(usage = cli_model_arg("reduce", &mo, argc, argv))) {
+        if ((usage = cli_model_mesh_only("reduce", &mo, mo.path, 0,
+                                         "--joint, --section, --dim, --step and --strict"))) {
+        } else if (!mo.niface) usage = cli_usage_error("reduce", "--interface is required");
+        else if (!(usage = cli_model_need_count("reduce", &mo)) && !out)
+            usage = cli_usage_error("reduce", "-o BODY is required");
+    }
+    if (usage || help_shown) {
+        cli_model_free(&mo);
+        return usage;
+    }
+    const char *path = mo.path;
 
     fx_ctx *ctx = fx_ctx_create();
     if (!ctx) {
         fprintf(stderr, "flexcms reduce: out of memory\n");
+        cli_model_free(&mo);
         return CLI_FAILED;
     }
     cli_common_apply(&co, ctx);
     int status = CLI_FAILED;
-    red_cli_model m = {0};
+    fe_model *model = NULL;
+    fe_system *sys = NULL;
     fx_idx *beq = NULL, *rec = NULL;
     size_t nb = 0, nrec = 0;
     red_cb *cb = NULL;
     char options[256];
     red_cli_join(argc, argv, options, sizeof options);
-    double t0 = fx_wtime();
-    if (red_cli_load(path, &rd.ro, geometry, joints, njoints, &m, ctx)) goto done;
-    fx_timing_add(ctx, "model", fx_wtime() - t0);
-    if (red_select_dofs(m.sys, spec, nspec, "interface", &beq, &nb, ctx)) goto done;
-    if (recover && red_select_all_dofs(m.sys, &recover, 1, "--recover", &rec, &nrec, ctx))
+    if (cli_model_load(&mo, path, NULL, NULL, NULL, 1, &model, &sys, ctx)) goto done;
+    if (red_select_dofs(sys, mo.iface, mo.niface, "interface", &beq, &nb, ctx)) goto done;
+    if (recover && red_select_all_dofs(sys, &recover, 1, "--recover", &rec, &nrec, ctx))
         goto done;
-    const red_opts ro = {.nmodes = nmodes > 0 ? (size_t)nmodes : 0, .fmax_hz = fmax_hz,
+    const red_opts ro = {.nmodes = mo.nmodes > 0 ? (size_t)mo.nmodes : 0, .fmax_hz = mo.fmax_hz,
                          .rec = rec, .nrec = nrec, .gauge_elem = gelem, .gauge_xi = gxi,
                          .ngauge = ngauge, .source = path, .options = options,
                          .units = units, .certify = certify};
-    if (red_cb_create(&cb, m.sys, beq, nb, &ro, ctx)) goto done;
+    if (red_cb_create(&cb, sys, beq, nb, &ro, ctx)) goto done;
     const red_body *b = red_cb_body(cb);
-    t0 = fx_wtime();
+    const double t0 = fx_wtime();
     if (red_body_write(b, out, ctx)) goto done;
     fx_timing_add(ctx, "write", fx_wtime() - t0);
     const double worst = fmax(fmax(b->check_rigid_residual, b->check_mass_rel),
@@ -223,7 +205,9 @@ done:
     red_cb_destroy(&cb, ctx);
     free(beq);
     free(rec);
-    red_cli_model_free(&m, ctx);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&model);
     fx_ctx_destroy(&ctx);
+    cli_model_free(&mo);
     return status;
 }

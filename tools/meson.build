@@ -1,5 +1,5 @@
 cli_sources = files('cli.c', 'cmd_inspect.c', 'cmd_info.c', 'cmd_export.c',
-  'cmd_assemble.c', 'cmd_simulate.c', 'cmd_reduce.c', 'cmd_compare.c', 'red_cli.c',
+  'cmd_assemble.c', 'cmd_simulate.c', 'cmd_reduce.c', 'cmd_compare.c', 'red_cli.c', 'cli_model.c',
   'cmd_run.c', 'cmd_run_stress.c', 'run_plan.c', 'run_report.c', 'cmd_modes.c',
   'cmd_linearize.c')
 flexcms_exe = executable('flexcms', ['flexcms.c', cli_sources],

@@ -170,7 +170,7 @@ FX_NODISCARD fx_code fe_assemble(const fe_model *m, const fe_assemble_opts *opts
 
 /* A system straight from matrices (imported from another FE code): K and M
  * upper-stored symmetric n x n, and for each equation its node id and
- * component.  Takes ownership of K and M.  geometry (may be NULL) supplies
+ * component (node and comp NULL: no DOF map).  Takes ownership of K and M.  geometry (may be NULL) supplies
  * node coordinates and is kept by reference. */
 FX_NODISCARD fx_code fe_system_from_matrices(cholmod_sparse *K, cholmod_sparse *M,
                                              const long *node, const int *comp,
@@ -315,9 +315,9 @@ FX_NODISCARD fx_code fe_model_read_unv(const char *path, const fe_read_opts *opt
 /* Imports K and M written by another program.  The format is chosen by the
  * files:
  *  - Matrix Market (K and M files starting '%%MatrixMarket'): `dofs` is a DOF
- *    map, a text file with one "node component" pair per line, the k-th pair
- *    naming equation k (1-based order); component 1..6 or UX UY UZ RX RY RZ;
- *    lines starting '#' or '%' are comments.
+ *    map (NULL: none), a text file with one "node component" pair per line,
+ *    the k-th pair naming equation k (1-based order); component 1..6 or UX
+ *    UY UZ RX RY RZ; lines starting '#' or '%' are comments.
  *  - CalculiX *MATRIX STORAGE (K = jobname.sti, M = jobname.mas, dofs =
  *    jobname.dof; M and dofs may be NULL to derive them from K).
  *  - Abaqus *MATRIX GENERATE text ("node, dof, node, dof, value" lines;
@@ -328,6 +328,50 @@ FX_NODISCARD fx_code fe_system_read_matrices(const char *K, const char *M,
                                              const char *dofs,
                                              const fe_model *geometry,
                                              fe_system **out, fx_ctx *ctx);
+
+/* ---- a model from a path -------------------------------------------
+ * One rule for what a MODEL argument names (docs/formats.md, "What a MODEL
+ * is"), in this order:
+ *  - a folder: K.mtx, M.mtx and dofs.txt (optional) in it, as
+ *    fe_system_write_mtx (flexcms assemble --mtx) writes them;
+ *  - a CalculiX jobname.sti or jobname.mas: the .sti, .mas and .dof beside
+ *    each other;
+ *  - a .mtx file: K in Matrix Market or Abaqus coordinate text, with the
+ *    mass matrix `mass` or its sibling (P_K.mtx -> P_M.mtx and P_dofs.txt,
+ *    K.mtx -> M.mtx and dofs.txt, Abaqus NAME_STIF1.mtx -> NAME_MASS1.mtx);
+ *  - another existing file: a mesh or deck (fe_model_read), assembled;
+ *  - a prefix P of P_K.mtx and P_M.mtx (P_dofs.txt optional).
+ * A Matrix Market set without a DOF map gives a system whose equations
+ * have no node (fe_system_has_dof_map 0: messages name the row). */
+typedef struct fe_load_opts {
+    const fe_read_opts *read;         /* meshes (may be NULL)                  */
+    const fe_assemble_opts *assemble; /* meshes (NULL: consistent mass)        */
+    const char *mass, *dofs;          /* with a stiffness file: M and the DOF
+                                         map (NULL: the siblings)             */
+    const char *geometry;             /* matrices: a mesh giving node
+                                         coordinates (NULL: none)             */
+    int need_dof_map;                 /* refuse Matrix Market without a map   */
+    /* Meshes: called after reading, before assembly (joint centre nodes). */
+    fx_code (*prepare)(fe_model *m, void *user, fx_ctx *ctx);
+    void *user;
+    const char *prepare_what;         /* what prepare adds, for the refusal of
+                                         matrices ("joints")                 */
+} fe_load_opts;
+
+/* Loads the system a path names (opts may be NULL).  *model is the mesh or
+ * the geometry (NULL without); the system keeps it by reference, so destroy
+ * the system first.  Mesh-only options (sections, dimension, fixed sets,
+ * lumped mass, prepare) given with matrices, or matrix options with a mesh,
+ * are errors.  Records the "read" and "assembly" timings. */
+FX_NODISCARD fx_code fe_system_load(const char *path, const fe_load_opts *opts,
+                                    fe_model **model, fe_system **sys, fx_ctx *ctx);
+/* What fe_system_load takes a path for, without reading it: a mesh or
+ * deck, matrices (a prefix P of P_K.mtx and P_M.mtx included), or nothing
+ * loadable. */
+typedef enum fe_source_kind { FE_SOURCE_NONE, FE_SOURCE_MESH, FE_SOURCE_MATRICES } fe_source_kind;
+fe_source_kind fe_path_kind(const char *path);
+/* 0 for matrices imported without a DOF map. */
+int fe_system_has_dof_map(const fe_system *s);
 
 /* Writes DIR/K.mtx, DIR/M.mtx (Matrix Market, symmetric) and DIR/dofs.txt
  * (the DOF map above) atomically, creating DIR if needed.  comment (may be

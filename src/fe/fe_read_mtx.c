@@ -169,16 +169,16 @@ static fx_code read_pair_system(const char *format, matrix_reader read, const ch
     int *comp = NULL;
     size_t cnt = 0;
     fx_code rc;
-    if (!Mp || !dofs)
-        return FX_FAIL_IN(ctx, FX_EINVAL, Kp, 0, "%s import needs the K file, the M file "
-                          "and the DOF map file", format);
+    if (!Mp)
+        return FX_FAIL_IN(ctx, FX_EINVAL, Kp, 0, "%s import needs the K file and the M file",
+                          format);
     if ((rc = read(Kp, &K, ctx)) || (rc = read(Mp, &M, ctx))) goto done;
     if (M->nrow != K->nrow) {
         rc = FX_FAIL_IN(ctx, FX_EPARSE, Mp, 0, "M is %zu x %zu but K (%s) is %zu x %zu",
                         M->nrow, M->ncol, Kp, K->nrow, K->ncol);
         goto done;
     }
-    if ((rc = read_dof_list(dofs, DOF_LIST_MAP, K->nrow, &node, &comp, &cnt, ctx)) ||
+    if ((dofs && (rc = read_dof_list(dofs, DOF_LIST_MAP, K->nrow, &node, &comp, &cnt, ctx))) ||
         (rc = fe_system_from_matrices(K, M, node, comp, geometry, out, ctx)))
         goto done;
     K = M = NULL;

@@ -49,7 +49,9 @@ fx_code fe_system_from_matrices(cholmod_sparse *K, cholmod_sparse *M, const long
         return FX_FAIL(ctx, FX_EINVAL, "K (%zu x %zu) and M (%zu x %zu) must be square, "
                        "of one size and stored as symmetric upper triangles",
                        K->nrow, K->ncol, M->nrow, M->ncol);
-    for (size_t k = 0; k < n; k++)
+    if (!node && geometry)
+        return FX_FAIL(ctx, FX_EINVAL, "matrices without a DOF map cannot take a geometry");
+    for (size_t k = 0; node && k < n; k++)
         if (node[k] <= 0 || comp[k] < 1 || comp[k] > 6)
             return FX_FAIL(ctx, FX_EINVAL, "DOF map entry %zu: node %ld component %d (want "
                            "a positive node id and a component 1..6)", k + 1, node[k],
@@ -57,11 +59,17 @@ fx_code fe_system_from_matrices(cholmod_sparse *K, cholmod_sparse *M, const long
     fe_system *s = NULL;
     fx_code rc = fe__system_alloc(&s, n, n, ctx);
     if (rc) return rc;
-    memcpy(s->node, node, n * sizeof *node);
-    memcpy(s->comp, comp, n * sizeof *comp);
-    memcpy(s->all_node, node, n * sizeof *node);
-    memcpy(s->all_comp, comp, n * sizeof *comp);
-    if ((rc = fe__system_index(s, ctx))) {
+    s->no_map = !node;
+    if (node) {
+        memcpy(s->node, node, n * sizeof *node);
+        memcpy(s->comp, comp, n * sizeof *comp);
+    } else {                       /* no node: fe_system_find_dof finds none */
+        memset(s->node, 0, n * sizeof *s->node);
+        memset(s->comp, 0, n * sizeof *s->comp);
+    }
+    memcpy(s->all_node, s->node, n * sizeof *node);
+    memcpy(s->all_comp, s->comp, n * sizeof *comp);
+    if (node && (rc = fe__system_index(s, ctx))) {
         fe_system_destroy(&s, ctx);
         return rc;
     }
@@ -86,6 +94,7 @@ long fe_system_dof_node(const fe_system *s, size_t eq) { return s->node[eq]; }
 int fe_system_dof_comp(const fe_system *s, size_t eq) { return s->comp[eq]; }
 const fe_model *fe_system_model(const fe_system *s) { return s->model; }
 int fe_system_assembled(const fe_system *s) { return s->assembled; }
+int fe_system_has_dof_map(const fe_system *s) { return !s->no_map; }
 size_t fe_system_nall(const fe_system *s) { return s->nall; }
 long fe_system_all_node(const fe_system *s, size_t k) { return s->all_node[k]; }
 int fe_system_all_comp(const fe_system *s, size_t k) { return s->all_comp[k]; }
@@ -135,6 +144,7 @@ long fe_system_dof_coupling(const fe_system *s, long node, int comp, int *kind)
 const char *fe_system_describe_dof(const fe_system *s, size_t eq, char *buf, size_t size)
 {
     if (eq >= s->n) snprintf(buf, size, "equation %zu (out of range)", eq);
+    else if (s->no_map) snprintf(buf, size, "row %zu (no DOF map)", eq + 1);
     else snprintf(buf, size, "node %ld %s", s->node[eq], fe_dof_name(s->comp[eq]));
     return buf;
 }

@@ -8,7 +8,7 @@
 struct fe_system {
     size_t n;                    /* independent DOFs (equations)            */
     cholmod_sparse *K, *M;       /* n x n, upper-stored symmetric           */
-    long *node;                  /* per equation                            */
+    long *node;                  /* per equation (0 without a DOF map)      */
     int *comp;
     fx_idmap *eq_of;             /* node * 8 + comp -> equation             */
     size_t nall;                 /* active DOFs before constraints          */
@@ -17,6 +17,7 @@ struct fe_system {
     cholmod_sparse *T;           /* nall x n, NULL when the identity        */
     const fe_model *model;       /* geometry, by reference; may be NULL     */
     int assembled;               /* K, M from model's elements (not read)   */
+    int no_map;                  /* imported without a DOF map              */
 };
 
 /* Allocates the arrays (not K, M, T) for n equations and nall DOFs. */

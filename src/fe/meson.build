@@ -23,6 +23,7 @@ lib_sources += files(
   'fe_read_unv.c',
   'fe_read_rb.c',
   'fe_read_mtx.c',
+  'fe_load.c',
   'fe_write_mtx.c',
   'fe_write_vtu.c',
 )
