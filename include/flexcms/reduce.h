@@ -179,4 +179,50 @@ FX_NODISCARD fx_code red_cb_expand(const red_cb *cb, const double *q, size_t ldq
                                    size_t ncol, double *u, size_t ldu, fx_ctx *ctx);
 void red_cb_destroy(red_cb **cb, fx_ctx *ctx);
 
+/* ---- the full model against its reduction (flexcms compare) ----------
+ * The lowest K modes of the full model (sparse eigensolver) and of the
+ * reduced one (dense), with the same interface DOFs removed from both,
+ * each full mode paired by shape with a reduced mode expanded to the full
+ * mesh (u = T q): the pairs of highest MAC first, so that crossed or
+ * missing modes do not compare different shapes; for repeated frequencies
+ * (rigid-body modes included) the MAC is taken against the full modes of
+ * the group.  The comparison is made at the reduction's mode count and at
+ * each count of a sweep (the same reduction truncated: the nested bases of
+ * Rayleigh-Ritz). */
+#define RED_MAC_LOW 0.9          /* below: no reduced mode has this shape   */
+enum { RED_UNPAIRED = -1 };
+#define RED_ALL_MODES ((size_t)-1)
+
+typedef struct red_compare_opts {
+    size_t nmodes;           /* fixed-interface modes compared (<= nm), or
+                                RED_ALL_MODES: all the body keeps            */
+    size_t ncompare;         /* K: full modes compared (0: every reduced
+                                coordinate, at most 20)                      */
+    const size_t *sweep;     /* further mode counts (<= nm), nsweep of them */
+    size_t nsweep;
+    int fix_interface;       /* every interface DOF fixed in both models    */
+    const fx_idx *fixeq;     /* and these equations (interface DOFs)        */
+    size_t nfix;
+} red_compare_opts;
+
+typedef struct red_compare {
+    size_t n, nb, nfixed, nm;  /* equations, interface DOFs, fixed, modes  */
+    size_t K, nrigid;          /* modes compared, of them rigid-body ones   */
+    size_t ncount;             /* 1 + nsweep                                */
+    size_t *count;             /* ncount mode counts: nm, then the sweep's  */
+    double *full_hz;           /* K                                         */
+    /* K x ncount, column c for count[c] (NAN / RED_UNPAIRED where a full
+     * mode has no reduced counterpart; rel_error NAN for rigid modes)      */
+    double *reduced_hz, *rel_error, *mac;
+    long *reduced_index;       /* 0-based reduced mode paired               */
+} red_compare;
+
+/* Compares the system sys with its reduction cb (interface beq, nb DOFs,
+ * as given to red_cb_create). */
+FX_NODISCARD fx_code red_compare_run(const red_cb *cb, const fe_system *sys,
+                                     const fx_idx *beq, size_t nb,
+                                     const red_compare_opts *opts, red_compare **out,
+                                     fx_ctx *ctx);
+void red_compare_destroy(red_compare **c);
+
 #endif

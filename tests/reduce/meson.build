@@ -9,6 +9,7 @@ red_unit_tests = {
   'red_modes' : files('test_red_modes.c'),
   'red_rbe3' : files('test_red_rbe3.c'),
   'red_field' : files('test_red_field.c'),
+  'red_compare' : files('test_red_compare.c'),
 }
 foreach name, src : red_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
