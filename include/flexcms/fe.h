@@ -33,7 +33,13 @@ typedef enum fe_elem_type {
     FE_BEAM2_TIM,    /* 2-node 3D Timoshenko beam                               */
     FE_T3, FE_Q4, FE_T6, FE_Q8,            /* plane stress / strain           */
     FE_S3, FE_S4, FE_S8,                   /* shells, 6 DOF per node          */
-    FE_TET4, FE_TET10, FE_HEX8, FE_HEX20,  /* solids, 3 DOF per node          */
+    FE_TET4, FE_TET10, FE_HEX8, FE_HEX20,  /* solids, 3 DOF per node: C3D4
+                                              C3D10, C3D8 (trilinear, 2x2x2),
+                                              C3D20 (3x3x3)                   */
+    FE_HEX8I,        /* C3D8I: trilinear + incompatible modes, condensed        */
+    FE_HEX20R,       /* C3D20R: 20-node brick, 2x2x2 integration (K and M)      */
+    FE_WEDGE6,       /* C3D6: 6-node wedge (pentahedron)                        */
+    FE_WEDGE15,      /* C3D15: 15-node wedge                                    */
     FE_NTYPES
 } fe_elem_type;
 

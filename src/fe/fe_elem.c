@@ -18,6 +18,7 @@ unsigned fe__elem_dofs(fe_elem_type t, int dim)
     case FE_T3: case FE_Q4: case FE_T6: case FE_Q8:
         return dim == 2 ? planar : 0;
     case FE_TET4: case FE_TET10: case FE_HEX8: case FE_HEX20:
+    case FE_HEX8I: case FE_HEX20R: case FE_WEDGE6: case FE_WEDGE15:
         return dim == 3 ? FE_DOFS_TRANS : 0;
     case FE_S3: case FE_S4: case FE_S8:
         return dim == 3 ? FE_DOFS_ALL : 0;
@@ -58,6 +59,7 @@ fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
         return fe__beam_matrices(e, ke, me, ws->buf, ctx);
     case FE_T3: case FE_Q4: case FE_T6: case FE_Q8:
     case FE_TET4: case FE_TET10: case FE_HEX8: case FE_HEX20:
+    case FE_HEX8I: case FE_HEX20R: case FE_WEDGE6: case FE_WEDGE15:
         return fe__continuum_matrices(e, ke, me, NULL, ws->buf, ctx);
     case FE_S3: case FE_S4: case FE_S8:
         return fe__shell_matrices(e, ke, me, NULL, ws->buf, ctx);

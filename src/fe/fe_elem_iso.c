@@ -1,12 +1,17 @@
 /* Isoparametric continuum elements: plane stress / plane strain T3 Q4 T6 Q8
- * (UX UY, with thickness) and solids tet4 tet10 hex8 hex20 (UX UY UZ).
+ * (UX UY, with thickness) and solids tet4 tet10 hex8 hex8i hex20 hex20r
+ * wedge6 wedge15 (UX UY UZ).
  *
  * Shape functions and node order are Abaqus / CalculiX (CPS3 ... C3D20).
  * Quadrature: Gauss-Legendre products on quads and hexes (2x2(x2) for the
- * linear ones, 3x3(x3) for the quadratic ones); on triangles and tetrahedra
- * Stroud's conical product (collapsed Gauss-Legendre, positive weights),
- * exact for the polynomial degree each matrix needs on straight-sided
- * elements.  Q4 and hex8 carry the incompatible modes 1 - xi_k^2 of Wilson
+ * linear ones and C3D20R, 3x3(x3) for the other quadratic ones); on
+ * triangles and tetrahedra Stroud's conical product (collapsed
+ * Gauss-Legendre, positive weights), exact for the polynomial degree each
+ * matrix needs on straight-sided elements; on wedges CalculiX's rules (the
+ * triangle's centroid x 2 Gauss points for C3D6, its 3 mid-side-type points
+ * x 3 Gauss points for C3D15).  C3D20R and the wedges integrate the mass
+ * with the stiffness's rule, as CalculiX does, so the frequencies are its
+ * own.  Q4 and hex8i carry the incompatible modes 1 - xi_k^2 of Wilson
  * with Taylor's correction (derivatives through the centre Jacobian,
  * weighted by det J0 / det J), condensed out statically: they bend without
  * shear locking and pass the patch test for any convex shape. */
@@ -111,6 +116,51 @@ static void shape_simplex(int nsd, int quadratic, const double *xi, double *N, d
     }
 }
 
+/* Wedge (pentahedron) shape functions: triangle coordinates L0 = 1 - xi -
+ * eta, L1 = xi, L2 = eta times the linear or quadratic interpolation in
+ * zeta in [-1, 1]; nodes 1-3 at zeta = -1, 4-6 above them, then (C3D15) the
+ * mid-side nodes of the lower and upper triangles (1-2, 2-3, 3-1) and of
+ * the three vertical edges. */
+static void shape_wedge(int quadratic, const double *xi, double *N, double *dN)
+{
+    static const int edge[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+    const double L[3] = {1 - xi[0] - xi[1], xi[0], xi[1]}, z = xi[2];
+    const double dL[3][2] = {{-1, -1}, {1, 0}, {0, 1}};
+    for (int h = 0; h < 2; h++) {
+        const double s = h ? 1 : -1, fz = 1 + s * z;   /* 2 x linear in zeta */
+        for (int v = 0; v < 3; v++) {
+            const int i = 3 * h + v;
+            double *d = dN + 3 * i;
+            if (!quadratic) {
+                N[i] = 0.5 * L[v] * fz;
+                d[0] = 0.5 * dL[v][0] * fz;
+                d[1] = 0.5 * dL[v][1] * fz;
+                d[2] = 0.5 * L[v] * s;
+                continue;
+            }
+            /* corner: L (2L - 1)(1 + s z) / 2 - L (1 - z^2) / 2 */
+            const double g = (2 * L[v] - 1) * fz - (1 - z * z);
+            N[i] = 0.5 * L[v] * g;
+            for (int k = 0; k < 2; k++) d[k] = 0.5 * dL[v][k] * (g + 2 * L[v] * fz);
+            d[2] = 0.5 * L[v] * ((2 * L[v] - 1) * s + 2 * z);
+            /* mid-side of the triangle: 2 La Lb (1 + s z) */
+            const int a = edge[v][0], b = edge[v][1], m = 6 + 3 * h + v;
+            N[m] = 2 * L[a] * L[b] * fz;
+            for (int k = 0; k < 2; k++)
+                dN[3 * m + k] = 2 * (dL[a][k] * L[b] + L[a] * dL[b][k]) * fz;
+            dN[3 * m + 2] = 2 * L[a] * L[b] * s;
+        }
+    }
+    if (!quadratic) return;
+    for (int v = 0; v < 3; v++) {          /* vertical edges: L (1 - z^2) */
+        const int m = 12 + v;
+        N[m] = L[v] * (1 - z * z);
+        dN[3 * m] = dL[v][0] * (1 - z * z);
+        dN[3 * m + 1] = dL[v][1] * (1 - z * z);
+        dN[3 * m + 2] = -2 * z * L[v];
+    }
+}
+
 void fe__shape(fe_elem_type t, const double *xi, double *N, double *dN)
 {
     switch (t) {
@@ -120,8 +170,10 @@ void fe__shape(fe_elem_type t, const double *xi, double *N, double *dN)
     case FE_Q8: case FE_S8: shape_box(2, 8, &q8_nodes[0][0], 1, xi, N, dN); break;
     case FE_TET4: shape_simplex(3, 0, xi, N, dN); break;
     case FE_TET10: shape_simplex(3, 1, xi, N, dN); break;
-    case FE_HEX8: shape_box(3, 8, &h20_nodes[0][0], 0, xi, N, dN); break;
-    case FE_HEX20: shape_box(3, 20, &h20_nodes[0][0], 1, xi, N, dN); break;
+    case FE_HEX8: case FE_HEX8I: shape_box(3, 8, &h20_nodes[0][0], 0, xi, N, dN); break;
+    case FE_HEX20: case FE_HEX20R: shape_box(3, 20, &h20_nodes[0][0], 1, xi, N, dN); break;
+    case FE_WEDGE6: shape_wedge(0, xi, N, dN); break;
+    case FE_WEDGE15: shape_wedge(1, xi, N, dN); break;
     default: break;
     }
 }
@@ -185,6 +237,26 @@ int fe__rule_simplex(int nsd, int p, double (*xi)[3], double *w)
     return q;
 }
 
+/* CalculiX's wedge rules: the triangle's centroid (C3D6) or its points
+ * (1/6, 1/6), (2/3, 1/6), (1/6, 2/3) (C3D15, degree 2) times n Gauss points
+ * in zeta. */
+static int rule_wedge(int quadratic, double (*xi)[3], double *w)
+{
+    static const double tri[3][2] = {{1. / 6, 1. / 6}, {2. / 3, 1. / 6}, {1. / 6, 2. / 3}};
+    const int nt = quadratic ? 3 : 1, nz = quadratic ? 3 : 2;
+    double g[4], gw[4];
+    gauss(nz, g, gw);
+    int q = 0;
+    for (int k = 0; k < nz; k++)
+        for (int i = 0; i < nt; i++, q++) {
+            xi[q][0] = quadratic ? tri[i][0] : 1. / 3;
+            xi[q][1] = quadratic ? tri[i][1] : 1. / 3;
+            xi[q][2] = g[k];
+            w[q] = gw[k] * 0.5 / nt;
+        }
+    return q;
+}
+
 /* Quadrature for the stiffness (mass = 0) or the mass of a continuum
  * element; returns the number of points. */
 static int rule(fe_elem_type t, int mass, double (*xi)[3], double *w)
@@ -195,7 +267,9 @@ static int rule(fe_elem_type t, int mass, double (*xi)[3], double *w)
     case FE_TET4: return fe__rule_simplex(3, mass ? 2 : 0, xi, w);
     case FE_TET10: return fe__rule_simplex(3, mass ? 4 : 2, xi, w);
     case FE_Q4: return fe__rule_box(2, 2, xi, w);
-    case FE_HEX8: return fe__rule_box(3, 2, xi, w);
+    case FE_HEX8: case FE_HEX8I: case FE_HEX20R: return fe__rule_box(3, 2, xi, w);
+    case FE_WEDGE6: return rule_wedge(0, xi, w);
+    case FE_WEDGE15: return rule_wedge(1, xi, w);
     case FE_Q8: return fe__rule_box(2, 3, xi, w);
     default: return fe__rule_box(3, 3, xi, w);   /* hex20 */
     }
@@ -326,7 +400,7 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
 {
     const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
     const int nstr = nsd == 2 ? 3 : 6;
-    const int incomp = e->type == FE_Q4 || e->type == FE_HEX8;
+    const int incomp = e->type == FE_Q4 || e->type == FE_HEX8I;
     const int ni = incomp ? nsd * nsd : 0;
     const double t = nsd == 2 ? e->sec->thickness : 1.0, rho = e->mat->rho;
     double D[36], xi[64][3], w[64], N[FE__MAXNODE], dN[3 * FE__MAXNODE],
@@ -462,7 +536,7 @@ fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br, do
 {
     const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
     const int nstr = nsd == 2 ? 3 : 6;
-    const int ni = e->type == FE_Q4 || e->type == FE_HEX8 ? nsd * nsd : 0;
+    const int ni = e->type == FE_Q4 || e->type == FE_HEX8I ? nsd * nsd : 0;
     double *ke = work + 4000, *X = ke + FE__MAXDOF * FE__MAXDOF, *B = X + 9 * FE__MAXDOF;
     double *Bi = B + 6 * FE__MAXDOF;
     double N[FE__MAXNODE], dN[3 * FE__MAXNODE], dNx[3 * FE__MAXNODE], Jinv[9];

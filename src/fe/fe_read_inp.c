@@ -65,11 +65,15 @@ static const inp_etype etypes[] = {
     {"S8R", FE_S8, FAM_SHELL, 8, 0, "S8R -> S8 (full integration)"},
     {"C3D4", FE_TET4, FAM_SOLID, 4, 0, NULL},
     {"C3D10", FE_TET10, FAM_SOLID, 10, 0, NULL},
-    {"C3D8", FE_HEX8, FAM_SOLID, 8, 0, "C3D8 -> incompatible-mode hex8 (as C3D8I)"},
-    {"C3D8R", FE_HEX8, FAM_SOLID, 8, 0, "C3D8R -> C3D8 (full integration)"},
-    {"C3D8I", FE_HEX8, FAM_SOLID, 8, 0, "C3D8I -> C3D8"},
+    {"C3D8", FE_HEX8, FAM_SOLID, 8, 0, NULL},
+    {"C3D8I", FE_HEX8I, FAM_SOLID, 8, 0, "C3D8I -> incompatible modes condensed "
+     "statically (massless), with Taylor's det J0/det J weight; CalculiX keeps them as "
+     "DOFs with mass and omits the weight: frequencies differ (0.4% on a cantilever's "
+     "first bending pair)"},
     {"C3D20", FE_HEX20, FAM_SOLID, 20, 0, NULL},
-    {"C3D20R", FE_HEX20, FAM_SOLID, 20, 0, "C3D20R -> C3D20 (full integration)"},
+    {"C3D20R", FE_HEX20R, FAM_SOLID, 20, 0, NULL},
+    {"C3D6", FE_WEDGE6, FAM_SOLID, 6, 0, NULL},
+    {"C3D15", FE_WEDGE15, FAM_SOLID, 15, 0, NULL},
     {"MASS", -1, FAM_MASS, 1, -1, NULL},
     {"ROTARYI", -1, FAM_ROTI, 1, -1, NULL},
     {"SPRING1", -1, FAM_SPRING1, 1, -1, NULL},
@@ -83,8 +87,8 @@ static const struct { const char *name, *why; } refused[] = {
     {"B32", "3-node quadratic beams are not in the element library (use B31 or B33)"},
     {"B22", "3-node quadratic beams are not in the element library (use B21 or B23)"},
     {"S6", "6-node shells are not in the element library (use S3, S4 or S8)"},
-    {"C3D6", "wedge elements are not in the element library"},
-    {"C3D15", "wedge elements are not in the element library"},
+    {"C3D8R", "one-point integration with hourglass control is not implemented (C3D8 "
+     "is the fully integrated brick, C3D8I the incompatible-mode one)"},
     {"SPRINGA", "axial springs are not supported (use SPRING1 / SPRING2)"},
 };
 
@@ -659,8 +663,8 @@ static fx_code element_type(inp *p, const char *name, const inp_etype **out)
             return FAIL_KW(p, FX_EUNSUP, "*ELEMENT, TYPE=%s: %s", name, refused[k].why);
     return FAIL_KW(p, FX_EUNSUP, "*ELEMENT, TYPE=%s: unknown or unsupported element type "
                    "(supported: T2D2 T3D2 B21 B23 B31 B33 CPS3 CPS4(R/I) CPS6 CPS8(R) "
-                   "CPE3 CPE4(R/I) CPE6 CPE8(R) S3 S4(R) S8(R) C3D4 C3D10 C3D8(R/I) "
-                   "C3D20(R) MASS ROTARYI SPRING1 SPRING2 DCOUP3D)", name);
+                   "CPE3 CPE4(R/I) CPE6 CPE8(R) S3 S4(R) S8(R) C3D4 C3D10 C3D8 C3D8I "
+                   "C3D20(R) C3D6 C3D15 MASS ROTARYI SPRING1 SPRING2 DCOUP3D)", name);
 }
 
 static fx_code note_dimension(inp *p, const inp_etype *t)
@@ -1918,9 +1922,9 @@ fx_code fe_model_read_inp(const char *path, const fe_read_opts *opts, fe_model *
     if (p.notes.n) {
         /* Formulation differences matter when comparing with another code. */
         fe__ignored tmp = p.notes;
-        char buf[1024];
+        char buf[2048];
         size_t len = 0;
-        for (size_t i = 0; i < tmp.n && len < sizeof buf - 100; i++)
+        for (size_t i = 0; i < tmp.n && len < sizeof buf - 260; i++)
             len += (size_t)snprintf(buf + len, sizeof buf - len, "%s%s", i ? "; " : "",
                                     tmp.item[i].what);
         fx_warn(ctx, "%s: element types read with flexcms's formulation: %s", path, buf);

@@ -639,7 +639,7 @@ static int flex_type(const msh *g, const msh_elem *e, int dim, const fe_read_opt
     switch (e->type) {
     case 4: return FE_TET4;
     case 11: *perm = perm_tet10; return FE_TET10;
-    case 5: return FE_HEX8;
+    case 5: return FE_HEX8I;     /* incompatible modes: bends without locking */
     case 17: *perm = perm_hex20; return FE_HEX20;
     case 2: return dim == 2 ? FE_T3 : FE_S3;
     case 3: return dim == 2 ? FE_Q4 : FE_S4;

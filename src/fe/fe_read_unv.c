@@ -40,7 +40,7 @@ static int shape_of(long d, unv_shape *s)
         quad8 = {8, 2, perm_quad8, FE_Q8, FE_S8, "parabolic quadrilateral"},
         tet4 = {4, 3, NULL, -1, FE_TET4, "linear tetrahedron"},
         tet10 = {10, 3, perm_tet10, -1, FE_TET10, "parabolic tetrahedron"},
-        hex8 = {8, 3, NULL, -1, FE_HEX8, "linear brick"},
+        hex8 = {8, 3, NULL, -1, FE_HEX8I, "linear brick"},
         hex20 = {20, 3, perm_hex20, -1, FE_HEX20, "parabolic brick"};
     if (d == 11 || d == 21 || d == 22) *s = line;
     else if (d >= 41 && d <= 95 && d % 10 == 1) *s = tri3;

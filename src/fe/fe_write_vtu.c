@@ -21,8 +21,10 @@ static int vtk_cell_type(fe_elem_type t)
     case FE_Q8: case FE_S8: return 23;                            /* QUADRATIC_QUAD */
     case FE_TET4: return 10;
     case FE_TET10: return 24;
-    case FE_HEX8: return 12;
-    case FE_HEX20: return 25;
+    case FE_HEX8: case FE_HEX8I: return 12;
+    case FE_HEX20: case FE_HEX20R: return 25;
+    case FE_WEDGE6: return 13;                                    /* WEDGE */
+    case FE_WEDGE15: return 26;                                   /* QUADRATIC_WEDGE */
     default: return 0;
     }
 }

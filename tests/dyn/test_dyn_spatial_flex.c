@@ -99,7 +99,7 @@ static int bar_build_rec(bar *b, double L, double wb, double wc, int nx, int ny,
                                        bar_id(b, i, j, k + 1),     bar_id(b, i + 1, j, k + 1),
                                        bar_id(b, i + 1, j + 1, k + 1),
                                        bar_id(b, i, j + 1, k + 1)};
-                if (fe_model_add_element(b->fm, eid++, FE_HEX8, nodes, is, ctx)) return 0;
+                if (fe_model_add_element(b->fm, eid++, FE_HEX8I, nodes, is, ctx)) return 0;
             }
     if (rbe2) {
         long face[64];

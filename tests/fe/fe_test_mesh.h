@@ -65,10 +65,14 @@ static const int fet_h8[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
 static const int fet_tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
 static const int fet_tet[6][4] = {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6},
                                   {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}};
+/* Wedges of a cell: two, split along the 0-2-6-4 diagonal plane. */
+static const int fet_wed[2][6] = {{0, 1, 2, 4, 5, 6}, {0, 2, 3, 4, 6, 7}};
 /* Mid-side nodes: corner pairs of the quadratic elements (Abaqus order). */
 static const int fet_q8e[4][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
 static const int fet_t6e[3][2] = {{0, 1}, {1, 2}, {2, 0}};
 static const int fet_t10e[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+static const int fet_w15e[9][2] = {{0, 1}, {1, 2}, {2, 0}, {3, 4}, {4, 5},
+                                   {5, 3}, {0, 3}, {1, 4}, {2, 5}};
 static const int fet_h20e[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
                                     {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
 
@@ -78,7 +82,8 @@ static const int fet_h20e[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 
 static inline long fet_mesh_as(fe_model *m, const fet_grid *g, fe_elem_type t,
                                fe_elem_type as, int sec, fx_ctx *ctx)
 {
-    const int solid = t == FE_TET4 || t == FE_TET10 || t == FE_HEX8 || t == FE_HEX20;
+    const int solid = t == FE_TET4 || t == FE_TET10 || t == FE_HEX8 || t == FE_HEX20 ||
+                      t == FE_WEDGE6 || t == FE_WEDGE15;
     const int dim = solid ? 3 : 2;
     const int nz = dim == 3 ? g->n[2] : 1;
     long eid = 0;
@@ -97,6 +102,7 @@ static inline long fet_mesh_as(fe_model *m, const fet_grid *g, fe_elem_type t,
                 const int *sub = NULL;
                 if (t == FE_T3 || t == FE_T6) nsub = 2, ncv = 3, sub = &fet_tri[0][0];
                 if (t == FE_TET4 || t == FE_TET10) nsub = 6, ncv = 4, sub = &fet_tet[0][0];
+                if (t == FE_WEDGE6 || t == FE_WEDGE15) nsub = 2, ncv = 6, sub = &fet_wed[0][0];
                 for (int s = 0; s < nsub; s++) {
                     int cv[8];
                     for (int v = 0; v < ncv; v++) cv[v] = sub ? sub[s * ncv + v] : v;
@@ -112,6 +118,7 @@ static inline long fet_mesh_as(fe_model *m, const fet_grid *g, fe_elem_type t,
                     if (t == FE_T6) edges = fet_t6e, ned = 3;
                     if (t == FE_TET10) edges = fet_t10e, ned = 6;
                     if (t == FE_HEX20) edges = fet_h20e, ned = 12;
+                    if (t == FE_WEDGE15) edges = fet_w15e, ned = 9;
                     for (int e = 0; e < ned; e++) {
                         nodes[nn] = fet_node(m, g, dim, corner[cv[edges[e][0]]],
                                              corner[cv[edges[e][1]]], ctx);

@@ -1,4 +1,5 @@
-/* Plane (T3 Q4 T6 Q8) and solid (tet4 tet10 hex8 hex20) elements: rigid
+/* Plane (T3 Q4 T6 Q8) and solid (tet4 tet10 hex8 hex8i hex20 hex20r wedge6
+ * wedge15) elements: rigid
  * motions have zero strain energy, the patch test (a linear displacement
  * field leaves the interior nodes in equilibrium on a distorted mesh), mass
  * = rho x volume in every direction, inverted elements are refused, an
@@ -9,10 +10,17 @@
 
 static const double E = 7e10, NU = 0.3, RHO = 2700, TH = 0.01;
 
-static const fe_elem_type all_types[8] = {FE_T3, FE_Q4, FE_T6, FE_Q8,
-                                          FE_TET4, FE_TET10, FE_HEX8, FE_HEX20};
+static const fe_elem_type all_types[12] = {FE_T3, FE_Q4, FE_T6, FE_Q8,
+                                           FE_TET4, FE_TET10, FE_HEX8, FE_HEX20,
+                                           FE_HEX8I, FE_HEX20R, FE_WEDGE6, FE_WEDGE15};
 
 static int is_solid(fe_elem_type t) { return t >= FE_TET4; }
+
+/* The mesh topology of a type (formulations of one shape share it). */
+static fe_elem_type topology(fe_elem_type t)
+{
+    return t == FE_HEX8I ? FE_HEX8 : t == FE_HEX20R ? FE_HEX20 : t;
+}
 
 static fe_model *grid_model(fe_elem_type t, const fet_grid *g, int strain, fx_ctx *ctx)
 {
@@ -26,7 +34,8 @@ static fe_model *grid_model(fe_elem_type t, const fet_grid *g, int strain, fx_ct
                       .thickness = TH};
     if (fe_model_add_material(m, &mat, &im, ctx)) goto fail;
     sec.material = im;
-    if (fe_model_add_section(m, &sec, &is, ctx) || fet_mesh(m, g, t, is, ctx) < 0) goto fail;
+    if (fe_model_add_section(m, &sec, &is, ctx) || fet_mesh_as(m, g, topology(t), t, is, ctx) < 0)
+        goto fail;
     return m;
 fail:
     fe_model_destroy(&m);
@@ -204,7 +213,7 @@ static void test_solid_bar(fe_elem_type t, int nx, int nyz, fx_ctx *ctx)
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
-    for (int k = 0; k < 8; k++) {
+    for (int k = 0; k < 12; k++) {
         test_patch(all_types[k], 0, ctx);
         test_inverted(all_types[k], ctx);
     }
@@ -213,7 +222,7 @@ int main(void)
     test_plane_cantilever(FE_Q4, 10, 2, ctx);
     test_plane_cantilever(FE_Q8, 5, 1, ctx);
     test_plane_cantilever(FE_T6, 10, 2, ctx);
-    test_solid_bar(FE_HEX8, 20, 2, ctx);
+    test_solid_bar(FE_HEX8I, 20, 2, ctx);
     test_solid_bar(FE_HEX20, 10, 1, ctx);
     test_solid_bar(FE_TET10, 10, 1, ctx);
     fx_ctx_destroy(&ctx);

@@ -38,6 +38,9 @@ run() {   # run NAME GEO DIM ORDER KIND SET_IN_INP SET_IN_MSH
         { echo "FAIL: gmsh $geo"; cat gmsh.log; fails=$((fails + 1)); return; }
     # gmsh's .inp writer keeps 14 digits: coordinates agree to 1e-13.
     "$GMSH" "$name.msh" -0 -format inp -o "$name.inp" >gmsh.log 2>&1
+    # A .msh hexahedron is read as the incompatible-mode brick (the mesh
+    # names no formulation); gmsh's .inp calls it C3D8, the trilinear one.
+    sed -i 's/type=C3D8,/type=C3D8I,/' "$name.inp"
     "$CMP" "$name.inp" "$seti" "$name.msh" "$setm" "$kind" 1e-13 1e-11 ||
         fails=$((fails + 1))
     # The msh variants carry the same doubles: K and M agree to round-off.

@@ -54,7 +54,7 @@ static void test_mixed3d(fx_ctx *ctx)
     /* The 20-node record continued over two lines, in deck order. */
     fe_element_view v;
     fe_model_element(m, (size_t)fe_model_element_index(m, 1), &v);
-    EXPECT(v.type == FE_HEX20 && v.nnodes == 20);
+    EXPECT(v.type == FE_HEX20R && v.nnodes == 20);    /* C3D20R: 2x2x2 */
     for (int a = 0; a < 20; a++) EXPECT_EQ_INT(v.nodes[a], a + 1);
     fe_model_element(m, (size_t)fe_model_element_index(m, 11), &v);
     EXPECT(v.type == FE_BEAM2_TIM);               /* B31: shear-flexible */
@@ -193,7 +193,7 @@ static void test_mixed3d(fx_ctx *ctx)
         }
         if (strstr(warnings[i], "formulation")) {
             form++;
-            EXPECT_STR_CONTAINS(warnings[i], "C3D20R -> C3D20");
+            EXPECT(strstr(warnings[i], "C3D20R") == NULL);   /* read as itself */
             EXPECT_STR_CONTAINS(warnings[i], "S4R -> S4");
         }
     }

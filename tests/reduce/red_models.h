@@ -47,7 +47,7 @@ static inline fe_model *hex_bar(int nx, int ny, int nz, double a, double b, doub
                 long n[8];
                 for (int v = 0; v < 8; v++)
                     n[v] = hex_bar_id(nx, ny, i + di[v], j + dj[v], k + v / 4);
-                EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_HEX8, n, isec, ctx));
+                EXPECT_OK(ctx, fe_model_add_element(m, eid++, FE_HEX8I, n, isec, ctx));
             }
     const size_t nface = (size_t)(ny + 1) * (size_t)(nz + 1);
     long *fa = malloc(2 * nface * sizeof *fa), *fb = fa + nface;

@@ -1,5 +1,5 @@
 """flexcms against CalculiX 2.20 on small solid cantilevers (tet10, hex20,
-hex8 with incompatible modes), meshed by gmsh.
+hex8, hex8 with incompatible modes), meshed by gmsh.
 
 For each mesh, ccx runs the deck twice: *FREQUENCY with SOLVER=MATRIXSTORAGE
 (writes K, M and the DOF map: the import under test) and a plain *FREQUENCY
@@ -11,9 +11,12 @@ deck with flexcms and imports ccx's matrices; then
   - tet10 (C3D10): K equals flexcms's entry by entry, but ccx integrates
     the C3D10 mass with a rule that is not exact for it (M differs by tens
     of percent entry-wise), so the eigenvalues agree to 1e-4 only;
-  - hex8: flexcms's incompatible-mode hex8 and ccx's C3D8I (which adds
-    internal DOFs to the system) are different formulations: the
-    frequencies are printed, not compared.
+  - hex8 (C3D8, 2x2x2 Gauss in both codes): as hex20;
+  - hex8i (C3D8I): ccx adds the incompatible modes to the system as
+    internal DOFs *with mass* (its mass over the UX DOFs is ten times
+    the body's), flexcms condenses them statically (massless): different
+    formulations; measured 0.4% on the first bending pair, 5.5% on the
+    third mode; the first two are asserted within 1%.
 The same is then done the way a user would: `flexcms assemble --mtx` and
 `flexcms modes` (sparse shift-invert Lanczos) on flexcms's matrices and on
 ccx's imported ones.
@@ -90,7 +93,8 @@ def deck(name, order, extra, etype_ccx):
 for name, order, extra, etype, tol_flex in (
         ("tet10", 2, "Mesh.CharacteristicLengthMax = 0.1;", None, 1e-4),
         ("hex20", 2, HEX, None, 1e-6),
-        ("hex8", 1, HEX, "C3D8I", None)):
+        ("hex8", 1, HEX, None, 1e-6),
+        ("hex8i", 1, HEX, "C3D8I", None)):
     inp, sti, lam_ccx = deck(name, order, extra, etype)
     r = subprocess.run([compare, inp, sti, str(NEV), name + "_ccx_mtx"], capture_output=True,
                        text=True)
@@ -113,16 +117,19 @@ for name, order, extra, etype, tol_flex in (
     print("  flexcms vs ccx eigenvalues:         max rel. diff %.2e" % fl)
     print("  flexcms:", " ".join("%.7e" % v for v in lam_f))
     print("  ccx:    ", " ".join("%.7e" % v for v in lam_ccx))
+    if name == "hex8i":
+        d2 = max(abs(a / b - 1) for a, b in zip(lam_f[:2], lam_ccx[:2]))
+        check(d2 < 1e-2, "hex8i: first bending pair within 1%% of ccx's C3D8I (%.2e)" % d2)
     if tol_flex:
         check(fl < tol_flex, "%s: flexcms's frequencies agree with ccx's to %g" % (name, tol_flex))
     dk, dm = res["matrix_diff"] if res["matrix_diff"][0] != "none" else (None, None)
-    if name == "hex20":
+    if name in ("hex20", "hex8"):
         check(dk is not None and float(dk) < 1e-12 and float(dm) < 1e-12,
-              "hex20: K and M equal ccx's entry by entry")
-        check(abs(mass[0] - mass[1]) < 1e-12 * mass[0], "hex20: the same mass")
+              "%s: K and M equal ccx's entry by entry" % name)
+        check(abs(mass[0] - mass[1]) < 1e-12 * mass[0], "%s: the same mass" % name)
     if name == "tet10":
         check(dk is not None and float(dk) < 1e-12, "tet10: K equals ccx's entry by entry")
-    if name == "hex8":
+    if name == "hex8i":
         continue
     # The user's path: flexcms assemble --mtx, then flexcms modes.
     lam = {}
