@@ -502,9 +502,9 @@ static void test_bad_opts(fx_ctx *ctx)
     static const bad_file step = {"step range", MODEL "*STEP\n*FREQUENCY\n*END STEP\n",
                                   FX_EINVAL, 0, "step 2: the deck has 1 step"};
     static const bad_file strict = {"strict", NODES2 "*NODE\n3,0,1,0\n4,0,0,1\n5,1,1,0\n"
-                                    "6,1,0,1\n7,0,1,1\n8,1,1,1\n*ELEMENT, TYPE=C3D8R\n"
+                                    "6,1,0,1\n7,0,1,1\n8,1,1,1\n*ELEMENT, TYPE=C3D8I\n"
                                     "1, 1, 2, 5, 3, 4, 6, 8, 7\n", FX_EUNSUP, 11,
-                                    "TYPE=C3D8R: read with another formulation here"};
+                                    "TYPE=C3D8I: read with another formulation here"};
     char path[400];
     const fe_read_opts o1 = {.step = 2}, o2 = {.strict = 1};
     snprintf(path, sizeof path, "%s/bad_step.inp", tmpdir);
