@@ -158,18 +158,7 @@ void dyn__flex3_eq(const dyn__body *b, const double *q, const double *v, const d
 
     if (Mb) {
 #define MB(i, j) Mb[(i) + ld * (j)]
-        for (int i = 0; i < 3; i++) MB(i, i) = b->m;
-        double JL[12];
-        for (int k = 0; k < 4; k++) {
-            const double *l = L + 3 * k;
-            double cl[3], Acl[3];
-            dyn__cross(c, l, cl);
-            dyn__mat3v(A, cl, Acl);
-            for (int i = 0; i < 3; i++) MB(i, 3 + k) = MB(3 + k, i) = -2 * Acl[i];
-            dyn__mat3v(J, l, JL + 3 * k);
-        }
-        for (int k = 0; k < 4; k++)
-            for (int r = 0; r < 4; r++) MB(3 + r, 3 + k) = 4 * dyn__dot3(L + 3 * r, JL + 3 * k);
+        dyn__frame_mass3(b->m, c, J, A, L, Mb, ld);
         for (size_t j = 0; j < nf; j++) {
             double AC[3];
             dyn__mat3v(A, b->C3 + 3 * j, AC);

@@ -38,6 +38,25 @@ void dyn__ep_rot(const double p[4], double A[9])
         }
 }
 
+void dyn__frame_mass3(double mass, const double c[3], const double J[9], const double A[9],
+                      const double L[12], double *Mb, size_t ld)
+{
+#define MB(i, j) Mb[(i) + ld * (j)]
+    for (int i = 0; i < 3; i++) MB(i, i) = mass;
+    double JL[12];
+    for (int k = 0; k < 4; k++) {
+        const double *l = L + 3 * k;
+        double cl[3], Acl[3];
+        dyn__cross(c, l, cl);
+        dyn__mat3v(A, cl, Acl);
+        for (int i = 0; i < 3; i++) MB(i, 3 + k) = MB(3 + k, i) = -2 * Acl[i];
+        dyn__mat3v(J, l, JL + 3 * k);
+    }
+    for (int k = 0; k < 4; k++)
+        for (int r = 0; r < 4; r++) MB(3 + r, 3 + k) = 4 * dyn__dot3(L + 3 * r, JL + 3 * k);
+#undef MB
+}
+
 void dyn__pose_coords(const dyn__body *b, double q[7])
 {
     const double *e = b->pose0.quat;

@@ -201,6 +201,11 @@ static inline void dyn__mat3tv(const double A[9], const double x[3], double y[3]
 void dyn__ep_rot(const double p[4], double A[9]);
 void dyn__ep_G(const double p[4], double G[12]);
 void dyn__ep_L(const double p[4], double L[12]);
+/* The frame block of a spatial body's mass matrix over (R, p) into Mb
+ * (leading ld): m I, -2 A c~ L and its transpose, 4 L' J L, for the first
+ * moment c and the inertia J about the frame origin (body axes). */
+void dyn__frame_mass3(double mass, const double c[3], const double J[9], const double A[9],
+                      const double L[12], double *Mb, size_t ld);
 /* Spatial frame coordinates of a body as posed: R, then the normalised
  * Euler parameters (all zero: identity) into q[0..6]. */
 void dyn__pose_coords(const dyn__body *b, double q[7]);
@@ -269,6 +274,11 @@ void dyn__flex3_momentum(const dyn__body *b, const double *q, const double *v, d
 /* ---- point kinematics over the body kinds (dyn_point.c) --------------- */
 void dyn__point_kin(const dyn_model *m, size_t p, const double *q, const double *v,
                     int rigid, dyn__pk *k);
+/* The joint's rows r_a - r_b = 0 (dim of them from j->row) on the point
+ * kinematics ka, kb. */
+void dyn__point_rows(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka,
+                     const dyn__pk *kb, double *Phi, double *Phiq, size_t ld, double *Phit,
+                     double *gacc);
 
 /* ---- expressions, motion tables, drivers (dyn_drive.c) ---------------- */
 FX_NODISCARD fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,

@@ -20,15 +20,8 @@ void dyn__joint2_rows(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka
     const size_t ba = m->points[j->pa].body, bb = m->points[j->pb].body;
     size_t r = j->row;
     if (j->type != DYN_PRISMATIC) {
-        for (int a = 0; a < 2; a++, r++) {
-            if (Phi) Phi[r] = ka->r[a] - kb->r[a];
-            if (Phit) Phit[r] = 0.0;
-            if (gacc) gacc[r] = -(ka->zeta[a] - kb->zeta[a]);
-            if (Phiq) {
-                dyn__add_block(m, ba, ka->J + a, 2, 1.0, Phiq + r, ld);
-                dyn__add_block(m, bb, kb->J + a, 2, -1.0, Phiq + r, ld);
-            }
-        }
+        dyn__point_rows(m, j, ka, kb, Phi, Phiq, ld, Phit, gacc);
+        r += 2;
     }
     if (j->type == DYN_FIXED || j->type == DYN_PRISMATIC) {
         /* relative angle */

@@ -174,15 +174,8 @@ void dyn__joint3_rows(const dyn_model *m, const dyn__joint *j, const dyn__pk *ka
         line_row(m, ba, bb, ka, kb, j->n1, r++, Phi, Phiq, ld, Phit, gacc);
         line_row(m, ba, bb, ka, kb, j->n2, r++, Phi, Phiq, ld, Phit, gacc);
     } else {
-        for (int a = 0; a < 3; a++, r++) {
-            if (Phi) Phi[r] = ka->r[a] - kb->r[a];
-            if (Phit) Phit[r] = 0.0;
-            if (gacc) gacc[r] = -(ka->zeta[a] - kb->zeta[a]);
-            if (Phiq) {
-                dyn__add_block(m, ba, ka->J + a, 3, 1.0, Phiq + r, ld);
-                dyn__add_block(m, bb, kb->J + a, 3, -1.0, Phiq + r, ld);
-            }
-        }
+        dyn__point_rows(m, j, ka, kb, Phi, Phiq, ld, Phit, gacc);
+        r += 3;
     }
     if (j->type == DYN_SPHERICAL) return;
     if (j->type == DYN_UNIVERSAL) {

@@ -64,22 +64,7 @@ void dyn__rigid3_eq(const dyn__body *b, const double *q, const double *v, const 
     dyn__ep_L(q + 3, L);
     for (int i = 0; i < 3; i++)
         for (int c = 0; c < 4; c++) w[i] += 2 * L[i + 3 * c] * v[3 + c];
-    if (Mb) {
-#define MB(i, j) Mb[(i) + ld * (j)]
-        for (int i = 0; i < 3; i++) MB(i, i) = b->m;
-        double JL[12];
-        for (int c = 0; c < 4; c++) {
-            const double *l = L + 3 * c;
-            double sl[3], Asl[3];
-            dyn__cross(b->s, l, sl);
-            dyn__mat3v(A, sl, Asl);
-            for (int i = 0; i < 3; i++) MB(i, 3 + c) = MB(3 + c, i) = -2 * Asl[i];
-            dyn__mat3v(b->Jo, l, JL + 3 * c);
-        }
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++) MB(3 + r, 3 + c) = 4 * dyn__dot3(L + 3 * r, JL + 3 * c);
-#undef MB
-    }
+    if (Mb) dyn__frame_mass3(b->m, b->s, b->Jo, A, L, Mb, ld);
     double ws[3], wws[3], Aw[3], Jw[3], wJw[3], Atg[3], sg[3], mom[3];
     dyn__cross(w, b->s, ws);
     dyn__cross(w, ws, wws);
