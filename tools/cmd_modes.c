@@ -293,9 +293,10 @@ int cmd_modes(int argc, char **argv)
             printf("  %4zu  %14.6f  %12.2e%s\n", k + 1, f[k], r->residual[k],
                    is_rigid(r, k) ? "  rigid-body mode" : "");
         if (r->nrigid)
-            printf("%zu rigid-body modes (|lambda| below %g max K_ii/M_ii; their residual "
-                   "is ||K x - lambda M x|| / (||K||_1 ||x||))\n", r->nrigid,
-                   eo.rigid_tol ? eo.rigid_tol : 1e-10);
+            printf("%zu rigid-body modes (eigenvalue at round-off, below %g max(||K||_1 "
+                   "||x||^2, max K_ii/M_ii), and 1e4 below the first elastic mode; their "
+                   "residual is ||K x - lambda M x|| / (||K||_1 ||x||))\n", r->nrigid,
+                   eo.rigid_tol ? eo.rigid_tol : 1e-12);
         if (r->dense)
             printf("complete spectrum (dense): nothing missed\n");
         else if (r->sturm_count < 0)

@@ -20,8 +20,10 @@ typedef struct eig_opts {
                              MUMPS, else up to 3e9 factor flops (see
                              docs/eigensolver.md); -2 only up to 3e9 flops,
                              even with MUMPS                                   */
-    double rigid_tol;     /* rigid if |lambda| <= rigid_tol max_i K_ii/M_ii
-                             (0: default 1e-10)                                */
+    double rigid_tol;     /* rigid-body modes: the leading ones with |lambda| <=
+                             rigid_tol max(||K||_1 ||x||^2, max_i K_ii/M_ii)
+                             (x mass-normalized: the eigenvalue is round-off)
+                             and 1e4 below the next mode (0: default 1e-12)   */
 } eig_opts;
 
 typedef struct eig_result {
@@ -30,7 +32,7 @@ typedef struct eig_result {
     double *lambda;       /* nev eigenvalues, ascending (rad^2/s^2)            */
     double *X;            /* n x nev mass-normalized modes, column-major       */
     double *residual;     /* ||K x - lambda M x|| / ||K x|| per mode           */
-    size_t nrigid;        /* modes whose frequency is zero to tolerance        */
+    size_t nrigid;        /* rigid-body modes (the first nrigid; see rigid_tol) */
     long sturm_count;     /* eigenvalues below the certification shift, -1: not
                              certified                                         */
     int certified;        /* 1: Sturm count confirms none below the highest

@@ -107,12 +107,41 @@ static void flip(double *x, size_t n)
     for (size_t i = 0; i < n; i++) x[i] = -x[i];
 }
 
+/* The rigid-body modes: the leading ones whose eigenvalue is round-off,
+ * |lambda| <= tol max(||K||_1 ||x||^2, max_i K_ii / M_ii) for mass-normalized
+ * x (a rigid motion has x' K x = 0 up to eps ||K|| ||x||^2, and up to eps
+ * lambda_max, which max K_ii / M_ii bounds from below, when a light DOF
+ * pollutes the vector), and that stand 1e4 below the first elastic mode
+ * (next: lambda after the last reported, NAN: unknown).  The gap is what a
+ * large max K_ii / M_ii (a light or drilling DOF) cannot fake: an elastic
+ * mode under the threshold still has elastic modes close above it. */
+static size_t count_rigid(const eig_result *r, double k1, double scale, double tol,
+                          double next)
+{
+    const size_t n = r->n;
+    size_t nr = 0;
+    while (nr < r->nev) {
+        const double *x = r->X + nr * n;
+        double xx = 0;
+        for (size_t i = 0; i < n; i++) xx += x[i] * x[i];
+        if (!(fabs(r->lambda[nr]) <= tol * fmax(k1 * xx, scale))) break;
+        nr++;
+    }
+    while (nr > 0) {
+        const double above = nr < r->nev ? r->lambda[nr] : next;
+        if (isnan(above) || fabs(r->lambda[nr - 1]) <= 1e-4 * above) break;
+        nr--;
+    }
+    return nr;
+}
+
 /* Signs (largest entry positive, for reproducible output), residuals and
- * the rigid-body count.  Rigid modes have K x = 0, so ||K x|| is round-off:
- * their residual is scaled by ||K||_1 ||x|| instead (a backward error).
- * pr (may be NULL) holds K X and M X already. */
+ * the rigid-body count (count_rigid).  Rigid modes have K x = 0, so ||K x||
+ * is round-off: their residual is scaled by ||K||_1 ||x|| instead (a
+ * backward error).  pr (may be NULL) holds K X and M X already. */
 static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_result *r,
-                      double rigid_thr, const eig_products *pr, fx_ctx *ctx)
+                      double rigid_tol, double scale, double next, const eig_products *pr,
+                      fx_ctx *ctx)
 {
     const size_t n = r->n;
     const double t0 = fx_wtime();
@@ -128,10 +157,8 @@ static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
             }
         }
     }
-    r->nrigid = 0;
-    for (size_t j = 0; j < r->nev; j++)
-        if (fabs(r->lambda[j]) <= rigid_thr) r->nrigid++;
     const double k1 = fx_sparse_norm1(K, ctx);
+    r->nrigid = count_rigid(r, k1, scale, rigid_tol, next);
     double *KX = pr ? NULL : fx_malloc(ctx, n * EIG_RES_COLS, sizeof *KX);
     double *MX = pr ? NULL : fx_malloc(ctx, n * EIG_RES_COLS, sizeof *MX);
     fx_code rc = fx_ctx_code(ctx);
@@ -155,7 +182,7 @@ static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
                 kk += kx * kx;
                 xx += X[i + c * n] * X[i + c * n];
             }
-            const int rigid = fabs(lam) <= rigid_thr;
+            const int rigid = j0 + c < r->nrigid;
             r->residual[j0 + c] = rigid ? sqrt(rr) / (k1 * sqrt(xx)) : sqrt(rr / kk);
         }
     }
@@ -330,7 +357,7 @@ static fx_code solve_dense(const cholmod_sparse *K, const cholmod_sparse *M,
     r->certified = 1;      /* the complete spectrum: nothing can be missed */
     r->certification = "complete spectrum (dense)";
     fx_timing_add(ctx, "dense eigensolve", fx_wtime() - t0);
-    if ((rc = finish(K, M, r, o->rigid_tol * scale, NULL, ctx))) {
+    if ((rc = finish(K, M, r, o->rigid_tol, scale, nev < n ? w[nev] : NAN, NULL, ctx))) {
         eig_result_destroy(&r);
         goto done;
     }
@@ -406,7 +433,8 @@ static fx_code solve_sparse(const cholmod_sparse *K, const cholmod_sparse *M,
         lz.lambda_next = keep < r->nev ? r->lambda[keep] : NAN;
         r->nev = keep;
     }
-    if (!rc) rc = finish(K, M, r, o->rigid_tol * scale, pr.KX ? &pr : NULL, ctx);
+    if (!rc)
+        rc = finish(K, M, r, o->rigid_tol, scale, lz.lambda_next, pr.KX ? &pr : NULL, ctx);
     free(pr.KX);
     free(pr.MX);
     fx_idx *perm = NULL;
@@ -432,7 +460,7 @@ static void fill_defaults(const eig_opts *in, eig_opts *o)
 {
     *o = *in;
     if (o->tol == 0) o->tol = 1e-10;
-    if (o->rigid_tol == 0) o->rigid_tol = 1e-10;
+    if (o->rigid_tol == 0) o->rigid_tol = 1e-12;
     if (o->dense_below == 0) o->dense_below = EIG_DENSE_BELOW;
 }
 

@@ -467,6 +467,50 @@ static void test_free_free(fx_ctx *ctx)
 }
 
 /* Bad input and singular K - sigma M name the equation. */
+/* Rigid-body modes are not counted against max K_ii / M_ii alone: a
+ * spring chain of unit masses and springs with one light mass (1e-8:
+ * K_ii / M_ii = 2e8), clamped to ground by its first spring (K positive
+ * definite: no rigid mode; lambda_1 = 0.0062, which the old test |lambda| <
+ * 1e-10 max K_ii / M_ii = 0.02 called rigid) or free (exactly one, the
+ * translation, whose eigenvalue comes out at 1.8e-9 .. 4.6e-9: eps
+ * lambda_max, not zero), dense and sparse. */
+static void test_rigid_count(fx_ctx *ctx)
+{
+    enum { N = 20 };
+    for (int clamped = 0; clamped <= 1; clamped++) {
+        fx_coo *tk = NULL, *tm = NULL;
+        EXPECT_OK(ctx, fx_coo_create(&tk, N, N, 1, 0, ctx));
+        EXPECT_OK(ctx, fx_coo_create(&tm, N, N, 1, 0, ctx));
+        for (fx_idx i = 0; i < N; i++)
+            EXPECT_OK(ctx, fx_coo_add(tm, i, i, i == N / 2 ? 1e-8 : 1.0, ctx));
+        if (clamped) EXPECT_OK(ctx, fx_coo_add(tk, 0, 0, 1.0, ctx));
+        for (fx_idx i = 0; i + 1 < N; i++) {     /* spring between i and i + 1 */
+            EXPECT_OK(ctx, fx_coo_add(tk, i, i, 1.0, ctx));
+            EXPECT_OK(ctx, fx_coo_add(tk, i + 1, i + 1, 1.0, ctx));
+            EXPECT_OK(ctx, fx_coo_add(tk, i, i + 1, -1.0, ctx));
+        }
+        cholmod_sparse *K = NULL, *M = NULL;
+        EXPECT_OK(ctx, fx_coo_to_sparse(tk, &K, ctx));
+        EXPECT_OK(ctx, fx_coo_to_sparse(tm, &M, ctx));
+        fx_coo_destroy(&tk);
+        fx_coo_destroy(&tm);
+        for (int path = 0; path < 2 && K && M; path++) {
+            eig_opts o;
+            eig_opts_default(&o);
+            o.nev = 4;
+            o.dense_below = path ? 1 : 0;
+            eig_result *r = NULL;
+            EXPECT_OK(ctx, eig_solve(K, M, &o, &r, NULL, ctx));
+            if (!r) continue;
+            EXPECT_EQ_INT(r->nrigid, clamped ? 0 : 1);
+            if (clamped) EXPECT(r->lambda[0] > 1e-3 && r->lambda[0] < 1e-2);
+            eig_result_destroy(&r);
+        }
+        fx_sparse_free(&K, ctx);
+        fx_sparse_free(&M, ctx);
+    }
+}
+
 static void test_errors(fx_ctx *ctx)
 {
     cholmod_sparse *K = NULL, *M = NULL;
@@ -539,6 +583,7 @@ int main(void)
     test_grid(ctx);
     test_vs_dense(ctx);
     test_free_free(ctx);
+    test_rigid_count(ctx);
     test_errors(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("eig_solve");

@@ -9,7 +9,8 @@ formulation than the deck names is refused, not warned about).
 Each deck then
   match    every frequency within 1e-5 of the reference (relative; modes
            below 1e-4 of the highest frequency in both codes are rigid-body
-           modes, round-off in both, and agree); decks with shells or beams,
+           modes, round-off in both, and agree; flexcms must count as many
+           rigid-body modes as there are such); decks with shells or beams,
            which CalculiX expands into C3D20R bricks, within 2% (the largest
            difference is printed);
   refused  flexcms exits non-zero with a one-line "not supported" error
@@ -111,7 +112,8 @@ def run(flexcms, name, deck, ref, env):
             return "refused", one[one.find("not supported"):]
         return "differ", "exit %d: %s" % (r.returncode, one or "(no message)")
     try:
-        got = json.loads(r.stdout)["frequencies_hz"]
+        doc = json.loads(r.stdout)
+        got, nrigid = doc["frequencies_hz"], doc["rigid_body_modes"]
     except (ValueError, KeyError, TypeError) as e:
         return "differ", "unreadable JSON (%s)" % e
     if len(got) != len(ref):
@@ -125,6 +127,10 @@ def run(flexcms, name, deck, ref, env):
         d = abs(a - b) / max(abs(b), RIGID_FLOOR * top)
         if d > worst:
             worst, at = d, k
+    ref_rigid = sum(1 for f in ref if abs(f) < RIGID_FLOOR * top)
+    if nrigid != ref_rigid:
+        return "differ", "%d rigid-body modes, the reference has %d below %.0e of its " \
+            "highest frequency" % (nrigid, ref_rigid, RIGID_FLOOR)
     what = "max rel. diff %.1e (mode %d: %.7g vs %.7g Hz)" % (worst, at + 1, got[at], ref[at])
     if tol == TOL_EXPANDED:
         what += ", shells/beams against ccx's expanded bricks"
