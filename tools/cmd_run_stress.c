@@ -1,26 +1,19 @@
 /* flexcms run: strain and stress at gauges of a reduced body, recovered
  * from a simulation's elastic coordinates (docs/run.md, "Stress at
- * gauges"), dynamic and quasi-static.
+ * gauges"), dynamic and quasi-static: the stress stage of the pipeline.
  *
- * The body file holds strain and stress rows at each gauge (reduce
- * --gauge: Erec, Srec over the body's coordinates [u_b; eta]); the study
- * gives the basis B of the body's elastic coordinates q_f in the mechanism
- * ([u_b; eta] = B q_f, dyn_body_basis) and history.csv the channels
- * BODY.q1 .. BODY.qN.  So strain(t) = Erec B q_f(t).
- *
- * Quasi-static: the elastic equations are Mf q'' + Df q' + Kf q = Q(t),
- * Q the loads of the rigid-body motion (inertia, joint forces).  The
- * quasi-static response drops the elastic inertia and damping, Kf q_qs = Q:
- * q_qs = q + Kf^-1 (Mf q'' + Df q'), with Mf = B' M B, Kf = B' K B,
- * Df = alpha Mf + beta Kf (Rayleigh; modal damping is not known here and is
- * left out of Df), q' and q'' by central differences of the sampled
- * history (sample every step: outputs every 1). */
+ * The physics is the library's (dyn_gauges in src/dyn/dyn_stress.c: the
+ * body file's gauge rows over the body's elastic coordinates, and the
+ * quasi-static response with the body's own Mf, Kf and Df, modal damping
+ * included).  Here: the samples BODY.q1 .. BODY.qN of history.csv, their
+ * rates and accelerations by central differences of the sampled history
+ * (sample every step: outputs every 1), the slow run's scaling, and the
+ * files. */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "flexcms/dense.h"
 #include "flexcms/dyn.h"
 #include "flexcms/fe.h"
 #include "flexcms/io.h"
@@ -76,14 +69,6 @@ fx_code run_gauge_elements(const run_plan *p, const char *model, long *elem, dou
     return FX_OK;
 }
 
-/* ---- history.csv: run_hist_read in run.h -------------------------------- */
-/* ---- the gauges ------------------------------------------------------- */
-static double von_mises(const double s[6])
-{
-    double a = s[0] - s[1], b = s[1] - s[2], c = s[2] - s[0];
-    return sqrt(0.5 * (a * a + b * b + c * c) + 3 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
-}
-
 typedef struct summ {
     double peak, rms, mean, min, max;
 } summ;
@@ -115,13 +100,6 @@ static void json_channel(FILE *js, int *first, const char *gauge, const char *wh
     *first = 0;
 }
 
-/* Kf^-1 y for the nf x nf factor in L (dposv with a fresh copy). */
-static fx_code solve_kf(size_t nf, const double *Kf, double *y, double *work, fx_ctx *ctx)
-{
-    memcpy(work, Kf, nf * nf * sizeof *work);
-    return fx_dense_posv(nf, 1, work, nf, y, nf, ctx);
-}
-
 /* Columns per gauge in a recovered run (nt samples each). */
 enum { C_STRAIN, C_SXX, C_VM, C_SYY, C_SXY, C_NI_STRAIN, C_NI_SXX, C_NI_VM, C_QS_STRAIN,
        C_QS_SXX, C_QS_VM, NCOL };
@@ -130,7 +108,6 @@ typedef struct recov {
     size_t nt, ng;
     double *t, *x;               /* time, the 'against' channel (raw)      */
     double *v;                   /* NCOL x nt per gauge: v[(NCOL g + c) nt + i] */
-    int have_damp;
 } recov;
 
 static void recov_free(recov *rc)
@@ -141,14 +118,17 @@ static void recov_free(recov *rc)
     memset(rc, 0, sizeof *rc);
 }
 
-/* Strain and stress at the gauges of rb over one simulation (study and its
- * history.csv); with ni, also with the elastic inertia and damping dropped. */
+/* Strain and stress at the gauges of the body file rb over one simulation
+ * (study and its history.csv); with ni, also with the elastic inertia and
+ * damping dropped. */
 static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
                        const char *hist_path, int ni, recov *out, fx_ctx *ctx)
 {
     dyn_study *st = NULL;
+    dyn_gauges *gs = NULL;
     run_hist h = {0};
     double *buf = NULL;
+    long *qcol = NULL, xcol = -1;
     memset(out, 0, sizeof *out);
     fx_log_level lv = fx_ctx_verbosity(ctx);
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);   /* simulate reported the study's warnings */
@@ -156,21 +136,21 @@ static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
     fx_ctx_set_verbosity(ctx, lv);
     if (rc) return rc;
     if ((rc = run_hist_read(hist_path, &h, ctx))) goto done;
-    dyn_model *m = dyn_study_model(st);
+    const dyn_model *m = dyn_study_model(st);
     size_t b;
     if (!dyn_body_find(m, p->stress_body, &b) || !dyn_body_basis(m, b)) {
         rc = FX_FAIL_IN(ctx, FX_EINVAL, study, 0, "stress: the study has no flexible body '%s'",
                         p->stress_body);
         goto done;
     }
-    const size_t n = rb->n, nf = dyn_body_nelastic(m, b), ng = rb->ngauge, nt = h.nrow;
-    const double *B = dyn_body_basis(m, b);
-    long qcol[256], xcol = -1;
-    if (nf > 256 || dyn_body_nelastic(m, b) == 0) {
-        rc = FX_FAIL(ctx, FX_EUNSUP, "stress: body '%s' has %zu elastic coordinates (1 .. 256 "
-                     "supported)", p->stress_body, nf);
+    if ((rc = dyn_gauges_create(&gs, m, b, ctx))) goto done;
+    const size_t nf = dyn_gauges_nelastic(gs), ng = rb->ngauge, nt = h.nrow;
+    if (dyn_gauges_count(gs) != ng) {
+        rc = FX_FAIL_IN(ctx, FX_EINVAL, study, 0, "stress: body '%s' of the study has %zu "
+                        "gauges, body.h5 %zu", p->stress_body, dyn_gauges_count(gs), ng);
         goto done;
     }
+    if (!(qcol = fx_malloc(ctx, nf, sizeof *qcol))) goto fail;
     for (size_t j = 0; j < nf; j++) {
         char nm[128];
         snprintf(nm, sizeof nm, "%s.q%zu", p->stress_body, j + 1);
@@ -185,31 +165,15 @@ static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
                         p->stress_against);
         goto done;
     }
-    const size_t nr = 6 * ng;
-    buf = calloc(3 * nf * nf + n * nf + 2 * nr * nf + 5 * nf + 1, sizeof *buf);
-    out->t = malloc(nt * sizeof *out->t);
-    out->x = malloc(nt * sizeof *out->x);
-    out->v = malloc(NCOL * ng * nt * sizeof *out->v + 1);
-    if (!buf || !out->t || !out->x || !out->v) {
-        rc = FX_FAIL(ctx, FX_ENOMEM, "stress recovery");
-        goto done;
-    }
+    buf = fx_calloc(ctx, 4 * nf + 12 * ng + 1, sizeof *buf);
+    out->t = fx_malloc(ctx, nt + 1, sizeof *out->t);
+    out->x = fx_malloc(ctx, nt + 1, sizeof *out->x);
+    out->v = fx_malloc(ctx, NCOL * ng * nt + 1, sizeof *out->v);
+    if (fx_ctx_code(ctx)) goto fail;
     out->nt = nt;
     out->ng = ng;
-    double *Mf = buf, *Kf = Mf + nf * nf, *work = Kf + nf * nf, *tmp = work + nf * nf;
-    double *G = tmp + n * nf, *H = G + nr * nf, *q = H + nr * nf, *qd = q + nf;
-    double *qdd = qd + nf, *y = qdd + nf, *yq = y + nf;
-    /* Mf = B' M B, Kf = B' K B; G = Erec B, H = Srec B (6 ng x nf) */
-    fx_dense_gemm(0, 0, n, nf, n, 1.0, rb->M, n, B, n, 0.0, tmp, n);
-    fx_dense_gemm(1, 0, nf, nf, n, 1.0, B, n, tmp, n, 0.0, Mf, nf);
-    fx_dense_gemm(0, 0, n, nf, n, 1.0, rb->K, n, B, n, 0.0, tmp, n);
-    fx_dense_gemm(1, 0, nf, nf, n, 1.0, B, n, tmp, n, 0.0, Kf, nf);
-    fx_dense_gemm(0, 0, nr, nf, n, 1.0, rb->Erec, nr, B, n, 0.0, G, nr);
-    fx_dense_gemm(0, 0, nr, nf, n, 1.0, rb->Srec, nr, B, n, 0.0, H, nr);
-    double alpha = 0, beta = 0;
-    dyn_body_rayleigh(m, b, &alpha, &beta);
-    out->have_damp = isfinite(alpha) && isfinite(beta);
-    if (!out->have_damp) alpha = beta = 0;
+    double *q = buf, *qd = q + nf, *qdd = qd + nf, *yq = qdd + nf;
+    double *e = yq + nf, *sg = e + 6 * ng;
     const double *hv = h.v;
 #define Q(i, j) hv[(i) * h.ncol + (size_t)qcol[j]]
     for (size_t i = 0; i < nt; i++) {
@@ -224,37 +188,40 @@ static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
             for (size_t j = 0; j < nf; j++) {
                 double d0 = (Q(i, j) - Q(i - 1, j)) / h0, d1 = (Q(i + 1, j) - Q(i, j)) / h1;
                 qd[j] = (h0 * d1 + h1 * d0) / (h0 + h1);
-                qdd[j] = 2 * (d1 - d0) / (h0 + h1) + alpha * qd[j];
+                qdd[j] = 2 * (d1 - d0) / (h0 + h1);
             }
-            /* q_qs = q + Kf^-1 Mf (q'' + alpha q') + beta q' */
-            fx_dense_gemm(0, 0, nf, 1, nf, 1.0, Mf, nf, qdd, nf, 0.0, y, nf);
-            if ((rc = solve_kf(nf, Kf, y, work, ctx))) goto done;
-            for (size_t j = 0; j < nf; j++) yq[j] = q[j] + y[j] + beta * qd[j];
+            dyn_gauges_quasi_static(gs, q, qd, qdd, yq);
         }
+        dyn_gauges_eval(gs, q, e, sg);
         for (size_t g = 0; g < ng; g++) {
-            double e[6], s[6];
             double *o = out->v + NCOL * nt * g;
-            fx_dense_gemm(0, 0, 6, 1, nf, 1.0, G + 6 * g, nr, q, nf, 0.0, e, 6);
-            fx_dense_gemm(0, 0, 6, 1, nf, 1.0, H + 6 * g, nr, q, nf, 0.0, s, 6);
-            o[C_STRAIN * nt + i] = e[0];
-            o[C_SXX * nt + i] = s[0];
-            o[C_VM * nt + i] = von_mises(s);
-            o[C_SYY * nt + i] = s[1];
-            o[C_SXY * nt + i] = s[3];
+            const double *s6 = sg + 6 * g;
+            o[C_STRAIN * nt + i] = e[6 * g];
+            o[C_SXX * nt + i] = s6[0];
+            o[C_VM * nt + i] = dyn_von_mises(s6);
+            o[C_SYY * nt + i] = s6[1];
+            o[C_SXY * nt + i] = s6[3];
             for (int c = C_NI_STRAIN; c < NCOL; c++) o[c * nt + i] = NAN;
-            if (inner) {
-                fx_dense_gemm(0, 0, 6, 1, nf, 1.0, G + 6 * g, nr, yq, nf, 0.0, e, 6);
-                fx_dense_gemm(0, 0, 6, 1, nf, 1.0, H + 6 * g, nr, yq, nf, 0.0, s, 6);
-                o[C_NI_STRAIN * nt + i] = e[0];
-                o[C_NI_SXX * nt + i] = s[0];
-                o[C_NI_VM * nt + i] = von_mises(s);
+        }
+        if (inner) {
+            dyn_gauges_eval(gs, yq, e, sg);
+            for (size_t g = 0; g < ng; g++) {
+                double *o = out->v + NCOL * nt * g;
+                o[C_NI_STRAIN * nt + i] = e[6 * g];
+                o[C_NI_SXX * nt + i] = sg[6 * g];
+                o[C_NI_VM * nt + i] = dyn_von_mises(sg + 6 * g);
             }
         }
     }
 #undef Q
+    goto done;
+fail:
+    rc = fx_ctx_code(ctx);
 done:
     if (rc) recov_free(out);
     free(buf);
+    free(qcol);
+    dyn_gauges_destroy(&gs);
     run_hist_free(&h);
     dyn_study_destroy(&st);
     return rc;
@@ -413,10 +380,10 @@ fx_code run_stress(const run_plan *p, const char *dir, const char *study, const 
     snprintf(path, sizeof path, "%s/.run/stress.json", dir);
     if ((rc = fx_ofile_open(&of, path, ctx))) goto done;
     FILE *js = fx_ofile_stream(of);
-    fprintf(js, "{\"body\":\"%s\",\"quasi_static\":\"%s\",\"damping_in_ni\":%s,\"window\":"
-            "[%.10g,%.10g],\"samples\":%zu", p->stress_body,
-            qs_study ? "slow run" : p->quasi_static ? "inertia dropped" : "none",
-            fast.have_damp ? "true" : "false", win[0], win[1], nt);
+    fprintf(js, "{\"body\":\"%s\",\"quasi_static\":\"%s\",\"damping_in_ni\":true,"
+            "\"window\":[%.10g,%.10g],\"samples\":%zu", p->stress_body,
+            qs_study ? "slow run" : p->quasi_static ? "inertia dropped" : "none", win[0],
+            win[1], nt);
     if (qs_study)
         fprintf(js, ",\"slow\":{\"parameter\":\"%s\",\"value\":%.10g,\"case\":%.10g,"
                 "\"power\":%.10g,\"factor\":%.10g}", p->qs_param, vslow, vfast, p->qs_power,

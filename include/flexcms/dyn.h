@@ -266,6 +266,9 @@ double dyn_sim_time(const dyn_sim *s);
 size_t dyn_sim_nq(const dyn_sim *s);
 const double *dyn_sim_q(const dyn_sim *s);
 const double *dyn_sim_qd(const dyn_sim *s);
+/* The accelerations of the accepted state, solved from the equations at
+ * (q, v, t) (as the outputs' multipliers are; nq values). */
+const double *dyn_sim_qdd(const dyn_sim *s);
 /* Offset of a body's coordinates in q (frame first, then elastic). */
 size_t dyn_body_offset(const dyn_model *m, size_t body);
 
@@ -291,6 +294,32 @@ double dyn_joint_motor(const dyn_sim *s, size_t joint);
 void dyn_point_position(const dyn_sim *s, size_t point, double xyz[3]);
 double dyn_gauge_strain(const dyn_sim *s, size_t gauge);
 double dyn_gauge_stress(const dyn_sim *s, size_t gauge);
+
+/* ---- stress at a reduced body's gauges (dyn_stress.c) -----------------
+ * The body file's strain and stress rows at its gauges (reduce --gauge)
+ * over a flexible body's elastic coordinates q_f, and the quasi-static
+ * response q_qs = q + Kf^-1 (Mf q'' + Df q'), the elastic inertia and
+ * damping dropped, with the body's own Mf, Kf and Df (the integrator's:
+ * Rayleigh or modal damping as the body was given). */
+typedef struct dyn_gauges dyn_gauges;
+/* For flexible body `body` of m; the model must outlive it. */
+FX_NODISCARD fx_code dyn_gauges_create(dyn_gauges **out, const dyn_model *m, size_t body,
+                                       fx_ctx *ctx);
+void dyn_gauges_destroy(dyn_gauges **g);
+size_t dyn_gauges_count(const dyn_gauges *g);        /* gauges of the body file  */
+size_t dyn_gauges_nelastic(const dyn_gauges *g);     /* nf                       */
+/* Strain and stress (xx yy zz xy xz yz; engineering shear strains) at
+ * every gauge: 6 values per gauge in eps and sig. */
+void dyn_gauges_eval(const dyn_gauges *g, const double *qf, double *eps, double *sig);
+/* The quasi-static elastic coordinates (nf) from q_f, q_f', q_f''. */
+void dyn_gauges_quasi_static(dyn_gauges *g, const double *qf, const double *qfd,
+                             const double *qfdd, double *qqs);
+/* von Mises stress of xx yy zz xy xz yz. */
+double dyn_von_mises(const double s[6]);
+/* A flexible body's elastic coordinates, rates and accelerations in the
+ * simulation's accepted state (views, nf values each). */
+void dyn_sim_elastic(const dyn_sim *s, const dyn_model *m, size_t body, const double **q,
+                     const double **qd, const double **qdd);
 
 typedef struct dyn_energy {
     double kinetic, strain, gravity, spring, total;

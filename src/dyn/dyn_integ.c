@@ -920,6 +920,8 @@ static const double *out_lambda(const dyn_sim *cs)
     return s->xout + s->nq;
 }
 
+const double *dyn_sim_qdd(const dyn_sim *s) { return out_lambda(s) - s->nq; }
+
 void dyn_joint_reaction(const dyn_sim *s, size_t ji, double f[3])
 {
     const dyn__joint *j = &s->m->joints[ji];

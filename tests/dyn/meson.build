@@ -7,6 +7,7 @@ dyn_tests = {
   'dyn_spatial_flex' : files('test_dyn_spatial_flex.c'),
   'dyn_arm' : files('test_dyn_arm.c'),
   'dyn_urdf' : files('test_dyn_urdf.c'),
+  'dyn_stress' : files('test_dyn_stress.c'),
 }
 foreach name, src : dyn_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
