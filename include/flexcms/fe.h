@@ -204,6 +204,16 @@ const fe_model *fe_system_model(const fe_system *s);
  * read from files (the model, if any, gives node coordinates and sets only:
  * its elements carry no section, so nothing is integrated over them). */
 int fe_system_assembled(const fe_system *s);
+
+/* The pieces of a system that no stiffness joins (connected components of
+ * K's nonzero pattern, a node's DOFs counted as one point): count, and the
+ * first DOF's node and the DOF count of the first two pieces. */
+typedef struct fe_pieces {
+    size_t count;
+    long node[2];
+    size_t ndof[2];
+} fe_pieces;
+FX_NODISCARD fx_code fe_system_pieces(const fe_system *s, fe_pieces *out, fx_ctx *ctx);
 /* Node coordinates of an equation's node (NULL without geometry). */
 const double *fe_system_dof_xyz(const fe_system *s, size_t eq);
 

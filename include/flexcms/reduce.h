@@ -111,6 +111,11 @@ FX_NODISCARD fx_code red_body_modes(const red_body *b, size_t nm_use,
  * wrong (FX_EPARSE; FX_EUNSUP for another format version). */
 FX_NODISCARD fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx);
 FX_NODISCARD fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx);
+/* What red_body_read and red_body_write require of a body: dim 2 or 3,
+ * ndof_full >= n, components in range, every value finite, mass and
+ * frequencies not negative, K and M symmetric, M positive definite.
+ * Errors name path and the first failing dataset and entry. */
+FX_NODISCARD fx_code red_body_check(const red_body *b, const char *path, fx_ctx *ctx);
 
 /* ---- DOF selections ---------------------------------------------------
  * A selection is a comma-separated list of items, each a node set name of

@@ -34,6 +34,20 @@ void eig_result_destroy(eig_result **pr)
     *pr = NULL;
 }
 
+/* A certificate is never issued on non-finite data: refuse it first. */
+static fx_code check_finite(const cholmod_sparse *A, const char *name, fx_ctx *ctx)
+{
+    const fx_idx *Ap = A->p, *Ai = A->i;
+    const double *Ax = A->x;
+    for (size_t j = 0; j < A->ncol; j++)
+        for (fx_idx p = Ap[j]; p < Ap[j + 1]; p++)
+            if (!isfinite(Ax[p]))
+                return FX_FAIL(ctx, FX_EINVAL, "eig_solve: %s(%lld, %lld) = %g is not a "
+                               "finite number (0-based equations)", name, (long long)Ai[p],
+                               (long long)j, Ax[p]);
+    return FX_OK;
+}
+
 static fx_code check_input(const cholmod_sparse *K, const cholmod_sparse *M,
                            const eig_opts *o, fx_ctx *ctx)
 {
@@ -46,6 +60,8 @@ static fx_code check_input(const cholmod_sparse *K, const cholmod_sparse *M,
         return FX_FAIL(ctx, FX_EINVAL, "eig_solve: K and M must be upper-stored "
                        "symmetric (stype %d and %d)", K->stype, M->stype);
     if (K->nrow == 0) return FX_FAIL(ctx, FX_EINVAL, "eig_solve: the model has no DOFs");
+    fx_code rc;
+    if ((rc = check_finite(K, "K", ctx)) || (rc = check_finite(M, "M", ctx))) return rc;
     if (o->nev && o->fmax_hz != 0)
         return FX_FAIL(ctx, FX_EINVAL, "eig_solve: give either a number of modes "
                        "(%zu) or a cut-off frequency (%g Hz), not both", o->nev,
@@ -145,6 +161,17 @@ static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
 {
     const size_t n = r->n;
     const double t0 = fx_wtime();
+    /* Finite K and M whose scales overflow in the solve (an entry of
+     * -1e308) give NaN: an error naming the mode, never a result. */
+    for (size_t j = 0; j < r->nev; j++) {
+        double s = r->lambda[j] * 0.0;
+        for (size_t i = 0; i < n; i++) s += r->X[i + j * n] * 0.0;
+        if (s != 0)
+            return FX_FAIL(ctx, FX_ENOCONV, "eig_solve: mode %zu came out as %g with a "
+                           "non-finite shape: K and M exceed the floating-point range "
+                           "(||K||_1 = %g, ||M||_1 = %g)", j + 1, r->lambda[j],
+                           fx_sparse_norm1(K, ctx), fx_sparse_norm1(M, ctx));
+    }
     for (size_t j = 0; j < r->nev; j++) {
         double *x = r->X + j * n, big = 0;
         for (size_t i = 0; i < n; i++)
@@ -344,10 +371,30 @@ static fx_code solve_dense(const cholmod_sparse *K, const cholmod_sparse *M,
     if ((rc = fx_sparse_to_dense(K, &A, ctx)) || (rc = fx_sparse_to_dense(M, &B, ctx)))
         goto done;
     if ((rc = fx_dense_sygv(n, A, n, B, n, w, ctx))) goto done;
+    /* A stiffness with a negative eigenvalue beyond round-off is not one
+     * (a line lost from a CalculiX .sti gave mode 1 = -16939 Hz, reported
+     * as the complete spectrum): the caller names the failing column. */
+    if (w[0] < -o->rigid_tol * scale) {
+        rc = FX_FAIL(ctx, FX_ESINGULAR, "K is indefinite (a stiffness matrix is positive "
+                     "semi-definite): its lowest eigenvalue is %.6g, below the rigid-body "
+                     "tolerance -%.3g", w[0], o->rigid_tol * scale);
+        goto done;
+    }
     size_t nev = o->nev;
     if (!nev) {
         const double cut = pow(2 * M_PI * o->fmax_hz, 2);
         while (nev < n && w[nev] < cut) nev++;
+    }
+    /* A repeated eigenvalue that nev cuts through: say how many modes
+     * complete it (the whole spectrum is at hand). */
+    if (nev && nev < n) {
+        const double top = w[nev - 1], tol = fmax(1e-8 * fabs(top), o->rigid_tol * scale);
+        size_t end = nev;
+        while (end < n && w[end] - top <= tol) end++;
+        if (end > nev)
+            fx_warn(ctx, "eigenvalue %zu (%.10g) is repeated: modes %zu..%zu have the same "
+                    "frequency; ask for %zu modes to get all of them", nev, top, nev + 1,
+                    end, end);
     }
     eig_result *r = NULL;
     if ((rc = result_alloc(n, nev, &r, ctx))) goto done;
@@ -478,6 +525,26 @@ fx_code eig_solve(const cholmod_sparse *K, const cholmod_sparse *M, const eig_op
                        "diagonal entry matched by a positive stiffness");
     if (K->nrow < o.dense_below) {
         rc = solve_dense(K, M, &o, scale, out, ctx);
+        if (rc == FX_ESINGULAR && bad_eq) {
+            /* The first column where K - sigma M (sigma just below zero) stops
+             * being positive definite, for the caller's message. */
+            cholmod_sparse *A = NULL;
+            fx_chol *F = NULL;
+            fx_ctx *tmp = fx_ctx_create();
+            if (tmp && !eig__shifted(K, M, -o.rigid_tol * scale, &A, tmp) &&
+                fx_chol_create(&F, A, "K - sigma M", bad_eq, tmp) != FX_ENOTSPD)
+                *bad_eq = -1;
+            fx_chol_destroy(&F, tmp);
+            fx_sparse_free(&A, tmp);
+            fx_ctx_destroy(&tmp);
+            if (*bad_eq >= 0) {
+                char msg[sizeof fx_ctx_status(ctx)->msg];
+                snprintf(msg, sizeof msg, "%s", fx_ctx_status(ctx)->msg);
+                fx_ctx_clear(ctx);
+                rc = FX_FAIL(ctx, FX_ESINGULAR, "%.600s; the factor of K - sigma M first "
+                             "fails at (0-based) equation %lld", msg, (long long)*bad_eq);
+            }
+        }
         if (rc != FX_ENOTSPD) return rc;
         fx_ctx_clear(ctx);                /* singular M: the sparse path copes */
     }

@@ -127,6 +127,11 @@ static fx_code check_properties(const asm_state *s, const fe_element_view *v, fx
     if (!positive(mat->rho))
         return ELEM_FAIL(ctx, v, "material '%s': density rho = %g must be positive",
                          mat->name, mat->rho);
+    /* Eigenvalues scale as E / rho: past the double range, every frequency
+     * is infinite or NaN. */
+    if (!isfinite(mat->E / mat->rho) || !(mat->E / mat->rho > 1e-200))
+        return ELEM_FAIL(ctx, v, "material '%s': E / rho = %g / %g is out of "
+                         "floating-point range", mat->name, mat->E, mat->rho);
     switch (want) {
     case FE_SEC_TRUSS:
         if (!positive(sec->area))
@@ -478,6 +483,22 @@ typedef struct asm_job {
     size_t bad[FX_THREADS_MAX];  /* first element that failed, or SIZE_MAX  */
 } asm_job;
 
+/* 1 when element e's matrices ke and me (nd x nd each) are finite: x * 0
+ * is 0 for finite x and NaN otherwise, and NaN survives the sum. */
+static int finite_matrices(const fe_model *m, int dim, size_t e, const double *ke,
+                           const double *me)
+{
+    fe_element_view v;
+    fe_model_element(m, e, &v);
+    const unsigned mask = fe__elem_dofs(v.type, dim);
+    int nc = 0;
+    for (int c = 1; c <= 6; c++) nc += (mask & FE_DOF_BIT(c)) != 0;
+    const size_t nd = (size_t)nc * (size_t)v.nnodes;
+    double s = 0;
+    for (size_t i = 0; i < nd * nd; i++) s += ke[i] * 0.0 + me[i] * 0.0;
+    return s == 0;
+}
+
 static int asm_part(void *arg, int k)
 {
     asm_job *j = arg;
@@ -490,7 +511,8 @@ static int asm_part(void *arg, int k)
         const long *idx = s->conn + m->elem_first[e];
         fe__elem el;
         fe__elem_load(m, e, idx, &el);
-        if (fe__elem_matrices(&el, ke, me, &j->ws[k], j->tctx[k])) {
+        if (fe__elem_matrices(&el, ke, me, &j->ws[k], j->tctx[k]) ||
+            !finite_matrices(m, s->dim, e, ke, me)) {
             j->bad[k] = e;
             return 1;
         }
@@ -538,6 +560,14 @@ static fx_code add_elements(asm_state *s, fx_ctx *ctx)
             fe__elem_load(m, bad, s->conn + m->elem_first[bad], &el);
             rc = fe__elem_matrices(&el, j->buf, j->buf + FE__MAXDOF * FE__MAXDOF,
                                    &j->ws[0], ctx);
+            if (!rc && !finite_matrices(m, s->dim, bad, j->buf,
+                                        j->buf + FE__MAXDOF * FE__MAXDOF)) {
+                fe_element_view v;
+                fe_model_element(m, bad, &v);
+                rc = ELEM_FAIL(ctx, &v, "its stiffness or mass matrix is not finite: "
+                               "material '%s' (E = %g, rho = %g) is out of floating-point "
+                               "range", el.mat->name, el.mat->E, el.mat->rho);
+            }
             if (!rc) rc = FX_FAIL(ctx, FX_EEXTERN, "assembly: element %zu failed "
                                   "on a worker thread only", bad);
             break;

@@ -559,6 +559,28 @@ static fx_code ref_node(inp *p, const char *v, const char *param, long *out)
     return FX_OK;
 }
 
+static int cmp_long(const void *x, const void *y)
+{
+    const long a = *(const long *)x, b = *(const long *)y;
+    return (a > b) - (a < b);
+}
+
+/* Appends, in increasing order, the defined node (element) ids among
+ * first, first + step, ..., last. */
+static fx_code generate_defined(inp *p, int is_elset, long a, long b, long step)
+{
+    const size_t n0 = p->nids;
+    const size_t nn = is_elset ? p->m->nelem : p->m->nnodes;
+    const long *ids = is_elset ? p->m->elem_id : p->m->node_id;
+    for (size_t k = 0; k < nn + (is_elset ? p->npt : 0); k++) {
+        const long id = k < nn ? ids[k] : p->pt[k - nn].id;
+        if (id >= a && id <= b && (id - a) % step == 0 && push_id(p, id))
+            return fx_ctx_code(p->ctx);
+    }
+    qsort(p->ids + n0, p->nids - n0, sizeof *p->ids, cmp_long);
+    return FX_OK;
+}
+
 /* GENERATE lines "first, last[, step]" (ids that do not exist are skipped,
  * as CalculiX does) or lists of ids and set names. */
 static fx_code set_members(inp *p, int is_elset, int generate)
@@ -579,6 +601,13 @@ static fx_code set_members(inp *p, int is_elset, int generate)
             if ((b - a) / step > 100000000L)
                 return FAIL(p, FX_EPARSE, "*%s, GENERATE: %ld..%ld spans more than 1e8 "
                             "ids", p->kw, a, b);
+            /* The work is bounded by the ids defined, not by the range:
+             * 30 lines of 1..99999999 took 31 s when every id was tried. */
+            const size_t ndef = is_elset ? p->m->nelem + p->npt : p->m->nnodes;
+            if ((unsigned long)((b - a) / step) >= ndef) {
+                if ((rc = generate_defined(p, is_elset, a, b, step))) return rc;
+                continue;
+            }
             for (long id = a; id <= b; id += step) {
                 int ok = is_elset ? element_exists(p, id)
                                   : fe_model_node_index(p->m, id) >= 0;

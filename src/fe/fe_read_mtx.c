@@ -271,7 +271,8 @@ static fx_code read_ccx_matrix(const char *path, size_t n, cholmod_sparse **out,
                         "before", nread - (size_t)((const fx_idx *)A->p)[n]);
         goto done;
     }
-    rc = fe__symmetrize(&A, path, out, ctx);
+    *out = A;
+    A = NULL;
 done:
     fx_sparse_free(&A, ctx);
     fx_coo_destroy(&t);
@@ -279,6 +280,37 @@ done:
     return rc;
 }
 
+
+/* The files carry no count, so a lost line is found by structure: CalculiX
+ * writes K and M on one sparsity structure (the same entries, zeros
+ * included), and every equation has its diagonal.  A file cut to 114 of
+ * its 3921 lines gave rigid-body modes on a clamped model before. */
+static fx_code ccx_structure(const cholmod_sparse *K, const char *Kp, const cholmod_sparse *M,
+                             const char *Mp, const long *node, const int *comp, fx_ctx *ctx)
+{
+    const fx_idx *Kc = K->p, *Ki = K->i, *Mc = M->p, *Mi = M->i;
+    for (size_t j = 0; j < K->ncol; j++) {
+        fx_idx p = Kc[j], q = Mc[j];
+        int diag = 0;
+        for (; p < Kc[j + 1] && q < Mc[j + 1] && Ki[p] == Mi[q]; p++, q++)
+            diag |= Ki[p] == (fx_idx)j;
+        if (p < Kc[j + 1] || q < Mc[j + 1]) {
+            const int inK = p < Kc[j + 1] && (q == Mc[j + 1] || Ki[p] < Mi[q]);
+            const size_t i = (size_t)(inK ? Ki[p] : Mi[q]);
+            return FX_FAIL_IN(ctx, FX_EPARSE, inK ? Mp : Kp, 0, "no entry (%zu, %zu) (node %ld "
+                              "%s, node %ld %s), which %s has: CalculiX writes the stiffness "
+                              "and the mass on one structure, so a line is missing",
+                              i + 1, j + 1, node[i], fe_dof_name(comp[i]), node[j],
+                              fe_dof_name(comp[j]), inK ? Kp : Mp);
+        }
+        if (!diag)
+            return FX_FAIL_IN(ctx, FX_EPARSE, Kp, 0, "equation %zu (node %ld %s) of the .dof "
+                              "file has no diagonal entry in either matrix: the files are "
+                              "cut short or lines are missing", j + 1, node[j],
+                              fe_dof_name(comp[j]));
+    }
+    return FX_OK;
+}
 
 /* path with its extension replaced by ext (".mas"). */
 static fx_code sibling(const char *path, const char *ext, char *buf, size_t size, fx_ctx *ctx)
@@ -304,9 +336,15 @@ static fx_code read_ccx_system(const char *Kp, const char *Mp, const char *dofs,
         return rc;
     if (!Mp) Mp = mbuf;
     if (!dofs) dofs = dbuf;
+    cholmod_sparse *Kt = NULL, *Mt = NULL;   /* as written, before symmetric storage */
     if ((rc = read_dof_list(dofs, DOF_LIST_CCX, 0, &node, &comp, &n, ctx)) ||
-        (rc = read_ccx_matrix(Kp, n, &K, ctx)) || (rc = read_ccx_matrix(Mp, n, &M, ctx)))
+        (rc = read_ccx_matrix(Kp, n, &Kt, ctx)) || (rc = read_ccx_matrix(Mp, n, &Mt, ctx)) ||
+        (rc = ccx_structure(Kt, Kp, Mt, Mp, node, comp, ctx)) ||
+        (rc = fe__symmetrize(&Kt, Kp, &K, ctx)) || (rc = fe__symmetrize(&Mt, Mp, &M, ctx))) {
+        fx_sparse_free(&Kt, ctx);
+        fx_sparse_free(&Mt, ctx);
         goto done;
+    }
     if ((rc = fe_system_from_matrices(K, M, node, comp, geometry, out, ctx))) goto done;
     K = M = NULL;
 done:

@@ -171,3 +171,52 @@ void fe_system_destroy(fe_system **ps, fx_ctx *ctx)
     free(s);
     *ps = NULL;
 }
+
+/* Root of k in the union-find forest p (with path halving). */
+static size_t uf_root(size_t *p, size_t k)
+{
+    while (p[k] != k) k = p[k] = p[p[k]];
+    return k;
+}
+
+static void uf_join(size_t *p, size_t a, size_t b)
+{
+    a = uf_root(p, a);
+    b = uf_root(p, b);
+    if (a != b) p[a < b ? b : a] = a < b ? a : b;   /* the smaller index is the root */
+}
+
+fx_code fe_system_pieces(const fe_system *s, fe_pieces *out, fx_ctx *ctx)
+{
+    memset(out, 0, sizeof *out);
+    const size_t n = s->n;
+    if (!n) return FX_OK;
+    size_t *p = fx_malloc(ctx, 2 * n, sizeof *p), *size = p ? p + n : NULL;
+    if (!p) return fx_ctx_code(ctx);
+    for (size_t k = 0; k < n; k++) p[k] = k;
+    const fx_idx *Kp = s->K->p, *Ki = s->K->i;
+    const double *Kx = s->K->x;
+    for (size_t j = 0; j < n; j++)
+        for (fx_idx q = Kp[j]; q < Kp[j + 1]; q++)
+            if (Kx[q] != 0) uf_join(p, (size_t)Ki[q], j);
+    /* The DOFs of one node move one point of the body. */
+    for (size_t e = 0; e < n; e++)
+        for (int c = 1; c <= 6; c++) {
+            const long f = fx_idmap_get(s->eq_of, s->node[e] * 8 + c);
+            if (f >= 0) uf_join(p, e, (size_t)f);
+        }
+    memset(size, 0, n * sizeof *size);
+    for (size_t k = 0; k < n; k++) size[uf_root(p, k)]++;
+    for (size_t k = 0; k < n; k++) {
+        if (!size[k]) continue;
+        if (out->count++ == 0) {
+            out->node[0] = s->node[k];
+            out->ndof[0] = size[k];
+        } else if (out->count == 2) {
+            out->node[1] = s->node[k];
+            out->ndof[1] = size[k];
+        }
+    }
+    free(p);
+    return FX_OK;
+}

@@ -826,6 +826,16 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
     fx_chol *F = NULL;
     double *lambda = NULL, missed = NAN;
     fx_code rc;
+    /* Two pieces can each hang on the interface and pass every check of
+     * the reduction: refuse them here (a deleted element line does it). */
+    fe_pieces pc;
+    if ((rc = fe_system_pieces(sys, &pc, ctx))) goto fail;
+    if (pc.count > 1) {
+        rc = FX_FAIL(ctx, FX_EINVAL, "the body is in %zu pieces that no element joins: "
+                     "node %ld's piece has %zu DOFs, node %ld's %zu (a missing element or "
+                     "coupling?)", pc.count, pc.node[0], pc.ndof[0], pc.node[1], pc.ndof[1]);
+        goto fail;
+    }
     if ((rc = partition(cb, beq, nb, ctx))) goto fail;
     const size_t ni = cb->ni;
     if ((rc = fx_sparse_submatrix(K, cb->ieq, (fx_idx)ni, cb->ieq, (fx_idx)ni, &Kii, ctx)) ||

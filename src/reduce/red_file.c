@@ -7,14 +7,99 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "flexcms/dense.h"
 #include "flexcms/io.h"
 #include "flexcms/reduce.h"
 #include "fx_config.h"
 
 #define RED_FORMAT "flexcms reduced body"
 enum { RED_FORMAT_VERSION = 1 };
+
+/* ---- validation -------------------------------------------------------- */
+/* The first entry of A (rows x cols, column-major) that is not finite, or -1. */
+static long long first_nonfinite(const double *A, size_t count)
+{
+    for (size_t k = 0; k < count; k++)
+        if (!isfinite(A[k])) return (long long)k;
+    return -1;
+}
+
+fx_code red_body_check(const red_body *b, const char *path, fx_ctx *ctx)
+{
+    const size_t N = b->n;
+    if (b->dim != 2 && b->dim != 3)
+        return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: dim = %d, expected 2 or 3", b->dim);
+    if (b->ndof_full < N)
+        return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: ndof_full = %zu is below the %zu "
+                          "reduced coordinates", b->ndof_full, N);
+    for (size_t k = 0; k < b->nb; k++) {
+        const int c = b->bcomp[k];
+        if (c < 1 || c > 6 || (b->dim == 2 && c != 1 && c != 2 && c != 6))
+            return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: interface DOF %zu (node %ld) "
+                              "has component %d, expected %s", k + 1, b->bnode[k], c,
+                              b->dim == 2 ? "1, 2 or 6 (planar)" : "1..6");
+    }
+    for (size_t k = 0; k < b->nrec; k++)
+        if (b->rcomp[k] < 1 || b->rcomp[k] > 6)
+            return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: recovery row %zu (node %ld) "
+                              "has component %d, expected 1..6", k + 1, b->rnode[k],
+                              b->rcomp[k]);
+    const struct { const char *name; const double *x; size_t rows, cols; } ds[] = {
+        {"K", b->K, N, N}, {"M", b->M, N, N}, {"interface/xyz", b->ixyz, 3, b->ninode},
+        {"modes/freq_hz", b->freq_hz, b->nm, 1}, {"inertia/mass", &b->mass, 1, 1},
+        {"inertia/first_moment", b->first_moment, 3, 1}, {"inertia/J", b->inertia, 3, 3},
+        {"inertia/Ct", b->Ct, 3, N}, {"inertia/Cr", b->Cr, 3, N},
+        {"inertia/S", b->S, 9 * N, N}, {"inertia/sx", b->sx, 9, N},
+        {"recovery/T", b->Trec, b->nrec, N}, {"recovery/gauge_xi", b->gxi, 3, b->ngauge},
+        {"recovery/strain", b->Erec, 6 * b->ngauge, N},
+        {"recovery/stress", b->Srec, 6 * b->ngauge, N},
+    };
+    for (size_t d = 0; d < sizeof ds / sizeof ds[0]; d++) {
+        const size_t count = ds[d].rows * ds[d].cols;
+        const long long k = count ? first_nonfinite(ds[d].x, count) : -1;
+        if (k >= 0)
+            return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: %s(%lld, %lld) = %g is not "
+                              "finite", ds[d].name, k % (long long)ds[d].rows + 1,
+                              k / (long long)ds[d].rows + 1, ds[d].x[k]);
+    }
+    if (!(b->mass > 0))
+        return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: mass %g, expected > 0", b->mass);
+    for (size_t k = 0; k < b->nm; k++)
+        if (b->freq_hz[k] < 0)
+            return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: mode %zu has frequency %g Hz, "
+                              "expected >= 0", k + 1, b->freq_hz[k]);
+    /* Symmetric to round-off of their largest entry. */
+    const double *mats[2] = {b->K, b->M};
+    for (int m = 0; m < 2; m++) {
+        const double *A = mats[m];
+        double big = 0;
+        for (size_t k = 0; k < N * N; k++) big = fmax(big, fabs(A[k]));
+        for (size_t j = 0; j < N; j++)
+            for (size_t i = 0; i < j; i++)
+                if (fabs(A[i + j * N] - A[j + i * N]) > 1e-10 * big)
+                    return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: %s is not symmetric: "
+                                      "(%zu, %zu) = %.17g but (%zu, %zu) = %.17g", m ? "M" : "K",
+                                      i + 1, j + 1, A[i + j * N], j + 1, i + 1, A[j + i * N]);
+    }
+    /* M positive definite: its Cholesky factor exists. */
+    double *L = fx_malloc(ctx, N * N + N, sizeof *L);
+    if (!L) return fx_ctx_code(ctx);
+    memcpy(L, b->M, N * N * sizeof *L);
+    memset(L + N * N, 0, N * sizeof *L);
+    fx_code rc = fx_dense_posv(N, 1, L, N, L + N * N, N, ctx);
+    free(L);
+    if (rc == FX_ENOTSPD) {
+        char why[sizeof fx_ctx_status(ctx)->msg];
+        snprintf(why, sizeof why, "%s", fx_ctx_status(ctx)->msg);
+        fx_ctx_clear(ctx);
+        return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: the mass matrix M is not positive "
+                          "definite (%s)", why);
+    }
+    return rc;
+}
 
 /* ---- writing ---------------------------------------------------------- */
 typedef struct wr {
@@ -140,7 +225,10 @@ static void w_field(wr *w, const red_body *b)
 fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx)
 {
     char tmp[4096];
-    fx_code rc = fx_tmpname_for(path, tmp, sizeof tmp, ctx);
+    /* A body that could not be read back is never written. */
+    fx_code rc = red_body_check(b, path, ctx);
+    if (rc) return rc;
+    rc = fx_tmpname_for(path, tmp, sizeof tmp, ctx);
     if (rc) return rc;
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     wr w = {.ctx = ctx, .path = path};
@@ -370,9 +458,27 @@ fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
     const long long nb = r_attr_long(&r, "nb"), nm = r_attr_long(&r, "nm");
     const long long ninode = r_attr_long(&r, "ninode"), nrec = r_attr_long(&r, "nrec");
     const long long nfull = r_attr_long(&r, "ndof_full");
+    if (!r.failed && nfull < n) {
+        char sf[32], sn[32];
+        snprintf(sf, sizeof sf, "%lld", nfull);
+        snprintf(sn, sizeof sn, "%lld", n);
+        rfail(&r, "ndof_full = %s is below the n = %s reduced coordinates", sf, sn);
+    }
     if (!r.failed && (nb < 1 || nm < 0 || n != nb + nm || ninode < 1 || ninode > nb ||
                       nrec < 0 || n > 1000000 || nrec > 1000000000LL))
         rfail(&r, "sizes n, nb, nm, ninode, nrec are inconsistent%s%s", "", "");
+    /* Datasets are written contiguous and uncompressed: sizes that the file
+     * cannot hold (compressed zeros, a truncated file) are refused before
+     * anything is allocated (n = 6000 in 49 KB took 43 s and 5.5 GB). */
+    struct stat sb;
+    const double need = 8.0 * ((double)n * (double)n * 11 + (double)nrec * (double)n);
+    if (!r.failed && stat(path, &sb) == 0 && need > (double)sb.st_size) {
+        char sn[32], sz[64];
+        snprintf(sn, sizeof sn, "%lld", n);
+        snprintf(sz, sizeof sz, "%.3g bytes for %lld", need, (long long)sb.st_size);
+        rfail(&r, "n = %s declares more data than the file holds (%s); flexcms writes its "
+              "datasets uncompressed", sn, sz);
+    }
     if (!r.failed &&
         red_body_alloc(&b, (int)dim, (size_t)nb, (size_t)nm, (size_t)ninode, (size_t)nrec, ctx))
         r.failed = 1;
@@ -456,6 +562,7 @@ fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
         }
     }
     H5Fclose(r.f);
+    if (!r.failed && red_body_check(b, path, ctx)) r.failed = 1;
     if (r.failed) {
         red_body_destroy(&b);
         return fx_ctx_code(ctx) ? fx_ctx_code(ctx) : FX_EPARSE;

@@ -34,6 +34,21 @@ fx_code red__interior_modes(const cholmod_sparse *Kii, const cholmod_sparse *Mii
         rc = eig_solve_factored(Kii, Mii, F, &eo, &r, ctx);
     }
     if (rc) return rc;
+    if (r->nev == 0 && eo.fmax_hz > 0) {
+        /* Say what the cut-off missed: the lowest mode, by one more solve. */
+        eig_result *r1 = NULL;
+        eo.nev = 1;
+        eo.fmax_hz = 0;
+        eo.certify = 0;
+        fx_code rc1 = ni <= RED_DENSE_MAX ? eig_solve(Kii, Mii, &eo, &r1, NULL, ctx)
+                                          : eig_solve_factored(Kii, Mii, F, &eo, &r1, ctx);
+        if (!rc1 && r1->nev)
+            fx_warn(ctx, "--fmax %g Hz keeps no fixed-interface mode: the lowest is %.6g Hz "
+                    "(the body has its constraint modes only)", opts->fmax_hz,
+                    sqrt(fmax(r1->lambda[0], 0.0)) / (2 * M_PI));
+        fx_ctx_clear(ctx);
+        eig_result_destroy(&r1);
+    }
     double *lam = fx_malloc(ctx, r->nev ? r->nev : 1, sizeof *lam);
     double *X = fx_malloc(ctx, ni * (r->nev ? r->nev : 1), sizeof *X);
     if (!lam || !X) {

@@ -575,6 +575,94 @@ static void test_errors(fx_ctx *ctx)
     fx_sparse_free(&M, ctx);
 }
 
+/* Upper-stored symmetric n x n from the upper triangle given row-wise. */
+static cholmod_sparse *small_sym(int n, const double *upper, fx_ctx *ctx)
+{
+    fx_coo *t = NULL;
+    cholmod_sparse *A = NULL;
+    if (fx_coo_create(&t, n, n, 1, 0, ctx)) return NULL;
+    for (int i = 0, k = 0; i < n; i++)
+        for (int j = i; j < n; j++, k++)
+            if (upper[k] != 0 && fx_coo_add(t, i, j, upper[k], ctx)) goto done;
+    if (fx_coo_to_sparse(t, &A, ctx)) A = NULL;
+done:
+    fx_coo_destroy(&t);
+    return A;
+}
+
+static char warned[2048];
+static void keep_warning(fx_log_level level, const char *msg, void *user)
+{
+    (void)user;
+    if (level == FX_LOG_WARN) snprintf(warned, sizeof warned, "%s", msg);
+}
+
+/* Data that no eigenproblem of a structure has: refused with the cause,
+ * never reported as the complete spectrum (the dense path said "nothing
+ * missed" of mode 1 = -16939 Hz and of NaN frequencies before). */
+static void test_bad_data(fx_ctx *ctx)
+{
+    eig_opts o;
+    eig_opts_default(&o);
+    o.nev = 1;
+    eig_result *r = NULL;
+    char buf[1200];
+    fx_idx bad = -1;
+    /* [1 2; 2 1] has eigenvalues -1 and 3; its LDL' pivot 2 is 1 - 4 = -3. */
+    const double kind[3] = {1, 2, 1}, mi2[3] = {1, 0, 1};
+    cholmod_sparse *K = small_sym(2, kind, ctx), *M = small_sym(2, mi2, ctx);
+    EXPECT_EQ_INT(eig_solve(K, M, &o, &r, &bad, ctx), FX_ESINGULAR);
+    EXPECT_EQ_INT(bad, 1);
+    EXPECT_STR_CONTAINS(fx_status_format(fx_ctx_status(ctx), buf, sizeof buf),
+                        "K is indefinite (a stiffness matrix is positive semi-definite): its "
+                        "lowest eigenvalue is -1,");
+    EXPECT(r == NULL);
+    fx_ctx_clear(ctx);
+    fx_sparse_free(&K, ctx);
+    /* A NaN entry is refused before anything is solved. */
+    const double knan[3] = {1, NAN, 1};
+    K = small_sym(2, knan, ctx);
+    EXPECT_EQ_INT(eig_solve(K, M, &o, &r, NULL, ctx), FX_EINVAL);
+    EXPECT_STR_CONTAINS(fx_status_format(fx_ctx_status(ctx), buf, sizeof buf),
+                        "K(0, 1) = nan is not a finite number");
+    fx_ctx_clear(ctx);
+    fx_sparse_free(&K, ctx);
+    fx_sparse_free(&M, ctx);
+    /* Finite data whose eigenvalues overflow: 1e308 / 1e-300. */
+    const double khuge[3] = {1e308, 0, 1e308}, mtiny[3] = {1e-300, 0, 1e-300};
+    K = small_sym(2, khuge, ctx);
+    M = small_sym(2, mtiny, ctx);
+    const fx_code rc = eig_solve(K, M, &o, &r, NULL, ctx);
+    EXPECT(rc != FX_OK && r == NULL);
+    EXPECT_STR_CONTAINS(fx_status_format(fx_ctx_status(ctx), buf, sizeof buf), "finite");
+    fx_ctx_clear(ctx);
+    fx_sparse_free(&K, ctx);
+    fx_sparse_free(&M, ctx);
+
+    /* diag(1, 4, 4, 4, 9): 2 modes cut the triple 4; 4 modes complete it. */
+    const double kd[15] = {1, 0, 0, 0, 0, 4, 0, 0, 0, 4, 0, 0, 4, 0, 9};
+    const double md[15] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 1};
+    K = small_sym(5, kd, ctx);
+    M = small_sym(5, md, ctx);
+    fx_ctx_set_verbosity(ctx, FX_LOG_WARN);
+    fx_ctx_set_log_sink(ctx, keep_warning, NULL);
+    o.nev = 2;
+    EXPECT_OK(ctx, eig_solve(K, M, &o, &r, NULL, ctx));
+    EXPECT_STR_CONTAINS(warned, "eigenvalue 2 (4) is repeated: modes 3..4 have the same "
+                                "frequency; ask for 4 modes");
+    eig_result_destroy(&r);
+    warned[0] = 0;
+    o.nev = 4;                                   /* the whole cluster: no word */
+    EXPECT_OK(ctx, eig_solve(K, M, &o, &r, NULL, ctx));
+    EXPECT(warned[0] == 0);
+    if (r) EXPECT_NEAR(r->lambda[3], 4.0, 1e-14, 0);
+    eig_result_destroy(&r);
+    fx_ctx_set_log_sink(ctx, NULL, NULL);
+    fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
+    fx_sparse_free(&K, ctx);
+    fx_sparse_free(&M, ctx);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
@@ -585,6 +673,7 @@ int main(void)
     test_free_free(ctx);
     test_rigid_count(ctx);
     test_errors(ctx);
+    test_bad_data(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("eig_solve");
 }

@@ -4,7 +4,7 @@
 #include "fe_test_util.h"
 
 enum { BAD_E, BAD_NU, BAD_RHO, BAD_AREA, BAD_IZ, BAD_SECTION, BAD_KIND, BAD_NODE,
-       BAD_COINCIDENT, BAD_ORIENT, BAD_SHELL2D, NBAD };
+       BAD_COINCIDENT, BAD_ORIENT, BAD_SHELL2D, BAD_OVERFLOW, BAD_RHO_TINY, NBAD };
 
 /* A two-element 3D model (a truss 7 and a beam 8), broken in one way. */
 static fe_model *broken_model(int what, fx_ctx *ctx)
@@ -15,11 +15,14 @@ static fe_model *broken_model(int what, fx_ctx *ctx)
     if (what == BAD_E) mat.E = -1;
     if (what == BAD_NU) mat.nu = 0.5;
     if (what == BAD_RHO) mat.rho = 0;
+    if (what == BAD_OVERFLOW) mat.E = 1e308;      /* E A / L = 1e312: Inf */
+    if (what == BAD_RHO_TINY) mat.rho = 1e-300;   /* E / rho = 7e310: Inf */
     int im, it, ib;
     fe_section t = {.name = "rod", .kind = FE_SEC_TRUSS, .area = 1e-4};
     fe_section b = {.name = "bar", .kind = FE_SEC_BEAM, .area = 1e-4, .Iy = 1e-9,
                     .Iz = 1e-9, .J = 2e-9, .orient = {0, 0, 1}};
     if (what == BAD_AREA) t.area = 0;
+    if (what == BAD_OVERFLOW) t.area = 1e4;
     if (what == BAD_IZ) b.Iz = -1e-9;
     if (what == BAD_ORIENT) b.orient[0] = 1, b.orient[2] = 0;
     if (what == BAD_KIND) t.kind = FE_SEC_SHELL;
@@ -58,6 +61,10 @@ static void test_bad_elements(fx_ctx *ctx)
         [BAD_COINCIDENT] = {"element 8", "nodes 2 and 3 coincide"},
         [BAD_ORIENT] = {"element 8", "parallel to the beam axis"},
         [BAD_SHELL2D] = {"element 9", "not available in a planar model"},
+        [BAD_OVERFLOW] = {"element 7", "its stiffness or mass matrix is not finite: material "
+                          "'alu' (E = 1e+308, rho = 2700) is out of floating-point range"},
+        [BAD_RHO_TINY] = {"element 7", "material 'alu': E / rho = 7e+10 / 1e-300 is out of "
+                          "floating-point range"},
     };
     for (int what = 0; what < NBAD; what++) {
         fe_model *m = broken_model(what, ctx);

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "fe_impl.h"
 #include "flexcms/fe.h"
@@ -513,6 +514,41 @@ static void test_bad_opts(fx_ctx *ctx)
     check_bad_file(&strict, path, strlen(strict.text), &o2, "deck", ctx);
 }
 
+/* NSET and ELSET GENERATE over a huge range: the work follows the ids
+ * defined (30 lines of 1, 99999999, 1 took 31 s when each id was tried;
+ * the alarm in main fails the test if it comes back), ids in order. */
+static void test_generate_range(fx_ctx *ctx)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/generate.inp", tmpdir);
+    FILE *fp = fopen(path, "wb");
+    fputs("*NODE\n13, 0, 0\n1, 0, 0\n2, 1, 0\n8, 1, 1\n3, 0, 1\n5, 2, 0\n"
+          "99999999, 2, 1\n*ELEMENT, TYPE=T2D2, ELSET=E\n7, 1, 2\n4, 2, 8\n"
+          "99999997, 8, 3\n", fp);
+    for (int k = 0; k < 60; k++) fputs("*NSET, NSET=ALL, GENERATE\n1, 99999999, 1\n", fp);
+    fputs("*NSET, NSET=ODD, GENERATE\n1, 99999999, 2\n"
+          "*ELSET, ELSET=EG, GENERATE\n1, 99999999, 3\n"
+          "*NSET, NSET=FEW, GENERATE\n2, 6, 3\n", fp);
+    fclose(fp);
+    const fe_read_opts ro = {.mesh_only = 1};
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_read(path, &ro, &m, ctx));
+    if (!m) return;
+    size_t n;
+    const long *ids = fe_model_nset(m, "ODD", &n);
+    static const long odd[] = {1, 3, 5, 13, 99999999};
+    EXPECT(set_is(ids, n, odd, 5));
+    ids = fe_model_nset(m, "ALL", &n);
+    EXPECT(ids && n > 0 && ids[0] == 1 && ids[n - 1] == 99999999);
+    ids = fe_model_elset(m, "EG", &n);
+    static const long eg[] = {4, 7, 99999997};
+    EXPECT(set_is(ids, n, eg, 3));
+    ids = fe_model_nset(m, "FEW", &n);   /* a short range: tried id by id */
+    static const long few[] = {2, 5};
+    EXPECT(set_is(ids, n, few, 2));
+    fe_model_destroy(&m);
+}
+
 static void test_bad(fx_ctx *ctx)
 {
     char self[400];
@@ -533,12 +569,14 @@ static void test_bad(fx_ctx *ctx)
 
 int main(void)
 {
+    alarm(60);   /* a GENERATE that tries every id of its range fails, not hangs */
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_log_sink(ctx, sink, NULL);
     if (!fx_test_mkdtemp(tmpdir, sizeof tmpdir, "fx_inp")) return 1;
     test_mixed3d(ctx);
     test_planar(ctx);
     test_steps(ctx);
+    test_generate_range(ctx);
     test_bad(ctx);
     test_bad_opts(ctx);
     fx_ctx_destroy(&ctx);

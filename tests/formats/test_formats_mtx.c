@@ -92,9 +92,10 @@ static void test_general(fx_ctx *ctx)
 static void test_ccx_abaqus(fx_ctx *ctx)
 {
     put("job.dof", "3.1\n3.2\n4.1\n");
+    /* CalculiX writes both on one structure, zeros included. */
     put("job.sti", "1 1  2.0000000000000e+00\n1 2 -1.0000000000000e+00\n"
-                   "2 2  3.0000000000000e+00\n3 3  4.0000000000000e+00\n");
-    put("job.mas", "1 1 1.0\n2 2 1.0\n3 3 0.5\n1 3 0.25\n");
+                   "2 2  3.0000000000000e+00\n1 3 0\n3 3  4.0000000000000e+00\n");
+    put("job.mas", "1 1 1.0\n1 2 0\n2 2 1.0\n3 3 0.5\n1 3 0.25\n");
     fe_system *s = NULL;
     EXPECT_OK(ctx, fe_system_read_matrices(at("job.sti"), NULL, NULL, NULL, &s, ctx));
     if (s) {
@@ -210,6 +211,13 @@ static void test_bad(fx_ctx *ctx)
     put("c_nan.sti", "1 1 nan\n");
     put("c_ok.sti", "1 1 1\n2 2 1\n");
     put("c_asym.sti", "1 1 1\n1 2 1\n2 1 3\n2 2 1\n");
+    /* A line lost from one file, and both cut short (the files carry no
+     * count: only their structure tells). */
+    put("c_full.sti", "1 1 2\n1 2 -1\n2 2 2\n");
+    put("c_full.mas", "1 1 1\n1 2 0\n2 2 1\n");
+    put("c_lost.mas", "1 1 1\n2 2 1\n");
+    put("c_cut.sti", "1 1 2\n1 2 -1\n");
+    put("c_cut.mas", "1 1 1\n1 2 0\n");
     put("a_ok.mtx", "1,1,1,1, 1.0\n");
     put("a_fields.mtx", "1,1,1,1, 1.0\n1,1,1, 2.0, 7\n2,1,1,1\n");
     put("a_dof.mtx", "1,1,1,1, 1.0\n1,7,1,7, 1.0\n");
@@ -236,7 +244,11 @@ static void test_bad(fx_ctx *ctx)
         {"c_rep.sti", "c_ok.sti", "c.dof", FX_EPARSE, 0, "1 entries repeat a row and column"},
         {"c_bad.sti", "c_ok.sti", "c.dof", FX_EPARSE, 2, "expected 'row column value'"},
         {"c_nan.sti", "c_ok.sti", "c.dof", FX_EPARSE, 1, "expected 'row column value'"},
-        {"c_asym.sti", "c_ok.sti", "c.dof", FX_EPARSE, 0, "both triangles are given and differ"},
+        {"c_asym.sti", "c_asym.sti", "c.dof", FX_EPARSE, 0, "both triangles are given and differ"},
+        {"c_full.sti", "c_lost.mas", "c.dof", FX_EPARSE, 0, "no entry (1, 2) (node 1 UX, node 1 "
+         "UY), which"},
+        {"c_cut.sti", "c_cut.mas", "c.dof", FX_EPARSE, 0, "equation 2 (node 1 UY) of the .dof "
+         "file has no diagonal entry"},
         {"a_fields.mtx", "a_ok.mtx", NULL, FX_EPARSE, 2, "expected 'node, dof, node, dof, value'"},
         {"a_dof.mtx", "a_ok.mtx", NULL, FX_EPARSE, 2, "dofs 1..6"},
         {"a_rep.mtx", "a_ok.mtx", NULL, FX_EPARSE, 0, "1 entries repeat a (node, dof) pair"},

@@ -66,6 +66,20 @@ for how, want in (("default", 0), ("--no-certify", None), ("--certify", 0)):
     assert ("not certified (no Sturm count" in txt) == (want is None), txt
 PY
 
+# A cut-off below the lowest fixed-interface mode keeps none: a warning with
+# the lowest, here clamped-clamped Euler-Bernoulli 4.73004^2/(2 pi L^2)
+# sqrt(E I / (rho A)) = 53.1660 Hz (I = 0.02 0.01^3 / 12).
+status 0 "$FX" reduce "$deck" -i CLAMP,TIP --fmax 1 -o "$tmp/f.h5"
+expect_in "$tmp/err" "fmax 1 Hz keeps no fixed-interface mode: the lowest is 53.166" \
+    "--fmax with no mode below it"
+# A deleted element line leaves two pieces, each on the interface: refused
+# with both pieces (10 and 11 nodes of 3 DOFs), no output.
+grep -v '^10, 10, 11$' "$deck" > "$tmp/cut.inp"
+status 1 "$FX" reduce "$tmp/cut.inp" -i CLAMP,TIP -n 2 -o "$tmp/cut.h5"
+expect_in "$tmp/err" "the body is in 2 pieces that no element joins: node 1's piece has 30 DOFs, node 11's 33" \
+    "a body in two pieces"
+[ ! -e "$tmp/cut.h5" ] || fail "a body in two pieces was written"
+
 # Command-line mistakes: exit 2.
 status 2 "$FX" reduce "$deck" -i CLAMP -o "$tmp/x.h5"
 status 2 "$FX" reduce "$deck" -i CLAMP -n 2 --fmax 100 -o "$tmp/x.h5"

@@ -77,6 +77,74 @@ static void set_attr(const char *path, const char *name, long long v)
     H5Fclose(f);
 }
 
+/* Sets entry k (row-major, as HDF5 stores it) of dataset name to v. */
+static void poke(const char *path, const char *name, size_t k, double v, int is_int)
+{
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT), s = H5Dget_space(d);
+    const size_t n = (size_t)H5Sget_simple_extent_npoints(s);
+    double *x = calloc(n, sizeof *x);
+    const hid_t t = is_int ? H5T_NATIVE_INT : H5T_NATIVE_DOUBLE;
+    H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, x);
+    if (is_int) ((int *)x)[k] = (int)v;
+    else x[k] = v;
+    H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, x);
+    free(x);
+    H5Sclose(s);
+    H5Dclose(d);
+    H5Fclose(f);
+}
+
+/* Every dataset is validated on read (and before writing): non-finite
+ * values, asymmetry, an indefinite M, components and sizes out of range,
+ * and sizes that the file cannot hold were all accepted before. */
+static void test_validated(const red_body *a, const char *path, const char *bad, fx_ctx *ctx)
+{
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "cp %s %s", path, bad);
+    const size_t n = a->n;
+    EXPECT(system(cmd) == 0);
+    poke(bad, "K", 0, NAN, 0);
+    expect_refused(bad, FX_EPARSE, "body: K(1, 1) = nan is not finite", ctx);
+    EXPECT(system(cmd) == 0);
+    poke(bad, "recovery/T", 5, INFINITY, 0);
+    expect_refused(bad, FX_EPARSE, "recovery/T(", ctx);
+    EXPECT(system(cmd) == 0);
+    poke(bad, "K", 1, 1.0, 0);                       /* K(1, 2) only */
+    expect_refused(bad, FX_EPARSE, "body: K is not symmetric: (1, 2) = 1 but (2, 1)", ctx);
+    EXPECT(system(cmd) == 0);
+    poke(bad, "M", 0, -1.0, 0);
+    expect_refused(bad, FX_EPARSE, "the mass matrix M is not positive definite", ctx);
+    EXPECT(system(cmd) == 0);
+    poke(bad, "inertia/mass", 0, -1.57, 0);
+    expect_refused(bad, FX_EPARSE, "body: mass -1.57, expected > 0", ctx);
+    EXPECT(system(cmd) == 0);
+    poke(bad, "interface/dof_comp", 1, 9, 1);
+    expect_refused(bad, FX_EPARSE, "has component 9, expected", ctx);
+    EXPECT(system(cmd) == 0);
+    poke(bad, "interface/dof_comp", 0, 0, 1);
+    expect_refused(bad, FX_EPARSE, "has component 0, expected", ctx);
+    EXPECT(system(cmd) == 0);
+    set_attr(bad, "ndof_full", -1);
+    expect_refused(bad, FX_EPARSE, "ndof_full = -1", ctx);
+    /* Sizes the file cannot hold (a 49 KB file of compressed zeros declaring
+     * n = 6000 took 43 s and 5.5 GB): refused before reading. */
+    EXPECT(system(cmd) == 0);
+    set_attr(bad, "n", 6000);
+    set_attr(bad, "ndof_full", 100000);
+    set_attr(bad, "nm", 6000 - (long long)a->nb);
+    expect_refused(bad, FX_EPARSE, "n = 6000 declares more data than the file holds", ctx);
+    /* A body with a NaN is not written either. */
+    red_body *c = NULL;
+    EXPECT_OK(ctx, red_body_read(path, &c, ctx));
+    if (!c) return;
+    c->M[1 + 2 * n] = NAN;
+    EXPECT(red_body_write(c, bad, ctx) == FX_EPARSE);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "body: M(2, 3) = nan is not finite");
+    fx_ctx_clear(ctx);
+    red_body_destroy(&c);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
@@ -151,6 +219,7 @@ int main(void)
     H5Ldelete(f, "inertia/Ct", H5P_DEFAULT);
     H5Fclose(f);
     expect_refused(bad, FX_EPARSE, "dataset 'inertia/Ct' is missing", ctx);
+    test_validated(a, path, bad, ctx);
 
     red_body_destroy(&a);
     free(beq);
