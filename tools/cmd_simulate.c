@@ -21,19 +21,21 @@ static const char help[] =
     "Options:\n"
     "  -o, --output DIR   output folder (default: STUDY without .yaml, + '.out')\n"
     "      --t-end T      override the analysis end time (s)\n"
-    "      --step H       override the (initial) time step (s)\n" CLI_COMMON_HELP;
+    "      --step H       override the (initial) time step (s)\n"
+    "      --max-steps N  allow t_end / step up to N (default 1e7)\n" CLI_COMMON_HELP;
 
 int cmd_simulate(int argc, char **argv)
 {
     static const struct option opts[] = {{"output", required_argument, NULL, 'o'},
                                          {"t-end", required_argument, NULL, 'T'},
                                          {"step", required_argument, NULL, 'H'},
+                                         {"max-steps", required_argument, NULL, 'S'},
                                          CLI_COMMON_OPTIONS,
                                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
     int help_shown = 0, c;
     const char *outdir = NULL;
-    double t_end = 0, step = 0;
+    double t_end = 0, step = 0, max_steps = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
         if (c == 'o') outdir = optarg;
@@ -41,6 +43,8 @@ int cmd_simulate(int argc, char **argv)
             if (cli_parse_real("simulate", "--t-end", optarg, &t_end)) return CLI_USAGE;
         } else if (c == 'H') {
             if (cli_parse_real("simulate", "--step", optarg, &step)) return CLI_USAGE;
+        } else if (c == 'S') {
+            if (cli_parse_real("simulate", "--max-steps", optarg, &max_steps)) return CLI_USAGE;
         } else if (!cli_common_option(c, &co, &help_shown, help))
             return cli_bad_option("simulate");
     }
@@ -75,6 +79,7 @@ int cmd_simulate(int argc, char **argv)
     if (t_end > 0) dyn_study_set_t_end(st, t_end);
     dyn_opts *o = dyn_study_opts(st);
     if (step > 0) o->h = step;
+    if (max_steps > 0) dyn_study_set_max_steps(st, max_steps);
     if (dyn_study_run(st, outdir, &info, ctx)) goto done;
     const double sps = info.wall_s > 0 ? (double)info.stats.steps / info.wall_s : 0.0;
     if (co.json) {

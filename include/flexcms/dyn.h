@@ -495,6 +495,10 @@ dyn_opts *dyn_study_opts(dyn_study *st);
 double dyn_study_t_end(const dyn_study *st);
 /* A new end time; the summary window is clipped to it. */
 void dyn_study_set_t_end(dyn_study *st, double t_end);
+/* A run whose t_end / step exceeds max_steps is refused before it starts
+ * (1e7 by default: step 1e-300 or t_end 1e300 ran until killed). */
+#define DYN_STUDY_MAX_STEPS 1e7
+void dyn_study_set_max_steps(dyn_study *st, double max_steps);
 const char *dyn_study_title(const dyn_study *st);
 
 /* Peak (largest |x|), RMS, mean, min and max of a channel over the window. */

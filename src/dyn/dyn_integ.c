@@ -843,6 +843,22 @@ static double local_error(const dyn_sim *s, double h)
     return sqrt(e2 / (double)s->nq);
 }
 
+/* The trial state must be finite: NaN and Inf pass Newton's tests (a
+ * negative modal damping, gravity 1e300 or fx: "sqrt(-1)" ran to the end
+ * with exit 0).  Names the time, the coordinate and its body. */
+static fx_code check_finite(const dyn_sim *s, double h, fx_ctx *ctx)
+{
+    for (size_t k = 0; k < s->nq; k++)
+        if (!isfinite(s->qt[k]) || !isfinite(s->vt[k])) {
+            char w[160];
+            dyn__describe_coord(s->m, k, w, sizeof w);
+            return FX_FAIL(ctx, FX_ENOCONV, "t = %.9g s: %s is not finite (q = %g, rate %g): "
+                           "loads, damping or drivers out of range (state left at t = %.9g s)",
+                           s->t + h, w, s->qt[k], s->vt[k], s->t);
+        }
+    return FX_OK;
+}
+
 fx_code dyn_sim_step(dyn_sim *s, double t_stop, fx_ctx *ctx)
 {
     double h = s->h;
@@ -854,6 +870,7 @@ fx_code dyn_sim_step(dyn_sim *s, double t_stop, fx_ctx *ctx)
                        s->t, t_stop);
     for (;;) {
         fx_code rc = try_step(s, h);
+        if (rc == FX_OK && check_finite(s, h, ctx)) return fx_ctx_code(ctx);
         if (rc == FX_OK && s->o.adaptive) {
             double err = local_error(s, h);
             double fac = err > 0 ? 0.9 * pow(err, -1.0 / 3.0) : 2.0;

@@ -211,6 +211,11 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
     fx_ofile *csv = NULL;
     fx_code rc = FX_OK;
     const size_t nch = st->nch, stride = nch + 1;
+    const double max_steps = st->max_steps > 0 ? st->max_steps : DYN_STUDY_MAX_STEPS;
+    if (!(st->t_end / st->opts.h <= max_steps))
+        return FX_FAIL_IN(ctx, FX_EINVAL, st->path, 0, "analysis: t_end / step = %.3g / %.3g "
+                          "= %.3g steps, more than %.3g (--max-steps N allows more)",
+                          st->t_end, st->opts.h, st->t_end / st->opts.h, max_steps);
     if (outdir && make_dir(outdir, ctx)) return fx_ctx_code(ctx);
     if (dyn_sim_create(&s, st->m, &st->opts, ctx)) return fx_ctx_code(ctx);
     if (st->static_start) {

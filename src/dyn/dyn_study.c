@@ -298,17 +298,28 @@ static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_p
             if (vec(r, get(dn, "modal"), "damping: modal ratios", fo.zeta, 1, 16, &c))
                 return fx_ctx_code(r->ctx);
             fo.nzeta = (size_t)c;
+            for (int k = 0; k < c; k++)
+                if (!(fo.zeta[k] >= 0))
+                    return fail_at(r, get(dn, "modal"), "damping: modal ratio %d is %g; "
+                                   "damping ratios must be >= 0 (a negative one feeds "
+                                   "energy in)", k + 1, fo.zeta[k]);
         } else if (get(dn, "ratios")) {
             fo.damping = DYN_DAMP_TWO_RATIOS;
             if (vec(r, get(dn, "ratios"), "damping: two ratios", fo.zeta, 2, 2, NULL) ||
                 vec(r, get(dn, "at_hz"), "damping: at_hz, the two frequencies", fo.freq_hz,
                     2, 2, NULL))
                 return fx_ctx_code(r->ctx);
+            if (!(fo.zeta[0] >= 0 && fo.zeta[1] >= 0))
+                return fail_at(r, get(dn, "ratios"), "damping: ratios %g, %g; damping ratios "
+                               "must be >= 0", fo.zeta[0], fo.zeta[1]);
         } else {
             fo.damping = DYN_DAMP_RAYLEIGH;
             if (opt_num(r, dn, "alpha", "damping", &fo.alpha) ||
                 opt_num(r, dn, "beta", "damping", &fo.beta))
                 return fx_ctx_code(r->ctx);
+            if (!(fo.alpha >= 0 && fo.beta >= 0))
+                return fail_at(r, dn, "damping: alpha = %g, beta = %g; Rayleigh coefficients "
+                               "must be >= 0", fo.alpha, fo.beta);
         }
     }
     /* the body file, relative to the study's folder */
@@ -1154,6 +1165,9 @@ static fx_code read_outputs(rd *r, struct fy_node *root)
         if (get(o, "window")) {
             if (vec(r, get(o, "window"), "outputs: window [t0, t1]", w, 2, 2, NULL))
                 return fx_ctx_code(r->ctx);
+            if (!(w[0] >= 0 && w[0] < w[1] && w[1] <= st->t_end))
+                return fail_at(r, get(o, "window"), "outputs: window [%g, %g] must satisfy "
+                               "0 <= t0 < t1 <= t_end = %g", w[0], w[1], st->t_end);
             st->win0 = w[0];
             st->win1 = w[1];
         }
@@ -1284,6 +1298,7 @@ void dyn_study_destroy(dyn_study **ps)
 dyn_model *dyn_study_model(dyn_study *st) { return st->m; }
 dyn_opts *dyn_study_opts(dyn_study *st) { return &st->opts; }
 double dyn_study_t_end(const dyn_study *st) { return st->t_end; }
+void dyn_study_set_max_steps(dyn_study *st, double max_steps) { st->max_steps = max_steps; }
 const char *dyn_study_title(const dyn_study *st) { return st->title; }
 
 void dyn_study_set_t_end(dyn_study *st, double t_end)

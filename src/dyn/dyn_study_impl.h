@@ -72,6 +72,7 @@ struct dyn_study {
     size_t nmesh;
     dyn__arm *arm;           /* the study's arm (NULL: none)                  */
     int static_start;        /* start from the static equilibrium            */
+    double max_steps;        /* t_end / step above this is refused            */
 };
 
 #endif

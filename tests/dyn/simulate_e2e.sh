@@ -48,6 +48,32 @@ for b in b1:4:11 b2:2 b3:2:37; do
     [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$f: error is not one line"
     [ ! -e "$tmp/o_$f" ] || fail "$f: output folder created for a bad study"
 done
+# Studies that ran with NaN or forever before: refused before the run (no
+# output folder), or stopped at the first non-finite state naming the time,
+# the coordinate and its body (exit 1 each).
+bad_study() {      # bad_study NAME SED TEXT
+    sed "$2" "$tmp/fourbar.yaml" > "$tmp/$1.yaml"
+    "$FX" simulate "$tmp/$1.yaml" --t-end 0.01 -o "$tmp/o_$1" >/dev/null 2>"$tmp/err"
+    st=$?
+    [ $st -eq 1 ] || fail "$1: exit $st"
+    grep -q -- "$3" "$tmp/err" || fail "$1: '$3' not in: $(cat "$tmp/err")"
+}
+bad_study negdamp 's/modal: \[0.02\]/modal: [-5]/' "modal ratio 1 is -5; damping ratios must be >= 0"
+bad_study window 's/window: .*/window: [1.5, 1.1]/' "window \[1.5, 1.1\] must satisfy 0 <= t0 < t1 <= t_end = 1.5"
+bad_study beyond 's/window: .*/window: [1.6, 2.0]/' "must satisfy 0 <= t0 < t1 <= t_end"
+bad_study tiny 's/step: .*/step: 1.0e-300/' "= 1e+298 steps, more than 1e+07 (--max-steps N allows more)"
+[ ! -e "$tmp/o_tiny" ] || fail "tiny step: output folder created"
+sed 's/t_end: .*/t_end: 1.0e300/' "$tmp/fourbar.yaml" > "$tmp/huge.yaml"
+"$FX" simulate "$tmp/huge.yaml" -o "$tmp/o_huge" >/dev/null 2>"$tmp/err" && fail "t_end 1e300 ran"
+expect_in "$tmp/err" "= 1e+304 steps, more than 1e+07" "t_end 1e300"
+bad_study nan 's/^analysis:/forces: [{point: rocker.B, fx: "sqrt(-1)", fy: "0"}]\nanalysis:/' \
+    "t = 0.0001 s: body '"
+# --max-steps lifts the bound (here 100 steps of 1e-4 against a bound of 50).
+"$FX" simulate "$tmp/fourbar.yaml" --t-end 0.01 --max-steps 50 -o "$tmp/o_ms" >/dev/null 2>"$tmp/err" &&
+    fail "--max-steps 50 allowed 100 steps"
+grep -q "more than 50 " "$tmp/err" || fail "--max-steps 50: $(cat "$tmp/err")"
+"$FX" simulate -q "$tmp/fourbar.yaml" --t-end 0.01 --max-steps 100 -o "$tmp/o_ms" >/dev/null 2>"$tmp/err" ||
+    fail "--max-steps 100 refused 100 steps: $(cat "$tmp/err")"
 # a spatial arm's animation: each frame holds the arm's points where the
 # time history puts them (the tool point at the frame's time)
 sed 's/^outputs:/outputs:\n  animation: {every: 50}/' "$DATA/studies/irb6-arm/arm-rigid.yaml" \
