@@ -219,8 +219,13 @@ fx_code fx_mm_read_sparse(const char *path, cholmod_sparse **out,
     if (rc) return rc;
     if ((rc = read_header(r, &info, ctx))) goto done;
     const int sym = info.symmetry == FX_MM_SYMMETRIC;
-    /* Grow as entries arrive instead of trusting the declared count. */
-    size_t hint = info.nnz < 1 << 20 ? (size_t)info.nnz : 1 << 20;
+    /* Grow as entries arrive instead of trusting the declared count: a
+     * first guess of at most what the file's bytes can hold ("1 1 1\n"),
+     * or a 77-byte file claiming 1e9 entries would get 24 MB at once. */
+    struct stat sb;
+    const long long fits = stat(path, &sb) == 0 ? (long long)sb.st_size / 6 + 1 : 1 << 20;
+    long long guess = info.nnz < fits ? info.nnz : fits;
+    size_t hint = guess < 1 << 20 ? (size_t)guess : 1 << 20;
     if ((rc = fx_coo_create(&t, info.nrow, info.ncol, sym, hint, ctx))) goto done;
     long long row = 0, col = 0;
     for (long long k = 0; k < info.nnz; k++) {

@@ -58,9 +58,11 @@ endif
 # The fuzz targets (tests/fuzz) replayed on the seed corpus and on the
 # inputs of crashes found and fixed; tests/fuzz/run.sh does the fuzzing.
 fuzz_dir = meson.current_source_dir() / '..' / 'fuzz'
-foreach t : ['inp', 'msh', 'unv', 'mtx']
-  exe = executable('fuzz_replay_' + t, ['../fuzz/fuzz_' + t + '.c', '../fuzz/replay.c'],
-    dependencies : flexcms_dep)
+foreach t : ['inp', 'msh', 'unv', 'mtx', 'study', 'pipeline', 'body']
+  extra = t == 'pipeline' ? [meson.project_source_root() / 'tools' / 'run_plan.c'] : []
+  exe = executable('fuzz_replay_' + t, ['../fuzz/fuzz_' + t + '.c', '../fuzz/replay.c'] + extra,
+    dependencies : flexcms_dep,
+    include_directories : include_directories('../../tools'))
   test('fuzz_replay_' + t, exe, args : [fuzz_dir / 'corpus' / t], suite : 'unit',
     timeout : 120)
 endforeach

@@ -3,6 +3,8 @@
 # sanitizers, coverage for libFuzzer) and runs each for SECONDS (default 10)
 # from the seed corpus:
 #   tests/fuzz/run.sh [SECONDS [BUILD_DIR]]
+# FUZZ_TARGETS="mtx body" picks targets; FUZZ_RUNS=1000000 runs each that
+# many times instead of SECONDS (docs/formats.md: the long campaign).
 # The library is built once with meson in BUILD_DIR (default build-fuzz),
 # so later runs only relink.  New inputs go to BUILD_DIR/corpus (the
 # checked-in seed corpus is not modified), crashes to BUILD_DIR/crash_*.
@@ -21,22 +23,31 @@ fi
 ninja -C "$out" libflexcms.a >/dev/null
 rbio=""
 grep -q FX_HAVE_RBIO "$out/build.ninja" && rbio="-lrbio"
+grep -q FX_HAVE_MUMPS "$out/build.ninja" && rbio="$rbio -ldmumps_seq"
 status=0
-for t in inp msh unv mtx; do
+for t in ${FUZZ_TARGETS:-inp msh unv mtx study pipeline body}; do
     exe=$out/fuzz_$t
+    extra=""
+    [ "$t" = pipeline ] && extra="$src/tools/run_plan.c -I$src/tools"
     # shellcheck disable=SC2086
     clang -g -O1 -fsanitize=fuzzer $san -std=c17 -D_POSIX_C_SOURCE=200809L \
-        -D_DEFAULT_SOURCE -I"$src/include" -isystem /usr/include/suitesparse -o "$exe" "$src/tests/fuzz/fuzz_$t.c" \
+        -D_DEFAULT_SOURCE -I"$src/include" -isystem /usr/include/suitesparse \
+        -I/usr/include/hdf5/serial -o "$exe" "$src/tests/fuzz/fuzz_$t.c" $extra \
         "$out/libflexcms.a" $rbio -lcholmod -lsuitesparseconfig -llapacke -llapack \
-        -lopenblas -lhdf5_serial -lfyaml -lmatheval -lm -lpthread
+        -lopenblas -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5 -lfyaml -lmatheval \
+        -lxml2 -lm -lpthread
     mkdir -p "$out/corpus/$t"
     log=$out/fuzz_$t.log
+    # FUZZ_RUNS=N: stop after N executions instead (the long campaign).
+    limit="-max_total_time=$secs"
+    [ -n "${FUZZ_RUNS:-}" ] && limit="-runs=$FUZZ_RUNS"
+    t0=$(date +%s)
     if ASAN_OPTIONS=detect_leaks=1 OPENBLAS_NUM_THREADS=1 \
-        "$exe" -max_total_time="$secs" -malloc_limit_mb=1024 -rss_limit_mb=2048 \
+        "$exe" $limit -malloc_limit_mb=1024 -rss_limit_mb=2048 \
         -timeout=10 -max_len=65536 -artifact_prefix="$out/crash_${t}_" \
         "$out/corpus/$t" "$src/tests/fuzz/corpus/$t" >"$log" 2>&1; then
         runs=$(grep -o 'Done [0-9]* runs' "$log" | tail -1)
-        echo "fuzz_$t: ok ($runs in ${secs} s)"
+        echo "fuzz_$t: ok ($runs in $(($(date +%s) - t0)) s)"
     else
         echo "fuzz_$t: FAILED, see $log"; tail -30 "$log"; status=1
     fi
