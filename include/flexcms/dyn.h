@@ -424,7 +424,9 @@ typedef struct dyn_urdf_link {
     double mass, com[3];     /* centre of mass in the link frame               */
     double inertia[6];       /* about the centre, link axes: Ixx Iyy Izz Ixy Iyz
                                 Izx (URDF's tensor entries, dyn_rigid's order) */
-    const char *mesh;        /* resolved mesh path, NULL: none                 */
+    const char *mesh;        /* the mesh path, resolved (package:// of a package
+                                not given: as written); NULL: none        */
+    long mesh_line;          /* of its <mesh> element                          */
     double mesh_scale[3];
     dyn_urdf_frame mesh_frame;   /* the mesh's coordinates in the link frame  */
     size_t body;             /* the link whose body this link is part of       */
@@ -457,14 +459,18 @@ const dyn_urdf_link *dyn_urdf_link_at(const dyn_urdf *u, size_t i);
 const dyn_urdf_joint *dyn_urdf_joint_at(const dyn_urdf *u, size_t i);
 int dyn_urdf_link_find(const dyn_urdf *u, const char *name, size_t *link);
 int dyn_urdf_joint_find(const dyn_urdf *u, const char *name, size_t *joint);
+/* A link's resolved mesh path; fails (file, line) when the link has none
+ * or its package:// was not given. */
+FX_NODISCARD fx_code dyn_urdf_link_mesh(const dyn_urdf *u, size_t link, const char **path,
+                                        fx_ctx *ctx);
 /* Mass, centre and tensor of body link b with every link merged into it,
  * in b's frame. */
 void dyn_urdf_body_mass(const dyn_urdf *u, size_t b, dyn_rigid *r);
 /* y = pos + A(quat) x. */
 void dyn_urdf_frame_point(const dyn_urdf_frame *f, const double x[3], double y[3]);
-/* The global frame of a link at the joint coordinates q0 (NULL: zero). */
-int dyn_urdf_link_frame(const dyn_urdf *u, const double *q0, size_t link, dyn_urdf_frame *f,
-                        fx_ctx *ctx);
+/* The global frame of a link at the joint coordinates q (njoints; NULL:
+ * zero), the rigid robot's forward kinematics. */
+void dyn_urdf_link_frame(const dyn_urdf *u, const double *q, size_t link, dyn_urdf_frame *f);
 
 typedef struct dyn_urdf_opts {
     const double *q0;        /* njoints posed coordinates (NULL: all zero)      */

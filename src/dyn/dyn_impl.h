@@ -11,6 +11,7 @@
  *   dyn_eq.c                     the equations: dispatcher over the above
  *   dyn_model.c                  building the model (the public dyn_add_*)
  *   dyn_integ.c                  the simulation: generalized-alpha, outputs
+ *   dyn_urdf.c                   robots from URDF (the public dyn_urdf_*)
  *   dyn_linear.c dyn_study.c dyn_run.c     linearisation, study files, runs */
 #ifndef DYN_IMPL_H
 #define DYN_IMPL_H

@@ -54,13 +54,26 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
     }
     case DYN__CH_DEVIATION: {
         /* the rigid arm at the commanded (motor) angles, else the actual */
-        const dyn__arm *a = c->arm;
-        double th[DYN__ARM_MAX], r[3];
-        for (size_t i = 0; i <= c->link; i++) {
-            th[i] = dyn_joint_motor(s, a->joint[i]);
-            if (isnan(th[i])) th[i] = dyn_joint_coord(s, a->joint[i]);
+        double r[3];
+        if (c->robot) {
+            const dyn__robot *rb = c->robot;
+            for (size_t i = 0; i < dyn_urdf_njoints(rb->u); i++) {
+                const size_t j = rb->joint[i];
+                rb->q[i] = j == SIZE_MAX ? 0.0 : dyn_joint_motor(s, j);
+                if (isnan(rb->q[i])) rb->q[i] = dyn_joint_coord(s, j);
+            }
+            dyn_urdf_frame f;
+            dyn_urdf_link_frame(rb->u, rb->q, c->link, &f);
+            dyn_urdf_frame_point(&f, m->points[c->idx].x, r);
+        } else {
+            const dyn__arm *a = c->arm;
+            double th[DYN__ARM_MAX];
+            for (size_t i = 0; i <= c->link; i++) {
+                th[i] = dyn_joint_motor(s, a->joint[i]);
+                if (isnan(th[i])) th[i] = dyn_joint_coord(s, a->joint[i]);
+            }
+            dyn__arm_point(a, c->link, th, m->points[c->idx].x, r);
         }
-        dyn__arm_point(a, c->link, th, m->points[c->idx].x, r);
         dyn_point_position(s, c->idx, v);
         for (int i = 0; i < 3; i++) v[i] -= r[i];
         return c->comp < 3 ? v[c->comp] : sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);

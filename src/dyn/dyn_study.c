@@ -465,7 +465,7 @@ static fx_code read_bodies(rd *r, struct fy_node *root)
             return fx_ctx_code(r->ctx);
     }
     struct fy_node *bs = get(root, "bodies");
-    if (!bs && get(root, "arm")) return FX_OK;
+    if (!bs && (get(root, "arm") || get(root, "robot"))) return FX_OK;
     if (!bs || fy_node_get_type(bs) != FYNT_SEQUENCE)
         return fail_at(r, bs ? bs : root, "bodies: expected a list of bodies");
     for (int i = 0; i < fy_node_sequence_item_count(bs); i++) {
@@ -673,6 +673,124 @@ static fx_code read_arm(rd *r, struct fy_node *root)
         if (dyn_add_point(m, prev_body, pn, x, NULL, r->ctx)) return relocate(r, tn);
     }
     return FX_OK;
+}
+
+/* A path of the study file (relative to its folder), allocated. */
+static char *study_path(rd *r, const char *file)
+{
+    const char *slash = strrchr(r->path, '/');
+    const int n = file[0] != '/' && slash ? (int)(slash - r->path) + 1 : 0;
+    char *p = fx_malloc(r->ctx, (size_t)n + strlen(file) + 1, 1);
+    if (p) sprintf(p, "%.*s%s", n, r->path, file);
+    return p;
+}
+
+/* robot: {urdf: FILE, packages: {NAME: DIR}, pose: {JOINT: q}, tool: {link:
+ * L, offset: [x, y, z]}}: the URDF robot (docs/urdf.md) posed at the given
+ * joint coordinates, its <dynamics> damping on the joints the study does
+ * not drive; the point BODY.tool at link L's frame plus the offset. */
+static fx_code read_robot(rd *r, struct fy_node *root)
+{
+    struct fy_node *rn = get(root, "robot");
+    if (!rn) return FX_OK;
+    dyn_model *m = r->st->m;
+    if (m->dim != 3) return fail_at(r, rn, "robot: a URDF robot needs a spatial study (dim: 3)");
+    if (get(root, "arm")) return fail_at(r, rn, "robot: give either arm: or robot:, not both");
+    static const char *const keys[] = {"urdf", "packages", "pose", "tool", NULL};
+    const char *file = NULL;
+    if (check_keys(r, rn, "robot", keys) || str(r, rn, "urdf", "robot", &file, 1))
+        return fx_ctx_code(r->ctx);
+    dyn__robot *rb = fx_calloc(r->ctx, 1, sizeof *rb);
+    if (!rb) return fx_ctx_code(r->ctx);
+    r->st->robot = rb;
+    struct fy_node *pk = get(rn, "packages"), *pose = get(rn, "pose"), *ds = get(root, "drivers");
+    if (pk && fy_node_get_type(pk) != FYNT_MAPPING)
+        return fail_at(r, pk, "robot: packages: expected a mapping NAME: DIR");
+    if (pose && fy_node_get_type(pose) != FYNT_MAPPING)
+        return fail_at(r, pose, "robot: pose: expected a mapping JOINT: coordinate");
+    const size_t npk = pk ? (size_t)fy_node_mapping_item_count(pk) : 0;
+    const size_t nd = ds && fy_node_get_type(ds) == FYNT_SEQUENCE ?
+                      (size_t)fy_node_sequence_item_count(ds) : 0;
+    char **pkgs = fx_calloc(r->ctx, npk + 1, sizeof *pkgs), *path = study_path(r, file);
+    const char **driven = fx_calloc(r->ctx, nd + 1, sizeof *driven);
+    fx_code rc = FX_OK;
+    if (!pkgs || !path || !driven) goto done;
+    void *it = NULL;
+    struct fy_node_pair *p;
+    for (size_t i = 0; (p = fy_node_mapping_iterate(pk, &it)); i++) {
+        const char *nm = scalar(fy_node_pair_key(p)), *dir = scalar(fy_node_pair_value(p));
+        if (!nm || !dir) {
+            rc = fail_at(r, fy_node_pair_value(p), "robot: packages: expected NAME: DIR");
+            goto done;
+        }
+        char *d = study_path(r, dir);
+        if (!d || !(pkgs[i] = fx_malloc(r->ctx, strlen(nm) + strlen(d) + 2, 1))) {
+            free(d);
+            goto done;
+        }
+        sprintf(pkgs[i], "%s=%s", nm, d);
+        free(d);
+    }
+    if (dyn_urdf_read(path, npk, (const char *const *)pkgs, &rb->u, r->ctx)) goto done;
+    const dyn_urdf *u = rb->u;
+    const size_t nl = dyn_urdf_nlinks(u), nj = dyn_urdf_njoints(u);
+    rb->joint = fx_malloc(r->ctx, nj ? nj : 1, sizeof *rb->joint);
+    rb->body = fx_malloc(r->ctx, nl, sizeof *rb->body);
+    rb->q = fx_calloc(r->ctx, nj ? nj : 1, sizeof *rb->q);
+    if (!rb->joint || !rb->body || !rb->q) goto done;
+    it = NULL;
+    while ((p = fy_node_mapping_iterate(pose, &it))) {
+        const char *jn = scalar(fy_node_pair_key(p));
+        size_t k;
+        if (!jn || !dyn_urdf_joint_find(u, jn, &k) ||
+            dyn_urdf_joint_at(u, k)->type == DYN_URDF_FIXED) {
+            rc = fail_at(r, fy_node_pair_key(p), "robot: pose: '%s' is not a moving joint of "
+                         "%s", jn ? jn : "?", file);
+            goto done;
+        }
+        if (num(r, fy_node_pair_value(p), "robot: pose", &rb->q[k])) goto done;
+    }
+    for (size_t i = 0; i < nd; i++)
+        driven[i] = scalar(get(fy_node_sequence_get_by_index(ds, (int)i), "joint"));
+    dyn_urdf_opts o;
+    dyn_urdf_opts_default(&o);
+    o.q0 = rb->q;
+    o.driven = driven;
+    if (dyn_urdf_add(u, m, &o, rb->body, r->ctx)) {
+        rc = relocate(r, rn);
+        goto done;
+    }
+    for (size_t k = 0; k < nj; k++)
+        if (!dyn_joint_find(m, dyn_urdf_joint_at(u, k)->name, &rb->joint[k]))
+            rb->joint[k] = SIZE_MAX;
+    struct fy_node *tn = get(rn, "tool");
+    if (tn) {
+        static const char *const tkeys[] = {"link", "offset", NULL};
+        const char *ln = NULL;
+        double x[3] = {0, 0, 0}, y[3];
+        size_t l;
+        if (check_keys(r, tn, "robot: tool", tkeys) || str(r, tn, "link", "robot: tool", &ln, 1) ||
+            (get(tn, "offset") &&
+             vec(r, get(tn, "offset"), "robot: tool: offset [x, y, z]", x, 3, 3, NULL)))
+            goto done;
+        if (!dyn_urdf_link_find(u, ln, &l) || rb->body[l] == 0) {
+            rc = fail_at(r, get(tn, "link"), "robot: tool: '%s' is not a moving link of %s", ln,
+                         file);
+            goto done;
+        }
+        dyn_urdf_frame_point(&dyn_urdf_link_at(u, l)->in_body, x, y);
+        char *pn = fx_malloc(r->ctx, strlen(dyn_body_name(m, rb->body[l])) + 6, 1);
+        if (!pn) goto done;
+        sprintf(pn, "%s.tool", dyn_body_name(m, rb->body[l]));
+        if (dyn_add_point(m, rb->body[l], pn, y, NULL, r->ctx)) rc = relocate(r, tn);
+        free(pn);
+    }
+done:
+    for (size_t i = 0; pkgs && i < npk; i++) free(pkgs[i]);
+    free(pkgs);
+    free(path);
+    free(driven);
+    return rc ? rc : fx_ctx_code(r->ctx);
 }
 
 static fx_code read_joints(rd *r, struct fy_node *root)
@@ -1075,16 +1193,28 @@ static fx_code read_channel(rd *r, struct fy_node *n)
     }
     if (!strcmp(kind, "deviation")) {
         const dyn__arm *a = r->st->arm;
+        const dyn__robot *rb = r->st->robot;
         if (!dyn_point_find(m, arg, &i)) return fail_at(r, n, "channel: no point '%s'", arg);
         size_t k = 0;
-        while (a && k < a->n && a->body[k] != m->points[i].body) k++;
-        if (!a || k == a->n)
-            return fail_at(r, n, "channel: deviation needs a point on a link of the arm");
+        if (rb) {   /* the point's body link (its frame is the body's) */
+            const size_t nl = dyn_urdf_nlinks(rb->u);
+            while (k < nl && !(rb->body[k] == m->points[i].body &&
+                               dyn_urdf_link_at(rb->u, k)->body == k))
+                k++;
+            if (k == nl || m->points[i].body == 0)
+                return fail_at(r, n, "channel: deviation needs a point on a moving link of the "
+                               "robot");
+        } else {
+            while (a && k < a->n && a->body[k] != m->points[i].body) k++;
+            if (!a || k == a->n)
+                return fail_at(r, n, "channel: deviation needs a point on a link of the arm");
+        }
         static const char *cn[4] = {"dx", "dy", "dz", "dev"};
         for (int c = 0; c < 4; c++) {
             snprintf(nm, sizeof nm, "%s.%s", arg, cn[c]);
             if (add_channel(r, n, DYN__CH_DEVIATION, i, c, nm, "m")) return fx_ctx_code(r->ctx);
             r->st->ch[r->st->nch - 1].arm = a;
+            r->st->ch[r->st->nch - 1].robot = rb;
             r->st->ch[r->st->nch - 1].link = k;
         }
         return FX_OK;
@@ -1241,7 +1371,8 @@ fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
     fx_code rc = fx_yaml_load(path, "study file", &doc, ctx);
     if (rc) goto done;
     struct fy_node *root = fy_document_root(doc);
-    static const char *const keys[] = {"title", "dim", "ground", "bodies", "arm", "joints",
+    static const char *const keys[] = {"title", "dim", "ground", "bodies", "arm", "robot",
+                                       "joints",
                                        "drivers", "initial", "gravity", "forces", "payload",
                                        "springs", "couplings", "analysis", "outputs", NULL};
     if (!root) {
@@ -1260,7 +1391,7 @@ fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
         goto done;
     }
     if (dyn_model_create(&st->m, (int)dim, ctx) || read_bodies(&r, root) ||
-        read_arm(&r, root) || read_joints(&r, root) || read_initial(&r, root) ||
+        read_arm(&r, root) || read_robot(&r, root) || read_joints(&r, root) || read_initial(&r, root) ||
         read_drivers(&r, root) || read_loads(&r, root) || read_analysis(&r, root) ||
         read_outputs(&r, root)) {
         rc = fx_ctx_code(ctx);
@@ -1288,6 +1419,13 @@ void dyn_study_destroy(dyn_study **ps)
     }
     free(st->mesh);
     free(st->arm);
+    if (st->robot) {
+        dyn_urdf_destroy(&st->robot->u);
+        free(st->robot->joint);
+        free(st->robot->body);
+        free(st->robot->q);
+        free(st->robot);
+    }
     free(st->sum);
     for (size_t c = 0; c < st->nch; c++) free(st->ch[c].w);
     free(st->ch);

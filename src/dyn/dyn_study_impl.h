@@ -38,11 +38,21 @@ typedef struct dyn__arm {
 void dyn__arm_point(const dyn__arm *a, size_t k, const double *th, const double x[3],
                     double out[3]);
 
+/* A robot from URDF (the study's robot:): its reading, the model joint of
+ * each URDF joint (SIZE_MAX: fixed) and each link's body, and room for the
+ * URDF joint coordinates of the rigid robot (deviation channels). */
+typedef struct dyn__robot {
+    dyn_urdf *u;
+    size_t *joint, *body;
+    double *q;
+} dyn__robot;
+
 typedef struct dyn__chan {
     dyn__chan_kind kind;
     size_t idx;              /* joint, point, body or gauge                   */
     int comp;                /* component (reaction, position, modal, energy) */
     const dyn__arm *arm;     /* deviation: the arm and the point's link        */
+    const dyn__robot *robot; /* or the robot and the point's URDF body link    */
     size_t link;
     double *w;               /* body gauge: rows over q_f (owned)             */
     char name[96], unit[16];
@@ -71,6 +81,7 @@ struct dyn_study {
     dyn__mesh *mesh;
     size_t nmesh;
     dyn__arm *arm;           /* the study's arm (NULL: none)                  */
+    dyn__robot *robot;       /* the study's URDF robot (NULL: none)           */
     int static_start;        /* start from the static equilibrium            */
     double max_steps;        /* t_end / step above this is refused            */
 };

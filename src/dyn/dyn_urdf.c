@@ -225,7 +225,7 @@ static fx_code origin(rd *r, const xmlNode *parent, dyn_urdf_frame *f)
 
 /* A mesh file name resolved: package://NAME/REST against --package
  * NAME=DIR, file://PATH as is, a relative path against the URDF's folder. */
-static fx_code resolve(rd *r, const xmlNode *n, const char *fn, char **out)
+static fx_code resolve(rd *r, const char *fn, char **out)
 {
     const char *dir = NULL, *rest = fn;
     size_t dlen = 0;
@@ -237,9 +237,10 @@ static fx_code resolve(rd *r, const xmlNode *n, const char *fn, char **out)
             if (eq && (size_t)(eq - r->pkg[i]) == plen && !strncmp(r->pkg[i], pk, plen))
                 dir = eq + 1;
         }
-        if (!dir)
-            return fail_el(r, n, "filename '%s': package '%.*s' is not known (give --package "
-                           "%.*s=DIR)", fn, (int)plen, pk, (int)plen, pk);
+        if (!dir) {   /* kept as written: dyn_urdf_link_mesh says what is missing */
+            *out = dup_str(r, fn);
+            return *out ? FX_OK : fx_ctx_code(r->ctx);
+        }
         dlen = strlen(dir);
         rest = slash ? slash + 1 : "";
     } else if (!strncmp(fn, "file://", 7)) {
@@ -273,9 +274,10 @@ static fx_code read_mesh(rd *r, const xmlNode *ln, dyn_urdf_link *l)
                 return fail_el(r, mesh, "expected a filename attribute");
             }
             char *res = NULL;
-            fx_code rc = resolve(r, mesh, fn, &res);
+            fx_code rc = resolve(r, fn, &res);
             xmlFree(fn);
             l->mesh = res;
+            l->mesh_line = xmlGetLineNo(mesh);
             if (rc || nums(r, mesh, "scale", l->mesh_scale, 3, one) ||
                 origin(r, c, &l->mesh_frame))
                 return fx_ctx_code(r->ctx);
@@ -631,6 +633,23 @@ void dyn_urdf_destroy(dyn_urdf **up)
     *up = NULL;
 }
 
+fx_code dyn_urdf_link_mesh(const dyn_urdf *u, size_t link, const char **path, fx_ctx *ctx)
+{
+    const dyn_urdf_link *l = &u->links[link];
+    if (!l->mesh)
+        return FX_FAIL_IN(ctx, FX_EINVAL, u->path, l->line, "<link>: link '%s' has no mesh "
+                          "(<collision> or <visual> <geometry><mesh filename=...>)", l->name);
+    if (!strncmp(l->mesh, "package://", 10)) {
+        const char *pk = l->mesh + 10, *slash = strchr(pk, '/');
+        const int plen = slash ? (int)(slash - pk) : (int)strlen(pk);
+        return FX_FAIL_IN(ctx, FX_EINVAL, u->path, l->mesh_line, "<mesh>: filename '%s': "
+                          "package '%.*s' is not known (give --package %.*s=DIR)", l->mesh,
+                          plen, pk, plen, pk);
+    }
+    *path = l->mesh;
+    return FX_OK;
+}
+
 const char *dyn_urdf_name(const dyn_urdf *u) { return u->name; }
 size_t dyn_urdf_nlinks(const dyn_urdf *u) { return u->nlinks; }
 size_t dyn_urdf_njoints(const dyn_urdf *u) { return u->njoints; }
@@ -696,32 +715,41 @@ void dyn_urdf_opts_default(dyn_urdf_opts *o)
     o->damping = 1;
 }
 
-/* The frame of every link's body as posed at q0 (global). */
+/* The joint frame moved by the coordinate q, in the parent link's frame:
+ * the child link's frame. */
+static void joint_moved(const dyn_urdf_joint *j, double q, dyn_urdf_frame *f)
+{
+    dyn_urdf_frame mv = {{0, 0, 0}, {1, 0, 0, 0}};
+    if (j->type == DYN_URDF_REVOLUTE || j->type == DYN_URDF_CONTINUOUS)
+        quat_axis_angle(j->axis, q, mv.quat);
+    else if (j->type == DYN_URDF_PRISMATIC)
+        for (int k = 0; k < 3; k++) mv.pos[k] = q * j->axis[k];
+    frame_mul(&j->origin, &mv, f);
+}
+
+/* The frame of every link as posed at q0 (global). */
 static void posed_frames(const dyn_urdf *u, const double *q0, dyn_urdf_frame *F)
 {
     F[0] = (dyn_urdf_frame){{0, 0, 0}, {1, 0, 0, 0}};
     for (size_t i = 1; i < u->nlinks; i++) {
-        const dyn_urdf_joint *j = &u->joints[u->links[i].parent_joint];
-        const double q = q0 ? q0[u->links[i].parent_joint] : 0.0;
-        dyn_urdf_frame mv = {{0, 0, 0}, {1, 0, 0, 0}};
-        if (j->type == DYN_URDF_REVOLUTE || j->type == DYN_URDF_CONTINUOUS)
-            quat_axis_angle(j->axis, q, mv.quat);
-        else if (j->type == DYN_URDF_PRISMATIC)
-            for (int k = 0; k < 3; k++) mv.pos[k] = q * j->axis[k];
-        frame_mul(&F[j->parent], &j->origin, &F[i]);
-        frame_mul(&F[i], &mv, &F[i]);
+        const size_t k = u->links[i].parent_joint;
+        dyn_urdf_frame c;
+        joint_moved(&u->joints[k], q0 ? q0[k] : 0.0, &c);
+        frame_mul(&F[u->joints[k].parent], &c, &F[i]);
     }
 }
 
-int dyn_urdf_link_frame(const dyn_urdf *u, const double *q0, size_t link, dyn_urdf_frame *f,
-                        fx_ctx *ctx)
+void dyn_urdf_link_frame(const dyn_urdf *u, const double *q, size_t link, dyn_urdf_frame *f)
 {
-    dyn_urdf_frame *F = fx_malloc(ctx, u->nlinks, sizeof *F);
-    if (!F) return -1;
-    posed_frames(u, q0, F);
-    *f = F[link];
-    free(F);
-    return 0;
+    dyn_urdf_frame g = {{0, 0, 0}, {1, 0, 0, 0}};
+    for (size_t l = link; l != 0;) {
+        const size_t k = u->links[l].parent_joint;
+        dyn_urdf_frame c;
+        joint_moved(&u->joints[k], q ? q[k] : 0.0, &c);
+        frame_mul(&c, &g, &g);
+        l = u->joints[k].parent;
+    }
+    *f = g;
 }
 
 static int is_driven(const dyn_urdf_opts *o, const char *name)

@@ -145,6 +145,22 @@ static void good_robot(fx_ctx *ctx)
     EXPECT(!strcmp(l1->mesh, want));
     EXPECT_NEAR(l1->mesh_frame.pos[2], 0.01, 0, 0);
     EXPECT(dyn_urdf_link_at(u, 0)->mesh == NULL);
+    const char *mp = NULL;
+    EXPECT_OK(ctx, dyn_urdf_link_mesh(u, 1, &mp, ctx));
+    EXPECT(mp == l1->mesh);
+    EXPECT(dyn_urdf_link_mesh(u, 0, &mp, ctx) == FX_EINVAL);
+    char buf[1400];
+    EXPECT_STR_CONTAINS(fx_status_format(fx_ctx_status(ctx), buf, sizeof buf), "two.urdf:27:");
+    fx_ctx_clear(ctx);
+    dyn_urdf_destroy(&u);
+    /* without the package: read, and the mesh refused when it is needed */
+    EXPECT_OK(ctx, dyn_urdf_read(path, 0, NULL, &u, ctx));
+    if (!u) return;
+    EXPECT(dyn_urdf_link_mesh(u, 2, &mp, ctx) == FX_EINVAL);
+    fx_status_format(fx_ctx_status(ctx), buf, sizeof buf);
+    EXPECT_STR_CONTAINS(buf, "two.urdf:7:");
+    EXPECT_STR_CONTAINS(buf, "package 'kr' is not known (give --package kr=DIR)");
+    fx_ctx_clear(ctx);
     /* the flange is merged into l1: by hand, the flange's centre in l1 is
      * (0, 0.2, 0) + Rz(pi/2) (0.1, 0, 0) = (0, 0.3, 0), its tensor turned by
      * Rz(pi/2): diag(0.002, 0.001, 0.003) */
@@ -275,8 +291,6 @@ static void bad_files(fx_ctx *ctx)
         "link=\"b\"/></joint>\n<joint name=\"k\" type=\"fixed\"><parent link=\"b\"/><child "
         "link=\"b\"/></joint>\n</robot>\n", 5, "<joint>", "parent is the child");
     bad(ctx, HEAD LB "<link name=\"b\"/>\n</robot>\n", 4, "<link>", "defined twice");
-    bad(ctx, HEAD "<link name=\"b\"><visual><geometry>\n<mesh filename=\"package://zz/b.stl\"/>"
-        "</geometry></visual></link>\n</robot>\n", 4, "<mesh>", "package 'zz' is not known");
     bad(ctx, HEAD LB "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child "
         "link=\"b\"/>\n<mimic joint=\"x\"/></joint>\n</robot>\n", 5, "<mimic>", "mimic");
     bad(ctx, HEAD LB "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child "
@@ -294,6 +308,78 @@ static void bad_files(fx_ctx *ctx)
     fx_ctx_clear(ctx);
 }
 
+/* Study files with robot: errors name the study (or the URDF) file, the
+ * line and what was expected. */
+static void bad_study(fx_ctx *ctx, const char *text, const char *file_line, const char *what)
+{
+    char path[512], buf[1400];
+    write_file("study.yaml", text, path, sizeof path);
+    dyn_study *st = NULL;
+    EXPECT(dyn_study_read(path, &st, ctx) != FX_OK && st == NULL);
+    fx_status_format(fx_ctx_status(ctx), buf, sizeof buf);
+    EXPECT_STR_CONTAINS(buf, file_line);
+    EXPECT_STR_CONTAINS(buf, what);
+    fx_ctx_clear(ctx);
+    dyn_study_destroy(&st);
+}
+
+static void study_files(fx_ctx *ctx)
+{
+    char path[512];
+    write_file("two.urdf", robot, path, sizeof path);
+    write_file("bad.urdf", HEAD "<link name=\"b\">\n<inertial/></link>\n</robot>\n", path,
+               sizeof path);
+    /* a good one: the tool point on l1's body through the merged flange */
+    write_file("study.yaml", "dim: 3\nrobot:\n  urdf: two.urdf\n  packages: {kr: kr5}\n"
+               "  pose: {j2: 0.1}\n  tool: {link: flange, offset: [0.1, 0, 0]}\n"
+               "drivers: [{joint: j2, motion: \"0.1\"}]\n"
+               "analysis: {t_end: 0.01, step: 1.0e-3}\n", path, sizeof path);
+    dyn_study *st = NULL;
+    EXPECT_OK(ctx, dyn_study_read(path, &st, ctx));
+    size_t tp;
+    if (st) {
+        dyn_model *m = dyn_study_model(st);
+        EXPECT(dyn_point_find(m, "l1.tool", &tp));
+        dyn_sim *s = NULL;
+        EXPECT_OK(ctx, dyn_sim_create(&s, m, dyn_study_opts(st), ctx));
+        if (s) {
+            /* flange frame (0, 0.2, 0) turned pi/2 about z in l1: the offset
+             * (0.1, 0, 0) is (0, 0.3, 0) in l1, l1 at (0, 0, 0.5) turned by
+             * rpy 0.1 0.2 0.3 */
+            double R[9], x[3];
+            rpy_matrix(0.1, 0.2, 0.3, R);
+            dyn_point_position(s, tp, x);
+            for (int k = 0; k < 3; k++)
+                EXPECT_NEAR(x[k], (k == 2 ? 0.5 : 0.0) + 0.3 * R[k + 3], 0, 1e-15);
+            size_t j2;
+            EXPECT(dyn_joint_find(m, "j2", &j2));
+            EXPECT_NEAR(dyn_joint_coord(s, j2), 0.1, 0, 1e-15);
+        }
+        dyn_sim_destroy(&s);
+    }
+    dyn_study_destroy(&st);
+    bad_study(ctx, "robot: {urdf: two.urdf}\nanalysis: {t_end: 1, step: 0.1}\n",
+              "study.yaml:1:", "needs a spatial study");
+    bad_study(ctx, "dim: 3\nrobot:\n  urdf: two.urdf\n  pose: {weld: 0.1}\n"
+              "analysis: {t_end: 1, step: 0.1}\n", "study.yaml:4:",
+              "'weld' is not a moving joint");
+    bad_study(ctx, "dim: 3\nrobot:\n  urdf: two.urdf\n  tool: {link: base}\n"
+              "analysis: {t_end: 1, step: 0.1}\n", "study.yaml:4:",
+              "'base' is not a moving link");
+    bad_study(ctx, "dim: 3\nrobot:\n  urdf: two.urdf\n  tol: {link: l1}\n"
+              "analysis: {t_end: 1, step: 0.1}\n", "study.yaml:4:", "unknown key 'tol'");
+    bad_study(ctx, "dim: 3\nrobot: {urdf: bad.urdf}\nanalysis: {t_end: 1, step: 0.1}\n",
+              "bad.urdf:4:", "<inertial>");
+    bad_study(ctx, "dim: 3\nrobot: {urdf: nosuch.urdf}\nanalysis: {t_end: 1, step: 0.1}\n",
+              "nosuch.urdf", "cannot open");
+    bad_study(ctx, "dim: 3\nrobot: {urdf: two.urdf}\narm: {dh: [[0, 0, 0, 0]], links: "
+              "[{name: a, mass: 1}]}\nanalysis: {t_end: 1, step: 0.1}\n", "study.yaml:2:",
+              "either arm: or robot:");
+    bad_study(ctx, "dim: 3\nrobot: {urdf: two.urdf}\nanalysis: {t_end: 1, step: 0.1}\n"
+              "outputs: {channels: [deviation ground.j1]}\n", "study.yaml:4:",
+              "moving link of the robot");
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
@@ -301,6 +387,7 @@ int main(void)
     good_robot(ctx);
     damped_slider(ctx);
     bad_files(ctx);
+    study_files(ctx);
     fx_test_rmtree(dir);
     fx_ctx_destroy(&ctx);
     return fx_test_done("dyn_urdf");

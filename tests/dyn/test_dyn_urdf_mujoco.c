@@ -341,6 +341,97 @@ done:
     dyn_model_destroy(&m);
 }
 
+/* The same motion from a study file (robot: {urdf: ...}, pose:, tool:):
+ * the tool point (palm frame plus an offset) against MuJoCo's forward
+ * kinematics, the drive torques against mj_inverse, and the deviation
+ * channel of the rigid robot (zero). */
+static void study_file(const char *urdf, const char *dir, const mjModel *mm0, fx_ctx *ctx)
+{
+    static const double amp[NJ] = {0.8, 0.5, -0.7, 1.0, 0.6, -1.2},
+                        w[NJ] = {3.0, 4.0, 5.0, 6.0, 7.0, 8.0}, off[3] = {0.05, 0.01, -0.02};
+    static const char *const names[NJ] = {"shoulder_yaw", "shoulder_pitch", "elbow_pitch",
+                                          "elbow_roll", "wrist_pitch", "wrist_roll"};
+    char path[1200], text[4096];
+    snprintf(path, sizeof path, "%s/kr5.yaml", dir);
+    int n = snprintf(text, sizeof text, "dim: 3\nrobot:\n  urdf: \"%s\"\n  pose: {", urdf);
+    for (int k = 0; k < NJ; k++)
+        n += snprintf(text + n, sizeof text - (size_t)n, "%s%s: %.17g", k ? ", " : "", names[k],
+                      q0[k]);
+    n += snprintf(text + n, sizeof text - (size_t)n, "}\n  tool: {link: palm, offset: [%g, %g, "
+                  "%g]}\ngravity: [0, 0, -9.81]\ndrivers:\n", off[0], off[1], off[2]);
+    for (int k = 0; k < NJ; k++)
+        n += snprintf(text + n, sizeof text - (size_t)n, "  - {joint: %s, motion: \"%.17g + "
+                      "%.17g*sin(%.17g*t)\"}\n", names[k], q0[k], amp[k], w[k]);
+    snprintf(text + n, sizeof text - (size_t)n, "analysis: {t_end: 0.5, step: 1.0e-3}\n"
+             "outputs: {channels: [deviation palm.tool]}\n");
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+    dyn_study *st = NULL;
+    EXPECT_OK(ctx, dyn_study_read(path, &st, ctx));
+    if (!st) return;
+    dyn_model *m = dyn_study_model(st);
+    size_t jid[NJ], tool;
+    for (int k = 0; k < NJ; k++) EXPECT(dyn_joint_find(m, names[k], &jid[k]));
+    EXPECT(dyn_point_find(m, "palm.tool", &tool));
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, dyn_study_opts(st), ctx));
+    mjModel *mm = mj_copyModel(NULL, mm0);
+    mjData *d = mj_makeData(mm);
+    const int palm = mj_name2id(mm, mjOBJ_BODY, "palm");
+    double etool = 0.0, etau = 0.0, peak = 0.0;
+    for (int i = 0; s && i <= 10; i++) {
+        const double t1 = 0.05 * i;
+        while (dyn_sim_time(s) < t1 - 1e-12)
+            if (dyn_sim_step(s, t1, ctx)) {
+                dyn_test_step_failed(ctx);
+                i = 11;
+                break;
+            }
+        const double t = dyn_sim_time(s);
+        for (int k = 0; k < NJ; k++) {
+            const int jm = mj_joint(mm, names[k]);
+            d->qpos[mm->jnt_qposadr[jm]] = q0[k] + amp[k] * sin(w[k] * t);
+            d->qvel[mm->jnt_dofadr[jm]] = amp[k] * w[k] * cos(w[k] * t);
+            d->qacc[mm->jnt_dofadr[jm]] = -amp[k] * w[k] * w[k] * sin(w[k] * t);
+        }
+        mj_inverse(mm, d);   /* also the forward kinematics: xpos, xmat */
+        double x[3], y[3];
+        dyn_point_position(s, tool, x);
+        for (int a = 0; a < 3; a++) {
+            y[a] = d->xpos[3 * palm + a];
+            for (int b = 0; b < 3; b++) y[a] += d->xmat[9 * palm + 3 * a + b] * off[b];
+            etool = fmax(etool, fabs(x[a] - y[a]));
+        }
+        for (int k = 0; k < NJ; k++) {
+            const double ref = d->qfrc_inverse[mm->jnt_dofadr[mj_joint(mm, names[k])]];
+            etau = fmax(etau, fabs(dyn_joint_torque(s, jid[k]) - ref));
+            peak = fmax(peak, fabs(ref));
+        }
+    }
+    fprintf(stderr, "study file: tool point against MuJoCo's kinematics %.2e m, torques %.2e "
+            "of the peak %.3g N m\n", etool, etau / peak, peak);
+    EXPECT(etool < 1e-12);
+    EXPECT(etau < 1e-6 * peak);
+    mj_deleteData(d);
+    mj_deleteModel(mm);
+    dyn_sim_destroy(&s);
+    /* the rigid robot's tool deviates from itself by round-off only */
+    char out[1200];
+    snprintf(out, sizeof out, "%s/kr5-out", dir);
+    dyn_run_info info;
+    EXPECT_OK(ctx, dyn_study_run(st, out, &info, ctx));
+    for (size_t c = 0; c < info.nchannels; c++)
+        if (strstr(info.ch[c].name, "palm.tool.dev")) {
+            fprintf(stderr, "study file: deviation of the rigid robot's tool %.2e m\n",
+                    info.ch[c].peak);
+            EXPECT(info.ch[c].peak < 1e-12);
+        }
+    dyn_study_destroy(&st);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -360,6 +451,7 @@ int main(int argc, char **argv)
         second_reading(u, mm);
         free_fall(u, mm, ctx);
         inverse_dynamics(u, mm, ctx);
+        study_file(argv[1], argv[2], mm, ctx);
     }
     if (mm) mj_deleteModel(mm);
     dyn_urdf_destroy(&u);
