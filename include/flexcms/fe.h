@@ -429,4 +429,23 @@ FX_NODISCARD fx_code fe_model_write_vtu_fmt(const fe_model *m, const char *path,
 FX_NODISCARD fx_code fe_write_pvd(const char *path, const char *const *files,
                                   const double *times, size_t n, fx_ctx *ctx);
 
+/* ---- STL surfaces (src/fe/fe_stl.c) ----------------------------------- */
+typedef struct fe_stl_props {
+    size_t ntri;
+    double volume;           /* enclosed, > 0                                  */
+    double centre[3];        /* of the enclosed solid                          */
+    double inertia[6];       /* about the centre, unit density: Ixx Iyy Izz Ixy
+                                Iyz Izx (tensor entries, Ixy = -int x y dV)   */
+    double lo[3], hi[3];     /* bounding box                                   */
+} fe_stl_props;
+
+/* Reads a binary or ASCII STL, coordinates times scale, and checks it is a
+ * closed, consistently oriented surface (every edge in two triangles, once
+ * each way, corners welded by exact coordinates; the triangles facing out):
+ * otherwise an error says how many edges are open and where one is.  Gives
+ * the enclosed solid's volume, centre and inertia by the divergence
+ * theorem. */
+FX_NODISCARD fx_code fe_stl_read(const char *path, double scale, fe_stl_props *out,
+                                 fx_ctx *ctx);
+
 #endif

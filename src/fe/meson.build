@@ -26,6 +26,7 @@ lib_sources += files(
   'fe_load.c',
   'fe_write_mtx.c',
   'fe_write_vtu.c',
+  'fe_stl.c',
 )
 
 # SuiteSparse's RBio reads Rutherford-Boeing files where it is installed.

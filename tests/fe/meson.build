@@ -21,3 +21,11 @@ endforeach
 exe = executable('test_fe_irb6', files('test_fe_irb6.c'), dependencies : flexcms_dep,
   include_directories : include_directories('..'))
 test('fe_irb6', exe, suite : 'fe-slow', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
+
+# STL surfaces: closed-surface check and enclosed mass properties; with gmsh
+# and Debian's dart-doc also the KR5 bicep meshed into tet10 against them.
+gmsh_stl = find_program('gmsh', required : false)
+exe = executable('test_fe_stl', files('test_fe_stl.c'), dependencies : flexcms_dep,
+  include_directories : include_directories('..'))
+test('fe_stl', exe, args : gmsh_stl.found() ? [gmsh_stl.full_path()] : [],
+  suite : ['unit', 'fe'], timeout : 120, env : ['OPENBLAS_NUM_THREADS=1'])
