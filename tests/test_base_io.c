@@ -225,6 +225,25 @@ static void test_status(fx_ctx *ctx)
     EXPECT(strcmp(buf, "mesh.msh: byte 1234: malformed input: bad element block") == 0);
     fx_ctx_clear(ctx);
     EXPECT(fx_ctx_code(ctx) == FX_OK);
+    /* Context added to a failure keeps it: prefixed, recoded, relocated. */
+    FX_FAIL(ctx, FX_ENOTSPD, "K: not positive definite at column %d", 7);
+    EXPECT(FX_PREFIX_IN(ctx, FX_EPARSE, "study.yaml", 12, "column %d", 5) == FX_EPARSE);
+    fx_status_format(fx_ctx_status(ctx), buf, sizeof buf);
+    EXPECT(strcmp(buf, "study.yaml:12: malformed input: column 5: K: not positive definite "
+                  "at column 7") == 0);
+    EXPECT(FX_PREFIX(ctx, FX_ESINGULAR, "%s", "") == FX_ESINGULAR);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "column 5: K: not");
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->input, "study.yaml");
+    fx_ctx_clear(ctx);
+    FX_PREFIX(ctx, FX_EINVAL, "nothing before");      /* records a failure of its own */
+    EXPECT(fx_ctx_code(ctx) == FX_EINVAL && !strcmp(fx_ctx_status(ctx)->msg, "nothing before"));
+    /* a context longer than the message holds is cut, never overflowed */
+    char longer[2000];
+    memset(longer, 'x', sizeof longer - 1);
+    longer[sizeof longer - 1] = 0;
+    FX_PREFIX(ctx, FX_EINVAL, "%s", longer);
+    EXPECT_EQ_INT(strlen(fx_ctx_status(ctx)->msg), sizeof fx_ctx_status(ctx)->msg - 1);
+    fx_ctx_clear(ctx);
     /* Timings accumulate per phase. */
     fx_timing_add(ctx, "a", 1.0);
     fx_timing_add(ctx, "b", 2.0);

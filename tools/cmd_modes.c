@@ -232,15 +232,12 @@ int cmd_modes(int argc, char **argv)
     fx_idx bad = -1;
     if (eig_solve(fe_system_K(sys), fe_system_M(sys), &eo, &r, &bad, ctx)) {
         if (bad >= 0) {  /* name the DOF: node and component, or the matrix row */
-            char msg[sizeof fx_ctx_status(ctx)->msg], dof[128];
-            snprintf(msg, sizeof msg, "%s", fx_ctx_status(ctx)->msg);
-            fx_ctx_clear(ctx);
+            char dof[128];
             if (fe_system_has_dof_map(sys))
-                FX_FAIL_IN(ctx, FX_ESINGULAR, src, 0, "%s: %s", msg,
-                           fe_system_describe_dof(sys, (size_t)bad, dof, sizeof dof));
+                FX_PREFIX_IN(ctx, FX_ESINGULAR, src, 0, "%s",
+                             fe_system_describe_dof(sys, (size_t)bad, dof, sizeof dof));
             else
-                FX_FAIL(ctx, FX_ESINGULAR, "%s (row %lld of %s)", msg, (long long)bad + 1,
-                        src);
+                FX_PREFIX(ctx, FX_ESINGULAR, "row %lld of %s", (long long)bad + 1, src);
         }
         goto done;
     }

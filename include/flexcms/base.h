@@ -69,6 +69,20 @@ fx_code fx_fail_at(fx_ctx *ctx, fx_code code, const char *src, int src_line,
 #define FX_FAIL_AT_OFFSET(ctx, c, path, off, ...) \
     fx_fail_at((ctx), (c), __FILE__, __LINE__, (path), (long)(off), 1, __VA_ARGS__)
 
+/* Adds context to the failure already recorded, without losing it: the
+ * message becomes "context: message" (an empty context adds nothing), the
+ * code becomes `code` and, given input (not NULL), the input file and line
+ * become input and input_line, so a library error can be said in the
+ * user's terms (the study file's line, the DOF's node).  With no failure
+ * recorded it records one, as fx_fail_at.  Returns the new code. */
+fx_code fx_fail_prefix_at(fx_ctx *ctx, fx_code code, const char *src, int src_line,
+                          const char *input, long input_line, const char *fmt, ...)
+    FX_PRINTF(7, 8);
+#define FX_PREFIX(ctx, c, ...) \
+    fx_fail_prefix_at((ctx), (c), __FILE__, __LINE__, NULL, 0, __VA_ARGS__)
+#define FX_PREFIX_IN(ctx, c, path, line, ...) \
+    fx_fail_prefix_at((ctx), (c), __FILE__, __LINE__, (path), (line), __VA_ARGS__)
+
 /* Allocation that records FX_ENOMEM with the size in the context. */
 FX_NODISCARD void *fx_malloc(fx_ctx *ctx, size_t n, size_t size);
 FX_NODISCARD void *fx_calloc(fx_ctx *ctx, size_t n, size_t size);

@@ -106,6 +106,35 @@ fx_code fx_fail_at(fx_ctx *ctx, fx_code code, const char *src, int src_line,
     return code;
 }
 
+fx_code fx_fail_prefix_at(fx_ctx *ctx, fx_code code, const char *src, int src_line,
+                          const char *input, long input_line, const char *fmt, ...)
+{
+    if (!ctx) return code;
+    char pre[sizeof ctx->st.msg];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(pre, sizeof pre, fmt, ap);
+    va_end(ap);
+    fx_status *st = &ctx->st;
+    if (st->code == FX_OK)
+        return fx_fail_at(ctx, code, src, src_line, input, input_line, 0, "%s", pre);
+    if (pre[0]) {                 /* a message too long is cut at its end */
+        char both[2 * sizeof st->msg + 2];
+        snprintf(both, sizeof both, "%s: %s", pre, st->msg);
+        size_t n = strlen(both);
+        if (n >= sizeof st->msg) n = sizeof st->msg - 1;
+        memcpy(st->msg, both, n);
+        st->msg[n] = 0;
+    }
+    st->code = code;
+    if (input) {
+        snprintf(st->input, sizeof st->input, "%s", input);
+        st->input_line = input_line;
+        st->input_is_offset = 0;
+    }
+    return code;
+}
+
 void *fx_malloc(fx_ctx *ctx, size_t n, size_t size)
 {
     if (size && n > SIZE_MAX / size) goto fail;

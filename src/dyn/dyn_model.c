@@ -439,9 +439,8 @@ static fx_code reference_modes(const dyn__body *b, const double *B0, size_t nf0,
     memcpy(Phi, Kc, nf0 * nf0 * sizeof *Phi);
     memcpy(Mfac, Mc, nf0 * nf0 * sizeof *Mfac);
     if (fx_dense_sygv(nf0, Phi, nf0, Mfac, nf0, w, ctx)) {
-        fx_ctx_clear(ctx);
-        return FX_FAIL(ctx, FX_ENOTSPD, "body '%s': the reduced mass matrix with the "
-                       "reference conditions is not positive definite", b->name);
+        return FX_PREFIX(ctx, FX_ENOTSPD, "body '%s': the reduced mass matrix with the "
+                         "reference conditions is not positive definite", b->name);
     }
     for (size_t i = 0; i < nf0; i++)
         if (!(w[i] > 0))

@@ -56,6 +56,15 @@ static fx_code fail_at(rd *r, struct fy_node *n, const char *fmt, ...)
     return FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, line, "%s", msg);
 }
 
+/* Says a library error at a node of the file (its line and column). */
+static fx_code relocate(rd *r, struct fy_node *n)
+{
+    int line, col;
+    node_mark(n, &line, &col);
+    if (col > 0) return FX_PREFIX_IN(r->ctx, FX_EPARSE, r->path, line, "column %d", col);
+    return FX_PREFIX_IN(r->ctx, FX_EPARSE, r->path, line, "%s", "");
+}
+
 static void where(rd *r, struct fy_node *n, char *buf, size_t size)
 {
     int line, col;
@@ -192,23 +201,9 @@ static fx_code read_points(rd *r, struct fy_node *pts, size_t body, const char *
             if (vec(r, v, "point: coordinates", x, 2, 3, NULL)) return fx_ctx_code(r->ctx);
             rc = dyn_add_point(r->st->m, body, name, x, NULL, r->ctx);
         }
-        if (rc) {
-            char msg[768];
-            snprintf(msg, sizeof msg, "%s", fx_ctx_status(r->ctx)->msg);
-            fx_ctx_clear(r->ctx);
-            return fail_at(r, v, "%s", msg);
-        }
+        if (rc) return relocate(r, v);
     }
     return FX_OK;
-}
-
-/* Rethrows a library error at a node of the file. */
-static fx_code relocate(rd *r, struct fy_node *n)
-{
-    char msg[768];
-    snprintf(msg, sizeof msg, "%s", fx_ctx_status(r->ctx)->msg);
-    fx_ctx_clear(r->ctx);
-    return fail_at(r, n, "%s", msg);
 }
 
 /* The mesh a flexible body was reduced from, for the animation. */

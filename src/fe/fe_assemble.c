@@ -827,12 +827,9 @@ fx_code fe_system_check_stiffness(const fe_system *s, fx_idx *bad_eq, fx_ctx *ct
     fx_code rc = fx_chol_create(&F, s->K, "stiffness", &col, ctx);
     fx_chol_destroy(&F, ctx);
     if (rc == FX_ENOTSPD && col >= 0) {
-        fx_ctx_clear(ctx);
         if (bad_eq) *bad_eq = col;
-        return FX_FAIL(ctx, FX_ENOTSPD, "stiffness: K is singular at %s (an "
-                       "unconstrained rigid-body motion or a mechanism involves this "
-                       "DOF; constrain it or add stiffness)",
-                       fe_system_describe_dof(s, (size_t)col, dof, sizeof dof));
+        return FX_PREFIX(ctx, FX_ENOTSPD, "K is singular at %s",
+                         fe_system_describe_dof(s, (size_t)col, dof, sizeof dof));
     }
     return rc;
 }

@@ -93,8 +93,7 @@ static fx_code refuse_singular(const red_cb *cb, fx_idx bad, fx_ctx *ctx)
     char where[96] = "an unknown DOF";
     if (bad >= 0 && (size_t)bad < cb->ni)
         fe_system_describe_dof(cb->sys, (size_t)cb->ieq[bad], where, sizeof where);
-    fx_ctx_clear(ctx);
-    return FX_FAIL(ctx, FX_ENOTSPD, "the interior stiffness K_ii is singular at %s: the "
+    return FX_PREFIX(ctx, FX_ENOTSPD, "the interior stiffness K_ii is singular at %s: the "
                    "interface (%zu DOFs) does not restrain all rigid-body motion of the "
                    "body, or the model has a mechanism or a DOF without stiffness there. "
                    "Craig-Bampton needs an interface that fixes the body (for example all "

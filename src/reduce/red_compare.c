@@ -143,12 +143,10 @@ static fx_code full_modes(const fe_system *sys, const fx_idx *freeq, size_t nfre
     fx_idx bad = -1;
     if ((rc = eig_solve(Kf, Mf, &eo, full, &bad, ctx))) {
         if (bad >= 0 && (size_t)bad < nfree) {
-            char dof[96], msg[sizeof fx_ctx_status(ctx)->msg];
+            char dof[96];
             fe_system_describe_dof(sys, (size_t)freeq[bad], dof, sizeof dof);
-            snprintf(msg, sizeof msg, "%s", fx_ctx_status(ctx)->msg);
-            fx_ctx_clear(ctx);
-            rc = FX_FAIL(ctx, FX_ESINGULAR, "full model: %s (equation %lld is %s)", msg,
-                         (long long)bad, dof);
+            rc = FX_PREFIX(ctx, FX_ESINGULAR, "full model, equation %lld (%s)", (long long)bad,
+                           dof);
         }
         goto done;
     }
