@@ -77,10 +77,13 @@ static inline int fx_test_rmtree(const char *dir)
     return system(cmd) == 0;
 }
 
+/* The exit status of a test program: non-zero if a check failed or if no
+ * check ran at all (a test that checks nothing must not pass). */
 static inline int fx_test_done(const char *name)
 {
-    fprintf(stderr, "%s: %d checks, %d failed\n", name, fx_test_checks, fx_test_fails);
-    return fx_test_fails != 0;
+    fprintf(stderr, "%s: %d checks, %d failed%s\n", name, fx_test_checks, fx_test_fails,
+            fx_test_checks ? "" : ": no check ran");
+    return fx_test_fails != 0 || fx_test_checks == 0;
 }
 
 #endif
