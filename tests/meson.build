@@ -5,10 +5,13 @@ unit_tests = {
   'base_dense' : files('test_base_dense.c'),
   'base_io' : files('test_base_io.c'),
   'base_yaml' : files('test_base_yaml.c'),
+  'base_plot' : files('test_base_plot.c'),
 }
+unit_exe = {}
 foreach name, src : unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep)
   test(name, exe, suite : 'unit', timeout : 300)
+  unit_exe += {name : exe}
 endforeach
 
 data_dir = meson.project_source_root() / 'data'
@@ -36,6 +39,9 @@ if debian_python.found() and rsvg_convert.found()
   test('compare_plot', sh, args : [files('e2e/compare_plot.sh'), flexcms_exe,
     debian_python.full_path(), rsvg_convert.full_path(),
     meson.current_source_dir() / 'reduce' / 'data' / 'beam_free.inp'], suite : 'interop')
+  test('plot_inside', sh, args : [files('e2e/plot_inside.sh'), flexcms_exe,
+    unit_exe['base_plot'], debian_python.full_path(), rsvg_convert.full_path()],
+    suite : 'interop')
 endif
 
 valgrind = find_program('valgrind', required : false)

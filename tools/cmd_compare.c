@@ -81,7 +81,7 @@ static fx_code sweep_plot(const char *path, const red_compare *r, fx_ctx *ctx)
     const size_t K = r->K, ns = K - r->nrigid, nsweep = r->ncount - 1;
     double *x = fx_malloc(ctx, nsweep, sizeof *x), *y = fx_malloc(ctx, ns * nsweep, sizeof *y);
     char(*label)[48] = fx_malloc(ctx, ns, sizeof *label);
-    run_series *ser = fx_malloc(ctx, ns, sizeof *ser);
+    fx_plot_series *ser = fx_malloc(ctx, ns, sizeof *ser);
     fx_code rc = fx_ctx_code(ctx);
     if (!rc) {
         for (size_t i = 0; i < nsweep; i++) x[i] = (double)r->count[i + 1];
@@ -90,11 +90,13 @@ static fx_code sweep_plot(const char *path, const red_compare *r, fx_ctx *ctx)
             for (size_t i = 0; i < nsweep; i++)
                 y[i + m * nsweep] = fabs(r->rel_error[k + (i + 1) * K]);
             snprintf(label[m], sizeof label[m], "mode %zu (%.4g Hz)", k + 1, r->full_hz[k]);
-            ser[m] = (run_series){label[m], y + m * nsweep};
+            ser[m] = (fx_plot_series){label[m], y + m * nsweep};
         }
-        rc = run_svg_plot(path, "frequency error against fixed-interface modes",
-                          "fixed-interface modes", "|relative frequency error|", x, nsweep,
-                          ser, ns, 1, ctx);
+        const fx_plot pl = {.title = "frequency error against fixed-interface modes",
+                            .xlabel = "fixed-interface modes",
+                            .ylabel = "|relative frequency error|", .x = x, .n = nsweep,
+                            .series = ser, .nseries = ns, .logy = 1};
+        rc = fx_plot_svg(path, &pl, NULL, ctx);
     }
     free(x);
     free(y);

@@ -414,7 +414,7 @@ fx_code run_stress(const run_plan *p, const char *dir, const char *study, const 
             rc = FX_FAIL(ctx, FX_ENOMEM, "stress plot");
             break;
         }
-        run_series s[3];
+        fx_plot_series s[3];
         size_t ns = 0;
         const int cols[3] = {C_SXX, qs_study ? C_QS_SXX : C_NI_SXX, C_NI_SXX};
         const char *lab[3] = {"vibration analysis",
@@ -430,7 +430,9 @@ fx_code run_stress(const run_plan *p, const char *dir, const char *study, const 
         char title[160];
         snprintf(title, sizeof title, "stress sigma_xx at gauge %s", p->gauge_name[g]);
         snprintf(path, sizeof path, "%s/stress_%s.svg", dir, p->gauge_name[g]);
-        rc = run_svg_plot(path, title, xlabel, "stress (MPa)", fast.x + i0, cnt, s, ns, 0, ctx);
+        const fx_plot pl = {.title = title, .xlabel = xlabel, .ylabel = "stress (MPa)",
+                            .x = fast.x + i0, .n = cnt, .series = s, .nseries = ns};
+        rc = fx_plot_svg(path, &pl, NULL, ctx);
         free(sy);
     }
     if (!rc) {

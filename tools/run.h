@@ -1,6 +1,5 @@
 /* flexcms run: the pipeline file (docs/run.md), its stages and its report.
- * Internal to tools/ (cmd_run.c, run_plan.c, run_report.c; cmd_compare.c
- * plots with run_svg_plot). */
+ * Internal to tools/ (cmd_run.c, cmd_run_stress.c, run_plan.c, run_report.c). */
 #ifndef FLEXCMS_RUN_H
 #define FLEXCMS_RUN_H
 
@@ -10,6 +9,7 @@
 #include <stdio.h>
 
 #include "flexcms/base.h"
+#include "flexcms/plot.h"
 
 enum { RUN_MAXLIST = 32, RUN_MAXVARS = 16, RUN_MAXSWEEP = 64, RUN_MAXREF = 16, RUN_MAXGAUGE = 8 };
 
@@ -160,14 +160,5 @@ const char *run_json_str(struct fy_document *d, const char *path);
 size_t run_json_nums(struct fy_document *d, const char *path, double *v, size_t max);
 /* Parses a JSON file (NULL if missing or not JSON). */
 struct fy_document *run_json_load(const char *path);
-
-/* A line plot in SVG: nser series of n points each (x shared), optional log y. */
-typedef struct run_series {
-    const char *label;
-    const double *y;
-} run_series;
-FX_NODISCARD fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
-                                  const char *ylabel, const double *x, size_t n,
-                                  const run_series *s, size_t nser, int logy, fx_ctx *ctx);
 
 #endif

@@ -161,171 +161,6 @@ size_t run_json_nums(struct fy_document *d, const char *path, double *v, size_t 
     return node_nums(run_json_get(d, path), v, max);
 }
 
-/* ---- SVG line plots ------------------------------------------------------ */
-static double nice_step(double range, int target)
-{
-    double raw = range / target, p = pow(10, floor(log10(raw))), f = raw / p;
-    return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * p;
-}
-
-static void svg_text(FILE *fp, double x, double y, const char *anchor, const char *extra,
-                     const char *s)
-{
-    fprintf(fp, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\" %s>", x, y, anchor, extra);
-    for (; *s; s++) {
-        if (*s == '<') fputs("&lt;", fp);
-        else if (*s == '>') fputs("&gt;", fp);
-        else if (*s == '&') fputs("&amp;", fp);
-        else fputc(*s, fp);
-    }
-    fputs("</text>\n", fp);
-}
-
-static const char *const plot_colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                          "#9467bd", "#8c564b"};
-/* every second series dashed, so that curves that coincide stay visible,
- * and the next six the other way round: twelve series look different */
-static const char *plot_dash(size_t k)
-{
-    return (k + k / 6) % 2 ? " stroke-dasharray=\"7,5\"" : "";
-}
-
-/* Width of s at 12 px sans-serif, from above: em widths of DejaVu Sans (the
- * widest common face; browsers' Helvetica and Arial are narrower) by class
- * of character. */
-static double text_px(const char *s)
-{
-    double em = 0;
-    for (; *s; s++)
-        em += strchr("mwMW", *s)                 ? 1.0
-              : isupper((unsigned char)*s)       ? 0.8
-              : strchr(" .,:;'|!()[]ijlft-", *s) ? 0.42
-                                                 : 0.64;
-    return 12 * em;
-}
-
-enum { LEGEND_ROW = 18 };   /* px between legend rows */
-
-/* The legend in rows between x0 and x1, wrapped where a label would pass x1;
- * drawn with its first row at y (fp not NULL).  Returns the row count. */
-static size_t svg_legend(FILE *fp, const run_series *s, size_t nser, double x0, double x1,
-                         double y)
-{
-    size_t rows = 1;
-    double lx = x0;
-    for (size_t k = 0; k < nser; k++) {
-        const double w = 27 + text_px(s[k].label);
-        if (lx > x0 && lx + w > x1) {
-            rows++;
-            lx = x0;
-        }
-        if (fp) {
-            const double ly = y + LEGEND_ROW * (double)(rows - 1);
-            fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" "
-                    "stroke=\"%s\" stroke-width=\"2\"%s/>\n", lx, lx + 22, ly, ly,
-                    plot_colour[k % 6], plot_dash(k));
-            svg_text(fp, lx + 27, ly + 4, "start", "", s[k].label);
-        }
-        lx += w + 16;
-    }
-    return rows;
-}
-
-fx_code run_svg_plot(const char *path, const char *title, const char *xlabel,
-                     const char *ylabel, const double *x, size_t n, const run_series *s,
-                     size_t nser, int logy, fx_ctx *ctx)
-{
-    const double W = 640, L = 80, R = 20, B = 55;
-    /* the legend above the frame, never over the curves: the frame moves
-     * down by the legend's extra rows and keeps its height */
-    const double extra = LEGEND_ROW * (double)(svg_legend(NULL, s, nser, L + 4, W - R, 0) - 1);
-    const double T = 56 + extra, H = 400 + extra;
-    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    for (size_t i = 0; i < n; i++) {
-        if (!isfinite(x[i])) continue;
-        x0 = fmin(x0, x[i]);
-        x1 = fmax(x1, x[i]);
-        for (size_t k = 0; k < nser; k++) {
-            double v = s[k].y[i];
-            if (!isfinite(v) || (logy && !(v > 0))) continue;
-            v = logy ? log10(v) : v;
-            y0 = fmin(y0, v);
-            y1 = fmax(y1, v);
-        }
-    }
-    if (!(x1 >= x0) || !(y1 >= y0)) return FX_OK;     /* nothing to plot */
-    if (x1 == x0) x0 -= 0.5, x1 += 0.5;
-    if (logy) {
-        y0 = floor(y0);
-        y1 = fmax(ceil(y1), y0 + 1);
-    } else {
-        double pad = y1 > y0 ? 0.05 * (y1 - y0) : fmax(fabs(y0) * 0.1, 1e-30);
-        y0 -= pad;
-        y1 += pad;
-    }
-    fx_ofile *of = NULL;
-    fx_code rc = fx_ofile_open(&of, path, ctx);
-    if (rc) return rc;
-    FILE *fp = fx_ofile_stream(of);
-#define PX(v) (L + ((v) - x0) / (x1 - x0) * (W - L - R))
-#define PY(v) (H - B - ((v) - y0) / (y1 - y0) * (H - T - B))
-    fprintf(fp, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
-            "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" "
-            "height=\"100%%\" fill=\"white\"/>\n", W, H);
-    svg_text(fp, W / 2, 22, "middle", "font-size=\"14\"", title);
-    svg_text(fp, (L + W - R) / 2, H - 12, "middle", "", xlabel);
-    char lab[64];
-    fprintf(fp, "<g transform=\"translate(16,%.1f) rotate(-90)\">", (T + H - B) / 2);
-    /* very small or large values: ticks in units of 10^ypow, said in the label */
-    int ypow = 0;
-    const double ymag = fmax(fabs(y0), fabs(y1));
-    if (!logy && ymag > 0 && (ymag < 1e-2 || ymag >= 1e5)) ypow = (int)floor(log10(ymag));
-    char ylab[256];
-    if (ypow) snprintf(ylab, sizeof ylab, "%s (x 1e%d)", ylabel, ypow);
-    else snprintf(ylab, sizeof ylab, "%s", ylabel);
-    svg_text(fp, 0, 0, "middle", "", ylab);
-    fputs("</g>\n", fp);
-    fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-            "stroke=\"black\"/>\n", L, T, W - L - R, H - T - B);
-    double dx = nice_step(x1 - x0, 6);
-    for (double v = ceil(x0 / dx) * dx; v <= x1 + 1e-9 * dx; v += dx) {
-        fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
-                PX(v), PX(v), T, H - B);
-        snprintf(lab, sizeof lab, "%g", fabs(v) < 1e-12 * dx ? 0.0 : v);
-        svg_text(fp, PX(v), H - B + 16, "middle", "", lab);
-    }
-    double dy = logy ? 1 : nice_step(y1 - y0, 6);
-    for (double v = ceil(y0 / dy) * dy; v <= y1 + 1e-9 * dy; v += dy) {
-        fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
-                L, W - R, PY(v), PY(v));
-        if (logy) snprintf(lab, sizeof lab, "1e%+.0f", v);
-        else snprintf(lab, sizeof lab, "%g", fabs(v) < 1e-12 * dy ? 0.0 : v / pow(10, ypow));
-        svg_text(fp, L - 6, PY(v) + 4, "end", "", lab);
-    }
-    for (size_t k = 0; k < nser; k++) {
-        const char *c = plot_colour[k % 6], *dash = plot_dash(k);
-        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%s\"%s points=\"", c,
-                k % 2 ? "2" : "1.5", dash);
-        for (size_t i = 0; i < n; i++) {
-            double v = s[k].y[i];
-            if (!isfinite(v) || !isfinite(x[i]) || (logy && !(v > 0))) continue;
-            fprintf(fp, "%.1f,%.1f ", PX(x[i]), PY(logy ? log10(v) : v));
-        }
-        fputs("\"/>\n", fp);
-        for (size_t i = 0; i < n && n <= 60; i++) {   /* markers on short series only */
-            double v = s[k].y[i];
-            if (!isfinite(v) || !isfinite(x[i]) || (logy && !(v > 0))) continue;
-            fprintf(fp, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", PX(x[i]),
-                    PY(logy ? log10(v) : v), c);
-        }
-    }
-    svg_legend(fp, s, nser, L + 4, W - R, 46);
-#undef PX
-#undef PY
-    fputs("</svg>\n", fp);
-    return fx_ofile_commit(&of, ctx);
-}
-
 /* ---- report.html: the report's Markdown as one self-contained page ------
  * The subset run writes: headings, paragraphs, "- " lists, pipe tables,
  * `code`, **bold**, *emphasis*, [links](x) (.md links become .html) and
@@ -661,12 +496,14 @@ static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_d
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
     if (refs && p->nref) write_refs(p, full, n, md);
     if (n) {
-        run_series s[2] = {{"full model", full}, {"reduced model", red}};
+        const fx_plot_series s[2] = {{"full model", full}, {"reduced model", red}};
+        const fx_plot pl = {.title = "natural frequencies", .xlabel = "mode",
+                            .ylabel = "frequency (Hz)", .x = mode, .n = n, .series = s,
+                            .nseries = 2};
+        int drawn;
         snprintf(path, sizeof path, "%s/frequencies.svg", dir);
-        if ((rc = run_svg_plot(path, "natural frequencies", "mode", "frequency (Hz)", mode, n,
-                               s, 2, 0, ctx)))
-            return rc;
-        fputs("\n![frequencies](frequencies.svg)\n", md);
+        if ((rc = fx_plot_svg(path, &pl, &drawn, ctx))) return rc;
+        if (drawn) fputs("\n![frequencies](frequencies.svg)\n", md);
     }
     /* convergence with the number of fixed-interface modes */
     struct fy_node *sw = run_json_get(cmp, "/sweep");
@@ -731,13 +568,15 @@ static fx_code write_modes(const run_plan *p, const char *dir, struct fy_documen
     if (refs && p->nref) write_refs(p, f, n, md);
     size_t k = (size_t)(rigid > 0 ? rigid : 0);
     if (n > k) {
-        run_series s[1] = {{"full model", f + k}};
+        const fx_plot_series s[1] = {{"full model", f + k}};
+        const fx_plot pl = {.title = "elastic natural frequencies", .xlabel = "mode",
+                            .ylabel = "frequency (Hz)", .x = mode + k, .n = n - k, .series = s,
+                            .nseries = 1};
         char path[PATH_MAX + 32];
+        int drawn;
         snprintf(path, sizeof path, "%s/modes.svg", dir);
-        fx_code rc = run_svg_plot(path, "elastic natural frequencies", "mode", "frequency (Hz)",
-                                  mode + k, n - k, s, 1, 0, ctx);
-        if (rc) return rc;
-        fputs("\n![modes](modes.svg)\n", md);
+        if (fx_plot_svg(path, &pl, &drawn, ctx)) return fx_ctx_code(ctx);
+        if (drawn) fputs("\n![modes](modes.svg)\n", md);
     }
     return FX_OK;
 }
@@ -777,7 +616,7 @@ static fx_code history_plot(const char *dir, const char *study, FILE *md, fx_ctx
     }
     if (!nw && h.ncol > 1) want[nw++] = h.name[1];
     double *y = malloc((nw + 1) * h.nrow * sizeof *y);
-    run_series s[8];
+    fx_plot_series s[8];
     size_t ns = 0;
     const char *unit = "";
     for (size_t k = 0; y && k < nw; k++) {
@@ -791,20 +630,15 @@ static fx_code history_plot(const char *dir, const char *study, FILE *md, fx_ctx
     }
     double *t = y ? y + nw * h.nrow : NULL;
     for (size_t i = 0; t && i < h.nrow; i++) t[i] = h.v[i * h.ncol];
-    /* at most about 4000 points a curve: every stride-th sample */
-    size_t stride = (h.nrow + 3999) / 4000, np = 0;
-    for (size_t i = 0; t && stride > 1 && i < h.nrow; i += stride, np++) {
-        t[np] = t[i];
-        for (size_t k = 0; k < ns; k++) y[k * h.nrow + np] = y[k * h.nrow + i];
-    }
-    if (stride <= 1) np = h.nrow;
     if (!y) rc = FX_FAIL(ctx, FX_ENOMEM, "history plot");
     else if (ns) {
-        char yl[96];
-        snprintf(yl, sizeof yl, "%s", unit[0] && strcmp(unit, "-") ? unit : s[0].label);
+        const fx_plot pl = {.title = "time histories", .xlabel = "t (s)",
+                            .ylabel = unit[0] && strcmp(unit, "-") ? unit : s[0].label,
+                            .x = t, .n = h.nrow, .series = s, .nseries = ns};
+        int drawn;
         snprintf(path, sizeof path, "%s/history.svg", dir);
-        rc = run_svg_plot(path, "time histories", "t (s)", yl, t, np, s, ns, 0, ctx);
-        if (!rc) fputs("\n![time histories](history.svg)\n", md);
+        rc = fx_plot_svg(path, &pl, &drawn, ctx);
+        if (!rc && drawn) fputs("\n![time histories](history.svg)\n", md);
     }
     free(y);
     run_hist_free(&h);
@@ -1385,7 +1219,7 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
                             rpeak[2 * (g * nc + i) + 1] / 1e6, ratio[g * nc + i]);
                 fputs("\n", md);
             }
-            run_series s[RUN_MAXGAUGE];
+            fx_plot_series s[RUN_MAXGAUGE];
             for (size_t g = 0; g < p->ngauge; g++) {
                 s[g].label = p->gauge_name[g];
                 s[g].y = ratio + g * nc;
@@ -1394,19 +1228,26 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
             snprintf(title, sizeof title, "peak stress, vibration / quasi-static, against %s",
                      p->sweep_name);
             snprintf(path, sizeof path, "%s/sweep_stress.svg", dir);
-            rc = run_svg_plot(path, title, p->sweep_name, "vibration / quasi-static", x, nc, s,
-                              p->ngauge, 0, ctx);
-            if (!rc) fputs("\n![vibration against quasi-static](sweep_stress.svg)\n", md);
+            const fx_plot pl = {.title = title, .xlabel = p->sweep_name,
+                                .ylabel = "vibration / quasi-static", .x = x, .n = nc,
+                                .series = s, .nseries = p->ngauge};
+            int drawn;
+            rc = fx_plot_svg(path, &pl, &drawn, ctx);
+            if (!rc && drawn) fputs("\n![vibration against quasi-static](sweep_stress.svg)\n", md);
         }
     }
     for (size_t k = 0; k < np && !rc; k++) {
-        run_series s[1] = {{"RMS", rms + k * nc}};
+        const fx_plot_series s[1] = {{"RMS", rms + k * nc}};
         char title[200];
         snprintf(title, sizeof title, "RMS of %s against %s", p->sweep_plot.v[k],
                  p->sweep_name);
         snprintf(path, sizeof path, "%s/sweep_%zu.svg", dir, k + 1);
-        rc = run_svg_plot(path, title, p->sweep_name, p->sweep_plot.v[k], x, nc, s, 1, 0, ctx);
-        if (!rc) fprintf(md, "\n![%s](sweep_%zu.svg)\n", title, k + 1);
+        const fx_plot pl = {.title = title, .xlabel = p->sweep_name,
+                            .ylabel = p->sweep_plot.v[k], .x = x, .n = nc, .series = s,
+                            .nseries = 1};
+        int drawn;
+        rc = fx_plot_svg(path, &pl, &drawn, ctx);
+        if (!rc && drawn) fprintf(md, "\n![%s](sweep_%zu.svg)\n", title, k + 1);
     }
     free(x);
     free(ratio);

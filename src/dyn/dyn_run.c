@@ -11,6 +11,7 @@
 #include "dyn_study_impl.h"
 #include "flexcms/fe.h"
 #include "flexcms/io.h"
+#include "flexcms/plot.h"
 
 static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__chan *c)
 {
@@ -159,59 +160,37 @@ static fx_code write_frame(const dyn_sim *s, const dyn_study *st, const char *pa
     return rc;
 }
 
-/* SVG line plot of the chosen channels against time. */
+/* The plotted channels against time (outputs.plot); the y axis names the
+ * unit when they share one. */
 static fx_code write_svg(const dyn_study *st, const double *data, size_t ns, size_t stride,
                          const char *path, fx_ctx *ctx)
 {
-    fx_ofile *f = NULL;
-    if (fx_ofile_open(&f, path, ctx)) return fx_ctx_code(ctx);
-    FILE *fp = fx_ofile_stream(f);
-    const double W = 900, H = 500, x0 = 80, y0 = 30, pw = 780, ph = 400;
-    static const char *colors[6] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
-                                    "#17becf"};
-    double tmin = data[0], tmax = data[(ns - 1) * stride], vmin = INFINITY, vmax = -INFINITY;
-    for (size_t c = 0; c < st->nch; c++)
-        if (st->ch[c].plot)
-            for (size_t k = 0; k < ns; k++) {
-                vmin = fmin(vmin, data[k * stride + 1 + c]);
-                vmax = fmax(vmax, data[k * stride + 1 + c]);
-            }
-    if (!(vmax > vmin)) {
-        vmax = vmin + 1;
-        vmin -= 1;
-    }
-    if (!(tmax > tmin)) tmax = tmin + 1;
-    fprintf(fp, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" "
-            "font-family=\"sans-serif\" font-size=\"12\">\n", W, H);
-    fprintf(fp, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" "
-            "stroke=\"black\"/>\n", x0, y0, pw, ph);
-    for (int k = 0; k <= 4; k++) {
-        const double tx = tmin + (tmax - tmin) * k / 4, vy = vmin + (vmax - vmin) * k / 4;
-        fprintf(fp, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%.4g</text>\n",
-                x0 + pw * k / 4, y0 + ph + 18, tx);
-        fprintf(fp, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.4g</text>\n", x0 - 6,
-                y0 + ph - ph * k / 4 + 4, vy);
-    }
-    fprintf(fp, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">t (s)</text>\n", x0 + pw / 2,
-            H - 20);
-    int ic = 0;
+    fx_plot_series *ser = fx_calloc(ctx, st->nch ? st->nch : 1, sizeof *ser);
+    char **label = fx_calloc(ctx, st->nch ? st->nch : 1, sizeof *label);
+    fx_code rc = FX_OK;
+    if (!ser || !label) goto done;
+    size_t np = 0;
+    const char *unit = NULL;
+    int same = 1;
     for (size_t c = 0; c < st->nch; c++) {
         if (!st->ch[c].plot) continue;
-        const char *col = colors[ic % 6];
-        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"1\" points=\"", col);
-        /* at most ~4000 vertices: keep every k-th sample */
-        const size_t step = ns > 4000 ? ns / 4000 : 1;
-        for (size_t k = 0; k < ns; k += step) {
-            const double t = data[k * stride], v = data[k * stride + 1 + c];
-            fprintf(fp, "%.2f,%.2f ", x0 + pw * (t - tmin) / (tmax - tmin),
-                    y0 + ph - ph * (v - vmin) / (vmax - vmin));
-        }
-        fprintf(fp, "\"/>\n<text x=\"%g\" y=\"%g\" fill=\"%s\">%s (%s)</text>\n", x0 + 10 + 200 * (ic % 4),
-                y0 - 10 + 0 * ic, col, st->ch[c].name, st->ch[c].unit);
-        ic++;
+        const size_t n = strlen(st->ch[c].name) + strlen(st->ch[c].unit) + 4;
+        if (!(label[np] = fx_malloc(ctx, n, 1))) goto done;
+        snprintf(label[np], n, "%s (%s)", st->ch[c].name, st->ch[c].unit);
+        ser[np] = (fx_plot_series){label[np], data + 1 + c};
+        np++;
+        if (unit && strcmp(unit, st->ch[c].unit)) same = 0;
+        unit = st->ch[c].unit;
     }
-    fprintf(fp, "</svg>\n");
-    return fx_ofile_commit(&f, ctx);
+    const fx_plot p = {.xlabel = "t (s)", .ylabel = same ? unit : NULL, .x = data, .n = ns,
+                       .stride = stride, .series = ser, .nseries = np};
+    rc = fx_plot_svg(path, &p, NULL, ctx);
+done:
+    if (!rc) rc = fx_ctx_code(ctx);
+    for (size_t c = 0; label && c < st->nch; c++) free(label[c]);
+    free(label);
+    free(ser);
+    return rc;
 }
 
 fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_ctx *ctx)

@@ -1,0 +1,182 @@
+/* fx_plot: SVG line plots.  Every text is escaped (a label that is markup
+ * stays text), kept whole however long, and the canvas grows so that it is
+ * drawn inside (the interop test plot_inside renders these files with
+ * rsvg-convert and checks that, tests/py/svg_inside.py); escaping of text.
+ * Usage: test_base_plot [DIR]   (DIR keeps the SVG files) */
+#include <math.h>
+
+#include "flexcms/plot.h"
+#include "fx_test.h"
+
+static char dir[256];
+
+/* The file's text (malloc'ed), or NULL. */
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    const long n = ftell(f);
+    rewind(f);
+    char *s = malloc((size_t)n + 1);
+    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) s[0] = 0;
+    if (s) s[n] = 0;
+    fclose(f);
+    return s;
+}
+
+static size_t count(const char *hay, const char *needle)
+{
+    size_t n = 0;
+    for (const char *p = hay; (p = strstr(p, needle)); p++) n++;
+    return n;
+}
+
+/* The character data of an SVG (markup dropped), malloc'ed: wrapped text
+ * reads whole again. */
+static char *text_of(const char *svg)
+{
+    char *t = malloc(strlen(svg) + 1), *o = t;
+    int in_tag = 0;
+    for (const char *p = svg; t && *p; p++) {
+        if (*p == '<') in_tag = 1;
+        else if (*p == '>') in_tag = 0;
+        else if (!in_tag) *o++ = *p;
+    }
+    if (t) *o = 0;
+    return t;
+}
+
+/* What an SVG built from hostile text must not hold: markup from a label. */
+static void expect_no_markup(const char *svg)
+{
+    EXPECT(!strstr(svg, "<script"));
+    EXPECT(!strstr(svg, "onload=\""));
+}
+
+static void test_escape(void)
+{
+    char buf[256];
+    FILE *f = fmemopen(buf, sizeof buf, "w");
+    fx_xml_puts(f, "a<b>&\"c'\x01" "d");
+    fclose(f);
+    EXPECT(!strcmp(buf, "a&lt;b&gt;&amp;&quot;c&#39;\xef\xbf\xbd" "d"));
+}
+
+static void test_hostile(fx_ctx *ctx)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/hostile.svg", dir);
+    const double x[4] = {0, 1, 2, 3}, y[4] = {1e-6, 3e-6, 2e-6, 4e-6};
+    const char *evil = "X<script>alert(1)</script>\"/><svg onload=\"alert(2)";
+    const fx_plot_series s[2] = {{evil, y}, {"a & b", y}};
+    const fx_plot p = {.title = evil, .xlabel = evil, .ylabel = evil, .x = x, .n = 4,
+                       .series = s, .nseries = 2};
+    int drawn = 0;
+    EXPECT_OK(ctx, fx_plot_svg(path, &p, &drawn, ctx));
+    EXPECT(drawn);
+    char *svg = slurp(path), *txt = svg ? text_of(svg) : NULL;
+    EXPECT(txt != NULL);
+    if (!txt) return;
+    expect_no_markup(svg);
+    /* title, x label, y label (with its 1e-6 scale) and the legend */
+    EXPECT_EQ_INT(count(txt, "X&lt;script&gt;alert(1)&lt;/script&gt;&quot;/&gt;&lt;svg "
+                             "onload=&quot;alert(2)"), 4);
+    EXPECT_STR_CONTAINS(txt, "alert(2) (x 1e-6)");
+    EXPECT_STR_CONTAINS(svg, ">a &amp; b</text>");
+    EXPECT_EQ_INT(count(svg, "<polyline"), 2);
+    free(txt);
+    free(svg);
+}
+
+/* Labels far longer than any fixed buffer, and many series: whole, inside. */
+static void test_long(fx_ctx *ctx)
+{
+    enum { NS = 30, LONG = 1000, N = 50 };
+    double x[N], y[NS * N];
+    char *label[NS];
+    fx_plot_series s[NS];
+    for (size_t i = 0; i < N; i++) x[i] = 0.1 * (double)i;
+    for (size_t k = 0; k < NS; k++) {
+        for (size_t i = 0; i < N; i++) y[k * N + i] = sin(x[i] + 0.2 * (double)k) * 1e7;
+        const size_t len = k == 3 ? LONG : 12;
+        label[k] = malloc(len + 1);
+        for (size_t j = 0; j < len; j++) label[k][j] = (char)('A' + (j + k) % 26);
+        label[k][len] = 0;
+        s[k] = (fx_plot_series){label[k], y + k * N};
+    }
+    char ylabel[600];
+    memset(ylabel, 'W', sizeof ylabel - 1);
+    ylabel[sizeof ylabel - 1] = 0;
+    char path[400];
+    snprintf(path, sizeof path, "%s/long.svg", dir);
+    const fx_plot p = {.title = label[3], .xlabel = "t (s)", .ylabel = ylabel, .x = x, .n = N,
+                       .series = s, .nseries = NS};
+    EXPECT_OK(ctx, fx_plot_svg(path, &p, NULL, ctx));
+    char *svg = slurp(path);
+    EXPECT(svg != NULL);
+    char *txt = svg ? text_of(svg) : NULL;
+    if (txt) {
+        EXPECT_EQ_INT(count(txt, label[3]), 2);           /* title and legend, whole */
+        EXPECT_STR_CONTAINS(txt, ylabel);
+        EXPECT_STR_CONTAINS(txt, " (x 1e7)");
+        EXPECT_EQ_INT(count(svg, "<polyline"), NS);
+        EXPECT_EQ_INT(count(svg, "<circle"), NS * N);     /* markers on short series */
+    }
+    free(txt);
+    free(svg);
+    /* a long interleaved history (stride 3): thinned to about 4000 vertices */
+    enum { NT = 20000 };
+    double *h = malloc(3 * NT * sizeof *h);
+    for (size_t i = 0; h && i < NT; i++) {
+        h[3 * i] = 1e-4 * (double)i;
+        h[3 * i + 1] = cos(h[3 * i]);
+        h[3 * i + 2] = i == 7 ? NAN : sin(h[3 * i]);
+    }
+    const fx_plot_series hs[2] = {{"cos", h + 1}, {"sin", h + 2}};
+    const fx_plot ph = {.xlabel = "t (s)", .x = h, .n = NT, .stride = 3, .series = hs,
+                        .nseries = 2};
+    snprintf(path, sizeof path, "%s/history.svg", dir);
+    if (h) EXPECT_OK(ctx, fx_plot_svg(path, &ph, NULL, ctx));
+    svg = slurp(path);
+    EXPECT(svg != NULL);
+    if (svg) {
+        const size_t commas = count(svg, ",");
+        EXPECT(commas >= 2 * 3990 && commas <= 2 * 4000 + 2);   /* + 2 dash patterns */
+        EXPECT(!strstr(svg, "nan") && !strstr(svg, "inf"));
+    }
+    free(svg);
+    free(h);
+    for (size_t k = 0; k < NS; k++) free(label[k]);
+}
+
+/* Nothing finite to draw: no file, and it says so. */
+static void test_empty(fx_ctx *ctx)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/empty.svg", dir);
+    const double x[2] = {0, 1}, y[2] = {NAN, -1};
+    const fx_plot_series s[1] = {{"y", y}};
+    const fx_plot p = {.x = x, .n = 2, .series = s, .nseries = 1, .logy = 1};
+    int drawn = 1;
+    EXPECT_OK(ctx, fx_plot_svg(path, &p, &drawn, ctx));
+    EXPECT(!drawn);
+    FILE *f = fopen(path, "r");
+    EXPECT(!f);
+    if (f) fclose(f);
+}
+
+int main(int argc, char **argv)
+{
+    const int keep = argc > 1;
+    if (keep) snprintf(dir, sizeof dir, "%s", argv[1]);
+    else if (!fx_test_mkdtemp(dir, sizeof dir, "fx_test_plot")) return 1;
+    fx_ctx *ctx = fx_ctx_create();
+    test_escape();
+    test_hostile(ctx);
+    test_long(ctx);
+    test_empty(ctx);
+    fx_ctx_destroy(&ctx);
+    if (!keep && !fx_test_rmtree(dir)) fprintf(stderr, "could not remove %s\n", dir);
+    return fx_test_done("test_base_plot");
+}
