@@ -17,7 +17,8 @@ packages="build-essential meson ninja-build pkg-config
   libsuitesparse-dev libopenblas-dev liblapacke-dev libhdf5-dev libfyaml-dev
   libmatheval-dev libarpack2-dev libmumps-seq-dev libxml2-dev
   python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind gmsh
-  calculix-ccx calculix-ccx-test clang libclang-rt-14-dev libmujoco-dev dart-doc"
+  calculix-ccx calculix-ccx-test clang libclang-rt-14-dev libmujoco-dev dart-doc
+  librsvg2-bin python3-pil"
 
 missing=""
 for p in $packages; do
