@@ -145,9 +145,9 @@ int cmd_reduce(int argc, char **argv)
     fx_idx *beq = NULL, *rec = NULL;
     size_t nb = 0, nrec = 0;
     red_cb *cb = NULL;
-    char options[256];
-    red_cli_join(argc, argv, options, sizeof options);
-    if (cli_model_load(&mo, path, NULL, NULL, NULL, 1, &model, &sys, ctx)) goto done;
+    char *options = red_cli_join(argc, argv, ctx);
+    if (!options || cli_model_load(&mo, path, NULL, NULL, NULL, 1, &model, &sys, ctx))
+        goto done;
     if (red_select_dofs(sys, mo.iface, mo.niface, "interface", &beq, &nb, ctx)) goto done;
     if (recover && red_select_all_dofs(sys, &recover, 1, "--recover", &rec, &nrec, ctx))
         goto done;
@@ -203,6 +203,7 @@ int cmd_reduce(int argc, char **argv)
 done:
     if (status != CLI_OK) status = cli_fail("reduce", ctx);
     red_cb_destroy(&cb, ctx);
+    free(options);
     free(beq);
     free(rec);
     fe_system_destroy(&sys, ctx);

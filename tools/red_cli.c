@@ -8,15 +8,18 @@
 #include "cli.h"
 #include "flexcms/io.h"
 
-void red_cli_join(int argc, char **argv, char *buf, size_t size)
+char *red_cli_join(int argc, char **argv, fx_ctx *ctx)
 {
-    size_t used = 0;
-    buf[0] = '\0';
-    for (int k = 0; k < argc && used + 1 < size; k++) {
-        int w = snprintf(buf + used, size - used, "%s%s", k ? " " : "", argv[k]);
-        if (w < 0) break;
-        used += (size_t)w;
+    size_t len = 1;
+    for (int k = 0; k < argc; k++) len += strlen(argv[k]) + 1;
+    char *s = fx_malloc(ctx, len, 1);
+    if (!s) return NULL;
+    s[0] = '\0';
+    for (int k = 0; k < argc; k++) {
+        if (k) strcat(s, " ");
+        strcat(s, argv[k]);
     }
+    return s;
 }
 
 void red_cli_print_sturm(const red_body *b)

@@ -12,7 +12,8 @@ void red_cli_json_checks(struct cli_json *j, const red_body *b);
 /* One line on the Sturm certification of the fixed-interface modes. */
 void red_cli_print_sturm(const red_body *b);
 
-/* The command line joined by spaces, for provenance. */
-void red_cli_join(int argc, char **argv, char *buf, size_t size);
+/* The whole command line joined by spaces, for provenance (free it; NULL:
+ * out of memory, recorded in ctx). */
+FX_NODISCARD char *red_cli_join(int argc, char **argv, fx_ctx *ctx);
 
 #endif

@@ -87,6 +87,9 @@ fx_code fx_fail_prefix_at(fx_ctx *ctx, fx_code code, const char *src, int src_li
 FX_NODISCARD void *fx_malloc(fx_ctx *ctx, size_t n, size_t size);
 FX_NODISCARD void *fx_calloc(fx_ctx *ctx, size_t n, size_t size);
 FX_NODISCARD void *fx_realloc(fx_ctx *ctx, void *p, size_t n, size_t size);
+/* printf into a new string of the length it needs (free it); NULL and
+ * FX_ENOMEM recorded when it cannot be allocated. */
+FX_NODISCARD char *fx_aprintf(fx_ctx *ctx, const char *fmt, ...) FX_PRINTF(2, 3);
 
 /* ---- logging -------------------------------------------------------- */
 typedef enum { FX_LOG_ERROR = 0, FX_LOG_WARN = 1, FX_LOG_INFO = 2,

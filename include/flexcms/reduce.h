@@ -84,15 +84,20 @@ typedef struct red_body {
                                 matrices G_ab were not available (zeros)   */
     size_t ndof_full;        /* equations of the full model                   */
 
-    char source[256];        /* provenance: model file                         */
-    char options[256];       /* provenance: reduction options                  */
-    char units[64];          /* e.g. "m kg s N"                                */
+    /* provenance, owned by the body, never NULL ("" when not recorded) */
+    char *source;            /* the model file                                 */
+    char *options;           /* the reduction's command line                   */
+    char *units;             /* e.g. "m kg s N"                                */
 } red_body;
 
 /* Allocates every array for the given sizes (zeroed); nrec may be 0. */
 FX_NODISCARD fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t nm,
                                     size_t ninode, size_t nrec, fx_ctx *ctx);
 void red_body_destroy(red_body **b);
+/* Replaces the body's provenance strings by copies of any length (NULL: ""). */
+FX_NODISCARD fx_code red_body_set_provenance(red_body *b, const char *source,
+                                             const char *options, const char *units,
+                                             fx_ctx *ctx);
 /* Allocates the strain-recovery arrays of b for ngauge gauges (zeroed). */
 FX_NODISCARD fx_code red_body_alloc_gauges(red_body *b, size_t ngauge, fx_ctx *ctx);
 

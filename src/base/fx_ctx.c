@@ -135,6 +135,20 @@ fx_code fx_fail_prefix_at(fx_ctx *ctx, fx_code code, const char *src, int src_li
     return code;
 }
 
+char *fx_aprintf(fx_ctx *ctx, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    const int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    char *s = n >= 0 ? fx_malloc(ctx, (size_t)n + 1, 1) : NULL;
+    if (!s) return NULL;
+    va_start(ap, fmt);
+    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    return s;
+}
+
 void *fx_malloc(fx_ctx *ctx, size_t n, size_t size)
 {
     if (size && n > SIZE_MAX / size) goto fail;

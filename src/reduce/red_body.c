@@ -1,5 +1,6 @@
 /* The reduced body: allocation and release. */
 #include <stdlib.h>
+#include <string.h>
 
 #include "flexcms/dense.h"
 #include "flexcms/reduce.h"
@@ -34,7 +35,7 @@ fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t nm, size_t nin
         b->rcomp = fx_calloc(ctx, nrec, sizeof *b->rcomp);
         b->Trec = fx_calloc(ctx, nrec * n, sizeof *b->Trec);
     }
-    if (fx_ctx_code(ctx)) {
+    if (fx_ctx_code(ctx) || red_body_set_provenance(b, NULL, NULL, NULL, ctx)) {
         red_body_destroy(&b);
         return fx_ctx_code(ctx);
     }
@@ -63,10 +64,34 @@ fx_code red_body_alloc_gauges(red_body *b, size_t ngauge, fx_ctx *ctx)
     return FX_OK;
 }
 
+fx_code red_body_set_provenance(red_body *b, const char *source, const char *options,
+                                const char *units, fx_ctx *ctx)
+{
+    char *s = fx_aprintf(ctx, "%s", source ? source : "");
+    char *o = fx_aprintf(ctx, "%s", options ? options : "");
+    char *u = fx_aprintf(ctx, "%s", units ? units : "");
+    if (!s || !o || !u) {
+        free(s);
+        free(o);
+        free(u);
+        return fx_ctx_code(ctx);
+    }
+    free(b->source);
+    free(b->options);
+    free(b->units);
+    b->source = s;
+    b->options = o;
+    b->units = u;
+    return FX_OK;
+}
+
 void red_body_destroy(red_body **pb)
 {
     if (!pb || !*pb) return;
     red_body *b = *pb;
+    free(b->source);
+    free(b->options);
+    free(b->units);
     free(b->K);
     free(b->M);
     free(b->bnode);

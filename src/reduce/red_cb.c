@@ -885,9 +885,7 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
         b->freq_hz[k] = sqrt(fmax(lambda[k], 0.0)) / (2 * M_PI);
     b->have_field_mass = 0;
     b->check_sturm_missed = missed;
-    snprintf(b->source, sizeof b->source, "%s", o->source ? o->source : "");
-    snprintf(b->options, sizeof b->options, "%s", o->options ? o->options : "");
-    snprintf(b->units, sizeof b->units, "%s", o->units ? o->units : "");
+    if ((rc = red_body_set_provenance(b, o->source, o->options, o->units, ctx))) goto fail;
     if ((rc = project(cb, K, M, Kii, Kib, Mii, Mib, lambda, ctx))) goto fail;
     if ((rc = invariants(cb, K, M, ctx))) goto fail;
     if ((rc = field_mass(cb, ctx))) goto fail;

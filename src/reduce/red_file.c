@@ -328,25 +328,30 @@ static long long r_attr_long(rd *r, const char *name)
     return v;
 }
 
-static void r_attr_str(rd *r, hid_t loc, const char *name, char *buf, size_t size)
+/* A string attribute of any length up to 1 MiB (malloc'ed), or NULL. */
+static char *r_attr_str(rd *r, hid_t loc, const char *name)
 {
-    buf[0] = '\0';
-    if (r->failed) return;
+    if (r->failed) return NULL;
+    char *tmp = NULL;
     hid_t a = H5Aexists(loc, name) > 0 ? H5Aopen(loc, name, H5P_DEFAULT) : -1;
     hid_t t = a >= 0 ? H5Aget_type(a) : -1;
     if (t < 0 || H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t) > 0) {
         rfail(r, "attribute '%s' is missing or not a fixed-length string%s", name, "");
+    } else if (H5Tget_size(t) > (1 << 20)) {
+        rfail(r, "attribute '%s' is longer than 1 MiB%s", name, "");
     } else {
-        size_t len = H5Tget_size(t);
-        char *tmp = calloc(len + 1, 1);
+        tmp = calloc(H5Tget_size(t) + 1, 1);
         hid_t mt = H5Tcopy(t);
-        if (!tmp || H5Aread(a, mt, tmp) < 0) rfail(r, "attribute '%s' cannot be read%s", name, "");
-        else snprintf(buf, size, "%s", tmp);
+        if (!tmp || H5Aread(a, mt, tmp) < 0) {
+            rfail(r, "attribute '%s' cannot be read%s", name, "");
+            free(tmp);
+            tmp = NULL;
+        }
         H5Tclose(mt);
-        free(tmp);
     }
     if (t >= 0) H5Tclose(t);
     if (a >= 0) H5Aclose(a);
+    return tmp;
 }
 
 /* Does every link of the path "a/b/c" exist? */
@@ -443,9 +448,9 @@ fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
         return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "HDF5 cannot open the file (damaged or "
                           "truncated?)");
     red_body *b = NULL;
-    char fmt[64];
-    r_attr_str(&r, r.f, "format", fmt, sizeof fmt);
+    char *fmt = r_attr_str(&r, r.f, "format");
     if (!r.failed && strcmp(fmt, RED_FORMAT)) rfail(&r, "format is \"%s\", expected \"%s\"", fmt, RED_FORMAT);
+    free(fmt);
     const long long ver = r_attr_long(&r, "format_version");
     if (!r.failed && ver != RED_FORMAT_VERSION) {
         FX_FAIL_IN(ctx, FX_EUNSUP, path, 0, "reduced-body format version %lld; this flexcms "
@@ -485,9 +490,12 @@ fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
     if (!r.failed) {
         const size_t N = (size_t)n;
         b->ndof_full = (size_t)nfull;
-        r_attr_str(&r, r.f, "source", b->source, sizeof b->source);
-        r_attr_str(&r, r.f, "options", b->options, sizeof b->options);
-        r_attr_str(&r, r.f, "units", b->units, sizeof b->units);
+        char *src = r_attr_str(&r, r.f, "source"), *opt = r_attr_str(&r, r.f, "options");
+        char *units = r_attr_str(&r, r.f, "units");
+        if (!r.failed && red_body_set_provenance(b, src, opt, units, ctx)) r.failed = 1;
+        free(src);
+        free(opt);
+        free(units);
         r_mat(&r, "K", N, N, b->K);
         r_mat(&r, "M", N, N, b->M);
         hsize_t d1[1] = {(hsize_t)nb};

@@ -27,6 +27,17 @@ assert abs(d["mass"] - 1.57) < 1e-12 * 1.57, d["mass"]
 assert abs(d["center_of_mass"][0] - 0.5) < 1e-12
 assert d["checks"]["rigid_residual"] < 1e-12 and d["checks"]["mass_rel"] < 1e-12
 PY
+# provenance of any length: a 300-byte unit string and a command line of
+# over 400 bytes are kept whole (they were cut at 63 and 255)
+units=$(printf 'kg%.0s' $(seq 150))
+long=$tmp/$(printf 'd%.0s' $(seq 120))
+mkdir "$long"
+status 0 "$FX" reduce -q "$deck" -i CLAMP,TIP -n 0 --units "$units" -o "$long/body.h5"
+status 0 "$FX" info --json "$long/body.h5"
+expect_in "$tmp/out" "\"units\":\"$units\"" "300-byte units kept whole"
+# (in getopt's order: options first)
+expect_in "$tmp/out" "\"options\":\"reduce -q -i CLAMP,TIP -n 0 --units $units -o $long/body.h5 $deck\"" \
+    "the whole command line kept"
 status 0 "$FX" reduce "$deck" --interface CLAMP:1,2,6 --interface 21 -n 0 -o "$tmp/c.h5" --json
 expect_in "$tmp/out" '"ndof_full":63' "json of reduce"
 
