@@ -17,58 +17,15 @@ typedef struct rd {
     fx_ctx *ctx;
 } rd;
 
-static void mark(struct fy_node *n, int *line, int *col)
-{
-    struct fy_token *t = NULL;
-    *line = *col = 0;
-    for (int depth = 0; n && depth < 16; depth++) {
-        if (fy_node_get_type(n) == FYNT_SCALAR) {
-            t = fy_node_get_scalar_token(n);
-            break;
-        }
-        if (fy_node_get_type(n) == FYNT_MAPPING) {
-            struct fy_node_pair *pr = fy_node_mapping_get_by_index(n, 0);
-            n = pr ? fy_node_pair_key(pr) : NULL;
-        } else {
-            n = fy_node_sequence_get_by_index(n, 0);
-        }
-    }
-    const struct fy_mark *mk = t ? fy_token_start_mark(t) : NULL;
-    if (mk) {
-        *line = mk->line + 1;
-        *col = mk->column + 1;
-    }
-}
-
+/* A message at node n with up to two strings (b NULL: none). */
 static fx_code fail(rd *r, struct fy_node *n, const char *fmt, const char *a, const char *b)
 {
-    int line, col;
-    mark(n, &line, &col);
-    char msg[400];
-    snprintf(msg, sizeof msg, fmt, a, b ? b : "");
-    return FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, line, "column %d: %s", col, msg);
+    return fx_yaml_fail(r->ctx, r->path, n, fmt, a, b ? b : "");
 }
 
-/* Every key of mapping n must be in keys. */
 static fx_code check_keys(rd *r, struct fy_node *n, const char *what, const char *const *keys)
 {
-    if (!fy_node_is_mapping(n)) return fail(r, n, "%s: expected a mapping (key: value)", what, NULL);
-    void *it = NULL;
-    struct fy_node_pair *pr;
-    while ((pr = fy_node_mapping_iterate(n, &it))) {
-        const char *k = fy_node_get_scalar0(fy_node_pair_key(pr));
-        size_t i = 0;
-        while (keys[i] && (!k || strcmp(k, keys[i]))) i++;
-        if (!keys[i]) {
-            char list[400] = "";
-            for (i = 0; keys[i]; i++)
-                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "",
-                         keys[i]);
-            return fail(r, fy_node_pair_key(pr), "unknown key '%s' (expected one of: %s)",
-                        k ? k : "?", list);
-        }
-    }
-    return FX_OK;
+    return fx_yaml_check_keys(r->ctx, r->path, n, what, keys);
 }
 
 /* A scalar after substitution (malloc'ed), or NULL on error. */
@@ -80,7 +37,7 @@ static char *scalar(rd *r, struct fy_node *n, const char *what)
         return NULL;
     }
     int line, col;
-    mark(n, &line, &col);
+    fx_yaml_mark(n, &line, &col);
     return run_subst(s, r->p->var, r->p->nvar, r->path, line, r->ctx);
 }
 

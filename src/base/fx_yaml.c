@@ -2,6 +2,7 @@
 #include <libfyaml.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "flexcms/yaml.h"
 
@@ -131,4 +132,85 @@ fx_code fx_yaml_load(const char *path, const char *what, struct fy_document **ou
     fy_diag_destroy(diag);   /* reference counted: the document keeps its own */
     if (!rc) *out = doc;
     return rc;
+}
+
+void fx_yaml_mark(struct fy_node *n, int *line, int *col)
+{
+    *line = *col = 0;
+    for (int depth = 0; n && depth < 16; depth++) {
+        if (fy_node_get_type(n) == FYNT_SCALAR) {
+            struct fy_token *t = fy_node_get_scalar_token(n);
+            const struct fy_mark *mk = t ? fy_token_start_mark(t) : NULL;
+            if (mk) {
+                *line = mk->line + 1;
+                *col = mk->column + 1;
+            }
+            return;
+        }
+        if (fy_node_get_type(n) == FYNT_MAPPING) {
+            struct fy_node_pair *p = fy_node_mapping_get_by_index(n, 0);
+            n = p ? fy_node_pair_key(p) : NULL;
+        } else {
+            n = fy_node_sequence_get_by_index(n, 0);
+        }
+    }
+}
+
+fx_code fx_yaml_vfail(fx_ctx *ctx, const char *path, struct fy_node *n, const char *fmt,
+                      va_list ap)
+{
+    char msg[sizeof ((fx_status *)0)->msg];
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    int line, col;
+    fx_yaml_mark(n, &line, &col);
+    if (col > 0) return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "column %d: %s", col, msg);
+    return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "%s", msg);
+}
+
+fx_code fx_yaml_fail(fx_ctx *ctx, const char *path, struct fy_node *n, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    const fx_code rc = fx_yaml_vfail(ctx, path, n, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
+struct fy_node *fx_yaml_get(struct fy_node *map, const char *key)
+{
+    if (!map || fy_node_get_type(map) != FYNT_MAPPING) return NULL;
+    return fy_node_mapping_lookup_by_string(map, key, FY_NT);
+}
+
+const char *fx_yaml_scalar(struct fy_node *n)
+{
+    return n && fy_node_get_type(n) == FYNT_SCALAR ? fy_node_get_scalar0(n) : NULL;
+}
+
+fx_code fx_yaml_check_keys(fx_ctx *ctx, const char *path, struct fy_node *map,
+                           const char *what, const char *const *keys)
+{
+    if (!map || fy_node_get_type(map) != FYNT_MAPPING)
+        return fx_yaml_fail(ctx, path, map, "%s: expected a mapping (key: value)", what);
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(map, &it))) {
+        const char *k = fx_yaml_scalar(fy_node_pair_key(p));
+        size_t i = 0, len = 1;
+        while (keys[i] && (!k || strcmp(k, keys[i]))) i++;
+        if (keys[i]) continue;
+        for (i = 0; keys[i]; i++) len += strlen(keys[i]) + 2;
+        char *list = fx_malloc(ctx, len, 1);
+        if (!list) return fx_ctx_code(ctx);
+        list[0] = 0;
+        for (i = 0; keys[i]; i++) {
+            if (i) strcat(list, ", ");
+            strcat(list, keys[i]);
+        }
+        fx_yaml_fail(ctx, path, fy_node_pair_key(p), "%s: unknown key '%s' (expected one of: %s)",
+                     what, k ? k : "?", list);
+        free(list);
+        return fx_ctx_code(ctx);
+    }
+    return FX_OK;
 }

@@ -18,49 +18,21 @@ typedef struct rd {
     fx_ctx *ctx;
 } rd;
 
-/* Position of a node: its scalar token, or its first key / item. */
-static void node_mark(struct fy_node *n, int *line, int *col)
-{
-    *line = 0;
-    *col = 0;
-    for (int depth = 0; n && depth < 16; depth++) {
-        if (fy_node_get_type(n) == FYNT_SCALAR) {
-            struct fy_token *t = fy_node_get_scalar_token(n);
-            const struct fy_mark *mk = t ? fy_token_start_mark(t) : NULL;
-            if (mk) {
-                *line = mk->line + 1;
-                *col = mk->column + 1;
-            }
-            return;
-        }
-        if (fy_node_get_type(n) == FYNT_MAPPING) {
-            struct fy_node_pair *p = fy_node_mapping_get_by_index(n, 0);
-            n = p ? fy_node_pair_key(p) : NULL;
-        } else {
-            n = fy_node_sequence_get_by_index(n, 0);
-        }
-    }
-}
-
 static fx_code fail_at(rd *r, struct fy_node *n, const char *fmt, ...) FX_PRINTF(3, 4);
 static fx_code fail_at(rd *r, struct fy_node *n, const char *fmt, ...)
 {
-    char msg[600];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    const fx_code rc = fx_yaml_vfail(r->ctx, r->path, n, fmt, ap);
     va_end(ap);
-    int line, col;
-    node_mark(n, &line, &col);
-    if (col > 0) return FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, line, "column %d: %s", col, msg);
-    return FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, line, "%s", msg);
+    return rc;
 }
 
 /* Says a library error at a node of the file (its line and column). */
 static fx_code relocate(rd *r, struct fy_node *n)
 {
     int line, col;
-    node_mark(n, &line, &col);
+    fx_yaml_mark(n, &line, &col);
     if (col > 0) return FX_PREFIX_IN(r->ctx, FX_EPARSE, r->path, line, "column %d", col);
     return FX_PREFIX_IN(r->ctx, FX_EPARSE, r->path, line, "%s", "");
 }
@@ -68,46 +40,25 @@ static fx_code relocate(rd *r, struct fy_node *n)
 static void where(rd *r, struct fy_node *n, char *buf, size_t size)
 {
     int line, col;
-    node_mark(n, &line, &col);
+    fx_yaml_mark(n, &line, &col);
     /* A long path is cut, visibly. */
     if (snprintf(buf, size, "%s:%d:%d", r->path, line, col) >= (int)size && size > 4)
         memcpy(buf + size - 4, "...", 4);
 }
 
+/* Short names for the shared YAML helpers, used on every line below. */
 static struct fy_node *get(struct fy_node *map, const char *key)
 {
-    if (!map || fy_node_get_type(map) != FYNT_MAPPING) return NULL;
-    return fy_node_mapping_lookup_by_string(map, key, FY_NT);
+    return fx_yaml_get(map, key);
 }
 
-static const char *scalar(struct fy_node *n)
-{
-    return n && fy_node_get_type(n) == FYNT_SCALAR ? fy_node_get_scalar0(n) : NULL;
-}
+static const char *scalar(struct fy_node *n) { return fx_yaml_scalar(n); }
 
 /* Only the listed keys may appear: a typo is an error, not silence. */
 static fx_code check_keys(rd *r, struct fy_node *map, const char *what,
                           const char *const *keys)
 {
-    if (!map || fy_node_get_type(map) != FYNT_MAPPING)
-        return fail_at(r, map, "%s: expected a mapping", what);
-    void *it = NULL;
-    struct fy_node_pair *p;
-    while ((p = fy_node_mapping_iterate(map, &it))) {
-        const char *k = scalar(fy_node_pair_key(p));
-        int ok = 0;
-        for (size_t i = 0; k && keys[i]; i++) ok |= !strcmp(k, keys[i]);
-        if (!ok) {
-            char list[300] = "";
-            for (size_t i = 0; keys[i]; i++) {
-                strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
-                strncat(list, keys[i], sizeof list - strlen(list) - 1);
-            }
-            return fail_at(r, fy_node_pair_key(p), "%s: unknown key '%s' (expected one of: %s)",
-                           what, k ? k : "?", list);
-        }
-    }
-    return FX_OK;
+    return fx_yaml_check_keys(r->ctx, r->path, map, what, keys);
 }
 
 static fx_code num(rd *r, struct fy_node *n, const char *what, double *out)

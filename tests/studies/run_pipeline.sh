@@ -70,7 +70,7 @@ grep -q "assemble .*up to date" "$tmp/log4" && fail "a changed mesh file did not
 printf 'title: x\nmodel:\n  mesh: a.inp\nreduse: {}\n' > "$tmp/bad.yaml"
 "$FX" run "$tmp/bad.yaml" -o "$tmp/bad" > "$tmp/out5" 2> "$tmp/err5"
 [ $? -eq 1 ] || fail "unknown key: exit status"
-expect_in "$tmp/err5" "bad.yaml:4: malformed input: column 1: unknown key 'reduse'" "unknown key error"
+expect_in "$tmp/err5" "bad.yaml:4: malformed input: column 1: pipeline: unknown key 'reduse'" "unknown key error"
 [ "$(wc -l < "$tmp/err5")" -eq 1 ] || fail "error is not one line"
 printf 'model: [a\n' > "$tmp/bad2.yaml"
 "$FX" run "$tmp/bad2.yaml" 2> "$tmp/err6"; [ $? -eq 1 ] || fail "YAML syntax: exit status"
