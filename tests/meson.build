@@ -29,6 +29,8 @@ test('reduce_ring', sh, args : [files('e2e/reduce_ring.sh'), flexcms_exe,
 debian_python = find_program('/usr/bin/python3', required : false)
 mm_copy = executable('mm_copy', 'mm_copy.c', dependencies : flexcms_dep)
 if debian_python.found()
+  test('report_escape', sh, args : [files('e2e/report_escape.sh'), flexcms_exe,
+    debian_python.full_path(), data_dir], suite : 'e2e')
   test('scipy_matrix_market', debian_python,
     args : [files('py/scipy_mm.py'), mm_copy, meson.current_build_dir() / 'scipy_mm'],
     suite : 'interop', timeout : 120)

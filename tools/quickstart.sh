@@ -16,6 +16,7 @@ mode=${1:-demo}
 packages="build-essential meson ninja-build pkg-config
   libsuitesparse-dev libopenblas-dev liblapacke-dev libhdf5-dev libfyaml-dev
   libmatheval-dev libarpack2-dev libmumps-seq-dev libxml2-dev
+  libcmark-gfm-dev libcmark-gfm-extensions-dev
   python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind gmsh
   calculix-ccx calculix-ccx-test clang libclang-rt-14-dev libmujoco-dev dart-doc
   librsvg2-bin python3-pil"

@@ -7,7 +7,12 @@
 #include <string.h>
 #include <time.h>
 
+#include <cmark-gfm-core-extensions.h>
+#include <cmark-gfm.h>
+#include <strings.h>
+
 #include "flexcms/io.h"
+#include "flexcms/plot.h"
 #include "fx_config.h"
 #include "run.h"
 
@@ -161,245 +166,283 @@ size_t run_json_nums(struct fy_document *d, const char *path, double *v, size_t 
     return node_nums(run_json_get(d, path), v, max);
 }
 
-/* ---- report.html: the report's Markdown as one self-contained page ------
- * The subset run writes: headings, paragraphs, "- " lists, pipe tables,
- * `code`, **bold**, *emphasis*, [links](x) (.md links become .html) and
- * ![images](x.svg), whose SVG is copied into the page so it needs no other
- * file. */
-static void html_text(FILE *fp, const char *s, size_t n)
+/* ---- Markdown: text from the user's files stays text ---------------------
+ * Every name, title, value and path a pipeline, study or stage output holds
+ * goes through md_text (markup characters backslash-escaped, so it can open
+ * no link, emphasis, HTML, entity or table cell), md_code (a code span fenced by
+ * more backticks than it holds) or md_url (a link destination). */
+/* What can open markup in running text or a table cell (CommonMark and
+ * GFM tables; other punctuation only matters at the start of a line, where
+ * no user text is written). */
+#define MD_SPECIAL "\\`*_[]<>|~&!"
+
+static void md_text_n(FILE *md, const char *s, size_t n)
 {
-    for (size_t i = 0; i < n; i++) {
-        if (s[i] == '<') fputs("&lt;", fp);
-        else if (s[i] == '>') fputs("&gt;", fp);
-        else if (s[i] == '&') fputs("&amp;", fp);
-        else if (s[i] == '"') fputs("&quot;", fp);
-        else fputc(s[i], fp);
+    for (size_t i = 0; s && i < n && s[i]; i++) {
+        if (s[i] == '\n' || s[i] == '\r') fputc(' ', md);
+        else {
+            /* an underscore between letters or digits opens no emphasis */
+            const int word = s[i] == '_' && i > 0 && isalnum((unsigned char)s[i - 1]) &&
+                             i + 1 < n && isalnum((unsigned char)s[i + 1]);
+            if (strchr(MD_SPECIAL, s[i]) && !word) fputc('\\', md);
+            fputc(s[i], md);
+        }
     }
 }
 
-/* Copies an SVG file's <svg ...> element into fp; 0 if it cannot be read. */
-static int html_svg(FILE *fp, const char *dir, const char *src, size_t n)
+static void md_text(FILE *md, const char *s)
 {
-    char path[PATH_MAX + 300];
-    snprintf(path, sizeof path, "%s/%.*s", dir, (int)(n < 250 ? n : 250), src);
-    FILE *in = fopen(path, "r");
-    if (!in) return 0;
-    fputs("<div class=\"plot\">", fp);
-    char buf[8192];
-    size_t got;
-    int start = 0;
-    while ((got = fread(buf, 1, sizeof buf - 1, in)) > 0) {
-        buf[got] = 0;
-        const char *b = buf;
-        if (!start) {                        /* drop anything before <svg */
-            const char *t = strstr(buf, "<svg");
-            if (!t) continue;
-            b = t;
-            start = 1;
-        }
-        fputs(b, fp);
+    md_text_n(md, s, SIZE_MAX);
+}
+
+/* "| a | b |" with each cell as text: n cells from the NULL-free list. */
+static void md_cells(FILE *md, size_t n, const char *const *cell)
+{
+    for (size_t i = 0; i < n; i++) {
+        fputs(i ? " | " : "| ", md);
+        md_text(md, cell[i]);
     }
-    fclose(in);
-    fputs("</div>\n", fp);
+    fputs(" |", md);
+}
+
+/* A code span; in a table cell (cell != 0) '|' is escaped, which GFM
+ * tables require even inside code. */
+static void md_code(FILE *md, const char *s, int cell)
+{
+    size_t run = 0, longest = 0;
+    for (const char *c = s; *c; c++) {
+        run = *c == '`' ? run + 1 : 0;
+        if (run > longest) longest = run;
+    }
+    const size_t n = strlen(s);
+    const int pad = n && (s[0] == '`' || s[n - 1] == '`' || s[0] == ' ');
+    for (size_t i = 0; i <= longest; i++) fputc('`', md);
+    if (pad) fputc(' ', md);
+    for (; *s; s++) {
+        if (*s == '\n' || *s == '\r') fputc(' ', md);
+        else if (*s == '|' && cell) fputs("\\|", md);
+        else fputc(*s, md);
+    }
+    if (pad) fputc(' ', md);
+    for (size_t i = 0; i <= longest; i++) fputc('`', md);
+}
+
+/* A link destination in <...> (spaces allowed; < > \ escaped). */
+static void md_url(FILE *md, const char *s)
+{
+    fputc('<', md);
+    for (; *s; s++) {
+        if (*s == '\n' || *s == '\r') continue;
+        if (*s == '<' || *s == '>' || *s == '\\' || *s == '|') fputc('\\', md);
+        fputc(*s, md);
+    }
+    fputc('>', md);
+}
+
+/* ---- report.html: the report's Markdown (GFM) rendered by cmark-gfm ------
+ * as one self-contained page: links only to http(s) or relative targets
+ * (.md ones become .html), no raw HTML from the Markdown, and the SVG
+ * plots it shows copied into the page. */
+
+/* Whether a link target is allowed: http(s), or relative (no scheme). */
+static int url_allowed(const char *u)
+{
+    const size_t n = strcspn(u, ":/?#");
+    if (u[n] != ':') return 1;                   /* no scheme: relative */
+    return (n == 4 && !strncasecmp(u, "http", 4)) || (n == 5 && !strncasecmp(u, "https", 5));
+}
+
+/* A relative path inside the report's folder (no "..", not absolute). */
+static int url_inside(const char *u)
+{
+    if (!url_allowed(u) || strchr(u, ':') || u[0] == '/' || u[0] == '\\') return 0;
+    for (const char *c = u; *c; c = *c ? c + 1 : c) {
+        const size_t k = strcspn(c, "/\\");
+        if (k == 2 && c[0] == '.' && c[1] == '.') return 0;
+        c += k;
+    }
     return 1;
 }
 
-static void html_inline(FILE *fp, const char *dir, const char *s, size_t n)
+/* The SVG file's <svg ...> element (malloc'ed), or NULL. */
+static char *read_svg(const char *dir, const char *rel)
 {
-    size_t i = 0;
-    while (i < n) {
-        const char *c = s + i;
-        size_t rest = n - i;
-        if (*c == '`') {
-            const char *e = memchr(c + 1, '`', rest - 1);
-            if (e) {
-                fputs("<code>", fp);
-                html_text(fp, c + 1, (size_t)(e - c - 1));
-                fputs("</code>", fp);
-                i += (size_t)(e - c) + 1;
-                continue;
+    const size_t np = strlen(dir) + strlen(rel) + 2;
+    char *path = malloc(np);
+    if (!path) return NULL;
+    snprintf(path, np, "%s/%s", dir, rel);
+    FILE *in = fopen(path, "r");
+    free(path);
+    if (!in) return NULL;
+    char *s = NULL;
+    size_t n = 0, cap = 0, got;
+    char buf[8192];
+    while ((got = fread(buf, 1, sizeof buf, in)) > 0) {
+        if (n + got + 1 > cap) {
+            cap = 2 * (n + got + 1);
+            char *t = realloc(s, cap);
+            if (!t) {
+                free(s);
+                fclose(in);
+                return NULL;
             }
+            s = t;
         }
-        if (rest > 3 && c[0] == '*' && c[1] == '*') {
-            const char *e = NULL;
-            for (size_t k = 2; k + 1 < rest; k++)
-                if (c[k] == '*' && c[k + 1] == '*') {
-                    e = c + k;
-                    break;
-                }
-            if (e) {
-                fputs("<b>", fp);
-                html_inline(fp, dir, c + 2, (size_t)(e - c - 2));
-                fputs("</b>", fp);
-                i += (size_t)(e - c) + 2;
-                continue;
-            }
-        }
-        if (rest > 2 && c[0] == '*' && c[1] != ' ') {
-            const char *e = memchr(c + 1, '*', rest - 1);
-            if (e && e > c + 1) {
-                fputs("<i>", fp);
-                html_inline(fp, dir, c + 1, (size_t)(e - c - 1));
-                fputs("</i>", fp);
-                i += (size_t)(e - c) + 1;
-                continue;
-            }
-        }
-        int img = *c == '!' && rest > 1 && c[1] == '[';
-        if (*c == '[' || img) {
-            const char *lb = c + img, *rb = memchr(lb, ']', (size_t)(s + n - lb));
-            if (rb && rb + 1 < s + n && rb[1] == '(') {
-                const char *rp = memchr(rb + 2, ')', (size_t)(s + n - rb - 2));
-                if (rp) {
-                    const char *href = rb + 2;
-                    size_t hl = (size_t)(rp - href);
-                    if (img) {
-                        if (!(hl > 4 && !memcmp(href + hl - 4, ".svg", 4) &&
-                              html_svg(fp, dir, href, hl))) {
-                            fputs("<img src=\"", fp);
-                            html_text(fp, href, hl);
-                            fputs("\" alt=\"", fp);
-                            html_text(fp, lb + 1, (size_t)(rb - lb - 1));
-                            fputs("\">", fp);
-                        }
-                    } else {
-                        fputs("<a href=\"", fp);
-                        if (hl > 3 && !memcmp(href + hl - 3, ".md", 3)) {
-                            html_text(fp, href, hl - 3);
-                            fputs(".html", fp);
-                        } else {
-                            html_text(fp, href, hl);
-                        }
-                        fputs("\">", fp);
-                        html_inline(fp, dir, lb + 1, (size_t)(rb - lb - 1));
-                        fputs("</a>", fp);
-                    }
-                    i += (size_t)(rp - c) + 1;
-                    continue;
-                }
-            }
-        }
-        html_text(fp, c, 1);
-        i++;
+        memcpy(s + n, buf, got);
+        n += got;
     }
+    fclose(in);
+    if (!s) return NULL;
+    s[n] = 0;
+    char *start = strstr(s, "<svg");
+    if (!start) {
+        free(s);
+        return NULL;
+    }
+    memmove(s, start, strlen(start) + 1);
+    return s;
 }
 
-/* Cells of a table row "| a | b |" (up to max): start and length each. */
-static size_t html_cells(const char *line, const char **cell, size_t *len, size_t max)
+/* Replaces node by its children (a link that may not stay a link). */
+static void unwrap(cmark_node *node)
 {
-    size_t n = 0;
-    const char *p = line + 1;
-    while (*p && n < max) {
-        const char *e = strchr(p, '|');
-        if (!e) break;
-        const char *a = p, *b = e;
-        while (a < b && *a == ' ') a++;
-        while (b > a && b[-1] == ' ') b--;
-        cell[n] = a;
-        len[n++] = (size_t)(b - a);
-        p = e + 1;
+    cmark_node *c;
+    while ((c = cmark_node_first_child(node))) cmark_node_insert_before(node, c);
+    cmark_node_free(node);
+}
+
+/* Raw HTML of the Markdown becomes text; links and images checked; plots
+ * inlined.  Nodes are collected first: the tree changes after the walk. */
+static fx_code html_filter(cmark_node *doc, const char *dir, fx_ctx *ctx)
+{
+    size_t n = 0, cap = 0;
+    cmark_node **todo = NULL;
+    cmark_iter *it = cmark_iter_new(doc);
+    cmark_event_type ev;
+    fx_code rc = FX_OK;
+    while ((ev = cmark_iter_next(it)) != CMARK_EVENT_DONE) {
+        cmark_node *node = cmark_iter_get_node(it);
+        const cmark_node_type t = cmark_node_get_type(node);
+        if (ev != CMARK_EVENT_ENTER ||
+            (t != CMARK_NODE_HTML_BLOCK && t != CMARK_NODE_HTML_INLINE &&
+             t != CMARK_NODE_LINK && t != CMARK_NODE_IMAGE))
+            continue;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 64;
+            cmark_node **p = realloc(todo, cap * sizeof *p);
+            if (!p) {
+                rc = FX_FAIL(ctx, FX_ENOMEM, "report.html");
+                break;
+            }
+            todo = p;
+        }
+        todo[n++] = node;
     }
-    return n;
+    cmark_iter_free(it);
+    for (size_t i = 0; i < n && !rc; i++) {
+        cmark_node *node = todo[i];
+        const cmark_node_type t = cmark_node_get_type(node);
+        if (t == CMARK_NODE_HTML_BLOCK || t == CMARK_NODE_HTML_INLINE) {
+            cmark_node *txt = cmark_node_new(t == CMARK_NODE_HTML_BLOCK ? CMARK_NODE_CODE_BLOCK
+                                                                        : CMARK_NODE_TEXT);
+            cmark_node_set_literal(txt, cmark_node_get_literal(node));
+            cmark_node_replace(node, txt);
+            cmark_node_free(node);
+            continue;
+        }
+        const char *url = cmark_node_get_url(node);
+        if (!url || !url_allowed(url)) {
+            unwrap(node);
+            continue;
+        }
+        const size_t ul = strlen(url);
+        if (t == CMARK_NODE_IMAGE && ul > 4 && !strcmp(url + ul - 4, ".svg") &&
+            url_inside(url)) {
+            char *svg = read_svg(dir, url);
+            if (svg) {
+                cmark_node *h = cmark_node_new(CMARK_NODE_HTML_INLINE);
+                const size_t hl = strlen(svg) + 64;
+                char *html = malloc(hl);
+                if (html) {
+                    snprintf(html, hl, "<span class=\"plot\">%s</span>", svg);
+                    cmark_node_set_literal(h, html);
+                    cmark_node_replace(node, h);
+                    cmark_node_free(node);
+                } else {
+                    cmark_node_free(h);
+                }
+                free(html);
+                free(svg);
+                continue;
+            }
+        }
+        if (t == CMARK_NODE_LINK && ul > 3 && !strcmp(url + ul - 3, ".md") && url_inside(url)) {
+            char *h = malloc(ul + 3);
+            if (h) {
+                snprintf(h, ul + 3, "%.*s.html", (int)(ul - 3), url);
+                cmark_node_set_url(node, h);
+                free(h);
+            }
+        }
+    }
+    free(todo);
+    return rc;
 }
 
 static fx_code write_html(const char *dir, const char *title, fx_ctx *ctx)
 {
-    char path[PATH_MAX + 32];
-    snprintf(path, sizeof path, "%s/report.md", dir);
+    const size_t np = strlen(dir) + 16;
+    char *path = fx_malloc(ctx, np, 1);
+    if (!path) return fx_ctx_code(ctx);
+    snprintf(path, np, "%s/report.md", dir);
     FILE *in = fopen(path, "r");
-    if (!in) return FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot read the report");
-    snprintf(path, sizeof path, "%s/report.html", dir);
-    fx_ofile *of = NULL;
-    fx_code rc = fx_ofile_open(&of, path, ctx);
-    if (rc) {
+    if (!in) {
+        FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot read the report");
+        free(path);
+        return fx_ctx_code(ctx);
+    }
+    cmark_gfm_core_extensions_ensure_registered();
+    cmark_parser *ps = cmark_parser_new(CMARK_OPT_DEFAULT);
+    cmark_syntax_extension *table = cmark_find_syntax_extension("table");
+    if (!ps || !table || !cmark_parser_attach_syntax_extension(ps, table)) {
         fclose(in);
-        return rc;
+        if (ps) cmark_parser_free(ps);
+        free(path);
+        return FX_FAIL(ctx, FX_EEXTERN, "cmark-gfm: no parser with the table extension");
     }
-    FILE *fp = fx_ofile_stream(of);
-    fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>", fp);
-    html_text(fp, title, strlen(title));
-    fputs("</title>\n<style>\nbody{font-family:sans-serif;max-width:70em;margin:2em auto;"
-          "padding:0 1em;line-height:1.45;color:#222}\nh1{font-size:1.5em}h2{border-bottom:"
-          "1px solid #ccc;margin-top:2em}\ntable{border-collapse:collapse;margin:1em 0;"
-          "font-size:.92em}\nth,td{border:1px solid #ccc;padding:.25em .6em;vertical-align:top}"
-          "\nth{background:#f3f3f3}td.r{text-align:right;font-variant-numeric:tabular-nums}\n"
-          "tr:nth-child(even) td{background:#fafafa}\ncode{background:#f3f3f3;padding:0 .2em;"
-          "font-size:.9em;word-break:break-all}\n.plot{margin:1em 0}.plot svg{max-width:100%;"
-          "height:auto}\n</style></head><body>\n", fp);
-    char line[16384];
-    enum { NONE, PARA, LIST, TABLE } state = NONE;
-    int right[64] = {0}, row = 0;
-    const char *cell[64];
-    size_t clen[64];
-    while (fgets(line, sizeof line, in)) {
-        size_t n = strlen(line);
-        while (n && (line[n - 1] == '\n' || line[n - 1] == '\r')) line[--n] = 0;
-        int is_table = line[0] == '|', is_item = !strncmp(line, "- ", 2);
-        int is_head = line[0] == '#', blank = n == 0;
-        int is_img = !strncmp(line, "![", 2);
-        /* close what the line ends */
-        if (state == PARA && (blank || is_table || is_item || is_head || is_img)) fputs("</p>\n", fp);
-        if (state == LIST && !is_item) fputs("</ul>\n", fp);
-        if (state == TABLE && !is_table) fputs("</tbody></table>\n", fp);
-        if ((state == PARA && (blank || is_table || is_item || is_head || is_img)) ||
-            (state == LIST && !is_item) || (state == TABLE && !is_table))
-            state = NONE;
-        if (blank) continue;
-        if (is_head) {
-            int lv = 0;
-            while (line[lv] == '#' && lv < 6) lv++;
-            fprintf(fp, "<h%d>", lv);
-            html_inline(fp, dir, line + lv + 1, n > (size_t)lv ? n - (size_t)lv - 1 : 0);
-            fprintf(fp, "</h%d>\n", lv);
-        } else if (is_img) {
-            html_inline(fp, dir, line, n);
-            fputs("\n", fp);
-        } else if (is_item) {
-            if (state != LIST) fputs("<ul>\n", fp);
-            state = LIST;
-            fputs("<li>", fp);
-            html_inline(fp, dir, line + 2, n - 2);
-            fputs("</li>\n", fp);
-        } else if (is_table) {
-            size_t nc = html_cells(line, cell, clen, 64);
-            if (state != TABLE) {
-                fputs("<table><thead><tr>", fp);
-                for (size_t k = 0; k < nc; k++) {
-                    fputs("<th>", fp);
-                    html_inline(fp, dir, cell[k], clen[k]);
-                    fputs("</th>", fp);
-                }
-                fputs("</tr></thead><tbody>\n", fp);
-                state = TABLE;
-                row = 0;
-                continue;
-            }
-            if (row++ == 0 && nc && clen[0] && cell[0][0] != ' ' &&
-                (cell[0][0] == '-' || cell[0][0] == ':')) {   /* the alignment row */
-                for (size_t k = 0; k < nc && k < 64; k++)
-                    right[k] = clen[k] && cell[k][clen[k] - 1] == ':';
-                continue;
-            }
-            fputs("<tr>", fp);
-            for (size_t k = 0; k < nc; k++) {
-                fputs(k < 64 && right[k] ? "<td class=\"r\">" : "<td>", fp);
-                html_inline(fp, dir, cell[k], clen[k]);
-                fputs("</td>", fp);
-            }
-            fputs("</tr>\n", fp);
-        } else {
-            if (state != PARA) fputs("<p>", fp);
-            else fputs("\n", fp);
-            state = PARA;
-            html_inline(fp, dir, line, n);
-        }
-    }
-    if (state == PARA) fputs("</p>\n", fp);
-    if (state == LIST) fputs("</ul>\n", fp);
-    if (state == TABLE) fputs("</tbody></table>\n", fp);
-    fputs("</body></html>\n", fp);
+    char buf[8192];
+    size_t got;
+    while ((got = fread(buf, 1, sizeof buf, in)) > 0) cmark_parser_feed(ps, buf, got);
     fclose(in);
-    return fx_ofile_commit(&of, ctx);
+    cmark_node *doc = cmark_parser_finish(ps);
+    fx_code rc = doc ? html_filter(doc, dir, ctx) : FX_FAIL(ctx, FX_EEXTERN, "cmark-gfm");
+    /* unsafe: the filter left no raw HTML but the plots it inlined */
+    char *body = rc ? NULL : cmark_render_html(doc, CMARK_OPT_UNSAFE,
+                                               cmark_parser_get_syntax_extensions(ps));
+    if (!rc && !body) rc = FX_FAIL(ctx, FX_ENOMEM, "report.html");
+    fx_ofile *of = NULL;
+    snprintf(path, np, "%s/report.html", dir);
+    if (!rc && !(rc = fx_ofile_open(&of, path, ctx))) {
+        FILE *fp = fx_ofile_stream(of);
+        fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>", fp);
+        fx_xml_puts(fp, title);
+        fputs("</title>\n<style>\nbody{font-family:sans-serif;max-width:70em;margin:2em auto;"
+              "padding:0 1em;line-height:1.45;color:#222}\nh1{font-size:1.5em}h2{border-bottom:"
+              "1px solid #ccc;margin-top:2em}\ntable{border-collapse:collapse;margin:1em 0;"
+              "font-size:.92em}\nth,td{border:1px solid #ccc;padding:.25em .6em;"
+              "vertical-align:top}\nth{background:#f3f3f3}td[align=right]{font-variant-numeric:"
+              "tabular-nums}\ntr:nth-child(even) td{background:#fafafa}\ncode{background:"
+              "#f3f3f3;padding:0 .2em;font-size:.9em;word-break:break-all}\n.plot{display:block;"
+              "margin:1em 0}.plot svg{max-width:100%;height:auto}\n</style></head><body>\n", fp);
+        fputs(body, fp);
+        fputs("</body></html>\n", fp);
+        rc = fx_ofile_commit(&of, ctx);
+    }
+    free(body);
+    if (doc) cmark_node_free(doc);
+    cmark_parser_free(ps);
+    free(path);
+    return rc;
 }
 
 /* ---- the report ------------------------------------------------------------ */
@@ -447,8 +490,9 @@ static void write_refs(const run_plan *p, const double *full, size_t n, FILE *md
         double f = i < n ? full[i] : NAN;
         fprintf(md, "| %ld | %.4g | ", p->ref[k].mode, p->ref[k].hz);
         md_num(md, f);
-        fprintf(md, " | %+.1f %% | %s |\n", 100 * (f - p->ref[k].hz) / p->ref[k].hz,
-                p->ref[k].what);
+        fprintf(md, " | %+.1f %% | ", 100 * (f - p->ref[k].hz) / p->ref[k].hz);
+        md_text(md, p->ref[k].what);
+        fputs(" |\n", md);
     }
 }
 
@@ -550,9 +594,10 @@ static fx_code write_modes(const run_plan *p, const char *dir, struct fy_documen
     run_json_num(md_doc, "/sturm_expected", &want);
     const char *method = run_json_str(md_doc, "/method");
     const char *cert = run_json_str(md_doc, "/certified");
-    fprintf(md, "\n## Natural frequencies of the full model\n\n`flexcms modes` (%s) on the "
-            "assembled K and M (`matrices/`), free as the model file has it: %.0f rigid-body "
-            "modes.  ", method ? method : "?", rigid);
+    fputs("\n## Natural frequencies of the full model\n\n`flexcms modes` (", md);
+    md_text(md, method ? method : "?");
+    fprintf(md, ") on the assembled K and M (`matrices/`), free as the model file has it: "
+            "%.0f rigid-body modes.  ", rigid);
     if (cert && !strcmp(cert, "true"))
         fprintf(md, "Certified: the Sturm count (%.0f eigenvalues below the shift) equals the "
                 "modes reported.", cnt);
@@ -646,6 +691,14 @@ static fx_code history_plot(const char *dir, const char *study, FILE *md, fx_ctx
     return rc;
 }
 
+/* The row for a body's elastic coordinates q4 .. qN (name: its first len bytes). */
+static void md_more_q(FILE *md, const char *name, size_t len, long last)
+{
+    fputs("| ", md);
+    md_text_n(md, name, len);
+    fprintf(md, ".q4 .. q%ld | | (in `channels.csv`) | | |\n", last);
+}
+
 static fx_code write_channels(const char *dir, const char *study, struct fy_document *sim,
                               FILE *md, fx_ctx *ctx)
 {
@@ -655,11 +708,15 @@ static fx_code write_channels(const char *dir, const char *study, struct fy_docu
     run_json_num(sim, "/steps", &steps);
     run_json_num(sim, "/steps_per_s", &sps);
     const char *title = run_json_str(sim, "/title");
-    fprintf(md, "\n## Time histories\n\n%s%s%.0f time steps (%.0f steps/s).  Peak and RMS "
-            "over t = %g .. %g s (the study's summary window); table `channels.csv`, "
-            "histories `simulate/history.csv`.\n\n| channel | unit | peak | RMS | mean |\n"
-            "| --- | --- | ---: | ---: | ---: |\n", title ? title : "", title ? ": " : "",
-            steps, sps, w[0], w[1]);
+    fputs("\n## Time histories\n\n", md);
+    if (title) {
+        md_text(md, title);
+        fputs(": ", md);
+    }
+    fprintf(md, "%.0f time steps (%.0f steps/s).  Peak and RMS over t = %g .. %g s (the "
+            "study's summary window); table `channels.csv`, histories "
+            "`simulate/history.csv`.\n\n| channel | unit | peak | RMS | mean |\n"
+            "| --- | --- | ---: | ---: | ---: |\n", steps, sps, w[0], w[1]);
     char path[PATH_MAX + 32];
     snprintf(path, sizeof path, "%s/channels.csv", dir);
     fx_ofile *of = NULL;
@@ -669,7 +726,10 @@ static fx_code write_channels(const char *dir, const char *study, struct fy_docu
     fputs("channel,unit,peak,rms,mean,min,max\n", csv);
     void *it = NULL;
     struct fy_node *item;
-    char qmore[160] = "";
+    /* the elastic coordinates past q3 of the last body, said in one row */
+    const char *qbody = NULL;
+    size_t qlen = 0;
+    long qlast = 0;
     while (ch && fy_node_is_sequence(ch) && (item = fy_node_sequence_iterate(ch, &it))) {
         const char *name = NULL, *unit = NULL;
         struct fy_node *nn = fy_node_by_path(item, "/name", FY_NT, FYNWF_DONT_FOLLOW);
@@ -684,16 +744,19 @@ static fx_code write_channels(const char *dir, const char *study, struct fy_docu
         const char *dq = strrchr(name, '.');
         long qn = 0;
         if (dq && dq[1] == 'q' && fx_parse_long(dq + 2, &qn) && qn > 3) {
-            snprintf(qmore, sizeof qmore, "%.*s.q4 .. q%ld", (int)(dq - name), name, qn);
+            qbody = name;
+            qlen = (size_t)(dq - name);
+            qlast = qn;
         } else {
-            if (qmore[0]) fprintf(md, "| %s | | (in `channels.csv`) | | |\n", qmore);
-            qmore[0] = 0;
-            fprintf(md, "| %s | %s | %.5g | %.5g | %.5g |\n", name, unit, v[0], v[1], v[2]);
+            if (qbody) md_more_q(md, qbody, qlen, qlast);
+            qbody = NULL;
+            md_cells(md, 2, (const char *const[]){name, unit});
+            fprintf(md, " %.5g | %.5g | %.5g |\n", v[0], v[1], v[2]);
         }
         fprintf(csv, "%s,%s,%.10g,%.10g,%.10g,%.10g,%.10g\n", name, unit, v[0], v[1], v[2],
                 v[3], v[4]);
     }
-    if (qmore[0]) fprintf(md, "| %s | | (in `channels.csv`) | | |\n", qmore);
+    if (qbody) md_more_q(md, qbody, qlen, qlast);
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
     if (history_plot(dir, study, md, ctx)) {
         fx_ctx_clear(ctx);      /* the plot is a convenience: the table stands */
@@ -727,6 +790,19 @@ static double channel_value(struct fy_document *d, const char *name, const char 
     return v;
 }
 
+/* The summary value of channel "GAUGE.WHAT" (any length of name). */
+static double gauge_value(struct fy_document *d, const char *gauge, const char *what,
+                          const char *key)
+{
+    const size_t n = strlen(gauge) + strlen(what) + 2;
+    char *ch = malloc(n);
+    if (!ch) return NAN;
+    snprintf(ch, n, "%s.%s", gauge, what);
+    const double v = channel_value(d, ch, key);
+    free(ch);
+    return v;
+}
+
 static void write_stress(const run_plan *p, const char *dir, struct fy_document *sd, FILE *md)
 {
     double w[2] = {NAN, NAN}, fac = NAN, slow = NAN, fast = NAN, pw = NAN;
@@ -738,22 +814,25 @@ static void write_stress(const run_plan *p, const char *dir, struct fy_document 
     run_json_num(sd, "/slow/value", &slow);
     run_json_num(sd, "/slow/case", &fast);
     run_json_num(sd, "/slow/power", &pw);
-    fprintf(md, "\n## Stress at the gauges\n\nStrain and stress of the reduced body `%s` at "
-            "its gauges (`reduce --gauge`: the element nearest each point, at its centre), "
-            "from the simulation's elastic coordinates; sigma_xx along the mesh's x axis.  "
-            "Peak (largest magnitude) and RMS over t = %g .. %g s.", p->stress_body, w[0], w[1]);
-    if (by_slow)
-        fprintf(md, "\n\n- *vibration analysis*: the response of this simulation;\n"
-                "- *quasi-static*: the same mechanism run at %s = %g (`simulate-qs/`), where "
+    fputs("\n## Stress at the gauges\n\nStrain and stress of the reduced body ", md);
+    md_code(md, p->stress_body, 0);
+    fprintf(md, " at its gauges (`reduce --gauge`: the element nearest each point, at its "
+            "centre), from the simulation's elastic coordinates; sigma_xx along the mesh's x "
+            "axis.  Peak (largest magnitude) and RMS over t = %g .. %g s.", w[0], w[1]);
+    if (by_slow) {
+        fputs("\n\n- *vibration analysis*: the response of this simulation;\n"
+              "- *quasi-static*: the same mechanism run at ", md);
+        md_text(md, p->qs_param);
+        fprintf(md, " = %g (`simulate-qs/`), where "
                 "the elastic coordinates' velocity and acceleration are negligible, its "
                 "stress scaled by (%g / %g)^%g = %.6g to this speed (the rigid-body loads of a "
                 "crank turning at constant speed grow with its square), at the same crank "
                 "angle;\n- *inertia dropped*: a second, independent quasi-static solution from "
                 "this simulation, K q = Q(t) with the elastic inertia%s left out (q + K^-1 (M "
                 "q'' + D q')); it agrees with the first while the rigid-body loads are those "
-                "of the slow run.\n\n", p->qs_param, slow, fast, slow, pw, fac,
+                "of the slow run.\n\n", slow, fast, slow, pw, fac,
                 dq && !strcmp(dq, "true") ? " and damping" : "");
-    else if (ni)
+    } else if (ni)
         fprintf(md, "  *Quasi-static*: the same loads with the elastic coordinates' inertia%s "
                 "dropped, K q = Q(t); *vibration*: the full response.\n\n",
                 dq && !strcmp(dq, "true") ? " and damping" : "");
@@ -776,19 +855,16 @@ static void write_stress(const run_plan *p, const char *dir, struct fy_document 
         double el = NAN, c[3] = {NAN, NAN, NAN};
         node_num(fy_node_by_path(g, "/element", FY_NT, FYNWF_DONT_FOLLOW), &el);
         node_nums(fy_node_by_path(g, "/centre", FY_NT, FYNWF_DONT_FOLLOW), c, 3);
-        char ch[160];
-#define CV(what, key) (snprintf(ch, sizeof ch, "%s.%s", name, what), channel_value(sd, ch, key))
+#define CV(what, key) gauge_value(sd, name, what, key)
         double pk = CV("stress_xx", "/peak"), rms = CV("stress_xx", "/rms");
         double vm = CV("von_mises", "/peak"), ep = CV("strain_xx", "/peak");
         double er = CV("strain_xx", "/rms");
-        fprintf(md, "| %s | %.0f (%.4g, %.4g) | %.4g | %.4g | %.4g | %.4g | %.4g |", name, el, c[0],
+        md_cells(md, 1, &name);
+        fprintf(md, " %.0f (%.4g, %.4g) | %.4g | %.4g | %.4g | %.4g | %.4g |", el, c[0],
                 c[1], pk / 1e6, rms / 1e6, vm / 1e6, ep, er);
-        const char *q = by_slow ? "qs" : "ni";
+        const char *q = by_slow ? "qs.stress_xx" : "ni.stress_xx";
         if (ni) {
-            char a[32], b[32];
-            snprintf(a, sizeof a, "%s.stress_xx", q);
-            snprintf(b, sizeof b, "%s.stress_xx", q);
-            double qp = CV(a, "/peak"), qr = CV(b, "/rms");
+            double qp = CV(q, "/peak"), qr = CV(q, "/rms");
             fprintf(md, " %.4g | %.4f | %.4f |", qp / 1e6, pk / qp, rms / qr);
         }
         if (by_slow) fprintf(md, " %.4g |", CV("ni.stress_xx", "/peak") / 1e6);
@@ -799,12 +875,21 @@ static void write_stress(const run_plan *p, const char *dir, struct fy_document 
     while (gs && fy_node_is_sequence(gs) && (g = fy_node_sequence_iterate(gs, &it))) {
         struct fy_node *nn = fy_node_by_path(g, "/name", FY_NT, FYNWF_DONT_FOLLOW);
         const char *name = nn ? fy_node_get_scalar0(nn) : "?";
-        char path[PATH_MAX + 64];
-        snprintf(path, sizeof path, "%s/stress_%s.svg", dir, name);
+        const size_t np = strlen(dir) + strlen(name) + 16;
+        char *path = malloc(np);
+        if (!path) continue;
+        snprintf(path, np, "%s/stress_%s.svg", dir, name);
         FILE *t = fopen(path, "r");
-        if (!t) continue;
-        fclose(t);
-        fprintf(md, "\n![stress at gauge %s](stress_%s.svg)\n", name, name);
+        snprintf(path, np, "stress_%s.svg", name);
+        if (t) {
+            fclose(t);
+            fputs("\n![stress at gauge ", md);
+            md_text(md, name);
+            fputs("](", md);
+            md_url(md, path);
+            fputs(")\n", md);
+        }
+        free(path);
     }
 }
 
@@ -814,8 +899,9 @@ static void write_timings(FILE *md, const run_stage *st, size_t nst)
     double total = 0;
     for (size_t i = 0; i < nst; i++) {
         total += st[i].ran ? st[i].wall_s : 0;
-        fprintf(md, "| %s%s | %.3f | ", st[i].name, st[i].ran ? "" : " (skipped)",
-                st[i].wall_s);
+        fputs("| ", md);
+        md_text(md, st[i].name);
+        fprintf(md, "%s | %.3f | ", st[i].ran ? "" : " (skipped)", st[i].wall_s);
         struct fy_node *t = run_json_get(st[i].json, "/timings_s");
         void *it = NULL;
         struct fy_node_pair *pr;
@@ -823,8 +909,9 @@ static void write_timings(FILE *md, const run_stage *st, size_t nst)
         while (t && fy_node_is_mapping(t) && (pr = fy_node_mapping_iterate(t, &it))) {
             double v;
             if (!node_num(fy_node_pair_value(pr), &v)) continue;
-            fprintf(md, "%s%s %.3f", first ? "" : ", ", fy_node_get_scalar0(fy_node_pair_key(pr)),
-                    v);
+            fputs(first ? "" : ", ", md);
+            md_text(md, fy_node_get_scalar0(fy_node_pair_key(pr)));
+            fprintf(md, " %.3f", v);
             first = 0;
         }
         fputs(" |\n", md);
@@ -846,9 +933,11 @@ static void write_glance(const run_plan *p, const run_stage *st, size_t nst, con
         run_json_num(as, "/dofs", &dofs);
         run_json_nums(as, "/mass", mass, 3);
         fprintf(md, "- **Model**: %.0f DOFs, mass %.6g", dofs, mass[0]);
-        if (p->mass_ref > 0)
-            fprintf(md, " (%+.1e against %s)", (mass[0] - p->mass_ref) / p->mass_ref,
-                    p->mass_what[0] ? p->mass_what : "the reference");
+        if (p->mass_ref > 0) {
+            fprintf(md, " (%+.1e against ", (mass[0] - p->mass_ref) / p->mass_ref);
+            md_text(md, p->mass_what[0] ? p->mass_what : "the reference");
+            fputs(")", md);
+        }
         fputs(".\n", md);
     }
     if (eg) {
@@ -899,7 +988,9 @@ static void write_glance(const run_plan *p, const run_stage *st, size_t nst, con
             double pk = channel_value(sm, want[k], "/peak"), rms = channel_value(sm, want[k],
                                                                              "/rms");
             if (isnan(pk)) continue;
-            fprintf(md, "; %s peak %.4g, RMS %.4g", want[k], pk, rms);
+            fputs("; ", md);
+            md_text(md, want[k]);
+            fprintf(md, " peak %.4g, RMS %.4g", pk, rms);
             any = 1;
         }
         if (any) fprintf(md, " (t = %g .. %g s)", w[0], w[1]);
@@ -910,17 +1001,16 @@ static void write_glance(const run_plan *p, const run_stage *st, size_t nst, con
     void *it = NULL;
     struct fy_node *g;
     const char *qs = run_json_str(sd, "/quasi_static");
-    const char *qn = qs && !strcmp(qs, "slow run") ? "qs" : "ni";
+    const char *qn = qs && !strcmp(qs, "slow run") ? "qs.stress_xx" : "ni.stress_xx";
     while (gs && fy_node_is_sequence(gs) && (g = fy_node_sequence_iterate(gs, &it))) {
         struct fy_node *nn = fy_node_by_path(g, "/name", FY_NT, FYNWF_DONT_FOLLOW);
         const char *name = nn ? fy_node_get_scalar0(nn) : "?";
-        char a[160], b[160];
-        snprintf(a, sizeof a, "%s.stress_xx", name);
-        snprintf(b, sizeof b, "%s.%s.stress_xx", name, qn);
-        double pk = channel_value(sd, a, "/peak"), q = channel_value(sd, b, "/peak");
-        snprintf(a, sizeof a, "%s.strain_xx", name);
-        fprintf(md, "- **Gauge %s**: peak sigma_xx %.4g MPa, RMS strain %.4g", name, pk / 1e6,
-                channel_value(sd, a, "/rms"));
+        double pk = gauge_value(sd, name, "stress_xx", "/peak");
+        double q = gauge_value(sd, name, qn, "/peak");
+        fputs("- **Gauge ", md);
+        md_text(md, name);
+        fprintf(md, "**: peak sigma_xx %.4g MPa, RMS strain %.4g", pk / 1e6,
+                gauge_value(sd, name, "strain_xx", "/rms"));
         if (qs && strcmp(qs, "none"))
             fprintf(md, "; quasi-static peak %.4g MPa, vibration / quasi-static %.3f", q / 1e6,
                     pk / q);
@@ -929,9 +1019,21 @@ static void write_glance(const run_plan *p, const run_stage *st, size_t nst, con
     for (size_t k = 0; k < p->ncref && (sm || sd); k++) {
         v = channel_value(sm, p->cref[k].name, "/rms");
         if (isnan(v)) v = channel_value(sd, p->cref[k].name, "/rms");
-        fprintf(md, "- **%s RMS** %.4g against %.4g, %s: %+.1f %%.\n", p->cref[k].name, v,
-                p->cref[k].rms, p->cref[k].what, 100 * (v - p->cref[k].rms) / p->cref[k].rms);
+        fputs("- **", md);
+        md_text(md, p->cref[k].name);
+        fprintf(md, " RMS** %.4g against %.4g, ", v, p->cref[k].rms);
+        md_text(md, p->cref[k].what);
+        fprintf(md, ": %+.1f %%.\n", 100 * (v - p->cref[k].rms) / p->cref[k].rms);
     }
+}
+
+/* "# TITLE\n\nPipeline `PATH`" */
+static void md_head(FILE *md, const run_plan *p)
+{
+    fputs("# ", md);
+    md_text(md, p->title[0] ? p->title : "flexcms run");
+    fputs("\n\nPipeline ", md);
+    md_code(md, p->path, 0);
 }
 
 fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size_t nst,
@@ -946,12 +1048,16 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     struct fy_document *as = doc_of(st, nst, "assemble"), *re = doc_of(st, nst, "reduce");
     struct fy_document *in = doc_of(st, nst, "info"), *cm = doc_of(st, nst, "compare");
     struct fy_document *sm = doc_of(st, nst, "simulate"), *eg = doc_of(st, nst, "modes");
-    fprintf(md, "# %s\n\nPipeline `%s`, flexcms %s.", p->title[0] ? p->title : "flexcms run",
-            p->path, FX_VERSION);
+    md_head(md, p);
+    fprintf(md, ", flexcms %s.", FX_VERSION);
     if (p->nvar) {
         fputs("  Parameters:", md);
-        for (size_t i = 0; i < p->nvar; i++)
-            fprintf(md, "%s %s = %s", i ? "," : "", p->var[i].name, p->var[i].value);
+        for (size_t i = 0; i < p->nvar; i++) {
+            fputs(i ? ", " : " ", md);
+            md_text(md, p->var[i].name);
+            fputs(" = ", md);
+            md_text(md, p->var[i].value);
+        }
         fputs(".", md);
     }
     char study[PATH_MAX + 32];
@@ -961,24 +1067,32 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     else snprintf(study, sizeof study, "%s", p->study);
     write_glance(p, st, nst, study, md);
     fputs("\n## Stages\n\n| stage | status | command |\n| --- | --- | --- |\n", md);
-    for (size_t i = 0; i < nst; i++)
-        fprintf(md, "| %s | %s | `%s` |\n", st[i].name, st[i].ran ? "ran" : "up to date",
-                st[i].command);
+    for (size_t i = 0; i < nst; i++) {
+        md_cells(md, 2, (const char *const[]){st[i].name, st[i].ran ? "ran" : "up to date"});
+        fputs(" ", md);
+        md_code(md, st[i].command, 1);
+        fputs(" |\n", md);
+    }
     if (as) {
         double v, mass[3] = {NAN, NAN, NAN};
         run_json_nums(as, "/mass", mass, 3);
         fputs("\n## Model\n\n| | |\n| --- | --- |\n", md);
-        fprintf(md, "| model | `%s` |\n", run_json_str(as, "/model") ? run_json_str(as, "/model")
-                                                                   : "?");
+        const char *model = run_json_str(as, "/model");
+        fputs("| model | ", md);
+        md_code(md, model ? model : "?", 1);
+        fputs(" |\n", md);
         if (run_json_num(as, "/nodes", &v)) fprintf(md, "| nodes | %.0f |\n", v);
         struct fy_node *el = run_json_get(as, "/elements");
         if (el && fy_node_is_mapping(el)) {
             fputs("| elements |", md);
             void *it = NULL;
             struct fy_node_pair *pr;
-            while ((pr = fy_node_mapping_iterate(el, &it)))
-                fprintf(md, " %s %s", fy_node_get_scalar0(fy_node_pair_value(pr)),
-                        fy_node_get_scalar0(fy_node_pair_key(pr)));
+            while ((pr = fy_node_mapping_iterate(el, &it))) {
+                fputs(" ", md);
+                md_text(md, fy_node_get_scalar0(fy_node_pair_value(pr)));
+                fputs(" ", md);
+                md_text(md, fy_node_get_scalar0(fy_node_pair_key(pr)));
+            }
             fputs(" |\n", md);
         }
         if (run_json_num(as, "/dofs", &v)) fprintf(md, "| DOFs (free) | %.0f |\n", v);
@@ -987,9 +1101,11 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
         fputs("\n## Mass properties\n\n| quantity | value | reference | rel. difference |\n"
               "| --- | ---: | ---: | ---: |\n", md);
         fprintf(md, "| assembled mass (t' M t) | %.6g | ", mass[0]);
-        if (p->mass_ref > 0)
-            fprintf(md, "%.6g (%s) | %+.2e |\n", p->mass_ref, p->mass_what,
-                    (mass[0] - p->mass_ref) / p->mass_ref);
+        if (p->mass_ref > 0) {
+            fprintf(md, "%.6g (", p->mass_ref);
+            md_text(md, p->mass_what);
+            fprintf(md, ") | %+.2e |\n", (mass[0] - p->mass_ref) / p->mass_ref);
+        }
         else
             fputs("- | - |\n", md);
         double bm;
@@ -1042,8 +1158,11 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
         for (size_t k = 0; k < p->ncref; k++) {
             double v = channel_value(sm, p->cref[k].name, "/rms");
             if (isnan(v)) v = channel_value(sd, p->cref[k].name, "/rms");
-            fprintf(md, "| %s | %.4g | %.4g | %+.1f %% | %s |\n", p->cref[k].name, v,
-                    p->cref[k].rms, 100 * (v - p->cref[k].rms) / p->cref[k].rms, p->cref[k].what);
+            md_cells(md, 1, (const char *const[]){p->cref[k].name});
+            fprintf(md, " %.4g | %.4g | %+.1f %% | ", v, p->cref[k].rms,
+                    100 * (v - p->cref[k].rms) / p->cref[k].rms);
+            md_text(md, p->cref[k].what);
+            fputs(" |\n", md);
         }
     }
     write_timings(md, st, nst);
@@ -1101,14 +1220,23 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         return rc;
     }
     FILE *md = fx_ofile_stream(of), *csv = fx_ofile_stream(cf);
-    fprintf(md, "# %s: sweep over %s\n\nPipeline `%s`, flexcms %s.  One case per value, each "
-            "with its own report.\n\n", p->title[0] ? p->title : "flexcms run", p->sweep_name,
-            p->path, FX_VERSION);
+    fputs("# ", md);
+    md_text(md, p->title[0] ? p->title : "flexcms run");
+    fputs(": sweep over ", md);
+    md_text(md, p->sweep_name);
+    fputs("\n\nPipeline ", md);
+    md_code(md, p->path, 0);
+    fprintf(md, ", flexcms %s.  One case per value, each with its own report.\n\n", FX_VERSION);
     const size_t np = p->sweep_plot.n;
-    fprintf(md, "| %s | status | DOFs | mass | f1 full Hz | f1 reduced Hz |", p->sweep_name);
+    md_cells(md, 1, (const char *const[]){p->sweep_name});
+    fputs(" status | DOFs | mass | f1 full Hz | f1 reduced Hz |", md);
     fprintf(csv, "%s,ok,dofs,mass,f1_full_hz,f1_reduced_hz", p->sweep_name);
     for (size_t k = 0; k < np; k++) {
-        fprintf(md, " %s RMS | %s peak |", p->sweep_plot.v[k], p->sweep_plot.v[k]);
+        fputs(" ", md);
+        md_text(md, p->sweep_plot.v[k]);
+        fputs(" RMS | ", md);
+        md_text(md, p->sweep_plot.v[k]);
+        fputs(" peak |", md);
         fprintf(csv, ",%s rms,%s peak", p->sweep_plot.v[k], p->sweep_plot.v[k]);
     }
     fputs("\n| ---: | --- | ---: | ---: | ---: | ---: |", md);
@@ -1143,12 +1271,10 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         if (sd && ratio) {
             /* vibration against quasi-static: peak sigma_xx per gauge */
             const char *q = run_json_str(sd, "/quasi_static");
-            const char *qn = q && !strcmp(q, "slow run") ? "qs" : "ni";
+            const char *qn = q && !strcmp(q, "slow run") ? "qs.stress_xx" : "ni.stress_xx";
             for (size_t g = 0; g < p->ngauge; g++) {
-                char a[160], b[160];
-                snprintf(a, sizeof a, "%s.stress_xx", p->gauge_name[g]);
-                snprintf(b, sizeof b, "%s.%s.stress_xx", p->gauge_name[g], qn);
-                double va = channel_value(sd, a, "/peak"), vb = channel_value(sd, b, "/peak");
+                const double va = gauge_value(sd, p->gauge_name[g], "stress_xx", "/peak");
+                const double vb = gauge_value(sd, p->gauge_name[g], qn, "/peak");
                 ratio[g * nc + i] = va / vb;
                 rpeak[2 * (g * nc + i)] = va;
                 rpeak[2 * (g * nc + i) + 1] = vb;
@@ -1167,8 +1293,15 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         }
         size_t f1 = (size_t)rigid;
         const char *base = strrchr(case_dir[i], '/');
-        fprintf(md, "| [%s](%s/report.md) | %s | ", val, base ? base + 1 : case_dir[i],
-                case_ok[i] ? "ok" : "**failed**");
+        const char *cd = base ? base + 1 : case_dir[i];
+        char *link = malloc(strlen(cd) + 12);
+        if (link) snprintf(link, strlen(cd) + 12, "%s/report.md", cd);
+        fputs("| [", md);
+        md_text(md, val);
+        fputs("](", md);
+        md_url(md, link ? link : "");
+        free(link);
+        fprintf(md, ") | %s | ", case_ok[i] ? "ok" : "**failed**");
         md_num(md, dofs);
         fputs(" | ", md);
         md_num(md, mass[0]);
@@ -1203,17 +1336,20 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         size_t have = 0;
         for (size_t i = 0; i < nc * p->ngauge; i++) have += isfinite(ratio[i]);
         if (have) {
-            fprintf(md, "\n## Vibration against quasi-static stress\n\nPeak sigma_xx at each "
-                    "gauge (MPa) over the summary window, vibration analysis / quasi-static "
-                    "(each case's report says how its quasi-static stress was found).\n\n| %s |",
-                    p->sweep_name);
-            for (size_t g = 0; g < p->ngauge; g++)
-                fprintf(md, " %s vibration | quasi-static | ratio |", p->gauge_name[g]);
+            fputs("\n## Vibration against quasi-static stress\n\nPeak sigma_xx at each "
+                  "gauge (MPa) over the summary window, vibration analysis / quasi-static "
+                  "(each case's report says how its quasi-static stress was found).\n\n", md);
+            md_cells(md, 1, (const char *const[]){p->sweep_name});
+            for (size_t g = 0; g < p->ngauge; g++) {
+                fputs(" ", md);
+                md_text(md, p->gauge_name[g]);
+                fputs(" vibration | quasi-static | ratio |", md);
+            }
             fputs("\n| ---: |", md);
             for (size_t g = 0; g < p->ngauge; g++) fputs(" ---: | ---: | ---: |", md);
             fputs("\n", md);
             for (size_t i = 0; i < nc; i++) {
-                fprintf(md, "| %s |", p->sweep_values.v[i]);
+                md_cells(md, 1, (const char *const[]){p->sweep_values.v[i]});
                 for (size_t g = 0; g < p->ngauge; g++)
                     fprintf(md, " %.4g | %.4g | %.4f |", rpeak[2 * (g * nc + i)] / 1e6,
                             rpeak[2 * (g * nc + i) + 1] / 1e6, ratio[g * nc + i]);
@@ -1224,30 +1360,34 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
                 s[g].label = p->gauge_name[g];
                 s[g].y = ratio + g * nc;
             }
-            char title[200];
-            snprintf(title, sizeof title, "peak stress, vibration / quasi-static, against %s",
-                     p->sweep_name);
+            char *title = fx_aprintf(ctx, "peak stress, vibration / quasi-static, against %s",
+                                     p->sweep_name);
             snprintf(path, sizeof path, "%s/sweep_stress.svg", dir);
             const fx_plot pl = {.title = title, .xlabel = p->sweep_name,
                                 .ylabel = "vibration / quasi-static", .x = x, .n = nc,
                                 .series = s, .nseries = p->ngauge};
             int drawn;
-            rc = fx_plot_svg(path, &pl, &drawn, ctx);
+            rc = title ? fx_plot_svg(path, &pl, &drawn, ctx) : fx_ctx_code(ctx);
+            free(title);
             if (!rc && drawn) fputs("\n![vibration against quasi-static](sweep_stress.svg)\n", md);
         }
     }
     for (size_t k = 0; k < np && !rc; k++) {
         const fx_plot_series s[1] = {{"RMS", rms + k * nc}};
-        char title[200];
-        snprintf(title, sizeof title, "RMS of %s against %s", p->sweep_plot.v[k],
-                 p->sweep_name);
+        char *title = fx_aprintf(ctx, "RMS of %s against %s", p->sweep_plot.v[k],
+                                 p->sweep_name);
         snprintf(path, sizeof path, "%s/sweep_%zu.svg", dir, k + 1);
         const fx_plot pl = {.title = title, .xlabel = p->sweep_name,
                             .ylabel = p->sweep_plot.v[k], .x = x, .n = nc, .series = s,
                             .nseries = 1};
         int drawn;
-        rc = fx_plot_svg(path, &pl, &drawn, ctx);
-        if (!rc && drawn) fprintf(md, "\n![%s](sweep_%zu.svg)\n", title, k + 1);
+        rc = title ? fx_plot_svg(path, &pl, &drawn, ctx) : fx_ctx_code(ctx);
+        if (!rc && drawn) {
+            fputs("\n![", md);
+            md_text(md, title);
+            fprintf(md, "](sweep_%zu.svg)\n", k + 1);
+        }
+        free(title);
     }
     free(x);
     free(ratio);
