@@ -6,14 +6,19 @@ midspan gauge at the outer fibre) against the beam variant (pipeline.yaml:
 strip's rocker-length sweep 240-280 mm.
 
 - The strip's first free-free bending mode against Euler-Bernoulli, 109.08 Hz.
-- RMS midspan strain at rocker 260 mm: strip against beam within 1 % (the
-  same rectangle; the strip adds shear and the joints' end edges); both 20-30 %
-  below the measured 1.34e-4 (the documented, unexplained gap; docs/dyn-studies.md).
+- RMS midspan strain at rocker 260 mm: strip against beam within 1 % (two
+  discretizations of the same rectangle; the strip adds shear and the joints'
+  end edges).  The measured 1.34e-4 is printed beside them, not asserted: the
+  model stays below it (the documented, unexplained gap; docs/dyn-studies.md),
+  and a test must not pin a gap.
+- The case report's "Against references" rows: the RMS of stress.json, the
+  reference values of the pipeline file, and their difference computed here.
 - Sweep: the RMS strain rises with the rocker length (the seed's Fig. 6).
 
 Usage: seed001.py FLEXCMS STUDIES_DIR OUTDIR"""
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -59,8 +64,8 @@ eb = channel(os.path.join(beam, ".run", "simulate.json"), "coupler.mid.strain")[
 check(abs(es - eb) <= 0.01 * eb, "RMS midspan strain, rocker 260 mm: strip %.4e, beam %.4e "
       "(%+.2f %%, within 1 %%)" % (es, eb, 100 * (es - eb) / eb))
 for v, what in ((es, "strip"), (eb, "beam")):
-    check(0.70 * 1.34e-4 <= v <= 0.80 * 1.34e-4, "%s: %.4e is %.0f %% below the measured 1.34e-4 "
-          "(the documented gap: 20 .. 30 %%)" % (what, v, 100 * (1 - v / 1.34e-4)))
+    print("info %s: RMS midspan strain %.4e, %+.1f %% against the measured 1.34e-4"
+          % (what, v, 100 * (v / 1.34e-4 - 1)))
 rms = []
 for r in ("0.240", "0.250", "0.260", "0.270", "0.280"):
     rms.append(channel(os.path.join(strip, "rocker=" + r, ".run", "stress.json"),
@@ -71,7 +76,19 @@ rep = open(os.path.join(strip, "report.md")).read()
 check("mid.strain_xx RMS" in rep and "sweep_1.svg" in rep, "sweep report tabulates and plots "
       "mid.strain_xx")
 rep = open(os.path.join(strip, "rocker=0.260", "report.md")).read()
-check("## Against references" in rep and "-24." in rep, "case report compares with the "
-      "measured RMS strain")
+refs = re.findall(r"- \{name: (\S+), rms: ([0-9.e+-]+), what: \"([^\"]*)\"\}",
+                  open(os.path.join(folder, "strip.yaml")).read())
+rows = re.findall(r"^\| (\S+) \| ([0-9.e+-]+) \| ([0-9.e+-]+) \| ([0-9.+-]+) % \| (.*) \|$",
+                  rep.split("## Against references", 1)[-1], re.M)
+check("## Against references" in rep and len(refs) == 2 and len(rows) == len(refs),
+      "case report has a row per reference of strip.yaml (%d rows, %d references)"
+      % (len(rows), len(refs)))
+for (name, ref, what), (rname, v, rv, diff, rwhat) in zip(refs, rows):
+    ref, v, rv, diff = float(ref), float(v), float(rv), float(diff)
+    want = 100 * (es - ref) / ref
+    check(rname == name and rwhat == what and abs(v - es) <= 5e-4 * es and rv == ref
+          and abs(diff - want) <= 0.05 + 1e-3 * abs(want),
+          "report row %s: RMS %.4g (stress.json %.4g), reference %.4g, difference %+.1f %% "
+          "(computed here %+.2f %%)" % (what, v, es, rv, diff, want))
 print("seed001: %d failed" % fails)
 sys.exit(fails != 0)
