@@ -39,14 +39,23 @@ static const char help[] =
     "      --force        run every stage, even if up to date\n"
     "      --gmsh PROG    the gmsh program (default: gmsh on PATH)\n" CLI_COMMON_HELP;
 
+/* A stage's command line of any length: v[0..n-1] (copies), v[n] = NULL;
+ * an allocation that fails marks it, and stage() refuses to run it. */
+typedef struct argvec {
+    char **v;
+    size_t n, cap;
+    int oom;
+} argvec;
+
 typedef struct runner {
     const run_plan *p;
     char dir[PATH_MAX];          /* results folder of this case          */
     char label[256];             /* "[h=0.02] " in a sweep, or ""        */
     const char *self, *gmsh;
     int force, quiet;
-    run_stage st[10];
+    run_stage st[10];            /* at most 8 stages: see run_case       */
     size_t nst;
+    argvec arg;                  /* the stage being built               */
     long gauge_elem[RUN_MAXGAUGE];          /* stress gauges: elements     */
     double gauge_xyz[RUN_MAXGAUGE][3], gauge_xi[RUN_MAXGAUGE][3];
     long max_node;                          /* joint nodes follow it       */
@@ -120,19 +129,37 @@ static int spawn(char *const argv[], const char *out_path, const char *err_path)
     return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
 }
 
-typedef struct argvec {
-    char *v[256];
-    size_t n;
-    char store[16384];
-    size_t used;
-} argvec;
+static void argv_reset(argvec *a)
+{
+    for (size_t i = 0; i < a->n; i++) free(a->v[i]);
+    a->n = 0;
+    a->oom = 0;
+    if (a->v) a->v[0] = NULL;
+}
+
+static void argv_free(argvec *a)
+{
+    argv_reset(a);
+    free(a->v);
+    memset(a, 0, sizeof *a);
+}
 
 static void arg(argvec *a, const char *s)
 {
-    size_t len = strlen(s) + 1;
-    if (a->n + 1 >= sizeof a->v / sizeof a->v[0] || a->used + len > sizeof a->store) return;
-    a->v[a->n] = memcpy(a->store + a->used, s, len);
-    a->used += len;
+    if (a->n + 2 > a->cap) {
+        const size_t cap = a->cap ? 2 * a->cap : 32;
+        char **v = realloc(a->v, cap * sizeof *v);
+        if (!v) {
+            a->oom = 1;
+            return;
+        }
+        a->v = v;
+        a->cap = cap;
+    }
+    if (!(a->v[a->n] = strdup(s))) {
+        a->oom = 1;
+        return;
+    }
     a->v[++a->n] = NULL;
 }
 
@@ -153,6 +180,7 @@ static void args(argvec *a, const char *opt, const run_list *l)
 static fx_code stage(runner *r, const char *name, argvec *a, const char *const *inputs,
                      const char *const *outputs, int json)
 {
+    if (a->oom || !a->n) return FX_FAIL(r->ctx, FX_ENOMEM, "stage %s: its command line", name);
     char sdir[PATH_MAX + 8], key_path[PATH_MAX + 64], json_path[PATH_MAX + 64];
     char tmp_path[PATH_MAX + 64], log_path[PATH_MAX + 64], time_path[PATH_MAX + 64];
     snprintf(sdir, sizeof sdir, "%s/.run", r->dir);
@@ -161,17 +189,22 @@ static fx_code stage(runner *r, const char *name, argvec *a, const char *const *
     snprintf(tmp_path, sizeof tmp_path, "%s/%s.json.tmp", sdir, name);
     snprintf(time_path, sizeof time_path, "%s/%s.time", sdir, name);
     snprintf(log_path, sizeof log_path, "%s/logs/%s.log", r->dir, name);
+    if (r->nst == sizeof r->st / sizeof r->st[0])
+        return FX_FAIL(r->ctx, FX_EINVAL, "more than %zu stages", r->nst);
     run_stage *s = &r->st[r->nst++];
     memset(s, 0, sizeof *s);
     snprintf(s->name, sizeof s->name, "%s", name);
+    /* the report shows paths relative to the results folder */
+    const size_t dl = strlen(r->dir);
+    size_t clen = 1;
+    for (size_t i = 0; i < a->n; i++) clen += strlen(a->v[i]) + 1;
+    if (!(s->command = fx_malloc(r->ctx, clen + 8, 1))) return fx_ctx_code(r->ctx);
+    s->command[0] = 0;
     for (size_t i = 0; i < a->n; i++) {
-        size_t len = strlen(s->command);
         const char *w = a->v[i];
-        /* the report shows paths relative to the results folder */
-        size_t dl = strlen(r->dir);
         if (!strncmp(w, r->dir, dl) && w[dl] == '/') w += dl + 1;
-        snprintf(s->command + len, sizeof s->command - len, "%s%s", i ? " " : "",
-                 i == 0 && !strcmp(a->v[0], r->self) ? "flexcms" : w);
+        if (i) strcat(s->command, " ");
+        strcat(s->command, i == 0 && !strcmp(a->v[0], r->self) ? "flexcms" : w);
     }
     uint64_t h = run_fnv(RUN_FNV_INIT, FX_VERSION, strlen(FX_VERSION));
     for (size_t i = 1; i < a->n; i++) h = run_fnv(h, a->v[i], strlen(a->v[i]) + 1);
@@ -340,27 +373,27 @@ static fx_code run_case(runner *r)
     snprintf(simdir, sizeof simdir, "%s/simulate", r->dir);
     snprintf(mtx, sizeof mtx, "%s/matrices", r->dir);
     snprintf(mtxK, sizeof mtxK, "%s/K.mtx", mtx);
-    argvec a;
+    argvec *a = &r->arg;
     if (p->geometry[0]) {
         /* gmsh writes to a temporary name: a failed mesh leaves nothing */
         char tmp[PATH_MAX + 32], dim[8];
         snprintf(tmp, sizeof tmp, "%s/mesh.tmp.msh", r->dir);
         snprintf(dim, sizeof dim, "-%d", p->gmsh_dim);
-        a.n = a.used = 0;
-        arg(&a, r->gmsh);
-        arg(&a, dim);
+        argv_reset(a);
+        arg(a, r->gmsh);
+        arg(a, dim);
         for (size_t i = 0; i < p->gmsh_set.n; i++) {
             char *eq = strchr(p->gmsh_set.v[i], '=');
             char k[128];
             snprintf(k, sizeof k, "%.*s", (int)(eq - p->gmsh_set.v[i]), p->gmsh_set.v[i]);
-            arg(&a, "-setnumber");
-            arg2(&a, k, eq + 1);
+            arg(a, "-setnumber");
+            arg2(a, k, eq + 1);
         }
-        arg2(&a, "-format", "msh41");
-        arg(&a, p->geometry);
-        arg2(&a, "-o", tmp);
+        arg2(a, "-format", "msh41");
+        arg(a, p->geometry);
+        arg2(a, "-o", tmp);
         const char *in[] = {p->geometry, NULL}, *out[] = {mesh, NULL};
-        if ((rc = stage(r, "mesh", &a, in, out, 0))) return rc;
+        if ((rc = stage(r, "mesh", a, in, out, 0))) return rc;
         if (r->st[r->nst - 1].ran && rename(tmp, mesh))
             return FX_FAIL_IN(r->ctx, FX_EIO, tmp, 0, "gmsh wrote no mesh (see logs/mesh.log)");
         snprintf(r->model, sizeof r->model, "%s", mesh);
@@ -369,104 +402,104 @@ static fx_code run_case(runner *r)
     }
     const char *model_in[] = {r->model, NULL};
     if (p->assemble) {
-        a.n = a.used = 0;
-        arg(&a, r->self);
-        arg(&a, "assemble");
-        model_args(r, &a);
-        arg2(&a, "--vtu", vtu);
-        if (p->eig) arg2(&a, "--mtx", mtx);
-        args(&a, NULL, &p->assemble_args);
-        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
+        argv_reset(a);
+        arg(a, r->self);
+        arg(a, "assemble");
+        model_args(r, a);
+        arg2(a, "--vtu", vtu);
+        if (p->eig) arg2(a, "--mtx", mtx);
+        args(a, NULL, &p->assemble_args);
+        arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *out[] = {vtu, p->eig ? mtxK : NULL, NULL};
-        if ((rc = stage(r, "assemble", &a, model_in, out, 1))) return rc;
+        if ((rc = stage(r, "assemble", a, model_in, out, 1))) return rc;
     }
     if (p->eig) {
         char v[64], csv[PATH_MAX + 32], mtxM[PATH_MAX + 32];
         snprintf(csv, sizeof csv, "%s/modes.csv", r->dir);
         snprintf(mtxM, sizeof mtxM, "%s/M.mtx", mtx);
-        a.n = a.used = 0;
-        arg(&a, r->self);
-        arg(&a, "modes");
-        arg(&a, mtx);
+        argv_reset(a);
+        arg(a, r->self);
+        arg(a, "modes");
+        arg(a, mtx);
         if (p->eig_fmax > 0) {
             snprintf(v, sizeof v, "%.17g", p->eig_fmax);
-            arg2(&a, "--fmax", v);
+            arg2(a, "--fmax", v);
         } else {
             snprintf(v, sizeof v, "%ld", p->eig_n > 0 ? p->eig_n : 10);
-            arg2(&a, "-n", v);
+            arg2(a, "-n", v);
         }
-        arg2(&a, "--csv", csv);
-        args(&a, NULL, &p->eig_args);
-        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
+        arg2(a, "--csv", csv);
+        args(a, NULL, &p->eig_args);
+        arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *in[] = {mtxK, mtxM, NULL}, *out[] = {csv, NULL};
-        if ((rc = stage(r, "modes", &a, in, out, 1))) return rc;
+        if ((rc = stage(r, "modes", a, in, out, 1))) return rc;
     }
     if (p->reduce && (p->ngauge || p->joints.n) &&
         (rc = run_gauge_elements(p, r->model, r->gauge_elem, r->gauge_xyz, r->gauge_xi,
                                  &r->max_node, r->ctx)))
         return rc;
     if (p->reduce) {
-        a.n = a.used = 0;
-        arg(&a, r->self);
-        arg(&a, "reduce");
-        model_args(r, &a);
-        interface_args(r, &a);
-        if (p->recover[0]) arg2(&a, "--recover", p->recover);
+        argv_reset(a);
+        arg(a, r->self);
+        arg(a, "reduce");
+        model_args(r, a);
+        interface_args(r, a);
+        if (p->recover[0]) arg2(a, "--recover", p->recover);
         for (size_t g = 0; g < p->ngauge; g++) {
             char gs[128];
             snprintf(gs, sizeof gs, "%ld:%.10g,%.10g,%.10g", r->gauge_elem[g], r->gauge_xi[g][0],
                      r->gauge_xi[g][1], r->gauge_xi[g][2]);
-            arg2(&a, "--gauge", gs);
+            arg2(a, "--gauge", gs);
         }
-        args(&a, NULL, &p->reduce_args);
-        arg2(&a, "-o", body);
-        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
+        args(a, NULL, &p->reduce_args);
+        arg2(a, "-o", body);
+        arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *out[] = {body, NULL};
-        if ((rc = stage(r, "reduce", &a, model_in, out, 1))) return rc;
-        a.n = a.used = 0;
-        arg(&a, r->self);
-        arg(&a, "info");
-        arg(&a, body);
-        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
+        if ((rc = stage(r, "reduce", a, model_in, out, 1))) return rc;
+        argv_reset(a);
+        arg(a, r->self);
+        arg(a, "info");
+        arg(a, body);
+        arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *in[] = {body, NULL};
-        if ((rc = stage(r, "info", &a, in, NULL, 1))) return rc;
+        if ((rc = stage(r, "info", a, in, NULL, 1))) return rc;
     }
     if (p->compare) {
-        a.n = a.used = 0;
-        arg(&a, r->self);
-        arg(&a, "compare");
-        model_args(r, &a);
-        interface_args(r, &a);
-        args(&a, "--fix", &p->fix);
+        argv_reset(a);
+        arg(a, r->self);
+        arg(a, "compare");
+        model_args(r, a);
+        interface_args(r, a);
+        args(a, "--fix", &p->fix);
         if (p->compare_k > 0) {
             char k[32];
             snprintf(k, sizeof k, "%ld", p->compare_k);
-            arg2(&a, "--compare", k);
+            arg2(a, "--compare", k);
         }
         if (p->sweep_modes[0]) {
-            arg2(&a, "--sweep", p->sweep_modes);
-            arg2(&a, "--plot", plot);
+            arg2(a, "--sweep", p->sweep_modes);
+            arg2(a, "--plot", plot);
         }
-        args(&a, NULL, &p->compare_args);
-        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
+        args(a, NULL, &p->compare_args);
+        arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *out[] = {p->sweep_modes[0] ? plot : NULL, NULL};
-        if ((rc = stage(r, "compare", &a, model_in, out, 1))) return rc;
+        if ((rc = stage(r, "compare", a, model_in, out, 1))) return rc;
     }
     if (p->simulate) {
         if ((rc = study_file(r, NULL, "simulate", study, sizeof study))) return rc;
-        a.n = a.used = 0;
-        arg(&a, r->self);
-        arg(&a, "simulate");
-        arg(&a, study);
-        arg2(&a, "-o", simdir);
-        args(&a, NULL, &p->simulate_args);
-        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
+        argv_reset(a);
+        arg(a, r->self);
+        arg(a, "simulate");
+        arg(a, study);
+        arg2(a, "-o", simdir);
+        args(a, NULL, &p->simulate_args);
+        arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         /* the study's body files: the reduced body of this pipeline */
         const char *in[] = {study, p->reduce ? body : NULL, NULL};
         char hist[PATH_MAX + 32];
         snprintf(hist, sizeof hist, "%s/history.csv", simdir);
         const char *out[] = {hist, NULL};
-        if ((rc = stage(r, "simulate", &a, in, out, 1))) return rc;
+        if ((rc = stage(r, "simulate", a, in, out, 1))) return rc;
     }
     char qstudy[PATH_MAX + 32] = "", qdir[PATH_MAX + 16] = "";
     if (p->stress && p->qs_param[0]) {
@@ -476,26 +509,30 @@ static fx_code run_case(runner *r)
         snprintf(over.value, sizeof over.value, "%s", p->qs_value);
         if ((rc = study_file(r, &over, "simulate-qs", qstudy, sizeof qstudy))) return rc;
         snprintf(qdir, sizeof qdir, "%s/simulate-qs", r->dir);
-        a.n = a.used = 0;
-        arg(&a, r->self);
-        arg(&a, "simulate");
-        arg(&a, qstudy);
-        arg2(&a, "-o", qdir);
-        args(&a, NULL, &p->simulate_args);
-        arg(&a, "--json");   /* no -q: the stage's warnings go to its log */
+        argv_reset(a);
+        arg(a, r->self);
+        arg(a, "simulate");
+        arg(a, qstudy);
+        arg2(a, "-o", qdir);
+        args(a, NULL, &p->simulate_args);
+        arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *in[] = {qstudy, body, NULL};
         char hist[PATH_MAX + 32];
         snprintf(hist, sizeof hist, "%s/history.csv", qdir);
         const char *out[] = {hist, NULL};
-        if ((rc = stage(r, "simulate-qs", &a, in, out, 1))) return rc;
+        if ((rc = stage(r, "simulate-qs", a, in, out, 1))) return rc;
     }
     if (p->stress) {
         /* in this process: cheap, and always redone from the files above */
+        if (r->nst == sizeof r->st / sizeof r->st[0])
+            return FX_FAIL(r->ctx, FX_EINVAL, "more than %zu stages", r->nst);
         run_stage *s = &r->st[r->nst++];
         memset(s, 0, sizeof *s);
         snprintf(s->name, sizeof s->name, "stress");
-        snprintf(s->command, sizeof s->command, "(flexcms run) gauges of body.h5 from "
-                 "simulate/history.csv%s", p->quasi_static ? ", dynamic and quasi-static" : "");
+        s->command = fx_aprintf(r->ctx, "(flexcms run) gauges of body.h5 from "
+                                "simulate/history.csv%s",
+                                p->quasi_static ? ", dynamic and quasi-static" : "");
+        if (!s->command) return fx_ctx_code(r->ctx);
         /* the key: the gauges and every file the recovery reads */
         char kp[PATH_MAX + 32], jp[PATH_MAX + 32], hist[PATH_MAX + 32], sj[PATH_MAX + 32];
         snprintf(kp, sizeof kp, "%s/.run/stress.key", r->dir);
@@ -561,8 +598,11 @@ static fx_code run_case(runner *r)
 
 static void runner_free(runner *r)
 {
-    for (size_t i = 0; i < r->nst; i++)
+    argv_free(&r->arg);
+    for (size_t i = 0; i < r->nst; i++) {
         if (r->st[i].json) fy_document_destroy(r->st[i].json);
+        free(r->st[i].command);
+    }
     r->nst = 0;
 }
 

@@ -111,7 +111,7 @@ typedef struct run_stage {
     int ran;                     /* 1 ran, 0 skipped (up to date)         */
     double wall_s;
     struct fy_document *json;    /* its --json output, or NULL             */
-    char command[1024];          /* for the report                         */
+    char *command;               /* for the report (malloc'ed)             */
 } run_stage;
 
 /* Writes report.md, results.json and the CSV tables and SVG plots of one

@@ -63,4 +63,14 @@ for want in ["[x](javascript:alert(1)) <script>alert(2)</script> *em* | [ok](htt
 print("\n".join(bad) or "report escaped")
 sys.exit(1 if bad else 0)
 PY
+# A stage command line longer than the 1024 bytes the report kept: the
+# mesh 1250 bytes deep, shown whole in the Stages table.
+deep=$tmp
+for k in 1 2 3 4 5; do deep=$deep/$(printf "d$k%.0s" $(seq 125)); done
+mkdir -p "$deep"
+cp "$DATA/studies/seed001/coupler.inp" "$deep/"
+printf 'title: deep\nmodel:\n  mesh: %s/coupler.inp\nassemble: {}\n' "$deep" > "$tmp/deep.yaml"
+status 0 "$FX" run -q "$tmp/deep.yaml" -o "$tmp/deep"
+expect_in "$tmp/deep/report.md" "| assemble | ran | \`flexcms assemble $deep/coupler.inp" \
+    "the whole stage command in the report"
 finish report_escape
