@@ -20,10 +20,12 @@ enum { RED_FORMAT_VERSION = 1 };
 
 /* ---- validation -------------------------------------------------------- */
 /* The first entry of A (rows x cols, column-major) that is not finite, or -1. */
-static long long first_nonfinite(const double *A, size_t count)
+/* The first entry that is Inf, or NaN unless nan_ok (NaN marks what a
+ * body without geometry cannot know: coordinates, moments, rotations). */
+static long long first_nonfinite(const double *A, size_t count, int nan_ok)
 {
     for (size_t k = 0; k < count; k++)
-        if (!isfinite(A[k])) return (long long)k;
+        if (nan_ok ? isinf(A[k]) : !isfinite(A[k])) return (long long)k;
     return -1;
 }
 
@@ -47,19 +49,22 @@ fx_code red_body_check(const red_body *b, const char *path, fx_ctx *ctx)
             return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: recovery row %zu (node %ld) "
                               "has component %d, expected 1..6", k + 1, b->rnode[k],
                               b->rcomp[k]);
-    const struct { const char *name; const double *x; size_t rows, cols; } ds[] = {
-        {"K", b->K, N, N}, {"M", b->M, N, N}, {"interface/xyz", b->ixyz, 3, b->ninode},
-        {"modes/freq_hz", b->freq_hz, b->nm, 1}, {"inertia/mass", &b->mass, 1, 1},
-        {"inertia/first_moment", b->first_moment, 3, 1}, {"inertia/J", b->inertia, 3, 3},
-        {"inertia/Ct", b->Ct, 3, N}, {"inertia/Cr", b->Cr, 3, N},
-        {"inertia/S", b->S, 9 * N, N}, {"inertia/sx", b->sx, 9, N},
-        {"recovery/T", b->Trec, b->nrec, N}, {"recovery/gauge_xi", b->gxi, 3, b->ngauge},
-        {"recovery/strain", b->Erec, 6 * b->ngauge, N},
-        {"recovery/stress", b->Srec, 6 * b->ngauge, N},
+    const struct { const char *name; const double *x; size_t rows, cols; int nan_ok; } ds[] = {
+        {"K", b->K, N, N, 0}, {"M", b->M, N, N, 0},
+        {"interface/xyz", b->ixyz, 3, b->ninode, 1},
+        {"modes/freq_hz", b->freq_hz, b->nm, 1, 0}, {"inertia/mass", &b->mass, 1, 1, 0},
+        {"inertia/first_moment", b->first_moment, 3, 1, 1},
+        {"inertia/J", b->inertia, 3, 3, 1},
+        {"inertia/Ct", b->Ct, 3, N, 0}, {"inertia/Cr", b->Cr, 3, N, 1},
+        {"inertia/S", b->S, 9 * N, N, 0}, {"inertia/sx", b->sx, 9, N, 0},
+        {"recovery/T", b->Trec, b->nrec, N, 0},
+        {"recovery/gauge_xi", b->gxi, 3, b->ngauge, 0},
+        {"recovery/strain", b->Erec, 6 * b->ngauge, N, 0},
+        {"recovery/stress", b->Srec, 6 * b->ngauge, N, 0},
     };
     for (size_t d = 0; d < sizeof ds / sizeof ds[0]; d++) {
         const size_t count = ds[d].rows * ds[d].cols;
-        const long long k = count ? first_nonfinite(ds[d].x, count) : -1;
+        const long long k = count ? first_nonfinite(ds[d].x, count, ds[d].nan_ok) : -1;
         if (k >= 0)
             return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: %s(%lld, %lld) = %g is not "
                               "finite", ds[d].name, k % (long long)ds[d].rows + 1,

@@ -109,6 +109,9 @@ static void test_validated(const red_body *a, const char *path, const char *bad,
     EXPECT(system(cmd) == 0);
     poke(bad, "recovery/T", 5, INFINITY, 0);
     expect_refused(bad, FX_EPARSE, "recovery/T(", ctx);
+    EXPECT(system(cmd) == 0);     /* NaN coordinates mean unknown; Inf is wrong */
+    poke(bad, "interface/xyz", 0, INFINITY, 0);
+    expect_refused(bad, FX_EPARSE, "body: interface/xyz(1, 1) = inf is not finite", ctx);
     EXPECT(system(cmd) == 0);
     poke(bad, "K", 1, 1.0, 0);                       /* K(1, 2) only */
     expect_refused(bad, FX_EPARSE, "body: K is not symmetric: (1, 2) = 1 but (2, 1)", ctx);
