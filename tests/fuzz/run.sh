@@ -25,7 +25,11 @@ rbio=""
 grep -q FX_HAVE_RBIO "$out/build.ninja" && rbio="-lrbio"
 grep -q FX_HAVE_MUMPS "$out/build.ninja" && rbio="$rbio -ldmumps_seq"
 status=0
-for t in ${FUZZ_TARGETS:-inp msh unv mtx study pipeline body}; do
+# body is not in the default set: within seconds it finds faults inside
+# Debian's libhdf5 1.10 itself on corrupt files (a heap use-after-free in
+# H5Aexists, terabyte allocations, leaks), which flexcms cannot mend; run it
+# with FUZZ_TARGETS=body to look for faults of ours in red_file.c.
+for t in ${FUZZ_TARGETS:-inp msh unv mtx study pipeline}; do
     exe=$out/fuzz_$t
     extra=""
     [ "$t" = pipeline ] && extra="$src/tools/run_plan.c -I$src/tools"
@@ -42,7 +46,10 @@ for t in ${FUZZ_TARGETS:-inp msh unv mtx study pipeline body}; do
     limit="-max_total_time=$secs"
     [ -n "${FUZZ_RUNS:-}" ] && limit="-runs=$FUZZ_RUNS"
     t0=$(date +%s)
-    if ASAN_OPTIONS=detect_leaks=1 OPENBLAS_NUM_THREADS=1 \
+    # allocator_may_return_null: a corrupt HDF5 header makes the library ask
+    # for terabytes, which glibc's malloc refuses with NULL (and HDF5 then
+    # fails cleanly); ASan would abort instead.
+    if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 OPENBLAS_NUM_THREADS=1 \
         "$exe" $limit -malloc_limit_mb=1024 -rss_limit_mb=2048 \
         -timeout=10 -max_len=65536 -artifact_prefix="$out/crash_${t}_" \
         "$out/corpus/$t" "$src/tests/fuzz/corpus/$t" >"$log" 2>&1; then
