@@ -49,7 +49,10 @@ for t in ${FUZZ_TARGETS:-inp msh unv mtx study pipeline}; do
     # allocator_may_return_null: a corrupt HDF5 header makes the library ask
     # for terabytes, which glibc's malloc refuses with NULL (and HDF5 then
     # fails cleanly); ASan would abort instead.
+    # tests/lsan.supp: libmatheval's leak on an expression that fails to
+    # parse (the study and pipeline targets feed such expressions).
     if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 OPENBLAS_NUM_THREADS=1 \
+        LSAN_OPTIONS=suppressions=$src/tests/lsan.supp \
         "$exe" $limit -malloc_limit_mb=1024 -rss_limit_mb=2048 \
         -timeout=10 -max_len=65536 -artifact_prefix="$out/crash_${t}_" \
         "$out/corpus/$t" "$src/tests/fuzz/corpus/$t" >"$log" 2>&1; then
