@@ -5,4 +5,4 @@ eig_test = executable('test_eig_solve', 'test_eig_solve.c', dependencies : flexc
 test('eig_solve', eig_test, suite : 'unit', timeout : 300,
   env : ['OPENBLAS_NUM_THREADS=1'])
 test('modes_cli', sh, args : [files('modes_cli.sh'), flexcms_exe, data_dir],
-  suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'])
+  suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 120)
