@@ -2,6 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "fe_read_impl.h"
 #include "flexcms/io.h"
@@ -23,7 +24,13 @@ static fx_code read_dof_list(const char *path, dof_list_style style, size_t n, l
     size_t cnt = 0, capn = 0, capc = 0;
     fx_code rc = fx_reader_open(&r, path, ctx);
     if (rc) return rc;
-    if ((rc = fx_idmap_create(&seen, n && n < 1u << 20 ? n : 1u << 20, ctx))) goto done;
+    /* Sized by what the file can hold (a DOF line has at least 4 bytes),
+     * not by a header's claim: a 1 MiB-entry table zeroed per call made
+     * every small file cost 32 MB of page faults. */
+    struct stat sb;
+    size_t fits = stat(path, &sb) == 0 ? (size_t)sb.st_size / 4 + 1 : 1024;
+    if (n && n < fits) fits = n;
+    if ((rc = fx_idmap_create(&seen, fits < 1u << 20 ? fits : 1u << 20, ctx))) goto done;
     char *line;
     int got;
     while ((got = fx_reader_next(r, &line, ctx)) == 1) {
