@@ -237,13 +237,31 @@ static void test_status(fx_ctx *ctx)
     fx_ctx_clear(ctx);
     FX_PREFIX(ctx, FX_EINVAL, "nothing before");      /* records a failure of its own */
     EXPECT(fx_ctx_code(ctx) == FX_EINVAL && !strcmp(fx_ctx_status(ctx)->msg, "nothing before"));
-    /* a context longer than the message holds is cut, never overflowed */
-    char longer[2000];
-    memset(longer, 'x', sizeof longer - 1);
-    longer[sizeof longer - 1] = 0;
-    FX_PREFIX(ctx, FX_EINVAL, "%s", longer);
-    EXPECT_EQ_INT(strlen(fx_ctx_status(ctx)->msg), sizeof fx_ctx_status(ctx)->msg - 1);
+    /* a path, a message and a context of any length come whole (they were
+     * cut at 255 and 767 bytes) */
     fx_ctx_clear(ctx);
+    enum { LONG = 5000 };
+    char *path = malloc(LONG + 1), *name = malloc(LONG + 1);
+    memset(path, 'p', LONG);
+    memset(name, 'n', LONG);
+    path[LONG] = name[LONG] = 0;
+    path[LONG - 1] = name[LONG - 1] = 'Z';
+    FX_FAIL_IN(ctx, FX_EPARSE, path, 9, "no body '%s'", name);
+    EXPECT_EQ_INT(strlen(fx_ctx_status(ctx)->input), LONG);
+    EXPECT_EQ_INT(strlen(fx_ctx_status(ctx)->msg), LONG + 10);
+    FX_PREFIX(ctx, FX_EINVAL, "%s", name);
+    EXPECT_EQ_INT(strlen(fx_ctx_status(ctx)->msg), 2 * LONG + 12);
+    EXPECT(!strncmp(fx_ctx_status(ctx)->msg, name, LONG) &&
+           !strncmp(fx_ctx_status(ctx)->msg + LONG, ": no body 'n", 12) &&
+           !strcmp(fx_ctx_status(ctx)->msg + 2 * LONG + 10, "Z'"));
+    FILE *fp = tmpfile();
+    fx_status_print(fp, fx_ctx_status(ctx));
+    EXPECT_EQ_INT(ftell(fp), LONG + 4 + (long)strlen("invalid argument") + 2 + 2 * LONG + 12);
+    fclose(fp);
+    fx_ctx_clear(ctx);
+    EXPECT(fx_ctx_status(ctx)->msg[0] == 0 && fx_ctx_status(ctx)->input[0] == 0);
+    free(path);
+    free(name);
     /* Timings accumulate per phase. */
     fx_timing_add(ctx, "a", 1.0);
     fx_timing_add(ctx, "b", 2.0);

@@ -49,9 +49,9 @@ int cli_bad_option(const char *cmd)
 
 int cli_fail(const char *cmd, const fx_ctx *ctx)
 {
-    char buf[1200];
-    fprintf(stderr, "flexcms %s: %s\n", cmd,
-            fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+    fprintf(stderr, "flexcms %s: ", cmd);
+    fx_status_print(stderr, fx_ctx_status(ctx));   /* whole, of any length */
+    fputc('\n', stderr);
     return CLI_FAILED;
 }
 

@@ -35,12 +35,16 @@ typedef enum {
 #undef FX_X_
 } fx_code;
 
+/* The input and the message are whole, of any length: the context owns
+ * them (grown as needed, valid until the next failure or clear; never
+ * NULL, "" when there is none).  Only when memory runs out is a message
+ * cut, to the context's fixed reserve. */
 typedef struct fx_status {
     fx_code code;         /* first failure wins                               */
-    char input[256];      /* the user's input file, "" when none               */
+    const char *input;    /* the user's input file, "" when none               */
     long input_line;      /* 1-based line (or byte offset, see below), 0: none */
     int input_is_offset;  /* input_line is a byte offset into a binary file    */
-    char msg[768];        /* what was expected, what was found                 */
+    const char *msg;      /* what was expected, what was found                 */
     const char *src;      /* our __FILE__/__LINE__, for bug reports            */
     int src_line;
 } fx_status;
@@ -56,8 +60,10 @@ const char *fx_code_str(fx_code c);
 const fx_status *fx_ctx_status(const fx_ctx *ctx);
 fx_code fx_ctx_code(const fx_ctx *ctx);
 void fx_ctx_clear(fx_ctx *ctx);
-/* "file:line: malformed input: message" into buf; returns buf. */
+/* "file:line: malformed input: message" into buf (cut to size); returns
+ * buf.  fx_status_print writes it whole. */
 const char *fx_status_format(const fx_status *st, char *buf, size_t size);
+void fx_status_print(FILE *fp, const fx_status *st);
 
 fx_code fx_fail_at(fx_ctx *ctx, fx_code code, const char *src, int src_line,
                    const char *input, long input_line, int is_offset,

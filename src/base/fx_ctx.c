@@ -36,6 +36,7 @@ fx_ctx *fx_ctx_create(void)
     }
     ctx->cc.print = 0;
     ctx->cc.error_handler = cholmod_handler;
+    ctx->st.input = ctx->st.msg = "";
     ctx->verbosity = FX_LOG_WARN;
     ctx->progress_tty = isatty(STDERR_FILENO);
     return ctx;
@@ -47,6 +48,8 @@ void fx_ctx_destroy(fx_ctx **pctx)
     fx_ctx *ctx = *pctx;
     fx_progress_end(ctx);
     cholmod_l_finish(&ctx->cc);
+    free(ctx->input.s);
+    free(ctx->msg.s);
     free(ctx->timings);
     free(ctx);
     *pctx = NULL;
@@ -68,21 +71,64 @@ fx_code fx_ctx_code(const fx_ctx *ctx) { return ctx->st.code; }
 void fx_ctx_clear(fx_ctx *ctx)
 {
     memset(&ctx->st, 0, sizeof ctx->st);
+    ctx->st.input = ctx->st.msg = "";
+}
+
+/* The text of fmt into t, whole: a new buffer replaces t's (fmt's
+ * arguments may point into the old one); out of memory, the text is cut
+ * to t's reserve.  Returns the text. */
+static const char *text_vset(fx__text *t, const char *fmt, va_list ap)
+{
+    va_list aq;
+    va_copy(aq, ap);
+    const int n = vsnprintf(NULL, 0, fmt, aq);
+    va_end(aq);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (!s) {
+        char cut[sizeof t->reserve];
+        vsnprintf(cut, sizeof cut, fmt, ap);
+        memcpy(t->reserve, cut, sizeof cut);
+        return t->reserve;
+    }
+    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    free(t->s);
+    t->s = s;
+    t->cap = (size_t)n + 1;
+    return s;
+}
+
+FX_PRINTF(2, 3) static const char *text_set(fx__text *t, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    const char *s = text_vset(t, fmt, ap);
+    va_end(ap);
+    return s;
+}
+
+static void format_status(FILE *fp, char *buf, size_t size, const fx_status *st)
+{
+    const char *code = fx_code_str(st->code);
+    if (st->input[0] && st->input_line > 0) {
+        const char *f = st->input_is_offset ? "%s: byte %ld: %s: %s" : "%s:%ld: %s: %s";
+        if (fp) fprintf(fp, f, st->input, st->input_line, code, st->msg);
+        else snprintf(buf, size, f, st->input, st->input_line, code, st->msg);
+    } else if (st->input[0]) {
+        if (fp) fprintf(fp, "%s: %s: %s", st->input, code, st->msg);
+        else snprintf(buf, size, "%s: %s: %s", st->input, code, st->msg);
+    } else {
+        if (fp) fprintf(fp, "%s: %s", code, st->msg);
+        else snprintf(buf, size, "%s: %s", code, st->msg);
+    }
 }
 
 const char *fx_status_format(const fx_status *st, char *buf, size_t size)
 {
-    if (st->input[0] && st->input_line > 0)
-        snprintf(buf, size, st->input_is_offset ? "%s: byte %ld: %s: %s"
-                                                : "%s:%ld: %s: %s",
-                 st->input, st->input_line, fx_code_str(st->code), st->msg);
-    else if (st->input[0])
-        snprintf(buf, size, "%s: %s: %s", st->input, fx_code_str(st->code),
-                 st->msg);
-    else
-        snprintf(buf, size, "%s: %s", fx_code_str(st->code), st->msg);
+    format_status(NULL, buf, size, st);
     return buf;
 }
+
+void fx_status_print(FILE *fp, const fx_status *st) { format_status(fp, NULL, 0, st); }
 
 fx_code fx_fail_at(fx_ctx *ctx, fx_code code, const char *src, int src_line,
                    const char *input, long input_line, int is_offset,
@@ -93,16 +139,18 @@ fx_code fx_fail_at(fx_ctx *ctx, fx_code code, const char *src, int src_line,
     st->code = code;
     st->src = src;
     st->src_line = src_line;
-    snprintf(st->input, sizeof st->input, "%s", input ? input : "");
+    st->input = text_set(&ctx->input, "%s", input ? input : "");
     st->input_line = input_line;
     st->input_is_offset = is_offset;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(st->msg, sizeof st->msg, fmt, ap);
+    st->msg = text_vset(&ctx->msg, fmt, ap);
     va_end(ap);
-    char line[1200];
-    fx_debug(ctx, "error raised at %s:%d: %s", src, src_line,
-             fx_status_format(st, line, sizeof line));
+    if (ctx->verbosity >= FX_LOG_DEBUG) {
+        char line[1200];
+        fx_debug(ctx, "error raised at %s:%d: %s", src, src_line,
+                 fx_status_format(st, line, sizeof line));
+    }
     return code;
 }
 
@@ -110,25 +158,23 @@ fx_code fx_fail_prefix_at(fx_ctx *ctx, fx_code code, const char *src, int src_li
                           const char *input, long input_line, const char *fmt, ...)
 {
     if (!ctx) return code;
-    char pre[sizeof ctx->st.msg];
+    fx__text pre = {0};
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(pre, sizeof pre, fmt, ap);
+    const char *p = text_vset(&pre, fmt, ap);
     va_end(ap);
     fx_status *st = &ctx->st;
-    if (st->code == FX_OK)
-        return fx_fail_at(ctx, code, src, src_line, input, input_line, 0, "%s", pre);
-    if (pre[0]) {                 /* a message too long is cut at its end */
-        char both[2 * sizeof st->msg + 2];
-        snprintf(both, sizeof both, "%s: %s", pre, st->msg);
-        size_t n = strlen(both);
-        if (n >= sizeof st->msg) n = sizeof st->msg - 1;
-        memcpy(st->msg, both, n);
-        st->msg[n] = 0;
+    fx_code rc;
+    if (st->code == FX_OK) {
+        rc = fx_fail_at(ctx, code, src, src_line, input, input_line, 0, "%s", p);
+        free(pre.s);
+        return rc;
     }
+    if (p[0]) st->msg = text_set(&ctx->msg, "%s: %s", p, st->msg);
+    free(pre.s);
     st->code = code;
     if (input) {
-        snprintf(st->input, sizeof st->input, "%s", input);
+        st->input = text_set(&ctx->input, "%s", input);
         st->input_line = input_line;
         st->input_is_offset = 0;
     }

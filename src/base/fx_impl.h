@@ -11,8 +11,17 @@ struct fx__timing {
     double seconds;
 };
 
+/* The status's input and message: grown as needed; reserve holds a cut
+ * message when memory runs out. */
+typedef struct fx__text {
+    char *s;
+    size_t cap;
+    char reserve[256];
+} fx__text;
+
 struct fx_ctx {
     fx_status st;
+    fx__text input, msg;
     cholmod_common cc;
     fx_log_level verbosity;
     fx_log_sink sink;

@@ -159,12 +159,20 @@ void fx_yaml_mark(struct fy_node *n, int *line, int *col)
 fx_code fx_yaml_vfail(fx_ctx *ctx, const char *path, struct fy_node *n, const char *fmt,
                       va_list ap)
 {
-    char msg[sizeof ((fx_status *)0)->msg];
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    if (fx_ctx_code(ctx)) return fx_ctx_code(ctx);   /* the first failure wins */
+    va_list aq;
+    va_copy(aq, ap);
+    const int len = vsnprintf(NULL, 0, fmt, aq);
+    va_end(aq);
+    char *msg = len >= 0 ? fx_malloc(ctx, (size_t)len + 1, 1) : NULL;
+    if (!msg) return fx_ctx_code(ctx);
+    vsnprintf(msg, (size_t)len + 1, fmt, ap);
     int line, col;
     fx_yaml_mark(n, &line, &col);
-    if (col > 0) return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "column %d: %s", col, msg);
-    return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "%s", msg);
+    const fx_code rc = col > 0 ? FX_FAIL_IN(ctx, FX_EPARSE, path, line, "column %d: %s", col, msg)
+                               : FX_FAIL_IN(ctx, FX_EPARSE, path, line, "%s", msg);
+    free(msg);
+    return rc;
 }
 
 fx_code fx_yaml_fail(fx_ctx *ctx, const char *path, struct fy_node *n, const char *fmt, ...)

@@ -537,13 +537,9 @@ fx_code eig_solve(const cholmod_sparse *K, const cholmod_sparse *M, const eig_op
             fx_chol_destroy(&F, tmp);
             fx_sparse_free(&A, tmp);
             fx_ctx_destroy(&tmp);
-            if (*bad_eq >= 0) {
-                char msg[sizeof fx_ctx_status(ctx)->msg];
-                snprintf(msg, sizeof msg, "%s", fx_ctx_status(ctx)->msg);
-                fx_ctx_clear(ctx);
-                rc = FX_FAIL(ctx, FX_ESINGULAR, "%.600s; the factor of K - sigma M first "
-                             "fails at (0-based) equation %lld", msg, (long long)*bad_eq);
-            }
+            if (*bad_eq >= 0)
+                rc = FX_PREFIX(ctx, FX_ESINGULAR, "the factor of K - sigma M first fails at "
+                               "(0-based) equation %lld", (long long)*bad_eq);
         }
         if (rc != FX_ENOTSPD) return rc;
         fx_ctx_clear(ctx);                /* singular M: the sparse path copes */

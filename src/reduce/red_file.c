@@ -96,13 +96,9 @@ fx_code red_body_check(const red_body *b, const char *path, fx_ctx *ctx)
     memset(L + N * N, 0, N * sizeof *L);
     fx_code rc = fx_dense_posv(N, 1, L, N, L + N * N, N, ctx);
     free(L);
-    if (rc == FX_ENOTSPD) {
-        char why[sizeof fx_ctx_status(ctx)->msg];
-        snprintf(why, sizeof why, "%s", fx_ctx_status(ctx)->msg);
-        fx_ctx_clear(ctx);
-        return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: the mass matrix M is not positive "
-                          "definite (%s)", why);
-    }
+    if (rc == FX_ENOTSPD)
+        return FX_PREFIX_IN(ctx, FX_EPARSE, path, 0, "body: the mass matrix M is not positive "
+                            "definite");
     return rc;
 }
 
