@@ -57,9 +57,9 @@ red_body *red_cb_take_body(red_cb *cb)
 static fx_code partition(red_cb *cb, const fx_idx *beq, size_t nb, fx_ctx *ctx)
 {
     const size_t n = cb->n;
-    if (nb == 0 || nb >= n)
+    if (nb == 0 || nb > n)
         return FX_FAIL(ctx, FX_EINVAL, "the interface has %zu of the model's %zu DOFs; "
-                       "it needs at least one and must leave interior DOFs", nb, n);
+                       "it needs at least one and at most all of them", nb, n);
     cb->nb = nb;
     cb->ni = n - nb;
     cb->beq = fx_malloc(ctx, nb, sizeof *cb->beq);
@@ -842,13 +842,27 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
         (rc = fx_sparse_submatrix(K, cb->ieq, (fx_idx)ni, cb->beq, (fx_idx)nb, &Kib, ctx)) ||
         (rc = fx_sparse_submatrix(M, cb->ieq, (fx_idx)ni, cb->beq, (fx_idx)nb, &Mib, ctx)))
         goto fail;
-    fx_idx bad = -1;
-    if ((rc = fx_chol_create(&F, Kii, "K_ii", &bad, ctx))) {
-        if (rc == FX_ENOTSPD) rc = refuse_singular(cb, bad, ctx);
-        goto fail;
+    if (ni == 0) {
+        /* Every DOF is interface (one truss or beam element between two
+         * joints): T = I, the body is the model itself, exactly. */
+        if (o->nmodes)
+            fx_warn(ctx, "the interface takes all %zu DOFs: there is no interior, so no "
+                    "fixed-interface mode (-n %zu ignored); the body is exact", nb,
+                    o->nmodes);
+        if (!(cb->Psi = fx_calloc(ctx, 1, sizeof *cb->Psi))) {
+            rc = fx_ctx_code(ctx);
+            goto fail;
+        }
+        missed = 0;
+    } else {
+        fx_idx bad = -1;
+        if ((rc = fx_chol_create(&F, Kii, "K_ii", &bad, ctx))) {
+            if (rc == FX_ENOTSPD) rc = refuse_singular(cb, bad, ctx);
+            goto fail;
+        }
+        if ((rc = constraint_modes(cb, Kib, F, ctx))) goto fail;
     }
-    if ((rc = constraint_modes(cb, Kib, F, ctx))) goto fail;
-    if (o->nmodes || o->fmax_hz > 0) {
+    if (ni && (o->nmodes || o->fmax_hz > 0)) {
         double t0 = fx_wtime();
         if ((rc = red__interior_modes(Kii, Mii, F, o, &cb->nm, &lambda, &cb->Phi, &missed,
                                       ctx)))

@@ -1,6 +1,7 @@
 /* Guyan reduction (-n 0) against an independent dense static condensation,
  * the Rayleigh-Ritz bound, closed-form mass properties, recovery rows, the
- * refusal of an interface that leaves the body free, and DOF selections. */
+ * refusal of an interface that leaves the body free, DOF selections, and a
+ * body whose every DOF is interface. */
 #include <stdlib.h>
 
 #include "flexcms/reduce.h"
@@ -251,6 +252,61 @@ static void test_select(fx_ctx *ctx)
     fe_model_destroy(&geo);
 }
 
+/* One beam element between two joints: the interface takes every DOF, T is
+ * the identity and the body is the element itself (Ham's truss links), with
+ * the closed-form Euler-Bernoulli entries 12 EI / L^3, 4 EI / L, EA / L. */
+static void test_no_interior(fx_ctx *ctx)
+{
+    fe_model *geo = NULL;
+    const double L = 0.7, x0[2] = {0, 0};
+    fe_system *sys = beam_system(&geo, 1, L, x0, 1, 0, &steel, ctx);
+    EXPECT(sys != NULL);
+    if (!sys) return;
+    const char *spec[] = {"ENDS"};
+    fx_idx *beq = NULL, *rec = NULL;
+    size_t nb = 0, nrec = 0;
+    EXPECT_OK(ctx, red_select_dofs(sys, spec, 1, "interface", &beq, &nb, ctx));
+    EXPECT_EQ_INT(nb, 6);
+    EXPECT_OK(ctx, red_select_all_dofs(sys, spec, 1, "recovery", &rec, &nrec, ctx));
+    red_opts o = {.nmodes = 2, .rec = rec, .nrec = nrec};
+    red_cb *cb = NULL;
+    EXPECT_OK(ctx, red_cb_create(&cb, sys, beq, nb, &o, ctx));
+    if (cb) {
+        const red_body *b = red_cb_body(cb);
+        EXPECT_EQ_INT(b->n, 6);
+        EXPECT_EQ_INT(b->nm, 0);      /* -n 2 asked: no interior, so none (a warning) */
+        const double EI = steel.E * steel.I, EA = steel.E * steel.A;
+        EXPECT_NEAR(b->K[0 + 6 * 0], EA / L, 1e-14, 0);
+        EXPECT_NEAR(b->K[1 + 6 * 1], 12 * EI / (L * L * L), 1e-14, 0);
+        EXPECT_NEAR(b->K[2 + 6 * 2], 4 * EI / L, 1e-14, 0);
+        EXPECT_NEAR(b->K[2 + 6 * 5], 2 * EI / L, 1e-14, 0);
+        EXPECT_NEAR(b->M[1 + 6 * 1], steel.rho * steel.A * L * 156 / 420, 1e-14, 0);
+        double *Kd = NULL, *Md = NULL;
+        EXPECT_OK(ctx, fx_sparse_to_dense(fe_system_K(sys), &Kd, ctx));
+        EXPECT_OK(ctx, fx_sparse_to_dense(fe_system_M(sys), &Md, ctx));
+        if (Kd && Md) {
+            EXPECT_NEAR(rel_diff(b->K, 6, Kd, 6, 6), 0, 0, 0);
+            EXPECT_NEAR(rel_diff(b->M, 6, Md, 6, 6), 0, 0, 0);
+        }
+        double e = 0;
+        for (size_t j = 0; j < 6; j++)
+            for (size_t k = 0; k < nrec; k++)
+                e = fmax(e, fabs(b->Trec[k + j * nrec] - (k == j)));
+        EXPECT_NEAR(e, 0, 0, 0);
+        EXPECT_NEAR(b->mass, steel.rho * steel.A * L, 1e-14, 0);
+        EXPECT(b->check_mass_rel < 1e-14);
+        EXPECT(b->check_rigid_residual < 1e-12);
+        EXPECT_NEAR(b->check_sturm_missed, 0, 0, 0);
+        free(Kd);
+        free(Md);
+    }
+    red_cb_destroy(&cb, ctx);
+    free(beq);
+    free(rec);
+    fe_system_destroy(&sys, ctx);
+    fe_model_destroy(&geo);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
@@ -258,6 +314,7 @@ int main(void)
     test_chain(ctx);
     test_beam(ctx);
     test_select(ctx);
+    test_no_interior(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("red_guyan");
 }
