@@ -121,6 +121,33 @@ fx_code fe__model_set_planar(fe_model *m, fx_ctx *ctx)
     return FX_OK;
 }
 
+fx_code fe__model_drop_elements(fe_model *m, const unsigned char *drop, fx_ctx *ctx)
+{
+    fx_idmap *map;
+    if (fx_idmap_create(&map, m->nelem, ctx)) return fx_ctx_code(ctx);
+    size_t n = 0, nconn = 0;
+    for (size_t e = 0; e < m->nelem; e++) {
+        if (drop[e]) continue;
+        const size_t nn = (size_t)fe_elem_type_nnodes((fe_elem_type)m->elem_type[e]);
+        memmove(m->conn + nconn, m->conn + m->elem_first[e], nn * sizeof *m->conn);
+        m->elem_id[n] = m->elem_id[e];
+        m->elem_type[n] = m->elem_type[e];
+        m->elem_section[n] = m->elem_section[e];
+        m->elem_first[n] = nconn;
+        if (fx_idmap_put(map, m->elem_id[n], (long)n, ctx)) {
+            fx_idmap_destroy(&map);
+            return fx_ctx_code(ctx);
+        }
+        nconn += nn;
+        n++;
+    }
+    fx_idmap_destroy(&m->elem_map);
+    m->elem_map = map;
+    m->nelem = n;
+    m->nconn = nconn;
+    return FX_OK;
+}
+
 fx_code fe__read_finish(fe_model *m, const fe_read_opts *opts,
                         void (*describe)(const void *user, size_t e, char *buf,
                                          size_t size),

@@ -20,6 +20,11 @@ void fe__model_unique_nsets(fe_model *m);
  * it is planar; nodes must have z = 0. */
 FX_NODISCARD fx_code fe__model_set_planar(fe_model *m, fx_ctx *ctx);
 
+/* Removes the elements e with drop[e] != 0 (the element sets must not be
+ * built yet); the others keep their order. */
+FX_NODISCARD fx_code fe__model_drop_elements(fe_model *m, const unsigned char *drop,
+                                             fx_ctx *ctx);
+
 /* FX_EINVAL unless path names a regular file: a device or a pipe
  * (/dev/zero) would be read for ever. */
 FX_NODISCARD fx_code fe__check_regular(const char *path, fx_ctx *ctx);

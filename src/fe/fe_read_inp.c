@@ -707,11 +707,6 @@ static fx_code note_dimension(inp *p, const inp_etype *t)
         p->spatial_file = p->kwfile;
         p->spatial_line = p->kwline;
     }
-    if (p->planar_type && p->spatial_type)
-        return FAIL_KW(p, FX_EPARSE, "planar element type %s (%s:%ld) and spatial type %s "
-                       "(%s:%ld) in one model", p->planar_type, p->files[p->planar_file],
-                       p->planar_line, p->spatial_type, p->files[p->spatial_file],
-                       p->spatial_line);
     if (t->note && p->opts && p->opts->strict)
         return FAIL_KW(p, FX_EUNSUP, "*ELEMENT, TYPE=%s: read with another formulation here "
                        "(%s); refused by strict reading", t->name, t->note);
@@ -1857,6 +1852,78 @@ static fx_code restrict_planar(inp *p)
     return FX_OK;
 }
 
+/* Planar types beside spatial ones: the boundary faces gmsh writes with a
+ * volume (CPS6 with C3D10).  Without a section they are dropped, as the .msh
+ * reader drops lower-dimensional elements, and an element set made only of
+ * them becomes a node set (gmsh's physical surfaces, the bores); with one
+ * the model is refused. */
+static fx_code drop_faces(inp *p)
+{
+    fe_model *m = p->m;
+    const size_t ne = fe_model_nelements(m);
+    unsigned char *drop = fx_calloc(p->ctx, ne, 1);
+    if (!drop) return fx_ctx_code(p->ctx);
+    size_t ndrop = 0;
+    for (size_t e = 0; e < ne; e++)
+        if (etypes[p->etab[e]].planar == 1) drop[e] = 1, ndrop++;
+    fx_code rc = FX_OK;
+    for (size_t k = 0; k < p->nsecs && !rc; k++) {
+        const inp_elset *set = find_elset(p, p->secs[k].elset);
+        for (size_t i = 0; set && i < set->n && !rc; i++) {
+            const long e = fe_model_element_index(m, set->ids[i]);
+            if (e >= 0 && drop[e])
+                rc = FAIL_AT(p, p->secs[k].file, p->secs[k].line, FX_EPARSE, "planar "
+                             "element type %s (%s:%ld) has a section here, beside spatial "
+                             "type %s (%s:%ld): one model is planar or spatial",
+                             etypes[p->etab[e]].name, p->files[p->efile[e]], p->eline[e],
+                             p->spatial_type, p->files[p->spatial_file], p->spatial_line);
+        }
+    }
+    char names[256] = "";
+    size_t len = 0;
+    for (size_t i = 0; i < p->nsets && !rc; i++) {
+        const inp_elset *s = &p->sets[i];
+        size_t j = 0;
+        while (j < s->n && fe_model_element_index(m, s->ids[j]) >= 0 &&
+               drop[fe_model_element_index(m, s->ids[j])])
+            j++;
+        if (!s->n || j < s->n || fe_model_nset(m, s->name, NULL)) continue;
+        p->nids = 0;
+        for (j = 0; j < s->n && !rc; j++) {
+            fe_element_view v;
+            fe_model_element(m, (size_t)fe_model_element_index(m, s->ids[j]), &v);
+            for (int a = 0; a < v.nnodes && !rc; a++) rc = push_id(p, v.nodes[a]);
+        }
+        if (rc) break;
+        qsort(p->ids, p->nids, sizeof *p->ids, cmp_long);
+        size_t nu = 0;
+        for (j = 0; j < p->nids; j++)
+            if (!nu || p->ids[j] != p->ids[nu - 1]) p->ids[nu++] = p->ids[j];
+        rc = fe_model_add_nset(m, s->name, p->ids, nu, p->ctx);
+        if (len < sizeof names - 70)
+            len += (size_t)snprintf(names + len, sizeof names - len, "%s%.60s",
+                                    len ? ", " : "", s->name);
+    }
+    if (!rc) rc = fe__model_drop_elements(m, drop, p->ctx);
+    if (!rc) {
+        size_t n = 0;
+        for (size_t e = 0; e < ne; e++)
+            if (!drop[e]) {
+                p->etab[n] = p->etab[e];
+                p->efile[n] = p->efile[e];
+                p->eline[n++] = p->eline[e];
+            }
+        fx_warn(p->ctx, "%s: %zu lower-dimensional elements without a section ignored "
+                "(the first of type %s, %s:%ld; boundary faces of the %s volume)%s%s",
+                p->files[0], ndrop, p->planar_type, p->files[p->planar_file],
+                p->planar_line, p->spatial_type, len ? "; node sets from their element "
+                "sets: " : "", names);
+        p->planar_type = NULL;
+    }
+    free(drop);
+    return rc;
+}
+
 static fx_code finish(inp *p, const fe_read_opts *opts)
 {
     fe_model *m = p->m;
@@ -1872,6 +1939,7 @@ static fx_code finish(inp *p, const fe_read_opts *opts)
                 return FAIL_AT(p, p->efile[e], p->eline[e], FX_EPARSE, "element %ld: node "
                                "%ld is not defined", v.id, v.nodes[a]);
     }
+    if (p->planar_type && p->spatial_type && (rc = drop_faces(p))) return rc;
     int dim = 3;
     if (p->planar_type) dim = 2;
     if (!p->planar_type && !p->spatial_type && opts && opts->dim) dim = opts->dim;

@@ -467,8 +467,9 @@ static const bad_file bad[] = {
     {"include self", "*INCLUDE, INPUT=include_self.inp\n", FX_EPARSE, 1,
      "nested deeper than 16"},
     {"planar and spatial", NODES2 "*NODE\n3, 0, 1, 0\n4, 0, 0, 1\n"
-     "*ELEMENT, TYPE=CPS3\n1, 1, 2, 3\n*ELEMENT, TYPE=C3D4\n2, 1, 2, 3, 4\n", FX_EPARSE, 9,
-     "planar element type CPS3"},
+     "*ELEMENT, TYPE=CPS3, ELSET=P\n1, 1, 2, 3\n*ELEMENT, TYPE=C3D4\n2, 1, 2, 3, 4\n" MAT
+     "*SOLID SECTION, ELSET=P, MATERIAL=S\n", FX_EPARSE, 16,
+     "has a section here, beside spatial type C3D4"},
     {"planar z", "*NODE\n1, 0, 0, 0\n2, 1, 0, 0.5\n3, 0, 1, 0\n*ELEMENT, TYPE=CPS3, "
      "ELSET=E\n1, 1, 2, 3\n" MAT "*SOLID SECTION, ELSET=E, MATERIAL=S\n", FX_EPARSE, 0,
      "planar model: node 2 has z = 0.5"},
