@@ -2,6 +2,7 @@
  * all addressed by the user's ids. */
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "fe_impl.h"
 
@@ -299,11 +300,16 @@ const fe_material *fe_model_material(const fe_model *m, int i) { return &m->mat[
 size_t fe_model_nsections(const fe_model *m) { return m->nsec; }
 const fe_section *fe_model_section(const fe_model *m, int i) { return &m->sec[i]; }
 
+/* Names are case-insensitive (docs/formats.md); a set whose name matches
+ * exactly wins over one that differs in case only (gmsh keeps case). */
 static const fe__set *find_set(const fe__set *s, size_t n, const char *name)
 {
-    for (size_t i = 0; i < n; i++)
+    const fe__set *fold = NULL;
+    for (size_t i = 0; i < n; i++) {
         if (!strcmp(s[i].name, name)) return &s[i];
-    return NULL;
+        if (!fold && !strcasecmp(s[i].name, name)) fold = &s[i];
+    }
+    return fold;
 }
 
 const long *fe_model_nset(const fe_model *m, const char *name, size_t *n)
