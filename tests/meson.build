@@ -41,6 +41,8 @@ mm_copy = executable('mm_copy', 'mm_copy.c', dependencies : flexcms_dep)
 if debian_python.found()
   test('report_escape', sh, args : [files('e2e/report_escape.sh'), flexcms_exe,
     debian_python.full_path(), data_dir], suite : 'e2e')
+  test('cli_output', debian_python, args : [files('e2e/cli_output.py'), flexcms_exe,
+    data_dir, meson.current_build_dir() / 'cli_output'], suite : 'e2e', timeout : 120)
   test('scipy_matrix_market', debian_python,
     args : [files('py/scipy_mm.py'), mm_copy, meson.current_build_dir() / 'scipy_mm'],
     suite : 'interop', timeout : 120)

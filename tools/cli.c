@@ -241,11 +241,12 @@ void cli_json_timings(cli_json *j, const fx_ctx *ctx)
     cli_json_object_end(j);
 }
 
-void cli_print_timings(FILE *fp, const fx_ctx *ctx)
+void cli_print_timings(const cli_common *co, const fx_ctx *ctx)
 {
-    if (fx_timing_count(ctx) == 0) return;
-    fprintf(fp, "time per phase:\n");
+    if (co->verbose < 1) return;
+    fprintf(stderr, "time per phase:\n");
     for (size_t i = 0; i < fx_timing_count(ctx); i++)
-        fprintf(fp, "  %-22s %10.3f s\n", fx_timing_name(ctx, i),
+        fprintf(stderr, "  %-22s %10.3f s\n", fx_timing_name(ctx, i),
                 fx_timing_seconds(ctx, i));
+    fprintf(stderr, "peak memory %.1f MiB\n", (double)fx_peak_rss() / 1048576.0);
 }

@@ -34,8 +34,9 @@ typedef struct cli_common {
 #define CLI_COMMON_SHORT "qvh"
 #define CLI_COMMON_HELP                                                      \
     "      --json       print one JSON object on stdout instead of text\n"  \
-    "  -q, --quiet      no progress output and no warnings (errors only)\n"  \
-    "  -v, --verbose    more log output (repeat for debug)\n"                \
+    "  -q, --quiet      errors only: no summary, progress or warnings\n"      \
+    "  -v, --verbose    more log output, the time per phase and peak memory\n" \
+    "                   on stderr (repeat for debug)\n"                \
     "  -h, --help       show this help\n"
 
 /* Handles a common option; returns 1 if c was one (for 'h', prints help
@@ -94,7 +95,8 @@ void cli_json_nums(cli_json *j, const char *key, const double *v, size_t n);
 /* "timings_s": {phase: seconds, ...} from the context. */
 void cli_json_timings(cli_json *j, const fx_ctx *ctx);
 
-/* Human-readable table of the context's phase timings. */
-void cli_print_timings(FILE *fp, const fx_ctx *ctx);
+/* With -v: the context's phase timings and the peak memory on stderr
+ * (stdout keeps the result; --json has them as "timings_s"). */
+void cli_print_timings(const cli_common *co, const fx_ctx *ctx);
 
 #endif

@@ -178,7 +178,7 @@ int cmd_assemble(int argc, char **argv)
         if (vtu) cli_json_str(&j, "vtu", vtu);
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
-    } else {
+    } else if (!co.quiet) {
         printf("%s: %s model, %zu nodes, %zu elements (", path,
                fe_model_dim(m) == 2 ? "planar" : "3D", fe_model_nnodes(m),
                fe_model_nelements(m));
@@ -195,7 +195,7 @@ int cmd_assemble(int argc, char **argv)
         printf("  total mass %.6g (x) %.6g (y) %.6g (z)\n", mass[0], mass[1], mass[2]);
         if (mtx) printf("  wrote %s/K.mtx, %s/M.mtx, %s/dofs.txt\n", mtx, mtx, mtx);
         if (vtu) printf("  wrote %s\n", vtu);
-        cli_print_timings(stdout, ctx);
+        cli_print_timings(&co, ctx);
     }
     status = CLI_OK;
 done:

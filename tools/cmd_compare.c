@@ -273,6 +273,7 @@ int cmd_compare(int argc, char **argv)
     else if (!co.quiet) {
         print_text(path, r);
         if (plot) printf("  plot written to %s\n", plot);
+        cli_print_timings(&co, ctx);
     }
     status = CLI_OK;
 done:

@@ -132,7 +132,7 @@ int cmd_info(int argc, char **argv)
     int status = CLI_OK;
     if (red_body_read(path, &b, ctx)) status = cli_fail("info", ctx);
     else if (co.json) print_json(path, b);
-    else print_text(path, b);
+    else if (!co.quiet) print_text(path, b);
     red_body_destroy(&b);
     fx_ctx_destroy(&ctx);
     return status;

@@ -87,7 +87,7 @@ int cmd_inspect(int argc, char **argv)
         if (spd == 1) cli_json_num(&j, "factor_nnz", lnnz);
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
-    } else {
+    } else if (!co.quiet) {
         printf("%s: %zu x %zu, %lld stored entries, %s\n", path, A->nrow, A->ncol,
                (long long)Ap[A->ncol], sym ? "symmetric (one triangle)" : "general");
         printf("  norm1 %.6g, diagonal %.6g .. %.6g\n", norm1, dmin, dmax);
@@ -96,7 +96,7 @@ int cmd_inspect(int argc, char **argv)
         else if (spd == 0)
             printf("  NOT positive definite: the factorization fails at column "
                    "%lld (1-based)\n", (long long)bad_col + 1);
-        cli_print_timings(stdout, ctx);
+        cli_print_timings(&co, ctx);
     }
     status = CLI_OK;
 done:

@@ -151,7 +151,7 @@ int cmd_linearize(int argc, char **argv)
         cli_json_array_end(&j);
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
-    } else {
+    } else if (!co.quiet) {
         printf("%s: %s\n", path, dyn_study_title(st));
         printf("  linearised at t = %g s%s: %zu coordinates, %zu constraints (%zu independent), "
                "%zu DOFs\n", l->t, equil ? " after the static equilibrium" : "",
@@ -173,7 +173,7 @@ int cmd_linearize(int argc, char **argv)
         }
         if ((long)l->nmodes > nshow)
             printf("    ... %zu more (--modes N, --json)\n", l->nmodes - (size_t)nshow);
-        cli_print_timings(stdout, ctx);
+        cli_print_timings(&co, ctx);
     }
     status = CLI_OK;
 done:

@@ -282,7 +282,7 @@ int cmd_modes(int argc, char **argv)
         cli_json_num(&j, "peak_rss_bytes", (double)fx_peak_rss());
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
-    } else {
+    } else if (!co.quiet) {
         printf("%s: %zu DOFs, %zu modes (%s)\n", src, r->n, r->nev,
                r->dense ? "dense LAPACK" : "block shift-invert Lanczos");
         printf("  mode  frequency [Hz]      residual\n");
@@ -307,8 +307,7 @@ int cmd_modes(int argc, char **argv)
             printf("shift %.6g, block %zu, %zu solves, %zu restarts, factor %.3g "
                    "nonzeros, %.3g flops\n", r->sigma, r->block, r->nsolve, r->nrestart,
                    r->factor_nnz, r->factor_flops);
-        printf("peak memory %.1f MiB\n", (double)fx_peak_rss() / 1048576.0);
-        cli_print_timings(stdout, ctx);
+        cli_print_timings(&co, ctx);
     }
     status = CLI_OK;
 done:

@@ -196,8 +196,7 @@ int cmd_reduce(int argc, char **argv)
                "orthogonality %.2g\n", b->check_rigid_residual, b->check_mass_rel,
                b->check_com_rel, b->check_inertia_rel, b->check_ortho);
         red_cli_print_sturm(b);
-        cli_print_timings(stdout, ctx);
-        printf("  peak memory %.1f MiB\n", (double)fx_peak_rss() / 1048576.0);
+        cli_print_timings(&co, ctx);
     }
     status = CLI_OK;
 done:

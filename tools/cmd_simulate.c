@@ -116,7 +116,7 @@ int cmd_simulate(int argc, char **argv)
         cli_json_object_end(&j);
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
-    } else {
+    } else if (!co.quiet) {
         printf("%s: %s\n", path, dyn_study_title(st));
         printf("  %zu steps (%zu rejected), %zu Newton iterations, %.3f s wall "
                "(%.0f steps/s)\n", info.stats.steps, info.stats.rejected,
@@ -129,7 +129,7 @@ int cmd_simulate(int argc, char **argv)
         printf("  wrote %s, %s", info.csv, info.svg);
         if (info.pvd[0]) printf(", %s (%zu frames)", info.pvd, info.nframes);
         printf("\n");
-        cli_print_timings(stdout, ctx);
+        cli_print_timings(&co, ctx);
     }
     status = CLI_OK;
 done:
