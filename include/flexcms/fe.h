@@ -59,6 +59,14 @@ typedef struct fe_material {
     double E, nu, rho;
 } fe_material;
 
+/* Material axes of a section (*ORIENTATION). */
+typedef enum fe_csys_kind {
+    FE_CSYS_GLOBAL,          /* the global axes                              */
+    FE_CSYS_RECT,            /* x along a, y in the plane of a and b          */
+    FE_CSYS_CYL              /* a, b two points on the axis: at each point the
+                                axes are radial, tangential, axial (a to b)  */
+} fe_csys_kind;
+
 typedef struct fe_section {
     char name[64];
     fe_section_kind kind;
@@ -68,6 +76,12 @@ typedef struct fe_section {
     double ky, kz;           /* beam: shear correction factors (Timoshenko)   */
     double orient[3];        /* beam: a vector in the local x-y plane (3D)    */
     double thickness;        /* shell, plane                                  */
+    int nodal_thickness;     /* shell: the thickness is interpolated from the
+                                nodes' (fe_model_set_node_thickness; every
+                                node must have one), not `thickness`         */
+    fe_csys_kind csys;       /* solid: the material axes of an anisotropic
+                                material (CalculiX's *ORIENTATION)           */
+    double csys_a[3], csys_b[3];
 } fe_section;
 
 /* ---- building a model ----------------------------------------------- */
@@ -83,6 +97,15 @@ const char *fe_model_source(const fe_model *m);
 /* Ids are positive; a duplicate id is an error. */
 FX_NODISCARD fx_code fe_model_add_node(fe_model *m, long id, double x, double y,
                                        double z, fx_ctx *ctx);
+/* Anisotropic elasticity of material `material` (E and nu are then not
+ * used): C is the 6 x 6 stiffness in the material axes, Voigt order xx yy
+ * zz xy xz yz with engineering shear strains, its upper triangle packed by
+ * columns (C11 C12 C22 C13 C23 C33 C14 ... C66: CalculiX's *ELASTIC,
+ * TYPE=ANISO order).  Solid elements only. */
+FX_NODISCARD fx_code fe_model_set_material_stiffness(fe_model *m, int material,
+                                                     const double C[21], fx_ctx *ctx);
+/* That stiffness (21 values), or NULL for an isotropic material. */
+const double *fe_model_material_stiffness(const fe_model *m, int material);
 /* Returns the material / section index in *index (may be NULL). */
 FX_NODISCARD fx_code fe_model_add_material(fe_model *m, const fe_material *mat,
                                            int *index, fx_ctx *ctx);
@@ -106,8 +129,15 @@ FX_NODISCARD fx_code fe_model_add_spc(fe_model *m, long node, unsigned dof_mask,
  * when its inertia about that axis is non-zero. */
 FX_NODISCARD fx_code fe_model_add_point_mass(fe_model *m, long node, double mass,
                                              const double inertia[6], fx_ctx *ctx);
+/* Shell thickness t > 0 at an existing node (*NODAL THICKNESS), used by the
+ * shell elements of sections with nodal_thickness set (the others keep
+ * their section's thickness, as in Abaqus and CalculiX 2.20). */
+FX_NODISCARD fx_code fe_model_set_node_thickness(fe_model *m, long node, double t,
+                                                 fx_ctx *ctx);
 /* Spring of stiffness k between component c1 of node n1 and component c2 of
- * node n2; n2 = 0 grounds it. */
+ * node n2; n2 = 0 grounds it.  c1 = c2 = 0: an axial spring (CalculiX's
+ * SPRINGA) between two distinct nodes, k along the line from n1 to n2 on
+ * their translations (linear: the line of the undeformed model). */
 FX_NODISCARD fx_code fe_model_add_spring(fe_model *m, long n1, int c1, long n2, int c2,
                                          double k, fx_ctx *ctx);
 /* RBE2: the dependent nodes follow the independent node rigidly in the

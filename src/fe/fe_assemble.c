@@ -98,6 +98,49 @@ static fx_code elem_fail(fx_ctx *ctx, const char *file, int line, const fe_eleme
                       v->id, fe_elem_type_name(v->type), what);
 }
 
+/* An anisotropic material: solids only, a positive definite stiffness;
+ * material axes that define a frame. */
+static fx_code check_material_axes(fx_ctx *ctx, const fe_element_view *v,
+                                   const fe_section *sec, const fe_material *mat,
+                                   const double *Cp, fe_section_kind want)
+{
+    if (Cp) {
+        if (want != FE_SEC_SOLID)
+            return ELEM_FAIL(ctx, v, "material '%s' is anisotropic: only solid elements "
+                             "take anisotropic elasticity", mat->name);
+        double C[36];
+        fe__unpack_stiffness(Cp, C);
+        for (int k = 0; k < 36; k++)
+            if (!isfinite(C[k]))
+                return ELEM_FAIL(ctx, v, "material '%s': stiffness entry %d is %g",
+                                 mat->name, k + 1, C[k]);
+        if (!fe__small_posv(6, C, 0, NULL))
+            return ELEM_FAIL(ctx, v, "material '%s': the elastic stiffness is not positive "
+                             "definite", mat->name);
+    }
+    if (sec->csys == FE_CSYS_GLOBAL) return FX_OK;
+    if (want != FE_SEC_SOLID)
+        return ELEM_FAIL(ctx, v, "section '%s': material axes (an orientation) are "
+                         "supported on solid sections only", sec->name);
+    const double *a = sec->csys_a, *b = sec->csys_b;
+    double u[3], w[3];
+    for (int k = 0; k < 3; k++) {
+        u[k] = sec->csys == FE_CSYS_RECT ? a[k] : b[k] - a[k];
+        w[k] = b[k];
+    }
+    const double cr[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                          u[0] * w[1] - u[1] * w[0]};
+    const double nu2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    const double nw2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    const double nc2 = cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2];
+    if (!(nu2 > 0) || (sec->csys == FE_CSYS_RECT && !(nc2 > 1e-20 * nu2 * nw2)))
+        return ELEM_FAIL(ctx, v, "section '%s': the orientation's points %s", sec->name,
+                         sec->csys == FE_CSYS_RECT ? "a and b do not span a plane (a is "
+                                                     "zero or b is parallel to it)"
+                                                   : "a and b coincide (no axis)");
+    return FX_OK;
+}
+
 static fx_code check_properties(const asm_state *s, const fe_element_view *v, fx_ctx *ctx)
 {
     const fe_model *m = s->m;
@@ -118,20 +161,24 @@ static fx_code check_properties(const asm_state *s, const fe_element_view *v, fx
         return ELEM_FAIL(ctx, v, "section '%s' refers to material %d, which does not "
                          "exist", sec->name, sec->material);
     const fe_material *mat = fe_model_material(m, sec->material);
-    if (!positive(mat->E))
+    const double *Cp = fe_model_material_stiffness(m, sec->material);
+    fx_code rc = check_material_axes(ctx, v, sec, mat, Cp, want);
+    if (rc) return rc;
+    if (!Cp && !positive(mat->E))       /* an anisotropic one has no E, nu */
         return ELEM_FAIL(ctx, v, "material '%s': Young's modulus E = %g must be positive",
                          mat->name, mat->E);
-    if (!(mat->nu > -1 && mat->nu < 0.5))
+    if (!Cp && !(mat->nu > -1 && mat->nu < 0.5))
         return ELEM_FAIL(ctx, v, "material '%s': Poisson's ratio nu = %g must lie in "
                          "(-1, 0.5)", mat->name, mat->nu);
     if (!positive(mat->rho))
         return ELEM_FAIL(ctx, v, "material '%s': density rho = %g must be positive",
                          mat->name, mat->rho);
-    /* Eigenvalues scale as E / rho: past the double range, every frequency
-     * is infinite or NaN. */
-    if (!isfinite(mat->E / mat->rho) || !(mat->E / mat->rho > 1e-200))
-        return ELEM_FAIL(ctx, v, "material '%s': E / rho = %g / %g is out of "
-                         "floating-point range", mat->name, mat->E, mat->rho);
+    /* Eigenvalues scale as E / rho (anisotropic: C11 / rho): past the double
+     * range, every frequency is infinite or NaN. */
+    const double E = Cp ? Cp[0] : mat->E;
+    if (!isfinite(E / mat->rho) || !(E / mat->rho > 1e-200))
+        return ELEM_FAIL(ctx, v, "material '%s': %s / rho = %g / %g is out of "
+                         "floating-point range", mat->name, Cp ? "C11" : "E", E, mat->rho);
     switch (want) {
     case FE_SEC_TRUSS:
         if (!positive(sec->area))
@@ -158,6 +205,16 @@ static fx_code check_properties(const asm_state *s, const fe_element_view *v, fx
                              sec->kz);
         break;
     case FE_SEC_SHELL:
+        if (sec->nodal_thickness) {
+            for (int a = 0; a < v->nnodes; a++) {
+                const long i = fe_model_node_index(m, v->nodes[a]);
+                if (i >= 0 && !((size_t)i < m->nnode_t && m->node_t[i] > 0))
+                    return ELEM_FAIL(ctx, v, "section '%s' takes the thickness from the "
+                                     "nodes, node %ld has none", sec->name, v->nodes[a]);
+            }
+            break;
+        }
+        /* fall through */
     case FE_SEC_PLANE_STRESS:
         if (!positive(sec->thickness))
             return ELEM_FAIL(ctx, v, "section '%s': thickness %g must be positive",
@@ -248,7 +305,17 @@ static fx_code check_and_activate(asm_state *s, fx_ctx *ctx)
         if (p->n2 && i2 < 0) return fx_ctx_code(ctx);
         if (!positive(p->k))
             return FX_FAIL(ctx, FX_EINVAL, "spring at node %ld %s: stiffness %g must be "
-                           "positive", p->n1, fe_dof_name(p->c1), p->k);
+                           "positive", p->n1, p->c1 ? fe_dof_name(p->c1) : "(axial)", p->k);
+        if (p->c1 == 0) {            /* axial: the translations of both nodes */
+            const double *x1 = m->xyz + 3 * i1, *x2 = m->xyz + 3 * i2;
+            if (x1[0] == x2[0] && x1[1] == x2[1] && x1[2] == x2[2])
+                return FX_FAIL(ctx, FX_EINVAL, "axial spring between nodes %ld and %ld: "
+                               "the nodes coincide (no axis)", p->n1, p->n2);
+            const unsigned t = dim_mask(s->dim) & FE_DOFS_TRANS;
+            s->active[i1] |= t;
+            s->active[i2] |= t;
+            continue;
+        }
         if (!(dim_mask(s->dim) & FE_DOF_BIT(p->c1)) ||
             (p->n2 && !(dim_mask(s->dim) & FE_DOF_BIT(p->c2))))
             return FX_FAIL(ctx, FX_EINVAL, "spring at node %ld: a planar model has "
@@ -657,6 +724,36 @@ static void add_point_masses(asm_state *s)
     }
 }
 
+/* k n n' on the translations of nodes a and b (n the unit vector from a
+ * to b): K_aa = K_bb = k n n', K_ab = -k n n'. */
+static void add_axial_spring(asm_state *s, long a, long b, double k)
+{
+    const fe_model *m = s->m;
+    const fx_idx *Kp = s->K->p;
+    double *Kx = s->K->x;
+    const double *xa = m->xyz + 3 * a, *xb = m->xyz + 3 * b;
+    double n[3], L = 0;
+    for (int c = 0; c < 3; c++) {
+        n[c] = xb[c] - xa[c];
+        L += n[c] * n[c];
+    }
+    L = sqrt(L);
+    const int nc = s->dim == 2 ? 2 : 3;
+    for (int ci = 1; ci <= nc; ci++)
+        for (int cj = 1; cj <= nc; cj++) {
+            const double v = k * n[ci - 1] * n[cj - 1] / (L * L);
+            const fx_idx ia = eq_of(s, a, ci), ja = eq_of(s, a, cj);
+            const fx_idx ib = eq_of(s, b, ci), jb = eq_of(s, b, cj);
+            if (ia >= 0 && ja >= 0 && ia <= ja) Kx[self_slot(s, s->K, 0, a, ia, ja)] += v;
+            if (ib >= 0 && jb >= 0 && ib <= jb) Kx[self_slot(s, s->K, 0, b, ib, jb)] += v;
+            /* the coupling (a ci, b cj), in the column of the later equation */
+            if (ia < 0 || jb < 0) continue;
+            const long na = ia < jb ? a : b, nb = ia < jb ? b : a;
+            const fx_idx r = ia < jb ? ia : jb, c = ia < jb ? jb : ia;
+            Kx[Kp[c] + (fx_idx)graph_off(s, na, nb) + r - s->first[na]] -= v;
+        }
+}
+
 static void add_springs(asm_state *s)
 {
     const fe_model *m = s->m;
@@ -666,6 +763,10 @@ static void add_springs(asm_state *s)
         const fe__spring *p = &m->spring[k];
         const long a = fe_model_node_index(m, p->n1);
         const long b = p->n2 ? fe_model_node_index(m, p->n2) : -1;
+        if (p->c1 == 0) {
+            add_axial_spring(s, a, b, p->k);
+            continue;
+        }
         const fx_idx i = eq_of(s, a, p->c1), j = b >= 0 ? eq_of(s, b, p->c2) : -1;
         if (i >= 0) Kx[self_slot(s, s->K, 0, a, i, i)] += p->k;
         if (j >= 0) Kx[self_slot(s, s->K, 0, b, j, j)] += p->k;

@@ -161,6 +161,11 @@ void fe__elem_load(const fe_model *m, size_t e, const long *idx, fe__elem *el)
     el->nn = v.nnodes;
     el->sec = fe_model_section(m, v.section);
     el->mat = fe_model_material(m, el->sec->material);
-    for (int k = 0; k < v.nnodes; k++)
+    el->C = fe_model_material_stiffness(m, el->sec->material);
+    for (int k = 0; k < v.nnodes; k++) {
         memcpy(el->x + 3 * k, m->xyz + 3 * idx[k], 3 * sizeof(double));
+        const double tn = (size_t)idx[k] < m->nnode_t ? m->node_t[idx[k]] : 0;
+        el->t[k] = el->sec->nodal_thickness && el->sec->kind == FE_SEC_SHELL ? tn
+                                                                   : el->sec->thickness;
+    }
 }

@@ -20,7 +20,10 @@ typedef struct fe__elem {
     int nn;                              /* nodes                           */
     double x[3 * FE__MAXNODE];           /* node coordinates, node-major    */
     const fe_material *mat;
+    const double *C;                     /* anisotropic stiffness, or NULL  */
     const fe_section *sec;
+    double t[FE__MAXNODE];               /* thickness at the nodes (shells:
+                                            *NODAL THICKNESS or the section's) */
 } fe__elem;
 
 /* Scratch memory for one element, allocated once per assembly. */
@@ -67,7 +70,17 @@ int fe__rule_simplex(int nsd, int p, double (*xi)[3], double *w);
 /* det J, J^-1 (3 x 3, column-major) and dN/dx (3 per node). */
 double fe__jacobian(int nsd, int nn, const double *x, const double *dN, double *Jinv,
                     double *dNx);
-void fe__elasticity(const fe__elem *e, double *D);
+/* The elasticity matrix at the point x (global; read only when
+ * fe__elasticity_varies: an anisotropic material in cylindrical axes). */
+void fe__elasticity(const fe__elem *e, const double *x, double *D);
+int fe__elasticity_varies(const fe__elem *e);
+/* x = sum N_a x_a, the point of shape-function values N. */
+void fe__elem_point(const fe__elem *e, const double *N, double *x);
+/* The material axes of a section at the point x (columns e1 e2 e3 in
+ * global components; x is read for cylindrical axes only). */
+void fe__material_axes(const fe_section *sec, const double *x, double A[9]);
+/* The 6 x 6 matrix of a packed upper triangle (fe_material.C). */
+void fe__unpack_stiffness(const double *C, double *D);
 void fe__strain_rows(int nsd, int nn, const double *dNx, double *B);
 
 /* Shells S3 S4 S8, fe_elem_shell.c. */

@@ -275,10 +275,91 @@ static int rule(fe_elem_type t, int mass, double (*xi)[3], double *w)
     }
 }
 
-/* Elasticity matrix: plane stress / strain (3 x 3: xx yy xy) or 3D (6 x 6:
- * xx yy zz xy xz yz, engineering shear strains). */
-void fe__elasticity(const fe__elem *e, double *D)
+static const int voigt_pair[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+
+void fe__material_axes(const fe_section *sec, const double *x, double A[9])
 {
+    double *e1 = A, *e2 = A + 3, *e3 = A + 6;
+    memset(A, 0, 9 * sizeof *A);
+    if (sec->csys == FE_CSYS_GLOBAL) {
+        A[0] = A[4] = A[8] = 1;
+        return;
+    }
+    const double *a = sec->csys_a, *b = sec->csys_b;
+    double *u = sec->csys == FE_CSYS_RECT ? e1 : e3;   /* the first axis built */
+    double *v = sec->csys == FE_CSYS_RECT ? e2 : e1;   /* made orthogonal to it */
+    for (int k = 0; k < 3; k++) {
+        u[k] = sec->csys == FE_CSYS_RECT ? a[k] : b[k] - a[k];
+        v[k] = sec->csys == FE_CSYS_RECT ? b[k] : x[k] - a[k];
+    }
+    double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), d = 0;
+    for (int k = 0; k < 3; k++) u[k] /= n;
+    for (int k = 0; k < 3; k++) d += u[k] * v[k];
+    for (int k = 0; k < 3; k++) v[k] -= d * u[k];
+    n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(n > 1e-10)) {
+        /* a point on the cylinder's axis: any radial direction will do */
+        const int k = fabs(u[0]) < 0.6 ? 0 : 1;
+        for (int j = 0; j < 3; j++) v[j] = (j == k) - u[k] * u[j];
+        n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    }
+    for (int k = 0; k < 3; k++) v[k] /= n;
+    /* the third axis completes a right-handed frame */
+    double *w = sec->csys == FE_CSYS_RECT ? e3 : e2;
+    const double *p = sec->csys == FE_CSYS_RECT ? e1 : e3, *q = sec->csys == FE_CSYS_RECT ? e2 : e1;
+    w[0] = p[1] * q[2] - p[2] * q[1];
+    w[1] = p[2] * q[0] - p[0] * q[2];
+    w[2] = p[0] * q[1] - p[1] * q[0];
+}
+
+void fe__unpack_stiffness(const double *C, double *D)
+{
+    for (int j = 0, k = 0; j < 6; j++)
+        for (int i = 0; i <= j; i++, k++) D[i + 6 * j] = D[j + 6 * i] = C[k];
+}
+
+/* D = Q' Cl Q: the stiffness Cl in the material axes A (columns e1 e2 e3
+ * in global components) in the global axes; Q maps global engineering
+ * strains to local ones: eps_L,pq = e_p' eps e_q, with gamma = 2 eps on
+ * the shear rows and columns. */
+static void rotate_stiffness(const double A[9], const double Cl[36], double D[36])
+{
+    double Q[36], T[36];
+    for (int I = 0; I < 6; I++)
+        for (int J = 0; J < 6; J++) {
+            const int p = voigt_pair[I][0], q = voigt_pair[I][1];
+            const int i = voigt_pair[J][0], j = voigt_pair[J][1];
+            double v = A[i + 3 * p] * A[j + 3 * q];
+            if (i != j) v = (v + A[j + 3 * p] * A[i + 3 * q]) / 2;   /* eps_ij = gamma / 2 */
+            Q[I + 6 * J] = p != q ? 2 * v : v;                       /* gamma_L = 2 eps_L */
+        }
+    for (int J = 0; J < 6; J++)            /* T = Cl Q */
+        for (int I = 0; I < 6; I++) {
+            double v = 0;
+            for (int K = 0; K < 6; K++) v += Cl[I + 6 * K] * Q[K + 6 * J];
+            T[I + 6 * J] = v;
+        }
+    for (int J = 0; J < 6; J++)
+        for (int I = 0; I < 6; I++) {
+            double v = 0;
+            for (int K = 0; K < 6; K++) v += Q[K + 6 * I] * T[K + 6 * J];
+            D[I + 6 * J] = v;
+        }
+}
+
+/* Elasticity matrix: plane stress / strain (3 x 3: xx yy xy) or 3D (6 x 6:
+ * xx yy zz xy xz yz, engineering shear strains); an anisotropic material
+ * in its section's material axes at the point x (global coordinates; only
+ * read for cylindrical axes). */
+void fe__elasticity(const fe__elem *e, const double *x, double *D)
+{
+    if (e->C) {
+        double Cl[36], A[9];
+        fe__unpack_stiffness(e->C, Cl);
+        fe__material_axes(e->sec, x, A);
+        rotate_stiffness(A, Cl, D);
+        return;
+    }
     const double E = e->mat->E, nu = e->mat->nu;
     if (e->dim == 2) {
         memset(D, 0, 9 * sizeof *D);
@@ -302,6 +383,18 @@ void fe__elasticity(const fe__elem *e, double *D)
         D[i + 6 * i] = lam + 2 * mu;
         D[(i + 3) + 6 * (i + 3)] = mu;
     }
+}
+
+int fe__elasticity_varies(const fe__elem *e)
+{
+    return e->C && e->sec->csys == FE_CSYS_CYL;
+}
+
+void fe__elem_point(const fe__elem *e, const double *N, double *x)
+{
+    x[0] = x[1] = x[2] = 0;
+    for (int a = 0; a < e->nn; a++)
+        for (int k = 0; k < 3; k++) x[k] += N[a] * e->x[3 * a + k];
 }
 
 /* Strain-displacement rows for a displacement gradient dN/dx (node-major,
@@ -409,7 +502,8 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
      * Kii (9 x 9) */
     double *B = work, *DB = B + 6 * FE__MAXDOF, *Bi = DB + 6 * FE__MAXDOF, *DBi = Bi + 54;
     double *Kci = DBi + 54, *Kii = Kci + FE__MAXDOF * 9;
-    fe__elasticity(e, D);
+    const int varies = fe__elasticity_varies(e);
+    if (!varies) fe__elasticity(e, NULL, D);
     memset(ke, 0, sizeof *ke * (size_t)(nd * nd));
     if (ni) {
         memset(Kci, 0, sizeof *Kci * (size_t)(nd * ni));
@@ -427,6 +521,11 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
         fe__shape(e->type, xi[q], N, dN);
         const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
         if (!(det > 0)) return bad_jacobian(e, q, det, ctx);
+        if (varies) {
+            double xq[3];
+            fe__elem_point(e, N, xq);
+            fe__elasticity(e, xq, D);
+        }
         fe__strain_rows(nsd, nn, dNx, B);
         const double f = w[q] * det * t;
         /* DB = D B; ke += B' DB f */

@@ -39,7 +39,7 @@ typedef struct shell_geo {
     int nn, nd;
     const double *x;        /* 3 per node */
     double n[3 * MAXN];     /* nodal normals */
-    double h;               /* t / 2 */
+    double h[MAXN];         /* t / 2 at the nodes */
 } shell_geo;
 
 /* Covariant strains at a point: rows e11 e22 e12 e13 e23 over the element
@@ -95,7 +95,7 @@ static fx_code shell_geometry(const fe__elem *e, shell_geo *s, fx_ctx *ctx)
     s->nn = e->nn;
     s->nd = 6 * e->nn;
     s->x = e->x;
-    s->h = e->sec->thickness / 2;
+    for (int a = 0; a < e->nn; a++) s->h[a] = e->t[a] / 2;
     double N[MAXN], dN[3 * MAXN], t1[3], t2[3];
     for (int a = 0; a < e->nn; a++) {
         const double *p = e->type == FE_S3 ? nat_t3[a] : nat_q8[a];
@@ -108,6 +108,15 @@ static fx_code shell_geometry(const fe__elem *e, shell_geo *s, fx_ctx *ctx)
                            fe_elem_type_name(e->type), a + 1);
     }
     return FX_OK;
+}
+
+/* t / 2 at natural point xi, interpolated from the nodes. */
+static double half_thickness(const shell_geo *s, const double *xi)
+{
+    double N[MAXN], dN[3 * MAXN], h = 0;
+    fe__shape(s->type, (const double[3]){xi[0], xi[1], 0}, N, dN);
+    for (int a = 0; a < s->nn; a++) h += N[a] * s->h[a];
+    return h;
 }
 
 /* [n]x as the action theta -> theta x n = -n x theta: column c of the 3x3. */
@@ -131,14 +140,14 @@ static void shell_point(const shell_geo *s, const double *xi, double zeta, shell
         const double *xa = s->x + 3 * a, *na = s->n + 3 * a;
         double Tn[9];
         theta_cross_n(na, Tn);
+        const double h = s->h[a];
         for (int k = 0; k < 3; k++) {
-            p->g[0][k] += dN[3 * a] * (xa[k] + zeta * s->h * na[k]);
-            p->g[1][k] += dN[3 * a + 1] * (xa[k] + zeta * s->h * na[k]);
-            p->g[2][k] += N[a] * s->h * na[k];
+            p->g[0][k] += dN[3 * a] * (xa[k] + zeta * h * na[k]);
+            p->g[1][k] += dN[3 * a + 1] * (xa[k] + zeta * h * na[k]);
+            p->g[2][k] += N[a] * h * na[k];
         }
         const double f[3] = {dN[3 * a], dN[3 * a + 1], 0};
-        const double r[3] = {zeta * s->h * dN[3 * a], zeta * s->h * dN[3 * a + 1],
-                             s->h * N[a]};
+        const double r[3] = {zeta * h * dN[3 * a], zeta * h * dN[3 * a + 1], h * N[a]};
         for (int i = 0; i < 3; i++) {
             double *U = p->U[i];
             for (int k = 0; k < 3; k++) {
@@ -242,7 +251,7 @@ fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me, double *xo
     if (rc) return rc;
     const int nd = s.nd, nn = s.nn;
     const double E = e->mat->E, nu = e->mat->nu, G = E / (2 * (1 + nu));
-    const double c = E / (1 - nu * nu), ksg = 5.0 / 6.0 * G, t = e->sec->thickness;
+    const double c = E / (1 - nu * nu), ksg = 5.0 / 6.0 * G;
     /* S4: incompatible in-plane modes (1 - xi^2, 1 - eta^2 along e1, e2),
      * condensed, so the membrane bends in its plane without locking. */
     const int nim = e->type == FE_S4 ? 4 : 0;
@@ -323,7 +332,7 @@ fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me, double *xo
                     }
                 if (!nim) continue;
                 /* incompatible membrane strains: mode k (1 - xi_k^2) along e_a */
-                const double sdet = det0 / (p->det / s.h);  /* surface det ratio */
+                const double sdet = det0 / (p->det / half_thickness(&s, xi[q]));
                 double bi[4][3];
                 for (int k = 0; k < 2; k++) {
                     const double dx1 = -2 * xi[q][k] * J0inv[k] * sdet;
@@ -369,12 +378,13 @@ fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me, double *xo
     /* mass: 3 x 3 (S8: Gauss) or degree-2 rule */
     const int nm = e->type == FE_S3 ? fe__rule_simplex(2, 2, xi, w)
                  : fe__rule_box(2, e->type == FE_S8 ? 3 : 2, xi, w);
-    const double rho = e->mat->rho, mt = rho * t, mr = rho * t * t * t / 12;
+    const double rho = e->mat->rho;
     memset(me, 0, sizeof *me * (size_t)(nd * nd));
     for (int q = 0; q < nm; q++) {
         double N[MAXN], dN[3 * MAXN], t1[3], t2[3], nrm[3];
         tangents(&s, xi[q], t1, t2, N, dN);
         cross(t1, t2, nrm);
+        const double t = 2 * half_thickness(&s, xi[q]), mt = rho * t, mr = rho * t * t * t / 12;
         const double dA = sqrt(dot(nrm, nrm)) * w[q];
         for (int b = 0; b < nn; b++)
             for (int a = 0; a < nn; a++) {
@@ -404,7 +414,7 @@ int fe__shell_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_
         memset(P, 0, sizeof *P * 3 * (size_t)nd);
         for (int a = 0; a < nn; a++)
             for (int k = 0; k < 3; k++) P[k + 3 * (6 * a + k)] = N[a];
-        wq[q] = sqrt(dot(nrm, nrm)) * w[q] * e->mat->rho * e->sec->thickness;
+        wq[q] = sqrt(dot(nrm, nrm)) * w[q] * e->mat->rho * 2 * half_thickness(&s, xi[q]);
     }
     return nq;
 }
@@ -445,7 +455,7 @@ fx_code fe__shell_strain(const fe__elem *e, const double *xi, double *Br, double
     if (ntie) tie_shear(e->type, xi, tp, p, nd);
     lamina_strains(p, C, nd, B);
     if (nim) {
-        const double sdet = det0 / (p->det / s.h);
+        const double sdet = det0 / (p->det / half_thickness(&s, xi));
         double bi[4][3];
         for (int k = 0; k < 2; k++) {
             const double dx1 = -2 * xi[k] * J0inv[k] * sdet;

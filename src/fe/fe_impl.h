@@ -13,6 +13,7 @@ typedef struct fe__set {
 
 typedef struct fe__spc { long node; unsigned mask; } fe__spc;
 typedef struct fe__pmass { long node; double mass, inertia[6]; } fe__pmass;
+/* c1 = c2 = 0: axial, along the line n1 -> n2 on the translations. */
 typedef struct fe__spring { long n1, n2; int c1, c2; double k; } fe__spring;
 
 /* RBE2 and RBE3 share one layout: a single node tied to a list of nodes. */
@@ -59,6 +60,11 @@ struct fe_model {
     long *cpl_nodes;
     double *cpl_weights;
     size_t ncpl, capcpl, capcplw;
+    struct { int mat; double C[21]; } *aniso;   /* anisotropic materials */
+    size_t naniso, capaniso;
+    double *node_t;                /* shell thickness by node index (0: the
+                                      section's), nnode_t entries          */
+    size_t nnode_t;
 };
 
 #endif

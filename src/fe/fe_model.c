@@ -1,5 +1,6 @@
 /* The model: storage of nodes, elements, properties, sets and constraints,
  * all addressed by the user's ids. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -83,6 +84,8 @@ void fe_model_destroy(fe_model **pm)
     free(m->rbe3);
     free(m->cpl_nodes);
     free(m->cpl_weights);
+    free(m->node_t);
+    free(m->aniso);
     free(m);
     *pm = NULL;
 }
@@ -231,10 +234,56 @@ fx_code fe_model_add_point_mass(fe_model *m, long node, double mass, const doubl
     return FX_OK;
 }
 
+fx_code fe_model_set_material_stiffness(fe_model *m, int material, const double C[21],
+                                        fx_ctx *ctx)
+{
+    if (material < 0 || (size_t)material >= m->nmat)
+        return FX_FAIL(ctx, FX_EINVAL, "anisotropic stiffness of material %d: no such "
+                       "material", material);
+    size_t k = 0;
+    while (k < m->naniso && m->aniso[k].mat != material) k++;
+    if (k == m->naniso) {
+        if (GROW(ctx, m->aniso, m->capaniso, m->naniso + 1)) return fx_ctx_code(ctx);
+        m->aniso[m->naniso++].mat = material;
+    }
+    memcpy(m->aniso[k].C, C, sizeof m->aniso[k].C);
+    return FX_OK;
+}
+
+const double *fe_model_material_stiffness(const fe_model *m, int material)
+{
+    for (size_t k = 0; k < m->naniso; k++)
+        if (m->aniso[k].mat == material) return m->aniso[k].C;
+    return NULL;
+}
+
+fx_code fe_model_set_node_thickness(fe_model *m, long node, double t, fx_ctx *ctx)
+{
+    const long i = fe_model_node_index(m, node);
+    if (i < 0)
+        return FX_FAIL(ctx, FX_EINVAL, "nodal thickness at node %ld: no such node", node);
+    if (!(t > 0 && isfinite(t)))
+        return FX_FAIL(ctx, FX_EINVAL, "nodal thickness at node %ld: %g is not positive",
+                       node, t);
+    if ((size_t)i >= m->nnode_t) {
+        double *nt = fx_realloc(ctx, m->node_t, m->nnodes, sizeof *nt);
+        if (!nt) return fx_ctx_code(ctx);
+        for (size_t k = m->nnode_t; k < m->nnodes; k++) nt[k] = 0;
+        m->node_t = nt;
+        m->nnode_t = m->nnodes;
+    }
+    m->node_t[i] = t;
+    return FX_OK;
+}
+
 fx_code fe_model_add_spring(fe_model *m, long n1, int c1, long n2, int c2, double k,
                             fx_ctx *ctx)
 {
-    if (c1 < 1 || c1 > 6 || (n2 && (c2 < 1 || c2 > 6)))
+    const int axial = c1 == 0 && c2 == 0;
+    if (axial && (!n2 || n2 == n1))
+        return FX_FAIL(ctx, FX_EINVAL, "axial spring at node %ld: needs a second, "
+                       "distinct node", n1);
+    if (!axial && (c1 < 1 || c1 > 6 || (n2 && (c2 < 1 || c2 > 6))))
         return FX_FAIL(ctx, FX_EINVAL, "spring at node %ld: components must be 1..6", n1);
     if (GROW(ctx, m->spring, m->capspring, m->nspring + 1)) return fx_ctx_code(ctx);
     m->spring[m->nspring++] = (fe__spring){n1, n2, c1, c2, k};

@@ -14,6 +14,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 
+#include "fe_elem_impl.h"
 #include "fe_read_impl.h"
 #include "flexcms/io.h"
 
@@ -23,7 +24,7 @@ enum { INP_MAXDEPTH = 16, INP_MAXPARAM = 24, INP_NAMELEN = 80, INP_MAXREC = 21 }
  * *MASS, *ROTARY INERTIA, *SPRING and *DISTRIBUTING COUPLING refer to. */
 enum {
     FAM_TRUSS, FAM_BEAM, FAM_PSTRESS, FAM_PSTRAIN, FAM_SHELL, FAM_SOLID,
-    FAM_MASS, FAM_ROTI, FAM_SPRING1, FAM_SPRING2, FAM_DCOUP
+    FAM_MASS, FAM_ROTI, FAM_SPRING1, FAM_SPRING2, FAM_DCOUP, FAM_SPRINGA, FAM_DASHPOT
 };
 #define FAM_IS_POINT(f) ((f) >= FAM_MASS)
 
@@ -79,6 +80,8 @@ static const inp_etype etypes[] = {
     {"SPRING1", -1, FAM_SPRING1, 1, -1, NULL},
     {"SPRING2", -1, FAM_SPRING2, 2, -1, NULL},
     {"DCOUP3D", -1, FAM_DCOUP, 1, 0, NULL},
+    {"SPRINGA", -1, FAM_SPRINGA, 2, -1, NULL},
+    {"DASHPOTA", -1, FAM_DASHPOT, 2, -1, NULL},
 };
 #define NETYPES (sizeof etypes / sizeof etypes[0])
 
@@ -89,7 +92,6 @@ static const struct { const char *name, *why; } refused[] = {
     {"S6", "6-node shells are not in the element library (use S3, S4 or S8)"},
     {"C3D8R", "one-point integration with hourglass control is not implemented (C3D8 "
      "is the fully integrated brick, C3D8I the incompatible-mode one)"},
-    {"SPRINGA", "axial springs are not supported (use SPRING1 / SPRING2)"},
 };
 
 enum { SEC_SOLID, SEC_SHELL, SEC_BEAM, SEC_BEAMGEN };
@@ -97,7 +99,8 @@ enum { SH_RECT, SH_CIRC, SH_PIPE, SH_BOX, SH_GENERAL };
 
 typedef struct inp_sec {
     int kw, shape;
-    char elset[INP_NAMELEN], mat[64];
+    int nodal_t;               /* *SHELL SECTION, NODAL THICKNESS             */
+    char elset[INP_NAMELEN], mat[64], orient[INP_NAMELEN];
     double d[8];
     int nd;
     double n1[3];
@@ -108,6 +111,15 @@ typedef struct inp_sec {
 } inp_sec;
 
 typedef struct inp_mat { int has_elastic, has_density, file; long line; } inp_mat;
+
+/* *ORIENTATION: material axes by name, resolved when the sections are. */
+typedef struct inp_orient {
+    char name[INP_NAMELEN];
+    fe_csys_kind kind;
+    double a[3], b[3];
+    int file;
+    long line;
+} inp_orient;
 
 typedef struct inp_elset {
     char name[INP_NAMELEN];
@@ -173,6 +185,8 @@ typedef struct inp {
     size_t nsets, capsets;
     inp_sec *secs;
     size_t nsecs, capsecs;
+    inp_orient *orients;
+    size_t norients, caporients;
     inp_mat *mats;
     size_t capmats;
     int cur_mat;                 /* material whose options follow, or -1     */
@@ -188,9 +202,10 @@ typedef struct inp {
     size_t nbcs, capbcs;
     inp_reset *resets;
     size_t nresets, capresets;
-    int md_value_file, contact_file;
+    int md_value_file, contact_file, nodal_t_file;
     long md_value_line, contact_line;   /* non-zero model-data *BOUNDARY value;
                                            the first *CONTACT PAIR (0: none)  */
+    long nodal_t_line;           /* the first *NODAL THICKNESS (0: none)     */
 } inp;
 
 #define FAIL(p, code, ...) \
@@ -693,7 +708,7 @@ static fx_code element_type(inp *p, const char *name, const inp_etype **out)
     return FAIL_KW(p, FX_EUNSUP, "*ELEMENT, TYPE=%s: unknown or unsupported element type "
                    "(supported: T2D2 T3D2 B21 B23 B31 B33 CPS3 CPS4(R/I) CPS6 CPS8(R) "
                    "CPE3 CPE4(R/I) CPE6 CPE8(R) S3 S4(R) S8(R) C3D4 C3D10 C3D8 C3D8I "
-                   "C3D20(R) C3D6 C3D15 MASS ROTARYI SPRING1 SPRING2 DCOUP3D)", name);
+                   "C3D20(R) C3D6 C3D15 MASS ROTARYI SPRING1 SPRING2 SPRINGA DASHPOTA DCOUP3D)", name);
 }
 
 static fx_code note_dimension(inp *p, const inp_etype *t)
@@ -724,6 +739,11 @@ static fx_code kw_element(inp *p)
     if ((rc = get_param(p, "TYPE", 1, &tname)) || (rc = element_type(p, tname, &t)) ||
         (rc = get_name(p, "ELSET", 0, elset, sizeof elset)) || (rc = note_dimension(p, t)))
         return rc;
+    if (t->fam == FAM_DASHPOT &&
+        fe__ignored_add(&p->ignored, "DASHPOTA elements (dampers: no stiffness or mass, "
+                        "so no effect on K, M or the frequencies)", p->kwfile, p->kwline,
+                        p->ctx))
+        return fx_ctx_code(p->ctx);
     long rec[INP_MAXREC];
     size_t nset = 0;
     p->nids = 0;
@@ -873,23 +893,195 @@ static fx_code material_line(inp *p, const char *what, size_t n, double *v)
     return got < 0 ? (fx_code)got : FX_OK;
 }
 
+/* n numbers of a material option over as many data lines as they need
+ * (CalculiX writes 8 a line; an empty field is 0), then at most the
+ * temperature; a further data line is a temperature table. */
+static fx_code material_values(inp *p, const char *what, size_t n, double *v)
+{
+    if (p->cur_mat < 0) return FAIL_KW(p, FX_EPARSE, "*%s outside a *MATERIAL", p->kw);
+    size_t have = 0;
+    while (have < n) {
+        int got = data_line(p);
+        if (got < 0) return (fx_code)got;
+        if (got == 0)
+            return FAIL_KW(p, FX_EPARSE, "*%s: expected %zu values (%s), got %zu", p->kw, n,
+                           what, have);
+        size_t nt = p->ntok;
+        if (nt && !p->tok[nt - 1][0]) nt--;           /* a trailing comma */
+        for (size_t k = 0; k < nt; k++) {
+            if (have == n) {                          /* the temperature */
+                if (k + 1 < nt)
+                    return FAIL(p, FX_EPARSE, "*%s: expected %zu values (%s) and a "
+                                "temperature, got more", p->kw, n, what);
+                break;
+            }
+            fx_code rc = field_double_or(p, k, "elastic constant", 0.0, &v[have++]);
+            if (rc) return rc;
+        }
+    }
+    int got = data_line(p);
+    if (got == 1)
+        return FAIL(p, FX_EUNSUP, "*%s: temperature-dependent data (a second set of "
+                    "constants) is not supported", p->kw);
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+/* The engineering constants E1 E2 E3 nu12 nu13 nu23 G12 G13 G23 as a
+ * packed stiffness: the normal block is the inverse of the compliance. */
+static int engineering_stiffness(const double *v, double *C)
+{
+    const double E1 = v[0], E2 = v[1], E3 = v[2], n12 = v[3], n13 = v[4], n23 = v[5];
+    const double S[9] = {1 / E1,    -n12 / E1, -n13 / E1, -n12 / E1, 1 / E2,
+                         -n23 / E2, -n13 / E1, -n23 / E2, 1 / E3};
+    double A[9];
+    const double det = fe__adj3(S, A);
+    if (!(E1 > 0 && E2 > 0 && E3 > 0 && v[6] > 0 && v[7] > 0 && v[8] > 0 && det > 0))
+        return 0;
+    memset(C, 0, 21 * sizeof *C);
+    C[0] = A[0] / det, C[1] = A[3] / det, C[2] = A[4] / det;
+    C[3] = A[6] / det, C[4] = A[7] / det, C[5] = A[8] / det;
+    C[9] = v[6], C[14] = v[7], C[20] = v[8];
+    return 1;
+}
+
 static fx_code kw_elastic(inp *p)
 {
     const char *type;
     fx_code rc = get_param(p, "TYPE", 0, &type);
     if (rc) return rc;
-    if (type && strcasecmp(type, "ISOTROPIC") && strcasecmp(type, "ISO"))
-        return FAIL_KW(p, FX_EUNSUP, "*ELASTIC, TYPE=%s: only isotropic elasticity is "
-                       "supported", type);
-    double v[2];
-    if ((rc = material_line(p, "E, nu", 2, v))) return rc;
-    if (!(v[0] > 0) || !(v[1] > -1.0 && v[1] < 0.5))
-        return FAIL_KW(p, FX_EPARSE, "*ELASTIC: expected E > 0 and -1 < nu < 0.5, got "
-                       "E = %g, nu = %g", v[0], v[1]);
+    if (p->cur_mat < 0) return FAIL_KW(p, FX_EPARSE, "*ELASTIC outside a *MATERIAL");
     fe_material *mat = &p->m->mat[p->cur_mat];
-    mat->E = v[0];
-    mat->nu = v[1];
+    if (!type || !strcasecmp(type, "ISOTROPIC") || !strcasecmp(type, "ISO")) {
+        double v[2];
+        if ((rc = material_line(p, "E, nu", 2, v))) return rc;
+        if (!(v[0] > 0) || !(v[1] > -1.0 && v[1] < 0.5))
+            return FAIL_KW(p, FX_EPARSE, "*ELASTIC: expected E > 0 and -1 < nu < 0.5, got "
+                           "E = %g, nu = %g", v[0], v[1]);
+        mat->E = v[0];
+        mat->nu = v[1];
+        p->mats[p->cur_mat].has_elastic = 1;
+        return FX_OK;
+    }
+    /* Orthotropic (D1111 D1122 D2222 D1133 D2233 D3333 D1212 D1313 D2323),
+     * engineering constants, or the 21 constants of the packed triangle. */
+    const int ortho = !strcasecmp(type, "ORTHO") || !strcasecmp(type, "ORTHOTROPIC");
+    const int eng = !strcasecmp(type, "ENGINEERING CONSTANTS");
+    const int aniso = !strcasecmp(type, "ANISO") || !strcasecmp(type, "ANISOTROPIC");
+    if (!ortho && !eng && !aniso)
+        return FAIL_KW(p, FX_EUNSUP, "*ELASTIC, TYPE=%s: expected ISO, ORTHO, ENGINEERING "
+                       "CONSTANTS or ANISO", type);
+    double v[21], C[21] = {0};
+    if ((rc = material_values(p, aniso ? "D1111 ... D2323" : eng ? "E1 E2 E3 nu12 nu13 "
+                              "nu23 G12 G13 G23" : "D1111 D1122 D2222 D1133 D2233 D3333 "
+                              "D1212 D1313 D2323", aniso ? 21 : 9, v)))
+        return rc;
+    if (aniso) {
+        memcpy(C, v, sizeof C);
+    } else if (ortho) {
+        static const int slot[9] = {0, 1, 2, 3, 4, 5, 9, 14, 20};
+        for (int k = 0; k < 9; k++) C[slot[k]] = v[k];
+    } else if (!engineering_stiffness(v, C)) {
+        return FAIL_KW(p, FX_EPARSE, "*ELASTIC, TYPE=ENGINEERING CONSTANTS: expected E1, "
+                       "E2, E3, G12, G13, G23 > 0 and Poisson's ratios with a positive "
+                       "definite compliance");
+    }
+    double D[36];
+    fe__unpack_stiffness(C, D);
+    if (!fe__small_posv(6, D, 0, NULL))
+        return FAIL_KW(p, FX_EPARSE, "*ELASTIC, TYPE=%s: the stiffness is not positive "
+                       "definite", type);
+    if (fe_model_set_material_stiffness(p->m, p->cur_mat, C, p->ctx))
+        return fx_ctx_code(p->ctx);
+    mat->E = mat->nu = 0;
     p->mats[p->cur_mat].has_elastic = 1;
+    return FX_OK;
+}
+
+/* *ORIENTATION, NAME=, SYSTEM=RECTANGULAR | CYLINDRICAL: points a and b,
+ * then optionally a rotation 'axis, angle' (degrees) about a local axis
+ * (rectangular systems). */
+static fx_code kw_orientation(inp *p)
+{
+    inp_orient o = {.kind = FE_CSYS_RECT, .file = p->kwfile, .line = p->kwline};
+    const char *sys;
+    fx_code rc;
+    if ((rc = get_name(p, "NAME", 1, o.name, sizeof o.name)) ||
+        (rc = get_param(p, "SYSTEM", 0, &sys)))
+        return rc;
+    if (sys && (!strcasecmp(sys, "CYLINDRICAL") || !strcasecmp(sys, "C")))
+        o.kind = FE_CSYS_CYL;
+    else if (sys && strcasecmp(sys, "RECTANGULAR") && strcasecmp(sys, "R"))
+        return FAIL_KW(p, FX_EUNSUP, "*ORIENTATION, SYSTEM=%s: expected RECTANGULAR or "
+                       "CYLINDRICAL", sys);
+    if (find_param(p, "DEFINITION"))
+        return FAIL_KW(p, FX_EUNSUP, "*ORIENTATION: only DEFINITION=COORDINATES (points a "
+                       "and b on the data line) is supported");
+    for (size_t i = 0; i < p->norients; i++)
+        if (!strcmp(p->orients[i].name, o.name))
+            return FAIL_KW(p, FX_EPARSE, "*ORIENTATION: '%s' is defined twice (first at "
+                           "%s:%ld)", o.name, p->files[p->orients[i].file],
+                           p->orients[i].line);
+    int got = data_line(p);
+    if (got < 0) return (fx_code)got;
+    if (got == 0)
+        return FAIL_KW(p, FX_EPARSE, "*ORIENTATION: expected a data line 'a1, a2, a3, b1, "
+                       "b2, b3'");
+    double v[6];
+    for (size_t k = 0; k < 6; k++)
+        if ((rc = field_double(p, k, k < 3 ? "point a" : "point b", &v[k]))) return rc;
+    if ((rc = no_more_fields(p, 6, "'a1, a2, a3, b1, b2, b3'"))) return rc;
+    memcpy(o.a, v, sizeof o.a);
+    memcpy(o.b, v + 3, sizeof o.b);
+    /* the frame must exist: checked here for the line number */
+    fe_section chk = {.csys = o.kind};
+    memcpy(chk.csys_a, o.a, sizeof o.a);
+    memcpy(chk.csys_b, o.b, sizeof o.b);
+    double d[3], n2 = 0, c2 = 0;
+    for (int k = 0; k < 3; k++) d[k] = o.kind == FE_CSYS_RECT ? o.a[k] : o.b[k] - o.a[k];
+    const double cr[3] = {d[1] * o.b[2] - d[2] * o.b[1], d[2] * o.b[0] - d[0] * o.b[2],
+                          d[0] * o.b[1] - d[1] * o.b[0]};
+    for (int k = 0; k < 3; k++) n2 += d[k] * d[k], c2 += cr[k] * cr[k];
+    const double bb = o.b[0] * o.b[0] + o.b[1] * o.b[1] + o.b[2] * o.b[2];
+    if (!(n2 > 0) || (o.kind == FE_CSYS_RECT && !(c2 > 1e-20 * n2 * bb)))
+        return FAIL(p, FX_EPARSE, "*ORIENTATION: %s", o.kind == FE_CSYS_RECT
+                    ? "expected a != 0 and b not parallel to a (a gives the local x axis, "
+                      "b a point in the local x-y plane)"
+                    : "expected two distinct points a and b on the cylinder's axis");
+    if ((got = data_line(p)) == 1) {
+        long axis;
+        double ang;
+        if ((rc = field_long(p, 0, "local axis", &axis)) ||
+            (rc = field_double(p, 1, "angle", &ang)) ||
+            (rc = no_more_fields(p, 2, "'axis, angle'")))
+            return rc;
+        if (axis < 1 || axis > 3)
+            return FAIL(p, FX_EPARSE, "*ORIENTATION: the rotation axis %ld is not 1, 2 or 3",
+                        axis);
+        if (ang != 0.0 && o.kind == FE_CSYS_CYL)
+            return FAIL(p, FX_EUNSUP, "*ORIENTATION: an additional rotation of cylindrical "
+                        "axes is not supported");
+        if (ang != 0.0) {
+            /* turn the two other axes about the local axis (right-handed) */
+            double A[9];
+            fe__material_axes(&chk, NULL, A);
+            const int i = (int)axis % 3, j = ((int)axis + 1) % 3;
+            const double c = cos(ang * M_PI / 180), sn = sin(ang * M_PI / 180);
+            double ei[3], ej[3];
+            for (int k = 0; k < 3; k++) {
+                ei[k] = c * A[3 * i + k] + sn * A[3 * j + k];
+                ej[k] = -sn * A[3 * i + k] + c * A[3 * j + k];
+            }
+            memcpy(A + 3 * i, ei, sizeof ei);
+            memcpy(A + 3 * j, ej, sizeof ej);
+            memcpy(o.a, A, sizeof o.a);
+            memcpy(o.b, A + 3, sizeof o.b);
+        }
+        got = data_line(p);
+        if (got == 1) return FAIL(p, FX_EPARSE, "*ORIENTATION: at most two data lines");
+    }
+    if (got < 0) return (fx_code)got;
+    if (GROW(p, p->orients, p->caporients, p->norients + 1)) return fx_ctx_code(p->ctx);
+    p->orients[p->norients++] = o;
     return FX_OK;
 }
 
@@ -930,6 +1122,9 @@ static fx_code kw_section(inp *p, int kw)
     if ((rc = get_name(p, "ELSET", 1, s.elset, sizeof s.elset)) ||
         (rc = get_name(p, "MATERIAL", kw != SEC_BEAMGEN, s.mat, sizeof s.mat)))
         return rc;
+    if ((kw == SEC_SOLID || kw == SEC_SHELL) &&
+        (rc = get_name(p, "ORIENTATION", 0, s.orient, sizeof s.orient)))
+        return rc;
     const char *v;
     if (kw == SEC_SHELL) {
         if ((rc = get_param(p, "OFFSET", 0, &v))) return rc;
@@ -937,9 +1132,10 @@ static fx_code kw_section(inp *p, int kw)
         if (v && !(parse_real(v, &off) && off == 0.0))
             return FAIL_KW(p, FX_EUNSUP, "*SHELL SECTION, OFFSET=%s: only mid-surface "
                            "shells (OFFSET=0) are supported", v);
-        if (find_param(p, "COMPOSITE") || find_param(p, "NODAL THICKNESS"))
-            return FAIL_KW(p, FX_EUNSUP, "*SHELL SECTION: composite and nodal-thickness "
-                           "shells are not supported");
+        if (find_param(p, "COMPOSITE"))
+            return FAIL_KW(p, FX_EUNSUP, "*SHELL SECTION: composite shells are not "
+                           "supported");
+        s.nodal_t = find_param(p, "NODAL THICKNESS") != NULL;
     }
     if (kw == SEC_BEAM || kw == SEC_BEAMGEN) {
         static const char *const shapes[] = {"RECT", "CIRC", "PIPE", "BOX", "GENERAL"};
@@ -1107,6 +1303,29 @@ static fx_code kw_mass(inp *p, int rotary)
     return got < 0 ? (fx_code)got : FX_OK;
 }
 
+static int blank_fields(const inp *p)
+{
+    for (size_t k = 0; k < p->ntok; k++)
+        if (p->tok[k][0]) return 0;
+    return 1;
+}
+
+/* *DASHPOT of DASHPOTA elements: the damping constant has no place in K
+ * and M (the elements are named in the warning of ignored data). */
+static fx_code kw_dashpot(inp *p)
+{
+    const inp_elset *s;
+    fx_code rc = point_set(p, FAM_DASHPOT, "DASHPOTA", &s);
+    if (rc) return rc;
+    for (int i = 0; i < p->npar; i++) p->par[i].used = 1;
+    int got, n = 0;
+    while ((got = data_line(p)) == 1) n++;
+    if (got < 0) return (fx_code)got;
+    if (n == 0) return FAIL_KW(p, FX_EPARSE, "*DASHPOT: expected a data line with the "
+                               "damping constant");
+    return FX_OK;
+}
+
 static fx_code kw_spring(inp *p)
 {
     char name[INP_NAMELEN];
@@ -1119,9 +1338,9 @@ static fx_code kw_spring(inp *p)
         return FAIL_KW(p, FX_EPARSE, "*SPRING: element set '%s' is not defined", name);
     const long k0 = fx_idmap_get(p->ptmap, s->ids[0]);
     const int fam = k0 >= 0 ? p->pt[k0].fam : -1;
-    if (fam != FAM_SPRING1 && fam != FAM_SPRING2)
+    if (fam != FAM_SPRING1 && fam != FAM_SPRING2 && fam != FAM_SPRINGA)
         return FAIL_KW(p, FX_EPARSE, "*SPRING: element %ld of set '%s' is not of type "
-                       "SPRING1 or SPRING2", s->ids[0], name);
+                       "SPRING1, SPRING2 or SPRINGA", s->ids[0], name);
     for (size_t i = 1; i < s->n; i++) {
         long k = fx_idmap_get(p->ptmap, s->ids[i]);
         if (k < 0 || p->pt[k].fam != fam)
@@ -1131,9 +1350,16 @@ static fx_code kw_spring(inp *p)
     long c[2] = {0, 0};
     double k = 0;
     int got;
-    for (int line = 0; line < 2; line++) {
-        if ((got = data_line(p)) != 1) {
+    /* SPRINGA: no DOF line (CalculiX's is blank; a line of empty fields is
+     * skipped too), then the stiffness. */
+    for (int line = fam == FAM_SPRINGA; line < 2; line++) {
+        if ((got = data_line(p)) == 1 && fam == FAM_SPRINGA && blank_fields(p))
+            got = data_line(p);
+        if (got != 1) {
             if (got < 0) return (fx_code)got;
+            if (fam == FAM_SPRINGA)
+                return FAIL_KW(p, FX_EPARSE, "*SPRING: expected a data line with the "
+                               "stiffness of the SPRINGA elements");
             return FAIL_KW(p, FX_EPARSE, "*SPRING: expected two data lines: the DOF%s, "
                            "then the stiffness", fam == FAM_SPRING2 ? "s" : "");
         }
@@ -1155,7 +1381,9 @@ static fx_code kw_spring(inp *p)
         if (fe_model_add_spring(p->m, pt->n1, (int)c[0], pt->n2, (int)c[1], k, p->ctx))
             return fx_ctx_code(p->ctx);
     }
-    if ((got = data_line(p)) == 1) return FAIL(p, FX_EPARSE, "*SPRING: two data lines expected");
+    if ((got = data_line(p)) == 1)
+        return FAIL(p, FX_EPARSE, "*SPRING: %s data line%s expected", fam == FAM_SPRINGA ?
+                    "one" : "two", fam == FAM_SPRINGA ? "" : "s");
     return got < 0 ? (fx_code)got : FX_OK;
 }
 
@@ -1331,6 +1559,37 @@ static fx_code kw_include(inp *p)
     return push_file(p, path);
 }
 
+/* *NODAL THICKNESS: 'node or set, thickness[, second thickness]' (the
+ * second is a beam's: not used). */
+static fx_code kw_nodal_thickness(inp *p)
+{
+    int got, n = 0;
+    fx_code rc;
+    if (!p->nodal_t_line) {
+        p->nodal_t_file = p->kwfile;
+        p->nodal_t_line = p->kwline;
+    }
+    while ((got = data_line(p)) == 1) {
+        p->nids = 0;
+        double t, t2;
+        if ((rc = field_nodes(p, 0, "node")) || (rc = field_double(p, 1, "thickness", &t)) ||
+            (rc = field_double_or(p, 2, "second thickness", 0.0, &t2)) ||
+            (rc = no_more_fields(p, 3, "'node or set, thickness[, thickness 2]'")))
+            return rc;
+        if (!(t > 0))
+            return FAIL(p, FX_EPARSE, "*NODAL THICKNESS: thickness %g is not positive", t);
+        for (size_t i = 0; i < p->nids; i++)
+            if (fe_model_set_node_thickness(p->m, p->ids[i], t, p->ctx))
+                return fx_ctx_code(p->ctx);
+        n++;
+    }
+    if (got < 0) return (fx_code)got;
+    if (n == 0)
+        return FAIL_KW(p, FX_EPARSE, "*NODAL THICKNESS: expected data lines 'node or set, "
+                       "thickness'");
+    return FX_OK;
+}
+
 static fx_code skip_data(inp *p)
 {
     int got;
@@ -1375,22 +1634,21 @@ static const struct { const char *name, *why; int step_data; } refused_kw[] = {
     {"SUBMODEL", "submodels are not supported", 0},
     {"EQUATION", "linear equations between DOFs are not supported yet", 0},
     {"TRANSFORM", "local nodal axes are not supported yet", 0},
-    {"NODAL THICKNESS", "nodal shell thicknesses are not supported yet", 0},
     {"NORMAL", "given shell normals are not supported", 0},
     {"FLUID SECTION", "fluid elements are not supported", 0},
 };
 
 /* Keywords that cannot change K and M: output requests, amplitudes,
  * damping of the dynamics steps, surfaces (used only by refused or inactive
- * keywords), orientations (used only by materials that are refused). */
+ * keywords). */
 static const char *const harmless[] = {
     "NODE PRINT", "EL PRINT", "NODE FILE", "EL FILE", "CONTACT PRINT", "CONTACT FILE",
     "SECTION PRINT", "ENERGY PRINT", "FACE PRINT", "NODE OUTPUT", "ELEMENT OUTPUT", "OUTPUT",
     "CONTACT OUTPUT", "FILE FORMAT", "AMPLITUDE", "TIME POINTS", "MODAL DAMPING",
-    "SURFACE", "SURFACE INTERACTION", "SURFACE BEHAVIOR", "FRICTION", "ORIENTATION",
+    "SURFACE", "SURFACE INTERACTION", "SURFACE BEHAVIOR", "FRICTION",
     "DISTRIBUTION", "PHYSICAL CONSTANTS", "VALUES AT INFINITY", "RESTART", "PREPRINT",
     "SOLVER CONTROL", "CONTROLS", "BASE MOTION", "SELECT EIGENMODES", "DESIGN VARIABLES",
-    "OBJECTIVE", "CONSTRAINT", "DASHPOT", "INITIAL CONDITIONS",
+    "OBJECTIVE", "CONSTRAINT", "INITIAL CONDITIONS",
 };
 
 /* Material data that a linear analysis does not use: one warning. */
@@ -1590,6 +1848,8 @@ static fx_code keyword(inp *p)
     if (!strcmp(k, "MATERIAL")) return kw_material(p);
     if (!strcmp(k, "ELASTIC")) return kw_elastic(p);
     if (!strcmp(k, "DENSITY")) return kw_density(p);
+    if (!strcmp(k, "ORIENTATION")) return kw_orientation(p);
+    if (!strcmp(k, "NODAL THICKNESS")) return kw_nodal_thickness(p);
     if (!strcmp(k, "SOLID SECTION")) return kw_section(p, SEC_SOLID);
     if (!strcmp(k, "SHELL SECTION")) return kw_section(p, SEC_SHELL);
     if (!strcmp(k, "BEAM SECTION")) return kw_section(p, SEC_BEAM);
@@ -1598,6 +1858,7 @@ static fx_code keyword(inp *p)
     if (!strcmp(k, "MASS")) return kw_mass(p, 0);
     if (!strcmp(k, "ROTARY INERTIA")) return kw_mass(p, 1);
     if (!strcmp(k, "SPRING")) return kw_spring(p);
+    if (!strcmp(k, "DASHPOT")) return kw_dashpot(p);
     if (!strcmp(k, "RIGID BODY")) return kw_rigid_body(p);
     if (!strcmp(k, "KINEMATIC COUPLING")) return kw_kinematic(p);
     if (!strcmp(k, "DISTRIBUTING COUPLING")) return kw_distributing(p);
@@ -1716,6 +1977,36 @@ static int find_material(const inp *p, const char *name)
     return -1;
 }
 
+/* A shell section's thickness: the data line's or, with NODAL THICKNESS,
+ * the nodes' (*NODAL THICKNESS at every node of the set, as CalculiX 2.20
+ * requires; the data line is then not used). */
+static fx_code shell_thickness(inp *p, const inp_sec *s, const inp_elset *set,
+                               fe_section *sec)
+{
+    const fe_model *m = p->m;
+    sec->thickness = s->nd >= 1 ? s->d[0] : 0;
+    if (!s->nodal_t) {
+        if (!(sec->thickness > 0))
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "*SHELL SECTION: expected the "
+                           "thickness > 0 on the data line (or NODAL THICKNESS and a *NODAL "
+                           "THICKNESS at every node), got %g", sec->thickness);
+        return FX_OK;
+    }
+    sec->nodal_thickness = 1;
+    for (size_t i = 0; i < set->n; i++) {
+        fe_element_view v;
+        fe_model_element(m, (size_t)fe_model_element_index(m, set->ids[i]), &v);
+        for (int a = 0; a < v.nnodes; a++) {
+            const long ni = fe_model_node_index(m, v.nodes[a]);
+            if (!(ni >= 0 && (size_t)ni < m->nnode_t && m->node_t[ni] > 0))
+                return FAIL_AT(p, s->file, s->line, FX_EPARSE, "*SHELL SECTION, NODAL "
+                               "THICKNESS: node %ld of element %ld has no *NODAL THICKNESS",
+                               v.nodes[a], v.id);
+        }
+    }
+    return FX_OK;
+}
+
 static fx_code resolve_section(inp *p, size_t k, int planar)
 {
     const inp_sec *s = &p->secs[k];
@@ -1789,10 +2080,8 @@ static fx_code resolve_section(inp *p, size_t k, int planar)
                            "positive", kw, sec.thickness);
     } else if (fam == FAM_SHELL) {
         sec.kind = FE_SEC_SHELL;
-        if (s->nd < 1 || !(s->d[0] > 0))
-            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: expected the thickness > 0 "
-                           "on the data line", kw);
-        sec.thickness = s->d[0];
+        const fx_code rc = shell_thickness(p, s, set, &sec);
+        if (rc) return rc;
     } else if (fam == FAM_BEAM) {
         double pr[6];
         const char *bad = beam_props(s->shape, s->d, s->nd, mat->nu, pr);
@@ -1814,6 +2103,24 @@ static fx_code resolve_section(inp *p, size_t k, int planar)
         for (int c = 0; c < 3; c++) sec.orient[c] = s->n1[c] / len;
     } else {
         sec.kind = FE_SEC_SOLID;
+    }
+    if (fe_model_material_stiffness(p->m, imat) && fam != FAM_SOLID)
+        return FAIL_AT(p, s->file, s->line, FX_EUNSUP, "%s: material '%s' is anisotropic: "
+                       "only solid elements take anisotropic elasticity", kw, mat->name);
+    if (*s->orient) {
+        const inp_orient *o = NULL;
+        for (size_t i = 0; i < p->norients; i++)
+            if (!strcmp(p->orients[i].name, s->orient)) o = &p->orients[i];
+        if (!o)
+            return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: orientation '%s' is not "
+                           "defined (expected an *ORIENTATION, NAME=%s)", kw, s->orient,
+                           s->orient);
+        if (fam != FAM_SOLID)
+            return FAIL_AT(p, s->file, s->line, FX_EUNSUP, "%s, ORIENTATION=%s: material "
+                           "axes are supported on solid sections only", kw, s->orient);
+        sec.csys = o->kind;
+        memcpy(sec.csys_a, o->a, sizeof sec.csys_a);
+        memcpy(sec.csys_b, o->b, sizeof sec.csys_b);
     }
     int isec;
     if (fe_model_add_section(p->m, &sec, &isec, p->ctx)) return fx_ctx_code(p->ctx);
@@ -1947,8 +2254,19 @@ static fx_code finish(inp *p, const fe_read_opts *opts)
         return FX_FAIL_IN(p->ctx, FX_EINVAL, p->files[0], 0, "the deck's elements make it "
                           "a %s model, not %dD as requested", dim == 2 ? "planar" : "3D",
                           opts->dim);
-    for (size_t k = 0; k < p->nsecs; k++)
+    int nodal_t = 0;
+    for (size_t k = 0; k < p->nsecs; k++) {
         if ((rc = resolve_section(p, k, dim == 2))) return rc;
+        nodal_t |= p->secs[k].kw == SEC_SHELL && p->secs[k].nodal_t;
+    }
+    /* Abaqus and CalculiX 2.20 use nodal thicknesses only in sections that
+     * ask for them; older CalculiX versions used them in every shell. */
+    if (p->nodal_t_line && !nodal_t)
+        return FAIL_AT(p, p->nodal_t_file, p->nodal_t_line, FX_EUNSUP, "*NODAL THICKNESS: "
+                       "no *SHELL SECTION has the NODAL THICKNESS parameter, so the deck "
+                       "means two models (CalculiX 2.20 and Abaqus ignore these "
+                       "thicknesses, older CalculiX versions used them): add the "
+                       "parameter or remove the keyword");
     if ((rc = apply_step(p, opts))) return rc;
     for (size_t i = 0; i < p->nsets; i++) {   /* structural elements only */
         const inp_elset *s = &p->sets[i];
@@ -2046,6 +2364,7 @@ done:
     for (size_t i = 0; i < p.nsets; i++) free(p.sets[i].ids);
     free(p.sets);
     free(p.secs);
+    free(p.orients);
     free(p.mats);
     fe__ignored_free(&p.ignored);
     fe__ignored_free(&p.notes);

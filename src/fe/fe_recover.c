@@ -8,10 +8,18 @@
 #include "fe_impl.h"
 #include "fe_system_impl.h"
 
-/* Stress from strain (6 x 6): isotropic 3D, or E and G on the axial and
- * torsion components of a line element. */
-static void stress_matrix(const fe__elem *e, double D[36])
+/* Stress from strain (6 x 6) at natural point xi: isotropic 3D, the
+ * anisotropic stiffness of a solid in the global axes, or E and G on the
+ * axial and torsion components of a line element. */
+static void stress_matrix(const fe__elem *e, const double *xi, double D[36])
 {
+    if (e->C) {
+        double N[FE__MAXNODE], dN[3 * FE__MAXNODE], x[3];
+        fe__shape(e->type, xi, N, dN);
+        fe__elem_point(e, N, x);
+        fe__elasticity(e, x, D);
+        return;
+    }
     memset(D, 0, 36 * sizeof *D);
     const double E = e->mat->E, nu = e->mat->nu, G = E / (2 * (1 + nu));
     if (e->type == FE_TRUSS2 || e->type == FE_BEAM2 || e->type == FE_BEAM2_TIM) {
@@ -61,7 +69,7 @@ fx_code fe_strain_operator(const fe_system *s, long elem_id, const double xi[3],
     }
     if (rc) goto done;
     double D[36], Sr[6 * FE__MAXDOF];
-    stress_matrix(&el, D);
+    stress_matrix(&el, xi, D);
     for (int c = 0; c < nd; c++)
         for (int r = 0; r < 6; r++) {
             double x = 0;

@@ -45,6 +45,15 @@ if ccx.found() and gmsh.found() and debian_python.found()
     suite : 'formats', timeout : 300)
 endif
 
+# Single elements, materials and keywords: flexcms's K, M and frequencies
+# against ccx's on the same deck (and *NODAL THICKNESS by mesh convergence).
+if ccx.found() and debian_python.found()
+  test('ccx_elements', debian_python,
+    args : [files('py/ccx_elements.py'), ccx.full_path(), flexcms_exe,
+            meson.current_build_dir() / 'ccx_elements'],
+    suite : 'formats', timeout : 120)
+endif
+
 # CalculiX's own test decks (Debian calculix-ccx-test) whose first step is a
 # *FREQUENCY: each matches ccx's frequencies or is refused, none differs;
 # 26 of the 47 match today (the issue's goal is 30).

@@ -403,7 +403,7 @@ static const bad_file bad[] = {
     {"temperature table", "*MATERIAL, NAME=A\n*ELASTIC\n2e11, 0.3, 20\n2e11, 0.3, 100\n",
      FX_EUNSUP, 4, "temperature-dependent"},
     {"orthotropic", "*MATERIAL, NAME=A\n*ELASTIC, TYPE=ENGINEERING CONSTANTS\n1\n",
-     FX_EUNSUP, 2, "only isotropic"},
+     FX_EPARSE, 2, "expected 9 values (E1 E2 E3 nu12 nu13 nu23 G12 G13 G23), got 1"},
     {"duplicate material", MAT MAT, FX_EPARSE, 6, "'S' is defined twice (first at"},
     {"boundary node", NODES2 "*BOUNDARY\n77, 1, 3\n", FX_EPARSE, 5,
      "node 77 is not defined"},
@@ -495,6 +495,43 @@ static const bad_file bad[] = {
      "REF NODE=9: node 9 is not defined"},
     {"dcoup weight", NODES2 "*ELEMENT, TYPE=DCOUP3D, ELSET=D\n9, 1\n"
      "*DISTRIBUTING COUPLING, ELSET=D\n2, -1\n", FX_EPARSE, 7, "weight -1 is not positive"},
+    {"C3D8R", NODES2 "*ELEMENT, TYPE=C3D8R\n1, 1, 2\n", FX_EUNSUP, 4,
+     "hourglass control is not implemented"},
+    {"ortho not definite", NODES2 "*MATERIAL, NAME=A\n*ELASTIC, TYPE=ORTHO\n"
+     "1, 2, 1, 0, 0, 1, 1, 1, 1\n", FX_EPARSE, 5, "the stiffness is not positive definite"},
+    {"engineering E1", NODES2 "*MATERIAL, NAME=A\n*ELASTIC, TYPE=ENGINEERING CONSTANTS\n"
+     "0, 1, 1, 0.3, 0.3, 0.3, 1,\n1, 1\n", FX_EPARSE, 5, "expected E1, E2, E3, G12"},
+    {"aniso short", NODES2 "*MATERIAL, NAME=A\n*ELASTIC, TYPE=ANISO\n1, 2, 3\n",
+     FX_EPARSE, 5, "expected 21 values (D1111 ... D2323), got 3"},
+    {"ortho table", NODES2 "*MATERIAL, NAME=A\n*ELASTIC, TYPE=ORTHO\n1,0,1,0,0,1,1,1,\n"
+     "1, 20\n2,0,2,0,0,2,2,2,\n2, 30\n", FX_EUNSUP, 8, "temperature-dependent data"},
+    {"elastic type", NODES2 "*MATERIAL, NAME=A\n*ELASTIC, TYPE=CUBIC\n1\n", FX_EUNSUP, 5,
+     "expected ISO, ORTHO, ENGINEERING CONSTANTS or ANISO"},
+    {"orientation parallel", NODES2 "*ORIENTATION, NAME=O\n1, 0, 0, 2, 0, 0\n", FX_EPARSE,
+     5, "b not parallel to a"},
+    {"orientation axis", NODES2 "*ORIENTATION, NAME=O, SYSTEM=CYLINDRICAL\n"
+     "1, 1, 1, 1, 1, 1\n", FX_EPARSE, 5, "two distinct points a and b"},
+    {"orientation rotation", NODES2 "*ORIENTATION, NAME=O\n1, 0, 0, 0, 1, 0\n4, 30\n",
+     FX_EPARSE, 6, "the rotation axis 4 is not 1, 2 or 3"},
+    {"orientation undefined", TRUSS MAT "*SOLID SECTION, ELSET=E, MATERIAL=S, "
+     "ORIENTATION=X\n1e-4\n", FX_EPARSE, 11, "orientation 'X' is not defined"},
+    {"nodal thickness", NODES2 "*NODAL THICKNESS\n1, -2\n", FX_EPARSE, 5,
+     "thickness -2 is not positive"},
+    {"nodal thickness node", NODES2 "*NODAL THICKNESS\n9, 1\n", FX_EPARSE, 5,
+     "node 9 is not defined"},
+    /* without the parameter, CalculiX 2.20 ignores them and older versions
+     * used them: line 11 is the *NODAL THICKNESS */
+    {"nodal thickness unused", NODES2 "3, 1, 1, 0\n4, 0, 1, 0\n*ELEMENT, TYPE=S4, ELSET=E\n"
+     "1, 1, 2, 3, 4\n" MAT "*SHELL SECTION, ELSET=E, MATERIAL=S\n0.01\n"
+     "*NODAL THICKNESS\n1, 0.02\n", FX_EUNSUP, 15, "deck means two models"},
+    {"nodal thickness missing", NODES2 "3, 1, 1, 0\n4, 0, 1, 0\n*ELEMENT, TYPE=S4, "
+     "ELSET=E\n1, 1, 2, 3, 4\n" MAT "*SHELL SECTION, ELSET=E, MATERIAL=S, NODAL "
+     "THICKNESS\n\n*NODAL THICKNESS\n1, 0.02\n2, 0.02\n4, 0.02\n", FX_EPARSE, 13,
+     "node 3 of element 1 has no *NODAL THICKNESS"},
+    {"springa stiffness", NODES2 "*ELEMENT, TYPE=SPRINGA, ELSET=S\n1, 1, 2\n"
+     "*SPRING, ELSET=S\n", FX_EPARSE, 6, "the stiffness of the SPRINGA elements"},
+    {"dashpot set", NODES2 "*ELEMENT, TYPE=SPRINGA, ELSET=S\n1, 1, 2\n"
+     "*DASHPOT, ELSET=S\n\n1e-5\n", FX_EPARSE, 6, "is not of type DASHPOTA"},
 };
 
 /* Read options that refuse: a step the deck does not have; strict reading
