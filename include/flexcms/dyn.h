@@ -198,15 +198,19 @@ FX_NODISCARD fx_code dyn_add_joint_coupling(dyn_model *m, const char *name, size
                                             size_t jb, double ratio, double k, double c,
                                             fx_ctx *ctx);
 
-/* Strain gauge on a flexible body modelled with planar beams: between
- * recovered nodes n1 and n2 (body coordinates x1, x2 of the undeformed
- * element), at xi in [0, 1] from n1, fibre offset y from the beam axis.
- * strain = du/ds - y d2v/ds2 (Euler-Bernoulli, Hermite interpolation of the
- * recovered UY, RZ in the element frame).  Needs recovery rows for UX, UY,
- * RZ of both nodes.  E converts to stress. */
+/* Strain gauge on a flexible body modelled with beams (planar or
+ * spatial): between recovered nodes n1 and n2 (body coordinates x1, x2 of
+ * the undeformed element), at xi in [0, 1] from n1, on the fibre at offset
+ * `off` from the beam axis (body coordinates; its axial part is ignored;
+ * planar: z ignored).  strain = du/ds - y d2v/ds2 (Euler-Bernoulli, Hermite
+ * interpolation in the element frame: v the recovered displacement towards
+ * the fibre, y = |off|, its slope the rotation about e1 x off).  Needs
+ * recovery rows for UX, UY, RZ of both nodes (spatial: all six).  E
+ * converts to stress. */
 FX_NODISCARD fx_code dyn_add_gauge(dyn_model *m, size_t body, const char *name, long n1,
                                    const double x1[3], long n2, const double x2[3],
-                                   double xi, double y, double E, size_t *id, fx_ctx *ctx);
+                                   double xi, const double off[3], double E, size_t *id,
+                                   fx_ctx *ctx);
 int dyn_gauge_find(const dyn_model *m, const char *name, size_t *gauge);
 
 /* ---- simulation ------------------------------------------------------- */

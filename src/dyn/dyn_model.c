@@ -985,8 +985,8 @@ int dyn__recovery_row(const dyn__body *b, long node, int comp, double *row)
 }
 
 fx_code dyn_add_gauge(dyn_model *m, size_t body, const char *name, long n1,
-                      const double x1[3], long n2, const double x2[3], double xi, double y,
-                      double E, size_t *id, fx_ctx *ctx)
+                      const double x1[3], long n2, const double x2[3], double xi,
+                      const double off[3], double E, size_t *id, fx_ctx *ctx)
 {
     size_t dup;
     if (check_name("gauge", name, ctx)) return fx_ctx_code(ctx);
@@ -996,33 +996,59 @@ fx_code dyn_add_gauge(dyn_model *m, size_t body, const char *name, long n1,
         return FX_FAIL(ctx, FX_EINVAL, "gauge '%s' is defined twice", name);
     const dyn__body *b = &m->bodies[body];
     const size_t nf = b->nf;
-    const double d[2] = {x2[0] - x1[0], x2[1] - x1[1]}, L = hypot(d[0], d[1]);
+    const int d3 = m->dim == 3;
+    double e1[3] = {x2[0] - x1[0], x2[1] - x1[1], d3 ? x2[2] - x1[2] : 0.0};
+    const double L = sqrt(dyn__dot3(e1, e1));
     if (!(L > 0) || !(xi >= 0 && xi <= 1))
         return FX_FAIL(ctx, FX_EINVAL, "gauge '%s': nodes %ld and %ld must be distinct and "
                        "0 <= xi <= 1", name, n1, n2);
-    double *rows = fx_calloc(ctx, 6 * nf + 1, sizeof *rows);
+    for (int i = 0; i < 3; i++) e1[i] /= L;
+    /* Element frame: e1 axial, e2 towards the fibre (its offset less the
+     * axial part), e3 = e1 x e2; the bending in the plane (e1, e2) has
+     * slope theta . e3, so strain = du1/ds - y d2u2/ds2, y = |offset|. */
+    double o[3] = {off[0], off[1], d3 ? off[2] : 0.0}, e2[3], e3[3];
+    const double oa = dyn__dot3(o, e1);
+    for (int i = 0; i < 3; i++) o[i] -= oa * e1[i];
+    const double y = sqrt(dyn__dot3(o, o));
+    if (y > 1e-12 * L) {
+        for (int i = 0; i < 3; i++) e2[i] = o[i] / y;
+    } else {                   /* on the axis: any normal (no bending term) */
+        const double t[3] = {fabs(e1[0]) < 0.9 ? 1.0 : 0.0, fabs(e1[0]) < 0.9 ? 0.0 : 1.0, 0};
+        dyn__cross(e1, t, e3);
+        dyn__cross(e3, e1, e2);
+        const double n2 = sqrt(dyn__dot3(e2, e2));
+        for (int i = 0; i < 3; i++) e2[i] /= n2;
+    }
+    dyn__cross(e1, e2, e3);
+    /* rows of each node: UX UY UZ RX RY RZ (planar: UX UY RZ, the others 0) */
+    double *rows = fx_calloc(ctx, 12 * nf + 1, sizeof *rows);
     double *w = fx_calloc(ctx, nf + 1, sizeof *w);
     if (!rows || !w) goto fail;
-    const int comps[3] = {1, 2, 6};
+    static const char *const cname[6] = {"UX", "UY", "UZ", "RX", "RY", "RZ"};
     const long nodes[2] = {n1, n2};
     for (int a = 0; a < 2; a++)
-        for (int c = 0; c < 3; c++)
-            if (!dyn__recovery_row(b, nodes[a], comps[c], rows + (3 * a + c) * nf)) {
+        for (int c = 0; c < 6; c++) {
+            if (!d3 && c != 0 && c != 1 && c != 5) continue;
+            if (!dyn__recovery_row(b, nodes[a], c + 1, rows + (6 * a + c) * nf)) {
                 FX_FAIL(ctx, FX_EINVAL, "gauge '%s': body '%s' has no recovery row for "
-                        "node %ld %s", name, b->name, nodes[a], c == 0 ? "UX" : c == 1 ? "UY" : "RZ");
+                        "node %ld %s", name, b->name, nodes[a], cname[c]);
                 goto fail;
             }
-    /* Element frame: axial (cx, cy), transverse (-cy, cx). */
-    const double cx = d[0] / L, cy = d[1] / L;
+        }
     const double h1 = -6 + 12 * xi, h2 = (-4 + 6 * xi) * L, h3 = 6 - 12 * xi,
                  h4 = (-2 + 6 * xi) * L;
     for (size_t j = 0; j < nf; j++) {
-        const double *r1 = rows, *r2 = rows + 3 * nf;
-        double u1 = cx * r1[j] + cy * r1[nf + j], u2 = cx * r2[j] + cy * r2[nf + j];
-        double v1 = -cy * r1[j] + cx * r1[nf + j], v2 = -cy * r2[j] + cx * r2[nf + j];
-        double t1 = r1[2 * nf + j], t2 = r2[2 * nf + j];
-        double curv = (h1 * v1 + h2 * t1 + h3 * v2 + h4 * t2) / (L * L);
-        w[j] = (u2 - u1) / L - y * curv;
+        double u[2], v[2], t[2];
+        for (int a = 0; a < 2; a++) {
+            const double *r = rows + 6 * a * nf + j;
+            const double tr[3] = {r[0], r[nf], r[2 * nf]}, rr[3] = {r[3 * nf], r[4 * nf],
+                                                                    r[5 * nf]};
+            u[a] = dyn__dot3(e1, tr);
+            v[a] = dyn__dot3(e2, tr);
+            t[a] = dyn__dot3(e3, rr);
+        }
+        const double curv = (h1 * v[0] + h2 * t[0] + h3 * v[1] + h4 * t[1]) / (L * L);
+        w[j] = (u[1] - u[0]) / L - y * curv;
     }
     dyn__gauge *g = PUSH(m, gauges, ctx);
     if (!g) goto fail;

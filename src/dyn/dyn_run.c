@@ -101,13 +101,36 @@ static int has_mesh(const dyn_study *st, size_t body)
     return 0;
 }
 
+/* Node k of a body's mesh where the state q puts it: R + A (x0 + W q_f),
+ * A the frame's rotation (planar angle, or spatial Euler parameters). */
+static void mesh_node(const dyn_model *m, const dyn__mesh *ms, const double *q, size_t k,
+                      double x[3])
+{
+    const dyn__body *b = &m->bodies[ms->body];
+    const size_t nf = b->nf, d = m->dim == 3 ? 3 : 2, nfr = d == 3 ? 7 : 3;
+    const double *qb = q + b->off, *x0 = fe_model_node_xyz(ms->fm, k), *w = ms->W + d * nf * k;
+    double p[3] = {x0[0], x0[1], d == 3 ? x0[2] : 0.0}, A[9];
+    for (size_t c = 0; c < d; c++)
+        for (size_t j = 0; j < nf; j++) p[c] += w[c * nf + j] * qb[nfr + j];
+    if (d == 3) {
+        dyn__ep_rot(qb + 3, A);
+        dyn__mat3v(A, p, x);
+        for (int r = 0; r < 3; r++) x[r] += qb[r];
+    } else {
+        const double c = cos(qb[2]), sn = sin(qb[2]);
+        x[0] = qb[0] + c * p[0] - sn * p[1];
+        x[1] = qb[1] + sn * p[0] + c * p[1];
+        x[2] = 0.0;
+    }
+}
+
 static fx_code write_frame(const dyn_sim *s, const dyn_study *st, const char *path,
                            fx_ctx *ctx)
 {
     const dyn_model *m = st->m;
     fe_model *fm = NULL;
     /* the points of each body joined in order (a stick figure), then the
-     * meshes of planar flexible bodies */
+     * meshes of flexible bodies */
     if (fe_model_create(&fm, m->dim == 3 ? 3 : 2, ctx)) return fx_ctx_code(ctx);
     fx_code rc = FX_OK;
     long eid = 1;
@@ -132,18 +155,11 @@ static fx_code write_frame(const dyn_sim *s, const dyn_study *st, const char *pa
     const double *q = dyn_sim_q(s);
     for (size_t i = 0; i < st->nmesh && !rc; i++) {
         const dyn__mesh *ms = &st->mesh[i];
-        const dyn__body *b = &m->bodies[ms->body];
-        const size_t nn = fe_model_nnodes(ms->fm), nf = b->nf;
-        const double *qb = q + b->off, c = cos(qb[2]), sn = sin(qb[2]);
+        const size_t nn = fe_model_nnodes(ms->fm);
         for (size_t k = 0; k < nn && !rc; k++) {
-            const double *x0 = fe_model_node_xyz(ms->fm, k), *w = ms->W + 2 * nf * k;
-            double p[2] = {x0[0], x0[1]};
-            for (size_t j = 0; j < nf; j++) {
-                p[0] += w[j] * qb[3 + j];
-                p[1] += w[nf + j] * qb[3 + j];
-            }
-            rc = fe_model_add_node(fm, base + (long)k + 1, qb[0] + c * p[0] - sn * p[1],
-                                   qb[1] + sn * p[0] + c * p[1], 0.0, ctx);
+            double x[3];
+            mesh_node(m, ms, q, k, x);
+            rc = fe_model_add_node(fm, base + (long)k + 1, x[0], x[1], x[2], ctx);
         }
         for (size_t e = 0; e < fe_model_nelements(ms->fm) && !rc; e++) {
             fe_element_view v;

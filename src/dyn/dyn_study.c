@@ -163,12 +163,13 @@ static fx_code read_mesh(rd *r, struct fy_node *at, const char *path, size_t bod
     dyn_study *st = r->st;
     fe_model *fm = NULL;
     fe_read_opts ro = {0};
-    ro.dim = 2;
+    const size_t d = st->m->dim == 3 ? 3 : 2;
+    ro.dim = (int)d;
     ro.mesh_only = 1;
     if (fe_model_read(path, &ro, &fm, r->ctx)) return fx_ctx_code(r->ctx);
     const dyn__body *b = &st->m->bodies[body];
     const size_t nn = fe_model_nnodes(fm), nf = b->nf;
-    double *W = fx_calloc(r->ctx, 2 * nf * nn + 1, sizeof *W);
+    double *W = fx_calloc(r->ctx, d * nf * nn + 1, sizeof *W);
     dyn__mesh *ms = fx_realloc(r->ctx, st->mesh, st->nmesh + 1, sizeof *ms);
     if (!W || !ms) {
         free(W);
@@ -179,8 +180,10 @@ static fx_code read_mesh(rd *r, struct fy_node *at, const char *path, size_t bod
     size_t found = 0;
     for (size_t k = 0; k < nn; k++) {
         const long id = fe_model_node_id(fm, k);
-        found += dyn__recovery_row(b, id, 1, W + 2 * nf * k) &
-                 dyn__recovery_row(b, id, 2, W + 2 * nf * k + nf);
+        int all = 1;
+        for (size_t c = 0; c < d; c++)
+            all &= dyn__recovery_row(b, id, (int)c + 1, W + d * nf * k + c * nf);
+        found += (size_t)all;
     }
     if (!found) {
         free(W);
@@ -221,9 +224,6 @@ static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_p
     fo.node_a = (long)nodes[0];
     fo.node_b = (long)nodes[1];
     fo.node_c = (long)nodes[2];
-    if (d3 && (get(b, "mesh") || get(b, "gauges")))
-        return fail_at(r, get(b, "mesh") ? get(b, "mesh") : get(b, "gauges"), "flexible body: "
-                       "mesh (animation) and beam gauges are planar only for now");
     fo.rediag = 1;
     struct fy_node *mn = get(b, "modes");
     if (mn) {
@@ -295,24 +295,37 @@ static fx_code read_gauges(rd *r, struct fy_node *gs, size_t body, const char *b
     if (!gs) return FX_OK;
     if (fy_node_get_type(gs) != FYNT_SEQUENCE)
         return fail_at(r, gs, "gauges: expected a list");
-    static const char *const keys[] = {"name", "nodes", "x1", "x2", "xi", "y", "E", NULL};
+    static const char *const keys[] = {"name", "nodes", "x1", "x2", "xi", "y", "offset", "E",
+                                       NULL};
+    const int d3 = r->st->m->dim == 3;
     for (int i = 0; i < fy_node_sequence_item_count(gs); i++) {
         struct fy_node *g = fy_node_sequence_get_by_index(gs, i);
         if (check_keys(r, g, "gauge", keys)) return fx_ctx_code(r->ctx);
         const char *gname = NULL;
-        double nodes[2], x1[3] = {0}, x2[3] = {0}, xi = 0.5, y = 0.0, E = 0.0;
+        double nodes[2], x1[3] = {0}, x2[3] = {0}, xi = 0.5, y = 0.0, E = 0.0, off[3] = {0};
+        if (get(g, d3 ? "y" : "offset"))
+            return fail_at(r, get(g, d3 ? "y" : "offset"), d3 ? "gauge: a spatial gauge's "
+                           "fibre is offset: [x, y, z] (from the beam axis, body coordinates)"
+                           : "gauge: a planar gauge's fibre is y, its offset from the axis");
         if (str(r, g, "name", "gauge", &gname, 1) ||
             vec(r, get(g, "nodes"), "gauge: nodes [n1, n2] of a beam element", nodes, 2, 2,
                 NULL) ||
             vec(r, get(g, "x1"), "gauge: x1, coordinates of n1 in the body", x1, 2, 3, NULL) ||
             vec(r, get(g, "x2"), "gauge: x2, coordinates of n2 in the body", x2, 2, 3, NULL) ||
             opt_num(r, g, "xi", "gauge", &xi) || opt_num(r, g, "y", "gauge", &y) ||
+            (get(g, "offset") && vec(r, get(g, "offset"), "gauge: offset [x, y, z] of the "
+                                     "fibre from the beam axis", off, 3, 3, NULL)) ||
             opt_num(r, g, "E", "gauge", &E))
             return fx_ctx_code(r->ctx);
+        if (!d3) {             /* y along the element's normal (-sin, cos) */
+            const double dx = x2[0] - x1[0], dy = x2[1] - x1[1], L = hypot(dx, dy);
+            off[0] = L > 0 ? -y * dy / L : 0.0;
+            off[1] = L > 0 ? y * dx / L : 0.0;
+        }
         char name[160];
         snprintf(name, sizeof name, "%s.%s", bname, gname);
         if (strlen(name) >= 64) return fail_at(r, g, "gauge name '%s' is too long", name);
-        if (dyn_add_gauge(r->st->m, body, name, (long)nodes[0], x1, (long)nodes[1], x2, xi, y,
+        if (dyn_add_gauge(r->st->m, body, name, (long)nodes[0], x1, (long)nodes[1], x2, xi, off,
                           E, NULL, r->ctx))
             return relocate(r, g);
     }

@@ -60,12 +60,12 @@ typedef struct dyn__chan {
 } dyn__chan;
 
 /* A flexible body's mesh for the animation: the fe model it was reduced
- * from and, per mesh node, its recovered displacement rows (2 x nf; zero
- * when the node has no recovery rows). */
+ * from and, per mesh node, its recovered displacement rows (dim x nf: UX,
+ * UY and in space UZ; zero when the node has no recovery rows). */
 typedef struct dyn__mesh {
     size_t body;
     fe_model *fm;
-    double *W;               /* 2 nf per node, node index order               */
+    double *W;               /* dim nf per node, node index order             */
 } dyn__mesh;
 
 struct dyn_study {

@@ -19,6 +19,8 @@ exe = executable('test_dyn_flex', files('test_dyn_flex.c'), dependencies : flexc
 test('dyn_flex', exe, suite : 'unit', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
 test('simulate_e2e', sh, args : [files('simulate_e2e.sh'), flexcms_exe, data_dir],
   suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 120)
+test('spatial_view_e2e', sh, args : [files('spatial_view_e2e.sh'), flexcms_exe],
+  suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 60)
 test('linearize_e2e', sh, args : [files('linearize_e2e.sh'), flexcms_exe, data_dir],
   suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 120)
 gmsh_dyn = find_program('gmsh', required : false)
