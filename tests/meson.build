@@ -6,6 +6,7 @@ unit_tests = {
   'base_io' : files('test_base_io.c'),
   'base_yaml' : files('test_base_yaml.c'),
   'base_plot' : files('test_base_plot.c'),
+  'base_expr' : files('test_base_expr.c'),
 }
 unit_exe = {}
 foreach name, src : unit_tests

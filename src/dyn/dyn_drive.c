@@ -3,7 +3,6 @@
  * a joint's drivers impose: the prescribed (motor) coordinate and the
  * generalized force of its torque driver and flexible coupling. */
 #include <math.h>
-#include <matheval.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -11,21 +10,15 @@
 
 void dyn__expr_free(dyn__expr *e)
 {
-    void **fs[] = {&e->f, &e->dq, &e->dqd, &e->dt, &e->dtt};
-    for (size_t i = 0; i < 5; i++)
-        if (*fs[i]) {
-            evaluator_destroy(*fs[i]);
-            *fs[i] = NULL;
-        }
+    fx_expr_destroy(&e->f);
     free(e->text);
     e->text = NULL;
 }
 
-double dyn__expr_eval(void *f, double t, double q, double qd)
+double dyn__expr_eval(const dyn__expr *e, dyn__which which, double t, double q, double qd)
 {
-    char *names[] = {"t", "q", "qd"};
-    double vals[] = {t, q, qd};
-    return evaluator_evaluate(f, 3, names, vals);
+    const double vals[] = {t, q, qd};
+    return fx_expr_eval(e->f, (size_t)which, vals);
 }
 
 /* Parses text; a joint's name used as a variable is its coordinate q. */
@@ -54,41 +47,20 @@ fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_joint,
         buf[o++] = text[i++];
     }
     buf[o] = 0;
-    e->f = evaluator_create(buf);
+    /* The variables and derivatives in dyn__which order. */
+    static const char *const vars[] = {"t", "q", "qd"};
+    static const char *const ders[] = {"t", "t t", "q", "qd"};
+    fx_code rc = fx_expr_create(&e->f, buf, of_joint ? 3 : 1, vars, of_joint ? 4 : 2, ders, w,
+                                ctx);
     free(buf);
-    if (!e->f)
-        return FX_FAIL(ctx, FX_EPARSE, "%s: cannot parse expression \"%s\"", w, text);
-    char **names;
-    int count;
-    evaluator_get_variables(e->f, &names, &count);
-    for (int i = 0; i < count; i++) {
-        int ok = !strcmp(names[i], "t") ||
-                 (of_joint && (!strcmp(names[i], "q") || !strcmp(names[i], "qd")));
-        if (!ok) {
-            fx_code rc = FX_FAIL(ctx, FX_EPARSE, "%s: unknown variable '%s' in \"%s\" "
-                                 "(expected t%s)", w, names[i], text,
-                                 of_joint ? ", q, qd or the joint's name" : "");
-            dyn__expr_free(e);
-            return rc;
-        }
-    }
-    e->dt = evaluator_derivative(e->f, "t");
-    e->dtt = e->dt ? evaluator_derivative(e->dt, "t") : NULL;
-    if (of_joint) {
-        e->dq = evaluator_derivative(e->f, "q");
-        e->dqd = evaluator_derivative(e->f, "qd");
-    }
-    if (!e->dt || !e->dtt || (of_joint && (!e->dq || !e->dqd))) {
-        dyn__expr_free(e);
-        return FX_FAIL(ctx, FX_ENOMEM, "%s: cannot differentiate \"%s\"", w, text);
-    }
+    if (rc) return rc;
     e->text = strdup(text);
     if (!e->text) {
         dyn__expr_free(e);
         return FX_FAIL(ctx, FX_ENOMEM, "expression text");
     }
     /* A constant or a function that cannot be evaluated at 0 is suspicious. */
-    double v = dyn__expr_eval(e->f, 0.0, 0.0, 0.0);
+    double v = dyn__expr_eval(e, DYN__F, 0.0, 0.0, 0.0);
     if (!isfinite(v)) fx_warn(ctx, "%s: \"%s\" is not finite at t = q = qd = 0", w, text);
     return FX_OK;
 }
@@ -192,9 +164,9 @@ void dyn__motion_eval(const dyn__joint *j, double t, double f[3])
         spline_eval(j->table, t, f);
         return;
     }
-    f[0] = dyn__expr_eval(j->mexpr.f, t, 0, 0);
-    f[1] = dyn__expr_eval(j->mexpr.dt, t, 0, 0);
-    f[2] = dyn__expr_eval(j->mexpr.dtt, t, 0, 0);
+    f[0] = dyn__expr_eval(&j->mexpr, DYN__F, t, 0, 0);
+    f[1] = dyn__expr_eval(&j->mexpr, DYN__DT, t, 0, 0);
+    f[2] = dyn__expr_eval(&j->mexpr, DYN__DTT, t, 0, 0);
 }
 
 double dyn__joint_drive(const dyn__joint *j, double t, double s, double rate, double *ds,
@@ -202,9 +174,9 @@ double dyn__joint_drive(const dyn__joint *j, double t, double s, double rate, do
 {
     double tau = 0.0, tq = 0.0, tv = 0.0;
     if (j->force) {
-        tau = dyn__expr_eval(j->fexpr.f, t, s, rate);
-        if (ds) tq = dyn__expr_eval(j->fexpr.dq, t, s, rate);
-        if (drate) tv = dyn__expr_eval(j->fexpr.dqd, t, s, rate);
+        tau = dyn__expr_eval(&j->fexpr, DYN__F, t, s, rate);
+        if (ds) tq = dyn__expr_eval(&j->fexpr, DYN__DQ, t, s, rate);
+        if (drate) tv = dyn__expr_eval(&j->fexpr, DYN__DQD, t, s, rate);
     }
     if (j->flex) {
         double f[3];

@@ -185,11 +185,12 @@ static void add_point_forces(const dyn_model *m, const double *q, const double *
         const size_t body = m->points[f->point].body;
         if (m->bodies[body].kind == DYN__GROUND) continue;
         dyn__point_kin(m, f->point, q, v, 0, k);
-        const double F[2] = {dyn__expr_eval(f->fx.f, t, 0, 0), dyn__expr_eval(f->fy.f, t, 0, 0)};
+        const double F[2] = {dyn__expr_eval(&f->fx, DYN__F, t, 0, 0),
+                             dyn__expr_eval(&f->fy, DYN__F, t, 0, 0)};
         dyn__add_block(m, body, k->J, (size_t)m->dim, F[0], Q, 1);
         dyn__add_block(m, body, k->J + 1, (size_t)m->dim, F[1], Q, 1);
         if (f->fz.f)
-            dyn__add_block(m, body, k->J + 2, 3, dyn__expr_eval(f->fz.f, t, 0, 0), Q, 1);
+            dyn__add_block(m, body, k->J + 2, 3, dyn__expr_eval(&f->fz, DYN__F, t, 0, 0), Q, 1);
     }
 }
 

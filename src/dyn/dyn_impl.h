@@ -17,6 +17,7 @@
 #define DYN_IMPL_H
 
 #include "flexcms/dyn.h"
+#include "flexcms/expr.h"
 
 typedef enum { DYN__GROUND, DYN__RIGID, DYN__FLEX } dyn__body_kind;
 
@@ -59,9 +60,12 @@ typedef struct dyn__point {
     long node;               /* interface node id (flexible), 0 otherwise      */
 } dyn__point;
 
-/* An expression and the derivatives the integrator needs. */
+/* An expression (piecewise: include/flexcms/expr.h) and the derivatives
+ * the integrator needs: by t once and twice, and for a joint's torque by
+ * its coordinate q and rate qd. */
+typedef enum { DYN__F, DYN__DT, DYN__DTT, DYN__DQ, DYN__DQD } dyn__which;
 typedef struct dyn__expr {
-    void *f, *dq, *dqd, *dt, *dtt;
+    fx_expr *f;              /* NULL: no expression                          */
     char *text;
 } dyn__expr;
 
@@ -286,7 +290,7 @@ FX_NODISCARD fx_code dyn__expr_parse(dyn__expr *e, const char *text, int of_join
                                      const char *joint_name, const char *where,
                                      fx_ctx *ctx);
 void dyn__expr_free(dyn__expr *e);
-double dyn__expr_eval(void *f, double t, double q, double qd);
+double dyn__expr_eval(const dyn__expr *e, dyn__which which, double t, double q, double qd);
 /* The cubic spline through (t, q), n >= 2 rows checked by the caller; v0,
  * v1 the end slopes (NAN: natural). */
 FX_NODISCARD fx_code dyn__spline_create(dyn__spline **out, size_t n, const double *t,

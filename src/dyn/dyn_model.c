@@ -1,6 +1,5 @@
 /* The mechanism model: bodies, points, joints, drivers, forces, gauges. */
 #include <math.h>
-#include <matheval.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>

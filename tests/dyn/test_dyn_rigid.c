@@ -188,6 +188,52 @@ static void test_prescribed_and_slider(void)
     dyn_model_destroy(&m);
 }
 
+/* A crank spun up by a piecewise driver (if(): the Kane-Ryan-Banerjee
+ * profile, Ts = 0.2 s to Ws = 4 pi rad/s, then constant speed) follows the
+ * closed form through the switch: no NaN from a delta at t = Ts. */
+static void test_piecewise_drive(void)
+{
+    dyn_model *m = NULL;
+    EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
+    if (!m) return;
+    size_t bc, p0, p1, jc;
+    dyn_rigid rc = {0.4, {0.05, 0, 0}, 4e-4, {0}};
+    dyn_pose pc = {{0, 0, 0}, 0.0, {0}};
+    const double z[3] = {0, 0, 0};
+    EXPECT_OK(ctx, dyn_add_rigid(m, "crank", &rc, &pc, &bc, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "O", z, &p0, ctx));
+    EXPECT_OK(ctx, dyn_add_point(m, bc, "c0", z, &p1, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_REVOLUTE, "crank", p0, p1, NULL, &jc, ctx));
+    EXPECT_OK(ctx, dyn_drive_motion(m, jc, "if(t < 0.2, (4*pi/0.2)*(t^2/2 + (0.2/(2*pi))^2*"
+                                    "(cos(2*pi*t/0.2) - 1)), 4*pi*(t - 0.1))", "test", ctx));
+    dyn_opts o;
+    dyn_opts_default(&o);
+    o.h = 1e-3;
+    dyn_sim *s = NULL;
+    EXPECT_OK(ctx, dyn_sim_create(&s, m, &o, ctx));
+    if (s) {
+        const double Ws = 4 * M_PI, Ts = 0.2, c = Ts / (2 * M_PI);
+        double eq = 0, ew = 0;
+        size_t steps = 0;
+        while (dyn_sim_time(s) < 0.5 - 1e-9) {
+            if (dyn_sim_step(s, 0.5, ctx)) break;
+            const double t = dyn_sim_time(s);
+            const double th = t < Ts ? Ws / Ts * (t * t / 2 + c * c * (cos(t / c) - 1))
+                                     : Ws * (t - Ts / 2);
+            const double w = t < Ts ? Ws / Ts * (t - c * sin(t / c)) : Ws;
+            eq = fmax(eq, fabs(dyn_joint_coord(s, jc) - th));
+            ew = fmax(ew, fabs(dyn_joint_rate(s, jc) - w));
+            steps++;
+        }
+        EXPECT(steps >= 500);
+        EXPECT_NEAR(dyn_sim_time(s), 0.5, 1e-12, 0);
+        EXPECT_NEAR(eq, 0.0, 0.0, 1e-10);
+        EXPECT_NEAR(ew, 0.0, 0.0, 1e-8);
+    }
+    dyn_sim_destroy(&s);
+    dyn_model_destroy(&m);
+}
+
 static void test_failed_step(void)
 {
     fb_ref f = {0.3, 0.1, 0.35, 0.25, 0.5, 1.2, 0.9, -9.81, 1.5, 0.7, 1.0};
@@ -299,6 +345,7 @@ int main(void)
     test_pendulum();
     test_energy_rigid();
     test_prescribed_and_slider();
+    test_piecewise_drive();
     test_spring_assembled_length();
     test_failed_step();
     test_bad_input();
