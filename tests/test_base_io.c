@@ -212,6 +212,27 @@ static void test_atomic(fx_ctx *ctx)
     fx_ctx_clear(ctx);
 }
 
+/* CSV fields (RFC 4180): a name with a comma or a quote is one quoted
+ * field, read back whole; plain names stay as they are. */
+static void test_csv(void)
+{
+    FILE *fp = tmpfile();
+    fputs("t (s)", fp);
+    fx_csv_field(fp, 1, "A,1", ".angle (rad)");
+    fx_csv_field(fp, 1, "say \"hi\"", "");
+    fx_csv_field(fp, 1, "plain", " (m)");
+    rewind(fp);
+    char line[256];
+    EXPECT(fgets(line, sizeof line, fp) != NULL);
+    fclose(fp);
+    EXPECT(!strcmp(line, "t (s),\"A,1.angle (rad)\",\"say \"\"hi\"\"\",plain (m)"));
+    const char *want[] = {"t (s)", "A,1.angle (rad)", "say \"hi\"", "plain (m)"};
+    char *rest = line, *f;
+    int k = 0;
+    while ((f = fx_csv_next(&rest)) != NULL && k < 4) EXPECT_STR_CONTAINS(f, want[k++]);
+    EXPECT(k == 4 && f == NULL);
+}
+
 static void test_status(fx_ctx *ctx)
 {
     FX_FAIL_IN(ctx, FX_EPARSE, "data/link1.inp", 42, "element: expected %d integers", 3);
@@ -280,6 +301,7 @@ static void test_status(fx_ctx *ctx)
 int main(void)
 {
     if (!fx_test_mkdtemp(dir, sizeof dir, "fx_test_io")) return 1;
+    test_csv();
     fx_ctx *ctx = fx_ctx_create();
     test_roundtrip(ctx);
     test_bad_files(ctx);

@@ -485,6 +485,8 @@ static fx_code run_case(runner *r)
         const char *out[] = {p->sweep_modes[0] ? plot : NULL, NULL};
         if ((rc = stage(r, "compare", a, model_in, out, 1))) return rc;
     }
+    char gch[128];   /* the channel of the stress at the body's gauges */
+    snprintf(gch, sizeof gch, "gauges %s", p->stress_body);
     if (p->simulate) {
         if ((rc = study_file(r, NULL, "simulate", study, sizeof study))) return rc;
         argv_reset(a);
@@ -492,6 +494,7 @@ static fx_code run_case(runner *r)
         arg(a, "simulate");
         arg(a, study);
         arg2(a, "-o", simdir);
+        if (p->stress) arg2(a, "--channel", gch);   /* the stress stage's columns */
         args(a, NULL, &p->simulate_args);
         arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         /* the study's body files: the reduced body of this pipeline */
@@ -514,6 +517,7 @@ static fx_code run_case(runner *r)
         arg(a, "simulate");
         arg(a, qstudy);
         arg2(a, "-o", qdir);
+        arg2(a, "--channel", gch);
         args(a, NULL, &p->simulate_args);
         arg(a, "--json");   /* no -q: the stage's warnings go to its log */
         const char *in[] = {qstudy, body, NULL};
@@ -578,7 +582,7 @@ static fx_code run_case(runner *r)
             }
             unlink(kp);
             double t0 = fx_wtime();
-            if ((rc = run_stress(p, r->dir, study, qdir[0] ? qstudy : NULL, r->gauge_elem,
+            if ((rc = run_stress(p, r->dir, qdir[0] != 0, r->gauge_elem,
                                  (const double(*)[3])r->gauge_xyz, &s->json, r->ctx)))
                 return rc;
             s->ran = 1;

@@ -1,23 +1,21 @@
-/* flexcms run: strain and stress at gauges of a reduced body, recovered
- * from a simulation's elastic coordinates (docs/run.md, "Stress at
- * gauges"), dynamic and quasi-static: the stress stage of the pipeline.
+/* flexcms run: the stress stage of a pipeline (docs/run.md, "Stress at
+ * gauges"): strain and stress at the reduced body's gauges, dynamic and
+ * quasi-static, over the simulation.
  *
- * The physics is the library's (dyn_gauges in src/dyn/dyn_stress.c: the
- * body file's gauge rows over the body's elastic coordinates, and the
- * quasi-static response with the body's own Mf, Kf and Df, modal damping
- * included).  Here: the samples BODY.q1 .. BODY.qN of history.csv, their
- * rates and accelerations by central differences of the sampled history
- * (sample every step: outputs every 1), the slow run's scaling, and the
- * files. */
-#include <errno.h>
+ * The physics is the simulation's: its stages run with the channel
+ * "gauges BODY" (dyn_study_add_channel), which records at each sample the
+ * gauges' strain and stress from the body file's rows and the quasi-static
+ * response q + Kf^-1 (Mf q'' + Df q') on the simulation's own q, q', q''
+ * and damping (dyn_gauges, src/dyn/dyn_stress.c).  Here: those columns of
+ * history.csv, the slow run's scaling, the summaries and the files. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "flexcms/dyn.h"
 #include "flexcms/fe.h"
 #include "flexcms/io.h"
-#include "flexcms/reduce.h"
 #include "run.h"
 
 fx_code run_gauge_elements(const run_plan *p, const char *model, long *elem, double (*xyz)[3],
@@ -33,231 +31,136 @@ fx_code run_gauge_elements(const run_plan *p, const char *model, long *elem, dou
     *max_node = 0;
     for (size_t i = 0; i < fe_model_nnodes(m); i++)
         if (fe_model_node_id(m, i) > *max_node) *max_node = fe_model_node_id(m, i);
-    for (size_t g = 0; g < p->ngauge; g++) {
-        double best = INFINITY;
-        elem[g] = 0;
-        for (size_t e = 0; e < fe_model_nelements(m); e++) {
-            fe_element_view v;
-            fe_model_element(m, e, &v);
-            double c[3] = {0, 0, 0};
-            for (int k = 0; k < v.nnodes; k++) {
-                const double *x = fe_model_node_xyz(m, (size_t)fe_model_node_index(m, v.nodes[k]));
-                for (int a = 0; a < 3; a++) c[a] += x[a] / v.nnodes;
-            }
-            double d = hypot(hypot(c[0] - p->gauge_at[g][0], c[1] - p->gauge_at[g][1]),
-                             c[2] - p->gauge_at[g][2]);
-            if (d < best) {
-                best = d;
-                elem[g] = v.id;
-                memcpy(xyz[g], c, sizeof c);
-                /* natural coordinates of the centre (docs: fe_strain_operator) */
-                double z = 0;
-                if (v.type == FE_T3 || v.type == FE_T6 || v.type == FE_S3) z = 1.0 / 3;
-                else if (v.type == FE_TET4 || v.type == FE_TET10) z = 0.25;
-                xi[g][0] = xi[g][1] = z;
-                xi[g][2] = v.type == FE_TET4 || v.type == FE_TET10 ? z : 0;
-            }
-        }
-        if (!isnan(p->gauge_xi[g][0])) memcpy(xi[g], p->gauge_xi[g], sizeof xi[g]);
-        if (!elem[g]) {
-            fe_model_destroy(&m);
-            return FX_FAIL_IN(ctx, FX_EINVAL, p->path, 0, "stress gauge '%s': the model has "
-                              "no elements", p->gauge_name[g]);
-        }
+    for (size_t g = 0; g < p->ngauge && !rc; g++) {
+        if (!(elem[g] = fe_model_element_nearest(m, p->gauge_at[g], xyz[g], xi[g])))
+            rc = FX_FAIL_IN(ctx, FX_EINVAL, p->path, 0, "stress gauge '%s': the model has no "
+                            "elements", p->gauge_name[g]);
+        else if (!isnan(p->gauge_xi[g][0]))
+            memcpy(xi[g], p->gauge_xi[g], sizeof xi[g]);
     }
     fe_model_destroy(&m);
-    return FX_OK;
+    return rc;
 }
 
-typedef struct summ {
-    double peak, rms, mean, min, max;
-} summ;
-
-static summ summarize(const double *x, const unsigned char *in, size_t n)
-{
-    summ s = {0, 0, 0, INFINITY, -INFINITY};
-    size_t k = 0;
-    for (size_t i = 0; i < n; i++) {
-        if (!in[i] || !isfinite(x[i])) continue;
-        s.peak = fmax(s.peak, fabs(x[i]));
-        s.rms += x[i] * x[i];
-        s.mean += x[i];
-        s.min = fmin(s.min, x[i]);
-        s.max = fmax(s.max, x[i]);
-        k++;
-    }
-    s.rms = k ? sqrt(s.rms / (double)k) : NAN;
-    s.mean = k ? s.mean / (double)k : NAN;
-    return s;
-}
-
-static void json_channel(FILE *js, int *first, const char *gauge, const char *what,
-                         const char *unit, summ s)
-{
-    fprintf(js, "%s{\"name\":\"%s.%s\",\"unit\":\"%s\",\"peak\":%.10g,\"rms\":%.10g,"
-            "\"mean\":%.10g,\"min\":%.10g,\"max\":%.10g}", *first ? "" : ",", gauge, what, unit,
-            s.peak, s.rms, s.mean, s.min, s.max);
-    *first = 0;
-}
-
-/* Columns per gauge in a recovered run (nt samples each). */
+/* Columns per gauge in a recovered run (nt samples each): those of the
+ * simulation's "gauges BODY" channel, then the slow run's, scaled. */
 enum { C_STRAIN, C_SXX, C_VM, C_SYY, C_SXY, C_NI_STRAIN, C_NI_SXX, C_NI_VM, C_QS_STRAIN,
        C_QS_SXX, C_QS_VM, NCOL };
+static const char *const what[NCOL] = {"strain_xx", "stress_xx", "von_mises", "stress_yy",
+                                       "stress_xy", "ni.strain_xx", "ni.stress_xx",
+                                       "ni.von_mises", "qs.strain_xx", "qs.stress_xx",
+                                       "qs.von_mises"};
+static const char *const unit[NCOL] = {"-", "Pa", "Pa", "Pa", "Pa", "-", "Pa", "Pa", "-",
+                                       "Pa", "Pa"};
 
 typedef struct recov {
-    size_t nt, ng;
-    double *t, *x;               /* time, the 'against' channel (raw)      */
+    size_t nt, ng, i0, i1;       /* samples; the window's first and last   */
+    double win[2];
+    double *t, *x;               /* time, the 'against' channel            */
     double *v;                   /* NCOL x nt per gauge: v[(NCOL g + c) nt + i] */
+    unsigned char *in;           /* sample i in the window                 */
 } recov;
 
-static void recov_free(recov *rc)
+static void recov_free(recov *r)
 {
-    free(rc->t);
-    free(rc->x);
-    free(rc->v);
-    memset(rc, 0, sizeof *rc);
-}
-
-/* Strain and stress at the gauges of the body file rb over one simulation
- * (study and its history.csv); with ni, also with the elastic inertia and
- * damping dropped. */
-static fx_code recover(const run_plan *p, const red_body *rb, const char *study,
-                       const char *hist_path, int ni, recov *out, fx_ctx *ctx)
-{
-    dyn_study *st = NULL;
-    dyn_gauges *gs = NULL;
-    run_hist h = {0};
-    double *buf = NULL;
-    long *qcol = NULL, xcol = -1;
-    memset(out, 0, sizeof *out);
-    fx_log_level lv = fx_ctx_verbosity(ctx);
-    fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);   /* simulate reported the study's warnings */
-    fx_code rc = dyn_study_read(study, &st, ctx);
-    fx_ctx_set_verbosity(ctx, lv);
-    if (rc) return rc;
-    if ((rc = run_hist_read(hist_path, &h, ctx))) goto done;
-    const dyn_model *m = dyn_study_model(st);
-    size_t b;
-    if (!dyn_body_find(m, p->stress_body, &b) || !dyn_body_basis(m, b)) {
-        rc = FX_FAIL_IN(ctx, FX_EINVAL, study, 0, "stress: the study has no flexible body '%s'",
-                        p->stress_body);
-        goto done;
-    }
-    if ((rc = dyn_gauges_create(&gs, m, b, ctx))) goto done;
-    const size_t nf = dyn_gauges_nelastic(gs), ng = rb->ngauge, nt = h.nrow;
-    if (dyn_gauges_count(gs) != ng) {
-        rc = FX_FAIL_IN(ctx, FX_EINVAL, study, 0, "stress: body '%s' of the study has %zu "
-                        "gauges, body.h5 %zu", p->stress_body, dyn_gauges_count(gs), ng);
-        goto done;
-    }
-    if (!(qcol = fx_malloc(ctx, nf, sizeof *qcol))) goto fail;
-    for (size_t j = 0; j < nf; j++) {
-        char nm[128];
-        snprintf(nm, sizeof nm, "%s.q%zu", p->stress_body, j + 1);
-        if ((qcol[j] = run_hist_col(&h, nm)) < 0) {
-            rc = FX_FAIL_IN(ctx, FX_EINVAL, hist_path, 0, "stress: no channel %s: the study "
-                            "needs 'modal %s' in outputs.channels", nm, p->stress_body);
-            goto done;
-        }
-    }
-    if (p->stress_against[0] && (xcol = run_hist_col(&h, p->stress_against)) < 0) {
-        rc = FX_FAIL_IN(ctx, FX_EINVAL, hist_path, 0, "stress: against: no channel '%s'",
-                        p->stress_against);
-        goto done;
-    }
-    buf = fx_calloc(ctx, 4 * nf + 12 * ng + 1, sizeof *buf);
-    out->t = fx_malloc(ctx, nt + 1, sizeof *out->t);
-    out->x = fx_malloc(ctx, nt + 1, sizeof *out->x);
-    out->v = fx_malloc(ctx, NCOL * ng * nt + 1, sizeof *out->v);
-    if (fx_ctx_code(ctx)) goto fail;
-    out->nt = nt;
-    out->ng = ng;
-    double *q = buf, *qd = q + nf, *qdd = qd + nf, *yq = qdd + nf;
-    double *e = yq + nf, *sg = e + 6 * ng;
-    const double *hv = h.v;
-#define Q(i, j) hv[(i) * h.ncol + (size_t)qcol[j]]
-    for (size_t i = 0; i < nt; i++) {
-        out->t[i] = hv[i * h.ncol];
-        out->x[i] = xcol >= 0 ? hv[i * h.ncol + (size_t)xcol] : out->t[i];
-        for (size_t j = 0; j < nf; j++) q[j] = Q(i, j);
-        const int inner = ni && i > 0 && i + 1 < nt;
-        if (inner) {
-            /* central differences on a possibly uneven grid */
-            double h0 = hv[i * h.ncol] - hv[(i - 1) * h.ncol];
-            double h1 = hv[(i + 1) * h.ncol] - hv[i * h.ncol];
-            for (size_t j = 0; j < nf; j++) {
-                double d0 = (Q(i, j) - Q(i - 1, j)) / h0, d1 = (Q(i + 1, j) - Q(i, j)) / h1;
-                qd[j] = (h0 * d1 + h1 * d0) / (h0 + h1);
-                qdd[j] = 2 * (d1 - d0) / (h0 + h1);
-            }
-            dyn_gauges_quasi_static(gs, q, qd, qdd, yq);
-        }
-        dyn_gauges_eval(gs, q, e, sg);
-        for (size_t g = 0; g < ng; g++) {
-            double *o = out->v + NCOL * nt * g;
-            const double *s6 = sg + 6 * g;
-            o[C_STRAIN * nt + i] = e[6 * g];
-            o[C_SXX * nt + i] = s6[0];
-            o[C_VM * nt + i] = dyn_von_mises(s6);
-            o[C_SYY * nt + i] = s6[1];
-            o[C_SXY * nt + i] = s6[3];
-            for (int c = C_NI_STRAIN; c < NCOL; c++) o[c * nt + i] = NAN;
-        }
-        if (inner) {
-            dyn_gauges_eval(gs, yq, e, sg);
-            for (size_t g = 0; g < ng; g++) {
-                double *o = out->v + NCOL * nt * g;
-                o[C_NI_STRAIN * nt + i] = e[6 * g];
-                o[C_NI_SXX * nt + i] = sg[6 * g];
-                o[C_NI_VM * nt + i] = dyn_von_mises(sg + 6 * g);
-            }
-        }
-    }
-#undef Q
-    goto done;
-fail:
-    rc = fx_ctx_code(ctx);
-done:
-    if (rc) recov_free(out);
-    free(buf);
-    free(qcol);
-    dyn_gauges_destroy(&gs);
-    run_hist_free(&h);
-    dyn_study_destroy(&st);
-    return rc;
+    free(r->t);
+    free(r->x);
+    free(r->v);
+    free(r->in);
+    memset(r, 0, sizeof *r);
 }
 
 /* Degrees from the revolution the window starts in, for an angle channel
  * (x unchanged otherwise); returns whether x is an angle. */
-static int unwrap_angle(const char *channel, double *x, size_t nt, size_t i0)
+static int unwrap_angle(const char *channel, recov *r)
 {
-    const char *dot = channel ? strrchr(channel, '.') : NULL;
-    if (!dot || strcmp(dot, ".angle") || i0 >= nt) return 0;
-    double base = 360 * floor((x[i0] * 180 / M_PI + 1) / 360);   /* 1 degree slack */
-    for (size_t i = 0; i < nt; i++) x[i] = x[i] * 180 / M_PI - base;
+    const char *dot = strrchr(channel, '.');
+    if (!dot || strcmp(dot, ".angle") || r->i0 >= r->nt) return 0;
+    double base = 360 * floor((r->x[r->i0] * 180 / M_PI + 1) / 360);   /* 1 degree slack */
+    for (size_t i = 0; i < r->nt; i++) r->x[i] = r->x[i] * 180 / M_PI - base;
     return 1;
+}
+
+/* The gauges' columns of SIM/history.csv, over the window of .run/SIM.json. */
+static fx_code recover(const run_plan *p, const char *dir, const char *sim, recov *out,
+                       fx_ctx *ctx)
+{
+    const size_t ng = p->ngauge;
+    run_hist h = {0};
+    memset(out, 0, sizeof *out);
+    char *hp = fx_aprintf(ctx, "%s/%s/history.csv", dir, sim);
+    char *jp = fx_aprintf(ctx, "%s/.run/%s.json", dir, sim);
+    fx_code rc = hp && jp ? run_hist_read(hp, &h, ctx) : fx_ctx_code(ctx);
+    const size_t nt = h.nrow;
+    if (!rc && !nt) rc = FX_FAIL_IN(ctx, FX_EPARSE, hp, 0, "stress: no samples");
+    if (!rc) {
+        out->t = fx_malloc(ctx, nt, sizeof *out->t);
+        out->x = fx_malloc(ctx, nt, sizeof *out->x);
+        out->v = fx_malloc(ctx, NCOL * ng * nt + 1, sizeof *out->v);
+        out->in = fx_calloc(ctx, nt, 1);
+        rc = fx_ctx_code(ctx);
+    }
+    const long xcol = p->stress_against[0] ? run_hist_col(&h, p->stress_against) : 0;
+    if (!rc && xcol < 0)
+        rc = FX_FAIL_IN(ctx, FX_EINVAL, hp, 0, "stress: against: no channel '%s'",
+                        p->stress_against);
+    for (size_t i = 0; !rc && i < nt; i++) {
+        out->t[i] = h.v[i * h.ncol];
+        out->x[i] = h.v[i * h.ncol + (size_t)xcol];
+    }
+    for (size_t g = 0; !rc && g < ng; g++)
+        for (int c = 0; !rc && c < NCOL; c++) {
+            double *o = out->v + (NCOL * g + (size_t)c) * nt;
+            if (c >= C_QS_STRAIN) {      /* scale_slow fills them, with a slow run */
+                for (size_t i = 0; i < nt; i++) o[i] = NAN;
+                continue;
+            }
+            char *nm = fx_aprintf(ctx, "%s.g%zu.%s", p->stress_body, g + 1, what[c]);
+            const long col = nm ? run_hist_col(&h, nm) : -1;
+            if (nm && col < 0)
+                rc = FX_FAIL_IN(ctx, FX_EINVAL, hp, 0, "stress: no channel %s (simulate "
+                                "--channel 'gauges %s' writes it)", nm, p->stress_body);
+            for (size_t i = 0; col >= 0 && i < nt; i++) o[i] = h.v[i * h.ncol + (size_t)col];
+            free(nm);
+            if (!rc) rc = fx_ctx_code(ctx);
+        }
+    if (!rc) {
+        out->nt = nt;
+        out->ng = ng;
+        out->win[0] = out->t[0];
+        out->win[1] = out->t[nt - 1];
+        struct fy_document *sj = run_json_load(jp);
+        if (sj) {
+            run_json_nums(sj, "/window", out->win, 2);
+            fy_document_destroy(sj);
+        }
+        out->i0 = nt;
+        for (size_t i = 0; i < nt; i++)
+            if ((out->in[i] = dyn_in_window(out->t[i], out->win[0], out->win[1]))) {
+                if (out->i0 == nt) out->i0 = i;
+                out->i1 = i;
+            }
+    } else {
+        recov_free(out);
+    }
+    run_hist_free(&h);
+    free(hp);
+    free(jp);
+    return rc;
 }
 
 /* The slow run's samples over its window, by the 'against' value x
  * (ascending over the window), as the quasi-static columns of the fast run:
  * linear interpolation in x, times factor. */
-static void scale_slow(recov *fast, const unsigned char *in, const recov *slow,
-                       const unsigned char *sin_, double factor)
+static void scale_slow(recov *fast, const recov *slow, double factor)
 {
-    const size_t nt = fast->nt, ns = slow->nt;
-    size_t lo = ns, hi = 0;                  /* the slow window, contiguous */
-    for (size_t j = 0; j < ns; j++)
-        if (sin_[j]) {
-            if (j < lo) lo = j;
-            hi = j;
-        }
+    const size_t nt = fast->nt, ns = slow->nt, lo = slow->i0, hi = slow->i1;
     for (size_t g = 0; g < fast->ng; g++) {
         const double *so = slow->v + NCOL * ns * g;
         double *o = fast->v + NCOL * nt * g;
         for (size_t i = 0; i < nt; i++) {
-            for (int c = C_QS_STRAIN; c <= C_QS_VM; c++) o[c * nt + i] = NAN;
             const double x = fast->x[i];
-            if (!in[i] || lo >= hi || x < slow->x[lo] || x > slow->x[hi]) continue;
+            if (!fast->in[i] || lo >= hi || x < slow->x[lo] || x > slow->x[hi]) continue;
             size_t a = lo, b = hi;           /* slow->x[a] <= x <= slow->x[b] */
             while (b - a > 1) {
                 size_t mid = a + (b - a) / 2;
@@ -273,178 +176,155 @@ static void scale_slow(recov *fast, const unsigned char *in, const recov *slow,
     }
 }
 
-static double window_of(const char *run_json, const recov *r, double win[2])
+/* stress.csv: every sample of the first ncol columns of every gauge. */
+static fx_code write_csv(const run_plan *p, const char *path, const recov *r, int ncol,
+                         const char *xlabel, fx_ctx *ctx)
 {
-    win[0] = r->t[0];
-    win[1] = r->t[r->nt - 1];
-    struct fy_document *sj = run_json_load(run_json);
-    if (sj) {
-        run_json_nums(sj, "/window", win, 2);
-        fy_document_destroy(sj);
-    }
-    return win[1] - win[0];
-}
-
-static unsigned char *window_mask(const recov *r, const double win[2], size_t *i0)
-{
-    unsigned char *in = calloc(r->nt + 1, 1);
-    *i0 = r->nt;
-    for (size_t i = 0; in && i < r->nt; i++)
-        if (r->t[i] >= win[0] - 1e-12 * fabs(win[1]) && r->t[i] <= win[1] + 1e-12 * fabs(win[1])) {
-            in[i] = 1;
-            if (i < *i0) *i0 = i;
-        }
-    return in;
-}
-
-fx_code run_stress(const run_plan *p, const char *dir, const char *study, const char *qs_study,
-                   const long *elem, const double (*xyz)[3], struct fy_document **json,
-                   fx_ctx *ctx)
-{
-    char path[PATH_MAX + 64];
-    red_body *rb = NULL;
-    recov fast = {0}, slow = {0};
-    unsigned char *in = NULL, *sin_ = NULL;
     fx_ofile *of = NULL;
-    fx_code rc;
-    *json = NULL;
-    snprintf(path, sizeof path, "%s/body.h5", dir);
-    if ((rc = red_body_read(path, &rb, ctx))) return rc;
-    if (rb->ngauge < p->ngauge) {
-        rc = FX_FAIL_IN(ctx, FX_EINVAL, path, 0, "stress: body.h5 has %zu gauges, the pipeline "
-                        "%zu", rb->ngauge, p->ngauge);
-        goto done;
-    }
-    /* the pipeline's gauges come first (reduce: args may add more) */
-    const size_t ng = p->ngauge;
-    snprintf(path, sizeof path, "%s/simulate/history.csv", dir);
-    if ((rc = recover(p, rb, study, path, p->quasi_static, &fast, ctx))) goto done;
-    const size_t nt = fast.nt;
-    double win[2], swin[2];
-    snprintf(path, sizeof path, "%s/.run/simulate.json", dir);
-    window_of(path, &fast, win);
-    size_t i0, si0 = 0;
-    if (!(in = window_mask(&fast, win, &i0))) {
-        rc = FX_FAIL(ctx, FX_ENOMEM, "stress recovery");
-        goto done;
-    }
-    const int is_angle = unwrap_angle(p->stress_against, fast.x, nt, i0);
-    double factor = NAN, vfast = NAN, vslow = NAN;
-    if (qs_study) {
-        snprintf(path, sizeof path, "%s/simulate-qs/history.csv", dir);
-        if ((rc = recover(p, rb, qs_study, path, 0, &slow, ctx))) goto done;
-        snprintf(path, sizeof path, "%s/.run/simulate-qs.json", dir);
-        window_of(path, &slow, swin);
-        if (!(sin_ = window_mask(&slow, swin, &si0))) {
-            rc = FX_FAIL(ctx, FX_ENOMEM, "stress recovery");
-            goto done;
+    if (fx_ofile_open(&of, path, ctx)) return fx_ctx_code(ctx);
+    FILE *csv = fx_ofile_stream(of);
+    const size_t nt = r->nt;
+    fputs("t (s)", csv);
+    if (p->stress_against[0]) fx_csv_field(csv, 1, xlabel, "");
+    for (size_t g = 0; g < r->ng; g++)
+        for (int c = 0; c < ncol; c++) {
+            char sfx[40];
+            snprintf(sfx, sizeof sfx, ".%s (%s)", what[c], unit[c]);
+            fx_csv_field(csv, 1, p->gauge_name[g], sfx);
         }
-        unwrap_angle(p->stress_against, slow.x, slow.nt, si0);
+    fputs("\n", csv);
+    for (size_t i = 0; i < nt; i++) {
+        fprintf(csv, "%.9g", r->t[i]);
+        if (p->stress_against[0]) fprintf(csv, ",%.9g", r->x[i]);
+        for (size_t g = 0; g < r->ng; g++)
+            for (int c = 0; c < ncol; c++) fprintf(csv, ",%.9g", r->v[(NCOL * g + c) * nt + i]);
+        fputs("\n", csv);
+    }
+    return fx_ofile_commit(&of, ctx);
+}
+
+/* .run/stress.json: the gauges and the summaries of every column. */
+static fx_code write_json(const run_plan *p, const char *path, const recov *r, int ncol,
+                          const long *elem, const double (*xyz)[3], int slow, double vslow,
+                          double vfast, double factor, fx_ctx *ctx)
+{
+    fx_ofile *of = NULL;
+    if (fx_ofile_open(&of, path, ctx)) return fx_ctx_code(ctx);
+    cli_json j;
+    cli_json_begin(&j, fx_ofile_stream(of));
+    cli_json_str(&j, "body", p->stress_body);
+    cli_json_str(&j, "quasi_static", slow ? "slow run" : p->quasi_static ? "inertia dropped"
+                                                                      : "none");
+    cli_json_bool(&j, "damping_in_ni", 1);
+    cli_json_nums(&j, "window", r->win, 2);
+    cli_json_int(&j, "samples", (long long)r->nt);
+    if (slow) {
+        cli_json_object(&j, "slow");
+        cli_json_str(&j, "parameter", p->qs_param);
+        cli_json_num(&j, "value", vslow);
+        cli_json_num(&j, "case", vfast);
+        cli_json_num(&j, "power", p->qs_power);
+        cli_json_num(&j, "factor", factor);
+        cli_json_object_end(&j);
+    }
+    cli_json_array(&j, "gauges");
+    for (size_t g = 0; g < r->ng; g++) {
+        cli_json_object(&j, NULL);
+        cli_json_str(&j, "name", p->gauge_name[g]);
+        cli_json_nums(&j, "at", p->gauge_at[g], 3);
+        cli_json_int(&j, "element", elem[g]);
+        cli_json_nums(&j, "centre", xyz[g], 3);
+        cli_json_object_end(&j);
+    }
+    cli_json_array_end(&j);
+    cli_json_array(&j, "channels");
+    for (size_t g = 0; g < r->ng; g++)
+        for (int c = 0; c < ncol; c++) {
+            dyn_summary s;
+            dyn_summarize(r->v + (NCOL * g + c) * r->nt, 1, r->in, r->nt, &s);
+            char *nm = fx_aprintf(ctx, "%s.%s", p->gauge_name[g], what[c]);
+            if (!nm) break;
+            cli_json_object(&j, NULL);
+            cli_json_str(&j, "name", nm);
+            cli_json_str(&j, "unit", unit[c]);
+            const double v[5] = {s.peak, s.rms, s.mean, s.min, s.max};
+            static const char *const key[5] = {"peak", "rms", "mean", "min", "max"};
+            for (int k = 0; k < 5; k++) cli_json_num(&j, key[k], v[k]);
+            cli_json_object_end(&j);
+            free(nm);
+        }
+    cli_json_array_end(&j);
+    cli_json_end(&j);
+    if (fx_ctx_code(ctx)) {
+        fx_ofile_abort(&of);
+        return fx_ctx_code(ctx);
+    }
+    return fx_ofile_commit(&of, ctx);
+}
+
+/* stress_G.svg: sigma_xx over the window, in MPa. */
+static fx_code plot_gauge(const run_plan *p, const char *dir, const recov *r, size_t g, int slow,
+                          const char *xlabel, fx_ctx *ctx)
+{
+    const size_t nt = r->nt, cnt = r->i1 - r->i0 + 1;
+    const double *o = r->v + NCOL * nt * g;
+    const int cols[3] = {C_SXX, slow ? C_QS_SXX : C_NI_SXX, C_NI_SXX};
+    const char *lab[3] = {"vibration analysis", slow ? "quasi-static (slow run)"
+                                                     : "quasi-static", "inertia dropped"};
+    const int nser = slow ? 3 : p->quasi_static ? 2 : 1;
+    double *sy = fx_malloc(ctx, 3 * cnt, sizeof *sy);
+    char *title = fx_aprintf(ctx, "stress sigma_xx at gauge %s", p->gauge_name[g]);
+    char *path = fx_aprintf(ctx, "%s/stress_%s.svg", dir, p->gauge_name[g]);
+    fx_plot_series s[3];
+    fx_code rc = fx_ctx_code(ctx);
+    for (int k = 0; !rc && k < nser; k++) {
+        for (size_t i = 0; i < cnt; i++) sy[k * cnt + i] = o[cols[k] * nt + r->i0 + i] / 1e6;
+        s[k] = (fx_plot_series){lab[k], sy + k * cnt};
+    }
+    const fx_plot pl = {.title = title, .xlabel = xlabel, .ylabel = "stress (MPa)",
+                        .x = r->x + r->i0, .n = cnt, .series = s, .nseries = (size_t)nser};
+    if (!rc) rc = fx_plot_svg(path, &pl, NULL, ctx);
+    free(sy);
+    free(title);
+    free(path);
+    return rc;
+}
+
+fx_code run_stress(const run_plan *p, const char *dir, int slow, const long *elem,
+                   const double (*xyz)[3], struct fy_document **json, fx_ctx *ctx)
+{
+    recov fast = {0}, sl = {0};
+    char *path = NULL, *xl = NULL;
+    double factor = NAN, vfast = NAN, vslow = NAN;
+    *json = NULL;
+    fx_code rc = recover(p, dir, "simulate", &fast, ctx);
+    const int is_angle = !rc && p->stress_against[0] && unwrap_angle(p->stress_against, &fast);
+    if (!rc && slow && !(rc = recover(p, dir, "simulate-qs", &sl, ctx))) {
+        if (p->stress_against[0]) unwrap_angle(p->stress_against, &sl);
         for (size_t k = 0; k < p->nvar; k++)
             if (!strcmp(p->var[k].name, p->qs_param)) fx_parse_double(p->var[k].value, &vfast);
         fx_parse_double(p->qs_value, &vslow);
         factor = pow(vfast / vslow, p->qs_power);
-        scale_slow(&fast, in, &slow, sin_, factor);
+        scale_slow(&fast, &sl, factor);
     }
-    const char *xlabel = "t (s)";
-    char xl[128];
-    if (p->stress_against[0]) {
-        snprintf(xl, sizeof xl, "%s%s", p->stress_against, is_angle ? " (degrees)" : "");
-        xlabel = xl;
-    }
-    /* stress.csv: every sample */
-    static const char *const what[NCOL] = {"strain_xx", "stress_xx", "von_mises", "stress_yy",
-                                           "stress_xy", "ni.strain_xx", "ni.stress_xx",
-                                           "ni.von_mises", "qs.strain_xx", "qs.stress_xx",
-                                           "qs.von_mises"};
-    static const char *const unit[NCOL] = {"-", "Pa", "Pa", "Pa", "Pa", "-", "Pa", "Pa", "-",
-                                           "Pa", "Pa"};
-    const int ncol = qs_study ? NCOL : p->quasi_static ? C_QS_STRAIN : C_NI_STRAIN;
-    snprintf(path, sizeof path, "%s/stress.csv", dir);
-    if ((rc = fx_ofile_open(&of, path, ctx))) goto done;
-    FILE *csv = fx_ofile_stream(of);
-    fprintf(csv, "t (s)%s%s", p->stress_against[0] ? "," : "", p->stress_against[0] ? xlabel : "");
-    for (size_t g = 0; g < ng; g++)
-        for (int c = 0; c < ncol; c++)
-            fprintf(csv, ",%s.%s (%s)", p->gauge_name[g], what[c], unit[c]);
-    fputs("\n", csv);
-    for (size_t i = 0; i < nt; i++) {
-        fprintf(csv, "%.9g", fast.t[i]);
-        if (p->stress_against[0]) fprintf(csv, ",%.9g", fast.x[i]);
-        for (size_t g = 0; g < ng; g++)
-            for (int c = 0; c < ncol; c++) fprintf(csv, ",%.9g", fast.v[(NCOL * g + c) * nt + i]);
-        fputs("\n", csv);
-    }
-    if ((rc = fx_ofile_commit(&of, ctx))) goto done;
-    /* .run/stress.json: the gauges and the summaries of every column */
-    snprintf(path, sizeof path, "%s/.run/stress.json", dir);
-    if ((rc = fx_ofile_open(&of, path, ctx))) goto done;
-    FILE *js = fx_ofile_stream(of);
-    fprintf(js, "{\"body\":\"%s\",\"quasi_static\":\"%s\",\"damping_in_ni\":true,"
-            "\"window\":[%.10g,%.10g],\"samples\":%zu", p->stress_body,
-            qs_study ? "slow run" : p->quasi_static ? "inertia dropped" : "none", win[0],
-            win[1], nt);
-    if (qs_study)
-        fprintf(js, ",\"slow\":{\"parameter\":\"%s\",\"value\":%.10g,\"case\":%.10g,"
-                "\"power\":%.10g,\"factor\":%.10g}", p->qs_param, vslow, vfast, p->qs_power,
-                factor);
-    fputs(",\"gauges\":[", js);
-    for (size_t g = 0; g < ng; g++)
-        fprintf(js, "%s{\"name\":\"%s\",\"at\":[%.6g,%.6g,%.6g],\"element\":%ld,"
-                "\"centre\":[%.6g,%.6g,%.6g]}", g ? "," : "", p->gauge_name[g],
-                p->gauge_at[g][0], p->gauge_at[g][1], p->gauge_at[g][2], elem[g], xyz[g][0],
-                xyz[g][1], xyz[g][2]);
-    fputs("],\"channels\":[", js);
-    int first = 1;
-    for (size_t g = 0; g < ng; g++)
-        for (int c = 0; c < ncol; c++)
-            json_channel(js, &first, p->gauge_name[g], what[c], unit[c],
-                         summarize(fast.v + (NCOL * g + c) * nt, in, nt));
-    fputs("]}\n", js);
-    if ((rc = fx_ofile_commit(&of, ctx))) goto done;
-    /* stress_G.svg: sigma_xx over the window */
-    size_t i1 = i0;
-    for (size_t i = i0; i < nt; i++)
-        if (in[i]) i1 = i;
-    for (size_t g = 0; g < ng && i0 < nt && !rc; g++) {
-        const double *o = fast.v + NCOL * nt * g;
-        const size_t cnt = i1 - i0 + 1;
-        double *sy = malloc(3 * cnt * sizeof *sy);
-        if (!sy) {
-            rc = FX_FAIL(ctx, FX_ENOMEM, "stress plot");
-            break;
-        }
-        fx_plot_series s[3];
-        size_t ns = 0;
-        const int cols[3] = {C_SXX, qs_study ? C_QS_SXX : C_NI_SXX, C_NI_SXX};
-        const char *lab[3] = {"vibration analysis",
-                              qs_study ? "quasi-static (slow run)" : "quasi-static",
-                              "inertia dropped"};
-        const int nser = qs_study ? 3 : p->quasi_static ? 2 : 1;
-        for (int k = 0; k < nser; k++) {
-            for (size_t i = 0; i < cnt; i++) sy[ns * cnt + i] = o[cols[k] * nt + i0 + i] / 1e6;
-            s[ns].label = lab[k];
-            s[ns].y = sy + ns * cnt;
-            ns++;
-        }
-        char title[160];
-        snprintf(title, sizeof title, "stress sigma_xx at gauge %s", p->gauge_name[g]);
-        snprintf(path, sizeof path, "%s/stress_%s.svg", dir, p->gauge_name[g]);
-        const fx_plot pl = {.title = title, .xlabel = xlabel, .ylabel = "stress (MPa)",
-                            .x = fast.x + i0, .n = cnt, .series = s, .nseries = ns};
-        rc = fx_plot_svg(path, &pl, NULL, ctx);
-        free(sy);
-    }
-    if (!rc) {
-        snprintf(path, sizeof path, "%s/.run/stress.json", dir);
-        if (!(*json = run_json_load(path))) rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "not JSON");
-    }
-done:
-    if (of) fx_ofile_abort(&of);
-    free(in);
-    free(sin_);
+    const int ncol = slow ? NCOL : p->quasi_static ? C_QS_STRAIN : C_NI_STRAIN;
+    if (!rc && !(xl = p->stress_against[0] ? fx_aprintf(ctx, "%s%s", p->stress_against,
+                                                        is_angle ? " (degrees)" : "")
+                                           : fx_aprintf(ctx, "t (s)")))
+        rc = fx_ctx_code(ctx);
+    if (!rc && !(rc = (path = fx_aprintf(ctx, "%s/stress.csv", dir)) ? FX_OK : fx_ctx_code(ctx)))
+        rc = write_csv(p, path, &fast, ncol, xl, ctx);
+    free(path);
+    path = NULL;
+    if (!rc && !(rc = (path = fx_aprintf(ctx, "%s/.run/stress.json", dir)) ? FX_OK
+                                                                          : fx_ctx_code(ctx)))
+        rc = write_json(p, path, &fast, ncol, elem, xyz, slow, vslow, vfast, factor, ctx);
+    for (size_t g = 0; !rc && fast.i0 < fast.nt && g < fast.ng; g++)
+        rc = plot_gauge(p, dir, &fast, g, slow, xl, ctx);
+    if (!rc && !(*json = run_json_load(path))) rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "not JSON");
+    free(path);
+    free(xl);
     recov_free(&fast);
-    recov_free(&slow);
-    red_body_destroy(&rb);
+    recov_free(&sl);
     return rc;
 }

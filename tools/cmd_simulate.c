@@ -22,7 +22,9 @@ static const char help[] =
     "  -o, --output DIR   output folder (default: STUDY without .yaml, + '.out')\n"
     "      --t-end T      override the analysis end time (s)\n"
     "      --step H       override the (initial) time step (s)\n"
-    "      --max-steps N  allow t_end / step up to N (default 1e7)\n" CLI_COMMON_HELP;
+    "      --max-steps N  allow t_end / step up to N (default 1e7)\n"
+    "      --channel SPEC  one more output channel, as in the study's\n"
+    "                     outputs.channels (repeatable), e.g. 'gauges BODY'\n" CLI_COMMON_HELP;
 
 int cmd_simulate(int argc, char **argv)
 {
@@ -30,40 +32,42 @@ int cmd_simulate(int argc, char **argv)
                                          {"t-end", required_argument, NULL, 'T'},
                                          {"step", required_argument, NULL, 'H'},
                                          {"max-steps", required_argument, NULL, 'S'},
+                                         {"channel", required_argument, NULL, 'C'},
                                          CLI_COMMON_OPTIONS,
                                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
     int help_shown = 0, c;
     const char *outdir = NULL;
+    char **chan = calloc((size_t)argc + 1, sizeof *chan);   /* at most one per argument */
+    size_t nchan = 0;
     double t_end = 0, step = 0, max_steps = 0;
+    if (!chan) return cli_usage_error("simulate", "out of memory");
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
+    int usage = CLI_OK;
+    while (!usage && (c = getopt_long(argc, argv, "o:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
         if (c == 'o') outdir = optarg;
-        else if (c == 'T') {
-            if (cli_parse_real("simulate", "--t-end", optarg, &t_end)) return CLI_USAGE;
-        } else if (c == 'H') {
-            if (cli_parse_real("simulate", "--step", optarg, &step)) return CLI_USAGE;
-        } else if (c == 'S') {
-            if (cli_parse_real("simulate", "--max-steps", optarg, &max_steps)) return CLI_USAGE;
-        } else if (!cli_common_option(c, &co, &help_shown, help))
-            return cli_bad_option("simulate");
+        else if (c == 'C') chan[nchan++] = optarg;
+        else if (c == 'T') usage = cli_parse_real("simulate", "--t-end", optarg, &t_end);
+        else if (c == 'H') usage = cli_parse_real("simulate", "--step", optarg, &step);
+        else if (c == 'S') usage = cli_parse_real("simulate", "--max-steps", optarg, &max_steps);
+        else if (!cli_common_option(c, &co, &help_shown, help))
+            usage = cli_bad_option("simulate");
     }
-    if (help_shown) return CLI_OK;
-    if (argc - optind != 1)
-        return cli_usage_error("simulate", "expected one STUDY.yaml, got %d arguments",
-                               argc - optind);
+    if (!usage && !help_shown && argc - optind != 1)
+        usage = cli_usage_error("simulate", "expected one STUDY.yaml, got %d arguments",
+                                argc - optind);
+    fx_ctx *ctx = usage || help_shown ? NULL : fx_ctx_create();
+    if (!ctx) {
+        if (!usage && !help_shown) fprintf(stderr, "flexcms simulate: out of memory\n");
+        free(chan);
+        return usage ? usage : help_shown ? CLI_OK : CLI_FAILED;
+    }
     const char *path = argv[optind];
-    char defdir[1100];
-    if (!outdir) {
+    char *defdir = NULL;
+    if (!outdir) {   /* STUDY without .yaml, + '.out' */
         size_t len = strlen(path);
         if (len > 5 && !strcmp(path + len - 5, ".yaml")) len -= 5;
-        snprintf(defdir, sizeof defdir, "%.*s.out", (int)len, path);
-        outdir = defdir;
-    }
-    fx_ctx *ctx = fx_ctx_create();
-    if (!ctx) {
-        fprintf(stderr, "flexcms simulate: out of memory\n");
-        return CLI_FAILED;
+        outdir = defdir = fx_aprintf(ctx, "%.*s.out", (int)len, path);
     }
     cli_common_apply(&co, ctx);
     /* The systems are small and dense: OpenBLAS threads only cost (a 47 x 47
@@ -74,7 +78,9 @@ int cmd_simulate(int argc, char **argv)
     dyn_study *st = NULL;
     dyn_run_info info;
     double t0 = fx_wtime();
-    if (dyn_study_read(path, &st, ctx)) goto done;
+    if (!outdir || dyn_study_read(path, &st, ctx)) goto done;
+    for (size_t k = 0; k < nchan; k++)
+        if (dyn_study_add_channel(st, chan[k], ctx)) goto done;
     fx_timing_add(ctx, "read", fx_wtime() - t0);
     if (t_end > 0) dyn_study_set_t_end(st, t_end);
     dyn_opts *o = dyn_study_opts(st);
@@ -112,7 +118,7 @@ int cmd_simulate(int argc, char **argv)
         cli_json_object(&j, "files");
         cli_json_str(&j, "history", info.csv);
         cli_json_str(&j, "plot", info.svg);
-        if (info.pvd[0]) cli_json_str(&j, "animation", info.pvd);
+        if (info.pvd) cli_json_str(&j, "animation", info.pvd);
         cli_json_object_end(&j);
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
@@ -127,7 +133,7 @@ int cmd_simulate(int argc, char **argv)
             printf("    %-28s %-6s %12.5g %12.5g %12.5g\n", info.ch[i].name, info.ch[i].unit,
                    info.ch[i].peak, info.ch[i].rms, info.ch[i].mean);
         printf("  wrote %s, %s", info.csv, info.svg);
-        if (info.pvd[0]) printf(", %s (%zu frames)", info.pvd, info.nframes);
+        if (info.pvd) printf(", %s (%zu frames)", info.pvd, info.nframes);
         printf("\n");
         cli_print_timings(&co, ctx);
     }
@@ -136,5 +142,7 @@ done:
     if (status != CLI_OK) status = cli_fail("simulate", ctx);
     dyn_study_destroy(&st);
     fx_ctx_destroy(&ctx);
+    free(defdir);
+    free(chan);
     return status;
 }

@@ -131,15 +131,16 @@ FX_NODISCARD fx_code run_sweep_report(const run_plan *p, const char *dir,
 FX_NODISCARD fx_code run_gauge_elements(const run_plan *p, const char *model, long *elem,
                                         double (*xyz)[3], double (*xi)[3], long *max_node,
                                         fx_ctx *ctx);
-/* From the body file, the study and simulate/history.csv of the case in
- * dir: strain and stress at every gauge over time, dynamic and (with
- * quasi_static) quasi-static, by dropping the elastic inertia and, given
- * qs_study (simulate-qs/: the study at a low speed), by scaling the slow
+/* From simulate/history.csv of the case in dir (its "gauges BODY"
+ * columns: simulate --channel 'gauges BODY'): strain and stress at every
+ * gauge over time, dynamic and (with quasi_static) quasi-static, by the
+ * simulation's own quasi-static response and, with slow
+ * (simulate-qs/history.csv: the study at a low speed), by scaling the slow
  * run's stress; writes stress.csv, stress_G.svg and .run/stress.json (read
  * into *json). */
-FX_NODISCARD fx_code run_stress(const run_plan *p, const char *dir, const char *study,
-                                const char *qs_study, const long *elem, const double (*xyz)[3],
-                                struct fy_document **json, fx_ctx *ctx);
+FX_NODISCARD fx_code run_stress(const run_plan *p, const char *dir, int slow, const long *elem,
+                                const double (*xyz)[3], struct fy_document **json,
+                                fx_ctx *ctx);
 
 /* A history.csv of flexcms simulate: '#' comments, a header of "NAME (UNIT)"
  * columns (names kept without the unit, units in unit[]), rows of numbers. */

@@ -68,9 +68,10 @@ fx_code run_hist_read(const char *path, run_hist *h, fx_ctx *ctx)
                 rc = FX_FAIL(ctx, FX_ENOMEM, "%s", path);
                 break;
             }
-            char *save = NULL;
-            for (char *t = strtok_r(line, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-                char *paren = strstr(t, " (");
+            char *rest = line;
+            for (char *t; (t = fx_csv_next(&rest)) != NULL;) {   /* RFC 4180 fields */
+                char *paren = strrchr(t, '(');
+                paren = paren && paren > t && paren[-1] == ' ' ? paren - 1 : NULL;
                 const char *u = "";
                 if (paren) {
                     *paren = 0;

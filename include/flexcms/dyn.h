@@ -510,12 +510,25 @@ void dyn_study_set_t_end(dyn_study *st, double t_end);
 #define DYN_STUDY_MAX_STEPS 1e7
 void dyn_study_set_max_steps(dyn_study *st, double max_steps);
 const char *dyn_study_title(const dyn_study *st);
+/* Adds an output channel as an entry of the study's outputs.channels does
+ * (docs/study-file.md), e.g. "gauges BODY": the strain and stress at every
+ * gauge of BODY's body file, dynamic and quasi-static, on the simulation's
+ * own state (what the stress stage of flexcms run reads). */
+FX_NODISCARD fx_code dyn_study_add_channel(dyn_study *st, const char *spec, fx_ctx *ctx);
 
 /* Peak (largest |x|), RMS, mean, min and max of a channel over the window. */
 typedef struct dyn_summary {
     const char *name, *unit;
     double peak, rms, mean, min, max;
 } dyn_summary;
+/* Whether a sample at time t is in the window [w0, w1] (a round-off of
+ * 1e-12 s at either end is in). */
+int dyn_in_window(double t, double w0, double w1);
+/* The summary of x[0], x[stride], ... x[(n - 1) stride] over the samples i
+ * with in[i] set, skipping values that are not finite (NaN when none is
+ * left); name and unit are left NULL. */
+void dyn_summarize(const double *x, size_t stride, const unsigned char *in, size_t n,
+                   dyn_summary *out);
 
 typedef struct dyn_run_info {
     size_t nchannels;
@@ -524,7 +537,8 @@ typedef struct dyn_run_info {
     size_t nsamples, nframes;
     dyn_stats stats;
     double wall_s;           /* integration only                              */
-    char csv[1100], svg[1100], pvd[1100];
+    const char *csv, *svg;   /* the files written (owned by the study; NULL   */
+    const char *pvd;         /* without an output folder or animation)        */
 } dyn_run_info;
 
 /* Runs the study and writes into outdir (created if needed): history.csv

@@ -169,6 +169,13 @@ typedef struct fe_element_view {
 } fe_element_view;
 void fe_model_element(const fe_model *m, size_t i, fe_element_view *out);
 long fe_model_element_index(const fe_model *m, long id);
+/* The element whose centroid (the mean of its nodes) is nearest the point
+ * at: its id (0 when the model has none), the centroid in centre and the
+ * natural coordinates of the element's centre in xi (as fe_strain_operator
+ * takes them: 0 for quadrilaterals and bricks, 1/3 for triangles, 1/4 for
+ * tetrahedra). */
+long fe_model_element_nearest(const fe_model *m, const double at[3], double centre[3],
+                              double xi[3]);
 
 size_t fe_model_nmaterials(const fe_model *m);
 const fe_material *fe_model_material(const fe_model *m, int i);

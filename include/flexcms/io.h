@@ -27,6 +27,15 @@ FX_NODISCARD fx_code fx_tmpname_for(const char *path, char *buf, size_t size,
 FX_NODISCARD fx_code fx_rename_into_place(const char *tmp, const char *path,
                                           fx_ctx *ctx);
 
+/* ---- CSV fields (RFC 4180) ----------------------------------------------
+ * fx_csv_field writes a comma first when sep, then text followed by suffix
+ * as one field: quoted, its quotes doubled, when it holds a comma, a quote
+ * or a line break (a study's channel or gauge name may).  fx_csv_next
+ * reads the field at *s in place (unquoted), moves *s past its comma (NULL
+ * after the last field) and returns it; NULL when *s is NULL. */
+void fx_csv_field(FILE *fp, int sep, const char *text, const char *suffix);
+char *fx_csv_next(char **s);
+
 /* ---- line reader -------------------------------------------------------
  * Reads text lines of any length, counts them (1-based), strips the line
  * end (LF or CRLF).  Embedded NUL bytes are reported as an error. */

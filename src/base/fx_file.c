@@ -190,3 +190,44 @@ int fx_parse_long(const char *s, long *out)
     *out = v;
     return 1;
 }
+
+/* ---- CSV fields ------------------------------------------------------------ */
+void fx_csv_field(FILE *fp, int sep, const char *text, const char *suffix)
+{
+    if (sep) fputc(',', fp);
+    if (!strpbrk(text, ",\"\r\n") && !strpbrk(suffix, ",\"\r\n")) {
+        fputs(text, fp);
+        fputs(suffix, fp);
+        return;
+    }
+    fputc('"', fp);
+    for (int k = 0; k < 2; k++)
+        for (const char *c = k ? suffix : text; *c; c++) {
+            if (*c == '"') fputc('"', fp);
+            fputc(*c, fp);
+        }
+    fputc('"', fp);
+}
+
+char *fx_csv_next(char **s)
+{
+    char *f = *s;
+    if (!f) return NULL;
+    if (*f != '"') {
+        char *comma = strchr(f, ',');
+        if (comma) *comma = 0;
+        *s = comma ? comma + 1 : NULL;
+        return f;
+    }
+    char *out = f, *in = f + 1;   /* unquote in place */
+    for (; *in; in++) {
+        if (*in == '"' && in[1] == '"') in++;
+        else if (*in == '"') break;
+        *out++ = *in;
+    }
+    if (*in == '"') in++;
+    char *comma = strchr(in, ',');   /* anything between the quote and the comma is dropped */
+    *out = 0;
+    *s = comma ? comma + 1 : NULL;
+    return f;
+}

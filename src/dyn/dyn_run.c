@@ -13,7 +13,76 @@
 #include "flexcms/io.h"
 #include "flexcms/plot.h"
 
-static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__chan *c)
+/* The stress at the gauges of the study's "gauges BODY" bodies at the
+ * simulation's current state: DYN__GS_NCOMP values per gauge. */
+typedef struct gset {
+    dyn_gauges *g;
+    size_t body, ng, nf;
+    double *v, *e, *s, *yq;      /* values; 6 ng strain, stress; nf         */
+} gset;
+
+static void gsets_free(gset *gs, size_t n)
+{
+    for (size_t k = 0; gs && k < n; k++) {
+        dyn_gauges_destroy(&gs[k].g);
+        free(gs[k].v);
+    }
+    free(gs);
+}
+
+static gset *gsets_create(const dyn_study *st, fx_ctx *ctx)
+{
+    gset *gs = fx_calloc(ctx, st->ngbody + 1, sizeof *gs);
+    for (size_t k = 0; gs && k < st->ngbody; k++) {
+        gset *g = &gs[k];
+        g->body = st->gbody[k];
+        if (dyn_gauges_create(&g->g, st->m, g->body, ctx)) break;
+        g->ng = dyn_gauges_count(g->g);
+        g->nf = dyn_gauges_nelastic(g->g);
+        g->v = fx_malloc(ctx, DYN__GS_NCOMP * g->ng + 12 * g->ng + g->nf, sizeof *g->v);
+        if (!g->v) break;
+        g->e = g->v + DYN__GS_NCOMP * g->ng;
+        g->s = g->e + 6 * g->ng;
+        g->yq = g->s + 6 * g->ng;
+    }
+    if (gs && fx_ctx_code(ctx)) {
+        gsets_free(gs, st->ngbody);
+        return NULL;
+    }
+    return gs;
+}
+
+/* Strain and stress of the simulation's elastic coordinates, and of the
+ * quasi-static response q + Kf^-1 (Mf q'' + Df q') on its own q', q''. */
+static void gsets_eval(gset *gs, size_t n, const dyn_sim *s, const dyn_model *m)
+{
+    for (size_t k = 0; k < n; k++) {
+        gset *g = &gs[k];
+        const double *q, *qd, *qdd;
+        dyn_sim_elastic(s, m, g->body, &q, &qd, &qdd);
+        dyn_gauges_eval(g->g, q, g->e, g->s);
+        for (size_t j = 0; j < g->ng; j++) {
+            double *v = g->v + DYN__GS_NCOMP * j;
+            const double *sj = g->s + 6 * j;
+            v[DYN__GS_STRAIN] = g->e[6 * j];
+            v[DYN__GS_SXX] = sj[0];
+            v[DYN__GS_SYY] = sj[1];
+            v[DYN__GS_SXY] = sj[3];
+            v[DYN__GS_VM] = dyn_von_mises(sj);
+        }
+        dyn_gauges_quasi_static(g->g, q, qd, qdd, g->yq);
+        dyn_gauges_eval(g->g, g->yq, g->e, g->s);
+        for (size_t j = 0; j < g->ng; j++) {
+            double *v = g->v + DYN__GS_NCOMP * j;
+            v[DYN__GS_NI_STRAIN] = g->e[6 * j];
+            v[DYN__GS_NI_SXX] = g->s[6 * j];
+            v[DYN__GS_NI_VM] = dyn_von_mises(g->s + 6 * j);
+        }
+    }
+}
+
+static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__chan *c,
+                            const gset *gs)
 {
     double v[3];
     dyn_energy e;
@@ -33,17 +102,14 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
     case DYN__CH_MOMENT: dyn_joint_moment(s, c->idx, v); return v[c->comp];
     case DYN__CH_TORQUE: return dyn_joint_torque(s, c->idx);
     case DYN__CH_MOTOR: return dyn_joint_motor(s, c->idx);
+    case DYN__CH_GSTRESS: return gs[c->idx].v[c->comp];
     case DYN__CH_BGAUGE: {
         const size_t nf = dyn_body_nelastic(m, c->idx);
         const double *qf = dyn_sim_q(s) + dyn_body_offset(m, c->idx) + (m->dim == 3 ? 7 : 3);
         double sg[6] = {0, 0, 0, 0, 0, 0};
         for (int k = 0; k < (c->comp < 6 ? 1 : 6); k++)
             for (size_t j = 0; j < nf; j++) sg[k] += c->w[k * nf + j] * qf[j];
-        if (c->comp < 6) return sg[0];
-        /* von Mises from xx yy zz xy xz yz */
-        const double d1 = sg[0] - sg[1], d2 = sg[1] - sg[2], d3 = sg[2] - sg[0];
-        return sqrt(0.5 * (d1 * d1 + d2 * d2 + d3 * d3) +
-                    3 * (sg[3] * sg[3] + sg[4] * sg[4] + sg[5] * sg[5]));
+        return c->comp < 6 ? sg[0] : dyn_von_mises(sg);
     }
     case DYN__CH_ELASTIC: {
         dyn__pk k;
@@ -209,12 +275,40 @@ done:
     return rc;
 }
 
+int dyn_in_window(double t, double w0, double w1)
+{
+    return t >= w0 - 1e-12 && t <= w1 + 1e-12;
+}
+
+void dyn_summarize(const double *x, size_t stride, const unsigned char *in, size_t n,
+                   dyn_summary *out)
+{
+    double s1 = 0, s2 = 0, mn = INFINITY, mx = -INFINITY;
+    size_t cnt = 0;
+    for (size_t k = 0; k < n; k++) {
+        const double v = x[k * stride];
+        if (!in[k] || !isfinite(v)) continue;
+        s1 += v;
+        s2 += v * v;
+        mn = fmin(mn, v);
+        mx = fmax(mx, v);
+        cnt++;
+    }
+    memset(out, 0, sizeof *out);
+    out->mean = cnt ? s1 / (double)cnt : NAN;
+    out->rms = cnt ? sqrt(s2 / (double)cnt) : NAN;
+    out->min = cnt ? mn : NAN;
+    out->max = cnt ? mx : NAN;
+    out->peak = cnt ? fmax(fabs(mn), fabs(mx)) : NAN;
+}
+
 fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_ctx *ctx)
 {
     memset(info, 0, sizeof *info);
     dyn_sim *s = NULL;
     double *data = NULL, *ftimes = NULL;
-    char **fnames = NULL;
+    char **fnames = NULL, *path = NULL;
+    unsigned char *in = NULL;
     size_t nf = 0, capf = 0;
     fx_ofile *csv = NULL;
     fx_code rc = FX_OK;
@@ -225,7 +319,12 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
                           "= %.3g steps, more than %.3g (--max-steps N allows more)",
                           st->t_end, st->opts.h, st->t_end / st->opts.h, max_steps);
     if (outdir && make_dir(outdir, ctx)) return fx_ctx_code(ctx);
-    if (dyn_sim_create(&s, st->m, &st->opts, ctx)) return fx_ctx_code(ctx);
+    gset *gs = gsets_create(st, ctx);
+    if (!gs) return fx_ctx_code(ctx);
+    if (dyn_sim_create(&s, st->m, &st->opts, ctx)) {
+        gsets_free(gs, st->ngbody);
+        return fx_ctx_code(ctx);
+    }
     if (st->static_start) {
         /* the static equilibrium at t = 0 near the assembled pose */
         dyn_lin_opts lo;
@@ -235,6 +334,7 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
         if (dyn_linearize(s, &lo, &l, ctx) || dyn_sim_restart(s, l->q, ctx)) {
             dyn_linear_destroy(&l);
             dyn_sim_destroy(&s);
+            gsets_free(gs, st->ngbody);
             return fx_ctx_code(ctx);
         }
         fx_info(ctx, "static start: equilibrium in %d Newton iterations, residual %.3g",
@@ -248,10 +348,10 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
     st->sum = fx_calloc(ctx, nch + 1, sizeof *st->sum);
     if (!data || !st->sum) goto fail;
     const int anim = outdir && st->anim_every > 0;
-    char path[1100];
     if (anim) {
-        snprintf(path, sizeof path, "%s/frames", outdir);
-        if (make_dir(path, ctx)) goto fail;
+        if (!(path = fx_aprintf(ctx, "%s/frames", outdir)) || make_dir(path, ctx)) goto fail;
+        free(path);
+        path = NULL;
     }
     double wall = 0.0;
     size_t step = 0;
@@ -266,7 +366,9 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
             }
             double *row = data + ns * stride;
             row[0] = dyn_sim_time(s);
-            for (size_t c = 0; c < nch; c++) row[1 + c] = channel_value(s, st->m, &st->ch[c]);
+            gsets_eval(gs, st->ngbody, s, st->m);
+            for (size_t c = 0; c < nch; c++)
+                row[1 + c] = channel_value(s, st->m, &st->ch[c], gs);
             ns++;
         }
         if (anim && step % st->anim_every == 0) {
@@ -281,8 +383,10 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
             }
             char rel[64];
             snprintf(rel, sizeof rel, "frames/frame_%05zu.vtu", nf);
-            snprintf(path, sizeof path, "%s/%s", outdir, rel);
-            if (write_frame(s, st, path, ctx)) goto fail;
+            if (!(path = fx_aprintf(ctx, "%s/%s", outdir, rel)) || write_frame(s, st, path, ctx))
+                goto fail;
+            free(path);
+            path = NULL;
             fnames[nf] = strdup(rel);
             ftimes[nf] = dyn_sim_time(s);
             if (!fnames[nf]) {
@@ -301,26 +405,13 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
     fx_progress_end(ctx);
     fx_timing_add(ctx, "integrate", wall);
     /* summary over the window */
+    if (!(in = fx_malloc(ctx, ns, 1))) goto fail;
+    for (size_t k = 0; k < ns; k++) in[k] = (unsigned char)dyn_in_window(data[k * stride],
+                                                                       st->win0, st->win1);
     for (size_t c = 0; c < nch; c++) {
-        dyn_summary *sm = &st->sum[c];
-        sm->name = st->ch[c].name;
-        sm->unit = st->ch[c].unit;
-        double s1 = 0, s2 = 0, mn = INFINITY, mx = -INFINITY;
-        size_t cnt = 0;
-        for (size_t k = 0; k < ns; k++) {
-            const double t = data[k * stride], v = data[k * stride + 1 + c];
-            if (t < st->win0 - 1e-12 || t > st->win1 + 1e-12) continue;
-            s1 += v;
-            s2 += v * v;
-            mn = fmin(mn, v);
-            mx = fmax(mx, v);
-            cnt++;
-        }
-        sm->mean = cnt ? s1 / (double)cnt : NAN;
-        sm->rms = cnt ? sqrt(s2 / (double)cnt) : NAN;
-        sm->min = cnt ? mn : NAN;
-        sm->max = cnt ? mx : NAN;
-        sm->peak = cnt ? fmax(fabs(mn), fabs(mx)) : NAN;
+        dyn_summarize(data + 1 + c, stride, in, ns, &st->sum[c]);
+        st->sum[c].name = st->ch[c].name;
+        st->sum[c].unit = st->ch[c].unit;
     }
     info->nchannels = nch;
     info->ch = st->sum;
@@ -332,12 +423,27 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
     dyn_sim_stats(s, &info->stats);
     if (outdir) {
         const double t0 = fx_wtime();
-        snprintf(info->csv, sizeof info->csv, "%s/history.csv", outdir);
+        free(st->csv);
+        free(st->svg);
+        free(st->pvd);
+        st->pvd = NULL;
+        if (!(st->csv = fx_aprintf(ctx, "%s/history.csv", outdir)) ||
+            !(st->svg = fx_aprintf(ctx, "%s/plot.svg", outdir)) ||
+            (anim && !(st->pvd = fx_aprintf(ctx, "%s/animation.pvd", outdir))))
+            goto fail;
+        info->csv = st->csv;
+        info->svg = st->svg;
+        info->pvd = st->pvd;
         if (fx_ofile_open(&csv, info->csv, ctx)) goto fail;
         FILE *fp = fx_ofile_stream(csv);
         fprintf(fp, "# flexcms simulate: %s\n", st->path);
         fprintf(fp, "t (s)");
-        for (size_t c = 0; c < nch; c++) fprintf(fp, ",%s (%s)", st->ch[c].name, st->ch[c].unit);
+        for (size_t c = 0; c < nch; c++) {
+            char *sfx = fx_aprintf(ctx, " (%s)", st->ch[c].unit);
+            if (!sfx) goto fail;
+            fx_csv_field(fp, 1, st->ch[c].name, sfx);   /* a name may hold a comma */
+            free(sfx);
+        }
         fprintf(fp, "\n");
         for (size_t k = 0; k < ns; k++) {
             fprintf(fp, "%.9g", data[k * stride]);
@@ -345,12 +451,9 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
             fprintf(fp, "\n");
         }
         if (fx_ofile_commit(&csv, ctx)) goto fail;
-        snprintf(info->svg, sizeof info->svg, "%s/plot.svg", outdir);
         if (ns > 0 && write_svg(st, data, ns, stride, info->svg, ctx)) goto fail;
-        if (anim) {
-            snprintf(info->pvd, sizeof info->pvd, "%s/animation.pvd", outdir);
-            if (fe_write_pvd(info->pvd, (const char *const *)fnames, ftimes, nf, ctx)) goto fail;
-        }
+        if (anim && fe_write_pvd(info->pvd, (const char *const *)fnames, ftimes, nf, ctx))
+            goto fail;
         fx_timing_add(ctx, "write", fx_wtime() - t0);
     }
     goto done;
@@ -363,6 +466,9 @@ done:
     free(fnames);
     free(ftimes);
     free(data);
+    free(in);
+    free(path);
+    gsets_free(gs, st->ngbody);
     dyn_sim_destroy(&s);
     return rc;
 }

@@ -1072,12 +1072,9 @@ static fx_code add_channel(rd *r, struct fy_node *at, dyn__chan_kind k, size_t i
 
 /* "angle A1", "rate A1", "reaction B", "position crank.A", "modal coupler",
  * "strain coupler.mid", "stress coupler.mid", "energy". */
-static fx_code read_channel(rd *r, struct fy_node *n)
+static fx_code channel_of_kind(rd *r, struct fy_node *n, const char *s, const char *kind,
+                               const char *arg)
 {
-    const char *s = scalar(n);
-    if (!s) return fail_at(r, n, "channel: expected text such as 'angle A1'");
-    char kind[32] = "", arg[96] = "";
-    if (sscanf(s, "%31s %95s", kind, arg) < 1) return fail_at(r, n, "channel: empty");
     const dyn_model *m = r->st->m;
     size_t i;
     char nm[160];
@@ -1102,25 +1099,25 @@ static fx_code read_channel(rd *r, struct fy_node *n)
     }
     if (!strcmp(kind, "gauge")) {
         /* BODY.K: gauge K (1-based) of the reduced body (reduce --gauge) */
-        char bn[96];
         long kg = 0;
         const char *dot = strrchr(arg, '.');
-        if (dot && dot - arg < (long)sizeof bn) {
-            snprintf(bn, sizeof bn, "%.*s", (int)(dot - arg), arg);
-            kg = strtol(dot + 1, NULL, 10);
-        }
-        if (!dot || !dyn_body_find(m, bn, &i) || m->bodies[i].kind != DYN__FLEX)
+        char *bn = dot ? fx_aprintf(r->ctx, "%.*s", (int)(dot - arg), arg) : NULL;
+        if (dot && !bn) return fx_ctx_code(r->ctx);
+        if (dot) kg = strtol(dot + 1, NULL, 10);
+        const int found = bn && dyn_body_find(m, bn, &i) && m->bodies[i].kind == DYN__FLEX;
+        free(bn);
+        if (!found)
             return fail_at(r, n, "channel: gauge needs BODY.K, K a strain gauge of the flexible "
                            "body's reduced-body file, got '%s'", arg);
         const dyn__body *b = &m->bodies[i];
         const red_body *rb = b->rb;
         if (kg < 1 || (size_t)kg > rb->ngauge)
             return fail_at(r, n, "channel: body '%s' has %zu strain gauges (reduce --gauge), "
-                           "not %ld", bn, rb->ngauge, kg);
+                           "not %ld", b->name, rb->ngauge, kg);
         static const char *cn[7] = {"exx", "eyy", "ezz", "gxy", "gxz", "gyz", "mises"};
         const size_t nf = b->nf, nr = rb->n, ld = 6 * rb->ngauge, g0 = 6 * (size_t)(kg - 1);
         for (int c = 0; c < 7; c++) {
-            snprintf(nm, sizeof nm, "%s.g%ld.%s", bn, kg, cn[c]);
+            snprintf(nm, sizeof nm, "%s.g%ld.%s", b->name, kg, cn[c]);
             if (add_channel(r, n, DYN__CH_BGAUGE, i, c, nm, c < 6 ? "-" : "Pa"))
                 return fx_ctx_code(r->ctx);
             const int nrows = c < 6 ? 1 : 6;
@@ -1137,6 +1134,34 @@ static fx_code read_channel(rd *r, struct fy_node *n)
                 }
             }
         }
+        return FX_OK;
+    }
+    if (!strcmp(kind, "gauges")) {
+        /* every gauge of BODY's body file, dynamic and quasi-static */
+        if (!dyn_body_find(m, arg, &i) || m->bodies[i].kind != DYN__FLEX ||
+            !m->bodies[i].rb->ngauge || !m->bodies[i].nf)
+            return fail_at(r, n, "channel: gauges needs a flexible body with elastic "
+                           "coordinates whose body file has gauges (reduce --gauge), got '%s'",
+                           arg);
+        dyn_study *st = r->st;
+        size_t k = 0;
+        while (k < st->ngbody && st->gbody[k] != i) k++;
+        if (k == st->ngbody) {
+            size_t *gb = fx_realloc(r->ctx, st->gbody, k + 1, sizeof *gb);
+            if (!gb) return fx_ctx_code(r->ctx);
+            st->gbody = gb;
+            st->gbody[st->ngbody++] = i;
+        }
+        static const char *const cn[DYN__GS_NCOMP] = {
+            "strain_xx", "stress_xx", "stress_yy", "stress_xy", "von_mises", "ni.strain_xx",
+            "ni.stress_xx", "ni.von_mises"};
+        for (size_t g = 0; g < m->bodies[i].rb->ngauge; g++)
+            for (int c = 0; c < DYN__GS_NCOMP; c++) {
+                snprintf(nm, sizeof nm, "%s.g%zu.%s", arg, g + 1, cn[c]);
+                if (add_channel(r, n, DYN__CH_GSTRESS, k, (int)g * DYN__GS_NCOMP + c, nm,
+                                c == DYN__GS_STRAIN || c == DYN__GS_NI_STRAIN ? "-" : "Pa"))
+                    return fx_ctx_code(r->ctx);
+            }
         return FX_OK;
     }
     if (!strcmp(kind, "elastic")) {
@@ -1230,8 +1255,36 @@ static fx_code read_channel(rd *r, struct fy_node *n)
                            stress ? "Pa" : "-");
     }
     return fail_at(r, n, "channel '%s': expected angle, rate, reaction, torque, motor JOINT; "
-                   "position, deviation, elastic POINT; modal BODY; strain, stress GAUGE; or "
-                   "energy", s);
+                   "position, deviation, elastic POINT; modal, gauges BODY; gauge BODY.K; "
+                   "strain, stress GAUGE; or energy", s);
+}
+
+/* "KIND ARG" (s) at node n (NULL: not from the file): its words, of any
+ * length. */
+static fx_code channel_spec(rd *r, struct fy_node *n, const char *s)
+{
+    char *words = fx_aprintf(r->ctx, "%s", s);
+    if (!words) return fx_ctx_code(r->ctx);
+    char *save = NULL, *kind = strtok_r(words, " \t", &save);
+    const char *arg = kind ? strtok_r(NULL, " \t", &save) : NULL;
+    const fx_code rc = kind ? channel_of_kind(r, n, s, kind, arg ? arg : "")
+                            : fail_at(r, n, "channel: empty");
+    free(words);
+    return rc;
+}
+
+static fx_code read_channel(rd *r, struct fy_node *n)
+{
+    const char *s = scalar(n);
+    if (!s) return fail_at(r, n, "channel: expected text such as 'angle A1'");
+    return channel_spec(r, n, s);
+}
+
+fx_code dyn_study_add_channel(dyn_study *st, const char *spec, fx_ctx *ctx)
+{
+    rd r = {st->path, st, ctx};
+    if (channel_spec(&r, NULL, spec)) return FX_PREFIX(ctx, FX_EINVAL, "channel '%s'", spec);
+    return FX_OK;
 }
 
 static fx_code read_outputs(rd *r, struct fy_node *root)
@@ -1388,6 +1441,10 @@ void dyn_study_destroy(dyn_study **ps)
     free(st->sum);
     for (size_t c = 0; c < st->nch; c++) free(st->ch[c].w);
     free(st->ch);
+    free(st->gbody);
+    free(st->csv);
+    free(st->svg);
+    free(st->pvd);
     free(st);
     *ps = NULL;
 }

@@ -15,10 +15,21 @@ typedef enum {
                                 3 the distance                                */
     DYN__CH_ELASTIC,         /* a flexible body's point minus its undeformed
                                 position in the moving frame, comp 0..3       */
-    DYN__CH_BGAUGE           /* a reduced body's strain gauge (reduce
+    DYN__CH_BGAUGE,          /* a reduced body's strain gauge (reduce
                                 --gauge): strain comp 0..5 (w: nf), 6 the von
                                 Mises stress (w: 6 nf stress rows)            */
+    DYN__CH_GSTRESS          /* "gauges BODY": idx the study's gauge body,
+                                comp DYN__GS_NCOMP g + one of dyn__gs_comp    */
 } dyn__chan_kind;
+
+/* What a "gauges BODY" channel gives at each gauge of the body file: the
+ * strain and stress of the simulation's elastic coordinates, and those of
+ * the quasi-static response (elastic inertia and damping dropped), both on
+ * the simulation's own q, q', q'' (dyn_gauges, dyn_stress.c). */
+typedef enum {
+    DYN__GS_STRAIN, DYN__GS_SXX, DYN__GS_SYY, DYN__GS_SXY, DYN__GS_VM, DYN__GS_NI_STRAIN,
+    DYN__GS_NI_SXX, DYN__GS_NI_VM, DYN__GS_NCOMP
+} dyn__gs_comp;
 
 /* A serial arm from Denavit-Hartenberg rows (standard convention, seed 002
  * (3-3)): joint i turns link i about z_{i-1}; frame i of link i is
@@ -75,6 +86,9 @@ struct dyn_study {
     double t_end;
     dyn__chan *ch;
     size_t nch, capch;
+    size_t *gbody;           /* the bodies of "gauges BODY" channels          */
+    size_t ngbody;
+    char *csv, *svg, *pvd;   /* the files of the last run (dyn_run_info)      */
     size_t every, anim_every;
     double win0, win1;
     dyn_summary *sum;        /* nch, after a run                              */

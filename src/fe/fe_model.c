@@ -344,6 +344,33 @@ void fe_model_element(const fe_model *m, size_t i, fe_element_view *out)
     out->section = m->elem_section[i];
 }
 
+long fe_model_element_nearest(const fe_model *m, const double at[3], double centre[3],
+                              double xi[3])
+{
+    double best = INFINITY;
+    long id = 0;
+    for (size_t e = 0; e < m->nelem; e++) {
+        fe_element_view v;
+        fe_model_element(m, e, &v);
+        double c[3] = {0, 0, 0};
+        for (int k = 0; k < v.nnodes; k++) {
+            const double *x = fe_model_node_xyz(m, (size_t)fe_model_node_index(m, v.nodes[k]));
+            for (int a = 0; a < 3; a++) c[a] += x[a] / v.nnodes;
+        }
+        const double d = hypot(hypot(c[0] - at[0], c[1] - at[1]), c[2] - at[2]);
+        if (!(d < best)) continue;
+        best = d;
+        id = v.id;
+        memcpy(centre, c, sizeof c);
+        const int tri = v.type == FE_T3 || v.type == FE_T6 || v.type == FE_S3;
+        const int tet = v.type == FE_TET4 || v.type == FE_TET10;
+        const double z = tri ? 1.0 / 3 : tet ? 0.25 : 0;
+        xi[0] = xi[1] = z;
+        xi[2] = tet ? z : 0;
+    }
+    return id;
+}
+
 size_t fe_model_nmaterials(const fe_model *m) { return m->nmat; }
 const fe_material *fe_model_material(const fe_model *m, int i) { return &m->mat[i]; }
 size_t fe_model_nsections(const fe_model *m) { return m->nsec; }

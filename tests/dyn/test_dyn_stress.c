@@ -135,12 +135,163 @@ done:
     free(q0);
 }
 
+/* The columns of history.csv whose header field starts with "NAME (":
+ * col[k] for names[k], -1 when absent; the rows in *v (n x *ncol). */
+static size_t read_history(const char *path, const char *const *names, int nn, long *col,
+                           size_t *ncol, double **v)
+{
+    FILE *fp = fopen(path, "r");
+    size_t n = 0, cap = 0;
+    *v = NULL;
+    *ncol = 0;
+    if (!fp) return 0;
+    char *line = NULL;
+    size_t lcap = 0;
+    int header = 1;
+    while (getline(&line, &lcap, fp) > 0) {
+        if (line[0] == '#') continue;
+        if (header) {
+            header = 0;
+            for (int k = 0; k < nn; k++) col[k] = -1;
+            long c = 0;
+            for (char *f = line; f; f = strchr(f, ','), f = f ? f + 1 : NULL, c++)
+                for (int k = 0; k < nn; k++) {
+                    const size_t l = strlen(names[k]);
+                    if (!strncmp(f, names[k], l) && !strncmp(f + l, " (", 2)) col[k] = c;
+                }
+            *ncol = (size_t)c;
+            continue;
+        }
+        if (n == cap) {
+            cap = cap ? 2 * cap : 256;
+            *v = realloc(*v, cap * *ncol * sizeof **v);
+        }
+        char *s = line;
+        for (size_t c = 0; c < *ncol; c++) {
+            (*v)[n * *ncol + c] = strtod(s, &s);
+            if (*s == ',') s++;
+        }
+        n++;
+    }
+    free(line);
+    fclose(fp);
+    return n;
+}
+
+/* The study's channel "gauges BODY" (what flexcms run's stress stage reads)
+ * with modal damping: a clamped link under gravity switched on at t = 0
+ * vibrates about its static sag.  Its quasi-static response (inertia and
+ * damping dropped, on the simulation's own q, q', q'') is the static sag at
+ * every step: the reference is the same study started from its static
+ * equilibrium (start: static, Newton on the static equations), whose gauges
+ * stay at the sag (1e-6).  The dynamic strain equals the simulation's gauge
+ * channel (gauge BODY.K, rows summed apart in the study reader; 1e-8, the
+ * 9 digits of history.csv), and swings by more than half the sag. */
+static void study_channel(fx_ctx *ctx)
+{
+    link_props lp = {0.5, 7.1e10, 40e-6, 9e-12 * 1e3, 2770, 10, 6};
+    red_body *rb = beam_link(&lp, ctx);
+    char dir[256], body[320], yaml[320], out[320], hist[340];
+    if (!rb || !fx_test_mkdtemp(dir, sizeof dir, "fx_dyn_stress")) {
+        EXPECT(0);
+        red_body_destroy(&rb);
+        return;
+    }
+    EXPECT_OK(ctx, red_body_alloc_gauges(rb, NG, ctx));
+    for (size_t q = 0; q < rb->n; q++)
+        for (size_t r = 0; r < 6 * NG; r++) {
+            rb->Erec[r + 6 * NG * q] = 1e-3 * sin(1.0 + r + 7.0 * q);
+            rb->Srec[r + 6 * NG * q] = 7e7 * cos(2.0 + 3.0 * r + q);
+        }
+    snprintf(body, sizeof body, "%s/body.h5", dir);
+    EXPECT_OK(ctx, red_body_write(rb, body, ctx));
+    red_body_destroy(&rb);
+    static const char *const names[] = {"link.g1.strain_xx", "link.g1.ni.strain_xx",
+                                        "link.g2.strain_xx", "link.g2.ni.strain_xx",
+                                        "link.g1.exx", "link.g2.exx"};
+    size_t nrow[2] = {0, 0}, ncol[2] = {0, 0};
+    double *v[2] = {NULL, NULL};
+    long col[2][6];
+    for (int k = 0; k < 2; k++) {
+        snprintf(yaml, sizeof yaml, "%s/%s.yaml", dir, k ? "static" : "released");
+        FILE *fp = fopen(yaml, "w");
+        fprintf(fp, "title: clamped link under gravity\ngravity: [0, -9.81]\n"
+                "ground: {points: {W: [0, 0]}}\n"
+                "bodies:\n  - {name: link, type: flexible, file: %s, reference: clamped,\n"
+                "     nodes: [1], modes: 6, damping: {modal: [0.05, 0.02, 0.08, 0.03]},\n"
+                "     position: [0, 0], angle: 0, points: {root: 1}}\n"
+                "joints: [{name: clamp, type: fixed, points: [ground.W, link.root]}]\n"
+                "analysis: {type: transient, t_end: 0.1, step: 1.0e-4, rho_inf: 0.9%s}\n"
+                "outputs: {every: 1, channels: [gauge link.1, gauge link.2]}\n", body,
+                k ? ", start: static" : "");
+        fclose(fp);
+        dyn_study *st = NULL;
+        dyn_run_info info;
+        snprintf(out, sizeof out, "%s/%s.out", dir, k ? "static" : "released");
+        if (dyn_study_read(yaml, &st, ctx) || dyn_study_add_channel(st, "gauges link", ctx)) {
+            fx_test_report(ctx, "study");
+            EXPECT(0);
+        } else {
+            const dyn_model *m = dyn_study_model(st);
+            size_t b = 0;
+            EXPECT(dyn_body_find(m, "link", &b));
+            const double f1 = dyn_body_freq_hz(m, b, 0);
+            dyn_study_set_t_end(st, 6 / f1);
+            dyn_study_opts(st)->h = 1 / (200 * f1);
+            EXPECT_OK(ctx, dyn_study_run(st, out, &info, ctx));
+        }
+        dyn_study_destroy(&st);
+        fx_ctx_clear(ctx);
+        snprintf(hist, sizeof hist, "%s/history.csv", out);
+        nrow[k] = read_history(hist, names, 6, col[k], &ncol[k], &v[k]);
+        for (int c = 0; c < 6; c++) EXPECT(col[k][c] > 0);
+    }
+    /* an unknown body, and one without gauges, are refused with the spec */
+    dyn_study *st = NULL;
+    EXPECT_OK(ctx, dyn_study_read(yaml, &st, ctx));
+    EXPECT(dyn_study_add_channel(st, "gauges nobody", ctx) == FX_EINVAL);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "channel 'gauges nobody'");
+    fx_ctx_clear(ctx);
+    EXPECT(dyn_study_add_channel(st, "gauges ground", ctx) == FX_EINVAL);
+    fx_ctx_clear(ctx);
+    dyn_study_destroy(&st);
+    if (nrow[0] > 100 && nrow[1] > 100 && col[0][0] > 0 && col[1][0] > 0) {
+        for (int g = 0; g < NG; g++) {
+            const double sag = v[1][col[1][2 * g]];   /* the static start at t = 0 */
+            double hold = 0, qs = 0, chan = 0, swing = 0;
+            for (size_t i = 0; i < nrow[1]; i++)
+                hold = fmax(hold, fabs(v[1][i * ncol[1] + col[1][2 * g]] - sag));
+            for (size_t i = 0; i < nrow[0]; i++) {
+                const double *row = v[0] + i * ncol[0];
+                qs = fmax(qs, fabs(row[col[0][2 * g + 1]] - sag));
+                chan = fmax(chan, fabs(row[col[0][2 * g]] - row[col[0][4 + g]]));
+                swing = fmax(swing, fabs(row[col[0][2 * g]] - sag));
+            }
+            fprintf(stderr, "gauge %d: static sag strain %.6g; static start holds it to %.2g, "
+                    "quasi-static of the released run %.2g, against the gauge channel %.2g, "
+                    "dynamic swing %.3g (relative)\n", g + 1, sag, hold / fabs(sag),
+                    qs / fabs(sag), chan / fabs(sag), swing / fabs(sag));
+            EXPECT(fabs(sag) > 1e-9);
+            EXPECT(hold <= 1e-6 * fabs(sag));
+            EXPECT(qs <= 1e-6 * fabs(sag));
+            EXPECT(chan <= 1e-8 * fabs(sag));
+            EXPECT(swing > 0.5 * fabs(sag));
+        }
+    } else {
+        EXPECT(0);
+    }
+    free(v[0]);
+    free(v[1]);
+    fx_test_rmtree(dir);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
     fx_ctx_set_verbosity(ctx, FX_LOG_ERROR);
     run(ctx, DYN_DAMP_MODAL);
     run(ctx, DYN_DAMP_RAYLEIGH);
+    study_channel(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("dyn_stress");
 }

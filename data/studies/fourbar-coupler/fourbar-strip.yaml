@@ -31,8 +31,8 @@ bodies:
     position: [0.110, 0]
     angle: 1.173
     points: {A: ${node.A}, B: ${node.B}}
-    # the midspan gauge is the pipeline's (stress: in strip.yaml), recovered
-    # from the elastic coordinates: modal coupler below, every step
+    # the midspan gauge is the pipeline's (stress: in strip.yaml), recorded
+    # by the simulation itself (flexcms run adds the channel 'gauges coupler')
   - name: rocker
     type: rigid
     mass: ${= 2770 * 40e-6 * rocker}   # rho A l
