@@ -112,12 +112,16 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
         return c->comp < 6 ? sg[0] : dyn_von_mises(sg);
     }
     case DYN__CH_ELASTIC: {
-        dyn__pk k;
-        memset(&k, 0, sizeof k);
-        dyn__point_kin(m, c->idx, dyn_sim_q(s), NULL, 1, &k);
-        dyn_point_position(s, c->idx, v);
-        for (int i = 0; i < 3; i++) v[i] -= k.r[i];
-        return c->comp < 3 ? v[c->comp] : sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        /* E q_f: the point's elastic displacement in its body's moving
+         * frame (A' of the global difference, computed directly). */
+        const dyn__point *p = &m->points[c->idx];
+        const dyn__body *b = &m->bodies[p->body];
+        const size_t dim = (size_t)m->dim;
+        const double *qf = dyn_sim_q(s) + b->off + dyn__nframe(m);
+        double u[3] = {0, 0, 0};
+        for (size_t j = 0; p->E && j < b->nf; j++)
+            for (size_t a = 0; a < dim; a++) u[a] += p->E[a + dim * j] * qf[j];
+        return c->comp < 3 ? u[c->comp] : sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     }
     case DYN__CH_DEVIATION: {
         /* the rigid arm at the commanded (motor) angles, else the actual */

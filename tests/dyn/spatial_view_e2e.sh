@@ -6,7 +6,8 @@
 # solves K q = Q.  The animation's first frame (the deformed mesh) against
 # the closed form of Euler-Bernoulli statics, node by node: in the body
 # frame u_x = P_x x / EA, u_y = P_y x^2 (3 L - x) / (6 EI) (and u_z), placed
-# by the pose; the beam gauge on an oblique fibre against N/EA - M c / EI.
+# by the pose; the beam gauge on an oblique fibre against N/EA - M c / EI;
+# the elastic channel of the tip against u in the body frame.
 # The tip is an interface node, so the constraint modes hold the exact
 # static answer and only round-off is left (tolerance 1e-9 of the
 # deflection).  Usage: spatial_view_e2e.sh FLEXCMS
@@ -47,7 +48,7 @@ forces:
   - {point: beam.tip, fx: "300", fy: "-40", fz: "25"}
 analysis: {t_end: 0.001, step: 0.001, start: static}
 outputs:
-  channels: [strain beam.g]
+  channels: [strain beam.g, elastic beam.tip]
   animation: {every: 1}
 YAML
 status 0 "$FX" reduce -q "$tmp/beam.inp" -i A,B -n 4 --recover all -o "$tmp/beam.h5"
@@ -97,5 +98,12 @@ j = json.load(open(sys.argv[2]))
 got = [ch["mean"] for ch in j["channels"] if ch["name"] == "beam.g.strain"][0]
 print("gauge strain %.10g, closed form %.10g" % (got, want))
 assert abs(got - want) < 1e-9 * abs(want), (got, want)
+# the elastic channel: the tip's displacement in the body's moving frame
+# (docs/study-file.md), not its global components A u
+ub = u_body(L)
+for c, w in zip("xyz", ub):
+    got = [ch["mean"] for ch in j["channels"] if ch["name"] == "beam.tip.u" + c][0]
+    print("elastic tip u%s %.10g, body-frame closed form %.10g" % (c, got, w))
+    assert abs(got - w) < 1e-9 * scale, (c, got, w)
 PY
 finish spatial_view_e2e
