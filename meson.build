@@ -25,8 +25,10 @@ matheval_dep = declare_dependency(dependencies : cc.find_library('matheval'))
 xml2_dep = dependency('libxml-2.0')
 
 hdf5_dep = dependency('hdf5', language : 'c')
+# the complex sparse LU of the direct frequency response (libsuitesparse-dev)
+umfpack_dep = cc.find_library('umfpack')
 
-deps = [cholmod_dep, lapacke_dep, lapack_dep, openblas_dep, hdf5_dep, m_dep, threads_dep,
+deps = [cholmod_dep, umfpack_dep, lapacke_dep, lapack_dep, openblas_dep, hdf5_dep, m_dep, threads_dep,
         fyaml_dep, matheval_dep, xml2_dep]
 
 conf = configuration_data()

@@ -10,6 +10,7 @@ int cmd_reduce(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 int cmd_linearize(int argc, char **argv);
+int cmd_frf(int argc, char **argv);
 
 int cmd_run(int argc, char **argv);
 int cmd_compare(int argc, char **argv);

@@ -18,6 +18,7 @@ static const cli_command commands[] = {
     {"run", "run a pipeline file: mesh, assemble, reduce, compare, simulate, report", cmd_run},
     {"modes", "natural frequencies and mode shapes, certified by a Sturm count", cmd_modes},
     {"linearize", "frequencies and damping of a mechanism study linearised about a pose", cmd_linearize},
+    {"frf", "frequency response (receptance, mobility, accelerance) of a body or mesh", cmd_frf},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0];
 

@@ -235,4 +235,84 @@ FX_NODISCARD fx_code red_compare_run(const red_cb *cb, const fe_system *sys,
                                      fx_ctx *ctx);
 void red_compare_destroy(red_compare **c);
 
+/* ---- frequency response (red_frf.c, docs/frf.md) ----------------------
+ * Receptance H(w) = x / f (displacement per force), mobility i w H or
+ * accelerance -w^2 H from a unit harmonic force at one DOF to nout output
+ * DOFs, at nf frequencies, by modal superposition (a body: all modes of
+ * its reduced model; a mesh: its lowest modes) or, for a mesh, by the
+ * direct solve (K - w^2 M + i w C) x = f, the reference. */
+typedef enum red_frf_kind {
+    RED_FRF_RECEPTANCE, RED_FRF_MOBILITY, RED_FRF_ACCELERANCE
+} red_frf_kind;
+const char *red_frf_kind_name(red_frf_kind k);   /* "receptance", ... */
+
+/* A body's leading modes with |lambda| below this times its largest
+ * |lambda| are rigid-body modes (a mesh's: as src/eig finds them): lambda
+ * taken as 0 and no damping applied to them. */
+#define RED_FRF_RIGID_TOL 1e-12
+
+typedef struct red_frf_opts {
+    red_frf_kind kind;
+    double alpha, beta;      /* Rayleigh damping C = alpha M + beta K          */
+    double zeta;             /* modal damping ratio of every elastic mode, added
+                                to Rayleigh's (superposition only)            */
+    size_t nmodes;           /* modes superposed (0: a body's all; a mesh's
+                                below fmax_hz)                                */
+    double fmax_hz;          /* mesh: every mode below (0: twice the highest
+                                frequency asked for)                          */
+    int residual;            /* add the residual flexibility of the modes left
+                                out, K^-1 minus their static part (when K is
+                                nonsingular; nothing when rigid motion is free) */
+} red_frf_opts;
+
+typedef struct red_frf {
+    red_frf_kind kind;
+    size_t nf, nout;
+    double *f_hz;            /* nf                                              */
+    double *re, *im;         /* nout x nf: output o at frequency k at [o + nout k] */
+    size_t nmodes;           /* modes superposed (0: direct solve)              */
+    size_t nmodes_available; /* of the model (DOFs for a mesh, the reduced
+                                model's free coordinates for a body)          */
+    size_t nrigid;           /* rigid-body modes among them                     */
+    double mode_max_hz;      /* the highest mode superposed (NaN: none)         */
+    int residual_added;
+    double direct_residual;  /* direct solve: largest ||A x - f|| / (||A||_1
+                                ||x|| + ||f||) over the frequencies (NaN: modal) */
+} red_frf;
+void red_frf_destroy(red_frf **r);
+
+/* The superposition itself: nmode eigenvalues lambda (M-orthonormal modes,
+ * the first nrigid of them rigid-body modes), the modes' entries at the
+ * input (phi_in, nmode) and at the outputs (phi_out, nout x nmode), an
+ * optional static residual per output. */
+FX_NODISCARD fx_code red_frf_modal(size_t nmode, size_t nrigid, const double *lambda,
+                                   const double *phi_in, const double *phi_out, size_t nout,
+                                   const double *resid, const red_frf_opts *o, size_t nf,
+                                   const double *f_hz, red_frf **out, fx_ctx *ctx);
+
+/* "12:UY" (or "12:2") into a node id and component; the error quotes spec. */
+FX_NODISCARD fx_code red_parse_node_dof(const char *spec, long *node, int *comp, fx_ctx *ctx);
+/* The row (n) of T giving DOF (node, comp) of a body from its reduced
+ * coordinates: a unit row for an interface DOF, a recovery row otherwise;
+ * an error names the node when the body has neither. */
+FX_NODISCARD fx_code red_body_dof_row(const red_body *b, long node, int comp, double *row,
+                                      fx_ctx *ctx);
+/* A body's FRF from the force along row `in` (n) to the rows outs (n x
+ * nout), with the interface DOFs k where fixed[k] != 0 clamped (NULL: a
+ * free body), over the modes of its reduced model (dense). */
+FX_NODISCARD fx_code red_frf_body(const red_body *b, const unsigned char *fixed,
+                                  const double *in, const double *outs, size_t nout,
+                                  const red_frf_opts *o, size_t nf, const double *f_hz,
+                                  red_frf **out, fx_ctx *ctx);
+/* A system's FRF from equation in to equations outs, by modal superposition
+ * of its lowest modes (src/eig). */
+FX_NODISCARD fx_code red_frf_system(const fe_system *sys, fx_idx in, const fx_idx *outs,
+                                    size_t nout, const red_frf_opts *o, size_t nf,
+                                    const double *f_hz, red_frf **out, fx_ctx *ctx);
+/* The same by the direct complex solve at every frequency (UMFPACK; Rayleigh
+ * damping only: a modal ratio has no damping matrix and is refused). */
+FX_NODISCARD fx_code red_frf_direct(const fe_system *sys, fx_idx in, const fx_idx *outs,
+                                    size_t nout, const red_frf_opts *o, size_t nf,
+                                    const double *f_hz, red_frf **out, fx_ctx *ctx);
+
 #endif

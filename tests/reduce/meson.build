@@ -10,6 +10,7 @@ red_unit_tests = {
   'red_rbe3' : files('test_red_rbe3.c'),
   'red_field' : files('test_red_field.c'),
   'red_compare' : files('test_red_compare.c'),
+  'red_frf' : files('test_red_frf.c'),
 }
 foreach name, src : red_unit_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,
@@ -38,6 +39,8 @@ if valgrind.found()
     env : ['OPENBLAS_NUM_THREADS=1'],
     suite : 'valgrind', timeout : 300)
 endif
+test('e2e_frf', sh, args : [files('e2e_frf.sh'), flexcms_exe,
+  meson.current_source_dir() / 'data'], suite : 'e2e')
 test('e2e_compare', sh, args : [files('e2e_compare.sh'), flexcms_exe,
   meson.current_source_dir() / 'data'], suite : 'e2e')
 ccx_rbe3 = find_program('ccx', required : false)
