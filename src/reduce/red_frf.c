@@ -12,7 +12,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include <umfpack.h>
 
@@ -20,6 +19,7 @@
 #include "flexcms/eig.h"
 #include "flexcms/reduce.h"
 #include "flexcms/sparse.h"
+#include "red_impl.h"
 
 const char *red_frf_kind_name(red_frf_kind k)
 {
@@ -142,21 +142,12 @@ fx_code red_frf_modal(size_t nmode, size_t nrigid, const double *lambda,
 }
 
 /* ---- a reduced body --------------------------------------------------- */
-/* Component of "UX".."RZ" or "1".."6"; 0 if neither. */
-static int comp_of(const char *s)
-{
-    if (s[0] >= '1' && s[0] <= '6' && s[1] == '\0') return s[0] - '0';
-    for (int c = 1; c <= 6; c++)
-        if (!strcasecmp(s, fe_dof_name(c))) return c;
-    return 0;
-}
-
 fx_code red_parse_node_dof(const char *spec, long *node, int *comp, fx_ctx *ctx)
 {
     const char *colon = strchr(spec, ':');
     char *end = NULL;
     const long id = colon ? strtol(spec, &end, 10) : 0;
-    const int c = colon ? comp_of(colon + 1) : 0;
+    const int c = colon ? red__comp_of(colon + 1) : 0;
     if (!colon || end != colon || id <= 0 || !c)
         return FX_FAIL(ctx, FX_EINVAL, "'%s': expected NODE:DOF, a node id and one of UX UY "
                        "UZ RX RY RZ (or 1..6), e.g. 12:UY", spec);

@@ -16,4 +16,8 @@ FX_NODISCARD fx_code red__interior_modes(const cholmod_sparse *Kii,
                                          double **lambda, double **Phi, double *missed,
                                          fx_ctx *ctx);
 
+/* Component of a token: a digit 1..6 or a name UX..RZ (any case); 0 if
+ * neither (red_select.c). */
+int red__comp_of(const char *s);
+
 #endif

@@ -7,9 +7,9 @@
 #include "flexcms/idmap.h"
 #include "flexcms/io.h"
 #include "flexcms/reduce.h"
+#include "red_impl.h"
 
-/* Component of a token: a digit 1..6 or a name UX..RZ; 0 if neither. */
-static int comp_of(const char *s)
+int red__comp_of(const char *s)
 {
     if (s[0] >= '1' && s[0] <= '6' && s[1] == '\0') return s[0] - '0';
     for (int c = 1; c <= 6; c++)
@@ -20,7 +20,7 @@ static int comp_of(const char *s)
 /* Components after ':': "126", "6" or one name. */
 static int parse_comps(const char *s, unsigned *mask)
 {
-    int c = comp_of(s);
+    int c = red__comp_of(s);
     if (c) {
         *mask |= FE_DOF_BIT(c);
         return 1;
@@ -194,8 +194,8 @@ static fx_code select_dofs(const lookup *lk, const char *const *spec, size_t nsp
         char *save = NULL;
         for (char *tok = strtok_r(buf, ",", &save);; tok = strtok_r(NULL, ",", &save)) {
             char *t = tok ? trim(tok) : NULL;
-            if (t && has_comps && comp_of(t)) {
-                mask |= FE_DOF_BIT(comp_of(t));
+            if (t && has_comps && red__comp_of(t)) {
+                mask |= FE_DOF_BIT(red__comp_of(t));
                 continue;
             }
             if (item && (rc = resolve(lk, what, item, mask, &out, ctx))) break;
