@@ -542,7 +542,7 @@ int cmd_frf(int argc, char **argv)
         }
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
-    } else {
+    } else if (!co.quiet) {
         printf("%s: %s from a unit force at %s, %zu frequencies %g..%g Hz\n", mo.path,
                red_frf_kind_name(a.o.kind), iname, nf, a.f1, a.f2);
         printf("  %zu modes superposed (%zu rigid-body), highest %.6g Hz, residual "
@@ -561,7 +561,7 @@ int cmd_frf(int argc, char **argv)
         if (d)
             printf("  direct solve: residual %.2e; largest |H - H_direct| / |H_direct| %.3e\n",
                    d->direct_residual, max_rel_diff(r, d));
-        cli_print_timings(stdout, ctx);
+        cli_print_timings(&co, ctx);
     }
     status = CLI_OK;
 done:

@@ -39,6 +39,8 @@ cases = [
     ("export", [body, "--mtx", "exp"], False),
     ("simulate", [fourbar, "-o", "sim", "--t-end", "0.01"], True),
     ("linearize", [arm, "--equilibrium", "--modes", "3"], True),
+    ("frf", [body, "--fix", "1", "--input", "21:UY", "--output", "11:UY", "--band", "10:500",
+             "--points", "20"], True),
 ]
 
 
