@@ -140,6 +140,13 @@ FX_NODISCARD fx_code fe_model_set_node_thickness(fe_model *m, long node, double 
  * their translations (linear: the line of the undeformed model). */
 FX_NODISCARD fx_code fe_model_add_spring(fe_model *m, long n1, int c1, long n2, int c2,
                                          double k, fx_ctx *ctx);
+/* A linear multi-point constraint sum_k coefs[k] u(nodes[k], comps[k]) = 0
+ * (*EQUATION): the first term's DOF becomes dependent, u_0 = -sum_k>0
+ * coefs[k] / coefs[0] u_k, eliminated with the couplings; the other terms
+ * may not be dependent in another equation or coupling. */
+FX_NODISCARD fx_code fe_model_add_equation(fe_model *m, size_t n, const long *nodes,
+                                           const int *comps, const double *coefs,
+                                           fx_ctx *ctx);
 /* RBE2: the dependent nodes follow the independent node rigidly in the
  * components of dof_mask. */
 FX_NODISCARD fx_code fe_model_add_rbe2(fe_model *m, long indep, unsigned dof_mask,

@@ -354,8 +354,8 @@ static fx_code apply_constraints(asm_state *s, const fe_assemble_opts *o, fx_ctx
             int c = 1;
             while (!(s->fixed[i] & s->dep[i] & FE_DOF_BIT(c))) c++;
             return FX_FAIL(ctx, FX_EINVAL, "node %ld %s is both fixed and dependent in an "
-                           "RBE2/RBE3 coupling; fix the coupling's independent node "
-                           "instead", m->node_id[i], fe_dof_name(c));
+                           "RBE2/RBE3 coupling or an equation; fix the coupling's "
+                           "independent node instead", m->node_id[i], fe_dof_name(c));
         }
     return FX_OK;
 }
@@ -809,7 +809,7 @@ static fx_code make_system(asm_state *s, fe_system **out, fx_ctx *ctx)
     fe_system *sys = NULL;
     fx_code rc = fe__system_alloc(&sys, s->nind, s->nall, ctx);
     if (rc) return rc;
-    const int mpc = s->m->nrbe2 + s->m->nrbe3 > 0;
+    const int mpc = s->m->nrbe2 + s->m->nrbe3 + s->m->neq > 0;
     cholmod_sparse *T = NULL;
     if (!mpc && s->nall != s->n) {
         /* u_all = T u: a selection, the fixed rows are zero. */

@@ -60,6 +60,10 @@ struct fe_model {
     long *cpl_nodes;
     double *cpl_weights;
     size_t ncpl, capcpl, capcplw;
+    struct { long node; int comp; double coef; } *eqterm;  /* *EQUATION terms */
+    size_t neqterm, capeqterm;
+    struct { size_t first, n; } *eq;        /* sum coef u = 0, term 0 dependent */
+    size_t neq, capeq;
     struct { int mat; double C[21]; } *aniso;   /* anisotropic materials */
     size_t naniso, capaniso;
     double *node_t;                /* shell thickness by node index (0: the

@@ -84,6 +84,8 @@ void fe_model_destroy(fe_model **pm)
     free(m->rbe3);
     free(m->cpl_nodes);
     free(m->cpl_weights);
+    free(m->eqterm);
+    free(m->eq);
     free(m->node_t);
     free(m->aniso);
     free(m);
@@ -310,6 +312,37 @@ static fx_code add_coupling(fe_model *m, fe__coupling **arr, size_t *na, size_t 
     }
     (*arr)[(*na)++] = (fe__coupling){node, mask, m->ncpl, n};
     m->ncpl += n;
+    return FX_OK;
+}
+
+fx_code fe_model_add_equation(fe_model *m, size_t n, const long *nodes, const int *comps,
+                              const double *coefs, fx_ctx *ctx)
+{
+    if (n < 2)
+        return FX_FAIL(ctx, FX_EINVAL, "equation at node %ld: needs at least two terms "
+                       "(one term would fix the DOF: a boundary condition)", n ? nodes[0] : 0);
+    for (size_t k = 0; k < n; k++) {
+        if (comps[k] < 1 || comps[k] > 6)
+            return FX_FAIL(ctx, FX_EINVAL, "equation at node %ld: component %d of node %ld "
+                           "is not 1..6", nodes[0], comps[k], nodes[k]);
+        if (!isfinite(coefs[k]) || (k == 0 && coefs[k] == 0))
+            return FX_FAIL(ctx, FX_EINVAL, "equation at node %ld: coefficient %g of node "
+                           "%ld %s%s", nodes[0], coefs[k], nodes[k], fe_dof_name(comps[k]),
+                           k ? "" : " (the dependent DOF's must not be 0)");
+        if (k && nodes[k] == nodes[0] && comps[k] == comps[0])
+            return FX_FAIL(ctx, FX_EINVAL, "equation at node %ld: the dependent DOF %s "
+                           "appears twice", nodes[0], fe_dof_name(comps[0]));
+    }
+    if (GROW(ctx, m->eq, m->capeq, m->neq + 1) ||
+        GROW(ctx, m->eqterm, m->capeqterm, m->neqterm + n))
+        return fx_ctx_code(ctx);
+    m->eq[m->neq].first = m->neqterm;
+    m->eq[m->neq++].n = n;
+    for (size_t k = 0; k < n; k++) {
+        m->eqterm[m->neqterm].node = nodes[k];
+        m->eqterm[m->neqterm].comp = comps[k];
+        m->eqterm[m->neqterm++].coef = coefs[k];
+    }
     return FX_OK;
 }
 

@@ -1,4 +1,8 @@
-/* RBE2 and RBE3 couplings, eliminated by a sparse map u_all = T u.
+/* RBE2 and RBE3 couplings and linear equations, eliminated by a sparse map
+ * u_all = T u.
+ *
+ * Equation: sum c_k u_k = 0 makes its first DOF dependent, u_0 = -sum_k>0
+ * c_k / c_0 u_k.
  *
  * RBE2: each coupled component of a dependent node d follows the
  * independent node I rigidly: u_d = u_I + theta_I x (x_d - x_I),
@@ -111,6 +115,25 @@ fx_code fe__mpc_activate(const fe_model *m, unsigned *active, unsigned *dep, fx_
                 return rc;
         }
     }
+    /* Equations tie DOFs that elements have: a term on a DOF nothing else
+     * uses would add a DOF with neither stiffness nor mass. */
+    for (size_t k = 0; k < m->neq; k++) {
+        const size_t f = m->eq[k].first;
+        const long at = m->eqterm[f].node;
+        for (size_t q = 0; q < m->eq[k].n; q++) {
+            const long id = m->eqterm[f + q].node;
+            const int c = m->eqterm[f + q].comp;
+            const long i = cpl_node(m, id, "equation", at, ctx);
+            if (i < 0) return fx_ctx_code(ctx);
+            if (!(active[i] & all & FE_DOF_BIT(c)))
+                return FX_FAIL(ctx, FX_EINVAL, "equation at node %ld: node %ld %s is not "
+                               "a DOF of the model (no element, spring or mass uses it)",
+                               at, id, fe_dof_name(c));
+        }
+        const long d = fe_model_node_index(m, at);
+        if ((rc = mark_dep(dep, d, FE_DOF_BIT(m->eqterm[f].comp), m, "equation", at, ctx)))
+            return rc;
+    }
     return FX_OK;
 }
 
@@ -144,6 +167,22 @@ static fx_code add_term(mpc_build *b, fx_idx ri, fx_idx ra, long j, int c, doubl
                        fe__rank(map->active[j] & ~map->fixed[j] & ~map->dep[j], c);
     fx_code rc = fx_coo_add(b->ti, ri, col, coef, ctx);
     return rc ? rc : fx_coo_add(b->ta, ra, col, coef, ctx);
+}
+
+/* u_0 = -sum_k>0 c_k / c_0 u_k (u_0 is never fixed: refused at assembly). */
+static fx_code equation_rows(mpc_build *b, size_t k, fx_ctx *ctx)
+{
+    const fe_model *m = b->m;
+    const size_t f = m->eq[k].first;
+    const long at = m->eqterm[f].node, d = fe_model_node_index(m, at);
+    fx_idx ri, ra;
+    dof_rows(b->map, d, m->eqterm[f].comp, &ri, &ra);
+    fx_code rc = FX_OK;
+    for (size_t q = 1; q < m->eq[k].n && !rc; q++)
+        rc = add_term(b, ri, ra, fe_model_node_index(m, m->eqterm[f + q].node),
+                      m->eqterm[f + q].comp, -m->eqterm[f + q].coef / m->eqterm[f].coef,
+                      "equation", at, ctx);
+    return rc;
 }
 
 static fx_code rbe2_rows(mpc_build *b, const fe__coupling *cp, fx_ctx *ctx)
@@ -579,6 +618,7 @@ fx_code fe__mpc_transform(const fe_model *m, const fe__dofmap *map, cholmod_spar
         }
     }
     for (size_t k = 0; k < m->nrbe2 && !rc; k++) rc = rbe2_rows(&b, &m->rbe2[k], ctx);
+    for (size_t k = 0; k < m->neq && !rc; k++) rc = equation_rows(&b, k, ctx);
     if (!rc && m->nrbe3) rc = rbe3_groups(m, map->fixed, NULL, &b, map, ctx);
     if (!rc && !(rc = fx_coo_to_sparse(b.ti, Tint, ctx)) &&
         (rc = fx_coo_to_sparse(b.ta, Tall, ctx)))

@@ -1559,6 +1559,79 @@ static fx_code kw_include(inp *p)
     return push_file(p, path);
 }
 
+/* *EQUATION: per equation a line with the number of terms N, then N terms
+ * 'node, dof, coefficient', up to four a line (CalculiX writes four). */
+static fx_code kw_equation(inp *p)
+{
+    long *nodes = NULL;
+    int *comps = NULL;
+    double *coefs = NULL;
+    size_t cap[3] = {0, 0, 0}, neq = 0;
+    fx_code rc = FX_OK;
+    int got;
+    while (!rc && (got = data_line(p)) == 1) {
+        long n;
+        if ((rc = field_long(p, 0, "number of terms", &n)) ||
+            (rc = no_more_fields(p, 1, "the number of terms")))
+            break;
+        if (n < 2 || n > 1000000) {
+            rc = FAIL(p, FX_EPARSE, "*EQUATION: expected at least 2 terms, got %ld", n);
+            break;
+        }
+        if (GROW(p, nodes, cap[0], (size_t)n) || GROW(p, comps, cap[1], (size_t)n) ||
+            GROW(p, coefs, cap[2], (size_t)n)) {
+            rc = fx_ctx_code(p->ctx);
+            break;
+        }
+        size_t have = 0;
+        while (!rc && have < (size_t)n) {
+            if ((got = data_line(p)) != 1) {
+                rc = got < 0 ? (fx_code)got
+                             : FAIL_KW(p, FX_EPARSE, "*EQUATION: expected %ld terms 'node, "
+                                       "dof, coefficient', got %zu", n, have);
+                break;
+            }
+            size_t nt = p->ntok;
+            if (nt && !p->tok[nt - 1][0]) nt--;          /* a trailing comma */
+            if (nt == 0 || nt % 3 || have + nt / 3 > (size_t)n) {
+                rc = FAIL(p, FX_EPARSE, "*EQUATION: expected terms 'node, dof, "
+                          "coefficient' (%zu of %ld left), got %zu fields", (size_t)n - have,
+                          n, nt);
+                break;
+            }
+            for (size_t k = 0; k < nt && !rc; k += 3, have++) {
+                long c;
+                p->nids = 0;
+                if ((rc = field_nodes(p, k, "node")) || (rc = field_long(p, k + 1, "dof", &c)) ||
+                    (rc = field_double(p, k + 2, "coefficient", &coefs[have])))
+                    break;
+                if (p->nids != 1)
+                    rc = FAIL(p, FX_EUNSUP, "*EQUATION: field %zu names %zu nodes; equations "
+                              "between node sets are not supported", k + 1, p->nids);
+                else if (c < 1 || c > 6)
+                    rc = FAIL(p, FX_EPARSE, "*EQUATION: dof %ld: expected 1..6 (UX .. RZ)", c);
+                else if (have == 0 && coefs[0] == 0)
+                    rc = FAIL(p, FX_EPARSE, "*EQUATION: the first term's coefficient (of "
+                              "the dependent DOF) is 0");
+                nodes[have] = p->ids[0];
+                comps[have] = (int)c;
+            }
+        }
+        if (!rc && fe_model_add_equation(p->m, (size_t)n, nodes, comps, coefs, p->ctx))
+            rc = FX_PREFIX_IN(p->ctx, FX_EPARSE, p->files[p->file], p->lineno, "*EQUATION");
+        neq++;
+    }
+    free(nodes);
+    free(comps);
+    free(coefs);
+    if (rc) return rc;
+    if (got < 0) return (fx_code)got;
+    if (neq == 0)
+        return FAIL_KW(p, FX_EPARSE, "*EQUATION: expected the number of terms, then the "
+                       "terms 'node, dof, coefficient'");
+    return FX_OK;
+}
+
 /* *NODAL THICKNESS: 'node or set, thickness[, second thickness]' (the
  * second is a beam's: not used). */
 static fx_code kw_nodal_thickness(inp *p)
@@ -1632,7 +1705,6 @@ static const struct { const char *name, *why; int step_data; } refused_kw[] = {
     {"CHANGE PLASTIC", "changing the model in a step is not supported", 1},
     {"PRE-TENSION SECTION", "pre-tension (a preload) is not supported", 0},
     {"SUBMODEL", "submodels are not supported", 0},
-    {"EQUATION", "linear equations between DOFs are not supported yet", 0},
     {"TRANSFORM", "local nodal axes are not supported yet", 0},
     {"NORMAL", "given shell normals are not supported", 0},
     {"FLUID SECTION", "fluid elements are not supported", 0},
@@ -1850,6 +1922,7 @@ static fx_code keyword(inp *p)
     if (!strcmp(k, "DENSITY")) return kw_density(p);
     if (!strcmp(k, "ORIENTATION")) return kw_orientation(p);
     if (!strcmp(k, "NODAL THICKNESS")) return kw_nodal_thickness(p);
+    if (!strcmp(k, "EQUATION")) return kw_equation(p);
     if (!strcmp(k, "SOLID SECTION")) return kw_section(p, SEC_SOLID);
     if (!strcmp(k, "SHELL SECTION")) return kw_section(p, SEC_SHELL);
     if (!strcmp(k, "BEAM SECTION")) return kw_section(p, SEC_BEAM);

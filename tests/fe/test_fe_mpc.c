@@ -231,6 +231,73 @@ static void test_bad_couplings(fx_ctx *ctx)
     EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "chained couplings");
     fx_ctx_clear(ctx);
     fe_model_destroy(&m);
+    /* equations: on a DOF no element has, a dependent DOF fixed, one tied to
+     * an RBE2's dependent DOF, a dependent DOF twice */
+    m = ring_model(1, ctx);
+    EXPECT_OK(ctx, fe_model_add_node(m, 401, 1, 1, 1, ctx));
+    EXPECT_OK(ctx, fe_model_add_equation(m, 2, (const long[]){TIP, 401}, (const int[]){1, 1},
+                                         (const double[]){1, -1}, ctx));
+    EXPECT(fe_assemble(m, NULL, &s, ctx) == FX_EINVAL);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "equation at node 50: node 401 UX is "
+                        "not a DOF of the model");
+    fx_ctx_clear(ctx);
+    fe_model_destroy(&m);
+    m = ring_model(1, ctx);
+    EXPECT_OK(ctx, fe_model_add_equation(m, 2, (const long[]){TIP, 1}, (const int[]){2, 2},
+                                         (const double[]){1, -1}, ctx));
+    EXPECT_OK(ctx, fe_model_add_spc(m, TIP, FE_DOF_BIT(FE_UY), ctx));
+    EXPECT(fe_assemble(m, NULL, &s, ctx) == FX_EINVAL);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "node 50 UY is both fixed and dependent");
+    fx_ctx_clear(ctx);
+    fe_model_destroy(&m);
+    m = ring_model(0, ctx);
+    EXPECT_OK(ctx, fe_model_add_equation(m, 2, (const long[]){TIP, 2}, (const int[]){3, 3},
+                                         (const double[]){1, -2}, ctx));
+    EXPECT(fe_assemble(m, NULL, &s, ctx) == FX_EINVAL);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "chained couplings");
+    fx_ctx_clear(ctx);
+    EXPECT(fe_model_add_equation(m, 2, (const long[]){TIP, TIP}, (const int[]){3, 3},
+                                 (const double[]){1, -2}, ctx) == FX_EINVAL);
+    EXPECT_STR_CONTAINS(fx_ctx_status(ctx)->msg, "the dependent DOF UZ appears twice");
+    fx_ctx_clear(ctx);
+    fe_model_destroy(&m);
+}
+
+/* An equation u_tip,x = 0.5 u_1,x + 0.5 u_5,x: T's row is the equation,
+ * and the rigid translation along x still carries the whole mass. */
+static void test_equation(fx_ctx *ctx)
+{
+    fe_model *m = ring_model(1, ctx);
+    fe_system *s = NULL;
+    EXPECT_OK(ctx, fe_model_add_equation(m, 3, (const long[]){TIP, 1, 5},
+                                         (const int[]){1, 1, 1},
+                                         (const double[]){-2, 1, 1}, ctx));
+    EXPECT_OK(ctx, fe_assemble(m, NULL, &s, ctx));
+    if (s) {
+        const size_t n = fe_system_ndof(s);
+        EXPECT(fe_system_find_dof(s, TIP, FE_UX) < 0);
+        double *u = calloc(n, sizeof *u), *ua = calloc(fe_system_nall(s), sizeof *ua);
+        const long a = fe_system_find_dof(s, 1, FE_UX), b = fe_system_find_dof(s, 5, FE_UX);
+        EXPECT(a >= 0 && b >= 0 && u && ua);
+        if (a >= 0 && b >= 0 && u && ua) {
+            u[a] = 0.3;
+            u[b] = 0.7;
+            const cholmod_sparse *T = fe_system_T(s);      /* ua = T u */
+            const fx_idx *Tp = T->p, *Ti = T->i;
+            const double *Tx = T->x;
+            for (size_t j = 0; j < n; j++)
+                for (fx_idx q = Tp[j]; q < Tp[j + 1]; q++) ua[Ti[q]] += Tx[q] * u[j];
+            double got = NAN;
+            for (size_t k = 0; k < fe_system_nall(s); k++)
+                if (fe_system_all_node(s, k) == TIP && fe_system_all_comp(s, k) == FE_UX)
+                    got = ua[k];
+            EXPECT_NEAR(got, 0.5, 1e-15, 0);
+        }
+        free(u);
+        free(ua);
+    }
+    fe_system_destroy(&s, ctx);
+    fe_model_destroy(&m);
 }
 
 /* fe__congruence against the dense T' A T: 12 rows of which 7 are identity
@@ -314,6 +381,7 @@ int main(void)
     test_rbe3(ctx);
     test_free_free(ctx);
     test_bad_couplings(ctx);
+    test_equation(ctx);
     test_congruence(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("test_fe_mpc");

@@ -94,7 +94,7 @@ def expanded(text):
     """Whether the deck has shell or beam elements (CalculiX expands them)."""
     for m in re.finditer(r"^\s*\*ELEMENT\s*,(.*)$", text, re.I | re.M):
         t = re.search(r"TYPE\s*=\s*([A-Z0-9]+)", m.group(1), re.I)
-        if t and t.group(1).upper()[0] in "SB":
+        if t and re.match(r"[SB]\d", t.group(1).upper()):     # not SPRINGA
             return True
     return False
 

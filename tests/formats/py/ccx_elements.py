@@ -224,6 +224,9 @@ SPRINGA = "*NODE\n100, 2.3, 1.9, 2.6\n*BOUNDARY\n100, 1, 3\n" \
 compare("springa", solid("C3D8", HEX, extra=SPRINGA), 1e-9,
         "SPRINGA to a fixed node, skew")
 
+# ---- *EQUATION: node 7 UX tied to nodes 6 and 8, node 5 UZ to node 8 UY --
+EQUATION = "*EQUATION\n3\n7, 1, 1.0, 6, 1, -0.6, 8, 1, -0.3\n2\n5, 3, 2.0, 8, 2, 0.7\n"
+compare("equation", solid("C3D8", HEX, extra=EQUATION), 1e-9, "two *EQUATIONs")
 
 # ---- *NODAL THICKNESS: a tapered cantilever plate ------------------------
 def thickness(x):
