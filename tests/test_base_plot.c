@@ -121,7 +121,9 @@ static void test_long(fx_ctx *ctx)
         EXPECT_STR_CONTAINS(txt, ylabel);
         EXPECT_STR_CONTAINS(txt, " (x 1e7)");
         EXPECT_EQ_INT(count(svg, "<polyline"), NS);
-        EXPECT_EQ_INT(count(svg, "<circle"), NS * N);     /* markers on short series */
+        /* markers at every sample of short series, and one per legend entry */
+        EXPECT_EQ_INT(count(svg, "<circle") + count(svg, "<rect x=") - 1 +
+                      count(svg, "<polygon"), NS * N + NS);
     }
     free(txt);
     free(svg);
@@ -166,6 +168,106 @@ static void test_empty(fx_ctx *ctx)
     if (f) fclose(f);
 }
 
+/* The attribute value name="..." of the element starting at p ("" if none
+ * before the element ends), in buf. */
+static const char *attr(const char *p, const char *name, char *buf, size_t size)
+{
+    const char *end = strchr(p, '>');
+    char key[64];
+    snprintf(key, sizeof key, " %s=\"", name);
+    const char *a = strstr(p, key);
+    buf[0] = 0;
+    if (!a || (end && a > end)) return buf;
+    a += strlen(key);
+    const size_t n = strcspn(a, "\"");
+    snprintf(buf, size, "%.*s", (int)(n < size ? n : size - 1), a);
+    return buf;
+}
+
+/* Three series that coincide (issue 16: three stress curves hid each
+ * other): each curve and its legend entry differ from the others in dash
+ * pattern and marker shape, not only in colour, and every curve's markers
+ * are drawn. */
+static void test_coincide(fx_ctx *ctx)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/coincide.svg", dir);
+    enum { N = 500 };
+    double x[N], y[N];
+    for (int i = 0; i < N; i++) x[i] = 0.01 * i, y[i] = sin(x[i]);
+    const fx_plot_series s[3] = {{"vibration", y}, {"quasi-static", y}, {"inertia dropped", y}};
+    const fx_plot p = {.x = x, .n = N, .series = s, .nseries = 3};
+    int drawn = 0;
+    EXPECT_OK(ctx, fx_plot_svg(path, &p, &drawn, ctx));
+    char *svg = slurp(path);
+    EXPECT(svg != NULL);
+    if (!svg) return;
+    char dash[3][64], col[3][64];
+    const char *q = svg;
+    for (int k = 0; k < 3; k++) {
+        q = strstr(q, "<polyline");
+        EXPECT(q != NULL);
+        if (!q) break;
+        attr(q, "stroke-dasharray", dash[k], sizeof dash[k]);
+        attr(q, "stroke", col[k], sizeof col[k]);
+        q++;
+    }
+    for (int a = 0; a < 3 && q; a++)
+        for (int b = a + 1; b < 3; b++) EXPECT(strcmp(dash[a], dash[b]) != 0);
+    /* one marker shape per series, on the curve and in the legend */
+    size_t nc = count(svg, "<circle"), nr = count(svg, "<rect x=") - 1;   /* less the frame */
+    size_t np = count(svg, "<polygon");
+    EXPECT(nc >= 5 && nr >= 5 && np >= 5);
+    /* legend: each series' line has its curve's dash pattern */
+    for (int k = 0; k < 3; k++) {
+        char want[128];
+        snprintf(want, sizeof want, "stroke=\"%s\" stroke-width=", col[k]);
+        const char *l = svg, *hit = NULL;
+        while ((l = strstr(l, "<line")))
+            if (strstr(l, want) && strstr(l, want) < strchr(l, '>')) hit = l++;
+            else l++;
+        char d[64];
+        EXPECT(hit != NULL);
+        if (hit) EXPECT(!strcmp(attr(hit, "stroke-dasharray", d, sizeof d), dash[k]));
+    }
+    free(svg);
+}
+
+/* Mode numbers: ticks at integers only (not at 4.5, 5.5); yzero: the y
+ * axis reaches 0, so that a 4 % change does not fill the frame. */
+static void test_axes(fx_ctx *ctx)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/axes.svg", dir);
+    const double x[3] = {4, 5, 6}, y[3] = {100, 102, 104};
+    const fx_plot_series s[1] = {{"f", y}};
+    const fx_plot p = {.x = x, .n = 3, .series = s, .nseries = 1, .xint = 1, .yzero = 1};
+    int drawn = 0;
+    EXPECT_OK(ctx, fx_plot_svg(path, &p, &drawn, ctx));
+    char *svg = slurp(path);
+    EXPECT(svg != NULL);
+    if (!svg) return;
+    EXPECT(!strstr(svg, ">4.5<") && !strstr(svg, ">5.5<"));
+    EXPECT(strstr(svg, ">4<") && strstr(svg, ">5<") && strstr(svg, ">6<"));
+    EXPECT(strstr(svg, "text-anchor=\"end\">0<") != NULL);     /* a y tick at 0 */
+    /* the curve spans at most 5 % of the frame's height: 4 % of 104 */
+    double ymin = INFINITY, ymax = -INFINITY, fy, fh;
+    const char *fr = strstr(svg, "<rect x=");
+    EXPECT(fr && sscanf(strstr(fr, " y=\"") + 4, "%lf", &fy) == 1);
+    EXPECT(fr && sscanf(strstr(fr, "height=\"") + 8, "%lf", &fh) == 1);
+    const char *pts = strstr(svg, "points=\"");
+    for (const char *c = pts ? pts + 8 : ""; *c && *c != '"';) {
+        double px, py;
+        int used;
+        if (sscanf(c, "%lf,%lf %n", &px, &py, &used) != 2) break;
+        ymin = fmin(ymin, py);
+        ymax = fmax(ymax, py);
+        c += used;
+    }
+    EXPECT(ymax - ymin < 0.05 * fh && ymax - ymin > 0.02 * fh);
+    free(svg);
+}
+
 int main(int argc, char **argv)
 {
     const int keep = argc > 1;
@@ -176,6 +278,8 @@ int main(int argc, char **argv)
     test_hostile(ctx);
     test_long(ctx);
     test_empty(ctx);
+    test_coincide(ctx);
+    test_axes(ctx);
     fx_ctx_destroy(&ctx);
     if (!keep && !fx_test_rmtree(dir)) fprintf(stderr, "could not remove %s\n", dir);
     return fx_test_done("test_base_plot");

@@ -72,6 +72,7 @@ typedef struct run_plan {
     double gauge_xi[RUN_MAXGAUGE][3];   /* natural coordinates, or NAN     */
     /* the parameter sweep */
     char sweep_name[64];
+    char sweep_unit[32];         /* its unit, or ""                          */
     run_list sweep_values;
     run_list sweep_plot;         /* channel names to plot against it       */
     /* checks for the report */

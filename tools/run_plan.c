@@ -371,7 +371,7 @@ static fx_code read_stress(rd *r, struct fy_node *root)
 
 static fx_code read_sweep_checks(rd *r, struct fy_node *root)
 {
-    static const char *const wkeys[] = {"parameter", "values", "plot", NULL};
+    static const char *const wkeys[] = {"parameter", "unit", "values", "plot", NULL};
     static const char *const ckeys[] = {"mass", "frequencies", "channels", NULL};
     static const char *const hkeys[] = {"name", "rms", "what", NULL};
     static const char *const mkeys[] = {"value", "rtol", "what", NULL};
@@ -382,6 +382,7 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
     if (n) {
         if ((rc = check_keys(r, n, "sweep", wkeys)) ||
             (rc = str(r, n, "parameter", p->sweep_name, sizeof p->sweep_name)) ||
+            (rc = str(r, n, "unit", p->sweep_unit, sizeof p->sweep_unit)) ||
             (rc = list(r, n, "values", &p->sweep_values)) ||
             (rc = list(r, n, "plot", &p->sweep_plot)))
             return rc;

@@ -460,6 +460,113 @@ static void md_num(FILE *fp, double v)
     else fputs("-", fp);
 }
 
+/* The case's unit system: the body file's units string ("m kg s N",
+ * reduce --units) split into its length, mass and time words (views into
+ * the stage's JSON); unknown: every unit is said as "(model units)". */
+typedef struct run_units {
+    const char *w[3];
+    int n[3];
+    int known;
+} run_units;
+
+static run_units units_in(struct fy_document *info)
+{
+    run_units u = {{"", "", ""}, {0, 0, 0}, 0};
+    const char *s = run_json_str(info, "/units");
+    int k = 0;
+    for (; s && *s && k < 3; k++) {
+        s += strspn(s, " ");
+        u.w[k] = s;
+        u.n[k] = (int)strcspn(s, " ");
+        s += u.n[k];
+    }
+    u.known = k == 3 && u.n[2] > 0;
+    return u;
+}
+
+/* " kg", " m", " kg m^2" (what: 'M', 'L', 'I'), or " (model units)". */
+static void md_unit(FILE *md, const run_units *u, char what)
+{
+    if (!u->known) {
+        fputs(" (model units)", md);
+        return;
+    }
+    fputc(' ', md);
+    if (what == 'L') md_text_n(md, u->w[0], (size_t)u->n[0]);
+    else md_text_n(md, u->w[1], (size_t)u->n[1]);
+    if (what == 'I') {
+        fputc(' ', md);
+        md_text_n(md, u->w[0], (size_t)u->n[0]);
+        fputs("^2", md);
+    }
+}
+
+/* Which boundary conditions the compare stage's frequencies have: the
+ * pipeline's compare: fix: interfaces, or free-free. */
+static void md_bc(FILE *md, const run_plan *p)
+{
+    if (!p->fix.n) {
+        fputs("free-free", md);
+        return;
+    }
+    fputs(p->fix.n > 1 ? "interfaces " : "interface ", md);
+    for (size_t i = 0; i < p->fix.n; i++) {
+        fputs(i ? ", " : "", md);
+        md_text(md, p->fix.v[i]);
+    }
+    fputs(" fixed", md);
+}
+
+/* An angle that turns (a crank): over the history, more than a full turn
+ * between its least and largest value.  Its peak and RMS grow with the
+ * run's length and mean nothing; its first revolution's time (|a - a(0)|
+ * reaches 2 pi, linearly interpolated; NAN if never) and its mean rate over
+ * the window [w0, w1] do. */
+typedef struct run_turn {
+    double t_rev, rate, turns;
+} run_turn;
+
+static int angle_turns(const run_hist *h, const char *name, double w0, double w1, run_turn *t)
+{
+    const long c = run_hist_col(h, name);
+    if (c < 0 || strcmp(h->unit[c], "rad")) return 0;
+    const size_t nc = h->ncol;
+    double lo = INFINITY, hi = -INFINITY, a0 = h->v[(size_t)c];
+    t->t_rev = NAN;
+    size_t i0 = SIZE_MAX, i1 = 0;
+    for (size_t i = 0; i < h->nrow; i++) {
+        const double a = h->v[i * nc + (size_t)c], ti = h->v[i * nc];
+        lo = fmin(lo, a);
+        hi = fmax(hi, a);
+        if (i && isnan(t->t_rev) && fabs(a - a0) >= 2 * M_PI) {
+            const double ap = h->v[(i - 1) * nc + (size_t)c], tp = h->v[(i - 1) * nc];
+            const double d = fabs(a - a0) - fabs(ap - a0);
+            t->t_rev = d > 0 ? tp + (2 * M_PI - fabs(ap - a0)) / d * (ti - tp) : ti;
+        }
+        if (ti >= w0 - 1e-12 && ti <= w1 + 1e-12) {
+            if (i0 == SIZE_MAX) i0 = i;
+            i1 = i;
+        }
+    }
+    if (!(hi - lo > 2 * M_PI)) return 0;
+    t->turns = (hi - lo) / (2 * M_PI);
+    t->rate = NAN;
+    if (i0 != SIZE_MAX && i1 > i0)
+        t->rate = (h->v[i1 * nc + (size_t)c] - h->v[i0 * nc + (size_t)c]) /
+                  (h->v[i1 * nc] - h->v[i0 * nc]);
+    return 1;
+}
+
+/* The history of a case's simulation (0 if it cannot be read). */
+static int case_history(const char *dir, run_hist *h, fx_ctx *ctx)
+{
+    char *path = fx_aprintf(ctx, "%s/simulate/history.csv", dir);
+    const int ok = path && run_hist_read(path, h, ctx) == FX_OK;
+    free(path);
+    if (!ok) fx_ctx_clear(ctx);
+    return ok;
+}
+
 /* Copies a file's text (one JSON value) into fp. */
 static void copy_json(FILE *fp, const char *path)
 {
@@ -489,9 +596,9 @@ static void write_refs(const run_plan *p, const double *full, size_t n, FILE *md
     for (size_t k = 0; k < p->nref; k++) {
         size_t i = (size_t)p->ref[k].mode - 1;
         double f = i < n ? full[i] : NAN;
-        fprintf(md, "| %ld | %.4g | ", p->ref[k].mode, p->ref[k].hz);
+        fprintf(md, "| %ld | %.6g | ", p->ref[k].mode, p->ref[k].hz);
         md_num(md, f);
-        fprintf(md, " | %+.1f %% | ", 100 * (f - p->ref[k].hz) / p->ref[k].hz);
+        fprintf(md, " | %+.3g %% | ", 100 * (f - p->ref[k].hz) / p->ref[k].hz);
         md_text(md, p->ref[k].what);
         fputs(" |\n", md);
     }
@@ -511,8 +618,10 @@ static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_d
     double fixed = 0, nmodes = 0;
     run_json_num(cmp, "/fixed", &fixed);
     run_json_num(cmp, "/nm", &nmodes);
-    fprintf(md, "\n## Frequencies: reduced against full\n\n"
-            "Same boundary conditions in both models (%.0f interface DOFs fixed; the reduced "
+    fputs("\n## Frequencies: reduced against full\n\nSame boundary conditions in both models "
+          "(", md);
+    md_bc(md, p);
+    fprintf(md, ": %.0f interface DOFs fixed; the reduced "
             "model keeps %.0f fixed-interface modes).  By Rayleigh-Ritz every reduced "
             "frequency is at or above the full one.  Table: `frequencies.csv`.\n\n"
             "| mode | full Hz | reduced Hz | rel. error | MAC |\n| ---: | ---: | ---: | ---: | "
@@ -544,7 +653,7 @@ static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_d
         const fx_plot_series s[2] = {{"full model", full}, {"reduced model", red}};
         const fx_plot pl = {.title = "natural frequencies", .xlabel = "mode",
                             .ylabel = "frequency (Hz)", .x = mode, .n = n, .series = s,
-                            .nseries = 2};
+                            .nseries = 2, .xint = 1, .yzero = 1};
         int drawn;
         snprintf(path, sizeof path, "%s/frequencies.svg", dir);
         if ((rc = fx_plot_svg(path, &pl, &drawn, ctx))) return rc;
@@ -597,9 +706,15 @@ static fx_code write_modes(const run_plan *p, const char *dir, struct fy_documen
     const char *cert = run_json_str(md_doc, "/certified");
     fputs("\n## Natural frequencies of the full model\n\n`flexcms modes` (", md);
     md_text(md, method ? method : "?");
-    fprintf(md, ") on the assembled K and M (`matrices/`), free as the model file has it: "
-            "%.0f rigid-body modes.  ", rigid);
-    if (cert && !strcmp(cert, "true"))
+    fprintf(md, ") on the assembled K and M (`matrices/`), %s: "
+            "%.0f rigid-body modes.  ", rigid > 0 ? "free-free" : "as the model file constrains "
+            "it", rigid);
+    const char *how = run_json_str(md_doc, "/certification");
+    if (cert && !strcmp(cert, "true") && isnan(cnt)) {
+        fputs("Certified: ", md);
+        md_text(md, how ? how : "no Sturm count");
+        fputs(".", md);
+    } else if (cert && !strcmp(cert, "true"))
         fprintf(md, "Certified: the Sturm count (%.0f eigenvalues below the shift) equals the "
                 "modes reported.", cnt);
     else if (cert)
@@ -617,7 +732,7 @@ static fx_code write_modes(const run_plan *p, const char *dir, struct fy_documen
         const fx_plot_series s[1] = {{"full model", f + k}};
         const fx_plot pl = {.title = "elastic natural frequencies", .xlabel = "mode",
                             .ylabel = "frequency (Hz)", .x = mode + k, .n = n - k, .series = s,
-                            .nseries = 1};
+                            .nseries = 1, .xint = 1, .yzero = 1};
         char path[PATH_MAX + 32];
         int drawn;
         snprintf(path, sizeof path, "%s/modes.svg", dir);
@@ -731,6 +846,9 @@ static fx_code write_channels(const char *dir, const char *study, struct fy_docu
     const char *qbody = NULL;
     size_t qlen = 0;
     long qlast = 0;
+    run_hist h;
+    const int hist = case_history(dir, &h, ctx);
+    size_t nturn = 0;
     while (ch && fy_node_is_sequence(ch) && (item = fy_node_sequence_iterate(ch, &it))) {
         const char *name = NULL, *unit = NULL;
         struct fy_node *nn = fy_node_by_path(item, "/name", FY_NT, FYNWF_DONT_FOLLOW);
@@ -752,12 +870,29 @@ static fx_code write_channels(const char *dir, const char *study, struct fy_docu
             if (qbody) md_more_q(md, qbody, qlen, qlast);
             qbody = NULL;
             md_cells(md, 2, (const char *const[]){name, unit});
-            fprintf(md, " %.5g | %.5g | %.5g |\n", v[0], v[1], v[2]);
+            run_turn tn;
+            if (hist && angle_turns(&h, name, w[0], w[1], &tn)) {
+                fprintf(md, " turns: see below | - | - |\n");
+                nturn++;
+            } else
+                fprintf(md, " %.5g | %.5g | %.5g |\n", v[0], v[1], v[2]);
         }
         fprintf(csv, "%s,%s,%.10g,%.10g,%.10g,%.10g,%.10g\n", name, unit, v[0], v[1], v[2],
                 v[3], v[4]);
     }
     if (qbody) md_more_q(md, qbody, qlen, qlast);
+    for (size_t c = 1; hist && nturn && c < h.ncol; c++) {
+        run_turn tn;
+        if (!angle_turns(&h, h.name[c], w[0], w[1], &tn)) continue;
+        fputs("\n", md);
+        md_text(md, h.name[c]);
+        fprintf(md, " turns %.3g times in the run, so its peak and RMS grow with the run's "
+                "length and are not shown: ", tn.turns);
+        if (isfinite(tn.t_rev)) fprintf(md, "its **first revolution takes %.4g s**, ", tn.t_rev);
+        fprintf(md, "mean rate %.5g rad/s over t = %g .. %g s (%.4g s a turn).\n", tn.rate, w[0],
+                w[1], 2 * M_PI / fabs(tn.rate));
+    }
+    if (hist) run_hist_free(&h);
     if ((rc = fx_ofile_commit(&of, ctx))) return rc;
     if (history_plot(dir, study, md, ctx)) {
         fx_ctx_clear(ctx);      /* the plot is a convenience: the table stands */
@@ -804,7 +939,8 @@ static double gauge_value(struct fy_document *d, const char *gauge, const char *
     return v;
 }
 
-static void write_stress(const run_plan *p, const char *dir, struct fy_document *sd, FILE *md)
+static void write_stress(const run_plan *p, const char *dir, struct fy_document *sd,
+                         const run_units *u, FILE *md)
 {
     double w[2] = {NAN, NAN}, fac = NAN, slow = NAN, fast = NAN, pw = NAN;
     run_json_nums(sd, "/window", w, 2);
@@ -839,7 +975,9 @@ static void write_stress(const run_plan *p, const char *dir, struct fy_document 
                 dq && !strcmp(dq, "true") ? " and damping" : "");
     else
         fputs("\n\n", md);
-    fputs("| gauge | element (centre) | peak sigma_xx MPa | RMS MPa | peak von Mises MPa | "
+    fputs("| gauge | element (centre,", md);
+    md_unit(md, u, 'L');
+    fputs(") | peak sigma_xx MPa | RMS MPa | peak von Mises MPa | "
           "peak strain_xx | RMS strain_xx |", md);
     if (ni) fputs(" quasi-static peak MPa | vibration / quasi-static, peak | RMS |", md);
     if (by_slow) fputs(" inertia dropped, peak MPa |", md);
@@ -861,8 +999,10 @@ static void write_stress(const run_plan *p, const char *dir, struct fy_document 
         double vm = CV("von_mises", "/peak"), ep = CV("strain_xx", "/peak");
         double er = CV("strain_xx", "/rms");
         md_cells(md, 1, &name);
-        fprintf(md, " %.0f (%.4g, %.4g) | %.4g | %.4g | %.4g | %.4g | %.4g |", el, c[0],
-                c[1], pk / 1e6, rms / 1e6, vm / 1e6, ep, er);
+        fprintf(md, " %.0f (%.4g, %.4g", el, c[0], c[1]);
+        if (isfinite(c[2]) && c[2] != 0) fprintf(md, ", %.4g", c[2]);
+        fprintf(md, ") | %.4g | %.4g | %.4g | %.4g | %.4g |", pk / 1e6, rms / 1e6, vm / 1e6, ep,
+                er);
         const char *q = by_slow ? "qs.stress_xx" : "ni.stress_xx";
         if (ni) {
             double qp = CV(q, "/peak"), qr = CV(q, "/rms");
@@ -922,9 +1062,10 @@ static void write_timings(FILE *md, const run_stage *st, size_t nst)
 }
 
 /* "At a glance": the headline numbers of every stage, before the details. */
-static void write_glance(const run_plan *p, const run_stage *st, size_t nst, const char *study,
-                         FILE *md)
+static void write_glance(const run_plan *p, const char *dir, const run_stage *st, size_t nst,
+                         const char *study, FILE *md, fx_ctx *ctx)
 {
+    const run_units u = units_in(doc_of(st, nst, "info"));
     struct fy_document *as = doc_of(st, nst, "assemble"), *re = doc_of(st, nst, "reduce");
     struct fy_document *cm = doc_of(st, nst, "compare"), *sm = doc_of(st, nst, "simulate");
     struct fy_document *sd = doc_of(st, nst, "stress"), *eg = doc_of(st, nst, "modes");
@@ -934,6 +1075,7 @@ static void write_glance(const run_plan *p, const run_stage *st, size_t nst, con
         run_json_num(as, "/dofs", &dofs);
         run_json_nums(as, "/mass", mass, 3);
         fprintf(md, "- **Model**: %.0f DOFs, mass %.6g", dofs, mass[0]);
+        md_unit(md, &u, 'M');
         if (p->mass_ref > 0) {
             fprintf(md, " (%+.1e against ", (mass[0] - p->mass_ref) / p->mass_ref);
             md_text(md, p->mass_what[0] ? p->mass_what : "the reference");
@@ -946,9 +1088,17 @@ static void write_glance(const run_plan *p, const run_stage *st, size_t nst, con
         size_t n = run_json_nums(eg, "/frequencies_hz", f, MAXF);
         run_json_num(eg, "/rigid_body_modes", &rigid);
         const char *cert = run_json_str(eg, "/certified");
-        if ((size_t)rigid < n)
-            fprintf(md, "- **Full model**: first elastic mode %.5g Hz%s.\n", f[(size_t)rigid],
-                    cert && !strcmp(cert, "true") ? " (certified by a Sturm count)" : "");
+        const char *how = run_json_str(eg, "/certification");
+        if ((size_t)rigid < n) {
+            fprintf(md, "- **Full model**, %s: first elastic mode %.5g Hz",
+                    rigid > 0 ? "free-free" : "as the model file constrains it", f[(size_t)rigid]);
+            if (cert && !strcmp(cert, "true")) {
+                fputs(" (certified: ", md);
+                md_text(md, how ? how : "Sturm count");
+                fputs(")", md);
+            }
+            fputs(".\n", md);
+        }
     }
     if (re) {
         double nb = NAN, nm = NAN;
@@ -967,11 +1117,12 @@ static void write_glance(const run_plan *p, const run_stage *st, size_t nst, con
             size_t k = (size_t)rigid;
             double fixed = 0;
             run_json_num(cm, "/fixed", &fixed);
-            if (k < nf && k < nr)
-                fprintf(md, "; against the full model%s: first elastic mode %.5g Hz (full "
-                        "%.5g Hz), largest frequency error %.1e over %zu modes",
-                        fixed > 0 ? " with the same DOFs fixed" : " (free-free)", red[k],
-                        full[k], worst, n - k);
+            if (k < nf && k < nr) {
+                fputs("; against the full model, both ", md);
+                md_bc(md, p);
+                fprintf(md, ": first elastic mode %.5g Hz (full %.5g Hz), largest frequency "
+                        "error %.1e over %zu modes", red[k], full[k], worst, n - k);
+            }
         }
         fputs(".\n", md);
     }
@@ -985,15 +1136,23 @@ static void write_glance(const run_plan *p, const run_stage *st, size_t nst, con
         struct fy_document *doc = NULL;
         size_t nw = study_plot(study, want, 8, &doc);
         int any = 0;
+        run_hist h;
+        const int hist = case_history(dir, &h, ctx);
         for (size_t k = 0; k < nw; k++) {
             double pk = channel_value(sm, want[k], "/peak"), rms = channel_value(sm, want[k],
                                                                              "/rms");
             if (isnan(pk)) continue;
             fputs("; ", md);
             md_text(md, want[k]);
-            fprintf(md, " peak %.4g, RMS %.4g", pk, rms);
+            run_turn tn;
+            if (hist && angle_turns(&h, want[k], w[0], w[1], &tn)) {
+                if (isfinite(tn.t_rev)) fprintf(md, " first revolution %.4g s,", tn.t_rev);
+                fprintf(md, " mean rate %.4g rad/s", tn.rate);
+            } else
+                fprintf(md, " peak %.4g, RMS %.4g", pk, rms);
             any = 1;
         }
+        if (hist) run_hist_free(&h);
         if (any) fprintf(md, " (t = %g .. %g s)", w[0], w[1]);
         if (doc) fy_document_destroy(doc);
         fputs(".\n", md);
@@ -1066,7 +1225,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     FILE *sf = fopen(study, "r");
     if (sf) fclose(sf);
     else snprintf(study, sizeof study, "%s", p->study);
-    write_glance(p, st, nst, study, md);
+    write_glance(p, dir, st, nst, study, md, ctx);
     fputs("\n## Stages\n\n| stage | status | command |\n| --- | --- | --- |\n", md);
     for (size_t i = 0; i < nst; i++) {
         md_cells(md, 2, (const char *const[]){st[i].name, st[i].ran ? "ran" : "up to date"});
@@ -1074,6 +1233,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
         md_code(md, st[i].command, 1);
         fputs(" |\n", md);
     }
+    const run_units un = units_in(doc_of(st, nst, "info"));
     if (as) {
         double v, mass[3] = {NAN, NAN, NAN};
         run_json_nums(as, "/mass", mass, 3);
@@ -1098,8 +1258,16 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
         }
         if (run_json_num(as, "/dofs", &v)) fprintf(md, "| DOFs (free) | %.0f |\n", v);
         if (run_json_num(as, "/K_stored", &v)) fprintf(md, "| K stored entries | %.0f |\n", v);
-        fprintf(md, "| mass | %.6g |\n\nParaView: `mesh.vtu`.\n", mass[0]);
-        fputs("\n## Mass properties\n\n| quantity | value | reference | rel. difference |\n"
+        fprintf(md, "| mass | %.6g", mass[0]);
+        md_unit(md, &un, 'M');
+        fputs(" |\n\nParaView: `mesh.vtu`.\n", md);
+        fputs("\n## Mass properties\n\nUnits:", md);
+        md_unit(md, &un, 'M');
+        fputs(",", md);
+        md_unit(md, &un, 'L');
+        fputs(".  The inertia tensor about the body's origin is the body file's (the mesh's "
+              "point (0, 0, 0), mesh axes); about the centre of mass by the parallel-axis "
+              "theorem.\n\n| quantity | value | reference | rel. difference |\n"
               "| --- | ---: | ---: | ---: |\n", md);
         fprintf(md, "| assembled mass (t' M t) | %.6g | ", mass[0]);
         if (p->mass_ref > 0) {
@@ -1109,17 +1277,37 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
         }
         else
             fputs("- | - |\n", md);
-        double bm;
+        double bm = NAN;
         if (run_json_num(in, "/mass", &bm))
             fprintf(md, "| reduced body mass | %.6g | %.6g (assembled) | %+.2e |\n", bm,
                     mass[0], (bm - mass[0]) / mass[0]);
         double c[3], I[9];
-        if (run_json_nums(in, "/center_of_mass", c, 3) == 3)
-            fprintf(md, "| reduced body centre of mass | (%.5g, %.5g, %.5g) | | |\n", c[0], c[1],
-                    c[2]);
-        if (run_json_nums(in, "/inertia", I, 9) == 9)
-            fprintf(md, "| reduced body inertia Ixx Iyy Izz | %.5g, %.5g, %.5g | | |\n", I[0],
-                    I[4], I[8]);
+        const int hc = run_json_nums(in, "/center_of_mass", c, 3) == 3;
+        if (hc) {
+            fputs("| reduced body centre of mass,", md);
+            md_unit(md, &un, 'L');
+            /* round-off of a symmetric mesh shows as 0, not -1e-18 */
+            const double sc = 1e-12 * fmax(fabs(c[0]), fmax(fabs(c[1]), fabs(c[2])));
+            for (int k = 0; k < 3; k++) c[k] = fabs(c[k]) <= sc ? 0.0 : c[k];
+            fprintf(md, " | (%.5g, %.5g, %.5g) | | |\n", c[0], c[1], c[2]);
+        }
+        double dim = 3;
+        run_json_num(in, "/dim", &dim);
+        if (run_json_nums(in, "/inertia", I, 9) == 9) {
+            /* J_c = J_o - m (|c|^2 1 - c c'); a planar body has Izz only */
+            const double c2 = hc ? c[0] * c[0] + c[1] * c[1] + c[2] * c[2] : NAN;
+            const double Ic[3] = {I[0] - bm * (c2 - c[0] * c[0]), I[4] - bm * (c2 - c[1] * c[1]),
+                                  I[8] - bm * (c2 - c[2] * c[2])};
+            for (int about = 0; about < 2; about++) {
+                const double *v = about ? Ic : (const double[]){I[0], I[4], I[8]};
+                if (about && !(hc && isfinite(bm))) break;
+                fprintf(md, "| reduced body inertia %s about the %s,", dim == 2 ? "Izz" :
+                        "Ixx Iyy Izz", about ? "centre of mass" : "origin");
+                md_unit(md, &un, 'I');
+                if (dim == 2) fprintf(md, " | %.5g | | |\n", v[2]);
+                else fprintf(md, " | %.5g, %.5g, %.5g | | |\n", v[0], v[1], v[2]);
+            }
+        }
     }
     if (eg && (rc = write_modes(p, dir, eg, 1, md, ctx))) goto fail;
     if (re) {
@@ -1150,7 +1338,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     if (cm && (rc = write_frequencies(p, dir, cm, !eg, md, ctx))) goto fail;
     if (sm && (rc = write_channels(dir, study, sm, md, ctx))) goto fail;
     struct fy_document *sd = doc_of(st, nst, "stress");
-    if (sd) write_stress(p, dir, sd, md);
+    if (sd) write_stress(p, dir, sd, &un, md);
     if (p->ncref && (sm || sd)) {
         fputs("\n## Against references\n\nRMS over the summary window against the pipeline's "
               "`checks: channels:` (measurements, other codes).\n\n| channel | flexcms RMS | "
@@ -1207,6 +1395,28 @@ fail:
 }
 
 /* ---- sweeps ------------------------------------------------------------------ */
+/* A channel's unit from a stage's /channels (NULL if none). */
+static const char *channel_unit(struct fy_document *d, const char *name)
+{
+    struct fy_node *ch = run_json_get(d, "/channels");
+    void *it = NULL;
+    struct fy_node *item;
+    while (ch && fy_node_is_sequence(ch) && (item = fy_node_sequence_iterate(ch, &it))) {
+        struct fy_node *nn = fy_node_by_path(item, "/name", FY_NT, FYNWF_DONT_FOLLOW);
+        const char *nm = nn ? fy_node_get_scalar0(nn) : NULL;
+        struct fy_node *un = fy_node_by_path(item, "/unit", FY_NT, FYNWF_DONT_FOLLOW);
+        if (nm && !strcmp(nm, name)) return un ? fy_node_get_scalar0(un) : NULL;
+    }
+    return NULL;
+}
+
+/* "NAME (UNIT)" (malloc'ed; the unit left out when unknown or "-"). */
+static char *with_unit(const char *name, const char *unit, fx_ctx *ctx)
+{
+    return unit && unit[0] && strcmp(unit, "-") ? fx_aprintf(ctx, "%s (%s)", name, unit)
+                                                : fx_aprintf(ctx, "%s", name);
+}
+
 fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_dir,
                          const int *case_ok, size_t nc, fx_ctx *ctx)
 {
@@ -1221,36 +1431,115 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         return rc;
     }
     FILE *md = fx_ofile_stream(of), *csv = fx_ofile_stream(cf);
+    const size_t np = p->sweep_plot.n;
+    double *x = calloc(nc * (3 + 2 * np) + 1, sizeof *x);
+    int *turn = calloc(np + 1, sizeof *turn);
+    char **unit = calloc(np + 1, sizeof *unit);
+    char *xlab = with_unit(p->sweep_name, p->sweep_unit, ctx);
+    if (!x || !turn || !unit || !xlab) {
+        free(x);
+        free(turn);
+        free(unit);
+        free(xlab);
+        fx_ofile_abort(&of);
+        fx_ofile_abort(&cf);
+        return FX_FAIL(ctx, FX_ENOMEM, "sweep table");
+    }
+    double *rms = x + nc, *peak = rms + nc * np, *f1f = peak + nc * np, *f1r = f1f + nc;
+    /* first pass: the channels' units, and which are angles that turn (for
+     * them the first revolution's time and the mean rate, not peak / RMS) */
+    for (size_t i = 0; i < nc; i++) {
+        for (size_t k = 0; k < np; k++) rms[k * nc + i] = peak[k * nc + i] = NAN;
+        if (!case_ok[i]) continue;
+        char jp[PATH_MAX + 64];
+        snprintf(jp, sizeof jp, "%s/.run/simulate.json", case_dir[i]);
+        struct fy_document *sm = run_json_load(jp);
+        snprintf(jp, sizeof jp, "%s/.run/stress.json", case_dir[i]);
+        struct fy_document *sd = run_json_load(jp);
+        double w[2] = {-INFINITY, INFINITY};
+        run_json_nums(sm, "/window", w, 2);
+        run_hist h;
+        const int hist = sm && case_history(case_dir[i], &h, ctx);
+        for (size_t k = 0; k < np; k++) {
+            const char *nm = p->sweep_plot.v[k];
+            const char *u = channel_unit(sm, nm) ? channel_unit(sm, nm) : channel_unit(sd, nm);
+            if (!unit[k] && u) unit[k] = strdup(u);
+            run_turn tn;
+            if (hist && angle_turns(&h, nm, w[0], w[1], &tn)) {
+                turn[k] = 1;
+                rms[k * nc + i] = tn.t_rev;
+                peak[k * nc + i] = tn.rate;
+            } else {
+                /* a channel of the simulation, or of the stress at the gauges */
+                rms[k * nc + i] = channel_value(sm, nm, "/rms");
+                peak[k * nc + i] = channel_value(sm, nm, "/peak");
+                if (isnan(rms[k * nc + i])) {
+                    rms[k * nc + i] = channel_value(sd, nm, "/rms");
+                    peak[k * nc + i] = channel_value(sd, nm, "/peak");
+                }
+            }
+        }
+        if (hist) run_hist_free(&h);
+        if (sm) fy_document_destroy(sm);
+        if (sd) fy_document_destroy(sd);
+    }
     fputs("# ", md);
     md_text(md, p->title[0] ? p->title : "flexcms run");
     fputs(": sweep over ", md);
-    md_text(md, p->sweep_name);
+    md_text(md, xlab);
     fputs("\n\nPipeline ", md);
     md_code(md, p->path, 0);
-    fprintf(md, ", flexcms %s.  One case per value, each with its own report.\n\n", FX_VERSION);
-    const size_t np = p->sweep_plot.n;
-    md_cells(md, 1, (const char *const[]){p->sweep_name});
-    fputs(" status | DOFs | mass | f1 full Hz | f1 reduced Hz |", md);
+    fprintf(md, ", flexcms %s.  One case per value, each with its own report.  The first "
+            "elastic frequency f1 is ", FX_VERSION);
+    if (p->compare) {
+        md_bc(md, p);
+        fputs(" (the `compare` stage's boundary conditions; a case's report also gives the "
+              "free-free modes).\n\n", md);
+    } else
+        fputs("free-free (the `modes` stage).\n\n", md);
+    md_cells(md, 1, (const char *const[]){xlab});
+    fputs(" status | DOFs | mass", md);
+    struct fy_document *info = NULL;
+    for (size_t i = 0; i < nc && !info; i++) {
+        char jp[PATH_MAX + 64];
+        snprintf(jp, sizeof jp, "%s/.run/info.json", case_dir[i]);
+        info = case_ok[i] ? run_json_load(jp) : NULL;
+    }
+    const run_units u0 = units_in(info);
+    md_unit(md, &u0, 'M');
+    if (info) fy_document_destroy(info);
+    fputs(" | f1 full Hz | f1 reduced Hz |", md);
     fprintf(csv, "%s,ok,dofs,mass,f1_full_hz,f1_reduced_hz", p->sweep_name);
     for (size_t k = 0; k < np; k++) {
         fputs(" ", md);
         md_text(md, p->sweep_plot.v[k]);
-        fputs(" RMS | ", md);
+        if (turn[k]) {
+            fputs(" first revolution s | ", md);
+            md_text(md, p->sweep_plot.v[k]);
+            fputs(" mean rate rad/s |", md);
+            fprintf(csv, ",%s first revolution s,%s mean rate rad/s", p->sweep_plot.v[k],
+                    p->sweep_plot.v[k]);
+            continue;
+        }
+        fputs(" RMS", md);
+        if (unit[k] && strcmp(unit[k], "-")) {
+            fputs(" ", md);
+            md_text(md, unit[k]);
+        }
+        fputs(" | ", md);
         md_text(md, p->sweep_plot.v[k]);
-        fputs(" peak |", md);
+        fputs(" peak", md);
+        if (unit[k] && strcmp(unit[k], "-")) {
+            fputs(" ", md);
+            md_text(md, unit[k]);
+        }
+        fputs(" |", md);
         fprintf(csv, ",%s rms,%s peak", p->sweep_plot.v[k], p->sweep_plot.v[k]);
     }
     fputs("\n| ---: | --- | ---: | ---: | ---: | ---: |", md);
     for (size_t k = 0; k < np; k++) fputs(" ---: | ---: |", md);
     fputs("\n", md);
     fputs("\n", csv);
-    double *x = calloc(nc * (1 + 2 * np) + 1, sizeof *x);
-    if (!x) {
-        fx_ofile_abort(&of);
-        fx_ofile_abort(&cf);
-        return FX_FAIL(ctx, FX_ENOMEM, "sweep table");
-    }
-    double *rms = x + nc, *peak = rms + nc * np;
     double *ratio = p->ngauge ? calloc(3 * nc * p->ngauge, sizeof *ratio) : NULL;
     double *rpeak = ratio ? ratio + nc * p->ngauge : NULL;
     for (size_t i = 0; ratio && i < 3 * nc * p->ngauge; i++) ratio[i] = NAN;
@@ -1265,8 +1554,6 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         struct fy_document *cm = case_ok[i] ? run_json_load(jp) : NULL;
         snprintf(jp, sizeof jp, "%s/.run/modes.json", case_dir[i]);
         struct fy_document *eg = case_ok[i] ? run_json_load(jp) : NULL;
-        snprintf(jp, sizeof jp, "%s/.run/simulate.json", case_dir[i]);
-        struct fy_document *sm = case_ok[i] ? run_json_load(jp) : NULL;
         snprintf(jp, sizeof jp, "%s/.run/stress.json", case_dir[i]);
         struct fy_document *sd = case_ok[i] ? run_json_load(jp) : NULL;
         if (sd && ratio) {
@@ -1293,6 +1580,8 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
             run_json_num(eg, "/rigid_body_modes", &rigid);
         }
         size_t f1 = (size_t)rigid;
+        f1f[i] = f1 < nf ? ff[f1] : NAN;
+        f1r[i] = f1 < nr ? fr[f1] : NAN;
         const char *base = strrchr(case_dir[i], '/');
         const char *cd = base ? base + 1 : case_dir[i];
         char *link = malloc(strlen(cd) + 12);
@@ -1307,21 +1596,13 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         fputs(" | ", md);
         md_num(md, mass[0]);
         fputs(" | ", md);
-        md_num(md, f1 < nf ? ff[f1] : NAN);
+        md_num(md, f1f[i]);
         fputs(" | ", md);
-        md_num(md, f1 < nr ? fr[f1] : NAN);
+        md_num(md, f1r[i]);
         fputs(" |", md);
-        fprintf(csv, "%s,%d,%.10g,%.10g,%.10g,%.10g", val, case_ok[i], dofs, mass[0],
-                f1 < nf ? ff[f1] : NAN, f1 < nr ? fr[f1] : NAN);
+        fprintf(csv, "%s,%d,%.10g,%.10g,%.10g,%.10g", val, case_ok[i], dofs, mass[0], f1f[i],
+                f1r[i]);
         for (size_t k = 0; k < np; k++) {
-            rms[k * nc + i] = peak[k * nc + i] = NAN;
-            /* a channel of the simulation, or of the stress at the gauges */
-            rms[k * nc + i] = channel_value(sm, p->sweep_plot.v[k], "/rms");
-            peak[k * nc + i] = channel_value(sm, p->sweep_plot.v[k], "/peak");
-            if (isnan(rms[k * nc + i])) {
-                rms[k * nc + i] = channel_value(sd, p->sweep_plot.v[k], "/rms");
-                peak[k * nc + i] = channel_value(sd, p->sweep_plot.v[k], "/peak");
-            }
             fprintf(md, " %.5g | %.5g |", rms[k * nc + i], peak[k * nc + i]);
             fprintf(csv, ",%.10g,%.10g", rms[k * nc + i], peak[k * nc + i]);
         }
@@ -1329,7 +1610,6 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         fputs("\n", csv);
         if (as) fy_document_destroy(as);
         if (cm) fy_document_destroy(cm);
-        if (sm) fy_document_destroy(sm);
         if (eg) fy_document_destroy(eg);
         if (sd) fy_document_destroy(sd);
     }
@@ -1340,7 +1620,7 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
             fputs("\n## Vibration against quasi-static stress\n\nPeak sigma_xx at each "
                   "gauge (MPa) over the summary window, vibration analysis / quasi-static "
                   "(each case's report says how its quasi-static stress was found).\n\n", md);
-            md_cells(md, 1, (const char *const[]){p->sweep_name});
+            md_cells(md, 1, (const char *const[]){xlab});
             for (size_t g = 0; g < p->ngauge; g++) {
                 fputs(" ", md);
                 md_text(md, p->gauge_name[g]);
@@ -1364,33 +1644,60 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
             char *title = fx_aprintf(ctx, "peak stress, vibration / quasi-static, against %s",
                                      p->sweep_name);
             snprintf(path, sizeof path, "%s/sweep_stress.svg", dir);
-            const fx_plot pl = {.title = title, .xlabel = p->sweep_name,
+            const fx_plot pl = {.title = title, .xlabel = xlab,
                                 .ylabel = "vibration / quasi-static", .x = x, .n = nc,
-                                .series = s, .nseries = p->ngauge};
+                                .series = s, .nseries = p->ngauge, .yzero = 1};
             int drawn;
             rc = title ? fx_plot_svg(path, &pl, &drawn, ctx) : fx_ctx_code(ctx);
             free(title);
             if (!rc && drawn) fputs("\n![vibration against quasi-static](sweep_stress.svg)\n", md);
         }
     }
-    for (size_t k = 0; k < np && !rc; k++) {
-        const fx_plot_series s[1] = {{"RMS", rms + k * nc}};
-        char *title = fx_aprintf(ctx, "RMS of %s against %s", p->sweep_plot.v[k],
-                                 p->sweep_name);
-        snprintf(path, sizeof path, "%s/sweep_%zu.svg", dir, k + 1);
-        const fx_plot pl = {.title = title, .xlabel = p->sweep_name,
-                            .ylabel = p->sweep_plot.v[k], .x = x, .n = nc, .series = s,
-                            .nseries = 1};
+    /* f1 against the parameter (a mesh-size sweep: its convergence), the y
+     * axis from 0; the title says how large the change is */
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < nc; i++)
+        if (isfinite(f1f[i])) lo = fmin(lo, f1f[i]), hi = fmax(hi, f1f[i]);
+    if (!rc && hi > 0 && nc > 1) {
+        const fx_plot_series s[2] = {{"full model", f1f}, {"reduced model", f1r}};
+        char *title = fx_aprintf(ctx, "first elastic frequency against %s (it changes by "
+                                 "%.3g %% over the sweep)", p->sweep_name,
+                                 100 * (hi - lo) / hi);
+        snprintf(path, sizeof path, "%s/sweep_f1.svg", dir);
+        const fx_plot pl = {.title = title, .xlabel = xlab, .ylabel = "f1 (Hz)", .x = x,
+                            .n = nc, .series = s, .nseries = 2, .yzero = 1};
         int drawn;
         rc = title ? fx_plot_svg(path, &pl, &drawn, ctx) : fx_ctx_code(ctx);
+        if (!rc && drawn) {
+            fputs("\n![", md);
+            md_text(md, title);
+            fputs("](sweep_f1.svg)\n", md);
+        }
+        free(title);
+    }
+    for (size_t k = 0; k < np && !rc; k++) {
+        const fx_plot_series s[1] = {{turn[k] ? "first revolution" : "RMS", rms + k * nc}};
+        char *title = fx_aprintf(ctx, turn[k] ? "time of the first revolution of %s against %s"
+                                 : "RMS of %s against %s", p->sweep_plot.v[k], p->sweep_name);
+        char *ylab = with_unit(p->sweep_plot.v[k], turn[k] ? "s" : unit[k], ctx);
+        snprintf(path, sizeof path, "%s/sweep_%zu.svg", dir, k + 1);
+        const fx_plot pl = {.title = title, .xlabel = xlab, .ylabel = ylab, .x = x, .n = nc,
+                            .series = s, .nseries = 1, .yzero = 1};
+        int drawn;
+        rc = title && ylab ? fx_plot_svg(path, &pl, &drawn, ctx) : fx_ctx_code(ctx);
         if (!rc && drawn) {
             fputs("\n![", md);
             md_text(md, title);
             fprintf(md, "](sweep_%zu.svg)\n", k + 1);
         }
         free(title);
+        free(ylab);
     }
+    for (size_t k = 0; k < np; k++) free(unit[k]);
+    free(unit);
+    free(turn);
     free(x);
+    free(xlab);
     free(ratio);
     fputs("\nTable: `sweep.csv`.\n", md);
     if (rc || (rc = fx_ofile_commit(&cf, ctx))) {

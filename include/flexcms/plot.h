@@ -23,10 +23,14 @@ typedef struct fx_plot {
     const fx_plot_series *series;
     size_t nseries;
     int logy;                    /* log10 y axis (values <= 0 left out)      */
+    int xzero, yzero;            /* the axis reaches 0 (no exaggerated change) */
+    int xint;                    /* x ticks at integers only (mode numbers)  */
 } fx_plot;
 
-/* Writes the plot to path (temporary name, then renamed).  Non-finite
- * samples are left out; with nothing finite to draw no file is written and
+/* Writes the plot to path (temporary name, then renamed).  Each series has
+ * its own colour, dash pattern and marker shape (the legend shows them), so
+ * that curves that coincide stay distinguishable.  Non-finite samples are
+ * left out; with nothing finite to draw no file is written and
  * *written (if not NULL) is 0. */
 FX_NODISCARD fx_code fx_plot_svg(const char *path, const fx_plot *p, int *written,
                                  fx_ctx *ctx);

@@ -97,11 +97,43 @@ static void text_lines(FILE *fp, double x, double y, const char *anchor, const c
 
 static const char *const colour[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                      "#8c564b"};
-/* every second series dashed, so that curves that coincide stay visible,
- * and the next six the other way round: twelve series look different */
-static const char *dash(size_t k)
+/* Series k: colour k % 6, dash pattern and marker shape (k + k / 4) % 4 and
+ * k % 4, so that no two of the first 16 series look the same even in grey;
+ * earlier series are drawn wider, so that one covered by a later one still
+ * shows at its edges. */
+static const char *const dashes[] = {"", " stroke-dasharray=\"9,4\"",
+                                     " stroke-dasharray=\"2,3\"",
+                                     " stroke-dasharray=\"10,3,2,3\""};
+enum { NSTYLE = 4, NMARKERS = 10 };
+
+static const char *dash(size_t k) { return dashes[(k + k / NSTYLE) % NSTYLE]; }
+
+static double line_width(size_t k, size_t n)
 {
-    return (k + k / 6) % 2 ? " stroke-dasharray=\"7,5\"" : "";
+    return fmin(1.5 + 0.8 * (double)(n - 1 - k), 4.0);
+}
+
+/* An open marker (white inside): circle, square, triangle, diamond. */
+static void marker(FILE *fp, size_t k, double x, double y, const char *c)
+{
+    const char *style = "fill=\"white\" stroke-width=\"1.3\"";
+    switch (k % NSTYLE) {
+    case 0:
+        fprintf(fp, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.5\" stroke=\"%s\" %s/>\n", x, y,
+                c, style);
+        break;
+    case 1:
+        fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"7\" height=\"7\" stroke=\"%s\" %s/>\n",
+                x - 3.5, y - 3.5, c, style);
+        break;
+    case 2:
+        fprintf(fp, "<polygon points=\"%.1f,%.1f %.1f,%.1f %.1f,%.1f\" stroke=\"%s\" %s/>\n",
+                x, y - 4.5, x + 4, y + 3, x - 4, y + 3, c, style);
+        break;
+    default:
+        fprintf(fp, "<polygon points=\"%.1f,%.1f %.1f,%.1f %.1f,%.1f %.1f,%.1f\" stroke=\"%s\" "
+                "%s/>\n", x, y - 4.5, x + 4.5, y, x, y + 4.5, x - 4.5, y, c, style);
+    }
 }
 
 enum { FONT = 12, TITLE_FONT = 14, LEGEND_ROW = 18, TITLE_ROW = 17, LABEL_ROW = 15,
@@ -131,6 +163,8 @@ static int data_range(const fx_plot *p, size_t stride, range *r)
         }
     }
     if (!(r->x1 >= r->x0) || !(r->y1 >= r->y0)) return 0;
+    if (p->xzero) r->x0 = fmin(r->x0, 0.0), r->x1 = fmax(r->x1, 0.0);
+    if (p->yzero && !p->logy) r->y0 = fmin(r->y0, 0.0), r->y1 = fmax(r->y1, 0.0);
     if (r->x1 == r->x0) r->x0 -= 0.5, r->x1 += 0.5;
     if (p->logy) {
         r->y0 = floor(r->y0);
@@ -138,8 +172,9 @@ static int data_range(const fx_plot *p, size_t stride, range *r)
     } else {
         const double pad = r->y1 > r->y0 ? 0.05 * (r->y1 - r->y0)
                                          : fmax(fabs(r->y0) * 0.1, 1e-30);
-        r->y0 -= pad;
-        r->y1 += pad;
+        /* an axis that reaches zero starts there */
+        if (!(p->yzero && r->y0 == 0.0)) r->y0 -= pad;
+        if (!(p->yzero && r->y1 == 0.0)) r->y1 += pad;
     }
     return 1;
 }
@@ -172,7 +207,9 @@ fx_code fx_plot_svg(const char *path, const fx_plot *p, int *written, fx_ctx *ct
     int ypow = 0;
     const double ymag = fmax(fabs(r.y0), fabs(r.y1));
     if (!p->logy && ymag > 0 && (ymag < 1e-2 || ymag >= 1e5)) ypow = (int)floor(log10(ymag));
-    const double dx = nice_step(r.x1 - r.x0, 6), dy = p->logy ? 1 : nice_step(r.y1 - r.y0, 6);
+    double dx = nice_step(r.x1 - r.x0, 6);
+    const double dy = p->logy ? 1 : nice_step(r.y1 - r.y0, 6);
+    if (p->xint) dx = fmax(1.0, round(dx));
     const char *ylabel = p->ylabel ? p->ylabel : "";
     char *ylab = NULL;
     if (ypow) {
@@ -264,19 +301,25 @@ fx_code fx_plot_svg(const char *path, const fx_plot *p, int *written, fx_ctx *ct
     for (size_t k = 0; k < p->nseries; k++) {
         const double *y = p->series[k].y;
         const char *c = colour[k % 6];
-        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%s\"%s points=\"", c,
-                k % 2 ? "2" : "1.5", dash(k));
+        fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%.1f\"%s points=\"", c,
+                line_width(k, p->nseries), dash(k));
         for (size_t i = 0; i < p->n; i += every) {
             const double xi = at(p->x, i, stride), v = at(y, i, stride);
             if (!isfinite(v) || !isfinite(xi) || (p->logy && !(v > 0))) continue;
             fprintf(fp, "%.2f,%.2f ", PX(xi), PY(p->logy ? log10(v) : v));
         }
         fputs("\"/>\n", fp);
-        for (size_t i = 0; i < p->n && p->n <= 60; i++) {   /* markers on short series */
-            const double xi = at(p->x, i, stride), v = at(y, i, stride);
+    }
+    /* markers over every curve: at each sample of short series, else about
+     * NMARKERS per curve, each series' set shifted so that those of curves
+     * that coincide do not cover each other */
+    for (size_t k = 0; k < p->nseries; k++) {
+        const size_t gap = p->n <= 60 ? 1 : p->n / NMARKERS;
+        const size_t first = p->n <= 60 ? 0 : gap * k / p->nseries + gap / (2 * p->nseries);
+        for (size_t i = first; i < p->n; i += gap) {
+            const double xi = at(p->x, i, stride), v = at(p->series[k].y, i, stride);
             if (!isfinite(v) || !isfinite(xi) || (p->logy && !(v > 0))) continue;
-            fprintf(fp, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", PX(xi),
-                    PY(p->logy ? log10(v) : v), c);
+            marker(fp, k, PX(xi), PY(p->logy ? log10(v) : v), colour[k % 6]);
         }
     }
     double ly = 46 + top;
@@ -284,7 +327,9 @@ fx_code fx_plot_svg(const char *path, const fx_plot *p, int *written, fx_ctx *ct
         const char *label = p->series[k].label ? p->series[k].label : "";
         const double lx = L + 4 + cw * (double)(k % ncol);
         fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
-                "stroke-width=\"2\"%s/>\n", lx, lx + 22, ly, ly, colour[k % 6], dash(k));
+                "stroke-width=\"%.1f\"%s/>\n", lx, lx + 22, ly, ly, colour[k % 6],
+                line_width(k, p->nseries), dash(k));
+        marker(fp, k, lx + 11, ly, colour[k % 6]);
         if (wrap) {
             text_lines(fp, lx + 27, ly + 4, "start", "", label, lmax, LEGEND_ROW);
             ly += LEGEND_ROW * (double)nlines(label, lmax);

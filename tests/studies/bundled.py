@@ -148,7 +148,7 @@ check(2e-6 < ch["upper.g1.exx"]["rms"] < 2e-5, "IRb6 arm: elbow gauge RMS strain
 
 # Ham's four-bar (seed 000), flexible coupler against a 1000x stiffer one.
 d = run("ham-fourbar", "--jobs", "2")
-sections(d, ["sweep over scale", "A1.angle RMS", "sweep_1.svg"])
+sections(d, ["sweep over scale", "A1.angle first revolution s", "sweep_1.svg"])
 E, rho, L, A = 2.1e11, 7800.0, 2.0, 1e-4
 I = A * A / (4 * math.pi)
 st = results(os.path.join(d, "scale=1"))

@@ -17,6 +17,10 @@ if gmsh.found() and debian_python.found()
     suite : 'studies', timeout : 300)
 endif
 if gmsh.found() and debian_python.found()
+  test('report_glance', debian_python,
+    args : [files('report_glance.py'), flexcms_exe, gmsh.full_path(), studies_dir,
+            meson.current_build_dir() / 'report_glance'],
+    suite : 'studies', timeout : 120)
   test('studies_seed004', debian_python,
     args : [files('seed004.py'), flexcms_exe, gmsh.full_path(), studies_dir,
             meson.current_build_dir() / 'seed004'],

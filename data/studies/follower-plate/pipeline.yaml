@@ -41,5 +41,6 @@ stress:                    # stress at the gauges over the simulation
   quasi_static: {parameter: rpm, value: 100}   # the same mechanism at 100 rpm, scaled by (rpm / 100)^2
 sweep:                     # the crank speed: where does the vibration matter?
   parameter: rpm
+  unit: rpm
   values: [2500, 5000, 10000, 15000, 20000]
   plot: [edge.stress_xx, hole70.stress_xx]

@@ -27,5 +27,6 @@ checks:
     - {name: coupler.mid.strain, rms: 1.38e-4, what: "ANSYS, 2D quads, large deflection (seed 001, Table 3)"}
 sweep:
   parameter: rocker
+  unit: m
   values: [0.240, 0.250, 0.260, 0.270, 0.280]
   plot: [coupler.mid.strain]

@@ -17,9 +17,14 @@ reduce:
   interface: [A, B]
   modes: 0
   recover: all
+  args: [--units, "m kg s N"]
 simulate:
   study: fourbar.yaml
 sweep:
   parameter: scale
+  unit: "-"
   values: [1, 1000]
   plot: [A1.angle, crank.A.x]
+checks:
+  frequencies:             # free-free Euler-Bernoulli rod: (4.73004^2 / 2 pi L^2) sqrt(E I / rho A)
+    - {mode: 4, hz: 13.0303, what: "free-free Euler-Bernoulli beam, first bending"}

@@ -33,4 +33,5 @@ checks:
     what: "rho t (mid-surface area - 4 bores)"
 sweep:
   parameter: h
+  unit: m
   values: [0.04, 0.02, 0.01]

@@ -1,0 +1,119 @@
+"""Reports an engineer reads at a glance (issue 16), on Ham's four-bar
+(data/studies/ham-fourbar) with a compare stage (joint A fixed) added and a
+unit on its sweep: every number says its unit and boundary conditions, the
+crank's angle is reported by its revolution time (computed here again from
+history.csv) and rate, not by a peak and RMS that grow with the run, the
+reference frequency's difference has enough digits, the certification of a
+dense solve is named (it printed "Sturm count (nan eigenvalues"), mode
+axes have integer ticks, the sweep's plots start at 0 and f1 is plotted.
+
+Usage: report_glance.py FLEXCMS GMSH STUDIES_DIR OUTDIR"""
+import csv
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+fx, gmsh, studies, out = sys.argv[1:5]
+shutil.rmtree(out, ignore_errors=True)
+os.makedirs(out)
+fails = 0
+
+
+def check(cond, what):
+    global fails
+    print(("ok   " if cond else "FAIL ") + what)
+    fails += not cond
+
+
+src = os.path.join(studies, "ham-fourbar")
+for f in ("coupler.geo", "fourbar.yaml"):
+    shutil.copy(os.path.join(src, f), out)
+pipe = open(os.path.join(src, "pipeline.yaml")).read()
+pipe = pipe.replace("  modes: 0\n", "  modes: 2\n").replace('  unit: "-"\n', '  unit: "x E"\n')
+pipe = pipe.replace("simulate:\n", "compare: {fix: [A], compare: 3}\nsimulate:\n", 1)
+open(os.path.join(out, "pipeline.yaml"), "w").write(pipe)
+d = os.path.join(out, "run")
+r = subprocess.run([fx, "run", os.path.join(out, "pipeline.yaml"), "-o", d, "--gmsh", gmsh,
+                    "-q"], capture_output=True, text=True)
+check(r.returncode == 0, "flexcms run exits 0 (%s)" % r.stderr.strip()[-300:])
+sweep = open(os.path.join(d, "report.md")).read()
+case = open(os.path.join(d, "scale=1", "report.md")).read()
+every = sweep + case + open(os.path.join(d, "scale=1000", "report.md")).read()
+
+# item 6: no NaN anywhere; the dense solve's certification is named
+check(not re.search(r"\bnan\b", every, re.I), "no 'nan' in the reports")
+check("Certified: complete spectrum (dense)" in case, "the dense solve's certification named")
+
+# item 2: units, the point inertia is taken about, and an independent number
+E, rho, A, L = 2.1e11, 7800.0, 1e-4, 2.0
+m = rho * A * L
+check("mass 1.56 kg" in case, "At a glance: mass in kg")
+check("| reduced body centre of mass, m | (1, 0, 0) |" in case, "centre of mass in m, no -0")
+mo = re.search(r"\| reduced body inertia Izz about the centre of mass, kg m\^2 \| ([0-9.e+-]+) \|", case)
+check(mo and abs(float(mo.group(1)) - m * L * L / 12) < 1e-4 * m * L * L / 12,
+      "Izz about the centre of mass = m L^2 / 12 = %.5g (%s)" % (m * L * L / 12, mo and mo.group(1)))
+check("Izz about the origin, kg m^2 | 2.08 |" in case, "Izz about the origin = m L^2 / 3")
+# the reference frequency: a difference of 0.003 % printed with its digits
+mo = re.search(r"\| 4 \| 13\.0303 \| ([0-9.]+) \| ([+-][0-9.e+-]+) % \|", case)
+check(mo is not None, "reference row with 6 digits and a difference")
+if mo:
+    f4 = json.load(open(os.path.join(d, "scale=1", ".run", "modes.json")))["frequencies_hz"][3]
+    want = 100 * (f4 - 13.0303) / 13.0303
+    got = float(mo.group(2))
+    check(abs(got - want) <= 0.005 * abs(want) and abs(got) > 0,
+          "difference %s %% = 100 (f - ref) / ref = %.4g %%" % (mo.group(2), want))
+check("0.0 %" not in every, "no '+-0.0 %'")
+
+# item 5: every frequency says its boundary conditions
+check("**Full model**, free-free: first elastic mode" in case, "At a glance: full model free-free")
+check("both interface A fixed: first elastic mode" in case, "At a glance: reduced vs full, A fixed")
+check("(interface A fixed: 3 interface DOFs fixed" in case, "compare section names A fixed")
+check("f1 is interface A fixed" in sweep, "sweep: f1's boundary conditions named")
+
+# item 4: the crank: revolution time, not peak / RMS
+h = list(csv.reader(l for l in open(os.path.join(d, "scale=1", "simulate", "history.csv"))
+                    if not l.startswith("#")))
+col = h[0].index("A1.angle (rad)")
+t = [float(r[0]) for r in h[1:]]
+a = [float(r[col]) for r in h[1:]]
+trev = None
+for i in range(1, len(t)):
+    if abs(a[i] - a[0]) >= 2 * math.pi:
+        f = (2 * math.pi - abs(a[i - 1] - a[0])) / (abs(a[i] - a[0]) - abs(a[i - 1] - a[0]))
+        trev = t[i - 1] + f * (t[i] - t[i - 1])
+        break
+mo = re.search(r"first revolution takes ([0-9.]+) s", case)
+check(trev is not None and mo is not None and abs(float(mo.group(1)) - trev) < 1e-3 * trev,
+      "first revolution %s s, from history.csv %.5g s" % (mo and mo.group(1), trev or 0))
+check(trev is not None and 1.7 < trev < 2.0, "the crank turns once in about 1.8 s (seed 000)")
+check("| A1.angle | rad | turns: see below | - | - |" in case, "no peak / RMS of the angle")
+check("A1.angle first revolution s" in sweep and "A1.angle RMS" not in sweep,
+      "sweep: revolution time, not RMS, of the angle")
+
+# item 1: units in the sweep table; its plots from 0; f1 plotted
+check("| scale (x E) | status | DOFs | mass kg |" in sweep, "sweep header with units")
+check("crank.A.x RMS m" in sweep, "channel RMS with its unit")
+
+
+def yticks(svg):
+    return [float(v) for v in re.findall(r'text-anchor="end">([-0-9.e+]+)<', svg)]
+
+
+for f in ("sweep_f1.svg", "sweep_1.svg", "sweep_2.svg"):
+    p = os.path.join(d, f)
+    svg = open(p).read() if os.path.exists(p) else ""
+    check(svg and 0.0 in yticks(svg), "%s: y axis from 0 (ticks %s)" % (f, yticks(svg)[:3]))
+    check("scale (x E)" in svg, "%s: x label with the unit" % f)
+check("![first elastic frequency against scale" in sweep, "sweep plots f1")
+
+# item 6: mode-number axes: integer ticks only
+for f in ("modes.svg", "frequencies.svg"):
+    svg = open(os.path.join(d, "scale=1", f)).read()
+    xt = re.findall(r'text-anchor="middle">([-0-9.e+]+)</text>', svg)
+    check(xt and all(float(v) == int(float(v)) for v in xt), "%s: integer mode ticks %s" % (f, xt))
+print("report_glance: %d failed" % fails)
+sys.exit(1 if fails else 0)
