@@ -414,7 +414,7 @@ static fx_code run_case(runner *r)
         if ((rc = stage(r, "assemble", a, model_in, out, 1))) return rc;
     }
     if (p->eig) {
-        char v[64], csv[PATH_MAX + 32], mtxM[PATH_MAX + 32];
+        char v[64], csv[PATH_MAX + 32], mtxM[PATH_MAX + 32], shapes[PATH_MAX + 32];
         snprintf(csv, sizeof csv, "%s/modes.csv", r->dir);
         snprintf(mtxM, sizeof mtxM, "%s/M.mtx", mtx);
         argv_reset(a);
@@ -429,9 +429,11 @@ static fx_code run_case(runner *r)
             arg2(a, "-n", v);
         }
         arg2(a, "--csv", csv);
+        snprintf(shapes, sizeof shapes, "%s/modes_shapes.mtx", r->dir);
+        arg2(a, "--modes-out", shapes);    /* the report's pictures */
         args(a, NULL, &p->eig_args);
         arg(a, "--json");   /* no -q: the stage's warnings go to its log */
-        const char *in[] = {mtxK, mtxM, NULL}, *out[] = {csv, NULL};
+        const char *in[] = {mtxK, mtxM, NULL}, *out[] = {csv, shapes, NULL};
         if ((rc = stage(r, "modes", a, in, out, 1))) return rc;
     }
     if (p->reduce && (p->ngauge || p->joints.n) &&

@@ -19,7 +19,7 @@ packages="build-essential meson ninja-build pkg-config
   libcmark-gfm-dev libcmark-gfm-extensions-dev
   python3 python3-numpy python3-scipy python3-h5py python3-meshio valgrind gmsh
   calculix-ccx calculix-ccx-test clang libclang-rt-14-dev libmujoco-dev dart-doc
-  librsvg2-bin python3-pil"
+  librsvg2-bin python3-pil chromium"
 
 missing=""
 for p in $packages; do

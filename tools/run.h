@@ -124,6 +124,14 @@ FX_NODISCARD fx_code run_sweep_report(const run_plan *p, const char *dir,
                                       char *const *case_dir, const int *case_ok,
                                       size_t ncase, fx_ctx *ctx);
 
+/* The pictures of the first elastic mode shapes of the case in dir
+ * (run_draw.c): the mesh `model` (dim: as for reading it, 0 from the file),
+ * the shapes of modes_shapes.mtx over the DOF map matrices/dofs.txt, the
+ * frequencies of .run/modes.json; mode_K.svg, and their Markdown lines
+ * (bc: the boundary conditions, in the titles). */
+FX_NODISCARD fx_code run_draw_modes(const char *dir, const char *model, long dim,
+                                    const char *bc, FILE *md, fx_ctx *ctx);
+
 /* The stress post-processing (cmd_run_stress.c).  run_gauge_elements reads
  * the model: for each gauge of p the element whose centroid is nearest its
  * point (elem[g], the centroid in xyz[g], the natural coordinates of the

@@ -694,7 +694,7 @@ static fx_code write_frequencies(const run_plan *p, const char *dir, struct fy_d
 }
 
 static fx_code write_modes(const run_plan *p, const char *dir, struct fy_document *md_doc,
-                           int refs, FILE *md, fx_ctx *ctx)
+                           struct fy_document *as, int refs, FILE *md, fx_ctx *ctx)
 {
     double f[MAXF], res[MAXF], mode[MAXF], rigid = 0, cnt = NAN, want = NAN;
     size_t n = run_json_nums(md_doc, "/frequencies_hz", f, MAXF);
@@ -738,6 +738,12 @@ static fx_code write_modes(const run_plan *p, const char *dir, struct fy_documen
         snprintf(path, sizeof path, "%s/modes.svg", dir);
         if (fx_plot_svg(path, &pl, &drawn, ctx)) return fx_ctx_code(ctx);
         if (drawn) fputs("\n![modes](modes.svg)\n", md);
+    }
+    const char *model = run_json_str(as, "/model");
+    if (model && n > k && run_draw_modes(dir, model, p->dim, rigid > 0 ? "free-free" :
+                                         "as the model file constrains it", md, ctx)) {
+        fx_warn(ctx, "report: no mode pictures: %s", fx_ctx_status(ctx)->msg);
+        fx_ctx_clear(ctx);      /* the pictures are a convenience: the table stands */
     }
     return FX_OK;
 }
@@ -1309,7 +1315,7 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
             }
         }
     }
-    if (eg && (rc = write_modes(p, dir, eg, 1, md, ctx))) goto fail;
+    if (eg && (rc = write_modes(p, dir, eg, as, 1, md, ctx))) goto fail;
     if (re) {
         double v[6];
         static const char *const key[] = {"/checks/mass_rel", "/checks/com_rel",

@@ -281,8 +281,6 @@ fx_code fx_plot_svg(const char *path, const fx_plot *p, int *written, fx_ctx *ct
         text_lines(fp, 0, 0, "middle", "", ytext, ymax, LABEL_ROW);
         fputs("</g>\n", fp);
     }
-    fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-            "stroke=\"black\"/>\n", L, T, W - L - R, H - T - B);
     char lab[64];
     for (double v = ceil(x0 / dx) * dx; v <= x1 + 1e-9 * dx; v += dx) {
         fprintf(fp, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
@@ -296,6 +294,9 @@ fx_code fx_plot_svg(const char *path, const fx_plot *p, int *written, fx_ctx *ct
         tick_label(lab, sizeof lab, v, dy, p->logy, ypow);
         text(fp, L - 6, PY(v) + 4, "end", "", lab);
     }
+    /* the frame over the grid (a grid line at an axis end hid its edge) */
+    fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+            "stroke=\"black\"/>\n", L, T, W - L - R, H - T - B);
     /* long histories: at most about MAX_VERTICES vertices per curve */
     const size_t every = p->n > MAX_VERTICES ? p->n / MAX_VERTICES : 1;
     for (size_t k = 0; k < p->nseries; k++) {

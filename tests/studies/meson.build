@@ -21,6 +21,13 @@ if gmsh.found() and debian_python.found()
     args : [files('report_glance.py'), flexcms_exe, gmsh.full_path(), studies_dir,
             meson.current_build_dir() / 'report_glance'],
     suite : 'studies', timeout : 120)
+  chromium = find_program('chromium', required : false)
+  if chromium.found()
+    test('report_browser', debian_python,
+      args : [files('report_browser.py'), flexcms_exe, gmsh.full_path(), chromium.full_path(),
+              studies_dir, meson.current_build_dir() / 'report_browser'],
+      suite : 'studies', timeout : 180)
+  endif
   test('studies_seed004', debian_python,
     args : [files('seed004.py'), flexcms_exe, gmsh.full_path(), studies_dir,
             meson.current_build_dir() / 'seed004'],

@@ -115,5 +115,68 @@ for f in ("modes.svg", "frequencies.svg"):
     svg = open(os.path.join(d, "scale=1", f)).read()
     xt = re.findall(r'text-anchor="middle">([-0-9.e+]+)</text>', svg)
     check(xt and all(float(v) == int(float(v)) for v in xt), "%s: integer mode ticks %s" % (f, xt))
+# item 7: pictures of the mode shapes.  Ham's free-free coupler, first
+# bending mode (mode 4): the drawn deflection changes sign twice, at
+# 0.2242 L and 0.7758 L (Euler-Bernoulli free-free beam, beta L = 4.73004).
+def paths(svg):
+    out = []
+    for d_ in re.findall(r'<path fill="none" stroke="[^"]*" stroke-width="[^"]*" d="([^"]*)"', svg):
+        out.append([float(v) for v in re.findall(r"[-0-9.]+", d_)])
+    return out
+
+
+p4 = os.path.join(d, "scale=1", "mode_4.svg")
+svg = open(p4).read() if os.path.exists(p4) else ""
+check("![mode 4](mode_4.svg)" in case, "the case report shows mode 4's picture")
+pp = paths(svg)
+check(len(pp) == 2 and len(pp[0]) == len(pp[1]) == 40, "undeformed and deformed mesh, 10 edges each")
+if len(pp) == 2 and len(pp[0]) == len(pp[1]):
+    und, dfm = pp
+    node = {}
+    for i in range(0, len(und), 2):
+        node[und[i]] = dfm[i + 1] - und[i + 1]       # screen x -> transverse offset
+    xs = sorted(node)
+    zero = []
+    for a, b in zip(xs, xs[1:]):
+        if node[a] * node[b] < 0:
+            zero.append(a + (b - a) * node[a] / (node[a] - node[b]))
+    rel = [(z - xs[0]) / (xs[-1] - xs[0]) for z in zero]
+    check(len(rel) == 2 and abs(rel[0] - 0.2242) < 0.01 and abs(rel[1] - 0.7758) < 0.01,
+          "mode 4 nodal points at %s L (0.2242, 0.7758)" % ["%.4f" % v for v in rel])
+
+# a solid: a 2 x 2 x 2 block of hex8, free-free: the picture draws the outer
+# faces' edges, 54 less the 6 inside the block
+blk = os.path.join(out, "block")
+os.makedirs(blk)
+with open(os.path.join(blk, "block.inp"), "w") as f:
+    f.write("*NODE\n")
+    nid = lambda i, j, k: 1 + i + 3 * j + 9 * k
+    for k in range(3):
+        for j in range(3):
+            for i in range(3):
+                f.write("%d, %g, %g, %g\n" % (nid(i, j, k), 0.05 * i, 0.02 * j, 0.01 * k))
+    f.write("*ELEMENT, TYPE=C3D8, ELSET=BLOCK\n")
+    e = 1
+    for k in range(2):
+        for j in range(2):
+            for i in range(2):
+                c = [nid(i, j, k), nid(i + 1, j, k), nid(i + 1, j + 1, k), nid(i, j + 1, k)]
+                c += [n + 9 for n in c]
+                f.write("%d, %s\n" % (e, ", ".join(map(str, c))))
+                e += 1
+    f.write("*MATERIAL, NAME=STEEL\n*ELASTIC\n2.1e11, 0.3\n*DENSITY\n7850\n"
+            "*SOLID SECTION, ELSET=BLOCK, MATERIAL=STEEL\n")
+with open(os.path.join(blk, "pipeline.yaml"), "w") as f:
+    f.write('title: "block <b>&"\nmodel: {mesh: block.inp}\nassemble: {}\nmodes: {count: 9}\n')
+r = subprocess.run([fx, "run", os.path.join(blk, "pipeline.yaml"), "-o", os.path.join(blk, "run"),
+                    "-q"], capture_output=True, text=True)
+check(r.returncode == 0, "block: flexcms run exits 0 (%s)" % r.stderr.strip()[-300:])
+p7 = os.path.join(blk, "run", "mode_7.svg")
+svg = open(p7).read() if os.path.exists(p7) else ""
+pp = paths(svg)
+check(len(pp) == 2 and len(pp[0]) == 4 * 48, "block: 48 outer edges drawn (%d)"
+      % (len(pp[0]) // 4 if pp else 0))
+check(len(pp) == 2 and pp[0] != pp[1], "block: the mode shape moves the mesh")
+check("<b>" not in open(os.path.join(blk, "run", "report.html")).read(), "block: title escaped")
 print("report_glance: %d failed" % fails)
 sys.exit(1 if fails else 0)

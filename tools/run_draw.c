@@ -1,0 +1,314 @@
+/* flexcms run: pictures of the mesh for the report, without ParaView: the
+ * undeformed and the deformed mesh of the first elastic modes as SVG.
+ *
+ * A wireframe of the outer faces in an orthographic projection: planar
+ * models seen from +z, spatial ones from an oblique direction (azimuth 35
+ * degrees about z, elevation 30).  Solids show the edges of the faces that
+ * belong to one element only; shells, plane elements and beams show all
+ * their edges.  Edges run straight between corner nodes (a quadratic
+ * element's mid-side nodes are not drawn).  Hidden edges are not removed. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexcms/fe.h"
+#include "flexcms/io.h"
+#include "flexcms/plot.h"
+#include "run.h"
+
+typedef struct edge { size_t a, b; } edge;
+typedef struct face { size_t key[4], v[4]; int n; } face;
+
+/* Corner faces of the solid types (local node numbers, CalculiX / gmsh
+ * order), or the corner polygon of a line or surface element (nface 1). */
+static int corner_faces(fe_elem_type t, int (*f)[4], int *nv, int *solid)
+{
+    static const int tet[4][4] = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {0, 2, 3}};
+    static const int hex[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                  {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+    static const int wedge[5][4] = {{0, 1, 2}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4},
+                                    {2, 0, 3, 5}};
+    *solid = 1;
+    switch (t) {
+    case FE_TET4: case FE_TET10:
+        for (int i = 0; i < 4; i++) memcpy(f[i], tet[i], sizeof tet[i]), nv[i] = 3;
+        return 4;
+    case FE_HEX8: case FE_HEX8I: case FE_HEX20: case FE_HEX20R:
+        for (int i = 0; i < 6; i++) memcpy(f[i], hex[i], sizeof hex[i]), nv[i] = 4;
+        return 6;
+    case FE_WEDGE6: case FE_WEDGE15:
+        for (int i = 0; i < 5; i++) memcpy(f[i], wedge[i], sizeof wedge[i]), nv[i] = i < 2 ? 3 : 4;
+        return 5;
+    default: break;
+    }
+    *solid = 0;
+    const int n = t == FE_T3 || t == FE_T6 || t == FE_S3 ? 3
+                : t == FE_Q4 || t == FE_Q8 || t == FE_S4 || t == FE_S8 ? 4 : 2;
+    for (int i = 0; i < n; i++) f[0][i] = i;
+    nv[0] = n;
+    return 1;
+}
+
+static int cmp_face(const void *x, const void *y)
+{
+    const face *a = x, *b = y;
+    if (a->n != b->n) return a->n < b->n ? -1 : 1;
+    for (int i = 0; i < a->n; i++)
+        if (a->key[i] != b->key[i]) return a->key[i] < b->key[i] ? -1 : 1;
+    return 0;
+}
+
+static int cmp_edge(const void *x, const void *y)
+{
+    const edge *a = x, *b = y;
+    if (a->a != b->a) return a->a < b->a ? -1 : 1;
+    return a->b < b->b ? -1 : a->b > b->b;
+}
+
+static int cmp_size(const void *x, const void *y)
+{
+    const size_t a = *(const size_t *)x, b = *(const size_t *)y;
+    return a < b ? -1 : a > b;
+}
+
+/* The edges to draw (node indices), each once; *ne of them, malloc'ed. */
+static edge *mesh_edges(const fe_model *m, size_t *ne, fx_ctx *ctx)
+{
+    const size_t nel = fe_model_nelements(m);
+    face *fc = fx_malloc(ctx, 6 * nel + 1, sizeof *fc);
+    edge *ed = NULL;
+    size_t nf = 0, n = 0;
+    if (!fc) return NULL;
+    for (size_t e = 0; e < nel; e++) {
+        fe_element_view v;
+        fe_model_element(m, e, &v);
+        int f[6][4], nv[6], solid;
+        const int k = corner_faces(v.type, f, nv, &solid);
+        for (int i = 0; i < k; i++) {
+            face *F = &fc[nf++];
+            F->n = nv[i];
+            for (int j = 0; j < nv[i]; j++)
+                F->key[j] = F->v[j] = (size_t)fe_model_node_index(m, v.nodes[f[i][j]]);
+            qsort(F->key, (size_t)F->n, sizeof F->key[0], cmp_size);
+            if (!solid) F->n = -F->n;      /* never paired: always drawn */
+        }
+    }
+    qsort(fc, nf, sizeof *fc, cmp_face);
+    if (!(ed = fx_malloc(ctx, 4 * nf + 1, sizeof *ed))) {
+        free(fc);
+        return NULL;
+    }
+    for (size_t i = 0; i < nf; i++) {
+        const int twin = (i > 0 && fc[i].n > 0 && !cmp_face(&fc[i], &fc[i - 1])) ||
+                         (i + 1 < nf && fc[i].n > 0 && !cmp_face(&fc[i], &fc[i + 1]));
+        if (twin) continue;                  /* inside the solid */
+        const int nv = abs(fc[i].n);
+        for (int j = 0; j < (nv == 2 ? 1 : nv); j++) {
+            size_t a = fc[i].v[j], b = fc[i].v[(j + 1) % nv];
+            ed[n++] = a < b ? (edge){a, b} : (edge){b, a};
+        }
+    }
+    free(fc);
+    qsort(ed, n, sizeof *ed, cmp_edge);
+    size_t u = 0;
+    for (size_t i = 0; i < n; i++)
+        if (!u || cmp_edge(&ed[i], &ed[u - 1])) ed[u++] = ed[i];
+    *ne = u;
+    return ed;
+}
+
+/* The DOF map of matrices/dofs.txt: node id and component of each
+ * equation (malloc'ed, *n of them), or NULL. */
+static long *read_dofs(const char *path, size_t *n, fx_ctx *ctx)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        FX_FAIL_IN(ctx, FX_EIO, path, 0, "cannot open: %s", strerror(errno));
+        return NULL;
+    }
+    size_t cap = 1024, k = 0;
+    long *d = fx_malloc(ctx, 2 * cap, sizeof *d);
+    char line[256];
+    while (d && fgets(line, sizeof line, fp)) {
+        long node, comp;
+        if (line[0] == '#' || sscanf(line, "%ld %ld", &node, &comp) != 2) continue;
+        if (k == cap) {
+            long *t = fx_realloc(ctx, d, 4 * cap, sizeof *d);
+            if (!t) {
+                free(d);
+                d = NULL;
+                break;
+            }
+            d = t;
+            cap *= 2;
+        }
+        d[2 * k] = node;
+        d[2 * k + 1] = comp;
+        k++;
+    }
+    fclose(fp);
+    *n = k;
+    return d;
+}
+
+typedef struct view { int planar; double ca, sa, ce, se; } view;
+
+static void project(const view *w, const double x[3], double *px, double *py)
+{
+    if (w->planar) {
+        *px = x[0];
+        *py = x[1];
+        return;
+    }
+    *px = x[0] * w->ca - x[1] * w->sa;
+    *py = (x[0] * w->sa + x[1] * w->ca) * w->se + x[2] * w->ce;
+}
+
+enum { PIC_W = 640, PIC_H = 420, PIC_MARGIN = 30, PIC_TOP = 56 };
+
+static void path_of(FILE *fp, const edge *ed, size_t ne, const double *p2, double x0, double y1,
+                    double s, const char *stroke, double width)
+{
+    fprintf(fp, "<path fill=\"none\" stroke=\"%s\" stroke-width=\"%.1f\" d=\"", stroke, width);
+    for (size_t i = 0; i < ne; i++)
+        fprintf(fp, "M%.1f %.1fL%.1f %.1f", PIC_MARGIN + (p2[2 * ed[i].a] - x0) * s,
+                PIC_TOP + (y1 - p2[2 * ed[i].a + 1]) * s, PIC_MARGIN + (p2[2 * ed[i].b] - x0) * s,
+                PIC_TOP + (y1 - p2[2 * ed[i].b + 1]) * s);
+    fputs("\"/>\n", fp);
+}
+
+/* One picture: the mesh undeformed (grey) and displaced by u (3 per node,
+ * already scaled), the title and a caption (escaped). */
+static fx_code draw(const char *path, const fe_model *m, const view *w, const edge *ed,
+                    size_t ne, const double *u, const char *title, const char *caption,
+                    fx_ctx *ctx)
+{
+    const size_t nn = fe_model_nnodes(m);
+    double *p2 = fx_malloc(ctx, 4 * nn + 1, sizeof *p2);
+    if (!p2) return fx_ctx_code(ctx);
+    double *q2 = p2 + 2 * nn, x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (size_t k = 0; k < nn; k++) {
+        const double *x = fe_model_node_xyz(m, k);
+        const double d[3] = {x[0] + u[3 * k], x[1] + u[3 * k + 1], x[2] + u[3 * k + 2]};
+        project(w, x, &p2[2 * k], &p2[2 * k + 1]);
+        project(w, d, &q2[2 * k], &q2[2 * k + 1]);
+        for (int c = 0; c < 2; c++) {
+            const double *v = c ? &q2[2 * k] : &p2[2 * k];
+            x0 = fmin(x0, v[0]), x1 = fmax(x1, v[0]), y0 = fmin(y0, v[1]), y1 = fmax(y1, v[1]);
+        }
+    }
+    const double span = fmax(x1 - x0, y1 - y0);
+    if (!(span > 0)) x1 = x0 + 1, y1 = y0 + 1;
+    const double aw = PIC_W - 2 * PIC_MARGIN, ah = PIC_H - PIC_TOP - 2 * PIC_MARGIN;
+    double s = fmin(aw / fmax(x1 - x0, 1e-30 * span), ah / fmax(y1 - y0, 1e-30 * span));
+    if (!isfinite(s) || s <= 0) s = 1;
+    /* centre the picture */
+    x0 -= (aw / s - (x1 - x0)) / 2;
+    y1 += (ah / s - (y1 - y0)) / 2;
+    fx_ofile *of = NULL;
+    if (fx_ofile_open(&of, path, ctx)) {
+        free(p2);
+        return fx_ctx_code(ctx);
+    }
+    FILE *fp = fx_ofile_stream(of);
+    fprintf(fp, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
+            "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" "
+            "height=\"100%%\" fill=\"white\"/>\n<rect x=\"0.5\" y=\"0.5\" width=\"%d\" "
+            "height=\"%d\" fill=\"none\" stroke=\"black\"/>\n<text x=\"%d\" y=\"22\" "
+            "text-anchor=\"middle\" font-size=\"14\">", PIC_W, PIC_H, PIC_W - 1, PIC_H - 1,
+            PIC_W / 2);
+    fx_xml_puts(fp, title);
+    fprintf(fp, "</text>\n<text x=\"%d\" y=\"40\" text-anchor=\"middle\">", PIC_W / 2);
+    fx_xml_puts(fp, caption);
+    fputs("</text>\n", fp);
+    path_of(fp, ed, ne, p2, x0, y1, s, "#aaaaaa", 1.0);
+    path_of(fp, ed, ne, q2, x0, y1, s, "#d62728", 1.4);
+    fputs("</svg>\n", fp);
+    free(p2);
+    return fx_ofile_commit(&of, ctx);
+}
+
+fx_code run_draw_modes(const char *dir, const char *model, long dim, const char *bc,
+                       FILE *md, fx_ctx *ctx)
+{
+    char *path = fx_aprintf(ctx, "%s/.run/modes.json", dir);
+    struct fy_document *eg = path ? run_json_load(path) : NULL;
+    free(path);
+    double f[64], rigid = 0;
+    const size_t nfreq = run_json_nums(eg, "/frequencies_hz", f, 64);
+    run_json_num(eg, "/rigid_body_modes", &rigid);
+    if (eg) fy_document_destroy(eg);
+    fe_model *m = NULL;
+    fe_read_opts ro = {0};
+    ro.dim = (int)dim;
+    ro.mesh_only = 1;
+    double *S = NULL, *u = NULL;
+    long *dof = NULL;
+    edge *ed = NULL;
+    size_t nrow = 0, ncol = 0, ndof = 0, ne = 0;
+    fx_code rc = fe_model_read(model, &ro, &m, ctx);
+    if (!rc && (path = fx_aprintf(ctx, "%s/modes_shapes.mtx", dir))) {
+        rc = fx_mm_read_dense(path, &S, &nrow, &ncol, ctx);
+        free(path);
+    }
+    if (!rc && (path = fx_aprintf(ctx, "%s/matrices/dofs.txt", dir))) {
+        if (!(dof = read_dofs(path, &ndof, ctx))) rc = fx_ctx_code(ctx);
+        free(path);
+    }
+    if (!rc && ndof != nrow)
+        rc = FX_FAIL(ctx, FX_EINVAL, "mode pictures: %zu DOFs in the map, %zu in the shapes",
+                     ndof, nrow);
+    if (!rc && !(ed = mesh_edges(m, &ne, ctx))) rc = fx_ctx_code(ctx);
+    const size_t nn = m ? fe_model_nnodes(m) : 0;
+    if (!rc && !(u = fx_calloc(ctx, 3 * nn + 1, sizeof *u))) rc = fx_ctx_code(ctx);
+    view w = {1, cos(35 * M_PI / 180), sin(35 * M_PI / 180), cos(30 * M_PI / 180),
+              sin(30 * M_PI / 180)};
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t k = 0; k < nn; k++)
+        for (int c = 0; c < 3; c++) {
+            lo[c] = fmin(lo[c], fe_model_node_xyz(m, k)[c]);
+            hi[c] = fmax(hi[c], fe_model_node_xyz(m, k)[c]);
+        }
+    w.planar = dim == 2 || !(hi[2] > lo[2]);
+    const double size = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) *
+                             (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    int first = 1;
+    for (size_t j = (size_t)rigid; !rc && j < ncol && j < (size_t)rigid + 3; j++) {
+        memset(u, 0, 3 * nn * sizeof *u);
+        double umax = 0;
+        for (size_t i = 0; i < nrow; i++) {
+            const long k = fe_model_node_index(m, dof[2 * i]), c = dof[2 * i + 1];
+            if (k < 0 || c < FE_UX || c > FE_UZ) continue;
+            u[3 * (size_t)k + (size_t)(c - 1)] = S[i + nrow * j];
+            umax = fmax(umax, fabs(S[i + nrow * j]));
+        }
+        if (!(umax > 0)) continue;
+        for (size_t i = 0; i < 3 * nn; i++) u[i] *= 0.1 * size / umax;
+        char *title = fx_aprintf(ctx, "mode %zu: %.5g Hz (%s)", j + 1, j < nfreq ? f[j] : NAN,
+                                 bc);
+        char *file = fx_aprintf(ctx, "mode_%zu.svg", j + 1);
+        char *full = file ? fx_aprintf(ctx, "%s/%s", dir, file) : NULL;
+        if (!title || !full) rc = fx_ctx_code(ctx);
+        else rc = draw(full, m, &w, ed, ne, u, title, w.planar ? "undeformed (grey) and mode "
+                       "shape (red, largest displacement 10 % of the model's size), seen from +z"
+                       : "undeformed (grey) and mode shape (red, largest displacement 10 % of "
+                       "the model's size), oblique view", ctx);
+        if (!rc) {
+            if (first) fputs("\n### Mode shapes\n\nThe first elastic modes of the full model "
+                             "(`modes_shapes.mtx`, `flexcms modes --modes-out`), the mesh's "
+                             "outer edges.\n", md);
+            first = 0;
+            fprintf(md, "\n![mode %zu](%s)\n", j + 1, file);
+        }
+        free(title);
+        free(file);
+        free(full);
+    }
+    free(u);
+    free(ed);
+    free(dof);
+    free(S);
+    fe_model_destroy(&m);
+    return rc;
+}
