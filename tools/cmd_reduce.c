@@ -45,7 +45,9 @@ static const char help[] =
     "                         add a joint centre node at the centre of node set\n"
     "                         RING, tied to it by an RBE2 (default) or RBE3, as\n"
     "                         node set NAME (repeatable; meshes only)\n"
-    "      --geometry MESH    node coordinates for a set of matrices\n" CLI_SECTION_HELP
+    "      --geometry MESH    node coordinates and sets for a set of matrices (a\n"
+    "                         mesh or deck, read in the matrices' dimension)\n"
+    CLI_SECTION_HELP
     "      --units TEXT       unit system to record, e.g. \"m kg s N\"\n"
     "      --certify          prove by a Sturm count (an LDL' factorization of\n"
     "                         K_ii - s M_ii) that no fixed-interface mode below\n"

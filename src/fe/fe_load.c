@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include "fe_impl.h"
+#include "fe_system_impl.h"
 
 static int is_file(const char *path)
 {
@@ -117,11 +118,23 @@ static fx_code load_matrices(const char *K, const char *M, const char *dofs,
                               "component");
     }
     const double t0 = fx_wtime();
+    if ((rc = fe_system_read_matrices(K, M, dofs, NULL, sys, ctx))) return rc;
     if (o->geometry) {
-        const fe_read_opts ro = {.mesh_only = 1};
-        if ((rc = fe_model_read(o->geometry, &ro, model, ctx))) return rc;
+        /* The DOFs tell the dimension a surface or line mesh cannot:
+         * planar when no DOF is UZ, RX or RY. */
+        fe_read_opts ro = {.mesh_only = 1, .dim = 2};
+        for (size_t k = 0; k < fe_system_ndof(*sys) && ro.dim == 2; k++) {
+            const int c = fe_system_dof_comp(*sys, k);
+            if (c >= 3 && c <= 5) ro.dim = 3;
+        }
+        if ((rc = fe_model_read(o->geometry, &ro, model, ctx)) ||
+            (rc = fe__system_set_geometry(*sys, *model, ctx))) {
+            if (rc != FX_ENOMEM)
+                FX_PREFIX_IN(ctx, rc, o->geometry, 0, "geometry for %s matrices", ro.dim == 2
+                             ? "planar (UX UY RZ)" : "spatial");
+            return rc;
+        }
     }
-    if ((rc = fe_system_read_matrices(K, M, dofs, *model, sys, ctx))) return rc;
     fx_timing_add(ctx, "read", fx_wtime() - t0);
     return FX_OK;
 }

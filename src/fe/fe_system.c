@@ -73,17 +73,25 @@ fx_code fe_system_from_matrices(cholmod_sparse *K, cholmod_sparse *M, const long
         fe_system_destroy(&s, ctx);
         return rc;
     }
-    if (geometry)
-        for (size_t k = 0; k < n; k++)
-            if (fe_model_node_index(geometry, node[k]) < 0) {
-                fe_system_destroy(&s, ctx);
-                return FX_FAIL(ctx, FX_EINVAL, "DOF map names node %ld, which the "
-                               "geometry does not have", node[k]);
-            }
+    if (geometry && (rc = fe__system_set_geometry(s, geometry, ctx))) {
+        fe_system_destroy(&s, ctx);
+        return rc;
+    }
     s->K = K;
     s->M = M;
-    s->model = geometry;
     *out = s;
+    return FX_OK;
+}
+
+fx_code fe__system_set_geometry(fe_system *s, const fe_model *geometry, fx_ctx *ctx)
+{
+    if (s->no_map)
+        return FX_FAIL(ctx, FX_EINVAL, "matrices without a DOF map cannot take a geometry");
+    for (size_t k = 0; k < s->n; k++)
+        if (fe_model_node_index(geometry, s->node[k]) < 0)
+            return FX_FAIL(ctx, FX_EINVAL, "DOF map names node %ld, which the geometry "
+                           "does not have", s->node[k]);
+    s->model = geometry;
     return FX_OK;
 }
 

@@ -24,5 +24,9 @@ struct fe_system {
 FX_NODISCARD fx_code fe__system_alloc(fe_system **out, size_t n, size_t nall, fx_ctx *ctx);
 /* Builds eq_of from node/comp; a repeated DOF is an error. */
 FX_NODISCARD fx_code fe__system_index(fe_system *s, fx_ctx *ctx);
+/* Gives a system read from matrices its geometry (node coordinates and
+ * sets): every node of the DOF map must be a node of it. */
+FX_NODISCARD fx_code fe__system_set_geometry(fe_system *s, const fe_model *geometry,
+                                             fx_ctx *ctx);
 
 #endif

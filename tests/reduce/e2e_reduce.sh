@@ -138,4 +138,46 @@ PY
 # The deck itself as geometry: still no field mass (its K and M were read).
 status 0 "$FX" info --json "$tmp/m.h5"
 expect_in "$tmp/out" '"have_field_mass":false' "matrix folder with a deck as geometry"
+
+# A planar gmsh mesh (a surface: the mesh alone cannot tell 2D plane
+# stress from 3D shells) as geometry: the matrices' DOFs (UX UY only) make
+# it planar.  The body is the mesh's own, frequency for frequency, with
+# mass rho t L W, and no field mass.
+/usr/bin/python3 - "$tmp/strip.msh" <<'PY' || fail "strip.msh"
+import sys
+n = 11          # 10 Q4 along x, 0.1 x 0.02 each; end edges as sets
+xyz = [(0.1 * i, y, 0.0) for i in range(n) for y in (0.0, 0.02)]
+node = lambda i, k: 2 * i + k + 1
+els = ["1 1 2 2 1 %d %d" % (node(0, 0), node(0, 1)),
+       "2 1 2 3 2 %d %d" % (node(n - 1, 0), node(n - 1, 1))]
+for e in range(n - 1):
+    els.append("%d 3 2 1 1 %d %d %d %d" % (e + 3, node(e, 0), node(e + 1, 0), node(e + 1, 1),
+                                            node(e, 1)))
+out = ["$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$PhysicalNames", "3", '1 2 "END_A"',
+       '1 3 "END_B"', '2 1 "STRIP"', "$EndPhysicalNames", "$Nodes", str(len(xyz))]
+out += ["%d %r %r %r" % (k + 1, *p) for k, p in enumerate(xyz)]
+out += ["$EndNodes", "$Elements", str(len(els))] + els + ["$EndElements"]
+open(sys.argv[1], "w").write("\n".join(out) + "\n")
+PY
+strip="--dim 2 --section STRIP:plane-stress:E=70e9,nu=0.33,rho=2700,t=0.005"
+# shellcheck disable=SC2086
+status 0 "$FX" assemble "$tmp/strip.msh" $strip --mtx "$tmp/smtx" -q
+# shellcheck disable=SC2086
+status 0 "$FX" reduce --json "$tmp/strip.msh" $strip -i END_A,END_B -n 4 -o "$tmp/s0.h5"
+cp "$tmp/out" "$tmp/s0.json"
+status 0 "$FX" reduce --json "$tmp/smtx" --geometry "$tmp/strip.msh" -i END_A,END_B -n 4 \
+    -o "$tmp/s1.h5"
+cp "$tmp/out" "$tmp/s1.json"
+status 0 "$FX" info --json "$tmp/s1.h5"
+/usr/bin/python3 - "$tmp/s0.json" "$tmp/s1.json" "$tmp/out" <<'PY' || fail "planar mesh as geometry"
+import json, sys
+mesh, mtx, info = (json.load(open(f)) for f in sys.argv[1:4])
+assert abs(mtx["mass"] - 2700 * 0.005 * 1.0 * 0.02) < 1e-9 * mtx["mass"], mtx["mass"]
+assert all(abs(a - b) <= 1e-9 * b for a, b in zip(mtx["freq_hz"], mesh["freq_hz"])), (mtx, mesh)
+assert info["dim"] == 2 and info["have_field_mass"] is False, info
+PY
+# Planar matrices with a volume mesh: refused, naming the geometry.
+status 1 "$FX" reduce "$tmp/smtx" --geometry "$tmp/bar.msh" -i END_A -n 0 -o "$tmp/x.h5"
+expect_in "$tmp/err" "bar.msh: .*geometry for planar (UX UY RZ) matrices: .*volume mesh" \
+    "planar DOFs, volume mesh"
 finish e2e_reduce
