@@ -30,8 +30,8 @@ enum { CLI_O_INTERFACE = 'i', CLI_O_MODES = 'n', CLI_O_FMAX = 0x300, CLI_O_JOINT
     "flexcms assemble --mtx (K.mtx, M.mtx, dofs.txt), a CalculiX jobname.sti or\n"  \
     "jobname.mas (with the .mas, .sti and .dof beside it), a stiffness file\n"      \
     "P_K.mtx (Matrix Market, with P_M.mtx and P_dofs.txt) or NAME_STIF1.mtx\n"      \
-    "(Abaqus, with NAME_MASS1.mtx), or a prefix P of P_K.mtx and P_M.mtx\n"         \
-    "(docs/formats.md, \"What a MODEL is\").\n"
+    "(Abaqus, with NAME_MASS1.mtx) or the mass file of such a pair, or a prefix\n"  \
+    "P of P_K.mtx and P_M.mtx (docs/formats.md, \"What a MODEL is\").\n"
 
 typedef struct cli_model {
     const char *path;            /* MODEL                                   */

@@ -83,6 +83,18 @@ static fx_code siblings(const char *K, char **M, char **dofs, fx_ctx *ctx)
     return FX_OK;
 }
 
+/* A mass file named as the model, as jobname.mas is: the stiffness file
+ * beside M.mtx, P_M.mtx or NAME_MASS1.mtx; NULL for any other name. */
+static char *stiffness_beside(const char *path, fx_ctx *ctx)
+{
+    const char *slash = strrchr(path, '/'), *base = slash ? slash + 1 : path;
+    const size_t n = strlen(base);
+    if (!strcmp(base, "M.mtx") || (n > 6 && !strcmp(base + n - 6, "_M.mtx")))
+        return sibling(path, "M.mtx", "K.mtx", ctx);
+    return strstr(base, "MASS") && !strstr(base, "STIF") ? sibling(path, "MASS", "STIF", ctx)
+                                                       : NULL;
+}
+
 /* The options that only a mesh takes, refused for matrices. */
 static fx_code mesh_only(const char *path, const fe_load_opts *o, fx_ctx *ctx)
 {
@@ -218,8 +230,9 @@ fx_code fe_system_load(const char *path, const fe_load_opts *opts, fe_model **mo
             rc = load_matrices(K ? K : path, K ? path : o->mass, o->dofs, o, model, sys, ctx);
     } else if (is_file(path)) {                           /* Matrix Market or Abaqus K */
         if (o->mass) rc = load_matrices(path, o->mass, o->dofs, o, model, sys, ctx);
-        else if (!(rc = siblings(path, &M, &dofs, ctx)))
-            rc = load_matrices(path, M, o->dofs ? o->dofs : dofs, o, model, sys, ctx);
+        else if (!(K = stiffness_beside(path, ctx)) && fx_ctx_code(ctx)) rc = fx_ctx_code(ctx);
+        else if (!(rc = siblings(K ? K : path, &M, &dofs, ctx)))
+            rc = load_matrices(K ? K : path, M, o->dofs ? o->dofs : dofs, o, model, sys, ctx);
     } else if ((K = join3(path, "_K", ".mtx", ctx)) && (M = join3(path, "_M", ".mtx", ctx)) &&
                (dofs = join3(path, "_dofs", ".txt", ctx))) {      /* prefix P */
         if (!is_file(K) || !is_file(M))

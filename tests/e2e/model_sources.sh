@@ -3,7 +3,7 @@
 # MODEL is"), in every command that takes one: the same planar beam as a
 # deck, a folder from assemble --mtx, a prefix, CalculiX .sti/.mas/.dof
 # (by MODEL and by --K with the siblings defaulted) and Abaqus
-# NAME_STIF1.mtx/NAME_MASS1.mtx gives the same modes (the matrices are
+# NAME_STIF1.mtx/NAME_MASS1.mtx (either file of a pair as MODEL) gives the same modes (the matrices are
 # written with 17 digits: the same numbers), the same reduced body and the
 # same comparison; options that only a mesh takes are refused for matrices.
 # Usage: model_sources.sh FLEXCMS DECK (a planar beam, node sets CLAMP = 1,
@@ -40,6 +40,7 @@ freqs() {  # freqs WHAT ARGS...: the JSON frequencies of flexcms modes
 ref=$(freqs deck "$deck")
 [ -n "$ref" ] || fail "no frequencies from the deck"
 for src in "$tmp/dir" "$tmp/p" "$tmp/p_K.mtx" "$tmp/job.sti" "$tmp/job.mas" \
+           "$tmp/dir/M.mtx" "$tmp/p_M.mtx" "$tmp/abq_MASS1.mtx" \
            "--K $tmp/job.sti" "--K $tmp/p_K.mtx" "--K $tmp/abq_STIF1.mtx" "$tmp/abq_STIF1.mtx" \
            "--K $tmp/job.sti --M $tmp/job.mas --dofs $tmp/job.dof"; do
     # shellcheck disable=SC2086
@@ -55,7 +56,8 @@ status 0 "$FX" reduce --json "$deck" -i CLAMP,TIP -n 3 -o "$tmp/deck.h5"
 mass=$(sed 's/.*"mass":\([^,]*\),.*/\1/' "$tmp/out")
 status 0 "$FX" compare --json "$deck" -i CLAMP,TIP -n 3 --fix CLAMP
 cref=$(sed 's/.*"reduced_hz":\[\([^]]*\)\].*/\1/' "$tmp/out")
-for src in "$tmp/dir" "$tmp/job.sti" "$tmp/abq_STIF1.mtx" "$tmp/p"; do
+for src in "$tmp/dir" "$tmp/job.sti" "$tmp/job.mas" "$tmp/abq_STIF1.mtx" "$tmp/abq_MASS1.mtx" \
+           "$tmp/p" "$tmp/p_M.mtx"; do
     status 0 "$FX" reduce --json "$src" -i 1,21 -n 3 -o "$tmp/m.h5"
     got=$(sed 's/.*"mass":\([^,]*\),.*/\1/' "$tmp/out")
     [ "$got" = "$mass" ] || fail "reduce $src: mass $got, deck $mass"
