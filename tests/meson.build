@@ -28,6 +28,9 @@ if gmsh_prog.found()
   test('gmsh_inp_faces', sh, args : [files('e2e/gmsh_inp_faces.sh'), flexcms_exe,
     gmsh_prog.full_path(), data_dir / 'studies' / 'tet10-link' / 'link.geo'],
     suite : 'e2e', timeout : 120)
+  test('certify_rule', sh, args : [files('e2e/certify_rule.sh'), flexcms_exe,
+    gmsh_prog.full_path(), meson.current_source_dir() / 'reduce' / 'data' / 'beam_free.inp'],
+    suite : 'e2e', timeout : 180)
   test('set_names', sh, args : [files('e2e/set_names.sh'), flexcms_exe,
     meson.current_source_dir() / 'reduce' / 'data' / 'beam_free.inp',
     gmsh_prog.full_path(), data_dir / 'studies' / 'tet10-link' / 'link.geo'],

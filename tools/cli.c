@@ -241,6 +241,13 @@ void cli_json_timings(cli_json *j, const fx_ctx *ctx)
     cli_json_object_end(j);
 }
 
+double cli_timing(const fx_ctx *ctx, const char *phase)
+{
+    for (size_t i = 0; i < fx_timing_count(ctx); i++)
+        if (!strcmp(fx_timing_name(ctx, i), phase)) return fx_timing_seconds(ctx, i);
+    return 0;
+}
+
 void cli_print_timings(const cli_common *co, const fx_ctx *ctx)
 {
     if (co->verbose < 1) return;

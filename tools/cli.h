@@ -95,6 +95,8 @@ void cli_json_nums(cli_json *j, const char *key, const double *v, size_t n);
 /* "timings_s": {phase: seconds, ...} from the context. */
 void cli_json_timings(cli_json *j, const fx_ctx *ctx);
 
+/* Seconds the context timed for phase, 0 if none. */
+double cli_timing(const fx_ctx *ctx, const char *phase);
 /* With -v: the context's phase timings and the peak memory on stderr
  * (stdout keeps the result; --json has them as "timings_s"). */
 void cli_print_timings(const cli_common *co, const fx_ctx *ctx);

@@ -104,7 +104,7 @@ static void print_text(const char *path, const red_body *b)
     if (isnan(b->check_mass_rel))
         printf("    (nan: not applicable - the model was not free-free or had no "
                "coordinates)\n");
-    red_cli_print_sturm(b);
+    red_cli_print_sturm(b, NULL, 0, 0);
     printf("  field mass data (S, sx): %s\n", b->have_field_mass ? "yes" : "not available");
     printf("  recovery rows: %zu, strain gauges: %zu\n", b->nrec, b->ngauge);
 }

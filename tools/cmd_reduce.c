@@ -51,9 +51,12 @@ static const char help[] =
     "      --units TEXT       unit system to record, e.g. \"m kg s N\"\n"
     "      --certify          prove by a Sturm count (an LDL' factorization of\n"
     "                         K_ii - s M_ii) that no fixed-interface mode below\n"
-    "                         the highest kept was missed (default: only when\n"
-    "                         that factorization is cheap, up to about 100k\n"
-    "                         DOFs; at 1M DOFs it costs half the reduction)\n"
+    "                         the highest kept was missed.  Default: count only\n"
+    "                         while the Cholesky factor of K_ii costs at most\n"
+    "                         3e9 flops (a tet10 link of 31.5k DOFs costs\n"
+    "                         3.5e9, of 66k 1.6e10); above, the output says the\n"
+    "                         factor's flops and what --certify would cost\n"
+    "                         (with MUMPS 1.6-2.4x the factorization's time)\n"
     "      --no-certify       never count\n" CLI_COMMON_HELP;
 
 enum { O_CERT = 1000, O_NOCERT };
@@ -185,6 +188,7 @@ int cmd_reduce(int argc, char **argv)
         cli_json_int(&j, "recovery_rows", (long long)b->nrec);
         cli_json_int(&j, "gauges", (long long)b->ngauge);
         red_cli_json_checks(&j, b);
+        cli_json_num(&j, "factor_flops", red_cb_factor_flops(cb));
         cli_json_timings(&j, ctx);
         cli_json_int(&j, "peak_rss_bytes", (long long)fx_peak_rss());
         cli_json_end(&j);
@@ -197,7 +201,7 @@ int cmd_reduce(int argc, char **argv)
         printf("  checks: rigid-body %.2g, mass %.2g, centre %.2g, inertia %.2g, "
                "orthogonality %.2g\n", b->check_rigid_residual, b->check_mass_rel,
                b->check_com_rel, b->check_inertia_rel, b->check_ortho);
-        red_cli_print_sturm(b);
+        red_cli_print_sturm(b, cb, certify, cli_timing(ctx, "factorization"));
         cli_print_timings(&co, ctx);
     }
     status = CLI_OK;

@@ -9,8 +9,11 @@
 /* The body's checks as the JSON object "checks" (flexcms reduce and info). */
 struct cli_json;
 void red_cli_json_checks(struct cli_json *j, const red_body *b);
-/* One line on the Sturm certification of the fixed-interface modes. */
-void red_cli_print_sturm(const red_body *b);
+/* One line on the Sturm certification of the fixed-interface modes; from
+ * flexcms reduce (cb not NULL, certify as given: 1 --certify, -1
+ * --no-certify, 0 default) why it was not counted and what --certify would
+ * cost, with the factorization's seconds factor_s. */
+void red_cli_print_sturm(const red_body *b, const red_cb *cb, int certify, double factor_s);
 
 /* The whole command line joined by spaces, for provenance (free it; NULL:
  * out of memory, recorded in ctx). */

@@ -75,6 +75,13 @@ void eig_result_destroy(eig_result **r);
  * an LDL' factorization of K - s M (Sylvester's law of inertia), by MUMPS
  * where the build has it, else CHOLMOD's simplicial LDL'.
  * An exactly singular K - s M (a zero pivot) is FX_ESINGULAR. */
+/* 1 when the build counts with MUMPS (multifrontal LDL', about 1.6-2.4x the
+ * time of the Cholesky factorization of the same matrix), 0 when with
+ * CHOLMOD's simplicial LDL' (about 0.3 Gflop/s; docs/eigensolver.md). */
+int eig_sturm_have_mumps(void);
+/* certify = -1 without MUMPS and -2 count only up to this many factor flops. */
+#define EIG_CERTIFY_AUTO_FLOPS 3e9
+
 FX_NODISCARD fx_code eig_sturm_count(const cholmod_sparse *K, const cholmod_sparse *M,
                                      double s, long *count, fx_ctx *ctx);
 

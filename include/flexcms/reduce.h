@@ -181,6 +181,10 @@ FX_NODISCARD fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_
                                    size_t nb, const red_opts *opts, fx_ctx *ctx);
 /* The reduced body, owned by cb. */
 const red_body *red_cb_body(const red_cb *cb);
+/* Flops of the Cholesky factorization of K_ii (CHOLMOD's count), which rule
+ * the default Sturm count (at most EIG_CERTIFY_AUTO_FLOPS); 0 without an
+ * interior. */
+double red_cb_factor_flops(const red_cb *cb);
 /* Hands the body over to the caller (cb keeps its matrices for expansion). */
 red_body *red_cb_take_body(red_cb *cb);
 /* Expands ncol reduced vectors q (n = nb + nm rows, leading dimension ldq)

@@ -41,7 +41,6 @@ FX_NODISCARD fx_code eig__shifted(const cholmod_sparse *K, const cholmod_sparse 
 /* Sturm count with a choice of factorization; perm (may be NULL) is a
  * fill-reducing order for MUMPS (perm[k]: the k-th pivot's equation). */
 enum { EIG_STURM_AUTO = 0, EIG_STURM_CHOLMOD = 1, EIG_STURM_MUMPS = 2 };
-int eig__sturm_have_mumps(void);
 FX_NODISCARD fx_code eig__sturm_count(const cholmod_sparse *K, const cholmod_sparse *M,
                                       double s, const fx_idx *perm, int method,
                                       long *count, fx_ctx *ctx);

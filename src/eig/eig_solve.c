@@ -16,7 +16,6 @@
 enum { EIG_DENSE_BELOW = 300, EIG_RES_COLS = 16, EIG_ROW_CHUNK = 512 };
 /* Automatic certification while the simplicial LDL' costs at most this many
  * flops (3-10 s at the measured 0.3-1 Gflop/s, docs/eigensolver.md). */
-#define EIG_CERTIFY_AUTO_FLOPS 3e9
 
 void eig_opts_default(eig_opts *o)
 {
@@ -318,7 +317,7 @@ static fx_code certify(const cholmod_sparse *K, const cholmod_sparse *M, eig_res
     }
     const double s = top + delta;
     long count = -1;
-    const int method = eig__sturm_have_mumps() ? EIG_STURM_MUMPS : EIG_STURM_CHOLMOD;
+    const int method = eig_sturm_have_mumps() ? EIG_STURM_MUMPS : EIG_STURM_CHOLMOD;
     fx_code rc = eig__sturm_count(K, M, s, perm, method, &count, ctx);
     if (rc) return rc;
     r->certification = method == EIG_STURM_MUMPS ? "Sturm count (MUMPS LDL')"
@@ -346,7 +345,7 @@ static int want_certify(const eig_opts *o, double flops, eig_result *r)
         return 0;
     }
     if (o->certify > 0 || flops <= EIG_CERTIFY_AUTO_FLOPS ||
-        (o->certify == -1 && eig__sturm_have_mumps()))
+        (o->certify == -1 && eig_sturm_have_mumps()))
         return 1;
     if (o->certify == -2) {
         r->certification = "skipped (the factor costs more than 3e9 flops; --certify "

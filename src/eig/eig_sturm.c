@@ -169,7 +169,7 @@ fx_code eig__shifted(const cholmod_sparse *K, const cholmod_sparse *M, double s,
     return fx_sparse_add(K, 1.0, M, -s, out, ctx);
 }
 
-int eig__sturm_have_mumps(void)
+int eig_sturm_have_mumps(void)
 {
 #ifdef FX_HAVE_MUMPS
     return 1;
@@ -184,8 +184,8 @@ fx_code eig__sturm_count(const cholmod_sparse *K, const cholmod_sparse *M, doubl
     if (!isfinite(s))
         return FX_FAIL(ctx, FX_EINVAL, "Sturm count: shift %g is not finite", s);
     if (method == EIG_STURM_AUTO)
-        method = eig__sturm_have_mumps() ? EIG_STURM_MUMPS : EIG_STURM_CHOLMOD;
-    if (method == EIG_STURM_MUMPS && !eig__sturm_have_mumps())
+        method = eig_sturm_have_mumps() ? EIG_STURM_MUMPS : EIG_STURM_CHOLMOD;
+    if (method == EIG_STURM_MUMPS && !eig_sturm_have_mumps())
         return FX_FAIL(ctx, FX_EINVAL, "Sturm count: this build has no MUMPS");
     cholmod_sparse *A = NULL;
     fx_code rc = eig__shifted(K, M, s, &A, ctx);

@@ -16,6 +16,7 @@ struct red_cb {
     fx_idx *beq, *ieq;     /* interface and interior equations             */
     fx_idx *pos;           /* per equation: b position, or -1 - i position */
     double *Psi, *Phi;     /* ni x nb, ni x nm                             */
+    double factor_flops;   /* of K_ii's Cholesky factor                    */
     red_body *body;
 };
 
@@ -44,6 +45,8 @@ void red_cb_destroy(red_cb **pcb, fx_ctx *ctx)
     free(cb);
     *pcb = NULL;
 }
+
+double red_cb_factor_flops(const red_cb *cb) { return cb->factor_flops; }
 
 const red_body *red_cb_body(const red_cb *cb) { return cb->body; }
 
@@ -860,6 +863,7 @@ fx_code red_cb_create(red_cb **out, const fe_system *sys, const fx_idx *beq, siz
             if (rc == FX_ENOTSPD) rc = refuse_singular(cb, bad, ctx);
             goto fail;
         }
+        cb->factor_flops = fx_chol_flops(F);
         if ((rc = constraint_modes(cb, Kib, F, ctx))) goto fail;
     }
     if (ni && (o->nmodes || o->fmax_hz > 0)) {

@@ -311,7 +311,7 @@ static void test_grid(fx_ctx *ctx)
             while (w[k] - w[k - 1] < 1e-6 * w[k]) k++;
             const double s = 0.5 * (w[k - 1] + w[k]);
             for (int m = 0; m < 3; m++) {
-                if (m > 0 && !eig__sturm_have_mumps()) continue;
+                if (m > 0 && !eig_sturm_have_mumps()) continue;
                 long cnt = -1;
                 EXPECT_OK(ctx, eig__sturm_count(K, M, s, m == 2 ? rev : NULL,
                                                 m ? EIG_STURM_MUMPS : EIG_STURM_CHOLMOD,
@@ -321,7 +321,7 @@ static void test_grid(fx_ctx *ctx)
             }
         }
         fprintf(stderr, "Sturm counts checked: %d (MUMPS %s)\n", nchecked,
-                eig__sturm_have_mumps() ? "in the build" : "not in the build");
+                eig_sturm_have_mumps() ? "in the build" : "not in the build");
         free(rev);
     }
     /* A deliberately bad solve: single vectors and a loose tolerance stop
