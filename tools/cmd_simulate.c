@@ -11,8 +11,9 @@
 static const char help[] =
     "Usage: flexcms simulate [OPTIONS] STUDY.yaml\n"
     "\n"
-    "Integrates the planar mechanism of a study file (rigid and flexible bodies,\n"
-    "joints, drivers, gravity, forces, springs; docs/study-file.md) and writes to\n"
+    "Integrates the planar or spatial (dim: 3, DH arms) mechanism of a study file\n"
+    "(rigid and flexible bodies, joints, drivers, gravity, forces, springs;\n"
+    "docs/study-file.md) and writes to\n"
     "the output folder: history.csv (time histories, a header with channel names\n"
     "and units), plot.svg (the study's plot channels) and, if the study asks for\n"
     "it, animation.pvd with frames/*.vtu for ParaView.  Prints the peak and RMS\n"

@@ -9,7 +9,7 @@
 
 static const cli_command commands[] = {
     {"inspect", "check a matrix file: size, symmetry, norms, definiteness", cmd_inspect},
-    {"assemble", "read a model (.inp), assemble K and M, write them and the mesh", cmd_assemble},
+    {"assemble", "read a mesh or deck (.inp .msh .unv), assemble K and M, write them", cmd_assemble},
     {"reduce", "Craig-Bampton reduction of a link to a reduced-body file", cmd_reduce},
     {"compare", "full against reduced eigenfrequencies, MAC, convergence with modes", cmd_compare},
     {"info", "what a reduced-body file holds: DOFs, interface, frequencies, mass", cmd_info},
