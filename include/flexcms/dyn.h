@@ -329,6 +329,9 @@ typedef struct dyn_energy {
     double kinetic, strain, gravity, spring, total;
 } dyn_energy;
 void dyn_sim_energy(const dyn_sim *s, dyn_energy *e);
+/* Linear momentum P and angular momentum H about the global origin of all
+ * bodies (planar: P[2] = H[0] = H[1] = 0, H[2] about z). */
+void dyn_sim_momentum(const dyn_sim *s, double P[3], double H[3]);
 
 /* Global displacement of a recovered node of a flexible body and its
  * deformed global position (for animation); returns 0 when the node has no

@@ -185,6 +185,39 @@ void dyn__body2_energy(const dyn__body *b, const double *q, const double *v,
     e->gravity -= g[0] * (b->m * q[0] + Ac[0]) + g[1] * (b->m * q[1] + Ac[1]);
 }
 
+/* P and H as dT/dv along the translations and the rotation about the
+ * origin: with T as in dyn__body2_energy, P = (dT/dv_x, dT/dv_y) and H_z =
+ * x P_y - y P_x + dT/dtheta' (R = (x, y) the frame origin). */
+void dyn__body2_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
+                         double H[3])
+{
+    const size_t nf = b->nf;
+    const double th = q[2], c0 = cos(th), s0 = sin(th);
+    double c[2] = {b->s[0], b->s[1]}, Jt = b->J0;
+    for (size_t j = 0; j < nf; j++) {
+        c[0] += b->C[2 * j] * q[3 + j];
+        c[1] += b->C[2 * j + 1] * q[3 + j];
+        double y = b->g[j];
+        for (size_t i = 0; i < nf; i++) y += b->Ss[j + nf * i] * q[3 + i];
+        Jt += (b->g[j] + y) * q[3 + j];
+    }
+    const double Ac[2] = {c0 * c[0] - s0 * c[1], s0 * c[0] + c0 * c[1]};
+    double px = b->m * v[0] - v[2] * Ac[1], py = b->m * v[1] + v[2] * Ac[0];
+    double hz = Jt * v[2] - Ac[1] * v[0] + Ac[0] * v[1];
+    for (size_t j = 0; j < nf; j++) {
+        double h = b->crz[j];
+        for (size_t i = 0; i < nf; i++) h += q[3 + i] * b->Gt[i + nf * j];
+        px += v[3 + j] * (c0 * b->C[2 * j] - s0 * b->C[2 * j + 1]);
+        py += v[3 + j] * (s0 * b->C[2 * j] + c0 * b->C[2 * j + 1]);
+        hz += v[3 + j] * h;
+    }
+    P[0] = px;
+    P[1] = py;
+    P[2] = 0.0;
+    H[0] = H[1] = 0.0;
+    H[2] = q[0] * py - q[1] * px + hz;
+}
+
 fx_code dyn__body2_setup(dyn__body *b, fx_ctx *ctx)
 {
     const red_body *rb = b->rb;

@@ -291,6 +291,24 @@ void dyn__energy(const dyn_model *m, const dyn__aux *x, const double *q, const d
     }
     e->total = e->kinetic + e->strain + e->gravity + e->spring;
 }
+void dyn__momentum(const dyn_model *m, const double *q, const double *v, double *ws,
+                   double P[3], double H[3])
+{
+    for (int i = 0; i < 3; i++) P[i] = H[i] = 0.0;
+    for (size_t bi = 1; bi < m->nbodies; bi++) {
+        const dyn__body *b = &m->bodies[bi];
+        const size_t o = b->off;
+        double p[3], h[3];
+        if (m->dim == 3 && b->kind == DYN__FLEX) dyn__flex3_momentum(b, q + o, v + o, ws, p, h);
+        else if (m->dim == 3) dyn__rigid3_momentum(b, q + o, v + o, p, h);
+        else dyn__body2_momentum(b, q + o, v + o, p, h);
+        for (int i = 0; i < 3; i++) {
+            P[i] += p[i];
+            H[i] += h[i];
+        }
+    }
+}
+
 void dyn__describe_row(const dyn_model *m, size_t row, char *buf, size_t size)
 {
     const size_t nc = dyn__nc(m), nb = m->nbodies - 1;

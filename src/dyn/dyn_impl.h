@@ -243,6 +243,10 @@ void dyn__body2_eq(const dyn__body *b, const double *q, const double *v, const d
 /* Adds the body's kinetic, strain and gravity energy into e. */
 void dyn__body2_energy(const dyn__body *b, const double *q, const double *v,
                        const double g[3], dyn_energy *e);
+/* Linear momentum (P[2] = 0) and angular momentum about the origin (H[2]
+ * only) of the body at (q, v). */
+void dyn__body2_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
+                         double H[3]);
 
 /* ---- spatial rigid bodies (dyn_rigid3.c) ------------------------------ */
 void dyn__rigid3_point_kin(const dyn__point *p, const dyn__body *b, const double *q,
@@ -252,6 +256,9 @@ void dyn__rigid3_eq(const dyn__body *b, const double *q, const double *v, const 
                     double *Mb, size_t ld, double *Qb);
 void dyn__rigid3_energy(const dyn__body *b, const double *q, const double *v,
                         const double g[3], dyn_energy *e);
+/* Linear momentum and angular momentum about the global origin. */
+void dyn__rigid3_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
+                          double H[3]);
 
 /* ---- spatial flexible bodies (dyn_flex3.c, docs/dyn-spatial.md) ------
  * Setup of the inertia data over q_f (after b->B, Mf, Kf are known). */
@@ -360,6 +367,10 @@ double dyn__point_distance(const dyn_model *m, size_t pa, size_t pb, const doubl
 /* The energies at (q, v). */
 void dyn__energy(const dyn_model *m, const dyn__aux *x, const double *q, const double *v,
                  double *ws, dyn_energy *e);
+/* The mechanism's linear momentum and angular momentum about the global
+ * origin at (q, v) (planar: P[2] = H[0] = H[1] = 0). */
+void dyn__momentum(const dyn_model *m, const double *q, const double *v, double *ws,
+                   double P[3], double H[3]);
 /* The workspace (doubles) the functions of this section take. */
 size_t dyn__eq_ws(const dyn_model *m);
 /* Which joint or body a constraint row / coordinate belongs to. */

@@ -1007,6 +1007,11 @@ void dyn_sim_energy(const dyn_sim *s, dyn_energy *e)
     dyn__energy(s->m, &s->x, s->q, s->v, s->ws, e);
 }
 
+void dyn_sim_momentum(const dyn_sim *s, double P[3], double H[3])
+{
+    dyn__momentum(s->m, s->q, s->v, s->ws, P, H);
+}
+
 int dyn_recovered_position(const dyn_sim *s, size_t body, long node, const double x0[3],
                            double xyz[3])
 {

@@ -104,3 +104,24 @@ void dyn__rigid3_energy(const dyn__body *b, const double *q, const double *v,
     }
     e->kinetic += 0.5 * (T + Jw);
 }
+
+/* P = m R' + A (w x s), H about the origin = R x P + A s x R' + A Jo w
+ * (w in the body frame, Jo about the frame origin). */
+void dyn__rigid3_momentum(const dyn__body *b, const double *q, const double *v, double P[3],
+                          double H[3])
+{
+    double A[9], L[12], w[3] = {0, 0, 0}, ws[3], Jw[3], Aws[3], AJw[3], As[3], RP[3], sR[3];
+    dyn__ep_rot(q + 3, A);
+    dyn__ep_L(q + 3, L);
+    for (int i = 0; i < 3; i++)
+        for (int c = 0; c < 4; c++) w[i] += 2 * L[i + 3 * c] * v[3 + c];
+    dyn__cross(w, b->s, ws);
+    dyn__mat3v(b->Jo, w, Jw);
+    dyn__mat3v(A, ws, Aws);
+    dyn__mat3v(A, Jw, AJw);
+    dyn__mat3v(A, b->s, As);
+    for (int i = 0; i < 3; i++) P[i] = b->m * v[i] + Aws[i];
+    dyn__cross(q, P, RP);
+    dyn__cross(As, v, sR);
+    for (int i = 0; i < 3; i++) H[i] = RP[i] + sR[i] + AJw[i];
+}

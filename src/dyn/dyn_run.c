@@ -100,6 +100,11 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
         return c->comp == 0 ? e.kinetic : c->comp == 1 ? e.strain : c->comp == 2 ? e.gravity
                : c->comp == 3 ? e.spring : e.total;
     case DYN__CH_MOMENT: dyn_joint_moment(s, c->idx, v); return v[c->comp];
+    case DYN__CH_MOMENTUM: {
+        double P[3], H[3];
+        dyn_sim_momentum(s, P, H);
+        return c->comp < 3 ? P[c->comp] : H[c->comp - 3];
+    }
     case DYN__CH_TORQUE: return dyn_joint_torque(s, c->idx);
     case DYN__CH_MOTOR: return dyn_joint_motor(s, c->idx);
     case DYN__CH_GSTRESS: return gs[c->idx].v[c->comp];

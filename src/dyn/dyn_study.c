@@ -203,7 +203,8 @@ static fx_code read_flex(rd *r, struct fy_node *b, const char *name, const dyn_p
 {
     static const char *const keys[] = {"name", "type", "file", "reference", "nodes", "modes",
                                        "damping", "position", "angle", "quat", "rotation",
-                                       "points", "gauges", "mesh", "dh_origin", NULL};
+                                       "velocity", "angular_velocity", "points", "gauges",
+                                       "mesh", "dh_origin", NULL};
     if (check_keys(r, b, "flexible body", keys)) return fx_ctx_code(r->ctx);
     const char *file = NULL, *ref = "pinned";
     if (str(r, b, "file", "flexible body", &file, 1) ||
@@ -374,6 +375,29 @@ static fx_code read_pose(rd *r, struct fy_node *b, dyn_pose *pose)
     return FX_OK;
 }
 
+/* A body's initial velocity: its frame origin's (global) and its angular
+ * velocity (planar: a number, about z; spatial: global components). */
+static fx_code read_velocity(rd *r, struct fy_node *b, size_t id)
+{
+    const int d3 = r->st->m->dim == 3;
+    struct fy_node *vn = get(b, "velocity"), *wn = get(b, "angular_velocity");
+    if (!vn && !wn) return FX_OK;
+    double v[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    if (vn && vec(r, vn, d3 ? "body: velocity [vx, vy, vz]" : "body: velocity [vx, vy]", v,
+                  d3 ? 3 : 2, d3 ? 3 : 2, NULL))
+        return fx_ctx_code(r->ctx);
+    if (wn && d3 && vec(r, wn, "body: angular_velocity [wx, wy, wz]", w, 3, 3, NULL))
+        return fx_ctx_code(r->ctx);
+    if (wn && !d3 && opt_num(r, b, "angular_velocity", "body (planar: rad/s about z)", &w[2]))
+        return fx_ctx_code(r->ctx);
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(v[i]) || !isfinite(w[i]))
+            return fail_at(r, isfinite(v[i]) ? wn : vn, "body: the initial velocity must be "
+                           "finite");
+    if (dyn_body_initial_velocity(r->st->m, id, v, w, r->ctx)) return relocate(r, b);
+    return FX_OK;
+}
+
 /* One body of the list (or an arm link, pose given, *id out). */
 static fx_code read_body(rd *r, struct fy_node *b, const char *name, const char *type,
                          const dyn_pose *pose, size_t *idout)
@@ -383,8 +407,8 @@ static fx_code read_body(rd *r, struct fy_node *b, const char *name, const char 
     int flex = 0;
     if (!strcmp(type, "rigid")) {
         static const char *const keys[] = {"name", "type", "mass", "com", "inertia",
-                                           "position", "angle", "quat", "rotation", "points",
-                                           "dh_origin", NULL};
+                                           "position", "angle", "quat", "rotation", "velocity",
+                                           "angular_velocity", "points", "dh_origin", NULL};
         if (check_keys(r, b, "rigid body", keys)) return fx_ctx_code(r->ctx);
         dyn_rigid rg = {0, {0, 0, 0}, 0, {0}};
         int ni = 0;
@@ -409,7 +433,7 @@ static fx_code read_body(rd *r, struct fy_node *b, const char *name, const char 
                        "'%s'", type);
     }
     if (read_points(r, get(b, "points"), id, name, flex) ||
-        (flex && read_gauges(r, get(b, "gauges"), id, name)))
+        (flex && read_gauges(r, get(b, "gauges"), id, name)) || read_velocity(r, b, id))
         return fx_ctx_code(r->ctx);
     if (idout) *idout = id;
     return FX_OK;
@@ -1088,6 +1112,16 @@ static fx_code channel_of_kind(rd *r, struct fy_node *n, const char *s, const ch
         }
         return FX_OK;
     }
+    if (!strcmp(kind, "momentum")) {
+        static const char *parts[6] = {"px", "py", "pz", "hx", "hy", "hz"};
+        for (int c = 0; c < 6; c++) {
+            if (m->dim == 2 && (c == 2 || c == 3 || c == 4)) continue;
+            snprintf(nm, sizeof nm, "momentum.%s", parts[c]);
+            if (add_channel(r, n, DYN__CH_MOMENTUM, 0, c, nm, c < 3 ? "kg m/s" : "kg m^2/s"))
+                return fx_ctx_code(r->ctx);
+        }
+        return FX_OK;
+    }
     if (!strcmp(kind, "torque") || !strcmp(kind, "motor")) {
         if (!dyn_joint_find(m, arg, &i)) return fail_at(r, n, "channel: no joint '%s'", arg);
         const int pris = m->joints[i].type == DYN_PRISMATIC, tq = !strcmp(kind, "torque");
@@ -1256,7 +1290,7 @@ static fx_code channel_of_kind(rd *r, struct fy_node *n, const char *s, const ch
     }
     return fail_at(r, n, "channel '%s': expected angle, rate, reaction, torque, motor JOINT; "
                    "position, deviation, elastic POINT; modal, gauges BODY; gauge BODY.K; "
-                   "strain, stress GAUGE; or energy", s);
+                   "strain, stress GAUGE; energy or momentum", s);
 }
 
 /* "KIND ARG" (s) at node n (NULL: not from the file): its words, of any

@@ -18,8 +18,9 @@ typedef enum {
     DYN__CH_BGAUGE,          /* a reduced body's strain gauge (reduce
                                 --gauge): strain comp 0..5 (w: nf), 6 the von
                                 Mises stress (w: 6 nf stress rows)            */
-    DYN__CH_GSTRESS          /* "gauges BODY": idx the study's gauge body,
+    DYN__CH_GSTRESS,         /* "gauges BODY": idx the study's gauge body,
                                 comp DYN__GS_NCOMP g + one of dyn__gs_comp    */
+    DYN__CH_MOMENTUM         /* comp 0..2 linear, 3..5 angular about the origin */
 } dyn__chan_kind;
 
 /* What a "gauges BODY" channel gives at each gauge of the body file: the

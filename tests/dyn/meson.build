@@ -21,6 +21,8 @@ test('simulate_e2e', sh, args : [files('simulate_e2e.sh'), flexcms_exe, data_dir
   suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 120)
 test('spatial_view_e2e', sh, args : [files('spatial_view_e2e.sh'), flexcms_exe],
   suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 60)
+test('momentum_e2e', sh, args : [files('momentum_e2e.sh'), flexcms_exe],
+  suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 60)
 test('linearize_e2e', sh, args : [files('linearize_e2e.sh'), flexcms_exe, data_dir],
   suite : 'e2e', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 120)
 gmsh_dyn = find_program('gmsh', required : false)
