@@ -30,7 +30,38 @@ static const char help[] =
     "                      their motion puts them at T)\n"
     "      --modes N       print at most N modes (default 20; JSON: all)\n"
     "      --fd-step H     relative central-difference step of the stiffness\n"
-    "                      (default 1e-5)\n" CLI_COMMON_HELP;
+    "                      (default 1e-5)\n"
+    "      --ss FILE.h5    write the state-space model (A, B, C, D over the modal\n"
+    "                      coordinates and rates; docs/frf.md) for scipy.signal or\n"
+    "                      a control toolbox: inputs the torques of the joints not\n"
+    "                      locked, outputs the joint coordinates and gauge strains\n"
+    "      --ss-force POINT  also the global force components at POINT as inputs\n"
+    "                      (BODY.POINT; repeatable)\n"
+    "      --ss-point POINT  also POINT's position components as outputs\n"
+    "                      (repeatable)\n" CLI_COMMON_HELP;
+
+/* --ss: the state-space model of the linearisation into path. */
+static fx_code write_ss(const dyn_sim *s, const dyn_linear *l, const char *path,
+                        const char *study, const dyn_ss_opts *so, dyn_ss **out, fx_ctx *ctx)
+{
+    fx_code rc = dyn_linear_ss(s, l, so, out, ctx);
+    if (!rc && (rc = dyn_ss_write(*out, path, study, ctx))) dyn_ss_destroy(out);
+    return rc;
+}
+
+static void json_ss(cli_json *j, const char *path, const dyn_ss *ss)
+{
+    cli_json_object(j, "state_space");
+    cli_json_str(j, "file", path);
+    cli_json_int(j, "states", (long long)ss->nx);
+    cli_json_array(j, "inputs");
+    for (size_t k = 0; k < ss->nu; k++) cli_json_str(j, NULL, ss->uname[k]);
+    cli_json_array_end(j);
+    cli_json_array(j, "outputs");
+    for (size_t k = 0; k < ss->ny; k++) cli_json_str(j, NULL, ss->yname[k]);
+    cli_json_array_end(j);
+    cli_json_object_end(j);
+}
 
 /* The joint that moves most in mode k (index into the joints, or -1). */
 static long dominant_joint(const dyn_linear *l, size_t k)
@@ -53,12 +84,17 @@ int cmd_linearize(int argc, char **argv)
                                          {"equilibrium", no_argument, NULL, 'E'},
                                          {"modes", required_argument, NULL, 'N'},
                                          {"fd-step", required_argument, NULL, 'F'},
+                                         {"ss", required_argument, NULL, 'S'},
+                                         {"ss-force", required_argument, NULL, 'U'},
+                                         {"ss-point", required_argument, NULL, 'P'},
                                          CLI_COMMON_OPTIONS,
                                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
     int help_shown = 0, c, equil = 0;
     double at = 0.0, fd = 0.0;
     long nshow = 20;
+    const char *sspath = NULL, **ssf = NULL, **ssp = NULL;
+    size_t nssf = 0, nssp = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, CLI_COMMON_SHORT, opts, NULL)) != -1) {
         if (c == 'A') {
@@ -72,17 +108,48 @@ int cmd_linearize(int argc, char **argv)
             if (!(fd > 0 && fd < 0.1))
                 return cli_usage_error("linearize", "--fd-step: expected a step in (0, 0.1), "
                                        "got '%s'", optarg);
-        } else if (!cli_common_option(c, &co, &help_shown, help))
+        } else if (c == 'S') {
+            sspath = optarg;
+        } else if (c == 'U' || c == 'P') {
+            const char ***v = c == 'U' ? &ssf : &ssp;
+            size_t *n = c == 'U' ? &nssf : &nssp;
+            const char **t = realloc(*v, (*n + 1) * sizeof *t);
+            if (!t) {
+                free(ssf);
+                free(ssp);
+                return cli_usage_error("linearize", "out of memory");
+            }
+            t[(*n)++] = optarg;
+            *v = t;
+        } else if (!cli_common_option(c, &co, &help_shown, help)) {
+            free(ssf);
+            free(ssp);
             return cli_bad_option("linearize");
+        }
     }
-    if (help_shown) return CLI_OK;
-    if (argc - optind != 1)
+    const dyn_ss_opts so = {.force = ssf, .nforce = nssf, .point = ssp, .npoint = nssp};
+    if (!help_shown && !sspath && (nssf || nssp)) {
+        free(ssf);
+        free(ssp);
+        return cli_usage_error("linearize", "--ss-force and --ss-point go with --ss FILE.h5");
+    }
+    if (help_shown) {
+        free(ssf);
+        free(ssp);
+        return CLI_OK;
+    }
+    if (argc - optind != 1) {
+        free(ssf);
+        free(ssp);
         return cli_usage_error("linearize", "expected one STUDY.yaml, got %d arguments",
                                argc - optind);
+    }
     const char *path = argv[optind];
     fx_ctx *ctx = fx_ctx_create();
     if (!ctx) {
         fprintf(stderr, "flexcms linearize: out of memory\n");
+        free(ssf);
+        free(ssp);
         return CLI_FAILED;
     }
     cli_common_apply(&co, ctx);
@@ -91,6 +158,7 @@ int cmd_linearize(int argc, char **argv)
     dyn_study *st = NULL;
     dyn_sim *s = NULL;
     dyn_linear *l = NULL;
+    dyn_ss *ss = NULL;
     double t0 = fx_wtime();
     if (dyn_study_read(path, &st, ctx)) goto done;
     fx_timing_add(ctx, "read", fx_wtime() - t0);
@@ -111,6 +179,7 @@ int cmd_linearize(int argc, char **argv)
     if (fd > 0) lo.fd_step = fd;
     if (dyn_linearize(s, &lo, &l, ctx)) goto done;
     fx_timing_add(ctx, "linearize", fx_wtime() - t0);
+    if (sspath && write_ss(s, l, sspath, path, &so, &ss, ctx)) goto done;
     if (co.json) {
         cli_json j;
         cli_json_begin(&j, stdout);
@@ -149,6 +218,7 @@ int cmd_linearize(int argc, char **argv)
             cli_json_object_end(&j);
         }
         cli_json_array_end(&j);
+        if (ss) json_ss(&j, sspath, ss);
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
     } else if (!co.quiet) {
@@ -171,6 +241,9 @@ int cmd_linearize(int argc, char **argv)
             printf("    %4zu %14.6g %12s %14s  %s\n", k + 1, l->freq_hz[k], zeta, dhz,
                    jd >= 0 ? dyn_joint_name(m, (size_t)jd) : "-");
         }
+        if (ss)
+            printf("  state-space model: %s (%zu states, %zu inputs, %zu outputs)\n", sspath,
+                   ss->nx, ss->nu, ss->ny);
         if ((long)l->nmodes > nshow)
             printf("    ... %zu more (--modes N, --json)\n", l->nmodes - (size_t)nshow);
         cli_print_timings(&co, ctx);
@@ -178,9 +251,12 @@ int cmd_linearize(int argc, char **argv)
     status = CLI_OK;
 done:
     if (status != CLI_OK) status = cli_fail("linearize", ctx);
+    dyn_ss_destroy(&ss);
     dyn_linear_destroy(&l);
     dyn_sim_destroy(&s);
     dyn_study_destroy(&st);
     fx_ctx_destroy(&ctx);
+    free(ssf);
+    free(ssp);
     return status;
 }

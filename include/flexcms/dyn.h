@@ -405,6 +405,45 @@ void dyn_linear_destroy(dyn_linear **l);
 const double *dyn_linear_elastic(const dyn_linear *l, const dyn_model *m, size_t body,
                                  size_t k);
 
+/* ---- state-space model of a linearisation (src/dyn/dyn_ss.c) ----------
+ * x = [eta; eta'] over the linearisation's undamped modes (dq = shape eta):
+ *   x' = A x + B u,  y = C x + D u,
+ *   A = [0 I; -diag(w^2) -shape' C shape],  B = [0; shape' Bq],
+ *   C = [Cq shape 0],  D = 0,
+ * its eigenvalues the poles s of the linearisation (w from freq_hz, the
+ * damping the linearisation's C at v = 0).  Inputs: the torque (force) of
+ * every revolute, cylindrical (prismatic) joint not locked by a prescribed
+ * motion, then the global force components at each point of `force`.
+ * Outputs: every such joint's coordinate (locked ones too: they read 0),
+ * the position components of each point of `point`, every gauge's strain.
+ * Names: JOINT.torque, JOINT.force, POINT.fx, JOINT.angle, JOINT.travel,
+ * POINT.x, GAUGE.strain. */
+typedef struct dyn_ss_opts {
+    const char *const *force;    /* points pushed (inputs)                      */
+    size_t nforce;
+    const char *const *point;    /* points whose position is an output          */
+    size_t npoint;
+} dyn_ss_opts;
+
+typedef struct dyn_ss {
+    size_t nx, nu, ny;
+    double t;                    /* of the linearisation                        */
+    double *A, *B, *C, *D;       /* column-major: nx x nx, nx x nu, ny x nx, ny x nu */
+    char **uname, **yname;       /* nu, ny names                                */
+    const char **ukind, **ykind; /* "joint torque", "point position", ...       */
+} dyn_ss;
+
+FX_NODISCARD fx_code dyn_linear_ss(const dyn_sim *s, const dyn_linear *l,
+                                   const dyn_ss_opts *o, dyn_ss **out, fx_ctx *ctx);
+void dyn_ss_destroy(dyn_ss **s);
+/* The HDF5 file of docs/frf.md ("State-space models"): datasets A, B, C, D
+ * (row-major as h5py and scipy.signal.StateSpace read them), input_names,
+ * output_names, input_kinds, output_kinds; written to a temporary name and
+ * renamed. */
+#define DYN_SS_FORMAT "flexcms state-space model"
+FX_NODISCARD fx_code dyn_ss_write(const dyn_ss *s, const char *path, const char *study,
+                                  fx_ctx *ctx);
+
 /* ---- robots from URDF (src/dyn/dyn_urdf.c, docs/urdf.md) -------------
  * A URDF file read with libxml2: links with their <inertial> (mass, centre,
  * full tensor), the first <collision> (else <visual>) mesh, and joints

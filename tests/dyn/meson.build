@@ -73,3 +73,8 @@ if nm_prog.found() and debian_python.found()
   test('dyn_layers_planted', debian_python,
     args : [files('dyn_layers.py'), '--planted', files('data/planted_cycle.nm')], suite : 'unit')
 endif
+if debian_python.found()
+  test('ss_scipy', debian_python,
+    args : [files('ss_scipy.py'), flexcms_exe, data_dir, meson.current_build_dir() / 'ss_scipy'],
+    suite : 'interop', env : ['OPENBLAS_NUM_THREADS=1'], timeout : 120)
+endif
