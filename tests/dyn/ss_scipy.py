@@ -142,5 +142,15 @@ e = np.max(np.abs(h - hf) / np.abs(hf))
 print(f"clamped coupler: state space against frf, 10-3000 Hz: {e:.2e}")
 check(e < 1e-8, f"state space against frf: {e}")
 
+# errors: a point the study does not have (exit 1, named, no file), and
+# --ss-force without --ss (exit 2)
+r = subprocess.run([fx, "linearize", "cant.yaml", "--ss", "bad.h5", "--ss-point", "coupler.C"],
+                   cwd=out, capture_output=True, text=True, timeout=60)
+check(r.returncode == 1 and "'coupler.C'" in r.stderr and r.stdout == "" and
+      not os.path.exists(os.path.join(out, "bad.h5")), f"unknown point: {r.returncode} {r.stderr}")
+r = subprocess.run([fx, "linearize", "cant.yaml", "--ss-force", "coupler.B"], cwd=out,
+                   capture_output=True, text=True, timeout=60)
+check(r.returncode == 2 and "--ss" in r.stderr, f"--ss-force alone: {r.returncode} {r.stderr}")
+
 print("ss_scipy:", len(fails), "failed")
 sys.exit(1 if fails else 0)
