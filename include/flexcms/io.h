@@ -20,6 +20,7 @@ const char *fx_ofile_tmpname(const fx_ofile *f);  /* for libraries that open by 
 FX_NODISCARD fx_code fx_ofile_commit(fx_ofile **f, fx_ctx *ctx);
 void fx_ofile_abort(fx_ofile **f);
 
+/* Temporary names are PATH.tmp.PID.XXXXXX (PID the writer's). */
 /* A temporary path next to `path` for writers that must open the file
  * themselves (HDF5); fx_rename_into_place then moves it over `path`. */
 FX_NODISCARD fx_code fx_tmpname_for(const char *path, char *buf, size_t size,

@@ -19,8 +19,10 @@ struct fx_ofile {
 
 fx_code fx_tmpname_for(const char *path, char *buf, size_t size, fx_ctx *ctx)
 {
-    /* Same folder as the target, so rename() never crosses file systems. */
-    int n = snprintf(buf, size, "%s.tmp.XXXXXX", path);
+    /* Same folder as the target, so rename() never crosses file systems;
+     * the writer's pid in the name lets a later run remove the ones a
+     * killed writer left. */
+    int n = snprintf(buf, size, "%s.tmp.%ld.XXXXXX", path, (long)getpid());
     if (n < 0 || (size_t)n >= size)
         return FX_FAIL_IN(ctx, FX_EINVAL, path, 0, "output path is too long");
     int fd = mkstemp(buf);
@@ -50,7 +52,7 @@ fx_code fx_ofile_open(fx_ofile **out, const char *path, fx_ctx *ctx)
 {
     fx_ofile *f = fx_calloc(ctx, 1, sizeof *f);
     if (!f) return fx_ctx_code(ctx);
-    size_t len = strlen(path) + 16;
+    size_t len = strlen(path) + 40;
     f->path = strdup(path);
     f->tmp = malloc(len);
     if (!f->path || !f->tmp) {
