@@ -11,36 +11,39 @@
 #include "flexcms/base.h"
 #include "flexcms/plot.h"
 
-enum { RUN_MAXLIST = 32, RUN_MAXVARS = 16, RUN_MAXSWEEP = 64, RUN_MAXREF = 16, RUN_MAXGAUGE = 8 };
+enum { RUN_MAXREF = 16, RUN_MAXGAUGE = 8 };
 
+/* Strings of any length; every char * of the plan below is malloc'ed and
+ * never NULL after run_plan_read ("" when the file does not give it). */
 typedef struct run_list {
-    char *v[RUN_MAXLIST];
-    size_t n;
+    char **v;
+    size_t n, cap;
 } run_list;
 
 typedef struct run_var {
-    char name[64];
-    char value[128];
+    char *name;
+    char *value;
 } run_var;
 
 typedef struct run_ref {         /* a reference frequency for the report */
     long mode;                   /* 1-based, counting the compare table  */
     double hz;
-    char what[160];
+    char *what;
 } run_ref;
 
 /* One case of a pipeline: every ${name} already substituted. */
 typedef struct run_plan {
-    char path[PATH_MAX];         /* the pipeline file                      */
-    char dir[PATH_MAX];          /* its folder: relative paths start there */
-    char title[256];
-    run_var var[RUN_MAXVARS];    /* parameters (with the sweep's value)    */
+    char *path;                  /* the pipeline file                      */
+    char *dir;                   /* its folder: relative paths start there */
+    char *title;
+    run_var *var;                /* parameters (with the sweep's value)    */
     size_t nvar;
     /* model */
-    char geometry[PATH_MAX];     /* a .geo for gmsh, or ""                 */
+    char *geometry;              /* a .geo for gmsh, or ""                 */
     int gmsh_dim;                /* gmsh -2 or -3                          */
+    int allow_scripts;           /* allow_scripts: true (a .py geometry)   */
     run_list gmsh_set;           /* "name=value" for gmsh -setnumber       */
-    char mesh[PATH_MAX];         /* an existing mesh or deck, or ""        */
+    char *mesh;                  /* an existing mesh or deck, or ""        */
     long dim;                    /* --dim for the flexcms stages, 0: none  */
     run_list sections;           /* --section GROUP:KIND:...               */
     /* stages (present = run) */
@@ -52,38 +55,38 @@ typedef struct run_plan {
     run_list interface, joints, reduce_args;
     long modes;                  /* -n, -1: use fmax                       */
     double fmax;
-    char recover[256];
+    char *recover;
     run_list fix, compare_args;
-    char sweep_modes[256];       /* compare --sweep N1,N2,...              */
+    char *sweep_modes;           /* compare --sweep N1,N2,...              */
     long compare_k;
-    char study[PATH_MAX];        /* simulate: the mechanism study file     */
+    char *study;                 /* simulate: the mechanism study file     */
     run_list simulate_args;
     /* stress: gauges of the reduced body recovered from the simulation */
     int stress;
-    char stress_body[64];        /* the study's body that is body.h5       */
-    char stress_against[96];     /* history.csv channel for the x axis     */
+    char *stress_body;           /* the study's body that is body.h5       */
+    char *stress_against;        /* history.csv channel for the x axis     */
     int quasi_static;            /* also the quasi-static response         */
-    char qs_param[64];           /* by a slow run: this parameter ...      */
-    char qs_value[128];          /* ... set to this value                  */
+    char *qs_param;              /* by a slow run: this parameter ...      */
+    char *qs_value;              /* ... set to this value                  */
     double qs_power;             /* loads scale as (value/slow)^power      */
     size_t ngauge;
-    char gauge_name[RUN_MAXGAUGE][32];
+    char *gauge_name[RUN_MAXGAUGE];
     double gauge_at[RUN_MAXGAUGE][3];   /* a point of the mesh             */
     double gauge_xi[RUN_MAXGAUGE][3];   /* natural coordinates, or NAN     */
     /* the parameter sweep */
-    char sweep_name[64];
-    char sweep_unit[32];         /* its unit, or ""                          */
+    char *sweep_name;
+    char *sweep_unit;            /* its unit, or ""                          */
     run_list sweep_values;
     run_list sweep_plot;         /* channel names to plot against it       */
     /* checks for the report */
     double mass_ref, mass_rtol;
-    char mass_what[160];
+    char *mass_what;
     run_ref ref[RUN_MAXREF];
     size_t nref;
     struct {                     /* checks.channels: RMS references         */
-        char name[96];
+        char *name;
         double rms;
-        char what[160];
+        char *what;
     } cref[RUN_MAXREF];
     size_t ncref;
 } run_plan;
@@ -100,11 +103,52 @@ void run_plan_free(run_plan *p);
 char *run_subst(const char *text, const run_var *var, size_t nvar, const char *where,
                 long line, fx_ctx *ctx);
 
+/* The whole of a file as a string (malloc'ed), or NULL if it cannot be
+ * read. */
+char *run_read_file(const char *path);
+
 /* FNV-1a 64-bit hash (Fowler, Noll, Vo) over bytes, chained through h. */
 #define RUN_FNV_INIT 0xcbf29ce484222325ULL
 uint64_t run_fnv(uint64_t h, const void *data, size_t n);
 /* Hashes a file's contents; returns 0 if it cannot be read (h unchanged). */
 int run_fnv_file(uint64_t *h, const char *path);
+
+/* ---- the stage table (run_stage.c) ---------------------------------- */
+/* What the stage builders of one case need: the plan, the case folder
+ * (absolute), the programs, the model the flexcms stages read, and facts
+ * of the mesh read once (the gauges' elements, the largest node id). */
+typedef struct run_case {
+    const run_plan *p;
+    const char *dir, *self, *gmsh;
+    const char *model;
+    int have_facts;
+    long gauge_elem[RUN_MAXGAUGE];
+    double gauge_xyz[RUN_MAXGAUGE][3], gauge_xi[RUN_MAXGAUGE][3];
+    long max_node;                /* joint centre nodes follow it         */
+    char *study, *qs_study;       /* the studies simulate and simulate-qs
+                                     read (malloc'ed; NULL: none)          */
+} run_case;
+
+/* One stage: a command with its declared inputs and outputs (absolute
+ * paths; every output inside the case folder). */
+typedef struct run_stage_def {
+    const char *name;             /* NULL: the plan has no such stage     */
+    run_list argv;                /* the command, NULL-terminated          */
+    run_list in, out;             /* files it reads, files it writes      */
+    int json;                     /* its --json output is .run/NAME.json  */
+    int inproc;                   /* stress: run_stress in this process   */
+    char *tmp_out;                /* gmsh's output, renamed to out.v[0]   */
+    char *key;                    /* more bytes for the key (inproc)      */
+    size_t nkey;
+} run_stage_def;
+
+/* The number of stage kinds, in the order they run. */
+size_t run_stage_kinds(void);
+/* Builds stage k of case c into *s (s->name NULL if the plan has none). */
+FX_NODISCARD fx_code run_stage_build(run_case *c, size_t k, run_stage_def *s, fx_ctx *ctx);
+void run_stage_def_free(run_stage_def *s);
+/* 1 if path is below dir (both absolute, no ".." component). */
+int run_path_inside(const char *path, const char *dir);
 
 /* A finished stage, for the report. */
 typedef struct run_stage {
@@ -119,10 +163,18 @@ typedef struct run_stage {
  * case into dir. */
 FX_NODISCARD fx_code run_report(const run_plan *p, const char *dir, const run_stage *st,
                                 size_t nst, fx_ctx *ctx);
-/* The report of a sweep: one row per case (folders case_dir[i]). */
+/* A case of a sweep as the sweep report shows it. */
+typedef struct run_case_result {
+    char *dir;                   /* the case folder (absolute)             */
+    int ok;
+    char *error;                 /* a failed case's one-line error, or NULL */
+    char *log;                   /* its failed stage's log, relative to the
+                                    sweep folder, or NULL                  */
+} run_case_result;
+/* The report of a sweep: one row per value of p->sweep_values. */
 FX_NODISCARD fx_code run_sweep_report(const run_plan *p, const char *dir,
-                                      char *const *case_dir, const int *case_ok,
-                                      size_t ncase, fx_ctx *ctx);
+                                      const run_case_result *cases, size_t ncase,
+                                      fx_ctx *ctx);
 
 /* The pictures of the first elastic mode shapes of the case in dir
  * (run_draw.c): the mesh `model` (dim: as for reading it, 0 from the file),

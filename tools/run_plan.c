@@ -6,6 +6,7 @@
 #include <matheval.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "flexcms/io.h"
 #include "flexcms/yaml.h"
@@ -41,28 +42,31 @@ static char *scalar(rd *r, struct fy_node *n, const char *what)
     return run_subst(s, r->p->var, r->p->nvar, r->path, line, r->ctx);
 }
 
-static fx_code str(rd *r, struct fy_node *m, const char *key, char *buf, size_t size)
+/* The plan's string *dst (freed first) set to s, taken over. */
+static void take(char **dst, char *s)
+{
+    free(*dst);
+    *dst = s;
+}
+
+static fx_code str(rd *r, struct fy_node *m, const char *key, char **dst)
 {
     struct fy_node *n = fy_node_mapping_lookup_by_string(m, key, FY_NT);
     if (!n) return FX_OK;
     char *s = scalar(r, n, key);
     if (!s) return fx_ctx_code(r->ctx);
-    fx_code rc = FX_OK;
-    if (strlen(s) >= size) rc = fail(r, n, "%s: longer than %s characters", key, "the limit");
-    else snprintf(buf, size, "%s", s);
-    free(s);
-    return rc;
+    take(dst, s);
+    return FX_OK;
 }
 
 /* A path relative to the pipeline file's folder. */
-static fx_code path_of(rd *r, struct fy_node *m, const char *key, char *buf, size_t size)
+static fx_code path_of(rd *r, struct fy_node *m, const char *key, char **dst)
 {
-    char tmp[PATH_MAX] = "";
-    fx_code rc = str(r, m, key, tmp, sizeof tmp);
-    if (rc || !tmp[0]) return rc;
-    if (tmp[0] == '/') snprintf(buf, size, "%s", tmp);
-    else if ((size_t)snprintf(buf, size, "%s/%s", r->p->dir, tmp) >= size)
-        return FX_FAIL_IN(r->ctx, FX_EINVAL, r->path, 0, "%s: path too long", key);
+    fx_code rc = str(r, m, key, dst);
+    if (rc || !(*dst)[0] || (*dst)[0] == '/') return rc;
+    char *s = fx_aprintf(r->ctx, "%s/%s", r->p->dir, *dst);
+    if (!s) return fx_ctx_code(r->ctx);
+    take(dst, s);
     return FX_OK;
 }
 
@@ -91,32 +95,85 @@ static fx_code count(rd *r, struct fy_node *m, const char *key, long *v)
     return rc;
 }
 
+static void list_free(run_list *l);
+
+/* Appends s (taken over; freed on failure) to l. */
+static fx_code push(rd *r, run_list *l, char *s)
+{
+    if (l->n == l->cap) {
+        const size_t cap = l->cap ? 2 * l->cap : 8;
+        char **v = realloc(l->v, cap * sizeof *v);
+        if (!v) {
+            free(s);
+            return FX_FAIL(r->ctx, FX_ENOMEM, "%s: a list", r->path);
+        }
+        l->v = v;
+        l->cap = cap;
+    }
+    l->v[l->n++] = s;
+    return FX_OK;
+}
+
+/* true or false (absent: *v unchanged). */
+static fx_code flag(rd *r, struct fy_node *m, const char *key, int *v)
+{
+    char *s = NULL;
+    fx_code rc = str(r, m, key, &s);
+    if (rc || !s) return rc;
+    if (!strcmp(s, "true")) *v = 1;
+    else if (!strcmp(s, "false")) *v = 0;
+    else rc = fail(r, fy_node_mapping_lookup_by_string(m, key, FY_NT),
+                   "%s: expected true or false, got '%s'", key, s);
+    free(s);
+    return rc;
+}
+
 /* A list of strings: a sequence or a single value.  Numbers in a sequence
  * are kept as written ([2, 4, 8]). */
 static fx_code list(rd *r, struct fy_node *m, const char *key, run_list *l)
 {
     struct fy_node *n = fy_node_mapping_lookup_by_string(m, key, FY_NT);
     if (!n) return FX_OK;
-    if (fy_node_is_scalar(n)) {
-        if (!(l->v[l->n] = scalar(r, n, key))) return fx_ctx_code(r->ctx);
-        l->n++;
-        return FX_OK;
-    }
+    char *s;
+    if (fy_node_is_scalar(n))
+        return (s = scalar(r, n, key)) ? push(r, l, s) : fx_ctx_code(r->ctx);
     if (!fy_node_is_sequence(n)) return fail(r, n, "%s: expected a list [a, b, ...]", key, NULL);
     void *it = NULL;
     struct fy_node *item;
-    while ((item = fy_node_sequence_iterate(n, &it))) {
-        if (l->n == RUN_MAXLIST) return fail(r, item, "%s: more than %s items", key, "32");
-        if (!(l->v[l->n] = scalar(r, item, key))) return fx_ctx_code(r->ctx);
-        l->n++;
+    fx_code rc;
+    while ((item = fy_node_sequence_iterate(n, &it)))
+        if (!(s = scalar(r, item, key)) || (rc = push(r, l, s))) return fx_ctx_code(r->ctx);
+    return FX_OK;
+}
+
+/* Sets parameter name to value (copies), adding it if new. */
+static fx_code set_var(rd *r, const char *name, const char *value)
+{
+    run_plan *p = r->p;
+    size_t k = 0;
+    while (k < p->nvar && strcmp(p->var[k].name, name)) k++;
+    char *v = strdup(value);
+    if (!v) return FX_FAIL(r->ctx, FX_ENOMEM, "%s: parameters", r->path);
+    if (k < p->nvar) {
+        take(&p->var[k].value, v);
+        return FX_OK;
     }
+    run_var *x = realloc(p->var, (p->nvar + 1) * sizeof *x);
+    char *nm = strdup(name);
+    if (x) p->var = x;
+    if (!x || !nm) {
+        free(v);
+        free(nm);
+        return FX_FAIL(r->ctx, FX_ENOMEM, "%s: parameters", r->path);
+    }
+    p->var[p->nvar++] = (run_var){nm, v};
     return FX_OK;
 }
 
 static fx_code read_parameters(rd *r, struct fy_node *root, const run_var *over, size_t nover)
 {
-    run_plan *p = r->p;
     struct fy_node *m = fy_node_mapping_lookup_by_string(root, "parameters", FY_NT);
+    fx_code rc;
     if (m) {
         if (!fy_node_is_mapping(m))
             return fail(r, m, "parameters: expected a mapping (name: value)", NULL, NULL);
@@ -128,37 +185,25 @@ static fx_code read_parameters(rd *r, struct fy_node *root, const run_var *over,
             if (!k || !v)
                 return fail(r, fy_node_pair_key(pr), "parameters: expected name: value",
                             NULL, NULL);
-            if (p->nvar == RUN_MAXVARS) return fail(r, m, "parameters: more than %s", "16", NULL);
-            run_var *x = &p->var[p->nvar++];
-            snprintf(x->name, sizeof x->name, "%s", k);
-            snprintf(x->value, sizeof x->value, "%s", v);
+            if ((rc = set_var(r, k, v))) return rc;
         }
     }
-    for (size_t i = 0; i < nover; i++) {
-        size_t k = 0;
-        while (k < p->nvar && strcmp(p->var[k].name, over[i].name)) k++;
-        if (k == p->nvar) {
-            if (p->nvar == RUN_MAXVARS)
-                return FX_FAIL_IN(r->ctx, FX_EINVAL, r->path, 0, "too many parameters");
-            p->nvar++;
-        }
-        p->var[k] = over[i];
-    }
+    for (size_t i = 0; i < nover; i++)
+        if ((rc = set_var(r, over[i].name, over[i].value))) return rc;
     return FX_OK;
 }
 
 static fx_code read_model(rd *r, struct fy_node *root)
 {
     static const char *const keys[] = {"geometry", "gmsh_dim", "set", "mesh", "dim",
-                                       "sections", NULL};
+                                       "sections", "allow_scripts", NULL};
     run_plan *p = r->p;
     struct fy_node *m = fy_node_mapping_lookup_by_string(root, "model", FY_NT);
     if (!m) return fail(r, root, "the pipeline has no 'model' (geometry: or mesh:)", NULL, NULL);
     fx_code rc;
     long gd = 3;
-    if ((rc = check_keys(r, m, "model", keys)) || (rc = path_of(r, m, "geometry", p->geometry,
-                                                                 sizeof p->geometry)) ||
-        (rc = path_of(r, m, "mesh", p->mesh, sizeof p->mesh)) ||
+    if ((rc = check_keys(r, m, "model", keys)) || (rc = path_of(r, m, "geometry", &p->geometry)) ||
+        (rc = path_of(r, m, "mesh", &p->mesh)) ||
         (rc = count(r, m, "gmsh_dim", &gd)) || (rc = count(r, m, "dim", &p->dim)) ||
         (rc = list(r, m, "sections", &p->sections)))
         return rc;
@@ -167,6 +212,13 @@ static fx_code read_model(rd *r, struct fy_node *root)
                     NULL, NULL);
     if (gd < 1 || gd > 3) return fail(r, m, "model: gmsh_dim must be 1, 2 or 3", NULL, NULL);
     p->gmsh_dim = (int)gd;
+    if ((rc = flag(r, m, "allow_scripts", &p->allow_scripts))) return rc;
+    const size_t gl = strlen(p->geometry);
+    if (gl > 3 && !strcasecmp(p->geometry + gl - 3, ".py") && !p->allow_scripts)
+        return fail(r, fy_node_mapping_lookup_by_string(m, "geometry", FY_NT),
+                    "model.geometry: '%s' is a Python script, which gmsh would run as a "
+                    "program; set 'allow_scripts: true' in model: to allow it", p->geometry,
+                    NULL);
     struct fy_node *set = fy_node_mapping_lookup_by_string(m, "set", FY_NT);
     if (set) {
         if (!fy_node_is_mapping(set))
@@ -178,16 +230,16 @@ static fx_code read_model(rd *r, struct fy_node *root)
             const char *k = fy_node_get_scalar0(fy_node_pair_key(pr));
             char *v = scalar(r, fy_node_pair_value(pr), "model.set");
             if (!v) return fx_ctx_code(r->ctx);
-            if (p->gmsh_set.n == RUN_MAXLIST) {
+            size_t kl = k ? strspn(k, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_") : 0;
+            if (!k || !k[0] || k[kl] || isdigit((unsigned char)k[0])) {
                 free(v);
-                return fail(r, set, "model.set: more than %s constants", "32", NULL);
+                return fail(r, fy_node_pair_key(pr), "model.set: '%s' is not a gmsh "
+                            "constant's name (letters, digits, _)", k ? k : "", NULL);
             }
-            size_t len = strlen(k ? k : "") + strlen(v) + 2;
-            char *kv = malloc(len);
-            if (kv) snprintf(kv, len, "%s=%s", k ? k : "", v);
+            char *kv = fx_aprintf(r->ctx, "%s=%s", k, v);
             free(v);
-            if (!kv) return FX_FAIL(r->ctx, FX_ENOMEM, "model.set");
-            p->gmsh_set.v[p->gmsh_set.n++] = kv;
+            if (!kv || (rc = push(r, &p->gmsh_set, kv))) return fx_ctx_code(r->ctx);
         }
     }
     return FX_OK;
@@ -231,9 +283,14 @@ static fx_code read_gauges(rd *r, struct fy_node *g)
         p->gauge_at[k][0] = p->gauge_at[k][1] = p->gauge_at[k][2] = 0;
         p->gauge_xi[k][0] = p->gauge_xi[k][1] = p->gauge_xi[k][2] = NAN;
         if ((rc = check_keys(r, item, "gauge", gkeys)) ||
-            (rc = str(r, item, "name", p->gauge_name[k], sizeof p->gauge_name[k])))
+            (rc = str(r, item, "name", &p->gauge_name[k])))
             return rc;
-        if (!p->gauge_name[k][0]) return fail(r, item, "gauge: 'name' is required", NULL, NULL);
+        /* the name is part of file names (stress_NAME.svg) and channel names */
+        const char *gn = p->gauge_name[k];
+        if (!gn[0] || gn[strspn(gn, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                    "0123456789_-")])
+            return fail(r, item, "gauge: 'name' must be letters, digits, _ and -, got '%s'", gn,
+                        NULL);
         long c = nums(r, fy_node_mapping_lookup_by_string(item, "at", FY_NT), "gauge: at",
                       p->gauge_at[k], 3);
         if (c < 0) return fx_ctx_code(r->ctx);
@@ -280,7 +337,7 @@ static fx_code read_stages(rd *r, struct fy_node *root)
             (rc = list(r, n, "interface", &p->interface)) ||
             (rc = list(r, n, "joints", &p->joints)) || (rc = count(r, n, "modes", &p->modes)) ||
             (rc = num(r, n, "fmax", &p->fmax)) ||
-            (rc = str(r, n, "recover", p->recover, sizeof p->recover)) ||
+            (rc = str(r, n, "recover", &p->recover)) ||
             (rc = list(r, n, "args", &p->reduce_args)))
             return rc;
         if (!p->interface.n) return fail(r, n, "reduce: 'interface' is required", NULL, NULL);
@@ -297,20 +354,21 @@ static fx_code read_stages(rd *r, struct fy_node *root)
             ((rc = check_keys(r, n, "compare", ckeys)) || (rc = list(r, n, "fix", &p->fix)) ||
              (rc = list(r, n, "sweep", &sw)) || (rc = count(r, n, "compare", &p->compare_k)) ||
              (rc = list(r, n, "args", &p->compare_args)))) {
-            for (size_t i = 0; i < sw.n; i++) free(sw.v[i]);
+            list_free(&sw);
             return rc;
         }
-        for (size_t i = 0; i < sw.n; i++) {
-            size_t len = strlen(p->sweep_modes);
-            snprintf(p->sweep_modes + len, sizeof p->sweep_modes - len, "%s%s", i ? "," : "",
-                     sw.v[i]);
-            free(sw.v[i]);
+        for (size_t i = 0; i < sw.n && !rc; i++) {
+            char *j = fx_aprintf(r->ctx, "%s%s%s", p->sweep_modes, i ? "," : "", sw.v[i]);
+            if (j) take(&p->sweep_modes, j);
+            else rc = fx_ctx_code(r->ctx);
         }
+        list_free(&sw);
+        if (rc) return rc;
     }
     if ((n = fy_node_mapping_lookup_by_string(root, "simulate", FY_NT))) {
         p->simulate = 1;
         if ((rc = check_keys(r, n, "simulate", skeys)) ||
-            (rc = path_of(r, n, "study", p->study, sizeof p->study)) ||
+            (rc = path_of(r, n, "study", &p->study)) ||
             (rc = list(r, n, "args", &p->simulate_args)))
             return rc;
         if (!p->study[0]) return fail(r, n, "simulate: 'study' (a study file) is required",
@@ -327,18 +385,17 @@ static fx_code read_stress(rd *r, struct fy_node *root)
     if (!n) return FX_OK;
     fx_code rc;
     static const char *const qkeys[] = {"parameter", "value", "power", NULL};
-    char qs[16] = "false";
     if ((rc = check_keys(r, n, "stress", keys)) ||
-        (rc = str(r, n, "body", p->stress_body, sizeof p->stress_body)) ||
-        (rc = str(r, n, "against", p->stress_against, sizeof p->stress_against)))
+        (rc = str(r, n, "body", &p->stress_body)) ||
+        (rc = str(r, n, "against", &p->stress_against)))
         return rc;
     struct fy_node *qn = fy_node_mapping_lookup_by_string(n, "quasi_static", FY_NT);
     p->qs_power = 2;
     if (qn && fy_node_is_mapping(qn)) {
         /* the same mechanism at a low speed, its stress scaled */
         if ((rc = check_keys(r, qn, "stress.quasi_static", qkeys)) ||
-            (rc = str(r, qn, "parameter", p->qs_param, sizeof p->qs_param)) ||
-            (rc = str(r, qn, "value", p->qs_value, sizeof p->qs_value)) ||
+            (rc = str(r, qn, "parameter", &p->qs_param)) ||
+            (rc = str(r, qn, "value", &p->qs_value)) ||
             (rc = num(r, qn, "power", &p->qs_power)))
             return rc;
         double v;
@@ -350,8 +407,8 @@ static fx_code read_stress(rd *r, struct fy_node *root)
         if (!fx_parse_double(p->qs_value, &v) || !(v > 0))
             return fail(r, qn, "stress.quasi_static: 'value' must be a number > 0, got '%s'",
                         p->qs_value, NULL);
-        snprintf(qs, sizeof qs, "true");
-    } else if ((rc = str(r, n, "quasi_static", qs, sizeof qs))) {
+        p->quasi_static = 1;
+    } else if ((rc = flag(r, n, "quasi_static", &p->quasi_static))) {
         return rc;
     }
     if (!p->reduce || !p->simulate)
@@ -359,9 +416,6 @@ static fx_code read_stress(rd *r, struct fy_node *root)
     if (!p->stress_body[0])
         return fail(r, n, "stress: 'body' (the study's body made by this pipeline) is required",
                     NULL, NULL);
-    if (!strcmp(qs, "true")) p->quasi_static = 1;
-    else if (strcmp(qs, "false"))
-        return fail(r, n, "stress: quasi_static: expected true or false, got '%s'", qs, NULL);
     if (!p->ngauge)
         return fail(r, n, "stress needs gauges: reduce: gauges: [{name, at: [x, y]}]", NULL,
                     NULL);
@@ -381,8 +435,8 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
     struct fy_node *n = fy_node_mapping_lookup_by_string(root, "sweep", FY_NT);
     if (n) {
         if ((rc = check_keys(r, n, "sweep", wkeys)) ||
-            (rc = str(r, n, "parameter", p->sweep_name, sizeof p->sweep_name)) ||
-            (rc = str(r, n, "unit", p->sweep_unit, sizeof p->sweep_unit)) ||
+            (rc = str(r, n, "parameter", &p->sweep_name)) ||
+            (rc = str(r, n, "unit", &p->sweep_unit)) ||
             (rc = list(r, n, "values", &p->sweep_values)) ||
             (rc = list(r, n, "plot", &p->sweep_plot)))
             return rc;
@@ -397,7 +451,7 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
     if (m && ((rc = check_keys(r, m, "checks.mass", mkeys)) || (rc = num(r, m, "value",
                                                                          &p->mass_ref)) ||
               (rc = num(r, m, "rtol", &p->mass_rtol)) ||
-              (rc = str(r, m, "what", p->mass_what, sizeof p->mass_what))))
+              (rc = str(r, m, "what", &p->mass_what))))
         return rc;
     struct fy_node *hs = fy_node_mapping_lookup_by_string(n, "channels", FY_NT);
     if (hs) {
@@ -412,9 +466,9 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
             size_t k = p->ncref++;
             p->cref[k].rms = NAN;
             if ((rc = check_keys(r, item, "checks.channels", hkeys)) ||
-                (rc = str(r, item, "name", p->cref[k].name, sizeof p->cref[k].name)) ||
+                (rc = str(r, item, "name", &p->cref[k].name)) ||
                 (rc = num(r, item, "rms", &p->cref[k].rms)) ||
-                (rc = str(r, item, "what", p->cref[k].what, sizeof p->cref[k].what)))
+                (rc = str(r, item, "what", &p->cref[k].what)))
                 return rc;
             if (!p->cref[k].name[0] || !isfinite(p->cref[k].rms))
                 return fail(r, item, "checks.channels: needs a name and an rms", NULL, NULL);
@@ -432,7 +486,7 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
         run_ref *x = &p->ref[p->nref++];
         if ((rc = check_keys(r, item, "checks.frequencies", fkeys)) ||
             (rc = count(r, item, "mode", &x->mode)) || (rc = num(r, item, "hz", &x->hz)) ||
-            (rc = str(r, item, "what", x->what, sizeof x->what)))
+            (rc = str(r, item, "what", &x->what)))
             return rc;
         if (x->mode < 1 || !(x->hz > 0))
             return fail(r, item, "checks.frequencies: needs mode >= 1 and hz > 0", NULL, NULL);
@@ -440,15 +494,54 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
     return FX_OK;
 }
 
+/* Every string field of the plan, for run_plan_read (all "" first) and
+ * run_plan_free; returns their count. */
+static size_t strings(run_plan *p, char ***f)
+{
+    size_t n = 0;
+    char **one[] = {&p->path, &p->dir, &p->title, &p->geometry, &p->mesh, &p->recover,
+                    &p->sweep_modes, &p->study, &p->stress_body, &p->stress_against,
+                    &p->qs_param, &p->qs_value, &p->sweep_name, &p->sweep_unit, &p->mass_what};
+    for (size_t i = 0; i < sizeof one / sizeof one[0]; i++) f[n++] = one[i];
+    for (size_t g = 0; g < RUN_MAXGAUGE; g++) f[n++] = &p->gauge_name[g];
+    for (size_t k = 0; k < RUN_MAXREF; k++) {
+        f[n++] = &p->ref[k].what;
+        f[n++] = &p->cref[k].name;
+        f[n++] = &p->cref[k].what;
+    }
+    return n;
+}
+#define RUN_NSTRINGS (15 + RUN_MAXGAUGE + 3 * RUN_MAXREF)
+
+static void list_free(run_list *l)
+{
+    for (size_t i = 0; i < l->n; i++) free(l->v[i]);
+    free(l->v);
+    memset(l, 0, sizeof *l);
+}
+
 fx_code run_plan_read(const char *path, const run_var *vars, size_t nvars, run_plan *p,
                       fx_ctx *ctx)
 {
     memset(p, 0, sizeof *p);
     p->modes = -1;
-    snprintf(p->path, sizeof p->path, "%s", path);
-    char tmp[PATH_MAX];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    snprintf(p->dir, sizeof p->dir, "%s", dirname(tmp));
+    char **f[RUN_NSTRINGS];
+    const size_t nf = strings(p, f);
+    for (size_t i = 0; i < nf; i++)
+        if (!(*f[i] = strdup(""))) {
+            run_plan_free(p);
+            return FX_FAIL(ctx, FX_ENOMEM, "%s", path);
+        }
+    char *tmp = strdup(path);
+    char *dir = tmp ? strdup(dirname(tmp)) : NULL;
+    free(tmp);
+    if (!dir || !(tmp = strdup(path))) {
+        free(dir);
+        run_plan_free(p);
+        return FX_FAIL(ctx, FX_ENOMEM, "%s", path);
+    }
+    take(&p->path, tmp);
+    take(&p->dir, dir);
     rd r = {p->path, p, ctx};
     struct fy_document *doc = NULL;
     fx_code rc = fx_yaml_load(path, "pipeline file", &doc, ctx);
@@ -463,7 +556,7 @@ fx_code run_plan_read(const char *path, const run_var *vars, size_t nvars, run_p
     }
     if ((rc = check_keys(&r, root, "pipeline", keys)) ||
         (rc = read_parameters(&r, root, vars, nvars)) ||
-        (rc = str(&r, root, "title", p->title, sizeof p->title)) ||
+        (rc = str(&r, root, "title", &p->title)) ||
         (rc = read_model(&r, root)) || (rc = read_stages(&r, root)) ||
         (rc = read_sweep_checks(&r, root)))
         goto done;
@@ -473,18 +566,25 @@ done:
     return rc;
 }
 
-static void list_free(run_list *l)
-{
-    for (size_t i = 0; i < l->n; i++) free(l->v[i]);
-    l->n = 0;
-}
-
 void run_plan_free(run_plan *p)
 {
     run_list *ls[] = {&p->gmsh_set, &p->sections, &p->assemble_args, &p->eig_args, &p->interface,
                       &p->joints, &p->reduce_args, &p->fix, &p->compare_args,
                       &p->simulate_args, &p->sweep_values, &p->sweep_plot};
     for (size_t i = 0; i < sizeof ls / sizeof ls[0]; i++) list_free(ls[i]);
+    char **f[RUN_NSTRINGS];
+    const size_t nf = strings(p, f);
+    for (size_t i = 0; i < nf; i++) {
+        free(*f[i]);
+        *f[i] = NULL;
+    }
+    for (size_t i = 0; i < p->nvar; i++) {
+        free(p->var[i].name);
+        free(p->var[i].value);
+    }
+    free(p->var);
+    p->var = NULL;
+    p->nvar = 0;
 }
 
 /* ---- ${...} substitution -------------------------------------------- */
@@ -518,9 +618,9 @@ static fx_code eval(const char *expr, const run_var *var, size_t nvar, const cha
     char **names;
     int nn;
     evaluator_get_variables(ev, &names, &nn);
-    char *vn[RUN_MAXVARS];
-    double vv[RUN_MAXVARS];
-    fx_code rc = FX_OK;
+    char **vn = calloc((size_t)nn + 1, sizeof *vn);
+    double *vv = calloc((size_t)nn + 1, sizeof *vv);
+    fx_code rc = vn && vv ? FX_OK : FX_FAIL(ctx, FX_ENOMEM, "${= %s}", expr);
     for (int i = 0; i < nn && !rc; i++) {
         size_t k = 0;
         while (k < nvar && strcmp(var[k].name, names[i])) k++;
@@ -537,6 +637,8 @@ static fx_code eval(const char *expr, const run_var *var, size_t nvar, const cha
         if (!isfinite(*out))
             rc = FX_FAIL_IN(ctx, FX_EINVAL, where, line, "${= %s} is not finite", expr);
     }
+    free(vn);
+    free(vv);
     evaluator_destroy(ev);
     return rc;
 }
@@ -557,24 +659,28 @@ char *run_subst(const char *text, const run_var *var, size_t nvar, const char *w
             FX_FAIL_IN(ctx, FX_EPARSE, where, line, "'${' without its closing '}'");
             goto fail;
         }
-        char name[256];
-        size_t len = (size_t)(end - d - 2);
-        snprintf(name, sizeof name, "%.*s", (int)(len < 255 ? len : 255), d + 2);
+        char *name = strndup(d + 2, (size_t)(end - d - 2));
+        if (!name) goto nomem;
+        int ok = 1;
         if (name[0] == '=') {
             double v = 0;
             char out[64];
-            if (eval(name + 1, var, nvar, where, line, &v, ctx)) goto fail;
+            ok = !eval(name + 1, var, nvar, where, line, &v, ctx);
             snprintf(out, sizeof out, "%.15g", v);
-            if (!put(&b, out, strlen(out))) goto nomem;
+            if (ok && !put(&b, out, strlen(out))) ok = -1;
         } else {
             size_t k = 0;
             while (k < nvar && strcmp(var[k].name, name)) k++;
             if (k == nvar) {
                 FX_FAIL_IN(ctx, FX_EPARSE, where, line, "${%s}: no such parameter", name);
-                goto fail;
+                ok = 0;
+            } else if (!put(&b, var[k].value, strlen(var[k].value))) {
+                ok = -1;
             }
-            if (!put(&b, var[k].value, strlen(var[k].value))) goto nomem;
         }
+        free(name);
+        if (ok < 0) goto nomem;
+        if (!ok) goto fail;
         s = end + 1;
     }
     if (!put(&b, s, strlen(s))) goto nomem;
@@ -584,6 +690,26 @@ nomem:
 fail:
     free(b.s);
     return NULL;
+}
+
+/* ---- files -------------------------------------------------------------- */
+char *run_read_file(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return NULL;
+    char *text = NULL;
+    size_t n = 0;
+    FILE *mem = open_memstream(&text, &n);
+    char buf[8192];
+    size_t got;
+    while (mem && (got = fread(buf, 1, sizeof buf, fp)) > 0) fwrite(buf, 1, got, mem);
+    const int bad = ferror(fp);
+    fclose(fp);
+    if (!mem || fclose(mem) || bad) {
+        free(text);
+        return NULL;
+    }
+    return text;
 }
 
 /* ---- hashing ----------------------------------------------------------- */

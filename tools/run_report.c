@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <cmark-gfm-core-extensions.h>
 #include <cmark-gfm.h>
@@ -235,7 +236,8 @@ static void md_url(FILE *md, const char *s)
     for (; *s; s++) {
         if (*s == '\n' || *s == '\r') continue;
         if (*s == '<' || *s == '>' || *s == '\\' || *s == '|') fputc('\\', md);
-        fputc(*s, md);
+        if (*s == '%') fputs("%25", md);     /* a file name's own '%' (a sweep case's) */
+        else fputc(*s, md);
     }
     fputc('>', md);
 }
@@ -1423,8 +1425,8 @@ static char *with_unit(const char *name, const char *unit, fx_ctx *ctx)
                                                 : fx_aprintf(ctx, "%s", name);
 }
 
-fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_dir,
-                         const int *case_ok, size_t nc, fx_ctx *ctx)
+fx_code run_sweep_report(const run_plan *p, const char *dir, const run_case_result *cases,
+                         size_t nc, fx_ctx *ctx)
 {
     char path[PATH_MAX + 32];
     snprintf(path, sizeof path, "%s/report.md", dir);
@@ -1456,16 +1458,16 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
      * them the first revolution's time and the mean rate, not peak / RMS) */
     for (size_t i = 0; i < nc; i++) {
         for (size_t k = 0; k < np; k++) rms[k * nc + i] = peak[k * nc + i] = NAN;
-        if (!case_ok[i]) continue;
+        if (!cases[i].ok) continue;
         char jp[PATH_MAX + 64];
-        snprintf(jp, sizeof jp, "%s/.run/simulate.json", case_dir[i]);
+        snprintf(jp, sizeof jp, "%s/.run/simulate.json", cases[i].dir);
         struct fy_document *sm = run_json_load(jp);
-        snprintf(jp, sizeof jp, "%s/.run/stress.json", case_dir[i]);
+        snprintf(jp, sizeof jp, "%s/.run/stress.json", cases[i].dir);
         struct fy_document *sd = run_json_load(jp);
         double w[2] = {-INFINITY, INFINITY};
         run_json_nums(sm, "/window", w, 2);
         run_hist h;
-        const int hist = sm && case_history(case_dir[i], &h, ctx);
+        const int hist = sm && case_history(cases[i].dir, &h, ctx);
         for (size_t k = 0; k < np; k++) {
             const char *nm = p->sweep_plot.v[k];
             const char *u = channel_unit(sm, nm) ? channel_unit(sm, nm) : channel_unit(sd, nm);
@@ -1508,8 +1510,8 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
     struct fy_document *info = NULL;
     for (size_t i = 0; i < nc && !info; i++) {
         char jp[PATH_MAX + 64];
-        snprintf(jp, sizeof jp, "%s/.run/info.json", case_dir[i]);
-        info = case_ok[i] ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/info.json", cases[i].dir);
+        info = cases[i].ok ? run_json_load(jp) : NULL;
     }
     const run_units u0 = units_in(info);
     md_unit(md, &u0, 'M');
@@ -1554,14 +1556,14 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         x[i] = NAN;
         fx_parse_double(val, &x[i]);
         char jp[PATH_MAX + 64];
-        snprintf(jp, sizeof jp, "%s/.run/assemble.json", case_dir[i]);
-        struct fy_document *as = case_ok[i] ? run_json_load(jp) : NULL;
-        snprintf(jp, sizeof jp, "%s/.run/compare.json", case_dir[i]);
-        struct fy_document *cm = case_ok[i] ? run_json_load(jp) : NULL;
-        snprintf(jp, sizeof jp, "%s/.run/modes.json", case_dir[i]);
-        struct fy_document *eg = case_ok[i] ? run_json_load(jp) : NULL;
-        snprintf(jp, sizeof jp, "%s/.run/stress.json", case_dir[i]);
-        struct fy_document *sd = case_ok[i] ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/assemble.json", cases[i].dir);
+        struct fy_document *as = cases[i].ok ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/compare.json", cases[i].dir);
+        struct fy_document *cm = cases[i].ok ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/modes.json", cases[i].dir);
+        struct fy_document *eg = cases[i].ok ? run_json_load(jp) : NULL;
+        snprintf(jp, sizeof jp, "%s/.run/stress.json", cases[i].dir);
+        struct fy_document *sd = cases[i].ok ? run_json_load(jp) : NULL;
         if (sd && ratio) {
             /* vibration against quasi-static: peak sigma_xx per gauge */
             const char *q = run_json_str(sd, "/quasi_static");
@@ -1588,16 +1590,24 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         size_t f1 = (size_t)rigid;
         f1f[i] = f1 < nf ? ff[f1] : NAN;
         f1r[i] = f1 < nr ? fr[f1] : NAN;
-        const char *base = strrchr(case_dir[i], '/');
-        const char *cd = base ? base + 1 : case_dir[i];
+        /* a link to the case's report only when it has one */
+        const char *base = strrchr(cases[i].dir, '/');
+        const char *cd = base ? base + 1 : cases[i].dir;
         char *link = malloc(strlen(cd) + 12);
         if (link) snprintf(link, strlen(cd) + 12, "%s/report.md", cd);
-        fputs("| [", md);
-        md_text(md, val);
-        fputs("](", md);
-        md_url(md, link ? link : "");
+        snprintf(jp, sizeof jp, "%s/report.md", cases[i].dir);
+        if (cases[i].ok && link && access(jp, R_OK) == 0) {
+            fputs("| [", md);
+            md_text(md, val);
+            fputs("](", md);
+            md_url(md, link);
+            fputs(")", md);
+        } else {
+            fputs("| ", md);
+            md_text(md, val);
+        }
         free(link);
-        fprintf(md, ") | %s | ", case_ok[i] ? "ok" : "**failed**");
+        fprintf(md, " | %s | ", cases[i].ok ? "ok" : "**failed** (below)");
         md_num(md, dofs);
         fputs(" | ", md);
         md_num(md, mass[0]);
@@ -1606,7 +1616,7 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         fputs(" | ", md);
         md_num(md, f1r[i]);
         fputs(" |", md);
-        fprintf(csv, "%s,%d,%.10g,%.10g,%.10g,%.10g", val, case_ok[i], dofs, mass[0], f1f[i],
+        fprintf(csv, "%s,%d,%.10g,%.10g,%.10g,%.10g", val, cases[i].ok, dofs, mass[0], f1f[i],
                 f1r[i]);
         for (size_t k = 0; k < np; k++) {
             fprintf(md, " %.5g | %.5g |", rms[k * nc + i], peak[k * nc + i]);
@@ -1618,6 +1628,29 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, char *const *case_d
         if (cm) fy_document_destroy(cm);
         if (eg) fy_document_destroy(eg);
         if (sd) fy_document_destroy(sd);
+    }
+    size_t nfail = 0;
+    for (size_t i = 0; i < nc; i++) nfail += !cases[i].ok;
+    if (nfail) {
+        /* what a failed case said, and where its log is */
+        fputs("\n## Failed cases\n\n", md);
+        for (size_t i = 0; i < nc; i++) {
+            if (cases[i].ok) continue;
+            fputs("- ", md);
+            md_text(md, p->sweep_name);
+            fputs(" = ", md);
+            md_text(md, p->sweep_values.v[i]);
+            fputs(": ", md);
+            md_text(md, cases[i].error ? cases[i].error : "no message");
+            if (cases[i].log) {
+                fputs(" (log: [", md);
+                md_text(md, cases[i].log);
+                fputs("](", md);
+                md_url(md, cases[i].log);
+                fputs("))", md);
+            }
+            fputs("\n", md);
+        }
     }
     if (ratio) {
         size_t have = 0;

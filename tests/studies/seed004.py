@@ -41,7 +41,7 @@ def run(rpm):
     r = subprocess.run([fx, "run", pipeline, "-o", d, "--gmsh", gmsh, "--set", "rpm=%d" % rpm],
                        capture_output=True, text=True)
     check(r.returncode == 0, "rpm %d: flexcms run exits 0 (%s)" % (rpm, r.stderr.strip()[-400:]))
-    return d, r.stdout
+    return d, r.stderr          # the stage lines
 
 
 def stress(d):
@@ -99,8 +99,8 @@ check(os.path.exists(os.path.join(d, "stress_edge.svg")), "stress_edge.svg writt
 # run again: every stage is up to date, the stress too
 r = subprocess.run([fx, "run", pipeline, "-o", d, "--gmsh", gmsh, "--set", "rpm=5000"],
                    capture_output=True, text=True)
-check(r.returncode == 0 and "stress    up to date (skipped)" in r.stdout and " ran" not in r.stdout
-      and "flexcms " not in r.stdout.replace("report:", ""),
+check(r.returncode == 0 and "stress    up to date (skipped)" in r.stderr and " ran" not in r.stderr
+      and "flexcms " not in r.stderr,
       "second run skips every stage, stress included")
 
 d, _ = run(20000)

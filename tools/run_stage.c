@@ -1,0 +1,478 @@
+/* flexcms run: the stage table (docs/run.md, "What happens").  Each stage
+ * of a case is one command (a flexcms sub-command or gmsh; the stress
+ * recovery runs in this process) with the files it reads and the files it
+ * writes declared, so the engine in cmd_run.c can key, skip and run it,
+ * and a build file (Ninja, Snakemake) can be written from the same table.
+ * Every path a stage writes is inside the case folder. */
+#include <libgen.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "flexcms/io.h"
+#include "fx_config.h"
+#include "run.h"
+
+static fx_code nomem(fx_ctx *ctx, const char *what)
+{
+    return FX_FAIL(ctx, FX_ENOMEM, "stage %s: its command line", what);
+}
+
+/* Appends a copy of s to l. */
+static fx_code add(run_list *l, const char *s, fx_ctx *ctx)
+{
+    if (l->n + 2 > l->cap) {
+        const size_t cap = l->cap ? 2 * l->cap : 16;
+        char **v = realloc(l->v, cap * sizeof *v);
+        if (!v) return nomem(ctx, "a list");
+        l->v = v;
+        l->cap = cap;
+    }
+    if (!(l->v[l->n] = strdup(s))) return nomem(ctx, "a list");
+    l->v[++l->n] = NULL;     /* argv stays NULL-terminated */
+    return FX_OK;
+}
+
+static fx_code add2(run_list *l, const char *a, const char *b, fx_ctx *ctx)
+{
+    fx_code rc = add(l, a, ctx);
+    return rc ? rc : add(l, b, ctx);
+}
+
+static fx_code addl(run_list *l, const char *opt, const run_list *v, fx_ctx *ctx)
+{
+    fx_code rc = FX_OK;
+    for (size_t i = 0; i < v->n && !rc; i++) rc = opt ? add2(l, opt, v->v[i], ctx)
+                                                      : add(l, v->v[i], ctx);
+    return rc;
+}
+
+/* A path inside the case folder (malloc'ed), or NULL with the error set. */
+static char *in_dir(const run_case *c, const char *rel, fx_ctx *ctx)
+{
+    return fx_aprintf(ctx, "%s/%s", c->dir, rel);
+}
+
+/* Adds dir/rel to l. */
+static fx_code add_path(const run_case *c, run_list *l, const char *rel, fx_ctx *ctx)
+{
+    char *s = in_dir(c, rel, ctx);
+    if (!s) return fx_ctx_code(ctx);
+    fx_code rc = add(l, s, ctx);
+    free(s);
+    return rc;
+}
+
+static fx_code add_num(run_list *l, const char *opt, const char *fmt, double v, fx_ctx *ctx)
+{
+    char buf[64];
+    snprintf(buf, sizeof buf, fmt, v);
+    return add2(l, opt, buf, ctx);
+}
+
+/* The flexcms sub-command cmd, model options first when it reads the model. */
+static fx_code flexcms(const run_case *c, run_stage_def *s, const char *cmd, int model,
+                       fx_ctx *ctx)
+{
+    fx_code rc;
+    if ((rc = add(&s->argv, c->self, ctx)) || (rc = add(&s->argv, cmd, ctx))) return rc;
+    if (!model) return FX_OK;
+    if ((rc = add(&s->argv, c->model, ctx)) || (rc = add(&s->in, c->model, ctx))) return rc;
+    if (c->p->dim && (rc = add_num(&s->argv, "--dim", "%.0f", (double)c->p->dim, ctx)))
+        return rc;
+    return addl(&s->argv, "--section", &c->p->sections, ctx);
+}
+
+static fx_code interface_args(const run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    fx_code rc;
+    if ((rc = addl(&s->argv, "--interface", &p->interface, ctx)) ||
+        (rc = addl(&s->argv, "--joint", &p->joints, ctx)))
+        return rc;
+    return p->modes >= 0 ? add_num(&s->argv, "-n", "%.0f", (double)p->modes, ctx)
+                         : add_num(&s->argv, "--fmax", "%.17g", p->fmax, ctx);
+}
+
+/* gmsh keywords that run other programs or read other files. */
+static const char *geo_script_word(const char *geo, fx_ctx *ctx)
+{
+    static const char *const words[] = {"SystemCall", "NonBlockingSystemCall", "OnelabRun",
+                                        "Include", NULL};
+    char *text = run_read_file(geo);
+    if (!text) {
+        FX_FAIL_IN(ctx, FX_EIO, geo, 0, "cannot read the geometry file");
+        return "";
+    }
+    const char *hit = NULL;
+    for (size_t i = 0; words[i] && !hit; i++)
+        if (strstr(text, words[i])) hit = words[i];
+    free(text);
+    return hit;
+}
+
+static fx_code build_mesh(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    fx_code rc;
+    if (!p->allow_scripts) {
+        const char *w = geo_script_word(p->geometry, ctx);
+        if (w && !w[0]) return fx_ctx_code(ctx);
+        if (w)
+            return FX_FAIL_IN(ctx, FX_EINVAL, p->geometry, 0, "the geometry uses '%s', with "
+                              "which gmsh runs other programs or reads other files; set "
+                              "'allow_scripts: true' in the pipeline's model: to allow it", w);
+    }
+    char dim[8];
+    snprintf(dim, sizeof dim, "-%d", p->gmsh_dim);
+    /* -nopopup: no dialogs; unless scripts are allowed, no Python
+     * interpreter for a script's ONELAB calls */
+    if ((rc = add(&s->argv, c->gmsh, ctx)) || (rc = add(&s->argv, "-nopopup", ctx)) ||
+        (!p->allow_scripts && (rc = add2(&s->argv, "-pyinterpreter", "/bin/false", ctx))) ||
+        (rc = add(&s->argv, dim, ctx)))
+        return rc;
+    for (size_t i = 0; i < p->gmsh_set.n && !rc; i++) {
+        const char *kv = p->gmsh_set.v[i], *eq = strchr(kv, '=');
+        char *k = strndup(kv, (size_t)(eq - kv));
+        if (!k) return nomem(ctx, "mesh");
+        if (!(rc = add(&s->argv, "-setnumber", ctx))) rc = add2(&s->argv, k, eq + 1, ctx);
+        free(k);
+    }
+    /* gmsh writes to a temporary name that the engine renames: a failed
+     * mesh leaves none */
+    if (rc || (rc = add2(&s->argv, "-format", "msh41", ctx)) ||
+        (rc = add(&s->argv, p->geometry, ctx)) || (rc = add(&s->in, p->geometry, ctx)) ||
+        (rc = add_path(c, &s->out, "mesh.msh", ctx)) || !(s->tmp_out = in_dir(c, "mesh.tmp.msh",
+                                                                              ctx)))
+        return rc ? rc : fx_ctx_code(ctx);
+    return add2(&s->argv, "-o", s->tmp_out, ctx);
+}
+
+static fx_code build_assemble(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    char *vtu = in_dir(c, "mesh.vtu", ctx), *mtx = in_dir(c, "matrices", ctx);
+    fx_code rc = vtu && mtx ? flexcms(c, s, "assemble", 1, ctx) : fx_ctx_code(ctx);
+    if (!rc) rc = add2(&s->argv, "--vtu", vtu, ctx);
+    if (!rc) rc = add(&s->out, vtu, ctx);
+    if (!rc && p->eig && !(rc = add2(&s->argv, "--mtx", mtx, ctx)))
+        rc = add_path(c, &s->out, "matrices/K.mtx", ctx);
+    if (!rc) rc = addl(&s->argv, NULL, &p->assemble_args, ctx);
+    free(vtu);
+    free(mtx);
+    return rc;
+}
+
+static fx_code build_modes(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    char *mtx = in_dir(c, "matrices", ctx), *csv = in_dir(c, "modes.csv", ctx);
+    char *shapes = in_dir(c, "modes_shapes.mtx", ctx);
+    fx_code rc = mtx && csv && shapes ? flexcms(c, s, "modes", 0, ctx) : fx_ctx_code(ctx);
+    if (!rc) rc = add(&s->argv, mtx, ctx);
+    if (!rc) rc = p->eig_fmax > 0 ? add_num(&s->argv, "--fmax", "%.17g", p->eig_fmax, ctx)
+                                  : add_num(&s->argv, "-n", "%.0f",
+                                            (double)(p->eig_n > 0 ? p->eig_n : 10), ctx);
+    if (!rc) rc = add2(&s->argv, "--csv", csv, ctx);
+    if (!rc) rc = add2(&s->argv, "--modes-out", shapes, ctx);   /* the report's pictures */
+    if (!rc) rc = addl(&s->argv, NULL, &p->eig_args, ctx);
+    if (!rc) rc = add_path(c, &s->in, "matrices/K.mtx", ctx);
+    if (!rc) rc = add_path(c, &s->in, "matrices/M.mtx", ctx);
+    if (!rc) rc = add(&s->out, csv, ctx);
+    if (!rc) rc = add(&s->out, shapes, ctx);
+    free(mtx);
+    free(csv);
+    free(shapes);
+    return rc;
+}
+
+/* What the later stages need from the mesh: the gauges' elements and the
+ * largest node id (joint centre nodes follow it); read once. */
+static fx_code mesh_facts(run_case *c, fx_ctx *ctx)
+{
+    if (c->have_facts || (!c->p->ngauge && !c->p->joints.n)) return FX_OK;
+    fx_code rc = run_gauge_elements(c->p, c->model, c->gauge_elem, c->gauge_xyz, c->gauge_xi,
+                                    &c->max_node, ctx);
+    c->have_facts = !rc;
+    return rc;
+}
+
+static fx_code build_reduce(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    fx_code rc;
+    if ((rc = mesh_facts(c, ctx)) || (rc = flexcms(c, s, "reduce", 1, ctx)) ||
+        (rc = interface_args(c, s, ctx)) ||
+        (p->recover[0] && (rc = add2(&s->argv, "--recover", p->recover, ctx))))
+        return rc;
+    for (size_t g = 0; g < p->ngauge && !rc; g++) {
+        char gs[128];
+        snprintf(gs, sizeof gs, "%ld:%.10g,%.10g,%.10g", c->gauge_elem[g], c->gauge_xi[g][0],
+                 c->gauge_xi[g][1], c->gauge_xi[g][2]);
+        rc = add2(&s->argv, "--gauge", gs, ctx);
+    }
+    char *body = rc ? NULL : in_dir(c, "body.h5", ctx);
+    if (!rc && !body) rc = fx_ctx_code(ctx);
+    if (!rc) rc = addl(&s->argv, NULL, &p->reduce_args, ctx);
+    if (!rc) rc = add2(&s->argv, "-o", body, ctx);
+    if (!rc) rc = add(&s->out, body, ctx);
+    free(body);
+    return rc;
+}
+
+static fx_code build_info(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    char *body = in_dir(c, "body.h5", ctx);
+    fx_code rc = body ? flexcms(c, s, "info", 0, ctx) : fx_ctx_code(ctx);
+    if (!rc) rc = add(&s->argv, body, ctx);
+    if (!rc) rc = add(&s->in, body, ctx);
+    free(body);
+    return rc;
+}
+
+static fx_code build_compare(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    fx_code rc;
+    if ((rc = flexcms(c, s, "compare", 1, ctx)) || (rc = interface_args(c, s, ctx)) ||
+        (rc = addl(&s->argv, "--fix", &p->fix, ctx)) ||
+        (p->compare_k > 0 &&
+         (rc = add_num(&s->argv, "--compare", "%.0f", (double)p->compare_k, ctx))))
+        return rc;
+    if (p->sweep_modes[0]) {
+        char *plot = in_dir(c, "convergence.svg", ctx);
+        if (!plot) return fx_ctx_code(ctx);
+        if (!(rc = add2(&s->argv, "--sweep", p->sweep_modes, ctx)) &&
+            !(rc = add2(&s->argv, "--plot", plot, ctx)))
+            rc = add(&s->out, plot, ctx);
+        free(plot);
+        if (rc) return rc;
+    }
+    return addl(&s->argv, NULL, &p->compare_args, ctx);
+}
+
+/* A mechanism study with ${...}: written, substituted, into the case folder
+ * as NAME.yaml, with ${body} the reduced body of this pipeline, ${dir} the
+ * study's own folder and ${node.NAME} the joint centre nodes; over (may be
+ * NULL) overrides one parameter.  *out: the study the stage reads. */
+static fx_code study_file(run_case *c, const run_var *over, const char *name, char **out,
+                          fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    char *text = run_read_file(p->study);
+    if (!text) return FX_FAIL_IN(ctx, FX_EIO, p->study, 0, "cannot read the study file");
+    size_t n = 0;
+    if (!strstr(text, "${")) {
+        free(text);
+        if (over)
+            return FX_FAIL_IN(ctx, FX_EINVAL, p->study, 0, "stress.quasi_static: the study "
+                              "does not use ${%s}", over->name);
+        return (*out = strdup(p->study)) ? FX_OK : FX_FAIL(ctx, FX_ENOMEM, "%s", p->study);
+    }
+    fx_code rc = mesh_facts(c, ctx);
+    const size_t nj = c->max_node > 0 ? p->joints.n : 0;
+    run_var *var = rc ? NULL : calloc(p->nvar + nj + 2, sizeof *var);
+    char *names = NULL, *dirpath = NULL, *abs_dir = NULL, *s = NULL;
+    size_t nv = 0;
+    if (!rc && !var) rc = FX_FAIL(ctx, FX_ENOMEM, "%s", p->study);
+    for (size_t i = 0; !rc && i < p->nvar; i++)
+        var[nv++] = over && !strcmp(p->var[i].name, over->name) ? *over : p->var[i];
+    /* ${node.NAME}: the id of the joint centre node NAME of reduce --joint;
+     * names and values live in one block: "node.A\0" "12\0" ... */
+    FILE *nm = rc ? NULL : open_memstream(&names, &n);
+    size_t *off = nj ? calloc(2 * nj, sizeof *off) : NULL;
+    size_t nn = 0;
+    for (size_t k = 0; nm && k < nj; k++) {
+        const char *eq = strchr(p->joints.v[k], '=');
+        if (!eq) continue;
+        off[2 * nn] = (size_t)ftell(nm);
+        fprintf(nm, "node.%.*s%c", (int)(eq - p->joints.v[k]), p->joints.v[k], 0);
+        off[2 * nn + 1] = (size_t)ftell(nm);
+        fprintf(nm, "%ld%c", c->max_node + 1 + (long)k, 0);
+        nn++;
+    }
+    if (!rc && (!nm || fclose(nm) || (nj && !off))) rc = FX_FAIL(ctx, FX_ENOMEM, "%s", p->study);
+    for (size_t k = 0; !rc && k < nn; k++)
+        var[nv++] = (run_var){names + off[2 * k], names + off[2 * k + 1]};
+    if (!rc && (!(dirpath = strdup(p->study)) || !(abs_dir = realpath(dirname(dirpath), NULL))))
+        abs_dir = strdup(".");
+    if (!rc && !abs_dir) rc = FX_FAIL(ctx, FX_ENOMEM, "%s", p->study);
+    if (!rc) {
+        var[nv++] = (run_var){"dir", abs_dir};
+        var[nv++] = (run_var){"body", "body.h5"};
+        if (!(s = run_subst(text, var, nv, p->study, 1, ctx))) rc = fx_ctx_code(ctx);
+    }
+    char *path = NULL;
+    if (!rc && !(path = fx_aprintf(ctx, "%s/%s.yaml", c->dir, name))) rc = fx_ctx_code(ctx);
+    fx_ofile *of = NULL;
+    if (!rc && !(rc = fx_ofile_open(&of, path, ctx))) {
+        fputs(s, fx_ofile_stream(of));
+        rc = fx_ofile_commit(&of, ctx);
+    }
+    if (!rc) *out = path;
+    else free(path);
+    free(s);
+    free(text);
+    free(var);
+    free(names);
+    free(off);
+    free(dirpath);
+    free(abs_dir);
+    return rc;
+}
+
+/* simulate and simulate-qs: the study (at the slow run's speed for qs)
+ * into simulate/ or simulate-qs/. */
+static fx_code build_simulate(run_case *c, run_stage_def *s, int qs, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    const char *name = qs ? "simulate-qs" : "simulate";
+    const run_var over = {p->qs_param, p->qs_value};
+    char *study = NULL;
+    fx_code rc = study_file(c, qs ? &over : NULL, name, &study, ctx);
+    char *out = rc ? NULL : in_dir(c, name, ctx);
+    char *hist = out ? fx_aprintf(ctx, "%s/history.csv", out) : NULL;
+    if (!rc && !hist) rc = fx_ctx_code(ctx);
+    if (!rc) rc = flexcms(c, s, "simulate", 0, ctx);
+    if (!rc) rc = add(&s->argv, study, ctx);
+    if (!rc) rc = add2(&s->argv, "-o", out, ctx);
+    char *gch = p->stress ? fx_aprintf(ctx, "gauges %s", p->stress_body) : NULL;
+    if (!rc && p->stress && !gch) rc = fx_ctx_code(ctx);
+    if (!rc && gch) rc = add2(&s->argv, "--channel", gch, ctx);   /* the stress stage's columns */
+    free(gch);
+    if (!rc) rc = addl(&s->argv, NULL, &p->simulate_args, ctx);
+    if (!rc) rc = add(&s->in, study, ctx);
+    /* the study's body files: the reduced body of this pipeline */
+    if (!rc && p->reduce) rc = add_path(c, &s->in, "body.h5", ctx);
+    if (!rc) rc = add(&s->out, hist, ctx);
+    char **keep = qs ? &c->qs_study : &c->study;
+    free(*keep);
+    *keep = rc ? NULL : study;
+    if (rc) free(study);
+    free(out);
+    free(hist);
+    return rc;
+}
+
+static fx_code build_sim(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    return build_simulate(c, s, 0, ctx);
+}
+
+static fx_code build_sim_qs(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    return build_simulate(c, s, 1, ctx);
+}
+
+/* The stress recovery, in this process: its key is its options and every
+ * file it reads. */
+static fx_code build_stress(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    fx_code rc = mesh_facts(c, ctx);
+    static const char *const in[] = {"body.h5", "simulate/history.csv", ".run/simulate.json",
+                                     "simulate-qs/history.csv"};
+    const size_t nin = c->qs_study ? 4 : 3;
+    for (size_t i = 0; i < nin && !rc; i++) rc = add_path(c, &s->in, in[i], ctx);
+    if (!rc && c->study) rc = add(&s->in, c->study, ctx);
+    if (!rc && c->qs_study) rc = add(&s->in, c->qs_study, ctx);
+    if (!rc) rc = add_path(c, &s->out, "stress.csv", ctx);
+    if (rc) return rc;
+    /* the command for the report, and the options in the key */
+    s->inproc = 1;
+    char *key = NULL;
+    size_t n = 0;
+    FILE *k = open_memstream(&key, &n);
+    if (!k) return nomem(ctx, "stress");
+    fprintf(k, "body=%s%c against=%s%c qs=%d%c", p->stress_body, 0, p->stress_against, 0,
+            p->quasi_static, 0);
+    for (size_t g = 0; g < p->ngauge; g++)
+        fprintf(k, "gauge=%s%c%ld%c", p->gauge_name[g], 0, c->gauge_elem[g], 0);
+    fprintf(k, "qs_param=%s%c qs_value=%s%c power=%.17g", p->qs_param, 0, p->qs_value, 0,
+            p->qs_power);
+    if (fclose(k)) {
+        free(key);
+        return nomem(ctx, "stress");
+    }
+    s->key = key;
+    s->nkey = n;
+    char *cmd = fx_aprintf(ctx, "(flexcms run) gauges of body.h5 from simulate/history.csv%s",
+                           p->quasi_static ? ", dynamic and quasi-static" : "");
+    if (!cmd) return fx_ctx_code(ctx);
+    rc = add(&s->argv, cmd, ctx);
+    free(cmd);
+    return rc;
+}
+
+static int has_mesh(const run_plan *p) { return p->geometry[0] != 0; }
+static int has_assemble(const run_plan *p) { return p->assemble; }
+static int has_modes(const run_plan *p) { return p->eig; }
+static int has_reduce(const run_plan *p) { return p->reduce; }
+static int has_compare(const run_plan *p) { return p->compare; }
+static int has_simulate(const run_plan *p) { return p->simulate; }
+static int has_sim_qs(const run_plan *p) { return p->stress && p->qs_param[0]; }
+static int has_stress(const run_plan *p) { return p->stress; }
+
+/* The stages in the order they run; json: the command's --json output is
+ * captured as .run/NAME.json. */
+static const struct {
+    const char *name;
+    int (*present)(const run_plan *p);
+    fx_code (*build)(run_case *c, run_stage_def *s, fx_ctx *ctx);
+    int json;
+} kinds[] = {
+    {"mesh", has_mesh, build_mesh, 0},
+    {"assemble", has_assemble, build_assemble, 1},
+    {"modes", has_modes, build_modes, 1},
+    {"reduce", has_reduce, build_reduce, 1},
+    {"info", has_reduce, build_info, 1},
+    {"compare", has_compare, build_compare, 1},
+    {"simulate", has_simulate, build_sim, 1},
+    {"simulate-qs", has_sim_qs, build_sim_qs, 1},
+    {"stress", has_stress, build_stress, 1},
+};
+
+size_t run_stage_kinds(void) { return sizeof kinds / sizeof kinds[0]; }
+
+fx_code run_stage_build(run_case *c, size_t k, run_stage_def *s, fx_ctx *ctx)
+{
+    memset(s, 0, sizeof *s);
+    if (k >= run_stage_kinds() || !kinds[k].present(c->p)) return FX_OK;
+    s->name = kinds[k].name;
+    s->json = kinds[k].json;
+    fx_code rc = kinds[k].build(c, s, ctx);
+    if (!rc && kinds[k].json && !s->inproc) rc = add(&s->argv, "--json", ctx);
+    /* no -q: a stage's warnings go to its log */
+    for (size_t i = 0; !rc && i < s->out.n; i++)
+        if (!run_path_inside(s->out.v[i], c->dir))
+            rc = FX_FAIL_IN(ctx, FX_EINVAL, c->p->path, 0, "stage %s would write '%s', outside "
+                            "the results folder %s", s->name, s->out.v[i], c->dir);
+    if (rc) run_stage_def_free(s);
+    return rc;
+}
+
+static void list_clear(run_list *l)
+{
+    for (size_t i = 0; i < l->n; i++) free(l->v[i]);
+    free(l->v);
+    memset(l, 0, sizeof *l);
+}
+
+void run_stage_def_free(run_stage_def *s)
+{
+    list_clear(&s->argv);
+    list_clear(&s->in);
+    list_clear(&s->out);
+    free(s->tmp_out);
+    free(s->key);
+    memset(s, 0, sizeof *s);
+}
+
+int run_path_inside(const char *path, const char *dir)
+{
+    const size_t n = strlen(dir);
+    if (strncmp(path, dir, n) || path[n] != '/') return 0;
+    for (const char *s = path + n; *s; s++)       /* no ".." component */
+        if (s[0] == '/' && s[1] == '.' && s[2] == '.' && (s[3] == '/' || !s[3])) return 0;
+    return 1;
+}
