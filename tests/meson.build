@@ -36,6 +36,8 @@ if gmsh_prog.found()
     gmsh_prog.full_path(), data_dir / 'studies' / 'tet10-link' / 'link.geo'],
     suite : 'e2e', timeout : 120)
 endif
+test('output_sets', sh, args : [files('e2e/output_sets.sh'), flexcms_exe, data_dir],
+  suite : 'e2e')
 test('reduce_ring', sh, args : [files('e2e/reduce_ring.sh'), flexcms_exe,
   meson.current_source_dir() / 'reduce' / 'data' / 'bar_rbe3.inp'], suite : 'e2e')
 

@@ -1,7 +1,9 @@
 /* flexcms assemble: read a model in any importable format, assemble K and
  * M, and write them (Matrix Market with the DOF map) and the mesh (VTU). */
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "commands.h"
@@ -20,7 +22,8 @@ static const char help[] =
     "      --lumped[=KIND]  lumped mass: hrz (default) or rowsum\n"
     "      --keep-spc       do not remove the model's fixed DOFs (*BOUNDARY)\n"
     "      --mtx DIR        write DIR/K.mtx, DIR/M.mtx and DIR/dofs.txt (one\n"
-    "                       'node component' line per equation)\n"
+    "                       'node component' line per equation), and last\n"
+    "                       DIR/manifest.txt with their hashes (docs/formats.md)\n"
     "      --vtu FILE       write the mesh as a VTK unstructured grid\n"
     "      --vtu-binary     ... with raw binary arrays (appended; for large meshes)\n"
     "      --dim 2|3        model dimension for formats that cannot tell\n"
@@ -124,6 +127,18 @@ int cmd_assemble(int argc, char **argv)
     fe_model *m = NULL;
     fe_system *s = NULL, *sfree = NULL;
     double t0 = fx_wtime(), mass[3] = {0, 0, 0};
+    /* outputs that cannot be written fail now, not after the assembly */
+    if (vtu && fx_check_writable(vtu, ctx)) goto done;
+    if (mtx) {
+        char *k = fx_aprintf(ctx, "%s/K.mtx", mtx);
+        if (!k) goto done;
+        const fx_code rc = mkdir(mtx, 0777) && errno != EEXIST
+                               ? FX_FAIL_IN(ctx, FX_EIO, mtx, 0, "cannot create the folder: %s",
+                                            strerror(errno))
+                               : fx_check_writable(k, ctx);
+        free(k);
+        if (rc) goto done;
+    }
     if (fe_model_read(path, &ro, &m, ctx)) goto done;
     fx_timing_add(ctx, "read", fx_wtime() - t0);
     t0 = fx_wtime();

@@ -151,7 +151,9 @@ int cmd_reduce(int argc, char **argv)
     size_t nb = 0, nrec = 0;
     red_cb *cb = NULL;
     char *options = red_cli_join(argc, argv, ctx);
-    if (!options || cli_model_load(&mo, path, NULL, NULL, NULL, 1, &model, &sys, ctx))
+    /* an output that cannot be written fails now, not after the reduction */
+    if (!options || fx_check_writable(out, ctx) ||
+        cli_model_load(&mo, path, NULL, NULL, NULL, 1, &model, &sys, ctx))
         goto done;
     if (red_select_dofs(sys, mo.iface, mo.niface, "interface", &beq, &nb, ctx)) goto done;
     if (recover && red_select_all_dofs(sys, &recover, 1, "--recover", &rec, &nrec, ctx))

@@ -240,13 +240,13 @@ static char *last_line(const char *path)
  * (names and contents) and its extra key bytes. */
 static uint64_t stage_key(const run_stage_def *d)
 {
-    uint64_t h = run_fnv(RUN_FNV_INIT, FX_VERSION, strlen(FX_VERSION));
-    for (size_t i = 1; i < d->argv.n; i++) h = run_fnv(h, d->argv.v[i], strlen(d->argv.v[i]) + 1);
+    uint64_t h = fx_fnv(FX_FNV_INIT, FX_VERSION, strlen(FX_VERSION));
+    for (size_t i = 1; i < d->argv.n; i++) h = fx_fnv(h, d->argv.v[i], strlen(d->argv.v[i]) + 1);
     for (size_t i = 0; i < d->in.n; i++) {
-        h = run_fnv(h, d->in.v[i], strlen(d->in.v[i]) + 1);
-        run_fnv_file(&h, d->in.v[i]);   /* a missing input: the stage will say so */
+        h = fx_fnv(h, d->in.v[i], strlen(d->in.v[i]) + 1);
+        fx_fnv_file(&h, d->in.v[i]);   /* a missing input: the stage will say so */
     }
-    return d->key ? run_fnv(h, d->key, d->nkey) : h;
+    return d->key ? fx_fnv(h, d->key, d->nkey) : h;
 }
 
 /* The key file: the key, then one hash per output, as written after the
@@ -260,8 +260,8 @@ static char *key_text(const run_stage_def *d, uint64_t key)
     if (!b) return NULL;
     fprintf(b, "%016llx\n", (unsigned long long)key);
     for (size_t i = 0; i < d->out.n; i++) {
-        uint64_t h = RUN_FNV_INIT;
-        if (!run_fnv_file(&h, d->out.v[i])) h = 0;
+        uint64_t h = FX_FNV_INIT;
+        if (!fx_fnv_file(&h, d->out.v[i])) h = 0;
         fprintf(b, "%016llx\n", (unsigned long long)h);
     }
     if (fclose(b)) {
@@ -433,6 +433,10 @@ static fx_code run_stages(runner *r)
         free(path);
     }
     if (rc) return rc;
+    const char *why[3];
+    const size_t nnot = run_checks_not_run(p, why);
+    for (size_t k = 0; k < nnot && !r->quiet; k++)
+        fprintf(stderr, "%sflexcms run: warning: %s\n", r->label, why[k]);
     if (p->geometry[0] && !(mesh = fx_aprintf(ctx, "%s/mesh.msh", dir))) return fx_ctx_code(ctx);
     r->c.model = mesh ? mesh : p->mesh;
     for (size_t k = 0; k < run_stage_kinds() && !rc; k++) {
@@ -541,7 +545,7 @@ static char *case_folder(const char *name, const char *value)
         return NULL;
     }
     if (n > 200) {
-        uint64_t h = run_fnv(RUN_FNV_INIT, s, n);
+        uint64_t h = fx_fnv(FX_FNV_INIT, s, n);
         snprintf(s + 180, n - 180 + 1, "~%016llx", (unsigned long long)h);
     }
     return s;
@@ -711,6 +715,7 @@ int cmd_run(int argc, char **argv)
         goto done;
     }
     if (!co.quiet) fprintf(stderr, "results: %s\n", dir);
+    remove_stale_tmp(dir);
     if (!p.sweep_values.n) {
         status = one_case(path, set, nset, dir, "", self, gmsh, force, &co);
     } else {

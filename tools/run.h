@@ -103,15 +103,13 @@ void run_plan_free(run_plan *p);
 char *run_subst(const char *text, const run_var *var, size_t nvar, const char *where,
                 long line, fx_ctx *ctx);
 
+/* The checks: of p that no stage can feed, each as "checks.X: not run:
+ * why" in why[] (room for 3); returns their count. */
+size_t run_checks_not_run(const run_plan *p, const char **why);
+
 /* The whole of a file as a string (malloc'ed), or NULL if it cannot be
  * read. */
 char *run_read_file(const char *path);
-
-/* FNV-1a 64-bit hash (Fowler, Noll, Vo) over bytes, chained through h. */
-#define RUN_FNV_INIT 0xcbf29ce484222325ULL
-uint64_t run_fnv(uint64_t h, const void *data, size_t n);
-/* Hashes a file's contents; returns 0 if it cannot be read (h unchanged). */
-int run_fnv_file(uint64_t *h, const char *path);
 
 /* ---- the stage table (run_stage.c) ---------------------------------- */
 /* What the stage builders of one case need: the plan, the case folder

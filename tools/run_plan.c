@@ -692,6 +692,21 @@ fail:
     return NULL;
 }
 
+/* ---- checks ------------------------------------------------------------- */
+size_t run_checks_not_run(const run_plan *p, const char **why)
+{
+    size_t n = 0;
+    if (p->mass_ref > 0 && !p->assemble)
+        why[n++] = "checks.mass: not run: the pipeline has no assemble stage (the check is "
+                   "of the assembled model's mass)";
+    if (p->nref && !p->eig && !p->compare)
+        why[n++] = "checks.frequencies: not run: the pipeline has neither a modes nor a "
+                   "compare stage";
+    if (p->ncref && !p->simulate)
+        why[n++] = "checks.channels: not run: the pipeline has no simulate stage";
+    return n;
+}
+
 /* ---- files -------------------------------------------------------------- */
 char *run_read_file(const char *path)
 {
@@ -710,29 +725,4 @@ char *run_read_file(const char *path)
         return NULL;
     }
     return text;
-}
-
-/* ---- hashing ----------------------------------------------------------- */
-uint64_t run_fnv(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *p = data;
-    for (size_t i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
-int run_fnv_file(uint64_t *h, const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return 0;
-    unsigned char buf[65536];
-    size_t n;
-    uint64_t x = *h;
-    while ((n = fread(buf, 1, sizeof buf, fp)) > 0) x = run_fnv(x, buf, n);
-    int ok = !ferror(fp);
-    fclose(fp);
-    if (ok) *h = x;
-    return ok;
 }

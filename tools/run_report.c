@@ -1362,6 +1362,10 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
             fputs(" |\n", md);
         }
     }
+    const char *why[3];
+    const size_t nnot = run_checks_not_run(p, why);
+    if (nnot) fputs("\n## Checks not run\n\n", md);
+    for (size_t k = 0; k < nnot; k++) fprintf(md, "- %s\n", why[k]);
     write_timings(md, st, nst);
     fprintf(md, "\nFiles: `results.json` (every stage's JSON), `stages.csv`%s%s%s, `logs/` (each "
             "stage's messages).\n", eg ? ", `modes.csv`, `matrices/`" : "",

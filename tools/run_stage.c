@@ -331,7 +331,7 @@ static fx_code build_simulate(run_case *c, run_stage_def *s, int qs, fx_ctx *ctx
     char *study = NULL;
     fx_code rc = study_file(c, qs ? &over : NULL, name, &study, ctx);
     char *out = rc ? NULL : in_dir(c, name, ctx);
-    char *hist = out ? fx_aprintf(ctx, "%s/history.csv", out) : NULL;
+    char *hist = out ? fx_aprintf(ctx, "%s/history.csv", out) : NULL, *manifest = NULL;
     if (!rc && !hist) rc = fx_ctx_code(ctx);
     if (!rc) rc = flexcms(c, s, "simulate", 0, ctx);
     if (!rc) rc = add(&s->argv, study, ctx);
@@ -345,6 +345,9 @@ static fx_code build_simulate(run_case *c, run_stage_def *s, int qs, fx_ctx *ctx
     /* the study's body files: the reduced body of this pipeline */
     if (!rc && p->reduce) rc = add_path(c, &s->in, "body.h5", ctx);
     if (!rc) rc = add(&s->out, hist, ctx);
+    if (!rc && !(manifest = fx_aprintf(ctx, "%s/manifest.txt", out))) rc = fx_ctx_code(ctx);
+    if (!rc) rc = add(&s->out, manifest, ctx);   /* written last: the set is whole */
+    free(manifest);
     char **keep = qs ? &c->qs_study : &c->study;
     free(*keep);
     *keep = rc ? NULL : study;

@@ -3,6 +3,7 @@
 #ifndef FLEXCMS_IO_H
 #define FLEXCMS_IO_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include "flexcms/sparse.h"
@@ -25,6 +26,9 @@ void fx_ofile_abort(fx_ofile **f);
  * themselves (HDF5); fx_rename_into_place then moves it over `path`. */
 FX_NODISCARD fx_code fx_tmpname_for(const char *path, char *buf, size_t size,
                                     fx_ctx *ctx);
+/* Fails (naming path) unless a temporary next to path can be created: a
+ * command checks its outputs before a long computation. */
+FX_NODISCARD fx_code fx_check_writable(const char *path, fx_ctx *ctx);
 FX_NODISCARD fx_code fx_rename_into_place(const char *tmp, const char *path,
                                           fx_ctx *ctx);
 
@@ -36,6 +40,19 @@ FX_NODISCARD fx_code fx_rename_into_place(const char *tmp, const char *path,
  * after the last field) and returns it; NULL when *s is NULL. */
 void fx_csv_field(FILE *fp, int sep, const char *text, const char *suffix);
 char *fx_csv_next(char **s);
+
+/* ---- hashes and manifests -----------------------------------------------
+ * FNV-1a 64-bit (Fowler, Noll, Vo) over bytes, chained through h; of a
+ * file's contents (returns 0, h unchanged, if it cannot be read).  A set of
+ * files written one by one (each atomically) is one set when DIR/manifest.txt,
+ * written last, holds each file's hash: fx_manifest_check refuses a folder
+ * whose files do not match it (a folder without one passes). */
+#define FX_FNV_INIT 0xcbf29ce484222325ULL
+uint64_t fx_fnv(uint64_t h, const void *data, size_t n);
+int fx_fnv_file(uint64_t *h, const char *path);
+FX_NODISCARD fx_code fx_manifest_write(const char *dir, const char *const *names, size_t n,
+                                       fx_ctx *ctx);
+FX_NODISCARD fx_code fx_manifest_check(const char *dir, fx_ctx *ctx);
 
 /* ---- line reader -------------------------------------------------------
  * Reads text lines of any length, counts them (1-based), strips the line

@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -35,6 +36,17 @@ fx_code fx_tmpname_for(const char *path, char *buf, size_t size, fx_ctx *ctx)
     fchmod(fd, 0666 & ~mask);
     close(fd);
     return FX_OK;
+}
+
+fx_code fx_check_writable(const char *path, fx_ctx *ctx)
+{
+    const size_t len = strlen(path) + 40;
+    char *tmp = malloc(len);
+    if (!tmp) return FX_FAIL(ctx, FX_ENOMEM, "output file name");
+    fx_code rc = fx_tmpname_for(path, tmp, len, ctx);
+    if (!rc) unlink(tmp);
+    free(tmp);
+    return rc;
 }
 
 fx_code fx_rename_into_place(const char *tmp, const char *path, fx_ctx *ctx)
@@ -109,6 +121,79 @@ void fx_ofile_abort(fx_ofile **pf)
     free(f->path);
     free(f);
     *pf = NULL;
+}
+
+/* ---- hashes and manifests -------------------------------------------- */
+uint64_t fx_fnv(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+int fx_fnv_file(uint64_t *h, const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return 0;
+    unsigned char buf[65536];
+    size_t n;
+    uint64_t x = *h;
+    while ((n = fread(buf, 1, sizeof buf, fp)) > 0) x = fx_fnv(x, buf, n);
+    const int ok = !ferror(fp);
+    fclose(fp);
+    if (ok) *h = x;
+    return ok;
+}
+
+fx_code fx_manifest_write(const char *dir, const char *const *names, size_t n, fx_ctx *ctx)
+{
+    char *path = fx_aprintf(ctx, "%s/manifest.txt", dir);
+    fx_ofile *of = NULL;
+    fx_code rc = path ? fx_ofile_open(&of, path, ctx) : fx_ctx_code(ctx);
+    for (size_t i = 0; !rc && i < n; i++) {
+        char *f = fx_aprintf(ctx, "%s/%s", dir, names[i]);
+        uint64_t h = FX_FNV_INIT;
+        if (!f) rc = fx_ctx_code(ctx);
+        else if (!fx_fnv_file(&h, f)) rc = FX_FAIL_IN(ctx, FX_EIO, f, 0, "cannot read back");
+        else fprintf(fx_ofile_stream(of), "%016llx %s\n", (unsigned long long)h, names[i]);
+        free(f);
+    }
+    if (!rc) rc = fx_ofile_commit(&of, ctx);
+    fx_ofile_abort(&of);
+    free(path);
+    return rc;
+}
+
+fx_code fx_manifest_check(const char *dir, fx_ctx *ctx)
+{
+    char *path = fx_aprintf(ctx, "%s/manifest.txt", dir);
+    if (!path) return fx_ctx_code(ctx);
+    FILE *fp = fopen(path, "r");
+    fx_code rc = FX_OK;
+    char line[4200];
+    unsigned long long want;
+    char name[4096];
+    long ln = 0;
+    while (fp && !rc && fgets(line, sizeof line, fp)) {
+        ln++;
+        if (sscanf(line, "%16llx %4095[^\n]", &want, name) != 2) {
+            rc = FX_FAIL_IN(ctx, FX_EPARSE, path, ln, "expected 'HASH FILE'");
+            break;
+        }
+        char *f = fx_aprintf(ctx, "%s/%s", dir, name);
+        uint64_t h = FX_FNV_INIT;
+        if (!f) rc = fx_ctx_code(ctx);
+        else if (!fx_fnv_file(&h, f) || h != want)
+            rc = FX_FAIL_IN(ctx, FX_EIO, f, 0, "does not match %s: the folder's files are "
+                            "not one set (a writer killed part way?); write it again", path);
+        free(f);
+    }
+    if (fp) fclose(fp);
+    free(path);
+    return rc;
 }
 
 /* ---- line reader ---------------------------------------------------- */

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "dyn_impl.h"
 #include "dyn_study_impl.h"
@@ -328,6 +329,17 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
                           "= %.3g steps, more than %.3g (--max-steps N allows more)",
                           st->t_end, st->opts.h, st->t_end / st->opts.h, max_steps);
     if (outdir && make_dir(outdir, ctx)) return fx_ctx_code(ctx);
+    if (outdir) {
+        /* the old set's manifest goes first: until the new one is written
+         * last, the folder is not a set (frames and animation.pvd of two
+         * runs would mix after a kill) */
+        char *mf = fx_aprintf(ctx, "%s/manifest.txt", outdir);
+        if (!mf) return fx_ctx_code(ctx);
+        const int bad = unlink(mf) && errno != ENOENT;
+        if (bad) FX_FAIL_IN(ctx, FX_EIO, mf, 0, "cannot remove: %s", strerror(errno));
+        free(mf);
+        if (bad) return fx_ctx_code(ctx);
+    }
     gset *gs = gsets_create(st, ctx);
     if (!gs) return fx_ctx_code(ctx);
     if (dyn_sim_create(&s, st->m, &st->opts, ctx)) {
@@ -463,6 +475,17 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
         if (ns > 0 && write_svg(st, data, ns, stride, info->svg, ctx)) goto fail;
         if (anim && fe_write_pvd(info->pvd, (const char *const *)fnames, ftimes, nf, ctx))
             goto fail;
+        /* last: the files of this run, one set */
+        const char **set = fx_malloc(ctx, nf + 3, sizeof *set);
+        if (!set) goto fail;
+        size_t n = 0;
+        set[n++] = "history.csv";
+        if (ns > 0) set[n++] = "plot.svg";
+        if (anim) set[n++] = "animation.pvd";
+        for (size_t i = 0; i < nf; i++) set[n++] = fnames[i];
+        const fx_code mc = fx_manifest_write(outdir, set, n, ctx);
+        free(set);
+        if (mc) goto fail;
         fx_timing_add(ctx, "write", fx_wtime() - t0);
     }
     goto done;

@@ -8,6 +8,7 @@
 
 #include "fe_impl.h"
 #include "fe_system_impl.h"
+#include "flexcms/io.h"
 
 static int is_file(const char *path)
 {
@@ -213,7 +214,7 @@ fx_code fe_system_load(const char *path, const fe_load_opts *opts, fe_model **mo
             if (!is_file(K) || !is_file(M))
                 rc = FX_FAIL_IN(ctx, FX_EIO, path, 0, "a folder of matrices holds K.mtx and "
                                 "M.mtx (and dofs.txt), as flexcms assemble --mtx writes");
-            else {
+            else if (!(rc = fx_manifest_check(path, ctx))) {
                 if (!is_file(dofs)) {
                     free(dofs);
                     dofs = NULL;

@@ -39,5 +39,8 @@ fx_code fe_system_write_mtx(const fe_system *s, const char *dir, const char *com
         if (rc) return rc;
     }
     snprintf(path, sizeof path, "%s/dofs.txt", dir);
-    return fe_system_write_dofs(s, path, ctx);
+    fx_code rc = fe_system_write_dofs(s, path, ctx);
+    /* last: the three are one set only when the manifest says so */
+    static const char *const set[] = {"K.mtx", "M.mtx", "dofs.txt"};
+    return rc ? rc : fx_manifest_write(dir, set, 3, ctx);
 }

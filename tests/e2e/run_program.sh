@@ -186,4 +186,12 @@ for c in "$tmp"/o12/p*; do
     grep -qF -e "w$long" -e "x$long" "$c/report.md" || fail "long value cut in $c/report.md"
 done
 
+# 12. A check no stage can feed says so (irb6-arm's checks: mass without
+# an assemble stage was skipped silently).
+printf 'title: c\nmodel:\n  mesh: %s\nchecks:\n  mass: {value: 1.0}\n' "$inp" > "$tmp/c.yaml"
+status 0 "$FX" run "$tmp/c.yaml" -o "$tmp/o13"
+expect_in "$tmp/o13/report.md" "checks.mass: not run: the pipeline has no assemble stage" \
+    "the mass check not run, in the report"
+expect_in "$tmp/err" "warning: checks.mass: not run" "the mass check not run, on stderr"
+
 finish run_program
