@@ -38,7 +38,7 @@ grep -q "missing.inp" "$tmp/err" && fail "assemble read the model before checkin
 # simulate -o: manifest.txt last, over history, plot, animation and frames;
 # removed when a run starts, so a killed run leaves no set.
 cp "$DATA/studies/seed001/fourbar.yaml" "$inp" "$tmp/"
-status 0 "$FX" reduce -q "$tmp/coupler.inp" -i A,B -n 4 -o "$tmp/coupler.h5"
+status 0 "$FX" reduce -q "$tmp/coupler.inp" -i A,B -n 4 --recover all -o "$tmp/coupler.h5"
 status 0 "$FX" simulate -q --t-end 0.02 "$tmp/fourbar.yaml" -o "$tmp/sim"
 /usr/bin/python3 - "$tmp/sim" <<'PY' || fails=$((fails + 1))
 import os, sys
