@@ -696,7 +696,11 @@ int cmd_run(int argc, char **argv)
     self[n] = 0;
 
     fx_ctx *ctx = fx_ctx_create();
-    if (!ctx) return CLI_FAILED;
+    if (!ctx) {
+        free(set);
+        free(defdir);
+        return CLI_FAILED;
+    }
     cli_common_apply(&co, ctx);
     run_plan p;
     int status = CLI_FAILED, have_plan = 0;
