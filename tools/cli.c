@@ -1,5 +1,6 @@
 /* Shared plumbing of the flexcms sub-commands. */
 #include "cli.h"
+#include "flexcms/dyn.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -256,4 +257,17 @@ void cli_print_timings(const cli_common *co, const fx_ctx *ctx)
         fprintf(stderr, "  %-22s %10.3f s\n", fx_timing_name(ctx, i),
                 fx_timing_seconds(ctx, i));
     fprintf(stderr, "peak memory %.1f MiB\n", (double)fx_peak_rss() / 1048576.0);
+}
+
+void cli_json_summary(cli_json *j, const dyn_summary *s)
+{
+    cli_json_object(j, NULL);
+    cli_json_str(j, "name", s->name);
+    cli_json_str(j, "unit", s->unit);
+    cli_json_num(j, "peak", s->peak);
+    cli_json_num(j, "rms", s->rms);
+    cli_json_num(j, "mean", s->mean);
+    cli_json_num(j, "min", s->min);
+    cli_json_num(j, "max", s->max);
+    cli_json_object_end(j);
 }

@@ -94,6 +94,10 @@ void cli_json_str(cli_json *j, const char *key, const char *s);
 void cli_json_nums(cli_json *j, const char *key, const double *v, size_t n);
 /* "timings_s": {phase: seconds, ...} from the context. */
 void cli_json_timings(cli_json *j, const fx_ctx *ctx);
+/* A channel's summary as an object in an array: name, unit, peak, rms,
+ * mean, min, max (simulate, the stress step of run). */
+struct dyn_summary;
+void cli_json_summary(cli_json *j, const struct dyn_summary *s);
 
 /* Seconds the context timed for phase, 0 if none. */
 double cli_timing(const fx_ctx *ctx, const char *phase);

@@ -24,8 +24,7 @@ void cli_model_free(cli_model *mo)
     cli_model_init(mo);
 }
 
-/* Appends arg to a list of option arguments; 0 when out of memory. */
-static int push(const char *cmd, const char ***list, size_t *n, const char *arg)
+int cli_push(const char *cmd, const char ***list, size_t *n, const char *arg)
 {
     const char **v = realloc(*list, (*n + 1) * sizeof *v);
     if (!v) {
@@ -34,6 +33,51 @@ static int push(const char *cmd, const char ***list, size_t *n, const char *arg)
     }
     v[(*n)++] = arg;
     *list = v;
+    return 1;
+}
+
+int cli_parse_counts(const char *cmd, const char *opt, const char *arg, size_t **v, size_t *n)
+{
+    size_t cap = 1;
+    for (const char *c = arg; *c; c++) cap += *c == ',';
+    char *buf = malloc(strlen(arg) + 1);
+    *v = malloc(cap * sizeof **v);
+    *n = 0;
+    int ok = buf && *v;
+    if (ok) strcpy(buf, arg);
+    char *save = NULL;
+    for (char *t = ok ? strtok_r(buf, ",", &save) : NULL; ok && t; t = strtok_r(NULL, ",", &save)) {
+        long x;
+        if (!(ok = fx_parse_long(t, &x) && x >= 0)) break;
+        (*v)[(*n)++] = (size_t)x;
+    }
+    free(buf);
+    if (ok && *n) return 1;
+    free(*v);
+    *v = NULL;
+    *n = 0;
+    cli_usage_error(cmd, "%s: expected counts N1,N2,..., got '%s'", opt, arg);
+    return 0;
+}
+
+fx_ctx *cli_start(const char *cmd, int usage, int help_shown, const cli_common *co,
+                  int *status)
+{
+    *status = usage ? usage : help_shown ? CLI_OK : CLI_FAILED;
+    fx_ctx *ctx = usage || help_shown ? NULL : fx_ctx_create();
+    if (ctx) cli_common_apply(co, ctx);
+    else if (*status == CLI_FAILED) fprintf(stderr, "flexcms %s: out of memory\n", cmd);
+    return ctx;
+}
+
+int cli_parse_lumped(const char *cmd, const char *arg, fe_mass_kind *mass)
+{
+    if (!arg || !strcmp(arg, "hrz")) *mass = FE_MASS_HRZ;
+    else if (!strcmp(arg, "rowsum")) *mass = FE_MASS_ROWSUM;
+    else {
+        cli_usage_error(cmd, "--lumped: expected hrz or rowsum, got '%s'", arg);
+        return 0;
+    }
     return 1;
 }
 
@@ -66,8 +110,8 @@ int cli_model_option(const char *cmd, int c, const char *arg, cli_model *mo)
 {
     long v;
     switch (c) {
-    case CLI_O_INTERFACE: return push(cmd, &mo->iface, &mo->niface, arg) ? 1 : -1;
-    case CLI_O_JOINT: return push(cmd, &mo->joint, &mo->njoint, arg) ? 1 : -1;
+    case CLI_O_INTERFACE: return cli_push(cmd, &mo->iface, &mo->niface, arg) ? 1 : -1;
+    case CLI_O_JOINT: return cli_push(cmd, &mo->joint, &mo->njoint, arg) ? 1 : -1;
     case CLI_O_GEOMETRY: mo->geometry = arg; return 1;
     case CLI_O_SECTION: return add_section(cmd, arg, mo);
     case CLI_O_MODES:

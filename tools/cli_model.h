@@ -47,6 +47,24 @@ typedef struct cli_model {
     double fmax_hz;              /* --fmax HZ, 0: not given                 */
 } cli_model;
 
+/* Appends arg to a list of option arguments (*n of them, grown as
+ * needed); 0 when out of memory (the usage error printed). */
+int cli_push(const char *cmd, const char ***list, size_t *n, const char *arg);
+/* "N1,N2,..." (any count of counts >= 0) into a new array *v of *n; 0 with
+ * the usage error printed when it is not that. */
+int cli_parse_counts(const char *cmd, const char *opt, const char *arg, size_t **v,
+                     size_t *n);
+
+/* --lumped[=hrz|rowsum] (arg NULL: hrz); 0 with the usage error printed. */
+int cli_parse_lumped(const char *cmd, const char *arg, fe_mass_kind *mass);
+
+/* After the options: the context of the command's work (the common
+ * options applied), or NULL with *status the exit status: usage when
+ * nonzero, CLI_OK after --help, CLI_FAILED (said) when out of memory. */
+struct cli_common;
+fx_ctx *cli_start(const char *cmd, int usage, int help_shown, const struct cli_common *co,
+                  int *status);
+
 void cli_model_init(cli_model *mo);
 void cli_model_free(cli_model *mo);
 /* Handles option c: 1 if it is a model option, 0 if not, -1 if its

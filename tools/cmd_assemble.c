@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "flexcms/fe.h"
 #include "flexcms/io.h"
+#include "cli_model.h"
 
 static const char help[] =
     "Usage: flexcms assemble [OPTIONS] MODEL\n"
@@ -35,7 +36,6 @@ static const char help[] =
     "                       (truss, beam), Iy Iz J ky kz n1x n1y n1z (beam);\n"
     "                       repeatable\n" CLI_COMMON_HELP;
 
-enum { MAX_ASSIGN = 64 };
 
 /* Total mass along each axis: t' M t for the rigid translation t. */
 static fx_code rigid_mass(const fe_system *s, double mass[3], fx_ctx *ctx)
@@ -59,74 +59,53 @@ static long stored(const cholmod_sparse *A) { return (long)((const fx_idx *)A->p
 
 int cmd_assemble(int argc, char **argv)
 {
-    enum { OPT_LUMPED = 1000, OPT_KEEP, OPT_MTX, OPT_VTU, OPT_DIM, OPT_SECTION, OPT_VTUBIN };
+    enum { OPT_LUMPED = 1000, OPT_KEEP, OPT_MTX, OPT_VTU, OPT_VTUBIN };
     static const struct option opts[] = {
         {"lumped", optional_argument, NULL, OPT_LUMPED},
         {"keep-spc", no_argument, NULL, OPT_KEEP},
         {"mtx", required_argument, NULL, OPT_MTX},
         {"vtu", required_argument, NULL, OPT_VTU},
         {"vtu-binary", no_argument, NULL, OPT_VTUBIN},
-        {"dim", required_argument, NULL, OPT_DIM},
-        {"section", required_argument, NULL, OPT_SECTION},
+        {"dim", required_argument, NULL, CLI_O_DIM},
+        {"section", required_argument, NULL, CLI_O_SECTION},
         CLI_COMMON_OPTIONS,
         {NULL, 0, NULL, 0}};
     cli_common co = {0};
     fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
-    fe_read_opts ro = {0};
+    cli_model mo;   /* --dim and --section, parsed as modes, reduce and compare do */
+    cli_model_init(&mo);
     const char *mtx = NULL, *vtu = NULL;
     int vtu_binary = 0;
-    fe_group_assign assign[MAX_ASSIGN];
-    char groups[MAX_ASSIGN][128];
-    int help_shown = 0, c;
-    long dim;
+    int help_shown = 0, c, h, usage = CLI_OK;
     optind = 1;
-    while ((c = getopt_long(argc, argv, CLI_COMMON_SHORT, opts, NULL)) != -1) {
+    while (!usage && (c = getopt_long(argc, argv, CLI_COMMON_SHORT, opts, NULL)) != -1) {
+        if ((h = cli_model_option("assemble", c, optarg, &mo))) {
+            if (h < 0) usage = CLI_USAGE;
+            continue;
+        }
         switch (c) {
         case OPT_LUMPED:
-            if (!optarg || !strcmp(optarg, "hrz")) ao.mass = FE_MASS_HRZ;
-            else if (!strcmp(optarg, "rowsum")) ao.mass = FE_MASS_ROWSUM;
-            else return cli_usage_error("assemble", "--lumped: expected hrz or rowsum, got "
-                                        "'%s'", optarg);
+            if (!cli_parse_lumped("assemble", optarg, &ao.mass)) usage = CLI_USAGE;
             break;
         case OPT_KEEP: ao.keep_spc = 1; break;
         case OPT_MTX: mtx = optarg; break;
         case OPT_VTU: vtu = optarg; break;
         case OPT_VTUBIN: vtu_binary = 1; break;
-        case OPT_DIM:
-            if (cli_parse_count("assemble", "--dim", optarg, &dim)) return CLI_USAGE;
-            if (dim != 2 && dim != 3)
-                return cli_usage_error("assemble", "--dim: expected 2 or 3, got %ld", dim);
-            ro.dim = (int)dim;
-            break;
-        case OPT_SECTION:
-            if (ro.nassign == MAX_ASSIGN)
-                return cli_usage_error("assemble", "more than %d --section options", MAX_ASSIGN);
-            if (cli_parse_section("assemble", optarg, &assign[ro.nassign], groups[ro.nassign],
-                              sizeof groups[0]))
-                return CLI_USAGE;
-            ro.nassign++;
-            ro.assign = assign;
-            break;
         default:
-            if (!cli_common_option(c, &co, &help_shown, help)) return cli_bad_option("assemble");
+            if (!cli_common_option(c, &co, &help_shown, help))
+                usage = cli_bad_option("assemble");
         }
     }
-    if (help_shown) return CLI_OK;
-    if (argc - optind != 1)
-        return cli_usage_error("assemble", "expected one MODEL file, got %d arguments",
-                               argc - optind);
+    if (!usage && !help_shown && argc - optind != 1)
+        usage = cli_usage_error("assemble", "expected one MODEL file, got %d arguments",
+                                argc - optind);
     const char *path = argv[optind];
-
-    fx_ctx *ctx = fx_ctx_create();
-    if (!ctx) {
-        fprintf(stderr, "flexcms assemble: out of memory\n");
-        return CLI_FAILED;
-    }
-    cli_common_apply(&co, ctx);
-    int status = CLI_FAILED;
     fe_model *m = NULL;
     fe_system *s = NULL, *sfree = NULL;
     double t0 = fx_wtime(), mass[3] = {0, 0, 0};
+    int status;
+    fx_ctx *ctx = cli_start("assemble", usage, help_shown, &co, &status);
+    if (!ctx) goto done;
     /* outputs that cannot be written fail now, not after the assembly */
     if (vtu && fx_check_writable(vtu, ctx)) goto done;
     if (mtx) {
@@ -139,7 +118,7 @@ int cmd_assemble(int argc, char **argv)
         free(k);
         if (rc) goto done;
     }
-    if (fe_model_read(path, &ro, &m, ctx)) goto done;
+    if (fe_model_read(path, &mo.ro, &m, ctx)) goto done;
     fx_timing_add(ctx, "read", fx_wtime() - t0);
     t0 = fx_wtime();
     if (fe_assemble(m, &ao, &s, ctx)) goto done;
@@ -214,10 +193,11 @@ int cmd_assemble(int argc, char **argv)
     }
     status = CLI_OK;
 done:
-    if (status != CLI_OK) status = cli_fail("assemble", ctx);
+    if (ctx && status != CLI_OK) status = cli_fail("assemble", ctx);
     fe_system_destroy(&sfree, ctx);
     fe_system_destroy(&s, ctx);
     fe_model_destroy(&m);
     fx_ctx_destroy(&ctx);
+    cli_model_free(&mo);
     return status;
 }

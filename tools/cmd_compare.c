@@ -45,8 +45,6 @@ static const char help[] =
     CLI_SECTION_HELP
     CLI_COMMON_HELP;
 
-enum { MAXSPEC = 64, MAXSWEEP = 32 };
-
 /* "reduced_index": the reduced mode (1 = lowest) paired with each full
  * mode, null when there is none. */
 static void json_index(cli_json *j, const long *red, size_t K)
@@ -59,60 +57,9 @@ static void json_index(cli_json *j, const long *red, size_t K)
     cli_json_array_end(j);
 }
 
-/* Parses "N1,N2,..." into counts. */
-static int parse_sweep(const char *arg, size_t *v, size_t *n)
-{
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", arg);
-    *n = 0;
-    char *save = NULL;
-    for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-        long x;
-        if (!fx_parse_long(t, &x) || x < 0 || *n == MAXSWEEP) return 0;
-        v[(*n)++] = (size_t)x;
-    }
-    return *n > 0;
-}
-
-/* The sweep's |relative error| of each elastic mode against the mode count,
- * log scale (a mode without a counterpart at a count has no point there). */
-static fx_code sweep_plot(const char *path, const red_compare *r, fx_ctx *ctx)
-{
-    const size_t K = r->K, ns = K - r->nrigid, nsweep = r->ncount - 1;
-    double *x = fx_malloc(ctx, nsweep, sizeof *x), *y = fx_malloc(ctx, ns * nsweep, sizeof *y);
-    char(*label)[48] = fx_malloc(ctx, ns, sizeof *label);
-    fx_plot_series *ser = fx_malloc(ctx, ns, sizeof *ser);
-    fx_code rc = fx_ctx_code(ctx);
-    if (!rc) {
-        for (size_t i = 0; i < nsweep; i++) x[i] = (double)r->count[i + 1];
-        for (size_t m = 0; m < ns; m++) {
-            const size_t k = r->nrigid + m;
-            for (size_t i = 0; i < nsweep; i++)
-                y[i + m * nsweep] = fabs(r->rel_error[k + (i + 1) * K]);
-            snprintf(label[m], sizeof label[m], "mode %zu (%.4g Hz)", k + 1, r->full_hz[k]);
-            ser[m] = (fx_plot_series){label[m], y + m * nsweep};
-        }
-        const fx_plot pl = {.title = "frequency error against fixed-interface modes",
-                            .xlabel = "fixed-interface modes",
-                            .ylabel = "|relative frequency error|", .x = x, .n = nsweep,
-                            .series = ser, .nseries = ns, .logy = 1};
-        rc = fx_plot_svg(path, &pl, NULL, ctx);
-    }
-    free(x);
-    free(y);
-    free(label);
-    free(ser);
-    return rc;
-}
-
 static void print_json(const char *path, const red_compare *r, const fx_ctx *ctx)
 {
     const size_t K = r->K;
-    size_t nreord = 0, nlow = 0;
-    for (size_t k = 0; k < K; k++) {
-        nreord += r->reduced_index[k] != (long)k;
-        nlow += !(r->mac[k] >= RED_MAC_LOW);
-    }
     cli_json j;
     cli_json_begin(&j, stdout);
     cli_json_str(&j, "model", path);
@@ -125,9 +72,9 @@ static void print_json(const char *path, const red_compare *r, const fx_ctx *ctx
     cli_json_nums(&j, "rel_error", r->rel_error, K);
     cli_json_nums(&j, "mac", r->mac, K);
     json_index(&j, r->reduced_index, K);
-    cli_json_int(&j, "reordered", (long long)nreord);
+    cli_json_int(&j, "reordered", (long long)r->nreordered);
     cli_json_num(&j, "mac_low_below", RED_MAC_LOW);
-    cli_json_int(&j, "mac_low", (long long)nlow);
+    cli_json_int(&j, "mac_low", (long long)r->nmac_low);
     cli_json_int(&j, "rigid_modes", (long long)r->nrigid);
     if (r->ncount > 1) {
         cli_json_array(&j, "sweep");
@@ -150,7 +97,6 @@ static void print_text(const char *path, const red_compare *r)
 {
     const size_t K = r->K;
     const long *ri = r->reduced_index;
-    size_t nreord = 0, nlow = 0;
     printf("%s: %zu DOFs (%zu fixed), interface %zu DOFs, %zu fixed-interface modes\n",
            path, r->n, r->nfixed, r->nb, r->nm);
     printf("  mode        full Hz     reduced Hz   rel. error     MAC  reduced mode\n");
@@ -160,13 +106,11 @@ static void print_text(const char *path, const red_compare *r)
         else printf("%11.3e  ", r->rel_error[k]);
         printf("%7.5f  %5ld%s%s\n", r->mac[k], ri[k] + 1, ri[k] != (long)k ? " *" : "",
                r->mac[k] >= RED_MAC_LOW ? "" : " !");
-        nreord += ri[k] != (long)k;
-        nlow += !(r->mac[k] >= RED_MAC_LOW);
     }
-    if (nreord)
+    if (r->nreordered)
         printf("  * paired by mode shape (MAC) with a reduced mode of another number: "
                "the modes cross, or one is missing\n");
-    if (nlow)
+    if (r->nmac_low)
         printf("  ! MAC below %g: no reduced mode has this shape (add fixed-interface "
                "modes or interface DOFs)\n", RED_MAC_LOW);
     if (r->ncount > 1) {
@@ -196,8 +140,8 @@ int cmd_compare(int argc, char **argv)
     cli_model mo;
     cli_model_init(&mo);
     int help_shown = 0, c, h, usage = CLI_OK;
-    const char *fix[MAXSPEC], *plot = NULL;
-    size_t nfix = 0, sweep[MAXSWEEP], nsweep = 0;
+    const char **fix = NULL, *plot = NULL;
+    size_t nfix = 0, *sweep = NULL, nsweep = 0;
     long kcmp = 0;
     int fix_interface = 0;
     optind = 1;
@@ -209,16 +153,15 @@ int cmd_compare(int argc, char **argv)
         switch (c) {
         case 'x':
             if (!strcmp(optarg, "interface")) fix_interface = 1;
-            else if (nfix == MAXSPEC) usage = cli_usage_error("compare", "too many --fix");
-            else fix[nfix++] = optarg;
+            else if (!cli_push("compare", &fix, &nfix, optarg)) usage = CLI_USAGE;
             break;
         case 'k':
             if (cli_parse_count("compare", "--compare", optarg, &kcmp)) usage = CLI_USAGE;
             break;
         case 's':
-            if (!parse_sweep(optarg, sweep, &nsweep))
-                usage = cli_usage_error("compare", "--sweep: expected counts N1,N2,... (at "
-                                        "most %d), got '%s'", MAXSWEEP, optarg);
+            free(sweep);
+            if (!cli_parse_counts("compare", "--sweep", optarg, &sweep, &nsweep))
+                usage = CLI_USAGE;
             break;
         case 'p': plot = optarg; break;
         default:
@@ -234,26 +177,16 @@ int cmd_compare(int argc, char **argv)
         else if (nsweep && mo.fmax_hz > 0)
             usage = cli_usage_error("compare", "--sweep needs -n, not --fmax");
     }
-    if (usage || help_shown) {
-        cli_model_free(&mo);
-        return usage;
-    }
     const char *path = mo.path;
-
-    fx_ctx *ctx = fx_ctx_create();
-    if (!ctx) {
-        fprintf(stderr, "flexcms compare: out of memory\n");
-        cli_model_free(&mo);
-        return CLI_FAILED;
-    }
-    cli_common_apply(&co, ctx);
-    int status = CLI_FAILED;
     fe_model *model = NULL;
     fe_system *sys = NULL;
     fx_idx *beq = NULL, *feq = NULL;
     size_t nb = 0, nf = 0;
     red_cb *cb = NULL;
     red_compare *r = NULL;
+    int status;
+    fx_ctx *ctx = cli_start("compare", usage, help_shown, &co, &status);
+    if (!ctx) goto done;
     if (cli_model_load(&mo, path, NULL, NULL, NULL, 1, &model, &sys, ctx) ||
         red_select_dofs(sys, mo.iface, mo.niface, "interface", &beq, &nb, ctx) ||
         (nfix && red_select_dofs(sys, fix, nfix, "--fix", &feq, &nf, ctx)))
@@ -268,7 +201,7 @@ int cmd_compare(int argc, char **argv)
         .ncompare = (size_t)kcmp, .sweep = sweep, .nsweep = nsweep,
         .fix_interface = fix_interface, .fixeq = feq, .nfix = nf};
     if (red_compare_run(cb, sys, beq, nb, &cmp, &r, ctx)) goto done;
-    if (plot && sweep_plot(plot, r, ctx)) goto done;
+    if (plot && red_compare_plot_svg(r, plot, ctx)) goto done;
     if (co.json) print_json(path, r, ctx);
     else if (!co.quiet) {
         print_text(path, r);
@@ -277,7 +210,9 @@ int cmd_compare(int argc, char **argv)
     }
     status = CLI_OK;
 done:
-    if (status != CLI_OK) status = cli_fail("compare", ctx);
+    if (ctx && status != CLI_OK) status = cli_fail("compare", ctx);
+    free(fix);
+    free(sweep);
     red_compare_destroy(&r);
     red_cb_destroy(&cb, ctx);
     free(beq);

@@ -56,61 +56,10 @@ static const char help[] =
     "A failed Sturm check is reported on stderr and as \"certified\": false,\n"
     "with the count; the modes found are still printed.\n";
 
-static double freq_hz(double lambda)
-{
-    return copysign(sqrt(fabs(lambda)), lambda) / (2 * M_PI);
-}
-
-static int is_rigid(const eig_result *r, size_t k)
-{
-    return k < r->nrigid;    /* ascending: the rigid ones come first */
-}
-
-static fx_code write_csv(const char *path, const eig_result *r, fx_ctx *ctx)
-{
-    fx_ofile *f = NULL;
-    fx_code rc = fx_ofile_open(&f, path, ctx);
-    if (rc) return rc;
-    FILE *fp = fx_ofile_stream(f);
-    fprintf(fp, "mode,frequency_hz,eigenvalue,residual,rigid\n");
-    for (size_t k = 0; k < r->nev; k++)
-        fprintf(fp, "%zu,%.12g,%.17g,%.3e,%d\n", k + 1, freq_hz(r->lambda[k]),
-                r->lambda[k], r->residual[k], is_rigid(r, k));
-    return fx_ofile_commit(&f, ctx);
-}
-
-/* Mode shapes on the mesh: one 3-component point field per mode. */
-static fx_code write_vtu(const char *path, const fe_system *sys, const eig_result *r,
-                         fx_ctx *ctx)
-{
-    const fe_model *m = fe_system_model(sys);
-    if (!m)
-        return FX_FAIL(ctx, FX_EINVAL, "--vtu needs node coordinates: MODEL is a matrix "
-                       "set without a mesh");
-    const size_t nn = fe_model_nnodes(m), nf = r->nev;
-    fe_point_field *fields = fx_calloc(ctx, nf ? nf : 1, sizeof *fields);
-    double *vals = fx_malloc(ctx, 3 * nn * (nf ? nf : 1), sizeof *vals);
-    char (*names)[32] = fx_malloc(ctx, nf ? nf : 1, sizeof *names);
-    fx_code rc = fx_ctx_code(ctx);
-    if (!fields || !vals || !names) goto done;
-    for (size_t k = 0; k < nf; k++) {
-        if ((rc = fe_system_nodal_field(sys, r->X + k * r->n, FE_UX, vals + 3 * nn * k, ctx)))
-            goto done;
-        snprintf(names[k], sizeof names[k], "mode_%zu", k + 1);
-        fields[k] = (fe_point_field){.name = names[k], .ncomp = 3, .values = vals + 3 * nn * k};
-    }
-    rc = fe_model_write_vtu(m, path, fields, nf, ctx);
-done:
-    free(fields);
-    free(vals);
-    free(names);
-    return rc;
-}
-
 int cmd_modes(int argc, char **argv)
 {
     enum { O_K = 256, O_M, O_DOFS, O_FIX, O_LUMPED, O_SHIFT, O_BLOCK, O_TOL, O_CERT, O_NOCERT,
-           O_DENSE, O_CSV, O_VTU, O_MODES_OUT, MAX_FIX = 64 };
+           O_DENSE, O_CSV, O_VTU, O_MODES_OUT };
     static const struct option opts[] = {
         CLI_OPT_COUNT("nev"),
         {"K", required_argument, NULL, O_K},
@@ -136,7 +85,7 @@ int cmd_modes(int argc, char **argv)
     cli_model mo;
     cli_model_init(&mo);
     fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
-    const char *fix[MAX_FIX + 1] = {NULL};
+    const char **fix = NULL;
     size_t nfix = 0;
     const char *kpath = NULL, *mpath = NULL, *dpath = NULL, *csv = NULL, *vtu = NULL,
                *modes_out = NULL;
@@ -156,15 +105,13 @@ int cmd_modes(int argc, char **argv)
         case O_K: kpath = optarg; break;
         case O_M: mpath = optarg; break;
         case O_DOFS: dpath = optarg; break;
-        case O_FIX:
-            if (nfix == MAX_FIX) usage = cli_usage_error("modes", "more than %d --fix", MAX_FIX);
-            else fix[nfix++] = optarg;
+        case O_FIX:   /* NULL-terminated for fe_assemble_opts */
+            if (!cli_push("modes", &fix, &nfix, optarg) || !cli_push("modes", &fix, &nfix, NULL))
+                usage = CLI_USAGE;
+            else nfix--;
             break;
         case O_LUMPED:
-            if (!optarg || !strcmp(optarg, "hrz")) ao.mass = FE_MASS_HRZ;
-            else if (!strcmp(optarg, "rowsum")) ao.mass = FE_MASS_ROWSUM;
-            else usage = cli_usage_error("modes", "--lumped: expected hrz or rowsum, got "
-                                         "'%s'", optarg);
+            if (!cli_parse_lumped("modes", optarg, &ao.mass)) usage = CLI_USAGE;
             break;
         case O_SHIFT:
             if (!fx_parse_double(optarg, &v))
@@ -207,42 +154,25 @@ int cmd_modes(int argc, char **argv)
                                         nfix || ao.mass != FE_MASS_CONSISTENT,
                                         "--fix, --lumped, --section, --dim, --step and --strict");
     }
-    if (usage || help_shown) {
-        cli_model_free(&mo);
-        return usage;
-    }
     eo.nev = mo.nmodes > 0 ? (size_t)mo.nmodes : mo.fmax_hz > 0 ? 0 : 10;
     eo.fmax_hz = mo.fmax_hz;
     ao.fix_nsets = nfix ? fix : NULL;
     const char *src = kpath ? kpath : mo.path;
-
-    fx_ctx *ctx = fx_ctx_create();
-    if (!ctx) {
-        fprintf(stderr, "flexcms modes: out of memory\n");
-        cli_model_free(&mo);
-        return CLI_FAILED;
-    }
-    cli_common_apply(&co, ctx);
-    int status = CLI_FAILED;
     fe_model *model = NULL;
     fe_system *sys = NULL;
     eig_result *r = NULL;
     double *f = NULL;
+    int status;
+    fx_ctx *ctx = cli_start("modes", usage, help_shown, &co, &status);
+    if (!ctx) goto done;
     if (cli_model_load(&mo, src, &ao, mpath, dpath, 0, &model, &sys, ctx)) goto done;
     fx_idx bad = -1;
     if (eig_solve(fe_system_K(sys), fe_system_M(sys), &eo, &r, &bad, ctx)) {
-        if (bad >= 0) {  /* name the DOF: node and component, or the matrix row */
-            char dof[128];
-            if (fe_system_has_dof_map(sys))
-                FX_PREFIX_IN(ctx, FX_ESINGULAR, src, 0, "%s",
-                             fe_system_describe_dof(sys, (size_t)bad, dof, sizeof dof));
-            else
-                FX_PREFIX(ctx, FX_ESINGULAR, "row %lld of %s", (long long)bad + 1, src);
-        }
+        if (bad >= 0) fe_system_prefix_dof(sys, (size_t)bad, FX_ESINGULAR, src, ctx);
         goto done;
     }
-    if (csv && write_csv(csv, r, ctx)) goto done;
-    if (vtu && write_vtu(vtu, sys, r, ctx)) goto done;
+    if (csv && eig_result_write_csv(r, csv, ctx)) goto done;
+    if (vtu && fe_system_write_modes_vtu(sys, r->X, r->nev, vtu, ctx)) goto done;
     if (modes_out && fx_mm_write_dense(modes_out, r->X, r->n, r->nev, r->n,
                                        "mass-normalized mode shapes, one per column", ctx))
         goto done;
@@ -251,7 +181,7 @@ int cmd_modes(int argc, char **argv)
         FX_FAIL(ctx, FX_ENOMEM, "frequencies");
         goto done;
     }
-    for (size_t k = 0; k < r->nev; k++) f[k] = freq_hz(r->lambda[k]);
+    for (size_t k = 0; k < r->nev; k++) f[k] = eig_freq_hz(r->lambda[k]);
     if (co.json) {
         cli_json j;
         cli_json_begin(&j, stdout);
@@ -288,7 +218,7 @@ int cmd_modes(int argc, char **argv)
         printf("  mode  frequency [Hz]      residual\n");
         for (size_t k = 0; k < r->nev; k++)
             printf("  %4zu  %14.6f  %12.2e%s\n", k + 1, f[k], r->residual[k],
-                   is_rigid(r, k) ? "  rigid-body mode" : "");
+                   k < r->nrigid ? "  rigid-body mode" : "");
         if (r->nrigid)
             printf("%zu rigid-body modes (eigenvalue at round-off, below %g max(||K||_1 "
                    "||x||^2, max K_ii/M_ii), and 1e4 below the first elastic mode; their "
@@ -302,7 +232,7 @@ int cmd_modes(int argc, char **argv)
         else
             printf("%s: %s at %.6f Hz: %ld eigenvalues below, %ld found\n",
                    r->certified ? "certified" : "NOT CERTIFIED", r->certification,
-                   freq_hz(r->sturm_shift), r->sturm_count, r->sturm_expected);
+                   eig_freq_hz(r->sturm_shift), r->sturm_count, r->sturm_expected);
         if (!r->dense)
             printf("shift %.6g, block %zu, %zu solves, %zu restarts, factor %.3g "
                    "nonzeros, %.3g flops\n", r->sigma, r->block, r->nsolve, r->nrestart,
@@ -311,7 +241,8 @@ int cmd_modes(int argc, char **argv)
     }
     status = CLI_OK;
 done:
-    if (status != CLI_OK) status = cli_fail("modes", ctx);
+    if (ctx && status != CLI_OK) status = cli_fail("modes", ctx);
+    free(fix);
     free(f);
     eig_result_destroy(&r);
     fe_system_destroy(&sys, ctx);

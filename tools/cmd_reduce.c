@@ -61,13 +61,8 @@ static const char help[] =
 
 enum { O_CERT = 1000, O_NOCERT };
 
-enum { MAXGAUGE = 1024 };
-
-/* "ELEM[:XI1,XI2,XI3]" */
-static int parse_gauge(const char *arg, long *elem, double xi[3])
+static int parse_one(char *buf, long *elem, double xi[3])
 {
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", arg);
     char *colon = strchr(buf, ':');
     xi[0] = xi[1] = xi[2] = 0;
     if (colon) {
@@ -83,6 +78,20 @@ static int parse_gauge(const char *arg, long *elem, double xi[3])
     return fx_parse_long(buf, elem) && *elem > 0;
 }
 
+/* "ELEM[:XI1,XI2,XI3]" into gauge *n of the arrays, grown by one. */
+static int parse_gauge(const char *arg, long **gelem, double **gxi, size_t *n)
+{
+    long *ge = realloc(*gelem, (*n + 1) * sizeof *ge);
+    if (ge) *gelem = ge;
+    double *gx = realloc(*gxi, 3 * (*n + 1) * sizeof *gx);
+    if (gx) *gxi = gx;
+    char *buf = malloc(strlen(arg) + 1);
+    const int ok = ge && gx && buf && parse_one(strcpy(buf, arg), ge + *n, gx + 3 * *n);
+    free(buf);
+    *n += ok;
+    return ok;
+}
+
 int cmd_reduce(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -96,8 +105,8 @@ int cmd_reduce(int argc, char **argv)
     cli_model_init(&mo);
     int help_shown = 0, c, h, usage = CLI_OK;
     const char *out = NULL, *recover = NULL;
-    static long gelem[MAXGAUGE];
-    static double gxi[3 * MAXGAUGE];
+    long *gelem = NULL;
+    double *gxi = NULL;
     size_t ngauge = 0;
     const char *units = "";
     int certify = 0;
@@ -111,11 +120,9 @@ int cmd_reduce(int argc, char **argv)
         case 'o': out = optarg; break;
         case 'r': recover = optarg; break;
         case 'G':
-            if (ngauge == MAXGAUGE) usage = cli_usage_error("reduce", "too many --gauge");
-            else if (!parse_gauge(optarg, &gelem[ngauge], gxi + 3 * ngauge))
+            if (!parse_gauge(optarg, &gelem, &gxi, &ngauge))
                 usage = cli_usage_error("reduce", "--gauge: expected ELEM or ELEM:XI1,XI2,XI3, "
                                         "got '%s'", optarg);
-            else ngauge++;
             break;
         case 'u': units = optarg; break;
         case O_CERT: certify = 1; break;
@@ -132,6 +139,8 @@ int cmd_reduce(int argc, char **argv)
             usage = cli_usage_error("reduce", "-o BODY is required");
     }
     if (usage || help_shown) {
+        free(gelem);
+        free(gxi);
         cli_model_free(&mo);
         return usage;
     }
@@ -140,6 +149,8 @@ int cmd_reduce(int argc, char **argv)
     fx_ctx *ctx = fx_ctx_create();
     if (!ctx) {
         fprintf(stderr, "flexcms reduce: out of memory\n");
+        free(gelem);
+        free(gxi);
         cli_model_free(&mo);
         return CLI_FAILED;
     }
@@ -209,6 +220,8 @@ int cmd_reduce(int argc, char **argv)
     status = CLI_OK;
 done:
     if (status != CLI_OK) status = cli_fail("reduce", ctx);
+    free(gelem);
+    free(gxi);
     red_cb_destroy(&cb, ctx);
     free(options);
     free(beq);

@@ -242,16 +242,10 @@ static fx_code write_json(const run_plan *p, const char *path, const recov *r, i
         for (int c = 0; c < ncol; c++) {
             dyn_summary s;
             dyn_summarize(r->v + (NCOL * g + c) * r->nt, 1, r->in, r->nt, &s);
-            char *nm = fx_aprintf(ctx, "%s.%s", p->gauge_name[g], what[c]);
-            if (!nm) break;
-            cli_json_object(&j, NULL);
-            cli_json_str(&j, "name", nm);
-            cli_json_str(&j, "unit", unit[c]);
-            const double v[5] = {s.peak, s.rms, s.mean, s.min, s.max};
-            static const char *const key[5] = {"peak", "rms", "mean", "min", "max"};
-            for (int k = 0; k < 5; k++) cli_json_num(&j, key[k], v[k]);
-            cli_json_object_end(&j);
-            free(nm);
+            s.unit = unit[c];
+            if (!(s.name = fx_aprintf(ctx, "%s.%s", p->gauge_name[g], what[c]))) break;
+            cli_json_summary(&j, &s);
+            free((char *)s.name);
         }
     cli_json_array_end(&j);
     cli_json_end(&j);
@@ -294,7 +288,7 @@ fx_code run_stress(const run_plan *p, const char *dir, int slow, const long *ele
                    const double (*xyz)[3], struct fy_document **json, fx_ctx *ctx)
 {
     recov fast = {0}, sl = {0};
-    char *path = NULL, *xl = NULL;
+    char *path = NULL, *csv = NULL, *xl = NULL;
     double factor = NAN, vfast = NAN, vslow = NAN;
     *json = NULL;
     fx_code rc = recover(p, dir, "simulate", &fast, ctx);
@@ -308,21 +302,21 @@ fx_code run_stress(const run_plan *p, const char *dir, int slow, const long *ele
         scale_slow(&fast, &sl, factor);
     }
     const int ncol = slow ? NCOL : p->quasi_static ? C_QS_STRAIN : C_NI_STRAIN;
-    if (!rc && !(xl = p->stress_against[0] ? fx_aprintf(ctx, "%s%s", p->stress_against,
-                                                        is_angle ? " (degrees)" : "")
-                                           : fx_aprintf(ctx, "t (s)")))
+    if (!rc) {
+        xl = p->stress_against[0] ? fx_aprintf(ctx, "%s%s", p->stress_against,
+                                               is_angle ? " (degrees)" : "")
+                                  : fx_aprintf(ctx, "t (s)");
+        csv = fx_aprintf(ctx, "%s/stress.csv", dir);
+        path = fx_aprintf(ctx, "%s/.run/stress.json", dir);
         rc = fx_ctx_code(ctx);
-    if (!rc && !(rc = (path = fx_aprintf(ctx, "%s/stress.csv", dir)) ? FX_OK : fx_ctx_code(ctx)))
-        rc = write_csv(p, path, &fast, ncol, xl, ctx);
-    free(path);
-    path = NULL;
-    if (!rc && !(rc = (path = fx_aprintf(ctx, "%s/.run/stress.json", dir)) ? FX_OK
-                                                                          : fx_ctx_code(ctx)))
-        rc = write_json(p, path, &fast, ncol, elem, xyz, slow, vslow, vfast, factor, ctx);
+    }
+    if (!rc) rc = write_csv(p, csv, &fast, ncol, xl, ctx);
+    if (!rc) rc = write_json(p, path, &fast, ncol, elem, xyz, slow, vslow, vfast, factor, ctx);
     for (size_t g = 0; !rc && fast.i0 < fast.nt && g < fast.ng; g++)
         rc = plot_gauge(p, dir, &fast, g, slow, xl, ctx);
     if (!rc && !(*json = run_json_load(path))) rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "not JSON");
     free(path);
+    free(csv);
     free(xl);
     recov_free(&fast);
     recov_free(&sl);

@@ -104,17 +104,7 @@ int cmd_simulate(int argc, char **argv)
         const double w[2] = {info.win0, info.win1};
         cli_json_nums(&j, "window", w, 2);
         cli_json_array(&j, "channels");
-        for (size_t i = 0; i < info.nchannels; i++) {
-            cli_json_object(&j, NULL);
-            cli_json_str(&j, "name", info.ch[i].name);
-            cli_json_str(&j, "unit", info.ch[i].unit);
-            cli_json_num(&j, "peak", info.ch[i].peak);
-            cli_json_num(&j, "rms", info.ch[i].rms);
-            cli_json_num(&j, "mean", info.ch[i].mean);
-            cli_json_num(&j, "min", info.ch[i].min);
-            cli_json_num(&j, "max", info.ch[i].max);
-            cli_json_object_end(&j);
-        }
+        for (size_t i = 0; i < info.nchannels; i++) cli_json_summary(&j, &info.ch[i]);
         cli_json_array_end(&j);
         cli_json_object(&j, "files");
         cli_json_str(&j, "history", info.csv);

@@ -4,6 +4,7 @@
 #ifndef FLEXCMS_BASE_H
 #define FLEXCMS_BASE_H
 
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -96,6 +97,7 @@ FX_NODISCARD void *fx_realloc(fx_ctx *ctx, void *p, size_t n, size_t size);
 /* printf into a new string of the length it needs (free it); NULL and
  * FX_ENOMEM recorded when it cannot be allocated. */
 FX_NODISCARD char *fx_aprintf(fx_ctx *ctx, const char *fmt, ...) FX_PRINTF(2, 3);
+FX_NODISCARD char *fx_vaprintf(fx_ctx *ctx, const char *fmt, va_list ap);
 
 /* ---- logging -------------------------------------------------------- */
 typedef enum { FX_LOG_ERROR = 0, FX_LOG_WARN = 1, FX_LOG_INFO = 2,

@@ -503,8 +503,6 @@ size_t dyn_urdf_nlinks(const dyn_urdf *u);
 size_t dyn_urdf_njoints(const dyn_urdf *u);
 const dyn_urdf_link *dyn_urdf_link_at(const dyn_urdf *u, size_t i);
 const dyn_urdf_joint *dyn_urdf_joint_at(const dyn_urdf *u, size_t i);
-int dyn_urdf_link_find(const dyn_urdf *u, const char *name, size_t *link);
-int dyn_urdf_joint_find(const dyn_urdf *u, const char *name, size_t *joint);
 /* A link's resolved mesh path; fails (file, line) when the link has none
  * or its package:// was not given. */
 FX_NODISCARD fx_code dyn_urdf_link_mesh(const dyn_urdf *u, size_t link, const char **path,
@@ -514,9 +512,6 @@ FX_NODISCARD fx_code dyn_urdf_link_mesh(const dyn_urdf *u, size_t link, const ch
 void dyn_urdf_body_mass(const dyn_urdf *u, size_t b, dyn_rigid *r);
 /* y = pos + A(quat) x. */
 void dyn_urdf_frame_point(const dyn_urdf_frame *f, const double x[3], double y[3]);
-/* The global frame of a link at the joint coordinates q (njoints; NULL:
- * zero), the rigid robot's forward kinematics. */
-void dyn_urdf_link_frame(const dyn_urdf *u, const double *q, size_t link, dyn_urdf_frame *f);
 
 typedef struct dyn_urdf_opts {
     const double *q0;        /* njoints posed coordinates (NULL: all zero)      */

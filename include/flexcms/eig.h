@@ -70,6 +70,10 @@ FX_NODISCARD fx_code eig_solve_factored(const cholmod_sparse *K, const cholmod_s
                                         eig_result **out, fx_ctx *ctx);
 
 void eig_result_destroy(eig_result **r);
+/* Hz of an eigenvalue, its sign kept (a round-off negative rigid mode). */
+double eig_freq_hz(double lambda);
+/* The modes as CSV: mode, frequency_hz, eigenvalue, residual, rigid. */
+FX_NODISCARD fx_code eig_result_write_csv(const eig_result *r, const char *path, fx_ctx *ctx);
 
 /* Number of eigenvalues of K x = lambda M x below s: the negative pivots of
  * an LDL' factorization of K - s M (Sylvester's law of inertia), by MUMPS

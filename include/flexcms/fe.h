@@ -92,7 +92,6 @@ void fe_model_destroy(fe_model **m);
 int fe_model_dim(const fe_model *m);
 /* Where the model came from (a file name), for error messages. */
 void fe_model_set_source(fe_model *m, const char *source);
-const char *fe_model_source(const fe_model *m);
 
 /* Ids are positive; a duplicate id is an error. */
 FX_NODISCARD fx_code fe_model_add_node(fe_model *m, long id, double x, double y,
@@ -198,8 +197,6 @@ const long *fe_model_nset(const fe_model *m, const char *name, size_t *n);
 const long *fe_model_elset(const fe_model *m, const char *name, size_t *n);
 size_t fe_model_nnsets(const fe_model *m);
 const char *fe_model_nset_name(const fe_model *m, size_t i);
-size_t fe_model_nelsets(const fe_model *m);
-const char *fe_model_elset_name(const fe_model *m, size_t i);
 
 /* ---- assembly --------------------------------------------------------- */
 typedef enum fe_mass_kind {
@@ -281,16 +278,13 @@ const cholmod_sparse *fe_system_T(const fe_system *s);
  * one). */
 FX_NODISCARD fx_code fe_assemble_field_mass(const fe_system *s, int a, int b,
                                             cholmod_sparse **G, fx_ctx *ctx);
-/* The same, and (xg not NULL) the position moments xg[0..n) = T' G_all' X0
- * and xg[n..2n) = T' G_all X0 (2 n values), X0 the position field over all
- * DOFs (x_c in component c, zero rotations) and G_all the field mass matrix
- * before the couplings are eliminated: so X0' G_ab v is the mass integral
- * of x_a v^b for u = T v, also at coupling-dependent nodes, whose position
- * the independent DOFs cannot represent. */
-FX_NODISCARD fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b,
-                                              cholmod_sparse **G, double *xg, fx_ctx *ctx);
 /* The same for npair (1..9) pairs ab[2 k], ab[2 k + 1] in one pass over the
- * elements (G[k], and xg + 2 n k when xg is not NULL). */
+ * elements (G[k]), and (xg not NULL) their position moments at xg + 2 n k:
+ * xg[0..n) = T' G_all' X0 and xg[n..2n) = T' G_all X0, X0 the position
+ * field over all DOFs (x_c in component c, zero rotations) and G_all the
+ * field mass matrix before the couplings are eliminated: so X0' G_ab v is
+ * the mass integral of x_a v^b for u = T v, also at coupling-dependent
+ * nodes, whose position the independent DOFs cannot represent. */
 FX_NODISCARD fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair,
                                                   const int *ab, cholmod_sparse **G,
                                                   double *xg, fx_ctx *ctx);
@@ -438,9 +432,6 @@ int fe_system_has_dof_map(const fe_system *s);
  * NULL) goes into the headers. */
 FX_NODISCARD fx_code fe_system_write_mtx(const fe_system *s, const char *dir,
                                          const char *comment, fx_ctx *ctx);
-/* Writes the DOF map of s to path. */
-FX_NODISCARD fx_code fe_system_write_dofs(const fe_system *s, const char *path,
-                                          fx_ctx *ctx);
 
 /* Point data for VTK output: ncomp (1 or 3) values per model node, in node
  * index order (fe_model_node_id). */
@@ -456,6 +447,15 @@ typedef struct fe_point_field {
  * node has no such DOF.  out holds 3 fe_model_nnodes values. */
 FX_NODISCARD fx_code fe_system_nodal_field(const fe_system *s, const double *u,
                                            int first, double *out, fx_ctx *ctx);
+/* Mode shapes X (ndof x nmodes, column-major) on the system's mesh as
+ * 3-component point fields mode_1, mode_2, ... for ParaView; refused when
+ * the system has no node coordinates. */
+FX_NODISCARD fx_code fe_system_write_modes_vtu(const fe_system *s, const double *X,
+                                               size_t nmodes, const char *path, fx_ctx *ctx);
+/* Names the DOF of equation eq in the failure recorded (FX_PREFIX with
+ * code): its node and component in the input file, or the matrix row. */
+fx_code fe_system_prefix_dof(const fe_system *s, size_t eq, fx_code code, const char *input,
+                             fx_ctx *ctx);
 
 /* VTK XML unstructured grid of the mesh with point data (ParaView, meshio).
  * Cell data "element_id" and "section"; point data "node_id". */

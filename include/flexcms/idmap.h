@@ -16,7 +16,6 @@ FX_NODISCARD fx_code fx_idmap_create(fx_idmap **out, size_t expected, fx_ctx *ct
 FX_NODISCARD fx_code fx_idmap_put(fx_idmap *map, long id, long value, fx_ctx *ctx);
 /* The value stored for id, or -1. */
 long fx_idmap_get(const fx_idmap *map, long id);
-size_t fx_idmap_count(const fx_idmap *map);
 void fx_idmap_destroy(fx_idmap **map);
 
 /* Grows a dynamic array *p of *cap elements of elsize bytes to hold at

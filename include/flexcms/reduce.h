@@ -5,7 +5,7 @@
  * reduced coordinates are [u_b; eta]: the nb interface DOFs first, then the
  * nm fixed-interface modal coordinates; u_all = T [u_b; eta].
  *
- * Inertia invariants (../shared/DESIGN.md section 6), all in the body's
+ * Inertia invariants (docs/theory.md section 5), all in the body's
  * model frame, about its origin.  With t_a the rigid translation fields,
  * r_a the rigid rotation fields (translational entries e_a x x_k, rotational
  * entries e_a), X0 the position field (node coordinates in the translational
@@ -116,11 +116,10 @@ FX_NODISCARD fx_code red_body_modes(const red_body *b, size_t nm_use,
  * wrong (FX_EPARSE; FX_EUNSUP for another format version). */
 FX_NODISCARD fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx);
 FX_NODISCARD fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx);
-/* What red_body_read and red_body_write require of a body: dim 2 or 3,
- * ndof_full >= n, components in range, every value finite, mass and
- * frequencies not negative, K and M symmetric, M positive definite.
- * Errors name path and the first failing dataset and entry. */
-FX_NODISCARD fx_code red_body_check(const red_body *b, const char *path, fx_ctx *ctx);
+/* red_body_read and red_body_write check a body: dim 2 or 3, ndof_full >=
+ * n, components in range, every value finite, mass and frequencies not
+ * negative, K and M symmetric, M positive definite; errors name the path
+ * and the first failing dataset and entry. */
 
 /* ---- DOF selections ---------------------------------------------------
  * A selection is a comma-separated list of items, each a node set name of
@@ -229,6 +228,10 @@ typedef struct red_compare {
      * mode has no reduced counterpart; rel_error NAN for rigid modes)      */
     double *reduced_hz, *rel_error, *mac;
     long *reduced_index;       /* 0-based reduced mode paired               */
+    /* at count[0]: full modes paired with a reduced mode of another number
+     * (the modes cross, or one is missing), and with a MAC below
+     * RED_MAC_LOW (no reduced mode has the shape)                          */
+    size_t nreordered, nmac_low;
 } red_compare;
 
 /* Compares the system sys with its reduction cb (interface beq, nb DOFs,
@@ -238,6 +241,10 @@ FX_NODISCARD fx_code red_compare_run(const red_cb *cb, const fe_system *sys,
                                      const red_compare_opts *opts, red_compare **out,
                                      fx_ctx *ctx);
 void red_compare_destroy(red_compare **c);
+/* With a sweep (ncount > 1): the |relative error| of each elastic mode
+ * against the mode count, log scale, as an SVG plot (a mode without a
+ * counterpart at a count has no point there). */
+FX_NODISCARD fx_code red_compare_plot_svg(const red_compare *c, const char *path, fx_ctx *ctx);
 
 /* ---- frequency response (red_frf.c, docs/frf.md) ----------------------
  * Receptance H(w) = x / f (displacement per force), mobility i w H or

@@ -79,9 +79,6 @@ typedef struct fx_chol fx_chol;
  * success. */
 FX_NODISCARD fx_code fx_chol_create(fx_chol **out, const cholmod_sparse *A,
                                     const char *what, fx_idx *bad_col, fx_ctx *ctx);
-/* Refactors with new values in the same pattern (symbolic analysis reused). */
-FX_NODISCARD fx_code fx_chol_refactor(fx_chol *F, const cholmod_sparse *A,
-                                      const char *what, fx_idx *bad_col, fx_ctx *ctx);
 fx_idx fx_chol_n(const fx_chol *F);
 /* X = A^{-1} B, in place, for ncol columns of leading dimension ld. */
 FX_NODISCARD fx_code fx_chol_solve(fx_chol *F, double *B, size_t ld, size_t ncol,

@@ -181,16 +181,22 @@ fx_code fx_fail_prefix_at(fx_ctx *ctx, fx_code code, const char *src, int src_li
     return code;
 }
 
+char *fx_vaprintf(fx_ctx *ctx, const char *fmt, va_list ap)
+{
+    va_list aq;
+    va_copy(aq, ap);
+    const int n = vsnprintf(NULL, 0, fmt, aq);
+    va_end(aq);
+    char *s = n >= 0 ? fx_malloc(ctx, (size_t)n + 1, 1) : NULL;
+    if (s) vsnprintf(s, (size_t)n + 1, fmt, ap);
+    return s;
+}
+
 char *fx_aprintf(fx_ctx *ctx, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    const int n = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    char *s = n >= 0 ? fx_malloc(ctx, (size_t)n + 1, 1) : NULL;
-    if (!s) return NULL;
-    va_start(ap, fmt);
-    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    char *s = fx_vaprintf(ctx, fmt, ap);
     va_end(ap);
     return s;
 }

@@ -88,8 +88,6 @@ long fx_idmap_get(const fx_idmap *m, long id)
     return -1;
 }
 
-size_t fx_idmap_count(const fx_idmap *m) { return m->count; }
-
 void fx_idmap_destroy(fx_idmap **pm)
 {
     if (!pm || !*pm) return;

@@ -393,6 +393,10 @@ struct fx_chol {
     fx_chol_ws *ws;               /* FX_MAX_THREADS, [0] unused; lazily   */
 };
 
+/* The numeric factorization of A into F (its symbolic analysis done). */
+static fx_code chol_numeric(fx_chol *F, const cholmod_sparse *A, const char *what,
+                            fx_idx *bad_col, fx_ctx *ctx);
+
 fx_code fx_chol_create(fx_chol **out, const cholmod_sparse *A, const char *what,
                        fx_idx *bad_col, fx_ctx *ctx)
 {
@@ -420,7 +424,7 @@ fx_code fx_chol_create(fx_chol **out, const cholmod_sparse *A, const char *what,
         free(F);
         return fx_cholmod_fail(ctx, what);
     }
-    fx_code rc = fx_chol_refactor(F, A, what, bad_col, ctx);
+    fx_code rc = chol_numeric(F, A, what, bad_col, ctx);
     if (rc) {
         fx_chol_destroy(&F, ctx);
         return rc;
@@ -429,8 +433,8 @@ fx_code fx_chol_create(fx_chol **out, const cholmod_sparse *A, const char *what,
     return FX_OK;
 }
 
-fx_code fx_chol_refactor(fx_chol *F, const cholmod_sparse *A, const char *what,
-                         fx_idx *bad_col, fx_ctx *ctx)
+static fx_code chol_numeric(fx_chol *F, const cholmod_sparse *A, const char *what,
+                            fx_idx *bad_col, fx_ctx *ctx)
 {
     cholmod_common *cc = fx_cholmod(ctx);
     double t0 = fx_wtime();

@@ -160,13 +160,8 @@ fx_code fx_yaml_vfail(fx_ctx *ctx, const char *path, struct fy_node *n, const ch
                       va_list ap)
 {
     if (fx_ctx_code(ctx)) return fx_ctx_code(ctx);   /* the first failure wins */
-    va_list aq;
-    va_copy(aq, ap);
-    const int len = vsnprintf(NULL, 0, fmt, aq);
-    va_end(aq);
-    char *msg = len >= 0 ? fx_malloc(ctx, (size_t)len + 1, 1) : NULL;
+    char *msg = fx_vaprintf(ctx, fmt, ap);
     if (!msg) return fx_ctx_code(ctx);
-    vsnprintf(msg, (size_t)len + 1, fmt, ap);
     int line, col;
     fx_yaml_mark(n, &line, &col);
     const fx_code rc = col > 0 ? FX_FAIL_IN(ctx, FX_EPARSE, path, line, "column %d: %s", col, msg)

@@ -25,6 +25,16 @@ void dyn__ep_L(const double p[4], double L[12])
     memcpy(L, l, sizeof l);
 }
 
+void dyn__ep_mul(const double a[4], const double b[4], double c[4])
+{
+    const double r[4] = {
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+    memcpy(c, r, sizeof r);
+}
+
 void dyn__ep_rot(const double p[4], double A[9])
 {
     double G[12], L[12];

@@ -3,16 +3,18 @@
  * the ones declared above its own section; docs/architecture.md draws it,
  * tests/dyn/dyn_layers.py checks it):
  *
- *   dyn_frame.c                  frame kinematics (the leaf)
+ *   dyn_frame.c dyn_drive.c      frame kinematics (the leaf); expressions,
+ *                                motion tables, drivers
  *   dyn_body2.c dyn_rigid3.c dyn_flex3.c     one file per body kind
  *   dyn_point.c                  point kinematics over the body kinds
- *   dyn_drive.c                  expressions, motion tables, drivers
  *   dyn_joint2.c dyn_joint3.c    planar and spatial joints
  *   dyn_eq.c                     the equations: dispatcher over the above
  *   dyn_model.c                  building the model (the public dyn_add_*)
- *   dyn_integ.c                  the simulation: generalized-alpha, outputs
- *   dyn_urdf.c                   robots from URDF (the public dyn_urdf_*)
- *   dyn_linear.c dyn_study.c dyn_run.c     linearisation, study files, runs */
+ *   dyn_integ.c dyn_urdf.c       the simulation; robots from URDF
+ *   dyn_stress.c dyn_linear.c dyn_study.c    gauges' stress, linearisation,
+ *                                study files
+ *   dyn_run.c                    running a study and its files
+ * (the sections below are in this order, dyn_urdf.c's last) */
 #ifndef DYN_IMPL_H
 #define DYN_IMPL_H
 
@@ -83,6 +85,9 @@ typedef struct dyn__joint {
     double axis[3];          /* prismatic: unit axis in body a's frame          */
     double n1[3], n2[3];     /* spatial: normals completing axis (n1 x n2 =
                                 axis) on body a                               */
+    /* ub, mb, vb, phi0 are constants of the model: computed as the joint
+     * is added from the bodies' reference poses (pose0), which nothing
+     * changes after dyn_add_*; a simulation's state never touches them. */
     double ub[3], mb[3];     /* spatial: axis and n1 on body b, as posed       */
     double axis2[3];         /* universal: b's axis in b's frame (0: b's image
                                 of n1 as posed)                               */
@@ -204,6 +209,8 @@ static inline void dyn__mat3tv(const double A[9], const double x[3], double y[3]
 /* Euler parameters p: rotation A (column-major), and G, L (3 x 4,
  * column-major) with global w = 2 G p', body w = 2 L p', A = G L'. */
 void dyn__ep_rot(const double p[4], double A[9]);
+/* c = a b, the Euler parameters of the rotation A(a) A(b) (c may be a or b). */
+void dyn__ep_mul(const double a[4], const double b[4], double c[4]);
 void dyn__ep_G(const double p[4], double G[12]);
 void dyn__ep_L(const double p[4], double L[12]);
 /* The frame block of a spatial body's mass matrix over (R, p) into Mb
@@ -387,5 +394,13 @@ int dyn__recovery_row(const dyn__body *b, long node, int comp, double *row);
  * simulation (for dyn_linear.c). */
 const dyn_model *dyn__sim_model(const dyn_sim *s);
 const dyn__aux *dyn__sim_aux(const dyn_sim *s);
+
+/* ---- robots from URDF (dyn_urdf.c) ------------------------------------ */
+/* A link or joint by name: 1 and its index, 0 when there is none. */
+int dyn__urdf_link_find(const dyn_urdf *u, const char *name, size_t *link);
+int dyn__urdf_joint_find(const dyn_urdf *u, const char *name, size_t *joint);
+/* The global frame of a link at the joint coordinates q (njoints; NULL:
+ * zero), the rigid robot's forward kinematics (deviation channels). */
+void dyn__urdf_link_frame(const dyn_urdf *u, const double *q, size_t link, dyn_urdf_frame *f);
 
 #endif

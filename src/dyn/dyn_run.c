@@ -140,7 +140,7 @@ static double channel_value(const dyn_sim *s, const dyn_model *m, const dyn__cha
                 if (isnan(rb->q[i])) rb->q[i] = dyn_joint_coord(s, j);
             }
             dyn_urdf_frame f;
-            dyn_urdf_link_frame(rb->u, rb->q, c->link, &f);
+            dyn__urdf_link_frame(rb->u, rb->q, c->link, &f);
             dyn_urdf_frame_point(&f, m->points[c->idx].x, r);
         } else {
             const dyn__arm *a = c->arm;

@@ -725,7 +725,7 @@ static fx_code read_robot(rd *r, struct fy_node *root)
     while ((p = fy_node_mapping_iterate(pose, &it))) {
         const char *jn = scalar(fy_node_pair_key(p));
         size_t k;
-        if (!jn || !dyn_urdf_joint_find(u, jn, &k) ||
+        if (!jn || !dyn__urdf_joint_find(u, jn, &k) ||
             dyn_urdf_joint_at(u, k)->type == DYN_URDF_FIXED) {
             rc = fail_at(r, fy_node_pair_key(p), "robot: pose: '%s' is not a moving joint of "
                          "%s", jn ? jn : "?", file);
@@ -756,7 +756,7 @@ static fx_code read_robot(rd *r, struct fy_node *root)
             (get(tn, "offset") &&
              vec(r, get(tn, "offset"), "robot: tool: offset [x, y, z]", x, 3, 3, NULL)))
             goto done;
-        if (!dyn_urdf_link_find(u, ln, &l) || rb->body[l] == 0) {
+        if (!dyn__urdf_link_find(u, ln, &l) || rb->body[l] == 0) {
             rc = fail_at(r, get(tn, "link"), "robot: tool: '%s' is not a moving link of %s", ln,
                          file);
             goto done;

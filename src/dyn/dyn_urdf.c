@@ -27,16 +27,6 @@ struct dyn_urdf {
 
 /* ---- frames ----------------------------------------------------------- */
 
-static void quat_mul(const double a[4], const double b[4], double c[4])
-{
-    const double r[4] = {
-        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
-    memcpy(c, r, sizeof r);
-}
-
 static void quat_axis_angle(const double axis[3], double angle, double e[4])
 {
     const double s = sin(0.5 * angle);
@@ -51,8 +41,8 @@ static void rpy_quat(const double rpy[3], double e[4])
     quat_axis_angle(ex, rpy[0], qx);
     quat_axis_angle(ey, rpy[1], qy);
     quat_axis_angle(ez, rpy[2], qz);
-    quat_mul(qz, qy, e);
-    quat_mul(e, qx, e);
+    dyn__ep_mul(qz, qy, e);
+    dyn__ep_mul(e, qx, e);
 }
 
 /* c = a b: the frame b (given in a) in a's parent. */
@@ -63,7 +53,7 @@ static void frame_mul(const dyn_urdf_frame *a, const dyn_urdf_frame *b, dyn_urdf
     dyn__mat3v(A, b->pos, x);
     dyn_urdf_frame r;
     for (int k = 0; k < 3; k++) r.pos[k] = a->pos[k] + x[k];
-    quat_mul(a->quat, b->quat, r.quat);
+    dyn__ep_mul(a->quat, b->quat, r.quat);
     *c = r;
 }
 
@@ -84,24 +74,15 @@ static void tensor_full(const double t[6], double I[9])
     I[2] = I[6] = t[5];
 }
 
-/* t (about the centre, axes of the frame e) into the parent axes: A I A'. */
+/* t (about the centre, axes of the frame e) into the parent axes: A I A',
+ * the congruence B' I B with B = A' (the rotation of e's conjugate). */
 static void tensor_rotate(const double e[4], const double t[6], double out[6])
 {
-    double A[9], I[9], AI[9], R[9];
-    dyn__ep_rot(e, A);
+    const double ec[4] = {e[0], -e[1], -e[2], -e[3]};
+    double At[9], I[9], tmp[9], R[9];
+    dyn__ep_rot(ec, At);
     tensor_full(t, I);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            double s = 0.0;
-            for (int k = 0; k < 3; k++) s += A[i + 3 * k] * I[k + 3 * j];
-            AI[i + 3 * j] = s;
-        }
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            double s = 0.0;
-            for (int k = 0; k < 3; k++) s += AI[i + 3 * k] * A[j + 3 * k];
-            R[i + 3 * j] = s;
-        }
+    dyn__congruence(3, 3, I, At, tmp, R);
     out[0] = R[0]; out[1] = R[4]; out[2] = R[8];
     out[3] = 0.5 * (R[3] + R[1]);
     out[4] = 0.5 * (R[7] + R[5]);
@@ -121,13 +102,16 @@ typedef struct rd {
 static fx_code fail_el(rd *r, const xmlNode *n, const char *fmt, ...) FX_PRINTF(3, 4);
 static fx_code fail_el(rd *r, const xmlNode *n, const char *fmt, ...)
 {
-    char msg[600];
+    if (fx_ctx_code(r->ctx)) return fx_ctx_code(r->ctx);   /* the first failure wins */
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    char *msg = fx_vaprintf(r->ctx, fmt, ap);   /* whole, of any length */
     va_end(ap);
-    return FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, n ? xmlGetLineNo(n) : 0, "<%s>: %s",
-                      n ? (const char *)n->name : "robot", msg);
+    if (!msg) return fx_ctx_code(r->ctx);
+    FX_FAIL_IN(r->ctx, FX_EPARSE, r->path, n ? xmlGetLineNo(n) : 0, "<%s>: %s",
+               n ? (const char *)n->name : "robot", msg);
+    free(msg);
+    return fx_ctx_code(r->ctx);
 }
 
 static int is_el(const xmlNode *n, const char *name)
@@ -656,7 +640,7 @@ size_t dyn_urdf_njoints(const dyn_urdf *u) { return u->njoints; }
 const dyn_urdf_link *dyn_urdf_link_at(const dyn_urdf *u, size_t i) { return &u->links[i]; }
 const dyn_urdf_joint *dyn_urdf_joint_at(const dyn_urdf *u, size_t i) { return &u->joints[i]; }
 
-int dyn_urdf_link_find(const dyn_urdf *u, const char *name, size_t *link)
+int dyn__urdf_link_find(const dyn_urdf *u, const char *name, size_t *link)
 {
     for (size_t i = 0; i < u->nlinks; i++)
         if (!strcmp(u->links[i].name, name)) {
@@ -666,7 +650,7 @@ int dyn_urdf_link_find(const dyn_urdf *u, const char *name, size_t *link)
     return 0;
 }
 
-int dyn_urdf_joint_find(const dyn_urdf *u, const char *name, size_t *joint)
+int dyn__urdf_joint_find(const dyn_urdf *u, const char *name, size_t *joint)
 {
     for (size_t i = 0; i < u->njoints; i++)
         if (!strcmp(u->joints[i].name, name)) {
@@ -739,7 +723,7 @@ static void posed_frames(const dyn_urdf *u, const double *q0, dyn_urdf_frame *F)
     }
 }
 
-void dyn_urdf_link_frame(const dyn_urdf *u, const double *q, size_t link, dyn_urdf_frame *f)
+void dyn__urdf_link_frame(const dyn_urdf *u, const double *q, size_t link, dyn_urdf_frame *f)
 {
     dyn_urdf_frame g = {{0, 0, 0}, {1, 0, 0, 0}};
     for (size_t l = link; l != 0;) {

@@ -11,6 +11,7 @@
 
 #include "eig_impl.h"
 #include "flexcms/dense.h"
+#include "flexcms/io.h"
 
 /* Below this size the dense path is cheaper than any factorization. */
 enum { EIG_DENSE_BELOW = 300, EIG_RES_COLS = 16, EIG_ROW_CHUNK = 512 };
@@ -590,4 +591,22 @@ fx_code eig_solve_factored(const cholmod_sparse *K, const cholmod_sparse *M,
     fill_defaults(opts, &o);
     const double scale = diag_ratio_max(K, M);
     return solve_sparse(K, M, Kfactor, NULL, 0.0, &o, scale, out, ctx);
+}
+
+double eig_freq_hz(double lambda)
+{
+    return copysign(sqrt(fabs(lambda)), lambda) / (2 * M_PI);
+}
+
+fx_code eig_result_write_csv(const eig_result *r, const char *path, fx_ctx *ctx)
+{
+    fx_ofile *f = NULL;
+    fx_code rc = fx_ofile_open(&f, path, ctx);
+    if (rc) return rc;
+    FILE *fp = fx_ofile_stream(f);
+    fprintf(fp, "mode,frequency_hz,eigenvalue,residual,rigid\n");
+    for (size_t k = 0; k < r->nev; k++)   /* ascending: the rigid ones come first */
+        fprintf(fp, "%zu,%.12g,%.17g,%.3e,%d\n", k + 1, eig_freq_hz(r->lambda[k]),
+                r->lambda[k], r->residual[k], k < r->nrigid);
+    return fx_ofile_commit(&f, ctx);
 }

@@ -885,8 +885,8 @@ fx_code fe_assemble(const fe_model *m, const fe_assemble_opts *opts, fe_system *
     number_dofs(&s);
     if (s.nind == 0) {
         rc = FX_FAIL(ctx, FX_EINVAL, "model%s%s has no free degrees of freedom "
-                     "(no elements, or everything is fixed)", *m->source ? " " : "",
-                     m->source);
+                     "(no elements, or everything is fixed)", m->source ? " " : "",
+                     m->source ? m->source : "");
         goto fail;
     }
     fx_timing_add(ctx, "fe check and numbering", fx_wtime() - t0);

@@ -199,15 +199,9 @@ done:
     return rc;
 }
 
-fx_code fe_assemble_field_mass_x(const fe_system *s, int a, int b, cholmod_sparse **G,
-                                 double *xg, fx_ctx *ctx)
-{
-    const int ab[2] = {a, b};
-    return fe_assemble_field_mass_pairs(s, 1, ab, G, xg, ctx);
-}
-
 fx_code fe_assemble_field_mass(const fe_system *s, int a, int b, cholmod_sparse **G,
                                fx_ctx *ctx)
 {
-    return fe_assemble_field_mass_x(s, a, b, G, NULL, ctx);
+    const int ab[2] = {a, b};
+    return fe_assemble_field_mass_pairs(s, 1, ab, G, NULL, ctx);
 }

@@ -25,7 +25,7 @@ typedef struct fe__coupling {
 
 struct fe_model {
     int dim;
-    char source[256];
+    char *source;            /* the file it was read from, NULL: none   */
 
     size_t nnodes, capnodes;
     long *node_id;

@@ -64,6 +64,7 @@ void fe_model_destroy(fe_model **pm)
 {
     if (!pm || !*pm) return;
     fe_model *m = *pm;
+    free(m->source);
     free(m->node_id);
     free(m->xyz);
     fx_idmap_destroy(&m->node_map);
@@ -96,10 +97,10 @@ int fe_model_dim(const fe_model *m) { return m->dim; }
 
 void fe_model_set_source(fe_model *m, const char *source)
 {
-    snprintf(m->source, sizeof m->source, "%s", source ? source : "");
+    char *s = source ? strdup(source) : NULL;   /* out of memory: messages lose the path */
+    free(m->source);
+    m->source = s;
 }
-
-const char *fe_model_source(const fe_model *m) { return m->source; }
 
 #define GROW(ctx, arr, cap, need) \
     fx_grow((void **)&(arr), &(cap), (need), sizeof *(arr), (ctx))
@@ -437,8 +438,6 @@ const long *fe_model_elset(const fe_model *m, const char *name, size_t *n)
 
 size_t fe_model_nnsets(const fe_model *m) { return m->nnsets; }
 const char *fe_model_nset_name(const fe_model *m, size_t i) { return m->nsets[i].name; }
-size_t fe_model_nelsets(const fe_model *m) { return m->nelsets; }
-const char *fe_model_elset_name(const fe_model *m, size_t i) { return m->elsets[i].name; }
 
 fx_code fe_model_assign_section(fe_model *m, const char *elset, int section, fx_ctx *ctx)
 {

@@ -157,6 +157,14 @@ const char *fe_system_describe_dof(const fe_system *s, size_t eq, char *buf, siz
     return buf;
 }
 
+fx_code fe_system_prefix_dof(const fe_system *s, size_t eq, fx_code code, const char *input,
+                             fx_ctx *ctx)
+{
+    if (s->no_map) return FX_PREFIX(ctx, code, "row %zu of %s", eq + 1, input);
+    char dof[128];
+    return FX_PREFIX_IN(ctx, code, input, 0, "%s", fe_system_describe_dof(s, eq, dof, sizeof dof));
+}
+
 const double *fe_system_dof_xyz(const fe_system *s, size_t eq)
 {
     if (!s->model || eq >= s->n) return NULL;

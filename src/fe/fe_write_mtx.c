@@ -6,7 +6,8 @@
 #include "fe_read_impl.h"
 #include "flexcms/io.h"
 
-fx_code fe_system_write_dofs(const fe_system *s, const char *path, fx_ctx *ctx)
+/* The DOF map of s, into path. */
+static fx_code write_dofs(const fe_system *s, const char *path, fx_ctx *ctx)
 {
     fx_ofile *of = NULL;
     fx_code rc = fx_ofile_open(&of, path, ctx);
@@ -39,7 +40,7 @@ fx_code fe_system_write_mtx(const fe_system *s, const char *dir, const char *com
         if (rc) return rc;
     }
     snprintf(path, sizeof path, "%s/dofs.txt", dir);
-    fx_code rc = fe_system_write_dofs(s, path, ctx);
+    fx_code rc = write_dofs(s, path, ctx);
     /* last: the three are one set only when the manifest says so */
     static const char *const set[] = {"K.mtx", "M.mtx", "dofs.txt"};
     return rc ? rc : fx_manifest_write(dir, set, 3, ctx);

@@ -253,3 +253,27 @@ fx_code fe_write_pvd(const char *path, const char *const *files, const double *t
     fprintf(fp, "</Collection>\n</VTKFile>\n");
     return fx_ofile_commit(&of, ctx);
 }
+
+fx_code fe_system_write_modes_vtu(const fe_system *sys, const double *X, size_t nf,
+                                  const char *path, fx_ctx *ctx)
+{
+    const fe_model *m = fe_system_model(sys);
+    if (!m)
+        return FX_FAIL(ctx, FX_EINVAL, "--vtu needs node coordinates: MODEL is a matrix "
+                       "set without a mesh");
+    const size_t nn = fe_model_nnodes(m), n = fe_system_ndof(sys);
+    fe_point_field *fields = fx_calloc(ctx, nf ? nf : 1, sizeof *fields);
+    double *vals = fx_malloc(ctx, 3 * nn * (nf ? nf : 1), sizeof *vals);
+    char (*names)[32] = fx_malloc(ctx, nf ? nf : 1, sizeof *names);
+    fx_code rc = fx_ctx_code(ctx);
+    for (size_t k = 0; !rc && k < nf; k++) {
+        rc = fe_system_nodal_field(sys, X + k * n, FE_UX, vals + 3 * nn * k, ctx);
+        snprintf(names[k], sizeof names[k], "mode_%zu", k + 1);
+        fields[k] = (fe_point_field){.name = names[k], .ncomp = 3, .values = vals + 3 * nn * k};
+    }
+    if (!rc) rc = fe_model_write_vtu(m, path, fields, nf, ctx);
+    free(fields);
+    free(vals);
+    free(names);
+    return rc;
+}

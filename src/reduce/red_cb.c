@@ -1,4 +1,4 @@
-/* Craig-Bampton reduction by the block formulas of DESIGN.md section 5.
+/* Craig-Bampton reduction by the block formulas of docs/theory.md section 4.
  *
  * T = [I 0; Psi Phi] is never formed: Psi (ni x nb) and Phi (ni x nm) are
  * kept dense, and every product with T is done block by block. */

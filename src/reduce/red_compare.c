@@ -9,6 +9,7 @@
 
 #include "flexcms/dense.h"
 #include "flexcms/eig.h"
+#include "flexcms/plot.h"
 #include "red_impl.h"
 
 /* Reduced modes searched for each pairing, as a multiple of K: a crossed
@@ -267,6 +268,10 @@ fx_code red_compare_run(const red_cb *cb, const fe_system *sys, const fx_idx *be
                                       : (fr - c->full_hz[k]) / c->full_hz[k];
         }
     }
+    for (size_t k = 0; k < K; k++) {
+        c->nreordered += c->reduced_index[k] != (long)k;
+        c->nmac_low += !(c->mac[k] >= RED_MAC_LOW);
+    }
     *out = c;
     c = NULL;
     goto done;
@@ -281,5 +286,35 @@ done:
     free(Q);
     free(Xf);
     free(group);
+    return rc;
+}
+
+fx_code red_compare_plot_svg(const red_compare *r, const char *path, fx_ctx *ctx)
+{
+    const size_t K = r->K, ns = K - r->nrigid, nsweep = r->ncount - 1;
+    if (!nsweep) return FX_FAIL(ctx, FX_EINVAL, "the comparison has no sweep to plot");
+    double *x = fx_malloc(ctx, nsweep, sizeof *x), *y = fx_malloc(ctx, ns * nsweep, sizeof *y);
+    char(*label)[48] = fx_malloc(ctx, ns, sizeof *label);
+    fx_plot_series *ser = fx_malloc(ctx, ns, sizeof *ser);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!rc) {
+        for (size_t i = 0; i < nsweep; i++) x[i] = (double)r->count[i + 1];
+        for (size_t m = 0; m < ns; m++) {
+            const size_t k = r->nrigid + m;
+            for (size_t i = 0; i < nsweep; i++)
+                y[i + m * nsweep] = fabs(r->rel_error[k + (i + 1) * K]);
+            snprintf(label[m], sizeof label[m], "mode %zu (%.4g Hz)", k + 1, r->full_hz[k]);
+            ser[m] = (fx_plot_series){label[m], y + m * nsweep};
+        }
+        const fx_plot pl = {.title = "frequency error against fixed-interface modes",
+                            .xlabel = "fixed-interface modes",
+                            .ylabel = "|relative frequency error|", .x = x, .n = nsweep,
+                            .series = ser, .nseries = ns, .logy = 1};
+        rc = fx_plot_svg(path, &pl, NULL, ctx);
+    }
+    free(x);
+    free(y);
+    free(label);
+    free(ser);
     return rc;
 }

@@ -29,7 +29,8 @@ static long long first_nonfinite(const double *A, size_t count, int nan_ok)
     return -1;
 }
 
-fx_code red_body_check(const red_body *b, const char *path, fx_ctx *ctx)
+/* What a body must be to be read or written (reduce.h, red_body_read). */
+static fx_code body_check(const red_body *b, const char *path, fx_ctx *ctx)
 {
     const size_t N = b->n;
     if (b->dim != 2 && b->dim != 3)
@@ -227,7 +228,7 @@ fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx)
 {
     char tmp[4096];
     /* A body that could not be read back is never written. */
-    fx_code rc = red_body_check(b, path, ctx);
+    fx_code rc = body_check(b, path, ctx);
     if (rc) return rc;
     rc = fx_tmpname_for(path, tmp, sizeof tmp, ctx);
     if (rc) return rc;
@@ -571,7 +572,7 @@ fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
         }
     }
     H5Fclose(r.f);
-    if (!r.failed && red_body_check(b, path, ctx)) r.failed = 1;
+    if (!r.failed && body_check(b, path, ctx)) r.failed = 1;
     if (r.failed) {
         red_body_destroy(&b);
         return fx_ctx_code(ctx) ? fx_ctx_code(ctx) : FX_EPARSE;

@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """The files of src/dyn call each other one way: no cycle in their graph.
 
-Usage: dyn_layers.py NM LIBRARY.a     (the graph of the library's src/dyn objects)
+Usage: dyn_layers.py NM LIBRARY.a [ARCHITECTURE.md]
+                                      (the graph of the library's src/dyn objects;
+                                       with the doc, its table's levels must be
+                                       the graph's and name every file)
        dyn_layers.py --listing FILE   (the graph of a saved `nm` listing)
        dyn_layers.py --planted FILE   (the check itself: FILE is a listing with
                                        one planted cycle, a.c -> b.c -> c.c -> a.c;
@@ -120,7 +123,7 @@ def main(argv):
     if len(argv) == 3 and argv[1] == "--listing":
         with open(argv[2]) as f:
             listing = f.read()
-    elif len(argv) == 3:
+    elif len(argv) in (3, 4):
         listing = subprocess.run([argv[1], argv[2]], check=True, capture_output=True,
                                  text=True).stdout
     else:
@@ -143,6 +146,20 @@ def main(argv):
     level = layers(edges)
     for f in sorted(files, key=lambda v: (level[v], v)):
         print("%d %-16s uses %s" % (level[f], f, ", ".join(sorted(edges[f])) or "-"))
+    if len(argv) == 4:   # docs/architecture.md's table: "| LEVEL | dyn_x.c | owns |"
+        with open(argv[3]) as f:
+            doc = dict((m.group(2), int(m.group(1))) for m in
+                       re.finditer(r"^\| (\d+) \| (dyn_\w+\.c) \|", f.read(), re.M))
+        wrong = ["%s: the doc says level %s, the objects %d" % (f, doc.get(f, "nothing"),
+                                                                level[f])
+                 for f in sorted(files) if doc.get(f) != level[f]]
+        wrong += ["%s: in the doc, not in the library" % f for f in sorted(doc)
+                  if f not in files]
+        for w in wrong:
+            print("docs/architecture.md: " + w)
+        if wrong:
+            return 1
+        print("docs/architecture.md gives every file its level")
     return 0
 
 

@@ -204,6 +204,28 @@ static inline dyn_flex_opts dyn_test_clamped_critical(long node)
 
 /* Options of a flexible link with a pinned frame from node 1 to node_b,
  * rediagonalised, nmodes elastic modes (0: all). */
+/* Flexible-body options of a link clamped at node 1 (its frame on that
+ * node), re-diagonalized, with the damping given. */
+static inline dyn_flex_opts dyn_test_clamped(dyn_damping_kind damping)
+{
+    dyn_flex_opts fo = {0};
+    fo.ref = DYN_REF_CLAMPED;
+    fo.node_a = 1;
+    fo.rediag = 1;
+    fo.damping = damping;
+    return fo;
+}
+
+/* Welds node 1 of body b to the ground's origin (a fixed joint "clamp"). */
+static inline void dyn_test_clamp(dyn_model *m, size_t b, fx_ctx *ctx)
+{
+    const double z[3] = {0, 0, 0};
+    size_t pg, pb;
+    EXPECT_OK(ctx, dyn_add_point(m, 0, "wall", z, &pg, ctx));
+    EXPECT_OK(ctx, dyn_add_node_point(m, b, "root", 1, &pb, ctx));
+    EXPECT_OK(ctx, dyn_add_joint(m, DYN_FIXED, "clamp", pg, pb, NULL, NULL, ctx));
+}
+
 static inline dyn_flex_opts dyn_test_pinned(long node_b, size_t nmodes)
 {
     dyn_flex_opts fo = {0};

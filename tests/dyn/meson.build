@@ -68,7 +68,8 @@ endif
 # and the check finds a planted cycle.
 nm_prog = find_program('nm', required : false)
 if nm_prog.found() and debian_python.found()
-  test('dyn_layers', debian_python, args : [files('dyn_layers.py'), nm_prog.full_path(), libflexcms],
+  test('dyn_layers', debian_python, args : [files('dyn_layers.py'), nm_prog.full_path(), libflexcms,
+                                           meson.project_source_root() / 'docs' / 'architecture.md'],
     suite : 'unit')
   test('dyn_layers_planted', debian_python,
     args : [files('dyn_layers.py'), '--planted', files('data/planted_cycle.nm')], suite : 'unit')

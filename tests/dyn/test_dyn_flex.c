@@ -39,12 +39,8 @@ static void test_clamped_release(void)
     EXPECT_NEAR(rb->mass, lp.rho * lp.A * lp.L, 1e-12, 0.0);
     dyn_model *m = NULL;
     EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_CLAMPED;
-    fo.node_a = 1;
-    fo.rediag = 1;
-    fo.damping = DYN_DAMP_TWO_RATIOS;
-    size_t b, pg, pb, tipn = (size_t)lp.nel + 1;
+    dyn_flex_opts fo = dyn_test_clamped(DYN_DAMP_TWO_RATIOS);
+    size_t b, tipn = (size_t)lp.nel + 1;
     dyn_pose pose = {{0, 0, 0}, 0.0, {0}};
     /* the ratios are placed at the first two frequencies below */
     fo.zeta[0] = fo.zeta[1] = 0.02;
@@ -69,10 +65,7 @@ static void test_clamped_release(void)
     EXPECT(iuy >= 0);
     const size_t n = rb->n;
     EXPECT_OK(ctx, dyn_add_flexible(m, "link", &rb, &fo, &pose, &b, ctx));
-    const double z[3] = {0, 0, 0};
-    EXPECT_OK(ctx, dyn_add_point(m, 0, "wall", z, &pg, ctx));
-    EXPECT_OK(ctx, dyn_add_node_point(m, b, "root", 1, &pb, ctx));
-    EXPECT_OK(ctx, dyn_add_joint(m, DYN_FIXED, "clamp", pg, pb, NULL, NULL, ctx));
+    dyn_test_clamp(m, b, ctx);
     const size_t nf = dyn_body_nelastic(m, b);
     const double f1 = dyn_body_freq_hz(m, b, 0), w1 = 2 * M_PI * f1;
     const double EI = lp.E * lp.I, rA = lp.rho * lp.A;

@@ -21,6 +21,17 @@
 
 enum { NG = 2 };
 
+/* Two gauges with rows of known numbers over [u_b; eta]. */
+static void gauge_rows(red_body *rb, fx_ctx *ctx)
+{
+    EXPECT_OK(ctx, red_body_alloc_gauges(rb, NG, ctx));
+    for (size_t q = 0; q < rb->n; q++)
+        for (size_t r = 0; r < 6 * NG; r++) {
+            rb->Erec[r + 6 * NG * q] = 1e-3 * sin(1.0 + r + 7.0 * q);
+            rb->Srec[r + 6 * NG * q] = 7e7 * cos(2.0 + 3.0 * r + q);
+        }
+}
+
 static void run(fx_ctx *ctx, dyn_damping_kind kind)
 {
     link_props lp = {0.5, 7.1e10, 40e-6, 9e-12 * 1e3, 2770, 10, 6};
@@ -29,21 +40,11 @@ static void run(fx_ctx *ctx, dyn_damping_kind kind)
         EXPECT(rb != NULL);
         return;
     }
-    /* two gauges with rows of known numbers over [u_b; eta] */
     const size_t n = rb->n;
-    EXPECT_OK(ctx, red_body_alloc_gauges(rb, NG, ctx));
-    for (size_t q = 0; q < n; q++)
-        for (size_t r = 0; r < 6 * NG; r++) {
-            rb->Erec[r + 6 * NG * q] = 1e-3 * sin(1.0 + r + 7.0 * q);
-            rb->Srec[r + 6 * NG * q] = 7e7 * cos(2.0 + 3.0 * r + q);
-        }
+    gauge_rows(rb, ctx);
     dyn_model *m = NULL;
     EXPECT_OK(ctx, dyn_model_create(&m, 2, ctx));
-    dyn_flex_opts fo = {0};
-    fo.ref = DYN_REF_CLAMPED;
-    fo.node_a = 1;
-    fo.rediag = 1;
-    fo.damping = kind;
+    dyn_flex_opts fo = dyn_test_clamped(kind);
     const double zeta[4] = {0.05, 0.02, 0.08, 0.03};
     if (kind == DYN_DAMP_MODAL) {
         for (int k = 0; k < 4; k++) fo.zeta[k] = zeta[k];
@@ -52,13 +53,10 @@ static void run(fx_ctx *ctx, dyn_damping_kind kind)
         fo.alpha = 3.0;
         fo.beta = 2e-5;
     }
-    size_t b, pg, pb;
+    size_t b;
     dyn_pose pose = {{0, 0, 0}, 0.0, {0}};
     EXPECT_OK(ctx, dyn_add_flexible(m, "link", &rb, &fo, &pose, &b, ctx));
-    const double z[3] = {0, 0, 0};
-    EXPECT_OK(ctx, dyn_add_point(m, 0, "wall", z, &pg, ctx));
-    EXPECT_OK(ctx, dyn_add_node_point(m, b, "root", 1, &pb, ctx));
-    EXPECT_OK(ctx, dyn_add_joint(m, DYN_FIXED, "clamp", pg, pb, NULL, NULL, ctx));
+    dyn_test_clamp(m, b, ctx);
     const size_t nf = dyn_body_nelastic(m, b);
     double *q0 = calloc(nf, sizeof *q0);
     for (size_t j = 0; j < nf; j++) q0[j] = 1e-3 / (1.0 + j);   /* several modes at once */
@@ -73,8 +71,6 @@ static void run(fx_ctx *ctx, dyn_damping_kind kind)
     double alpha, beta;
     dyn_body_rayleigh(m, b, &alpha, &beta);
     const double *B = dyn_body_basis(m, b);
-    const red_body *body = NULL;
-    (void)body;
     double eps[6 * NG], sig[6 * NG], qs[64], worst_eval = 0, worst_qs = 0, damp_part = 0;
     for (int step = 0; step < 400; step++) {
         if (step && dyn_sim_step(s, 1e9, ctx)) {
@@ -197,12 +193,7 @@ static void study_channel(fx_ctx *ctx)
         red_body_destroy(&rb);
         return;
     }
-    EXPECT_OK(ctx, red_body_alloc_gauges(rb, NG, ctx));
-    for (size_t q = 0; q < rb->n; q++)
-        for (size_t r = 0; r < 6 * NG; r++) {
-            rb->Erec[r + 6 * NG * q] = 1e-3 * sin(1.0 + r + 7.0 * q);
-            rb->Srec[r + 6 * NG * q] = 7e7 * cos(2.0 + 3.0 * r + q);
-        }
+    gauge_rows(rb, ctx);
     snprintf(body, sizeof body, "%s/body.h5", dir);
     EXPECT_OK(ctx, red_body_write(rb, body, ctx));
     red_body_destroy(&rb);

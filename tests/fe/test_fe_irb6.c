@@ -1,7 +1,7 @@
 /* The seed 002 IRb6 upper-arm box (600 mm, 100 x 140 mm, 5 mm aluminium
  * walls, clamped-free) with S8 shells on 12960 DOF, solved with eig_solve:
- * the first bending frequencies against CalculiX's 290 / 378 Hz (DESIGN.md
- * section 9, 50k DOF) within 1%, and below the Timoshenko-beam 298 / 382 Hz
+ * the first bending frequencies against CalculiX's 290 / 378 Hz
+ * (docs/theory.md section 6, 50k DOF) within 1%, and below the Timoshenko-beam 298 / 382 Hz
  * and the seed's Euler-Bernoulli 321 / 417 Hz (shear and shear lag). */
 #include "fe_test_mesh.h"
 #include "fe_test_util.h"

@@ -54,4 +54,21 @@ grep -q "9 interface DOFs on 2 nodes" "$tmp/out" || fail "RBE3 joint DOF-level i
 status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --plot "$tmp/x.svg"
 status 2 "$FX" compare "$deck" -i CLAMP,TIP
 status 2 "$FX" compare "$deck" -i CLAMP,TIP -n 4 --sweep 1,x
+# 300 --fix options (more than 64 were refused) and a sweep of 40 counts
+# in 600 bytes (more than 32 counts or 511 bytes were refused or cut)
+set --
+k=0
+while [ $k -lt 300 ]; do set -- "$@" --fix CLAMP; k=$((k + 1)); done
+sw=0000000000000000000000000000000000000000000000000000000000000000000000000000000000000000002
+k=0
+while [ $k -lt 39 ]; do sw="$sw,0000000000002"; k=$((k + 1)); done
+status 0 "$FX" compare "$deck" -i CLAMP,TIP -n 4 "$@" --sweep "$sw" --json
+/usr/bin/python3 - "$tmp/out" <<'PY' || fail "300 --fix and a 40-count sweep"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["fixed"] == 3 and len(d["sweep"]) == 40, (d["fixed"], len(d["sweep"]))
+PY
+# and flexcms modes: the same 300 --fix (node sets; more than 64 were refused)
+status 0 "$FX" modes "$deck" -n 3 "$@" --json
+expect_in "$tmp/out" '"modes":3' "modes with 300 --fix"
 finish e2e_compare

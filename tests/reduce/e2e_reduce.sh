@@ -13,6 +13,13 @@ status 0 "$FX" reduce -q "$deck" -i CLAMP,TIP -n 0 --recover MID -o "$tmp/b.h5" 
     --gauge 1:-1,0.005,0 --gauge 10
 status 2 "$FX" reduce "$deck" -i CLAMP -n 0 -o "$tmp/x.h5" --gauge 1:0,0
 status 1 "$FX" reduce "$deck" -i CLAMP -n 0 -o "$tmp/x.h5" --gauge 999
+# 1300 --gauge options (cut at 1024 before: "too many --gauge"), all kept
+set --
+g=0
+while [ $g -lt 1300 ]; do set -- "$@" --gauge $((g % 10 + 1)); g=$((g + 1)); done
+status 0 "$FX" reduce -q "$deck" -i CLAMP,TIP -n 0 -o "$tmp/g.h5" "$@"
+status 0 "$FX" info --json "$tmp/g.h5"
+expect_in "$tmp/out" '"gauges":1300' "1300 gauges"
 status 0 "$FX" info --json "$tmp/b.h5"
 expect_in "$tmp/out" '"nb":6' "two nodes of 3 DOFs"
 expect_in "$tmp/out" '"recovery_rows":3' "recovery at MID"
