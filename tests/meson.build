@@ -38,6 +38,8 @@ if gmsh_prog.found()
 endif
 test('output_sets', sh, args : [files('e2e/output_sets.sh'), flexcms_exe, data_dir],
   suite : 'e2e')
+test('progress_lines', sh, args : [files('e2e/progress_lines.sh'), flexcms_exe,
+  meson.current_source_dir() / 'reduce' / 'data' / 'beam_free.inp'], suite : 'e2e')
 test('reduce_ring', sh, args : [files('e2e/reduce_ring.sh'), flexcms_exe,
   meson.current_source_dir() / 'reduce' / 'data' / 'bar_rbe3.inp'], suite : 'e2e')
 

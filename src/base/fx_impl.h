@@ -31,6 +31,8 @@ struct fx_ctx {
     int progress_tty;
     int progress_drawn;
     double progress_last;
+    double progress_t0;           /* start of the progress line drawn      */
+    char progress_key[16];        /* its first characters: a new line?     */
     struct fx__timing *timings;
     size_t ntimings, captimings;
 };
