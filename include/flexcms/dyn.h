@@ -444,6 +444,25 @@ void dyn_ss_destroy(dyn_ss **s);
 FX_NODISCARD fx_code dyn_ss_write(const dyn_ss *s, const char *path, const char *study,
                                   fx_ctx *ctx);
 
+/* ---- Floquet analysis (src/dyn/dyn_floquet.c, docs/frf.md) -----------
+ * x' = A(t) x with A of period T: the monodromy matrix Phi(T) by classical
+ * Runge-Kutta (nsteps fixed steps over the period, each column from a unit
+ * initial state), its eigenvalues the Floquet multipliers; stable when
+ * every |multiplier| <= 1 (rho, the largest, is the verdict). */
+typedef void (*dyn_floquet_rhs)(double t, const double *x, double *dxdt, void *user);
+
+typedef struct dyn_floquet {
+    size_t n;
+    double *Phi;             /* n x n monodromy matrix, column-major           */
+    double *mre, *mim;       /* n multipliers                                  */
+    double rho;              /* largest |multiplier|                           */
+} dyn_floquet;
+
+FX_NODISCARD fx_code dyn_floquet_linear(size_t n, dyn_floquet_rhs rhs, void *user,
+                                        double period, size_t nsteps, dyn_floquet **out,
+                                        fx_ctx *ctx);
+void dyn_floquet_destroy(dyn_floquet **f);
+
 /* ---- robots from URDF (src/dyn/dyn_urdf.c, docs/urdf.md) -------------
  * A URDF file read with libxml2: links with their <inertial> (mass, centre,
  * full tensor), the first <collision> (else <visual>) mesh, and joints

@@ -1,0 +1,89 @@
+/* Floquet analysis of a linear system with periodic coefficients,
+ * x' = A(t) x, A(t + T) = A(t) (include/flexcms/dyn.h).
+ *
+ * The monodromy matrix Phi(T) (Phi' = A Phi, Phi(0) = I) is integrated
+ * column by column with the classical fourth-order Runge-Kutta method at a
+ * fixed step T / nsteps (global error O(h^4)); its eigenvalues are the
+ * Floquet multipliers, and the solution is stable when every multiplier
+ * lies in the closed unit disc.  The variational equations of a running
+ * mechanism are such a system; the Mathieu oscillator is the classic test. */
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flexcms/dyn.h"
+
+void dyn_floquet_destroy(dyn_floquet **pf)
+{
+    if (!pf || !*pf) return;
+    free((*pf)->Phi);
+    free((*pf)->mre);
+    free((*pf)->mim);
+    free(*pf);
+    *pf = NULL;
+}
+
+fx_code dyn_floquet_linear(size_t n, dyn_floquet_rhs rhs, void *user, double period,
+                           size_t nsteps, dyn_floquet **out, fx_ctx *ctx)
+{
+    if (!n || !(period > 0) || !isfinite(period) || nsteps < 1)
+        return FX_FAIL(ctx, FX_EINVAL, "Floquet: %zu states, period %g, %zu steps; expected "
+                       "n >= 1, a finite period > 0, steps >= 1", n, period, nsteps);
+    dyn_floquet *f = fx_calloc(ctx, 1, sizeof *f);
+    double *ws = fx_malloc(ctx, 6 * n, sizeof *ws), *A = fx_malloc(ctx, n * n, sizeof *A);
+    if (f) {
+        f->Phi = fx_calloc(ctx, n * n, sizeof *f->Phi);
+        f->mre = fx_malloc(ctx, n, sizeof *f->mre);
+        f->mim = fx_malloc(ctx, n, sizeof *f->mim);
+    }
+    fx_code rc = fx_ctx_code(ctx);
+    if (rc) goto fail;
+    f->n = n;
+    const double h = period / (double)nsteps;
+    double *x = ws, *k1 = ws + n, *k2 = ws + 2 * n, *k3 = ws + 3 * n, *k4 = ws + 4 * n;
+    double *y = ws + 5 * n;
+    for (size_t c = 0; c < n; c++) {
+        memset(x, 0, n * sizeof *x);
+        x[c] = 1.0;
+        for (size_t s = 0; s < nsteps; s++) {
+            const double t = period * (double)s / (double)nsteps;
+            rhs(t, x, k1, user);
+            for (size_t i = 0; i < n; i++) y[i] = x[i] + 0.5 * h * k1[i];
+            rhs(t + 0.5 * h, y, k2, user);
+            for (size_t i = 0; i < n; i++) y[i] = x[i] + 0.5 * h * k2[i];
+            rhs(t + 0.5 * h, y, k3, user);
+            for (size_t i = 0; i < n; i++) y[i] = x[i] + h * k3[i];
+            rhs(t + h, y, k4, user);
+            for (size_t i = 0; i < n; i++)
+                x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+        }
+        for (size_t i = 0; i < n; i++) {
+            if (!isfinite(x[i])) {
+                rc = FX_FAIL(ctx, FX_ENOCONV, "Floquet: the response to initial state %zu is "
+                             "not finite after one period (step %g too large?)", c + 1, h);
+                goto fail;
+            }
+            f->Phi[i + n * c] = x[i];
+        }
+    }
+    memcpy(A, f->Phi, n * n * sizeof *A);
+    lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)n, A,
+                                    (lapack_int)n, f->mre, f->mim, NULL, 1, NULL, 1);
+    if (info != 0) {
+        rc = FX_FAIL(ctx, FX_EEXTERN, "Floquet: dgeev of the monodromy matrix failed (info "
+                     "%d)", (int)info);
+        goto fail;
+    }
+    f->rho = 0.0;
+    for (size_t i = 0; i < n; i++) f->rho = fmax(f->rho, hypot(f->mre[i], f->mim[i]));
+    free(ws);
+    free(A);
+    *out = f;
+    return FX_OK;
+fail:
+    free(ws);
+    free(A);
+    dyn_floquet_destroy(&f);
+    return rc;
+}
