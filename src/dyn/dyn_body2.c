@@ -150,20 +150,32 @@ void dyn__body2_eq(const dyn__body *b, const double *q, const double *v, const d
             }
 }
 
-void dyn__body2_energy(const dyn__body *b, const double *q, const double *v,
-                       const double g[3], dyn_energy *e)
+/* The deformed body's first moment A c (global axes) and its polar moment
+ * Jt about the frame origin at q. */
+static void deformed_moments(const dyn__body *b, const double *q, double Ac[2], double *Jt)
 {
     const size_t nf = b->nf;
-    const double th = q[2], c0 = cos(th), s0 = sin(th);
-    double c[2] = {b->s[0], b->s[1]}, Jt = b->J0;
+    const double c0 = cos(q[2]), s0 = sin(q[2]);
+    double c[2] = {b->s[0], b->s[1]};
+    *Jt = b->J0;
     for (size_t j = 0; j < nf; j++) {
         c[0] += b->C[2 * j] * q[3 + j];
         c[1] += b->C[2 * j + 1] * q[3 + j];
         double y = b->g[j];
         for (size_t i = 0; i < nf; i++) y += b->Ss[j + nf * i] * q[3 + i];
-        Jt += (b->g[j] + y) * q[3 + j];
+        *Jt += (b->g[j] + y) * q[3 + j];
     }
-    const double Ac[2] = {c0 * c[0] - s0 * c[1], s0 * c[0] + c0 * c[1]};
+    Ac[0] = c0 * c[0] - s0 * c[1];
+    Ac[1] = s0 * c[0] + c0 * c[1];
+}
+
+void dyn__body2_energy(const dyn__body *b, const double *q, const double *v,
+                       const double g[3], dyn_energy *e)
+{
+    const size_t nf = b->nf;
+    const double c0 = cos(q[2]), s0 = sin(q[2]);
+    double Ac[2], Jt;
+    deformed_moments(b, q, Ac, &Jt);
     const double AOc[2] = {-Ac[1], Ac[0]};
     double T = b->m * (v[0] * v[0] + v[1] * v[1]) + Jt * v[2] * v[2] +
                2 * v[2] * (AOc[0] * v[0] + AOc[1] * v[1]);
@@ -192,16 +204,9 @@ void dyn__body2_momentum(const dyn__body *b, const double *q, const double *v, d
                          double H[3])
 {
     const size_t nf = b->nf;
-    const double th = q[2], c0 = cos(th), s0 = sin(th);
-    double c[2] = {b->s[0], b->s[1]}, Jt = b->J0;
-    for (size_t j = 0; j < nf; j++) {
-        c[0] += b->C[2 * j] * q[3 + j];
-        c[1] += b->C[2 * j + 1] * q[3 + j];
-        double y = b->g[j];
-        for (size_t i = 0; i < nf; i++) y += b->Ss[j + nf * i] * q[3 + i];
-        Jt += (b->g[j] + y) * q[3 + j];
-    }
-    const double Ac[2] = {c0 * c[0] - s0 * c[1], s0 * c[0] + c0 * c[1]};
+    const double c0 = cos(q[2]), s0 = sin(q[2]);
+    double Ac[2], Jt;
+    deformed_moments(b, q, Ac, &Jt);
     double px = b->m * v[0] - v[2] * Ac[1], py = b->m * v[1] + v[2] * Ac[0];
     double hz = Jt * v[2] - Ac[1] * v[0] + Ac[0] * v[1];
     for (size_t j = 0; j < nf; j++) {
