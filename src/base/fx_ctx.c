@@ -79,6 +79,9 @@ void fx_ctx_clear(fx_ctx *ctx)
  * to t's reserve.  Returns the text. */
 static const char *text_vset(fx__text *t, const char *fmt, va_list ap)
 {
+    /* Never NULL from our callers; said so, because with UBSan's nonnull
+     * checks GCC 12 otherwise sees a NULL format path and warns. */
+    if (!fmt) fmt = "";
     va_list aq;
     va_copy(aq, ap);
     const int n = vsnprintf(NULL, 0, fmt, aq);
