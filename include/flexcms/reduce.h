@@ -94,6 +94,15 @@ typedef struct red_body {
      * w (w.x)) dV; so sum_p w_p Kw_p is the stiffening at the angular
      * velocity w (docs/theory.md section 5). */
     double *Kw;
+    /* Geometric stiffness per unit interface displacement (with Kw; NULL
+     * in files before format 3): nb blocks n x n, block k at Kb + k n n is
+     * T' K_sigma(u_k) T, u_k the static field of a unit displacement of
+     * interface DOF k with the others held and the interior unloaded (its
+     * constraint mode).  The stress of any load on the interface is a
+     * combination of these: the dynamics forms the unit interface load
+     * cases from them with its reference conditions and assembles them
+     * from the joint loads (docs/theory.md section 5). */
+    double *Kb;
     size_t ndof_full;        /* equations of the full model                   */
 
     /* provenance, owned by the body, never NULL ("" when not recorded) */
@@ -110,7 +119,7 @@ void red_body_destroy(red_body **b);
 FX_NODISCARD fx_code red_body_set_provenance(red_body *b, const char *source,
                                              const char *options, const char *units,
                                              fx_ctx *ctx);
-/* Allocates b->Kw (zeroed). */
+/* Allocates b->Kw and b->Kb (zeroed). */
 FX_NODISCARD fx_code red_body_alloc_geometric(red_body *b, fx_ctx *ctx);
 /* Allocates the strain-recovery arrays of b for ngauge gauges (zeroed). */
 FX_NODISCARD fx_code red_body_alloc_gauges(red_body *b, size_t ngauge, fx_ctx *ctx);

@@ -49,7 +49,8 @@ fx_code red_body_alloc(red_body **out, int dim, size_t nb, size_t nm, size_t nin
 fx_code red_body_alloc_geometric(red_body *b, fx_ctx *ctx)
 {
     if (!b->Kw) b->Kw = fx_calloc(ctx, 6 * b->n * b->n, sizeof *b->Kw);
-    return b->Kw ? FX_OK : fx_ctx_code(ctx);
+    if (!b->Kb) b->Kb = fx_calloc(ctx, b->nb * b->n * b->n + 1, sizeof *b->Kb);
+    return b->Kw && b->Kb ? FX_OK : fx_ctx_code(ctx);
 }
 
 fx_code red_body_alloc_gauges(red_body *b, size_t ngauge, fx_ctx *ctx)
@@ -113,6 +114,7 @@ void red_body_destroy(red_body **pb)
     free(b->S);
     free(b->sx);
     free(b->Kw);
+    free(b->Kb);
     free(b->rnode);
     free(b->rcomp);
     free(b->Trec);

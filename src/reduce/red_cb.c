@@ -763,7 +763,9 @@ static int has_geometric(const fe_system *sys)
 
 /* Kw: for each product w_a w_b the centrifugal load f = sum_ab A_ba
  * int rho x_a phi^b (|w|^2 x - w (w.x) = A x per unit product), the
- * interior's static response with the interface held, and T' K_sigma T. */
+ * interior's static response with the interface held, and T' K_sigma T;
+ * Kb: T' K_sigma T of each constraint mode (a unit displacement of one
+ * interface DOF, the others held, the interior unloaded). */
 static fx_code geometric(red_cb *cb, fx_chol *F, fx_ctx *ctx)
 {
     red_body *b = cb->body;
@@ -779,23 +781,29 @@ static fx_code geometric(red_cb *cb, fx_chol *F, fx_ctx *ctx)
     cholmod_sparse *Kg = NULL;
     fx_code rc = fx_ctx_code(ctx);
     if (!rc) rc = red_body_alloc_geometric(b, ctx);
-    for (int p = 0; p < 6 && !rc; p++) {
-        for (size_t q = 0; q < ni; q++) {
-            double f = 0;
-            for (int k = 0; k < prod[p].na; k++)
-                f += prod[p].c[k] * cb->mom[(size_t)(prod[p].a[k] + 3 * prod[p].b[k]) * N +
-                                            (size_t)cb->ieq[q]];
-            ui[q] = f;
-        }
-        if (ni && (rc = kii_solve(cb, F, ui, 1, ctx))) break;
+    for (size_t p = 0; p < 6 + cb->nb && !rc; p++) {
         memset(u, 0, N * sizeof *u);
+        if (p < 6) {
+            for (size_t q = 0; q < ni; q++) {
+                double f = 0;
+                for (int k = 0; k < prod[p].na; k++)
+                    f += prod[p].c[k] * cb->mom[(size_t)(prod[p].a[k] + 3 * prod[p].b[k]) * N +
+                                                (size_t)cb->ieq[q]];
+                ui[q] = f;
+            }
+            if (ni && (rc = kii_solve(cb, F, ui, 1, ctx))) break;
+        } else {
+            const size_t k = p - 6;
+            memcpy(ui, cb->Psi + k * ni, ni * sizeof *ui);
+            u[cb->beq[k]] = 1.0;
+        }
         for (size_t q = 0; q < ni; q++) u[cb->ieq[q]] = ui[q];
         if ((rc = fe_assemble_geometric(cb->sys, u, &Kg, NULL, ctx)) ||
             (rc = field_pair(cb, Kg, 1, S, ctx)))
             break;
         fx_sparse_free(&Kg, ctx);
         symmetrize(S, n);
-        memcpy(b->Kw + (size_t)p * n * n, S, n * n * sizeof *S);
+        memcpy(p < 6 ? b->Kw + p * n * n : b->Kb + (p - 6) * n * n, S, n * n * sizeof *S);
     }
     fx_sparse_free(&Kg, ctx);
     free(u);

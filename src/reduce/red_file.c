@@ -16,8 +16,9 @@
 #include "fx_config.h"
 
 #define RED_FORMAT "flexcms reduced body"
-/* Version 2 added geometric/Kw; version 1 files still read (without it). */
-enum { RED_FORMAT_VERSION = 2, RED_FORMAT_OLDEST = 1 };
+/* Version 2 added geometric/Kw, version 3 geometric/Kb; older files
+ * still read (without them). */
+enum { RED_FORMAT_VERSION = 3, RED_FORMAT_OLDEST = 1 };
 
 /* ---- validation -------------------------------------------------------- */
 /* The first entry of A (rows x cols, column-major) that is not finite, or -1. */
@@ -28,6 +29,25 @@ static long long first_nonfinite(const double *A, size_t count, int nan_ok)
     for (size_t k = 0; k < count; k++)
         if (nan_ok ? isinf(A[k]) : !isfinite(A[k])) return (long long)k;
     return -1;
+}
+
+/* A (N x N) symmetric to round-off of its largest entry; name and block
+ * (1.., 0: none) for the message. */
+static fx_code sym_check(const double *A, size_t N, const char *name, size_t blk,
+                         const char *path, fx_ctx *ctx)
+{
+    double big = 0;
+    for (size_t k = 0; k < N * N; k++) big = fmax(big, fabs(A[k]));
+    for (size_t j = 0; j < N; j++)
+        for (size_t i = 0; i < j; i++)
+            if (fabs(A[i + j * N] - A[j + i * N]) > 1e-10 * big) {
+                char at[32] = "";
+                if (blk) snprintf(at, sizeof at, "[%zu]", blk - 1);
+                return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: %s%s is not symmetric: "
+                                  "(%zu, %zu) = %.17g but (%zu, %zu) = %.17g", name, at, i + 1,
+                                  j + 1, A[i + j * N], j + 1, i + 1, A[j + i * N]);
+            }
+    return FX_OK;
 }
 
 /* What a body must be to be read or written (reduce.h, red_body_read). */
@@ -64,6 +84,7 @@ static fx_code body_check(const red_body *b, const char *path, fx_ctx *ctx)
         {"recovery/strain", b->Erec, 6 * b->ngauge, N, 0},
         {"recovery/stress", b->Srec, 6 * b->ngauge, N, 0},
         {"geometric/Kw", b->Kw, b->Kw ? 6 * N : 0, N, 0},
+        {"geometric/Kb", b->Kb, b->Kb ? b->nb * N : 0, N, 0},
     };
     for (size_t d = 0; d < sizeof ds / sizeof ds[0]; d++) {
         const size_t count = ds[d].rows * ds[d].cols;
@@ -80,22 +101,14 @@ static fx_code body_check(const red_body *b, const char *path, fx_ctx *ctx)
             return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: mode %zu has frequency %g Hz, "
                               "expected >= 0", k + 1, b->freq_hz[k]);
     /* Symmetric to round-off of their largest entry. */
-    const double *mats[8] = {b->K, b->M};
-    static const char *const mname[8] = {"K", "M", "geometric/Kw[0]", "geometric/Kw[1]",
-                                         "geometric/Kw[2]", "geometric/Kw[3]",
-                                         "geometric/Kw[4]", "geometric/Kw[5]"};
-    for (int p = 0; p < 6; p++) mats[2 + p] = b->Kw ? b->Kw + (size_t)p * N * N : NULL;
-    for (int m = 0; m < 8 && mats[m]; m++) {
-        const double *A = mats[m];
-        double big = 0;
-        for (size_t k = 0; k < N * N; k++) big = fmax(big, fabs(A[k]));
-        for (size_t j = 0; j < N; j++)
-            for (size_t i = 0; i < j; i++)
-                if (fabs(A[i + j * N] - A[j + i * N]) > 1e-10 * big)
-                    return FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "body: %s is not symmetric: "
-                                      "(%zu, %zu) = %.17g but (%zu, %zu) = %.17g", mname[m],
-                                      i + 1, j + 1, A[i + j * N], j + 1, i + 1, A[j + i * N]);
-    }
+    if (sym_check(b->K, N, "K", 0, path, ctx) || sym_check(b->M, N, "M", 0, path, ctx))
+        return fx_ctx_code(ctx);
+    for (size_t p = 0; b->Kw && p < 6; p++)
+        if (sym_check(b->Kw + p * N * N, N, "geometric/Kw", p + 1, path, ctx))
+            return fx_ctx_code(ctx);
+    for (size_t p = 0; b->Kb && p < b->nb; p++)
+        if (sym_check(b->Kb + p * N * N, N, "geometric/Kb", p + 1, path, ctx))
+            return fx_ctx_code(ctx);
     /* M positive definite: its Cholesky factor exists. */
     double *L = fx_malloc(ctx, N * N + N, sizeof *L);
     if (!L) return fx_ctx_code(ctx);
@@ -306,6 +319,7 @@ fx_code red_body_write(const red_body *b, const char *path, fx_ctx *ctx)
     w_scalar(&w, "checks/ortho", b->check_ortho);
     w_scalar(&w, "checks/sturm_missed", b->check_sturm_missed);
     if (b->Kw) w_blocks(&w, "geometric/Kw", 6, n, b->Kw);
+    if (b->Kb) w_blocks(&w, "geometric/Kb", b->nb, n, b->Kb);
     if (b->nrec) {
         w_longs(&w, "recovery/node", b->nrec, b->rnode);
         w_ints(&w, "recovery/comp", b->nrec, b->rcomp);
@@ -446,6 +460,23 @@ static double r_scalar(rd *r, const char *name)
     double v = NAN;
     r_ds(r, name, 0, NULL, H5T_NATIVE_DOUBLE, &v);
     return v;
+}
+
+/* nblk blocks n x n (stored (nblk, n, n)) into A, block p at A + p n n. */
+static void r_blocks(rd *r, const char *name, size_t nblk, size_t n, double *A)
+{
+    if (r->failed) return;
+    double *t = fx_malloc(r->ctx, nblk * n * n + 1, sizeof *t);
+    if (!t) {
+        r->failed = 1;
+        return;
+    }
+    const hsize_t d[3] = {nblk, n, n};
+    r_ds(r, name, 3, d, H5T_NATIVE_DOUBLE, t);
+    for (size_t p = 0; !r->failed && p < nblk; p++)
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = 0; j < n; j++) A[p * n * n + i + j * n] = t[(p * n + i) * n + j];
+    free(t);
 }
 
 static void r_mat(rd *r, const char *name, size_t rows, size_t cols, double *A)
@@ -593,16 +624,14 @@ fx_code red_body_read(const char *path, red_body **out, fx_ctx *ctx)
             r_mat(&r, "recovery/stress", 6 * (size_t)ngauge, N, b->Srec);
         }
         if (!r.failed && ver >= 2 && path_exists(r.f, "geometric/Kw")) {
-            double *t = NULL;
-            if (red_body_alloc_geometric(b, ctx) || !(t = fx_malloc(ctx, 6 * N * N, sizeof *t)))
-                r.failed = 1;
-            const hsize_t dk[3] = {6, N, N};
-            r_ds(&r, "geometric/Kw", 3, dk, H5T_NATIVE_DOUBLE, t);
-            for (size_t p = 0; !r.failed && p < 6; p++)
-                for (size_t i = 0; i < N; i++)
-                    for (size_t j = 0; j < N; j++)
-                        b->Kw[p * N * N + i + j * N] = t[(p * N + i) * N + j];
-            free(t);
+            if (red_body_alloc_geometric(b, ctx)) r.failed = 1;
+            r_blocks(&r, "geometric/Kw", 6, N, b->Kw);
+            /* format 2: Kw alone */
+            if (ver >= 3) r_blocks(&r, "geometric/Kb", b->nb, N, b->Kb);
+            else if (!r.failed) {
+                free(b->Kb);
+                b->Kb = NULL;
+            }
         }
         if (nrec) {
             d1[0] = (hsize_t)nrec;

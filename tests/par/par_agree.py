@@ -99,7 +99,7 @@ def datasets(g, pre=""):
 # Arrays of the body whose last axis (and for K, M, S the last two) runs
 # over the reduced coordinates [u_b; eta].
 COORD_LAST = {"K": 2, "M": 2, "inertia/S": 2, "inertia/Ct": 1, "inertia/Cr": 1,
-              "inertia/sx": 1, "geometric/Kw": 2}
+              "inertia/sx": 1, "geometric/Kw": 2, "geometric/Kb": 2}
 
 
 def reduce(model, iface, nm, what, tol=1e-9):

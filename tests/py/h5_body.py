@@ -35,7 +35,7 @@ n, nb, nrec = int(c["n"][0]), int(c["nb"][0]), int(c["nrec"][0])
 with h5py.File(body, "r") as f:
     expect(f.attrs["format"] == b"flexcms reduced body" or
            f.attrs["format"] == "flexcms reduced body", "format attribute")
-    expect(int(f.attrs["format_version"]) == 2, "format_version")
+    expect(int(f.attrs["format_version"]) == 3, "format_version")
     expect(int(f.attrs["n"]) == n and int(f.attrs["nb"]) == nb, "sizes")
     shapes = {"K": (n, n), "M": (n, n), "interface/dof_node": (nb,),
               "interface/dof_comp": (nb,), "interface/node": (2,),

@@ -54,6 +54,8 @@ static void check_equal(const red_body *a, const red_body *b)
     EXPECT_EQ_INT(b->have_field_mass, a->have_field_mass);
     EXPECT((a->Kw == NULL) == (b->Kw == NULL));
     if (a->Kw && b->Kw) EXPECT(same(a->Kw, b->Kw, 6 * n * n));
+    EXPECT((a->Kb == NULL) == (b->Kb == NULL));
+    if (a->Kb && b->Kb) EXPECT(same(a->Kb, b->Kb, a->nb * n * n));
     EXPECT(!strcmp(a->source, b->source));
     EXPECT(!strcmp(a->options, b->options));
     EXPECT(!strcmp(a->units, b->units));
@@ -197,13 +199,14 @@ int main(void)
     /* Field data a later fe provides; any values must round-trip. */
     for (size_t k = 0; k < 9 * a->n * a->n; k++) a->S[k] = (double)k / 7;
     for (size_t k = 0; k < 9 * a->n; k++) a->sx[k] = -(double)k / 3;
-    /* ... and six symmetric geometric stiffness blocks */
+    /* ... and six + nb symmetric geometric stiffness blocks */
     EXPECT(!a->Kw);
     EXPECT_OK(ctx, red_body_alloc_geometric(a, ctx));
-    for (size_t p = 0; p < 6; p++)
+    for (size_t p = 0; p < 6 + a->nb; p++) {
+        double *blk = p < 6 ? a->Kw + p * a->n * a->n : a->Kb + (p - 6) * a->n * a->n;
         for (size_t j = 0; j < a->n; j++)
-            for (size_t i = 0; i < a->n; i++)
-                a->Kw[p * a->n * a->n + i + j * a->n] = (double)(p + 1) / (1 + i + j);
+            for (size_t i = 0; i < a->n; i++) blk[i + j * a->n] = (double)(p + 1) / (1 + i + j);
+    }
     EXPECT_OK(ctx, red_body_write(a, path, ctx));
     red_body *b = NULL;
     EXPECT_OK(ctx, red_body_read(path, &b, ctx));
@@ -236,25 +239,26 @@ int main(void)
     expect_refused(bad, FX_EPARSE, "attribute 'format' is missing", ctx);
     snprintf(cmd, sizeof cmd, "cp %s %s", path, bad);
     EXPECT(system(cmd) == 0);
-    set_attr(bad, "format_version", 3);
+    set_attr(bad, "format_version", 4);
     expect_refused(bad, FX_EUNSUP, "written by a newer flexcms", ctx);
     set_attr(bad, "format_version", 0);
     expect_refused(bad, FX_EUNSUP, "an older file", ctx);
     /* a Kw entry off its symmetry is named */
     set_attr(bad, "format_version", 2);
-    {
-        hid_t f2 = H5Fopen(bad, H5F_ACC_RDWR, H5P_DEFAULT);
-        hid_t d = H5Dopen2(f2, "geometric/Kw", H5P_DEFAULT);
-        const size_t n = a->n;
-        double *t = malloc(6 * n * n * sizeof *t);
-        EXPECT(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t) >= 0);
-        t[(2 * n + 0) * n + 1] += 1;                 /* block 2, entry (0, 1) */
-        EXPECT(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t) >= 0);
-        free(t);
-        H5Dclose(d);
-        H5Fclose(f2);
-    }
+    poke(bad, "geometric/Kw", (2 * a->n + 0) * a->n + 1, 1e3, 0);   /* block 2, (0, 1) */
     expect_refused(bad, FX_EPARSE, "geometric/Kw[2] is not symmetric", ctx);
+    /* format 2 reads Kw without Kb; a Kb entry off its symmetry is named */
+    EXPECT(system(cmd) == 0);
+    set_attr(bad, "format_version", 2);
+    {
+        red_body *t = NULL;
+        EXPECT_OK(ctx, red_body_read(bad, &t, ctx));
+        EXPECT(t && t->Kw && !t->Kb);
+        red_body_destroy(&t);
+    }
+    poke(bad, "geometric/Kb", (1 * a->n + 2) * a->n + 0, 1e3, 0);   /* block 1, (2, 0) */
+    set_attr(bad, "format_version", 3);
+    expect_refused(bad, FX_EPARSE, "geometric/Kb[1] is not symmetric", ctx);
     EXPECT(system(cmd) == 0);
     set_attr(bad, "nm", 3);
     expect_refused(bad, FX_EPARSE, "inconsistent", ctx);
