@@ -25,14 +25,26 @@ static const char help[] =
     "modes that matter with 20 steps or more per their period (docs/frf.md).\n"
     "\n"
     "Options:\n"
-    "      --speeds A:B    crank speeds from A to B rpm (default: the study's)\n"
-    "      --points N      speeds in A:B, evenly spaced (default 11)\n"
+    "      --sweep rpm=A:B:N  N crank speeds from A to B rpm, evenly spaced, N >= 2\n"
+    "                      (default: the study's own speed)\n"
     "      --steps N       integrator steps per period (default: the study's step)\n"
     "      --rho-inf R     generalized-alpha's rho_inf (default: the study's; 1: no\n"
     "                      algorithmic damping of the multipliers)\n"
     "      --tol R         Newton residual |x(T) - x(0)| / |x(0)| (default 1e-8)\n"
     "      --csv FILE      one row per speed: rpm, largest |multiplier|, stable\n"
     "      --svg FILE      the stability chart: largest |multiplier| against rpm\n" CLI_COMMON_HELP;
+
+/* "rpm=A:B:N" with 0 < A < B and 2 <= N <= 100000: 1, else 0. */
+static int parse_sweep(const char *arg, double *lo, double *hi, long *n)
+{
+    const char *c = strrchr(arg, ':');
+    if (strncmp(arg, "rpm=", 4) || !c || !fx_parse_long(c + 1, n) || *n < 2 || *n > 100000)
+        return 0;
+    char *range = strndup(arg + 4, (size_t)(c - arg - 4));
+    const int ok = range && cli_parse_range(range, lo, hi) && *lo > 0;
+    free(range);
+    return ok;
+}
 
 static fx_code write_csv(const char *path, const dyn_stability *s, const double *rpm,
                          fx_ctx *ctx)
@@ -67,9 +79,8 @@ static fx_code write_svg(const char *path, const char *title, const dyn_stabilit
 
 int cmd_stability(int argc, char **argv)
 {
-    enum { O_SPEEDS = 256, O_POINTS, O_STEPS, O_RHO, O_TOL, O_CSV, O_SVG };
-    static const struct option opts[] = {{"speeds", required_argument, NULL, O_SPEEDS},
-                                         {"points", required_argument, NULL, O_POINTS},
+    enum { O_SWEEP = 256, O_STEPS, O_RHO, O_TOL, O_CSV, O_SVG };
+    static const struct option opts[] = {{"sweep", required_argument, NULL, O_SWEEP},
                                          {"steps", required_argument, NULL, O_STEPS},
                                          {"rho-inf", required_argument, NULL, O_RHO},
                                          {"tol", required_argument, NULL, O_TOL},
@@ -80,20 +91,15 @@ int cmd_stability(int argc, char **argv)
     cli_common co = {0};
     int help_shown = 0, c, ranged = 0;
     double lo = 0, hi = 0, rho_inf = -1, tol = 0;
-    long points = 11, steps = 0;
+    long points = 0, steps = 0;
     const char *csv = NULL, *svg = NULL;
     optind = 1;
     while ((c = getopt_long(argc, argv, CLI_COMMON_SHORT, opts, NULL)) != -1) {
-        if (c == O_SPEEDS) {
-            if (!cli_parse_range(optarg, &lo, &hi) || !(lo > 0))
-                return cli_usage_error("stability", "--speeds: expected A:B in rpm with "
-                                       "0 < A < B, got '%s'", optarg);
+        if (c == O_SWEEP) {
+            if (!parse_sweep(optarg, &lo, &hi, &points))
+                return cli_usage_error("stability", "--sweep: expected rpm=A:B:N (crank speeds "
+                                       "0 < A < B in rpm, 2 <= N <= 100000), got '%s'", optarg);
             ranged = 1;
-        } else if (c == O_POINTS) {
-            if (cli_parse_count("stability", "--points", optarg, &points)) return CLI_USAGE;
-            if (points < 2 || points > 100000)
-                return cli_usage_error("stability", "--points: expected 2 to 100000, got "
-                                       "'%s'", optarg);
         } else if (c == O_STEPS) {
             if (cli_parse_count("stability", "--steps", optarg, &steps)) return CLI_USAGE;
         } else if (c == O_RHO) {
@@ -175,6 +181,11 @@ int cmd_stability(int argc, char **argv)
             cli_json_int(&j, "newton_iterations", sw->iters[k]);
             cli_json_num(&j, "residual", sw->residual[k]);
             cli_json_num(&j, "max_abs_multiplier", sw->rho[k]);
+            const double *re = sw->mre + sw->n * k, *im = sw->mim + sw->n * k;
+            size_t big = 0;
+            for (size_t i = 1; i < sw->n; i++)
+                if (hypot(re[i], im[i]) > hypot(re[big], im[big])) big = i;
+            cli_json_nums(&j, "largest_multiplier", (const double[]){re[big], im[big]}, 2);
             cli_json_bool(&j, "stable", !(sw->rho[k] > 1 + DYN_STABILITY_MARGIN));
             cli_json_nums(&j, "multipliers_re", sw->mre + sw->n * k, sw->n);
             cli_json_nums(&j, "multipliers_im", sw->mim + sw->n * k, sw->n);

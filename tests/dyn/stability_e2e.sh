@@ -16,7 +16,7 @@ cp "$DATA/studies/seed001/fourbar.yaml" "$DATA/studies/seed001/coupler.h5" \
 status 0 "$FX" stability "$tmp/fourbar.yaml"
 expect_in "$tmp/out" "stable at every speed" "the study's speed"
 expect_in "$tmp/out" "308.44 " "the study's speed in the table"
-status 0 "$FX" stability --json --speeds 4000:5500 --points 4 --csv "$tmp/chart.csv" \
+status 0 "$FX" stability --json --sweep rpm=4000:5500:4 --csv "$tmp/chart.csv" \
     --svg "$tmp/chart.svg" "$tmp/fourbar.yaml"
 /usr/bin/python3 - "$tmp/out" "$tmp/chart.csv" <<'PY' || fails=$((fails + 1))
 import csv, json, sys
@@ -37,16 +37,18 @@ assert abs(float(rows[1]["max_abs_multiplier"]) - sp[1]["max_abs_multiplier"]) <
 PY
 expect_in "$tmp/chart.svg" "<svg" "stability chart"
 expect_in "$tmp/chart.svg" "crank speed" "stability chart axis"
-status 0 "$FX" stability --speeds 4000:5500 --points 4 "$tmp/fourbar.yaml"
+status 0 "$FX" stability --sweep rpm=4000:5500:4 "$tmp/fourbar.yaml"
 expect_in "$tmp/out" "unstable from 4500 to 5000 rpm" "band in the text"
 
 # help, usage errors, bad input
 status 0 "$FX" stability --help
 expect_in "$tmp/out" "Usage: flexcms stability" "help"
 status 2 "$FX" stability
-status 2 "$FX" stability --speeds 5000:4000 "$tmp/fourbar.yaml"
-status 2 "$FX" stability --speeds 0:4000 "$tmp/fourbar.yaml"
-status 2 "$FX" stability --points 1 --speeds 1:2 "$tmp/fourbar.yaml"
+for bad in rpm=5000:4000:3 rpm=0:4000:3 rpm=1:2:1 rpm=1:2 rad/s=1:2:3 rpm=1:2:3x rpm=1:x:3; do
+    status 2 "$FX" stability --sweep "$bad" "$tmp/fourbar.yaml"
+    expect_in "$tmp/err" "expected rpm=A:B:N" "--sweep $bad refused"
+done
+status 2 "$FX" stability --speeds 4000:5500 "$tmp/fourbar.yaml"
 status 2 "$FX" stability --rho-inf 2 "$tmp/fourbar.yaml"
 status 1 "$FX" stability "$tmp/missing.yaml"
 sed 's/{joint: A1, rpm: 308.44}/{joint: A1, motion: "3*t^2"}/' "$tmp/fourbar.yaml" > "$tmp/accel.yaml"
