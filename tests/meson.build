@@ -44,6 +44,8 @@ test('long_names', sh, args : [files('e2e/long_names.sh'), flexcms_exe], suite :
 test('run_quiet', sh, args : [files('e2e/run_quiet.sh'), flexcms_exe], suite : 'e2e')
 test('run_frf', sh, args : [files('e2e/run_frf.sh'), flexcms_exe, data_dir],
   suite : 'e2e')
+test('run_stability', sh, args : [files('e2e/run_stability.sh'), flexcms_exe, data_dir],
+  suite : 'e2e', timeout : 120)
 test('type_names', sh, args : [files('e2e/type_names.sh'), flexcms_exe, data_dir],
   suite : 'e2e')
 test('reduce_ring', sh, args : [files('e2e/reduce_ring.sh'), flexcms_exe,

@@ -64,6 +64,9 @@ typedef struct run_plan {
     run_list frf_output, frf_args;
     char *study;                 /* simulate: the mechanism study file     */
     run_list simulate_args;
+    int stability;               /* stability: Floquet against crank speed */
+    char *stab_sweep;            /* --sweep rpm=A:B:N                      */
+    run_list stab_args;
     /* stress: gauges of the reduced body recovered from the simulation */
     int stress;
     char *stress_body;           /* the study's body that is body.h5       */

@@ -313,6 +313,7 @@ static fx_code read_stages(rd *r, struct fy_node *root)
     static const char *const ckeys[] = {"fix", "sweep", "compare", "args", NULL};
     static const char *const skeys[] = {"study", "args", NULL};
     static const char *const fkeys[] = {"input", "output", "band", "args", NULL};
+    static const char *const bkeys[] = {"sweep", "args", NULL};
     run_plan *p = r->p;
     fx_code rc = FX_OK;
     struct fy_node *n;
@@ -384,6 +385,16 @@ static fx_code read_stages(rd *r, struct fy_node *root)
             return rc;
         if (!p->study[0]) return fail(r, n, "simulate: 'study' (a study file) is required",
                                       NULL, NULL);
+    }
+    if ((n = fy_node_mapping_lookup_by_string(root, "stability", FY_NT))) {
+        if (!p->simulate) return fail(r, n, "stability needs the 'simulate' stage (its study)",
+                                      NULL, NULL);
+        p->stability = 1;
+        if ((rc = check_keys(r, n, "stability", bkeys)) ||
+            (rc = str(r, n, "sweep", &p->stab_sweep)) || (rc = list(r, n, "args", &p->stab_args)))
+            return rc;
+        if (!p->stab_sweep[0])
+            return fail(r, n, "stability: 'sweep' (rpm=A:B:N) is required", NULL, NULL);
     }
     return FX_OK;
 }
@@ -513,7 +524,7 @@ static size_t strings(run_plan *p, char ***f)
     char **one[] = {&p->path, &p->dir, &p->title, &p->geometry, &p->mesh, &p->recover,
                     &p->sweep_modes, &p->study, &p->stress_body, &p->stress_against,
                     &p->qs_param, &p->qs_value, &p->sweep_name, &p->sweep_unit, &p->mass_what,
-                    &p->frf_input, &p->frf_band};
+                    &p->frf_input, &p->frf_band, &p->stab_sweep};
     for (size_t i = 0; i < sizeof one / sizeof one[0]; i++) f[n++] = one[i];
     for (size_t g = 0; g < RUN_MAXGAUGE; g++) f[n++] = &p->gauge_name[g];
     for (size_t k = 0; k < RUN_MAXREF; k++) {
@@ -523,7 +534,7 @@ static size_t strings(run_plan *p, char ***f)
     }
     return n;
 }
-#define RUN_NSTRINGS (17 + RUN_MAXGAUGE + 3 * RUN_MAXREF)
+#define RUN_NSTRINGS (18 + RUN_MAXGAUGE + 3 * RUN_MAXREF)
 
 static void list_free(run_list *l)
 {
@@ -562,8 +573,8 @@ fx_code run_plan_read(const char *path, const run_var *vars, size_t nvars, run_p
     if (rc) goto done;
     struct fy_node *root = fy_document_root(doc);
     static const char *const keys[] = {"title", "parameters", "model", "assemble", "modes", "reduce",
-                                       "compare", "frf", "simulate", "stress", "sweep",
-                                       "checks", NULL};
+                                       "compare", "frf", "simulate", "stability", "stress",
+                                       "sweep", "checks", NULL};
     if (!root) {
         rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 1, "the pipeline file is empty");
         goto done;
@@ -585,7 +596,7 @@ void run_plan_free(run_plan *p)
     run_list *ls[] = {&p->gmsh_set, &p->sections, &p->assemble_args, &p->eig_args, &p->interface,
                       &p->joints, &p->reduce_args, &p->fix, &p->compare_args,
                       &p->simulate_args, &p->sweep_values, &p->sweep_plot, &p->frf_output,
-                      &p->frf_args};
+                      &p->frf_args, &p->stab_args};
     for (size_t i = 0; i < sizeof ls / sizeof ls[0]; i++) list_free(ls[i]);
     char **f[RUN_NSTRINGS];
     const size_t nf = strings(p, f);

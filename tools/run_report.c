@@ -973,6 +973,60 @@ static void write_frf(const run_plan *p, struct fy_document *fr, FILE *md)
     fputs("\n![Bode magnitude](frf.svg)\n\n![Bode phase](frf_phase.svg)\n", md);
 }
 
+/* The stability stage (issue 22): the chart and the unstable speed ranges,
+ * each with its largest multiplier and how it leaves the unit circle (at
+ * -1: a response at half a multiple of the drive's frequency; a complex
+ * pair: a combination of two modes; at +1). */
+static void write_stability(struct fy_document *sd, FILE *md)
+{
+    const char *joint = run_json_str(sd, "/joint");
+    double ns = NAN, v[2];
+    char path[96];
+    size_t n = 0;
+    run_json_num(sd, "/states", &ns);
+    for (;; n++) {
+        snprintf(path, sizeof path, "/speeds/%zu/rpm", n);
+        if (!run_json_num(sd, path, v)) break;
+    }
+    fputs("\n## Stability\n\nFloquet multipliers of the periodic steady state at constant "
+          "speed of joint ", md);
+    md_code(md, joint ? joint : "?", 0);
+    fprintf(md, " (`flexcms stability`, table `stability.csv`): %zu speeds, %.0f elastic "
+            "states; a speed is unstable (parametric resonance) when a multiplier lies "
+            "outside the unit circle.\n\n", n, ns);
+    size_t nb = 0;
+    for (;; nb++) {
+        snprintf(path, sizeof path, "/unstable_rpm/%zu", nb);
+        if (run_json_nums(sd, path, v, 2) != 2) break;
+        if (!nb)
+            fputs("| unstable from rpm | to rpm | largest abs multiplier | at rpm | leaves "
+                  "the unit circle |\n| ---: | ---: | ---: | ---: | --- |\n", md);
+        double best = 0, at = NAN, re = 0, im = 0;
+        for (size_t k = 0; k < n; k++) {
+            double r = NAN, rho;
+            snprintf(path, sizeof path, "/speeds/%zu/rpm", k);
+            run_json_num(sd, path, &r);
+            snprintf(path, sizeof path, "/speeds/%zu/max_abs_multiplier", k);
+            if (r < v[0] || r > v[1] || !run_json_num(sd, path, &rho) || !(rho > best)) continue;
+            double z[2];
+            snprintf(path, sizeof path, "/speeds/%zu/largest_multiplier", k);
+            if (run_json_nums(sd, path, z, 2) != 2) continue;
+            best = rho;
+            at = r;
+            re = z[0];
+            im = fabs(z[1]);
+        }
+        const char *how = im > 1e-6 * best ? "complex pair (combination resonance)"
+                          : re < 0         ? "at -1 (period doubling: half the drive's "
+                                             "frequency)"
+                                           : "at +1 (at multiples of the drive's frequency)";
+        fprintf(md, "| %.6g | %.6g | %.6g | %.6g | %s |\n", v[0], v[1], best, at, how);
+    }
+    if (!nb) fputs("Stable at every speed of the sweep.\n", md);
+    else fputs("\nA band's edges are known to the sweep's step.\n", md);
+    fputs("\n![stability chart](stability.svg)\n", md);
+}
+
 static void write_timings(FILE *md, const run_stage *st, size_t nst)
 {
     fputs("\n## Timings\n\n| stage | wall s | phases (s) |\n| --- | ---: | --- |\n", md);
@@ -1277,6 +1331,8 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
     if (cm && (rc = write_frequencies(p, dir, cm, !eg, md, ctx))) goto fail;
     struct fy_document *fr = doc_of(st, nst, "frf");
     if (fr) write_frf(p, fr, md);
+    struct fy_document *sy = doc_of(st, nst, "stability");
+    if (sy) write_stability(sy, md);
     if (sm && (rc = write_channels(dir, study, sm, md, ctx))) goto fail;
     struct fy_document *sd = doc_of(st, nst, "stress");
     if (sd) write_stress(p, dir, sd, &un, md);

@@ -459,6 +459,33 @@ static fx_code build_sim_qs(run_case *c, run_stage_def *s, fx_ctx *ctx)
     return build_simulate(c, s, 1, ctx);
 }
 
+/* The stability chart of the simulate stage's study (docs/frf.md): the CSV,
+ * the chart and the JSON the report marks the unstable speeds from. */
+static fx_code build_stability(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    static const char *const outs[][2] = {{"--csv", "stability.csv"},
+                                          {"--svg", "stability.svg"}};
+    const run_plan *p = c->p;
+    const int subst = study_substituted(p);
+    if (subst < 0) return FX_FAIL_IN(ctx, FX_EIO, p->study, 0, "cannot read the study file");
+    char *study = subst ? in_dir(c, "simulate.yaml", ctx) : strdup(p->study);
+    fx_code rc = study ? flexcms(c, s, "stability", 0, ctx) : FX_FAIL(ctx, FX_ENOMEM, "%s",
+                                                                      p->study);
+    if (!rc) rc = add(&s->argv, study, ctx);
+    if (!rc) rc = add(&s->in, study, ctx);
+    if (!rc && p->reduce) rc = add_path(c, &s->in, "body.h5", ctx);
+    if (!rc) rc = add2(&s->argv, "--sweep", p->stab_sweep, ctx);
+    for (size_t k = 0; k < 2 && !rc; k++) {
+        char *f = in_dir(c, outs[k][1], ctx);
+        rc = f ? add2(&s->argv, outs[k][0], f, ctx) : fx_ctx_code(ctx);
+        if (!rc) rc = add(&s->out, f, ctx);
+        free(f);
+    }
+    if (!rc) rc = addl(&s->argv, NULL, &p->stab_args, ctx);
+    free(study);
+    return rc;
+}
+
 /* The stress recovery: the files it reads, the mesh for the gauges'
  * elements. */
 static fx_code build_stress(run_case *c, run_stage_def *s, fx_ctx *ctx)
@@ -483,6 +510,7 @@ static int has_frf(const run_plan *p) { return p->frf; }
 static int has_study(const run_plan *p) { return p->simulate && study_substituted(p); }
 static int has_simulate(const run_plan *p) { return p->simulate; }
 static int has_stress(const run_plan *p) { return p->stress; }
+static int has_stability(const run_plan *p) { return p->stability; }
 static int always(const run_plan *p) { return p != NULL; }
 
 /* The stages in the order they run; json: the command's --json output is
@@ -506,6 +534,7 @@ static const struct {
     {"simulate", has_simulate, build_sim, 1, NULL, NULL},
     {"simulate-qs", has_sim_qs, build_sim_qs, 1, NULL, NULL},
     {"stress", has_stress, build_stress, 1, NULL, NULL},
+    {"stability", has_stability, build_stability, 1, NULL, NULL},
     {"report", always, build_report, 0, NULL, NULL},
 };
 
