@@ -20,7 +20,8 @@ static const char help[] =
     "x(T) - x(0) = 0 with the integrator's period map) and the Floquet\n"
     "multipliers of the variational equations about it (the monodromy matrix's\n"
     "eigenvalues).  A speed whose largest |multiplier| exceeds 1 is unstable\n"
-    "(parametric resonance); the unstable speed bands are listed.  The\n"
+    "(parametric resonance); the unstable speed bands are listed, each with the\n"
+    "body mode its largest multiplier's eigenvector is mostly made of.  The\n"
     "multipliers are those of the integrator's discrete motion: resolve the\n"
     "modes that matter with 20 steps or more per their period (docs/frf.md).\n"
     "\n"
@@ -31,7 +32,8 @@ static const char help[] =
     "      --rho-inf R     generalized-alpha's rho_inf (default: the study's; 1: no\n"
     "                      algorithmic damping of the multipliers)\n"
     "      --tol R         Newton residual |x(T) - x(0)| / |x(0)| (default 1e-8)\n"
-    "      --csv FILE      one row per speed: rpm, largest |multiplier|, stable\n"
+    "      --csv FILE      one row per speed: rpm, largest |multiplier|, stable,\n"
+    "                      the body and mode of its eigenvector\n"
     "      --svg FILE      the stability chart: largest |multiplier| against rpm\n" CLI_COMMON_HELP;
 
 /* "rpm=A:B:N" with 0 < A < B and 2 <= N <= 100000: 1, else 0. */
@@ -46,18 +48,34 @@ static int parse_sweep(const char *arg, double *lo, double *hi, long *n)
     return ok;
 }
 
-static fx_code write_csv(const char *path, const dyn_stability *s, const double *rpm,
-                         fx_ctx *ctx)
+/* Elastic coordinate i (body order) as its body and 0-based mode. */
+static size_t body_mode(const dyn_model *m, size_t i, size_t *mode)
+{
+    size_t b = 1;
+    while (b + 1 < dyn_model_nbodies(m) && i >= dyn_body_nelastic(m, b))
+        i -= dyn_body_nelastic(m, b++);
+    *mode = i;
+    return b;
+}
+
+static fx_code write_csv(const char *path, const dyn_model *m, const dyn_stability *s,
+                         const double *rpm, fx_ctx *ctx)
 {
     fx_ofile *f = NULL;
     fx_code rc = fx_ofile_open(&f, path, ctx);
     if (rc) return rc;
     FILE *fp = fx_ofile_stream(f);
-    fprintf(fp, "rpm,period_s,steps,newton_iterations,residual,max_abs_multiplier,stable\n");
-    for (size_t k = 0; k < s->npoints; k++)
-        fprintf(fp, "%.10g,%.10g,%zu,%d,%.4g,%.12g,%d\n", rpm[k],
-                2 * M_PI / fabs(s->speed[k]), s->steps[k], s->iters[k], s->residual[k],
-                s->rho[k], !(s->rho[k] > 1 + DYN_STABILITY_MARGIN));
+    fprintf(fp, "rpm,period_s,steps,newton_iterations,residual,max_abs_multiplier,stable,"
+            "body,mode\n");
+    for (size_t k = 0; k < s->npoints; k++) {
+        size_t mode;
+        const size_t b = body_mode(m, s->coord[k], &mode);
+        fprintf(fp, "%.10g,%.10g,%zu,%d,%.4g,%.12g,%d", rpm[k], 2 * M_PI / fabs(s->speed[k]),
+                s->steps[k], s->iters[k], s->residual[k], s->rho[k],
+                !(s->rho[k] > 1 + DYN_STABILITY_MARGIN));
+        fx_csv_field(fp, 1, dyn_body_name(m, b), "");
+        fprintf(fp, ",%zu\n", mode + 1);
+    }
     return fx_ofile_commit(&f, ctx);
 }
 
@@ -161,7 +179,7 @@ int cmd_stability(int argc, char **argv)
     if (dyn_stability_sweep(m, &o, speeds, np, &so, &sw, ctx)) goto done;
     fx_timing_add(ctx, "stability", fx_wtime() - t0);
     if (!(title = fx_aprintf(ctx, "stability: %s", dyn_study_title(st)))) goto done;
-    if (csv && write_csv(csv, sw, rpm, ctx)) goto done;
+    if (csv && write_csv(csv, m, sw, rpm, ctx)) goto done;
     if (svg && write_svg(svg, title, sw, rpm, ctx)) goto done;
     const char *jname = dyn_joint_name(m, sw->joint);
     if (co.json) {
@@ -186,6 +204,13 @@ int cmd_stability(int argc, char **argv)
             for (size_t i = 1; i < sw->n; i++)
                 if (hypot(re[i], im[i]) > hypot(re[big], im[big])) big = i;
             cli_json_nums(&j, "largest_multiplier", (const double[]){re[big], im[big]}, 2);
+            size_t mode;
+            const size_t b = body_mode(m, sw->coord[k], &mode);
+            cli_json_object(&j, "largest_mode");
+            cli_json_str(&j, "body", dyn_body_name(m, b));
+            cli_json_int(&j, "mode", (long long)mode + 1);
+            cli_json_num(&j, "hz", dyn_body_freq_hz(m, b, mode));
+            cli_json_object_end(&j);
             cli_json_bool(&j, "stable", !(sw->rho[k] > 1 + DYN_STABILITY_MARGIN));
             cli_json_nums(&j, "multipliers_re", sw->mre + sw->n * k, sw->n);
             cli_json_nums(&j, "multipliers_im", sw->mim + sw->n * k, sw->n);
@@ -210,9 +235,16 @@ int cmd_stability(int argc, char **argv)
                    2 * M_PI / fabs(sw->speed[k]), sw->steps[k], sw->iters[k], sw->residual[k],
                    sw->rho[k], sw->rho[k] > 1 + DYN_STABILITY_MARGIN ? "  unstable" : "");
         if (!sw->nbands) printf("  stable at every speed\n");
-        for (size_t b = 0; b < sw->nbands; b++)
-            printf("  unstable from %.6g to %.6g rpm\n", rpm[sw->band[2 * b]],
-                   rpm[sw->band[2 * b + 1]]);
+        for (size_t b = 0; b < sw->nbands; b++) {
+            size_t k = sw->band[2 * b], mode;
+            for (size_t i = k; i <= sw->band[2 * b + 1]; i++)
+                if (sw->rho[i] > sw->rho[k]) k = i;
+            const size_t body = body_mode(m, sw->coord[k], &mode);
+            printf("  unstable from %.6g to %.6g rpm: largest |mu| %.6g at %.6g rpm, in %s mode "
+                   "%zu (%.6g Hz)\n", rpm[sw->band[2 * b]], rpm[sw->band[2 * b + 1]],
+                   sw->rho[k], rpm[k], dyn_body_name(m, body), mode + 1,
+                   dyn_body_freq_hz(m, body, mode));
+        }
         cli_print_timings(&co, ctx);
     }
     status = CLI_OK;

@@ -974,9 +974,10 @@ static void write_frf(const run_plan *p, struct fy_document *fr, FILE *md)
 }
 
 /* The stability stage (issue 22): the chart and the unstable speed ranges,
- * each with its largest multiplier and how it leaves the unit circle (at
- * -1: a response at half a multiple of the drive's frequency; a complex
- * pair: a combination of two modes; at +1). */
+ * each with its largest multiplier, how it leaves the unit circle (at -1:
+ * a response at half a multiple of the drive's frequency; a complex pair:
+ * a combination of two modes; at +1) and the body mode its eigenvector is
+ * mostly made of. */
 static void write_stability(struct fy_document *sd, FILE *md)
 {
     const char *joint = run_json_str(sd, "/joint");
@@ -1000,8 +1001,10 @@ static void write_stability(struct fy_document *sd, FILE *md)
         if (run_json_nums(sd, path, v, 2) != 2) break;
         if (!nb)
             fputs("| unstable from rpm | to rpm | largest abs multiplier | at rpm | leaves "
-                  "the unit circle |\n| ---: | ---: | ---: | ---: | --- |\n", md);
-        double best = 0, at = NAN, re = 0, im = 0;
+                  "the unit circle | in mode |\n| ---: | ---: | ---: | ---: | --- | --- |\n",
+                  md);
+        double best = 0, at = NAN, re = 0, im = 0, mode = NAN, hz = NAN;
+        const char *body = NULL;
         for (size_t k = 0; k < n; k++) {
             double r = NAN, rho;
             snprintf(path, sizeof path, "/speeds/%zu/rpm", k);
@@ -1015,12 +1018,20 @@ static void write_stability(struct fy_document *sd, FILE *md)
             at = r;
             re = z[0];
             im = fabs(z[1]);
+            snprintf(path, sizeof path, "/speeds/%zu/largest_mode/body", k);
+            body = run_json_str(sd, path);
+            snprintf(path, sizeof path, "/speeds/%zu/largest_mode/mode", k);
+            run_json_num(sd, path, &mode);
+            snprintf(path, sizeof path, "/speeds/%zu/largest_mode/hz", k);
+            run_json_num(sd, path, &hz);
         }
         const char *how = im > 1e-6 * best ? "complex pair (combination resonance)"
                           : re < 0         ? "at -1 (period doubling: half the drive's "
                                              "frequency)"
                                            : "at +1 (at multiples of the drive's frequency)";
-        fprintf(md, "| %.6g | %.6g | %.6g | %.6g | %s |\n", v[0], v[1], best, at, how);
+        fprintf(md, "| %.6g | %.6g | %.6g | %.6g | %s | ", v[0], v[1], best, at, how);
+        md_text(md, body ? body : "?");
+        fprintf(md, " mode %.0f (%.4g Hz unloaded) |\n", mode, hz);
     }
     if (!nb) fputs("Stable at every speed of the sweep.\n", md);
     else fputs("\nA band's edges are known to the sweep's step.\n", md);

@@ -495,6 +495,9 @@ typedef struct dyn_floquet {
     double *Phi;             /* n x n monodromy matrix, column-major           */
     double *mre, *mim;       /* n multipliers                                  */
     double rho;              /* largest |multiplier|                           */
+    size_t big;              /* its index                                      */
+    double *vbig;            /* n: |components| of its eigenvector, the largest
+                                1 (which states go unstable)                  */
 } dyn_floquet;
 
 FX_NODISCARD fx_code dyn_floquet_linear(size_t n, dyn_floquet_rhs rhs, void *user,
@@ -576,6 +579,9 @@ typedef struct dyn_stability {
     int *iters;              /* npoints Newton iterations                       */
     size_t *steps;           /* npoints integrator steps per period             */
     double *mre, *mim;       /* n x npoints multipliers                         */
+    size_t *coord;           /* npoints: the elastic coordinate (0 .. n/2 - 1, body
+                                order) largest in the largest multiplier's
+                                eigenvector                                    */
     size_t nbands;
     size_t *band;            /* 2 x nbands: first and last unstable speed (index) */
 } dyn_stability;

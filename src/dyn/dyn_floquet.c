@@ -20,20 +20,24 @@ void dyn_floquet_destroy(dyn_floquet **pf)
     free((*pf)->Phi);
     free((*pf)->mre);
     free((*pf)->mim);
+    free((*pf)->vbig);
     free(*pf);
     *pf = NULL;
 }
 
-/* A dyn_floquet holding a copy of Phi (n x n) and its eigenvalues. */
+/* A dyn_floquet holding a copy of Phi (n x n), its eigenvalues and the
+ * largest one's eigenvector (moduli: a complex pair's columns are its real
+ * and imaginary parts). */
 fx_code dyn_floquet_monodromy(size_t n, const double *Phi, dyn_floquet **out, fx_ctx *ctx)
 {
     if (!n) return FX_FAIL(ctx, FX_EINVAL, "Floquet: an empty monodromy matrix");
     dyn_floquet *f = fx_calloc(ctx, 1, sizeof *f);
-    double *A = fx_malloc(ctx, n * n, sizeof *A);
+    double *A = fx_malloc(ctx, 2 * n * n, sizeof *A), *V = A ? A + n * n : NULL;
     if (f) {
         f->Phi = fx_malloc(ctx, n * n, sizeof *f->Phi);
         f->mre = fx_malloc(ctx, n, sizeof *f->mre);
         f->mim = fx_malloc(ctx, n, sizeof *f->mim);
+        f->vbig = fx_malloc(ctx, n, sizeof *f->vbig);
     }
     fx_code rc = fx_ctx_code(ctx);
     if (rc) goto fail;
@@ -46,15 +50,28 @@ fx_code dyn_floquet_monodromy(size_t n, const double *Phi, dyn_floquet **out, fx
         }
     memcpy(f->Phi, Phi, n * n * sizeof *Phi);
     memcpy(A, Phi, n * n * sizeof *A);
-    lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)n, A,
-                                    (lapack_int)n, f->mre, f->mim, NULL, 1, NULL, 1);
+    lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)n, A,
+                                    (lapack_int)n, f->mre, f->mim, NULL, 1, V, (lapack_int)n);
     if (info != 0) {
         rc = FX_FAIL(ctx, FX_EEXTERN, "Floquet: dgeev of the monodromy matrix failed (info "
                      "%d)", (int)info);
         goto fail;
     }
     f->rho = 0.0;
-    for (size_t i = 0; i < n; i++) f->rho = fmax(f->rho, hypot(f->mre[i], f->mim[i]));
+    for (size_t i = 0; i < n; i++)
+        if (hypot(f->mre[i], f->mim[i]) > f->rho) {
+            f->rho = hypot(f->mre[i], f->mim[i]);
+            f->big = i;
+        }
+    /* a pair's second member (negative imaginary part) is the first's conjugate */
+    const size_t c = f->big - (f->mim[f->big] < 0);
+    double vmax = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        f->vbig[i] = f->mim[c] != 0 ? hypot(V[i + n * c], V[i + n * (c + 1)])
+                                    : fabs(V[i + n * c]);
+        vmax = fmax(vmax, f->vbig[i]);
+    }
+    for (size_t i = 0; i < n; i++) f->vbig[i] /= vmax;
     free(A);
     *out = f;
     return FX_OK;

@@ -313,6 +313,7 @@ void dyn_stability_destroy(dyn_stability **ps)
     free(s->steps);
     free(s->mre);
     free(s->mim);
+    free(s->coord);
     free(s->band);
     free(s);
     *ps = NULL;
@@ -338,6 +339,7 @@ fx_code dyn_stability_sweep(dyn_model *m, const dyn_opts *o, const double *speed
         st->steps = fx_malloc(ctx, npoints, sizeof *st->steps);
         st->mre = fx_malloc(ctx, (n ? n : 1) * npoints, sizeof *st->mre);
         st->mim = fx_malloc(ctx, (n ? n : 1) * npoints, sizeof *st->mim);
+        st->coord = fx_malloc(ctx, npoints, sizeof *st->coord);
         st->band = fx_malloc(ctx, 2 * npoints, sizeof *st->band);
     }
     double *guess = fx_malloc(ctx, n ? n : 1, sizeof *guess);
@@ -371,6 +373,9 @@ fx_code dyn_stability_sweep(dyn_model *m, const dyn_opts *o, const double *speed
         st->steps[k] = sh->steps;
         memcpy(st->mre + n * k, sh->floquet->mre, n * sizeof *st->mre);
         memcpy(st->mim + n * k, sh->floquet->mim, n * sizeof *st->mim);
+        st->coord[k] = 0;
+        for (size_t i = 1; i < n / 2; i++)
+            if (sh->floquet->vbig[i] > sh->floquet->vbig[st->coord[k]]) st->coord[k] = i;
         memcpy(guess, sh->x, n * sizeof *guess);
         dyn_shoot_destroy(&sh);
         const int unstable = st->rho[k] > 1 + DYN_STABILITY_MARGIN;

@@ -31,14 +31,20 @@ for s in sp:
     assert len(m) == 16 and abs(max(abs(z) for z in m) - s["max_abs_multiplier"]) < 1e-12, s
     assert s["residual"] <= 1e-8 and s["newton_iterations"] >= 1, s
 assert 1.15 < sp[1]["max_abs_multiplier"] < 1.25, sp[1]
+z = sp[1]["largest_multiplier"]
+assert z[0] < -1.15 and z[1] == 0, z      # at -1: a period doubling
+lm = sp[1]["largest_mode"]                # the coupler's first bending mode
+assert lm["body"] == "coupler" and lm["mode"] == 1 and abs(lm["hz"] - 48.115) < 1e-3, lm
 rows = list(csv.DictReader(open(sys.argv[2])))
 assert len(rows) == 4 and [r["stable"] for r in rows] == ["1", "0", "0", "1"], rows
+assert rows[1]["body"] == "coupler" and rows[1]["mode"] == "1", rows
 assert abs(float(rows[1]["max_abs_multiplier"]) - sp[1]["max_abs_multiplier"]) < 1e-9, rows
 PY
 expect_in "$tmp/chart.svg" "<svg" "stability chart"
 expect_in "$tmp/chart.svg" "crank speed" "stability chart axis"
 status 0 "$FX" stability --sweep rpm=4000:5500:4 "$tmp/fourbar.yaml"
-expect_in "$tmp/out" "unstable from 4500 to 5000 rpm" "band in the text"
+expect_in "$tmp/out" "unstable from 4500 to 5000 rpm: largest |mu| 1.208[0-9]* at 4500 rpm, in coupler mode 1 (48.11[0-9]* Hz)" \
+    "band in the text"
 
 # help, usage errors, bad input
 status 0 "$FX" stability --help

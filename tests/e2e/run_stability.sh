@@ -5,7 +5,8 @@
 # 5500 rpm.  tests/dyn/test_dyn_stability.c checks the 4500 rpm multiplier
 # against a transient's growth; here the stage gives the same band as the
 # command, 4500 to 5000 rpm, its largest multiplier 1.2083 real and
-# negative (a period doubling), the chart in report.md and report.html.
+# negative (a period doubling), in the coupler's first mode (48.12 Hz
+# unloaded), the chart in report.md and report.html.
 # stability without simulate is refused with its line.
 # Usage: run_stability.sh FLEXCMS DATA_DIR
 FX=$1
@@ -30,7 +31,8 @@ done
 md=$tmp/o/report.md
 expect_in "$md" "^## Stability" "the report's section"
 expect_in "$md" "joint \`A1\`.*4 speeds, 16 elastic states" "what was swept"
-expect_in "$md" "^| 4500 | 5000 | 1\.208[0-9]* | 4500 | at -1 (period doubling" "the unstable band"
+expect_in "$md" "^| 4500 | 5000 | 1\.208[0-9]* | 4500 | at -1 (period doubling.* | coupler mode 1 (48\.12 Hz unloaded) |\$" \
+    "the unstable band"
 [ "$(grep -c '^| [0-9.]* | [0-9.]* | [0-9.]* | [0-9.]* |' "$md")" -eq 1 ] ||
     fail "not exactly one unstable band in the report"
 expect_in "$md" '!\[stability chart\](stability.svg)' "the chart in the report"
