@@ -119,17 +119,25 @@ static double orbit_vs_transient(dyn_model *m, const dyn_opts *o0, int periods, 
     return err;
 }
 
+/* The periodic orbit at rpm (so: NULL for the defaults), NULL on failure. */
+static dyn_shoot *shoot_at(dyn_model *m, const dyn_opts *o, size_t joint, double rpm,
+                           const dyn_shoot_opts *so, fx_ctx *ctx)
+{
+    const double w = rpm * M_PI / 30;
+    dyn_shoot *sh = NULL;
+    EXPECT_OK(ctx, dyn_shoot_set_speed(m, joint, w, ctx));
+    EXPECT_OK(ctx, dyn_shoot_periodic(m, o, 2 * M_PI / w, so, &sh, ctx));
+    return sh;
+}
+
 /* The finite-difference monodromy does not depend on its step: at speed
  * rpm, Phi and rho with the shots' relative step 1e-5 and 1e-7 against
  * the default 1e-6 (their largest differences, relative, out). */
 static void fd_step_independent(dyn_model *m, const dyn_opts *o, size_t joint, double rpm,
                                 double *dphi, double *drho, fx_ctx *ctx)
 {
-    const double w = rpm * M_PI / 30;
-    dyn_shoot *ref = NULL;
     *dphi = *drho = NAN;
-    EXPECT_OK(ctx, dyn_shoot_set_speed(m, joint, w, ctx));
-    EXPECT_OK(ctx, dyn_shoot_periodic(m, o, 2 * M_PI / w, NULL, &ref, ctx));
+    dyn_shoot *ref = shoot_at(m, o, joint, rpm, NULL, ctx);
     if (!ref) return;
     const size_t nn = ref->n * ref->n;
     double big = 0;
@@ -139,9 +147,8 @@ static void fd_step_independent(dyn_model *m, const dyn_opts *o, size_t joint, d
         dyn_shoot_opts so;
         dyn_shoot_opts_default(&so);
         so.fd_step = k ? 1e-7 : 1e-5;
-        dyn_shoot *sh = NULL;
-        EXPECT_OK(ctx, dyn_shoot_periodic(m, o, 2 * M_PI / w, &so, &sh, ctx));
-        if (!sh) return;
+        dyn_shoot *sh = shoot_at(m, o, joint, rpm, &so, ctx);
+        if (!sh) break;
         for (size_t i = 0; i < nn; i++) *dphi = fmax(*dphi, fabs(sh->Phi[i] - ref->Phi[i]) / big);
         *drho = fmax(*drho, fabs(sh->floquet->rho / ref->floquet->rho - 1));
         dyn_shoot_destroy(&sh);
@@ -157,10 +164,7 @@ static void fd_step_independent(dyn_model *m, const dyn_opts *o, size_t joint, d
 static void dominant(dyn_model *m, const dyn_opts *o, size_t joint, double rpm, double *re,
                      double *im, double *share, fx_ctx *ctx)
 {
-    const double w = rpm * M_PI / 30;
-    dyn_shoot *sh = NULL;
-    EXPECT_OK(ctx, dyn_shoot_set_speed(m, joint, w, ctx));
-    EXPECT_OK(ctx, dyn_shoot_periodic(m, o, 2 * M_PI / w, NULL, &sh, ctx));
+    dyn_shoot *sh = shoot_at(m, o, joint, rpm, NULL, ctx);
     if (!sh) return;
     const size_t n = sh->n, ne = n / 2;
     EXPECT(ne <= 64);
@@ -196,9 +200,7 @@ static void check_speed(dyn_model *m, const dyn_opts *o0, size_t joint, double r
 {
     *rho_floquet = *rho_transient = NAN;
     const double w = rpm * M_PI / 30, T = 2 * M_PI / w;
-    EXPECT_OK(ctx, dyn_shoot_set_speed(m, joint, w, ctx));
-    dyn_shoot *sh = NULL;
-    EXPECT_OK(ctx, dyn_shoot_periodic(m, o0, T, NULL, &sh, ctx));
+    dyn_shoot *sh = shoot_at(m, o0, joint, rpm, NULL, ctx);
     if (!sh) return;
     *rho_floquet = sh->floquet->rho;
     const size_t n = sh->n, ne = n / 2;
