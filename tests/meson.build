@@ -63,6 +63,8 @@ if debian_python.found()
     meson.current_source_dir() / 'reduce' / 'data' / 'beam_free.inp'], suite : 'e2e')
   test('cli_output', debian_python, args : [files('e2e/cli_output.py'), flexcms_exe,
     data_dir, meson.current_build_dir() / 'cli_output'], suite : 'e2e', timeout : 120)
+  test('report_mechanism', debian_python, args : [files('e2e/report_mechanism.py'),
+    flexcms_exe, meson.current_build_dir() / 'report_mechanism'], suite : 'e2e')
   test('docs_truth', debian_python, args : [files('e2e/docs_truth.py'), flexcms_exe,
     meson.project_source_root()], suite : 'e2e', timeout : 120)
   test('gauge_at', sh, args : [files('e2e/gauge_at.sh'), flexcms_exe, debian_python.full_path(),

@@ -25,7 +25,10 @@ static const char help[] =
     "      --step H       override the (initial) time step (s)\n"
     "      --max-steps N  allow t_end / step up to N (default 1e7)\n"
     "      --channel SPEC  one more output channel, as in the study's\n"
-    "                     outputs.channels (repeatable), e.g. 'gauges BODY'\n" CLI_COMMON_HELP;
+    "                     outputs.channels (repeatable), e.g. 'gauges BODY'\n"
+    "      --snapshots N  the mechanism at N instants evenly over the summary\n"
+    "                     window: snapshots.pvd, snapshots/snap_K.vtu (what\n"
+    "                     flexcms run draws in its report)\n" CLI_COMMON_HELP;
 
 int cmd_simulate(int argc, char **argv)
 {
@@ -34,6 +37,7 @@ int cmd_simulate(int argc, char **argv)
                                          {"step", required_argument, NULL, 'H'},
                                          {"max-steps", required_argument, NULL, 'S'},
                                          {"channel", required_argument, NULL, 'C'},
+                                         {"snapshots", required_argument, NULL, 'N'},
                                          CLI_COMMON_OPTIONS,
                                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
@@ -42,6 +46,7 @@ int cmd_simulate(int argc, char **argv)
     char **chan = calloc((size_t)argc + 1, sizeof *chan);   /* at most one per argument */
     size_t nchan = 0;
     double t_end = 0, step = 0, max_steps = 0;
+    long nsnap = 0;
     if (!chan) return cli_usage_error("simulate", "out of memory");
     optind = 1;
     int usage = CLI_OK;
@@ -51,6 +56,7 @@ int cmd_simulate(int argc, char **argv)
         else if (c == 'T') usage = cli_parse_real("simulate", "--t-end", optarg, &t_end);
         else if (c == 'H') usage = cli_parse_real("simulate", "--step", optarg, &step);
         else if (c == 'S') usage = cli_parse_real("simulate", "--max-steps", optarg, &max_steps);
+        else if (c == 'N') usage = cli_parse_count("simulate", "--snapshots", optarg, &nsnap);
         else if (!cli_common_option(c, &co, &help_shown, help))
             usage = cli_bad_option("simulate");
     }
@@ -87,6 +93,7 @@ int cmd_simulate(int argc, char **argv)
     dyn_opts *o = dyn_study_opts(st);
     if (step > 0) o->h = step;
     if (max_steps > 0) dyn_study_set_max_steps(st, max_steps);
+    dyn_study_set_snapshots(st, (size_t)nsnap);
     if (dyn_study_run(st, outdir, &info, ctx)) goto done;
     const double sps = info.wall_s > 0 ? (double)info.stats.steps / info.wall_s : 0.0;
     if (co.json) {
@@ -110,6 +117,7 @@ int cmd_simulate(int argc, char **argv)
         cli_json_str(&j, "history", info.csv);
         cli_json_str(&j, "plot", info.svg);
         if (info.pvd) cli_json_str(&j, "animation", info.pvd);
+        if (info.snapshots) cli_json_str(&j, "snapshots", info.snapshots);
         cli_json_object_end(&j);
         cli_json_timings(&j, ctx);
         cli_json_end(&j);
@@ -125,6 +133,7 @@ int cmd_simulate(int argc, char **argv)
                    info.ch[i].peak, info.ch[i].rms, info.ch[i].mean);
         printf("  wrote %s, %s", info.csv, info.svg);
         if (info.pvd) printf(", %s (%zu frames)", info.pvd, info.nframes);
+        if (info.snapshots) printf(", %s (%zu instants)", info.snapshots, info.nsnapshots);
         printf("\n");
         cli_print_timings(&co, ctx);
     }

@@ -318,6 +318,10 @@ FX_NODISCARD fx_code run_sweep_report(const run_plan *p, const char *dir,
  * (bc: the boundary conditions, in the titles). */
 FX_NODISCARD fx_code run_draw_modes(const char *dir, const char *model, long dim,
                                     const char *bc, FILE *md, fx_ctx *ctx);
+/* The picture of the mechanism at the instants of simulate --snapshots
+ * (simulate/snapshots.pvd of the case in dir, at most 16): mechanism.svg and
+ * its Markdown lines. */
+FX_NODISCARD fx_code run_draw_mechanism(const char *dir, FILE *md, fx_ctx *ctx);
 
 /* The stress post-processing (cmd_run_stress.c).  run_gauge_elements reads
  * the model: for each gauge of p the element whose centroid is nearest its

@@ -815,6 +815,10 @@ static fx_code write_channels(const char *dir, const char *study, struct fy_docu
     }
     const char *anim = run_json_str(sim, "/files/animation");
     if (anim) fputs("\nParaView animation of the mechanism: `simulate/animation.pvd`.\n", md);
+    if (run_json_str(sim, "/files/snapshots") && run_draw_mechanism(dir, md, ctx)) {
+        fx_warn(ctx, "report: no picture of the mechanism: %s", fx_ctx_status(ctx)->msg);
+        fx_ctx_clear(ctx);      /* a convenience, as the mode pictures */
+    }
     return FX_OK;
 }
 

@@ -435,6 +435,7 @@ static fx_code build_simulate(run_case *c, run_stage_def *s, int qs, fx_ctx *ctx
     if (!rc && p->stress && !gch) rc = fx_ctx_code(ctx);
     if (!rc && gch) rc = add2(&s->argv, "--channel", gch, ctx);   /* the stress stage's columns */
     free(gch);
+    if (!rc && !qs) rc = add2(&s->argv, "--snapshots", "4", ctx);   /* the report's picture */
     if (!rc) rc = addl(&s->argv, NULL, &p->simulate_args, ctx);
     if (!rc) rc = add(&s->in, study, ctx);
     /* the study's body files: the reduced body of this pipeline */

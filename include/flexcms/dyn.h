@@ -769,6 +769,10 @@ void dyn_study_set_t_end(dyn_study *st, double t_end);
 #define DYN_STUDY_MAX_STEPS 1e7
 void dyn_study_set_max_steps(dyn_study *st, double max_steps);
 const char *dyn_study_title(const dyn_study *st);
+/* The run also writes the mechanism (the frame of the animation) at n
+ * instants evenly over the summary window, both ends included, each at the
+ * first step at or past it: snapshots.pvd and snapshots/snap_K.vtu. */
+void dyn_study_set_snapshots(dyn_study *st, size_t n);
 /* Adds an output channel as an entry of the study's outputs.channels does
  * (docs/study-file.md), e.g. "gauges BODY": the strain and stress at every
  * gauge of BODY's body file, dynamic and quasi-static, on the simulation's
@@ -793,16 +797,18 @@ typedef struct dyn_run_info {
     size_t nchannels;
     const dyn_summary *ch;   /* owned by the study                            */
     double win0, win1;       /* the summary window                            */
-    size_t nsamples, nframes;
+    size_t nsamples, nframes, nsnapshots;
     dyn_stats stats;
     double wall_s;           /* integration only                              */
     const char *csv, *svg;   /* the files written (owned by the study; NULL   */
-    const char *pvd;         /* without an output folder or animation)        */
+    const char *pvd;         /* without an output folder, animation or        */
+    const char *snapshots;   /* snapshots)                                    */
 } dyn_run_info;
 
 /* Runs the study and writes into outdir (created if needed): history.csv
  * (time and every channel, a header with names and units), plot.svg (the
- * chosen channels) and, when asked, animation.pvd with frames/ *.vtu.
+ * chosen channels) and, when asked, animation.pvd with frames/ *.vtu and
+ * snapshots.pvd with snapshots/ *.vtu.
  * Every file is written atomically. */
 FX_NODISCARD fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info,
                                    fx_ctx *ctx);

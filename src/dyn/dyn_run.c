@@ -252,6 +252,54 @@ static fx_code write_frame(const dyn_sim *s, const dyn_study *st, const char *pa
     return rc;
 }
 
+/* Frames written (paths relative to the output folder) and their times. */
+typedef struct frames {
+    char **name;
+    double *t;
+    size_t n, cap;
+} frames;
+
+static void frames_free(frames *f)
+{
+    for (size_t i = 0; i < f->n; i++) free(f->name[i]);
+    free(f->name);
+    free(f->t);
+}
+
+/* Writes the mechanism's frame now as STEM_NNNNN.vtu and records it. */
+static fx_code add_frame(frames *f, const char *stem, const dyn_sim *s, const dyn_study *st,
+                         const char *outdir, fx_ctx *ctx)
+{
+    if (f->n == f->cap) {
+        const size_t nc = f->cap ? 2 * f->cap : 64;
+        char **pn = fx_realloc(ctx, f->name, nc, sizeof *pn);
+        if (pn) f->name = pn;
+        double *pt = pn ? fx_realloc(ctx, f->t, nc, sizeof *pt) : NULL;
+        if (pt) f->t = pt;
+        if (!pn || !pt) return fx_ctx_code(ctx);
+        f->cap = nc;
+    }
+    char *rel = fx_aprintf(ctx, "%s_%05zu.vtu", stem, f->n);
+    char *path = rel ? fx_aprintf(ctx, "%s/%s", outdir, rel) : NULL;
+    fx_code rc = path ? write_frame(s, st, path, ctx) : fx_ctx_code(ctx);
+    free(path);
+    if (rc) {
+        free(rel);
+        return rc;
+    }
+    f->name[f->n] = rel;
+    f->t[f->n++] = dyn_sim_time(s);
+    return FX_OK;
+}
+
+/* Snapshot k of the study's nsnap, evenly over the summary window, both
+ * ends included. */
+static double snap_time(const dyn_study *st, size_t k)
+{
+    return st->nsnap < 2 ? st->win0
+                         : st->win0 + (st->win1 - st->win0) * (double)k / (double)(st->nsnap - 1);
+}
+
 /* The plotted channels against time (outputs.plot); the y axis names the
  * unit when they share one. */
 static fx_code write_svg(const dyn_study *st, const double *data, size_t ns, size_t stride,
@@ -316,10 +364,10 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
 {
     memset(info, 0, sizeof *info);
     dyn_sim *s = NULL;
-    double *data = NULL, *ftimes = NULL;
-    char **fnames = NULL, *path = NULL;
+    double *data = NULL;
+    char *path = NULL;
     unsigned char *in = NULL;
-    size_t nf = 0, capf = 0;
+    frames an = {0}, sn = {0};
     fx_ofile *csv = NULL;
     fx_code rc = FX_OK;
     const size_t nch = st->nch, stride = nch + 1;
@@ -368,9 +416,12 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
     free(st->sum);
     st->sum = fx_calloc(ctx, nch + 1, sizeof *st->sum);
     if (!data || !st->sum) goto fail;
-    const int anim = outdir && st->anim_every > 0;
-    if (anim) {
-        if (!(path = fx_aprintf(ctx, "%s/frames", outdir)) || make_dir(path, ctx)) goto fail;
+    const int anim = outdir && st->anim_every > 0, snap = outdir && st->nsnap > 0;
+    for (int k = 0; k < 2; k++) {
+        if (!(k ? snap : anim)) continue;
+        if (!(path = fx_aprintf(ctx, "%s/%s", outdir, k ? "snapshots" : "frames")) ||
+            make_dir(path, ctx))
+            goto fail;
         free(path);
         path = NULL;
     }
@@ -392,30 +443,13 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
                 row[1 + c] = channel_value(s, st->m, &st->ch[c], gs);
             ns++;
         }
-        if (anim && step % st->anim_every == 0) {
-            if (nf == capf) {
-                size_t nc = capf ? 2 * capf : 64;
-                char **pn = fx_realloc(ctx, fnames, nc, sizeof *pn);
-                double *pt = pn ? fx_realloc(ctx, ftimes, nc, sizeof *pt) : NULL;
-                if (pn) fnames = pn;
-                if (pt) ftimes = pt;
-                if (!pn || !pt) goto fail;
-                capf = nc;
-            }
-            char rel[64];
-            snprintf(rel, sizeof rel, "frames/frame_%05zu.vtu", nf);
-            if (!(path = fx_aprintf(ctx, "%s/%s", outdir, rel)) || write_frame(s, st, path, ctx))
-                goto fail;
-            free(path);
-            path = NULL;
-            fnames[nf] = strdup(rel);
-            ftimes[nf] = dyn_sim_time(s);
-            if (!fnames[nf]) {
-                FX_FAIL(ctx, FX_ENOMEM, "frame names");
-                goto fail;
-            }
-            nf++;
-        }
+        if (anim && step % st->anim_every == 0 && add_frame(&an, "frames/frame", s, st,
+                                                             outdir, ctx))
+            goto fail;
+        /* each snapshot at the first step at or past its instant */
+        while (snap && sn.n < st->nsnap &&
+               dyn_sim_time(s) >= snap_time(st, sn.n) - 1e-9 * st->opts.h)
+            if (add_frame(&sn, "snapshots/snap", s, st, outdir, ctx)) goto fail;
         if (dyn_sim_time(s) >= st->t_end - 1e-9 * st->opts.h) break;
         const double t0 = fx_wtime();
         if (dyn_sim_step(s, st->t_end, ctx)) goto fail;
@@ -439,7 +473,8 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
     info->win0 = st->win0;
     info->win1 = st->win1;
     info->nsamples = ns;
-    info->nframes = nf;
+    info->nframes = an.n;
+    info->nsnapshots = sn.n;
     info->wall_s = wall;
     dyn_sim_stats(s, &info->stats);
     if (outdir) {
@@ -447,14 +482,17 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
         free(st->csv);
         free(st->svg);
         free(st->pvd);
-        st->pvd = NULL;
+        free(st->snap_pvd);
+        st->pvd = st->snap_pvd = NULL;
         if (!(st->csv = fx_aprintf(ctx, "%s/history.csv", outdir)) ||
             !(st->svg = fx_aprintf(ctx, "%s/plot.svg", outdir)) ||
-            (anim && !(st->pvd = fx_aprintf(ctx, "%s/animation.pvd", outdir))))
+            (anim && !(st->pvd = fx_aprintf(ctx, "%s/animation.pvd", outdir))) ||
+            (snap && !(st->snap_pvd = fx_aprintf(ctx, "%s/snapshots.pvd", outdir))))
             goto fail;
         info->csv = st->csv;
         info->svg = st->svg;
         info->pvd = st->pvd;
+        info->snapshots = st->snap_pvd;
         if (fx_ofile_open(&csv, info->csv, ctx)) goto fail;
         FILE *fp = fx_ofile_stream(csv);
         fprintf(fp, "# flexcms simulate: %s\n", st->path);
@@ -473,16 +511,21 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
         }
         if (fx_ofile_commit(&csv, ctx)) goto fail;
         if (ns > 0 && write_svg(st, data, ns, stride, info->svg, ctx)) goto fail;
-        if (anim && fe_write_pvd(info->pvd, (const char *const *)fnames, ftimes, nf, ctx))
+        if (anim && fe_write_pvd(info->pvd, (const char *const *)an.name, an.t, an.n, ctx))
+            goto fail;
+        if (snap && fe_write_pvd(info->snapshots, (const char *const *)sn.name, sn.t, sn.n,
+                                 ctx))
             goto fail;
         /* last: the files of this run, one set */
-        const char **set = fx_malloc(ctx, nf + 3, sizeof *set);
+        const char **set = fx_malloc(ctx, an.n + sn.n + 4, sizeof *set);
         if (!set) goto fail;
         size_t n = 0;
         set[n++] = "history.csv";
         if (ns > 0) set[n++] = "plot.svg";
         if (anim) set[n++] = "animation.pvd";
-        for (size_t i = 0; i < nf; i++) set[n++] = fnames[i];
+        if (snap) set[n++] = "snapshots.pvd";
+        for (size_t i = 0; i < an.n; i++) set[n++] = an.name[i];
+        for (size_t i = 0; i < sn.n; i++) set[n++] = sn.name[i];
         const fx_code mc = fx_manifest_write(outdir, set, n, ctx);
         free(set);
         if (mc) goto fail;
@@ -494,9 +537,8 @@ fail:
     fx_progress_end(ctx);
 done:
     fx_ofile_abort(&csv);
-    for (size_t i = 0; i < nf; i++) free(fnames[i]);
-    free(fnames);
-    free(ftimes);
+    frames_free(&an);
+    frames_free(&sn);
     free(data);
     free(in);
     free(path);

@@ -1566,6 +1566,7 @@ void dyn_study_destroy(dyn_study **ps)
     free(st->csv);
     free(st->svg);
     free(st->pvd);
+    free(st->snap_pvd);
     free(st);
     *ps = NULL;
 }
@@ -1574,6 +1575,7 @@ dyn_model *dyn_study_model(dyn_study *st) { return st->m; }
 dyn_opts *dyn_study_opts(dyn_study *st) { return &st->opts; }
 double dyn_study_t_end(const dyn_study *st) { return st->t_end; }
 void dyn_study_set_max_steps(dyn_study *st, double max_steps) { st->max_steps = max_steps; }
+void dyn_study_set_snapshots(dyn_study *st, size_t n) { st->nsnap = n; }
 const char *dyn_study_title(const dyn_study *st) { return st->title; }
 
 void dyn_study_set_t_end(dyn_study *st, double t_end)

@@ -89,8 +89,9 @@ struct dyn_study {
     size_t nch, capch;
     size_t *gbody;           /* the bodies of "gauges BODY" channels          */
     size_t ngbody;
-    char *csv, *svg, *pvd;   /* the files of the last run (dyn_run_info)      */
+    char *csv, *svg, *pvd, *snap_pvd;   /* the files of the last run (dyn_run_info) */
     size_t every, anim_every;
+    size_t nsnap;            /* snapshots over the summary window (0: none)   */
     double win0, win1;
     dyn_summary *sum;        /* nch, after a run                              */
     dyn__mesh *mesh;
