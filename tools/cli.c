@@ -97,8 +97,7 @@ int cli_parse_section(const char *cmd, const char *arg, fe_group_assign *a, char
     memset(a, 0, sizeof *a);
     snprintf(group, gsize, "%.*s", (int)(c1 - arg), arg);
     a->elset = group;
-    snprintf(a->material.name, sizeof a->material.name, "%.60s", group);
-    snprintf(a->section.name, sizeof a->section.name, "%.60s", group);
+    a->material.name = a->section.name = group;
     size_t k = 0;
     while (k < 6 && (strncmp(kinds[k].name, c1 + 1, (size_t)(c2 - c1 - 1)) ||
                      kinds[k].name[c2 - c1 - 1]))

@@ -57,7 +57,8 @@ typedef enum fe_section_kind {
 } fe_section_kind;
 
 typedef struct fe_material {
-    char name[64];
+    const char *name;        /* any length; fe_model_add_material keeps a copy
+                                (NULL is "")                                  */
     double E, nu, rho;
 } fe_material;
 
@@ -70,7 +71,7 @@ typedef enum fe_csys_kind {
 } fe_csys_kind;
 
 typedef struct fe_section {
-    char name[64];
+    const char *name;        /* any length; fe_model_add_section keeps a copy */
     fe_section_kind kind;
     int material;            /* index returned by fe_model_add_material      */
     double area;             /* truss, beam                                   */
@@ -107,7 +108,8 @@ FX_NODISCARD fx_code fe_model_set_material_stiffness(fe_model *m, int material,
                                                      const double C[21], fx_ctx *ctx);
 /* That stiffness (21 values), or NULL for an isotropic material. */
 const double *fe_model_material_stiffness(const fe_model *m, int material);
-/* Returns the material / section index in *index (may be NULL). */
+/* Returns the material / section index in *index (may be NULL).  The model
+ * copies the name; the rest of the struct is copied as it is. */
 FX_NODISCARD fx_code fe_model_add_material(fe_model *m, const fe_material *mat,
                                            int *index, fx_ctx *ctx);
 FX_NODISCARD fx_code fe_model_add_section(fe_model *m, const fe_section *sec,

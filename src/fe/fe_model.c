@@ -78,7 +78,9 @@ void fe_model_destroy(fe_model **pm)
     free(m->elem_first);
     free(m->conn);
     fx_idmap_destroy(&m->elem_map);
+    for (size_t i = 0; i < m->nmat; i++) free((char *)m->mat[i].name);
     free(m->mat);
+    for (size_t i = 0; i < m->nsec; i++) free((char *)m->sec[i].name);
     free(m->sec);
     free_sets(m->nsets, m->nnsets);
     free_sets(m->elsets, m->nelsets);
@@ -133,7 +135,10 @@ fx_code fe_model_add_node(fe_model *m, long id, double x, double y, double z, fx
 fx_code fe_model_add_material(fe_model *m, const fe_material *mat, int *index, fx_ctx *ctx)
 {
     if (GROW(ctx, m->mat, m->capmat, m->nmat + 1)) return fx_ctx_code(ctx);
+    char *name = fx_aprintf(ctx, "%s", mat->name ? mat->name : "");
+    if (!name) return fx_ctx_code(ctx);
     m->mat[m->nmat] = *mat;
+    m->mat[m->nmat].name = name;
     if (index) *index = (int)m->nmat;
     m->nmat++;
     return FX_OK;
@@ -142,7 +147,10 @@ fx_code fe_model_add_material(fe_model *m, const fe_material *mat, int *index, f
 fx_code fe_model_add_section(fe_model *m, const fe_section *sec, int *index, fx_ctx *ctx)
 {
     if (GROW(ctx, m->sec, m->capsec, m->nsec + 1)) return fx_ctx_code(ctx);
+    char *name = fx_aprintf(ctx, "%s", sec->name ? sec->name : "");
+    if (!name) return fx_ctx_code(ctx);
     m->sec[m->nsec] = *sec;
+    m->sec[m->nsec].name = name;
     if (index) *index = (int)m->nsec;
     m->nsec++;
     return FX_OK;

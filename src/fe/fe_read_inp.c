@@ -941,8 +941,9 @@ static fx_code kw_set(inp *p, int is_elset)
 
 static fx_code kw_material(inp *p)
 {
-    fe_material mat = {0};
-    fx_code rc = get_name(p, "NAME", 1, mat.name, sizeof mat.name);
+    char name[64];
+    fe_material mat = {.name = name};
+    fx_code rc = get_name(p, "NAME", 1, name, sizeof name);
     if (rc) return rc;
     for (size_t i = 0; i < fe_model_nmaterials(p->m); i++)
         if (!strcmp(fe_model_material(p->m, (int)i)->name, mat.name))
@@ -2827,8 +2828,9 @@ static fx_code resolve_section(inp *p, size_t k, int planar)
         if (!(s->E > 0 && s->G > 0 && nu > -1 && nu < 0.5))
             return FAIL_AT(p, s->file, s->line, FX_EPARSE, "%s: E = %g, G = %g give "
                            "nu = %g, expected E, G > 0 and -1 < nu < 0.5", kw, s->E, s->G, nu);
-        fe_material mat = {.E = s->E, .nu = nu, .rho = s->rho};
-        snprintf(mat.name, sizeof mat.name, "%.50s_BEAM", s->elset);
+        char name[INP_NAMELEN + 8];
+        snprintf(name, sizeof name, "%s_BEAM", s->elset);
+        fe_material mat = {.name = name, .E = s->E, .nu = nu, .rho = s->rho};
         size_t cap = p->capmats;
         if (fe_model_add_material(p->m, &mat, &imat, p->ctx) ||
             GROW(p, p->mats, cap, (size_t)imat + 1))
@@ -2868,8 +2870,7 @@ static fx_code resolve_section(inp *p, size_t k, int planar)
                                              : "solids, plane elements and trusses take "
                                                "*SOLID SECTION");
     }
-    fe_section sec = {.material = imat};
-    snprintf(sec.name, sizeof sec.name, "%.63s", s->elset);
+    fe_section sec = {.name = s->elset, .material = imat};
     if (fam == FAM_TRUSS) {
         sec.kind = FE_SEC_TRUSS;
         if (s->nd < 1 || !(s->d[0] > 0))

@@ -43,7 +43,7 @@ static inline fe_model *beam_link_mesh(const link_props *p, int dim, fx_ctx *ctx
     fe_material mat = {"link", p->E, 0.3, p->rho};
     ok = ok && fe_model_add_material(m, &mat, &im, ctx) == FX_OK;
     fe_section sec = {0};
-    strcpy(sec.name, "link");
+    sec.name = "link";
     sec.kind = FE_SEC_BEAM;
     sec.material = im;
     sec.area = p->A;

@@ -39,7 +39,7 @@ int main(int argc, char **argv)
     ga.elset = "ARM";
     ga.material = (fe_material){"al", 70e9, 0.33, 2700};
     ga.section.kind = FE_SEC_SHELL;
-    strcpy(ga.section.name, "wall");
+    ga.section.name = "wall";
     ga.section.thickness = 0.005;
     fe_read_opts ro = {.dim = 3, .assign = &ga, .nassign = 1};
     fe_model *fm = NULL;

@@ -494,10 +494,8 @@ static double *frame_fe(const link_props *a, const link_props *b, size_t *nfreq)
         ok &= fe_model_add_node(m, a->nel + 1 + k, a->L, b->L * k / b->nel, 0, ctx) == FX_OK;
     const link_props *lp[2] = {a, b};
     for (int s = 0; s < 2; s++) {
-        fe_material mat = {"", lp[s]->E, 0.3, lp[s]->rho};
-        snprintf(mat.name, sizeof mat.name, "m%d", s);
-        fe_section sec = {0};
-        snprintf(sec.name, sizeof sec.name, "s%d", s);
+        fe_material mat = {s ? "m1" : "m0", lp[s]->E, 0.3, lp[s]->rho};
+        fe_section sec = {.name = s ? "s1" : "s0"};
         int im, is;
         ok &= fe_model_add_material(m, &mat, &im, ctx) == FX_OK;
         sec.kind = FE_SEC_BEAM;
@@ -598,10 +596,11 @@ static int beam3_mesh(fe_model *m, const beam3 *b, long id0, const double x0[3],
         ok &= fe_model_add_node(m, id0 + k, x0[0] + s * dir[0], x0[1] + s * dir[1],
                                 x0[2] + s * dir[2], ctx) == FX_OK;
     }
-    fe_material mat = {"", b->E, 0.3, b->rho};
-    snprintf(mat.name, sizeof mat.name, "m%ld", id0);
-    fe_section sec = {0};
-    snprintf(sec.name, sizeof sec.name, "s%ld", id0);
+    char mname[32], sname[32];
+    snprintf(mname, sizeof mname, "m%ld", id0);
+    snprintf(sname, sizeof sname, "s%ld", id0);
+    fe_material mat = {mname, b->E, 0.3, b->rho};
+    fe_section sec = {.name = sname};
     int im, is;
     ok &= fe_model_add_material(m, &mat, &im, ctx) == FX_OK;
     sec.kind = FE_SEC_BEAM;

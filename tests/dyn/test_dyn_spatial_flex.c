@@ -86,7 +86,7 @@ static int bar_build_rec(bar *b, double L, double wb, double wc, int nx, int ny,
     int im, is;
     if (fe_model_add_material(b->fm, &mat, &im, ctx)) return 0;
     fe_section sec = {0};
-    strcpy(sec.name, "solid");
+    sec.name = "solid";
     sec.kind = FE_SEC_SOLID;
     sec.material = im;
     if (fe_model_add_section(b->fm, &sec, &is, ctx)) return 0;

@@ -9,7 +9,8 @@
 # does a stage that fails (a study naming a 1500-character parameter that
 # does not exist: .run/study.error and stderr; run_exec.c cut it too).
 # assemble --mtx names a model of a 1200-character path whole in K.mtx and
-# M.mtx (cut at 599 bytes); --section takes a spec of any length.
+# M.mtx (cut at 599 bytes); --section takes a spec of any length, and a
+# section and its material a name of any length.
 # Usage: long_names.sh FLEXCMS
 FX=$1
 . "$(dirname "$0")/lib.sh"
@@ -91,4 +92,12 @@ E=$(printf '%0600d' 0)210e9
 status 0 "$FX" assemble --json "$tmp/bar.inp" --section "BAR:truss:E=$E,nu=0.3,rho=7850,A=1e-4"
 /usr/bin/python3 -c "import json,sys; m=json.load(open(sys.argv[1]))['mass']; \
 assert abs(m[0] - 0.785) < 1e-12, m" "$tmp/out" || fail "a 600-character --section"
+# a section and its material keep their names whole (fe_material and
+# fe_section held 63 characters, --section cut the group at 60): a
+# 75-character element set with a negative area is named whole
+set=$(head -c 75 /dev/zero | tr '\0' 'S')
+sed "s/ELSET=BAR/ELSET=$set/" "$tmp/bar.inp" > "$tmp/bar2.inp"
+status 1 "$FX" assemble "$tmp/bar2.inp" --section "$set:truss:E=210e9,nu=0.3,rho=7850,A=-1"
+grep -qF "section '$set': area -1 must be positive" "$tmp/err" ||
+    { fail "the section's name is not whole:"; cat "$tmp/err"; }
 finish long_names
