@@ -70,10 +70,12 @@ typedef enum dyn_damping_kind {
 } dyn_damping_kind;
 
 /* Geometric stiffening from the body's angular velocity (the body file's
- * geometric/Kw, docs/theory.md section 5). */
+ * geometric/Kw) and from the loads on its interface nodes, joint reactions
+ * and point forces (geometric/Kb, format 3), docs/theory.md section 5. */
 typedef enum dyn_stiffening {
-    DYN_STIFF_AUTO,          /* on when the body has the data                  */
-    DYN_STIFF_ON,            /* on; a body without the data is an error        */
+    DYN_STIFF_AUTO,          /* on when the body has the data (each part)      */
+    DYN_STIFF_ON,            /* on; a body without Kw is an error, without Kb
+                                a warning                                      */
     DYN_STIFF_OFF            /* the linear body                                */
 } dyn_stiffening;
 

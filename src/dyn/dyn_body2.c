@@ -41,15 +41,24 @@ void dyn__body2_point_kin(const dyn__point *p, const dyn__body *b, const double 
     double A[4];
     rot(qb[2], A);
     double pl[2] = {p->x[0], p->x[1]}, el[2] = {0, 0};   /* p and Phi q_f' (local) */
-    double phi = qb[2], phid = vb ? vb[2] : 0.0;
+    double phi = qb[2], phid = vb ? vb[2] : 0.0, vhv[2] = {0, 0};
     for (size_t j = 0; j < nf; j++) {
-        pl[0] += p->E[2 * j] * qb[3 + j];
-        pl[1] += p->E[2 * j + 1] * qb[3 + j];
+        /* the foreshortening: E - H q in the Jacobian, -q'Hq/2 in p */
+        double hq[2] = {0, 0}, hv[2] = {0, 0};
+        for (int a = 0; a < 2; a++)
+            for (size_t i = 0; p->H[a] && i < nf; i++) {
+                hq[a] += p->H[a][j + nf * i] * qb[3 + i];
+                if (vb) hv[a] += p->H[a][j + nf * i] * vb[3 + i];
+            }
+        pl[0] += (p->E[2 * j] - 0.5 * hq[0]) * qb[3 + j];
+        pl[1] += (p->E[2 * j + 1] - 0.5 * hq[1]) * qb[3 + j];
         phi += p->e[j] * qb[3 + j];
         if (vb) {
-            el[0] += p->E[2 * j] * vb[3 + j];
-            el[1] += p->E[2 * j + 1] * vb[3 + j];
+            el[0] += (p->E[2 * j] - hq[0]) * vb[3 + j];
+            el[1] += (p->E[2 * j + 1] - hq[1]) * vb[3 + j];
             phid += p->e[j] * vb[3 + j];
+            vhv[0] += hv[0] * vb[3 + j];
+            vhv[1] += hv[1] * vb[3 + j];
         }
     }
     const double Ap[2] = {A[0] * pl[0] + A[2] * pl[1], A[1] * pl[0] + A[3] * pl[1]};
@@ -63,8 +72,8 @@ void dyn__body2_point_kin(const dyn__point *p, const dyn__body *b, const double 
         const double td = vb[2];
         k->rd[0] = vb[0] + td * AOp[0] + Ae[0];
         k->rd[1] = vb[1] + td * AOp[1] + Ae[1];
-        k->zeta[0] = -td * td * Ap[0] - 2 * td * Ae[1];
-        k->zeta[1] = -td * td * Ap[1] + 2 * td * Ae[0];
+        k->zeta[0] = -td * td * Ap[0] - 2 * td * Ae[1] - (A[0] * vhv[0] + A[2] * vhv[1]);
+        k->zeta[1] = -td * td * Ap[1] + 2 * td * Ae[0] - (A[1] * vhv[0] + A[3] * vhv[1]);
     } else {
         k->rd[0] = k->rd[1] = k->zeta[0] = k->zeta[1] = 0.0;
     }
@@ -75,8 +84,12 @@ void dyn__body2_point_kin(const dyn__point *p, const dyn__body *b, const double 
         k->J[4] = AOp[0];
         k->J[5] = AOp[1];
         for (size_t j = 0; j < nf; j++) {
-            k->J[2 * (3 + j)] = A[0] * p->E[2 * j] + A[2] * p->E[2 * j + 1];
-            k->J[2 * (3 + j) + 1] = A[1] * p->E[2 * j] + A[3] * p->E[2 * j + 1];
+            double ej[2] = {p->E[2 * j], p->E[2 * j + 1]};
+            for (int a = 0; a < 2; a++)
+                for (size_t i = 0; p->H[a] && i < nf; i++)
+                    ej[a] -= p->H[a][j + nf * i] * qb[3 + i];
+            k->J[2 * (3 + j)] = A[0] * ej[0] + A[2] * ej[1];
+            k->J[2 * (3 + j) + 1] = A[1] * ej[0] + A[3] * ej[1];
         }
     }
     if (k->Jphi) {

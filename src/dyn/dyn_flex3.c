@@ -274,14 +274,22 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
     double A[9], G[12], u[3], a[3], th[3] = {0, 0, 0}, Eq[3] = {0, 0, 0}, thd[3] = {0, 0, 0};
     dyn__ep_rot(qb + 3, A);
     dyn__ep_G(qb + 3, G);
+    double vhv[3] = {0, 0, 0};
     memcpy(u, p->x, sizeof u);
     for (size_t j = 0; j < ne; j++)
         for (int i = 0; i < 3; i++) {
-            u[i] += p->E[i + 3 * j] * qb[7 + j];
+            /* the foreshortening: E - H q in the Jacobian, -q'Hq/2 in u */
+            double hq = 0, hv = 0;
+            for (size_t l = 0; p->H[i] && l < nf; l++) {
+                hq += p->H[i][j + nf * l] * qb[7 + l];
+                if (vb) hv += p->H[i][j + nf * l] * vb[7 + l];
+            }
+            u[i] += (p->E[i + 3 * j] - 0.5 * hq) * qb[7 + j];
             th[i] += p->e[i + 3 * j] * qb[7 + j];
             if (vb) {
-                Eq[i] += p->E[i + 3 * j] * vb[7 + j];
+                Eq[i] += (p->E[i + 3 * j] - hq) * vb[7 + j];
                 thd[i] += p->e[i + 3 * j] * vb[7 + j];
+                vhv[i] += hv * vb[7 + j];
             }
         }
     dyn__mat3v(A, u, a);
@@ -323,9 +331,11 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
         dyn__cross(thd, tt, ttt);
         dyn__mat3v(A, ttt, Attt);
         dyn__cross(wg, AJt, wAJ);
+        double Avhv[3];
+        dyn__mat3v(A, vhv, Avhv);
         for (int i = 0; i < 3; i++) {
             k->rd[i] = vb[i] + wa[i] + AEq[i];
-            k->zeta[i] += 2 * wAEq[i];
+            k->zeta[i] += 2 * wAEq[i] - Avhv[i];
             k->w[i] = wg[i] + AJt[i];
             if (!rigid) k->wb[i] = wAJ[i] + Attt[i] / 6;
         }
@@ -343,7 +353,14 @@ void dyn__flex3_point_kin(const dyn__point *p, const dyn__body *b, const double 
             dyn__cross(a, G + 3 * c, ag);
             for (int i = 0; i < 3; i++) k->J[i + 3 * (3 + c)] = -2 * ag[i];
         }
-        for (size_t j = 0; j < ne; j++) dyn__mat3v(A, p->E + 3 * j, k->J + 3 * (7 + j));
+        for (size_t j = 0; j < ne; j++) {
+            double ej[3];
+            for (int i = 0; i < 3; i++) {
+                ej[i] = p->E[i + 3 * j];
+                for (size_t l = 0; p->H[i] && l < nf; l++) ej[i] -= p->H[i][j + nf * l] * qb[7 + l];
+            }
+            dyn__mat3v(A, ej, k->J + 3 * (7 + j));
+        }
     }
     if (k->Jphi) {
         memset(k->Jphi, 0, 3 * nb * sizeof *k->Jphi);

@@ -52,6 +52,12 @@ typedef struct dyn__body {
      * w_z w_x).  It enters as the kinetic energy -1/2 w' W(q) w, W_ab =
      * q' Kw_ab q: the foreshortening that the stress stiffens against. */
     double *Kw;
+    /* geometric stiffening per unit interface load over q_f (NULL: off or
+     * no data): rb->nb blocks nf x nf, block k the stiffness of a unit
+     * force on interface DOF k in the body's axes, the body held by its
+     * reference conditions (dyn_model.c): the foreshortening H of the
+     * interface points (dyn__point), on which joints and forces work. */
+    double *Kj;
     double *B;               /* n x nf: [u_b; eta] = B q_f                     */
     double *freq_hz;         /* nf, with rediag                                */
     double *q0;              /* initial elastic coordinates (NULL: zero)      */
@@ -67,6 +73,10 @@ typedef struct dyn__point {
     double *E;               /* dim x nf: elastic displacement = E q_f         */
     double *e;               /* planar nf: elastic rotation = e' q_f; spatial
                                 3 x nf: small elastic rotation vector e q_f   */
+    const double *H[3];      /* the foreshortening of an interface node along
+                                the body's axes (x, y (, z)): displacement
+                                E q_f - q_f' H q_f / 2, H a block of the body's
+                                Kj (NULL: linear); docs/theory.md section 5  */
     long node;               /* interface node id (flexible), 0 otherwise      */
     int recovered;           /* at a recovery node: an output, never loaded    */
 } dyn__point;

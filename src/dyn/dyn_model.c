@@ -71,7 +71,7 @@ fx_code dyn_model_create(dyn_model **out, int dim, fx_ctx *ctx)
 static void body_free(dyn__body *b)
 {
     double *arr[] = {b->C, b->g, b->Ss, b->Gt, b->crz, b->Mf, b->Kf, b->Df, b->B,
-                     b->freq_hz, b->q0, b->C3, b->Cr3, b->D3, b->S3, b->Kw};
+                     b->freq_hz, b->q0, b->C3, b->Cr3, b->D3, b->S3, b->Kw, b->Kj};
     for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++) free(arr[k]);
     red_body_destroy(&b->rb);
     free(b->name);
@@ -531,8 +531,82 @@ static void elastic_damping(dyn__body *b, const dyn_flex_opts *o, size_t nf0, co
     }
 }
 
-/* The geometric stiffening blocks over q_f, B' Kw_p B (planar: w_z^2 only). */
-static fx_code stiffening(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
+/* The interface displacements U (n x nb) of unit loads on each interface
+ * DOF, the body held by the conditions of basis B0 (nf0 columns): U_k =
+ * B0 Kc^-1 B0' e_k, Kc = B0' K B0 (interface part only: K is block
+ * diagonal and the conditions are on the interface). */
+static fx_code unit_load_response(const red_body *rb, const double *B0, size_t nf0,
+                                  double *U, fx_ctx *ctx)
+{
+    const size_t n = rb->n, nb = rb->nb;
+    double *Kc = fx_malloc(ctx, nf0 * nf0 + 1, sizeof *Kc);
+    double *X = fx_malloc(ctx, nf0 * nb + 1, sizeof *X);
+    double *tmp = fx_malloc(ctx, n * nf0 + 1, sizeof *tmp);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!rc) {
+        dyn__congruence(n, nf0, rb->K, B0, tmp, Kc);
+        for (size_t k = 0; k < nb; k++)              /* X = B0' e_k */
+            for (size_t i = 0; i < nf0; i++) X[i + nf0 * k] = B0[k + n * i];
+        rc = fx_dense_posv(nf0, nb, Kc, nf0, X, nf0, ctx);
+    }
+    if (!rc) fx_dense_gemm(0, 0, n, nb, nf0, 1.0, B0, n, X, nf0, 0.0, U, n);
+    free(Kc);
+    free(X);
+    free(tmp);
+    return rc;
+}
+
+/* The stiffening per unit interface load over q_f: the stress of a unit
+ * load on interface DOF k with the body held by its reference conditions
+ * is sum_j U_jk Kb_j (unit_load_response), and over q_f Kj_k = B' (sum_j
+ * U_jk Kb_j) B: the foreshortening of DOF k, its displacement E_k q -
+ * q' Kj_k q / 2, on which a force f_k does the work -f_k q' Kj_k q / 2.
+ * A pinned frame takes the mean of the stresses with its conditions and
+ * with A and B swapped: for the axial loads of a link the
+ * mean of the forces at its two ends, so the axial inertia between them
+ * (a linear axial force along a uniform link, weighted symmetrically by
+ * the pinned bending modes) is not put on one end. */
+static fx_code interface_stiffening(dyn__body *b, const dyn_flex_opts *o, const double *B0,
+                                    size_t nf0, fx_ctx *ctx)
+{
+    const red_body *rb = b->rb;
+    const size_t n = rb->n, nb = rb->nb, nf = b->nf;
+    const int two = o->ref == DYN_REF_PINNED;
+    double *B1 = NULL;
+    size_t nf1 = 0;
+    b->Kj = fx_calloc(ctx, nb * nf * nf + 1, sizeof *b->Kj);
+    double *U = fx_malloc(ctx, 2 * n * nb + 1, sizeof *U);
+    double *S = fx_malloc(ctx, n * n, sizeof *S), *tmp = fx_malloc(ctx, n * nf + 1, sizeof *tmp);
+    fx_code rc = fx_ctx_code(ctx);
+    if (!rc) rc = unit_load_response(rb, B0, nf0, U, ctx);
+    if (!rc && two) {
+        dyn_flex_opts sw = *o;
+        sw.node_a = o->node_b;
+        sw.node_b = o->node_a;
+        if (!(rc = reference_basis(rb, &sw, b->name, &B1, &nf1, ctx)))
+            rc = unit_load_response(rb, B1, nf1, U + n * nb, ctx);
+    }
+    for (size_t k = 0; !rc && k < nb; k++) {
+        memset(S, 0, n * n * sizeof *S);
+        for (int h = 0; h <= two; h++)
+            for (size_t j = 0; j < nb; j++) {
+                const double u = U[h * n * nb + j + n * k] / (1 + two), *Kb = rb->Kb + j * n * n;
+                if (u != 0.0)
+                    for (size_t i = 0; i < n * n; i++) S[i] += u * Kb[i];
+            }
+        dyn__congruence(n, nf, S, b->B, tmp, b->Kj + k * nf * nf);
+    }
+    free(B1);
+    free(U);
+    free(S);
+    free(tmp);
+    return rc;
+}
+
+/* The geometric stiffening blocks over q_f, B' Kw_p B (planar: w_z^2 only),
+ * and those per unit interface load (from Kb). */
+static fx_code stiffening(dyn__body *b, const dyn_flex_opts *o, const double *B0,
+                          size_t nf0, fx_ctx *ctx)
 {
     const red_body *rb = b->rb;
     if (o->stiffening == DYN_STIFF_OFF || (!rb->Kw && o->stiffening == DYN_STIFF_AUTO))
@@ -549,7 +623,16 @@ static fx_code stiffening(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
             dyn__congruence(n, nf, rb->Kw + (np == 1 ? 2 : p) * n * n, b->B, tmp,
                             b->Kw + p * nf * nf);
     free(tmp);
-    return fx_ctx_code(ctx);
+    if (fx_ctx_code(ctx)) return fx_ctx_code(ctx);
+    if (!rb->Kb) {
+        /* on by default when the data is there: said only when asked for */
+        if (o->stiffening == DYN_STIFF_ON)
+            fx_warn(ctx, "body '%s': the body file has the centrifugal geometric stiffness "
+                    "but not that of interface loads (format 2): the joint loads do not "
+                    "stiffen it (reduce it again)", b->name);
+        return FX_OK;
+    }
+    return interface_stiffening(b, o, B0, nf0, ctx);
 }
 
 /* A flexible body from its reduced body: the reference basis, the modes
@@ -576,7 +659,7 @@ static fx_code flex_setup(dyn__body *b, const dyn_flex_opts *o, fx_ctx *ctx)
         (rc = elastic_coords(b, o, B0, nf0, Kc, Mc, Phi, w, ctx)))
         goto done;
     elastic_damping(b, o, nf0, Mc, Phi, w, tmp);
-    if ((rc = stiffening(b, o, ctx))) goto done;
+    if ((rc = stiffening(b, o, B0, nf0, ctx))) goto done;
     rc = rb->dim == 3 ? dyn__flex3_setup(b, ctx) : dyn__body2_setup(b, ctx);
 done:
     free(B0);
@@ -688,6 +771,7 @@ static fx_code node_point3(dyn_model *m, size_t body, const char *name, long nod
             E[c + 3 * j] = b->B[ic[c] + n * j];
             if (ic[3 + c] >= 0) e[c + 3 * j] = b->B[ic[3 + c] + n * j];
         }
+    for (int c = 0; c < 3 && b->Kj; c++) p->H[c] = b->Kj + (size_t)ic[c] * nf * nf;
     memcpy(p->x, x, 3 * sizeof *x);
     p->E = E;
     p->e = e;
@@ -792,6 +876,10 @@ fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *name, long nod
     }
     p->x[0] = x[0];
     p->x[1] = x[1];
+    if (b->Kj) {
+        p->H[0] = b->Kj + (size_t)ix * nf * nf;
+        p->H[1] = b->Kj + (size_t)iy * nf * nf;
+    }
     p->E = E;
     p->e = e;
     p->node = node;

@@ -12,6 +12,7 @@ dyn_tests = {
   'dyn_history' : files('test_dyn_history.c'),
   'dyn_spinup' : files('test_dyn_spinup.c'),
   'dyn_shoot' : files('test_dyn_shoot.c'),
+  'dyn_buckling' : files('test_dyn_buckling.c'),
 }
 foreach name, src : dyn_tests
   exe = executable('test_' + name, src, dependencies : flexcms_dep,

@@ -33,6 +33,7 @@ bodies:
     reference: clamped
     nodes: [1]
     modes: all
+    stiffening: off          # linear statics: the tip load's axial part would stiffen it
     position: [0.1, 0.2]
     angle: 0.5
     points: {A: 1, tip: 11, p4: 4, p7: 7}

@@ -38,6 +38,7 @@ bodies:
     reference: clamped
     nodes: [1]
     modes: all
+    stiffening: off          # linear statics: the tip load's axial part would stiffen it
     position: [0.1, 0.2, 0.3]
     rotation: {axis: [1, 2, 3], angle: 0.7}
     points: {A: 1, tip: 11, mid: 7}
@@ -122,7 +123,7 @@ PY
 # a load at a recovery node is refused, naming the point and the node
 sed 's/point: beam.tip/point: beam.mid/' "$tmp/arm.yaml" >"$tmp/arm_bad.yaml"
 status 1 "$FX" simulate -q "$tmp/arm_bad.yaml" -o "$tmp/bad"
-expect_in "$tmp/err" "arm_bad.yaml:22:6: point 'beam.mid' is at node 7 of body 'beam', a recovery node" "a force at a recovery node"
+expect_in "$tmp/err" "arm_bad.yaml:23:6: point 'beam.mid' is at node 7 of body 'beam', a recovery node" "a force at a recovery node"
 # an interface-only body (no --recover) names the cure
 status 0 "$FX" reduce -q "$tmp/beam.inp" -i A,B -n 4 -o "$tmp/beam.h5"
 sed '/mesh: beam.inp/d; /animation:/d' "$tmp/arm.yaml" >"$tmp/arm_nomesh.yaml"

@@ -26,6 +26,8 @@ bodies:
     nodes: [1, 21]
     modes: 8                 # the lowest 8 modes of the coupler in its pinned frame
     damping: {modal: [0.02]} # 2 % in every mode: see README.md
+    stiffening: off          # like the strip (plane elements have no geometric stiffness);
+                             # on, the joint loads stiffen it: docs/dyn-studies.md, seed 001
     position: [0.110, 0]
     angle: 1.173
     points: {A: 1, B: 21}
