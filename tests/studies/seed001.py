@@ -14,9 +14,15 @@ strip's rocker-length sweep 240-280 mm.
 - The case report's "Against references" rows: the RMS of stress.json, the
   reference values of the pipeline file, and their difference computed here.
 - Sweep: the RMS strain rises with the rocker length (the seed's Fig. 6).
+- Crank and rocker flexible as well (seed001/fourbar-flexible.yaml): the
+  runs finish with finite strains, a flexible rocker leaves the coupler's
+  RMS as it is (its joints do not move with its bending modes), and the first 0.2 s after the full-speed start are
+  above the steady state (the window of the seed's ANSYS figure); the
+  figures against the measurement and ANSYS are printed, not asserted.
 
 Usage: seed001.py FLEXCMS STUDIES_DIR OUTDIR"""
 import json
+import math
 import os
 import re
 import shutil
@@ -90,5 +96,60 @@ for (name, ref, what), (rname, v, rv, diff, rwhat) in zip(refs, rows):
           and abs(diff - want) <= 0.05 + 1e-3 * abs(want),
           "report row %s: RMS %.4g (stress.json %.4g), reference %.4g, difference %+.1f %% "
           "(computed here %+.2f %%)" % (what, v, es, rv, diff, want))
+
+
+# Crank and rocker flexible as well (data/studies/seed001/fourbar-flexible.yaml,
+# the coupler's section on all three links), against the coupler alone
+# (fourbar.yaml).  Printed, not asserted: how far each is from the
+# measurement (a test must not pin a gap).  Asserted: each run finishes with
+# finite strains; a flexible rocker leaves the coupler's RMS as it is (to
+# 1e-9; measured 2e-13): pinned at both joints, its kept bending modes do
+# not move them, so the coupler's ends move as with the rigid rocker (its
+# axial mode, near 4.9 kHz, is not kept); and the start-up transient: over
+# the first 0.2 s after the full-speed start (the window of the seed's
+# ANSYS figure) the RMS is above the steady state's.
+s1 = os.path.join(studies, "seed001")
+
+
+def history(study, d):
+    r = subprocess.run([fx, "simulate", "-q", study, "-o", d], capture_output=True, text=True)
+    check(r.returncode == 0, "%s: flexcms simulate exits 0 (%s)" % (os.path.basename(study),
+                                                                   r.stderr.strip()[-400:]))
+    t, e = [], []
+    with open(os.path.join(d, "history.csv")) as f:
+        rows = [ln.strip().split(",") for ln in f if not ln.startswith("#")]
+    col = rows[0].index("coupler.mid.strain (-)")
+    for row in rows[1:]:
+        t.append(float(row[0]))
+        e.append(float(row[col]))
+    check(all(math.isfinite(x) for x in e), "%s: %d finite strains" % (os.path.basename(study),
+                                                                       len(e)))
+
+    def rms(a, b):
+        w = [x for tt, x in zip(t, e) if a <= tt <= b]
+        return math.sqrt(sum(x * x for x in w) / max(len(w), 1))
+    return rms(1.1107, 1.5), rms(0, 0.2)
+
+
+flex = open(os.path.join(s1, "fourbar-flexible.yaml")).read()
+rigid_crank = open(os.path.join(s1, "fourbar.yaml")).read()
+rigid_crank = rigid_crank[rigid_crank.index("  - name: crank"):rigid_crank.index("  - name: coupler")]
+cr = flex[:flex.index("  - name: crank")] + rigid_crank + flex[flex.index("  - name: coupler"):]
+os.makedirs(os.path.join(out, "flex"), exist_ok=True)
+one, one0 = history(os.path.join(s1, "fourbar.yaml"), os.path.join(out, "flex", "coupler"))
+allf, allf0 = history(os.path.join(s1, "fourbar-flexible.yaml"), os.path.join(out, "flex", "all"))
+tmp_yaml = os.path.join(out, "flex", "rocker.yaml")
+with open(tmp_yaml, "w") as f:
+    f.write(cr.replace("file: ", "file: " + s1 + "/").replace("mesh: ", "mesh: " + s1 + "/"))
+rock, rock0 = history(tmp_yaml, os.path.join(out, "flex", "rocker"))
+check(abs(rock - one) <= 1e-9 * one, "RMS midspan strain, rocker flexible too: %.6e, coupler "
+      "alone %.6e (%.1e relative, within 1e-9)" % (rock, one, abs(rock - one) / one))
+check(one0 > one, "start-up: RMS over the first 0.2 s %.4e above the steady state's %.4e"
+      % (one0, one))
+for what, v, v0 in (("coupler alone", one, one0), ("rocker flexible too", rock, rock0),
+                    ("all three flexible", allf, allf0)):
+    print("info %s: RMS midspan strain %.4e (%+.0f %% against the measured 1.34e-4); first "
+          "0.2 s %.4e (%+.0f %% against ANSYS's 1.38e-4 over its first 0.2 s)"
+          % (what, v, 100 * (v / 1.34e-4 - 1), v0, 100 * (v0 / 1.38e-4 - 1)))
 print("seed001: %d failed" % fails)
 sys.exit(fails != 0)

@@ -33,8 +33,8 @@ checks:
   frequencies:
     - {mode: 4, hz: 109.08, what: "free-free Euler-Bernoulli beam, (4.730^2 / 2 pi L^2) sqrt(E I / rho A)"}
   channels:                # RMS midspan strain at rocker 260 mm (seed 001, Table 3)
-    - {name: mid.strain_xx, rms: 1.34e-4, what: "measured (seed 001, Table 3, rocker 260 mm)"}
-    - {name: mid.strain_xx, rms: 1.38e-4, what: "ANSYS, 2D quads, large deflection (seed 001, Table 3)"}
+    - {name: mid.strain_xx, rms: 1.34e-4, what: "measured (seed 001, Table 3, rocker 260 mm): the gap to this steady state is not explained (docs/dyn-studies.md)"}
+    - {name: mid.strain_xx, rms: 1.38e-4, what: "ANSYS, 2D quads, large deflection, over its first 0.2 s: the start-up transient, not the steady state of this window (seed 001, Table 3; docs/dyn-studies.md)"}
 sweep:
   parameter: rocker
   values: [0.240, 0.250, 0.260, 0.270, 0.280]
