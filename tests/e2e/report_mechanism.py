@@ -7,7 +7,8 @@ them into mechanism.svg.  Both are checked against the closed-form
 positions: A = (cos a, sin a), a = 1.1 + 2 pi t, and B the intersection of
 the circles |B - A| = 2 and |B - O4| = 2.5 on the assembled branch; in the
 picture every drawn end point against the closed form placed by the scale
-and origin that the ground line O2-O4 gives.  Last, a mesh of 3-node beams
+and origin that the ground line O2-O4 gives.  The same for an arm turning
+in space, in the oblique view.  Last, a mesh of 3-node beams
 (B32) is drawn over each element's whole length.
 
 Usage: report_mechanism.py FLEXCMS OUTDIR"""
@@ -133,6 +134,71 @@ for dd, t in zip(paths, times):
         perr = max(perr, best / s)
 check(perr < 2e-4, "drawn end points against the closed form: largest %.2e m "
       "(%.2f px a metre, 0.01 px printed)" % (perr, s if paths else 0))
+# in space: a rigid arm turning about the global x axis at 60 rpm (points
+# O, P = (0, 1, 0), Q = (0, 1, 0.5) of the arm; a = 2 pi t), the ground line
+# O-G along x.  The picture is the oblique view that docs/run.md states:
+# azimuth 35 degrees about z, elevation 30: screen x = x cos 35 - y sin 35,
+# screen up = (x sin 35 + y cos 35) sin 30 + z cos 30.
+sp = os.path.join(out, "spatial")
+os.makedirs(sp)
+shutil.copy(os.path.join(out, "bar.inp"), sp)
+open(os.path.join(sp, "arm.yaml"), "w").write("""title: "spatial crank about x at 60 rpm"
+dim: 3
+ground:
+  points: {O: [0, 0, 0], G: [1, 0, 0]}
+bodies:
+  - {name: arm, type: rigid, mass: 1.0, com: [0, 0.5, 0], inertia: [0.1, 0.1, 0.1],
+     points: {O: [0, 0, 0], P: [0, 1, 0], Q: [0, 1, 0.5]}}
+joints:
+  - {name: J, type: revolute, points: [ground.O, arm.O], axis: [1, 0, 0]}
+drivers:
+  - {joint: J, rpm: 60}
+analysis: {type: transient, t_end: 0.75, step: 1.0e-3}
+outputs:
+  window: [0, 0.75]
+  channels: [angle J]
+""")
+open(os.path.join(sp, "pipeline.yaml"), "w").write(
+    'title: "spatial crank"\nmodel: {mesh: bar.inp}\nsimulate: {study: arm.yaml}\n')
+r = subprocess.run([fx, "run", os.path.join(sp, "pipeline.yaml"), "-o", os.path.join(sp, "run"),
+                    "-q"], capture_output=True, text=True)
+check(r.returncode == 0, "spatial: flexcms run exits 0 (%s)" % r.stderr.strip()[-300:])
+
+
+def arm(t):
+    a = 2 * math.pi * t
+    rot = lambda y, z: (0.0, y * math.cos(a) - z * math.sin(a), y * math.sin(a) + z * math.cos(a))
+    return [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), rot(1, 0), rot(1, 0.5)]
+
+
+ca, sa, ce, se = (math.cos(math.radians(35)), math.sin(math.radians(35)),
+                  math.cos(math.radians(30)), math.sin(math.radians(30)))
+view = lambda x: (x[0] * ca - x[1] * sa, (x[0] * sa + x[1] * ca) * se + x[2] * ce)
+p = os.path.join(sp, "run", "mechanism.svg")
+svg = open(p).read() if os.path.exists(p) else ""
+check("oblique view" in svg, "spatial: the oblique view")
+paths = re.findall(r'<path fill="none" stroke="[^"]*" stroke-width="[^"]*" d="([^"]*)"', svg)
+check(len(paths) == 4, "spatial: 4 drawings (%d)" % len(paths))
+perr, s = 0.0, 0.0
+for dd, t in zip(paths, [0, 0.25, 0.5, 0.75]):
+    segs = [tuple(map(float, m)) for m in
+            re.findall(r"M([-0-9.]+) ([-0-9.]+)L([-0-9.]+) ([-0-9.]+)", dd)]
+    O, G, _, P, Q = [view(x) for x in arm(t)]
+    # segments O-G (ground), O-P, P-Q in this order; the ground line gives
+    # the scale and the origin
+    if len(segs) != 3:
+        check(False, "spatial t = %g: 3 segments (%d)" % (t, len(segs)))
+        continue
+    g = segs[0]
+    s = math.hypot(g[2] - g[0], g[3] - g[1]) / math.hypot(G[0] - O[0], G[1] - O[1])
+    px = lambda X: (g[0] + s * (X[0] - O[0]), g[1] - s * (X[1] - O[1]))
+    want = [px(G), px(O), px(P), px(P), px(Q)]
+    got = [(g[2], g[3]), (segs[1][0], segs[1][1]), (segs[1][2], segs[1][3]),
+           (segs[2][0], segs[2][1]), (segs[2][2], segs[2][3])]
+    perr = max(perr, max(math.hypot(u[0] - v[0], u[1] - v[1]) for u, v in zip(want, got)) / s)
+check(len(paths) == 4 and perr < 2e-4, "spatial: drawn points against the closed form in the "
+      "oblique view: largest %.2e m (%.2f px a metre)" % (perr, s))
+
 # a 3-node beam (B32: end, middle, end) is drawn through its middle node
 # over its whole length: 2 elements of a 1 m free-free beam, 4 segments
 b32 = os.path.join(out, "b32")
