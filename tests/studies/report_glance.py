@@ -110,6 +110,49 @@ for f in ("sweep_f1.svg", "sweep_1.svg", "sweep_2.svg"):
     check("scale (x E)" in svg, "%s: x label with the unit" % f)
 check("![first elastic frequency against scale" in sweep, "sweep plots f1")
 
+# item 1: a mesh-convergence sweep has its plot: Ham's coupler free-free in
+# n = 1, 2, 4 planar beams (consistent mass: Rayleigh-Ritz upper bounds
+# falling to the Euler-Bernoulli 13.0303 Hz), plotted from 0 with the unit
+ms = os.path.join(out, "mesh")
+os.makedirs(ms)
+geo = open(os.path.join(src, "coupler.geo")).read()
+check("Transfinite Curve{1} = 11;" in geo, "coupler.geo: 10 elements by Transfinite")
+open(os.path.join(ms, "coupler.geo"), "w").write(
+    geo.replace("Transfinite Curve{1} = 11;", "DefineConstant[ n = 10 ];\nTransfinite Curve{1} = n + 1;"))
+open(os.path.join(ms, "pipeline.yaml"), "w").write("""title: "free-free rod: mesh convergence"
+parameters: {n: 10}
+model:
+  geometry: coupler.geo
+  gmsh_dim: 1
+  set: {n: "${n}"}
+  dim: 2
+  sections: ["COUPLER:beam:E=2.1e11,nu=0.3,rho=7800,A=1e-4,Iy=7.958e-10,Iz=7.958e-10,J=1.5916e-9"]
+assemble: {}
+modes: {count: 6}
+sweep: {parameter: n, unit: elements, values: [1, 2, 4]}
+""")
+r = subprocess.run([fx, "run", os.path.join(ms, "pipeline.yaml"), "-o", os.path.join(ms, "run"),
+                    "--gmsh", gmsh, "-q"], capture_output=True, text=True)
+check(r.returncode == 0, "mesh sweep: flexcms run exits 0 (%s)" % r.stderr.strip()[-300:])
+msw = open(os.path.join(ms, "run", "report.md")).read()
+check("| n (elements) | status | DOFs |" in msw, "mesh sweep: the parameter's unit in the table")
+f1 = [float(v) for v in re.findall(r"\| ok \| [0-9]+ \| [^|]+ \| ([0-9.]+) \|", msw)]
+check(len(f1) == 3 and f1[0] > f1[1] > f1[2] > 13.0303 and f1[2] < 1.002 * 13.0303,
+      "mesh sweep: f1 %s Hz falls to Euler-Bernoulli 13.0303 Hz from above" % f1)
+check("![first elastic frequency against n" in msw, "mesh sweep: f1 plotted")
+p = os.path.join(ms, "run", "sweep_f1.svg")
+svg = open(p).read() if os.path.exists(p) else ""
+check(svg and 0.0 in yticks(svg) and "n (elements)" in svg,
+      "mesh sweep: sweep_f1.svg from 0 (ticks %s), x label with the unit" % yticks(svg)[:3])
+# every bundled sweep names its parameter's unit
+for root, _, files in os.walk(studies):
+    for f in files:
+        if f.endswith(".yaml"):
+            y = open(os.path.join(root, f)).read()
+            if re.search(r"^sweep:", y, re.M):
+                check(re.search(r"^sweep:.*(\n  .*)*\n  unit:", y, re.M) is not None,
+                      "%s/%s: the sweep has a unit" % (os.path.basename(root), f))
+
 # item 6: mode-number axes: integer ticks only
 for f in ("modes.svg", "frequencies.svg"):
     svg = open(os.path.join(d, "scale=1", f)).read()

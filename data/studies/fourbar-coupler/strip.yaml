@@ -37,5 +37,6 @@ checks:
     - {name: mid.strain_xx, rms: 1.38e-4, what: "ANSYS, 2D quads, large deflection, over its first 0.2 s: the start-up transient, not the steady state of this window (seed 001, Table 3; docs/dyn-studies.md)"}
 sweep:
   parameter: rocker
+  unit: m
   values: [0.240, 0.250, 0.260, 0.270, 0.280]
   plot: [mid.strain_xx]
