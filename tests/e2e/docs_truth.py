@@ -1,6 +1,7 @@
 """The documents and help texts tell the truth about the tree and the tool:
 
 - every docs/*.md is linked from docs/README.md;
+- the statements issue 16 found untrue are not back in any document;
 - every file under data/ is named in data/README.md;
 - README.md's hand-build apt-get list is tools/quickstart.sh's package list;
 - every option each command's --help lists (every --long and -x in its
@@ -30,6 +31,18 @@ linked = set(re.findall(r"\]\(([\w.-]+\.md)(?:#[\w-]*)?\)", index))
 for name in sorted(os.listdir(os.path.join(root, "docs"))):
     if name.endswith(".md") and name != "README.md" and name not in linked:
         fails.append(f"docs/{name} is not linked from docs/README.md")
+
+# Statements issue 16 found untrue stay gone from the documents: spatial
+# studies refused, matrices-only field mass "the current reducer", a plan
+# that the tree does not hold.
+stale = [r"dim = 3 is refused", r"refused today", r"the current reducer", r"\bthe plan\b"]
+docs = [os.path.join("docs", n) for n in os.listdir(os.path.join(root, "docs")) if n.endswith(".md")]
+for doc in docs + ["README.md", os.path.join("data", "README.md")]:
+    text = read(doc)
+    for pat in stale:
+        for mo in re.finditer(pat, text):
+            line = text.count("\n", 0, mo.start()) + 1
+            fails.append(f"{doc}:{line}: says '{mo.group(0)}', which is not true")
 
 # data/README.md names every bundled file (by its path under data/ or, in a
 # row that names a sibling by path, by its bare name).

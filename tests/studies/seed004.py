@@ -20,6 +20,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -96,6 +97,16 @@ rep = open(os.path.join(d, "report.md")).read()
 for sec in ("## Stress at the gauges", "vibration / quasi-static", "stress_edge.svg"):
     check(sec in rep, "report has '%s'" % sec)
 check(os.path.exists(os.path.join(d, "stress_edge.svg")), "stress_edge.svg written")
+# the gauge table says the unit of its coordinates (issue 16) and shows
+# each element's centre as stress.json has it
+check("| gauge | element (centre, m) |" in rep, "gauge table: centre coordinates in m")
+for g in s["gauges"]:
+    mo = re.search(r"\| %s \| %d \(([-0-9.e+]+), ([-0-9.e+]+)\) \|" % (re.escape(g["name"]),
+                                                                       g["element"]), rep)
+    check(mo is not None and all(abs(float(mo.group(k + 1)) - g["centre"][k]) <=
+                                 5e-4 * abs(g["centre"][k]) for k in range(2)),
+          "gauge %s: the table's centre %s m, 4 digits of stress.json's %s"
+          % (g["name"], mo and mo.groups(), g["centre"][:2]))
 # run again: every stage is up to date, the stress too (only the report,
 # of this run, is written again)
 r = subprocess.run([fx, "run", pipeline, "-o", d, "--gmsh", gmsh, "--set", "rpm=5000"],
