@@ -461,7 +461,7 @@ static fx_code read_frame(const char *path, fe_model **out, fx_ctx *ctx)
     for (size_t e = 0; !rc && e < nc; e++) {
         const long a = e ? off[e - 1] : 0, b = off[e];
         const int t = b > a && b - a <= 32 ? fe_type_of_vtk(type[e], b - a) : -1;
-        if (t < 0 || b > (long)nconn) {
+        if (t < 0 || a < 0 || b > (long)nconn) {
             rc = FX_FAIL_IN(ctx, FX_EPARSE, path, 0, "cell %zu: VTK type %ld with %ld nodes "
                             "is not one simulate writes", e, type[e], b - a);
             break;
