@@ -645,8 +645,10 @@ static fx_code write_modes(const run_plan *p, const char *dir, struct fy_documen
     const char *model = run_json_str(as, "/model");
     if (model && n > k && run_draw_modes(dir, model, p->dim, rigid > 0 ? "free-free" :
                                          "as the model file constrains it", md, ctx)) {
-        fx_warn(ctx, "report: no mode pictures: %s", fx_ctx_status(ctx)->msg);
+        char *why = fx_status_text(fx_ctx_status(ctx));
         fx_ctx_clear(ctx);      /* the pictures are a convenience: the table stands */
+        fx_warn(ctx, "report: no mode pictures: %s", why ? why : "out of memory");
+        free(why);
     }
     return FX_OK;
 }
@@ -816,8 +818,10 @@ static fx_code write_channels(const char *dir, const char *study, struct fy_docu
     const char *anim = run_json_str(sim, "/files/animation");
     if (anim) fputs("\nParaView animation of the mechanism: `simulate/animation.pvd`.\n", md);
     if (run_json_str(sim, "/files/snapshots") && run_draw_mechanism(dir, md, ctx)) {
-        fx_warn(ctx, "report: no picture of the mechanism: %s", fx_ctx_status(ctx)->msg);
+        char *why = fx_status_text(fx_ctx_status(ctx));   /* file:line: category: what */
         fx_ctx_clear(ctx);      /* a convenience, as the mode pictures */
+        fx_warn(ctx, "report: no picture of the mechanism: %s", why ? why : "out of memory");
+        free(why);
     }
     return FX_OK;
 }

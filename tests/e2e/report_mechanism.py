@@ -8,7 +8,8 @@ positions: A = (cos a, sin a), a = 1.1 + 2 pi t, and B the intersection of
 the circles |B - A| = 2 and |B - O4| = 2.5 on the assembled branch; in the
 picture every drawn end point against the closed form placed by the scale
 and origin that the ground line O2-O4 gives.  The same for an arm turning
-in space, in the oblique view.  Last, a mesh of 3-node beams
+in space, in the oblique view; a damaged snapshot costs the picture only,
+with its file and line in the log.  Last, a mesh of 3-node beams
 (B32) is drawn over each element's whole length.
 
 Usage: report_mechanism.py FLEXCMS OUTDIR"""
@@ -134,6 +135,23 @@ for dd, t in zip(paths, times):
         perr = max(perr, best / s)
 check(perr < 2e-4, "drawn end points against the closed form: largest %.2e m "
       "(%.2f px a metre, 0.01 px printed)" % (perr, s if paths else 0))
+# a damaged snapshot: the report is still written, without the picture,
+# and the log names the file, the line and what was expected
+snap = os.path.join(d, "simulate", sets[1][1])
+lines = open(snap).read().split("\n")
+bad = next(i for i, l in enumerate(lines) if "<Points>" in l) + 3
+lines[bad - 1] = "0.5 zero 0"
+open(snap, "w").write("\n".join(lines))
+r = subprocess.run([fx, "run", os.path.join(out, "pipeline.yaml"), "-o", d, "-q"],
+                   capture_output=True, text=True)
+case = open(os.path.join(d, "report.md")).read()
+log = open(os.path.join(d, "logs", "report.log")).read()
+check(r.returncode == 0 and "## Time histories" in case and "mechanism.svg" not in case,
+      "damaged snapshot: the report without the picture (exit %d)" % r.returncode)
+check("no picture of the mechanism: %s:%d: malformed input: expected a coordinate, got \"zero\""
+      % (os.path.basename(snap), bad) in log.replace(os.path.dirname(snap) + "/", ""),
+      "damaged snapshot: the log names file, line and what was expected (%s)" % log.strip()[-200:])
+
 # in space: a rigid arm turning about the global x axis at 60 rpm (points
 # O, P = (0, 1, 0), Q = (0, 1, 0.5) of the arm; a = 2 pi t), the ground line
 # O-G along x.  The picture is the oblique view that docs/run.md states:
