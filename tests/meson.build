@@ -14,6 +14,9 @@ foreach name, src : unit_tests
   test(name, exe, suite : 'unit', timeout : 300)
   unit_exe += {name : exe}
 endforeach
+# fx_test_done fails a program that ran no check
+test('fx_test_empty', executable('test_fx_test_empty', files('test_fx_test_empty.c'),
+  dependencies : flexcms_dep), suite : 'unit', should_fail : true)
 
 data_dir = meson.project_source_root() / 'data'
 sh = find_program('sh')
