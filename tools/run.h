@@ -179,9 +179,6 @@ int run_path_inside(const char *path, const char *dir);
 enum { RUN_SHELL_FULL = 1, RUN_SHELL_BRACES = 2 };
 char *run_stage_shell(const run_case *c, const run_stage_def *s, const char *root, int flags,
                       const char *prog);
-/* Appends w to the shell line b, quoted when the shell would read it
- * otherwise. */
-void run_shell_word(FILE *b, const char *w);
 /* The path relative to root when it is inside it, else as it is. */
 const char *run_rel(const char *path, const char *root);
 
@@ -343,9 +340,7 @@ FX_NODISCARD fx_code run_stress(const run_plan *p, const char *dir, int slow, co
                                 fx_ctx *ctx);
 
 /* JSON / YAML access helpers over libfyaml documents. */
-struct fy_node *run_json_get(struct fy_document *d, const char *path);
 int run_json_num(struct fy_document *d, const char *path, double *v);
-const char *run_json_str(struct fy_document *d, const char *path);
 /* Numbers of a sequence, up to max; returns the count. */
 size_t run_json_nums(struct fy_document *d, const char *path, double *v, size_t max);
 /* Parses a JSON file (NULL if missing or not JSON). */

@@ -29,7 +29,7 @@ struct fy_document *run_json_load(const char *path)
     return fy_document_build_from_file(&cfg, path);
 }
 
-struct fy_node *run_json_get(struct fy_document *d, const char *path)
+static struct fy_node *run_json_get(struct fy_document *d, const char *path)
 {
     struct fy_node *root = d ? fy_document_root(d) : NULL;
     return root ? fy_node_by_path(root, path, FY_NT, FYNWF_DONT_FOLLOW) : NULL;
@@ -47,7 +47,7 @@ int run_json_num(struct fy_document *d, const char *path, double *v)
     return node_num(run_json_get(d, path), v);
 }
 
-const char *run_json_str(struct fy_document *d, const char *path)
+static const char *run_json_str(struct fy_document *d, const char *path)
 {
     struct fy_node *n = run_json_get(d, path);
     return n && fy_node_is_scalar(n) ? fy_node_get_scalar0(n) : NULL;

@@ -651,8 +651,6 @@ static void shell_word(FILE *b, const char *w, int braces)
     if (!plain) fputc('\'', b);
 }
 
-void run_shell_word(FILE *b, const char *w) { shell_word(b, w, 0); }
-
 char *run_stage_shell(const run_case *c, const run_stage_def *s, const char *root, int flags,
                       const char *prog)
 {

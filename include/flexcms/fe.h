@@ -424,7 +424,7 @@ FX_NODISCARD fx_code fe_system_read_matrices(const char *K, const char *M,
  *  - another existing file: a mesh or deck (fe_model_read), assembled;
  *  - a prefix P of P_K.mtx and P_M.mtx (P_dofs.txt optional).
  * A Matrix Market set without a DOF map gives a system whose equations
- * have no node (fe_system_has_dof_map 0: messages name the row). */
+ * have no node (fe_system_dof_node 0: messages name the row). */
 typedef struct fe_load_opts {
     const fe_read_opts *read;         /* meshes (may be NULL)                  */
     const fe_assemble_opts *assemble; /* meshes (NULL: consistent mass)        */
@@ -452,8 +452,6 @@ FX_NODISCARD fx_code fe_system_load(const char *path, const fe_load_opts *opts,
  * loadable. */
 typedef enum fe_source_kind { FE_SOURCE_NONE, FE_SOURCE_MESH, FE_SOURCE_MATRICES } fe_source_kind;
 fe_source_kind fe_path_kind(const char *path);
-/* 0 for matrices imported without a DOF map. */
-int fe_system_has_dof_map(const fe_system *s);
 
 /* Writes DIR/K.mtx, DIR/M.mtx (Matrix Market, symmetric) and DIR/dofs.txt
  * (the DOF map above) atomically, creating DIR if needed.  comment (may be

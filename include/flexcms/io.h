@@ -42,14 +42,12 @@ void fx_csv_field(FILE *fp, int sep, const char *text, const char *suffix);
 char *fx_csv_next(char **s);
 
 /* ---- hashes and manifests -----------------------------------------------
- * FNV-1a 64-bit (Fowler, Noll, Vo) over bytes, chained through h; of a
- * file's contents (returns 0, h unchanged, if it cannot be read).  A set of
+ * FNV-1a 64-bit (Fowler, Noll, Vo) over bytes, chained through h.  A set of
  * files written one by one (each atomically) is one set when DIR/manifest.txt,
  * written last, holds each file's hash: fx_manifest_check refuses a folder
  * whose files do not match it (a folder without one passes). */
 #define FX_FNV_INIT 0xcbf29ce484222325ULL
 uint64_t fx_fnv(uint64_t h, const void *data, size_t n);
-int fx_fnv_file(uint64_t *h, const char *path);
 FX_NODISCARD fx_code fx_manifest_write(const char *dir, const char *const *names, size_t n,
                                        fx_ctx *ctx);
 FX_NODISCARD fx_code fx_manifest_check(const char *dir, fx_ctx *ctx);

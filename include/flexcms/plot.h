@@ -43,9 +43,8 @@ void fx_svg_begin(FILE *fp, double w, double h, int font_size);
  * common sans-serif face. */
 double fx_plot_text_width(const char *s, double px);
 
-/* Writes n bytes of s as XML/HTML character data or attribute value:
- * < > & " ' as entities, control characters XML does not allow as U+FFFD. */
-void fx_xml_write(FILE *fp, const char *s, size_t n);
+/* Writes s as XML/HTML character data or attribute value: < > & " ' as
+ * entities, control characters XML does not allow as U+FFFD. */
 void fx_xml_puts(FILE *fp, const char *s);
 
 #endif

@@ -134,7 +134,8 @@ uint64_t fx_fnv(uint64_t h, const void *data, size_t n)
     return h;
 }
 
-int fx_fnv_file(uint64_t *h, const char *path)
+/* FNV-1a of a file's contents into *h; 0 (h unchanged) if it cannot be read. */
+static int fnv_file(uint64_t *h, const char *path)
 {
     FILE *fp = fopen(path, "rb");
     if (!fp) return 0;
@@ -157,7 +158,7 @@ fx_code fx_manifest_write(const char *dir, const char *const *names, size_t n, f
         char *f = fx_aprintf(ctx, "%s/%s", dir, names[i]);
         uint64_t h = FX_FNV_INIT;
         if (!f) rc = fx_ctx_code(ctx);
-        else if (!fx_fnv_file(&h, f)) rc = FX_FAIL_IN(ctx, FX_EIO, f, 0, "cannot read back");
+        else if (!fnv_file(&h, f)) rc = FX_FAIL_IN(ctx, FX_EIO, f, 0, "cannot read back");
         else fprintf(fx_ofile_stream(of), "%016llx %s\n", (unsigned long long)h, names[i]);
         free(f);
     }
@@ -186,7 +187,7 @@ fx_code fx_manifest_check(const char *dir, fx_ctx *ctx)
         char *f = fx_aprintf(ctx, "%s/%s", dir, name);
         uint64_t h = FX_FNV_INIT;
         if (!f) rc = fx_ctx_code(ctx);
-        else if (!fx_fnv_file(&h, f) || h != want)
+        else if (!fnv_file(&h, f) || h != want)
             rc = FX_FAIL_IN(ctx, FX_EIO, f, 0, "does not match %s: the folder's files are "
                             "not one set (a writer killed part way?); write it again", path);
         free(f);

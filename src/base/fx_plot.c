@@ -12,7 +12,7 @@
 #include "flexcms/io.h"
 #include "flexcms/plot.h"
 
-void fx_xml_write(FILE *fp, const char *s, size_t n)
+static void xml_write(FILE *fp, const char *s, size_t n)
 {
     for (size_t i = 0; i < n; i++) {
         const unsigned char c = (unsigned char)s[i];
@@ -29,7 +29,7 @@ void fx_xml_write(FILE *fp, const char *s, size_t n)
 
 void fx_xml_puts(FILE *fp, const char *s)
 {
-    if (s) fx_xml_write(fp, s, strlen(s));
+    if (s) xml_write(fp, s, strlen(s));
 }
 
 /* No printable ASCII glyph of DejaVu Sans, Liberation Sans, Arial or
@@ -88,7 +88,7 @@ static void text_lines(FILE *fp, double x, double y, const char *anchor, const c
     for (int first = 1; *s; first = 0) {
         const size_t n = chunk(s, max);
         fprintf(fp, "<tspan x=\"%.1f\" dy=\"%g\">", x, first ? 0.0 : dy);
-        fx_xml_write(fp, s, n);
+        xml_write(fp, s, n);
         fputs("</tspan>", fp);
         s += n;
     }

@@ -102,7 +102,6 @@ long fe_system_dof_node(const fe_system *s, size_t eq) { return s->node[eq]; }
 int fe_system_dof_comp(const fe_system *s, size_t eq) { return s->comp[eq]; }
 const fe_model *fe_system_model(const fe_system *s) { return s->model; }
 int fe_system_assembled(const fe_system *s) { return s->assembled; }
-int fe_system_has_dof_map(const fe_system *s) { return !s->no_map; }
 size_t fe_system_nall(const fe_system *s) { return s->nall; }
 long fe_system_all_node(const fe_system *s, size_t k) { return s->all_node[k]; }
 int fe_system_all_comp(const fe_system *s, size_t k) { return s->all_comp[k]; }
