@@ -11,8 +11,6 @@
 #include "flexcms/base.h"
 #include "flexcms/plot.h"
 
-enum { RUN_MAXREF = 16, RUN_MAXGAUGE = 8 };
-
 /* Strings of any length; every char * of the plan below is malloc'ed and
  * never NULL after run_plan_read ("" when the file does not give it). */
 typedef struct run_list {
@@ -30,6 +28,12 @@ typedef struct run_ref {         /* a reference frequency for the report */
     double hz;
     char *what;
 } run_ref;
+
+typedef struct run_cref {        /* checks.channels: an RMS reference     */
+    char *name;
+    double rms;
+    char *what;
+} run_cref;
 
 /* One case of a pipeline: every ${name} already substituted. */
 typedef struct run_plan {
@@ -75,10 +79,10 @@ typedef struct run_plan {
     char *qs_param;              /* by a slow run: this parameter ...      */
     char *qs_value;              /* ... set to this value                  */
     double qs_power;             /* loads scale as (value/slow)^power      */
-    size_t ngauge;
-    char *gauge_name[RUN_MAXGAUGE];
-    double gauge_at[RUN_MAXGAUGE][3];   /* a point of the mesh             */
-    double gauge_xi[RUN_MAXGAUGE][3];   /* natural coordinates, or NAN     */
+    size_t ngauge;               /* any number: the arrays have ngauge  */
+    char **gauge_name;
+    double (*gauge_at)[3];       /* a point of the mesh                    */
+    double (*gauge_xi)[3];       /* natural coordinates, or NAN            */
     /* the parameter sweep */
     char *sweep_name;
     char *sweep_unit;            /* its unit, or ""                          */
@@ -87,13 +91,9 @@ typedef struct run_plan {
     /* checks for the report */
     double mass_ref, mass_rtol;
     char *mass_what;
-    run_ref ref[RUN_MAXREF];
+    run_ref *ref;                /* checks.frequencies (nref)              */
     size_t nref;
-    struct {                     /* checks.channels: RMS references         */
-        char *name;
-        double rms;
-        char *what;
-    } cref[RUN_MAXREF];
+    run_cref *cref;              /* checks.channels (ncref)                */
     size_t ncref;
 } run_plan;
 
@@ -131,9 +131,9 @@ typedef struct run_case {
     const char *dir, *self, *gmsh;
     const char *label;            /* "[h=0.02] " in a sweep, or ""        */
     const char *model;
-    int have_facts;
-    long gauge_elem[RUN_MAXGAUGE];
-    double gauge_xyz[RUN_MAXGAUGE][3], gauge_xi[RUN_MAXGAUGE][3];
+    int have_facts;               /* the facts below (run_case_free)      */
+    long *gauge_elem;             /* per gauge of the plan                */
+    double (*gauge_xyz)[3], (*gauge_xi)[3];
     long max_node;                /* joint centre nodes follow it         */
 } run_case;
 
@@ -182,8 +182,9 @@ char *run_stage_shell(const run_case *c, const run_stage_def *s, const char *roo
 /* The path relative to root when it is inside it, else as it is. */
 const char *run_rel(const char *path, const char *root);
 
-/* The mesh facts of c (once). */
+/* The mesh facts of c (once); run_case_free frees them. */
 FX_NODISCARD fx_code run_case_facts(run_case *c, fx_ctx *ctx);
+void run_case_free(run_case *c);
 /* The substituted studies of the study stage, written only when their
  * text changes (an engine then leaves the simulations alone). */
 FX_NODISCARD fx_code run_study_write(run_case *c, fx_ctx *ctx);
@@ -276,7 +277,7 @@ char *run_case_folder(const char *name, const char *value);
 
 /* A finished stage, for the report. */
 typedef struct run_stage {
-    char name[32];
+    const char *name;            /* the stage table's (static)             */
     int ran;                     /* 1 ran, 0 skipped (up to date)         */
     double wall_s;
     struct fy_document *json;    /* its --json output, or NULL             */

@@ -361,6 +361,7 @@ void run_cases_free(run_cases *r)
         free(o->mesh);
     }
     run_stage_def_free(&r->sweep_def);
+    for (size_t i = 0; r->cs && i <= r->ncase; i++) run_case_free(&r->cs[i]);
     free(r->one);
     free(r->cs);
     free(r->dir);

@@ -193,7 +193,7 @@ static fx_code case_report(run_case *c, fx_ctx *ctx)
         run_stage_def d;
         if ((rc = run_stage_build(c, k, &d, ctx)) || !d.name) continue;
         run_stage *s = &st[nst++];
-        snprintf(s->name, sizeof s->name, "%s", d.name);
+        s->name = d.name;
         char *tp = fx_aprintf(ctx, ".run/%s.time", d.name);
         char *jp = fx_aprintf(ctx, ".run/%s.json", d.name);
         char *t = tp ? run_read_file(tp) : NULL;
@@ -289,6 +289,7 @@ int run_stage_main(const char *name, char **cmd, const char *pipeline, const run
             rc = FX_FAIL(ctx, FX_EINVAL, "--stage: '%s' is not an in-process stage (study, "
                          "stress, report, sweep-report); give its command after --", name);
         }
+        run_case_free(&c);
         free(mesh);
     }
     int status = CLI_OK;

@@ -266,6 +266,36 @@ static long nums(rd *r, struct fy_node *n, const char *what, double *v, size_t m
     return (long)k;
 }
 
+/* One more element of *a (n of size el before), zeroed; NULL when out of
+ * memory (recorded). */
+static void *grow_one(rd *r, void *a, size_t n, size_t el, const char *what)
+{
+    char *x = realloc(a, (n + 1) * el);
+    if (!x) {
+        FX_FAIL(r->ctx, FX_ENOMEM, "%s: %s", r->path, what);
+        return NULL;
+    }
+    memset(x + n * el, 0, el);
+    return x;
+}
+
+/* A new gauge (name "", at 0, xi NAN) or NULL when out of memory. */
+static fx_code add_gauge(rd *r)
+{
+    run_plan *p = r->p;
+    const size_t k = p->ngauge;
+    char **nm = grow_one(r, p->gauge_name, k, sizeof *nm, "gauges");
+    if (nm) p->gauge_name = nm;
+    double(*at)[3] = nm ? grow_one(r, p->gauge_at, k, sizeof *at, "gauges") : NULL;
+    if (at) p->gauge_at = at;
+    double(*xi)[3] = at ? grow_one(r, p->gauge_xi, k, sizeof *xi, "gauges") : NULL;
+    if (xi) p->gauge_xi = xi;
+    if (!xi || !(nm[k] = strdup(""))) return FX_FAIL(r->ctx, FX_ENOMEM, "%s: gauges", r->path);
+    xi[k][0] = xi[k][1] = xi[k][2] = NAN;
+    p->ngauge++;
+    return FX_OK;
+}
+
 /* reduce.gauges: [{name, at: [x, y(, z)], xi: [..]}] */
 static fx_code read_gauges(rd *r, struct fy_node *g)
 {
@@ -277,11 +307,8 @@ static fx_code read_gauges(rd *r, struct fy_node *g)
     void *it = NULL;
     struct fy_node *item;
     while ((item = fy_node_sequence_iterate(g, &it))) {
-        if (p->ngauge == RUN_MAXGAUGE) return fail(r, item, "reduce: more than %s gauges", "8",
-                                                   NULL);
-        size_t k = p->ngauge++;
-        p->gauge_at[k][0] = p->gauge_at[k][1] = p->gauge_at[k][2] = 0;
-        p->gauge_xi[k][0] = p->gauge_xi[k][1] = p->gauge_xi[k][2] = NAN;
+        if ((rc = add_gauge(r))) return rc;
+        const size_t k = p->ngauge - 1;
         if ((rc = check_keys(r, item, "gauge", gkeys)) ||
             (rc = str(r, item, "name", &p->gauge_name[k])))
             return rc;
@@ -483,10 +510,13 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
         void *hi = NULL;
         struct fy_node *item;
         while ((item = fy_node_sequence_iterate(hs, &hi))) {
-            if (p->ncref == RUN_MAXREF) return fail(r, item, "checks.channels: more than %s",
-                                                    "16", NULL);
-            size_t k = p->ncref++;
+            run_cref *cr = grow_one(r, p->cref, p->ncref, sizeof *cr, "checks.channels");
+            if (!cr) return fx_ctx_code(r->ctx);
+            p->cref = cr;
+            const size_t k = p->ncref++;
             p->cref[k].rms = NAN;
+            if (!(p->cref[k].name = strdup("")) || !(p->cref[k].what = strdup("")))
+                return FX_FAIL(r->ctx, FX_ENOMEM, "%s: checks.channels", r->path);
             if ((rc = check_keys(r, item, "checks.channels", hkeys)) ||
                 (rc = str(r, item, "name", &p->cref[k].name)) ||
                 (rc = num(r, item, "rms", &p->cref[k].rms)) ||
@@ -503,9 +533,12 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
     void *it = NULL;
     struct fy_node *item;
     while ((item = fy_node_sequence_iterate(f, &it))) {
-        if (p->nref == RUN_MAXREF) return fail(r, item, "checks.frequencies: more than %s",
-                                               "16", NULL);
+        run_ref *rf = grow_one(r, p->ref, p->nref, sizeof *rf, "checks.frequencies");
+        if (!rf) return fx_ctx_code(r->ctx);
+        p->ref = rf;
         run_ref *x = &p->ref[p->nref++];
+        if (!(x->what = strdup("")))
+            return FX_FAIL(r->ctx, FX_ENOMEM, "%s: checks.frequencies", r->path);
         if ((rc = check_keys(r, item, "checks.frequencies", fkeys)) ||
             (rc = count(r, item, "mode", &x->mode)) || (rc = num(r, item, "hz", &x->hz)) ||
             (rc = str(r, item, "what", &x->what)))
@@ -518,6 +551,7 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
 
 /* Every string field of the plan, for run_plan_read (all "" first) and
  * run_plan_free; returns their count. */
+#define RUN_NSTRINGS 18
 static size_t strings(run_plan *p, char ***f)
 {
     size_t n = 0;
@@ -525,16 +559,10 @@ static size_t strings(run_plan *p, char ***f)
                     &p->sweep_modes, &p->study, &p->stress_body, &p->stress_against,
                     &p->qs_param, &p->qs_value, &p->sweep_name, &p->sweep_unit, &p->mass_what,
                     &p->frf_input, &p->frf_band, &p->stab_sweep};
+    _Static_assert(sizeof one / sizeof one[0] == RUN_NSTRINGS, "RUN_NSTRINGS");
     for (size_t i = 0; i < sizeof one / sizeof one[0]; i++) f[n++] = one[i];
-    for (size_t g = 0; g < RUN_MAXGAUGE; g++) f[n++] = &p->gauge_name[g];
-    for (size_t k = 0; k < RUN_MAXREF; k++) {
-        f[n++] = &p->ref[k].what;
-        f[n++] = &p->cref[k].name;
-        f[n++] = &p->cref[k].what;
-    }
     return n;
 }
-#define RUN_NSTRINGS (18 + RUN_MAXGAUGE + 3 * RUN_MAXREF)
 
 static void list_free(run_list *l)
 {
@@ -604,6 +632,22 @@ void run_plan_free(run_plan *p)
         free(*f[i]);
         *f[i] = NULL;
     }
+    for (size_t g = 0; g < p->ngauge; g++) free(p->gauge_name[g]);
+    free(p->gauge_name);
+    free(p->gauge_at);
+    free(p->gauge_xi);
+    for (size_t k = 0; k < p->nref; k++) free(p->ref[k].what);
+    free(p->ref);
+    for (size_t k = 0; k < p->ncref; k++) {
+        free(p->cref[k].name);
+        free(p->cref[k].what);
+    }
+    free(p->cref);
+    p->gauge_name = NULL;
+    p->gauge_at = p->gauge_xi = NULL;
+    p->ref = NULL;
+    p->cref = NULL;
+    p->ngauge = p->nref = p->ncref = 0;
     for (size_t i = 0; i < p->nvar; i++) {
         free(p->var[i].name);
         free(p->var[i].value);

@@ -1699,13 +1699,13 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, const run_case_resu
                             rpeak[2 * (g * nc + i) + 1] / 1e6, ratio[g * nc + i]);
                 fputs("\n", md);
             }
-            fx_plot_series s[RUN_MAXGAUGE];
-            for (size_t g = 0; g < p->ngauge; g++) {
+            fx_plot_series *s = fx_malloc(ctx, p->ngauge, sizeof *s);
+            for (size_t g = 0; s && g < p->ngauge; g++) {
                 s[g].label = p->gauge_name[g];
                 s[g].y = ratio + g * nc;
             }
-            char *title = fx_aprintf(ctx, "peak stress, vibration / quasi-static, against %s",
-                                     p->sweep_name);
+            char *title = s ? fx_aprintf(ctx, "peak stress, vibration / quasi-static, "
+                                         "against %s", p->sweep_name) : NULL;
             snprintf(path, sizeof path, "%s/sweep_stress.svg", dir);
             const fx_plot pl = {.title = title, .xlabel = xlab,
                                 .ylabel = "vibration / quasi-static", .x = x, .n = nc,
@@ -1713,6 +1713,7 @@ fx_code run_sweep_report(const run_plan *p, const char *dir, const run_case_resu
             int drawn;
             rc = title ? fx_plot_svg(path, &pl, &drawn, ctx) : fx_ctx_code(ctx);
             free(title);
+            free(s);
             if (!rc && drawn) fputs("\n![vibration against quasi-static](sweep_stress.svg)\n", md);
         }
     }

@@ -200,10 +200,25 @@ static fx_code build_modes(run_case *c, run_stage_def *s, fx_ctx *ctx)
 fx_code run_case_facts(run_case *c, fx_ctx *ctx)
 {
     if (c->have_facts || (!c->p->ngauge && !c->p->joints.n)) return FX_OK;
+    const size_t n = c->p->ngauge ? c->p->ngauge : 1;
+    if ((!c->gauge_elem && !(c->gauge_elem = fx_malloc(ctx, n, sizeof *c->gauge_elem))) ||
+        (!c->gauge_xyz && !(c->gauge_xyz = fx_malloc(ctx, n, sizeof *c->gauge_xyz))) ||
+        (!c->gauge_xi && !(c->gauge_xi = fx_malloc(ctx, n, sizeof *c->gauge_xi))))
+        return fx_ctx_code(ctx);
     fx_code rc = run_gauge_elements(c->p, c->model, c->gauge_elem, c->gauge_xyz, c->gauge_xi,
                                     &c->max_node, ctx);
     c->have_facts = !rc;
     return rc;
+}
+
+void run_case_free(run_case *c)
+{
+    free(c->gauge_elem);
+    free(c->gauge_xyz);
+    free(c->gauge_xi);
+    c->gauge_elem = NULL;
+    c->gauge_xyz = c->gauge_xi = NULL;
+    c->have_facts = 0;
 }
 
 static fx_code build_reduce(run_case *c, run_stage_def *s, fx_ctx *ctx)

@@ -92,6 +92,23 @@ E=$(printf '%0600d' 0)210e9
 status 0 "$FX" assemble --json "$tmp/bar.inp" --section "BAR:truss:E=$E,nu=0.3,rho=7850,A=1e-4"
 /usr/bin/python3 -c "import json,sys; m=json.load(open(sys.argv[1]))['mass']; \
 assert abs(m[0] - 0.785) < 1e-12, m" "$tmp/out" || fail "a 600-character --section"
+# any number of gauges and references in a pipeline (8 gauges and 16
+# frequencies or channels were the most, refused beyond): 10 gauges reach
+# the reduce stage's command, 17 frequencies and 17 channels are read
+{
+    printf 'title: many gauges\nmodel: {mesh: %s/beam_free.inp}\n' "$data"
+    printf 'reduce:\n  interface: [CLAMP, TIP]\n  modes: 2\n  gauges:\n'
+    for k in $(seq 10); do printf '    - {name: g%d, at: [0.0%d, 0]}\n' "$k" "$((k - 1))"; done
+    printf 'compare: {}\nsimulate: {study: st.yaml}\nchecks:\n  frequencies:\n'
+    for k in $(seq 17); do printf '    - {mode: %d, hz: %d.5, what: "f%d"}\n' "$k" "$k" "$k"; done
+    printf '  channels:\n'
+    for k in $(seq 17); do printf '    - {name: c%d, rms: 1.5, what: "r%d"}\n' "$k" "$k"; done
+} > "$tmp/g.yaml"
+status 0 "$FX" run --emit ninja "$tmp/g.yaml" -o "$tmp/g"
+n=$(grep -- '^ *cmd = .* reduce ' "$tmp/g/build.ninja" | grep -o -- '--gauge-at' | wc -l)
+[ "$n" = 10 ] || fail "build.ninja gives reduce $n gauges, want 10"
+grep -qF -- '--gauge-at 0.089999999999999997,0,0' "$tmp/g/build.ninja" ||
+    fail "the tenth gauge is not in build.ninja"
 # a section and its material keep their names whole (fe_material and
 # fe_section held 63 characters, --section cut the group at 60): a
 # 75-character element set with a negative area is named whole
