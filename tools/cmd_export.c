@@ -26,76 +26,100 @@ static const char help[] =
     "Options:\n"
     "      --mtx DIR    output folder\n" CLI_COMMON_HELP;
 
-static fx_code write_dofs(const char *path, const long *node, const int *comp, size_t n,
-                          const char *what, fx_ctx *ctx)
+/* Where the files go and what their headers say. */
+typedef struct export_to {
+    const char *dir;
+    char *note;                  /* "from reduced body SRC ..."          */
+    size_t nfiles;
+    fx_ctx *ctx;
+} export_to;
+
+/* DIR/name (free it), counted; NULL when out of memory (recorded). */
+static char *out_path(export_to *e, const char *name)
+{
+    char *p = fx_aprintf(e->ctx, "%s/%s", e->dir, name);
+    if (p) e->nfiles++;
+    return p;
+}
+
+static fx_code write_dense(export_to *e, const char *name, const double *a, size_t m,
+                           size_t n, size_t ld)
+{
+    char *p = out_path(e, name);
+    fx_code rc = p ? fx_mm_write_dense(p, a, m, n, ld, e->note, e->ctx) : fx_ctx_code(e->ctx);
+    free(p);
+    return rc;
+}
+
+static fx_code write_dofs(export_to *e, const char *name, const long *node, const int *comp,
+                          size_t n, const char *what)
 {
     fx_ofile *of = NULL;
-    fx_code rc = fx_ofile_open(&of, path, ctx);
+    char *p = out_path(e, name);
+    fx_code rc = p ? fx_ofile_open(&of, p, e->ctx) : fx_ctx_code(e->ctx);
+    free(p);
     if (rc) return rc;
     FILE *fp = fx_ofile_stream(of);
     fprintf(fp, "# %s: node component (1..6 = UX UY UZ RX RY RZ), one line per DOF\n", what);
     for (size_t k = 0; k < n; k++) fprintf(fp, "%ld %d\n", node[k], comp[k]);
-    return fx_ofile_commit(&of, ctx);
+    return fx_ofile_commit(&of, e->ctx);
 }
 
-static fx_code export_all(const red_body *b, const char *src, const char *dir, size_t *nfiles,
-                          fx_ctx *ctx)
+static fx_code write_gauges(export_to *e, const red_body *b)
 {
-    char p[4096], note[512];
+    fx_ofile *of = NULL;
+    char *p = out_path(e, "gauges.txt");
+    fx_code rc = p ? fx_ofile_open(&of, p, e->ctx) : fx_ctx_code(e->ctx);
+    free(p);
+    if (rc) return rc;
+    FILE *fp = fx_ofile_stream(of);
+    fprintf(fp, "# gauge: element xi1 xi2 xi3; rows 6 g .. 6 g + 5 of strain.mtx and "
+            "stress.mtx (xx yy zz xy xz yz)\n");
+    for (size_t g = 0; g < b->ngauge; g++)
+        fprintf(fp, "%ld %.17g %.17g %.17g\n", b->gelem[g], b->gxi[3 * g], b->gxi[3 * g + 1],
+                b->gxi[3 * g + 2]);
+    return fx_ofile_commit(&of, e->ctx);
+}
+
+static fx_code export_all(const red_body *b, export_to *e)
+{
     const size_t n = b->n;
-    snprintf(note, sizeof note, "from reduced body %s (see docs/body-file.md)", src);
-#define OUT(name) (snprintf(p, sizeof p, "%s/%s", dir, name), (*nfiles)++, p)
+    fx_ctx *ctx = e->ctx;
     fx_code rc;
-    if ((rc = fx_mm_write_dense(OUT("K.mtx"), b->K, n, n, n, note, ctx)) ||
-        (rc = fx_mm_write_dense(OUT("M.mtx"), b->M, n, n, n, note, ctx)) ||
-        (rc = fx_mm_write_dense(OUT("Ct.mtx"), b->Ct, 3, n, 3, note, ctx)) ||
-        (rc = fx_mm_write_dense(OUT("Cr.mtx"), b->Cr, 3, n, 3, note, ctx)) ||
-        (rc = fx_mm_write_dense(OUT("J.mtx"), b->inertia, 3, 3, 3, note, ctx)) ||
-        (rc = fx_mm_write_dense(OUT("first_moment.mtx"), b->first_moment, 3, 1, 3, note,
-                                ctx)) ||
-        (rc = fx_mm_write_dense(OUT("freq_hz.mtx"), b->freq_hz, b->nm, 1,
-                                b->nm ? b->nm : 1, note, ctx)) ||
-        (rc = write_dofs(OUT("interface_dofs.txt"), b->bnode, b->bcomp, b->nb,
-                         "interface DOFs of the reduced coordinates", ctx)))
+    if ((rc = write_dense(e, "K.mtx", b->K, n, n, n)) ||
+        (rc = write_dense(e, "M.mtx", b->M, n, n, n)) ||
+        (rc = write_dense(e, "Ct.mtx", b->Ct, 3, n, 3)) ||
+        (rc = write_dense(e, "Cr.mtx", b->Cr, 3, n, 3)) ||
+        (rc = write_dense(e, "J.mtx", b->inertia, 3, 3, 3)) ||
+        (rc = write_dense(e, "first_moment.mtx", b->first_moment, 3, 1, 3)) ||
+        (rc = write_dense(e, "freq_hz.mtx", b->freq_hz, b->nm, 1, b->nm ? b->nm : 1)) ||
+        (rc = write_dofs(e, "interface_dofs.txt", b->bnode, b->bcomp, b->nb,
+                         "interface DOFs of the reduced coordinates")))
         return rc;
     /* ixyz is 3 per node: column-major 3 x ninode, transposed here. */
     double *xyz = fx_malloc(ctx, 3 * b->ninode, sizeof *xyz);
     if (!xyz) return fx_ctx_code(ctx);
     for (size_t i = 0; i < b->ninode; i++)
         for (int a = 0; a < 3; a++) xyz[i + a * b->ninode] = b->ixyz[3 * i + a];
-    rc = fx_mm_write_dense(OUT("interface_xyz.mtx"), xyz, b->ninode, 3, b->ninode, note, ctx);
+    rc = write_dense(e, "interface_xyz.mtx", xyz, b->ninode, 3, b->ninode);
     free(xyz);
     if (rc) return rc;
     if (b->nrec &&
-        ((rc = fx_mm_write_dense(OUT("T_recovery.mtx"), b->Trec, b->nrec, n, b->nrec, note,
-                                 ctx)) ||
-         (rc = write_dofs(OUT("recovery_dofs.txt"), b->rnode, b->rcomp, b->nrec,
-                          "rows of T_recovery.mtx", ctx))))
+        ((rc = write_dense(e, "T_recovery.mtx", b->Trec, b->nrec, n, b->nrec)) ||
+         (rc = write_dofs(e, "recovery_dofs.txt", b->rnode, b->rcomp, b->nrec,
+                          "rows of T_recovery.mtx"))))
         return rc;
-    if (b->ngauge) {
-        if ((rc = fx_mm_write_dense(OUT("strain.mtx"), b->Erec, 6 * b->ngauge, n,
-                                    6 * b->ngauge, note, ctx)) ||
-            (rc = fx_mm_write_dense(OUT("stress.mtx"), b->Srec, 6 * b->ngauge, n,
-                                    6 * b->ngauge, note, ctx)))
-            return rc;
-        fx_ofile *of = NULL;
-        if ((rc = fx_ofile_open(&of, OUT("gauges.txt"), ctx))) return rc;
-        FILE *fp = fx_ofile_stream(of);
-        fprintf(fp, "# gauge: element xi1 xi2 xi3; rows 6 g .. 6 g + 5 of strain.mtx and "
-                "stress.mtx (xx yy zz xy xz yz)\n");
-        for (size_t g = 0; g < b->ngauge; g++)
-            fprintf(fp, "%ld %.17g %.17g %.17g\n", b->gelem[g], b->gxi[3 * g],
-                    b->gxi[3 * g + 1], b->gxi[3 * g + 2]);
-        if ((rc = fx_ofile_commit(&of, ctx))) return rc;
-    }
+    if (b->ngauge &&
+        ((rc = write_dense(e, "strain.mtx", b->Erec, 6 * b->ngauge, n, 6 * b->ngauge)) ||
+         (rc = write_dense(e, "stress.mtx", b->Srec, 6 * b->ngauge, n, 6 * b->ngauge)) ||
+         (rc = write_gauges(e, b))))
+        return rc;
     if (b->have_field_mass) {
-        static const char ax[3] = {'x', 'y', 'z'};
+        static const char *const ax = "xyz";
         for (int a = 0; a < 3; a++)
             for (int c = 0; c < 3; c++) {
-                char name[16];
-                snprintf(name, sizeof name, "S_%c%c.mtx", ax[a], ax[c]);
-                if ((rc = fx_mm_write_dense(OUT(name), b->S + (size_t)(a + 3 * c) * n * n, n,
-                                            n, n, note, ctx)))
+                const char name[] = {'S', '_', ax[a], ax[c], '.', 'm', 't', 'x', '\0'};
+                if ((rc = write_dense(e, name, b->S + (size_t)(a + 3 * c) * n * n, n, n, n)))
                     return rc;
             }
         /* sx is 9 rows of n: row a + 3 b at sx + (a + 3 b) n. */
@@ -103,10 +127,9 @@ static fx_code export_all(const red_body *b, const char *src, const char *dir, s
         if (!t) return fx_ctx_code(ctx);
         for (size_t r = 0; r < 9; r++)
             for (size_t j = 0; j < n; j++) t[r + 9 * j] = b->sx[r * n + j];
-        rc = fx_mm_write_dense(OUT("sx.mtx"), t, 9, n, 9, note, ctx);
+        rc = write_dense(e, "sx.mtx", t, 9, n, 9);
         free(t);
     }
-#undef OUT
     return rc;
 }
 
@@ -135,7 +158,7 @@ int cmd_export(int argc, char **argv)
     }
     cli_common_apply(&co, ctx);
     red_body *b = NULL;
-    size_t nfiles = 0;
+    export_to e = {.dir = dir, .ctx = ctx};
     int status = CLI_OK;
     if (red_body_read(path, &b, ctx)) {
         status = cli_fail("export", ctx);
@@ -143,18 +166,21 @@ int cmd_export(int argc, char **argv)
         FX_FAIL_IN(ctx, FX_EIO, dir, 0, "cannot create the output folder: %s",
                    strerror(errno));
         status = cli_fail("export", ctx);
-    } else if (export_all(b, path, dir, &nfiles, ctx)) {
+    } else if (!(e.note = fx_aprintf(ctx, "from reduced body %s (see docs/body-file.md)",
+                                     path)) ||
+               export_all(b, &e)) {
         status = cli_fail("export", ctx);
     } else if (co.json) {
         cli_json j;
         cli_json_begin(&j, stdout);
         cli_json_str(&j, "file", path);
         cli_json_str(&j, "dir", dir);
-        cli_json_int(&j, "files", (long long)nfiles);
+        cli_json_int(&j, "files", (long long)e.nfiles);
         cli_json_end(&j);
     } else if (!co.quiet) {
-        printf("%s: %zu files written to %s\n", path, nfiles, dir);
+        printf("%s: %zu files written to %s\n", path, e.nfiles, dir);
     }
+    free(e.note);
     red_body_destroy(&b);
     fx_ctx_destroy(&ctx);
     return status;

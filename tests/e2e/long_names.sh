@@ -9,7 +9,8 @@
 # does a stage that fails (a study naming a 1500-character parameter that
 # does not exist: .run/study.error and stderr; run_exec.c cut it too).
 # assemble --mtx names a model of a 1200-character path whole in K.mtx and
-# M.mtx (cut at 599 bytes); --section takes a spec of any length, and a
+# M.mtx (cut at 599 bytes), export a body's path whole (cut at 511);
+# --section takes a spec of any length, and a
 # section and its material a name of any length.
 # Usage: long_names.sh FLEXCMS
 FX=$1
@@ -84,6 +85,13 @@ mkdir -p "$deep" && cp "$data/beam_free.inp" "$deep/m.inp"
 status 0 "$FX" assemble -q "$deep/m.inp" --mtx "$tmp/mx"
 for f in K M; do
     grep -qF "% from $deep/m.inp" "$tmp/mx/$f.mtx" || fail "$f.mtx does not name the model whole"
+done
+# export names the body whole in each matrix's comment (note[512] cut it)
+status 0 "$FX" reduce -q "$deep/m.inp" -i CLAMP -i TIP -n 2 -o "$deep/b.h5"
+status 0 "$FX" export -q "$deep/b.h5" --mtx "$tmp/ex"
+for f in K M Ct; do
+    grep -qF "% from reduced body $deep/b.h5 (see docs/body-file.md)" "$tmp/ex/$f.mtx" ||
+        fail "export's $f.mtx does not name the body whole"
 done
 # --section of any length: a 600-digit E (the spec was cut at 511 bytes,
 # losing nu=); the bar's mass rho A L = 0.785 kg
