@@ -95,7 +95,7 @@ int main(int argc, char **argv)
     printf("%-28s %10.1f %10.1f\n", "Euler-Bernoulli (formula)", eb1, eb2);
     printf("%-28s %10.1f %10.1f\n", "Timoshenko beam, 40 el.", fb[0], fb[1]);
     printf("%-28s %10.1f %10.1f\n", "S8 shell box", fs[0], fs[1]);
-    printf("%-28s %10.1f %10.1f\n", "CalculiX (DESIGN.md 9)", 290.0, 378.0);
+    printf("%-28s %10.1f %10.1f\n", "CalculiX (docs/theory.md 6)", 290.0, 378.0);
     printf("next S8 modes (Hz):");
     for (int k = 2; k < 6; k++) printf(" %.1f", fs[k]);
     printf("\nshell / Euler-Bernoulli: %.3f %.3f; shell / Timoshenko: %.3f %.3f\n",

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Frequencies of the seed 002 IRb6 upper-arm box (S8 shells, clamped-free)
 # against Euler-Bernoulli (the seed's 321 / 417 Hz), a Timoshenko beam of
-# the same section and CalculiX's values (DESIGN.md section 9), on four
+# the same section and CalculiX's values (docs/theory.md section 6), on four
 # meshes up to 52k DOF (dense LAPACK below 3000 DOF, eig_solve above),
 # single-threaded BLAS.  Timings are provisional
 # (shared machine, see uptime).

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """SLEPc through python3-slepc4py on the K, M that `flexcms assemble --mtx`
 wrote: Krylov-Schur, shift-and-invert about a small negative target, KSP
-preonly, PC Cholesky by CHOLMOD or MUMPS; the issue-21 peer set-up of
-DESIGN.md section 10.  Times the solve alone (set-up, factorization and
+preonly, PC Cholesky by CHOLMOD or MUMPS: the strongest peer measured when
+the project began (issue 21: SLEPc 3.18 with CHOLMOD 10.7 s, with MUMPS
+16.0 s on the 200k-DOF clamped S4 box, 20 modes).  Times the solve alone (set-up, factorization and
 iterations: EPSSetUp + EPSSolve), one thread, one process.
 
 Usage: slepc_peer.py MTX_DIR NEV cholmod|mumps

@@ -70,6 +70,8 @@ if debian_python.found()
     flexcms_exe, meson.current_build_dir() / 'report_mechanism'], suite : 'e2e')
   test('docs_truth', debian_python, args : [files('e2e/docs_truth.py'), flexcms_exe,
     meson.project_source_root()], suite : 'e2e', timeout : 120)
+  test('docs_refs', debian_python, args : [files('e2e/docs_refs.py'), flexcms_exe,
+    meson.project_source_root()], suite : 'e2e', timeout : 120)
   test('gauge_at', sh, args : [files('e2e/gauge_at.sh'), flexcms_exe, debian_python.full_path(),
     meson.current_source_dir() / 'reduce' / 'data' / 'beam_free.inp'], suite : 'e2e')
   test('run_program', sh, args : [files('e2e/run_program.sh'), flexcms_exe,

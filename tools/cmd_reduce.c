@@ -42,6 +42,8 @@ static const char help[] =
     "                         element (natural coordinates, default 0,0,0;\n"
     "                         beams: XI1 along, XI2 XI3 the fibre offsets y z;\n"
     "                         shells: XI3 = +-1 the surfaces) (repeatable)\n"
+    "      --gauge-at X,Y,Z[:XI1,XI2,XI3]  the same at the element whose centroid\n"
+    "                         is nearest the point (meshes; repeatable)\n"
     "      --joint NAME=RING[:rbe2|rbe3]\n"
     "                         add a joint centre node at the centre of node set\n"
     "                         RING, tied to it by an RBE2 (default) or RBE3, as\n"

@@ -10,7 +10,7 @@
  * a block of generalized coordinates, its frame coordinates first (planar:
  * x, y, theta) then its elastic coordinates q_f.  Joints and forces act on
  * points, and a point's position, orientation, Jacobian and acceleration
- * bias are the only kinematics they see (src/dyn/dyn_kin.c), so a spatial
+ * bias are the only kinematics they see (src/dyn/dyn_point.c), so a spatial
  * kinematics (frame orientation by Euler parameters) slots in behind the
  * same joints, drivers, integrator and outputs.  dim = 3 takes rigid and
  * flexible bodies (frame orientation by Euler parameters, the elastic

@@ -5,6 +5,7 @@
  *
  *   dyn_frame.c dyn_drive.c      frame kinematics (the leaf); expressions,
  *                                motion tables, drivers
+ *   dyn_floquet.c                Floquet multipliers (a leaf, public only)
  *   dyn_body2.c dyn_rigid3.c dyn_flex3.c     one file per body kind
  *   dyn_point.c                  point kinematics over the body kinds
  *   dyn_joint2.c dyn_joint3.c    planar and spatial joints
@@ -13,10 +14,14 @@
  *   dyn_integ.c dyn_urdf.c       the simulation; robots from URDF
  *   dyn_stress.c dyn_linear.c dyn_study.c    gauges' stress, linearisation,
  *                                study files
- *   dyn_run.c                    running a study and its files
+ *   dyn_ss.c dyn_shoot.c         state-space model; periodic steady state
+ *   dyn_urdf_flex.c              flexible links of a URDF robot (a deck)
+ *   dyn_run.c dyn_frf.c          running a study and its files; a study's
+ *                                frequency response
  *   dyn_history.c                a run read back: history.csv, the gauges'
  *                                stress over the run
- * (the sections below are in this order, dyn_urdf.c's last) */
+ * (docs/architecture.md gives each file's level; the sections below are in
+ * this order, dyn_urdf.c's last) */
 #ifndef DYN_IMPL_H
 #define DYN_IMPL_H
 

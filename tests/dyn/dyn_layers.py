@@ -8,7 +8,8 @@ Usage: dyn_layers.py NM LIBRARY.a [ARCHITECTURE.md]
        dyn_layers.py --listing FILE   (the graph of a saved `nm` listing)
        dyn_layers.py --planted FILE   (the check itself: FILE is a listing with
                                        one planted cycle, a.c -> b.c -> c.c -> a.c;
-                                       exits 0 when exactly that cycle is found)
+                                       exits 0 when exactly that cycle is found,
+                                       and a.h <-> b.h in a scratch #include tree)
 
 The graph is read from the symbol tables the linker sees (`nm` of each
 object file in the static library): file A depends on file B when A
@@ -20,7 +21,12 @@ and static inline functions of dyn_impl.h are not edges.  A cycle means
 some file cannot be read (or tested) before the ones it calls: the
 script prints each cycle and exits 1; otherwise it prints the files in
 an order where each one uses only files above it, and exits 0.
+
+With the doc, the #include graph of src/dyn and include/flexcms (each
+file's #include "..." lines, resolved in its own folder and include/) is
+checked for a cycle too, the same way.
 """
+import os
 import re
 import subprocess
 import sys
@@ -99,6 +105,24 @@ def cycles(edges):
     return out
 
 
+def include_graph(root):
+    """{file: {included: []}} over src/dyn/* and include/flexcms/*.h."""
+    files = {}
+    for d in ("src/dyn", "include/flexcms"):
+        for n in sorted(os.listdir(os.path.join(root, d))):
+            if n.endswith((".c", ".h")):
+                files[d + "/" + n] = None
+    edges = {f: {} for f in files}
+    for f in files:
+        with open(os.path.join(root, f)) as fp:
+            for inc in re.findall(r'^\s*#\s*include\s+"([^"]+)"', fp.read(), re.M):
+                for cand in (os.path.dirname(f) + "/" + inc, "include/" + inc):
+                    if cand in files:
+                        edges[f][cand] = [inc]
+                        break
+    return edges
+
+
 def layers(edges):
     """Files by level: level 0 uses no other file, level k only lower ones."""
     level = {}
@@ -119,7 +143,18 @@ def main(argv):
             bad = cycles(graph(parse(f.read())))
         want = [["dyn_a.c", "dyn_b.c", "dyn_c.c"]]
         print("found %s, planted %s" % (bad, want))
-        return 0 if bad == want else 1
+        # and an #include cycle planted in a scratch tree: a.h -> b.h -> a.h
+        import tempfile
+        with tempfile.TemporaryDirectory() as root:
+            for d in ("src/dyn", "include/flexcms"):
+                os.makedirs(os.path.join(root, d))
+            for me, other in (("a.h", "b.h"), ("b.h", "a.h"), ("c.c", "a.h")):
+                with open(os.path.join(root, "src/dyn", me), "w") as fp:
+                    fp.write('#include "%s"\n' % other)
+            ibad = cycles(include_graph(root))
+        iwant = [["src/dyn/a.h", "src/dyn/b.h"]]
+        print("found %s, planted %s" % (ibad, iwant))
+        return 0 if bad == want and ibad == iwant else 1
     if len(argv) == 3 and argv[1] == "--listing":
         with open(argv[2]) as f:
             listing = f.read()
@@ -160,6 +195,15 @@ def main(argv):
         if wrong:
             return 1
         print("docs/architecture.md gives every file its level")
+        root = os.path.dirname(os.path.dirname(os.path.abspath(argv[3])))
+        inc = include_graph(root)
+        bad = cycles(inc)
+        for comp in bad:
+            print("#include cycle among %s" % ", ".join(comp))
+        if bad:
+            return 1
+        print("#include graph of %d files of src/dyn and include/flexcms: no cycle, "
+              "%d edges" % (len(inc), sum(len(v) for v in inc.values())))
     return 0
 
 
