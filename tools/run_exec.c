@@ -294,9 +294,10 @@ int run_stage_main(const char *name, char **cmd, const char *pipeline, const run
     }
     int status = CLI_OK;
     if (log) {                          /* the log ends with the error, as a command's */
-        char buf[1200];
+        char *text = rc ? fx_status_text(fx_ctx_status(ctx)) : NULL;
         if (rc) fprintf(fx_ofile_stream(log), "flexcms run: stage %s failed: %s\n", name,
-                        fx_status_format(fx_ctx_status(ctx), buf, sizeof buf));
+                        text ? text : "out of memory");
+        free(text);
         fx_ctx_set_log_sink(ctx, NULL, NULL);
         const fx_code lc = fx_ofile_commit(&log, ctx);
         if (!rc) rc = lc;

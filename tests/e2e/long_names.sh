@@ -76,6 +76,8 @@ status 1 "$FX" run "$tmp/q.yaml" -o "$tmp/q"
 grep -qF "\${$s}: no such parameter" "$tmp/q/.run/study.error" ||
     fail "the stage's .run/study.error does not hold its whole error"
 grep -qF "\${$s}: no such parameter" "$tmp/err" || fail "the stage's error on stderr is not whole"
+grep -qF "\${$s}: no such parameter" "$tmp/q/logs/study.log" ||
+    fail "the stage's log does not end with its whole error (cut at 1199 bytes)"
 # assemble --mtx: the matrices' comment names the model whole (a
 # 1200-character path: the note was cut at 599 bytes, the comment at 1023)
 data=$(cd "$(dirname "$0")/../reduce/data" && pwd)
