@@ -6,7 +6,7 @@
 #include "flexcms/idmap.h"
 
 typedef struct fe__set {
-    char name[80];
+    char *name;                    /* any length */
     long *ids;
     size_t n, cap;
 } fe__set;

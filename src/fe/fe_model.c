@@ -57,7 +57,10 @@ fx_code fe_model_create(fe_model **out, int dim, fx_ctx *ctx)
 
 static void free_sets(fe__set *s, size_t n)
 {
-    for (size_t i = 0; i < n; i++) free(s[i].ids);
+    for (size_t i = 0; i < n; i++) {
+        free(s[i].name);
+        free(s[i].ids);
+    }
     free(s);
 }
 
@@ -214,14 +217,14 @@ static fx_code add_to_set(fe__set **sets, size_t *nsets, size_t *capsets, const 
     for (size_t i = 0; i < *nsets; i++)
         if (!strcmp((*sets)[i].name, name)) s = &(*sets)[i];
     if (!s) {
-        if (strlen(name) >= sizeof s->name)
-            return FX_FAIL(ctx, FX_EINVAL, "set name '%.40s...' is longer than %zu characters",
-                           name, sizeof s->name - 1);
-        if (fx_grow((void **)sets, capsets, *nsets + 1, sizeof **sets, ctx))
+        char *copy = fx_aprintf(ctx, "%s", name);
+        if (!copy || fx_grow((void **)sets, capsets, *nsets + 1, sizeof **sets, ctx)) {
+            free(copy);
             return fx_ctx_code(ctx);
+        }
         s = &(*sets)[(*nsets)++];
         memset(s, 0, sizeof *s);
-        snprintf(s->name, sizeof s->name, "%s", name);
+        s->name = copy;
     }
     if (n == 0) return FX_OK;   /* an empty set is created; memcpy needs non-NULL */
     if (fx_grow((void **)&s->ids, &s->cap, s->n + n, sizeof *s->ids, ctx))

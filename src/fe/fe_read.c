@@ -44,9 +44,9 @@ fx_code fe__ignored_add(fe__ignored *ig, const char *what, int file, long line, 
             ig->item[i].count++;
             return FX_OK;
         }
-    if (fx_grow((void **)&ig->item, &ig->cap, ig->n + 1, sizeof *ig->item, ctx))
+    if (fx_grow((void **)&ig->item, &ig->cap, ig->n + 1, sizeof *ig->item, ctx) ||
+        !(ig->item[ig->n].what = fx_aprintf(ctx, "%s", what)))
         return fx_ctx_code(ctx);
-    snprintf(ig->item[ig->n].what, sizeof ig->item[ig->n].what, "%s", what);
     ig->item[ig->n].count = 1;
     ig->item[ig->n].first_line = line;
     ig->item[ig->n].file = file;
@@ -63,30 +63,30 @@ void fe__ignored_warn_as(const fe__ignored *ig, const char *const *files, const 
                          fx_ctx *ctx)
 {
     if (ig->n == 0) return;
-    char buf[2048];
+    /* every item whole, with its file of any length (a fixed buffer cut the
+     * list and, past its end, wrote beyond it) */
+    char *buf = NULL;
     size_t len = 0;
-    for (size_t i = 0; i < ig->n && len < sizeof buf - 200; i++) {
+    FILE *fp = open_memstream(&buf, &len);
+    for (size_t i = 0; fp && i < ig->n; i++) {
         const int f = ig->item[i].file;
-        int w;
         if (f > 0)
-            w = snprintf(buf + len, sizeof buf - len, "%s%s (%s:%ld", i ? ", " : "",
-                         ig->item[i].what, files[f], ig->item[i].first_line);
+            fprintf(fp, "%s%s (%s:%ld", i ? ", " : "", ig->item[i].what, files[f],
+                    ig->item[i].first_line);
         else
-            w = snprintf(buf + len, sizeof buf - len, "%s%s (line %ld", i ? ", " : "",
-                         ig->item[i].what, ig->item[i].first_line);
-        if (w > 0) len += (size_t)w;
-        if (ig->item[i].count > 1 && len < sizeof buf)
-            len += (size_t)snprintf(buf + len, sizeof buf - len, ", %ldx",
-                                    ig->item[i].count);
-        if (len < sizeof buf) len += (size_t)snprintf(buf + len, sizeof buf - len, ")");
-        if (i + 1 < ig->n && len >= sizeof buf - 200)
-            snprintf(buf + len, sizeof buf - len, " and %zu more", ig->n - i - 1);
+            fprintf(fp, "%s%s (line %ld", i ? ", " : "", ig->item[i].what,
+                    ig->item[i].first_line);
+        if (ig->item[i].count > 1) fprintf(fp, ", %ldx", ig->item[i].count);
+        fputc(')', fp);
     }
-    fx_warn(ctx, "%s: %s: %s", files[0], label, buf);
+    if (fp && !fclose(fp)) fx_warn(ctx, "%s: %s: %s", files[0], label, buf);
+    else fx_warn(ctx, "%s: %s: %zu items (out of memory listing them)", files[0], label, ig->n);
+    free(buf);
 }
 
 void fe__ignored_free(fe__ignored *ig)
 {
+    for (size_t i = 0; i < ig->n; i++) free(ig->item[i].what);
     free(ig->item);
     memset(ig, 0, sizeof *ig);
 }

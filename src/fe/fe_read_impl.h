@@ -54,7 +54,7 @@ int fe__parse_comp(const char *s);
 /* A growing list of distinct short texts with a count and the first place
  * each was seen: the one warning about what a reader ignored. */
 typedef struct fe__ignored {
-    struct { char what[256]; long count; long first_line; int file; } *item;
+    struct { char *what; long count; long first_line; int file; } *item;   /* what: any length */
     size_t n, cap;
 } fe__ignored;
 FX_NODISCARD fx_code fe__ignored_add(fe__ignored *ig, const char *what, int file,

@@ -55,7 +55,7 @@ typedef struct msh_elem {
     long same_as;             /* msh 2: index of an identical earlier element */
 } msh_elem;
 
-typedef struct msh_phys { int dim, tag; char name[80]; } msh_phys;
+typedef struct msh_phys { int dim, tag; char *name; } msh_phys;   /* name: any length */
 typedef struct msh_entity { int dim, tag; size_t phys, nphys; } msh_entity;
 
 typedef struct msh {
@@ -321,18 +321,24 @@ static fx_code read_physical_names(msh *g)
         const char *nl = memchr(s, '\n', g->len - g->pos);
         if (!e || (nl && nl < e))
             return fail_at(g, at, FX_EPARSE, "physical name without its closing quote");
-        if (dim < 0 || dim > 3 || (size_t)(e - s) >= sizeof g->phys->name || e == s)
+        if (dim < 0 || dim > 3 || e == s)
             return fail_at(g, at, FX_EPARSE, "physical name: expected dimension 0..3 and "
-                           "1..79 characters");
+                           "a name of one or more characters");
         for (size_t i = 0; i < g->nphys; i++)
             if (g->phys[i].dim == dim && g->phys[i].tag == tag)
                 return fail_at(g, at, FX_EPARSE, "physical group %ld of dimension %ld is "
                                "named twice", tag, dim);
-        if (GROW(g, g->phys, g->capphys, g->nphys + 1)) return fx_ctx_code(g->ctx);
+        char *name = fx_malloc(g->ctx, (size_t)(e - s) + 1, 1);
+        if (!name || GROW(g, g->phys, g->capphys, g->nphys + 1)) {
+            free(name);
+            return fx_ctx_code(g->ctx);
+        }
+        memcpy(name, s, (size_t)(e - s));
+        name[e - s] = '\0';
         msh_phys *p = &g->phys[g->nphys++];
         p->dim = (int)dim;
         p->tag = (int)tag;
-        snprintf(p->name, sizeof p->name, "%.*s", (int)(e - s), s);
+        p->name = name;
         g->pos = (size_t)(e + 1 - g->buf);
     }
     return end_section(g, "PhysicalNames");
@@ -857,6 +863,7 @@ fx_code fe_model_read_msh(const char *path, const fe_read_opts *opts, fe_model *
 done:
     fe_model_destroy(&g.m);
     free(g.buf);
+    for (size_t i = 0; i < g.nphys; i++) free(g.phys[i].name);
     free(g.phys);
     free(g.ent);
     free(g.tags);

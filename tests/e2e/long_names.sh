@@ -127,4 +127,21 @@ sed "s/ELSET=BAR/ELSET=$set/" "$tmp/bar.inp" > "$tmp/bar2.inp"
 status 1 "$FX" assemble "$tmp/bar2.inp" --section "$set:truss:E=210e9,nu=0.3,rho=7850,A=-1"
 grep -qF "section '$set': area -1 must be positive" "$tmp/err" ||
     { fail "the section's name is not whole:"; cat "$tmp/err"; }
+# the warning about what a deck's reader ignored names each item whole with
+# its file, a 2400-character include path (a 2048-byte buffer cut it and,
+# with a second item, wrote past its end)
+inc=$tmp
+for k in $(seq 12); do inc=$inc/$(head -c 200 /dev/zero | tr '\0' 'i'); done
+mkdir -p "$inc" && printf '*NODE PRINT, NSET=X\n*EL PRINT\n' > "$inc/inc.inp"
+{ cat "$tmp/bar.inp"; printf '*MATERIAL, NAME=S\n*ELASTIC\n210e9, 0.3\n*DENSITY\n7850\n'
+  printf '*SOLID SECTION, ELSET=BAR, MATERIAL=S\n1e-4\n*INCLUDE, INPUT=%s/inc.inp\n' "$inc"
+} > "$tmp/inc.inp"
+status 0 "$FX" assemble "$tmp/inc.inp"
+grep -qF "ignored (not supported): *NODE PRINT ($inc/inc.inp:1), *EL PRINT ($inc/inc.inp:2)" \
+    "$tmp/err" || fail "the ignored keywords' warning is not whole"
+# a gmsh physical name of any length is an element set of that name (the
+# reader refused names over 79 characters, as the model did set names)
+phys=$(head -c 200 /dev/zero | tr '\0' 'p')
+sed "s/\"plate\"/\"$phys\"/" "$(dirname "$0")/../formats/data/quad_msh22.msh" > "$tmp/q.msh"
+status 0 "$FX" assemble -q "$tmp/q.msh" --dim 3 --section "$phys:shell:E=70e9,nu=0.3,rho=2700,t=0.01"
 finish long_names
