@@ -48,6 +48,10 @@ typedef struct run_plan {
     int allow_scripts;           /* allow_scripts: true (a .py geometry)   */
     run_list gmsh_set;           /* "name=value" for gmsh -setnumber       */
     char *mesh;                  /* an existing mesh or deck, or ""        */
+    char *link_urdf, *link_name; /* link: a URDF robot's link made by flexcms
+                                    link --deck-only (the model), or ""    */
+    double link_size;            /* its --size, 0: the default             */
+    run_list link_args;          /* more flexcms link options              */
     long dim;                    /* --dim for the flexcms stages, 0: none  */
     run_list sections;           /* --section GROUP:KIND:...               */
     /* stages (present = run) */
@@ -136,6 +140,11 @@ typedef struct run_case {
     double (*gauge_xyz)[3], (*gauge_xi)[3];
     long max_node;                /* joint centre nodes follow it         */
 } run_case;
+
+/* The model file the flexcms stages of a case in folder dir read: the mesh
+ * stage's mesh.msh, the link stage's link.inp, or the plan's mesh
+ * (malloc'ed; NULL with the error set). */
+char *run_case_model(const run_plan *p, const char *dir, fx_ctx *ctx);
 
 /* One stage: a command with its declared inputs and outputs (absolute
  * paths; every output inside the case folder).  An in-process stage's

@@ -165,6 +165,13 @@ static fx_code case_folder(run_cases *r, size_t i, const char *path, const run_v
     return FX_OK;
 }
 
+char *run_case_model(const run_plan *p, const char *dir, fx_ctx *ctx)
+{
+    if (p->geometry[0]) return fx_aprintf(ctx, "%s/mesh.msh", dir);
+    if (p->link_urdf[0]) return fx_aprintf(ctx, "%s/link.inp", dir);
+    return fx_aprintf(ctx, "%s", p->mesh);
+}
+
 /* Case i of r: its plan and its stages.  A failure is the case's. */
 static fx_code case_plan(run_cases *r, size_t i, const char *path, size_t nset,
                          const char *self, const char *gmsh, int quiet, fx_ctx *ctx)
@@ -176,7 +183,8 @@ static fx_code case_plan(run_cases *r, size_t i, const char *path, size_t nset,
                      .label = o->label};
     fx_code rc = run_plan_read(path, cc->set, cc->nset, &o->p, ctx);
     o->have_plan = !rc;
-    if (!rc && o->p.geometry[0] && !(o->mesh = fx_aprintf(ctx, "%s/mesh.msh", o->dir)))
+    if (!rc && (o->p.geometry[0] || o->p.link_urdf[0]) &&
+        !(o->mesh = run_case_model(&o->p, o->dir, ctx)))
         rc = fx_ctx_code(ctx);
     cc->model = o->mesh ? o->mesh : o->have_plan ? o->p.mesh : "";
     return rc ? rc : case_stages(cc, o, quiet, ctx);

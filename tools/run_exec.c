@@ -259,9 +259,9 @@ int run_stage_main(const char *name, char **cmd, const char *pipeline, const run
         have_plan = 1;
         run_case c = {.p = &p, .pipeline = pipeline, .set = set, .nset = nset, .dir = dir,
                       .self = self, .gmsh = gmsh, .label = ""};
-        char *mesh = p.geometry[0] ? fx_aprintf(ctx, "%s/mesh.msh", dir) : NULL;
-        c.model = mesh ? mesh : p.mesh;
-        if (p.geometry[0] && !mesh) rc = fx_ctx_code(ctx);
+        char *mesh = run_case_model(&p, dir, ctx);
+        c.model = mesh;
+        if (!mesh) rc = fx_ctx_code(ctx);
         else if (!strcmp(name, "study")) rc = run_study_write(&c, ctx);
         else if (!strcmp(name, "stress")) {
             struct fy_document *doc = NULL;

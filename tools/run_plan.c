@@ -193,23 +193,48 @@ static fx_code read_parameters(rd *r, struct fy_node *root, const run_var *over,
     return FX_OK;
 }
 
+/* model: link: {urdf: FILE, link: NAME, size: H, args: [...]}: the link
+ * stage makes the model (docs/run.md). */
+static fx_code read_link(rd *r, struct fy_node *m)
+{
+    static const char *const keys[] = {"urdf", "link", "size", "args", NULL};
+    run_plan *p = r->p;
+    struct fy_node *l = fy_node_mapping_lookup_by_string(m, "link", FY_NT);
+    fx_code rc;
+    if (!l) return FX_OK;
+    if (!fy_node_is_mapping(l))
+        return fail(r, l, "model.link: expected a mapping {urdf: FILE, link: NAME, ...}", NULL,
+                    NULL);
+    if ((rc = check_keys(r, l, "model.link", keys)) || (rc = path_of(r, l, "urdf", &p->link_urdf)) ||
+        (rc = str(r, l, "link", &p->link_name)) || (rc = num(r, l, "size", &p->link_size)) ||
+        (rc = list(r, l, "args", &p->link_args)))
+        return rc;
+    if (!p->link_urdf[0] || !p->link_name[0])
+        return fail(r, l, "model.link: needs urdf: (the robot) and link: (its link's name)",
+                    NULL, NULL);
+    if (p->link_size < 0 || isnan(p->link_size))
+        return fail(r, l, "model.link: size must be positive", NULL, NULL);
+    return FX_OK;
+}
+
 static fx_code read_model(rd *r, struct fy_node *root)
 {
-    static const char *const keys[] = {"geometry", "gmsh_dim", "set", "mesh", "dim",
+    static const char *const keys[] = {"geometry", "gmsh_dim", "set", "mesh", "link", "dim",
                                        "sections", "allow_scripts", NULL};
     run_plan *p = r->p;
     struct fy_node *m = fy_node_mapping_lookup_by_string(root, "model", FY_NT);
-    if (!m) return fail(r, root, "the pipeline has no 'model' (geometry: or mesh:)", NULL, NULL);
+    if (!m) return fail(r, root, "the pipeline has no 'model' (geometry:, mesh: or link:)",
+                        NULL, NULL);
     fx_code rc;
     long gd = 3;
     if ((rc = check_keys(r, m, "model", keys)) || (rc = path_of(r, m, "geometry", &p->geometry)) ||
-        (rc = path_of(r, m, "mesh", &p->mesh)) ||
+        (rc = path_of(r, m, "mesh", &p->mesh)) || (rc = read_link(r, m)) ||
         (rc = count(r, m, "gmsh_dim", &gd)) || (rc = count(r, m, "dim", &p->dim)) ||
         (rc = list(r, m, "sections", &p->sections)))
         return rc;
-    if (!p->geometry[0] == !p->mesh[0])
-        return fail(r, m, "model: give exactly one of 'geometry' (a gmsh .geo) and 'mesh'",
-                    NULL, NULL);
+    if (!!p->geometry[0] + !!p->mesh[0] + !!p->link_urdf[0] != 1)
+        return fail(r, m, "model: give exactly one of 'geometry' (a gmsh .geo), 'mesh' and "
+                    "'link' (a URDF robot's link)", NULL, NULL);
     if (gd < 1 || gd > 3) return fail(r, m, "model: gmsh_dim must be 1, 2 or 3", NULL, NULL);
     p->gmsh_dim = (int)gd;
     if ((rc = flag(r, m, "allow_scripts", &p->allow_scripts))) return rc;
@@ -551,14 +576,15 @@ static fx_code read_sweep_checks(rd *r, struct fy_node *root)
 
 /* Every string field of the plan, for run_plan_read (all "" first) and
  * run_plan_free; returns their count. */
-#define RUN_NSTRINGS 18
+#define RUN_NSTRINGS 20
 static size_t strings(run_plan *p, char ***f)
 {
     size_t n = 0;
     char **one[] = {&p->path, &p->dir, &p->title, &p->geometry, &p->mesh, &p->recover,
                     &p->sweep_modes, &p->study, &p->stress_body, &p->stress_against,
                     &p->qs_param, &p->qs_value, &p->sweep_name, &p->sweep_unit, &p->mass_what,
-                    &p->frf_input, &p->frf_band, &p->stab_sweep};
+                    &p->frf_input, &p->frf_band, &p->stab_sweep, &p->link_urdf,
+                    &p->link_name};
     _Static_assert(sizeof one / sizeof one[0] == RUN_NSTRINGS, "RUN_NSTRINGS");
     for (size_t i = 0; i < sizeof one / sizeof one[0]; i++) f[n++] = one[i];
     return n;
@@ -624,7 +650,7 @@ void run_plan_free(run_plan *p)
     run_list *ls[] = {&p->gmsh_set, &p->sections, &p->assemble_args, &p->eig_args, &p->interface,
                       &p->joints, &p->reduce_args, &p->fix, &p->compare_args,
                       &p->simulate_args, &p->sweep_values, &p->sweep_plot, &p->frf_output,
-                      &p->frf_args, &p->stab_args};
+                      &p->frf_args, &p->stab_args, &p->link_args};
     for (size_t i = 0; i < sizeof ls / sizeof ls[0]; i++) list_free(ls[i]);
     char **f[RUN_NSTRINGS];
     const size_t nf = strings(p, f);

@@ -1046,6 +1046,59 @@ static void write_stability(struct fy_document *sd, FILE *md)
     fputs("\n![stability chart](stability.svg)\n", md);
 }
 
+/* The link stage (issue 19): the URDF link's FE model, how its bores are
+ * tied, and its FE mass properties against the URDF <inertial>. */
+static void write_link(const run_plan *p, struct fy_document *ln, FILE *md)
+{
+    static const char *const key[2] = {"/fe", "/urdf_inertial"};
+    double ne = NAN, nn = NAN, h = NAN, fac = NAN, rho = NAN;
+    const char *tie = run_json_str(ln, "/tie");
+    run_json_num(ln, "/elements", &ne);
+    run_json_num(ln, "/nodes", &nn);
+    run_json_num(ln, "/size", &h);
+    run_json_num(ln, "/material/density_factor", &fac);
+    run_json_num(ln, "/material/rho", &rho);
+    fputs("\n## Link from the URDF\n\nLink ", md);
+    md_code(md, p->link_name, 0);
+    fputs(" of ", md);
+    md_code(md, p->link_urdf, 0);
+    fprintf(md, " (`flexcms link`, `link.inp`): %.0f tet10 elements, %.0f nodes, element size "
+            "%g m; density %.6g kg/m^3, the nominal times %.4g so that the FE mass is the "
+            "URDF's; bores tied to the joint nodes by %s.\n\n| joint | node | bore nodes |\n"
+            "| --- | ---: | ---: |\n", ne, nn, h, rho, fac,
+            tie && !strcmp(tie, "rbe3") ? "RBE3" : "RBE2");
+    for (int k = 0; k < 64; k++) {
+        char path[64];
+        double node = NAN, nb = NAN;
+        snprintf(path, sizeof path, "/joints/%d/joint", k);
+        const char *jn = run_json_str(ln, path);
+        if (!jn) break;
+        snprintf(path, sizeof path, "/joints/%d/node", k);
+        run_json_num(ln, path, &node);
+        snprintf(path, sizeof path, "/joints/%d/bore_nodes", k);
+        run_json_num(ln, path, &nb);
+        md_cells(md, 1, (const char *const[]){jn});
+        fprintf(md, " %.0f | %.0f |\n", node, nb);
+    }
+    fputs("\n| | mass (kg) | centre x, y, z (m) | Ixx, Iyy, Izz, Ixy, Iyz, Izx (kg m^2) |\n"
+          "| --- | ---: | --- | --- |\n", md);
+    for (int r = 0; r < 2; r++) {
+        char path[64];
+        double m = NAN, c[3], t[6];
+        snprintf(path, sizeof path, "%s/mass", key[r]);
+        run_json_num(ln, path, &m);
+        snprintf(path, sizeof path, "%s/centre", key[r]);
+        const size_t nc = run_json_nums(ln, path, c, 3);
+        snprintf(path, sizeof path, "%s/inertia", key[r]);
+        const size_t nt = run_json_nums(ln, path, t, 6);
+        fprintf(md, "| %s | %.6g |", r ? "URDF `<inertial>`" : "FE (consistent M)", m);
+        for (size_t k = 0; k < nc; k++) fprintf(md, "%s%.6g", k ? ", " : " ", c[k]);
+        fputs(" |", md);
+        for (size_t k = 0; k < nt; k++) fprintf(md, "%s%.5g", k ? ", " : " ", t[k]);
+        fputs(" |\n", md);
+    }
+}
+
 static void write_timings(FILE *md, const run_stage *st, size_t nst)
 {
     fputs("\n## Timings\n\n| stage | wall s | phases (s) |\n| --- | ---: | --- |\n", md);
@@ -1321,6 +1374,8 @@ fx_code run_report(const run_plan *p, const char *dir, const run_stage *st, size
             }
         }
     }
+    struct fy_document *ln = doc_of(st, nst, "link");
+    if (ln) write_link(p, ln, md);
     if (eg && (rc = write_modes(p, dir, eg, as, 1, md, ctx))) goto fail;
     if (re) {
         double v[6];

@@ -154,6 +154,24 @@ static fx_code build_mesh(run_case *c, run_stage_def *s, fx_ctx *ctx)
     return rc;
 }
 
+/* The model of a URDF robot's link: flexcms link --deck-only writes its
+ * mesh and the deck link.inp (joint nodes, bores tied, density scaled to
+ * the URDF mass) into the case folder. */
+static fx_code build_link(run_case *c, run_stage_def *s, fx_ctx *ctx)
+{
+    const run_plan *p = c->p;
+    fx_code rc = flexcms(c, s, "link", 0, ctx);
+    if (!rc) rc = add2(&s->argv, p->link_urdf, p->link_name, ctx);
+    if (!rc) rc = add(&s->in, p->link_urdf, ctx);
+    /* the stage runs in the case folder */
+    if (!rc) rc = add2(&s->argv, "-o", ".", ctx);
+    if (!rc) rc = add2(&s->argv, "--name", "link", ctx);
+    if (!rc) rc = add(&s->argv, "--deck-only", ctx);
+    if (!rc && p->link_size > 0) rc = add_num(&s->argv, "--size", "%.17g", p->link_size, ctx);
+    if (!rc) rc = addl(&s->argv, NULL, &p->link_args, ctx);
+    return rc ? rc : add(&s->out, c->model, ctx);
+}
+
 static fx_code build_assemble(run_case *c, run_stage_def *s, fx_ctx *ctx)
 {
     const run_plan *p = c->p;
@@ -518,6 +536,7 @@ static fx_code build_stress(run_case *c, run_stage_def *s, fx_ctx *ctx)
 static fx_code build_report(run_case *c, run_stage_def *s, fx_ctx *ctx);
 
 static int has_mesh(const run_plan *p) { return p->geometry[0] != 0; }
+static int has_link(const run_plan *p) { return p->link_urdf[0] != 0; }
 static int has_assemble(const run_plan *p) { return p->assemble; }
 static int has_modes(const run_plan *p) { return p->eig; }
 static int has_reduce(const run_plan *p) { return p->reduce; }
@@ -540,6 +559,7 @@ static const struct {
     const char *tmp, *final;
 } kinds[] = {
     {"mesh", has_mesh, build_mesh, 0, "mesh.tmp.msh", "mesh.msh"},
+    {"link", has_link, build_link, 1, NULL, NULL},
     {"assemble", has_assemble, build_assemble, 1, NULL, NULL},
     {"modes", has_modes, build_modes, 1, NULL, NULL},
     {"reduce", has_reduce, build_reduce, 1, NULL, NULL},

@@ -713,13 +713,27 @@ typedef struct dyn_urdf_bore {
     double radius, half_length;  /* the nodes this near the axis and origin   */
 } dyn_urdf_bore;
 
+/* How a bore is tied to its joint node: RBE2 (rigid: the bore moves as a
+ * rigid body with the node) or RBE3 (the node follows the bore's
+ * least-squares rigid fit; the bore deforms freely). */
+typedef enum dyn_urdf_tie { DYN_TIE_RBE2, DYN_TIE_RBE3 } dyn_urdf_tie;
+
 typedef struct dyn_urdf_link_opts {
     double E, nu, rho;       /* the material; rho before scaling (default cast
                                 aluminium 70e9, 0.33, 2700)                  */
     double window, slack;    /* the bore rule's (default 0.1, 0.1)             */
     double warn_factor;      /* warn when |factor - 1| exceeds it (0.2)        */
+    dyn_urdf_tie tie;        /* default RBE2                                   */
     const dyn_urdf_bore *bore;   /* overrides, nbore of them                   */
     size_t nbore;
+    /* dyn_urdf_link_make: the files DIR/BASE.geo, .msh, .gmsh.log, .inp */
+    const char *dir;         /* the folder (created when missing)              */
+    const char *base;        /* the files' name (NULL: the link's name)        */
+    const char *mesh;        /* a tet10 mesh of the link (its mesh coordinates)
+                                instead of gmsh of its STL (NULL)              */
+    const char *gmsh;        /* the gmsh program (NULL: gmsh on PATH)          */
+    double size;             /* gmsh's largest element, m (0: a tenth of the
+                                STL's bounding-box diagonal)                  */
 } dyn_urdf_link_opts;
 
 typedef struct dyn_urdf_link_iface {
@@ -738,8 +752,15 @@ typedef struct dyn_urdf_link_fe {
     double volume;           /* of the mesh                                    */
     double E, nu, rho_nominal, rho, factor;   /* rho = factor rho_nominal      */
     double urdf_mass;
+    double mass, com[3];     /* FE mass properties from the deck's consistent  */
+    double inertia[6];       /* M: centre, tensor about it (link frame, Ixx Iyy
+                                Izz Ixy Iyz Izx)                              */
     size_t niface;
     dyn_urdf_link_iface *iface;   /* owned                                    */
+    char *mesh, *deck;       /* dyn_urdf_link_make: the tet10 mesh and the deck
+                                (owned)                                       */
+    double size;             /* gmsh's element size used, m (0: a given mesh)  */
+    dyn_urdf_tie tie;        /* the bores' ties                                */
 } dyn_urdf_link_fe;
 
 void dyn_urdf_link_opts_default(dyn_urdf_link_opts *o);
@@ -753,6 +774,19 @@ FX_NODISCARD fx_code dyn_urdf_link_check_flexible(const dyn_urdf *u, size_t link
 FX_NODISCARD fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
                                         const dyn_urdf_link_opts *o, const char *deck,
                                         dyn_urdf_link_fe *out, fx_ctx *ctx);
+/* The link's files in o->dir: its STL (the <collision> mesh, else the
+ * <visual>) checked closed and meshed by gmsh into tet10 at o->size (or
+ * the mesh o->mesh), and the deck of dyn_urdf_link_deck.  Refused besides:
+ * a bore of a joint the robot does not have, a base name that would leave
+ * the folder. */
+FX_NODISCARD fx_code dyn_urdf_link_make(const dyn_urdf *u, size_t link,
+                                        const dyn_urdf_link_opts *o, dyn_urdf_link_fe *out,
+                                        fx_ctx *ctx);
+/* The deck f->deck reduced by Craig-Bampton, its joint nodes' six DOFs (node
+ * set JOINTS) the interface: the body (*out, the caller's), its frame the
+ * link frame. */
+FX_NODISCARD fx_code dyn_urdf_link_reduce(const dyn_urdf_link_fe *f, const red_opts *ro,
+                                          red_body **out, fx_ctx *ctx);
 void dyn_urdf_link_fe_free(dyn_urdf_link_fe *f);
 
 /* ---- studies (docs/study-file.md) ------------------------------------- */

@@ -517,5 +517,12 @@ typedef struct fe_stl_props {
  * theorem. */
 FX_NODISCARD fx_code fe_stl_read(const char *path, double scale, fe_stl_props *out,
                                  fx_ctx *ctx);
+/* Meshes the closed STL into quadratic tetrahedra with the gmsh program:
+ * geo (written) merges it as the surface loop of one volume, largest
+ * element size `size` in the STL's units; the mesh goes to msh through a
+ * temporary renamed at the end, gmsh's messages to log. */
+FX_NODISCARD fx_code fe_stl_mesh(const char *gmsh, const char *stl, double size,
+                                 const char *geo, const char *msh, const char *log,
+                                 fx_ctx *ctx);
 
 #endif

@@ -30,6 +30,8 @@ void dyn_urdf_link_fe_free(dyn_urdf_link_fe *f)
 {
     if (!f) return;
     free(f->iface);
+    free(f->mesh);
+    free(f->deck);
     memset(f, 0, sizeof *f);
 }
 
@@ -107,24 +109,48 @@ static void axis_coords(const double x[3], const double o[3], const double a[3],
     *r = sqrt(rr);
 }
 
-/* Mass of the mesh with the nominal material: t' M t over the x
- * translations, M consistent. */
-static fx_code mesh_mass(const fe_model *m, double *mass, fx_ctx *ctx)
+/* Mass properties of the mesh with the nominal material from its
+ * consistent M and rigid fields (t_x the x translation, f_b = x_b e_x):
+ * mass t_x' M t_x, first moments f_b' M t_x, second moments f_a' M f_b
+ * (exact for isoparametric elements); c the centre, t the tensor about it
+ * (Ixx Iyy Izz Ixy Iyz Izx, tensor entries). */
+static fx_code mesh_props(const fe_model *m, double *mass, double c[3], double t[6],
+                          fx_ctx *ctx)
 {
     fe_system *s = NULL;
     const fe_assemble_opts ao = {.mass = FE_MASS_CONSISTENT};
     if (fe_assemble(m, &ao, &s, ctx)) return fx_ctx_code(ctx);
     const size_t n = fe_system_ndof(s);
-    double *t = fx_calloc(ctx, 2 * n, sizeof *t);
-    fx_code rc = t ? FX_OK : fx_ctx_code(ctx);
+    double *f = fx_calloc(ctx, 8 * n, sizeof *f), *Mf = f ? f + 4 * n : NULL;
+    fx_code rc = f ? FX_OK : fx_ctx_code(ctx);
+    for (size_t i = 0; !rc && i < n; i++)
+        if (fe_system_dof_comp(s, i) == FE_UX) {
+            const double *x = fe_system_dof_xyz(s, i);
+            f[i] = 1.0;
+            for (int b = 0; b < 3; b++) f[(size_t)(b + 1) * n + i] = x[b];
+        }
+    if (!rc) rc = fx_sparse_mult(fe_system_M(s), 0, 1.0, f, n, 0.0, Mf, n, 4, ctx);
+    double P[16] = {0};   /* P[a + 4 b] = field a' M field b */
+    for (int a = 0; !rc && a < 4; a++)
+        for (int b = 0; b < 4; b++)
+            for (size_t i = 0; i < n; i++)
+                P[a + 4 * b] += f[(size_t)a * n + i] * Mf[(size_t)b * n + i];
     if (!rc) {
-        for (size_t i = 0; i < n; i++) t[i] = fe_system_dof_comp(s, i) == FE_UX;
-        rc = fx_sparse_mult(fe_system_M(s), 0, 1.0, t, n, 0.0, t + n, n, 1, ctx);
+        *mass = P[0];
+        for (int a = 0; a < 3; a++) c[a] = P[a + 1] / P[0];
+        double S[9];     /* second moments about the centre */
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++)
+                S[a + 3 * b] = P[(a + 1) + 4 * (b + 1)] - P[0] * c[a] * c[b];
+        const double tr = S[0] + S[4] + S[8];
+        t[0] = tr - S[0];
+        t[1] = tr - S[4];
+        t[2] = tr - S[8];
+        t[3] = -S[1];
+        t[4] = -S[5];
+        t[5] = -S[2];
     }
-    double sum = 0.0;
-    for (size_t i = 0; !rc && i < n; i++) sum += t[i] * t[n + i];
-    *mass = sum;
-    free(t);
+    free(f);
     fe_system_destroy(&s, ctx);
     return rc;
 }
@@ -258,11 +284,13 @@ static fx_code find_bore(const fe_model *m, const double *x, const unsigned char
 }
 
 /* The deck: nodes (link frame), C3D10 elements in ELSET LINK, the bores
- * BOREk and joint nodes JOINTk tied by *RIGID BODY, the material and the
- * solid section. */
+ * BOREk and joint nodes JOINTk tied by *RIGID BODY (RBE2) or *DISTRIBUTING
+ * COUPLING (RBE3), the set JOINTS of them all, the material and the solid
+ * section. */
 static fx_code write_deck(const char *path, const fe_model *m, const double *x,
                           const dyn_urdf_link_fe *f, long *const *bores, const size_t *nbore,
-                          const char *lname, const char *source, fx_ctx *ctx)
+                          const char *lname, const char *source, dyn_urdf_tie tie,
+                          fx_ctx *ctx)
 {
     fx_ofile *of = NULL;
     if (fx_ofile_open(&of, path, ctx)) return fx_ctx_code(ctx);
@@ -296,8 +324,15 @@ static fx_code write_deck(const char *path, const fe_model *m, const double *x,
         for (size_t i = 0; i < nbore[k]; i++)
             fprintf(fp, "%ld%s", bores[k][i], i + 1 == nbore[k] || i % 10 == 9 ? "\n" : ", ");
         fprintf(fp, "*NSET, NSET=JOINT%zu\n%ld\n", k + 1, f->iface[k].node);
-        fprintf(fp, "*RIGID BODY, NSET=BORE%zu, REF NODE=%ld\n", k + 1, f->iface[k].node);
+        if (tie == DYN_TIE_RBE3)    /* the bore's nodes weighted alike */
+            fprintf(fp, "*DISTRIBUTING COUPLING, REF NODE=%ld\nBORE%zu, 1\n",
+                    f->iface[k].node, k + 1);
+        else
+            fprintf(fp, "*RIGID BODY, NSET=BORE%zu, REF NODE=%ld\n", k + 1, f->iface[k].node);
     }
+    fputs("*NSET, NSET=JOINTS\n", fp);   /* the interface: every joint node */
+    for (size_t k = 0; k < f->niface; k++)
+        fprintf(fp, "%ld%s", f->iface[k].node, k + 1 == f->niface || k % 10 == 9 ? "\n" : ", ");
     fprintf(fp, "*MATERIAL, NAME=LINK\n*ELASTIC\n%.17g, %.17g\n*DENSITY\n%.17g\n"
             "*SOLID SECTION, ELSET=LINK, MATERIAL=LINK\n", f->E, f->nu, f->rho);
     if (ferror(fp)) {
@@ -376,7 +411,7 @@ fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
     }
     /* the density that makes the FE mass the URDF mass */
     double m0 = 0.0;
-    if ((rc = mesh_mass(fm, &m0, ctx))) goto done;
+    if ((rc = mesh_props(fm, &m0, out->com, out->inertia, ctx))) goto done;
     if (!(m0 > 0.0)) {
         rc = FX_FAIL_IN(ctx, FX_EINVAL, mesh, 0, "the mesh's mass is %g: inside-out elements?",
                         m0);
@@ -389,6 +424,9 @@ fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
     out->rho = o->rho * out->factor;
     out->volume = m0 / o->rho;
     out->urdf_mass = l->mass;
+    out->tie = o->tie;
+    out->mass = m0 * out->factor;
+    for (int k = 0; k < 6; k++) out->inertia[k] *= out->factor;
     out->nnodes = nn;
     out->nelem = ne;
     if (fabs(out->factor - 1.0) > o->warn_factor)
@@ -432,7 +470,7 @@ fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
                         goto done;
                     }
     }
-    rc = write_deck(deck, src, x, out, bores, nbore, l->name, dyn__urdf_path(u), ctx);
+    rc = write_deck(deck, src, x, out, bores, nbore, l->name, dyn__urdf_path(u), o->tie, ctx);
 done:
     for (size_t k = 0; bores && k < nj; k++) free(bores[k]);
     free(bores);

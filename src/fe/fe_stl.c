@@ -3,13 +3,20 @@
  * divergence theorem (signed tetrahedra from the origin), a reference for
  * a mesh's mass properties that does not go through elements. */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <spawn.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "flexcms/fe.h"
+#include "flexcms/io.h"
+
+extern char **environ;
 
 typedef struct stl {
     double *v;          /* 9 per triangle                                    */
@@ -279,5 +286,52 @@ done:
     free(ord);
     free(id);
     free(e);
+    return rc;
+}
+
+fx_code fe_stl_mesh(const char *gmsh, const char *stl, double size, const char *geo,
+                    const char *msh, const char *log, fx_ctx *ctx)
+{
+    if (strpbrk(stl, "\"\\\n"))
+        return FX_FAIL_IN(ctx, FX_EINVAL, stl, 0, "a mesh path with a quote, backslash or "
+                          "newline cannot go into a gmsh .geo file");
+    char *abs = realpath(stl, NULL);
+    if (!abs) return FX_FAIL_IN(ctx, FX_EIO, stl, 0, "cannot open: %s", strerror(errno));
+    fx_ofile *of = NULL;
+    fx_code rc = fx_ofile_open(&of, geo, ctx);
+    if (!rc) {
+        fprintf(fx_ofile_stream(of), "// flexcms: the STL as the surface of one volume, "
+                "tet10\nMerge \"%s\";\nSurface Loop(1) = {1};\nVolume(1) = {1};\n"
+                "Physical Volume(\"LINK\") = {1};\nMesh.ElementOrder = 2;\n"
+                "Mesh.CharacteristicLengthMax = %.17g;\n", abs, size);
+        rc = fx_ofile_commit(&of, ctx);
+    }
+    free(abs);
+    if (rc) return rc;
+    char *tmp = fx_aprintf(ctx, "%s.tmp.msh", msh);
+    if (!tmp) return fx_ctx_code(ctx);
+    /* -pyinterpreter /bin/false: no Python runs */
+    char *argv[] = {(char *)gmsh, "-nopopup", "-pyinterpreter", "/bin/false", "-3", "-format",
+                    "msh41", (char *)geo, "-o", tmp, NULL};
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    pid_t pid;
+    const double t0 = fx_wtime();
+    int ws = 0, err = posix_spawnp(&pid, gmsh, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (err) {
+        rc = FX_FAIL(ctx, FX_EEXTERN, "cannot run %s: %s (Debian: gmsh)", gmsh, strerror(err));
+    } else {
+        while (waitpid(pid, &ws, 0) < 0 && errno == EINTR) {}
+        if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0)
+            rc = FX_FAIL(ctx, FX_EEXTERN, "%s failed on %s (its messages: %s)", gmsh, geo, log);
+        else if (rename(tmp, msh))
+            rc = FX_FAIL_IN(ctx, FX_EIO, msh, 0, "cannot rename: %s", strerror(errno));
+    }
+    if (rc) unlink(tmp);
+    else fx_timing_add(ctx, "gmsh", fx_wtime() - t0);
+    free(tmp);
     return rc;
 }

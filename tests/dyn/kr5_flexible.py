@@ -2,6 +2,11 @@
 """The bundled study data/studies/kr5-flexible runs (run.sh, mesh size
 0.04), and its figures hold what they must:
 
+- the pipeline (pipeline.yaml: the link stage, reduce, kr5-one.yaml) made
+  each link's deck and body: the link stage's FE mass is the URDF mass
+  (1e-12), the case report has the section "Link from the URDF", and the
+  robot with that link alone flexible deviates from the rigid motion
+  (between 1e-7 and 1e-3 m);
 - the rigid robot's tool deviation from its own forward kinematics is
   round-off (1e-12 m), the flexible robot's is not (above 1e-7 m) and stays
   small for solid castings (below 1e-3 m);
@@ -37,8 +42,23 @@ def peak(name, ch):
 dr, df = peak("rigid.json", "palm.tool.dev"), peak("flexible.json", "palm.tool.dev")
 lin = json.load(open(os.path.join(work, "linearize.json")))
 f1 = lin["frequencies_hz"][0]
-fi = min(json.load(open(os.path.join(work, l + ".json")))["freq_hz"][0]
+links = os.path.join(work, "links")
+fi = min(json.load(open(os.path.join(links, "link=" + l, ".run", "reduce.json")))["freq_hz"][0]
          for l in ("bicep", "forearm"))
+for l in ("bicep", "forearm"):
+    case = os.path.join(links, "link=" + l)
+    lj = json.load(open(os.path.join(case, ".run", "link.json")))
+    dm = abs(lj["fe"]["mass"] / lj["urdf_inertial"]["mass"] - 1)
+    d1 = next(c["peak"] for c in json.load(open(os.path.join(case, ".run", "simulate.json")))
+              ["channels"] if c["name"] == "palm.tool.dev")
+    print(f"  pipeline {l}: FE mass {lj['fe']['mass']:.6g} kg ({dm:.1e} off the URDF's), "
+          f"alone flexible: tool deviation {d1:.2e} m", file=sys.stderr)
+    if not dm < 1e-12:
+        fails.append(f"{l}: FE mass {dm} off")
+    if "## Link from the URDF" not in open(os.path.join(case, "report.md")).read():
+        fails.append(f"{l}: no link section in the report")
+    if not 1e-7 < d1 < 1e-3:
+        fails.append(f"{l} alone flexible: deviation {d1}")
 print(f"kr5-flexible: tool deviation rigid {dr:.2e} m, flexible {df:.2e} m; locked arm "
       f"{lin['dofs']} DOFs, first {f1:.1f} Hz, lowest fixed-interface {fi:.1f} Hz",
       file=sys.stderr)

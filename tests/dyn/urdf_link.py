@@ -79,7 +79,7 @@ def main():
     expect("density is scaled by 0.371" in p.stderr, "the >20% density warning: " + p.stderr)
     V, cen, I = stl_props(os.path.join(meshes, "bicep.STL"))
     rho = j["material"]["rho"]
-    m_urdf = j["urdf"]["mass"]
+    m_urdf = j["urdf_inertial"]["mass"]
     expect(abs(j["fe"]["mass"] / m_urdf - 1) < 1e-12, f"FE mass {j['fe']['mass']} != URDF")
     expect(abs(rho * V / m_urdf - 1) < 1e-12, f"rho V {rho * V} against URDF mass {m_urdf}")
     expect(abs(j["material"]["density_factor"] - m_urdf / (2700 * V)) < 1e-12 *
@@ -94,9 +94,9 @@ def main():
     expect(di < 1e-10, f"tensor off the STL's by {di} of Ixx")
     # the URDF's own inertial: the centre and diagonal near (the URDF is the
     # CAD solid, the STL its tessellation)
-    du = np.abs(np.array(j["urdf"]["centre"]) - cen).max()
+    du = np.abs(np.array(j["urdf_inertial"]["centre"]) - cen).max()
     print(f"  URDF centre {du:.2e} m from the STL's; URDF products of inertia "
-          f"{j['urdf']['inertia'][3:]} against the STL's {list(rho * np.array([I[0, 1], I[1, 2], I[2, 0]]))}",
+          f"{j['urdf_inertial']['inertia'][3:]} against the STL's {list(rho * np.array([I[0, 1], I[1, 2], I[2, 0]]))}",
           file=sys.stderr)
     expect(du < 1e-4, "URDF centre near the STL's")
     expect(len(j["joints"]) == 2 and all(q["bore_nodes"] >= 20 for q in j["joints"]),
@@ -113,6 +113,35 @@ def main():
     print(f"  free-free elastic Hz: full {full}, reduced {red}, {err}", file=sys.stderr)
     expect(np.all(err > -1e-9), "reduced frequencies are upper bounds")
     expect(np.all(err < 0.015), "reduced within 1.5 % of the full")
+    # RBE3 ties on the same mesh: the bores deform freely (the joint node
+    # follows their least-squares rigid fit), so the free link is softer
+    # than with RBE2's rigid bores, its mass the same
+    p3 = run([flexcms, "link", urdf, "bicep", "-o", out, "--name", "rbe3", "--mesh", j["mesh"],
+              "--tie", "rbe3", "-n", "10", "--json"])
+    j3 = json.loads(p3.stdout)
+    expect(j3["tie"] == "rbe3" and "*DISTRIBUTING COUPLING" in open(j3["deck"]).read(),
+           "the RBE3 deck")
+    expect(abs(j3["fe"]["mass"] / j["fe"]["mass"] - 1) < 1e-12, "RBE3: the same FE mass")
+    full3 = np.array(json.loads(run([flexcms, "modes", j3["deck"], "-n", "10", "--json"])
+                                .stdout)["frequencies_hz"])[6:9]
+    with h5py.File(j3["body"], "r") as f:
+        w3 = scipy.linalg.eigh(f["K"][()], f["M"][()], eigvals_only=True)
+    red3 = (np.sqrt(np.abs(w3)) / (2 * np.pi))[6:9]
+    print(f"  RBE3: free-free elastic Hz full {full3} (RBE2 {full}), reduced {red3}",
+          file=sys.stderr)
+    expect(np.all(full3 < full), "RBE3 free link softer than RBE2's")
+    expect(np.all(red3 / full3 - 1 > -1e-9) and np.all(red3 / full3 - 1 < 0.015),
+           "RBE3: reduced within 1.5 % above the full")
+    # -q: nothing but errors (the phase lines forced on with FX_PROGRESS_MIN=0)
+    env = dict(os.environ, FX_PROGRESS_MIN="0")
+    dq = ["link", urdf, "bicep", "-o", out, "--name", "quiet", "--mesh", j["mesh"],
+          "--deck-only"]
+    loud = subprocess.run([flexcms] + dq, capture_output=True, text=True, env=env)
+    quiet = subprocess.run([flexcms] + dq + ["-q"], capture_output=True, text=True, env=env)
+    expect(loud.returncode == 0 and "flexcms: fe element matrices:" in loud.stderr,
+           "without -q the phase lines: " + loud.stderr)
+    expect(quiet.returncode == 0 and quiet.stdout == "" and quiet.stderr == "",
+           "link -q prints nothing: " + quiet.stdout + quiet.stderr)
     # bad inputs
     r = run([flexcms, "link", urdf, "shoulder", "-o", os.path.join(work, "sh"), "-n", "4",
              "--gmsh", gmsh], ok=False)
@@ -134,6 +163,23 @@ def main():
     r = run([flexcms, "link", bad, "bicep", "-o", os.path.join(work, "x"), "-n", "4"], ok=False)
     expect(r.returncode == 1 and "nosuch.STL" in r.stderr and "cannot open" in r.stderr,
            "missing STL: " + r.stderr)
+    r = run([flexcms, "link", urdf, "bicep", "-o", out, "--deck-only", "-n", "4"], ok=False)
+    expect(r.returncode == 2 and "--deck-only makes no body" in r.stderr, "--deck-only -n")
+    r = run([flexcms, "link", urdf, "bicep", "-o", out, "-n", "4", "--tie", "rbe9"], ok=False)
+    expect(r.returncode == 2 and "--tie: expected rbe2 or rbe3" in r.stderr, "--tie rbe9")
+    r = run([flexcms, "link", urdf, "bicep", "-o", out, "-n", "4", "--name", "../x"], ok=False)
+    expect(r.returncode == 1 and "cannot name the link's files" in r.stderr and
+           not os.path.exists(os.path.join(work, "x.inp")), "--name ../x: " + r.stderr)
+    # the pipeline's link model: both keys needed, one model only
+    for model, msg in (("link: {urdf: r.urdf}", "needs urdf: (the robot) and link:"),
+                       ("{mesh: m.inp, link: {urdf: r.urdf, link: b}}", "exactly one of")):
+        pl = os.path.join(work, "p.yaml")
+        with open(pl, "w") as f:
+            f.write(f"model: {model}\nreduce: {{interface: [JOINTS], modes: 2}}\n"
+                    if model.startswith("{") else f"model:\n  {model}\n")
+        r = run([flexcms, "run", pl, "-o", os.path.join(work, "p.out")], ok=False)
+        expect(r.returncode == 1 and msg in r.stderr and "p.yaml:" in r.stderr,
+               f"pipeline model {model}: " + r.stderr)
     if fails:
         sys.exit(f"urdf_link: {fails} failure(s)")
     print("urdf_link: ok", file=sys.stderr)

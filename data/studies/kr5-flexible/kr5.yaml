@@ -3,8 +3,9 @@
 # bodies made by `flexcms link` from the links' own STL (tet10, the bores
 # tied to the joint nodes, the density scaled to the URDF masses), against
 # kr5-rigid.yaml, the same robot with rigid links.  run.sh makes the bodies
-# (bicep/bicep.h5, forearm/forearm.h5 beside a copy of this file) and runs
-# both studies and flexcms linearize; docs/urdf.md has the figures.
+# (links/link=bicep/body.h5, links/link=forearm/body.h5 beside a copy of
+# this file, by pipeline.yaml) and runs both studies and flexcms linearize;
+# docs/urdf.md has the figures.
 title: "KUKA KR5, flexible bicep and forearm, point-to-point move"
 dim: 3
 robot:
@@ -13,8 +14,8 @@ robot:
          wrist_pitch: 0.4, wrist_roll: 0}
   tool: {link: palm, offset: [0.05, 0, 0]}
   flexible:
-    bicep: {file: bicep/bicep.h5, modes: 8, damping: {modal: [0.02]}}
-    forearm: {file: forearm/forearm.h5, modes: 8, damping: {modal: [0.02]}}
+    bicep: {file: links/link=bicep/body.h5, modes: 8, damping: {modal: [0.02]}}
+    forearm: {file: links/link=forearm/body.h5, modes: 8, damping: {modal: [0.02]}}
 payload: [{point: palm.tool, mass: 5.0}]
 # the URDF stands the robot on the world y axis (its base turned -1.57 about x)
 gravity: [0, -9.81, 0]
