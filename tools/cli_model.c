@@ -36,6 +36,16 @@ int cli_push(const char *cmd, const char ***list, size_t *n, const char *arg)
     return 1;
 }
 
+int cli_package(const char *cmd, const char *arg, const char ***list, size_t *n)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg || !eq[1]) {
+        cli_usage_error(cmd, "--package: expected NAME=DIR, got '%s'", arg);
+        return 0;
+    }
+    return cli_push(cmd, list, n, arg);
+}
+
 int cli_parse_counts(const char *cmd, const char *opt, const char *arg, size_t **v, size_t *n)
 {
     size_t cap = 1;

@@ -50,6 +50,16 @@ typedef struct cli_model {
 /* Appends arg to a list of option arguments (*n of them, grown as
  * needed); 0 when out of memory (the usage error printed). */
 int cli_push(const char *cmd, const char ***list, size_t *n, const char *arg);
+/* --package NAME=DIR, where a URDF's package://NAME/ paths are (link,
+ * simulate, linearize): appended to *list (*n); 0 with the usage error
+ * printed when it is not NAME=DIR or out of memory. */
+enum { CLI_O_PACKAGE = 0x400 };
+#define CLI_OPT_PACKAGE {"package", required_argument, NULL, CLI_O_PACKAGE}
+#define CLI_PACKAGE_HELP                                                            \
+    "      --package NAME=DIR  a URDF's package://NAME/ paths are in DIR (a robot\n" \
+    "                     study's urdf: too; before the study's robot: packages:;\n"  \
+    "                     repeatable)\n"
+int cli_package(const char *cmd, const char *arg, const char ***list, size_t *n);
 /* "N1,N2,..." (any count of counts >= 0) into a new array *v of *n; 0 with
  * the usage error printed when it is not that. */
 int cli_parse_counts(const char *cmd, const char *opt, const char *arg, size_t **v,

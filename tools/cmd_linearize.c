@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_model.h"
 #include "commands.h"
 #include "flexcms/dyn.h"
 
@@ -41,7 +42,7 @@ static const char help[] =
     "      --ss-force POINT  also the global force components at POINT as inputs\n"
     "                      (BODY.POINT; repeatable)\n"
     "      --ss-point POINT  also POINT's position components as outputs\n"
-    "                      (repeatable)\n" CLI_COMMON_HELP;
+    "                      (repeatable)\n" CLI_PACKAGE_HELP CLI_COMMON_HELP;
 
 /* --ss: the state-space model of the linearisation into path. */
 static fx_code write_ss(const dyn_sim *s, const dyn_linear *l, const char *path,
@@ -91,14 +92,14 @@ int cmd_linearize(int argc, char **argv)
                                          {"ss", required_argument, NULL, 'S'},
                                          {"ss-force", required_argument, NULL, 'U'},
                                          {"ss-point", required_argument, NULL, 'P'},
-                                         CLI_COMMON_OPTIONS,
+                                         CLI_OPT_PACKAGE, CLI_COMMON_OPTIONS,
                                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
     int help_shown = 0, c, equil = 0, moving = 0;
     double at = 0.0, fd = 0.0;
     long nshow = 20;
-    const char *sspath = NULL, **ssf = NULL, **ssp = NULL;
-    size_t nssf = 0, nssp = 0;
+    const char *sspath = NULL, **ssf = NULL, **ssp = NULL, **pkg = NULL;
+    size_t nssf = 0, nssp = 0, npkg = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, CLI_COMMON_SHORT, opts, NULL)) != -1) {
         if (c == 'A') {
@@ -116,6 +117,13 @@ int cmd_linearize(int argc, char **argv)
                                        "got '%s'", optarg);
         } else if (c == 'S') {
             sspath = optarg;
+        } else if (c == CLI_O_PACKAGE) {
+            if (!cli_package("linearize", optarg, &pkg, &npkg)) {
+                free(ssf);
+                free(ssp);
+                free(pkg);
+                return CLI_USAGE;
+            }
         } else if (c == 'U' || c == 'P') {
             const char ***v = c == 'U' ? &ssf : &ssp;
             size_t *n = c == 'U' ? &nssf : &nssp;
@@ -123,6 +131,7 @@ int cmd_linearize(int argc, char **argv)
             if (!t) {
                 free(ssf);
                 free(ssp);
+                free(pkg);
                 return cli_usage_error("linearize", "out of memory");
             }
             t[(*n)++] = optarg;
@@ -130,6 +139,7 @@ int cmd_linearize(int argc, char **argv)
         } else if (!cli_common_option(c, &co, &help_shown, help)) {
             free(ssf);
             free(ssp);
+            free(pkg);
             return cli_bad_option("linearize");
         }
     }
@@ -137,16 +147,19 @@ int cmd_linearize(int argc, char **argv)
     if (!help_shown && !sspath && (nssf || nssp)) {
         free(ssf);
         free(ssp);
+        free(pkg);
         return cli_usage_error("linearize", "--ss-force and --ss-point go with --ss FILE.h5");
     }
     if (help_shown) {
         free(ssf);
         free(ssp);
+        free(pkg);
         return CLI_OK;
     }
     if (argc - optind != 1) {
         free(ssf);
         free(ssp);
+        free(pkg);
         return cli_usage_error("linearize", "expected one STUDY.yaml, got %d arguments",
                                argc - optind);
     }
@@ -156,6 +169,7 @@ int cmd_linearize(int argc, char **argv)
         fprintf(stderr, "flexcms linearize: out of memory\n");
         free(ssf);
         free(ssp);
+        free(pkg);
         return CLI_FAILED;
     }
     cli_common_apply(&co, ctx);
@@ -166,7 +180,7 @@ int cmd_linearize(int argc, char **argv)
     dyn_linear *l = NULL;
     dyn_ss *ss = NULL;
     double t0 = fx_wtime();
-    if (dyn_study_read(path, &st, ctx)) goto done;
+    if (dyn_study_read_pkg(path, npkg, pkg, &st, ctx)) goto done;
     fx_timing_add(ctx, "read", fx_wtime() - t0);
     dyn_model *m = dyn_study_model(st);
     const dyn_opts *o = dyn_study_opts(st);
@@ -272,5 +286,6 @@ done:
     fx_ctx_destroy(&ctx);
     free(ssf);
     free(ssp);
+    free(pkg);
     return status;
 }

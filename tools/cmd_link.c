@@ -1,8 +1,6 @@
 /* flexcms link: a URDF robot link made flexible from its own geometry
- * (docs/urdf.md, "Flexible links"): its STL checked and meshed by gmsh into
- * tet10, the deck in the link frame with its joints' bores tied to joint
- * centre nodes and the density scaled to the URDF mass
- * (dyn_urdf_link_deck), reduced by Craig-Bampton to a body file. */
+ * (docs/urdf.md, "Flexible links"): parses, calls dyn_urdf_link_make and
+ * dyn_urdf_link_reduce, prints. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,27 +14,21 @@
 static const char help[] =
     "Usage: flexcms link [OPTIONS] ROBOT.urdf LINK -o DIR (-n N | --fmax HZ | --deck-only)\n"
     "\n"
-    "Makes link LINK of a URDF robot flexible from its own geometry: its STL\n"
-    "(the <collision> mesh, else the <visual>) is checked to be closed and\n"
-    "meshed by gmsh into quadratic tetrahedra (C3D10) at --size; the mesh is\n"
-    "put in the link frame; each moving joint of the link gets a joint centre\n"
-    "node at the joint origin tied by an RBE2 (or RBE3) to the nodes of its bore (found\n"
-    "from the joint axis, docs/urdf.md); the density is scaled so that the FE\n"
-    "mass is the URDF mass (a warning beyond 20%); and the deck is reduced by\n"
-    "Craig-Bampton with the joint nodes as the interface.  Writes into DIR:\n"
-    "LINK.geo and LINK.msh (gmsh), LINK.inp (the deck: flexcms modes, reduce\n"
-    "and assemble read it; node set JOINTS is the interface) and LINK.h5 (the\n"
-    "body file for a study's robot: flexible:).  Prints the FE mass properties\n"
-    "(from the deck's mass matrix) against the URDF <inertial>.\n"
+    "Makes link LINK of a URDF robot flexible from its own geometry (docs/urdf.md):\n"
+    "its STL, checked closed, meshed by gmsh into tet10 in the link frame; each\n"
+    "moving joint a centre node tied by RBE2 (or RBE3) to its bore, each link\n"
+    "fixed to it a rigid attachment (its mass on a node tied to the surface); the\n"
+    "density scaled to the URDF mass (a warning beyond 20%); reduced by\n"
+    "Craig-Bampton, the joint nodes the interface.  Writes DIR/LINK.geo, .msh,\n"
+    "the deck .inp (node set JOINTS: the interface) and the body .h5; prints the\n"
+    "FE mass properties (the deck's mass matrix) against the URDF <inertial>.\n"
     "\n"
     "Options:\n"
     "  -o, --output DIR     the folder to write (created)\n"
     "  -n, --modes N        fixed-interface modes kept\n"
     "      --fmax HZ        or every fixed-interface mode below HZ\n"
-    "      --size H         gmsh's largest element size (default: a tenth of the\n"
-    "                       link's bounding-box diagonal)\n"
-    "      --mesh FILE      a tet10 mesh of the link (in its mesh coordinates)\n"
-    "                       instead of meshing the STL\n"
+    "      --size H         gmsh's largest element (default: diagonal / 10)\n"
+    "      --mesh FILE      a tet10 mesh of the link (mesh coordinates), not gmsh\n"
     "      --material E=..,nu=..,rho=..\n"
     "                       the material before the density is scaled (default\n"
     "                       cast aluminium: E=70e9,nu=0.33,rho=2700)\n"
@@ -46,12 +38,10 @@ static const char help[] =
     "                       set of --mesh (repeatable)\n"
     "      --tie rbe2|rbe3  how a bore is tied to its joint node: rigidly (rbe2,\n"
     "                       the default) or by its least-squares rigid fit (rbe3)\n"
-    "      --package NAME=DIR  where package://NAME/ mesh paths are (repeatable)\n"
-    "      --name BASE      the files' name (default LINK): DIR/BASE.inp, ...\n"
-    "      --deck-only      write the mesh and the deck, no body (no -n, --fmax)\n"
-    "      --gmsh PROGRAM   the gmsh to run (default gmsh)\n" CLI_COMMON_HELP;
+    "      --name BASE      the files' name (default LINK);  --deck-only: no body\n"
+    "      --gmsh PROGRAM   the gmsh to run (default gmsh)\n" CLI_PACKAGE_HELP CLI_COMMON_HELP;
 
-enum { O_SIZE = 1200, O_MESH, O_MATERIAL, O_BORE, O_PACKAGE, O_GMSH, O_TIE, O_NAME, O_DECK };
+enum { O_SIZE = 1200, O_MESH, O_MATERIAL, O_BORE, O_GMSH, O_TIE, O_NAME, O_DECK };
 
 /* "E=..,nu=..,rho=.." into o. */
 static int parse_material(const char *arg, dyn_urdf_link_opts *o)
@@ -76,31 +66,17 @@ static int parse_material(const char *arg, dyn_urdf_link_opts *o)
 /* "JOINT=RADIUS:HALF" or "JOINT=NSET" appended to the bores. */
 static int parse_bore(const char *arg, dyn_urdf_bore **bores, size_t *n)
 {
-    const char *eq = strchr(arg, '=');
+    const char *eq = strchr(arg, '='), *colon = eq ? strchr(eq + 1, ':') : NULL;
     if (!eq || eq == arg || !eq[1]) return 0;
-    dyn_urdf_bore *b = realloc(*bores, (*n + 1) * sizeof *b);
-    if (!b) return 0;
-    *bores = b;
-    b += *n;
-    memset(b, 0, sizeof *b);
-    char *joint = strndup(arg, (size_t)(eq - arg));
-    if (!joint) return 0;
-    b->joint = joint;
-    const char *colon = strchr(eq + 1, ':');
+    dyn_urdf_bore b = {.nset = colon ? NULL : eq + 1};
     char *rs = colon ? strndup(eq + 1, (size_t)(colon - eq - 1)) : NULL;
-    if (colon && rs && fx_parse_double(rs, &b->radius) && fx_parse_double(colon + 1,
-                                                                          &b->half_length) &&
-        b->radius > 0 && b->half_length > 0) {
-        free(rs);
-    } else {
-        free(rs);
-        if (colon) {
-            free(joint);
-            return 0;
-        }
-        b->nset = eq + 1;
-    }
-    (*n)++;
+    const int ok = !colon || (rs && fx_parse_double(rs, &b.radius) && b.radius > 0 &&
+                              fx_parse_double(colon + 1, &b.half_length) && b.half_length > 0);
+    free(rs);
+    dyn_urdf_bore *v = ok ? realloc(*bores, (*n + 1) * sizeof *v) : NULL;
+    if (v) *bores = v;
+    if (!v || !(b.joint = strndup(arg, (size_t)(eq - arg)))) return 0;
+    v[(*n)++] = b;
     return 1;
 }
 
@@ -124,10 +100,15 @@ static void print_text(const char *urdf, const char *lname, const dyn_urdf_link 
            fe->rho_nominal, fe->factor);
     for (size_t k = 0; k < fe->niface; k++) {
         const dyn_urdf_link_iface *f = &fe->iface[k];
-        printf("  joint %s: node %ld at (%.6g, %.6g, %.6g), %s to %zu bore nodes within %.4g "
-               "of the axis, %.4g of the origin\n", f->joint, f->node, f->xyz[0], f->xyz[1],
-               f->xyz[2], fe->tie == DYN_TIE_RBE3 ? "RBE3" : "RBE2", f->nnodes, f->radius,
-               f->half_length);
+        if (f->fixed)
+            printf("  fixed joint %s: link %s (%.6g kg) on node %ld at (%.6g, %.6g, %.6g), RBE2 "
+                   "to %zu surface nodes within %.4g of the joint origin\n", f->joint, f->child,
+                   f->mass, f->node, f->at[0], f->at[1], f->at[2], f->nnodes, f->radius);
+        else
+            printf("  joint %s: node %ld at (%.6g, %.6g, %.6g), %s to %zu bore nodes within "
+                   "%.4g of the axis, %.4g of the origin\n", f->joint, f->node, f->xyz[0],
+                   f->xyz[1], f->xyz[2], fe->tie == DYN_TIE_RBE3 ? "RBE3" : "RBE2", f->nnodes,
+                   f->radius, f->half_length);
     }
     printf("  %-6s %12s %32s %s\n", "", "mass (kg)", "centre (m)",
            "inertia Ixx Iyy Izz Ixy Iyz Izx (kg m^2)");
@@ -146,7 +127,7 @@ static void print_json(const char *urdf, const char *lname, const dyn_urdf_link 
                        const dyn_urdf_link_fe *fe, const red_body *b, const char *body,
                        fx_ctx *ctx)
 {
-    static const char *const rule[3] = {"rule", "cylinder", "set"};
+    static const char *const rule[4] = {"rule", "cylinder", "set", "pad"};
     cli_json j;
     cli_json_begin(&j, stdout);
     cli_json_str(&j, "urdf", urdf);
@@ -181,6 +162,11 @@ static void print_json(const char *urdf, const char *lname, const dyn_urdf_link 
         cli_json_int(&j, "bore_nodes", (long long)f->nnodes);
         cli_json_num(&j, "radius", f->radius);
         cli_json_num(&j, "half_length", f->half_length);
+        if (f->fixed) {   /* a rigid attachment */
+            cli_json_str(&j, "link", f->child);
+            cli_json_num(&j, "mass", f->mass);
+            cli_json_nums(&j, "at", f->at, 3);
+        }
         cli_json_object_end(&j);
     }
     cli_json_array_end(&j);
@@ -199,7 +185,7 @@ int cmd_link(int argc, char **argv)
         {"size", required_argument, NULL, O_SIZE},    {"mesh", required_argument, NULL, O_MESH},
         {"material", required_argument, NULL, O_MATERIAL},
         {"bore", required_argument, NULL, O_BORE},
-        {"package", required_argument, NULL, O_PACKAGE},
+        CLI_OPT_PACKAGE,
         {"gmsh", required_argument, NULL, O_GMSH},    {"tie", required_argument, NULL, O_TIE},
         {"name", required_argument, NULL, O_NAME},    {"deck-only", no_argument, NULL, O_DECK},
         CLI_COMMON_OPTIONS,                           {NULL, 0, NULL, 0}};
@@ -244,8 +230,8 @@ int cmd_link(int argc, char **argv)
                 usage = cli_usage_error("link", "--bore: expected JOINT=RADIUS:HALF_LENGTH "
                                         "(positive) or JOINT=NSET, got '%s'", optarg);
             break;
-        case O_PACKAGE:
-            if (!cli_push("link", &pkg, &npkg, optarg)) usage = CLI_USAGE;
+        case CLI_O_PACKAGE:
+            if (!cli_package("link", optarg, &pkg, &npkg)) usage = CLI_USAGE;
             break;
         default:
             if (!cli_common_option(c, &co, &help_shown, help)) usage = cli_bad_option("link");

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_model.h"
 #include "commands.h"
 #include "flexcms/io.h"
 #include "fx_config.h"
@@ -45,6 +46,8 @@ static const char help[] =
     "                     with ninja -C DIR) or snakemake (Snakefile and\n"
     "                     config.yaml, run with snakemake -s DIR/Snakefile)\n"
     "      --gmsh PROG    the gmsh program (default: gmsh on PATH)\n"
+    "      --package NAME=DIR  a URDF's package://NAME/ paths are in DIR: given to\n"
+    "                     the link and simulate stages (repeatable)\n"
     "      --stage NAME   (in a build file) run one stage in the current folder:\n"
     "                     NAME -- COMMAND..., or NAME PIPELINE.yaml for study,\n"
     "                     stress, report and sweep-report\n" CLI_COMMON_HELP;
@@ -58,12 +61,13 @@ int cmd_run(int argc, char **argv)
                                          {"set", required_argument, NULL, 'S'},
                                          {"emit", required_argument, NULL, 'E'},
                                          {"stage", required_argument, NULL, 'T'},
-                                         CLI_COMMON_OPTIONS,
+                                         CLI_OPT_PACKAGE, CLI_COMMON_OPTIONS,
                                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
     int help_shown = 0, c, force = 0;
     long jobs = 1;
-    const char *outdir = NULL, *gmsh = "gmsh", *emit = NULL, *stage = NULL;
+    const char *outdir = NULL, *gmsh = "gmsh", *emit = NULL, *stage = NULL, **pkg = NULL;
+    size_t npkg = 0;
     /* --set NAME=VALUE: the strings are argv's, split in place */
     run_var *set = calloc((size_t)argc + 2, sizeof *set);
     size_t nset = 0;
@@ -85,6 +89,9 @@ int cmd_run(int argc, char **argv)
             emit = optarg;
             break;
         case 'T': stage = optarg; break;
+        case CLI_O_PACKAGE:
+            if (!cli_package("run", optarg, &pkg, &npkg)) goto usage;
+            break;
         case 'S': {
             char *eq = strchr(optarg, '=');
             if (!eq || eq == optarg) {
@@ -104,6 +111,7 @@ int cmd_run(int argc, char **argv)
     }
     if (help_shown) {
         free(set);
+        free(pkg);
         return CLI_OK;
     }
     const int wrap = stage && optind > 1 && !strcmp(argv[optind - 1], "--");
@@ -120,6 +128,7 @@ int cmd_run(int argc, char **argv)
     if (n <= 0) {
         fprintf(stderr, "flexcms run: cannot find its own executable\n");
         free(set);
+        free(pkg);
         return CLI_FAILED;
     }
     self[n] = 0;
@@ -127,6 +136,7 @@ int cmd_run(int argc, char **argv)
         const int st = run_stage_main(stage, wrap ? argv + optind : NULL, argv[optind], set, nset,
                                   self, gmsh, &co);
         free(set);
+        free(pkg);
         return st;
     }
     const char *path = argv[optind];
@@ -138,6 +148,7 @@ int cmd_run(int argc, char **argv)
         if (len > 5 && !strcmp(base + len - 5, ".yaml")) len -= 5;
         if (!(defdir = fx_aprintf(NULL, "%.*s.out", (int)len, base))) {
             free(set);
+            free(pkg);
             return CLI_FAILED;
         }
         outdir = defdir;
@@ -145,13 +156,14 @@ int cmd_run(int argc, char **argv)
     fx_ctx *ctx = fx_ctx_create();
     if (!ctx) {
         free(set);
+        free(pkg);
         free(defdir);
         return CLI_FAILED;
     }
     cli_common_apply(&co, ctx);
     int status = CLI_FAILED;
     run_cases r;
-    if (run_cases_make(&r, path, outdir, set, nset, self, gmsh, co.quiet, ctx) ||
+    if (run_cases_make(&r, path, outdir, set, nset, self, gmsh, pkg, npkg, co.quiet, ctx) ||
         run_cases_write(&r, emit && !strcmp(emit, "snakemake"), ctx))
         goto done;
     if (!emit && run_cases_run(&r, jobs, force, co.quiet, outdir, ctx)) goto done;
@@ -179,9 +191,11 @@ done:
     run_cases_free(&r);
     free(defdir);
     free(set);
+    free(pkg);
     fx_ctx_destroy(&ctx);
     return status;
 usage:
     free(set);
+    free(pkg);
     return CLI_USAGE;
 }

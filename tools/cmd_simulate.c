@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_model.h"
 #include "commands.h"
 #include "flexcms/dyn.h"
 
@@ -28,7 +29,8 @@ static const char help[] =
     "                     outputs.channels (repeatable), e.g. 'gauges BODY'\n"
     "      --snapshots N  the mechanism at N instants evenly over the summary\n"
     "                     window: snapshots.pvd, snapshots/snap_K.vtu (what\n"
-    "                     flexcms run draws in its report)\n" CLI_COMMON_HELP;
+    "                     flexcms run draws in its report)\n"
+    CLI_PACKAGE_HELP CLI_COMMON_HELP;
 
 int cmd_simulate(int argc, char **argv)
 {
@@ -38,13 +40,14 @@ int cmd_simulate(int argc, char **argv)
                                          {"max-steps", required_argument, NULL, 'S'},
                                          {"channel", required_argument, NULL, 'C'},
                                          {"snapshots", required_argument, NULL, 'N'},
-                                         CLI_COMMON_OPTIONS,
+                                         CLI_OPT_PACKAGE, CLI_COMMON_OPTIONS,
                                          {NULL, 0, NULL, 0}};
     cli_common co = {0};
     int help_shown = 0, c;
     const char *outdir = NULL;
     char **chan = calloc((size_t)argc + 1, sizeof *chan);   /* at most one per argument */
-    size_t nchan = 0;
+    size_t nchan = 0, npkg = 0;
+    const char **pkg = NULL;
     double t_end = 0, step = 0, max_steps = 0;
     long nsnap = 0;
     if (!chan) return cli_usage_error("simulate", "out of memory");
@@ -53,6 +56,8 @@ int cmd_simulate(int argc, char **argv)
     while (!usage && (c = getopt_long(argc, argv, "o:" CLI_COMMON_SHORT, opts, NULL)) != -1) {
         if (c == 'o') outdir = optarg;
         else if (c == 'C') chan[nchan++] = optarg;
+        else if (c == CLI_O_PACKAGE)
+            usage = cli_package("simulate", optarg, &pkg, &npkg) ? CLI_OK : CLI_USAGE;
         else if (c == 'T') usage = cli_parse_real("simulate", "--t-end", optarg, &t_end);
         else if (c == 'H') usage = cli_parse_real("simulate", "--step", optarg, &step);
         else if (c == 'S') usage = cli_parse_real("simulate", "--max-steps", optarg, &max_steps);
@@ -67,6 +72,7 @@ int cmd_simulate(int argc, char **argv)
     if (!ctx) {
         if (!usage && !help_shown) fprintf(stderr, "flexcms simulate: out of memory\n");
         free(chan);
+        free(pkg);
         return usage ? usage : help_shown ? CLI_OK : CLI_FAILED;
     }
     const char *path = argv[optind];
@@ -85,7 +91,7 @@ int cmd_simulate(int argc, char **argv)
     dyn_study *st = NULL;
     dyn_run_info info;
     double t0 = fx_wtime();
-    if (!outdir || dyn_study_read(path, &st, ctx)) goto done;
+    if (!outdir || dyn_study_read_pkg(path, npkg, pkg, &st, ctx)) goto done;
     for (size_t k = 0; k < nchan; k++)
         if (dyn_study_add_channel(st, chan[k], ctx)) goto done;
     fx_timing_add(ctx, "read", fx_wtime() - t0);
@@ -144,5 +150,6 @@ done:
     fx_ctx_destroy(&ctx);
     free(defdir);
     free(chan);
+    free(pkg);
     return status;
 }

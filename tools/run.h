@@ -133,6 +133,8 @@ typedef struct run_case {
     const run_var *set;           /* --set and the sweep's value           */
     size_t nset;
     const char *dir, *self, *gmsh;
+    const char *const *pkg;       /* --package NAME=DIR for the link and  */
+    size_t npkg;                  /* simulate stages                      */
     const char *label;            /* "[h=0.02] " in a sweep, or ""        */
     const char *model;
     int have_facts;               /* the facts below (run_case_free)      */
@@ -240,6 +242,8 @@ typedef struct run_cases {
     run_case *cs;                 /* ncase + 1: cs[ncase] the sweep's root */
     size_t ncase;
     run_stage_def sweep_def;      /* the sweep report's stage             */
+    const char *const *pkg;       /* --package (npkg): every case's       */
+    size_t npkg;
 } run_cases;
 
 /* Reads the pipeline file path (with the overrides set; one that sets the
@@ -249,7 +253,8 @@ typedef struct run_cases {
  * with run_cases_free, also after a failure. */
 FX_NODISCARD fx_code run_cases_make(run_cases *r, const char *path, const char *outdir,
                                     const run_var *set, size_t nset, const char *self,
-                                    const char *gmsh, int quiet, fx_ctx *ctx);
+                                    const char *gmsh, const char *const *pkg, size_t npkg,
+                                    int quiet, fx_ctx *ctx);
 /* build.ninja (and with snakemake the Snakefile) in the results folder. */
 FX_NODISCARD fx_code run_cases_write(const run_cases *r, int snakemake, fx_ctx *ctx);
 /* Runs ninja on the build file (force: every stage) and reads back what

@@ -180,7 +180,7 @@ static fx_code case_plan(run_cases *r, size_t i, const char *path, size_t nset,
     run_case *cc = &r->cs[i];
     *cc = (run_case){.p = &o->p, .pipeline = r->pipeline, .set = o->set,
                      .nset = nset + (size_t)r->sweep, .dir = o->dir, .self = self, .gmsh = gmsh,
-                     .label = o->label};
+                     .pkg = r->pkg, .npkg = r->npkg, .label = o->label};
     fx_code rc = run_plan_read(path, cc->set, cc->nset, &o->p, ctx);
     o->have_plan = !rc;
     if (!rc && (o->p.geometry[0] || o->p.link_urdf[0]) &&
@@ -206,10 +206,12 @@ static void case_failed(run_one *o, fx_ctx *ctx)
 }
 
 fx_code run_cases_make(run_cases *r, const char *path, const char *outdir, const run_var *set,
-                       size_t nset, const char *self, const char *gmsh, int quiet,
-                       fx_ctx *ctx)
+                       size_t nset, const char *self, const char *gmsh,
+                       const char *const *pkg, size_t npkg, int quiet, fx_ctx *ctx)
 {
     memset(r, 0, sizeof *r);
+    r->pkg = pkg;
+    r->npkg = npkg;
     run_plan *p = &r->p;
     fx_code rc = run_plan_read(path, set, nset, p, ctx);
     if (rc) return rc;

@@ -205,13 +205,15 @@ static fx_code read_link(rd *r, struct fy_node *m)
     if (!fy_node_is_mapping(l))
         return fail(r, l, "model.link: expected a mapping {urdf: FILE, link: NAME, ...}", NULL,
                     NULL);
-    if ((rc = check_keys(r, l, "model.link", keys)) || (rc = path_of(r, l, "urdf", &p->link_urdf)) ||
+    if ((rc = check_keys(r, l, "model.link", keys)) || (rc = str(r, l, "urdf", &p->link_urdf)) ||
         (rc = str(r, l, "link", &p->link_name)) || (rc = num(r, l, "size", &p->link_size)) ||
         (rc = list(r, l, "args", &p->link_args)))
         return rc;
     if (!p->link_urdf[0] || !p->link_name[0])
         return fail(r, l, "model.link: needs urdf: (the robot) and link: (its link's name)",
                     NULL, NULL);
+    if (strncmp(p->link_urdf, "package://", 10) && (rc = path_of(r, l, "urdf", &p->link_urdf)))
+        return rc;   /* a package:// robot is found by the link stage's --package */
     if (p->link_size < 0 || isnan(p->link_size))
         return fail(r, l, "model.link: size must be positive", NULL, NULL);
     return FX_OK;

@@ -162,12 +162,13 @@ static fx_code build_link(run_case *c, run_stage_def *s, fx_ctx *ctx)
     const run_plan *p = c->p;
     fx_code rc = flexcms(c, s, "link", 0, ctx);
     if (!rc) rc = add2(&s->argv, p->link_urdf, p->link_name, ctx);
-    if (!rc) rc = add(&s->in, p->link_urdf, ctx);
+    if (!rc && strncmp(p->link_urdf, "package://", 10)) rc = add(&s->in, p->link_urdf, ctx);
     /* the stage runs in the case folder */
     if (!rc) rc = add2(&s->argv, "-o", ".", ctx);
     if (!rc) rc = add2(&s->argv, "--name", "link", ctx);
     if (!rc) rc = add(&s->argv, "--deck-only", ctx);
     if (!rc && p->link_size > 0) rc = add_num(&s->argv, "--size", "%.17g", p->link_size, ctx);
+    for (size_t i = 0; i < c->npkg && !rc; i++) rc = add2(&s->argv, "--package", c->pkg[i], ctx);
     if (!rc) rc = addl(&s->argv, NULL, &p->link_args, ctx);
     return rc ? rc : add(&s->out, c->model, ctx);
 }
@@ -469,6 +470,7 @@ static fx_code build_simulate(run_case *c, run_stage_def *s, int qs, fx_ctx *ctx
     if (!rc && gch) rc = add2(&s->argv, "--channel", gch, ctx);   /* the stress stage's columns */
     free(gch);
     if (!rc && !qs) rc = add2(&s->argv, "--snapshots", "4", ctx);   /* the report's picture */
+    for (size_t i = 0; i < c->npkg && !rc; i++) rc = add2(&s->argv, "--package", c->pkg[i], ctx);
     if (!rc) rc = addl(&s->argv, NULL, &p->simulate_args, ctx);
     if (!rc) rc = add(&s->in, study, ctx);
     /* the study's body files: the reduced body of this pipeline */

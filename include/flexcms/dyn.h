@@ -122,6 +122,12 @@ FX_NODISCARD fx_code dyn_add_point(dyn_model *m, size_t body, const char *name,
                                    const double xyz[3], size_t *id, fx_ctx *ctx);
 FX_NODISCARD fx_code dyn_add_node_point(dyn_model *m, size_t body, const char *name,
                                         long node, size_t *id, fx_ctx *ctx);
+/* A point at xyz (body frame) of any body: on a flexible one (spatial)
+ * carried rigidly by the body's nearest interface or recovery node that has
+ * rotations, u = u_n + theta_n x (xyz - x_n) (small rotations; at a
+ * recovery node an output only). */
+FX_NODISCARD fx_code dyn_add_carried_point(dyn_model *m, size_t body, const char *name,
+                                           const double xyz[3], size_t *id, fx_ctx *ctx);
 int dyn_point_find(const dyn_model *m, const char *name, size_t *point);
 
 typedef enum dyn_joint_type {
@@ -704,7 +710,10 @@ FX_NODISCARD fx_code dyn_urdf_add(const dyn_urdf *u, dyn_model *m, const dyn_urd
  * material).  A bore can be given instead: a cylinder (radius, half
  * length) or a node set of the mesh. */
 typedef enum dyn_bore_rule {
-    DYN_BORE_RULE, DYN_BORE_CYLINDER, DYN_BORE_SET
+    DYN_BORE_RULE, DYN_BORE_CYLINDER, DYN_BORE_SET,
+    DYN_BORE_PAD             /* a rigid attachment's: the surface nodes within
+                                r0 + window D / 2 of the fixed joint's origin,
+                                r0 the nearest one's distance                 */
 } dyn_bore_rule;
 
 typedef struct dyn_urdf_bore {
@@ -736,11 +745,21 @@ typedef struct dyn_urdf_link_opts {
                                 STL's bounding-box diagonal)                  */
 } dyn_urdf_link_opts;
 
+/* A joint of the flexible link: a moving one (its centre node JOINTk tied
+ * to its bore BOREk, the interface) or a fixed one to a child link, a
+ * rigid attachment (its node ATTACHk at the centre of mass of the child
+ * and the links fixed below it, their mass and tensor on it, tied by RBE2
+ * to the pad PADk; a recovery node). */
 typedef struct dyn_urdf_link_iface {
     const char *joint;       /* the URDF joint's name (owned by the dyn_urdf)  */
     size_t joint_index;
-    long node;               /* its centre node (node set JOINTk)              */
+    long node;               /* its centre node (node set JOINTk, ATTACHk)     */
     double xyz[3], axis[3];  /* joint origin and axis in the link frame        */
+    double at[3];            /* the node's place: xyz, or the attachment's
+                                centre of mass                                */
+    int fixed;               /* a rigid attachment:                            */
+    const char *child;       /*   the child link                               */
+    double mass, inertia[6]; /*   its links' mass and tensor about its centre  */
     dyn_bore_rule rule;
     double r0;               /* the rule: the nearest node's distance          */
     double radius, half_length;  /* the bore's cylinder (rule and cylinder)   */
@@ -755,7 +774,8 @@ typedef struct dyn_urdf_link_fe {
     double mass, com[3];     /* FE mass properties from the deck's consistent  */
     double inertia[6];       /* M: centre, tensor about it (link frame, Ixx Iyy
                                 Izz Ixy Iyz Izx)                              */
-    size_t niface;
+    size_t niface;           /* joints: the moving ones, then nfixed rigid     */
+    size_t nfixed;           /* attachments                                    */
     dyn_urdf_link_iface *iface;   /* owned                                    */
     char *mesh, *deck;       /* dyn_urdf_link_make: the tet10 mesh and the deck
                                 (owned)                                       */
@@ -768,9 +788,9 @@ void dyn_urdf_link_opts_default(dyn_urdf_link_opts *o);
  * need no mesh). */
 FX_NODISCARD fx_code dyn_urdf_link_check_flexible(const dyn_urdf *u, size_t link, fx_ctx *ctx);
 /* Writes the deck of body link `link` from the tet10 mesh file `mesh`.
- * Refused: a link of the ground, one fixed to another link or with links
- * fixed to it, one without mass, a mesh of other elements, a bore not
- * found or shared by two joints. */
+ * Refused: a link of the ground, one fixed to another link, a moving joint
+ * on a link fixed to it, one without mass, a mesh of other elements, a
+ * bore or pad not found or shared by two joints. */
 FX_NODISCARD fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
                                         const dyn_urdf_link_opts *o, const char *deck,
                                         dyn_urdf_link_fe *out, fx_ctx *ctx);
@@ -794,6 +814,11 @@ typedef struct dyn_study dyn_study;
 
 /* Reads a YAML study: errors name the file, line and column. */
 FX_NODISCARD fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx);
+/* The same with packages NAME=DIR (npkg of them: --package) for a robot's
+ * package:// paths, its URDF's too; they come before the study's robot:
+ * packages: (the first of a name is taken). */
+FX_NODISCARD fx_code dyn_study_read_pkg(const char *path, size_t npkg, const char *const *pkg,
+                                        dyn_study **out, fx_ctx *ctx);
 void dyn_study_destroy(dyn_study **st);
 dyn_model *dyn_study_model(dyn_study *st);
 dyn_opts *dyn_study_opts(dyn_study *st);

@@ -429,6 +429,9 @@ int dyn__urdf_link_find(const dyn_urdf *u, const char *name, size_t *link);
 int dyn__urdf_joint_find(const dyn_urdf *u, const char *name, size_t *joint);
 /* The URDF file's path, for messages. */
 const char *dyn__urdf_path(const dyn_urdf *u);
+/* The mass of link top and the links fixed below it (part of its body),
+ * in its body's frame. */
+void dyn__urdf_fixed_mass(const dyn_urdf *u, size_t top, dyn_rigid *r);
 /* The global frame of a link at the joint coordinates q (njoints; NULL:
  * zero), the rigid robot's forward kinematics (deviation channels). */
 void dyn__urdf_link_frame(const dyn_urdf *u, const double *q, size_t link, dyn_urdf_frame *f);

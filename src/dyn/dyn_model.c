@@ -831,6 +831,60 @@ fail:
     return fx_ctx_code(ctx);
 }
 
+/* Whether (node, comp) has a recovery row. */
+static int has_recovery_row(const red_body *rb, long node, int comp)
+{
+    for (size_t r = 0; r < rb->nrec; r++)
+        if (rb->rnode[r] == node && rb->rcomp[r] == comp) return 1;
+    return 0;
+}
+
+fx_code dyn_add_carried_point(dyn_model *m, size_t body, const char *name, const double xyz[3],
+                              size_t *id, fx_ctx *ctx)
+{
+    if (body >= m->nbodies || m->bodies[body].kind != DYN__FLEX)
+        return dyn_add_point(m, body, name, xyz, id, ctx);
+    const dyn__body *b = &m->bodies[body];
+    const red_body *rb = b->rb;
+    if (m->dim != 3)
+        return FX_FAIL(ctx, FX_EINVAL, "point '%s' on flexible body '%s': a point carried by a "
+                       "node needs a spatial model", name, b->name);
+    /* the nearest node with all three rotations: interface, then recovery */
+    long node = 0;
+    double best = INFINITY;
+    for (size_t k = 0; k < rb->ninode + rb->nrec; k++) {
+        const int rec = k >= rb->ninode;
+        const long n = rec ? rb->rnode[k - rb->ninode] : rb->inode[k];
+        const double *x = rec ? rb->rxyz + 3 * (k - rb->ninode) : rb->ixyz + 3 * k;
+        int rot = 1;
+        for (int c = 4; c <= 6; c++) rot &= rec ? has_recovery_row(rb, n, c) : bdof(rb, n, c) >= 0;
+        const double d = (x[0] - xyz[0]) * (x[0] - xyz[0]) + (x[1] - xyz[1]) * (x[1] - xyz[1]) +
+                         (x[2] - xyz[2]) * (x[2] - xyz[2]);
+        if (rot && d < best) {
+            best = d;
+            node = n;
+        }
+    }
+    if (!node)
+        return FX_FAIL(ctx, FX_EINVAL, "point '%s' on flexible body '%s': no interface or "
+                       "recovery node of the body has rotations to carry it", name, b->name);
+    size_t k;
+    if (dyn_add_node_point(m, body, name, node, &k, ctx)) return fx_ctx_code(ctx);
+    /* u = u_n + theta_n x d: E += e x d, column by column */
+    dyn__point *p = &m->points[k];
+    const double d[3] = {xyz[0] - p->x[0], xyz[1] - p->x[1], xyz[2] - p->x[2]};
+    for (size_t j = 0; j < b->nf; j++) {
+        const double *e = p->e + 3 * j;
+        double *E = p->E + 3 * j;
+        E[0] += e[1] * d[2] - e[2] * d[1];
+        E[1] += e[2] * d[0] - e[0] * d[2];
+        E[2] += e[0] * d[1] - e[1] * d[0];
+    }
+    memcpy(p->x, xyz, 3 * sizeof *xyz);
+    if (id) *id = k;
+    return FX_OK;
+}
+
 /* Joints, springs and forces act at interface nodes only: a load at a
  * recovery node has no static mode in the basis, so its quasi-static
  * response would be missing. */

@@ -17,6 +17,8 @@ typedef struct rd {
     dyn_study *st;
     fx_ctx *ctx;
     char *w, *nm;            /* scratch text of where() and of names (owned)  */
+    size_t npkg;             /* the caller's packages NAME=DIR (--package),   */
+    const char *const *pkg;  /* before the study's robot: packages:           */
 } rd;
 
 /* fmt's text into *slot (its old text freed): names and places of any
@@ -760,10 +762,13 @@ static fx_code read_robot(rd *r, struct fy_node *root)
         return fail_at(r, pk, "robot: packages: expected a mapping NAME: DIR");
     if (pose && fy_node_get_type(pose) != FYNT_MAPPING)
         return fail_at(r, pose, "robot: pose: expected a mapping JOINT: coordinate");
-    const size_t npk = pk ? (size_t)fy_node_mapping_item_count(pk) : 0;
+    /* the caller's packages first: they override the study's */
+    const size_t npk = r->npkg + (pk ? (size_t)fy_node_mapping_item_count(pk) : 0);
     const size_t nd = ds && fy_node_get_type(ds) == FYNT_SEQUENCE ?
                       (size_t)fy_node_sequence_item_count(ds) : 0;
-    char **pkgs = fx_calloc(r->ctx, npk + 1, sizeof *pkgs), *path = study_path(r, file);
+    char **pkgs = fx_calloc(r->ctx, npk + 1, sizeof *pkgs);
+    char *path = strncmp(file, "package://", 10) ? study_path(r, file)
+                                                 : fx_aprintf(r->ctx, "%s", file);
     red_body **flex = NULL;
     dyn_flex_opts *fopts = NULL;
     const char **driven = fx_calloc(r->ctx, nd + 1, sizeof *driven);
@@ -771,7 +776,9 @@ static fx_code read_robot(rd *r, struct fy_node *root)
     if (!pkgs || !path || !driven) goto done;
     void *it = NULL;
     struct fy_node_pair *p;
-    for (size_t i = 0; (p = fy_node_mapping_iterate(pk, &it)); i++) {
+    for (size_t i = 0; i < r->npkg; i++)
+        if (!(pkgs[i] = fx_aprintf(r->ctx, "%s", r->pkg[i]))) goto done;
+    for (size_t i = r->npkg; (p = fy_node_mapping_iterate(pk, &it)); i++) {
         const char *nm = scalar(fy_node_pair_key(p)), *dir = scalar(fy_node_pair_value(p));
         if (!nm || !dir) {
             rc = fail_at(r, fy_node_pair_value(p), "robot: packages: expected NAME: DIR");
@@ -840,7 +847,7 @@ static fx_code read_robot(rd *r, struct fy_node *root)
         char *pn = fx_malloc(r->ctx, strlen(dyn_body_name(m, rb->body[l])) + 6, 1);
         if (!pn) goto done;
         sprintf(pn, "%s.tool", dyn_body_name(m, rb->body[l]));
-        if (dyn_add_point(m, rb->body[l], pn, y, NULL, r->ctx)) rc = relocate(r, tn);
+        if (dyn_add_carried_point(m, rb->body[l], pn, y, NULL, r->ctx)) rc = relocate(r, tn);
         free(pn);
     }
 done:
@@ -1393,7 +1400,7 @@ static fx_code read_channel(rd *r, struct fy_node *n)
 
 fx_code dyn_study_add_channel(dyn_study *st, const char *spec, fx_ctx *ctx)
 {
-    rd r = {st->path, st, ctx, NULL, NULL};
+    rd r = {st->path, st, ctx, NULL, NULL, 0, NULL};
     const fx_code rc = channel_spec(&r, NULL, spec);
     free(r.w);
     free(r.nm);
@@ -1488,9 +1495,15 @@ static fx_code read_outputs(rd *r, struct fy_node *root)
 
 fx_code dyn_study_read(const char *path, dyn_study **out, fx_ctx *ctx)
 {
+    return dyn_study_read_pkg(path, 0, NULL, out, ctx);
+}
+
+fx_code dyn_study_read_pkg(const char *path, size_t npkg, const char *const *pkg,
+                           dyn_study **out, fx_ctx *ctx)
+{
     dyn_study *st = fx_calloc(ctx, 1, sizeof *st);
     if (!st) return fx_ctx_code(ctx);
-    rd r = {NULL, st, ctx, NULL, NULL};
+    rd r = {NULL, st, ctx, NULL, NULL, npkg, pkg};
     struct fy_document *doc = NULL;
     fx_code rc = (r.path = st->path = fx_aprintf(ctx, "%s", path)) ? FX_OK : fx_ctx_code(ctx);
     if (!rc) rc = fx_yaml_load(path, "study file", &doc, ctx);

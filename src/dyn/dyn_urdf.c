@@ -207,6 +207,18 @@ static fx_code origin(rd *r, const xmlNode *parent, dyn_urdf_frame *f)
     return FX_OK;
 }
 
+/* The folder of package pk (plen bytes) in the list NAME=DIR (the first
+ * of that name), or NULL. */
+static const char *package_dir(size_t npkg, const char *const *pkg, const char *pk,
+                               size_t plen)
+{
+    for (size_t i = 0; i < npkg; i++) {
+        const char *eq = strchr(pkg[i], '=');
+        if (eq && (size_t)(eq - pkg[i]) == plen && !strncmp(pkg[i], pk, plen)) return eq + 1;
+    }
+    return NULL;
+}
+
 /* A mesh file name resolved: package://NAME/REST against --package
  * NAME=DIR, file://PATH as is, a relative path against the URDF's folder. */
 static fx_code resolve(rd *r, const char *fn, char **out)
@@ -216,11 +228,7 @@ static fx_code resolve(rd *r, const char *fn, char **out)
     if (!strncmp(fn, "package://", 10)) {
         const char *pk = fn + 10, *slash = strchr(pk, '/');
         const size_t plen = slash ? (size_t)(slash - pk) : strlen(pk);
-        for (size_t i = 0; i < r->npkg && !dir; i++) {
-            const char *eq = strchr(r->pkg[i], '=');
-            if (eq && (size_t)(eq - r->pkg[i]) == plen && !strncmp(r->pkg[i], pk, plen))
-                dir = eq + 1;
-        }
+        dir = package_dir(r->npkg, r->pkg, pk, plen);
         if (!dir) {   /* kept as written: dyn_urdf_link_mesh says what is missing */
             *out = dup_str(r, fn);
             return *out ? FX_OK : fx_ctx_code(r->ctx);
@@ -519,7 +527,20 @@ fx_code dyn_urdf_read(const char *path, size_t npkg, const char *const *pkg, dyn
     rd r = {path, u, ctx, npkg, pkg};
     xmlDoc *doc = NULL;
     fx_code rc;
-    u->path = dup_str(&r, path);
+    /* the robot itself may be package://NAME/REST, as ROS names it */
+    if (!strncmp(path, "package://", 10)) {
+        const char *pk = path + 10, *slash = strchr(pk, '/');
+        const size_t plen = slash ? (size_t)(slash - pk) : strlen(pk);
+        if (!package_dir(npkg, pkg, pk, plen)) {
+            FX_FAIL_IN(ctx, FX_EINVAL, path, 0, "package '%.*s' is not known (give --package "
+                       "%.*s=DIR)", (int)plen, pk, (int)plen, pk);
+            goto fail;
+        }
+        if (resolve(&r, path, &u->path)) goto fail;
+        path = r.path = u->path;
+    } else {
+        u->path = dup_str(&r, path);
+    }
     if (!u->path) goto fail;
     {
         const char *slash = strrchr(path, '/');
@@ -661,13 +682,22 @@ int dyn__urdf_joint_find(const dyn_urdf *u, const char *name, size_t *joint)
     return 0;
 }
 
-void dyn_urdf_body_mass(const dyn_urdf *u, size_t b, dyn_rigid *r)
+/* Whether link i is link top or below it in the tree. */
+static int below(const dyn_urdf *u, size_t i, size_t top)
+{
+    while (i != top && i != 0) i = u->joints[u->links[i].parent_joint].parent;
+    return i == top;
+}
+
+/* The mass of the links of body b that are at or below link top (every one
+ * of b's for top = b), in b's frame. */
+static void merged_mass(const dyn_urdf *u, size_t b, size_t top, dyn_rigid *r)
 {
     memset(r, 0, sizeof *r);
     double s[3] = {0, 0, 0};
     for (size_t i = 0; i < u->nlinks; i++) {
         const dyn_urdf_link *l = &u->links[i];
-        if (l->body != b || !l->has_inertial) continue;
+        if (l->body != b || !l->has_inertial || !below(u, i, top)) continue;
         double c[3];
         dyn_urdf_frame_point(&l->in_body, l->com, c);
         r->mass += l->mass;
@@ -679,7 +709,7 @@ void dyn_urdf_body_mass(const dyn_urdf *u, size_t b, dyn_rigid *r)
      * centre (parallel axes: m (|d|^2 I - d d'), as tensor entries) */
     for (size_t i = 0; i < u->nlinks; i++) {
         const dyn_urdf_link *l = &u->links[i];
-        if (l->body != b || !l->has_inertial) continue;
+        if (l->body != b || !l->has_inertial || !below(u, i, top)) continue;
         double c[3], t[6], d[3];
         dyn_urdf_frame_point(&l->in_body, l->com, c);
         tensor_rotate(l->in_body.quat, l->inertia, t);
@@ -690,6 +720,13 @@ void dyn_urdf_body_mass(const dyn_urdf *u, size_t b, dyn_rigid *r)
         r->inertia3[4] += t[4] - l->mass * d[1] * d[2];
         r->inertia3[5] += t[5] - l->mass * d[2] * d[0];
     }
+}
+
+void dyn_urdf_body_mass(const dyn_urdf *u, size_t b, dyn_rigid *r) { merged_mass(u, b, b, r); }
+
+void dyn__urdf_fixed_mass(const dyn_urdf *u, size_t top, dyn_rigid *r)
+{
+    merged_mass(u, u->links[top].body, top, r);
 }
 
 /* ---- the robot in a model --------------------------------------------- */
@@ -770,19 +807,13 @@ static fx_code flex_point(const dyn_urdf *u, dyn_model *m, size_t body, const ch
 }
 
 /* Link i's reduced body in place of the rigid one: clamped at the
- * interface node at its frame's origin (its parent joint). */
+ * interface node at its frame's origin (its parent joint).  The links
+ * fixed to it are in the body (flexcms link's rigid attachments). */
 static fx_code add_flex_link(const dyn_urdf *u, dyn_model *m, size_t i, red_body **rb,
                              const dyn_flex_opts *fo0, const dyn_pose *pose, size_t *id,
                              fx_ctx *ctx)
 {
     const dyn_urdf_link *l = &u->links[i];
-    for (size_t k = 0; k < u->nlinks; k++)
-        if (k != i && u->links[k].body == i) {
-            red_body_destroy(rb);
-            return FX_FAIL_IN(ctx, FX_EINVAL, u->path, u->links[k].line, "<link>: link '%s' "
-                              "is fixed to the flexible link '%s' (merged links of a flexible "
-                              "body are not supported)", u->links[k].name, l->name);
-        }
     static const double z3[3] = {0, 0, 0};
     dyn_flex_opts fo;
     if (fo0) {

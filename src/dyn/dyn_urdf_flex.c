@@ -35,9 +35,12 @@ void dyn_urdf_link_fe_free(dyn_urdf_link_fe *f)
     memset(f, 0, sizeof *f);
 }
 
-/* The moving joints of body link `link` (its parent joint first, then its
- * children's in tree order), or an error naming why it cannot be flexible. */
-static fx_code link_joints(const dyn_urdf *u, size_t link, size_t *jn, size_t *nj, fx_ctx *ctx)
+/* The joints of body link `link`: nj moving ones (its parent joint first,
+ * then its children's in tree order) and after them *nf fixed ones to its
+ * children (the rigid attachments), or an error naming why it cannot be
+ * flexible. */
+static fx_code link_joints(const dyn_urdf *u, size_t link, size_t *jn, size_t *nj, size_t *nf,
+                           fx_ctx *ctx)
 {
     const char *path = dyn__urdf_path(u);
     const dyn_urdf_link *l = dyn_urdf_link_at(u, link);
@@ -53,25 +56,30 @@ static fx_code link_joints(const dyn_urdf *u, size_t link, size_t *jn, size_t *n
         return FX_FAIL_IN(ctx, FX_EINVAL, path, l->line, "<link>: link '%s' has no mass "
                           "(<inertial>): the density of a flexible link is scaled to it",
                           l->name);
-    *nj = 0;
+    *nj = *nf = 0;
     jn[(*nj)++] = l->parent_joint;
     for (size_t k = 0; k < dyn_urdf_njoints(u); k++) {
         const dyn_urdf_joint *j = dyn_urdf_joint_at(u, k);
-        if (j->parent != link) continue;
-        if (j->type == DYN_URDF_FIXED)
-            return FX_FAIL_IN(ctx, FX_EINVAL, path, j->line, "<joint>: link '%s' would be "
-                              "flexible, but link '%s' is fixed to it by joint '%s' (merged "
-                              "links of a flexible body are not supported)", l->name,
-                              dyn_urdf_link_at(u, j->child)->name, j->name);
-        jn[(*nj)++] = k;
+        if (j->parent != link && dyn_urdf_link_at(u, j->parent)->body == link &&
+            j->type != DYN_URDF_FIXED)
+            return FX_FAIL_IN(ctx, FX_EINVAL, path, j->line, "<joint>: joint '%s' moves link "
+                              "'%s' on link '%s', which is fixed to the flexible link '%s': a "
+                              "moving joint on a rigid attachment is not supported", j->name,
+                              dyn_urdf_link_at(u, j->child)->name,
+                              dyn_urdf_link_at(u, j->parent)->name, l->name);
+        if (j->parent == link && j->type != DYN_URDF_FIXED) jn[(*nj)++] = k;
+    }
+    for (size_t k = 0; k < dyn_urdf_njoints(u); k++) {
+        const dyn_urdf_joint *j = dyn_urdf_joint_at(u, k);
+        if (j->parent == link && j->type == DYN_URDF_FIXED) jn[*nj + (*nf)++] = k;
     }
     return FX_OK;
 }
 
 fx_code dyn_urdf_link_check_flexible(const dyn_urdf *u, size_t link, fx_ctx *ctx)
 {
-    size_t *jn = fx_malloc(ctx, dyn_urdf_njoints(u) + 1, sizeof *jn), nj;
-    const fx_code rc = jn ? link_joints(u, link, jn, &nj, ctx) : fx_ctx_code(ctx);
+    size_t *jn = fx_malloc(ctx, dyn_urdf_njoints(u) + 1, sizeof *jn), nj, nf;
+    const fx_code rc = jn ? link_joints(u, link, jn, &nj, &nf, ctx) : fx_ctx_code(ctx);
     free(jn);
     return rc;
 }
@@ -107,6 +115,12 @@ static void axis_coords(const double x[3], const double o[3], const double a[3],
         rr += e * e;
     }
     *r = sqrt(rr);
+}
+
+static double dist3(const double a[3], const double b[3])
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 /* Mass properties of the mesh with the nominal material from its
@@ -240,6 +254,24 @@ static fx_code find_bore(const fe_model *m, const double *x, const unsigned char
         f->rule = DYN_BORE_SET;
         return FX_OK;
     }
+    if (f->fixed && !user) {   /* a pad: the surface nodes near the fixed joint */
+        double d0 = INFINITY, d;
+        for (size_t i = 0; i < nn; i++)
+            if (surf[i] == 1 && (d = dist3(x + 3 * i, f->xyz)) < d0) d0 = d;
+        f->rule = DYN_BORE_PAD;
+        f->r0 = d0;
+        f->radius = d0 + 0.5 * o->window * diag;
+        f->half_length = 0.0;
+        for (size_t i = 0; i < nn; i++)
+            if (surf[i] && dist3(x + 3 * i, f->xyz) <= f->radius)
+                ids[(*nids)++] = fe_model_node_id(m, i);
+        if (*nids < 3)
+            return FX_FAIL(ctx, FX_EINVAL, "link '%s', fixed joint '%s': %zu surface nodes "
+                           "within %g of the joint origin: a rigid attachment needs at least "
+                           "3 (give --bore %s=NSET)", lname, f->joint, *nids, f->radius,
+                           f->joint);
+        return FX_OK;
+    }
     double half = o->window * diag, rmin = 0.0, rmax;
     if (user) {
         half = user->half_length;
@@ -283,10 +315,18 @@ static fx_code find_bore(const fe_model *m, const double *x, const unsigned char
     return FX_OK;
 }
 
+/* A node list of an *NSET, ten a line. */
+static void nset(FILE *fp, const char *name, size_t k, const long *ids, size_t n)
+{
+    fprintf(fp, "*NSET, NSET=%s%.0zu\n", name, k);
+    for (size_t i = 0; i < n; i++) fprintf(fp, "%ld%s", ids[i], i + 1 == n || i % 10 == 9 ? "\n" : ", ");
+}
+
 /* The deck: nodes (link frame), C3D10 elements in ELSET LINK, the bores
  * BOREk and joint nodes JOINTk tied by *RIGID BODY (RBE2) or *DISTRIBUTING
- * COUPLING (RBE3), the set JOINTS of them all, the material and the solid
- * section. */
+ * COUPLING (RBE3), the set JOINTS of them all; each rigid attachment's node
+ * ATTACHk (in set ATTACH) with its *MASS and *ROTARY INERTIA, tied by
+ * *RIGID BODY to its pad PADk; the material and the solid section. */
 static fx_code write_deck(const char *path, const fe_model *m, const double *x,
                           const dyn_urdf_link_fe *f, long *const *bores, const size_t *nbore,
                           const char *lname, const char *source, dyn_urdf_tie tie,
@@ -298,41 +338,72 @@ static fx_code write_deck(const char *path, const fe_model *m, const double *x,
     fprintf(fp, "** link '%s' of %s, in the link frame (flexcms: docs/urdf.md)\n", lname,
             source);
     fprintf(fp, "** density scaled by %.17g to the URDF mass %.17g\n", f->factor, f->urdf_mass);
-    for (size_t k = 0; k < f->niface; k++)
-        fprintf(fp, "** JOINT%zu: joint '%s' at %.17g %.17g %.17g, axis %.17g %.17g %.17g, "
-                "BORE%zu %zu nodes\n", k + 1, f->iface[k].joint, f->iface[k].xyz[0],
-                f->iface[k].xyz[1], f->iface[k].xyz[2], f->iface[k].axis[0],
-                f->iface[k].axis[1], f->iface[k].axis[2], k + 1, nbore[k]);
+    for (size_t k = 0; k < f->niface; k++) {
+        const dyn_urdf_link_iface *q = &f->iface[k];
+        if (q->fixed)
+            fprintf(fp, "** ATTACH%zu: link '%s' on fixed joint '%s' at %.17g %.17g %.17g, "
+                    "%.17g kg, PAD%zu %zu nodes\n", k + 1, q->child, q->joint, q->xyz[0],
+                    q->xyz[1], q->xyz[2], q->mass, k + 1, nbore[k]);
+        else
+            fprintf(fp, "** JOINT%zu: joint '%s' at %.17g %.17g %.17g, axis %.17g %.17g %.17g, "
+                    "BORE%zu %zu nodes\n", k + 1, q->joint, q->xyz[0], q->xyz[1], q->xyz[2],
+                    q->axis[0], q->axis[1], q->axis[2], k + 1, nbore[k]);
+    }
     fputs("*NODE\n", fp);
     const size_t nn = fe_model_nnodes(m);
     for (size_t i = 0; i < nn; i++)
         fprintf(fp, "%ld, %.17g, %.17g, %.17g\n", fe_model_node_id(m, i), x[3 * i],
                 x[3 * i + 1], x[3 * i + 2]);
     for (size_t k = 0; k < f->niface; k++)
-        fprintf(fp, "%ld, %.17g, %.17g, %.17g\n", f->iface[k].node, f->iface[k].xyz[0],
-                f->iface[k].xyz[1], f->iface[k].xyz[2]);
+        fprintf(fp, "%ld, %.17g, %.17g, %.17g\n", f->iface[k].node, f->iface[k].at[0],
+                f->iface[k].at[1], f->iface[k].at[2]);
     fputs("*ELEMENT, TYPE=C3D10, ELSET=LINK\n", fp);
+    long eid = 0;
     for (size_t e = 0; e < fe_model_nelements(m); e++) {
         fe_element_view ev;
         fe_model_element(m, e, &ev);
         fprintf(fp, "%ld", ev.id);
         for (int a = 0; a < ev.nnodes; a++) fprintf(fp, ", %ld", ev.nodes[a]);
         fputc('\n', fp);
+        if (ev.id > eid) eid = ev.id;
+    }
+    long *joints = fx_malloc(ctx, f->niface + 1, sizeof *joints);
+    size_t nj = 0, na = 0;
+    if (!joints) {
+        fx_ofile_abort(&of);
+        return fx_ctx_code(ctx);
     }
     for (size_t k = 0; k < f->niface; k++) {
-        fprintf(fp, "*NSET, NSET=BORE%zu\n", k + 1);
-        for (size_t i = 0; i < nbore[k]; i++)
-            fprintf(fp, "%ld%s", bores[k][i], i + 1 == nbore[k] || i % 10 == 9 ? "\n" : ", ");
-        fprintf(fp, "*NSET, NSET=JOINT%zu\n%ld\n", k + 1, f->iface[k].node);
-        if (tie == DYN_TIE_RBE3)    /* the bore's nodes weighted alike */
-            fprintf(fp, "*DISTRIBUTING COUPLING, REF NODE=%ld\nBORE%zu, 1\n",
-                    f->iface[k].node, k + 1);
-        else
-            fprintf(fp, "*RIGID BODY, NSET=BORE%zu, REF NODE=%ld\n", k + 1, f->iface[k].node);
+        const dyn_urdf_link_iface *q = &f->iface[k];
+        if (!q->fixed) {
+            joints[nj++] = q->node;
+            nset(fp, "BORE", k + 1, bores[k], nbore[k]);
+            nset(fp, "JOINT", k + 1, &q->node, 1);
+            if (tie == DYN_TIE_RBE3)    /* the bore's nodes weighted alike */
+                fprintf(fp, "*DISTRIBUTING COUPLING, REF NODE=%ld\nBORE%zu, 1\n", q->node, k + 1);
+            else
+                fprintf(fp, "*RIGID BODY, NSET=BORE%zu, REF NODE=%ld\n", k + 1, q->node);
+            continue;
+        }
+        /* the attachment: rigid, its mass at its centre */
+        nset(fp, "PAD", k + 1, bores[k], nbore[k]);
+        nset(fp, "ATTACH", k + 1, &q->node, 1);
+        fprintf(fp, "*RIGID BODY, NSET=PAD%zu, REF NODE=%ld\n", k + 1, q->node);
+        if (q->mass > 0.0) {
+            const double *t = q->inertia;   /* Ixx Iyy Izz Ixy Iyz Izx -> J11 J22 J33 J12 J13 J23 */
+            fprintf(fp, "*ELEMENT, TYPE=MASS, ELSET=AMASS%zu\n%ld, %ld\n*MASS, ELSET=AMASS%zu\n"
+                    "%.17g\n*ELEMENT, TYPE=ROTARYI, ELSET=AROT%zu\n%ld, %ld\n*ROTARY INERTIA, "
+                    "ELSET=AROT%zu\n%.17g, %.17g, %.17g, %.17g, %.17g, %.17g\n", k + 1, eid + 1,
+                    q->node, k + 1, q->mass, k + 1, eid + 2, q->node, k + 1, t[0], t[1], t[2],
+                    t[3], t[5], t[4]);
+            eid += 2;
+        }
     }
-    fputs("*NSET, NSET=JOINTS\n", fp);   /* the interface: every joint node */
+    nset(fp, "JOINTS", 0, joints, nj);   /* the interface: every joint node */
     for (size_t k = 0; k < f->niface; k++)
-        fprintf(fp, "%ld%s", f->iface[k].node, k + 1 == f->niface || k % 10 == 9 ? "\n" : ", ");
+        if (f->iface[k].fixed) joints[na++] = f->iface[k].node;
+    if (na) nset(fp, "ATTACH", 0, joints, na);   /* recovery: the attachments */
+    free(joints);
     fprintf(fp, "*MATERIAL, NAME=LINK\n*ELASTIC\n%.17g, %.17g\n*DENSITY\n%.17g\n"
             "*SOLID SECTION, ELSET=LINK, MATERIAL=LINK\n", f->E, f->nu, f->rho);
     if (ferror(fp)) {
@@ -349,7 +420,7 @@ fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
     memset(out, 0, sizeof *out);
     const dyn_urdf_link *l = dyn_urdf_link_at(u, link);
     const size_t njall = dyn_urdf_njoints(u);
-    size_t *jn = fx_malloc(ctx, njall + 1, sizeof *jn), nj = 0;
+    size_t *jn = fx_malloc(ctx, njall + 1, sizeof *jn), nj = 0, nfix = 0, nall = 0;
     fe_model *src = NULL, *fm = NULL;
     double *x = NULL;
     unsigned char *surf = NULL;
@@ -357,7 +428,8 @@ fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
     size_t *nbore = NULL;
     fx_code rc;
     if (!jn) return fx_ctx_code(ctx);
-    if ((rc = link_joints(u, link, jn, &nj, ctx))) goto done;
+    if ((rc = link_joints(u, link, jn, &nj, &nfix, ctx))) goto done;
+    nall = nj + nfix;
     const double *sc = l->mesh_scale;
     if (l->mesh && !(sc[0] == sc[1] && sc[1] == sc[2]))
         rc = FX_FAIL_IN(ctx, FX_EINVAL, dyn__urdf_path(u), l->mesh_line, "<mesh>: link '%s': "
@@ -439,19 +511,31 @@ fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
         rc = fx_ctx_code(ctx);
         goto done;
     }
-    out->niface = nj;
-    if (!(out->iface = fx_calloc(ctx, nj, sizeof *out->iface)) ||
-        !(bores = fx_calloc(ctx, nj, sizeof *bores)) ||
-        !(nbore = fx_calloc(ctx, nj, sizeof *nbore))) {
+    out->niface = nall;
+    out->nfixed = nfix;
+    if (!(out->iface = fx_calloc(ctx, nall, sizeof *out->iface)) ||
+        !(bores = fx_calloc(ctx, nall, sizeof *bores)) ||
+        !(nbore = fx_calloc(ctx, nall, sizeof *nbore))) {
         rc = fx_ctx_code(ctx);
         goto done;
     }
-    for (size_t k = 0; k < nj; k++) {
+    for (size_t k = 0; k < nall; k++) {
         dyn_urdf_link_iface *f = &out->iface[k];
-        f->joint = dyn_urdf_joint_at(u, jn[k])->name;
+        const dyn_urdf_joint *j = dyn_urdf_joint_at(u, jn[k]);
+        f->joint = j->name;
         f->joint_index = jn[k];
         f->node = maxid + 1 + (long)k;
         joint_in_link(u, link, jn[k], f->xyz, f->axis);
+        if ((f->fixed = k >= nj)) {   /* a rigid attachment: the child's links */
+            dyn_rigid r;
+            dyn__urdf_fixed_mass(u, j->child, &r);
+            f->child = dyn_urdf_link_at(u, j->child)->name;
+            f->mass = r.mass;
+            memcpy(f->at, r.mass > 0.0 ? r.com : f->xyz, sizeof f->at);
+            memcpy(f->inertia, r.inertia3, sizeof f->inertia);
+        } else {
+            memcpy(f->at, f->xyz, sizeof f->at);
+        }
         if (!(bores[k] = fx_malloc(ctx, nn, sizeof **bores))) {
             rc = fx_ctx_code(ctx);
             goto done;
@@ -463,16 +547,16 @@ fx_code dyn_urdf_link_deck(const dyn_urdf *u, size_t link, const char *mesh,
             for (size_t i = 0; i < nbore[k]; i++)
                 for (size_t b = 0; b < nbore[a]; b++)
                     if (bores[k][i] == bores[a][b]) {
-                        rc = FX_FAIL(ctx, FX_EINVAL, "link '%s': node %ld is in the bores of "
-                                     "joints '%s' and '%s' (give --bore with a smaller radius "
-                                     "or half length)", l->name, bores[k][i], f->joint,
-                                     out->iface[a].joint);
+                        rc = FX_FAIL(ctx, FX_EINVAL, "link '%s': node %ld is tied to the "
+                                     "nodes of joints '%s' and '%s' (give --bore with a "
+                                     "smaller radius or half length)", l->name, bores[k][i],
+                                     f->joint, out->iface[a].joint);
                         goto done;
                     }
     }
     rc = write_deck(deck, src, x, out, bores, nbore, l->name, dyn__urdf_path(u), o->tie, ctx);
 done:
-    for (size_t k = 0; bores && k < nj; k++) free(bores[k]);
+    for (size_t k = 0; bores && k < nall; k++) free(bores[k]);
     free(bores);
     free(nbore);
     free(jn);

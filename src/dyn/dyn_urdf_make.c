@@ -99,18 +99,24 @@ fx_code dyn_urdf_link_reduce(const dyn_urdf_link_fe *f, const red_opts *ro, red_
 {
     const fe_read_opts rd = {.dim = 3};
     const fe_load_opts lo = {.read = &rd, .need_dof_map = 1};
-    static const char *const iface[] = {"JOINTS"};
+    static const char *const iface[] = {"JOINTS"}, *const attach[] = {"ATTACH"};
     fe_model *model = NULL;
     fe_system *sys = NULL;
-    fx_idx *beq = NULL;
-    size_t nb = 0;
+    fx_idx *beq = NULL, *rec = NULL;
+    size_t nb = 0, nrec = 0;
     red_cb *cb = NULL;
+    red_opts o = *ro;
     fx_code rc = fe_system_load(f->deck, &lo, &model, &sys, ctx);
     if (!rc) rc = red_select_dofs(sys, iface, 1, "interface", &beq, &nb, ctx);
-    if (!rc) rc = red_cb_create(&cb, sys, beq, nb, ro, ctx);
+    /* the rigid attachments' rows: points on them (a tool) are recovered */
+    if (!rc && f->nfixed) rc = red_select_all_dofs(sys, attach, 1, "recovery", &rec, &nrec, ctx);
+    o.rec = rec;
+    o.nrec = nrec;
+    if (!rc) rc = red_cb_create(&cb, sys, beq, nb, &o, ctx);
     if (!rc) *out = red_cb_take_body(cb);
     red_cb_destroy(&cb, ctx);
     free(beq);
+    free(rec);
     fe_system_destroy(&sys, ctx);
     fe_model_destroy(&model);
     return rc;

@@ -89,6 +89,10 @@ if fs.exists(kr5_urdf) and gmsh_dyn.found() and debian_python.found()
     args : [files('urdf_flex_robot.py'), flexcms_exe, gmsh_dyn.full_path(), kr5_urdf,
             meson.current_build_dir() / 'urdf_flex_robot'],
     suite : 'dyn', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
+  test('urdf_fixed_child', debian_python,
+    args : [files('urdf_fixed_child.py'), flexcms_exe, gmsh_dyn.full_path(), kr5_urdf,
+            meson.current_build_dir() / 'urdf_fixed_child'],
+    suite : 'dyn', timeout : 300, env : ['OPENBLAS_NUM_THREADS=1'])
   test('kr5_flexible', debian_python,
     args : [files('kr5_flexible.py'), meson.project_build_root() / 'tools',
             meson.project_source_root(), meson.current_build_dir() / 'kr5_flexible'],
