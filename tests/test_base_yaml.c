@@ -70,6 +70,24 @@ static void test_refused(fx_ctx *ctx)
     EXPECT_EQ_INT(load(ctx, p, &doc, msg, sizeof msg), FX_EPARSE);
     EXPECT_STR_CONTAINS(msg, "flow.yaml:1: malformed input: column 263: more than 256 blanks in a row");
 
+    /* Empty lines between a flow mapping's ':' and its value: libfyaml
+     * rescans them once per line (20k "\r\n", 40 KB, took 21 s). */
+    const size_t ne = 1000;
+    char *empty = malloc(2 * ne + 16);
+    memcpy(empty, "{a: ", 4);
+    for (size_t i = 0; i < ne; i++) memcpy(empty + 4 + 2 * i, "\r\n", 2);
+    memcpy(empty + 4 + 2 * ne, "1}\n", 3);
+    p = put("empty.yaml", empty, 2 * ne + 7);
+    EXPECT_EQ_INT(load(ctx, p, &doc, msg, sizeof msg), FX_EPARSE);
+    EXPECT_STR_CONTAINS(msg, "empty.yaml:258: malformed input: more than 256 empty lines in "
+                             "a row in the study file");
+    memset(empty + 4, '\r', ne);   /* a lone '\r' breaks lines too */
+    memcpy(empty + 4 + ne, "1}\n", 3);
+    p = put("empty_cr.yaml", empty, ne + 7);
+    EXPECT_EQ_INT(load(ctx, p, &doc, msg, sizeof msg), FX_EPARSE);
+    EXPECT_STR_CONTAINS(msg, "more than 256 empty lines in a row");
+    free(empty);
+
     /* Larger than 4 MiB. */
     const size_t nl = (4u << 20) + 10;
     char *huge = malloc(nl);
@@ -100,6 +118,20 @@ static void test_accepted(fx_ctx *ctx)
         EXPECT(t && !strcmp(fy_node_get_scalar0(t), "K\xC3\xA9rper \xE2\x80\x93 \xF0\x9F\x94\xA7"));
         struct fy_node *v = fy_node_by_path(fy_document_root(doc), "/v", FY_NT, 0);
         EXPECT(v && fy_node_sequence_item_count(v) == 2);
+        fy_document_destroy(doc);
+    }
+    /* 256 empty lines, a comment, 256 more (of spaces) in a flow mapping are YAML. */
+    char lines[1200];
+    n = snprintf(lines, sizeof lines, "{a: %256s#\n", "");
+    for (int i = 0; i < 256; i++) n += snprintf(lines + n, sizeof lines - (size_t)n, " \n");
+    memcpy(lines + n, "1}\n", 4);
+    n += 3;
+    for (int i = 4; i < 4 + 256; i++) lines[i] = '\n';
+    p = put("empty_ok.yaml", lines, (size_t)n);
+    EXPECT_EQ_INT(load(ctx, p, &doc, msg, sizeof msg), FX_OK);
+    if (doc) {
+        struct fy_node *a = fy_node_by_path(fy_document_root(doc), "/a", FY_NT, 0);
+        EXPECT(a && !strcmp(fy_node_get_scalar0(a), "1"));
         fy_document_destroy(doc);
     }
     /* A syntax error still names line and column (libfyaml's own). */

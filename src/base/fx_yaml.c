@@ -9,9 +9,12 @@
 /* Input files are small; this bounds libfyaml's work on a hostile one. */
 #define YAML_MAX_BYTES (4L << 20)
 /* libfyaml 0.7 scans the blanks after a flow collection's end once per
- * blank (quadratic: 50k blanks took 4 s), and loops forever on some bytes
- * that are not UTF-8 ("%" then 0xFD): both are refused before it runs. */
+ * blank (quadratic: 50k blanks took 4 s), rescans the line breaks between
+ * a flow mapping's ':' and its value once per break (20k empty lines, 40
+ * KB, took 21 s), and loops forever on some bytes that are not UTF-8 ("%"
+ * then 0xFD): all are refused before it runs. */
 #define YAML_MAX_BLANKS 256
+#define YAML_MAX_EMPTY_LINES 256
 
 /* Length of the UTF-8 sequence at s (n bytes left), 0 if it is not one. */
 static int utf8_len(const unsigned char *s, size_t n)
@@ -31,8 +34,9 @@ static int utf8_len(const unsigned char *s, size_t n)
 static fx_code check_text(const char *path, const char *what, const unsigned char *s,
                           size_t n, fx_ctx *ctx)
 {
-    long line = 1, col = 1, blanks = 0;
+    long line = 1, col = 1, blanks = 0, empty = 0;
     int comment = 0;        /* after a '#' that starts a comment, to the line end */
+    int text = 0;           /* the line holds more than spaces */
     for (size_t i = 0; i < n;) {
         const int len = utf8_len(s + i, n - i);
         if (!len)
@@ -53,6 +57,13 @@ static fx_code check_text(const char *path, const char *what, const unsigned cha
         if (blanks > YAML_MAX_BLANKS)
             return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "column %ld: more than %d blanks "
                               "in a row in the %s", col, YAML_MAX_BLANKS, what);
+        /* a lone '\r' breaks a line for libfyaml as '\n' and "\r\n" do */
+        const int brk = s[i] == '\n' || (s[i] == '\r' && (i + 1 == n || s[i + 1] != '\n'));
+        if (s[i] != ' ' && s[i] != '\r' && s[i] != '\n') text = 1, empty = 0;
+        if (brk && !text && ++empty > YAML_MAX_EMPTY_LINES)
+            return FX_FAIL_IN(ctx, FX_EPARSE, path, line, "more than %d empty lines in a "
+                              "row in the %s", YAML_MAX_EMPTY_LINES, what);
+        if (brk) text = 0;
         if (s[i] == '\n') line++, col = 1, comment = 0;
         else col++;
         i += (size_t)len;
