@@ -11,6 +11,12 @@ typedef struct fe__set {
     size_t n, cap;
 } fe__set;
 
+/* Drops the repeats among ids[0 .. *n), keeping the first of each where it
+ * is; *n becomes the count kept.  A set is a set: a set named in itself,
+ * or GENERATE over every id line after line, would otherwise double it or
+ * grow it by the whole model each time. */
+FX_NODISCARD fx_code fe__drop_repeats(long *ids, size_t *n, fx_ctx *ctx);
+
 typedef struct fe__spc { long node; unsigned mask; } fe__spc;
 typedef struct fe__pmass { long node; double mass, inertia[6]; } fe__pmass;
 /* c1 = c2 = 0: axial, along the line n1 -> n2 on the translations. */

@@ -210,6 +210,24 @@ fx_code fe_model_set_type_name(fe_model *m, const char *name, fx_ctx *ctx)
     return FX_OK;
 }
 
+fx_code fe__drop_repeats(long *ids, size_t *n, fx_ctx *ctx)
+{
+    fx_idmap *seen = NULL;
+    if (fx_idmap_create(&seen, *n, ctx)) return fx_ctx_code(ctx);
+    size_t kept = 0;
+    for (size_t i = 0; i < *n; i++) {
+        if (fx_idmap_get(seen, ids[i]) >= 0) continue;
+        if (fx_idmap_put(seen, ids[i], 0, ctx)) {
+            fx_idmap_destroy(&seen);
+            return fx_ctx_code(ctx);
+        }
+        ids[kept++] = ids[i];
+    }
+    fx_idmap_destroy(&seen);
+    *n = kept;
+    return FX_OK;
+}
+
 static fx_code add_to_set(fe__set **sets, size_t *nsets, size_t *capsets, const char *name,
                           const long *ids, size_t n, fx_ctx *ctx)
 {
@@ -227,7 +245,11 @@ static fx_code add_to_set(fe__set **sets, size_t *nsets, size_t *capsets, const 
         s->name = copy;
     }
     if (n == 0) return FX_OK;   /* an empty set is created; memcpy needs non-NULL */
-    if (fx_grow((void **)&s->ids, &s->cap, s->n + n, sizeof *s->ids, ctx))
+    /* Before the set grows its repeats go, and it grows to twice what it
+     * needs, so that the next pass comes after as many ids again. */
+    if (s->n + n > s->cap && (fe__drop_repeats(s->ids, &s->n, ctx) ||
+                              fx_grow((void **)&s->ids, &s->cap, 2 * (s->n + n),
+                                      sizeof *s->ids, ctx)))
         return fx_ctx_code(ctx);
     memcpy(s->ids + s->n, ids, n * sizeof *ids);
     s->n += n;

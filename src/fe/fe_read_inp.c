@@ -597,7 +597,10 @@ static fx_code elset_add(inp *p, const char *name, const long *ids, size_t n)
         snprintf(s->name, sizeof s->name, "%s", name);
     }
     if (n == 0) return FX_OK;      /* an empty set (no pointer arithmetic on NULL) */
-    if (GROW(p, s->ids, s->cap, s->n + n)) return fx_ctx_code(p->ctx);
+    /* as fe_model's node sets: repeats dropped before the set grows */
+    if (s->n + n > s->cap &&
+        (fe__drop_repeats(s->ids, &s->n, p->ctx) || GROW(p, s->ids, s->cap, 2 * (s->n + n))))
+        return fx_ctx_code(p->ctx);
     memcpy(s->ids + s->n, ids, n * sizeof *ids);
     s->n += n;
     return FX_OK;
@@ -662,82 +665,101 @@ static int cmp_long(const void *x, const void *y)
 }
 
 /* Appends, in increasing order, the defined node (element) ids among
- * first, first + step, ..., last. */
-static fx_code generate_defined(inp *p, int is_elset, long a, long b, long step)
+ * first, first + step, ..., last that no earlier line of the keyword gave
+ * (seen[k]: defined id k was given; allocated here on first use). */
+static fx_code generate_defined(inp *p, int is_elset, long a, long b, long step,
+                                unsigned char **seen)
 {
     const size_t n0 = p->nids;
     const size_t nn = is_elset ? p->m->nelem : p->m->nnodes;
+    const size_t ndef = nn + (is_elset ? p->npt : 0);
     const long *ids = is_elset ? p->m->elem_id : p->m->node_id;
-    for (size_t k = 0; k < nn + (is_elset ? p->npt : 0); k++) {
+    if (!*seen && !(*seen = fx_calloc(p->ctx, ndef ? ndef : 1, 1))) return fx_ctx_code(p->ctx);
+    for (size_t k = 0; k < ndef; k++) {
         const long id = k < nn ? ids[k] : p->pt[k - nn].id;
-        if (id >= a && id <= b && (id - a) % step == 0 && push_id(p, id))
-            return fx_ctx_code(p->ctx);
+        if (id < a || id > b || (id - a) % step || (*seen)[k]) continue;
+        (*seen)[k] = 1;
+        if (push_id(p, id)) return fx_ctx_code(p->ctx);
     }
     if (p->nids > n0) /* p->ids is still NULL when nothing was pushed */
         qsort(p->ids + n0, p->nids - n0, sizeof *p->ids, cmp_long);
     return FX_OK;
 }
 
-/* GENERATE lines "first, last[, step]" (ids that do not exist are skipped,
- * as CalculiX does) or lists of ids and set names. */
-static fx_code set_members(inp *p, int is_elset, int generate)
+/* The ids of one set keyword without repeats once they outnumber the ndef
+ * ids defined twice over: lines that each name a big set or GENERATE over
+ * every id held the whole model once per line (10,000 such lines over
+ * 10,000 nodes, 495 KB: 1.6 GB). */
+static fx_code bound_ids(inp *p, size_t ndef)
+{
+    return p->nids > 2 * ndef + 1024 ? fe__drop_repeats(p->ids, &p->nids, p->ctx) : FX_OK;
+}
+
+/* One data line of a set keyword: GENERATE "first, last[, step]" (ids
+ * that do not exist are skipped, as CalculiX does) or ids and set names. */
+static fx_code set_line(inp *p, int is_elset, int generate, size_t ndef, unsigned char **seen)
 {
     const char *what = is_elset ? "element" : "node";
-    int got;
-    while ((got = data_line(p)) == 1) {
-        if (generate) {
-            long a, b, step = 1;
-            fx_code rc;
-            if ((rc = field_long(p, 0, "first", &a)) || (rc = field_long(p, 1, "last", &b)))
-                return rc;
-            if (nonempty(p, 2) && (rc = field_long(p, 2, "increment", &step))) return rc;
-            if ((rc = no_more_fields(p, 3, "'first, last[, increment]'"))) return rc;
-            if (a <= 0 || b < a || step <= 0)
-                return FAIL(p, FX_EPARSE, "*%s, GENERATE: expected 0 < first <= last and "
-                            "increment > 0, got %ld, %ld, %ld", p->kw, a, b, step);
-            if ((b - a) / step > 100000000L)
-                return FAIL(p, FX_EPARSE, "*%s, GENERATE: %ld..%ld spans more than 1e8 "
-                            "ids", p->kw, a, b);
-            /* The work is bounded by the ids defined, not by the range:
-             * 30 lines of 1..99999999 took 31 s when every id was tried. */
-            const size_t ndef = is_elset ? p->m->nelem + p->npt : p->m->nnodes;
-            if ((unsigned long)((b - a) / step) >= ndef) {
-                if ((rc = generate_defined(p, is_elset, a, b, step))) return rc;
-                continue;
-            }
-            for (long id = a; id <= b; id += step) {
-                int ok = is_elset ? element_exists(p, id)
-                                  : fe_model_node_index(p->m, id) >= 0;
-                if (ok && push_id(p, id)) return fx_ctx_code(p->ctx);
-                if (id > b - step) break;     /* no overflow past LONG_MAX */
-            }
-            continue;
+    fx_code rc;
+    if (generate) {
+        long a, b, step = 1;
+        if ((rc = field_long(p, 0, "first", &a)) || (rc = field_long(p, 1, "last", &b)))
+            return rc;
+        if (nonempty(p, 2) && (rc = field_long(p, 2, "increment", &step))) return rc;
+        if ((rc = no_more_fields(p, 3, "'first, last[, increment]'"))) return rc;
+        if (a <= 0 || b < a || step <= 0)
+            return FAIL(p, FX_EPARSE, "*%s, GENERATE: expected 0 < first <= last and "
+                        "increment > 0, got %ld, %ld, %ld", p->kw, a, b, step);
+        if ((b - a) / step > 100000000L)
+            return FAIL(p, FX_EPARSE, "*%s, GENERATE: %ld..%ld spans more than 1e8 "
+                        "ids", p->kw, a, b);
+        /* The work is bounded by the ids defined, not by the range:
+         * 30 lines of 1..99999999 took 31 s when every id was tried. */
+        if ((unsigned long)((b - a) / step) >= ndef)
+            return generate_defined(p, is_elset, a, b, step, seen);
+        for (long id = a; id <= b; id += step) {
+            int ok = is_elset ? element_exists(p, id) : fe_model_node_index(p->m, id) >= 0;
+            if (ok && push_id(p, id)) return fx_ctx_code(p->ctx);
+            if (id > b - step) break;     /* no overflow past LONG_MAX */
         }
-        for (size_t k = 0; k < p->ntok; k++) {
-            const char *t = p->tok[k];
-            if (!*t) continue;
-            long id;
-            if (fx_parse_long(t, &id)) {
-                if (is_elset ? !element_exists(p, id) : fe_model_node_index(p->m, id) < 0)
-                    return FAIL(p, FX_EPARSE, "*%s: %s %ld is not defined (define %ss "
-                                "before the sets that list them)", p->kw, what, id, what);
-                if (push_id(p, id)) return fx_ctx_code(p->ctx);
-            } else if (!is_elset) {
-                if (field_nodes(p, k, "node")) return fx_ctx_code(p->ctx);
-            } else {
-                char name[INP_NAMELEN];
-                snprintf(name, sizeof name, "%s", t);
-                upcase(name);
-                const inp_elset *s = find_elset(p, name);
-                if (!s)
-                    return FAIL(p, FX_EPARSE, "*ELSET: field %zu: '%.40s' is neither an "
-                                "element number nor a defined element set", k + 1, t);
-                for (size_t i = 0; i < s->n; i++)
-                    if (push_id(p, s->ids[i])) return fx_ctx_code(p->ctx);
-            }
-        }
+        return bound_ids(p, ndef);
     }
-    return got < 0 ? (fx_code)got : FX_OK;
+    for (size_t k = 0; k < p->ntok; k++) {
+        const char *t = p->tok[k];
+        if (!*t) continue;
+        long id;
+        if (fx_parse_long(t, &id)) {
+            if (is_elset ? !element_exists(p, id) : fe_model_node_index(p->m, id) < 0)
+                return FAIL(p, FX_EPARSE, "*%s: %s %ld is not defined (define %ss "
+                            "before the sets that list them)", p->kw, what, id, what);
+            if (push_id(p, id)) return fx_ctx_code(p->ctx);
+        } else if (!is_elset) {
+            if (field_nodes(p, k, "node")) return fx_ctx_code(p->ctx);
+        } else {
+            char name[INP_NAMELEN];
+            snprintf(name, sizeof name, "%s", t);
+            upcase(name);
+            const inp_elset *s = find_elset(p, name);
+            if (!s)
+                return FAIL(p, FX_EPARSE, "*ELSET: field %zu: '%.40s' is neither an "
+                            "element number nor a defined element set", k + 1, t);
+            for (size_t i = 0; i < s->n; i++)
+                if (push_id(p, s->ids[i])) return fx_ctx_code(p->ctx);
+        }
+        if (bound_ids(p, ndef)) return fx_ctx_code(p->ctx);
+    }
+    return FX_OK;
+}
+
+static fx_code set_members(inp *p, int is_elset, int generate)
+{
+    const size_t ndef = is_elset ? p->m->nelem + p->npt : p->m->nnodes;
+    unsigned char *seen = NULL;     /* of generate_defined */
+    fx_code rc = FX_OK;
+    int got = 0;
+    while (!rc && (got = data_line(p)) == 1) rc = set_line(p, is_elset, generate, ndef, &seen);
+    free(seen);
+    return rc ? rc : got < 0 ? (fx_code)got : FX_OK;
 }
 
 /* ---- keyword handlers -------------------------------------------------- */
@@ -933,7 +955,9 @@ static fx_code kw_set(inp *p, int is_elset)
             }
         }
     }
-    if ((rc = set_members(p, is_elset, generate))) return rc;
+    if ((rc = set_members(p, is_elset, generate)) ||
+        (rc = fe__drop_repeats(p->ids, &p->nids, p->ctx)))
+        return rc;
     if (is_elset) return elset_add(p, name, p->ids, p->nids);
     /* The model keeps no empty node sets; a later use says it is undefined. */
     return p->nids ? fe_model_add_nset(p->m, name, p->ids, p->nids, p->ctx) : FX_OK;

@@ -38,6 +38,23 @@ static int set_is(const long *ids, size_t n, const long *want, size_t nw)
     return 1;
 }
 
+/* ids and want hold the same ids, with or without repeats. */
+static int members_are(const long *ids, size_t n, const long *want, size_t nw)
+{
+    if (!ids) return 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t k = 0;
+        while (k < nw && want[k] != ids[i]) k++;
+        if (k == nw) return 0;
+    }
+    for (size_t k = 0; k < nw; k++) {
+        size_t i = 0;
+        while (i < n && ids[i] != want[k]) i++;
+        if (i == n) return 0;
+    }
+    return 1;
+}
+
 static void test_mixed3d(fx_ctx *ctx)
 {
     fe_model *m = NULL;
@@ -682,6 +699,48 @@ static void test_generate_range(fx_ctx *ctx)
     fe_model_destroy(&m);
 }
 
+/* A set named in itself doubled it on each keyword (1.3 KB, 40 of them:
+ * killed at 30 s and 2 GB), and GENERATE over every id, line after line,
+ * held the model's ids once per line (10,000 lines over 10,000 nodes, 495
+ * KB: 34 s, 1.6 GB): a set keeps each id once. */
+static void test_set_repeats(fx_ctx *ctx)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/repeats.inp", tmpdir);
+    FILE *fp = fopen(path, "wb");
+    enum { NN = 2000 };
+    fputs("*NODE\n", fp);
+    for (int k = 1; k <= NN; k++) fprintf(fp, "%d, %d, 0\n", k, k);
+    fputs("*ELEMENT, TYPE=T2D2, ELSET=E\n1, 1, 2\n2, 2, 3\n3, 3, 4\n"
+          "*NSET, NSET=A\n1, 2, 3, 4, 5\n*NSET, NSET=F\n1, 2, 3, 4, 5\n"
+          "*ELSET, ELSET=B\n1, 2, 3\n", fp);
+    for (int k = 0; k < 16; k++) fputs("*NSET, NSET=A\nA, A\n*ELSET, ELSET=B\nB, B\n", fp);
+    fputs("*NSET, NSET=G, GENERATE\n", fp);
+    for (int k = 0; k < NN; k++) fputs("1, 99999999, 1\n", fp);
+    fputs("*NSET, NSET=H\n", fp);
+    for (int k = 0; k < 1000; k++) fputs("F, 7, F\n", fp);
+    fclose(fp);
+    const fe_read_opts ro = {.mesh_only = 1};
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_read(path, &ro, &m, ctx));
+    if (!m) return;
+    size_t n = 0;
+    static const long a[] = {1, 2, 3, 4, 5}, b[] = {1, 2, 3}, h[] = {1, 2, 3, 4, 5, 7};
+    /* a set added to itself may keep repeats until it would grow */
+    const long *ids = fe_model_nset(m, "A", &n);
+    EXPECT(members_are(ids, n, a, 5));
+    EXPECT(n <= 40);                    /* 5 x 2^16 before */
+    ids = fe_model_elset(m, "B", &n);
+    EXPECT(members_are(ids, n, b, 3));
+    EXPECT(n <= 24);
+    ids = fe_model_nset(m, "G", &n);    /* NN x NN before */
+    EXPECT_EQ_INT(n, NN);
+    EXPECT(ids && ids[0] == 1 && ids[n - 1] == NN);
+    ids = fe_model_nset(m, "H", &n);    /* one keyword's ids: each once, in order */
+    EXPECT(set_is(ids, n, h, 6));
+    fe_model_destroy(&m);
+}
+
 /* Temperature tables: linear between the sets, constant beyond the ends,
  * at the uniform initial temperature (CalculiX's interpolation). */
 static void test_temperature_tables(fx_ctx *ctx)
@@ -738,6 +797,7 @@ int main(void)
     test_planar(ctx);
     test_steps(ctx);
     test_generate_range(ctx);
+    test_set_repeats(ctx);
     test_temperature_tables(ctx);
     test_bad(ctx);
     test_bad_opts(ctx);
