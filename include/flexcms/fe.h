@@ -310,9 +310,15 @@ FX_NODISCARD fx_code fe_assemble_field_mass_pairs(const fe_system *s, int npair,
  * times int (u'^2 + v'^2 + w'^2) dx of its interpolation (beams: the
  * transverse shape functions of their stiffness) plus the twist term
  * N (Iy + Iz) / (A L); bending moments and shear forces do not enter (see
- * docs/theory.md).  K x = lambda K_sigma x gives the buckling loads
- * lambda f.  Other element types are refused (FX_EUNSUP, naming the
- * element).  *max_force (may be NULL): the largest |N|. */
+ * docs/theory.md).  Continuum elements (plane, solid) and shells: int
+ * sum_kl S_kl u,k . u,l dV with S the Cauchy stress D strain(u) at the
+ * stiffness's integration points (the condensed incompatible modes of Q4,
+ * C3D8I and S4 in the strain; shells: the degenerated solid's field, plane
+ * stress in the lamina).  K x = lambda K_sigma x gives the buckling loads
+ * lambda f; K + K_sigma is the stiffness about the prestressed state.
+ * Other element types (3-node beams) are refused (FX_EUNSUP, naming the
+ * element).  *max_force (may be NULL): the largest |N| of the trusses and
+ * beams (0 without). */
 FX_NODISCARD fx_code fe_assemble_geometric(const fe_system *s, const double *u,
                                            cholmod_sparse **Kg, double *max_force,
                                            fx_ctx *ctx);

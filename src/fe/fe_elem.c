@@ -71,6 +71,30 @@ fx_code fe__elem_matrices(const fe__elem *e, double *ke, double *me, fe__ws *ws,
     }
 }
 
+fx_code fe__elem_geometric(const fe__elem *e, const double *ue, double *kg, fe__ws *ws,
+                           double *force, fx_ctx *ctx)
+{
+    *force = 0;
+    switch (e->type) {
+    case FE_TRUSS2:
+        fe__truss_geometric(e, ue, kg, force);
+        return FX_OK;
+    case FE_BEAM2:
+    case FE_BEAM2_TIM:
+        return fe__beam_geometric(e, ue, kg, ws->buf, force, ctx);
+    case FE_T3: case FE_Q4: case FE_T6: case FE_Q8:
+    case FE_TET4: case FE_TET10: case FE_HEX8: case FE_HEX20:
+    case FE_HEX8I: case FE_HEX20R: case FE_WEDGE6: case FE_WEDGE15:
+        return fe__continuum_geometric(e, ue, kg, ws->buf, ctx);
+    case FE_S3: case FE_S4: case FE_S8:
+        return fe__shell_geometric(e, ue, kg, ws->buf, ctx);
+    default:
+        return FX_FAIL(ctx, FX_EUNSUP, "geometric stiffness: element %ld is a %s, which has "
+                       "none here (trusses, 2-node beams, shells and continuum elements "
+                       "have one)", e->id, e->tname);
+    }
+}
+
 int fe__elem_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc)
 {
     *rc = FX_OK;

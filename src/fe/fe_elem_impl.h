@@ -133,6 +133,23 @@ void fe__truss_geometric(const fe__elem *e, const double *ue, double *kg, double
 FX_NODISCARD fx_code fe__beam_geometric(const fe__elem *e, const double *ue, double *kg,
                                         double *work, double *force, fx_ctx *ctx);
 
+/* The same for continuum elements (plane and solid) and shells (S3 S4 S8):
+ * kg = int G' S G dV with S the stress D strain of ue at the stiffness's
+ * integration points (the condensed incompatible modes of Q4, C3D8I and S4
+ * in the strain) and G the gradient of the element's displacement
+ * interpolation (shells: of the degenerated solid's, mid-surface
+ * translations and theta x n through the thickness), the same for each
+ * displacement component (fe_elem_iso.c, fe_elem_shell.c). */
+FX_NODISCARD fx_code fe__continuum_geometric(const fe__elem *e, const double *ue, double *kg,
+                                             double *work, fx_ctx *ctx);
+FX_NODISCARD fx_code fe__shell_geometric(const fe__elem *e, const double *ue, double *kg,
+                                         double *work, fx_ctx *ctx);
+
+/* Dispatch: kg of any element that has one (*force: a line element's
+ * axial force, else 0); FX_EUNSUP naming the element otherwise. */
+FX_NODISCARD fx_code fe__elem_geometric(const fe__elem *e, const double *ue, double *kg,
+                                        fe__ws *ws, double *force, fx_ctx *ctx);
+
 /* Fills el from element e of the model, its node indices idx resolved. */
 struct fe_model;
 void fe__elem_load(const struct fe_model *m, size_t e, const long *idx, fe__elem *el);

@@ -630,6 +630,33 @@ int fe__continuum_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx,
     return nq;
 }
 
+/* Strain rows B (nstr x nd, as the stiffness's) at natural point xi, whose
+ * Jacobian gave dNx and det: the nodal part, less the condensed
+ * incompatible modes Bi X (X from fe__continuum_matrices, NULL without). */
+static void strain_matrix(const fe__elem *e, const double *xi, const double *dNx, double det,
+                          const double *X, double *B, double *Bi)
+{
+    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nstr = nsd == 2 ? 3 : 6;
+    fe__strain_rows(nsd, nn, dNx, B);
+    if (!X) return;
+    const int ni = nsd * nsd;
+    const double c0[3] = {0, 0, 0};
+    double N[FE__MAXNODE], dN[3 * FE__MAXNODE], dN0x[3 * FE__MAXNODE], J0inv[9], dP[9];
+    fe__shape(e->type, c0, N, dN);
+    const double det0 = fe__jacobian(nsd, nn, e->x, dN, J0inv, dN0x);
+    for (int k = 0; k < nsd; k++)
+        for (int i = 0; i < 3; i++)
+            dP[3 * k + i] = i < nsd ? -2 * xi[k] * J0inv[k + 3 * i] * det0 / det : 0;
+    fe__strain_rows(nsd, nsd, dP, Bi);
+    for (int c = 0; c < nd; c++)
+        for (int r = 0; r < nstr; r++) {
+            double v = 0;
+            for (int k = 0; k < ni; k++) v += Bi[r + nstr * k] * X[k + ni * c];
+            B[r + nstr * c] -= v;
+        }
+}
+
 fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br, double *work,
                              fx_ctx *ctx)
 {
@@ -645,24 +672,7 @@ fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br, do
     fe__shape(e->type, xi, N, dN);
     const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
     if (!(det > 0)) return bad_jacobian(e, 0, det, ctx);
-    fe__strain_rows(nsd, nn, dNx, B);
-    if (ni) {
-        const double c0[3] = {0, 0, 0};
-        double J0inv[9];
-        fe__shape(e->type, c0, N, dN);
-        const double det0 = fe__jacobian(nsd, nn, e->x, dN, J0inv, dNx);
-        double dP[9];
-        for (int k = 0; k < nsd; k++)
-            for (int i = 0; i < 3; i++)
-                dP[3 * k + i] = i < nsd ? -2 * xi[k] * J0inv[k + 3 * i] * det0 / det : 0;
-        fe__strain_rows(nsd, nsd, dP, Bi);
-        for (int c = 0; c < nd; c++)
-            for (int r = 0; r < nstr; r++) {
-                double v = 0;
-                for (int k = 0; k < ni; k++) v += Bi[r + nstr * k] * X[k + ni * c];
-                B[r + nstr * c] -= v;
-            }
-    }
+    strain_matrix(e, xi, dNx, det, ni ? X : NULL, B, Bi);
     const double nu = e->mat->nu;
     const int strain2 = e->sec->kind == FE_SEC_PLANE_STRAIN;
     for (int c = 0; c < nd; c++) {
@@ -673,6 +683,67 @@ fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br, do
         } else {
             o[0] = b[0], o[1] = b[1], o[3] = b[2], o[4] = o[5] = 0;
             o[2] = strain2 ? 0 : -nu / (1 - nu) * (b[0] + b[1]);   /* plane stress */
+        }
+    }
+    return FX_OK;
+}
+
+fx_code fe__continuum_geometric(const fe__elem *e, const double *ue, double *kg, double *work,
+                                fx_ctx *ctx)
+{
+    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nstr = nsd == 2 ? 3 : 6;
+    const int ni = e->type == FE_Q4 || e->type == FE_HEX8I ? nsd * nsd : 0;
+    const double t = nsd == 2 ? e->sec->thickness : 1.0;
+    double *ke = work + 4000, *X = ke + FE__MAXDOF * FE__MAXDOF, *B = X + 9 * FE__MAXDOF;
+    double *Bi = B + 6 * FE__MAXDOF;
+    double xi[64][3], w[64], N[FE__MAXNODE], dN[3 * FE__MAXNODE], dNx[3 * FE__MAXNODE],
+        Jinv[9], D[36];
+    fx_code rc;
+    if (ni && (rc = fe__continuum_matrices(e, ke, NULL, X, work, ctx))) return rc;
+    const int varies = fe__elasticity_varies(e);
+    if (!varies) fe__elasticity(e, NULL, D);
+    memset(kg, 0, sizeof *kg * (size_t)(nd * nd));
+    /* the stiffness's rule: the stress where the static solve's strain is */
+    const int nq = rule(e->type, 0, xi, w);
+    for (int q = 0; q < nq; q++) {
+        fe__shape(e->type, xi[q], N, dN);
+        const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+        if (!(det > 0)) return bad_jacobian(e, q, det, ctx);
+        if (varies) {
+            double xq[3];
+            fe__elem_point(e, N, xq);
+            fe__elasticity(e, xq, D);
+        }
+        strain_matrix(e, xi[q], dNx, det, ni ? X : NULL, B, Bi);
+        double eps[6] = {0}, sig[6];
+        for (int c = 0; c < nd; c++)
+            for (int r = 0; r < nstr; r++) eps[r] += B[r + nstr * c] * ue[c];
+        for (int r = 0; r < nstr; r++) {
+            sig[r] = 0;
+            for (int k = 0; k < nstr; k++) sig[r] += D[r + nstr * k] * eps[k];
+        }
+        /* Cauchy stress tensor (Voigt xx yy zz xy xz yz, plane xx yy xy) */
+        double S[3][3];
+        if (nsd == 3) {
+            S[0][0] = sig[0], S[1][1] = sig[1], S[2][2] = sig[2];
+            S[0][1] = S[1][0] = sig[3], S[0][2] = S[2][0] = sig[4];
+            S[1][2] = S[2][1] = sig[5];
+        } else {
+            S[0][0] = sig[0], S[1][1] = sig[1], S[0][1] = S[1][0] = sig[2];
+        }
+        const double f = w[q] * det * t;
+        for (int b = 0; b < nn; b++) {
+            double Sg[3];
+            for (int i = 0; i < nsd; i++) {
+                Sg[i] = 0;
+                for (int j = 0; j < nsd; j++) Sg[i] += S[i][j] * dNx[3 * b + j];
+            }
+            for (int a = 0; a < nn; a++) {
+                double g = 0;
+                for (int i = 0; i < nsd; i++) g += dNx[3 * a + i] * Sg[i];
+                for (int k = 0; k < nsd; k++) kg[(nsd * a + k) + nd * (nsd * b + k)] += f * g;
+            }
         }
     }
     return FX_OK;

@@ -419,19 +419,18 @@ int fe__shell_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_
     return nq;
 }
 
-fx_code fe__shell_strain(const fe__elem *e, const double *xi, double *Br, double *work,
-                         fx_ctx *ctx)
+/* Strain rows Br (6 x nd, global axes, engineering shear) at the point
+ * (xi[0], xi[1]) and thickness coordinate xi[2]; X: S4's condensed
+ * incompatible modes (NULL for the others).  p (and the 4 tying points
+ * after it) is scratch and holds the point's base and U,i on return. */
+static fx_code shell_strain_at(const fe__elem *e, const shell_geo *s, const double *X,
+                               const double *xi, double *Br, shell_pt *p, double *B,
+                               fx_ctx *ctx)
 {
-    shell_geo s;
-    fx_code rc = shell_geometry(e, &s, ctx);
-    if (rc) return rc;
-    const int nd = s.nd, nim = e->type == FE_S4 ? 4 : 0;
-    double *ke = work + 8000, *X = ke + MAXD * MAXD;
-    if (nim && (rc = fe__shell_matrices(e, ke, NULL, X, work, ctx))) return rc;
-    shell_pt *p = (shell_pt *)work, *tp = p + 1;
-    double *B = (double *)(tp + 4);
+    const int nd = s->nd, nim = X ? 4 : 0;
+    shell_pt *tp = p + 1;
     const double centre[2] = {e->type == FE_S3 ? 1.0 / 3 : 0, e->type == FE_S3 ? 1.0 / 3 : 0};
-    shell_point(&s, centre, 0, p);
+    shell_point(s, centre, 0, p);
     double ref[3], ef[3][3], C[3][3], J0inv[4] = {0}, det0 = 0;
     memcpy(ref, p->g[0], sizeof ref);
     if (nim) {
@@ -446,8 +445,8 @@ fx_code fe__shell_strain(const fe__elem *e, const double *xi, double *Br, double
     static const double tie3[3][2] = {{0.5, 0}, {0, 0.5}, {0.5, 0.5}};
     const int ntie = e->type == FE_S4 ? 4 : e->type == FE_S3 ? 3 : 0;
     for (int k = 0; k < ntie; k++)
-        shell_point(&s, e->type == FE_S4 ? tie4[k] : tie3[k], xi[2], &tp[k]);
-    shell_point(&s, xi, xi[2], p);
+        shell_point(s, e->type == FE_S4 ? tie4[k] : tie3[k], xi[2], &tp[k]);
+    shell_point(s, xi, xi[2], p);
     if (!(p->det > 0))
         return FX_FAIL(ctx, FX_EINVAL, "element %ld (%s): non-positive Jacobian at the "
                        "recovery point", e->id, e->tname);
@@ -455,7 +454,7 @@ fx_code fe__shell_strain(const fe__elem *e, const double *xi, double *Br, double
     if (ntie) tie_shear(e->type, xi, tp, p, nd);
     lamina_strains(p, C, nd, B);
     if (nim) {
-        const double sdet = det0 / (p->det / half_thickness(&s, xi));
+        const double sdet = det0 / (p->det / half_thickness(s, xi));
         double bi[4][3];
         for (int k = 0; k < 2; k++) {
             const double dx1 = -2 * xi[k] * J0inv[k] * sdet;
@@ -489,5 +488,87 @@ fx_code fe__shell_strain(const fe__elem *e, const double *xi, double *Br, double
         o[0] = Gt[0][0], o[1] = Gt[1][1], o[2] = Gt[2][2];
         o[3] = 2 * Gt[0][1], o[4] = 2 * Gt[0][2], o[5] = 2 * Gt[1][2];
     }
+    return FX_OK;
+}
+
+fx_code fe__shell_strain(const fe__elem *e, const double *xi, double *Br, double *work,
+                         fx_ctx *ctx)
+{
+    shell_geo s;
+    fx_code rc = shell_geometry(e, &s, ctx);
+    if (rc) return rc;
+    const int nim = e->type == FE_S4 ? 4 : 0;
+    double *ke = work + 8000, *X = ke + MAXD * MAXD;
+    if (nim && (rc = fe__shell_matrices(e, ke, NULL, X, work, ctx))) return rc;
+    shell_pt *p = (shell_pt *)work;
+    return shell_strain_at(e, &s, nim ? X : NULL, xi, Br, p, (double *)(p + 5), ctx);
+}
+
+/* The degenerated solid's initial-stress stiffness: int sum_kl S_kl
+ * U,k . U,l dV over the shell's volume, U the displacement field of the
+ * element (mid-surface translations and theta x n through the thickness),
+ * S the stress of the strain at each point (plane stress in the lamina). */
+fx_code fe__shell_geometric(const fe__elem *e, const double *ue, double *kg, double *work,
+                            fx_ctx *ctx)
+{
+    shell_geo s;
+    fx_code rc = shell_geometry(e, &s, ctx);
+    if (rc) return rc;
+    const int nd = s.nd, nim = e->type == FE_S4 ? 4 : 0;
+    double *ke = work + 8000, *X = ke + MAXD * MAXD, *Br = X + 4 * MAXD;
+    double *H = Br + 6 * MAXD, *T = H + 9 * MAXD;
+    if (nim && (rc = fe__shell_matrices(e, ke, NULL, X, work, ctx))) return rc;
+    shell_pt *p = (shell_pt *)work;
+    double *B = (double *)(p + 5);
+    const double E = e->mat->E, nu = e->mat->nu;
+    const double lam = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
+    double xi[64][3], w[64];
+    static const double zg[2] = {-0.57735026918962576, 0.57735026918962576};
+    const int nq = e->type == FE_S3 ? fe__rule_simplex(2, 2, xi, w)
+                 : fe__rule_box(2, e->type == FE_S8 ? 3 : 2, xi, w);
+    memset(kg, 0, sizeof *kg * (size_t)(nd * nd));
+    for (int z = 0; z < 2; z++)
+        for (int q = 0; q < nq; q++) {
+            const double pt[3] = {xi[q][0], xi[q][1], zg[z]};
+            if ((rc = shell_strain_at(e, &s, nim ? X : NULL, pt, Br, p, B, ctx))) return rc;
+            double eps[6] = {0};
+            for (int j = 0; j < nd; j++)
+                for (int r = 0; r < 6; r++) eps[r] += Br[r + 6 * j] * ue[j];
+            /* isotropic D: the lamina's plane-stress e33 makes S33 zero */
+            const double tr = eps[0] + eps[1] + eps[2];
+            double S[3][3];
+            for (int i = 0; i < 3; i++) S[i][i] = lam * tr + 2 * mu * eps[i];
+            S[0][1] = S[1][0] = mu * eps[3];
+            S[0][2] = S[2][0] = mu * eps[4];
+            S[1][2] = S[2][1] = mu * eps[5];
+            /* H_k = dU/dx_k = sum_i U,i g^i_k (3 x nd each), T_l = sum_k S_kl H_k */
+            double gi[3][3];
+            cross(p->g[1], p->g[2], gi[0]);
+            cross(p->g[2], p->g[0], gi[1]);
+            cross(p->g[0], p->g[1], gi[2]);
+            for (int k = 0; k < 3; k++)
+                for (int j = 0; j < 3 * nd; j++) {
+                    double v = 0;
+                    for (int i = 0; i < 3; i++) v += p->U[i][j] * gi[i][k] / p->det;
+                    H[j + 3 * nd * k] = v;
+                }
+            for (int l = 0; l < 3; l++)
+                for (int j = 0; j < 3 * nd; j++) {
+                    double v = 0;
+                    for (int k = 0; k < 3; k++) v += S[k][l] * H[j + 3 * nd * k];
+                    T[j + 3 * nd * l] = v;
+                }
+            const double f = w[q] * p->det;   /* zeta weights are 1 */
+            for (int j = 0; j < nd; j++)
+                for (int i = 0; i <= j; i++) {
+                    double v = 0;
+                    for (int l = 0; l < 3; l++)
+                        for (int c = 0; c < 3; c++)
+                            v += H[c + 3 * i + 3 * nd * l] * T[c + 3 * j + 3 * nd * l];
+                    kg[i + nd * j] += f * v;
+                }
+        }
+    for (int j = 0; j < nd; j++)
+        for (int i = 0; i < j; i++) kg[j + nd * i] = kg[i + nd * j];
     return FX_OK;
 }

@@ -1,7 +1,7 @@
 /* Geometric (initial-stress) stiffness K_sigma of a model at the stress
  * state of a displacement: the second-order part of the strain energy of
- * the prestress, assembled from the elements (fe__truss_geometric,
- * fe__beam_geometric) over all DOFs and reduced with T, as the field mass
+ * the prestress, assembled from the elements (fe__elem_geometric: trusses,
+ * 2-node beams, shells, plane and solid elements) over all DOFs and reduced with T, as the field mass
  * is (fe_field.c).  K x = lambda K_sigma x is the linear buckling problem;
  * a reduced body's K_sigma per unit load stiffens it in the dynamics. */
 #include <math.h>
@@ -29,6 +29,7 @@ fx_code fe_assemble_geometric(const fe_system *s, const double *u, cholmod_spars
     double *work = fx_malloc(ctx, FE__WS_DOUBLES, sizeof *work);
     fx_idx *col = s->T ? fx_malloc(ctx, s->nall, sizeof *col) : NULL;
     double fmax = 0;
+    fe__ws ws = {work};
     if (!first || !active || !ua || !work || (s->T && !col)) goto fail;
     if ((rc = fe__all_dofs(s, "geometric stiffness", first, active, ctx))) goto done;
     if (s->T) {
@@ -38,21 +39,12 @@ fx_code fe_assemble_geometric(const fe_system *s, const double *u, cholmod_spars
     }
     if ((rc = fx_coo_create(&t, (fx_idx)s->nall, (fx_idx)s->nall, 0, 0, ctx))) goto done;
     for (size_t e = 0; e < m->nelem; e++) {
-        fe_element_view v;
-        fe_model_element(m, e, &v);
-        if (v.type != FE_TRUSS2 && v.type != FE_BEAM2 && v.type != FE_BEAM2_TIM) {
-            rc = FX_FAIL(ctx, FX_EUNSUP, "geometric stiffness: element %ld is a %s; only "
-                         "trusses and beams have one so far", v.id,
-                         v.type_name);
-            goto done;
-        }
         fe__elem el;
         fx_idx g[FE__MAXDOF];
         const int nd = fe__elem_all_dofs(m, e, first, active, &el, g);
         double ue[FE__MAXDOF], kg[FE__MAXDOF * FE__MAXDOF], N = 0;
         for (int p = 0; p < nd; p++) ue[p] = ua[g[p]];
-        if (v.type == FE_TRUSS2) fe__truss_geometric(&el, ue, kg, &N);
-        else if ((rc = fe__beam_geometric(&el, ue, kg, work, &N, ctx))) goto done;
+        if ((rc = fe__elem_geometric(&el, ue, kg, &ws, &N, ctx))) goto done;
         if (fabs(N) > fmax) fmax = fabs(N);
         if ((rc = fx_coo_add_block(t, nd, g, kg, ctx))) goto done;
     }

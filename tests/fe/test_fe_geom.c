@@ -11,7 +11,14 @@
  *   (k G A)), converging from above as h^2 (5.8e-4 at 16 elements, 1.4e-4
  *   at 32);
  * - a rigid bar (truss) propped by a lateral spring k at its top: P_cr = k L
- *   exactly (no discretisation). */
+ *   exactly (no discretisation);
+ * - one distorted element of each continuum type (C3D4 C3D10 C3D8 C3D8I
+ *   C3D20 C3D20R C3D6 C3D15, CPS4 CPS8 CPE3) and flat shell (S3 S4 S8) in
+ *   the stress S of a linear displacement field eps x: for any two linear
+ *   fields v = A x, w = B x, v' K_sigma w = V sum_kl S_kl A_k . B_l (A_k
+ *   the column k), exactly (to 1e-12), since isoparametric elements
+ *   interpolate linear fields and their stress exactly (the incompatible
+ *   modes stay at zero: the patch test). */
 #include "fe_test_util.h"
 
 /* Lowest nw buckling loads of the system (load case f over its equations)
@@ -205,6 +212,164 @@ static void test_truss_spring(fx_ctx *ctx)
     fe_model_destroy(&m);
 }
 
+/* Natural node coordinates of type t (Abaqus order) into xi; returns the
+ * node count. */
+static int natural_nodes(fe_elem_type t, double (*xi)[3])
+{
+    static const signed char h20[20][3] = {
+        {-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1},
+        {-1, 1, 1},   {0, -1, -1}, {1, 0, -1}, {0, 1, -1},  {-1, 0, -1}, {0, -1, 1}, {1, 0, 1},
+        {0, 1, 1},    {-1, 0, 1},  {-1, -1, 0}, {1, -1, 0}, {1, 1, 0},   {-1, 1, 0}};
+    static const signed char q8[8][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1},
+                                         {0, -1},  {1, 0},  {0, 1}, {-1, 0}};
+    static const double tet[10][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1},
+                                      {.5, 0, 0}, {.5, .5, 0}, {0, .5, 0},
+                                      {0, 0, .5}, {.5, 0, .5}, {0, .5, .5}};
+    static const double tri[6][2] = {{0, 0}, {1, 0}, {0, 1}, {.5, 0}, {.5, .5}, {0, .5}};
+    const int nn = fe_elem_type_nnodes(t);
+    for (int a = 0; a < nn; a++) {
+        double *x = xi[a];
+        x[0] = x[1] = x[2] = 0;
+        switch (t) {
+        case FE_HEX8: case FE_HEX8I: case FE_HEX20: case FE_HEX20R:
+            for (int k = 0; k < 3; k++) x[k] = h20[a][k];
+            break;
+        case FE_Q4: case FE_Q8: case FE_S4: case FE_S8:
+            x[0] = q8[a][0], x[1] = q8[a][1];
+            break;
+        case FE_T3: case FE_S3:
+            x[0] = tri[a][0], x[1] = tri[a][1];
+            break;
+        case FE_TET4: case FE_TET10:
+            for (int k = 0; k < 3; k++) x[k] = tet[a][k];
+            break;
+        default: {                      /* wedges: corners, mid-sides, verticals */
+            static const int edge[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+            if (a < 6) {
+                x[0] = tri[a % 3][0], x[1] = tri[a % 3][1], x[2] = a < 3 ? -1 : 1;
+            } else if (a < 12) {
+                const int v = (a - 6) % 3;
+                for (int k = 0; k < 2; k++)
+                    x[k] = (tri[edge[v][0]][k] + tri[edge[v][1]][k]) / 2;
+                x[2] = a < 9 ? -1 : 1;
+            } else {
+                x[0] = tri[a - 12][0], x[1] = tri[a - 12][1];
+            }
+        }
+        }
+    }
+    return nn;
+}
+
+/* v' K_sigma w of one element of type t against the closed form. */
+static void uniform_stress(fe_elem_type t, fe_section_kind kind, fx_ctx *ctx)
+{
+    const double E = 2e11, nu = 0.3, rho = 7800, th = 0.01;
+    const int planar = kind == FE_SEC_PLANE_STRESS || kind == FE_SEC_PLANE_STRAIN;
+    const int shell = kind == FE_SEC_SHELL, flat = planar || shell;
+    double xi[20][3];
+    const int nn = natural_nodes(t, xi);
+    fe_model *m = NULL;
+    EXPECT_OK(ctx, fe_model_create(&m, planar ? 2 : 3, ctx));
+    fe_material mat = {"steel", E, nu, rho};
+    int im, is;
+    EXPECT_OK(ctx, fe_model_add_material(m, &mat, &im, ctx));
+    fe_section sec = {.name = "s", .kind = kind, .material = im, .thickness = th};
+    EXPECT_OK(ctx, fe_model_add_section(m, &sec, &is, ctx));
+    /* an affine map and a fixed small distortion of every node */
+    static const double A[3][3] = {{0.9, 0.2, 0.1}, {-0.1, 1.1, 0.15}, {0.05, -0.2, 0.8}};
+    long ids[20];
+    for (int a = 0; a < nn; a++) {
+        double x[3];
+        for (int i = 0; i < 3; i++) {
+            x[i] = 0.03 * sin(3.1 * a + 1.7 * i);
+            for (int k = 0; k < 3; k++) x[i] += A[i][k] * xi[a][k];
+        }
+        if (flat) x[2] = 0;
+        ids[a] = a + 1;
+        EXPECT_OK(ctx, fe_model_add_node(m, a + 1, x[0], x[1], x[2], ctx));
+    }
+    EXPECT_OK(ctx, fe_model_add_element(m, 1, t, ids, is, ctx));
+    fe_system *s = NULL;
+    EXPECT_OK(ctx, fe_assemble(m, NULL, &s, ctx));
+    if (!s) {
+        fe_model_destroy(&m);
+        return;
+    }
+    /* strain eps (in-plane only for plane elements and shells), its stress */
+    double eps[3][3] = {{1e-3, 2e-4, -3e-4}, {2e-4, -5e-4, 1e-4}, {-3e-4, 1e-4, 7e-4}};
+    double S[3][3] = {{0}};
+    if (flat) {
+        eps[0][2] = eps[2][0] = eps[1][2] = eps[2][1] = eps[2][2] = 0;
+        const double c = kind == FE_SEC_PLANE_STRAIN ? 0 : 1;
+        /* plane stress: E/(1-nu^2); plane strain: lambda + 2 mu, lambda */
+        const double lam = c ? E * nu / (1 - nu * nu) : E * nu / ((1 + nu) * (1 - 2 * nu));
+        const double mu = E / (2 * (1 + nu)), tr = eps[0][0] + eps[1][1];
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++) S[i][j] = (i == j) * lam * tr + 2 * mu * eps[i][j];
+    } else {
+        const double lam = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
+        const double tr = eps[0][0] + eps[1][1] + eps[2][2];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) S[i][j] = (i == j) * lam * tr + 2 * mu * eps[i][j];
+    }
+    static const double Av[3][3] = {{0.3, -1.2, 0.5}, {0.7, 0.2, -0.4}, {-0.6, 0.9, 1.1}};
+    static const double Bv[3][3] = {{-0.8, 0.1, 0.6}, {0.4, -0.3, 0.2}, {1.0, 0.5, -0.7}};
+    const size_t n = fe_system_ndof(s);
+    double *u = calloc(n, sizeof *u), *v = calloc(n, sizeof *v), *w = calloc(n, sizeof *w);
+    double *tx = calloc(n, sizeof *tx);
+    for (size_t j = 0; j < n; j++) {
+        const int c = fe_system_dof_comp(s, j);
+        const double *x = fe_system_dof_xyz(s, j);
+        if (c > 3) continue;                    /* shells: no rotation */
+        for (int k = 0; k < 3; k++) {
+            u[j] += eps[c - 1][k] * x[k];
+            v[j] += Av[c - 1][k] * x[k];
+            w[j] += Bv[c - 1][k] * x[k];
+        }
+        tx[j] = c == 1;
+    }
+    const double V = fet_quad(fe_system_M(s), tx, tx, ctx) / (rho * (flat ? th : 1));
+    double want = 0;
+    for (int k = 0; k < 3; k++)
+        for (int l = 0; l < 3; l++) {
+            double d = 0;
+            for (int c = 0; c < (planar ? 2 : 3); c++) d += Av[c][k] * Bv[c][l];
+            want += S[k][l] * d;
+        }
+    want *= V * (flat ? th : 1);
+    cholmod_sparse *Kg = NULL;
+    EXPECT_OK(ctx, fe_assemble_geometric(s, u, &Kg, NULL, ctx));
+    if (Kg) {
+        const double got = fet_quad(Kg, v, w, ctx), back = fet_quad(Kg, w, v, ctx);
+        printf("uniform stress, one %-6s: v' K_sigma w = %.15g, want %.15g (%.1e)\n",
+               fe_elem_type_name(t), got, want, fabs(got / want - 1));
+        EXPECT_NEAR(got, want, 1e-12, 0);
+        EXPECT_NEAR(back, want, 1e-12, 0);
+    }
+    fx_sparse_free(&Kg, ctx);
+    free(u);
+    free(v);
+    free(w);
+    free(tx);
+    fe_system_destroy(&s, ctx);
+    fe_model_destroy(&m);
+}
+
+static void test_uniform_stress(fx_ctx *ctx)
+{
+    static const fe_elem_type solid[] = {FE_TET4, FE_TET10, FE_HEX8, FE_HEX8I,
+                                         FE_HEX20, FE_HEX20R, FE_WEDGE6, FE_WEDGE15};
+    for (size_t k = 0; k < sizeof solid / sizeof solid[0]; k++)
+        uniform_stress(solid[k], FE_SEC_SOLID, ctx);
+    uniform_stress(FE_Q4, FE_SEC_PLANE_STRESS, ctx);
+    uniform_stress(FE_Q8, FE_SEC_PLANE_STRESS, ctx);
+    uniform_stress(FE_T3, FE_SEC_PLANE_STRAIN, ctx);
+    uniform_stress(FE_S3, FE_SEC_SHELL, ctx);
+    uniform_stress(FE_S4, FE_SEC_SHELL, ctx);
+    uniform_stress(FE_S8, FE_SEC_SHELL, ctx);
+}
+
 int main(void)
 {
     fx_ctx *ctx = fx_ctx_create();
@@ -212,6 +377,7 @@ int main(void)
     test_spatial_euler(ctx);
     test_timoshenko(ctx);
     test_truss_spring(ctx);
+    test_uniform_stress(ctx);
     fx_ctx_destroy(&ctx);
     return fx_test_done("fe_geom");
 }
