@@ -165,6 +165,27 @@ FX_NODISCARD fx_code fe_model_add_rbe3(fe_model *m, long ref, unsigned ref_mask,
                                        const long *indep, const double *w, size_t n,
                                        fx_ctx *ctx);
 
+/* ---- preload ------------------------------------------------------------
+ * The static state that a model's stiffness is taken about (CalculiX's
+ * *STATIC step before a *STEP, PERTURBATION *FREQUENCY): a model with a
+ * preload is assembled (fe_assemble) with K + K_sigma(u), u the linear
+ * static solution of the preload with the model's boundary conditions
+ * (docs/elements.md, "Prestress").  Nodal forces and moments (comp 1..6,
+ * global axes), prescribed displacements of fixed DOFs, and body loads on
+ * an element set (NULL: every element): FE_BODY_GRAV, acceleration `value`
+ * along dir; FE_BODY_CENTRIF, value = omega^2 about the axis through point
+ * along dir (the load rho omega^2 r, r the distance from the axis). */
+typedef enum fe_body_load_kind { FE_BODY_GRAV, FE_BODY_CENTRIF } fe_body_load_kind;
+FX_NODISCARD fx_code fe_model_add_nodal_load(fe_model *m, long node, int comp, double value,
+                                             fx_ctx *ctx);
+FX_NODISCARD fx_code fe_model_add_prescribed(fe_model *m, long node, int comp, double value,
+                                             fx_ctx *ctx);
+FX_NODISCARD fx_code fe_model_add_body_load(fe_model *m, fe_body_load_kind kind,
+                                            const char *elset, double value,
+                                            const double point[3], const double dir[3],
+                                            fx_ctx *ctx);
+int fe_model_has_preload(const fe_model *m);
+
 /* ---- reading a model -------------------------------------------------- */
 size_t fe_model_nnodes(const fe_model *m);
 size_t fe_model_nelements(const fe_model *m);
@@ -357,6 +378,10 @@ FX_NODISCARD fx_code fe_recover_strain(const fe_system *s, const double *u, long
  * when K is positive definite. */
 FX_NODISCARD fx_code fe_system_check_stiffness(const fe_system *s, fx_idx *bad_eq,
                                                fx_ctx *ctx);
+
+/* For a model with a preload: 1 when K is K + K_sigma, with the largest
+ * static displacement component (translations) in *umax (may be NULL). */
+int fe_system_prestressed(const fe_system *s, double *umax);
 
 void fe_system_destroy(fe_system **s, fx_ctx *ctx);
 

@@ -902,6 +902,10 @@ fx_code fe_assemble(const fe_model *m, const fe_assemble_opts *opts, fe_system *
     fx_timing_add(ctx, "fe element matrices", fx_wtime() - t0);
     if ((rc = make_system(&s, out, ctx))) goto fail;
     state_free(&s, ctx);
+    if (fe_model_has_preload(m) && (rc = fe__prestress(*out, ctx))) {
+        fe_system_destroy(out, ctx);
+        return rc;
+    }
     return FX_OK;
 fail:
     if (!rc) rc = fx_ctx_code(ctx);

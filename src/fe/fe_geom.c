@@ -15,28 +15,36 @@
 fx_code fe_assemble_geometric(const fe_system *s, const double *u, cholmod_sparse **Kg,
                               double *max_force, fx_ctx *ctx)
 {
-    const fe_model *m = s->model;
     *Kg = NULL;
-    if (!m || m->nelem == 0 || s->nall == 0 || !s->assembled)
+    if (!s->model || s->model->nelem == 0 || s->nall == 0 || !s->assembled)
         return FX_FAIL(ctx, FX_EINVAL, "geometric stiffness: the system has no elements "
                        "to integrate (matrices imported without a model?)");
+    double *ua = fx_malloc(ctx, s->nall, sizeof *ua);
+    if (!ua) return fx_ctx_code(ctx);
+    fx_code rc = FX_OK;
+    if (s->T) rc = fx_sparse_mult(s->T, 0, 1.0, u, s->n, 0.0, ua, s->nall, 1, ctx);
+    else memcpy(ua, u, s->n * sizeof *ua);
+    if (!rc) rc = fe__geometric_all(s, ua, Kg, max_force, ctx);
+    free(ua);
+    return rc;
+}
+
+fx_code fe__geometric_all(const fe_system *s, const double *ua, cholmod_sparse **Kg,
+                          double *max_force, fx_ctx *ctx)
+{
+    const fe_model *m = s->model;
+    *Kg = NULL;
     fx_code rc = FX_OK;
     fx_coo *t = NULL;
     cholmod_sparse *Ka = NULL;
     fx_idx *first = fx_malloc(ctx, m->nnodes + 1, sizeof *first);
     unsigned *active = fx_calloc(ctx, m->nnodes + 1, sizeof *active);
-    double *ua = fx_malloc(ctx, s->nall, sizeof *ua);
     double *work = fx_malloc(ctx, FE__WS_DOUBLES, sizeof *work);
     fx_idx *col = s->T ? fx_malloc(ctx, s->nall, sizeof *col) : NULL;
     double fmax = 0;
     fe__ws ws = {work};
-    if (!first || !active || !ua || !work || (s->T && !col)) goto fail;
+    if (!first || !active || !work || (s->T && !col)) goto fail;
     if ((rc = fe__all_dofs(s, "geometric stiffness", first, active, ctx))) goto done;
-    if (s->T) {
-        if ((rc = fx_sparse_mult(s->T, 0, 1.0, u, s->n, 0.0, ua, s->nall, 1, ctx))) goto done;
-    } else {
-        memcpy(ua, u, s->n * sizeof *ua);
-    }
     if ((rc = fx_coo_create(&t, (fx_idx)s->nall, (fx_idx)s->nall, 0, 0, ctx))) goto done;
     for (size_t e = 0; e < m->nelem; e++) {
         fe__elem el;
@@ -65,7 +73,6 @@ done:
     fx_sparse_free(&Ka, ctx);
     free(first);
     free(active);
-    free(ua);
     free(work);
     free(col);
     return rc;

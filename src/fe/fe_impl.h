@@ -29,6 +29,23 @@ typedef struct fe__coupling {
     size_t first, n;      /* members in fe_model.cpl_nodes / cpl_weights  */
 } fe__coupling;
 
+/* Preload (fe_prestress.c): nodal forces and prescribed displacements by
+ * (node, component), body loads on an element set ("" all elements). */
+typedef struct fe__pload { long node; int comp; double value; } fe__pload;
+typedef struct fe__bload {
+    fe_body_load_kind kind;
+    char elset[80];
+    double value, point[3], dir[3];
+} fe__bload;
+typedef struct fe__preload {
+    fe__pload *force, *disp;
+    size_t nforce, capforce, ndisp, capdisp;
+    fe__bload *body;
+    size_t nbody, capbody;
+} fe__preload;
+
+void fe__preload_free(fe__preload *p);
+
 struct fe_model {
     int dim;
     char *source;            /* the file it was read from, NULL: none   */
@@ -80,6 +97,7 @@ struct fe_model {
     double *node_t;                /* shell thickness by node index (0: the
                                       section's), nnode_t entries          */
     size_t nnode_t;
+    fe__preload *pre;              /* NULL: no preload                      */
 };
 
 #endif

@@ -97,6 +97,7 @@ void fe_model_destroy(fe_model **pm)
     free(m->eqterm);
     free(m->eq);
     free(m->node_t);
+    fe__preload_free(m->pre);
     free(m->aniso);
     free(m);
     *pm = NULL;

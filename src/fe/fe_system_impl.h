@@ -18,6 +18,8 @@ struct fe_system {
     const fe_model *model;       /* geometry, by reference; may be NULL     */
     int assembled;               /* K, M from model's elements (not read)   */
     int no_map;                  /* imported without a DOF map              */
+    int prestressed;             /* K is K + K_sigma of the model's preload */
+    double umax;                 /* its largest static translation          */
 };
 
 /* Allocates the arrays (not K, M, T) for n equations and nall DOFs. */
@@ -44,5 +46,12 @@ int fe__elem_all_dofs(const fe_model *m, size_t e, const fx_idx *first,
 /* col[k] (nall): the equation that all-DOF k is, or -1 (dependent or
  * fixed): the col_of_row of fe__congruence. */
 void fe__eq_of_all(const fe_system *s, fx_idx *col);
+
+/* K_sigma (as fe_assemble_geometric) at the displacement ua over all
+ * DOFs (nall: fixed ones included, so prescribed values count). */
+FX_NODISCARD fx_code fe__geometric_all(const fe_system *s, const double *ua,
+                                       cholmod_sparse **Kg, double *max_force, fx_ctx *ctx);
+/* The preload's static solve and K += K_sigma (fe_prestress.c). */
+FX_NODISCARD fx_code fe__prestress(fe_system *s, fx_ctx *ctx);
 
 #endif

@@ -12,6 +12,7 @@ lib_sources += files(
   'fe_elem_shell.c',
   'fe_field.c',
   'fe_geom.c',
+  'fe_prestress.c',
   'fe_recover.c',
   'fe_cyclic.c',
 )

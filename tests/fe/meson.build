@@ -9,6 +9,7 @@ fe_unit_tests = {
   'fe_field' : files('test_fe_field.c'),
   'fe_recover' : files('test_fe_recover.c'),
   'fe_geom' : files('test_fe_geom.c'),
+  'fe_prestress' : files('test_fe_prestress.c'),
 }
 # fe_mpc also tests src/fe's internal T' A T (fe_elem_impl.h)
 foreach name, src : fe_unit_tests
