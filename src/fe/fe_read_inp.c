@@ -153,8 +153,8 @@ typedef struct inp_param { char name[40]; char *value; int used; } inp_param;
 /* A step: its analysis procedure and what makes it a preload. */
 typedef struct inp_step {
     int file, proc_file, load_file;
-    long line, proc_line, load_line;  /* load_line 0: no load, no prescribed value */
-    char proc[64], load[72];          /* procedure keyword; the first load's     */
+    long line, proc_line, load_line;  /* the first load that cannot be a preload */
+    char proc[64], load[128];          /* (0: none); procedure keyword; its name  */
     int perturbation, nlgeom;
     int change_file;                  /* a model change in the step (refused if */
     long change_line;                 /* the step applies), 0: none             */
@@ -193,7 +193,25 @@ typedef struct inp_cycmodel {
 
 /* A single-point constraint of the model data (step 0) or of a step;
  * *BOUNDARY, OP=NEW drops every earlier one (reset: the first index kept). */
-typedef struct inp_bc { long node; unsigned mask; int step, file; long line; } inp_bc;
+typedef struct inp_bc {
+    long node;
+    unsigned mask;
+    double value;                      /* prescribed (0: held)               */
+    int step, file;
+    long line;
+} inp_bc;
+
+/* A *CLOAD force on one node (value replaced by a later line for the same
+ * node and DOF, as in CalculiX) and a *DLOAD GRAV or CENTRIF on an element
+ * set, of a step: the preload of a perturbation step after it. */
+typedef struct inp_cload { long node; int comp; double value; int step, file; long line; } inp_cload;
+typedef struct inp_dload {
+    fe_body_load_kind kind;
+    char elset[INP_NAMELEN];
+    double value, point[3], dir[3];
+    int step, file;
+    long line;
+} inp_dload;
 
 /* *TRANSFORM: local axes of the *BOUNDARY conditions of a node set (the
  * nodes' last one counts, as in CalculiX). */
@@ -269,9 +287,15 @@ typedef struct inp {
     size_t neqn, capeqn;
     inp_reset *resets;
     size_t nresets, capresets;
-    int md_value_file, contact_file, nodal_t_file;
-    long md_value_line, contact_line;   /* non-zero model-data *BOUNDARY value;
-                                           the first *CONTACT PAIR (0: none)  */
+    int contact_file, nodal_t_file;
+    long contact_line;           /* the first *CONTACT PAIR (0: none)        */
+    inp_cload *cloads;
+    size_t ncloads, capcloads;
+    fx_idmap *cload_of;          /* node * 8 + dof -> index into cloads       */
+    inp_dload *dloads;
+    size_t ndloads, capdloads;
+    size_t pre_step;             /* the *STATIC step preloading the applied one
+                                    (1-based), 0: none                        */
     long nodal_t_line;           /* the first *NODAL THICKNESS (0: none)     */
     inp_surface *surfs;
     size_t nsurfs, capsurfs;
@@ -1442,6 +1466,7 @@ static fx_code kw_boundary(inp *p)
         if ((rc = field_nodes(p, 0, "node"))) return rc;
         unsigned mask = 0;
         long a, b;
+        double val = 0.0;
         if (nonempty(p, 1) && !fx_parse_long(p->tok[1], &a)) {
             for (size_t k = 0; k < sizeof types / sizeof types[0]; k++)
                 if (!strcasecmp(p->tok[1], types[k].name)) mask = types[k].mask;
@@ -1454,28 +1479,18 @@ static fx_code kw_boundary(inp *p)
             if ((rc = field_long(p, 1, "first dof", &a))) return rc;
             b = a;
             if (nonempty(p, 2) && (rc = field_long(p, 2, "last dof", &b))) return rc;
-            double val = 0.0;
             if ((rc = field_double_or(p, 3, "value", 0.0, &val))) return rc;
             if ((rc = no_more_fields(p, 4, "'node, first dof, last dof, value'"))) return rc;
             if (a < 1 || b < a || b > 6)
                 return FAIL(p, FX_EPARSE, "*BOUNDARY: expected 1 <= first dof <= last dof "
                             "<= 6, got %ld, %ld", a, b);
             /* A prescribed value fixes the DOF: modes do not depend on it;
-             * it is a preload for a perturbation step (apply_step). */
-            if (val != 0.0 && step && !p->steps[step - 1].load_line) {
-                inp_step *st = &p->steps[step - 1];
-                st->load_file = p->file;
-                st->load_line = p->lineno;
-                snprintf(st->load, sizeof st->load, "*BOUNDARY value %g", val);
-            } else if (val != 0.0 && !step && !p->md_value_line) {
-                p->md_value_file = p->file;
-                p->md_value_line = p->lineno;
-            }
+             * it is a preload for a perturbation step (apply_preload). */
             for (long c = a; c <= b; c++) mask |= FE_DOF_BIT(c);
         }
         if (GROW(p, p->bcs, p->capbcs, p->nbcs + p->nids)) return fx_ctx_code(p->ctx);
         for (size_t i = 0; i < p->nids; i++)
-            p->bcs[p->nbcs++] = (inp_bc){p->ids[i], mask, step, p->file, p->lineno};
+            p->bcs[p->nbcs++] = (inp_bc){p->ids[i], mask, val, step, p->file, p->lineno};
     }
     return got < 0 ? (fx_code)got : FX_OK;
 }
@@ -2004,6 +2019,161 @@ static fx_code kw_procedure(inp *p)
     return skip_data(p);
 }
 
+/* The first load of the current step that cannot be a preload. */
+static void note_load(inp *p, const char *what, int file, long line)
+{
+    inp_step *st = &p->steps[p->nsteps - 1];
+    if (st->load_line) return;
+    st->load_file = file;
+    st->load_line = line;
+    snprintf(st->load, sizeof st->load, "%s", what);
+}
+
+/* OP=MOD (default) or OP=NEW of *CLOAD and *DLOAD (*fresh: NEW), and the
+ * parameters that make a load something other than its value at the end
+ * of a static step (noted as loads that cannot be a preload). */
+static fx_code load_params(inp *p, int *fresh)
+{
+    const char *v;
+    fx_code rc = get_param(p, "OP", 0, &v);
+    if (rc) return rc;
+    if (v && strcasecmp(v, "MOD") && strcasecmp(v, "NEW"))
+        return FAIL_KW(p, FX_EPARSE, "*%s, OP=%s: expected OP=MOD or OP=NEW", p->kw, v);
+    *fresh = v && !strcasecmp(v, "NEW");
+    for (int i = 0; i < p->npar; i++) {
+        if (p->par[i].used) continue;
+        char what[128];
+        snprintf(what, sizeof what, "*%s, %.40s", p->kw, p->par[i].name);
+        note_load(p, what, p->kwfile, p->kwline);
+        p->par[i].used = 1;
+    }
+    return FX_OK;
+}
+
+/* *CLOAD in a step: 'node or set, dof, value' lines; a later line for the
+ * same node and DOF replaces the value (CalculiX's OP=MOD). */
+static fx_code kw_cload(inp *p)
+{
+    int fresh, got;
+    fx_code rc = load_params(p, &fresh);
+    if (rc) return rc;
+    if (fresh) {
+        p->ncloads = 0;
+        fx_idmap_destroy(&p->cload_of);
+    }
+    if (!p->cload_of && fx_idmap_create(&p->cload_of, 64, p->ctx)) return fx_ctx_code(p->ctx);
+    while ((got = data_line(p)) == 1) {
+        p->nids = 0;
+        long c;
+        double v, im = 0;
+        if (!nonempty(p, 0))
+            return FAIL(p, FX_EPARSE, "*CLOAD: expected 'node or set, dof, value'");
+        if ((rc = field_nodes(p, 0, "node")) || (rc = field_long(p, 1, "dof", &c)) ||
+            (rc = field_double(p, 2, "value", &v)) ||
+            (rc = field_double_or(p, 3, "imaginary part", 0.0, &im)) ||
+            (rc = no_more_fields(p, 4, "'node or set, dof, value[, imaginary part]'")))
+            return rc;
+        if (im != 0) {        /* a harmonic load's phase: not a static one */
+            note_load(p, "*CLOAD with an imaginary part", p->file, p->lineno);
+            continue;
+        }
+        if (c == 0 || c == 11) {       /* temperature, heat flux */
+            char what[72];
+            snprintf(what, sizeof what, "*CLOAD on DOF %ld", c);
+            note_load(p, what, p->file, p->lineno);
+            continue;
+        }
+        if (c < 1 || c > 6)
+            return FAIL(p, FX_EPARSE, "*CLOAD: expected a DOF 1..6 (forces 1-3, moments "
+                        "4-6), got %ld", c);
+        if (GROW(p, p->cloads, p->capcloads, p->ncloads + p->nids)) return fx_ctx_code(p->ctx);
+        for (size_t i = 0; i < p->nids; i++) {
+            const inp_cload cl = {p->ids[i], (int)c, v, (int)p->nsteps, p->file, p->lineno};
+            const long key = p->ids[i] * 8 + c, at = fx_idmap_get(p->cload_of, key);
+            if (at >= 0) {
+                p->cloads[at] = cl;
+                continue;
+            }
+            if (fx_idmap_put(p->cload_of, key, (long)p->ncloads, p->ctx))
+                return fx_ctx_code(p->ctx);
+            p->cloads[p->ncloads++] = cl;
+        }
+    }
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
+/* *DLOAD in a step: 'set, GRAV, g, nx, ny, nz' and 'set, CENTRIF, omega^2,
+ * point, axis' on element sets; other load types are noted (they cannot be
+ * a preload here). */
+static fx_code kw_dload(inp *p)
+{
+    int fresh, got;
+    fx_code rc = load_params(p, &fresh);
+    if (rc) return rc;
+    if (fresh) p->ndloads = 0;
+    while ((got = data_line(p)) == 1) {
+        if (!nonempty(p, 0) || !nonempty(p, 1))
+            return FAIL(p, FX_EPARSE, "*DLOAD: expected 'element set, load type, values'");
+        char type[24], what[72];
+        snprintf(type, sizeof type, "%s", p->tok[1]);
+        upcase(type);
+        const int grav = !strcmp(type, "GRAV"), centrif = !strcmp(type, "CENTRIF");
+        long id;
+        if (!grav && !centrif) {
+            snprintf(what, sizeof what, "*DLOAD %.20s", type);
+            note_load(p, what, p->file, p->lineno);
+            continue;
+        }
+        if (fx_parse_long(p->tok[0], &id)) {
+            snprintf(what, sizeof what, "*DLOAD %s on element %ld (not a set)", type, id);
+            note_load(p, what, p->file, p->lineno);
+            continue;
+        }
+        inp_dload d = {.kind = centrif ? FE_BODY_CENTRIF : FE_BODY_GRAV,
+                       .step = (int)p->nsteps, .file = p->file, .line = p->lineno};
+        if (strlen(p->tok[0]) >= sizeof d.elset)
+            return FAIL(p, FX_EPARSE, "*DLOAD: element set name of %zu characters (at most "
+                        "%zu)", strlen(p->tok[0]), sizeof d.elset - 1);
+        snprintf(d.elset, sizeof d.elset, "%s", p->tok[0]);
+        upcase(d.elset);
+        const inp_elset *set = find_elset(p, d.elset);
+        if (!set) return FAIL(p, FX_EPARSE, "*DLOAD: element set '%s' is not defined", d.elset);
+        for (size_t i = 0; i < set->n; i++)
+            if (fx_idmap_get(p->ptmap, set->ids[i]) >= 0) {
+                snprintf(what, sizeof what, "*DLOAD %s on point element %ld", type,
+                         set->ids[i]);
+                note_load(p, what, p->file, p->lineno);
+                break;
+            }
+        double *v[7] = {&d.value, d.dir, d.dir + 1, d.dir + 2};
+        if (centrif) {
+            v[1] = d.point, v[2] = d.point + 1, v[3] = d.point + 2;
+            v[4] = d.dir, v[5] = d.dir + 1, v[6] = d.dir + 2;
+        }
+        const int nv = centrif ? 7 : 4;
+        static const char *const gname[4] = {"g", "nx", "ny", "nz"};
+        static const char *const cname[7] = {"omega^2", "x", "y", "z", "ax", "ay", "az"};
+        for (int k = 0; k < nv; k++)
+            if ((rc = field_double(p, 2 + (size_t)k, centrif ? cname[k] : gname[k], v[k])))
+                return rc;
+        if ((rc = no_more_fields(p, 2 + (size_t)nv, centrif ? "'set, CENTRIF, omega^2, x, "
+                                 "y, z, ax, ay, az'" : "'set, GRAV, g, nx, ny, nz'")))
+            return rc;
+        if (d.dir[0] == 0 && d.dir[1] == 0 && d.dir[2] == 0)
+            return FAIL(p, FX_EPARSE, "*DLOAD %s: the %s is the zero vector", type,
+                        centrif ? "axis" : "direction");
+        size_t k = 0;
+        while (k < p->ndloads && !(p->dloads[k].kind == d.kind &&
+                                   !strcmp(p->dloads[k].elset, d.elset)))
+            k++;
+        if (k == p->ndloads && GROW(p, p->dloads, p->capdloads, p->ndloads + 1))
+            return fx_ctx_code(p->ctx);
+        p->dloads[k] = d;
+        if (k == p->ndloads) p->ndloads++;
+    }
+    return got < 0 ? (fx_code)got : FX_OK;
+}
+
 static fx_code kw_load(inp *p)
 {
     if (p->in_step && !strcmp(p->kw, "TEMPERATURE") && !p->steps[p->nsteps - 1].temp_line) {
@@ -2428,6 +2598,122 @@ static fx_code add_local_bc(inp *p, const inp_bc *bc, const inp_transform *t)
     return FX_OK;
 }
 
+/* Whether step j (1-based) loads the structure: a load of any kind, or a
+ * prescribed *BOUNDARY value of it or of the model data (for a *STATIC
+ * step); a *FREQUENCY step's loads do nothing. */
+static int step_loads(const inp *p, size_t j)
+{
+    const inp_step *st = &p->steps[j - 1];
+    if (!strcmp(st->proc, "FREQUENCY")) return 0;
+    if (st->load_line) return 1;
+    for (size_t i = 0; i < p->ncloads; i++)
+        if ((size_t)p->cloads[i].step == j) return 1;
+    for (size_t i = 0; i < p->ndloads; i++)
+        if ((size_t)p->dloads[i].step == j) return 1;
+    for (size_t i = 0; i < p->nbcs; i++)
+        if (p->bcs[i].value != 0 && ((size_t)p->bcs[i].step == j ||
+                                     (!p->bcs[i].step && !strcmp(st->proc, "STATIC"))))
+            return 1;
+    return 0;
+}
+
+/* The first *BOUNDARY index in force at step t (after OP=NEW). */
+static size_t first_bc(const inp *p, size_t t)
+{
+    size_t first = 0;
+    for (size_t r = 0; r < p->nresets; r++)
+        if ((size_t)p->resets[r].step <= t) first = p->resets[r].first;
+    return first;
+}
+
+/* The static solve of the preload uses the applied step t's supports: the
+ * steps after the preload's may not add or drop any. */
+static fx_code preload_supports(inp *p, size_t t)
+{
+    const size_t pre = p->pre_step, first = first_bc(p, pre);
+    for (size_t r = 0; r < p->nresets; r++)
+        if ((size_t)p->resets[r].step > pre && (size_t)p->resets[r].step <= t)
+            return FAIL_AT(p, p->steps[p->resets[r].step - 1].file,
+                           p->steps[p->resets[r].step - 1].line, FX_EUNSUP, "*BOUNDARY, "
+                           "OP=NEW in this step changes the supports of the preload of the "
+                           "step of line %ld: not supported", p->steps[pre - 1].line);
+    unsigned *held = fx_calloc(p->ctx, p->m->nnodes + 1, sizeof *held);
+    if (!held) return fx_ctx_code(p->ctx);
+    for (size_t i = first; i < p->nbcs; i++)
+        if ((size_t)p->bcs[i].step <= pre)
+            held[fe_model_node_index(p->m, p->bcs[i].node)] |= p->bcs[i].mask;
+    fx_code rc = FX_OK;
+    for (size_t i = first; i < p->nbcs && !rc; i++) {
+        const inp_bc *b = &p->bcs[i];
+        if ((size_t)b->step > pre && (size_t)b->step <= t &&
+            (b->mask & ~held[fe_model_node_index(p->m, b->node)]))
+            rc = FAIL_AT(p, b->file, b->line, FX_EUNSUP, "*BOUNDARY: node %ld is held here "
+                         "but not in the step of line %ld that preloads this one: the "
+                         "preload's supports would differ from the modes' (not supported)",
+                         b->node, p->steps[pre - 1].line);
+    }
+    free(held);
+    return rc;
+}
+
+/* The preload of the applied step (p->pre_step): the model data's and that
+ * step's prescribed *BOUNDARY values, its *CLOAD forces and its *DLOAD
+ * body loads, given to the model (after its element sets). */
+static fx_code apply_preload(inp *p, const fe_read_opts *opts)
+{
+    const size_t pre = p->pre_step;
+    if (!pre) return FX_OK;
+    if (opts && opts->strict)
+        return FAIL_AT(p, p->steps[p->applied - 1].file, p->steps[p->applied - 1].line,
+                       FX_EUNSUP, "*STEP, PERTURBATION: modes about the preload of the step "
+                       "of line %ld are not supported with --strict: flexcms takes K + "
+                       "K_sigma about the undeformed geometry, CalculiX also the "
+                       "initial-displacement stiffness of the static displacement (the two "
+                       "differ by the order of the static strain)", p->steps[pre - 1].line);
+    fe_model *m = p->m;
+    fx_code rc = FX_OK;
+    size_t nd = 0;
+    for (size_t i = first_bc(p, pre); i < p->nbcs && !rc; i++) {
+        const inp_bc *b = &p->bcs[i];
+        if (b->value == 0 || (size_t)b->step > pre) continue;
+        if (node_transform(p, b->node))
+            return FAIL_AT(p, b->file, b->line, FX_EUNSUP, "*BOUNDARY: a prescribed "
+                           "displacement of node %ld in local axes (*TRANSFORM) is not "
+                           "supported as a preload", b->node);
+        for (int c = 1; c <= 6 && !rc; c++)
+            if (b->mask & FE_DOF_BIT(c)) {
+                rc = fe_model_add_prescribed(m, b->node, c, b->value, p->ctx);
+                nd++;
+            }
+        if (rc) return FX_PREFIX_IN(p->ctx, rc, p->files[b->file], b->line, "*BOUNDARY");
+    }
+    size_t nf = 0, nb = 0;
+    for (size_t i = 0; i < p->ncloads; i++) {
+        const inp_cload *c = &p->cloads[i];
+        if ((size_t)c->step != pre) continue;
+        if ((rc = fe_model_add_nodal_load(m, c->node, c->comp, c->value, p->ctx)))
+            return FX_PREFIX_IN(p->ctx, rc, p->files[c->file], c->line, "*CLOAD");
+        nf++;
+    }
+    for (size_t i = 0; i < p->ndloads; i++) {
+        const inp_dload *d = &p->dloads[i];
+        if ((size_t)d->step != pre) continue;
+        size_t n;
+        if (!fe_model_elset(m, d->elset, &n))
+            return FAIL_AT(p, d->file, d->line, FX_EUNSUP, "*DLOAD: element set '%s' has "
+                           "no structural elements", d->elset);
+        if ((rc = fe_model_add_body_load(m, d->kind, d->elset, d->value, d->point, d->dir,
+                                         p->ctx)))
+            return FX_PREFIX_IN(p->ctx, rc, p->files[d->file], d->line, "*DLOAD");
+        nb++;
+    }
+    const inp_step *st = &p->steps[pre - 1];
+    fx_info(p->ctx, "%s:%ld: the preload of step %zu: %zu nodal loads, %zu body loads, "
+            "%zu prescribed displacements; modes about it (K + K_sigma)",
+            p->files[st->file], st->line, pre, nf, nb, nd);
+    return FX_OK;
+}
+
 /* The step whose boundary conditions apply (1-based; 0: no step). */
 static size_t step_to_apply(const inp *p, const fe_read_opts *opts)
 {
@@ -2461,14 +2747,24 @@ static fx_code apply_step(inp *p, const fe_read_opts *opts)
                 return FAIL_AT(p, pre->file, pre->line, FX_EUNSUP, "*STEP, NLGEOM: the "
                                "geometrically nonlinear step before the step of line %ld "
                                "preloads it; prestressed modes are not supported", st->line);
-            if (st->perturbation && strcmp(pre->proc, "FREQUENCY") &&
-                (pre->load_line || p->md_value_line))
-                return FAIL_AT(p, st->file, st->line, FX_EUNSUP, "*STEP, PERTURBATION: "
-                               "modes about the state loaded by %s (%s:%ld) are not "
-                               "supported (prestress, K + K_sigma)",
-                               pre->load_line ? pre->load : "a *BOUNDARY value",
-                               p->files[pre->load_line ? pre->load_file : p->md_value_file],
-                               pre->load_line ? pre->load_line : p->md_value_line);
+            if (!st->perturbation || !step_loads(p, k + 1)) continue;
+            if (pre->load_line)
+                return FAIL_AT(p, pre->load_file, pre->load_line, FX_EUNSUP, "%s: this load "
+                               "of the step of line %ld cannot preload the *STEP, "
+                               "PERTURBATION of line %ld (a preload is the *CLOAD, *DLOAD "
+                               "GRAV and CENTRIF and *BOUNDARY values of one *STATIC step)",
+                               pre->load, pre->line, st->line);
+            if (strcmp(pre->proc, "STATIC"))
+                return FAIL_AT(p, pre->file, pre->line, FX_EUNSUP, "*STEP: the loads of "
+                               "this *%s step cannot preload the *STEP, PERTURBATION of "
+                               "line %ld (only a *STATIC step's can)",
+                               pre->proc[0] ? pre->proc : "STEP without procedure", st->line);
+            if (p->pre_step)
+                return FAIL_AT(p, pre->file, pre->line, FX_EUNSUP, "*STEP: a second loaded "
+                               "step (the first: line %ld) before the *STEP, PERTURBATION "
+                               "of line %ld: a preload from several steps is not supported",
+                               p->steps[p->pre_step - 1].line, st->line);
+            p->pre_step = k + 1;
         }
         if (p->contact_line) {
             if (strcmp(st->proc, "FREQUENCY") || t > 1)
@@ -2489,6 +2785,8 @@ static fx_code apply_step(inp *p, const fe_read_opts *opts)
     size_t first = 0;
     for (size_t r = 0; r < p->nresets; r++)
         if ((size_t)p->resets[r].step <= t) first = p->resets[r].first;
+    fx_code rc = p->pre_step ? preload_supports(p, t) : FX_OK;
+    if (rc) return rc;
     for (size_t i = 0; i < p->neqn; i++) {
         const int tr = node_transform(p, p->eqn[i].node);
         if (tr)
@@ -2504,7 +2802,6 @@ static fx_code apply_step(inp *p, const fe_read_opts *opts)
     for (size_t i = first; i < p->nbcs; i++)
         if ((size_t)p->bcs[i].step <= t && node_transform(p, p->bcs[i].node))
             local[fe_model_node_index(p->m, p->bcs[i].node)] |= p->bcs[i].mask;
-    fx_code rc = FX_OK;
     for (size_t i = first; i < p->nbcs && !rc; i++) {
         if ((size_t)p->bcs[i].step > t) continue;
         const int tr = node_transform(p, p->bcs[i].node);
@@ -2660,6 +2957,8 @@ static fx_code keyword(inp *p)
     if (!strcmp(k, "STEP")) return kw_step(p);
     if (!strcmp(k, "END STEP")) return kw_end_step(p);
     if (KW_IN(k, procedures)) return kw_procedure(p);
+    if (p->in_step && !strcmp(k, "CLOAD")) return kw_cload(p);
+    if (p->in_step && !strcmp(k, "DLOAD")) return kw_dload(p);
     if (KW_IN(k, loads)) return kw_load(p);
     if (!strcmp(k, "CONTACT PAIR")) {   /* active or refused: apply_step */
         if (!p->contact_line) {
@@ -3111,6 +3410,7 @@ static fx_code finish(inp *p, const fe_read_opts *opts)
     }
     if (dim == 2 && ((rc = fe__model_set_planar(m, p->ctx)) || (rc = restrict_planar(p))))
         return rc;
+    if ((rc = apply_preload(p, opts))) return rc;
     if ((rc = apply_cyclic(p, p->applied))) return rc;
     char nodens[512] = "";
     size_t len = 0;
@@ -3206,6 +3506,9 @@ done:
     fe__ignored_free(&p.nonelastic);
     free(p.steps);
     free(p.bcs);
+    free(p.cloads);
+    fx_idmap_destroy(&p.cload_of);
+    free(p.dloads);
     free(p.trs);
     free(p.node_tr);
     free(p.eqn);

@@ -38,6 +38,13 @@ endif
 ccx_compare = executable('ccx_compare', 'ccx_compare.c', dependencies : flexcms_dep,
   include_directories : include_directories('..'))
 ccx = find_program('ccx', required : false)
+if debian_python.found()
+  test('ccx_prestress', debian_python,
+    args : [files('py/ccx_prestress.py'), flexcms_exe,
+            meson.current_build_dir() / 'ccx_prestress'] +
+           (ccx.found() ? [ccx.full_path()] : []),
+    suite : 'interop', timeout : 120)
+endif
 if ccx.found() and gmsh.found() and debian_python.found()
   test('ccx_matrices_and_frequencies', debian_python,
     args : [files('py/ccx_check.py'), gmsh.full_path(), ccx.full_path(), ccx_compare,

@@ -532,12 +532,39 @@ static const bad_file bad[] = {
      "only linear elastic materials"},
     {"model change", MODEL "*STEP\n*FREQUENCY\n*MODEL CHANGE, TYPE=ELEMENT, REMOVE\nE\n"
      "*END STEP\n", FX_EUNSUP, 15, "*MODEL CHANGE: changing the model in a step"},
-    {"perturbation preload", MODEL "*STEP\n*STATIC\n*CLOAD\n2, 1, 10.\n*END STEP\n"
-     "*STEP, PERTURBATION\n*FREQUENCY\n5\n*END STEP\n", FX_EUNSUP, 18,
-     "modes about the state loaded by *CLOAD ("},
-    {"perturbation displacement", MODEL "*STEP\n*STATIC\n*BOUNDARY\n2, 1, 1, 0.01\n"
-     "*END STEP\n*STEP, PERTURBATION\n*FREQUENCY\n5\n*END STEP\n", FX_EUNSUP, 18,
-     "*BOUNDARY value 0.01"},
+    {"perturbation pressure", MODEL "*STEP\n*STATIC\n*DLOAD\nE, P1, 10.\n*END STEP\n"
+     "*STEP, PERTURBATION\n*FREQUENCY\n5\n*END STEP\n", FX_EUNSUP, 16,
+     "*DLOAD P1: this load of the step of line 13 cannot preload the *STEP, PERTURBATION "
+     "of line 18"},
+    {"perturbation amplitude", MODEL "*STEP\n*STATIC\n*CLOAD, AMPLITUDE=A\n2, 1, 10.\n"
+     "*END STEP\n*STEP, PERTURBATION\n*FREQUENCY\n5\n*END STEP\n", FX_EUNSUP, 15,
+     "*CLOAD, AMPLITUDE: this load"},
+    {"perturbation two steps", MODEL "*STEP\n*STATIC\n*CLOAD\n2, 1, 10.\n*END STEP\n"
+     "*STEP\n*STATIC\n*CLOAD\n2, 2, 10.\n*END STEP\n*STEP, PERTURBATION\n*FREQUENCY\n5\n"
+     "*END STEP\n", FX_EUNSUP, 18, "a second loaded step (the first: line 13)"},
+    {"perturbation supports", MODEL "*STEP\n*STATIC\n*CLOAD\n2, 1, 10.\n*END STEP\n"
+     "*STEP, PERTURBATION\n*FREQUENCY\n5\n*BOUNDARY\n2, 2\n*END STEP\n", FX_EUNSUP, 22,
+     "node 2 is held here but not in the step of line 13"},
+    {"cload dof", MODEL "*STEP\n*STATIC\n*CLOAD\n2, 7, 10.\n*END STEP\n", FX_EPARSE, 16,
+     "*CLOAD: expected a DOF 1..6 (forces 1-3, moments 4-6), got 7"},
+    {"cload fields", MODEL "*STEP\n*STATIC\n*CLOAD\n2, 1, 10., 0, 5\n*END STEP\n",
+     FX_EPARSE, 16, "'node or set, dof, value[, imaginary part]'"},
+    {"cload node", MODEL "*STEP\n*STATIC\n*CLOAD\n9, 1, 10.\n*END STEP\n", FX_EPARSE, 16,
+     "node 9 is not defined"},
+    {"cload value", MODEL "*STEP\n*STATIC\n*CLOAD\n2, 1, ten\n*END STEP\n", FX_EPARSE, 16,
+     "value"},
+    {"cload op", MODEL "*STEP\n*STATIC\n*CLOAD, OP=ADD\n2, 1, 10.\n*END STEP\n", FX_EPARSE,
+     15, "*CLOAD, OP=ADD: expected OP=MOD or OP=NEW"},
+    {"dload set", MODEL "*STEP\n*STATIC\n*DLOAD\nX, GRAV, 9.81, 0, 0, -1\n*END STEP\n",
+     FX_EPARSE, 16, "*DLOAD: element set 'X' is not defined"},
+    {"dload fields", MODEL "*STEP\n*STATIC\n*DLOAD\nE, GRAV, 9.81, 0, 0\n*END STEP\n",
+     FX_EPARSE, 16, "nz"},
+    {"dload extra", MODEL "*STEP\n*STATIC\n*DLOAD\nE, GRAV, 9.81, 0, 0, -1, 3\n*END STEP\n",
+     FX_EPARSE, 16, "'set, GRAV, g, nx, ny, nz'"},
+    {"dload axis", MODEL "*STEP\n*STATIC\n*DLOAD\nE, CENTRIF, 1e4, 0, 0, 0, 0, 0, 0\n"
+     "*END STEP\n", FX_EPARSE, 16, "*DLOAD CENTRIF: the axis is the zero vector"},
+    {"dload short", MODEL "*STEP\n*STATIC\n*DLOAD\nE\n*END STEP\n", FX_EPARSE, 16,
+     "*DLOAD: expected 'element set, load type, values'"},
     {"nlgeom preload", MODEL "*STEP, NLGEOM\n*STATIC\n*END STEP\n*STEP\n*FREQUENCY\n"
      "*END STEP\n", FX_EUNSUP, 13, "*STEP, NLGEOM: the geometrically nonlinear step"},
     {"contact after static", MODEL "*CONTACT PAIR, INTERACTION=I\nA, B\n*STEP\n*STATIC\n"
@@ -656,12 +683,19 @@ static void test_bad_opts(fx_ctx *ctx)
                                     "6,1,0,1\n7,0,1,1\n8,1,1,1\n*ELEMENT, TYPE=C3D8I\n"
                                     "1, 1, 2, 5, 3, 4, 6, 8, 7\n", FX_EUNSUP, 11,
                                     "TYPE=C3D8I: read with another formulation here"};
+    static const bad_file strict_pre = {"strict preload", MODEL "*STEP\n*STATIC\n*CLOAD\n"
+                                        "2, 1, 10.\n*END STEP\n*STEP, PERTURBATION\n"
+                                        "*FREQUENCY\n5\n*END STEP\n", FX_EUNSUP, 18,
+                                        "modes about the preload of the step of line 13 "
+                                        "are not supported with --strict"};
     char path[400];
     const fe_read_opts o1 = {.step = 2}, o2 = {.strict = 1};
     snprintf(path, sizeof path, "%s/bad_step.inp", tmpdir);
     check_bad_file(&step, path, strlen(step.text), &o1, "deck", ctx);
     snprintf(path, sizeof path, "%s/bad_strict.inp", tmpdir);
     check_bad_file(&strict, path, strlen(strict.text), &o2, "deck", ctx);
+    snprintf(path, sizeof path, "%s/bad_strict_pre.inp", tmpdir);
+    check_bad_file(&strict_pre, path, strlen(strict_pre.text), &o2, "deck", ctx);
 }
 
 /* NSET and ELSET GENERATE over a huge range: the work follows the ids

@@ -1,7 +1,10 @@
 """The CalculiX test suite as a conformance corpus for flexcms's deck reader.
 
 Every deck of CORPUS (Debian calculix-ccx-test: examples/test/*.inp[.gz],
-references NAME.dat.ref[.gz]) whose first step is a *FREQUENCY is copied,
+references NAME.dat.ref[.gz]) whose first step is a *FREQUENCY, or whose
+*STATIC steps come before a *STEP, PERTURBATION *FREQUENCY (modes about
+a preload; the reference's first eigenvalues are that step's; skipped when
+the reference has none) is copied,
 decompressed, into OUTDIR and run through `flexcms modes --strict --json
 -n N`, N the number of eigenvalues of the reference's first EIGENVALUE
 OUTPUT (--strict: an element type that flexcms would read with another
@@ -55,15 +58,30 @@ def keyword(line):
     return " ".join(s[1:].split(",")[0].upper().split())
 
 
-def first_procedure(text):
-    in_step = False
+def procedures(text):
+    """(procedure keyword, *STEP has PERTURBATION) of each step, in order."""
+    out, step = [], None
     for line in text.splitlines():
         k = keyword(line)
         if k == "STEP":
-            in_step = True
-        elif in_step and k.startswith(PROCEDURES):
-            return k
-    return None
+            step = "PERTURBATION" in line.upper()
+        elif step is not None and k.startswith(PROCEDURES):
+            out.append((k, step))
+            step = None
+    return out
+
+
+def selected(text):
+    """0: not a frequency deck; 1: its first step is a *FREQUENCY; 2: *STATIC
+    steps, then a *STEP, PERTURBATION *FREQUENCY (modes about a preload)."""
+    procs = procedures(text)
+    if procs and procs[0][0].startswith("FREQUENCY"):
+        return 1
+    k = 0
+    while k < len(procs) and procs[k][0].startswith("STATIC"):
+        k += 1
+    return 2 if k and k < len(procs) and procs[k][0].startswith("FREQUENCY") and \
+        procs[k][1] else 0
 
 
 def number(s):
@@ -158,10 +176,12 @@ def main(argv):
         if only and name not in only:
             continue
         text = read_text(os.path.join(corpus, name + ".inp"))
-        proc = first_procedure(text)
-        if not proc or not proc.startswith("FREQUENCY"):
+        kind = selected(text)
+        if not kind:
             continue
         ref = reference(read_text(os.path.join(corpus, name + ".dat.ref")) or "")
+        if not ref and kind == 2:
+            continue        # ccx wrote no frequencies for the perturbation step
         if not ref:
             print("%-18s differ   no eigenvalues in %s.dat.ref" % (name, name))
             count["differ"] += 1
