@@ -16,6 +16,7 @@
  *                                study files
  *   dyn_ss.c dyn_shoot.c         state-space model; periodic steady state
  *   dyn_urdf_flex.c              flexible links of a URDF robot (a deck)
+ *   dyn_urdf_make.c              a URDF link made flexible: meshed, tied, reduced
  *   dyn_run.c dyn_frf.c          running a study and its files; a study's
  *                                frequency response
  *   dyn_history.c                a run read back: history.csv, the gauges'

@@ -144,12 +144,16 @@ p = os.path.join(ms, "run", "sweep_f1.svg")
 svg = open(p).read() if os.path.exists(p) else ""
 check(svg and 0.0 in yticks(svg) and "n (elements)" in svg,
       "mesh sweep: sweep_f1.svg from 0 (ticks %s), x label with the unit" % yticks(svg)[:3])
-# every bundled sweep names its parameter's unit
+# every bundled sweep over numbers names its parameter's unit (a sweep
+# over names, such as kr5-flexible's links, has none)
 for root, _, files in os.walk(studies):
     for f in files:
         if f.endswith(".yaml"):
             y = open(os.path.join(root, f)).read()
-            if re.search(r"^sweep:", y, re.M):
+            vals = re.search(r"^sweep:(?:\n  .*)*?\n  values: *\[([^\]]*)\]", y, re.M)
+            named = vals and not all(re.fullmatch(r"[-+0-9.eE]+", v.strip())
+                                     for v in vals.group(1).split(",") if v.strip())
+            if re.search(r"^sweep:", y, re.M) and not named:
                 check(re.search(r"^sweep:.*(\n  .*)*\n  unit:", y, re.M) is not None,
                       "%s/%s: the sweep has a unit" % (os.path.basename(root), f))
 
