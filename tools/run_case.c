@@ -3,9 +3,7 @@
  * a case whose stages cannot be made fails alone), the build file over
  * them, ninja run on it, and what the cases did read back from their
  * folders. */
-#include <dirent.h>
 #include <errno.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -55,27 +53,6 @@ static fx_code check_output(const char *path, const char *dir, fx_ctx *ctx)
     return rc;
 }
 
-/* Removes the temporary files (NAME.tmp.PID.XXXXXX, fx_tmpname_for) that
- * a killed flexcms left in folder: only those whose writer is gone. */
-static void remove_stale_tmp(const char *folder)
-{
-    DIR *d = opendir(folder);
-    if (!d) return;
-    struct dirent *e;
-    while ((e = readdir(d))) {
-        const char *t = strstr(e->d_name, ".tmp.");
-        char *end;
-        if (!t) continue;
-        const long pid = strtol(t + 5, &end, 10);
-        if (end == t + 5 || *end != '.' || strlen(end + 1) != 6 || pid <= 0) continue;
-        if (pid == (long)getpid() || !kill((pid_t)pid, 0) || errno != ESRCH) continue;
-        char *path = fx_aprintf(NULL, "%s/%s", folder, e->d_name);
-        if (path) unlink(path);
-        free(path);
-    }
-    closedir(d);
-}
-
 /* Removes dir/name (best effort). */
 static void remove_in(const char *dir, const char *name, fx_ctx *ctx)
 {
@@ -95,10 +72,10 @@ static fx_code prepare(const char *dir, fx_ctx *ctx)
     for (size_t i = 0; i < sizeof sub / sizeof sub[0] && !rc; i++) {
         if (!(path = fx_aprintf(ctx, "%s/%s", dir, sub[i]))) return fx_ctx_code(ctx);
         if (i < 2) rc = run_mkdir_inside(path, ctx);
-        if (!rc) remove_stale_tmp(path);
+        if (!rc) fx_remove_stale_tmp(path);
         free(path);
     }
-    remove_stale_tmp(dir);
+    fx_remove_stale_tmp(dir);
     static const char *const rep[] = {"report.md", "report.html", "results.json", "stages.csv",
                                       ".run/error.txt"};
     for (size_t i = 0; i < sizeof rep / sizeof rep[0] + run_stage_kinds() && !rc; i++) {
@@ -226,7 +203,7 @@ fx_code run_cases_make(run_cases *r, const char *path, const char *outdir, const
         return FX_FAIL_IN(ctx, FX_EIO, r->dir ? path : outdir, 0, "cannot resolve: %s",
                           strerror(errno));
     if (!quiet) fprintf(stderr, "results: %s\n", r->dir);
-    remove_stale_tmp(r->dir);
+    fx_remove_stale_tmp(r->dir);
     r->sweep = p->sweep_values.n > 0;
     r->ncase = r->sweep ? p->sweep_values.n : 1;
     r->one = calloc(r->ncase, sizeof *r->one);

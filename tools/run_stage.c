@@ -98,11 +98,12 @@ static fx_code interface_args(const run_case *c, run_stage_def *s, fx_ctx *ctx)
                          : add_num(&s->argv, "--fmax", "%.17g", p->fmax, ctx);
 }
 
-/* gmsh keywords that run other programs or read other files. */
+/* gmsh keywords that run other programs or read other files (a Merge'd
+ * .geo runs its SystemCall: Merge "x.geo" ran one without allow_scripts). */
 static const char *geo_script_word(const char *geo, fx_ctx *ctx)
 {
     static const char *const words[] = {"SystemCall", "NonBlockingSystemCall", "OnelabRun",
-                                        "Include", NULL};
+                                        "Include", "Merge", NULL};
     char *text = run_read_file(geo);
     if (!text) {
         FX_FAIL_IN(ctx, FX_EIO, geo, 0, "cannot read the geometry file");

@@ -31,6 +31,9 @@ FX_NODISCARD fx_code fx_tmpname_for(const char *path, char *buf, size_t size,
 FX_NODISCARD fx_code fx_check_writable(const char *path, fx_ctx *ctx);
 FX_NODISCARD fx_code fx_rename_into_place(const char *tmp, const char *path,
                                           fx_ctx *ctx);
+/* Removes the temporaries (NAME.tmp.PID.XXXXXX) in folder whose writer is
+ * gone: what a killed flexcms left; a running writer's are kept. */
+void fx_remove_stale_tmp(const char *folder);
 
 /* ---- CSV fields (RFC 4180) ----------------------------------------------
  * fx_csv_field writes a comma first when sep, then text followed by suffix

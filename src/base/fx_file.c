@@ -1,8 +1,10 @@
 /* Atomic output files and the text line reader. */
 #include "fx_impl.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -318,4 +320,23 @@ char *fx_csv_next(char **s)
     *out = 0;
     *s = comma ? comma + 1 : NULL;
     return f;
+}
+
+void fx_remove_stale_tmp(const char *folder)
+{
+    DIR *d = opendir(folder);
+    if (!d) return;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        const char *t = strstr(e->d_name, ".tmp.");
+        char *end;
+        if (!t) continue;
+        const long pid = strtol(t + 5, &end, 10);
+        if (end == t + 5 || *end != '.' || strlen(end + 1) != 6 || pid <= 0) continue;
+        if (pid == (long)getpid() || !kill((pid_t)pid, 0) || errno != ESRCH) continue;
+        char *path = fx_aprintf(NULL, "%s/%s", folder, e->d_name);
+        if (path) unlink(path);
+        free(path);
+    }
+    closedir(d);
 }

@@ -387,6 +387,7 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
         if (bad) FX_FAIL_IN(ctx, FX_EIO, mf, 0, "cannot remove: %s", strerror(errno));
         free(mf);
         if (bad) return fx_ctx_code(ctx);
+        fx_remove_stale_tmp(outdir);
     }
     gset *gs = gsets_create(st, ctx);
     if (!gs) return fx_ctx_code(ctx);
@@ -422,6 +423,7 @@ fx_code dyn_study_run(dyn_study *st, const char *outdir, dyn_run_info *info, fx_
         if (!(path = fx_aprintf(ctx, "%s/%s", outdir, k ? "snapshots" : "frames")) ||
             make_dir(path, ctx))
             goto fail;
+        fx_remove_stale_tmp(path);
         free(path);
         path = NULL;
     }

@@ -205,15 +205,37 @@ static fx_code finish(const cholmod_sparse *K, const cholmod_sparse *M, eig_resu
         }
         for (size_t c = 0; c < nc; c++) {
             const double lam = r->lambda[j0 + c];
-            double rr = 0, kk = 0, xx = 0;
+            double rr = 0, kk = 0, xx = 0, s = 1;
             for (size_t i = 0; i < n; i++) {
                 const double kx = KX[i + c * n], d = kx - lam * MX[i + c * n];
                 rr += d * d;
                 kk += kx * kx;
                 xx += X[i + c * n] * X[i + c * n];
             }
+            /* Squares of finite entries above 1e154 overflow (an *ELASTIC
+             * of 1e308 gave residuals NaN, exit 0): the sums again, scaled
+             * by the largest entry. */
+            if (!isfinite(rr) || !isfinite(kk)) {
+                s = 0;
+                for (size_t i = 0; i < n; i++) {
+                    const double kx = KX[i + c * n], d = kx - lam * MX[i + c * n];
+                    s = fmax(s, fmax(fabs(kx), fabs(d)));
+                }
+                rr = kk = 0;
+                for (size_t i = 0; s > 0 && i < n; i++) {
+                    const double kx = KX[i + c * n], d = kx - lam * MX[i + c * n];
+                    rr += (d / s) * (d / s);
+                    kk += (kx / s) * (kx / s);
+                }
+            }
             const int rigid = j0 + c < r->nrigid;
-            r->residual[j0 + c] = rigid ? sqrt(rr) / (k1 * sqrt(xx)) : sqrt(rr / kk);
+            r->residual[j0 + c] = rigid ? s * sqrt(rr) / (k1 * sqrt(xx)) : sqrt(rr / kk);
+            if (!isfinite(r->residual[j0 + c])) {
+                rc = FX_FAIL(ctx, FX_ENOCONV, "eig_solve: mode %zu (%g) has no finite "
+                             "residual: K x or M x exceeds the floating-point range "
+                             "(||K||_1 = %g)", j0 + c + 1, r->lambda[j0 + c], k1);
+                goto done;
+            }
         }
     }
 done:

@@ -27,6 +27,7 @@ fx_code fe_system_write_mtx(const fe_system *s, const char *dir, const char *com
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
         return FX_FAIL_IN(ctx, FX_EIO, dir, 0, "cannot create the folder: %s",
                           strerror(errno));
+    fx_remove_stale_tmp(dir);
     const char *names[2] = {"K", "M"};
     const cholmod_sparse *A[2] = {fe_system_K(s), fe_system_M(s)};
     fx_code rc = FX_OK;

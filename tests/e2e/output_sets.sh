@@ -23,6 +23,15 @@ expect_in "$tmp/err" "M.mtx: input/output error: does not match" "the mixed set 
 status 0 "$FX" assemble -q "$inp" --mtx "$tmp/a"
 status 0 "$FX" modes -q "$tmp/a" -n 4
 
+# Temporaries a killed writer left (NAME.tmp.PID.XXXXXX) go on the next
+# write of the set; a running writer's stay (they stayed before).
+sh -c 'exit 0' & dead=$!
+wait $dead
+touch "$tmp/a/K.mtx.tmp.$dead.abcdef" "$tmp/a/M.mtx.tmp.$$.ghijkl"
+status 0 "$FX" assemble -q "$inp" --mtx "$tmp/a"
+[ -e "$tmp/a/K.mtx.tmp.$dead.abcdef" ] && fail "assemble --mtx left a dead writer's temporary"
+[ -e "$tmp/a/M.mtx.tmp.$$.ghijkl" ] || fail "assemble --mtx removed a live writer's temporary"
+
 # An output that cannot be written is found before the model is read.
 expect_status 1 "reduce: unwritable -o" "$FX" reduce "$tmp/missing.inp" -i A,B -n 2 \
     -o "$tmp/no/such/body.h5"
@@ -64,5 +73,8 @@ while [ -e "$tmp/sim/manifest.txt" ] && [ $k -lt 100 ]; do sleep 0.05; k=$((k + 
 kill -9 $spid 2>/dev/null
 wait $spid 2>/dev/null
 [ -e "$tmp/sim/manifest.txt" ] && fail "a killed simulate left the old manifest beside new frames"
+touch "$tmp/sim/history.csv.tmp.$dead.abcdef" "$tmp/sim/frames/frame_00001.vtu.tmp.$dead.abcdef"
+status 0 "$FX" simulate -q --t-end 0.002 "$tmp/fourbar.yaml" -o "$tmp/sim"
+ls "$tmp/sim" "$tmp/sim/frames" | grep -q "\.tmp\.$dead\." && fail "simulate -o left a dead writer's temporary"
 
 finish output_sets

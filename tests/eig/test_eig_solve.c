@@ -649,6 +649,27 @@ static void test_bad_data(fx_ctx *ctx)
     fx_sparse_free(&K, ctx);
     fx_sparse_free(&M, ctx);
 
+    /* Finite data whose residual sums overflow when squared (an *ELASTIC
+     * of 1e308 on a truss: modes printed residuals -nan, exit 0): the
+     * eigenpairs of diag(1e304, 2e304, 3e304) with M = I are exact. */
+    const double kbig[6] = {1e304, 0, 0, 2e304, 0, 3e304}, mid[6] = {1, 0, 0, 1, 0, 1};
+    K = small_sym(3, kbig, ctx);
+    M = small_sym(3, mid, ctx);
+    o.nev = 2;
+    EXPECT_OK(ctx, eig_solve(K, M, &o, &r, NULL, ctx));
+    if (r) {
+        for (size_t j = 0; j < 2; j++) {
+            EXPECT_NEAR(r->lambda[j], (double)(j + 1) * 1e304, 1e-12, 0);
+            EXPECT(r->residual[j] <= 1e-12);
+        }
+        EXPECT(r->certified);
+    }
+    eig_result_destroy(&r);
+    fx_ctx_clear(ctx);
+    fx_sparse_free(&K, ctx);
+    fx_sparse_free(&M, ctx);
+    o.nev = 1;
+
     /* diag(1, 4, 4, 4, 9): 2 modes cut the triple 4; 4 modes complete it. */
     const double kd[15] = {1, 0, 0, 0, 0, 4, 0, 0, 0, 4, 0, 0, 4, 0, 9};
     const double md[15] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 1};
