@@ -653,21 +653,26 @@ static fx_code write_modes(const run_plan *p, const char *dir, struct fy_documen
     return FX_OK;
 }
 
-/* The plot channels of a study file (outputs.plot), up to max; the
- * document is returned for the strings' lifetime. */
-static size_t study_plot(const char *study, const char **want, size_t max,
-                         struct fy_document **doc)
+/* The plot channels of a study file (outputs.plot), all of them, in *want
+ * (allocated with room for one more; free it); the document is returned for
+ * the strings' lifetime.  Returns their count (0 and *want NULL when out of
+ * memory). */
+static size_t study_plot(const char *study, const char ***want, struct fy_document **doc)
 {
     struct fy_parse_cfg cfg = {0};
     cfg.flags = FYPCF_QUIET;
     size_t nw = 0;
     *doc = study && study[0] ? fy_document_build_from_file(&cfg, study) : NULL;
     struct fy_node *pl = *doc ? run_json_get(*doc, "/outputs/plot") : NULL;
+    const int seq = pl && fy_node_is_sequence(pl);
+    const size_t cap = seq ? (size_t)fy_node_sequence_item_count(pl) : 1;
+    *want = malloc((cap + 1) * sizeof **want);
+    if (!*want) return 0;
     void *it = NULL;
     struct fy_node *item;
-    if (pl && fy_node_is_scalar(pl)) want[nw++] = fy_node_get_scalar0(pl);
-    while (pl && fy_node_is_sequence(pl) && nw < max && (item = fy_node_sequence_iterate(pl, &it)))
-        if (fy_node_is_scalar(item)) want[nw++] = fy_node_get_scalar0(item);
+    if (pl && fy_node_is_scalar(pl)) (*want)[nw++] = fy_node_get_scalar0(pl);
+    while (seq && nw < cap && (item = fy_node_sequence_iterate(pl, &it)))
+        if (fy_node_is_scalar(item)) (*want)[nw++] = fy_node_get_scalar0(item);
     return nw;
 }
 
@@ -676,22 +681,23 @@ static size_t study_plot(const char *study, const char **want, size_t max,
 static fx_code history_plot(const char *dir, const char *study, FILE *md, fx_ctx *ctx)
 {
     char path[PATH_MAX + 32];
-    const char *want[8];
+    const char **want = NULL;
     struct fy_document *sd = NULL;
-    size_t nw = study_plot(study, want, 8, &sd);
+    size_t nw = study_plot(study, &want, &sd);
     dyn_history h;
     snprintf(path, sizeof path, "%s/simulate/history.csv", dir);
-    fx_code rc = dyn_history_read(path, &h, ctx);
+    fx_code rc = want ? dyn_history_read(path, &h, ctx) : FX_FAIL(ctx, FX_ENOMEM, "history plot");
     if (rc) {
+        free(want);
         if (sd) fy_document_destroy(sd);
         return rc;
     }
     if (!nw && h.ncol > 1) want[nw++] = h.name[1];
     double *y = malloc((nw + 1) * h.nrow * sizeof *y);
-    fx_plot_series s[8];
+    fx_plot_series *s = malloc((nw + 1) * sizeof *s);
     size_t ns = 0;
     const char *unit = "";
-    for (size_t k = 0; y && k < nw; k++) {
+    for (size_t k = 0; y && s && k < nw; k++) {
         long c = dyn_history_col(&h, want[k]);
         if (c < 0) continue;
         for (size_t i = 0; i < h.nrow; i++) y[ns * h.nrow + i] = h.v[i * h.ncol + (size_t)c];
@@ -702,7 +708,7 @@ static fx_code history_plot(const char *dir, const char *study, FILE *md, fx_ctx
     }
     double *t = y ? y + nw * h.nrow : NULL;
     for (size_t i = 0; t && i < h.nrow; i++) t[i] = h.v[i * h.ncol];
-    if (!y) rc = FX_FAIL(ctx, FX_ENOMEM, "history plot");
+    if (!y || !s) rc = FX_FAIL(ctx, FX_ENOMEM, "history plot");
     else if (ns) {
         const fx_plot pl = {.title = "time histories", .xlabel = "t (s)",
                             .ylabel = unit[0] && strcmp(unit, "-") ? unit : s[0].label,
@@ -713,6 +719,8 @@ static fx_code history_plot(const char *dir, const char *study, FILE *md, fx_ctx
         if (!rc && drawn) fputs("\n![time histories](history.svg)\n", md);
     }
     free(y);
+    free(s);
+    free(want);
     dyn_history_free(&h);
     if (sd) fy_document_destroy(sd);
     return rc;
@@ -1197,9 +1205,9 @@ static void write_glance(const run_plan *p, const char *dir, const run_stage *st
         run_json_num(sm, "/integration_wall_s", &wall);
         run_json_nums(sm, "/window", w, 2);
         fprintf(md, "- **Simulation**: %.0f steps in %.3g s", steps, wall);
-        const char *want[8];
+        const char **want = NULL;
         struct fy_document *doc = NULL;
-        size_t nw = study_plot(study, want, 8, &doc);
+        const size_t nw = study_plot(study, &want, &doc);
         int any = 0;
         dyn_history h;
         const int hist = case_history(dir, &h, ctx);
@@ -1219,6 +1227,7 @@ static void write_glance(const run_plan *p, const char *dir, const run_stage *st
         }
         if (hist) dyn_history_free(&h);
         if (any) fprintf(md, " (t = %g .. %g s)", w[0], w[1]);
+        free(want);
         if (doc) fy_document_destroy(doc);
         fputs(".\n", md);
     }

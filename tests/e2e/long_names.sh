@@ -144,4 +144,29 @@ grep -qF "ignored (not supported): *NODE PRINT ($inc/inc.inp:1), *EL PRINT ($inc
 phys=$(head -c 200 /dev/zero | tr '\0' 'p')
 sed "s/\"plate\"/\"$phys\"/" "$(dirname "$0")/../formats/data/quad_msh22.msh" > "$tmp/q.msh"
 status 0 "$FX" assemble -q "$tmp/q.msh" --dim 3 --section "$phys:shell:E=70e9,nu=0.3,rho=2700,t=0.01"
+# a study may plot any number of channels: the run report's history plot
+# and its simulation line kept the first 8 (study_plot's want[8])
+mkdir -p "$tmp/h"
+cat > "$tmp/h/s.yaml" <<YAML
+title: ten plot channels
+gravity: [0, -9.81]
+ground:
+  points: {O: [0, 0]}
+bodies:
+  - {name: rod, type: rigid, mass: 1, com: [0.5, 0], inertia: 0.1, position: [0, 0],
+     angle: 1, points: {O: [0, 0], P: [1, 0], Q: [0.5, 0], R: [0.25, 0], S: [0.75, 0]}}
+joints:
+  - {name: pin, type: revolute, points: [ground.O, rod.O], angle: 1}
+analysis: {type: transient, t_end: 0.02, step: 1.0e-3}
+outputs:
+  channels: [angle pin, position rod.P, position rod.Q, position rod.R, position rod.S]
+  plot: [pin.angle, rod.P.x, rod.P.y, rod.Q.x, rod.Q.y, rod.R.x, rod.R.y, rod.S.x, rod.S.y]
+YAML
+printf 'title: ten plot channels\nmodel: {mesh: %s/beam_free.inp}\n' "$data" > "$tmp/h/p.yaml"
+printf 'reduce: {interface: [CLAMP, TIP], modes: 2}\nsimulate: {study: s.yaml}\n' >> "$tmp/h/p.yaml"
+status 0 "$FX" run -q "$tmp/h/p.yaml" -o "$tmp/h/out"
+for c in rod.R.y rod.S.x rod.S.y; do
+    grep -qF "$c" "$tmp/h/out/history.svg" || fail "history.svg lacks the plotted channel $c"
+    grep -qF "$c peak" "$tmp/h/out/report.md" || fail "report.md's simulation line lacks $c"
+done
 finish long_names
