@@ -62,8 +62,8 @@ for t in ${FUZZ_TARGETS:-inp msh unv mtx study pipeline}; do
     [ "$mode" = smoke ] && { work=$out/smoke/$t; rm -rf "$work"; }
     mkdir -p "$work"
     log=$out/fuzz_$t.log
-    # Smoke: about 10 s of executions per target on this project's machine
-    # (the matrix reader is the slowest per input).
+    # Smoke: about 10 s of executions per target on a quiet 2-core machine
+    # (minutes under load; the matrix reader is the slowest per input).
     case $mode in
     smoke) runs=30000; [ "$t" = mtx ] && runs=8000
            limit="-seed=1 -runs=$runs" ;;
