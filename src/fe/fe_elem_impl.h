@@ -59,7 +59,6 @@ FX_NODISCARD fx_code fe__beam3_matrices(const fe__elem *e, double *ke, double *m
                                         fx_ctx *ctx);
 
 /* Continuum (plane and solid) elements, fe_elem_iso.c. */
-int fe__continuum_nsd(fe_elem_type t);          /* 2 plane, 3 solid          */
 /* xout (may be NULL): the condensation X = Kii^-1 Kic of the incompatible
  * modes (ni x nd), so their amplitudes are -X u. */
 FX_NODISCARD fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me,
@@ -71,13 +70,9 @@ void fe__shape(fe_elem_type t, const double *xi, double *N, double *dN);
  * conical product rule exact for degree p on the unit simplex. */
 int fe__rule_box(int nsd, int n, double (*xi)[3], double *w);
 int fe__rule_simplex(int nsd, int p, double (*xi)[3], double *w);
-/* det J, J^-1 (3 x 3, column-major) and dN/dx (3 per node). */
-double fe__jacobian(int nsd, int nn, const double *x, const double *dN, double *Jinv,
-                    double *dNx);
-/* The elasticity matrix at the point x (global; read only when
- * fe__elasticity_varies: an anisotropic material in cylindrical axes). */
+/* The elasticity matrix at the point x (global; read only when it varies:
+ * an anisotropic material in cylindrical axes). */
 void fe__elasticity(const fe__elem *e, const double *x, double *D);
-int fe__elasticity_varies(const fe__elem *e);
 /* x = sum N_a x_a, the point of shape-function values N. */
 void fe__elem_point(const fe__elem *e, const double *N, double *x);
 /* The material axes of a section at the point x (columns e1 e2 e3 in
@@ -85,7 +80,6 @@ void fe__elem_point(const fe__elem *e, const double *N, double *x);
 void fe__material_axes(const fe_section *sec, const double *x, double A[9]);
 /* The 6 x 6 matrix of a packed upper triangle (fe_material.C). */
 void fe__unpack_stiffness(const double *C, double *D);
-void fe__strain_rows(int nsd, int nn, const double *dNx, double *B);
 
 /* Shells S3 S4 S8, fe_elem_shell.c. */
 FX_NODISCARD fx_code fe__shell_matrices(const fe__elem *e, double *ke, double *me,

@@ -385,7 +385,7 @@ void fe__elasticity(const fe__elem *e, const double *x, double *D)
     }
 }
 
-int fe__elasticity_varies(const fe__elem *e)
+static int elasticity_varies(const fe__elem *e)
 {
     return e->C && e->sec->csys == FE_CSYS_CYL;
 }
@@ -399,7 +399,7 @@ void fe__elem_point(const fe__elem *e, const double *N, double *x)
 
 /* Strain-displacement rows for a displacement gradient dN/dx (node-major,
  * 3 per node): B is nstr x (nsd nn), column-major with leading dim nstr. */
-void fe__strain_rows(int nsd, int nn, const double *dNx, double *B)
+static void strain_rows(int nsd, int nn, const double *dNx, double *B)
 {
     const int nstr = nsd == 2 ? 3 : 6, nd = nsd * nn;
     memset(B, 0, sizeof *B * (size_t)(nstr * nd));
@@ -419,8 +419,8 @@ void fe__strain_rows(int nsd, int nn, const double *dNx, double *B)
 
 /* Jacobian J_ik = dx_i / dxi_k at a point; returns det J, writes J^-1 and
  * dN/dx (3 per node). */
-double fe__jacobian(int nsd, int nn, const double *x, const double *dN, double *Jinv,
-                    double *dNx)
+static double jacobian(int nsd, int nn, const double *x, const double *dN, double *Jinv,
+                       double *dNx)
 {
     double J[9] = {0};
     for (int a = 0; a < nn; a++)
@@ -483,7 +483,7 @@ int fe__small_posv(int n, double *A, int m, double *B)
     return 1;
 }
 
-int fe__continuum_nsd(fe_elem_type t)
+static int continuum_nsd(fe_elem_type t)
 {
     return t == FE_T3 || t == FE_Q4 || t == FE_T6 || t == FE_Q8 ? 2 : 3;
 }
@@ -491,7 +491,7 @@ int fe__continuum_nsd(fe_elem_type t)
 fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double *xout,
                                double *work, fx_ctx *ctx)
 {
-    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nsd = continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
     const int nstr = nsd == 2 ? 3 : 6;
     const int incomp = e->type == FE_Q4 || e->type == FE_HEX8I;
     const int ni = incomp ? nsd * nsd : 0;
@@ -502,7 +502,7 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
      * Kii (9 x 9) */
     double *B = work, *DB = B + 6 * FE__MAXDOF, *Bi = DB + 6 * FE__MAXDOF, *DBi = Bi + 54;
     double *Kci = DBi + 54, *Kii = Kci + FE__MAXDOF * 9;
-    const int varies = fe__elasticity_varies(e);
+    const int varies = elasticity_varies(e);
     if (!varies) fe__elasticity(e, NULL, D);
     memset(ke, 0, sizeof *ke * (size_t)(nd * nd));
     if (ni) {
@@ -513,20 +513,20 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
     if (incomp) {
         const double c0[3] = {0, 0, 0};
         fe__shape(e->type, c0, N, dN);
-        det0 = fe__jacobian(nsd, nn, e->x, dN, J0inv, dNx);
+        det0 = jacobian(nsd, nn, e->x, dN, J0inv, dNx);
         if (!(det0 > 0)) return bad_jacobian(e, 0, det0, ctx);
     }
     const int nq = rule(e->type, 0, xi, w);
     for (int q = 0; q < nq; q++) {
         fe__shape(e->type, xi[q], N, dN);
-        const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+        const double det = jacobian(nsd, nn, e->x, dN, Jinv, dNx);
         if (!(det > 0)) return bad_jacobian(e, q, det, ctx);
         if (varies) {
             double xq[3];
             fe__elem_point(e, N, xq);
             fe__elasticity(e, xq, D);
         }
-        fe__strain_rows(nsd, nn, dNx, B);
+        strain_rows(nsd, nn, dNx, B);
         const double f = w[q] * det * t;
         /* DB = D B; ke += B' DB f */
         for (int c = 0; c < nd; c++)
@@ -550,7 +550,7 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
                 const double g = i < nsd ? -2 * xi[q][k] * J0inv[k + 3 * i] : 0;
                 dP[3 * k + i] = g * det0 / det;
             }
-        fe__strain_rows(nsd, nsd, dP, Bi);
+        strain_rows(nsd, nsd, dP, Bi);
         for (int c = 0; c < ni; c++)
             for (int r = 0; r < nstr; r++) {
                 double s = 0;
@@ -594,7 +594,7 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
     const int nm = rule(e->type, 1, xi, w);
     for (int q = 0; q < nm; q++) {
         fe__shape(e->type, xi[q], N, dN);
-        const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+        const double det = jacobian(nsd, nn, e->x, dN, Jinv, dNx);
         if (!(det > 0)) return bad_jacobian(e, q, det, ctx);
         const double f = w[q] * det * t * rho;
         for (int b = 0; b < nn; b++)
@@ -608,14 +608,14 @@ fx_code fe__continuum_matrices(const fe__elem *e, double *ke, double *me, double
 
 int fe__continuum_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx, fx_code *rc)
 {
-    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nsd = continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
     const double t = nsd == 2 ? e->sec->thickness : 1.0;
     double xi[64][3], w[64], N[FE__MAXNODE], dN[3 * FE__MAXNODE], dNx[3 * FE__MAXNODE],
         Jinv[9];
     const int nq = rule(e->type, 1, xi, w);
     for (int q = 0; q < nq; q++) {
         fe__shape(e->type, xi[q], N, dN);
-        const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+        const double det = jacobian(nsd, nn, e->x, dN, Jinv, dNx);
         if (!(det > 0)) {
             *rc = bad_jacobian(e, q, det, ctx);
             return -1;
@@ -636,19 +636,19 @@ int fe__continuum_field(const fe__elem *e, double *wq, double *Phi, fx_ctx *ctx,
 static void strain_matrix(const fe__elem *e, const double *xi, const double *dNx, double det,
                           const double *X, double *B, double *Bi)
 {
-    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nsd = continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
     const int nstr = nsd == 2 ? 3 : 6;
-    fe__strain_rows(nsd, nn, dNx, B);
+    strain_rows(nsd, nn, dNx, B);
     if (!X) return;
     const int ni = nsd * nsd;
     const double c0[3] = {0, 0, 0};
     double N[FE__MAXNODE], dN[3 * FE__MAXNODE], dN0x[3 * FE__MAXNODE], J0inv[9], dP[9];
     fe__shape(e->type, c0, N, dN);
-    const double det0 = fe__jacobian(nsd, nn, e->x, dN, J0inv, dN0x);
+    const double det0 = jacobian(nsd, nn, e->x, dN, J0inv, dN0x);
     for (int k = 0; k < nsd; k++)
         for (int i = 0; i < 3; i++)
             dP[3 * k + i] = i < nsd ? -2 * xi[k] * J0inv[k + 3 * i] * det0 / det : 0;
-    fe__strain_rows(nsd, nsd, dP, Bi);
+    strain_rows(nsd, nsd, dP, Bi);
     for (int c = 0; c < nd; c++)
         for (int r = 0; r < nstr; r++) {
             double v = 0;
@@ -660,7 +660,7 @@ static void strain_matrix(const fe__elem *e, const double *xi, const double *dNx
 fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br, double *work,
                              fx_ctx *ctx)
 {
-    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nsd = continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
     const int nstr = nsd == 2 ? 3 : 6;
     const int ni = e->type == FE_Q4 || e->type == FE_HEX8I ? nsd * nsd : 0;
     double *ke = work + 4000, *X = ke + FE__MAXDOF * FE__MAXDOF, *B = X + 9 * FE__MAXDOF;
@@ -670,7 +670,7 @@ fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br, do
     /* the condensed incompatible modes follow the nodes: alpha = -X u */
     if (ni && (rc = fe__continuum_matrices(e, ke, NULL, X, work, ctx))) return rc;
     fe__shape(e->type, xi, N, dN);
-    const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+    const double det = jacobian(nsd, nn, e->x, dN, Jinv, dNx);
     if (!(det > 0)) return bad_jacobian(e, 0, det, ctx);
     strain_matrix(e, xi, dNx, det, ni ? X : NULL, B, Bi);
     const double nu = e->mat->nu;
@@ -691,7 +691,7 @@ fx_code fe__continuum_strain(const fe__elem *e, const double *xi, double *Br, do
 fx_code fe__continuum_geometric(const fe__elem *e, const double *ue, double *kg, double *work,
                                 fx_ctx *ctx)
 {
-    const int nsd = fe__continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
+    const int nsd = continuum_nsd(e->type), nn = e->nn, nd = nsd * nn;
     const int nstr = nsd == 2 ? 3 : 6;
     const int ni = e->type == FE_Q4 || e->type == FE_HEX8I ? nsd * nsd : 0;
     const double t = nsd == 2 ? e->sec->thickness : 1.0;
@@ -701,14 +701,14 @@ fx_code fe__continuum_geometric(const fe__elem *e, const double *ue, double *kg,
         Jinv[9], D[36];
     fx_code rc;
     if (ni && (rc = fe__continuum_matrices(e, ke, NULL, X, work, ctx))) return rc;
-    const int varies = fe__elasticity_varies(e);
+    const int varies = elasticity_varies(e);
     if (!varies) fe__elasticity(e, NULL, D);
     memset(kg, 0, sizeof *kg * (size_t)(nd * nd));
     /* the stiffness's rule: the stress where the static solve's strain is */
     const int nq = rule(e->type, 0, xi, w);
     for (int q = 0; q < nq; q++) {
         fe__shape(e->type, xi[q], N, dN);
-        const double det = fe__jacobian(nsd, nn, e->x, dN, Jinv, dNx);
+        const double det = jacobian(nsd, nn, e->x, dN, Jinv, dNx);
         if (!(det > 0)) return bad_jacobian(e, q, det, ctx);
         if (varies) {
             double xq[3];
